@@ -1,0 +1,114 @@
+cmake_minimum_required(VERSION 3.18)
+project(mavuq VERSION 0.1.0 DESCRIPTION "Uncertainty quantification of multirotor flight"
+        LANGUAGES C)
+
+include(GNUInstallDirs)
+include(CTest)
+
+option(MAVUQ_WERROR "Treat compiler warnings as errors" OFF)
+option(MAVUQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# ---- dependencies ---------------------------------------------------------
+find_package(PkgConfig)
+set(_debian_hint "on Debian: apt-get install")
+
+if(PKG_CONFIG_FOUND)
+  pkg_search_module(LUA IMPORTED_TARGET lua5.4 lua-5.4 lua54)
+endif()
+if(NOT LUA_FOUND)
+  message(FATAL_ERROR "mavuq needs Lua 5.4 (headers and library); not found. "
+                      "${_debian_hint} liblua5.4-dev pkg-config")
+endif()
+
+find_path(READLINE_INCLUDE_DIR readline/readline.h)
+find_library(READLINE_LIBRARY readline)
+if(NOT READLINE_INCLUDE_DIR OR NOT READLINE_LIBRARY)
+  message(FATAL_ERROR "mavuq needs GNU readline; not found. ${_debian_hint} libreadline-dev")
+endif()
+
+if(PKG_CONFIG_FOUND)
+  pkg_search_module(LAPACKE IMPORTED_TARGET lapacke)
+endif()
+if(NOT LAPACKE_FOUND)
+  message(FATAL_ERROR "mavuq needs LAPACKE (the C interface of LAPACK); not found. "
+                      "${_debian_hint} liblapacke-dev")
+endif()
+find_package(BLAS)
+if(NOT BLAS_FOUND)
+  message(FATAL_ERROR "mavuq needs a BLAS; not found. ${_debian_hint} libblas-dev")
+endif()
+find_library(MATH_LIBRARY m REQUIRED)
+
+# ---- flags shared by every target of the project ---------------------------
+add_library(mavuq_flags INTERFACE)
+target_compile_features(mavuq_flags INTERFACE c_std_11)
+target_compile_definitions(mavuq_flags INTERFACE _POSIX_C_SOURCE=200809L)
+target_compile_options(mavuq_flags INTERFACE -Wall -Wextra $<$<BOOL:${MAVUQ_WERROR}>:-Werror>)
+if(MAVUQ_SANITIZE)
+  set(_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(mavuq_flags INTERFACE ${_san})
+  target_link_options(mavuq_flags INTERFACE ${_san})
+endif()
+set(CMAKE_C_EXTENSIONS OFF)
+
+# ---- the core library, with the built-in components ------------------------
+set(MAVUQ_BUILTIN_PLUGINS
+    plants/quadrotor
+    controllers/openloop)
+
+set(MQ_BUILTIN_DECLS "")
+set(MQ_BUILTIN_ENTRIES "")
+set(_builtin_sources "")
+foreach(p IN LISTS MAVUQ_BUILTIN_PLUGINS)
+  get_filename_component(_name ${p} NAME)
+  string(APPEND MQ_BUILTIN_DECLS "const mq_component *mq_builtin_${_name}(void);\n")
+  string(APPEND MQ_BUILTIN_ENTRIES "    mq_builtin_${_name},\n")
+  list(APPEND _builtin_sources plugins/${p}.c)
+endforeach()
+configure_file(core/builtins.c.in ${CMAKE_CURRENT_BINARY_DIR}/builtins.c @ONLY)
+
+add_library(mavuq SHARED
+  core/error.c core/suggest.c core/params.c core/registry.c core/mixer.c core/rk4.c
+  core/sim.c
+  ${_builtin_sources}
+  ${CMAKE_CURRENT_BINARY_DIR}/builtins.c)
+target_include_directories(mavuq
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE core)
+set_source_files_properties(${_builtin_sources} PROPERTIES COMPILE_DEFINITIONS MQ_BUILTIN)
+target_link_libraries(mavuq PRIVATE mavuq_flags PkgConfig::LAPACKE ${BLAS_LIBRARIES}
+                      ${MATH_LIBRARY} ${CMAKE_DL_LIBS})
+set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
+                                       SOVERSION ${PROJECT_VERSION_MAJOR})
+
+# ---- the Lua binding and the mavuq program ---------------------------------
+add_library(mavuq_lua OBJECT lua/lmavuq.c)
+target_link_libraries(mavuq_lua PUBLIC mavuq_flags mavuq PkgConfig::LUA)
+
+add_executable(mavuq_shell lua/main.c)
+target_include_directories(mavuq_shell PRIVATE lua ${READLINE_INCLUDE_DIR})
+target_link_libraries(mavuq_shell PRIVATE mavuq_flags mavuq_lua mavuq PkgConfig::LUA
+                      ${READLINE_LIBRARY} ${MATH_LIBRARY})
+set_target_properties(mavuq_shell PROPERTIES OUTPUT_NAME mavuq
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# ---- install ---------------------------------------------------------------
+set(MAVUQ_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/mavuq/plugins)
+install(TARGETS mavuq LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS mavuq_shell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES core/include/mavuq/mavuq.h core/include/mavuq/plugin.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mavuq)
+install(FILES man/mavuq.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(DIRECTORY DESTINATION ${MAVUQ_PLUGIN_DIR})
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavuq/scenarios)
+
+# ---- tests and benchmarks --------------------------------------------------
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+add_subdirectory(bench)

@@ -1,0 +1,64 @@
+/* suggest.c - the closest known name to a misspelt one. */
+#include <ctype.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "suggest.h"
+
+enum { MAX_WORD = 64 };
+
+/* Levenshtein distance between a and b, ignoring case; words longer than
+ * MAX_WORD count as far from everything. */
+static int edit_distance(const char *a, const char *b)
+{
+    int la = (int)strlen(a), lb = (int)strlen(b);
+    if (la > MAX_WORD || lb > MAX_WORD)
+        return MAX_WORD;
+    int row[MAX_WORD + 1];
+    for (int j = 0; j <= lb; j++)
+        row[j] = j;
+    for (int i = 1; i <= la; i++) {
+        int diag = row[0];
+        row[0] = i;
+        for (int j = 1; j <= lb; j++) {
+            int up = row[j];
+            int cost = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
+            int best = diag + cost;
+            if (up + 1 < best)
+                best = up + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            row[j] = best;
+            diag = up;
+        }
+    }
+    return row[lb];
+}
+
+const char *mq_suggest(const char *word, mq_name_at name_at, const void *list, int n)
+{
+    const char *best = NULL;
+    int best_d = MAX_WORD;
+    for (int i = 0; i < n; i++) {
+        const char *cand = name_at(list, i);
+        int d = edit_distance(word, cand);
+        if (d < best_d) {
+            best_d = d;
+            best = cand;
+        }
+    }
+    /* a plausible typo: one edit in a short word, two or three in longer ones */
+    int len = (int)strlen(word);
+    int limit = len < 4 ? 1 : len < 9 ? 2 : 3;
+    return best_d <= limit ? best : NULL;
+}
+
+void mq_suggest_phrase(char *buf, int len, const char *word, mq_name_at name_at,
+                       const void *list, int n)
+{
+    const char *s = mq_suggest(word, name_at, list, n);
+    if (s)
+        snprintf(buf, (size_t)len, " (did you mean '%s'?)", s);
+    else if (len > 0)
+        buf[0] = '\0';
+}

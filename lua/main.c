@@ -1,0 +1,573 @@
+/*
+ * main.c - the mavuq program: a Lua 5.4 shell for uncertainty quantification
+ * of multirotor flight.
+ *
+ *   mavuq [options] [script [args]]
+ *
+ * It behaves like lua(1): it opens the standard libraries and the mavuq
+ * module (as `require "mavuq"` and as the global `uq`), builds the global
+ * `arg` table, runs -e statements, -l libraries and the script in order, and
+ * then, when asked with -i or when there is nothing else to do and stdin is
+ * a terminal, enters a read-eval-print loop on GNU readline.
+ *
+ * Every chunk runs in protected mode with a traceback message handler. While
+ * a chunk runs, Ctrl-C makes Lua raise "interrupted!" at its next
+ * instruction and asks running simulations to stop at their next step; a
+ * second Ctrl-C kills the program. At the prompt, Ctrl-C discards the input
+ * typed so far (including an unfinished multi-line chunk) and prompts again.
+ */
+#ifndef _POSIX_C_SOURCE
+#define _POSIX_C_SOURCE 200809L
+#endif
+
+#include <errno.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/select.h>
+#include <unistd.h>
+
+#include <readline/readline.h>
+#include <readline/history.h>
+
+#include <lua.h>
+#include <lauxlib.h>
+#include <lualib.h>
+
+#include "lmavuq.h"
+#include "mavuq/mavuq.h"
+
+#define PROGNAME "mavuq"
+#define VERSION_LINE PROGNAME " " MQ_VERSION_STRING " (" LUA_RELEASE ")"
+#define HINT_LINE "uq.components() lists the models; Ctrl-D exits."
+#define PROMPT_FIRST "mavuq> "
+#define PROMPT_MORE "   >> "
+#define EOF_MARK "<eof>"   /* how the parser ends an incomplete chunk's error */
+
+/* Option flags found by collect_args. */
+enum { HAS_ERROR = 1, HAS_I = 2, HAS_V = 4, HAS_E = 8, HAS_H = 16 };
+
+/* Outcomes of reading input, besides the LUA_* status of a compiled chunk. */
+enum { READ_EOF = -1, READ_INTR = -2 };
+
+static const char *progname = PROGNAME;   /* error prefix; NULL in the REPL */
+static lua_State *running_L = NULL;       /* the state the SIGINT hook targets */
+static volatile sig_atomic_t prompt_interrupted = 0;
+static char *accepted_line = NULL;        /* set by on_line */
+static int line_done = 0;                 /* set by on_line */
+
+/* ---- messages ---------------------------------------------------------- */
+
+/* Print msg on stderr, prefixed with "name: " when name is not NULL. */
+static void print_message(const char *name, const char *msg)
+{
+    if (name != NULL)
+        fprintf(stderr, "%s: ", name);
+    fprintf(stderr, "%s\n", msg);
+    fflush(stderr);
+}
+
+/* If status is an error, print and pop the error message on top of the
+ * stack. Returns status unchanged. */
+static int report(lua_State *L, int status)
+{
+    if (status != LUA_OK) {
+        const char *msg = lua_tostring(L, -1);
+        print_message(progname, msg != NULL ? msg : "(error object is not a string)");
+        lua_pop(L, 1);
+    }
+    return status;
+}
+
+/* Write the usage text to out; bad (may be NULL) is the offending option. */
+static void print_usage(FILE *out, const char *bad)
+{
+    if (bad != NULL) {
+        if (bad[1] == 'e' || bad[1] == 'l')
+            fprintf(out, "%s: '%s' needs argument\n", PROGNAME, bad);
+        else
+            fprintf(out, "%s: unrecognized option '%s'\n", PROGNAME, bad);
+    }
+    fprintf(out,
+            "usage: %s [options] [script [args]]\n"
+            "Available options are:\n"
+            "  -e stat    execute string 'stat'\n"
+            "  -i         enter interactive mode after executing 'script'\n"
+            "  -l mod     require library 'mod' into global 'mod'\n"
+            "  -l g=mod   require library 'mod' into global 'g'\n"
+            "  -v         show version information\n"
+            "  -h, --help show this help\n"
+            "  --         stop handling options\n"
+            "  -          stop handling options and execute stdin\n",
+            PROGNAME);
+    fflush(out);
+}
+
+/* ---- protected calls and Ctrl-C ------------------------------------------ */
+
+/* Set the disposition of SIGINT to handler (no SA_RESTART). */
+static void set_sigint(void (*handler)(int))
+{
+    struct sigaction sa;
+    sa.sa_handler = handler;
+    sa.sa_flags = 0;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+}
+
+/* Debug hook installed by on_chunk_sigint: remove itself, raise an error. */
+static void stop_hook(lua_State *L, lua_Debug *ar)
+{
+    (void)ar;
+    lua_sethook(L, NULL, 0, 0);
+    luaL_error(L, "interrupted!");
+}
+
+/* SIGINT while a chunk runs: let a second Ctrl-C kill the program, make Lua
+ * stop at its next instruction and simulations at their next step. */
+static void on_chunk_sigint(int sig)
+{
+    (void)sig;
+    set_sigint(SIG_DFL);
+    lua_sethook(running_L, stop_hook,
+                LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
+    lmavuq_interrupt();
+}
+
+/* Message handler: turn the error object into a string with a traceback. */
+static int msghandler(lua_State *L)
+{
+    const char *msg = lua_tostring(L, 1);
+    if (msg == NULL) {
+        if (luaL_callmeta(L, 1, "__tostring") && lua_type(L, -1) == LUA_TSTRING)
+            return 1;   /* the object describes itself; keep that */
+        msg = lua_pushfstring(L, "(error object is a %s value)", luaL_typename(L, 1));
+    }
+    luaL_traceback(L, L, msg, 1);
+    return 1;
+}
+
+/* lua_pcall with msgh as message handler (0: none) while Ctrl-C stops
+ * the call; SIGINT is back to its default afterwards. Returns status. */
+static int interruptible_pcall(lua_State *L, int narg, int nres, int msgh)
+{
+    int status;
+    running_L = L;
+    set_sigint(on_chunk_sigint);
+    status = lua_pcall(L, narg, nres, msgh);
+    set_sigint(SIG_DFL);
+    if (lua_gethook(L) == stop_hook)   /* Ctrl-C arrived as the call ended */
+        lua_sethook(L, NULL, 0, 0);
+    return status;
+}
+
+/* Call the function below narg arguments, interruptibly and with the
+ * traceback handler; leaves nres results or the message. Returns status. */
+static int docall(lua_State *L, int narg, int nres)
+{
+    int base = lua_gettop(L) - narg;
+    int status;
+    lua_pushcfunction(L, msghandler);
+    lua_insert(L, base);
+    status = interruptible_pcall(L, narg, nres, base);
+    lua_remove(L, base);
+    return status;
+}
+
+/* Run string s named chunkname; reports errors. Returns status. */
+static int dostring(lua_State *L, const char *s, const char *chunkname)
+{
+    int status = luaL_loadbuffer(L, s, strlen(s), chunkname);
+    if (status == LUA_OK)
+        status = docall(L, 0, 0);
+    return report(L, status);
+}
+
+/* Handle "-l spec": global = require(mod), where spec is "mod" or "g=mod". */
+static int dolibrary(lua_State *L, const char *spec)
+{
+    const char *eq = strchr(spec, '=');
+    const char *modname = eq != NULL ? eq + 1 : spec;
+    size_t globlen = eq != NULL ? (size_t)(eq - spec) : strlen(spec);
+    int status;
+    lua_getglobal(L, "require");
+    lua_pushstring(L, modname);
+    status = docall(L, 1, 1);
+    if (status == LUA_OK) {   /* _G[global] = module, then pop both */
+        lua_pushglobaltable(L);
+        lua_pushlstring(L, spec, globlen);
+        lua_pushvalue(L, -3);
+        lua_settable(L, -3);
+        lua_pop(L, 2);
+    }
+    return report(L, status);
+}
+
+/* ---- command line -------------------------------------------------------- */
+
+/* Scan argv for options. Sets *script to the index of the script name (argc
+ * when there is none) or, on a bad option, to that option's index.
+ * Returns the HAS_* flags. */
+static int collect_args(char **argv, int argc, int *script)
+{
+    int flags = 0;
+    int i;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        *script = i;
+        if (a[0] != '-')                       /* the script name */
+            return flags;
+        if (strcmp(a, "-") == 0)               /* stdin as the script */
+            return flags;
+        if (strcmp(a, "--") == 0) {            /* script (if any) follows */
+            *script = i + 1;
+            return flags;
+        }
+        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0)
+            flags |= HAS_H;
+        else if (strcmp(a, "-i") == 0)
+            flags |= HAS_I;
+        else if (strcmp(a, "-v") == 0)
+            flags |= HAS_V;
+        else if (a[1] == 'e' || a[1] == 'l') {
+            if (a[1] == 'e')
+                flags |= HAS_E;
+            if (a[2] == '\0' && (++i >= argc || argv[i][0] == '-'))
+                return flags | HAS_ERROR;      /* *script still names it */
+        } else
+            return flags | HAS_ERROR;
+    }
+    *script = argc;
+    return flags;
+}
+
+/* Set the global `arg`: argv[script] at index 0, what follows at 1..n and
+ * the program and its options at negative indices. */
+static void create_arg_table(lua_State *L, char **argv, int argc, int script)
+{
+    int i;
+    if (script == argc)
+        script = 0;                            /* no script: program at 0 */
+    lua_createtable(L, argc - script - 1, script + 1);
+    for (i = 0; i < argc; i++) {
+        lua_pushstring(L, argv[i]);
+        lua_rawseti(L, -2, i - script);
+    }
+    lua_setglobal(L, "arg");
+}
+
+/* Run the -e and -l options found before argv[script] in order.
+ * Returns 1 when all of them succeeded, 0 after the first error. */
+static int run_options(lua_State *L, char **argv, int script)
+{
+    int i;
+    for (i = 1; i < script; i++) {
+        char opt = argv[i][1];
+        const char *extra;
+        if (opt != 'e' && opt != 'l')
+            continue;
+        extra = argv[i][2] != '\0' ? argv[i] + 2 : argv[++i];
+        if (opt == 'e' ? dostring(L, extra, "=(command line)") != LUA_OK
+                       : dolibrary(L, extra) != LUA_OK)
+            return 0;
+    }
+    return 1;
+}
+
+/* Push arg[1..#arg] and return how many were pushed. */
+static int push_script_args(lua_State *L)
+{
+    int i, n;
+    if (lua_getglobal(L, "arg") != LUA_TTABLE)
+        luaL_error(L, "'arg' is not a table");
+    n = (int)luaL_len(L, -1);
+    luaL_checkstack(L, n + 3, "too many arguments to script");
+    for (i = 1; i <= n; i++)
+        lua_rawgeti(L, -i, i);
+    lua_remove(L, -i);
+    return n;
+}
+
+/* Load and run file fname (NULL: stdin), passing arg[1..#arg] as `...`
+ * when with_args; reports errors. Returns status. */
+static int run_file(lua_State *L, const char *fname, int with_args)
+{
+    int status = luaL_loadfile(L, fname);
+    if (status == LUA_OK)
+        status = docall(L, with_args ? push_script_args(L) : 0, LUA_MULTRET);
+    return report(L, status);
+}
+
+/* Run the script argv[script]: "-" alone (not after "--") is stdin. */
+static int run_script(lua_State *L, char **argv, int script)
+{
+    const char *fname = argv[script];
+    if (strcmp(fname, "-") == 0 && strcmp(argv[script - 1], "--") != 0)
+        fname = NULL;
+    return run_file(L, fname, 1);
+}
+
+/* ---- line input ------------------------------------------------------- */
+
+/* SIGINT at the prompt: only note it; read_line discards the line. */
+static void on_prompt_sigint(int sig)
+{
+    (void)sig;
+    prompt_interrupted = 1;
+}
+
+/* readline's line handler: keep the line (NULL at EOF), stop reading. */
+static void on_line(char *line)
+{
+    accepted_line = line;
+    line_done = 1;
+    rl_callback_handler_remove();
+}
+
+/* Restore the terminal as readline does, but without the newline that
+ * readline 8.2 adds at EOF (and, in callback mode, after it): read_line
+ * prints its own. */
+static void deprep_terminal(void)
+{
+#if RL_READLINE_VERSION >= 0x0802
+    rl_eof_found = 0;
+#endif
+    rl_deprep_terminal();
+}
+
+/* After Ctrl-C at the prompt: show "^C" after the line, reset readline. */
+static void abandon_line(void)
+{
+    rl_point = rl_end;
+    rl_redisplay();
+    fputs("^C", stdout);
+    fflush(stdout);
+    rl_free_line_state();
+    rl_callback_sigcleanup();
+    rl_cleanup_after_signal();
+    rl_callback_handler_remove();
+}
+
+/* Read a line with prompt using readline's callback interface, waiting in
+ * pselect so that Ctrl-C is seen at once. Non-empty lines go to history.
+ * Returns LUA_OK with a malloc'd *line, READ_EOF or READ_INTR. */
+static int read_line(const char *prompt, char **line)
+{
+    sigset_t block, saved, waitmask;
+    int fd, interrupted;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigprocmask(SIG_BLOCK, &block, &saved);
+    waitmask = saved;
+    sigdelset(&waitmask, SIGINT);
+    set_sigint(on_prompt_sigint);
+    prompt_interrupted = 0;
+    line_done = 0;
+    accepted_line = NULL;
+    rl_callback_handler_install(prompt, on_line);
+    fd = fileno(rl_instream != NULL ? rl_instream : stdin);
+    while (!line_done && !prompt_interrupted) {
+        fd_set fds;
+        int n;
+        FD_ZERO(&fds);
+        FD_SET(fd, &fds);
+        n = pselect(fd + 1, &fds, NULL, NULL, NULL, &waitmask);
+        if (n > 0)
+            rl_callback_read_char();
+        else if (n < 0 && errno != EINTR)
+            break;                             /* unreadable input: EOF */
+    }
+    interrupted = !line_done && prompt_interrupted;
+    if (interrupted)
+        abandon_line();
+    else if (!line_done)
+        rl_callback_handler_remove();
+    sigprocmask(SIG_SETMASK, &saved, NULL);    /* a pending ^C hits our flag */
+    set_sigint(SIG_DFL);
+    if (accepted_line == NULL) {               /* ^C or EOF: end the line */
+        fputs("\n", stdout);
+        fflush(stdout);
+        return interrupted ? READ_INTR : READ_EOF;
+    }
+    if (accepted_line[0] != '\0')
+        add_history(accepted_line);
+    *line = accepted_line;
+    return LUA_OK;
+}
+
+/* ---- the REPL ------------------------------------------------------------ */
+
+/* Is the error message on top of the stack that of an incomplete chunk? */
+static int incomplete(lua_State *L)
+{
+    size_t len, mark = sizeof(EOF_MARK) - 1;
+    const char *msg = lua_tolstring(L, -1, &len);
+    return len >= mark && strcmp(msg + len - mark, EOF_MARK) == 0;
+}
+
+/* Compile "return " .. source (source on top). On success pushes the
+ * function; on failure pushes nothing. Returns the load status. */
+static int compile_return(lua_State *L)
+{
+    const char *src = lua_pushfstring(L, "return %s", lua_tostring(L, -1));
+    int status = luaL_loadbuffer(L, src, strlen(src), "=stdin");
+    lua_remove(L, -2);
+    if (status != LUA_OK)
+        lua_pop(L, 1);
+    return status;
+}
+
+/* Compile the source on top as statements, reading continuation lines
+ * while it is incomplete. Replaces the source by the function or the
+ * error message and returns the load status, or READ_INTR (source popped). */
+static int compile_statements(lua_State *L)
+{
+    for (;;) {
+        size_t len;
+        const char *src = lua_tolstring(L, -1, &len);
+        char *line;
+        int status = luaL_loadbuffer(L, src, len, "=stdin"), r;
+        if (status != LUA_ERRSYNTAX || !incomplete(L)) {
+            lua_remove(L, -2);
+            return status;
+        }
+        r = read_line(PROMPT_MORE, &line);
+        if (r == READ_EOF) {                   /* report "near <eof>" */
+            lua_remove(L, -2);
+            return status;
+        }
+        lua_pop(L, r == READ_INTR ? 2 : 1);
+        if (r == READ_INTR)
+            return READ_INTR;
+        lua_pushliteral(L, "\n");
+        lua_pushstring(L, line);
+        free(line);
+        lua_concat(L, 3);
+    }
+}
+
+/* Read and compile one chunk. Pushes the function or a syntax error and
+ * returns the load status; returns READ_EOF / READ_INTR pushing nothing. */
+static int load_chunk(lua_State *L)
+{
+    char *line;
+    int r = read_line(PROMPT_FIRST, &line);
+    if (r != LUA_OK)
+        return r;
+    lua_pushstring(L, line);
+    free(line);
+    if (compile_return(L) == LUA_OK) {
+        lua_remove(L, -2);
+        return LUA_OK;
+    }
+    return compile_statements(L);
+}
+
+/* Print every value on the stack with the global print. */
+static void print_results(lua_State *L)
+{
+    int n = lua_gettop(L);
+    if (n == 0)
+        return;
+    luaL_checkstack(L, LUA_MINSTACK, "too many results to print");
+    lua_getglobal(L, "print");
+    lua_insert(L, 1);
+    if (interruptible_pcall(L, n, 0, 0) != LUA_OK)
+        print_message(progname, lua_pushfstring(L, "error calling 'print' (%s)",
+                                                lua_tostring(L, -1)));
+}
+
+/* The read-eval-print loop; returns at EOF. Clears the stack. */
+static void repl(lua_State *L)
+{
+    const char *saved = progname;
+    int status;
+    progname = NULL;
+    printf("%s\n%s\n", VERSION_LINE, HINT_LINE);
+    fflush(stdout);
+    lua_settop(L, 0);
+    while ((status = load_chunk(L)) != READ_EOF) {
+        if (status == LUA_OK)
+            status = docall(L, 0, LUA_MULTRET);
+        if (status == LUA_OK)
+            print_results(L);
+        else if (status != READ_INTR)
+            report(L, status);
+        lua_settop(L, 0);
+    }
+    lua_settop(L, 0);
+    progname = saved;
+}
+
+/* ---- main ---------------------------------------------------------------- */
+
+/* Open the standard libraries and mavuq (package.loaded.mavuq and _G.uq). */
+static void open_libraries(lua_State *L)
+{
+    luaL_openlibs(L);
+    luaL_requiref(L, "mavuq", luaopen_mavuq, 0);
+    lua_setglobal(L, "uq");
+}
+
+/* The whole program, in protected mode: argc (integer) and argv (light
+ * userdata) are the arguments. Returns a boolean: whether all went well. */
+static int pmain(lua_State *L)
+{
+    int argc = (int)lua_tointeger(L, 1);
+    char **argv = (char **)lua_touserdata(L, 2);
+    int script;
+    int flags = collect_args(argv, argc, &script);
+    lua_settop(L, 0);
+    if (flags & (HAS_ERROR | HAS_H)) {
+        if (flags & HAS_ERROR)
+            print_usage(stderr, argv[script]);
+        else
+            print_usage(stdout, NULL);
+        lua_pushboolean(L, !(flags & HAS_ERROR));
+        return 1;
+    }
+    if ((flags & HAS_V) && !(flags & HAS_I)) {
+        printf("%s\n", VERSION_LINE);
+        fflush(stdout);
+    }
+    open_libraries(L);
+    lua_gc(L, LUA_GCGEN, 0, 0);
+    create_arg_table(L, argv, argc, script);
+    if (!run_options(L, argv, script)
+        || (script < argc && run_script(L, argv, script) != LUA_OK))
+        return 0;                              /* lua_toboolean(nil) is 0 */
+    if (flags & HAS_I)
+        repl(L);
+    else if (script == argc && !(flags & (HAS_E | HAS_V))) {
+        if (isatty(STDIN_FILENO))
+            repl(L);
+        else if (run_file(L, NULL, 0) != LUA_OK)
+            return 0;
+    }
+    lua_pushboolean(L, 1);
+    return 1;
+}
+
+/* Set up readline, run pmain protected, and turn its result into the exit
+ * status. */
+int main(int argc, char **argv)
+{
+    lua_State *L = luaL_newstate();
+    int status, ok;
+    if (L == NULL) {
+        print_message(PROGNAME, "cannot create state: not enough memory");
+        return EXIT_FAILURE;
+    }
+    rl_readline_name = "mavuq";
+    rl_catch_signals = 0;                      /* read_line handles SIGINT */
+    rl_deprep_term_function = deprep_terminal;
+    lua_pushcfunction(L, pmain);
+    lua_pushinteger(L, argc);
+    lua_pushlightuserdata(L, argv);
+    status = lua_pcall(L, 2, 1, 0);
+    ok = lua_toboolean(L, -1);
+    report(L, status);
+    lua_close(L);
+    return (status == LUA_OK && ok) ? EXIT_SUCCESS : EXIT_FAILURE;
+}

@@ -1,0 +1,184 @@
+/*
+ * quadrotor.c - the "x" quadrotor of the seed's section 2 (DESIGN section 4):
+ * first-order rotors, the mixer, Euler 1-2-3 kinematics, rigid-body rotation
+ * with the rotors' gyroscopic term, and translation under thrust along
+ * n = R_GB e3 (the seed's Eq. 13 corrected). Defaults: AR Drone 2, seed
+ * Table 1, with k_w = 1.
+ *
+ * State: r (3), v (3), alpha = (phi, theta, psi) (3), Omega (3), omega (4).
+ * Commands: rotor speed commands, saturated to [0, w_max].
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "mavuq/plugin.h"
+
+enum {
+    P_MASS, P_G, P_ARM, P_INERTIA, P_ROTOR_INERTIA, P_KF, P_KTAU, P_TAU, P_KW, P_WMAX,
+    P_POSITION, P_VELOCITY, P_ATTITUDE, P_BODY_RATES, P_ROTOR_SPEEDS, P_COUNT
+};
+
+#define POS MQ_MIN_OPEN
+static const double ardrone2_inertia[3] = { 2.238e-3, 2.986e-3, 4.804e-3 };
+
+static const mq_param params[P_COUNT] = {
+    { "mass", MQ_NUMBER, 1, 0.429, NULL, 0, 0, 1e4, POS, "kg", NULL, "vehicle mass m" },
+    { "g", MQ_NUMBER, 1, 9.80665, NULL, 0, 0, 100, 0, "m/s^2", NULL,
+      "gravitational acceleration" },
+    { "arm_length", MQ_NUMBER, 1, 0.1785, NULL, 0, 0, 100, POS, "m", NULL,
+      "arm length l, centre of mass to rotor axis" },
+    { "inertia", MQ_VECTOR, 3, 0, ardrone2_inertia, 0, 0, 1e6, POS, "kg m^2", NULL,
+      "principal moments of inertia Jx, Jy, Jz" },
+    { "rotor_inertia", MQ_NUMBER, 1, 2.030e-5, NULL, 0, 0, 1e3, 0, "kg m^2", NULL,
+      "moment of inertia I_r of each rotor about its axis" },
+    { "k_f", MQ_NUMBER, 1, 8.050e-6, NULL, 0, 0, 1e3, POS, "N/(rad/s)^2", NULL,
+      "rotor thrust coefficient, f = k_f w^2" },
+    { "k_tau", MQ_NUMBER, 1, 2.423e-7, NULL, 0, 0, 1e3, POS, "N m/(rad/s)^2", NULL,
+      "rotor drag-torque coefficient, tau = k_tau w^2" },
+    { "tau_rotor", MQ_NUMBER, 1, 4.718e-3, NULL, 0, 0, 100, POS, "s", NULL,
+      "rotor time constant tau_w" },
+    { "k_w", MQ_NUMBER, 1, 1, NULL, 0, 0, 100, POS, "", NULL,
+      "rotor speed gain k_w: steady speed = k_w * command" },
+    { "w_max", MQ_NUMBER, 1, 1047, NULL, 0, 0, 1e6, POS, "rad/s", NULL,
+      "largest rotor speed command; commands are saturated to [0, w_max]" },
+    { "position", MQ_VECTOR, 3, 0, NULL, 0, -1e6, 1e6, 0, "m", NULL,
+      "initial position r (ground frame, Z up)" },
+    { "velocity", MQ_VECTOR, 3, 0, NULL, 0, -1e4, 1e4, 0, "m/s", NULL,
+      "initial velocity v (ground frame)" },
+    { "attitude", MQ_VECTOR, 3, 0, NULL, 0, -180, 180, 0, "deg", NULL,
+      "initial Euler 1-2-3 angles phi, theta, psi (|theta| < 90)" },
+    { "body_rates", MQ_VECTOR, 3, 0, NULL, 0, -1e4, 1e4, 0, "rad/s", NULL,
+      "initial body angular velocity Omega" },
+    { "rotor_speeds", MQ_VECTOR, 4, 0, NULL, 0, 0, 1e6, 0, "rad/s", NULL,
+      "initial rotor speeds omega_1..4" },
+};
+
+static const mq_preset presets[] = {
+    { "ardrone2", "Parrot AR Drone 2 (seed Table 1); the defaults", NULL, 0 },
+};
+
+static const char *const state_names[16] = {
+    "rx", "ry", "rz", "vx", "vy", "vz", "phi", "theta", "psi",
+    "Omega_x", "Omega_y", "Omega_z", "omega1", "omega2", "omega3", "omega4",
+};
+static const char *const input_names[4] = { "omega_cmd1", "omega_cmd2", "omega_cmd3",
+                                            "omega_cmd4" };
+
+typedef struct {
+    mq_vehicle veh;
+    double inv_mass, inv_J[3], inv_tau;
+    double x0[16];
+} quadrotor;
+
+static void *create(const mq_value *p, char *err, size_t errlen)
+{
+    double theta = p[P_ATTITUDE].v[1];
+    if (fabs(theta) >= 90) {
+        snprintf(err, errlen, "attitude[2]: expected a pitch angle in (-90, 90) deg, got %g",
+                 theta);
+        return NULL;
+    }
+    quadrotor *q = calloc(1, sizeof *q);
+    if (!q) {
+        snprintf(err, errlen, "out of memory");
+        return NULL;
+    }
+    mq_vehicle *v = &q->veh;
+    v->mass = p[P_MASS].v[0];
+    v->g = p[P_G].v[0];
+    v->arm = p[P_ARM].v[0];
+    for (int i = 0; i < 3; i++) {
+        v->J[i] = p[P_INERTIA].v[i];
+        q->inv_J[i] = 1 / v->J[i];
+    }
+    v->rotor_inertia = p[P_ROTOR_INERTIA].v[0];
+    v->k_f = p[P_KF].v[0];
+    v->k_tau = p[P_KTAU].v[0];
+    v->tau = p[P_TAU].v[0];
+    v->k_w = p[P_KW].v[0];
+    v->w_max = p[P_WMAX].v[0];
+    q->inv_mass = 1 / v->mass;
+    q->inv_tau = 1 / v->tau;
+    const double deg = MQ_PI / 180;
+    for (int i = 0; i < 3; i++) {
+        q->x0[i] = p[P_POSITION].v[i];
+        q->x0[3 + i] = p[P_VELOCITY].v[i];
+        q->x0[6 + i] = p[P_ATTITUDE].v[i] * deg;
+        q->x0[9 + i] = p[P_BODY_RATES].v[i];
+    }
+    for (int i = 0; i < 4; i++)
+        q->x0[12 + i] = p[P_ROTOR_SPEEDS].v[i];
+    return q;
+}
+
+static void initial_state(void *self, double *x)
+{
+    const quadrotor *q = self;
+    for (int i = 0; i < 16; i++)
+        x[i] = q->x0[i];
+}
+
+static void vehicle(void *self, mq_vehicle *out)
+{
+    *out = ((const quadrotor *)self)->veh;
+}
+
+static void deriv(void *self, double t, const double *x, const double *u, const mq_wrench *d,
+                  double *dx)
+{
+    (void)t;
+    const quadrotor *q = self;
+    const mq_vehicle *v = &q->veh;
+    const double *vel = x + 3, *W = x + 9, *w = x + 12;
+
+    /* rotors: thrusts, then total thrust and torques through the mixer */
+    double f[4], FT[4];
+    for (int i = 0; i < 4; i++) {
+        double cmd = u[i] < 0 ? 0 : u[i] > v->w_max ? v->w_max : u[i];
+        f[i] = v->k_f * w[i] * w[i];
+        dx[12 + i] = (v->k_w * cmd - w[i]) * q->inv_tau;
+    }
+    mq_mixer_forward(v, f, FT);
+
+    /* kinematics (seed Eq. 8), the 1-2-3 sequence */
+    double sph = sin(x[6]), cph = cos(x[6]);
+    double sth = sin(x[7]), cth = cos(x[7]);
+    double sps = sin(x[8]), cps = cos(x[8]);
+    double a = (cps * W[0] - sps * W[1]) / cth;
+    dx[6] = a;
+    dx[7] = sps * W[0] + cps * W[1];
+    dx[8] = W[2] - sth * a;
+
+    /* rotation (Eq. 9): J dW = (J W) x W + I_r (W x e3) sum (-1)^i w_i + T */
+    double JW[3] = { v->J[0] * W[0], v->J[1] * W[1], v->J[2] * W[2] };
+    double gyro = v->rotor_inertia * (-w[0] + w[1] - w[2] + w[3]);
+    dx[9] = (JW[1] * W[2] - JW[2] * W[1] + gyro * W[1] + FT[1] + d->torque[0]) * q->inv_J[0];
+    dx[10] = (JW[2] * W[0] - JW[0] * W[2] - gyro * W[0] + FT[2] + d->torque[1]) * q->inv_J[1];
+    dx[11] = (JW[0] * W[1] - JW[1] * W[0] + FT[3] + d->torque[2]) * q->inv_J[2];
+
+    /* translation (Eqs. 12-13), n = R_GB e3 = (s th, -s ph c th, c ph c th) */
+    double Fm = FT[0] * q->inv_mass;
+    dx[0] = vel[0];
+    dx[1] = vel[1];
+    dx[2] = vel[2];
+    dx[3] = Fm * sth + d->force[0] * q->inv_mass;
+    dx[4] = -Fm * sph * cth + d->force[1] * q->inv_mass;
+    dx[5] = Fm * cph * cth - v->g + d->force[2] * q->inv_mass;
+}
+
+static const mq_plant_ops ops = {
+    16, 4, state_names, input_names, create, free, initial_state, deriv, vehicle,
+};
+
+static const mq_component quadrotor_component = {
+    MQ_ABI_VERSION, MQ_KIND_PLANT, "quadrotor", "1.0",
+    "x-configuration quadrotor with rotor dynamics and gyroscopic effect (seed section 2)",
+    { params, P_COUNT, presets, 1 },
+    { .plant = &ops },
+};
+
+MQ_PLUGIN(quadrotor)
+{
+    return &quadrotor_component;
+}
