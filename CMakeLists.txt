@@ -97,14 +97,24 @@ target_link_libraries(mavuq_shell PRIVATE mavuq_flags mavuq_lua mavuq PkgConfig:
 set_target_properties(mavuq_shell PROPERTIES OUTPUT_NAME mavuq
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
+# The same binding as a module for the stock interpreter (`require "mavuq"`):
+# it takes the Lua API from the interpreter, so it does not link liblua.
+set(MAVUQ_LUA_CMOD_DIR ${CMAKE_INSTALL_LIBDIR}/lua/5.4)
+add_library(mavuq_lua_module MODULE lua/lmavuq.c)
+target_include_directories(mavuq_lua_module PRIVATE
+  $<TARGET_PROPERTY:PkgConfig::LUA,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(mavuq_lua_module PRIVATE mavuq_flags mavuq)
+set_target_properties(mavuq_lua_module PROPERTIES OUTPUT_NAME mavuq PREFIX ""
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lua
+  INSTALL_RPATH "$ORIGIN/../..")
+
 # ---- install ---------------------------------------------------------------
-set(MAVUQ_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/mavuq/plugins)
 install(TARGETS mavuq LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS mavuq_shell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS mavuq_lua_module LIBRARY DESTINATION ${MAVUQ_LUA_CMOD_DIR})
 install(FILES core/include/mavuq/mavuq.h core/include/mavuq/plugin.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mavuq)
 install(FILES man/mavuq.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
-install(DIRECTORY DESTINATION ${MAVUQ_PLUGIN_DIR})
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavuq/scenarios)
 
 # ---- tests and benchmarks --------------------------------------------------

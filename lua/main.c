@@ -57,7 +57,7 @@ static volatile sig_atomic_t prompt_interrupted = 0;
 static char *accepted_line = NULL;        /* set by on_line */
 static int line_done = 0;                 /* set by on_line */
 
-/* ---- messages ---------------------------------------------------------- */
+/* ---- messages --------------------------------------------------------- */
 
 /* Print msg on stderr, prefixed with "name: " when name is not NULL. */
 static void print_message(const char *name, const char *msg)
@@ -83,12 +83,10 @@ static int report(lua_State *L, int status)
 /* Write the usage text to out; bad (may be NULL) is the offending option. */
 static void print_usage(FILE *out, const char *bad)
 {
-    if (bad != NULL) {
-        if (bad[1] == 'e' || bad[1] == 'l')
-            fprintf(out, "%s: '%s' needs argument\n", PROGNAME, bad);
-        else
-            fprintf(out, "%s: unrecognized option '%s'\n", PROGNAME, bad);
-    }
+    if (bad != NULL && (bad[1] == 'e' || bad[1] == 'l') && bad[2] == '\0')
+        fprintf(out, "%s: '%s' needs argument\n", PROGNAME, bad);
+    else if (bad != NULL)
+        fprintf(out, "%s: unrecognized option '%s'\n", PROGNAME, bad);
     fprintf(out,
             "usage: %s [options] [script [args]]\n"
             "Available options are:\n"
@@ -104,7 +102,7 @@ static void print_usage(FILE *out, const char *bad)
     fflush(out);
 }
 
-/* ---- protected calls and Ctrl-C ------------------------------------------ */
+/* ---- protected calls and Ctrl-C --------------------------------------- */
 
 /* Set the disposition of SIGINT to handler (no SA_RESTART). */
 static void set_sigint(void (*handler)(int))
@@ -194,17 +192,16 @@ static int dolibrary(lua_State *L, const char *spec)
     lua_getglobal(L, "require");
     lua_pushstring(L, modname);
     status = docall(L, 1, 1);
-    if (status == LUA_OK) {   /* _G[global] = module, then pop both */
-        lua_pushglobaltable(L);
+    if (status == LUA_OK) {   /* _G[global] = module; the name stays alive */
         lua_pushlstring(L, spec, globlen);
-        lua_pushvalue(L, -3);
-        lua_settable(L, -3);
-        lua_pop(L, 2);
+        lua_insert(L, -2);
+        lua_setglobal(L, lua_tostring(L, -2));
+        lua_pop(L, 1);
     }
     return report(L, status);
 }
 
-/* ---- command line -------------------------------------------------------- */
+/* ---- command line ----------------------------------------------------- */
 
 /* Scan argv for options. Sets *script to the index of the script name (argc
  * when there is none) or, on a bad option, to that option's index.
@@ -212,13 +209,10 @@ static int dolibrary(lua_State *L, const char *spec)
 static int collect_args(char **argv, int argc, int *script)
 {
     int flags = 0;
-    int i;
-    for (i = 1; i < argc; i++) {
+    for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         *script = i;
-        if (a[0] != '-')                       /* the script name */
-            return flags;
-        if (strcmp(a, "-") == 0)               /* stdin as the script */
+        if (a[0] != '-' || a[1] == '\0')      /* script name, or "-": stdin */
             return flags;
         if (strcmp(a, "--") == 0) {            /* script (if any) follows */
             *script = i + 1;
@@ -246,11 +240,10 @@ static int collect_args(char **argv, int argc, int *script)
  * the program and its options at negative indices. */
 static void create_arg_table(lua_State *L, char **argv, int argc, int script)
 {
-    int i;
     if (script == argc)
         script = 0;                            /* no script: program at 0 */
     lua_createtable(L, argc - script - 1, script + 1);
-    for (i = 0; i < argc; i++) {
+    for (int i = 0; i < argc; i++) {
         lua_pushstring(L, argv[i]);
         lua_rawseti(L, -2, i - script);
     }
@@ -261,13 +254,11 @@ static void create_arg_table(lua_State *L, char **argv, int argc, int script)
  * Returns 1 when all of them succeeded, 0 after the first error. */
 static int run_options(lua_State *L, char **argv, int script)
 {
-    int i;
-    for (i = 1; i < script; i++) {
+    for (int i = 1; i < script; i++) {
         char opt = argv[i][1];
-        const char *extra;
         if (opt != 'e' && opt != 'l')
             continue;
-        extra = argv[i][2] != '\0' ? argv[i] + 2 : argv[++i];
+        const char *extra = argv[i][2] != '\0' ? argv[i] + 2 : argv[++i];
         if (opt == 'e' ? dostring(L, extra, "=(command line)") != LUA_OK
                        : dolibrary(L, extra) != LUA_OK)
             return 0;
@@ -299,13 +290,11 @@ static int run_file(lua_State *L, const char *fname, int with_args)
     return report(L, status);
 }
 
-/* Run the script argv[script]: "-" alone (not after "--") is stdin. */
-static int run_script(lua_State *L, char **argv, int script)
+/* The file of the script argv[script]: NULL (stdin) for "-" not after "--". */
+static const char *script_file(char **argv, int script)
 {
-    const char *fname = argv[script];
-    if (strcmp(fname, "-") == 0 && strcmp(argv[script - 1], "--") != 0)
-        fname = NULL;
-    return run_file(L, fname, 1);
+    const char *s = argv[script];
+    return strcmp(s, "-") == 0 && strcmp(argv[script - 1], "--") != 0 ? NULL : s;
 }
 
 /* ---- line input ------------------------------------------------------- */
@@ -325,9 +314,9 @@ static void on_line(char *line)
     rl_callback_handler_remove();
 }
 
-/* Restore the terminal as readline does, but without the newline that
- * readline 8.2 adds at EOF (and, in callback mode, after it): read_line
- * prints its own. */
+/* Restore the terminal as readline does, minus the newline readline 8.2
+ * writes once it has seen EOF (a flag the callback interface never clears);
+ * read_line writes its own. */
 static void deprep_terminal(void)
 {
 #if RL_READLINE_VERSION >= 0x0802
@@ -396,7 +385,7 @@ static int read_line(const char *prompt, char **line)
     return LUA_OK;
 }
 
-/* ---- the REPL ------------------------------------------------------------ */
+/* ---- the REPL --------------------------------------------------------- */
 
 /* Is the error message on top of the stack that of an incomplete chunk? */
 static int incomplete(lua_State *L)
@@ -427,13 +416,10 @@ static int compile_statements(lua_State *L)
         size_t len;
         const char *src = lua_tolstring(L, -1, &len);
         char *line;
-        int status = luaL_loadbuffer(L, src, len, "=stdin"), r;
-        if (status != LUA_ERRSYNTAX || !incomplete(L)) {
-            lua_remove(L, -2);
-            return status;
-        }
-        r = read_line(PROMPT_MORE, &line);
-        if (r == READ_EOF) {                   /* report "near <eof>" */
+        int status = luaL_loadbuffer(L, src, len, "=stdin"), r = READ_EOF;
+        if (status == LUA_ERRSYNTAX && incomplete(L))
+            r = read_line(PROMPT_MORE, &line);
+        if (r == READ_EOF) {                   /* done, or EOF: "near <eof>" */
             lua_remove(L, -2);
             return status;
         }
@@ -486,21 +472,18 @@ static void repl(lua_State *L)
     progname = NULL;
     printf("%s\n%s\n", VERSION_LINE, HINT_LINE);
     fflush(stdout);
-    lua_settop(L, 0);
-    while ((status = load_chunk(L)) != READ_EOF) {
+    for (lua_settop(L, 0); (status = load_chunk(L)) != READ_EOF; lua_settop(L, 0)) {
         if (status == LUA_OK)
             status = docall(L, 0, LUA_MULTRET);
         if (status == LUA_OK)
             print_results(L);
         else if (status != READ_INTR)
             report(L, status);
-        lua_settop(L, 0);
     }
-    lua_settop(L, 0);
     progname = saved;
 }
 
-/* ---- main ---------------------------------------------------------------- */
+/* ---- main ------------------------------------------------------------- */
 
 /* Open the standard libraries and mavuq (package.loaded.mavuq and _G.uq). */
 static void open_libraries(lua_State *L)
@@ -514,16 +497,12 @@ static void open_libraries(lua_State *L)
  * userdata) are the arguments. Returns a boolean: whether all went well. */
 static int pmain(lua_State *L)
 {
-    int argc = (int)lua_tointeger(L, 1);
+    int argc = (int)lua_tointeger(L, 1), script;
     char **argv = (char **)lua_touserdata(L, 2);
-    int script;
     int flags = collect_args(argv, argc, &script);
-    lua_settop(L, 0);
     if (flags & (HAS_ERROR | HAS_H)) {
-        if (flags & HAS_ERROR)
-            print_usage(stderr, argv[script]);
-        else
-            print_usage(stdout, NULL);
+        print_usage(flags & HAS_ERROR ? stderr : stdout,
+                    flags & HAS_ERROR ? argv[script] : NULL);
         lua_pushboolean(L, !(flags & HAS_ERROR));
         return 1;
     }
@@ -532,10 +511,10 @@ static int pmain(lua_State *L)
         fflush(stdout);
     }
     open_libraries(L);
-    lua_gc(L, LUA_GCGEN, 0, 0);
+    lua_gc(L, LUA_GCGEN, 0, 0);                /* as lua(1) does */
     create_arg_table(L, argv, argc, script);
     if (!run_options(L, argv, script)
-        || (script < argc && run_script(L, argv, script) != LUA_OK))
+        || (script < argc && run_file(L, script_file(argv, script), 1) != LUA_OK))
         return 0;                              /* lua_toboolean(nil) is 0 */
     if (flags & HAS_I)
         repl(L);

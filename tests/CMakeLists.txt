@@ -27,3 +27,32 @@ set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
 foreach(t openloop bad_input)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
 endforeach()
+
+# The same Lua test under the stock interpreter, through `require "mavuq"`
+# (not under the sanitizers: their runtime must be loaded first).
+find_program(LUA_INTERPRETER NAMES lua5.4 lua)
+if(LUA_INTERPRETER AND NOT MAVUQ_SANITIZE)
+  add_test(NAME lua_stock_interpreter COMMAND ${LUA_INTERPRETER} -e
+    "package.cpath = '$<TARGET_FILE_DIR:mavuq_lua_module>/?.so;' .. package.cpath; uq = require 'mavuq'"
+    ${_lua_dir}/openloop.lua)
+endif()
+
+# A failing script exits non-zero with file:line: and the field at fault.
+add_test(NAME script_error_exit COMMAND ${CMAKE_COMMAND}
+  -DPROGRAM=$<TARGET_FILE:mavuq_shell> -DARGS=${_lua_dir}/fixtures/bad_scenario.lua
+  -DSTATUS=nonzero "-DSTDERR=bad_scenario.lua:4: quadrotor: inertia: expected a table of 3"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+# The shell survives bad input: errors are reported and later lines still run.
+add_test(NAME repl_survives_bad_input COMMAND ${CMAKE_COMMAND}
+  -DPROGRAM=$<TARGET_FILE:mavuq_shell> -DARGS=-i -DINPUT=${_lua_dir}/fixtures/repl_session.txt
+  -DSTATUS=zero "-DSTDOUT=still here\t0.5\t101"
+  "-DSTDERR=mass: expected a number in .*duration: expected a number in"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+
+# The man pages render without a warning.
+find_program(GROFF groff)
+if(GROFF)
+  add_test(NAME man_pages_lint COMMAND ${CMAKE_COMMAND} -DPROGRAM=${GROFF}
+    "-DARGS=-ww;-man;-z;${PROJECT_SOURCE_DIR}/man/mavuq.1" -DSTATUS=zero "-DSTDERR=^$"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+endif()

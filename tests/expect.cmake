@@ -1,0 +1,20 @@
+# Run a program and check how it ends: cmake -DPROGRAM=... [-DARGS=a;b]
+# [-DINPUT=file] -DSTATUS=zero|nonzero [-DSTDOUT=regex] [-DSTDERR=regex] -P expect.cmake
+set(_input)
+if(INPUT)
+  set(_input INPUT_FILE ${INPUT})
+endif()
+execute_process(COMMAND ${PROGRAM} ${ARGS} ${_input}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("exit status: ${rc}\n--- stdout:\n${out}--- stderr:\n${err}---")
+if(STATUS STREQUAL "zero" AND NOT rc EQUAL 0)
+  message(FATAL_ERROR "expected exit status 0, got ${rc}")
+elseif(STATUS STREQUAL "nonzero" AND rc EQUAL 0)
+  message(FATAL_ERROR "expected a non-zero exit status, got 0")
+endif()
+if(DEFINED STDOUT AND NOT out MATCHES "${STDOUT}")
+  message(FATAL_ERROR "stdout does not match: ${STDOUT}")
+endif()
+if(DEFINED STDERR AND NOT err MATCHES "${STDERR}")
+  message(FATAL_ERROR "stderr does not match: ${STDERR}")
+endif()
