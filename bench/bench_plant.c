@@ -60,7 +60,7 @@ static void set(mq_params *p, const char *name, int n, const double *v)
 int main(void)
 {
     mq_error err;
-    mq_registry *reg = mq_registry_new();
+    mq_registry *reg = mq_registry_new(NULL);
     const mq_component *quad = mq_registry_find(reg, MQ_KIND_PLANT, "quadrotor", &err);
     const mq_component *ol = mq_registry_find(reg, MQ_KIND_CONTROLLER, "openloop", &err);
     if (!quad || !ol) {

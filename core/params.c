@@ -25,8 +25,8 @@ struct mq_params {
 /* The expectation of one number of spec s, e.g. "a number > 0 kg". */
 static void describe_number(const mq_param *s, char *buf, size_t len)
 {
-    const char *what = s->type == MQ_INTEGER || s->type == MQ_CHOICE ? "a whole number"
-                                                                      : "a number";
+    int whole = s->type == MQ_INTEGER || s->type == MQ_CHOICE;
+    const char *what = whole ? "a whole number" : "a number";
     int lo = isfinite(s->min), hi = isfinite(s->max);
     const char *unit = s->unit[0] ? " " : "";
     if (lo && hi)
@@ -39,7 +39,7 @@ static void describe_number(const mq_param *s, char *buf, size_t len)
         snprintf(buf, len, "%s %s %g%s%s", what, s->flags & MQ_MAX_OPEN ? "<" : "<=", s->max,
                  unit, s->unit);
     else
-        snprintf(buf, len, "a finite %s%s%s", what + 2, unit, s->unit);
+        snprintf(buf, len, "a finite %s%s%s", whole ? "whole number" : "number", unit, s->unit);
 }
 
 /* MQ_OK when x is acceptable as one number of spec s; else an error naming
@@ -92,16 +92,17 @@ static void choice_name(const char *choices, int i, char *buf, size_t len)
     buf[n] = '\0';
 }
 
+/* A '|'-separated list as suggestion candidates, one name at a time. */
 typedef struct {
     const char *choices;
-    char buf[8][64];
+    char buf[64];
 } choice_list;
 
 static const char *choice_at(const void *list, int i)
 {
     choice_list *cl = (choice_list *)list;
-    choice_name(cl->choices, i, cl->buf[i % 8], sizeof cl->buf[0]);
-    return cl->buf[i % 8];
+    choice_name(cl->choices, i, cl->buf, sizeof cl->buf);
+    return cl->buf;
 }
 
 /* Index of name among choices, or -1. */
@@ -226,21 +227,6 @@ mq_params *mq_params_new(const mq_schema *schema)
     return p;
 }
 
-mq_params *mq_params_copy(const mq_params *src)
-{
-    mq_params *p = alloc_params(src->schema);
-    if (!p)
-        return NULL;
-    for (int i = 0; i < src->schema->nparams; i++) {
-        if (store(p, i, src->data[i], src->count[i]) != MQ_OK) {
-            mq_params_free(p);
-            return NULL;
-        }
-        p->given[i] = src->given[i];
-    }
-    return p;
-}
-
 void mq_params_free(mq_params *p)
 {
     if (!p)
@@ -299,7 +285,7 @@ mq_errcode mq_params_set_choice(mq_params *p, int i, const char *choice, mq_erro
                             choice);
     int k = choice_index(s->choices, choice);
     if (k < 0) {
-        choice_list cl = { s->choices, { { 0 } } };
+        choice_list cl = { s->choices, "" };
         char hint[96], names[256] = "", buf[64];
         int n = choice_count(s->choices);
         for (int j = 0; j < n; j++) {

@@ -131,16 +131,21 @@ static mq_errcode add(mq_registry *reg, const mq_component *c, void *handle, con
     return MQ_OK;
 }
 
-mq_registry *mq_registry_new(void)
+mq_registry *mq_registry_new(mq_error *err)
 {
     mq_registry *reg = calloc(1, sizeof *reg);
-    if (!reg)
+    if (!reg) {
+        mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
         return NULL;
-    for (const mq_entry_fn *f = mq_builtins; *f; f++)
-        if (add(reg, (*f)(), NULL, NULL, NULL) != MQ_OK) {
+    }
+    for (const mq_entry_fn *f = mq_builtins; *f; f++) {
+        mq_error inner;
+        if (add(reg, (*f)(), NULL, NULL, &inner) != MQ_OK) {
+            mq_error_set(err, inner.code, "built-in component: %s", inner.msg);
             mq_registry_free(reg);
             return NULL;
         }
+    }
     return reg;
 }
 
@@ -202,35 +207,30 @@ const char *mq_registry_origin(const mq_registry *reg, int i)
     return i >= 0 && i < reg->count ? reg->entries[i].origin : NULL;
 }
 
-/* Names of one kind, for suggestions. */
+/* The registry's names of one kind, as suggestion candidates. */
 typedef struct {
     const mq_registry *reg;
     mq_kind kind;
-    int idx[256];
 } kind_list;
 
 static const char *kind_at(const void *list, int i)
 {
     const kind_list *kl = list;
-    return kl->reg->entries[kl->idx[i]].c->name;
+    const mq_component *c = kl->reg->entries[i].c;
+    return c->kind == kl->kind ? c->name : NULL;
 }
 
 const mq_component *mq_registry_find(const mq_registry *reg, mq_kind kind, const char *name,
                                      mq_error *err)
 {
-    kind_list kl = { reg, kind, { 0 } };
-    int n = 0;
     for (int i = 0; i < reg->count; i++) {
         const mq_component *c = reg->entries[i].c;
-        if (c->kind != kind)
-            continue;
-        if (strcmp(c->name, name) == 0)
+        if (c->kind == kind && strcmp(c->name, name) == 0)
             return c;
-        if (n < 256)
-            kl.idx[n++] = i;
     }
+    kind_list kl = { reg, kind };
     char hint[96];
-    mq_suggest_phrase(hint, sizeof hint, name, kind_at, &kl, n);
+    mq_suggest_phrase(hint, sizeof hint, name, kind_at, &kl, reg->count);
     mq_error_set(err, MQ_ERR_NOTFOUND, "no %s named '%s'%s", mq_kind_name(kind), name, hint);
     return NULL;
 }

@@ -5,7 +5,6 @@
  * every stage, the record at the output rate, and how the run ended.
  */
 #include <math.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

@@ -35,30 +35,29 @@ static int edit_distance(const char *a, const char *b)
     return row[lb];
 }
 
-const char *mq_suggest(const char *word, mq_name_at name_at, const void *list, int n)
+int mq_suggest(const char *word, mq_name_at name_at, const void *list, int n)
 {
-    const char *best = NULL;
-    int best_d = MAX_WORD;
+    int best = -1, best_d = MAX_WORD;
     for (int i = 0; i < n; i++) {
         const char *cand = name_at(list, i);
-        int d = edit_distance(word, cand);
+        int d = cand ? edit_distance(word, cand) : MAX_WORD;
         if (d < best_d) {
             best_d = d;
-            best = cand;
+            best = i;
         }
     }
     /* a plausible typo: one edit in a short word, two or three in longer ones */
     int len = (int)strlen(word);
     int limit = len < 4 ? 1 : len < 9 ? 2 : 3;
-    return best_d <= limit ? best : NULL;
+    return best_d <= limit ? best : -1;
 }
 
 void mq_suggest_phrase(char *buf, int len, const char *word, mq_name_at name_at,
                        const void *list, int n)
 {
-    const char *s = mq_suggest(word, name_at, list, n);
-    if (s)
-        snprintf(buf, (size_t)len, " (did you mean '%s'?)", s);
+    int i = mq_suggest(word, name_at, list, n);
+    if (i >= 0)
+        snprintf(buf, (size_t)len, " (did you mean '%s'?)", name_at(list, i));
     else if (len > 0)
         buf[0] = '\0';
 }

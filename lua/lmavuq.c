@@ -555,9 +555,10 @@ int luaopen_mavuq(lua_State *L)
     registry_box *rb = lua_newuserdatauv(L, sizeof *rb, 0);
     rb->reg = NULL;
     luaL_setmetatable(L, REGISTRY_T);
-    rb->reg = mq_registry_new();
+    mq_error err;
+    rb->reg = mq_registry_new(&err);
     if (!rb->reg)
-        return luaL_error(L, "mavuq: cannot create the component registry");
+        return luaL_error(L, "mavuq: %s", err.msg);
     int reg_idx = lua_gettop(L);
 
     static const luaL_Reg funcs[] = {

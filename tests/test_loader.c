@@ -76,7 +76,7 @@ static void test_refusals(mq_registry *reg)
 
 int main(void)
 {
-    mq_registry *reg = mq_registry_new();
+    mq_registry *reg = mq_registry_new(NULL);
     CHECK(reg != NULL, "registry");
     mq_error err;
     CHECK(mq_registry_find(reg, MQ_KIND_PLANT, "quadrotr", &err) == NULL, "typo found");

@@ -91,11 +91,6 @@ static void test_defaults_and_values(void)
           "preset");
     expect_error(mq_params_apply_preset(p, "hevy", &err), &err, "preset", "did you mean 'heavy'",
                  NULL);
-    mq_params *q = mq_params_copy(p);
-    x = 1;
-    mq_params_set(p, 0, &x, 1, &err);
-    CHECK(mq_params_get(q, 0).v[0] == 5, "copy is independent");
-    mq_params_free(q);
     mq_params_free(p);
 }
 
@@ -128,7 +123,7 @@ static void test_sim_settings(void)
     expect_error(mq_params_set(s, MQ_SIM_DURATION, &x, 1, &err), &err, "duration", "1e+06",
                  NULL);
 
-    mq_registry *reg = mq_registry_new();
+    mq_registry *reg = mq_registry_new(NULL);
     const mq_component *quad = component(reg, MQ_KIND_PLANT, "quadrotor");
     const mq_component *ol = component(reg, MQ_KIND_CONTROLLER, "openloop");
     mq_params *pp = mq_params_new(&quad->schema), *cp = mq_params_new(&ol->schema);

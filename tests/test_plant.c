@@ -302,7 +302,7 @@ static void test_rk4_order(void)
 
 int main(void)
 {
-    reg = mq_registry_new();
+    reg = mq_registry_new(NULL);
     quad = component(reg, MQ_KIND_PLANT, "quadrotor");
     openloop = component(reg, MQ_KIND_CONTROLLER, "openloop");
     srand(12345);

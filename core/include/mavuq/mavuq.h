@@ -49,8 +49,9 @@ mq_errcode mq_error_set(mq_error *err, mq_errcode code, const char *fmt, ...)
 /* The set of known components: the built-in ones, then any loaded plugins. */
 typedef struct mq_registry mq_registry;
 
-/* A registry holding every built-in component; NULL when out of memory. */
-mq_registry *mq_registry_new(void);
+/* A registry holding every built-in component, each checked as a loaded
+ * plugin would be; NULL with err set when one fails or memory runs out. */
+mq_registry *mq_registry_new(mq_error *err);
 /* Unload the plugins and free the registry. Components found in it must not
  * be used afterwards. NULL is allowed. */
 void mq_registry_free(mq_registry *reg);
@@ -77,8 +78,6 @@ typedef struct mq_params mq_params;
 /* A parameter set for schema (which must outlive it) holding the defaults;
  * NULL when out of memory. */
 mq_params *mq_params_new(const mq_schema *schema);
-/* An independent copy; NULL when out of memory. */
-mq_params *mq_params_copy(const mq_params *p);
 void mq_params_free(mq_params *p);
 const mq_schema *mq_params_schema(const mq_params *p);
 /* Index of the named parameter, or -1 with err set ("did you mean ...?"). */
