@@ -73,6 +73,7 @@ configure_file(core/builtins.c.in ${CMAKE_CURRENT_BINARY_DIR}/builtins.c @ONLY)
 
 add_library(mavuq SHARED
   core/error.c core/suggest.c core/params.c core/registry.c core/mixer.c core/rk4.c
+  core/qp.c
   core/sim.c
   ${_builtin_sources}
   ${CMAKE_CURRENT_BINARY_DIR}/builtins.c)
@@ -112,7 +113,7 @@ set_target_properties(mavuq_lua_module PROPERTIES OUTPUT_NAME mavuq PREFIX ""
 install(TARGETS mavuq LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS mavuq_shell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS mavuq_lua_module LIBRARY DESTINATION ${MAVUQ_LUA_CMOD_DIR})
-install(FILES core/include/mavuq/mavuq.h core/include/mavuq/plugin.h
+install(FILES core/include/mavuq/mavuq.h core/include/mavuq/plugin.h core/include/mavuq/qp.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mavuq)
 install(FILES man/mavuq.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavuq/scenarios)

@@ -16,6 +16,7 @@ endfunction()
 
 mavuq_c_test(test_plant)
 mavuq_c_test(test_params)
+mavuq_c_test(test_qp)
 mavuq_c_test(test_loader)
 target_compile_definitions(test_loader PRIVATE
   PUSH_PLUGIN="$<TARGET_FILE:test_plugin_push>"
