@@ -58,7 +58,10 @@ set(CMAKE_C_EXTENSIONS OFF)
 # ---- the core library, with the built-in components ------------------------
 set(MAVUQ_BUILTIN_PLUGINS
     plants/quadrotor
-    controllers/openloop)
+    controllers/openloop
+    controllers/mpc
+    controllers/pid
+    disturbances/sine_gust)
 
 set(MQ_BUILTIN_DECLS "")
 set(MQ_BUILTIN_ENTRIES "")
@@ -72,9 +75,9 @@ endforeach()
 configure_file(core/builtins.c.in ${CMAKE_CURRENT_BINARY_DIR}/builtins.c @ONLY)
 
 add_library(mavuq SHARED
-  core/error.c core/suggest.c core/params.c core/registry.c core/mixer.c core/rk4.c
-  core/qp.c
-  core/sim.c
+  core/error.c core/suggest.c core/params.c core/registry.c core/rk4.c core/sim.c
+  core/run.c core/metrics.c core/csv.c core/mission.c core/qp.c core/mixer.c
+  core/attitude.c core/thrust_loop.c
   ${_builtin_sources}
   ${CMAKE_CURRENT_BINARY_DIR}/builtins.c)
 target_include_directories(mavuq
@@ -88,7 +91,8 @@ set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
                                        SOVERSION ${PROJECT_VERSION_MAJOR})
 
 # ---- the Lua binding and the mavuq program ---------------------------------
-add_library(mavuq_lua OBJECT lua/lmavuq.c)
+set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lmodel.c lua/lrun.c lua/lscenario.c)
+add_library(mavuq_lua OBJECT ${MAVUQ_LUA_SOURCES})
 target_link_libraries(mavuq_lua PUBLIC mavuq_flags mavuq PkgConfig::LUA)
 
 add_executable(mavuq_shell lua/main.c)
@@ -101,7 +105,7 @@ set_target_properties(mavuq_shell PROPERTIES OUTPUT_NAME mavuq
 # The same binding as a module for the stock interpreter (`require "mavuq"`):
 # it takes the Lua API from the interpreter, so it does not link liblua.
 set(MAVUQ_LUA_CMOD_DIR ${CMAKE_INSTALL_LIBDIR}/lua/5.4)
-add_library(mavuq_lua_module MODULE lua/lmavuq.c)
+add_library(mavuq_lua_module MODULE ${MAVUQ_LUA_SOURCES})
 target_include_directories(mavuq_lua_module PRIVATE
   $<TARGET_PROPERTY:PkgConfig::LUA,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(mavuq_lua_module PRIVATE mavuq_flags mavuq)
@@ -113,8 +117,7 @@ set_target_properties(mavuq_lua_module PROPERTIES OUTPUT_NAME mavuq PREFIX ""
 install(TARGETS mavuq LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS mavuq_shell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS mavuq_lua_module LIBRARY DESTINATION ${MAVUQ_LUA_CMOD_DIR})
-install(FILES core/include/mavuq/mavuq.h core/include/mavuq/plugin.h core/include/mavuq/qp.h
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mavuq)
+install(DIRECTORY core/include/mavuq DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES man/mavuq.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavuq/scenarios)
 

@@ -7,45 +7,13 @@
  */
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include "mavuq/mavuq.h"
+#include "bench_util.h"
 #include "rk4.h"
 
 enum { REPEATS = 41, STEPS = 15000 };
 static const double DT = 1e-3;
-
-typedef struct {
-    const mq_plant_ops *ops;
-    void *self;
-    const double *u;
-} plant_ctx;
-
-static void plant_deriv(void *ctx, double t, const double *x, double *dx)
-{
-    const plant_ctx *p = ctx;
-    static const mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 } };
-    p->ops->deriv(p->self, t, x, p->u, &none, dx);
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int by_value(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, by_value);
-    return v[n / 2];
-}
 
 static void set(mq_params *p, const char *name, int n, const double *v)
 {
@@ -67,9 +35,10 @@ int main(void)
         fprintf(stderr, "bench: %s\n", err.msg);
         return 1;
     }
-    /* a manoeuvre, not a trivial hover: unequal rotors, nonzero rates */
-    double ws[4] = { 350, 370, 355, 365 }, cmd[4] = { 362, 360, 363, 361 };
-    double W[3] = { 0.2, -0.1, 0.3 }, one = 15, rate = 100, dt = DT;
+    /* a manoeuvre, not a trivial hover: the rotors spin up from unequal
+     * speeds, the vehicle climbs and yaws faster and faster */
+    double ws[4] = { 350, 370, 355, 365 }, cmd[4] = { 366, 365, 366, 365 };
+    double W[3] = { 0, 0, 0.1 }, one = 15, rate = 100, dt = DT, low = -1e6;
     mq_params *pp = mq_params_new(&quad->schema), *cp = mq_params_new(&ol->schema);
     mq_params *sp = mq_params_new(mq_sim_schema());
     set(pp, "rotor_speeds", 4, ws);
@@ -78,34 +47,35 @@ int main(void)
     set(sp, "duration", 1, &one);
     set(sp, "output_rate", 1, &rate);
     set(sp, "dt", 1, &dt);
+    set(sp, "floor", 1, &low); /* tilted, it sinks: let it */
 
     char msg[MQ_ERRMSG_SIZE];
     const mq_plant_ops *ops = quad->ops.plant;
     void *self = ops->create(mq_params_values(pp), msg, sizeof msg);
-    plant_ctx ctx = { ops, self, cmd };
+    bench_plant ctx = { ops, self, cmd };
     double x[16], work[5 * 16], alone[REPEATS], loop[REPEATS], checksum = 0;
 
     for (int r = 0; r < REPEATS; r++) {
         ops->initial_state(self, x);
-        double t0 = now();
+        double t0 = bench_now();
         for (int k = 0; k < STEPS; k++)
-            mq_rk4_step(plant_deriv, &ctx, k * DT, DT, 16, x, work);
-        alone[r] = now() - t0;
+            mq_rk4_step(bench_plant_deriv, &ctx, k * DT, DT, 16, x, work);
+        alone[r] = bench_now() - t0;
         checksum += x[2];
     }
-    mq_loop lp = { quad, pp, ol, cp, NULL, NULL };
+    mq_loop lp = { quad, pp, ol, cp, NULL, NULL, NULL };
     for (int r = 0; r < REPEATS; r++) {
         mq_run *run;
-        double t0 = now();
+        double t0 = bench_now();
         if (mq_sim_run(&lp, sp, NULL, &run, &err) != MQ_OK) {
             fprintf(stderr, "bench: %s\n", err.msg);
             return 1;
         }
-        loop[r] = now() - t0;
+        loop[r] = bench_now() - t0;
         checksum += mq_run_value(run, mq_run_samples(run) - 1, 2);
         mq_run_free(run);
     }
-    double a = median(alone, REPEATS), l = median(loop, REPEATS);
+    double a = bench_median(alone, REPEATS), l = bench_median(loop, REPEATS);
     printf("quadrotor plant, RK4, dt = 1 ms, 15 s = %d steps, median of %d runs\n", STEPS,
            REPEATS);
     printf("  plant alone        %7.3f us/step  %7.3f ms/trajectory\n", a / STEPS * 1e6, a * 1e3);

@@ -5,7 +5,7 @@
  */
 #include <math.h>
 
-#include "mavuq/plugin.h"
+#include "mavuq/multirotor.h"
 
 void mq_mixer_forward(const mq_vehicle *v, const double f[4], double FT[4])
 {

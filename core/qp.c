@@ -24,7 +24,10 @@ struct mq_qp {
     double *J0;     /* L^-T, column-major n x n */
     double *J;      /* current J, column-major */
     double *R;      /* upper triangle, column-major n x n, q x q used */
-    double *N;      /* normals -C, row-major m x n */
+    int *nz_start;  /* normal n_i = -C_i by its nonzeros: nz_col, nz_val[nz_start[i] ..
+                       nz_start[i+1]) (MPC constraints are sparse) */
+    int *nz_col;
+    double *nz_val;
     double *norm;   /* |C_i| */
     double *b;      /* -d */
     int *active;    /* the q active constraints, in R's column order */
@@ -49,7 +52,9 @@ void mq_qp_free(mq_qp *qp)
     free(qp->J0);
     free(qp->J);
     free(qp->R);
-    free(qp->N);
+    free(qp->nz_start);
+    free(qp->nz_col);
+    free(qp->nz_val);
     free(qp->norm);
     free(qp->b);
     free(qp->active);
@@ -84,7 +89,9 @@ mq_qp *mq_qp_new(int n, int m, const double *H, const double *C,
         qp->J0 = malloc(sizeof(double) * nn);
         qp->J = malloc(sizeof(double) * nn);
         qp->R = calloc(nn, sizeof(double));
-        qp->N = malloc(sizeof(double) * mm * (size_t)n);
+        qp->nz_start = malloc(sizeof(int) * (mm + 1));
+        qp->nz_col = malloc(sizeof(int) * mm * (size_t)n);
+        qp->nz_val = malloc(sizeof(double) * mm * (size_t)n);
         qp->norm = malloc(sizeof(double) * mm);
         qp->b = malloc(sizeof(double) * mm);
         qp->active = malloc(sizeof(int) * (size_t)n);
@@ -95,7 +102,8 @@ mq_qp *mq_qp_new(int n, int m, const double *H, const double *C,
         qp->r = malloc(sizeof(double) * (size_t)n);
         qp->w = malloc(sizeof(double) * (size_t)n);
     }
-    if (!qp || !qp->J0 || !qp->J || !qp->R || !qp->N || !qp->norm || !qp->b || !qp->active ||
+    if (!qp || !qp->J0 || !qp->J || !qp->R || !qp->nz_start || !qp->nz_col ||
+        !qp->nz_val || !qp->norm || !qp->b || !qp->active ||
         !qp->is_active || !qp->u || !qp->dv || !qp->z || !qp->r || !qp->w) {
         mq_qp_free(qp);
         set_msg(errmsg, errlen, "qp: out of memory");
@@ -112,15 +120,21 @@ mq_qp *mq_qp_new(int n, int m, const double *H, const double *C,
     for (int i = 0; i < n; i++)
         for (int j = i + 1; j < n; j++)
             qp->J0[(size_t)i * (size_t)n + (size_t)j] = 0;
+    int nnz = 0;
     for (int i = 0; i < m; i++) {
         double s = 0;
+        qp->nz_start[i] = nnz;
         for (int j = 0; j < n; j++) {
             double c = C[(size_t)i * (size_t)n + (size_t)j];
-            qp->N[(size_t)i * (size_t)n + (size_t)j] = -c;
             s += c * c;
+            if (c != 0) {
+                qp->nz_col[nnz] = j;
+                qp->nz_val[nnz++] = -c;
+            }
         }
         qp->norm[i] = sqrt(s);
     }
+    qp->nz_start[m] = nnz;
     mq_qp_reset(qp);
     return qp;
 }
@@ -145,11 +159,28 @@ int mq_qp_active_count(const mq_qp *qp)
 
 /* ---- linear algebra on J and R ---------------------------------------- */
 
+/* a'b, with four partial sums so the additions do not wait on each other */
 static double dot(const double *a, const double *b, int n)
 {
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    int i = 0;
+    for (; i + 4 <= n; i += 4) {
+        s0 += a[i] * b[i];
+        s1 += a[i + 1] * b[i + 1];
+        s2 += a[i + 2] * b[i + 2];
+        s3 += a[i + 3] * b[i + 3];
+    }
+    for (; i < n; i++)
+        s0 += a[i] * b[i];
+    return (s0 + s1) + (s2 + s3);
+}
+
+/* n_i'x over the nonzeros of normal i */
+static double normal_dot(const mq_qp *qp, int i, const double *x)
+{
     double s = 0;
-    for (int i = 0; i < n; i++)
-        s += a[i] * b[i];
+    for (int k = qp->nz_start[i]; k < qp->nz_start[i + 1]; k++)
+        s += qp->nz_val[k] * x[qp->nz_col[k]];
     return s;
 }
 
@@ -172,12 +203,17 @@ static void rotate_columns(double *J, int n, int a, int b, double c, double s)
     }
 }
 
-/* dv = J' n_p */
+/* dv = J' n_p, over the nonzeros of n_p */
 static void project_normal(mq_qp *qp, int p)
 {
-    const double *np = qp->N + (size_t)p * (size_t)qp->n;
-    for (int j = 0; j < qp->n; j++)
-        qp->dv[j] = dot(COL(qp->J, qp->n, j), np, qp->n);
+    int n = qp->n;
+    for (int j = 0; j < n; j++) {
+        const double *col = COL(qp->J, n, j);
+        double s = 0;
+        for (int k = qp->nz_start[p]; k < qp->nz_start[p + 1]; k++)
+            s += qp->nz_val[k] * col[qp->nz_col[k]];
+        qp->dv[j] = s;
+    }
 }
 
 /* Primal direction z = J2 dv2 and dual direction r = R^-1 dv1. */
@@ -294,7 +330,7 @@ static int most_violated(const mq_qp *qp, const double *x)
     for (int i = 0; i < qp->m; i++) {
         if (qp->is_active[i] || qp->norm[i] == 0)
             continue;
-        double s = (dot(qp->N + (size_t)i * (size_t)qp->n, x, qp->n) - qp->b[i]) / qp->norm[i];
+        double s = (normal_dot(qp, i, x) - qp->b[i]) / qp->norm[i];
         if (s < -tol && s < worst) {
             worst = s;
             p = i;
@@ -327,7 +363,6 @@ static int warm_start(mq_qp *qp, const double *g, double *x)
 static int enforce(mq_qp *qp, int p, double *x)
 {
     int n = qp->n;
-    const double *np = qp->N + (size_t)p * (size_t)n;
     qp->u[qp->q] = 0;
     for (;;) {
         project_normal(qp, p);
@@ -340,9 +375,9 @@ static int enforce(mq_qp *qp, int p, double *x)
                 k = j;
             }
         /* z'n_p = |dv2|^2: zero when n_p depends on the active normals */
-        double zn = dot(qp->z, np, n);
+        double zn = normal_dot(qp, p, qp->z);
         if (zn > 1e-20 * dot(qp->dv, qp->dv, n))
-            t2 = -(dot(np, x, n) - qp->b[p]) / zn;
+            t2 = -(normal_dot(qp, p, x) - qp->b[p]) / zn;
         if (isinf(t1) && isinf(t2))
             return 1;
         double t = fmin(t1, t2);

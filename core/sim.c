@@ -2,19 +2,16 @@
  * sim.c - the closed-loop simulation: plant, controller and disturbance
  * instances made from their parameter sets, fixed-step RK4 with the
  * controller's commands held over each step and the disturbance evaluated at
- * every stage, the record at the output rate, and how the run ended.
+ * every stage, the record at the output rate, how the run ended, and its
+ * metrics.
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "mavuq/mavuq.h"
 #include "rk4.h"
-#include "suggest.h"
-
-/* The largest record one run may allocate. */
-#define MAX_RECORD_BYTES (1ull << 30)
+#include "run.h"
 
 static const mq_param sim_params[] = {
     { "dt", MQ_NUMBER, 1, 1e-3, NULL, 0, 0, 1, MQ_MIN_OPEN, "s", NULL,
@@ -23,23 +20,15 @@ static const mq_param sim_params[] = {
       "simulated time, rounded up to a whole number of steps" },
     { "output_rate", MQ_NUMBER, 1, 100, NULL, 0, 0, 1e6, MQ_MIN_OPEN, "Hz", NULL,
       "rate at which the channels are recorded; 1/output_rate must be a whole number of steps" },
+    { "floor", MQ_NUMBER, 1, -100, NULL, 0, -1e6, 1e6, 0, "m", NULL,
+      "a run stops as failed when the vehicle's r_z drops below this height" },
 };
-static const mq_schema sim_schema = { sim_params, 3, NULL, 0 };
+static const mq_schema sim_schema = { sim_params, 4, NULL, 0 };
 
 const mq_schema *mq_sim_schema(void)
 {
     return &sim_schema;
 }
-
-struct mq_run {
-    mq_run_status status;
-    char reason[MQ_ERRMSG_SIZE];
-    double t_end;
-    int nsamples, cap, nch;
-    char **names;   /* nch channel names, in one block with the strings */
-    double *times;  /* cap output times */
-    double *data;   /* cap rows of nch values */
-};
 
 /* The instances of one run and the commands held over the current step. */
 typedef struct {
@@ -49,8 +38,15 @@ typedef struct {
     void *ctrl_self;
     const mq_disturbance_ops *dist;
     void *dist_self;
+    const mq_mission *mission;
     const double *u;
 } loop_state;
+
+/* What the settings ask for. */
+typedef struct {
+    double dt, floor;
+    long long steps, stride; /* steps in all, steps between recorded samples */
+} plan;
 
 /* dx at (t, x): the disturbance at this stage time, then the plant. */
 static void loop_deriv(void *ctx, double t, const double *x, double *dx)
@@ -96,17 +92,19 @@ static mq_errcode create_instances(const mq_loop *loop, double dt, loop_state *s
     s->plant = loop->plant->ops.plant;
     s->ctrl = loop->controller->ops.controller;
     s->dist = loop->disturbance ? loop->disturbance->ops.disturbance : NULL;
+    s->mission = loop->mission;
     const mq_component *failed = loop->plant;
     s->plant_self = s->plant->create(mq_params_values(loop->plant_params), msg, sizeof msg);
     if (s->plant_self) {
-        mq_vehicle veh, *vp = NULL;
+        mq_vehicle veh;
+        mq_controller_env env = { NULL, s->plant->nx, s->plant->nu, dt, loop->mission };
         if (s->plant->vehicle) {
             s->plant->vehicle(s->plant_self, &veh);
-            vp = &veh;
+            env.vehicle = &veh;
         }
         failed = loop->controller;
-        s->ctrl_self = s->ctrl->create(mq_params_values(loop->controller_params), vp,
-                                       s->plant->nx, s->plant->nu, dt, msg, sizeof msg);
+        s->ctrl_self = s->ctrl->create(mq_params_values(loop->controller_params), &env, msg,
+                                       sizeof msg);
     }
     if (s->ctrl_self && s->dist) {
         failed = loop->disturbance;
@@ -119,97 +117,33 @@ static mq_errcode create_instances(const mq_loop *loop, double dt, loop_state *s
                         msg[0] ? msg : "refused its parameters");
 }
 
-/* Copy the n names of each list into one allocation of the run. */
-static mq_errcode alloc_names(mq_run *run, const char *const *lists[3], const int counts[3])
-{
-    size_t bytes = 0;
-    for (int l = 0; l < 3; l++)
-        for (int i = 0; i < counts[l]; i++)
-            bytes += strlen(lists[l][i]) + 1;
-    run->names = malloc(sizeof(char *) * (size_t)run->nch + bytes);
-    if (!run->names)
-        return MQ_ERR_NOMEM;
-    char *dst = (char *)(run->names + run->nch);
-    int c = 0;
-    for (int l = 0; l < 3; l++)
-        for (int i = 0; i < counts[l]; i++) {
-            size_t len = strlen(lists[l][i]) + 1;
-            memcpy(dst, lists[l][i], len);
-            run->names[c++] = dst;
-            dst += len;
-        }
-    return MQ_OK;
-}
-
-/* A run able to hold cap samples of the loop's channels, or an error with
- * the size that did not fit. */
-static mq_run *alloc_run(const loop_state *s, long long cap, mq_error *err)
-{
-    int counts[3] = { s->plant->nx, s->plant->nu, s->ctrl->nsignals };
-    const char *const *lists[3] = { s->plant->state_names, s->plant->input_names,
-                                    s->ctrl->signal_names };
-    int nch = counts[0] + counts[1] + counts[2];
-    double bytes = (double)cap * (nch + 1) * sizeof(double);
-    if (bytes > (double)MAX_RECORD_BYTES) {
-        mq_error_set(err, MQ_ERR_NOMEM,
-                     "duration: the record would take %.3g GiB (%lld samples of %d channels), "
-                     "more than the %.3g GiB limit; shorten the duration or lower output_rate",
-                     bytes / (1 << 30), cap, nch, (double)MAX_RECORD_BYTES / (1 << 30));
-        return NULL;
-    }
-    mq_run *run = calloc(1, sizeof *run);
-    if (run) {
-        run->cap = (int)cap;
-        run->nch = nch;
-        run->times = malloc(sizeof(double) * (size_t)cap);
-        run->data = malloc(sizeof(double) * (size_t)cap * (size_t)(nch > 0 ? nch : 1));
-    }
-    if (!run || !run->times || !run->data || alloc_names(run, lists, counts) != MQ_OK) {
-        mq_run_free(run);
-        mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the record of %lld samples", cap);
-        return NULL;
-    }
-    return run;
-}
-
-/* Append one sample: state, commands, signals. */
-static void record(mq_run *run, double t, int nx, const double *x, int nu, const double *u,
-                   int ns, const double *sig)
-{
-    double *row = run->data + (size_t)run->nsamples * (size_t)run->nch;
-    memcpy(row, x, sizeof(double) * (size_t)nx);
-    memcpy(row + nx, u, sizeof(double) * (size_t)nu);
-    memcpy(row + nx + nu, sig, sizeof(double) * (size_t)ns);
-    run->times[run->nsamples++] = t;
-}
-
-/* Read the settings; steps and stride are the step count and the steps
- * between recorded samples. */
-static mq_errcode read_settings(const mq_params *settings, double *dt, long long *steps,
-                                long long *stride, mq_error *err)
+/* Read the settings into a plan. */
+static mq_errcode read_settings(const mq_params *settings, plan *pl, mq_error *err)
 {
     if (!settings || mq_params_schema(settings) != &sim_schema)
         return mq_error_set(err, MQ_ERR_INVALID, "settings: expected the simulation settings");
     mq_errcode rc = mq_params_check_complete(settings, err);
     if (rc != MQ_OK)
         return rc;
-    *dt = mq_params_get(settings, MQ_SIM_DT).v[0];
+    double dt = mq_params_get(settings, MQ_SIM_DT).v[0];
     double duration = mq_params_get(settings, MQ_SIM_DURATION).v[0];
     double rate = mq_params_get(settings, MQ_SIM_OUTPUT_RATE).v[0];
-    double per = 1.0 / (rate * *dt);
+    double per = 1.0 / (rate * dt);
     if (per < 1 - 1e-9)
         return mq_error_set(err, MQ_ERR_INVALID,
-                            "output_rate: expected at most 1/dt = %g Hz, got %g Hz", 1 / *dt, rate);
-    *stride = llround(per);
-    if (fabs(per - (double)*stride) > 1e-9 * per)
+                            "output_rate: expected at most 1/dt = %g Hz, got %g Hz", 1 / dt, rate);
+    pl->stride = llround(per);
+    if (fabs(per - (double)pl->stride) > 1e-9 * per)
         return mq_error_set(err, MQ_ERR_INVALID,
                             "output_rate: expected a rate whose period is a whole number of "
-                            "steps of dt = %g s, got %g Hz (%g steps)", *dt, rate, per);
-    double n = ceil(duration / *dt - 1e-9);
+                            "steps of dt = %g s, got %g Hz (%g steps)", dt, rate, per);
+    double n = ceil(duration / dt - 1e-9);
     if (n > 1e12)
         return mq_error_set(err, MQ_ERR_INVALID, "duration: %g s is %g steps of dt = %g s, "
-                            "expected at most 1e12", duration, n, *dt);
-    *steps = n < 1 ? 1 : (long long)n;
+                            "expected at most 1e12", duration, n, dt);
+    pl->steps = n < 1 ? 1 : (long long)n;
+    pl->dt = dt;
+    pl->floor = mq_params_get(settings, MQ_SIM_FLOOR).v[0];
     return MQ_OK;
 }
 
@@ -222,40 +156,64 @@ static int first_non_finite(int n, const double *x)
     return -1;
 }
 
-/* Step the loop and record until the end, a failure or an interrupt. */
-static void simulate(loop_state *s, mq_run *run, double dt, long long steps, long long stride,
-                     const volatile sig_atomic_t *interrupt, double *x, double *u, double *sig,
+/* Mark the run failed at time t with a reason. */
+static void fail(mq_run *run, double t, const char *what, const char *detail)
+{
+    run->status = MQ_RUN_FAILED;
+    run->t_end = t;
+    snprintf(run->reason, sizeof run->reason, "%s%.400s at t = %g s", what, detail, t);
+}
+
+/* Step the loop and record until the end, a failure or an interrupt. row
+ * holds a record row: state, commands, signals, reference. */
+static void simulate(loop_state *s, mq_run *run, const plan *pl,
+                     const volatile sig_atomic_t *interrupt, double *row, double *prev,
                      double *work)
 {
     int nx = s->plant->nx, nu = s->plant->nu, ns = s->ctrl->nsignals;
+    double *x = row, *u = row + nx, *sig = u + nu, *ref = sig + ns, vref[3];
     char msg[MQ_ERRMSG_SIZE] = "";
     s->u = u;
     run->status = MQ_RUN_COMPLETED;
     for (long long k = 0;; k++) {
-        double t = (double)k * dt;
+        double t = (double)k * pl->dt;
         run->t_end = t;
         if (s->ctrl->update(s->ctrl_self, t, x, u, sig, msg, sizeof msg) != 0) {
-            run->status = MQ_RUN_FAILED;
-            snprintf(run->reason, sizeof run->reason, "controller: %.400s at t = %g s",
-                     msg[0] ? msg : "failed", t);
+            fail(run, t, "controller: ", msg[0] ? msg : "failed");
             return;
         }
-        if (k % stride == 0 || k == steps)
-            record(run, t, nx, x, nu, u, ns, sig);
-        if (k == steps)
+        for (int i = 0; i < ns; i++) {
+            if (k > 0) {
+                run->signal_iadu[i] += fabs(sig[i] - prev[i]);
+                if (sig[i] > run->signal_max[i])
+                    run->signal_max[i] = sig[i];
+            } else {
+                run->signal_max[i] = sig[i];
+            }
+            prev[i] = sig[i];
+        }
+        if (k % pl->stride == 0 || k == pl->steps) {
+            if (s->mission)
+                mq_mission_reference(s->mission, t, ref, vref);
+            mq_run_record(run, t, row);
+        }
+        if (k == pl->steps)
             return;
         if (interrupt && *interrupt) {
             run->status = MQ_RUN_INTERRUPTED;
             snprintf(run->reason, sizeof run->reason, "interrupted at t = %g s", t);
             return;
         }
-        mq_rk4_step(loop_deriv, s, t, dt, nx, x, work);
+        mq_rk4_step(loop_deriv, s, t, pl->dt, nx, x, work);
         int i = first_non_finite(nx, x);
         if (i >= 0) {
-            run->status = MQ_RUN_FAILED;
-            run->t_end = t + dt;
-            snprintf(run->reason, sizeof run->reason, "non-finite state (%s = %g) at t = %g s",
-                     s->plant->state_names[i], x[i], t + dt);
+            snprintf(msg, sizeof msg, "(%s = %g)", s->plant->state_names[i], x[i]);
+            fail(run, t + pl->dt, "non-finite state ", msg);
+            return;
+        }
+        if (x[MQ_X_R + 2] < pl->floor) {
+            snprintf(msg, sizeof msg, "(r_z = %g m < floor = %g m)", x[MQ_X_R + 2], pl->floor);
+            fail(run, t + pl->dt, "below the floor ", msg);
             return;
         }
     }
@@ -265,9 +223,8 @@ mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
                       const volatile sig_atomic_t *interrupt, mq_run **out, mq_error *err)
 {
     *out = NULL;
-    double dt = 0;
-    long long steps = 0, stride = 1;
-    mq_errcode rc = read_settings(settings, &dt, &steps, &stride, err);
+    plan pl = { 0 };
+    mq_errcode rc = read_settings(settings, &pl, err);
     if (rc == MQ_OK)
         rc = check_part("plant", MQ_KIND_PLANT, loop->plant, loop->plant_params, err);
     if (rc == MQ_OK)
@@ -280,15 +237,17 @@ mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
         return rc;
 
     loop_state s;
-    rc = create_instances(loop, dt, &s, err);
+    rc = create_instances(loop, pl.dt, &s, err);
     if (rc != MQ_OK)
         return rc;
-    long long cap = steps / stride + 1 + (steps % stride != 0);
-    mq_run *run = alloc_run(&s, cap, err);
-    int nx = s.plant->nx;
-    double *buf = run ? calloc((size_t)(7 * nx + s.plant->nu + s.ctrl->nsignals + 1),
-                               sizeof(double))
-                      : NULL;
+    static const char *const ref_names[3] = { "ref_x", "ref_y", "ref_z" };
+    const char *const *lists[4] = { s.plant->state_names, s.plant->input_names,
+                                    s.ctrl->signal_names, ref_names };
+    int nx = s.plant->nx, counts[4] = { nx, s.plant->nu, s.ctrl->nsignals, s.mission ? 3 : 0 };
+    long long cap = pl.steps / pl.stride + 1 + (pl.steps % pl.stride != 0);
+    mq_run *run = mq_run_alloc(4, lists, counts, 2, cap, err);
+    int nrow = run ? run->nch : 0;
+    double *buf = run ? calloc((size_t)(nrow + counts[2] + 5 * nx + 1), sizeof(double)) : NULL;
     if (!buf) {
         if (run)
             mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
@@ -296,78 +255,15 @@ mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
         destroy_instances(&s);
         return err ? err->code : MQ_ERR_NOMEM;
     }
-    double *x = buf, *u = x + nx, *sig = u + s.plant->nu, *work = sig + s.ctrl->nsignals;
+    double *row = buf, *prev = row + nrow, *work = prev + counts[2];
     if (s.plant->initial_state)
-        s.plant->initial_state(s.plant_self, x);
-    simulate(&s, run, dt, steps, stride, interrupt, x, u, sig, work);
+        s.plant->initial_state(s.plant_self, row);
+    if (s.mission)
+        memcpy(row + MQ_X_R, mq_mission_point(s.mission, 0), 3 * sizeof(double));
+    simulate(&s, run, &pl, interrupt, row, prev, work);
+    mq_run_compute_metrics(run);
     free(buf);
     destroy_instances(&s);
     *out = run;
     return MQ_OK;
-}
-
-void mq_run_free(mq_run *run)
-{
-    if (!run)
-        return;
-    free(run->names);
-    free(run->times);
-    free(run->data);
-    free(run);
-}
-
-mq_run_status mq_run_get_status(const mq_run *run)
-{
-    return run->status;
-}
-
-const char *mq_run_reason(const mq_run *run)
-{
-    return run->reason;
-}
-
-double mq_run_end_time(const mq_run *run)
-{
-    return run->t_end;
-}
-
-int mq_run_samples(const mq_run *run)
-{
-    return run->nsamples;
-}
-
-int mq_run_channels(const mq_run *run)
-{
-    return run->nch;
-}
-
-const char *mq_run_channel_name(const mq_run *run, int c)
-{
-    return c >= 0 && c < run->nch ? run->names[c] : NULL;
-}
-
-static const char *channel_at(const void *list, int i)
-{
-    return ((const mq_run *)list)->names[i];
-}
-
-int mq_run_channel_index(const mq_run *run, const char *name, mq_error *err)
-{
-    for (int c = 0; c < run->nch; c++)
-        if (strcmp(run->names[c], name) == 0)
-            return c;
-    char hint[96];
-    mq_suggest_phrase(hint, sizeof hint, name, channel_at, run, run->nch);
-    mq_error_set(err, MQ_ERR_NOTFOUND, "no channel '%s'%s", name, hint);
-    return -1;
-}
-
-double mq_run_time(const mq_run *run, int k)
-{
-    return run->times[k];
-}
-
-double mq_run_value(const mq_run *run, int k, int c)
-{
-    return run->data[(size_t)k * (size_t)run->nch + (size_t)c];
 }

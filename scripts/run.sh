@@ -5,4 +5,5 @@ cd "$(dirname "$0")/.."
 sh scripts/setup.sh
 cmake -S . -B build
 cmake --build build -j"$(nproc)"
-build/mavuq scenarios/first_flight.lua
+build/mavuq scenarios/seed_mission.lua
+build/mavuq scenarios/table2_nominal.lua

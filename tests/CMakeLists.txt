@@ -1,7 +1,8 @@
 # C unit tests, test plugins and Lua-level tests, all run by ctest.
 
-# Test plugins: a good one, one built for another ABI, one without an entry.
-foreach(p push wrong_abi no_entry)
+# Test plugins: a good one, one built for another ABI, one without an entry,
+# and a controller that fails on purpose.
+foreach(p push wrong_abi no_entry faulty)
   add_library(test_plugin_${p} MODULE plugins/${p}.c)
   target_include_directories(test_plugin_${p} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
   target_link_libraries(test_plugin_${p} PRIVATE mavuq_flags)
@@ -17,7 +18,12 @@ endfunction()
 mavuq_c_test(test_plant)
 mavuq_c_test(test_params)
 mavuq_c_test(test_qp)
+mavuq_c_test(test_mission)
+mavuq_c_test(test_thrust)
 mavuq_c_test(test_loader)
+mavuq_c_test(test_failures)
+target_compile_definitions(test_failures PRIVATE
+  FAULTY_PLUGIN="$<TARGET_FILE:test_plugin_faulty>")
 target_compile_definitions(test_loader PRIVATE
   PUSH_PLUGIN="$<TARGET_FILE:test_plugin_push>"
   WRONG_ABI_PLUGIN="$<TARGET_FILE:test_plugin_wrong_abi>"
@@ -25,7 +31,7 @@ target_compile_definitions(test_loader PRIVATE
 
 # Lua tests: each script asserts what it checks; mavuq exits non-zero on failure.
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
-foreach(t openloop bad_input)
+foreach(t openloop bad_input closed_loop)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
 endforeach()
 

@@ -36,15 +36,14 @@ static void destroy(void *self)
     free(o);
 }
 
-static void *create(const mq_value *p, const mq_vehicle *veh, int nx, int nu, double dt,
-                    char *err, size_t errlen)
+static void *create(const mq_value *p, const mq_controller_env *env, char *err, size_t errlen)
 {
-    (void)veh, (void)nx;
-    if (nu != NROT) {
+    if (env->nu != NROT) {
         snprintf(err, errlen, "expected a plant with %d rotor commands, got one with %d", NROT,
-                 nu);
+                 env->nu);
         return NULL;
     }
+    double dt = env->dt;
     const mq_value *s = &p[P_SCHEDULE];
     int nrows = s->n / NCOL;
     for (int r = 1; r < nrows; r++)

@@ -58,6 +58,59 @@ refused({ "quadrotor", "attitude[2]", "(-90, 90)", "got 90" }, sim,
 refused({ "run:series", "no channel 'rzz'", "did you mean 'rz'" }, good.series, good, "rzz")
 refused({ "run:sample", "[1, 11]", "got 12" }, good.sample, good, 12)
 
+-- the closed loop: controllers, missions, scenarios
+local mpc, pid, scen = uq.controller.mpc, uq.controller.pid, uq.scenario
+local seed = { { 1, 1, 0 }, { 1, 1, 1 }, { 2, 1, 1 } }
+local function fly(ctrl, extra)
+  local t = { plant = q, controller = ctrl, waypoints = seed, speed = 1 }
+  for k, v in pairs(extra or {}) do t[k] = v end
+  return scen(t):run()
+end
+refused({ "mpc", "phi_max", "(0, 90) deg", "got 0" }, mpc, { phi_max = 0 })
+refused({ "mpc", "phi_max", "got 90" }, mpc, { phi_max = 90 })
+refused({ "pid", "phi_max", "got -5" }, pid, { phi_max = -5 })
+refused({ "mpc", "horizon", "[1, 200]", "got 0" }, mpc, { horizon = 0 })
+refused({ "mpc", "horizon", "whole number", "got 2.5" }, mpc, { horizon = 2.5 })
+refused({ "mpc", "q_position[1]", "got 0" }, mpc, { q_position = { 0, 10, 10 } })
+refused({ "mpc", "q_velocity[3]", "got -1" }, mpc, { q_velocity = { 1, 1, -1 } })
+refused({ "mpc", "r_thrust[2]", "got 0" }, mpc, { r_thrust = { 2, 0, 2 } })
+refused({ "scenario:run", "mpc", "period", "whole number of integration steps", "0.0525" },
+        fly, mpc { period = 0.0525 })
+refused({ "scenario:run", "pid", "period", "0.0015" }, fly, pid { period = 0.0015 })
+refused({ "scenario:run", "mpc", "f_min_ratio", "below f_max" }, fly,
+        mpc { f_max_ratio = 0.1, f_min_ratio = 0.99 })
+refused({ "scenario:run", "mpc", "hover thrust" }, fly, mpc { f_max_ratio = 0.1 })
+refused({ "scenario:run", "pid", "hover thrust" }, fly, pid { f_max_ratio = 0.1 })
+refused({ "simulate", "mpc", "expected a mission" }, sim,
+        { plant = q, controller = mpc {}, duration = 1 })
+refused({ "scenario", "waypoints", "at least two points", "got 1" }, scen,
+        { plant = q, controller = mpc {}, waypoints = { { 1, 1, 0 } }, speed = 1 })
+refused({ "scenario", "waypoints[2][2]", "expected a number", "got string" }, scen,
+        { plant = q, controller = mpc {}, waypoints = { { 1, 1, 0 }, { 1, "a", 1 } }, speed = 1 })
+refused({ "scenario", "waypoints[2]", "expected a point" }, scen,
+        { plant = q, controller = mpc {}, waypoints = { { 1, 1, 0 }, { 1, 1 } }, speed = 1 })
+refused({ "scenario", "waypoints", "expected a table of points", "got number" }, scen,
+        { plant = q, controller = mpc {}, waypoints = 3, speed = 1 })
+refused({ "scenario", "speed", "> 0 m/s", "got 0" }, scen,
+        { plant = q, controller = mpc {}, waypoints = seed, speed = 0 })
+refused({ "scenario", "speed", "got -1" }, scen,
+        { plant = q, controller = mpc {}, waypoints = seed, speed = -1 })
+refused({ "scenario", "speed", "got nil" }, scen,
+        { plant = q, controller = mpc {}, waypoints = seed })
+refused({ "scenario", "speed", "without waypoints" }, scen,
+        { plant = q, controller = mpc {}, speed = 1, duration = 1 })
+refused({ "scenario", "disturbance", "expected a disturbance model", "got controller" }, scen,
+        { plant = q, controller = c, disturbance = c, duration = 1 })
+refused({ "sine_gust", "variant", "'corrected', 'seed'", "did you mean 'seed'" },
+        uq.disturbance.sine_gust, { variant = "sed" })
+refused({ "sine_gust", "xi", "6 numbers", "got 3" }, uq.disturbance.sine_gust, { xi = { 0, 0, 0 } })
+local unused = os.tmpname()
+refused({ "run:write_csv", "columns[2]", "no channel 'rzz'", "did you mean 'rz'" },
+        good.write_csv, good, unused, { "rx", "rzz" })
+os.remove(unused)
+refused({ "run:write_csv", "path", "cannot write" }, good.write_csv, good,
+        "/nonexistent/dir/x.csv")
+
 -- what was made before the errors is intact
 assert(#good == 11 and good.status == "completed", tostring(good))
 assert(q.mass == 0.429)

@@ -102,9 +102,10 @@ mq_errcode mq_params_check_complete(const mq_params *p, mq_error *err);
 
 /* Simulation settings, set by name through mq_sim_schema(): dt (integration
  * step, default 1 ms), duration (simulated time, no default), output_rate
- * (recording rate, default 100 Hz). */
+ * (recording rate, default 100 Hz), floor (the run fails when r_z drops
+ * below it, default -100 m). */
 const mq_schema *mq_sim_schema(void);
-enum { MQ_SIM_DT, MQ_SIM_DURATION, MQ_SIM_OUTPUT_RATE };
+enum { MQ_SIM_DT, MQ_SIM_DURATION, MQ_SIM_OUTPUT_RATE, MQ_SIM_FLOOR };
 
 /* How a run ended; an ended run keeps what it recorded until then. */
 typedef enum {
@@ -113,12 +114,14 @@ typedef enum {
     MQ_RUN_INTERRUPTED   /* the interrupt flag was raised */
 } mq_run_status;
 
-/* A finished simulation: status, and the recorded channels (plant state, then
- * controller signals) at the output times. */
+/* A finished simulation: status, the recorded channels at the output times
+ * (plant state, commands, controller signals, then the mission's reference
+ * ref_x, ref_y, ref_z when there is one) and the metrics. */
 typedef struct mq_run mq_run;
 
 /* What a run simulates: a plant, a controller, and optionally a disturbance
- * (NULL for none), each a parameter set of its component. */
+ * (NULL for none), each a parameter set of its component, and optionally a
+ * mission (its start point becomes the initial position). */
 typedef struct {
     const mq_component *plant;
     const mq_params *plant_params;
@@ -126,6 +129,7 @@ typedef struct {
     const mq_params *controller_params;
     const mq_component *disturbance;       /* may be NULL */
     const mq_params *disturbance_params;   /* NULL when disturbance is NULL */
+    const mq_mission *mission;             /* may be NULL */
 } mq_loop;
 
 /* Simulate loop with fixed-step RK4 under settings (from mq_sim_schema), the
@@ -152,5 +156,16 @@ int mq_run_channel_index(const mq_run *run, const char *name, mq_error *err);
 /* Output time of sample k, and channel c at sample k. */
 double mq_run_time(const mq_run *run, int k);
 double mq_run_value(const mq_run *run, int k, int c);
+/* Metrics of the run (rmse_x, rmse_y, rmse_z, iadu_phi, iadu_thrust,
+ * max_tilt, max_thrust, limited_updates, each when the run has the channels
+ * it needs; see core/metrics.c): count, name, unit and value of the i-th. */
+int mq_run_metric_count(const mq_run *run);
+const char *mq_run_metric_name(const mq_run *run, int i);
+const char *mq_run_metric_unit(const mq_run *run, int i);
+double mq_run_metric_value(const mq_run *run, int i);
+/* Write the record as CSV to path: a header "t,<columns>", then one line
+ * per sample. columns (ncolumns names) may be NULL for every channel. */
+mq_errcode mq_run_write_csv(const mq_run *run, const char *path, const char *const *columns,
+                            int ncolumns, mq_error *err);
 
 #endif

@@ -1,7 +1,7 @@
 /*
  * plugin.h - everything a mavuq component needs: the ABI version, the
- * component descriptor, parameter schemas, the ops tables of each component
- * kind, the multirotor vehicle description and the mixer.
+ * component descriptor, parameter schemas and the ops tables of each
+ * component kind.
  *
  * A component is a const descriptor (kind, name, doc, parameter schema, ops)
  * returned by one entry function. The core validates parameters against the
@@ -14,14 +14,22 @@
  *         { .disturbance = &ops } };
  *     MQ_PLUGIN(my_gust) { return &my_gust; }
  *
- * Build it as a shared object and load it by path; see mavuq-plugin(3).
+ * Build it as a shared object and load it by path. The helpers a model may
+ * use (missions, the multirotor mixer and attitude loop, the QP solver) are
+ * declared in the headers included here and live in libmavuq.
+ *
+ * State layout: a plant's first three states are its position r in the
+ * ground frame (Z up); a mission sets them to its start point.
  */
 #ifndef MAVUQ_PLUGIN_H
 #define MAVUQ_PLUGIN_H
 
 #include <stddef.h>
 
-/* Bumped whenever a struct in this header changes layout or meaning. */
+#include "mavuq/mission.h"
+#include "mavuq/multirotor.h"
+#include "mavuq/qp.h"
+
 #define MQ_ABI_VERSION 1
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
@@ -29,6 +37,7 @@
 #define MQ_PI 3.14159265358979323846
 /* Size of the error buffers handed to create() and update(). */
 #define MQ_ERRMSG_SIZE 512
+/* Bumped whenever a struct in plugin.h or the headers it includes changes. */
 
 #if defined(__GNUC__)
 #define MQ_EXPORT __attribute__((visibility("default")))
@@ -105,21 +114,6 @@ typedef struct {
 
 /* ---- models ---------------------------------------------------------- */
 
-/* A multirotor's physical description, in SI units, as a plant exposes it to
- * controllers (a controller designs itself on these numbers). */
-typedef struct {
-    double mass;           /* kg */
-    double g;              /* gravitational acceleration, m/s^2 */
-    double arm;            /* arm length l, m */
-    double J[3];           /* principal inertias Jx, Jy, Jz, kg m^2 */
-    double rotor_inertia;  /* I_r, kg m^2 */
-    double k_f;            /* thrust coefficient, N/(rad/s)^2 */
-    double k_tau;          /* drag-torque coefficient, N m/(rad/s)^2 */
-    double tau;            /* rotor time constant, s */
-    double k_w;            /* rotor speed gain */
-    double w_max;          /* maximum rotor speed command, rad/s */
-} mq_vehicle;
-
 /* External force (ground frame, N) and torque (body frame, N m). */
 typedef struct {
     double force[3];
@@ -145,15 +139,22 @@ typedef struct {
     void (*vehicle)(void *self, mq_vehicle *out);
 } mq_plant_ops;
 
+/* What a controller is made for. */
+typedef struct mq_controller_env {
+    const mq_vehicle *vehicle;  /* the plant's description, NULL if it has none */
+    int nx, nu;                 /* the plant's state and command sizes */
+    double dt;                  /* integration step, s */
+    const mq_mission *mission;  /* the reference to follow, NULL if none */
+} mq_controller_env;
+
 /* Ops of a controller, called once per integration step of length dt; a
  * controller that runs slower keeps its own schedule. */
 typedef struct {
     int nsignals;                    /* extra recorded channels */
     const char *const *signal_names; /* nsignals names */
-    /* Required: an instance for a plant of state size nx and command size nu
-     * (vehicle is NULL when the plant has none), or NULL with err set. */
-    void *(*create)(const mq_value *params, const mq_vehicle *vehicle, int nx,
-                    int nu, double dt, char *err, size_t errlen);
+    /* Required: an instance for env, or NULL with err set. */
+    void *(*create)(const mq_value *params, const mq_controller_env *env, char *err,
+                    size_t errlen);
     /* Optional: free an instance. */
     void (*destroy)(void *self);
     /* Required: commands u (nu) and signals (nsignals) for time t and state
@@ -172,6 +173,89 @@ typedef struct {
     /* Required: the wrench at time t and plant state x. */
     void (*eval)(void *self, double t, const double *x, mq_wrench *out);
 } mq_disturbance_ops;
+
+/* ---- thrust-vector controllers ----------------------------------------
+ * A position controller (mpc, pid) computes a thrust vector every period;
+ * between its updates, the attitude loop runs at every integration step.
+ */
+
+/* Limits on the thrust vector f: tilt from the vertical at most tilt_max,
+ * f_z within [f_min, f_max cos(tilt_max)]. */
+typedef struct {
+    double tilt_max;  /* rad */
+    double f_min, f_max;  /* N */
+} mq_thrust_limits;
+
+/* Clip f into the cone of the limits: f_z into [f_min, f_max cos(tilt_max)],
+ * then the horizontal part to |f_xy| <= tan(tilt_max) f_z. Returns how many
+ * of the two limits acted. */
+int mq_thrust_clip(const mq_thrust_limits *lim, double f[3]);
+
+/* Recorded signals of thrust-vector controllers, in this order. */
+enum {
+    MQ_SIG_THRUST,       /* thrust command |f|, N */
+    MQ_SIG_PHI,          /* attitude commands, rad */
+    MQ_SIG_THETA,
+    MQ_SIG_PSI,
+    MQ_SIG_FX,           /* thrust vector, N, ground frame */
+    MQ_SIG_FY,
+    MQ_SIG_FZ,
+    MQ_SIG_ACTIVE,       /* limits active at the last update */
+    MQ_SIG_LIMITED,      /* updates so far with a limit active */
+    MQ_THRUST_SIGNALS
+};
+extern const char *const mq_thrust_signal_names[MQ_THRUST_SIGNALS];
+
+/* The parameters every thrust-vector controller has, first in its schema:
+ * MQ_THRUST_LOOP_PARAMS(default period in s) expands to their specs. */
+enum {
+    MQ_TL_PERIOD, MQ_TL_PHI_MAX, MQ_TL_F_MAX_RATIO, MQ_TL_F_MIN_RATIO, MQ_TL_YAW,
+    MQ_TL_KP_ATTITUDE, MQ_TL_KD_ATTITUDE, MQ_TL_PARAMS
+};
+extern const double mq_attitude_kp_default[3], mq_attitude_kd_default[3];
+#define MQ_THRUST_LOOP_PARAMS(period)                                                          \
+    { "period", MQ_NUMBER, 1, period, NULL, 0, 0, 10, MQ_MIN_OPEN, "s", NULL,                  \
+      "update period of the position controller (a whole number of integration steps)" },      \
+    { "phi_max", MQ_NUMBER, 1, 30, NULL, 0, 0, 90, MQ_MIN_OPEN | MQ_MAX_OPEN, "deg", NULL,     \
+      "largest tilt of the thrust vector from the vertical" },                                 \
+    { "f_max_ratio", MQ_NUMBER, 1, 0.8, NULL, 0, 0, 1, MQ_MIN_OPEN, "", NULL,                  \
+      "f_max as a fraction of the rotors' full thrust 4 k_f w_max^2; f_z <= f_max cos(phi_max)" }, \
+    { "f_min_ratio", MQ_NUMBER, 1, 0.1, NULL, 0, 0, 1, MQ_MAX_OPEN, "", NULL,                  \
+      "f_min as a fraction of the weight m g; f_z >= f_min" },                                 \
+    { "yaw", MQ_NUMBER, 1, 0, NULL, 0, -180, 180, 0, "deg", NULL, "yaw command psi" },         \
+    { "kp_attitude", MQ_VECTOR, 3, 0, mq_attitude_kp_default, 0, 0, 1e6, 0, "1/s^2", NULL,     \
+      "attitude loop proportional gains (phi, theta, psi)" },                                  \
+    { "kd_attitude", MQ_VECTOR, 3, 0, mq_attitude_kd_default, 0, 0, 1e6, 0, "1/s", NULL,       \
+      "attitude loop rate gains (phi, theta, psi)" }
+
+/* The inner part every thrust-vector controller shares. */
+typedef struct {
+    mq_vehicle vehicle;
+    mq_thrust_limits limits;
+    mq_attitude_gains gains;
+    double yaw;        /* rad */
+    long period_steps; /* integration steps per update */
+    long step;         /* steps taken */
+    double f[3], thrust, att[3];
+    int active;
+    long limited;
+} mq_thrust_loop;
+
+/* Start a loop for env from the parameters p[0 .. MQ_TL_PARAMS) of the
+ * controller; the first thrust vector is hover. Returns 0, or -1 with err
+ * saying why: the plant is not a multirotor, there is no mission, period is
+ * not a whole number of steps, f_min >= f_max cos(phi_max), or hover is
+ * outside the limits (naming the parameter at fault). */
+int mq_thrust_loop_init(mq_thrust_loop *tl, const mq_controller_env *env, const mq_value *p,
+                        char *err, size_t errlen);
+/* True when the position controller is due to update at this step. */
+int mq_thrust_loop_due(const mq_thrust_loop *tl);
+/* Take a new thrust vector; active is how many limits bind on it. */
+void mq_thrust_loop_set(mq_thrust_loop *tl, const double f[3], int active);
+/* At every step: rotor-speed commands u for state x, the signals, and the
+ * step count advanced. */
+void mq_thrust_loop_step(mq_thrust_loop *tl, const double *x, double *u, double *signals);
+
 
 /* The descriptor of a component. */
 typedef struct {
@@ -198,12 +282,5 @@ typedef struct {
     MQ_EXPORT const mq_component *mavuq_plugin(void); \
     MQ_EXPORT const mq_component *mavuq_plugin(void)
 #endif
-
-/* ---- the mixer (seed Eqs. 4-6), "x" configuration -------------------- */
-
-/* Total thrust and torques FT = [F, Tx, Ty, Tz] = Gamma f of rotor thrusts f. */
-void mq_mixer_forward(const mq_vehicle *v, const double f[4], double FT[4]);
-/* Rotor thrusts f = Gamma^-1 FT (not clamped). */
-void mq_mixer_inverse(const mq_vehicle *v, const double FT[4], double f[4]);
 
 #endif

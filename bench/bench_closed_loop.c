@@ -1,0 +1,117 @@
+/*
+ * bench_closed_loop.c - the seed's mission at v = 1 m/s, phi_max = 30 deg,
+ * no disturbance, under the mpc controller: the median time of one MPC
+ * update (the QP's linear term and its solve, at every period), and the
+ * whole closed-loop run against the plant alone (RK4 on its derivative)
+ * flying the same trajectory: the rotor commands of the closed loop,
+ * replayed step by step. Medians over repeated runs in one process.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "mavuq/mavuq.h"
+#include "bench_util.h"
+#include "rk4.h"
+
+enum { REPEATS = 31 };
+
+static const mq_component *find(mq_registry *reg, mq_kind k, const char *name)
+{
+    mq_error err;
+    const mq_component *c = mq_registry_find(reg, k, name, &err);
+    if (!c) {
+        fprintf(stderr, "bench: %s\n", err.msg);
+        exit(1);
+    }
+    return c;
+}
+
+int main(void)
+{
+    static const double wp[] = { 1, 1, 0, 1, 1, 1, 2, 1, 1, 2, 2, 1, 1, 2, 1, 1, 1, 1 };
+    mq_error err;
+    char msg[MQ_ERRMSG_SIZE];
+    mq_registry *reg = mq_registry_new(&err);
+    const mq_component *quad = find(reg, MQ_KIND_PLANT, "quadrotor");
+    const mq_component *mpc = find(reg, MQ_KIND_CONTROLLER, "mpc");
+    mq_mission *mission = mq_mission_new(wp, 6, 1.0, msg, sizeof msg);
+    mq_params *pp = mq_params_new(&quad->schema), *cp = mq_params_new(&mpc->schema);
+    mq_params *sp = mq_params_new(mq_sim_schema());
+    double duration = mq_mission_default_duration(mission), dt = 1e-3;
+    long steps = (long)(duration / dt + 0.5);
+    mq_params_set(sp, MQ_SIM_DURATION, &duration, 1, NULL);
+
+    /* the closed loop stepped here, timing every MPC update */
+    void *plant = quad->ops.plant->create(mq_params_values(pp), msg, sizeof msg);
+    mq_vehicle veh;
+    quad->ops.plant->vehicle(plant, &veh);
+    mq_controller_env env = { &veh, 16, 4, dt, mission };
+    const mq_controller_ops *co = mpc->ops.controller;
+    double x[16], u[4], sig[16], work[80];
+    double *update = malloc(sizeof(double) * (size_t)steps);
+    double *commands = malloc(sizeof(double) * 4 * (size_t)steps);
+    int nupdates = 0;
+    bench_plant ctx = { quad->ops.plant, plant, u };
+    void *ctrl = co->create(mq_params_values(cp), &env, msg, sizeof msg);
+    if (!ctrl) {
+        fprintf(stderr, "bench: %s\n", msg);
+        return 1;
+    }
+    quad->ops.plant->initial_state(plant, x);
+    x[0] = x[1] = 1;
+    for (long k = 0; k < steps; k++) {
+        double t0 = bench_now();
+        co->update(ctrl, k * dt, x, u, sig, msg, sizeof msg);
+        double t1 = bench_now();
+        if (k % 50 == 0)
+            update[nupdates++] = t1 - t0;
+        for (int i = 0; i < 4; i++)
+            commands[4 * k + i] = u[i];
+        mq_rk4_step(bench_plant_deriv, &ctx, k * dt, dt, 16, x, work);
+    }
+    co->destroy(ctrl);
+    double upd = bench_median(update, nupdates);
+
+    mq_loop loop = { quad, pp, mpc, cp, NULL, NULL, mission };
+    double closed[REPEATS], alone[REPEATS], checksum = 0;
+    for (int r = 0; r < REPEATS; r++) {
+        mq_run *run;
+        double t0 = bench_now();
+        if (mq_sim_run(&loop, sp, NULL, &run, &err) != MQ_OK) {
+            fprintf(stderr, "bench: %s\n", err.msg);
+            return 1;
+        }
+        closed[r] = bench_now() - t0;
+        checksum += mq_run_metric_value(run, 0);
+        mq_run_free(run);
+
+        quad->ops.plant->initial_state(plant, x);
+        x[0] = x[1] = 1;
+        t0 = bench_now();
+        for (long k = 0; k < steps; k++) {
+            ctx.u = commands + 4 * k;
+            mq_rk4_step(bench_plant_deriv, &ctx, k * dt, dt, 16, x, work);
+        }
+        alone[r] = bench_now() - t0;
+        checksum += x[2];
+    }
+    double c = bench_median(closed, REPEATS), a = bench_median(alone, REPEATS);
+    printf("seed mission, v = 1 m/s, phi_max = 30 deg, mpc, %.1f s = %ld steps, %d MPC updates\n",
+           duration, steps, nupdates);
+    printf("  MPC update (QP linear term + solve)  median %7.2f us\n", upd * 1e6);
+    printf("  closed-loop run (mq_sim_run)         median %7.3f ms  (%.3f us/step)\n", c * 1e3,
+           c / steps * 1e6);
+    printf("  plant alone, same commands (RK4)     median %7.3f ms  (%.3f us/step)\n", a * 1e3,
+           a / steps * 1e6);
+    printf("  closed loop / plant alone            %.2fx\n", c / a);
+    printf("  (checksum %.6g)\n", checksum);
+    free(update);
+    free(commands);
+    quad->ops.plant->destroy(plant);
+    mq_params_free(pp);
+    mq_params_free(cp);
+    mq_params_free(sp);
+    mq_mission_free(mission);
+    mq_registry_free(reg);
+    return 0;
+}

@@ -1,0 +1,47 @@
+/* bench_util.h - what the benchmarks share: a clock, medians, and the plant
+ * alone as an RK4 right-hand side. */
+#ifndef MQ_BENCH_UTIL_H
+#define MQ_BENCH_UTIL_H
+
+#include <stdlib.h>
+#include <time.h>
+
+#include "mavuq/plugin.h"
+
+/* Seconds on the monotonic clock. */
+static inline double bench_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static inline int bench_by_value(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The median of v (n values, reordered). */
+static inline double bench_median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, bench_by_value);
+    return v[n / 2];
+}
+
+/* A plant instance under commands u, without disturbance. */
+typedef struct {
+    const mq_plant_ops *ops;
+    void *self;
+    const double *u;
+} bench_plant;
+
+/* RK4 right-hand side of a bench_plant. */
+static inline void bench_plant_deriv(void *ctx, double t, const double *x, double *dx)
+{
+    const bench_plant *p = ctx;
+    static const mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 } };
+    p->ops->deriv(p->self, t, x, p->u, &none, dx);
+}
+
+#endif

@@ -1,0 +1,45 @@
+/*
+ * attitude.c - from a thrust vector to rotor-speed commands: the thrust
+ * and attitude commands it implies, and the attitude loop with the inverse
+ * mixer (DESIGN section 5).
+ */
+#include <math.h>
+
+#include "mavuq/multirotor.h"
+
+void mq_thrust_to_attitude(const double f[3], double yaw, double *thrust, double att[3])
+{
+    double F = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    *thrust = F;
+    att[0] = atan2(-f[1], f[2]);
+    att[1] = F > 0 ? asin(f[0] / F) : 0;
+    att[2] = yaw;
+}
+
+/* x wrapped into (-pi, pi]. */
+static double wrap_angle(double x)
+{
+    const double pi = 3.14159265358979323846;
+    return x - 2 * pi * ceil((x - pi) / (2 * pi));
+}
+
+void mq_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
+                         double thrust, const double att_cmd[3], double wbar[4])
+{
+    const double *alpha = x + MQ_X_ALPHA, *W = x + MQ_X_OMEGA;
+    double JW[3] = { v->J[0] * W[0], v->J[1] * W[1], v->J[2] * W[2] };
+    double FT[4] = { thrust, 0, 0, 0 }, f[4];
+    /* Omega x (J Omega) cancels the rigid body's own coupling */
+    double cross[3] = { W[1] * JW[2] - W[2] * JW[1], W[2] * JW[0] - W[0] * JW[2],
+                        W[0] * JW[1] - W[1] * JW[0] };
+    for (int i = 0; i < 3; i++) {
+        double err = wrap_angle(att_cmd[i] - alpha[i]);
+        FT[1 + i] = cross[i] + v->J[i] * (k->kp[i] * err - k->kd[i] * W[i]);
+    }
+    mq_mixer_inverse(v, FT, f);
+    double fmax = v->k_f * v->w_max * v->w_max;
+    for (int i = 0; i < 4; i++) {
+        double fi = f[i] < 0 ? 0 : f[i] > fmax ? fmax : f[i];
+        wbar[i] = sqrt(fi / v->k_f) / v->k_w;
+    }
+}

@@ -1,0 +1,45 @@
+/* csv.c - a run's record as CSV: a header line, then one line per sample. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "run.h"
+
+mq_errcode mq_run_write_csv(const mq_run *run, const char *path, const char *const *columns,
+                            int ncolumns, mq_error *err)
+{
+    int all = columns == NULL;
+    int n = all ? run->nch : ncolumns;
+    int *idx = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
+    if (!idx)
+        return mq_error_set(err, MQ_ERR_NOMEM, "write_csv: out of memory");
+    for (int i = 0; i < n; i++) {
+        mq_error inner;
+        idx[i] = all ? i : mq_run_channel_index(run, columns[i], &inner);
+        if (idx[i] < 0) {
+            free(idx);
+            return mq_error_set(err, MQ_ERR_NOTFOUND, "columns[%d]: %s", i + 1, inner.msg);
+        }
+    }
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        free(idx);
+        return mq_error_set(err, MQ_ERR_INVALID, "path: cannot write '%s': %s", path,
+                            strerror(errno));
+    }
+    fputs("t", f);
+    for (int i = 0; i < n; i++)
+        fprintf(f, ",%s", run->names[idx[i]]);
+    fputc('\n', f);
+    for (int k = 0; k < run->nsamples; k++) {
+        fprintf(f, "%.10g", run->times[k]);
+        for (int i = 0; i < n; i++)
+            fprintf(f, ",%.15g", mq_run_value(run, k, idx[i]));
+        fputc('\n', f);
+    }
+    free(idx);
+    if (ferror(f) | (fclose(f) != 0))
+        return mq_error_set(err, MQ_ERR_INVALID, "path: error writing '%s'", path);
+    return MQ_OK;
+}

@@ -1,0 +1,230 @@
+/*
+ * lscenario.c - scenarios: a plant, a controller, an optional disturbance,
+ * an optional waypoint mission and the simulation settings; s:run() flies
+ * it. uq.simulate{...} is uq.scenario{...}:run().
+ *
+ * A scenario refers to its models (it does not copy them): changing a
+ * model's parameter changes the next run.
+ */
+#include <string.h>
+
+#include "lbind.h"
+
+/* Uservalues of a scenario userdata. */
+enum { UV_PLANT = 1, UV_CONTROLLER, UV_DISTURBANCE, UV_SETTINGS, UV_COUNT = UV_SETTINGS };
+
+typedef struct {
+    mq_mission *mission;
+} scenario;
+
+static const char *const own_keys[] = { "plant", "controller", "disturbance", "waypoints",
+                                        "speed", NULL };
+
+static scenario *check_scenario(lua_State *L, int idx)
+{
+    return luaL_checkudata(L, idx, SCENARIO_T);
+}
+
+/* Store the model of kind k at field `role` of the table at idx as uservalue
+ * uv of the scenario on top; an absent optional part stores nil. */
+static void take_part(lua_State *L, const char *label, int idx, const char *role, mq_kind k,
+                      int optional, int uv)
+{
+    int t = lua_getfield(L, idx, role);
+    model *m = luaL_testudata(L, -1, MODEL_T);
+    if (!(t == LUA_TNIL && optional) && (!m || !m->c || m->c->kind != k))
+        luaL_error(L, "%s: %s: expected a %s model (uq.%s.<name>{...}), got %s", label, role,
+                   mq_kind_name(k), mq_kind_name(k),
+                   m && m->c ? mq_kind_name(m->c->kind) : lua_typename(L, t));
+    lua_setiuservalue(L, -2, uv);
+}
+
+/* The mission from fields waypoints and speed of the table at idx, or NULL
+ * when there are no waypoints. */
+static mq_mission *read_mission(lua_State *L, const char *label, int idx)
+{
+    int tw = lua_getfield(L, idx, "waypoints"), ts = lua_getfield(L, idx, "speed");
+    if (tw == LUA_TNIL) {
+        if (ts != LUA_TNIL)
+            luaL_error(L, "%s: speed: given without waypoints", label);
+        lua_pop(L, 2);
+        return NULL;
+    }
+    if (tw != LUA_TTABLE)
+        luaL_error(L, "%s: waypoints: expected a table of points {x, y, z}, got %s", label,
+                   lua_typename(L, tw));
+    if (ts != LUA_TNUMBER)
+        luaL_error(L, "%s: speed: expected a number > 0 m/s, got %s", label, lua_typename(L, ts));
+    double speed = lua_tonumber(L, -1);
+    int wp = lua_absindex(L, -2), n = (int)luaL_len(L, wp);
+    double *pts = lua_newuserdatauv(L, sizeof(double) * 3 * (size_t)(n > 0 ? n : 1), 0);
+    for (int i = 1; i <= n; i++) {
+        int t = lua_geti(L, wp, i);
+        if (t != LUA_TTABLE || luaL_len(L, -1) != 3)
+            luaL_error(L, "%s: waypoints[%d]: expected a point {x, y, z}, got %s", label, i,
+                       t == LUA_TTABLE ? "a table of another length" : lua_typename(L, t));
+        for (int a = 0; a < 3; a++) {
+            if (lua_geti(L, -1, a + 1) != LUA_TNUMBER)
+                luaL_error(L, "%s: waypoints[%d][%d]: expected a number, got %s", label, i, a + 1,
+                           luaL_typename(L, -1));
+            pts[3 * (i - 1) + a] = lua_tonumber(L, -1);
+            lua_pop(L, 1);
+        }
+        lua_pop(L, 1);
+    }
+    char msg[256];
+    mq_mission *m = mq_mission_new(pts, n, speed, msg, sizeof msg);
+    lua_pop(L, 3);
+    if (!m)
+        luaL_error(L, "%s: %s", label, msg);
+    return m;
+}
+
+/* Push a scenario made from the table at index 1; label prefixes errors. */
+static void push_scenario(lua_State *L, const char *label)
+{
+    luaL_checktype(L, 1, LUA_TTABLE);
+    scenario *s = lua_newuserdatauv(L, sizeof *s, UV_COUNT);
+    s->mission = NULL;
+    luaL_setmetatable(L, SCENARIO_T);
+    take_part(L, label, 1, "plant", MQ_KIND_PLANT, 0, UV_PLANT);
+    take_part(L, label, 1, "controller", MQ_KIND_CONTROLLER, 0, UV_CONTROLLER);
+    take_part(L, label, 1, "disturbance", MQ_KIND_DISTURBANCE, 1, UV_DISTURBANCE);
+    s->mission = read_mission(L, label, 1);
+    model *settings = lbind_push_model(L, NULL, label, lua_upvalueindex(1));
+    lbind_set_params(L, settings, 1, own_keys);
+    if (s->mission && lua_getfield(L, 1, "duration") == LUA_TNIL) {
+        lua_pushnumber(L, mq_mission_default_duration(s->mission));
+        lbind_set_named(L, settings, "duration", -1);
+        lua_pop(L, 1);
+    }
+    if (s->mission)
+        lua_pop(L, 1);
+    lua_setiuservalue(L, -2, UV_SETTINGS);
+}
+
+/* The model stored as uservalue uv of the scenario at idx (NULL for nil),
+ * left on the stack. */
+static model *part(lua_State *L, int idx, int uv)
+{
+    lua_getiuservalue(L, idx, uv);
+    return luaL_testudata(L, -1, MODEL_T);
+}
+
+/* Fly the scenario at idx; pushes the run or raises an error. */
+static int run_scenario(lua_State *L, int idx, const char *label)
+{
+    scenario *s = check_scenario(L, idx);
+    model *plant = part(L, idx, UV_PLANT), *ctrl = part(L, idx, UV_CONTROLLER);
+    model *dist = part(L, idx, UV_DISTURBANCE), *settings = part(L, idx, UV_SETTINGS);
+    mq_loop loop = { plant->c, plant->p, ctrl->c, ctrl->p, dist ? dist->c : NULL,
+                     dist ? dist->p : NULL, s->mission };
+    mq_run **slot = lbind_push_run(L);
+    mq_error err;
+    lbind_interrupt = 0;
+    if (mq_sim_run(&loop, settings->p, &lbind_interrupt, slot, &err) != MQ_OK)
+        return luaL_error(L, "%s: %s", label, err.msg);
+    return 1;
+}
+
+/* s:run() -> run */
+static int scenario_run(lua_State *L)
+{
+    return run_scenario(L, 1, "scenario:run");
+}
+
+int lbind_scenario_new(lua_State *L)
+{
+    push_scenario(L, "scenario");
+    return 1;
+}
+
+int lbind_simulate(lua_State *L)
+{
+    push_scenario(L, "simulate");
+    return run_scenario(L, lua_gettop(L), "simulate");
+}
+
+static int scenario_gc(lua_State *L)
+{
+    scenario *s = check_scenario(L, 1);
+    mq_mission_free(s->mission);
+    s->mission = NULL;
+    return 0;
+}
+
+/* Push the mission's points as { {x, y, z}, ... }. */
+static void push_waypoints(lua_State *L, const mq_mission *m)
+{
+    int n = mq_mission_points(m);
+    lua_createtable(L, n, 0);
+    for (int i = 0; i < n; i++) {
+        const double *p = mq_mission_point(m, i);
+        lua_createtable(L, 3, 0);
+        for (int a = 0; a < 3; a++) {
+            lua_pushnumber(L, p[a]);
+            lua_rawseti(L, -2, a + 1);
+        }
+        lua_rawseti(L, -2, i + 1);
+    }
+}
+
+/* s.plant, s.controller, s.disturbance, s.waypoints, s.speed, a setting
+ * (s.duration, s.dt, ...), or the method s:run. */
+static int scenario_index(lua_State *L)
+{
+    scenario *s = check_scenario(L, 1);
+    const char *key = luaL_checkstring(L, 2);
+    static const char *const parts[] = { "plant", "controller", "disturbance" };
+    for (int i = 0; i < 3; i++)
+        if (strcmp(key, parts[i]) == 0) {
+            lua_getiuservalue(L, 1, UV_PLANT + i);
+            return 1;
+        }
+    if (strcmp(key, "run") == 0)
+        lua_pushcfunction(L, scenario_run);
+    else if (strcmp(key, "waypoints") == 0 && s->mission)
+        push_waypoints(L, s->mission);
+    else if (strcmp(key, "speed") == 0 && s->mission)
+        lua_pushnumber(L, mq_mission_speed(s->mission));
+    else if (strcmp(key, "waypoints") == 0 || strcmp(key, "speed") == 0)
+        lua_pushnil(L);
+    else {
+        lua_getiuservalue(L, 1, UV_SETTINGS);
+        lua_getfield(L, -1, key); /* a setting, or an error naming the key */
+    }
+    return 1;
+}
+
+static int scenario_tostring(lua_State *L)
+{
+    scenario *s = check_scenario(L, 1);
+    model *plant = part(L, 1, UV_PLANT), *ctrl = part(L, 1, UV_CONTROLLER);
+    model *dist = part(L, 1, UV_DISTURBANCE), *settings = part(L, 1, UV_SETTINGS);
+    double duration = mq_params_get(settings->p, MQ_SIM_DURATION).v[0];
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    lua_pushfstring(L, "scenario: plant %s, controller %s, disturbance %s", plant->c->name,
+                    ctrl->c->name, dist ? dist->c->name : "none");
+    luaL_addvalue(&b);
+    if (s->mission) {
+        lua_pushfstring(L, ", %d waypoints at %f m/s (path %f m)", mq_mission_points(s->mission),
+                        mq_mission_speed(s->mission), mq_mission_length(s->mission));
+        luaL_addvalue(&b);
+    }
+    lua_pushfstring(L, ", duration %f s", duration);
+    luaL_addvalue(&b);
+    luaL_pushresult(&b);
+    return 1;
+}
+
+void lbind_scenario_metatable(lua_State *L)
+{
+    static const luaL_Reg meta[] = {
+        { "__gc", scenario_gc }, { "__close", scenario_gc }, { "__index", scenario_index },
+        { "__tostring", scenario_tostring }, { NULL, NULL },
+    };
+    luaL_newmetatable(L, SCENARIO_T);
+    luaL_setfuncs(L, meta, 0);
+    lua_pop(L, 1);
+}

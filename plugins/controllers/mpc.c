@@ -1,0 +1,232 @@
+/*
+ * mpc.c - the linear MPC of the seed's section 3 (Prado and Santos 2014
+ * style), with the defaults of DESIGN section 5.
+ *
+ * Every `period` it predicts the position over `horizon` steps with a double
+ * integrator per axis (ZOH), input the thrust vector u (N, ground frame):
+ *   x = [r; v],  x+ = A x + B (u/m) + B g_vec,
+ * and minimises sum_k |x_k - x_ref,k|^2_Q + sum_k |u_k - m g e3|^2_R subject
+ * to the thrust vector staying in the pyramid inscribed in the tilt cone,
+ * below the cap f_max cos(phi_max) and above the floor f_min. In the
+ * deviation du = u - m g e3 gravity cancels, the problem is a dense QP whose
+ * H and constraints never change, and du = 0 (hover) is always feasible; it
+ * is solved exactly by the dual active-set method, warm-started. The first
+ * thrust vector goes to the shared attitude loop.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mavuq/plugin.h"
+
+enum { P_HORIZON = MQ_TL_PARAMS, P_QPOS, P_QVEL, P_R, P_FACES, P_COUNT };
+
+static const double q_pos_def[3] = { 10, 10, 10 }, q_vel_def[3] = { 1, 1, 1 };
+static const double r_def[3] = { 2, 2, 2 };
+
+static const mq_param params[P_COUNT] = {
+    MQ_THRUST_LOOP_PARAMS(0.05),
+    { "horizon", MQ_INTEGER, 1, 20, NULL, 0, 1, 200, 0, "", NULL,
+      "prediction horizon N, in periods" },
+    { "q_position", MQ_VECTOR, 3, 0, q_pos_def, 0, 0, 1e9, MQ_MIN_OPEN, "1/m^2", NULL,
+      "state weight Q on the position error, per axis" },
+    { "q_velocity", MQ_VECTOR, 3, 0, q_vel_def, 0, 0, 1e9, MQ_MIN_OPEN, "s^2/m^2", NULL,
+      "state weight Q on the velocity error, per axis" },
+    { "r_thrust", MQ_VECTOR, 3, 0, r_def, 0, 0, 1e9, MQ_MIN_OPEN, "1/N^2", NULL,
+      "input weight R on the thrust vector's deviation from hover, per axis" },
+    { "faces", MQ_INTEGER, 1, 4, NULL, 0, 3, 64, 0, "", NULL,
+      "faces of the pyramid inscribed in the tilt cone" },
+};
+
+typedef struct {
+    mq_thrust_loop loop;
+    const mq_mission *mission;
+    mq_qp *qp;
+    int N, rows;          /* horizon; constraint rows per step */
+    double Ts, mass, g;
+    double qpos[3], qvel[3];
+    double *P;            /* P[d] = Ts^2 (d + 1/2) / m: position effect of an input d steps back */
+    double *C, *d;        /* constraints on du, rows x 3 per step, time-major */
+    double *grad, *du, *epos, *evel;
+} mpc;
+
+static void destroy(void *self)
+{
+    mpc *c = self;
+    mq_qp_free(c->qp);
+    free(c->P);
+    free(c->C);
+    free(c->d);
+    free(c->grad);
+    free(c->du);
+    free(c->epos);
+    free(c->evel);
+    free(c);
+}
+
+/* H = 2 (S'QS + R): S maps inputs to predicted states; axes decouple. */
+static void build_hessian(const mpc *c, const double *r, double *H)
+{
+    int N = c->N, n = 3 * N;
+    double V = c->Ts / c->mass;
+    memset(H, 0, sizeof(double) * (size_t)n * (size_t)n);
+    for (int i = 0; i < N; i++)
+        for (int j = 0; j < N; j++)
+            for (int a = 0; a < 3; a++) {
+                double s = 0;
+                for (int k = (i > j ? i : j) + 1; k <= N; k++)
+                    s += c->qpos[a] * c->P[k - 1 - i] * c->P[k - 1 - j] + c->qvel[a] * V * V;
+                if (i == j)
+                    s += r[a];
+                H[(size_t)(3 * i + a) * (size_t)n + (size_t)(3 * j + a)] = 2 * s;
+            }
+}
+
+/* The pyramid's faces, the cap and the floor, on every du_k. */
+static void build_constraints(mpc *c, int faces, const mq_thrust_limits *lim)
+{
+    int n = 3 * c->N;
+    double weight = c->mass * c->g;
+    double kappa = tan(lim->tilt_max) * cos(3.14159265358979323846 / faces);
+    memset(c->C, 0, sizeof(double) * (size_t)(c->rows * c->N) * (size_t)n);
+    for (int k = 0; k < c->N; k++) {
+        double *row = c->C + (size_t)(k * c->rows) * (size_t)n + 3 * k;
+        double *d = c->d + k * c->rows;
+        for (int j = 0; j < faces; j++, row += n) {
+            double beta = 2 * 3.14159265358979323846 * j / faces;
+            row[0] = cos(beta);
+            row[1] = sin(beta);
+            row[2] = -kappa;
+            d[j] = kappa * weight;
+        }
+        row[2] = 1; /* cap */
+        d[faces] = lim->f_max * cos(lim->tilt_max) - weight;
+        row += n;
+        row[2] = -1; /* floor */
+        d[faces + 1] = weight - lim->f_min;
+    }
+}
+
+static void *create(const mq_value *p, const mq_controller_env *env, char *err, size_t errlen)
+{
+    mpc *c = calloc(1, sizeof *c);
+    if (!c) {
+        snprintf(err, errlen, "out of memory");
+        return NULL;
+    }
+    if (mq_thrust_loop_init(&c->loop, env, p, err, errlen) != 0) {
+        free(c);
+        return NULL;
+    }
+    const mq_vehicle *v = env->vehicle;
+    int faces = (int)p[P_FACES].v[0];
+    c->mission = env->mission;
+    c->N = (int)p[P_HORIZON].v[0];
+    c->rows = faces + 2;
+    c->Ts = p[MQ_TL_PERIOD].v[0];
+    c->mass = v->mass;
+    c->g = v->g;
+    memcpy(c->qpos, p[P_QPOS].v, sizeof c->qpos);
+    memcpy(c->qvel, p[P_QVEL].v, sizeof c->qvel);
+    int n = 3 * c->N, m = c->rows * c->N;
+    c->P = malloc(sizeof(double) * (size_t)c->N);
+    c->C = malloc(sizeof(double) * (size_t)m * (size_t)n);
+    c->d = malloc(sizeof(double) * (size_t)m);
+    c->grad = malloc(sizeof(double) * (size_t)n);
+    c->du = malloc(sizeof(double) * (size_t)n);
+    c->epos = malloc(sizeof(double) * (size_t)n);
+    c->evel = malloc(sizeof(double) * (size_t)n);
+    double *H = malloc(sizeof(double) * (size_t)n * (size_t)n);
+    if (!c->P || !c->C || !c->d || !c->grad || !c->du || !c->epos || !c->evel || !H) {
+        free(H);
+        destroy(c);
+        snprintf(err, errlen, "out of memory for a horizon of %d", c->N);
+        return NULL;
+    }
+    for (int k = 0; k < c->N; k++)
+        c->P[k] = c->Ts * c->Ts * (k + 0.5) / c->mass;
+    build_hessian(c, p[P_R].v, H);
+    build_constraints(c, faces, &c->loop.limits);
+    char msg[128];
+    c->qp = mq_qp_new(n, m, H, c->C, NULL, msg, sizeof msg);
+    free(H);
+    if (!c->qp) {
+        snprintf(err, errlen, "%s", msg);
+        destroy(c);
+        return NULL;
+    }
+    return c;
+}
+
+/* The QP's linear term 2 S'Q e for the free response's error e over the
+ * horizon: e_k = A^k x0 - x_ref(t + k Ts). */
+static void gradient(mpc *c, double t, const double *x)
+{
+    int N = c->N;
+    double V = c->Ts / c->mass;
+    for (int k = 1; k <= N; k++) {
+        double r[3], v[3];
+        mq_mission_reference(c->mission, t + k * c->Ts, r, v);
+        for (int a = 0; a < 3; a++) {
+            c->epos[3 * (k - 1) + a] = x[MQ_X_R + a] + k * c->Ts * x[MQ_X_V + a] - r[a];
+            c->evel[3 * (k - 1) + a] = x[MQ_X_V + a] - v[a];
+        }
+    }
+    for (int i = 0; i < N; i++)
+        for (int a = 0; a < 3; a++) {
+            double sp = 0, sv = 0;
+            for (int k = i + 1; k <= N; k++) {
+                sp += c->P[k - 1 - i] * c->epos[3 * (k - 1) + a];
+                sv += c->evel[3 * (k - 1) + a];
+            }
+            c->grad[3 * i + a] = 2 * (c->qpos[a] * sp + c->qvel[a] * V * sv);
+        }
+}
+
+/* Constraints of du_0 that hold with equality. */
+static int active_on_first(const mpc *c)
+{
+    int n = 3 * c->N, active = 0;
+    for (int j = 0; j < c->rows; j++) {
+        const double *row = c->C + (size_t)j * (size_t)n;
+        double s = row[0] * c->du[0] + row[1] * c->du[1] + row[2] * c->du[2];
+        active += s >= c->d[j] - 1e-9 * (1 + fabs(c->d[j]));
+    }
+    return active;
+}
+
+static int update(void *self, double t, const double *x, double *u, double *signals, char *err,
+                  size_t errlen)
+{
+    mpc *c = self;
+    if (mq_thrust_loop_due(&c->loop)) {
+        gradient(c, t, x);
+        mq_qp_status st = mq_qp_solve(c->qp, c->grad, c->d, c->du, NULL);
+        if (st != MQ_QP_SOLVED) {
+            snprintf(err, errlen, "QP %s",
+                     st == MQ_QP_INFEASIBLE ? "infeasible" : "iteration limit reached");
+            return -1;
+        }
+        double f[3] = { c->du[0], c->du[1], c->du[2] + c->mass * c->g };
+        mq_thrust_loop_set(&c->loop, f, active_on_first(c));
+    }
+    mq_thrust_loop_step(&c->loop, x, u, signals);
+    return 0;
+}
+
+static const mq_controller_ops ops = {
+    MQ_THRUST_SIGNALS, mq_thrust_signal_names, create, destroy, update,
+};
+
+static const mq_component mpc_component = {
+    MQ_ABI_VERSION, MQ_KIND_CONTROLLER, "mpc", "1.0",
+    "linear MPC of the thrust vector with inscribed-pyramid constraints, and attitude loop",
+    { params, P_COUNT, NULL, 0 },
+    { .controller = &ops },
+};
+
+MQ_PLUGIN(mpc)
+{
+    return &mpc_component;
+}

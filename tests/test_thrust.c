@@ -1,0 +1,154 @@
+/*
+ * test_thrust.c - from thrust vector to rotor commands: the attitude whose
+ * thrust direction n = R_GB e3 is the vector's, the attitude loop at rest
+ * giving hover, the loop's torque realised through the mixer, the clip into
+ * the tilt cone, refused limits, and the seed's gust (Eq. 27) in both
+ * variants.
+ */
+#include <math.h>
+#include <stdlib.h>
+
+#include "check.h"
+#include "fixture.h"
+
+static double uniform(double a, double b)
+{
+    return a + (b - a) * (rand() / (RAND_MAX + 1.0));
+}
+
+static const mq_vehicle ardrone2 = { 0.429, 9.80665, 0.1785, { 2.238e-3, 2.986e-3, 4.804e-3 },
+                                     2.030e-5, 8.050e-6, 2.423e-7, 4.718e-3, 1, 1047 };
+
+static void test_thrust_to_attitude(void)
+{
+    for (int trial = 0; trial < 200; trial++) {
+        double f[3] = { uniform(-3, 3), uniform(-3, 3), uniform(0.5, 8) }, F, att[3];
+        mq_thrust_to_attitude(f, 0.3, &F, att);
+        double norm = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+        CHECK_NEAR(F, norm, 1e-12);
+        double ph = att[0], th = att[1];
+        double n[3] = { sin(th), -sin(ph) * cos(th), cos(ph) * cos(th) };
+        for (int i = 0; i < 3; i++)
+            CHECK_NEAR(n[i] * F, f[i], 1e-12);
+        CHECK_NEAR(att[2], 0.3, 0);
+    }
+}
+
+static void test_attitude_loop(void)
+{
+    mq_attitude_gains k = { { 400, 400, 25 }, { 32, 32, 8 } };
+    double x[16] = { 0 }, level[3] = { 0, 0, 0 }, w[4];
+    double weight = ardrone2.mass * ardrone2.g;
+    mq_attitude_control(&ardrone2, &k, x, weight, level, w);
+    double hover = sqrt(weight / (4 * ardrone2.k_f));
+    for (int i = 0; i < 4; i++)
+        CHECK_NEAR(w[i], hover, 1e-9);
+
+    /* an attitude error and body rates: the rotor thrusts realise, through
+     * Gamma, the thrust and the loop's torque worked out here */
+    x[6] = 0.05, x[7] = -0.03, x[8] = 0.2, x[9] = 0.4, x[10] = -0.2, x[11] = 0.1;
+    double cmd[3] = { 0.1, 0.02, 0.25 }, f[4], FT[4];
+    mq_attitude_control(&ardrone2, &k, x, weight, cmd, w);
+    for (int i = 0; i < 4; i++)
+        f[i] = ardrone2.k_f * w[i] * w[i];
+    mq_mixer_forward(&ardrone2, f, FT);
+    const double *J = ardrone2.J, *W = x + 9;
+    double JW[3] = { J[0] * W[0], J[1] * W[1], J[2] * W[2] };
+    double cross[3] = { W[1] * JW[2] - W[2] * JW[1], W[2] * JW[0] - W[0] * JW[2],
+                        W[0] * JW[1] - W[1] * JW[0] };
+    CHECK_NEAR(FT[0], weight, 1e-9);
+    for (int i = 0; i < 3; i++) {
+        double T = cross[i] + J[i] * (k.kp[i] * (cmd[i] - x[6 + i]) - k.kd[i] * W[i]);
+        CHECK_NEAR(FT[1 + i], T, 1e-9);
+    }
+}
+
+/* The shared loop's limits from the mpc's parameters, refused ones, and the
+ * clip into the cone. */
+static void test_clip_and_limits(void)
+{
+    static const double wp[6] = { 0, 0, 0, 1, 0, 0 };
+    mq_registry *reg = mq_registry_new(NULL);
+    const mq_component *mpc = component(reg, MQ_KIND_CONTROLLER, "mpc");
+    mq_params *p = mq_params_new(&mpc->schema);
+    mq_mission *mission = mq_mission_new(wp, 2, 1, NULL, 0);
+    mq_controller_env env = { &ardrone2, 16, 4, 1e-3, mission };
+    mq_thrust_loop tl;
+    char msg[256];
+    CHECK(mq_thrust_loop_init(&tl, &env, mq_params_values(p), msg, sizeof msg) == 0, "%s", msg);
+    const mq_thrust_limits lim = tl.limits;
+    double full = 4 * ardrone2.k_f * ardrone2.w_max * ardrone2.w_max;
+    CHECK_NEAR(lim.f_max, 0.8 * full, 1e-12);
+    CHECK_NEAR(lim.f_min, 0.1 * ardrone2.mass * ardrone2.g, 1e-12);
+    CHECK_NEAR(lim.tilt_max, 30 * MQ_PI / 180, 1e-15);
+    CHECK(tl.period_steps == 50, "period of 0.05 s is %ld steps", tl.period_steps);
+    CHECK_NEAR(tl.thrust, ardrone2.mass * ardrone2.g, 1e-12); /* starts at hover */
+
+    double f[3] = { 10, -10, 100 };
+    CHECK(mq_thrust_clip(&lim, f) == 2, "both limits act");
+    CHECK_NEAR(f[2], lim.f_max * cos(lim.tilt_max), 1e-12);
+    CHECK_NEAR(hypot(f[0], f[1]), tan(lim.tilt_max) * f[2], 1e-9);
+    CHECK_NEAR(f[0], -f[1], 1e-12); /* the direction of f_xy is kept */
+    double g[3] = { 0.1, 0.2, 4 };
+    CHECK(mq_thrust_clip(&lim, g) == 0 && g[0] == 0.1 && g[2] == 4, "inside: untouched");
+
+    set_number(p, "f_max_ratio", 0.05);
+    CHECK(mq_thrust_loop_init(&tl, &env, mq_params_values(p), msg, sizeof msg) != 0,
+          "hover above the cap accepted");
+    CHECK_CONTAINS(msg, "hover thrust");
+    set_number(p, "f_min_ratio", 0.99);
+    set_number(p, "f_max_ratio", 0.1);
+    CHECK(mq_thrust_loop_init(&tl, &env, mq_params_values(p), msg, sizeof msg) != 0,
+          "f_min above the cap accepted");
+    CHECK_CONTAINS(msg, "f_min_ratio");
+    env.mission = NULL;
+    CHECK(mq_thrust_loop_init(&tl, &env, mq_params_values(p), msg, sizeof msg) != 0,
+          "no mission accepted");
+    CHECK_CONTAINS(msg, "mission");
+    mq_mission_free(mission);
+    mq_params_free(p);
+    mq_registry_free(reg);
+}
+
+/* Eq. 27 with six germs: F_i = (0.2 + 0.1 xi_a) sin((pi + 0.3 xi_w) t). */
+static void test_sine_gust(void)
+{
+    mq_registry *reg = mq_registry_new(NULL);
+    const mq_component *gust = component(reg, MQ_KIND_DISTURBANCE, "sine_gust");
+    mq_params *p = mq_params_new(&gust->schema);
+    double xi[6] = { 0.5, -1, 2, 0.7, -0.4, 1.3 };
+    set_param(p, "xi", 6, xi);
+    static const int corrected[3][2] = { { 0, 3 }, { 1, 4 }, { 2, 5 } };
+    static const int seed[3][2] = { { 0, 2 }, { 1, 3 }, { 2, 5 } };
+    for (int variant = 0; variant < 2; variant++) {
+        mq_error err;
+        CHECK(mq_params_set_choice(p, mq_params_index(p, "variant", NULL),
+                                   variant ? "seed" : "corrected", &err) == MQ_OK, "%s", err.msg);
+        char msg[MQ_ERRMSG_SIZE];
+        void *self = gust->ops.disturbance->create(mq_params_values(p), msg, sizeof msg);
+        double x[16] = { 0 };
+        for (double t = 0; t < 5; t += 0.37) {
+            mq_wrench w;
+            gust->ops.disturbance->eval(self, t, x, &w);
+            for (int i = 0; i < 3; i++) {
+                const int *g = variant ? seed[i] : corrected[i];
+                double want = (0.2 + 0.1 * xi[g[0]]) * sin((MQ_PI + 0.3 * xi[g[1]]) * t);
+                CHECK_NEAR(w.force[i], want, 1e-12);
+                CHECK(w.torque[i] == 0, "torque");
+            }
+        }
+        gust->ops.disturbance->destroy(self);
+    }
+    mq_params_free(p);
+    mq_registry_free(reg);
+}
+
+int main(void)
+{
+    srand(7);
+    test_thrust_to_attitude();
+    test_attitude_loop();
+    test_clip_and_limits();
+    test_sine_gust();
+    return check_report("test_thrust");
+}
