@@ -7,12 +7,6 @@
 
 #include "lbind.h"
 
-/* The owner's name in messages: the component, or "simulate". */
-static const char *model_name(const model *m)
-{
-    return m->label;
-}
-
 model *lbind_check_model(lua_State *L, int idx)
 {
     return luaL_checkudata(L, idx, MODEL_T);
@@ -55,7 +49,7 @@ static void push_param(lua_State *L, const model *m, int i)
 /* Raise "<owner>: <msg>" at the caller's position. */
 static int model_error(lua_State *L, const model *m, const char *msg)
 {
-    return luaL_error(L, "%s: %s", model_name(m), msg);
+    return luaL_error(L, "%s: %s", m->label, msg);
 }
 
 /* Read the sequence of n numbers at idx into out, or raise an error naming
@@ -64,11 +58,11 @@ static void read_row(lua_State *L, const model *m, int idx, const char *field, i
 {
     lua_Integer len = luaL_len(L, idx);
     if (len != n)
-        luaL_error(L, "%s: %s: expected a table of %d numbers, got %d", model_name(m), field, n,
+        luaL_error(L, "%s: %s: expected a table of %d numbers, got %d", m->label, field, n,
                    (int)len);
     for (int k = 1; k <= n; k++) {
         if (lua_geti(L, idx, k) != LUA_TNUMBER)
-            luaL_error(L, "%s: %s[%d]: expected a number, got %s", model_name(m), field, k,
+            luaL_error(L, "%s: %s[%d]: expected a number, got %s", m->label, field, k,
                        luaL_typename(L, -1));
         out[k - 1] = lua_tonumber(L, -1);
         lua_pop(L, 1);
@@ -86,18 +80,18 @@ static void set_param(lua_State *L, model *m, int i, int idx)
     int t = lua_type(L, idx);
     if (s->type == MQ_CHOICE) {
         if (t != LUA_TSTRING)
-            luaL_error(L, "%s: %s: expected a string (one of '%s'), got %s", model_name(m),
+            luaL_error(L, "%s: %s: expected a string (one of '%s'), got %s", m->label,
                        s->name, s->choices, luaL_typename(L, idx));
         rc = mq_params_set_choice(m->p, i, lua_tostring(L, idx), &err);
     } else if (s->type == MQ_NUMBER || s->type == MQ_INTEGER) {
         if (t != LUA_TNUMBER)
-            luaL_error(L, "%s: %s: expected a number, got %s", model_name(m), s->name,
+            luaL_error(L, "%s: %s: expected a number, got %s", m->label, s->name,
                        luaL_typename(L, idx));
         double x = lua_tonumber(L, idx);
         rc = mq_params_set(m->p, i, &x, 1, &err);
     } else {
         if (t != LUA_TTABLE)
-            luaL_error(L, "%s: %s: expected a table of %s%d numbers, got %s", model_name(m),
+            luaL_error(L, "%s: %s: expected a table of %s%d numbers, got %s", m->label,
                        s->name, s->type == MQ_TABLE ? "rows of " : "", s->size,
                        luaL_typename(L, idx));
         int cols = s->size, rows = s->type == MQ_TABLE ? (int)luaL_len(L, idx) : 1;
@@ -108,7 +102,7 @@ static void set_param(lua_State *L, model *m, int i, int idx)
             char field[96];
             snprintf(field, sizeof field, "%s[%d]", s->name, r);
             if (lua_geti(L, idx, r) != LUA_TTABLE)
-                luaL_error(L, "%s: %s: expected a row of %d numbers, got %s", model_name(m),
+                luaL_error(L, "%s: %s: expected a row of %d numbers, got %s", m->label,
                            field, cols, luaL_typename(L, -1));
             read_row(L, m, lua_gettop(L), field, cols, v + (r - 1) * cols);
             lua_pop(L, 1);
@@ -136,7 +130,7 @@ void lbind_set_params(lua_State *L, model *m, int idx, const char *const *skip)
     if (lua_getfield(L, idx, "preset") != LUA_TNIL) {
         mq_error err;
         if (!lua_isstring(L, -1))
-            luaL_error(L, "%s: preset: expected a string, got %s", model_name(m),
+            luaL_error(L, "%s: preset: expected a string, got %s", m->label,
                        luaL_typename(L, -1));
         if (mq_params_apply_preset(m->p, lua_tostring(L, -1), &err) != MQ_OK)
             model_error(L, m, err.msg);
@@ -145,7 +139,7 @@ void lbind_set_params(lua_State *L, model *m, int idx, const char *const *skip)
     lua_pushnil(L);
     while (lua_next(L, idx)) {
         if (lua_type(L, -2) != LUA_TSTRING)
-            luaL_error(L, "%s: parameters are named by strings, got a %s key", model_name(m),
+            luaL_error(L, "%s: parameters are named by strings, got a %s key", m->label,
                        luaL_typename(L, -2));
         const char *key = lua_tostring(L, -2);
         int skipped = strcmp(key, "preset") == 0;
@@ -217,7 +211,7 @@ static int model_tostring(lua_State *L)
     const mq_schema *s = mq_params_schema(m->p);
     luaL_Buffer b;
     luaL_buffinit(L, &b);
-    lua_pushfstring(L, "%s %s {", model_name(m), m->c ? mq_kind_name(m->c->kind) : "settings");
+    lua_pushfstring(L, "%s %s {", m->label, m->c ? mq_kind_name(m->c->kind) : "settings");
     luaL_addvalue(&b);
     for (int i = 0; i < s->nparams; i++) {
         mq_value v = mq_params_get(m->p, i);

@@ -63,3 +63,19 @@ if(GROFF)
     "-DARGS=-ww;-man;-z;${PROJECT_SOURCE_DIR}/man/mavuq.1" -DSTATUS=zero "-DSTDERR=^$"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
 endif()
+
+# The scenarios shipped with mavuq run to the end and write what they say.
+add_test(NAME scenario_table2_nominal COMMAND ${CMAKE_COMMAND}
+  -DPROGRAM=$<TARGET_FILE:mavuq_shell>
+  "-DARGS=${PROJECT_SOURCE_DIR}/scenarios/table2_nominal.lua;${CMAKE_CURRENT_BINARY_DIR}/table2_nominal.csv"
+  -DSTATUS=zero "-DSTDOUT=2.0     30   mavuq.*table written to"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME scenario_seed_mission COMMAND ${CMAKE_COMMAND}
+  -DPROGRAM=$<TARGET_FILE:mavuq_shell>
+  "-DARGS=${PROJECT_SOURCE_DIR}/scenarios/seed_mission.lua;1;30;${CMAKE_CURRENT_BINARY_DIR}/seed_mission.csv"
+  -DSTATUS=zero "-DSTDOUT=run completed.*RMSE\\(r_x\\).*trajectory written to"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME scenario_first_flight COMMAND ${CMAKE_COMMAND}
+  -DPROGRAM=$<TARGET_FILE:mavuq_shell> -DARGS=${PROJECT_SOURCE_DIR}/scenarios/first_flight.lua
+  -DSTATUS=zero "-DSTDOUT=run completed.*3.00 "
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
