@@ -42,6 +42,7 @@ if(NOT BLAS_FOUND)
   message(FATAL_ERROR "mavuq needs a BLAS; not found. ${_debian_hint} libblas-dev")
 endif()
 find_library(MATH_LIBRARY m REQUIRED)
+find_package(Threads REQUIRED)
 
 # ---- flags shared by every target of the project ---------------------------
 add_library(mavuq_flags INTERFACE)
@@ -78,6 +79,8 @@ add_library(mavuq SHARED
   core/error.c core/suggest.c core/params.c core/registry.c core/rk4.c core/sim.c
   core/run.c core/metrics.c core/csv.c core/mission.c core/qp.c core/mixer.c
   core/attitude.c core/thrust_loop.c
+  core/random.c core/design.c core/basis.c core/pce.c core/stats.c core/study.c
+  core/ensemble.c
   ${_builtin_sources}
   ${CMAKE_CURRENT_BINARY_DIR}/builtins.c)
 target_include_directories(mavuq
@@ -86,12 +89,13 @@ target_include_directories(mavuq
   PRIVATE core)
 set_source_files_properties(${_builtin_sources} PROPERTIES COMPILE_DEFINITIONS MQ_BUILTIN)
 target_link_libraries(mavuq PRIVATE mavuq_flags PkgConfig::LAPACKE ${BLAS_LIBRARIES}
-                      ${MATH_LIBRARY} ${CMAKE_DL_LIBS})
+                      ${MATH_LIBRARY} ${CMAKE_DL_LIBS} Threads::Threads)
 set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
                                        SOVERSION ${PROJECT_VERSION_MAJOR})
 
 # ---- the Lua binding and the mavuq program ---------------------------------
-set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lmodel.c lua/lrun.c lua/lscenario.c)
+set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lmodel.c lua/lrun.c lua/lscenario.c lua/lrandom.c
+  lua/lstudy.c lua/luq.c)
 add_library(mavuq_lua OBJECT ${MAVUQ_LUA_SOURCES})
 target_link_libraries(mavuq_lua PUBLIC mavuq_flags mavuq PkgConfig::LUA)
 

@@ -1,10 +1,11 @@
 # Benchmarks print figures; they are never run as tests. `cmake --build build
 # --target bench` builds and runs them.
-set(_benches bench_plant bench_closed_loop)
+set(_benches bench_plant bench_closed_loop bench_pce bench_ensemble)
 foreach(b IN LISTS _benches)
   add_executable(${b} EXCLUDE_FROM_ALL ${b}.c)
   target_include_directories(${b} PRIVATE ${PROJECT_SOURCE_DIR}/core)
   target_link_libraries(${b} PRIVATE mavuq_flags mavuq ${MATH_LIBRARY})
 endforeach()
-add_custom_target(bench COMMAND bench_plant COMMAND bench_closed_loop
+add_custom_target(bench COMMAND bench_plant COMMAND bench_closed_loop COMMAND bench_pce
+                  COMMAND bench_ensemble
                   DEPENDS ${_benches} USES_TERMINAL)

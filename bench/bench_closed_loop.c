@@ -15,25 +15,14 @@
 
 enum { REPEATS = 31 };
 
-static const mq_component *find(mq_registry *reg, mq_kind k, const char *name)
-{
-    mq_error err;
-    const mq_component *c = mq_registry_find(reg, k, name, &err);
-    if (!c) {
-        fprintf(stderr, "bench: %s\n", err.msg);
-        exit(1);
-    }
-    return c;
-}
-
 int main(void)
 {
     static const double wp[] = { 1, 1, 0, 1, 1, 1, 2, 1, 1, 2, 2, 1, 1, 2, 1, 1, 1, 1 };
     mq_error err;
     char msg[MQ_ERRMSG_SIZE];
     mq_registry *reg = mq_registry_new(&err);
-    const mq_component *quad = find(reg, MQ_KIND_PLANT, "quadrotor");
-    const mq_component *mpc = find(reg, MQ_KIND_CONTROLLER, "mpc");
+    const mq_component *quad = bench_find(reg, MQ_KIND_PLANT, "quadrotor");
+    const mq_component *mpc = bench_find(reg, MQ_KIND_CONTROLLER, "mpc");
     mq_mission *mission = mq_mission_new(wp, 6, 1.0, msg, sizeof msg);
     mq_params *pp = mq_params_new(&quad->schema), *cp = mq_params_new(&mpc->schema);
     mq_params *sp = mq_params_new(mq_sim_schema());

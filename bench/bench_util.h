@@ -3,10 +3,11 @@
 #ifndef MQ_BENCH_UTIL_H
 #define MQ_BENCH_UTIL_H
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
-#include "mavuq/plugin.h"
+#include "mavuq/mavuq.h"
 
 /* Seconds on the monotonic clock. */
 static inline double bench_now(void)
@@ -42,6 +43,18 @@ static inline void bench_plant_deriv(void *ctx, double t, const double *x, doubl
     const bench_plant *p = ctx;
     static const mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 } };
     p->ops->deriv(p->self, t, x, p->u, &none, dx);
+}
+
+/* The component of kind k named name; exits when there is none. */
+static inline const mq_component *bench_find(const mq_registry *reg, mq_kind k, const char *name)
+{
+    mq_error err;
+    const mq_component *c = mq_registry_find(reg, k, name, &err);
+    if (!c) {
+        fprintf(stderr, "bench: %s\n", err.msg);
+        exit(1);
+    }
+    return c;
 }
 
 #endif

@@ -227,6 +227,21 @@ mq_params *mq_params_new(const mq_schema *schema)
     return p;
 }
 
+mq_params *mq_params_copy(const mq_params *src)
+{
+    mq_params *p = alloc_params(src->schema);
+    if (!p)
+        return NULL;
+    for (int i = 0; i < src->schema->nparams; i++) {
+        if (store(p, i, src->data[i], src->count[i]) != MQ_OK) {
+            mq_params_free(p);
+            return NULL;
+        }
+        p->given[i] = src->given[i];
+    }
+    return p;
+}
+
 void mq_params_free(mq_params *p)
 {
     if (!p)

@@ -7,32 +7,34 @@
 
 enum { MAX_WORD = 64 };
 
-/* Levenshtein distance between a and b, ignoring case; words longer than
- * MAX_WORD count as far from everything. */
+/* Edit distance between a and b ignoring case, where a swap of two
+ * neighbouring letters counts as one edit (optimal string alignment); words
+ * longer than MAX_WORD count as far from everything. */
 static int edit_distance(const char *a, const char *b)
 {
     int la = (int)strlen(a), lb = (int)strlen(b);
     if (la > MAX_WORD || lb > MAX_WORD)
         return MAX_WORD;
-    int row[MAX_WORD + 1];
+    int rows[3][MAX_WORD + 1]; /* rows i - 2, i - 1 and i, cyclically */
     for (int j = 0; j <= lb; j++)
-        row[j] = j;
+        rows[0][j] = j;
     for (int i = 1; i <= la; i++) {
-        int diag = row[0];
-        row[0] = i;
+        int *cur = rows[i % 3], *up = rows[(i - 1) % 3], *up2 = rows[(i + 1) % 3];
+        cur[0] = i;
         for (int j = 1; j <= lb; j++) {
-            int up = row[j];
-            int cost = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
-            int best = diag + cost;
-            if (up + 1 < best)
-                best = up + 1;
-            if (row[j - 1] + 1 < best)
-                best = row[j - 1] + 1;
-            row[j] = best;
-            diag = up;
+            int ca = tolower((unsigned char)a[i - 1]), cb = tolower((unsigned char)b[j - 1]);
+            int best = up[j - 1] + (ca != cb);
+            if (up[j] + 1 < best)
+                best = up[j] + 1;
+            if (cur[j - 1] + 1 < best)
+                best = cur[j - 1] + 1;
+            if (i > 1 && j > 1 && ca == tolower((unsigned char)b[j - 2]) &&
+                cb == tolower((unsigned char)a[i - 2]) && up2[j - 2] + 1 < best)
+                best = up2[j - 2] + 1;
+            cur[j] = best;
         }
     }
-    return row[lb];
+    return rows[la % 3][lb];
 }
 
 int mq_suggest(const char *word, mq_name_at name_at, const void *list, int n)

@@ -1,7 +1,9 @@
 /*
  * lmavuq.c - the "mavuq" Lua module: the registry's components as
  * constructors (uq.plant, uq.controller, uq.disturbance), uq.components(),
- * uq.scenario and uq.simulate. See lbind.h for the userdata types.
+ * uq.scenario, uq.simulate, random inputs (uq.normal, uq.uniform,
+ * uq.lognormal) and uq.pce / uq.montecarlo on Lua functions. See lbind.h
+ * for the userdata types.
  */
 #include "lbind.h"
 #include "lmavuq.h"
@@ -59,6 +61,8 @@ static void make_metatables(lua_State *L)
     lbind_model_metatable(L);
     lbind_run_metatable(L);
     lbind_scenario_metatable(L);
+    lbind_random_metatable(L);
+    lbind_study_metatable(L);
 }
 
 /* Fill uq.plant, uq.controller, uq.disturbance with a constructor per
@@ -97,6 +101,8 @@ int luaopen_mavuq(lua_State *L)
         { "components", components },
         { "scenario", lbind_scenario_new },
         { "simulate", lbind_simulate },
+        { "pce", lbind_pce },
+        { "montecarlo", lbind_montecarlo },
         { NULL, NULL },
     };
     luaL_newlibtable(L, funcs);
@@ -104,6 +110,7 @@ int luaopen_mavuq(lua_State *L)
     luaL_setfuncs(L, funcs, 1);
     lua_pushliteral(L, MQ_VERSION_STRING);
     lua_setfield(L, -2, "version");
+    lbind_random_functions(L);
     add_constructors(L, reg_idx);
     return 1;
 }

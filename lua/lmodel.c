@@ -1,49 +1,22 @@
 /*
  * lmodel.c - models: a component with its parameter values, read and set
- * from Lua with every value checked against the component's schema.
+ * from Lua with every value checked against the component's schema. A
+ * number parameter, or an element of a vector parameter, may be a random
+ * input: the model then holds the input's nominal value (its germ's origin:
+ * mu, the middle of [a, b], exp(mu_log)) and remembers the input in its
+ * bindings, uservalue 2: bindings[param] = { [element] = input }.
+ * Uservalue 1 is the registry (kept alive; nil for option sets).
  */
 #include <stdio.h>
 #include <string.h>
 
 #include "lbind.h"
 
+enum { UV_REGISTRY = 1, UV_BINDINGS, UV_COUNT = UV_BINDINGS };
+
 model *lbind_check_model(lua_State *L, int idx)
 {
     return luaL_checkudata(L, idx, MODEL_T);
-}
-
-/* Push the value of parameter i as a Lua value. */
-static void push_param(lua_State *L, const model *m, int i)
-{
-    const mq_param *s = &mq_params_schema(m->p)->params[i];
-    mq_value v = mq_params_get(m->p, i);
-    if (s->type == MQ_CHOICE) {
-        const char *c = s->choices;
-        for (int k = (int)v.v[0]; k > 0; c++)
-            k -= *c == '|';
-        lua_pushlstring(L, c, strcspn(c, "|"));
-    } else if (s->type == MQ_NUMBER) {
-        lua_pushnumber(L, v.v[0]);
-    } else if (s->type == MQ_INTEGER) {
-        lua_pushinteger(L, (lua_Integer)v.v[0]);
-    } else if (s->type == MQ_VECTOR) {
-        lua_createtable(L, v.n, 0);
-        for (int k = 0; k < v.n; k++) {
-            lua_pushnumber(L, v.v[k]);
-            lua_rawseti(L, -2, k + 1);
-        }
-    } else {
-        int rows = v.n / s->size;
-        lua_createtable(L, rows, 0);
-        for (int r = 0; r < rows; r++) {
-            lua_createtable(L, s->size, 0);
-            for (int k = 0; k < s->size; k++) {
-                lua_pushnumber(L, v.v[r * s->size + k]);
-                lua_rawseti(L, -2, k + 1);
-            }
-            lua_rawseti(L, -2, r + 1);
-        }
-    }
 }
 
 /* Raise "<owner>: <msg>" at the caller's position. */
@@ -52,66 +25,166 @@ static int model_error(lua_State *L, const model *m, const char *msg)
     return luaL_error(L, "%s: %s", m->label, msg);
 }
 
+/* Push bindings[i + 1] of the model at midx (nil when it has none). */
+static int push_binding(lua_State *L, int midx, int i)
+{
+    lua_getiuservalue(L, midx, UV_BINDINGS);
+    int t = lua_rawgeti(L, -1, i + 1);
+    lua_remove(L, -2);
+    return t;
+}
+
+/* Push the value of parameter i of the model at midx as a Lua value; bound
+ * elements show their random input. */
+static void push_param(lua_State *L, int midx, int i)
+{
+    model *m = lua_touserdata(L, midx);
+    const mq_param *s = &mq_params_schema(m->p)->params[i];
+    mq_value v = mq_params_get(m->p, i);
+    int bound = push_binding(L, midx, i) == LUA_TTABLE, bt = lua_gettop(L);
+    if (s->type == MQ_CHOICE) {
+        const char *c = s->choices;
+        for (int k = (int)v.v[0]; k > 0; c++)
+            k -= *c == '|';
+        lua_pushlstring(L, c, strcspn(c, "|"));
+    } else if (s->type == MQ_NUMBER) {
+        if (!bound || lua_rawgeti(L, bt, 1) == LUA_TNIL) {
+            lua_settop(L, bt);
+            lua_pushnumber(L, v.v[0]);
+        }
+    } else if (s->type == MQ_INTEGER) {
+        lua_pushinteger(L, (lua_Integer)v.v[0]);
+    } else {
+        int cols = s->type == MQ_TABLE ? s->size : v.n, rows = v.n / (cols > 0 ? cols : 1);
+        lua_createtable(L, rows, 0);
+        for (int r = 0; r < rows; r++) {
+            if (s->type == MQ_TABLE)
+                lua_createtable(L, cols, 0);
+            for (int k = 0; k < cols; k++) {
+                if (!bound || lua_rawgeti(L, bt, k + 1) == LUA_TNIL) {
+                    if (bound)
+                        lua_pop(L, 1);
+                    lua_pushnumber(L, v.v[r * cols + k]);
+                }
+                lua_rawseti(L, -2, k + 1);
+            }
+            if (s->type == MQ_TABLE)
+                lua_rawseti(L, -2, r + 1);
+        }
+    }
+    lua_remove(L, bt);
+}
+
 /* Read the sequence of n numbers at idx into out, or raise an error naming
- * field and what it holds instead. */
-static void read_row(lua_State *L, const model *m, int idx, const char *field, int n, double *out)
+ * field and what it holds instead. With bind (a stack index, or 0) random
+ * inputs are accepted too: their nominal value goes to out and the input to
+ * bind[k]. */
+static void read_row(lua_State *L, const model *m, int idx, const char *field, int n, double *out,
+                     int bind)
 {
     lua_Integer len = luaL_len(L, idx);
     if (len != n)
         luaL_error(L, "%s: %s: expected a table of %d numbers, got %d", m->label, field, n,
                    (int)len);
     for (int k = 1; k <= n; k++) {
-        if (lua_geti(L, idx, k) != LUA_TNUMBER)
+        int t = lua_geti(L, idx, k);
+        random_input *r = lbind_test_random(L, -1);
+        if (r && bind) {
+            out[k - 1] = mq_dist_value(&r->dist, 0);
+            lua_rawseti(L, bind, k);
+            continue;
+        }
+        if (t != LUA_TNUMBER)
             luaL_error(L, "%s: %s[%d]: expected a number, got %s", m->label, field, k,
-                       luaL_typename(L, -1));
+                       r ? "a random input (only real-valued parameters take one)"
+                         : luaL_typename(L, -1));
         out[k - 1] = lua_tonumber(L, -1);
         lua_pop(L, 1);
     }
 }
 
-/* Set parameter i of m from the Lua value at idx, or raise an error naming
- * the field, what was expected and what was given. */
-static void set_param(lua_State *L, model *m, int i, int idx)
+/* Read the value at idx for parameter s into a new userdata buffer (left on
+ * the stack) and its count; random inputs go to the table at bind. */
+static double *read_value(lua_State *L, const model *m, const mq_param *s, int idx, int bind,
+                          int *count)
 {
+    int t = lua_type(L, idx);
+    random_input *r = lbind_test_random(L, idx);
+    double *v;
+    if (s->type == MQ_NUMBER || s->type == MQ_INTEGER) {
+        if (r && s->type == MQ_INTEGER)
+            luaL_error(L, "%s: %s: expected a whole number, got a random input (only "
+                          "real-valued parameters take one)", m->label, s->name);
+        if (t != LUA_TNUMBER && !r)
+            luaL_error(L, "%s: %s: expected a number, got %s", m->label, s->name,
+                       luaL_typename(L, idx));
+        v = lua_newuserdatauv(L, sizeof(double), 0);
+        v[0] = r ? mq_dist_value(&r->dist, 0) : lua_tonumber(L, idx);
+        if (r) {
+            lua_pushvalue(L, idx);
+            lua_rawseti(L, bind, 1);
+        }
+        *count = 1;
+        return v;
+    }
+    if (t != LUA_TTABLE)
+        luaL_error(L, "%s: %s: expected a table of %s%d numbers, got %s", m->label, s->name,
+                   s->type == MQ_TABLE ? "rows of " : "", s->size,
+                   r ? "a random input (only real-valued parameters take one)"
+                     : luaL_typename(L, idx));
+    int cols = s->size, rows = s->type == MQ_TABLE ? (int)luaL_len(L, idx) : 1;
+    v = lua_newuserdatauv(L, sizeof(double) * (size_t)(rows * cols + 1), 0);
+    if (s->type == MQ_VECTOR)
+        read_row(L, m, idx, s->name, cols, v, bind);
+    for (int row = 1; s->type == MQ_TABLE && row <= rows; row++) {
+        char field[96];
+        snprintf(field, sizeof field, "%s[%d]", s->name, row);
+        if (lua_geti(L, idx, row) != LUA_TTABLE)
+            luaL_error(L, "%s: %s: expected a row of %d numbers, got %s", m->label, field, cols,
+                       luaL_typename(L, -1));
+        read_row(L, m, lua_gettop(L), field, cols, v + (row - 1) * cols, 0);
+        lua_pop(L, 1);
+    }
+    *count = rows * cols;
+    return v;
+}
+
+/* Set parameter i of the model at midx from the Lua value at idx, or raise
+ * an error naming the field, what was expected and what was given. Its
+ * random inputs replace the former ones. */
+static void set_param(lua_State *L, int midx, int i, int idx)
+{
+    model *m = lua_touserdata(L, midx);
     const mq_param *s = &mq_params_schema(m->p)->params[i];
     mq_error err;
     mq_errcode rc;
     idx = lua_absindex(L, idx);
-    int t = lua_type(L, idx);
+    lua_newtable(L); /* the parameter's random inputs, by element */
+    int bind = lua_gettop(L);
     if (s->type == MQ_CHOICE) {
-        if (t != LUA_TSTRING)
-            luaL_error(L, "%s: %s: expected a string (one of '%s'), got %s", m->label,
-                       s->name, s->choices, luaL_typename(L, idx));
+        if (lua_type(L, idx) != LUA_TSTRING)
+            luaL_error(L, "%s: %s: expected a string (one of '%s'), got %s", m->label, s->name,
+                       s->choices, lbind_test_random(L, idx) ? "a random input"
+                                                             : luaL_typename(L, idx));
         rc = mq_params_set_choice(m->p, i, lua_tostring(L, idx), &err);
-    } else if (s->type == MQ_NUMBER || s->type == MQ_INTEGER) {
-        if (t != LUA_TNUMBER)
-            luaL_error(L, "%s: %s: expected a number, got %s", m->label, s->name,
-                       luaL_typename(L, idx));
-        double x = lua_tonumber(L, idx);
-        rc = mq_params_set(m->p, i, &x, 1, &err);
     } else {
-        if (t != LUA_TTABLE)
-            luaL_error(L, "%s: %s: expected a table of %s%d numbers, got %s", m->label,
-                       s->name, s->type == MQ_TABLE ? "rows of " : "", s->size,
-                       luaL_typename(L, idx));
-        int cols = s->size, rows = s->type == MQ_TABLE ? (int)luaL_len(L, idx) : 1;
-        double *v = lua_newuserdatauv(L, sizeof(double) * (size_t)(rows * cols + 1), 0);
-        if (s->type == MQ_VECTOR)
-            read_row(L, m, idx, s->name, cols, v);
-        for (int r = 1; s->type == MQ_TABLE && r <= rows; r++) {
-            char field[96];
-            snprintf(field, sizeof field, "%s[%d]", s->name, r);
-            if (lua_geti(L, idx, r) != LUA_TTABLE)
-                luaL_error(L, "%s: %s: expected a row of %d numbers, got %s", m->label,
-                           field, cols, luaL_typename(L, -1));
-            read_row(L, m, lua_gettop(L), field, cols, v + (r - 1) * cols);
-            lua_pop(L, 1);
-        }
-        rc = mq_params_set(m->p, i, v, rows * cols, &err);
+        int n;
+        double *v = read_value(L, m, s, idx, bind, &n);
+        rc = mq_params_set(m->p, i, v, n, &err);
         lua_pop(L, 1);
     }
     if (rc != MQ_OK)
         model_error(L, m, err.msg);
+    lua_getiuservalue(L, midx, UV_BINDINGS);
+    lua_pushnil(L);
+    if (lua_next(L, bind)) {
+        lua_pop(L, 2);
+        lua_pushvalue(L, bind);
+    } else {
+        lua_pushnil(L);
+    }
+    lua_rawseti(L, -2, i + 1);
+    lua_pop(L, 2);
 }
 
 /* Index of parameter `name` of m, or raise an error with a suggestion. */
@@ -124,8 +197,9 @@ static int param_index(lua_State *L, const model *m, const char *name)
     return i;
 }
 
-void lbind_set_params(lua_State *L, model *m, int idx, const char *const *skip)
+void lbind_set_params(lua_State *L, int midx, int idx, const char *const *skip)
 {
+    model *m = lua_touserdata(L, midx);
     idx = lua_absindex(L, idx);
     if (lua_getfield(L, idx, "preset") != LUA_TNIL) {
         mq_error err;
@@ -146,24 +220,40 @@ void lbind_set_params(lua_State *L, model *m, int idx, const char *const *skip)
         for (const char *const *s = skip; s && *s && !skipped; s++)
             skipped = strcmp(key, *s) == 0;
         if (!skipped)
-            set_param(L, m, param_index(L, m, key), -1);
+            set_param(L, midx, param_index(L, m, key), -1);
         lua_pop(L, 1);
     }
 }
 
-model *lbind_push_model(lua_State *L, const mq_component *c, const char *label, int reg_idx)
+void lbind_set_named(lua_State *L, int midx, const char *name, int idx)
 {
-    model *m = lua_newuserdatauv(L, sizeof *m, 1);
+    set_param(L, midx, param_index(L, lua_touserdata(L, midx), name), idx);
+}
+
+model *lbind_push_model(lua_State *L, const mq_component *c, const mq_schema *schema,
+                        const char *label, int reg_idx)
+{
+    reg_idx = reg_idx ? lua_absindex(L, reg_idx) : 0;
+    model *m = lua_newuserdatauv(L, sizeof *m, UV_COUNT);
     m->c = c;
     m->label = c ? c->name : label;
     m->p = NULL;
     luaL_setmetatable(L, MODEL_T);
-    lua_pushvalue(L, reg_idx);
-    lua_setiuservalue(L, -2, 1);
-    m->p = mq_params_new(c ? &c->schema : mq_sim_schema());
+    if (reg_idx) {
+        lua_pushvalue(L, reg_idx);
+        lua_setiuservalue(L, -2, UV_REGISTRY);
+    }
+    lua_newtable(L);
+    lua_setiuservalue(L, -2, UV_BINDINGS);
+    m->p = mq_params_new(c ? &c->schema : schema);
     if (!m->p)
         luaL_error(L, "%s: out of memory", m->label);
     return m;
+}
+
+void lbind_model_bindings(lua_State *L, int midx)
+{
+    lua_getiuservalue(L, midx, UV_BINDINGS);
 }
 
 int lbind_model_new(lua_State *L)
@@ -171,9 +261,9 @@ int lbind_model_new(lua_State *L)
     const mq_component *c = lua_touserdata(L, lua_upvalueindex(2));
     if (!lua_isnoneornil(L, 1))
         luaL_checktype(L, 1, LUA_TTABLE);
-    model *m = lbind_push_model(L, c, NULL, lua_upvalueindex(1));
+    lbind_push_model(L, c, NULL, NULL, lua_upvalueindex(1));
     if (lua_istable(L, 1))
-        lbind_set_params(L, m, 1, NULL);
+        lbind_set_params(L, lua_gettop(L), 1, NULL);
     return 1;
 }
 
@@ -188,20 +278,45 @@ static int model_gc(lua_State *L)
 static int model_index(lua_State *L)
 {
     model *m = lbind_check_model(L, 1);
-    push_param(L, m, param_index(L, m, luaL_checkstring(L, 2)));
+    push_param(L, 1, param_index(L, m, luaL_checkstring(L, 2)));
     return 1;
-}
-
-void lbind_set_named(lua_State *L, model *m, const char *name, int idx)
-{
-    set_param(L, m, param_index(L, m, name), idx);
 }
 
 static int model_newindex(lua_State *L)
 {
-    model *m = lbind_check_model(L, 1);
-    lbind_set_named(L, m, luaL_checkstring(L, 2), 3);
+    lbind_check_model(L, 1);
+    lbind_set_named(L, 1, luaL_checkstring(L, 2), 3);
     return 0;
+}
+
+/* Append the Lua value on top (number, random input, string or table of
+ * those) to b as text, and pop it. */
+static void add_value(luaL_Buffer *b, lua_State *L)
+{
+    random_input *r = lbind_test_random(L, -1);
+    if (r) {
+        lua_pop(L, 1);
+        lbind_push_random_string(L, r);
+        luaL_addvalue(b);
+    } else if (lua_istable(L, -1)) {
+        int t = lua_gettop(L), n = (int)luaL_len(L, t);
+        luaL_addchar(b, '{');
+        for (int k = 1; k <= n; k++) {
+            if (k > 1)
+                luaL_addstring(b, ", ");
+            lua_rawgeti(L, t, k);
+            add_value(b, L);
+        }
+        luaL_addchar(b, '}');
+        lua_pop(L, 1);
+    } else if (lua_type(L, -1) == LUA_TNUMBER) {
+        char num[32];
+        snprintf(num, sizeof num, "%.6g", lua_tonumber(L, -1));
+        lua_pop(L, 1);
+        luaL_addstring(b, num);
+    } else {
+        luaL_addvalue(b);
+    }
 }
 
 /* "quadrotor plant {mass = 0.429, ...}" */
@@ -214,23 +329,10 @@ static int model_tostring(lua_State *L)
     lua_pushfstring(L, "%s %s {", m->label, m->c ? mq_kind_name(m->c->kind) : "settings");
     luaL_addvalue(&b);
     for (int i = 0; i < s->nparams; i++) {
-        mq_value v = mq_params_get(m->p, i);
         lua_pushfstring(L, "%s%s = ", i ? ", " : "", s->params[i].name);
         luaL_addvalue(&b);
-        if (s->params[i].type == MQ_CHOICE) {
-            push_param(L, m, i);
-            luaL_addvalue(&b);
-            continue;
-        }
-        if (s->params[i].type == MQ_VECTOR || s->params[i].type == MQ_TABLE)
-            luaL_addchar(&b, '{');
-        for (int k = 0; k < v.n; k++) {
-            char num[32];
-            snprintf(num, sizeof num, "%s%.6g", k ? ", " : "", v.v[k]);
-            luaL_addstring(&b, num);
-        }
-        if (s->params[i].type == MQ_VECTOR || s->params[i].type == MQ_TABLE)
-            luaL_addchar(&b, '}');
+        push_param(L, 1, i);
+        add_value(&b, L);
     }
     luaL_addchar(&b, '}');
     luaL_pushresult(&b);

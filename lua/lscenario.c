@@ -91,7 +91,8 @@ static void push_scenario(lua_State *L, const char *label)
     take_part(L, label, 1, "controller", MQ_KIND_CONTROLLER, 0, UV_CONTROLLER);
     take_part(L, label, 1, "disturbance", MQ_KIND_DISTURBANCE, 1, UV_DISTURBANCE);
     s->mission = read_mission(L, label, 1);
-    model *settings = lbind_push_model(L, NULL, label, lua_upvalueindex(1));
+    lbind_push_model(L, NULL, mq_sim_schema(), label, lua_upvalueindex(1));
+    int settings = lua_gettop(L);
     lbind_set_params(L, settings, 1, own_keys);
     if (s->mission && lua_getfield(L, 1, "duration") == LUA_TNIL) {
         lua_pushnumber(L, mq_mission_default_duration(s->mission));
@@ -111,18 +112,32 @@ static model *part(lua_State *L, int idx, int uv)
     return luaL_testudata(L, -1, MODEL_T);
 }
 
+model *lbind_scenario_part(lua_State *L, int sidx, int which)
+{
+    check_scenario(L, sidx);
+    return part(L, sidx, UV_PLANT + which);
+}
+
+const mq_params *lbind_scenario_loop(lua_State *L, int sidx, mq_loop *loop)
+{
+    scenario *s = check_scenario(L, sidx);
+    model *plant = part(L, sidx, UV_PLANT), *ctrl = part(L, sidx, UV_CONTROLLER);
+    model *dist = part(L, sidx, UV_DISTURBANCE), *settings = part(L, sidx, UV_SETTINGS);
+    lua_pop(L, 4); /* the scenario keeps them */
+    *loop = (mq_loop){ plant->c, plant->p, ctrl->c, ctrl->p, dist ? dist->c : NULL,
+                       dist ? dist->p : NULL, s->mission };
+    return settings->p;
+}
+
 /* Fly the scenario at idx; pushes the run or raises an error. */
 static int run_scenario(lua_State *L, int idx, const char *label)
 {
-    scenario *s = check_scenario(L, idx);
-    model *plant = part(L, idx, UV_PLANT), *ctrl = part(L, idx, UV_CONTROLLER);
-    model *dist = part(L, idx, UV_DISTURBANCE), *settings = part(L, idx, UV_SETTINGS);
-    mq_loop loop = { plant->c, plant->p, ctrl->c, ctrl->p, dist ? dist->c : NULL,
-                     dist ? dist->p : NULL, s->mission };
+    mq_loop loop;
+    const mq_params *settings = lbind_scenario_loop(L, idx, &loop);
     mq_run **slot = lbind_push_run(L);
     mq_error err;
     lbind_interrupt = 0;
-    if (mq_sim_run(&loop, settings->p, &lbind_interrupt, slot, &err) != MQ_OK)
+    if (mq_sim_run(&loop, settings, &lbind_interrupt, slot, &err) != MQ_OK)
         return luaL_error(L, "%s: %s", label, err.msg);
     return 1;
 }
@@ -170,7 +185,8 @@ static void push_waypoints(lua_State *L, const mq_mission *m)
 }
 
 /* s.plant, s.controller, s.disturbance, s.waypoints, s.speed, a setting
- * (s.duration, s.dt, ...), or the method s:run. */
+ * (s.duration, s.dt, ...), or the methods s:run, s:inputs, s:pce,
+ * s:montecarlo. */
 static int scenario_index(lua_State *L)
 {
     scenario *s = check_scenario(L, 1);
@@ -183,6 +199,12 @@ static int scenario_index(lua_State *L)
         }
     if (strcmp(key, "run") == 0)
         lua_pushcfunction(L, scenario_run);
+    else if (strcmp(key, "inputs") == 0)
+        lua_pushcfunction(L, lbind_scenario_inputs);
+    else if (strcmp(key, "pce") == 0)
+        lua_pushcfunction(L, lbind_scenario_pce);
+    else if (strcmp(key, "montecarlo") == 0)
+        lua_pushcfunction(L, lbind_scenario_montecarlo);
     else if (strcmp(key, "waypoints") == 0 && s->mission)
         push_waypoints(L, s->mission);
     else if (strcmp(key, "speed") == 0 && s->mission)

@@ -20,6 +20,9 @@ mavuq_c_test(test_params)
 mavuq_c_test(test_qp)
 mavuq_c_test(test_mission)
 mavuq_c_test(test_thrust)
+mavuq_c_test(test_design)
+mavuq_c_test(test_pce)
+mavuq_c_test(test_ensemble)
 mavuq_c_test(test_loader)
 mavuq_c_test(test_failures)
 target_compile_definitions(test_failures PRIVATE
@@ -31,8 +34,9 @@ target_compile_definitions(test_loader PRIVATE
 
 # Lua tests: each script asserts what it checks; mavuq exits non-zero on failure.
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
-foreach(t openloop bad_input closed_loop)
+foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
+  set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT "LUA_PATH=${_lua_dir}/?.lua;;")
 endforeach()
 
 # The same Lua test under the stock interpreter, through `require "mavuq"`
@@ -42,6 +46,7 @@ if(LUA_INTERPRETER AND NOT MAVUQ_SANITIZE)
   add_test(NAME lua_stock_interpreter COMMAND ${LUA_INTERPRETER} -e
     "package.cpath = '$<TARGET_FILE_DIR:mavuq_lua_module>/?.so;' .. package.cpath; uq = require 'mavuq'"
     ${_lua_dir}/openloop.lua)
+  set_tests_properties(lua_stock_interpreter PROPERTIES ENVIRONMENT "LUA_PATH=${_lua_dir}/?.lua;;")
 endif()
 
 # A failing script exits non-zero with file:line: and the field at fault.

@@ -1,17 +1,12 @@
 -- Bad input from Lua: each mistake is a Lua error that names the field, what
 -- was expected and what was given; nothing made before it is lost.
 
+local check = require "check"
+local refused = check.refused
+
 local q = uq.plant.quadrotor {}
 local c = uq.controller.openloop {}
 local good = uq.simulate { plant = q, controller = c, duration = 0.1 }
-
-local function refused(want, f, ...)
-  local ok, msg = pcall(f, ...)
-  assert(not ok, "accepted, wanted an error with: " .. table.concat(want, " | "))
-  for _, w in ipairs(want) do
-    assert(msg:find(w, 1, true), string.format("message %q lacks %q", msg, w))
-  end
-end
 
 local quad, sim = uq.plant.quadrotor, uq.simulate
 refused({ "quadrotor", "no parameter 'mas'", "did you mean 'mass'" }, quad, { mas = 1 })

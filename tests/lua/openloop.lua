@@ -2,6 +2,9 @@
 -- and write their parameters, runs give their channels back, and the flight
 -- matches hover, free fall and a scheduled command switch.
 
+local check = require "check"
+local near = check.near
+
 local function near(got, want, tol, what)
   assert(math.abs(got - want) <= tol,
          string.format("%s: got %.17g, want %.17g (tol %g)", what, got, want, tol))

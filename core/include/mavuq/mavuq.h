@@ -78,6 +78,9 @@ typedef struct mq_params mq_params;
 /* A parameter set for schema (which must outlive it) holding the defaults;
  * NULL when out of memory. */
 mq_params *mq_params_new(const mq_schema *schema);
+/* An independent copy (an ensemble's workers each get one); NULL when out of
+ * memory. */
+mq_params *mq_params_copy(const mq_params *p);
 void mq_params_free(mq_params *p);
 const mq_schema *mq_params_schema(const mq_params *p);
 /* Index of the named parameter, or -1 with err set ("did you mean ...?"). */

@@ -1,0 +1,615 @@
+/*
+ * design.c - designs of experiments in germ space: Monte Carlo, Latin
+ * hypercube and scrambled Halton samples; Gauss rules of the germ measures
+ * (Golub-Welsch), their tensor grids and Smolyak sparse grids (combination
+ * technique, coinciding points merged).
+ */
+#include <lapacke.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mavuq/uq.h"
+#include "suggest.h"
+
+enum {
+    MAX_GAUSS_POINTS = 100,       /* largest Gauss rule, hence largest level */
+    MAX_HALTON_DIMENSIONS = 100   /* one prime base per dimension */
+};
+static const double MAX_QUADRATURE_POINTS = 1e7;
+static const double SAME_NODE = 1e-12; /* nodes this close are one point */
+
+/* Stream tags mixed into the seed so that the permutations of LHS and
+ * Halton draw numbers independent of the points' own draws. */
+static const uint64_t LHS_STREAM = UINT64_C(0x4c48535045524d53);
+static const uint64_t HALTON_STREAM = UINT64_C(0x48414c544f4e5052);
+
+/* ---- names ---------------------------------------------------------------- */
+
+static const char *const design_names[] = { "mc", "lhs", "halton", "tensor", "smolyak" };
+enum { DESIGN_COUNT = sizeof design_names / sizeof design_names[0] };
+
+const char *mq_design_name(mq_design_kind kind)
+{
+    return (unsigned)kind < DESIGN_COUNT ? design_names[kind] : "unknown";
+}
+
+/* The design names as suggestion candidates. */
+static const char *design_at(const void *list, int i)
+{
+    (void)list;
+    return design_names[i];
+}
+
+mq_errcode mq_design_lookup(const char *name, mq_design_kind *kind, mq_error *err)
+{
+    for (int i = 0; i < DESIGN_COUNT; i++)
+        if (strcmp(name, design_names[i]) == 0) {
+            *kind = (mq_design_kind)i;
+            return MQ_OK;
+        }
+    char expected[96] = "", hint[96];
+    for (int i = 0; i < DESIGN_COUNT; i++) {
+        size_t used = strlen(expected);
+        snprintf(expected + used, sizeof expected - used, "%s'%s'", i ? ", " : "",
+                 design_names[i]);
+    }
+    mq_suggest_phrase(hint, sizeof hint, name, design_at, NULL, DESIGN_COUNT);
+    return mq_error_set(err, MQ_ERR_NOTFOUND, "design: expected one of %s, got '%s'%s", expected,
+                        name, hint);
+}
+
+int mq_design_is_quadrature(mq_design_kind kind)
+{
+    return kind == MQ_DESIGN_TENSOR || kind == MQ_DESIGN_SMOLYAK;
+}
+
+void mq_design_free(mq_design *design)
+{
+    if (!design)
+        return;
+    free(design->xi);
+    free(design->w);
+    memset(design, 0, sizeof *design);
+}
+
+/* ---- shared checks and allocation ----------------------------------------- */
+
+/* MQ_OK when germs holds d >= 1 valid germs. */
+static mq_errcode check_germs(const mq_germ *germs, int d, mq_error *err)
+{
+    if (d < 1)
+        return mq_error_set(err, MQ_ERR_INVALID, "dimensions: expected at least 1, got %d", d);
+    if (!germs)
+        return mq_error_set(err, MQ_ERR_INVALID, "germs: expected %d germs, got none", d);
+    for (int k = 0; k < d; k++)
+        if (germs[k] != MQ_GERM_NORMAL && germs[k] != MQ_GERM_UNIFORM)
+            return mq_error_set(err, MQ_ERR_INVALID,
+                                "germs[%d]: expected normal (%d) or uniform (%d), got %d", k + 1,
+                                MQ_GERM_NORMAL, MQ_GERM_UNIFORM, (int)germs[k]);
+    return MQ_OK;
+}
+
+/* Gives out room for n points in d dimensions, with weights when weighted. */
+static mq_errcode alloc_design(mq_design *out, int n, int d, int weighted, mq_error *err)
+{
+    if ((size_t)n > SIZE_MAX / sizeof(double) / (size_t)d)
+        return mq_error_set(err, MQ_ERR_NOMEM,
+                            "design: %d points in %d dimensions do not fit in memory", n, d);
+    out->xi = malloc(sizeof(double) * (size_t)n * (size_t)d);
+    out->w = weighted ? malloc(sizeof(double) * (size_t)n) : NULL;
+    if (!out->xi || (weighted && !out->w)) {
+        mq_design_free(out);
+        return mq_error_set(err, MQ_ERR_NOMEM,
+                            "design: out of memory for %d points in %d dimensions", n, d);
+    }
+    out->n = n;
+    out->d = d;
+    return MQ_OK;
+}
+
+/* u moved inside (0, 1) when rounding put it on an end. */
+static double strictly_inside(double u)
+{
+    return u <= 0 ? 0x1p-53 : u >= 1 ? 1 - 0x1p-53 : u;
+}
+
+/* A uniformly drawn permutation of 0..n-1 into perm (Fisher-Yates), its
+ * draws mq_random_unit(seed, stream, first + step). */
+static void draw_permutation(int *perm, int n, uint64_t seed, uint64_t stream, uint64_t first)
+{
+    for (int i = 0; i < n; i++)
+        perm[i] = i;
+    for (int step = n - 1; step > 0; step--) {
+        int j = (int)(mq_random_unit(seed, stream, first + (uint64_t)step) * (step + 1));
+        if (j > step) /* u * (step + 1) may round up to step + 1 */
+            j = step;
+        int t = perm[step];
+        perm[step] = perm[j];
+        perm[j] = t;
+    }
+}
+
+/* ---- sampling designs ----------------------------------------------------- */
+
+/* Independent draws: point i, coordinate k from mq_random_unit(seed, i, k). */
+static void fill_mc(const mq_germ *germs, int d, int n, uint64_t seed, double *xi)
+{
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < d; k++)
+            xi[(size_t)i * d + k] = mq_germ_quantile(germs[k], mq_random_unit(seed, i, k));
+}
+
+/* Latin hypercube: in dimension k point i lies in stratum perm_k[i] of n,
+ * at the position mq_random_unit(seed, i, k) within it. */
+static mq_errcode fill_lhs(const mq_germ *germs, int d, int n, uint64_t seed, double *xi,
+                           mq_error *err)
+{
+    int *perm = malloc(sizeof(int) * (size_t)n);
+    if (!perm)
+        return mq_error_set(err, MQ_ERR_NOMEM, "design: out of memory for %d strata", n);
+    for (int k = 0; k < d; k++) {
+        draw_permutation(perm, n, seed ^ LHS_STREAM, (uint64_t)k, 0);
+        for (int i = 0; i < n; i++) {
+            double u = (perm[i] + mq_random_unit(seed, i, k)) / n;
+            xi[(size_t)i * d + k] = mq_germ_quantile(germs[k], strictly_inside(u));
+        }
+    }
+    free(perm);
+    return MQ_OK;
+}
+
+/* The k-th prime, k = 0, 1, ... (trial division: only small k are asked). */
+static int nth_prime(int k)
+{
+    int p = 1;
+    for (int found = -1; found < k;) {
+        p++;
+        int prime = 1;
+        for (int q = 2; q * q <= p && prime; q++)
+            prime = p % q != 0;
+        found += prime;
+    }
+    return p;
+}
+
+/* How many base-b digits of a number in [0, 1) a double can hold. */
+static int digit_positions(int base)
+{
+    int m = 0;
+    for (double scale = 1; scale < 0x1p53; scale *= base)
+        m++;
+    return m;
+}
+
+/* Scrambled Halton: coordinate k of point i is the radical inverse of i + 1
+ * in the k-th prime base b, each digit position m passed through its own
+ * random permutation of 0..b-1 (trailing zero digits too, down to double
+ * precision), which breaks the correlation of plain Halton in high
+ * dimensions and keeps each coordinate's stratification. */
+static mq_errcode fill_halton(const mq_germ *germs, int d, int n, uint64_t seed, double *xi,
+                              mq_error *err)
+{
+    int largest = 0;
+    for (int k = 0; k < d; k++) {
+        int b = nth_prime(k);
+        if (b * digit_positions(b) > largest)
+            largest = b * digit_positions(b);
+    }
+    int *perm = malloc(sizeof(int) * (size_t)largest);
+    if (!perm)
+        return mq_error_set(err, MQ_ERR_NOMEM, "design: out of memory for Halton permutations");
+    for (int k = 0; k < d; k++) {
+        int base = nth_prime(k), positions = digit_positions(base);
+        for (int m = 0; m < positions; m++)
+            draw_permutation(perm + m * base, base, seed ^ HALTON_STREAM, (uint64_t)k,
+                             (uint64_t)m * (uint64_t)base);
+        for (int i = 0; i < n; i++) {
+            unsigned rest = (unsigned)i + 1;
+            double u = 0, scale = 1.0 / base;
+            for (int m = 0; m < positions; m++) {
+                u += perm[m * base + (int)(rest % (unsigned)base)] * scale;
+                rest /= (unsigned)base;
+                scale /= base;
+            }
+            xi[(size_t)i * d + k] = mq_germ_quantile(germs[k], strictly_inside(u));
+        }
+    }
+    free(perm);
+    return MQ_OK;
+}
+
+mq_errcode mq_design_sample(mq_design_kind kind, const mq_germ *germs, int d, int n,
+                            uint64_t seed, mq_design *out, mq_error *err)
+{
+    if (!out)
+        return mq_error_set(err, MQ_ERR_INVALID, "design: expected a design to fill, got none");
+    memset(out, 0, sizeof *out);
+    if (mq_design_is_quadrature(kind))
+        return mq_error_set(err, MQ_ERR_INVALID,
+                            "design: '%s' is a quadrature design; give a level, not samples",
+                            mq_design_name(kind));
+    if (kind != MQ_DESIGN_MC && kind != MQ_DESIGN_LHS && kind != MQ_DESIGN_HALTON)
+        return mq_error_set(err, MQ_ERR_INVALID,
+                            "design: expected 'mc', 'lhs' or 'halton', got kind %d", (int)kind);
+    if (check_germs(germs, d, err) != MQ_OK)
+        return MQ_ERR_INVALID;
+    if (n < 1)
+        return mq_error_set(err, MQ_ERR_INVALID, "samples: expected at least 1, got %d", n);
+    if (kind == MQ_DESIGN_HALTON && d > MAX_HALTON_DIMENSIONS)
+        return mq_error_set(err, MQ_ERR_INVALID,
+                            "dimensions: expected at most %d for 'halton', got %d",
+                            MAX_HALTON_DIMENSIONS, d);
+    mq_errcode rc = alloc_design(out, n, d, 0, err);
+    if (rc != MQ_OK)
+        return rc;
+    if (kind == MQ_DESIGN_MC)
+        fill_mc(germs, d, n, seed, out->xi);
+    else if (kind == MQ_DESIGN_LHS)
+        rc = fill_lhs(germs, d, n, seed, out->xi, err);
+    else
+        rc = fill_halton(germs, d, n, seed, out->xi, err);
+    if (rc != MQ_OK)
+        mq_design_free(out);
+    return rc;
+}
+
+/* ---- Gauss rules ------------------------------------------------------------ */
+
+mq_errcode mq_gauss_rule(mq_germ g, int n, double *x, double *w, mq_error *err)
+{
+    if (n < 1)
+        return mq_error_set(err, MQ_ERR_INVALID, "points: expected at least 1, got %d", n);
+    if (n > MAX_GAUSS_POINTS)
+        return mq_error_set(err, MQ_ERR_INVALID, "points: expected at most %d, got %d",
+                            MAX_GAUSS_POINTS, n);
+    if (g != MQ_GERM_NORMAL && g != MQ_GERM_UNIFORM)
+        return mq_error_set(err, MQ_ERR_INVALID,
+                            "germ: expected normal (%d) or uniform (%d), got %d", MQ_GERM_NORMAL,
+                            MQ_GERM_UNIFORM, (int)g);
+    /* Golub-Welsch: the nodes are the eigenvalues of the Jacobi matrix of
+     * the measure's monic recurrence p_{k+1} = x p_k - b_k^2 p_{k-1} (zero
+     * diagonal, off-diagonal b_k), the weights the squared first
+     * components of its unit eigenvectors (the measure has mass 1). */
+    double *work = malloc(sizeof(double) * (size_t)n * (size_t)(n + 1));
+    if (!work)
+        return mq_error_set(err, MQ_ERR_NOMEM, "points: out of memory for a %d-point rule", n);
+    double *offdiag = work, *vectors = work + n;
+    for (int k = 0; k < n; k++)
+        x[k] = 0;
+    for (int k = 1; k < n; k++)
+        offdiag[k - 1] = g == MQ_GERM_NORMAL ? sqrt((double)k)
+                                             : k / sqrt(4.0 * k * k - 1);
+    lapack_int info = LAPACKE_dstev(LAPACK_COL_MAJOR, 'V', n, x, offdiag, vectors, n);
+    if (info != 0) {
+        free(work);
+        return mq_error_set(err, MQ_ERR_INVALID,
+                            "points: the %d-point Gauss rule did not converge (LAPACK info %d)",
+                            n, (int)info);
+    }
+    for (int k = 0; k < n; k++)
+        w[k] = vectors[(size_t)k * n] * vectors[(size_t)k * n];
+    free(work);
+    /* Both measures are symmetric about 0, and so is the exact rule:
+     * averaging mirrored nodes and weights removes rounding asymmetry and
+     * puts the centre node of odd rules exactly at 0. */
+    for (int k = 0; k < n / 2; k++) {
+        int mirror = n - 1 - k;
+        double node = 0.5 * (x[mirror] - x[k]), weight = 0.5 * (w[k] + w[mirror]);
+        x[k] = -node;
+        x[mirror] = node;
+        w[k] = w[mirror] = weight;
+    }
+    if (n % 2)
+        x[n / 2] = 0;
+    return MQ_OK;
+}
+
+/* ---- quadrature grids ----------------------------------------------------- */
+
+/* The Gauss rules of levels 1..L of one germ (level l has l points, stored
+ * from offset l(l-1)/2), their nodes identified across levels: node j of
+ * level l is nodes[id[offset + j]]. */
+typedef struct {
+    double *x, *w;
+    int *id;
+    double *nodes; /* distinct nodes, ascending */
+} rule_table;
+
+/* Where the rule of a level starts in a rule_table's arrays. */
+static int rule_offset(int level)
+{
+    return level * (level - 1) / 2;
+}
+
+/* A node and where it is stored, for numbering nodes in ascending order. */
+typedef struct {
+    double x;
+    int at;
+} indexed_node;
+
+/* qsort order of indexed nodes: ascending x. */
+static int compare_nodes(const void *pa, const void *pb)
+{
+    const indexed_node *a = pa, *b = pb;
+    return (a->x > b->x) - (a->x < b->x);
+}
+
+/* Frees t's arrays (NULL ones allowed). */
+static void free_rules(rule_table *t)
+{
+    free(t->x);
+    free(t->w);
+    free(t->id);
+    free(t->nodes);
+}
+
+/* Fills t with the rules of germ g up to level L and numbers their
+ * distinct nodes in ascending order. */
+static mq_errcode build_rules(mq_germ g, int L, rule_table *t, mq_error *err)
+{
+    int total = rule_offset(L + 1);
+    t->x = malloc(sizeof(double) * (size_t)total);
+    t->w = malloc(sizeof(double) * (size_t)total);
+    t->id = malloc(sizeof(int) * (size_t)total);
+    t->nodes = malloc(sizeof(double) * (size_t)total);
+    indexed_node *order = malloc(sizeof *order * (size_t)total);
+    if (!t->x || !t->w || !t->id || !t->nodes || !order) {
+        free(order);
+        return mq_error_set(err, MQ_ERR_NOMEM, "level: out of memory for the Gauss rules");
+    }
+    for (int l = 1; l <= L; l++)
+        if (mq_gauss_rule(g, l, t->x + rule_offset(l), t->w + rule_offset(l), err) != MQ_OK) {
+            free(order);
+            return err ? err->code : MQ_ERR_INVALID;
+        }
+    for (int i = 0; i < total; i++)
+        order[i] = (indexed_node){ t->x[i], i };
+    qsort(order, (size_t)total, sizeof *order, compare_nodes);
+    int distinct = 0;
+    for (int i = 0; i < total; i++) {
+        if (distinct == 0 || order[i].x - t->nodes[distinct - 1] > SAME_NODE)
+            t->nodes[distinct++] = order[i].x;
+        t->id[order[i].at] = distinct - 1;
+    }
+    free(order);
+    return MQ_OK;
+}
+
+/* Points under construction: node ids (d per point) and weights. */
+typedef struct {
+    int d, count;
+    uint16_t *ids;
+    double *w;
+} point_list;
+
+/* Appends to pts the tensor product of the rules of levels level[0..d-1]
+ * (dimension k from rules[k]), the last dimension varying fastest, weights
+ * times coef. at is scratch for d ints. */
+static void append_tensor(const rule_table *const *rules, const int *level, double coef,
+                          int *at, point_list *pts)
+{
+    int d = pts->d;
+    for (int k = 0; k < d; k++)
+        at[k] = 0;
+    for (;;) {
+        uint16_t *row = pts->ids + (size_t)pts->count * d;
+        double w = coef;
+        for (int k = 0; k < d; k++) {
+            int j = rule_offset(level[k]) + at[k];
+            row[k] = (uint16_t)rules[k]->id[j];
+            w *= rules[k]->w[j];
+        }
+        pts->w[pts->count++] = w;
+        int k = d - 1;
+        while (k >= 0 && ++at[k] == level[k])
+            at[k--] = 0;
+        if (k < 0)
+            return;
+    }
+}
+
+/* A point of a list for sorting: its ids and weight. */
+typedef struct {
+    const uint16_t *ids;
+    int d;
+    double w;
+} point_ref;
+
+/* qsort order of points: lexicographic by node ids. */
+static int compare_points(const void *pa, const void *pb)
+{
+    const point_ref *a = pa, *b = pb;
+    for (int k = 0; k < a->d; k++)
+        if (a->ids[k] != b->ids[k])
+            return a->ids[k] < b->ids[k] ? -1 : 1;
+    return 0;
+}
+
+/* Sorts pts (lexicographically by node ids, i.e. by coordinates) and
+ * replaces each group of equal points by one carrying their summed weight. */
+static mq_errcode merge_points(point_list *pts, mq_error *err)
+{
+    int d = pts->d, n = pts->count;
+    point_ref *refs = malloc(sizeof *refs * (size_t)n);
+    uint16_t *ids = malloc(sizeof(uint16_t) * (size_t)n * (size_t)d);
+    if (!refs || !ids) {
+        free(refs);
+        free(ids);
+        return mq_error_set(err, MQ_ERR_NOMEM, "level: out of memory merging %d points", n);
+    }
+    for (int i = 0; i < n; i++)
+        refs[i] = (point_ref){ pts->ids + (size_t)i * d, d, pts->w[i] };
+    qsort(refs, (size_t)n, sizeof *refs, compare_points);
+    int merged = 0;
+    for (int i = 0; i < n; i++) {
+        if (merged > 0 && compare_points(&refs[i], &refs[i - 1]) == 0) {
+            pts->w[merged - 1] += refs[i].w;
+            continue;
+        }
+        memcpy(ids + (size_t)merged * d, refs[i].ids, sizeof(uint16_t) * (size_t)d);
+        pts->w[merged++] = refs[i].w;
+    }
+    free(refs);
+    free(pts->ids);
+    pts->ids = ids;
+    pts->count = merged;
+    return MQ_OK;
+}
+
+/* Binomial coefficient C(n, k) as a double (exact while it fits). */
+static double binomial(int n, int k)
+{
+    double c = 1;
+    for (int i = 1; i <= k; i++)
+        c = c * (n - k + i) / i;
+    return c;
+}
+
+/* Number of points (before merging) of the Smolyak combination of level L
+ * in d dimensions: the sum over its multi-indices l of prod_k l_k, counted
+ * by the excess t = |l| - d, one dimension at a time. Stops once the count
+ * of excess L - 1 (which only grows with more dimensions) is above limit.
+ * ways: scratch for L doubles. */
+static double smolyak_raw_points(int L, int d, double limit, double *ways)
+{
+    for (int t = 0; t < L; t++)
+        ways[t] = t == 0;
+    for (int k = 0; k < d && ways[L - 1] <= limit; k++)
+        for (int t = L - 1; t >= 0; t--) {
+            double sum = 0;
+            for (int e = 0; e <= t; e++)
+                sum += (e + 1) * ways[t - e];
+            ways[t] = sum;
+        }
+    double total = 0;
+    for (int t = L > d ? L - d : 0; t < L; t++)
+        total += ways[t];
+    return total;
+}
+
+/* The Smolyak combination technique of level L (q = L + d - 1):
+ *   A = sum over l >= 1, max(d, L) <= |l| <= q, of
+ *       (-1)^(q - |l|) C(d - 1, q - |l|) (rule_{l_1} x ... x rule_{l_d}),
+ * rule_l the l-point Gauss rule. It integrates exactly every polynomial of
+ * total degree <= 2L - 1: such a monomial x^a lies in the exact space of a
+ * term with l_k >= (a_k + 1) / 2 and |l| = q. Appends every term's points;
+ * level is scratch for d ints, at for d more. */
+static void append_smolyak(const rule_table *const *rules, int L, int *level, int *at,
+                           point_list *pts)
+{
+    int d = pts->d, q = L + d - 1, lo = d > L ? d : L, sum = d;
+    for (int k = 0; k < d; k++)
+        level[k] = 1;
+    for (;;) {
+        if (sum >= lo) {
+            double coef = binomial(d - 1, q - sum);
+            append_tensor(rules, level, (q - sum) % 2 ? -coef : coef, at, pts);
+        }
+        int k = d - 1;
+        for (; k >= 0; k--) {
+            if (sum < q) {
+                level[k]++;
+                sum++;
+                break;
+            }
+            sum -= level[k] - 1;
+            level[k] = 1;
+        }
+        if (k < 0)
+            return;
+    }
+}
+
+/* Builds the tensor or Smolyak grid of level L into out; raw is its point
+ * count before merging. */
+static mq_errcode build_grid(mq_design_kind kind, const mq_germ *germs, int d, int L,
+                             int raw, mq_design *out, mq_error *err)
+{
+    rule_table tables[2] = { { 0 }, { 0 } };
+    const rule_table **rules = malloc(sizeof *rules * (size_t)d);
+    int *scratch = malloc(sizeof(int) * 2 * (size_t)d);
+    point_list pts = { d, 0, malloc(sizeof(uint16_t) * (size_t)raw * (size_t)d),
+                       malloc(sizeof(double) * (size_t)raw) };
+    mq_errcode rc = MQ_OK;
+    if (!rules || !scratch || !pts.ids || !pts.w)
+        rc = mq_error_set(err, MQ_ERR_NOMEM, "level: out of memory for %d points", raw);
+    for (int g = 0; g < 2 && rc == MQ_OK; g++)
+        for (int k = 0; k < d; k++)
+            if (germs[k] == (mq_germ)g) {
+                rc = build_rules((mq_germ)g, L, &tables[g], err);
+                break;
+            }
+    if (rc == MQ_OK) {
+        for (int k = 0; k < d; k++)
+            rules[k] = &tables[germs[k]];
+        if (kind == MQ_DESIGN_TENSOR) {
+            for (int k = 0; k < d; k++)
+                scratch[k] = L;
+            append_tensor(rules, scratch, 1, scratch + d, &pts);
+        } else {
+            append_smolyak(rules, L, scratch, scratch + d, &pts);
+            rc = merge_points(&pts, err);
+        }
+    }
+    if (rc == MQ_OK)
+        rc = alloc_design(out, pts.count, d, 1, err);
+    if (rc == MQ_OK) {
+        for (int i = 0; i < pts.count; i++) {
+            for (int k = 0; k < d; k++)
+                out->xi[(size_t)i * d + k] = rules[k]->nodes[pts.ids[(size_t)i * d + k]];
+            out->w[i] = pts.w[i];
+        }
+    }
+    free_rules(&tables[0]);
+    free_rules(&tables[1]);
+    free(rules);
+    free(scratch);
+    free(pts.ids);
+    free(pts.w);
+    return rc;
+}
+
+mq_errcode mq_design_quadrature(mq_design_kind kind, const mq_germ *germs, int d, int level,
+                                mq_design *out, mq_error *err)
+{
+    if (!out)
+        return mq_error_set(err, MQ_ERR_INVALID, "design: expected a design to fill, got none");
+    memset(out, 0, sizeof *out);
+    if (kind == MQ_DESIGN_MC || kind == MQ_DESIGN_LHS || kind == MQ_DESIGN_HALTON)
+        return mq_error_set(err, MQ_ERR_INVALID,
+                            "design: '%s' is a sampling design; give samples, not a level",
+                            mq_design_name(kind));
+    if (!mq_design_is_quadrature(kind))
+        return mq_error_set(err, MQ_ERR_INVALID,
+                            "design: expected 'tensor' or 'smolyak', got kind %d", (int)kind);
+    if (check_germs(germs, d, err) != MQ_OK)
+        return MQ_ERR_INVALID;
+    if (level < 1)
+        return mq_error_set(err, MQ_ERR_INVALID, "level: expected at least 1, got %d", level);
+    if (level > MAX_GAUSS_POINTS)
+        return mq_error_set(err, MQ_ERR_INVALID, "level: expected at most %d, got %d",
+                            MAX_GAUSS_POINTS, level);
+    double raw;
+    if (kind == MQ_DESIGN_TENSOR) {
+        raw = pow(level, d);
+    } else {
+        double *ways = malloc(sizeof(double) * (size_t)level);
+        if (!ways)
+            return mq_error_set(err, MQ_ERR_NOMEM, "level: out of memory for level %d", level);
+        raw = smolyak_raw_points(level, d, MAX_QUADRATURE_POINTS, ways);
+        free(ways);
+    }
+    if (raw > MAX_QUADRATURE_POINTS) {
+        char count[32];
+        snprintf(count, sizeof count, raw < 1e15 ? "%.0f" : "%.3g", raw);
+        return mq_error_set(err, MQ_ERR_INVALID,
+                            "level: a %s grid of level %d in %d dimensions has %s points%s, "
+                            "more than 10^7",
+                            mq_design_name(kind), level, d, count,
+                            kind == MQ_DESIGN_SMOLYAK ? " (before merging)" : "");
+    }
+    return build_grid(kind, germs, d, level, (int)raw, out, err);
+}

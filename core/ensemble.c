@@ -1,0 +1,285 @@
+/*
+ * ensemble.c - a scenario run at every point of a design, in parallel.
+ *
+ * Workers take sample indices from a shared counter; each resolves the
+ * random inputs of its sample into plain parameter values on its own copies
+ * of the parameter sets, runs the simulation and stores the outputs in the
+ * study at the sample's index. Nothing depends on which worker ran which
+ * sample, so the study is the same for any number of threads.
+ */
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "mavuq/uq.h"
+
+/* The largest study an ensemble may allocate. */
+#define MAX_STUDY_BYTES (8.0 * (1 << 30))
+
+/* What every worker shares. */
+typedef struct {
+    const mq_ensemble_spec *spec;
+    const mq_design *design;
+    mq_study *study;
+    int nch, ntimes, nmetrics;
+    int *channel;            /* run channel of each recorded series */
+    mq_progress_fn progress;
+    void *ctx;
+    const volatile sig_atomic_t *interrupt;
+    pthread_mutex_t lock;    /* guards next, finished and progress calls */
+    int next, finished, interrupted;
+} shared;
+
+/* One worker's parameter copies and output buffer. */
+typedef struct {
+    shared *sh;
+    mq_params *part[3];
+    double *outputs;
+} worker;
+
+static const mq_params *spec_part(const mq_ensemble_spec *spec, int part)
+{
+    return part == MQ_PART_PLANT        ? spec->loop.plant_params
+           : part == MQ_PART_CONTROLLER ? spec->loop.controller_params
+                                        : spec->loop.disturbance_params;
+}
+
+static const mq_component *spec_component(const mq_ensemble_spec *spec, int part)
+{
+    return part == MQ_PART_PLANT        ? spec->loop.plant
+           : part == MQ_PART_CONTROLLER ? spec->loop.controller
+                                        : spec->loop.disturbance;
+}
+
+/* Give every bound parameter of w its value at germ point xi. */
+static mq_errcode resolve(worker *w, const double *xi, mq_error *err)
+{
+    const mq_ensemble_spec *spec = w->sh->spec;
+    for (int b = 0; b < spec->nbindings; b++) {
+        const mq_binding *bd = &spec->bindings[b];
+        mq_params *p = w->part[bd->part];
+        mq_value cur = mq_params_get(p, bd->param);
+        double buf[64], *v = cur.n <= 64 ? buf : malloc(sizeof(double) * (size_t)cur.n);
+        if (!v)
+            return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+        memcpy(v, cur.v, sizeof(double) * (size_t)cur.n);
+        v[bd->element] = mq_dist_value(&spec->inputs[bd->input], xi[bd->input]);
+        mq_error inner;
+        mq_errcode rc = mq_params_set(p, bd->param, v, cur.n, &inner);
+        if (v != buf)
+            free(v);
+        if (rc != MQ_OK)
+            return mq_error_set(err, rc, "%s: %s", spec_component(spec, bd->part)->name,
+                                inner.msg);
+    }
+    return MQ_OK;
+}
+
+/* The loop of worker w: the spec's loop with w's parameter copies. */
+static mq_loop worker_loop(const worker *w)
+{
+    mq_loop loop = w->sh->spec->loop;
+    loop.plant_params = w->part[MQ_PART_PLANT];
+    loop.controller_params = w->part[MQ_PART_CONTROLLER];
+    loop.disturbance_params = w->part[MQ_PART_DISTURBANCE];
+    return loop;
+}
+
+/* Run sample i; store its outputs or why it failed. Returns 0, or 1 when
+ * the run was interrupted (the sample stays pending). */
+static int run_sample(worker *w, int i)
+{
+    shared *sh = w->sh;
+    const double *xi = sh->design->xi + (size_t)i * (size_t)sh->design->d;
+    mq_error err;
+    mq_run *run = NULL;
+    mq_loop loop = worker_loop(w);
+    if (resolve(w, xi, &err) != MQ_OK ||
+        mq_sim_run(&loop, sh->spec->settings, sh->interrupt, &run, &err) != MQ_OK) {
+        mq_study_fail(sh->study, i, err.msg);
+        return 0;
+    }
+    int interrupted = mq_run_get_status(run) == MQ_RUN_INTERRUPTED;
+    if (interrupted) {
+        /* stays pending */
+    } else if (mq_run_get_status(run) != MQ_RUN_COMPLETED) {
+        mq_study_fail(sh->study, i, mq_run_reason(run));
+    } else if (mq_run_samples(run) != sh->ntimes || mq_run_metric_count(run) != sh->nmetrics) {
+        mq_study_fail(sh->study, i, "the run recorded another number of samples or metrics "
+                                    "than the nominal run");
+    } else {
+        double *o = w->outputs;
+        for (int s = 0; s < sh->nch; s++)
+            for (int k = 0; k < sh->ntimes; k++)
+                *o++ = mq_run_value(run, k, sh->channel[s]);
+        for (int m = 0; m < sh->nmetrics; m++)
+            *o++ = mq_run_metric_value(run, m);
+        mq_study_set(sh->study, i, w->outputs);
+    }
+    mq_run_free(run);
+    return interrupted;
+}
+
+static void *work(void *arg)
+{
+    worker *w = arg;
+    shared *sh = w->sh;
+    for (;;) {
+        pthread_mutex_lock(&sh->lock);
+        int stop = sh->interrupted || (sh->interrupt && *sh->interrupt);
+        int i = stop ? sh->design->n : sh->next++;
+        if (stop)
+            sh->interrupted = 1;
+        pthread_mutex_unlock(&sh->lock);
+        if (i >= sh->design->n)
+            return NULL;
+        int interrupted = run_sample(w, i);
+        pthread_mutex_lock(&sh->lock);
+        if (interrupted)
+            sh->interrupted = 1;
+        else if (sh->progress)
+            sh->progress(sh->ctx, ++sh->finished, sh->design->n);
+        else
+            ++sh->finished;
+        pthread_mutex_unlock(&sh->lock);
+    }
+}
+
+/* The nominal run, at the germ origin: it fixes the shape of the outputs. */
+static mq_errcode nominal_run(const mq_ensemble_spec *spec, mq_run **out, mq_error *err)
+{
+    mq_error inner;
+    mq_errcode rc = mq_sim_run(&spec->loop, spec->settings, NULL, out, &inner);
+    if (rc != MQ_OK)
+        return mq_error_set(err, rc, "%s", inner.msg);
+    if (mq_run_get_status(*out) != MQ_RUN_COMPLETED) {
+        rc = mq_error_set(err, MQ_ERR_MODEL, "the nominal run (every input at its germ's origin) "
+                          "failed: %s", mq_run_reason(*out));
+        mq_run_free(*out);
+        *out = NULL;
+    }
+    return rc;
+}
+
+/* Resolve the recorded channels of the spec in run; names into names. */
+static mq_errcode pick_channels(const mq_ensemble_spec *spec, const mq_run *run, int *channel,
+                                const char **names, mq_error *err)
+{
+    int n = spec->channels ? spec->nchannels : mq_run_channels(run);
+    for (int s = 0; s < n; s++) {
+        mq_error inner;
+        channel[s] = spec->channels ? mq_run_channel_index(run, spec->channels[s], &inner) : s;
+        if (channel[s] < 0)
+            return mq_error_set(err, MQ_ERR_NOTFOUND, "outputs[%d]: %s", s + 1, inner.msg);
+        names[s] = mq_run_channel_name(run, channel[s]);
+    }
+    return MQ_OK;
+}
+
+/* Start the workers (already holding their copies) and wait for them. */
+static void run_workers(worker *ws, int threads)
+{
+    pthread_t *tid = malloc(sizeof(pthread_t) * (size_t)threads);
+    int started = 0;
+    for (int t = 1; tid && t < threads; t++)
+        if (pthread_create(&tid[t], NULL, work, &ws[t]) == 0)
+            started = t;
+        else
+            break;
+    work(&ws[0]); /* the calling thread works too */
+    for (int t = 1; t <= started; t++)
+        pthread_join(tid[t], NULL);
+    free(tid);
+}
+
+/* Copies of the parameter sets and an output buffer for each worker. */
+static mq_errcode make_workers(shared *sh, worker *ws, int threads, mq_error *err)
+{
+    for (int t = 0; t < threads; t++) {
+        ws[t].sh = sh;
+        ws[t].outputs = malloc(sizeof(double) * (size_t)(mq_study_outputs(sh->study) + 1));
+        int ok = ws[t].outputs != NULL;
+        for (int part = 0; part < 3; part++) {
+            const mq_params *p = spec_part(sh->spec, part);
+            ws[t].part[part] = p ? mq_params_copy(p) : NULL;
+            ok &= !p || ws[t].part[part];
+        }
+        if (!ok)
+            return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the workers");
+    }
+    return MQ_OK;
+}
+
+static void free_workers(worker *ws, int threads)
+{
+    for (int t = 0; t < threads; t++) {
+        for (int part = 0; part < 3; part++)
+            mq_params_free(ws[t].part[part]);
+        free(ws[t].outputs);
+    }
+    free(ws);
+}
+
+mq_errcode mq_ensemble_run(const mq_ensemble_spec *spec, const mq_design *design, int threads,
+                           mq_progress_fn progress, void *ctx,
+                           const volatile sig_atomic_t *interrupt, mq_ensemble_status *status,
+                           mq_study **out, mq_error *err)
+{
+    *out = NULL;
+    if (design->d != spec->ninputs)
+        return mq_error_set(err, MQ_ERR_INVALID, "design: expected %d dimensions (one per "
+                            "random input), got %d", spec->ninputs, design->d);
+    if (threads < 0 || threads > 1024)
+        return mq_error_set(err, MQ_ERR_INVALID, "threads: expected a number in [0, 1024] "
+                            "(0: every core), got %d", threads);
+    if (threads == 0) {
+        long cores = sysconf(_SC_NPROCESSORS_ONLN);
+        threads = cores > 0 ? (int)cores : 1;
+    }
+    if (threads > design->n)
+        threads = design->n > 0 ? design->n : 1;
+    mq_run *nominal;
+    mq_errcode rc = nominal_run(spec, &nominal, err);
+    if (rc != MQ_OK)
+        return rc;
+    int nch = spec->channels ? spec->nchannels : mq_run_channels(nominal);
+    int ntimes = mq_run_samples(nominal), nmetrics = mq_run_metric_count(nominal);
+    int *channel = malloc(sizeof(int) * (size_t)(nch + 1));
+    const char **names = malloc(sizeof(char *) * (size_t)(nch + nmetrics + 1));
+    double *times = malloc(sizeof(double) * (size_t)(ntimes + 1));
+    worker *ws = calloc((size_t)threads, sizeof *ws);
+    shared sh = { spec, design, NULL, nch, ntimes, nmetrics, channel, progress, ctx, interrupt,
+                  PTHREAD_MUTEX_INITIALIZER, 0, 0, 0 };
+    if (!channel || !names || !times || !ws)
+        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    if (rc == MQ_OK)
+        rc = pick_channels(spec, nominal, channel, names, err);
+    if (rc == MQ_OK) {
+        for (int k = 0; k < ntimes; k++)
+            times[k] = mq_run_time(nominal, k);
+        for (int m = 0; m < nmetrics; m++)
+            names[nch + m] = mq_run_metric_name(nominal, m);
+        sh.study = mq_study_new(design, ntimes, times, nch, names, nmetrics, names + nch,
+                                MAX_STUDY_BYTES, err);
+        rc = sh.study ? make_workers(&sh, ws, threads, err) : err->code;
+    }
+    if (rc == MQ_OK)
+        run_workers(ws, threads);
+    if (ws)
+        free_workers(ws, threads);
+    mq_run_free(nominal);
+    free(channel);
+    free(names);
+    free(times);
+    pthread_mutex_destroy(&sh.lock);
+    if (rc != MQ_OK) {
+        mq_study_free(sh.study);
+        return rc;
+    }
+    *status = sh.interrupted ? MQ_ENSEMBLE_INTERRUPTED : MQ_ENSEMBLE_COMPLETED;
+    *out = sh.study;
+    return MQ_OK;
+}

@@ -1,0 +1,89 @@
+-- The seed's scenario (v = 1 m/s, phi_max = 30 deg, Eq. 27 corrected, six
+-- standard-normal germs): PCE of order 2 and 3 on 300 Latin-hypercube
+-- samples against Monte Carlo on 1000 runs. Where the PCE's leave-one-out
+-- error says the surrogate holds (LOO < 0.02), its std of r_x, r_y, r_z
+-- agrees with Monte Carlo's within 4 of MC's standard errors. Also: the
+-- stochastic space's order, metrics as outputs, one or two threads giving
+-- the same numbers, and the CSV exports.
+
+local xi = {}
+for k = 1, 6 do xi[k] = uq.normal(0, 1, "xi" .. k) end
+local s = uq.scenario {
+  plant = uq.plant.quadrotor {},
+  controller = uq.controller.mpc { phi_max = 30 },
+  disturbance = uq.disturbance.sine_gust { xi = xi },
+  waypoints = { { 1, 1, 0 }, { 1, 1, 1 }, { 2, 1, 1 }, { 2, 2, 1 }, { 1, 2, 1 }, { 1, 1, 1 } },
+  speed = 1,
+}
+local inputs = s:inputs()
+assert(#inputs == 6, "six inputs")
+for k = 1, 6 do
+  assert(inputs[k].name == "xi" .. k and inputs[k].germ == "normal", inputs[k].name)
+end
+
+local out = { "rx", "ry", "rz" }
+local mc = s:montecarlo { samples = 1000, seed = 2, outputs = out }
+assert(mc.done == 1000, tostring(mc))
+for _, order in ipairs { 2, 3 } do
+  local p = s:pce { order = order, samples = 300, design = "lhs", seed = 1, outputs = out }
+  assert(p.done == 300 and p.nterms == (order == 2 and 28 or 84), tostring(p))
+  for _, ch in ipairs(out) do
+    local sp, loo = p:std(ch), p:loo(ch)
+    local sm, se = mc:std(ch)
+    local worst_z, worst_rel, max_loo, held, worst_all = 0, 0, 0, 0, 0
+    for k = 2, #sp do
+      local z = math.abs(sp[k] - sm[k]) / se[k]
+      worst_all = math.max(worst_all, math.abs(sp[k] - sm[k]) / sm[k])
+      max_loo = math.max(max_loo, loo[k])
+      if loo[k] < 0.02 then
+        held = held + 1
+        worst_z = math.max(worst_z, z)
+        worst_rel = math.max(worst_rel, math.abs(sp[k] - sm[k]) / sm[k])
+      end
+    end
+    print(string.format("order %d %s: LOO < 0.02 at %d of %d times, there max |std diff| = "
+                        .. "%.2f SE (%.1f %%); over all times max %.1f %%, max LOO %.2f",
+                        order, ch, held, #sp - 1, worst_z, 100 * worst_rel, 100 * worst_all,
+                        max_loo))
+    assert(held >= 150, order .. " " .. ch .. ": the surrogate holds at " .. held .. " times")
+    assert(worst_z <= 4, string.format("order %d %s: PCE std off by %.2f SE", order, ch, worst_z))
+  end
+end
+
+-- metrics are outputs too
+local p = s:pce { order = 2, samples = 120, seed = 5, outputs = { "rx" } }
+local names = {}
+for _, m in ipairs(p:metrics()) do names[m] = true end
+assert(names.rmse_x and names.iadu_phi and names.max_tilt, "metrics listed")
+local m_rmse, mc_rmse = p:mean("rmse_x"), mc:mean("rmse_x")
+local _, se_rmse = mc:mean("rmse_x")
+assert(math.abs(m_rmse - mc_rmse) < 4 * se_rmse, "RMSE(r_x) mean: PCE vs MC")
+local S = p:sobol("rmse_x")
+assert(S.first.xi1 > 0 and S.total.xi1 >= S.first.xi1 - 1e-12, "Sobol of a metric")
+
+-- one or two threads: the same numbers, bit for bit
+local a = s:pce { order = 1, samples = 14, seed = 9, threads = 1, outputs = { "ry" } }
+local b = s:pce { order = 1, samples = 14, seed = 9, threads = 2, outputs = { "ry" } }
+for _, t in ipairs { 1.0, 4.0, 7.5 } do
+  local ca, cb = a:coefficients("ry", t), b:coefficients("ry", t)
+  for j = 1, #ca do assert(ca[j] == cb[j], "coefficient " .. j .. " at " .. t .. " s") end
+end
+local m1 = s:montecarlo { samples = 16, seed = 4, threads = 1, outputs = { "rz" } }
+local m2 = s:montecarlo { samples = 16, seed = 4, threads = 2, outputs = { "rz" } }
+local v1, v2 = m1:std("rz"), m2:std("rz")
+for k = 1, #v1 do assert(v1[k] == v2[k], "MC std at sample " .. k) end
+
+-- CSV exports: moments over time, and every sample with its inputs
+local path = os.tmpname()
+a:write_csv(path, { "ry" })
+local lines = {}
+for line in io.lines(path) do lines[#lines + 1] = line end
+assert(lines[1] == "t,ry_mean,ry_std,ry_loo" and #lines == #a:times() + 1, lines[1])
+a:write_samples(path)
+lines = {}
+for line in io.lines(path) do lines[#lines + 1] = line end
+os.remove(path)
+assert(lines[1]:find("^sample,state,xi:xi1,xi:xi2,xi:xi3,xi:xi4,xi:xi5,xi:xi6,xi1,"), lines[1])
+assert(lines[1]:find(",rmse_x,", 1, true) and lines[1]:find(",ry@0.01,", 1, true), "columns")
+assert(#lines == 15 and lines[2]:find("^1,done,"), "one line per sample")
+print("uq_scenario.lua: all checks passed")
