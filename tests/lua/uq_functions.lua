@@ -29,6 +29,15 @@ local r2 = uq.pce(function(u) return 3 * u end, { uq.normal(1, 0.5) }, { order =
 near(r2:mean("y"), 3, 1e-12, "3 u mean")
 near(r2:std("y"), 1.5, 1e-12, "3 u std")
 
+-- projection on quadrature designs: exact for a polynomial of the order
+for _, design in ipairs { "tensor", "smolyak" } do
+  local q = uq.pce(function(x1, x2, x3) return 1 + x1 * x2 + x3 ^ 2 end, xs,
+                   { order = 2, design = design })
+  near(q:mean("y"), 2, 1e-12, design .. " mean")          -- E[x3^2] = 1
+  near(q:var("y"), 1 + 2, 1e-12, design .. " variance")   -- var(x1 x2) + var(x3^2)
+  near(q:sobol("y").total.x1, 1 / 3, 1e-12, design .. " ST1")
+end
+
 -- Ishigami, a = 7, b = 0.1, uniform on [-pi, pi]
 local pi = math.pi
 local u = { uq.uniform(-pi, pi, "x1"), uq.uniform(-pi, pi, "x2"), uq.uniform(-pi, pi, "x3") }
