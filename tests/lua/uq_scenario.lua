@@ -21,6 +21,26 @@ for k = 1, 6 do
   assert(inputs[k].name == "xi" .. k and inputs[k].germ == "normal", inputs[k].name)
 end
 
+-- plant parameters are random inputs too; the order is plant, controller,
+-- disturbance, by parameter and element; one input used twice counts once
+local m = uq.normal(0.429, 0.01)
+local shared = uq.uniform(0.9, 1.1, "gain")
+local s2 = uq.scenario {
+  plant = uq.plant.quadrotor { mass = m, inertia = { 2.238e-3, uq.normal(2.986e-3, 1e-4), 4.804e-3 },
+                               k_w = shared },
+  controller = uq.controller.mpc {},
+  disturbance = uq.disturbance.sine_gust { amplitude_scale = shared, xi = { xi[1], 0, 0, 0, 0, 0 } },
+  waypoints = { { 1, 1, 0 }, { 1, 1, 1 } }, speed = 1,
+}
+local names = {}
+for k, i in ipairs(s2:inputs()) do names[k] = i.name end
+assert(table.concat(names, " ") == "quadrotor.mass quadrotor.inertia[2] gain xi1",
+       table.concat(names, " "))
+assert(s2.plant.mass == m and tostring(s2.plant.inertia[2]) == "normal(0.002986, 0.0001)",
+       "bound elements show their input")
+local p2 = s2:pce { order = 1, samples = 12, outputs = { "rz" } }
+assert(p2.done == 12 and #p2:inputs() == 4, tostring(p2))
+
 local out = { "rx", "ry", "rz" }
 local mc = s:montecarlo { samples = 1000, seed = 2, outputs = out }
 assert(mc.done == 1000, tostring(mc))
@@ -52,8 +72,8 @@ end
 
 -- metrics are outputs too
 local p = s:pce { order = 2, samples = 120, seed = 5, outputs = { "rx" } }
-local names = {}
-for _, m in ipairs(p:metrics()) do names[m] = true end
+names = {}
+for _, name in ipairs(p:metrics()) do names[name] = true end
 assert(names.rmse_x and names.iadu_phi and names.max_tilt, "metrics listed")
 local m_rmse, mc_rmse = p:mean("rmse_x"), mc:mean("rmse_x")
 local _, se_rmse = mc:mean("rmse_x")
