@@ -95,7 +95,7 @@ set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
 
 # ---- the Lua binding and the mavuq program ---------------------------------
 set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lmodel.c lua/lrun.c lua/lscenario.c lua/lrandom.c
-  lua/lstudy.c lua/luq.c)
+  lua/lstudy.c lua/luq.c lua/lhelp.c lua/lplugins.c lua/ldefine.c lua/lprogress.c)
 add_library(mavuq_lua OBJECT ${MAVUQ_LUA_SOURCES})
 target_link_libraries(mavuq_lua PUBLIC mavuq_flags mavuq PkgConfig::LUA)
 

@@ -1,0 +1,1 @@
+/* ldefine.c - placeholder, being written */

@@ -1,0 +1,1 @@
+/* lhelp.c - placeholder, being written */

@@ -1,0 +1,1 @@
+/* lplugins.c - placeholder, being written */

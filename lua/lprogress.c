@@ -1,0 +1,1 @@
+/* lprogress.c - placeholder, being written */
