@@ -96,10 +96,13 @@ set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
 # ---- the Lua binding and the mavuq program ---------------------------------
 set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lmodel.c lua/lrun.c lua/lscenario.c lua/lrandom.c
   lua/lstudy.c lua/luq.c lua/lhelp.c lua/lplugins.c lua/ldefine.c lua/lprogress.c)
+set(MAVUQ_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/mavuq/plugins)
+set_source_files_properties(lua/lplugins.c PROPERTIES COMPILE_DEFINITIONS
+  MAVUQ_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/mavuq/plugins")
 add_library(mavuq_lua OBJECT ${MAVUQ_LUA_SOURCES})
 target_link_libraries(mavuq_lua PUBLIC mavuq_flags mavuq PkgConfig::LUA)
 
-add_executable(mavuq_shell lua/main.c)
+add_executable(mavuq_shell lua/main.c lua/pretty.c)
 target_include_directories(mavuq_shell PRIVATE lua ${READLINE_INCLUDE_DIR})
 target_link_libraries(mavuq_shell PRIVATE mavuq_flags mavuq_lua mavuq PkgConfig::LUA
                       ${READLINE_LIBRARY} ${MATH_LIBRARY})
@@ -121,8 +124,31 @@ set_target_properties(mavuq_lua_module PROPERTIES OUTPUT_NAME mavuq PREFIX ""
 install(TARGETS mavuq LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS mavuq_shell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS mavuq_lua_module LIBRARY DESTINATION ${MAVUQ_LUA_CMOD_DIR})
+install(DIRECTORY DESTINATION ${MAVUQ_PLUGIN_DIR})
 install(DIRECTORY core/include/mavuq DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES man/mavuq.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES man/mavuq.7 DESTINATION ${CMAKE_INSTALL_MANDIR}/man7)
+install(FILES man/mavuq-plugin.3 DESTINATION ${CMAKE_INSTALL_MANDIR}/man3)
+# The pkg-config file for plugin authors (mavuq-plugin(3)). Its prefix is
+# ${pcfiledir} and the way back up from the pkgconfig directory, so the
+# installed file stays right under whatever `cmake --install --prefix` says.
+set(MAVUQ_PC_DIR ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+if(IS_ABSOLUTE "${MAVUQ_PC_DIR}")
+  set(MAVUQ_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+else()
+  file(RELATIVE_PATH _pc_up "/${MAVUQ_PC_DIR}" "/")
+  string(REGEX REPLACE "/$" "" _pc_up "${_pc_up}")
+  set(MAVUQ_PC_PREFIX "\${pcfiledir}/${_pc_up}")
+endif()
+foreach(_d LIBDIR INCLUDEDIR)
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_${_d}}")
+    set(MAVUQ_PC_${_d} "${CMAKE_INSTALL_${_d}}")
+  else()
+    set(MAVUQ_PC_${_d} "\${prefix}/${CMAKE_INSTALL_${_d}}")
+  endif()
+endforeach()
+configure_file(mavuq-plugin.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mavuq-plugin.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mavuq-plugin.pc DESTINATION ${MAVUQ_PC_DIR})
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavuq/scenarios)
 
 # ---- tests and benchmarks --------------------------------------------------

@@ -31,7 +31,7 @@ int main(void)
     mq_params_set(sp, MQ_SIM_DURATION, &duration, 1, NULL);
 
     /* the closed loop stepped here, timing every MPC update */
-    void *plant = quad->ops.plant->create(mq_params_values(pp), msg, sizeof msg);
+    void *plant = quad->ops.plant->create(quad, mq_params_values(pp), msg, sizeof msg);
     mq_vehicle veh;
     quad->ops.plant->vehicle(plant, &veh);
     mq_controller_env env = { &veh, 16, 4, dt, mission };
@@ -41,7 +41,7 @@ int main(void)
     double *commands = malloc(sizeof(double) * 4 * (size_t)steps);
     int nupdates = 0;
     bench_plant ctx = { quad->ops.plant, plant, u };
-    void *ctrl = co->create(mq_params_values(cp), &env, msg, sizeof msg);
+    void *ctrl = co->create(mpc, mq_params_values(cp), &env, msg, sizeof msg);
     if (!ctrl) {
         fprintf(stderr, "bench: %s\n", msg);
         return 1;

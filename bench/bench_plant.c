@@ -51,7 +51,7 @@ int main(void)
 
     char msg[MQ_ERRMSG_SIZE];
     const mq_plant_ops *ops = quad->ops.plant;
-    void *self = ops->create(mq_params_values(pp), msg, sizeof msg);
+    void *self = ops->create(quad, mq_params_values(pp), msg, sizeof msg);
     bench_plant ctx = { ops, self, cmd };
     double x[16], work[5 * 16], alone[REPEATS], loop[REPEATS], checksum = 0;
 

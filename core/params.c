@@ -22,8 +22,7 @@ struct mq_params {
 
 /* ---- describing specs in messages ------------------------------------ */
 
-/* The expectation of one number of spec s, e.g. "a number > 0 kg". */
-static void describe_number(const mq_param *s, char *buf, size_t len)
+void mq_param_expectation(const mq_param *s, char *buf, size_t len)
 {
     int whole = s->type == MQ_INTEGER || s->type == MQ_CHOICE;
     const char *what = whole ? "a whole number" : "a number";
@@ -58,7 +57,7 @@ static mq_errcode check_number(const mq_param *s, int elem, double x, mq_error *
     if (ok)
         return MQ_OK;
     char expect[160], field[96];
-    describe_number(s, expect, sizeof expect);
+    mq_param_expectation(s, expect, sizeof expect);
     if (elem > 0)
         snprintf(field, sizeof field, "%s[%d]", s->name, elem);
     else

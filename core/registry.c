@@ -192,6 +192,15 @@ const mq_component *mq_registry_load(mq_registry *reg, const char *path, mq_erro
     return c;
 }
 
+mq_errcode mq_registry_add(mq_registry *reg, const mq_component *c, const char *origin,
+                           mq_error *err)
+{
+    mq_error inner;
+    if (add(reg, c, NULL, origin, &inner) != MQ_OK)
+        return mq_error_set(err, inner.code, "%s", inner.msg);
+    return MQ_OK;
+}
+
 int mq_registry_count(const mq_registry *reg)
 {
     return reg->count;

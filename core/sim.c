@@ -40,6 +40,8 @@ typedef struct {
     void *dist_self;
     const mq_mission *mission;
     const double *u;
+    int dist_failed;                  /* the disturbance reported failure ... */
+    char dist_msg[MQ_ERRMSG_SIZE];    /* ... for this reason */
 } loop_state;
 
 /* What the settings ask for. */
@@ -53,8 +55,9 @@ static void loop_deriv(void *ctx, double t, const double *x, double *dx)
 {
     loop_state *s = ctx;
     mq_wrench d = { { 0, 0, 0 }, { 0, 0, 0 } };
-    if (s->dist)
-        s->dist->eval(s->dist_self, t, x, &d);
+    if (s->dist && !s->dist_failed &&
+        s->dist->eval(s->dist_self, t, x, &d, s->dist_msg, sizeof s->dist_msg) != 0)
+        s->dist_failed = 1;
     s->plant->deriv(s->plant_self, t, x, s->u, &d, dx);
 }
 
@@ -94,7 +97,8 @@ static mq_errcode create_instances(const mq_loop *loop, double dt, loop_state *s
     s->dist = loop->disturbance ? loop->disturbance->ops.disturbance : NULL;
     s->mission = loop->mission;
     const mq_component *failed = loop->plant;
-    s->plant_self = s->plant->create(mq_params_values(loop->plant_params), msg, sizeof msg);
+    s->plant_self = s->plant->create(loop->plant, mq_params_values(loop->plant_params), msg,
+                                     sizeof msg);
     if (s->plant_self) {
         mq_vehicle veh;
         mq_controller_env env = { NULL, s->plant->nx, s->plant->nu, dt, loop->mission };
@@ -103,12 +107,13 @@ static mq_errcode create_instances(const mq_loop *loop, double dt, loop_state *s
             env.vehicle = &veh;
         }
         failed = loop->controller;
-        s->ctrl_self = s->ctrl->create(mq_params_values(loop->controller_params), &env, msg,
-                                       sizeof msg);
+        s->ctrl_self = s->ctrl->create(loop->controller, mq_params_values(loop->controller_params),
+                                       &env, msg, sizeof msg);
     }
     if (s->ctrl_self && s->dist) {
         failed = loop->disturbance;
-        s->dist_self = s->dist->create(mq_params_values(loop->disturbance_params), msg, sizeof msg);
+        s->dist_self = s->dist->create(loop->disturbance, mq_params_values(loop->disturbance_params),
+                                       msg, sizeof msg);
     }
     if (s->plant_self && s->ctrl_self && (!s->dist || s->dist_self))
         return MQ_OK;
@@ -205,6 +210,10 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
             return;
         }
         mq_rk4_step(loop_deriv, s, t, pl->dt, nx, x, work);
+        if (s->dist_failed) {
+            fail(run, t, "disturbance: ", s->dist_msg[0] ? s->dist_msg : "failed");
+            return;
+        }
         int i = first_non_finite(nx, x);
         if (i >= 0) {
             snprintf(msg, sizeof msg, "(%s = %g)", s->plant->state_names[i], x[i]);

@@ -27,6 +27,7 @@
 #define RUN_T "mavuq.run"
 #define RANDOM_T "mavuq.random"
 #define STUDY_T "mavuq.study"
+#define MODULE_KEY "mavuq.module" /* the module table, in the Lua registry */
 
 typedef struct {
     mq_registry *reg;
@@ -47,6 +48,41 @@ typedef struct {
 
 /* Raised by the program's SIGINT handler, polled by running simulations. */
 extern volatile sig_atomic_t lbind_interrupt;
+
+/* ---- completion (lmavuq.c) */
+/* Push an array of the names in list (NULL-terminated), then of the n
+ * strings at names (may be NULL): what __complete returns for TAB. */
+void lbind_push_names(lua_State *L, const char *const *list, const char *const *names, int n);
+
+/* ---- the module (lmavuq.c) */
+/* Push { kind, name, version, doc, origin } of the i-th component of reg. */
+void lbind_push_info(lua_State *L, const mq_registry *reg, int i);
+/* Make uq.<kind>.<name> the constructor of component c (registry at reg_idx). */
+void lbind_add_constructor(lua_State *L, int reg_idx, const mq_component *c);
+
+/* ---- progress of long runs (lprogress.c) */
+typedef struct {
+    int active, drawn;
+    double start, last;
+} lbind_progress;
+void lbind_progress_start(lbind_progress *p);
+/* An mq_progress_fn; ctx is an lbind_progress. */
+void lbind_progress_update(void *ctx, int finished, int total);
+void lbind_progress_end(lbind_progress *p);
+int lbind_quiet(lua_State *L);
+
+/* ---- help (lhelp.c) */
+int lbind_help(lua_State *L);
+
+/* ---- plugins (lplugins.c) */
+int lbind_load_plugin(lua_State *L);
+int lbind_plugins(lua_State *L);
+
+/* ---- models written in Lua (ldefine.c) */
+/* Set uq.disturbance.define in the module table on top (registry at reg_idx). */
+void lbind_define_functions(lua_State *L, int reg_idx);
+/* True when component c was defined in Lua (then it runs on one thread). */
+int lbind_is_lua_model(lua_State *L, const mq_component *c);
 
 /* ---- models (lmodel.c) */
 /* Push a new model of component c holding its defaults, or a set of

@@ -1,1 +1,203 @@
-/* lhelp.c - placeholder, being written */
+/*
+ * lhelp.c - uq.help([x]) (the shell's help): without an argument, what is
+ * there; with a component constructor, a model, a component name, a
+ * function, a scenario, a run, a result or a random input, what it is and
+ * what it takes. Component help comes from the schemas, so it never drifts
+ * from what the code checks.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "lbind.h"
+
+/* One line per function of the module. */
+static const struct {
+    const char *name, *usage, *doc;
+} functions[] = {
+    { "components", "uq.components()", "every component: kind, name, version, doc, origin" },
+    { "scenario", "uq.scenario{ plant=, controller=, disturbance=, waypoints=, speed=, ... }",
+      "a scenario: s:run(), s:inputs(), s:pce{...}, s:montecarlo{...}" },
+    { "simulate", "uq.simulate{ ... }", "uq.scenario{ ... }:run() in one call" },
+    { "normal", "uq.normal(mu, sigma [, name])", "a normal random input (Hermite germ)" },
+    { "uniform", "uq.uniform(a, b [, name])", "a uniform random input (Legendre germ)" },
+    { "lognormal", "uq.lognormal(mu_log, sigma_log [, name])",
+      "a lognormal random input, exp(mu_log + sigma_log xi)" },
+    { "pce", "uq.pce(f, inputs, { order=, samples=, design=, ... })",
+      "a polynomial chaos expansion of a Lua function of random inputs" },
+    { "montecarlo", "uq.montecarlo(f, inputs, { samples=, seed=, ... })",
+      "Monte Carlo of a Lua function of random inputs" },
+    { "load_plugin", "uq.load_plugin(path or name)",
+      "load a plugin (a name is searched in the plugin directory and MAVUQ_PLUGIN_PATH)" },
+    { "plugins", "uq.plugins()", "the loaded plugins: kind, name, version, file" },
+    { "quiet", "uq.quiet(flag)", "silence (true) or show (false) the progress bar" },
+    { "help", "uq.help([x])", "this help; help(x) describes x" },
+    { "define", "uq.disturbance.define{ name=, doc=, params=, force= }",
+      "a disturbance written in Lua" },
+};
+
+static const char *const run_help =
+    "a run: run.status, run.reason, run.t_end, #run; run:times(), run:series(name), "
+    "run:sample(i), run:final(), run:channels(), run:metrics(), run:write_csv(path [, columns])";
+static const char *const study_help =
+    "a result: r:mean(name [, t]), r:var, r:std, r:quantile(name, q [, t]), r:sample, "
+    "r:sobol(name [, t]), r:loo, r:eval(xi), r:coefficients, r:terms(), r:times(), r:outputs(), "
+    "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names]), r:write_samples(path); "
+    "fields kind, samples, done, nterms, cond";
+
+/* Print tostring of the value at idx (a table as {a, b, ...}). */
+static void print_value(lua_State *L, int idx)
+{
+    int n = lua_istable(L, idx) ? (int)luaL_len(L, idx) : -1;
+    printf(n >= 0 ? "{" : "");
+    for (int k = n >= 0 ? 1 : 0; k <= (n >= 0 ? n : 0); k++) {
+        lua_getglobal(L, "tostring");
+        if (n >= 0)
+            lua_rawgeti(L, idx, k);
+        else
+            lua_pushvalue(L, idx);
+        lua_call(L, 1, 1);
+        printf("%s%s", k > 1 ? ", " : "", lua_tostring(L, -1));
+        lua_pop(L, 1);
+    }
+    printf(n >= 0 ? "}" : "");
+}
+
+/* Print the parameters of the model at midx: kind, doc, what each number
+ * must be, and the value (`label`: "default" or "now"; random inputs show
+ * as such), then the presets. */
+static void print_params(lua_State *L, const mq_component *c, int midx, const char *label)
+{
+    const mq_schema *s = &c->schema;
+    printf("parameters:\n");
+    for (int i = 0; i < s->nparams; i++) {
+        const mq_param *p = &s->params[i];
+        char kind[32], expect[160];
+        if (p->type == MQ_VECTOR || p->type == MQ_TABLE)
+            snprintf(kind, sizeof kind, "%s of %d", p->type == MQ_VECTOR ? "vector" : "rows",
+                     p->size);
+        else
+            snprintf(kind, sizeof kind, "%s", p->type == MQ_CHOICE    ? "choice"
+                                              : p->type == MQ_INTEGER ? "integer"
+                                                                      : "number");
+        if (p->type == MQ_CHOICE)
+            snprintf(expect, sizeof expect, "one of %s", p->choices);
+        else
+            mq_param_expectation(p, expect, sizeof expect);
+        printf("  %-16s %-12s %s\n  %-16s %-12s %s%s; %s ", p->name, kind, p->doc, "", "",
+               p->type == MQ_VECTOR || p->type == MQ_TABLE ? "each " : "", expect, label);
+        lua_getfield(L, midx, p->name);
+        print_value(L, lua_gettop(L));
+        lua_pop(L, 1);
+        printf("\n");
+    }
+    for (int k = 0; k < s->npresets; k++)
+        printf("preset %s: %s\n", s->presets[k].name, s->presets[k].doc);
+}
+
+/* The component of the registry at reg_idx named name, of any kind. */
+static const mq_component *component_named(lua_State *L, const char *name)
+{
+    registry_box *rb = lua_touserdata(L, lua_upvalueindex(1));
+    for (int i = 0; i < mq_registry_count(rb->reg); i++)
+        if (strcmp(mq_registry_at(rb->reg, i)->name, name) == 0)
+            return mq_registry_at(rb->reg, i);
+    return NULL;
+}
+
+/* Help on component c; midx is a model of it, or 0 for its defaults. */
+static void print_component(lua_State *L, const mq_component *c, int midx)
+{
+    printf("%s (%s, version %s): %s\n", c->name, mq_kind_name(c->kind), c->version, c->doc);
+    printf("make one with uq.%s.%s{ name = value, ... }\n", mq_kind_name(c->kind), c->name);
+    if (!midx) {
+        lbind_push_model(L, c, NULL, NULL, 0);
+        print_params(L, c, lua_gettop(L), "default");
+        lua_pop(L, 1);
+    } else {
+        print_params(L, c, midx, "now");
+    }
+}
+
+/* help() without an argument. */
+static void overview(lua_State *L)
+{
+    registry_box *rb = lua_touserdata(L, lua_upvalueindex(1));
+    printf("mavuq %s: uncertainty quantification of multirotor flight\n\ncomponents "
+           "(help(uq.<kind>.<name>) for their parameters):\n", MQ_VERSION_STRING);
+    for (int i = 0; i < mq_registry_count(rb->reg); i++) {
+        const mq_component *c = mq_registry_at(rb->reg, i);
+        printf("  %-12s %-14s %s\n", mq_kind_name(c->kind), c->name, c->doc);
+    }
+    printf("\nfunctions:\n");
+    for (size_t k = 0; k < sizeof functions / sizeof *functions; k++)
+        printf("  %-44s %s\n", functions[k].usage, functions[k].doc);
+    printf("\nmodels, scenarios, runs, results and random inputs print themselves; "
+           "help(x) describes x.\n");
+}
+
+/* Help on the function at idx when it is one of the module's. */
+static int function_help(lua_State *L, int idx)
+{
+    if (lua_tocfunction(L, idx) == lbind_model_new) {
+        lua_getupvalue(L, idx, 2);
+        const mq_component *c = lua_touserdata(L, -1);
+        lua_pop(L, 1);
+        print_component(L, c, 0);
+        return 1;
+    }
+    lua_getfield(L, LUA_REGISTRYINDEX, MODULE_KEY);
+    for (size_t k = 0; k < sizeof functions / sizeof *functions; k++) {
+        if (strcmp(functions[k].name, "define") == 0) {
+            lua_getfield(L, -1, "disturbance");
+            lua_getfield(L, -1, "define");
+            lua_remove(L, -2);
+        } else {
+            lua_getfield(L, -1, functions[k].name);
+        }
+        int same = lua_rawequal(L, -1, idx);
+        lua_pop(L, 1);
+        if (same) {
+            printf("%s\n  %s\n", functions[k].usage, functions[k].doc);
+            lua_pop(L, 1);
+            return 1;
+        }
+    }
+    lua_pop(L, 1);
+    return 0;
+}
+
+int lbind_help(lua_State *L)
+{
+    if (lua_isnoneornil(L, 1)) {
+        overview(L);
+        return 0;
+    }
+    model *m = luaL_testudata(L, 1, MODEL_T);
+    random_input *r = lbind_test_random(L, 1);
+    if (m && m->c)
+        print_component(L, m->c, 1);
+    else if (r) {
+        lbind_push_random_string(L, r);
+        printf("random input %s, germ %s; bind it to a number parameter or a vector element\n",
+               lua_tostring(L, -1),
+               mq_dist_germ(&r->dist) == MQ_GERM_NORMAL ? "standard normal (Hermite)"
+                                                        : "uniform on [-1, 1] (Legendre)");
+    } else if (luaL_testudata(L, 1, SCENARIO_T)) {
+        lua_getglobal(L, "tostring");
+        lua_pushvalue(L, 1);
+        lua_call(L, 1, 1);
+        printf("%s\nmethods: s:run(), s:inputs(), s:pce{ order=, samples=, design=, level=, "
+               "seed=, threads=, truncation=, outputs= }, s:montecarlo{ samples=, design=, "
+               "seed=, threads=, outputs= }\n", lua_tostring(L, -1));
+    } else if (luaL_testudata(L, 1, RUN_T)) {
+        printf("%s\n", run_help);
+    } else if (luaL_testudata(L, 1, STUDY_T)) {
+        printf("%s\n", study_help);
+    } else if (lua_type(L, 1) == LUA_TSTRING && component_named(L, lua_tostring(L, 1))) {
+        print_component(L, component_named(L, lua_tostring(L, 1)), 0);
+    } else if (!(lua_isfunction(L, 1) && function_help(L, 1))) {
+        printf("no help for this %s; help() lists what there is\n", luaL_typename(L, 1));
+    }
+    fflush(stdout);
+    return 0;
+}

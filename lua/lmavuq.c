@@ -17,6 +17,37 @@ void lmavuq_interrupt(void)
 
 /* ---- the module ------------------------------------------------------ */
 
+void lbind_push_names(lua_State *L, const char *const *list, const char *const *names, int n)
+{
+    lua_newtable(L);
+    int k = 0;
+    for (; list && *list; list++) {
+        lua_pushstring(L, *list);
+        lua_rawseti(L, -2, ++k);
+    }
+    for (int i = 0; i < n; i++) {
+        lua_pushstring(L, names[i]);
+        lua_rawseti(L, -2, ++k);
+    }
+}
+
+void lbind_push_info(lua_State *L, const mq_registry *reg, int i)
+{
+    const mq_component *c = mq_registry_at(reg, i);
+    const char *origin = mq_registry_origin(reg, i);
+    lua_createtable(L, 0, 5);
+    lua_pushstring(L, mq_kind_name(c->kind));
+    lua_setfield(L, -2, "kind");
+    lua_pushstring(L, c->name);
+    lua_setfield(L, -2, "name");
+    lua_pushstring(L, c->version);
+    lua_setfield(L, -2, "version");
+    lua_pushstring(L, c->doc);
+    lua_setfield(L, -2, "doc");
+    lua_pushstring(L, origin ? origin : "built-in");
+    lua_setfield(L, -2, "origin");
+}
+
 /* uq.components() -> { {kind=, name=, version=, doc=, origin=}, ... } */
 static int components(lua_State *L)
 {
@@ -24,19 +55,7 @@ static int components(lua_State *L)
     int n = mq_registry_count(rb->reg);
     lua_createtable(L, n, 0);
     for (int i = 0; i < n; i++) {
-        const mq_component *c = mq_registry_at(rb->reg, i);
-        const char *origin = mq_registry_origin(rb->reg, i);
-        lua_createtable(L, 0, 5);
-        lua_pushstring(L, mq_kind_name(c->kind));
-        lua_setfield(L, -2, "kind");
-        lua_pushstring(L, c->name);
-        lua_setfield(L, -2, "name");
-        lua_pushstring(L, c->version);
-        lua_setfield(L, -2, "version");
-        lua_pushstring(L, c->doc);
-        lua_setfield(L, -2, "doc");
-        lua_pushstring(L, origin ? origin : "built-in");
-        lua_setfield(L, -2, "origin");
+        lbind_push_info(L, rb->reg, i);
         lua_rawseti(L, -2, i + 1);
     }
     return 1;
@@ -65,6 +84,18 @@ static void make_metatables(lua_State *L)
     lbind_study_metatable(L);
 }
 
+void lbind_add_constructor(lua_State *L, int reg_idx, const mq_component *c)
+{
+    reg_idx = lua_absindex(L, reg_idx);
+    lua_getfield(L, LUA_REGISTRYINDEX, MODULE_KEY);
+    lua_getfield(L, -1, mq_kind_name(c->kind));
+    lua_pushvalue(L, reg_idx);
+    lua_pushlightuserdata(L, (void *)c);
+    lua_pushcclosure(L, lbind_model_new, 2);
+    lua_setfield(L, -2, c->name);
+    lua_pop(L, 2);
+}
+
 /* Fill uq.plant, uq.controller, uq.disturbance with a constructor per
  * component; the module table is at the top, the registry at reg_idx. */
 static void add_constructors(lua_State *L, int reg_idx)
@@ -74,15 +105,10 @@ static void add_constructors(lua_State *L, int reg_idx)
         lua_newtable(L);
         lua_setfield(L, -2, mq_kind_name((mq_kind)k));
     }
-    for (int i = 0; i < mq_registry_count(rb->reg); i++) {
-        const mq_component *c = mq_registry_at(rb->reg, i);
-        lua_getfield(L, -1, mq_kind_name(c->kind));
-        lua_pushvalue(L, reg_idx);
-        lua_pushlightuserdata(L, (void *)c);
-        lua_pushcclosure(L, lbind_model_new, 2);
-        lua_setfield(L, -2, c->name);
-        lua_pop(L, 1);
-    }
+    lua_pushvalue(L, -1);
+    lua_setfield(L, LUA_REGISTRYINDEX, MODULE_KEY);
+    for (int i = 0; i < mq_registry_count(rb->reg); i++)
+        lbind_add_constructor(L, reg_idx, mq_registry_at(rb->reg, i));
 }
 
 int luaopen_mavuq(lua_State *L)
@@ -103,6 +129,10 @@ int luaopen_mavuq(lua_State *L)
         { "simulate", lbind_simulate },
         { "pce", lbind_pce },
         { "montecarlo", lbind_montecarlo },
+        { "load_plugin", lbind_load_plugin },
+        { "plugins", lbind_plugins },
+        { "quiet", lbind_quiet },
+        { "help", lbind_help },
         { NULL, NULL },
     };
     luaL_newlibtable(L, funcs);
@@ -112,5 +142,6 @@ int luaopen_mavuq(lua_State *L)
     lua_setfield(L, -2, "version");
     lbind_random_functions(L);
     add_constructors(L, reg_idx);
+    lbind_define_functions(L, reg_idx);
     return 1;
 }

@@ -339,12 +339,24 @@ static int model_tostring(lua_State *L)
     return 1;
 }
 
+/* __complete: the parameter names, for TAB completion. */
+static int model_complete(lua_State *L)
+{
+    const mq_schema *s = mq_params_schema(lbind_check_model(L, 1)->p);
+    lua_newtable(L);
+    for (int i = 0; i < s->nparams; i++) {
+        lua_pushstring(L, s->params[i].name);
+        lua_rawseti(L, -2, i + 1);
+    }
+    return 1;
+}
+
 void lbind_model_metatable(lua_State *L)
 {
     static const luaL_Reg meta[] = {
         { "__gc", model_gc },         { "__close", model_gc },
         { "__index", model_index },   { "__newindex", model_newindex },
-        { "__tostring", model_tostring }, { NULL, NULL },
+        { "__tostring", model_tostring }, { "__complete", model_complete }, { NULL, NULL },
     };
     luaL_newmetatable(L, MODEL_T);
     luaL_setfuncs(L, meta, 0);

@@ -1,1 +1,82 @@
-/* lplugins.c - placeholder, being written */
+/*
+ * lplugins.c - plugins from Lua: uq.load_plugin(path or name) and
+ * uq.plugins(). A name (no '/') is looked up as <name>.so in the installed
+ * plugin directory, then in each directory of MAVUQ_PLUGIN_PATH
+ * (colon-separated). A loaded component appears under uq.<kind> like a
+ * built-in one.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "lbind.h"
+
+#ifndef MAVUQ_PLUGIN_DIR
+#define MAVUQ_PLUGIN_DIR ""
+#endif
+
+/* Push the path of plugin `name`, searching the plugin directories, or
+ * raise an error listing where it looked. */
+static void find_plugin(lua_State *L, const char *name)
+{
+    const char *env = getenv("MAVUQ_PLUGIN_PATH");
+    luaL_Buffer tried;
+    luaL_buffinit(L, &tried);
+    lua_pushfstring(L, "%s:%s", MAVUQ_PLUGIN_DIR, env ? env : "");
+    const char *dirs = lua_tostring(L, -1);
+    for (const char *d = dirs; *d;) {
+        size_t len = strcspn(d, ":");
+        if (len > 0) {
+            lua_pushfstring(L, "%s/%s.so", lua_pushlstring(L, d, len), name);
+            lua_remove(L, -2);
+            if (access(lua_tostring(L, -1), R_OK) == 0) {
+                lua_remove(L, -2); /* the directory list */
+                return;
+            }
+            lua_pop(L, 1);
+            lua_pushlstring(L, d, len);
+            luaL_addvalue(&tried);
+            luaL_addstring(&tried, " ");
+        }
+        d += len + (d[len] == ':');
+    }
+    lua_pop(L, 1);
+    luaL_pushresult(&tried);
+    luaL_error(L, "uq.load_plugin: no plugin '%s.so' in the plugin directories (%s); give a "
+                  "path or set MAVUQ_PLUGIN_PATH", name, lua_tostring(L, -1));
+}
+
+/* uq.load_plugin(path or name) -> { kind, name, version, doc, origin } */
+int lbind_load_plugin(lua_State *L)
+{
+    registry_box *rb = lua_touserdata(L, lua_upvalueindex(1));
+    const char *what = luaL_checkstring(L, 1);
+    if (strchr(what, '/'))
+        lua_pushvalue(L, 1);
+    else
+        find_plugin(L, what);
+    mq_error err;
+    const mq_component *c = mq_registry_load(rb->reg, lua_tostring(L, -1), &err);
+    if (!c)
+        return luaL_error(L, "uq.load_plugin: %s", err.msg);
+    lbind_add_constructor(L, lua_upvalueindex(1), c);
+    lbind_push_info(L, rb->reg, mq_registry_count(rb->reg) - 1);
+    return 1;
+}
+
+/* uq.plugins() -> the loaded components: { {kind, name, version, doc, origin}, ... } */
+int lbind_plugins(lua_State *L)
+{
+    registry_box *rb = lua_touserdata(L, lua_upvalueindex(1));
+    lua_newtable(L);
+    int n = 0;
+    for (int i = 0; i < mq_registry_count(rb->reg); i++) {
+        const char *origin = mq_registry_origin(rb->reg, i);
+        if (!origin || strncmp(origin, "lua:", 4) == 0)
+            continue;
+        lbind_push_info(L, rb->reg, i);
+        lua_rawseti(L, -2, ++n);
+    }
+    return 1;
+}

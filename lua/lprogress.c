@@ -1,1 +1,71 @@
-/* lprogress.c - placeholder, being written */
+/*
+ * lprogress.c - the progress bar of long runs, on stderr when it is a
+ * terminal and uq.quiet() has not silenced it:
+ *
+ *   [##########..........]  150/300   61.2 runs/s  ETA 2 s
+ *
+ * redrawn at most ten times a second. The callback is called serially by
+ * the ensemble's workers and touches no Lua state.
+ */
+#include <stdio.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "lbind.h"
+
+static int quiet;
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void lbind_progress_start(lbind_progress *p)
+{
+    p->active = !quiet && isatty(STDERR_FILENO);
+    p->start = p->last = now();
+    p->drawn = 0;
+}
+
+void lbind_progress_update(void *ctx, int finished, int total)
+{
+    lbind_progress *p = ctx;
+    if (!p->active)
+        return;
+    double t = now();
+    if (finished < total && t - p->last < 0.1)
+        return;
+    p->last = t;
+    enum { WIDTH = 20 };
+    char bar[WIDTH + 1];
+    int full = total > 0 ? (int)((long long)WIDTH * finished / total) : WIDTH;
+    for (int k = 0; k < WIDTH; k++)
+        bar[k] = k < full ? '#' : '.';
+    bar[WIDTH] = '\0';
+    double rate = finished / (t - p->start > 1e-9 ? t - p->start : 1e-9);
+    double eta = rate > 0 ? (total - finished) / rate : 0;
+    fprintf(stderr, "\r[%s] %6d/%d %8.1f runs/s  ETA %.0f s   ", bar, finished, total, rate, eta);
+    fflush(stderr);
+    p->drawn = 1;
+}
+
+void lbind_progress_end(lbind_progress *p)
+{
+    if (p->active && p->drawn) {
+        fputc('\n', stderr);
+        fflush(stderr);
+    }
+}
+
+/* uq.quiet([flag]) -> whether progress was silenced before; with a flag,
+ * silence (true) or show (false) the progress bar. */
+int lbind_quiet(lua_State *L)
+{
+    int before = quiet;
+    if (!lua_isnoneornil(L, 1))
+        quiet = lua_toboolean(L, 1);
+    lua_pushboolean(L, before);
+    return 1;
+}

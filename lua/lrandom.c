@@ -79,10 +79,21 @@ static int random_index(lua_State *L)
     return 1;
 }
 
+/* __complete: the fields, for TAB completion. */
+static int random_complete(lua_State *L)
+{
+    random_input *r = luaL_checkudata(L, 1, RANDOM_T);
+    const char *const fields[] = { "kind", "name", "germ", param_names[r->dist.kind][0],
+                                   param_names[r->dist.kind][1], NULL };
+    lbind_push_names(L, fields, NULL, 0);
+    return 1;
+}
+
 void lbind_random_metatable(lua_State *L)
 {
     static const luaL_Reg meta[] = {
-        { "__tostring", random_tostring }, { "__index", random_index }, { NULL, NULL },
+        { "__tostring", random_tostring }, { "__index", random_index },
+        { "__complete", random_complete }, { NULL, NULL },
     };
     luaL_newmetatable(L, RANDOM_T);
     luaL_setfuncs(L, meta, 0);

@@ -200,11 +200,23 @@ mq_run **lbind_push_run(lua_State *L)
     return &rb->run;
 }
 
+/* __complete: fields and methods, for TAB completion. */
+static int run_complete(lua_State *L)
+{
+    static const char *const fields[] = { "status", "reason", "t_end", NULL };
+    const char *methods[16];
+    int n = 0;
+    for (const luaL_Reg *r = run_methods; r->name && n < 16; r++)
+        methods[n++] = r->name;
+    lbind_push_names(L, fields, methods, n);
+    return 1;
+}
+
 void lbind_run_metatable(lua_State *L)
 {
     static const luaL_Reg meta[] = {
         { "__gc", run_gc }, { "__close", run_gc }, { "__len", run_len },
-        { "__tostring", run_tostring }, { NULL, NULL },
+        { "__tostring", run_tostring }, { "__complete", run_complete }, { NULL, NULL },
     };
     luaL_newmetatable(L, RUN_T);
     luaL_setfuncs(L, meta, 0);

@@ -139,6 +139,8 @@ static int run_scenario(lua_State *L, int idx, const char *label)
     lbind_interrupt = 0;
     if (mq_sim_run(&loop, settings, &lbind_interrupt, slot, &err) != MQ_OK)
         return luaL_error(L, "%s: %s", label, err.msg);
+    if (lbind_interrupt)
+        return luaL_error(L, "%s: interrupted", label);
     return 1;
 }
 
@@ -240,11 +242,24 @@ static int scenario_tostring(lua_State *L)
     return 1;
 }
 
+/* __complete: fields, settings and methods, for TAB completion. */
+static int scenario_complete(lua_State *L)
+{
+    static const char *const names[] = { "plant", "controller", "disturbance", "waypoints",
+                                         "speed", "run", "inputs", "pce", "montecarlo", NULL };
+    const mq_schema *s = mq_sim_schema();
+    const char *settings[16];
+    for (int i = 0; i < s->nparams && i < 16; i++)
+        settings[i] = s->params[i].name;
+    lbind_push_names(L, names, settings, s->nparams < 16 ? s->nparams : 16);
+    return 1;
+}
+
 void lbind_scenario_metatable(lua_State *L)
 {
     static const luaL_Reg meta[] = {
         { "__gc", scenario_gc }, { "__close", scenario_gc }, { "__index", scenario_index },
-        { "__tostring", scenario_tostring }, { NULL, NULL },
+        { "__tostring", scenario_tostring }, { "__complete", scenario_complete }, { NULL, NULL },
     };
     luaL_newmetatable(L, SCENARIO_T);
     luaL_setfuncs(L, meta, 0);

@@ -606,11 +606,23 @@ static int study_index(lua_State *L)
     return 1;
 }
 
+/* __complete: fields and methods, for TAB completion. */
+static int study_complete(lua_State *L)
+{
+    static const char *const fields[] = { "kind", "samples", "done", "nterms", "cond", NULL };
+    const char *names[32];
+    int n = 0;
+    for (const luaL_Reg *r = methods; r->name && n < 32; r++)
+        names[n++] = r->name;
+    lbind_push_names(L, fields, names, n);
+    return 1;
+}
+
 void lbind_study_metatable(lua_State *L)
 {
     static const luaL_Reg meta[] = {
         { "__gc", study_gc }, { "__close", study_gc }, { "__tostring", study_tostring },
-        { NULL, NULL },
+        { "__complete", study_complete }, { NULL, NULL },
     };
     luaL_newmetatable(L, STUDY_T);
     luaL_setfuncs(L, meta, 0);

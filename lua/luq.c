@@ -233,12 +233,20 @@ static void scenario_ensemble(lua_State *L, int sidx, const space *sp, const mq_
     spec.bindings = sp->bindings;
     spec.nchannels = nchannels;
     spec.channels = channels;
+    /* Lua runs on one thread: a model written in Lua keeps the ensemble on it */
+    if (lbind_is_lua_model(L, spec.loop.plant) || lbind_is_lua_model(L, spec.loop.controller) ||
+        lbind_is_lua_model(L, spec.loop.disturbance))
+        threads = 1;
     mq_study *study;
     mq_ensemble_status status;
     mq_error err;
     lbind_interrupt = 0;
-    if (mq_ensemble_run(&spec, d, threads, NULL, NULL, &lbind_interrupt, &status, &study,
-                        &err) != MQ_OK)
+    lbind_progress progress;
+    lbind_progress_start(&progress);
+    mq_errcode rc = mq_ensemble_run(&spec, d, threads, lbind_progress_update, &progress,
+                                    &lbind_interrupt, &status, &study, &err);
+    lbind_progress_end(&progress);
+    if (rc != MQ_OK)
         luaL_error(L, "%s: %s", fn, err.msg);
     r->study = study;
     if (status == MQ_ENSEMBLE_INTERRUPTED)
@@ -378,11 +386,13 @@ static void function_study(lua_State *L, const space *sp, const mq_design *d, co
     mq_study *study = NULL;
     int width = 0, series = 0;
     double *out = NULL;
+    lbind_progress progress;
+    lbind_progress_start(&progress);
     for (int i = 0; i < d->n; i++) {
         lua_pushvalue(L, 1);
         for (int k = 0; k < sp->ninputs; k++)
             lua_pushnumber(L, mq_dist_value(&sp->dists[k], d->xi[(size_t)i * (size_t)d->d + k]));
-        if (lua_pcall(L, sp->ninputs, 1, 0) != LUA_OK)
+        if (lua_pcall(L, sp->ninputs, 1, 0) != LUA_OK && (lbind_progress_end(&progress), 1))
             luaL_error(L, "%s: f failed at sample %d: %s", fn, i + 1,
                        lua_isstring(L, -1) ? lua_tostring(L, -1) : luaL_typename(L, -1));
         int t = lua_type(L, -1);
@@ -421,7 +431,9 @@ static void function_study(lua_State *L, const space *sp, const mq_design *d, co
         }
         lua_pop(L, 1);
         mq_study_set(study, i, out);
+        lbind_progress_update(&progress, i + 1, d->n);
     }
+    lbind_progress_end(&progress);
 }
 
 /* uq.pce(f, inputs, opts) -> result */

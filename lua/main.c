@@ -8,7 +8,12 @@
  * module (as `require "mavuq"` and as the global `uq`), builds the global
  * `arg` table, runs -e statements, -l libraries and the script in order, and
  * then, when asked with -i or when there is nothing else to do and stdin is
- * a terminal, enters a read-eval-print loop on GNU readline.
+ * a terminal, enters a read-eval-print loop on GNU readline. Before the
+ * options it runs MAVUQ_INIT (a chunk, or "@file"), unless -E is given.
+ *
+ * The loop keeps its history in ~/.mavuq_history (or $MAVUQ_HISTORY),
+ * completes names, fields and methods with TAB, shows tables as bounded
+ * constructors (pretty.c) and takes its prompts from _PROMPT and _PROMPT2.
  *
  * Every chunk runs in protected mode with a traceback message handler. While
  * a chunk runs, Ctrl-C makes Lua raise "interrupted!" at its next
@@ -37,6 +42,7 @@
 
 #include "lmavuq.h"
 #include "mavuq/mavuq.h"
+#include "pretty.h"
 
 #define PROGNAME "mavuq"
 #define VERSION_LINE PROGNAME " " MQ_VERSION_STRING " (" LUA_RELEASE ")"
@@ -44,9 +50,14 @@
 #define PROMPT_FIRST "mavuq> "
 #define PROMPT_MORE "   >> "
 #define EOF_MARK "<eof>"   /* how the parser ends an incomplete chunk's error */
+#define HISTORY_NAME ".mavuq_history"   /* in $HOME */
+#define HISTORY_LINES 1000
+#define INDEX_CHAIN 8      /* how many __index tables completion follows */
+/* What ends the name TAB completes: anything but letters, digits and '_'. */
+#define WORD_BREAKS " \t\n\"\\'`@$><=;|&{}()[]+-*/%^#~,.:!?"
 
 /* Option flags found by collect_args. */
-enum { HAS_ERROR = 1, HAS_I = 2, HAS_V = 4, HAS_E = 8, HAS_H = 16 };
+enum { HAS_ERROR = 1, HAS_I = 2, HAS_V = 4, HAS_E = 8, HAS_H = 16, HAS_NOENV = 32 };
 
 /* Outcomes of reading input, besides the LUA_* status of a compiled chunk. */
 enum { READ_EOF = -1, READ_INTR = -2 };
@@ -56,6 +67,10 @@ static lua_State *running_L = NULL;       /* the state the SIGINT hook targets *
 static volatile sig_atomic_t prompt_interrupted = 0;
 static char *accepted_line = NULL;        /* set by on_line */
 static int line_done = 0;                 /* set by on_line */
+static char history_path[4096];           /* "" when there is no history file */
+static lua_State *completion_L = NULL;    /* the state TAB completion looks in */
+static int completion_list = 0;           /* stack index of the matches */
+static lua_Integer completion_next = 0;   /* the last match returned */
 
 /* ---- messages --------------------------------------------------------- */
 
@@ -91,6 +106,7 @@ static void print_usage(FILE *out, const char *bad)
             "usage: %s [options] [script [args]]\n"
             "Available options are:\n"
             "  -e stat    execute string 'stat'\n"
+            "  -E         ignore environment variables\n"
             "  -i         enter interactive mode after executing 'script'\n"
             "  -l mod     require library 'mod' into global 'mod'\n"
             "  -l g=mod   require library 'mod' into global 'g'\n"
@@ -224,6 +240,8 @@ static int collect_args(char **argv, int argc, int *script)
             flags |= HAS_I;
         else if (strcmp(a, "-v") == 0)
             flags |= HAS_V;
+        else if (strcmp(a, "-E") == 0)
+            flags |= HAS_NOENV;
         else if (a[1] == 'e' || a[1] == 'l') {
             if (a[1] == 'e')
                 flags |= HAS_E;
@@ -297,6 +315,194 @@ static const char *script_file(char **argv, int script)
     return strcmp(s, "-") == 0 && strcmp(argv[script - 1], "--") != 0 ? NULL : s;
 }
 
+/* ---- history ---------------------------------------------------------- */
+
+/* Find the history file: $MAVUQ_HISTORY, else ~/.mavuq_history; none when
+ * stdin is not a terminal, MAVUQ_HISTORY is empty, HOME is unset or the
+ * name is too long. Then load it, if it can be read. */
+static void open_history(void)
+{
+    const char *env = getenv("MAVUQ_HISTORY"), *home = getenv("HOME");
+    int n = -1, tty = isatty(STDIN_FILENO);
+    if (tty && env != NULL)
+        n = snprintf(history_path, sizeof history_path, "%s", env);
+    else if (tty && home != NULL && home[0] != '\0')
+        n = snprintf(history_path, sizeof history_path, "%s/%s", home, HISTORY_NAME);
+    if (n < 0 || (size_t)n >= sizeof history_path)
+        history_path[0] = '\0';
+    using_history();
+    if (history_path[0] != '\0')
+        read_history(history_path);
+}
+
+/* Add line to the history and to the end of the history file (writing the
+ * whole file when appending fails, as when it does not exist yet). Errors
+ * are ignored. */
+static void remember_line(const char *line)
+{
+    add_history(line);
+    if (history_path[0] != '\0' && append_history(1, history_path) != 0)
+        write_history(history_path);
+}
+
+/* Keep the last HISTORY_LINES lines of the history file. */
+static void close_history(void)
+{
+    if (history_path[0] != '\0')
+        history_truncate_file(history_path, HISTORY_LINES);
+}
+
+/* ---- TAB completion --------------------------------------------------- */
+
+/* Add the string at idx to the matches (stack index 1; the set of those
+ * already there at 2) when it is a Lua name that starts with text. */
+static void add_match(lua_State *L, int idx, const char *text)
+{
+    size_t len, n = strlen(text);
+    const char *s;
+    idx = lua_absindex(L, idx);
+    if (lua_type(L, idx) != LUA_TSTRING)
+        return;
+    s = lua_tolstring(L, idx, &len);
+    if (len < n || memcmp(s, text, n) != 0 || !pretty_isname(s, len))
+        return;
+    lua_pushvalue(L, idx);
+    if (lua_rawget(L, 2) == LUA_TNIL) {
+        lua_pushvalue(L, idx);
+        lua_pushboolean(L, 1);
+        lua_rawset(L, 2);
+        lua_pushvalue(L, idx);
+        lua_rawseti(L, 1, (lua_Integer)lua_rawlen(L, 1) + 1);
+    }
+    lua_pop(L, 1);
+}
+
+/* Add the matches of text among the names of the value at idx: the string
+ * keys of a table, the names its metatable's __complete returns (called
+ * protected, with the value), and those of its metatable's __index when
+ * that is a table (followed up to INDEX_CHAIN - depth levels). */
+static void add_names(lua_State *L, int idx, const char *text, int depth)
+{
+    int type;
+    idx = lua_absindex(L, idx);
+    luaL_checkstack(L, 4, NULL);
+    if (lua_type(L, idx) == LUA_TTABLE)
+        for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1))
+            add_match(L, -2, text);
+    type = luaL_getmetafield(L, idx, "__complete");
+    if (type == LUA_TFUNCTION) {
+        lua_pushvalue(L, idx);
+        if (lua_pcall(L, 1, 1, 0) == LUA_OK && lua_type(L, -1) == LUA_TTABLE)
+            for (lua_Integer i = 1; lua_rawgeti(L, -1, i) != LUA_TNIL; i++, lua_pop(L, 1))
+                add_match(L, -1, text);
+        else
+            lua_pushnil(L);            /* as the end of the list */
+        lua_pop(L, 2);
+    } else if (type != LUA_TNIL)
+        lua_pop(L, 1);
+    if (depth < INDEX_CHAIN && luaL_getmetafield(L, idx, "__index") != LUA_TNIL) {
+        if (lua_type(L, -1) == LUA_TTABLE)
+            add_names(L, -1, text, depth + 1);
+        lua_pop(L, 1);
+    }
+}
+
+/* Can c be part of a Lua name? */
+static int is_name_char(char c)
+{
+    return c == '_' || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z')
+        || (c >= '0' && c <= '9');
+}
+
+/* Push the value in whose names the word at line[start] is completed: the
+ * global table, or, when "a.b." or "a.b:" precedes the word, the value of
+ * a.b (indexed with metamethods). Returns 0, pushing nothing, when what
+ * precedes the separator is not such a chain of names. */
+static int push_owner(lua_State *L, const char *line, int start)
+{
+    int sep = start - 1, begin = sep, from;
+    lua_pushglobaltable(L);
+    if (start == 0 || (line[sep] != '.' && line[sep] != ':'))
+        return 1;
+    while (begin > 0 && (is_name_char(line[begin - 1]) || line[begin - 1] == '.'))
+        begin--;
+    if (begin > 0 && strchr(")]}\"':", line[begin - 1]) != NULL) {
+        lua_pop(L, 1);
+        return 0;
+    }
+    for (from = begin; from <= sep; from++) {
+        int to = from;
+        while (to < sep && line[to] != '.')
+            to++;
+        if (!pretty_isname(line + from, (size_t)(to - from))) {
+            lua_pop(L, 1);
+            return 0;
+        }
+        lua_pushlstring(L, line + from, (size_t)(to - from));
+        lua_gettable(L, -2);
+        lua_remove(L, -2);
+        from = to;
+    }
+    return 1;
+}
+
+/* Lua function (line and text as light userdata, start): push the array
+ * of the completions of text, the word at line[start]. */
+static int find_matches(lua_State *L)
+{
+    const char *line = lua_touserdata(L, 1), *text = lua_touserdata(L, 3);
+    int start = (int)lua_tointeger(L, 2);
+    lua_settop(L, 0);
+    lua_newtable(L);                           /* 1: the matches */
+    lua_newtable(L);                           /* 2: the set of them */
+    if (push_owner(L, line, start))
+        add_names(L, -1, text, 0);
+    lua_settop(L, 1);
+    return 1;
+}
+
+/* rl_completion_matches' generator: the matches at completion_list one by
+ * one (from the first when state is 0) as malloc'd strings, then NULL. */
+static char *next_match(const char *text, int state)
+{
+    lua_State *L = completion_L;
+    char *match = NULL;
+    (void)text;
+    if (state == 0)
+        completion_next = 0;
+    if (lua_rawgeti(L, completion_list, ++completion_next) == LUA_TSTRING)
+        match = strdup(lua_tostring(L, -1));
+    lua_pop(L, 1);
+    return match;
+}
+
+/* rl_attempted_completion_function: complete text, the word that starts at
+ * rl_line_buffer[start], as a global, a field or a method (find_matches,
+ * run protected and without the Ctrl-C hook). No file names, and nothing
+ * appended. Returns the matches, or NULL for none. */
+static char **complete(const char *text, int start, int end)
+{
+    lua_State *L = completion_L;
+    char **matches = NULL;
+    int top;
+    (void)end;
+    rl_attempted_completion_over = 1;
+    rl_completion_append_character = '\0';
+    if (L == NULL || !lua_checkstack(L, 4))
+        return NULL;
+    top = lua_gettop(L);
+    lua_pushcfunction(L, find_matches);
+    lua_pushlightuserdata(L, rl_line_buffer);
+    lua_pushinteger(L, start);
+    lua_pushlightuserdata(L, (void *)text);
+    if (lua_pcall(L, 3, 1, 0) == LUA_OK) {
+        completion_list = lua_gettop(L);
+        matches = rl_completion_matches(text, next_match);
+    }
+    lua_settop(L, top);
+    return matches;
+}
+
 /* ---- line input ------------------------------------------------------- */
 
 /* SIGINT at the prompt: only note it; read_line discards the line. */
@@ -339,7 +545,8 @@ static void abandon_line(void)
 }
 
 /* Read a line with prompt using readline's callback interface, waiting in
- * pselect so that Ctrl-C is seen at once. Non-empty lines go to history.
+ * pselect so that Ctrl-C is seen at once. Non-empty lines go to history
+ * (remember_line).
  * Returns LUA_OK with a malloc'd *line, READ_EOF or READ_INTR. */
 static int read_line(const char *prompt, char **line)
 {
@@ -380,12 +587,27 @@ static int read_line(const char *prompt, char **line)
         return interrupted ? READ_INTR : READ_EOF;
     }
     if (accepted_line[0] != '\0')
-        add_history(accepted_line);
+        remember_line(accepted_line);
     *line = accepted_line;
     return LUA_OK;
 }
 
 /* ---- the REPL --------------------------------------------------------- */
+
+/* Push the prompt of the first line of a chunk (first) or of the others
+ * and return it: the global _PROMPT or _PROMPT2 when it is a string (raw
+ * access), else the default. */
+static const char *push_prompt(lua_State *L, int first)
+{
+    lua_pushglobaltable(L);
+    lua_pushstring(L, first ? "_PROMPT" : "_PROMPT2");
+    if (lua_rawget(L, -2) != LUA_TSTRING) {
+        lua_pop(L, 1);
+        lua_pushstring(L, first ? PROMPT_FIRST : PROMPT_MORE);
+    }
+    lua_remove(L, -2);
+    return lua_tostring(L, -1);
+}
 
 /* Is the error message on top of the stack that of an incomplete chunk? */
 static int incomplete(lua_State *L)
@@ -417,8 +639,10 @@ static int compile_statements(lua_State *L)
         const char *src = lua_tolstring(L, -1, &len);
         char *line;
         int status = luaL_loadbuffer(L, src, len, "=stdin"), r = READ_EOF;
-        if (status == LUA_ERRSYNTAX && incomplete(L))
-            r = read_line(PROMPT_MORE, &line);
+        if (status == LUA_ERRSYNTAX && incomplete(L)) {
+            r = read_line(push_prompt(L, 0), &line);
+            lua_pop(L, 1);
+        }
         if (r == READ_EOF) {                   /* done, or EOF: "near <eof>" */
             lua_remove(L, -2);
             return status;
@@ -438,7 +662,8 @@ static int compile_statements(lua_State *L)
 static int load_chunk(lua_State *L)
 {
     char *line;
-    int r = read_line(PROMPT_FIRST, &line);
+    int r = read_line(push_prompt(L, 1), &line);
+    lua_pop(L, 1);
     if (r != LUA_OK)
         return r;
     lua_pushstring(L, line);
@@ -450,26 +675,47 @@ static int load_chunk(lua_State *L)
     return compile_statements(L);
 }
 
-/* Print every value on the stack with the global print. */
+/* Lua function: write its arguments on stdout as pretty_push shows them,
+ * separated by tabs, on one line. */
+static int write_results(lua_State *L)
+{
+    int n = lua_gettop(L);
+    for (int i = 1; i <= n; i++) {
+        size_t len;
+        const char *s = pretty_push(L, i, &len);
+        fwrite(s, 1, len, stdout);
+        fputc(i < n ? '\t' : '\n', stdout);
+        lua_pop(L, 1);
+    }
+    fflush(stdout);
+    return 0;
+}
+
+/* Print every value on the stack (write_results, interruptibly). */
 static void print_results(lua_State *L)
 {
     int n = lua_gettop(L);
     if (n == 0)
         return;
     luaL_checkstack(L, LUA_MINSTACK, "too many results to print");
-    lua_getglobal(L, "print");
+    lua_pushcfunction(L, write_results);
     lua_insert(L, 1);
-    if (interruptible_pcall(L, n, 0, 0) != LUA_OK)
-        print_message(progname, lua_pushfstring(L, "error calling 'print' (%s)",
+    if (interruptible_pcall(L, n, 0, 0) != LUA_OK) {
+        fflush(stdout);
+        print_message(progname, lua_pushfstring(L, "error printing the results (%s)",
                                                 lua_tostring(L, -1)));
+    }
 }
 
-/* The read-eval-print loop; returns at EOF. Clears the stack. */
+/* The read-eval-print loop, with the history file and TAB completion;
+ * returns at EOF. Clears the stack. */
 static void repl(lua_State *L)
 {
     const char *saved = progname;
     int status;
     progname = NULL;
+    completion_L = L;
+    open_history();
     printf("%s\n%s\n", VERSION_LINE, HINT_LINE);
     fflush(stdout);
     for (lua_settop(L, 0); (status = load_chunk(L)) != READ_EOF; lua_settop(L, 0)) {
@@ -480,17 +726,41 @@ static void repl(lua_State *L)
         else if (status != READ_INTR)
             report(L, status);
     }
+    close_history();
+    completion_L = NULL;
     progname = saved;
 }
 
 /* ---- main ------------------------------------------------------------- */
 
-/* Open the standard libraries and mavuq (package.loaded.mavuq and _G.uq). */
-static void open_libraries(lua_State *L)
+/* Open the standard libraries (which ignore LUA_PATH and LUA_CPATH when
+ * noenv) and mavuq (package.loaded.mavuq and _G.uq; _G.help = uq.help when
+ * there is one). */
+static void open_libraries(lua_State *L, int noenv)
 {
+    if (noenv) {
+        lua_pushboolean(L, 1);
+        lua_setfield(L, LUA_REGISTRYINDEX, "LUA_NOENV");
+    }
     luaL_openlibs(L);
     luaL_requiref(L, "mavuq", luaopen_mavuq, 0);
+    if (lua_getfield(L, -1, "help") != LUA_TNIL)
+        lua_setglobal(L, "help");
+    else
+        lua_pop(L, 1);
     lua_setglobal(L, "uq");
+}
+
+/* Run $MAVUQ_INIT when it is set: "@name" runs the file name, anything
+ * else runs as the chunk "=MAVUQ_INIT"; reports errors. Returns status. */
+static int run_init(lua_State *L)
+{
+    const char *init = getenv("MAVUQ_INIT");
+    if (init == NULL)
+        return LUA_OK;
+    if (init[0] == '@')
+        return run_file(L, init + 1, 0);
+    return dostring(L, init, "=MAVUQ_INIT");
 }
 
 /* The whole program, in protected mode: argc (integer) and argv (light
@@ -510,10 +780,11 @@ static int pmain(lua_State *L)
         printf("%s\n", VERSION_LINE);
         fflush(stdout);
     }
-    open_libraries(L);
+    open_libraries(L, flags & HAS_NOENV);
     lua_gc(L, LUA_GCGEN, 0, 0);                /* as lua(1) does */
     create_arg_table(L, argv, argc, script);
-    if (!run_options(L, argv, script)
+    if ((!(flags & HAS_NOENV) && run_init(L) != LUA_OK)
+        || !run_options(L, argv, script)
         || (script < argc && run_file(L, script_file(argv, script), 1) != LUA_OK))
         return 0;                              /* lua_toboolean(nil) is 0 */
     if (flags & HAS_I)
@@ -528,8 +799,8 @@ static int pmain(lua_State *L)
     return 1;
 }
 
-/* Set up readline, run pmain protected, and turn its result into the exit
- * status. */
+/* Set up readline (SIGINT, completion), run pmain protected, and turn its
+ * result into the exit status. */
 int main(int argc, char **argv)
 {
     lua_State *L = luaL_newstate();
@@ -541,6 +812,8 @@ int main(int argc, char **argv)
     rl_readline_name = "mavuq";
     rl_catch_signals = 0;                      /* read_line handles SIGINT */
     rl_deprep_term_function = deprep_terminal;
+    rl_attempted_completion_function = complete;
+    rl_completer_word_break_characters = WORD_BREAKS;
     lua_pushcfunction(L, pmain);
     lua_pushinteger(L, argc);
     lua_pushlightuserdata(L, argv);

@@ -34,9 +34,10 @@ target_compile_definitions(test_loader PRIVATE
 
 # Lua tests: each script asserts what it checks; mavuq exits non-zero on failure.
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
-foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input)
+foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
-  set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT "LUA_PATH=${_lua_dir}/?.lua;;")
+  set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
+    "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>")
 endforeach()
 
 # The same Lua test under the stock interpreter, through `require "mavuq"`
@@ -46,7 +47,7 @@ if(LUA_INTERPRETER AND NOT MAVUQ_SANITIZE)
   add_test(NAME lua_stock_interpreter COMMAND ${LUA_INTERPRETER} -e
     "package.cpath = '$<TARGET_FILE_DIR:mavuq_lua_module>/?.so;' .. package.cpath; uq = require 'mavuq'"
     ${_lua_dir}/openloop.lua)
-  set_tests_properties(lua_stock_interpreter PROPERTIES ENVIRONMENT "LUA_PATH=${_lua_dir}/?.lua;;")
+  set_tests_properties(lua_stock_interpreter PROPERTIES ENVIRONMENT "LUA_PATH=${_lua_dir}/?.lua")
 endif()
 
 # A failing script exits non-zero with file:line: and the field at fault.
@@ -84,3 +85,8 @@ add_test(NAME scenario_first_flight COMMAND ${CMAKE_COMMAND}
   -DPROGRAM=$<TARGET_FILE:mavuq_shell> -DARGS=${PROJECT_SOURCE_DIR}/scenarios/first_flight.lua
   -DSTATUS=zero "-DSTDOUT=run completed.*3.00 "
   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+
+# The interactive shell through a pseudo-terminal (tmux): multi-line input,
+# pretty printing, TAB completion, Ctrl-C during an ensemble, history file.
+add_test(NAME repl_pty COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repl_pty.sh $<TARGET_FILE:mavuq_shell>)
+set_tests_properties(repl_pty PROPERTIES TIMEOUT 120)

@@ -22,7 +22,7 @@ static double uniform(double a, double b)
 static void *make_plant(const mq_params *p, mq_vehicle *veh)
 {
     char msg[MQ_ERRMSG_SIZE];
-    void *self = quad->ops.plant->create(mq_params_values(p), msg, sizeof msg);
+    void *self = quad->ops.plant->create(quad, mq_params_values(p), msg, sizeof msg);
     if (!self) {
         fprintf(stderr, "create: %s\n", msg);
         exit(2);

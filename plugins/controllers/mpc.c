@@ -108,8 +108,10 @@ static void build_constraints(mpc *c, int faces, const mq_thrust_limits *lim)
     }
 }
 
-static void *create(const mq_value *p, const mq_controller_env *env, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p,
+                    const mq_controller_env *env, char *err, size_t errlen)
 {
+    (void)component;
     mpc *c = calloc(1, sizeof *c);
     if (!c) {
         snprintf(err, errlen, "out of memory");
@@ -223,7 +225,7 @@ static const mq_component mpc_component = {
     MQ_ABI_VERSION, MQ_KIND_CONTROLLER, "mpc", "1.0",
     "linear MPC of the thrust vector with inscribed-pyramid constraints, and attitude loop",
     { params, P_COUNT, NULL, 0 },
-    { .controller = &ops },
+    { .controller = &ops }, NULL,
 };
 
 MQ_PLUGIN(mpc)

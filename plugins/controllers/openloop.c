@@ -36,8 +36,10 @@ static void destroy(void *self)
     free(o);
 }
 
-static void *create(const mq_value *p, const mq_controller_env *env, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p,
+                    const mq_controller_env *env, char *err, size_t errlen)
 {
+    (void)component;
     if (env->nu != NROT) {
         snprintf(err, errlen, "expected a plant with %d rotor commands, got one with %d", NROT,
                  env->nu);
@@ -91,7 +93,7 @@ static const mq_component openloop_component = {
     MQ_ABI_VERSION, MQ_KIND_CONTROLLER, "openloop", "1.0",
     "holds given rotor-speed commands, constant or piecewise-constant",
     { params, P_COUNT, NULL, 0 },
-    { .controller = &ops },
+    { .controller = &ops }, NULL,
 };
 
 MQ_PLUGIN(openloop)

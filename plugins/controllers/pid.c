@@ -33,8 +33,10 @@ typedef struct {
     double period, kpr[3], kpv[3], kiv[3], integral[3];
 } pid;
 
-static void *create(const mq_value *p, const mq_controller_env *env, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p,
+                    const mq_controller_env *env, char *err, size_t errlen)
 {
+    (void)component;
     pid *c = calloc(1, sizeof *c);
     if (!c) {
         snprintf(err, errlen, "out of memory");
@@ -85,7 +87,7 @@ static const mq_component pid_component = {
     MQ_ABI_VERSION, MQ_KIND_CONTROLLER, "pid", "1.0",
     "cascaded position/velocity PID of the thrust vector, same limits and attitude loop as mpc",
     { params, P_COUNT, NULL, 0 },
-    { .controller = &ops },
+    { .controller = &ops }, NULL,
 };
 
 MQ_PLUGIN(pid)

@@ -34,8 +34,9 @@ typedef struct {
     double amp[3], freq[3];
 } sine_gust;
 
-static void *create(const mq_value *p, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p, char *err, size_t errlen)
 {
+    (void)component;
     static const int freq_germ[2][3] = { { 3, 4, 5 }, { 2, 3, 5 } }; /* 0-based */
     sine_gust *s = malloc(sizeof *s);
     if (!s) {
@@ -51,14 +52,15 @@ static void *create(const mq_value *p, char *err, size_t errlen)
     return s;
 }
 
-static void eval(void *self, double t, const double *x, mq_wrench *out)
+static int eval(void *self, double t, const double *x, mq_wrench *out, char *err, size_t errlen)
 {
-    (void)x;
+    (void)x, (void)err, (void)errlen;
     const sine_gust *s = self;
     for (int i = 0; i < 3; i++) {
         out->force[i] = s->amp[i] * sin(s->freq[i] * t);
         out->torque[i] = 0;
     }
+    return 0;
 }
 
 static const mq_disturbance_ops ops = { create, free, eval };
@@ -67,7 +69,7 @@ static const mq_component sine_gust_component = {
     MQ_ABI_VERSION, MQ_KIND_DISTURBANCE, "sine_gust", "1.0",
     "the seed's random sinusoidal gust force (Eq. 27), driven by six germs xi",
     { params, P_COUNT, NULL, 0 },
-    { .disturbance = &ops },
+    { .disturbance = &ops }, NULL,
 };
 
 MQ_PLUGIN(sine_gust)

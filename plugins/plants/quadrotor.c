@@ -71,8 +71,9 @@ typedef struct {
     double x0[16];
 } quadrotor;
 
-static void *create(const mq_value *p, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p, char *err, size_t errlen)
 {
+    (void)component;
     double theta = p[P_ATTITUDE].v[1];
     if (fabs(theta) >= 90) {
         snprintf(err, errlen, "attitude[2]: expected a pitch angle in (-90, 90) deg, got %g",
@@ -175,7 +176,7 @@ static const mq_component quadrotor_component = {
     MQ_ABI_VERSION, MQ_KIND_PLANT, "quadrotor", "1.0",
     "x-configuration quadrotor with rotor dynamics and gyroscopic effect (seed section 2)",
     { params, P_COUNT, presets, 1 },
-    { .plant = &ops },
+    { .plant = &ops }, NULL,
 };
 
 MQ_PLUGIN(quadrotor)

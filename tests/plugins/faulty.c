@@ -16,8 +16,10 @@ typedef struct {
     double at, hover;
 } faulty;
 
-static void *create(const mq_value *p, const mq_controller_env *env, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p,
+                    const mq_controller_env *env, char *err, size_t errlen)
 {
+    (void)component;
     faulty *f = malloc(sizeof *f);
     if (!f || !env->vehicle) {
         free(f);
@@ -48,7 +50,7 @@ static const mq_controller_ops ops = { 0, NULL, create, free, update };
 
 static const mq_component faulty_component = {
     MQ_ABI_VERSION, MQ_KIND_CONTROLLER, "faulty", "0.1", "test: hovers, then fails",
-    { params, 2, NULL, 0 }, { .controller = &ops },
+    { params, 2, NULL, 0 }, { .controller = &ops }, NULL,
 };
 
 MQ_PLUGIN(faulty)

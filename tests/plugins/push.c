@@ -16,9 +16,9 @@ typedef struct {
     double f[3], c[3], tq[3];
 } push;
 
-static void *create(const mq_value *p, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p, char *err, size_t errlen)
 {
-    (void)err, (void)errlen;
+    (void)component, (void)err, (void)errlen;
     push *d = malloc(sizeof *d);
     if (d) {
         memcpy(d->f, p[0].v, sizeof d->f);
@@ -28,14 +28,15 @@ static void *create(const mq_value *p, char *err, size_t errlen)
     return d;
 }
 
-static void eval(void *self, double t, const double *x, mq_wrench *out)
+static int eval(void *self, double t, const double *x, mq_wrench *out, char *err, size_t errlen)
 {
-    (void)x;
+    (void)x, (void)err, (void)errlen;
     const push *d = self;
     for (int i = 0; i < 3; i++) {
         out->force[i] = d->f[i] + d->c[i] * t * t * t;
         out->torque[i] = d->tq[i];
     }
+    return 0;
 }
 
 static const mq_disturbance_ops ops = { create, free, eval };
@@ -44,7 +45,7 @@ static const mq_component push_component = {
     MQ_ABI_VERSION, MQ_KIND_DISTURBANCE, "push", "0.1",
     "test: a force constant plus cubic in time, and a constant torque",
     { params, 3, NULL, 0 },
-    { .disturbance = &ops },
+    { .disturbance = &ops }, NULL,
 };
 
 MQ_PLUGIN(push)

@@ -3,7 +3,7 @@
 
 static const mq_component wrong = {
     MQ_ABI_VERSION + 41, MQ_KIND_DISTURBANCE, "wrong", "0.1", "test: wrong ABI version",
-    { NULL, 0, NULL, 0 }, { .disturbance = NULL },
+    { NULL, 0, NULL, 0 }, { .disturbance = NULL }, NULL,
 };
 
 MQ_PLUGIN(wrong)

@@ -58,6 +58,11 @@ void mq_registry_free(mq_registry *reg);
 /* Load the plugin at path (dlopen), check its ABI version and descriptor, and
  * add its component. Returns the component, or NULL with err set. */
 const mq_component *mq_registry_load(mq_registry *reg, const char *path, mq_error *err);
+/* Add a component made at run time (e.g. a model written in Lua) through the
+ * same checks as a plugin; origin says where it comes from. The caller keeps
+ * c alive as long as the registry. */
+mq_errcode mq_registry_add(mq_registry *reg, const mq_component *c, const char *origin,
+                           mq_error *err);
 /* Number of components, and the i-th one (0 <= i < count), in load order. */
 int mq_registry_count(const mq_registry *reg);
 const mq_component *mq_registry_at(const mq_registry *reg, int i);
@@ -83,6 +88,9 @@ mq_params *mq_params_new(const mq_schema *schema);
 mq_params *mq_params_copy(const mq_params *p);
 void mq_params_free(mq_params *p);
 const mq_schema *mq_params_schema(const mq_params *p);
+/* What one number of parameter s must be, e.g. "a number in (0, 10000] kg",
+ * as error messages and help say it. */
+void mq_param_expectation(const mq_param *s, char *buf, size_t len);
 /* Index of the named parameter, or -1 with err set ("did you mean ...?"). */
 int mq_params_index(const mq_params *p, const char *name, mq_error *err);
 /* Set parameter i to the n numbers in v after checking the count and every

@@ -30,7 +30,7 @@
 #include "mavuq/multirotor.h"
 #include "mavuq/qp.h"
 
-#define MQ_ABI_VERSION 1
+#define MQ_ABI_VERSION 2
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -114,6 +114,9 @@ typedef struct {
 
 /* ---- models ---------------------------------------------------------- */
 
+/* The descriptor of a component, defined below. */
+typedef struct mq_component mq_component;
+
 /* External force (ground frame, N) and torque (body frame, N m). */
 typedef struct {
     double force[3];
@@ -126,8 +129,10 @@ typedef struct {
     int nu;                         /* command size */
     const char *const *state_names; /* nx names, recorded as channels */
     const char *const *input_names; /* nu names, recorded as channels */
-    /* Required: an instance from resolved parameters, or NULL with err set. */
-    void *(*create)(const mq_value *params, char *err, size_t errlen);
+    /* Required: an instance of component from resolved parameters, or NULL
+     * with err set. */
+    void *(*create)(const mq_component *component, const mq_value *params, char *err,
+                    size_t errlen);
     /* Optional: free an instance. */
     void (*destroy)(void *self);
     /* Optional: the initial state (default: all zeros). */
@@ -152,9 +157,9 @@ typedef struct mq_controller_env {
 typedef struct {
     int nsignals;                    /* extra recorded channels */
     const char *const *signal_names; /* nsignals names */
-    /* Required: an instance for env, or NULL with err set. */
-    void *(*create)(const mq_value *params, const mq_controller_env *env, char *err,
-                    size_t errlen);
+    /* Required: an instance of component for env, or NULL with err set. */
+    void *(*create)(const mq_component *component, const mq_value *params,
+                    const mq_controller_env *env, char *err, size_t errlen);
     /* Optional: free an instance. */
     void (*destroy)(void *self);
     /* Required: commands u (nu) and signals (nsignals) for time t and state
@@ -166,12 +171,15 @@ typedef struct {
 
 /* Ops of a disturbance: an external wrench evaluated at every RK4 stage. */
 typedef struct {
-    /* Required: an instance, or NULL with err set. */
-    void *(*create)(const mq_value *params, char *err, size_t errlen);
+    /* Required: an instance of component, or NULL with err set. */
+    void *(*create)(const mq_component *component, const mq_value *params, char *err,
+                    size_t errlen);
     /* Optional: free an instance. */
     void (*destroy)(void *self);
-    /* Required: the wrench at time t and plant state x. */
-    void (*eval)(void *self, double t, const double *x, mq_wrench *out);
+    /* Required: the wrench at time t and plant state x. Returns 0, or
+     * non-zero with err set to why the run must stop. */
+    int (*eval)(void *self, double t, const double *x, mq_wrench *out, char *err,
+                size_t errlen);
 } mq_disturbance_ops;
 
 /* ---- thrust-vector controllers ----------------------------------------
@@ -258,7 +266,7 @@ void mq_thrust_loop_step(mq_thrust_loop *tl, const double *x, double *u, double 
 
 
 /* The descriptor of a component. */
-typedef struct {
+struct mq_component {
     int abi_version;   /* MQ_ABI_VERSION when the component was built */
     mq_kind kind;
     const char *name;  /* a Lua identifier, unique within its kind */
@@ -270,7 +278,9 @@ typedef struct {
         const mq_controller_ops *controller;
         const mq_disturbance_ops *disturbance;
     } ops;
-} mq_component;
+    const void *data;  /* for components made at run time (their create reads
+                          it from the descriptor); NULL in plugins */
+};
 
 /* The entry function of a component: MQ_PLUGIN(id) { return &descriptor; }.
  * In a plugin it is the exported symbol MQ_PLUGIN_ENTRY; the built-in

@@ -1,0 +1,93 @@
+-- Models written in Lua and plugins loaded from Lua: a constant force
+-- defined in Lua and the test plugin "push" each move the open-loop hovering
+-- vehicle by F/m t^2/2; a random input bound to the Lua model's parameter
+-- gives std(r_x) = sigma_F/m t^2/2; bad models and bad plugins are refused
+-- naming the model or the file, and the state survives.
+
+local check = require "check"
+local near, refused = check.near, check.refused
+
+local wind = uq.disturbance.define {
+  name = "steady", doc = "a constant force in the ground frame",
+  params = { { name = "force", default = { 0, 0, 0 }, unit = "N", min = -100, max = 100,
+               doc = "the force" } },
+  force = function(t, state, p) return p.force[1], p.force[2], p.force[3] end,
+}
+assert(uq.disturbance.steady == wind, "the constructor is under uq.disturbance")
+
+local q = uq.plant.quadrotor { position = { 0, 0, 10 } }
+local w = math.sqrt(q.mass * q.g / (4 * q.k_f))
+q.rotor_speeds = { w, w, w, w }
+local hold = uq.controller.openloop { speed = { w, w, w, w } }
+local T, F = 2, { 0.3, -0.2, 0.1 }
+
+local function fly(dist)
+  local run = uq.simulate { plant = q, controller = hold, disturbance = dist, duration = T }
+  assert(run.status == "completed", run.reason)
+  return run:final()
+end
+
+local last = fly(wind { force = F })
+near(last.rx, F[1] / q.mass * T ^ 2 / 2, 1e-9, "Lua force: r_x")
+near(last.ry, F[2] / q.mass * T ^ 2 / 2, 1e-9, "Lua force: r_y")
+near(last.rz - 10, F[3] / q.mass * T ^ 2 / 2, 1e-9, "Lua force: r_z")
+
+-- a random input on the Lua model's parameter, in an ensemble
+local sigma = 0.05
+local s = uq.scenario { plant = q, controller = hold, duration = T,
+                        disturbance = wind { force = { uq.normal(0.3, sigma, "Fx"), 0, 0 } } }
+assert(s:inputs()[1].name == "Fx", "the input's name")
+local p = s:pce { order = 1, samples = 4, threads = 2, outputs = { "rx" } }
+near(p:std("rx", T), sigma / q.mass * T ^ 2 / 2, 1e-9, "std of r_x")
+near(p:mean("rx", T), 0.3 / q.mass * T ^ 2 / 2, 1e-9, "mean of r_x")
+
+-- bad Lua models: the run fails naming the model
+local function failed_with(force, want)
+  local name = "bad" .. tostring(math.random(1, 1e9))
+  local bad = uq.disturbance.define { name = name, force = force }
+  local run = uq.simulate { plant = q, controller = hold, disturbance = bad {}, duration = 0.1 }
+  assert(run.status == "failed", "a bad model flew")
+  for _, text in ipairs(want) do
+    assert(run.reason:find(text, 1, true), string.format("%q lacks %q", run.reason, text))
+  end
+  assert(run.reason:find(name, 1, true), "the reason names the model: " .. run.reason)
+end
+failed_with(function() return 1, "x", 3 end, { "value 2", "finite number", "got string" })
+failed_with(function() return 1, 0 / 0, 3 end, { "value 2", "got nan" })
+failed_with(function() return 1, 2 end, { "expected 3 or 6 numbers", "got 2 values" })
+failed_with(function() error("no wind today") end, { "no wind today" })
+
+refused({ "uq.disturbance.define", "force", "expected a function" }, uq.disturbance.define,
+        { name = "nofun" })
+refused({ "uq.disturbance.define", "name", "expected a string, got nil" },
+        uq.disturbance.define, { force = print })
+refused({ "uq.disturbance.define", "params[1].default", "expected a number or a table" },
+        uq.disturbance.define, { name = "x1", force = print, params = { { name = "k" } } })
+refused({ "uq.disturbance.define", "already registered" }, uq.disturbance.define,
+        { name = "steady", force = print })
+refused({ "uq.disturbance.define", "not an identifier" }, uq.disturbance.define,
+        { name = "2fast", force = print })
+
+-- plugins: by name through MAVUQ_PLUGIN_PATH, then by path; refusals
+local dir = os.getenv("MAVUQ_TEST_PLUGINS")
+assert(dir, "MAVUQ_TEST_PLUGINS names the test plugins' directory")
+local info = uq.load_plugin("libtest_plugin_push")
+assert(info.kind == "disturbance" and info.name == "push" and info.origin:find(dir, 1, true),
+       "loaded by name from MAVUQ_PLUGIN_PATH")
+local listed = uq.plugins()
+assert(#listed == 1 and listed[1].name == "push" and listed[1].version == "0.1", "uq.plugins()")
+last = fly(uq.disturbance.push { force = F })
+near(last.rx, F[1] / q.mass * T ^ 2 / 2, 1e-9, "plugin force: r_x")
+refused({ "uq.load_plugin", "already registered" }, uq.load_plugin,
+        dir .. "/libtest_plugin_push.so")
+refused({ "uq.load_plugin", "not a mavuq plugin", "mavuq_plugin" }, uq.load_plugin,
+        dir .. "/libtest_plugin_no_entry.so")
+refused({ "uq.load_plugin", "ABI version 43", "ABI version 2" }, uq.load_plugin,
+        dir .. "/libtest_plugin_wrong_abi.so")
+refused({ "uq.load_plugin", "not a loadable shared object" }, uq.load_plugin,
+        dir .. "/../CMakeFiles/../Makefile")
+refused({ "uq.load_plugin", "no plugin 'nosuch.so'" }, uq.load_plugin, "nosuch")
+
+-- the state survives all that
+assert(#uq.plugins() == 1 and uq.disturbance.steady == wind, "state intact")
+print("lua_models.lua: all checks passed")
