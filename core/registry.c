@@ -43,8 +43,8 @@ static mq_errcode check_ops(const mq_component *c, mq_error *err)
             missing = "create";
         else if (!o->deriv)
             missing = "deriv";
-        else if (o->nx < 1 || o->nu < 0 || !o->state_names || (o->nu > 0 && !o->input_names))
-            missing = "nx/nu/state_names/input_names";
+        else if (o->nx < 6 || o->nu < 0 || !o->state_names || (o->nu > 0 && !o->input_names))
+            missing = "nx >= 6 (r and v first)/nu/state_names/input_names";
         break;
     }
     case MQ_KIND_CONTROLLER: {

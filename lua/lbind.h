@@ -83,6 +83,8 @@ int lbind_plugins(lua_State *L);
 void lbind_define_functions(lua_State *L, int reg_idx);
 /* True when component c was defined in Lua (then it runs on one thread). */
 int lbind_is_lua_model(lua_State *L, const mq_component *c);
+/* Models written in Lua run their functions on L: call before a run. */
+void lbind_lua_models_run_on(lua_State *L);
 
 /* ---- models (lmodel.c) */
 /* Push a new model of component c holding its defaults, or a set of

@@ -10,8 +10,9 @@
  * default makes a number parameter, a table default a vector), it passes
  * the registry's checks like a plugin, and uq.disturbance.<name> builds its
  * models, random inputs included. At every RK4 stage the core calls
- * `force` with the time, the state ({ t, r, v, alpha, omega }, tables of 3)
- * and the parameter values by name; it must return 3 or 6 finite numbers
+ * `force` with the time, the state ({ t, r, v }: position and velocity in
+ * the ground frame, the first six states of every plant) and the parameter
+ * values by name; it must return 3 or 6 finite numbers
  * (force in the ground frame, N; torque in the body frame, N m), or the run
  * fails naming the model. Lua runs on one thread: an ensemble with a model
  * written in Lua runs on the calling thread only.
@@ -33,7 +34,6 @@ enum { MAX_PARAMS = 32 };
 typedef struct {
     mq_component component;
     mq_param params[MAX_PARAMS];
-    lua_State *L;
     int force_ref;
     char name[64], doc[256];
     char pname[MAX_PARAMS][64], punit[MAX_PARAMS][32], pdoc[MAX_PARAMS][160];
@@ -44,13 +44,23 @@ typedef struct {
  * handed to force, both kept in the Lua registry. */
 typedef struct {
     const lua_model *model;
+    lua_State *L;
     int params_ref, state_ref;
 } lua_instance;
+
+/* The Lua state of the run in progress: the one that started it (not the
+ * one that defined the model, which may be a finished coroutine). */
+static lua_State *running;
+
+void lbind_lua_models_run_on(lua_State *L)
+{
+    running = L;
+}
 
 static void *create(const mq_component *component, const mq_value *p, char *err, size_t errlen)
 {
     const lua_model *m = component->data;
-    lua_State *L = m->L;
+    lua_State *L = running;
     lua_instance *in = malloc(sizeof *in);
     if (!in) {
         snprintf(err, errlen, "out of memory");
@@ -71,31 +81,31 @@ static void *create(const mq_component *component, const mq_value *p, char *err,
         lua_setfield(L, -2, m->params[i].name);
     }
     in->params_ref = luaL_ref(L, LUA_REGISTRYINDEX);
-    lua_createtable(L, 0, 5);
-    static const char *const parts[] = { "r", "v", "alpha", "omega" };
-    for (int k = 0; k < 4; k++) {
-        lua_createtable(L, 3, 0);
-        lua_setfield(L, -2, parts[k]);
-    }
+    lua_createtable(L, 0, 3);
+    lua_createtable(L, 3, 0);
+    lua_setfield(L, -2, "r");
+    lua_createtable(L, 3, 0);
+    lua_setfield(L, -2, "v");
     in->state_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    in->L = L;
     return in;
 }
 
 static void destroy(void *self)
 {
     lua_instance *in = self;
-    luaL_unref(in->model->L, LUA_REGISTRYINDEX, in->params_ref);
-    luaL_unref(in->model->L, LUA_REGISTRYINDEX, in->state_ref);
+    luaL_unref(in->L, LUA_REGISTRYINDEX, in->params_ref);
+    luaL_unref(in->L, LUA_REGISTRYINDEX, in->state_ref);
     free(in);
 }
 
-/* Fill the state table on top from x (multirotor layout). */
+/* Fill the state table on top from x: position and velocity. */
 static void fill_state(lua_State *L, double t, const double *x)
 {
-    static const char *const parts[] = { "r", "v", "alpha", "omega" };
+    static const char *const parts[] = { "r", "v" };
     lua_pushnumber(L, t);
     lua_setfield(L, -2, "t");
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < 2; k++) {
         lua_getfield(L, -1, parts[k]);
         for (int a = 0; a < 3; a++) {
             lua_pushnumber(L, x[3 * k + a]);
@@ -109,7 +119,7 @@ static int eval(void *self, double t, const double *x, mq_wrench *out, char *err
 {
     const lua_instance *in = self;
     const lua_model *m = in->model;
-    lua_State *L = m->L;
+    lua_State *L = in->L;
     int top = lua_gettop(L);
     lua_rawgeti(L, LUA_REGISTRYINDEX, m->force_ref);
     lua_pushnumber(L, t);
@@ -257,7 +267,6 @@ static int define(lua_State *L)
                           luaL_typename(L, -1));
     }
     lua_pop(L, 1);
-    m->L = L;
     m->component = (mq_component){ MQ_ABI_VERSION, MQ_KIND_DISTURBANCE, m->name, "lua", m->doc,
                                    { m->params, np, NULL, 0 }, { .disturbance = &ops }, m };
     registry_box *rb = lua_touserdata(L, lua_upvalueindex(1));

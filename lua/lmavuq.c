@@ -5,6 +5,8 @@
  * uq.lognormal) and uq.pce / uq.montecarlo on Lua functions. See lbind.h
  * for the userdata types.
  */
+#include <string.h>
+
 #include "lbind.h"
 #include "lmavuq.h"
 
@@ -46,6 +48,10 @@ void lbind_push_info(lua_State *L, const mq_registry *reg, int i)
     lua_setfield(L, -2, "doc");
     lua_pushstring(L, origin ? origin : "built-in");
     lua_setfield(L, -2, "origin");
+    if (origin && strncmp(origin, "lua:", 4) != 0) {
+        lua_pushstring(L, origin);
+        lua_setfield(L, -2, "file");
+    }
 }
 
 /* uq.components() -> { {kind=, name=, version=, doc=, origin=}, ... } */
@@ -96,6 +102,20 @@ void lbind_add_constructor(lua_State *L, int reg_idx, const mq_component *c)
     lua_pop(L, 2);
 }
 
+/* __index of uq.<kind>: an unknown name is an error with a suggestion
+ * (upvalues: the registry and the kind). */
+static int unknown_component(lua_State *L)
+{
+    registry_box *rb = lua_touserdata(L, lua_upvalueindex(1));
+    mq_kind kind = (mq_kind)lua_tointeger(L, lua_upvalueindex(2));
+    mq_error err;
+    if (lua_type(L, 2) != LUA_TSTRING)
+        return luaL_error(L, "uq.%s: components are named by strings, got %s",
+                          mq_kind_name(kind), luaL_typename(L, 2));
+    mq_registry_find(rb->reg, kind, lua_tostring(L, 2), &err);
+    return luaL_error(L, "uq.%s: %s", mq_kind_name(kind), err.msg);
+}
+
 /* Fill uq.plant, uq.controller, uq.disturbance with a constructor per
  * component; the module table is at the top, the registry at reg_idx. */
 static void add_constructors(lua_State *L, int reg_idx)
@@ -103,6 +123,12 @@ static void add_constructors(lua_State *L, int reg_idx)
     registry_box *rb = lua_touserdata(L, reg_idx);
     for (int k = 0; k < MQ_KIND_COUNT; k++) {
         lua_newtable(L);
+        lua_createtable(L, 0, 1);
+        lua_pushvalue(L, reg_idx);
+        lua_pushinteger(L, k);
+        lua_pushcclosure(L, unknown_component, 2);
+        lua_setfield(L, -2, "__index");
+        lua_setmetatable(L, -2);
         lua_setfield(L, -2, mq_kind_name((mq_kind)k));
     }
     lua_pushvalue(L, -1);

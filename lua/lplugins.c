@@ -21,30 +21,19 @@
 static void find_plugin(lua_State *L, const char *name)
 {
     const char *env = getenv("MAVUQ_PLUGIN_PATH");
-    luaL_Buffer tried;
-    luaL_buffinit(L, &tried);
-    lua_pushfstring(L, "%s:%s", MAVUQ_PLUGIN_DIR, env ? env : "");
-    const char *dirs = lua_tostring(L, -1);
-    for (const char *d = dirs; *d;) {
-        size_t len = strcspn(d, ":");
-        if (len > 0) {
-            lua_pushfstring(L, "%s/%s.so", lua_pushlstring(L, d, len), name);
-            lua_remove(L, -2);
-            if (access(lua_tostring(L, -1), R_OK) == 0) {
-                lua_remove(L, -2); /* the directory list */
-                return;
-            }
-            lua_pop(L, 1);
-            lua_pushlstring(L, d, len);
-            luaL_addvalue(&tried);
-            luaL_addstring(&tried, " ");
+    char dirs[4096], path[4608], *save = NULL;
+    snprintf(dirs, sizeof dirs, "%s:%s", MAVUQ_PLUGIN_DIR, env ? env : "");
+    char *searched = lua_newuserdatauv(L, sizeof dirs, 0);
+    memcpy(searched, dirs, sizeof dirs);
+    for (char *d = strtok_r(dirs, ":", &save); d; d = strtok_r(NULL, ":", &save)) {
+        snprintf(path, sizeof path, "%s/%s.so", d, name);
+        if (access(path, R_OK) == 0) {
+            lua_pushstring(L, path);
+            return;
         }
-        d += len + (d[len] == ':');
     }
-    lua_pop(L, 1);
-    luaL_pushresult(&tried);
     luaL_error(L, "uq.load_plugin: no plugin '%s.so' in the plugin directories (%s); give a "
-                  "path or set MAVUQ_PLUGIN_PATH", name, lua_tostring(L, -1));
+                  "path or set MAVUQ_PLUGIN_PATH", name, searched);
 }
 
 /* uq.load_plugin(path or name) -> { kind, name, version, doc, origin } */

@@ -101,6 +101,9 @@ static void push_scenario(lua_State *L, const char *label)
     }
     if (s->mission)
         lua_pop(L, 1);
+    mq_error err;
+    if (mq_params_check_complete(((model *)lua_touserdata(L, settings))->p, &err) != MQ_OK)
+        luaL_error(L, "%s: %s (or give waypoints and speed)", label, err.msg);
     lua_setiuservalue(L, -2, UV_SETTINGS);
 }
 
@@ -137,6 +140,7 @@ static int run_scenario(lua_State *L, int idx, const char *label)
     mq_run **slot = lbind_push_run(L);
     mq_error err;
     lbind_interrupt = 0;
+    lbind_lua_models_run_on(L);
     if (mq_sim_run(&loop, settings, &lbind_interrupt, slot, &err) != MQ_OK)
         return luaL_error(L, "%s: %s", label, err.msg);
     if (lbind_interrupt)
@@ -214,8 +218,13 @@ static int scenario_index(lua_State *L)
     else if (strcmp(key, "waypoints") == 0 || strcmp(key, "speed") == 0)
         lua_pushnil(L);
     else {
-        lua_getiuservalue(L, 1, UV_SETTINGS);
-        lua_getfield(L, -1, key); /* a setting, or an error naming the key */
+        model *settings = part(L, 1, UV_SETTINGS);
+        mq_error err;
+        if (mq_params_index(settings->p, key, &err) < 0)
+            return luaL_error(L, "scenario: no field '%s' (fields: plant, controller, "
+                                 "disturbance, waypoints, speed and the settings; %s)", key,
+                              err.msg);
+        lua_getfield(L, -1, key);
     }
     return 1;
 }

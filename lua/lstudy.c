@@ -22,7 +22,7 @@ static study_box *check_study(lua_State *L, int idx)
 {
     study_box *b = luaL_checkudata(L, idx, STUDY_T);
     if (!b->study)
-        luaL_error(L, "study: already closed");
+        luaL_error(L, "result: already closed");
     return b;
 }
 
@@ -597,12 +597,15 @@ static int study_index(lua_State *L)
         lua_pushinteger(L, mq_study_samples(b->study));
     else if (strcmp(key, "done") == 0)
         lua_pushinteger(L, mq_study_done(b->study));
-    else if (strcmp(key, "nterms") == 0 && b->pce)
-        lua_pushinteger(L, mq_basis_size(b->basis));
-    else if (strcmp(key, "cond") == 0 && b->pce)
-        lua_pushnumber(L, b->cond);
-    else if (lua_getfield(L, lua_upvalueindex(1), key) == LUA_TNIL)
-        return luaL_error(L, "study: no field or method '%s'", key);
+    else if (strcmp(key, "nterms") == 0 || strcmp(key, "cond") == 0) {
+        if (!b->pce)
+            lua_pushnil(L); /* a Monte Carlo result has no expansion */
+        else if (key[0] == 'n')
+            lua_pushinteger(L, mq_basis_size(b->basis));
+        else
+            lua_pushnumber(L, b->cond);
+    } else if (lua_getfield(L, lua_upvalueindex(1), key) == LUA_TNIL)
+        return luaL_error(L, "result: no field or method '%s'", key);
     return 1;
 }
 

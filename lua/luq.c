@@ -241,6 +241,7 @@ static void scenario_ensemble(lua_State *L, int sidx, const space *sp, const mq_
     mq_ensemble_status status;
     mq_error err;
     lbind_interrupt = 0;
+    lbind_lua_models_run_on(L);
     lbind_progress progress;
     lbind_progress_start(&progress);
     mq_errcode rc = mq_ensemble_run(&spec, d, threads, lbind_progress_update, &progress,

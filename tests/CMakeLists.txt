@@ -62,11 +62,12 @@ add_test(NAME repl_survives_bad_input COMMAND ${CMAKE_COMMAND}
   "-DSTDERR=mass: expected a number in .*duration: expected a number in"
   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
 
-# The man pages render without a warning.
+# The man pages (mavuq(1), mavuq(7), mavuq-plugin(3)) render without a warning.
 find_program(GROFF groff)
 if(GROFF)
   add_test(NAME man_pages_lint COMMAND ${CMAKE_COMMAND} -DPROGRAM=${GROFF}
-    "-DARGS=-ww;-man;-z;${PROJECT_SOURCE_DIR}/man/mavuq.1" -DSTATUS=zero "-DSTDERR=^$"
+    "-DARGS=-ww;-man;-z;${PROJECT_SOURCE_DIR}/man/mavuq.1;${PROJECT_SOURCE_DIR}/man/mavuq.7;${PROJECT_SOURCE_DIR}/man/mavuq-plugin.3"
+    -DSTATUS=zero "-DSTDERR=^$"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
 endif()
 
@@ -90,3 +91,16 @@ add_test(NAME scenario_first_flight COMMAND ${CMAKE_COMMAND}
 # pretty printing, TAB completion, Ctrl-C during an ensemble, history file.
 add_test(NAME repl_pty COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repl_pty.sh $<TARGET_FILE:mavuq_shell>)
 set_tests_properties(repl_pty PROPERTIES TIMEOUT 120)
+
+# The example plugin as a user builds it: mavuq installed into a temporary
+# prefix, plugins/examples built there with its Makefile and pkg-config, and
+# loaded by the installed mavuq, whose open-loop hover under the plugin's
+# constant force must give r(t) - r(0) = F/m t^2/2.
+find_program(MAVUQ_MAKE NAMES make gmake)
+if(MAVUQ_MAKE AND PKG_CONFIG_FOUND)
+  add_test(NAME plugin_example_out_of_tree
+    COMMAND sh ${PROJECT_SOURCE_DIR}/plugins/examples/test_out_of_tree.sh
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND})
+  set_tests_properties(plugin_example_out_of_tree PROPERTIES TIMEOUT 300
+    ENVIRONMENT "MAKE=${MAVUQ_MAKE};PKG_CONFIG=${PKG_CONFIG_EXECUTABLE}")
+endif()

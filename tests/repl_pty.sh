@@ -87,25 +87,32 @@ after_last_then_prompt() {
         END { exit !(seen && found && last == "mavuq>") }'
 }
 
-# dead_status: the exit status of the shell, or nothing while it runs.
-dead_status() {
-    tmux -L "$sock" display-message -p -t "$sess" "#{?pane_dead,#{pane_dead_status},}"
-}
-
-# exited: has the shell exited (and tmux collected its status)?
-exited() {
-    [ -n "$(dead_status)" ]
-}
-
 unset TMUX
 printf 'set-option -g remain-on-exit on\nset-option -g history-limit 5000\n' >"$tmp/tmux.conf"
 
+# start_shell: start the shell in a new session $sess. Its pane runs a sh
+# that runs the shell and then prints its exit status (tmux itself may be
+# slow to collect it); the trap keeps that sh alive through Ctrl-C.
+start_shell() {
+    # shellcheck disable=SC2016 # the inner sh expands $1, $2 and $?
+    tmux -L "$sock" -f "$tmp/tmux.conf" new-session -d -s "$sess" -x 200 -y 50 \
+        sh -c 'trap : INT; unset MAVUQ_INIT; MAVUQ_HISTORY=$1 INPUTRC=/dev/null "$2"
+               echo "mavuq exited with status $?"' sh "$hist" "$prog" \
+        || fail "tmux cannot start the shell"
+    sockpath=$(tmux -L "$sock" display-message -p "#{socket_path}")
+    wait_for "the first prompt" has_line "mavuq>"
+}
+
+# end_shell: press Ctrl-D and check that the shell exits with status 0.
+end_shell() {
+    key C-d
+    wait_for "Ctrl-D ends the shell" grep -q "^mavuq exited with status"
+    capture | has_line "mavuq exited with status 0" || fail "the shell's exit status is not 0"
+    echo "ok: the shell exited with status 0"
+}
+
 step="starting the shell"
-tmux -L "$sock" -f "$tmp/tmux.conf" new-session -d -s "$sess" -x 200 -y 50 \
-    env -u MAVUQ_INIT MAVUQ_HISTORY="$hist" INPUTRC=/dev/null "$prog" \
-    || fail "tmux cannot start the shell"
-sockpath=$(tmux -L "$sock" display-message -p "#{socket_path}")
-wait_for "the first prompt" has_line "mavuq>"
+start_shell
 
 step="multi-line function"
 line "function twice(x)"
@@ -166,11 +173,15 @@ line "end"
 wait_for "_PROMPT is the prompt" has_line "uq$"
 
 step="end of the session"
-key C-d
-wait_for "Ctrl-D ends the shell" exited
-status=$(dead_status)
-[ "$status" = 0 ] || fail "the shell exited with status $status"
-echo "ok: the shell exited with status 0"
+end_shell
 grep -qxF "twice(21)" "$hist" 2>/dev/null || fail "the history file lacks twice(21)"
 echo "ok: the history file holds twice(21)"
+
+step="history of the last session"
+sess=again
+start_shell
+key Up
+wait_for "Up recalls the last line of the last session" has_line "mavuq> end"
+key C-u
+end_shell
 echo "all checks passed"

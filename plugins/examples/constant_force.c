@@ -1,11 +1,12 @@
 /*
- * constant_force.c - an example mavuq plugin: a disturbance that pushes the
- * vehicle with a constant force (ground frame, Z up) and twists it with a
- * constant torque (body frame).
+ * constant_force.c - an example mavuq plugin: a disturbance that pushes
+ * the vehicle with a constant force (ground frame, Z up) and twists it
+ * with a constant torque (body frame).
  *
  * Build it against an installed mavuq (see README):
- *   cc -shared -fPIC $(pkg-config --cflags mavuq-plugin) constant_force.c \
- *       -o constant_force.so $(pkg-config --libs mavuq-plugin)
+ *   cc -shared -fPIC $(pkg-config --cflags mavuq-plugin) \
+ *       constant_force.c -o constant_force.so \
+ *       $(pkg-config --libs mavuq-plugin)
  * and use it from Lua:
  *   uq.load_plugin("./constant_force.so")
  *   d = uq.disturbance.constant_force { force = { 0.3, -0.2, 0.1 } }
@@ -18,18 +19,20 @@
 
 enum { P_FORCE, P_TORQUE, P_COUNT };
 
-/* The parameter schema: mavuq checks every value against it, so create()
- * receives plain, valid numbers. */
+/* The parameter schema: mavuq checks every value against it, so
+ * create() receives plain, valid numbers. */
 static const mq_param params[P_COUNT] = {
-    { .name = "force", .type = MQ_VECTOR, .size = 3, .def = 0, .min = -1e3, .max = 1e3,
-      .unit = "N", .doc = "constant force, ground frame (Z up)" },
-    { .name = "torque", .type = MQ_VECTOR, .size = 3, .def = 0, .min = -1e3, .max = 1e3,
-      .unit = "N m", .doc = "constant torque, body frame" },
+    { .name = "force", .type = MQ_VECTOR, .size = 3, .def = 0,
+      .min = -1e3, .max = 1e3, .unit = "N",
+      .doc = "constant force, ground frame (Z up)" },
+    { .name = "torque", .type = MQ_VECTOR, .size = 3, .def = 0,
+      .min = -1e3, .max = 1e3, .unit = "N m",
+      .doc = "constant torque, body frame" },
 };
 
 /* One instance per run: here, the wrench it applies. */
-static void *create(const mq_component *component, const mq_value *p, char *err,
-                    size_t errlen)
+static void *create(const mq_component *component, const mq_value *p,
+                    char *err, size_t errlen)
 {
     (void)component;
     mq_wrench *w = malloc(sizeof *w);
@@ -42,16 +45,18 @@ static void *create(const mq_component *component, const mq_value *p, char *err,
     return w;
 }
 
-/* Called at every RK4 stage; the same wrench whatever the time and state. */
-static int eval(void *self, double t, const double *x, mq_wrench *out, char *err,
-                size_t errlen)
+/* Called at every RK4 stage: the same wrench at any time and state. */
+static int eval(void *self, double t, const double *x, mq_wrench *out,
+                char *err, size_t errlen)
 {
     (void)t, (void)x, (void)err, (void)errlen;
     *out = *(const mq_wrench *)self;
     return 0;
 }
 
-static const mq_disturbance_ops ops = { .create = create, .destroy = free, .eval = eval };
+static const mq_disturbance_ops ops = {
+    .create = create, .destroy = free, .eval = eval,
+};
 
 static const mq_component constant_force = {
     .abi_version = MQ_ABI_VERSION,

@@ -106,6 +106,16 @@ os.remove(unused)
 refused({ "run:write_csv", "path", "cannot write" }, good.write_csv, good,
         "/nonexistent/dir/x.csv")
 
+-- unknown names in the constructor tables and scenarios
+refused({ "uq.plant", "no plant named 'quadrotr'", "did you mean 'quadrotor'" },
+        function() return uq.plant.quadrotr end)
+refused({ "scenario", "duration", "required", "or give waypoints and speed" }, uq.scenario,
+        { plant = q, controller = c })
+local sc = uq.scenario { plant = q, controller = c, duration = 1 }
+refused({ "bad_input.lua:", "scenario: no field 'durration'", "did you mean 'duration'" },
+        function() return sc.durration end)
+assert(sc.duration == 1 and sc.waypoints == nil, "scenario fields")
+
 -- what was made before the errors is intact
 assert(#good == 11 and good.status == "completed", tostring(good))
 assert(q.mass == 0.429)

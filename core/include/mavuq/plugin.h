@@ -18,8 +18,9 @@
  * use (missions, the multirotor mixer and attitude loop, the QP solver) are
  * declared in the headers included here and live in libmavuq.
  *
- * State layout: a plant's first three states are its position r in the
- * ground frame (Z up); a mission sets them to its start point.
+ * State layout: a plant's first six states are its position r and velocity
+ * v in the ground frame (Z up); a mission sets r to its start point, and
+ * disturbances may read both.
  */
 #ifndef MAVUQ_PLUGIN_H
 #define MAVUQ_PLUGIN_H

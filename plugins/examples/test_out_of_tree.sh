@@ -1,0 +1,110 @@
+#!/bin/sh
+# test_out_of_tree.sh BUILD_DIR SOURCE_DIR [LIBDIR [CMAKE]]
+#
+# The example plugin as a user builds it: install mavuq from BUILD_DIR into a
+# fresh temporary prefix, build plugins/examples/constant_force.c there with
+# its Makefile and pkg-config (LIBDIR is CMake's CMAKE_INSTALL_LIBDIR,
+# default lib), then let the installed mavuq load the plugin by path and fly
+# the open-loop quadrotor at hover under the constant force F: then
+# r(t) - r(0) = F/m t^2/2, which RK4 integrates exactly.
+set -eu
+
+if [ $# -lt 2 ]; then
+    echo "usage: $0 BUILD_DIR SOURCE_DIR [LIBDIR [CMAKE]]" >&2
+    exit 2
+fi
+build=$1
+src=$2
+libdir=${3:-lib}
+cmake=${4:-cmake}
+
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/mavuq-plugin-test.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+trap 'exit 1' HUP INT TERM
+prefix=$tmp/prefix
+
+echo "== install into $prefix"
+"$cmake" --install "$build" --prefix "$prefix" > "$tmp/install.log" 2>&1 || {
+    cat "$tmp/install.log" >&2
+    echo "cmake --install failed" >&2
+    exit 1
+}
+for f in "$prefix/bin/mavuq" "$prefix/$libdir/pkgconfig/mavuq-plugin.pc" \
+         "$prefix/include/mavuq/plugin.h"; do
+    [ -e "$f" ] || { echo "not installed: $f" >&2; exit 1; }
+done
+
+echo "== build the example with its Makefile"
+mkdir "$tmp/work"
+cp "$src/plugins/examples/constant_force.c" "$src/plugins/examples/Makefile" "$tmp/work/"
+PKG_CONFIG_PATH=$prefix/$libdir/pkgconfig
+export PKG_CONFIG_PATH
+${MAKE:-make} -C "$tmp/work"
+plugin=$tmp/work/constant_force.so
+[ -f "$plugin" ] || { echo "the Makefile made no constant_force.so" >&2; exit 1; }
+
+echo "== fly it with the installed mavuq"
+cat > "$tmp/work/check.lua" <<'EOF'
+local path = assert(arg[1], "usage: check.lua PLUGIN")
+
+-- load by path: the component's table of information
+local info = uq.load_plugin(path)
+assert(type(info) == "table", "uq.load_plugin: expected a table, got " .. type(info))
+assert(info.kind == "disturbance" and info.name == "constant_force",
+       string.format("uq.load_plugin: got kind %s, name %s", tostring(info.kind),
+                     tostring(info.name)))
+assert(uq.disturbance.constant_force, "no constructor uq.disturbance.constant_force")
+
+-- uq.components() gives the file as its origin; uq.plugins() lists it with its file
+local origin
+for _, c in ipairs(uq.components()) do
+  if c.name == "constant_force" then origin = c.origin end
+end
+assert(origin == path, "uq.components(): origin " .. tostring(origin) .. ", want " .. path)
+local listed
+for _, p in ipairs(uq.plugins()) do
+  if p.name == "constant_force" then listed = p end
+end
+assert(listed, "uq.plugins() does not list constant_force")
+assert(listed.kind == "disturbance" and listed.version == "1.0",
+       "uq.plugins(): kind " .. tostring(listed.kind) .. ", version " ..
+       tostring(listed.version))
+assert(listed.file == path, "uq.plugins(): file " .. tostring(listed.file) .. ", want " ..
+       path .. " (origin = " .. tostring(listed.origin) .. ")")
+
+-- loading it again is refused
+local ok, msg = pcall(uq.load_plugin, path)
+assert(not ok, "loading the plugin twice was accepted")
+assert(tostring(msg):find("already registered", 1, true), "second load: " .. tostring(msg))
+
+-- its schema is checked like a built-in one
+ok, msg = pcall(uq.disturbance.constant_force, { force = { 0, 0, 2e3 } })
+assert(not ok and tostring(msg):find("force[3]", 1, true), "out of range: " .. tostring(msg))
+
+-- open loop at hover, 10 m up, under F: r(t) - r(0) = F/m t^2/2
+local F = { 0.3, -0.2, 0.1 }
+local r0 = { 0, 0, 10 }
+local q = uq.plant.quadrotor { position = r0 }
+local w = math.sqrt(q.mass * q.g / (4 * q.k_f))
+q.rotor_speeds = { w, w, w, w }
+local run = uq.simulate {
+  plant = q,
+  controller = uq.controller.openloop { speed = { w, w, w, w } },
+  disturbance = uq.disturbance.constant_force { force = F },
+  duration = 2,
+}
+assert(run.status == "completed", tostring(run))
+local final = run:final()
+local t = final.t
+assert(math.abs(t - 2) < 1e-12, "final time " .. t)
+for k, c in ipairs { "rx", "ry", "rz" } do
+  local want = r0[k] + F[k] / q.mass * t * t / 2
+  local err = math.abs(final[c] - want)
+  assert(err <= 1e-9, string.format("%s(%g) = %.15g, want F/m t^2/2 = %.15g (error %.3g)", c,
+                                    t, final[c], want, err))
+  print(string.format("%s(%g) - %s(0) = %.12f m, F/m t^2/2 = %.12f m, error %.1e", c, t, c,
+                      final[c] - r0[k], want - r0[k], err))
+end
+print("plugin_example_out_of_tree: all checks passed")
+EOF
+"$prefix/bin/mavuq" "$tmp/work/check.lua" "$plugin"
