@@ -46,7 +46,7 @@
 
 #define PROGNAME "mavuq"
 #define VERSION_LINE PROGNAME " " MQ_VERSION_STRING " (" LUA_RELEASE ")"
-#define HINT_LINE "uq.components() lists the models; Ctrl-D exits."
+#define HINT_LINE "help() lists what there is; Ctrl-D exits."
 #define PROMPT_FIRST "mavuq> "
 #define PROMPT_MORE "   >> "
 #define EOF_MARK "<eof>"   /* how the parser ends an incomplete chunk's error */

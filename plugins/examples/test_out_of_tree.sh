@@ -6,7 +6,8 @@
 # its Makefile and pkg-config (LIBDIR is CMake's CMAKE_INSTALL_LIBDIR,
 # default lib), then let the installed mavuq load the plugin by path and fly
 # the open-loop quadrotor at hover under the constant force F: then
-# r(t) - r(0) = F/m t^2/2, which RK4 integrates exactly.
+# r(t) - r(0) = F/m t^2/2, which RK4 integrates exactly. The stock lua5.4
+# does the same through the installed module (require "mavuq").
 set -eu
 
 if [ $# -lt 2 ]; then
@@ -108,3 +109,7 @@ end
 print("plugin_example_out_of_tree: all checks passed")
 EOF
 "$prefix/bin/mavuq" "$tmp/work/check.lua" "$plugin"
+
+echo "== the same with the stock interpreter and the installed module"
+LUA_CPATH="$prefix/$libdir/lua/5.4/?.so" lua5.4 -e 'uq = require "mavuq"' \
+    "$tmp/work/check.lua" "$plugin"
