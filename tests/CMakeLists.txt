@@ -101,6 +101,8 @@ if(MAVUQ_MAKE AND PKG_CONFIG_FOUND)
   add_test(NAME plugin_example_out_of_tree
     COMMAND sh ${PROJECT_SOURCE_DIR}/plugins/examples/test_out_of_tree.sh
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND})
+  # a sanitized module cannot be loaded by the stock interpreter (the
+  # sanitizers' runtime must come first): that step is skipped then
   set_tests_properties(plugin_example_out_of_tree PROPERTIES TIMEOUT 300
-    ENVIRONMENT "MAKE=${MAVUQ_MAKE};PKG_CONFIG=${PKG_CONFIG_EXECUTABLE}")
+    ENVIRONMENT "MAKE=${MAVUQ_MAKE};PKG_CONFIG=${PKG_CONFIG_EXECUTABLE};MAVUQ_SANITIZED=$<BOOL:${MAVUQ_SANITIZE}>")
 endif()

@@ -111,5 +111,9 @@ EOF
 "$prefix/bin/mavuq" "$tmp/work/check.lua" "$plugin"
 
 echo "== the same with the stock interpreter and the installed module"
-LUA_CPATH="$prefix/$libdir/lua/5.4/?.so" lua5.4 -e 'uq = require "mavuq"' \
-    "$tmp/work/check.lua" "$plugin"
+if [ "${MAVUQ_SANITIZED:-0}" = 1 ]; then
+    echo "skipped: a sanitized module cannot be loaded by the stock interpreter"
+else
+    LUA_CPATH="$prefix/$libdir/lua/5.4/?.so" lua5.4 -e 'uq = require "mavuq"' \
+        "$tmp/work/check.lua" "$plugin"
+fi
