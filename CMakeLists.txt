@@ -95,7 +95,8 @@ set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
 
 # ---- the Lua binding and the mavuq program ---------------------------------
 set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lmodel.c lua/lrun.c lua/lscenario.c lua/lrandom.c
-  lua/lstudy.c lua/luq.c lua/lhelp.c lua/lplugins.c lua/ldefine.c lua/lprogress.c)
+  lua/lstudy.c lua/luq.c lua/lhelp.c lua/lplugins.c lua/ldefine.c lua/lprogress.c
+  lua/lplot.c)
 set(MAVUQ_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/mavuq/plugins)
 set_source_files_properties(lua/lplugins.c PROPERTIES COMPILE_DEFINITIONS
   MAVUQ_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/mavuq/plugins")

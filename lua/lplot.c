@@ -1,0 +1,1 @@
+/* lplot.c - placeholder, being written */
