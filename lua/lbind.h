@@ -120,6 +120,7 @@ void lbind_random_functions(lua_State *L);
  * also when an error interrupts the construction). */
 typedef struct {
     mq_study *study;
+    int borrowed;      /* the study belongs to the result in uservalue 2 */
     mq_pce *pce;       /* NULL for Monte Carlo */
     mq_basis *basis;   /* NULL for Monte Carlo */
     double cond;       /* condition number of the regression */
@@ -140,6 +141,8 @@ int lbind_scenario_pce(lua_State *L);
 int lbind_scenario_montecarlo(lua_State *L);
 int lbind_pce(lua_State *L);
 int lbind_montecarlo(lua_State *L);
+/* r:refit{ order=, truncation= }: a PCE of another order on r's samples. */
+int lbind_refit(lua_State *L);
 
 /* ---- runs (lrun.c) */
 /* Push an empty run box; *slot receives the run to own. */
@@ -156,5 +159,9 @@ model *lbind_scenario_part(lua_State *L, int sidx, int part);
 /* Fill loop from the scenario at sidx (its models stay referenced by it)
  * and return its settings. */
 const mq_params *lbind_scenario_loop(lua_State *L, int sidx, mq_loop *loop);
+
+/* ---- plots (lplot.c) */
+/* Set uq.plot (tunnel, moments, sobol, histogram) in the module table on top. */
+void lbind_plot_functions(lua_State *L);
 
 #endif

@@ -30,6 +30,7 @@ static const struct {
       "load a plugin (a name is searched in the plugin directory and MAVUQ_PLUGIN_PATH)" },
     { "plugins", "uq.plugins()", "the loaded plugins: kind, name, version, file" },
     { "quiet", "uq.quiet(flag)", "silence (true) or show (false) the progress bar" },
+    { "clock", "uq.clock()", "seconds on a monotonic wall clock, to time long runs" },
     { "help", "uq.help([x])", "this help; help(x) describes x" },
     { "define", "uq.disturbance.define{ name=, doc=, params=, force= }",
       "a disturbance written in Lua" },

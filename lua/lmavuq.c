@@ -6,6 +6,7 @@
  * for the userdata types.
  */
 #include <string.h>
+#include <time.h>
 
 #include "lbind.h"
 #include "lmavuq.h"
@@ -52,6 +53,15 @@ void lbind_push_info(lua_State *L, const mq_registry *reg, int i)
         lua_pushstring(L, origin);
         lua_setfield(L, -2, "file");
     }
+}
+
+/* uq.clock() -> seconds of a monotonic wall clock, to time long runs */
+static int wall_clock(lua_State *L)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    lua_pushnumber(L, (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec);
+    return 1;
 }
 
 /* uq.components() -> { {kind=, name=, version=, doc=, origin=}, ... } */
@@ -158,6 +168,7 @@ int luaopen_mavuq(lua_State *L)
         { "load_plugin", lbind_load_plugin },
         { "plugins", lbind_plugins },
         { "quiet", lbind_quiet },
+        { "clock", wall_clock },
         { "help", lbind_help },
         { NULL, NULL },
     };
@@ -167,6 +178,7 @@ int luaopen_mavuq(lua_State *L)
     lua_pushliteral(L, MQ_VERSION_STRING);
     lua_setfield(L, -2, "version");
     lbind_random_functions(L);
+    lbind_plot_functions(L);
     add_constructors(L, reg_idx);
     lbind_define_functions(L, reg_idx);
     return 1;

@@ -1,1 +1,738 @@
-/* lplot.c - placeholder, being written */
+/*
+ * lplot.c - uq.plot: figures of results drawn by gnuplot. Each function
+ * takes one table of options, writes its data to a CSV file, then pipes a
+ * script reading that file to gnuplot (a child process), which draws to an
+ * SVG or PNG file or, without a file, as text on standard output:
+ *   uq.plot.tunnel     mean over time with mean +- k std bands, and the
+ *                      moments of a second result as lines on top
+ *   uq.plot.moments    mean and std over time of several outputs
+ *   uq.plot.sobol      Sobol indices of each input over time, stacked
+ *   uq.plot.histogram  density of the samples of one output
+ * Each returns the plot file (nil for the terminal) and the CSV file (nil
+ * when it was a temporary one). Everything is validated, the data computed
+ * and the CSV opened before gnuplot starts: nothing raises while gnuplot or
+ * the CSV is open.
+ */
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "lbind.h"
+
+enum { MAX_SIGMAS = 8, MAX_BINS = 10000 };
+static const char *const COLOR_RESULT = "#1f77b4", *const COLOR_COMPARE = "#d62728";
+
+/* The unit of each known channel and metric. */
+static const struct {
+    const char *names, *unit;
+} units[] = {
+    { "rx ry rz ref_x ref_y ref_z rmse_x rmse_y rmse_z", "m" },
+    { "vx vy vz", "m/s" },
+    { "phi theta psi phi_cmd theta_cmd psi_cmd", "rad" },
+    { "Omega_x Omega_y Omega_z omega1 omega2 omega3 omega4 omega_cmd1 omega_cmd2 omega_cmd3 "
+      "omega_cmd4", "rad/s" },
+    { "thrust_cmd fx_cmd fy_cmd fz_cmd iadu_thrust max_thrust", "N" },
+    { "iadu_phi max_tilt", "deg" },
+};
+
+/* The unit of output name, or NULL when it has none or is unknown. */
+static const char *unit_of(const char *name)
+{
+    size_t len = strlen(name);
+    for (size_t u = 0; u < sizeof units / sizeof *units; u++)
+        for (const char *p = units[u].names; (p = strstr(p, name)) != NULL; p += len)
+            if ((p == units[u].names || p[-1] == ' ') && (p[len] == ' ' || p[len] == '\0'))
+                return units[u].unit;
+    return NULL;
+}
+
+/* The symbol of output name into buf: r_x for rx, v_y for vy, else the
+ * name; with " [unit]" appended when with_unit and it has one. */
+static void label_of(char *buf, size_t size, const char *name, int with_unit)
+{
+    const char *u = with_unit ? unit_of(name) : NULL;
+    if (strlen(name) == 2 && strchr("rv", name[0]) && strchr("xyz", name[1]))
+        snprintf(buf, size, "%c_%c%s%s%s", name[0], name[1], u ? " [" : "", u ? u : "",
+                 u ? "]" : "");
+    else
+        snprintf(buf, size, "%s%s%s%s", name, u ? " [" : "", u ? u : "", u ? "]" : "");
+}
+
+/* What every plot shares: its function name, output, CSV and title. */
+typedef struct {
+    const char *fn;        /* "uq.plot.tunnel", for messages */
+    const char *file;      /* the plot file; NULL draws on the terminal */
+    int png;               /* file is a PNG (else an SVG) */
+    const char *csv;       /* the data file */
+    int temp;              /* csv is a temporary file, removed at the end */
+    char temp_path[1024];
+    const char *title;     /* NULL: the plot's own */
+    void (*sigpipe)(int);  /* SIGPIPE's handler while gnuplot runs */
+} figure;
+
+/* Push field `key` of the options (argument 1); its type, or an error
+ * naming it when it is neither `type` nor nil. */
+static int get_field(lua_State *L, const figure *f, const char *key, int type, const char *what)
+{
+    int t = lua_getfield(L, 1, key);
+    if (t != type && t != LUA_TNIL)
+        luaL_error(L, "%s: %s: expected %s, got %s", f->fn, key, what, luaL_typename(L, -1));
+    return t;
+}
+
+/* The string field key (left on the stack), or NULL when absent. */
+static const char *get_string(lua_State *L, const figure *f, const char *key)
+{
+    return get_field(L, f, key, LUA_TSTRING, "a string") == LUA_TNIL ? NULL : lua_tostring(L, -1);
+}
+
+/* Check the options table and read its file, csv and title; fields lists
+ * the keys the function takes (NULL-terminated). */
+static void begin(lua_State *L, figure *f, const char *fn, const char *const *fields)
+{
+    memset(f, 0, sizeof *f);
+    f->fn = fn;
+    if (!lua_istable(L, 1))
+        luaL_error(L, "%s: expected a table of options { result = ..., ... }, got %s", fn,
+                   luaL_typename(L, 1));
+    lua_settop(L, 1);
+    lua_pushnil(L);
+    while (lua_next(L, 1)) {
+        const char *const *k = fields;
+        while (*k && !(lua_type(L, -2) == LUA_TSTRING && strcmp(*k, lua_tostring(L, -2)) == 0))
+            k++;
+        if (!*k) {
+            luaL_Buffer b;
+            luaL_buffinit(L, &b);
+            for (k = fields; *k; k++) {
+                luaL_addstring(&b, k == fields ? "" : ", ");
+                luaL_addstring(&b, *k);
+            }
+            luaL_pushresult(&b);
+            const char *key = luaL_tolstring(L, -3, NULL);
+            luaL_error(L, "%s: no field '%s' (fields: %s)", fn, key, lua_tostring(L, -2));
+        }
+        lua_pop(L, 1);
+    }
+    if ((f->file = get_string(L, f, "file"))) {
+        const char *ext = strrchr(f->file, '.');
+        if (ext && strchr(ext, '/'))
+            ext = NULL;
+        if (!ext || (strcasecmp(ext, ".svg") != 0 && strcasecmp(ext, ".png") != 0))
+            luaL_error(L, "%s: file: expected a name ending in .svg or .png, got '%s'", fn,
+                       f->file);
+        f->png = strcasecmp(ext, ".png") == 0;
+    }
+    if (!(f->csv = get_string(L, f, "csv")) && f->file) {
+        lua_pushlstring(L, f->file, (size_t)(strrchr(f->file, '.') - f->file));
+        lua_pushliteral(L, ".csv");
+        lua_concat(L, 2);
+        f->csv = lua_tostring(L, -1);
+    }
+    f->title = get_string(L, f, "title");
+}
+
+/* The result in field key (left on the stack); NULL when absent and not
+ * required. */
+static study_box *get_result(lua_State *L, const figure *f, const char *key, int required)
+{
+    lua_getfield(L, 1, key);
+    study_box *b = luaL_testudata(L, -1, STUDY_T);
+    if (!b && (required || !lua_isnil(L, -1)))
+        luaL_error(L, "%s: %s: expected a result of s:pce or s:montecarlo, got %s", f->fn, key,
+                   luaL_typename(L, -1));
+    if (b && !b->study)
+        luaL_error(L, "%s: %s: the result is closed", f->fn, key);
+    return b;
+}
+
+/* The output named by the string at idx (field `what` in messages): its
+ * index among the series (*series 1) or the scalars (*series 0). */
+static int find_output(lua_State *L, const figure *f, const study_box *b, int idx,
+                       const char *what, int *series)
+{
+    int index;
+    mq_error err;
+    if (lua_type(L, idx) != LUA_TSTRING)
+        luaL_error(L, "%s: %s: expected an output name, got %s", f->fn, what,
+                   luaL_typename(L, idx));
+    if (mq_study_find(b->study, lua_tostring(L, idx), series, &index, &err) != MQ_OK)
+        luaL_error(L, "%s: %s: %s", f->fn, what, err.msg);
+    return index;
+}
+
+/* The series named by the string at idx, or an error for a scalar. */
+static int find_series(lua_State *L, const figure *f, const study_box *b, int idx,
+                       const char *what)
+{
+    int series, j = find_output(L, f, b, idx, what, &series);
+    if (!series)
+        luaL_error(L, "%s: %s: expected a series over time, got the scalar '%s'", f->fn, what,
+                   lua_tostring(L, idx));
+    return j;
+}
+
+/* "PCE" or "MC". */
+static const char *kind_of(const study_box *b)
+{
+    return b->pce ? "PCE" : "MC";
+}
+
+/* Scratch for Monte Carlo moments of b (a Lua-owned buffer). */
+static double *push_work(lua_State *L, const study_box *b)
+{
+    return lua_newuserdatauv(L, sizeof(double) * (size_t)(mq_study_samples(b->study) + 1), 0);
+}
+
+/* Mean and standard deviation of output o of b (work: from push_work). */
+static void moments_of(const study_box *b, int o, double *work, double *mean, double *std)
+{
+    if (b->pce) {
+        *mean = mq_pce_mean(b->pce, o);
+        *std = sqrt(mq_pce_variance(b->pce, o));
+        return;
+    }
+    mq_sample_stats st;
+    mq_sample_stats_compute(work, mq_study_column(b->study, o, work), &st);
+    *mean = st.mean;
+    *std = st.std;
+}
+
+/* True when an executable named gnuplot is in a directory of PATH. */
+static int gnuplot_on_path(void)
+{
+    const char *p = getenv("PATH");
+    while (p && *p) {
+        size_t n = strcspn(p, ":");
+        char exe[4096];
+        snprintf(exe, sizeof exe, "%.*s%sgnuplot", (int)n, p, n ? "/" : "");
+        if (access(exe, X_OK) == 0)
+            return 1;
+        p += n + (p[n] == ':');
+    }
+    return 0;
+}
+
+/* Check that gnuplot can run and the plot file be written, then open the
+ * CSV (a temporary file when none is named). */
+static FILE *open_csv(lua_State *L, figure *f)
+{
+    if (!gnuplot_on_path())
+        luaL_error(L, "uq.plot: gnuplot not found on PATH (install it: apt-get install "
+                      "gnuplot-nox)");
+    FILE *out;
+    if (f->file) { /* gnuplot would draw on standard output when it cannot */
+        if (!(out = fopen(f->file, "w")))
+            luaL_error(L, "%s: file: cannot write '%s'", f->fn, f->file);
+        fclose(out);
+    }
+    if (f->csv) {
+        if (!(out = fopen(f->csv, "w")))
+            luaL_error(L, "%s: csv: cannot write '%s'", f->fn, f->csv);
+        return out;
+    }
+    const char *dir = getenv("TMPDIR");
+    if (!dir || !*dir || strlen(dir) > sizeof f->temp_path - 32)
+        dir = "/tmp";
+    snprintf(f->temp_path, sizeof f->temp_path, "%s/mavuq-plot-XXXXXX", dir);
+    int fd = mkstemp(f->temp_path);
+    out = fd >= 0 ? fdopen(fd, "w") : NULL;
+    if (!out) {
+        if (fd >= 0) {
+            close(fd);
+            remove(f->temp_path);
+        }
+        luaL_error(L, "%s: cannot create a temporary file in '%s'", f->fn, dir);
+    }
+    f->csv = f->temp_path;
+    f->temp = 1;
+    return out;
+}
+
+/* Write s as a gnuplot string (single quotes doubled, control characters
+ * as spaces). */
+static void put_string(FILE *gp, const char *s)
+{
+    fputc('\'', gp);
+    for (; *s; s++) {
+        if (*s == '\'')
+            fputc('\'', gp);
+        fputc((unsigned char)*s < ' ' ? ' ' : *s, gp);
+    }
+    fputc('\'', gp);
+}
+
+/* Write the data source of a plot element: the CSV, past its header. */
+static void put_data(FILE *gp, const figure *f)
+{
+    put_string(gp, f->csv);
+    fputs(" skip 1", gp);
+}
+
+/* Write `set <what> '<text>' noenhanced` (a label taken literally). */
+static void put_set(FILE *gp, const char *what, const char *text)
+{
+    fprintf(gp, "set %s ", what);
+    put_string(gp, text);
+    fputs(" noenhanced\n", gp);
+}
+
+/* Write the y label and a left margin of `margin` characters (0: gnuplot's
+ * for a file, room for the label on the text terminal, which draws it
+ * only horizontally). */
+static void put_ylabel(FILE *gp, const figure *f, const char *text, int margin)
+{
+    fputs("set ylabel ", gp);
+    put_string(gp, text);
+    fputs(f->file ? " noenhanced\n" : " noenhanced norotate\n", gp);
+    if (margin || !f->file)
+        fprintf(gp, "set lmargin %d\n", margin ? margin : (int)strlen(text) + 12);
+}
+
+/* Close the CSV and start gnuplot with the terminal, output and data
+ * settings written; raises (removing a temporary CSV) on failure. */
+static FILE *start_gnuplot(lua_State *L, figure *f, FILE *csv)
+{
+    int bad = ferror(csv);
+    if (fclose(csv) != 0 || bad) {
+        if (f->temp)
+            remove(f->csv);
+        luaL_error(L, "%s: csv: error writing '%s'", f->fn, f->csv);
+    }
+    fflush(stdout); /* the text terminal draws after what was printed */
+    f->sigpipe = signal(SIGPIPE, SIG_IGN); /* a gnuplot that died is reported, not fatal */
+    FILE *gp = popen("gnuplot", "w");
+    if (!gp) {
+        signal(SIGPIPE, f->sigpipe);
+        if (f->temp)
+            remove(f->csv);
+        luaL_error(L, "uq.plot: cannot run gnuplot");
+    }
+    fputs("set encoding utf8\n", gp);
+    if (!f->file)
+        fputs("set terminal dumb 100,30\n", gp);
+    else if (f->png)
+        fputs("set terminal pngcairo size 1000,600 enhanced font \"Sans,11\"\n", gp);
+    else
+        fputs("set terminal svg size 1000,600 dynamic enhanced font \"Sans,12\"\n", gp);
+    if (f->file) {
+        fputs("set output ", gp);
+        put_string(gp, f->file);
+        fputc('\n', gp);
+    }
+    fputs("set datafile separator ','\nset key outside right top\nset grid\n", gp);
+    return gp;
+}
+
+/* Wait for gnuplot to finish the script and push the plot file (or nil)
+ * and the CSV (nil when temporary, then removed); raises when gnuplot
+ * failed. */
+static int finish_gnuplot(lua_State *L, figure *f, FILE *gp)
+{
+    fputs("unset output\n", gp);
+    int status = pclose(gp);
+    signal(SIGPIPE, f->sigpipe);
+    if (f->temp)
+        remove(f->csv);
+    if (status == -1)
+        return luaL_error(L, "%s: lost track of gnuplot", f->fn);
+    if (!WIFEXITED(status))
+        return luaL_error(L, "%s: gnuplot was killed (signal %d)", f->fn, WTERMSIG(status));
+    if (WEXITSTATUS(status) != 0)
+        return luaL_error(L, "%s: gnuplot failed (exit status %d); its messages are above",
+                          f->fn, WEXITSTATUS(status));
+    if (f->file)
+        lua_pushstring(L, f->file);
+    else
+        lua_pushnil(L);
+    if (f->temp)
+        lua_pushnil(L);
+    else
+        lua_pushstring(L, f->csv);
+    return 2;
+}
+
+/* Write the x label of series name over time: the output times, or the
+ * indices 1..k of a function's array output "y". */
+static void put_xlabel(FILE *gp, const char *name)
+{
+    put_set(gp, "xlabel", strcmp(name, "y") == 0 ? "index k" : "t [s]");
+}
+
+/* The title: the caller's, else def. */
+static void put_title(FILE *gp, const figure *f, const char *def)
+{
+    put_set(gp, "title", f->title ? f->title : def);
+}
+
+/* uq.plot.tunnel{ result=, output=, sigmas={1, 3}, compare=, file=, csv=,
+ * title= } -> file, csv: the mean of a series over time in bands of
+ * mean +- k std for each k of sigmas; compare's mean and bands as dashed
+ * lines on top. */
+static int plot_tunnel(lua_State *L)
+{
+    static const char *const fields[] = { "result", "output", "sigmas", "compare",
+                                          "file",   "csv",    "title",  NULL };
+    figure f;
+    begin(L, &f, "uq.plot.tunnel", fields);
+    study_box *r = get_result(L, &f, "result", 1);
+    study_box *c = get_result(L, &f, "compare", 0);
+    lua_getfield(L, 1, "output");
+    const char *name = lua_tostring(L, -1);
+    int j = find_series(L, &f, r, -1, "output"), jc = 0;
+    int nt = mq_study_times(r->study);
+    if (c) {
+        jc = find_series(L, &f, c, -1, "compare");
+        int ok = mq_study_times(c->study) == nt;
+        for (int k = 0; ok && k < nt; k++)
+            ok = fabs(mq_study_time(c->study, k) - mq_study_time(r->study, k)) <=
+                 1e-9 * (1 + fabs(mq_study_time(r->study, k)));
+        if (!ok)
+            luaL_error(L, "%s: compare: expected a result over the output times of result "
+                          "(%d times from %g to %g), got %d times", f.fn, nt,
+                       mq_study_time(r->study, 0), mq_study_time(r->study, nt - 1),
+                       mq_study_times(c->study));
+    }
+    double sigmas[MAX_SIGMAS] = { 1, 3 };
+    int ns = 2;
+    if (get_field(L, &f, "sigmas", LUA_TTABLE, "a table of positive numbers") == LUA_TTABLE) {
+        ns = (int)luaL_len(L, -1);
+        if (ns < 1 || ns > MAX_SIGMAS)
+            luaL_error(L, "%s: sigmas: expected 1 to %d numbers, got %d", f.fn, MAX_SIGMAS, ns);
+        for (int k = 0; k < ns; k++) {
+            int isnum = lua_geti(L, -1, k + 1) == LUA_TNUMBER;
+            sigmas[k] = lua_tonumber(L, -1);
+            if (!isnum || !(sigmas[k] > 0 && isfinite(sigmas[k])))
+                luaL_error(L, "%s: sigmas[%d]: expected a positive number, got %s", f.fn, k + 1,
+                           luaL_tolstring(L, -1, NULL));
+            lua_pop(L, 1);
+        }
+    }
+    double *work = push_work(L, r), *cwork = c ? push_work(L, c) : NULL;
+    FILE *csv = open_csv(L, &f);
+    fprintf(csv, "t,%s_mean,%s_std%s\n", name, name, c ? ",compare_mean,compare_std" : "");
+    for (int k = 0; k < nt; k++) {
+        double m, s;
+        moments_of(r, j * nt + k, work, &m, &s);
+        fprintf(csv, "%.10g,%.17g,%.17g", mq_study_time(r->study, k), m, s);
+        if (c) {
+            moments_of(c, jc * nt + k, cwork, &m, &s);
+            fprintf(csv, ",%.17g,%.17g", m, s);
+        }
+        fputc('\n', csv);
+    }
+    /* the legend names the results by kind; two of a kind: the second "compare" */
+    const char *rk = kind_of(r);
+    const char *ck = !c ? NULL : (c->pce != NULL) == (r->pce != NULL) ? "compare" : kind_of(c);
+    FILE *gp = start_gnuplot(L, &f, csv);
+    char text[256], sym[128];
+    label_of(sym, sizeof sym, name, 0);
+    if (c)
+        snprintf(text, sizeof text, "%s: %s (%d samples) and %s (%d samples)", sym,
+                 kind_of(r), mq_study_done(r->study), kind_of(c), mq_study_done(c->study));
+    else
+        snprintf(text, sizeof text, "%s: %s (%d samples)", sym, kind_of(r),
+                 mq_study_done(r->study));
+    put_title(gp, &f, text);
+    put_xlabel(gp, name);
+    label_of(text, sizeof text, name, 1);
+    put_ylabel(gp, &f, text, 0);
+    fputs("plot ", gp);
+    for (int k = 0; k < ns; k++) {
+        int wider = 0; /* the widest band is the lightest */
+        for (int i = 0; i < ns; i++)
+            wider += sigmas[i] > sigmas[k];
+        put_data(gp, &f);
+        fprintf(gp, " using 1:($2-%.17g*$3):($2+%.17g*$3) with filledcurves "
+                    "fs transparent solid %.2f noborder lc rgb '%s' title '%s ±%gσ' "
+                    "noenhanced, \\\n  ", sigmas[k], sigmas[k],
+                0.12 + 0.18 * wider / (ns > 1 ? ns - 1 : 1), COLOR_RESULT, rk, sigmas[k]);
+    }
+    put_data(gp, &f);
+    fprintf(gp, " using 1:2 with lines lw 2 lc rgb '%s' title '%s mean' noenhanced", COLOR_RESULT, rk);
+    if (c) {
+        fputs(", \\\n  ", gp);
+        put_data(gp, &f);
+        fprintf(gp, " using 1:4 with lines dt 2 lw 2 lc rgb '%s' title '%s mean' noenhanced",
+                COLOR_COMPARE, ck);
+        for (int k = 0; k < ns; k++)
+            for (int side = 0; side < 2; side++) {
+                fputs(", \\\n  ", gp);
+                put_data(gp, &f);
+                fprintf(gp, " using 1:($4%c%.17g*$5) with lines dt %d lw 1.5 lc rgb '%s' ",
+                        side ? '-' : '+', sigmas[k], 3 + k % 3, COLOR_COMPARE);
+                if (side)
+                    fputs("notitle", gp);
+                else
+                    fprintf(gp, "title '%s ±%gσ' noenhanced", ck, sigmas[k]);
+            }
+    }
+    fputc('\n', gp);
+    return finish_gnuplot(L, &f, gp);
+}
+
+/* uq.plot.moments{ result=, outputs={...}, file=, csv=, title= } -> file,
+ * csv: the mean (top panel) and std (bottom) of several series over time. */
+static int plot_moments(lua_State *L)
+{
+    static const char *const fields[] = { "result", "outputs", "file", "csv", "title", NULL };
+    figure f;
+    begin(L, &f, "uq.plot.moments", fields);
+    study_box *r = get_result(L, &f, "result", 1);
+    if (get_field(L, &f, "outputs", LUA_TTABLE, "a table of series names") != LUA_TTABLE)
+        luaL_error(L, "%s: outputs: expected a table of series names, got nil", f.fn);
+    int tab = lua_gettop(L), n = (int)luaL_len(L, tab);
+    if (n < 1)
+        luaL_error(L, "%s: outputs: expected at least one series name, got an empty table",
+                   f.fn);
+    int *pick = lua_newuserdatauv(L, sizeof(int) * (size_t)n, 0);
+    for (int k = 0; k < n; k++) {
+        char what[32];
+        snprintf(what, sizeof what, "outputs[%d]", k + 1);
+        lua_geti(L, tab, k + 1);
+        pick[k] = find_series(L, &f, r, -1, what);
+        lua_pop(L, 1);
+    }
+    double *work = push_work(L, r);
+    const mq_study *s = r->study;
+    int nt = mq_study_times(s);
+    FILE *csv = open_csv(L, &f);
+    fputs("t", csv);
+    for (int k = 0; k < n; k++)
+        fprintf(csv, ",%s_mean,%s_std", mq_study_series_name(s, pick[k]),
+                mq_study_series_name(s, pick[k]));
+    fputc('\n', csv);
+    for (int i = 0; i < nt; i++) {
+        fprintf(csv, "%.10g", mq_study_time(s, i));
+        for (int k = 0; k < n; k++) {
+            double m, sd;
+            moments_of(r, pick[k] * nt + i, work, &m, &sd);
+            fprintf(csv, ",%.17g,%.17g", m, sd);
+        }
+        fputc('\n', csv);
+    }
+    /* one unit for all: on the axes; else each output's in the legend */
+    const char *unit = unit_of(mq_study_series_name(s, pick[0]));
+    int same = 1;
+    for (int k = 1; k < n; k++) {
+        const char *u = unit_of(mq_study_series_name(s, pick[k]));
+        same = same && (u == unit || (u && unit && strcmp(u, unit) == 0));
+    }
+    FILE *gp = start_gnuplot(L, &f, csv);
+    char text[256];
+    snprintf(text, sizeof text, "mean and standard deviation: %s (%d samples)", kind_of(r),
+             mq_study_done(s));
+    fputs("set multiplot layout 2,1 title ", gp);
+    put_string(gp, f.title ? f.title : text);
+    fputs(" noenhanced\n", gp);
+    put_xlabel(gp, mq_study_series_name(s, pick[0]));
+    for (int panel = 0, margin = 0; panel < 2; panel++) {
+        snprintf(text, sizeof text, "%s%s%s%s", panel ? "std" : "mean", same && unit ? " [" : "",
+                 same && unit ? unit : "", same && unit ? "]" : "");
+        if (panel == 0) /* both panels aligned, whatever their tick labels */
+            margin = f.file ? 12 : (int)strlen(text) + 12;
+        put_ylabel(gp, &f, text, margin);
+        fputs("plot ", gp);
+        for (int k = 0; k < n; k++) {
+            label_of(text, sizeof text, mq_study_series_name(s, pick[k]), !same);
+            put_data(gp, &f);
+            fprintf(gp, " using 1:%d with lines lw 2 lt %d title ", 2 + 2 * k + panel, k + 1);
+            put_string(gp, text);
+            fputs(k + 1 < n ? " noenhanced, \\\n  " : " noenhanced\n", gp);
+        }
+    }
+    fputs("unset multiplot\n", gp);
+    return finish_gnuplot(L, &f, gp);
+}
+
+/* Write s as one CSV field (quoted when it holds a comma, quote or line
+ * break). */
+static void put_csv_field(FILE *csv, const char *s)
+{
+    if (!s[strcspn(s, ",\"\r\n")]) {
+        fputs(s, csv);
+        return;
+    }
+    fputc('"', csv);
+    for (; *s; s++) {
+        if (*s == '"')
+            fputc('"', csv);
+        fputc(*s, csv);
+    }
+    fputc('"', csv);
+}
+
+/* uq.plot.sobol{ result=, output=, index="first", file=, csv=, title= }
+ * -> file, csv: the first-order or total Sobol indices of a series over
+ * time, one band per input, stacked (PCE results only). */
+static int plot_sobol(lua_State *L)
+{
+    static const char *const fields[] = { "result", "output", "index", "file",
+                                          "csv",    "title",  NULL };
+    figure f;
+    begin(L, &f, "uq.plot.sobol", fields);
+    study_box *r = get_result(L, &f, "result", 1);
+    int ridx = lua_gettop(L);
+    if (!r->pce)
+        luaL_error(L, "%s: result: expected a PCE result (Sobol indices come from its "
+                      "coefficients), got a Monte Carlo result", f.fn);
+    lua_getfield(L, 1, "output");
+    const char *name = lua_tostring(L, -1);
+    int j = find_series(L, &f, r, -1, "output");
+    const char *index = get_string(L, &f, "index");
+    int total = index && strcmp(index, "total") == 0;
+    if (index && !total && strcmp(index, "first") != 0)
+        luaL_error(L, "%s: index: expected \"first\" or \"total\", got '%s'", f.fn, index);
+    int d = r->ninputs, nt = mq_study_times(r->study);
+    lua_getiuservalue(L, ridx, 1);
+    int names = lua_gettop(L);
+    double *S = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)d, 0), *ST = S + d;
+    FILE *csv = open_csv(L, &f);
+    fputs("t", csv);
+    for (int k = 0; k < d; k++) {
+        lua_rawgeti(L, names, k + 1);
+        fputc(',', csv);
+        put_csv_field(csv, lua_tostring(L, -1));
+        lua_pop(L, 1);
+    }
+    fputc('\n', csv);
+    double top = 1;
+    for (int i = 0; i < nt; i++) {
+        mq_pce_sobol(r->pce, j * nt + i, S, ST);
+        fprintf(csv, "%.10g", mq_study_time(r->study, i));
+        double sum = 0;
+        for (int k = 0; k < d; k++) {
+            fprintf(csv, ",%.17g", total ? ST[k] : S[k]);
+            sum += total ? ST[k] : S[k];
+        }
+        top = fmax(top, sum);
+        fputc('\n', csv);
+    }
+    FILE *gp = start_gnuplot(L, &f, csv);
+    char text[256], sym[128];
+    label_of(sym, sizeof sym, name, 0);
+    snprintf(text, sizeof text, "%s: %s Sobol indices, stacked (PCE, %d samples)", sym,
+             total ? "total" : "first-order", mq_study_done(r->study));
+    put_title(gp, &f, text);
+    put_xlabel(gp, name);
+    put_ylabel(gp, &f, "Sobol index", 0);
+    fprintf(gp, "set yrange [0:%.17g]\nplot ", top);
+    for (int k = 0; k < d; k++) {
+        lua_rawgeti(L, names, k + 1);
+        put_data(gp, &f);
+        fprintf(gp, " using 1:(sum [i=2:%d] column(i)):(sum [i=2:%d] column(i)) with "
+                    "filledcurves fs solid 0.85 noborder lt %d title ", k + 1, k + 2, k + 1);
+        put_string(gp, lua_tostring(L, -1));
+        fputs(k + 1 < d ? " noenhanced, \\\n  " : " noenhanced\n", gp);
+        lua_pop(L, 1);
+    }
+    return finish_gnuplot(L, &f, gp);
+}
+
+/* uq.plot.histogram{ result=, output=, t=, bins=30, file=, csv=, title= }
+ * -> file, csv: the density of the samples of one output (a scalar, or a
+ * series at time t): r:sample's values, the surrogate's draws for a PCE. */
+static int plot_histogram(lua_State *L)
+{
+    static const char *const fields[] = { "result", "output", "t",     "bins",
+                                          "file",   "csv",    "title", NULL };
+    figure f;
+    begin(L, &f, "uq.plot.histogram", fields);
+    study_box *r = get_result(L, &f, "result", 1);
+    int ridx = lua_gettop(L), series;
+    lua_getfield(L, 1, "output");
+    int oidx = lua_gettop(L);
+    const char *name = lua_tostring(L, oidx);
+    find_output(L, &f, r, oidx, "output", &series);
+    double t = 0;
+    int bins = 30;
+    if (get_field(L, &f, "t", LUA_TNUMBER, "a number") == LUA_TNUMBER && series) {
+        int k;
+        mq_error err;
+        if (mq_study_time_index(r->study, lua_tonumber(L, -1), &k, &err) != MQ_OK)
+            luaL_error(L, "%s: %s", f.fn, err.msg);
+        t = mq_study_time(r->study, k);
+    } else if (series) {
+        luaL_error(L, "%s: t: '%s' is a series: expected a time t, got nil", f.fn, name);
+    }
+    if (get_field(L, &f, "bins", LUA_TNUMBER, "an integer") == LUA_TNUMBER) {
+        lua_Number v = lua_tonumber(L, -1);
+        if (!(v >= 1 && v <= MAX_BINS && v == floor(v)))
+            luaL_error(L, "%s: bins: expected an integer in [1, %d], got %s", f.fn, MAX_BINS,
+                       luaL_tolstring(L, -1, NULL));
+        bins = (int)v;
+    }
+    lua_getfield(L, ridx, "sample");
+    lua_pushvalue(L, ridx);
+    lua_pushvalue(L, oidx);
+    if (series)
+        lua_pushnumber(L, t);
+    lua_call(L, 2 + series, 1);
+    int n = (int)luaL_len(L, -1);
+    if (n < 1)
+        luaL_error(L, "%s: result: no done sample of '%s'", f.fn, name);
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    double *y = lua_newuserdatauv(L, sizeof(double) * (size_t)n, 0);
+    int *count = lua_newuserdatauv(L, sizeof(int) * (size_t)bins, 0);
+    for (int i = 0; i < n; i++) {
+        lua_rawgeti(L, -3, i + 1);
+        y[i] = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+        lo = fmin(lo, y[i]);
+        hi = fmax(hi, y[i]);
+    }
+    if (!(hi > lo)) { /* every sample equal: one bin around it */
+        lo -= 0.5;
+        hi += 0.5;
+    }
+    double w = (hi - lo) / bins;
+    memset(count, 0, sizeof(int) * (size_t)bins);
+    for (int i = 0; i < n; i++) {
+        int b = (int)((y[i] - lo) / w);
+        count[b < bins ? b : bins - 1]++;
+    }
+    FILE *csv = open_csv(L, &f);
+    fputs("bin_center,density\n", csv);
+    for (int b = 0; b < bins; b++)
+        fprintf(csv, "%.17g,%.17g\n", lo + (b + 0.5) * w, count[b] / (n * w));
+    FILE *gp = start_gnuplot(L, &f, csv);
+    char text[256], sym[128], at[64] = "";
+    label_of(sym, sizeof sym, name, 0);
+    if (series)
+        snprintf(at, sizeof at, " at t = %g s", t);
+    if (r->pce)
+        snprintf(text, sizeof text, "%s%s: PCE, %d surrogate draws", sym, at, n);
+    else
+        snprintf(text, sizeof text, "%s%s: MC, %d samples", sym, at, n);
+    put_title(gp, &f, text);
+    label_of(text, sizeof text, name, 1);
+    put_set(gp, "xlabel", text);
+    const char *unit = unit_of(name);
+    snprintf(text, sizeof text, "density%s%s%s", unit ? " [1/" : "", unit ? unit : "",
+             unit ? "]" : "");
+    put_ylabel(gp, &f, text, 0);
+    fprintf(gp, "set xrange [%.17g:%.17g]\nset yrange [0:*]\nset boxwidth %.17g absolute\n"
+                "plot ", lo, hi, w);
+    put_data(gp, &f);
+    fprintf(gp, " using 1:2 with boxes lc rgb '%s' fs solid 0.5 border title '%s' noenhanced\n",
+            COLOR_RESULT, r->pce ? "PCE surrogate draws" : "MC samples");
+    return finish_gnuplot(L, &f, gp);
+}
+
+void lbind_plot_functions(lua_State *L)
+{
+    static const luaL_Reg funcs[] = {
+        { "tunnel", plot_tunnel },
+        { "moments", plot_moments },
+        { "sobol", plot_sobol },
+        { "histogram", plot_histogram },
+        { NULL, NULL },
+    };
+    luaL_newlib(L, funcs);
+    lua_setfield(L, -2, "plot");
+}

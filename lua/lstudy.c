@@ -5,7 +5,8 @@
  * function) and, for a series, an optional time t (the nearest output time;
  * without it the answer is an array over time).
  *
- * Uservalue 1 holds the input names, in the order of the stochastic space.
+ * Uservalue 1 holds the input names, in the order of the stochastic space;
+ * uservalue 2 the result whose study a refit borrows.
  */
 #include <math.h>
 #include <stdio.h>
@@ -31,7 +32,8 @@ static int study_gc(lua_State *L)
     study_box *b = luaL_checkudata(L, 1, STUDY_T);
     mq_pce_free(b->pce);
     mq_basis_free(b->basis);
-    mq_study_free(b->study);
+    if (!b->borrowed)
+        mq_study_free(b->study);
     free(b->work);
     b->work = NULL;
     b->pce = NULL;
@@ -44,7 +46,7 @@ study_box *lbind_push_study(lua_State *L, const char *design, int ninputs, const
                             int names_idx)
 {
     names_idx = lua_absindex(L, names_idx);
-    study_box *b = lua_newuserdatauv(L, sizeof *b + sizeof(mq_dist) * (size_t)ninputs, 1);
+    study_box *b = lua_newuserdatauv(L, sizeof *b + sizeof(mq_dist) * (size_t)ninputs, 2);
     memset(b, 0, sizeof *b);
     snprintf(b->design, sizeof b->design, "%s", design);
     b->ninputs = ninputs;
@@ -583,7 +585,7 @@ static const luaL_Reg methods[] = {
     { "times", study_times },       { "outputs", study_outputs },
     { "metrics", study_metrics },   { "inputs", study_inputs },
     { "failures", study_failures }, { "write_csv", study_write_csv },
-    { "write_samples", study_write_samples }, { NULL, NULL },
+    { "write_samples", study_write_samples }, { "refit", lbind_refit }, { NULL, NULL },
 };
 
 /* Methods, and the fields kind, samples, done, nterms, cond. */

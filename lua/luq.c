@@ -437,6 +437,38 @@ static void function_study(lua_State *L, const space *sp, const mq_design *d, co
     lbind_progress_end(&progress);
 }
 
+/* r:refit{ order=, truncation= } -> a PCE of r's samples (a PCE or a
+ * Monte Carlo result) on another basis; it shares r's study. */
+int lbind_refit(lua_State *L)
+{
+    const char *fn = "refit";
+    study_box *r = luaL_checkudata(L, 1, STUDY_T);
+    if (!r->study)
+        return luaL_error(L, "refit: the result is closed");
+    if (mq_study_weights(r->study))
+        return luaL_error(L, "refit: a quadrature design is fitted by projection at its own "
+                             "level; run s:pce again with another level");
+    const mq_params *p = read_options(L, 2, &pce_schema, fn);
+    space sp = { r->ninputs, 0, r->dists, NULL,
+                 lua_newuserdatauv(L, sizeof(mq_germ) * (size_t)(r->ninputs + 1), 0) };
+    for (int k = 0; k < r->ninputs; k++)
+        sp.germs[k] = mq_dist_germ(&r->dists[k]);
+    lua_getiuservalue(L, 1, 1);
+    study_box *n = lbind_push_study(L, r->design, r->ninputs, r->dists, lua_gettop(L));
+    int result = lua_gettop(L);
+    n->study = r->study;
+    n->borrowed = 1;
+    lua_pushvalue(L, 1);
+    lua_setiuservalue(L, result, 2);
+    mq_error err;
+    int order = (int)option(p, O_ORDER);
+    if (!(n->basis = mq_basis_new(sp.germs, sp.ninputs, order, option(p, O_TRUNCATION), &err)))
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    fit(L, fn, n);
+    lua_pushvalue(L, result);
+    return 1;
+}
+
 /* uq.pce(f, inputs, opts) -> result */
 int lbind_pce(lua_State *L)
 {

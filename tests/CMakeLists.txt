@@ -34,7 +34,7 @@ target_compile_definitions(test_loader PRIVATE
 
 # Lua tests: each script asserts what it checks; mavuq exits non-zero on failure.
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
-foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models)
+foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models plot)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>")
@@ -106,3 +106,13 @@ if(MAVUQ_MAKE AND PKG_CONFIG_FOUND)
   set_tests_properties(plugin_example_out_of_tree PROPERTIES TIMEOUT 300
     ENVIRONMENT "MAKE=${MAVUQ_MAKE};PKG_CONFIG=${PKG_CONFIG_EXECUTABLE};MAVUQ_SANITIZED=$<BOOL:${MAVUQ_SANITIZE}>")
 endif()
+
+# The seed's reproduction, each scenario in its quick mode: it checks its own
+# consistency (PCE against MC, tunnels widening with v, Sobol bounds, its CSV
+# and plot files) and fails when a check does.
+foreach(sc paper_table2 paper_fig4 paper_cost sensitivity tutorial)
+  add_test(NAME scenario_${sc}_quick
+    COMMAND mavuq_shell ${PROJECT_SOURCE_DIR}/scenarios/${sc}.lua quick
+            out=${CMAKE_CURRENT_BINARY_DIR}/scenario_out)
+  set_tests_properties(scenario_${sc}_quick PROPERTIES TIMEOUT 600)
+endforeach()
