@@ -34,6 +34,8 @@ static const struct {
     { "help", "uq.help([x])", "this help; help(x) describes x" },
     { "define", "uq.disturbance.define{ name=, doc=, params=, force= }",
       "a disturbance written in Lua" },
+    { "plot", "uq.plot.tunnel / moments / sobol / histogram{ result=, ... }",
+      "plots through gnuplot (SVG, PNG or the terminal), each with its CSV" },
 };
 
 static const char *const run_help =
@@ -196,7 +198,7 @@ int lbind_help(lua_State *L)
         printf("%s\n", study_help);
     } else if (lua_type(L, 1) == LUA_TSTRING && component_named(L, lua_tostring(L, 1))) {
         print_component(L, component_named(L, lua_tostring(L, 1)), 0);
-    } else if (!(lua_isfunction(L, 1) && function_help(L, 1))) {
+    } else if (!((lua_isfunction(L, 1) || lua_istable(L, 1)) && function_help(L, 1))) {
         printf("no help for this %s; help() lists what there is\n", luaL_typename(L, 1));
     }
     fflush(stdout);

@@ -392,11 +392,15 @@ static int plot_tunnel(lua_State *L)
         for (int k = 0; ok && k < nt; k++)
             ok = fabs(mq_study_time(c->study, k) - mq_study_time(r->study, k)) <=
                  1e-9 * (1 + fabs(mq_study_time(r->study, k)));
-        if (!ok)
-            luaL_error(L, "%s: compare: expected a result over the output times of result "
-                          "(%d times from %g to %g), got %d times", f.fn, nt,
-                       mq_study_time(r->study, 0), mq_study_time(r->study, nt - 1),
-                       mq_study_times(c->study));
+        if (!ok) {
+            const mq_study *a = r->study, *b = c->study;
+            char msg[160];
+            snprintf(msg, sizeof msg, "(%d from %g to %g), got %d from %g to %g", nt,
+                     mq_study_time(a, 0), mq_study_time(a, nt - 1), mq_study_times(b),
+                     mq_study_time(b, 0), mq_study_time(b, mq_study_times(b) - 1));
+            luaL_error(L, "%s: compare: expected a result over the output times of result %s",
+                       f.fn, msg);
+        }
     }
     double sigmas[MAX_SIGMAS] = { 1, 3 };
     int ns = 2;
@@ -454,7 +458,8 @@ static int plot_tunnel(lua_State *L)
                 0.12 + 0.18 * wider / (ns > 1 ? ns - 1 : 1), COLOR_RESULT, rk, sigmas[k]);
     }
     put_data(gp, &f);
-    fprintf(gp, " using 1:2 with lines lw 2 lc rgb '%s' title '%s mean' noenhanced", COLOR_RESULT, rk);
+    fprintf(gp, " using 1:2 with lines lw 2 lc rgb '%s' title '%s mean' noenhanced",
+            COLOR_RESULT, rk);
     if (c) {
         fputs(", \\\n  ", gp);
         put_data(gp, &f);

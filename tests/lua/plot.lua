@@ -185,6 +185,13 @@ refused({ "uq.plot.tunnel: compare: expected a result of s:pce or s:montecarlo, 
 local fr = uq.montecarlo(function(a) return { a, a } end, { uq.normal(0, 1, "a") },
                          { samples = 5 })
 refused({ "uq.plot.tunnel: compare: no output 'rx'" }, T, with { compare = fr })
+local short = uq.scenario {
+  plant = uq.plant.quadrotor {}, controller = uq.controller.mpc {},
+  disturbance = uq.disturbance.sine_gust { xi = { uq.normal(0, 1, "xi1"), 0, 0, 0, 0, 0 } },
+  waypoints = { { 1, 1, 0 }, { 1, 1, 1 } }, speed = 1 }
+refused({ "uq.plot.tunnel: compare: expected a result over the output times of result (" ..
+          nt .. " from 0 to 5), got" }, T,
+        with { compare = short:montecarlo { samples = 5, outputs = { "rx" } } })
 refused({ "uq.plot.tunnel: expected a table of options", "got string" }, T, "rx")
 refused({ "uq.plot.tunnel: file: cannot write '" .. dir .. "/no/x.svg'" }, T,
         with { file = dir .. "/no/x.svg" })
