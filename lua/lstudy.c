@@ -191,7 +191,7 @@ static int draw(lua_State *L, study_box *b, int o, int n, double *y)
 {
     if (!b->pce)
         return mq_study_column(b->study, o, y);
-    mq_germ germs[256];
+    mq_germ *germs = lua_newuserdatauv(L, sizeof(mq_germ) * (size_t)(b->ninputs + 1), 0);
     for (int k = 0; k < b->ninputs; k++)
         germs[k] = mq_dist_germ(&b->dists[k]);
     mq_design d;
@@ -201,6 +201,7 @@ static int draw(lua_State *L, study_box *b, int o, int n, double *y)
     for (int i = 0; i < n; i++)
         y[i] = mq_pce_eval(b->pce, o, d.xi + (size_t)i * (size_t)b->ninputs);
     mq_design_free(&d);
+    lua_pop(L, 1);
     return n;
 }
 
