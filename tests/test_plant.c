@@ -258,6 +258,90 @@ static void test_gyroscopic_term(void)
     mq_params_free(p);
 }
 
+/* Error of the position and attitude against a reference. */
+static double state_error(const double *x, const double *ref)
+{
+    double e = 0;
+    for (int i = 0; i < 9; i++)
+        e = fmax(e, fabs(x[i] - ref[i]));
+    return e;
+}
+
+/* Without the gyroscopic term the rotation differs by exactly that term:
+ * nothing when sum (-1)^i omega_i = 0, I_r sum (Omega_y, -Omega_x, 0) / J
+ * otherwise. */
+static void test_no_gyroscopic_variant(void)
+{
+    double W[3] = { 1.2, -0.7, 0.3 };
+    double balanced[4] = { 350, 380, 370, 340 }, unbalanced[4] = { 300, 420, 350, 380 };
+    for (int c = 0; c < 2; c++) {
+        const double *ws = c ? unbalanced : balanced;
+        double dx[2][16], x[16];
+        mq_vehicle v;
+        for (int variant = 0; variant < 2; variant++) {
+            mq_params *p = mq_params_new(&quad->schema);
+            mq_error err;
+            set_param(p, "body_rates", 3, W);
+            set_param(p, "rotor_speeds", 4, ws);
+            mq_params_set_choice(p, mq_params_index(p, "gyroscopic", NULL), variant ? "off" : "on",
+                                 &err);
+            void *self = make_plant(p, &v);
+            mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 } };
+            quad->ops.plant->initial_state(self, x);
+            quad->ops.plant->deriv(self, 0, x, ws, &none, dx[variant]);
+            quad->ops.plant->destroy(self);
+            mq_params_free(p);
+        }
+        double sum = -ws[0] + ws[1] - ws[2] + ws[3], Ir = v.rotor_inertia;
+        double want[3] = { Ir * sum * W[1] / v.J[0], -Ir * sum * W[0] / v.J[1], 0 };
+        for (int i = 0; i < 16; i++) {
+            double diff = dx[0][i] - dx[1][i];
+            double expect = i >= 9 && i < 12 ? want[i - 9] : 0;
+            CHECK_NEAR(diff, expect, 1e-12 * (1 + fabs(expect)));
+        }
+        if (c == 0)
+            CHECK(sum == 0, "the balanced case has sum %g", sum);
+    }
+}
+
+/* The final state of a rotor-command step from hover with time constant
+ * tau (ideal rotors when tau is 0), at dt = 0.1 ms. */
+static void rotor_step(double tau, double xf[16])
+{
+    mq_params *p = mq_params_new(&quad->schema);
+    double h = sqrt(0.429 * 9.80665 / (4 * 8.050e-6)), ws[4] = { h, h, h, h };
+    double cmd[4] = { h + 30, h - 20, h + 30, h - 20 }, up[3] = { 0, 0, 10 };
+    mq_error err;
+    set_param(p, "rotor_speeds", 4, ws);
+    set_param(p, "position", 3, up);
+    if (tau > 0)
+        set_number(p, "tau_rotor", tau);
+    else
+        mq_params_set_choice(p, mq_params_index(p, "rotors", NULL), "ideal", &err);
+    mq_run *run = fly(p, cmd, 1e-4, 1.0);
+    int last = mq_run_samples(run) - 1;
+    for (int i = 0; i < 16; i++)
+        xf[i] = mq_run_value(run, last, i);
+    mq_run_free(run);
+    mq_params_free(p);
+}
+
+/* Ideal rotors are the limit tau_rotor -> 0 of the first-order ones: the
+ * difference shrinks in proportion to tau. */
+static void test_ideal_rotor_limit(void)
+{
+    double ideal[16], e[3], x[16], taus[3] = { 4.718e-3, 4.718e-3 / 4, 4.718e-3 / 16 };
+    rotor_step(0, ideal);
+    for (int k = 0; k < 3; k++) {
+        rotor_step(taus[k], x);
+        e[k] = state_error(x, ideal);
+    }
+    printf("ideal rotors: differences %.3g %.3g %.3g for tau / 1, 4, 16; ratios %.2f %.2f\n",
+           e[0], e[1], e[2], e[0] / e[1], e[1] / e[2]);
+    CHECK(e[0] > 0 && e[0] / e[1] > 3 && e[0] / e[1] < 5, "ratio %g", e[0] / e[1]);
+    CHECK(e[1] / e[2] > 3 && e[1] / e[2] < 5, "ratio %g", e[1] / e[2]);
+}
+
 /* The final state of a smooth manoeuvre at step dt. */
 static void manoeuvre(double dt, double xf[16])
 {
@@ -277,14 +361,6 @@ static void manoeuvre(double dt, double xf[16])
     mq_params_free(p);
 }
 
-/* Error of the position and attitude against a reference. */
-static double state_error(const double *x, const double *ref)
-{
-    double e = 0;
-    for (int i = 0; i < 9; i++)
-        e = fmax(e, fabs(x[i] - ref[i]));
-    return e;
-}
 
 /* Halving dt divides RK4's global error by 16 (within 20 %). */
 static void test_rk4_order(void)
@@ -314,6 +390,8 @@ int main(void)
     test_rotor_step();
     test_gyroscopic_term();
     test_rk4_order();
+    test_no_gyroscopic_variant();
+    test_ideal_rotor_limit();
     mq_registry_free(reg);
     return check_report("test_plant");
 }

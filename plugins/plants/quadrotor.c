@@ -7,6 +7,12 @@
  *
  * State: r (3), v (3), alpha = (phi, theta, psi) (3), Omega (3), omega (4).
  * Commands: rotor speed commands, saturated to [0, w_max].
+ *
+ * Variants: `gyroscopic = "off"` drops the rotors' gyroscopic term;
+ * `rotors = "ideal"` makes the rotor speeds follow k_w times the command at
+ * once (the limit tau_rotor -> 0): thrust, torques and the gyroscopic term
+ * then use the commanded speeds, and the rotor-speed states keep their
+ * initial values.
  */
 #include <math.h>
 #include <stdio.h>
@@ -16,7 +22,8 @@
 
 enum {
     P_MASS, P_G, P_ARM, P_INERTIA, P_ROTOR_INERTIA, P_KF, P_KTAU, P_TAU, P_KW, P_WMAX,
-    P_POSITION, P_VELOCITY, P_ATTITUDE, P_BODY_RATES, P_ROTOR_SPEEDS, P_COUNT
+    P_POSITION, P_VELOCITY, P_ATTITUDE, P_BODY_RATES, P_ROTOR_SPEEDS, P_GYRO, P_ROTORS,
+    P_COUNT
 };
 
 #define POS MQ_MIN_OPEN
@@ -52,6 +59,10 @@ static const mq_param params[P_COUNT] = {
       "initial body angular velocity Omega" },
     { "rotor_speeds", MQ_VECTOR, 4, 0, NULL, 0, 0, 1e6, 0, "rad/s", NULL,
       "initial rotor speeds omega_1..4" },
+    { "gyroscopic", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "on|off",
+      "the rotors' gyroscopic term I_r (Omega x e3) sum (-1)^i omega_i in the rotation" },
+    { "rotors", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "first_order|ideal",
+      "rotor dynamics: first-order lag tau_rotor, or ideal (speed = k_w * command at once)" },
 };
 
 static const mq_preset presets[] = {
@@ -68,6 +79,8 @@ static const char *const input_names[4] = { "omega_cmd1", "omega_cmd2", "omega_c
 typedef struct {
     mq_vehicle veh;
     double inv_mass, inv_J[3], inv_tau;
+    double gyro_inertia;  /* I_r, or 0 without the gyroscopic term */
+    int ideal_rotors;
     double x0[16];
 } quadrotor;
 
@@ -101,6 +114,8 @@ static void *create(const mq_component *component, const mq_value *p, char *err,
     v->w_max = p[P_WMAX].v[0];
     q->inv_mass = 1 / v->mass;
     q->inv_tau = 1 / v->tau;
+    q->gyro_inertia = p[P_GYRO].v[0] == 0 ? v->rotor_inertia : 0;
+    q->ideal_rotors = p[P_ROTORS].v[0] == 1;
     const double deg = MQ_PI / 180;
     for (int i = 0; i < 3; i++) {
         q->x0[i] = p[P_POSITION].v[i];
@@ -131,14 +146,16 @@ static void deriv(void *self, double t, const double *x, const double *u, const 
     (void)t;
     const quadrotor *q = self;
     const mq_vehicle *v = &q->veh;
-    const double *vel = x + 3, *W = x + 9, *w = x + 12;
+    const double *vel = x + 3, *W = x + 9;
 
-    /* rotors: thrusts, then total thrust and torques through the mixer */
-    double f[4], FT[4];
+    /* rotors: speeds (the state, or the commanded ones when ideal), thrusts,
+     * then total thrust and torques through the mixer */
+    double w[4], f[4], FT[4];
     for (int i = 0; i < 4; i++) {
-        double cmd = u[i] < 0 ? 0 : u[i] > v->w_max ? v->w_max : u[i];
+        double target = v->k_w * (u[i] < 0 ? 0 : u[i] > v->w_max ? v->w_max : u[i]);
+        w[i] = q->ideal_rotors ? target : x[12 + i];
         f[i] = v->k_f * w[i] * w[i];
-        dx[12 + i] = (v->k_w * cmd - w[i]) * q->inv_tau;
+        dx[12 + i] = q->ideal_rotors ? 0 : (target - w[i]) * q->inv_tau;
     }
     mq_mixer_forward(v, f, FT);
 
@@ -153,7 +170,7 @@ static void deriv(void *self, double t, const double *x, const double *u, const 
 
     /* rotation (Eq. 9): J dW = (J W) x W + I_r (W x e3) sum (-1)^i w_i + T */
     double JW[3] = { v->J[0] * W[0], v->J[1] * W[1], v->J[2] * W[2] };
-    double gyro = v->rotor_inertia * (-w[0] + w[1] - w[2] + w[3]);
+    double gyro = q->gyro_inertia * (-w[0] + w[1] - w[2] + w[3]);
     dx[9] = (JW[1] * W[2] - JW[2] * W[1] + gyro * W[1] + FT[1] + d->torque[0]) * q->inv_J[0];
     dx[10] = (JW[2] * W[0] - JW[0] * W[2] - gyro * W[0] + FT[2] + d->torque[1]) * q->inv_J[1];
     dx[11] = (JW[0] * W[1] - JW[1] * W[0] + FT[3] + d->torque[2]) * q->inv_J[2];
