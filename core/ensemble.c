@@ -108,8 +108,11 @@ static int run_sample(worker *w, int i)
     } else if (mq_run_get_status(run) != MQ_RUN_COMPLETED) {
         mq_study_fail(sh->study, i, mq_run_reason(run));
     } else if (mq_run_samples(run) != sh->ntimes || mq_run_metric_count(run) != sh->nmetrics) {
-        mq_study_fail(sh->study, i, "the run recorded another number of samples or metrics "
-                                    "than the nominal run");
+        char why[160];
+        snprintf(why, sizeof why, "the run recorded %d samples and %d metrics, expected %d and %d "
+                 "as the nominal run", mq_run_samples(run), mq_run_metric_count(run), sh->ntimes,
+                 sh->nmetrics);
+        mq_study_fail(sh->study, i, why);
     } else {
         double *o = w->outputs;
         for (int s = 0; s < sh->nch; s++)

@@ -106,7 +106,12 @@ static void fill_state(lua_State *L, double t, const double *x)
     lua_pushnumber(L, t);
     lua_setfield(L, -2, "t");
     for (int k = 0; k < 2; k++) {
-        lua_getfield(L, -1, parts[k]);
+        if (lua_getfield(L, -1, parts[k]) != LUA_TTABLE) { /* the model replaced it */
+            lua_pop(L, 1);
+            lua_createtable(L, 3, 0);
+            lua_pushvalue(L, -1);
+            lua_setfield(L, -3, parts[k]);
+        }
         for (int a = 0; a < 3; a++) {
             lua_pushnumber(L, x[3 * k + a]);
             lua_rawseti(L, -2, a + 1);
@@ -290,7 +295,9 @@ static int define(lua_State *L)
 
 int lbind_is_lua_model(lua_State *L, const mq_component *c)
 {
-    if (!c || lua_getfield(L, LUA_REGISTRYINDEX, LUAMODELS_KEY) != LUA_TTABLE) {
+    if (!c)
+        return 0;
+    if (lua_getfield(L, LUA_REGISTRYINDEX, LUAMODELS_KEY) != LUA_TTABLE) {
         lua_pop(L, 1);
         return 0;
     }

@@ -289,33 +289,39 @@ static int model_newindex(lua_State *L)
     return 0;
 }
 
-/* Append the Lua value on top (number, random input, string or table of
- * those) to b as text, and pop it. */
-static void add_value(luaL_Buffer *b, lua_State *L)
+/* Append text to the parts list at idx (its length in *n). */
+static void append(lua_State *L, int idx, int *n, const char *text)
 {
-    random_input *r = lbind_test_random(L, -1);
+    lua_pushstring(L, text);
+    lua_rawseti(L, idx, ++*n);
+}
+
+/* Append the Lua value at v (number, random input, string or table of
+ * those) to the parts list at idx as text. */
+static void append_value(lua_State *L, int idx, int *n, int v)
+{
+    random_input *r = lbind_test_random(L, v);
     if (r) {
-        lua_pop(L, 1);
         lbind_push_random_string(L, r);
-        luaL_addvalue(b);
-    } else if (lua_istable(L, -1)) {
-        int t = lua_gettop(L), n = (int)luaL_len(L, t);
-        luaL_addchar(b, '{');
-        for (int k = 1; k <= n; k++) {
+        lua_rawseti(L, idx, ++*n);
+    } else if (lua_istable(L, v)) {
+        int len = (int)luaL_len(L, v);
+        append(L, idx, n, "{");
+        for (int k = 1; k <= len; k++) {
             if (k > 1)
-                luaL_addstring(b, ", ");
-            lua_rawgeti(L, t, k);
-            add_value(b, L);
+                append(L, idx, n, ", ");
+            lua_rawgeti(L, v, k);
+            append_value(L, idx, n, lua_gettop(L));
+            lua_pop(L, 1);
         }
-        luaL_addchar(b, '}');
-        lua_pop(L, 1);
-    } else if (lua_type(L, -1) == LUA_TNUMBER) {
+        append(L, idx, n, "}");
+    } else if (lua_type(L, v) == LUA_TNUMBER) {
         char num[32];
-        snprintf(num, sizeof num, "%.6g", lua_tonumber(L, -1));
-        lua_pop(L, 1);
-        luaL_addstring(b, num);
+        snprintf(num, sizeof num, "%.6g", lua_tonumber(L, v));
+        append(L, idx, n, num);
     } else {
-        luaL_addvalue(b);
+        append(L, idx, n, luaL_tolstring(L, v, NULL));
+        lua_pop(L, 1);
     }
 }
 
@@ -324,17 +330,24 @@ static int model_tostring(lua_State *L)
 {
     model *m = lbind_check_model(L, 1);
     const mq_schema *s = mq_params_schema(m->p);
-    luaL_Buffer b;
-    luaL_buffinit(L, &b);
+    lua_newtable(L);
+    int parts = lua_gettop(L), n = 0;
     lua_pushfstring(L, "%s %s {", m->label, m->c ? mq_kind_name(m->c->kind) : "settings");
-    luaL_addvalue(&b);
+    lua_rawseti(L, parts, ++n);
     for (int i = 0; i < s->nparams; i++) {
         lua_pushfstring(L, "%s%s = ", i ? ", " : "", s->params[i].name);
-        luaL_addvalue(&b);
+        lua_rawseti(L, parts, ++n);
         push_param(L, 1, i);
-        add_value(&b, L);
+        append_value(L, parts, &n, lua_gettop(L));
+        lua_pop(L, 1);
     }
-    luaL_addchar(&b, '}');
+    append(L, parts, &n, "}");
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    for (int k = 1; k <= n; k++) {
+        lua_rawgeti(L, parts, k);
+        luaL_addvalue(&b);
+    }
     luaL_pushresult(&b);
     return 1;
 }
@@ -354,7 +367,7 @@ static int model_complete(lua_State *L)
 void lbind_model_metatable(lua_State *L)
 {
     static const luaL_Reg meta[] = {
-        { "__gc", model_gc },         { "__close", model_gc },
+        { "__gc", model_gc },
         { "__index", model_index },   { "__newindex", model_newindex },
         { "__tostring", model_tostring }, { "__complete", model_complete }, { NULL, NULL },
     };

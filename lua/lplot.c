@@ -688,6 +688,9 @@ static int plot_histogram(lua_State *L)
         lua_rawgeti(L, -3, i + 1);
         y[i] = lua_tonumber(L, -1);
         lua_pop(L, 1);
+        if (!isfinite(y[i]))
+            luaL_error(L, "%s: output: sample %d of '%s' is not a finite number", f.fn, i + 1,
+                       name);
         lo = fmin(lo, y[i]);
         hi = fmax(hi, y[i]);
     }
@@ -699,7 +702,7 @@ static int plot_histogram(lua_State *L)
     memset(count, 0, sizeof(int) * (size_t)bins);
     for (int i = 0; i < n; i++) {
         int b = (int)((y[i] - lo) / w);
-        count[b < bins ? b : bins - 1]++;
+        count[b < 0 ? 0 : b < bins ? b : bins - 1]++;
     }
     FILE *csv = open_csv(L, &f);
     fputs("bin_center,density\n", csv);

@@ -101,6 +101,15 @@ static void push_scenario(lua_State *L, const char *label)
     }
     if (s->mission)
         lua_pop(L, 1);
+    lbind_model_bindings(L, settings);
+    lua_pushnil(L);
+    if (lua_next(L, -2)) {
+        const mq_schema *sc = mq_sim_schema();
+        int i = (int)lua_tointeger(L, -2) - 1;
+        luaL_error(L, "%s: %s: expected a number, got a random input (settings take none)", label,
+                   i >= 0 && i < sc->nparams ? sc->params[i].name : "setting");
+    }
+    lua_pop(L, 1);
     mq_error err;
     if (mq_params_check_complete(((model *)lua_touserdata(L, settings))->p, &err) != MQ_OK)
         luaL_error(L, "%s: %s (or give waypoints and speed)", label, err.msg);
@@ -267,7 +276,7 @@ static int scenario_complete(lua_State *L)
 void lbind_scenario_metatable(lua_State *L)
 {
     static const luaL_Reg meta[] = {
-        { "__gc", scenario_gc }, { "__close", scenario_gc }, { "__index", scenario_index },
+        { "__gc", scenario_gc }, { "__index", scenario_index },
         { "__tostring", scenario_tostring }, { "__complete", scenario_complete }, { NULL, NULL },
     };
     luaL_newmetatable(L, SCENARIO_T);

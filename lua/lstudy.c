@@ -454,9 +454,10 @@ static int study_write_csv(lua_State *L)
     const char *path = luaL_checkstring(L, 2);
     const mq_study *s = b->study;
     int ns = mq_study_series(s), nt = mq_study_times(s), n = 0;
-    int *pick = lua_newuserdatauv(L, sizeof(int) * (size_t)(ns + 1), 0);
+    int wanted = lua_istable(L, 3) ? (int)luaL_len(L, 3) : ns;
+    int *pick = lua_newuserdatauv(L, sizeof(int) * (size_t)(wanted + 1), 0);
     if (lua_istable(L, 3)) {
-        for (int k = 1; k <= luaL_len(L, 3); k++) {
+        for (int k = 1; k <= wanted; k++) {
             lua_geti(L, 3, k);
             int series, index;
             mq_error err;
@@ -627,7 +628,7 @@ static int study_complete(lua_State *L)
 void lbind_study_metatable(lua_State *L)
 {
     static const luaL_Reg meta[] = {
-        { "__gc", study_gc }, { "__close", study_gc }, { "__tostring", study_tostring },
+        { "__gc", study_gc }, { "__tostring", study_tostring },
         { "__complete", study_complete }, { NULL, NULL },
     };
     luaL_newmetatable(L, STUDY_T);

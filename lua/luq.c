@@ -9,6 +9,7 @@
  * once, where it is first met. An unnamed input is called after that place,
  * "<component>.<parameter>" or "<component>.<parameter>[k]".
  */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -389,6 +390,7 @@ static void function_study(lua_State *L, const space *sp, const mq_design *d, co
     double *out = NULL;
     lbind_progress progress;
     lbind_progress_start(&progress);
+    luaL_checkstack(L, sp->ninputs + 4, "too many inputs");
     for (int i = 0; i < d->n; i++) {
         lua_pushvalue(L, 1);
         for (int k = 0; k < sp->ninputs; k++)
@@ -427,6 +429,9 @@ static void function_study(lua_State *L, const space *sp, const mq_design *d, co
                 luaL_error(L, "%s: f returned a non-number at index %d of sample %d", fn, k + 1,
                            i + 1);
             out[k] = lua_tonumber(L, -1);
+            if (!isfinite(out[k]))
+                luaL_error(L, "%s: f returned %s at index %d of sample %d; expected finite numbers",
+                           fn, isnan(out[k]) ? "nan" : "inf", k + 1, i + 1);
             if (series)
                 lua_pop(L, 1);
         }
