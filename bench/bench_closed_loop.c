@@ -34,7 +34,7 @@ int main(void)
     void *plant = quad->ops.plant->create(quad, mq_params_values(pp), msg, sizeof msg);
     mq_vehicle veh;
     quad->ops.plant->vehicle(plant, &veh);
-    mq_controller_env env = { &veh, 16, 4, dt, mission };
+    mq_controller_env env = { &veh, &veh, 16, 4, dt, mission };
     const mq_controller_ops *co = mpc->ops.controller;
     double x[16], u[4], sig[16], work[80];
     double *update = malloc(sizeof(double) * (size_t)steps);
@@ -61,7 +61,7 @@ int main(void)
     co->destroy(ctrl);
     double upd = bench_median(update, nupdates);
 
-    mq_loop loop = { quad, pp, mpc, cp, NULL, NULL, mission };
+    mq_loop loop = { quad, pp, mpc, cp, NULL, NULL, mission, NULL };
     double closed[REPEATS], alone[REPEATS], checksum = 0;
     for (int r = 0; r < REPEATS; r++) {
         mq_run *run;

@@ -35,7 +35,7 @@ int main(void)
         germs[k] = MQ_GERM_NORMAL;
         bind[k] = (mq_binding){ MQ_PART_DISTURBANCE, xi, k, k };
     }
-    mq_ensemble_spec spec = { { quad, pp, mpc, cp, gust, gp, mission }, sp, 6, inputs, 6, bind,
+    mq_ensemble_spec spec = { { quad, pp, mpc, cp, gust, gp, mission, NULL }, sp, 6, inputs, 6, bind,
                               0, NULL };
     mq_design d;
     if (mq_design_sample(MQ_DESIGN_MC, germs, 6, RUNS, 2, &d, &err) != MQ_OK) {

@@ -82,6 +82,8 @@ static mq_errcode resolve(worker *w, const double *xi, mq_error *err)
 static mq_loop worker_loop(const worker *w)
 {
     mq_loop loop = w->sh->spec->loop;
+    if (!loop.nominal_plant_params) /* the controller is designed for the nominal plant */
+        loop.nominal_plant_params = loop.plant_params;
     loop.plant_params = w->part[MQ_PART_PLANT];
     loop.controller_params = w->part[MQ_PART_CONTROLLER];
     loop.disturbance_params = w->part[MQ_PART_DISTURBANCE];

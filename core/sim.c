@@ -87,6 +87,20 @@ static void destroy_instances(loop_state *s)
         s->plant->destroy(s->plant_self);
 }
 
+/* The vehicle of the loop's nominal plant parameters into out; 0, or -1
+ * with msg when the plant refuses them. */
+static int nominal_vehicle(const mq_loop *loop, mq_vehicle *out, char *msg, size_t len)
+{
+    const mq_plant_ops *ops = loop->plant->ops.plant;
+    void *self = ops->create(loop->plant, mq_params_values(loop->nominal_plant_params), msg, len);
+    if (!self)
+        return -1;
+    ops->vehicle(self, out);
+    if (ops->destroy)
+        ops->destroy(self);
+    return 0;
+}
+
 /* Make the three instances; on error none is left. */
 static mq_errcode create_instances(const mq_loop *loop, double dt, loop_state *s, mq_error *err)
 {
@@ -100,15 +114,23 @@ static mq_errcode create_instances(const mq_loop *loop, double dt, loop_state *s
     s->plant_self = s->plant->create(loop->plant, mq_params_values(loop->plant_params), msg,
                                      sizeof msg);
     if (s->plant_self) {
-        mq_vehicle veh;
-        mq_controller_env env = { NULL, s->plant->nx, s->plant->nu, dt, loop->mission };
+        mq_vehicle veh, nom;
+        mq_controller_env env = { NULL, NULL, s->plant->nx, s->plant->nu, dt, loop->mission };
+        int ok = 1;
         if (s->plant->vehicle) {
             s->plant->vehicle(s->plant_self, &veh);
-            env.vehicle = &veh;
+            env.vehicle = env.nominal = &veh;
+            if (loop->nominal_plant_params) {
+                ok = nominal_vehicle(loop, &nom, msg, sizeof msg) == 0;
+                env.nominal = &nom;
+            }
         }
-        failed = loop->controller;
-        s->ctrl_self = s->ctrl->create(loop->controller, mq_params_values(loop->controller_params),
-                                       &env, msg, sizeof msg);
+        if (ok) {
+            failed = loop->controller;
+            s->ctrl_self = s->ctrl->create(loop->controller,
+                                           mq_params_values(loop->controller_params), &env, msg,
+                                           sizeof msg);
+        }
     }
     if (s->ctrl_self && s->dist) {
         failed = loop->disturbance;

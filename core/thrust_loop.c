@@ -63,7 +63,7 @@ int mq_thrust_clip(const mq_thrust_limits *lim, double f[3])
 int mq_thrust_loop_init(mq_thrust_loop *tl, const mq_controller_env *env, const mq_value *p,
                         char *err, size_t errlen)
 {
-    const mq_vehicle *v = env->vehicle;
+    const mq_vehicle *v = env->nominal ? env->nominal : env->vehicle;
     if (!v || env->nx < MQ_X_ROTORS || env->nu != 4) {
         snprintf(err, errlen, "expected a quadrotor plant (a vehicle description, 4 rotor "
                               "commands), got a plant with %d commands%s",

@@ -177,6 +177,8 @@ int luaopen_mavuq(lua_State *L)
     luaL_setfuncs(L, funcs, 1);
     lua_pushliteral(L, MQ_VERSION_STRING);
     lua_setfield(L, -2, "version");
+    lua_pushinteger(L, MQ_ABI_VERSION);
+    lua_setfield(L, -2, "abi_version");
     lbind_random_functions(L);
     lbind_plot_functions(L);
     add_constructors(L, reg_idx);

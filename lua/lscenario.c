@@ -137,7 +137,7 @@ const mq_params *lbind_scenario_loop(lua_State *L, int sidx, mq_loop *loop)
     model *dist = part(L, sidx, UV_DISTURBANCE), *settings = part(L, sidx, UV_SETTINGS);
     lua_pop(L, 4); /* the scenario keeps them */
     *loop = (mq_loop){ plant->c, plant->p, ctrl->c, ctrl->p, dist ? dist->c : NULL,
-                       dist ? dist->p : NULL, s->mission };
+                       dist ? dist->p : NULL, s->mission, NULL };
     return settings->p;
 }
 

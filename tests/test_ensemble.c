@@ -24,7 +24,7 @@ static mq_ensemble_spec make_spec(const mq_dist *mass)
     static const char *const channels[] = { "rz", "vz" };
     mq_error err;
     bind.param = mq_params_index(pp, "mass", &err);
-    mq_ensemble_spec spec = { { quad, pp, ol, cp, NULL, NULL, NULL }, sp, 1, mass, 1, &bind,
+    mq_ensemble_spec spec = { { quad, pp, ol, cp, NULL, NULL, NULL, NULL }, sp, 1, mass, 1, &bind,
                               2, channels };
     return spec;
 }

@@ -36,7 +36,7 @@ static mq_run *fly(const mq_params *plant, const double cmd[4], double dt, doubl
     mq_params *c = mq_params_new(&openloop->schema);
     set_param(c, "speed", 4, cmd);
     mq_params *s = sim_settings(dt, duration, 100);
-    mq_loop loop = { quad, plant, openloop, c, NULL, NULL, NULL };
+    mq_loop loop = { quad, plant, openloop, c, NULL, NULL, NULL, NULL };
     mq_run *run = run_loop(&loop, s);
     mq_params_free(c);
     mq_params_free(s);

@@ -72,7 +72,7 @@ static void test_clip_and_limits(void)
     const mq_component *mpc = component(reg, MQ_KIND_CONTROLLER, "mpc");
     mq_params *p = mq_params_new(&mpc->schema);
     mq_mission *mission = mq_mission_new(wp, 2, 1, NULL, 0);
-    mq_controller_env env = { &ardrone2, 16, 4, 1e-3, mission };
+    mq_controller_env env = { &ardrone2, &ardrone2, 16, 4, 1e-3, mission };
     mq_thrust_loop tl;
     char msg[256];
     CHECK(mq_thrust_loop_init(&tl, &env, mq_params_values(p), msg, sizeof msg) == 0, "%s", msg);

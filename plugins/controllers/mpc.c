@@ -121,7 +121,7 @@ static void *create(const mq_component *component, const mq_value *p,
         free(c);
         return NULL;
     }
-    const mq_vehicle *v = env->vehicle;
+    const mq_vehicle *v = &c->loop.vehicle; /* the nominal one it is designed for */
     int faces = (int)p[P_FACES].v[0];
     c->mission = env->mission;
     c->N = (int)p[P_HORIZON].v[0];

@@ -82,7 +82,8 @@ refused({ "uq.load_plugin", "already registered" }, uq.load_plugin,
         dir .. "/libtest_plugin_push.so")
 refused({ "uq.load_plugin", "not a mavuq plugin", "mavuq_plugin" }, uq.load_plugin,
         dir .. "/libtest_plugin_no_entry.so")
-refused({ "uq.load_plugin", "ABI version 43", "ABI version 2" }, uq.load_plugin,
+refused({ "uq.load_plugin", "ABI version " .. (uq.abi_version + 41),
+          "ABI version " .. uq.abi_version }, uq.load_plugin,
         dir .. "/libtest_plugin_wrong_abi.so")
 refused({ "uq.load_plugin", "not a loadable shared object" }, uq.load_plugin,
         dir .. "/../CMakeFiles/../Makefile")

@@ -6,6 +6,7 @@
 -- stochastic space's order, metrics as outputs, one or two threads giving
 -- the same numbers, and the CSV exports.
 
+local near = require("check").near
 local xi = {}
 for k = 1, 6 do xi[k] = uq.normal(0, 1, "xi" .. k) end
 local s = uq.scenario {
@@ -69,6 +70,24 @@ for _, order in ipairs { 2, 3 } do
     assert(worst_z <= 4, string.format("order %d %s: PCE std off by %.2f SE", order, ch, worst_z))
   end
 end
+
+-- in an ensemble the controller is designed on the nominal vehicle: a
+-- random mass leaves the mpc (no integral action) an altitude offset
+-- proportional to the mass error, and the pid's integral removes it
+local function climb(ctrl)
+  local sc = uq.scenario { plant = uq.plant.quadrotor { mass = uq.normal(0.429, 0.03, "m") },
+                           controller = uq.controller[ctrl] {}, waypoints = { { 0, 0, 0 }, { 0, 0, 1 } },
+                           speed = 1, duration = 12 }
+  return sc:pce { order = 2, samples = 12, outputs = { "rz" } }
+end
+local mpc_m, pid_m = climb("mpc"), climb("pid")
+local final = function(r, xi) local z = r:eval({ xi }).rz return z[#z] - 1 end
+near(final(mpc_m, 0), 0, 1e-6, "mpc, nominal mass: no offset")
+local o1, o2, om1 = final(mpc_m, 1), final(mpc_m, 2), final(mpc_m, -1)
+assert(o1 < -0.05, "a heavier vehicle sinks under the nominal mpc: " .. o1)
+near(o2 / o1, 2, 0.05, "the offset doubles with the mass error")
+near(om1 / o1, -1, 0.05, "a lighter vehicle rises as much")
+assert(math.abs(final(pid_m, 2)) < 0.01 * math.abs(o2), "the pid's integral removes the offset")
 
 -- metrics are outputs too
 local p = s:pce { order = 2, samples = 120, seed = 5, outputs = { "rx" } }

@@ -141,6 +141,8 @@ typedef struct {
     const mq_component *disturbance;       /* may be NULL */
     const mq_params *disturbance_params;   /* NULL when disturbance is NULL */
     const mq_mission *mission;             /* may be NULL */
+    const mq_params *nominal_plant_params; /* the plant the controller is designed
+                                              for; NULL: plant_params */
 } mq_loop;
 
 /* Simulate loop with fixed-step RK4 under settings (from mq_sim_schema), the

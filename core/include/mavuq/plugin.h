@@ -31,7 +31,7 @@
 #include "mavuq/multirotor.h"
 #include "mavuq/qp.h"
 
-#define MQ_ABI_VERSION 2
+#define MQ_ABI_VERSION 3
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -148,6 +148,9 @@ typedef struct {
 /* What a controller is made for. */
 typedef struct mq_controller_env {
     const mq_vehicle *vehicle;  /* the plant's description, NULL if it has none */
+    const mq_vehicle *nominal;  /* the vehicle to design for: in an ensemble the
+                                   nominal one (the sampled plant is unknown to
+                                   its controller), else the same as vehicle */
     int nx, nu;                 /* the plant's state and command sizes */
     double dt;                  /* integration step, s */
     const mq_mission *mission;  /* the reference to follow, NULL if none */
