@@ -5,6 +5,9 @@
 --
 --   mavuq scenarios/seed_mission.lua [speed [phi_max [csv_path]]]
 
+package.path = (arg[0]:match("^(.*/)") or "./") .. "?.lua;" .. package.path
+local seed = require "seed"
+
 local speed = tonumber(arg and arg[1]) or 1.0
 local phi_max = tonumber(arg and arg[2]) or 30
 local csv = arg and arg[3]
@@ -13,7 +16,7 @@ local s = uq.scenario {
   plant = uq.plant.quadrotor { preset = "ardrone2" },
   controller = uq.controller.mpc { phi_max = phi_max },
   disturbance = uq.disturbance.sine_gust { variant = "corrected" },
-  waypoints = { { 1, 1, 0 }, { 1, 1, 1 }, { 2, 1, 1 }, { 2, 2, 1 }, { 1, 2, 1 }, { 1, 1, 1 } },
+  waypoints = seed.waypoints,
   speed = speed,
 }
 local run = s:run()

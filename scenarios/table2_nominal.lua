@@ -9,19 +9,12 @@
 --
 --   mavuq scenarios/table2_nominal.lua [csv_path]
 
+package.path = (arg[0]:match("^(.*/)") or "./") .. "?.lua;" .. package.path
+local seed_paper = require "seed"
+
 local csv = arg and arg[1]
-local seed = { -- v, phi_max, RMSE(r_x), RMSE(r_y), RMSE(r_z), IADU(phi), IADU(F)
-  { 0.5, 10, 0.2793, 0.3582, 0.0705, 35.0596, 8.2690 },
-  { 0.5, 20, 0.2610, 0.3300, 0.0704, 41.9833, 8.9152 },
-  { 0.5, 30, 0.2645, 0.3322, 0.0704, 43.2785, 7.9985 },
-  { 1.0, 10, 0.6421, 0.6933, 0.1242, 27.9384, 8.4848 },
-  { 1.0, 20, 0.5557, 0.6195, 0.1234, 48.9406, 8.5728 },
-  { 1.0, 30, 0.5479, 0.6076, 0.1233, 43.6553, 8.4185 },
-  { 2.0, 10, 0.7476, 0.6696, 0.2167, 27.5862, 9.7214 },
-  { 2.0, 20, 0.6777, 0.6573, 0.2156, 75.2982, 9.1662 },
-  { 2.0, 30, 0.6616, 0.6512, 0.2150, 98.7541, 9.0742 },
-}
-local waypoints = { { 1, 1, 0 }, { 1, 1, 1 }, { 2, 1, 1 }, { 2, 2, 1 }, { 1, 2, 1 }, { 1, 1, 1 } }
+local seed = seed_paper.table2 -- v, phi_max, RMSE(r_x), RMSE(r_y), RMSE(r_z), IADU(phi), IADU(F)
+local waypoints = seed_paper.waypoints
 local plant = uq.plant.quadrotor { preset = "ardrone2" }
 local gust = uq.disturbance.sine_gust {}
 

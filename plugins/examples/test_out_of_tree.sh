@@ -36,16 +36,16 @@ for f in "$prefix/bin/mavuq" "$prefix/$libdir/pkgconfig/mavuq-plugin.pc" \
 done
 
 echo "== build the example with its Makefile"
-mkdir "$tmp/work"
-cp "$src/plugins/examples/constant_force.c" "$src/plugins/examples/Makefile" "$tmp/work/"
+mkdir "$tmp/example"
+cp "$src/plugins/examples/constant_force.c" "$src/plugins/examples/Makefile" "$tmp/example/"
 PKG_CONFIG_PATH=$prefix/$libdir/pkgconfig
 export PKG_CONFIG_PATH
-${MAKE:-make} -C "$tmp/work"
-plugin=$tmp/work/constant_force.so
+${MAKE:-make} -C "$tmp/example"
+plugin=$tmp/example/constant_force.so
 [ -f "$plugin" ] || { echo "the Makefile made no constant_force.so" >&2; exit 1; }
 
 echo "== fly it with the installed mavuq"
-cat > "$tmp/work/check.lua" <<'EOF'
+cat > "$tmp/example/check.lua" <<'EOF'
 local path = assert(arg[1], "usage: check.lua PLUGIN")
 
 -- load by path: the component's table of information
@@ -108,12 +108,12 @@ for k, c in ipairs { "rx", "ry", "rz" } do
 end
 print("plugin_example_out_of_tree: all checks passed")
 EOF
-"$prefix/bin/mavuq" "$tmp/work/check.lua" "$plugin"
+"$prefix/bin/mavuq" "$tmp/example/check.lua" "$plugin"
 
 echo "== the same with the stock interpreter and the installed module"
 if [ "${MAVUQ_SANITIZED:-0}" = 1 ]; then
     echo "skipped: a sanitized module cannot be loaded by the stock interpreter"
 else
     LUA_CPATH="$prefix/$libdir/lua/5.4/?.so" lua5.4 -e 'uq = require "mavuq"' \
-        "$tmp/work/check.lua" "$plugin"
+        "$tmp/example/check.lua" "$plugin"
 fi
