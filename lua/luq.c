@@ -309,6 +309,16 @@ static study_box *pce_setup(lua_State *L, const char *fn, const mq_params *p, co
     return r;
 }
 
+/* Push the empty result of the Monte Carlo options p for space sp (names
+ * at names_idx), and make its design in d (Lua-owned, below the result). */
+static study_box *mc_setup(lua_State *L, const char *fn, const mq_params *p, const space *sp,
+                           int names_idx, mq_design **d)
+{
+    mq_design_kind kind = (mq_design_kind)option(p, M_DESIGN);
+    *d = make_design(L, fn, kind, sp, (int)option(p, M_SAMPLES), 0, (uint64_t)option(p, M_SEED));
+    return lbind_push_study(L, mq_design_name(kind), sp->ninputs, sp->dists, names_idx);
+}
+
 /* s:pce{ order=, samples=, design=, level=, seed=, threads=, truncation=,
  * outputs= } -> result */
 int lbind_scenario_pce(lua_State *L)
@@ -340,10 +350,8 @@ int lbind_scenario_montecarlo(lua_State *L)
         return luaL_error(L, "%s: no random inputs: give a parameter a random value, e.g. "
                              "mass = uq.normal(0.429, 0.02)", fn);
     const char **channels = read_outputs(L, 2, &nch, fn);
-    mq_design_kind kind = (mq_design_kind)option(p, M_DESIGN);
-    mq_design *d = make_design(L, fn, kind, &sp, (int)option(p, M_SAMPLES), 0,
-                               (uint64_t)option(p, M_SEED));
-    study_box *r = lbind_push_study(L, mq_design_name(kind), sp.ninputs, sp.dists, names);
+    mq_design *d;
+    study_box *r = mc_setup(L, fn, p, &sp, names, &d);
     int result = lua_gettop(L);
     scenario_ensemble(L, 1, &sp, d, (int)option(p, M_THREADS), channels, nch, fn, r);
     warn_failures(fn, r->study);
@@ -501,10 +509,8 @@ int lbind_montecarlo(lua_State *L)
     space sp;
     function_space(L, 2, &sp, fn);
     int names = lua_gettop(L);
-    mq_design_kind kind = (mq_design_kind)option(p, M_DESIGN);
-    mq_design *d = make_design(L, fn, kind, &sp, (int)option(p, M_SAMPLES), 0,
-                               (uint64_t)option(p, M_SEED));
-    study_box *r = lbind_push_study(L, mq_design_name(kind), sp.ninputs, sp.dists, names);
+    mq_design *d;
+    study_box *r = mc_setup(L, fn, p, &sp, names, &d);
     int result = lua_gettop(L);
     function_study(L, &sp, d, fn, r);
     lua_pushvalue(L, result);
