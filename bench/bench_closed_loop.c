@@ -61,7 +61,8 @@ int main(void)
     co->destroy(ctrl);
     double upd = bench_median(update, nupdates);
 
-    mq_loop loop = { quad, pp, mpc, cp, NULL, NULL, mission, NULL };
+    mq_loop loop = { .plant = quad, .plant_params = pp, .controller = mpc, .controller_params = cp,
+                     .mission = mission };
     double closed[REPEATS], alone[REPEATS], checksum = 0;
     for (int r = 0; r < REPEATS; r++) {
         mq_run *run;

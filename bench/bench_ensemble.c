@@ -35,8 +35,11 @@ int main(void)
         germs[k] = MQ_GERM_NORMAL;
         bind[k] = (mq_binding){ MQ_PART_DISTURBANCE, xi, k, k };
     }
-    mq_ensemble_spec spec = { { quad, pp, mpc, cp, gust, gp, mission, NULL }, sp, 6, inputs, 6, bind,
-                              0, NULL };
+    mq_ensemble_spec spec = {
+        .loop = { .plant = quad, .plant_params = pp, .controller = mpc, .controller_params = cp,
+                  .ndisturbances = 1, .disturbance = { gust }, .disturbance_params = { gp },
+                  .mission = mission },
+        .settings = sp, .ninputs = 6, .inputs = inputs, .nbindings = 6, .bindings = bind };
     mq_design d;
     if (mq_design_sample(MQ_DESIGN_MC, germs, 6, RUNS, 2, &d, &err) != MQ_OK) {
         fprintf(stderr, "bench: %s\n", err.msg);

@@ -63,7 +63,7 @@ int main(void)
         alone[r] = bench_now() - t0;
         checksum += x[2];
     }
-    mq_loop lp = { quad, pp, ol, cp, NULL, NULL, NULL, NULL };
+    mq_loop lp = { .plant = quad, .plant_params = pp, .controller = ol, .controller_params = cp };
     for (int r = 0; r < REPEATS; r++) {
         mq_run *run;
         double t0 = bench_now();

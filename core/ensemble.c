@@ -36,22 +36,25 @@ typedef struct {
 /* One worker's parameter copies and output buffer. */
 typedef struct {
     shared *sh;
-    mq_params *part[3];
+    mq_params *part[MQ_PARTS];
     double *outputs;
 } worker;
 
+/* The parameters of part MQ_PART_* of the spec's loop (NULL when absent). */
 static const mq_params *spec_part(const mq_ensemble_spec *spec, int part)
 {
-    return part == MQ_PART_PLANT        ? spec->loop.plant_params
-           : part == MQ_PART_CONTROLLER ? spec->loop.controller_params
-                                        : spec->loop.disturbance_params;
+    int j = part - MQ_PART_DISTURBANCE;
+    return part == MQ_PART_PLANT           ? spec->loop.plant_params
+           : part == MQ_PART_CONTROLLER    ? spec->loop.controller_params
+           : j < spec->loop.ndisturbances ? spec->loop.disturbance_params[j]
+                                           : NULL;
 }
 
 static const mq_component *spec_component(const mq_ensemble_spec *spec, int part)
 {
     return part == MQ_PART_PLANT        ? spec->loop.plant
            : part == MQ_PART_CONTROLLER ? spec->loop.controller
-                                        : spec->loop.disturbance;
+                                        : spec->loop.disturbance[part - MQ_PART_DISTURBANCE];
 }
 
 /* Give every bound parameter of w its value at germ point xi. */
@@ -78,15 +81,18 @@ static mq_errcode resolve(worker *w, const double *xi, mq_error *err)
     return MQ_OK;
 }
 
-/* The loop of worker w: the spec's loop with w's parameter copies. */
-static mq_loop worker_loop(const worker *w)
+/* The loop of worker w for sample i: the spec's loop with w's parameter
+ * copies and the sample's own random stream. */
+static mq_loop worker_loop(const worker *w, int i)
 {
     mq_loop loop = w->sh->spec->loop;
     if (!loop.nominal_plant_params) /* the controller is designed for the nominal plant */
         loop.nominal_plant_params = loop.plant_params;
     loop.plant_params = w->part[MQ_PART_PLANT];
     loop.controller_params = w->part[MQ_PART_CONTROLLER];
-    loop.disturbance_params = w->part[MQ_PART_DISTURBANCE];
+    for (int j = 0; j < loop.ndisturbances; j++)
+        loop.disturbance_params[j] = w->part[MQ_PART_DISTURBANCE + j];
+    loop.stream = (w->sh->spec->seed << 32) + (uint64_t)i + 1;
     return loop;
 }
 
@@ -98,7 +104,7 @@ static int run_sample(worker *w, int i)
     const double *xi = sh->design->xi + (size_t)i * (size_t)sh->design->d;
     mq_error err;
     mq_run *run = NULL;
-    mq_loop loop = worker_loop(w);
+    mq_loop loop = worker_loop(w, i);
     if (resolve(w, xi, &err) != MQ_OK ||
         mq_sim_run(&loop, sh->spec->settings, sh->interrupt, &run, &err) != MQ_OK) {
         mq_study_fail(sh->study, i, err.msg);
@@ -207,7 +213,7 @@ static mq_errcode make_workers(shared *sh, worker *ws, int threads, mq_error *er
         ws[t].sh = sh;
         ws[t].outputs = malloc(sizeof(double) * (size_t)(mq_study_outputs(sh->study) + 1));
         int ok = ws[t].outputs != NULL;
-        for (int part = 0; part < 3; part++) {
+        for (int part = 0; part < MQ_PARTS; part++) {
             const mq_params *p = spec_part(sh->spec, part);
             ws[t].part[part] = p ? mq_params_copy(p) : NULL;
             ok &= !p || ws[t].part[part];
@@ -221,7 +227,7 @@ static mq_errcode make_workers(shared *sh, worker *ws, int threads, mq_error *er
 static void free_workers(worker *ws, int threads)
 {
     for (int t = 0; t < threads; t++) {
-        for (int part = 0; part < 3; part++)
+        for (int part = 0; part < MQ_PARTS; part++)
             mq_params_free(ws[t].part[part]);
         free(ws[t].outputs);
     }

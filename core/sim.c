@@ -1,9 +1,9 @@
 /*
  * sim.c - the closed-loop simulation: plant, controller and disturbance
  * instances made from their parameter sets, fixed-step RK4 with the
- * controller's commands held over each step and the disturbance evaluated at
- * every stage, the record at the output rate, how the run ended, and its
- * metrics.
+ * controller's commands held over each step and the disturbances evaluated
+ * and summed at every stage, the record at the output rate, how the run
+ * ended, and its metrics.
  */
 #include <math.h>
 #include <stdio.h>
@@ -36,11 +36,12 @@ typedef struct {
     void *plant_self;
     const mq_controller_ops *ctrl;
     void *ctrl_self;
-    const mq_disturbance_ops *dist;
-    void *dist_self;
+    int ndist;
+    const mq_disturbance_ops *dist[MQ_MAX_DISTURBANCES];
+    void *dist_self[MQ_MAX_DISTURBANCES];
     const mq_mission *mission;
     const double *u;
-    int dist_failed;                  /* the disturbance reported failure ... */
+    int dist_failed;                  /* a disturbance reported failure ... */
     char dist_msg[MQ_ERRMSG_SIZE];    /* ... for this reason */
 } loop_state;
 
@@ -50,15 +51,22 @@ typedef struct {
     long long steps, stride; /* steps in all, steps between recorded samples */
 } plan;
 
-/* dx at (t, x): the disturbance at this stage time, then the plant. */
+/* dx at (t, x): the disturbances summed at this stage time, then the plant. */
 static void loop_deriv(void *ctx, double t, const double *x, double *dx)
 {
     loop_state *s = ctx;
-    mq_wrench d = { { 0, 0, 0 }, { 0, 0, 0 } };
-    if (s->dist && !s->dist_failed &&
-        s->dist->eval(s->dist_self, t, x, &d, s->dist_msg, sizeof s->dist_msg) != 0)
-        s->dist_failed = 1;
-    s->plant->deriv(s->plant_self, t, x, s->u, &d, dx);
+    mq_wrench sum = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
+    for (int j = 0; j < s->ndist && !s->dist_failed; j++) {
+        mq_wrench d = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
+        if (s->dist[j]->eval(s->dist_self[j], t, x, &d, s->dist_msg, sizeof s->dist_msg) != 0)
+            s->dist_failed = 1;
+        for (int i = 0; i < 3; i++) {
+            sum.force[i] += d.force[i];
+            sum.torque[i] += d.torque[i];
+            sum.wind[i] += d.wind[i];
+        }
+    }
+    s->plant->deriv(s->plant_self, t, x, s->u, &sum, dx);
 }
 
 /* MQ_OK when params is a complete parameter set of component c of kind k. */
@@ -79,8 +87,9 @@ static mq_errcode check_part(const char *role, mq_kind k, const mq_component *c,
 
 static void destroy_instances(loop_state *s)
 {
-    if (s->dist_self && s->dist->destroy)
-        s->dist->destroy(s->dist_self);
+    for (int j = 0; j < s->ndist; j++)
+        if (s->dist_self[j] && s->dist[j]->destroy)
+            s->dist[j]->destroy(s->dist_self[j]);
     if (s->ctrl_self && s->ctrl->destroy)
         s->ctrl->destroy(s->ctrl_self);
     if (s->plant_self && s->plant->destroy)
@@ -101,14 +110,18 @@ static int nominal_vehicle(const mq_loop *loop, mq_vehicle *out, char *msg, size
     return 0;
 }
 
-/* Make the three instances; on error none is left. */
-static mq_errcode create_instances(const mq_loop *loop, double dt, loop_state *s, mq_error *err)
+/* Make the instances; on error none is left. */
+static mq_errcode create_instances(const mq_loop *loop, const plan *pl, loop_state *s,
+                                   mq_error *err)
 {
     char msg[MQ_ERRMSG_SIZE] = "";
+    double dt = pl->dt;
     memset(s, 0, sizeof *s);
     s->plant = loop->plant->ops.plant;
     s->ctrl = loop->controller->ops.controller;
-    s->dist = loop->disturbance ? loop->disturbance->ops.disturbance : NULL;
+    s->ndist = loop->ndisturbances;
+    for (int j = 0; j < s->ndist; j++)
+        s->dist[j] = loop->disturbance[j]->ops.disturbance;
     s->mission = loop->mission;
     const mq_component *failed = loop->plant;
     s->plant_self = s->plant->create(loop->plant, mq_params_values(loop->plant_params), msg,
@@ -132,12 +145,17 @@ static mq_errcode create_instances(const mq_loop *loop, double dt, loop_state *s
                                            sizeof msg);
         }
     }
-    if (s->ctrl_self && s->dist) {
-        failed = loop->disturbance;
-        s->dist_self = s->dist->create(loop->disturbance, mq_params_values(loop->disturbance_params),
-                                       msg, sizeof msg);
+    mq_disturbance_env denv = { dt, (double)pl->steps * dt, loop->stream, loop->germs_only };
+    int made = 0;
+    while (s->ctrl_self && made < s->ndist) {
+        failed = loop->disturbance[made];
+        s->dist_self[made] = s->dist[made]->create(
+            failed, mq_params_values(loop->disturbance_params[made]), &denv, msg, sizeof msg);
+        if (!s->dist_self[made])
+            break;
+        made++;
     }
-    if (s->plant_self && s->ctrl_self && (!s->dist || s->dist_self))
+    if (s->plant_self && s->ctrl_self && made == s->ndist)
         return MQ_OK;
     destroy_instances(s);
     return mq_error_set(err, MQ_ERR_MODEL, "%s: %.400s", failed->name,
@@ -261,14 +279,17 @@ mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
     if (rc == MQ_OK)
         rc = check_part("controller", MQ_KIND_CONTROLLER, loop->controller,
                         loop->controller_params, err);
-    if (rc == MQ_OK && loop->disturbance)
-        rc = check_part("disturbance", MQ_KIND_DISTURBANCE, loop->disturbance,
-                        loop->disturbance_params, err);
+    if (rc == MQ_OK && (loop->ndisturbances < 0 || loop->ndisturbances > MQ_MAX_DISTURBANCES))
+        rc = mq_error_set(err, MQ_ERR_INVALID, "disturbance: expected 0 to %d disturbances, got %d",
+                          MQ_MAX_DISTURBANCES, loop->ndisturbances);
+    for (int j = 0; rc == MQ_OK && j < loop->ndisturbances; j++)
+        rc = check_part("disturbance", MQ_KIND_DISTURBANCE, loop->disturbance[j],
+                        loop->disturbance_params[j], err);
     if (rc != MQ_OK)
         return rc;
 
     loop_state s;
-    rc = create_instances(loop, pl.dt, &s, err);
+    rc = create_instances(loop, &pl, &s, err);
     if (rc != MQ_OK)
         return rc;
     static const char *const ref_names[3] = { "ref_x", "ref_y", "ref_z" };

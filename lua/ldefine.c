@@ -4,7 +4,7 @@
  *   uq.disturbance.define { name = "wind", doc = "...",
  *     params = { { name = "force", default = { 0, 0, 0 }, unit = "N", min = -100, max = 100,
  *                  doc = "..." }, ... },
- *     force = function(t, state, p) return fx, fy, fz [, tx, ty, tz] end }
+ *     force = function(t, state, p) return fx, fy, fz [, tx, ty, tz [, wx, wy, wz]] end }
  *
  * makes a component at run time: its schema comes from `params` (a number
  * default makes a number parameter, a table default a vector), it passes
@@ -12,9 +12,9 @@
  * models, random inputs included. At every RK4 stage the core calls
  * `force` with the time, the state ({ t, r, v }: position and velocity in
  * the ground frame, the first six states of every plant) and the parameter
- * values by name; it must return 3 or 6 finite numbers
- * (force in the ground frame, N; torque in the body frame, N m), or the run
- * fails naming the model. Lua runs on one thread: an ensemble with a model
+ * values by name; it must return 3, 6 or 9 finite numbers
+ * (force in the ground frame, N; torque in the body frame, N m; wind in the
+ * ground frame, m/s), or the run fails naming the model. Lua runs on one thread: an ensemble with a model
  * written in Lua runs on the calling thread only.
  */
 #include <math.h>
@@ -57,8 +57,10 @@ void lbind_lua_models_run_on(lua_State *L)
     running = L;
 }
 
-static void *create(const mq_component *component, const mq_value *p, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p,
+                    const mq_disturbance_env *env, char *err, size_t errlen)
 {
+    (void)env;
     const lua_model *m = component->data;
     lua_State *L = running;
     lua_instance *in = malloc(sizeof *in);
@@ -138,13 +140,13 @@ static int eval(void *self, double t, const double *x, mq_wrench *out, char *err
         return -1;
     }
     int n = lua_gettop(L) - top;
-    if (n != 3 && n != 6) {
-        snprintf(err, errlen, "%s: force: expected 3 or 6 numbers (fx, fy, fz [, tx, ty, tz]), "
-                              "got %d values", m->name, n);
+    if (n != 3 && n != 6 && n != 9) {
+        snprintf(err, errlen, "%s: force: expected 3, 6 or 9 numbers (fx, fy, fz [, tx, ty, tz "
+                              "[, wx, wy, wz]]), got %d values", m->name, n);
         lua_settop(L, top);
         return -1;
     }
-    double v[6] = { 0, 0, 0, 0, 0, 0 };
+    double v[9] = { 0 };
     for (int k = 0; k < n; k++) {
         int isnum;
         v[k] = lua_tonumberx(L, top + 1 + k, &isnum);
@@ -160,6 +162,7 @@ static int eval(void *self, double t, const double *x, mq_wrench *out, char *err
     for (int a = 0; a < 3; a++) {
         out->force[a] = v[a];
         out->torque[a] = v[3 + a];
+        out->wind[a] = v[6 + a];
     }
     return 0;
 }

@@ -1,7 +1,8 @@
 /*
- * lscenario.c - scenarios: a plant, a controller, an optional disturbance,
- * an optional waypoint mission and the simulation settings; s:run() flies
- * it. uq.simulate{...} is uq.scenario{...}:run().
+ * lscenario.c - scenarios: a plant, a controller, no disturbance, one, or a
+ * list of them (their forces, torques and winds add), an optional waypoint
+ * mission and the simulation settings; s:run() flies it. uq.simulate{...}
+ * is uq.scenario{...}:run().
  *
  * A scenario refers to its models (it does not copy them): changing a
  * model's parameter changes the next run.
@@ -25,18 +26,50 @@ static scenario *check_scenario(lua_State *L, int idx)
     return luaL_checkudata(L, idx, SCENARIO_T);
 }
 
-/* Store the model of kind k at field `role` of the table at idx as uservalue
- * uv of the scenario on top; an absent optional part stores nil. */
-static void take_part(lua_State *L, const char *label, int idx, const char *role, mq_kind k,
-                      int optional, int uv)
+/* Raise an error unless the value at idx is a model of kind k; role names
+ * the field. */
+static void check_model(lua_State *L, const char *label, int idx, const char *role, mq_kind k)
 {
-    int t = lua_getfield(L, idx, role);
-    model *m = luaL_testudata(L, -1, MODEL_T);
-    if (!(t == LUA_TNIL && optional) && (!m || !m->c || m->c->kind != k))
+    model *m = luaL_testudata(L, idx, MODEL_T);
+    if (!m || !m->c || m->c->kind != k)
         luaL_error(L, "%s: %s: expected a %s model (uq.%s.<name>{...}), got %s", label, role,
                    mq_kind_name(k), mq_kind_name(k),
-                   m && m->c ? mq_kind_name(m->c->kind) : lua_typename(L, t));
+                   m && m->c ? mq_kind_name(m->c->kind) : luaL_typename(L, idx));
+}
+
+/* Store the model of kind k at field `role` of the table at idx as uservalue
+ * uv of the scenario on top. */
+static void take_part(lua_State *L, const char *label, int idx, const char *role, mq_kind k,
+                      int uv)
+{
+    lua_getfield(L, idx, role);
+    check_model(L, label, -1, role, k);
     lua_setiuservalue(L, -2, uv);
+}
+
+/* Store field disturbance of the table at idx (nil, a disturbance model or
+ * a list of them) as uservalue UV_DISTURBANCE of the scenario on top. */
+static void take_disturbances(lua_State *L, const char *label, int idx)
+{
+    int t = lua_getfield(L, idx, "disturbance");
+    if (t == LUA_TTABLE) {
+        int n = (int)luaL_len(L, -1);
+        if (n < 1 || n > MQ_MAX_DISTURBANCES)
+            luaL_error(L, "%s: disturbance: expected a list of 1 to %d disturbance models, got "
+                       "%d entries", label, MQ_MAX_DISTURBANCES, n);
+        lua_createtable(L, n, 0); /* a copy: later changes to the list do not reach here */
+        for (int j = 1; j <= n; j++) {
+            char role[32];
+            snprintf(role, sizeof role, "disturbance[%d]", j);
+            lua_geti(L, -2, j);
+            check_model(L, label, -1, role, MQ_KIND_DISTURBANCE);
+            lua_rawseti(L, -2, j);
+        }
+        lua_remove(L, -2);
+    } else if (t != LUA_TNIL) {
+        check_model(L, label, -1, "disturbance", MQ_KIND_DISTURBANCE);
+    }
+    lua_setiuservalue(L, -2, UV_DISTURBANCE);
 }
 
 /* The mission from fields waypoints and speed of the table at idx, or NULL
@@ -87,9 +120,9 @@ static void push_scenario(lua_State *L, const char *label)
     scenario *s = lua_newuserdatauv(L, sizeof *s, UV_COUNT);
     s->mission = NULL;
     luaL_setmetatable(L, SCENARIO_T);
-    take_part(L, label, 1, "plant", MQ_KIND_PLANT, 0, UV_PLANT);
-    take_part(L, label, 1, "controller", MQ_KIND_CONTROLLER, 0, UV_CONTROLLER);
-    take_part(L, label, 1, "disturbance", MQ_KIND_DISTURBANCE, 1, UV_DISTURBANCE);
+    take_part(L, label, 1, "plant", MQ_KIND_PLANT, UV_PLANT);
+    take_part(L, label, 1, "controller", MQ_KIND_CONTROLLER, UV_CONTROLLER);
+    take_disturbances(L, label, 1);
     s->mission = read_mission(L, label, 1);
     lbind_push_model(L, NULL, mq_sim_schema(), label, lua_upvalueindex(1));
     int settings = lua_gettop(L);
@@ -127,17 +160,36 @@ static model *part(lua_State *L, int idx, int uv)
 model *lbind_scenario_part(lua_State *L, int sidx, int which)
 {
     check_scenario(L, sidx);
-    return part(L, sidx, UV_PLANT + which);
+    if (which < MQ_PART_DISTURBANCE)
+        return part(L, sidx, UV_PLANT + which);
+    int j = which - MQ_PART_DISTURBANCE;
+    if (lua_getiuservalue(L, sidx, UV_DISTURBANCE) == LUA_TTABLE) {
+        lua_rawgeti(L, -1, j + 1);
+        lua_remove(L, -2);
+    } else if (j > 0) {
+        lua_pop(L, 1);
+        lua_pushnil(L);
+    }
+    return luaL_testudata(L, -1, MODEL_T);
 }
 
 const mq_params *lbind_scenario_loop(lua_State *L, int sidx, mq_loop *loop)
 {
     scenario *s = check_scenario(L, sidx);
     model *plant = part(L, sidx, UV_PLANT), *ctrl = part(L, sidx, UV_CONTROLLER);
-    model *dist = part(L, sidx, UV_DISTURBANCE), *settings = part(L, sidx, UV_SETTINGS);
-    lua_pop(L, 4); /* the scenario keeps them */
-    *loop = (mq_loop){ plant->c, plant->p, ctrl->c, ctrl->p, dist ? dist->c : NULL,
-                       dist ? dist->p : NULL, s->mission, NULL };
+    model *settings = part(L, sidx, UV_SETTINGS);
+    lua_pop(L, 3); /* the scenario keeps them */
+    *loop = (mq_loop){ .plant = plant->c, .plant_params = plant->p, .controller = ctrl->c,
+                       .controller_params = ctrl->p, .mission = s->mission };
+    for (int j = 0; j < MQ_MAX_DISTURBANCES; j++) {
+        model *d = lbind_scenario_part(L, sidx, MQ_PART_DISTURBANCE + j);
+        lua_pop(L, 1);
+        if (!d)
+            break;
+        loop->disturbance[j] = d->c;
+        loop->disturbance_params[j] = d->p;
+        loop->ndisturbances = j + 1;
+    }
     return settings->p;
 }
 
@@ -241,14 +293,19 @@ static int scenario_index(lua_State *L)
 static int scenario_tostring(lua_State *L)
 {
     scenario *s = check_scenario(L, 1);
-    model *plant = part(L, 1, UV_PLANT), *ctrl = part(L, 1, UV_CONTROLLER);
-    model *dist = part(L, 1, UV_DISTURBANCE), *settings = part(L, 1, UV_SETTINGS);
-    double duration = mq_params_get(settings->p, MQ_SIM_DURATION).v[0];
+    mq_loop loop;
+    double duration = mq_params_get(lbind_scenario_loop(L, 1, &loop), MQ_SIM_DURATION).v[0];
     luaL_Buffer b;
     luaL_buffinit(L, &b);
-    lua_pushfstring(L, "scenario: plant %s, controller %s, disturbance %s", plant->c->name,
-                    ctrl->c->name, dist ? dist->c->name : "none");
+    lua_pushfstring(L, "scenario: plant %s, controller %s, disturbance ", loop.plant->name,
+                    loop.controller->name);
     luaL_addvalue(&b);
+    for (int j = 0; j < loop.ndisturbances; j++) {
+        lua_pushfstring(L, "%s%s", j ? " + " : "", loop.disturbance[j]->name);
+        luaL_addvalue(&b);
+    }
+    if (loop.ndisturbances == 0)
+        luaL_addstring(&b, "none");
     if (s->mission) {
         lua_pushfstring(L, ", %d waypoints at %f m/s (path %f m)", mq_mission_points(s->mission),
                         mq_mission_speed(s->mission), mq_mission_length(s->mission));

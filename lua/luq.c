@@ -108,7 +108,7 @@ static void scenario_space(lua_State *L, int sidx, space *sp)
     int seen = lua_gettop(L);
     lua_newtable(L);
     int names = lua_gettop(L);
-    for (int part = 0; part < 3; part++) {
+    for (int part = 0; part < MQ_PARTS; part++) {
         model *m = lbind_scenario_part(L, sidx, part);
         if (!m) {
             lua_pop(L, 1);
@@ -220,14 +220,18 @@ static const char **read_outputs(lua_State *L, int idx, int *n, const char *fn)
     return names;
 }
 
-/* Run the ensemble of the scenario at sidx on design d into result r. */
+/* Run the ensemble of the scenario at sidx on design d into result r; seed
+ * numbers the runs' own random streams, and a surrogate fit asks the models
+ * to be functions of their parameters alone. */
 static void scenario_ensemble(lua_State *L, int sidx, const space *sp, const mq_design *d,
-                              int threads, const char **channels, int nchannels,
-                              const char *fn, study_box *r)
+                              int threads, uint64_t seed, int surrogate, const char **channels,
+                              int nchannels, const char *fn, study_box *r)
 {
     mq_ensemble_spec spec;
     memset(&spec, 0, sizeof spec);
     spec.settings = lbind_scenario_loop(L, sidx, &spec.loop);
+    spec.loop.germs_only = surrogate;
+    spec.seed = seed;
     spec.ninputs = sp->ninputs;
     spec.inputs = sp->dists;
     spec.nbindings = sp->nbindings;
@@ -235,9 +239,11 @@ static void scenario_ensemble(lua_State *L, int sidx, const space *sp, const mq_
     spec.nchannels = nchannels;
     spec.channels = channels;
     /* Lua runs on one thread: a model written in Lua keeps the ensemble on it */
-    if (lbind_is_lua_model(L, spec.loop.plant) || lbind_is_lua_model(L, spec.loop.controller) ||
-        lbind_is_lua_model(L, spec.loop.disturbance))
+    if (lbind_is_lua_model(L, spec.loop.plant) || lbind_is_lua_model(L, spec.loop.controller))
         threads = 1;
+    for (int j = 0; j < spec.loop.ndisturbances; j++)
+        if (lbind_is_lua_model(L, spec.loop.disturbance[j]))
+            threads = 1;
     mq_study *study;
     mq_ensemble_status status;
     mq_error err;
@@ -332,7 +338,8 @@ int lbind_scenario_pce(lua_State *L)
     mq_design *d;
     study_box *r = pce_setup(L, fn, p, &sp, names, &d);
     int result = lua_gettop(L);
-    scenario_ensemble(L, 1, &sp, d, (int)option(p, O_THREADS), channels, nch, fn, r);
+    scenario_ensemble(L, 1, &sp, d, (int)option(p, O_THREADS), (uint64_t)option(p, O_SEED), 1,
+                      channels, nch, fn, r);
     fit(L, fn, r);
     lua_pushvalue(L, result);
     return 1;
@@ -353,7 +360,8 @@ int lbind_scenario_montecarlo(lua_State *L)
     mq_design *d;
     study_box *r = mc_setup(L, fn, p, &sp, names, &d);
     int result = lua_gettop(L);
-    scenario_ensemble(L, 1, &sp, d, (int)option(p, M_THREADS), channels, nch, fn, r);
+    scenario_ensemble(L, 1, &sp, d, (int)option(p, M_THREADS), (uint64_t)option(p, M_SEED), 0,
+                      channels, nch, fn, r);
     warn_failures(fn, r->study);
     lua_pushvalue(L, result);
     return 1;

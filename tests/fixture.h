@@ -70,4 +70,34 @@ static inline double channel(const mq_run *run, int k, const char *name)
     return mq_run_value(run, k, c);
 }
 
+/* An instance of disturbance c with parameters p, made for a run of
+ * `duration` s at step dt with random stream `stream`, failing the test
+ * when c refuses. */
+static inline void *make_disturbance(const mq_component *c, const mq_params *p, double dt,
+                                     double duration, uint64_t stream)
+{
+    char msg[MQ_ERRMSG_SIZE] = "";
+    mq_disturbance_env env = { dt, duration, stream, 0 };
+    void *self = c->ops.disturbance->create(c, mq_params_values(p), &env, msg, sizeof msg);
+    if (!self) {
+        fprintf(stderr, "make_disturbance %s: %s\n", c->name, msg);
+        exit(2);
+    }
+    return self;
+}
+
+/* What instance self of disturbance c gives at (t, x), zeroed first as the
+ * core does; fails the test when it stops the run. */
+static inline mq_wrench eval_disturbance(const mq_component *c, void *self, double t,
+                                         const double *x)
+{
+    char msg[MQ_ERRMSG_SIZE] = "";
+    mq_wrench w = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
+    if (c->ops.disturbance->eval(self, t, x, &w, msg, sizeof msg) != 0) {
+        fprintf(stderr, "eval_disturbance %s at t = %g: %s\n", c->name, t, msg);
+        exit(2);
+    }
+    return w;
+}
+
 #endif

@@ -24,8 +24,10 @@ static mq_ensemble_spec make_spec(const mq_dist *mass)
     static const char *const channels[] = { "rz", "vz" };
     mq_error err;
     bind.param = mq_params_index(pp, "mass", &err);
-    mq_ensemble_spec spec = { { quad, pp, ol, cp, NULL, NULL, NULL, NULL }, sp, 1, mass, 1, &bind,
-                              2, channels };
+    mq_ensemble_spec spec = {
+        .loop = { .plant = quad, .plant_params = pp, .controller = ol, .controller_params = cp },
+        .settings = sp, .ninputs = 1, .inputs = mass, .nbindings = 1, .bindings = &bind,
+        .nchannels = 2, .channels = channels };
     return spec;
 }
 

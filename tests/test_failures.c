@@ -24,7 +24,7 @@ static mq_run *fly(const mq_component *ctrl, mq_params *cp, double floor, int sp
     set_param(pp, "rotor_speeds", 4, w);
     mq_params *s = sim_settings(1e-3, 3, 100);
     set_number(s, "floor", floor);
-    mq_loop loop = { quad, pp, ctrl, cp, NULL, NULL, NULL, NULL };
+    mq_loop loop = { .plant = quad, .plant_params = pp, .controller = ctrl, .controller_params = cp };
     mq_run *run = run_loop(&loop, s);
     mq_params_free(pp);
     mq_params_free(s);

@@ -27,7 +27,8 @@ static void test_good_plugin(mq_registry *reg)
     set_param(dp, "force", 3, f);
     set_param(dp, "cubic", 3, c);
     mq_params *s = sim_settings(1e-3, 2, 100);
-    mq_loop loop = { quad, pp, ol, cp, push, dp, NULL, NULL };
+    mq_loop loop = { .plant = quad, .plant_params = pp, .controller = ol, .controller_params = cp,
+                     .ndisturbances = 1, .disturbance = { push }, .disturbance_params = { dp } };
     mq_run *run = run_loop(&loop, s);
     double m = 0.429, g = 9.80665;
     for (int k = 0; k < mq_run_samples(run); k++) {

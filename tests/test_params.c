@@ -127,7 +127,7 @@ static void test_sim_settings(void)
     const mq_component *quad = component(reg, MQ_KIND_PLANT, "quadrotor");
     const mq_component *ol = component(reg, MQ_KIND_CONTROLLER, "openloop");
     mq_params *pp = mq_params_new(&quad->schema), *cp = mq_params_new(&ol->schema);
-    mq_loop loop = { quad, pp, ol, cp, NULL, NULL, NULL, NULL };
+    mq_loop loop = { .plant = quad, .plant_params = pp, .controller = ol, .controller_params = cp };
     mq_run *run;
     expect_error(mq_sim_run(&loop, s, NULL, &run, &err), &err, "duration", "required", NULL);
     CHECK(run == NULL, "a run despite an error");
@@ -160,7 +160,8 @@ static void test_sim_settings(void)
     expect_error(mq_sim_run(&loop, s, NULL, &run, &err), &err, "quadrotor", "attitude[2]",
                  "got 90");
     /* parameters of the wrong component */
-    mq_loop swapped = { quad, cp, ol, cp, NULL, NULL, NULL, NULL };
+    mq_loop swapped = { .plant = quad, .plant_params = cp, .controller = ol,
+                        .controller_params = cp };
     expect_error(mq_sim_run(&swapped, s, NULL, &run, &err), &err, "plant", "not those", NULL);
     mq_params_free(pp);
     mq_params_free(cp);

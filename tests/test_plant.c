@@ -36,7 +36,8 @@ static mq_run *fly(const mq_params *plant, const double cmd[4], double dt, doubl
     mq_params *c = mq_params_new(&openloop->schema);
     set_param(c, "speed", 4, cmd);
     mq_params *s = sim_settings(dt, duration, 100);
-    mq_loop loop = { quad, plant, openloop, c, NULL, NULL, NULL, NULL };
+    mq_loop loop = { .plant = quad, .plant_params = plant, .controller = openloop,
+                     .controller_params = c };
     mq_run *run = run_loop(&loop, s);
     mq_params_free(c);
     mq_params_free(s);
@@ -56,7 +57,7 @@ static void test_hover(void)
     mq_vehicle veh;
     void *self = make_plant(p, &veh);
     double x[16], dx[16];
-    mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 } };
+    mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
     quad->ops.plant->initial_state(self, x);
     quad->ops.plant->deriv(self, 0, x, ws, &none, dx);
     for (int i = 3; i < 16; i++)
@@ -152,7 +153,7 @@ static void test_thrust_direction(void)
     mq_vehicle veh;
     void *self = make_plant(p, &veh);
     double F = 4 * veh.k_f * w * w;
-    mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 } };
+    mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
     for (int trial = 0; trial < 100; trial++) {
         double x[16], dx[16], R[3][3];
         quad->ops.plant->initial_state(self, x);
@@ -227,7 +228,7 @@ static void test_gyroscopic_term(void)
     mq_vehicle v;
     void *self = make_plant(p, &v);
     double x[16], dx[16];
-    mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 } };
+    mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
     quad->ops.plant->initial_state(self, x);
     quad->ops.plant->deriv(self, 0, x, ws, &none, dx);
 
@@ -286,7 +287,7 @@ static void test_no_gyroscopic_variant(void)
             mq_params_set_choice(p, mq_params_index(p, "gyroscopic", NULL), variant ? "off" : "on",
                                  &err);
             void *self = make_plant(p, &v);
-            mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 } };
+            mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
             quad->ops.plant->initial_state(self, x);
             quad->ops.plant->deriv(self, 0, x, ws, &none, dx[variant]);
             quad->ops.plant->destroy(self);

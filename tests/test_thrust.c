@@ -124,12 +124,10 @@ static void test_sine_gust(void)
         mq_error err;
         CHECK(mq_params_set_choice(p, mq_params_index(p, "variant", NULL),
                                    variant ? "seed" : "corrected", &err) == MQ_OK, "%s", err.msg);
-        char msg[MQ_ERRMSG_SIZE];
-        void *self = gust->ops.disturbance->create(gust, mq_params_values(p), msg, sizeof msg);
+        void *self = make_disturbance(gust, p, 1e-3, 5, 0);
         double x[16] = { 0 };
         for (double t = 0; t < 5; t += 0.37) {
-            mq_wrench w;
-            gust->ops.disturbance->eval(self, t, x, &w, msg, sizeof msg);
+            mq_wrench w = eval_disturbance(gust, self, t, x);
             for (int i = 0; i < 3; i++) {
                 const int *g = variant ? seed[i] : corrected[i];
                 double want = (0.2 + 0.1 * xi[g[0]]) * sin((MQ_PI + 0.3 * xi[g[1]]) * t);

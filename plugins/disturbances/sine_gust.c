@@ -34,9 +34,10 @@ typedef struct {
     double amp[3], freq[3];
 } sine_gust;
 
-static void *create(const mq_component *component, const mq_value *p, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p,
+                    const mq_disturbance_env *env, char *err, size_t errlen)
 {
-    (void)component;
+    (void)component, (void)env;
     static const int freq_germ[2][3] = { { 3, 4, 5 }, { 2, 3, 5 } }; /* 0-based */
     sine_gust *s = malloc(sizeof *s);
     if (!s) {

@@ -32,10 +32,10 @@ static const mq_param params[P_COUNT] = {
 
 /* One instance per run: here, the wrench it applies. */
 static void *create(const mq_component *component, const mq_value *p,
-                    char *err, size_t errlen)
+                    const mq_disturbance_env *env, char *err, size_t errlen)
 {
-    (void)component;
-    mq_wrench *w = malloc(sizeof *w);
+    (void)component, (void)env;
+    mq_wrench *w = calloc(1, sizeof *w);
     if (!w) {
         snprintf(err, errlen, "out of memory");
         return NULL;

@@ -54,7 +54,7 @@ local function failed_with(force, want)
 end
 failed_with(function() return 1, "x", 3 end, { "value 2", "finite number", "got string" })
 failed_with(function() return 1, 0 / 0, 3 end, { "value 2", "got nan" })
-failed_with(function() return 1, 2 end, { "expected 3 or 6 numbers", "got 2 values" })
+failed_with(function() return 1, 2 end, { "expected 3, 6 or 9 numbers", "got 2 values" })
 failed_with(function() error("no wind today") end, { "no wind today" })
 
 refused({ "uq.disturbance.define", "force", "expected a function" }, uq.disturbance.define,

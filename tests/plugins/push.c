@@ -16,9 +16,10 @@ typedef struct {
     double f[3], c[3], tq[3];
 } push;
 
-static void *create(const mq_component *component, const mq_value *p, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p,
+                    const mq_disturbance_env *env, char *err, size_t errlen)
 {
-    (void)component, (void)err, (void)errlen;
+    (void)component, (void)env, (void)err, (void)errlen;
     push *d = malloc(sizeof *d);
     if (d) {
         memcpy(d->f, p[0].v, sizeof d->f);

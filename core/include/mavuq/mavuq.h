@@ -130,19 +130,27 @@ typedef enum {
  * ref_x, ref_y, ref_z when there is one) and the metrics. */
 typedef struct mq_run mq_run;
 
-/* What a run simulates: a plant, a controller, and optionally a disturbance
- * (NULL for none), each a parameter set of its component, and optionally a
- * mission (its start point becomes the initial position). */
+/* The most disturbances one loop sums. */
+#define MQ_MAX_DISTURBANCES 8
+
+/* What a run simulates: a plant, a controller, and up to
+ * MQ_MAX_DISTURBANCES disturbances (their forces, torques and winds add),
+ * each a parameter set of its component, and optionally a mission (its
+ * start point becomes the initial position). */
 typedef struct {
     const mq_component *plant;
     const mq_params *plant_params;
     const mq_component *controller;
     const mq_params *controller_params;
-    const mq_component *disturbance;       /* may be NULL */
-    const mq_params *disturbance_params;   /* NULL when disturbance is NULL */
+    int ndisturbances;                     /* 0 for none */
+    const mq_component *disturbance[MQ_MAX_DISTURBANCES];
+    const mq_params *disturbance_params[MQ_MAX_DISTURBANCES];
     const mq_mission *mission;             /* may be NULL */
     const mq_params *nominal_plant_params; /* the plant the controller is designed
                                               for; NULL: plant_params */
+    uint64_t stream;                       /* the run's number, handed to the
+                                              disturbances (mq_disturbance_env) */
+    int germs_only;                        /* the run is a sample of a surrogate fit */
 } mq_loop;
 
 /* Simulate loop with fixed-step RK4 under settings (from mq_sim_schema), the

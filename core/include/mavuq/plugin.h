@@ -26,12 +26,13 @@
 #define MAVUQ_PLUGIN_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "mavuq/mission.h"
 #include "mavuq/multirotor.h"
 #include "mavuq/qp.h"
 
-#define MQ_ABI_VERSION 3
+#define MQ_ABI_VERSION 4
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -118,10 +119,15 @@ typedef struct {
 /* The descriptor of a component, defined below. */
 typedef struct mq_component mq_component;
 
-/* External force (ground frame, N) and torque (body frame, N m). */
+/* What the disturbances do to the plant at one instant: an external force
+ * (ground frame, N), an external torque (body frame, N m) and the wind, the
+ * velocity of the air (ground frame, m/s) from which a plant with
+ * aerodynamic terms takes its airspeed v - wind. The core sums them over
+ * the scenario's disturbances. */
 typedef struct {
     double force[3];
     double torque[3];
+    double wind[3];
 } mq_wrench;
 
 /* Ops of a plant: a state-space model dx/dt = f(t, x, u, disturbance). */
@@ -173,15 +179,29 @@ typedef struct {
                   double *signals, char *err, size_t errlen);
 } mq_controller_ops;
 
-/* Ops of a disturbance: an external wrench evaluated at every RK4 stage. */
+/* What a disturbance is made for. */
+typedef struct mq_disturbance_env {
+    double dt;        /* integration step, s */
+    double duration;  /* simulated time, s: the run covers [0, duration] */
+    uint64_t stream;  /* the run's number, for a model that draws its own
+                         random numbers (a noise realisation): 0 for a single
+                         run; every run of an ensemble has its own */
+    int germs_only;   /* 1 when the run is one sample of a surrogate (PCE) fit:
+                         the model must then be a function of its parameters
+                         alone, so one drawing its own noise refuses */
+} mq_disturbance_env;
+
+/* Ops of a disturbance: a wrench and wind evaluated at every RK4 stage, at
+ * times that never decrease within a run except across runs. */
 typedef struct {
-    /* Required: an instance of component, or NULL with err set. */
-    void *(*create)(const mq_component *component, const mq_value *params, char *err,
-                    size_t errlen);
+    /* Required: an instance of component for env, or NULL with err set. */
+    void *(*create)(const mq_component *component, const mq_value *params,
+                    const mq_disturbance_env *env, char *err, size_t errlen);
     /* Optional: free an instance. */
     void (*destroy)(void *self);
-    /* Required: the wrench at time t and plant state x. Returns 0, or
-     * non-zero with err set to why the run must stop. */
+    /* Required: the disturbance at time t and plant state x into out, which
+     * the core zeroes first (set only what the model produces). Returns 0,
+     * or non-zero with err set to why the run must stop. */
     int (*eval)(void *self, double t, const double *x, mq_wrench *out, char *err,
                 size_t errlen);
 } mq_disturbance_ops;

@@ -217,7 +217,9 @@ mq_pce *mq_study_fit(const mq_study *s, const mq_basis *b, double *cond, mq_erro
 
 /* ---- ensembles: a scenario run at every point of a design ------------- */
 
-enum { MQ_PART_PLANT = 0, MQ_PART_CONTROLLER, MQ_PART_DISTURBANCE };
+/* The parts of a loop: disturbance j is part MQ_PART_DISTURBANCE + j. */
+enum { MQ_PART_PLANT = 0, MQ_PART_CONTROLLER, MQ_PART_DISTURBANCE,
+       MQ_PARTS = MQ_PART_DISTURBANCE + MQ_MAX_DISTURBANCES };
 
 /* A random input bound to one number of a scenario's parameters: element
  * `element` of parameter `param` of part `part` takes the value of input
@@ -226,11 +228,14 @@ typedef struct {
     int part, param, element, input;
 } mq_binding;
 
-/* What an ensemble runs: the loop with its nominal parameters, settings,
- * the stochastic space and its bindings, and the recorded channels (NULL
- * for all). */
+/* What an ensemble runs: the loop with its nominal parameters (set
+ * loop.germs_only for a surrogate fit), settings, the stochastic space and
+ * its bindings, the recorded channels (NULL for all), and the seed of the
+ * runs' own random streams: sample i runs with loop.stream = seed * 2^32 +
+ * i + 1. */
 typedef struct {
     mq_loop loop;
+    uint64_t seed;
     const mq_params *settings;
     int ninputs;
     const mq_dist *inputs;
