@@ -62,7 +62,10 @@ set(MAVUQ_BUILTIN_PLUGINS
     controllers/openloop
     controllers/mpc
     controllers/pid
-    disturbances/sine_gust)
+    disturbances/sine_gust
+    disturbances/wind
+    disturbances/one_cosine
+    disturbances/dryden)
 
 set(MQ_BUILTIN_DECLS "")
 set(MQ_BUILTIN_ENTRIES "")
@@ -77,7 +80,7 @@ configure_file(core/builtins.c.in ${CMAKE_CURRENT_BINARY_DIR}/builtins.c @ONLY)
 
 add_library(mavuq SHARED
   core/error.c core/suggest.c core/params.c core/registry.c core/rk4.c core/sim.c
-  core/run.c core/metrics.c core/csv.c core/mission.c core/qp.c core/mixer.c
+  core/run.c core/metrics.c core/csv.c core/mission.c core/qp.c core/eigen.c core/mixer.c
   core/attitude.c core/thrust_loop.c
   core/random.c core/design.c core/basis.c core/pce.c core/stats.c core/study.c
   core/ensemble.c

@@ -40,7 +40,7 @@ int main(void)
     double *update = malloc(sizeof(double) * (size_t)steps);
     double *commands = malloc(sizeof(double) * 4 * (size_t)steps);
     int nupdates = 0;
-    bench_plant ctx = { quad->ops.plant, plant, u };
+    bench_plant ctx = { quad->ops.plant, plant, u, NULL };
     void *ctrl = co->create(mpc, mq_params_values(cp), &env, msg, sizeof msg);
     if (!ctrl) {
         fprintf(stderr, "bench: %s\n", msg);

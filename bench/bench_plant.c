@@ -1,9 +1,10 @@
 /*
  * bench_plant.c - the cost of the quadrotor plant under RK4: per step and per
- * 15 s trajectory at dt = 1 ms, for the plant alone (RK4 on its derivative)
- * and for a whole open-loop simulation (controller calls and recording at
- * 100 Hz included). Prints medians over repeated runs, measured in one
- * process so the figures compare.
+ * 15 s trajectory at dt = 1 ms, for the plant alone (RK4 on its derivative),
+ * the plant with its aerodynamic terms in a wind, and a whole open-loop
+ * simulation (controller calls and recording at 100 Hz included). Prints
+ * medians over repeated runs, measured in one process so the figures
+ * compare.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -52,8 +53,8 @@ int main(void)
     char msg[MQ_ERRMSG_SIZE];
     const mq_plant_ops *ops = quad->ops.plant;
     void *self = ops->create(quad, mq_params_values(pp), msg, sizeof msg);
-    bench_plant ctx = { ops, self, cmd };
-    double x[16], work[5 * 16], alone[REPEATS], loop[REPEATS], checksum = 0;
+    bench_plant ctx = { ops, self, cmd, NULL };
+    double x[16], work[5 * 16], alone[REPEATS], aero[REPEATS], loop[REPEATS], checksum = 0;
 
     for (int r = 0; r < REPEATS; r++) {
         ops->initial_state(self, x);
@@ -61,6 +62,25 @@ int main(void)
         for (int k = 0; k < STEPS; k++)
             mq_rk4_step(bench_plant_deriv, &ctx, k * DT, DT, 16, x, work);
         alone[r] = bench_now() - t0;
+        checksum += x[2];
+    }
+    /* the same with rotor drag, flapping and body drag in a 3 m/s wind */
+    mq_params *pa = mq_params_copy(pp);
+    if (mq_params_apply_preset(pa, "ardrone2_aero", &err) != MQ_OK) {
+        fprintf(stderr, "bench: %s\n", err.msg);
+        return 1;
+    }
+    set(pa, "rotor_speeds", 4, ws);
+    set(pa, "body_rates", 3, W);
+    void *aero_self = ops->create(quad, mq_params_values(pa), msg, sizeof msg);
+    const mq_wrench wind = { { 0, 0, 0 }, { 0, 0, 0 }, { 3, 0, 0 } };
+    bench_plant actx = { ops, aero_self, cmd, &wind };
+    for (int r = 0; r < REPEATS; r++) {
+        ops->initial_state(aero_self, x);
+        double t0 = bench_now();
+        for (int k = 0; k < STEPS; k++)
+            mq_rk4_step(bench_plant_deriv, &actx, k * DT, DT, 16, x, work);
+        aero[r] = bench_now() - t0;
         checksum += x[2];
     }
     mq_loop lp = { .plant = quad, .plant_params = pp, .controller = ol, .controller_params = cp };
@@ -76,13 +96,18 @@ int main(void)
         mq_run_free(run);
     }
     double a = bench_median(alone, REPEATS), l = bench_median(loop, REPEATS);
+    double ae = bench_median(aero, REPEATS);
     printf("quadrotor plant, RK4, dt = 1 ms, 15 s = %d steps, median of %d runs\n", STEPS,
            REPEATS);
     printf("  plant alone        %7.3f us/step  %7.3f ms/trajectory\n", a / STEPS * 1e6, a * 1e3);
+    printf("  with aerodynamics  %7.3f us/step  %7.3f ms/trajectory  (%.2fx the plant alone)\n",
+           ae / STEPS * 1e6, ae * 1e3, ae / a);
     printf("  open-loop run      %7.3f us/step  %7.3f ms/trajectory  (%.2fx the plant alone)\n",
            l / STEPS * 1e6, l * 1e3, l / a);
     printf("  (checksum %.6g)\n", checksum);
     ops->destroy(self);
+    ops->destroy(aero_self);
+    mq_params_free(pa);
     mq_params_free(pp);
     mq_params_free(cp);
     mq_params_free(sp);

@@ -30,19 +30,20 @@ static inline double bench_median(double *v, int n)
     return v[n / 2];
 }
 
-/* A plant instance under commands u, without disturbance. */
+/* A plant instance under commands u and disturbance d (NULL: none). */
 typedef struct {
     const mq_plant_ops *ops;
     void *self;
     const double *u;
+    const mq_wrench *d;
 } bench_plant;
 
 /* RK4 right-hand side of a bench_plant. */
 static inline void bench_plant_deriv(void *ctx, double t, const double *x, double *dx)
 {
     const bench_plant *p = ctx;
-    static const mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 } };
-    p->ops->deriv(p->self, t, x, p->u, &none, dx);
+    static const mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
+    p->ops->deriv(p->self, t, x, p->u, p->d ? p->d : &none, dx);
 }
 
 /* The component of kind k named name; exits when there is none. */

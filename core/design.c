@@ -77,12 +77,13 @@ void mq_design_free(mq_design *design)
 
 /* ---- shared checks and allocation ----------------------------------------- */
 
-/* MQ_OK when germs holds d >= 1 valid germs. */
-static mq_errcode check_germs(const mq_germ *germs, int d, mq_error *err)
+/* MQ_OK when germs holds d >= min_d valid germs. */
+static mq_errcode check_germs(const mq_germ *germs, int d, int min_d, mq_error *err)
 {
-    if (d < 1)
-        return mq_error_set(err, MQ_ERR_INVALID, "dimensions: expected at least 1, got %d", d);
-    if (!germs)
+    if (d < min_d)
+        return mq_error_set(err, MQ_ERR_INVALID, "dimensions: expected at least %d, got %d",
+                            min_d, d);
+    if (!germs && d > 0)
         return mq_error_set(err, MQ_ERR_INVALID, "germs: expected %d germs, got none", d);
     for (int k = 0; k < d; k++)
         if (germs[k] != MQ_GERM_NORMAL && germs[k] != MQ_GERM_UNIFORM)
@@ -95,10 +96,11 @@ static mq_errcode check_germs(const mq_germ *germs, int d, mq_error *err)
 /* Gives out room for n points in d dimensions, with weights when weighted. */
 static mq_errcode alloc_design(mq_design *out, int n, int d, int weighted, mq_error *err)
 {
-    if ((size_t)n > SIZE_MAX / sizeof(double) / (size_t)d)
+    size_t room = d > 0 ? (size_t)d : 1; /* points of no dimension still get a pointer */
+    if ((size_t)n > SIZE_MAX / sizeof(double) / room)
         return mq_error_set(err, MQ_ERR_NOMEM,
                             "design: %d points in %d dimensions do not fit in memory", n, d);
-    out->xi = malloc(sizeof(double) * (size_t)n * (size_t)d);
+    out->xi = malloc(sizeof(double) * (size_t)n * room);
     out->w = weighted ? malloc(sizeof(double) * (size_t)n) : NULL;
     if (!out->xi || (weighted && !out->w)) {
         mq_design_free(out);
@@ -234,7 +236,7 @@ mq_errcode mq_design_sample(mq_design_kind kind, const mq_germ *germs, int d, in
     if (kind != MQ_DESIGN_MC && kind != MQ_DESIGN_LHS && kind != MQ_DESIGN_HALTON)
         return mq_error_set(err, MQ_ERR_INVALID,
                             "design: expected 'mc', 'lhs' or 'halton', got kind %d", (int)kind);
-    if (check_germs(germs, d, err) != MQ_OK)
+    if (check_germs(germs, d, 0, err) != MQ_OK)
         return MQ_ERR_INVALID;
     if (n < 1)
         return mq_error_set(err, MQ_ERR_INVALID, "samples: expected at least 1, got %d", n);
@@ -585,7 +587,7 @@ mq_errcode mq_design_quadrature(mq_design_kind kind, const mq_germ *germs, int d
     if (!mq_design_is_quadrature(kind))
         return mq_error_set(err, MQ_ERR_INVALID,
                             "design: expected 'tensor' or 'smolyak', got kind %d", (int)kind);
-    if (check_germs(germs, d, err) != MQ_OK)
+    if (check_germs(germs, d, 1, err) != MQ_OK)
         return MQ_ERR_INVALID;
     if (level < 1)
         return mq_error_set(err, MQ_ERR_INVALID, "level: expected at least 1, got %d", level);

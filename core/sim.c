@@ -51,10 +51,9 @@ typedef struct {
     long long steps, stride; /* steps in all, steps between recorded samples */
 } plan;
 
-/* dx at (t, x): the disturbances summed at this stage time, then the plant. */
-static void loop_deriv(void *ctx, double t, const double *x, double *dx)
+/* The disturbances summed at (t, x); a failure is kept in s. */
+static mq_wrench disturbance_sum(loop_state *s, double t, const double *x)
 {
-    loop_state *s = ctx;
     mq_wrench sum = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
     for (int j = 0; j < s->ndist && !s->dist_failed; j++) {
         mq_wrench d = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
@@ -66,7 +65,15 @@ static void loop_deriv(void *ctx, double t, const double *x, double *dx)
             sum.wind[i] += d.wind[i];
         }
     }
-    s->plant->deriv(s->plant_self, t, x, s->u, &sum, dx);
+    return sum;
+}
+
+/* dx at (t, x): the disturbances at this stage time, then the plant. */
+static void loop_deriv(void *ctx, double t, const double *x, double *dx)
+{
+    loop_state *s = ctx;
+    mq_wrench d = disturbance_sum(s, t, x);
+    s->plant->deriv(s->plant_self, t, x, s->u, &d, dx);
 }
 
 /* MQ_OK when params is a complete parameter set of component c of kind k. */
@@ -210,13 +217,15 @@ static void fail(mq_run *run, double t, const char *what, const char *detail)
 }
 
 /* Step the loop and record until the end, a failure or an interrupt. row
- * holds a record row: state, commands, signals, reference. */
+ * holds a record row: state, commands, signals, reference, then the
+ * disturbances' sum (force, torque, wind) when there are any. */
 static void simulate(loop_state *s, mq_run *run, const plan *pl,
                      const volatile sig_atomic_t *interrupt, double *row, double *prev,
                      double *work)
 {
     int nx = s->plant->nx, nu = s->plant->nu, ns = s->ctrl->nsignals;
     double *x = row, *u = row + nx, *sig = u + nu, *ref = sig + ns, vref[3];
+    double *dist = ref + (s->mission ? 3 : 0);
     char msg[MQ_ERRMSG_SIZE] = "";
     s->u = u;
     run->status = MQ_RUN_COMPLETED;
@@ -240,6 +249,12 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
         if (k % pl->stride == 0 || k == pl->steps) {
             if (s->mission)
                 mq_mission_reference(s->mission, t, ref, vref);
+            if (s->ndist > 0) {
+                mq_wrench d = disturbance_sum(s, t, x);
+                memcpy(dist, d.force, 3 * sizeof(double));
+                memcpy(dist + 3, d.torque, 3 * sizeof(double));
+                memcpy(dist + 6, d.wind, 3 * sizeof(double));
+            }
             mq_run_record(run, t, row);
         }
         if (k == pl->steps)
@@ -293,11 +308,15 @@ mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
     if (rc != MQ_OK)
         return rc;
     static const char *const ref_names[3] = { "ref_x", "ref_y", "ref_z" };
-    const char *const *lists[4] = { s.plant->state_names, s.plant->input_names,
-                                    s.ctrl->signal_names, ref_names };
-    int nx = s.plant->nx, counts[4] = { nx, s.plant->nu, s.ctrl->nsignals, s.mission ? 3 : 0 };
+    static const char *const dist_names[9] = { "dist_fx", "dist_fy", "dist_fz",
+                                               "dist_tx", "dist_ty", "dist_tz",
+                                               "wind_x",  "wind_y",  "wind_z" };
+    const char *const *lists[5] = { s.plant->state_names, s.plant->input_names,
+                                    s.ctrl->signal_names, ref_names, dist_names };
+    int nx = s.plant->nx, counts[5] = { nx, s.plant->nu, s.ctrl->nsignals, s.mission ? 3 : 0,
+                                        s.ndist > 0 ? 9 : 0 };
     long long cap = pl.steps / pl.stride + 1 + (pl.steps % pl.stride != 0);
-    mq_run *run = mq_run_alloc(4, lists, counts, 2, cap, err);
+    mq_run *run = mq_run_alloc(5, lists, counts, 2, cap, err);
     int nrow = run ? run->nch : 0;
     double *buf = run ? calloc((size_t)(nrow + counts[2] + 5 * nx + 1), sizeof(double)) : NULL;
     if (!buf) {

@@ -47,12 +47,15 @@ static const char *const study_help =
     "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names]), r:write_samples(path); "
     "fields kind, samples, done, nterms, cond";
 
-/* Print tostring of the value at idx (a table as {a, b, ...}). */
+/* Print tostring of the value at idx (a table as {a, b, ...}, a long one
+ * cut after its first elements). */
 static void print_value(lua_State *L, int idx)
 {
+    enum { SHOWN = 8 };
     int n = lua_istable(L, idx) ? (int)luaL_len(L, idx) : -1;
+    int last = n > 2 * SHOWN ? SHOWN : n;
     printf(n >= 0 ? "{" : "");
-    for (int k = n >= 0 ? 1 : 0; k <= (n >= 0 ? n : 0); k++) {
+    for (int k = n >= 0 ? 1 : 0; k <= (n >= 0 ? last : 0); k++) {
         lua_getglobal(L, "tostring");
         if (n >= 0)
             lua_rawgeti(L, idx, k);
@@ -62,6 +65,8 @@ static void print_value(lua_State *L, int idx)
         printf("%s%s", k > 1 ? ", " : "", lua_tostring(L, -1));
         lua_pop(L, 1);
     }
+    if (last < n)
+        printf(", ... %d more", n - last);
     printf(n >= 0 ? "}" : "");
 }
 
@@ -76,8 +81,8 @@ static void print_params(lua_State *L, const mq_component *c, int midx, const ch
         const mq_param *p = &s->params[i];
         char kind[32], expect[160];
         if (p->type == MQ_VECTOR || p->type == MQ_TABLE)
-            snprintf(kind, sizeof kind, "%s of %d", p->type == MQ_VECTOR ? "vector" : "rows",
-                     p->size);
+            snprintf(kind, sizeof kind, "%s of %s%d", p->type == MQ_VECTOR ? "vector" : "rows",
+                     p->flags & MQ_LEADING ? "up to " : "", p->size);
         else
             snprintf(kind, sizeof kind, "%s", p->type == MQ_CHOICE    ? "choice"
                                               : p->type == MQ_INTEGER ? "integer"

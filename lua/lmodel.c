@@ -134,8 +134,17 @@ static double *read_value(lua_State *L, const model *m, const mq_param *s, int i
                      : luaL_typename(L, idx));
     int cols = s->size, rows = s->type == MQ_TABLE ? (int)luaL_len(L, idx) : 1;
     v = lua_newuserdatauv(L, sizeof(double) * (size_t)(rows * cols + 1), 0);
-    if (s->type == MQ_VECTOR)
+    if (s->type == MQ_VECTOR && (s->flags & MQ_LEADING)) {
+        int given = (int)luaL_len(L, idx);
+        if (given > cols)
+            luaL_error(L, "%s: %s: expected a table of at most %d numbers, got %d", m->label,
+                       s->name, cols, given);
+        for (int k = given; k < cols; k++)
+            v[k] = s->defs ? s->defs[k] : s->def;
+        read_row(L, m, idx, s->name, given, v, bind);
+    } else if (s->type == MQ_VECTOR) {
         read_row(L, m, idx, s->name, cols, v, bind);
+    }
     for (int row = 1; s->type == MQ_TABLE && row <= rows; row++) {
         char field[96];
         snprintf(field, sizeof field, "%s[%d]", s->name, row);

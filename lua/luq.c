@@ -4,9 +4,9 @@
  * the same on any Lua function of random inputs (uq.pce, uq.montecarlo).
  *
  * The stochastic space of a scenario lists its random inputs in a stable
- * order: the plant's, the controller's, then the disturbance's, each in the
- * order of its parameters and their elements; an input used twice counts
- * once, where it is first met. An unnamed input is called after that place,
+ * order: the plant's, the controller's, then the disturbances' (in the
+ * order listed), each in the order of its parameters and their elements; an
+ * input used twice counts once, where it is first met. An unnamed input is called after that place,
  * "<component>.<parameter>" or "<component>.<parameter>[k]".
  */
 #include <math.h>
@@ -353,9 +353,9 @@ int lbind_scenario_montecarlo(lua_State *L)
     space sp;
     scenario_space(L, 1, &sp);
     int names = lua_gettop(L), nch;
-    if (sp.ninputs == 0)
-        return luaL_error(L, "%s: no random inputs: give a parameter a random value, e.g. "
-                             "mass = uq.normal(0.429, 0.02)", fn);
+    if (sp.ninputs == 0) /* legitimate with a noise realisation, a mistake otherwise */
+        fprintf(stderr, "%s: no random inputs: the runs differ only through models that draw "
+                        "their own noise (e.g. dryden with realisation = 'noise')\n", fn);
     const char **channels = read_outputs(L, 2, &nch, fn);
     mq_design *d;
     study_box *r = mc_setup(L, fn, p, &sp, names, &d);

@@ -11,7 +11,7 @@ endforeach()
 function(mavuq_c_test name)
   add_executable(${name} ${name}.c)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/core)
-  target_link_libraries(${name} PRIVATE mavuq_flags mavuq ${MATH_LIBRARY})
+  target_link_libraries(${name} PRIVATE mavuq_flags mavuq Threads::Threads ${MATH_LIBRARY})
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
@@ -25,6 +25,9 @@ mavuq_c_test(test_pce)
 mavuq_c_test(test_ensemble)
 mavuq_c_test(test_loader)
 mavuq_c_test(test_failures)
+mavuq_c_test(test_disturbances)
+mavuq_c_test(test_dryden)
+mavuq_c_test(test_eigen)
 target_compile_definitions(test_failures PRIVATE
   FAULTY_PLUGIN="$<TARGET_FILE:test_plugin_faulty>")
 target_compile_definitions(test_loader PRIVATE
@@ -35,7 +38,7 @@ target_compile_definitions(test_loader PRIVATE
 # Lua tests: each script asserts what it checks; mavuq exits non-zero on failure.
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
 foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models plot
-    robustness)
+    robustness aero)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>")
@@ -111,7 +114,7 @@ endif()
 # The seed's reproduction, each scenario in its quick mode: it checks its own
 # consistency (PCE against MC, tunnels widening with v, Sobol bounds, its CSV
 # and plot files) and fails when a check does.
-foreach(sc paper_table2 paper_fig4 paper_cost sensitivity tutorial parametric)
+foreach(sc paper_table2 paper_fig4 paper_cost sensitivity tutorial parametric effects)
   add_test(NAME scenario_${sc}_quick
     COMMAND mavuq_shell ${PROJECT_SOURCE_DIR}/scenarios/${sc}.lua quick
             out=${CMAKE_CURRENT_BINARY_DIR}/scenario_out)

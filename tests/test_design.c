@@ -446,8 +446,12 @@ static void test_refusals(void)
     mq_error err;
     CHECK(mq_design_sample(MQ_DESIGN_MC, germs, 2, 0, 1, &q, &err) == MQ_ERR_INVALID, "0 samples");
     CHECK_CONTAINS(err.msg, "samples: expected at least 1, got 0");
-    CHECK(mq_design_sample(MQ_DESIGN_LHS, germs, 0, 5, 1, &q, &err) == MQ_ERR_INVALID, "0 dims");
-    CHECK_CONTAINS(err.msg, "dimensions: expected at least 1, got 0");
+    CHECK(mq_design_sample(MQ_DESIGN_LHS, germs, -1, 5, 1, &q, &err) == MQ_ERR_INVALID,
+          "-1 dims");
+    CHECK_CONTAINS(err.msg, "dimensions: expected at least 0, got -1");
+    CHECK(mq_design_sample(MQ_DESIGN_LHS, NULL, 0, 5, 1, &q, &err) == MQ_OK && q.n == 5 &&
+              q.d == 0, "5 points of no dimension");
+    mq_design_free(&q);
     CHECK(mq_design_sample(MQ_DESIGN_MC, bad_germ, 2, 5, 1, &q, &err) == MQ_ERR_INVALID, "germ 7");
     CHECK_CONTAINS(err.msg, "germs[2]: expected normal (0) or uniform (1), got 7");
     CHECK(mq_design_sample(MQ_DESIGN_TENSOR, germs, 2, 5, 1, &q, &err) == MQ_ERR_INVALID,

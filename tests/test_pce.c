@@ -11,27 +11,10 @@
 #include <stdlib.h>
 
 #include "check.h"
+#include "test_random.h"
 #include "mavuq/uq.h"
 
 static const double PI = 3.14159265358979323846;
-
-/* ---- a small local generator (splitmix64) ------------------------------ */
-
-static uint64_t rng_state = 0x9e3779b97f4a7c15u;
-
-static double unit(void)
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15u);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-    z ^= z >> 31;
-    return ((double)(z >> 11) + 0.5) / 9007199254740992.0;
-}
-
-static double gauss(void)
-{
-    return sqrt(-2 * log(unit())) * cos(2 * PI * unit());
-}
 
 /* A germ value drawn from g's measure. */
 static double draw(mq_germ g)

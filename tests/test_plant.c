@@ -1,7 +1,8 @@
 /*
  * test_plant.c - the quadrotor plant against facts derived by hand: hover,
  * free fall, the mixer, the thrust direction n = R_GB e3, yaw at constant
- * body rate, the rotor step response, the gyroscopic term and RK4's order.
+ * body rate, the rotor step response, the gyroscopic term, RK4's order, and
+ * the aerodynamic forces at a constant airspeed.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -377,6 +378,69 @@ static void test_rk4_order(void)
     CHECK(fabs(e2 / e4 - 16) <= 0.2 * 16, "ratio %g", e2 / e4);
 }
 
+/* Rotor drag and body drag at a constant airspeed, against the formulas
+ * written in the ground frame: the rotor drag is -c T times the airspeed's
+ * part across the thrust axis n, v_a - (n . v_a) n; the body drag is
+ * -c_b |v_a| v_a; the flapping torque is h e3 x F_B. Read from the change
+ * in dv/dt and dOmega/dt against the same state without aerodynamics. */
+static void test_aerodynamic_forces(void)
+{
+    double c = 0.05, h = 0.04, cb = 0.03;
+    mq_params *plain = mq_params_new(&quad->schema), *aero = mq_params_new(&quad->schema);
+    set_number(aero, "rotor_drag", c);
+    set_number(aero, "flapping_height", h);
+    set_number(aero, "body_drag", cb);
+    mq_vehicle veh;
+    void *p0 = make_plant(plain, &veh), *p1 = make_plant(aero, &veh);
+    for (int trial = 0; trial < 50; trial++) {
+        double x[16], dx0[16], dx1[16], u[4], R[3][3];
+        quad->ops.plant->initial_state(p0, x);
+        for (int i = 0; i < 3; i++)
+            x[3 + i] = uniform(-4, 4);
+        x[6] = uniform(-0.8, 0.8);
+        x[7] = uniform(-0.8, 0.8);
+        x[8] = uniform(-MQ_PI, MQ_PI);
+        double T = 0;
+        for (int i = 0; i < 4; i++) {
+            x[12 + i] = u[i] = uniform(300, 420);
+            T += veh.k_f * x[12 + i] * x[12 + i];
+        }
+        mq_wrench d = { { 0, 0, 0 }, { 0, 0, 0 }, { uniform(-3, 3), uniform(-3, 3), uniform(-1, 1) } };
+        quad->ops.plant->deriv(p0, 0, x, u, &d, dx0);
+        quad->ops.plant->deriv(p1, 0, x, u, &d, dx1);
+        rotation_123(x[6], x[7], x[8], R);
+        double va[3], n[3] = { R[0][2], R[1][2], R[2][2] }, dot = 0, speed = 0;
+        for (int i = 0; i < 3; i++) {
+            va[i] = x[3 + i] - d.wind[i];
+            dot += n[i] * va[i];
+            speed += va[i] * va[i];
+        }
+        speed = sqrt(speed);
+        double FG[3], FB[3] = { 0, 0, 0 };
+        for (int i = 0; i < 3; i++) {
+            double rotor = -c * T * (va[i] - dot * n[i]);
+            FG[i] = rotor - cb * speed * va[i];
+            CHECK_NEAR((dx1[3 + i] - dx0[3 + i]) * veh.mass, FG[i], 1e-12);
+            for (int k = 0; k < 3; k++) /* the rotor drag in the body frame */
+                FB[k] += R[i][k] * rotor;
+        }
+        CHECK_NEAR(FB[2], 0, 1e-12); /* it lies in the rotor plane */
+        double torque[3] = { -h * FB[1], h * FB[0], 0 };
+        for (int i = 0; i < 3; i++)
+            CHECK_NEAR((dx1[9 + i] - dx0[9 + i]) * veh.J[i], torque[i], 1e-12);
+        /* no airspeed, no aerodynamics */
+        for (int i = 0; i < 3; i++)
+            d.wind[i] = x[3 + i];
+        quad->ops.plant->deriv(p1, 0, x, u, &d, dx1);
+        for (int i = 3; i < 12; i++)
+            CHECK_NEAR(dx1[i], dx0[i], 1e-12);
+    }
+    quad->ops.plant->destroy(p0);
+    quad->ops.plant->destroy(p1);
+    mq_params_free(plain);
+    mq_params_free(aero);
+}
+
 int main(void)
 {
     reg = mq_registry_new(NULL);
@@ -393,6 +457,7 @@ int main(void)
     test_rk4_order();
     test_no_gyroscopic_variant();
     test_ideal_rotor_limit();
+    test_aerodynamic_forces();
     mq_registry_free(reg);
     return check_report("test_plant");
 }

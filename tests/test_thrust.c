@@ -137,6 +137,24 @@ static void test_sine_gust(void)
         }
         gust->ops.disturbance->destroy(self);
     }
+    /* the same law on the torque, and nothing on the force */
+    mq_error err;
+    CHECK(mq_params_set_choice(p, mq_params_index(p, "acts_on", NULL), "torque", &err) == MQ_OK &&
+              mq_params_set_choice(p, mq_params_index(p, "variant", NULL), "corrected", &err) ==
+                  MQ_OK,
+          "%s", err.msg);
+    void *self = make_disturbance(gust, p, 1e-3, 5, 0);
+    double x[16] = { 0 };
+    for (double t = 0; t < 5; t += 0.37) {
+        mq_wrench w = eval_disturbance(gust, self, t, x);
+        for (int i = 0; i < 3; i++) {
+            const int *g = corrected[i];
+            double want = (0.2 + 0.1 * xi[g[0]]) * sin((MQ_PI + 0.3 * xi[g[1]]) * t);
+            CHECK_NEAR(w.torque[i], want, 1e-12);
+            CHECK(w.force[i] == 0 && w.wind[i] == 0, "force or wind from a torque gust");
+        }
+    }
+    gust->ops.disturbance->destroy(self);
     mq_params_free(p);
     mq_registry_free(reg);
 }

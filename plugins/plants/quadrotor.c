@@ -13,6 +13,18 @@
  * once (the limit tau_rotor -> 0): thrust, torques and the gyroscopic term
  * then use the commanded speeds, and the rotor-speed states keep their
  * initial values.
+ *
+ * Aerodynamics (off by default, as in the seed), from the airspeed
+ * v_a = v - wind, the wind coming from the disturbances:
+ * - rotor drag and blade flapping, lumped as in Mahony, Kumar and Corke,
+ *   "Multirotor aerial vehicles", IEEE Robotics & Automation Magazine 19(3),
+ *   2012, section "Blade flapping and induced drag": a force in the rotor
+ *   plane, F_B = -c T (I - e3 e3^T) v_a,B, proportional to the total thrust T
+ *   and to the airspeed's part in that plane (body frame); it acts at the
+ *   rotor hubs, flapping_height h above the centre of mass, so it also gives
+ *   the torque h e3 x F_B. The rotors' own motion (Omega x hub position) is
+ *   left out of their airspeed.
+ * - quadratic body drag, F = -c_b |v_a| v_a (ground frame), c_b = rho C_D A / 2.
  */
 #include <math.h>
 #include <stdio.h>
@@ -23,7 +35,7 @@
 enum {
     P_MASS, P_G, P_ARM, P_INERTIA, P_ROTOR_INERTIA, P_KF, P_KTAU, P_TAU, P_KW, P_WMAX,
     P_POSITION, P_VELOCITY, P_ATTITUDE, P_BODY_RATES, P_ROTOR_SPEEDS, P_GYRO, P_ROTORS,
-    P_COUNT
+    P_ROTOR_DRAG, P_FLAPPING_HEIGHT, P_BODY_DRAG, P_COUNT
 };
 
 #define POS MQ_MIN_OPEN
@@ -63,10 +75,31 @@ static const mq_param params[P_COUNT] = {
       "the rotors' gyroscopic term I_r (Omega x e3) sum (-1)^i omega_i in the rotation" },
     { "rotors", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "first_order|ideal",
       "rotor dynamics: first-order lag tau_rotor, or ideal (speed = k_w * command at once)" },
+    { "rotor_drag", MQ_NUMBER, 1, 0, NULL, 0, 0, 100, 0, "s/m", NULL,
+      "rotor drag and blade flapping c: F_B = -c T (I - e3 e3^T) v_a,B (Mahony, Kumar, Corke "
+      "2012); 0: none" },
+    { "flapping_height", MQ_NUMBER, 1, 0, NULL, 0, -10, 10, 0, "m", NULL,
+      "height h of the rotor plane above the centre of mass; rotor drag gives the torque "
+      "h e3 x F_B" },
+    { "body_drag", MQ_NUMBER, 1, 0, NULL, 0, 0, 1e3, 0, "kg/m", NULL,
+      "quadratic body drag c_b = rho C_D A / 2: F = -c_b |v_a| v_a (ground frame); 0: none" },
+};
+
+/* Assumed values for a 0.4 kg quadrotor (not measured on the AR Drone 2):
+ * c T / m = c g = 0.49 1/s, a linear drag rate in the range reported for
+ * small quadrotors; rotors 5 cm above the centre of mass; c_b for
+ * rho = 1.225 kg/m^3, C_D = 1, A = 0.05 m^2. */
+static const double aero_rotor_drag = 0.05, aero_height = 0.05, aero_body_drag = 0.03;
+static const mq_preset_value aero_values[] = {
+    { "rotor_drag", &aero_rotor_drag, 1 },
+    { "flapping_height", &aero_height, 1 },
+    { "body_drag", &aero_body_drag, 1 },
 };
 
 static const mq_preset presets[] = {
     { "ardrone2", "Parrot AR Drone 2 (seed Table 1); the defaults", NULL, 0 },
+    { "ardrone2_aero", "the AR Drone 2 with assumed rotor drag, flapping height and body drag",
+      aero_values, 3 },
 };
 
 static const char *const state_names[16] = {
@@ -81,6 +114,7 @@ typedef struct {
     double inv_mass, inv_J[3], inv_tau;
     double gyro_inertia;  /* I_r, or 0 without the gyroscopic term */
     int ideal_rotors;
+    double rotor_drag, flapping_height, body_drag;
     double x0[16];
 } quadrotor;
 
@@ -116,6 +150,9 @@ static void *create(const mq_component *component, const mq_value *p, char *err,
     q->inv_tau = 1 / v->tau;
     q->gyro_inertia = p[P_GYRO].v[0] == 0 ? v->rotor_inertia : 0;
     q->ideal_rotors = p[P_ROTORS].v[0] == 1;
+    q->rotor_drag = p[P_ROTOR_DRAG].v[0];
+    q->flapping_height = p[P_FLAPPING_HEIGHT].v[0];
+    q->body_drag = p[P_BODY_DRAG].v[0];
     const double deg = MQ_PI / 180;
     for (int i = 0; i < 3; i++) {
         q->x0[i] = p[P_POSITION].v[i];
@@ -138,6 +175,24 @@ static void initial_state(void *self, double *x)
 static void vehicle(void *self, mq_vehicle *out)
 {
     *out = ((const quadrotor *)self)->veh;
+}
+
+/* The aerodynamic force F (ground frame) and torque T (body frame) on q at
+ * state x with total thrust `thrust` in the wind. R is R_GB, row-major. */
+static void aerodynamics(const quadrotor *q, const double *x, const double R[9], double thrust,
+                         const double wind[3], double F[3], double T[3])
+{
+    double va[3] = { x[3] - wind[0], x[4] - wind[1], x[5] - wind[2] };
+    double speed = sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2]);
+    /* rotor drag in the body frame: the airspeed's part in the rotor plane */
+    double bx = R[0] * va[0] + R[3] * va[1] + R[6] * va[2];
+    double by = R[1] * va[0] + R[4] * va[1] + R[7] * va[2];
+    double fb[2] = { -q->rotor_drag * thrust * bx, -q->rotor_drag * thrust * by };
+    for (int i = 0; i < 3; i++)
+        F[i] = R[3 * i] * fb[0] + R[3 * i + 1] * fb[1] - q->body_drag * speed * va[i];
+    T[0] = -q->flapping_height * fb[1];
+    T[1] = q->flapping_height * fb[0];
+    T[2] = 0;
 }
 
 static void deriv(void *self, double t, const double *x, const double *u, const mq_wrench *d,
@@ -168,21 +223,34 @@ static void deriv(void *self, double t, const double *x, const double *u, const 
     dx[7] = sps * W[0] + cps * W[1];
     dx[8] = W[2] - sth * a;
 
+    /* aerodynamics, when the vehicle has any */
+    double Fa[3] = { 0, 0, 0 }, Ta[3] = { 0, 0, 0 };
+    if (q->rotor_drag > 0 || q->body_drag > 0) {
+        /* R_GB = Rx(phi) Ry(theta) Rz(psi), whose third column is n below */
+        const double R[9] = {
+            cth * cps, -cth * sps, sth,
+            sph * sth * cps + cph * sps, -sph * sth * sps + cph * cps, -sph * cth,
+            -cph * sth * cps + sph * sps, cph * sth * sps + sph * cps, cph * cth,
+        };
+        aerodynamics(q, x, R, FT[0], d->wind, Fa, Ta);
+    }
+
     /* rotation (Eq. 9): J dW = (J W) x W + I_r (W x e3) sum (-1)^i w_i + T */
     double JW[3] = { v->J[0] * W[0], v->J[1] * W[1], v->J[2] * W[2] };
     double gyro = q->gyro_inertia * (-w[0] + w[1] - w[2] + w[3]);
-    dx[9] = (JW[1] * W[2] - JW[2] * W[1] + gyro * W[1] + FT[1] + d->torque[0]) * q->inv_J[0];
-    dx[10] = (JW[2] * W[0] - JW[0] * W[2] - gyro * W[0] + FT[2] + d->torque[1]) * q->inv_J[1];
-    dx[11] = (JW[0] * W[1] - JW[1] * W[0] + FT[3] + d->torque[2]) * q->inv_J[2];
+    double T[3] = { d->torque[0] + Ta[0], d->torque[1] + Ta[1], d->torque[2] + Ta[2] };
+    dx[9] = (JW[1] * W[2] - JW[2] * W[1] + gyro * W[1] + FT[1] + T[0]) * q->inv_J[0];
+    dx[10] = (JW[2] * W[0] - JW[0] * W[2] - gyro * W[0] + FT[2] + T[1]) * q->inv_J[1];
+    dx[11] = (JW[0] * W[1] - JW[1] * W[0] + FT[3] + T[2]) * q->inv_J[2];
 
     /* translation (Eqs. 12-13), n = R_GB e3 = (s th, -s ph c th, c ph c th) */
     double Fm = FT[0] * q->inv_mass;
     dx[0] = vel[0];
     dx[1] = vel[1];
     dx[2] = vel[2];
-    dx[3] = Fm * sth + d->force[0] * q->inv_mass;
-    dx[4] = -Fm * sph * cth + d->force[1] * q->inv_mass;
-    dx[5] = Fm * cph * cth - v->g + d->force[2] * q->inv_mass;
+    dx[3] = Fm * sth + (d->force[0] + Fa[0]) * q->inv_mass;
+    dx[4] = -Fm * sph * cth + (d->force[1] + Fa[1]) * q->inv_mass;
+    dx[5] = Fm * cph * cth - v->g + (d->force[2] + Fa[2]) * q->inv_mass;
 }
 
 static const mq_plant_ops ops = {
@@ -191,8 +259,9 @@ static const mq_plant_ops ops = {
 
 static const mq_component quadrotor_component = {
     MQ_ABI_VERSION, MQ_KIND_PLANT, "quadrotor", "1.0",
-    "x-configuration quadrotor with rotor dynamics and gyroscopic effect (seed section 2)",
-    { params, P_COUNT, presets, 1 },
+    "x-configuration quadrotor with rotor dynamics and gyroscopic effect (seed section 2), "
+    "optional rotor drag, blade flapping and body drag",
+    { params, P_COUNT, presets, 2 },
     { .plant = &ops }, NULL,
 };
 

@@ -99,6 +99,38 @@ refused({ "scenario", "disturbance", "expected a disturbance model", "got contro
 refused({ "sine_gust", "variant", "'corrected', 'seed'", "did you mean 'seed'" },
         uq.disturbance.sine_gust, { variant = "sed" })
 refused({ "sine_gust", "xi", "6 numbers", "got 3" }, uq.disturbance.sine_gust, { xi = { 0, 0, 0 } })
+-- plant variants and aerodynamics, wind models: names, signs, times
+refused({ "quadrotor", "rotors", "'first_order', 'ideal'", "did you mean 'ideal'" },
+        uq.plant.quadrotor, { rotors = "idael" })
+refused({ "quadrotor", "gyroscopic", "'on', 'off'", "got 'of'" }, uq.plant.quadrotor,
+        { gyroscopic = "of" })
+refused({ "quadrotor", "rotor_drag", "expected a number in [0, 100]", "got -0.1" },
+        uq.plant.quadrotor, { rotor_drag = -0.1 })
+refused({ "quadrotor", "body_drag", "got -1" }, uq.plant.quadrotor, { body_drag = -1 })
+refused({ "quadrotor", "preset", "ardrone2_aero" }, uq.plant.quadrotor, { preset = "ardrone2_areo" })
+refused({ "sine_gust", "acts_on", "'force', 'torque'" }, uq.disturbance.sine_gust,
+        { acts_on = "moment" })
+refused({ "one_cosine", "amplitude", "got -2" }, uq.disturbance.one_cosine, { amplitude = -2 })
+refused({ "one_cosine", "duration", "got 0" }, uq.disturbance.one_cosine, { duration = 0 })
+refused({ "one_cosine", "shape", "did you mean 'ramp'" }, uq.disturbance.one_cosine,
+        { shape = "rmap" })
+refused({ "dryden", "sigma[3]", "got -0.5" }, uq.disturbance.dryden, { sigma = { 1, 1, -0.5 } })
+refused({ "dryden", "length[1]", "got 0" }, uq.disturbance.dryden, { length = { 0, 10, 10 } })
+local short = uq.disturbance.dryden { xi = { 0.5, -1 } } -- leading germs; the rest keep 0
+assert(#short.xi == 96 and short.xi[1] == 0.5 and short.xi[2] == -1 and short.xi[3] == 0,
+       "a shorter xi sets the leading germs")
+local long = {}
+for k = 1, 97 do long[k] = 0 end
+refused({ "dryden", "xi", "at most 96 numbers", "got 97" }, uq.disturbance.dryden, { xi = long })
+refused({ "dryden", "realisation", "'sines', 'noise'" }, uq.disturbance.dryden,
+        { realisation = "white" })
+local late = uq.scenario { plant = q, controller = mpc {}, waypoints = seed, speed = 1,
+                           disturbance = uq.disturbance.one_cosine { start = 100 } }
+refused({ "one_cosine", "start", "before the end of the run", "got 100 s" }, late.run, late)
+local late_wind = uq.scenario { plant = q, controller = mpc {}, waypoints = seed, speed = 1,
+                                disturbance = { uq.disturbance.sine_gust {},
+                                                uq.disturbance.wind { start = 1e3 } } }
+refused({ "wind", "start", "got 1000 s" }, late_wind.run, late_wind)
 local unused = os.tmpname()
 refused({ "run:write_csv", "columns[2]", "no channel 'rzz'", "did you mean 'rz'" },
         good.write_csv, good, unused, { "rx", "rzz" })

@@ -89,6 +89,24 @@ refused({ "uq.load_plugin", "not a loadable shared object" }, uq.load_plugin,
         dir .. "/../CMakeFiles/../Makefile")
 refused({ "uq.load_plugin", "no plugin 'nosuch.so'" }, uq.load_plugin, "nosuch")
 
+-- a list of disturbances: their forces add, each keeps its random inputs
+local G = { 0.1, 0.25, -0.05 }
+local both = fly { wind { force = F }, uq.disturbance.push { force = G } }
+near(both.rx, (F[1] + G[1]) / q.mass * T ^ 2 / 2, 1e-9, "two disturbances: r_x")
+near(both.ry, (F[2] + G[2]) / q.mass * T ^ 2 / 2, 1e-9, "two disturbances: r_y")
+near(both.dist_fx, F[1] + G[1], 1e-12, "the recorded sum of the forces")
+near(both.wind_x, 0, 0, "no wind recorded from forces")
+local listed2 = uq.scenario { plant = q, controller = hold, duration = T,
+  disturbance = { wind { force = F }, uq.disturbance.push { force = { uq.normal(0, sigma), 0, 0 } } } }
+assert(listed2:inputs()[1].name == "push.force[1]", "an input of the second disturbance")
+near(listed2:pce { order = 1, samples = 4, outputs = { "rx" } }:std("rx", T),
+     sigma / q.mass * T ^ 2 / 2, 1e-9, "std from the second disturbance")
+assert(tostring(listed2):find("disturbance steady + push", 1, true), tostring(listed2))
+refused({ "scenario", "disturbance[2]", "expected a disturbance model", "got plant" }, uq.scenario,
+        { plant = q, controller = hold, duration = T, disturbance = { wind {}, q } })
+refused({ "scenario", "disturbance", "1 to 8 disturbance models", "got 0" }, uq.scenario,
+        { plant = q, controller = hold, duration = T, disturbance = {} })
+
 -- the state survives all that
 assert(#uq.plugins() == 1 and uq.disturbance.steady == wind, "state intact")
 print("lua_models.lua: all checks passed")

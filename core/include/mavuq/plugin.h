@@ -15,8 +15,9 @@
  *     MQ_PLUGIN(my_gust) { return &my_gust; }
  *
  * Build it as a shared object and load it by path. The helpers a model may
- * use (missions, the multirotor mixer and attitude loop, the QP solver) are
- * declared in the headers included here and live in libmavuq.
+ * use (missions, the multirotor mixer and attitude loop, the QP solver, the
+ * symmetric eigensolver) are declared in the headers included here and live
+ * in libmavuq.
  *
  * State layout: a plant's first six states are its position r and velocity
  * v in the ground frame (Z up); a mission sets r to its start point, and
@@ -28,6 +29,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "mavuq/eigen.h"
 #include "mavuq/mission.h"
 #include "mavuq/multirotor.h"
 #include "mavuq/qp.h"
@@ -68,6 +70,9 @@ typedef enum {
 #define MQ_MIN_OPEN 1u  /* the range excludes min */
 #define MQ_MAX_OPEN 2u  /* the range excludes max */
 #define MQ_REQUIRED 4u  /* no default: the user must give a value */
+#define MQ_LEADING 8u   /* VECTOR: from Lua, a shorter table sets the leading
+                           elements and the others keep their defaults (for
+                           long germ vectors of which a model uses a part) */
 
 /* One parameter: what it is, its default, unit and allowed range. */
 typedef struct {
@@ -80,7 +85,7 @@ typedef struct {
                              TABLE: default rows, ndefs numbers, or NULL */
     int ndefs;            /* TABLE: number of doubles in defs */
     double min, max;      /* range of every number (see flags) */
-    unsigned flags;       /* MQ_MIN_OPEN, MQ_MAX_OPEN, MQ_REQUIRED */
+    unsigned flags;       /* MQ_MIN_OPEN, MQ_MAX_OPEN, MQ_REQUIRED, MQ_LEADING */
     const char *unit;     /* e.g. "kg", "rad/s", "deg"; "" when unitless */
     const char *choices;  /* CHOICE: names separated by '|' */
     const char *doc;      /* one line */

@@ -74,9 +74,10 @@ typedef struct {
     double *w;
 } mq_design;
 
-/* A sampling design (mc, lhs, halton) of n points for the germs. Point i
- * depends only on (seed, i) (for lhs, also on n: its strata). Halton takes
- * at most 100 dimensions. */
+/* A sampling design (mc, lhs, halton) of n points for the d >= 0 germs
+ * (with d = 0, n empty points: runs that differ only by their own random
+ * streams). Point i depends only on (seed, i) (for lhs, also on n: its
+ * strata). Halton takes at most 100 dimensions. */
 mq_errcode mq_design_sample(mq_design_kind kind, const mq_germ *germs, int d, int n,
                             uint64_t seed, mq_design *out, mq_error *err);
 /* A quadrature design: tensor grid of `level` Gauss points per dimension, or

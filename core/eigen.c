@@ -1,0 +1,44 @@
+/*
+ * eigen.c - the largest eigenpairs of a symmetric matrix: LAPACK's dsyevr
+ * (relatively robust representations) asked for the top k by index, so the
+ * cost is one tridiagonalisation plus O(n k) per pair.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+
+#include <lapacke.h>
+
+#include "mavuq/eigen.h"
+
+int mq_eigen_largest(int n, double *a, int k, double *values, double *vectors, char *msg,
+                     size_t len)
+{
+    if (n < 1 || k < 1 || k > n) {
+        snprintf(msg, len, "eigenpairs: expected 1 <= k <= n, got k = %d, n = %d", k, n);
+        return -1;
+    }
+    double *w = malloc(sizeof(double) * (size_t)n);
+    double *z = malloc(sizeof(double) * (size_t)n * (size_t)k);
+    lapack_int *support = malloc(sizeof(lapack_int) * 2 * (size_t)k);
+    lapack_int found = 0, info = -1;
+    if (w && z && support)
+        info = LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'I', 'L', n, a, n, 0, 0, n - k + 1, n, 0,
+                              &found, w, z, k, support);
+    if (info == 0 && found == k) {
+        /* ascending columns of z -> descending rows of vectors */
+        for (int j = 0; j < k; j++) {
+            values[j] = w[k - 1 - j];
+            for (int i = 0; i < n; i++)
+                vectors[(size_t)j * n + i] = z[(size_t)i * k + (k - 1 - j)];
+        }
+    } else if (!w || !z || !support) {
+        snprintf(msg, len, "eigenpairs: out of memory for n = %d", n);
+    } else {
+        snprintf(msg, len, "eigenpairs: LAPACK dsyevr failed (info %d, %d of %d found)",
+                 (int)info, (int)found, k);
+    }
+    free(w);
+    free(z);
+    free(support);
+    return info == 0 && found == k ? 0 : -1;
+}
