@@ -223,34 +223,37 @@ static void deriv(void *self, double t, const double *x, const double *u, const 
     dx[7] = sps * W[0] + cps * W[1];
     dx[8] = W[2] - sth * a;
 
-    /* aerodynamics, when the vehicle has any */
-    double Fa[3] = { 0, 0, 0 }, Ta[3] = { 0, 0, 0 };
-    if (q->rotor_drag > 0 || q->body_drag > 0) {
-        /* R_GB = Rx(phi) Ry(theta) Rz(psi), whose third column is n below */
-        const double R[9] = {
-            cth * cps, -cth * sps, sth,
-            sph * sth * cps + cph * sps, -sph * sth * sps + cph * cps, -sph * cth,
-            -cph * sth * cps + sph * sps, cph * sth * sps + sph * cps, cph * cth,
-        };
-        aerodynamics(q, x, R, FT[0], d->wind, Fa, Ta);
-    }
-
     /* rotation (Eq. 9): J dW = (J W) x W + I_r (W x e3) sum (-1)^i w_i + T */
     double JW[3] = { v->J[0] * W[0], v->J[1] * W[1], v->J[2] * W[2] };
     double gyro = q->gyro_inertia * (-w[0] + w[1] - w[2] + w[3]);
-    double T[3] = { d->torque[0] + Ta[0], d->torque[1] + Ta[1], d->torque[2] + Ta[2] };
-    dx[9] = (JW[1] * W[2] - JW[2] * W[1] + gyro * W[1] + FT[1] + T[0]) * q->inv_J[0];
-    dx[10] = (JW[2] * W[0] - JW[0] * W[2] - gyro * W[0] + FT[2] + T[1]) * q->inv_J[1];
-    dx[11] = (JW[0] * W[1] - JW[1] * W[0] + FT[3] + T[2]) * q->inv_J[2];
+    dx[9] = (JW[1] * W[2] - JW[2] * W[1] + gyro * W[1] + FT[1] + d->torque[0]) * q->inv_J[0];
+    dx[10] = (JW[2] * W[0] - JW[0] * W[2] - gyro * W[0] + FT[2] + d->torque[1]) * q->inv_J[1];
+    dx[11] = (JW[0] * W[1] - JW[1] * W[0] + FT[3] + d->torque[2]) * q->inv_J[2];
 
     /* translation (Eqs. 12-13), n = R_GB e3 = (s th, -s ph c th, c ph c th) */
     double Fm = FT[0] * q->inv_mass;
     dx[0] = vel[0];
     dx[1] = vel[1];
     dx[2] = vel[2];
-    dx[3] = Fm * sth + (d->force[0] + Fa[0]) * q->inv_mass;
-    dx[4] = -Fm * sph * cth + (d->force[1] + Fa[1]) * q->inv_mass;
-    dx[5] = Fm * cph * cth - v->g + (d->force[2] + Fa[2]) * q->inv_mass;
+    dx[3] = Fm * sth + d->force[0] * q->inv_mass;
+    dx[4] = -Fm * sph * cth + d->force[1] * q->inv_mass;
+    dx[5] = Fm * cph * cth - v->g + d->force[2] * q->inv_mass;
+
+    /* aerodynamics, when the vehicle has any: their force and torque added */
+    if (q->rotor_drag > 0 || q->body_drag > 0) {
+        /* R_GB = Rx(phi) Ry(theta) Rz(psi), whose third column is n above */
+        const double R[9] = {
+            cth * cps, -cth * sps, sth,
+            sph * sth * cps + cph * sps, -sph * sth * sps + cph * cps, -sph * cth,
+            -cph * sth * cps + sph * sps, cph * sth * sps + sph * cps, cph * cth,
+        };
+        double Fa[3], Ta[3];
+        aerodynamics(q, x, R, FT[0], d->wind, Fa, Ta);
+        for (int i = 0; i < 3; i++) {
+            dx[3 + i] += Fa[i] * q->inv_mass;
+            dx[9 + i] += Ta[i] * q->inv_J[i];
+        }
+    }
 }
 
 static const mq_plant_ops ops = {
