@@ -56,7 +56,7 @@ int main(void)
             update[nupdates++] = t1 - t0;
         for (int i = 0; i < 4; i++)
             commands[4 * k + i] = u[i];
-        mq_rk4_step(bench_plant_deriv, &ctx, k * dt, dt, 16, x, work);
+        mq_rk4_step(bench_plant_deriv, &ctx, k * dt, (k + 1) * dt, 16, x, work);
     }
     co->destroy(ctrl);
     double upd = bench_median(update, nupdates);
@@ -80,7 +80,7 @@ int main(void)
         t0 = bench_now();
         for (long k = 0; k < steps; k++) {
             ctx.u = commands + 4 * k;
-            mq_rk4_step(bench_plant_deriv, &ctx, k * dt, dt, 16, x, work);
+            mq_rk4_step(bench_plant_deriv, &ctx, k * dt, (k + 1) * dt, 16, x, work);
         }
         alone[r] = bench_now() - t0;
         checksum += x[2];

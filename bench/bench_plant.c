@@ -60,7 +60,7 @@ int main(void)
         ops->initial_state(self, x);
         double t0 = bench_now();
         for (int k = 0; k < STEPS; k++)
-            mq_rk4_step(bench_plant_deriv, &ctx, k * DT, DT, 16, x, work);
+            mq_rk4_step(bench_plant_deriv, &ctx, k * DT, (k + 1) * DT, 16, x, work);
         alone[r] = bench_now() - t0;
         checksum += x[2];
     }
@@ -79,7 +79,7 @@ int main(void)
         ops->initial_state(aero_self, x);
         double t0 = bench_now();
         for (int k = 0; k < STEPS; k++)
-            mq_rk4_step(bench_plant_deriv, &actx, k * DT, DT, 16, x, work);
+            mq_rk4_step(bench_plant_deriv, &actx, k * DT, (k + 1) * DT, 16, x, work);
         aero[r] = bench_now() - t0;
         checksum += x[2];
     }

@@ -7,6 +7,7 @@
  * study at the sample's index. Nothing depends on which worker ran which
  * sample, so the study is the same for any number of threads.
  */
+#include <dlfcn.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -92,7 +93,7 @@ static mq_loop worker_loop(const worker *w, int i)
     loop.controller_params = w->part[MQ_PART_CONTROLLER];
     for (int j = 0; j < loop.ndisturbances; j++)
         loop.disturbance_params[j] = w->part[MQ_PART_DISTURBANCE + j];
-    loop.stream = (w->sh->spec->seed << 32) + (uint64_t)i + 1;
+    loop.stream = mq_random_word(w->sh->spec->seed, (uint64_t)i);
     return loop;
 }
 
@@ -190,6 +191,31 @@ static mq_errcode pick_channels(const mq_ensemble_spec *spec, const mq_run *run,
     return MQ_OK;
 }
 
+/* OpenBLAS's thread count, when the BLAS in the process is OpenBLAS: set to
+ * `want` (returning the former count), or -1 when it is another BLAS. While
+ * the workers run they are the parallelism: a model calling LAPACK in a run
+ * (dryden's eigensolver, on matrices of a few hundred rows) would otherwise
+ * start OpenBLAS's own threads from every worker, which spin against each
+ * other (measured on 2 cores: 64 runs in 11 s instead of 1.4 s). */
+static int openblas_threads(int want)
+{
+    void *self = dlopen(NULL, RTLD_LAZY);
+    void *set = self ? dlsym(self, "openblas_set_num_threads") : NULL;
+    void *get = self ? dlsym(self, "openblas_get_num_threads") : NULL;
+    int former = -1;
+    if (set && get && want > 0) {
+        int (*get_fn)(void);
+        void (*set_fn)(int);
+        *(void **)&get_fn = get; /* POSIX's way from an object pointer to a function */
+        *(void **)&set_fn = set;
+        former = get_fn();
+        set_fn(want);
+    }
+    if (self)
+        dlclose(self);
+    return former;
+}
+
 /* Start the workers (already holding their copies) and wait for them. */
 static void run_workers(worker *ws, int threads)
 {
@@ -277,8 +303,11 @@ mq_errcode mq_ensemble_run(const mq_ensemble_spec *spec, const mq_design *design
                                 MAX_STUDY_BYTES, err);
         rc = sh.study ? make_workers(&sh, ws, threads, err) : err->code;
     }
-    if (rc == MQ_OK)
+    if (rc == MQ_OK) {
+        int blas = openblas_threads(1);
         run_workers(ws, threads);
+        openblas_threads(blas);
+    }
     if (ws)
         free_workers(ws, threads);
     mq_run_free(nominal);

@@ -174,3 +174,9 @@ double mq_random_unit(uint64_t seed, uint64_t i, uint64_t j)
     }
     return (double)k * 0x1p-53;
 }
+
+uint64_t mq_random_word(uint64_t seed, uint64_t i)
+{
+    const uint64_t golden = UINT64_C(0x9e3779b97f4a7c15);
+    return mix64(mix64(seed + golden) ^ (i * UINT64_C(0xd6e8feb86659fd93) + golden));
+}

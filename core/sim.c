@@ -251,6 +251,10 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
                 mq_mission_reference(s->mission, t, ref, vref);
             if (s->ndist > 0) {
                 mq_wrench d = disturbance_sum(s, t, x);
+                if (s->dist_failed) {
+                    fail(run, t, "disturbance: ", s->dist_msg[0] ? s->dist_msg : "failed");
+                    return;
+                }
                 memcpy(dist, d.force, 3 * sizeof(double));
                 memcpy(dist + 3, d.torque, 3 * sizeof(double));
                 memcpy(dist + 6, d.wind, 3 * sizeof(double));
@@ -264,7 +268,7 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
             snprintf(run->reason, sizeof run->reason, "interrupted at t = %g s", t);
             return;
         }
-        mq_rk4_step(loop_deriv, s, t, pl->dt, nx, x, work);
+        mq_rk4_step(loop_deriv, s, t, (double)(k + 1) * pl->dt, nx, x, work);
         if (s->dist_failed) {
             fail(run, t, "disturbance: ", s->dist_msg[0] ? s->dist_msg : "failed");
             return;

@@ -139,6 +139,12 @@ static double *read_value(lua_State *L, const model *m, const mq_param *s, int i
         if (given > cols)
             luaL_error(L, "%s: %s: expected a table of at most %d numbers, got %d", m->label,
                        s->name, cols, given);
+        for (int k = given + 1; k <= cols; k++) {
+            if (lua_rawgeti(L, idx, k) != LUA_TNIL)
+                luaL_error(L, "%s: %s[%d]: expected the leading elements without a gap, got "
+                           "element %d after %d", m->label, s->name, k, k, given);
+            lua_pop(L, 1);
+        }
         for (int k = given; k < cols; k++)
             v[k] = s->defs ? s->defs[k] : s->def;
         read_row(L, m, idx, s->name, given, v, bind);

@@ -261,7 +261,15 @@ static int scenario_index(lua_State *L)
     static const char *const parts[] = { "plant", "controller", "disturbance" };
     for (int i = 0; i < 3; i++)
         if (strcmp(key, parts[i]) == 0) {
-            lua_getiuservalue(L, 1, UV_PLANT + i);
+            if (lua_getiuservalue(L, 1, UV_PLANT + i) == LUA_TTABLE) {
+                /* a list of disturbances: a copy, so that the scenario's stays checked */
+                int n = (int)lua_rawlen(L, -1);
+                lua_createtable(L, n, 0);
+                for (int j = 1; j <= n; j++) {
+                    lua_rawgeti(L, -2, j);
+                    lua_rawseti(L, -2, j);
+                }
+            }
             return 1;
         }
     if (strcmp(key, "run") == 0)

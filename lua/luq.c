@@ -95,6 +95,20 @@ static int add_input(lua_State *L, space *sp, int idx, const char *place, int na
     return k;
 }
 
+/* True when the scenario at sidx lists, besides m (its part `part`), another
+ * disturbance model of the same component: their inputs' places then say
+ * which entry they belong to. */
+static int another_of_the_same(lua_State *L, int sidx, int part, const model *m)
+{
+    int found = 0;
+    for (int j = MQ_PART_DISTURBANCE; j < MQ_PARTS && !found; j++) {
+        model *other = lbind_scenario_part(L, sidx, j);
+        found = j != part && other && other != m && other->c == m->c;
+        lua_pop(L, 1);
+    }
+    return found;
+}
+
 /* The stochastic space of the scenario at sidx: pushes the list of input
  * names and fills sp (its buffers kept on the stack below the names). */
 static void scenario_space(lua_State *L, int sidx, space *sp)
@@ -116,6 +130,11 @@ static void scenario_space(lua_State *L, int sidx, space *sp)
         }
         int midx = lua_gettop(L);
         const mq_schema *schema = mq_params_schema(m->p);
+        char who[96];
+        snprintf(who, sizeof who, "%s", m->label);
+        if (part >= MQ_PART_DISTURBANCE && another_of_the_same(L, sidx, part, m))
+            snprintf(who, sizeof who, "disturbance[%d].%s", part - MQ_PART_DISTURBANCE + 1,
+                     m->label);
         lbind_model_bindings(L, midx);
         for (int i = 0; i < schema->nparams; i++) {
             if (lua_rawgeti(L, -1, i + 1) != LUA_TTABLE) {
@@ -132,9 +151,9 @@ static void scenario_space(lua_State *L, int sidx, space *sp)
                     luaL_error(L, "scenario: expected at most %d random bindings", MAX);
                 char place[128];
                 if (ps->type == MQ_VECTOR)
-                    snprintf(place, sizeof place, "%s.%s[%d]", m->label, ps->name, e);
+                    snprintf(place, sizeof place, "%s.%s[%d]", who, ps->name, e);
                 else
-                    snprintf(place, sizeof place, "%s.%s", m->label, ps->name);
+                    snprintf(place, sizeof place, "%s.%s", who, ps->name);
                 int k = add_input(L, sp, lua_gettop(L), place, names, seen);
                 sp->bindings[sp->nbindings++] = (mq_binding){ part, i, e - 1, k };
                 lua_pop(L, 1);
@@ -354,8 +373,8 @@ int lbind_scenario_montecarlo(lua_State *L)
     scenario_space(L, 1, &sp);
     int names = lua_gettop(L), nch;
     if (sp.ninputs == 0) /* legitimate with a noise realisation, a mistake otherwise */
-        fprintf(stderr, "%s: no random inputs: the runs differ only through models that draw "
-                        "their own noise (e.g. dryden with realisation = 'noise')\n", fn);
+        fprintf(stderr, "%s: no random inputs: every run is the same unless a model draws its "
+                        "own noise (dryden with realisation = 'noise')\n", fn);
     const char **channels = read_outputs(L, 2, &nch, fn);
     mq_design *d;
     study_box *r = mc_setup(L, fn, p, &sp, names, &d);
@@ -516,6 +535,8 @@ int lbind_montecarlo(lua_State *L)
     const mq_params *p = read_options(L, 3, &mc_schema, fn);
     space sp;
     function_space(L, 2, &sp, fn);
+    if (sp.ninputs == 0) /* a Lua function draws no noise of its own through mavuq */
+        return luaL_error(L, "%s: inputs: expected at least one random input, got none", fn);
     int names = lua_gettop(L);
     mq_design *d;
     study_box *r = mc_setup(L, fn, p, &sp, names, &d);

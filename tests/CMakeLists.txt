@@ -66,6 +66,14 @@ add_test(NAME repl_survives_bad_input COMMAND ${CMAKE_COMMAND}
   "-DSTDERR=mass: expected a number in .*duration: expected a number in"
   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
 
+# The examples of mavuq(7) run and print what the page says (the plots among
+# them need gnuplot, which the set-up installs).
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/man_examples)
+add_test(NAME man_examples COMMAND mavuq_shell ${_lua_dir}/man_examples.lua
+  ${PROJECT_SOURCE_DIR}/man/mavuq.7)
+set_tests_properties(man_examples PROPERTIES
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/man_examples)
+
 # The man pages (mavuq(1), mavuq(7), mavuq-plugin(3)) render without a warning.
 find_program(GROFF groff)
 if(GROFF)

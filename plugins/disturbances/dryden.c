@@ -105,11 +105,13 @@
  * MAX_MODES modes and unit sigma) depends only on (kernel kind, tau, D) - M,
  * P and the modes computed follow from them, and a run with fewer modes uses
  * the leading ones - so it is memoised in a fixed array of KL_CACHE_SLOTS
- * entries, the least recently used replaced when all are taken. Every access
- * (look-up, computation, replacement, and the instance summing its modes with
- * its germs into its own table) holds one mutex, so no entry is freed while
- * read and threads computing the same basis wait for the first instead of
- * repeating it; a memoised create then costs 0.007 ms. The memo holds at most
+ * entries, the least recently used replaced when all are taken. The look-up,
+ * the replacement and the instance summing its modes with its germs into its
+ * own table hold one mutex, so no entry is freed while read; the computation
+ * runs without it, so that the runs of an ensemble whose tau varies compute
+ * their bases at once (two threads that need the same new basis may both
+ * compute it: the first memoised is kept). A memoised create costs
+ * 0.007 ms. The memo holds at most
  * KL_CACHE_SLOTS x 8193 x 16 numbers (8 MB); an entry is immutable once made
  * and freed only when replaced, under the mutex; the last ones stay for the
  * process's life. The wind of an instance is a pure function of (parameters,
@@ -546,28 +548,53 @@ static pthread_mutex_t kl_lock = PTHREAD_MUTEX_INITIALIZER;
 static kl_basis *kl_cache[KL_CACHE_SLOTS];
 static unsigned long long kl_clock;
 
-/* The basis for (transverse, tau, window), from the memo or computed into
- * it; NULL when out of memory. Call with kl_lock held: the basis stays
- * valid while it is held. */
-static kl_basis *kl_basis_get(int transverse, double tau, double window)
+/* The memoised basis for (transverse, tau, window), or NULL. Call with
+ * kl_lock held: the basis stays valid while it is held. */
+static kl_basis *kl_basis_find(int transverse, double tau, double window)
 {
-    int slot = 0;
     for (int i = 0; i < KL_CACHE_SLOTS; i++) {
         kl_basis *b = kl_cache[i];
         if (b && b->transverse == transverse && b->tau == tau && b->window == window) {
             b->used = ++kl_clock;
             return b;
         }
-        if (!b || (kl_cache[slot] && b->used < kl_cache[slot]->used))
-            slot = i; /* an empty slot, else the least recently used */
     }
-    kl_basis *b = kl_basis_compute(transverse, tau, window);
-    if (!b)
-        return NULL;
+    return NULL;
+}
+
+/* Memoise b in an empty slot, else in place of the least recently used,
+ * unless another thread memoised the same basis meanwhile: then b is freed.
+ * Returns the memoised one. Call with kl_lock held. */
+static kl_basis *kl_basis_keep(kl_basis *b)
+{
+    kl_basis *same = kl_basis_find(b->transverse, b->tau, b->window);
+    if (same) {
+        kl_basis_free(b);
+        return same;
+    }
+    int slot = 0;
+    for (int i = 0; i < KL_CACHE_SLOTS; i++)
+        if (!kl_cache[i] || (kl_cache[slot] && kl_cache[i]->used < kl_cache[slot]->used))
+            slot = i;
     kl_basis_free(kl_cache[slot]);
     kl_cache[slot] = b;
     b->used = ++kl_clock;
     return b;
+}
+
+/* The basis for (transverse, tau, window), from the memo or computed (with
+ * the lock released, so that threads needing different bases compute them
+ * at once) and memoised; NULL when out of memory. Call with kl_lock held;
+ * it is held again on return, and the basis stays valid while it is. */
+static kl_basis *kl_basis_get(int transverse, double tau, double window)
+{
+    kl_basis *b = kl_basis_find(transverse, tau, window);
+    if (b)
+        return b;
+    pthread_mutex_unlock(&kl_lock);
+    b = kl_basis_compute(transverse, tau, window);
+    pthread_mutex_lock(&kl_lock);
+    return b ? kl_basis_keep(b) : NULL;
 }
 
 /* ---- ops --------------------------------------------------------------- */

@@ -122,6 +122,13 @@ assert(#short.xi == 96 and short.xi[1] == 0.5 and short.xi[2] == -1 and short.xi
 local long = {}
 for k = 1, 97 do long[k] = 0 end
 refused({ "dryden", "xi", "at most 96 numbers", "got 97" }, uq.disturbance.dryden, { xi = long })
+refused({ "dryden", "xi[4]", "without a gap", "element 4 after 0" }, uq.disturbance.dryden,
+        { xi = { [4] = uq.normal(0, 1) } })
+refused({ "dryden", "xi[5]", "element 5 after 3" }, uq.disturbance.dryden, { xi = { 0, 0, 0, [5] = 1 } })
+-- a tiny direction is still a direction
+local tiny = uq.simulate { plant = q, controller = mpc {}, waypoints = seed, speed = 1,
+  disturbance = uq.disturbance.one_cosine { direction = { 1e-300, 0, 0 } } }
+assert(tiny.status == "completed" and tiny:final().wind_x == 0, tiny.reason)
 refused({ "dryden", "realisation", "'sines', 'noise'" }, uq.disturbance.dryden,
         { realisation = "white" })
 local late = uq.scenario { plant = q, controller = mpc {}, waypoints = seed, speed = 1,

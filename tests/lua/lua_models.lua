@@ -107,6 +107,37 @@ refused({ "scenario", "disturbance[2]", "expected a disturbance model", "got pla
 refused({ "scenario", "disturbance", "1 to 8 disturbance models", "got 0" }, uq.scenario,
         { plant = q, controller = hold, duration = T, disturbance = {} })
 
+-- two disturbances of one component: their inputs' names say which entry
+local twice = uq.scenario { plant = q, controller = hold, duration = T, disturbance = {
+  uq.disturbance.push { force = { uq.normal(0, sigma), 0, 0 } },
+  uq.disturbance.push { force = { uq.normal(0, 2 * sigma), 0, 0 } } } }
+local names2 = twice:inputs()
+assert(names2[1].name == "disturbance[1].push.force[1]" and
+       names2[2].name == "disturbance[2].push.force[1]", names2[1].name .. ", " .. names2[2].name)
+local S2 = twice:pce { order = 1, samples = 6, outputs = { "rx" } }:sobol("rx", T).first
+near(S2["disturbance[1].push.force[1]"], 0.2, 1e-9, "first-order index of the first entry")
+near(S2["disturbance[2].push.force[1]"], 0.8, 1e-9, "first-order index of the second entry")
+-- s.disturbance of a list is a copy: changing it does not reach the scenario
+local copy = twice.disturbance
+copy[3] = q
+assert(#twice.disturbance == 2 and tostring(twice):find("push + push", 1, true), "list copied")
+
+-- the disturbances see times that never decrease, and a failure at the last
+-- recorded time fails the run
+local last_t, back, late = -1, 0, 0
+local probe = uq.disturbance.define { name = "probe", force = function(t)
+  if t < last_t then back = back + 1 end
+  last_t = t
+  if t >= 1 then
+    late = late + 1
+    if late == 2 then error("second call at the end") end
+  end
+  return 0, 0, 0 end }
+local probed = uq.simulate { plant = q, controller = hold, disturbance = probe {}, duration = 1 }
+assert(back == 0, back .. " steps back in time")
+assert(probed.status == "failed" and probed.reason:find("second call at the end", 1, true),
+       probed.status .. ": " .. probed.reason)
+
 -- the state survives all that
 assert(#uq.plugins() == 1 and uq.disturbance.steady == wind, "state intact")
 print("lua_models.lua: all checks passed")

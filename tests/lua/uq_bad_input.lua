@@ -27,6 +27,8 @@ local six = scenario(nil, nil, uq.disturbance.sine_gust {
          uq.normal(0, 1) } })
 refused({ "scenario:pce", "samples", "at least 84", "got 50" }, six.pce, six,
         { order = 3, samples = 50 })
+refused({ "uq.montecarlo", "inputs", "at least one random input", "got none" }, uq.montecarlo,
+        function() return 1 end, {})
 refused({ "scenario:pce", "order", "[0, 30]", "got -1" }, s.pce, s, { order = -1 })
 refused({ "scenario:pce", "order", "got 31" }, s.pce, s, { order = 31 })
 refused({ "scenario:pce", "order", "whole number", "got 1.5" }, s.pce, s, { order = 1.5 })

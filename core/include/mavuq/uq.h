@@ -47,6 +47,9 @@ double mq_germ_quantile(mq_germ g, double u);
  * counter-based generator, so sample i of a design never depends on how
  * many samples were drawn before it or on which thread draws it. */
 double mq_random_unit(uint64_t seed, uint64_t i, uint64_t j);
+/* A 64-bit word that depends only on (seed, i), every bit mixed: the
+ * random stream of run i of an ensemble seeded with seed. */
+uint64_t mq_random_word(uint64_t seed, uint64_t i);
 
 /* ---- designs ------------------------------------------------------------ */
 
@@ -232,8 +235,8 @@ typedef struct {
 /* What an ensemble runs: the loop with its nominal parameters (set
  * loop.germs_only for a surrogate fit), settings, the stochastic space and
  * its bindings, the recorded channels (NULL for all), and the seed of the
- * runs' own random streams: sample i runs with loop.stream = seed * 2^32 +
- * i + 1. */
+ * runs' own random streams: sample i runs with loop.stream =
+ * mq_random_word(seed, i). */
 typedef struct {
     mq_loop loop;
     uint64_t seed;
