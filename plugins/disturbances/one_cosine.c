@@ -54,10 +54,7 @@ static void *create(const mq_component *component, const mq_value *p,
 {
     (void)component;
     const double *d = p[P_DIRECTION].v;
-    double big = fmax(fabs(d[0]), fmax(fabs(d[1]), fabs(d[2]))); /* scaled: no underflow */
-    double norm = big > 0 ? big * sqrt((d[0] / big) * (d[0] / big) + (d[1] / big) * (d[1] / big) +
-                                       (d[2] / big) * (d[2] / big))
-                          : 0;
+    double norm = hypot(hypot(d[0], d[1]), d[2]); /* hypot: no underflow for tiny vectors */
     if (norm == 0) {
         snprintf(err, errlen, "direction: expected a non-zero vector, got {%g, %g, %g}", d[0],
                  d[1], d[2]);
