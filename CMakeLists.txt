@@ -67,6 +67,10 @@ set(MAVUQ_BUILTIN_PLUGINS
     disturbances/one_cosine
     disturbances/dryden)
 
+# A plugin's other source files, beside plugins/<name>.c.
+set(MAVUQ_PLUGIN_EXTRA_dryden plugins/disturbances/dryden_kl.c
+    plugins/disturbances/dryden_sines.c plugins/disturbances/dryden_noise.c)
+
 set(MQ_BUILTIN_DECLS "")
 set(MQ_BUILTIN_ENTRIES "")
 set(_builtin_sources "")
@@ -74,27 +78,37 @@ foreach(p IN LISTS MAVUQ_BUILTIN_PLUGINS)
   get_filename_component(_name ${p} NAME)
   string(APPEND MQ_BUILTIN_DECLS "const mq_component *mq_builtin_${_name}(void);\n")
   string(APPEND MQ_BUILTIN_ENTRIES "    mq_builtin_${_name},\n")
-  list(APPEND _builtin_sources plugins/${p}.c)
+  list(APPEND _builtin_sources plugins/${p}.c ${MAVUQ_PLUGIN_EXTRA_${_name}})
 endforeach()
 configure_file(core/builtins.c.in ${CMAKE_CURRENT_BINARY_DIR}/builtins.c @ONLY)
 
+# The built-in components are compiled as a plugin is, with the public
+# include directory only: <mavuq/plugin.h> is all they can see.
+add_library(mavuq_builtins OBJECT ${_builtin_sources})
+target_include_directories(mavuq_builtins PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
+target_compile_definitions(mavuq_builtins PRIVATE MQ_BUILTIN)
+target_link_libraries(mavuq_builtins PRIVATE mavuq_flags)
+set_target_properties(mavuq_builtins PROPERTIES POSITION_INDEPENDENT_CODE ON
+                                                C_VISIBILITY_PRESET hidden)
+
+# libmavuq exports what its public headers declare with MQ_API, nothing else.
 add_library(mavuq SHARED
-  core/error.c core/suggest.c core/params.c core/registry.c core/rk4.c core/sim.c
-  core/run.c core/metrics.c core/csv.c core/mission.c core/qp.c core/eigen.c core/mixer.c
-  core/attitude.c core/thrust_loop.c
+  core/error.c core/suggest.c core/params.c core/registry.c core/host.c core/instance.c
+  core/rk4.c core/sim.c core/run.c core/metrics.c core/csv.c core/mission.c core/qp.c
+  core/eigen.c core/mixer.c core/attitude.c core/thrust_limits.c core/thrust_adapter.c
   core/random.c core/design.c core/basis.c core/pce.c core/stats.c core/study.c
   core/ensemble.c
-  ${_builtin_sources}
+  $<TARGET_OBJECTS:mavuq_builtins>
   ${CMAKE_CURRENT_BINARY_DIR}/builtins.c)
 target_include_directories(mavuq
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE core)
-set_source_files_properties(${_builtin_sources} PROPERTIES COMPILE_DEFINITIONS MQ_BUILTIN)
 target_link_libraries(mavuq PRIVATE mavuq_flags PkgConfig::LAPACKE ${BLAS_LIBRARIES}
                       ${MATH_LIBRARY} ${CMAKE_DL_LIBS} Threads::Threads)
 set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
-                                       SOVERSION ${PROJECT_VERSION_MAJOR})
+                                       SOVERSION ${PROJECT_VERSION_MAJOR}
+                                       C_VISIBILITY_PRESET hidden)
 
 # ---- the Lua binding and the mavuq program ---------------------------------
 set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lmodel.c lua/lrun.c lua/lscenario.c lua/lrandom.c

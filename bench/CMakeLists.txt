@@ -3,7 +3,6 @@
 set(_benches bench_plant bench_closed_loop bench_pce bench_ensemble)
 foreach(b IN LISTS _benches)
   add_executable(${b} EXCLUDE_FROM_ALL ${b}.c)
-  target_include_directories(${b} PRIVATE ${PROJECT_SOURCE_DIR}/core)
   target_link_libraries(${b} PRIVATE mavuq_flags mavuq ${MATH_LIBRARY})
 endforeach()
 add_custom_target(bench COMMAND bench_plant COMMAND bench_closed_loop COMMAND bench_pce

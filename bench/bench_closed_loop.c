@@ -11,7 +11,6 @@
 
 #include "mavuq/mavuq.h"
 #include "bench_util.h"
-#include "rk4.h"
 
 enum { REPEATS = 31 };
 
@@ -31,26 +30,20 @@ int main(void)
     mq_params_set(sp, MQ_SIM_DURATION, &duration, 1, NULL);
 
     /* the closed loop stepped here, timing every MPC update */
-    void *plant = quad->ops.plant->create(quad, mq_params_values(pp), msg, sizeof msg);
+    mq_instance *plant = bench_instance(quad, pp, dt, NULL, NULL);
     mq_vehicle veh;
-    quad->ops.plant->vehicle(plant, &veh);
-    mq_controller_env env = { &veh, &veh, 16, 4, dt, mission };
-    const mq_controller_ops *co = mpc->ops.controller;
+    mq_plant_vehicle(plant, &veh);
     double x[16], u[4], sig[16], work[80];
     double *update = malloc(sizeof(double) * (size_t)steps);
     double *commands = malloc(sizeof(double) * 4 * (size_t)steps);
     int nupdates = 0;
-    bench_plant ctx = { quad->ops.plant, plant, u, NULL };
-    void *ctrl = co->create(mpc, mq_params_values(cp), &env, msg, sizeof msg);
-    if (!ctrl) {
-        fprintf(stderr, "bench: %s\n", msg);
-        return 1;
-    }
-    quad->ops.plant->initial_state(plant, x);
+    bench_plant ctx = { plant, u, NULL };
+    mq_instance *ctrl = bench_instance(mpc, cp, dt, mission, &veh);
+    mq_plant_initial_state(plant, x);
     x[0] = x[1] = 1;
     for (long k = 0; k < steps; k++) {
         double t0 = bench_now();
-        co->update(ctrl, k * dt, x, u, sig, msg, sizeof msg);
+        mq_controller_update(ctrl, k * dt, x, u, sig, msg, sizeof msg);
         double t1 = bench_now();
         if (k % 50 == 0)
             update[nupdates++] = t1 - t0;
@@ -58,7 +51,7 @@ int main(void)
             commands[4 * k + i] = u[i];
         mq_rk4_step(bench_plant_deriv, &ctx, k * dt, (k + 1) * dt, 16, x, work);
     }
-    co->destroy(ctrl);
+    mq_instance_free(ctrl);
     double upd = bench_median(update, nupdates);
 
     mq_loop loop = { .plant = quad, .plant_params = pp, .controller = mpc, .controller_params = cp,
@@ -75,7 +68,7 @@ int main(void)
         checksum += mq_run_metric_value(run, 0);
         mq_run_free(run);
 
-        quad->ops.plant->initial_state(plant, x);
+        mq_plant_initial_state(plant, x);
         x[0] = x[1] = 1;
         t0 = bench_now();
         for (long k = 0; k < steps; k++) {
@@ -97,7 +90,7 @@ int main(void)
     printf("  (checksum %.6g)\n", checksum);
     free(update);
     free(commands);
-    quad->ops.plant->destroy(plant);
+    mq_instance_free(plant);
     mq_params_free(pp);
     mq_params_free(cp);
     mq_params_free(sp);

@@ -11,7 +11,6 @@
 
 #include "mavuq/mavuq.h"
 #include "bench_util.h"
-#include "rk4.h"
 
 enum { REPEATS = 41, STEPS = 15000 };
 static const double DT = 1e-3;
@@ -50,14 +49,12 @@ int main(void)
     set(sp, "dt", 1, &dt);
     set(sp, "floor", 1, &low); /* tilted, it sinks: let it */
 
-    char msg[MQ_ERRMSG_SIZE];
-    const mq_plant_ops *ops = quad->ops.plant;
-    void *self = ops->create(quad, mq_params_values(pp), msg, sizeof msg);
-    bench_plant ctx = { ops, self, cmd, NULL };
+    mq_instance *self = bench_instance(quad, pp, DT, NULL, NULL);
+    bench_plant ctx = { self, cmd, NULL };
     double x[16], work[5 * 16], alone[REPEATS], aero[REPEATS], loop[REPEATS], checksum = 0;
 
     for (int r = 0; r < REPEATS; r++) {
-        ops->initial_state(self, x);
+        mq_plant_initial_state(self, x);
         double t0 = bench_now();
         for (int k = 0; k < STEPS; k++)
             mq_rk4_step(bench_plant_deriv, &ctx, k * DT, (k + 1) * DT, 16, x, work);
@@ -72,11 +69,11 @@ int main(void)
     }
     set(pa, "rotor_speeds", 4, ws);
     set(pa, "body_rates", 3, W);
-    void *aero_self = ops->create(quad, mq_params_values(pa), msg, sizeof msg);
+    mq_instance *aero_self = bench_instance(quad, pa, DT, NULL, NULL);
     const mq_wrench wind = { { 0, 0, 0 }, { 0, 0, 0 }, { 3, 0, 0 } };
-    bench_plant actx = { ops, aero_self, cmd, &wind };
+    bench_plant actx = { aero_self, cmd, &wind };
     for (int r = 0; r < REPEATS; r++) {
-        ops->initial_state(aero_self, x);
+        mq_plant_initial_state(aero_self, x);
         double t0 = bench_now();
         for (int k = 0; k < STEPS; k++)
             mq_rk4_step(bench_plant_deriv, &actx, k * DT, (k + 1) * DT, 16, x, work);
@@ -105,8 +102,8 @@ int main(void)
     printf("  open-loop run      %7.3f us/step  %7.3f ms/trajectory  (%.2fx the plant alone)\n",
            l / STEPS * 1e6, l * 1e3, l / a);
     printf("  (checksum %.6g)\n", checksum);
-    ops->destroy(self);
-    ops->destroy(aero_self);
+    mq_instance_free(self);
+    mq_instance_free(aero_self);
     mq_params_free(pa);
     mq_params_free(pp);
     mq_params_free(cp);

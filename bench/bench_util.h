@@ -32,8 +32,7 @@ static inline double bench_median(double *v, int n)
 
 /* A plant instance under commands u and disturbance d (NULL: none). */
 typedef struct {
-    const mq_plant_ops *ops;
-    void *self;
+    const mq_instance *plant;
     const double *u;
     const mq_wrench *d;
 } bench_plant;
@@ -43,7 +42,23 @@ static inline void bench_plant_deriv(void *ctx, double t, const double *x, doubl
 {
     const bench_plant *p = ctx;
     static const mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
-    p->ops->deriv(p->self, t, x, p->u, p->d ? p->d : &none, dx);
+    mq_plant_deriv(p->plant, t, x, p->u, p->d ? p->d : &none, dx);
+}
+
+/* An instance of c from p for a run at step dt on mission (may be NULL),
+ * seeing vehicle (may be NULL); exits when c refuses. */
+static inline mq_instance *bench_instance(const mq_component *c, const mq_params *p, double dt,
+                                          const mq_mission *mission, const mq_vehicle *vehicle)
+{
+    mq_error err;
+    mq_env env = { .dt = dt, .duration = 1e3, .mission = mission, .vehicle = vehicle,
+                   .nominal = vehicle, .nx = 16, .nu = 4 };
+    mq_instance *in = mq_instance_new(c, p, &env, &err);
+    if (!in) {
+        fprintf(stderr, "bench: %s\n", err.msg);
+        exit(1);
+    }
+    return in;
 }
 
 /* The component of kind k named name; exits when there is none. */

@@ -1,4 +1,5 @@
-/* csv.c - a run's record as CSV: a header line, then one line per sample. */
+/* csv.c - a run's record as CSV: a header line (the channel names, with
+ * their units on request), then one line per sample. */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -7,7 +8,7 @@
 #include "run.h"
 
 mq_errcode mq_run_write_csv(const mq_run *run, const char *path, const char *const *columns,
-                            int ncolumns, mq_error *err)
+                            int ncolumns, unsigned flags, mq_error *err)
 {
     int all = columns == NULL;
     int n = all ? run->nch : ncolumns;
@@ -28,9 +29,15 @@ mq_errcode mq_run_write_csv(const mq_run *run, const char *path, const char *con
         return mq_error_set(err, MQ_ERR_INVALID, "path: cannot write '%s': %s", path,
                             strerror(errno));
     }
-    fputs("t", f);
-    for (int i = 0; i < n; i++)
-        fprintf(f, ",%s", run->names[idx[i]]);
+    int units = (flags & MQ_CSV_UNITS) != 0;
+    fputs(units ? "t [s]" : "t", f);
+    for (int i = 0; i < n; i++) {
+        const mq_channel *ch = &run->channels[idx[i]];
+        if (units && ch->unit[0])
+            fprintf(f, ",%s [%s]", ch->name, ch->unit);
+        else
+            fprintf(f, ",%s", ch->name);
+    }
     fputc('\n', f);
     for (int k = 0; k < run->nsamples; k++) {
         fprintf(f, "%.10g", run->times[k]);

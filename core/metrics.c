@@ -1,32 +1,45 @@
 /*
  * metrics.c - the scalar performance indexes of a run (seed Table 2 and
- * DESIGN section 5), each present when the channels it needs are:
+ * DESIGN section 5), each present when the run has channels of the roles
+ * it needs (found by role, so that a plant or controller may name its
+ * channels as it likes):
  *   rmse_x, rmse_y, rmse_z  [m]    sqrt(mean over output times of (r - r_ref)^2)
  *   iadu_phi                [deg]  sum over controller updates of |phi_cmd change|
  *   iadu_thrust             [N]    the same for thrust_cmd
  *   max_tilt                [deg]  largest acos(cos phi cos theta) at an output time
  *   max_thrust              [N]    largest thrust_cmd at any step
  *   limited_updates         []     controller updates with a limit active
- * IADU sums every integration step's change; a command held between updates
- * changes only at updates, so this is the sum over updates.
+ * r is the position (MQ_ROLE_POSITION), r_ref the reference
+ * (MQ_ROLE_REFERENCE), phi_cmd the roll command (MQ_ROLE_ATTITUDE_COMMAND,
+ * axis 0), thrust_cmd MQ_ROLE_THRUST_COMMAND, phi and theta the attitude
+ * (MQ_ROLE_ATTITUDE, axes 0 and 1). IADU sums every integration step's
+ * change; a command held between updates changes only at updates, so this
+ * is the sum over updates.
  */
 #include <math.h>
-#include <string.h>
 
 #include "run.h"
 
-static int channel(const mq_run *run, const char *name)
+/* The first channel of role and axis among [first, first + n), or -1. */
+static int find(const mq_run *run, int first, int n, mq_role role, int axis)
 {
-    for (int c = 0; c < run->nch; c++)
-        if (strcmp(run->names[c], name) == 0)
+    for (int c = first; c < first + n; c++)
+        if (run->channels[c].role == role && run->channels[c].axis == axis)
             return c;
     return -1;
 }
 
-static int signal_index(const mq_run *run, const char *name)
+/* A channel of role and axis among all of them. */
+static int channel(const mq_run *run, mq_role role, int axis)
 {
-    int c = channel(run, name);
-    return c >= run->signal0 && c < run->signal0 + run->nsignals ? c - run->signal0 : -1;
+    return find(run, 0, run->nch, role, axis);
+}
+
+/* The index among the controller's signals of role and axis, or -1. */
+static int signal_index(const mq_run *run, mq_role role, int axis)
+{
+    int c = find(run, run->signal0, run->nsignals, role, axis);
+    return c < 0 ? -1 : c - run->signal0;
 }
 
 static void add(mq_run *run, const char *name, const char *unit, double value)
@@ -53,22 +66,21 @@ static double rms_difference(const mq_run *run, int a, int b)
 
 void mq_run_compute_metrics(mq_run *run)
 {
-    static const char *const axes[3][3] = {
-        { "rmse_x", "rx", "ref_x" }, { "rmse_y", "ry", "ref_y" }, { "rmse_z", "rz", "ref_z" }
-    };
-    const double deg = 180 / 3.14159265358979323846;
+    static const char *const rmse[3] = { "rmse_x", "rmse_y", "rmse_z" };
+    const double deg = 180 / MQ_PI;
     run->nmetrics = 0;
     for (int a = 0; a < 3; a++) {
-        int r = channel(run, axes[a][1]), ref = channel(run, axes[a][2]);
+        int r = channel(run, MQ_ROLE_POSITION, a), ref = channel(run, MQ_ROLE_REFERENCE, a);
         if (r >= 0 && ref >= 0)
-            add(run, axes[a][0], "m", rms_difference(run, r, ref));
+            add(run, rmse[a], "m", rms_difference(run, r, ref));
     }
-    int phi = signal_index(run, "phi_cmd"), thrust = signal_index(run, "thrust_cmd");
+    int phi = signal_index(run, MQ_ROLE_ATTITUDE_COMMAND, 0);
+    int thrust = signal_index(run, MQ_ROLE_THRUST_COMMAND, 0);
     if (phi >= 0)
         add(run, "iadu_phi", "deg", run->signal_iadu[phi] * deg);
     if (thrust >= 0)
         add(run, "iadu_thrust", "N", run->signal_iadu[thrust]);
-    int roll = channel(run, "phi"), pitch = channel(run, "theta");
+    int roll = channel(run, MQ_ROLE_ATTITUDE, 0), pitch = channel(run, MQ_ROLE_ATTITUDE, 1);
     if (roll >= 0 && pitch >= 0) {
         double tilt = 0;
         for (int k = 0; k < run->nsamples; k++) {
@@ -79,7 +91,7 @@ void mq_run_compute_metrics(mq_run *run)
     }
     if (thrust >= 0)
         add(run, "max_thrust", "N", run->signal_max[thrust]);
-    int limited = channel(run, "limited_updates");
+    int limited = channel(run, MQ_ROLE_LIMITED_UPDATES, 0);
     if (limited >= 0 && run->nsamples > 0)
         add(run, "limited_updates", "", value(run, run->nsamples - 1, limited));
 }

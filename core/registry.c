@@ -1,9 +1,15 @@
 /*
  * registry.c - the known components. Built-in components and plugins loaded
- * with dlopen() go through the same gate: the ABI version, then a check of
- * the whole descriptor (names, required ops, schema), then registration.
+ * with dlopen() go through the same gate: the ABI version (major equal to
+ * the host's, minor not above it), then a check of the whole descriptor
+ * (names, ops tables and their sizes, channels, schema), then
+ * registration. A thrust-vector controller is registered as the controller
+ * the thrust adapter makes of it.
  */
+#define _GNU_SOURCE /* dladdr1, to check that the entry symbol is a function */
 #include <dlfcn.h>
+#include <link.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -11,11 +17,13 @@
 #include "mavuq/mavuq.h"
 #include "schema.h"
 #include "suggest.h"
+#include "thrust_adapter.h"
 
 typedef struct {
-    const mq_component *c;
-    void *handle;  /* dlopen handle, NULL for a built-in */
-    char *origin;  /* file path, NULL for a built-in */
+    const mq_component *c; /* what the registry gives out */
+    mq_component *owned;   /* c when the registry made it (an adapted controller) */
+    void *handle;          /* dlopen handle, NULL for a built-in */
+    char *origin;          /* file path, NULL for a built-in */
 } entry;
 
 struct mq_registry {
@@ -23,46 +31,128 @@ struct mq_registry {
     int count, cap;
 };
 
-static const char *const kind_names[MQ_KIND_COUNT] = { "plant", "controller", "disturbance" };
+static const char *const kind_names[MQ_KIND_COUNT] = { "plant", "controller", "disturbance",
+                                                       "thrust_controller" };
 
 const char *mq_kind_name(mq_kind kind)
 {
     return (unsigned)kind < MQ_KIND_COUNT ? kind_names[kind] : "unknown";
 }
 
-/* MQ_OK when the required ops of c's kind are present. */
+/* MQ_OK when a size-prefixed ops table of `size` bytes holds at least the
+ * `required` bytes of its required part and no more than the host's
+ * `host_size`; else an error naming the table. */
+static mq_errcode check_size(const mq_component *c, const char *table, size_t size,
+                             size_t required, size_t host_size, mq_error *err)
+{
+    if (size >= required && size <= host_size)
+        return MQ_OK;
+    return mq_error_set(err, MQ_ERR_PLUGIN, "%s '%s': %s.size: expected %zu to %zu bytes "
+                        "(sizeof the table in <mavuq/plugin.h>), got %zu",
+                        mq_kind_name(c->kind), c->name, table, required, host_size, size);
+}
+
+/* The end of member m of type t: the size a table needs to hold it. */
+#define END_OF(t, m) (offsetof(t, m) + sizeof(((t *)0)->m))
+
+/* MQ_OK when the n channels are named by identifiers and have units and
+ * known roles. */
+static mq_errcode check_channels(const mq_component *c, const char *what,
+                                 const mq_channel *ch, int n, mq_error *err)
+{
+    if (n > 0 && !ch)
+        return mq_error_set(err, MQ_ERR_PLUGIN, "%s '%s' lacks its %s channels",
+                            mq_kind_name(c->kind), c->name, what);
+    for (int i = 0; i < n; i++) {
+        if (!mq_is_identifier(ch[i].name) || !ch[i].unit ||
+            (unsigned)ch[i].role > MQ_ROLE_WIND)
+            return mq_error_set(err, MQ_ERR_PLUGIN, "%s '%s': %s[%d]: expected a channel with "
+                                "an identifier for a name, a unit (\"\" for none) and a known "
+                                "role, got name '%s'", mq_kind_name(c->kind), c->name, what,
+                                i + 1, ch[i].name ? ch[i].name : "(null)");
+    }
+    return MQ_OK;
+}
+
+/* A plant's first six states must be r and v, in their roles. */
+static mq_errcode check_layout(const mq_component *c, const mq_channel *states, mq_error *err)
+{
+    for (int i = 0; i < 6; i++) {
+        mq_role want = i < 3 ? MQ_ROLE_POSITION : MQ_ROLE_VELOCITY;
+        if (states[i].role != want || states[i].axis != i % 3)
+            return mq_error_set(err, MQ_ERR_PLUGIN, "plant '%s': states[%d] ('%s'): expected "
+                                "the %s along %c first (roles MQ_ROLE_POSITION then "
+                                "MQ_ROLE_VELOCITY, axes 0, 1, 2)", c->name, i + 1,
+                                states[i].name, i < 3 ? "position" : "velocity", "xyz"[i % 3]);
+    }
+    return MQ_OK;
+}
+
+/* MQ_OK when the ops of c's kind are present, big enough and sane. */
 static mq_errcode check_ops(const mq_component *c, mq_error *err)
 {
     const char *missing = NULL;
+    mq_errcode rc = MQ_OK;
     switch (c->kind) {
     case MQ_KIND_PLANT: {
         const mq_plant_ops *o = c->ops.plant;
         if (!o)
             missing = "ops.plant";
+        else if ((rc = check_size(c, "ops.plant", o->size, END_OF(mq_plant_ops, deriv),
+                                  sizeof *o, err)) != MQ_OK)
+            return rc;
         else if (!o->create)
             missing = "create";
         else if (!o->deriv)
             missing = "deriv";
-        else if (o->nx < 6 || o->nu < 0 || !o->state_names || (o->nu > 0 && !o->input_names))
-            missing = "nx >= 6 (r and v first)/nu/state_names/input_names";
+        else if (o->nx < 6 || o->nu < 0 || !o->states)
+            missing = "nx >= 6 (r and v first)/nu/states";
+        else if ((rc = check_channels(c, "states", o->states, o->nx, err)) != MQ_OK ||
+                 (rc = check_channels(c, "inputs", o->inputs, o->nu, err)) != MQ_OK)
+            return rc;
+        else
+            return check_layout(c, o->states, err);
         break;
     }
     case MQ_KIND_CONTROLLER: {
         const mq_controller_ops *o = c->ops.controller;
         if (!o)
             missing = "ops.controller";
+        else if ((rc = check_size(c, "ops.controller", o->size,
+                                  END_OF(mq_controller_ops, update), sizeof *o, err)) != MQ_OK)
+            return rc;
         else if (!o->create)
             missing = "create";
         else if (!o->update)
             missing = "update";
-        else if (o->nsignals < 0 || (o->nsignals > 0 && !o->signal_names))
-            missing = "nsignals/signal_names";
+        else if (o->nsignals < 0)
+            missing = "nsignals";
+        else
+            return check_channels(c, "signals", o->signals, o->nsignals, err);
+        break;
+    }
+    case MQ_KIND_THRUST_CONTROLLER: {
+        const mq_thrust_ops *o = c->ops.thrust;
+        if (!o)
+            missing = "ops.thrust";
+        else if ((rc = check_size(c, "ops.thrust", o->size, END_OF(mq_thrust_ops, update),
+                                  sizeof *o, err)) != MQ_OK)
+            return rc;
+        else if (!o->create)
+            missing = "create";
+        else if (!o->update)
+            missing = "update";
+        else if (!(o->default_period > 0 && o->default_period <= 10))
+            missing = "default_period in (0, 10] s";
         break;
     }
     case MQ_KIND_DISTURBANCE: {
         const mq_disturbance_ops *o = c->ops.disturbance;
         if (!o)
             missing = "ops.disturbance";
+        else if ((rc = check_size(c, "ops.disturbance", o->size,
+                                  END_OF(mq_disturbance_ops, eval), sizeof *o, err)) != MQ_OK)
+            return rc;
         else if (!o->create)
             missing = "create";
         else if (!o->eval)
@@ -78,24 +168,44 @@ static mq_errcode check_ops(const mq_component *c, mq_error *err)
     return MQ_OK;
 }
 
+/* The ABI gate: the host's major, a minor not above the host's. */
+static mq_errcode check_version(const mq_component *c, mq_error *err)
+{
+    if (c->abi_major == MQ_ABI_MAJOR && c->abi_minor >= 0 && c->abi_minor <= MQ_ABI_MINOR)
+        return MQ_OK;
+    char built[32];
+    if (c->abi_major < 5) /* before 5 there was one number */
+        snprintf(built, sizeof built, "%d", c->abi_major);
+    else
+        snprintf(built, sizeof built, "%d.%d", c->abi_major, c->abi_minor);
+    if (c->abi_major != MQ_ABI_MAJOR)
+        return mq_error_set(err, MQ_ERR_PLUGIN,
+                            "built for plugin ABI version %s, but this mavuq has ABI version "
+                            "%d.%d, and a plugin loads only with the same major version (%d); "
+                            "rebuild the plugin against this mavuq's <mavuq/plugin.h>",
+                            built, MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_ABI_MAJOR);
+    return mq_error_set(err, MQ_ERR_PLUGIN,
+                        "built for plugin ABI version %s, newer than this mavuq's ABI version "
+                        "%d.%d (a plugin loads with a minor version up to the host's); update "
+                        "mavuq, or rebuild the plugin against this mavuq's <mavuq/plugin.h>",
+                        built, MQ_ABI_MAJOR, MQ_ABI_MINOR);
+}
+
 /* The gate every component passes: ABI version, names, ops, schema. */
 static mq_errcode check_component(const mq_component *c, mq_error *err)
 {
     if (!c)
         return mq_error_set(err, MQ_ERR_PLUGIN, "the entry function returned no descriptor");
-    if (c->abi_version != MQ_ABI_VERSION)
-        return mq_error_set(err, MQ_ERR_PLUGIN,
-                            "built for plugin ABI version %d, but this mavuq has ABI version %d; "
-                            "rebuild the plugin against this mavuq's <mavuq/plugin.h>",
-                            c->abi_version, MQ_ABI_VERSION);
+    mq_errcode rc = check_version(c, err);
+    if (rc != MQ_OK)
+        return rc;
     if (!mq_is_identifier(c->name))
         return mq_error_set(err, MQ_ERR_PLUGIN, "component name '%s' is not an identifier",
                             c->name ? c->name : "(null)");
     if (!c->doc || !c->version)
         return mq_error_set(err, MQ_ERR_PLUGIN, "component '%s' has no %s", c->name,
                             c->doc ? "version" : "doc line");
-    mq_errcode rc = check_ops(c, err);
-    if (rc != MQ_OK)
+    if ((rc = check_ops(c, err)) != MQ_OK)
         return rc;
     mq_error inner;
     if (mq_schema_validate(&c->schema, &inner) != MQ_OK)
@@ -103,32 +213,50 @@ static mq_errcode check_component(const mq_component *c, mq_error *err)
     return MQ_OK;
 }
 
-/* Check c and append it; handle and origin are owned by the registry on
- * success only. */
-static mq_errcode add(mq_registry *reg, const mq_component *c, void *handle, const char *origin,
-                      mq_error *err)
+/* Check c and append it (adapted, for a thrust-vector controller); handle
+ * and origin are owned by the registry on success only. Returns the
+ * registered component, or NULL with err. */
+static const mq_component *add(mq_registry *reg, const mq_component *c, void *handle,
+                               const char *origin, mq_error *err)
 {
-    mq_errcode rc = check_component(c, err);
-    if (rc != MQ_OK)
-        return rc;
+    if (check_component(c, err) != MQ_OK)
+        return NULL;
+    mq_component *owned = NULL;
+    if (c->kind == MQ_KIND_THRUST_CONTROLLER) {
+        mq_error inner;
+        if (!(owned = mq_thrust_adapter_new(c, err)))
+            return NULL;
+        if (mq_schema_validate(&owned->schema, &inner) != MQ_OK) {
+            mq_error_set(err, MQ_ERR_PLUGIN, "component '%s': %s", c->name, inner.msg);
+            mq_thrust_adapter_free(owned);
+            return NULL;
+        }
+        c = owned;
+    }
     for (int i = 0; i < reg->count; i++)
-        if (reg->entries[i].c->kind == c->kind && strcmp(reg->entries[i].c->name, c->name) == 0)
-            return mq_error_set(err, MQ_ERR_PLUGIN, "a %s named '%s' is already registered (%s)",
-                                mq_kind_name(c->kind), c->name,
-                                reg->entries[i].origin ? reg->entries[i].origin : "built-in");
+        if (reg->entries[i].c->kind == c->kind && strcmp(reg->entries[i].c->name, c->name) == 0) {
+            mq_error_set(err, MQ_ERR_PLUGIN, "a %s named '%s' is already registered (%s)",
+                         mq_kind_name(c->kind), c->name,
+                         reg->entries[i].origin ? reg->entries[i].origin : "built-in");
+            mq_thrust_adapter_free(owned);
+            return NULL;
+        }
+    char *copy = NULL;
     if (reg->count == reg->cap) {
         int cap = reg->cap ? 2 * reg->cap : 16;
         entry *e = realloc(reg->entries, sizeof *e * (size_t)cap);
-        if (!e)
-            return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-        reg->entries = e;
-        reg->cap = cap;
+        if (e) {
+            reg->entries = e;
+            reg->cap = cap;
+        }
     }
-    char *copy = NULL;
-    if (origin && !(copy = strdup(origin)))
-        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-    reg->entries[reg->count++] = (entry){ c, handle, copy };
-    return MQ_OK;
+    if (reg->count == reg->cap || (origin && !(copy = strdup(origin)))) {
+        mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+        mq_thrust_adapter_free(owned);
+        return NULL;
+    }
+    reg->entries[reg->count++] = (entry){ c, owned, handle, copy };
+    return c;
 }
 
 mq_registry *mq_registry_new(mq_error *err)
@@ -140,7 +268,7 @@ mq_registry *mq_registry_new(mq_error *err)
     }
     for (const mq_entry_fn *f = mq_builtins; *f; f++) {
         mq_error inner;
-        if (add(reg, (*f)(), NULL, NULL, &inner) != MQ_OK) {
+        if (!add(reg, (*f)(), NULL, NULL, &inner)) {
             mq_error_set(err, inner.code, "built-in component: %s", inner.msg);
             mq_registry_free(reg);
             return NULL;
@@ -154,12 +282,25 @@ void mq_registry_free(mq_registry *reg)
     if (!reg)
         return;
     for (int i = 0; i < reg->count; i++) {
+        mq_thrust_adapter_free(reg->entries[i].owned);
         if (reg->entries[i].handle)
             dlclose(reg->entries[i].handle);
         free(reg->entries[i].origin);
     }
     free(reg->entries);
     free(reg);
+}
+
+/* True when sym, found in the shared object, is a function (an entry
+ * symbol that is data would be called and crash). */
+static int is_function(void *sym)
+{
+    Dl_info info;
+    const ElfW(Sym) *s = NULL;
+    if (!dladdr1(sym, &info, (void **)&s, RTLD_DL_SYMENT) || !s)
+        return 0;
+    int type = ELF64_ST_TYPE(s->st_info); /* the same bits as ELF32_ST_TYPE */
+    return type == STT_FUNC || type == STT_GNU_IFUNC;
 }
 
 const mq_component *mq_registry_load(mq_registry *reg, const char *path, mq_error *err)
@@ -180,14 +321,20 @@ const mq_component *mq_registry_load(mq_registry *reg, const char *path, mq_erro
                      MQ_PLUGIN_ENTRY);
         return NULL;
     }
+    if (!is_function(sym)) {
+        dlclose(h);
+        mq_error_set(err, MQ_ERR_PLUGIN, "%s: not a mavuq plugin (its symbol '%s' is not a "
+                     "function; define it with MQ_PLUGIN(id) { return &descriptor; })", path,
+                     MQ_PLUGIN_ENTRY);
+        return NULL;
+    }
     /* POSIX guarantees that a function pointer survives this round trip */
     memcpy(&entry_fn, &sym, sizeof entry_fn);
-    const mq_component *c = entry_fn();
     mq_error inner;
-    if (add(reg, c, h, path, &inner) != MQ_OK) {
+    const mq_component *c = add(reg, entry_fn(), h, path, &inner);
+    if (!c) {
         dlclose(h);
         mq_error_set(err, inner.code, "%s: %s", path, inner.msg);
-        return NULL;
     }
     return c;
 }
@@ -196,7 +343,7 @@ mq_errcode mq_registry_add(mq_registry *reg, const mq_component *c, const char *
                            mq_error *err)
 {
     mq_error inner;
-    if (add(reg, c, NULL, origin, &inner) != MQ_OK)
+    if (!add(reg, c, NULL, origin, &inner))
         return mq_error_set(err, inner.code, "%s", inner.msg);
     return MQ_OK;
 }

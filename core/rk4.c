@@ -1,5 +1,5 @@
 /* rk4.c - the classic fourth-order Runge-Kutta step. */
-#include "rk4.h"
+#include "mavuq/mavuq.h"
 
 void mq_rk4_step(mq_deriv_fn f, void *ctx, double t, double t_end, int n, double *x,
                  double *work)

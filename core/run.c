@@ -8,30 +8,38 @@
 /* The largest record one run may allocate. */
 #define MAX_RECORD_BYTES (1ull << 30)
 
-/* Copy every list's names into one allocation. */
-static mq_errcode alloc_names(mq_run *run, int nlists, const char *const *const *lists,
-                              const int *counts)
+/* A copy of s at dst; returns the end of the copy. */
+static char *copy_to(char *dst, const char *s, const char **out)
+{
+    size_t len = strlen(s) + 1;
+    memcpy(dst, s, len);
+    *out = dst;
+    return dst + len;
+}
+
+/* Copy every list's channels, names and units into one allocation. */
+static mq_errcode alloc_channels(mq_run *run, int nlists, const mq_channel *const *lists,
+                                 const int *counts)
 {
     size_t bytes = 0;
     for (int l = 0; l < nlists; l++)
         for (int i = 0; i < counts[l]; i++)
-            bytes += strlen(lists[l][i]) + 1;
-    run->names = malloc(sizeof(char *) * (size_t)run->nch + bytes);
-    if (!run->names)
+            bytes += strlen(lists[l][i].name) + strlen(lists[l][i].unit) + 2;
+    run->channels = malloc(sizeof(mq_channel) * (size_t)run->nch + bytes);
+    if (!run->channels)
         return MQ_ERR_NOMEM;
-    char *dst = (char *)(run->names + run->nch);
+    char *dst = (char *)(run->channels + run->nch);
     int c = 0;
     for (int l = 0; l < nlists; l++)
-        for (int i = 0; i < counts[l]; i++) {
-            size_t len = strlen(lists[l][i]) + 1;
-            memcpy(dst, lists[l][i], len);
-            run->names[c++] = dst;
-            dst += len;
+        for (int i = 0; i < counts[l]; i++, c++) {
+            run->channels[c] = lists[l][i];
+            dst = copy_to(dst, lists[l][i].name, &run->channels[c].name);
+            dst = copy_to(dst, lists[l][i].unit, &run->channels[c].unit);
         }
     return MQ_OK;
 }
 
-mq_run *mq_run_alloc(int nlists, const char *const *const *lists, const int *counts,
+mq_run *mq_run_alloc(int nlists, const mq_channel *const *lists, const int *counts,
                      int signal_list, long long cap, mq_error *err)
 {
     int nch = 0, signal0 = 0;
@@ -61,7 +69,7 @@ mq_run *mq_run_alloc(int nlists, const char *const *const *lists, const int *cou
         run->signal_max = calloc((size_t)(ns > 0 ? ns : 1), sizeof(double));
     }
     if (!run || !run->times || !run->data || !run->signal_iadu || !run->signal_max ||
-        alloc_names(run, nlists, lists, counts) != MQ_OK) {
+        alloc_channels(run, nlists, lists, counts) != MQ_OK) {
         mq_run_free(run);
         mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the record of %lld samples", cap);
         return NULL;
@@ -80,7 +88,7 @@ void mq_run_free(mq_run *run)
 {
     if (!run)
         return;
-    free(run->names);
+    free(run->channels);
     free(run->times);
     free(run->data);
     free(run->signal_iadu);
@@ -115,18 +123,23 @@ int mq_run_channels(const mq_run *run)
 
 const char *mq_run_channel_name(const mq_run *run, int c)
 {
-    return c >= 0 && c < run->nch ? run->names[c] : NULL;
+    return c >= 0 && c < run->nch ? run->channels[c].name : NULL;
+}
+
+const mq_channel *mq_run_channel(const mq_run *run, int c)
+{
+    return c >= 0 && c < run->nch ? &run->channels[c] : NULL;
 }
 
 static const char *channel_at(const void *list, int i)
 {
-    return ((const mq_run *)list)->names[i];
+    return ((const mq_run *)list)->channels[i].name;
 }
 
 int mq_run_channel_index(const mq_run *run, const char *name, mq_error *err)
 {
     for (int c = 0; c < run->nch; c++)
-        if (strcmp(run->names[c], name) == 0)
+        if (strcmp(run->channels[c].name, name) == 0)
             return c;
     char hint[96];
     mq_suggest_phrase(hint, sizeof hint, name, channel_at, run, run->nch);

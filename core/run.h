@@ -16,7 +16,7 @@ struct mq_run {
     char reason[MQ_ERRMSG_SIZE];
     double t_end;
     int nsamples, cap, nch;
-    char **names;      /* nch channel names, in one block with the strings */
+    mq_channel *channels;  /* nch channels, in one block with their names and units */
     double *times;     /* cap output times */
     double *data;      /* cap rows of nch values */
     int signal0, nsignals;       /* the controller's signals among the channels */
@@ -26,10 +26,11 @@ struct mq_run {
     mq_metric metrics[MQ_MAX_METRICS];
 };
 
-/* A run with room for cap samples of the channels named by nlists lists
- * (counts[l] names each); the signals are list `signal_list`. NULL with err
- * set, saying how large the record would be when it is too large. */
-mq_run *mq_run_alloc(int nlists, const char *const *const *lists, const int *counts,
+/* A run with room for cap samples of the channels of nlists lists
+ * (counts[l] channels each, copied); the signals are list `signal_list`.
+ * NULL with err set, saying how large the record would be when it is too
+ * large. */
+mq_run *mq_run_alloc(int nlists, const mq_channel *const *lists, const int *counts,
                      int signal_list, long long cap, mq_error *err);
 /* Append one sample: time t and nch values. */
 void mq_run_record(mq_run *run, double t, const double *row);

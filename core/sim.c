@@ -10,7 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "rk4.h"
+#include "instance.h"
+#include "mavuq/mission.h"
 #include "run.h"
 
 static const mq_param sim_params[] = {
@@ -40,6 +41,7 @@ typedef struct {
     const mq_disturbance_ops *dist[MQ_MAX_DISTURBANCES];
     void *dist_self[MQ_MAX_DISTURBANCES];
     const mq_mission *mission;
+    void (*initial_state)(void *, double *); /* the plant's, or NULL for zeros */
     const double *u;
     int dist_failed;                  /* a disturbance reported failure ... */
     char dist_msg[MQ_ERRMSG_SIZE];    /* ... for this reason */
@@ -92,29 +94,42 @@ static mq_errcode check_part(const char *role, mq_kind k, const mq_component *c,
     return MQ_OK;
 }
 
-static void destroy_instances(loop_state *s)
+static void destroy_instances(const mq_loop *loop, loop_state *s)
 {
     for (int j = 0; j < s->ndist; j++)
-        if (s->dist_self[j] && s->dist[j]->destroy)
-            s->dist[j]->destroy(s->dist_self[j]);
-    if (s->ctrl_self && s->ctrl->destroy)
-        s->ctrl->destroy(s->ctrl_self);
-    if (s->plant_self && s->plant->destroy)
-        s->plant->destroy(s->plant_self);
+        mq_component_destroy(loop->disturbance[j], s->dist_self[j]);
+    mq_component_destroy(loop->controller, s->ctrl_self);
+    mq_component_destroy(loop->plant, s->plant_self);
 }
 
-/* The vehicle of the loop's nominal plant parameters into out; 0, or -1
- * with msg when the plant refuses them. */
-static int nominal_vehicle(const mq_loop *loop, mq_vehicle *out, char *msg, size_t len)
+/* The vehicle of the plant made from params into out; 0, or -1 with msg
+ * when the plant refuses them or describes no vehicle. */
+static int plant_vehicle(const mq_loop *loop, const mq_params *params, const mq_env *env,
+                         mq_vehicle *out, char *msg, size_t len)
 {
-    const mq_plant_ops *ops = loop->plant->ops.plant;
-    void *self = ops->create(loop->plant, mq_params_values(loop->nominal_plant_params), msg, len);
-    if (!self)
+    mq_instance in = { loop->plant, NULL };
+    in.self = mq_component_create(loop->plant, mq_params_values(params), env, msg, len);
+    if (!in.self)
         return -1;
-    ops->vehicle(self, out);
-    if (ops->destroy)
-        ops->destroy(self);
-    return 0;
+    int rc = mq_plant_vehicle(&in, out);
+    mq_component_destroy(loop->plant, in.self);
+    return rc;
+}
+
+/* MQ_OK unless the loop must be pure and a disturbance draws its own noise. */
+static mq_errcode check_pure(const mq_loop *loop, mq_error *err)
+{
+    for (int j = 0; loop->pure && j < loop->ndisturbances; j++) {
+        char why[256];
+        if (mq_disturbance_capabilities(loop->disturbance[j], loop->disturbance_params[j], why,
+                                        sizeof why) & MQ_CAP_OWN_NOISE)
+            return mq_error_set(err, MQ_ERR_MODEL, "%s: draws its own random numbers%s%s%s, "
+                                "so it is no function of the random inputs and a surrogate (a "
+                                "PCE) cannot represent it: use Monte Carlo",
+                                loop->disturbance[j]->name, why[0] ? " (" : "", why,
+                                why[0] ? ")" : "");
+    }
+    return MQ_OK;
 }
 
 /* Make the instances; on error none is left. */
@@ -122,7 +137,6 @@ static mq_errcode create_instances(const mq_loop *loop, const plan *pl, loop_sta
                                    mq_error *err)
 {
     char msg[MQ_ERRMSG_SIZE] = "";
-    double dt = pl->dt;
     memset(s, 0, sizeof *s);
     s->plant = loop->plant->ops.plant;
     s->ctrl = loop->controller->ops.controller;
@@ -130,41 +144,46 @@ static mq_errcode create_instances(const mq_loop *loop, const plan *pl, loop_sta
     for (int j = 0; j < s->ndist; j++)
         s->dist[j] = loop->disturbance[j]->ops.disturbance;
     s->mission = loop->mission;
+    s->initial_state = MQ_OPTIONAL(mq_plant_ops, s->plant, initial_state);
+    mq_env env = { .dt = pl->dt, .duration = (double)pl->steps * pl->dt, .stream = loop->stream,
+                   .mission = loop->mission, .context = loop->context };
     const mq_component *failed = loop->plant;
-    s->plant_self = s->plant->create(loop->plant, mq_params_values(loop->plant_params), msg,
-                                     sizeof msg);
+    s->plant_self = mq_component_create(loop->plant, mq_params_values(loop->plant_params), &env,
+                                        msg, sizeof msg);
     if (s->plant_self) {
+        mq_instance plant = { loop->plant, s->plant_self };
         mq_vehicle veh, nom;
-        mq_controller_env env = { NULL, NULL, s->plant->nx, s->plant->nu, dt, loop->mission };
+        mq_env cenv = env;
         int ok = 1;
-        if (s->plant->vehicle) {
-            s->plant->vehicle(s->plant_self, &veh);
-            env.vehicle = env.nominal = &veh;
+        cenv.nx = s->plant->nx;
+        cenv.nu = s->plant->nu;
+        if (mq_plant_vehicle(&plant, &veh) == 0) {
+            cenv.vehicle = cenv.nominal = &veh;
             if (loop->nominal_plant_params) {
-                ok = nominal_vehicle(loop, &nom, msg, sizeof msg) == 0;
-                env.nominal = &nom;
+                ok = plant_vehicle(loop, loop->nominal_plant_params, &env, &nom, msg,
+                                   sizeof msg) == 0;
+                cenv.nominal = &nom;
             }
         }
         if (ok) {
             failed = loop->controller;
-            s->ctrl_self = s->ctrl->create(loop->controller,
-                                           mq_params_values(loop->controller_params), &env, msg,
-                                           sizeof msg);
+            s->ctrl_self = mq_component_create(loop->controller,
+                                               mq_params_values(loop->controller_params), &cenv,
+                                               msg, sizeof msg);
         }
     }
-    mq_disturbance_env denv = { dt, (double)pl->steps * dt, loop->stream, loop->germs_only };
     int made = 0;
     while (s->ctrl_self && made < s->ndist) {
         failed = loop->disturbance[made];
-        s->dist_self[made] = s->dist[made]->create(
-            failed, mq_params_values(loop->disturbance_params[made]), &denv, msg, sizeof msg);
+        s->dist_self[made] = mq_component_create(
+            failed, mq_params_values(loop->disturbance_params[made]), &env, msg, sizeof msg);
         if (!s->dist_self[made])
             break;
         made++;
     }
     if (s->plant_self && s->ctrl_self && made == s->ndist)
         return MQ_OK;
-    destroy_instances(s);
+    destroy_instances(loop, s);
     return mq_error_set(err, MQ_ERR_MODEL, "%s: %.400s", failed->name,
                         msg[0] ? msg : "refused its parameters");
 }
@@ -275,7 +294,7 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
         }
         int i = first_non_finite(nx, x);
         if (i >= 0) {
-            snprintf(msg, sizeof msg, "(%s = %g)", s->plant->state_names[i], x[i]);
+            snprintf(msg, sizeof msg, "(%s = %g)", s->plant->states[i].name, x[i]);
             fail(run, t + pl->dt, "non-finite state ", msg);
             return;
         }
@@ -304,6 +323,8 @@ mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
     for (int j = 0; rc == MQ_OK && j < loop->ndisturbances; j++)
         rc = check_part("disturbance", MQ_KIND_DISTURBANCE, loop->disturbance[j],
                         loop->disturbance_params[j], err);
+    if (rc == MQ_OK)
+        rc = check_pure(loop, err);
     if (rc != MQ_OK)
         return rc;
 
@@ -311,12 +332,18 @@ mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
     rc = create_instances(loop, &pl, &s, err);
     if (rc != MQ_OK)
         return rc;
-    static const char *const ref_names[3] = { "ref_x", "ref_y", "ref_z" };
-    static const char *const dist_names[9] = { "dist_fx", "dist_fy", "dist_fz",
-                                               "dist_tx", "dist_ty", "dist_tz",
-                                               "wind_x",  "wind_y",  "wind_z" };
-    const char *const *lists[5] = { s.plant->state_names, s.plant->input_names,
-                                    s.ctrl->signal_names, ref_names, dist_names };
+    static const mq_channel ref[3] = { { "ref_x", "m", MQ_ROLE_REFERENCE, 0 },
+                                       { "ref_y", "m", MQ_ROLE_REFERENCE, 1 },
+                                       { "ref_z", "m", MQ_ROLE_REFERENCE, 2 } };
+    static const mq_channel dist[9] = {
+        { "dist_fx", "N", MQ_ROLE_FORCE, 0 },    { "dist_fy", "N", MQ_ROLE_FORCE, 1 },
+        { "dist_fz", "N", MQ_ROLE_FORCE, 2 },    { "dist_tx", "N m", MQ_ROLE_TORQUE, 0 },
+        { "dist_ty", "N m", MQ_ROLE_TORQUE, 1 }, { "dist_tz", "N m", MQ_ROLE_TORQUE, 2 },
+        { "wind_x", "m/s", MQ_ROLE_WIND, 0 },    { "wind_y", "m/s", MQ_ROLE_WIND, 1 },
+        { "wind_z", "m/s", MQ_ROLE_WIND, 2 },
+    };
+    const mq_channel *lists[5] = { s.plant->states, s.plant->inputs, s.ctrl->signals, ref,
+                                   dist };
     int nx = s.plant->nx, counts[5] = { nx, s.plant->nu, s.ctrl->nsignals, s.mission ? 3 : 0,
                                         s.ndist > 0 ? 9 : 0 };
     long long cap = pl.steps / pl.stride + 1 + (pl.steps % pl.stride != 0);
@@ -327,18 +354,18 @@ mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
         if (run)
             mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
         mq_run_free(run);
-        destroy_instances(&s);
+        destroy_instances(loop, &s);
         return err ? err->code : MQ_ERR_NOMEM;
     }
     double *row = buf, *prev = row + nrow, *work = prev + counts[2];
-    if (s.plant->initial_state)
-        s.plant->initial_state(s.plant_self, row);
+    if (s.initial_state)
+        s.initial_state(s.plant_self, row);
     if (s.mission)
         memcpy(row + MQ_X_R, mq_mission_point(s.mission, 0), 3 * sizeof(double));
     simulate(&s, run, &pl, interrupt, row, prev, work);
     mq_run_compute_metrics(run);
     free(buf);
-    destroy_instances(&s);
+    destroy_instances(loop, &s);
     *out = run;
     return MQ_OK;
 }

@@ -54,6 +54,10 @@ extern volatile sig_atomic_t lbind_interrupt;
  * strings at names (may be NULL): what __complete returns for TAB. */
 void lbind_push_names(lua_State *L, const char *const *list, const char *const *names, int n);
 
+/* The CSV writers' flags from the options table at idx ({ units = true }),
+ * or a raised error naming fn and the unknown option. */
+unsigned lbind_csv_flags(lua_State *L, int idx, const char *fn);
+
 /* ---- the module (lmavuq.c) */
 /* Push { kind, name, version, doc, origin } of the i-th component of reg. */
 void lbind_push_info(lua_State *L, const mq_registry *reg, int i);
@@ -83,8 +87,10 @@ int lbind_plugins(lua_State *L);
 void lbind_define_functions(lua_State *L, int reg_idx);
 /* True when component c was defined in Lua (then it runs on one thread). */
 int lbind_is_lua_model(lua_State *L, const mq_component *c);
-/* Models written in Lua run their functions on L: call before a run. */
-void lbind_lua_models_run_on(lua_State *L);
+/* Push a new Lua thread for a run or an ensemble to hand its models in
+ * loop.context: the models written in Lua run on it. Keep it on the stack
+ * while the run lasts. */
+lua_State *lbind_push_run_state(lua_State *L);
 
 /* ---- models (lmodel.c) */
 /* Push a new model of component c holding its defaults, or a set of

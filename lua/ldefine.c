@@ -14,8 +14,14 @@
  * the ground frame, the first six states of every plant) and the parameter
  * values by name; it must return 3, 6 or 9 finite numbers
  * (force in the ground frame, N; torque in the body frame, N m; wind in the
- * ground frame, m/s), or the run fails naming the model. Lua runs on one thread: an ensemble with a model
- * written in Lua runs on the calling thread only.
+ * ground frame, m/s), or the run fails naming the model. Lua runs on one
+ * thread: an ensemble with a model written in Lua runs on the calling
+ * thread only.
+ *
+ * No Lua error crosses the core: every Lua call an instance makes runs
+ * under lua_pcall, on the Lua thread the run that made it owns
+ * (env->context, from lbind_push_run_state), and an error becomes the
+ * create's or the eval's failure, whose message names the model.
  */
 #include <math.h>
 #include <stdio.h>
@@ -41,36 +47,30 @@ typedef struct {
 } lua_model;
 
 /* An instance: the parameter values as a Lua table, and the state table
- * handed to force, both kept in the Lua registry. */
+ * handed to force, both kept in the Lua registry; L is the run's own Lua
+ * thread (env->context), which outlives the instance. */
 typedef struct {
     const lua_model *model;
     lua_State *L;
     int params_ref, state_ref;
 } lua_instance;
 
-/* The Lua state of the run in progress: the one that started it (not the
- * one that defined the model, which may be a finished coroutine). */
-static lua_State *running;
-
-void lbind_lua_models_run_on(lua_State *L)
+lua_State *lbind_push_run_state(lua_State *L)
 {
-    running = L;
+    return lua_newthread(L);
 }
 
-static void *create(const mq_component *component, const mq_value *p,
-                    const mq_disturbance_env *env, char *err, size_t errlen)
+/* Make the tables of the instance (light userdata at 1) from the values
+ * (light userdata at 2); run under lua_pcall, so that an error (out of
+ * memory) becomes the create's failure instead of unwinding the core. */
+static int make_tables(lua_State *L)
 {
-    (void)env;
-    const lua_model *m = component->data;
-    lua_State *L = running;
-    lua_instance *in = malloc(sizeof *in);
-    if (!in) {
-        snprintf(err, errlen, "out of memory");
-        return NULL;
-    }
-    in->model = m;
-    lua_createtable(L, 0, component->schema.nparams);
-    for (int i = 0; i < component->schema.nparams; i++) {
+    lua_instance *in = lua_touserdata(L, 1);
+    const mq_value *p = lua_touserdata(L, 2);
+    const lua_model *m = in->model;
+    int np = m->component.schema.nparams;
+    lua_createtable(L, 0, np);
+    for (int i = 0; i < np; i++) {
         if (m->params[i].type == MQ_NUMBER) {
             lua_pushnumber(L, p[i].v[0]);
         } else {
@@ -89,16 +89,47 @@ static void *create(const mq_component *component, const mq_value *p,
     lua_createtable(L, 3, 0);
     lua_setfield(L, -2, "v");
     in->state_ref = luaL_ref(L, LUA_REGISTRYINDEX);
-    in->L = L;
-    return in;
+    return 0;
 }
 
+/* Release the instance's references. luaL_unref only moves existing
+ * entries of the registry's array part: it neither allocates nor calls a
+ * metamethod, so it cannot raise. */
 static void destroy(void *self)
 {
     lua_instance *in = self;
     luaL_unref(in->L, LUA_REGISTRYINDEX, in->params_ref);
     luaL_unref(in->L, LUA_REGISTRYINDEX, in->state_ref);
     free(in);
+}
+
+static void *create(const mq_component *component, const mq_value *p, const mq_env *env,
+                    char *err, size_t errlen)
+{
+    const lua_model *m = component->data;
+    lua_State *L = env->context;
+    if (!L) {
+        env->host->error(err, errlen, "a model written in Lua runs only in ensembles and runs "
+                         "started from Lua");
+        return NULL;
+    }
+    lua_instance *in = malloc(sizeof *in);
+    if (!in) {
+        env->host->error(err, errlen, "out of memory");
+        return NULL;
+    }
+    *in = (lua_instance){ m, L, LUA_NOREF, LUA_NOREF };
+    lua_pushcfunction(L, make_tables);
+    lua_pushlightuserdata(L, in);
+    lua_pushlightuserdata(L, (void *)p);
+    if (lua_pcall(L, 2, 0, 0) != LUA_OK) {
+        env->host->error(err, errlen, "%s: %s", m->name,
+                         lua_isstring(L, -1) ? lua_tostring(L, -1) : "error");
+        lua_pop(L, 1);
+        destroy(in);
+        return NULL;
+    }
+    return in;
 }
 
 /* Fill the state table on top from x: position and velocity. */
@@ -122,52 +153,71 @@ static void fill_state(lua_State *L, double t, const double *x)
     }
 }
 
-static int eval(void *self, double t, const double *x, mq_wrench *out, char *err, size_t errlen)
+/* What eval hands call_force. */
+typedef struct {
+    const lua_instance *in;
+    double t;
+    const double *x;
+    double v[9];
+} force_call;
+
+/* Call force(t, state, p) for the force_call (light userdata at 1) and
+ * read its 3, 6 or 9 finite numbers; run under lua_pcall: any error, the
+ * model's own or a bad result, becomes the message of the failure. */
+static int call_force(lua_State *L)
 {
-    const lua_instance *in = self;
-    const lua_model *m = in->model;
-    lua_State *L = in->L;
-    int top = lua_gettop(L);
-    lua_rawgeti(L, LUA_REGISTRYINDEX, m->force_ref);
-    lua_pushnumber(L, t);
+    force_call *fc = lua_touserdata(L, 1);
+    const lua_instance *in = fc->in;
+    lua_settop(L, 0);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, in->model->force_ref);
+    lua_pushnumber(L, fc->t);
     lua_rawgeti(L, LUA_REGISTRYINDEX, in->state_ref);
-    fill_state(L, t, x);
+    fill_state(L, fc->t, fc->x);
     lua_rawgeti(L, LUA_REGISTRYINDEX, in->params_ref);
-    if (lua_pcall(L, 3, LUA_MULTRET, 0) != LUA_OK) {
-        snprintf(err, errlen, "%s: force: %s", m->name,
-                 lua_isstring(L, -1) ? lua_tostring(L, -1) : "error");
-        lua_settop(L, top);
-        return -1;
-    }
-    int n = lua_gettop(L) - top;
+    lua_call(L, 3, LUA_MULTRET);
+    int n = lua_gettop(L);
     if (n != 3 && n != 6 && n != 9) {
-        snprintf(err, errlen, "%s: force: expected 3, 6 or 9 numbers (fx, fy, fz [, tx, ty, tz "
-                              "[, wx, wy, wz]]), got %d values", m->name, n);
-        lua_settop(L, top);
-        return -1;
+        lua_pushfstring(L, "expected 3, 6 or 9 numbers (fx, fy, fz [, tx, ty, tz [, wx, wy, "
+                           "wz]]), got %d values", n);
+        return lua_error(L);
     }
-    double v[9] = { 0 };
+    memset(fc->v, 0, sizeof fc->v);
     for (int k = 0; k < n; k++) {
         int isnum;
-        v[k] = lua_tonumberx(L, top + 1 + k, &isnum);
-        if (!isnum || !isfinite(v[k])) {
-            snprintf(err, errlen, "%s: force: value %d: expected a finite number, got %s",
-                     m->name, k + 1,
-                     isnum ? (isnan(v[k]) ? "nan" : "inf") : luaL_typename(L, top + 1 + k));
-            lua_settop(L, top);
-            return -1;
+        fc->v[k] = lua_tonumberx(L, k + 1, &isnum);
+        if (!isnum || !isfinite(fc->v[k])) {
+            lua_pushfstring(L, "value %d: expected a finite number, got %s", k + 1,
+                            isnum ? (isnan(fc->v[k]) ? "nan" : "inf") : luaL_typename(L, k + 1));
+            return lua_error(L);
         }
-    }
-    lua_settop(L, top);
-    for (int a = 0; a < 3; a++) {
-        out->force[a] = v[a];
-        out->torque[a] = v[3 + a];
-        out->wind[a] = v[6 + a];
     }
     return 0;
 }
 
-static const mq_disturbance_ops ops = { create, destroy, eval };
+static int eval(void *self, double t, const double *x, mq_wrench *out, char *err, size_t errlen)
+{
+    const lua_instance *in = self;
+    lua_State *L = in->L;
+    force_call fc = { in, t, x, { 0 } };
+    lua_pushcfunction(L, call_force);
+    lua_pushlightuserdata(L, &fc);
+    if (lua_pcall(L, 1, 0, 0) != LUA_OK) {
+        snprintf(err, errlen, "%s: force: %s", in->model->name,
+                 lua_isstring(L, -1) ? lua_tostring(L, -1) : "error");
+        lua_pop(L, 1);
+        return -1;
+    }
+    for (int a = 0; a < 3; a++) {
+        out->force[a] = fc.v[a];
+        out->torque[a] = fc.v[3 + a];
+        out->wind[a] = fc.v[6 + a];
+    }
+    return 0;
+}
+
+static const mq_disturbance_ops ops = {
+    .size = sizeof ops, .create = create, .destroy = destroy, .eval = eval,
+};
 
 /* The string field `key` of the table at idx, or def; raises an error when
  * it is not a string or longer than cap - 1. */
@@ -275,8 +325,9 @@ static int define(lua_State *L)
                           luaL_typename(L, -1));
     }
     lua_pop(L, 1);
-    m->component = (mq_component){ MQ_ABI_VERSION, MQ_KIND_DISTURBANCE, m->name, "lua", m->doc,
-                                   { m->params, np, NULL, 0 }, { .disturbance = &ops }, m };
+    m->component = (mq_component){ MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_DISTURBANCE, m->name,
+                                   "lua", m->doc, { m->params, np, NULL, 0 },
+                                   { .disturbance = &ops }, m };
     registry_box *rb = lua_touserdata(L, lua_upvalueindex(1));
     mq_error err;
     char origin[80];

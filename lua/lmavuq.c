@@ -34,6 +34,22 @@ void lbind_push_names(lua_State *L, const char *const *list, const char *const *
     }
 }
 
+unsigned lbind_csv_flags(lua_State *L, int idx, const char *fn)
+{
+    unsigned flags = 0;
+    lua_pushnil(L);
+    while (lua_next(L, idx)) {
+        if (lua_type(L, -2) != LUA_TSTRING || strcmp(lua_tostring(L, -2), "units") != 0)
+            luaL_error(L, "%s: options: no option '%s' (options: units)", fn,
+                       luaL_tolstring(L, -2, NULL));
+        if (!lua_isboolean(L, -1))
+            luaL_error(L, "%s: units: expected a boolean, got %s", fn, luaL_typename(L, -1));
+        flags = lua_toboolean(L, -1) ? flags | MQ_CSV_UNITS : flags & ~MQ_CSV_UNITS;
+        lua_pop(L, 1);
+    }
+    return flags;
+}
+
 void lbind_push_info(lua_State *L, const mq_registry *reg, int i)
 {
     const mq_component *c = mq_registry_at(reg, i);
@@ -131,7 +147,9 @@ static int unknown_component(lua_State *L)
 static void add_constructors(lua_State *L, int reg_idx)
 {
     registry_box *rb = lua_touserdata(L, reg_idx);
-    for (int k = 0; k < MQ_KIND_COUNT; k++) {
+    static const mq_kind kinds[] = { MQ_KIND_PLANT, MQ_KIND_CONTROLLER, MQ_KIND_DISTURBANCE };
+    for (size_t i = 0; i < sizeof kinds / sizeof *kinds; i++) {
+        mq_kind k = kinds[i];
         lua_newtable(L);
         lua_createtable(L, 0, 1);
         lua_pushvalue(L, reg_idx);
@@ -139,7 +157,7 @@ static void add_constructors(lua_State *L, int reg_idx)
         lua_pushcclosure(L, unknown_component, 2);
         lua_setfield(L, -2, "__index");
         lua_setmetatable(L, -2);
-        lua_setfield(L, -2, mq_kind_name((mq_kind)k));
+        lua_setfield(L, -2, mq_kind_name(k));
     }
     lua_pushvalue(L, -1);
     lua_setfield(L, LUA_REGISTRYINDEX, MODULE_KEY);
@@ -177,8 +195,10 @@ int luaopen_mavuq(lua_State *L)
     luaL_setfuncs(L, funcs, 1);
     lua_pushliteral(L, MQ_VERSION_STRING);
     lua_setfield(L, -2, "version");
-    lua_pushinteger(L, MQ_ABI_VERSION);
+    lua_pushinteger(L, MQ_ABI_MAJOR);
     lua_setfield(L, -2, "abi_version");
+    lua_pushinteger(L, MQ_ABI_MINOR);
+    lua_setfield(L, -2, "abi_minor");
     lbind_random_functions(L);
     lbind_plot_functions(L);
     add_constructors(L, reg_idx);

@@ -141,11 +141,16 @@ static int run_metrics(lua_State *L)
     return 1;
 }
 
-/* run:write_csv(path [, { columns }]) -> path */
+/* run:write_csv(path [, { columns } [, { units = true }]]) -> path */
 static int run_write_csv(lua_State *L)
 {
     mq_run *r = check_run(L, 1);
     const char *path = luaL_checkstring(L, 2);
+    unsigned flags = 0;
+    if (!lua_isnoneornil(L, 4)) {
+        luaL_checktype(L, 4, LUA_TTABLE);
+        flags = lbind_csv_flags(L, 4, "run:write_csv");
+    }
     const char *cols[256];
     int n = 0;
     if (!lua_isnoneornil(L, 3)) {
@@ -162,7 +167,7 @@ static int run_write_csv(lua_State *L)
         }
     }
     mq_error err;
-    if (mq_run_write_csv(r, path, lua_isnoneornil(L, 3) ? NULL : cols, n, &err) != MQ_OK)
+    if (mq_run_write_csv(r, path, lua_isnoneornil(L, 3) ? NULL : cols, n, flags, &err) != MQ_OK)
         return luaL_error(L, "run:write_csv: %s", err.msg);
     lua_pushvalue(L, 2);
     return 1;

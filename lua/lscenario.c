@@ -201,8 +201,10 @@ static int run_scenario(lua_State *L, int idx, const char *label)
     mq_run **slot = lbind_push_run(L);
     mq_error err;
     lbind_interrupt = 0;
-    lbind_lua_models_run_on(L);
-    if (mq_sim_run(&loop, settings, &lbind_interrupt, slot, &err) != MQ_OK)
+    loop.context = lbind_push_run_state(L); /* the run's Lua models run on it */
+    mq_errcode rc = mq_sim_run(&loop, settings, &lbind_interrupt, slot, &err);
+    lua_pop(L, 1);
+    if (rc != MQ_OK)
         return luaL_error(L, "%s: %s", label, err.msg);
     if (lbind_interrupt)
         return luaL_error(L, "%s: interrupted", label);

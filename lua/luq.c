@@ -249,7 +249,7 @@ static void scenario_ensemble(lua_State *L, int sidx, const space *sp, const mq_
     mq_ensemble_spec spec;
     memset(&spec, 0, sizeof spec);
     spec.settings = lbind_scenario_loop(L, sidx, &spec.loop);
-    spec.loop.germs_only = surrogate;
+    spec.loop.pure = surrogate;
     spec.seed = seed;
     spec.ninputs = sp->ninputs;
     spec.inputs = sp->dists;
@@ -267,12 +267,13 @@ static void scenario_ensemble(lua_State *L, int sidx, const space *sp, const mq_
     mq_ensemble_status status;
     mq_error err;
     lbind_interrupt = 0;
-    lbind_lua_models_run_on(L);
+    spec.loop.context = lbind_push_run_state(L); /* the ensemble's Lua models run on it */
     lbind_progress progress;
     lbind_progress_start(&progress);
     mq_errcode rc = mq_ensemble_run(&spec, d, threads, lbind_progress_update, &progress,
                                     &lbind_interrupt, &status, &study, &err);
     lbind_progress_end(&progress);
+    lua_pop(L, 1);
     if (rc != MQ_OK)
         luaL_error(L, "%s: %s", fn, err.msg);
     r->study = study;

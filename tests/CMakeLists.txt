@@ -1,8 +1,10 @@
 # C unit tests, test plugins and Lua-level tests, all run by ctest.
 
-# Test plugins: a good one, one built for another ABI, one without an entry,
-# and a controller that fails on purpose.
-foreach(p push wrong_abi no_entry faulty)
+# Test plugins: a good one, ones built for another major ABI (and the old
+# layout of ABI 4), one claiming a newer minor, one without an entry, one
+# whose entry is data, one with a short ops table, and a controller that
+# fails on purpose.
+foreach(p push wrong_abi old_abi newer_minor no_entry entry_data short_ops faulty)
   add_library(test_plugin_${p} MODULE plugins/${p}.c)
   target_include_directories(test_plugin_${p} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
   target_link_libraries(test_plugin_${p} PRIVATE mavuq_flags)
@@ -10,7 +12,6 @@ endforeach()
 
 function(mavuq_c_test name)
   add_executable(${name} ${name}.c)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/core)
   target_link_libraries(${name} PRIVATE mavuq_flags mavuq Threads::Threads ${MATH_LIBRARY})
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
@@ -33,6 +34,10 @@ target_compile_definitions(test_failures PRIVATE
 target_compile_definitions(test_loader PRIVATE
   PUSH_PLUGIN="$<TARGET_FILE:test_plugin_push>"
   WRONG_ABI_PLUGIN="$<TARGET_FILE:test_plugin_wrong_abi>"
+  OLD_ABI_PLUGIN="$<TARGET_FILE:test_plugin_old_abi>"
+  NEWER_MINOR_PLUGIN="$<TARGET_FILE:test_plugin_newer_minor>"
+  ENTRY_DATA_PLUGIN="$<TARGET_FILE:test_plugin_entry_data>"
+  SHORT_OPS_PLUGIN="$<TARGET_FILE:test_plugin_short_ops>"
   NO_ENTRY_PLUGIN="$<TARGET_FILE:test_plugin_no_entry>")
 
 # Lua tests: each script asserts what it checks; mavuq exits non-zero on failure.

@@ -71,29 +71,36 @@ static inline double channel(const mq_run *run, int k, const char *name)
 }
 
 /* An instance of disturbance c with parameters p, made for a run of
- * `duration` s at step dt with random stream `stream`, failing the test
- * when c refuses. */
-static inline void *make_disturbance(const mq_component *c, const mq_params *p, double dt,
-                                     double duration, uint64_t stream)
+ * `duration` s at step dt with random stream `stream`, or NULL with the
+ * reason in err. */
+static inline mq_instance *try_disturbance(const mq_component *c, const mq_params *p, double dt,
+                                           double duration, uint64_t stream, mq_error *err)
 {
-    char msg[MQ_ERRMSG_SIZE] = "";
-    mq_disturbance_env env = { dt, duration, stream, 0 };
-    void *self = c->ops.disturbance->create(c, mq_params_values(p), &env, msg, sizeof msg);
-    if (!self) {
-        fprintf(stderr, "make_disturbance %s: %s\n", c->name, msg);
-        exit(2);
-    }
-    return self;
+    mq_env env = { .dt = dt, .duration = duration, .stream = stream };
+    return mq_instance_new(c, p, &env, err);
 }
 
-/* What instance self of disturbance c gives at (t, x), zeroed first as the
- * core does; fails the test when it stops the run. */
-static inline mq_wrench eval_disturbance(const mq_component *c, void *self, double t,
+/* The same, failing the test when c refuses. */
+static inline mq_instance *make_disturbance(const mq_component *c, const mq_params *p, double dt,
+                                            double duration, uint64_t stream)
+{
+    mq_error err;
+    mq_instance *in = try_disturbance(c, p, dt, duration, stream, &err);
+    if (!in) {
+        fprintf(stderr, "make_disturbance %s: %s\n", c->name, err.msg);
+        exit(2);
+    }
+    return in;
+}
+
+/* What instance `in` of disturbance c gives at (t, x); fails the test when
+ * it stops the run. */
+static inline mq_wrench eval_disturbance(const mq_component *c, const mq_instance *in, double t,
                                          const double *x)
 {
     char msg[MQ_ERRMSG_SIZE] = "";
-    mq_wrench w = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
-    if (c->ops.disturbance->eval(self, t, x, &w, msg, sizeof msg) != 0) {
+    mq_wrench w;
+    if (mq_disturbance_eval(in, t, x, &w, msg, sizeof msg) != 0) {
         fprintf(stderr, "eval_disturbance %s at t = %g: %s\n", c->name, t, msg);
         exit(2);
     }

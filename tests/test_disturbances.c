@@ -43,16 +43,15 @@ static void expect_set_refused(mq_params *p, const char *name, double x, const c
 static void expect_create_refused(const mq_component *c, const mq_params *p, double duration,
                                   const char *a, const char *b)
 {
-    char msg[MQ_ERRMSG_SIZE] = "";
-    mq_disturbance_env env = { 1e-3, duration, 0, 0 };
-    void *self = c->ops.disturbance->create(c, mq_params_values(p), &env, msg, sizeof msg);
+    mq_error err;
+    mq_instance *self = try_disturbance(c, p, 1e-3, duration, 0, &err);
     CHECK(!self, "%s accepted for a %g s run (wanted an error with '%s')", c->name, duration, a);
     if (self) {
-        c->ops.disturbance->destroy(self);
+        mq_instance_free(self);
         return;
     }
-    CHECK_CONTAINS(msg, a);
-    CHECK_CONTAINS(msg, b);
+    CHECK_CONTAINS(err.msg, a);
+    CHECK_CONTAINS(err.msg, b);
 }
 
 /* Still air before start, exactly `velocity` from start on. */
@@ -71,12 +70,12 @@ static void test_wind(void)
             CHECK(wind_at(c, self, before[k], i) == 0, "wind[%d] at t = %.17g", i, before[k]);
             CHECK(wind_at(c, self, after[k], i) == v[i], "wind[%d] at t = %g", i, after[k]);
         }
-    c->ops.disturbance->destroy(self);
+    mq_instance_free(self);
 
     set_number(p, "start", 10); /* at the very end of the run: accepted */
     self = make_disturbance(c, p, 1e-3, 10, 0);
     CHECK(wind_at(c, self, 10, 0) == v[0], "wind at the end");
-    c->ops.disturbance->destroy(self);
+    mq_instance_free(self);
     set_number(p, "start", 20);
     expect_create_refused(c, p, 15, "start: expected a time within the run's 15 s", "got 20 s");
     expect_set_refused(p, "start", -1, "start", "got -1");
@@ -147,7 +146,7 @@ static void test_bump(void)
     printf("one_cosine bump: max %.15g m/s at t = %.4f s, above 1e-12 m/s for %.4f s "
            "(scan step %g s), area %.12f m (V_m d / 2 = %.12f m)\n",
            peak, t_peak, measured, h, area, vm * d / 2);
-    c->ops.disturbance->destroy(self);
+    mq_instance_free(self);
 
     /* a direction {3, 4, 0} is normalised: a 5 m/s gust peaks at {3, 4, 0} */
     const double dir345[3] = { 3, 4, 0 }, want[3] = { 3, 4, 0 };
@@ -156,15 +155,11 @@ static void test_bump(void)
     self = make_disturbance(c, p, 1e-3, 5, 0);
     for (int i = 0; i < 3; i++)
         CHECK_NEAR(wind_at(c, self, mid, i), want[i], 1e-12);
-    c->ops.disturbance->destroy(self);
+    mq_instance_free(self);
 
-    /* a function of its parameters alone: accepted for a surrogate's sample */
-    char msg[MQ_ERRMSG_SIZE] = "";
-    mq_disturbance_env pce = { 1e-3, 5, 7, 1 };
-    self = c->ops.disturbance->create(c, mq_params_values(p), &pce, msg, sizeof msg);
-    CHECK(self != NULL, "refused for a PCE sample: %s", msg);
-    if (self)
-        c->ops.disturbance->destroy(self);
+    /* a function of its parameters alone: fit for a surrogate's sample */
+    CHECK(mq_disturbance_capabilities(c, p, NULL, 0) == 0, "capabilities %#x of a function of its "
+          "parameters", mq_disturbance_capabilities(c, p, NULL, 0));
     mq_params_free(p);
     mq_registry_free(reg);
 }
@@ -196,7 +191,7 @@ static void test_ramp(void)
         prev = w;
     }
     CHECK(wind_at(c, self, 1e3, 0) == vm, "ramp not held at V_m long after");
-    c->ops.disturbance->destroy(self);
+    mq_instance_free(self);
     mq_params_free(p);
     mq_registry_free(reg);
 }

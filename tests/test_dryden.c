@@ -216,7 +216,7 @@ static void test_noise_spectrum(const mq_component *c)
                 meansq[a] += run[a * n + i] * run[a * n + i];
             }
         }
-        c->ops.disturbance->destroy(self);
+        mq_instance_free(self);
         for (int start = 0; start + SEGMENT <= n; start += half, segments++)
             for (int a = 0; a < 3; a++) {
                 for (int i = 0; i < SEGMENT; i++)
@@ -277,19 +277,15 @@ static void test_noise_spectrum(const mq_component *c)
 
 enum { MODES = 4, GERMS = 96, DRAWS = 20000 };
 
-/* An instance with germs xi (GERMS numbers), made for a run in a PCE fit
- * when germs_only. */
-static void *with_germs(const mq_component *c, mq_params *p, const double *xi, int germs_only)
+/* An instance with germs xi (GERMS numbers); with pure, the model must say
+ * that it is a function of its germs, as a run of a PCE fit needs. */
+static void *with_germs(const mq_component *c, mq_params *p, const double *xi, int pure)
 {
     set_param(p, "xi", GERMS, xi);
-    char msg[MQ_ERRMSG_SIZE] = "";
-    mq_disturbance_env env = { 1e-3, 60, 0, germs_only };
-    void *self = c->ops.disturbance->create(c, mq_params_values(p), &env, msg, sizeof msg);
-    if (!self) {
-        fprintf(stderr, "with_germs: %s\n", msg);
-        exit(2);
-    }
-    return self;
+    if (pure)
+        CHECK(mq_disturbance_capabilities(c, p, NULL, 0) == MQ_CAP_GERMS,
+              "capabilities %#x, expected a function of its germs", mq_disturbance_capabilities(c, p, NULL, 0));
+    return make_disturbance(c, p, 1e-3, 60, 0);
 }
 
 /* xi = 0 gives exactly the mean, also in a PCE fit; germ (k, a) alone gives
@@ -311,7 +307,7 @@ static void test_sines_modes(const mq_component *c)
             CHECK(w.wind[a] == mean[a], "xi = 0, t = %g: wind %d = %.17g", times[i], a,
                   w.wind[a]);
     }
-    c->ops.disturbance->destroy(self);
+    mq_instance_free(self);
 
     double sumsq[NTIMES][3] = { { 0 } }, worst_line = 0, worst_variance = 0;
     for (int k = 0; k < MODES; k++)
@@ -332,7 +328,7 @@ static void test_sines_modes(const mq_component *c)
                         sumsq[i][b] += gust * gust;
                     }
                 }
-                c->ops.disturbance->destroy(self);
+                mq_instance_free(self);
             }
         }
     for (int i = 0; i < NTIMES; i++)
@@ -365,7 +361,7 @@ static void test_sines_sampled(const mq_component *c)
             for (int a = 0; a < 3; a++)
                 sum[i][a] += w.wind[a], sum2[i][a] += w.wind[a] * w.wind[a];
         }
-        c->ops.disturbance->destroy(self);
+        mq_instance_free(self);
     }
     double se = sqrt(2.0 / (DRAWS - 1)), worst = 1;
     for (int i = 0; i < NTIMES; i++)
@@ -395,9 +391,9 @@ static void test_sines_sampled(const mq_component *c)
             CHECK_NEAR(w3.wind[a] - mean[a],
                        (w1.wind[a] - mean[a]) + 2 * (w2.wind[a] - mean[a]), 1e-12);
     }
-    c->ops.disturbance->destroy(s1);
-    c->ops.disturbance->destroy(s2);
-    c->ops.disturbance->destroy(s3);
+    mq_instance_free(s1);
+    mq_instance_free(s2);
+    mq_instance_free(s3);
     mq_params_free(p);
 }
 
@@ -449,14 +445,14 @@ static void test_streams(const mq_component *c)
         void *fresh = make_disturbance(c, p, dt, steps * dt, 5);
         mq_wrench w = wind_at(c, run, back[i]), wf = wind_at(c, fresh, back[i]);
         CHECK(same_wind(&w, &wf), "going back to t = %g changed the realisation", back[i]);
-        c->ops.disturbance->destroy(fresh);
+        mq_instance_free(fresh);
     }
     printf("streams: max difference between streams 5 and 6 %.2f sigma, seeds 1 and 2 "
            "%.2f sigma\n", other_diff, reseeded_diff);
-    c->ops.disturbance->destroy(run);
-    c->ops.disturbance->destroy(sparse);
-    c->ops.disturbance->destroy(other);
-    c->ops.disturbance->destroy(reseeded);
+    mq_instance_free(run);
+    mq_instance_free(sparse);
+    mq_instance_free(other);
+    mq_instance_free(reseeded);
     mq_params_free(p);
 }
 
@@ -476,8 +472,8 @@ static void test_interpolation(const mq_component *c)
                 CHECK_NEAR(w.wind[a], g0.wind[a] + f * (g1.wind[a] - g0.wind[a]), 1e-12);
         }
     }
-    c->ops.disturbance->destroy(grid);
-    c->ops.disturbance->destroy(between);
+    mq_instance_free(grid);
+    mq_instance_free(between);
     mq_params_free(p);
 }
 
@@ -496,19 +492,16 @@ static mq_params *kl_params(const mq_component *c, const double *len, double v, 
     return p;
 }
 
-/* An instance for a run of `duration` s with germs xi (GERMS numbers). */
+/* An instance for a run of `duration` s with germs xi (GERMS numbers);
+ * with pure, the model must say that it is a function of its germs. */
 static void *kl_instance(const mq_component *c, mq_params *p, const double *xi, double duration,
-                         int germs_only)
+                         int pure)
 {
     set_param(p, "xi", GERMS, xi);
-    char msg[MQ_ERRMSG_SIZE] = "";
-    mq_disturbance_env env = { 1e-3, duration, 0, germs_only };
-    void *self = c->ops.disturbance->create(c, mq_params_values(p), &env, msg, sizeof msg);
-    if (!self) {
-        fprintf(stderr, "kl_instance: %s\n", msg);
-        exit(2);
-    }
-    return self;
+    if (pure)
+        CHECK(mq_disturbance_capabilities(c, p, NULL, 0) == MQ_CAP_GERMS,
+              "capabilities %#x, expected a function of its germs", mq_disturbance_capabilities(c, p, NULL, 0));
+    return make_disturbance(c, p, 1e-3, duration, 0);
 }
 
 /* The gust of axis a (wind - mean) with germ xi[3k + a] = 1 alone, at the
@@ -526,7 +519,7 @@ static void kl_mode(const mq_component *c, mq_params *p, int k, int a, double du
                 CHECK(w.wind[b] == mean[b], "germ %d of axis %d moved axis %d", k, a, b);
         g[i] = w.wind[a] - mean[a];
     }
-    c->ops.disturbance->destroy(self);
+    mq_instance_free(self);
 }
 
 /* Composite Simpson over [0, D] of f g sampled at KL_GRID + 1 points. */
@@ -762,11 +755,11 @@ static void test_kl_defaults(const mq_component *c)
     double t0 = seconds();
     void *self = make_disturbance(c, p, 1e-3, duration, 0);
     double t1 = seconds();
-    c->ops.disturbance->destroy(self);
+    mq_instance_free(self);
     enum { AGAIN = 200 };
     double t2 = seconds();
     for (int i = 0; i < AGAIN; i++)
-        c->ops.disturbance->destroy(make_disturbance(c, p, 1e-3, duration, 0));
+        mq_instance_free(make_disturbance(c, p, 1e-3, duration, 0));
     double t3 = seconds();
     printf("kl create, defaults at D = %g s: first %.2f ms, memoised %.4f ms\n", duration,
            1e3 * (t1 - t0), 1e3 * (t3 - t2) / AGAIN);
@@ -784,7 +777,7 @@ static void test_kl_defaults(const mq_component *c)
                     mq_wrench w = wind_at(c, self, i * duration / KL_GRID);
                     g[i] = w.wind[a]; /* the default mean is 0 */
                 }
-                c->ops.disturbance->destroy(self);
+                mq_instance_free(self);
                 sum += simpson(g, g, duration);
             }
             share[n][a] = sum / (sig[a] * sig[a] * duration);
@@ -815,7 +808,7 @@ static void test_kl_properties(const mq_component *c)
         for (int a = 0; a < 3; a++)
             CHECK(w.wind[a] == mean[a], "xi = 0, t = %g: wind %d = %.17g", t, a, w.wind[a]);
     }
-    c->ops.disturbance->destroy(self);
+    mq_instance_free(self);
 
     for (int i = 0; i < 3 * MODES; i++) {
         xi1[i] = gauss(), xi2[i] = gauss();
@@ -847,7 +840,7 @@ static void test_kl_properties(const mq_component *c)
         ref[i] = wind_at(c, s1, 3.3 * i + 0.1);
     for (int k = 0; k < 3; k++) { /* 9 bases, more than the memo's 8 slots */
         void *other = kl_instance(c, p, xi1, 21 + k, 0);
-        c->ops.disturbance->destroy(other);
+        mq_instance_free(other);
     }
     void *again = kl_instance(c, p, xi1, 20, 0);
     for (int i = 0; i < 4; i++) {
@@ -855,10 +848,10 @@ static void test_kl_properties(const mq_component *c)
         CHECK(same_wind(&w, &ref[i]), "the remade basis gave another wind at t = %g",
               3.3 * i + 0.1);
     }
-    c->ops.disturbance->destroy(again);
-    c->ops.disturbance->destroy(s1);
-    c->ops.disturbance->destroy(s2);
-    c->ops.disturbance->destroy(s3);
+    mq_instance_free(again);
+    mq_instance_free(s1);
+    mq_instance_free(s2);
+    mq_instance_free(s3);
 
     mq_params *defaults = mq_params_new(&c->schema);
     CHECK(mq_params_get(defaults, mq_params_index(defaults, "realisation", NULL)).v[0] == 0,
@@ -886,7 +879,7 @@ static void *kl_work(void *arg)
             int win = (w->first + i) % KL_WINDOWS;
             void *self = make_disturbance(w->c, w->p, 1e-3, 5 + win, 0);
             w->got[r * KL_WINDOWS + win] = eval_disturbance(w->c, self, 2.5, state).wind[1];
-            w->c->ops.disturbance->destroy(self);
+            mq_instance_free(self);
         }
     return NULL;
 }
@@ -931,22 +924,50 @@ static void expect_set_refused(mq_params *p, const char *name, int n, const doub
     CHECK_CONTAINS(err.msg, b);
 }
 
-/* c refuses parameters p at create for a run of `duration` s (in a PCE fit
- * when germs_only), with a message holding a and b. */
+/* c refuses parameters p at create for a run of `duration` s, with a
+ * message holding a and b. */
 static void expect_create_refused(const mq_component *c, const mq_params *p, double duration,
-                                  int germs_only, const char *a, const char *b)
+                                  const char *a, const char *b)
 {
-    char msg[MQ_ERRMSG_SIZE] = "";
-    mq_disturbance_env env = { 1e-3, duration, 0, germs_only };
-    void *self = c->ops.disturbance->create(c, mq_params_values(p), &env, msg, sizeof msg);
+    mq_error err;
+    mq_instance *self = try_disturbance(c, p, 1e-3, duration, 0, &err);
     CHECK(!self, "accepted (wanted an error with '%s')", a);
     if (self) {
-        c->ops.disturbance->destroy(self);
+        mq_instance_free(self);
         return;
     }
-    CHECK_CONTAINS(msg, a);
-    CHECK_CONTAINS(msg, b);
-    printf("refused: %s\n", msg);
+    CHECK_CONTAINS(err.msg, a);
+    CHECK_CONTAINS(err.msg, b);
+    printf("refused: %s\n", err.msg);
+}
+
+/* The noise realisation says it draws its own numbers, so that the host
+ * refuses it in a run of a surrogate fit (a pure loop), naming it. */
+static void expect_surrogate_refused(const mq_component *c, const mq_params *p)
+{
+    CHECK(mq_disturbance_capabilities(c, p, NULL, 0) == MQ_CAP_OWN_NOISE, "capabilities %#x, expected "
+          "its own noise", mq_disturbance_capabilities(c, p, NULL, 0));
+    mq_registry *reg = mq_registry_new(NULL);
+    const mq_component *quad = component(reg, MQ_KIND_PLANT, "quadrotor");
+    const mq_component *ol = component(reg, MQ_KIND_CONTROLLER, "openloop");
+    mq_params *pp = mq_params_new(&quad->schema), *cp = mq_params_new(&ol->schema);
+    mq_params *s = sim_settings(1e-3, 1, 100);
+    mq_loop loop = { .plant = quad, .plant_params = pp, .controller = ol, .controller_params = cp,
+                     .ndisturbances = 1, .disturbance = { c }, .disturbance_params = { p },
+                     .pure = 1 };
+    mq_run *run = NULL;
+    mq_error err;
+    CHECK(mq_sim_run(&loop, s, NULL, &run, &err) != MQ_OK, "a pure loop took the noise");
+    CHECK_CONTAINS(err.msg, "dryden");
+    CHECK_CONTAINS(err.msg, "cannot represent it");
+    printf("refused: %s\n", err.msg);
+    loop.pure = 0;
+    CHECK(mq_sim_run(&loop, s, NULL, &run, &err) == MQ_OK, "%s", err.msg);
+    mq_run_free(run);
+    mq_params_free(pp);
+    mq_params_free(cp);
+    mq_params_free(s);
+    mq_registry_free(reg);
 }
 
 static void test_bad_input(const mq_component *c)
@@ -972,48 +993,45 @@ static void test_bad_input(const mq_component *c)
     double xi[GERMS] = { 0 };
     xi[12] = 0.3; /* xi[13] in Lua: mode 5, axis u */
     set_param(p, "xi", GERMS, xi);
-    expect_create_refused(c, p, 60, 0, "xi[13]", "mode 5, axis u, but modes = 4");
+    expect_create_refused(c, p, 60, "xi[13]", "mode 5, axis u, but modes = 4");
     xi[12] = 0, xi[13] = -2; /* xi[14]: mode 5, axis v */
     set_param(p, "xi", GERMS, xi);
-    expect_create_refused(c, p, 60, 1, "xi[14]", "mode 5, axis v, but modes = 4");
+    expect_create_refused(c, p, 60, "xi[14]", "mode 5, axis v, but modes = 4");
     set_number(p, "modes", 16);
     xi[13] = 0, xi[48] = 1; /* beyond the 48 germs of 16 modes */
     set_param(p, "xi", GERMS, xi);
-    expect_create_refused(c, p, 60, 0, "xi[49]", "3 germs per mode");
+    expect_create_refused(c, p, 60, "xi[49]", "3 germs per mode");
     xi[48] = 0, xi[47] = 1; /* xi[48]: mode 16, axis w: used, also in a PCE fit */
     set_param(p, "xi", GERMS, xi);
     void *self = make_disturbance(c, p, 1e-3, 60, 0);
-    c->ops.disturbance->destroy(self);
-    char msg[MQ_ERRMSG_SIZE] = "";
-    mq_disturbance_env pce = { 1e-3, 60, 0, 1 };
-    self = c->ops.disturbance->create(c, mq_params_values(p), &pce, msg, sizeof msg);
-    CHECK(self != NULL, "kl refused a run of a PCE fit: %s", msg);
-    if (self)
-        c->ops.disturbance->destroy(self);
+    mq_instance_free(self);
+    CHECK(mq_disturbance_capabilities(c, p, NULL, 0) == MQ_CAP_GERMS,
+          "kl is no function of its germs for a PCE fit: capabilities %#x",
+          mq_disturbance_capabilities(c, p, NULL, 0));
     xi[47] = 0;
     set_param(p, "xi", GERMS, xi);
     set_number(p, "modes", 4);
     /* tau_w = 10 m / 5 m/s = 2 s: a window of 2000 s is 1000 tau_w */
-    expect_create_refused(c, p, 2000, 0, "length", "'noise'");
-    expect_create_refused(c, p, 0, 0, "realisation", "positive");
+    expect_create_refused(c, p, 2000, "length", "'noise'");
+    expect_create_refused(c, p, 0, "realisation", "positive");
 
     /* "sines": 6 germs per mode */
     CHECK(mq_params_set_choice(p, i, "sines", &err) == MQ_OK, "%s", err.msg);
     xi[24] = 0.3; /* xi[25] in Lua: mode 5, axis u, cosine */
     set_param(p, "xi", GERMS, xi);
-    expect_create_refused(c, p, 60, 0, "xi[25]", "modes = 4");
+    expect_create_refused(c, p, 60, "xi[25]", "modes = 4");
     set_number(p, "modes", 5);
     self = make_disturbance(c, p, 1e-3, 60, 0);
-    c->ops.disturbance->destroy(self);
+    mq_instance_free(self);
 
     CHECK(mq_params_set_choice(p, i, "noise", &err) == MQ_OK, "%s", err.msg);
-    expect_create_refused(c, p, 60, 0, "xi[25]", "'sines'");
+    expect_create_refused(c, p, 60, "xi[25]", "'sines'");
     xi[24] = 0;
     set_param(p, "xi", GERMS, xi);
-    expect_create_refused(c, p, 60, 1, "realisation", "PCE");
+    expect_surrogate_refused(c, p);
     set_param(p, "length", 3, (const double[]){ 1e-4, 10, 10 });
     set_number(p, "speed", 1000);
-    expect_create_refused(c, p, 60, 0, "length", "grid points");
+    expect_create_refused(c, p, 60, "length", "grid points");
     mq_params_free(p);
 }
 

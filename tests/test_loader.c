@@ -1,8 +1,11 @@
 /*
  * test_loader.c - plugins: a good one loads and flies (its cubic force
- * evaluated at every RK4 stage, so the velocity is exact), a wrong-ABI one,
- * one without the entry symbol and a file that is no shared object are
- * refused with messages that say why; a second load of the same name too.
+ * evaluated at every RK4 stage, so the velocity is exact); ones of another
+ * major ABI (also the layout of ABI 4) or a newer minor, one without the
+ * entry symbol, one whose entry is data, and a file that is no shared
+ * object are refused with messages that say why; a second load of the same
+ * name too; an ops table shorter than the host's loads and gets the
+ * defaults of the ops it lacks.
  */
 #include <math.h>
 
@@ -50,21 +53,39 @@ static void test_good_plugin(mq_registry *reg)
     CHECK_CONTAINS(err.msg, "already registered");
 }
 
+/* want, formatted, is in msg. */
+static void expect_text(const char *msg, const char *fmt, int a, int b)
+{
+    char want[96];
+    snprintf(want, sizeof want, fmt, a, b);
+    CHECK_CONTAINS(msg, want);
+}
+
 static void test_refusals(mq_registry *reg)
 {
     mq_error err;
     int before = mq_registry_count(reg);
-    char want[64];
 
+    /* another major, naming both versions and what to do */
     CHECK(mq_registry_load(reg, WRONG_ABI_PLUGIN, &err) == NULL, "wrong ABI accepted");
     CHECK(err.code == MQ_ERR_PLUGIN, "code %d", err.code);
-    snprintf(want, sizeof want, "ABI version %d", MQ_ABI_VERSION + 41);
-    CHECK_CONTAINS(err.msg, want);
-    snprintf(want, sizeof want, "ABI version %d", MQ_ABI_VERSION);
-    CHECK_CONTAINS(err.msg, want);
+    expect_text(err.msg, "ABI version %d.0", MQ_ABI_MAJOR + 41, 0);
+    expect_text(err.msg, "ABI version %d.%d", MQ_ABI_MAJOR, MQ_ABI_MINOR);
+    CHECK_CONTAINS(err.msg, "same major version");
+    CHECK_CONTAINS(err.msg, "rebuild the plugin");
+    /* a plugin of ABI 4, whose descriptor has one number first */
+    CHECK(mq_registry_load(reg, OLD_ABI_PLUGIN, &err) == NULL, "ABI 4 accepted");
+    expect_text(err.msg, "built for plugin ABI version %d,", 4, 0);
+    expect_text(err.msg, "ABI version %d.%d", MQ_ABI_MAJOR, MQ_ABI_MINOR);
+    /* the host's major with a newer minor */
+    CHECK(mq_registry_load(reg, NEWER_MINOR_PLUGIN, &err) == NULL, "newer minor accepted");
+    expect_text(err.msg, "ABI version %d.%d, newer", MQ_ABI_MAJOR, MQ_ABI_MINOR + 1);
+    CHECK_CONTAINS(err.msg, "update mavuq");
 
     CHECK(mq_registry_load(reg, NO_ENTRY_PLUGIN, &err) == NULL, "no entry accepted");
     CHECK_CONTAINS(err.msg, "no entry symbol 'mavuq_plugin'");
+    CHECK(mq_registry_load(reg, ENTRY_DATA_PLUGIN, &err) == NULL, "data entry accepted");
+    CHECK_CONTAINS(err.msg, "is not a function");
 
     CHECK(mq_registry_load(reg, __FILE__, &err) == NULL, "a C file accepted");
     CHECK_CONTAINS(err.msg, "not a loadable shared object");
@@ -73,6 +94,39 @@ static void test_refusals(mq_registry *reg)
     CHECK_CONTAINS(err.msg, "/nonexistent/plugin.so");
 
     CHECK(mq_registry_count(reg) == before, "a refused plugin was registered");
+}
+
+/* An ops table that ends before an optional op loads, and the generic
+ * wrappers give the defaults: no capabilities, nothing to destroy. */
+static void test_short_table(mq_registry *reg)
+{
+    mq_error err;
+    const mq_component *c = mq_registry_load(reg, SHORT_OPS_PLUGIN, &err);
+    CHECK(c != NULL, "%s", err.msg);
+    if (!c)
+        return;
+    CHECK(c->ops.disturbance->size < sizeof(mq_disturbance_ops), "the table is not short");
+    mq_params *p = mq_params_new(&c->schema);
+    CHECK(mq_disturbance_capabilities(c, p, NULL, 0) == 0, "capabilities of a table without them");
+    mq_instance *in = make_disturbance(c, p, 1e-3, 1, 0);
+    double x[16] = { 0 };
+    CHECK(eval_disturbance(c, in, 0.5, x).force[2] == 0.25, "eval");
+    mq_instance_free(in); /* no destroy op: the default frees nothing of the plugin's */
+    mq_params_free(p);
+
+    /* a size below the required part, or above the host's, is refused */
+    mq_disturbance_ops tiny = *c->ops.disturbance, huge = *c->ops.disturbance;
+    tiny.size = offsetof(mq_disturbance_ops, eval);
+    huge.size = sizeof huge + 8;
+    mq_component tc = *c, hc = *c;
+    tc.name = "tiny";
+    tc.ops.disturbance = &tiny;
+    hc.name = "huge";
+    hc.ops.disturbance = &huge;
+    CHECK(mq_registry_add(reg, &tc, "test", &err) != MQ_OK, "a table without eval accepted");
+    CHECK_CONTAINS(err.msg, "ops.disturbance.size");
+    CHECK(mq_registry_add(reg, &hc, "test", &err) != MQ_OK, "a table above the host's accepted");
+    CHECK_CONTAINS(err.msg, "ops.disturbance.size");
 }
 
 int main(void)
@@ -84,6 +138,7 @@ int main(void)
     CHECK_CONTAINS(err.msg, "did you mean 'quadrotor'");
     test_good_plugin(reg);
     test_refusals(reg);
+    test_short_table(reg);
     mq_registry_free(reg);
     return check_report("test_loader");
 }

@@ -2,13 +2,13 @@
  * test_params.c - parameter sets: defaults, every kind of bad value refused
  * with a message naming the field, what was expected and what was given,
  * suggestions for unknown names, presets, required values, malformed
- * schemas, and the simulation settings.
+ * schemas (refused by the registry's gate, as a plugin's would be), and the
+ * simulation settings.
  */
 #include <math.h>
 
 #include "check.h"
 #include "fixture.h"
-#include "schema.h"
 
 static const double two[2] = { 1, 2 };
 static const double rows[3] = { 0, 1, 2 };
@@ -26,6 +26,33 @@ static const mq_param params[] = {
 };
 static const mq_schema schema = { params, 6, presets, 1 };
 
+static void *no_instance(const mq_component *c, const mq_value *p, const mq_env *env, char *err,
+                         size_t errlen)
+{
+    (void)c, (void)p, (void)env, (void)err, (void)errlen;
+    return NULL;
+}
+
+static int no_wrench(void *self, double t, const double *x, mq_wrench *out, char *err,
+                     size_t errlen)
+{
+    (void)self, (void)t, (void)x, (void)out, (void)err, (void)errlen;
+    return 0;
+}
+
+/* What the registry says of a disturbance with this schema. */
+static mq_errcode validate(const mq_schema *s, mq_error *err)
+{
+    static const mq_disturbance_ops ops = { .size = sizeof ops, .create = no_instance,
+                                            .eval = no_wrench };
+    mq_component c = { MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_DISTURBANCE, "schema_test", "0",
+                       "a schema under test", *s, { .disturbance = &ops }, NULL };
+    mq_registry *reg = mq_registry_new(NULL);
+    mq_errcode rc = mq_registry_add(reg, &c, "test", err);
+    mq_registry_free(reg);
+    return rc;
+}
+
 static void expect_error(mq_errcode rc, const mq_error *err, const char *a, const char *b,
                          const char *c)
 {
@@ -42,7 +69,7 @@ static void expect_error(mq_errcode rc, const mq_error *err, const char *a, cons
 static void test_defaults_and_values(void)
 {
     mq_error err;
-    CHECK(mq_schema_validate(&schema, &err) == MQ_OK, "%s", err.msg);
+    CHECK(validate(&schema, &err) == MQ_OK, "%s", err.msg);
     mq_params *p = mq_params_new(&schema);
     CHECK(mq_params_get(p, 0).v[0] == 1.5, "mass default");
     CHECK(mq_params_get(p, 2).n == 2 && mq_params_get(p, 2).v[1] == 2, "pair default");
@@ -99,15 +126,15 @@ static void test_bad_schemas(void)
     mq_error err;
     mq_param dup[2] = { params[0], params[0] };
     mq_schema s1 = { dup, 2, NULL, 0 };
-    expect_error(mq_schema_validate(&s1, &err), &err, "listed twice", NULL, NULL);
+    expect_error(validate(&s1, &err), &err, "listed twice", NULL, NULL);
     mq_param baddef = params[0];
     baddef.def = -1;
     mq_schema s2 = { &baddef, 1, NULL, 0 };
-    expect_error(mq_schema_validate(&s2, &err), &err, "bad default", "mass", NULL);
+    expect_error(validate(&s2, &err), &err, "bad default", "mass", NULL);
     mq_param badname = params[0];
     badname.name = "2fast";
     mq_schema s3 = { &badname, 1, NULL, 0 };
-    expect_error(mq_schema_validate(&s3, &err), &err, "not an identifier", NULL, NULL);
+    expect_error(validate(&s3, &err), &err, "not an identifier", NULL, NULL);
 }
 
 static void test_sim_settings(void)

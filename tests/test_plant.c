@@ -20,15 +20,16 @@ static double uniform(double a, double b)
 }
 
 /* An instance of the quadrotor from p, with its vehicle description. */
-static void *make_plant(const mq_params *p, mq_vehicle *veh)
+static mq_instance *make_plant(const mq_params *p, mq_vehicle *veh)
 {
-    char msg[MQ_ERRMSG_SIZE];
-    void *self = quad->ops.plant->create(quad, mq_params_values(p), msg, sizeof msg);
+    mq_error err;
+    mq_env env = { .dt = 1e-3, .duration = 1 };
+    mq_instance *self = mq_instance_new(quad, p, &env, &err);
     if (!self) {
-        fprintf(stderr, "create: %s\n", msg);
+        fprintf(stderr, "create: %s\n", err.msg);
         exit(2);
     }
-    quad->ops.plant->vehicle(self, veh);
+    CHECK(mq_plant_vehicle(self, veh) == 0, "the quadrotor describes no vehicle");
     return self;
 }
 
@@ -56,14 +57,14 @@ static void test_hover(void)
     set_param(p, "position", 3, r0);
 
     mq_vehicle veh;
-    void *self = make_plant(p, &veh);
+    mq_instance *self = make_plant(p, &veh);
     double x[16], dx[16];
     mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
-    quad->ops.plant->initial_state(self, x);
-    quad->ops.plant->deriv(self, 0, x, ws, &none, dx);
+    mq_plant_initial_state(self, x);
+    mq_plant_deriv(self, 0, x, ws, &none, dx);
     for (int i = 3; i < 16; i++)
-        CHECK(fabs(dx[i]) < 1e-9, "hover: d%s/dt = %g", quad->ops.plant->state_names[i], dx[i]);
-    quad->ops.plant->destroy(self);
+        CHECK(fabs(dx[i]) < 1e-9, "hover: d%s/dt = %g", mq_component_channel(quad, i)->name, dx[i]);
+    mq_instance_free(self);
 
     mq_run *run = fly(p, ws, 1e-3, 5);
     int last = mq_run_samples(run) - 1;
@@ -152,16 +153,16 @@ static void test_thrust_direction(void)
     double w = 400, ws[4] = { w, w, w, w };
     set_param(p, "rotor_speeds", 4, ws);
     mq_vehicle veh;
-    void *self = make_plant(p, &veh);
+    mq_instance *self = make_plant(p, &veh);
     double F = 4 * veh.k_f * w * w;
     mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
     for (int trial = 0; trial < 100; trial++) {
         double x[16], dx[16], R[3][3];
-        quad->ops.plant->initial_state(self, x);
+        mq_plant_initial_state(self, x);
         x[6] = uniform(-MQ_PI, MQ_PI);
         x[7] = uniform(-1.5, 1.5);
         x[8] = uniform(-MQ_PI, MQ_PI);
-        quad->ops.plant->deriv(self, 0, x, ws, &none, dx);
+        mq_plant_deriv(self, 0, x, ws, &none, dx);
         double n[3] = { dx[3] * veh.mass / F, dx[4] * veh.mass / F,
                         (dx[5] + veh.g) * veh.mass / F };
         CHECK_NEAR(sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), 1, 1e-12);
@@ -169,7 +170,7 @@ static void test_thrust_direction(void)
         for (int i = 0; i < 3; i++)
             CHECK_NEAR(n[i], R[i][2], 1e-12);
     }
-    quad->ops.plant->destroy(self);
+    mq_instance_free(self);
     mq_params_free(p);
 }
 
@@ -227,11 +228,11 @@ static void test_gyroscopic_term(void)
     set_param(p, "body_rates", 3, W);
     set_param(p, "rotor_speeds", 4, ws);
     mq_vehicle v;
-    void *self = make_plant(p, &v);
+    mq_instance *self = make_plant(p, &v);
     double x[16], dx[16];
     mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
-    quad->ops.plant->initial_state(self, x);
-    quad->ops.plant->deriv(self, 0, x, ws, &none, dx);
+    mq_plant_initial_state(self, x);
+    mq_plant_deriv(self, 0, x, ws, &none, dx);
 
     double sum = -ws[0] + ws[1] - ws[2] + ws[3];
     double f[4];
@@ -251,12 +252,12 @@ static void test_gyroscopic_term(void)
     /* the gyroscopic part alone: switch I_r off and compare */
     set_number(p, "rotor_inertia", 0);
     mq_vehicle v0;
-    void *self0 = make_plant(p, &v0);
+    mq_instance *self0 = make_plant(p, &v0);
     double dx0[16];
-    quad->ops.plant->deriv(self0, 0, x, ws, &none, dx0);
+    mq_plant_deriv(self0, 0, x, ws, &none, dx0);
     CHECK_NEAR(dx[10] - dx0[10], -Ir * W[0] * sum / Jy, 1e-9 * fabs(Ir * W[0] * sum / Jy));
-    quad->ops.plant->destroy(self);
-    quad->ops.plant->destroy(self0);
+    mq_instance_free(self);
+    mq_instance_free(self0);
     mq_params_free(p);
 }
 
@@ -287,11 +288,11 @@ static void test_no_gyroscopic_variant(void)
             set_param(p, "rotor_speeds", 4, ws);
             mq_params_set_choice(p, mq_params_index(p, "gyroscopic", NULL), variant ? "off" : "on",
                                  &err);
-            void *self = make_plant(p, &v);
+            mq_instance *self = make_plant(p, &v);
             mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
-            quad->ops.plant->initial_state(self, x);
-            quad->ops.plant->deriv(self, 0, x, ws, &none, dx[variant]);
-            quad->ops.plant->destroy(self);
+            mq_plant_initial_state(self, x);
+            mq_plant_deriv(self, 0, x, ws, &none, dx[variant]);
+            mq_instance_free(self);
             mq_params_free(p);
         }
         double sum = -ws[0] + ws[1] - ws[2] + ws[3], Ir = v.rotor_inertia;
@@ -391,10 +392,10 @@ static void test_aerodynamic_forces(void)
     set_number(aero, "flapping_height", h);
     set_number(aero, "body_drag", cb);
     mq_vehicle veh;
-    void *p0 = make_plant(plain, &veh), *p1 = make_plant(aero, &veh);
+    mq_instance *p0 = make_plant(plain, &veh), *p1 = make_plant(aero, &veh);
     for (int trial = 0; trial < 50; trial++) {
         double x[16], dx0[16], dx1[16], u[4], R[3][3];
-        quad->ops.plant->initial_state(p0, x);
+        mq_plant_initial_state(p0, x);
         for (int i = 0; i < 3; i++)
             x[3 + i] = uniform(-4, 4);
         x[6] = uniform(-0.8, 0.8);
@@ -406,8 +407,8 @@ static void test_aerodynamic_forces(void)
             T += veh.k_f * x[12 + i] * x[12 + i];
         }
         mq_wrench d = { { 0, 0, 0 }, { 0, 0, 0 }, { uniform(-3, 3), uniform(-3, 3), uniform(-1, 1) } };
-        quad->ops.plant->deriv(p0, 0, x, u, &d, dx0);
-        quad->ops.plant->deriv(p1, 0, x, u, &d, dx1);
+        mq_plant_deriv(p0, 0, x, u, &d, dx0);
+        mq_plant_deriv(p1, 0, x, u, &d, dx1);
         rotation_123(x[6], x[7], x[8], R);
         double va[3], n[3] = { R[0][2], R[1][2], R[2][2] }, dot = 0, speed = 0;
         for (int i = 0; i < 3; i++) {
@@ -431,12 +432,12 @@ static void test_aerodynamic_forces(void)
         /* no airspeed, no aerodynamics */
         for (int i = 0; i < 3; i++)
             d.wind[i] = x[3 + i];
-        quad->ops.plant->deriv(p1, 0, x, u, &d, dx1);
+        mq_plant_deriv(p1, 0, x, u, &d, dx1);
         for (int i = 3; i < 12; i++)
             CHECK_NEAR(dx1[i], dx0[i], 1e-12);
     }
-    quad->ops.plant->destroy(p0);
-    quad->ops.plant->destroy(p1);
+    mq_instance_free(p0);
+    mq_instance_free(p1);
     mq_params_free(plain);
     mq_params_free(aero);
 }

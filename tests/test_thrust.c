@@ -7,6 +7,7 @@
  */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "check.h"
 #include "fixture.h"
@@ -63,27 +64,25 @@ static void test_attitude_loop(void)
     }
 }
 
-/* The shared loop's limits from the mpc's parameters, refused ones, and the
- * clip into the cone. */
+/* A thrust-vector controller of the registry, adapted: an instance for the
+ * AR Drone 2 on a mission, or NULL with err. */
+static mq_instance *adapted(const mq_component *c, const mq_params *p, const mq_mission *mission,
+                            mq_error *err)
+{
+    mq_env env = { .dt = 1e-3, .duration = 5, .mission = mission, .vehicle = &ardrone2,
+                   .nominal = &ardrone2, .nx = 16, .nu = 4 };
+    return mq_instance_new(c, p, &env, err);
+}
+
+/* The clip into the cone of limits worked out here; the adapter of the
+ * thrust-vector controllers: the shared parameters first in the schema,
+ * the thrust vector held over a period, the refused limits. */
 static void test_clip_and_limits(void)
 {
     static const double wp[6] = { 0, 0, 0, 1, 0, 0 };
-    mq_registry *reg = mq_registry_new(NULL);
-    const mq_component *mpc = component(reg, MQ_KIND_CONTROLLER, "mpc");
-    mq_params *p = mq_params_new(&mpc->schema);
-    mq_mission *mission = mq_mission_new(wp, 2, 1, NULL, 0);
-    mq_controller_env env = { &ardrone2, &ardrone2, 16, 4, 1e-3, mission };
-    mq_thrust_loop tl;
-    char msg[256];
-    CHECK(mq_thrust_loop_init(&tl, &env, mq_params_values(p), msg, sizeof msg) == 0, "%s", msg);
-    const mq_thrust_limits lim = tl.limits;
     double full = 4 * ardrone2.k_f * ardrone2.w_max * ardrone2.w_max;
-    CHECK_NEAR(lim.f_max, 0.8 * full, 1e-12);
-    CHECK_NEAR(lim.f_min, 0.1 * ardrone2.mass * ardrone2.g, 1e-12);
-    CHECK_NEAR(lim.tilt_max, 30 * MQ_PI / 180, 1e-15);
-    CHECK(tl.period_steps == 50, "period of 0.05 s is %ld steps", tl.period_steps);
-    CHECK_NEAR(tl.thrust, ardrone2.mass * ardrone2.g, 1e-12); /* starts at hover */
-
+    const mq_thrust_limits lim = { 30 * MQ_PI / 180, 0.1 * ardrone2.mass * ardrone2.g,
+                                   0.8 * full };
     double f[3] = { 10, -10, 100 };
     CHECK(mq_thrust_clip(&lim, f) == 2, "both limits act");
     CHECK_NEAR(f[2], lim.f_max * cos(lim.tilt_max), 1e-12);
@@ -92,21 +91,65 @@ static void test_clip_and_limits(void)
     double g[3] = { 0.1, 0.2, 4 };
     CHECK(mq_thrust_clip(&lim, g) == 0 && g[0] == 0.1 && g[2] == 4, "inside: untouched");
 
-    set_number(p, "f_max_ratio", 0.05);
-    CHECK(mq_thrust_loop_init(&tl, &env, mq_params_values(p), msg, sizeof msg) != 0,
-          "hover above the cap accepted");
-    CHECK_CONTAINS(msg, "hover thrust");
-    set_number(p, "f_min_ratio", 0.99);
-    set_number(p, "f_max_ratio", 0.1);
-    CHECK(mq_thrust_loop_init(&tl, &env, mq_params_values(p), msg, sizeof msg) != 0,
-          "f_min above the cap accepted");
-    CHECK_CONTAINS(msg, "f_min_ratio");
-    env.mission = NULL;
-    CHECK(mq_thrust_loop_init(&tl, &env, mq_params_values(p), msg, sizeof msg) != 0,
-          "no mission accepted");
-    CHECK_CONTAINS(msg, "mission");
+    mq_registry *reg = mq_registry_new(NULL);
+    mq_mission *mission = mq_mission_new(wp, 2, 1, NULL, 0);
+    static const char *const shared[] = { "period", "phi_max", "f_max_ratio", "f_min_ratio",
+                                          "yaw", "kp_attitude", "kd_attitude" };
+    static const struct {
+        const char *name;
+        double period;
+        long steps;
+    } controllers[] = { { "mpc", 0.05, 50 }, { "pid", 0.01, 10 } };
+    for (int k = 0; k < 2; k++) {
+        const mq_component *c = component(reg, MQ_KIND_CONTROLLER, controllers[k].name);
+        CHECK(c->kind == MQ_KIND_CONTROLLER && c->schema.nparams > 7, "%s: adapted", c->name);
+        for (int i = 0; i < 7; i++)
+            CHECK(strcmp(c->schema.params[i].name, shared[i]) == 0, "%s: parameter %d is %s",
+                  c->name, i + 1, c->schema.params[i].name);
+        CHECK_NEAR(c->schema.params[0].def, controllers[k].period, 0);
+        CHECK(mq_component_channel_count(c) == 9 &&
+                  strcmp(mq_component_channel(c, 0)->name, "thrust_cmd") == 0 &&
+                  mq_component_channel(c, 0)->role == MQ_ROLE_THRUST_COMMAND,
+              "%s: the thrust-loop signals", c->name);
+
+        /* moving along x from rest: the thrust vector changes only at updates */
+        mq_params *p = mq_params_new(&c->schema);
+        mq_error err;
+        mq_instance *in = adapted(c, p, mission, &err);
+        CHECK(in != NULL, "%s", err.msg);
+        double x[16] = { 0 }, u[4], sig[9], last = 0;
+        char msg[MQ_ERRMSG_SIZE];
+        for (int i = 12; i < 16; i++)
+            x[i] = sqrt(ardrone2.mass * ardrone2.g / (4 * ardrone2.k_f));
+        for (long step = 0; in && step < 4 * controllers[k].steps; step++) {
+            x[0] = 0.001 * (double)step; /* a position the reference does not match */
+            CHECK(mq_controller_update(in, (double)step * 1e-3, x, u, sig, msg, sizeof msg) == 0,
+                  "%s", msg);
+            if (step % controllers[k].steps != 0)
+                CHECK(sig[4] == last, "%s: f_x changed between updates at step %ld", c->name,
+                      step);
+            else if (step > 0)
+                CHECK(sig[4] != last, "%s: f_x the same after an update at step %ld", c->name,
+                      step);
+            last = sig[4];
+            double F, att[3];
+            mq_thrust_to_attitude(sig + 4, 0, &F, att);
+            CHECK_NEAR(sig[0], F, 1e-12);
+        }
+        mq_instance_free(in);
+
+        set_number(p, "f_max_ratio", 0.05);
+        CHECK(adapted(c, p, mission, &err) == NULL, "hover above the cap accepted");
+        CHECK_CONTAINS(err.msg, "hover thrust");
+        set_number(p, "f_min_ratio", 0.99);
+        set_number(p, "f_max_ratio", 0.1);
+        CHECK(adapted(c, p, mission, &err) == NULL, "f_min above the cap accepted");
+        CHECK_CONTAINS(err.msg, "f_min_ratio");
+        CHECK(adapted(c, p, NULL, &err) == NULL, "no mission accepted");
+        CHECK_CONTAINS(err.msg, "mission");
+        mq_params_free(p);
+    }
     mq_mission_free(mission);
-    mq_params_free(p);
     mq_registry_free(reg);
 }
 
@@ -135,7 +178,7 @@ static void test_sine_gust(void)
                 CHECK(w.torque[i] == 0, "torque");
             }
         }
-        gust->ops.disturbance->destroy(self);
+        mq_instance_free(self);
     }
     /* the same law on the torque, and nothing on the force */
     mq_error err;
@@ -154,7 +197,7 @@ static void test_sine_gust(void)
             CHECK(w.force[i] == 0 && w.wind[i] == 0, "force or wind from a torque gust");
         }
     }
-    gust->ops.disturbance->destroy(self);
+    mq_instance_free(self);
     mq_params_free(p);
     mq_registry_free(reg);
 }

@@ -10,23 +10,23 @@
  * below the cap f_max cos(phi_max) and above the floor f_min. In the
  * deviation du = u - m g e3 gravity cancels, the problem is a dense QP whose
  * H and constraints never change, and du = 0 (hover) is always feasible; it
- * is solved exactly by the dual active-set method, warm-started. The first
- * thrust vector goes to the shared attitude loop.
+ * is solved exactly by the dual active-set method, warm-started. It is a
+ * thrust-vector controller: the host's adapter adds the shared parameters
+ * (period, phi_max, the thrust ratios, yaw, attitude gains), holds the
+ * first thrust vector over the period and runs the attitude loop.
  */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "mavuq/plugin.h"
 
-enum { P_HORIZON = MQ_TL_PARAMS, P_QPOS, P_QVEL, P_R, P_FACES, P_COUNT };
+enum { P_HORIZON, P_QPOS, P_QVEL, P_R, P_FACES, P_COUNT };
 
 static const double q_pos_def[3] = { 10, 10, 10 }, q_vel_def[3] = { 1, 1, 1 };
 static const double r_def[3] = { 2, 2, 2 };
 
 static const mq_param params[P_COUNT] = {
-    MQ_THRUST_LOOP_PARAMS(0.05),
     { "horizon", MQ_INTEGER, 1, 20, NULL, 0, 1, 200, 0, "", NULL,
       "prediction horizon N, in periods" },
     { "q_position", MQ_VECTOR, 3, 0, q_pos_def, 0, 0, 1e9, MQ_MIN_OPEN, "1/m^2", NULL,
@@ -40,7 +40,7 @@ static const mq_param params[P_COUNT] = {
 };
 
 typedef struct {
-    mq_thrust_loop loop;
+    const mq_host *host;
     const mq_mission *mission;
     mq_qp *qp;
     int N, rows;          /* horizon; constraint rows per step */
@@ -54,7 +54,8 @@ typedef struct {
 static void destroy(void *self)
 {
     mpc *c = self;
-    mq_qp_free(c->qp);
+    if (c->qp)
+        c->host->qp_free(c->qp);
     free(c->P);
     free(c->C);
     free(c->d);
@@ -108,25 +109,23 @@ static void build_constraints(mpc *c, int faces, const mq_thrust_limits *lim)
     }
 }
 
-static void *create(const mq_component *component, const mq_value *p,
-                    const mq_controller_env *env, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p, const mq_thrust_env *env,
+                    char *err, size_t errlen)
 {
     (void)component;
+    const mq_host *host = env->env->host;
     mpc *c = calloc(1, sizeof *c);
     if (!c) {
-        snprintf(err, errlen, "out of memory");
+        host->error(err, errlen, "out of memory");
         return NULL;
     }
-    if (mq_thrust_loop_init(&c->loop, env, p, err, errlen) != 0) {
-        free(c);
-        return NULL;
-    }
-    const mq_vehicle *v = &c->loop.vehicle; /* the nominal one it is designed for */
+    const mq_vehicle *v = env->vehicle; /* the nominal one it is designed for */
     int faces = (int)p[P_FACES].v[0];
-    c->mission = env->mission;
+    c->host = host;
+    c->mission = env->env->mission;
     c->N = (int)p[P_HORIZON].v[0];
     c->rows = faces + 2;
-    c->Ts = p[MQ_TL_PERIOD].v[0];
+    c->Ts = env->period;
     c->mass = v->mass;
     c->g = v->g;
     memcpy(c->qpos, p[P_QPOS].v, sizeof c->qpos);
@@ -143,18 +142,18 @@ static void *create(const mq_component *component, const mq_value *p,
     if (!c->P || !c->C || !c->d || !c->grad || !c->du || !c->epos || !c->evel || !H) {
         free(H);
         destroy(c);
-        snprintf(err, errlen, "out of memory for a horizon of %d", c->N);
+        host->error(err, errlen, "out of memory for a horizon of %d", (int)p[P_HORIZON].v[0]);
         return NULL;
     }
     for (int k = 0; k < c->N; k++)
         c->P[k] = c->Ts * c->Ts * (k + 0.5) / c->mass;
     build_hessian(c, p[P_R].v, H);
-    build_constraints(c, faces, &c->loop.limits);
+    build_constraints(c, faces, &env->limits);
     char msg[128];
-    c->qp = mq_qp_new(n, m, H, c->C, NULL, msg, sizeof msg);
+    c->qp = host->qp_new(n, m, H, c->C, NULL, msg, sizeof msg);
     free(H);
     if (!c->qp) {
-        snprintf(err, errlen, "%s", msg);
+        host->error(err, errlen, "%s", msg);
         destroy(c);
         return NULL;
     }
@@ -169,7 +168,7 @@ static void gradient(mpc *c, double t, const double *x)
     double V = c->Ts / c->mass;
     for (int k = 1; k <= N; k++) {
         double r[3], v[3];
-        mq_mission_reference(c->mission, t + k * c->Ts, r, v);
+        c->host->mission_reference(c->mission, t + k * c->Ts, r, v);
         for (int a = 0; a < 3; a++) {
             c->epos[3 * (k - 1) + a] = x[MQ_X_R + a] + k * c->Ts * x[MQ_X_V + a] - r[a];
             c->evel[3 * (k - 1) + a] = x[MQ_X_V + a] - v[a];
@@ -198,34 +197,36 @@ static int active_on_first(const mpc *c)
     return active;
 }
 
-static int update(void *self, double t, const double *x, double *u, double *signals, char *err,
+/* Solve the QP at t and x; its first input is the thrust vector. */
+static int update(void *self, double t, const double *x, double f[3], int *active, char *err,
                   size_t errlen)
 {
     mpc *c = self;
-    if (mq_thrust_loop_due(&c->loop)) {
-        gradient(c, t, x);
-        mq_qp_status st = mq_qp_solve(c->qp, c->grad, c->d, c->du, NULL);
-        if (st != MQ_QP_SOLVED) {
-            snprintf(err, errlen, "QP %s",
-                     st == MQ_QP_INFEASIBLE ? "infeasible" : "iteration limit reached");
-            return -1;
-        }
-        double f[3] = { c->du[0], c->du[1], c->du[2] + c->mass * c->g };
-        mq_thrust_loop_set(&c->loop, f, active_on_first(c));
-    }
-    mq_thrust_loop_step(&c->loop, x, u, signals);
+    gradient(c, t, x);
+    mq_qp_status st = c->host->qp_solve(c->qp, c->grad, c->d, c->du, NULL);
+    if (st != MQ_QP_SOLVED)
+        return c->host->error(err, errlen, "QP %s",
+                              st == MQ_QP_INFEASIBLE ? "infeasible" : "iteration limit reached");
+    f[0] = c->du[0];
+    f[1] = c->du[1];
+    f[2] = c->du[2] + c->mass * c->g;
+    *active = active_on_first(c);
     return 0;
 }
 
-static const mq_controller_ops ops = {
-    MQ_THRUST_SIGNALS, mq_thrust_signal_names, create, destroy, update,
+static const mq_thrust_ops ops = {
+    .size = sizeof ops,
+    .default_period = 0.05,
+    .create = create,
+    .destroy = destroy,
+    .update = update,
 };
 
 static const mq_component mpc_component = {
-    MQ_ABI_VERSION, MQ_KIND_CONTROLLER, "mpc", "1.0",
+    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_THRUST_CONTROLLER, "mpc", "1.0",
     "linear MPC of the thrust vector with inscribed-pyramid constraints, and attitude loop",
     { params, P_COUNT, NULL, 0 },
-    { .controller = &ops }, NULL,
+    { .thrust = &ops }, NULL,
 };
 
 MQ_PLUGIN(mpc)

@@ -5,7 +5,6 @@
  * the command is `speed`. For identification runs and for testing a plant
  * alone.
  */
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -36,13 +35,14 @@ static void destroy(void *self)
     free(o);
 }
 
-static void *create(const mq_component *component, const mq_value *p,
-                    const mq_controller_env *env, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p, const mq_env *env,
+                    char *err, size_t errlen)
 {
     (void)component;
+    const mq_host *host = env->host;
     if (env->nu != NROT) {
-        snprintf(err, errlen, "expected a plant with %d rotor commands, got one with %d", NROT,
-                 env->nu);
+        host->error(err, errlen, "expected a plant with %d rotor commands, got one with %d",
+                    NROT, env->nu);
         return NULL;
     }
     double dt = env->dt;
@@ -50,8 +50,8 @@ static void *create(const mq_component *component, const mq_value *p,
     int nrows = s->n / NCOL;
     for (int r = 1; r < nrows; r++)
         if (!(s->v[r * NCOL] > s->v[(r - 1) * NCOL])) {
-            snprintf(err, errlen, "schedule[%d]: expected a time after %g s, got %g s", r + 1,
-                     s->v[(r - 1) * NCOL], s->v[r * NCOL]);
+            host->error(err, errlen, "schedule[%d]: expected a time after %g s, got %g s", r + 1,
+                        s->v[(r - 1) * NCOL], s->v[r * NCOL]);
             return NULL;
         }
     openloop *o = calloc(1, sizeof *o);
@@ -60,7 +60,7 @@ static void *create(const mq_component *component, const mq_value *p,
         o = NULL;
     }
     if (!o) {
-        snprintf(err, errlen, "out of memory");
+        host->error(err, errlen, "out of memory");
         return NULL;
     }
     if (nrows > 0)
@@ -87,10 +87,12 @@ static int update(void *self, double t, const double *x, double *u, double *sign
     return 0;
 }
 
-static const mq_controller_ops ops = { 0, NULL, create, destroy, update };
+static const mq_controller_ops ops = {
+    .size = sizeof ops, .create = create, .destroy = destroy, .update = update,
+};
 
 static const mq_component openloop_component = {
-    MQ_ABI_VERSION, MQ_KIND_CONTROLLER, "openloop", "1.0",
+    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_CONTROLLER, "openloop", "1.0",
     "holds given rotor-speed commands, constant or piecewise-constant",
     { params, P_COUNT, NULL, 0 },
     { .controller = &ops }, NULL,

@@ -17,7 +17,6 @@
  * quadrotor's rotor_drag and body_drag), so a plant without them ignores it.
  */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 
 #include "mavuq/plugin.h"
@@ -50,25 +49,25 @@ typedef struct {
 
 /* Refuses a zero direction and a start at or after the end of the run. */
 static void *create(const mq_component *component, const mq_value *p,
-                    const mq_disturbance_env *env, char *err, size_t errlen)
+                    const mq_env *env, char *err, size_t errlen)
 {
     (void)component;
     const double *d = p[P_DIRECTION].v;
     double norm = hypot(hypot(d[0], d[1]), d[2]); /* hypot: no underflow for tiny vectors */
     if (norm == 0) {
-        snprintf(err, errlen, "direction: expected a non-zero vector, got {%g, %g, %g}", d[0],
+        env->host->error(err, errlen, "direction: expected a non-zero vector, got {%g, %g, %g}", d[0],
                  d[1], d[2]);
         return NULL;
     }
     double start = p[P_START].v[0];
     if (start >= env->duration) {
-        snprintf(err, errlen, "start: expected a time before the end of the run at %g s, got %g s",
+        env->host->error(err, errlen, "start: expected a time before the end of the run at %g s, got %g s",
                  env->duration, start);
         return NULL;
     }
     one_cosine *g = malloc(sizeof *g);
     if (!g) {
-        snprintf(err, errlen, "out of memory");
+        env->host->error(err, errlen, "out of memory");
         return NULL;
     }
     g->amplitude = p[P_AMPLITUDE].v[0];
@@ -102,10 +101,12 @@ static int eval(void *self, double t, const double *x, mq_wrench *out, char *err
     return 0;
 }
 
-static const mq_disturbance_ops ops = { create, free, eval };
+static const mq_disturbance_ops ops = {
+    .size = sizeof ops, .create = create, .destroy = free, .eval = eval,
+};
 
 static const mq_component one_cosine_component = {
-    MQ_ABI_VERSION, MQ_KIND_DISTURBANCE, "one_cosine", "1.0",
+    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_DISTURBANCE, "one_cosine", "1.0",
     "the discrete 1-cosine wind gust of MIL-F-8785C 3.7.5 (bump or ramp) along a direction; "
     "acts through the plant's aerodynamic terms (rotor_drag, body_drag)",
     { params, P_COUNT, NULL, 0 },

@@ -12,7 +12,6 @@
  * has both.
  */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 
 #include "mavuq/plugin.h"
@@ -43,13 +42,13 @@ typedef struct {
 } sine_gust;
 
 static void *create(const mq_component *component, const mq_value *p,
-                    const mq_disturbance_env *env, char *err, size_t errlen)
+                    const mq_env *env, char *err, size_t errlen)
 {
-    (void)component, (void)env;
+    (void)component;
     static const int freq_germ[2][3] = { { 3, 4, 5 }, { 2, 3, 5 } }; /* 0-based */
     sine_gust *s = malloc(sizeof *s);
     if (!s) {
-        snprintf(err, errlen, "out of memory");
+        env->host->error(err, errlen, "out of memory");
         return NULL;
     }
     const double *xi = p[P_XI].v;
@@ -72,10 +71,12 @@ static int eval(void *self, double t, const double *x, mq_wrench *out, char *err
     return 0;
 }
 
-static const mq_disturbance_ops ops = { create, free, eval };
+static const mq_disturbance_ops ops = {
+    .size = sizeof ops, .create = create, .destroy = free, .eval = eval,
+};
 
 static const mq_component sine_gust_component = {
-    MQ_ABI_VERSION, MQ_KIND_DISTURBANCE, "sine_gust", "1.0",
+    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_DISTURBANCE, "sine_gust", "1.0",
     "the seed's random sinusoidal gust force (Eq. 27), driven by six germs xi; or the same "
     "law on the torque",
     { params, P_COUNT, NULL, 0 },

@@ -5,7 +5,6 @@
  * aerodynamic terms, which take the airspeed v - wind (the quadrotor's
  * rotor_drag and body_drag), so a plant without them ignores it.
  */
-#include <stdio.h>
 #include <stdlib.h>
 
 #include "mavuq/plugin.h"
@@ -26,18 +25,18 @@ typedef struct {
 
 /* Refuses a start after the end of the run, where the wind would never blow. */
 static void *create(const mq_component *component, const mq_value *p,
-                    const mq_disturbance_env *env, char *err, size_t errlen)
+                    const mq_env *env, char *err, size_t errlen)
 {
     (void)component;
     double start = p[P_START].v[0];
     if (start > env->duration) {
-        snprintf(err, errlen, "start: expected a time within the run's %g s, got %g s",
+        env->host->error(err, errlen, "start: expected a time within the run's %g s, got %g s",
                  env->duration, start);
         return NULL;
     }
     wind *w = malloc(sizeof *w);
     if (!w) {
-        snprintf(err, errlen, "out of memory");
+        env->host->error(err, errlen, "out of memory");
         return NULL;
     }
     for (int i = 0; i < 3; i++)
@@ -56,10 +55,12 @@ static int eval(void *self, double t, const double *x, mq_wrench *out, char *err
     return 0;
 }
 
-static const mq_disturbance_ops ops = { create, free, eval };
+static const mq_disturbance_ops ops = {
+    .size = sizeof ops, .create = create, .destroy = free, .eval = eval,
+};
 
 static const mq_component wind_component = {
-    MQ_ABI_VERSION, MQ_KIND_DISTURBANCE, "wind", "1.0",
+    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_DISTURBANCE, "wind", "1.0",
     "a steady wind from time start on; acts through the plant's aerodynamic terms "
     "(rotor_drag, body_drag)",
     { params, P_COUNT, NULL, 0 },

@@ -7,6 +7,9 @@
 
 PKG_CONFIG ?= pkg-config
 CFLAGS ?= -O2 -Wall -Wextra
+# -z defs: every symbol must resolve at link time, which shows that the
+# plugin needs nothing of libmavuq (its services come through env->host)
+LDFLAGS ?= -Wl,-z,defs
 
 MAVUQ_CFLAGS = $(shell $(PKG_CONFIG) --cflags mavuq-plugin 2>/dev/null)
 MAVUQ_LIBS = $(shell $(PKG_CONFIG) --libs mavuq-plugin 2>/dev/null)

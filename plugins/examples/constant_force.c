@@ -3,15 +3,14 @@
  * the vehicle with a constant force (ground frame, Z up) and twists it
  * with a constant torque (body frame).
  *
- * Build it against an installed mavuq (see README):
+ * It needs <mavuq/plugin.h> alone and links nothing of mavuq. Build it
+ * against an installed mavuq (see README):
  *   cc -shared -fPIC $(pkg-config --cflags mavuq-plugin) \
- *       constant_force.c -o constant_force.so \
- *       $(pkg-config --libs mavuq-plugin)
+ *       constant_force.c -o constant_force.so
  * and use it from Lua:
  *   uq.load_plugin("./constant_force.so")
  *   d = uq.disturbance.constant_force { force = { 0.3, -0.2, 0.1 } }
  */
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -30,14 +29,15 @@ static const mq_param params[P_COUNT] = {
       .doc = "constant torque, body frame" },
 };
 
-/* One instance per run: here, the wrench it applies. */
+/* One instance per run: here, the wrench it applies. The host's
+ * services (env->host) format the error message. */
 static void *create(const mq_component *component, const mq_value *p,
-                    const mq_disturbance_env *env, char *err, size_t errlen)
+                    const mq_env *env, char *err, size_t errlen)
 {
-    (void)component, (void)env;
+    (void)component;
     mq_wrench *w = calloc(1, sizeof *w);
     if (!w) {
-        snprintf(err, errlen, "out of memory");
+        env->host->error(err, errlen, "out of memory");
         return NULL;
     }
     memcpy(w->force, p[P_FORCE].v, sizeof w->force);
@@ -54,12 +54,14 @@ static int eval(void *self, double t, const double *x, mq_wrench *out,
     return 0;
 }
 
+/* The ops table starts with its size: the host reads no further. */
 static const mq_disturbance_ops ops = {
-    .create = create, .destroy = free, .eval = eval,
+    .size = sizeof ops, .create = create, .destroy = free, .eval = eval,
 };
 
 static const mq_component constant_force = {
-    .abi_version = MQ_ABI_VERSION,
+    .abi_major = MQ_ABI_MAJOR,
+    .abi_minor = MQ_ABI_MINOR,
     .kind = MQ_KIND_DISTURBANCE,
     .name = "constant_force",
     .version = "1.0",

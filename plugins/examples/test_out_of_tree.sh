@@ -4,7 +4,8 @@
 # The example plugin as a user builds it: install mavuq from BUILD_DIR into a
 # fresh temporary prefix, build plugins/examples/constant_force.c there with
 # its Makefile and pkg-config (LIBDIR is CMake's CMAKE_INSTALL_LIBDIR,
-# default lib), then let the installed mavuq load the plugin by path and fly
+# default lib), check that it links nothing of libmavuq, then let the
+# installed mavuq load the plugin by path and fly
 # the open-loop quadrotor at hover under the constant force F: then
 # r(t) - r(0) = F/m t^2/2, which RK4 integrates exactly. The stock lua5.4
 # does the same through the installed module (require "mavuq").
@@ -43,6 +44,16 @@ export PKG_CONFIG_PATH
 ${MAKE:-make} -C "$tmp/example"
 plugin=$tmp/example/constant_force.so
 [ -f "$plugin" ] || { echo "the Makefile made no constant_force.so" >&2; exit 1; }
+# it needs nothing of libmavuq: no mq_ symbol undefined, no libmavuq needed
+if nm -D --undefined-only "$plugin" | grep -q ' mq_'; then
+    nm -D --undefined-only "$plugin" >&2
+    echo "the plugin calls into libmavuq" >&2
+    exit 1
+fi
+if readelf -d "$plugin" | grep NEEDED | grep -q mavuq; then
+    echo "the plugin links libmavuq" >&2
+    exit 1
+fi
 
 echo "== fly it with the installed mavuq"
 cat > "$tmp/example/check.lua" <<'EOF'

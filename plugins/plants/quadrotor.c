@@ -27,7 +27,6 @@
  * - quadratic body drag, F = -c_b |v_a| v_a (ground frame), c_b = rho C_D A / 2.
  */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 
 #include "mavuq/plugin.h"
@@ -102,14 +101,25 @@ static const mq_preset presets[] = {
       aero_values, 3 },
 };
 
-static const char *const state_names[16] = {
-    "rx", "ry", "rz", "vx", "vy", "vz", "phi", "theta", "psi",
-    "Omega_x", "Omega_y", "Omega_z", "omega1", "omega2", "omega3", "omega4",
+static const mq_channel states[16] = {
+    { "rx", "m", MQ_ROLE_POSITION, 0 },           { "ry", "m", MQ_ROLE_POSITION, 1 },
+    { "rz", "m", MQ_ROLE_POSITION, 2 },           { "vx", "m/s", MQ_ROLE_VELOCITY, 0 },
+    { "vy", "m/s", MQ_ROLE_VELOCITY, 1 },         { "vz", "m/s", MQ_ROLE_VELOCITY, 2 },
+    { "phi", "rad", MQ_ROLE_ATTITUDE, 0 },        { "theta", "rad", MQ_ROLE_ATTITUDE, 1 },
+    { "psi", "rad", MQ_ROLE_ATTITUDE, 2 },        { "Omega_x", "rad/s", MQ_ROLE_BODY_RATE, 0 },
+    { "Omega_y", "rad/s", MQ_ROLE_BODY_RATE, 1 }, { "Omega_z", "rad/s", MQ_ROLE_BODY_RATE, 2 },
+    { "omega1", "rad/s", MQ_ROLE_ROTOR_SPEED, 0 }, { "omega2", "rad/s", MQ_ROLE_ROTOR_SPEED, 1 },
+    { "omega3", "rad/s", MQ_ROLE_ROTOR_SPEED, 2 }, { "omega4", "rad/s", MQ_ROLE_ROTOR_SPEED, 3 },
 };
-static const char *const input_names[4] = { "omega_cmd1", "omega_cmd2", "omega_cmd3",
-                                            "omega_cmd4" };
+static const mq_channel inputs[4] = {
+    { "omega_cmd1", "rad/s", MQ_ROLE_ROTOR_COMMAND, 0 },
+    { "omega_cmd2", "rad/s", MQ_ROLE_ROTOR_COMMAND, 1 },
+    { "omega_cmd3", "rad/s", MQ_ROLE_ROTOR_COMMAND, 2 },
+    { "omega_cmd4", "rad/s", MQ_ROLE_ROTOR_COMMAND, 3 },
+};
 
 typedef struct {
+    const mq_host *host;
     mq_vehicle veh;
     double inv_mass, inv_J[3], inv_tau;
     double gyro_inertia;  /* I_r, or 0 without the gyroscopic term */
@@ -118,20 +128,22 @@ typedef struct {
     double x0[16];
 } quadrotor;
 
-static void *create(const mq_component *component, const mq_value *p, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p, const mq_env *env,
+                    char *err, size_t errlen)
 {
     (void)component;
     double theta = p[P_ATTITUDE].v[1];
     if (fabs(theta) >= 90) {
-        snprintf(err, errlen, "attitude[2]: expected a pitch angle in (-90, 90) deg, got %g",
-                 theta);
+        env->host->error(err, errlen, "attitude[2]: expected a pitch angle in (-90, 90) deg, "
+                         "got %g", theta);
         return NULL;
     }
     quadrotor *q = calloc(1, sizeof *q);
     if (!q) {
-        snprintf(err, errlen, "out of memory");
+        env->host->error(err, errlen, "out of memory");
         return NULL;
     }
+    q->host = env->host;
     mq_vehicle *v = &q->veh;
     v->mass = p[P_MASS].v[0];
     v->g = p[P_G].v[0];
@@ -212,7 +224,7 @@ static void deriv(void *self, double t, const double *x, const double *u, const 
         f[i] = v->k_f * w[i] * w[i];
         dx[12 + i] = q->ideal_rotors ? 0 : (target - w[i]) * q->inv_tau;
     }
-    mq_mixer_forward(v, f, FT);
+    q->host->mixer_forward(v, f, FT);
 
     /* kinematics (seed Eq. 8), the 1-2-3 sequence */
     double sph = sin(x[6]), cph = cos(x[6]);
@@ -257,11 +269,20 @@ static void deriv(void *self, double t, const double *x, const double *u, const 
 }
 
 static const mq_plant_ops ops = {
-    16, 4, state_names, input_names, create, free, initial_state, deriv, vehicle,
+    .size = sizeof ops,
+    .nx = 16,
+    .nu = 4,
+    .states = states,
+    .inputs = inputs,
+    .create = create,
+    .destroy = free,
+    .initial_state = initial_state,
+    .deriv = deriv,
+    .vehicle = vehicle,
 };
 
 static const mq_component quadrotor_component = {
-    MQ_ABI_VERSION, MQ_KIND_PLANT, "quadrotor", "1.0",
+    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_PLANT, "quadrotor", "1.0",
     "x-configuration quadrotor with rotor dynamics and gyroscopic effect (seed section 2), "
     "optional rotor drag, blade flapping and body drag",
     { params, P_COUNT, presets, 2 },

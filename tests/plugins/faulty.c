@@ -1,7 +1,6 @@
 /* faulty.c - a test controller that hovers, then at time `at` fails: it
  * reports an error ("fail") or commands NaN rotor speeds ("nan"). */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 
 #include "mavuq/plugin.h"
@@ -12,20 +11,22 @@ static const mq_param params[] = {
 };
 
 typedef struct {
+    const mq_host *host;
     int mode;
     double at, hover;
 } faulty;
 
-static void *create(const mq_component *component, const mq_value *p,
-                    const mq_controller_env *env, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p, const mq_env *env,
+                    char *err, size_t errlen)
 {
     (void)component;
     faulty *f = malloc(sizeof *f);
     if (!f || !env->vehicle) {
         free(f);
-        snprintf(err, errlen, "needs a vehicle");
+        env->host->error(err, errlen, "needs a vehicle");
         return NULL;
     }
+    f->host = env->host;
     f->mode = (int)p[0].v[0];
     f->at = p[1].v[0];
     f->hover = sqrt(env->vehicle->mass * env->vehicle->g / (4 * env->vehicle->k_f));
@@ -37,19 +38,19 @@ static int update(void *self, double t, const double *x, double *u, double *sign
 {
     (void)x, (void)signals;
     const faulty *f = self;
-    if (t >= f->at && f->mode == 0) {
-        snprintf(err, errlen, "simulated solver failure");
-        return -1;
-    }
+    if (t >= f->at && f->mode == 0)
+        return f->host->error(err, errlen, "simulated solver failure");
     for (int i = 0; i < 4; i++)
         u[i] = t >= f->at ? NAN : f->hover;
     return 0;
 }
 
-static const mq_controller_ops ops = { 0, NULL, create, free, update };
+static const mq_controller_ops ops = {
+    .size = sizeof ops, .create = create, .destroy = free, .update = update,
+};
 
 static const mq_component faulty_component = {
-    MQ_ABI_VERSION, MQ_KIND_CONTROLLER, "faulty", "0.1", "test: hovers, then fails",
+    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_CONTROLLER, "faulty", "0.1", "test: hovers, then fails",
     { params, 2, NULL, 0 }, { .controller = &ops }, NULL,
 };
 

@@ -4,5 +4,5 @@
 MQ_EXPORT int not_a_plugin(void);
 MQ_EXPORT int not_a_plugin(void)
 {
-    return MQ_ABI_VERSION;
+    return MQ_ABI_MAJOR;
 }

@@ -16,8 +16,8 @@ typedef struct {
     double f[3], c[3], tq[3];
 } push;
 
-static void *create(const mq_component *component, const mq_value *p,
-                    const mq_disturbance_env *env, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p, const mq_env *env,
+                    char *err, size_t errlen)
 {
     (void)component, (void)env, (void)err, (void)errlen;
     push *d = malloc(sizeof *d);
@@ -40,10 +40,12 @@ static int eval(void *self, double t, const double *x, mq_wrench *out, char *err
     return 0;
 }
 
-static const mq_disturbance_ops ops = { create, free, eval };
+static const mq_disturbance_ops ops = {
+    .size = sizeof ops, .create = create, .destroy = free, .eval = eval,
+};
 
 static const mq_component push_component = {
-    MQ_ABI_VERSION, MQ_KIND_DISTURBANCE, "push", "0.1",
+    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_DISTURBANCE, "push", "0.1",
     "test: a force constant plus cubic in time, and a constant torque",
     { params, 3, NULL, 0 },
     { .disturbance = &ops }, NULL,

@@ -1,19 +1,29 @@
 /*
  * eigen.h - the largest eigenpairs of a symmetric matrix (LAPACK's dsyevr),
  * for models that build a spectral basis, such as a Karhunen-Loeve
- * expansion.
+ * expansion. Plugins reach it through the host services.
  */
 #ifndef MAVUQ_EIGEN_H
 #define MAVUQ_EIGEN_H
 
 #include <stddef.h>
 
+#include "mavuq/plugin.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* The k largest eigenvalues of the symmetric n x n matrix a (row-major; its
  * lower triangle is read and a is overwritten), in decreasing order into
  * values (k), and their orthonormal eigenvectors as the rows of vectors
  * (k x n). Returns 0, or -1 with msg set: k outside [1, n], out of memory,
  * or LAPACK's failure code. */
-int mq_eigen_largest(int n, double *a, int k, double *values, double *vectors, char *msg,
-                     size_t len);
+MQ_API int mq_eigen_largest(int n, double *a, int k, double *values, double *vectors, char *msg,
+                            size_t len);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

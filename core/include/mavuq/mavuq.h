@@ -3,7 +3,9 @@
  * registry, parameter sets and the closed-loop simulation.
  *
  * Plugin authors include <mavuq/plugin.h> instead; this header is for
- * programs that drive simulations (the mavuq shell, tests, benchmarks).
+ * programs that drive simulations (the mavuq shell, tests, benchmarks),
+ * and brings the helpers' headers: <mavuq/mission.h>, <mavuq/multirotor.h>,
+ * <mavuq/qp.h>, <mavuq/eigen.h>.
  */
 #ifndef MAVUQ_H
 #define MAVUQ_H
@@ -11,7 +13,15 @@
 #include <signal.h>
 #include <stddef.h>
 
+#include "mavuq/eigen.h"
+#include "mavuq/mission.h"
+#include "mavuq/multirotor.h"
 #include "mavuq/plugin.h"
+#include "mavuq/qp.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define MQ_VERSION_MAJOR 0
 #define MQ_VERSION_MINOR 1
@@ -38,7 +48,7 @@ typedef struct {
 } mq_error;
 
 /* Set err (which may be NULL) to code and a printf-style message; returns code. */
-mq_errcode mq_error_set(mq_error *err, mq_errcode code, const char *fmt, ...)
+MQ_API mq_errcode mq_error_set(mq_error *err, mq_errcode code, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif
@@ -51,29 +61,30 @@ typedef struct mq_registry mq_registry;
 
 /* A registry holding every built-in component, each checked as a loaded
  * plugin would be; NULL with err set when one fails or memory runs out. */
-mq_registry *mq_registry_new(mq_error *err);
+MQ_API mq_registry *mq_registry_new(mq_error *err);
 /* Unload the plugins and free the registry. Components found in it must not
  * be used afterwards. NULL is allowed. */
-void mq_registry_free(mq_registry *reg);
+MQ_API void mq_registry_free(mq_registry *reg);
 /* Load the plugin at path (dlopen), check its ABI version and descriptor, and
  * add its component. Returns the component, or NULL with err set. */
-const mq_component *mq_registry_load(mq_registry *reg, const char *path, mq_error *err);
+MQ_API const mq_component *mq_registry_load(mq_registry *reg, const char *path, mq_error *err);
 /* Add a component made at run time (e.g. a model written in Lua) through the
  * same checks as a plugin; origin says where it comes from. The caller keeps
  * c alive as long as the registry. */
-mq_errcode mq_registry_add(mq_registry *reg, const mq_component *c, const char *origin,
+MQ_API mq_errcode mq_registry_add(mq_registry *reg, const mq_component *c, const char *origin,
                            mq_error *err);
 /* Number of components, and the i-th one (0 <= i < count), in load order. */
-int mq_registry_count(const mq_registry *reg);
-const mq_component *mq_registry_at(const mq_registry *reg, int i);
+MQ_API int mq_registry_count(const mq_registry *reg);
+MQ_API const mq_component *mq_registry_at(const mq_registry *reg, int i);
 /* The file a component was loaded from, or NULL for a built-in one. */
-const char *mq_registry_origin(const mq_registry *reg, int i);
+MQ_API const char *mq_registry_origin(const mq_registry *reg, int i);
 /* The component of this kind and name, or NULL with err set (with the
  * closest known name as a suggestion). */
-const mq_component *mq_registry_find(const mq_registry *reg, mq_kind kind,
+MQ_API const mq_component *mq_registry_find(const mq_registry *reg, mq_kind kind,
                                      const char *name, mq_error *err);
-/* "plant", "controller" or "disturbance". */
-const char *mq_kind_name(mq_kind kind);
+/* "plant", "controller", "disturbance" or "thrust_controller" (a kind a
+ * plugin may bring: the registry holds it as a controller). */
+MQ_API const char *mq_kind_name(mq_kind kind);
 
 /* ---- parameter sets -------------------------------------------------- */
 
@@ -82,32 +93,74 @@ typedef struct mq_params mq_params;
 
 /* A parameter set for schema (which must outlive it) holding the defaults;
  * NULL when out of memory. */
-mq_params *mq_params_new(const mq_schema *schema);
+MQ_API mq_params *mq_params_new(const mq_schema *schema);
 /* An independent copy (an ensemble's workers each get one); NULL when out of
  * memory. */
-mq_params *mq_params_copy(const mq_params *p);
-void mq_params_free(mq_params *p);
-const mq_schema *mq_params_schema(const mq_params *p);
+MQ_API mq_params *mq_params_copy(const mq_params *p);
+MQ_API void mq_params_free(mq_params *p);
+MQ_API const mq_schema *mq_params_schema(const mq_params *p);
 /* What one number of parameter s must be, e.g. "a number in (0, 10000] kg",
  * as error messages and help say it. */
-void mq_param_expectation(const mq_param *s, char *buf, size_t len);
+MQ_API void mq_param_expectation(const mq_param *s, char *buf, size_t len);
 /* Index of the named parameter, or -1 with err set ("did you mean ...?"). */
-int mq_params_index(const mq_params *p, const char *name, mq_error *err);
+MQ_API int mq_params_index(const mq_params *p, const char *name, mq_error *err);
 /* Set parameter i to the n numbers in v after checking the count and every
  * value against its spec. On error nothing changes. */
-mq_errcode mq_params_set(mq_params *p, int i, const double *v, int n, mq_error *err);
+MQ_API mq_errcode mq_params_set(mq_params *p, int i, const double *v, int n, mq_error *err);
 /* Set a choice parameter by the name of one of its choices. */
-mq_errcode mq_params_set_choice(mq_params *p, int i, const char *choice, mq_error *err);
+MQ_API mq_errcode mq_params_set_choice(mq_params *p, int i, const char *choice, mq_error *err);
 /* Apply a preset of the schema by name (its values, over the current ones). */
-mq_errcode mq_params_apply_preset(mq_params *p, const char *preset, mq_error *err);
+MQ_API mq_errcode mq_params_apply_preset(mq_params *p, const char *preset, mq_error *err);
 /* The current value of parameter i: pointer and number of doubles. */
-mq_value mq_params_get(const mq_params *p, int i);
+MQ_API mq_value mq_params_get(const mq_params *p, int i);
 /* The resolved values, indexed like the schema, as a component's create op
  * receives them. Valid until the next change to p. */
-const mq_value *mq_params_values(const mq_params *p);
+MQ_API const mq_value *mq_params_values(const mq_params *p);
 /* MQ_OK when every MQ_REQUIRED parameter has been given a value; otherwise
  * an error naming the first missing one. */
-mq_errcode mq_params_check_complete(const mq_params *p, mq_error *err);
+MQ_API mq_errcode mq_params_check_complete(const mq_params *p, mq_error *err);
+
+/* ---- components and their instances ------------------------------------ */
+
+/* The host services every instance receives in env->host. */
+MQ_API const mq_host *mq_host_services(void);
+
+/* The channels component c records: a plant its states, then its
+ * commands; a controller its signals; others none. Their number, and the
+ * i-th (NULL outside [0, count)). */
+MQ_API int mq_component_channel_count(const mq_component *c);
+MQ_API const mq_channel *mq_component_channel(const mq_component *c, int i);
+
+/* An instance of component c, as a run makes them: the component's create
+ * called through the generic wrappers below, which supply the defaults of
+ * the optional ops. */
+typedef struct mq_instance mq_instance;
+
+/* An instance of c from its complete parameter set p, made for env (its
+ * size and host are filled in; the other fields as the kind needs them),
+ * or NULL with err naming the component and why. */
+MQ_API mq_instance *mq_instance_new(const mq_component *c, const mq_params *p,
+                                    const mq_env *env, mq_error *err);
+/* Destroy an instance (NULL is allowed). */
+MQ_API void mq_instance_free(mq_instance *in);
+/* Plants: the initial state (zeros by default), the derivative, and the
+ * vehicle description (0, or -1 when the plant has none). */
+MQ_API void mq_plant_initial_state(const mq_instance *in, double *x);
+MQ_API void mq_plant_deriv(const mq_instance *in, double t, const double *x, const double *u,
+                           const mq_wrench *d, double *dx);
+MQ_API int mq_plant_vehicle(const mq_instance *in, mq_vehicle *out);
+/* Controllers: commands and signals at (t, x); 0, or non-zero with err. */
+MQ_API int mq_controller_update(const mq_instance *in, double t, const double *x, double *u,
+                                double *signals, char *err, size_t errlen);
+/* Disturbances: out zeroed, then the model's wrench at (t, x); 0, or
+ * non-zero with err. */
+MQ_API int mq_disturbance_eval(const mq_instance *in, double t, const double *x,
+                               mq_wrench *out, char *err, size_t errlen);
+/* What disturbance c does for the parameter set p: MQ_CAP_* (0 when it
+ * does not say), and in why (whylen bytes; may be NULL) which parameters
+ * make it so ("" when it does not say). */
+MQ_API unsigned mq_disturbance_capabilities(const mq_component *c, const mq_params *p, char *why,
+                                            size_t whylen);
 
 /* ---- simulation ------------------------------------------------------ */
 
@@ -115,8 +168,19 @@ mq_errcode mq_params_check_complete(const mq_params *p, mq_error *err);
  * step, default 1 ms), duration (simulated time, no default), output_rate
  * (recording rate, default 100 Hz), floor (the run fails when r_z drops
  * below it, default -100 m). */
-const mq_schema *mq_sim_schema(void);
+MQ_API const mq_schema *mq_sim_schema(void);
 enum { MQ_SIM_DT, MQ_SIM_DURATION, MQ_SIM_OUTPUT_RATE, MQ_SIM_FLOOR };
+
+/* dx = f(t, x) for a system of n states; ctx is passed through. */
+typedef void (*mq_deriv_fn)(void *ctx, double t, const double *x, double *dx);
+
+/* The classic fixed-step fourth-order Runge-Kutta step the simulation
+ * takes: advance x (n states) from t to t_end in place, h = t_end - t; the
+ * last stage is evaluated at t_end itself, so that a caller stepping
+ * through times t_k never has f see a time after one it sees next. work
+ * holds 5n doubles. */
+MQ_API void mq_rk4_step(mq_deriv_fn f, void *ctx, double t, double t_end, int n, double *x,
+                        double *work);
 
 /* How a run ended; an ended run keeps what it recorded until then. */
 typedef enum {
@@ -148,9 +212,12 @@ typedef struct {
     const mq_mission *mission;             /* may be NULL */
     const mq_params *nominal_plant_params; /* the plant the controller is designed
                                               for; NULL: plant_params */
-    uint64_t stream;                       /* the run's number, handed to the
-                                              disturbances (mq_disturbance_env) */
-    int germs_only;                        /* the run is a sample of a surrogate fit */
+    uint64_t stream;                       /* the run's random stream (env->stream) */
+    int pure;                              /* the run must be a function of its
+                                              parameters alone (a sample of a
+                                              surrogate fit): a disturbance that
+                                              draws its own noise is refused */
+    void *context;                         /* handed to every instance as env->context */
 } mq_loop;
 
 /* Simulate loop with fixed-step RK4 under settings (from mq_sim_schema), the
@@ -160,33 +227,44 @@ typedef struct {
  * holds the run (whatever its status) and MQ_OK is returned; an error means
  * no run was made (bad settings, a component refused its parameters, or the
  * record would not fit in memory). */
-mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
+MQ_API mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
                       const volatile sig_atomic_t *interrupt, mq_run **out,
                       mq_error *err);
-void mq_run_free(mq_run *run);
-mq_run_status mq_run_get_status(const mq_run *run);
+MQ_API void mq_run_free(mq_run *run);
+MQ_API mq_run_status mq_run_get_status(const mq_run *run);
 /* Why a run did not complete ("" when it did), and the time it stopped. */
-const char *mq_run_reason(const mq_run *run);
-double mq_run_end_time(const mq_run *run);
+MQ_API const char *mq_run_reason(const mq_run *run);
+MQ_API double mq_run_end_time(const mq_run *run);
 /* Recorded samples (output times) and channels. */
-int mq_run_samples(const mq_run *run);
-int mq_run_channels(const mq_run *run);
-const char *mq_run_channel_name(const mq_run *run, int c);
+MQ_API int mq_run_samples(const mq_run *run);
+MQ_API int mq_run_channels(const mq_run *run);
+MQ_API const char *mq_run_channel_name(const mq_run *run, int c);
+/* Channel c: its name, unit and role (NULL outside [0, channels)). */
+MQ_API const mq_channel *mq_run_channel(const mq_run *run, int c);
 /* Index of the named channel, or -1 with err set ("did you mean ...?"). */
-int mq_run_channel_index(const mq_run *run, const char *name, mq_error *err);
+MQ_API int mq_run_channel_index(const mq_run *run, const char *name, mq_error *err);
 /* Output time of sample k, and channel c at sample k. */
-double mq_run_time(const mq_run *run, int k);
-double mq_run_value(const mq_run *run, int k, int c);
+MQ_API double mq_run_time(const mq_run *run, int k);
+MQ_API double mq_run_value(const mq_run *run, int k, int c);
 /* Metrics of the run (rmse_x, rmse_y, rmse_z, iadu_phi, iadu_thrust,
- * max_tilt, max_thrust, limited_updates, each when the run has the channels
- * it needs; see core/metrics.c): count, name, unit and value of the i-th. */
-int mq_run_metric_count(const mq_run *run);
-const char *mq_run_metric_name(const mq_run *run, int i);
-const char *mq_run_metric_unit(const mq_run *run, int i);
-double mq_run_metric_value(const mq_run *run, int i);
+ * max_tilt, max_thrust, limited_updates, each when the run has channels of
+ * the roles it needs; see core/metrics.c): count, name, unit and value of
+ * the i-th. */
+MQ_API int mq_run_metric_count(const mq_run *run);
+MQ_API const char *mq_run_metric_name(const mq_run *run, int i);
+MQ_API const char *mq_run_metric_unit(const mq_run *run, int i);
+MQ_API double mq_run_metric_value(const mq_run *run, int i);
+/* Flags of the CSV writers. */
+#define MQ_CSV_UNITS 1u  /* the header names each column with its unit: "rx [m]" */
+
 /* Write the record as CSV to path: a header "t,<columns>", then one line
  * per sample. columns (ncolumns names) may be NULL for every channel. */
-mq_errcode mq_run_write_csv(const mq_run *run, const char *path, const char *const *columns,
-                            int ncolumns, mq_error *err);
+MQ_API mq_errcode mq_run_write_csv(const mq_run *run, const char *path,
+                                   const char *const *columns, int ncolumns, unsigned flags,
+                                   mq_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

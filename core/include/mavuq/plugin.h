@@ -1,27 +1,38 @@
 /*
- * plugin.h - everything a mavuq component needs: the ABI version, the
- * component descriptor, parameter schemas and the ops tables of each
- * component kind.
+ * plugin.h - everything a mavuq component needs, and nothing else: the ABI
+ * version, the component descriptor, parameter schemas, recorded channels,
+ * the environment a run hands an instance, the table of host services, and
+ * the ops tables of each kind of component.
  *
- * A component is a const descriptor (kind, name, doc, parameter schema, ops)
- * returned by one entry function. The core validates parameters against the
- * schema, so create() receives plain, checked numbers and never parses.
- * Instances are made per simulation and must not share mutable state, so that
- * many of them run in parallel.
+ * A component is a const descriptor (kind, name, doc, parameter schema,
+ * ops) returned by one entry function. The core validates parameters
+ * against the schema, so create() receives plain, checked numbers and
+ * never parses. Instances are made per run and must not share mutable
+ * state, so that many of them run in parallel.
  *
- *     static const mq_component my_gust = { MQ_ABI_VERSION, MQ_KIND_DISTURBANCE,
- *         "my_gust", "1.0", "one-line doc", { params, 2, NULL, 0 },
- *         { .disturbance = &ops } };
+ *     static const mq_disturbance_ops ops = { .size = sizeof ops,
+ *         .create = create, .destroy = destroy, .eval = eval };
+ *     static const mq_component my_gust = { MQ_ABI_MAJOR, MQ_ABI_MINOR,
+ *         MQ_KIND_DISTURBANCE, "my_gust", "1.0", "one-line doc",
+ *         { params, 2, NULL, 0 }, { .disturbance = &ops }, NULL };
  *     MQ_PLUGIN(my_gust) { return &my_gust; }
  *
- * Build it as a shared object and load it by path. The helpers a model may
- * use (missions, the multirotor mixer and attitude loop, the QP solver, the
- * symmetric eigensolver) are declared in the headers included here and live
- * in libmavuq.
+ * A plugin needs this header alone and links nothing of libmavuq: what it
+ * would call (missions, the QP solver, the eigensolver, the multirotor
+ * helpers, random numbers, error messages) comes through the host services
+ * table, env->host, handed to every create.
  *
- * State layout: a plant's first six states are its position r and velocity
- * v in the ground frame (Z up); a mission sets r to its start point, and
- * disturbances may read both.
+ * Versions. The descriptor records MQ_ABI_MAJOR and MQ_ABI_MINOR of the
+ * header it was built with; the loader takes a plugin of its own major
+ * and a minor not above its own. A minor only appends: an optional op at
+ * the end of an ops table, a field at the end of mq_env, of a service
+ * table or of the descriptor, a new kind, a parameter type, a flag or a
+ * channel role. Every ops table starts with its size (.size = sizeof ops),
+ * and every struct the host hands a plugin starts with its size too, so
+ * each side reads only what the other has (MQ_HAS). Anything else - a
+ * change to a field, an op's signature or the meaning of a value, and any
+ * change to mq_param, mq_preset, mq_schema or mq_value, which are arrays
+ * or embedded - is a new major. mavuq-plugin(3) has the rules.
  */
 #ifndef MAVUQ_PLUGIN_H
 #define MAVUQ_PLUGIN_H
@@ -29,30 +40,40 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "mavuq/eigen.h"
-#include "mavuq/mission.h"
-#include "mavuq/multirotor.h"
-#include "mavuq/qp.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
 
-#define MQ_ABI_VERSION 4
+#define MQ_ABI_MAJOR 5
+#define MQ_ABI_MINOR 0
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
 #define MQ_PI 3.14159265358979323846
-/* Size of the error buffers handed to create() and update(). */
+/* Size of the error buffers handed to the ops. */
 #define MQ_ERRMSG_SIZE 512
-/* Bumped whenever a struct in plugin.h or the headers it includes changes. */
 
 #if defined(__GNUC__)
 #define MQ_EXPORT __attribute__((visibility("default")))
 #else
 #define MQ_EXPORT
 #endif
+/* Marks the functions libmavuq exports to programs (it is built with
+ * hidden visibility: nothing else is exported). */
+#define MQ_API MQ_EXPORT
+
+/* True when the size-prefixed struct *ptr of type `type` holds `member`:
+ * what a plugin checks before it uses a field or op of a later minor, and
+ * the host before it calls an optional op. */
+#define MQ_HAS(type, ptr, member) \
+    ((ptr)->size >= offsetof(type, member) + sizeof(((const type *)0)->member))
 
 typedef enum {
     MQ_KIND_PLANT = 0,
     MQ_KIND_CONTROLLER,
     MQ_KIND_DISTURBANCE,
+    MQ_KIND_THRUST_CONTROLLER, /* a controller of the thrust vector: the host wraps it in
+                                  the shared attitude loop and registers a controller */
     MQ_KIND_COUNT
 } mq_kind;
 
@@ -71,8 +92,11 @@ typedef enum {
 #define MQ_MAX_OPEN 2u  /* the range excludes max */
 #define MQ_REQUIRED 4u  /* no default: the user must give a value */
 #define MQ_LEADING 8u   /* VECTOR: from Lua, a shorter table sets the leading
-                           elements and the others keep their defaults (for
-                           long germ vectors of which a model uses a part) */
+                           elements and the others keep their defaults */
+#define MQ_GERMS 16u    /* NUMBER or VECTOR: standard-normal germs, the
+                           coordinates of a model driven by finitely many
+                           standard variables (see MQ_CAP_GERMS): a random
+                           input bound to one must be uq.normal(0, 1) */
 
 /* One parameter: what it is, its default, unit and allowed range. */
 typedef struct {
@@ -85,7 +109,7 @@ typedef struct {
                              TABLE: default rows, ndefs numbers, or NULL */
     int ndefs;            /* TABLE: number of doubles in defs */
     double min, max;      /* range of every number (see flags) */
-    unsigned flags;       /* MQ_MIN_OPEN, MQ_MAX_OPEN, MQ_REQUIRED, MQ_LEADING */
+    unsigned flags;       /* MQ_MIN_OPEN, MQ_MAX_OPEN, MQ_REQUIRED, MQ_LEADING, MQ_GERMS */
     const char *unit;     /* e.g. "kg", "rad/s", "deg"; "" when unitless */
     const char *choices;  /* CHOICE: names separated by '|' */
     const char *doc;      /* one line */
@@ -119,10 +143,50 @@ typedef struct {
     int n;
 } mq_value;
 
-/* ---- models ---------------------------------------------------------- */
+/* ---- recorded channels ------------------------------------------------ */
+
+/* What a channel is, so that metrics, plots and help find and label it by
+ * meaning rather than by name. An axis says which: x, y, z (0, 1, 2) of a
+ * vector in the ground frame, roll, pitch, yaw of an attitude, or the
+ * number of a rotor. */
+typedef enum {
+    MQ_ROLE_NONE = 0,
+    MQ_ROLE_POSITION,         /* r, ground frame, Z up, m */
+    MQ_ROLE_VELOCITY,         /* v, ground frame, m/s */
+    MQ_ROLE_ATTITUDE,         /* Euler angles, rad */
+    MQ_ROLE_BODY_RATE,        /* body angular velocity, rad/s */
+    MQ_ROLE_ROTOR_SPEED,      /* rad/s */
+    MQ_ROLE_ROTOR_COMMAND,    /* rad/s */
+    MQ_ROLE_THRUST_COMMAND,   /* the total thrust command, N */
+    MQ_ROLE_ATTITUDE_COMMAND, /* rad */
+    MQ_ROLE_THRUST_VECTOR,    /* the commanded thrust vector, ground frame, N */
+    MQ_ROLE_ACTIVE_LIMITS,    /* limits binding at the last update */
+    MQ_ROLE_LIMITED_UPDATES,  /* updates so far with a limit binding */
+    MQ_ROLE_REFERENCE,        /* the mission's reference position (the host's) */
+    MQ_ROLE_FORCE,            /* the disturbances' force, ground frame (the host's) */
+    MQ_ROLE_TORQUE,           /* the disturbances' torque, body frame (the host's) */
+    MQ_ROLE_WIND              /* the disturbances' wind, ground frame (the host's) */
+} mq_role;
+
+/* A recorded channel: its name (an identifier), unit ("" for none) and
+ * what it is. */
+typedef struct {
+    const char *name;
+    const char *unit;
+    mq_role role;
+    int axis;
+} mq_channel;
+
+/* ---- types the ops share --------------------------------------------- */
 
 /* The descriptor of a component, defined below. */
 typedef struct mq_component mq_component;
+/* A waypoint mission (env->mission): query it through the host services. */
+typedef struct mq_mission mq_mission;
+/* A dense QP solver made through the host services. */
+typedef struct mq_qp mq_qp;
+/* The host services, below. */
+typedef struct mq_host mq_host;
 
 /* What the disturbances do to the plant at one instant: an external force
  * (ground frame, N), an external torque (body frame, N m) and the wind, the
@@ -135,73 +199,252 @@ typedef struct {
     double wind[3];
 } mq_wrench;
 
-/* Ops of a plant: a state-space model dx/dt = f(t, x, u, disturbance). */
+/* Offsets in a multirotor's state: position, velocity (ground frame), Euler
+ * 1-2-3 angles, body rates, then the rotor speeds. */
+enum { MQ_X_R = 0, MQ_X_V = 3, MQ_X_ALPHA = 6, MQ_X_OMEGA = 9, MQ_X_ROTORS = 12 };
+
+/* A multirotor's physical description, in SI units, as a plant exposes it to
+ * controllers (a controller designs itself on these numbers). */
 typedef struct {
-    int nx;                         /* state size */
-    int nu;                         /* command size */
-    const char *const *state_names; /* nx names, recorded as channels */
-    const char *const *input_names; /* nu names, recorded as channels */
-    /* Required: an instance of component from resolved parameters, or NULL
-     * with err set. */
-    void *(*create)(const mq_component *component, const mq_value *params, char *err,
-                    size_t errlen);
-    /* Optional: free an instance. */
+    double mass;           /* kg */
+    double g;              /* gravitational acceleration, m/s^2 */
+    double arm;            /* arm length l, m */
+    double J[3];           /* principal inertias Jx, Jy, Jz, kg m^2 */
+    double rotor_inertia;  /* I_r, kg m^2 */
+    double k_f;            /* thrust coefficient, N/(rad/s)^2 */
+    double k_tau;          /* drag-torque coefficient, N m/(rad/s)^2 */
+    double tau;            /* rotor time constant, s */
+    double k_w;            /* rotor speed gain */
+    double w_max;          /* maximum rotor speed command, rad/s */
+} mq_vehicle;
+
+/* Gains of the attitude loop: T = Omega x (J Omega) + J (kp (att_cmd - alpha)
+ * - kd Omega), element-wise; kp in 1/s^2, kd in 1/s. */
+typedef struct {
+    double kp[3], kd[3];
+} mq_attitude_gains;
+
+/* Limits on a thrust vector f: tilt from the vertical at most tilt_max,
+ * f_z within [f_min, f_max cos(tilt_max)]. */
+typedef struct {
+    double tilt_max;      /* rad */
+    double f_min, f_max;  /* N */
+} mq_thrust_limits;
+
+/* How a QP solve ended; errors (bad sizes, H not positive definite) are
+ * reported by qp_new instead. */
+typedef enum {
+    MQ_QP_SOLVED = 0,
+    MQ_QP_INFEASIBLE,     /* no x satisfies Cx <= d */
+    MQ_QP_ITERATION_LIMIT /* max_iterations reached; x is the last iterate */
+} mq_qp_status;
+
+/* Settings of the QP solver, with their defaults from qp_settings_default. */
+typedef struct {
+    int max_iterations;  /* active-set changes per solve; default 10 (n + m) */
+    double tolerance;    /* a constraint counts as violated when Cx - d exceeds
+                            tolerance * |row| * (1 + |x|inf); default 1e-12 */
+    int warm_start;      /* start from the previous active set; default 1 */
+} mq_qp_settings;
+
+/* What a run hands every instance it makes. Fields a kind has no use for
+ * are zero (a plant is made before there is a vehicle). */
+typedef struct {
+    size_t size;                /* sizeof(mq_env) of the host */
+    const mq_host *host;        /* the host's services */
+    double dt;                  /* integration step, s */
+    double duration;            /* the run covers [0, duration], s */
+    uint64_t stream;            /* the run's random stream: 0 for a single run, its own
+                                   for every run of an ensemble (see random_units) */
+    const mq_mission *mission;  /* the reference to follow, NULL if none; outlives the run */
+    const mq_vehicle *vehicle;  /* controllers: the plant's description, NULL if none */
+    const mq_vehicle *nominal;  /* controllers: the vehicle to design for: in an ensemble
+                                   the nominal one (the sampled plant is unknown to its
+                                   controller), else the same as vehicle */
+    int nx, nu;                 /* controllers: the plant's state and command sizes */
+    void *context;              /* what the program running the loop hands the components
+                                   it makes at run time (models written in Lua); NULL for
+                                   plugins */
+} mq_env;
+
+/* ---- host services ------------------------------------------------------
+ * Every pointer is set. A plugin built against a lower minor sees a prefix
+ * of the table; one that uses a later member checks MQ_HAS(mq_host, host,
+ * member) first.
+ */
+struct mq_host {
+    size_t size;                /* sizeof(mq_host) of the host */
+    int abi_major, abi_minor;   /* the host's ABI */
+
+    /* Format a message into err (errlen bytes, always terminated) and
+     * return -1: `return host->error(err, errlen, "period: expected ...,
+     * got %g", p);` */
+    int (*error)(char *err, size_t errlen, const char *fmt, ...)
+#if defined(__GNUC__)
+        __attribute__((format(printf, 3, 4)))
+#endif
+        ;
+
+    /* Two independent uniform numbers in (0, 1), a pure function of
+     * (seed, stream, key, index): a counter-based generator, the same on
+     * any thread and in any order of calls. A model that draws its own
+     * noise passes its seed parameter, env->stream, a key of its own (an
+     * axis, say) and the draw's index. */
+    void (*random_units)(uint64_t seed, uint64_t stream, uint64_t key, uint64_t index,
+                         double u[2]);
+
+    /* The mission: reference position r and velocity v at time t (v is
+     * zero before t = 0 and after the end), its points and speed. */
+    void (*mission_reference)(const mq_mission *m, double t, double r[3], double v[3]);
+    int (*mission_points)(const mq_mission *m);
+    const double *(*mission_point)(const mq_mission *m, int i);
+    double (*mission_speed)(const mq_mission *m);
+    double (*mission_length)(const mq_mission *m);
+
+    /* The dense QP solver: min 1/2 x'Hx + g'x subject to Cx <= d, H
+     * positive definite, solved exactly by Goldfarb and Idnani's dual active
+     * set, warm-started across problems that share H and C. qp_new copies H
+     * (n x n) and C (m x n), row-major; NULL with errmsg when H is not
+     * positive definite, the sizes are bad or memory runs out; settings may
+     * be NULL. qp_solve gives x (n) and, unless NULL, the multipliers
+     * lambda (m). */
+    mq_qp_settings (*qp_settings_default)(int n, int m);
+    mq_qp *(*qp_new)(int n, int m, const double *H, const double *C,
+                     const mq_qp_settings *settings, char *errmsg, int errlen);
+    void (*qp_free)(mq_qp *qp);
+    mq_qp_status (*qp_solve)(mq_qp *qp, const double *g, const double *d, double *x,
+                             double *lambda);
+    void (*qp_reset)(mq_qp *qp);
+    int (*qp_iterations)(const mq_qp *qp);
+    int (*qp_active_count)(const mq_qp *qp);
+
+    /* The k largest eigenvalues of the symmetric n x n matrix a (row-major;
+     * its lower triangle is read and a is overwritten), decreasing, into
+     * values, and their orthonormal eigenvectors as the rows of vectors
+     * (k x n): LAPACK's dsyevr. 0, or -1 with msg set. */
+    int (*eigen_largest)(int n, double *a, int k, double *values, double *vectors, char *msg,
+                         size_t len);
+
+    /* The "x" quadrotor's mixer: total thrust and torques FT = Gamma f of
+     * rotor thrusts f, and f = Gamma^-1 FT (not clamped). */
+    void (*mixer_forward)(const mq_vehicle *v, const double f[4], double FT[4]);
+    void (*mixer_inverse)(const mq_vehicle *v, const double FT[4], double f[4]);
+    /* A thrust vector f (ground frame, N) to the thrust command |f| and the
+     * attitude command: theta = asin(f_x/|f|), phi = atan2(-f_y, f_z),
+     * psi = yaw (rad). */
+    void (*thrust_to_attitude)(const double f[3], double yaw, double *thrust, double att[3]);
+    /* Rotor speed commands that realise a thrust and attitude command at
+     * state x (multirotor layout): the attitude loop, the inverse mixer,
+     * each rotor thrust clamped to [0, k_f w_max^2]. */
+    void (*attitude_control)(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
+                             double thrust, const double att_cmd[3], double wbar[4]);
+    /* Clip f into the limits: f_z into [f_min, f_max cos(tilt_max)], then
+     * the horizontal part to |f_xy| <= tan(tilt_max) f_z. Returns how many
+     * of the two limits acted. */
+    int (*thrust_clip)(const mq_thrust_limits *lim, double f[3]);
+};
+
+/* ---- plants ------------------------------------------------------------ */
+
+/* A state-space model dx/dt = f(t, x, u, disturbance). The first six
+ * states are the position r and velocity v in the ground frame (Z up),
+ * with those roles: a mission sets r to its start point, and disturbances
+ * may read both. */
+typedef struct {
+    size_t size;                /* sizeof(mq_plant_ops) */
+    int nx;                     /* state size, >= 6 */
+    int nu;                     /* command size */
+    const mq_channel *states;   /* nx channels, recorded */
+    const mq_channel *inputs;   /* nu channels, recorded */
+    /* Required: an instance of component for env (host, dt, duration), or
+     * NULL with err set. */
+    void *(*create)(const mq_component *component, const mq_value *params, const mq_env *env,
+                    char *err, size_t errlen);
+    /* Optional: free an instance (default: nothing to free). */
     void (*destroy)(void *self);
     /* Optional: the initial state (default: all zeros). */
     void (*initial_state)(void *self, double *x);
     /* Required: the state derivative dx at (t, x) under commands u. */
     void (*deriv)(void *self, double t, const double *x, const double *u,
                   const mq_wrench *d, double *dx);
-    /* Optional: the vehicle description, for controllers that need one. */
+    /* Optional: the vehicle description, for controllers that need one
+     * (default: none). */
     void (*vehicle)(void *self, mq_vehicle *out);
 } mq_plant_ops;
 
-/* What a controller is made for. */
-typedef struct mq_controller_env {
-    const mq_vehicle *vehicle;  /* the plant's description, NULL if it has none */
-    const mq_vehicle *nominal;  /* the vehicle to design for: in an ensemble the
-                                   nominal one (the sampled plant is unknown to
-                                   its controller), else the same as vehicle */
-    int nx, nu;                 /* the plant's state and command sizes */
-    double dt;                  /* integration step, s */
-    const mq_mission *mission;  /* the reference to follow, NULL if none */
-} mq_controller_env;
+/* ---- controllers -------------------------------------------------------- */
 
-/* Ops of a controller, called once per integration step of length dt; a
- * controller that runs slower keeps its own schedule. */
+/* Called once per integration step of length dt; a controller that runs
+ * slower keeps its own schedule. */
 typedef struct {
-    int nsignals;                    /* extra recorded channels */
-    const char *const *signal_names; /* nsignals names */
+    size_t size;                 /* sizeof(mq_controller_ops) */
+    int nsignals;                /* extra recorded channels */
+    const mq_channel *signals;   /* nsignals channels */
     /* Required: an instance of component for env, or NULL with err set. */
-    void *(*create)(const mq_component *component, const mq_value *params,
-                    const mq_controller_env *env, char *err, size_t errlen);
+    void *(*create)(const mq_component *component, const mq_value *params, const mq_env *env,
+                    char *err, size_t errlen);
     /* Optional: free an instance. */
     void (*destroy)(void *self);
     /* Required: commands u (nu) and signals (nsignals) for time t and state
      * x; held over the step. Returns 0, or non-zero with err set to why the
      * run must stop. */
-    int (*update)(void *self, double t, const double *x, double *u,
-                  double *signals, char *err, size_t errlen);
+    int (*update)(void *self, double t, const double *x, double *u, double *signals, char *err,
+                  size_t errlen);
 } mq_controller_ops;
 
-/* What a disturbance is made for. */
-typedef struct mq_disturbance_env {
-    double dt;        /* integration step, s */
-    double duration;  /* simulated time, s: the run covers [0, duration] */
-    uint64_t stream;  /* the run's number, for a model that draws its own
-                         random numbers (a noise realisation): 0 for a single
-                         run; every run of an ensemble has its own */
-    int germs_only;   /* 1 when the run is one sample of a surrogate (PCE) fit:
-                         the model must then be a function of its parameters
-                         alone, so one drawing its own noise refuses */
-} mq_disturbance_env;
+/* ---- thrust-vector controllers ------------------------------------------
+ * A position controller that commands the thrust vector f (ground frame,
+ * N) of a multirotor every `period`. The host adapts it into a controller:
+ * its schema gets the shared parameters first (period, phi_max,
+ * f_max_ratio, f_min_ratio, yaw, kp_attitude, kd_attitude), and between
+ * updates the host holds f and runs the attitude loop and the mixer at
+ * every step, recording the signals thrust_cmd, phi_cmd, theta_cmd,
+ * psi_cmd, fx_cmd, fy_cmd, fz_cmd, active_limits and limited_updates. The
+ * adapter refuses a plant that is not a multirotor, a run without a
+ * mission, a period that is not a whole number of steps and limits that
+ * exclude hover; it starts at hover, f = m g e3.
+ */
 
-/* Ops of a disturbance: a wrench and wind evaluated at every RK4 stage, at
- * times that never decrease within a run except across runs. */
+/* What a thrust-vector controller is made for. */
 typedef struct {
-    /* Required: an instance of component for env, or NULL with err set. */
+    size_t size;                /* sizeof(mq_thrust_env) of the host */
+    const mq_env *env;          /* the run (host, mission, dt, ...) */
+    const mq_vehicle *vehicle;  /* the vehicle to design for (env->nominal) */
+    mq_thrust_limits limits;    /* from phi_max, f_max_ratio and f_min_ratio */
+    double period;              /* s, a whole number of steps */
+} mq_thrust_env;
+
+typedef struct {
+    size_t size;                /* sizeof(mq_thrust_ops) */
+    double default_period;      /* the default of the shared parameter period, s (> 0) */
+    /* Required: an instance from the component's own parameters (the
+     * shared ones are the host's), or NULL with err set. */
     void *(*create)(const mq_component *component, const mq_value *params,
-                    const mq_disturbance_env *env, char *err, size_t errlen);
+                    const mq_thrust_env *env, char *err, size_t errlen);
+    /* Optional: free an instance. */
+    void (*destroy)(void *self);
+    /* Required: at an update time t and state x, the thrust vector f and
+     * how many limits bind on it (*active, 0 before the call). Returns 0,
+     * or non-zero with err set to why the run must stop. */
+    int (*update)(void *self, double t, const double *x, double f[3], int *active, char *err,
+                  size_t errlen);
+} mq_thrust_ops;
+
+/* ---- disturbances --------------------------------------------------------- */
+
+/* Capabilities of a disturbance for given parameter values. */
+#define MQ_CAP_OWN_NOISE 1u  /* draws its own random numbers from the run's stream: not a
+                                function of its parameters, so a surrogate fit refuses it */
+#define MQ_CAP_GERMS 2u      /* a function of finitely many standard germs, its MQ_GERMS
+                                parameters (a Karhunen-Loeve expansion, say) */
+
+/* A wrench and wind evaluated at every RK4 stage, at times that never
+ * decrease within a run. */
+typedef struct {
+    size_t size;                /* sizeof(mq_disturbance_ops) */
+    /* Required: an instance of component for env, or NULL with err set. */
+    void *(*create)(const mq_component *component, const mq_value *params, const mq_env *env,
+                    char *err, size_t errlen);
     /* Optional: free an instance. */
     void (*destroy)(void *self);
     /* Required: the disturbance at time t and plant state x into out, which
@@ -209,94 +452,18 @@ typedef struct {
      * or non-zero with err set to why the run must stop. */
     int (*eval)(void *self, double t, const double *x, mq_wrench *out, char *err,
                 size_t errlen);
+    /* Optional: what the model does for these parameter values, MQ_CAP_*
+     * (default: 0, a function of its parameters alone); it may say in why
+     * (whylen bytes) which parameters make it so, for messages. */
+    unsigned (*capabilities)(const mq_component *component, const mq_value *params, char *why,
+                             size_t whylen);
 } mq_disturbance_ops;
 
-/* ---- thrust-vector controllers ----------------------------------------
- * A position controller (mpc, pid) computes a thrust vector every period;
- * between its updates, the attitude loop runs at every integration step.
- */
+/* ---- the descriptor ------------------------------------------------------ */
 
-/* Limits on the thrust vector f: tilt from the vertical at most tilt_max,
- * f_z within [f_min, f_max cos(tilt_max)]. */
-typedef struct {
-    double tilt_max;  /* rad */
-    double f_min, f_max;  /* N */
-} mq_thrust_limits;
-
-/* Clip f into the cone of the limits: f_z into [f_min, f_max cos(tilt_max)],
- * then the horizontal part to |f_xy| <= tan(tilt_max) f_z. Returns how many
- * of the two limits acted. */
-int mq_thrust_clip(const mq_thrust_limits *lim, double f[3]);
-
-/* Recorded signals of thrust-vector controllers, in this order. */
-enum {
-    MQ_SIG_THRUST,       /* thrust command |f|, N */
-    MQ_SIG_PHI,          /* attitude commands, rad */
-    MQ_SIG_THETA,
-    MQ_SIG_PSI,
-    MQ_SIG_FX,           /* thrust vector, N, ground frame */
-    MQ_SIG_FY,
-    MQ_SIG_FZ,
-    MQ_SIG_ACTIVE,       /* limits active at the last update */
-    MQ_SIG_LIMITED,      /* updates so far with a limit active */
-    MQ_THRUST_SIGNALS
-};
-extern const char *const mq_thrust_signal_names[MQ_THRUST_SIGNALS];
-
-/* The parameters every thrust-vector controller has, first in its schema:
- * MQ_THRUST_LOOP_PARAMS(default period in s) expands to their specs. */
-enum {
-    MQ_TL_PERIOD, MQ_TL_PHI_MAX, MQ_TL_F_MAX_RATIO, MQ_TL_F_MIN_RATIO, MQ_TL_YAW,
-    MQ_TL_KP_ATTITUDE, MQ_TL_KD_ATTITUDE, MQ_TL_PARAMS
-};
-extern const double mq_attitude_kp_default[3], mq_attitude_kd_default[3];
-#define MQ_THRUST_LOOP_PARAMS(period)                                                          \
-    { "period", MQ_NUMBER, 1, period, NULL, 0, 0, 10, MQ_MIN_OPEN, "s", NULL,                  \
-      "update period of the position controller (a whole number of integration steps)" },      \
-    { "phi_max", MQ_NUMBER, 1, 30, NULL, 0, 0, 90, MQ_MIN_OPEN | MQ_MAX_OPEN, "deg", NULL,     \
-      "largest tilt of the thrust vector from the vertical" },                                 \
-    { "f_max_ratio", MQ_NUMBER, 1, 0.8, NULL, 0, 0, 1, MQ_MIN_OPEN, "", NULL,                  \
-      "f_max as a fraction of the rotors' full thrust 4 k_f w_max^2; f_z <= f_max cos(phi_max)" }, \
-    { "f_min_ratio", MQ_NUMBER, 1, 0.1, NULL, 0, 0, 1, MQ_MAX_OPEN, "", NULL,                  \
-      "f_min as a fraction of the weight m g; f_z >= f_min" },                                 \
-    { "yaw", MQ_NUMBER, 1, 0, NULL, 0, -180, 180, 0, "deg", NULL, "yaw command psi" },         \
-    { "kp_attitude", MQ_VECTOR, 3, 0, mq_attitude_kp_default, 0, 0, 1e6, 0, "1/s^2", NULL,     \
-      "attitude loop proportional gains (phi, theta, psi)" },                                  \
-    { "kd_attitude", MQ_VECTOR, 3, 0, mq_attitude_kd_default, 0, 0, 1e6, 0, "1/s", NULL,       \
-      "attitude loop rate gains (phi, theta, psi)" }
-
-/* The inner part every thrust-vector controller shares. */
-typedef struct {
-    mq_vehicle vehicle;
-    mq_thrust_limits limits;
-    mq_attitude_gains gains;
-    double yaw;        /* rad */
-    long period_steps; /* integration steps per update */
-    long step;         /* steps taken */
-    double f[3], thrust, att[3];
-    int active;
-    long limited;
-} mq_thrust_loop;
-
-/* Start a loop for env from the parameters p[0 .. MQ_TL_PARAMS) of the
- * controller; the first thrust vector is hover. Returns 0, or -1 with err
- * saying why: the plant is not a multirotor, there is no mission, period is
- * not a whole number of steps, f_min >= f_max cos(phi_max), or hover is
- * outside the limits (naming the parameter at fault). */
-int mq_thrust_loop_init(mq_thrust_loop *tl, const mq_controller_env *env, const mq_value *p,
-                        char *err, size_t errlen);
-/* True when the position controller is due to update at this step. */
-int mq_thrust_loop_due(const mq_thrust_loop *tl);
-/* Take a new thrust vector; active is how many limits bind on it. */
-void mq_thrust_loop_set(mq_thrust_loop *tl, const double f[3], int active);
-/* At every step: rotor-speed commands u for state x, the signals, and the
- * step count advanced. */
-void mq_thrust_loop_step(mq_thrust_loop *tl, const double *x, double *u, double *signals);
-
-
-/* The descriptor of a component. */
 struct mq_component {
-    int abi_version;   /* MQ_ABI_VERSION when the component was built */
+    int abi_major;     /* MQ_ABI_MAJOR when built: read first, before anything else */
+    int abi_minor;     /* MQ_ABI_MINOR when built */
     mq_kind kind;
     const char *name;  /* a Lua identifier, unique within its kind */
     const char *version;
@@ -305,6 +472,7 @@ struct mq_component {
     union {
         const mq_plant_ops *plant;
         const mq_controller_ops *controller;
+        const mq_thrust_ops *thrust;
         const mq_disturbance_ops *disturbance;
     } ops;
     const void *data;  /* for components made at run time (their create reads
@@ -312,7 +480,7 @@ struct mq_component {
 };
 
 /* The entry function of a component: MQ_PLUGIN(id) { return &descriptor; }.
- * In a plugin it is the exported symbol MQ_PLUGIN_ENTRY; the built-in
+ * In a plugin it is the exported function MQ_PLUGIN_ENTRY; the built-in
  * components are compiled with MQ_BUILTIN and get distinct names. */
 #ifdef MQ_BUILTIN
 #define MQ_PLUGIN(id) const mq_component *mq_builtin_##id(void)
@@ -320,6 +488,10 @@ struct mq_component {
 #define MQ_PLUGIN(id) \
     MQ_EXPORT const mq_component *mavuq_plugin(void); \
     MQ_EXPORT const mq_component *mavuq_plugin(void)
+#endif
+
+#ifdef __cplusplus
+}
 #endif
 
 #endif

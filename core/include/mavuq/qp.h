@@ -4,47 +4,41 @@
  * method of Goldfarb and Idnani. H's factorization is made once; between
  * solves the solver keeps the last active set and its factorization, so a
  * sequence of problems that share H and C (an MPC) restarts from where the
- * previous one ended.
+ * previous one ended. The types (mq_qp, mq_qp_status, mq_qp_settings) are
+ * in <mavuq/plugin.h>; plugins reach these functions through the host
+ * services.
  */
 #ifndef MAVUQ_QP_H
 #define MAVUQ_QP_H
 
-/* How a solve ended; errors (bad sizes, H not positive definite) are
- * reported by mq_qp_new instead. */
-typedef enum {
-    MQ_QP_SOLVED = 0,
-    MQ_QP_INFEASIBLE,     /* no x satisfies Cx <= d */
-    MQ_QP_ITERATION_LIMIT /* max_iterations reached; x is the last iterate */
-} mq_qp_status;
+#include "mavuq/plugin.h"
 
-/* Settings, with their defaults from mq_qp_settings_default. */
-typedef struct {
-    int max_iterations;  /* active-set changes per solve; default 10 (n + m) */
-    double tolerance;    /* a constraint counts as violated when Cx - d exceeds
-                            tolerance * |row| * (1 + |x|inf); default 1e-12 */
-    int warm_start;      /* start from the previous active set; default 1 */
-} mq_qp_settings;
-
-typedef struct mq_qp mq_qp;
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* Default settings for a problem of n variables and m constraints. */
-mq_qp_settings mq_qp_settings_default(int n, int m);
+MQ_API mq_qp_settings mq_qp_settings_default(int n, int m);
 /* A solver for n variables and m constraints (m may be 0): H is n x n and C
  * is m x n, both row-major, copied. NULL when H is not positive definite,
  * sizes are bad or memory runs out; errmsg (errlen bytes, may be NULL) says
  * which. settings may be NULL for the defaults. */
-mq_qp *mq_qp_new(int n, int m, const double *H, const double *C,
-                 const mq_qp_settings *settings, char *errmsg, int errlen);
-void mq_qp_free(mq_qp *qp);
+MQ_API mq_qp *mq_qp_new(int n, int m, const double *H, const double *C,
+                        const mq_qp_settings *settings, char *errmsg, int errlen);
+MQ_API void mq_qp_free(mq_qp *qp);
 /* Solve for linear term g (n) and bounds d (m): x (n) receives the
  * minimizer, lambda (m, may be NULL) the multipliers (H x + g + C'lambda = 0,
  * lambda >= 0, lambda_i (C x - d)_i = 0). */
-mq_qp_status mq_qp_solve(mq_qp *qp, const double *g, const double *d, double *x,
-                         double *lambda);
+MQ_API mq_qp_status mq_qp_solve(mq_qp *qp, const double *g, const double *d, double *x,
+                                double *lambda);
 /* Forget the warm-start active set. */
-void mq_qp_reset(mq_qp *qp);
+MQ_API void mq_qp_reset(mq_qp *qp);
 /* Active-set changes in the last solve, and the size of its active set. */
-int mq_qp_iterations(const mq_qp *qp);
-int mq_qp_active_count(const mq_qp *qp);
+MQ_API int mq_qp_iterations(const mq_qp *qp);
+MQ_API int mq_qp_active_count(const mq_qp *qp);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

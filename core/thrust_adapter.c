@@ -1,0 +1,206 @@
+/*
+ * thrust_adapter.c - what the thrust-vector controllers share, as an
+ * adapter: a controller of kind MQ_KIND_THRUST_CONTROLLER gives a thrust
+ * vector every period; the adapter adds the shared parameters to its
+ * schema, checks the plant and the limits, calls it when due, holds its
+ * thrust vector between updates and runs the attitude loop and the mixer
+ * at every integration step, recording the thrust-loop signals.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mavuq/multirotor.h"
+#include "thrust_adapter.h"
+
+static const double kp_default[3] = { 400, 400, 25 };
+static const double kd_default[3] = { 32, 32, 8 };
+
+/* The shared parameters; the period's default is the controller's. */
+static const mq_param shared_params[MQ_TL_PARAMS] = {
+    { "period", MQ_NUMBER, 1, 0, NULL, 0, 0, 10, MQ_MIN_OPEN, "s", NULL,
+      "update period of the position controller (a whole number of integration steps)" },
+    { "phi_max", MQ_NUMBER, 1, 30, NULL, 0, 0, 90, MQ_MIN_OPEN | MQ_MAX_OPEN, "deg", NULL,
+      "largest tilt of the thrust vector from the vertical" },
+    { "f_max_ratio", MQ_NUMBER, 1, 0.8, NULL, 0, 0, 1, MQ_MIN_OPEN, "", NULL,
+      "f_max as a fraction of the rotors' full thrust 4 k_f w_max^2; f_z <= f_max cos(phi_max)" },
+    { "f_min_ratio", MQ_NUMBER, 1, 0.1, NULL, 0, 0, 1, MQ_MAX_OPEN, "", NULL,
+      "f_min as a fraction of the weight m g; f_z >= f_min" },
+    { "yaw", MQ_NUMBER, 1, 0, NULL, 0, -180, 180, 0, "deg", NULL, "yaw command psi" },
+    { "kp_attitude", MQ_VECTOR, 3, 0, kp_default, 0, 0, 1e6, 0, "1/s^2", NULL,
+      "attitude loop proportional gains (phi, theta, psi)" },
+    { "kd_attitude", MQ_VECTOR, 3, 0, kd_default, 0, 0, 1e6, 0, "1/s", NULL,
+      "attitude loop rate gains (phi, theta, psi)" },
+};
+
+/* Recorded signals, in this order. */
+enum {
+    SIG_THRUST, SIG_PHI, SIG_THETA, SIG_PSI, SIG_FX, SIG_FY, SIG_FZ, SIG_ACTIVE, SIG_LIMITED,
+    SIGNALS
+};
+static const mq_channel signals[SIGNALS] = {
+    { "thrust_cmd", "N", MQ_ROLE_THRUST_COMMAND, 0 },
+    { "phi_cmd", "rad", MQ_ROLE_ATTITUDE_COMMAND, 0 },
+    { "theta_cmd", "rad", MQ_ROLE_ATTITUDE_COMMAND, 1 },
+    { "psi_cmd", "rad", MQ_ROLE_ATTITUDE_COMMAND, 2 },
+    { "fx_cmd", "N", MQ_ROLE_THRUST_VECTOR, 0 },
+    { "fy_cmd", "N", MQ_ROLE_THRUST_VECTOR, 1 },
+    { "fz_cmd", "N", MQ_ROLE_THRUST_VECTOR, 2 },
+    { "active_limits", "", MQ_ROLE_ACTIVE_LIMITS, 0 },
+    { "limited_updates", "", MQ_ROLE_LIMITED_UPDATES, 0 },
+};
+
+/* An adapted controller: the inner instance and the loop around it. */
+typedef struct {
+    const mq_thrust_ops *ops;
+    void *inner;
+    mq_vehicle vehicle;  /* the one designed for */
+    mq_thrust_limits limits;
+    mq_attitude_gains gains;
+    double yaw;          /* rad */
+    long period_steps;   /* integration steps per update */
+    long step;           /* steps taken */
+    double f[3], thrust, att[3];
+    int active;
+    long limited;
+} adapter;
+
+/* Take a new thrust vector on which `active` limits bind. */
+static void set_thrust(adapter *a, const double f[3], int active)
+{
+    for (int i = 0; i < 3; i++)
+        a->f[i] = f[i];
+    mq_thrust_to_attitude(f, a->yaw, &a->thrust, a->att);
+    a->active = active;
+    a->limited += active > 0;
+}
+
+static void destroy(void *self)
+{
+    adapter *a = self;
+    if (a->inner && a->ops->destroy)
+        a->ops->destroy(a->inner);
+    free(a);
+}
+
+/* Check the plant, the mission, the period and the limits, then make the
+ * inner controller from its own parameters (after the shared ones). */
+static void *create(const mq_component *c, const mq_value *p, const mq_env *env, char *err,
+                    size_t errlen)
+{
+    const mq_component *inner = c->data;
+    const mq_vehicle *v = env->nominal ? env->nominal : env->vehicle;
+    if (!v || env->nx < MQ_X_ROTORS || env->nu != 4) {
+        snprintf(err, errlen, "expected a quadrotor plant (a vehicle description, 4 rotor "
+                              "commands), got a plant with %d commands%s",
+                 env->nu, v ? "" : " and no vehicle description");
+        return NULL;
+    }
+    if (!env->mission) {
+        snprintf(err, errlen, "expected a mission to follow (waypoints and speed in the "
+                              "scenario), got none");
+        return NULL;
+    }
+    adapter *a = calloc(1, sizeof *a);
+    if (!a) {
+        snprintf(err, errlen, "out of memory");
+        return NULL;
+    }
+    a->ops = inner->ops.thrust;
+    double period = p[MQ_TL_PERIOD].v[0], steps = period / env->dt;
+    a->period_steps = lround(steps);
+    if (a->period_steps < 1 || fabs(steps - (double)a->period_steps) > 1e-9 * steps) {
+        snprintf(err, errlen,
+                 "period: expected a whole number of integration steps of dt = %g s, got %g s",
+                 env->dt, period);
+        destroy(a);
+        return NULL;
+    }
+    if (mq_thrust_limits_make(v, p[MQ_TL_PHI_MAX].v[0], p[MQ_TL_F_MAX_RATIO].v[0],
+                              p[MQ_TL_F_MIN_RATIO].v[0], &a->limits, err, errlen) != 0) {
+        destroy(a);
+        return NULL;
+    }
+    a->vehicle = *v;
+    for (int i = 0; i < 3; i++) {
+        a->gains.kp[i] = p[MQ_TL_KP_ATTITUDE].v[i];
+        a->gains.kd[i] = p[MQ_TL_KD_ATTITUDE].v[i];
+    }
+    a->yaw = p[MQ_TL_YAW].v[0] * MQ_PI / 180;
+    double hover[3] = { 0, 0, v->mass * v->g };
+    set_thrust(a, hover, 0);
+    mq_thrust_env tenv = { sizeof tenv, env, &a->vehicle, a->limits, period };
+    a->inner = a->ops->create(inner, p + MQ_TL_PARAMS, &tenv, err, errlen);
+    if (!a->inner) {
+        destroy(a);
+        return NULL;
+    }
+    return a;
+}
+
+static int update(void *self, double t, const double *x, double *u, double *sig, char *err,
+                  size_t errlen)
+{
+    adapter *a = self;
+    if (a->step % a->period_steps == 0) {
+        double f[3] = { a->f[0], a->f[1], a->f[2] };
+        int active = 0;
+        if (a->ops->update(a->inner, t, x, f, &active, err, errlen) != 0)
+            return -1;
+        set_thrust(a, f, active);
+    }
+    mq_attitude_control(&a->vehicle, &a->gains, x, a->thrust, a->att, u);
+    sig[SIG_THRUST] = a->thrust;
+    sig[SIG_PHI] = a->att[0];
+    sig[SIG_THETA] = a->att[1];
+    sig[SIG_PSI] = a->att[2];
+    sig[SIG_FX] = a->f[0];
+    sig[SIG_FY] = a->f[1];
+    sig[SIG_FZ] = a->f[2];
+    sig[SIG_ACTIVE] = a->active;
+    sig[SIG_LIMITED] = (double)a->limited;
+    a->step++;
+    return 0;
+}
+
+static const mq_controller_ops adapter_ops = {
+    .size = sizeof adapter_ops,
+    .nsignals = SIGNALS,
+    .signals = signals,
+    .create = create,
+    .destroy = destroy,
+    .update = update,
+};
+
+/* The adapted component and its merged parameter array, in one block. */
+typedef struct {
+    mq_component component;
+    mq_param params[];
+} adapted;
+
+mq_component *mq_thrust_adapter_new(const mq_component *inner, mq_error *err)
+{
+    int own = inner->schema.nparams, n = MQ_TL_PARAMS + own;
+    adapted *a = malloc(sizeof *a + sizeof(mq_param) * (size_t)n);
+    if (!a) {
+        mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+        return NULL;
+    }
+    memcpy(a->params, shared_params, sizeof shared_params);
+    a->params[MQ_TL_PERIOD].def = inner->ops.thrust->default_period;
+    if (own > 0)
+        memcpy(a->params + MQ_TL_PARAMS, inner->schema.params, sizeof(mq_param) * (size_t)own);
+    a->component = *inner;
+    a->component.kind = MQ_KIND_CONTROLLER;
+    a->component.schema.params = a->params;
+    a->component.schema.nparams = n;
+    a->component.ops.controller = &adapter_ops;
+    a->component.data = inner;
+    return &a->component;
+}
+
+void mq_thrust_adapter_free(mq_component *c)
+{
+    free(c); /* the component is the first member of its block */
+}

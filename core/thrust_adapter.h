@@ -1,0 +1,26 @@
+/* thrust_adapter.h - thrust-vector controllers as controllers (core-private). */
+#ifndef MQ_THRUST_ADAPTER_H
+#define MQ_THRUST_ADAPTER_H
+
+#include "mavuq/mavuq.h"
+
+/* The parameters the adapter puts before the controller's own. */
+enum {
+    MQ_TL_PERIOD, MQ_TL_PHI_MAX, MQ_TL_F_MAX_RATIO, MQ_TL_F_MIN_RATIO, MQ_TL_YAW,
+    MQ_TL_KP_ATTITUDE, MQ_TL_KD_ATTITUDE, MQ_TL_PARAMS
+};
+
+/* The controller component that runs the thrust-vector controller inner
+ * (kind MQ_KIND_THRUST_CONTROLLER, already checked): inner's name, version
+ * and doc, the shared parameters then inner's, inner's presets, and the
+ * adapter's ops; data points to inner. NULL with err when out of memory. */
+mq_component *mq_thrust_adapter_new(const mq_component *inner, mq_error *err);
+void mq_thrust_adapter_free(mq_component *c);
+
+/* Limits from the tilt bound (deg), f_max as a fraction of the rotors' full
+ * thrust and f_min as a fraction of the weight; 0, or -1 with err naming the
+ * parameter at fault. */
+int mq_thrust_limits_make(const mq_vehicle *v, double tilt_max_deg, double f_max_ratio,
+                          double f_min_ratio, mq_thrust_limits *out, char *err, size_t errlen);
+
+#endif
