@@ -65,11 +65,15 @@ set(MAVUQ_BUILTIN_PLUGINS
     disturbances/sine_gust
     disturbances/wind
     disturbances/one_cosine
-    disturbances/dryden)
+    disturbances/dryden
+    surrogates/pce_regression
+    surrogates/pce_projection)
 
-# A plugin's other source files, beside plugins/<name>.c.
+# A plugin's other source files, beside plugins/<name>.c, and those that
+# several built-in plugins share.
 set(MAVUQ_PLUGIN_EXTRA_dryden plugins/disturbances/dryden_kl.c
     plugins/disturbances/dryden_sines.c plugins/disturbances/dryden_noise.c)
+set(MAVUQ_BUILTIN_SHARED plugins/surrogates/pce.c)
 
 set(MQ_BUILTIN_DECLS "")
 set(MQ_BUILTIN_ENTRIES "")
@@ -84,7 +88,7 @@ configure_file(core/builtins.c.in ${CMAKE_CURRENT_BINARY_DIR}/builtins.c @ONLY)
 
 # The built-in components are compiled as a plugin is, with the public
 # include directory only: <mavuq/plugin.h> is all they can see.
-add_library(mavuq_builtins OBJECT ${_builtin_sources})
+add_library(mavuq_builtins OBJECT ${_builtin_sources} ${MAVUQ_BUILTIN_SHARED})
 target_include_directories(mavuq_builtins PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_compile_definitions(mavuq_builtins PRIVATE MQ_BUILTIN)
 target_link_libraries(mavuq_builtins PRIVATE mavuq_flags)
@@ -97,7 +101,7 @@ add_library(mavuq SHARED
   core/rk4.c core/sim.c core/run.c core/metrics.c core/csv.c core/mission.c core/qp.c
   core/eigen.c core/mixer.c core/attitude.c core/thrust_limits.c core/thrust_adapter.c
   core/random.c core/design.c core/basis.c core/pce.c core/stats.c core/study.c
-  core/ensemble.c
+  core/surrogate.c core/result.c core/ensemble.c core/blas_threads.c
   $<TARGET_OBJECTS:mavuq_builtins>
   ${CMAKE_CURRENT_BINARY_DIR}/builtins.c)
 target_include_directories(mavuq
@@ -111,9 +115,9 @@ set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
                                        C_VISIBILITY_PRESET hidden)
 
 # ---- the Lua binding and the mavuq program ---------------------------------
-set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lmodel.c lua/lrun.c lua/lscenario.c lua/lrandom.c
-  lua/lstudy.c lua/luq.c lua/lhelp.c lua/lplugins.c lua/ldefine.c lua/lprogress.c
-  lua/lplot.c)
+set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lutil.c lua/lcomponents.c lua/lmodel.c lua/lrun.c
+  lua/lscenario.c lua/lrandom.c lua/lresult.c lua/lfit.c lua/luq.c lua/lhelp.c lua/lplugins.c
+  lua/ldefine.c lua/lprogress.c lua/lplot.c)
 set(MAVUQ_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/mavuq/plugins)
 set_source_files_properties(lua/lplugins.c PROPERTIES COMPILE_DEFINITIONS
   MAVUQ_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/mavuq/plugins")
@@ -136,7 +140,7 @@ target_include_directories(mavuq_lua_module PRIVATE
 target_link_libraries(mavuq_lua_module PRIVATE mavuq_flags mavuq)
 set_target_properties(mavuq_lua_module PROPERTIES OUTPUT_NAME mavuq PREFIX ""
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lua
-  INSTALL_RPATH "$ORIGIN/../..")
+  INSTALL_RPATH "$ORIGIN/../.." C_VISIBILITY_PRESET hidden)
 
 # ---- install ---------------------------------------------------------------
 install(TARGETS mavuq LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -29,11 +29,14 @@ int main(void)
     mq_dist germ = { MQ_DIST_NORMAL, 0, 1 }, inputs[6];
     mq_binding bind[6];
     mq_germ germs[6];
-    int xi = mq_params_index(gp, "xi", NULL);
+    /* Eq. 27: amplitudes 0.2 + 0.1 xi_1..3, frequencies pi + 0.3 xi_4..6 */
+    int amp = mq_params_index(gp, "amplitude", NULL);
+    int freq = mq_params_index(gp, "frequency", NULL);
     for (int k = 0; k < 6; k++) {
         inputs[k] = germ;
         germs[k] = MQ_GERM_NORMAL;
-        bind[k] = (mq_binding){ MQ_PART_DISTURBANCE, xi, k, k };
+        bind[k] = k < 3 ? (mq_binding){ MQ_PART_DISTURBANCE, amp, k, k, 0.1, 0.2 }
+                        : (mq_binding){ MQ_PART_DISTURBANCE, freq, k - 3, k, 0.3, MQ_PI };
     }
     mq_ensemble_spec spec = {
         .loop = { .plant = quad, .plant_params = pp, .controller = mpc, .controller_params = cp,

@@ -7,7 +7,6 @@
  * study at the sample's index. Nothing depends on which worker ran which
  * sample, so the study is the same for any number of threads.
  */
-#include <dlfcn.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -15,6 +14,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "blas_threads.h"
 #include "mavuq/uq.h"
 
 /* The largest study an ensemble may allocate. */
@@ -70,7 +70,9 @@ static mq_errcode resolve(worker *w, const double *xi, mq_error *err)
         if (!v)
             return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
         memcpy(v, cur.v, sizeof(double) * (size_t)cur.n);
-        v[bd->element] = mq_dist_value(&spec->inputs[bd->input], xi[bd->input]);
+        double x = mq_dist_value(&spec->inputs[bd->input], xi[bd->input]);
+        double scale = bd->scale == 0 ? 1 : bd->scale;
+        v[bd->element] = scale == 1 && bd->offset == 0 ? x : bd->offset + scale * x;
         mq_error inner;
         mq_errcode rc = mq_params_set(p, bd->param, v, cur.n, &inner);
         if (v != buf)
@@ -191,31 +193,6 @@ static mq_errcode pick_channels(const mq_ensemble_spec *spec, const mq_run *run,
     return MQ_OK;
 }
 
-/* OpenBLAS's thread count, when the BLAS in the process is OpenBLAS: set to
- * `want` (returning the former count), or -1 when it is another BLAS. While
- * the workers run they are the parallelism: a model calling LAPACK in a run
- * (dryden's eigensolver, on matrices of a few hundred rows) would otherwise
- * start OpenBLAS's own threads from every worker, which spin against each
- * other (measured on 2 cores: 64 runs in 11 s instead of 1.4 s). */
-static int openblas_threads(int want)
-{
-    void *self = dlopen(NULL, RTLD_LAZY);
-    void *set = self ? dlsym(self, "openblas_set_num_threads") : NULL;
-    void *get = self ? dlsym(self, "openblas_get_num_threads") : NULL;
-    int former = -1;
-    if (set && get && want > 0) {
-        int (*get_fn)(void);
-        void (*set_fn)(int);
-        *(void **)&get_fn = get; /* POSIX's way from an object pointer to a function */
-        *(void **)&set_fn = set;
-        former = get_fn();
-        set_fn(want);
-    }
-    if (self)
-        dlclose(self);
-    return former;
-}
-
 /* Start the workers (already holding their copies) and wait for them. */
 static void run_workers(worker *ws, int threads)
 {
@@ -285,7 +262,8 @@ mq_errcode mq_ensemble_run(const mq_ensemble_spec *spec, const mq_design *design
     int nch = spec->channels ? spec->nchannels : mq_run_channels(nominal);
     int ntimes = mq_run_samples(nominal), nmetrics = mq_run_metric_count(nominal);
     int *channel = malloc(sizeof(int) * (size_t)(nch + 1));
-    const char **names = malloc(sizeof(char *) * (size_t)(nch + nmetrics + 1));
+    const char **names = malloc(sizeof(char *) * 2 * (size_t)(nch + nmetrics + 1));
+    const char **units = names + nch + nmetrics + 1;
     double *times = malloc(sizeof(double) * (size_t)(ntimes + 1));
     worker *ws = calloc((size_t)threads, sizeof *ws);
     shared sh = { spec, design, NULL, nch, ntimes, nmetrics, channel, progress, ctx, interrupt,
@@ -297,16 +275,23 @@ mq_errcode mq_ensemble_run(const mq_ensemble_spec *spec, const mq_design *design
     if (rc == MQ_OK) {
         for (int k = 0; k < ntimes; k++)
             times[k] = mq_run_time(nominal, k);
-        for (int m = 0; m < nmetrics; m++)
+        for (int c = 0; c < nch; c++)
+            units[c] = mq_run_channel(nominal, channel[c])->unit;
+        for (int m = 0; m < nmetrics; m++) {
             names[nch + m] = mq_run_metric_name(nominal, m);
-        sh.study = mq_study_new(design, ntimes, times, nch, names, nmetrics, names + nch,
-                                MAX_STUDY_BYTES, err);
+            units[nch + m] = mq_run_metric_unit(nominal, m);
+        }
+        mq_study_shape shape = { ntimes, times, nch, names, units, nmetrics, names + nch,
+                                 units + nch, spec->inputs, spec->input_names };
+        sh.study = mq_study_new(design, &shape, MAX_STUDY_BYTES, err);
         rc = sh.study ? make_workers(&sh, ws, threads, err) : err->code;
     }
     if (rc == MQ_OK) {
-        int blas = openblas_threads(1);
+        /* the workers are the parallelism: the BLAS runs on one thread meanwhile */
+        int blas = mq_blas_threads_set(1);
         run_workers(ws, threads);
-        openblas_threads(blas);
+        if (blas > 0)
+            mq_blas_threads_set(blas);
     }
     if (ws)
         free_workers(ws, threads);

@@ -23,6 +23,48 @@ static int host_error(char *err, size_t errlen, const char *fmt, ...)
     return -1;
 }
 
+/* The PCE engine with its errors as messages. */
+static mq_basis *basis_new(const mq_germ *germs, int d, int order, double q, char *err,
+                           size_t errlen)
+{
+    mq_error e;
+    mq_basis *b = mq_basis_new(germs, d, order, q, &e);
+    if (!b)
+        host_error(err, errlen, "%s", e.msg);
+    return b;
+}
+
+static mq_pce *pce_regression(const mq_basis *b, int n, const double *xi, int nout,
+                              const double *Y, double *cond, char *err, size_t errlen)
+{
+    mq_error e;
+    mq_pce *p = mq_pce_regression(b, n, xi, nout, Y, cond, &e);
+    if (!p)
+        host_error(err, errlen, "%s", e.msg);
+    return p;
+}
+
+static mq_pce *pce_projection(const mq_basis *b, int n, const double *xi, const double *w,
+                              int nout, const double *Y, char *err, size_t errlen)
+{
+    mq_error e;
+    mq_design q = { n, b ? mq_basis_dim(b) : 0, (double *)xi, (double *)w };
+    mq_pce *p = mq_pce_projection(b, &q, nout, Y, &e);
+    if (!p)
+        host_error(err, errlen, "%s", e.msg);
+    return p;
+}
+
+static mq_pce *pce_from_coefficients(const mq_basis *b, int nout, const double *coef,
+                                     const double *loo, char *err, size_t errlen)
+{
+    mq_error e;
+    mq_pce *p = mq_pce_from_coefficients(b, nout, coef, loo, &e);
+    if (!p)
+        host_error(err, errlen, "%s", e.msg);
+    return p;
+}
+
 static const mq_host host = {
     .size = sizeof host,
     .abi_major = MQ_ABI_MAJOR,
@@ -47,6 +89,25 @@ static const mq_host host = {
     .thrust_to_attitude = mq_thrust_to_attitude,
     .attitude_control = mq_attitude_control,
     .thrust_clip = mq_thrust_clip,
+    .space_germ = mq_space_germ,
+    .space_value = mq_space_value,
+    .space_name = mq_space_name,
+    .poly = mq_poly,
+    .basis_new = basis_new,
+    .basis_free = mq_basis_free,
+    .basis_size = mq_basis_size,
+    .basis_term = mq_basis_term,
+    .basis_eval = mq_basis_eval,
+    .pce_regression = pce_regression,
+    .pce_projection = pce_projection,
+    .pce_from_coefficients = pce_from_coefficients,
+    .pce_free = mq_pce_free,
+    .pce_coefficients = mq_pce_coefficients,
+    .pce_mean = mq_pce_mean,
+    .pce_variance = mq_pce_variance,
+    .pce_sobol = mq_pce_sobol,
+    .pce_loo = mq_pce_loo,
+    .pce_eval = mq_pce_eval,
 };
 
 const mq_host *mq_host_services(void)

@@ -361,6 +361,23 @@ mq_pce *mq_pce_projection(const mq_basis *b, const mq_design *q, int nout, const
     return p;
 }
 
+mq_pce *mq_pce_from_coefficients(const mq_basis *b, int nout, const double *coef,
+                                 const double *loo, mq_error *err)
+{
+    if (!b || nout < 1 || !coef) {
+        mq_error_set(err, MQ_ERR_INVALID, "coefficients: expected a basis and %d outputs of "
+                     "coefficients", nout);
+        return NULL;
+    }
+    mq_pce *p = pce_new(b, nout, err);
+    if (!p)
+        return NULL;
+    memcpy(p->coef, coef, sizeof(double) * (size_t)p->size * (size_t)nout);
+    for (int k = 0; k < nout; k++)
+        p->loo[k] = loo ? loo[k] : NAN;
+    return p;
+}
+
 int mq_pce_outputs(const mq_pce *p)
 {
     return p->nout;

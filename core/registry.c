@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "builtins.h"
+#include "instance.h"
 #include "mavuq/mavuq.h"
 #include "schema.h"
 #include "suggest.h"
@@ -32,7 +33,7 @@ struct mq_registry {
 };
 
 static const char *const kind_names[MQ_KIND_COUNT] = { "plant", "controller", "disturbance",
-                                                       "thrust_controller" };
+                                                       "thrust_controller", "surrogate" };
 
 const char *mq_kind_name(mq_kind kind)
 {
@@ -157,6 +158,23 @@ static mq_errcode check_ops(const mq_component *c, mq_error *err)
             missing = "create";
         else if (!o->eval)
             missing = "eval";
+        break;
+    }
+    case MQ_KIND_SURROGATE: {
+        const mq_surrogate_ops *o = c->ops.surrogate;
+        if (!o)
+            missing = "ops.surrogate";
+        else if ((rc = check_size(c, "ops.surrogate", o->size, END_OF(mq_surrogate_ops, eval),
+                                  sizeof *o, err)) != MQ_OK)
+            return rc;
+        else if (!o->family || !o->family[0])
+            missing = "family";
+        else if (!o->fit)
+            missing = "fit";
+        else if (!o->eval)
+            missing = "eval";
+        else if (!MQ_OPTIONAL(mq_surrogate_ops, o, save) != !MQ_OPTIONAL(mq_surrogate_ops, o, load))
+            missing = "pair of save and load (both or neither)";
         break;
     }
     default:

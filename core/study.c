@@ -1,25 +1,67 @@
 /*
- * study.c - the outputs of every sample of a design: stored by sample
- * index, marked done or failed, and fitted by a PCE on the done samples.
+ * study.c - the outputs of every sample of a design, stored by sample
+ * index and marked done or failed, with the stochastic space the design
+ * lives in. Results and surrogates share a study by reference counting.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "mavuq/uq.h"
 #include "suggest.h"
 
+struct mq_space {
+    int d;
+    mq_dist *dists;
+    mq_germ *germs;
+    char **names;
+};
+
 struct mq_study {
+    int refs;
     mq_design design;          /* a copy */
+    char design_name[16];
+    mq_space space;
     int ntimes, nseries, nscalars, nout;
     double *times;
     char **names;              /* nseries + nscalars */
+    char **units;              /* nseries + nscalars */
     double *Y;                 /* n rows of nout outputs: each sample's outputs together,
                                   so that workers writing neighbouring samples do not
                                   share cache lines */
     signed char *state;        /* 0 pending, 1 done, -1 failed */
     char **reason;             /* per failed sample */
 };
+
+/* ---- the space ------------------------------------------------------------ */
+
+int mq_space_dim(const mq_space *s)
+{
+    return s->d;
+}
+
+const mq_dist *mq_space_dist(const mq_space *s, int k)
+{
+    return &s->dists[k];
+}
+
+mq_germ mq_space_germ(const mq_space *s, int k)
+{
+    return s->germs[k];
+}
+
+const char *mq_space_name(const mq_space *s, int k)
+{
+    return s->names[k];
+}
+
+double mq_space_value(const mq_space *s, int k, double xi)
+{
+    return mq_dist_value(&s->dists[k], xi);
+}
+
+/* ---- the study ------------------------------------------------------------ */
 
 /* A malloc'd copy of s, or NULL. */
 static char *copy_string(const char *s)
@@ -31,11 +73,38 @@ static char *copy_string(const char *s)
     return c;
 }
 
-mq_study *mq_study_new(const mq_design *design, int ntimes, const double *times, int nseries,
-                       const char *const *series_names, int nscalars,
-                       const char *const *scalar_names, double max_bytes, mq_error *err)
+/* Copy n strings (NULL list: "" each, or x1, x2, ... when numbered) into
+ * the array `out` of n pointers; 0, or -1 when out of memory. */
+static int copy_strings(char **out, const char *const *list, int n, int numbered)
 {
-    int n = design->n, d = design->d, nout = nseries * ntimes + nscalars;
+    for (int j = 0; j < n; j++) {
+        char name[24] = "";
+        if (!list && numbered)
+            snprintf(name, sizeof name, "x%d", j + 1);
+        if (!(out[j] = copy_string(list ? list[j] : name)))
+            return -1;
+    }
+    return 0;
+}
+
+/* n pointers, zeroed, or NULL (room for one at least). */
+static char **string_array(int n)
+{
+    return calloc((size_t)(n > 0 ? n : 1), sizeof(char *));
+}
+
+static void free_strings(char **list, int n)
+{
+    for (int j = 0; list && j < n; j++)
+        free(list[j]);
+    free(list);
+}
+
+mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, double max_bytes,
+                       mq_error *err)
+{
+    int n = design->n, d = design->d;
+    int nout = shape->nseries * shape->ntimes + shape->nscalars;
     double bytes = (double)n * nout * sizeof(double);
     if (bytes > max_bytes) {
         mq_error_set(err, MQ_ERR_NOMEM,
@@ -45,27 +114,39 @@ mq_study *mq_study_new(const mq_design *design, int ntimes, const double *times,
         return NULL;
     }
     mq_study *s = calloc(1, sizeof *s);
-    int nnames = nseries + nscalars;
+    int nnames = shape->nseries + shape->nscalars;
+    size_t dd = (size_t)(d > 0 ? d : 1);
     if (s) {
+        s->refs = 1;
         s->design.n = n;
         s->design.d = d;
-        s->ntimes = ntimes;
-        s->nseries = nseries;
-        s->nscalars = nscalars;
+        s->space.d = d;
+        s->ntimes = shape->ntimes;
+        s->nseries = shape->nseries;
+        s->nscalars = shape->nscalars;
         s->nout = nout;
-        s->design.xi = malloc(sizeof(double) * (size_t)n * (size_t)(d > 0 ? d : 1));
+        s->design.xi = malloc(sizeof(double) * (size_t)n * dd);
         s->design.w = design->w ? malloc(sizeof(double) * (size_t)n) : NULL;
-        s->times = malloc(sizeof(double) * (size_t)(ntimes > 0 ? ntimes : 1));
-        s->names = calloc((size_t)(nnames > 0 ? nnames : 1), sizeof(char *));
+        s->space.dists = malloc(sizeof(mq_dist) * dd);
+        s->space.germs = malloc(sizeof(mq_germ) * dd);
+        s->space.names = string_array(d);
+        s->times = malloc(sizeof(double) * (size_t)(shape->ntimes > 0 ? shape->ntimes : 1));
+        s->names = string_array(nnames);
+        s->units = string_array(nnames);
         s->Y = malloc(sizeof(double) * (size_t)n * (size_t)(nout > 0 ? nout : 1));
         s->state = calloc((size_t)(n > 0 ? n : 1), 1);
         s->reason = calloc((size_t)(n > 0 ? n : 1), sizeof(char *));
     }
-    int ok = s && s->design.xi && (!design->w || s->design.w) && s->times && s->names && s->Y &&
+    int ok = s && s->design.xi && (!design->w || s->design.w) && s->space.dists &&
+             s->space.germs && s->space.names && s->times && s->names && s->units && s->Y &&
              s->state && s->reason;
-    for (int j = 0; ok && j < nnames; j++)
-        ok = (s->names[j] = copy_string(j < nseries ? series_names[j]
-                                                    : scalar_names[j - nseries])) != NULL;
+    ok = ok && copy_strings(s->space.names, shape->input_names, d, 1) == 0;
+    ok = ok && copy_strings(s->names, shape->series_names, shape->nseries, 0) == 0;
+    ok = ok && copy_strings(s->names + shape->nseries, shape->scalar_names, shape->nscalars,
+                            0) == 0;
+    ok = ok && copy_strings(s->units, shape->series_units, shape->nseries, 0) == 0;
+    ok = ok && copy_strings(s->units + shape->nseries, shape->scalar_units, shape->nscalars,
+                            0) == 0;
     if (!ok) {
         mq_study_free(s);
         mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %d samples of %d outputs", n, nout);
@@ -74,22 +155,35 @@ mq_study *mq_study_new(const mq_design *design, int ntimes, const double *times,
     memcpy(s->design.xi, design->xi, sizeof(double) * (size_t)n * (size_t)d);
     if (design->w)
         memcpy(s->design.w, design->w, sizeof(double) * (size_t)n);
-    if (ntimes > 0)
-        memcpy(s->times, times, sizeof(double) * (size_t)ntimes);
+    for (int k = 0; k < d; k++) {
+        s->space.dists[k] = shape->inputs[k];
+        s->space.germs[k] = mq_dist_germ(&shape->inputs[k]);
+    }
+    if (shape->ntimes > 0)
+        memcpy(s->times, shape->times, sizeof(double) * (size_t)shape->ntimes);
+    return s;
+}
+
+mq_study *mq_study_retain(mq_study *s)
+{
+    s->refs++;
     return s;
 }
 
 void mq_study_free(mq_study *s)
 {
-    if (!s)
+    if (!s || --s->refs > 0)
         return;
-    for (int j = 0; s->names && j < s->nseries + s->nscalars; j++)
-        free(s->names[j]);
+    int nnames = s->nseries + s->nscalars;
+    free_strings(s->names, nnames);
+    free_strings(s->units, nnames);
+    free_strings(s->space.names, s->space.d);
     for (int i = 0; s->reason && i < s->design.n; i++)
         free(s->reason[i]);
     mq_design_free(&s->design);
+    free(s->space.dists);
+    free(s->space.germs);
     free(s->times);
-    free(s->names);
     free(s->Y);
     free(s->state);
     free(s->reason);
@@ -117,6 +211,11 @@ int mq_study_samples(const mq_study *s)
 int mq_study_dim(const mq_study *s)
 {
     return s->design.d;
+}
+
+const mq_space *mq_study_space(const mq_study *s)
+{
+    return &s->space;
 }
 
 const double *mq_study_point(const mq_study *s, int i)
@@ -152,6 +251,14 @@ int mq_study_scalars(const mq_study *s)
 const char *mq_study_scalar_name(const mq_study *s, int j)
 {
     return s->names[s->nseries + j];
+}
+
+const char *mq_study_unit(const mq_study *s, const char *name)
+{
+    for (int j = 0; j < s->nseries + s->nscalars; j++)
+        if (strcmp(s->names[j], name) == 0)
+            return s->units[j];
+    return "";
 }
 
 int mq_study_outputs(const mq_study *s)
@@ -198,6 +305,16 @@ mq_errcode mq_study_time_index(const mq_study *s, double t, int *k, mq_error *er
     return MQ_OK;
 }
 
+void mq_study_set_design_name(mq_study *s, const char *name)
+{
+    snprintf(s->design_name, sizeof s->design_name, "%s", name);
+}
+
+const char *mq_study_design_name(const mq_study *s)
+{
+    return s->design_name;
+}
+
 const double *mq_study_weights(const mq_study *s)
 {
     return s->design.w;
@@ -230,42 +347,7 @@ int mq_study_column(const mq_study *s, int o, double *y)
     return m;
 }
 
-mq_pce *mq_study_fit(const mq_study *s, const mq_basis *b, double *cond, mq_error *err)
+double mq_study_value(const mq_study *s, int i, int o)
 {
-    int n = s->design.n, d = s->design.d, done = mq_study_done(s);
-    if (s->design.w && done < n) {
-        mq_error_set(err, MQ_ERR_INVALID,
-                     "samples: projection needs every quadrature point, but %d of %d failed or "
-                     "did not run", n - done, n);
-        return NULL;
-    }
-    /* the done samples, outputs column-major as the fits take them */
-    size_t m = (size_t)(done > 0 ? done : 1), nout = (size_t)s->nout;
-    double *xi = malloc(sizeof(double) * m * (size_t)(d > 0 ? d : 1));
-    double *Y = malloc(sizeof(double) * m * nout);
-    mq_pce *p = NULL;
-    if (xi && Y) {
-        size_t r = 0;
-        for (int i = 0; i < n; i++) {
-            if (s->state[i] != 1)
-                continue;
-            memcpy(xi + r * (size_t)d, mq_study_point(s, i), sizeof(double) * (size_t)d);
-            const double *row = s->Y + (size_t)i * nout;
-            for (size_t o = 0; o < nout; o++)
-                Y[o * m + r] = row[o];
-            r++;
-        }
-        if (s->design.w) {
-            if (cond)
-                *cond = 1;
-            p = mq_pce_projection(b, &s->design, s->nout, Y, err);
-        } else {
-            p = mq_pce_regression(b, done, xi, s->nout, Y, cond, err);
-        }
-    } else {
-        mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the fit");
-    }
-    free(xi);
-    free(Y);
-    return p;
+    return s->Y[(size_t)i * (size_t)s->nout + (size_t)o];
 }

@@ -28,7 +28,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "lbind.h"
+#include <lauxlib.h>
+
+#include "lcomponents.h"
+#include "ldefine.h"
 
 #define LUAMODEL_T "mavuq.luamodel"
 #define LUAMODELS_KEY "mavuq.luamodels" /* component pointer -> its userdata */

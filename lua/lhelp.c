@@ -8,7 +8,15 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "lbind.h"
+#include <lauxlib.h>
+
+#include "lcomponents.h"
+#include "lhelp.h"
+#include "lmodel.h"
+#include "lrandom.h"
+#include "lresult.h"
+#include "lrun.h"
+#include "lscenario.h"
 
 /* One line per function of the module. */
 static const struct {
@@ -16,7 +24,7 @@ static const struct {
 } functions[] = {
     { "components", "uq.components()", "every component: kind, name, version, doc, origin" },
     { "scenario", "uq.scenario{ plant=, controller=, disturbance=, waypoints=, speed=, ... }",
-      "a scenario: s:run(), s:inputs(), s:pce{...}, s:montecarlo{...}" },
+      "a scenario: s:run(), s:inputs(), s:pce{...}, s:surrogate{...}, s:montecarlo{...}" },
     { "simulate", "uq.simulate{ ... }", "uq.scenario{ ... }:run() in one call" },
     { "normal", "uq.normal(mu, sigma [, name])", "a normal random input (Hermite germ)" },
     { "uniform", "uq.uniform(a, b [, name])", "a uniform random input (Legendre germ)" },
@@ -34,6 +42,8 @@ static const struct {
     { "help", "uq.help([x])", "this help; help(x) describes x" },
     { "define", "uq.disturbance.define{ name=, doc=, params=, force= }",
       "a disturbance written in Lua" },
+    { "blas_threads", "uq.blas_threads()",
+      "the threads of the BLAS (OpenBLAS's count; 0 for a BLAS without threads)" },
     { "plot", "uq.plot.tunnel / moments / sobol / histogram{ result=, ... }",
       "plots through gnuplot (SVG, PNG or the terminal), each with its CSV" },
 };
@@ -41,11 +51,12 @@ static const struct {
 static const char *const run_help =
     "a run: run.status, run.reason, run.t_end, #run; run:times(), run:series(name), "
     "run:sample(i), run:final(), run:channels(), run:metrics(), run:write_csv(path [, columns])";
-static const char *const study_help =
+static const char *const result_help =
     "a result: r:mean(name [, t]), r:var, r:std, r:quantile(name, q [, t]), r:sample, "
     "r:sobol(name [, t]), r:loo, r:eval(xi), r:coefficients, r:terms(), r:times(), r:outputs(), "
-    "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names]), r:write_samples(path); "
-    "fields kind, samples, done, nterms, cond";
+    "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names [, { units = true }]]), "
+    "r:write_samples(path), r:refit{ method=, ... }; fields kind, method, samples, done, "
+    "nterms, cond";
 
 /* Print tostring of the value at idx (a table as {a, b, ...}, a long one
  * cut after its first elements). */
@@ -76,7 +87,7 @@ static void print_value(lua_State *L, int idx)
 static void print_params(lua_State *L, const mq_component *c, int midx, const char *label)
 {
     const mq_schema *s = &c->schema;
-    printf("parameters:\n");
+    printf(c->kind == MQ_KIND_SURROGATE ? "options:\n" : "parameters:\n");
     for (int i = 0; i < s->nparams; i++) {
         const mq_param *p = &s->params[i];
         char kind[32], expect[160];
@@ -112,11 +123,31 @@ static const mq_component *component_named(lua_State *L, const char *name)
     return NULL;
 }
 
+/* The channels component c records, with their units. */
+static void print_channels(const mq_component *c)
+{
+    int n = mq_component_channel_count(c);
+    if (n == 0)
+        return;
+    printf("records:");
+    for (int i = 0; i < n; i++) {
+        const mq_channel *ch = mq_component_channel(c, i);
+        printf("%s %s%s%s%s", i ? "," : "", ch->name, ch->unit[0] ? " [" : "", ch->unit,
+               ch->unit[0] ? "]" : "");
+    }
+    printf("\n");
+}
+
 /* Help on component c; midx is a model of it, or 0 for its defaults. */
 static void print_component(lua_State *L, const mq_component *c, int midx)
 {
     printf("%s (%s, version %s): %s\n", c->name, mq_kind_name(c->kind), c->version, c->doc);
-    printf("make one with uq.%s.%s{ name = value, ... }\n", mq_kind_name(c->kind), c->name);
+    if (c->kind == MQ_KIND_SURROGATE)
+        printf("fit it with s:surrogate{ method = \"%s\", option = value, ... }, or give "
+               "uq.surrogate.%s{ option = value, ... } as the method\n", c->name, c->name);
+    else
+        printf("make one with uq.%s.%s{ name = value, ... }\n", mq_kind_name(c->kind), c->name);
+    print_channels(c);
     if (!midx) {
         lbind_push_model(L, c, NULL, NULL, 0);
         print_params(L, c, lua_gettop(L), "default");
@@ -195,12 +226,13 @@ int lbind_help(lua_State *L)
         lua_pushvalue(L, 1);
         lua_call(L, 1, 1);
         printf("%s\nmethods: s:run(), s:inputs(), s:pce{ order=, samples=, design=, level=, "
-               "seed=, threads=, truncation=, outputs= }, s:montecarlo{ samples=, design=, "
-               "seed=, threads=, outputs= }\n", lua_tostring(L, -1));
+               "seed=, threads=, truncation=, outputs= }, s:surrogate{ method=, <its options>, "
+               "samples=, design=, level=, seed=, threads=, outputs= }, s:montecarlo{ "
+               "samples=, design=, seed=, threads=, outputs= }\n", lua_tostring(L, -1));
     } else if (luaL_testudata(L, 1, RUN_T)) {
         printf("%s\n", run_help);
-    } else if (luaL_testudata(L, 1, STUDY_T)) {
-        printf("%s\n", study_help);
+    } else if (luaL_testudata(L, 1, RESULT_T)) {
+        printf("%s\n", result_help);
     } else if (lua_type(L, 1) == LUA_TSTRING && component_named(L, lua_tostring(L, 1))) {
         print_component(L, component_named(L, lua_tostring(L, 1)), 0);
     } else if (!((lua_isfunction(L, 1) || lua_istable(L, 1)) && function_help(L, 1))) {

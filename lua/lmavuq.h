@@ -6,7 +6,11 @@
 
 #include <lua.h>
 
-/* Open the "mavuq" module: pushes its table (also `require "mavuq"`). */
+/* Open the "mavuq" module: pushes its table (also `require "mavuq"`); the
+ * one symbol the module exports. */
+#if defined(__GNUC__)
+__attribute__((visibility("default")))
+#endif
 int luaopen_mavuq(lua_State *L);
 
 /* Ask every running simulation to stop at its next step. Async-signal-safe:

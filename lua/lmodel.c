@@ -2,15 +2,18 @@
  * lmodel.c - models: a component with its parameter values, read and set
  * from Lua with every value checked against the component's schema. A
  * number parameter, or an element of a vector parameter, may be a random
- * input: the model then holds the input's nominal value (its germ's origin:
- * mu, the middle of [a, b], exp(mu_log)) and remembers the input in its
- * bindings, uservalue 2: bindings[param] = { [element] = input }.
+ * input: the model then holds the input's nominal value (at its germ's
+ * origin: mu, the middle of [a, b], exp(mu_log), through the affine map of
+ * a derived input) and remembers the input in its bindings, uservalue 2:
+ * bindings[param] = { [element] = input }.
  * Uservalue 1 is the registry (kept alive; nil for option sets).
  */
 #include <stdio.h>
 #include <string.h>
 
-#include "lbind.h"
+#include "lmodel.h"
+#include "lrandom.h"
+#include "lutil.h"
 
 enum { UV_REGISTRY = 1, UV_BINDINGS, UV_COUNT = UV_BINDINGS };
 
@@ -90,7 +93,7 @@ static void read_row(lua_State *L, const model *m, int idx, const char *field, i
         int t = lua_geti(L, idx, k);
         random_input *r = lbind_test_random(L, -1);
         if (r && bind) {
-            out[k - 1] = mq_dist_value(&r->dist, 0);
+            out[k - 1] = lbind_random_nominal(r);
             lua_rawseti(L, bind, k);
             continue;
         }
@@ -119,7 +122,7 @@ static double *read_value(lua_State *L, const model *m, const mq_param *s, int i
             luaL_error(L, "%s: %s: expected a number, got %s", m->label, s->name,
                        luaL_typename(L, idx));
         v = lua_newuserdatauv(L, sizeof(double), 0);
-        v[0] = r ? mq_dist_value(&r->dist, 0) : lua_tonumber(L, idx);
+        v[0] = r ? lbind_random_nominal(r) : lua_tonumber(L, idx);
         if (r) {
             lua_pushvalue(L, idx);
             lua_rawseti(L, bind, 1);

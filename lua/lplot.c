@@ -22,40 +22,27 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "lbind.h"
+#include <lauxlib.h>
+
+#include "lplot.h"
+#include "lresult.h"
 
 enum { MAX_SIGMAS = 8, MAX_BINS = 10000 };
 static const char *const COLOR_RESULT = "#1f77b4", *const COLOR_COMPARE = "#d62728";
 
-/* The unit of each known channel and metric. */
-static const struct {
-    const char *names, *unit;
-} units[] = {
-    { "rx ry rz ref_x ref_y ref_z rmse_x rmse_y rmse_z", "m" },
-    { "vx vy vz", "m/s" },
-    { "phi theta psi phi_cmd theta_cmd psi_cmd", "rad" },
-    { "Omega_x Omega_y Omega_z omega1 omega2 omega3 omega4 omega_cmd1 omega_cmd2 omega_cmd3 "
-      "omega_cmd4", "rad/s" },
-    { "thrust_cmd fx_cmd fy_cmd fz_cmd iadu_thrust max_thrust", "N" },
-    { "iadu_phi max_tilt", "deg" },
-};
-
-/* The unit of output name, or NULL when it has none or is unknown. */
-static const char *unit_of(const char *name)
+/* The unit of output name of r, or NULL when it has none. */
+static const char *unit_of(const mq_result *r, const char *name)
 {
-    size_t len = strlen(name);
-    for (size_t u = 0; u < sizeof units / sizeof *units; u++)
-        for (const char *p = units[u].names; (p = strstr(p, name)) != NULL; p += len)
-            if ((p == units[u].names || p[-1] == ' ') && (p[len] == ' ' || p[len] == '\0'))
-                return units[u].unit;
-    return NULL;
+    const char *u = mq_study_unit(mq_result_study(r), name);
+    return u[0] ? u : NULL;
 }
 
 /* The symbol of output name into buf: r_x for rx, v_y for vy, else the
  * name; with " [unit]" appended when with_unit and it has one. */
-static void label_of(char *buf, size_t size, const char *name, int with_unit)
+static void label_of(char *buf, size_t size, const mq_result *r, const char *name,
+                     int with_unit)
 {
-    const char *u = with_unit ? unit_of(name) : NULL;
+    const char *u = with_unit ? unit_of(r, name) : NULL;
     if (strlen(name) == 2 && strchr("rv", name[0]) && strchr("xyz", name[1]))
         snprintf(buf, size, "%c_%c%s%s%s", name[0], name[1], u ? " [" : "", u ? u : "",
                  u ? "]" : "");
@@ -139,21 +126,21 @@ static void begin(lua_State *L, figure *f, const char *fn, const char *const *fi
 
 /* The result in field key (left on the stack); NULL when absent and not
  * required. */
-static study_box *get_result(lua_State *L, const figure *f, const char *key, int required)
+static mq_result *get_result(lua_State *L, const figure *f, const char *key, int required)
 {
     lua_getfield(L, 1, key);
-    study_box *b = luaL_testudata(L, -1, STUDY_T);
+    result_box *b = luaL_testudata(L, -1, RESULT_T);
     if (!b && (required || !lua_isnil(L, -1)))
         luaL_error(L, "%s: %s: expected a result of s:pce or s:montecarlo, got %s", f->fn, key,
                    luaL_typename(L, -1));
-    if (b && !b->study)
+    if (b && !b->r)
         luaL_error(L, "%s: %s: the result is closed", f->fn, key);
-    return b;
+    return b ? b->r : NULL;
 }
 
 /* The output named by the string at idx (field `what` in messages): its
  * index among the series (*series 1) or the scalars (*series 0). */
-static int find_output(lua_State *L, const figure *f, const study_box *b, int idx,
+static int find_output(lua_State *L, const figure *f, const mq_result *b, int idx,
                        const char *what, int *series)
 {
     int index;
@@ -161,13 +148,13 @@ static int find_output(lua_State *L, const figure *f, const study_box *b, int id
     if (lua_type(L, idx) != LUA_TSTRING)
         luaL_error(L, "%s: %s: expected an output name, got %s", f->fn, what,
                    luaL_typename(L, idx));
-    if (mq_study_find(b->study, lua_tostring(L, idx), series, &index, &err) != MQ_OK)
+    if (mq_study_find(mq_result_study(b), lua_tostring(L, idx), series, &index, &err) != MQ_OK)
         luaL_error(L, "%s: %s: %s", f->fn, what, err.msg);
     return index;
 }
 
 /* The series named by the string at idx, or an error for a scalar. */
-static int find_series(lua_State *L, const figure *f, const study_box *b, int idx,
+static int find_series(lua_State *L, const figure *f, const mq_result *b, int idx,
                        const char *what)
 {
     int series, j = find_output(L, f, b, idx, what, &series);
@@ -177,30 +164,21 @@ static int find_series(lua_State *L, const figure *f, const study_box *b, int id
     return j;
 }
 
-/* "PCE" or "MC". */
-static const char *kind_of(const study_box *b)
+/* The kind of a result in legends: "MC", "PCE", or the surrogate's family. */
+static const char *kind_of(const mq_result *r)
 {
-    return b->pce ? "PCE" : "MC";
+    const mq_surrogate *s = mq_result_surrogate(r);
+    if (!s)
+        return "MC";
+    const char *family = mq_surrogate_method(s)->ops.surrogate->family;
+    return strcmp(family, "pce") == 0 ? "PCE" : family;
 }
 
-/* Scratch for Monte Carlo moments of b (a Lua-owned buffer). */
-static double *push_work(lua_State *L, const study_box *b)
+/* Mean and standard deviation of output o of r. */
+static void moments_of(mq_result *r, int o, double *mean, double *std)
 {
-    return lua_newuserdatauv(L, sizeof(double) * (size_t)(mq_study_samples(b->study) + 1), 0);
-}
-
-/* Mean and standard deviation of output o of b (work: from push_work). */
-static void moments_of(const study_box *b, int o, double *work, double *mean, double *std)
-{
-    if (b->pce) {
-        *mean = mq_pce_mean(b->pce, o);
-        *std = sqrt(mq_pce_variance(b->pce, o));
-        return;
-    }
-    mq_sample_stats st;
-    mq_sample_stats_compute(work, mq_study_column(b->study, o, work), &st);
-    *mean = st.mean;
-    *std = st.std;
+    *mean = mq_result_mean(r, o, NULL);
+    *std = mq_result_std(r, o, NULL);
 }
 
 /* True when an executable named gnuplot is in a directory of PATH. */
@@ -380,20 +358,20 @@ static int plot_tunnel(lua_State *L)
                                           "file",   "csv",    "title",  NULL };
     figure f;
     begin(L, &f, "uq.plot.tunnel", fields);
-    study_box *r = get_result(L, &f, "result", 1);
-    study_box *c = get_result(L, &f, "compare", 0);
+    mq_result *r = get_result(L, &f, "result", 1);
+    mq_result *c = get_result(L, &f, "compare", 0);
     lua_getfield(L, 1, "output");
     const char *name = lua_tostring(L, -1);
     int j = find_series(L, &f, r, -1, "output"), jc = 0;
-    int nt = mq_study_times(r->study);
+    int nt = mq_study_times(mq_result_study(r));
     if (c) {
         jc = find_series(L, &f, c, -1, "compare");
-        int ok = mq_study_times(c->study) == nt;
+        int ok = mq_study_times(mq_result_study(c)) == nt;
         for (int k = 0; ok && k < nt; k++)
-            ok = fabs(mq_study_time(c->study, k) - mq_study_time(r->study, k)) <=
-                 1e-9 * (1 + fabs(mq_study_time(r->study, k)));
+            ok = fabs(mq_study_time(mq_result_study(c), k) - mq_study_time(mq_result_study(r), k)) <=
+                 1e-9 * (1 + fabs(mq_study_time(mq_result_study(r), k)));
         if (!ok) {
-            const mq_study *a = r->study, *b = c->study;
+            const mq_study *a = mq_result_study(r), *b = mq_result_study(c);
             char msg[160];
             snprintf(msg, sizeof msg, "(%d from %g to %g), got %d from %g to %g", nt,
                      mq_study_time(a, 0), mq_study_time(a, nt - 1), mq_study_times(b),
@@ -417,34 +395,35 @@ static int plot_tunnel(lua_State *L)
             lua_pop(L, 1);
         }
     }
-    double *work = push_work(L, r), *cwork = c ? push_work(L, c) : NULL;
     FILE *csv = open_csv(L, &f);
     fprintf(csv, "t,%s_mean,%s_std%s\n", name, name, c ? ",compare_mean,compare_std" : "");
     for (int k = 0; k < nt; k++) {
         double m, s;
-        moments_of(r, j * nt + k, work, &m, &s);
-        fprintf(csv, "%.10g,%.17g,%.17g", mq_study_time(r->study, k), m, s);
+        moments_of(r, j * nt + k, &m, &s);
+        fprintf(csv, "%.10g,%.17g,%.17g", mq_study_time(mq_result_study(r), k), m, s);
         if (c) {
-            moments_of(c, jc * nt + k, cwork, &m, &s);
+            moments_of(c, jc * nt + k, &m, &s);
             fprintf(csv, ",%.17g,%.17g", m, s);
         }
         fputc('\n', csv);
     }
     /* the legend names the results by kind; two of a kind: the second "compare" */
     const char *rk = kind_of(r);
-    const char *ck = !c ? NULL : (c->pce != NULL) == (r->pce != NULL) ? "compare" : kind_of(c);
+    const char *ck = !c                                   ? NULL
+                     : strcmp(kind_of(c), kind_of(r)) == 0 ? "compare"
+                                                           : kind_of(c);
     FILE *gp = start_gnuplot(L, &f, csv);
     char text[256], sym[128];
-    label_of(sym, sizeof sym, name, 0);
+    label_of(sym, sizeof sym, r, name, 0);
     if (c)
         snprintf(text, sizeof text, "%s: %s (%d samples) and %s (%d samples)", sym,
-                 kind_of(r), mq_study_done(r->study), kind_of(c), mq_study_done(c->study));
+                 kind_of(r), mq_study_done(mq_result_study(r)), kind_of(c), mq_study_done(mq_result_study(c)));
     else
         snprintf(text, sizeof text, "%s: %s (%d samples)", sym, kind_of(r),
-                 mq_study_done(r->study));
+                 mq_study_done(mq_result_study(r)));
     put_title(gp, &f, text);
     put_xlabel(gp, name);
-    label_of(text, sizeof text, name, 1);
+    label_of(text, sizeof text, r, name, 1);
     put_ylabel(gp, &f, text, 0);
     fputs("plot ", gp);
     for (int k = 0; k < ns; k++) {
@@ -488,7 +467,7 @@ static int plot_moments(lua_State *L)
     static const char *const fields[] = { "result", "outputs", "file", "csv", "title", NULL };
     figure f;
     begin(L, &f, "uq.plot.moments", fields);
-    study_box *r = get_result(L, &f, "result", 1);
+    mq_result *r = get_result(L, &f, "result", 1);
     if (get_field(L, &f, "outputs", LUA_TTABLE, "a table of series names") != LUA_TTABLE)
         luaL_error(L, "%s: outputs: expected a table of series names, got nil", f.fn);
     int tab = lua_gettop(L), n = (int)luaL_len(L, tab);
@@ -503,8 +482,7 @@ static int plot_moments(lua_State *L)
         pick[k] = find_series(L, &f, r, -1, what);
         lua_pop(L, 1);
     }
-    double *work = push_work(L, r);
-    const mq_study *s = r->study;
+    const mq_study *s = mq_result_study(r);
     int nt = mq_study_times(s);
     FILE *csv = open_csv(L, &f);
     fputs("t", csv);
@@ -516,16 +494,16 @@ static int plot_moments(lua_State *L)
         fprintf(csv, "%.10g", mq_study_time(s, i));
         for (int k = 0; k < n; k++) {
             double m, sd;
-            moments_of(r, pick[k] * nt + i, work, &m, &sd);
+            moments_of(r, pick[k] * nt + i, &m, &sd);
             fprintf(csv, ",%.17g,%.17g", m, sd);
         }
         fputc('\n', csv);
     }
     /* one unit for all: on the axes; else each output's in the legend */
-    const char *unit = unit_of(mq_study_series_name(s, pick[0]));
+    const char *unit = unit_of(r, mq_study_series_name(s, pick[0]));
     int same = 1;
     for (int k = 1; k < n; k++) {
-        const char *u = unit_of(mq_study_series_name(s, pick[k]));
+        const char *u = unit_of(r, mq_study_series_name(s, pick[k]));
         same = same && (u == unit || (u && unit && strcmp(u, unit) == 0));
     }
     FILE *gp = start_gnuplot(L, &f, csv);
@@ -544,7 +522,7 @@ static int plot_moments(lua_State *L)
         put_ylabel(gp, &f, text, margin);
         fputs("plot ", gp);
         for (int k = 0; k < n; k++) {
-            label_of(text, sizeof text, mq_study_series_name(s, pick[k]), !same);
+            label_of(text, sizeof text, r, mq_study_series_name(s, pick[k]), !same);
             put_data(gp, &f);
             fprintf(gp, " using 1:%d with lines lw 2 lt %d title ", 2 + 2 * k + panel, k + 1);
             put_string(gp, text);
@@ -581,11 +559,10 @@ static int plot_sobol(lua_State *L)
                                           "csv",    "title",  NULL };
     figure f;
     begin(L, &f, "uq.plot.sobol", fields);
-    study_box *r = get_result(L, &f, "result", 1);
-    int ridx = lua_gettop(L);
-    if (!r->pce)
-        luaL_error(L, "%s: result: expected a PCE result (Sobol indices come from its "
-                      "coefficients), got a Monte Carlo result", f.fn);
+    mq_result *r = get_result(L, &f, "result", 1);
+    if (!mq_result_surrogate(r))
+        luaL_error(L, "%s: result: expected a PCE result or another surrogate (Sobol indices "
+                      "come from it), got a Monte Carlo result", f.fn);
     lua_getfield(L, 1, "output");
     const char *name = lua_tostring(L, -1);
     int j = find_series(L, &f, r, -1, "output");
@@ -593,23 +570,20 @@ static int plot_sobol(lua_State *L)
     int total = index && strcmp(index, "total") == 0;
     if (index && !total && strcmp(index, "first") != 0)
         luaL_error(L, "%s: index: expected \"first\" or \"total\", got '%s'", f.fn, index);
-    int d = r->ninputs, nt = mq_study_times(r->study);
-    lua_getiuservalue(L, ridx, 1);
-    int names = lua_gettop(L);
+    const mq_space *sp = mq_study_space(mq_result_study(r));
+    int d = mq_space_dim(sp), nt = mq_study_times(mq_result_study(r));
     double *S = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)d, 0), *ST = S + d;
     FILE *csv = open_csv(L, &f);
     fputs("t", csv);
     for (int k = 0; k < d; k++) {
-        lua_rawgeti(L, names, k + 1);
         fputc(',', csv);
-        put_csv_field(csv, lua_tostring(L, -1));
-        lua_pop(L, 1);
+        put_csv_field(csv, mq_space_name(sp, k));
     }
     fputc('\n', csv);
     double top = 1;
     for (int i = 0; i < nt; i++) {
-        mq_pce_sobol(r->pce, j * nt + i, S, ST);
-        fprintf(csv, "%.10g", mq_study_time(r->study, i));
+        mq_surrogate_sobol(mq_result_surrogate(r), j * nt + i, S, ST);
+        fprintf(csv, "%.10g", mq_study_time(mq_result_study(r), i));
         double sum = 0;
         for (int k = 0; k < d; k++) {
             fprintf(csv, ",%.17g", total ? ST[k] : S[k]);
@@ -620,21 +594,19 @@ static int plot_sobol(lua_State *L)
     }
     FILE *gp = start_gnuplot(L, &f, csv);
     char text[256], sym[128];
-    label_of(sym, sizeof sym, name, 0);
-    snprintf(text, sizeof text, "%s: %s Sobol indices, stacked (PCE, %d samples)", sym,
-             total ? "total" : "first-order", mq_study_done(r->study));
+    label_of(sym, sizeof sym, r, name, 0);
+    snprintf(text, sizeof text, "%s: %s Sobol indices, stacked (%s, %d samples)", sym,
+             total ? "total" : "first-order", kind_of(r), mq_study_done(mq_result_study(r)));
     put_title(gp, &f, text);
     put_xlabel(gp, name);
     put_ylabel(gp, &f, "Sobol index", 0);
     fprintf(gp, "set yrange [0:%.17g]\nplot ", top);
     for (int k = 0; k < d; k++) {
-        lua_rawgeti(L, names, k + 1);
         put_data(gp, &f);
         fprintf(gp, " using 1:(sum [i=2:%d] column(i)):(sum [i=2:%d] column(i)) with "
                     "filledcurves fs solid 0.85 noborder lt %d title ", k + 1, k + 2, k + 1);
-        put_string(gp, lua_tostring(L, -1));
+        put_string(gp, mq_space_name(sp, k));
         fputs(k + 1 < d ? " noenhanced, \\\n  " : " noenhanced\n", gp);
-        lua_pop(L, 1);
     }
     return finish_gnuplot(L, &f, gp);
 }
@@ -648,7 +620,7 @@ static int plot_histogram(lua_State *L)
                                           "file",   "csv",    "title", NULL };
     figure f;
     begin(L, &f, "uq.plot.histogram", fields);
-    study_box *r = get_result(L, &f, "result", 1);
+    mq_result *r = get_result(L, &f, "result", 1);
     int ridx = lua_gettop(L), series;
     lua_getfield(L, 1, "output");
     int oidx = lua_gettop(L);
@@ -659,9 +631,9 @@ static int plot_histogram(lua_State *L)
     if (get_field(L, &f, "t", LUA_TNUMBER, "a number") == LUA_TNUMBER && series) {
         int k;
         mq_error err;
-        if (mq_study_time_index(r->study, lua_tonumber(L, -1), &k, &err) != MQ_OK)
+        if (mq_study_time_index(mq_result_study(r), lua_tonumber(L, -1), &k, &err) != MQ_OK)
             luaL_error(L, "%s: %s", f.fn, err.msg);
-        t = mq_study_time(r->study, k);
+        t = mq_study_time(mq_result_study(r), k);
     } else if (series) {
         luaL_error(L, "%s: t: '%s' is a series: expected a time t, got nil", f.fn, name);
     }
@@ -710,25 +682,27 @@ static int plot_histogram(lua_State *L)
         fprintf(csv, "%.17g,%.17g\n", lo + (b + 0.5) * w, count[b] / (n * w));
     FILE *gp = start_gnuplot(L, &f, csv);
     char text[256], sym[128], at[64] = "";
-    label_of(sym, sizeof sym, name, 0);
+    label_of(sym, sizeof sym, r, name, 0);
     if (series)
         snprintf(at, sizeof at, " at t = %g s", t);
-    if (r->pce)
-        snprintf(text, sizeof text, "%s%s: PCE, %d surrogate draws", sym, at, n);
+    if (mq_result_surrogate(r))
+        snprintf(text, sizeof text, "%s%s: %s, %d surrogate draws", sym, at, kind_of(r), n);
     else
         snprintf(text, sizeof text, "%s%s: MC, %d samples", sym, at, n);
     put_title(gp, &f, text);
-    label_of(text, sizeof text, name, 1);
+    label_of(text, sizeof text, r, name, 1);
     put_set(gp, "xlabel", text);
-    const char *unit = unit_of(name);
+    const char *unit = unit_of(r, name);
     snprintf(text, sizeof text, "density%s%s%s", unit ? " [1/" : "", unit ? unit : "",
              unit ? "]" : "");
     put_ylabel(gp, &f, text, 0);
     fprintf(gp, "set xrange [%.17g:%.17g]\nset yrange [0:*]\nset boxwidth %.17g absolute\n"
                 "plot ", lo, hi, w);
     put_data(gp, &f);
-    fprintf(gp, " using 1:2 with boxes lc rgb '%s' fs solid 0.5 border title '%s' noenhanced\n",
-            COLOR_RESULT, r->pce ? "PCE surrogate draws" : "MC samples");
+    fprintf(gp, " using 1:2 with boxes lc rgb '%s' fs solid 0.5 border title '%s %s' "
+                "noenhanced\n",
+            COLOR_RESULT, mq_result_surrogate(r) ? kind_of(r) : "MC",
+            mq_result_surrogate(r) ? "surrogate draws" : "samples");
     return finish_gnuplot(L, &f, gp);
 }
 

@@ -10,7 +10,10 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "lbind.h"
+#include <lauxlib.h>
+
+#include "lcomponents.h"
+#include "lplugins.h"
 
 #ifndef MAVUQ_PLUGIN_DIR
 #define MAVUQ_PLUGIN_DIR ""

@@ -11,7 +11,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "lbind.h"
+#include "lprogress.h"
 
 static int quiet;
 

@@ -4,7 +4,8 @@
  */
 #include <string.h>
 
-#include "lbind.h"
+#include "lrun.h"
+#include "lutil.h"
 
 typedef struct {
     mq_run *run;

@@ -9,7 +9,12 @@
  */
 #include <string.h>
 
-#include "lbind.h"
+#include <lauxlib.h>
+
+#include "ldefine.h"
+#include "lrun.h"
+#include "lscenario.h"
+#include "lutil.h"
 
 /* Uservalues of a scenario userdata. */
 enum { UV_PLANT = 1, UV_CONTROLLER, UV_DISTURBANCE, UV_SETTINGS, UV_COUNT = UV_SETTINGS };
@@ -254,8 +259,8 @@ static void push_waypoints(lua_State *L, const mq_mission *m)
 }
 
 /* s.plant, s.controller, s.disturbance, s.waypoints, s.speed, a setting
- * (s.duration, s.dt, ...), or the methods s:run, s:inputs, s:pce,
- * s:montecarlo. */
+ * (s.duration, s.dt, ...), or a method (upvalue 1): s:run and the
+ * ensembles luq.c adds. */
 static int scenario_index(lua_State *L)
 {
     scenario *s = check_scenario(L, 1);
@@ -274,15 +279,10 @@ static int scenario_index(lua_State *L)
             }
             return 1;
         }
-    if (strcmp(key, "run") == 0)
-        lua_pushcfunction(L, scenario_run);
-    else if (strcmp(key, "inputs") == 0)
-        lua_pushcfunction(L, lbind_scenario_inputs);
-    else if (strcmp(key, "pce") == 0)
-        lua_pushcfunction(L, lbind_scenario_pce);
-    else if (strcmp(key, "montecarlo") == 0)
-        lua_pushcfunction(L, lbind_scenario_montecarlo);
-    else if (strcmp(key, "waypoints") == 0 && s->mission)
+    if (lua_getfield(L, lua_upvalueindex(1), key) != LUA_TNIL)
+        return 1; /* a method */
+    lua_pop(L, 1);
+    if (strcmp(key, "waypoints") == 0 && s->mission)
         push_waypoints(L, s->mission);
     else if (strcmp(key, "speed") == 0 && s->mission)
         lua_pushnumber(L, mq_mission_speed(s->mission));
@@ -331,22 +331,33 @@ static int scenario_tostring(lua_State *L)
 static int scenario_complete(lua_State *L)
 {
     static const char *const names[] = { "plant", "controller", "disturbance", "waypoints",
-                                         "speed", "run", "inputs", "pce", "montecarlo", NULL };
+                                         "speed", NULL };
     const mq_schema *s = mq_sim_schema();
     const char *settings[16];
-    for (int i = 0; i < s->nparams && i < 16; i++)
-        settings[i] = s->params[i].name;
-    lbind_push_names(L, names, settings, s->nparams < 16 ? s->nparams : 16);
+    int n = 0;
+    for (int i = 0; i < s->nparams && n < 16; i++)
+        settings[n++] = s->params[i].name;
+    lbind_push_completion(L, SCENARIO_T, names, settings, n);
     return 1;
+}
+
+void lbind_scenario_method(lua_State *L, const char *name, lua_CFunction fn)
+{
+    lbind_add_method(L, SCENARIO_T, name, fn);
 }
 
 void lbind_scenario_metatable(lua_State *L)
 {
     static const luaL_Reg meta[] = {
-        { "__gc", scenario_gc }, { "__index", scenario_index },
-        { "__tostring", scenario_tostring }, { "__complete", scenario_complete }, { NULL, NULL },
+        { "__gc", scenario_gc }, { "__tostring", scenario_tostring },
+        { "__complete", scenario_complete }, { NULL, NULL },
     };
     luaL_newmetatable(L, SCENARIO_T);
     luaL_setfuncs(L, meta, 0);
+    lua_newtable(L); /* the methods; luq.c adds the ensembles' */
+    lua_pushcfunction(L, scenario_run);
+    lua_setfield(L, -2, "run");
+    lua_pushcclosure(L, scenario_index, 1);
+    lua_setfield(L, -2, "__index");
     lua_pop(L, 1);
 }

@@ -1,19 +1,32 @@
 /*
  * luq.c - uncertainty from Lua: a scenario's stochastic space, its ensembles
- * fitted by PCE (s:pce{...}) or read as Monte Carlo (s:montecarlo{...}), and
- * the same on any Lua function of random inputs (uq.pce, uq.montecarlo).
+ * fitted by a surrogate method (s:surrogate{ method = ... }, s:pce{...} for
+ * a PCE) or read as Monte Carlo (s:montecarlo{...}), and the same on any
+ * Lua function of random inputs (uq.pce, uq.montecarlo).
  *
  * The stochastic space of a scenario lists its random inputs in a stable
  * order: the plant's, the controller's, then the disturbances' (in the
  * order listed), each in the order of its parameters and their elements; an
- * input used twice counts once, where it is first met. An unnamed input is called after that place,
- * "<component>.<parameter>" or "<component>.<parameter>[k]".
+ * input used twice, itself or through an affine function of it (0.2 + 0.1 *
+ * xi), counts once, where it is first met. An unnamed input is called
+ * after that place, "<component>.<parameter>" or "<component>.<parameter>[k]".
+ * A parameter of germs (MQ_GERMS) takes standard normals only.
  */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "lbind.h"
+#include <lauxlib.h>
+
+#include "ldefine.h"
+#include "lfit.h"
+#include "lmodel.h"
+#include "lprogress.h"
+#include "lrandom.h"
+#include "lresult.h"
+#include "lscenario.h"
+#include "luq.h"
+#include "lutil.h"
 
 /* The random inputs of a scenario or a function, and where they are bound. */
 typedef struct {
@@ -23,23 +36,23 @@ typedef struct {
     mq_germ *germs;
 } space;
 
-static const mq_param pce_options[] = {
-    { "order", MQ_INTEGER, 1, 2, NULL, 0, 0, 30, 0, "", NULL, "total polynomial degree p" },
+/* The ensemble's options of a fit; the method's own (order, ...) are in
+ * its schema. */
+static const mq_param fit_options[] = {
     { "samples", MQ_INTEGER, 1, 0, NULL, 0, 0, 1e8, 0, "", NULL,
-      "regression samples (0: twice the number of terms)" },
+      "regression samples (0: twice the least number the method needs)" },
     { "design", MQ_CHOICE, 1, 1, NULL, 0, 0, 4, 0, "", "mc|lhs|halton|tensor|smolyak",
-      "design of experiments; tensor and smolyak fit by projection" },
+      "design of experiments; tensor and smolyak are quadratures (s:pce fits them by "
+      "projection)" },
     { "level", MQ_INTEGER, 1, 0, NULL, 0, 0, 30, 0, "", NULL,
-      "quadrature level of tensor and smolyak designs (0: order + 1)" },
+      "quadrature level of tensor and smolyak designs (0: the method's, order + 1 for a PCE)" },
     { "seed", MQ_INTEGER, 1, 1, NULL, 0, 0, 9007199254740992.0, 0, "", NULL,
       "seed of the sampling design" },
     { "threads", MQ_INTEGER, 1, 0, NULL, 0, 0, 1024, 0, "", NULL,
       "simulation threads (0: every core)" },
-    { "truncation", MQ_NUMBER, 1, 1, NULL, 0, 0, 1, MQ_MIN_OPEN, "", NULL,
-      "q of the hyperbolic truncation (1: total degree)" },
 };
-static const mq_schema pce_schema = { pce_options, 7, NULL, 0 };
-enum { O_ORDER, O_SAMPLES, O_DESIGN, O_LEVEL, O_SEED, O_THREADS, O_TRUNCATION };
+static const mq_schema fit_schema = { fit_options, 5, NULL, 0 };
+enum { O_SAMPLES, O_DESIGN, O_LEVEL, O_SEED, O_THREADS };
 
 static const mq_param mc_options[] = {
     { "samples", MQ_INTEGER, 1, 1000, NULL, 0, 2, 1e8, 0, "", NULL, "number of runs" },
@@ -71,27 +84,28 @@ static double option(const mq_params *p, int i)
     return mq_params_get(p, i).v[0];
 }
 
-/* Add input r (at stack idx) to the space, or find it there; names and
- * seen are stack indices of the name list and the input -> index map.
- * Returns its index. */
+/* Add the base of input r (at stack idx) to the space, or find it there;
+ * names and seen are stack indices of the name list and the base input ->
+ * index map. Returns its index. */
 static int add_input(lua_State *L, space *sp, int idx, const char *place, int names, int seen)
 {
-    lua_pushvalue(L, idx);
+    lbind_push_random_base(L, idx);
+    int base = lua_gettop(L);
+    lua_pushvalue(L, base);
     if (lua_rawget(L, seen) == LUA_TNUMBER) {
         int k = (int)lua_tointeger(L, -1);
-        lua_pop(L, 1);
+        lua_pop(L, 2);
         return k;
     }
     lua_pop(L, 1);
-    random_input *r = lbind_test_random(L, idx);
+    random_input *r = lbind_test_random(L, base);
     int k = sp->ninputs++;
     sp->dists[k] = r->dist;
     sp->germs[k] = mq_dist_germ(&r->dist);
     lua_pushstring(L, r->name[0] ? r->name : place);
     lua_rawseti(L, names, k + 1);
-    lua_pushvalue(L, idx);
     lua_pushinteger(L, k);
-    lua_rawset(L, seen);
+    lua_rawset(L, seen); /* pops the base and k */
     return k;
 }
 
@@ -154,8 +168,15 @@ static void scenario_space(lua_State *L, int sidx, space *sp)
                     snprintf(place, sizeof place, "%s.%s[%d]", who, ps->name, e);
                 else
                     snprintf(place, sizeof place, "%s.%s", who, ps->name);
+                const random_input *r = lbind_test_random(L, -1);
+                if ((ps->flags & MQ_GERMS) && !lbind_random_is_standard(r)) {
+                    lbind_push_random_string(L, r);
+                    luaL_error(L, "scenario: %s: expected a standard-normal germ, uq.normal(0, "
+                               "1), got %s", place, lua_tostring(L, -1));
+                }
                 int k = add_input(L, sp, lua_gettop(L), place, names, seen);
-                sp->bindings[sp->nbindings++] = (mq_binding){ part, i, e - 1, k };
+                sp->bindings[sp->nbindings++] = (mq_binding){ part, i, e - 1, k, r->scale,
+                                                              r->offset };
                 lua_pop(L, 1);
             }
             lua_pop(L, 1);
@@ -166,7 +187,7 @@ static void scenario_space(lua_State *L, int sidx, space *sp)
 }
 
 /* s:inputs() -> { {name=, distribution=, germ=}, ... } */
-int lbind_scenario_inputs(lua_State *L)
+static int scenario_inputs(lua_State *L)
 {
     space sp;
     scenario_space(L, 1, &sp);
@@ -176,7 +197,7 @@ int lbind_scenario_inputs(lua_State *L)
         lua_createtable(L, 0, 3);
         lua_rawgeti(L, names, k + 1);
         lua_setfield(L, -2, "name");
-        random_input r = { sp.dists[k], "" };
+        random_input r = { sp.dists[k], "", 1, 0 };
         lbind_push_random_string(L, &r);
         lua_setfield(L, -2, "distribution");
         lua_pushstring(L, sp.germs[k] == MQ_GERM_NORMAL ? "normal" : "uniform");
@@ -239,12 +260,37 @@ static const char **read_outputs(lua_State *L, int idx, int *n, const char *fn)
     return names;
 }
 
-/* Run the ensemble of the scenario at sidx on design d into result r; seed
- * numbers the runs' own random streams, and a surrogate fit asks the models
- * to be functions of their parameters alone. */
-static void scenario_ensemble(lua_State *L, int sidx, const space *sp, const mq_design *d,
-                              int threads, uint64_t seed, int surrogate, const char **channels,
-                              int nchannels, const char *fn, study_box *r)
+/* The input names of the list at names_idx (n of them) as a Lua-owned
+ * array (left on the stack). */
+static const char **names_array(lua_State *L, int names_idx, int n)
+{
+    const char **names = lua_newuserdatauv(L, sizeof(char *) * (size_t)(n + 1), 0);
+    for (int k = 0; k < n; k++) {
+        lua_rawgeti(L, names_idx, k + 1);
+        names[k] = lua_tostring(L, -1); /* kept alive by the list */
+        lua_pop(L, 1);
+    }
+    return names;
+}
+
+/* True when the loop has a disturbance that draws its own noise. */
+static int draws_own_noise(const mq_loop *loop)
+{
+    for (int j = 0; j < loop->ndisturbances; j++)
+        if (mq_disturbance_capabilities(loop->disturbance[j], loop->disturbance_params[j], NULL,
+                                        0) & MQ_CAP_OWN_NOISE)
+            return 1;
+    return 0;
+}
+
+/* Run the ensemble of the scenario at sidx on design d (named design) into
+ * a Monte Carlo result in b; seed numbers the runs' own random streams, and
+ * a surrogate fit asks the models to be functions of their parameters
+ * alone. */
+static void scenario_ensemble(lua_State *L, int sidx, const space *sp, int names_idx,
+                              const mq_design *d, const char *design, int threads,
+                              uint64_t seed, int surrogate, const char **channels,
+                              int nchannels, const char *fn, result_box *b)
 {
     mq_ensemble_spec spec;
     memset(&spec, 0, sizeof spec);
@@ -253,10 +299,14 @@ static void scenario_ensemble(lua_State *L, int sidx, const space *sp, const mq_
     spec.seed = seed;
     spec.ninputs = sp->ninputs;
     spec.inputs = sp->dists;
+    spec.input_names = names_array(L, names_idx, sp->ninputs);
     spec.nbindings = sp->nbindings;
     spec.bindings = sp->bindings;
     spec.nchannels = nchannels;
     spec.channels = channels;
+    if (!surrogate && sp->ninputs == 0 && !draws_own_noise(&spec.loop))
+        fprintf(stderr, "%s: no random inputs, and no model draws its own noise: every run is "
+                        "the same\n", fn);
     /* Lua runs on one thread: a model written in Lua keeps the ensemble on it */
     if (lbind_is_lua_model(L, spec.loop.plant) || lbind_is_lua_model(L, spec.loop.controller))
         threads = 1;
@@ -273,121 +323,137 @@ static void scenario_ensemble(lua_State *L, int sidx, const space *sp, const mq_
     mq_errcode rc = mq_ensemble_run(&spec, d, threads, lbind_progress_update, &progress,
                                     &lbind_interrupt, &status, &study, &err);
     lbind_progress_end(&progress);
-    lua_pop(L, 1);
+    lua_pop(L, 2);
     if (rc != MQ_OK)
         luaL_error(L, "%s: %s", fn, err.msg);
-    r->study = study;
+    mq_study_set_design_name(study, design);
+    b->r = mq_result_new(study, NULL, &err);
+    mq_study_free(study); /* the result holds it */
+    if (!b->r)
+        luaL_error(L, "%s: %s", fn, err.msg);
     if (status == MQ_ENSEMBLE_INTERRUPTED)
         luaL_error(L, "%s: interrupted after %d of %d samples", fn, mq_study_done(study),
                    mq_study_samples(study));
 }
 
-/* Warn on stderr about failed samples (they are kept, with their reasons,
- * in the result's failures()). */
-static void warn_failures(const char *fn, const mq_study *s)
+/* The design of a fit: the host options p for the method model at midx
+ * in space sp; pushes it (Lua-owned) and returns it. */
+static mq_design *fit_design(lua_State *L, const char *fn, const mq_params *p, int midx,
+                             const space *sp)
 {
-    int n = mq_study_samples(s), failed = n - mq_study_done(s);
-    for (int i = 0; failed > 0 && i < n; i++)
-        if (mq_study_state(s, i) < 0) {
-            fprintf(stderr, "%s: warning: %d of %d samples failed (sample %d: %s); see "
-                            ":failures()\n", fn, failed, n, i + 1, mq_study_reason(s, i));
-            return;
-        }
-}
-
-/* Fit the PCE of the result r's basis to its study. */
-static void fit(lua_State *L, const char *fn, study_box *r)
-{
-    mq_error err;
-    warn_failures(fn, r->study);
-    r->pce = mq_study_fit(r->study, r->basis, &r->cond, &err);
-    if (!r->pce)
-        luaL_error(L, "%s: %s", fn, err.msg);
-    if (r->cond > 1e8)
-        fprintf(stderr, "%s: warning: the design matrix is ill-conditioned (condition number "
-                        "%.3g); use more samples or a lower order\n", fn, r->cond);
-}
-
-/* Push the empty result of the PCE options p for space sp (names at
- * names_idx), its basis attached, and make its design in d (Lua-owned). */
-static study_box *pce_setup(lua_State *L, const char *fn, const mq_params *p, const space *sp,
-                            int names_idx, mq_design **d)
-{
-    mq_error err;
-    int order = (int)option(p, O_ORDER);
+    model *method = lua_touserdata(L, midx);
     mq_design_kind kind = (mq_design_kind)option(p, O_DESIGN);
+    int quadrature = mq_design_is_quadrature(kind);
     if (sp->ninputs == 0)
         luaL_error(L, "%s: no random inputs: give a parameter a random value, e.g. "
                       "mass = uq.normal(0.429, 0.02)", fn);
-    study_box *r = lbind_push_study(L, mq_design_name(kind), sp->ninputs, sp->dists, names_idx);
-    if (!(r->basis = mq_basis_new(sp->germs, sp->ninputs, order, option(p, O_TRUNCATION), &err)))
-        luaL_error(L, "%s: %s", fn, err.msg);
-    int P = mq_basis_size(r->basis), samples = (int)option(p, O_SAMPLES);
-    int level = (int)option(p, O_LEVEL);
-    if (!mq_design_is_quadrature(kind) && samples == 0)
-        samples = 2 * P;
-    if (!mq_design_is_quadrature(kind) && samples < P)
-        luaL_error(L, "%s: samples: expected at least %d samples for the %d terms of order %d "
-                      "in %d inputs, got %d", fn, P, P, order, sp->ninputs, samples);
-    *d = make_design(L, fn, kind, sp, samples, level ? level : order + 1,
-                     (uint64_t)option(p, O_SEED));
-    lua_insert(L, -2); /* the design below the result */
-    return r;
+    if ((method->c->ops.surrogate->flags & MQ_SURROGATE_QUADRATURE) && !quadrature)
+        luaL_error(L, "%s: design: method '%s' fits by quadrature: expected 'tensor' or "
+                      "'smolyak', got '%s'", fn, method->c->name, mq_design_name(kind));
+    mq_fit_plan plan = lbind_plan(L, method, sp->ninputs, sp->germs, fn);
+    int samples = (int)option(p, O_SAMPLES), level = (int)option(p, O_LEVEL);
+    if (!quadrature && samples == 0) {
+        if (plan.min_samples < 1)
+            luaL_error(L, "%s: samples: expected a number of runs (method '%s' has no "
+                          "default), got 0", fn, method->c->name);
+        samples = 2 * plan.min_samples;
+    }
+    if (!quadrature && samples < plan.min_samples)
+        luaL_error(L, "%s: samples: expected at least %d samples for the %s, got %d", fn,
+                   plan.min_samples, plan.what, samples);
+    if (quadrature && level == 0 && (level = plan.level) == 0)
+        luaL_error(L, "%s: level: expected the level of the quadrature (method '%s' has no "
+                      "default), got 0", fn, method->c->name);
+    return make_design(L, fn, kind, sp, samples, level, (uint64_t)option(p, O_SEED));
 }
 
-/* Push the empty result of the Monte Carlo options p for space sp (names
- * at names_idx), and make its design in d (Lua-owned, below the result). */
-static study_box *mc_setup(lua_State *L, const char *fn, const mq_params *p, const space *sp,
-                           int names_idx, mq_design **d)
+/* The fit of the scenario at 1 by the method model at midx, with the
+ * options of the table at 2 (the method's go to it); pushes the result. */
+static int scenario_fit(lua_State *L, int midx, const char *fn)
 {
-    mq_design_kind kind = (mq_design_kind)option(p, M_DESIGN);
-    *d = make_design(L, fn, kind, sp, (int)option(p, M_SAMPLES), 0, (uint64_t)option(p, M_SEED));
-    return lbind_push_study(L, mq_design_name(kind), sp->ninputs, sp->dists, names_idx);
-}
-
-/* s:pce{ order=, samples=, design=, level=, seed=, threads=, truncation=,
- * outputs= } -> result */
-int lbind_scenario_pce(lua_State *L)
-{
-    const char *fn = "scenario:pce";
-    const mq_params *p = read_options(L, 2, &pce_schema, fn);
+    static const char *const skip[] = { "method", "outputs", NULL };
+    if (!lua_isnoneornil(L, 2))
+        luaL_checktype(L, 2, LUA_TTABLE);
+    model *method = lua_touserdata(L, midx);
+    mq_params *p = lbind_push_model(L, NULL, &fit_schema, fn, 0)->p;
+    if (lua_istable(L, 2))
+        lbind_split_options(L, 2, midx, lua_gettop(L), skip, fn);
     space sp;
     scenario_space(L, 1, &sp);
     int names = lua_gettop(L), nch;
     const char **channels = read_outputs(L, 2, &nch, fn);
-    mq_design *d;
-    study_box *r = pce_setup(L, fn, p, &sp, names, &d);
+    mq_design *d = fit_design(L, fn, p, midx, &sp);
+    result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    scenario_ensemble(L, 1, &sp, d, (int)option(p, O_THREADS), (uint64_t)option(p, O_SEED), 1,
-                      channels, nch, fn, r);
-    fit(L, fn, r);
+    scenario_ensemble(L, 1, &sp, names, d, mq_design_name((mq_design_kind)option(p, O_DESIGN)),
+                      (int)option(p, O_THREADS), (uint64_t)option(p, O_SEED), 1, channels, nch,
+                      fn, b);
+    lbind_fit(L, b, method, fn);
     lua_pushvalue(L, result);
     return 1;
 }
 
+/* The method of s:pce and uq.pce: projection on a quadrature design (the
+ * option design of the table at idx), regression otherwise; pushes it. */
+static int pce_method(lua_State *L, int idx, const char *fn)
+{
+    const char *name = "pce_regression";
+    if (lua_istable(L, idx) && lua_getfield(L, idx, "design") == LUA_TSTRING) {
+        mq_design_kind kind;
+        if (mq_design_lookup(lua_tostring(L, -1), &kind, NULL) == MQ_OK &&
+            mq_design_is_quadrature(kind))
+            name = "pce_projection";
+    }
+    if (lua_istable(L, idx))
+        lua_pop(L, 1);
+    lua_pushstring(L, name);
+    lbind_push_method(L, -1, fn);
+    return lua_gettop(L);
+}
+
+/* s:pce{ order=, truncation=, samples=, design=, level=, seed=, threads=,
+ * outputs= } -> result: s:surrogate with the method pce_regression, or
+ * pce_projection on a quadrature design. */
+static int scenario_pce(lua_State *L)
+{
+    return scenario_fit(L, pce_method(L, 2, "scenario:pce"), "scenario:pce");
+}
+
+/* s:surrogate{ method=, <its options>, samples=, design=, level=, seed=,
+ * threads=, outputs= } -> result */
+static int scenario_surrogate(lua_State *L)
+{
+    const char *fn = "scenario:surrogate";
+    if (!lua_istable(L, 2) || lua_getfield(L, 2, "method") == LUA_TNIL)
+        return luaL_error(L, "%s: method: expected the name of a surrogate method (see "
+                             "uq.components()), got nil", fn);
+    lbind_push_method(L, -1, fn);
+    return scenario_fit(L, lua_gettop(L), fn);
+}
+
 /* s:montecarlo{ samples=, design=, seed=, threads=, outputs= } -> result */
-int lbind_scenario_montecarlo(lua_State *L)
+static int scenario_montecarlo(lua_State *L)
 {
     const char *fn = "scenario:montecarlo";
     const mq_params *p = read_options(L, 2, &mc_schema, fn);
     space sp;
     scenario_space(L, 1, &sp);
     int names = lua_gettop(L), nch;
-    if (sp.ninputs == 0) /* legitimate with a noise realisation, a mistake otherwise */
-        fprintf(stderr, "%s: no random inputs: every run is the same unless a model draws its "
-                        "own noise (dryden with realisation = 'noise')\n", fn);
     const char **channels = read_outputs(L, 2, &nch, fn);
-    mq_design *d;
-    study_box *r = mc_setup(L, fn, p, &sp, names, &d);
+    mq_design_kind kind = (mq_design_kind)option(p, M_DESIGN);
+    mq_design *d = make_design(L, fn, kind, &sp, (int)option(p, M_SAMPLES), 0,
+                               (uint64_t)option(p, M_SEED));
+    result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    scenario_ensemble(L, 1, &sp, d, (int)option(p, M_THREADS), (uint64_t)option(p, M_SEED), 0,
-                      channels, nch, fn, r);
-    warn_failures(fn, r->study);
+    scenario_ensemble(L, 1, &sp, names, d, mq_design_name(kind), (int)option(p, M_THREADS),
+                      (uint64_t)option(p, M_SEED), 0, channels, nch, fn, b);
+    lbind_warn_failures(fn, mq_result_study(b->r));
     lua_pushvalue(L, result);
     return 1;
 }
 
-/* The space of the inputs listed at idx (distinct random inputs). */
+/* The space of the inputs listed at idx (distinct random inputs); pushes
+ * the list of their names. */
 static void function_space(lua_State *L, int idx, space *sp, const char *fn)
 {
     luaL_checktype(L, idx, LUA_TTABLE);
@@ -415,11 +481,35 @@ static void function_space(lua_State *L, int idx, space *sp, const char *fn)
     lua_remove(L, seen);
 }
 
+/* The study of f's outputs at the n points of d: a number (scalar "y") or
+ * an array of width numbers (series "y" over indices 1..width), made into
+ * a Monte Carlo result in b. */
+static mq_study *function_shape(lua_State *L, const space *sp, int names_idx, const mq_design *d,
+                                int series, int width, const char *fn, result_box *b)
+{
+    double *times = lua_newuserdatauv(L, sizeof(double) * (size_t)width, 0);
+    for (int k = 0; k < width; k++)
+        times[k] = k + 1;
+    const char *y = "y";
+    mq_study_shape shape = { series ? width : 0, times, series, &y, NULL, !series, &y, NULL,
+                             sp->dists, names_array(L, names_idx, sp->ninputs) };
+    mq_error err;
+    mq_study *study = mq_study_new(d, &shape, 8.0e9, &err);
+    lua_pop(L, 2);
+    if (!study)
+        luaL_error(L, "%s: %s", fn, err.msg);
+    b->r = mq_result_new(study, NULL, &err);
+    mq_study_free(study); /* the result holds it */
+    if (!b->r)
+        luaL_error(L, "%s: %s", fn, err.msg);
+    return study;
+}
+
 /* Call f (at idx 1) at every point of d with the physical input values;
  * the first result fixes the shape: a number (scalar "y") or an array
  * (series "y" over indices 1..k). */
-static void function_study(lua_State *L, const space *sp, const mq_design *d, const char *fn,
-                           study_box *r)
+static void function_study(lua_State *L, const space *sp, int names_idx, const mq_design *d,
+                           const char *fn, result_box *b)
 {
     mq_study *study = NULL;
     int width = 0, series = 0;
@@ -443,17 +533,9 @@ static void function_study(lua_State *L, const space *sp, const mq_design *d, co
             width = series ? (int)luaL_len(L, -1) : 1;
             if (width < 1)
                 luaL_error(L, "%s: f returned an empty array", fn);
-            double *times = lua_newuserdatauv(L, sizeof(double) * (size_t)width, 0);
-            for (int k = 0; k < width; k++)
-                times[k] = k + 1;
-            const char *y = "y";
-            mq_error err;
-            study = r->study = mq_study_new(d, series ? width : 0, times, series, &y, !series,
-                                            &y, 8.0e9, &err);
-            if (!study)
-                luaL_error(L, "%s: %s", fn, err.msg);
+            study = function_shape(L, sp, names_idx, d, series, width, fn, b);
             out = lua_newuserdatauv(L, sizeof(double) * (size_t)width, 0);
-            lua_rotate(L, -3, -1); /* both buffers below f's result */
+            lua_insert(L, -2); /* the buffer below f's result */
         }
         if (series != (t == LUA_TTABLE) || (series && luaL_len(L, -1) != width)) {
             luaL_error(L, "%s: f returned %s at sample %d, but %s at sample 1", fn,
@@ -466,8 +548,8 @@ static void function_study(lua_State *L, const space *sp, const mq_design *d, co
                            i + 1);
             out[k] = lua_tonumber(L, -1);
             if (!isfinite(out[k]))
-                luaL_error(L, "%s: f returned %s at index %d of sample %d; expected finite numbers",
-                           fn, isnan(out[k]) ? "nan" : "inf", k + 1, i + 1);
+                luaL_error(L, "%s: f returned %s at index %d of sample %d; expected finite "
+                              "numbers", fn, isnan(out[k]) ? "nan" : "inf", k + 1, i + 1);
             if (series)
                 lua_pop(L, 1);
         }
@@ -478,58 +560,36 @@ static void function_study(lua_State *L, const space *sp, const mq_design *d, co
     lbind_progress_end(&progress);
 }
 
-/* r:refit{ order=, truncation= } -> a PCE of r's samples (a PCE or a
- * Monte Carlo result) on another basis; it shares r's study. */
-int lbind_refit(lua_State *L)
+/* uq.pce(f, inputs, opts) -> result: a PCE of a Lua function, by
+ * regression, or by projection on a quadrature design. */
+static int function_pce(lua_State *L)
 {
-    const char *fn = "refit";
-    study_box *r = luaL_checkudata(L, 1, STUDY_T);
-    if (!r->study)
-        return luaL_error(L, "refit: the result is closed");
-    if (mq_study_weights(r->study))
-        return luaL_error(L, "refit: a quadrature design is fitted by projection at its own "
-                             "level; run s:pce again with another level");
-    const mq_params *p = read_options(L, 2, &pce_schema, fn);
-    space sp = { r->ninputs, 0, r->dists, NULL,
-                 lua_newuserdatauv(L, sizeof(mq_germ) * (size_t)(r->ninputs + 1), 0) };
-    for (int k = 0; k < r->ninputs; k++)
-        sp.germs[k] = mq_dist_germ(&r->dists[k]);
-    lua_getiuservalue(L, 1, 1);
-    study_box *n = lbind_push_study(L, r->design, r->ninputs, r->dists, lua_gettop(L));
-    int result = lua_gettop(L);
-    n->study = r->study;
-    n->borrowed = 1;
-    lua_pushvalue(L, 1);
-    lua_setiuservalue(L, result, 2);
-    mq_error err;
-    int order = (int)option(p, O_ORDER);
-    if (!(n->basis = mq_basis_new(sp.germs, sp.ninputs, order, option(p, O_TRUNCATION), &err)))
-        return luaL_error(L, "%s: %s", fn, err.msg);
-    fit(L, fn, n);
-    lua_pushvalue(L, result);
-    return 1;
-}
-
-/* uq.pce(f, inputs, opts) -> result */
-int lbind_pce(lua_State *L)
-{
+    static const char *const skip[] = { "outputs", NULL };
     const char *fn = "uq.pce";
     luaL_checktype(L, 1, LUA_TFUNCTION);
-    const mq_params *p = read_options(L, 3, &pce_schema, fn);
+    if (!lua_isnoneornil(L, 3))
+        luaL_checktype(L, 3, LUA_TTABLE);
+    int midx = pce_method(L, 3, fn);
+    model *method = lua_touserdata(L, midx);
+    mq_params *p = lbind_push_model(L, NULL, &fit_schema, fn, 0)->p;
+    if (lua_istable(L, 3))
+        lbind_split_options(L, 3, midx, lua_gettop(L), skip, fn);
     space sp;
     function_space(L, 2, &sp, fn);
     int names = lua_gettop(L);
-    mq_design *d;
-    study_box *r = pce_setup(L, fn, p, &sp, names, &d);
+    mq_design *d = fit_design(L, fn, p, midx, &sp);
+    result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    function_study(L, &sp, d, fn, r);
-    fit(L, fn, r);
+    function_study(L, &sp, names, d, fn, b);
+    mq_study_set_design_name(mq_result_study(b->r),
+                             mq_design_name((mq_design_kind)option(p, O_DESIGN)));
+    lbind_fit(L, b, method, fn);
     lua_pushvalue(L, result);
     return 1;
 }
 
 /* uq.montecarlo(f, inputs, opts) -> result */
-int lbind_montecarlo(lua_State *L)
+static int function_montecarlo(lua_State *L)
 {
     const char *fn = "uq.montecarlo";
     luaL_checktype(L, 1, LUA_TFUNCTION);
@@ -539,10 +599,25 @@ int lbind_montecarlo(lua_State *L)
     if (sp.ninputs == 0) /* a Lua function draws no noise of its own through mavuq */
         return luaL_error(L, "%s: inputs: expected at least one random input, got none", fn);
     int names = lua_gettop(L);
-    mq_design *d;
-    study_box *r = mc_setup(L, fn, p, &sp, names, &d);
+    mq_design_kind kind = (mq_design_kind)option(p, M_DESIGN);
+    mq_design *d = make_design(L, fn, kind, &sp, (int)option(p, M_SAMPLES), 0,
+                               (uint64_t)option(p, M_SEED));
+    result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    function_study(L, &sp, d, fn, r);
+    function_study(L, &sp, names, d, fn, b);
+    mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));
     lua_pushvalue(L, result);
     return 1;
+}
+
+void lbind_uq_functions(lua_State *L)
+{
+    lua_pushcfunction(L, function_pce);
+    lua_setfield(L, -2, "pce");
+    lua_pushcfunction(L, function_montecarlo);
+    lua_setfield(L, -2, "montecarlo");
+    lbind_scenario_method(L, "inputs", scenario_inputs);
+    lbind_scenario_method(L, "pce", scenario_pce);
+    lbind_scenario_method(L, "surrogate", scenario_surrogate);
+    lbind_scenario_method(L, "montecarlo", scenario_montecarlo);
 }

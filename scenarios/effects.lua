@@ -47,7 +47,7 @@ end
 local disturbances = {
   { name = "none", make = function() return nil end },
   { name = "seed gust (Eq. 27)", random = true,
-    make = function() return uq.disturbance.sine_gust { xi = germs(6, "xi") } end },
+    make = function() return seed.gust() end },
   { name = "steady wind 3 m/s", make = function()
       return uq.disturbance.wind { velocity = { 3, 0, 0 } } end },
   { name = "1-cosine gust 4 m/s", make = function()
@@ -57,9 +57,14 @@ local disturbances = {
       return uq.disturbance.dryden { mean = { 2, 0, 0 }, speed = 3, modes = 4,
                                       xi = germs(12, "d") } end },
   { name = "gust + torque", random = true, make = function()
-      return { uq.disturbance.sine_gust { xi = germs(6, "xi") },
-               uq.disturbance.sine_gust { acts_on = "torque", amplitude = 2e-3,
-                                          amplitude_scale = 1e-3, xi = germs(6, "tau") } } end },
+      local tau = germs(6, "tau")
+      local amplitude, frequency = {}, {}
+      for i = 1, 3 do
+        amplitude[i] = 2e-3 + 1e-3 * tau[i]
+        frequency[i] = math.pi + 0.3 * tau[3 + i]
+      end
+      return { seed.gust(), uq.disturbance.sine_gust { acts_on = "torque", amplitude = amplitude,
+                                                       frequency = frequency } } end },
 }
 
 -- The scenario of variant v under disturbance d.

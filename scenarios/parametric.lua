@@ -22,7 +22,7 @@ local s = uq.scenario {
   plant = uq.plant.quadrotor { preset = "ardrone2", mass = uq.normal(0.429, 0.02145, "mass"),
                                k_f = uq.normal(8.050e-6, 0.4025e-6, "k_f") },
   controller = uq.controller.mpc { phi_max = 30 },
-  disturbance = uq.disturbance.sine_gust { xi = seed.germs() },
+  disturbance = seed.gust(),
   waypoints = seed.waypoints, speed = 1,
 }
 local p = s:pce { order = order, samples = runs, seed = 1, outputs = {} }

@@ -57,13 +57,31 @@ function seed.germs()
   return xi
 end
 
--- The seed's scenario at speed v [m/s] and tilt bound phi_max [deg], the
--- gust's germs random (variant "corrected" by default, or "seed").
+-- The seed's random gust, Eq. 27: F_i = a_i sin(w_i t) with amplitudes
+-- a_i = 0.2 + 0.1 xi and angular frequencies w_i = pi + 0.3 xi of the
+-- germs xi1..xi6. Variant "corrected" (default): the amplitudes take
+-- xi1, xi2, xi3 and the frequencies xi4, xi5, xi6. Variant "seed", Eq. 27
+-- as printed: the frequencies take xi3, xi4, xi6, so xi3 drives both the z
+-- amplitude and the x frequency, and xi5 is left out (five inputs).
+function seed.gust(variant)
+  local xi = seed.germs()
+  local w = ({ corrected = { 4, 5, 6 }, seed = { 3, 4, 6 } })[variant or "corrected"]
+  assert(w, "variant: expected 'corrected' or 'seed', got " .. tostring(variant))
+  local amplitude, frequency = {}, {}
+  for i = 1, 3 do
+    amplitude[i] = 0.2 + 0.1 * xi[i]
+    frequency[i] = math.pi + 0.3 * xi[w[i]]
+  end
+  return uq.disturbance.sine_gust { amplitude = amplitude, frequency = frequency }
+end
+
+-- The seed's scenario at speed v [m/s] and tilt bound phi_max [deg], with
+-- its random gust (variant "corrected" by default, or "seed").
 function seed.scenario(v, phi_max, variant)
   return uq.scenario {
     plant = uq.plant.quadrotor { preset = "ardrone2" },
     controller = uq.controller.mpc { phi_max = phi_max },
-    disturbance = uq.disturbance.sine_gust { xi = seed.germs(), variant = variant or "corrected" },
+    disturbance = seed.gust(variant),
     waypoints = seed.waypoints,
     speed = v,
   }

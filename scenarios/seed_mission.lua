@@ -15,7 +15,7 @@ local csv = arg and arg[3]
 local s = uq.scenario {
   plant = uq.plant.quadrotor { preset = "ardrone2" },
   controller = uq.controller.mpc { phi_max = phi_max },
-  disturbance = uq.disturbance.sine_gust { variant = "corrected" },
+  disturbance = uq.disturbance.sine_gust {}, -- Eq. 27 at its nominal values
   waypoints = seed.waypoints,
   speed = speed,
 }

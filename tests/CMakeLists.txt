@@ -9,6 +9,15 @@ foreach(p push wrong_abi old_abi newer_minor no_entry entry_data short_ops fault
   target_include_directories(test_plugin_${p} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
   target_link_libraries(test_plugin_${p} PRIVATE mavuq_flags)
 endforeach()
+# A plugin built against the frozen header of ABI 5.0: a later minor must
+# load it.
+add_library(test_plugin_abi50 MODULE plugins/abi50.c)
+target_include_directories(test_plugin_abi50 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.0)
+target_link_libraries(test_plugin_abi50 PRIVATE mavuq_flags)
+# The example surrogate of plugins/examples, built here for the C test.
+add_library(test_plugin_quadratic MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
+target_include_directories(test_plugin_quadratic PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+target_link_libraries(test_plugin_quadratic PRIVATE mavuq_flags ${MATH_LIBRARY})
 
 function(mavuq_c_test name)
   add_executable(${name} ${name}.c)
@@ -29,6 +38,9 @@ mavuq_c_test(test_failures)
 mavuq_c_test(test_disturbances)
 mavuq_c_test(test_dryden)
 mavuq_c_test(test_eigen)
+mavuq_c_test(test_surrogate)
+target_compile_definitions(test_surrogate PRIVATE
+  QUADRATIC_PLUGIN="$<TARGET_FILE:test_plugin_quadratic>")
 target_compile_definitions(test_failures PRIVATE
   FAULTY_PLUGIN="$<TARGET_FILE:test_plugin_faulty>")
 target_compile_definitions(test_loader PRIVATE
@@ -38,15 +50,21 @@ target_compile_definitions(test_loader PRIVATE
   NEWER_MINOR_PLUGIN="$<TARGET_FILE:test_plugin_newer_minor>"
   ENTRY_DATA_PLUGIN="$<TARGET_FILE:test_plugin_entry_data>"
   SHORT_OPS_PLUGIN="$<TARGET_FILE:test_plugin_short_ops>"
+  ABI50_PLUGIN="$<TARGET_FILE:test_plugin_abi50>"
   NO_ENTRY_PLUGIN="$<TARGET_FILE:test_plugin_no_entry>")
 
 # Lua tests: each script asserts what it checks; mavuq exits non-zero on failure.
+# MAVUQ_BLAS tells them whether the BLAS is OpenBLAS, whose threads they check.
+set(_blas_kind other)
+if(BLAS_LIBRARIES MATCHES "openblas")
+  set(_blas_kind openblas)
+endif()
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
 foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models plot
-    robustness aero turbulence parametric)
+    robustness aero turbulence parametric surrogates lua_errors)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
-    "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>")
+    "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
 endforeach()
 
 # The same Lua test under the stock interpreter, through `require "mavuq"`
@@ -57,6 +75,12 @@ if(LUA_INTERPRETER AND NOT MAVUQ_SANITIZE)
     "package.cpath = '$<TARGET_FILE_DIR:mavuq_lua_module>/?.so;' .. package.cpath; uq = require 'mavuq'"
     ${_lua_dir}/openloop.lua)
   set_tests_properties(lua_stock_interpreter PROPERTIES ENVIRONMENT "LUA_PATH=${_lua_dir}/?.lua")
+  # errors of Lua models and the BLAS's threads, through require "mavuq"
+  add_test(NAME lua_stock_interpreter_errors COMMAND ${LUA_INTERPRETER} -e
+    "package.cpath = '$<TARGET_FILE_DIR:mavuq_lua_module>/?.so;' .. package.cpath; uq = require 'mavuq'"
+    ${_lua_dir}/lua_errors.lua)
+  set_tests_properties(lua_stock_interpreter_errors PROPERTIES ENVIRONMENT
+    "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_BLAS=${_blas_kind}")
 endif()
 
 # A failing script exits non-zero with file:line: and the field at fault.
@@ -78,6 +102,22 @@ add_test(NAME man_examples COMMAND mavuq_shell ${_lua_dir}/man_examples.lua
   ${PROJECT_SOURCE_DIR}/man/mavuq.7)
 set_tests_properties(man_examples PROPERTIES
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/man_examples)
+
+# libmavuq exports exactly its public API; the Lua module, luaopen_mavuq.
+add_test(NAME exports COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/exports.sh $<TARGET_FILE:mavuq>
+  ${PROJECT_SOURCE_DIR}/core/include/mavuq $<TARGET_FILE:mavuq_lua_module>)
+# The include graph: no circle in lua/, no core-private header outside core/.
+add_test(NAME layering COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/layering.lua
+  ${PROJECT_SOURCE_DIR})
+
+# The sessions the README shows print what it says.
+add_test(NAME readme_transcripts COMMAND mavuq_shell ${_lua_dir}/readme_transcripts.lua
+  ${PROJECT_SOURCE_DIR}/README.md $<TARGET_FILE:mavuq_shell> ${PROJECT_BINARY_DIR})
+set_tests_properties(readme_transcripts PROPERTIES TIMEOUT 600)
+
+# The listings of the man pages are the files they name.
+add_test(NAME man_listings COMMAND mavuq_shell ${_lua_dir}/man_listings.lua ${PROJECT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/man/mavuq-plugin.3)
 
 # The man pages (mavuq(1), mavuq(7), mavuq-plugin(3)) render without a warning.
 find_program(GROFF groff)

@@ -154,7 +154,7 @@ wait_for "s:r<Tab> completes to s:run and r is a run" grep -Eqx "isrun +true"
 
 step="Ctrl-C during an ensemble"
 line "xi = uq.normal(0, 1)"
-line "g = uq.disturbance.sine_gust { xi = { xi, 0, 0, 0, 0, 0 } }"
+line "g = uq.disturbance.sine_gust { amplitude = { 0.2 + 0.1 * xi, 0.2, 0.2 } }"
 line "m = uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.controller.mpc {}, disturbance = g, waypoints = { {1,1,0}, {1,1,1} }, speed = 1 }"
 line "mc = m:montecarlo { samples = 200000, outputs = {} }"
 wait_for "the ensemble starts" grep -qF "mavuq> mc = m:montecarlo"

@@ -20,7 +20,7 @@ static mq_params *pp, *cp, *sp;
  * vehicle by 4 k_f w^2 / m - g, so r_z(1 s) tells which mass a sample had. */
 static mq_ensemble_spec make_spec(const mq_dist *mass)
 {
-    static mq_binding bind = { MQ_PART_PLANT, 0, 0, 0 };
+    static mq_binding bind = { MQ_PART_PLANT, 0, 0, 0, 1, 0 };
     static const char *const channels[] = { "rz", "vz" };
     mq_error err;
     bind.param = mq_params_index(pp, "mass", &err);

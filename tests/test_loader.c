@@ -129,6 +129,34 @@ static void test_short_table(mq_registry *reg)
     CHECK_CONTAINS(err.msg, "ops.disturbance.size");
 }
 
+/* A plugin built against the header of ABI 5.0 loads into this host (a
+ * later minor) and runs: its force along z gives r_z = (F/m - g) t^2/2. */
+static void test_lower_minor(mq_registry *reg)
+{
+    mq_error err;
+    const mq_component *c = mq_registry_load(reg, ABI50_PLUGIN, &err);
+    CHECK(c != NULL, "%s", err.msg);
+    if (!c)
+        return;
+    CHECK(c->abi_major == 5 && c->abi_minor == 0 && MQ_ABI_MINOR > 0,
+          "built for %d.%d, host %d.%d", c->abi_major, c->abi_minor, MQ_ABI_MAJOR, MQ_ABI_MINOR);
+    const mq_component *quad = component(reg, MQ_KIND_PLANT, "quadrotor");
+    const mq_component *ol = component(reg, MQ_KIND_CONTROLLER, "openloop");
+    mq_params *pp = mq_params_new(&quad->schema), *cp = mq_params_new(&ol->schema);
+    mq_params *dp = mq_params_new(&c->schema), *s = sim_settings(1e-3, 1, 100);
+    mq_loop loop = { .plant = quad, .plant_params = pp, .controller = ol, .controller_params = cp,
+                     .ndisturbances = 1, .disturbance = { c }, .disturbance_params = { dp } };
+    mq_run *run = run_loop(&loop, s);
+    double t = mq_run_time(run, mq_run_samples(run) - 1);
+    CHECK_NEAR(channel(run, mq_run_samples(run) - 1, "rz"), (0.5 / 0.429 - 9.80665) * t * t / 2,
+               1e-9);
+    mq_run_free(run);
+    mq_params_free(pp);
+    mq_params_free(cp);
+    mq_params_free(dp);
+    mq_params_free(s);
+}
+
 int main(void)
 {
     mq_registry *reg = mq_registry_new(NULL);
@@ -139,6 +167,7 @@ int main(void)
     test_good_plugin(reg);
     test_refusals(reg);
     test_short_table(reg);
+    test_lower_minor(reg);
     mq_registry_free(reg);
     return check_report("test_loader");
 }

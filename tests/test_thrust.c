@@ -2,8 +2,8 @@
  * test_thrust.c - from thrust vector to rotor commands: the attitude whose
  * thrust direction n = R_GB e3 is the vector's, the attitude loop at rest
  * giving hover, the loop's torque realised through the mixer, the clip into
- * the tilt cone, refused limits, and the seed's gust (Eq. 27) in both
- * variants.
+ * the tilt cone, the thrust-vector controllers' adapter and its refused
+ * limits, and the seed's gust (Eq. 27) on the force and the torque.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -153,51 +153,42 @@ static void test_clip_and_limits(void)
     mq_registry_free(reg);
 }
 
-/* Eq. 27 with six germs: F_i = (0.2 + 0.1 xi_a) sin((pi + 0.3 xi_w) t). */
+/* Eq. 27 on each axis: F_i = amplitude_i sin(frequency_i t); the same law
+ * on the torque with acts_on = "torque", and nothing on the force. */
 static void test_sine_gust(void)
 {
     mq_registry *reg = mq_registry_new(NULL);
     const mq_component *gust = component(reg, MQ_KIND_DISTURBANCE, "sine_gust");
     mq_params *p = mq_params_new(&gust->schema);
-    double xi[6] = { 0.5, -1, 2, 0.7, -0.4, 1.3 };
-    set_param(p, "xi", 6, xi);
-    static const int corrected[3][2] = { { 0, 3 }, { 1, 4 }, { 2, 5 } };
-    static const int seed[3][2] = { { 0, 2 }, { 1, 3 }, { 2, 5 } };
-    for (int variant = 0; variant < 2; variant++) {
+    const double amp[3] = { 0.25, -0.1, 0.3 }, freq[3] = { 3.0, 2.5, 4.0 };
+    set_param(p, "amplitude", 3, amp);
+    set_param(p, "frequency", 3, freq);
+    for (int torque = 0; torque < 2; torque++) {
         mq_error err;
-        CHECK(mq_params_set_choice(p, mq_params_index(p, "variant", NULL),
-                                   variant ? "seed" : "corrected", &err) == MQ_OK, "%s", err.msg);
+        CHECK(mq_params_set_choice(p, mq_params_index(p, "acts_on", NULL),
+                                   torque ? "torque" : "force", &err) == MQ_OK, "%s", err.msg);
         void *self = make_disturbance(gust, p, 1e-3, 5, 0);
         double x[16] = { 0 };
         for (double t = 0; t < 5; t += 0.37) {
             mq_wrench w = eval_disturbance(gust, self, t, x);
             for (int i = 0; i < 3; i++) {
-                const int *g = variant ? seed[i] : corrected[i];
-                double want = (0.2 + 0.1 * xi[g[0]]) * sin((MQ_PI + 0.3 * xi[g[1]]) * t);
-                CHECK_NEAR(w.force[i], want, 1e-12);
-                CHECK(w.torque[i] == 0, "torque");
+                double want = amp[i] * sin(freq[i] * t);
+                CHECK_NEAR(torque ? w.torque[i] : w.force[i], want, 1e-15);
+                CHECK((torque ? w.force[i] : w.torque[i]) == 0 && w.wind[i] == 0,
+                      "the %s gust set something else", torque ? "torque" : "force");
             }
         }
         mq_instance_free(self);
     }
-    /* the same law on the torque, and nothing on the force */
-    mq_error err;
-    CHECK(mq_params_set_choice(p, mq_params_index(p, "acts_on", NULL), "torque", &err) == MQ_OK &&
-              mq_params_set_choice(p, mq_params_index(p, "variant", NULL), "corrected", &err) ==
-                  MQ_OK,
-          "%s", err.msg);
-    void *self = make_disturbance(gust, p, 1e-3, 5, 0);
+    /* the defaults: the seed's nominal gust, 0.2 N and pi rad/s on every axis */
+    mq_params *d = mq_params_new(&gust->schema);
+    void *self = make_disturbance(gust, d, 1e-3, 5, 0);
     double x[16] = { 0 };
-    for (double t = 0; t < 5; t += 0.37) {
-        mq_wrench w = eval_disturbance(gust, self, t, x);
-        for (int i = 0; i < 3; i++) {
-            const int *g = corrected[i];
-            double want = (0.2 + 0.1 * xi[g[0]]) * sin((MQ_PI + 0.3 * xi[g[1]]) * t);
-            CHECK_NEAR(w.torque[i], want, 1e-12);
-            CHECK(w.force[i] == 0 && w.wind[i] == 0, "force or wind from a torque gust");
-        }
-    }
+    mq_wrench w = eval_disturbance(gust, self, 0.7, x);
+    for (int i = 0; i < 3; i++)
+        CHECK_NEAR(w.force[i], 0.2 * sin(MQ_PI * 0.7), 1e-15);
     mq_instance_free(self);
+    mq_params_free(d);
     mq_params_free(p);
     mq_registry_free(reg);
 }

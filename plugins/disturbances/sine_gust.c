@@ -1,37 +1,37 @@
 /*
- * sine_gust.c - the gust force of the seed's Eq. 27, in the ground frame:
- *   F_i = (amplitude + amplitude_scale xi_a(i)) sin((frequency + frequency_scale xi_w(i)) t)
- * with six germs xi (standard normal in the seed; plain numbers here, zero by
- * default). Variant "corrected" (default): xi_a = (1, 2, 3), xi_w = (4, 5, 6).
- * Variant "seed", as printed: xi_a = (1, 2, 3), xi_w = (3, 4, 6), so xi_3
- * drives both the z amplitude and the x frequency and xi_5 is unused.
+ * sine_gust.c - the sinusoidal gust of the seed's Eq. 27, a force in the
+ * ground frame:
+ *   F_i = amplitude_i sin(frequency_i t),   i = x, y, z,
+ * with the seed's nominal values 0.2 N and pi rad/s on every axis. The
+ * seed makes each amplitude and frequency random: with inputs
+ *   amplitude = { uq.normal(0.2, 0.1), uq.normal(0.2, 0.1), uq.normal(0.2, 0.1) },
+ *   frequency = { uq.normal(math.pi, 0.3), uq.normal(math.pi, 0.3), uq.normal(math.pi, 0.3) }
+ * it is Eq. 27 with six independent germs (the corrected form). As printed,
+ * Eq. 27 lets xi_3 drive both the z amplitude and the x frequency (and
+ * leaves xi_5 out): bind 0.2 + 0.1 * xi3 and math.pi + 0.3 * xi3 of one
+ * input xi3 = uq.normal(0, 1). scenarios/seed.lua builds both forms; the
+ * model itself only sees numbers.
  *
  * acts_on = "torque" applies the same law to the body-frame torque T^d
  * instead (the disturbance torque the seed leaves to future work), the
- * amplitudes then in N m; a scenario that lists two sine gusts, one on each,
- * has both.
+ * amplitudes then in N m; a scenario that lists two sine gusts, one on
+ * each, has both.
  */
 #include <math.h>
 #include <stdlib.h>
 
 #include "mavuq/plugin.h"
 
-enum { P_AMP, P_AMP_SCALE, P_FREQ, P_FREQ_SCALE, P_XI, P_VARIANT, P_ACTS_ON, P_COUNT };
+enum { P_AMP, P_FREQ, P_ACTS_ON, P_COUNT };
+
+static const double amplitude_default[3] = { 0.2, 0.2, 0.2 };
+static const double frequency_default[3] = { MQ_PI, MQ_PI, MQ_PI };
 
 static const mq_param params[P_COUNT] = {
-    { "amplitude", MQ_NUMBER, 1, 0.2, NULL, 0, -1e4, 1e4, 0, "N", NULL,
-      "amplitude at xi = 0 (N m when acts_on = 'torque')" },
-    { "amplitude_scale", MQ_NUMBER, 1, 0.1, NULL, 0, -1e4, 1e4, 0, "N", NULL,
-      "change of the amplitude per unit of its germ (N m when acts_on = 'torque')" },
-    { "frequency", MQ_NUMBER, 1, MQ_PI, NULL, 0, 0, 1e4, 0, "rad/s", NULL,
-      "angular frequency at xi = 0" },
-    { "frequency_scale", MQ_NUMBER, 1, 0.3, NULL, 0, -1e4, 1e4, 0, "rad/s", NULL,
-      "change of the angular frequency per unit of its germ" },
-    { "xi", MQ_VECTOR, 6, 0, NULL, 0, -1e3, 1e3, 0, "", NULL,
-      "the six germs xi_1..xi_6 of Eq. 27" },
-    { "variant", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "corrected|seed",
-      "which germ drives which term: 'corrected' (xi_4,5,6 for the frequencies) or 'seed' "
-      "(Eq. 27 as printed)" },
+    { "amplitude", MQ_VECTOR, 3, 0, amplitude_default, 0, -1e4, 1e4, 0, "N", NULL,
+      "amplitude of the gust on x, y, z (N m when acts_on = 'torque')" },
+    { "frequency", MQ_VECTOR, 3, 0, frequency_default, 0, 0, 1e4, 0, "rad/s", NULL,
+      "angular frequency of the gust on x, y, z" },
     { "acts_on", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "force|torque",
       "what the law drives: the force (ground frame) or the torque T^d (body frame)" },
 };
@@ -41,22 +41,19 @@ typedef struct {
     int on_torque;
 } sine_gust;
 
-static void *create(const mq_component *component, const mq_value *p,
-                    const mq_env *env, char *err, size_t errlen)
+static void *create(const mq_component *component, const mq_value *p, const mq_env *env,
+                    char *err, size_t errlen)
 {
     (void)component;
-    static const int freq_germ[2][3] = { { 3, 4, 5 }, { 2, 3, 5 } }; /* 0-based */
     sine_gust *s = malloc(sizeof *s);
     if (!s) {
         env->host->error(err, errlen, "out of memory");
         return NULL;
     }
-    const double *xi = p[P_XI].v;
-    int variant = (int)p[P_VARIANT].v[0];
     s->on_torque = p[P_ACTS_ON].v[0] == 1;
     for (int i = 0; i < 3; i++) {
-        s->amp[i] = p[P_AMP].v[0] + p[P_AMP_SCALE].v[0] * xi[i];
-        s->freq[i] = p[P_FREQ].v[0] + p[P_FREQ_SCALE].v[0] * xi[freq_germ[variant][i]];
+        s->amp[i] = p[P_AMP].v[i];
+        s->freq[i] = p[P_FREQ].v[i];
     }
     return s;
 }
@@ -76,9 +73,9 @@ static const mq_disturbance_ops ops = {
 };
 
 static const mq_component sine_gust_component = {
-    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_DISTURBANCE, "sine_gust", "1.0",
-    "the seed's random sinusoidal gust force (Eq. 27), driven by six germs xi; or the same "
-    "law on the torque",
+    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_DISTURBANCE, "sine_gust", "2.0",
+    "the seed's sinusoidal gust force (Eq. 27), amplitude_i sin(frequency_i t) per axis; or the "
+    "same law on the torque",
     { params, P_COUNT, NULL, 0 },
     { .disturbance = &ops }, NULL,
 };

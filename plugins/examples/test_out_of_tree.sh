@@ -1,14 +1,16 @@
 #!/bin/sh
 # test_out_of_tree.sh BUILD_DIR SOURCE_DIR [LIBDIR [CMAKE]]
 #
-# The example plugin as a user builds it: install mavuq from BUILD_DIR into a
-# fresh temporary prefix, build plugins/examples/constant_force.c there with
-# its Makefile and pkg-config (LIBDIR is CMake's CMAKE_INSTALL_LIBDIR,
-# default lib), check that it links nothing of libmavuq, then let the
-# installed mavuq load the plugin by path and fly
-# the open-loop quadrotor at hover under the constant force F: then
-# r(t) - r(0) = F/m t^2/2, which RK4 integrates exactly. The stock lua5.4
-# does the same through the installed module (require "mavuq").
+# The example plugins as a user builds them: install mavuq from BUILD_DIR
+# into a fresh temporary prefix, build plugins/examples/constant_force.c
+# (a disturbance) and quadratic.c (a surrogate) there with their Makefile
+# and pkg-config (LIBDIR is CMake's CMAKE_INSTALL_LIBDIR, default lib),
+# check that they link nothing of libmavuq, then let the installed mavuq
+# load the disturbance by path and fly the open-loop quadrotor at hover
+# under the constant force F: r(t) - r(0) = F/m t^2/2, which RK4
+# integrates exactly. The stock lua5.4 does the same through the installed
+# module (require "mavuq"). Last, check_quadratic.lua fits the surrogate to
+# a random F and checks it against the analytic moments.
 set -eu
 
 if [ $# -lt 2 ]; then
@@ -36,24 +38,28 @@ for f in "$prefix/bin/mavuq" "$prefix/$libdir/pkgconfig/mavuq-plugin.pc" \
     [ -e "$f" ] || { echo "not installed: $f" >&2; exit 1; }
 done
 
-echo "== build the example with its Makefile"
+echo "== build the examples with their Makefile"
 mkdir "$tmp/example"
-cp "$src/plugins/examples/constant_force.c" "$src/plugins/examples/Makefile" "$tmp/example/"
+cp "$src/plugins/examples/constant_force.c" "$src/plugins/examples/quadratic.c" \
+   "$src/plugins/examples/Makefile" "$tmp/example/"
 PKG_CONFIG_PATH=$prefix/$libdir/pkgconfig
 export PKG_CONFIG_PATH
 ${MAKE:-make} -C "$tmp/example"
 plugin=$tmp/example/constant_force.so
-[ -f "$plugin" ] || { echo "the Makefile made no constant_force.so" >&2; exit 1; }
-# it needs nothing of libmavuq: no mq_ symbol undefined, no libmavuq needed
-if nm -D --undefined-only "$plugin" | grep -q ' mq_'; then
-    nm -D --undefined-only "$plugin" >&2
-    echo "the plugin calls into libmavuq" >&2
-    exit 1
-fi
-if readelf -d "$plugin" | grep NEEDED | grep -q mavuq; then
-    echo "the plugin links libmavuq" >&2
-    exit 1
-fi
+surrogate=$tmp/example/quadratic.so
+for so in "$plugin" "$surrogate"; do
+    [ -f "$so" ] || { echo "the Makefile made no $so" >&2; exit 1; }
+    # it needs nothing of libmavuq: no mq_ symbol undefined, no libmavuq needed
+    if nm -D --undefined-only "$so" | grep -q ' mq_'; then
+        nm -D --undefined-only "$so" >&2
+        echo "$so calls into libmavuq" >&2
+        exit 1
+    fi
+    if readelf -d "$so" | grep NEEDED | grep -q mavuq; then
+        echo "$so links libmavuq" >&2
+        exit 1
+    fi
+done
 
 echo "== fly it with the installed mavuq"
 cat > "$tmp/example/check.lua" <<'EOF'
@@ -120,6 +126,9 @@ end
 print("plugin_example_out_of_tree: all checks passed")
 EOF
 "$prefix/bin/mavuq" "$tmp/example/check.lua" "$plugin"
+
+echo "== the surrogate example, from Lua"
+"$prefix/bin/mavuq" "$src/plugins/examples/check_quadratic.lua" "$plugin" "$surrogate"
 
 echo "== the same with the stock interpreter and the installed module"
 if [ "${MAVUQ_SANITIZED:-0}" = 1 ]; then

@@ -96,9 +96,11 @@ refused({ "scenario", "speed", "without waypoints" }, scen,
         { plant = q, controller = mpc {}, speed = 1, duration = 1 })
 refused({ "scenario", "disturbance", "expected a disturbance model", "got controller" }, scen,
         { plant = q, controller = c, disturbance = c, duration = 1 })
-refused({ "sine_gust", "variant", "'corrected', 'seed'", "did you mean 'seed'" },
-        uq.disturbance.sine_gust, { variant = "sed" })
-refused({ "sine_gust", "xi", "6 numbers", "got 3" }, uq.disturbance.sine_gust, { xi = { 0, 0, 0 } })
+refused({ "sine_gust", "amplitude", "3 numbers", "got 6" }, uq.disturbance.sine_gust,
+        { amplitude = { 0.2, 0.2, 0.2, 0.1, 0.1, 0.1 } })
+refused({ "sine_gust", "frequency[2]", "expected a number in [0, 10000] rad/s", "got -1" },
+        uq.disturbance.sine_gust, { frequency = { 1, -1, 1 } })
+refused({ "sine_gust", "no parameter 'xi'" }, uq.disturbance.sine_gust, { xi = { 0, 0, 0 } })
 -- plant variants and aerodynamics, wind models: names, signs, times
 refused({ "quadrotor", "rotors", "'first_order', 'ideal'", "did you mean 'ideal'" },
         uq.plant.quadrotor, { rotors = "idael" })

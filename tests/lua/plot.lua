@@ -9,7 +9,8 @@ uq.quiet(true)
 local s = uq.scenario {
   plant = uq.plant.quadrotor {}, controller = uq.controller.mpc {},
   disturbance = uq.disturbance.sine_gust {
-    xi = { uq.normal(0, 1, "xi1"), 0, 0, uq.normal(0, 1, "xi4"), 0, 0 } },
+    amplitude = { 0.2 + 0.1 * uq.normal(0, 1, "xi1"), 0.2, 0.2 },
+    frequency = { math.pi + 0.3 * uq.normal(0, 1, "xi4"), math.pi, math.pi } },
   waypoints = { { 1, 1, 0 }, { 1, 1, 1 }, { 2, 1, 1 } }, speed = 1 }
 local p = s:pce { order = 2, samples = 20, outputs = { "rx", "ry" } }
 local mc = s:montecarlo { samples = 40, outputs = { "rx", "ry" } }
@@ -187,7 +188,7 @@ local fr = uq.montecarlo(function(a) return { a, a } end, { uq.normal(0, 1, "a")
 refused({ "uq.plot.tunnel: compare: no output 'rx'" }, T, with { compare = fr })
 local short = uq.scenario {
   plant = uq.plant.quadrotor {}, controller = uq.controller.mpc {},
-  disturbance = uq.disturbance.sine_gust { xi = { uq.normal(0, 1, "xi1"), 0, 0, 0, 0, 0 } },
+  disturbance = uq.disturbance.sine_gust { amplitude = { 0.2 + 0.1 * uq.normal(0, 1, "xi1"), 0.2, 0.2 } },
   waypoints = { { 1, 1, 0 }, { 1, 1, 1 } }, speed = 1 }
 refused({ "uq.plot.tunnel: compare: expected a result over the output times of result (" ..
           nt .. " from 0 to 5), got" }, T,

@@ -19,12 +19,12 @@ local function scenario(plant, ctrl, dist)
                        disturbance = dist, waypoints = seed, speed = 1 }
 end
 local xi = uq.normal(0, 1, "xi1")
-local s = scenario(nil, nil, uq.disturbance.sine_gust { xi = { xi, 0, 0, 0, 0, 0 } })
+local s = scenario(nil, nil, uq.disturbance.sine_gust { amplitude = { 0.2 + 0.1 * xi, 0.2, 0.2 } })
 local good = s:pce { order = 1, samples = 4, outputs = { "rx" } }
 
 local six = scenario(nil, nil, uq.disturbance.sine_gust {
-  xi = { uq.normal(0, 1), uq.normal(0, 1), uq.normal(0, 1), uq.normal(0, 1), uq.normal(0, 1),
-         uq.normal(0, 1) } })
+  amplitude = { uq.normal(0.2, 0.1), uq.normal(0.2, 0.1), uq.normal(0.2, 0.1) },
+  frequency = { uq.normal(math.pi, 0.3), uq.normal(math.pi, 0.3), uq.normal(math.pi, 0.3) } })
 refused({ "scenario:pce", "samples", "at least 84", "got 50" }, six.pce, six,
         { order = 3, samples = 50 })
 refused({ "uq.montecarlo", "inputs", "at least one random input", "got none" }, uq.montecarlo,
@@ -48,8 +48,8 @@ refused({ "scenario:pce", "no random inputs" }, plain.pce, plain, {})
 -- random inputs go only where a real number goes
 refused({ "mpc", "horizon", "whole number", "got a random input" }, uq.controller.mpc,
         { horizon = uq.normal(20, 1) })
-refused({ "sine_gust", "variant", "expected a string", "got a random input" },
-        uq.disturbance.sine_gust, { variant = uq.normal(0, 1) })
+refused({ "sine_gust", "acts_on", "expected a string", "got a random input" },
+        uq.disturbance.sine_gust, { acts_on = uq.normal(0, 1) })
 refused({ "openloop", "schedule[1][2]", "got a random input" }, uq.controller.openloop,
         { schedule = { { 0, uq.normal(300, 1), 0, 0, 0 } } })
 refused({ "quadrotor", "mass", "(0, 10000] kg", "got 0" }, uq.plant.quadrotor,

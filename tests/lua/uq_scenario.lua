@@ -12,7 +12,9 @@ for k = 1, 6 do xi[k] = uq.normal(0, 1, "xi" .. k) end
 local s = uq.scenario {
   plant = uq.plant.quadrotor {},
   controller = uq.controller.mpc { phi_max = 30 },
-  disturbance = uq.disturbance.sine_gust { xi = xi },
+  disturbance = uq.disturbance.sine_gust {
+    amplitude = { 0.2 + 0.1 * xi[1], 0.2 + 0.1 * xi[2], 0.2 + 0.1 * xi[3] },
+    frequency = { math.pi + 0.3 * xi[4], math.pi + 0.3 * xi[5], math.pi + 0.3 * xi[6] } },
   waypoints = { { 1, 1, 0 }, { 1, 1, 1 }, { 2, 1, 1 }, { 2, 2, 1 }, { 1, 2, 1 }, { 1, 1, 1 } },
   speed = 1,
 }
@@ -30,7 +32,7 @@ local s2 = uq.scenario {
   plant = uq.plant.quadrotor { mass = m, inertia = { 2.238e-3, uq.normal(2.986e-3, 1e-4), 4.804e-3 },
                                k_w = shared },
   controller = uq.controller.mpc {},
-  disturbance = uq.disturbance.sine_gust { amplitude_scale = shared, xi = { xi[1], 0, 0, 0, 0, 0 } },
+  disturbance = uq.disturbance.sine_gust { amplitude = { shared, 0.2 + 0.1 * xi[1], 0.2 } },
   waypoints = { { 1, 1, 0 }, { 1, 1, 1 } }, speed = 1,
 }
 local names = {}

@@ -45,7 +45,7 @@ extern "C" {
 #endif
 
 #define MQ_ABI_MAJOR 5
-#define MQ_ABI_MINOR 0
+#define MQ_ABI_MINOR 1
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -74,7 +74,8 @@ typedef enum {
     MQ_KIND_DISTURBANCE,
     MQ_KIND_THRUST_CONTROLLER, /* a controller of the thrust vector: the host wraps it in
                                   the shared attitude loop and registers a controller */
-    MQ_KIND_COUNT
+    MQ_KIND_SURROGATE,         /* minor 1: a surrogate method fitted to an ensemble */
+    MQ_KIND_COUNT              /* the host's number of kinds */
 } mq_kind;
 
 /* ---- parameter schema ------------------------------------------------ */
@@ -247,6 +248,21 @@ typedef struct {
     int warm_start;      /* start from the previous active set; default 1 */
 } mq_qp_settings;
 
+/* The standard variable a random input is written in, and the family of
+ * orthonormal polynomials of its measure (minor 1). */
+typedef enum {
+    MQ_GERM_NORMAL = 0,  /* standard normal; orthonormal Hermite He_n / sqrt(n!) */
+    MQ_GERM_UNIFORM      /* uniform on [-1, 1]; orthonormal Legendre sqrt(2n+1) P_n */
+} mq_germ;
+
+/* The stochastic space of an ensemble: its random inputs, their
+ * distributions and germs (minor 1). Query it through the host services. */
+typedef struct mq_space mq_space;
+/* An orthonormal polynomial basis and a polynomial chaos expansion on it,
+ * made through the host services (minor 1). */
+typedef struct mq_basis mq_basis;
+typedef struct mq_pce mq_pce;
+
 /* What a run hands every instance it makes. Fields a kind has no use for
  * are zero (a plant is made before there is a vehicle). */
 typedef struct {
@@ -342,6 +358,51 @@ struct mq_host {
      * the horizontal part to |f_xy| <= tan(tilt_max) f_z. Returns how many
      * of the two limits acted. */
     int (*thrust_clip)(const mq_thrust_limits *lim, double f[3]);
+
+    /* ---- minor 1: stochastic spaces and polynomial chaos ---------------- */
+
+    /* Input k of a space: its germ, its physical value at germ value xi,
+     * and its name. */
+    mq_germ (*space_germ)(const mq_space *s, int k);
+    double (*space_value)(const mq_space *s, int k, double xi);
+    const char *(*space_name)(const mq_space *s, int k);
+    /* The orthonormal polynomial of degree n of germ g at x. */
+    double (*poly)(mq_germ g, int n, double x);
+    /* The basis of products of orthonormal polynomials in d germs whose
+     * degree vectors alpha satisfy (sum_k alpha_k^q)^(1/q) <= order (q = 1:
+     * total degree), term 0 the constant, ordered by total degree, then
+     * lexicographically descending; NULL with err on bad arguments or more
+     * than 200000 terms. Its size, the d degrees of term j, and every term
+     * at a point xi (d values) into psi. */
+    mq_basis *(*basis_new)(const mq_germ *germs, int d, int order, double q, char *err,
+                           size_t errlen);
+    void (*basis_free)(mq_basis *b);
+    int (*basis_size)(const mq_basis *b);
+    const int *(*basis_term)(const mq_basis *b, int j);
+    void (*basis_eval)(const mq_basis *b, const double *xi, double *psi);
+    /* PCE of nout outputs on b (which outlives it): by least squares on n
+     * samples xi (n x d, row-major), Y column-major n x nout, one QR for
+     * every output, *cond its condition number; or by projection with
+     * quadrature weights w (n). NULL with err. */
+    mq_pce *(*pce_regression)(const mq_basis *b, int n, const double *xi, int nout,
+                              const double *Y, double *cond, char *err, size_t errlen);
+    mq_pce *(*pce_projection)(const mq_basis *b, int n, const double *xi, const double *w,
+                              int nout, const double *Y, char *err, size_t errlen);
+    /* An expansion on b with the given coefficients (P per output, output
+     * after output) and leave-one-out errors (NULL: none), as saved. */
+    mq_pce *(*pce_from_coefficients)(const mq_basis *b, int nout, const double *coef,
+                                     const double *loo, char *err, size_t errlen);
+    void (*pce_free)(mq_pce *p);
+    /* Output k of an expansion: its coefficients (basis order), mean c_0,
+     * variance sum_{j>0} c_j^2, first and total Sobol indices (d each),
+     * leave-one-out error relative to the variance (NAN for projection),
+     * and its value at xi. */
+    const double *(*pce_coefficients)(const mq_pce *p, int k);
+    double (*pce_mean)(const mq_pce *p, int k);
+    double (*pce_variance)(const mq_pce *p, int k);
+    void (*pce_sobol)(const mq_pce *p, int k, double *first, double *total);
+    double (*pce_loo)(const mq_pce *p, int k);
+    double (*pce_eval)(const mq_pce *p, int k, const double *xi);
 };
 
 /* ---- plants ------------------------------------------------------------ */
@@ -459,6 +520,95 @@ typedef struct {
                              size_t whylen);
 } mq_disturbance_ops;
 
+/* ---- surrogates (minor 1) ----------------------------------------------------
+ * A surrogate method fits the outputs of an ensemble, in germ space, and
+ * answers for them: values at new points, moments, Sobol indices, a
+ * validation error. Its schema holds its options (the order of a PCE,
+ * say); the host's own options (samples, design, seed, threads, outputs)
+ * are apart. A fitted surrogate is immutable: every op after fit only
+ * reads it, so that many threads may query it at once.
+ */
+
+/* What a fit receives: the germ points of the done samples, their weights
+ * when the design is a quadrature, and the outputs. */
+typedef struct {
+    size_t size;             /* sizeof(mq_fit_data) of the host */
+    const mq_host *host;
+    const mq_space *space;   /* the d random inputs (host->space_germ, ...) */
+    int d;                   /* germ dimensions */
+    const mq_germ *germs;    /* d germs */
+    int n;                   /* samples (0 for plan and load) */
+    const double *xi;        /* n x d germ points, row-major */
+    const double *w;         /* n quadrature weights summing to 1, or NULL: a sampling design */
+    int nout;                /* outputs */
+    const double *y;         /* n x nout outputs, column-major: y[k n + i] */
+} mq_fit_data;
+
+/* How a fit went, apart from its errors: what the host shows beside the
+ * result. The host zeroes it, condition NAN, before the fit. */
+typedef struct {
+    size_t size;                    /* sizeof(mq_fit_report) of the host */
+    double condition;               /* the condition number of a regression, or NAN */
+    char warning[MQ_ERRMSG_SIZE];   /* a caution about the fit, "" for none */
+} mq_fit_report;
+
+/* What a fit of some options needs, for the host to plan the design. */
+typedef struct {
+    size_t size;             /* sizeof(mq_fit_plan) of the host */
+    int min_samples;         /* the least number of samples (0: no least) */
+    int level;               /* the default level of a quadrature design (0: none) */
+    char what[160];          /* what the least number is for: "84 terms of order 3 in 6
+                                inputs" */
+} mq_fit_plan;
+
+/* flags of mq_surrogate_ops */
+#define MQ_SURROGATE_QUADRATURE 1u  /* fits by quadrature: needs the weights of a tensor or
+                                       Smolyak design */
+
+typedef struct {
+    size_t size;             /* sizeof(mq_surrogate_ops) */
+    const char *family;      /* what kind of surrogate it is: "pce", "response surface", ...;
+                                a result shows it as its kind */
+    unsigned flags;          /* MQ_SURROGATE_* */
+    /* Optional: what a fit of options needs in a space of the shape of
+     * data (n = 0) (default: nothing the host can plan: samples must be
+     * given). 0, or -1 with err naming the option at fault. */
+    int (*plan)(const mq_component *component, const mq_value *options,
+                const mq_fit_data *data, mq_fit_plan *out, char *err, size_t errlen);
+    /* Required: a fitted surrogate of data, or NULL with err naming the
+     * option or the data at fault; report says how it went. */
+    void *(*fit)(const mq_component *component, const mq_value *options,
+                 const mq_fit_data *data, mq_fit_report *report, char *err, size_t errlen);
+    /* Optional: free a fitted surrogate. */
+    void (*destroy)(void *self);
+    /* Required: outputs k0 .. k0 + nk - 1 at the n points xi (n x d,
+     * row-major) into out, column-major n x nk: out[j n + i]. */
+    void (*eval)(void *self, int n, const double *xi, int k0, int nk, double *out);
+    /* Optional: mean and variance of output k (default: from draws of
+     * eval). */
+    void (*moments)(void *self, int k, double *mean, double *var);
+    /* Optional: first-order and total Sobol indices of output k, d each,
+     * zeros when it does not vary (default: pick-freeze estimates from
+     * draws of eval). */
+    void (*sobol)(void *self, int k, double *first, double *total);
+    /* Optional: a validation error of output k, relative to its variance
+     * (default: 10-fold cross-validation by refits). */
+    double (*validation)(void *self, int k);
+    /* Optional: output k as an expansion on an orthonormal polynomial
+     * basis: its number of terms, with their degrees (d per term, term
+     * after term) and coefficients (default: none, -1). */
+    int (*expansion)(void *self, int k, const int **degrees, const double **coefficients);
+    /* Optional: the bytes of the fitted surrogate into buf (cap bytes; NULL
+     * and 0 to ask): returns how many it takes (default: it cannot be
+     * saved). */
+    size_t (*save)(void *self, void *buf, size_t cap);
+    /* Optional, with save: the surrogate those bytes hold, fitted with
+     * options to a space of the shape of data (n = 0), or NULL with err. */
+    void *(*load)(const mq_component *component, const mq_value *options,
+                  const mq_fit_data *data, const void *buf, size_t len, char *err,
+                  size_t errlen);
+} mq_surrogate_ops;
+
 /* ---- the descriptor ------------------------------------------------------ */
 
 struct mq_component {
@@ -474,6 +624,7 @@ struct mq_component {
         const mq_controller_ops *controller;
         const mq_thrust_ops *thrust;
         const mq_disturbance_ops *disturbance;
+        const mq_surrogate_ops *surrogate; /* minor 1 */
     } ops;
     const void *data;  /* for components made at run time (their create reads
                           it from the descriptor); NULL in plugins */

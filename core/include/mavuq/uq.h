@@ -21,10 +21,7 @@ extern "C" {
 
 /* ---- germs and distributions ------------------------------------------ */
 
-typedef enum {
-    MQ_GERM_NORMAL = 0,  /* standard normal; orthonormal Hermite He_n / sqrt(n!) */
-    MQ_GERM_UNIFORM      /* uniform on [-1, 1]; orthonormal Legendre sqrt(2n+1) P_n */
-} mq_germ;
+/* mq_germ (standard normal or uniform germs) is in <mavuq/plugin.h>. */
 
 typedef enum {
     MQ_DIST_NORMAL = 0,  /* p1 = mu, p2 = sigma > 0:  mu + sigma xi */
@@ -108,7 +105,7 @@ MQ_API mq_errcode mq_gauss_rule(mq_germ g, int n, double *x, double *w, mq_error
 
 /* ---- orthonormal bases ---------------------------------------------------- */
 
-typedef struct mq_basis mq_basis;
+/* mq_basis is declared in <mavuq/plugin.h>. */
 
 /* The basis of products of orthonormal polynomials in the d germs whose
  * degree vectors alpha satisfy (sum_k alpha_k^q)^(1/q) <= order: q = 1 is
@@ -129,7 +126,7 @@ MQ_API double mq_poly(mq_germ g, int n, double x);
 
 /* ---- polynomial chaos expansions --------------------------------------- */
 
-typedef struct mq_pce mq_pce;
+/* mq_pce is declared in <mavuq/plugin.h>. */
 
 /* An expansion refers to its basis, which must outlive it.
  *
@@ -143,6 +140,11 @@ MQ_API mq_pce *mq_pce_regression(const mq_basis *b, int n, const double *xi, int
 /* Fit by projection on a quadrature design: c_j = sum_i w_i psi_j(xi_i) y_i. */
 MQ_API mq_pce *mq_pce_projection(const mq_basis *b, const mq_design *q, int nout, const double *Y,
                           mq_error *err);
+/* An expansion on b of nout outputs with the given coefficients (P per
+ * output, output after output) and leave-one-out errors (nout, or NULL for
+ * none: NAN): a saved expansion read back. */
+MQ_API mq_pce *mq_pce_from_coefficients(const mq_basis *b, int nout, const double *coef,
+                                        const double *loo, mq_error *err);
 MQ_API void mq_pce_free(mq_pce *p);
 MQ_API int mq_pce_outputs(const mq_pce *p);
 MQ_API const mq_basis *mq_pce_basis(const mq_pce *p);
@@ -178,20 +180,51 @@ MQ_API void mq_sample_stats_compute(const double *y, int n, mq_sample_stats *out
  * statistics (Hyndman-Fan type 7); work holds n doubles. */
 MQ_API double mq_sample_quantile(const double *y, int n, double q, double *work);
 
+/* ---- stochastic spaces ---------------------------------------------------- */
+
+/* The random inputs of a study (mq_space, declared in <mavuq/plugin.h>):
+ * their number, and input k's distribution, germ, name and physical value
+ * at germ value xi. */
+MQ_API int mq_space_dim(const mq_space *s);
+MQ_API const mq_dist *mq_space_dist(const mq_space *s, int k);
+MQ_API mq_germ mq_space_germ(const mq_space *s, int k);
+MQ_API const char *mq_space_name(const mq_space *s, int k);
+MQ_API double mq_space_value(const mq_space *s, int k, double xi);
+
 /* ---- studies: outputs at every point of a design ----------------------- */
 
 /* The outputs of n samples in d germ dimensions: nseries series of ntimes
  * values (channels over time) and nscalars scalars (metrics); output index
  * s ntimes + k for series s at time k, nseries ntimes + m for scalar m. A
- * sample is pending, done, or failed with a reason. */
+ * sample is pending, done, or failed with a reason. A study knows its
+ * stochastic space, and is shared by the results made from it: it is
+ * freed with its last reference. */
 typedef struct mq_study mq_study;
 
-/* A study with every sample pending; names and times are copied. NULL
- * with err when out of memory, or when the outputs would take more than
- * max_bytes (the error gives the estimate). */
-MQ_API mq_study *mq_study_new(const mq_design *design, int ntimes, const double *times, int nseries,
-                       const char *const *series_names, int nscalars,
-                       const char *const *scalar_names, double max_bytes, mq_error *err);
+/* The shape of a study: its outputs, their units (NULL for none) and its
+ * inputs (d distributions and names; NULL names: x1, x2, ...). */
+typedef struct {
+    int ntimes;
+    const double *times;
+    int nseries;
+    const char *const *series_names;
+    const char *const *series_units;
+    int nscalars;
+    const char *const *scalar_names;
+    const char *const *scalar_units;
+    const mq_dist *inputs;
+    const char *const *input_names;
+} mq_study_shape;
+
+/* A study of the design's points with every sample pending; what shape
+ * points to is copied. NULL with err when out of memory, or when the
+ * outputs would take more than max_bytes (the error gives the estimate). */
+MQ_API mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape,
+                              double max_bytes, mq_error *err);
+/* Another reference to s (returned). References are taken and dropped by
+ * one thread at a time. */
+MQ_API mq_study *mq_study_retain(mq_study *s);
+/* Drop a reference; the last frees the study. NULL is allowed. */
 MQ_API void mq_study_free(mq_study *s);
 /* Store sample i's nout outputs (thread-safe for distinct i). */
 MQ_API void mq_study_set(mq_study *s, int i, const double *outputs);
@@ -199,6 +232,7 @@ MQ_API void mq_study_set(mq_study *s, int i, const double *outputs);
 MQ_API void mq_study_fail(mq_study *s, int i, const char *reason);
 MQ_API int mq_study_samples(const mq_study *s);
 MQ_API int mq_study_dim(const mq_study *s);
+MQ_API const mq_space *mq_study_space(const mq_study *s);
 MQ_API const double *mq_study_point(const mq_study *s, int i);
 MQ_API int mq_study_times(const mq_study *s);
 MQ_API double mq_study_time(const mq_study *s, int k);
@@ -206,15 +240,20 @@ MQ_API int mq_study_series(const mq_study *s);
 MQ_API const char *mq_study_series_name(const mq_study *s, int j);
 MQ_API int mq_study_scalars(const mq_study *s);
 MQ_API const char *mq_study_scalar_name(const mq_study *s, int j);
+/* The unit of series or scalar output name ("" when it has none). */
+MQ_API const char *mq_study_unit(const mq_study *s, const char *name);
 MQ_API int mq_study_outputs(const mq_study *s);
 /* Find the series or scalar named name: *series is 1 for a series, 0 for a
  * scalar, *index its number. MQ_ERR_NOTFOUND with a suggestion otherwise. */
 MQ_API mq_errcode mq_study_find(const mq_study *s, const char *name, int *series, int *index,
-                         mq_error *err);
+                                mq_error *err);
 /* The output time nearest t (index), or an error naming t when t lies
  * outside the recorded times by more than one output period. */
 MQ_API mq_errcode mq_study_time_index(const mq_study *s, double t, int *k, mq_error *err);
-/* The design's weights (NULL for sampling designs). */
+/* The design's name ("lhs", ...) as given to mq_study_set_design_name
+ * ("" before), and its weights (NULL for sampling designs). */
+MQ_API void mq_study_set_design_name(mq_study *s, const char *name);
+MQ_API const char *mq_study_design_name(const mq_study *s);
 MQ_API const double *mq_study_weights(const mq_study *s);
 /* 0 pending, 1 done, -1 failed; the reason of a failed sample. */
 MQ_API int mq_study_state(const mq_study *s, int i);
@@ -223,10 +262,108 @@ MQ_API int mq_study_done(const mq_study *s);
 /* Output o of the done samples, in sample order, into y (room for n);
  * returns how many. */
 MQ_API int mq_study_column(const mq_study *s, int o, double *y);
-/* Fit a PCE of every output on the done samples: regression, or projection
- * when the design has weights (then every sample must be done). *cond as
- * for mq_pce_regression. */
-MQ_API mq_pce *mq_study_fit(const mq_study *s, const mq_basis *b, double *cond, mq_error *err);
+/* Output o of sample i (meaningful when the sample is done). */
+MQ_API double mq_study_value(const mq_study *s, int i, int o);
+
+/* ---- surrogates: methods fitted to a study ---------------------------------- */
+
+/* A surrogate fitted by a component of kind MQ_KIND_SURROGATE (its ops in
+ * <mavuq/plugin.h>). The wrappers below give the defaults of the ops a
+ * method leaves out: moments from MQ_SURROGATE_DRAWS quasi-random draws of
+ * the surrogate (a scrambled Halton sequence in the germs; random draws
+ * beyond 100 dimensions), Sobol indices by pick-freeze estimates (Saltelli
+ * 2010, centred, for the first order, Jansen 1999 for the total) from
+ * MQ_SURROGATE_DRAWS / 2 quasi-random pairs of points, and a validation
+ * error by 10-fold cross-validation (refits on nine tenths of the samples,
+ * in sample order i mod 10, predicting the tenth; NAN on a quadrature
+ * design or below 10 samples). */
+typedef struct mq_surrogate mq_surrogate;
+
+/* Draws of a surrogate for its default moments and Sobol indices and for a
+ * result's quantiles, at a fixed seed. */
+#define MQ_SURROGATE_DRAWS 20000
+#define MQ_SURROGATE_SEED 0x5eed5eedu
+
+/* What method needs for options in the space of d germs (see
+ * mq_fit_plan); a method without a plan needs nothing the host can plan
+ * (all zero). space may be NULL when the plan is asked before a study
+ * exists. */
+MQ_API mq_errcode mq_surrogate_plan(const mq_component *method, const mq_params *options,
+                                    const mq_space *space, int d, const mq_germ *germs,
+                                    mq_fit_plan *out, mq_error *err);
+/* Fit method with options (a complete parameter set of its schema) to the
+ * done samples of study (kept referenced). Refuses a study without a done
+ * sample, a quadrature method on a sampling design or with a sample
+ * missing, and whatever the method refuses (its message). */
+MQ_API mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *options,
+                                      mq_study *study, mq_error *err);
+MQ_API void mq_surrogate_free(mq_surrogate *s);
+MQ_API const mq_component *mq_surrogate_method(const mq_surrogate *s);
+MQ_API const mq_params *mq_surrogate_options(const mq_surrogate *s);
+MQ_API mq_study *mq_surrogate_study(const mq_surrogate *s);
+MQ_API const mq_fit_report *mq_surrogate_report(const mq_surrogate *s);
+/* Outputs k0 .. k0 + nk - 1 at n germ points xi (n x d, row-major) into
+ * out, column-major n x nk. */
+MQ_API void mq_surrogate_eval(const mq_surrogate *s, int n, const double *xi, int k0, int nk,
+                              double *out);
+/* Mean and variance, first and total Sobol indices (d each), validation
+ * error of output k; the expansion of output k (its number of terms, their
+ * degrees and coefficients), or -1 when the method has none. */
+MQ_API void mq_surrogate_moments(mq_surrogate *s, int k, double *mean, double *var);
+MQ_API void mq_surrogate_sobol(mq_surrogate *s, int k, double *first, double *total);
+MQ_API double mq_surrogate_validation(mq_surrogate *s, int k);
+/* True when the validation error is the method's own (leave-one-out for
+ * the PCE regression), false when it is the default cross-validation. */
+MQ_API int mq_surrogate_validation_is_own(const mq_surrogate *s);
+MQ_API int mq_surrogate_expansion(const mq_surrogate *s, int k, const int **degrees,
+                                  const double **coefficients);
+/* The bytes of s into buf (cap bytes; buf may be NULL to ask); *len how
+ * many it takes. MQ_ERR_INVALID when the method cannot save. */
+MQ_API mq_errcode mq_surrogate_save(const mq_surrogate *s, void *buf, size_t cap, size_t *len,
+                                    mq_error *err);
+/* The surrogate saved in buf (len bytes) by method with options, for the
+ * space and outputs of study (kept referenced); NULL with err. */
+MQ_API mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *options,
+                                       mq_study *study, const void *buf, size_t len,
+                                       mq_error *err);
+
+/* ---- results: the statistics of a study ------------------------------------ */
+
+/* A study read as Monte Carlo samples, or through a surrogate fitted to
+ * it: the estimators users ask for. */
+typedef struct mq_result mq_result;
+
+/* A result of study (kept referenced) and surrogate (owned; NULL for Monte
+ * Carlo); NULL when out of memory. */
+MQ_API mq_result *mq_result_new(mq_study *study, mq_surrogate *surrogate, mq_error *err);
+MQ_API void mq_result_free(mq_result *r);
+MQ_API mq_study *mq_result_study(const mq_result *r);
+MQ_API mq_surrogate *mq_result_surrogate(const mq_result *r);
+/* Mean, variance and standard deviation of output o: the surrogate's, or
+ * of the done samples with their standard errors into *se (may be NULL;
+ * NAN for a surrogate). */
+MQ_API double mq_result_mean(mq_result *r, int o, double *se);
+MQ_API double mq_result_var(mq_result *r, int o, double *se);
+MQ_API double mq_result_std(mq_result *r, int o, double *se);
+/* How many values mq_result_sample gives: MQ_SURROGATE_DRAWS for a
+ * surrogate, the number of samples for Monte Carlo. */
+MQ_API int mq_result_sample_room(const mq_result *r);
+/* The values of output o: the surrogate at MQ_SURROGATE_DRAWS points
+ * drawn from the germs (MQ_SURROGATE_SEED), or the done samples, into y
+ * (room for mq_result_sample_room); returns how many. */
+MQ_API int mq_result_sample(mq_result *r, int o, double *y);
+/* The q-quantile (q in [0, 1]) of those values (type 7); an error without
+ * a done sample. */
+MQ_API mq_errcode mq_result_quantile(mq_result *r, int o, double q, double *out, mq_error *err);
+/* Write the moments of the series listed (n indices; NULL for all) over
+ * time as CSV: t, <name>_mean, <name>_std, then <name>_loo (a surrogate's
+ * own validation error) or <name>_cv (the default cross-validation), or
+ * <name>_mean_se, <name>_std_se (Monte Carlo). flags: MQ_CSV_UNITS. */
+MQ_API mq_errcode mq_result_write_moments(mq_result *r, const char *path, const int *series,
+                                          int n, unsigned flags, mq_error *err);
+/* Write every sample as CSV: its number, state, germ values, physical
+ * input values, metrics, then every series value as <name>@<t>. */
+MQ_API mq_errcode mq_result_write_samples(const mq_result *r, const char *path, mq_error *err);
 
 /* ---- ensembles: a scenario run at every point of a design ------------- */
 
@@ -235,10 +372,14 @@ enum { MQ_PART_PLANT = 0, MQ_PART_CONTROLLER, MQ_PART_DISTURBANCE,
        MQ_PARTS = MQ_PART_DISTURBANCE + MQ_MAX_DISTURBANCES };
 
 /* A random input bound to one number of a scenario's parameters: element
- * `element` of parameter `param` of part `part` takes the value of input
- * `input` of the stochastic space. */
+ * `element` of parameter `param` of part `part` takes the value offset +
+ * scale X, X the value of input `input` of the stochastic space: scale 1
+ * (or 0, an unset scale, taken as 1) and offset 0 bind X itself; another
+ * affine map lets one input drive several terms with their own
+ * coefficients. */
 typedef struct {
     int part, param, element, input;
+    double scale, offset;
 } mq_binding;
 
 /* What an ensemble runs: the loop with its nominal parameters (set
@@ -252,6 +393,7 @@ typedef struct {
     const mq_params *settings;
     int ninputs;
     const mq_dist *inputs;
+    const char *const *input_names; /* ninputs names, or NULL: x1, x2, ... */
     int nbindings;
     const mq_binding *bindings;
     int nchannels;
@@ -263,6 +405,16 @@ typedef void (*mq_progress_fn)(void *ctx, int finished, int total);
 
 /* How an ensemble ended. */
 typedef enum { MQ_ENSEMBLE_COMPLETED = 0, MQ_ENSEMBLE_INTERRUPTED } mq_ensemble_status;
+
+/* The thread count of the BLAS: OpenBLAS's openblas_get_num_threads(), or
+ * 0 for a BLAS without thread control. The policy of ensembles: while
+ * their workers run, the BLAS runs on one thread (the workers are the
+ * parallelism; a model calling LAPACK in every run, dryden's eigensolver
+ * say, would otherwise start the BLAS's own threads from every worker,
+ * which then spin against each other); the former count is restored before
+ * mq_ensemble_run returns, whatever happened. Fits after an ensemble use
+ * the BLAS's threads. */
+MQ_API int mq_blas_threads(void);
 
 /* Run spec at every point of design (germ values; each input's value is
  * mq_dist_value of its germ) on `threads` threads (0: every core). A

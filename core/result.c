@@ -1,0 +1,258 @@
+/*
+ * result.c - the statistics of a study: moments (with their standard
+ * errors for Monte Carlo), samples and quantiles, read from the done
+ * samples or from a surrogate fitted to them, and their CSV exports.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mavuq/uq.h"
+
+struct mq_result {
+    mq_study *study;
+    mq_surrogate *surrogate;  /* NULL for Monte Carlo */
+    double *work;             /* a column of the study, or surrogate draws */
+    double *points;           /* the surrogate's draws for sample() */
+};
+
+mq_result *mq_result_new(mq_study *study, mq_surrogate *surrogate, mq_error *err)
+{
+    mq_result *r = calloc(1, sizeof *r);
+    int room = surrogate ? MQ_SURROGATE_DRAWS : mq_study_samples(study);
+    if (r && !(r->work = malloc(sizeof(double) * (size_t)(room > 0 ? room : 1)))) {
+        free(r);
+        r = NULL;
+    }
+    if (!r) {
+        mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+        return NULL;
+    }
+    r->study = mq_study_retain(study);
+    r->surrogate = surrogate;
+    return r;
+}
+
+void mq_result_free(mq_result *r)
+{
+    if (!r)
+        return;
+    mq_surrogate_free(r->surrogate);
+    mq_study_free(r->study);
+    free(r->work);
+    free(r->points);
+    free(r);
+}
+
+mq_study *mq_result_study(const mq_result *r)
+{
+    return r->study;
+}
+
+mq_surrogate *mq_result_surrogate(const mq_result *r)
+{
+    return r->surrogate;
+}
+
+/* The sample statistics of output o's done samples. */
+static mq_sample_stats column_stats(mq_result *r, int o)
+{
+    mq_sample_stats st;
+    mq_sample_stats_compute(r->work, mq_study_column(r->study, o, r->work), &st);
+    return st;
+}
+
+double mq_result_mean(mq_result *r, int o, double *se)
+{
+    double mean, var;
+    if (r->surrogate) {
+        mq_surrogate_moments(r->surrogate, o, &mean, &var);
+        if (se)
+            *se = NAN;
+        return mean;
+    }
+    mq_sample_stats st = column_stats(r, o);
+    if (se)
+        *se = st.se_mean;
+    return st.mean;
+}
+
+double mq_result_var(mq_result *r, int o, double *se)
+{
+    double mean, var;
+    if (r->surrogate) {
+        mq_surrogate_moments(r->surrogate, o, &mean, &var);
+        if (se)
+            *se = NAN;
+        return var;
+    }
+    mq_sample_stats st = column_stats(r, o);
+    if (se)
+        *se = st.se_var;
+    return st.var;
+}
+
+double mq_result_std(mq_result *r, int o, double *se)
+{
+    if (r->surrogate)
+        return sqrt(mq_result_var(r, o, se));
+    mq_sample_stats st = column_stats(r, o);
+    if (se)
+        *se = st.se_std;
+    return st.std;
+}
+
+int mq_result_sample_room(const mq_result *r)
+{
+    return r->surrogate ? MQ_SURROGATE_DRAWS : mq_study_samples(r->study);
+}
+
+int mq_result_sample(mq_result *r, int o, double *y)
+{
+    if (!r->surrogate)
+        return mq_study_column(r->study, o, y);
+    if (!r->points) {
+        const mq_space *sp = mq_study_space(r->study);
+        int d = mq_space_dim(sp);
+        mq_germ *germs = malloc(sizeof(mq_germ) * (size_t)(d > 0 ? d : 1));
+        mq_design des;
+        for (int k = 0; germs && k < d; k++)
+            germs[k] = mq_space_germ(sp, k);
+        if (germs && mq_design_sample(MQ_DESIGN_MC, germs, d, MQ_SURROGATE_DRAWS,
+                                      MQ_SURROGATE_SEED, &des, NULL) == MQ_OK) {
+            r->points = des.xi;
+            free(des.w);
+        }
+        free(germs);
+        if (!r->points)
+            return 0;
+    }
+    mq_surrogate_eval(r->surrogate, MQ_SURROGATE_DRAWS, r->points, o, 1, y);
+    return MQ_SURROGATE_DRAWS;
+}
+
+mq_errcode mq_result_quantile(mq_result *r, int o, double q, double *out, mq_error *err)
+{
+    if (!(q >= 0 && q <= 1))
+        return mq_error_set(err, MQ_ERR_INVALID, "q: expected a number in [0, 1], got %g", q);
+    int room = mq_result_sample_room(r);
+    double *y = malloc(sizeof(double) * 2 * (size_t)(room > 0 ? room : 1));
+    if (!y)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    int n = mq_result_sample(r, o, y);
+    mq_errcode rc = MQ_OK;
+    if (n < 1)
+        rc = mq_error_set(err, MQ_ERR_INVALID, "quantile: no done sample");
+    else
+        *out = mq_sample_quantile(y, n, q, y + room);
+    free(y);
+    return rc;
+}
+
+/* Open path for writing, or an error naming it. */
+static FILE *open_out(const char *path, mq_error *err)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        mq_error_set(err, MQ_ERR_INVALID, "path: cannot write '%s': %s", path, strerror(errno));
+    return f;
+}
+
+/* Close f; an error naming path when anything failed to be written. */
+static mq_errcode close_out(FILE *f, const char *path, mq_error *err)
+{
+    int bad = ferror(f);
+    if ((fclose(f) != 0) | bad)
+        return mq_error_set(err, MQ_ERR_INVALID, "path: error writing '%s'", path);
+    return MQ_OK;
+}
+
+/* Write a header column <name>_<what>, with " [unit]" when units. */
+static void put_column(FILE *f, const char *name, const char *what, const char *unit)
+{
+    fprintf(f, ",%s_%s", name, what);
+    if (unit && unit[0])
+        fprintf(f, " [%s]", unit);
+}
+
+mq_errcode mq_result_write_moments(mq_result *r, const char *path, const int *series, int n,
+                                   unsigned flags, mq_error *err)
+{
+    const mq_study *s = r->study;
+    int nt = mq_study_times(s), ns = series ? n : mq_study_series(s);
+    int units = (flags & MQ_CSV_UNITS) != 0;
+    const char *validation = !r->surrogate ? NULL
+                             : mq_surrogate_validation_is_own(r->surrogate) ? "loo"
+                                                                             : "cv";
+    FILE *f = open_out(path, err);
+    if (!f)
+        return MQ_ERR_INVALID;
+    fputs(units ? "t [s]" : "t", f);
+    for (int j = 0; j < ns; j++) {
+        const char *nm = mq_study_series_name(s, series ? series[j] : j);
+        const char *u = units ? mq_study_unit(s, nm) : NULL;
+        put_column(f, nm, "mean", u);
+        put_column(f, nm, "std", u);
+        if (validation) {
+            put_column(f, nm, validation, NULL);
+        } else {
+            put_column(f, nm, "mean_se", u);
+            put_column(f, nm, "std_se", u);
+        }
+    }
+    fputc('\n', f);
+    for (int k = 0; k < nt; k++) {
+        fprintf(f, "%.10g", mq_study_time(s, k));
+        for (int j = 0; j < ns; j++) {
+            int o = (series ? series[j] : j) * nt + k;
+            double se_m = 0, se_s = 0, m = mq_result_mean(r, o, &se_m);
+            double sd = mq_result_std(r, o, &se_s);
+            if (validation)
+                fprintf(f, ",%.12g,%.12g,%.6g", m, sd,
+                        mq_surrogate_validation(r->surrogate, o));
+            else
+                fprintf(f, ",%.12g,%.12g,%.6g,%.6g", m, sd, se_m, se_s);
+        }
+        fputc('\n', f);
+    }
+    return close_out(f, path, err);
+}
+
+mq_errcode mq_result_write_samples(const mq_result *r, const char *path, mq_error *err)
+{
+    const mq_study *s = r->study;
+    const mq_space *sp = mq_study_space(s);
+    int d = mq_study_dim(s), ns = mq_study_series(s), nt = mq_study_times(s);
+    int nm = mq_study_scalars(s), n = mq_study_samples(s);
+    FILE *f = open_out(path, err);
+    if (!f)
+        return MQ_ERR_INVALID;
+    fputs("sample,state", f);
+    for (int k = 0; k < d; k++)
+        fprintf(f, ",xi:%s", mq_space_name(sp, k));
+    for (int k = 0; k < d; k++)
+        fprintf(f, ",%s", mq_space_name(sp, k));
+    for (int m = 0; m < nm; m++)
+        fprintf(f, ",%s", mq_study_scalar_name(s, m));
+    for (int j = 0; j < ns; j++)
+        for (int k = 0; k < nt; k++)
+            fprintf(f, ",%s@%.10g", mq_study_series_name(s, j), mq_study_time(s, k));
+    fputc('\n', f);
+    for (int i = 0; i < n; i++) {
+        int st = mq_study_state(s, i);
+        const double *xi = mq_study_point(s, i);
+        fprintf(f, "%d,%s", i + 1, st == 1 ? "done" : st < 0 ? "failed" : "pending");
+        for (int k = 0; k < d; k++)
+            fprintf(f, ",%.17g", xi[k]);
+        for (int k = 0; k < d; k++)
+            fprintf(f, ",%.17g", mq_space_value(sp, k, xi[k]));
+        for (int o = ns * nt; o < ns * nt + nm; o++)
+            fprintf(f, ",%.15g", st == 1 ? mq_study_value(s, i, o) : NAN);
+        for (int o = 0; o < ns * nt; o++)
+            fprintf(f, ",%.15g", st == 1 ? mq_study_value(s, i, o) : NAN);
+        fputc('\n', f);
+    }
+    return close_out(f, path, err);
+}

@@ -1,0 +1,464 @@
+/*
+ * surrogate.c - surrogate methods fitted to a study, through their ops,
+ * and the generic defaults of the ops a method leaves out: moments and
+ * Sobol indices estimated from quasi-random draws of the surrogate, a
+ * validation error by 10-fold cross-validation. The draws and the cross-validation are made
+ * when first needed and kept; a surrogate is queried by one thread at a
+ * time.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "instance.h"
+#include "mavuq/uq.h"
+
+enum { FOLDS = 10 };
+
+struct mq_surrogate {
+    const mq_component *method;
+    const mq_surrogate_ops *ops;
+    mq_params *options;
+    mq_study *study;
+    void *self;
+    int d, nout;
+    mq_fit_report report;
+    double *draws;      /* MQ_SURROGATE_DRAWS x d germ points, for the default moments */
+    double *pairs;      /* MQ_SURROGATE_DRAWS / 2 points of 2d germs, for the default Sobol */
+    double *validation; /* nout errors of the default cross-validation */
+};
+
+/* The op `member` of the method's table, or NULL. */
+#define OP(s, member) MQ_OPTIONAL(mq_surrogate_ops, (s)->ops, member)
+
+/* The done samples of study, as a fit takes them: the points (n x d), the
+ * outputs column-major, the weights; `keep` (may be NULL) keeps sample i
+ * when keep[i] is set. Arrays owned by the caller. */
+typedef struct {
+    mq_fit_data data;
+    double *xi, *y;
+} fit_input;
+
+static void fit_input_free(fit_input *in)
+{
+    free(in->xi);
+    free(in->y);
+}
+
+static mq_errcode fit_input_make(const mq_study *study, const unsigned char *keep, fit_input *in,
+                                 mq_error *err)
+{
+    const mq_space *sp = mq_study_space(study);
+    int n = mq_study_samples(study), d = mq_study_dim(study), nout = mq_study_outputs(study);
+    int m = 0;
+    for (int i = 0; i < n; i++)
+        m += mq_study_state(study, i) == 1 && (!keep || keep[i]);
+    size_t rows = (size_t)(m > 0 ? m : 1);
+    memset(in, 0, sizeof *in);
+    in->xi = malloc(sizeof(double) * rows * (size_t)(d > 0 ? d : 1));
+    in->y = malloc(sizeof(double) * rows * (size_t)(nout > 0 ? nout : 1));
+    if (!in->xi || !in->y) {
+        fit_input_free(in);
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the fit of %d samples", m);
+    }
+    size_t r = 0;
+    for (int i = 0; i < n; i++) {
+        if (mq_study_state(study, i) != 1 || (keep && !keep[i]))
+            continue;
+        memcpy(in->xi + r * (size_t)d, mq_study_point(study, i), sizeof(double) * (size_t)d);
+        for (int o = 0; o < nout; o++)
+            in->y[(size_t)o * rows + r] = mq_study_value(study, i, o);
+        r++;
+    }
+    in->data = (mq_fit_data){ sizeof(mq_fit_data), mq_host_services(), sp, d, NULL, m, in->xi,
+                              keep ? NULL : mq_study_weights(study), nout, in->y };
+    return MQ_OK;
+}
+
+mq_errcode mq_surrogate_plan(const mq_component *method, const mq_params *options,
+                             const mq_space *space, int d, const mq_germ *germs,
+                             mq_fit_plan *out, mq_error *err)
+{
+    memset(out, 0, sizeof *out);
+    out->size = sizeof *out;
+    const mq_surrogate_ops *ops = method->ops.surrogate;
+    int (*plan)(const mq_component *, const mq_value *, const mq_fit_data *, mq_fit_plan *,
+                char *, size_t) = MQ_OPTIONAL(mq_surrogate_ops, ops, plan);
+    mq_fit_data shape = { sizeof shape, mq_host_services(), space, d, germs, 0, NULL, NULL, 0,
+                          NULL };
+    char msg[MQ_ERRMSG_SIZE] = "";
+    if (plan && plan(method, mq_params_values(options), &shape, out, msg, sizeof msg) != 0)
+        return mq_error_set(err, MQ_ERR_INVALID, "%s: %s", method->name,
+                            msg[0] ? msg : "refused its options");
+    return MQ_OK;
+}
+
+/* A surrogate of method with a copy of options on study, not yet fitted. */
+static mq_surrogate *surrogate_new(const mq_component *method, const mq_params *options,
+                                   mq_study *study, mq_error *err)
+{
+    if (!method || method->kind != MQ_KIND_SURROGATE) {
+        mq_error_set(err, MQ_ERR_INVALID, "method: expected a surrogate component, got %s",
+                     method ? mq_kind_name(method->kind) : "none");
+        return NULL;
+    }
+    mq_error inner;
+    if (!options || mq_params_schema(options) != &method->schema ||
+        mq_params_check_complete(options, &inner) != MQ_OK) {
+        mq_error_set(err, MQ_ERR_INVALID, "%s: %s", method->name,
+                     options && mq_params_schema(options) == &method->schema
+                         ? inner.msg
+                         : "the options are not those of the method");
+        return NULL;
+    }
+    mq_surrogate *s = calloc(1, sizeof *s);
+    if (s && !(s->options = mq_params_copy(options))) {
+        free(s);
+        s = NULL;
+    }
+    if (!s) {
+        mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+        return NULL;
+    }
+    s->method = method;
+    s->ops = method->ops.surrogate;
+    s->study = mq_study_retain(study);
+    s->d = mq_study_dim(study);
+    s->nout = mq_study_outputs(study);
+    s->report.size = sizeof s->report;
+    s->report.condition = NAN;
+    return s;
+}
+
+/* The germs of the study's space into a new array (d at least 1), or NULL. */
+static mq_germ *study_germs(const mq_study *study)
+{
+    int d = mq_study_dim(study);
+    mq_germ *g = malloc(sizeof(mq_germ) * (size_t)(d > 0 ? d : 1));
+    for (int k = 0; g && k < d; k++)
+        g[k] = mq_space_germ(mq_study_space(study), k);
+    return g;
+}
+
+/* Fit s's method to in; the fitted instance, or NULL with err. */
+static void *fit_with(const mq_surrogate *s, fit_input *in, mq_fit_report *report,
+                      mq_error *err)
+{
+    mq_germ *germs = study_germs(s->study);
+    if (!germs) {
+        mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+        return NULL;
+    }
+    in->data.germs = germs;
+    char msg[MQ_ERRMSG_SIZE] = "";
+    void *self = s->ops->fit(s->method, mq_params_values(s->options), &in->data, report, msg,
+                             sizeof msg);
+    if (!self)
+        mq_error_set(err, MQ_ERR_INVALID, "%s: %s", s->method->name,
+                     msg[0] ? msg : "refused the samples");
+    free(germs);
+    return self;
+}
+
+mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *options,
+                               mq_study *study, mq_error *err)
+{
+    mq_surrogate *s = surrogate_new(method, options, study, err);
+    if (!s)
+        return NULL;
+    int n = mq_study_samples(study), done = mq_study_done(study);
+    int quadrature = (s->ops->flags & MQ_SURROGATE_QUADRATURE) != 0;
+    if (quadrature && !mq_study_weights(study))
+        mq_error_set(err, MQ_ERR_INVALID, "design: method '%s' fits by quadrature: expected a "
+                     "quadrature design ('tensor' or 'smolyak'), got '%s'", method->name,
+                     mq_study_design_name(study));
+    else if (quadrature && done < n)
+        mq_error_set(err, MQ_ERR_INVALID, "samples: projection needs every quadrature point, "
+                     "but %d of %d failed or did not run", n - done, n);
+    else if (done == 0)
+        mq_error_set(err, MQ_ERR_INVALID, "samples: expected at least one done sample, got "
+                     "none of %d", n);
+    else {
+        fit_input in;
+        if (fit_input_make(study, NULL, &in, err) == MQ_OK) {
+            if (!quadrature)
+                in.data.w = NULL;
+            s->self = fit_with(s, &in, &s->report, err);
+            fit_input_free(&in);
+        }
+    }
+    if (!s->self) {
+        mq_surrogate_free(s);
+        return NULL;
+    }
+    return s;
+}
+
+void mq_surrogate_free(mq_surrogate *s)
+{
+    if (!s)
+        return;
+    void (*destroy)(void *) = OP(s, destroy);
+    if (s->self && destroy)
+        destroy(s->self);
+    mq_params_free(s->options);
+    mq_study_free(s->study);
+    free(s->draws);
+    free(s->pairs);
+    free(s->validation);
+    free(s);
+}
+
+const mq_component *mq_surrogate_method(const mq_surrogate *s)
+{
+    return s->method;
+}
+
+const mq_params *mq_surrogate_options(const mq_surrogate *s)
+{
+    return s->options;
+}
+
+mq_study *mq_surrogate_study(const mq_surrogate *s)
+{
+    return s->study;
+}
+
+const mq_fit_report *mq_surrogate_report(const mq_surrogate *s)
+{
+    return &s->report;
+}
+
+void mq_surrogate_eval(const mq_surrogate *s, int n, const double *xi, int k0, int nk,
+                       double *out)
+{
+    s->ops->eval(s->self, n, xi, k0, nk, out);
+}
+
+/* n points of the study's germs, taken `copies` times side by side (n x
+ * copies d): a scrambled Halton sequence, whose error falls faster than
+ * random draws' on smooth outputs, or random draws beyond its 100
+ * dimensions. NULL when out of memory. */
+static double *quasi_random(const mq_surrogate *s, int n, int copies)
+{
+    int d = s->d, dims = copies * d;
+    mq_germ *g = malloc(sizeof(mq_germ) * (size_t)(dims > 0 ? dims : 1));
+    mq_design des = { 0, 0, NULL, NULL };
+    for (int k = 0; g && k < dims; k++)
+        g[k] = mq_space_germ(mq_study_space(s->study), k % (d > 0 ? d : 1));
+    if (g && mq_design_sample(dims <= 100 ? MQ_DESIGN_HALTON : MQ_DESIGN_MC, g, dims, n,
+                              MQ_SURROGATE_SEED, &des, NULL) == MQ_OK)
+        free(des.w);
+    free(g);
+    return des.xi;
+}
+
+/* The points of the default moments (made once). */
+static const double *draws(mq_surrogate *s)
+{
+    if (!s->draws)
+        s->draws = quasi_random(s, MQ_SURROGATE_DRAWS, 1);
+    return s->draws;
+}
+
+void mq_surrogate_moments(mq_surrogate *s, int k, double *mean, double *var)
+{
+    void (*moments)(void *, int, double *, double *) = OP(s, moments);
+    if (moments) {
+        moments(s->self, k, mean, var);
+        return;
+    }
+    const double *xi = draws(s);
+    double *y = xi ? malloc(sizeof(double) * MQ_SURROGATE_DRAWS) : NULL;
+    *mean = *var = NAN;
+    if (!y)
+        return;
+    s->ops->eval(s->self, MQ_SURROGATE_DRAWS, xi, k, 1, y);
+    mq_sample_stats st;
+    mq_sample_stats_compute(y, MQ_SURROGATE_DRAWS, &st);
+    *mean = st.mean;
+    *var = st.var;
+    free(y);
+}
+
+/* Pick-freeze estimates from the draws: A their first half, B the second,
+ * AB_i A with column i from B; with f0 and V the mean and variance of f
+ * over A and B, S_i = mean((f(B) - f0) (f(AB_i) - f(A))) / V (Saltelli
+ * 2010, centred: the same expectation, a variance that does not grow with
+ * the mean) and ST_i = mean((f(A) - f(AB_i))^2) / (2 V) (Jansen 1999). */
+static void sobol_by_draws(mq_surrogate *s, int k, double *first, double *total)
+{
+    const int N = MQ_SURROGATE_DRAWS / 2, d = s->d;
+    if (!s->pairs)
+        s->pairs = quasi_random(s, N, 2);
+    const double *pairs = s->pairs;
+    double *ab = pairs ? malloc(sizeof(double) * 3 * (size_t)N * (size_t)d) : NULL;
+    double *f = ab ? malloc(sizeof(double) * 3 * (size_t)N) : NULL;
+    for (int i = 0; i < d; i++)
+        first[i] = total[i] = f ? 0 : NAN;
+    if (!f) {
+        free(ab);
+        return;
+    }
+    double *fa = f, *fb = f + N, *fab = f + 2 * N;
+    double *A = ab + (size_t)N * (size_t)d, *B = A + (size_t)N * (size_t)d;
+    for (int r = 0; r < N; r++) { /* point r of the pairs: A's in its first d, B's in the rest */
+        memcpy(A + (size_t)r * d, pairs + (size_t)r * 2 * d, sizeof(double) * (size_t)d);
+        memcpy(B + (size_t)r * d, pairs + ((size_t)r * 2 + 1) * d, sizeof(double) * (size_t)d);
+    }
+    s->ops->eval(s->self, 2 * N, A, k, 1, f); /* f(A), then f(B) */
+    mq_sample_stats st;
+    mq_sample_stats_compute(f, 2 * N, &st);
+    for (int i = 0; i < d && st.var > 0; i++) {
+        memcpy(ab, A, sizeof(double) * (size_t)N * (size_t)d);
+        for (int r = 0; r < N; r++)
+            ab[(size_t)r * d + i] = B[(size_t)r * d + i];
+        s->ops->eval(s->self, N, ab, k, 1, fab);
+        double sf = 0, st_sum = 0;
+        for (int r = 0; r < N; r++) {
+            sf += (fb[r] - st.mean) * (fab[r] - fa[r]);
+            st_sum += (fa[r] - fab[r]) * (fa[r] - fab[r]);
+        }
+        first[i] = sf / N / st.var;
+        total[i] = st_sum / N / (2 * st.var);
+    }
+    free(ab);
+    free(f);
+}
+
+void mq_surrogate_sobol(mq_surrogate *s, int k, double *first, double *total)
+{
+    void (*sobol)(void *, int, double *, double *) = OP(s, sobol);
+    if (sobol)
+        sobol(s->self, k, first, total);
+    else
+        sobol_by_draws(s, k, first, total);
+}
+
+int mq_surrogate_validation_is_own(const mq_surrogate *s)
+{
+    return OP(s, validation) != NULL;
+}
+
+/* 10-fold cross-validation of every output: refit without fold f (samples
+ * i with i mod 10 = f), predict it; the mean squared error over the
+ * samples relative to their population variance. NAN for a quadrature
+ * design, a method that refuses a fold, or too few samples. */
+static void cross_validate(mq_surrogate *s)
+{
+    int n = mq_study_samples(s->study), nout = s->nout, d = s->d;
+    double *sse = calloc((size_t)nout, sizeof(double));
+    double *pred = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1) * (size_t)nout);
+    unsigned char *keep = malloc((size_t)(n > 0 ? n : 1));
+    double *held = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1) * (size_t)(d > 0 ? d : 1));
+    s->validation = malloc(sizeof(double) * (size_t)(nout > 0 ? nout : 1));
+    int ok = sse && pred && keep && held && s->validation && !mq_study_weights(s->study) &&
+             mq_study_done(s->study) >= FOLDS;
+    for (int f = 0; ok && f < FOLDS; f++) {
+        int m = 0;
+        for (int i = 0; i < n; i++) {
+            keep[i] = i % FOLDS != f;
+            if (!keep[i] && mq_study_state(s->study, i) == 1)
+                memcpy(held + (size_t)m++ * (size_t)d, mq_study_point(s->study, i),
+                       sizeof(double) * (size_t)d);
+        }
+        fit_input in;
+        mq_fit_report report = { sizeof report, NAN, "" };
+        void *self = NULL;
+        if (m > 0 && fit_input_make(s->study, keep, &in, NULL) == MQ_OK) {
+            self = fit_with(s, &in, &report, NULL);
+            fit_input_free(&in);
+        }
+        ok = m == 0 || self != NULL;
+        if (!self)
+            continue;
+        s->ops->eval(self, m, held, 0, nout, pred);
+        for (int o = 0, r; o < nout; o++) {
+            r = 0;
+            for (int i = 0; i < n; i++)
+                if (!keep[i] && mq_study_state(s->study, i) == 1) {
+                    double e = mq_study_value(s->study, i, o) - pred[(size_t)o * m + r++];
+                    sse[o] += e * e;
+                }
+        }
+        void (*destroy)(void *) = OP(s, destroy);
+        if (destroy)
+            destroy(self);
+    }
+    int done = mq_study_done(s->study);
+    double *y = ok ? malloc(sizeof(double) * (size_t)done) : NULL;
+    for (int o = 0; s->validation && o < nout; o++) {
+        if (!y) {
+            s->validation[o] = NAN;
+            continue;
+        }
+        mq_sample_stats st;
+        mq_sample_stats_compute(y, mq_study_column(s->study, o, y), &st);
+        double pop = st.var * (done - 1) / done;
+        s->validation[o] = pop > 0 ? sse[o] / done / pop : 0;
+    }
+    free(y);
+    free(sse);
+    free(pred);
+    free(keep);
+    free(held);
+}
+
+double mq_surrogate_validation(mq_surrogate *s, int k)
+{
+    double (*validation)(void *, int) = OP(s, validation);
+    if (validation)
+        return validation(s->self, k);
+    if (!s->validation)
+        cross_validate(s);
+    return s->validation ? s->validation[k] : NAN;
+}
+
+int mq_surrogate_expansion(const mq_surrogate *s, int k, const int **degrees,
+                           const double **coefficients)
+{
+    int (*expansion)(void *, int, const int **, const double **) = OP(s, expansion);
+    return expansion ? expansion(s->self, k, degrees, coefficients) : -1;
+}
+
+mq_errcode mq_surrogate_save(const mq_surrogate *s, void *buf, size_t cap, size_t *len,
+                             mq_error *err)
+{
+    size_t (*save)(void *, void *, size_t) = OP(s, save);
+    if (!save || !OP(s, load))
+        return mq_error_set(err, MQ_ERR_INVALID, "%s: the method cannot save a fitted "
+                            "surrogate (it has no save and load ops)", s->method->name);
+    *len = save(s->self, buf, cap);
+    return MQ_OK;
+}
+
+mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *options,
+                                mq_study *study, const void *buf, size_t len, mq_error *err)
+{
+    mq_surrogate *s = surrogate_new(method, options, study, err);
+    if (!s)
+        return NULL;
+    void *(*load)(const mq_component *, const mq_value *, const mq_fit_data *, const void *,
+                  size_t, char *, size_t) = OP(s, load);
+    mq_germ *germs = study_germs(study);
+    char msg[MQ_ERRMSG_SIZE] = "";
+    if (!load || !OP(s, save))
+        mq_error_set(err, MQ_ERR_INVALID, "%s: the method cannot load a fitted surrogate (it "
+                     "has no save and load ops)", method->name);
+    else if (!germs)
+        mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    else {
+        mq_fit_data shape = { sizeof shape, mq_host_services(), mq_study_space(study), s->d,
+                              germs, 0, NULL, NULL, s->nout, NULL };
+        if (!(s->self = load(method, mq_params_values(options), &shape, buf, len, msg,
+                             sizeof msg)))
+            mq_error_set(err, MQ_ERR_INVALID, "%s: %s", method->name,
+                         msg[0] ? msg : "refused the bytes");
+    }
+    free(germs);
+    if (!s->self) {
+        mq_surrogate_free(s);
+        return NULL;
+    }
+    return s;
+}

@@ -1,0 +1,38 @@
+/*
+ * lrandom.h - random inputs (private to lua/): a distribution and an
+ * optional name, or an affine function of another input, standing
+ * wherever a model takes a real number.
+ */
+#ifndef LRANDOM_H
+#define LRANDOM_H
+
+#include <lua.h>
+
+#include "mavuq/uq.h"
+
+#define RANDOM_T "mavuq.random"
+
+/* A random input: a distribution and an optional name, or an affine
+ * function offset + scale X of another input X (its base, uservalue 1),
+ * as in `0.2 + 0.1 * xi`: one random variable driving several terms. A
+ * derived input copies its base's distribution and name. */
+typedef struct {
+    mq_dist dist;
+    char name[64];
+    double scale, offset;  /* 1 and 0 for a base input */
+} random_input;
+
+/* The random input at idx, or NULL. */
+random_input *lbind_test_random(lua_State *L, int idx);
+/* Push the base input of the random input at idx (itself when it is one). */
+void lbind_push_random_base(lua_State *L, int idx);
+/* The value of the random input r at its germ's origin. */
+double lbind_random_nominal(const random_input *r);
+/* True when r is a standard-normal germ, uq.normal(0, 1) itself. */
+int lbind_random_is_standard(const random_input *r);
+void lbind_push_random_string(lua_State *L, const random_input *r);
+void lbind_random_metatable(lua_State *L);
+/* Set uq.normal, uq.uniform, uq.lognormal in the table on top. */
+void lbind_random_functions(lua_State *L);
+
+#endif

@@ -1,0 +1,547 @@
+/*
+ * lresult.c - the result of an ensemble: the outputs at every design point
+ * (a study), read as Monte Carlo samples or through a surrogate fitted to
+ * them. Queries take an output name (a recorded channel, a metric, or "y"
+ * for a Lua function) and, for a series, an optional time t (the nearest
+ * output time; without it the answer is an array over time). The
+ * statistics are the core's: this file binds mq_result.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <lauxlib.h>
+
+#include "lresult.h"
+#include "lutil.h"
+
+mq_result *lbind_check_result(lua_State *L, int idx)
+{
+    result_box *b = luaL_checkudata(L, idx, RESULT_T);
+    if (!b->r)
+        luaL_error(L, "result: already closed");
+    return b->r;
+}
+
+static int result_gc(lua_State *L)
+{
+    result_box *b = luaL_checkudata(L, 1, RESULT_T);
+    mq_result_free(b->r);
+    b->r = NULL;
+    return 0;
+}
+
+result_box *lbind_push_result(lua_State *L)
+{
+    result_box *b = lua_newuserdatauv(L, sizeof *b, 0);
+    b->r = NULL;
+    luaL_setmetatable(L, RESULT_T);
+    return b;
+}
+
+/* The study of r, and its surrogate (NULL for Monte Carlo). */
+static mq_study *study_of(const mq_result *r)
+{
+    return mq_result_study(r);
+}
+
+static mq_surrogate *surrogate_of(const mq_result *r)
+{
+    return mq_result_surrogate(r);
+}
+
+/* What a query is about: the outputs it covers (one, or a series over
+ * time) and whether it is a series. */
+typedef struct {
+    int first, count, series;
+} target;
+
+/* The output(s) named by argument 2, at the time of argument 3 if given. */
+static target get_target(lua_State *L, const mq_result *r, const char *fn)
+{
+    mq_error err;
+    int series, index;
+    const mq_study *s = study_of(r);
+    if (mq_study_find(s, luaL_checkstring(L, 2), &series, &index, &err) != MQ_OK)
+        luaL_error(L, "%s: %s", fn, err.msg);
+    int nt = mq_study_times(s);
+    target t = { series ? index * nt : mq_study_series(s) * nt + index, series ? nt : 1, series };
+    if (series && !lua_isnoneornil(L, 3)) {
+        int k;
+        if (mq_study_time_index(s, luaL_checknumber(L, 3), &k, &err) != MQ_OK)
+            luaL_error(L, "%s: %s", fn, err.msg);
+        t.first += k;
+        t.count = 1;
+        t.series = 0;
+    }
+    return t;
+}
+
+/* Push the values f(r, output, &se) for the target: a number, or an array;
+ * with want_se also their standard errors. */
+static void push_values(lua_State *L, mq_result *r, target t,
+                        double (*f)(mq_result *, int, double *), int want_se)
+{
+    if (!t.series) {
+        double e = 0, v = f(r, t.first, &e);
+        lua_pushnumber(L, v);
+        if (want_se)
+            lua_pushnumber(L, e);
+        return;
+    }
+    lua_createtable(L, t.count, 0);
+    if (want_se)
+        lua_createtable(L, t.count, 0);
+    for (int k = 0; k < t.count; k++) {
+        double e = 0, v = f(r, t.first + k, &e);
+        lua_pushnumber(L, v);
+        lua_rawseti(L, want_se ? -3 : -2, k + 1);
+        if (want_se) {
+            lua_pushnumber(L, e);
+            lua_rawseti(L, -2, k + 1);
+        }
+    }
+}
+
+/* r:mean(name [, t]), r:var, r:std -> value (and its standard error for
+ * Monte Carlo), or arrays over time. */
+static int moment(lua_State *L, double (*f)(mq_result *, int, double *), const char *fn)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    target t = get_target(L, r, fn);
+    int mc = surrogate_of(r) == NULL;
+    push_values(L, r, t, f, mc);
+    return mc ? 2 : 1;
+}
+
+static int result_mean(lua_State *L)
+{
+    return moment(L, mq_result_mean, "mean");
+}
+
+static int result_var(lua_State *L)
+{
+    return moment(L, mq_result_var, "var");
+}
+
+static int result_std(lua_State *L)
+{
+    return moment(L, mq_result_std, "std");
+}
+
+/* The surrogate of the result at 1, or an error: fn needs one. */
+static mq_surrogate *need_surrogate(lua_State *L, const mq_result *r, const char *fn)
+{
+    mq_surrogate *s = surrogate_of(r);
+    if (!s)
+        luaL_error(L, "%s: a Monte Carlo result has no surrogate (use a PCE result)", fn);
+    return s;
+}
+
+static double validation_of(mq_result *r, int o, double *se)
+{
+    (void)se;
+    return mq_surrogate_validation(surrogate_of(r), o);
+}
+
+/* r:loo(name [, t]): the surrogate's validation error */
+static int result_loo(lua_State *L)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    need_surrogate(L, r, "loo");
+    target t = get_target(L, r, "loo");
+    push_values(L, r, t, validation_of, 0);
+    return 1;
+}
+
+/* A single output (no series without t) for quantile and sample. */
+static int single_output(lua_State *L, const mq_result *r, const char *fn)
+{
+    target t = get_target(L, r, fn);
+    if (t.series)
+        luaL_error(L, "%s: '%s' is a series: give a time t", fn, lua_tostring(L, 2));
+    return t.first;
+}
+
+/* r:quantile(name, q [, t]) */
+static int result_quantile(lua_State *L)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    double q = luaL_checknumber(L, 3);
+    if (!(q >= 0 && q <= 1))
+        return luaL_error(L, "quantile: q: expected a number in [0, 1], got %f", q);
+    lua_remove(L, 3); /* name, then t */
+    int o = single_output(L, r, "quantile");
+    double value;
+    mq_error err;
+    if (mq_result_quantile(r, o, q, &value, &err) != MQ_OK)
+        return luaL_error(L, "quantile: %s", err.msg);
+    lua_pushnumber(L, value);
+    return 1;
+}
+
+/* r:sample(name [, t]) -> the samples of an output (surrogate draws for a
+ * surrogate), for histograms, densities and higher moments. */
+static int result_sample(lua_State *L)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    int o = single_output(L, r, "sample");
+    int room = mq_result_sample_room(r);
+    double *y = lua_newuserdatauv(L, sizeof(double) * (size_t)(room + 1), 0);
+    int n = mq_result_sample(r, o, y);
+    lua_createtable(L, n, 0);
+    for (int i = 0; i < n; i++) {
+        lua_pushnumber(L, y[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+    return 1;
+}
+
+/* r:sobol(name [, t]) -> { first = { input = S }, total = { input = ST } },
+ * each value an array over time for a series without t. */
+static int result_sobol(lua_State *L)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    mq_surrogate *sur = need_surrogate(L, r, "sobol");
+    target t = get_target(L, r, "sobol");
+    const mq_space *sp = mq_study_space(study_of(r));
+    int d = mq_space_dim(sp);
+    double *S = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(d + 1), 0), *ST = S + d;
+    lua_createtable(L, 0, 2);
+    lua_newtable(L);
+    lua_newtable(L);
+    int first = lua_gettop(L) - 1, total = first + 1;
+    for (int k = 0; k < t.count; k++) {
+        mq_surrogate_sobol(sur, t.first + k, S, ST);
+        for (int j = 0; j < d; j++) {
+            const char *nm = mq_space_name(sp, j);
+            for (int which = 0; which < 2; which++) {
+                int tab = which ? total : first;
+                double v = which ? ST[j] : S[j];
+                if (!t.series) {
+                    lua_pushnumber(L, v);
+                    lua_setfield(L, tab, nm);
+                    continue;
+                }
+                if (lua_getfield(L, tab, nm) == LUA_TNIL) {
+                    lua_pop(L, 1);
+                    lua_createtable(L, t.count, 0);
+                    lua_pushvalue(L, -1);
+                    lua_setfield(L, tab, nm);
+                }
+                lua_pushnumber(L, v);
+                lua_rawseti(L, -2, k + 1);
+                lua_pop(L, 1);
+            }
+        }
+    }
+    lua_setfield(L, first - 1, "total");
+    lua_setfield(L, first - 1, "first");
+    return 1;
+}
+
+/* The expansion of output o of r, or an error naming fn. */
+static int expansion(lua_State *L, const mq_result *r, int o, const char *fn, const int **deg,
+                     const double **coef)
+{
+    mq_surrogate *s = need_surrogate(L, r, fn);
+    int P = mq_surrogate_expansion(s, o, deg, coef);
+    if (P < 0)
+        luaL_error(L, "%s: method '%s' gives no polynomial expansion", fn,
+                   mq_surrogate_method(s)->name);
+    return P;
+}
+
+/* r:coefficients(name [, t]) -> the expansion's coefficients (one output). */
+static int result_coefficients(lua_State *L)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    int o = single_output(L, r, "coefficients");
+    const int *deg;
+    const double *c;
+    int P = expansion(L, r, o, "coefficients", &deg, &c);
+    lua_createtable(L, P, 0);
+    for (int j = 0; j < P; j++) {
+        lua_pushnumber(L, c[j]);
+        lua_rawseti(L, -2, j + 1);
+    }
+    return 1;
+}
+
+/* r:terms([name [, t]]) -> { {degrees of term 1}, ... } in the order of
+ * coefficients (of the first output when no name is given). */
+static int result_terms(lua_State *L)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    int o = lua_isnoneornil(L, 2) ? 0 : single_output(L, r, "terms");
+    const int *deg;
+    const double *c;
+    int P = expansion(L, r, o, "terms", &deg, &c);
+    int d = mq_study_dim(study_of(r));
+    lua_createtable(L, P, 0);
+    for (int j = 0; j < P; j++) {
+        lua_createtable(L, d, 0);
+        for (int k = 0; k < d; k++) {
+            lua_pushinteger(L, deg[(size_t)j * (size_t)d + (size_t)k]);
+            lua_rawseti(L, -2, k + 1);
+        }
+        lua_rawseti(L, -2, j + 1);
+    }
+    return 1;
+}
+
+/* r:eval(xi) -> { output = value or array over time } at germ point xi */
+static int result_eval(lua_State *L)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    mq_surrogate *sur = need_surrogate(L, r, "eval");
+    luaL_checktype(L, 2, LUA_TTABLE);
+    const mq_study *s = study_of(r);
+    int d = mq_study_dim(s);
+    if (luaL_len(L, 2) != d)
+        return luaL_error(L, "eval: xi: expected a table of %d germ values, got %d", d,
+                          (int)luaL_len(L, 2));
+    int nout = mq_study_outputs(s);
+    double *xi = lua_newuserdatauv(L, sizeof(double) * (size_t)(d + 1 + nout), 0);
+    double *y = xi + d;
+    for (int k = 0; k < d; k++) {
+        if (lua_geti(L, 2, k + 1) != LUA_TNUMBER)
+            return luaL_error(L, "eval: xi[%d]: expected a number, got %s", k + 1,
+                              luaL_typename(L, -1));
+        xi[k] = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+    }
+    mq_surrogate_eval(sur, 1, xi, 0, nout, y);
+    int nt = mq_study_times(s), ns = mq_study_series(s), nm = mq_study_scalars(s);
+    lua_createtable(L, 0, ns + nm);
+    for (int j = 0; j < ns; j++) {
+        lua_createtable(L, nt, 0);
+        for (int k = 0; k < nt; k++) {
+            lua_pushnumber(L, y[j * nt + k]);
+            lua_rawseti(L, -2, k + 1);
+        }
+        lua_setfield(L, -2, mq_study_series_name(s, j));
+    }
+    for (int m = 0; m < nm; m++) {
+        lua_pushnumber(L, y[ns * nt + m]);
+        lua_setfield(L, -2, mq_study_scalar_name(s, m));
+    }
+    return 1;
+}
+
+/* Push the names of the series (which 0), scalars (1) or both (2). */
+static void push_names(lua_State *L, const mq_study *s, int which)
+{
+    int ns = mq_study_series(s), nm = mq_study_scalars(s), n = 0;
+    lua_newtable(L);
+    for (int j = 0; which != 1 && j < ns; j++) {
+        lua_pushstring(L, mq_study_series_name(s, j));
+        lua_rawseti(L, -2, ++n);
+    }
+    for (int m = 0; which != 0 && m < nm; m++) {
+        lua_pushstring(L, mq_study_scalar_name(s, m));
+        lua_rawseti(L, -2, ++n);
+    }
+}
+
+static int result_outputs(lua_State *L)
+{
+    push_names(L, study_of(lbind_check_result(L, 1)), 2);
+    return 1;
+}
+
+static int result_metrics(lua_State *L)
+{
+    push_names(L, study_of(lbind_check_result(L, 1)), 1);
+    return 1;
+}
+
+static int result_times(lua_State *L)
+{
+    const mq_study *s = study_of(lbind_check_result(L, 1));
+    int nt = mq_study_times(s);
+    lua_createtable(L, nt, 0);
+    for (int k = 0; k < nt; k++) {
+        lua_pushnumber(L, mq_study_time(s, k));
+        lua_rawseti(L, -2, k + 1);
+    }
+    return 1;
+}
+
+static int result_inputs(lua_State *L)
+{
+    const mq_space *sp = mq_study_space(study_of(lbind_check_result(L, 1)));
+    int n = mq_space_dim(sp);
+    lua_createtable(L, n, 0);
+    for (int k = 0; k < n; k++) {
+        lua_pushstring(L, mq_space_name(sp, k));
+        lua_rawseti(L, -2, k + 1);
+    }
+    return 1;
+}
+
+/* r:failures() -> { {sample = i, reason = "..."}, ... } */
+static int result_failures(lua_State *L)
+{
+    const mq_study *s = study_of(lbind_check_result(L, 1));
+    lua_newtable(L);
+    int n = 0;
+    for (int i = 0; i < mq_study_samples(s); i++)
+        if (mq_study_state(s, i) < 0) {
+            lua_createtable(L, 0, 2);
+            lua_pushinteger(L, i + 1);
+            lua_setfield(L, -2, "sample");
+            lua_pushstring(L, mq_study_reason(s, i));
+            lua_setfield(L, -2, "reason");
+            lua_rawseti(L, -2, ++n);
+        }
+    return 1;
+}
+
+/* r:write_csv(path [, {series names} [, { units = true }]]) -> path:
+ * moments over time (see mq_result_write_moments). */
+static int result_write_csv(lua_State *L)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    const char *path = luaL_checkstring(L, 2);
+    const mq_study *s = study_of(r);
+    unsigned flags = 0;
+    if (!lua_isnoneornil(L, 4)) {
+        luaL_checktype(L, 4, LUA_TTABLE);
+        flags = lbind_csv_flags(L, 4, "write_csv");
+    }
+    int wanted = lua_istable(L, 3) ? (int)luaL_len(L, 3) : 0;
+    int *pick = lua_newuserdatauv(L, sizeof(int) * (size_t)(wanted + 1), 0);
+    for (int k = 1; k <= wanted; k++) {
+        lua_geti(L, 3, k);
+        int series, index;
+        mq_error err;
+        if (!lua_isstring(L, -1) ||
+            mq_study_find(s, lua_tostring(L, -1), &series, &index, &err) != MQ_OK || !series)
+            return luaL_error(L, "write_csv: names[%d]: expected the name of a series, got %s",
+                              k, lua_isstring(L, -1) ? lua_tostring(L, -1)
+                                                     : luaL_typename(L, -1));
+        lua_pop(L, 1);
+        pick[k - 1] = index;
+    }
+    mq_error err;
+    if (mq_result_write_moments(r, path, lua_istable(L, 3) ? pick : NULL, wanted, flags, &err) !=
+        MQ_OK)
+        return luaL_error(L, "write_csv: %s", err.msg);
+    lua_pushvalue(L, 2);
+    return 1;
+}
+
+/* r:write_samples(path) -> path (see mq_result_write_samples). */
+static int result_write_samples(lua_State *L)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    const char *path = luaL_checkstring(L, 2);
+    mq_error err;
+    if (mq_result_write_samples(r, path, &err) != MQ_OK)
+        return luaL_error(L, "write_samples: %s", err.msg);
+    lua_pushvalue(L, 2);
+    return 1;
+}
+
+/* The number of terms of output 0's expansion, or -1. */
+static int nterms_of(const mq_result *r)
+{
+    const int *deg;
+    const double *c;
+    const mq_surrogate *s = surrogate_of(r);
+    return s ? mq_surrogate_expansion(s, 0, &deg, &c) : -1;
+}
+
+static int result_tostring(lua_State *L)
+{
+    result_box *b = luaL_checkudata(L, 1, RESULT_T);
+    if (!b->r) {
+        lua_pushliteral(L, "result (closed)");
+        return 1;
+    }
+    const mq_study *s = study_of(b->r);
+    const mq_surrogate *sur = surrogate_of(b->r);
+    int n = mq_study_samples(s), done = mq_study_done(s), P = nterms_of(b->r);
+    char head[160];
+    if (!sur)
+        snprintf(head, sizeof head, "montecarlo");
+    else if (P >= 0)
+        snprintf(head, sizeof head, "%s: %d terms", mq_surrogate_method(sur)->ops.surrogate->family,
+                 P);
+    else
+        snprintf(head, sizeof head, "%s: %s", mq_surrogate_method(sur)->ops.surrogate->family,
+                 mq_surrogate_method(sur)->name);
+    lua_pushfstring(L, "%s, %d samples (%s), %d inputs, %d series x %d times + %d scalars; "
+                       "%d done, %d failed", head, n, mq_study_design_name(s), mq_study_dim(s),
+                    mq_study_series(s), mq_study_times(s), mq_study_scalars(s), done, n - done);
+    return 1;
+}
+
+static const luaL_Reg methods[] = {
+    { "mean", result_mean },         { "var", result_var },
+    { "std", result_std },           { "quantile", result_quantile },
+    { "sample", result_sample },     { "sobol", result_sobol },
+    { "loo", result_loo },           { "eval", result_eval },
+    { "coefficients", result_coefficients }, { "terms", result_terms },
+    { "times", result_times },       { "outputs", result_outputs },
+    { "metrics", result_metrics },   { "inputs", result_inputs },
+    { "failures", result_failures }, { "write_csv", result_write_csv },
+    { "write_samples", result_write_samples }, { NULL, NULL },
+};
+
+/* Methods (upvalue 1), and the fields kind, method, samples, done, nterms,
+ * cond. */
+static int result_index(lua_State *L)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    const char *key = luaL_checkstring(L, 2);
+    const mq_surrogate *sur = surrogate_of(r);
+    if (strcmp(key, "kind") == 0)
+        lua_pushstring(L, sur ? mq_surrogate_method(sur)->ops.surrogate->family : "montecarlo");
+    else if (strcmp(key, "method") == 0 && sur)
+        lua_pushstring(L, mq_surrogate_method(sur)->name);
+    else if (strcmp(key, "samples") == 0)
+        lua_pushinteger(L, mq_study_samples(study_of(r)));
+    else if (strcmp(key, "done") == 0)
+        lua_pushinteger(L, mq_study_done(study_of(r)));
+    else if (strcmp(key, "nterms") == 0 && nterms_of(r) >= 0)
+        lua_pushinteger(L, nterms_of(r));
+    else if (strcmp(key, "cond") == 0 && sur && !isnan(mq_surrogate_report(sur)->condition))
+        lua_pushnumber(L, mq_surrogate_report(sur)->condition);
+    else if (strcmp(key, "method") == 0 || strcmp(key, "nterms") == 0 ||
+             strcmp(key, "cond") == 0)
+        lua_pushnil(L); /* Monte Carlo, or a surrogate without an expansion or a regression */
+    else if (lua_getfield(L, lua_upvalueindex(1), key) == LUA_TNIL)
+        return luaL_error(L, "result: no field or method '%s'", key);
+    return 1;
+}
+
+/* __complete: fields and methods, for TAB completion. */
+static int result_complete(lua_State *L)
+{
+    static const char *const fields[] = { "kind", "method", "samples", "done", "nterms", "cond",
+                                          NULL };
+    lbind_push_completion(L, RESULT_T, fields, NULL, 0);
+    return 1;
+}
+
+void lbind_result_method(lua_State *L, const char *name, lua_CFunction fn)
+{
+    lbind_add_method(L, RESULT_T, name, fn);
+}
+
+void lbind_result_metatable(lua_State *L)
+{
+    static const luaL_Reg meta[] = {
+        { "__gc", result_gc }, { "__close", result_gc }, { "__tostring", result_tostring },
+        { "__complete", result_complete }, { NULL, NULL },
+    };
+    luaL_newmetatable(L, RESULT_T);
+    luaL_setfuncs(L, meta, 0);
+    luaL_newlib(L, methods);
+    lua_pushcclosure(L, result_index, 1);
+    lua_setfield(L, -2, "__index");
+    lua_pop(L, 1);
+}

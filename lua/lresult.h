@@ -1,0 +1,28 @@
+/*
+ * lresult.h - results (private to lua/): a study read as Monte Carlo
+ * samples or through a fitted surrogate; the statistics are the core's
+ * (mq_result), this binds them.
+ */
+#ifndef LRESULT_H
+#define LRESULT_H
+
+#include <lua.h>
+
+#include "mavuq/uq.h"
+
+#define RESULT_T "mavuq.result"
+
+typedef struct {
+    mq_result *r;
+} result_box;
+
+/* Push an empty result box: whatever is stored in its r is freed with it,
+ * also when an error interrupts the construction. */
+result_box *lbind_push_result(lua_State *L);
+/* The result at idx (open), or a raised error. */
+mq_result *lbind_check_result(lua_State *L, int idx);
+/* Add a method r:<name>() of results (refit, from lfit.c). */
+void lbind_result_method(lua_State *L, const char *name, lua_CFunction fn);
+void lbind_result_metatable(lua_State *L);
+
+#endif

@@ -1,0 +1,15 @@
+/* lrun.h - runs (private to lua/): a finished simulation. */
+#ifndef LRUN_H
+#define LRUN_H
+
+#include <lua.h>
+
+#include "mavuq/mavuq.h"
+
+#define RUN_T "mavuq.run"
+
+/* Push an empty run box; *slot receives the run to own. */
+mq_run **lbind_push_run(lua_State *L);
+void lbind_run_metatable(lua_State *L);
+
+#endif

@@ -1,0 +1,28 @@
+/*
+ * lscenario.h - scenarios (private to lua/): a plant, a controller, up to
+ * MQ_MAX_DISTURBANCES disturbances, an optional mission and the simulation
+ * settings.
+ */
+#ifndef LSCENARIO_H
+#define LSCENARIO_H
+
+#include <lua.h>
+
+#include "mavuq/mavuq.h"
+#include "lmodel.h"
+
+#define SCENARIO_T "mavuq.scenario"
+
+int lbind_scenario_new(lua_State *L);
+int lbind_simulate(lua_State *L);
+void lbind_scenario_metatable(lua_State *L);
+/* Add a method s:<name>() of scenarios (the ensembles of luq.c). */
+void lbind_scenario_method(lua_State *L, const char *name, lua_CFunction fn);
+/* Push the model of part MQ_PART_* of the scenario at sidx and return it
+ * (NULL, nil pushed, for an absent disturbance). */
+model *lbind_scenario_part(lua_State *L, int sidx, int part);
+/* Fill loop from the scenario at sidx (its models stay referenced by it)
+ * and return its settings. */
+const mq_params *lbind_scenario_loop(lua_State *L, int sidx, mq_loop *loop);
+
+#endif

@@ -1,0 +1,67 @@
+/*
+ * lutil.c - helpers of the Lua binding: the interrupt flag, name lists for
+ * TAB completion, CSV options, and methods added to a type's metatable by
+ * another file (so that arrows between the files run one way).
+ */
+#include <string.h>
+
+#include "lutil.h"
+
+volatile sig_atomic_t lbind_interrupt;
+
+void lbind_push_names(lua_State *L, const char *const *list, const char *const *names, int n)
+{
+    lua_newtable(L);
+    int k = 0;
+    for (; list && *list; list++) {
+        lua_pushstring(L, *list);
+        lua_rawseti(L, -2, ++k);
+    }
+    for (int i = 0; i < n; i++) {
+        lua_pushstring(L, names[i]);
+        lua_rawseti(L, -2, ++k);
+    }
+}
+
+unsigned lbind_csv_flags(lua_State *L, int idx, const char *fn)
+{
+    unsigned flags = 0;
+    lua_pushnil(L);
+    while (lua_next(L, idx)) {
+        if (lua_type(L, -2) != LUA_TSTRING || strcmp(lua_tostring(L, -2), "units") != 0)
+            luaL_error(L, "%s: options: no option '%s' (options: units)", fn,
+                       luaL_tolstring(L, -2, NULL));
+        if (!lua_isboolean(L, -1))
+            luaL_error(L, "%s: units: expected a boolean, got %s", fn, luaL_typename(L, -1));
+        flags = lua_toboolean(L, -1) ? flags | MQ_CSV_UNITS : flags & ~MQ_CSV_UNITS;
+        lua_pop(L, 1);
+    }
+    return flags;
+}
+
+void lbind_push_completion(lua_State *L, const char *type, const char *const *fields,
+                           const char *const *names, int n)
+{
+    lbind_push_names(L, fields, names, n);
+    int list = lua_gettop(L), k = (int)lua_rawlen(L, list);
+    luaL_getmetatable(L, type);
+    lua_getfield(L, -1, "__index");
+    lua_getupvalue(L, -1, 1);
+    lua_pushnil(L);
+    while (lua_next(L, -2)) {
+        lua_pop(L, 1);
+        lua_pushvalue(L, -1);
+        lua_rawseti(L, list, ++k);
+    }
+    lua_settop(L, list);
+}
+
+void lbind_add_method(lua_State *L, const char *type, const char *name, lua_CFunction fn)
+{
+    luaL_getmetatable(L, type);
+    lua_getfield(L, -1, "__index");
+    lua_getupvalue(L, -1, 1);
+    lua_pushcfunction(L, fn);
+    lua_setfield(L, -2, name);
+    lua_pop(L, 3);
+}

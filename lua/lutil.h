@@ -1,0 +1,36 @@
+/*
+ * lutil.h - what every file of the Lua binding may use (private to lua/):
+ * the interrupt flag, name lists for completion, and CSV options.
+ */
+#ifndef LUTIL_H
+#define LUTIL_H
+
+#include <signal.h>
+
+#include <lauxlib.h>
+#include <lua.h>
+
+#include "mavuq/uq.h"
+
+/* Raised by the program's SIGINT handler, polled by running simulations. */
+extern volatile sig_atomic_t lbind_interrupt;
+
+/* Push an array of the names in list (NULL-terminated), then of the n
+ * strings at names (may be NULL): what __complete returns for TAB. */
+void lbind_push_names(lua_State *L, const char *const *list, const char *const *names, int n);
+
+/* The CSV writers' flags from the options table at idx ({ units = true }),
+ * or a raised error naming fn and the unknown option. */
+unsigned lbind_csv_flags(lua_State *L, int idx, const char *fn);
+
+/* Add function fn as method `name` of the methods table of the metatable
+ * `type` (its __index holds the table as upvalue 1). */
+void lbind_add_method(lua_State *L, const char *type, const char *name, lua_CFunction fn);
+
+/* Push what __complete returns for an object of the metatable `type`: the
+ * names in fields (NULL-terminated), the n strings at names (may be NULL),
+ * then the methods of its methods table. */
+void lbind_push_completion(lua_State *L, const char *type, const char *const *fields,
+                           const char *const *names, int n);
+
+#endif

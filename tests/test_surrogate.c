@@ -1,0 +1,467 @@
+/*
+ * test_surrogate.c - surrogate methods as components: the built-in PCE
+ * surrogates give, bit for bit, what the PCE engine gives on the same
+ * samples (regression on the Ishigami function, projection on a tensor
+ * grid); the generic defaults of the optional ops (moments and Sobol
+ * indices from draws, 10-fold cross-validation) against the analytic
+ * values of a linear model and a cross-validation worked out here; saving
+ * and loading a PCE; the plans and refusals; and the example surrogate of
+ * plugins/examples against the moments of a quadratic by Gauss quadrature.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "test_random.h"
+#include "mavuq/uq.h"
+
+static const double PI = 3.14159265358979323846;
+
+static mq_registry *reg;
+
+static const mq_component *method(const char *name)
+{
+    mq_error err;
+    const mq_component *c = mq_registry_find(reg, MQ_KIND_SURROGATE, name, &err);
+    if (!c) {
+        fprintf(stderr, "%s\n", err.msg);
+        exit(2);
+    }
+    return c;
+}
+
+/* Options of c with order (and its defaults otherwise). */
+static mq_params *options(const mq_component *c, int order)
+{
+    mq_params *p = mq_params_new(&c->schema);
+    int i = mq_params_index(p, "order", NULL);
+    double x = order;
+    if (i >= 0)
+        mq_params_set(p, i, &x, 1, NULL);
+    return p;
+}
+
+/* A study of design d over inputs, with the scalar outputs "f" and "g"
+ * of f and g at every point (g may be NULL: only "f"). */
+static mq_study *study_of(const mq_design *d, const mq_dist *inputs,
+                          double (*f)(const double *), double (*g)(const double *))
+{
+    const char *names[2] = { "f", "g" }, *units[2] = { "m", "" };
+    mq_study_shape shape = { 0, NULL, 0, NULL, NULL, g ? 2 : 1, names, units, inputs, NULL };
+    mq_error err;
+    mq_study *s = mq_study_new(d, &shape, 1e9, &err);
+    CHECK(s != NULL, "%s", err.msg);
+    for (int i = 0; i < d->n; i++) {
+        double xi[8], phys[8], y[2];
+        for (int k = 0; k < d->d; k++) {
+            xi[k] = d->xi[(size_t)i * (size_t)d->d + k];
+            phys[k] = mq_dist_value(&inputs[k], xi[k]);
+        }
+        y[0] = f(phys);
+        if (g)
+            y[1] = g(phys);
+        mq_study_set(s, i, y);
+    }
+    return s;
+}
+
+static double ishigami(const double *x)
+{
+    return sin(x[0]) + 7 * sin(x[1]) * sin(x[1]) + 0.1 * pow(x[2], 4) * sin(x[0]);
+}
+
+static double product(const double *x)
+{
+    return x[0] * x[1] + x[2];
+}
+
+/* The surrogate and the engine agree bit for bit on the moments, Sobol
+ * indices, LOO errors and values of every output. */
+static void expect_same(mq_surrogate *s, const mq_pce *p, int nout, int d)
+{
+    double S[8], ST[8], E[8], ET[8];
+    for (int k = 0; k < nout; k++) {
+        double mean, var;
+        mq_surrogate_moments(s, k, &mean, &var);
+        CHECK(mean == mq_pce_mean(p, k) && var == mq_pce_variance(p, k),
+              "output %d: moments %.17g %.17g, engine %.17g %.17g", k, mean, var,
+              mq_pce_mean(p, k), mq_pce_variance(p, k));
+        mq_surrogate_sobol(s, k, S, ST);
+        mq_pce_sobol(p, k, E, ET);
+        CHECK(memcmp(S, E, sizeof(double) * (size_t)d) == 0 &&
+                  memcmp(ST, ET, sizeof(double) * (size_t)d) == 0,
+              "output %d: Sobol indices differ from the engine's", k);
+        double loo = mq_surrogate_validation(s, k), want = mq_pce_loo(p, k);
+        CHECK(loo == want || (isnan(loo) && isnan(want)), "output %d: LOO %.17g, engine %.17g",
+              k, loo, want);
+        double xi[3] = { 0.3, -0.7, 0.2 }, y;
+        mq_surrogate_eval(s, 1, xi, k, 1, &y);
+        CHECK(y == mq_pce_eval(p, k, xi), "output %d: value %.17g, engine %.17g", k, y,
+              mq_pce_eval(p, k, xi));
+    }
+}
+
+static void test_same_as_engine(void)
+{
+    mq_dist in[3];
+    mq_germ germs[3];
+    for (int k = 0; k < 3; k++) {
+        in[k] = (mq_dist){ MQ_DIST_UNIFORM, -PI, PI };
+        germs[k] = MQ_GERM_UNIFORM;
+    }
+    mq_error err;
+    /* regression on 400 LHS points, order 8 */
+    mq_design d;
+    CHECK(mq_design_sample(MQ_DESIGN_LHS, germs, 3, 400, 7, &d, &err) == MQ_OK, "%s", err.msg);
+    mq_study *study = study_of(&d, in, ishigami, product);
+    const mq_component *reg_m = method("pce_regression");
+    mq_params *opt = options(reg_m, 8);
+    mq_surrogate *s = mq_surrogate_fit(reg_m, opt, study, &err);
+    CHECK(s != NULL, "%s", err.msg);
+    mq_basis *b = mq_basis_new(germs, 3, 8, 1, &err);
+    double *Y = malloc(sizeof(double) * 2 * 400), cond;
+    for (int i = 0; i < 400; i++) {
+        Y[i] = mq_study_value(study, i, 0);
+        Y[400 + i] = mq_study_value(study, i, 1);
+    }
+    mq_pce *p = mq_pce_regression(b, 400, d.xi, 2, Y, &cond, &err);
+    CHECK(p != NULL, "%s", err.msg);
+    expect_same(s, p, 2, 3);
+    CHECK(mq_surrogate_report(s)->condition == cond, "condition %.17g, engine %.17g",
+          mq_surrogate_report(s)->condition, cond);
+    CHECK(mq_surrogate_validation_is_own(s), "the PCE's LOO is its own");
+    const int *deg;
+    const double *coef;
+    CHECK(mq_surrogate_expansion(s, 1, &deg, &coef) == mq_basis_size(b) &&
+              memcmp(coef, mq_pce_coefficients(p, 1), sizeof(double) * (size_t)mq_basis_size(b))
+                  == 0 &&
+              memcmp(deg, mq_basis_term(b, 0), sizeof(int) * 3 * (size_t)mq_basis_size(b)) == 0,
+          "the expansion is the engine's");
+
+    /* saved and loaded back: the same bits */
+    size_t len;
+    CHECK(mq_surrogate_save(s, NULL, 0, &len, &err) == MQ_OK, "%s", err.msg);
+    unsigned char *bytes = malloc(len);
+    size_t len2;
+    CHECK(mq_surrogate_save(s, bytes, len, &len2, &err) == MQ_OK && len2 == len, "save");
+    mq_surrogate *back = mq_surrogate_load(reg_m, opt, study, bytes, len, &err);
+    CHECK(back != NULL, "%s", err.msg);
+    if (back)
+        expect_same(back, p, 2, 3);
+    mq_surrogate_free(back);
+    bytes[3] ^= 1;
+    CHECK(mq_surrogate_load(reg_m, opt, study, bytes, len, &err) == NULL, "bad bytes loaded");
+    CHECK_CONTAINS(err.msg, "expected a saved PCE");
+    bytes[3] ^= 1;
+    CHECK(mq_surrogate_load(reg_m, opt, study, bytes, len - 8, &err) == NULL,
+          "short bytes loaded");
+    CHECK_CONTAINS(err.msg, "bytes");
+    free(bytes);
+
+    /* a plan: as many samples as terms */
+    mq_fit_plan plan;
+    CHECK(mq_surrogate_plan(reg_m, opt, NULL, 3, germs, &plan, &err) == MQ_OK, "%s", err.msg);
+    CHECK(plan.min_samples == mq_basis_size(b) && plan.level == 0, "plan %d", plan.min_samples);
+    CHECK_CONTAINS(plan.what, "165 terms of order 8 in 3 inputs");
+    mq_pce_free(p);
+    mq_basis_free(b);
+    mq_surrogate_free(s);
+    mq_params_free(opt);
+
+    /* projection on a tensor grid of level 6, order 5; refused on a sampling design */
+    const mq_component *proj = method("pce_projection");
+    opt = options(proj, 5);
+    CHECK(mq_surrogate_fit(proj, opt, study, &err) == NULL, "projection on LHS points");
+    CHECK_CONTAINS(err.msg, "quadrature");
+    CHECK(mq_surrogate_plan(proj, opt, NULL, 3, germs, &plan, &err) == MQ_OK && plan.level == 6,
+          "projection's level %d", plan.level);
+    mq_study_free(study);
+    mq_design_free(&d);
+    mq_design q;
+    CHECK(mq_design_quadrature(MQ_DESIGN_TENSOR, germs, 3, 6, &q, &err) == MQ_OK, "%s", err.msg);
+    study = study_of(&q, in, ishigami, product);
+    s = mq_surrogate_fit(proj, opt, study, &err);
+    CHECK(s != NULL, "%s", err.msg);
+    b = mq_basis_new(germs, 3, 5, 1, &err);
+    Y = realloc(Y, sizeof(double) * 2 * (size_t)q.n);
+    for (int i = 0; i < q.n; i++) {
+        Y[i] = mq_study_value(study, i, 0);
+        Y[q.n + i] = mq_study_value(study, i, 1);
+    }
+    p = mq_pce_projection(b, &q, 2, Y, &err);
+    expect_same(s, p, 2, 3);
+    /* a failed point: projection needs them all */
+    mq_study_fail(study, 5, "test");
+    CHECK(mq_surrogate_fit(proj, opt, study, &err) == NULL, "projection with a failed point");
+    CHECK_CONTAINS(err.msg, "every quadrature point");
+    mq_pce_free(p);
+    mq_basis_free(b);
+    mq_surrogate_free(s);
+    mq_params_free(opt);
+    mq_study_free(study);
+    mq_design_free(&q);
+    free(Y);
+}
+
+/* ---- a surrogate with the required ops only -------------------------------- */
+
+enum { LINEAR_D = 3 };
+
+/* y = c_0 + sum c_k xi_k by least squares on the normal equations of the
+ * (d + 1) columns, solved by Gauss-Jordan: enough for a test. */
+typedef struct {
+    int nout;
+    double c[8][LINEAR_D + 1];
+} linear;
+
+static void *linear_fit(const mq_component *component, const mq_value *options,
+                        const mq_fit_data *data, mq_fit_report *report, char *err,
+                        size_t errlen)
+{
+    (void)component, (void)options, (void)report;
+    enum { P = LINEAR_D + 1 };
+    if (data->d != LINEAR_D || data->nout > 8 || data->n < P) {
+        data->host->error(err, errlen, "linear: expected %d germs, at most 8 outputs and %d "
+                          "samples", LINEAR_D, P);
+        return NULL;
+    }
+    linear *l = calloc(1, sizeof *l);
+    l->nout = data->nout;
+    for (int k = 0; k < data->nout; k++) {
+        double M[P][P + 1] = { { 0 } };
+        for (int i = 0; i < data->n; i++) {
+            double row[P] = { 1 };
+            for (int j = 0; j < LINEAR_D; j++)
+                row[j + 1] = data->xi[(size_t)i * LINEAR_D + j];
+            for (int a = 0; a < P; a++) {
+                for (int b = 0; b < P; b++)
+                    M[a][b] += row[a] * row[b];
+                M[a][P] += row[a] * data->y[(size_t)k * (size_t)data->n + (size_t)i];
+            }
+        }
+        for (int a = 0; a < P; a++)
+            for (int r = 0; r < P; r++)
+                if (r != a) {
+                    double f = M[r][a] / M[a][a];
+                    for (int b = 0; b <= P; b++)
+                        M[r][b] -= f * M[a][b];
+                }
+        for (int a = 0; a < P; a++)
+            l->c[k][a] = M[a][P] / M[a][a];
+    }
+    return l;
+}
+
+static void linear_eval(void *self, int n, const double *xi, int k0, int nk, double *out)
+{
+    const linear *l = self;
+    for (int k = 0; k < nk; k++)
+        for (int i = 0; i < n; i++) {
+            double y = l->c[k0 + k][0];
+            for (int j = 0; j < LINEAR_D; j++)
+                y += l->c[k0 + k][j + 1] * xi[(size_t)i * LINEAR_D + j];
+            out[(size_t)k * n + i] = y;
+        }
+}
+
+static const mq_surrogate_ops linear_ops = {
+    .size = sizeof linear_ops, .family = "linear", .fit = linear_fit, .destroy = free,
+    .eval = linear_eval,
+};
+
+static const mq_component linear_component = {
+    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_SURROGATE, "linear", "0.1",
+    "test: a linear surface, the required ops only", { NULL, 0, NULL, 0 },
+    { .surrogate = &linear_ops }, NULL,
+};
+
+static const double lin_b[LINEAR_D] = { 2, -1, 0.5 };
+
+/* 3 + 2 x1 - x2 + 0.5 x3 in the germs of normal inputs N(0, 1). */
+static double linear_function(const double *x)
+{
+    return 3 + lin_b[0] * x[0] + lin_b[1] * x[1] + lin_b[2] * x[2];
+}
+
+/* The same with a deterministic wiggle, so that a linear fit has errors. */
+static double wiggly(const double *x)
+{
+    return linear_function(x) + 0.3 * sin(3 * x[0] * x[1]);
+}
+
+static void test_defaults(void)
+{
+    mq_error err;
+    CHECK(mq_registry_add(reg, &linear_component, "test", &err) == MQ_OK, "%s", err.msg);
+    const mq_component *c = method("linear");
+    mq_params *opt = mq_params_new(&c->schema);
+    mq_dist in[LINEAR_D];
+    mq_germ germs[LINEAR_D];
+    for (int k = 0; k < LINEAR_D; k++) {
+        in[k] = (mq_dist){ MQ_DIST_NORMAL, 0, 1 };
+        germs[k] = MQ_GERM_NORMAL;
+    }
+    mq_design d;
+    CHECK(mq_design_sample(MQ_DESIGN_MC, germs, LINEAR_D, 200, 11, &d, &err) == MQ_OK, "%s",
+          err.msg);
+    mq_study *study = study_of(&d, in, linear_function, wiggly);
+    mq_surrogate *s = mq_surrogate_fit(c, opt, study, &err);
+    CHECK(s != NULL, "%s", err.msg);
+
+    /* moments from 20000 draws: within 4 standard errors of the analytic ones */
+    double var = 0, mean, v, S[LINEAR_D], ST[LINEAR_D];
+    for (int k = 0; k < LINEAR_D; k++)
+        var += lin_b[k] * lin_b[k];
+    mq_surrogate_moments(s, 0, &mean, &v);
+    double n = MQ_SURROGATE_DRAWS;
+    CHECK(fabs(mean - 3) < 4 * sqrt(var / n), "default mean %.6f, analytic 3", mean);
+    CHECK(fabs(v - var) < 4 * var * sqrt(2 / n), "default variance %.6f, analytic %.6f", v, var);
+    /* Sobol: b_k^2 / var, and no interactions */
+    mq_surrogate_sobol(s, 0, S, ST);
+    for (int k = 0; k < LINEAR_D; k++) {
+        double want = lin_b[k] * lin_b[k] / var;
+        CHECK(fabs(S[k] - want) < 0.005 && fabs(ST[k] - want) < 0.005,
+              "default Sobol of input %d: %.4f, %.4f, analytic %.4f", k + 1, S[k], ST[k], want);
+        printf("input %d: default S %.4f, ST %.4f, analytic %.4f\n", k + 1, S[k], ST[k], want);
+    }
+    printf("default moments: mean %.5f (3), variance %.5f (%.5f)\n", mean, v, var);
+
+    /* cross-validation: about 0 for the exact linear output; for the
+     * wiggly one, what refitting by hand on the folds gives */
+    CHECK(!mq_surrogate_validation_is_own(s), "the linear test surrogate has no validation");
+    double cv0 = mq_surrogate_validation(s, 0), cv1 = mq_surrogate_validation(s, 1);
+    CHECK(cv0 >= 0 && cv0 < 1e-20, "cross-validation of an exact fit: %g", cv0);
+    double sse = 0, ys = 0, yy = 0;
+    for (int f = 0; f < 10; f++) {
+        /* the fold's fit by this test's own least squares */
+        double *xi = malloc(sizeof(double) * 200 * LINEAR_D), *y = malloc(sizeof(double) * 200);
+        int m = 0;
+        for (int i = 0; i < 200; i++)
+            if (i % 10 != f) {
+                memcpy(xi + (size_t)m * LINEAR_D, mq_study_point(study, i),
+                       sizeof(double) * LINEAR_D);
+                y[m++] = mq_study_value(study, i, 1);
+            }
+        mq_fit_data data = { sizeof data, mq_host_services(), NULL, LINEAR_D, germs, m, xi, NULL,
+                             1, y };
+        char msg[MQ_ERRMSG_SIZE];
+        linear *l = linear_fit(c, NULL, &data, NULL, msg, sizeof msg);
+        for (int i = f; i < 200; i += 10) {
+            double pred;
+            linear_eval(l, 1, mq_study_point(study, i), 0, 1, &pred);
+            double e = mq_study_value(study, i, 1) - pred;
+            sse += e * e;
+        }
+        free(l);
+        free(xi);
+        free(y);
+    }
+    for (int i = 0; i < 200; i++) {
+        ys += mq_study_value(study, i, 1);
+        yy += mq_study_value(study, i, 1) * mq_study_value(study, i, 1);
+    }
+    double pop = yy / 200 - (ys / 200) * (ys / 200), want = sse / 200 / pop;
+    CHECK(fabs(cv1 - want) < 1e-9 * want, "cross-validation %.12g, by hand %.12g", cv1, want);
+    printf("10-fold cross-validation of the wiggly output: %.6g (by hand %.6g)\n", cv1, want);
+
+    /* no save op: it cannot be saved, and says so */
+    size_t len;
+    CHECK(mq_surrogate_save(s, NULL, 0, &len, &err) != MQ_OK, "saved without a save op");
+    CHECK_CONTAINS(err.msg, "cannot save");
+    const int *deg;
+    const double *coef;
+    CHECK(mq_surrogate_expansion(s, 0, &deg, &coef) == -1, "an expansion without the op");
+    mq_surrogate_free(s);
+
+    /* refusals: no done sample */
+    for (int i = 0; i < d.n; i++)
+        mq_study_fail(study, i, "test");
+    CHECK(mq_surrogate_fit(c, opt, study, &err) == NULL, "a fit of no sample");
+    CHECK_CONTAINS(err.msg, "at least one done sample");
+    mq_study_free(study);
+    mq_design_free(&d);
+    mq_params_free(opt);
+}
+
+/* ---- the example surrogate ------------------------------------------------ */
+
+/* 1 + 2 x1 - x2 + 0.5 x1^2 + 0.3 x1 x2 - 0.2 x2^2 + x3^2 in the germs. */
+static double quadratic_function(const double *x)
+{
+    return 1 + 2 * x[0] - x[1] + 0.5 * x[0] * x[0] + 0.3 * x[0] * x[1] - 0.2 * x[1] * x[1] +
+           x[2] * x[2];
+}
+
+/* Mean and variance of quadratic_function under the germs g (normal or
+ * uniform), by a tensor Gauss rule of 5 points a germ (exact: degree 4),
+ * built by the library's mq_gauss_rule. */
+static void quadratic_moments(const mq_germ *g, double *mean, double *var)
+{
+    double x[3][5], w[3][5], m1 = 0, m2 = 0;
+    for (int k = 0; k < 3; k++)
+        mq_gauss_rule(g[k], 5, x[k], w[k], NULL);
+    for (int a = 0; a < 5; a++)
+        for (int b = 0; b < 5; b++)
+            for (int c = 0; c < 5; c++) {
+                double p[3] = { x[0][a], x[1][b], x[2][c] }, wt = w[0][a] * w[1][b] * w[2][c];
+                double y = quadratic_function(p);
+                m1 += wt * y;
+                m2 += wt * y * y;
+            }
+    *mean = m1;
+    *var = m2 - m1 * m1;
+}
+
+static void test_example(void)
+{
+    mq_error err;
+    const mq_component *c = mq_registry_load(reg, QUADRATIC_PLUGIN, &err);
+    CHECK(c != NULL, "%s", err.msg);
+    if (!c)
+        return;
+    mq_params *opt = mq_params_new(&c->schema);
+    mq_dist in[3] = { { MQ_DIST_NORMAL, 0, 1 }, { MQ_DIST_UNIFORM, -1, 1 },
+                      { MQ_DIST_NORMAL, 0, 1 } };
+    mq_germ germs[3] = { MQ_GERM_NORMAL, MQ_GERM_UNIFORM, MQ_GERM_NORMAL };
+    mq_design d;
+    CHECK(mq_design_sample(MQ_DESIGN_LHS, germs, 3, 40, 5, &d, &err) == MQ_OK, "%s", err.msg);
+    mq_study *study = study_of(&d, in, quadratic_function, NULL);
+    mq_surrogate *s = mq_surrogate_fit(c, opt, study, &err);
+    CHECK(s != NULL, "%s", err.msg);
+    double mean, var, want_mean, want_var;
+    mq_surrogate_moments(s, 0, &mean, &var);
+    quadratic_moments(germs, &want_mean, &want_var);
+    CHECK_NEAR(mean, want_mean, 1e-12);
+    CHECK_NEAR(var, want_var, 1e-12);
+    printf("quadratic example: mean %.15g (Gauss %.15g), variance %.15g (Gauss %.15g)\n", mean,
+           want_mean, var, want_var);
+    double S[3], ST[3];
+    mq_surrogate_sobol(s, 0, S, ST);
+    /* x3 enters alone: its first and total indices are its variance share,
+     * Var(x3^2) = 2 */
+    CHECK_NEAR(S[2], 2 / want_var, 1e-12);
+    CHECK_NEAR(ST[2], 2 / want_var, 1e-12);
+    /* the x1 x2 term: in the totals of both, in neither first-order index */
+    double cross = 0.09 * 1 * (1.0 / 3) / want_var;
+    CHECK_NEAR(ST[0] - S[0], cross, 1e-12);
+    CHECK_NEAR(ST[1] - S[1], cross, 1e-12);
+    CHECK_NEAR(S[0] + S[1] + S[2] + cross, 1, 1e-12);
+    mq_fit_plan plan;
+    CHECK(mq_surrogate_plan(c, opt, NULL, 3, germs, &plan, &err) == MQ_OK &&
+              plan.min_samples == 10, "the example's plan: %d", plan.min_samples);
+    mq_surrogate_free(s);
+    mq_study_free(study);
+    mq_design_free(&d);
+    mq_params_free(opt);
+}
+
+int main(void)
+{
+    reg = mq_registry_new(NULL);
+    test_same_as_engine();
+    test_defaults();
+    test_example();
+    mq_registry_free(reg);
+    return check_report("test_surrogate");
+}
