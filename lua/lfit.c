@@ -155,13 +155,11 @@ static int refit(lua_State *L)
         luaL_checktype(L, 2, LUA_TTABLE);
     mq_study *study = mq_result_study(r);
     const mq_surrogate *own = mq_result_surrogate(r);
-    if (lua_istable(L, 2) && lua_getfield(L, 2, "method") != LUA_TNIL)
-        lbind_push_method(L, -1, fn);
-    else if (own)
-        lua_pushstring(L, mq_surrogate_method(own)->name), lbind_push_method(L, -1, fn);
-    else
-        lua_pushstring(L, mq_study_weights(study) ? "pce_projection" : "pce_regression"),
-            lbind_push_method(L, -1, fn);
+    if (!lua_istable(L, 2) || lua_getfield(L, 2, "method") == LUA_TNIL)
+        lua_pushstring(L, own                     ? mq_surrogate_method(own)->name
+                          : mq_study_weights(study) ? "pce_projection"
+                                                    : "pce_regression");
+    lbind_push_method(L, -1, fn);
     int midx = lua_gettop(L);
     model *method = lua_touserdata(L, midx);
     if (lua_istable(L, 2)) {

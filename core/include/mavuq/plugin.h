@@ -31,8 +31,11 @@
  * and every struct the host hands a plugin starts with its size too, so
  * each side reads only what the other has (MQ_HAS). Anything else - a
  * change to a field, an op's signature or the meaning of a value, and any
- * change to mq_param, mq_preset, mq_schema or mq_value, which are arrays
- * or embedded - is a new major. mavuq-plugin(3) has the rules.
+ * change to a struct that does not start with its size (mq_param,
+ * mq_preset, mq_schema, mq_value, mq_channel: arrays or embedded;
+ * mq_wrench, mq_vehicle, mq_attitude_gains, mq_thrust_limits,
+ * mq_qp_settings: embedded in instances or passed by value) - is a new
+ * major. mavuq-plugin(3) has the rules.
  */
 #ifndef MAVUQ_PLUGIN_H
 #define MAVUQ_PLUGIN_H
