@@ -7,20 +7,30 @@
 # the median over the rounds for each build and their ratio new / base.
 # Build the benchmarks of both first (cmake --build DIR --target
 # bench_plant bench_closed_loop bench_pce bench_ensemble).
+#
+# The cores of a shared machine need not run alike, so bench_plant,
+# bench_closed_loop and bench_pce run on one CPU for both builds
+# (COMPARE_CPU, by default the last one; the BLAS then has one thread);
+# bench_ensemble, which measures threads, runs where the system puts it.
 set -eu
 base=$1
 new=$2
 rounds=${3:-5}
+cpu=${COMPARE_CPU:-$(($(nproc) - 1))}
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/mavuq-compare.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 
 for b in bench_plant bench_closed_loop bench_pce bench_ensemble; do
+    case $b in
+    bench_plant | bench_closed_loop | bench_pce) pin="taskset -c $cpu" ;;
+    *) pin="" ;;
+    esac
     : > "$tmp/base"
     : > "$tmp/new"
     r=0
     while [ "$r" -lt "$rounds" ]; do
-        "$base/bench/$b" >> "$tmp/base"
-        "$new/bench/$b" >> "$tmp/new"
+        $pin "$base/bench/$b" >> "$tmp/base"
+        $pin "$new/bench/$b" >> "$tmp/new"
         r=$((r + 1))
     done
     echo "$b (median of $rounds runs each)"
