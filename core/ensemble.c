@@ -71,8 +71,7 @@ static mq_errcode resolve(worker *w, const double *xi, mq_error *err)
             return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
         memcpy(v, cur.v, sizeof(double) * (size_t)cur.n);
         double x = mq_dist_value(&spec->inputs[bd->input], xi[bd->input]);
-        double scale = bd->scale == 0 ? 1 : bd->scale;
-        v[bd->element] = scale == 1 && bd->offset == 0 ? x : bd->offset + scale * x;
+        v[bd->element] = bd->offset + (bd->scale == 0 ? 1 : bd->scale) * x;
         mq_error inner;
         mq_errcode rc = mq_params_set(p, bd->param, v, cur.n, &inner);
         if (v != buf)

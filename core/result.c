@@ -56,24 +56,21 @@ mq_surrogate *mq_result_surrogate(const mq_result *r)
     return r->surrogate;
 }
 
-/* The sample statistics of output o's done samples. */
-static mq_sample_stats column_stats(mq_result *r, int o)
+void mq_result_stats(mq_result *r, int o, mq_sample_stats *out)
 {
-    mq_sample_stats st;
-    mq_sample_stats_compute(r->work, mq_study_column(r->study, o, r->work), &st);
-    return st;
+    if (!r->surrogate) {
+        mq_sample_stats_compute(r->work, mq_study_column(r->study, o, r->work), out);
+        return;
+    }
+    mq_surrogate_moments(r->surrogate, o, &out->mean, &out->var);
+    out->std = sqrt(out->var);
+    out->se_mean = out->se_var = out->se_std = NAN;
 }
 
 double mq_result_mean(mq_result *r, int o, double *se)
 {
-    double mean, var;
-    if (r->surrogate) {
-        mq_surrogate_moments(r->surrogate, o, &mean, &var);
-        if (se)
-            *se = NAN;
-        return mean;
-    }
-    mq_sample_stats st = column_stats(r, o);
+    mq_sample_stats st;
+    mq_result_stats(r, o, &st);
     if (se)
         *se = st.se_mean;
     return st.mean;
@@ -81,14 +78,8 @@ double mq_result_mean(mq_result *r, int o, double *se)
 
 double mq_result_var(mq_result *r, int o, double *se)
 {
-    double mean, var;
-    if (r->surrogate) {
-        mq_surrogate_moments(r->surrogate, o, &mean, &var);
-        if (se)
-            *se = NAN;
-        return var;
-    }
-    mq_sample_stats st = column_stats(r, o);
+    mq_sample_stats st;
+    mq_result_stats(r, o, &st);
     if (se)
         *se = st.se_var;
     return st.var;
@@ -96,9 +87,8 @@ double mq_result_var(mq_result *r, int o, double *se)
 
 double mq_result_std(mq_result *r, int o, double *se)
 {
-    if (r->surrogate)
-        return sqrt(mq_result_var(r, o, se));
-    mq_sample_stats st = column_stats(r, o);
+    mq_sample_stats st;
+    mq_result_stats(r, o, &st);
     if (se)
         *se = st.se_std;
     return st.std;
@@ -115,12 +105,9 @@ int mq_result_sample(mq_result *r, int o, double *y)
         return mq_study_column(r->study, o, y);
     if (!r->points) {
         const mq_space *sp = mq_study_space(r->study);
-        int d = mq_space_dim(sp);
-        mq_germ *germs = malloc(sizeof(mq_germ) * (size_t)(d > 0 ? d : 1));
+        mq_germ *germs = mq_space_germs(sp, 1);
         mq_design des;
-        for (int k = 0; germs && k < d; k++)
-            germs[k] = mq_space_germ(sp, k);
-        if (germs && mq_design_sample(MQ_DESIGN_MC, germs, d, MQ_SURROGATE_DRAWS,
+        if (germs && mq_design_sample(MQ_DESIGN_MC, germs, mq_space_dim(sp), MQ_SURROGATE_DRAWS,
                                       MQ_SURROGATE_SEED, &des, NULL) == MQ_OK) {
             r->points = des.xi;
             free(des.w);
@@ -207,13 +194,13 @@ mq_errcode mq_result_write_moments(mq_result *r, const char *path, const int *se
         fprintf(f, "%.10g", mq_study_time(s, k));
         for (int j = 0; j < ns; j++) {
             int o = (series ? series[j] : j) * nt + k;
-            double se_m = 0, se_s = 0, m = mq_result_mean(r, o, &se_m);
-            double sd = mq_result_std(r, o, &se_s);
+            mq_sample_stats st;
+            mq_result_stats(r, o, &st);
             if (validation)
-                fprintf(f, ",%.12g,%.12g,%.6g", m, sd,
+                fprintf(f, ",%.12g,%.12g,%.6g", st.mean, st.std,
                         mq_surrogate_validation(r->surrogate, o));
             else
-                fprintf(f, ",%.12g,%.12g,%.6g,%.6g", m, sd, se_m, se_s);
+                fprintf(f, ",%.12g,%.12g,%.6g,%.6g", st.mean, st.std, st.se_mean, st.se_std);
         }
         fputc('\n', f);
     }

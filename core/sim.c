@@ -41,7 +41,6 @@ typedef struct {
     const mq_disturbance_ops *dist[MQ_MAX_DISTURBANCES];
     void *dist_self[MQ_MAX_DISTURBANCES];
     const mq_mission *mission;
-    void (*initial_state)(void *, double *); /* the plant's, or NULL for zeros */
     const double *u;
     int dist_failed;                  /* a disturbance reported failure ... */
     char dist_msg[MQ_ERRMSG_SIZE];    /* ... for this reason */
@@ -116,20 +115,26 @@ static int plant_vehicle(const mq_loop *loop, const mq_params *params, const mq_
     return rc;
 }
 
+int mq_loop_noise_source(const mq_loop *loop, char *why, size_t whylen)
+{
+    for (int j = 0; j < loop->ndisturbances; j++)
+        if (mq_disturbance_capabilities(loop->disturbance[j], loop->disturbance_params[j], why,
+                                        whylen) & MQ_CAP_OWN_NOISE)
+            return j;
+    return -1;
+}
+
 /* MQ_OK unless the loop must be pure and a disturbance draws its own noise. */
 static mq_errcode check_pure(const mq_loop *loop, mq_error *err)
 {
-    for (int j = 0; loop->pure && j < loop->ndisturbances; j++) {
-        char why[256];
-        if (mq_disturbance_capabilities(loop->disturbance[j], loop->disturbance_params[j], why,
-                                        sizeof why) & MQ_CAP_OWN_NOISE)
-            return mq_error_set(err, MQ_ERR_MODEL, "%s: draws its own random numbers%s%s%s, "
-                                "so it is no function of the random inputs and a surrogate (a "
-                                "PCE) cannot represent it: use Monte Carlo",
-                                loop->disturbance[j]->name, why[0] ? " (" : "", why,
-                                why[0] ? ")" : "");
-    }
-    return MQ_OK;
+    char why[256];
+    int j = loop->pure ? mq_loop_noise_source(loop, why, sizeof why) : -1;
+    if (j < 0)
+        return MQ_OK;
+    return mq_error_set(err, MQ_ERR_MODEL, "%s: draws its own random numbers%s%s%s, so it is "
+                        "no function of the random inputs and a surrogate (a PCE) cannot "
+                        "represent it: use Monte Carlo", loop->disturbance[j]->name,
+                        why[0] ? " (" : "", why, why[0] ? ")" : "");
 }
 
 /* Make the instances; on error none is left. */
@@ -144,7 +149,6 @@ static mq_errcode create_instances(const mq_loop *loop, const plan *pl, loop_sta
     for (int j = 0; j < s->ndist; j++)
         s->dist[j] = loop->disturbance[j]->ops.disturbance;
     s->mission = loop->mission;
-    s->initial_state = MQ_OPTIONAL(mq_plant_ops, s->plant, initial_state);
     mq_env env = { .dt = pl->dt, .duration = (double)pl->steps * pl->dt, .stream = loop->stream,
                    .mission = loop->mission, .context = loop->context };
     const mq_component *failed = loop->plant;
@@ -358,8 +362,7 @@ mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
         return err ? err->code : MQ_ERR_NOMEM;
     }
     double *row = buf, *prev = row + nrow, *work = prev + counts[2];
-    if (s.initial_state)
-        s.initial_state(s.plant_self, row);
+    mq_plant_initial_state(&(mq_instance){ loop->plant, s.plant_self }, row);
     if (s.mission)
         memcpy(row + MQ_X_R, mq_mission_point(s.mission, 0), 3 * sizeof(double));
     simulate(&s, run, &pl, interrupt, row, prev, work);

@@ -14,7 +14,6 @@
 struct mq_space {
     int d;
     mq_dist *dists;
-    mq_germ *germs;
     char **names;
 };
 
@@ -48,7 +47,7 @@ const mq_dist *mq_space_dist(const mq_space *s, int k)
 
 mq_germ mq_space_germ(const mq_space *s, int k)
 {
-    return s->germs[k];
+    return mq_dist_germ(&s->dists[k]);
 }
 
 const char *mq_space_name(const mq_space *s, int k)
@@ -59,6 +58,15 @@ const char *mq_space_name(const mq_space *s, int k)
 double mq_space_value(const mq_space *s, int k, double xi)
 {
     return mq_dist_value(&s->dists[k], xi);
+}
+
+mq_germ *mq_space_germs(const mq_space *s, int copies)
+{
+    int n = copies * s->d;
+    mq_germ *g = malloc(sizeof(mq_germ) * (size_t)(n > 0 ? n : 1));
+    for (int k = 0; g && k < n; k++)
+        g[k] = mq_dist_germ(&s->dists[k % s->d]);
+    return g;
 }
 
 /* ---- the study ------------------------------------------------------------ */
@@ -128,7 +136,6 @@ mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, dou
         s->design.xi = malloc(sizeof(double) * (size_t)n * dd);
         s->design.w = design->w ? malloc(sizeof(double) * (size_t)n) : NULL;
         s->space.dists = malloc(sizeof(mq_dist) * dd);
-        s->space.germs = malloc(sizeof(mq_germ) * dd);
         s->space.names = string_array(d);
         s->times = malloc(sizeof(double) * (size_t)(shape->ntimes > 0 ? shape->ntimes : 1));
         s->names = string_array(nnames);
@@ -138,7 +145,7 @@ mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, dou
         s->reason = calloc((size_t)(n > 0 ? n : 1), sizeof(char *));
     }
     int ok = s && s->design.xi && (!design->w || s->design.w) && s->space.dists &&
-             s->space.germs && s->space.names && s->times && s->names && s->units && s->Y &&
+             s->space.names && s->times && s->names && s->units && s->Y &&
              s->state && s->reason;
     ok = ok && copy_strings(s->space.names, shape->input_names, d, 1) == 0;
     ok = ok && copy_strings(s->names, shape->series_names, shape->nseries, 0) == 0;
@@ -155,10 +162,8 @@ mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, dou
     memcpy(s->design.xi, design->xi, sizeof(double) * (size_t)n * (size_t)d);
     if (design->w)
         memcpy(s->design.w, design->w, sizeof(double) * (size_t)n);
-    for (int k = 0; k < d; k++) {
-        s->space.dists[k] = shape->inputs[k];
-        s->space.germs[k] = mq_dist_germ(&shape->inputs[k]);
-    }
+    if (d > 0)
+        memcpy(s->space.dists, shape->inputs, sizeof(mq_dist) * (size_t)d);
     if (shape->ntimes > 0)
         memcpy(s->times, shape->times, sizeof(double) * (size_t)shape->ntimes);
     return s;
@@ -182,7 +187,6 @@ void mq_study_free(mq_study *s)
         free(s->reason[i]);
     mq_design_free(&s->design);
     free(s->space.dists);
-    free(s->space.germs);
     free(s->times);
     free(s->Y);
     free(s->state);

@@ -130,21 +130,11 @@ static mq_surrogate *surrogate_new(const mq_component *method, const mq_params *
     return s;
 }
 
-/* The germs of the study's space into a new array (d at least 1), or NULL. */
-static mq_germ *study_germs(const mq_study *study)
-{
-    int d = mq_study_dim(study);
-    mq_germ *g = malloc(sizeof(mq_germ) * (size_t)(d > 0 ? d : 1));
-    for (int k = 0; g && k < d; k++)
-        g[k] = mq_space_germ(mq_study_space(study), k);
-    return g;
-}
-
 /* Fit s's method to in; the fitted instance, or NULL with err. */
 static void *fit_with(const mq_surrogate *s, fit_input *in, mq_fit_report *report,
                       mq_error *err)
 {
-    mq_germ *germs = study_germs(s->study);
+    mq_germ *germs = mq_space_germs(mq_study_space(s->study), 1);
     if (!germs) {
         mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
         return NULL;
@@ -241,11 +231,9 @@ void mq_surrogate_eval(const mq_surrogate *s, int n, const double *xi, int k0, i
  * dimensions. NULL when out of memory. */
 static double *quasi_random(const mq_surrogate *s, int n, int copies)
 {
-    int d = s->d, dims = copies * d;
-    mq_germ *g = malloc(sizeof(mq_germ) * (size_t)(dims > 0 ? dims : 1));
+    int dims = copies * s->d;
+    mq_germ *g = mq_space_germs(mq_study_space(s->study), copies);
     mq_design des = { 0, 0, NULL, NULL };
-    for (int k = 0; g && k < dims; k++)
-        g[k] = mq_space_germ(mq_study_space(s->study), k % (d > 0 ? d : 1));
     if (g && mq_design_sample(dims <= 100 ? MQ_DESIGN_HALTON : MQ_DESIGN_MC, g, dims, n,
                               MQ_SURROGATE_SEED, &des, NULL) == MQ_OK)
         free(des.w);
@@ -440,7 +428,7 @@ mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *opt
         return NULL;
     void *(*load)(const mq_component *, const mq_value *, const mq_fit_data *, const void *,
                   size_t, char *, size_t) = OP(s, load);
-    mq_germ *germs = study_germs(study);
+    mq_germ *germs = mq_space_germs(mq_study_space(study), 1);
     char msg[MQ_ERRMSG_SIZE] = "";
     if (!load || !OP(s, save))
         mq_error_set(err, MQ_ERR_INVALID, "%s: the method cannot load a fitted surrogate (it "

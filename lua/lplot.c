@@ -177,8 +177,10 @@ static const char *kind_of(const mq_result *r)
 /* Mean and standard deviation of output o of r. */
 static void moments_of(mq_result *r, int o, double *mean, double *std)
 {
-    *mean = mq_result_mean(r, o, NULL);
-    *std = mq_result_std(r, o, NULL);
+    mq_sample_stats st;
+    mq_result_stats(r, o, &st);
+    *mean = st.mean;
+    *std = st.std;
 }
 
 /* True when an executable named gnuplot is in a directory of PATH. */

@@ -62,8 +62,7 @@ void lbind_push_random_base(lua_State *L, int idx)
 
 double lbind_random_nominal(const random_input *r)
 {
-    double x = mq_dist_value(&r->dist, 0);
-    return r->scale == 1 && r->offset == 0 ? x : r->offset + r->scale * x;
+    return r->offset + r->scale * mq_dist_value(&r->dist, 0);
 }
 
 int lbind_random_is_standard(const random_input *r)

@@ -40,17 +40,6 @@ result_box *lbind_push_result(lua_State *L)
     return b;
 }
 
-/* The study of r, and its surrogate (NULL for Monte Carlo). */
-static mq_study *study_of(const mq_result *r)
-{
-    return mq_result_study(r);
-}
-
-static mq_surrogate *surrogate_of(const mq_result *r)
-{
-    return mq_result_surrogate(r);
-}
-
 /* What a query is about: the outputs it covers (one, or a series over
  * time) and whether it is a series. */
 typedef struct {
@@ -62,7 +51,7 @@ static target get_target(lua_State *L, const mq_result *r, const char *fn)
 {
     mq_error err;
     int series, index;
-    const mq_study *s = study_of(r);
+    const mq_study *s = mq_result_study(r);
     if (mq_study_find(s, luaL_checkstring(L, 2), &series, &index, &err) != MQ_OK)
         luaL_error(L, "%s: %s", fn, err.msg);
     int nt = mq_study_times(s);
@@ -110,7 +99,7 @@ static int moment(lua_State *L, double (*f)(mq_result *, int, double *), const c
 {
     mq_result *r = lbind_check_result(L, 1);
     target t = get_target(L, r, fn);
-    int mc = surrogate_of(r) == NULL;
+    int mc = mq_result_surrogate(r) == NULL;
     push_values(L, r, t, f, mc);
     return mc ? 2 : 1;
 }
@@ -133,7 +122,7 @@ static int result_std(lua_State *L)
 /* The surrogate of the result at 1, or an error: fn needs one. */
 static mq_surrogate *need_surrogate(lua_State *L, const mq_result *r, const char *fn)
 {
-    mq_surrogate *s = surrogate_of(r);
+    mq_surrogate *s = mq_result_surrogate(r);
     if (!s)
         luaL_error(L, "%s: a Monte Carlo result has no surrogate (use a PCE result)", fn);
     return s;
@@ -142,7 +131,7 @@ static mq_surrogate *need_surrogate(lua_State *L, const mq_result *r, const char
 static double validation_of(mq_result *r, int o, double *se)
 {
     (void)se;
-    return mq_surrogate_validation(surrogate_of(r), o);
+    return mq_surrogate_validation(mq_result_surrogate(r), o);
 }
 
 /* r:loo(name [, t]): the surrogate's validation error */
@@ -168,9 +157,7 @@ static int single_output(lua_State *L, const mq_result *r, const char *fn)
 static int result_quantile(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
-    double q = luaL_checknumber(L, 3);
-    if (!(q >= 0 && q <= 1))
-        return luaL_error(L, "quantile: q: expected a number in [0, 1], got %f", q);
+    double q = luaL_checknumber(L, 3); /* checked by mq_result_quantile */
     lua_remove(L, 3); /* name, then t */
     int o = single_output(L, r, "quantile");
     double value;
@@ -205,7 +192,7 @@ static int result_sobol(lua_State *L)
     mq_result *r = lbind_check_result(L, 1);
     mq_surrogate *sur = need_surrogate(L, r, "sobol");
     target t = get_target(L, r, "sobol");
-    const mq_space *sp = mq_study_space(study_of(r));
+    const mq_space *sp = mq_study_space(mq_result_study(r));
     int d = mq_space_dim(sp);
     double *S = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(d + 1), 0), *ST = S + d;
     lua_createtable(L, 0, 2);
@@ -278,7 +265,7 @@ static int result_terms(lua_State *L)
     const int *deg;
     const double *c;
     int P = expansion(L, r, o, "terms", &deg, &c);
-    int d = mq_study_dim(study_of(r));
+    int d = mq_study_dim(mq_result_study(r));
     lua_createtable(L, P, 0);
     for (int j = 0; j < P; j++) {
         lua_createtable(L, d, 0);
@@ -297,7 +284,7 @@ static int result_eval(lua_State *L)
     mq_result *r = lbind_check_result(L, 1);
     mq_surrogate *sur = need_surrogate(L, r, "eval");
     luaL_checktype(L, 2, LUA_TTABLE);
-    const mq_study *s = study_of(r);
+    const mq_study *s = mq_result_study(r);
     int d = mq_study_dim(s);
     if (luaL_len(L, 2) != d)
         return luaL_error(L, "eval: xi: expected a table of %d germ values, got %d", d,
@@ -347,19 +334,19 @@ static void push_names(lua_State *L, const mq_study *s, int which)
 
 static int result_outputs(lua_State *L)
 {
-    push_names(L, study_of(lbind_check_result(L, 1)), 2);
+    push_names(L, mq_result_study(lbind_check_result(L, 1)), 2);
     return 1;
 }
 
 static int result_metrics(lua_State *L)
 {
-    push_names(L, study_of(lbind_check_result(L, 1)), 1);
+    push_names(L, mq_result_study(lbind_check_result(L, 1)), 1);
     return 1;
 }
 
 static int result_times(lua_State *L)
 {
-    const mq_study *s = study_of(lbind_check_result(L, 1));
+    const mq_study *s = mq_result_study(lbind_check_result(L, 1));
     int nt = mq_study_times(s);
     lua_createtable(L, nt, 0);
     for (int k = 0; k < nt; k++) {
@@ -371,7 +358,7 @@ static int result_times(lua_State *L)
 
 static int result_inputs(lua_State *L)
 {
-    const mq_space *sp = mq_study_space(study_of(lbind_check_result(L, 1)));
+    const mq_space *sp = mq_study_space(mq_result_study(lbind_check_result(L, 1)));
     int n = mq_space_dim(sp);
     lua_createtable(L, n, 0);
     for (int k = 0; k < n; k++) {
@@ -384,7 +371,7 @@ static int result_inputs(lua_State *L)
 /* r:failures() -> { {sample = i, reason = "..."}, ... } */
 static int result_failures(lua_State *L)
 {
-    const mq_study *s = study_of(lbind_check_result(L, 1));
+    const mq_study *s = mq_result_study(lbind_check_result(L, 1));
     lua_newtable(L);
     int n = 0;
     for (int i = 0; i < mq_study_samples(s); i++)
@@ -405,7 +392,7 @@ static int result_write_csv(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
     const char *path = luaL_checkstring(L, 2);
-    const mq_study *s = study_of(r);
+    const mq_study *s = mq_result_study(r);
     unsigned flags = 0;
     if (!lua_isnoneornil(L, 4)) {
         luaL_checktype(L, 4, LUA_TTABLE);
@@ -450,7 +437,7 @@ static int nterms_of(const mq_result *r)
 {
     const int *deg;
     const double *c;
-    const mq_surrogate *s = surrogate_of(r);
+    const mq_surrogate *s = mq_result_surrogate(r);
     return s ? mq_surrogate_expansion(s, 0, &deg, &c) : -1;
 }
 
@@ -461,8 +448,8 @@ static int result_tostring(lua_State *L)
         lua_pushliteral(L, "result (closed)");
         return 1;
     }
-    const mq_study *s = study_of(b->r);
-    const mq_surrogate *sur = surrogate_of(b->r);
+    const mq_study *s = mq_result_study(b->r);
+    const mq_surrogate *sur = mq_result_surrogate(b->r);
     int n = mq_study_samples(s), done = mq_study_done(s), P = nterms_of(b->r);
     char head[160];
     if (!sur)
@@ -497,15 +484,15 @@ static int result_index(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
     const char *key = luaL_checkstring(L, 2);
-    const mq_surrogate *sur = surrogate_of(r);
+    const mq_surrogate *sur = mq_result_surrogate(r);
     if (strcmp(key, "kind") == 0)
         lua_pushstring(L, sur ? mq_surrogate_method(sur)->ops.surrogate->family : "montecarlo");
     else if (strcmp(key, "method") == 0 && sur)
         lua_pushstring(L, mq_surrogate_method(sur)->name);
     else if (strcmp(key, "samples") == 0)
-        lua_pushinteger(L, mq_study_samples(study_of(r)));
+        lua_pushinteger(L, mq_study_samples(mq_result_study(r)));
     else if (strcmp(key, "done") == 0)
-        lua_pushinteger(L, mq_study_done(study_of(r)));
+        lua_pushinteger(L, mq_study_done(mq_result_study(r)));
     else if (strcmp(key, "nterms") == 0 && nterms_of(r) >= 0)
         lua_pushinteger(L, nterms_of(r));
     else if (strcmp(key, "cond") == 0 && sur && !isnan(mq_surrogate_report(sur)->condition))

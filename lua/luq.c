@@ -273,16 +273,6 @@ static const char **names_array(lua_State *L, int names_idx, int n)
     return names;
 }
 
-/* True when the loop has a disturbance that draws its own noise. */
-static int draws_own_noise(const mq_loop *loop)
-{
-    for (int j = 0; j < loop->ndisturbances; j++)
-        if (mq_disturbance_capabilities(loop->disturbance[j], loop->disturbance_params[j], NULL,
-                                        0) & MQ_CAP_OWN_NOISE)
-            return 1;
-    return 0;
-}
-
 /* Run the ensemble of the scenario at sidx on design d (named design) into
  * a Monte Carlo result in b; seed numbers the runs' own random streams, and
  * a surrogate fit asks the models to be functions of their parameters
@@ -304,7 +294,7 @@ static void scenario_ensemble(lua_State *L, int sidx, const space *sp, int names
     spec.bindings = sp->bindings;
     spec.nchannels = nchannels;
     spec.channels = channels;
-    if (!surrogate && sp->ninputs == 0 && !draws_own_noise(&spec.loop))
+    if (!surrogate && sp->ninputs == 0 && mq_loop_noise_source(&spec.loop, NULL, 0) < 0)
         fprintf(stderr, "%s: no random inputs, and no model draws its own noise: every run is "
                         "the same\n", fn);
     /* Lua runs on one thread: a model written in Lua keeps the ensemble on it */

@@ -190,6 +190,9 @@ MQ_API const mq_dist *mq_space_dist(const mq_space *s, int k);
 MQ_API mq_germ mq_space_germ(const mq_space *s, int k);
 MQ_API const char *mq_space_name(const mq_space *s, int k);
 MQ_API double mq_space_value(const mq_space *s, int k, double xi);
+/* The germs of s taken `copies` times side by side (copies d of them, at
+ * least one element) in a new array for free(); NULL when out of memory. */
+MQ_API mq_germ *mq_space_germs(const mq_space *s, int copies);
 
 /* ---- studies: outputs at every point of a design ----------------------- */
 
@@ -339,9 +342,11 @@ MQ_API mq_result *mq_result_new(mq_study *study, mq_surrogate *surrogate, mq_err
 MQ_API void mq_result_free(mq_result *r);
 MQ_API mq_study *mq_result_study(const mq_result *r);
 MQ_API mq_surrogate *mq_result_surrogate(const mq_result *r);
-/* Mean, variance and standard deviation of output o: the surrogate's, or
- * of the done samples with their standard errors into *se (may be NULL;
- * NAN for a surrogate). */
+/* The moments of output o: the surrogate's (standard errors NAN), or those
+ * of the done samples with their standard errors. */
+MQ_API void mq_result_stats(mq_result *r, int o, mq_sample_stats *out);
+/* One of them: the mean, variance or standard deviation of output o, its
+ * standard error into *se (may be NULL). */
 MQ_API double mq_result_mean(mq_result *r, int o, double *se);
 MQ_API double mq_result_var(mq_result *r, int o, double *se);
 MQ_API double mq_result_std(mq_result *r, int o, double *se);
