@@ -67,13 +67,16 @@ set(MAVUQ_BUILTIN_PLUGINS
     disturbances/one_cosine
     disturbances/dryden
     surrogates/pce_regression
-    surrogates/pce_projection)
+    surrogates/pce_projection
+    surrogates/lars
+    surrogates/omp
+    surrogates/ols)
 
 # A plugin's other source files, beside plugins/<name>.c, and those that
 # several built-in plugins share.
 set(MAVUQ_PLUGIN_EXTRA_dryden plugins/disturbances/dryden_kl.c
     plugins/disturbances/dryden_sines.c plugins/disturbances/dryden_noise.c)
-set(MAVUQ_BUILTIN_SHARED plugins/surrogates/pce.c)
+set(MAVUQ_BUILTIN_SHARED plugins/surrogates/pce.c plugins/surrogates/sparse_pce.c)
 
 set(MQ_BUILTIN_DECLS "")
 set(MQ_BUILTIN_ENTRIES "")
@@ -100,7 +103,7 @@ add_library(mavuq SHARED
   core/error.c core/suggest.c core/params.c core/registry.c core/host.c core/instance.c
   core/rk4.c core/sim.c core/run.c core/metrics.c core/csv.c core/mission.c core/qp.c
   core/eigen.c core/mixer.c core/attitude.c core/thrust_limits.c core/thrust_adapter.c
-  core/random.c core/design.c core/basis.c core/pce.c core/stats.c core/study.c
+  core/random.c core/design.c core/sobol_directions.c core/basis.c core/pce.c core/sparse.c core/stats.c core/study.c
   core/surrogate.c core/result.c core/ensemble.c core/blas_threads.c
   $<TARGET_OBJECTS:mavuq_builtins>
   ${CMAKE_CURRENT_BINARY_DIR}/builtins.c)

@@ -58,17 +58,20 @@ double mq_poly(mq_germ g, int n, double x)
 }
 
 /* The number of vectors of `slots` degrees, each at most top, whose costs
- * (cost[a] = a^q) sum to at most budget: for each value from top down,
- * choose which of the slots take it. */
-static double count_indices(const double *cost, int top, double slots, double budget)
+ * (cost[a] = a^q) sum to at most budget, with at most `nonzero` of them
+ * above 0: for each value from top down, choose which of the slots take
+ * it. */
+static double count_indices(const double *cost, int top, double slots, double budget,
+                            int nonzero)
 {
     if (top == 0)
         return 1;
     double total = 0, choose = 1; /* C(slots, c) */
-    for (int c = 0; c <= slots && c * cost[top] <= budget; c++) {
+    for (int c = 0; c <= slots && c <= nonzero && c * cost[top] <= budget; c++) {
         if (c > 0)
             choose *= (slots - c + 1) / c;
-        total += choose * count_indices(cost, top - 1, slots - c, budget - c * cost[top]);
+        total += choose * count_indices(cost, top - 1, slots - c, budget - c * cost[top],
+                                        nonzero - c);
     }
     return total;
 }
@@ -78,20 +81,22 @@ typedef struct {
     int d;
     const double *cost;  /* cost[a] = a^q */
     double limit;        /* the largest admissible sum of costs */
+    int interaction;     /* the most nonzero degrees in one vector */
     int *current;        /* the d degrees being built */
     int *out;            /* where found vectors go, or NULL to count them */
     int count;
 } index_walk;
 
 /* Every admissible vector with `remaining` degrees left for dimensions
- * k .. d-1 (costing `used` so far), in descending lexicographic order. */
-static void walk(index_walk *w, int k, int remaining, double used)
+ * k .. d-1 (costing `used` so far, `nonzero` of the degrees before k above
+ * 0), in descending lexicographic order. */
+static void walk(index_walk *w, int k, int remaining, double used, int nonzero)
 {
     if (remaining == 0 || k == w->d - 1) {
         w->current[k] = remaining;
         for (int m = k + 1; m < w->d; m++)
             w->current[m] = 0;
-        if (used + w->cost[remaining] > w->limit)
+        if (used + w->cost[remaining] > w->limit || nonzero + (remaining > 0) > w->interaction)
             return;
         if (w->out)
             memcpy(w->out + (size_t)w->count * (size_t)w->d, w->current,
@@ -104,8 +109,10 @@ static void walk(index_walk *w, int k, int remaining, double used)
         /* the cheapest way to place the rest is all in one dimension */
         if (with + w->cost[remaining - a] > w->limit)
             continue;
+        if (nonzero + (a > 0) + (remaining - a > 0) > w->interaction)
+            continue;
         w->current[k] = a;
-        walk(w, k + 1, remaining - a, with);
+        walk(w, k + 1, remaining - a, with, nonzero + (a > 0));
     }
 }
 
@@ -117,7 +124,7 @@ static void walk_degrees(index_walk *w, int order, int *start)
     for (int t = 0; t <= order; t++) {
         if (start)
             start[t] = w->count;
-        walk(w, 0, t, 0);
+        walk(w, 0, t, 0, 0);
     }
     if (start)
         start[order + 1] = w->count;
@@ -213,13 +220,26 @@ static mq_errcode check_arguments(const mq_germ *germs, int d, int order, double
 
 mq_basis *mq_basis_new(const mq_germ *germs, int d, int order, double q, mq_error *err)
 {
+    return mq_basis_new_limited(germs, d, order, q, 0, err);
+}
+
+mq_basis *mq_basis_new_limited(const mq_germ *germs, int d, int order, double q,
+                               int interaction, mq_error *err)
+{
     if (check_arguments(germs, d, order, q, err) != MQ_OK)
         return NULL;
+    if (interaction < 0) {
+        mq_error_set(err, MQ_ERR_INVALID, "interaction: expected at least 0 (0: no limit), got "
+                     "%d", interaction);
+        return NULL;
+    }
+    if (interaction == 0 || interaction > d)
+        interaction = d;
     double cost[MAX_ORDER + 1];
     for (int a = 0; a <= order; a++)
         cost[a] = pow(a, q);
     double limit = pow(order + 1e-12, q);
-    double terms = count_indices(cost, order, d, limit);
+    double terms = count_indices(cost, order, d, limit, interaction);
     if (terms > MAX_TERMS) {
         mq_error_set(err, MQ_ERR_INVALID,
                      "order: a basis of order %d in %d dimensions (q = %g) would have %.*g terms, "
@@ -236,7 +256,7 @@ mq_basis *mq_basis_new(const mq_germ *germs, int d, int order, double q, mq_erro
 
     mq_basis *b = calloc(1, sizeof *b);
     int *scratch = malloc(sizeof(int) * (size_t)d), start[MAX_ORDER + 2];
-    index_walk w = { d, cost, limit, scratch, NULL, 0 };
+    index_walk w = { d, cost, limit, interaction, scratch, NULL, 0 };
     if (b && scratch) {
         walk_degrees(&w, order, NULL);
         b->d = d;

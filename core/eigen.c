@@ -1,7 +1,8 @@
 /*
  * eigen.c - the largest eigenpairs of a symmetric matrix: LAPACK's dsyevr
  * (relatively robust representations) asked for the top k by index, so the
- * cost is one tridiagonalisation plus O(n k) per pair.
+ * cost is one tridiagonalisation plus O(n k) per pair; and the thin SVD by
+ * LAPACK's divide and conquer, dgesdd.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,4 +42,19 @@ int mq_eigen_largest(int n, double *a, int k, double *values, double *vectors, c
     free(z);
     free(support);
     return info == 0 && found == k ? 0 : -1;
+}
+
+int mq_svd(int m, int n, double *a, double *s, double *u, double *vt, char *msg, size_t len)
+{
+    if (m < 1 || n < 1) {
+        snprintf(msg, len, "svd: expected a matrix of at least 1 x 1, got %d x %d", m, n);
+        return -1;
+    }
+    int r = m < n ? m : n;
+    lapack_int info = LAPACKE_dgesdd(LAPACK_COL_MAJOR, 'S', m, n, a, m, s, u, m, vt, r);
+    if (info == LAPACK_WORK_MEMORY_ERROR)
+        snprintf(msg, len, "svd: out of memory for %d x %d", m, n);
+    else if (info != 0)
+        snprintf(msg, len, "svd: LAPACK dgesdd failed (info %d) on %d x %d", (int)info, m, n);
+    return info == 0 ? 0 : -1;
 }

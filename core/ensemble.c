@@ -94,7 +94,7 @@ static mq_loop worker_loop(const worker *w, int i)
     loop.controller_params = w->part[MQ_PART_CONTROLLER];
     for (int j = 0; j < loop.ndisturbances; j++)
         loop.disturbance_params[j] = w->part[MQ_PART_DISTURBANCE + j];
-    loop.stream = mq_random_word(w->sh->spec->seed, (uint64_t)i);
+    loop.stream = mq_random_word(w->sh->spec->seed, (uint64_t)w->sh->spec->first + (uint64_t)i);
     return loop;
 }
 

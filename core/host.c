@@ -65,6 +65,38 @@ static mq_pce *pce_from_coefficients(const mq_basis *b, int nout, const double *
     return p;
 }
 
+static mq_basis *basis_new_limited(const mq_germ *germs, int d, int order, double q,
+                                   int interaction, char *err, size_t errlen)
+{
+    mq_error e;
+    mq_basis *b = mq_basis_new_limited(germs, d, order, q, interaction, &e);
+    if (!b)
+        host_error(err, errlen, "%s", e.msg);
+    return b;
+}
+
+/* Sparse regression with its errors as messages. */
+static mq_sparse *sparse_new(int n, int P, const double *A, char *err, size_t errlen)
+{
+    mq_error e;
+    mq_sparse *s = mq_sparse_new(n, P, A, &e);
+    if (!s)
+        host_error(err, errlen, "%s", e.msg);
+    return s;
+}
+
+static int sparse_select(const mq_sparse *s, mq_selector how, int ncand, const int *cand,
+                         const double *y, int *terms, double *coef, double *residuals,
+                         double *loo, char *err, size_t errlen)
+{
+    mq_error e;
+    mq_selection sel = { 0, terms, coef, residuals, 0, 0 };
+    if (mq_sparse_select(s, how, ncand, cand, y, &sel, &e) != MQ_OK)
+        return host_error(err, errlen, "%s", e.msg);
+    *loo = sel.loo;
+    return sel.nterms;
+}
+
 static const mq_host host = {
     .size = sizeof host,
     .abi_major = MQ_ABI_MAJOR,
@@ -108,6 +140,11 @@ static const mq_host host = {
     .pce_sobol = mq_pce_sobol,
     .pce_loo = mq_pce_loo,
     .pce_eval = mq_pce_eval,
+    .basis_new_limited = basis_new_limited,
+    .sparse_new = sparse_new,
+    .sparse_free = mq_sparse_free,
+    .sparse_select = sparse_select,
+    .svd = mq_svd,
 };
 
 const mq_host *mq_host_services(void)

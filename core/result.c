@@ -94,6 +94,41 @@ double mq_result_std(mq_result *r, int o, double *se)
     return st.std;
 }
 
+void mq_result_summary(mq_result *r, int first, int count, mq_fit_summary *out)
+{
+    memset(out, 0, sizeof *out);
+    out->worst = first;
+    mq_surrogate *s = r->surrogate;
+    if (!s)
+        return;
+    int d = mq_study_dim(r->study);
+    out->terms_min = -1;
+    out->terms_max = out->degree = -1;
+    out->validation = NAN;
+    for (int k = first; k < first + count; k++) {
+        const int *alpha;
+        const double *c;
+        int P = mq_surrogate_expansion(s, k, &alpha, &c);
+        if (P >= 0) {
+            out->terms_min = out->terms_min < 0 || P < out->terms_min ? P : out->terms_min;
+            out->terms_max = P > out->terms_max ? P : out->terms_max;
+        }
+        for (int j = 0; j < P; j++) {
+            int t = 0;
+            for (int m = 0; m < d; m++)
+                t += alpha[(size_t)j * (size_t)d + m];
+            out->degree = t > out->degree ? t : out->degree;
+        }
+        int modes = mq_surrogate_modes(s, k);
+        out->modes = modes > out->modes ? modes : out->modes;
+        double v = mq_surrogate_validation_is_own(s) ? mq_surrogate_validation(s, k) : NAN;
+        if (!isnan(v) && (isnan(out->validation) || v > out->validation)) {
+            out->validation = v;
+            out->worst = k;
+        }
+    }
+}
+
 int mq_result_sample_room(const mq_result *r)
 {
     return r->surrogate ? MQ_SURROGATE_DRAWS : mq_study_samples(r->study);

@@ -309,6 +309,70 @@ mq_errcode mq_study_time_index(const mq_study *s, double t, int *k, mq_error *er
     return MQ_OK;
 }
 
+/* Why b cannot follow a in one study (a message into why), or 0. */
+static int differ(const mq_study *a, const mq_study *b, char *why, size_t len)
+{
+    if (a->design.d != b->design.d || a->nseries != b->nseries ||
+        a->nscalars != b->nscalars || a->ntimes != b->ntimes)
+        return snprintf(why, len, "expected %d inputs, %d series x %d times and %d scalars, "
+                        "got %d, %d x %d and %d", a->design.d, a->nseries, a->ntimes,
+                        a->nscalars, b->design.d, b->nseries, b->ntimes, b->nscalars);
+    if (a->design.w || b->design.w)
+        return snprintf(why, len, "expected sampling designs, got a quadrature");
+    for (int k = 0; k < a->ntimes; k++)
+        if (a->times[k] != b->times[k])
+            return snprintf(why, len, "time %d: expected %g, got %g", k + 1, a->times[k],
+                            b->times[k]);
+    for (int j = 0; j < a->nseries + a->nscalars; j++)
+        if (strcmp(a->names[j], b->names[j]) != 0)
+            return snprintf(why, len, "output %d: expected '%s', got '%s'", j + 1, a->names[j],
+                            b->names[j]);
+    for (int k = 0; k < a->design.d; k++)
+        if (memcmp(&a->space.dists[k], &b->space.dists[k], sizeof(mq_dist)) != 0 ||
+            strcmp(a->space.names[k], b->space.names[k]) != 0)
+            return snprintf(why, len, "input %d: expected '%s' with the same distribution, got "
+                            "'%s'", k + 1, a->space.names[k], b->space.names[k]);
+    return 0;
+}
+
+mq_study *mq_study_join(const mq_study *a, const mq_study *b, double max_bytes, mq_error *err)
+{
+    char why[256];
+    if (differ(a, b, why, sizeof why)) {
+        mq_error_set(err, MQ_ERR_INVALID, "samples: the studies do not match: %s", why);
+        return NULL;
+    }
+    int n = a->design.n + b->design.n, d = a->design.d;
+    mq_design joined = { n, d, malloc(sizeof(double) * (size_t)n * (size_t)(d > 0 ? d : 1)),
+                         NULL };
+    if (!joined.xi) {
+        mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %d samples", n);
+        return NULL;
+    }
+    memcpy(joined.xi, a->design.xi, sizeof(double) * (size_t)a->design.n * (size_t)d);
+    memcpy(joined.xi + (size_t)a->design.n * (size_t)d, b->design.xi,
+           sizeof(double) * (size_t)b->design.n * (size_t)d);
+    mq_study_shape shape = { a->ntimes, a->times, a->nseries, (const char *const *)a->names,
+                             (const char *const *)a->units, a->nscalars,
+                             (const char *const *)a->names + a->nseries,
+                             (const char *const *)a->units + a->nseries, a->space.dists,
+                             (const char *const *)a->space.names };
+    mq_study *s = mq_study_new(&joined, &shape, max_bytes, err);
+    free(joined.xi);
+    if (!s)
+        return NULL;
+    const mq_study *part[2] = { a, b };
+    for (int p = 0, i = 0; p < 2; p++)
+        for (int j = 0; j < part[p]->design.n; j++, i++) {
+            if (part[p]->state[j] == 1)
+                mq_study_set(s, i, part[p]->Y + (size_t)j * (size_t)s->nout);
+            else if (part[p]->state[j] < 0)
+                mq_study_fail(s, i, part[p]->reason[j]);
+        }
+    mq_study_set_design_name(s, a->design_name);
+    return s;
+}
+
 void mq_study_set_design_name(mq_study *s, const char *name)
 {
     snprintf(s->design_name, sizeof s->design_name, "%s", name);

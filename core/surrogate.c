@@ -71,7 +71,8 @@ static mq_errcode fit_input_make(const mq_study *study, const unsigned char *kee
         r++;
     }
     in->data = (mq_fit_data){ sizeof(mq_fit_data), mq_host_services(), sp, d, NULL, m, in->xi,
-                              keep ? NULL : mq_study_weights(study), nout, in->y };
+                              keep ? NULL : mq_study_weights(study), nout, in->y,
+                              mq_study_series(study), mq_study_times(study) };
     return MQ_OK;
 }
 
@@ -85,7 +86,7 @@ mq_errcode mq_surrogate_plan(const mq_component *method, const mq_params *option
     int (*plan)(const mq_component *, const mq_value *, const mq_fit_data *, mq_fit_plan *,
                 char *, size_t) = MQ_OPTIONAL(mq_surrogate_ops, ops, plan);
     mq_fit_data shape = { sizeof shape, mq_host_services(), space, d, germs, 0, NULL, NULL, 0,
-                          NULL };
+                          NULL, 0, 0 };
     char msg[MQ_ERRMSG_SIZE] = "";
     if (plan && plan(method, mq_params_values(options), &shape, out, msg, sizeof msg) != 0)
         return mq_error_set(err, MQ_ERR_INVALID, "%s: %s", method->name,
@@ -409,6 +410,12 @@ int mq_surrogate_expansion(const mq_surrogate *s, int k, const int **degrees,
     return expansion ? expansion(s->self, k, degrees, coefficients) : -1;
 }
 
+int mq_surrogate_modes(const mq_surrogate *s, int k)
+{
+    int (*modes)(void *, int) = OP(s, modes);
+    return modes ? modes(s->self, k) : 0;
+}
+
 mq_errcode mq_surrogate_save(const mq_surrogate *s, void *buf, size_t cap, size_t *len,
                              mq_error *err)
 {
@@ -437,7 +444,8 @@ mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *opt
         mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
     else {
         mq_fit_data shape = { sizeof shape, mq_host_services(), mq_study_space(study), s->d,
-                              germs, 0, NULL, NULL, s->nout, NULL };
+                              germs, 0, NULL, NULL, s->nout, NULL, mq_study_series(study),
+                              mq_study_times(study) };
         if (!(s->self = load(method, mq_params_values(options), &shape, buf, len, msg,
                              sizeof msg)))
             mq_error_set(err, MQ_ERR_INVALID, "%s: %s", method->name,

@@ -174,6 +174,8 @@ static int refit(lua_State *L)
     if (!(b->r = mq_result_new(study, NULL, &err)))
         return luaL_error(L, "%s: %s", fn, err.msg);
     lbind_fit(L, b, method, fn);
+    lbind_push_origin(L, 1); /* the same runs: r:enrich continues them */
+    lbind_set_origin(L, -2);
     return 1;
 }
 

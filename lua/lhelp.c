@@ -30,7 +30,7 @@ static const struct {
     { "uniform", "uq.uniform(a, b [, name])", "a uniform random input (Legendre germ)" },
     { "lognormal", "uq.lognormal(mu_log, sigma_log [, name])",
       "a lognormal random input, exp(mu_log + sigma_log xi)" },
-    { "pce", "uq.pce(f, inputs, { order=, samples=, design=, ... })",
+    { "pce", "uq.pce(f, inputs, { [method=,] order=, samples=, design=, ... })",
       "a polynomial chaos expansion of a Lua function of random inputs" },
     { "montecarlo", "uq.montecarlo(f, inputs, { samples=, seed=, ... })",
       "Monte Carlo of a Lua function of random inputs" },
@@ -55,8 +55,8 @@ static const char *const result_help =
     "a result: r:mean(name [, t]), r:var, r:std, r:quantile(name, q [, t]), r:sample, "
     "r:sobol(name [, t]), r:loo, r:eval(xi), r:coefficients, r:terms(), r:times(), r:outputs(), "
     "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names [, { units = true }]]), "
-    "r:write_samples(path), r:refit{ method=, ... }; fields kind, method, samples, done, "
-    "nterms, cond";
+    "r:write_samples(path), r:points(), r:refit{ method=, ... }, r:enrich{ samples= }; fields "
+    "kind, method, samples, done, nterms, cond";
 
 /* Print tostring of the value at idx (a table as {a, b, ...}, a long one
  * cut after its first elements). */

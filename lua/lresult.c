@@ -34,10 +34,21 @@ static int result_gc(lua_State *L)
 
 result_box *lbind_push_result(lua_State *L)
 {
-    result_box *b = lua_newuserdatauv(L, sizeof *b, 0);
+    result_box *b = lua_newuserdatauv(L, sizeof *b, 1);
     b->r = NULL;
     luaL_setmetatable(L, RESULT_T);
     return b;
+}
+
+void lbind_set_origin(lua_State *L, int idx)
+{
+    idx = lua_absindex(L, idx);
+    lua_setiuservalue(L, idx, 1);
+}
+
+int lbind_push_origin(lua_State *L, int idx)
+{
+    return lua_getiuservalue(L, idx, 1);
 }
 
 /* What a query is about: the outputs it covers (one, or a series over
@@ -368,6 +379,27 @@ static int result_inputs(lua_State *L)
     return 1;
 }
 
+/* r:points() -> { {xi_1, ..., xi_d}, ... }: the germ points of the done
+ * samples, in the order of r:sample. */
+static int result_points(lua_State *L)
+{
+    const mq_study *s = mq_result_study(lbind_check_result(L, 1));
+    int d = mq_study_dim(s), m = 0;
+    lua_createtable(L, mq_study_done(s), 0);
+    for (int i = 0; i < mq_study_samples(s); i++) {
+        if (mq_study_state(s, i) != 1)
+            continue;
+        const double *xi = mq_study_point(s, i);
+        lua_createtable(L, d, 0);
+        for (int k = 0; k < d; k++) {
+            lua_pushnumber(L, xi[k]);
+            lua_rawseti(L, -2, k + 1);
+        }
+        lua_rawseti(L, -2, ++m);
+    }
+    return 1;
+}
+
 /* r:failures() -> { {sample = i, reason = "..."}, ... } */
 static int result_failures(lua_State *L)
 {
@@ -432,37 +464,74 @@ static int result_write_samples(lua_State *L)
     return 1;
 }
 
-/* The number of terms of output 0's expansion, or -1. */
-static int nterms_of(const mq_result *r)
+/* The most terms of an output's expansion, or -1 (no expansion). */
+static int most_terms(mq_result *r)
 {
-    const int *deg;
-    const double *c;
-    const mq_surrogate *s = mq_result_surrogate(r);
-    return s ? mq_surrogate_expansion(s, 0, &deg, &c) : -1;
+    mq_fit_summary f;
+    mq_result_summary(r, 0, mq_study_outputs(mq_result_study(r)), &f);
+    return mq_result_surrogate(r) ? f.terms_max : -1;
 }
 
+/* Validation errors below this are rounding: shown as "< 1e-12". */
+static const double ROUNDING = 1e-12;
+
+/* Add to b one line on the fit of the outputs of name (first .. first +
+ * count - 1; a series of count times, or a scalar). */
+static void add_fit_line(luaL_Buffer *b, mq_result *r, const char *name, int first, int count,
+                         int series)
+{
+    mq_fit_summary f;
+    mq_result_summary(r, first, count, &f);
+    char line[256];
+    int at = snprintf(line, sizeof line, "\n  %s:", name);
+    if (f.modes > 0)
+        at += snprintf(line + at, sizeof line - (size_t)at, " %d modes,", f.modes);
+    if (f.terms_max >= 0 && f.terms_min < f.terms_max)
+        at += snprintf(line + at, sizeof line - (size_t)at, " %d..%d terms, degree %d",
+                       f.terms_min, f.terms_max, f.degree);
+    else if (f.terms_max >= 0)
+        at += snprintf(line + at, sizeof line - (size_t)at, " %d term%s, degree %d",
+                       f.terms_max, f.terms_max == 1 ? "" : "s", f.degree);
+    if (!isnan(f.validation) && f.validation > 0 && f.validation < ROUNDING)
+        snprintf(line + at, sizeof line - (size_t)at, ", LOO < %g", ROUNDING);
+    else if (!isnan(f.validation) && series)
+        snprintf(line + at, sizeof line - (size_t)at, ", LOO <= %.3g (t = %g)", f.validation,
+                 mq_study_time(mq_result_study(r), f.worst - first));
+    else if (!isnan(f.validation))
+        snprintf(line + at, sizeof line - (size_t)at, ", LOO %.3g", f.validation);
+    luaL_addstring(b, line);
+}
+
+/* What a result is: its kind and method, its samples and outputs, and for
+ * a surrogate a line per output on its fit. */
 static int result_tostring(lua_State *L)
 {
-    result_box *b = luaL_checkudata(L, 1, RESULT_T);
-    if (!b->r) {
+    result_box *box = luaL_checkudata(L, 1, RESULT_T);
+    if (!box->r) {
         lua_pushliteral(L, "result (closed)");
         return 1;
     }
-    const mq_study *s = mq_result_study(b->r);
-    const mq_surrogate *sur = mq_result_surrogate(b->r);
-    int n = mq_study_samples(s), done = mq_study_done(s), P = nterms_of(b->r);
+    const mq_study *s = mq_result_study(box->r);
+    const mq_surrogate *sur = mq_result_surrogate(box->r);
+    int n = mq_study_samples(s), done = mq_study_done(s);
     char head[160];
     if (!sur)
         snprintf(head, sizeof head, "montecarlo");
-    else if (P >= 0)
-        snprintf(head, sizeof head, "%s: %d terms", mq_surrogate_method(sur)->ops.surrogate->family,
-                 P);
     else
-        snprintf(head, sizeof head, "%s: %s", mq_surrogate_method(sur)->ops.surrogate->family,
+        snprintf(head, sizeof head, "%s (%s)", mq_surrogate_method(sur)->ops.surrogate->family,
                  mq_surrogate_method(sur)->name);
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
     lua_pushfstring(L, "%s, %d samples (%s), %d inputs, %d series x %d times + %d scalars; "
                        "%d done, %d failed", head, n, mq_study_design_name(s), mq_study_dim(s),
                     mq_study_series(s), mq_study_times(s), mq_study_scalars(s), done, n - done);
+    luaL_addvalue(&b);
+    int T = mq_study_times(s), S = mq_study_series(s);
+    for (int j = 0; sur && j < S; j++)
+        add_fit_line(&b, box->r, mq_study_series_name(s, j), j * T, T, 1);
+    for (int j = 0; sur && j < mq_study_scalars(s); j++)
+        add_fit_line(&b, box->r, mq_study_scalar_name(s, j), S * T + j, 1, 0);
+    luaL_pushresult(&b);
     return 1;
 }
 
@@ -474,6 +543,7 @@ static const luaL_Reg methods[] = {
     { "coefficients", result_coefficients }, { "terms", result_terms },
     { "times", result_times },       { "outputs", result_outputs },
     { "metrics", result_metrics },   { "inputs", result_inputs },
+    { "points", result_points },
     { "failures", result_failures }, { "write_csv", result_write_csv },
     { "write_samples", result_write_samples }, { NULL, NULL },
 };
@@ -493,8 +563,8 @@ static int result_index(lua_State *L)
         lua_pushinteger(L, mq_study_samples(mq_result_study(r)));
     else if (strcmp(key, "done") == 0)
         lua_pushinteger(L, mq_study_done(mq_result_study(r)));
-    else if (strcmp(key, "nterms") == 0 && nterms_of(r) >= 0)
-        lua_pushinteger(L, nterms_of(r));
+    else if (strcmp(key, "nterms") == 0 && most_terms(r) >= 0)
+        lua_pushinteger(L, most_terms(r));
     else if (strcmp(key, "cond") == 0 && sur && !isnan(mq_surrogate_report(sur)->condition))
         lua_pushnumber(L, mq_surrogate_report(sur)->condition);
     else if (strcmp(key, "method") == 0 || strcmp(key, "nterms") == 0 ||

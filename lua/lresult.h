@@ -19,6 +19,12 @@ typedef struct {
 /* Push an empty result box: whatever is stored in its r is freed with it,
  * also when an error interrupts the construction. */
 result_box *lbind_push_result(lua_State *L);
+/* Pop the table on the top and keep it as the origin of the result at idx:
+ * what made its samples (the scenario or function, the design and its
+ * seed, ...), for r:enrich. */
+void lbind_set_origin(lua_State *L, int idx);
+/* Push the origin of the result at idx (nil for none); returns its type. */
+int lbind_push_origin(lua_State *L, int idx);
 /* The result at idx (open), or a raised error. */
 mq_result *lbind_check_result(lua_State *L, int idx);
 /* Add a method r:<name>() of results (refit, from lfit.c). */

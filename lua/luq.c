@@ -41,7 +41,7 @@ typedef struct {
 static const mq_param fit_options[] = {
     { "samples", MQ_INTEGER, 1, 0, NULL, 0, 0, 1e8, 0, "", NULL,
       "regression samples (0: twice the least number the method needs)" },
-    { "design", MQ_CHOICE, 1, 1, NULL, 0, 0, 4, 0, "", "mc|lhs|halton|tensor|smolyak",
+    { "design", MQ_CHOICE, 1, 1, NULL, 0, 0, 5, 0, "", "mc|lhs|halton|tensor|smolyak|sobol",
       "design of experiments; tensor and smolyak are quadratures (s:pce fits them by "
       "projection)" },
     { "level", MQ_INTEGER, 1, 0, NULL, 0, 0, 30, 0, "", NULL,
@@ -56,7 +56,8 @@ enum { O_SAMPLES, O_DESIGN, O_LEVEL, O_SEED, O_THREADS };
 
 static const mq_param mc_options[] = {
     { "samples", MQ_INTEGER, 1, 1000, NULL, 0, 2, 1e8, 0, "", NULL, "number of runs" },
-    { "design", MQ_CHOICE, 1, 0, NULL, 0, 0, 2, 0, "", "mc|lhs|halton", "sampling design" },
+    { "design", MQ_CHOICE, 1, 0, NULL, 0, 0, 3, 0, "", "mc|lhs|halton|sobol",
+      "sampling design" },
     { "seed", MQ_INTEGER, 1, 1, NULL, 0, 0, 9007199254740992.0, 0, "", NULL,
       "seed of the sampling design" },
     { "threads", MQ_INTEGER, 1, 0, NULL, 0, 0, 1024, 0, "", NULL,
@@ -64,8 +65,12 @@ static const mq_param mc_options[] = {
 };
 static const mq_schema mc_schema = { mc_options, 4, NULL, 0 };
 enum { M_SAMPLES, M_DESIGN, M_SEED, M_THREADS };
+/* The design kinds of mc_options' choices. */
+static const mq_design_kind mc_designs[] = { MQ_DESIGN_MC, MQ_DESIGN_LHS, MQ_DESIGN_HALTON,
+                                             MQ_DESIGN_SOBOL };
 
-static const char *const own_keys[] = { "outputs", NULL };
+/* The options read here rather than by a schema. */
+static const char *const own_keys[] = { "outputs", "scramble", NULL };
 
 /* Read the options table at idx (may be absent) against schema; pushes the
  * options model and returns its parameters. */
@@ -213,10 +218,28 @@ static int design_gc(lua_State *L)
     return 0;
 }
 
-/* Push (as a userdata freed by the collector) the design an options set
- * asks for, in the space's germs. */
-static mq_design *make_design(lua_State *L, const char *fn, mq_design_kind kind, const space *sp,
-                              int samples, int level, uint64_t seed)
+/* The option scramble of the options table at idx for a design of kind:
+ * true (Owen's scrambling) unless the table says false; only the Sobol'
+ * sequence takes it. */
+static int read_scramble(lua_State *L, int idx, mq_design_kind kind, const char *fn)
+{
+    if (!lua_istable(L, idx) || lua_getfield(L, idx, "scramble") == LUA_TNIL) {
+        if (lua_istable(L, idx))
+            lua_pop(L, 1);
+        return 1;
+    }
+    if (!lua_isboolean(L, -1))
+        luaL_error(L, "%s: scramble: expected a boolean, got %s", fn, luaL_typename(L, -1));
+    if (kind != MQ_DESIGN_SOBOL)
+        luaL_error(L, "%s: scramble: expected it only with design = 'sobol', got design '%s'",
+                   fn, mq_design_name(kind));
+    int on = lua_toboolean(L, -1);
+    lua_pop(L, 1);
+    return on;
+}
+
+/* Push a design for the collector to free. */
+static mq_design *push_design(lua_State *L)
 {
     mq_design *d = lua_newuserdatauv(L, sizeof *d, 0);
     memset(d, 0, sizeof *d);
@@ -225,13 +248,58 @@ static mq_design *make_design(lua_State *L, const char *fn, mq_design_kind kind,
         lua_setfield(L, -2, "__gc");
     }
     lua_setmetatable(L, -2);
+    return d;
+}
+
+/* Push (as a userdata freed by the collector) the design an options set
+ * asks for, in the space's germs. */
+static mq_design *make_design(lua_State *L, const char *fn, mq_design_kind kind, const space *sp,
+                              int samples, int level, uint64_t seed, int scramble)
+{
+    mq_design *d = push_design(L);
     mq_error err;
-    mq_errcode rc = mq_design_is_quadrature(kind)
-                        ? mq_design_quadrature(kind, sp->germs, sp->ninputs, level, d, &err)
-                        : mq_design_sample(kind, sp->germs, sp->ninputs, samples, seed, d, &err);
+    mq_errcode rc =
+        mq_design_is_quadrature(kind)
+            ? mq_design_quadrature(kind, sp->germs, sp->ninputs, level, d, &err)
+        : kind == MQ_DESIGN_SOBOL
+            ? mq_design_sobol(sp->germs, sp->ninputs, 0, samples, seed, scramble, d, &err)
+            : mq_design_sample(kind, sp->germs, sp->ninputs, samples, seed, d, &err);
     if (rc != MQ_OK)
         luaL_error(L, "%s: %s", fn, err.msg);
     return d;
+}
+
+/* Keep, as the origin of the result at result, what made its samples: the
+ * scenario or function at source (with the inputs at inputs, 0 for a
+ * scenario), the options table at opts (its outputs), the design kind,
+ * seed and scrambling, the threads, and whether the runs were for a
+ * surrogate. */
+static void keep_origin(lua_State *L, int result, int source, int inputs, int opts,
+                        mq_design_kind kind, uint64_t seed, int scramble, int threads,
+                        int surrogate)
+{
+    lua_createtable(L, 0, 8);
+    lua_pushvalue(L, source);
+    lua_setfield(L, -2, "source");
+    if (inputs) {
+        lua_pushvalue(L, inputs);
+        lua_setfield(L, -2, "inputs");
+    }
+    if (lua_istable(L, opts)) {
+        lua_getfield(L, opts, "outputs");
+        lua_setfield(L, -2, "outputs");
+    }
+    lua_pushinteger(L, kind);
+    lua_setfield(L, -2, "design");
+    lua_pushinteger(L, (lua_Integer)seed);
+    lua_setfield(L, -2, "seed");
+    lua_pushboolean(L, scramble);
+    lua_setfield(L, -2, "scramble");
+    lua_pushinteger(L, threads);
+    lua_setfield(L, -2, "threads");
+    lua_pushboolean(L, surrogate);
+    lua_setfield(L, -2, "surrogate");
+    lbind_set_origin(L, result);
 }
 
 /* The recorded channels of the options table at idx (field outputs), as a
@@ -278,12 +346,13 @@ static const char **names_array(lua_State *L, int names_idx, int n)
  * a surrogate fit asks the models to be functions of their parameters
  * alone. */
 static void scenario_ensemble(lua_State *L, int sidx, const space *sp, int names_idx,
-                              const mq_design *d, const char *design, int threads,
+                              const mq_design *d, int first, const char *design, int threads,
                               uint64_t seed, int surrogate, const char **channels,
                               int nchannels, const char *fn, result_box *b)
 {
     mq_ensemble_spec spec;
     memset(&spec, 0, sizeof spec);
+    spec.first = first;
     spec.settings = lbind_scenario_loop(L, sidx, &spec.loop);
     spec.loop.pure = surrogate;
     spec.seed = seed;
@@ -327,9 +396,10 @@ static void scenario_ensemble(lua_State *L, int sidx, const space *sp, int names
 }
 
 /* The design of a fit: the host options p for the method model at midx
- * in space sp; pushes it (Lua-owned) and returns it. */
+ * in space sp, scrambled when scramble is set; pushes it (Lua-owned) and
+ * returns it. */
 static mq_design *fit_design(lua_State *L, const char *fn, const mq_params *p, int midx,
-                             const space *sp)
+                             const space *sp, int scramble)
 {
     model *method = lua_touserdata(L, midx);
     mq_design_kind kind = (mq_design_kind)option(p, O_DESIGN);
@@ -354,14 +424,14 @@ static mq_design *fit_design(lua_State *L, const char *fn, const mq_params *p, i
     if (quadrature && level == 0 && (level = plan.level) == 0)
         luaL_error(L, "%s: level: expected the level of the quadrature (method '%s' has no "
                       "default), got 0", fn, method->c->name);
-    return make_design(L, fn, kind, sp, samples, level, (uint64_t)option(p, O_SEED));
+    return make_design(L, fn, kind, sp, samples, level, (uint64_t)option(p, O_SEED), scramble);
 }
 
 /* The fit of the scenario at 1 by the method model at midx, with the
  * options of the table at 2 (the method's go to it); pushes the result. */
 static int scenario_fit(lua_State *L, int midx, const char *fn)
 {
-    static const char *const skip[] = { "method", "outputs", NULL };
+    static const char *const skip[] = { "method", "outputs", "scramble", NULL };
     if (!lua_isnoneornil(L, 2))
         luaL_checktype(L, 2, LUA_TTABLE);
     model *method = lua_touserdata(L, midx);
@@ -372,13 +442,16 @@ static int scenario_fit(lua_State *L, int midx, const char *fn)
     scenario_space(L, 1, &sp);
     int names = lua_gettop(L), nch;
     const char **channels = read_outputs(L, 2, &nch, fn);
-    mq_design *d = fit_design(L, fn, p, midx, &sp);
+    mq_design_kind kind = (mq_design_kind)option(p, O_DESIGN);
+    int scramble = read_scramble(L, 2, kind, fn);
+    mq_design *d = fit_design(L, fn, p, midx, &sp, scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    scenario_ensemble(L, 1, &sp, names, d, mq_design_name((mq_design_kind)option(p, O_DESIGN)),
-                      (int)option(p, O_THREADS), (uint64_t)option(p, O_SEED), 1, channels, nch,
-                      fn, b);
+    scenario_ensemble(L, 1, &sp, names, d, 0, mq_design_name(kind), (int)option(p, O_THREADS),
+                      (uint64_t)option(p, O_SEED), 1, channels, nch, fn, b);
     lbind_fit(L, b, method, fn);
+    keep_origin(L, result, 1, 0, 2, kind, (uint64_t)option(p, O_SEED), scramble,
+                (int)option(p, O_THREADS), 1);
     lua_pushvalue(L, result);
     return 1;
 }
@@ -430,14 +503,17 @@ static int scenario_montecarlo(lua_State *L)
     scenario_space(L, 1, &sp);
     int names = lua_gettop(L), nch;
     const char **channels = read_outputs(L, 2, &nch, fn);
-    mq_design_kind kind = (mq_design_kind)option(p, M_DESIGN);
+    mq_design_kind kind = mc_designs[(int)option(p, M_DESIGN)];
+    int scramble = read_scramble(L, 2, kind, fn);
     mq_design *d = make_design(L, fn, kind, &sp, (int)option(p, M_SAMPLES), 0,
-                               (uint64_t)option(p, M_SEED));
+                               (uint64_t)option(p, M_SEED), scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    scenario_ensemble(L, 1, &sp, names, d, mq_design_name(kind), (int)option(p, M_THREADS),
+    scenario_ensemble(L, 1, &sp, names, d, 0, mq_design_name(kind), (int)option(p, M_THREADS),
                       (uint64_t)option(p, M_SEED), 0, channels, nch, fn, b);
     lbind_warn_failures(fn, mq_result_study(b->r));
+    keep_origin(L, result, 1, 0, 2, kind, (uint64_t)option(p, M_SEED), scramble,
+                (int)option(p, M_THREADS), 0);
     lua_pushvalue(L, result);
     return 1;
 }
@@ -495,11 +571,11 @@ static mq_study *function_shape(lua_State *L, const space *sp, int names_idx, co
     return study;
 }
 
-/* Call f (at idx 1) at every point of d with the physical input values;
+/* Call f (at fidx) at every point of d with the physical input values;
  * the first result fixes the shape: a number (scalar "y") or an array
  * (series "y" over indices 1..k). */
-static void function_study(lua_State *L, const space *sp, int names_idx, const mq_design *d,
-                           const char *fn, result_box *b)
+static void function_study(lua_State *L, int fidx, const space *sp, int names_idx,
+                           const mq_design *d, const char *fn, result_box *b)
 {
     mq_study *study = NULL;
     int width = 0, series = 0;
@@ -508,7 +584,7 @@ static void function_study(lua_State *L, const space *sp, int names_idx, const m
     lbind_progress_start(&progress);
     luaL_checkstack(L, sp->ninputs + 4, "too many inputs");
     for (int i = 0; i < d->n; i++) {
-        lua_pushvalue(L, 1);
+        lua_pushvalue(L, fidx);
         for (int k = 0; k < sp->ninputs; k++)
             lua_pushnumber(L, mq_dist_value(&sp->dists[k], d->xi[(size_t)i * (size_t)d->d + k]));
         if (lua_pcall(L, sp->ninputs, 1, 0) != LUA_OK && (lbind_progress_end(&progress), 1))
@@ -550,16 +626,11 @@ static void function_study(lua_State *L, const space *sp, int names_idx, const m
     lbind_progress_end(&progress);
 }
 
-/* uq.pce(f, inputs, opts) -> result: a PCE of a Lua function, by
- * regression, or by projection on a quadrature design. */
-static int function_pce(lua_State *L)
+/* The fit of the function at 1 of the inputs at 2 by the method model at
+ * midx, with the options of the table at 3; pushes the result. */
+static int function_fit(lua_State *L, int midx, const char *fn)
 {
-    static const char *const skip[] = { "outputs", NULL };
-    const char *fn = "uq.pce";
-    luaL_checktype(L, 1, LUA_TFUNCTION);
-    if (!lua_isnoneornil(L, 3))
-        luaL_checktype(L, 3, LUA_TTABLE);
-    int midx = pce_method(L, 3, fn);
+    static const char *const skip[] = { "method", "outputs", "scramble", NULL };
     model *method = lua_touserdata(L, midx);
     mq_params *p = lbind_push_model(L, NULL, &fit_schema, fn, 0)->p;
     if (lua_istable(L, 3))
@@ -567,36 +638,173 @@ static int function_pce(lua_State *L)
     space sp;
     function_space(L, 2, &sp, fn);
     int names = lua_gettop(L);
-    mq_design *d = fit_design(L, fn, p, midx, &sp);
+    mq_design_kind kind = (mq_design_kind)option(p, O_DESIGN);
+    int scramble = read_scramble(L, 3, kind, fn);
+    mq_design *d = fit_design(L, fn, p, midx, &sp, scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    function_study(L, &sp, names, d, fn, b);
-    mq_study_set_design_name(mq_result_study(b->r),
-                             mq_design_name((mq_design_kind)option(p, O_DESIGN)));
+    function_study(L, 1, &sp, names, d, fn, b);
+    mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));
     lbind_fit(L, b, method, fn);
+    keep_origin(L, result, 1, 2, 3, kind, (uint64_t)option(p, O_SEED), scramble, 0, 1);
     lua_pushvalue(L, result);
     return 1;
+}
+
+/* The arguments f, inputs[, opts] of the function fits, checked. */
+static void check_function_args(lua_State *L)
+{
+    luaL_checktype(L, 1, LUA_TFUNCTION);
+    if (!lua_isnoneornil(L, 3))
+        luaL_checktype(L, 3, LUA_TTABLE);
+    lua_settop(L, 3);
+}
+
+/* uq.pce(f, inputs, opts) -> result: a PCE of a Lua function, by the
+ * method of opts, or by regression (projection on a quadrature design). */
+static int function_pce(lua_State *L)
+{
+    const char *fn = "uq.pce";
+    check_function_args(L);
+    if (lua_istable(L, 3) && lua_getfield(L, 3, "method") != LUA_TNIL) {
+        lbind_push_method(L, -1, fn);
+        return function_fit(L, lua_gettop(L), fn);
+    }
+    return function_fit(L, pce_method(L, 3, fn), fn);
 }
 
 /* uq.montecarlo(f, inputs, opts) -> result */
 static int function_montecarlo(lua_State *L)
 {
     const char *fn = "uq.montecarlo";
-    luaL_checktype(L, 1, LUA_TFUNCTION);
+    check_function_args(L);
     const mq_params *p = read_options(L, 3, &mc_schema, fn);
     space sp;
     function_space(L, 2, &sp, fn);
     if (sp.ninputs == 0) /* a Lua function draws no noise of its own through mavuq */
         return luaL_error(L, "%s: inputs: expected at least one random input, got none", fn);
     int names = lua_gettop(L);
-    mq_design_kind kind = (mq_design_kind)option(p, M_DESIGN);
+    mq_design_kind kind = mc_designs[(int)option(p, M_DESIGN)];
+    int scramble = read_scramble(L, 3, kind, fn);
     mq_design *d = make_design(L, fn, kind, &sp, (int)option(p, M_SAMPLES), 0,
-                               (uint64_t)option(p, M_SEED));
+                               (uint64_t)option(p, M_SEED), scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    function_study(L, &sp, names, d, fn, b);
+    function_study(L, 1, &sp, names, d, fn, b);
     mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));
+    keep_origin(L, result, 1, 2, 3, kind, (uint64_t)option(p, M_SEED), scramble, 0, 0);
     lua_pushvalue(L, result);
+    return 1;
+}
+
+/* The integer field key of the table at idx. */
+static lua_Integer int_field(lua_State *L, int idx, const char *key)
+{
+    lua_getfield(L, idx, key);
+    lua_Integer v = lua_tointeger(L, -1);
+    lua_pop(L, 1);
+    return v;
+}
+
+/* The n points that continue the design of study (origin at oidx); pushes
+ * them (Lua-owned). */
+static mq_design *next_points(lua_State *L, int oidx, const space *sp, const mq_study *study,
+                              int n, const char *fn)
+{
+    mq_design_kind kind = (mq_design_kind)int_field(L, oidx, "design");
+    uint64_t seed = (uint64_t)int_field(L, oidx, "seed");
+    lua_getfield(L, oidx, "scramble");
+    int scramble = lua_toboolean(L, -1);
+    lua_pop(L, 1);
+    int old_n = mq_study_samples(study), dim = mq_study_dim(study);
+    mq_design old = { old_n, dim, lua_newuserdatauv(L, sizeof(double) *
+                                                       (size_t)old_n * (size_t)(dim > 0 ? dim : 1), 0),
+                      NULL };
+    for (int i = 0; i < old_n; i++)
+        memcpy(old.xi + (size_t)i * (size_t)dim, mq_study_point(study, i),
+               sizeof(double) * (size_t)dim);
+    mq_design *d = push_design(L);
+    lua_remove(L, -2); /* the old points */
+    mq_error err;
+    mq_errcode rc = kind == MQ_DESIGN_SOBOL && !scramble
+                        ? mq_design_sobol(sp->germs, sp->ninputs, old_n, n, seed, 0, d, &err)
+                        : mq_design_enrich(kind, sp->germs, sp->ninputs, &old, n, seed, d, &err);
+    if (rc != MQ_OK)
+        luaL_error(L, "%s: %s", fn, err.msg);
+    return d;
+}
+
+/* r:enrich{ samples = n } -> result: r's study with n more points that
+ * continue its design (the next points of a sequence, or an extended Latin
+ * hypercube), only they run, then fitted as r was (or Monte Carlo). */
+static int result_enrich(lua_State *L)
+{
+    const char *fn = "enrich";
+    static const mq_param opts[] = {
+        { "samples", MQ_INTEGER, 1, 0, NULL, 0, 1, 1e8, MQ_REQUIRED, "", NULL,
+          "points to add to the design" },
+    };
+    static const mq_schema schema = { opts, 1, NULL, 0 };
+    mq_result *r = lbind_check_result(L, 1);
+    const mq_params *p = read_options(L, 2, &schema, fn);
+    mq_error err;
+    if (mq_params_check_complete(p, &err) != MQ_OK)
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    int n = (int)option(p, 0);
+    if (lbind_push_origin(L, 1) != LUA_TTABLE)
+        return luaL_error(L, "%s: this result has no design to continue (it was not made by "
+                             "an ensemble of this session)", fn);
+    int oidx = lua_gettop(L);
+    mq_study *study = mq_result_study(r);
+    lua_getfield(L, oidx, "source");
+    int source = lua_gettop(L);
+    lua_getfield(L, oidx, "surrogate");
+    int surrogate = lua_toboolean(L, -1);
+    lua_pop(L, 1);
+    space sp;
+    int names, function = lua_isfunction(L, source);
+    if (function) {
+        lua_getfield(L, oidx, "inputs");
+        function_space(L, lua_gettop(L), &sp, fn);
+    } else {
+        scenario_space(L, source, &sp);
+    }
+    names = lua_gettop(L);
+    mq_design *d = next_points(L, oidx, &sp, study, n, fn);
+    result_box *part = lbind_push_result(L);
+    if (function) {
+        function_study(L, source, &sp, names, d, fn, part);
+    } else {
+        int nch;
+        const char **channels = read_outputs(L, oidx, &nch, fn);
+        scenario_ensemble(L, source, &sp, names, d, mq_study_samples(study),
+                          mq_study_design_name(study), (int)int_field(L, oidx, "threads"),
+                          (uint64_t)int_field(L, oidx, "seed"), surrogate, channels, nch, fn,
+                          part);
+    }
+    mq_study *joined = mq_study_join(study, mq_result_study(part->r), 8.0e9, &err);
+    if (!joined)
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    result_box *b = lbind_push_result(L);
+    b->r = mq_result_new(joined, NULL, &err);
+    mq_study_free(joined); /* the result holds it */
+    if (!b->r)
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    const mq_surrogate *own = mq_result_surrogate(r);
+    if (own) {
+        model *method = lbind_push_model(L, mq_surrogate_method(own), NULL, NULL, 0);
+        mq_params *copy = mq_params_copy(mq_surrogate_options(own));
+        if (!copy)
+            return luaL_error(L, "%s: out of memory", fn);
+        mq_params_free(method->p);
+        method->p = copy;
+        lbind_fit(L, b, method, fn);
+        lua_pop(L, 1);
+    } else {
+        lbind_warn_failures(fn, joined);
+    }
+    lua_pushvalue(L, oidx);
+    lbind_set_origin(L, -2);
     return 1;
 }
 
@@ -606,6 +814,7 @@ void lbind_uq_functions(lua_State *L)
     lua_setfield(L, -2, "pce");
     lua_pushcfunction(L, function_montecarlo);
     lua_setfield(L, -2, "montecarlo");
+    lbind_result_method(L, "enrich", result_enrich);
     lbind_scenario_method(L, "inputs", scenario_inputs);
     lbind_scenario_method(L, "pce", scenario_pce);
     lbind_scenario_method(L, "surrogate", scenario_surrogate);

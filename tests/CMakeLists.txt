@@ -39,6 +39,7 @@ mavuq_c_test(test_disturbances)
 mavuq_c_test(test_dryden)
 mavuq_c_test(test_eigen)
 mavuq_c_test(test_surrogate)
+mavuq_c_test(test_sparse)
 target_compile_definitions(test_surrogate PRIVATE
   QUADRATIC_PLUGIN="$<TARGET_FILE:test_plugin_quadratic>")
 target_compile_definitions(test_failures PRIVATE
@@ -61,7 +62,7 @@ if(BLAS_LIBRARIES MATCHES "openblas")
 endif()
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
 foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models plot
-    robustness aero turbulence parametric surrogates lua_errors)
+    robustness aero turbulence parametric surrogates lua_errors sparse)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")

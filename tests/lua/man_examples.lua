@@ -66,7 +66,10 @@ for _, s in ipairs(sessions) do
   env.print = function(...)
     local parts = table.pack(...)
     for k = 1, parts.n do parts[k] = tostring(parts[k]) end
-    if on then printed[#printed + 1] = table.concat(parts, "\t", 1, parts.n) end
+    local text = table.concat(parts, "\t", 1, parts.n)
+    for line in (text .. "\n"):gmatch("(.-)\n") do -- a print of several lines
+      if on then printed[#printed + 1] = line end
+    end
   end
   local chunk, err = load(table.concat(s.code, "\n"), "=" .. s.name, "t", env)
   local ok, msg = chunk ~= nil, err

@@ -1,7 +1,9 @@
 /*
  * eigen.h - the largest eigenpairs of a symmetric matrix (LAPACK's dsyevr),
  * for models that build a spectral basis, such as a Karhunen-Loeve
- * expansion. Plugins reach it through the host services.
+ * expansion, and the thin singular value decomposition (dgesdd), for
+ * surrogates that compress outputs. Plugins reach both through the host
+ * services.
  */
 #ifndef MAVUQ_EIGEN_H
 #define MAVUQ_EIGEN_H
@@ -21,6 +23,12 @@ extern "C" {
  * or LAPACK's failure code. */
 MQ_API int mq_eigen_largest(int n, double *a, int k, double *values, double *vectors, char *msg,
                             size_t len);
+/* The thin SVD a = U diag(s) V' of the m x n matrix a (column-major,
+ * overwritten), r = min(m, n): the singular values s (r, decreasing), U
+ * (m x r) and V' (r x n), column-major. Returns 0, or -1 with msg set: bad
+ * sizes, out of memory, or LAPACK's failure code. */
+MQ_API int mq_svd(int m, int n, double *a, double *s, double *u, double *vt, char *msg,
+                  size_t len);
 
 #ifdef __cplusplus
 }

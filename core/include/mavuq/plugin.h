@@ -48,7 +48,7 @@ extern "C" {
 #endif
 
 #define MQ_ABI_MAJOR 5
-#define MQ_ABI_MINOR 1
+#define MQ_ABI_MINOR 2
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -266,6 +266,15 @@ typedef struct mq_space mq_space;
 typedef struct mq_basis mq_basis;
 typedef struct mq_pce mq_pce;
 
+/* How sparse regression chooses terms from a candidate basis (minor 2). */
+typedef enum {
+    MQ_SELECT_LARS = 0,  /* least angle regression, every step refitted by least squares */
+    MQ_SELECT_OMP,       /* orthogonal matching pursuit */
+    MQ_SELECT_ALL        /* every candidate, in order: ordinary least squares */
+} mq_selector;
+/* A candidate basis's design matrix ready for sparse selections (minor 2). */
+typedef struct mq_sparse mq_sparse;
+
 /* What a run hands every instance it makes. Fields a kind has no use for
  * are zero (a plant is made before there is a vehicle). */
 typedef struct {
@@ -406,6 +415,36 @@ struct mq_host {
     void (*pce_sobol)(const mq_pce *p, int k, double *first, double *total);
     double (*pce_loo)(const mq_pce *p, int k);
     double (*pce_eval)(const mq_pce *p, int k, const double *xi);
+
+    /* ---- minor 2: sparse regression and compression --------------------- */
+
+    /* basis_new with at most `interaction` germs of nonzero degree in a
+     * term (0: no limit). */
+    mq_basis *(*basis_new_limited)(const mq_germ *germs, int d, int order, double q,
+                                   int interaction, char *err, size_t errlen);
+    /* The n x P design matrix A (column-major, column 0 the constant 1) of
+     * a candidate basis, copied and prepared for selections, which may run
+     * on many threads at once; NULL with err. */
+    mq_sparse *(*sparse_new)(int n, int P, const double *A, char *err, size_t errlen);
+    void (*sparse_free)(mq_sparse *s);
+    /* Choose terms for y (n values) among the ncand candidate columns cand
+     * (in [1, P); NULL: 1 .. ncand; a step costs O(n c), c the largest
+     * candidate column), the constant always in, by selector `how`:
+     * each step of its path fitted by least squares, the step of the
+     * smallest corrected leave-one-out error kept (MQ_SELECT_ALL: every
+     * candidate). Its columns into terms and their coefficients into coef
+     * (room for P each), the leave-one-out residuals, scaled so that their
+     * mean square over the variance of y is the error, into residuals
+     * (room for n, or NULL), the corrected error into *loo. Returns the
+     * number of terms, or -1 with err. */
+    int (*sparse_select)(const mq_sparse *s, mq_selector how, int ncand, const int *cand,
+                         const double *y, int *terms, double *coef, double *residuals,
+                         double *loo, char *err, size_t errlen);
+    /* The thin SVD a = U diag(s) V' of the m x n matrix a (column-major,
+     * overwritten), r = min(m, n): s (r, decreasing), U (m x r), V' (r x
+     * n), column-major. 0, or -1 with msg set. */
+    int (*svd)(int m, int n, double *a, double *s, double *u, double *vt, char *msg,
+               size_t len);
 };
 
 /* ---- plants ------------------------------------------------------------ */
@@ -545,6 +584,10 @@ typedef struct {
     const double *w;         /* n quadrature weights summing to 1, or NULL: a sampling design */
     int nout;                /* outputs */
     const double *y;         /* n x nout outputs, column-major: y[k n + i] */
+    /* minor 2: outputs 0 .. nseries ntimes - 1 are nseries series (channels)
+     * of ntimes values, series j at time t being output j ntimes + t; the
+     * others are scalars */
+    int nseries, ntimes;
 } mq_fit_data;
 
 /* How a fit went, apart from its errors: what the host shows beside the
@@ -610,6 +653,10 @@ typedef struct {
     void *(*load)(const mq_component *component, const mq_value *options,
                   const mq_fit_data *data, const void *buf, size_t len, char *err,
                   size_t errlen);
+    /* Optional (minor 2): how many compressed modes (of an SVD of a series'
+     * samples, say) output k was recombined from; 0 when it was fitted by
+     * itself (default: 0). */
+    int (*modes)(void *self, int k);
 } mq_surrogate_ops;
 
 /* ---- the descriptor ------------------------------------------------------ */

@@ -64,10 +64,11 @@ typedef enum {
     MQ_DESIGN_LHS,      /* Latin hypercube */
     MQ_DESIGN_HALTON,   /* scrambled Halton low-discrepancy sequence */
     MQ_DESIGN_TENSOR,   /* Gauss quadrature tensor grid */
-    MQ_DESIGN_SMOLYAK   /* Smolyak sparse grid of Gauss rules */
+    MQ_DESIGN_SMOLYAK,  /* Smolyak sparse grid of Gauss rules */
+    MQ_DESIGN_SOBOL     /* Owen-scrambled Sobol' low-discrepancy sequence */
 } mq_design_kind;
 
-/* "mc", "lhs", "halton", "tensor", "smolyak". */
+/* "mc", "lhs", "halton", "tensor", "smolyak", "sobol". */
 MQ_API const char *mq_design_name(mq_design_kind kind);
 /* The design kind named name, or an error listing the names with the
  * closest one as a suggestion. */
@@ -83,12 +84,43 @@ typedef struct {
     double *w;
 } mq_design;
 
-/* A sampling design (mc, lhs, halton) of n points for the d >= 0 germs
- * (with d = 0, n empty points: runs that differ only by their own random
- * streams). Point i depends only on (seed, i) (for lhs, also on n: its
- * strata). Halton takes at most 100 dimensions. */
+/* A sampling design (mc, lhs, halton, sobol) of n points for the d >= 0
+ * germs (with d = 0, n empty points: runs that differ only by their own
+ * random streams). Point i depends only on (seed, i) (for lhs, also on n:
+ * its strata). Halton takes at most 100 dimensions, sobol (the sequence of
+ * mq_design_sobol, scrambled) at most 1111. */
 MQ_API mq_errcode mq_design_sample(mq_design_kind kind, const mq_germ *germs, int d, int n,
                             uint64_t seed, mq_design *out, mq_error *err);
+/* Points first..first + n - 1 (first >= 0) of the Sobol' sequence in the
+ * d <= 1111 germs: the direction numbers of Joe and Kuo (2008,
+ * new-joe-kuo-6.21201) in 32 bits, points in Gray-code order, coordinate
+ * u = (X + 1/2) 2^-32 of the point's integer X (never 0 or 1: unscrambled
+ * point 0 is 2^-33 in every coordinate) mapped by the germ's quantile. With
+ * scramble non-zero, each coordinate is Owen-scrambled (nested uniform
+ * scrambling) by seed, which keeps the net: the first 2^m points, and any
+ * 2^m from a multiple of 2^m, put one point in each interval
+ * [j 2^-m, (j + 1) 2^-m) of every coordinate. Point i depends only on
+ * (seed, i). */
+MQ_API mq_errcode mq_design_sobol(const mq_germ *germs, int d, int first, int n, uint64_t seed,
+                                  int scramble, mq_design *out, mq_error *err);
+/* The n >= 1 new points (only them; old->n + n <= INT_MAX) that continue
+ * old, a design made by mq_design_sample of the same kind, germs and seed
+ * (old->d must be d):
+ *   mc, halton, sobol: the points old->n .. old->n + n - 1 of the same
+ *     sequence, so that old then out is, bit for bit, mq_design_sample of
+ *     old->n + n points;
+ *   lhs: an extension on the grid of N = old->n + n strata per dimension:
+ *     the new points take, paired across dimensions at random and uniformly
+ *     within them, n of the strata that hold no old point (drawn from seed
+ *     and old->n, so successive enrichments differ). When the old points
+ *     lie in distinct strata of that grid (always when old is a Latin
+ *     hypercube and N a multiple of old->n, doubling say), old and out
+ *     together are a Latin hypercube of N points; otherwise strata shared
+ *     by old points stay shared and the new points fill distinct empty ones.
+ * Quadrature designs are refused (give a higher level instead). */
+MQ_API mq_errcode mq_design_enrich(mq_design_kind kind, const mq_germ *germs, int d,
+                                   const mq_design *old, int n, uint64_t seed, mq_design *out,
+                                   mq_error *err);
 /* A quadrature design: tensor grid of `level` Gauss points per dimension, or
  * Smolyak sparse grid of level `level` (level 1: the single centre point)
  * built by the combination technique with merged duplicate points, exact
@@ -114,6 +146,10 @@ MQ_API mq_errcode mq_gauss_rule(mq_germ g, int n, double *x, double *w, mq_error
  * degree, then lexicographically descending (terms 1..d are x_1..x_d).
  * NULL with err on bad arguments or a basis of more than 200000 terms. */
 MQ_API mq_basis *mq_basis_new(const mq_germ *germs, int d, int order, double q, mq_error *err);
+/* The same with at most `interaction` germs of nonzero degree in a term
+ * (0: no limit): the interaction cap of sparse candidate bases. */
+MQ_API mq_basis *mq_basis_new_limited(const mq_germ *germs, int d, int order, double q,
+                                      int interaction, mq_error *err);
 MQ_API void mq_basis_free(mq_basis *b);
 MQ_API int mq_basis_size(const mq_basis *b);
 MQ_API int mq_basis_dim(const mq_basis *b);
@@ -164,6 +200,49 @@ MQ_API void mq_pce_sobol(const mq_pce *p, int k, double *first, double *total);
 MQ_API double mq_pce_loo(const mq_pce *p, int k);
 /* Output k at germ point xi. */
 MQ_API double mq_pce_eval(const mq_pce *p, int k, const double *xi);
+
+/* ---- sparse regression: terms chosen from a candidate basis -------------- */
+
+/* mq_selector (how terms are chosen) and mq_sparse (the design matrix of a
+ * candidate basis at n samples, ready for many selections, one per output;
+ * read-only once made, so selections may run on many threads at once) are
+ * declared in <mavuq/plugin.h>. */
+
+/* A selection: nterms terms (the constant, column 0, first, then the
+ * others in the order they joined), their least-squares coefficients, the
+ * corrected leave-one-out error relative to the variance of y (0 when y
+ * does not vary), and the steps the path took. terms and coef are the
+ * caller's, room for P each; residuals is NULL or room for n: the
+ * leave-one-out residuals (y_i - yhat_i) / (1 - h_i) of the kept step,
+ * times the square root of the correction, so that their mean square
+ * relative to the variance is loo. */
+typedef struct {
+    int nterms;
+    int *terms;
+    double *coef;
+    double *residuals;
+    double loo;
+    int steps;
+} mq_selection;
+
+/* The n x P design matrix A (column-major, column 0 the constant 1) of a
+ * candidate basis at n >= 2 samples, copied; NULL with err. */
+MQ_API mq_sparse *mq_sparse_new(int n, int P, const double *A, mq_error *err);
+MQ_API void mq_sparse_free(mq_sparse *s);
+MQ_API int mq_sparse_samples(const mq_sparse *s);
+MQ_API int mq_sparse_terms(const mq_sparse *s);
+/* Choose terms for y (n values) among the ncand candidate columns cand
+ * (in [1, P); NULL: columns 1 .. ncand), the constant always in: along the path
+ * of the selector, every step fitted by least squares on its terms, the
+ * step of the smallest corrected leave-one-out error kept (for
+ * MQ_SELECT_ALL the last, which needs n > ncand). The path stops after
+ * max(10, limit / 10) steps without a smaller error, at an exact fit, or
+ * at limit = min(ncand + 1, n - 1) terms. Columns that depend on the
+ * model's are passed over. A step costs O(n c) for c the largest candidate
+ * column: order the columns so that candidate sets are prefixes. */
+MQ_API mq_errcode mq_sparse_select(const mq_sparse *s, mq_selector how, int ncand,
+                                   const int *cand, const double *y, mq_selection *out,
+                                   mq_error *err);
 
 /* ---- sample statistics (Monte Carlo) ----------------------------------- */
 
@@ -224,6 +303,12 @@ typedef struct {
  * outputs would take more than max_bytes (the error gives the estimate). */
 MQ_API mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape,
                               double max_bytes, mq_error *err);
+/* A new study of a's samples followed by b's (done, failed or pending as
+ * they are), of the same shape, inputs and sampling design kind: an
+ * enriched design. NULL with err naming what differs, or when the outputs
+ * would take more than max_bytes. */
+MQ_API mq_study *mq_study_join(const mq_study *a, const mq_study *b, double max_bytes,
+                               mq_error *err);
 /* Another reference to s (returned). References are taken and dropped by
  * one thread at a time. */
 MQ_API mq_study *mq_study_retain(mq_study *s);
@@ -320,6 +405,9 @@ MQ_API double mq_surrogate_validation(mq_surrogate *s, int k);
 MQ_API int mq_surrogate_validation_is_own(const mq_surrogate *s);
 MQ_API int mq_surrogate_expansion(const mq_surrogate *s, int k, const int **degrees,
                                   const double **coefficients);
+/* How many compressed modes output k was recombined from (0: fitted by
+ * itself). */
+MQ_API int mq_surrogate_modes(const mq_surrogate *s, int k);
 /* The bytes of s into buf (cap bytes; buf may be NULL to ask); *len how
  * many it takes. MQ_ERR_INVALID when the method cannot save. */
 MQ_API mq_errcode mq_surrogate_save(const mq_surrogate *s, void *buf, size_t cap, size_t *len,
@@ -350,6 +438,18 @@ MQ_API void mq_result_stats(mq_result *r, int o, mq_sample_stats *out);
 MQ_API double mq_result_mean(mq_result *r, int o, double *se);
 MQ_API double mq_result_var(mq_result *r, int o, double *se);
 MQ_API double mq_result_std(mq_result *r, int o, double *se);
+/* What the fits of outputs first .. first + count - 1 are: the fewest and
+ * most terms of their expansions and the highest total degree among the
+ * terms (-1 when the method gives no expansion), the most compressed modes
+ * they come from, and the largest of the method's own validation errors
+ * with its output (the first, and NAN, when it has none: the default
+ * cross-validation is not run for a summary). Zeros for Monte Carlo. */
+typedef struct {
+    int terms_min, terms_max, degree, modes;
+    double validation;
+    int worst;
+} mq_fit_summary;
+MQ_API void mq_result_summary(mq_result *r, int first, int count, mq_fit_summary *out);
 /* How many values mq_result_sample gives: MQ_SURROGATE_DRAWS for a
  * surrogate, the number of samples for Monte Carlo. */
 MQ_API int mq_result_sample_room(const mq_result *r);
@@ -391,7 +491,8 @@ typedef struct {
  * loop.pure for a surrogate fit), settings, the stochastic space and
  * its bindings, the recorded channels (NULL for all), and the seed of the
  * runs' own random streams: sample i runs with loop.stream =
- * mq_random_word(seed, i). */
+ * mq_random_word(seed, first + i), first the number of the design's first
+ * point in a design it continues (0 for a design of its own). */
 typedef struct {
     mq_loop loop;
     uint64_t seed;
@@ -403,6 +504,7 @@ typedef struct {
     const mq_binding *bindings;
     int nchannels;
     const char *const *channels;
+    int first;
 } mq_ensemble_spec;
 
 /* Called after each finished sample with how many are finished. */

@@ -1,0 +1,654 @@
+/*
+ * sparse_pce.c - sparse polynomial chaos expansions (DESIGN section 6):
+ * terms chosen from a candidate basis by the host's sparse regression
+ * (LARS, OMP, or all of them by least squares), the degree adaptive, whole
+ * trajectories compressed.
+ *
+ * Candidates: the basis of degree max_order with the hyperbolic truncation
+ * q and at most `interaction` inputs in a term; the candidates of degree p
+ * are its terms of q-norm at most p.
+ *
+ * Degree adaptivity: each fit runs for p = min_order, min_order + 1, ...,
+ * max_order and keeps the degree of the smallest corrected leave-one-out
+ * error; it stops after DEGREE_PATIENCE degrees in a row without a smaller
+ * one, or at an exact fit.
+ *
+ * Series (series = "modes"): the n x T matrix of a channel's samples over
+ * its T times, centred by its mean over the samples mu(t), is factored by
+ * its SVD, Yc = U S V'. The leading modes that leave at most `compression`
+ * of the total variance sum(S^2) out are kept; the scores z_i = S_i U_i of
+ * each are fitted, and the series at time t is mu(t) + sum_i V_ti z_i(xi),
+ * so its coefficients are mu(t) e_0 + sum_i V_ti c_i on the union of the
+ * modes' terms: means, variances (with every cross term between modes:
+ * var(t) = sum_ij V_ti V_tj sum_k c_ik c_jk) and Sobol indices follow from
+ * them exactly. The leave-one-out error at t is the mean square of the
+ * recombined residuals, sum_i V_ti r_i (r_i mode i's leave-one-out
+ * residuals, corrected) plus the part of the modes left out, over the
+ * variance of the samples at t. A time at which every sample is the same
+ * is that constant exactly. series = "times" fits every time by itself;
+ * scalars (metrics) are always fitted by themselves.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sparse_pce.h"
+
+/* Degrees in a row without a smaller error before the degree stops rising. */
+enum { DEGREE_PATIENCE = 2 };
+
+const mq_param sparse_options[SP_OPTIONS] = {
+    { "min_order", MQ_INTEGER, 1, 1, NULL, 0, 0, 30, 0, "", NULL,
+      "lowest degree of the candidate basis tried" },
+    { "max_order", MQ_INTEGER, 1, 5, NULL, 0, 1, 30, 0, "", NULL,
+      "highest degree tried: the degree rises while the corrected leave-one-out error falls" },
+    { "q", MQ_NUMBER, 1, 1, NULL, 0, 0, 1, MQ_MIN_OPEN, "", NULL,
+      "q of the hyperbolic truncation of the candidates (1: total degree)" },
+    { "interaction", MQ_INTEGER, 1, 0, NULL, 0, 0, 1000, 0, "", NULL,
+      "the most inputs in one candidate term (0: no limit)" },
+    { "series", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "modes|times",
+      "a channel over time: fitted by the SVD modes of its samples (modes) or time by time" },
+    { "compression", MQ_NUMBER, 1, 1e-8, NULL, 0, 0, 1, MQ_MAX_OPEN, "", NULL,
+      "share of a channel's variance the modes left out may hold (0: keep every mode)" },
+};
+
+/* Outputs first .. first + count - 1 on one set of terms. */
+typedef struct {
+    int first, count;
+    int modes;     /* SVD modes fitted; 0 when the outputs were fitted themselves */
+    int degree;    /* the highest candidate degree of the fits kept */
+    int nterms;
+    int *col;      /* the terms' columns in the candidate basis, ascending */
+    int *alpha;    /* nterms x d degrees */
+    double *coef;  /* count x nterms, output after output */
+} group;
+
+typedef struct {
+    const mq_host *host;
+    mq_basis *basis;  /* the candidates */
+    int d, nout, P, ngroups;
+    group *groups;
+    int *group_of;    /* nout */
+    double *loo;      /* nout */
+} sparse;
+
+/* What every target's fit shares: the data, and the design matrix with
+ * its columns in the order of the q-norm of their terms, so that the
+ * candidates of degree p are its columns 1 .. ncand[p]. */
+typedef struct {
+    const mq_host *host;
+    mq_selector how;
+    int n, P, min_order, max_order;
+    mq_sparse *design;
+    int *term;        /* P: the term of the basis in each column */
+    int *ncand;       /* max_order + 1 */
+    char *err;
+    size_t errlen;
+} fitter;
+
+/* One target's fit: its terms, coefficients, residuals, error, degree. */
+typedef struct {
+    int nterms, degree;
+    int *terms;
+    double *coef;
+    double *res;
+    double loo;
+} target;
+
+/* ---- the fitted surrogate ------------------------------------------------ */
+
+static void sparse_destroy(void *self)
+{
+    sparse *s = self;
+    for (int g = 0; g < s->ngroups; g++) {
+        free(s->groups[g].col);
+        free(s->groups[g].alpha);
+        free(s->groups[g].coef);
+    }
+    free(s->groups);
+    free(s->group_of);
+    free(s->loo);
+    if (s->basis)
+        s->host->basis_free(s->basis);
+    free(s);
+}
+
+static void sparse_eval(void *self, int n, const double *xi, int k0, int nk, double *out)
+{
+    const sparse *s = self;
+    double *psi = malloc(sizeof(double) * (size_t)s->P);
+    for (int i = 0; i < n; i++) {
+        if (psi)
+            s->host->basis_eval(s->basis, xi + (size_t)i * (size_t)s->d, psi);
+        for (int j = 0; j < nk; j++) {
+            int k = k0 + j;
+            const group *g = &s->groups[s->group_of[k]];
+            const double *c = g->coef + (size_t)(k - g->first) * (size_t)g->nterms;
+            double v = psi ? 0 : NAN;
+            for (int u = 0; psi && u < g->nterms; u++)
+                v += c[u] * psi[g->col[u]];
+            out[(size_t)j * (size_t)n + (size_t)i] = v;
+        }
+    }
+    free(psi);
+}
+
+/* Output k's group and coefficients. */
+static const group *output(const sparse *s, int k, const double **c)
+{
+    const group *g = &s->groups[s->group_of[k]];
+    *c = g->coef + (size_t)(k - g->first) * (size_t)g->nterms;
+    return g;
+}
+
+static void sparse_moments(void *self, int k, double *mean, double *var)
+{
+    const double *c;
+    const group *g = output(self, k, &c);
+    *mean = 0;
+    *var = 0;
+    for (int u = 0; u < g->nterms; u++) {
+        if (g->col[u] == 0)
+            *mean = c[u];
+        else
+            *var += c[u] * c[u];
+    }
+}
+
+static void sparse_sobol(void *self, int k, double *first, double *total)
+{
+    const sparse *s = self;
+    const double *c;
+    const group *g = output(s, k, &c);
+    double mean, var;
+    sparse_moments(self, k, &mean, &var);
+    for (int m = 0; m < s->d; m++)
+        first[m] = total[m] = 0;
+    if (!(var > 0))
+        return;
+    for (int u = 0; u < g->nterms; u++) {
+        const int *alpha = g->alpha + (size_t)u * (size_t)s->d;
+        int used = 0, last = -1;
+        for (int m = 0; m < s->d; m++)
+            if (alpha[m] > 0) {
+                used++;
+                last = m;
+                total[m] += c[u] * c[u] / var;
+            }
+        if (used == 1)
+            first[last] += c[u] * c[u] / var;
+    }
+}
+
+static double sparse_validation(void *self, int k)
+{
+    const sparse *s = self;
+    return s->loo[k];
+}
+
+static int sparse_modes(void *self, int k)
+{
+    const double *c;
+    return output(self, k, &c)->modes;
+}
+
+static int sparse_expansion(void *self, int k, const int **degrees, const double **coefficients)
+{
+    const group *g = output(self, k, coefficients);
+    *degrees = g->alpha;
+    return g->nterms;
+}
+
+/* ---- fitting one target -------------------------------------------------- */
+
+static void target_free(target *t)
+{
+    free(t->terms);
+    free(t->coef);
+    free(t->res);
+}
+
+static int target_init(target *t, int n, int P)
+{
+    memset(t, 0, sizeof *t);
+    t->terms = malloc(sizeof(int) * (size_t)P);
+    t->coef = malloc(sizeof(double) * (size_t)P);
+    t->res = malloc(sizeof(double) * (size_t)n);
+    if (!t->terms || !t->coef || !t->res) {
+        target_free(t);
+        return -1;
+    }
+    return 0;
+}
+
+/* Fit z (n values) with the degree adaptive; 0, or -1 with f->err. */
+static int fit_target(const fitter *f, const double *z, target *out)
+{
+    target trial;
+    if (target_init(&trial, f->n, f->P) != 0)
+        return f->host->error(f->err, f->errlen, "out of memory for a fit of %d terms", f->P);
+    int found = 0, worse = 0, rc = 0;
+    for (int p = f->min_order; p <= f->max_order; p++) {
+        if (p > f->min_order && f->ncand[p] == f->ncand[p - 1])
+            continue; /* no new candidate */
+        if (f->how == MQ_SELECT_ALL && f->ncand[p] + 1 > f->n) {
+            if (!found)
+                rc = f->host->error(f->err, f->errlen, "samples: expected at least %d for "
+                                    "the %d terms of order %d, got %d", f->ncand[p] + 1,
+                                    f->ncand[p] + 1, p, f->n);
+            break;
+        }
+        double loo;
+        int nt = f->host->sparse_select(f->design, f->how, f->ncand[p], NULL, z, trial.terms,
+                                        trial.coef, trial.res, &loo, f->err, f->errlen);
+        if (nt < 0) {
+            rc = -1;
+            break;
+        }
+        for (int u = 0; u < nt; u++)
+            trial.terms[u] = f->term[trial.terms[u]];
+        if (!found || loo < out->loo) {
+            target swap = *out;
+            *out = trial;
+            trial = swap;
+            out->nterms = nt;
+            out->loo = loo;
+            out->degree = p;
+            found = 1;
+            worse = 0;
+        } else if (++worse >= DEGREE_PATIENCE) {
+            break;
+        }
+        if (loo == 0)
+            break;
+    }
+    target_free(&trial);
+    return rc;
+}
+
+/* ---- groups ------------------------------------------------------------------ */
+
+/* Give group g the union of the terms of the fits t (m of them, in
+ * candidate columns, the constant always among them), with room for
+ * count x nterms coefficients, zeroed; pos (P ints) maps a column to its
+ * place. 0, or -1 when out of memory. */
+static int group_terms(const sparse *s, group *g, const target *t, int m, int count, int *pos)
+{
+    for (int j = 0; j < s->P; j++)
+        pos[j] = -1;
+    pos[0] = 0;
+    for (int i = 0; i < m; i++)
+        for (int u = 0; u < t[i].nterms; u++)
+            pos[t[i].terms[u]] = 0;
+    g->nterms = 0;
+    for (int j = 0; j < s->P; j++)
+        if (pos[j] >= 0)
+            pos[j] = g->nterms++;
+    g->count = count;
+    g->col = malloc(sizeof(int) * (size_t)g->nterms);
+    g->alpha = malloc(sizeof(int) * (size_t)g->nterms * (size_t)s->d);
+    g->coef = calloc((size_t)count * (size_t)g->nterms, sizeof(double));
+    if (!g->col || !g->alpha || !g->coef)
+        return -1;
+    for (int j = 0; j < s->P; j++)
+        if (pos[j] >= 0) {
+            g->col[pos[j]] = j;
+            memcpy(g->alpha + (size_t)pos[j] * (size_t)s->d, s->host->basis_term(s->basis, j),
+                   sizeof(int) * (size_t)s->d);
+        }
+    for (int i = 0; i < m; i++)
+        if (t[i].degree > g->degree)
+            g->degree = t[i].degree;
+    return 0;
+}
+
+/* True when the n values y are all the same. */
+static int is_constant(int n, const double *y)
+{
+    for (int i = 1; i < n; i++)
+        if (y[i] != y[0])
+            return 0;
+    return 1;
+}
+
+/* Outputs first .. first + count - 1 (columns of y) fitted one by one, a
+ * group each, from group number g on. */
+static int fit_each(const fitter *f, sparse *s, const double *y, int first, int count, int g,
+                    int *pos)
+{
+    target t;
+    if (target_init(&t, f->n, f->P) != 0)
+        return f->host->error(f->err, f->errlen, "out of memory for a fit of %d terms", f->P);
+    int rc = 0;
+    for (int k = first; k < first + count && rc == 0; k++, g++) {
+        group *gr = &s->groups[g];
+        gr->first = k;
+        if ((rc = fit_target(f, y + (size_t)k * (size_t)f->n, &t)) != 0)
+            break;
+        if ((rc = group_terms(s, gr, &t, 1, 1, pos)) != 0) {
+            rc = f->host->error(f->err, f->errlen, "out of memory for output %d", k + 1);
+            break;
+        }
+        for (int u = 0; u < t.nterms; u++)
+            gr->coef[pos[t.terms[u]]] = t.coef[u];
+        s->group_of[k] = g;
+        s->loo[k] = t.loo;
+    }
+    target_free(&t);
+    return rc;
+}
+
+/* The number of leading modes, of the r singular values sv, that leave at
+ * most eps of their total square out. */
+static int modes_kept(int r, const double *sv, double eps)
+{
+    double total = 0, rest = 0;
+    for (int i = 0; i < r; i++)
+        total += sv[i] * sv[i];
+    if (!(total > 0))
+        return 0;
+    int m = r;
+    for (; m > 0; m--) {
+        rest += sv[m - 1] * sv[m - 1];
+        if (rest > eps * total)
+            break;
+    }
+    return m;
+}
+
+/* Series block Y (n x T, column-major) of outputs first.. fitted by its
+ * SVD modes into group g. */
+static int fit_modes(const fitter *f, sparse *s, const double *Y, int first, int T, double eps,
+                     group *g, int *pos)
+{
+    const mq_host *host = f->host;
+    int n = f->n, r = n < T ? n : T, rc = -1, m = 0;
+    double *mu = malloc(sizeof(double) * (size_t)T), *sd = malloc(sizeof(double) * (size_t)T);
+    double *Yc = malloc(sizeof(double) * (size_t)n * (size_t)T);
+    double *work = malloc(sizeof(double) * (size_t)n * (size_t)T);
+    double *sv = malloc(sizeof(double) * (size_t)r);
+    double *U = malloc(sizeof(double) * (size_t)n * (size_t)r);
+    double *Vt = malloc(sizeof(double) * (size_t)r * (size_t)T);
+    double *z = malloc(sizeof(double) * (size_t)n);
+    target *t = calloc((size_t)r, sizeof(target));
+    if (!mu || !sd || !Yc || !work || !sv || !U || !Vt || !z || !t) {
+        host->error(f->err, f->errlen, "out of memory for the modes of %d x %d outputs", n, T);
+        goto done;
+    }
+    for (int k = 0; k < T; k++) {
+        const double *y = Y + (size_t)k * (size_t)n;
+        double mean = 0;
+        for (int i = 0; i < n; i++)
+            mean += y[i];
+        mu[k] = mean / n;
+        double sq = 0;
+        for (int i = 0; i < n; i++) {
+            Yc[(size_t)k * n + i] = y[i] - mu[k];
+            sq += Yc[(size_t)k * n + i] * Yc[(size_t)k * n + i];
+        }
+        sd[k] = is_constant(n, y) ? 0 : sqrt(sq / n);
+        for (int i = 0; i < n; i++)
+            Yc[(size_t)k * n + i] = sd[k] > 0 ? Yc[(size_t)k * n + i] / sd[k] : 0;
+    }
+    memcpy(work, Yc, sizeof(double) * (size_t)n * (size_t)T);
+    if (host->svd(n, T, work, sv, U, Vt, f->err, f->errlen) != 0)
+        goto done;
+    m = modes_kept(r, sv, eps);
+    for (int i = 0; i < m; i++) {
+        for (int l = 0; l < n; l++)
+            z[l] = sv[i] * U[(size_t)i * n + l];
+        if (target_init(&t[i], n, f->P) != 0) {
+            host->error(f->err, f->errlen, "out of memory for mode %d", i + 1);
+            goto done;
+        }
+        if (fit_target(f, z, &t[i]) != 0)
+            goto done;
+    }
+    g->first = first;
+    g->modes = m;
+    if (group_terms(s, g, t, m, T, pos) != 0) {
+        host->error(f->err, f->errlen, "out of memory for %d outputs", T);
+        goto done;
+    }
+    for (int k = 0; k < T; k++) {
+        double *c = g->coef + (size_t)k * (size_t)g->nterms;
+        const double *y = Y + (size_t)k * (size_t)n;
+        s->group_of[first + k] = (int)(g - s->groups);
+        if (is_constant(n, y)) { /* exactly that constant, without rounding */
+            c[0] = y[0];
+            s->loo[first + k] = 0;
+            continue;
+        }
+        c[0] = mu[k];
+        for (int i = 0; i < m; i++) {
+            double phi = sd[k] * Vt[(size_t)k * r + i];
+            for (int u = 0; u < t[i].nterms; u++)
+                c[pos[t[i].terms[u]]] += phi * t[i].coef[u];
+        }
+        /* residual of sample l: Yc - sum_i V_ki (S_i U_li - r_li) */
+        double sq = 0, var = 0;
+        for (int l = 0; l < n; l++) {
+            double e = Yc[(size_t)k * n + l];
+            for (int i = 0; i < m; i++)
+                e -= Vt[(size_t)k * r + i] * (sv[i] * U[(size_t)i * n + l] - t[i].res[l]);
+            sq += e * e;
+            var += Yc[(size_t)k * n + l] * Yc[(size_t)k * n + l];
+        }
+        s->loo[first + k] = sq / var;
+    }
+    rc = 0;
+done:
+    for (int i = 0; t && i < r; i++)
+        target_free(&t[i]);
+    free(t);
+    free(mu);
+    free(sd);
+    free(Yc);
+    free(work);
+    free(sv);
+    free(U);
+    free(Vt);
+    free(z);
+    return rc;
+}
+
+/* ---- candidates, plan and fit ------------------------------------------------ */
+
+/* The q-norm degree of each term of basis b: the least p whose basis
+ * holds it (the basis's own test, sum_k alpha_k^q <= (p + 1e-12)^q). */
+static void term_orders(const mq_host *host, const mq_basis *b, int P, int d, double q,
+                        int top, int *order)
+{
+    for (int j = 0; j < P; j++) {
+        const int *alpha = host->basis_term(b, j);
+        double cost = 0;
+        for (int k = 0; k < d; k++)
+            cost += pow(alpha[k], q);
+        int p = 0;
+        while (p < top && cost > pow(p + 1e-12, q))
+            p++;
+        order[j] = p;
+    }
+}
+
+/* The columns of f in order of their terms' q-norm degree (basis order
+ * within a degree), and how many candidates each degree has. */
+static int order_columns(fitter *f, const mq_basis *b, int d, double q)
+{
+    int *order = malloc(sizeof(int) * (size_t)f->P);
+    f->term = malloc(sizeof(int) * (size_t)f->P);
+    f->ncand = calloc((size_t)f->max_order + 1, sizeof(int));
+    if (!order || !f->term || !f->ncand) {
+        free(order);
+        return -1;
+    }
+    term_orders(f->host, b, f->P, d, q, f->max_order, order);
+    int at = 0;
+    for (int p = 0; p <= f->max_order; p++) {
+        for (int j = 0; j < f->P; j++)
+            if (order[j] == p)
+                f->term[at++] = j;
+        f->ncand[p] = at - 1; /* every column but the constant's */
+    }
+    free(order);
+    return 0;
+}
+
+static void fitter_free(fitter *f)
+{
+    free(f->term);
+    free(f->ncand);
+    if (f->design)
+        f->host->sparse_free(f->design);
+}
+
+/* The options' orders, checked: min_order <= max_order. */
+static int read_orders(const mq_host *host, const mq_value *options, int *lo, int *hi, char *err,
+                       size_t errlen)
+{
+    *lo = (int)options[SP_MIN_ORDER].v[0];
+    *hi = (int)options[SP_MAX_ORDER].v[0];
+    if (*lo > *hi)
+        return host->error(err, errlen, "min_order: expected at most max_order = %d, got %d",
+                           *hi, *lo);
+    return 0;
+}
+
+/* How the method chooses its terms: by its name. */
+static mq_selector selector_of(const mq_component *component)
+{
+    return strcmp(component->name, "omp") == 0   ? MQ_SELECT_OMP
+           : strcmp(component->name, "ols") == 0 ? MQ_SELECT_ALL
+                                                 : MQ_SELECT_LARS;
+}
+
+/* The least number of samples for the options. */
+static int sparse_plan(const mq_component *component, const mq_value *options,
+                       const mq_fit_data *data, mq_fit_plan *out, char *err, size_t errlen)
+{
+    mq_selector how = selector_of(component);
+    const mq_host *host = data->host;
+    int lo, hi;
+    if (read_orders(host, options, &lo, &hi, err, errlen) != 0)
+        return -1;
+    mq_basis *b = host->basis_new_limited(data->germs, data->d, how == MQ_SELECT_ALL ? lo : hi,
+                                          options[SP_Q].v[0],
+                                          (int)options[SP_INTERACTION].v[0], err, errlen);
+    if (!b)
+        return -1;
+    int P = host->basis_size(b);
+    host->basis_free(b);
+    if (how == MQ_SELECT_ALL) {
+        out->min_samples = P + 1;
+        snprintf(out->what, sizeof out->what, "%d terms of order %d in %d inputs, and one more",
+                 P, lo, data->d);
+    } else {
+        out->min_samples = 2 * (data->d + 1) > 10 ? 2 * (data->d + 1) : 10;
+        snprintf(out->what, sizeof out->what, "a sparse choice among %d candidates of order "
+                 "%d in %d inputs", P, hi, data->d);
+    }
+    return 0;
+}
+
+/* The number of groups of a fit: one per scalar, and per series one (modes)
+ * or one per time. */
+static int count_groups(const mq_fit_data *data, int by_modes)
+{
+    int series = MQ_HAS(mq_fit_data, data, ntimes) ? data->nseries : 0;
+    int T = series > 0 ? data->ntimes : 0;
+    return by_modes ? data->nout - series * T + series : data->nout;
+}
+
+static void *sparse_fit(const mq_component *component, const mq_value *options,
+                        const mq_fit_data *data, mq_fit_report *report, char *err,
+                        size_t errlen)
+{
+    (void)report;
+    mq_selector how = selector_of(component);
+    const mq_host *host = data->host;
+    int n = data->n, d = data->d;
+    int series = MQ_HAS(mq_fit_data, data, ntimes) ? data->nseries : 0;
+    int T = series > 0 ? data->ntimes : 0;
+    int by_modes = options[SP_SERIES].v[0] == 0 && series > 0;
+    fitter f = { .host = host, .how = how, .n = n, .err = err, .errlen = errlen };
+    if (read_orders(host, options, &f.min_order, &f.max_order, err, errlen) != 0)
+        return NULL;
+    if (n < 3) {
+        host->error(err, errlen, "samples: expected at least 3 for a sparse fit, got %d", n);
+        return NULL;
+    }
+    sparse *s = calloc(1, sizeof *s);
+    if (!s) {
+        host->error(err, errlen, "out of memory");
+        return NULL;
+    }
+    s->host = host;
+    s->d = d;
+    s->nout = data->nout;
+    s->basis = host->basis_new_limited(data->germs, d, f.max_order, options[SP_Q].v[0],
+                                       (int)options[SP_INTERACTION].v[0], err, errlen);
+    double *A = NULL;
+    int *pos = NULL;
+    if (!s->basis)
+        goto fail;
+    s->P = f.P = host->basis_size(s->basis);
+    s->ngroups = count_groups(data, by_modes);
+    s->groups = calloc((size_t)s->ngroups, sizeof(group));
+    s->group_of = malloc(sizeof(int) * (size_t)data->nout);
+    s->loo = malloc(sizeof(double) * (size_t)data->nout);
+    A = malloc(sizeof(double) * (size_t)n * (size_t)s->P);
+    pos = malloc(sizeof(int) * (size_t)s->P);
+    double *psi = malloc(sizeof(double) * (size_t)s->P);
+    if (!s->groups || !s->group_of || !s->loo || !A || !pos || !psi ||
+        order_columns(&f, s->basis, d, options[SP_Q].v[0]) != 0) {
+        free(psi);
+        host->error(err, errlen, "out of memory for %d outputs of %d candidate terms",
+                    data->nout, s->P);
+        goto fail;
+    }
+    for (int i = 0; i < n; i++) {
+        host->basis_eval(s->basis, data->xi + (size_t)i * (size_t)d, psi);
+        for (int j = 0; j < s->P; j++)
+            A[(size_t)j * (size_t)n + (size_t)i] = psi[f.term[j]];
+    }
+    free(psi);
+    if (!(f.design = host->sparse_new(n, s->P, A, err, errlen)))
+        goto fail;
+    free(A);
+    A = NULL;
+    int g = 0;
+    if (by_modes) {
+        for (int j = 0; j < series; j++, g++)
+            if (fit_modes(&f, s, data->y + (size_t)j * T * (size_t)n, j * T, T,
+                          options[SP_COMPRESSION].v[0], &s->groups[g], pos) != 0)
+                goto fail;
+        if (fit_each(&f, s, data->y, series * T, data->nout - series * T, g, pos) != 0)
+            goto fail;
+    } else if (fit_each(&f, s, data->y, 0, data->nout, 0, pos) != 0) {
+        goto fail;
+    }
+    fitter_free(&f);
+    free(pos);
+    return s;
+fail:
+    fitter_free(&f);
+    free(A);
+    free(pos);
+    sparse_destroy(s);
+    return NULL;
+}
+
+const mq_surrogate_ops sparse_ops = {
+    .size = sizeof sparse_ops,
+    .family = "pce",
+    .plan = sparse_plan,
+    .fit = sparse_fit,
+    .destroy = sparse_destroy,
+    .eval = sparse_eval,
+    .moments = sparse_moments,
+    .sobol = sparse_sobol,
+    .validation = sparse_validation,
+    .expansion = sparse_expansion,
+    .modes = sparse_modes,
+};
