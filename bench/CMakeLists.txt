@@ -1,10 +1,11 @@
 # Benchmarks print figures; they are never run as tests. `cmake --build build
 # --target bench` builds and runs them.
-set(_benches bench_plant bench_closed_loop bench_pce bench_ensemble)
+set(_benches bench_plant bench_closed_loop bench_pce bench_ensemble bench_sparse)
 foreach(b IN LISTS _benches)
   add_executable(${b} EXCLUDE_FROM_ALL ${b}.c)
   target_link_libraries(${b} PRIVATE mavuq_flags mavuq ${MATH_LIBRARY})
 endforeach()
 add_custom_target(bench COMMAND bench_plant COMMAND bench_closed_loop COMMAND bench_pce
-                  COMMAND bench_ensemble
-                  DEPENDS ${_benches} USES_TERMINAL)
+                  COMMAND bench_ensemble COMMAND bench_sparse
+                  COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/sparse_accuracy.lua
+                  DEPENDS ${_benches} mavuq_shell USES_TERMINAL)

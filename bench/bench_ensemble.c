@@ -14,37 +14,14 @@ enum { RUNS = 1000, REPEATS = 3 };
 
 int main(void)
 {
-    static const double wp[] = { 1, 1, 0, 1, 1, 1, 2, 1, 1, 2, 2, 1, 1, 2, 1, 1, 1, 1 };
     mq_error err;
     mq_registry *reg = mq_registry_new(&err);
-    const mq_component *quad = bench_find(reg, MQ_KIND_PLANT, "quadrotor");
-    const mq_component *mpc = bench_find(reg, MQ_KIND_CONTROLLER, "mpc");
-    const mq_component *gust = bench_find(reg, MQ_KIND_DISTURBANCE, "sine_gust");
-    mq_mission *mission = mq_mission_new(wp, 6, 1.0, NULL, 0);
-    mq_params *pp = mq_params_new(&quad->schema), *cp = mq_params_new(&mpc->schema);
-    mq_params *gp = mq_params_new(&gust->schema), *sp = mq_params_new(mq_sim_schema());
-    double duration = mq_mission_default_duration(mission);
-    mq_params_set(sp, MQ_SIM_DURATION, &duration, 1, NULL);
-
-    mq_dist germ = { MQ_DIST_NORMAL, 0, 1 }, inputs[6];
-    mq_binding bind[6];
-    mq_germ germs[6];
-    /* Eq. 27: amplitudes 0.2 + 0.1 xi_1..3, frequencies pi + 0.3 xi_4..6 */
-    int amp = mq_params_index(gp, "amplitude", NULL);
-    int freq = mq_params_index(gp, "frequency", NULL);
-    for (int k = 0; k < 6; k++) {
-        inputs[k] = germ;
-        germs[k] = MQ_GERM_NORMAL;
-        bind[k] = k < 3 ? (mq_binding){ MQ_PART_DISTURBANCE, amp, k, k, 0.1, 0.2 }
-                        : (mq_binding){ MQ_PART_DISTURBANCE, freq, k - 3, k, 0.3, MQ_PI };
-    }
-    mq_ensemble_spec spec = {
-        .loop = { .plant = quad, .plant_params = pp, .controller = mpc, .controller_params = cp,
-                  .ndisturbances = 1, .disturbance = { gust }, .disturbance_params = { gp },
-                  .mission = mission },
-        .settings = sp, .ninputs = 6, .inputs = inputs, .nbindings = 6, .bindings = bind };
+    bench_seed seed;
+    bench_seed_init(&seed, reg);
+    mq_ensemble_spec spec = seed.spec;
+    double duration = seed.duration;
     mq_design d;
-    if (mq_design_sample(MQ_DESIGN_MC, germs, 6, RUNS, 2, &d, &err) != MQ_OK) {
+    if (mq_design_sample(MQ_DESIGN_MC, seed.germs, 6, RUNS, 2, &d, &err) != MQ_OK) {
         fprintf(stderr, "bench: %s\n", err.msg);
         return 1;
     }
@@ -72,11 +49,7 @@ int main(void)
     printf("  speed-up   %.2fx\n", one / two);
     printf("  (checksum %g)\n", checksum);
     mq_design_free(&d);
-    mq_params_free(pp);
-    mq_params_free(cp);
-    mq_params_free(gp);
-    mq_params_free(sp);
-    mq_mission_free(mission);
+    bench_seed_free(&seed);
     mq_registry_free(reg);
     return 0;
 }

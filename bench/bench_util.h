@@ -1,5 +1,5 @@
-/* bench_util.h - what the benchmarks share: a clock, medians, and the plant
- * alone as an RK4 right-hand side. */
+/* bench_util.h - what the benchmarks share: a clock, medians, the plant
+ * alone as an RK4 right-hand side, and the seed's mission as an ensemble. */
 #ifndef MQ_BENCH_UTIL_H
 #define MQ_BENCH_UTIL_H
 
@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "mavuq/mavuq.h"
+#include "mavuq/uq.h"
 
 /* Seconds on the monotonic clock. */
 static inline double bench_now(void)
@@ -71,6 +72,58 @@ static inline const mq_component *bench_find(const mq_registry *reg, mq_kind k, 
         exit(1);
     }
     return c;
+}
+
+/* The seed's mission (v = 1 m/s, phi_max = 30 deg by the MPC's default)
+ * under Eq. 27's gust of six standard-normal germs: amplitudes 0.2 + 0.1
+ * xi_1..3, frequencies pi + 0.3 xi_4..6; spec is ready for an ensemble. */
+typedef struct {
+    mq_mission *mission;
+    mq_params *plant, *controller, *gust, *settings;
+    mq_dist inputs[6];
+    mq_binding bindings[6];
+    mq_germ germs[6];
+    double duration;
+    mq_ensemble_spec spec;
+} bench_seed;
+
+static inline void bench_seed_init(bench_seed *b, const mq_registry *reg)
+{
+    static const double wp[] = { 1, 1, 0, 1, 1, 1, 2, 1, 1, 2, 2, 1, 1, 2, 1, 1, 1, 1 };
+    const mq_component *quad = bench_find(reg, MQ_KIND_PLANT, "quadrotor");
+    const mq_component *mpc = bench_find(reg, MQ_KIND_CONTROLLER, "mpc");
+    const mq_component *gust = bench_find(reg, MQ_KIND_DISTURBANCE, "sine_gust");
+    b->mission = mq_mission_new(wp, 6, 1.0, NULL, 0);
+    b->plant = mq_params_new(&quad->schema);
+    b->controller = mq_params_new(&mpc->schema);
+    b->gust = mq_params_new(&gust->schema);
+    b->settings = mq_params_new(mq_sim_schema());
+    b->duration = mq_mission_default_duration(b->mission);
+    mq_params_set(b->settings, MQ_SIM_DURATION, &b->duration, 1, NULL);
+    int amp = mq_params_index(b->gust, "amplitude", NULL);
+    int freq = mq_params_index(b->gust, "frequency", NULL);
+    for (int k = 0; k < 6; k++) {
+        b->inputs[k] = (mq_dist){ MQ_DIST_NORMAL, 0, 1 };
+        b->germs[k] = MQ_GERM_NORMAL;
+        b->bindings[k] = k < 3 ? (mq_binding){ MQ_PART_DISTURBANCE, amp, k, k, 0.1, 0.2 }
+                               : (mq_binding){ MQ_PART_DISTURBANCE, freq, k - 3, k, 0.3, MQ_PI };
+    }
+    b->spec = (mq_ensemble_spec){
+        .loop = { .plant = quad, .plant_params = b->plant, .controller = mpc,
+                  .controller_params = b->controller, .ndisturbances = 1,
+                  .disturbance = { gust }, .disturbance_params = { b->gust },
+                  .mission = b->mission },
+        .settings = b->settings, .ninputs = 6, .inputs = b->inputs, .nbindings = 6,
+        .bindings = b->bindings };
+}
+
+static inline void bench_seed_free(bench_seed *b)
+{
+    mq_params_free(b->plant);
+    mq_params_free(b->controller);
+    mq_params_free(b->gust);
+    mq_params_free(b->settings);
+    mq_mission_free(b->mission);
 }
 
 #endif

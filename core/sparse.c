@@ -7,7 +7,8 @@
  * leave-one-out error (Chapelle et al. 2002).
  *
  * The least squares of the path are one QR factorisation that grows by a
- * column per step: Gram-Schmidt applied twice (Giraud et al. 2005) appends
+ * column per step: Gram-Schmidt, repeated when it cancels (twice is
+ * enough, Giraud et al. 2005), appends
  * the new term to Q (n x k, orthonormal columns) and R; the coefficients
  * Q'y, the residual y - Q Q'y and the leverages h_i = |row i of Q|^2 are
  * updated by the new column alone. The normal equations are never formed
@@ -43,6 +44,9 @@ enum { MIN_PATIENCE = 10 };
 static const double DEPENDENT = 1e-10;
 /* A residual this small relative to the centred data is an exact fit. */
 static const double EXACT = 1e-13;
+/* A projection that leaves less than this share of a column's norm is
+ * repeated. */
+static const double REPEAT = 0.5;
 /* A leverage this close to 1 leaves the fit without its sample undetermined. */
 static const double LEVERAGE_GAP = 1e-10;
 
@@ -206,20 +210,25 @@ static double model_loo(const model *m)
 }
 
 /* Append column a (n values) as column `col`: 0, or -1 when it depends on
- * the model's columns (its orthogonal part below DEPENDENT * scale). */
+ * the model's columns (its orthogonal part below DEPENDENT * scale). The
+ * projection out of Q is repeated when it removed more than half of the
+ * column's norm (Daniel, Gragg, Kaufman and Stewart 1976): once is then
+ * not enough for orthogonality to working precision, twice is. */
 static int model_append(model *m, const double *a, int col, double scale)
 {
     int n = m->n, k = m->k;
     double *q = COL(m->Q, n, k), *r = COL(m->R, m->room, k);
     memcpy(q, a, sizeof(double) * (size_t)n);
     memset(r, 0, sizeof(double) * (size_t)(k + 1));
-    for (int pass = 0; pass < 2 && k > 0; pass++) {
+    double before = cblas_dnrm2(n, q, 1), rho = before;
+    for (int pass = 0; pass < 2 && k > 0 && (pass == 0 || rho <= REPEAT * before); pass++) {
         cblas_dgemv(CblasColMajor, CblasTrans, n, k, 1.0, m->Q, n, q, 1, 0.0, m->work, 1);
         cblas_dgemv(CblasColMajor, CblasNoTrans, n, k, -1.0, m->Q, n, m->work, 1, 1.0, q, 1);
         for (int j = 0; j < k; j++)
             r[j] += m->work[j];
+        before = rho;
+        rho = cblas_dnrm2(n, q, 1);
     }
-    double rho = cblas_dnrm2(n, q, 1);
     if (!(rho > DEPENDENT * scale))
         return -1;
     cblas_dscal(n, 1 / rho, q, 1);

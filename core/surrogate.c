@@ -7,6 +7,7 @@
  * time.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -14,6 +15,9 @@
 #include "mavuq/uq.h"
 
 enum { FOLDS = 10 };
+/* A surrogate's variance this many standard errors above its samples' is
+ * warned about. */
+static const double EXCESS_SE = 5;
 
 struct mq_surrogate {
     const mq_component *method;
@@ -151,6 +155,54 @@ static void *fit_with(const mq_surrogate *s, fit_input *in, mq_fit_report *repor
     return self;
 }
 
+/* The name of output o of study, with its time for a series. */
+static void output_name(const mq_study *study, int o, char *buf, size_t len)
+{
+    int T = mq_study_times(study), S = mq_study_series(study);
+    if (o < S * T)
+        snprintf(buf, len, "%s at t = %g", mq_study_series_name(study, o / T),
+                 mq_study_time(study, o % T));
+    else
+        snprintf(buf, len, "%s", mq_study_scalar_name(study, o - S * T));
+}
+
+/* Warn in s's report, unless it has a warning, when the variance of an
+ * output's surrogate (by the method's own moments) exceeds the variance
+ * of its samples by more than EXCESS_SE standard errors of the latter:
+ * the surrogate's variance then comes from where no sample is (terms of
+ * high degree in normal germs swinging in the tails), which a
+ * leave-one-out error, measured at the samples, cannot see. */
+static void check_variance(mq_surrogate *s, const fit_input *in)
+{
+    void (*moments)(void *, int, double *, double *) = OP(s, moments);
+    int n = in->data.n;
+    if (!moments || s->report.warning[0] || n < 10 || in->data.w)
+        return;
+    int count = 0, worst = -1;
+    double worst_ratio = 0;
+    for (int o = 0; o < s->nout; o++) {
+        mq_sample_stats st;
+        mq_sample_stats_compute(in->y + (size_t)o * (size_t)n, n, &st);
+        double mean, var;
+        moments(s->self, o, &mean, &var);
+        if (var - st.var > EXCESS_SE * st.se_var && st.var > 0) {
+            count++;
+            if (var / st.var > worst_ratio) {
+                worst_ratio = var / st.var;
+                worst = o;
+            }
+        }
+    }
+    if (count == 0)
+        return;
+    char name[96];
+    output_name(s->study, worst, name, sizeof name);
+    snprintf(s->report.warning, sizeof s->report.warning, "the variance of %d of %d outputs "
+             "exceeds their samples' by more than %g standard errors (most: %s, %.3g times): "
+             "it comes from where no sample is, terms of high degree swinging in the tails; "
+             "lower the degree or add samples", count, s->nout, EXCESS_SE, name, worst_ratio);
+}
+
 mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *options,
                                mq_study *study, mq_error *err)
 {
@@ -175,6 +227,8 @@ mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *opti
             if (!quadrature)
                 in.data.w = NULL;
             s->self = fit_with(s, &in, &s->report, err);
+            if (s->self)
+                check_variance(s, &in);
             fit_input_free(&in);
         }
     }

@@ -567,8 +567,10 @@ static int result_index(lua_State *L)
         lua_pushinteger(L, most_terms(r));
     else if (strcmp(key, "cond") == 0 && sur && !isnan(mq_surrogate_report(sur)->condition))
         lua_pushnumber(L, mq_surrogate_report(sur)->condition);
+    else if (strcmp(key, "warning") == 0 && sur && mq_surrogate_report(sur)->warning[0])
+        lua_pushstring(L, mq_surrogate_report(sur)->warning);
     else if (strcmp(key, "method") == 0 || strcmp(key, "nterms") == 0 ||
-             strcmp(key, "cond") == 0)
+             strcmp(key, "cond") == 0 || strcmp(key, "warning") == 0)
         lua_pushnil(L); /* Monte Carlo, or a surrogate without an expansion or a regression */
     else if (lua_getfield(L, lua_upvalueindex(1), key) == LUA_TNIL)
         return luaL_error(L, "result: no field or method '%s'", key);

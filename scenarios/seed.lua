@@ -103,6 +103,32 @@ function seed.best_order(r, orders, names)
   return best, best_order, best_loo
 end
 
+-- The sparse PCE that holds over the seed's whole mission (bench/
+-- sparse_accuracy.lua measures it): orthogonal matching pursuit over the
+-- candidates of degree up to 10 with the hyperbolic truncation q = 0.6, the
+-- normal germs mapped to uniform ones, so that the expansion is bounded
+-- where no run is.
+seed.sparse_options = { method = "omp", max_order = 10, q = 0.6, transform = "uniform" }
+
+-- The share of the output times t > 0 of series name at which result r's
+-- mean and std are both within 3 standard errors of the Monte Carlo result
+-- mc's, and the shares for the mean and for the std alone.
+function seed.share_within(r, mc, name)
+  local pm, ps = r:mean(name), r:std(name)
+  local mm, mse = mc:mean(name)
+  local ms, sse = mc:std(name)
+  local both, mean, std = 0, 0, 0
+  for k = 2, #pm do
+    local m_ok = math.abs(pm[k] - mm[k]) <= 3 * mse[k]
+    local s_ok = math.abs(ps[k] - ms[k]) <= 3 * sse[k]
+    if m_ok then mean = mean + 1 end
+    if s_ok then std = std + 1 end
+    if m_ok and s_ok then both = both + 1 end
+  end
+  local n = #pm - 1
+  return both / n, mean / n, std / n
+end
+
 -- Stop the script with a message when a self-check fails.
 function seed.check(ok, message)
   if not ok then error("self-check failed: " .. message, 2) end

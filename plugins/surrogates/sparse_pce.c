@@ -51,6 +51,9 @@ const mq_param sparse_options[SP_OPTIONS] = {
       "a channel over time: fitted by the SVD modes of its samples (modes) or time by time" },
     { "compression", MQ_NUMBER, 1, 1e-8, NULL, 0, 0, 1, MQ_MAX_OPEN, "", NULL,
       "share of a channel's variance the modes left out may hold (0: keep every mode)" },
+    { "transform", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "none|uniform",
+      "polynomials of each input's own germ (none), or of normal germs mapped to uniform ones "
+      "by u = erf(xi / sqrt 2) (uniform)" },
 };
 
 /* Outputs first .. first + count - 1 on one set of terms. */
@@ -67,6 +70,8 @@ typedef struct {
 typedef struct {
     const mq_host *host;
     mq_basis *basis;  /* the candidates */
+    mq_germ *germs;   /* d: the inputs' germs */
+    int transform;    /* normal germs mapped to uniform ones before the basis */
     int d, nout, P, ngroups;
     group *groups;
     int *group_of;    /* nout */
@@ -109,18 +114,35 @@ static void sparse_destroy(void *self)
     free(s->groups);
     free(s->group_of);
     free(s->loo);
+    free(s->germs);
     if (s->basis)
         s->host->basis_free(s->basis);
     free(s);
 }
 
+/* The basis's variables at germ point xi into u (d values): xi itself, or
+ * with transform its normal germs mapped to [-1, 1] by erf(xi / sqrt 2),
+ * uniform when xi is standard normal. */
+static void basis_point(const sparse *s, const double *xi, double *u)
+{
+    for (int k = 0; k < s->d; k++)
+        u[k] = s->transform && s->germs[k] == MQ_GERM_NORMAL ? erf(xi[k] / sqrt(2.0)) : xi[k];
+}
+
+/* Every candidate at germ point xi into psi; u holds d values of room. */
+static void candidates_at(const sparse *s, const double *xi, double *u, double *psi)
+{
+    basis_point(s, xi, u);
+    s->host->basis_eval(s->basis, u, psi);
+}
+
 static void sparse_eval(void *self, int n, const double *xi, int k0, int nk, double *out)
 {
     const sparse *s = self;
-    double *psi = malloc(sizeof(double) * (size_t)s->P);
+    double *psi = malloc(sizeof(double) * (size_t)(s->P + s->d));
     for (int i = 0; i < n; i++) {
         if (psi)
-            s->host->basis_eval(s->basis, xi + (size_t)i * (size_t)s->d, psi);
+            candidates_at(s, xi + (size_t)i * (size_t)s->d, psi + s->P, psi);
         for (int j = 0; j < nk; j++) {
             int k = k0 + j;
             const group *g = &s->groups[s->group_of[k]];
@@ -586,10 +608,20 @@ static void *sparse_fit(const mq_component *component, const mq_value *options,
     s->host = host;
     s->d = d;
     s->nout = data->nout;
-    s->basis = host->basis_new_limited(data->germs, d, f.max_order, options[SP_Q].v[0],
-                                       (int)options[SP_INTERACTION].v[0], err, errlen);
+    s->transform = options[SP_TRANSFORM].v[0] == 1;
+    s->germs = malloc(sizeof(mq_germ) * (size_t)(2 * d));
     double *A = NULL;
     int *pos = NULL;
+    if (!s->germs) {
+        host->error(err, errlen, "out of memory");
+        goto fail;
+    }
+    for (int k = 0; k < d; k++) { /* the inputs' germs, then the basis's */
+        s->germs[k] = data->germs[k];
+        s->germs[d + k] = s->transform ? MQ_GERM_UNIFORM : data->germs[k];
+    }
+    s->basis = host->basis_new_limited(s->germs + d, d, f.max_order, options[SP_Q].v[0],
+                                       (int)options[SP_INTERACTION].v[0], err, errlen);
     if (!s->basis)
         goto fail;
     s->P = f.P = host->basis_size(s->basis);
@@ -599,7 +631,7 @@ static void *sparse_fit(const mq_component *component, const mq_value *options,
     s->loo = malloc(sizeof(double) * (size_t)data->nout);
     A = malloc(sizeof(double) * (size_t)n * (size_t)s->P);
     pos = malloc(sizeof(int) * (size_t)s->P);
-    double *psi = malloc(sizeof(double) * (size_t)s->P);
+    double *psi = malloc(sizeof(double) * (size_t)(s->P + d));
     if (!s->groups || !s->group_of || !s->loo || !A || !pos || !psi ||
         order_columns(&f, s->basis, d, options[SP_Q].v[0]) != 0) {
         free(psi);
@@ -608,7 +640,7 @@ static void *sparse_fit(const mq_component *component, const mq_value *options,
         goto fail;
     }
     for (int i = 0; i < n; i++) {
-        host->basis_eval(s->basis, data->xi + (size_t)i * (size_t)d, psi);
+        candidates_at(s, data->xi + (size_t)i * (size_t)d, psi + s->P, psi);
         for (int j = 0; j < s->P; j++)
             A[(size_t)j * (size_t)n + (size_t)i] = psi[f.term[j]];
     }

@@ -10,7 +10,7 @@
 #include "mavuq/plugin.h"
 
 enum { SP_MIN_ORDER, SP_MAX_ORDER, SP_Q, SP_INTERACTION, SP_SERIES, SP_COMPRESSION,
-       SP_OPTIONS };
+       SP_TRANSFORM, SP_OPTIONS };
 
 /* The options of the three methods. */
 extern const mq_param sparse_options[SP_OPTIONS];

@@ -53,6 +53,27 @@ for _, method in ipairs { "lars", "omp" } do
                                                        .. "validation error %.4g", method, loo, err))
 end
 
+-- normal inputs and a bounded, oscillating response: E cos(2a) = e^-2,
+-- Var cos(2a) = (1 + e^-8) / 2 - e^-4, Var sin(3b) = (1 - e^-18) / 2. The
+-- Hermite chaos of high degree swings in the tails, where no sample is,
+-- and says so; mapped to uniform germs it holds.
+local e = math.exp
+local va, vb = (1 + e(-8)) / 2 - e(-4), 0.25 * (1 - e(-18)) / 2
+local function wavy(x, y) return math.cos(2 * x) + 0.5 * math.sin(3 * y) end
+local normals = { uq.normal(0, 1, "a"), uq.normal(0, 1, "b") }
+for _, method in ipairs { "lars", "omp" } do
+  local u = uq.pce(wavy, normals, { method = method, samples = 200, max_order = 14,
+                                    transform = "uniform" })
+  check.near(u:mean("y"), e(-2), 0.005, method .. " uniform: mean")
+  check.near(u:var("y"), va + vb, 0.02 * (va + vb), method .. " uniform: variance")
+  check.near(u:sobol("y").first.a, va / (va + vb), 0.01, method .. " uniform: first index of a")
+  assert(u.warning == nil, tostring(u.warning))
+  local h = uq.pce(wavy, normals, { method = method, samples = 200, max_order = 14 })
+  assert(h:var("y") > 1.5 * (va + vb), method .. ": the Hermite chaos should overshoot here")
+  assert(h.warning and h.warning:find("exceeds their samples'", 1, true), tostring(h.warning))
+  assert(u:terms("y")[2] and #u:terms("y")[2] == 2, "terms in two inputs")
+end
+
 -- a closed-loop output: the RMSE of r_x under a gust of random amplitude and frequency
 local Q = uq.plant.quadrotor
 local s = uq.scenario { plant = Q {}, controller = uq.controller.pid {},
