@@ -11,6 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <unistd.h>
+
+#include "blas_threads.h"
 #include "instance.h"
 #include "mavuq/uq.h"
 
@@ -76,7 +79,7 @@ static mq_errcode fit_input_make(const mq_study *study, const unsigned char *kee
     }
     in->data = (mq_fit_data){ sizeof(mq_fit_data), mq_host_services(), sp, d, NULL, m, in->xi,
                               keep ? NULL : mq_study_weights(study), nout, in->y,
-                              mq_study_series(study), mq_study_times(study) };
+                              mq_study_series(study), mq_study_times(study), 1 };
     return MQ_OK;
 }
 
@@ -90,7 +93,7 @@ mq_errcode mq_surrogate_plan(const mq_component *method, const mq_params *option
     int (*plan)(const mq_component *, const mq_value *, const mq_fit_data *, mq_fit_plan *,
                 char *, size_t) = MQ_OPTIONAL(mq_surrogate_ops, ops, plan);
     mq_fit_data shape = { sizeof shape, mq_host_services(), space, d, germs, 0, NULL, NULL, 0,
-                          NULL, 0, 0 };
+                          NULL, 0, 0, 1 };
     char msg[MQ_ERRMSG_SIZE] = "";
     if (plan && plan(method, mq_params_values(options), &shape, out, msg, sizeof msg) != 0)
         return mq_error_set(err, MQ_ERR_INVALID, "%s: %s", method->name,
@@ -146,8 +149,16 @@ static void *fit_with(const mq_surrogate *s, fit_input *in, mq_fit_report *repor
     }
     in->data.germs = germs;
     char msg[MQ_ERRMSG_SIZE] = "";
+    int blas = 0;
+    if (s->ops->flags & MQ_SURROGATE_THREADS) { /* its threads, one per core, are the parallelism */
+        long cores = sysconf(_SC_NPROCESSORS_ONLN);
+        in->data.threads = cores > 1 ? (int)cores : 1;
+        blas = mq_blas_threads_set(1);
+    }
     void *self = s->ops->fit(s->method, mq_params_values(s->options), &in->data, report, msg,
                              sizeof msg);
+    if (blas > 0)
+        mq_blas_threads_set(blas);
     if (!self)
         mq_error_set(err, MQ_ERR_INVALID, "%s: %s", s->method->name,
                      msg[0] ? msg : "refused the samples");
@@ -499,7 +510,7 @@ mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *opt
     else {
         mq_fit_data shape = { sizeof shape, mq_host_services(), mq_study_space(study), s->d,
                               germs, 0, NULL, NULL, s->nout, NULL, mq_study_series(study),
-                              mq_study_times(study) };
+                              mq_study_times(study), 1 };
         if (!(s->self = load(method, mq_params_values(options), &shape, buf, len, msg,
                              sizeof msg)))
             mq_error_set(err, MQ_ERR_INVALID, "%s: %s", method->name,

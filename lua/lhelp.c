@@ -56,7 +56,7 @@ static const char *const result_help =
     "r:sobol(name [, t]), r:loo, r:eval(xi), r:coefficients, r:terms(), r:times(), r:outputs(), "
     "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names [, { units = true }]]), "
     "r:write_samples(path), r:points(), r:refit{ method=, ... }, r:enrich{ samples= }; fields "
-    "kind, method, samples, done, nterms, cond";
+    "kind, method, samples, done, nterms, cond, warning";
 
 /* Print tostring of the value at idx (a table as {a, b, ...}, a long one
  * cut after its first elements). */
@@ -232,7 +232,10 @@ int lbind_help(lua_State *L)
     } else if (luaL_testudata(L, 1, RUN_T)) {
         printf("%s\n", run_help);
     } else if (luaL_testudata(L, 1, RESULT_T)) {
-        printf("%s\n", result_help);
+        lua_getglobal(L, "tostring");
+        lua_pushvalue(L, 1);
+        lua_call(L, 1, 1);
+        printf("%s\n%s\n", lua_tostring(L, -1), result_help);
     } else if (lua_type(L, 1) == LUA_TSTRING && component_named(L, lua_tostring(L, 1))) {
         print_component(L, component_named(L, lua_tostring(L, 1)), 0);
     } else if (!((lua_isfunction(L, 1) || lua_istable(L, 1)) && function_help(L, 1))) {

@@ -29,6 +29,7 @@
  * scalars (metrics) are always fitted by themselves.
  */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -334,24 +335,18 @@ static int is_constant(int n, const double *y)
     return 1;
 }
 
-/* Outputs first .. first + count - 1 (columns of y) fitted one by one, a
- * group each, from group number g on. */
-static int fit_each(const fitter *f, sparse *s, const double *y, int first, int count, int g,
-                    int *pos)
+/* Output k (column k of y) fitted by itself into group g. */
+static int fit_output(const fitter *f, sparse *s, const double *y, int k, int g, int *pos)
 {
     target t;
     if (target_init(&t, f->n, f->P) != 0)
         return f->host->error(f->err, f->errlen, "out of memory for a fit of %d terms", f->P);
-    int rc = 0;
-    for (int k = first; k < first + count && rc == 0; k++, g++) {
-        group *gr = &s->groups[g];
-        gr->first = k;
-        if ((rc = fit_target(f, y + (size_t)k * (size_t)f->n, &t)) != 0)
-            break;
-        if ((rc = group_terms(s, gr, &t, 1, 1, pos)) != 0) {
-            rc = f->host->error(f->err, f->errlen, "out of memory for output %d", k + 1);
-            break;
-        }
+    group *gr = &s->groups[g];
+    gr->first = k;
+    int rc = fit_target(f, y + (size_t)k * (size_t)f->n, &t);
+    if (rc == 0 && group_terms(s, gr, &t, 1, 1, pos) != 0)
+        rc = f->host->error(f->err, f->errlen, "out of memory for output %d", k + 1);
+    if (rc == 0) {
         for (int u = 0; u < t.nterms; u++)
             gr->coef[pos[t.terms[u]]] = t.coef[u];
         s->group_of[k] = g;
@@ -473,6 +468,82 @@ done:
     free(Vt);
     free(z);
     return rc;
+}
+
+/* ---- the fits as tasks on threads --------------------------------------------- */
+
+/* The fit's tasks, one per group: a series by its modes (the first
+ * `series` groups), or an output by itself; done by threads that take the
+ * next task in turn. Each writes its own group and outputs, so the fit is
+ * the same on any number of threads; the error kept is the first task's. */
+typedef struct {
+    const fitter *f;
+    sparse *s;
+    const mq_fit_data *data;
+    int series, T;
+    double compression;
+    int ntasks, next, failed;  /* the next task, the first that failed (ntasks: none) */
+    char err[MQ_ERRMSG_SIZE];
+    pthread_mutex_t lock;
+} work;
+
+/* Do task t with the fitter f and the scratch pos (P ints). */
+static int do_task(const work *w, const fitter *f, int t, int *pos)
+{
+    const mq_fit_data *data = w->data;
+    int n = data->n;
+    if (t < w->series)
+        return fit_modes(f, w->s, data->y + (size_t)t * (size_t)w->T * (size_t)n, t * w->T,
+                         w->T, w->compression, &w->s->groups[t], pos);
+    int k = w->series * w->T + (t - w->series); /* the output of a group of its own */
+    return fit_output(f, w->s, data->y, k, t, pos);
+}
+
+static void *worker_main(void *arg)
+{
+    work *w = arg;
+    char err[MQ_ERRMSG_SIZE] = "";
+    fitter f = *w->f;
+    f.err = err;
+    f.errlen = sizeof err;
+    int *pos = malloc(sizeof(int) * (size_t)f.P);
+    for (;;) {
+        pthread_mutex_lock(&w->lock);
+        int t = w->next < w->failed ? w->next++ : w->ntasks;
+        pthread_mutex_unlock(&w->lock);
+        if (t >= w->ntasks)
+            break;
+        if (!pos)
+            snprintf(err, sizeof err, "out of memory for a fit of %d terms", f.P);
+        if (!pos || do_task(w, &f, t, pos) != 0) {
+            pthread_mutex_lock(&w->lock);
+            if (t < w->failed) {
+                w->failed = t;
+                snprintf(w->err, sizeof w->err, "%s", err);
+            }
+            pthread_mutex_unlock(&w->lock);
+        }
+    }
+    free(pos);
+    return NULL;
+}
+
+/* Run w's tasks on `threads` threads (the caller's among them); 0, or -1
+ * with w->err. */
+static int run_tasks(work *w, int threads)
+{
+    if (threads > w->ntasks)
+        threads = w->ntasks;
+    pthread_t *ids = threads > 1 ? malloc(sizeof(pthread_t) * (size_t)(threads - 1)) : NULL;
+    int started = 0;
+    while (ids && started < threads - 1 &&
+           pthread_create(&ids[started], NULL, worker_main, w) == 0)
+        started++;
+    worker_main(w);
+    for (int i = 0; i < started; i++)
+        pthread_join(ids[i], NULL);
+    free(ids);
+    return w->failed < w->ntasks ? -1 : 0;
 }
 
 /* ---- candidates, plan and fit ------------------------------------------------ */
@@ -611,7 +682,6 @@ static void *sparse_fit(const mq_component *component, const mq_value *options,
     s->transform = options[SP_TRANSFORM].v[0] == 1;
     s->germs = malloc(sizeof(mq_germ) * (size_t)(2 * d));
     double *A = NULL;
-    int *pos = NULL;
     if (!s->germs) {
         host->error(err, errlen, "out of memory");
         goto fail;
@@ -630,9 +700,8 @@ static void *sparse_fit(const mq_component *component, const mq_value *options,
     s->group_of = malloc(sizeof(int) * (size_t)data->nout);
     s->loo = malloc(sizeof(double) * (size_t)data->nout);
     A = malloc(sizeof(double) * (size_t)n * (size_t)s->P);
-    pos = malloc(sizeof(int) * (size_t)s->P);
     double *psi = malloc(sizeof(double) * (size_t)(s->P + d));
-    if (!s->groups || !s->group_of || !s->loo || !A || !pos || !psi ||
+    if (!s->groups || !s->group_of || !s->loo || !A || !psi ||
         order_columns(&f, s->basis, d, options[SP_Q].v[0]) != 0) {
         free(psi);
         host->error(err, errlen, "out of memory for %d outputs of %d candidate terms",
@@ -649,24 +718,17 @@ static void *sparse_fit(const mq_component *component, const mq_value *options,
         goto fail;
     free(A);
     A = NULL;
-    int g = 0;
-    if (by_modes) {
-        for (int j = 0; j < series; j++, g++)
-            if (fit_modes(&f, s, data->y + (size_t)j * T * (size_t)n, j * T, T,
-                          options[SP_COMPRESSION].v[0], &s->groups[g], pos) != 0)
-                goto fail;
-        if (fit_each(&f, s, data->y, series * T, data->nout - series * T, g, pos) != 0)
-            goto fail;
-    } else if (fit_each(&f, s, data->y, 0, data->nout, 0, pos) != 0) {
+    work w = { &f, s, data, by_modes ? series : 0, T, options[SP_COMPRESSION].v[0],
+               s->ngroups, 0, s->ngroups, "", PTHREAD_MUTEX_INITIALIZER };
+    if (run_tasks(&w, MQ_HAS(mq_fit_data, data, threads) ? data->threads : 1) != 0) {
+        host->error(err, errlen, "%s", w.err);
         goto fail;
     }
     fitter_free(&f);
-    free(pos);
     return s;
 fail:
     fitter_free(&f);
     free(A);
-    free(pos);
     sparse_destroy(s);
     return NULL;
 }
@@ -674,6 +736,7 @@ fail:
 const mq_surrogate_ops sparse_ops = {
     .size = sizeof sparse_ops,
     .family = "pce",
+    .flags = MQ_SURROGATE_THREADS,
     .plan = sparse_plan,
     .fit = sparse_fit,
     .destroy = sparse_destroy,

@@ -588,6 +588,8 @@ typedef struct {
      * of ntimes values, series j at time t being output j ntimes + t; the
      * others are scalars */
     int nseries, ntimes;
+    int threads;             /* minor 2: the threads a fit may run (>= 1; more than 1 only for
+                                a method flagged MQ_SURROGATE_THREADS) */
 } mq_fit_data;
 
 /* How a fit went, apart from its errors: what the host shows beside the
@@ -610,6 +612,9 @@ typedef struct {
 /* flags of mq_surrogate_ops */
 #define MQ_SURROGATE_QUADRATURE 1u  /* fits by quadrature: needs the weights of a tensor or
                                        Smolyak design */
+#define MQ_SURROGATE_THREADS 2u     /* minor 2: fits on data->threads threads of its own (one
+                                       per core); the host runs the BLAS on one thread
+                                       meanwhile, so that they do not spin against its own */
 
 typedef struct {
     size_t size;             /* sizeof(mq_surrogate_ops) */
