@@ -456,10 +456,72 @@ static void test_example(void)
     mq_params_free(opt);
 }
 
+/* A sparse surrogate saved and loaded back answers with the same bits;
+ * damaged or cut bytes, or other options, are refused. */
+static void test_sparse_saved(void)
+{
+    mq_dist in[3];
+    mq_germ germs[3];
+    for (int k = 0; k < 3; k++) {
+        in[k] = (mq_dist){ k == 2 ? MQ_DIST_NORMAL : MQ_DIST_UNIFORM, -PI, PI };
+        germs[k] = k == 2 ? MQ_GERM_NORMAL : MQ_GERM_UNIFORM;
+    }
+    in[2].p1 = 0, in[2].p2 = 1;
+    mq_error err;
+    mq_design d;
+    CHECK(mq_design_sample(MQ_DESIGN_SOBOL, germs, 3, 128, 3, &d, &err) == MQ_OK, "%s", err.msg);
+    mq_study *study = study_of(&d, in, ishigami, product);
+    for (int transform = 0; transform < 2; transform++) {
+        const mq_component *m = method(transform ? "omp" : "lars");
+        mq_params *opt = options(m, 0);
+        double t = transform, top = 7;
+        mq_params_set(opt, mq_params_index(opt, "transform", NULL), &t, 1, NULL);
+        mq_params_set(opt, mq_params_index(opt, "max_order", NULL), &top, 1, NULL);
+        mq_surrogate *s = mq_surrogate_fit(m, opt, study, &err);
+        CHECK(s != NULL, "%s", err.msg);
+        size_t len, len2;
+        CHECK(mq_surrogate_save(s, NULL, 0, &len, &err) == MQ_OK, "%s", err.msg);
+        unsigned char *bytes = malloc(len);
+        CHECK(mq_surrogate_save(s, bytes, len, &len2, &err) == MQ_OK && len2 == len, "save");
+        mq_surrogate *back = mq_surrogate_load(m, opt, study, bytes, len, &err);
+        CHECK(back != NULL, "%s", err.msg);
+        for (int k = 0; back && k < 2; k++) {
+            double m1, v1, m2, v2, f1[3], t1[3], f2[3], t2[3], xi[3] = { 0.3, -0.7, 1.9 }, y1, y2;
+            mq_surrogate_moments(s, k, &m1, &v1);
+            mq_surrogate_moments(back, k, &m2, &v2);
+            mq_surrogate_sobol(s, k, f1, t1);
+            mq_surrogate_sobol(back, k, f2, t2);
+            mq_surrogate_eval(s, 1, xi, k, 1, &y1);
+            mq_surrogate_eval(back, 1, xi, k, 1, &y2);
+            CHECK(m1 == m2 && v1 == v2 && y1 == y2 && memcmp(f1, f2, sizeof f1) == 0 &&
+                      memcmp(t1, t2, sizeof t1) == 0 &&
+                      mq_surrogate_validation(s, k) == mq_surrogate_validation(back, k),
+                  "output %d differs after loading", k);
+        }
+        mq_surrogate_free(back);
+        bytes[2] ^= 1;
+        CHECK(mq_surrogate_load(m, opt, study, bytes, len, &err) == NULL, "bad tag loaded");
+        CHECK_CONTAINS(err.msg, "expected a saved sparse PCE");
+        bytes[2] ^= 1;
+        CHECK(mq_surrogate_load(m, opt, study, bytes, len - 8, &err) == NULL, "cut bytes");
+        CHECK_CONTAINS(err.msg, "bytes");
+        double other = 5;
+        mq_params_set(opt, mq_params_index(opt, "max_order", NULL), &other, 1, NULL);
+        CHECK(mq_surrogate_load(m, opt, study, bytes, len, &err) == NULL, "other options");
+        CHECK_CONTAINS(err.msg, "candidates");
+        free(bytes);
+        mq_surrogate_free(s);
+        mq_params_free(opt);
+    }
+    mq_study_free(study);
+    mq_design_free(&d);
+}
+
 int main(void)
 {
     reg = mq_registry_new(NULL);
     test_same_as_engine();
+    test_sparse_saved();
     test_defaults();
     test_example();
     mq_registry_free(reg);
