@@ -14,19 +14,30 @@
  * one, or at an exact fit.
  *
  * Series (series = "modes"): the n x T matrix of a channel's samples over
- * its T times, centred by its mean over the samples mu(t), is factored by
- * its SVD, Yc = U S V'. The leading modes that leave at most `compression`
- * of the total variance sum(S^2) out are kept; the scores z_i = S_i U_i of
- * each are fitted, and the series at time t is mu(t) + sum_i V_ti z_i(xi),
- * so its coefficients are mu(t) e_0 + sum_i V_ti c_i on the union of the
- * modes' terms: means, variances (with every cross term between modes:
- * var(t) = sum_ij V_ti V_tj sum_k c_ik c_jk) and Sobol indices follow from
- * them exactly. The leave-one-out error at t is the mean square of the
- * recombined residuals, sum_i V_ti r_i (r_i mode i's leave-one-out
- * residuals, corrected) plus the part of the modes left out, over the
- * variance of the samples at t. A time at which every sample is the same
- * is that constant exactly. series = "times" fits every time by itself;
- * scalars (metrics) are always fitted by themselves.
+ * its T times, centred by its mean over the samples mu(t) and scaled by
+ * their standard deviation sd(t) (so that the quiet start of a mission
+ * counts as much as its lively end: its modes are then simple and fitted
+ * well, instead of being the small remainder of the late ones), is
+ * factored by its SVD, Yc = U S V'. The leading modes that leave at most
+ * `compression` of the total sum(S^2) out are kept; the scores z_i = S_i
+ * U_i of each are fitted, and the series at time t is mu(t) + sd(t)
+ * sum_i V_ti z_i(xi), so its coefficients are mu(t) e_0 + sd(t) sum_i V_ti
+ * c_i on the union of the modes' terms: means, variances (with every cross
+ * term between modes: var(t) = sd(t)^2 sum_ij V_ti V_tj sum_k c_ik c_jk)
+ * and Sobol indices follow from them exactly. The leave-one-out error at t
+ * is the mean square of the recombined residuals, sum_i V_ti r_i (r_i mode
+ * i's leave-one-out residuals, corrected) plus the part of the modes left
+ * out, over the variance of the samples at t. A time at which every sample
+ * is the same is that constant exactly. series = "times" fits every time
+ * by itself; scalars (metrics) are always fitted by themselves.
+ *
+ * Transform (transform = "uniform"): every normal germ xi enters the basis
+ * as u = erf(xi / sqrt 2), uniform on [-1, 1], through Legendre
+ * polynomials: bounded where no sample is, where Hermite polynomials of
+ * high degree swing.
+ *
+ * The series and the scalars are fitted as tasks on data->threads threads
+ * (MQ_SURROGATE_THREADS), each writing only its own group.
  */
 #include <math.h>
 #include <pthread.h>
@@ -638,7 +649,7 @@ static int sparse_plan(const mq_component *component, const mq_value *options,
                  P, lo, data->d);
     } else {
         out->min_samples = 2 * (data->d + 1) > 10 ? 2 * (data->d + 1) : 10;
-        snprintf(out->what, sizeof out->what, "a sparse choice among %d candidates of order "
+        snprintf(out->what, sizeof out->what, "sparse choice among %d candidates of order "
                  "%d in %d inputs", P, hi, data->d);
     }
     return 0;
