@@ -14,10 +14,14 @@ endforeach()
 add_library(test_plugin_abi50 MODULE plugins/abi50.c)
 target_include_directories(test_plugin_abi50 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.0)
 target_link_libraries(test_plugin_abi50 PRIVATE mavuq_flags)
-# The example surrogate of plugins/examples, built here for the C test.
+# The example surrogate of plugins/examples, built here for the C test, and
+# against the frozen header of ABI 5.1: a later minor must load it.
 add_library(test_plugin_quadratic MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
 target_include_directories(test_plugin_quadratic PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(test_plugin_quadratic PRIVATE mavuq_flags ${MATH_LIBRARY})
+add_library(test_plugin_quadratic51 MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
+target_include_directories(test_plugin_quadratic51 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.1)
+target_link_libraries(test_plugin_quadratic51 PRIVATE mavuq_flags ${MATH_LIBRARY})
 
 function(mavuq_c_test name)
   add_executable(${name} ${name}.c)
@@ -41,7 +45,8 @@ mavuq_c_test(test_eigen)
 mavuq_c_test(test_surrogate)
 mavuq_c_test(test_sparse)
 target_compile_definitions(test_surrogate PRIVATE
-  QUADRATIC_PLUGIN="$<TARGET_FILE:test_plugin_quadratic>")
+  QUADRATIC_PLUGIN="$<TARGET_FILE:test_plugin_quadratic>"
+  QUADRATIC51_PLUGIN="$<TARGET_FILE:test_plugin_quadratic51>")
 target_compile_definitions(test_failures PRIVATE
   FAULTY_PLUGIN="$<TARGET_FILE:test_plugin_faulty>")
 target_compile_definitions(test_loader PRIVATE

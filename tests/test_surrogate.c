@@ -413,13 +413,18 @@ static void quadratic_moments(const mq_germ *g, double *mean, double *var)
     *var = m2 - m1 * m1;
 }
 
-static void test_example(void)
+/* The example surrogate of plugins/examples at path, built against the
+ * header of ABI 5.minor, loaded into registry r: its moments and Sobol
+ * indices against Gauss quadrature, the defaults of the ops it lacks. */
+static void test_example(mq_registry *r, const char *path, int minor)
 {
     mq_error err;
-    const mq_component *c = mq_registry_load(reg, QUADRATIC_PLUGIN, &err);
+    const mq_component *c = mq_registry_load(r, path, &err);
     CHECK(c != NULL, "%s", err.msg);
     if (!c)
         return;
+    CHECK(c->abi_major == 5 && c->abi_minor == minor, "built for %d.%d, want 5.%d",
+          c->abi_major, c->abi_minor, minor);
     mq_params *opt = mq_params_new(&c->schema);
     mq_dist in[3] = { { MQ_DIST_NORMAL, 0, 1 }, { MQ_DIST_UNIFORM, -1, 1 },
                       { MQ_DIST_NORMAL, 0, 1 } };
@@ -450,6 +455,7 @@ static void test_example(void)
     mq_fit_plan plan;
     CHECK(mq_surrogate_plan(c, opt, NULL, 3, germs, &plan, &err) == MQ_OK &&
               plan.min_samples == 10, "the example's plan: %d", plan.min_samples);
+    CHECK(mq_surrogate_modes(s, 0) == 0, "no modes op: every output fitted by itself");
     mq_surrogate_free(s);
     mq_study_free(study);
     mq_design_free(&d);
@@ -523,7 +529,12 @@ int main(void)
     test_same_as_engine();
     test_sparse_saved();
     test_defaults();
-    test_example();
+    test_example(reg, QUADRATIC_PLUGIN, MQ_ABI_MINOR);
+    /* the same example built against the header of ABI 5.1, which knew no
+     * modes op, no series in the fit data and no threads */
+    mq_registry *old = mq_registry_new(NULL);
+    test_example(old, QUADRATIC51_PLUGIN, 1);
+    mq_registry_free(old);
     mq_registry_free(reg);
     return check_report("test_surrogate");
 }
