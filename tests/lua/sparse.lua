@@ -145,6 +145,13 @@ for _, design in ipairs { "sobol", "halton", "mc" } do
   assert(#y2 == 300, design)
   for i = 1, 300 do assert(y2[i] == y[i], design .. ": sample " .. i .. " differs") end
 end
+-- a scenario's ensemble enriched: only the new runs, the same runs as at once
+local part = s:surrogate { method = "lars", samples = 20, design = "sobol", outputs = { "rx" },
+                           max_order = 2 }
+local joined, whole = part:enrich { samples = 20 },
+  s:surrogate { method = "lars", samples = 40, design = "sobol", outputs = { "rx" }, max_order = 2 }
+assert(joined.samples == 40 and joined.method == "lars", tostring(joined))
+assert(joined:std("rx", 1.5) == whole:std("rx", 1.5), "an enriched scenario differs")
 -- an enriched surrogate is refitted with its own method and options
 calls = 0
 local sp = uq.pce(counted, wave_inputs, { method = "omp", samples = 40, design = "sobol",

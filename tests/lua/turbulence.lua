@@ -1,7 +1,7 @@
 -- turbulence.lua - Dryden turbulence through scenarios: the noise
 -- realisation's Monte Carlo spread of the wind matches sigma (no random
 -- input needed), is reproducible from the seed and the same on any number
--- of threads; the Karhunen-Loeve realisation under a PCE keeps most of
+-- of threads and when enriched; the Karhunen-Loeve realisation under a PCE keeps most of
 -- sigma^2 and never more; a PCE refuses the noise realisation.
 local check = require "check"
 
@@ -22,6 +22,13 @@ check.near(sd, sigma_u, 4 * se, "noise: std of the wind")
 check.near(mc:mean("wind_x", 2), 2, 4 * sd / math.sqrt(400), "noise: mean of the wind")
 local again = noise:montecarlo { samples = 400, seed = 3, threads = 1, outputs = { "wind_x" } }
 assert(again:std("wind_x", 2) == sd, "the same seed gives the same runs on 1 thread as on 2")
+-- enriched, the new runs draw the noise they would have drawn in one ensemble
+local part = noise:montecarlo { samples = 20, seed = 3, outputs = { "wind_x" } }
+local whole = noise:montecarlo { samples = 40, seed = 3, outputs = { "wind_x" } }
+local joined = part:enrich { samples = 20 }
+for i, w in ipairs(whole:sample("wind_x", 2)) do
+  assert(joined:sample("wind_x", 2)[i] == w, "enriched noise run " .. i .. " differs")
+end
 local other = noise:montecarlo { samples = 400, seed = 4, outputs = { "wind_x" } }
 assert(other:std("wind_x", 2) ~= sd, "another seed, other realisations")
 
