@@ -7,7 +7,9 @@
 --   mavuq scenarios/paper_cost.lua [quick] [threads=N] [out=DIR]
 --
 -- "quick" uses 40 PCE runs (order 2), 100 evaluations and 100 Monte Carlo
--- runs and checks that the PCE costs less; ctest runs it so.
+-- runs; ctest runs it so, and checks the runs and the table, not the times:
+-- at that size the two cost about the same, and a test never asserts a
+-- wall time. The full study checks that the PCE costs less.
 
 package.path = (arg[0]:match("^(.*/)") or "./") .. "?.lua;" .. package.path
 local seed = require "seed"
@@ -50,4 +52,4 @@ seed.check(seed.check_file(dir .. "/paper_cost.csv", "method,runs,seconds,seed_s
            "two methods")
 print("table written to " .. dir .. "/paper_cost.csv")
 seed.check(p.done == pce_runs and mc.done == mc_runs, "runs failed")
-seed.check(pce < mcs, string.format("PCE took %.2f s, MC %.2f s", pce, mcs))
+seed.check(quick or pce < mcs, string.format("PCE took %.2f s, MC %.2f s", pce, mcs))
