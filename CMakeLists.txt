@@ -100,11 +100,12 @@ set_target_properties(mavuq_builtins PROPERTIES POSITION_INDEPENDENT_CODE ON
 
 # libmavuq exports what its public headers declare with MQ_API, nothing else.
 add_library(mavuq SHARED
-  core/error.c core/suggest.c core/params.c core/registry.c core/host.c core/instance.c
-  core/rk4.c core/sim.c core/run.c core/metrics.c core/csv.c core/mission.c core/qp.c
-  core/eigen.c core/mixer.c core/attitude.c core/thrust_limits.c core/thrust_adapter.c
-  core/random.c core/design.c core/sobol_directions.c core/basis.c core/pce.c core/sparse.c core/stats.c core/study.c
-  core/surrogate.c core/result.c core/ensemble.c core/blas_threads.c
+  core/error.c core/suggest.c core/atomic_file.c core/params.c core/registry.c core/host.c
+  core/instance.c core/rk4.c core/sim.c core/run.c core/metrics.c core/csv.c core/mission.c
+  core/qp.c core/eigen.c core/mixer.c core/attitude.c core/thrust_limits.c
+  core/thrust_adapter.c core/random.c core/design.c core/sobol_directions.c core/basis.c
+  core/pce.c core/sparse.c core/stats.c core/study.c core/surrogate.c core/result.c
+  core/ensemble.c core/blas_threads.c
   $<TARGET_OBJECTS:mavuq_builtins>
   ${CMAKE_CURRENT_BINARY_DIR}/builtins.c)
 target_include_directories(mavuq

@@ -1,6 +1,6 @@
 /* csv.c - a run's record as CSV: a header line (the channel names, with
- * their units on request), then one line per sample. */
-#include <errno.h>
+ * their units on request), then one line per sample; written whole or not
+ * at all (mq_atomic_file). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,12 +23,12 @@ mq_errcode mq_run_write_csv(const mq_run *run, const char *path, const char *con
             return mq_error_set(err, MQ_ERR_NOTFOUND, "columns[%d]: %s", i + 1, inner.msg);
         }
     }
-    FILE *f = fopen(path, "w");
-    if (!f) {
+    mq_atomic_file out;
+    if (mq_atomic_open(&out, path, err) != MQ_OK) {
         free(idx);
-        return mq_error_set(err, MQ_ERR_INVALID, "path: cannot write '%s': %s", path,
-                            strerror(errno));
+        return MQ_ERR_INVALID;
     }
+    FILE *f = out.f;
     int units = (flags & MQ_CSV_UNITS) != 0;
     fputs(units ? "t [s]" : "t", f);
     for (int i = 0; i < n; i++) {
@@ -46,7 +46,5 @@ mq_errcode mq_run_write_csv(const mq_run *run, const char *path, const char *con
         fputc('\n', f);
     }
     free(idx);
-    if (ferror(f) | (fclose(f) != 0))
-        return mq_error_set(err, MQ_ERR_INVALID, "path: error writing '%s'", path);
-    return MQ_OK;
+    return mq_atomic_commit(&out, err);
 }

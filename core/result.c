@@ -3,7 +3,6 @@
  * errors for Monte Carlo), samples and quantiles, read from the done
  * samples or from a surrogate fitted to them, and their CSV exports.
  */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -173,24 +172,6 @@ mq_errcode mq_result_quantile(mq_result *r, int o, double q, double *out, mq_err
     return rc;
 }
 
-/* Open path for writing, or an error naming it. */
-static FILE *open_out(const char *path, mq_error *err)
-{
-    FILE *f = fopen(path, "w");
-    if (!f)
-        mq_error_set(err, MQ_ERR_INVALID, "path: cannot write '%s': %s", path, strerror(errno));
-    return f;
-}
-
-/* Close f; an error naming path when anything failed to be written. */
-static mq_errcode close_out(FILE *f, const char *path, mq_error *err)
-{
-    int bad = ferror(f);
-    if ((fclose(f) != 0) | bad)
-        return mq_error_set(err, MQ_ERR_INVALID, "path: error writing '%s'", path);
-    return MQ_OK;
-}
-
 /* Write a header column <name>_<what>, with " [unit]" when units. */
 static void put_column(FILE *f, const char *name, const char *what, const char *unit)
 {
@@ -208,9 +189,10 @@ mq_errcode mq_result_write_moments(mq_result *r, const char *path, const int *se
     const char *validation = !r->surrogate ? NULL
                              : mq_surrogate_validation_is_own(r->surrogate) ? "loo"
                                                                              : "cv";
-    FILE *f = open_out(path, err);
-    if (!f)
+    mq_atomic_file out;
+    if (mq_atomic_open(&out, path, err) != MQ_OK)
         return MQ_ERR_INVALID;
+    FILE *f = out.f;
     fputs(units ? "t [s]" : "t", f);
     for (int j = 0; j < ns; j++) {
         const char *nm = mq_study_series_name(s, series ? series[j] : j);
@@ -239,7 +221,7 @@ mq_errcode mq_result_write_moments(mq_result *r, const char *path, const int *se
         }
         fputc('\n', f);
     }
-    return close_out(f, path, err);
+    return mq_atomic_commit(&out, err);
 }
 
 mq_errcode mq_result_write_samples(const mq_result *r, const char *path, mq_error *err)
@@ -248,9 +230,10 @@ mq_errcode mq_result_write_samples(const mq_result *r, const char *path, mq_erro
     const mq_space *sp = mq_study_space(s);
     int d = mq_study_dim(s), ns = mq_study_series(s), nt = mq_study_times(s);
     int nm = mq_study_scalars(s), n = mq_study_samples(s);
-    FILE *f = open_out(path, err);
-    if (!f)
+    mq_atomic_file out;
+    if (mq_atomic_open(&out, path, err) != MQ_OK)
         return MQ_ERR_INVALID;
+    FILE *f = out.f;
     fputs("sample,state", f);
     for (int k = 0; k < d; k++)
         fprintf(f, ",xi:%s", mq_space_name(sp, k));
@@ -276,5 +259,5 @@ mq_errcode mq_result_write_samples(const mq_result *r, const char *path, mq_erro
             fprintf(f, ",%.15g", st == 1 ? mq_study_value(s, i, o) : NAN);
         fputc('\n', f);
     }
-    return close_out(f, path, err);
+    return mq_atomic_commit(&out, err);
 }

@@ -58,6 +58,8 @@ typedef struct {
     const char *csv;       /* the data file */
     int temp;              /* csv is a temporary file, removed at the end */
     char temp_path[1024];
+    mq_atomic_file data;   /* csv being written, when it is not temporary */
+    mq_atomic_file plot;   /* the plot file gnuplot writes: its temporary file */
     const char *title;     /* NULL: the plot's own */
     void (*sigpipe)(int);  /* SIGPIPE's handler while gnuplot runs */
 } figure;
@@ -117,10 +119,13 @@ static void begin(lua_State *L, figure *f, const char *fn, const char *const *fi
     }
     if (!(f->csv = get_string(L, f, "csv")) && f->file) {
         lua_pushlstring(L, f->file, (size_t)(strrchr(f->file, '.') - f->file));
-        lua_pushliteral(L, ".csv");
+        lua_pushliteral(L, ".plot.csv"); /* not the name of a CSV the user writes */
         lua_concat(L, 2);
         f->csv = lua_tostring(L, -1);
     }
+    if (f->csv && f->file && strcmp(f->csv, f->file) == 0)
+        luaL_error(L, "%s: csv: expected a file other than the plot's, got '%s' for both", fn,
+                   f->csv);
     f->title = get_string(L, f, "title");
 }
 
@@ -206,15 +211,18 @@ static FILE *open_csv(lua_State *L, figure *f)
         luaL_error(L, "uq.plot: gnuplot not found on PATH (install it: apt-get install "
                       "gnuplot-nox)");
     FILE *out;
-    if (f->file) { /* gnuplot would draw on standard output when it cannot */
-        if (!(out = fopen(f->file, "w")))
-            luaL_error(L, "%s: file: cannot write '%s'", f->fn, f->file);
-        fclose(out);
-    }
+    mq_error err;
+    /* gnuplot draws into a temporary file beside the plot's (on standard
+     * output when it cannot write it): it replaces the plot when all went well */
+    if (f->file && (mq_atomic_open(&f->plot, f->file, &err) != MQ_OK ||
+                    mq_atomic_close(&f->plot, &err) != MQ_OK))
+        luaL_error(L, "%s: file: cannot write '%s'", f->fn, f->file);
     if (f->csv) {
-        if (!(out = fopen(f->csv, "w")))
+        if (mq_atomic_open(&f->data, f->csv, &err) != MQ_OK) {
+            mq_atomic_abort(&f->plot);
             luaL_error(L, "%s: csv: cannot write '%s'", f->fn, f->csv);
-        return out;
+        }
+        return f->data.f;
     }
     const char *dir = getenv("TMPDIR");
     if (!dir || !*dir || strlen(dir) > sizeof f->temp_path - 32)
@@ -247,11 +255,22 @@ static void put_string(FILE *gp, const char *s)
     fputc('\'', gp);
 }
 
-/* Write the data source of a plot element: the CSV, past its header. */
+/* Write the data source of a plot element: the CSV (while it is being
+ * written, its temporary file), past its header. */
 static void put_data(FILE *gp, const figure *f)
 {
-    put_string(gp, f->csv);
+    put_string(gp, f->data.temp ? f->data.temp : f->csv);
     fputs(" skip 1", gp);
+}
+
+/* Give up the plot and data files being written (the old ones stay), and
+ * remove a temporary CSV. */
+static void abandon(figure *f)
+{
+    mq_atomic_abort(&f->plot);
+    mq_atomic_abort(&f->data);
+    if (f->temp)
+        remove(f->csv);
 }
 
 /* Write `set <what> '<text>' noenhanced` (a label taken literally). */
@@ -278,10 +297,16 @@ static void put_ylabel(FILE *gp, const figure *f, const char *text, int margin)
  * settings written; raises (removing a temporary CSV) on failure. */
 static FILE *start_gnuplot(lua_State *L, figure *f, FILE *csv)
 {
-    int bad = ferror(csv);
-    if (fclose(csv) != 0 || bad) {
-        if (f->temp)
-            remove(f->csv);
+    mq_error err;
+    int bad = 0;
+    if (f->data.f == csv) {
+        bad = mq_atomic_close(&f->data, &err) != MQ_OK;
+    } else {
+        bad = ferror(csv);
+        bad = (fclose(csv) != 0) | bad;
+    }
+    if (bad) {
+        abandon(f);
         luaL_error(L, "%s: csv: error writing '%s'", f->fn, f->csv);
     }
     fflush(stdout); /* the text terminal draws after what was printed */
@@ -289,8 +314,7 @@ static FILE *start_gnuplot(lua_State *L, figure *f, FILE *csv)
     FILE *gp = popen("gnuplot", "w");
     if (!gp) {
         signal(SIGPIPE, f->sigpipe);
-        if (f->temp)
-            remove(f->csv);
+        abandon(f);
         luaL_error(L, "uq.plot: cannot run gnuplot");
     }
     fputs("set encoding utf8\n", gp);
@@ -302,7 +326,7 @@ static FILE *start_gnuplot(lua_State *L, figure *f, FILE *csv)
         fputs("set terminal svg size 1000,600 dynamic enhanced font \"Sans,12\"\n", gp);
     if (f->file) {
         fputs("set output ", gp);
-        put_string(gp, f->file);
+        put_string(gp, f->plot.temp ? f->plot.temp : f->file);
         fputc('\n', gp);
     }
     fputs("set datafile separator ','\nset key outside right top\nset grid\n", gp);
@@ -317,8 +341,8 @@ static int finish_gnuplot(lua_State *L, figure *f, FILE *gp)
     fputs("unset output\n", gp);
     int status = pclose(gp);
     signal(SIGPIPE, f->sigpipe);
-    if (f->temp)
-        remove(f->csv);
+    if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        abandon(f);
     if (status == -1)
         return luaL_error(L, "%s: lost track of gnuplot", f->fn);
     if (!WIFEXITED(status))
@@ -326,6 +350,15 @@ static int finish_gnuplot(lua_State *L, figure *f, FILE *gp)
     if (WEXITSTATUS(status) != 0)
         return luaL_error(L, "%s: gnuplot failed (exit status %d); its messages are above",
                           f->fn, WEXITSTATUS(status));
+    mq_error err;
+    if (mq_atomic_commit(&f->data, &err) != MQ_OK) {
+        abandon(f);
+        return luaL_error(L, "%s: csv: %s", f->fn, err.msg);
+    }
+    if (mq_atomic_commit(&f->plot, &err) != MQ_OK)
+        return luaL_error(L, "%s: file: %s", f->fn, err.msg);
+    if (f->temp)
+        remove(f->csv);
     if (f->file)
         lua_pushstring(L, f->file);
     else

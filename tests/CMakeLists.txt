@@ -44,6 +44,7 @@ mavuq_c_test(test_dryden)
 mavuq_c_test(test_eigen)
 mavuq_c_test(test_surrogate)
 mavuq_c_test(test_sparse)
+mavuq_c_test(test_writes)
 target_compile_definitions(test_surrogate PRIVATE
   QUADRATIC_PLUGIN="$<TARGET_FILE:test_plugin_quadratic>"
   QUADRATIC51_PLUGIN="$<TARGET_FILE:test_plugin_quadratic51>")

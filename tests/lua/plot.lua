@@ -70,11 +70,11 @@ for _, ext in ipairs { "svg", "png" } do
   local file = path("tunnel." .. ext)
   local f, c = uq.plot.tunnel { result = p, output = "rx", sigmas = { 1, 3 }, compare = mc,
                                 file = file }
-  assert(f == file and c == dir .. "/tunnel.csv", "tunnel returns the plot and its CSV")
+  assert(f == file and c == dir .. "/tunnel.plot.csv", "tunnel returns the plot and its CSV")
   drawn(file, { "t [s]", "r_x [m]", "PCE mean", "PCE ±1σ", "PCE ±3σ", "MC mean", "MC ±3σ" })
 end
-made[#made + 1] = dir .. "/tunnel.csv"
-local lines = csv_lines(dir .. "/tunnel.csv")
+made[#made + 1] = dir .. "/tunnel.plot.csv"
+local lines = csv_lines(dir .. "/tunnel.plot.csv")
 assert(lines[1] == "t,rx_mean,rx_std,compare_mean,compare_std", lines[1])
 assert(#lines == nt + 1, "tunnel CSV: one line per output time")
 local pstd, mstd = p:std("rx"), mc:std("rx")
@@ -101,8 +101,8 @@ for _, ext in ipairs { "svg", "png" } do
   uq.plot.moments { result = p, outputs = { "rx", "ry" }, file = file }
   drawn(file, { "t [s]", "mean [m]", "std [m]", "r_x", "r_y" })
 end
-made[#made + 1] = dir .. "/moments.csv"
-lines = csv_lines(dir .. "/moments.csv")
+made[#made + 1] = dir .. "/moments.plot.csv"
+lines = csv_lines(dir .. "/moments.plot.csv")
 assert(lines[1] == "t,rx_mean,rx_std,ry_mean,ry_std" and #lines == nt + 1, lines[1])
 for _, k in ipairs { 2, nt } do
   local v = fields(lines[k + 1])
@@ -117,8 +117,8 @@ for _, index in ipairs { "first", "total" } do
     uq.plot.sobol { result = p, output = "rx", index = index, file = file }
     drawn(file, { "t [s]", "Sobol index", "xi1", "xi4", index == "total" and "total" or "first" })
   end
-  made[#made + 1] = dir .. "/sobol_" .. index .. ".csv"
-  lines = csv_lines(dir .. "/sobol_" .. index .. ".csv")
+  made[#made + 1] = dir .. "/sobol_" .. index .. ".plot.csv"
+  lines = csv_lines(dir .. "/sobol_" .. index .. ".plot.csv")
   assert(lines[1] == "t,xi1,xi4" and #lines == nt + 1, lines[1])
   local k = nt // 2
   local S = p:sobol("rx", times[k])[index]
@@ -137,8 +137,8 @@ for _, ext in ipairs { "svg", "png" } do
   drawn(file, { "r_x [m]", "MC samples", "t = 3 s" })
 end
 for name, bins in pairs { hist = 30, hist_mc = 10 } do
-  made[#made + 1] = dir .. "/" .. name .. ".csv"
-  lines = csv_lines(dir .. "/" .. name .. ".csv")
+  made[#made + 1] = dir .. "/" .. name .. ".plot.csv"
+  lines = csv_lines(dir .. "/" .. name .. ".plot.csv")
   assert(lines[1] == "bin_center,density" and #lines == bins + 1, name .. ": " .. lines[1])
   local area = 0
   for i = 2, #lines do
@@ -198,6 +198,18 @@ refused({ "uq.plot.tunnel: file: cannot write '" .. dir .. "/no/x.svg'" }, T,
         with { file = dir .. "/no/x.svg" })
 refused({ "uq.plot.tunnel: csv: cannot write '" .. dir .. "/no/x.csv'" }, T,
         with { csv = dir .. "/no/x.csv" })
+-- the plot and its data are one file each: the same name for both is refused,
+-- and a refused plot leaves the files there as they were
+local kept = path("kept.svg")
+local out = assert(io.open(kept, "w"))
+out:write("the user's own\n")
+out:close()
+refused({ "uq.plot.tunnel: csv: expected a file other than the plot's", "kept.svg" }, T,
+        with { file = kept, csv = kept })
+refused({ "uq.plot.tunnel: csv: cannot write" }, T,
+        with { file = kept, csv = dir .. "/no/x.csv" })
+assert(io.open(kept):read("a") == "the user's own\n", "a refused plot changed the file")
+os.remove(kept)
 refused({ "uq.plot.moments: outputs: expected a table of series names, got nil" },
         uq.plot.moments, { result = p })
 refused({ "uq.plot.moments: outputs[2]: no output 'rz'" }, uq.plot.moments,

@@ -12,6 +12,7 @@
 
 #include <signal.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include "mavuq/eigen.h"
 #include "mavuq/mission.h"
@@ -258,6 +259,30 @@ MQ_API const char *mq_run_metric_name(const mq_run *run, int i);
 MQ_API const char *mq_run_metric_unit(const mq_run *run, int i);
 MQ_API double mq_run_metric_value(const mq_run *run, int i);
 /* Flags of the CSV writers. */
+/* ---- files written whole or not at all ---------------------------------- */
+
+/* A file being written: f takes the bytes; path is the target. */
+typedef struct {
+    FILE *f;
+    const char *path;
+    char *temp;  /* the temporary file beside path, or NULL when path is written in place */
+} mq_atomic_file;
+
+/* Start writing path (which must outlive a): into a temporary file in its
+ * directory, or in place when path exists and is not a regular file (a
+ * device or a pipe). An error names path and why. */
+MQ_API mq_errcode mq_atomic_open(mq_atomic_file *a, const char *path, mq_error *err);
+/* Flush, sync and close what was written (a->temp, when not NULL, then
+ * holds it whole, for another program to read); on failure the temporary
+ * file is removed and the error says why. */
+MQ_API mq_errcode mq_atomic_close(mq_atomic_file *a, mq_error *err);
+/* Close a if it is open, then put what was written in place of path
+ * (rename); on any failure path is as it was, the temporary file is
+ * removed, and the error says why. */
+MQ_API mq_errcode mq_atomic_commit(mq_atomic_file *a, mq_error *err);
+/* Give up: close a and remove its temporary file; path is untouched. */
+MQ_API void mq_atomic_abort(mq_atomic_file *a);
+
 #define MQ_CSV_UNITS 1u  /* the header names each column with its unit: "rx [m]" */
 
 /* Write the record as CSV to path: a header "t,<columns>", then one line
