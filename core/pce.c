@@ -163,8 +163,8 @@ static void set_constant(mq_pce *p, int k, int n, const double *y, const double 
 
 /* mean_i ((y_i - yhat_i) / (1 - h_i))^2 / var(y) over n samples, var the
  * population variance (divided by n, like the mean of the numerator); 0
- * when y does not vary; INFINITY when some h_i is 1 (n = P, say): that
- * sample cannot be left out. */
+ * when y does not vary; NAN, undefined, when some h_i is 1 (n = P, say):
+ * that sample cannot be left out. */
 static double leave_one_out(int n, const double *y, const double *yhat, const double *h)
 {
     if (is_constant(n, y))
@@ -177,7 +177,7 @@ static double leave_one_out(int n, const double *y, const double *yhat, const do
     for (int i = 0; i < n; i++) {
         double gap = 1 - h[i];
         if (gap < LEVERAGE_GAP)
-            return INFINITY;
+            return NAN;
         double e = (y[i] - yhat[i]) / gap;
         var += (y[i] - mean) * (y[i] - mean);
         err += e * e;

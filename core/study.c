@@ -108,10 +108,25 @@ static void free_strings(char **list, int n)
     free(list);
 }
 
+/* MQ_OK when the d input names (NULL: x1, x2, ... which differ) differ;
+ * otherwise an error naming both positions. */
+static mq_errcode check_input_names(const char *const *names, int d, mq_error *err)
+{
+    for (int j = 1; names && j < d; j++)
+        for (int i = 0; i < j; i++)
+            if (strcmp(names[i], names[j]) == 0)
+                return mq_error_set(err, MQ_ERR_INVALID, "inputs: expected distinct names, got "
+                                    "'%s' for inputs %d and %d (their Sobol indices would be "
+                                    "one); name them apart", names[i], i + 1, j + 1);
+    return MQ_OK;
+}
+
 mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, double max_bytes,
                        mq_error *err)
 {
     int n = design->n, d = design->d;
+    if (check_input_names(shape->input_names, d, err) != MQ_OK)
+        return NULL;
     int nout = shape->nseries * shape->ntimes + shape->nscalars;
     double bytes = (double)n * nout * sizeof(double);
     if (bytes > max_bytes) {

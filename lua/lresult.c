@@ -569,6 +569,13 @@ static int result_index(lua_State *L)
         lua_pushnumber(L, mq_surrogate_report(sur)->condition);
     else if (strcmp(key, "warning") == 0 && sur && mq_surrogate_report(sur)->warning[0])
         lua_pushstring(L, mq_surrogate_report(sur)->warning);
+    else if (strcmp(key, "warning") == 0 && !sur && mq_study_done(mq_result_study(r)) < 2)
+        lua_pushfstring(L, "%d of %d samples done: %s", mq_study_done(mq_result_study(r)),
+                        mq_study_samples(mq_result_study(r)),
+                        mq_study_done(mq_result_study(r)) == 0
+                            ? "no statistic is defined (NaN)"
+                            : "the mean is one sample's; spreads and standard errors need 2 "
+                              "(NaN)");
     else if (strcmp(key, "method") == 0 || strcmp(key, "nterms") == 0 ||
              strcmp(key, "cond") == 0 || strcmp(key, "warning") == 0)
         lua_pushnil(L); /* Monte Carlo, or a surrogate without an expansion or a regression */

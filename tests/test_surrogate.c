@@ -71,6 +71,12 @@ static double ishigami(const double *x)
     return sin(x[0]) + 7 * sin(x[1]) * sin(x[1]) + 0.1 * pow(x[2], 4) * sin(x[0]);
 }
 
+/* A smooth function of one input, not a polynomial. */
+static double ishigami_1d(const double *x)
+{
+    return sin(3 * x[0]) + x[0];
+}
+
 static double product(const double *x)
 {
     return x[0] * x[1] + x[2];
@@ -523,9 +529,59 @@ static void test_sparse_saved(void)
     mq_design_free(&d);
 }
 
+/* Too few samples give NaN, never a zero that means "undefined": no done
+ * sample, one done sample (a mean, no spread), and a regression with as
+ * many samples as terms (it interpolates: no leave-one-out error), which
+ * says why. */
+static void test_too_few(void)
+{
+    mq_dist in = { MQ_DIST_UNIFORM, -1, 1 };
+    mq_germ g = MQ_GERM_UNIFORM;
+    mq_error err;
+    mq_design d;
+    CHECK(mq_design_sample(MQ_DESIGN_LHS, &g, 1, 3, 1, &d, &err) == MQ_OK, "%s", err.msg);
+    const char *names[1] = { "f" };
+    mq_study_shape shape = { 0, NULL, 0, NULL, NULL, 1, names, NULL, &in, NULL };
+    mq_study *study = mq_study_new(&d, &shape, 1e9, &err);
+    for (int done = 0; done < 2; done++) {
+        if (done == 1) {
+            double y = 0.25;
+            mq_study_set(study, 0, &y);
+        }
+        mq_result *r = mq_result_new(study, NULL, &err);
+        double se_mean, se_std, se_var;
+        double mean = mq_result_mean(r, 0, &se_mean), std = mq_result_std(r, 0, &se_std);
+        double var = mq_result_var(r, 0, &se_var);
+        CHECK(done ? mean == 0.25 : isnan(mean), "%d done: mean %g", done, mean);
+        CHECK(isnan(std) && isnan(var) && isnan(se_mean) && isnan(se_std) && isnan(se_var),
+              "%d done: std %g, var %g, SEs %g %g %g", done, std, var, se_mean, se_std, se_var);
+        mq_result_free(r);
+    }
+    mq_study_free(study);
+    mq_design_free(&d);
+
+    /* order 2 in one input: 3 terms from 3 samples */
+    CHECK(mq_design_sample(MQ_DESIGN_LHS, &g, 1, 3, 1, &d, &err) == MQ_OK, "%s", err.msg);
+    study = study_of(&d, &in, ishigami_1d, NULL);
+    const mq_component *m = method("pce_regression");
+    mq_params *opt = options(m, 2);
+    mq_surrogate *s = mq_surrogate_fit(m, opt, study, &err);
+    CHECK(s != NULL, "%s", err.msg);
+    if (s) {
+        CHECK(isnan(mq_surrogate_validation(s, 0)), "LOO %g of an interpolation",
+              mq_surrogate_validation(s, 0));
+        CHECK_CONTAINS(mq_surrogate_report(s)->warning, "as many samples as terms (3)");
+    }
+    mq_surrogate_free(s);
+    mq_params_free(opt);
+    mq_study_free(study);
+    mq_design_free(&d);
+}
+
 int main(void)
 {
     reg = mq_registry_new(NULL);
+    test_too_few();
     test_same_as_engine();
     test_sparse_saved();
     test_defaults();

@@ -44,7 +44,11 @@ static void *fit(const mq_component *component, const mq_value *options,
         return NULL;
     }
     report->condition = cond;
-    if (cond > ILL_CONDITIONED)
+    if (data->n == f->nterms)
+        snprintf(report->warning, sizeof report->warning, "as many samples as terms (%d): the "
+                 "expansion interpolates them, and its leave-one-out error is undefined (NaN); "
+                 "use more samples", data->n);
+    else if (cond > ILL_CONDITIONED)
         snprintf(report->warning, sizeof report->warning, "the design matrix is "
                  "ill-conditioned (condition number %.3g); use more samples or a lower order",
                  cond);

@@ -73,6 +73,17 @@ refused({ "eval", "xi", "1 germ values", "got 2" }, good.eval, good, { 0, 0 })
 local mc = s:montecarlo { samples = 4, outputs = { "rx" } }
 refused({ "sobol", "Monte Carlo result has no surrogate" }, mc.sobol, mc, "rx")
 
+-- two inputs of one name would merge their Sobol indices: refused, both named
+refused({ "uq.pce", "inputs", "distinct names", "'a' for inputs 1 and 2" }, uq.pce,
+        function(x, y) return x + y end, { uq.uniform(0, 1, "a"), uq.uniform(0, 1, "a") },
+        { order = 1 })
+local twice = uq.scenario { plant = uq.plant.quadrotor { mass = uq.normal(0.43, 0.01, "m") },
+  controller = uq.controller.pid {},
+  disturbance = uq.disturbance.sine_gust { amplitude = { uq.normal(0.2, 0.05, "m"), 0, 0 } },
+  waypoints = { { 0, 0, 0 }, { 0, 0, 1 } }, speed = 1 }
+refused({ "scenario:montecarlo", "inputs", "'m' for inputs 1 and 2" }, twice.montecarlo, twice,
+        { samples = 4 })
+
 -- what was made before the errors is intact
 assert(good.done == 4 and #good:std("rx") == #good:times(), tostring(good))
 print("uq_bad_input.lua: all checks passed")

@@ -195,8 +195,8 @@ MQ_API void mq_pce_sobol(const mq_pce *p, int k, double *first, double *total);
 /* Leave-one-out error of output k relative to its sample variance,
  * mean_i ((y_i - yhat_i) / (1 - h_i))^2 / var(y), h_i the leverage of sample
  * i; 0 when the output does not vary over the samples (its expansion is then
- * exactly constant); infinite when a sample has leverage 1 (n = P); NAN for
- * projection. */
+ * exactly constant); NAN when a sample has leverage 1 (n = P: the fit
+ * interpolates, and no sample can be left out) and for projection. */
 MQ_API double mq_pce_loo(const mq_pce *p, int k);
 /* Output k at germ point xi. */
 MQ_API double mq_pce_eval(const mq_pce *p, int k, const double *xi);
@@ -246,9 +246,11 @@ MQ_API mq_errcode mq_sparse_select(const mq_sparse *s, mq_selector how, int ncan
 
 /* ---- sample statistics (Monte Carlo) ----------------------------------- */
 
-/* Moments of n >= 2 samples with their standard errors: the unbiased
+/* Moments of n samples with their standard errors: the unbiased
  * variance, SE(mean) = std / sqrt(n), SE(var) from the fourth central
- * moment, SE(std) = SE(var) / (2 std). */
+ * moment, SE(std) = SE(var) / (2 std) (0 when every sample is the same).
+ * What n does not define is NAN, never 0: with no sample everything, with
+ * one sample all but the mean. */
 typedef struct {
     double mean, var, std;
     double se_mean, se_var, se_std;
@@ -299,8 +301,9 @@ typedef struct {
 } mq_study_shape;
 
 /* A study of the design's points with every sample pending; what shape
- * points to is copied. NULL with err when out of memory, or when the
- * outputs would take more than max_bytes (the error gives the estimate). */
+ * points to is copied. NULL with err when two inputs have the same name
+ * (naming both), when out of memory, or when the outputs would take more
+ * than max_bytes (the error gives the estimate). */
 MQ_API mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape,
                               double max_bytes, mq_error *err);
 /* A new study of a's samples followed by b's (done, failed or pending as
