@@ -74,6 +74,13 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
 endforeach()
 
+# A run nested in a Lua model's call, then a collection: freed memory is
+# filled in, so that a use after free crashes the sanitizer build (the
+# options of scripts/test.sh kept).
+add_test(NAME lua_nested_runs COMMAND mavuq_shell ${_lua_dir}/nested_runs.lua)
+set_tests_properties(lua_nested_runs PROPERTIES ENVIRONMENT
+  "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:max_free_fill_size=100000:free_fill_byte=190")
+
 # The same Lua test under the stock interpreter, through `require "mavuq"`
 # (not under the sanitizers: their runtime must be loaded first).
 find_program(LUA_INTERPRETER NAMES lua5.4 lua)
