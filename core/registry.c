@@ -40,6 +40,10 @@ const char *mq_kind_name(mq_kind kind)
     return (unsigned)kind < MQ_KIND_COUNT ? kind_names[kind] : "unknown";
 }
 
+
+/* Names the Lua API gives the tables of every kind (uq.disturbance.define
+ * makes a model written in Lua): no component may take them. */
+static const char *const reserved_names[] = { "define", NULL };
 /* MQ_OK when a size-prefixed ops table of `size` bytes holds at least the
  * `required` bytes of its required part and no more than the host's
  * `host_size`; else an error naming the table. */
@@ -220,6 +224,10 @@ static mq_errcode check_component(const mq_component *c, mq_error *err)
     if (!mq_is_identifier(c->name))
         return mq_error_set(err, MQ_ERR_PLUGIN, "component name '%s' is not an identifier",
                             c->name ? c->name : "(null)");
+    for (const char *const *r = reserved_names; *r; r++)
+        if (strcmp(c->name, *r) == 0)
+            return mq_error_set(err, MQ_ERR_PLUGIN, "component name '%s' is reserved: "
+                                "uq.<kind>.%s is the API's, for every kind", c->name, *r);
     if (!c->doc || !c->version)
         return mq_error_set(err, MQ_ERR_PLUGIN, "component '%s' has no %s", c->name,
                             c->doc ? "version" : "doc line");

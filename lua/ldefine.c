@@ -304,8 +304,6 @@ static int define(lua_State *L)
     memset(m, 0, sizeof *m);
     int ud = lua_gettop(L);
     strcpy(m->name, string_field(L, 1, "name", NULL, sizeof m->name, ""));
-    if (strcmp(m->name, "define") == 0)
-        return luaL_error(L, "uq.disturbance.define: name: expected another name than 'define'");
     strcpy(m->doc, string_field(L, 1, "doc", "a disturbance written in Lua", sizeof m->doc, ""));
     if (lua_getfield(L, 1, "force") != LUA_TFUNCTION)
         return luaL_error(L, "uq.disturbance.define: force: expected a function(t, state, p), "

@@ -2,9 +2,9 @@
 
 # Test plugins: a good one, ones built for another major ABI (and the old
 # layout of ABI 4), one claiming a newer minor, one without an entry, one
-# whose entry is data, one with a short ops table, and a controller that
-# fails on purpose.
-foreach(p push wrong_abi old_abi newer_minor no_entry entry_data short_ops faulty)
+# whose entry is data, one with a short ops table, a controller that fails
+# on purpose, and one that takes a name of the API.
+foreach(p push wrong_abi old_abi newer_minor no_entry entry_data short_ops faulty shadow)
   add_library(test_plugin_${p} MODULE plugins/${p}.c)
   target_include_directories(test_plugin_${p} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
   target_link_libraries(test_plugin_${p} PRIVATE mavuq_flags)
@@ -56,6 +56,7 @@ target_compile_definitions(test_loader PRIVATE
   OLD_ABI_PLUGIN="$<TARGET_FILE:test_plugin_old_abi>"
   NEWER_MINOR_PLUGIN="$<TARGET_FILE:test_plugin_newer_minor>"
   ENTRY_DATA_PLUGIN="$<TARGET_FILE:test_plugin_entry_data>"
+  SHADOW_PLUGIN="$<TARGET_FILE:test_plugin_shadow>"
   SHORT_OPS_PLUGIN="$<TARGET_FILE:test_plugin_short_ops>"
   ABI50_PLUGIN="$<TARGET_FILE:test_plugin_abi50>"
   NO_ENTRY_PLUGIN="$<TARGET_FILE:test_plugin_no_entry>")

@@ -87,6 +87,9 @@ static void test_refusals(mq_registry *reg)
     CHECK(mq_registry_load(reg, ENTRY_DATA_PLUGIN, &err) == NULL, "data entry accepted");
     CHECK_CONTAINS(err.msg, "is not a function");
 
+    CHECK(mq_registry_load(reg, SHADOW_PLUGIN, &err) == NULL, "a component named define");
+    CHECK_CONTAINS(err.msg, "component name 'define' is reserved");
+
     CHECK(mq_registry_load(reg, __FILE__, &err) == NULL, "a C file accepted");
     CHECK_CONTAINS(err.msg, "not a loadable shared object");
 
