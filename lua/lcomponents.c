@@ -9,6 +9,7 @@
 
 #include "lcomponents.h"
 #include "lmodel.h"
+#include "lutil.h"
 
 #define REGISTRY_KEY "mavuq.registry.box" /* the module's registry, in the Lua registry */
 
@@ -105,8 +106,10 @@ static int unknown_component(lua_State *L)
     if (lua_type(L, 2) != LUA_TSTRING)
         return luaL_error(L, "uq.%s: components are named by strings, got %s",
                           mq_kind_name(kind), luaL_typename(L, 2));
-    mq_registry_find(rb->reg, kind, lua_tostring(L, 2), &err);
-    return luaL_error(L, "uq.%s: %s", mq_kind_name(kind), err.msg);
+    char fn[32];
+    snprintf(fn, sizeof fn, "uq.%s", mq_kind_name(kind));
+    mq_registry_find(rb->reg, kind, lbind_text(L, 2, fn, "name"), &err);
+    return luaL_error(L, "%s: %s", fn, err.msg);
 }
 
 void lbind_add_constructors(lua_State *L, int reg_idx)

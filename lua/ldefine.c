@@ -32,6 +32,7 @@
 
 #include "lcomponents.h"
 #include "ldefine.h"
+#include "lutil.h"
 
 #define LUAMODEL_T "mavuq.luamodel"
 #define LUAMODELS_KEY "mavuq.luamodels" /* component pointer -> its userdata */
@@ -233,7 +234,9 @@ static const char *string_field(lua_State *L, int idx, const char *key, const ch
         if (t != LUA_TSTRING)
             luaL_error(L, "uq.disturbance.define: %s%s: expected a string, got %s", where, key,
                        lua_typename(L, t));
-        s = lua_tostring(L, -1);
+        char what[64];
+        snprintf(what, sizeof what, "%s%s", where, key);
+        s = lbind_text(L, -1, "uq.disturbance.define", what);
     }
     if (!s)
         luaL_error(L, "uq.disturbance.define: %s%s: expected a string, got nil", where, key);

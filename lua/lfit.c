@@ -11,6 +11,7 @@
 
 #include "lcomponents.h"
 #include "lfit.h"
+#include "lutil.h"
 
 model *lbind_push_method(lua_State *L, int idx, const char *fn)
 {
@@ -21,8 +22,8 @@ model *lbind_push_method(lua_State *L, int idx, const char *fn)
         c = given->c;
     } else if (lua_type(L, idx) == LUA_TSTRING) {
         mq_error err;
-        if (!(c = mq_registry_find(lbind_registry(L), MQ_KIND_SURROGATE, lua_tostring(L, idx),
-                                   &err)))
+        if (!(c = mq_registry_find(lbind_registry(L), MQ_KIND_SURROGATE,
+                                   lbind_text(L, idx, fn, "method"), &err)))
             luaL_error(L, "%s: method: %s", fn, err.msg);
     } else {
         luaL_error(L, "%s: method: expected the name of a surrogate method or a model "
@@ -72,7 +73,7 @@ void lbind_split_options(lua_State *L, int idx, int midx, int hidx, const char *
         if (lua_type(L, -2) != LUA_TSTRING)
             luaL_error(L, "%s: options are named by strings, got a %s key", fn,
                        luaL_typename(L, -2));
-        const char *key = lua_tostring(L, -2);
+        const char *key = lbind_text(L, -2, fn, "option name");
         mq_error em, eh;
         if (skipped(key, skip)) {
             /* the caller's */

@@ -184,7 +184,7 @@ static void set_param(lua_State *L, int midx, int i, int idx)
             luaL_error(L, "%s: %s: expected a string (one of '%s'), got %s", m->label, s->name,
                        s->choices, lbind_test_random(L, idx) ? "a random input"
                                                              : luaL_typename(L, idx));
-        rc = mq_params_set_choice(m->p, i, lua_tostring(L, idx), &err);
+        rc = mq_params_set_choice(m->p, i, lbind_text(L, idx, m->label, s->name), &err);
     } else {
         int n;
         double *v = read_value(L, m, s, idx, bind, &n);
@@ -224,7 +224,7 @@ void lbind_set_params(lua_State *L, int midx, int idx, const char *const *skip)
         if (!lua_isstring(L, -1))
             luaL_error(L, "%s: preset: expected a string, got %s", m->label,
                        luaL_typename(L, -1));
-        if (mq_params_apply_preset(m->p, lua_tostring(L, -1), &err) != MQ_OK)
+        if (mq_params_apply_preset(m->p, lbind_text(L, -1, m->label, "preset"), &err) != MQ_OK)
             model_error(L, m, err.msg);
     }
     lua_pop(L, 1);
@@ -233,7 +233,7 @@ void lbind_set_params(lua_State *L, int midx, int idx, const char *const *skip)
         if (lua_type(L, -2) != LUA_TSTRING)
             luaL_error(L, "%s: parameters are named by strings, got a %s key", m->label,
                        luaL_typename(L, -2));
-        const char *key = lua_tostring(L, -2);
+        const char *key = lbind_text(L, -2, m->label, "parameter name");
         int skipped = strcmp(key, "preset") == 0;
         for (const char *const *s = skip; s && *s && !skipped; s++)
             skipped = strcmp(key, *s) == 0;
@@ -296,14 +296,14 @@ static int model_gc(lua_State *L)
 static int model_index(lua_State *L)
 {
     model *m = lbind_check_model(L, 1);
-    push_param(L, 1, param_index(L, m, luaL_checkstring(L, 2)));
+    push_param(L, 1, param_index(L, m, lbind_text(L, 2, m->label, "parameter name")));
     return 1;
 }
 
 static int model_newindex(lua_State *L)
 {
-    lbind_check_model(L, 1);
-    lbind_set_named(L, 1, luaL_checkstring(L, 2), 3);
+    model *m = lbind_check_model(L, 1);
+    lbind_set_named(L, 1, lbind_text(L, 2, m->label, "parameter name"), 3);
     return 0;
 }
 

@@ -26,6 +26,7 @@
 
 #include "lplot.h"
 #include "lresult.h"
+#include "lutil.h"
 
 enum { MAX_SIGMAS = 8, MAX_BINS = 10000 };
 static const char *const COLOR_RESULT = "#1f77b4", *const COLOR_COMPARE = "#d62728";
@@ -77,7 +78,9 @@ static int get_field(lua_State *L, const figure *f, const char *key, int type, c
 /* The string field key (left on the stack), or NULL when absent. */
 static const char *get_string(lua_State *L, const figure *f, const char *key)
 {
-    return get_field(L, f, key, LUA_TSTRING, "a string") == LUA_TNIL ? NULL : lua_tostring(L, -1);
+    return get_field(L, f, key, LUA_TSTRING, "a string") == LUA_TNIL
+               ? NULL
+               : lbind_text(L, -1, f->fn, key);
 }
 
 /* Check the options table and read its file, csv and title; fields lists
@@ -153,7 +156,8 @@ static int find_output(lua_State *L, const figure *f, const mq_result *b, int id
     if (lua_type(L, idx) != LUA_TSTRING)
         luaL_error(L, "%s: %s: expected an output name, got %s", f->fn, what,
                    luaL_typename(L, idx));
-    if (mq_study_find(mq_result_study(b), lua_tostring(L, idx), series, &index, &err) != MQ_OK)
+    if (mq_study_find(mq_result_study(b), lbind_text(L, idx, f->fn, "output"), series, &index,
+                      &err) != MQ_OK)
         luaL_error(L, "%s: %s: %s", f->fn, what, err.msg);
     return index;
 }

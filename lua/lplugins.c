@@ -14,6 +14,7 @@
 
 #include "lcomponents.h"
 #include "lplugins.h"
+#include "lutil.h"
 
 #ifndef MAVUQ_PLUGIN_DIR
 #define MAVUQ_PLUGIN_DIR ""
@@ -43,7 +44,7 @@ static void find_plugin(lua_State *L, const char *name)
 int lbind_load_plugin(lua_State *L)
 {
     registry_box *rb = lua_touserdata(L, lua_upvalueindex(1));
-    const char *what = luaL_checkstring(L, 1);
+    const char *what = lbind_text(L, 1, "uq.load_plugin", "path");
     if (strchr(what, '/'))
         lua_pushvalue(L, 1);
     else

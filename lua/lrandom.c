@@ -11,6 +11,7 @@
  * input.
  */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "lrandom.h"
@@ -34,7 +35,9 @@ static int random_new(lua_State *L)
         if (lua_type(L, a) != LUA_TNUMBER)
             return luaL_error(L, "uq.%s: %s: expected a number, got %s", fn,
                               param_names[kind][a - 1], luaL_typename(L, a));
-    const char *name = luaL_optstring(L, 3, "");
+    char where[32];
+    snprintf(where, sizeof where, "uq.%s", fn);
+    const char *name = lua_isnoneornil(L, 3) ? "" : lbind_text(L, 3, where, "name");
     if (strlen(name) >= sizeof(((random_input *)0)->name))
         return luaL_error(L, "uq.%s: name: expected at most %d characters, got %d", fn,
                           (int)sizeof(((random_input *)0)->name) - 1, (int)strlen(name));
@@ -168,7 +171,7 @@ static int random_tostring(lua_State *L)
 static int random_index(lua_State *L)
 {
     random_input *r = luaL_checkudata(L, 1, RANDOM_T);
-    const char *key = luaL_checkstring(L, 2);
+    const char *key = lbind_text(L, 2, "random input", "field");
     if (strcmp(key, "scale") == 0)
         lua_pushnumber(L, r->scale);
     else if (strcmp(key, "offset") == 0)

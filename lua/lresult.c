@@ -63,7 +63,7 @@ static target get_target(lua_State *L, const mq_result *r, const char *fn)
     mq_error err;
     int series, index;
     const mq_study *s = mq_result_study(r);
-    if (mq_study_find(s, luaL_checkstring(L, 2), &series, &index, &err) != MQ_OK)
+    if (mq_study_find(s, lbind_text(L, 2, fn, "name"), &series, &index, &err) != MQ_OK)
         luaL_error(L, "%s: %s", fn, err.msg);
     int nt = mq_study_times(s);
     target t = { series ? index * nt : mq_study_series(s) * nt + index, series ? nt : 1, series };
@@ -423,7 +423,7 @@ static int result_failures(lua_State *L)
 static int result_write_csv(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
-    const char *path = luaL_checkstring(L, 2);
+    const char *path = lbind_text(L, 2, "write_csv", "path");
     const mq_study *s = mq_result_study(r);
     unsigned flags = 0;
     if (!lua_isnoneornil(L, 4)) {
@@ -437,7 +437,9 @@ static int result_write_csv(lua_State *L)
         int series, index;
         mq_error err;
         if (!lua_isstring(L, -1) ||
-            mq_study_find(s, lua_tostring(L, -1), &series, &index, &err) != MQ_OK || !series)
+            mq_study_find(s, lbind_text(L, -1, "write_csv", "names"), &series, &index, &err) !=
+                MQ_OK ||
+            !series)
             return luaL_error(L, "write_csv: names[%d]: expected the name of a series, got %s",
                               k, lua_isstring(L, -1) ? lua_tostring(L, -1)
                                                      : luaL_typename(L, -1));
@@ -456,7 +458,7 @@ static int result_write_csv(lua_State *L)
 static int result_write_samples(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
-    const char *path = luaL_checkstring(L, 2);
+    const char *path = lbind_text(L, 2, "write_samples", "path");
     mq_error err;
     if (mq_result_write_samples(r, path, &err) != MQ_OK)
         return luaL_error(L, "write_samples: %s", err.msg);
@@ -553,7 +555,7 @@ static const luaL_Reg methods[] = {
 static int result_index(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
-    const char *key = luaL_checkstring(L, 2);
+    const char *key = lbind_text(L, 2, "result", "field");
     const mq_surrogate *sur = mq_result_surrogate(r);
     if (strcmp(key, "kind") == 0)
         lua_pushstring(L, sur ? mq_surrogate_method(sur)->ops.surrogate->family : "montecarlo");

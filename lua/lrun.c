@@ -69,7 +69,7 @@ static int run_series(lua_State *L)
 {
     mq_run *r = check_run(L, 1);
     mq_error err;
-    int c = mq_run_channel_index(r, luaL_checkstring(L, 2), &err);
+    int c = mq_run_channel_index(r, lbind_text(L, 2, "run:series", "name"), &err);
     if (c < 0)
         return luaL_error(L, "run:series: %s", err.msg);
     int n = mq_run_samples(r);
@@ -146,7 +146,7 @@ static int run_metrics(lua_State *L)
 static int run_write_csv(lua_State *L)
 {
     mq_run *r = check_run(L, 1);
-    const char *path = luaL_checkstring(L, 2);
+    const char *path = lbind_text(L, 2, "run:write_csv", "path");
     unsigned flags = 0;
     if (!lua_isnoneornil(L, 4)) {
         luaL_checktype(L, 4, LUA_TTABLE);
@@ -163,7 +163,7 @@ static int run_write_csv(lua_State *L)
             if (lua_geti(L, 3, i + 1) != LUA_TSTRING)
                 return luaL_error(L, "run:write_csv: columns[%d]: expected a channel name, got %s",
                                   i + 1, luaL_typename(L, -1));
-            cols[i] = lua_tostring(L, -1); /* the table keeps it alive */
+            cols[i] = lbind_text(L, -1, "run:write_csv", "columns"); /* the table keeps it */
             lua_pop(L, 1);
         }
     }
@@ -184,7 +184,7 @@ static const luaL_Reg run_methods[] = {
 static int run_index(lua_State *L)
 {
     mq_run *r = check_run(L, 1);
-    const char *key = luaL_checkstring(L, 2);
+    const char *key = lbind_text(L, 2, "run", "field");
     if (strcmp(key, "status") == 0)
         lua_pushstring(L, status_names[mq_run_get_status(r)]);
     else if (strcmp(key, "reason") == 0)

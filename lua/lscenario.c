@@ -264,7 +264,7 @@ static void push_waypoints(lua_State *L, const mq_mission *m)
 static int scenario_index(lua_State *L)
 {
     scenario *s = check_scenario(L, 1);
-    const char *key = luaL_checkstring(L, 2);
+    const char *key = lbind_text(L, 2, "scenario", "field");
     static const char *const parts[] = { "plant", "controller", "disturbance" };
     for (int i = 0; i < 3; i++)
         if (strcmp(key, parts[i]) == 0) {

@@ -321,7 +321,7 @@ static const char **read_outputs(lua_State *L, int idx, int *n, const char *fn)
         if (lua_rawgeti(L, tab, k) != LUA_TSTRING)
             luaL_error(L, "%s: outputs[%d]: expected a channel name, got %s", fn, k,
                        luaL_typename(L, -1));
-        names[k - 1] = lua_tostring(L, -1); /* kept alive by the table */
+        names[k - 1] = lbind_text(L, -1, fn, "outputs"); /* kept alive by the table */
         lua_pop(L, 1);
     }
     *n = len;
@@ -463,7 +463,7 @@ static int pce_method(lua_State *L, int idx, const char *fn)
     const char *name = "pce_regression";
     if (lua_istable(L, idx) && lua_getfield(L, idx, "design") == LUA_TSTRING) {
         mq_design_kind kind;
-        if (mq_design_lookup(lua_tostring(L, -1), &kind, NULL) == MQ_OK &&
+        if (mq_design_lookup(lbind_text(L, -1, fn, "design"), &kind, NULL) == MQ_OK &&
             mq_design_is_quadrature(kind))
             name = "pce_projection";
     }

@@ -1,6 +1,6 @@
 /*
- * lutil.c - helpers of the Lua binding: the interrupt flag, name lists for
- * TAB completion, CSV options, and methods added to a type's metatable by
+ * lutil.c - helpers of the Lua binding: the interrupt flag, strings for C
+ * (no embedded NUL), name lists for TAB completion, CSV options, and methods added to a type's metatable by
  * another file (so that arrows between the files run one way).
  */
 #include <string.h>
@@ -8,6 +8,20 @@
 #include "lutil.h"
 
 volatile sig_atomic_t lbind_interrupt;
+
+const char *lbind_text(lua_State *L, int idx, const char *fn, const char *what)
+{
+    size_t len;
+    const char *s = lua_type(L, idx) == LUA_TSTRING || lua_type(L, idx) == LUA_TNUMBER
+                        ? lua_tolstring(L, idx, &len)
+                        : NULL;
+    if (!s)
+        luaL_error(L, "%s: %s: expected a string, got %s", fn, what, luaL_typename(L, idx));
+    if (strlen(s) != len)
+        luaL_error(L, "%s: %s: expected a string without NUL bytes, got \"%s\\0...\" (%d bytes, "
+                   "a NUL at byte %d)", fn, what, s, (int)len, (int)strlen(s) + 1);
+    return s;
+}
 
 void lbind_push_names(lua_State *L, const char *const *list, const char *const *names, int n)
 {

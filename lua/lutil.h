@@ -1,6 +1,7 @@
 /*
  * lutil.h - what every file of the Lua binding may use (private to lua/):
- * the interrupt flag, name lists for completion, and CSV options.
+ * the interrupt flag, strings for C, name lists for completion, and CSV
+ * options.
  */
 #ifndef LUTIL_H
 #define LUTIL_H
@@ -18,6 +19,11 @@ extern volatile sig_atomic_t lbind_interrupt;
 /* Push an array of the names in list (NULL-terminated), then of the n
  * strings at names (may be NULL): what __complete returns for TAB. */
 void lbind_push_names(lua_State *L, const char *const *list, const char *const *names, int n);
+
+/* The string at idx (a number is taken as its text) for C, which would
+ * cut it at an embedded NUL byte: such a string, or anything else, is a
+ * raised error "fn: what: expected ..., got ...". */
+const char *lbind_text(lua_State *L, int idx, const char *fn, const char *what);
 
 /* The CSV writers' flags from the options table at idx ({ units = true }),
  * or a raised error naming fn and the unknown option. */
