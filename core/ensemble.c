@@ -177,6 +177,24 @@ static mq_errcode nominal_run(const mq_ensemble_spec *spec, mq_run **out, mq_err
     return rc;
 }
 
+mq_errcode mq_ensemble_check(const mq_ensemble_spec *spec, int n, mq_error *err)
+{
+    mq_run *nominal;
+    mq_errcode rc = nominal_run(spec, &nominal, err);
+    if (rc != MQ_OK)
+        return rc;
+    int nch = spec->channels ? spec->nchannels : mq_run_channels(nominal);
+    double nout = (double)nch * mq_run_samples(nominal) + mq_run_metric_count(nominal);
+    double bytes = (double)n * nout * sizeof(double);
+    mq_run_free(nominal);
+    if (bytes > MAX_STUDY_BYTES)
+        return mq_error_set(err, MQ_ERR_NOMEM, "samples: the outputs would take %.3g GiB (%d "
+                            "samples of %.0f outputs), more than the %.3g GiB limit; use fewer "
+                            "samples or record fewer channels", bytes / (1 << 30), n, nout,
+                            MAX_STUDY_BYTES / (1 << 30));
+    return MQ_OK;
+}
+
 /* Resolve the recorded channels of the spec in run; names into names. */
 static mq_errcode pick_channels(const mq_ensemble_spec *spec, const mq_run *run, int *channel,
                                 const char **names, mq_error *err)

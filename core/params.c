@@ -20,6 +20,11 @@ struct mq_params {
     mq_value *values;       /* per parameter: view of data/count */
 };
 
+
+/* The most elements of a vector parameter (or columns of a table), and
+ * the most parameters or presets of a schema: a descriptor asking for more
+ * is malformed, refused at load before anything is allocated for it. */
+enum { MAX_SIZE = 1024, MAX_PARAMS = 256 };
 /* ---- describing specs in messages ------------------------------------ */
 
 void mq_param_expectation(const mq_param *s, char *buf, size_t len)
@@ -390,9 +395,12 @@ static mq_errcode validate_param(const mq_param *s, mq_error *err)
     if ((unsigned)s->type > MQ_CHOICE)
         return mq_error_set(err, MQ_ERR_PLUGIN, "parameter '%s' has an unknown type %d", s->name,
                             (int)s->type);
-    if ((s->type == MQ_VECTOR || s->type == MQ_TABLE) && s->size < 1)
-        return mq_error_set(err, MQ_ERR_PLUGIN, "parameter '%s' has size %d, expected >= 1",
-                            s->name, s->size);
+    if ((s->type == MQ_VECTOR || s->type == MQ_TABLE) && (s->size < 1 || s->size > MAX_SIZE))
+        return mq_error_set(err, MQ_ERR_PLUGIN, "parameter '%s' has size %d, expected 1 to %d",
+                            s->name, s->size, MAX_SIZE);
+    if (s->type == MQ_TABLE && (s->ndefs < 0 || s->ndefs > MAX_SIZE * s->size))
+        return mq_error_set(err, MQ_ERR_PLUGIN, "parameter '%s' has %d default numbers, "
+                            "expected 0 to %d", s->name, s->ndefs, MAX_SIZE * s->size);
     if (s->type == MQ_CHOICE && (!s->choices || !s->choices[0]))
         return mq_error_set(err, MQ_ERR_PLUGIN, "choice parameter '%s' lists no choices", s->name);
     if (!(s->min <= s->max))
@@ -418,6 +426,10 @@ mq_errcode mq_schema_validate(const mq_schema *schema, mq_error *err)
 {
     if (schema->nparams < 0 || (schema->nparams > 0 && !schema->params))
         return mq_error_set(err, MQ_ERR_PLUGIN, "the schema lists no parameter array");
+    if (schema->nparams > MAX_PARAMS || schema->npresets > MAX_PARAMS)
+        return mq_error_set(err, MQ_ERR_PLUGIN, "the schema lists %d parameters and %d presets, "
+                            "expected at most %d of each", schema->nparams, schema->npresets,
+                            MAX_PARAMS);
     for (int i = 0; i < schema->nparams; i++) {
         mq_errcode rc = validate_param(&schema->params[i], err);
         if (rc != MQ_OK)

@@ -41,24 +41,50 @@ static mq_errcode check_positive(const char *field, double x, mq_error *err)
     return mq_error_set(err, MQ_ERR_INVALID, "%s: expected a number > 0, got %g", field, x);
 }
 
+/* MQ_OK when the mean and variance of d are finite numbers: parameters
+ * that are each finite may still overflow them (uniform(-1e308, 1e308):
+ * b - a is infinite), and every statistic would then be NaN. */
+static mq_errcode check_moments(const mq_dist *d, const char *param, mq_error *err)
+{
+    double mean, var;
+    if (d->kind == MQ_DIST_UNIFORM) {
+        mean = d->p1 / 2 + d->p2 / 2;
+        var = (d->p2 - d->p1) * (d->p2 - d->p1) / 12;
+    } else if (d->kind == MQ_DIST_NORMAL) {
+        mean = d->p1;
+        var = d->p2 * d->p2;
+    } else {
+        double s2 = d->p2 * d->p2;
+        mean = exp(d->p1 + s2 / 2);
+        var = expm1(s2) * exp(2 * d->p1 + s2);
+    }
+    if (isfinite(mean) && isfinite(var) && isfinite(d->p2 - d->p1))
+        return MQ_OK;
+    return mq_error_set(err, MQ_ERR_INVALID, "%s: expected a distribution of finite mean and "
+                        "variance, got %g and %g (mean %g, variance %g)", param, d->p1, d->p2,
+                        mean, var);
+}
+
 mq_errcode mq_dist_check(const mq_dist *d, mq_error *err)
 {
     switch (d->kind) {
     case MQ_DIST_NORMAL:
-        if (check_finite("mu", d->p1, err) != MQ_OK)
+        if (check_finite("mu", d->p1, err) != MQ_OK ||
+            check_positive("sigma", d->p2, err) != MQ_OK)
             return MQ_ERR_INVALID;
-        return check_positive("sigma", d->p2, err);
+        return check_moments(d, "mu, sigma", err);
     case MQ_DIST_UNIFORM:
         if (check_finite("a", d->p1, err) != MQ_OK || check_finite("b", d->p2, err) != MQ_OK)
             return MQ_ERR_INVALID;
         if (d->p2 > d->p1)
-            return MQ_OK;
+            return check_moments(d, "a, b", err);
         return mq_error_set(err, MQ_ERR_INVALID, "b: expected a number > a = %g, got %g", d->p1,
                             d->p2);
     case MQ_DIST_LOGNORMAL:
-        if (check_finite("mu_log", d->p1, err) != MQ_OK)
+        if (check_finite("mu_log", d->p1, err) != MQ_OK ||
+            check_positive("sigma_log", d->p2, err) != MQ_OK)
             return MQ_ERR_INVALID;
-        return check_positive("sigma_log", d->p2, err);
+        return check_moments(d, "mu_log, sigma_log", err);
     }
     return mq_error_set(err, MQ_ERR_INVALID,
                         "kind: expected normal, uniform or lognormal, got %d", (int)d->kind);

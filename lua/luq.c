@@ -345,14 +345,15 @@ static const char **names_array(lua_State *L, int names_idx, int n)
  * a Monte Carlo result in b; seed numbers the runs' own random streams, and
  * a surrogate fit asks the models to be functions of their parameters
  * alone. */
-static void scenario_ensemble(lua_State *L, int sidx, const space *sp, int names_idx,
-                              const mq_design *d, int first, const char *design, int threads,
-                              uint64_t seed, int surrogate, const char **channels,
-                              int nchannels, const char *fn, result_box *b)
+/* The ensemble spec of the scenario at sidx over the space sp (names at
+ * names_idx), recording channels (NULL: all); pushes what it points to
+ * (its input names and the run state its Lua models run on: pop 2). */
+static mq_ensemble_spec scenario_spec(lua_State *L, int sidx, const space *sp, int names_idx,
+                                      uint64_t seed, int surrogate, const char **channels,
+                                      int nchannels)
 {
     mq_ensemble_spec spec;
     memset(&spec, 0, sizeof spec);
-    spec.first = first;
     spec.settings = lbind_scenario_loop(L, sidx, &spec.loop);
     spec.loop.pure = surrogate;
     spec.seed = seed;
@@ -363,6 +364,33 @@ static void scenario_ensemble(lua_State *L, int sidx, const space *sp, int names
     spec.bindings = sp->bindings;
     spec.nchannels = nchannels;
     spec.channels = channels;
+    spec.loop.context = lbind_push_run_state(L); /* the ensemble's Lua models run on it */
+    return spec;
+}
+
+/* Refuse an ensemble of n samples of the scenario at sidx whose outputs
+ * would not fit, before its design is made. */
+static void scenario_check(lua_State *L, int sidx, const space *sp, int names_idx,
+                           int surrogate, const char **channels, int nchannels, int n,
+                           const char *fn)
+{
+    mq_ensemble_spec spec = scenario_spec(L, sidx, sp, names_idx, 0, surrogate, channels,
+                                          nchannels);
+    mq_error err;
+    mq_errcode rc = mq_ensemble_check(&spec, n, &err);
+    lua_pop(L, 2);
+    if (rc != MQ_OK)
+        luaL_error(L, "%s: %s", fn, err.msg);
+}
+
+static void scenario_ensemble(lua_State *L, int sidx, const space *sp, int names_idx,
+                              const mq_design *d, int first, const char *design, int threads,
+                              uint64_t seed, int surrogate, const char **channels,
+                              int nchannels, const char *fn, result_box *b)
+{
+    mq_ensemble_spec spec = scenario_spec(L, sidx, sp, names_idx, seed, surrogate, channels,
+                                          nchannels);
+    spec.first = first;
     if (!surrogate && sp->ninputs == 0 && mq_loop_noise_source(&spec.loop, NULL, 0) < 0)
         fprintf(stderr, "%s: no random inputs, and no model draws its own noise: every run is "
                         "the same\n", fn);
@@ -376,7 +404,6 @@ static void scenario_ensemble(lua_State *L, int sidx, const space *sp, int names
     mq_ensemble_status status;
     mq_error err;
     lbind_interrupt = 0;
-    spec.loop.context = lbind_push_run_state(L); /* the ensemble's Lua models run on it */
     lbind_progress progress;
     lbind_progress_start(&progress);
     mq_errcode rc = mq_ensemble_run(&spec, d, threads, lbind_progress_update, &progress,
@@ -444,6 +471,8 @@ static int scenario_fit(lua_State *L, int midx, const char *fn)
     const char **channels = read_outputs(L, 2, &nch, fn);
     mq_design_kind kind = (mq_design_kind)option(p, O_DESIGN);
     int scramble = read_scramble(L, 2, kind, fn);
+    if (!mq_design_is_quadrature(kind) && option(p, O_SAMPLES) > 0)
+        scenario_check(L, 1, &sp, names, 1, channels, nch, (int)option(p, O_SAMPLES), fn);
     mq_design *d = fit_design(L, fn, p, midx, &sp, scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
@@ -505,6 +534,7 @@ static int scenario_montecarlo(lua_State *L)
     const char **channels = read_outputs(L, 2, &nch, fn);
     mq_design_kind kind = mc_designs[(int)option(p, M_DESIGN)];
     int scramble = read_scramble(L, 2, kind, fn);
+    scenario_check(L, 1, &sp, names, 0, channels, nch, (int)option(p, M_SAMPLES), fn);
     mq_design *d = make_design(L, fn, kind, &sp, (int)option(p, M_SAMPLES), 0,
                                (uint64_t)option(p, M_SEED), scramble);
     result_box *b = lbind_push_result(L);

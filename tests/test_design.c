@@ -127,6 +127,12 @@ static void test_distributions(void)
         { { MQ_DIST_UNIFORM, 0, NAN }, "b: expected a finite number, got nan" },
         { { MQ_DIST_LOGNORMAL, NAN, 1 }, "mu_log: expected a finite number, got nan" },
         { { MQ_DIST_LOGNORMAL, 0, -0.5 }, "sigma_log: expected a number > 0, got -0.5" },
+        /* each finite, their moments not */
+        { { MQ_DIST_UNIFORM, -1e308, 1e308 }, "a, b: expected a distribution of finite mean "
+                                              "and variance, got -1e+308 and 1e+308" },
+        { { MQ_DIST_NORMAL, 0, 1e200 }, "mu, sigma: expected a distribution of finite mean" },
+        { { MQ_DIST_LOGNORMAL, 0, 30 }, "mu_log, sigma_log: expected a distribution of finite" },
+        { { MQ_DIST_LOGNORMAL, 800, 0.1 }, "(mean inf, variance inf)" },
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         err.msg[0] = '\0';

@@ -135,6 +135,12 @@ static void test_bad_schemas(void)
     badname.name = "2fast";
     mq_schema s3 = { &badname, 1, NULL, 0 };
     expect_error(validate(&s3, &err), &err, "not an identifier", NULL, NULL);
+    /* sizes a descriptor could ask for are capped before anything is allocated */
+    mq_param huge = { "v", MQ_VECTOR, 100000000, 0, NULL, 0, -1, 1, 0, "", NULL, "huge" };
+    mq_schema s4 = { &huge, 1, NULL, 0 };
+    expect_error(validate(&s4, &err), &err, "has size 100000000", "expected 1 to", NULL);
+    mq_schema s5 = { params, 100000, NULL, 0 };
+    expect_error(validate(&s5, &err), &err, "100000 parameters", "at most", NULL);
 }
 
 static void test_sim_settings(void)

@@ -526,6 +526,10 @@ typedef enum { MQ_ENSEMBLE_COMPLETED = 0, MQ_ENSEMBLE_INTERRUPTED } mq_ensemble_
  * the BLAS's threads. */
 MQ_API int mq_blas_threads(void);
 
+/* Refuse, before its design is made, an ensemble of n samples of spec
+ * whose outputs would take more than mq_ensemble_run allows (8 GiB): its
+ * nominal run, which must succeed, gives their shape. */
+MQ_API mq_errcode mq_ensemble_check(const mq_ensemble_spec *spec, int n, mq_error *err);
 /* Run spec at every point of design (germ values; each input's value is
  * mq_dist_value of its germ) on `threads` threads (0: every core). A
  * nominal run at the germ origin first fixes the output shape and checks
