@@ -30,22 +30,41 @@ static const struct {
     { "uniform", "uq.uniform(a, b [, name])", "a uniform random input (Legendre germ)" },
     { "lognormal", "uq.lognormal(mu_log, sigma_log [, name])",
       "a lognormal random input, exp(mu_log + sigma_log xi)" },
-    { "pce", "uq.pce(f, inputs, { [method=,] order=, samples=, design=, ... })",
-      "a polynomial chaos expansion of a Lua function of random inputs" },
-    { "montecarlo", "uq.montecarlo(f, inputs, { samples=, seed=, ... })",
+    { "pce", "uq.pce(f, inputs, { method=, <its options>, samples=, design=, level=, seed=, "
+      "scramble= })", "a surrogate (default: a PCE of order 2) of a Lua function of random "
+      "inputs; help(uq.surrogate.<method>) lists a method's options" },
+    { "montecarlo", "uq.montecarlo(f, inputs, { samples=1000, design=, seed=, scramble= })",
       "Monte Carlo of a Lua function of random inputs" },
     { "load_plugin", "uq.load_plugin(path or name)",
       "load a plugin (a name is searched in the plugin directory and MAVUQ_PLUGIN_PATH)" },
-    { "plugins", "uq.plugins()", "the loaded plugins: kind, name, version, file" },
+    { "plugins", "uq.plugins()", "the loaded plugins: kind, name, version, doc, origin, file" },
     { "quiet", "uq.quiet(flag)", "silence (true) or show (false) the progress bar" },
     { "clock", "uq.clock()", "seconds on a monotonic wall clock, to time long runs" },
     { "help", "uq.help([x])", "this help; help(x) describes x" },
-    { "define", "uq.disturbance.define{ name=, doc=, params=, force= }",
+    { "disturbance.define", "uq.disturbance.define{ name=, doc=, params=, force= }",
       "a disturbance written in Lua" },
     { "blas_threads", "uq.blas_threads()",
       "the threads of the BLAS (OpenBLAS's count; 0 for a BLAS without threads)" },
-    { "plot", "uq.plot.tunnel / moments / sobol / histogram{ result=, ... }",
-      "plots through gnuplot (SVG, PNG or the terminal), each with its CSV" },
+    { "plot.tunnel", "uq.plot.tunnel{ result=, output=, sigmas={1, 3}, compare=, file=, csv=, "
+      "title= }", "mean +- k sigma of a series over time, another result's on top" },
+    { "plot.moments", "uq.plot.moments{ result=, outputs={...}, file=, csv=, title= }",
+      "the means and stds of several series over time" },
+    { "plot.sobol", "uq.plot.sobol{ result=, output=, index=\"first\", file=, csv=, title= }",
+      "a surrogate's Sobol indices of a series over time, stacked" },
+    { "plot.histogram", "uq.plot.histogram{ result=, output=, t=, bins=30, file=, csv=, "
+      "title= }", "the density of one output, from the samples or 20000 surrogate draws" },
+};
+
+/* The methods of results that help(r.<method>) describes. */
+static const struct {
+    const char *name, *usage, *doc;
+} result_methods[] = {
+    { "refit", "r:refit{ method=, <its options> }",
+      "a surrogate of r's samples fitted anew, by another method or other options, without "
+      "running them" },
+    { "enrich", "r:enrich{ samples = n }",
+      "n more points continuing r's design; only they run, then fitted as r was" },
+    { "points", "r:points()", "the germ points of r's done samples, in the order of r:sample" },
 };
 
 static const char *const run_help =
@@ -175,6 +194,25 @@ static void overview(lua_State *L)
 }
 
 /* Help on the function at idx when it is one of the module's. */
+/* Push the value at the dotted path name ("plot.tunnel") in the table at
+ * idx, or nil. */
+static void push_dotted(lua_State *L, int idx, const char *name)
+{
+    lua_pushvalue(L, idx);
+    while (*name) {
+        size_t n = strcspn(name, ".");
+        lua_pushlstring(L, name, n);
+        if (lua_istable(L, -2)) {
+            lua_gettable(L, -2);
+        } else {
+            lua_pop(L, 1);
+            lua_pushnil(L);
+        }
+        lua_remove(L, -2);
+        name += n + (name[n] == '.');
+    }
+}
+
 static int function_help(lua_State *L, int idx)
 {
     if (lua_tocfunction(L, idx) == lbind_model_new) {
@@ -186,13 +224,7 @@ static int function_help(lua_State *L, int idx)
     }
     lua_getfield(L, LUA_REGISTRYINDEX, MODULE_KEY);
     for (size_t k = 0; k < sizeof functions / sizeof *functions; k++) {
-        if (strcmp(functions[k].name, "define") == 0) {
-            lua_getfield(L, -1, "disturbance");
-            lua_getfield(L, -1, "define");
-            lua_remove(L, -2);
-        } else {
-            lua_getfield(L, -1, functions[k].name);
-        }
+        push_dotted(L, lua_gettop(L), functions[k].name);
         int same = lua_rawequal(L, -1, idx);
         lua_pop(L, 1);
         if (same) {
@@ -202,6 +234,20 @@ static int function_help(lua_State *L, int idx)
         }
     }
     lua_pop(L, 1);
+    luaL_getmetatable(L, RESULT_T);
+    lua_getfield(L, -1, "__index");
+    int methods = lua_getupvalue(L, -1, 1) ? lua_gettop(L) : 0;
+    for (size_t k = 0; methods && k < sizeof result_methods / sizeof *result_methods; k++) {
+        lua_getfield(L, methods, result_methods[k].name);
+        int same = lua_rawequal(L, -1, idx);
+        lua_pop(L, 1);
+        if (same) {
+            printf("%s\n  %s\n", result_methods[k].usage, result_methods[k].doc);
+            lua_settop(L, methods - 3);
+            return 1;
+        }
+    }
+    lua_settop(L, methods ? methods - 3 : lua_gettop(L) - 2);
     return 0;
 }
 

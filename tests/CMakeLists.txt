@@ -110,6 +110,13 @@ add_test(NAME repl_survives_bad_input COMMAND ${CMAKE_COMMAND}
   "-DSTDERR=mass: expected a number in .*duration: expected a number in"
   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
 
+# help() has a line for the plots, the result methods and uq.pce's options.
+add_test(NAME help_functions COMMAND ${CMAKE_COMMAND}
+  -DPROGRAM=$<TARGET_FILE:mavuq_shell> -DARGS=${_lua_dir}/fixtures/help_session.lua
+  -DSTATUS=zero
+  "-DSTDOUT=uq.plot.tunnel[{] result=, output=, sigmas=.*uq.plot.histogram[{].*uq.disturbance.define[{].*r:refit[{] method=.*r:enrich[{] samples = n [}].*uq.pce[(]f, inputs, [{] method=, <its options>, samples=.*montecarlo, 4 samples"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+
 # The examples of mavuq(7) run and print what the page says (the plots among
 # them need gnuplot, which the set-up installs).
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/man_examples)
