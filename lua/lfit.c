@@ -152,6 +152,7 @@ static int refit(lua_State *L)
 {
     const char *fn = "refit";
     mq_result *r = lbind_check_result(L, 1);
+    lbind_check_args(L, 1, 1, fn, "({ method=, options })");
     if (!lua_isnoneornil(L, 2))
         luaL_checktype(L, 2, LUA_TTABLE);
     mq_study *study = mq_result_study(r);

@@ -31,12 +31,13 @@ static int random_new(lua_State *L)
 {
     mq_dist_kind kind = (mq_dist_kind)lua_tointeger(L, lua_upvalueindex(1));
     const char *fn = kind_names[kind];
+    char where[32];
+    snprintf(where, sizeof where, "uq.%s", fn);
+    lbind_check_args(L, 0, 3, where, "(two parameters [, name])");
     for (int a = 1; a <= 2; a++)
         if (lua_type(L, a) != LUA_TNUMBER)
             return luaL_error(L, "uq.%s: %s: expected a number, got %s", fn,
                               param_names[kind][a - 1], luaL_typename(L, a));
-    char where[32];
-    snprintf(where, sizeof where, "uq.%s", fn);
     const char *name = lua_isnoneornil(L, 3) ? "" : lbind_text(L, 3, where, "name");
     if (strlen(name) >= sizeof(((random_input *)0)->name))
         return luaL_error(L, "uq.%s: name: expected at most %d characters, got %d", fn,

@@ -63,6 +63,7 @@ static target get_target(lua_State *L, const mq_result *r, const char *fn)
     mq_error err;
     int series, index;
     const mq_study *s = mq_result_study(r);
+    lbind_check_args(L, 1, 2, fn, "(name [, t])");
     if (mq_study_find(s, lbind_text(L, 2, fn, "name"), &series, &index, &err) != MQ_OK)
         luaL_error(L, "%s: %s", fn, err.msg);
     int nt = mq_study_times(s);

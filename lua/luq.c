@@ -508,6 +508,7 @@ static int pce_method(lua_State *L, int idx, const char *fn)
  * pce_projection on a quadrature design. */
 static int scenario_pce(lua_State *L)
 {
+    lbind_check_args(L, 1, 1, "scenario:pce", "({ options })");
     return scenario_fit(L, pce_method(L, 2, "scenario:pce"), "scenario:pce");
 }
 
@@ -516,6 +517,7 @@ static int scenario_pce(lua_State *L)
 static int scenario_surrogate(lua_State *L)
 {
     const char *fn = "scenario:surrogate";
+    lbind_check_args(L, 1, 1, fn, "({ method=, options })");
     if (!lua_istable(L, 2) || lua_getfield(L, 2, "method") == LUA_TNIL)
         return luaL_error(L, "%s: method: expected the name of a surrogate method (see "
                              "uq.components()), got nil", fn);
@@ -527,6 +529,7 @@ static int scenario_surrogate(lua_State *L)
 static int scenario_montecarlo(lua_State *L)
 {
     const char *fn = "scenario:montecarlo";
+    lbind_check_args(L, 1, 1, fn, "({ options })");
     const mq_params *p = read_options(L, 2, &mc_schema, fn);
     space sp;
     scenario_space(L, 1, &sp);
@@ -682,11 +685,13 @@ static int function_fit(lua_State *L, int midx, const char *fn)
 }
 
 /* The arguments f, inputs[, opts] of the function fits, checked. */
-static void check_function_args(lua_State *L)
+static void check_function_args(lua_State *L, const char *fn)
 {
-    luaL_checktype(L, 1, LUA_TFUNCTION);
-    if (!lua_isnoneornil(L, 3))
-        luaL_checktype(L, 3, LUA_TTABLE);
+    lbind_check_args(L, 0, 3, fn, "(f, inputs [, options])");
+    if (!lua_isfunction(L, 1))
+        luaL_error(L, "%s: f: expected a function, got %s", fn, luaL_typename(L, 1));
+    if (!lua_isnoneornil(L, 3) && !lua_istable(L, 3))
+        luaL_error(L, "%s: options: expected a table, got %s", fn, luaL_typename(L, 3));
     lua_settop(L, 3);
 }
 
@@ -695,7 +700,7 @@ static void check_function_args(lua_State *L)
 static int function_pce(lua_State *L)
 {
     const char *fn = "uq.pce";
-    check_function_args(L);
+    check_function_args(L, fn);
     if (lua_istable(L, 3) && lua_getfield(L, 3, "method") != LUA_TNIL) {
         lbind_push_method(L, -1, fn);
         return function_fit(L, lua_gettop(L), fn);
@@ -707,7 +712,7 @@ static int function_pce(lua_State *L)
 static int function_montecarlo(lua_State *L)
 {
     const char *fn = "uq.montecarlo";
-    check_function_args(L);
+    check_function_args(L, fn);
     const mq_params *p = read_options(L, 3, &mc_schema, fn);
     space sp;
     function_space(L, 2, &sp, fn);
@@ -776,6 +781,7 @@ static int result_enrich(lua_State *L)
     };
     static const mq_schema schema = { opts, 1, NULL, 0 };
     mq_result *r = lbind_check_result(L, 1);
+    lbind_check_args(L, 1, 1, fn, "({ samples = n })");
     const mq_params *p = read_options(L, 2, &schema, fn);
     mq_error err;
     if (mq_params_check_complete(p, &err) != MQ_OK)

@@ -23,6 +23,12 @@ const char *lbind_text(lua_State *L, int idx, const char *fn, const char *what)
     return s;
 }
 
+void lbind_check_args(lua_State *L, int self, int most, const char *fn, const char *usage)
+{
+    if (lua_gettop(L) - self > most)
+        luaL_error(L, "%s: expected %s, got %d arguments", fn, usage, lua_gettop(L) - self);
+}
+
 void lbind_push_names(lua_State *L, const char *const *list, const char *const *names, int n)
 {
     lua_newtable(L);

@@ -25,6 +25,10 @@ void lbind_push_names(lua_State *L, const char *const *list, const char *const *
  * raised error "fn: what: expected ..., got ...". */
 const char *lbind_text(lua_State *L, int idx, const char *fn, const char *what);
 
+/* Refuse more than `most` arguments, after `self` (1 for a method, whose
+ * object is argument 1; else 0): "fn: expected usage, got n arguments". */
+void lbind_check_args(lua_State *L, int self, int most, const char *fn, const char *usage);
+
 /* The CSV writers' flags from the options table at idx ({ units = true }),
  * or a raised error naming fn and the unknown option. */
 unsigned lbind_csv_flags(lua_State *L, int idx, const char *fn);

@@ -84,6 +84,16 @@ local twice = uq.scenario { plant = uq.plant.quadrotor { mass = uq.normal(0.43, 
 refused({ "scenario:montecarlo", "inputs", "'m' for inputs 1 and 2" }, twice.montecarlo, twice,
         { samples = 4 })
 
+-- arguments beyond those a function takes are refused, not dropped
+refused({ "uq.normal", "(two parameters [, name])", "got 4 arguments" }, uq.normal, 0, 1, "x", {})
+refused({ "uq.pce", "(f, inputs [, options])", "got 4 arguments" }, uq.pce,
+        function(x) return x end, { uq.normal(0, 1) }, {}, 5)
+refused({ "uq.montecarlo", "f: expected a function", "got number" }, uq.montecarlo, 5, {})
+refused({ "mean", "(name [, t])", "got 3 arguments" }, good.mean, good, "rx", 1, 2)
+refused({ "scenario:montecarlo", "got 2 arguments" }, s.montecarlo, s, { samples = 2 }, 1)
+refused({ "refit", "got 2 arguments" }, good.refit, good, {}, 1)
+refused({ "enrich", "got 2 arguments" }, good.enrich, good, { samples = 1 }, 1)
+
 -- what was made before the errors is intact
 assert(good.done == 4 and #good:std("rx") == #good:times(), tostring(good))
 print("uq_bad_input.lua: all checks passed")
