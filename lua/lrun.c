@@ -100,8 +100,8 @@ static int run_sample(lua_State *L)
     mq_run *r = check_run(L, 1);
     lua_Integer i = luaL_checkinteger(L, 2), n = mq_run_samples(r);
     if (i < 1 || i > n)
-        return luaL_error(L, "run:sample: index: expected an integer in [1, %d], got %d", (int)n,
-                          (int)i);
+        return luaL_error(L, "run:sample: index: expected an integer in [1, %d], got %I", (int)n,
+                          i);
     push_sample(L, r, (int)i - 1);
     return 1;
 }

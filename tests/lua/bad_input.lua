@@ -157,6 +157,10 @@ refused({ "bad_input.lua:", "scenario: no field 'durration'", "did you mean 'dur
         function() return sc.durration end)
 assert(sc.duration == 1 and sc.waypoints == nil, "scenario fields")
 
+-- the value is echoed as given, not rounded to the limit it exceeds
+check.refused({ "quadrotor: mass", "got 100000001" }, uq.plant.quadrotor, { mass = 100000001 })
+check.refused({ "run:sample: index", "got 4611686018427387904" }, good.sample, good, 2^62)
+
 -- what was made before the errors is intact
 assert(#good == 11 and good.status == "completed", tostring(good))
 assert(q.mass == 0.429)
