@@ -59,7 +59,7 @@ for _, sig in ipairs(signals) do
                     title = "first-order Sobol indices of " .. sig }
   end
   seed.check_file(file, "<?xml")
-  seed.check(seed.check_file(file:gsub("%.svg$", ".csv"), "t," .. names[1]) == #times + 1,
+  seed.check(seed.check_file(file:gsub("%.svg$", ".plot.csv"), "t," .. names[1]) == #times + 1,
              "one line per time")
-  print("    " .. file .. " and .csv")
+  print("    " .. file .. " and .plot.csv")
 end

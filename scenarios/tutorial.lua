@@ -48,4 +48,4 @@ step("6. the tunnel, PCE against MC")
 local file = dir .. "/tutorial_tunnel.svg"
 uq.plot.tunnel { result = p, output = "rx", sigmas = { 1, 3 }, compare = mc, file = file }
 seed.check_file(file, "<?xml")
-print("written to " .. file .. " (and its .csv)")
+print("written to " .. file .. " (and its data, .plot.csv)")
