@@ -1,10 +1,14 @@
 /*
  * lplugins.c - plugins from Lua: uq.load_plugin(path or name) and
- * uq.plugins(). A name (no '/') is looked up as <name>.so in the installed
- * plugin directory, then in each directory of MAVUQ_PLUGIN_PATH
- * (colon-separated). A loaded component appears under uq.<kind> like a
- * built-in one.
+ * uq.plugins(). A name (no '/') is looked up as <name>.so in the plugin
+ * directory of the libmavuq that runs (mavuq/plugins beside it, so that an
+ * installed tree moved elsewhere still finds its plugins), then in the
+ * directory it was configured to install them to, then in each directory
+ * of MAVUQ_PLUGIN_PATH (colon-separated). A loaded component appears
+ * under uq.<kind> like a built-in one.
  */
+#define _GNU_SOURCE /* dladdr */
+#include <dlfcn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,13 +24,29 @@
 #define MAVUQ_PLUGIN_DIR ""
 #endif
 
+/* The plugin directory beside the running libmavuq into dir ("" when it
+ * cannot be told). */
+static void beside_library(char *dir, size_t len)
+{
+    Dl_info info;
+    dir[0] = '\0';
+    if (!dladdr((const void *)mq_registry_new, &info) || !info.dli_fname)
+        return;
+    const char *slash = strrchr(info.dli_fname, '/');
+    if (slash)
+        snprintf(dir, len, "%.*s/mavuq/plugins", (int)(slash - info.dli_fname),
+                 info.dli_fname);
+}
+
 /* Push the path of plugin `name`, searching the plugin directories, or
  * raise an error listing where it looked. */
 static void find_plugin(lua_State *L, const char *name)
 {
     const char *env = getenv("MAVUQ_PLUGIN_PATH");
-    char dirs[4096], path[4608], *save = NULL;
-    snprintf(dirs, sizeof dirs, "%s:%s", MAVUQ_PLUGIN_DIR, env ? env : "");
+    char dirs[4096], path[4608], here[2048], *save = NULL;
+    beside_library(here, sizeof here);
+    snprintf(dirs, sizeof dirs, "%s%s%s:%s", here, here[0] ? ":" : "", MAVUQ_PLUGIN_DIR,
+             env ? env : "");
     char *searched = lua_newuserdatauv(L, sizeof dirs, 0);
     memcpy(searched, dirs, sizeof dirs);
     for (char *d = strtok_r(dirs, ":", &save); d; d = strtok_r(NULL, ":", &save)) {

@@ -9,8 +9,10 @@
 # load the disturbance by path and fly the open-loop quadrotor at hover
 # under the constant force F: r(t) - r(0) = F/m t^2/2, which RK4
 # integrates exactly. The stock lua5.4 does the same through the installed
-# module (require "mavuq"). Last, check_quadratic.lua fits the surrogate to
-# a random F and checks it against the analytic moments.
+# module (require "mavuq"). Then check_quadratic.lua fits the surrogate to
+# a random F and checks it against the analytic moments. Last, the install
+# is moved elsewhere and still loads a plugin by name from its own plugin
+# directory.
 set -eu
 
 if [ $# -lt 2 ]; then
@@ -137,3 +139,11 @@ else
     LUA_CPATH="$prefix/$libdir/lua/5.4/?.so" lua5.4 -e 'uq = require "mavuq"' \
         "$tmp/example/check.lua" "$plugin"
 fi
+
+echo "== an installed tree moved elsewhere finds its own plugins by name"
+cp "$plugin" "$prefix/$libdir/mavuq/plugins/"
+mv "$prefix" "$tmp/moved"
+"$tmp/moved/bin/mavuq" -e 'local info = uq.load_plugin("constant_force")
+assert(info.name == "constant_force", info.name)
+assert(uq.plugins()[1].file:find("/moved/", 1, true), uq.plugins()[1].file)
+print("relocated: " .. uq.plugins()[1].file)'
