@@ -215,6 +215,7 @@ void lbind_random_metatable(lua_State *L)
     };
     luaL_newmetatable(L, RANDOM_T);
     luaL_setfuncs(L, meta, 0);
+    lbind_read_only(L, "random input", "make another, such as 2 * x or uq.normal(...)");
     lua_pop(L, 1);
 }
 

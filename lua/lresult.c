@@ -612,5 +612,6 @@ void lbind_result_metatable(lua_State *L)
     luaL_newlib(L, methods);
     lua_pushcclosure(L, result_index, 1);
     lua_setfield(L, -2, "__index");
+    lbind_read_only(L, "result", "r:refit{...} and r:enrich{...} make new ones");
     lua_pop(L, 1);
 }

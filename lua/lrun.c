@@ -229,5 +229,6 @@ void lbind_run_metatable(lua_State *L)
     luaL_newlib(L, run_methods);
     lua_pushcclosure(L, run_index, 1);
     lua_setfield(L, -2, "__index");
+    lbind_read_only(L, "run", "it records what was flown");
     lua_pop(L, 1);
 }

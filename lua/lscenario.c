@@ -359,5 +359,6 @@ void lbind_scenario_metatable(lua_State *L)
     lua_setfield(L, -2, "run");
     lua_pushcclosure(L, scenario_index, 1);
     lua_setfield(L, -2, "__index");
+    lbind_read_only(L, "scenario", "set its models' parameters, or make another scenario");
     lua_pop(L, 1);
 }

@@ -29,6 +29,22 @@ void lbind_check_args(lua_State *L, int self, int most, const char *fn, const ch
         luaL_error(L, "%s: expected %s, got %d arguments", fn, usage, lua_gettop(L) - self);
 }
 
+/* __newindex of a read-only type: upvalues what and why. */
+static int refuse_assignment(lua_State *L)
+{
+    return luaL_error(L, "%s: cannot set '%s': a %s is read-only (%s)",
+                      lua_tostring(L, lua_upvalueindex(1)), luaL_tolstring(L, 2, NULL),
+                      lua_tostring(L, lua_upvalueindex(1)), lua_tostring(L, lua_upvalueindex(2)));
+}
+
+void lbind_read_only(lua_State *L, const char *what, const char *why)
+{
+    lua_pushstring(L, what);
+    lua_pushstring(L, why);
+    lua_pushcclosure(L, refuse_assignment, 2);
+    lua_setfield(L, -2, "__newindex");
+}
+
 void lbind_push_names(lua_State *L, const char *const *list, const char *const *names, int n)
 {
     lua_newtable(L);

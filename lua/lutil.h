@@ -29,6 +29,10 @@ const char *lbind_text(lua_State *L, int idx, const char *fn, const char *what);
  * object is argument 1; else 0): "fn: expected usage, got n arguments". */
 void lbind_check_args(lua_State *L, int self, int most, const char *fn, const char *usage);
 
+/* Give the metatable on the top a __newindex that refuses every
+ * assignment: "what: cannot set 'key': a what is read-only (why)". */
+void lbind_read_only(lua_State *L, const char *what, const char *why);
+
 /* The CSV writers' flags from the options table at idx ({ units = true }),
  * or a raised error naming fn and the unknown option. */
 unsigned lbind_csv_flags(lua_State *L, int idx, const char *fn);

@@ -84,6 +84,12 @@ local twice = uq.scenario { plant = uq.plant.quadrotor { mass = uq.normal(0.43, 
 refused({ "scenario:montecarlo", "inputs", "'m' for inputs 1 and 2" }, twice.montecarlo, twice,
         { samples = 4 })
 
+-- assignments to read-only objects say so
+refused({ "result: cannot set 'done'", "read-only" }, function() good.done = 1 end)
+refused({ "scenario: cannot set 'plant'", "read-only" }, function() s.plant = 1 end)
+refused({ "random input: cannot set 'scale'", "read-only" }, function() xi.scale = 2 end)
+refused({ "run: cannot set 'status'", "read-only" }, function() s:run().status = 1 end)
+
 -- arguments beyond those a function takes are refused, not dropped
 refused({ "uq.normal", "(two parameters [, name])", "got 4 arguments" }, uq.normal, 0, 1, "x", {})
 refused({ "uq.pce", "(f, inputs [, options])", "got 4 arguments" }, uq.pce,
