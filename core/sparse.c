@@ -26,8 +26,10 @@
  * N x K matrix of the step's columns; tr((A'A)^-1) = |R^-1|_F^2 is updated
  * per step. The path stops when its best error has not fallen for
  * max(MIN_PATIENCE, 10% of the longest path) steps, when the residual
- * vanishes, or at K = N - 1 terms (N - 2 for a leave-one-out that can
- * still leave every sample out).
+ * vanishes, or at K = min(candidates + 1, N - 1) terms. A step that cannot
+ * leave every sample out (K = N, or a leverage of 1) has no error (NAN):
+ * it is never kept, but the last step of MQ_SELECT_ALL, which then reports
+ * NAN.
  */
 #include <cblas.h>
 #include <float.h>
@@ -190,19 +192,20 @@ static int model_init(model *m, int n, int room, const double *y)
     return 0;
 }
 
-/* The corrected leave-one-out error of the current model. */
+/* The corrected leave-one-out error of the current model; NAN when a
+ * sample cannot be left out. */
 static double model_loo(const model *m)
 {
     int n = m->n, K = m->k;
     if (!(m->var > 0))
         return 0;
     if (K >= n)
-        return INFINITY;
+        return NAN;
     double sum = 0;
     for (int i = 0; i < n; i++) {
         double gap = 1 - m->h[i];
         if (gap < LEVERAGE_GAP)
-            return INFINITY;
+            return NAN;
         double r = m->e[i] / gap;
         sum += r * r;
     }
@@ -436,7 +439,7 @@ static void keep_step(const path *p, int K, mq_selection *out)
         double h = 0;
         for (int j = 0; j < K; j++)
             h += COL(m->Q, n, j)[i] * COL(m->Q, n, j)[i];
-        e[i] = 1 - h >= LEVERAGE_GAP ? e[i] / (1 - h) * sqrt(scale) : INFINITY;
+        e[i] = 1 - h >= LEVERAGE_GAP ? e[i] / (1 - h) * sqrt(scale) : NAN;
     }
 }
 
