@@ -42,7 +42,9 @@ typedef struct {
     void *dist_self[MQ_MAX_DISTURBANCES];
     const mq_mission *mission;
     const double *u;
-    int dist_failed;                  /* a disturbance reported failure ... */
+    const char *ctrl_name;            /* the components' names, for failures */
+    const char *dist_name[MQ_MAX_DISTURBANCES];
+    int dist_failed;                  /* 1 + the disturbance that reported failure ... */
     char dist_msg[MQ_ERRMSG_SIZE];    /* ... for this reason */
 } loop_state;
 
@@ -58,8 +60,10 @@ static mq_wrench disturbance_sum(loop_state *s, double t, const double *x)
     mq_wrench sum = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
     for (int j = 0; j < s->ndist && !s->dist_failed; j++) {
         mq_wrench d = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
-        if (s->dist[j]->eval(s->dist_self[j], t, x, &d, s->dist_msg, sizeof s->dist_msg) != 0)
-            s->dist_failed = 1;
+        if (s->dist[j]->eval(s->dist_self[j], t, x, &d, s->dist_msg, sizeof s->dist_msg) != 0) {
+            s->dist_failed = j + 1;
+            s->dist_msg[sizeof s->dist_msg - 1] = '\0'; /* a message left unterminated */
+        }
         for (int i = 0; i < 3; i++) {
             sum.force[i] += d.force[i];
             sum.torque[i] += d.torque[i];
@@ -145,9 +149,12 @@ static mq_errcode create_instances(const mq_loop *loop, const plan *pl, loop_sta
     memset(s, 0, sizeof *s);
     s->plant = loop->plant->ops.plant;
     s->ctrl = loop->controller->ops.controller;
+    s->ctrl_name = loop->controller->name;
     s->ndist = loop->ndisturbances;
-    for (int j = 0; j < s->ndist; j++)
+    for (int j = 0; j < s->ndist; j++) {
         s->dist[j] = loop->disturbance[j]->ops.disturbance;
+        s->dist_name[j] = loop->disturbance[j]->name;
+    }
     s->mission = loop->mission;
     mq_env env = { .dt = pl->dt, .duration = (double)pl->steps * pl->dt, .stream = loop->stream,
                    .mission = loop->mission, .context = loop->context };
@@ -236,7 +243,16 @@ static void fail(mq_run *run, double t, const char *what, const char *detail)
 {
     run->status = MQ_RUN_FAILED;
     run->t_end = t;
-    snprintf(run->reason, sizeof run->reason, "%s%.400s at t = %g s", what, detail, t);
+    snprintf(run->reason, sizeof run->reason, "%.80s%.400s at t = %g s", what, detail, t);
+}
+
+/* Stop run at t as failed by the component `name` of kind `kind`, for the
+ * reason in msg (its own words; "failed" when it gave none). */
+static void fail_in(mq_run *run, double t, const char *kind, const char *name, const char *msg)
+{
+    char what[96];
+    snprintf(what, sizeof what, "%s '%.60s': ", kind, name);
+    fail(run, t, what, msg[0] ? msg : "failed (it gave no reason)");
 }
 
 /* Step the loop and record until the end, a failure or an interrupt. row
@@ -256,7 +272,8 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
         double t = (double)k * pl->dt;
         run->t_end = t;
         if (s->ctrl->update(s->ctrl_self, t, x, u, sig, msg, sizeof msg) != 0) {
-            fail(run, t, "controller: ", msg[0] ? msg : "failed");
+            msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
+            fail_in(run, t, "controller", s->ctrl_name, msg);
             return;
         }
         for (int i = 0; i < ns; i++) {
@@ -275,7 +292,7 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
             if (s->ndist > 0) {
                 mq_wrench d = disturbance_sum(s, t, x);
                 if (s->dist_failed) {
-                    fail(run, t, "disturbance: ", s->dist_msg[0] ? s->dist_msg : "failed");
+                    fail_in(run, t, "disturbance", s->dist_name[s->dist_failed - 1], s->dist_msg);
                     return;
                 }
                 memcpy(dist, d.force, 3 * sizeof(double));
@@ -293,7 +310,7 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
         }
         mq_rk4_step(loop_deriv, s, t, (double)(k + 1) * pl->dt, nx, x, work);
         if (s->dist_failed) {
-            fail(run, t, "disturbance: ", s->dist_msg[0] ? s->dist_msg : "failed");
+            fail_in(run, t, "disturbance", s->dist_name[s->dist_failed - 1], s->dist_msg);
             return;
         }
         int i = first_non_finite(nx, x);

@@ -37,7 +37,8 @@ static void test_controller_failure(const mq_component *faulty)
     set_number(cp, "at", 0.5);
     mq_run *run = fly(faulty, cp, -100, 1);
     CHECK(mq_run_get_status(run) == MQ_RUN_FAILED, "status %d", mq_run_get_status(run));
-    CHECK_CONTAINS(mq_run_reason(run), "controller: simulated solver failure at t = 0.5 s");
+    CHECK_CONTAINS(mq_run_reason(run),
+                   "controller 'faulty': simulated solver failure at t = 0.5 s");
     CHECK_NEAR(mq_run_end_time(run), 0.5, 1e-12);
     CHECK(mq_run_samples(run) == 50, "samples %d (t = 0 .. 0.49)", mq_run_samples(run));
     CHECK_NEAR(channel(run, 49, "rz"), 2, 1e-9); /* hovering until then */

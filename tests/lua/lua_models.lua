@@ -138,6 +138,15 @@ assert(back == 0, back .. " steps back in time")
 assert(probed.status == "failed" and probed.reason:find("second call at the end", 1, true),
        probed.status .. ": " .. probed.reason)
 
+-- a failure names the component that failed, even with an empty message
+local mute = uq.disturbance.define { name = "mute",
+  force = function(t) if t > 0.1 then error("") end return 0, 0, 0 end }
+local quiet_run = uq.simulate { plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
+                                disturbance = mute {}, waypoints = { { 0, 0, 0 }, { 0, 0, 1 } },
+                                speed = 1 }
+assert(quiet_run.status == "failed" and quiet_run.reason:find("disturbance 'mute': ", 1, true),
+       quiet_run.reason)
+
 -- the state survives all that
 assert(#uq.plugins() == 1 and uq.disturbance.steady == wind, "state intact")
 print("lua_models.lua: all checks passed")
