@@ -127,8 +127,9 @@ static void *create(const mq_component *component, const mq_value *p, const mq_e
     lua_pushlightuserdata(L, in);
     lua_pushlightuserdata(L, (void *)p);
     if (lua_pcall(L, 2, 0, 0) != LUA_OK) {
-        env->host->error(err, errlen, "%s: %s", m->name,
-                         lua_isstring(L, -1) ? lua_tostring(L, -1) : "error");
+        char text[MQ_ERRMSG_SIZE];
+        lbind_error_text(L, -1, text, sizeof text);
+        env->host->error(err, errlen, "%s: %s", m->name, text);
         lua_pop(L, 1);
         destroy(in);
         return NULL;
@@ -206,8 +207,9 @@ static int eval(void *self, double t, const double *x, mq_wrench *out, char *err
     lua_pushcfunction(L, call_force);
     lua_pushlightuserdata(L, &fc);
     if (lua_pcall(L, 1, 0, 0) != LUA_OK) {
-        snprintf(err, errlen, "%s: force: %s", in->model->name,
-                 lua_isstring(L, -1) ? lua_tostring(L, -1) : "error");
+        char text[MQ_ERRMSG_SIZE];
+        lbind_error_text(L, -1, text, sizeof text);
+        snprintf(err, errlen, "%s: force: %s", in->model->name, text);
         lua_pop(L, 1);
         return -1;
     }

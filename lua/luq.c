@@ -620,9 +620,12 @@ static void function_study(lua_State *L, int fidx, const space *sp, int names_id
         lua_pushvalue(L, fidx);
         for (int k = 0; k < sp->ninputs; k++)
             lua_pushnumber(L, mq_dist_value(&sp->dists[k], d->xi[(size_t)i * (size_t)d->d + k]));
-        if (lua_pcall(L, sp->ninputs, 1, 0) != LUA_OK && (lbind_progress_end(&progress), 1))
-            luaL_error(L, "%s: f failed at sample %d: %s", fn, i + 1,
-                       lua_isstring(L, -1) ? lua_tostring(L, -1) : luaL_typename(L, -1));
+        if (lua_pcall(L, sp->ninputs, 1, 0) != LUA_OK) {
+            char text[MQ_ERRMSG_SIZE];
+            lbind_progress_end(&progress);
+            lbind_error_text(L, -1, text, sizeof text);
+            luaL_error(L, "%s: f failed at sample %d: %s", fn, i + 1, text);
+        }
         int t = lua_type(L, -1);
         if (i == 0) {
             if (t != LUA_TNUMBER && t != LUA_TTABLE)

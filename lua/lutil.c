@@ -3,6 +3,7 @@
  * (no embedded NUL), name lists for TAB completion, CSV options, and methods added to a type's metatable by
  * another file (so that arrows between the files run one way).
  */
+#include <stdio.h>
 #include <string.h>
 
 #include "lutil.h"
@@ -43,6 +44,22 @@ void lbind_read_only(lua_State *L, const char *what, const char *why)
     lua_pushstring(L, why);
     lua_pushcclosure(L, refuse_assignment, 2);
     lua_setfield(L, -2, "__newindex");
+}
+
+void lbind_error_text(lua_State *L, int idx, char *buf, size_t len)
+{
+    idx = lua_absindex(L, idx);
+    if (lua_type(L, idx) == LUA_TSTRING || lua_type(L, idx) == LUA_TNUMBER) {
+        snprintf(buf, len, "%s", lua_tostring(L, idx));
+        return;
+    }
+    snprintf(buf, len, "a %s error", luaL_typename(L, idx));
+    if (luaL_getmetafield(L, idx, "__tostring") == LUA_TNIL)
+        return;
+    lua_pushvalue(L, idx);
+    if (lua_pcall(L, 1, 1, 0) == LUA_OK && lua_type(L, -1) == LUA_TSTRING)
+        snprintf(buf, len, "%s", lua_tostring(L, -1));
+    lua_pop(L, 1);
 }
 
 void lbind_push_names(lua_State *L, const char *const *list, const char *const *names, int n)

@@ -33,6 +33,10 @@ void lbind_check_args(lua_State *L, int self, int most, const char *fn, const ch
  * assignment: "what: cannot set 'key': a what is read-only (why)". */
 void lbind_read_only(lua_State *L, const char *what, const char *why);
 
+/* The text of the error object at idx into buf: a string as it is, else
+ * what its __tostring gives (called protected), else "a <type> error". */
+void lbind_error_text(lua_State *L, int idx, char *buf, size_t len);
+
 /* The CSV writers' flags from the options table at idx ({ units = true }),
  * or a raised error naming fn and the unknown option. */
 unsigned lbind_csv_flags(lua_State *L, int idx, const char *fn);

@@ -147,6 +147,16 @@ local quiet_run = uq.simulate { plant = uq.plant.quadrotor {}, controller = uq.c
 assert(quiet_run.status == "failed" and quiet_run.reason:find("disturbance 'mute': ", 1, true),
        quiet_run.reason)
 
+-- an error object keeps its own words (__tostring) in the failure's reason
+local E = setmetatable({}, { __tostring = function() return "my error object" end })
+local tab = uq.disturbance.define { name = "tab", force = function() error(E) end }
+local tab_run = uq.simulate { plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
+                              disturbance = tab {}, waypoints = { { 0, 0, 0 }, { 0, 0, 1 } },
+                              speed = 1 }
+assert(tab_run.reason:find("my error object", 1, true), tab_run.reason)
+local ok, msg = pcall(uq.montecarlo, function() error(E) end, { uq.normal(0, 1) }, { samples = 2 })
+assert(not ok and msg:find("f failed at sample 1: my error object", 1, true), msg)
+
 -- the state survives all that
 assert(#uq.plugins() == 1 and uq.disturbance.steady == wind, "state intact")
 print("lua_models.lua: all checks passed")
