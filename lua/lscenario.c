@@ -133,7 +133,14 @@ static void push_scenario(lua_State *L, const char *label)
     int settings = lua_gettop(L);
     lbind_set_params(L, settings, 1, own_keys);
     if (s->mission && lua_getfield(L, 1, "duration") == LUA_TNIL) {
-        lua_pushnumber(L, mq_mission_default_duration(s->mission));
+        double duration = mq_mission_default_duration(s->mission);
+        const mq_param *limit = &mq_sim_schema()->params[MQ_SIM_DURATION];
+        if (!(duration <= limit->max)) /* the user gave a speed, not this duration */
+            luaL_error(L, "%s: speed: expected at least %f m/s for the %f m of the mission "
+                       "(a run lasts at most %f s, and the mission takes length / speed + 3 "
+                       "s), got %f m/s", label, mq_mission_length(s->mission) / (limit->max - 3),
+                       mq_mission_length(s->mission), limit->max, mq_mission_speed(s->mission));
+        lua_pushnumber(L, duration);
         lbind_set_named(L, settings, "duration", -1);
         lua_pop(L, 1);
     }

@@ -157,6 +157,11 @@ refused({ "bad_input.lua:", "scenario: no field 'durration'", "did you mean 'dur
         function() return sc.durration end)
 assert(sc.duration == 1 and sc.waypoints == nil, "scenario fields")
 
+-- the setting the user gave is blamed: a tiny speed, not the duration it implies
+check.refused({ "scenario: speed: expected at least", "got 1e-09 m/s" }, uq.scenario,
+              { plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
+                waypoints = { { 0, 0, 0 }, { 0, 0, 1 } }, speed = 1e-9 })
+
 -- the value is echoed as given, not rounded to the limit it exceeds
 check.refused({ "quadrotor: mass", "got 100000001" }, uq.plant.quadrotor, { mass = 100000001 })
 check.refused({ "run:sample: index", "got 4611686018427387904" }, good.sample, good, 2^62)
