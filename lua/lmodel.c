@@ -19,7 +19,7 @@ enum { UV_REGISTRY = 1, UV_BINDINGS, UV_COUNT = UV_BINDINGS };
 
 model *lbind_check_model(lua_State *L, int idx)
 {
-    return luaL_checkudata(L, idx, MODEL_T);
+    return lbind_check_self(L, idx, MODEL_T, "model");
 }
 
 /* Raise "<owner>: <msg>" at the caller's position. */

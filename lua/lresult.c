@@ -18,7 +18,7 @@
 
 mq_result *lbind_check_result(lua_State *L, int idx)
 {
-    result_box *b = luaL_checkudata(L, idx, RESULT_T);
+    result_box *b = lbind_check_self(L, idx, RESULT_T, "result");
     if (!b->r)
         luaL_error(L, "result: already closed");
     return b->r;

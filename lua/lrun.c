@@ -15,7 +15,7 @@ static const char *const status_names[] = { "completed", "failed", "interrupted"
 
 static mq_run *check_run(lua_State *L, int idx)
 {
-    run_box *rb = luaL_checkudata(L, idx, RUN_T);
+    run_box *rb = lbind_check_self(L, idx, RUN_T, "run");
     if (!rb->run)
         luaL_error(L, "run: already closed");
     return rb->run;

@@ -28,7 +28,7 @@ static const char *const own_keys[] = { "plant", "controller", "disturbance", "w
 
 static scenario *check_scenario(lua_State *L, int idx)
 {
-    return luaL_checkudata(L, idx, SCENARIO_T);
+    return lbind_check_self(L, idx, SCENARIO_T, "scenario");
 }
 
 /* Raise an error unless the value at idx is a model of kind k; role names

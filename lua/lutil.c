@@ -62,6 +62,15 @@ void lbind_error_text(lua_State *L, int idx, char *buf, size_t len)
     lua_pop(L, 1);
 }
 
+void *lbind_check_self(lua_State *L, int idx, const char *type, const char *what)
+{
+    void *p = luaL_testudata(L, idx, type);
+    if (!p)
+        luaL_error(L, "%s: expected a %s as argument %d (call its methods with a colon, "
+                   "x:method(...)), got %s", what, what, idx, luaL_typename(L, idx));
+    return p;
+}
+
 void lbind_push_names(lua_State *L, const char *const *list, const char *const *names, int n)
 {
     lua_newtable(L);

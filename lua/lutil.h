@@ -37,6 +37,12 @@ void lbind_read_only(lua_State *L, const char *what, const char *why);
  * what its __tostring gives (called protected), else "a <type> error". */
 void lbind_error_text(lua_State *L, int idx, char *buf, size_t len);
 
+/* The userdata of metatable `type` at idx, the object a method of a
+ * `what` (such as "result") works on; anything else is an error that says
+ * so and how to call a method ("r:mean(...)", with a colon), not luaL's
+ * "bad argument #1 to '?'". */
+void *lbind_check_self(lua_State *L, int idx, const char *type, const char *what);
+
 /* The CSV writers' flags from the options table at idx ({ units = true }),
  * or a raised error naming fn and the unknown option. */
 unsigned lbind_csv_flags(lua_State *L, int idx, const char *fn);
