@@ -59,6 +59,7 @@ typedef struct {
     const char *csv;       /* the data file */
     int temp;              /* csv is a temporary file, removed at the end */
     char temp_path[1024];
+    char log_path[1024];   /* gnuplot's standard error, summarised afterwards */
     mq_atomic_file data;   /* csv being written, when it is not temporary */
     mq_atomic_file plot;   /* the plot file gnuplot writes: its temporary file */
     const char *title;     /* NULL: the plot's own */
@@ -297,6 +298,49 @@ static void put_ylabel(FILE *gp, const figure *f, const char *text, int margin)
         fprintf(gp, "set lmargin %d\n", margin ? margin : (int)strlen(text) + 12);
 }
 
+/* Make the file gnuplot's standard error goes to and the command that
+ * runs it so, into command (len bytes); 0, or -1. */
+static int open_log(figure *f, char *command, size_t len)
+{
+    const char *dir = getenv("TMPDIR");
+    if (!dir || !*dir || strlen(dir) > sizeof f->log_path - 32)
+        dir = "/tmp";
+    snprintf(f->log_path, sizeof f->log_path, "%s/mavuq-gnuplot-XXXXXX", dir);
+    int fd = mkstemp(f->log_path);
+    if (fd < 0)
+        return -1;
+    close(fd);
+    /* the path in single quotes, each of its quotes as '\'' */
+    size_t at = (size_t)snprintf(command, len, "gnuplot 2>'");
+    for (const char *c = f->log_path; *c && at + 5 < len; c++)
+        at += (size_t)snprintf(command + at, len - at, *c == '\'' ? "'\\''" : "%c", *c);
+    snprintf(command + at, len - at, "'");
+    return 0;
+}
+
+/* What gnuplot said, summarised: its located messages ("line 12: ...",
+ * the script lines it echoes dropped), the warnings on stderr, the last
+ * error into why (len bytes, "" for none); the log is removed. */
+static void read_log(figure *f, char *why, size_t len)
+{
+    why[0] = '\0';
+    FILE *log = fopen(f->log_path, "r");
+    char line[512];
+    while (log && fgets(line, sizeof line, log)) {
+        line[strcspn(line, "\n")] = '\0';
+        const char *at = strstr(line, "line ");
+        if (line[0] != '"' || !at)
+            continue; /* an echoed script line or a caret */
+        if (strstr(at, "warning:"))
+            fprintf(stderr, "%s: gnuplot: %s\n", f->fn, at);
+        else
+            snprintf(why, len, "%s", at);
+    }
+    if (log)
+        fclose(log);
+    remove(f->log_path);
+}
+
 /* Close the CSV and start gnuplot with the terminal, output and data
  * settings written; raises (removing a temporary CSV) on failure. */
 static FILE *start_gnuplot(lua_State *L, figure *f, FILE *csv)
@@ -314,11 +358,17 @@ static FILE *start_gnuplot(lua_State *L, figure *f, FILE *csv)
         luaL_error(L, "%s: csv: error writing '%s'", f->fn, f->csv);
     }
     fflush(stdout); /* the text terminal draws after what was printed */
+    char command[2200];
+    if (open_log(f, command, sizeof command) != 0) {
+        abandon(f);
+        luaL_error(L, "%s: cannot create a temporary file for gnuplot's messages", f->fn);
+    }
     f->sigpipe = signal(SIGPIPE, SIG_IGN); /* a gnuplot that died is reported, not fatal */
-    FILE *gp = popen("gnuplot", "w");
+    FILE *gp = popen(command, "w");
     if (!gp) {
         signal(SIGPIPE, f->sigpipe);
         abandon(f);
+        remove(f->log_path);
         luaL_error(L, "uq.plot: cannot run gnuplot");
     }
     fputs("set encoding utf8\n", gp);
@@ -345,6 +395,8 @@ static int finish_gnuplot(lua_State *L, figure *f, FILE *gp)
     fputs("unset output\n", gp);
     int status = pclose(gp);
     signal(SIGPIPE, f->sigpipe);
+    char why[400];
+    read_log(f, why, sizeof why);
     if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
         abandon(f);
     if (status == -1)
@@ -352,8 +404,8 @@ static int finish_gnuplot(lua_State *L, figure *f, FILE *gp)
     if (!WIFEXITED(status))
         return luaL_error(L, "%s: gnuplot was killed (signal %d)", f->fn, WTERMSIG(status));
     if (WEXITSTATUS(status) != 0)
-        return luaL_error(L, "%s: gnuplot failed (exit status %d); its messages are above",
-                          f->fn, WEXITSTATUS(status));
+        return luaL_error(L, "%s: gnuplot failed (exit status %d)%s%s", f->fn,
+                          WEXITSTATUS(status), why[0] ? ": " : "", why);
     mq_error err;
     if (mq_atomic_commit(&f->data, &err) != MQ_OK) {
         abandon(f);

@@ -75,6 +75,11 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
 endforeach()
 
+# A gnuplot that fails: the error summarises it, the files are as they were.
+add_test(NAME lua_plot_failure COMMAND mavuq_shell ${_lua_dir}/plot_failure.lua)
+set_tests_properties(lua_plot_failure PROPERTIES ENVIRONMENT
+  "LUA_PATH=${_lua_dir}/?.lua;PATH=${_lua_dir}/fixtures/fake_gnuplot:$ENV{PATH}")
+
 # A run nested in a Lua model's call, then a collection: freed memory is
 # filled in, so that a use after free crashes the sanitizer build (the
 # options of scripts/test.sh kept).
