@@ -117,16 +117,6 @@ mq_sparse *mq_sparse_new(int n, int P, const double *A, mq_error *err)
     return s;
 }
 
-int mq_sparse_samples(const mq_sparse *s)
-{
-    return s->n;
-}
-
-int mq_sparse_terms(const mq_sparse *s)
-{
-    return s->P;
-}
-
 /* ---- the growing least-squares model ---------------------------------- */
 
 /* The model of a path: k columns so far, Q and R, the residual e of y,

@@ -208,6 +208,17 @@ static int gnuplot_on_path(void)
     return 0;
 }
 
+/* A new temporary file mavuq-<what>-XXXXXX in TMPDIR (or /tmp, *dir the
+ * one taken), its name into path (len bytes): its descriptor, or -1. */
+static int temp_file(char *path, size_t len, const char *what, const char **dir)
+{
+    *dir = getenv("TMPDIR");
+    if (!*dir || !**dir || strlen(*dir) > len - 32)
+        *dir = "/tmp";
+    snprintf(path, len, "%s/mavuq-%s-XXXXXX", *dir, what);
+    return mkstemp(path);
+}
+
 /* Check that gnuplot can run and the plot file be written, then open the
  * CSV (a temporary file when none is named). */
 static FILE *open_csv(lua_State *L, figure *f)
@@ -229,11 +240,8 @@ static FILE *open_csv(lua_State *L, figure *f)
         }
         return f->data.f;
     }
-    const char *dir = getenv("TMPDIR");
-    if (!dir || !*dir || strlen(dir) > sizeof f->temp_path - 32)
-        dir = "/tmp";
-    snprintf(f->temp_path, sizeof f->temp_path, "%s/mavuq-plot-XXXXXX", dir);
-    int fd = mkstemp(f->temp_path);
+    const char *dir;
+    int fd = temp_file(f->temp_path, sizeof f->temp_path, "plot", &dir);
     out = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!out) {
         if (fd >= 0) {
@@ -302,11 +310,8 @@ static void put_ylabel(FILE *gp, const figure *f, const char *text, int margin)
  * runs it so, into command (len bytes); 0, or -1. */
 static int open_log(figure *f, char *command, size_t len)
 {
-    const char *dir = getenv("TMPDIR");
-    if (!dir || !*dir || strlen(dir) > sizeof f->log_path - 32)
-        dir = "/tmp";
-    snprintf(f->log_path, sizeof f->log_path, "%s/mavuq-gnuplot-XXXXXX", dir);
-    int fd = mkstemp(f->log_path);
+    const char *dir;
+    int fd = temp_file(f->log_path, sizeof f->log_path, "gnuplot", &dir);
     if (fd < 0)
         return -1;
     close(fd);

@@ -80,11 +80,10 @@ add_test(NAME lua_plot_failure COMMAND mavuq_shell ${_lua_dir}/plot_failure.lua)
 set_tests_properties(lua_plot_failure PROPERTIES ENVIRONMENT
   "LUA_PATH=${_lua_dir}/?.lua;PATH=${_lua_dir}/fixtures/fake_gnuplot:$ENV{PATH}")
 
-# A run nested in a Lua model's call, then a collection: freed memory is
-# filled in, so that a use after free crashes the sanitizer build (the
-# options of scripts/test.sh kept).
-add_test(NAME lua_nested_runs COMMAND mavuq_shell ${_lua_dir}/nested_runs.lua)
-set_tests_properties(lua_nested_runs PROPERTIES ENVIRONMENT
+# lua_errors.lua nests a run in a Lua model's call, then collects: freed
+# memory is filled in, so that a use after free crashes the sanitizer build
+# (the options of scripts/test.sh kept).
+set_property(TEST lua_lua_errors APPEND PROPERTY ENVIRONMENT
   "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:max_free_fill_size=100000:free_fill_byte=190")
 
 # The same Lua test under the stock interpreter, through `require "mavuq"`

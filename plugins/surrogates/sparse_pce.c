@@ -801,10 +801,19 @@ typedef struct {
     int bad;
 } reader;
 
+/* The next value (NAN, and r bad, past the end). */
+static double read_real(reader *r)
+{
+    if (r->at < r->count)
+        return r->v[r->at++];
+    r->bad = 1;
+    return NAN;
+}
+
 /* The next value, which must be a whole number in [lo, hi]. */
 static int read_int(reader *r, double lo, double hi)
 {
-    double x = r->at < r->count ? r->v[r->at++] : NAN;
+    double x = read_real(r);
     if (!(x >= lo && x <= hi && x == floor(x)))
         r->bad = 1;
     return r->bad ? 0 : (int)x;
@@ -815,7 +824,7 @@ static int load_groups(sparse *s, reader *r)
 {
     int d = s->d;
     for (int k = 0; k < s->nout && !r->bad; k++)
-        s->loo[k] = r->at < r->count ? r->v[r->at++] : (r->bad = 1, 0);
+        s->loo[k] = read_real(r);
     for (int g = 0; g < s->ngroups && !r->bad; g++) {
         group *gr = &s->groups[g];
         gr->first = read_int(r, 0, s->nout - 1);
@@ -824,7 +833,7 @@ static int load_groups(sparse *s, reader *r)
         gr->degree = read_int(r, 0, 30);
         gr->nterms = read_int(r, 1, s->P);
         if (r->bad || r->count - r->at < (size_t)gr->nterms * (size_t)(1 + gr->count))
-            return r->bad = 1, -1;
+            return -1;
         gr->col = malloc(sizeof(int) * (size_t)gr->nterms);
         gr->alpha = malloc(sizeof(int) * (size_t)gr->nterms * (size_t)d);
         gr->coef = malloc(sizeof(double) * (size_t)gr->count * (size_t)gr->nterms);

@@ -70,5 +70,7 @@ local nested = uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.cont
                              disturbance = outer { x = uq.normal(0, 1) },
                              waypoints = { { 0, 0, 0 }, { 0, 0, 1 } }, speed = 1 }
 local r = nested:montecarlo { samples = 2, outputs = { "rz" } }
-assert(r.done == 2, tostring(r))
+assert(r.done == 2 and n > 2, tostring(r))
+-- the nested run's model is called again after it, still on the right state
+assert(inner:run().status == "completed")
 print("lua errors: ok")

@@ -229,8 +229,6 @@ typedef struct {
  * candidate basis at n >= 2 samples, copied; NULL with err. */
 MQ_API mq_sparse *mq_sparse_new(int n, int P, const double *A, mq_error *err);
 MQ_API void mq_sparse_free(mq_sparse *s);
-MQ_API int mq_sparse_samples(const mq_sparse *s);
-MQ_API int mq_sparse_terms(const mq_sparse *s);
 /* Choose terms for y (n values) among the ncand candidate columns cand
  * (in [1, P); NULL: columns 1 .. ncand), the constant always in: along the path
  * of the selector, every step fitted by least squares on its terms, the
