@@ -413,12 +413,23 @@ const char *mq_study_reason(const mq_study *s, int i)
     return s->state[i] < 0 && s->reason[i] ? s->reason[i] : "";
 }
 
+/* How many samples are in state. */
+static int count_state(const mq_study *s, int state)
+{
+    int n = 0;
+    for (int i = 0; i < s->design.n; i++)
+        n += s->state[i] == state;
+    return n;
+}
+
 int mq_study_done(const mq_study *s)
 {
-    int done = 0;
-    for (int i = 0; i < s->design.n; i++)
-        done += s->state[i] == 1;
-    return done;
+    return count_state(s, 1);
+}
+
+int mq_study_pending(const mq_study *s)
+{
+    return count_state(s, 0);
 }
 
 int mq_study_column(const mq_study *s, int o, double *y)

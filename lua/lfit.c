@@ -115,7 +115,7 @@ mq_fit_plan lbind_plan(lua_State *L, const model *method, int d, const mq_germ *
 
 void lbind_warn_failures(const char *fn, const mq_study *s)
 {
-    int n = mq_study_samples(s), failed = n - mq_study_done(s);
+    int n = mq_study_samples(s), failed = n - mq_study_done(s) - mq_study_pending(s);
     for (int i = 0; failed > 0 && i < n; i++)
         if (mq_study_state(s, i) < 0) {
             fprintf(stderr, "%s: warning: %d of %d samples failed (sample %d: %s); see "

@@ -75,7 +75,7 @@ static const char *const result_help =
     "r:sobol(name [, t]), r:loo, r:eval(xi), r:coefficients, r:terms(), r:times(), r:outputs(), "
     "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names [, { units = true }]]), "
     "r:write_samples(path), r:points(), r:refit{ method=, ... }, r:enrich{ samples= }; fields "
-    "kind, method, samples, done, nterms, cond, warning";
+    "kind, method, status, samples, done, nterms, cond, warning";
 
 /* Print tostring of the value at idx (a table as {a, b, ...}, a long one
  * cut after its first elements). */

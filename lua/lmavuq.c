@@ -14,6 +14,7 @@
 #include "ldefine.h"
 #include "lfit.h"
 #include "lhelp.h"
+#include "linterrupt.h"
 #include "lmavuq.h"
 #include "lmodel.h"
 #include "lplot.h"
@@ -26,9 +27,14 @@
 #include "luq.h"
 #include "lutil.h"
 
-void lmavuq_interrupt(void)
+void lmavuq_interrupt(lua_State *L)
 {
-    lbind_interrupt = 1;
+    lbind_interrupt_raise(L);
+}
+
+void lmavuq_interrupt_clear(void)
+{
+    lbind_interrupt_clear();
 }
 
 /* uq.clock() -> seconds of a monotonic wall clock, to time long runs */

@@ -13,8 +13,15 @@ __attribute__((visibility("default")))
 #endif
 int luaopen_mavuq(lua_State *L);
 
-/* Ask every running simulation to stop at its next step. Async-signal-safe:
- * the program's SIGINT handler calls it. */
-void lmavuq_interrupt(void);
+/* Ask the code running on L to stop (Ctrl-C). Async-signal-safe: the
+ * program's SIGINT handler calls it. A simulation stops at its next step
+ * and an ensemble after the samples under way; each returns what it did
+ * (a run with status "interrupted", a result of the done samples), and
+ * the Lua code that called it stops at its next line. Other Lua code
+ * stops at its next instruction with the error "interrupted!". */
+void lmavuq_interrupt(lua_State *L);
+/* Forget an interrupt nothing has acted on: call it when the chunk it was
+ * meant for has returned. */
+void lmavuq_interrupt_clear(void);
 
 #endif

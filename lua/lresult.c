@@ -516,7 +516,7 @@ static int result_tostring(lua_State *L)
     }
     const mq_study *s = mq_result_study(box->r);
     const mq_surrogate *sur = mq_result_surrogate(box->r);
-    int n = mq_study_samples(s), done = mq_study_done(s);
+    int n = mq_study_samples(s), done = mq_study_done(s), pending = mq_study_pending(s);
     char head[160];
     if (!sur)
         snprintf(head, sizeof head, "montecarlo");
@@ -527,8 +527,13 @@ static int result_tostring(lua_State *L)
     luaL_buffinit(L, &b);
     lua_pushfstring(L, "%s, %d samples (%s), %d inputs, %d series x %d times + %d scalars; "
                        "%d done, %d failed", head, n, mq_study_design_name(s), mq_study_dim(s),
-                    mq_study_series(s), mq_study_times(s), mq_study_scalars(s), done, n - done);
+                    mq_study_series(s), mq_study_times(s), mq_study_scalars(s), done,
+                    n - done - pending);
     luaL_addvalue(&b);
+    if (pending > 0) {
+        lua_pushfstring(L, ", %d not run (interrupted)", pending);
+        luaL_addvalue(&b);
+    }
     int T = mq_study_times(s), S = mq_study_series(s);
     for (int j = 0; sur && j < S; j++)
         add_fit_line(&b, box->r, mq_study_series_name(s, j), j * T, T, 1);
@@ -551,34 +556,39 @@ static const luaL_Reg methods[] = {
     { "write_samples", result_write_samples }, { NULL, NULL },
 };
 
-/* Methods (upvalue 1), and the fields kind, method, samples, done, nterms,
- * cond. */
+/* Methods (upvalue 1), and the fields kind, method, status, samples, done,
+ * nterms, cond, warning. */
 static int result_index(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
     const char *key = lbind_text(L, 2, "result", "field");
     const mq_surrogate *sur = mq_result_surrogate(r);
+    const mq_study *s = mq_result_study(r);
     if (strcmp(key, "kind") == 0)
         lua_pushstring(L, sur ? mq_surrogate_method(sur)->ops.surrogate->family : "montecarlo");
     else if (strcmp(key, "method") == 0 && sur)
         lua_pushstring(L, mq_surrogate_method(sur)->name);
+    else if (strcmp(key, "status") == 0)
+        lua_pushstring(L, mq_study_pending(s) > 0 ? "interrupted" : "completed");
     else if (strcmp(key, "samples") == 0)
-        lua_pushinteger(L, mq_study_samples(mq_result_study(r)));
+        lua_pushinteger(L, mq_study_samples(s));
     else if (strcmp(key, "done") == 0)
-        lua_pushinteger(L, mq_study_done(mq_result_study(r)));
+        lua_pushinteger(L, mq_study_done(s));
     else if (strcmp(key, "nterms") == 0 && most_terms(r) >= 0)
         lua_pushinteger(L, most_terms(r));
     else if (strcmp(key, "cond") == 0 && sur && !isnan(mq_surrogate_report(sur)->condition))
         lua_pushnumber(L, mq_surrogate_report(sur)->condition);
     else if (strcmp(key, "warning") == 0 && sur && mq_surrogate_report(sur)->warning[0])
         lua_pushstring(L, mq_surrogate_report(sur)->warning);
-    else if (strcmp(key, "warning") == 0 && !sur && mq_study_done(mq_result_study(r)) < 2)
-        lua_pushfstring(L, "%d of %d samples done: %s", mq_study_done(mq_result_study(r)),
-                        mq_study_samples(mq_result_study(r)),
-                        mq_study_done(mq_result_study(r)) == 0
+    else if (strcmp(key, "warning") == 0 && !sur && mq_study_done(s) < 2)
+        lua_pushfstring(L, "%d of %d samples done: %s", mq_study_done(s), mq_study_samples(s),
+                        mq_study_done(s) == 0
                             ? "no statistic is defined (NaN)"
                             : "the mean is one sample's; spreads and standard errors need 2 "
                               "(NaN)");
+    else if (strcmp(key, "warning") == 0 && !sur && mq_study_pending(s) > 0)
+        lua_pushfstring(L, "interrupted: %d of %d samples done; the statistics are theirs",
+                        mq_study_done(s), mq_study_samples(s));
     else if (strcmp(key, "method") == 0 || strcmp(key, "nterms") == 0 ||
              strcmp(key, "cond") == 0 || strcmp(key, "warning") == 0)
         lua_pushnil(L); /* Monte Carlo, or a surrogate without an expansion or a regression */
@@ -590,8 +600,8 @@ static int result_index(lua_State *L)
 /* __complete: fields and methods, for TAB completion. */
 static int result_complete(lua_State *L)
 {
-    static const char *const fields[] = { "kind", "method", "samples", "done", "nterms", "cond",
-                                          NULL };
+    static const char *const fields[] = { "kind",  "method", "status",  "samples", "done",
+                                          "nterms", "cond",  "warning", NULL };
     lbind_push_completion(L, RESULT_T, fields, NULL, 0);
     return 1;
 }

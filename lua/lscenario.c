@@ -7,11 +7,13 @@
  * A scenario refers to its models (it does not copy them): changing a
  * model's parameter changes the next run.
  */
+#include <stdio.h>
 #include <string.h>
 
 #include <lauxlib.h>
 
 #include "ldefine.h"
+#include "linterrupt.h"
 #include "lrun.h"
 #include "lscenario.h"
 #include "lutil.h"
@@ -205,21 +207,24 @@ const mq_params *lbind_scenario_loop(lua_State *L, int sidx, mq_loop *loop)
     return settings->p;
 }
 
-/* Fly the scenario at idx; pushes the run or raises an error. */
+/* Fly the scenario at idx; pushes the run (interrupted by Ctrl-C, it
+ * holds what it recorded) or raises an error. */
 static int run_scenario(lua_State *L, int idx, const char *label)
 {
     mq_loop loop;
     const mq_params *settings = lbind_scenario_loop(L, idx, &loop);
     mq_run **slot = lbind_push_run(L);
     mq_error err;
-    lbind_interrupt = 0;
     loop.context = lbind_push_run_state(L); /* the run's Lua models run on it */
     mq_errcode rc = mq_sim_run(&loop, settings, &lbind_interrupt, slot, &err);
     lua_pop(L, 1);
     if (rc != MQ_OK)
         return luaL_error(L, "%s: %s", label, err.msg);
-    if (lbind_interrupt)
-        return luaL_error(L, "%s: interrupted", label);
+    if (mq_run_get_status(*slot) == MQ_RUN_INTERRUPTED) {
+        lbind_interrupt_consume();
+        fprintf(stderr, "%s: %s; the run holds what it recorded\n", label,
+                mq_run_reason(*slot));
+    }
     return 1;
 }
 

@@ -20,6 +20,7 @@
 
 #include "ldefine.h"
 #include "lfit.h"
+#include "linterrupt.h"
 #include "lmodel.h"
 #include "lprogress.h"
 #include "lrandom.h"
@@ -383,10 +384,23 @@ static void scenario_check(lua_State *L, int sidx, const space *sp, int names_id
         luaL_error(L, "%s: %s", fn, err.msg);
 }
 
-static void scenario_ensemble(lua_State *L, int sidx, const space *sp, int names_idx,
-                              const mq_design *d, int first, const char *design, int threads,
-                              uint64_t seed, int surrogate, const char **channels,
-                              int nchannels, const char *fn, result_box *b)
+/* Say on stderr that the ensemble fn was interrupted, with what it keeps;
+ * consume the interrupt. */
+static void note_interrupted(const char *fn, const mq_study *study, int surrogate)
+{
+    lbind_interrupt_consume();
+    int n = mq_study_samples(study);
+    fprintf(stderr, "%s: interrupted after %d of %d samples; the result holds them%s\n", fn,
+            n - mq_study_pending(study), n,
+            surrogate ? " (no surrogate was fitted: r:refit{} fits one to them)" : "");
+}
+
+/* Run the ensemble of the scenario at sidx on the points of d into b.
+ * Returns 1 when Ctrl-C stopped it: b then holds the samples done. */
+static int scenario_ensemble(lua_State *L, int sidx, const space *sp, int names_idx,
+                             const mq_design *d, int first, const char *design, int threads,
+                             uint64_t seed, int surrogate, const char **channels,
+                             int nchannels, const char *fn, result_box *b)
 {
     mq_ensemble_spec spec = scenario_spec(L, sidx, sp, names_idx, seed, surrogate, channels,
                                           nchannels);
@@ -403,7 +417,6 @@ static void scenario_ensemble(lua_State *L, int sidx, const space *sp, int names
     mq_study *study;
     mq_ensemble_status status;
     mq_error err;
-    lbind_interrupt = 0;
     lbind_progress progress;
     lbind_progress_start(&progress);
     mq_errcode rc = mq_ensemble_run(&spec, d, threads, lbind_progress_update, &progress,
@@ -418,8 +431,8 @@ static void scenario_ensemble(lua_State *L, int sidx, const space *sp, int names
     if (!b->r)
         luaL_error(L, "%s: %s", fn, err.msg);
     if (status == MQ_ENSEMBLE_INTERRUPTED)
-        luaL_error(L, "%s: interrupted after %d of %d samples", fn, mq_study_done(study),
-                   mq_study_samples(study));
+        note_interrupted(fn, study, surrogate);
+    return status == MQ_ENSEMBLE_INTERRUPTED;
 }
 
 /* The design of a fit: the host options p for the method model at midx
@@ -476,9 +489,10 @@ static int scenario_fit(lua_State *L, int midx, const char *fn)
     mq_design *d = fit_design(L, fn, p, midx, &sp, scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    scenario_ensemble(L, 1, &sp, names, d, 0, mq_design_name(kind), (int)option(p, O_THREADS),
-                      (uint64_t)option(p, O_SEED), 1, channels, nch, fn, b);
-    lbind_fit(L, b, method, fn);
+    if (!scenario_ensemble(L, 1, &sp, names, d, 0, mq_design_name(kind),
+                           (int)option(p, O_THREADS), (uint64_t)option(p, O_SEED), 1, channels,
+                           nch, fn, b))
+        lbind_fit(L, b, method, fn);
     keep_origin(L, result, 1, 0, 2, kind, (uint64_t)option(p, O_SEED), scramble,
                 (int)option(p, O_THREADS), 1);
     lua_pushvalue(L, result);
@@ -606,21 +620,37 @@ static mq_study *function_shape(lua_State *L, const space *sp, int names_idx, co
 
 /* Call f (at fidx) at every point of d with the physical input values;
  * the first result fixes the shape: a number (scalar "y") or an array
- * (series "y" over indices 1..k). */
-static void function_study(lua_State *L, int fidx, const space *sp, int names_idx,
-                           const mq_design *d, const char *fn, result_box *b)
+ * (series "y" over indices 1..k). Returns 1 when Ctrl-C stopped it: b
+ * then holds the samples done (an error before the first). */
+static int function_study(lua_State *L, int fidx, const space *sp, int names_idx,
+                          const mq_design *d, int surrogate, const char *fn, result_box *b)
 {
     mq_study *study = NULL;
     int width = 0, series = 0;
     double *out = NULL;
+    int top = lua_gettop(L);
     lbind_progress progress;
     lbind_progress_start(&progress);
     luaL_checkstack(L, sp->ninputs + 4, "too many inputs");
     for (int i = 0; i < d->n; i++) {
-        lua_pushvalue(L, fidx);
-        for (int k = 0; k < sp->ninputs; k++)
-            lua_pushnumber(L, mq_dist_value(&sp->dists[k], d->xi[(size_t)i * (size_t)d->d + k]));
-        if (lua_pcall(L, sp->ninputs, 1, 0) != LUA_OK) {
+        unsigned stops = lbind_interrupt_stops();
+        int failed = 0;
+        if (!lbind_interrupt) {
+            lua_pushvalue(L, fidx);
+            for (int k = 0; k < sp->ninputs; k++)
+                lua_pushnumber(L, mq_dist_value(&sp->dists[k],
+                                                d->xi[(size_t)i * (size_t)d->d + k]));
+            failed = lua_pcall(L, sp->ninputs, 1, 0) != LUA_OK;
+        }
+        if (lbind_interrupt || lbind_interrupt_stops() != stops) {
+            lbind_progress_end(&progress);
+            if (!study)
+                luaL_error(L, "%s: interrupted before the first sample was done", fn);
+            note_interrupted(fn, study, surrogate);
+            lua_settop(L, top);
+            return 1;
+        }
+        if (failed) {
             char text[MQ_ERRMSG_SIZE];
             lbind_progress_end(&progress);
             lbind_error_text(L, -1, text, sizeof text);
@@ -660,6 +690,8 @@ static void function_study(lua_State *L, int fidx, const space *sp, int names_id
         lbind_progress_update(&progress, i + 1, d->n);
     }
     lbind_progress_end(&progress);
+    lua_settop(L, top);
+    return 0;
 }
 
 /* The fit of the function at 1 of the inputs at 2 by the method model at
@@ -679,9 +711,10 @@ static int function_fit(lua_State *L, int midx, const char *fn)
     mq_design *d = fit_design(L, fn, p, midx, &sp, scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    function_study(L, 1, &sp, names, d, fn, b);
+    int interrupted = function_study(L, 1, &sp, names, d, 1, fn, b);
     mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));
-    lbind_fit(L, b, method, fn);
+    if (!interrupted)
+        lbind_fit(L, b, method, fn);
     keep_origin(L, result, 1, 2, 3, kind, (uint64_t)option(p, O_SEED), scramble, 0, 1);
     lua_pushvalue(L, result);
     return 1;
@@ -728,7 +761,7 @@ static int function_montecarlo(lua_State *L)
                                (uint64_t)option(p, M_SEED), scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    function_study(L, 1, &sp, names, d, fn, b);
+    function_study(L, 1, &sp, names, d, 0, fn, b);
     mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));
     keep_origin(L, result, 1, 2, 3, kind, (uint64_t)option(p, M_SEED), scramble, 0, 0);
     lua_pushvalue(L, result);
@@ -795,6 +828,10 @@ static int result_enrich(lua_State *L)
                              "an ensemble of this session)", fn);
     int oidx = lua_gettop(L);
     mq_study *study = mq_result_study(r);
+    if (mq_study_pending(study) > 0)
+        return luaL_error(L, "%s: this result was interrupted (%d of its %d samples not run): "
+                             "its design has holes; run the ensemble again to complete it",
+                          fn, mq_study_pending(study), mq_study_samples(study));
     lua_getfield(L, oidx, "source");
     int source = lua_gettop(L);
     lua_getfield(L, oidx, "surrogate");
@@ -811,15 +848,17 @@ static int result_enrich(lua_State *L)
     names = lua_gettop(L);
     mq_design *d = next_points(L, oidx, &sp, study, n, fn);
     result_box *part = lbind_push_result(L);
+    int interrupted;
     if (function) {
-        function_study(L, source, &sp, names, d, fn, part);
+        interrupted = function_study(L, source, &sp, names, d, surrogate, fn, part);
     } else {
         int nch;
         const char **channels = read_outputs(L, oidx, &nch, fn);
-        scenario_ensemble(L, source, &sp, names, d, mq_study_samples(study),
-                          mq_study_design_name(study), (int)int_field(L, oidx, "threads"),
-                          (uint64_t)int_field(L, oidx, "seed"), surrogate, channels, nch, fn,
-                          part);
+        interrupted = scenario_ensemble(L, source, &sp, names, d, mq_study_samples(study),
+                                        mq_study_design_name(study),
+                                        (int)int_field(L, oidx, "threads"),
+                                        (uint64_t)int_field(L, oidx, "seed"), surrogate,
+                                        channels, nch, fn, part);
     }
     mq_study *joined = mq_study_join(study, mq_result_study(part->r), 8.0e9, &err);
     if (!joined)
@@ -830,7 +869,7 @@ static int result_enrich(lua_State *L)
     if (!b->r)
         return luaL_error(L, "%s: %s", fn, err.msg);
     const mq_surrogate *own = mq_result_surrogate(r);
-    if (own) {
+    if (own && !interrupted) {
         model *method = lbind_push_model(L, mq_surrogate_method(own), NULL, NULL, 0);
         mq_params *copy = mq_params_copy(mq_surrogate_options(own));
         if (!copy)

@@ -1,14 +1,13 @@
 /*
- * lutil.c - helpers of the Lua binding: the interrupt flag, strings for C
- * (no embedded NUL), name lists for TAB completion, CSV options, and methods added to a type's metatable by
- * another file (so that arrows between the files run one way).
+ * lutil.c - helpers of the Lua binding: strings for C (no embedded NUL),
+ * name lists for TAB completion, CSV options, and methods added to a
+ * type's metatable by another file (so that arrows between the files run
+ * one way).
  */
 #include <stdio.h>
 #include <string.h>
 
 #include "lutil.h"
-
-volatile sig_atomic_t lbind_interrupt;
 
 const char *lbind_text(lua_State *L, int idx, const char *fn, const char *what)
 {

@@ -1,20 +1,14 @@
 /*
  * lutil.h - what every file of the Lua binding may use (private to lua/):
- * the interrupt flag, strings for C, name lists for completion, and CSV
- * options.
+ * strings for C, name lists for completion, and CSV options.
  */
 #ifndef LUTIL_H
 #define LUTIL_H
-
-#include <signal.h>
 
 #include <lauxlib.h>
 #include <lua.h>
 
 #include "mavuq/uq.h"
-
-/* Raised by the program's SIGINT handler, polled by running simulations. */
-extern volatile sig_atomic_t lbind_interrupt;
 
 /* Push an array of the names in list (NULL-terminated), then of the n
  * strings at names (may be NULL): what __complete returns for TAB. */

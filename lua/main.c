@@ -17,7 +17,8 @@
  *
  * Every chunk runs in protected mode with a traceback message handler. While
  * a chunk runs, Ctrl-C makes Lua raise "interrupted!" at its next
- * instruction and asks running simulations to stop at their next step; a
+ * instruction, and a running simulation or ensemble stop and return what
+ * they did, the chunk then stopping at its next line (lmavuq_interrupt); a
  * second Ctrl-C kills the program. At the prompt, Ctrl-C discards the input
  * typed so far (including an unfinished multi-line chunk) and prompts again.
  */
@@ -130,23 +131,13 @@ static void set_sigint(void (*handler)(int))
     sigaction(SIGINT, &sa, NULL);
 }
 
-/* Debug hook installed by on_chunk_sigint: remove itself, raise an error. */
-static void stop_hook(lua_State *L, lua_Debug *ar)
-{
-    (void)ar;
-    lua_sethook(L, NULL, 0, 0);
-    luaL_error(L, "interrupted!");
-}
-
 /* SIGINT while a chunk runs: let a second Ctrl-C kill the program, make Lua
  * stop at its next instruction and simulations at their next step. */
 static void on_chunk_sigint(int sig)
 {
     (void)sig;
     set_sigint(SIG_DFL);
-    lua_sethook(running_L, stop_hook,
-                LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
-    lmavuq_interrupt();
+    lmavuq_interrupt(running_L);
 }
 
 /* Message handler: turn the error object into a string with a traceback. */
@@ -171,8 +162,7 @@ static int interruptible_pcall(lua_State *L, int narg, int nres, int msgh)
     set_sigint(on_chunk_sigint);
     status = lua_pcall(L, narg, nres, msgh);
     set_sigint(SIG_DFL);
-    if (lua_gethook(L) == stop_hook)   /* Ctrl-C arrived as the call ended */
-        lua_sethook(L, NULL, 0, 0);
+    lmavuq_interrupt_clear(); /* Ctrl-C arrived as the call ended */
     return status;
 }
 

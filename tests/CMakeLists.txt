@@ -80,6 +80,10 @@ add_test(NAME lua_plot_failure COMMAND mavuq_shell ${_lua_dir}/plot_failure.lua)
 set_tests_properties(lua_plot_failure PROPERTIES ENVIRONMENT
   "LUA_PATH=${_lua_dir}/?.lua;PATH=${_lua_dir}/fixtures/fake_gnuplot:$ENV{PATH}")
 
+# Ctrl-C keeps what was done: children of mavuq interrupt themselves.
+add_test(NAME lua_interrupt COMMAND mavuq_shell ${_lua_dir}/interrupt.lua
+  $<TARGET_FILE:mavuq_shell>)
+
 # lua_errors.lua nests a run in a Lua model's call, then collects: freed
 # memory is filled in, so that a use after free crashes the sanitizer build
 # (the options of scripts/test.sh kept).

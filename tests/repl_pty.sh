@@ -160,8 +160,14 @@ line "mc = m:montecarlo { samples = 200000, outputs = {} }"
 wait_for "the ensemble starts" grep -qF "mavuq> mc = m:montecarlo"
 sleep 2
 key C-c
-wait_for "Ctrl-C shows interrupted and a fresh prompt" \
-    after_last_then_prompt "m:montecarlo" "interrupted"
+wait_for "Ctrl-C says how many samples were done, and a fresh prompt" \
+    after_last_then_prompt "m:montecarlo" "scenario:montecarlo: interrupted after"
+capture | grep -Eq "^scenario:montecarlo: interrupted after [0-9]+ of 200000 samples; the result holds them$" \
+    || fail "the note of mavuq(7) is not shown"
+line 'print(mc.status, mc.done < mc.samples)'
+wait_for "the assignment kept the samples done (mavuq(7)'s session)" grep -Eqx "interrupted +true"
+line 'print("queries", mc.done > 0, mc:mean("rmse_x") > 0)'
+wait_for "queries work on them" grep -Eqx "queries +true +true"
 line 'print("alive", twice(4))'
 wait_for "the session goes on with its state" grep -Eqx "alive +8"
 

@@ -228,12 +228,12 @@ typedef struct {
  * holds the run (whatever its status) and MQ_OK is returned; an error means
  * no run was made (bad settings, a component refused its parameters, or the
  * record would not fit in memory). */
-/* The index of loop's first disturbance that draws its own random numbers
- * (MQ_CAP_OWN_NOISE), with its reason in why (may be NULL), or -1. */
-MQ_API int mq_loop_noise_source(const mq_loop *loop, char *why, size_t whylen);
 MQ_API mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
                       const volatile sig_atomic_t *interrupt, mq_run **out,
                       mq_error *err);
+/* The index of loop's first disturbance that draws its own random numbers
+ * (MQ_CAP_OWN_NOISE), with its reason in why (may be NULL), or -1. */
+MQ_API int mq_loop_noise_source(const mq_loop *loop, char *why, size_t whylen);
 MQ_API void mq_run_free(mq_run *run);
 MQ_API mq_run_status mq_run_get_status(const mq_run *run);
 /* Why a run did not complete ("" when it did), and the time it stopped. */

@@ -347,7 +347,10 @@ MQ_API const double *mq_study_weights(const mq_study *s);
 /* 0 pending, 1 done, -1 failed; the reason of a failed sample. */
 MQ_API int mq_study_state(const mq_study *s, int i);
 MQ_API const char *mq_study_reason(const mq_study *s, int i);
+/* How many samples are done, and how many are pending (not run: an
+ * interrupted ensemble). */
 MQ_API int mq_study_done(const mq_study *s);
+MQ_API int mq_study_pending(const mq_study *s);
 /* Output o of the done samples, in sample order, into y (room for n);
  * returns how many. */
 MQ_API int mq_study_column(const mq_study *s, int o, double *y);

@@ -1,0 +1,30 @@
+/*
+ * linterrupt.h - Ctrl-C in the Lua binding (private to lua/). An interrupt
+ * raises a flag that simulations and ensembles poll, and sets a hook that
+ * stops Lua code at its next instruction. Work that stops at the flag
+ * returns what it did (a run, the done samples) and consumes the
+ * interrupt: the code that asked for the work then stops at its next line,
+ * after the statement that received the partial result.
+ */
+#ifndef LINTERRUPT_H
+#define LINTERRUPT_H
+
+#include <signal.h>
+
+#include <lua.h>
+
+/* Raised by lbind_interrupt_raise, polled by simulations and ensembles. */
+extern volatile sig_atomic_t lbind_interrupt;
+
+/* Raise the flag and hook L (async-signal-safe). */
+void lbind_interrupt_raise(lua_State *L);
+/* Drop a pending interrupt: the flag and the hook (on the state hooked). */
+void lbind_interrupt_clear(void);
+/* How many times the hook has stopped Lua code: a protected call that
+ * fails while it grows was stopped, not failing on its own. */
+unsigned lbind_interrupt_stops(void);
+/* Work stopped by the flag returns what it did: lower the flag and stop
+ * the hooked code at its next line instead of its next instruction. */
+void lbind_interrupt_consume(void);
+
+#endif

@@ -1,0 +1,185 @@
+-- interrupt.lua - Ctrl-C keeps what was done. Each case runs a script in
+-- a child mavuq (arg[1]) whose Lua code sends the child SIGINT (from a
+-- background shell, as a terminal would) in the middle of the work. An
+-- interrupted ensemble returns the samples done (status "interrupted",
+-- every query on them) and says how many; an interrupted run returns what
+-- it recorded; the statement that received the result completes and the
+-- code stops at its next line with "interrupted!" (caught here by pcall,
+-- as the shell catches it, so that the script can query what it got).
+local prog = assert(arg[1], "usage: interrupt.lua path/to/mavuq")
+local dir = os.tmpname()
+os.remove(dir)
+assert(os.execute("mkdir " .. dir))
+
+-- Lua source that makes the running mavuq get SIGINT within 0.1 s (once:
+-- a second Ctrl-C kills the program).
+local ctrl_c = [[os.execute("(sleep 0.1; kill -INT $PPID) &")]]
+
+-- Run script (its text) in a child mavuq: its stdout, stderr, exit code.
+local function child(name, script)
+  local path, err = dir .. "/" .. name .. ".lua", dir .. "/" .. name .. ".err"
+  local f = assert(io.open(path, "w"))
+  f:write(script)
+  f:close()
+  local p = assert(io.popen(string.format("%q %q 2>%q", prog, path, err)))
+  local out = p:read("a")
+  local _, _, code = p:close()
+  local e = assert(io.open(err)):read("a")
+  return out, e, code
+end
+
+-- The lines of out as fields separated by tabs: lines[i][j].
+local function fields(out)
+  local lines = {}
+  for line in out:gmatch("[^\n]+") do
+    local row = {}
+    for v in (line .. "\t"):gmatch("([^\t]*)\t") do
+      row[#row + 1] = v
+    end
+    lines[#lines + 1] = row
+  end
+  return lines
+end
+
+-- The lines after the first of a script that ran its work in a pcall and
+-- printed what the pcall gave: it must have been stopped by "interrupted!".
+local function stopped(out, code)
+  assert(code == 0, "the script failed")
+  assert(out:find("^false\tinterrupted!\n"), "the code did not stop: " .. out)
+  assert(not out:find("after the statement", 1, true), "the code went on: " .. out)
+  local l = fields(out)
+  table.remove(l, 1)
+  return l
+end
+
+local function has(text, want, what)
+  assert(text:find(want, 1, true), string.format("%s: %q lacks %q", what, text, want))
+end
+
+-- A Lua function interrupted in its 50th call: 49 samples done, their mean
+-- computed here from their inputs.
+do
+  local out, err, code = child("function", [[
+local n = 0
+local function f(x)
+  n = n + 1
+  if n == 50 then ]] .. ctrl_c .. [[ while true do end end
+  return x * x
+end
+local ok, e = pcall(function()
+  r = uq.montecarlo(f, { uq.uniform(0, 1, "x") }, { samples = 1000 })
+  print("after the statement")
+end)
+print(ok, e:match("interrupted!$"))
+local sum, m = 0, 0
+for _, p in ipairs(r:points()) do local x = (p[1] + 1) / 2 sum = sum + x * x m = m + 1 end
+print(r.status, r.done, r.samples, m, r:mean("y") - sum / m, r:std("y") > 0, r.warning)
+print(tostring(r))
+print(pcall(r.enrich, r, { samples = 10 }))
+]])
+  local l = stopped(out, code)
+  assert(l[1][1] == "interrupted" and l[1][2] == "49" and l[1][3] == "1000" and l[1][4] == "49",
+         out)
+  assert(math.abs(tonumber(l[1][5])) < 1e-15 and l[1][6] == "true", out)
+  has(l[1][7], "interrupted: 49 of 1000 samples done", "r.warning")
+  has(out, "49 done, 0 failed, 951 not run (interrupted)", "tostring(r)")
+  has(out, "enrich: this result was interrupted (951 of its 1000 samples not run)", "r:enrich")
+  has(err, "uq.montecarlo: interrupted after 49 of 1000 samples; the result holds them",
+      "stderr")
+end
+
+-- Ensembles of a scenario whose Lua disturbance sends the signal at its
+-- 40th call at t = 0 and then spins: the sample under way is not done.
+local scenario = [[
+local n = 0
+local spin = uq.disturbance.define { name = "spin", params = { { name = "x", default = 0 } },
+  force = function(t)
+    if t == 0 then
+      n = n + 1
+      if n == 40 then ]] .. ctrl_c .. [[ local t0 = os.clock() while os.clock() - t0 < 3 do end end
+    end
+    return 0, 0, 0
+  end }
+local s = uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
+  disturbance = spin { x = uq.normal(0, 1) }, waypoints = { { 0, 0, 0 }, { 0, 0, 1 } }, speed = 1 }
+]]
+
+do
+  local out, err, code = child("montecarlo", scenario .. [[
+local ok, e = pcall(function()
+  r = s:montecarlo { samples = 50, outputs = { "rz" } }
+  print("after the statement")
+end)
+print(ok, e:match("interrupted!$"))
+local ys, m = r:sample("rz", 0.5), 0
+for _, y in ipairs(ys) do m = m + y / #ys end
+print(r.status, r.done, r.samples, r.kind, r:mean("rz", 0.5) - m, #r:failures(),
+      #ys == r.done and r:quantile("rz", 0.5, 0.5) ~= nil)
+]])
+  local l = stopped(out, code)
+  local done = tonumber(l[1][2])
+  assert(l[1][1] == "interrupted" and done > 0 and done < 50 and l[1][3] == "50", out)
+  assert(l[1][4] == "montecarlo" and math.abs(tonumber(l[1][5])) < 1e-12, out)
+  assert(l[1][6] == "0" and l[1][7] == "true", out)
+  has(err, string.format("scenario:montecarlo: interrupted after %d of 50 samples", done),
+      "stderr")
+end
+
+-- A fit interrupted: no surrogate is fitted; r:refit{} fits the done runs.
+do
+  local out, err, code = child("pce", scenario .. [[
+local ok, e = pcall(function()
+  r = s:pce { samples = 50, order = 1, outputs = { "rz" } }
+  print("after the statement")
+end)
+print(ok, e:match("interrupted!$"))
+local p = r:refit {}
+print(r.status, r.kind, r.done, p.kind, p.done, p.status)
+]])
+  local l = stopped(out, code)
+  assert(l[1][1] == "interrupted" and l[1][2] == "montecarlo" and l[1][4] == "pce", out)
+  assert(l[1][3] == l[1][5] and l[1][6] == "interrupted", out)
+  has(err, "scenario:pce: interrupted after", "stderr")
+  has(err, "no surrogate was fitted: r:refit{} fits one to them", "stderr")
+end
+
+-- One run: it stops at its next step and keeps what it recorded.
+do
+  local out, err, code = child("run", [[
+local sent = false
+local spin = uq.disturbance.define { name = "spin",
+  force = function(t)
+    if t >= 0.5 and not sent then
+      sent = true
+      ]] .. ctrl_c .. [[ local t0 = os.clock() while os.clock() - t0 < 3 do end
+    end
+    return 0, 0, 0
+  end }
+local s = uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
+  disturbance = spin {}, waypoints = { { 0, 0, 0 }, { 0, 0, 1 } }, speed = 1 }
+local ok, e = pcall(function()
+  run = s:run()
+  print("after the statement")
+end)
+print(ok, e:match("interrupted!$"))
+print(run.status, run.reason, run.t_end, #run:times())
+]])
+  local l = stopped(out, code)
+  assert(l[1][1] == "interrupted", out)
+  has(l[1][2], "interrupted at t = 0.5", "run.reason")
+  local t_end = tonumber(l[1][3])
+  assert(t_end >= 0.5 and t_end < 0.6 and tonumber(l[1][4]) > 10, out)
+  has(err, "scenario:run: interrupted at t = 0.5", "stderr")
+end
+
+-- Lua code of its own stops at its next instruction.
+do
+  local out, err, code = child("loop", ctrl_c .. [[ while true do end
+print("after the loop")
+]])
+  assert(code ~= 0 and out == "", out)
+  has(err, "interrupted!", "stderr")
+end
+
+os.execute("rm -r " .. dir)
+print("interrupt: all checks passed")
