@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 
+#include "message.h"
 #include "mavuq/eigen.h"
 #include "mavuq/mission.h"
 #include "mavuq/multirotor.h"
@@ -17,7 +18,7 @@ static int host_error(char *err, size_t errlen, const char *fmt, ...)
     if (err && errlen > 0) {
         va_list ap;
         va_start(ap, fmt);
-        vsnprintf(err, errlen, fmt, ap);
+        mq_message_vformat(err, errlen, fmt, ap);
         va_end(ap);
     }
     return -1;

@@ -17,17 +17,24 @@ void *mq_component_create(const mq_component *c, const mq_value *p, const mq_env
     mq_env full = *env;
     full.size = sizeof full;
     full.host = mq_host_services();
+    void *self = NULL;
     switch (c->kind) {
     case MQ_KIND_PLANT:
-        return c->ops.plant->create(c, p, &full, err, errlen);
+        self = c->ops.plant->create(c, p, &full, err, errlen);
+        break;
     case MQ_KIND_CONTROLLER:
-        return c->ops.controller->create(c, p, &full, err, errlen);
+        self = c->ops.controller->create(c, p, &full, err, errlen);
+        break;
     case MQ_KIND_DISTURBANCE:
-        return c->ops.disturbance->create(c, p, &full, err, errlen);
+        self = c->ops.disturbance->create(c, p, &full, err, errlen);
+        break;
     default:
         snprintf(err, errlen, "a %s has no instances", mq_kind_name(c->kind));
-        return NULL;
+        break;
     }
+    if (errlen > 0)
+        err[errlen - 1] = '\0'; /* a message left unterminated */
+    return self;
 }
 
 void mq_component_destroy(const mq_component *c, void *self)

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mavuq/mavuq.h"
 #include "mavuq/mission.h"
 
 struct mq_mission {
@@ -13,11 +14,14 @@ struct mq_mission {
     double speed;
 };
 
-/* Report why a mission cannot be made; returns NULL. */
+/* Report why a mission cannot be made: fmt with the value x as given
+ * (a %s); returns NULL. */
 static mq_mission *refuse(char *errmsg, int errlen, const char *fmt, double x)
 {
+    char given[32];
+    mq_format_number(x, given, sizeof given);
     if (errmsg && errlen > 0)
-        snprintf(errmsg, (size_t)errlen, fmt, x);
+        snprintf(errmsg, (size_t)errlen, fmt, given);
     return NULL;
 }
 
@@ -26,14 +30,17 @@ mq_mission *mq_mission_new(const double *points, int npoints, double speed, char
 {
     if (npoints < 2)
         return refuse(errmsg, errlen,
-                      "waypoints: expected at least two points (a start and a waypoint), got %g",
+                      "waypoints: expected at least two points (a start and a waypoint), got %s",
                       npoints);
     for (int i = 0; i < 3 * npoints; i++)
-        if (!isfinite(points[i]))
-            return refuse(errmsg, errlen, "waypoints: expected finite coordinates, got %g",
-                          points[i]);
+        if (!isfinite(points[i])) {
+            char fmt[96];
+            snprintf(fmt, sizeof fmt, "waypoints[%d][%d]: expected a finite number, got %%s",
+                     i / 3 + 1, i % 3 + 1);
+            return refuse(errmsg, errlen, fmt, points[i]);
+        }
     if (!(speed > 0 && isfinite(speed)))
-        return refuse(errmsg, errlen, "speed: expected a number > 0 m/s, got %g", speed);
+        return refuse(errmsg, errlen, "speed: expected a number > 0 m/s, got %s", speed);
     mq_mission *m = calloc(1, sizeof *m);
     if (m) {
         m->p = malloc(sizeof(double) * 3 * (size_t)npoints);
@@ -53,7 +60,7 @@ mq_mission *mq_mission_new(const double *points, int npoints, double speed, char
     }
     if (!(m->s[npoints - 1] > 0)) {
         mq_mission_free(m);
-        return refuse(errmsg, errlen, "waypoints: expected a path of positive length, got %g m",
+        return refuse(errmsg, errlen, "waypoints: expected a path of positive length, got %s m",
                       0);
     }
     return m;

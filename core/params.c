@@ -46,17 +46,6 @@ void mq_param_expectation(const mq_param *s, char *buf, size_t len)
         snprintf(buf, len, "a finite %s%s%s", whole ? "whole number" : "number", unit, s->unit);
 }
 
-/* x as given, in as few digits as tell it apart: 100000001 is not 1e+08,
- * the limit it exceeds. */
-static void format_given(double x, char *buf, size_t len)
-{
-    for (int digits = 6; digits <= 17; digits++) {
-        snprintf(buf, len, "%.*g", digits, x);
-        if (strtod(buf, NULL) == x)
-            return;
-    }
-}
-
 /* MQ_OK when x is acceptable as one number of spec s; else an error naming
  * field (with the element index when elem > 0). */
 static mq_errcode check_number(const mq_param *s, int elem, double x, mq_error *err)
@@ -84,7 +73,7 @@ static mq_errcode check_number(const mq_param *s, int elem, double x, mq_error *
     if (isnan(x))
         return mq_error_set(err, MQ_ERR_INVALID, "%s: expected %s, got nan", field, expect);
     char given[32];
-    format_given(x, given, sizeof given);
+    mq_format_number(x, given, sizeof given);
     return mq_error_set(err, MQ_ERR_INVALID, "%s: expected %s, got %s", field, expect, given);
 }
 

@@ -54,15 +54,35 @@ typedef struct {
     long long steps, stride; /* steps in all, steps between recorded samples */
 } plan;
 
+/* Whether every value of d is finite; if not, says which one in msg. */
+static int wrench_is_finite(const mq_wrench *d, char *msg, size_t len)
+{
+    static const char *const parts[] = { "force", "torque", "wind" };
+    const double *v[] = { d->force, d->torque, d->wind };
+    for (int p = 0; p < 3; p++)
+        for (int i = 0; i < 3; i++)
+            if (!isfinite(v[p][i])) {
+                char given[32];
+                mq_format_number(v[p][i], given, sizeof given);
+                snprintf(msg, len, "gave a non-finite %s (%s[%d] = %s)", parts[p], parts[p],
+                         i + 1, given);
+                return 0;
+            }
+    return 1;
+}
+
 /* The disturbances summed at (t, x); a failure is kept in s. */
 static mq_wrench disturbance_sum(loop_state *s, double t, const double *x)
 {
     mq_wrench sum = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
     for (int j = 0; j < s->ndist && !s->dist_failed; j++) {
         mq_wrench d = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
+        s->dist_msg[0] = '\0';
         if (s->dist[j]->eval(s->dist_self[j], t, x, &d, s->dist_msg, sizeof s->dist_msg) != 0) {
             s->dist_failed = j + 1;
             s->dist_msg[sizeof s->dist_msg - 1] = '\0'; /* a message left unterminated */
+        } else if (!wrench_is_finite(&d, s->dist_msg, sizeof s->dist_msg)) {
+            s->dist_failed = j + 1;
         }
         for (int i = 0; i < 3; i++) {
             sum.force[i] += d.force[i];
@@ -271,8 +291,18 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
     for (long long k = 0;; k++) {
         double t = (double)k * pl->dt;
         run->t_end = t;
+        msg[0] = '\0';
         if (s->ctrl->update(s->ctrl_self, t, x, u, sig, msg, sizeof msg) != 0) {
             msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
+            fail_in(run, t, "controller", s->ctrl_name, msg);
+            return;
+        }
+        int bad = first_non_finite(nu, u);
+        if (bad >= 0) {
+            char given[32];
+            mq_format_number(u[bad], given, sizeof given);
+            snprintf(msg, sizeof msg, "gave a non-finite command (%s = %s)",
+                     s->plant->inputs[bad].name, given);
             fail_in(run, t, "controller", s->ctrl_name, msg);
             return;
         }
@@ -315,7 +345,9 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
         }
         int i = first_non_finite(nx, x);
         if (i >= 0) {
-            snprintf(msg, sizeof msg, "(%s = %g)", s->plant->states[i].name, x[i]);
+            char given[32];
+            mq_format_number(x[i], given, sizeof given);
+            snprintf(msg, sizeof msg, "(%s = %s)", s->plant->states[i].name, given);
             fail(run, t + pl->dt, "non-finite state ", msg);
             return;
         }

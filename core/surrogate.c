@@ -95,9 +95,11 @@ mq_errcode mq_surrogate_plan(const mq_component *method, const mq_params *option
     mq_fit_data shape = { sizeof shape, mq_host_services(), space, d, germs, 0, NULL, NULL, 0,
                           NULL, 0, 0, 1 };
     char msg[MQ_ERRMSG_SIZE] = "";
-    if (plan && plan(method, mq_params_values(options), &shape, out, msg, sizeof msg) != 0)
+    if (plan && plan(method, mq_params_values(options), &shape, out, msg, sizeof msg) != 0) {
+        msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
         return mq_error_set(err, MQ_ERR_INVALID, "%s: %s", method->name,
                             msg[0] ? msg : "refused its options");
+    }
     return MQ_OK;
 }
 
@@ -159,6 +161,7 @@ static void *fit_with(const mq_surrogate *s, fit_input *in, mq_fit_report *repor
                              sizeof msg);
     if (blas > 0)
         mq_blas_threads_set(blas);
+    msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
     if (!self)
         mq_error_set(err, MQ_ERR_INVALID, "%s: %s", s->method->name,
                      msg[0] ? msg : "refused the samples");
@@ -214,13 +217,46 @@ static void check_variance(mq_surrogate *s, const fit_input *in)
              "lower the degree or add samples", count, s->nout, EXCESS_SE, name, worst_ratio);
 }
 
+/* MQ_OK when s answers in finite numbers where it must: its values at the
+ * germs' origin and, by its own op, its moments, for every output; else
+ * an error naming the method and the first output that is not. */
+static mq_errcode check_finite(mq_surrogate *s, mq_error *err)
+{
+    void (*moments)(void *, int, double *, double *) = OP(s, moments);
+    double *at = malloc(sizeof(double) * (size_t)s->nout);
+    double *origin = calloc((size_t)(s->d > 0 ? s->d : 1), sizeof(double));
+    mq_errcode rc = MQ_OK;
+    if (!at || !origin)
+        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    else
+        s->ops->eval(s->self, 1, origin, 0, s->nout, at);
+    for (int o = 0; rc == MQ_OK && o < s->nout; o++) {
+        double mean = 0, var = 0;
+        if (moments)
+            moments(s->self, o, &mean, &var);
+        if (isfinite(at[o]) && isfinite(mean) && isfinite(var))
+            continue;
+        char name[96], v[3][32];
+        output_name(s->study, o, name, sizeof name);
+        mq_format_number(at[o], v[0], sizeof v[0]);
+        mq_format_number(mean, v[1], sizeof v[1]);
+        mq_format_number(var, v[2], sizeof v[2]);
+        rc = mq_error_set(err, MQ_ERR_MODEL, "%s: gave a non-finite answer for output %s "
+                          "(value %s at the germs' origin, mean %s, variance %s)",
+                          s->method->name, name, v[0], v[1], v[2]);
+    }
+    free(at);
+    free(origin);
+    return rc;
+}
+
 mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *options,
                                mq_study *study, mq_error *err)
 {
     mq_surrogate *s = surrogate_new(method, options, study, err);
     if (!s)
         return NULL;
-    int n = mq_study_samples(study), done = mq_study_done(study);
+    int n = mq_study_samples(study), done = mq_study_done(study), fitted = 0;
     int quadrature = (s->ops->flags & MQ_SURROGATE_QUADRATURE) != 0;
     if (quadrature && !mq_study_weights(study))
         mq_error_set(err, MQ_ERR_INVALID, "design: method '%s' fits by quadrature: expected a "
@@ -238,12 +274,13 @@ mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *opti
             if (!quadrature)
                 in.data.w = NULL;
             s->self = fit_with(s, &in, &s->report, err);
-            if (s->self)
+            fitted = s->self && check_finite(s, err) == MQ_OK;
+            if (fitted)
                 check_variance(s, &in);
             fit_input_free(&in);
         }
     }
-    if (!s->self) {
+    if (!fitted) {
         mq_surrogate_free(s);
         return NULL;
     }
@@ -511,13 +548,14 @@ mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *opt
         mq_fit_data shape = { sizeof shape, mq_host_services(), mq_study_space(study), s->d,
                               germs, 0, NULL, NULL, s->nout, NULL, mq_study_series(study),
                               mq_study_times(study), 1 };
-        if (!(s->self = load(method, mq_params_values(options), &shape, buf, len, msg,
-                             sizeof msg)))
+        s->self = load(method, mq_params_values(options), &shape, buf, len, msg, sizeof msg);
+        msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
+        if (!s->self)
             mq_error_set(err, MQ_ERR_INVALID, "%s: %s", method->name,
                          msg[0] ? msg : "refused the bytes");
     }
     free(germs);
-    if (!s->self) {
+    if (!s->self || check_finite(s, err) != MQ_OK) {
         mq_surrogate_free(s);
         return NULL;
     }

@@ -304,7 +304,7 @@ static void read_param(lua_State *L, lua_model *m, int i, int idx)
 /* uq.disturbance.define{ name=, doc=, params=, force= } -> the constructor */
 static int define(lua_State *L)
 {
-    luaL_checktype(L, 1, LUA_TTABLE);
+    lbind_check_table(L, 1, "uq.disturbance.define", "definition");
     lua_model *m = lua_newuserdatauv(L, sizeof *m, 0);
     memset(m, 0, sizeof *m);
     int ud = lua_gettop(L);

@@ -153,8 +153,7 @@ static int refit(lua_State *L)
     const char *fn = "refit";
     mq_result *r = lbind_check_result(L, 1);
     lbind_check_args(L, 1, 1, fn, "({ method=, options })");
-    if (!lua_isnoneornil(L, 2))
-        luaL_checktype(L, 2, LUA_TTABLE);
+    lbind_opt_table(L, 2, fn, "options");
     mq_study *study = mq_result_study(r);
     const mq_surrogate *own = mq_result_surrogate(r);
     if (!lua_istable(L, 2) || lua_getfield(L, 2, "method") == LUA_TNIL)

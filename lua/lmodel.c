@@ -231,8 +231,8 @@ void lbind_set_params(lua_State *L, int midx, int idx, const char *const *skip)
     lua_pushnil(L);
     while (lua_next(L, idx)) {
         if (lua_type(L, -2) != LUA_TSTRING)
-            luaL_error(L, "%s: parameters are named by strings, got a %s key", m->label,
-                       luaL_typename(L, -2));
+            luaL_error(L, "%s: parameters are named by strings, got the %s key [%s]", m->label,
+                       luaL_typename(L, -2), luaL_tolstring(L, -2, NULL));
         const char *key = lbind_text(L, -2, m->label, "parameter name");
         int skipped = strcmp(key, "preset") == 0;
         for (const char *const *s = skip; s && *s && !skipped; s++)
@@ -277,8 +277,7 @@ void lbind_model_bindings(lua_State *L, int midx)
 int lbind_model_new(lua_State *L)
 {
     const mq_component *c = lua_touserdata(L, lua_upvalueindex(2));
-    if (!lua_isnoneornil(L, 1))
-        luaL_checktype(L, 1, LUA_TTABLE);
+    lbind_opt_table(L, 1, c->name, "parameters");
     lbind_push_model(L, c, NULL, NULL, lua_upvalueindex(1));
     if (lua_istable(L, 1))
         lbind_set_params(L, lua_gettop(L), 1, NULL);

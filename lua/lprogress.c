@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "lprogress.h"
+#include "lutil.h"
 
 static int quiet;
 
@@ -64,6 +65,9 @@ void lbind_progress_end(lbind_progress *p)
 int lbind_quiet(lua_State *L)
 {
     int before = quiet;
+    lbind_check_args(L, 0, 1, "uq.quiet", "([flag])");
+    if (!lua_isnoneornil(L, 1) && !lua_isboolean(L, 1))
+        return luaL_error(L, "uq.quiet: flag: expected a boolean, got %s", luaL_typename(L, 1));
     if (!lua_isnoneornil(L, 1))
         quiet = lua_toboolean(L, 1);
     lua_pushboolean(L, before);

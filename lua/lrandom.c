@@ -164,14 +164,14 @@ static int random_unm(lua_State *L)
 
 static int random_tostring(lua_State *L)
 {
-    lbind_push_random_string(L, luaL_checkudata(L, 1, RANDOM_T));
+    lbind_push_random_string(L, lbind_check_self(L, 1, RANDOM_T, "random input"));
     return 1;
 }
 
 /* r.kind, r.name, r.germ, the two parameters by name, r.scale, r.offset. */
 static int random_index(lua_State *L)
 {
-    random_input *r = luaL_checkudata(L, 1, RANDOM_T);
+    random_input *r = lbind_check_self(L, 1, RANDOM_T, "random input");
     const char *key = lbind_text(L, 2, "random input", "field");
     if (strcmp(key, "scale") == 0)
         lua_pushnumber(L, r->scale);
@@ -198,7 +198,7 @@ static int random_index(lua_State *L)
 /* __complete: the fields, for TAB completion. */
 static int random_complete(lua_State *L)
 {
-    random_input *r = luaL_checkudata(L, 1, RANDOM_T);
+    random_input *r = lbind_check_self(L, 1, RANDOM_T, "random input");
     const char *const fields[] = { "kind", "name", "germ", param_names[r->dist.kind][0],
                                    param_names[r->dist.kind][1], "scale", "offset", NULL };
     lbind_push_names(L, fields, NULL, 0);

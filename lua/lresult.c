@@ -20,13 +20,13 @@ mq_result *lbind_check_result(lua_State *L, int idx)
 {
     result_box *b = lbind_check_self(L, idx, RESULT_T, "result");
     if (!b->r)
-        luaL_error(L, "result: already closed");
+        lbind_closed(L, RESULT_T, "result");
     return b->r;
 }
 
 static int result_gc(lua_State *L)
 {
-    result_box *b = luaL_checkudata(L, 1, RESULT_T);
+    result_box *b = lbind_check_self(L, 1, RESULT_T, "result");
     mq_result_free(b->r);
     b->r = NULL;
     return 0;
@@ -70,7 +70,7 @@ static target get_target(lua_State *L, const mq_result *r, const char *fn)
     target t = { series ? index * nt : mq_study_series(s) * nt + index, series ? nt : 1, series };
     if (series && !lua_isnoneornil(L, 3)) {
         int k;
-        if (mq_study_time_index(s, luaL_checknumber(L, 3), &k, &err) != MQ_OK)
+        if (mq_study_time_index(s, lbind_check_number(L, 3, fn, "t"), &k, &err) != MQ_OK)
             luaL_error(L, "%s: %s", fn, err.msg);
         t.first += k;
         t.count = 1;
@@ -169,7 +169,7 @@ static int single_output(lua_State *L, const mq_result *r, const char *fn)
 static int result_quantile(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
-    double q = luaL_checknumber(L, 3); /* checked by mq_result_quantile */
+    double q = lbind_check_number(L, 3, "quantile", "q"); /* its range: mq_result_quantile */
     lua_remove(L, 3); /* name, then t */
     int o = single_output(L, r, "quantile");
     double value;
@@ -295,7 +295,7 @@ static int result_eval(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
     mq_surrogate *sur = need_surrogate(L, r, "eval");
-    luaL_checktype(L, 2, LUA_TTABLE);
+    lbind_check_table(L, 2, "eval", "xi");
     const mq_study *s = mq_result_study(r);
     int d = mq_study_dim(s);
     if (luaL_len(L, 2) != d)
@@ -428,7 +428,7 @@ static int result_write_csv(lua_State *L)
     const mq_study *s = mq_result_study(r);
     unsigned flags = 0;
     if (!lua_isnoneornil(L, 4)) {
-        luaL_checktype(L, 4, LUA_TTABLE);
+        lbind_check_table(L, 4, "write_csv", "options");
         flags = lbind_csv_flags(L, 4, "write_csv");
     }
     int wanted = lua_istable(L, 3) ? (int)luaL_len(L, 3) : 0;
@@ -437,13 +437,14 @@ static int result_write_csv(lua_State *L)
         lua_geti(L, 3, k);
         int series, index;
         mq_error err;
-        if (!lua_isstring(L, -1) ||
-            mq_study_find(s, lbind_text(L, -1, "write_csv", "names"), &series, &index, &err) !=
-                MQ_OK ||
-            !series)
-            return luaL_error(L, "write_csv: names[%d]: expected the name of a series, got %s",
-                              k, lua_isstring(L, -1) ? lua_tostring(L, -1)
-                                                     : luaL_typename(L, -1));
+        char what[32];
+        snprintf(what, sizeof what, "names[%d]", k);
+        const char *name = lbind_text(L, -1, "write_csv", what);
+        if (mq_study_find(s, name, &series, &index, &err) != MQ_OK)
+            return luaL_error(L, "write_csv: %s: %s", what, err.msg);
+        if (!series)
+            return luaL_error(L, "write_csv: %s: expected the name of a series, got the scalar "
+                                 "'%s'", what, name);
         lua_pop(L, 1);
         pick[k - 1] = index;
     }
@@ -509,7 +510,7 @@ static void add_fit_line(luaL_Buffer *b, mq_result *r, const char *name, int fir
  * a surrogate a line per output on its fit. */
 static int result_tostring(lua_State *L)
 {
-    result_box *box = luaL_checkudata(L, 1, RESULT_T);
+    result_box *box = lbind_check_self(L, 1, RESULT_T, "result");
     if (!box->r) {
         lua_pushliteral(L, "result (closed)");
         return 1;

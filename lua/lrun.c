@@ -17,13 +17,13 @@ static mq_run *check_run(lua_State *L, int idx)
 {
     run_box *rb = lbind_check_self(L, idx, RUN_T, "run");
     if (!rb->run)
-        luaL_error(L, "run: already closed");
+        lbind_closed(L, RUN_T, "run");
     return rb->run;
 }
 
 static int run_gc(lua_State *L)
 {
-    run_box *rb = luaL_checkudata(L, 1, RUN_T);
+    run_box *rb = lbind_check_self(L, 1, RUN_T, "run");
     mq_run_free(rb->run);
     rb->run = NULL;
     return 0;
@@ -37,7 +37,7 @@ static int run_len(lua_State *L)
 
 static int run_tostring(lua_State *L)
 {
-    run_box *rb = luaL_checkudata(L, 1, RUN_T);
+    run_box *rb = lbind_check_self(L, 1, RUN_T, "run");
     if (!rb->run) {
         lua_pushliteral(L, "run (closed)");
         return 1;
@@ -98,7 +98,7 @@ static void push_sample(lua_State *L, mq_run *r, int k)
 static int run_sample(lua_State *L)
 {
     mq_run *r = check_run(L, 1);
-    lua_Integer i = luaL_checkinteger(L, 2), n = mq_run_samples(r);
+    lua_Integer i = lbind_check_integer(L, 2, "run:sample", "index"), n = mq_run_samples(r);
     if (i < 1 || i > n)
         return luaL_error(L, "run:sample: index: expected an integer in [1, %d], got %I", (int)n,
                           i);
@@ -149,13 +149,13 @@ static int run_write_csv(lua_State *L)
     const char *path = lbind_text(L, 2, "run:write_csv", "path");
     unsigned flags = 0;
     if (!lua_isnoneornil(L, 4)) {
-        luaL_checktype(L, 4, LUA_TTABLE);
+        lbind_check_table(L, 4, "run:write_csv", "options");
         flags = lbind_csv_flags(L, 4, "run:write_csv");
     }
     const char *cols[256];
     int n = 0;
     if (!lua_isnoneornil(L, 3)) {
-        luaL_checktype(L, 3, LUA_TTABLE);
+        lbind_check_table(L, 3, "run:write_csv", "columns");
         n = (int)luaL_len(L, 3);
         if (n > 256)
             return luaL_error(L, "run:write_csv: columns: expected at most 256 names, got %d", n);

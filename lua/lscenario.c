@@ -100,9 +100,12 @@ static mq_mission *read_mission(lua_State *L, const char *label, int idx)
     double *pts = lua_newuserdatauv(L, sizeof(double) * 3 * (size_t)(n > 0 ? n : 1), 0);
     for (int i = 1; i <= n; i++) {
         int t = lua_geti(L, wp, i);
-        if (t != LUA_TTABLE || luaL_len(L, -1) != 3)
+        if (t != LUA_TTABLE)
             luaL_error(L, "%s: waypoints[%d]: expected a point {x, y, z}, got %s", label, i,
-                       t == LUA_TTABLE ? "a table of another length" : lua_typename(L, t));
+                       lua_typename(L, t));
+        if (luaL_len(L, -1) != 3)
+            luaL_error(L, "%s: waypoints[%d]: expected a point {x, y, z}, got a table of %d "
+                          "values", label, i, (int)luaL_len(L, -1));
         for (int a = 0; a < 3; a++) {
             if (lua_geti(L, -1, a + 1) != LUA_TNUMBER)
                 luaL_error(L, "%s: waypoints[%d][%d]: expected a number, got %s", label, i, a + 1,
@@ -123,7 +126,7 @@ static mq_mission *read_mission(lua_State *L, const char *label, int idx)
 /* Push a scenario made from the table at index 1; label prefixes errors. */
 static void push_scenario(lua_State *L, const char *label)
 {
-    luaL_checktype(L, 1, LUA_TTABLE);
+    lbind_check_table(L, 1, label, "settings");
     scenario *s = lua_newuserdatauv(L, sizeof *s, UV_COUNT);
     s->mission = NULL;
     luaL_setmetatable(L, SCENARIO_T);

@@ -77,8 +77,7 @@ static const char *const own_keys[] = { "outputs", "scramble", NULL };
  * options model and returns its parameters. */
 static mq_params *read_options(lua_State *L, int idx, const mq_schema *schema, const char *fn)
 {
-    if (!lua_isnoneornil(L, idx))
-        luaL_checktype(L, idx, LUA_TTABLE);
+    lbind_opt_table(L, idx, fn, "options");
     model *m = lbind_push_model(L, NULL, schema, fn, 0);
     if (lua_istable(L, idx))
         lbind_set_params(L, lua_gettop(L), idx, own_keys);
@@ -472,8 +471,7 @@ static mq_design *fit_design(lua_State *L, const char *fn, const mq_params *p, i
 static int scenario_fit(lua_State *L, int midx, const char *fn)
 {
     static const char *const skip[] = { "method", "outputs", "scramble", NULL };
-    if (!lua_isnoneornil(L, 2))
-        luaL_checktype(L, 2, LUA_TTABLE);
+    lbind_opt_table(L, 2, fn, "options");
     model *method = lua_touserdata(L, midx);
     mq_params *p = lbind_push_model(L, NULL, &fit_schema, fn, 0)->p;
     if (lua_istable(L, 2))
@@ -569,7 +567,7 @@ static int scenario_montecarlo(lua_State *L)
  * the list of their names. */
 static void function_space(lua_State *L, int idx, space *sp, const char *fn)
 {
-    luaL_checktype(L, idx, LUA_TTABLE);
+    lbind_check_table(L, idx, fn, "inputs");
     int n = (int)luaL_len(L, idx);
     memset(sp, 0, sizeof *sp);
     sp->dists = lua_newuserdatauv(L, sizeof(mq_dist) * (size_t)(n + 1), 0);

@@ -61,13 +61,97 @@ void lbind_error_text(lua_State *L, int idx, char *buf, size_t len)
     lua_pop(L, 1);
 }
 
+/* Push the name of the running C function among the methods (or the
+ * metamethods) of metatable type, or "?" when it is neither. */
+static void push_method_name(lua_State *L, const char *type)
+{
+    lua_Debug ar;
+    int top = lua_gettop(L);
+    if (lua_getstack(L, 0, &ar) && lua_getinfo(L, "f", &ar)) {
+        int fn = lua_gettop(L);
+        luaL_getmetatable(L, type);
+        int mt = lua_gettop(L);
+        if (lua_istable(L, mt) && lua_getfield(L, mt, "__index") == LUA_TFUNCTION &&
+            lua_getupvalue(L, -1, 1) && lua_istable(L, -1)) {
+            for (lua_pushnil(L); lua_next(L, -2); lua_pop(L, 1))
+                if (lua_rawequal(L, -1, fn) && lua_type(L, -2) == LUA_TSTRING) {
+                    lua_pushvalue(L, -2);
+                    lua_replace(L, top + 1);
+                    lua_settop(L, top + 1);
+                    return;
+                }
+        }
+        for (lua_pushnil(L); lua_istable(L, mt) && lua_next(L, mt); lua_pop(L, 1))
+            if (lua_rawequal(L, -1, fn) && lua_type(L, -2) == LUA_TSTRING) {
+                lua_pushvalue(L, -2);
+                lua_replace(L, top + 1);
+                lua_settop(L, top + 1);
+                return;
+            }
+    }
+    lua_settop(L, top);
+    lua_pushliteral(L, "?");
+}
+
 void *lbind_check_self(lua_State *L, int idx, const char *type, const char *what)
 {
     void *p = luaL_testudata(L, idx, type);
-    if (!p)
-        luaL_error(L, "%s: expected a %s as argument %d (call its methods with a colon, "
-                   "x:method(...)), got %s", what, what, idx, luaL_typename(L, idx));
+    if (!p) {
+        push_method_name(L, type);
+        const char *name = lua_tostring(L, -1);
+        luaL_error(L, "%s:%s: expected a %s as argument %d (call its methods with a colon, "
+                   "x:%s(...)), got %s", what, name, what, idx, name, luaL_typename(L, idx));
+    }
     return p;
+}
+
+int lbind_closed(lua_State *L, const char *type, const char *what)
+{
+    push_method_name(L, type);
+    return luaL_error(L, "%s:%s: this %s is closed (a <close> variable went out of scope)", what,
+                      lua_tostring(L, -1), what);
+}
+
+/* Raise "fn: what: expected <want>, got <the type at idx>". */
+static int refuse_type(lua_State *L, int idx, const char *fn, const char *what, const char *want)
+{
+    return luaL_error(L, "%s: %s: expected %s, got %s", fn, what, want,
+                      lua_isnone(L, idx) ? "no value" : luaL_typename(L, idx));
+}
+
+void lbind_check_table(lua_State *L, int idx, const char *fn, const char *what)
+{
+    if (!lua_istable(L, idx))
+        refuse_type(L, idx, fn, what, "a table");
+}
+
+int lbind_opt_table(lua_State *L, int idx, const char *fn, const char *what)
+{
+    if (lua_isnoneornil(L, idx))
+        return 0;
+    lbind_check_table(L, idx, fn, what);
+    return 1;
+}
+
+double lbind_check_number(lua_State *L, int idx, const char *fn, const char *what)
+{
+    if (lua_type(L, idx) != LUA_TNUMBER)
+        refuse_type(L, idx, fn, what, "a number");
+    return lua_tonumber(L, idx);
+}
+
+lua_Integer lbind_check_integer(lua_State *L, int idx, const char *fn, const char *what)
+{
+    int exact;
+    lua_Integer i = lua_tointegerx(L, idx, &exact);
+    if (lua_type(L, idx) != LUA_TNUMBER)
+        refuse_type(L, idx, fn, what, "an integer");
+    if (!exact) {
+        char given[32];
+        mq_format_number(lua_tonumber(L, idx), given, sizeof given);
+        luaL_error(L, "%s: %s: expected an integer, got %s", fn, what, given);
+    }
+    return i;
 }
 
 void lbind_push_names(lua_State *L, const char *const *list, const char *const *names, int n)

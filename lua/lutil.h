@@ -32,10 +32,23 @@ void lbind_read_only(lua_State *L, const char *what, const char *why);
 void lbind_error_text(lua_State *L, int idx, char *buf, size_t len);
 
 /* The userdata of metatable `type` at idx, the object a method of a
- * `what` (such as "result") works on; anything else is an error that says
- * so and how to call a method ("r:mean(...)", with a colon), not luaL's
- * "bad argument #1 to '?'". */
+ * `what` (such as "result") works on; anything else is an error that
+ * names the method and says how to call it ("result:mean: ... x:mean(...)",
+ * with a colon), not luaL's "bad argument #1 to '?'". */
 void *lbind_check_self(lua_State *L, int idx, const char *type, const char *what);
+
+/* Raise the error that the running method of a `what` of metatable type
+ * was called on one already closed: "result:mean: this result is closed". */
+int lbind_closed(lua_State *L, const char *type, const char *what);
+
+/* Arguments checked with errors "fn: what: expected <kind>, got <given>"
+ * (luaL's name the function '?' when it is called through a variable):
+ * a table at idx; an optional one (returns 1 when there is one); a number;
+ * an integer (a float with an integer value is one). */
+void lbind_check_table(lua_State *L, int idx, const char *fn, const char *what);
+int lbind_opt_table(lua_State *L, int idx, const char *fn, const char *what);
+double lbind_check_number(lua_State *L, int idx, const char *fn, const char *what);
+lua_Integer lbind_check_integer(lua_State *L, int idx, const char *fn, const char *what);
 
 /* The CSV writers' flags from the options table at idx ({ units = true }),
  * or a raised error naming fn and the unknown option. */

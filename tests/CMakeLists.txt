@@ -3,8 +3,10 @@
 # Test plugins: a good one, ones built for another major ABI (and the old
 # layout of ABI 4), one claiming a newer minor, one without an entry, one
 # whose entry is data, one with a short ops table, a controller that fails
-# on purpose, and one that takes a name of the API.
-foreach(p push wrong_abi old_abi newer_minor no_entry entry_data short_ops faulty shadow)
+# on purpose, one that takes a name of the API, and a disturbance and a
+# surrogate method that misbehave (NaN answers, failures without a message).
+foreach(p push wrong_abi old_abi newer_minor no_entry entry_data short_ops faulty shadow
+    wild_gust wild_fit)
   add_library(test_plugin_${p} MODULE plugins/${p}.c)
   target_include_directories(test_plugin_${p} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
   target_link_libraries(test_plugin_${p} PRIVATE mavuq_flags)
@@ -69,7 +71,8 @@ if(BLAS_LIBRARIES MATCHES "openblas")
 endif()
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
 foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models plot
-    robustness aero turbulence parametric surrogates lua_errors sparse nul_bytes)
+    robustness aero turbulence parametric surrogates lua_errors sparse nul_bytes hostile_plugins
+    bad_input_corpus)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
@@ -79,6 +82,16 @@ endforeach()
 add_test(NAME lua_plot_failure COMMAND mavuq_shell ${_lua_dir}/plot_failure.lua)
 set_tests_properties(lua_plot_failure PROPERTIES ENVIRONMENT
   "LUA_PATH=${_lua_dir}/?.lua;PATH=${_lua_dir}/fixtures/fake_gnuplot:$ENV{PATH}")
+
+# The API fuzzer: 20 000 seeded random calls (under the sanitizers in the
+# sanitize build), in a directory of their own for the files they write;
+# its summary goes to stderr, what the calls print to stdout is dropped.
+# scripts/fuzz.sh runs it longer, over many seeds.
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_out)
+add_test(NAME lua_fuzz COMMAND sh -c "\"$0\" \"$1\" 1 20000 >/dev/null"
+  $<TARGET_FILE:mavuq_shell> ${_lua_dir}/fuzz.lua)
+set_tests_properties(lua_fuzz PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_out
+  TIMEOUT 600)
 
 # Ctrl-C keeps what was done: children of mavuq interrupt themselves.
 add_test(NAME lua_interrupt COMMAND mavuq_shell ${_lua_dir}/interrupt.lua

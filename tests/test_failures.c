@@ -1,8 +1,8 @@
 /*
  * test_failures.c - a run that fails while flying stops with the reason and
  * the time and keeps what it recorded until then: a controller that reports
- * failure, one that commands NaN (a non-finite state), and a vehicle that
- * falls through the floor at the time free fall predicts.
+ * failure, one that commands NaN (blamed before it reaches the state), and
+ * a vehicle that falls through the floor at the time free fall predicts.
  */
 #include <math.h>
 
@@ -46,7 +46,7 @@ static void test_controller_failure(const mq_component *faulty)
     mq_params_free(cp);
 }
 
-static void test_nan_state(const mq_component *faulty)
+static void test_nan_command(const mq_component *faulty)
 {
     mq_params *cp = mq_params_new(&faulty->schema);
     mq_error err;
@@ -54,9 +54,9 @@ static void test_nan_state(const mq_component *faulty)
     set_number(cp, "at", 1.2);
     mq_run *run = fly(faulty, cp, -100, 1);
     CHECK(mq_run_get_status(run) == MQ_RUN_FAILED, "status %d", mq_run_get_status(run));
-    CHECK_CONTAINS(mq_run_reason(run), "non-finite state (");
-    CHECK_CONTAINS(mq_run_reason(run), "= nan) at t = 1.201 s");
-    CHECK(mq_run_samples(run) == 121, "samples %d", mq_run_samples(run));
+    CHECK_CONTAINS(mq_run_reason(run),
+                   "controller 'faulty': gave a non-finite command (omega_cmd1 = nan) at t = 1.2 s");
+    CHECK(mq_run_samples(run) == 120, "samples %d (t = 0 .. 1.19)", mq_run_samples(run));
     mq_run_free(run);
     mq_params_free(cp);
 }
@@ -87,7 +87,7 @@ int main(void)
     CHECK(faulty != NULL, "%s", err.msg);
     if (faulty) {
         test_controller_failure(faulty);
-        test_nan_state(faulty);
+        test_nan_command(faulty);
     }
     test_floor();
     mq_registry_free(reg);

@@ -84,10 +84,10 @@ local twice = uq.scenario { plant = uq.plant.quadrotor { mass = uq.normal(0.43, 
 refused({ "scenario:montecarlo", "inputs", "'m' for inputs 1 and 2" }, twice.montecarlo, twice,
         { samples = 4 })
 
--- a method called with a dot names its object, not '?'
-refused({ "result: expected a result as argument 1", "with a colon", "got number" }, good.mean, 5,
-        "rx")
-refused({ "scenario: expected a scenario as argument 1", "got string" }, s.run, "s")
+-- a method called with a dot names itself and its object, not '?'
+refused({ "result:mean: expected a result as argument 1", "x:mean(...)", "got number" },
+        good.mean, 5, "rx")
+refused({ "scenario:run: expected a scenario as argument 1", "got string" }, s.run, "s")
 
 -- assignments to read-only objects say so
 refused({ "result: cannot set 'done'", "read-only" }, function() good.done = 1 end)

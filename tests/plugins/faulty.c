@@ -1,12 +1,15 @@
 /* faulty.c - a test controller that hovers, then at time `at` fails: it
- * reports an error ("fail") or commands NaN rotor speeds ("nan"). */
+ * reports an error ("fail"), commands NaN rotor speeds ("nan"), or fails
+ * without a message ("silent") or with one that is not terminated
+ * ("garbage"). */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "mavuq/plugin.h"
 
 static const mq_param params[] = {
-    { "mode", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "fail|nan", "how it fails" },
+    { "mode", MQ_CHOICE, 1, 0, NULL, 0, 0, 3, 0, "", "fail|nan|silent|garbage", "how it fails" },
     { "at", MQ_NUMBER, 1, 0.5, NULL, 0, 0, 1e3, 0, "s", NULL, "when it fails" },
 };
 
@@ -40,6 +43,12 @@ static int update(void *self, double t, const double *x, double *u, double *sign
     const faulty *f = self;
     if (t >= f->at && f->mode == 0)
         return f->host->error(err, errlen, "simulated solver failure");
+    if (t >= f->at && f->mode == 2)
+        return -1;
+    if (t >= f->at && f->mode == 3) {
+        memset(err, 'x', errlen);
+        return -1;
+    }
     for (int i = 0; i < 4; i++)
         u[i] = t >= f->at ? NAN : f->hover;
     return 0;

@@ -54,6 +54,9 @@ MQ_API mq_errcode mq_error_set(mq_error *err, mq_errcode code, const char *fmt, 
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
+/* x as an error message gives a value: in as few digits as tell it apart
+ * (100000001 is not 1e+08, the limit it exceeds), NaN as "nan". */
+MQ_API void mq_format_number(double x, char *buf, size_t len);
 
 /* ---- registry -------------------------------------------------------- */
 
