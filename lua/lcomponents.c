@@ -74,6 +74,7 @@ void lbind_push_info(lua_State *L, const mq_registry *reg, int i)
 
 int lbind_components(lua_State *L)
 {
+    lbind_check_args(L, 0, 0, "uq.components", "()");
     registry_box *rb = lua_touserdata(L, lua_upvalueindex(1));
     int n = mq_registry_count(rb->reg);
     lua_createtable(L, n, 0);

@@ -12,6 +12,7 @@
 
 #include "lcomponents.h"
 #include "lhelp.h"
+#include "lutil.h"
 #include "lmodel.h"
 #include "lrandom.h"
 #include "lresult.h"
@@ -253,6 +254,7 @@ static int function_help(lua_State *L, int idx)
 
 int lbind_help(lua_State *L)
 {
+    lbind_check_args(L, 0, 1, "uq.help", "([x])");
     if (lua_isnoneornil(L, 1)) {
         overview(L);
         return 0;

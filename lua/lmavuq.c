@@ -40,6 +40,7 @@ void lmavuq_interrupt_clear(void)
 /* uq.clock() -> seconds of a monotonic wall clock, to time long runs */
 static int wall_clock(lua_State *L)
 {
+    lbind_check_args(L, 0, 0, "uq.clock", "()");
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     lua_pushnumber(L, (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec);
@@ -49,6 +50,7 @@ static int wall_clock(lua_State *L)
 /* uq.blas_threads() -> the BLAS's thread count (0: a BLAS without threads) */
 static int blas_threads(lua_State *L)
 {
+    lbind_check_args(L, 0, 0, "uq.blas_threads", "()");
     lua_pushinteger(L, mq_blas_threads());
     return 1;
 }

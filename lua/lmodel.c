@@ -277,6 +277,7 @@ void lbind_model_bindings(lua_State *L, int midx)
 int lbind_model_new(lua_State *L)
 {
     const mq_component *c = lua_touserdata(L, lua_upvalueindex(2));
+    lbind_check_args(L, 0, 1, c->name, "{ parameters }");
     lbind_opt_table(L, 1, c->name, "parameters");
     lbind_push_model(L, c, NULL, NULL, lua_upvalueindex(1));
     if (lua_istable(L, 1))

@@ -450,6 +450,7 @@ static void put_title(FILE *gp, const figure *f, const char *def)
  * lines on top. */
 static int plot_tunnel(lua_State *L)
 {
+    lbind_check_args(L, 0, 1, "uq.plot.tunnel", "{ options }");
     static const char *const fields[] = { "result", "output", "sigmas", "compare",
                                           "file",   "csv",    "title",  NULL };
     figure f;
@@ -560,6 +561,7 @@ static int plot_tunnel(lua_State *L)
  * csv: the mean (top panel) and std (bottom) of several series over time. */
 static int plot_moments(lua_State *L)
 {
+    lbind_check_args(L, 0, 1, "uq.plot.moments", "{ options }");
     static const char *const fields[] = { "result", "outputs", "file", "csv", "title", NULL };
     figure f;
     begin(L, &f, "uq.plot.moments", fields);
@@ -651,6 +653,7 @@ static void put_csv_field(FILE *csv, const char *s)
  * time, one band per input, stacked (PCE results only). */
 static int plot_sobol(lua_State *L)
 {
+    lbind_check_args(L, 0, 1, "uq.plot.sobol", "{ options }");
     static const char *const fields[] = { "result", "output", "index", "file",
                                           "csv",    "title",  NULL };
     figure f;
@@ -712,6 +715,7 @@ static int plot_sobol(lua_State *L)
  * series at time t): r:sample's values, the surrogate's draws for a PCE. */
 static int plot_histogram(lua_State *L)
 {
+    lbind_check_args(L, 0, 1, "uq.plot.histogram", "{ options }");
     static const char *const fields[] = { "result", "output", "t",     "bins",
                                           "file",   "csv",    "title", NULL };
     figure f;

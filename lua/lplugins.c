@@ -63,6 +63,7 @@ static void find_plugin(lua_State *L, const char *name)
 /* uq.load_plugin(path or name) -> { kind, name, version, doc, origin } */
 int lbind_load_plugin(lua_State *L)
 {
+    lbind_check_args(L, 0, 1, "uq.load_plugin", "(path or name)");
     registry_box *rb = lua_touserdata(L, lua_upvalueindex(1));
     const char *what = lbind_text(L, 1, "uq.load_plugin", "path");
     if (strchr(what, '/'))
@@ -81,6 +82,7 @@ int lbind_load_plugin(lua_State *L)
 /* uq.plugins() -> the loaded components: { {kind, name, version, doc, origin}, ... } */
 int lbind_plugins(lua_State *L)
 {
+    lbind_check_args(L, 0, 0, "uq.plugins", "()");
     registry_box *rb = lua_touserdata(L, lua_upvalueindex(1));
     lua_newtable(L);
     int n = 0;

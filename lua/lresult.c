@@ -255,6 +255,7 @@ static int expansion(lua_State *L, const mq_result *r, int o, const char *fn, co
 /* r:coefficients(name [, t]) -> the expansion's coefficients (one output). */
 static int result_coefficients(lua_State *L)
 {
+    lbind_check_args(L, 1, 2, "coefficients", "(name [, t])");
     mq_result *r = lbind_check_result(L, 1);
     int o = single_output(L, r, "coefficients");
     const int *deg;
@@ -272,6 +273,7 @@ static int result_coefficients(lua_State *L)
  * coefficients (of the first output when no name is given). */
 static int result_terms(lua_State *L)
 {
+    lbind_check_args(L, 1, 2, "terms", "([name [, t]])");
     mq_result *r = lbind_check_result(L, 1);
     int o = lua_isnoneornil(L, 2) ? 0 : single_output(L, r, "terms");
     const int *deg;
@@ -293,6 +295,7 @@ static int result_terms(lua_State *L)
 /* r:eval(xi) -> { output = value or array over time } at germ point xi */
 static int result_eval(lua_State *L)
 {
+    lbind_check_args(L, 1, 1, "eval", "(xi)");
     mq_result *r = lbind_check_result(L, 1);
     mq_surrogate *sur = need_surrogate(L, r, "eval");
     lbind_check_table(L, 2, "eval", "xi");
@@ -346,18 +349,21 @@ static void push_names(lua_State *L, const mq_study *s, int which)
 
 static int result_outputs(lua_State *L)
 {
+    lbind_check_args(L, 1, 0, "outputs", "()");
     push_names(L, mq_result_study(lbind_check_result(L, 1)), 2);
     return 1;
 }
 
 static int result_metrics(lua_State *L)
 {
+    lbind_check_args(L, 1, 0, "metrics", "()");
     push_names(L, mq_result_study(lbind_check_result(L, 1)), 1);
     return 1;
 }
 
 static int result_times(lua_State *L)
 {
+    lbind_check_args(L, 1, 0, "times", "()");
     const mq_study *s = mq_result_study(lbind_check_result(L, 1));
     int nt = mq_study_times(s);
     lua_createtable(L, nt, 0);
@@ -370,6 +376,7 @@ static int result_times(lua_State *L)
 
 static int result_inputs(lua_State *L)
 {
+    lbind_check_args(L, 1, 0, "inputs", "()");
     const mq_space *sp = mq_study_space(mq_result_study(lbind_check_result(L, 1)));
     int n = mq_space_dim(sp);
     lua_createtable(L, n, 0);
@@ -384,6 +391,7 @@ static int result_inputs(lua_State *L)
  * samples, in the order of r:sample. */
 static int result_points(lua_State *L)
 {
+    lbind_check_args(L, 1, 0, "points", "()");
     const mq_study *s = mq_result_study(lbind_check_result(L, 1));
     int d = mq_study_dim(s), m = 0;
     lua_createtable(L, mq_study_done(s), 0);
@@ -404,6 +412,7 @@ static int result_points(lua_State *L)
 /* r:failures() -> { {sample = i, reason = "..."}, ... } */
 static int result_failures(lua_State *L)
 {
+    lbind_check_args(L, 1, 0, "failures", "()");
     const mq_study *s = mq_result_study(lbind_check_result(L, 1));
     lua_newtable(L);
     int n = 0;
@@ -423,6 +432,7 @@ static int result_failures(lua_State *L)
  * moments over time (see mq_result_write_moments). */
 static int result_write_csv(lua_State *L)
 {
+    lbind_check_args(L, 1, 3, "write_csv", "(path [, names [, options]])");
     mq_result *r = lbind_check_result(L, 1);
     const char *path = lbind_text(L, 2, "write_csv", "path");
     const mq_study *s = mq_result_study(r);
@@ -459,6 +469,7 @@ static int result_write_csv(lua_State *L)
 /* r:write_samples(path) -> path (see mq_result_write_samples). */
 static int result_write_samples(lua_State *L)
 {
+    lbind_check_args(L, 1, 1, "write_samples", "(path)");
     mq_result *r = lbind_check_result(L, 1);
     const char *path = lbind_text(L, 2, "write_samples", "path");
     mq_error err;

@@ -54,6 +54,7 @@ static int run_tostring(lua_State *L)
 /* run:times() -> { t1, t2, ... } */
 static int run_times(lua_State *L)
 {
+    lbind_check_args(L, 1, 0, "run:times", "()");
     mq_run *r = check_run(L, 1);
     int n = mq_run_samples(r);
     lua_createtable(L, n, 0);
@@ -67,6 +68,7 @@ static int run_times(lua_State *L)
 /* run:series(name) -> { values of channel name } */
 static int run_series(lua_State *L)
 {
+    lbind_check_args(L, 1, 1, "run:series", "(name)");
     mq_run *r = check_run(L, 1);
     mq_error err;
     int c = mq_run_channel_index(r, lbind_text(L, 2, "run:series", "name"), &err);
@@ -97,6 +99,7 @@ static void push_sample(lua_State *L, mq_run *r, int k)
 /* run:sample(i) -> the channels at sample i (1 .. #run) */
 static int run_sample(lua_State *L)
 {
+    lbind_check_args(L, 1, 1, "run:sample", "(i)");
     mq_run *r = check_run(L, 1);
     lua_Integer i = lbind_check_integer(L, 2, "run:sample", "index"), n = mq_run_samples(r);
     if (i < 1 || i > n)
@@ -109,6 +112,7 @@ static int run_sample(lua_State *L)
 /* run:final() -> the channels at the last recorded sample */
 static int run_final(lua_State *L)
 {
+    lbind_check_args(L, 1, 0, "run:final", "()");
     mq_run *r = check_run(L, 1);
     if (mq_run_samples(r) == 0)
         return luaL_error(L, "run:final: the run recorded no sample");
@@ -119,6 +123,7 @@ static int run_final(lua_State *L)
 /* run:channels() -> { names } */
 static int run_channels(lua_State *L)
 {
+    lbind_check_args(L, 1, 0, "run:channels", "()");
     mq_run *r = check_run(L, 1);
     int nch = mq_run_channels(r);
     lua_createtable(L, nch, 0);
@@ -132,6 +137,7 @@ static int run_channels(lua_State *L)
 /* run:metrics() -> { name = value } */
 static int run_metrics(lua_State *L)
 {
+    lbind_check_args(L, 1, 0, "run:metrics", "()");
     mq_run *r = check_run(L, 1);
     int n = mq_run_metric_count(r);
     lua_createtable(L, 0, n);
@@ -145,6 +151,7 @@ static int run_metrics(lua_State *L)
 /* run:write_csv(path [, { columns } [, { units = true }]]) -> path */
 static int run_write_csv(lua_State *L)
 {
+    lbind_check_args(L, 1, 3, "run:write_csv", "(path [, columns [, options]])");
     mq_run *r = check_run(L, 1);
     const char *path = lbind_text(L, 2, "run:write_csv", "path");
     unsigned flags = 0;

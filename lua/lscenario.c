@@ -234,17 +234,20 @@ static int run_scenario(lua_State *L, int idx, const char *label)
 /* s:run() -> run */
 static int scenario_run(lua_State *L)
 {
+    lbind_check_args(L, 1, 0, "scenario:run", "()");
     return run_scenario(L, 1, "scenario:run");
 }
 
 int lbind_scenario_new(lua_State *L)
 {
+    lbind_check_args(L, 0, 1, "uq.scenario", "{ settings }");
     push_scenario(L, "scenario");
     return 1;
 }
 
 int lbind_simulate(lua_State *L)
 {
+    lbind_check_args(L, 0, 1, "uq.simulate", "{ settings }");
     push_scenario(L, "simulate");
     return run_scenario(L, lua_gettop(L), "simulate");
 }

@@ -194,6 +194,7 @@ static void scenario_space(lua_State *L, int sidx, space *sp)
 /* s:inputs() -> { {name=, distribution=, germ=}, ... } */
 static int scenario_inputs(lua_State *L)
 {
+    lbind_check_args(L, 1, 0, "scenario:inputs", "()");
     space sp;
     scenario_space(L, 1, &sp);
     int names = lua_gettop(L);

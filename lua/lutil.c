@@ -25,8 +25,9 @@ const char *lbind_text(lua_State *L, int idx, const char *fn, const char *what)
 
 void lbind_check_args(lua_State *L, int self, int most, const char *fn, const char *usage)
 {
-    if (lua_gettop(L) - self > most)
-        luaL_error(L, "%s: expected %s, got %d arguments", fn, usage, lua_gettop(L) - self);
+    int n = lua_gettop(L) - self;
+    if (n > most)
+        luaL_error(L, "%s: expected %s, got %d argument%s", fn, usage, n, n == 1 ? "" : "s");
 }
 
 /* __newindex of a read-only type: upvalues what and why. */
