@@ -5,8 +5,11 @@
  * everything was written. On any failure the target is as it was and the
  * temporary file is gone. A target that exists and is not a regular file
  * (/dev/stdout, a pipe, /dev/full) is written in place: it cannot be
- * replaced, and renaming over a device would destroy it.
+ * replaced, and renaming over a device would destroy it. A link is
+ * followed to the file it names, which is replaced in its own directory;
+ * the new file keeps the old one's permissions.
  */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,36 +27,51 @@ static mode_t new_file_mode(void)
     return (mode_t)0666 & ~mask;
 }
 
+/* Free what a holds besides its file; it is then closed and empty. */
+static void release(mq_atomic_file *a)
+{
+    free(a->temp);
+    free(a->real);
+    a->temp = a->real = NULL;
+}
+
 mq_errcode mq_atomic_open(mq_atomic_file *a, const char *path, mq_error *err)
 {
     memset(a, 0, sizeof *a);
-    struct stat st;
-    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+    struct stat st, link;
+    int exists = stat(path, &st) == 0;
+    if (exists && !S_ISREG(st.st_mode)) {
         if (!(a->f = fopen(path, "w")))
             return mq_error_set(err, MQ_ERR_INVALID, "path: cannot write '%s': %s", path,
                                 strerror(errno));
         a->path = path;
         return MQ_OK;
     }
-    size_t len = strlen(path);
+    if (exists && lstat(path, &link) == 0 && S_ISLNK(link.st_mode) &&
+        !(a->real = realpath(path, NULL)))
+        return mq_error_set(err, MQ_ERR_INVALID, "path: cannot follow the link '%s': %s", path,
+                            strerror(errno));
+    const char *target = a->real ? a->real : path;
+    size_t len = strlen(target);
     a->temp = malloc(len + 16);
-    if (!a->temp)
+    if (!a->temp) {
+        release(a);
         return mq_error_set(err, MQ_ERR_NOMEM, "path: out of memory for '%s'", path);
-    snprintf(a->temp, len + 16, "%s.tmp-XXXXXX", path);
+    }
+    snprintf(a->temp, len + 16, "%s.tmp-XXXXXX", target);
     int fd = mkstemp(a->temp);
     if (fd < 0) {
         int e = errno;
-        free(a->temp);
-        a->temp = NULL;
+        release(a);
         return mq_error_set(err, MQ_ERR_INVALID, "path: cannot write '%s': %s", path,
                             strerror(e));
     }
-    if (fchmod(fd, new_file_mode()) != 0 || !(a->f = fdopen(fd, "w"))) {
+    mode_t mode = exists ? st.st_mode & 07777 : new_file_mode();
+    if (fchmod(fd, mode) != 0 || !(a->f = fdopen(fd, "w"))) {
         int e = errno;
         close(fd);
         remove(a->temp);
-        free(a->temp);
-        a->temp = NULL;
+        release(a);
         return mq_error_set(err, MQ_ERR_INVALID, "path: cannot write '%s': %s", path,
                             strerror(e));
     }
@@ -67,8 +85,7 @@ static mq_errcode failed(mq_atomic_file *a, int e, mq_error *err)
     int replacing = a->temp != NULL;
     if (a->temp)
         remove(a->temp);
-    free(a->temp);
-    a->temp = NULL;
+    release(a);
     return mq_error_set(err, MQ_ERR_INVALID, "path: error writing '%s': %s%s", a->path,
                         strerror(e), replacing ? "; the file is as it was" : "");
 }
@@ -93,10 +110,9 @@ mq_errcode mq_atomic_commit(mq_atomic_file *a, mq_error *err)
 {
     if (mq_atomic_close(a, err) != MQ_OK)
         return MQ_ERR_INVALID;
-    if (a->temp && rename(a->temp, a->path) != 0)
+    if (a->temp && rename(a->temp, a->real ? a->real : a->path) != 0)
         return failed(a, errno, err);
-    free(a->temp);
-    a->temp = NULL;
+    release(a);
     return MQ_OK;
 }
 
@@ -106,6 +122,6 @@ void mq_atomic_abort(mq_atomic_file *a)
         fclose(a->f);
     if (a->temp)
         remove(a->temp);
-    free(a->temp);
+    release(a);
     memset(a, 0, sizeof *a);
 }

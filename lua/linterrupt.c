@@ -8,7 +8,6 @@
 
 volatile sig_atomic_t lbind_interrupt;
 
-static lua_State *volatile hooked; /* the state the last interrupt hooked */
 static unsigned stops;
 
 /* The hook: remove itself, lower the flag, raise "interrupted!". */
@@ -23,16 +22,15 @@ static void stop_hook(lua_State *L, lua_Debug *ar)
 
 void lbind_interrupt_raise(lua_State *L)
 {
-    hooked = L;
     lbind_interrupt = 1;
     lua_sethook(L, stop_hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKLINE | LUA_MASKCOUNT, 1);
 }
 
-void lbind_interrupt_clear(void)
+void lbind_interrupt_clear(lua_State *L)
 {
     lbind_interrupt = 0;
-    if (hooked && lua_gethook(hooked) == stop_hook)
-        lua_sethook(hooked, NULL, 0, 0);
+    if (lua_gethook(L) == stop_hook)
+        lua_sethook(L, NULL, 0, 0);
 }
 
 unsigned lbind_interrupt_stops(void)
@@ -40,9 +38,11 @@ unsigned lbind_interrupt_stops(void)
     return stops;
 }
 
-void lbind_interrupt_consume(void)
+void lbind_interrupt_consume(lua_State *L)
 {
     lbind_interrupt = 0;
-    if (hooked)
-        lua_sethook(hooked, stop_hook, LUA_MASKLINE, 0);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, LUA_RIDX_MAINTHREAD);
+    lua_State *main = lua_tothread(L, -1);
+    lua_pop(L, 1);
+    lua_sethook(main, stop_hook, LUA_MASKLINE, 0);
 }

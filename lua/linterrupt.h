@@ -16,15 +16,17 @@
 /* Raised by lbind_interrupt_raise, polled by simulations and ensembles. */
 extern volatile sig_atomic_t lbind_interrupt;
 
-/* Raise the flag and hook L (async-signal-safe). */
+/* Raise the flag and hook L, the state running a chunk
+ * (async-signal-safe). */
 void lbind_interrupt_raise(lua_State *L);
-/* Drop a pending interrupt: the flag and the hook (on the state hooked). */
-void lbind_interrupt_clear(void);
+/* Drop a pending interrupt: the flag, and the hook of L. */
+void lbind_interrupt_clear(lua_State *L);
 /* How many times the hook has stopped Lua code: a protected call that
  * fails while it grows was stopped, not failing on its own. */
 unsigned lbind_interrupt_stops(void);
-/* Work stopped by the flag returns what it did: lower the flag and stop
- * the hooked code at its next line instead of its next instruction. */
-void lbind_interrupt_consume(void);
+/* Work stopped by the flag returns what it did (L is the state it runs
+ * on): lower the flag and stop the chunk (its main thread, which a chunk
+ * runs on) at its next line instead of its next instruction. */
+void lbind_interrupt_consume(lua_State *L);
 
 #endif

@@ -32,9 +32,9 @@ void lmavuq_interrupt(lua_State *L)
     lbind_interrupt_raise(L);
 }
 
-void lmavuq_interrupt_clear(void)
+void lmavuq_interrupt_clear(lua_State *L)
 {
-    lbind_interrupt_clear();
+    lbind_interrupt_clear(L);
 }
 
 /* uq.clock() -> seconds of a monotonic wall clock, to time long runs */

@@ -20,8 +20,8 @@ int luaopen_mavuq(lua_State *L);
  * the Lua code that called it stops at its next line. Other Lua code
  * stops at its next instruction with the error "interrupted!". */
 void lmavuq_interrupt(lua_State *L);
-/* Forget an interrupt nothing has acted on: call it when the chunk it was
- * meant for has returned. */
-void lmavuq_interrupt_clear(void);
+/* Forget an interrupt nothing has acted on: call it with the same L when
+ * the chunk it was meant for has returned. */
+void lmavuq_interrupt_clear(lua_State *L);
 
 #endif

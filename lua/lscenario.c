@@ -224,7 +224,7 @@ static int run_scenario(lua_State *L, int idx, const char *label)
     if (rc != MQ_OK)
         return luaL_error(L, "%s: %s", label, err.msg);
     if (mq_run_get_status(*slot) == MQ_RUN_INTERRUPTED) {
-        lbind_interrupt_consume();
+        lbind_interrupt_consume(L);
         fprintf(stderr, "%s: %s; the run holds what it recorded\n", label,
                 mq_run_reason(*slot));
     }

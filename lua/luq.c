@@ -386,9 +386,9 @@ static void scenario_check(lua_State *L, int sidx, const space *sp, int names_id
 
 /* Say on stderr that the ensemble fn was interrupted, with what it keeps;
  * consume the interrupt. */
-static void note_interrupted(const char *fn, const mq_study *study, int surrogate)
+static void note_interrupted(lua_State *L, const char *fn, const mq_study *study, int surrogate)
 {
-    lbind_interrupt_consume();
+    lbind_interrupt_consume(L);
     int n = mq_study_samples(study);
     fprintf(stderr, "%s: interrupted after %d of %d samples; the result holds them%s\n", fn,
             n - mq_study_pending(study), n,
@@ -431,7 +431,7 @@ static int scenario_ensemble(lua_State *L, int sidx, const space *sp, int names_
     if (!b->r)
         luaL_error(L, "%s: %s", fn, err.msg);
     if (status == MQ_ENSEMBLE_INTERRUPTED)
-        note_interrupted(fn, study, surrogate);
+        note_interrupted(L, fn, study, surrogate);
     return status == MQ_ENSEMBLE_INTERRUPTED;
 }
 
@@ -645,7 +645,7 @@ static int function_study(lua_State *L, int fidx, const space *sp, int names_idx
             lbind_progress_end(&progress);
             if (!study)
                 luaL_error(L, "%s: interrupted before the first sample was done", fn);
-            note_interrupted(fn, study, surrogate);
+            note_interrupted(L, fn, study, surrogate);
             lua_settop(L, top);
             return 1;
         }

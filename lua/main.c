@@ -162,7 +162,7 @@ static int interruptible_pcall(lua_State *L, int narg, int nres, int msgh)
     set_sigint(on_chunk_sigint);
     status = lua_pcall(L, narg, nres, msgh);
     set_sigint(SIG_DFL);
-    lmavuq_interrupt_clear(); /* Ctrl-C arrived as the call ended */
+    lmavuq_interrupt_clear(L); /* Ctrl-C arrived as the call ended */
     return status;
 }
 

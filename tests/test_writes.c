@@ -4,7 +4,8 @@
  * file completely; when the disk fills up half way (a file size limit, as
  * a full disk would) the old file is intact and no temporary file is left;
  * a device (/dev/full) is written in place, its error reported, and the
- * device left as it was.
+ * device left as it was; the replaced file keeps its permissions; a
+ * symbolic link is followed, the file it names replaced and the link kept.
  */
 #include <dirent.h>
 #include <signal.h>
@@ -87,7 +88,8 @@ static mq_errcode write_samples(const char *path, mq_error *err)
  * still a device. */
 static void check_writer(writer w, const char *name)
 {
-    const char *path = in_dir(name);
+    char path[512];
+    snprintf(path, sizeof path, "%s", in_dir(name));
     put(path, "old content\n");
     int before = files_in_dir();
     mq_error err;
@@ -120,6 +122,32 @@ static void check_writer(writer w, const char *name)
     }
     CHECK(w(in_dir("no/such/dir.csv"), &err) != MQ_OK, "%s: a missing directory", name);
     CHECK_CONTAINS(err.msg, "cannot write");
+
+    /* the old file's permissions are kept */
+    put(path, "old content\n");
+    chmod(path, 0640);
+    CHECK(w(path, &err) == MQ_OK, "%s: %s", name, err.msg);
+    CHECK(stat(path, &st) == 0 && (st.st_mode & 07777) == 0640, "%s: mode %o, was 640", name,
+          (unsigned)(st.st_mode & 07777));
+
+    /* through a symbolic link: the file it names is replaced, the link stays */
+    char target[600], link[600];
+    snprintf(target, sizeof target, "%s", in_dir("sub"));
+    mkdir(target, 0755);
+    snprintf(target, sizeof target, "%s", in_dir("sub/target.csv"));
+    snprintf(link, sizeof link, "%s.link", path);
+    put(target, "old content\n");
+    CHECK(symlink(target, link) == 0, "symlink");
+    CHECK(w(link, &err) == MQ_OK, "%s: through a link: %s", name, err.msg);
+    struct stat ls;
+    CHECK(lstat(link, &ls) == 0 && S_ISLNK(ls.st_mode), "%s: the link was replaced", name);
+    CHECK(strncmp(content(target), "old content", 11) != 0 && strlen(content(target)) > 20,
+          "%s: the linked file not replaced: '%s'", name, content(target));
+    remove(link);
+    remove(target);
+    rmdir(in_dir("sub"));
+    CHECK(files_in_dir() == before, "%s: %d files at the end, %d before", name, files_in_dir(),
+          before);
 }
 
 int main(void)

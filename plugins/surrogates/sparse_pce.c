@@ -619,6 +619,23 @@ static int read_orders(const mq_host *host, const mq_value *options, int *lo, in
     return 0;
 }
 
+/* The candidates of degree at most `order` (the option `field`) for the
+ * options: the host's basis, whose errors name the option as the user
+ * gave it rather than the engine's "order". */
+static mq_basis *candidates(const mq_host *host, const mq_germ *germs, int d, int order,
+                            const char *field, const mq_value *options, char *err,
+                            size_t errlen)
+{
+    mq_basis *b = host->basis_new_limited(germs, d, order, options[SP_Q].v[0],
+                                          (int)options[SP_INTERACTION].v[0], err, errlen);
+    if (!b && strncmp(err, "order: ", 7) == 0) {
+        char why[MQ_ERRMSG_SIZE];
+        snprintf(why, sizeof why, "%s", err + 7);
+        snprintf(err, errlen, "%s: %s", field, why);
+    }
+    return b;
+}
+
 /* How the method chooses its terms: by its name. */
 static mq_selector selector_of(const mq_component *component)
 {
@@ -636,9 +653,9 @@ static int sparse_plan(const mq_component *component, const mq_value *options,
     int lo, hi;
     if (read_orders(host, options, &lo, &hi, err, errlen) != 0)
         return -1;
-    mq_basis *b = host->basis_new_limited(data->germs, data->d, how == MQ_SELECT_ALL ? lo : hi,
-                                          options[SP_Q].v[0],
-                                          (int)options[SP_INTERACTION].v[0], err, errlen);
+    mq_basis *b = candidates(host, data->germs, data->d, how == MQ_SELECT_ALL ? lo : hi,
+                             how == MQ_SELECT_ALL ? "min_order" : "max_order", options, err,
+                             errlen);
     if (!b)
         return -1;
     int P = host->basis_size(b);
@@ -701,8 +718,8 @@ static void *sparse_fit(const mq_component *component, const mq_value *options,
         s->germs[k] = data->germs[k];
         s->germs[d + k] = s->transform ? MQ_GERM_UNIFORM : data->germs[k];
     }
-    s->basis = host->basis_new_limited(s->germs + d, d, f.max_order, options[SP_Q].v[0],
-                                       (int)options[SP_INTERACTION].v[0], err, errlen);
+    s->basis = candidates(host, s->germs + d, d, f.max_order, "max_order", options, err,
+                          errlen);
     if (!s->basis)
         goto fail;
     s->P = f.P = host->basis_size(s->basis);
@@ -902,9 +919,8 @@ static void *sparse_load(const mq_component *component, const mq_value *options,
         s->germs[k] = data->germs[k];
         s->germs[d + k] = transform ? MQ_GERM_UNIFORM : data->germs[k];
     }
-    s->basis = host->basis_new_limited(s->germs + d, d, (int)options[SP_MAX_ORDER].v[0],
-                                       options[SP_Q].v[0], (int)options[SP_INTERACTION].v[0],
-                                       err, errlen);
+    s->basis = candidates(host, s->germs + d, d, (int)options[SP_MAX_ORDER].v[0], "max_order",
+                          options, err, errlen);
     if (!s->basis)
         goto fail;
     s->P = host->basis_size(s->basis);

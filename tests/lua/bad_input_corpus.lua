@@ -171,6 +171,12 @@ bad("lars", "transform", "'normal'", S.lars, { transform = "normal" })
 bad("omp", "compression", "got -1", S.omp, { compression = -1 })
 bad("omp", "interaction", "got -2", S.omp, { interaction = -2 })
 bad("ols", "max_orde", "did you mean 'max_order'", S.ols, { max_orde = 3 })
+bad("uq.pce", "lars: max_order", "order 30 in 12 dimensions", uq.pce, function(...) return 1 end,
+    (function()
+      local list = {}
+      for i = 1, 12 do list[i] = uq.normal(0, 1, "x" .. i) end
+      return list
+    end)(), { method = "lars", max_order = 30, samples = 30 })
 bad("pce_regression", "order", "got 31", S.pce_regression, { order = 31 })
 bad("pce_regression", "truncation", "got 0", S.pce_regression, { truncation = 0 })
 

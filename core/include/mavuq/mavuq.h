@@ -269,11 +269,15 @@ typedef struct {
     FILE *f;
     const char *path;
     char *temp;  /* the temporary file beside path, or NULL when path is written in place */
+    char *real;  /* path with its symbolic links resolved, when it is one (else NULL) */
 } mq_atomic_file;
 
 /* Start writing path (which must outlive a): into a temporary file in its
  * directory, or in place when path exists and is not a regular file (a
- * device or a pipe). An error names path and why. */
+ * device or a pipe). A symbolic link to a file is followed: the file it
+ * points to is replaced, in its own directory, and the link stays. The new
+ * file gets the permissions of the one it replaces (of a new file under
+ * the umask otherwise). An error names path and why. */
 MQ_API mq_errcode mq_atomic_open(mq_atomic_file *a, const char *path, mq_error *err);
 /* Flush, sync and close what was written (a->temp, when not NULL, then
  * holds it whole, for another program to read); on failure the temporary
