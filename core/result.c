@@ -165,7 +165,7 @@ mq_errcode mq_result_quantile(mq_result *r, int o, double q, double *out, mq_err
     int n = mq_result_sample(r, o, y);
     mq_errcode rc = MQ_OK;
     if (n < 1)
-        rc = mq_error_set(err, MQ_ERR_INVALID, "quantile: no done sample");
+        rc = mq_error_set(err, MQ_ERR_INVALID, "samples: none done, no quantile to take");
     else
         *out = mq_sample_quantile(y, n, q, y + room);
     free(y);

@@ -144,6 +144,9 @@ static mq_result *get_result(lua_State *L, const figure *f, const char *key, int
                    luaL_typename(L, -1));
     if (b && !b->r)
         luaL_error(L, "%s: %s: the result is closed", f->fn, key);
+    if (b && mq_study_done(mq_result_study(b->r)) == 0)
+        luaL_error(L, "%s: %s: expected a result with samples done, got none of its %d (see "
+                      ":failures())", f->fn, key, mq_study_samples(mq_result_study(b->r)));
     return b ? b->r : NULL;
 }
 

@@ -341,6 +341,18 @@ bad("enrich", "samples", "got 2.5", mc.enrich, mc, { samples = 2.5 })
 bad("result", "cannot set", "kind", function() mc.kind = "pce" end)
 bad("result", "no field or method", "'meen'", function() return mc.meen end)
 
+-- a result whose every sample failed: its queries refuse or give NaN
+local off = D.define { name = "off_nominal", params = { { name = "x", default = 0 } },
+  force = function(_, _, q) if q.x ~= 0 then error("off nominal") end return 0, 0, 0 end }
+local none = uq.scenario { plant = plant, controller = C.openloop {}, duration = 0.02,
+                           disturbance = off { x = uq.normal(0, 1) } }
+  :montecarlo { samples = 3, outputs = { "rz" } }
+assert(none.done == 0 and none:mean("rz", 0.01) ~= none:mean("rz", 0.01), "NaN, not 0")
+bad("quantile", "samples", "none done", none.quantile, none, "rz", 0.5, 0.01)
+bad("uq.plot.tunnel", "result", "got none of its 3", uq.plot.tunnel, { result = none,
+                                                                      output = "rz" })
+bad("refit", "samples", "got none of 3", none.refit, none, {})
+
 -- ---- plots ------------------------------------------------------------------
 bad("uq.plot.tunnel", "result", "got nil", uq.plot.tunnel, { output = "rz" })
 bad("uq.plot.tunnel", "output", "did you mean 'rz'", uq.plot.tunnel, { result = mc,
