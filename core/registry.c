@@ -44,6 +44,26 @@ const char *mq_kind_name(mq_kind kind)
 /* Names the Lua API gives the tables of every kind (uq.disturbance.define
  * makes a model written in Lua): no component may take them. */
 static const char *const reserved_names[] = { "define", NULL };
+/* Keys the Lua API reads itself from a constructor's table (a preset), and
+ * from a fit's besides a surrogate method's options (the ensemble's): no
+ * parameter may take them, or it could never be set. */
+static const char *const reserved_params[] = { "preset", NULL };
+static const char *const reserved_options[] = { "preset", "method", "samples", "design",
+                                                "level", "seed", "threads", "outputs",
+                                                "scramble", NULL };
+
+/* MQ_OK when no parameter of c takes a name the API reserves for its kind. */
+static mq_errcode check_parameter_names(const mq_component *c, mq_error *err)
+{
+    const char *const *reserved =
+        c->kind == MQ_KIND_SURROGATE ? reserved_options : reserved_params;
+    for (int i = 0; i < c->schema.nparams; i++)
+        for (const char *const *r = reserved; *r; r++)
+            if (c->schema.params[i].name && strcmp(c->schema.params[i].name, *r) == 0)
+                return mq_error_set(err, MQ_ERR_PLUGIN, "component '%s': parameter name '%s' "
+                                    "is reserved: the API reads '%s' itself", c->name, *r, *r);
+    return MQ_OK;
+}
 /* MQ_OK when a size-prefixed ops table of `size` bytes holds at least the
  * `required` bytes of its required part and no more than the host's
  * `host_size`; else an error naming the table. */
@@ -236,7 +256,7 @@ static mq_errcode check_component(const mq_component *c, mq_error *err)
     mq_error inner;
     if (mq_schema_validate(&c->schema, &inner) != MQ_OK)
         return mq_error_set(err, MQ_ERR_PLUGIN, "component '%s': %s", c->name, inner.msg);
-    return MQ_OK;
+    return check_parameter_names(c, err);
 }
 
 /* Check c and append it (adapted, for a thrust-vector controller); handle

@@ -43,21 +43,25 @@ static void beside_library(char *dir, size_t len)
 static void find_plugin(lua_State *L, const char *name)
 {
     const char *env = getenv("MAVUQ_PLUGIN_PATH");
-    char dirs[4096], path[4608], here[2048], *save = NULL;
+    char here[4096];
     beside_library(here, sizeof here);
-    snprintf(dirs, sizeof dirs, "%s%s%s:%s", here, here[0] ? ":" : "", MAVUQ_PLUGIN_DIR,
-             env ? env : "");
-    char *searched = lua_newuserdatauv(L, sizeof dirs, 0);
-    memcpy(searched, dirs, sizeof dirs);
-    for (char *d = strtok_r(dirs, ":", &save); d; d = strtok_r(NULL, ":", &save)) {
-        snprintf(path, sizeof path, "%s/%s.so", d, name);
-        if (access(path, R_OK) == 0) {
-            lua_pushstring(L, path);
-            return;
+    const char *dirs = lua_pushfstring(L, "%s%s%s:%s", here, here[0] ? ":" : "",
+                                       MAVUQ_PLUGIN_DIR, env ? env : "");
+    for (const char *d = dirs; *d;) {
+        size_t len = strcspn(d, ":");
+        if (len > 0) {
+            const char *path = lua_pushfstring(L, "%s/%s.so", lua_pushlstring(L, d, len), name);
+            if (access(path, R_OK) == 0) {
+                lua_insert(L, -3);
+                lua_pop(L, 2); /* the directories and this one */
+                return;
+            }
+            lua_pop(L, 2);
         }
+        d += len + (d[len] == ':');
     }
     luaL_error(L, "uq.load_plugin: no plugin '%s.so' in the plugin directories (%s); give a "
-                  "path or set MAVUQ_PLUGIN_PATH", name, searched);
+                  "path or set MAVUQ_PLUGIN_PATH", name, dirs);
 }
 
 /* uq.load_plugin(path or name) -> { kind, name, version, doc, origin } */

@@ -160,6 +160,70 @@ static void test_lower_minor(mq_registry *reg)
     mq_params_free(s);
 }
 
+static void *no_create(const mq_component *c, const mq_value *p, const mq_env *env, char *err,
+                       size_t errlen)
+{
+    (void)c, (void)p, (void)env, (void)err, (void)errlen;
+    return NULL;
+}
+
+static int no_eval(void *self, double t, const double *x, mq_wrench *out, char *err,
+                   size_t errlen)
+{
+    (void)self, (void)t, (void)x, (void)out, (void)err, (void)errlen;
+    return 0;
+}
+
+static void *no_fit(const mq_component *c, const mq_value *o, const mq_fit_data *d,
+                    mq_fit_report *r, char *err, size_t errlen)
+{
+    (void)c, (void)o, (void)d, (void)r, (void)err, (void)errlen;
+    return NULL;
+}
+
+static void no_surrogate_eval(void *self, int n, const double *xi, int k0, int nk, double *out)
+{
+    (void)self, (void)n, (void)xi, (void)k0, (void)nk, (void)out;
+}
+
+/* A parameter that takes a key the API reads itself could never be set:
+ * "preset" for every kind, the ensemble's options (samples, ...) for a
+ * surrogate method. */
+static void test_reserved_parameters(mq_registry *reg)
+{
+    static const mq_param preset[] = {
+        { "preset", MQ_NUMBER, 1, 0, NULL, 0, 0, 1, 0, "", NULL, "shadowed" },
+    };
+    static const mq_param samples[] = {
+        { "samples", MQ_NUMBER, 1, 0, NULL, 0, 0, 1, 0, "", NULL, "shadowed" },
+    };
+    static const mq_disturbance_ops dops = { .size = sizeof dops, .create = no_create,
+                                             .eval = no_eval };
+    static const mq_surrogate_ops sops = { .size = sizeof sops, .family = "none",
+                                           .fit = no_fit, .eval = no_surrogate_eval };
+    static const mq_component gust = {
+        MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_DISTURBANCE, "gust_p", "1",
+        "a disturbance with a parameter 'preset'", { preset, 1, NULL, 0 },
+        { .disturbance = &dops }, NULL,
+    };
+    static const mq_component fit = {
+        MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_SURROGATE, "fit_s", "1",
+        "a method with an option 'samples'", { samples, 1, NULL, 0 }, { .surrogate = &sops },
+        NULL,
+    };
+    static const mq_component gust_s = {
+        MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_DISTURBANCE, "gust_s", "1",
+        "a disturbance may have 'samples'", { samples, 1, NULL, 0 }, { .disturbance = &dops },
+        NULL,
+    };
+    mq_error err;
+    CHECK(mq_registry_add(reg, &gust, "test", &err) != MQ_OK, "a parameter named preset");
+    CHECK_CONTAINS(err.msg, "component 'gust_p': parameter name 'preset' is reserved");
+    CHECK(mq_registry_add(reg, &fit, "test", &err) != MQ_OK, "an option named samples");
+    CHECK_CONTAINS(err.msg, "component 'fit_s': parameter name 'samples' is reserved");
+    CHECK(mq_registry_add(reg, &gust_s, "test", &err) == MQ_OK, "%s", err.msg);
+}
+
 int main(void)
 {
     mq_registry *reg = mq_registry_new(NULL);
@@ -171,6 +235,7 @@ int main(void)
     test_refusals(reg);
     test_short_table(reg);
     test_lower_minor(reg);
+    test_reserved_parameters(reg);
     mq_registry_free(reg);
     return check_report("test_loader");
 }

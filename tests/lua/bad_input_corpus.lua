@@ -382,6 +382,8 @@ bad("uq.disturbance.define", "params[1]", "got number", D.define, { name = "g2",
                                                                     params = { 1 } })
 bad("uq.disturbance.define", "name", "'wind'", D.define, { name = "wind", force = f })
 bad("uq.disturbance.define", "name", "'define'", D.define, { name = "define", force = f })
+bad("uq.disturbance.define", "parameter name 'preset'", "is reserved", D.define,
+    { name = "g3", force = f, params = { { name = "preset", default = 0 } } })
 bad("uq.load_plugin", "path", "got no value", uq.load_plugin)
 bad("uq.load_plugin", "no plugin", "'nonexistent_plugin.so'", uq.load_plugin, "nonexistent_plugin")
 bad("uq.quiet", "flag", "got string", uq.quiet, "yes")
