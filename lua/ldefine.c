@@ -199,14 +199,29 @@ static int call_force(lua_State *L)
     return 0;
 }
 
+/* How deep calls of models written in Lua nest: a force that runs a
+ * scenario whose model runs one... Each run has a Lua thread of its own,
+ * which Lua's own count of C calls does not follow, so without this bound
+ * the recursion would overflow the C stack. */
+enum { MAX_NESTING = 8 };
+static int nesting;
+
 static int eval(void *self, double t, const double *x, mq_wrench *out, char *err, size_t errlen)
 {
     const lua_instance *in = self;
     lua_State *L = in->L;
     force_call fc = { in, t, x, { 0 } };
+    if (nesting >= MAX_NESTING) {
+        snprintf(err, errlen, "%s: force: runs nested %d deep (a run inside a model's force "
+                 "inside a run ...): refused", in->model->name, nesting + 1);
+        return -1;
+    }
     lua_pushcfunction(L, call_force);
     lua_pushlightuserdata(L, &fc);
-    if (lua_pcall(L, 1, 0, 0) != LUA_OK) {
+    nesting++;
+    int status = lua_pcall(L, 1, 0, 0);
+    nesting--;
+    if (status != LUA_OK) {
         char text[MQ_ERRMSG_SIZE];
         lbind_error_text(L, -1, text, sizeof text);
         snprintf(err, errlen, "%s: force: %s", in->model->name, text);

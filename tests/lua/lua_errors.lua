@@ -73,4 +73,25 @@ local r = nested:montecarlo { samples = 2, outputs = { "rz" } }
 assert(r.done == 2 and n > 2, tostring(r))
 -- the nested run's model is called again after it, still on the right state
 assert(inner:run().status == "completed")
+
+-- a model whose force runs its own scenario again: each run has a Lua
+-- thread, which Lua's count of C calls does not follow; the nesting is
+-- bounded (8 deep) instead of overflowing the C stack, the innermost run
+-- failing with the reason and every other one completing
+local again, depth, deepest = nil, 0, 0
+local recursive = uq.disturbance.define { name = "recursive", force = function(t)
+  if t == 0 then
+    depth = depth + 1
+    deepest = math.max(deepest, depth)
+    local run = again:run()
+    if depth == 8 then
+      assert(run.status == "failed" and run.reason:find("runs nested 9 deep", 1, true), run.reason)
+    end
+    depth = depth - 1
+  end
+  return 0, 0, 0
+end }
+again = uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.controller.openloop {},
+                      duration = 0.002, disturbance = recursive {} }
+assert(again:run().status == "completed" and deepest == 8, "deepest " .. deepest)
 print("lua errors: ok")
