@@ -13,6 +13,7 @@
  * and the CSV opened before gnuplot starts: nothing raises while gnuplot or
  * the CSV is open.
  */
+#include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -222,6 +223,13 @@ static int temp_file(char *path, size_t len, const char *what, const char **dir)
     return mkstemp(path);
 }
 
+/* What an atomic write's error says, without its field ("path: "): the
+ * plot's messages name their own (file, csv). */
+static const char *write_error(const mq_error *err)
+{
+    return strncmp(err->msg, "path: ", 6) == 0 ? err->msg + 6 : err->msg;
+}
+
 /* Check that gnuplot can run and the plot file be written, then open the
  * CSV (a temporary file when none is named). */
 static FILE *open_csv(lua_State *L, figure *f)
@@ -235,11 +243,11 @@ static FILE *open_csv(lua_State *L, figure *f)
      * output when it cannot write it): it replaces the plot when all went well */
     if (f->file && (mq_atomic_open(&f->plot, f->file, &err) != MQ_OK ||
                     mq_atomic_close(&f->plot, &err) != MQ_OK))
-        luaL_error(L, "%s: file: cannot write '%s'", f->fn, f->file);
+        luaL_error(L, "%s: file: %s", f->fn, write_error(&err));
     if (f->csv) {
         if (mq_atomic_open(&f->data, f->csv, &err) != MQ_OK) {
             mq_atomic_abort(&f->plot);
-            luaL_error(L, "%s: csv: cannot write '%s'", f->fn, f->csv);
+            luaL_error(L, "%s: csv: %s", f->fn, write_error(&err));
         }
         return f->data.f;
     }
@@ -358,12 +366,15 @@ static FILE *start_gnuplot(lua_State *L, figure *f, FILE *csv)
     if (f->data.f == csv) {
         bad = mq_atomic_close(&f->data, &err) != MQ_OK;
     } else {
+        errno = 0;
         bad = ferror(csv);
         bad = (fclose(csv) != 0) | bad;
+        snprintf(err.msg, sizeof err.msg, "error writing '%s': %s", f->csv,
+                 strerror(errno ? errno : EIO));
     }
     if (bad) {
         abandon(f);
-        luaL_error(L, "%s: csv: error writing '%s'", f->fn, f->csv);
+        luaL_error(L, "%s: csv: %s", f->fn, write_error(&err));
     }
     fflush(stdout); /* the text terminal draws after what was printed */
     char command[2200];

@@ -261,6 +261,32 @@ local ls = io.popen("ls -A '" .. dir .. "/tmp'")
 assert(ls:read("a") == "", "the temporary CSV is removed")
 ls:close()
 
+-- atomic writes: over existing files, a plot and its CSV are replaced whole
+-- and nothing is left beside them; when the CSV cannot be written (a full
+-- device) the plot there before is as it was
+assert(os.execute("mkdir " .. dir .. "/w"))
+local old_plot, old_csv = path("w/kept.svg"), path("w/kept.plot.csv")
+for _, f in ipairs { old_plot, old_csv } do
+  out = assert(io.open(f, "w"))
+  out:write("the user's own\n")
+  out:close()
+end
+local f1, c1 = uq.plot.tunnel { result = mc, output = "rx", file = old_plot }
+assert(f1 == old_plot and c1 == old_csv, "the plot and its CSV")
+assert(read(old_plot):find("<svg", 1, true) and read(old_csv):find("^t,"), "replaced")
+local function listing()
+  local l = io.popen("ls -A '" .. dir .. "/w'")
+  local names = l:read("a")
+  l:close()
+  return names
+end
+assert(listing() == "kept.plot.csv\nkept.svg\n", "left over: " .. listing())
+local drawn = read(old_plot)
+refused({ "uq.plot.tunnel: csv: error writing '/dev/full': No space left on device" },
+        uq.plot.tunnel, { result = mc, output = "rx", file = old_plot, csv = "/dev/full" })
+assert(read(old_plot) == drawn, "the plot changed though its CSV failed")
+assert(listing() == "kept.plot.csv\nkept.svg\n", "left over: " .. listing())
+
 for k = #made, 1, -1 do os.remove(made[k]) end
-for _, d in ipairs { "/bin", "/tmp", "" } do assert(os.remove(dir .. d)) end
+for _, d in ipairs { "/bin", "/tmp", "/w", "" } do assert(os.remove(dir .. d)) end
 print("plot: every plot kind drawn and checked")
