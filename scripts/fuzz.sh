@@ -6,19 +6,19 @@
 #
 #   sh scripts/fuzz.sh [seeds [calls [first_seed]]]    (defaults: 20, 50000, 1)
 #
-# It builds the sanitize build in build-sanitize/ (as scripts/test.sh does)
-# when it has no mavuq yet.
+# It uses the sanitize build in build-sanitize/ (as scripts/test.sh makes
+# it), building it when it has no mavuq yet; BUILD=dir names another.
 set -eu
 cd "$(dirname "$0")/.."
 seeds=${1:-20}
 calls=${2:-50000}
 first=${3:-1}
-build=build-sanitize
+build=${BUILD:-build-sanitize}
 if [ ! -x "$build/mavuq" ]; then
     cmake -S . -B "$build" -DMAVUQ_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
     cmake --build "$build" -j"$(nproc)"
 fi
-prog=$(pwd)/$build/mavuq
+prog=$(cd "$build" && pwd)/mavuq
 script=$(pwd)/tests/lua/fuzz.lua
 out=$(mktemp -d "${TMPDIR:-/tmp}/mavuq-fuzz.XXXXXX")
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
