@@ -8,4 +8,5 @@ endforeach()
 add_custom_target(bench COMMAND bench_plant COMMAND bench_closed_loop COMMAND bench_pce
                   COMMAND bench_ensemble COMMAND bench_sparse
                   COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/sparse_accuracy.lua
+                  COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/quantile_band.lua
                   DEPENDS ${_benches} mavuq_shell USES_TERMINAL)

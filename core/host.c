@@ -4,6 +4,9 @@
  */
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
+
+#include <cblas.h>
 
 #include "message.h"
 #include "mavuq/eigen.h"
@@ -22,6 +25,18 @@ static int host_error(char *err, size_t errlen, const char *fmt, ...)
         va_end(ap);
     }
     return -1;
+}
+
+/* c = a b, column-major (the host service matmul). */
+static void matmul(int m, int n, int k, const double *a, const double *b, double *c)
+{
+    if (m <= 0 || n <= 0)
+        return;
+    if (k <= 0) {
+        memset(c, 0, sizeof(double) * (size_t)m * (size_t)n);
+        return;
+    }
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, m, n, k, 1.0, a, m, b, k, 0.0, c, m);
 }
 
 /* The PCE engine with its errors as messages. */
@@ -146,6 +161,7 @@ static const mq_host host = {
     .sparse_free = mq_sparse_free,
     .sparse_select = sparse_select,
     .svd = mq_svd,
+    .matmul = matmul,
 };
 
 const mq_host *mq_host_services(void)

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "blas_threads.h"
 #include "mavuq/uq.h"
 
 struct mq_result {
@@ -133,10 +134,10 @@ int mq_result_sample_room(const mq_result *r)
     return r->surrogate ? MQ_SURROGATE_DRAWS : mq_study_samples(r->study);
 }
 
-int mq_result_sample(mq_result *r, int o, double *y)
+/* The default draws of the surrogate's germs (made once), or NULL when out
+ * of memory. */
+static const double *default_draws(mq_result *r)
 {
-    if (!r->surrogate)
-        return mq_study_column(r->study, o, y);
     if (!r->points) {
         const mq_space *sp = mq_study_space(r->study);
         mq_germ *germs = mq_space_germs(sp, 1);
@@ -147,11 +148,91 @@ int mq_result_sample(mq_result *r, int o, double *y)
             free(des.w);
         }
         free(germs);
-        if (!r->points)
-            return 0;
     }
+    return r->points;
+}
+
+int mq_result_sample(mq_result *r, int o, double *y)
+{
+    if (!r->surrogate)
+        return mq_study_column(r->study, o, y);
+    if (!default_draws(r))
+        return 0;
     mq_surrogate_eval(r->surrogate, MQ_SURROGATE_DRAWS, r->points, o, 1, y);
     return MQ_SURROGATE_DRAWS;
+}
+
+int mq_result_default_draws(int nq, const double *q)
+{
+    double tail = 0.5;
+    for (int m = 0; m < nq; m++)
+        tail = fmin(tail, fmin(q[m], 1 - q[m]));
+    /* at least 100 draws beyond the most extreme quantile asked */
+    double want = tail > 0 ? 100 / tail : MQ_MAX_DRAWS;
+    return want <= MQ_SURROGATE_DRAWS ? MQ_SURROGATE_DRAWS
+           : want >= MQ_MAX_DRAWS     ? MQ_MAX_DRAWS
+                                      : (int)ceil(want);
+}
+
+/* Draws a surrogate's outputs are evaluated at for a block of this many
+ * outputs: about 32 MB of values. */
+static int block_of_outputs(int draws, int count)
+{
+    int b = (int)(4000000 / (draws > 0 ? draws : 1));
+    return b < 1 ? 1 : b > count ? count : b;
+}
+
+mq_errcode mq_result_quantiles(mq_result *r, int first, int count, int nq, const double *q,
+                               int draws, double *out, mq_error *err)
+{
+    for (int m = 0; m < nq; m++)
+        if (!(q[m] >= 0 && q[m] <= 1))
+            return mq_error_set(err, MQ_ERR_INVALID, "q: expected a number in [0, 1], got %g",
+                                q[m]);
+    if (!r->surrogate) {
+        for (int k = 0; k < count; k++) {
+            int done = mq_study_column(r->study, first + k, r->work);
+            if (done < 1)
+                return mq_error_set(err, MQ_ERR_INVALID, "samples: none done, no quantile to "
+                                    "take");
+            mq_sample_quantiles(r->work, done, nq, q, out + (size_t)k * (size_t)nq);
+        }
+        return MQ_OK;
+    }
+    if (draws <= 0)
+        draws = mq_result_default_draws(nq, q);
+    if (draws > MQ_MAX_DRAWS)
+        return mq_error_set(err, MQ_ERR_INVALID, "draws: expected at most %d, got %d",
+                            MQ_MAX_DRAWS, draws);
+    const mq_space *sp = mq_study_space(r->study);
+    mq_germ *germs = mq_space_germs(sp, 1);
+    int block = block_of_outputs(draws, count);
+    double *y = malloc(sizeof(double) * (size_t)draws * (size_t)block);
+    mq_design des = { 0 };
+    const double *points = NULL; /* the default draws are kept, others made here */
+    mq_errcode rc = !germs || !y ? mq_error_set(err, MQ_ERR_NOMEM, "out of memory") : MQ_OK;
+    if (rc == MQ_OK && draws == MQ_SURROGATE_DRAWS && !(points = default_draws(r)))
+        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    if (rc == MQ_OK && !points &&
+        (rc = mq_design_sample(MQ_DESIGN_MC, germs, mq_space_dim(sp), draws, MQ_SURROGATE_SEED,
+                               &des, err)) == MQ_OK)
+        points = des.xi;
+    /* the products are many and thin: the BLAS's threads would spend more
+     * time waiting for one another than multiplying */
+    int blas = mq_blas_threads_set(1);
+    for (int k0 = 0; rc == MQ_OK && k0 < count; k0 += block) {
+        int nk = count - k0 < block ? count - k0 : block;
+        mq_surrogate_eval(r->surrogate, draws, points, first + k0, nk, y);
+        for (int k = 0; k < nk; k++)
+            mq_sample_quantiles(y + (size_t)k * (size_t)draws, draws, nq, q,
+                                out + (size_t)(k0 + k) * (size_t)nq);
+    }
+    if (blas > 0)
+        mq_blas_threads_set(blas);
+    mq_design_free(&des);
+    free(y);
+    free(germs);
+    return rc;
 }
 
 mq_errcode mq_result_quantile(mq_result *r, int o, double q, double *out, mq_error *err)

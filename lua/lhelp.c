@@ -46,8 +46,9 @@ static const struct {
       "a disturbance written in Lua" },
     { "blas_threads", "uq.blas_threads()",
       "the threads of the BLAS (OpenBLAS's count; 0 for a BLAS without threads)" },
-    { "plot.tunnel", "uq.plot.tunnel{ result=, output=, sigmas={1, 3}, compare=, file=, csv=, "
-      "title= }", "mean +- k sigma of a series over time, another result's on top" },
+    { "plot.tunnel", "uq.plot.tunnel{ result=, output=, sigmas={1, 3} or quantiles={...}, "
+      "compare=, file=, csv=, title= }",
+      "mean +- k sigma (or quantile bands) of a series over time, another result's on top" },
     { "plot.moments", "uq.plot.moments{ result=, outputs={...}, file=, csv=, title= }",
       "the means and stds of several series over time" },
     { "plot.sobol", "uq.plot.sobol{ result=, output=, index=\"first\", file=, csv=, title= }",
@@ -72,7 +73,7 @@ static const char *const run_help =
     "a run: run.status, run.reason, run.t_end, #run; run:times(), run:series(name), "
     "run:sample(i), run:final(), run:channels(), run:metrics(), run:write_csv(path [, columns])";
 static const char *const result_help =
-    "a result: r:mean(name [, t]), r:var, r:std, r:quantile(name, q [, t]), r:sample, "
+    "a result: r:mean(name [, t]), r:var, r:std, r:quantile(name, q or {q...} [, t] [, { draws=, ci= }]), r:sample, "
     "r:sobol(name [, t]), r:loo, r:eval(xi), r:coefficients, r:terms(), r:times(), r:outputs(), "
     "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names [, { units = true }]]), "
     "r:write_samples(path), r:points(), r:refit{ method=, ... }, r:enrich{ samples= }; fields "

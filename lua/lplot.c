@@ -458,15 +458,132 @@ static void put_title(FILE *gp, const figure *f, const char *def)
     put_set(gp, "title", f->title ? f->title : def);
 }
 
-/* uq.plot.tunnel{ result=, output=, sigmas={1, 3}, compare=, file=, csv=,
- * title= } -> file, csv: the mean of a series over time in bands of
- * mean +- k std for each k of sigmas; compare's mean and bands as dashed
- * lines on top. */
+/* The quantiles option of uq.plot.tunnel into q (sorted, at most
+ * MAX_SIGMAS): probabilities in (0, 1); returns how many (0: not given). */
+static int read_quantiles(lua_State *L, const figure *f, double *q)
+{
+    if (get_field(L, f, "quantiles", LUA_TTABLE, "an array of probabilities") != LUA_TTABLE) {
+        lua_pop(L, 1);
+        return 0;
+    }
+    int nq = (int)luaL_len(L, -1);
+    if (nq < 1 || nq > MAX_SIGMAS)
+        luaL_error(L, "%s: quantiles: expected 1 to %d probabilities, got %d", f->fn,
+                   MAX_SIGMAS, nq);
+    for (int k = 0; k < nq; k++) {
+        int isnum = lua_geti(L, -1, k + 1) == LUA_TNUMBER;
+        double v = lua_tonumber(L, -1);
+        if (!isnum || !(v > 0 && v < 1))
+            luaL_error(L, "%s: quantiles[%d]: expected a probability in (0, 1), got %s", f->fn,
+                       k + 1, luaL_tolstring(L, -1, NULL));
+        int at = k; /* insertion in increasing order */
+        while (at > 0 && q[at - 1] > v) {
+            q[at] = q[at - 1];
+            at--;
+        }
+        q[at] = v;
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+    return nq;
+}
+
+/* The nq quantiles q of series j of r at each of its nt times (nt x nq);
+ * pushed as a userdata, freed with the stack. */
+static double *band_of(lua_State *L, const figure *f, mq_result *r, int j, int nq,
+                       const double *q)
+{
+    int nt = mq_study_times(mq_result_study(r));
+    double *v = lua_newuserdatauv(L, sizeof(double) * (size_t)nt * (size_t)nq, 0);
+    mq_error err;
+    if (mq_result_quantiles(r, j * nt, nt, nq, q, 0, v, &err) != MQ_OK)
+        luaL_error(L, "%s: %s", f->fn, err.msg);
+    return v;
+}
+
+/* The tunnel of uq.plot.tunnel in quantiles: r's bands between q[b] and
+ * q[nq - 1 - b], its mean, compare's quantiles and mean dashed. */
+static int quantile_tunnel(lua_State *L, figure *f, mq_result *r, mq_result *c,
+                           const char *name, int j, int jc, int nq, const double *q)
+{
+    int nt = mq_study_times(mq_result_study(r));
+    double *band = band_of(L, f, r, j, nq, q), *cband = c ? band_of(L, f, c, jc, nq, q) : NULL;
+    FILE *csv = open_csv(L, f);
+    fprintf(csv, "t,%s_mean", name);
+    for (int m = 0; m < nq; m++)
+        fprintf(csv, ",%s_q%g", name, q[m]);
+    if (c) {
+        fputs(",compare_mean", csv);
+        for (int m = 0; m < nq; m++)
+            fprintf(csv, ",compare_q%g", q[m]);
+    }
+    fputc('\n', csv);
+    for (int k = 0; k < nt; k++) {
+        double mean, sd;
+        moments_of(r, j * nt + k, &mean, &sd);
+        fprintf(csv, "%.10g,%.17g", mq_study_time(mq_result_study(r), k), mean);
+        for (int m = 0; m < nq; m++)
+            fprintf(csv, ",%.17g", band[(size_t)k * nq + m]);
+        if (c) {
+            moments_of(c, jc * nt + k, &mean, &sd);
+            fprintf(csv, ",%.17g", mean);
+            for (int m = 0; m < nq; m++)
+                fprintf(csv, ",%.17g", cband[(size_t)k * nq + m]);
+        }
+        fputc('\n', csv);
+    }
+    const char *rk = kind_of(r);
+    const char *ck = !c                                   ? NULL
+                     : strcmp(kind_of(c), kind_of(r)) == 0 ? "compare"
+                                                           : kind_of(c);
+    FILE *gp = start_gnuplot(L, f, csv);
+    char text[256], sym[128];
+    label_of(sym, sizeof sym, r, name, 0);
+    snprintf(text, sizeof text, "%s: %s, quantiles", sym, rk);
+    put_title(gp, f, text);
+    put_xlabel(gp, name);
+    label_of(text, sizeof text, r, name, 1);
+    put_ylabel(gp, f, text, 0);
+    fputs("plot ", gp);
+    for (int b = 0; b < nq / 2; b++) {
+        put_data(gp, f);
+        fprintf(gp, " using 1:%d:%d with filledcurves fs transparent solid %.2f noborder "
+                    "lc rgb '%s' title '%s %g..%g' noenhanced, \\\n  ", 3 + b, 3 + nq - 1 - b,
+                0.12 + 0.18 * b / (nq / 2 > 1 ? nq / 2 - 1 : 1), COLOR_RESULT, rk, q[b],
+                q[nq - 1 - b]);
+    }
+    if (nq % 2) {
+        put_data(gp, f);
+        fprintf(gp, " using 1:%d with lines lw 1.5 lc rgb '%s' title '%s q%g' noenhanced, "
+                    "\\\n  ", 3 + nq / 2, COLOR_RESULT, rk, q[nq / 2]);
+    }
+    put_data(gp, f);
+    fprintf(gp, " using 1:2 with lines lw 2 lc rgb '%s' title '%s mean' noenhanced",
+            COLOR_RESULT, rk);
+    for (int m = 0; c && m <= nq; m++) {
+        fputs(", \\\n  ", gp);
+        put_data(gp, f);
+        if (m == 0)
+            fprintf(gp, " using 1:%d with lines dt 2 lw 2 lc rgb '%s' title '%s mean' "
+                        "noenhanced", 3 + nq, COLOR_COMPARE, ck);
+        else
+            fprintf(gp, " using 1:%d with lines dt 3 lw 1.5 lc rgb '%s' title '%s q%g' "
+                        "noenhanced", 3 + nq + m, COLOR_COMPARE, ck, q[m - 1]);
+    }
+    fputc('\n', gp);
+    return finish_gnuplot(L, f, gp);
+}
+
+/* uq.plot.tunnel{ result=, output=, sigmas={1, 3} or quantiles={...},
+ * compare=, file=, csv=, title= } -> file, csv: the mean of a series over
+ * time in bands of mean +- k std for each k of sigmas, or between the
+ * quantiles q and 1 - q (the sorted list's ends, pairwise inwards; a
+ * middle one left over is a line); compare's as dashed lines on top. */
 static int plot_tunnel(lua_State *L)
 {
     lbind_check_args(L, 0, 1, "uq.plot.tunnel", "{ options }");
-    static const char *const fields[] = { "result", "output", "sigmas", "compare",
-                                          "file",   "csv",    "title",  NULL };
+    static const char *const fields[] = { "result", "output", "sigmas",    "compare", "file",
+                                          "csv",    "title",  "quantiles", NULL };
     figure f;
     begin(L, &f, "uq.plot.tunnel", fields);
     mq_result *r = get_result(L, &f, "result", 1);
@@ -490,6 +607,16 @@ static int plot_tunnel(lua_State *L)
             luaL_error(L, "%s: compare: expected a result over the output times of result %s",
                        f.fn, msg);
         }
+    }
+    double q[MAX_SIGMAS];
+    int nq = read_quantiles(L, &f, q);
+    if (nq > 0) {
+        lua_getfield(L, 1, "sigmas");
+        if (!lua_isnil(L, -1))
+            luaL_error(L, "%s: sigmas and quantiles: expected one kind of band, got both",
+                       f.fn);
+        lua_pop(L, 1);
+        return quantile_tunnel(L, &f, r, c, name, j, jc, nq, q);
     }
     double sigmas[MAX_SIGMAS] = { 1, 3 };
     int ns = 2;

@@ -57,26 +57,34 @@ typedef struct {
     int first, count, series;
 } target;
 
-/* The output(s) named by argument 2, at the time of argument 3 if given. */
-static target get_target(lua_State *L, const mq_result *r, const char *fn)
+/* The output(s) named by the argument at name_idx, at the time of the one
+ * at t_idx if given (0: none). */
+static target target_at(lua_State *L, const mq_result *r, const char *fn, int name_idx,
+                        int t_idx)
 {
     mq_error err;
     int series, index;
     const mq_study *s = mq_result_study(r);
-    lbind_check_args(L, 1, 2, fn, "(name [, t])");
-    if (mq_study_find(s, lbind_text(L, 2, fn, "name"), &series, &index, &err) != MQ_OK)
+    if (mq_study_find(s, lbind_text(L, name_idx, fn, "name"), &series, &index, &err) != MQ_OK)
         luaL_error(L, "%s: %s", fn, err.msg);
     int nt = mq_study_times(s);
     target t = { series ? index * nt : mq_study_series(s) * nt + index, series ? nt : 1, series };
-    if (series && !lua_isnoneornil(L, 3)) {
+    if (series && t_idx > 0 && !lua_isnoneornil(L, t_idx)) {
         int k;
-        if (mq_study_time_index(s, lbind_check_number(L, 3, fn, "t"), &k, &err) != MQ_OK)
+        if (mq_study_time_index(s, lbind_check_number(L, t_idx, fn, "t"), &k, &err) != MQ_OK)
             luaL_error(L, "%s: %s", fn, err.msg);
         t.first += k;
         t.count = 1;
         t.series = 0;
     }
     return t;
+}
+
+/* The output(s) named by argument 2, at the time of argument 3 if given. */
+static target get_target(lua_State *L, const mq_result *r, const char *fn)
+{
+    lbind_check_args(L, 1, 2, fn, "(name [, t])");
+    return target_at(L, r, fn, 2, 3);
 }
 
 /* Push the values f(r, output, &se) for the target: a number, or an array;
@@ -165,19 +173,114 @@ static int single_output(lua_State *L, const mq_result *r, const char *fn)
     return t.first;
 }
 
-/* r:quantile(name, q [, t]) */
+/* The options table of r:quantile: draws (a surrogate's) and ci (the
+ * level of Monte Carlo's interval). */
+static void quantile_options(lua_State *L, int idx, int *draws, double *ci)
+{
+    static const char *const known[] = { "draws", "ci", NULL };
+    for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
+        const char *key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "";
+        int k = 0;
+        while (known[k] && strcmp(known[k], key) != 0)
+            k++;
+        if (!known[k])
+            luaL_error(L, "quantile: options: no option '%s' (options: draws, ci)",
+                       luaL_tolstring(L, -2, NULL));
+    }
+    if (lua_getfield(L, idx, "draws") != LUA_TNIL) {
+        lua_Integer n = lbind_check_integer(L, -1, "quantile", "draws");
+        if (n < 1 || n > MQ_MAX_DRAWS)
+            luaL_error(L, "quantile: draws: expected an integer in [1, %d], got %I",
+                       MQ_MAX_DRAWS, n);
+        *draws = (int)n;
+    }
+    if (lua_getfield(L, idx, "ci") != LUA_TNIL) {
+        *ci = lbind_check_number(L, -1, "quantile", "ci");
+        if (!(*ci > 0 && *ci < 1))
+            luaL_error(L, "quantile: ci: expected a level in (0, 1), got %f", *ci);
+    }
+    lua_pop(L, 2);
+}
+
+/* Push value v[k * stride] for k < count: a number (count 1 and no
+ * series) or an array over time. */
+static void push_band(lua_State *L, const double *v, int count, int stride, int series)
+{
+    if (!series) {
+        lua_pushnumber(L, v[0]);
+        return;
+    }
+    lua_createtable(L, count, 0);
+    for (int k = 0; k < count; k++) {
+        lua_pushnumber(L, v[(size_t)k * (size_t)stride]);
+        lua_rawseti(L, -2, k + 1);
+    }
+}
+
+/* r:quantile(name, q [, t] [, { draws =, ci = }]) -> the q-quantile (q a
+ * number, or an array of them: then an array, one per q), an array over
+ * time for a series without t; for Monte Carlo also the bounds of its
+ * distribution-free interval at level ci (0.95), by order statistics. */
 static int result_quantile(lua_State *L)
 {
+    const char *fn = "quantile";
     mq_result *r = lbind_check_result(L, 1);
-    double q = lbind_check_number(L, 3, "quantile", "q"); /* its range: mq_result_quantile */
-    lua_remove(L, 3); /* name, then t */
-    int o = single_output(L, r, "quantile");
-    double value;
+    int draws = 0;
+    double ci = 0.95;
+    if (lua_gettop(L) >= 4 && lua_gettop(L) <= 5 && lua_istable(L, -1)) {
+        quantile_options(L, lua_gettop(L), &draws, &ci);
+        lua_pop(L, 1);
+    }
+    lbind_check_args(L, 1, 3, fn, "(name, q [, t] [, { draws =, ci = }])");
+    if (lua_isnone(L, 3))
+        return luaL_error(L, "%s: q: expected a number or an array of numbers, got no value",
+                          fn);
+    lua_settop(L, 4);
+    target t = target_at(L, r, fn, 2, 4);
+    int many = lua_istable(L, 3);
+    int nq = many ? (int)luaL_len(L, 3) : 1;
+    if (many && (nq < 1 || nq > 1000))
+        return luaL_error(L, "%s: q: expected an array of 1 to 1000 numbers, got %d", fn, nq);
+    int mc = mq_result_surrogate(r) == NULL;
+    size_t cells = (size_t)nq * (size_t)t.count;
+    double *q = lua_newuserdatauv(L, sizeof(double) * ((size_t)nq + cells * 3), 0);
+    double *v = q + nq, *lo = v + cells, *hi = lo + cells;
+    for (int m = 0; m < nq; m++) {
+        char what[32];
+        snprintf(what, sizeof what, "q[%d]", m + 1);
+        if (many)
+            lua_rawgeti(L, 3, m + 1);
+        q[m] = lbind_check_number(L, many ? -1 : 3, fn, many ? what : "q");
+        if (many)
+            lua_pop(L, 1);
+    }
     mq_error err;
-    if (mq_result_quantile(r, o, q, &value, &err) != MQ_OK)
-        return luaL_error(L, "quantile: %s", err.msg);
-    lua_pushnumber(L, value);
-    return 1;
+    if (mq_result_quantiles(r, t.first, t.count, nq, q, draws, v, &err) != MQ_OK)
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    if (mc) {
+        double *y = lua_newuserdatauv(L, sizeof(double) * (size_t)mq_study_samples(
+                                                             mq_result_study(r)), 0);
+        for (int k = 0; k < t.count; k++) {
+            int n = mq_study_column(mq_result_study(r), t.first + k, y);
+            for (int m = 0; m < nq; m++)
+                mq_sample_quantile_interval(y, n, q[m], ci, lo + (size_t)k * nq + m,
+                                            hi + (size_t)k * nq + m);
+        }
+        lua_pop(L, 1);
+    }
+    for (int which = 0; which < (mc ? 3 : 1); which++) {
+        const double *base = which == 0 ? v : which == 1 ? lo : hi;
+        if (!many) {
+            push_band(L, base, t.count, nq, t.series);
+            continue;
+        }
+        lua_createtable(L, nq, 0);
+        for (int m = 0; m < nq; m++) {
+            push_band(L, base + m, t.count, nq, t.series);
+            lua_rawseti(L, -2, m + 1);
+        }
+    }
+    return mc ? 3 : 1;
 }
 
 /* r:sample(name [, t]) -> the samples of an output (surrogate draws for a

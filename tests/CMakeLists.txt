@@ -24,6 +24,9 @@ target_link_libraries(test_plugin_quadratic PRIVATE mavuq_flags ${MATH_LIBRARY})
 add_library(test_plugin_quadratic51 MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
 target_include_directories(test_plugin_quadratic51 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.1)
 target_link_libraries(test_plugin_quadratic51 PRIVATE mavuq_flags ${MATH_LIBRARY})
+add_library(test_plugin_quadratic52 MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
+target_include_directories(test_plugin_quadratic52 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.2)
+target_link_libraries(test_plugin_quadratic52 PRIVATE mavuq_flags ${MATH_LIBRARY})
 
 function(mavuq_c_test name)
   add_executable(${name} ${name}.c)
@@ -47,9 +50,11 @@ mavuq_c_test(test_eigen)
 mavuq_c_test(test_surrogate)
 mavuq_c_test(test_sparse)
 mavuq_c_test(test_writes)
+mavuq_c_test(test_quantiles)
 target_compile_definitions(test_surrogate PRIVATE
   QUADRATIC_PLUGIN="$<TARGET_FILE:test_plugin_quadratic>"
-  QUADRATIC51_PLUGIN="$<TARGET_FILE:test_plugin_quadratic51>")
+  QUADRATIC51_PLUGIN="$<TARGET_FILE:test_plugin_quadratic51>"
+  QUADRATIC52_PLUGIN="$<TARGET_FILE:test_plugin_quadratic52>")
 target_compile_definitions(test_failures PRIVATE
   FAULTY_PLUGIN="$<TARGET_FILE:test_plugin_faulty>")
 target_compile_definitions(test_loader PRIVATE
@@ -72,6 +77,7 @@ endif()
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
 foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models plot
     robustness aero turbulence parametric surrogates lua_errors sparse nul_bytes hostile_plugins
+    quantiles
     bad_input_corpus)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT

@@ -591,6 +591,10 @@ int main(void)
     mq_registry *old = mq_registry_new(NULL);
     test_example(old, QUADRATIC51_PLUGIN, 1);
     mq_registry_free(old);
+    /* and against the header of ABI 5.2, which knew no matmul service */
+    old = mq_registry_new(NULL);
+    test_example(old, QUADRATIC52_PLUGIN, 2);
+    mq_registry_free(old);
     mq_registry_free(reg);
     return check_report("test_surrogate");
 }

@@ -78,13 +78,71 @@ void pce_destroy(void *self)
     free(f);
 }
 
+/* Many points and outputs at once: the n x P basis values times the P x
+ * nk coefficients, one product by the host's BLAS; 0, or -1 when out of
+ * memory. */
+static int eval_by_product(const pce_fit *f, int n, const double *xi, int k0, int nk,
+                           double *out)
+{
+    int P = f->nterms;
+    double *psi = malloc(sizeof(double) * (size_t)n * (size_t)P);
+    double *c = malloc(sizeof(double) * (size_t)P * (size_t)nk), *row = malloc(sizeof(double) *
+                                                                              (size_t)P);
+    if (!psi || !c || !row) {
+        free(psi);
+        free(c);
+        free(row);
+        return -1;
+    }
+    for (int i = 0; i < n; i++) {
+        f->host->basis_eval(f->basis, xi + (size_t)i * (size_t)f->d, row);
+        for (int t = 0; t < P; t++)
+            psi[(size_t)t * (size_t)n + (size_t)i] = row[t];
+    }
+    for (int j = 0; j < nk; j++)
+        memcpy(c + (size_t)j * (size_t)P, f->host->pce_coefficients(f->pce, k0 + j),
+               sizeof(double) * (size_t)P);
+    f->host->matmul(n, nk, P, psi, c, out);
+    free(psi);
+    free(c);
+    free(row);
+    return 0;
+}
+
+/* The basis at each point once, then its dot product with every output's
+ * coefficients: a band of many outputs costs little more than one. Many
+ * points and outputs go through one matrix product (the sums are then the
+ * BLAS's, equal to the engine's to rounding); a few, point by point, give
+ * exactly the engine's values. */
 void pce_eval(void *self, int n, const double *xi, int k0, int nk, double *out)
 {
     const pce_fit *f = self;
-    for (int j = 0; j < nk; j++)
-        for (int i = 0; i < n; i++)
-            out[(size_t)j * (size_t)n + (size_t)i] =
-                f->host->pce_eval(f->pce, k0 + j, xi + (size_t)i * (size_t)f->d);
+    int P = f->nterms;
+    if (MQ_HAS(mq_host, f->host, matmul) && (double)n * nk >= 65536 &&
+        (double)n * P <= 5e7 && eval_by_product(f, n, xi, k0, nk, out) == 0)
+        return;
+    double *psi = malloc(sizeof(double) * (size_t)P);
+    const double **c = malloc(sizeof(double *) * (size_t)nk);
+    if (!psi || !c) { /* one output at a time, as the engine does */
+        for (int j = 0; j < nk; j++)
+            for (int i = 0; i < n; i++)
+                out[(size_t)j * (size_t)n + (size_t)i] =
+                    f->host->pce_eval(f->pce, k0 + j, xi + (size_t)i * (size_t)f->d);
+    } else {
+        for (int j = 0; j < nk; j++)
+            c[j] = f->host->pce_coefficients(f->pce, k0 + j);
+        for (int i = 0; i < n; i++) {
+            f->host->basis_eval(f->basis, xi + (size_t)i * (size_t)f->d, psi);
+            for (int j = 0; j < nk; j++) {
+                double y = 0;
+                for (int t = 0; t < P; t++)
+                    y += c[j][t] * psi[t];
+                out[(size_t)j * (size_t)n + (size_t)i] = y;
+            }
+        }
+    }
+    free(psi);
+    free(c);
 }
 
 void pce_moments(void *self, int k, double *mean, double *var)

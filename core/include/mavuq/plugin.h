@@ -48,7 +48,7 @@ extern "C" {
 #endif
 
 #define MQ_ABI_MAJOR 5
-#define MQ_ABI_MINOR 2
+#define MQ_ABI_MINOR 3
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -445,6 +445,13 @@ struct mq_host {
      * n), column-major. 0, or -1 with msg set. */
     int (*svd)(int m, int n, double *a, double *s, double *u, double *vt, char *msg,
                size_t len);
+
+    /* ---- minor 3: dense products ----------------------------------------- */
+
+    /* c = a b with a m x k, b k x n and c m x n, all column-major, by the
+     * host's BLAS: what evaluating a surrogate at many points for many
+     * outputs at once comes to. */
+    void (*matmul)(int m, int n, int k, const double *a, const double *b, double *c);
 };
 
 /* ---- plants ------------------------------------------------------------ */

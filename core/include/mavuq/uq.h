@@ -258,6 +258,15 @@ MQ_API void mq_sample_stats_compute(const double *y, int n, mq_sample_stats *out
 /* The q-quantile (q in [0, 1]) of n samples, linear between order
  * statistics (Hyndman-Fan type 7); work holds n doubles. */
 MQ_API double mq_sample_quantile(const double *y, int n, double q, double *work);
+/* The nq quantiles q (each in [0, 1]) of the n samples y (n >= 1), which
+ * it reorders, into out: type 7 by selection, O(n) each. */
+MQ_API void mq_sample_quantiles(double *y, int n, int nq, const double *q, double *out);
+/* A distribution-free interval [*lo, *hi] holding the q-quantile with
+ * probability `level` (0.95, say): order statistics of y (reordered) whose
+ * ranks bound the binomial count of samples below it, by its normal
+ * approximation; NAN for a bound beyond the samples (too few of them). */
+MQ_API void mq_sample_quantile_interval(double *y, int n, double q, double level, double *lo,
+                                        double *hi);
 
 /* ---- stochastic spaces ---------------------------------------------------- */
 
@@ -464,6 +473,17 @@ MQ_API int mq_result_sample(mq_result *r, int o, double *y);
 /* The q-quantile (q in [0, 1]) of those values (type 7); an error without
  * a done sample. */
 MQ_API mq_errcode mq_result_quantile(mq_result *r, int o, double q, double *out, mq_error *err);
+/* The most draws of a surrogate for its quantiles and probabilities. */
+#define MQ_MAX_DRAWS 10000000
+/* The draws a surrogate's quantiles q (nq of them) default to: 100 beyond
+ * the most extreme, at least MQ_SURROGATE_DRAWS, at most MQ_MAX_DRAWS. */
+MQ_API int mq_result_default_draws(int nq, const double *q);
+/* The nq quantiles q of outputs first .. first + count - 1 into out
+ * (count x nq, output after output): of the done samples, or of the
+ * surrogate at `draws` random draws of the germs (MQ_SURROGATE_SEED; 0:
+ * mq_result_default_draws), evaluated a block of outputs at a time. */
+MQ_API mq_errcode mq_result_quantiles(mq_result *r, int first, int count, int nq, const double *q,
+                                      int draws, double *out, mq_error *err);
 /* Write the moments of the series listed (n indices; NULL for all) over
  * time as CSV: t, <name>_mean, <name>_std, then <name>_loo (a surrogate's
  * own validation error) or <name>_cv (the default cross-validation), or
