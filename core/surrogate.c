@@ -512,6 +512,39 @@ int mq_surrogate_expansion(const mq_surrogate *s, int k, const int **degrees,
     return expansion ? expansion(s->self, k, degrees, coefficients) : -1;
 }
 
+int mq_surrogate_sobol2(const mq_surrogate *s, int k, double *second)
+{
+    const int *deg;
+    const double *c;
+    int P = mq_surrogate_expansion(s, k, &deg, &c), d = s->d;
+    if (P < 0)
+        return -1;
+    memset(second, 0, sizeof(double) * (size_t)d * (size_t)d);
+    double var = 0;
+    for (int j = 0; j < P; j++) {
+        const int *a = deg + (size_t)j * (size_t)d;
+        int used = 0, first = -1, other = -1;
+        for (int i = 0; i < d; i++)
+            if (a[i] > 0) {
+                used++;
+                if (first < 0)
+                    first = i;
+                else
+                    other = i;
+            }
+        if (used == 0)
+            continue;
+        var += c[j] * c[j];
+        if (used == 2) {
+            second[(size_t)first * (size_t)d + (size_t)other] += c[j] * c[j];
+            second[(size_t)other * (size_t)d + (size_t)first] += c[j] * c[j];
+        }
+    }
+    for (int i = 0; i < d * d; i++)
+        second[i] = var > 0 ? second[i] / var : 0;
+    return 0;
+}
+
 int mq_surrogate_modes(const mq_surrogate *s, int k)
 {
     int (*modes)(void *, int) = OP(s, modes);

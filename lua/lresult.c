@@ -302,6 +302,52 @@ static int result_sample(lua_State *L)
 
 /* r:sobol(name [, t]) -> { first = { input = S }, total = { input = ST } },
  * each value an array over time for a series without t. */
+/* Push { a = { b = S_ab, ... }, ... } (symmetric; arrays over time for a
+ * series), the expansion's second-order indices, or nil without one. */
+static void push_second_order(lua_State *L, mq_surrogate *sur, target t, const mq_space *sp,
+                              int d)
+{
+    double *S2 = lua_newuserdatauv(L, sizeof(double) * (size_t)d * (size_t)(d > 0 ? d : 1), 0);
+    if (d < 2 || mq_surrogate_sobol2(sur, t.first, S2) != 0) {
+        lua_pop(L, 1);
+        lua_pushnil(L);
+        return;
+    }
+    lua_newtable(L);
+    int top = lua_gettop(L);
+    for (int k = 0; k < t.count; k++) {
+        mq_surrogate_sobol2(sur, t.first + k, S2);
+        for (int a = 0; a < d; a++)
+            for (int b = 0; b < d; b++) {
+                if (a == b)
+                    continue;
+                if (lua_getfield(L, top, mq_space_name(sp, a)) == LUA_TNIL) {
+                    lua_pop(L, 1);
+                    lua_newtable(L);
+                    lua_pushvalue(L, -1);
+                    lua_setfield(L, top, mq_space_name(sp, a));
+                }
+                double v = S2[(size_t)a * (size_t)d + (size_t)b];
+                if (!t.series) {
+                    lua_pushnumber(L, v);
+                    lua_setfield(L, -2, mq_space_name(sp, b));
+                } else {
+                    if (lua_getfield(L, -1, mq_space_name(sp, b)) == LUA_TNIL) {
+                        lua_pop(L, 1);
+                        lua_createtable(L, t.count, 0);
+                        lua_pushvalue(L, -1);
+                        lua_setfield(L, -3, mq_space_name(sp, b));
+                    }
+                    lua_pushnumber(L, v);
+                    lua_rawseti(L, -2, k + 1);
+                    lua_pop(L, 1);
+                }
+                lua_pop(L, 1);
+            }
+    }
+    lua_remove(L, top - 1); /* the work space */
+}
+
 static int result_sobol(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
@@ -340,6 +386,11 @@ static int result_sobol(lua_State *L)
     }
     lua_setfield(L, first - 1, "total");
     lua_setfield(L, first - 1, "first");
+    push_second_order(L, sur, t, sp, d);
+    if (!lua_isnil(L, -1))
+        lua_setfield(L, -2, "second");
+    else
+        lua_pop(L, 1);
     return 1;
 }
 

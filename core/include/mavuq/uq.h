@@ -418,6 +418,11 @@ MQ_API double mq_surrogate_validation(mq_surrogate *s, int k);
 MQ_API int mq_surrogate_validation_is_own(const mq_surrogate *s);
 MQ_API int mq_surrogate_expansion(const mq_surrogate *s, int k, const int **degrees,
                                   const double **coefficients);
+/* The second-order (pairwise) Sobol indices of output k into second (d x
+ * d, symmetric, the diagonal 0): the share of the variance of the terms of
+ * the expansion in exactly those two germs; 0, or -1 when the method
+ * gives no expansion (second untouched). */
+MQ_API int mq_surrogate_sobol2(const mq_surrogate *s, int k, double *second);
 /* How many compressed modes output k was recombined from (0: fitted by
  * itself). */
 MQ_API int mq_surrogate_modes(const mq_surrogate *s, int k);

@@ -1,0 +1,37 @@
+-- sensitivity.lua - Sobol indices against the Ishigami function's
+-- analytic values (a = 7, b = 0.1, inputs uniform on [-pi, pi]):
+--   V = a^2/8 + b pi^4/5 + b^2 pi^8/18 + 1/2, V1 = (1 + b pi^4/5)^2 / 2,
+--   V2 = a^2/8, V3 = 0, V13 = 8 b^2 pi^8 / 225, V12 = V23 = 0.
+-- A PCE's first, total and second-order (pairwise) indices.
+local check = require "check"
+local pi, A, B = math.pi, 7, 0.1
+local function ishigami(x1, x2, x3)
+  return math.sin(x1) + A * math.sin(x2) ^ 2 + B * x3 ^ 4 * math.sin(x1)
+end
+local V = A ^ 2 / 8 + B * pi ^ 4 / 5 + B ^ 2 * pi ^ 8 / 18 + 0.5
+local S1, S2, S13 = 0.5 * (1 + B * pi ^ 4 / 5) ^ 2 / V, A ^ 2 / 8 / V, 8 * B ^ 2 * pi ^ 8 / 225 / V
+local inputs = { uq.uniform(-pi, pi, "x1"), uq.uniform(-pi, pi, "x2"), uq.uniform(-pi, pi, "x3") }
+
+local p = uq.pce(ishigami, inputs, { order = 12, samples = 1500, design = "sobol" })
+local S = p:sobol("y")
+check.near(S.first.x1, S1, 1e-4, "S1")
+check.near(S.first.x2, S2, 1e-4, "S2")
+check.near(S.first.x3, 0, 1e-4, "S3")
+check.near(S.total.x3, S13, 1e-4, "ST3 = S13")
+check.near(S.second.x1.x3, S13, 1e-4, "S13")
+assert(S.second.x3.x1 == S.second.x1.x3, "second-order indices are symmetric")
+check.near(S.second.x1.x2, 0, 1e-4, "S12")
+check.near(S.second.x2.x3, 0, 1e-4, "S23")
+assert(S.second.x1.x1 == nil, "no index of an input with itself")
+-- the shares add up: first + second = 1 (no third-order term in Ishigami)
+check.near(S.first.x1 + S.first.x2 + S.first.x3 + S.second.x1.x2 + S.second.x1.x3
+           + S.second.x2.x3, 1, 1e-4, "first and second orders add up to 1")
+-- a series: arrays over time
+local series = uq.pce(function(x1, x2, x3) return { ishigami(x1, x2, x3), x1 * x3 } end, inputs,
+                      { order = 4, samples = 200 })
+local Ss = series:sobol("y")
+assert(#Ss.second.x1.x3 == 2 and Ss.second.x1.x3[2] > 0.99, "x1 x3 is all interaction")
+-- Monte Carlo has no surrogate to read them from
+assert(not pcall(uq.montecarlo(ishigami, inputs, { samples = 10 }).sobol, nil, "y"))
+print(string.format("sensitivity: S13 = %.6f (analytic %.6f); all checks passed",
+                    S.second.x1.x3, S13))
