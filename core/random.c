@@ -108,6 +108,31 @@ double mq_dist_value(const mq_dist *d, double xi)
     return NAN;
 }
 
+mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err)
+{
+    char given[32];
+    mq_format_number(x, given, sizeof given);
+    if (!isfinite(x))
+        return mq_error_set(err, MQ_ERR_INVALID, "expected a finite value, got %s", given);
+    switch (d->kind) {
+    case MQ_DIST_NORMAL:
+        *xi = (x - d->p1) / d->p2;
+        return MQ_OK;
+    case MQ_DIST_UNIFORM:
+        if (x < d->p1 || x > d->p2)
+            return mq_error_set(err, MQ_ERR_INVALID, "expected a value in [%g, %g], got %s",
+                                d->p1, d->p2, given);
+        *xi = (2 * x - d->p1 - d->p2) / (d->p2 - d->p1);
+        return MQ_OK;
+    case MQ_DIST_LOGNORMAL:
+        if (!(x > 0))
+            return mq_error_set(err, MQ_ERR_INVALID, "expected a value > 0, got %s", given);
+        *xi = (log(x) - d->p1) / d->p2;
+        return MQ_OK;
+    }
+    return mq_error_set(err, MQ_ERR_INVALID, "unknown distribution");
+}
+
 /* ---- germ quantiles ----------------------------------------------------- */
 
 /* The degree-7 polynomial c[0] + c[1] x + ... + c[7] x^7 (Horner). */

@@ -446,42 +446,167 @@ static int result_terms(lua_State *L)
     return 1;
 }
 
-/* r:eval(xi) -> { output = value or array over time } at germ point xi */
+/* The germ point of the table at idx into xi (d values): an array of d
+ * germ values, or physical values by input name. `where` names it. */
+static void point_of(lua_State *L, int idx, const mq_space *sp, double *xi, const char *where)
+{
+    int d = mq_space_dim(sp), named = 0;
+    for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1))
+        if (lua_type(L, -2) == LUA_TSTRING)
+            named = 1;
+    if (!named) {
+        if (luaL_len(L, idx) != d)
+            luaL_error(L, "eval: %s: expected %d germ values or the inputs by name, got a table "
+                          "of %d", where, d, (int)luaL_len(L, idx));
+        for (int k = 0; k < d; k++) {
+            char what[64];
+            snprintf(what, sizeof what, "%s[%d]", where, k + 1);
+            lua_geti(L, idx, k + 1);
+            xi[k] = lbind_check_number(L, -1, "eval", what);
+            lua_pop(L, 1);
+        }
+        return;
+    }
+    for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
+        const char *key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : NULL;
+        int k = 0;
+        while (key && k < d && strcmp(mq_space_name(sp, k), key) != 0)
+            k++;
+        if (!key || k == d)
+            luaL_error(L, "eval: %s: no input '%s' (inputs: see r:inputs())", where,
+                       luaL_tolstring(L, -2, NULL));
+    }
+    for (int k = 0; k < d; k++) {
+        const char *name = mq_space_name(sp, k);
+        char what[96];
+        snprintf(what, sizeof what, "%s.%s", where, name);
+        if (lua_getfield(L, idx, name) == LUA_TNIL)
+            luaL_error(L, "eval: %s: expected a value, got nil (every input needs one)", what);
+        double x = lbind_check_number(L, -1, "eval", what);
+        lua_pop(L, 1);
+        mq_error err;
+        if (mq_dist_germ_of(mq_space_dist(sp, k), x, &xi[k], &err) != MQ_OK)
+            luaL_error(L, "eval: %s: %s", what, err.msg);
+    }
+}
+
+/* The outputs r:eval returns: all, or those of the option `outputs`, each
+ * a series (at every time, or at the option t alone) or a scalar. */
+typedef struct {
+    int first, count, series;
+    const char *name;
+} wanted;
+
+/* The outputs wanted by the options at opts (0: none), pushed as a
+ * userdata; returns how many. */
+static int eval_outputs(lua_State *L, const mq_study *s, int opts, wanted **out)
+{
+    int ns = mq_study_series(s), nm = mq_study_scalars(s), nt = mq_study_times(s);
+    int listed = opts && lua_getfield(L, opts, "outputs") != LUA_TNIL;
+    if (listed)
+        lbind_check_table(L, -1, "eval", "outputs");
+    int n = listed ? (int)luaL_len(L, -1) : ns + nm;
+    wanted *w = lua_newuserdatauv(L, sizeof(wanted) * (size_t)(n > 0 ? n : 1), 0);
+    int k = -1;
+    if (opts && lua_getfield(L, opts, "t") != LUA_TNIL) {
+        mq_error err;
+        if (mq_study_time_index(s, lbind_check_number(L, -1, "eval", "t"), &k, &err) != MQ_OK)
+            luaL_error(L, "eval: %s", err.msg);
+    }
+    lua_pop(L, 1);
+    for (int i = 0; i < n; i++) {
+        int series, index;
+        if (listed) {
+            char what[32];
+            snprintf(what, sizeof what, "outputs[%d]", i + 1);
+            lua_geti(L, -2, i + 1);
+            mq_error err;
+            if (mq_study_find(s, lbind_text(L, -1, "eval", what), &series, &index, &err) != MQ_OK)
+                luaL_error(L, "eval: %s: %s", what, err.msg);
+            lua_pop(L, 1);
+        } else {
+            series = i < ns;
+            index = series ? i : i - ns;
+        }
+        w[i].name = series ? mq_study_series_name(s, index) : mq_study_scalar_name(s, index);
+        w[i].series = series && k < 0;
+        w[i].first = series ? index * nt + (k < 0 ? 0 : k) : ns * nt + index;
+        w[i].count = w[i].series ? nt : 1;
+    }
+    if (listed)
+        lua_remove(L, -2);
+    *out = w;
+    return n;
+}
+
+/* r:eval(x [, { outputs = {...}, t = }]) -> { output = value or array over
+ * time }: the surrogate at a point x, an array of d germ values or the
+ * inputs' physical values by name ({ mass = 0.45 }), or at each point of
+ * an array of them (then an array of such tables); the options limit the
+ * outputs, and a time picks one value of a series. */
 static int result_eval(lua_State *L)
 {
-    lbind_check_args(L, 1, 1, "eval", "(xi)");
+    lbind_check_args(L, 1, 2, "eval", "(x or points [, { outputs =, t = }])");
     mq_result *r = lbind_check_result(L, 1);
     mq_surrogate *sur = need_surrogate(L, r, "eval");
-    lbind_check_table(L, 2, "eval", "xi");
+    lbind_check_table(L, 2, "eval", "x");
+    int opts = lbind_opt_table(L, 3, "eval", "options") ? 3 : 0;
+    for (lua_pushnil(L); opts && lua_next(L, opts); lua_pop(L, 1))
+        if (lua_type(L, -2) != LUA_TSTRING ||
+            (strcmp(lua_tostring(L, -2), "outputs") != 0 && strcmp(lua_tostring(L, -2), "t") != 0))
+            return luaL_error(L, "eval: options: no option '%s' (options: outputs, t)",
+                              luaL_tolstring(L, -2, NULL));
     const mq_study *s = mq_result_study(r);
-    int d = mq_study_dim(s);
-    if (luaL_len(L, 2) != d)
-        return luaL_error(L, "eval: xi: expected a table of %d germ values, got %d", d,
-                          (int)luaL_len(L, 2));
-    int nout = mq_study_outputs(s);
-    double *xi = lua_newuserdatauv(L, sizeof(double) * (size_t)(d + 1 + nout), 0);
-    double *y = xi + d;
-    for (int k = 0; k < d; k++) {
-        if (lua_geti(L, 2, k + 1) != LUA_TNUMBER)
-            return luaL_error(L, "eval: xi[%d]: expected a number, got %s", k + 1,
-                              luaL_typename(L, -1));
-        xi[k] = lua_tonumber(L, -1);
-        lua_pop(L, 1);
-    }
-    mq_surrogate_eval(sur, 1, xi, 0, nout, y);
-    int nt = mq_study_times(s), ns = mq_study_series(s), nm = mq_study_scalars(s);
-    lua_createtable(L, 0, ns + nm);
-    for (int j = 0; j < ns; j++) {
-        lua_createtable(L, nt, 0);
-        for (int k = 0; k < nt; k++) {
-            lua_pushnumber(L, y[j * nt + k]);
-            lua_rawseti(L, -2, k + 1);
+    const mq_space *sp = mq_study_space(s);
+    int d = mq_space_dim(sp);
+    lua_rawgeti(L, 2, 1);
+    int batch = lua_istable(L, -1);
+    lua_pop(L, 1);
+    int n = batch ? (int)luaL_len(L, 2) : 1;
+    if (batch && n > 10000000)
+        return luaL_error(L, "eval: points: expected at most 10000000, got %d", n);
+    wanted *w;
+    int nw = eval_outputs(L, s, opts, &w);
+    int most = 1;
+    for (int i = 0; i < nw; i++)
+        most = w[i].count > most ? w[i].count : most;
+    double *xi = lua_newuserdatauv(L, sizeof(double) * (size_t)n * (size_t)(d + most), 0);
+    double *y = xi + (size_t)n * (size_t)d;
+    for (int i = 0; i < n; i++) {
+        char where[32] = "x";
+        if (batch) {
+            snprintf(where, sizeof where, "points[%d]", i + 1);
+            lua_rawgeti(L, 2, i + 1);
+            lbind_check_table(L, -1, "eval", where);
         }
-        lua_setfield(L, -2, mq_study_series_name(s, j));
+        point_of(L, batch ? lua_gettop(L) : 2, sp, xi + (size_t)i * (size_t)d, where);
+        if (batch)
+            lua_pop(L, 1);
     }
-    for (int m = 0; m < nm; m++) {
-        lua_pushnumber(L, y[ns * nt + m]);
-        lua_setfield(L, -2, mq_study_scalar_name(s, m));
+    lua_createtable(L, batch ? n : 0, batch ? 0 : nw);
+    int result = lua_gettop(L);
+    for (int i = 0; batch && i < n; i++) {
+        lua_createtable(L, 0, nw);
+        lua_rawseti(L, result, i + 1);
+    }
+    for (int o = 0; o < nw; o++) {
+        mq_surrogate_eval(sur, n, xi, w[o].first, w[o].count, y);
+        for (int i = 0; i < n; i++) {
+            if (batch)
+                lua_rawgeti(L, result, i + 1);
+            if (w[o].series) {
+                lua_createtable(L, w[o].count, 0);
+                for (int k = 0; k < w[o].count; k++) {
+                    lua_pushnumber(L, y[(size_t)k * (size_t)n + (size_t)i]);
+                    lua_rawseti(L, -2, k + 1);
+                }
+            } else {
+                lua_pushnumber(L, y[i]);
+            }
+            lua_setfield(L, -2, w[o].name);
+            if (batch)
+                lua_pop(L, 1);
+        }
     }
     return 1;
 }

@@ -41,6 +41,9 @@ MQ_API mq_errcode mq_dist_check(const mq_dist *d, mq_error *err);
 MQ_API mq_germ mq_dist_germ(const mq_dist *d);
 /* The physical value of d at germ value xi. */
 MQ_API double mq_dist_value(const mq_dist *d, double xi);
+/* The germ value *xi whose physical value is x (the inverse of
+ * mq_dist_value), or an error when x lies outside d's support. */
+MQ_API mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err);
 /* The germ value whose CDF is u, for u in (0, 1): Phi^-1(u) or 2u - 1. */
 MQ_API double mq_germ_quantile(mq_germ g, double u);
 
