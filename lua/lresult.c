@@ -456,8 +456,8 @@ static void point_of(lua_State *L, int idx, const mq_space *sp, double *xi, cons
             named = 1;
     if (!named) {
         if (luaL_len(L, idx) != d)
-            luaL_error(L, "eval: %s: expected %d germ values or the inputs by name, got a table "
-                          "of %d", where, d, (int)luaL_len(L, idx));
+            luaL_error(L, "eval: %s: expected %d germ value%s or the inputs by name, got a "
+                          "table of %d", where, d, d == 1 ? "" : "s", (int)luaL_len(L, idx));
         for (int k = 0; k < d; k++) {
             char what[64];
             snprintf(what, sizeof what, "%s[%d]", where, k + 1);

@@ -69,7 +69,8 @@ refused({ "mean", "no output 'rxx'", "did you mean 'rx'" }, good.mean, good, "rx
 refused({ "mean", "t", "expected a time in [0, 5]", "got 100" }, good.mean, good, "rx", 100)
 refused({ "quantile", "q", "[0, 1]", "got 2" }, good.quantile, good, "rx", 2, 1)
 assert(#good:quantile("rx", 0.5) == #good:times(), "a series without t: the band over time")
-refused({ "eval", "xi", "1 germ values", "got 2" }, good.eval, good, { 0, 0 })
+refused({ "eval", "x", "1 germ value or the inputs by name", "got a table of 2" }, good.eval,
+        good, { 0, 0 })
 local mc = s:montecarlo { samples = 4, outputs = { "rx" } }
 refused({ "sobol", "Monte Carlo result has no surrogate" }, mc.sobol, mc, "rx")
 
