@@ -36,6 +36,8 @@ static const struct {
       "inputs; help(uq.surrogate.<method>) lists a method's options" },
     { "montecarlo", "uq.montecarlo(f, inputs, { samples=1000, design=, seed=, scramble= })",
       "Monte Carlo of a Lua function of random inputs" },
+    { "fit", "uq.fit{ inputs=, x = rows or \"file.csv\", y=, method=, <its options> }",
+      "a surrogate fitted to samples from elsewhere (rows or a CSV file)" },
     { "load_plugin", "uq.load_plugin(path or name)",
       "load a plugin (a name is searched in the plugin directory and MAVUQ_PLUGIN_PATH)" },
     { "plugins", "uq.plugins()", "the loaded plugins: kind, name, version, doc, origin, file" },

@@ -308,6 +308,22 @@ bad("uq.montecarlo", "inputs", "got none", uq.montecarlo, f, {})
 bad("uq.montecarlo", "samples", "got 1", uq.montecarlo, f, { xi }, { samples = 1 })
 bad("uq.montecarlo", "design", "got 'smolyak'", uq.montecarlo, f, { xi }, { design = "smolyak" })
 
+bad("uq.fit", "settings", "got number", uq.fit, 1)
+bad("uq.fit", "inputs", "got nil", uq.fit, { x = { { 1 } }, y = { 1 } })
+bad("uq.fit", "x", "got boolean", uq.fit, { inputs = { xi }, x = true, y = { 1 } })
+bad("uq.fit", "y", "expected 2 values (one per row of x), got 1", uq.fit,
+    { inputs = { xi }, x = { { 1 }, { 2 } }, y = { 1 } })
+bad("uq.fit", "x[2][1]", "got string", uq.fit, { inputs = { xi }, x = { { 1 }, { "a" } },
+                                                y = { 1, 2 } })
+bad("uq.fit", "x[1].u", "expected a value in [0, 1], got 3", uq.fit,
+    { inputs = { uq.uniform(0, 1, "u") }, x = { { u = 3 } }, y = { 1 } })
+bad("uq.fit", "y[2]", "got nan", uq.fit, { inputs = { xi }, x = { { 1 }, { 2 } },
+                                           y = { 1, 0 / 0 } })
+bad("uq.fit", "x", "cannot read '/nonexistent/data.csv'", uq.fit,
+    { inputs = { xi }, x = "/nonexistent/data.csv" })
+bad("uq.fit", "method", "'pce_projection' fits by quadrature", uq.fit,
+    { inputs = { xi }, x = { { 1 }, { 2 }, { 3 } }, y = { 1, 2, 3 }, method = "pce_projection" })
+
 -- ---- results ----------------------------------------------------------------
 local mc = g:montecarlo { samples = 6, outputs = { "rz" } }
 local p = uq.pce(function(a, b) return a + b * b end, { uq.normal(0, 1, "a"),
