@@ -75,7 +75,7 @@ static const char *const run_help =
     "a run: run.status, run.reason, run.t_end, #run; run:times(), run:series(name), "
     "run:sample(i), run:final(), run:channels(), run:metrics(), run:write_csv(path [, columns])";
 static const char *const result_help =
-    "a result: r:mean(name [, t]), r:var, r:std, r:quantile(name, q or {q...} [, t] [, { draws=, ci= }]), r:sample, "
+    "a result: r:mean(name [, t]), r:var, r:std, r:quantile(name, q or {q...} [, t] [, { draws=, ci= }]), r:probability(name, \"<\" or \">\", threshold [, t]), r:sample, "
     "r:sobol(name [, t]), r:loo, r:eval(x or points [, { outputs=, t= }]), r:coefficients, r:terms(), r:times(), r:outputs(), "
     "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names [, { units = true }]]), "
     "r:write_samples(path), r:points(), r:refit{ method=, ... }, r:enrich{ samples= }; fields "

@@ -175,7 +175,7 @@ static int single_output(lua_State *L, const mq_result *r, const char *fn)
 
 /* The options table of r:quantile: draws (a surrogate's) and ci (the
  * level of Monte Carlo's interval). */
-static void quantile_options(lua_State *L, int idx, int *draws, double *ci)
+static void quantile_options_of(lua_State *L, int idx, int *draws, double *ci, const char *fn)
 {
     static const char *const known[] = { "draws", "ci", NULL };
     for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
@@ -184,20 +184,20 @@ static void quantile_options(lua_State *L, int idx, int *draws, double *ci)
         while (known[k] && strcmp(known[k], key) != 0)
             k++;
         if (!known[k])
-            luaL_error(L, "quantile: options: no option '%s' (options: draws, ci)",
+            luaL_error(L, "%s: options: no option '%s' (options: draws, ci)", fn,
                        luaL_tolstring(L, -2, NULL));
     }
     if (lua_getfield(L, idx, "draws") != LUA_TNIL) {
-        lua_Integer n = lbind_check_integer(L, -1, "quantile", "draws");
+        lua_Integer n = lbind_check_integer(L, -1, fn, "draws");
         if (n < 1 || n > MQ_MAX_DRAWS)
-            luaL_error(L, "quantile: draws: expected an integer in [1, %d], got %I",
+            luaL_error(L, "%s: draws: expected an integer in [1, %d], got %I", fn,
                        MQ_MAX_DRAWS, n);
         *draws = (int)n;
     }
     if (lua_getfield(L, idx, "ci") != LUA_TNIL) {
-        *ci = lbind_check_number(L, -1, "quantile", "ci");
+        *ci = lbind_check_number(L, -1, fn, "ci");
         if (!(*ci > 0 && *ci < 1))
-            luaL_error(L, "quantile: ci: expected a level in (0, 1), got %f", *ci);
+            luaL_error(L, "%s: ci: expected a level in (0, 1), got %f", fn, *ci);
     }
     lua_pop(L, 2);
 }
@@ -228,7 +228,7 @@ static int result_quantile(lua_State *L)
     int draws = 0;
     double ci = 0.95;
     if (lua_gettop(L) >= 4 && lua_gettop(L) <= 5 && lua_istable(L, -1)) {
-        quantile_options(L, lua_gettop(L), &draws, &ci);
+        quantile_options_of(L, lua_gettop(L), &draws, &ci, "quantile");
         lua_pop(L, 1);
     }
     lbind_check_args(L, 1, 3, fn, "(name, q [, t] [, { draws =, ci = }])");
@@ -281,6 +281,63 @@ static int result_quantile(lua_State *L)
         }
     }
     return mc ? 3 : 1;
+}
+
+/* r:probability(name, "<" or ">", threshold [, t] [, { draws =, ci = }])
+ * -> p, lo, hi, { method =, draws =, beta =, validation =, design_point = }:
+ * the probability that one output lies beyond the threshold, its interval
+ * at level ci (0.95), and how it was found. */
+static int result_probability(lua_State *L)
+{
+    const char *fn = "probability";
+    mq_result *r = lbind_check_result(L, 1);
+    long draws = 0;
+    double ci = 0.95;
+    if (lua_gettop(L) >= 5 && lua_gettop(L) <= 6 && lua_istable(L, -1)) {
+        int draws_i = 0;
+        quantile_options_of(L, lua_gettop(L), &draws_i, &ci, "probability");
+        draws = draws_i;
+        lua_pop(L, 1);
+    }
+    lbind_check_args(L, 1, 4, fn, "(name, \"<\" or \">\", threshold [, t] [, { draws =, ci = }])");
+    const char *op = lbind_text(L, 3, fn, "comparison");
+    if (strcmp(op, "<") != 0 && strcmp(op, ">") != 0)
+        return luaL_error(L, "%s: comparison: expected \"<\" or \">\", got \"%s\"", fn, op);
+    double threshold = lbind_check_number(L, 4, fn, "threshold");
+    lua_settop(L, 5);
+    target t = target_at(L, r, fn, 2, 5);
+    if (t.series)
+        return luaL_error(L, "%s: '%s' is a series: give a time t", fn, lua_tostring(L, 2));
+    mq_probability pr;
+    mq_error err;
+    if (mq_result_probability(r, t.first, op[0] == '>', threshold, ci, draws, &pr, &err) !=
+        MQ_OK)
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    static const char *const methods[] = { "samples", "draws", "importance sampling" };
+    lua_pushnumber(L, pr.p);
+    lua_pushnumber(L, pr.lo);
+    lua_pushnumber(L, pr.hi);
+    lua_createtable(L, 0, 5);
+    lua_pushstring(L, methods[pr.method]);
+    lua_setfield(L, -2, "method");
+    lua_pushinteger(L, pr.draws);
+    lua_setfield(L, -2, "draws");
+    if (!isnan(pr.validation)) {
+        lua_pushnumber(L, pr.validation);
+        lua_setfield(L, -2, "validation");
+    }
+    if (pr.method == MQ_PROBABILITY_IMPORTANCE) {
+        const mq_space *sp = mq_study_space(mq_result_study(r));
+        lua_pushnumber(L, pr.beta);
+        lua_setfield(L, -2, "beta");
+        lua_newtable(L);
+        for (int k = 0; k < mq_space_dim(sp) && k < MQ_MAX_DESIGN_POINT; k++) {
+            lua_pushnumber(L, mq_dist_value(mq_space_dist(sp, k), pr.design_point[k]));
+            lua_setfield(L, -2, mq_space_name(sp, k));
+        }
+        lua_setfield(L, -2, "design_point");
+    }
+    return 4;
 }
 
 /* r:sample(name [, t]) -> the samples of an output (surrogate draws for a
@@ -837,6 +894,7 @@ static int result_tostring(lua_State *L)
 static const luaL_Reg methods[] = {
     { "mean", result_mean },         { "var", result_var },
     { "std", result_std },           { "quantile", result_quantile },
+    { "probability", result_probability },
     { "sample", result_sample },     { "sobol", result_sobol },
     { "loo", result_loo },           { "eval", result_eval },
     { "coefficients", result_coefficients }, { "terms", result_terms },

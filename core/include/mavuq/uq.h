@@ -492,6 +492,39 @@ MQ_API int mq_result_default_draws(int nq, const double *q);
  * mq_result_default_draws), evaluated a block of outputs at a time. */
 MQ_API mq_errcode mq_result_quantiles(mq_result *r, int first, int count, int nq, const double *q,
                                       int draws, double *out, mq_error *err);
+/* How a probability was estimated. */
+typedef enum {
+    MQ_PROBABILITY_SAMPLES = 0,  /* the done samples (Monte Carlo): Wilson's interval */
+    MQ_PROBABILITY_DRAWS,        /* draws of the surrogate: Wilson's interval of the draws */
+    MQ_PROBABILITY_IMPORTANCE    /* importance sampling of the surrogate around its design
+                                    point: the normal interval of the weighted mean */
+} mq_probability_method;
+
+/* The germ values of a design point kept in an mq_probability. */
+#define MQ_MAX_DESIGN_POINT 64
+
+/* A probability, its interval at the level asked (which covers the
+ * sampling error only: a surrogate's own error is its validation error,
+ * given beside), how it was found and from how many evaluations. */
+typedef struct {
+    double p, lo, hi;
+    mq_probability_method method;
+    long draws;
+    double beta;        /* the design point's distance from the origin in standard normal
+                           space (importance sampling), else NAN */
+    double validation;  /* the surrogate's validation error of the output, NAN for MC */
+    double design_point[MQ_MAX_DESIGN_POINT]; /* its germ values (importance sampling) */
+} mq_probability;
+
+/* The probability that output o lies above (above = 1) or below the
+ * threshold, with its interval at level (0.95, say): the share of the done
+ * samples (Monte Carlo), or of `draws` draws of the surrogate (0: 10^5);
+ * when fewer than 100 of those fail, by importance sampling with as many
+ * draws around the design point, found on the surrogate in standard
+ * normal space (a uniform germ is 2 Phi(u) - 1 of a normal u). */
+MQ_API mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshold,
+                                        double level, long draws, mq_probability *out,
+                                        mq_error *err);
 /* Write the moments of the series listed (n indices; NULL for all) over
  * time as CSV: t, <name>_mean, <name>_std, then <name>_loo (a surrogate's
  * own validation error) or <name>_cv (the default cross-validation), or

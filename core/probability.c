@@ -1,0 +1,190 @@
+/*
+ * probability.c - the probability that an output lies beyond a threshold:
+ * from Monte Carlo samples with Wilson's interval; from a surrogate by its
+ * draws, or, when the draws see too few failures, by importance sampling
+ * around the design point (the most likely failure in standard normal
+ * space, found by the Hasofer-Lind-Rackwitz-Fiessler iteration on the
+ * surrogate). Where the iteration finds no design point, the draws'
+ * estimate and interval stand.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mavuq/uq.h"
+
+/* Draws of a surrogate that must see this many failures before the plain
+ * estimate is trusted; below, importance sampling. */
+enum { ENOUGH_FAILURES = 100, MAX_HLRF = 100 };
+
+/* Wilson's score interval for k successes of n at level into out. */
+static void wilson(long k, long n, double level, mq_probability *out)
+{
+    double z = mq_germ_quantile(MQ_GERM_NORMAL, 0.5 + level / 2), p = (double)k / (double)n;
+    double z2n = z * z / (double)n;
+    double centre = (p + z2n / 2) / (1 + z2n);
+    double half = z / (1 + z2n) * sqrt(p * (1 - p) / (double)n + z2n / (4 * (double)n));
+    out->p = p;
+    out->lo = k == 0 ? 0 : fmax(0, centre - half);
+    out->hi = k == n ? 1 : fmin(1, centre + half);
+}
+
+/* What the surrogate sees at standard normal point u (d values): germs xi
+ * (normal: u itself; uniform: 2 Phi(u) - 1) and the margin h, > 0 in the
+ * failure region. */
+typedef struct {
+    mq_surrogate *s;
+    const mq_germ *germs;
+    int d, o, above;
+    double threshold;
+    double *xi;  /* d values of work space */
+    long evals;
+} limit_state;
+
+static double margin(limit_state *g, const double *u)
+{
+    for (int k = 0; k < g->d; k++)
+        g->xi[k] = g->germs[k] == MQ_GERM_NORMAL ? u[k] : erf(u[k] / sqrt(2.0));
+    double y;
+    mq_surrogate_eval(g->s, 1, g->xi, g->o, 1, &y);
+    g->evals++;
+    return g->above ? y - g->threshold : g->threshold - y;
+}
+
+/* The design point u (d values): the point of h = 0 nearest the origin,
+ * by HL-RF with central differences; 0, or -1 when it does not converge
+ * (a margin without slope). grad (d) and next (d) are work space. */
+static int design_point(limit_state *g, double *u, double *grad, double *next)
+{
+    memset(u, 0, sizeof(double) * (size_t)g->d);
+    for (int it = 0; it < MAX_HLRF; it++) {
+        double h = margin(g, u), norm2 = 0, dot = 0;
+        for (int k = 0; k < g->d; k++) {
+            double keep = u[k], step = 1e-5 * (1 + fabs(keep));
+            u[k] = keep + step;
+            double up = margin(g, u);
+            u[k] = keep - step;
+            double down = margin(g, u);
+            u[k] = keep;
+            grad[k] = (up - down) / (2 * step);
+            norm2 += grad[k] * grad[k];
+            dot += grad[k] * u[k];
+        }
+        if (!(norm2 > 0) || !isfinite(norm2))
+            return -1;
+        double moved = 0;
+        for (int k = 0; k < g->d; k++) {
+            next[k] = (dot - h) / norm2 * grad[k];
+            moved = fmax(moved, fabs(next[k] - u[k]));
+        }
+        memcpy(u, next, sizeof(double) * (size_t)g->d);
+        if (moved < 1e-9 * (1 + sqrt(dot * dot / norm2)))
+            return 0;
+    }
+    return -1;
+}
+
+/* Importance sampling with n draws of N(u*, I): p is the mean of the
+ * failure indicator times phi(u) / phi(u - u*). */
+static void importance(limit_state *g, const double *star, long n, uint64_t seed, double level,
+                       double *u, mq_probability *out)
+{
+    double beta2 = 0, sum = 0, sum2 = 0;
+    for (int k = 0; k < g->d; k++)
+        beta2 += star[k] * star[k];
+    for (long i = 0; i < n; i++) {
+        double dot = 0;
+        for (int k = 0; k < g->d; k++) {
+            double v = mq_germ_quantile(MQ_GERM_NORMAL,
+                                        mq_random_unit(seed, (uint64_t)i, (uint64_t)k));
+            u[k] = star[k] + v;
+            dot += star[k] * v;
+        }
+        if (margin(g, u) > 0) {
+            double w = exp(-dot - beta2 / 2);
+            sum += w;
+            sum2 += w * w;
+        }
+    }
+    double p = sum / (double)n, var = (sum2 / (double)n - p * p) / (double)(n > 1 ? n - 1 : 1);
+    double z = mq_germ_quantile(MQ_GERM_NORMAL, 0.5 + level / 2), se = sqrt(fmax(var, 0));
+    out->p = p;
+    out->lo = fmax(0, p - z * se);
+    out->hi = fmin(1, p + z * se);
+    out->beta = sqrt(beta2);
+}
+
+mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshold,
+                                 double level, long draws, mq_probability *out, mq_error *err)
+{
+    memset(out, 0, sizeof *out);
+    out->beta = out->validation = NAN;
+    if (!(level > 0 && level < 1))
+        return mq_error_set(err, MQ_ERR_INVALID, "ci: expected a level in (0, 1), got %g",
+                            level);
+    if (!isfinite(threshold))
+        return mq_error_set(err, MQ_ERR_INVALID, "threshold: expected a finite number, got %g",
+                            threshold);
+    mq_study *study = mq_result_study(r);
+    mq_surrogate *s = mq_result_surrogate(r);
+    if (!s) {
+        double *y = malloc(sizeof(double) * (size_t)(mq_study_samples(study) + 1));
+        if (!y)
+            return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+        long n = mq_study_column(study, o, y), k = 0;
+        for (long i = 0; i < n; i++)
+            k += above ? y[i] > threshold : y[i] < threshold;
+        free(y);
+        if (n < 1)
+            return mq_error_set(err, MQ_ERR_INVALID, "samples: none done, no probability to "
+                                "estimate");
+        wilson(k, n, level, out);
+        out->method = MQ_PROBABILITY_SAMPLES;
+        out->draws = n;
+        return MQ_OK;
+    }
+    if (draws <= 0)
+        draws = 100000;
+    if (draws > MQ_MAX_DRAWS)
+        return mq_error_set(err, MQ_ERR_INVALID, "draws: expected at most %d, got %ld",
+                            MQ_MAX_DRAWS, draws);
+    const mq_space *sp = mq_study_space(study);
+    int d = mq_space_dim(sp);
+    mq_germ *germs = mq_space_germs(sp, 1);
+    double *work = malloc(sizeof(double) * (size_t)(5 * d + 1));
+    mq_design des = { 0 };
+    mq_errcode rc = !germs || !work ? mq_error_set(err, MQ_ERR_NOMEM, "out of memory")
+                                    : mq_design_sample(MQ_DESIGN_MC, germs, d, (int)draws,
+                                                       MQ_SURROGATE_SEED, &des, err);
+    limit_state g = { s, germs, d, o, above, threshold, work, 0 };
+    if (rc == MQ_OK) {
+        double *y = malloc(sizeof(double) * (size_t)draws);
+        if (!y) {
+            rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %ld draws", draws);
+        } else {
+            mq_surrogate_eval(s, (int)draws, des.xi, o, 1, y);
+            long k = 0;
+            for (long i = 0; i < draws; i++)
+                k += above ? y[i] > threshold : y[i] < threshold;
+            free(y);
+            wilson(k, draws, level, out);
+            out->method = MQ_PROBABILITY_DRAWS;
+            out->draws = draws;
+            double *star = work + d, *grad = star + d, *next = grad + d, *u = next + d;
+            if (k < ENOUGH_FAILURES && design_point(&g, star, grad, next) == 0) {
+                g.evals = 0;
+                importance(&g, star, draws, MQ_SURROGATE_SEED, level, u, out);
+                out->method = MQ_PROBABILITY_IMPORTANCE;
+                out->draws = g.evals;
+                for (int j = 0; j < d && j < MQ_MAX_DESIGN_POINT; j++)
+                    out->design_point[j] = germs[j] == MQ_GERM_NORMAL
+                                               ? star[j] : erf(star[j] / sqrt(2.0));
+            }
+            out->validation = mq_surrogate_validation(s, o);
+        }
+    }
+    mq_design_free(&des);
+    free(work);
+    free(germs);
+    return rc;
+}
