@@ -9,4 +9,5 @@ add_custom_target(bench COMMAND bench_plant COMMAND bench_closed_loop COMMAND be
                   COMMAND bench_ensemble COMMAND bench_sparse
                   COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/sparse_accuracy.lua
                   COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/quantile_band.lua
+                  COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/pick_freeze.lua
                   DEPENDS ${_benches} mavuq_shell USES_TERMINAL)

@@ -25,7 +25,7 @@ static const struct {
 } functions[] = {
     { "components", "uq.components()", "every component: kind, name, version, doc, origin" },
     { "scenario", "uq.scenario{ plant=, controller=, disturbance=, waypoints=, speed=, ... }",
-      "a scenario: s:run(), s:inputs(), s:pce{...}, s:surrogate{...}, s:montecarlo{...}" },
+      "a scenario: s:run(), s:inputs(), s:pce{...}, s:surrogate{...}, s:montecarlo{...}, s:sobol{...}" },
     { "simulate", "uq.simulate{ ... }", "uq.scenario{ ... }:run() in one call" },
     { "normal", "uq.normal(mu, sigma [, name])", "a normal random input (Hermite germ)" },
     { "uniform", "uq.uniform(a, b [, name])", "a uniform random input (Legendre germ)" },
@@ -36,6 +36,8 @@ static const struct {
       "inputs; help(uq.surrogate.<method>) lists a method's options" },
     { "montecarlo", "uq.montecarlo(f, inputs, { samples=1000, design=, seed=, scramble= })",
       "Monte Carlo of a Lua function of random inputs" },
+    { "sobol", "uq.sobol(f, inputs, { samples=1000, design=, seed=, bootstrap=200, ci=0.95 })",
+      "Sobol indices of a Lua function by pick-freeze, with bootstrap intervals" },
     { "fit", "uq.fit{ inputs=, x = rows or \"file.csv\", y=, method=, <its options> }",
       "a surrogate fitted to samples from elsewhere (rows or a CSV file)" },
     { "load_plugin", "uq.load_plugin(path or name)",

@@ -35,3 +35,37 @@ assert(#Ss.second.x1.x3 == 2 and Ss.second.x1.x3[2] > 0.99, "x1 x3 is all intera
 assert(not pcall(uq.montecarlo(ishigami, inputs, { samples = 10 }).sobol, nil, "y"))
 print(string.format("sensitivity: S13 = %.6f (analytic %.6f); all checks passed",
                     S.second.x1.x3, S13))
+
+-- pick-freeze (Saltelli 2010, Jansen), without a surrogate: over 100
+-- independent estimates, the 95% bootstrap intervals cover the analytic
+-- indices at least 88 times each (Binomial(100, 0.95) is below 88 with
+-- probability 4e-4)
+local truth = { first = { x1 = S1, x2 = S2, x3 = 0 }, total = { x1 = S1 + S13, x2 = S2, x3 = S13 } }
+local covered = { first = {}, total = {} }
+local REPS = 100
+for rep = 1, REPS do
+  local est = uq.sobol(ishigami, inputs, { samples = 1000, seed = rep, bootstrap = 200 }).y
+  assert(est.evaluations == 5000, "(d + 2) n evaluations")
+  for _, kind in ipairs { "first", "total" } do
+    for name, want in pairs(truth[kind]) do
+      local lo, hi = est.lo[kind][name], est.hi[kind][name]
+      covered[kind][name] = (covered[kind][name] or 0) + ((lo <= want and want <= hi) and 1 or 0)
+    end
+  end
+end
+local line = {}
+for _, kind in ipairs { "first", "total" } do
+  for _, name in ipairs { "x1", "x2", "x3" } do
+    line[#line + 1] = string.format("%s %s %d", kind, name, covered[kind][name])
+    assert(covered[kind][name] >= 88, string.format("pick-freeze %s %s covered %d of %d", kind,
+                                                    name, covered[kind][name], REPS))
+  end
+end
+print("sensitivity: pick-freeze 95% bootstrap coverage over " .. REPS .. ": " ..
+      table.concat(line, ", "))
+-- a large estimate is near the analytic values
+local big = uq.sobol(ishigami, inputs, { samples = 50000, bootstrap = 0 }).y
+check.near(big.first.x1, S1, 0.02, "pick-freeze S1")
+check.near(big.total.x3, S13, 0.02, "pick-freeze ST3")
+assert(big.lo == nil, "no interval without the bootstrap")
+print("sensitivity: pick-freeze checks passed")

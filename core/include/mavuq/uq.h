@@ -132,6 +132,25 @@ MQ_API mq_errcode mq_design_enrich(mq_design_kind kind, const mq_germ *germs, in
  * order. */
 MQ_API mq_errcode mq_design_quadrature(mq_design_kind kind, const mq_germ *germs, int d, int level,
                                 mq_design *out, mq_error *err);
+/* The design of a pick-freeze estimate of Sobol indices: two independent
+ * n-point samples A and B (the first and last d dimensions of a 2d-germ
+ * design of kind), then for each input i the hybrid AB_i, A with column i
+ * of B: (d + 2) n points, A's first, B's, then AB_1 .. AB_d. */
+MQ_API mq_errcode mq_design_pick_freeze(mq_design_kind kind, const mq_germ *germs, int d, int n,
+                                        uint64_t seed, mq_design *out, mq_error *err);
+/* Sobol indices from the model's values y at such a design (A's n, B's n,
+ * then each AB_i's n): first order by Saltelli et al. (2010), total by
+ * Jansen (1999), over the rows listed (n row numbers, repeats allowed, for
+ * the bootstrap; NULL: every row once). Zeros for an output that does not
+ * vary. */
+MQ_API void mq_sobol_pick_freeze(const double *y, int n, int d, const int *rows, double *first,
+                                 double *total);
+/* Percentile bootstrap intervals at level (0.95, say) of those indices,
+ * from `replicates` resamplings of the rows (seeded): d bounds each. */
+MQ_API mq_errcode mq_sobol_pick_freeze_ci(const double *y, int n, int d, int replicates,
+                                          double level, uint64_t seed, double *first_lo,
+                                          double *first_hi, double *total_lo, double *total_hi,
+                                          mq_error *err);
 /* Free the arrays of a design (the struct itself is the caller's). */
 MQ_API void mq_design_free(mq_design *design);
 /* The n-point Gauss rule of germ g's measure: nodes x (ascending) and

@@ -1,0 +1,125 @@
+/*
+ * pick_freeze.c - Sobol indices estimated from the model itself, without a
+ * surrogate: two independent n-point samples A and B of the germs and the
+ * d hybrids AB_i (A with column i taken from B) give the first-order
+ * indices by Saltelli et al. (2010) and the total ones by Jansen (1999),
+ *   S_i  = mean( f(B) (f(AB_i) - f(A)) ) / V,
+ *   ST_i = mean( (f(A) - f(AB_i))^2 ) / (2 V),
+ * V the variance of f over A and B together; their intervals by the
+ * bootstrap (percentiles of the estimates on resampled rows).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mavuq/uq.h"
+
+mq_errcode mq_design_pick_freeze(mq_design_kind kind, const mq_germ *germs, int d, int n,
+                                 uint64_t seed, mq_design *out, mq_error *err)
+{
+    memset(out, 0, sizeof *out);
+    if (d < 1 || n < 2)
+        return mq_error_set(err, MQ_ERR_INVALID, "samples: expected at least 2 rows of at "
+                            "least one input, got %d of %d", n, d);
+    if ((double)n * (d + 2) > 1e8)
+        return mq_error_set(err, MQ_ERR_INVALID, "samples: %d rows in %d inputs take %.3g "
+                            "evaluations, more than 10^8", n, d, (double)n * (d + 2));
+    mq_germ *twice = malloc(sizeof(mq_germ) * 2 * (size_t)d);
+    if (!twice)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    for (int k = 0; k < d; k++)
+        twice[k] = twice[d + k] = germs[k];
+    mq_design base;
+    mq_errcode rc = mq_design_sample(kind, twice, 2 * d, n, seed, &base, err);
+    free(twice);
+    if (rc != MQ_OK)
+        return rc;
+    size_t rows = (size_t)n * (size_t)(d + 2);
+    out->xi = malloc(sizeof(double) * rows * (size_t)d);
+    if (!out->xi) {
+        mq_design_free(&base);
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %zu points", rows);
+    }
+    out->n = (int)rows;
+    out->d = d;
+    for (int block = 0; block < d + 2; block++)
+        for (int j = 0; j < n; j++) {
+            const double *a = base.xi + (size_t)j * 2 * (size_t)d, *b = a + d;
+            double *x = out->xi + ((size_t)block * (size_t)n + (size_t)j) * (size_t)d;
+            /* block 0: A, 1: B, 2 + i: A with column i of B */
+            memcpy(x, block == 1 ? b : a, sizeof(double) * (size_t)d);
+            if (block >= 2)
+                x[block - 2] = b[block - 2];
+        }
+    mq_design_free(&base);
+    return MQ_OK;
+}
+
+void mq_sobol_pick_freeze(const double *y, int n, int d, const int *rows, double *first,
+                          double *total)
+{
+    const double *fa = y, *fb = y + n;
+    double mean = 0, var = 0;
+    for (int j = 0; j < n; j++) {
+        int r = rows ? rows[j] : j;
+        mean += fa[r] + fb[r];
+    }
+    mean /= 2.0 * n;
+    for (int j = 0; j < n; j++) {
+        int r = rows ? rows[j] : j;
+        var += (fa[r] - mean) * (fa[r] - mean) + (fb[r] - mean) * (fb[r] - mean);
+    }
+    var /= 2.0 * n - 1;
+    for (int i = 0; i < d; i++) {
+        const double *fab = y + (size_t)(2 + i) * (size_t)n;
+        double s = 0, st = 0;
+        for (int j = 0; j < n; j++) {
+            int r = rows ? rows[j] : j;
+            s += fb[r] * (fab[r] - fa[r]);
+            st += (fa[r] - fab[r]) * (fa[r] - fab[r]);
+        }
+        first[i] = var > 0 ? s / n / var : 0;
+        total[i] = var > 0 ? st / (2.0 * n) / var : 0;
+    }
+}
+
+mq_errcode mq_sobol_pick_freeze_ci(const double *y, int n, int d, int replicates, double level,
+                                   uint64_t seed, double *first_lo, double *first_hi,
+                                   double *total_lo, double *total_hi, mq_error *err)
+{
+    if (replicates < 2)
+        return mq_error_set(err, MQ_ERR_INVALID, "bootstrap: expected at least 2 replicates, "
+                            "got %d", replicates);
+    if (!(level > 0 && level < 1))
+        return mq_error_set(err, MQ_ERR_INVALID, "ci: expected a level in (0, 1), got %g",
+                            level);
+    int *rows = malloc(sizeof(int) * (size_t)n);
+    double *est = malloc(sizeof(double) * (size_t)replicates * 2 * (size_t)d);
+    double *one = malloc(sizeof(double) * 2 * (size_t)d);
+    if (!rows || !est || !one) {
+        free(rows);
+        free(est);
+        free(one);
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    }
+    for (int b = 0; b < replicates; b++) {
+        for (int j = 0; j < n; j++) {
+            int r = (int)(mq_random_unit(seed, (uint64_t)b, (uint64_t)j) * n);
+            rows[j] = r < n ? r : n - 1;
+        }
+        mq_sobol_pick_freeze(y, n, d, rows, one, one + d);
+        for (int k = 0; k < 2 * d; k++)
+            est[(size_t)k * (size_t)replicates + (size_t)b] = one[k];
+    }
+    double q[2] = { (1 - level) / 2, (1 + level) / 2 }, bounds[2];
+    for (int k = 0; k < 2 * d; k++) {
+        mq_sample_quantiles(est + (size_t)k * (size_t)replicates, replicates, 2, q, bounds);
+        double *lo = k < d ? first_lo : total_lo, *hi = k < d ? first_hi : total_hi;
+        lo[k % d] = bounds[0];
+        hi[k % d] = bounds[1];
+    }
+    free(rows);
+    free(est);
+    free(one);
+    return MQ_OK;
+}
