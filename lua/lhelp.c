@@ -25,7 +25,8 @@ static const struct {
 } functions[] = {
     { "components", "uq.components()", "every component: kind, name, version, doc, origin" },
     { "scenario", "uq.scenario{ plant=, controller=, disturbance=, waypoints=, speed=, ... }",
-      "a scenario: s:run(), s:inputs(), s:pce{...}, s:surrogate{...}, s:montecarlo{...}, s:sobol{...}" },
+      "a scenario: s:run(), s:inputs(), s:pce{...}, s:surrogate{...}, s:montecarlo{...}, "
+      "s:sobol{...}" },
     { "simulate", "uq.simulate{ ... }", "uq.scenario{ ... }:run() in one call" },
     { "normal", "uq.normal(mu, sigma [, name])", "a normal random input (Hermite germ)" },
     { "uniform", "uq.uniform(a, b [, name])", "a uniform random input (Legendre germ)" },
@@ -77,8 +78,11 @@ static const char *const run_help =
     "a run: run.status, run.reason, run.t_end, #run; run:times(), run:series(name), "
     "run:sample(i), run:final(), run:channels(), run:metrics(), run:write_csv(path [, columns])";
 static const char *const result_help =
-    "a result: r:mean(name [, t]), r:var, r:std, r:quantile(name, q or {q...} [, t] [, { draws=, ci= }]), r:probability(name, \"<\" or \">\", threshold [, t]), r:sample, "
-    "r:sobol(name [, t]), r:loo, r:eval(x or points [, { outputs=, t= }]), r:coefficients, r:terms(), r:times(), r:outputs(), "
+    "a result: r:mean(name [, t]), r:var, r:std, "
+    "r:quantile(name, q or {q...} [, t] [, { draws=, ci= }]), "
+    "r:probability(name, \"<\" or \">\", threshold [, t]), r:sample, r:sobol(name [, t]), "
+    "r:loo, r:eval(x or points [, { outputs=, t= }]), r:coefficients, r:terms(), r:times(), "
+    "r:outputs(), "
     "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names [, { units = true }]]), "
     "r:write_samples(path), r:points(), r:refit{ method=, ... }, r:enrich{ samples= }; fields "
     "kind, method, status, samples, done, nterms, cond, warning";

@@ -455,6 +455,14 @@ static int scenario_ensemble(lua_State *L, int sidx, const space *sp, int names_
     return status == MQ_ENSEMBLE_INTERRUPTED;
 }
 
+/* Refuse a scenario's space without a random input: fn needs one. */
+static void need_inputs(lua_State *L, const space *sp, const char *fn)
+{
+    if (sp->ninputs == 0)
+        luaL_error(L, "%s: no random inputs: give a parameter a random value, e.g. "
+                      "mass = uq.normal(0.429, 0.02)", fn);
+}
+
 /* The design of a fit: the host options p for the method model at midx
  * in space sp, scrambled when scramble is set; pushes it (Lua-owned) and
  * returns it. */
@@ -464,9 +472,7 @@ static mq_design *fit_design(lua_State *L, const char *fn, const mq_params *p, i
     model *method = lua_touserdata(L, midx);
     mq_design_kind kind = (mq_design_kind)option(p, O_DESIGN);
     int quadrature = mq_design_is_quadrature(kind);
-    if (sp->ninputs == 0)
-        luaL_error(L, "%s: no random inputs: give a parameter a random value, e.g. "
-                      "mass = uq.normal(0.429, 0.02)", fn);
+    need_inputs(L, sp, fn);
     if ((method->c->ops.surrogate->flags & MQ_SURROGATE_QUADRATURE) && !quadrature)
         luaL_error(L, "%s: design: method '%s' fits by quadrature: expected 'tensor' or "
                       "'smolyak', got '%s'", fn, method->c->name, mq_design_name(kind));
@@ -1130,9 +1136,7 @@ static int scenario_sobol(lua_State *L)
     space sp;
     scenario_space(L, 1, &sp);
     int names = lua_gettop(L), nch;
-    if (sp.ninputs == 0)
-        return luaL_error(L, "%s: no random inputs: give a parameter a random value, e.g. "
-                             "mass = uq.normal(0.429, 0.02)", fn);
+    need_inputs(L, &sp, fn);
     const char **channels = read_outputs(L, 2, &nch, fn);
     int n = (int)option(p, P_SAMPLES);
     scenario_check(L, 1, &sp, names, 1, channels, nch, n * (sp.ninputs + 2), fn);
