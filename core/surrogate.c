@@ -545,6 +545,95 @@ int mq_surrogate_sobol2(const mq_surrogate *s, int k, double *second)
     return 0;
 }
 
+mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double level,
+                                  uint64_t seed, double *lo, double *hi, mq_error *err)
+{
+    void (*moments)(void *, int, double *, double *) = OP(s, moments);
+    void (*sobol)(void *, int, double *, double *) = OP(s, sobol);
+    if (!moments || !sobol)
+        return mq_error_set(err, MQ_ERR_INVALID, "bootstrap: method '%s' gives no moments and "
+                            "Sobol indices of its own to refit", s->method->name);
+    if (mq_study_weights(s->study))
+        return mq_error_set(err, MQ_ERR_INVALID, "bootstrap: a quadrature's nodes cannot be "
+                            "resampled (fit a sampling design)");
+    if (replicates < 2)
+        return mq_error_set(err, MQ_ERR_INVALID, "bootstrap: expected at least 2 replicates, "
+                            "got %d", replicates);
+    if (!(level > 0 && level < 1))
+        return mq_error_set(err, MQ_ERR_INVALID, "ci: expected a level in (0, 1), got %g",
+                            level);
+    fit_input all;
+    mq_errcode rc = fit_input_make(s->study, NULL, &all, err);
+    if (rc != MQ_OK)
+        return rc;
+    int n = all.data.n, d = s->d, nv = 2 + 2 * d;
+    fit_input one = all;
+    one.xi = malloc(sizeof(double) * (size_t)n * (size_t)(d > 0 ? d : 1));
+    one.y = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    double *est = malloc(sizeof(double) * (size_t)replicates * (size_t)nv);
+    double *v = malloc(sizeof(double) * (size_t)nv);
+    if (!one.xi || !one.y || !est || !v)
+        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    const double *y = all.y + (size_t)k * (size_t)n;
+    for (int b = 0; rc == MQ_OK && b < replicates; b++) {
+        for (int j = 0; j < n; j++) { /* row j of the replicate: a done sample drawn at random */
+            int r = (int)(mq_random_unit(seed, (uint64_t)b, (uint64_t)j) * n);
+            r = r < n ? r : n - 1;
+            memcpy(one.xi + (size_t)j * (size_t)d, all.xi + (size_t)r * (size_t)d,
+                   sizeof(double) * (size_t)d);
+            one.y[j] = y[r];
+        }
+        one.data = all.data;
+        one.data.xi = one.xi;
+        one.data.y = one.y;
+        one.data.nout = 1;
+        one.data.nseries = one.data.ntimes = 0;
+        mq_fit_report report = { sizeof report, NAN, "" };
+        void *self = fit_with(s, &one, &report, err);
+        if (!self) {
+            rc = MQ_ERR_INVALID;
+            break;
+        }
+        moments(self, 0, &v[0], &v[1]);
+        sobol(self, 0, v + 2, v + 2 + d);
+        void (*destroy)(void *) = OP(s, destroy);
+        if (destroy)
+            destroy(self);
+        for (int m = 0; m < nv; m++)
+            est[(size_t)m * (size_t)replicates + (size_t)b] = v[m];
+    }
+    /* the basic bootstrap, 2 theta - the replicates' upper and lower
+     * quantiles: shares of the variance are sums of squared coefficients,
+     * which the noise of a refit pushes up; the reflection takes that bias
+     * out of the interval, which the percentiles alone would keep (an index
+     * of 0 would never be covered). Clipped to the values each can take. */
+    double q[2] = { (1 - level) / 2, (1 + level) / 2 }, bounds[2], theta[2];
+    moments(s->self, k, &theta[0], &theta[1]);
+    double *index = v; /* the fitted indices, first then total */
+    if (rc == MQ_OK)
+        sobol(s->self, k, index + 2, index + 2 + d);
+    for (int m = 0; rc == MQ_OK && m < nv; m++) {
+        double at = m < 2 ? theta[m] : index[m];
+        mq_sample_quantiles(est + (size_t)m * (size_t)replicates, replicates, 2, q, bounds);
+        lo[m] = 2 * at - bounds[1];
+        hi[m] = 2 * at - bounds[0];
+        if (m >= 1) { /* a variance or an index: at least 0; an index at most 1 */
+            lo[m] = fmax(lo[m], 0);
+            hi[m] = fmax(hi[m], 0);
+        }
+        if (m >= 2) {
+            lo[m] = fmin(lo[m], 1);
+            hi[m] = fmin(hi[m], 1);
+        }
+    }
+    free(est);
+    free(v);
+    free(one.xi);
+    free(one.y);
+    fit_input_free(&all);
+    return rc;
+}
+
 int mq_surrogate_modes(const mq_surrogate *s, int k)
 {
     int (*modes)(void *, int) = OP(s, modes);

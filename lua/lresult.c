@@ -113,30 +113,107 @@ static void push_values(lua_State *L, mq_result *r, target t,
     }
 }
 
-/* r:mean(name [, t]), r:var, r:std -> value (and its standard error for
- * Monte Carlo), or arrays over time. */
-static int moment(lua_State *L, double (*f)(mq_result *, int, double *), const char *fn)
+/* The bootstrap options { bootstrap = replicates, ci = level, seed = } of
+ * the table at idx into *n, *level and *seed. */
+static void bootstrap_options(lua_State *L, int idx, const char *fn, int *n, double *level,
+                              uint64_t *seed)
+{
+    static const char *const known[] = { "bootstrap", "ci", "seed", NULL };
+    for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
+        const char *key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "";
+        int k = 0;
+        while (known[k] && strcmp(known[k], key) != 0)
+            k++;
+        if (!known[k])
+            luaL_error(L, "%s: options: no option '%s' (options: bootstrap, ci, seed)", fn,
+                       luaL_tolstring(L, -2, NULL));
+    }
+    *n = 200;
+    *level = 0.95;
+    *seed = 1;
+    if (lua_getfield(L, idx, "bootstrap") != LUA_TNIL) {
+        lua_Integer b = lbind_check_integer(L, -1, fn, "bootstrap");
+        if (b < 2 || b > 100000)
+            luaL_error(L, "%s: bootstrap: expected an integer in [2, 100000], got %I", fn, b);
+        *n = (int)b;
+    }
+    if (lua_getfield(L, idx, "ci") != LUA_TNIL) {
+        *level = lbind_check_number(L, -1, fn, "ci");
+        if (!(*level > 0 && *level < 1))
+            luaL_error(L, "%s: ci: expected a level in (0, 1), got %f", fn, *level);
+    }
+    if (lua_getfield(L, idx, "seed") != LUA_TNIL)
+        *seed = (uint64_t)lbind_check_integer(L, -1, fn, "seed");
+    lua_pop(L, 3);
+}
+
+/* The bootstrap bounds (lo, hi: 2 + 2d values) of the surrogate output of
+ * target t, asked with the options at idx; an error for a series without a
+ * time or a Monte Carlo result. */
+static void bootstrap_of(lua_State *L, mq_result *r, target t, int idx, const char *fn,
+                         double *lo, double *hi)
+{
+    if (!mq_result_surrogate(r))
+        luaL_error(L, "%s: bootstrap: a Monte Carlo result gives standard errors of its own "
+                      "(the second value)", fn);
+    if (t.count != 1)
+        luaL_error(L, "%s: bootstrap: refits one output at a time: give a time t", fn);
+    int n;
+    double level;
+    uint64_t seed;
+    bootstrap_options(L, idx, fn, &n, &level, &seed);
+    mq_error err;
+    if (mq_surrogate_bootstrap(mq_result_surrogate(r), t.first, n, level, seed, lo, hi, &err) !=
+        MQ_OK)
+        luaL_error(L, "%s: %s", fn, err.msg);
+}
+
+/* r:mean(name [, t] [, { bootstrap =, ci = }]), r:var, r:std -> value
+ * (and its standard error for Monte Carlo, or a surrogate's bootstrap
+ * interval), or arrays over time. */
+static int moment(lua_State *L, double (*f)(mq_result *, int, double *), const char *fn,
+                  int which)
 {
     mq_result *r = lbind_check_result(L, 1);
-    target t = get_target(L, r, fn);
-    int mc = mq_result_surrogate(r) == NULL;
-    push_values(L, r, t, f, mc);
-    return mc ? 2 : 1;
+    int opts = lua_gettop(L) >= 3 && lua_gettop(L) <= 4 && lua_istable(L, -1) ? lua_gettop(L)
+                                                                              : 0;
+    if (!opts) {
+        target t = get_target(L, r, fn);
+        int mc = mq_result_surrogate(r) == NULL;
+        push_values(L, r, t, f, mc);
+        return mc ? 2 : 1;
+    }
+    lua_insert(L, 1); /* the options below r, out of the target's arguments */
+    lbind_check_args(L, 2, 2, fn, "(name [, t] [, { bootstrap =, ci = }])");
+    target t = target_at(L, r, fn, 3, 4);
+    int d = mq_study_dim(mq_result_study(r));
+    double *b = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(2 + 2 * d), 0);
+    bootstrap_of(L, r, t, 1, fn, b, b + 2 + 2 * d);
+    double v = f(r, t.first, NULL), var_lo = b[1], var_hi = b[2 + 2 * d + 1];
+    lua_pushnumber(L, v);
+    if (which == 0) {
+        lua_pushnumber(L, b[0]);
+        lua_pushnumber(L, b[2 + 2 * d]);
+    } else {
+        lua_pushnumber(L, which == 1 ? var_lo : sqrt(var_lo));
+        lua_pushnumber(L, which == 1 ? var_hi : sqrt(var_hi));
+    }
+    return 3;
 }
 
 static int result_mean(lua_State *L)
 {
-    return moment(L, mq_result_mean, "mean");
+    return moment(L, mq_result_mean, "mean", 0);
 }
 
 static int result_var(lua_State *L)
 {
-    return moment(L, mq_result_var, "var");
+    return moment(L, mq_result_var, "var", 1);
 }
 
 static int result_std(lua_State *L)
 {
-    return moment(L, mq_result_std, "std");
+    return moment(L, mq_result_std, "std", 2);
 }
 
 /* The surrogate of the result at 1, or an error: fn needs one. */
@@ -409,7 +486,12 @@ static int result_sobol(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
     mq_surrogate *sur = need_surrogate(L, r, "sobol");
-    target t = get_target(L, r, "sobol");
+    int opts = lua_gettop(L) >= 3 && lua_gettop(L) <= 4 && lua_istable(L, -1);
+    if (opts)
+        lua_insert(L, 1); /* the options below r, out of the target's arguments */
+    target t = opts ? target_at(L, r, "sobol", 3, 4) : get_target(L, r, "sobol");
+    if (opts)
+        lbind_check_args(L, 2, 2, "sobol", "(name [, t] [, { bootstrap =, ci = }])");
     const mq_space *sp = mq_study_space(mq_result_study(r));
     int d = mq_space_dim(sp);
     double *S = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(d + 1), 0), *ST = S + d;
@@ -448,6 +530,24 @@ static int result_sobol(lua_State *L)
         lua_setfield(L, -2, "second");
     else
         lua_pop(L, 1);
+    if (opts) { /* lo = { first =, total = }, hi = { ... }: the bootstrap's */
+        double *b = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(2 + 2 * d), 0);
+        bootstrap_of(L, r, t, 1, "sobol", b, b + 2 + 2 * d);
+        lua_insert(L, -2); /* b stays, below the table */
+        for (int side = 0; side < 2; side++) {
+            const double *v = b + (size_t)side * (size_t)(2 + 2 * d);
+            lua_createtable(L, 0, 2);
+            for (int which = 0; which < 2; which++) {
+                lua_createtable(L, 0, d);
+                for (int j = 0; j < d; j++) {
+                    lua_pushnumber(L, v[2 + which * d + j]);
+                    lua_setfield(L, -2, mq_space_name(sp, j));
+                }
+                lua_setfield(L, -2, which ? "total" : "first");
+            }
+            lua_setfield(L, -2, side ? "hi" : "lo");
+        }
+    }
     return 1;
 }
 

@@ -445,6 +445,16 @@ MQ_API int mq_surrogate_expansion(const mq_surrogate *s, int k, const int **degr
  * the expansion in exactly those two germs; 0, or -1 when the method
  * gives no expansion (second untouched). */
 MQ_API int mq_surrogate_sobol2(const mq_surrogate *s, int k, double *second);
+/* Bootstrap intervals at level (0.95, say) of output k's mean, variance,
+ * first and total Sobol indices (lo and hi: 2 + 2d values in that order):
+ * the method refitted to `replicates` resamplings of the done samples
+ * (seeded), with its options, on that output alone; the basic bootstrap
+ * (2 theta minus the replicates' quantiles), which takes out the upward
+ * bias of squared coefficients, clipped to [0, 1] for an index. Refused for a
+ * quadrature (its nodes are not a sample) and for a method without
+ * moments and Sobol ops of its own. */
+MQ_API mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double level,
+                                         uint64_t seed, double *lo, double *hi, mq_error *err);
 /* How many compressed modes output k was recombined from (0: fitted by
  * itself). */
 MQ_API int mq_surrogate_modes(const mq_surrogate *s, int k);

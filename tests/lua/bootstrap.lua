@@ -1,0 +1,59 @@
+-- bootstrap.lua - intervals of a PCE's moments and Sobol indices by the
+-- bootstrap (the method refitted to resampled runs). Over 100 independent
+-- PCEs of the Ishigami function (order 8, 400 runs each), the 95%
+-- intervals cover the analytic indices at least 88 times each
+-- (Binomial(100, 0.95) is below 88 with probability 4e-4), and the mean
+-- and std's intervals cover theirs.
+local check = require "check"
+local refused = check.refused
+local pi, A, B = math.pi, 7, 0.1
+local function ishigami(x1, x2, x3)
+  return math.sin(x1) + A * math.sin(x2) ^ 2 + B * x3 ^ 4 * math.sin(x1)
+end
+local V = A ^ 2 / 8 + B * pi ^ 4 / 5 + B ^ 2 * pi ^ 8 / 18 + 0.5
+local S1, S2, S13 = 0.5 * (1 + B * pi ^ 4 / 5) ^ 2 / V, A ^ 2 / 8 / V, 8 * B ^ 2 * pi ^ 8 / 225 / V
+local truth = { first = { x1 = S1, x2 = S2, x3 = 0 }, total = { x1 = S1 + S13, x2 = S2, x3 = S13 } }
+local inputs = { uq.uniform(-pi, pi, "x1"), uq.uniform(-pi, pi, "x2"), uq.uniform(-pi, pi, "x3") }
+
+local REPS = 100
+local covered = { first = {}, total = {}, mean = 0, std = 0 }
+for rep = 1, REPS do
+  local p = uq.pce(ishigami, inputs, { order = 8, samples = 400, seed = rep, design = "mc" })
+  local S = p:sobol("y", { bootstrap = 40, seed = rep })
+  for _, kind in ipairs { "first", "total" } do
+    for name, want in pairs(truth[kind]) do
+      local lo, hi = S.lo[kind][name], S.hi[kind][name]
+      assert(lo <= hi and lo >= 0 and hi <= 1, "an interval within [0, 1]")
+      covered[kind][name] = (covered[kind][name] or 0) + ((lo <= want and want <= hi) and 1 or 0)
+    end
+  end
+  if rep <= 20 then -- the moments' intervals, on fewer repetitions
+    local m, mlo, mhi = p:mean("y", { bootstrap = 40, seed = rep })
+    local s, slo, shi = p:std("y", { bootstrap = 40, seed = rep })
+    assert(mlo <= mhi and slo <= shi and slo >= 0, "ordered bounds, a std not below 0")
+    covered.mean = covered.mean + ((mlo <= A / 2 and A / 2 <= mhi) and 1 or 0)
+    covered.std = covered.std + ((slo <= math.sqrt(V) and math.sqrt(V) <= shi) and 1 or 0)
+  end
+end
+local line = {}
+for _, kind in ipairs { "first", "total" } do
+  for _, name in ipairs { "x1", "x2", "x3" } do
+    line[#line + 1] = string.format("%s %s %d", kind, name, covered[kind][name])
+    assert(covered[kind][name] >= 88, string.format("PCE bootstrap %s %s covered %d of %d",
+                                                    kind, name, covered[kind][name], REPS))
+  end
+end
+print("bootstrap: PCE 95% interval coverage over " .. REPS .. ": " .. table.concat(line, ", ")
+      .. string.format("; mean %d and std %d of 20", covered.mean, covered.std))
+assert(covered.mean >= 15 and covered.std >= 15, "the moments' intervals")
+
+-- refusals
+local mc = uq.montecarlo(ishigami, inputs, { samples = 20 })
+refused({ "mean", "bootstrap", "standard errors of its own" }, mc.mean, mc, "y", { bootstrap = 10 })
+local series = uq.pce(function(x1, x2, x3) return { x1, x2 } end, inputs, { order = 1 })
+refused({ "sobol", "bootstrap", "give a time t" }, series.sobol, series, "y", { bootstrap = 10 })
+refused({ "sobol", "bootstrap", "got 1" }, series.sobol, series, "y", 1, { bootstrap = 1 })
+refused({ "sobol", "no option 'replicates'" }, series.sobol, series, "y", 1, { replicates = 9 })
+local quad = uq.pce(ishigami, inputs, { order = 2, design = "tensor" })
+refused({ "sobol", "quadrature" }, quad.sobol, quad, "y", { bootstrap = 10 })
+print("bootstrap: all checks passed")
