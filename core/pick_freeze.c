@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bootstrap.h"
 #include "mavuq/uq.h"
 
 mq_errcode mq_design_pick_freeze(mq_design_kind kind, const mq_germ *germs, int d, int n,
@@ -87,12 +88,8 @@ mq_errcode mq_sobol_pick_freeze_ci(const double *y, int n, int d, int replicates
                                    uint64_t seed, double *first_lo, double *first_hi,
                                    double *total_lo, double *total_hi, mq_error *err)
 {
-    if (replicates < 2)
-        return mq_error_set(err, MQ_ERR_INVALID, "bootstrap: expected at least 2 replicates, "
-                            "got %d", replicates);
-    if (!(level > 0 && level < 1))
-        return mq_error_set(err, MQ_ERR_INVALID, "ci: expected a level in (0, 1), got %g",
-                            level);
+    if (mq_bootstrap_check(replicates, level, err) != MQ_OK)
+        return MQ_ERR_INVALID;
     int *rows = malloc(sizeof(int) * (size_t)n);
     double *est = malloc(sizeof(double) * (size_t)replicates * 2 * (size_t)d);
     double *one = malloc(sizeof(double) * 2 * (size_t)d);
@@ -103,10 +100,8 @@ mq_errcode mq_sobol_pick_freeze_ci(const double *y, int n, int d, int replicates
         return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
     }
     for (int b = 0; b < replicates; b++) {
-        for (int j = 0; j < n; j++) {
-            int r = (int)(mq_random_unit(seed, (uint64_t)b, (uint64_t)j) * n);
-            rows[j] = r < n ? r : n - 1;
-        }
+        for (int j = 0; j < n; j++)
+            rows[j] = mq_bootstrap_row(seed, b, j, n);
         mq_sobol_pick_freeze(y, n, d, rows, one, one + d);
         for (int k = 0; k < 2 * d; k++)
             est[(size_t)k * (size_t)replicates + (size_t)b] = one[k];

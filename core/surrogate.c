@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "blas_threads.h"
+#include "bootstrap.h"
 #include "instance.h"
 #include "mavuq/uq.h"
 
@@ -556,14 +557,11 @@ mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double
     if (mq_study_weights(s->study))
         return mq_error_set(err, MQ_ERR_INVALID, "bootstrap: a quadrature's nodes cannot be "
                             "resampled (fit a sampling design)");
-    if (replicates < 2)
-        return mq_error_set(err, MQ_ERR_INVALID, "bootstrap: expected at least 2 replicates, "
-                            "got %d", replicates);
-    if (!(level > 0 && level < 1))
-        return mq_error_set(err, MQ_ERR_INVALID, "ci: expected a level in (0, 1), got %g",
-                            level);
+    mq_errcode rc = mq_bootstrap_check(replicates, level, err);
+    if (rc != MQ_OK)
+        return rc;
     fit_input all;
-    mq_errcode rc = fit_input_make(s->study, NULL, &all, err);
+    rc = fit_input_make(s->study, NULL, &all, err);
     if (rc != MQ_OK)
         return rc;
     int n = all.data.n, d = s->d, nv = 2 + 2 * d;
@@ -577,8 +575,7 @@ mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double
     const double *y = all.y + (size_t)k * (size_t)n;
     for (int b = 0; rc == MQ_OK && b < replicates; b++) {
         for (int j = 0; j < n; j++) { /* row j of the replicate: a done sample drawn at random */
-            int r = (int)(mq_random_unit(seed, (uint64_t)b, (uint64_t)j) * n);
-            r = r < n ? r : n - 1;
+            int r = mq_bootstrap_row(seed, b, j, n);
             memcpy(one.xi + (size_t)j * (size_t)d, all.xi + (size_t)r * (size_t)d,
                    sizeof(double) * (size_t)d);
             one.y[j] = y[r];

@@ -119,15 +119,7 @@ static void bootstrap_options(lua_State *L, int idx, const char *fn, int *n, dou
                               uint64_t *seed)
 {
     static const char *const known[] = { "bootstrap", "ci", "seed", NULL };
-    for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
-        const char *key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "";
-        int k = 0;
-        while (known[k] && strcmp(known[k], key) != 0)
-            k++;
-        if (!known[k])
-            luaL_error(L, "%s: options: no option '%s' (options: bootstrap, ci, seed)", fn,
-                       luaL_tolstring(L, -2, NULL));
-    }
+    lbind_check_keys(L, idx, fn, known);
     *n = 200;
     *level = 0.95;
     *seed = 1;
@@ -255,15 +247,7 @@ static int single_output(lua_State *L, const mq_result *r, const char *fn)
 static void quantile_options_of(lua_State *L, int idx, int *draws, double *ci, const char *fn)
 {
     static const char *const known[] = { "draws", "ci", NULL };
-    for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
-        const char *key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "";
-        int k = 0;
-        while (known[k] && strcmp(known[k], key) != 0)
-            k++;
-        if (!known[k])
-            luaL_error(L, "%s: options: no option '%s' (options: draws, ci)", fn,
-                       luaL_tolstring(L, -2, NULL));
-    }
+    lbind_check_keys(L, idx, fn, known);
     if (lua_getfield(L, idx, "draws") != LUA_TNIL) {
         lua_Integer n = lbind_check_integer(L, -1, fn, "draws");
         if (n < 1 || n > MQ_MAX_DRAWS)
@@ -707,12 +691,10 @@ static int result_eval(lua_State *L)
     mq_result *r = lbind_check_result(L, 1);
     mq_surrogate *sur = need_surrogate(L, r, "eval");
     lbind_check_table(L, 2, "eval", "x");
+    static const char *const known[] = { "outputs", "t", NULL };
     int opts = lbind_opt_table(L, 3, "eval", "options") ? 3 : 0;
-    for (lua_pushnil(L); opts && lua_next(L, opts); lua_pop(L, 1))
-        if (lua_type(L, -2) != LUA_TSTRING ||
-            (strcmp(lua_tostring(L, -2), "outputs") != 0 && strcmp(lua_tostring(L, -2), "t") != 0))
-            return luaL_error(L, "eval: options: no option '%s' (options: outputs, t)",
-                              luaL_tolstring(L, -2, NULL));
+    if (opts)
+        lbind_check_keys(L, opts, "eval", known);
     const mq_study *s = mq_result_study(r);
     const mq_space *sp = mq_study_space(s);
     int d = mq_space_dim(sp);

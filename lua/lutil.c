@@ -106,6 +106,29 @@ void *lbind_check_self(lua_State *L, int idx, const char *type, const char *what
     return p;
 }
 
+void lbind_check_keys(lua_State *L, int idx, const char *fn, const char *const *known)
+{
+    idx = lua_absindex(L, idx);
+    for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
+        const char *key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "";
+        int k = 0;
+        while (known[k] && strcmp(known[k], key) != 0)
+            k++;
+        if (known[k])
+            continue;
+        luaL_Buffer b;
+        luaL_buffinit(L, &b);
+        for (k = 0; known[k]; k++) {
+            if (k > 0)
+                luaL_addstring(&b, ", ");
+            luaL_addstring(&b, known[k]);
+        }
+        luaL_pushresult(&b);
+        const char *list = lua_tostring(L, -1), *given = luaL_tolstring(L, -3, NULL);
+        luaL_error(L, "%s: options: no option '%s' (options: %s)", fn, given, list);
+    }
+}
+
 int lbind_closed(lua_State *L, const char *type, const char *what)
 {
     push_method_name(L, type);

@@ -41,6 +41,10 @@ void *lbind_check_self(lua_State *L, int idx, const char *type, const char *what
  * was called on one already closed: "result:mean: this result is closed". */
 int lbind_closed(lua_State *L, const char *type, const char *what);
 
+/* Refuse a key of the options table at idx that is not among known
+ * (NULL-terminated): "fn: options: no option 'k' (options: a, b)". */
+void lbind_check_keys(lua_State *L, int idx, const char *fn, const char *const *known);
+
 /* Arguments checked with errors "fn: what: expected <kind>, got <given>"
  * (luaL's name the function '?' when it is called through a variable):
  * a table at idx; an optional one (returns 1 when there is one); a number;
