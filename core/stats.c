@@ -175,3 +175,32 @@ void mq_sample_quantile_interval(double *y, int n, double q, double level, doubl
         *hi = y[u - 1];
     }
 }
+
+double mq_kde_bandwidth(const double *y, int n, double *work)
+{
+    if (n < 2)
+        return NAN;
+    mq_sample_stats st;
+    mq_sample_stats_compute(y, n, &st);
+    memcpy(work, y, sizeof(double) * (size_t)n);
+    double q[2] = { 0.25, 0.75 }, iqr[2];
+    mq_sample_quantiles(work, n, 2, q, iqr);
+    double spread = fmin(st.std, (iqr[1] - iqr[0]) / 1.34);
+    if (!(spread > 0))
+        spread = st.std > 0 ? st.std : 1;
+    return 0.9 * spread * pow(n, -0.2);
+}
+
+void mq_kde(const double *y, int n, double h, const double *at, int m, double *out)
+{
+    double norm = 1 / (n * h * sqrt(2 * 3.14159265358979323846));
+    for (int j = 0; j < m; j++) {
+        double sum = 0;
+        for (int i = 0; i < n; i++) {
+            double z = (at[j] - y[i]) / h;
+            if (z > -9 && z < 9) /* beyond, exp(-z^2/2) < 3e-18: nothing to add */
+                sum += exp(-0.5 * z * z);
+        }
+        out[j] = sum * norm;
+    }
+}

@@ -54,6 +54,8 @@ static const struct {
     { "plot.tunnel", "uq.plot.tunnel{ result=, output=, sigmas={1, 3} or quantiles={...}, "
       "compare=, file=, csv=, title= }",
       "mean +- k sigma (or quantile bands) of a series over time, another result's on top" },
+    { "plot.pdf", "uq.plot.pdf{ result=, output=, t=, compare=, file=, csv=, title= }",
+      "the kernel density of one output, another result's on top" },
     { "plot.moments", "uq.plot.moments{ result=, outputs={...}, file=, csv=, title= }",
       "the means and stds of several series over time" },
     { "plot.sobol", "uq.plot.sobol{ result=, output=, index=\"first\", file=, csv=, title= }",
@@ -80,7 +82,8 @@ static const char *const run_help =
 static const char *const result_help =
     "a result: r:mean(name [, t]), r:var, r:std, "
     "r:quantile(name, q or {q...} [, t] [, { draws=, ci= }]), "
-    "r:probability(name, \"<\" or \">\", threshold [, t]), r:sample, r:sobol(name [, t]), "
+    "r:probability(name, \"<\" or \">\", threshold [, t]), r:pdf(name [, t]), r:sample, "
+    "r:sobol(name [, t]), "
     "r:loo, r:eval(x or points [, { outputs=, t= }]), r:coefficients, r:terms(), r:times(), "
     "r:outputs(), "
     "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names [, { units = true }]]), "

@@ -947,6 +947,105 @@ static int plot_histogram(lua_State *L)
     return finish_gnuplot(L, &f, gp);
 }
 
+/* The kernel density estimate of output `name` (at time t for a series)
+ * of the result at ridx by r:pdf, at `points` points or at the array
+ * at_idx (0: none); pushes its table. */
+static void push_pdf(lua_State *L, int ridx, const char *name, int series, double t, int at_idx)
+{
+    lua_getfield(L, ridx, "pdf");
+    lua_pushvalue(L, ridx);
+    lua_pushstring(L, name);
+    if (series)
+        lua_pushnumber(L, t);
+    lua_createtable(L, 0, 1);
+    if (at_idx) {
+        lua_pushvalue(L, at_idx);
+        lua_setfield(L, -2, "at");
+    }
+    lua_call(L, 3 + series, 1);
+}
+
+/* uq.plot.pdf{ result=, output=, t=, compare=, file=, csv=, title= } ->
+ * file, csv: the kernel density estimate of one output (r:pdf: Gaussian
+ * kernel, Silverman's bandwidth), compare's on the same points dashed. */
+static int plot_pdf(lua_State *L)
+{
+    lbind_check_args(L, 0, 1, "uq.plot.pdf", "{ options }");
+    static const char *const fields[] = { "result", "output", "t",     "compare",
+                                          "file",   "csv",    "title", NULL };
+    figure f;
+    begin(L, &f, "uq.plot.pdf", fields);
+    get_result(L, &f, "result", 1);
+    int ridx = lua_gettop(L), series;
+    mq_result *r = ((result_box *)lua_touserdata(L, ridx))->r;
+    mq_result *c = get_result(L, &f, "compare", 0);
+    int cidx = lua_gettop(L);
+    lua_getfield(L, 1, "output");
+    int oidx = lua_gettop(L);
+    const char *name = lua_tostring(L, oidx);
+    find_output(L, &f, r, oidx, "output", &series);
+    double t = 0;
+    if (get_field(L, &f, "t", LUA_TNUMBER, "a number") == LUA_TNUMBER && series)
+        t = lua_tonumber(L, -1);
+    else if (series)
+        luaL_error(L, "%s: t: '%s' is a series: expected a time t, got nil", f.fn, name);
+    push_pdf(L, ridx, name, series, t, 0);
+    int pidx = lua_gettop(L);
+    lua_getfield(L, pidx, "x");
+    int xidx = lua_gettop(L), m = (int)luaL_len(L, xidx);
+    lua_getfield(L, pidx, "density");
+    int didx = lua_gettop(L), cd = 0;
+    if (c) {
+        int cs;
+        find_output(L, &f, c, oidx, "output", &cs);
+        push_pdf(L, cidx, name, cs, t, xidx);
+        lua_getfield(L, -1, "density");
+        cd = lua_gettop(L);
+    }
+    FILE *csv = open_csv(L, &f);
+    fprintf(csv, "%s,density%s\n", name, c ? ",compare_density" : "");
+    for (int j = 1; j <= m; j++) {
+        lua_rawgeti(L, xidx, j);
+        lua_rawgeti(L, didx, j);
+        fprintf(csv, "%.17g,%.17g", lua_tonumber(L, -2), lua_tonumber(L, -1));
+        lua_pop(L, 2);
+        if (c) {
+            lua_rawgeti(L, cd, j);
+            fprintf(csv, ",%.17g", lua_tonumber(L, -1));
+            lua_pop(L, 1);
+        }
+        fputc('\n', csv);
+    }
+    FILE *gp = start_gnuplot(L, &f, csv);
+    char text[256], sym[128], at[64] = "";
+    label_of(sym, sizeof sym, r, name, 0);
+    if (series)
+        snprintf(at, sizeof at, " at t = %g s", t);
+    lua_getfield(L, pidx, "bandwidth");
+    snprintf(text, sizeof text, "%s%s: %s, kernel density (h = %.3g)", sym, at, kind_of(r),
+             lua_tonumber(L, -1));
+    lua_pop(L, 1);
+    put_title(gp, &f, text);
+    label_of(text, sizeof text, r, name, 1);
+    put_set(gp, "xlabel", text);
+    const char *unit = unit_of(r, name);
+    snprintf(text, sizeof text, "density%s%s%s", unit ? " [1/" : "", unit ? unit : "",
+             unit ? "]" : "");
+    put_ylabel(gp, &f, text, 0);
+    fputs("set yrange [0:*]\nplot ", gp);
+    put_data(gp, &f);
+    fprintf(gp, " using 1:2 with lines lw 2 lc rgb '%s' title '%s' noenhanced", COLOR_RESULT,
+            kind_of(r));
+    if (c) {
+        fputs(", \\\n  ", gp);
+        put_data(gp, &f);
+        fprintf(gp, " using 1:3 with lines dt 2 lw 2 lc rgb '%s' title '%s' noenhanced",
+                COLOR_COMPARE, strcmp(kind_of(c), kind_of(r)) == 0 ? "compare" : kind_of(c));
+    }
+    fputc('\n', gp);
+    return finish_gnuplot(L, &f, gp);
+}
+
 void lbind_plot_functions(lua_State *L)
 {
     static const luaL_Reg funcs[] = {
@@ -954,6 +1053,7 @@ void lbind_plot_functions(lua_State *L)
         { "moments", plot_moments },
         { "sobol", plot_sobol },
         { "histogram", plot_histogram },
+        { "pdf", plot_pdf },
         { NULL, NULL },
     };
     luaL_newlib(L, funcs);

@@ -401,6 +401,86 @@ static int result_probability(lua_State *L)
     return 4;
 }
 
+/* r:pdf(name [, t] [, { points = 200, bandwidth =, at = {...} }]) -> { x =
+ * {...}, density = {...}, bandwidth = h }: a Gaussian kernel density
+ * estimate of one output from r:sample's values, by Silverman's rule of
+ * thumb unless a bandwidth is given, on a grid over the values' range
+ * widened by 3 h, or at the points `at`. */
+static int result_pdf(lua_State *L)
+{
+    const char *fn = "pdf";
+    static const char *const known[] = { "points", "bandwidth", "at", NULL };
+    mq_result *r = lbind_check_result(L, 1);
+    int opts = lua_gettop(L) >= 3 && lua_gettop(L) <= 4 && lua_istable(L, -1) ? lua_gettop(L) : 0;
+    if (opts) {
+        lbind_check_keys(L, opts, fn, known);
+        lua_insert(L, 1); /* the options below r, out of the target's arguments */
+    }
+    int base = opts ? 1 : 0;
+    lbind_check_args(L, 1 + base, 2, fn, "(name [, t] [, { points =, bandwidth =, at = }])");
+    target t = target_at(L, r, fn, 2 + base, 3 + base);
+    if (t.count != 1)
+        return luaL_error(L, "%s: '%s' is a series: give a time t", fn,
+                          lua_tostring(L, 2 + base));
+    int room = mq_result_sample_room(r), m = 200;
+    double h = 0;
+    if (opts && lua_getfield(L, 1, "points") != LUA_TNIL) {
+        lua_Integer k = lbind_check_integer(L, -1, fn, "points");
+        if (k < 2 || k > 100000)
+            return luaL_error(L, "%s: points: expected an integer in [2, 100000], got %I", fn, k);
+        m = (int)k;
+    }
+    if (opts && lua_getfield(L, 1, "bandwidth") != LUA_TNIL) {
+        h = lbind_check_number(L, -1, fn, "bandwidth");
+        if (!(h > 0 && isfinite(h)))
+            return luaL_error(L, "%s: bandwidth: expected a number > 0, got %f", fn, h);
+    }
+    int given = opts && lua_getfield(L, 1, "at") != LUA_TNIL;
+    if (given) {
+        lbind_check_table(L, -1, fn, "at");
+        m = (int)luaL_len(L, -1);
+        if (m < 1 || m > 100000)
+            return luaL_error(L, "%s: at: expected 1 to 100000 points, got %d", fn, m);
+    }
+    int at_idx = lua_gettop(L);
+    double *y = lua_newuserdatauv(L, sizeof(double) * (2 * (size_t)room + 2 * (size_t)m), 0);
+    double *work = y + room, *x = work + room, *dens = x + m;
+    int n = mq_result_sample(r, t.first, y);
+    if (n < 2)
+        return luaL_error(L, "%s: samples: expected at least 2 values, got %d", fn, n);
+    if (h == 0)
+        h = mq_kde_bandwidth(y, n, work);
+    double lo = y[0], hi = y[0];
+    for (int i = 1; i < n; i++) {
+        lo = fmin(lo, y[i]);
+        hi = fmax(hi, y[i]);
+    }
+    for (int j = 0; j < m; j++) {
+        if (given) {
+            char what[32];
+            snprintf(what, sizeof what, "at[%d]", j + 1);
+            lua_rawgeti(L, at_idx, j + 1);
+            x[j] = lbind_check_number(L, -1, fn, what);
+            lua_pop(L, 1);
+        } else {
+            x[j] = lo - 3 * h + (hi - lo + 6 * h) * j / (m - 1);
+        }
+    }
+    mq_kde(y, n, h, x, m, dens);
+    lua_createtable(L, 0, 3);
+    for (int which = 0; which < 2; which++) {
+        lua_createtable(L, m, 0);
+        for (int j = 0; j < m; j++) {
+            lua_pushnumber(L, which ? dens[j] : x[j]);
+            lua_rawseti(L, -2, j + 1);
+        }
+        lua_setfield(L, -2, which ? "density" : "x");
+    }
+    lua_pushnumber(L, h);
+    lua_setfield(L, -2, "bandwidth");
+    return 1;
+}
+
 /* r:sample(name [, t]) -> the samples of an output (surrogate draws for a
  * surrogate), for histograms, densities and higher moments. */
 static int result_sample(lua_State *L)
@@ -976,7 +1056,7 @@ static int result_tostring(lua_State *L)
 static const luaL_Reg methods[] = {
     { "mean", result_mean },         { "var", result_var },
     { "std", result_std },           { "quantile", result_quantile },
-    { "probability", result_probability },
+    { "probability", result_probability }, { "pdf", result_pdf },
     { "sample", result_sample },     { "sobol", result_sobol },
     { "loo", result_loo },           { "eval", result_eval },
     { "coefficients", result_coefficients }, { "terms", result_terms },

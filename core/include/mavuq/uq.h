@@ -290,6 +290,14 @@ MQ_API void mq_sample_quantiles(double *y, int n, int nq, const double *q, doubl
 MQ_API void mq_sample_quantile_interval(double *y, int n, double q, double level, double *lo,
                                         double *hi);
 
+/* Silverman's rule of thumb for the bandwidth of a Gaussian kernel density
+ * estimate of n samples: 0.9 min(s, IQR / 1.34) n^(-1/5) (the std when the
+ * quartiles coincide); NAN below 2 samples. work holds n doubles. */
+MQ_API double mq_kde_bandwidth(const double *y, int n, double *work);
+/* The Gaussian kernel density estimate of the n samples y with bandwidth h
+ * at the m points at, into out. */
+MQ_API void mq_kde(const double *y, int n, double h, const double *at, int m, double *out);
+
 /* ---- stochastic spaces ---------------------------------------------------- */
 
 /* The random inputs of a study (mq_space, declared in <mavuq/plugin.h>):
