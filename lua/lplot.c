@@ -851,6 +851,25 @@ static int plot_sobol(lua_State *L)
     return finish_gnuplot(L, &f, gp);
 }
 
+/* The output time nearest the field t of the options, for a series (an
+ * error without one, or outside the record); 0 for a scalar. */
+static double time_of(lua_State *L, const figure *f, mq_result *r, const char *name, int series)
+{
+    int given = get_field(L, f, "t", LUA_TNUMBER, "a number") == LUA_TNUMBER;
+    double t = 0;
+    if (given && series) {
+        int k;
+        mq_error err;
+        if (mq_study_time_index(mq_result_study(r), lua_tonumber(L, -1), &k, &err) != MQ_OK)
+            luaL_error(L, "%s: %s", f->fn, err.msg);
+        t = mq_study_time(mq_result_study(r), k);
+    } else if (series) {
+        luaL_error(L, "%s: t: '%s' is a series: expected a time t, got nil", f->fn, name);
+    }
+    lua_pop(L, 1);
+    return t;
+}
+
 /* uq.plot.histogram{ result=, output=, t=, bins=30, file=, csv=, title= }
  * -> file, csv: the density of the samples of one output (a scalar, or a
  * series at time t): r:sample's values, the surrogate's draws for a PCE. */
@@ -867,17 +886,8 @@ static int plot_histogram(lua_State *L)
     int oidx = lua_gettop(L);
     const char *name = lua_tostring(L, oidx);
     find_output(L, &f, r, oidx, "output", &series);
-    double t = 0;
+    double t = time_of(L, &f, r, name, series);
     int bins = 30;
-    if (get_field(L, &f, "t", LUA_TNUMBER, "a number") == LUA_TNUMBER && series) {
-        int k;
-        mq_error err;
-        if (mq_study_time_index(mq_result_study(r), lua_tonumber(L, -1), &k, &err) != MQ_OK)
-            luaL_error(L, "%s: %s", f.fn, err.msg);
-        t = mq_study_time(mq_result_study(r), k);
-    } else if (series) {
-        luaL_error(L, "%s: t: '%s' is a series: expected a time t, got nil", f.fn, name);
-    }
     if (get_field(L, &f, "bins", LUA_TNUMBER, "an integer") == LUA_TNUMBER) {
         lua_Number v = lua_tonumber(L, -1);
         if (!(v >= 1 && v <= MAX_BINS && v == floor(v)))
@@ -984,11 +994,7 @@ static int plot_pdf(lua_State *L)
     int oidx = lua_gettop(L);
     const char *name = lua_tostring(L, oidx);
     find_output(L, &f, r, oidx, "output", &series);
-    double t = 0;
-    if (get_field(L, &f, "t", LUA_TNUMBER, "a number") == LUA_TNUMBER && series)
-        t = lua_tonumber(L, -1);
-    else if (series)
-        luaL_error(L, "%s: t: '%s' is a series: expected a time t, got nil", f.fn, name);
+    double t = time_of(L, &f, r, name, series);
     push_pdf(L, ridx, name, series, t, 0);
     int pidx = lua_gettop(L);
     lua_getfield(L, pidx, "x");
