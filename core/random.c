@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "distributions.h"
 #include "mavuq/uq.h"
 
 /* ---- distributions ------------------------------------------------------ */
@@ -47,17 +48,7 @@ static mq_errcode check_positive(const char *field, double x, mq_error *err)
 static mq_errcode check_moments(const mq_dist *d, const char *param, mq_error *err)
 {
     double mean, var;
-    if (d->kind == MQ_DIST_UNIFORM) {
-        mean = d->p1 / 2 + d->p2 / 2;
-        var = (d->p2 - d->p1) * (d->p2 - d->p1) / 12;
-    } else if (d->kind == MQ_DIST_NORMAL) {
-        mean = d->p1;
-        var = d->p2 * d->p2;
-    } else {
-        double s2 = d->p2 * d->p2;
-        mean = exp(d->p1 + s2 / 2);
-        var = expm1(s2) * exp(2 * d->p1 + s2);
-    }
+    mq_dist_moments(d, &mean, &var);
     if (isfinite(mean) && isfinite(var) && isfinite(d->p2 - d->p1))
         return MQ_OK;
     return mq_error_set(err, MQ_ERR_INVALID, "%s: expected a distribution of finite mean and "
@@ -85,14 +76,37 @@ mq_errcode mq_dist_check(const mq_dist *d, mq_error *err)
             check_positive("sigma_log", d->p2, err) != MQ_OK)
             return MQ_ERR_INVALID;
         return check_moments(d, "mu_log, sigma_log", err);
+    default:
+        return mq_transformed_check(d, err);
     }
-    return mq_error_set(err, MQ_ERR_INVALID,
-                        "kind: expected normal, uniform or lognormal, got %d", (int)d->kind);
 }
 
 mq_germ mq_dist_germ(const mq_dist *d)
 {
+    if (d->kind > MQ_DIST_LOGNORMAL)
+        return mq_transformed_germ(d);
     return d->kind == MQ_DIST_UNIFORM ? MQ_GERM_UNIFORM : MQ_GERM_NORMAL;
+}
+
+void mq_dist_moments(const mq_dist *d, double *mean, double *var)
+{
+    double s2 = d->p2 * d->p2;
+    switch (d->kind) {
+    case MQ_DIST_NORMAL:
+        *mean = d->p1;
+        *var = s2;
+        return;
+    case MQ_DIST_UNIFORM:
+        *mean = d->p1 / 2 + d->p2 / 2;
+        *var = (d->p2 - d->p1) * (d->p2 - d->p1) / 12;
+        return;
+    case MQ_DIST_LOGNORMAL:
+        *mean = exp(d->p1 + s2 / 2);
+        *var = expm1(s2) * exp(2 * d->p1 + s2);
+        return;
+    default:
+        mq_transformed_moments(d, mean, var);
+    }
 }
 
 double mq_dist_value(const mq_dist *d, double xi)
@@ -104,8 +118,9 @@ double mq_dist_value(const mq_dist *d, double xi)
         return 0.5 * (d->p1 + d->p2) + 0.5 * (d->p2 - d->p1) * xi;
     case MQ_DIST_LOGNORMAL:
         return exp(d->p1 + d->p2 * xi);
+    default:
+        return mq_transformed_value(d, xi);
     }
-    return NAN;
 }
 
 mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err)
@@ -129,8 +144,9 @@ mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err
             return mq_error_set(err, MQ_ERR_INVALID, "expected a value > 0, got %s", given);
         *xi = (log(x) - d->p1) / d->p2;
         return MQ_OK;
+    default:
+        return mq_transformed_germ_of(d, x, xi, err);
     }
-    return mq_error_set(err, MQ_ERR_INVALID, "unknown distribution");
 }
 
 /* ---- germ quantiles ----------------------------------------------------- */

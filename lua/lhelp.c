@@ -5,6 +5,7 @@
  * what it takes. Component help comes from the schemas, so it never drifts
  * from what the code checks.
  */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -32,6 +33,13 @@ static const struct {
     { "uniform", "uq.uniform(a, b [, name])", "a uniform random input (Legendre germ)" },
     { "lognormal", "uq.lognormal(mu_log, sigma_log [, name])",
       "a lognormal random input, exp(mu_log + sigma_log xi)" },
+    { "beta", "uq.beta(alpha, beta [, a, b] [, name])", "a beta random input on [a, b]" },
+    { "gamma", "uq.gamma(k, theta [, name])", "a gamma random input, shape k, scale theta" },
+    { "triangular", "uq.triangular(a, c, b [, name])", "a triangular random input, mode c" },
+    { "truncnormal", "uq.truncnormal(mu, sigma, lo, hi [, name])",
+      "a normal random input restricted to [lo, hi]" },
+    { "weibull", "uq.weibull(k, lambda [, name])", "a Weibull random input" },
+    { "loguniform", "uq.loguniform(a, b [, name])", "a log-uniform random input on [a, b]" },
     { "pce", "uq.pce(f, inputs, { method=, <its options>, samples=, design=, level=, seed=, "
       "scramble= })", "a surrogate (default: a PCE of order 2) of a Lua function of random "
       "inputs; help(uq.surrogate.<method>) lists a method's options" },
@@ -277,10 +285,15 @@ int lbind_help(lua_State *L)
         print_component(L, m->c, 1);
     else if (r) {
         lbind_push_random_string(L, r);
-        printf("random input %s, germ %s; bind it to a number parameter or a vector element\n",
-               lua_tostring(L, -1),
+        double mean, var;
+        mq_dist_moments(&r->dist, &mean, &var);
+        printf("random input %s: mean %.6g, std %.6g; germ %s%s; bind it to a number parameter "
+               "or a vector element\n",
+               lua_tostring(L, -1), r->offset + r->scale * mean, fabs(r->scale) * sqrt(var),
                mq_dist_germ(&r->dist) == MQ_GERM_NORMAL ? "standard normal (Hermite)"
-                                                        : "uniform on [-1, 1] (Legendre)");
+                                                        : "uniform on [-1, 1] (Legendre)",
+               r->dist.kind > MQ_DIST_LOGNORMAL ? ", through its CDF and the input's quantile"
+                                                : "");
     } else if (luaL_testudata(L, 1, SCENARIO_T)) {
         lua_getglobal(L, "tostring");
         lua_pushvalue(L, 1);

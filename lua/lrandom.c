@@ -1,6 +1,9 @@
 /*
  * lrandom.c - random inputs: uq.normal(mu, sigma [, name]),
- * uq.uniform(a, b [, name]), uq.lognormal(mu_log, sigma_log [, name]).
+ * uq.uniform(a, b [, name]), uq.lognormal(mu_log, sigma_log [, name]),
+ * uq.beta(alpha, beta [, a, b] [, name]), uq.gamma(k, theta [, name]),
+ * uq.triangular(a, c, b [, name]), uq.truncnormal(mu, sigma, lo, hi
+ * [, name]), uq.weibull(k, lambda [, name]), uq.loguniform(a, b [, name]).
  * A random input stands wherever a model takes a real number (a number
  * parameter or one element of a vector parameter); the same input used in
  * two places is one random variable. Arithmetic with numbers makes an
@@ -17,32 +20,71 @@
 #include "lrandom.h"
 #include "lutil.h"
 
-static const char *const kind_names[] = { "normal", "uniform", "lognormal" };
-static const char *const param_names[][2] = { { "mu", "sigma" }, { "a", "b" },
-                                              { "mu_log", "sigma_log" } };
+/* Each kind (in mq_dist_kind's order): its name, its parameters (p1 ..
+ * p4), how many must be given, and the defaults of the others. */
+static const struct {
+    const char *name;
+    int nparams, required;
+    const char *params[4];
+    double defaults[4];
+} kinds[] = {
+    { "normal", 2, 2, { "mu", "sigma" }, { 0 } },
+    { "uniform", 2, 2, { "a", "b" }, { 0 } },
+    { "lognormal", 2, 2, { "mu_log", "sigma_log" }, { 0 } },
+    { "beta", 4, 2, { "alpha", "beta", "a", "b" }, { 0, 0, 0, 1 } },
+    { "gamma", 2, 2, { "k", "theta" }, { 0 } },
+    { "triangular", 3, 3, { "a", "c", "b" }, { 0 } },
+    { "truncnormal", 4, 4, { "mu", "sigma", "lo", "hi" }, { 0 } },
+    { "weibull", 2, 2, { "k", "lambda" }, { 0 } },
+    { "loguniform", 2, 2, { "a", "b" }, { 0 } },
+};
+enum { NKINDS = sizeof kinds / sizeof *kinds };
+
+/* Parameter i of d. */
+static double param(const mq_dist *d, int i)
+{
+    const double p[4] = { d->p1, d->p2, d->p3, d->p4 };
+    return p[i];
+}
 
 random_input *lbind_test_random(lua_State *L, int idx)
 {
     return luaL_testudata(L, idx, RANDOM_T);
 }
 
-/* uq.normal / uq.uniform / uq.lognormal: the kind is upvalue 1. */
+/* uq.normal, uq.uniform, ...: the kind is upvalue 1. Its required
+ * parameters, then the optional ones, then a name. */
 static int random_new(lua_State *L)
 {
     mq_dist_kind kind = (mq_dist_kind)lua_tointeger(L, lua_upvalueindex(1));
-    const char *fn = kind_names[kind];
-    char where[32];
+    const char *fn = kinds[kind].name;
+    int np = kinds[kind].nparams, req = kinds[kind].required;
+    char where[32], usage[96];
     snprintf(where, sizeof where, "uq.%s", fn);
-    lbind_check_args(L, 0, 3, where, "(two parameters [, name])");
-    for (int a = 1; a <= 2; a++)
-        if (lua_type(L, a) != LUA_TNUMBER)
+    snprintf(usage, sizeof usage, "(%d parameters%s [, name])", req,
+             np > req ? " [, the optional ones]" : "");
+    int given = req;
+    while (given < np && lua_type(L, given + 1) == LUA_TNUMBER)
+        given++;
+    lbind_check_args(L, 0, given + 1, where, usage);
+    double p[4];
+    for (int a = 0; a < np; a++) {
+        if (a >= given) {
+            p[a] = kinds[kind].defaults[a];
+            continue;
+        }
+        if (lua_type(L, a + 1) != LUA_TNUMBER)
             return luaL_error(L, "uq.%s: %s: expected a number, got %s", fn,
-                              param_names[kind][a - 1], luaL_typename(L, a));
-    const char *name = lua_isnoneornil(L, 3) ? "" : lbind_text(L, 3, where, "name");
+                              kinds[kind].params[a],
+                              lua_isnone(L, a + 1) ? "no value" : luaL_typename(L, a + 1));
+        p[a] = lua_tonumber(L, a + 1);
+    }
+    const char *name = lua_isnoneornil(L, given + 1) ? "" : lbind_text(L, given + 1, where,
+                                                                        "name");
     if (strlen(name) >= sizeof(((random_input *)0)->name))
         return luaL_error(L, "uq.%s: name: expected at most %d characters, got %d", fn,
                           (int)sizeof(((random_input *)0)->name) - 1, (int)strlen(name));
-    mq_dist d = { kind, lua_tonumber(L, 1), lua_tonumber(L, 2) };
+    mq_dist d = { kind, p[0], p[1], np > 2 ? p[2] : 0, np > 3 ? p[3] : 0 };
     mq_error err;
     if (mq_dist_check(&d, &err) != MQ_OK)
         return luaL_error(L, "uq.%s: %s", fn, err.msg);
@@ -86,8 +128,12 @@ void lbind_push_random_string(lua_State *L, const random_input *r)
         snprintf(affine, sizeof affine, "%.6g + ", r->offset);
     else if (r->scale != 1)
         snprintf(affine, sizeof affine, "%.6g * ", r->scale);
-    snprintf(buf, sizeof buf, "%s%s(%.6g, %.6g)%s%s%s", affine, kind_names[r->dist.kind],
-             r->dist.p1, r->dist.p2, r->name[0] ? " '" : "", r->name, r->name[0] ? "'" : "");
+    int at = snprintf(buf, sizeof buf, "%s%s(", affine, kinds[r->dist.kind].name);
+    for (int i = 0; i < kinds[r->dist.kind].nparams; i++)
+        at += snprintf(buf + at, sizeof buf - (size_t)at, "%s%.6g", i ? ", " : "",
+                       param(&r->dist, i));
+    snprintf(buf + at, sizeof buf - (size_t)at, ")%s%s%s", r->name[0] ? " '" : "", r->name,
+             r->name[0] ? "'" : "");
     lua_pushstring(L, buf);
 }
 
@@ -168,30 +214,45 @@ static int random_tostring(lua_State *L)
     return 1;
 }
 
-/* r.kind, r.name, r.germ, the two parameters by name, r.scale, r.offset. */
+/* r.kind, r.name, r.germ, the parameters by name, r.mean, r.var, r.scale,
+ * r.offset. */
 static int random_index(lua_State *L)
 {
     random_input *r = lbind_check_self(L, 1, RANDOM_T, "random input");
     const char *key = lbind_text(L, 2, "random input", "field");
+    int kind = r->dist.kind, np = kinds[kind].nparams;
+    double mean, var;
+    mq_dist_moments(&r->dist, &mean, &var);
+    for (int i = 0; i < np; i++)
+        if (strcmp(key, kinds[kind].params[i]) == 0) {
+            lua_pushnumber(L, param(&r->dist, i));
+            return 1;
+        }
     if (strcmp(key, "scale") == 0)
         lua_pushnumber(L, r->scale);
     else if (strcmp(key, "offset") == 0)
         lua_pushnumber(L, r->offset);
     else if (strcmp(key, "kind") == 0)
-        lua_pushstring(L, kind_names[r->dist.kind]);
+        lua_pushstring(L, kinds[kind].name);
     else if (strcmp(key, "name") == 0)
         lua_pushstring(L, r->name);
     else if (strcmp(key, "germ") == 0)
         lua_pushstring(L, mq_dist_germ(&r->dist) == MQ_GERM_NORMAL ? "normal" : "uniform");
-    else if (strcmp(key, param_names[r->dist.kind][0]) == 0)
-        lua_pushnumber(L, r->dist.p1);
-    else if (strcmp(key, param_names[r->dist.kind][1]) == 0)
-        lua_pushnumber(L, r->dist.p2);
-    else
-        return luaL_error(L, "%s: no field '%s' (fields: kind, name, germ, %s, %s, scale, "
-                             "offset)",
-                          kind_names[r->dist.kind], key, param_names[r->dist.kind][0],
-                          param_names[r->dist.kind][1]);
+    else if (strcmp(key, "mean") == 0) /* of the input itself: offset + scale X */
+        lua_pushnumber(L, r->offset + r->scale * mean);
+    else if (strcmp(key, "var") == 0)
+        lua_pushnumber(L, r->scale * r->scale * var);
+    else {
+        luaL_Buffer b;
+        luaL_buffinit(L, &b);
+        for (int i = 0; i < np; i++) {
+            luaL_addstring(&b, kinds[kind].params[i]);
+            luaL_addstring(&b, ", ");
+        }
+        luaL_pushresult(&b);
+        return luaL_error(L, "%s: no field '%s' (fields: kind, name, germ, %smean, var, scale, "
+                             "offset)", kinds[kind].name, key, lua_tostring(L, -1));
+    }
     return 1;
 }
 
@@ -199,8 +260,11 @@ static int random_index(lua_State *L)
 static int random_complete(lua_State *L)
 {
     random_input *r = lbind_check_self(L, 1, RANDOM_T, "random input");
-    const char *const fields[] = { "kind", "name", "germ", param_names[r->dist.kind][0],
-                                   param_names[r->dist.kind][1], "scale", "offset", NULL };
+    const char *fields[12] = { "kind", "name", "germ", "mean", "var", "scale", "offset" };
+    int n = 7;
+    for (int i = 0; i < kinds[r->dist.kind].nparams; i++)
+        fields[n++] = kinds[r->dist.kind].params[i];
+    fields[n] = NULL;
     lbind_push_names(L, fields, NULL, 0);
     return 1;
 }
@@ -221,9 +285,9 @@ void lbind_random_metatable(lua_State *L)
 
 void lbind_random_functions(lua_State *L)
 {
-    for (int k = 0; k < 3; k++) {
+    for (int k = 0; k < NKINDS; k++) {
         lua_pushinteger(L, k);
         lua_pushcclosure(L, random_new, 1);
-        lua_setfield(L, -2, kind_names[k]);
+        lua_setfield(L, -2, kinds[k].name);
     }
 }

@@ -97,7 +97,7 @@ refused({ "random input: cannot set 'scale'", "read-only" }, function() xi.scale
 refused({ "run: cannot set 'status'", "read-only" }, function() s:run().status = 1 end)
 
 -- arguments beyond those a function takes are refused, not dropped
-refused({ "uq.normal", "(two parameters [, name])", "got 4 arguments" }, uq.normal, 0, 1, "x", {})
+refused({ "uq.normal", "(2 parameters [, name])", "got 4 arguments" }, uq.normal, 0, 1, "x", {})
 refused({ "uq.pce", "(f, inputs [, options])", "got 4 arguments" }, uq.pce,
         function(x) return x end, { uq.normal(0, 1) }, {}, 5)
 refused({ "uq.montecarlo", "f: expected a function", "got number" }, uq.montecarlo, 5, {})

@@ -26,13 +26,24 @@ extern "C" {
 typedef enum {
     MQ_DIST_NORMAL = 0,  /* p1 = mu, p2 = sigma > 0:  mu + sigma xi */
     MQ_DIST_UNIFORM,     /* p1 = a < p2 = b:          (a + b)/2 + (b - a)/2 xi */
-    MQ_DIST_LOGNORMAL    /* p1 = mu_log, p2 = sigma_log > 0:  exp(mu_log + sigma_log xi) */
+    MQ_DIST_LOGNORMAL,   /* p1 = mu_log, p2 = sigma_log > 0:  exp(mu_log + sigma_log xi) */
+    /* through the germ's CDF G, x = F^-1(G(xi)): a uniform germ for a bounded
+     * support, a normal one otherwise */
+    MQ_DIST_BETA,        /* p1 = alpha > 0, p2 = beta > 0 on [p3 = a, p4 = b] */
+    MQ_DIST_GAMMA,       /* p1 = shape k > 0, p2 = scale theta > 0 (normal germ) */
+    MQ_DIST_TRIANGULAR,  /* p1 = a <= p2 = mode c <= p3 = b, a < b */
+    MQ_DIST_TRUNCNORMAL, /* p1 = mu, p2 = sigma > 0, on [p3 = lo, p4 = hi] */
+    MQ_DIST_WEIBULL,     /* p1 = shape k > 0, p2 = scale lambda > 0 (normal germ) */
+    MQ_DIST_LOGUNIFORM   /* 0 < p1 = a < p2 = b: log x uniform */
 } mq_dist_kind;
 
 typedef struct {
     mq_dist_kind kind;
-    double p1, p2;
+    double p1, p2, p3, p4;
 } mq_dist;
+
+/* The mean and variance of d, in closed form. */
+MQ_API void mq_dist_moments(const mq_dist *d, double *mean, double *var);
 
 /* MQ_OK when d's parameters are valid (finite, sigma > 0, a < b); otherwise
  * an error naming the parameter, what was expected and what was given. */
