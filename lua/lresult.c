@@ -724,17 +724,22 @@ static int eval_outputs(lua_State *L, const mq_study *s, int opts, wanted **out)
 {
     int ns = mq_study_series(s), nm = mq_study_scalars(s), nt = mq_study_times(s);
     int listed = opts && lua_getfield(L, opts, "outputs") != LUA_TNIL;
+    if (opts && !listed)
+        lua_pop(L, 1); /* the nil */
     if (listed)
         lbind_check_table(L, -1, "eval", "outputs");
     int n = listed ? (int)luaL_len(L, -1) : ns + nm;
     wanted *w = lua_newuserdatauv(L, sizeof(wanted) * (size_t)(n > 0 ? n : 1), 0);
     int k = -1;
-    if (opts && lua_getfield(L, opts, "t") != LUA_TNIL) {
-        mq_error err;
-        if (mq_study_time_index(s, lbind_check_number(L, -1, "eval", "t"), &k, &err) != MQ_OK)
-            luaL_error(L, "eval: %s", err.msg);
+    if (opts) {
+        if (lua_getfield(L, opts, "t") != LUA_TNIL) {
+            mq_error err;
+            if (mq_study_time_index(s, lbind_check_number(L, -1, "eval", "t"), &k, &err) !=
+                MQ_OK)
+                luaL_error(L, "eval: %s", err.msg);
+        }
+        lua_pop(L, 1);
     }
-    lua_pop(L, 1);
     for (int i = 0; i < n; i++) {
         int series, index;
         if (listed) {
