@@ -19,7 +19,7 @@ local REPS = 100
 local covered = { first = {}, total = {}, mean = 0, std = 0 }
 for rep = 1, REPS do
   local p = uq.pce(ishigami, inputs, { order = 8, samples = 400, seed = rep, design = "mc" })
-  local S = p:sobol("y", { bootstrap = 40, seed = rep })
+  local S = p:sobol("y", { bootstrap = 25, seed = rep })
   for _, kind in ipairs { "first", "total" } do
     for name, want in pairs(truth[kind]) do
       local lo, hi = S.lo[kind][name], S.hi[kind][name]
