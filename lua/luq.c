@@ -1,8 +1,10 @@
 /*
  * luq.c - uncertainty from Lua: a scenario's stochastic space, its ensembles
  * fitted by a surrogate method (s:surrogate{ method = ... }, s:pce{...} for
- * a PCE) or read as Monte Carlo (s:montecarlo{...}), and the same on any
- * Lua function of random inputs (uq.pce, uq.montecarlo).
+ * a PCE) or read as Monte Carlo (s:montecarlo{...}), the same on any Lua
+ * function of random inputs (uq.pce, uq.montecarlo), surrogates of data
+ * the user brings (uq.fit), and Sobol indices by pick-freeze (s:sobol,
+ * uq.sobol).
  *
  * The stochastic space of a scenario lists its random inputs in a stable
  * order: the plant's, the controller's, then the disturbances' (in the
