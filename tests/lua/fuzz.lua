@@ -284,8 +284,30 @@ local templates = {
   refit = function(o) return { o, options("method", "order", "max_order") } end,
   enrich = function(o) return { o, options("samples") } end,
   mean = function(o) return { o, plausible.output(), pick { nil, 0.01, 1 } } end,
-  quantile = function(o) return { o, plausible.output(), pick { 0.5, 0, 1, 2 }, 0.01 } end,
-  sobol = function(o) return { o, plausible.output(), 0.01 } end,
+  quantile = function(o)
+    return { o, plausible.output(), pick { 0.5, 0, 1, 2, { 0.1, 0.9 }, { 0.5, "x" } }, 0.01,
+             pick { nil, { draws = rnd(1, 50) }, { ci = pick(numbers) } } }
+  end,
+  sobol = function(o)
+    if not o then return { small_function(), inputs(), options("samples", "bootstrap", "seed") } end
+    return { o, plausible.output(), 0.01, pick { nil, { bootstrap = rnd(2, 5) }, value(1) } }
+  end,
+  probability = function(o)
+    return { o, plausible.output(), pick { "<", ">", "=" }, pick(numbers), pick { 0.01, 1 } }
+  end,
+  pdf = function(o)
+    return { o, plausible.output(), 0.01, pick { { points = rnd(2, 9) }, { bandwidth = pick(numbers) },
+                                                 { at = { 0, 1 } }, value(1) } }
+  end,
+  fit = function()
+    local rows, ys = {}, {}
+    for i = 1, rnd(1, 8) do
+      rows[i] = { pick(numbers), rnd() }
+      ys[i] = rnd(3) == 1 and pick(numbers) or rnd()
+    end
+    return { { inputs = inputs(), x = rnd(4) == 1 and pick(strings) or rows, y = ys,
+               method = plausible.method(), order = rnd(0, 2) } }
+  end,
   eval = function(o) return { o, { 0, 0, 0 } } end,
   write_csv = function(o) return { o, plausible.file(), pick { nil, { "rz" } } } end,
   tunnel = function() return { options("result", "output", "file", "csv", "compare") } end,
