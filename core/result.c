@@ -237,20 +237,7 @@ mq_errcode mq_result_quantiles(mq_result *r, int first, int count, int nq, const
 
 mq_errcode mq_result_quantile(mq_result *r, int o, double q, double *out, mq_error *err)
 {
-    if (!(q >= 0 && q <= 1))
-        return mq_error_set(err, MQ_ERR_INVALID, "q: expected a number in [0, 1], got %g", q);
-    int room = mq_result_sample_room(r);
-    double *y = malloc(sizeof(double) * 2 * (size_t)(room > 0 ? room : 1));
-    if (!y)
-        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-    int n = mq_result_sample(r, o, y);
-    mq_errcode rc = MQ_OK;
-    if (n < 1)
-        rc = mq_error_set(err, MQ_ERR_INVALID, "samples: none done, no quantile to take");
-    else
-        *out = mq_sample_quantile(y, n, q, y + room);
-    free(y);
-    return rc;
+    return mq_result_quantiles(r, o, 1, 1, &q, MQ_SURROGATE_DRAWS, out, err);
 }
 
 /* Write a header column <name>_<what>, with " [unit]" when units. */

@@ -985,9 +985,8 @@ static int plot_pdf(lua_State *L)
                                           "file",   "csv",    "title", NULL };
     figure f;
     begin(L, &f, "uq.plot.pdf", fields);
-    get_result(L, &f, "result", 1);
+    mq_result *r = get_result(L, &f, "result", 1);
     int ridx = lua_gettop(L), series;
-    mq_result *r = ((result_box *)lua_touserdata(L, ridx))->r;
     mq_result *c = get_result(L, &f, "compare", 0);
     int cidx = lua_gettop(L);
     lua_getfield(L, 1, "output");

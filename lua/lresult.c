@@ -113,6 +113,15 @@ static void push_values(lua_State *L, mq_result *r, target t,
     }
 }
 
+/* The index of an options table ending the arguments, when there are
+ * between `fewest` and `most` of them (r included) and the last is a
+ * table; else 0. */
+static int trailing_options(lua_State *L, int fewest, int most)
+{
+    int n = lua_gettop(L);
+    return n >= fewest && n <= most && lua_istable(L, n) ? n : 0;
+}
+
 /* The bootstrap options { bootstrap = replicates, ci = level, seed = } of
  * the table at idx into *n, *level and *seed. */
 static void bootstrap_options(lua_State *L, int idx, const char *fn, int *n, double *level,
@@ -167,8 +176,7 @@ static int moment(lua_State *L, double (*f)(mq_result *, int, double *), const c
                   int which)
 {
     mq_result *r = lbind_check_result(L, 1);
-    int opts = lua_gettop(L) >= 3 && lua_gettop(L) <= 4 && lua_istable(L, -1) ? lua_gettop(L)
-                                                                              : 0;
+    int opts = trailing_options(L, 3, 4);
     if (!opts) {
         target t = get_target(L, r, fn);
         int mc = mq_result_surrogate(r) == NULL;
@@ -288,7 +296,7 @@ static int result_quantile(lua_State *L)
     mq_result *r = lbind_check_result(L, 1);
     int draws = 0;
     double ci = 0.95;
-    if (lua_gettop(L) >= 4 && lua_gettop(L) <= 5 && lua_istable(L, -1)) {
+    if (trailing_options(L, 4, 5)) {
         quantile_options_of(L, lua_gettop(L), &draws, &ci, "quantile");
         lua_pop(L, 1);
     }
@@ -354,7 +362,7 @@ static int result_probability(lua_State *L)
     mq_result *r = lbind_check_result(L, 1);
     long draws = 0;
     double ci = 0.95;
-    if (lua_gettop(L) >= 5 && lua_gettop(L) <= 6 && lua_istable(L, -1)) {
+    if (trailing_options(L, 5, 6)) {
         int draws_i = 0;
         quantile_options_of(L, lua_gettop(L), &draws_i, &ci, "probability");
         draws = draws_i;
@@ -411,7 +419,7 @@ static int result_pdf(lua_State *L)
     const char *fn = "pdf";
     static const char *const known[] = { "points", "bandwidth", "at", NULL };
     mq_result *r = lbind_check_result(L, 1);
-    int opts = lua_gettop(L) >= 3 && lua_gettop(L) <= 4 && lua_istable(L, -1) ? lua_gettop(L) : 0;
+    int opts = trailing_options(L, 3, 4);
     if (opts) {
         lbind_check_keys(L, opts, fn, known);
         lua_insert(L, 1); /* the options below r, out of the target's arguments */
@@ -550,7 +558,7 @@ static int result_sobol(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
     mq_surrogate *sur = need_surrogate(L, r, "sobol");
-    int opts = lua_gettop(L) >= 3 && lua_gettop(L) <= 4 && lua_istable(L, -1);
+    int opts = trailing_options(L, 3, 4) != 0;
     if (opts)
         lua_insert(L, 1); /* the options below r, out of the target's arguments */
     target t = opts ? target_at(L, r, "sobol", 3, 4) : get_target(L, r, "sobol");

@@ -6,14 +6,10 @@
 -- and std's intervals cover theirs.
 local check = require "check"
 local refused = check.refused
-local pi, A, B = math.pi, 7, 0.1
-local function ishigami(x1, x2, x3)
-  return math.sin(x1) + A * math.sin(x2) ^ 2 + B * x3 ^ 4 * math.sin(x1)
-end
-local V = A ^ 2 / 8 + B * pi ^ 4 / 5 + B ^ 2 * pi ^ 8 / 18 + 0.5
-local S1, S2, S13 = 0.5 * (1 + B * pi ^ 4 / 5) ^ 2 / V, A ^ 2 / 8 / V, 8 * B ^ 2 * pi ^ 8 / 225 / V
+local ish = check.ishigami()
+local ishigami, inputs, V = ish.f, ish.inputs, ish.V
+local S1, S2, S13 = ish.S1, ish.S2, ish.S13
 local truth = { first = { x1 = S1, x2 = S2, x3 = 0 }, total = { x1 = S1 + S13, x2 = S2, x3 = S13 } }
-local inputs = { uq.uniform(-pi, pi, "x1"), uq.uniform(-pi, pi, "x2"), uq.uniform(-pi, pi, "x3") }
 
 local REPS = 100
 local covered = { first = {}, total = {}, mean = 0, std = 0 }
@@ -31,7 +27,7 @@ for rep = 1, REPS do
     local m, mlo, mhi = p:mean("y", { bootstrap = 40, seed = rep })
     local s, slo, shi = p:std("y", { bootstrap = 40, seed = rep })
     assert(mlo <= mhi and slo <= shi and slo >= 0, "ordered bounds, a std not below 0")
-    covered.mean = covered.mean + ((mlo <= A / 2 and A / 2 <= mhi) and 1 or 0)
+    covered.mean = covered.mean + ((mlo <= ish.mean and ish.mean <= mhi) and 1 or 0)
     covered.std = covered.std + ((slo <= math.sqrt(V) and math.sqrt(V) <= shi) and 1 or 0)
   end
 end

@@ -1,16 +1,9 @@
 -- sensitivity.lua - Sobol indices against the Ishigami function's
--- analytic values (a = 7, b = 0.1, inputs uniform on [-pi, pi]):
---   V = a^2/8 + b pi^4/5 + b^2 pi^8/18 + 1/2, V1 = (1 + b pi^4/5)^2 / 2,
---   V2 = a^2/8, V3 = 0, V13 = 8 b^2 pi^8 / 225, V12 = V23 = 0.
--- A PCE's first, total and second-order (pairwise) indices.
+-- analytic values (check.ishigami): a PCE's first, total and second-order
+-- (pairwise) indices, and pick-freeze estimates with their intervals.
 local check = require "check"
-local pi, A, B = math.pi, 7, 0.1
-local function ishigami(x1, x2, x3)
-  return math.sin(x1) + A * math.sin(x2) ^ 2 + B * x3 ^ 4 * math.sin(x1)
-end
-local V = A ^ 2 / 8 + B * pi ^ 4 / 5 + B ^ 2 * pi ^ 8 / 18 + 0.5
-local S1, S2, S13 = 0.5 * (1 + B * pi ^ 4 / 5) ^ 2 / V, A ^ 2 / 8 / V, 8 * B ^ 2 * pi ^ 8 / 225 / V
-local inputs = { uq.uniform(-pi, pi, "x1"), uq.uniform(-pi, pi, "x2"), uq.uniform(-pi, pi, "x3") }
+local ish = check.ishigami()
+local ishigami, inputs, S1, S2, S13 = ish.f, ish.inputs, ish.S1, ish.S2, ish.S13
 
 local p = uq.pce(ishigami, inputs, { order = 12, samples = 1500, design = "sobol" })
 local S = p:sobol("y")
