@@ -1,11 +1,13 @@
 /*
- * basis.c - orthonormal polynomial bases of the germs: the 1-D Hermite and
- * Legendre families by their three-term recurrences, and the multi-indices
- * of a total-degree or hyperbolic truncation.
+ * basis.c - orthonormal polynomial bases of the germs: the 1-D families by
+ * their three-term recurrences, and the multi-indices of a total-degree or
+ * hyperbolic truncation.
  *
- * Both families satisfy x p_n = b_{n+1} p_{n+1} + b_n p_{n-1} (p_0 = 1,
- * p_{-1} = 0) with b_n = sqrt(n) for Hermite (standard normal measure) and
- * b_n = n / sqrt(4 n^2 - 1) for Legendre (dx/2 on [-1, 1]).
+ * Every family satisfies x p_n = b_{n+1} p_{n+1} + a_n p_n + b_n p_{n-1}
+ * (p_0 = 1, p_{-1} = 0): a_n = 0 with b_n = sqrt(n) for Hermite (standard
+ * normal measure) and b_n = n / sqrt(4 n^2 - 1) for Legendre (dx/2 on
+ * [-1, 1]); a family of its own distribution has its a_n and b_n
+ * (family.c).
  *
  * Within a total degree the terms are in descending lexicographic order of
  * their degree vectors, so that terms 1 .. d are x_1 .. x_d and (2,0) comes
@@ -18,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "family.h"
 #include "mavuq/uq.h"
 
 enum { MAX_ORDER = 30, MAX_TERMS = 200000 };
@@ -33,24 +36,33 @@ struct mq_basis {
     int *composite;  /* their indices, ascending, */
     int *parent;     /* and psi[composite[i]] = psi[parent[i]] psi[factor[i]] */
     int *factor;
-    double rec[2][MAX_ORDER + 1];      /* b_n of each germ's family, n >= 1 */
-    double inv_rec[2][MAX_ORDER + 1];  /* 1 / b_n */
+    double *a, *rec, *inv_rec;  /* d x (order + 1): a_n, b_n and 1 / b_n of germ k's family
+                                   at k (order + 1) + n */
 };
 
-/* The recurrence coefficient b_n (n >= 1) of germ g's orthonormal family. */
+/* The recurrence coefficients a_n (n >= 0) and b_n (n >= 1, within the
+ * germ's degree) of germ g's orthonormal family. */
+static double recurrence_a(mq_germ g, int n)
+{
+    const mq_family *f = mq_family_get(g);
+    return f ? mq_family_a(f)[n] : 0;
+}
+
 static double recurrence(mq_germ g, int n)
 {
     double m = n;
-    return g == MQ_GERM_UNIFORM ? m / sqrt(4 * m * m - 1) : sqrt(m);
+    const mq_family *f = mq_family_get(g);
+    return f ? mq_family_b(f)[n] : g == MQ_GERM_UNIFORM ? m / sqrt(4 * m * m - 1) : sqrt(m);
 }
 
 double mq_poly(mq_germ g, int n, double x)
 {
-    if ((g != MQ_GERM_NORMAL && g != MQ_GERM_UNIFORM) || n < 0)
+    if (!mq_germ_valid(g) || n < 0 || n > mq_germ_degree(g))
         return NAN;
     double prev = 0, cur = 1;
     for (int m = 0; m < n; m++) {
-        double next = (x * cur - (m > 0 ? recurrence(g, m) * prev : 0)) / recurrence(g, m + 1);
+        double next = ((x - recurrence_a(g, m)) * cur - (m > 0 ? recurrence(g, m) * prev : 0)) /
+                      recurrence(g, m + 1);
         prev = cur;
         cur = next;
     }
@@ -189,12 +201,17 @@ void mq_basis_free(mq_basis *b)
 {
     if (!b)
         return;
-    free(b->germs);
     free(b->alpha);
     free(b->power);
     free(b->composite);
     free(b->parent);
     free(b->factor);
+    free(b->a);
+    free(b->rec);
+    free(b->inv_rec);
+    for (int k = 0; b->germs && k < b->d; k++)
+        mq_family_release(b->germs[k]);
+    free(b->germs);
     free(b);
 }
 
@@ -206,13 +223,19 @@ static mq_errcode check_arguments(const mq_germ *germs, int d, int order, double
     if (!germs)
         return mq_error_set(err, MQ_ERR_INVALID, "germs: expected %d germs, got NULL", d);
     for (int k = 0; k < d; k++)
-        if (germs[k] != MQ_GERM_NORMAL && germs[k] != MQ_GERM_UNIFORM)
-            return mq_error_set(err, MQ_ERR_INVALID,
-                                "germs: expected normal (%d) or uniform (%d) for germ %d, got %d",
+        if (!mq_germ_valid(germs[k]))
+            return mq_error_set(err, MQ_ERR_INVALID, "germs: expected normal (%d), uniform (%d) "
+                                "or a distribution's family for germ %d, got %d",
                                 MQ_GERM_NORMAL, MQ_GERM_UNIFORM, k + 1, (int)germs[k]);
     if (order < 0 || order > MAX_ORDER)
         return mq_error_set(err, MQ_ERR_INVALID,
                             "order: expected a whole number in [0, %d], got %d", MAX_ORDER, order);
+    for (int k = 0; k < d; k++)
+        if (order > mq_germ_degree(germs[k]))
+            return mq_error_set(err, MQ_ERR_INVALID, "order: expected at most %d, the highest "
+                                "degree of germ %d's polynomials (its distribution has %d "
+                                "distinct values), got %d", mq_germ_degree(germs[k]), k + 1,
+                                mq_germ_degree(germs[k]) + 1, order);
     if (!(q > 0 && q <= 1))
         return mq_error_set(err, MQ_ERR_INVALID, "truncation: expected q in (0, 1], got %g", q);
     return MQ_OK;
@@ -268,9 +291,15 @@ mq_basis *mq_basis_new_limited(const mq_germ *germs, int d, int order, double q,
         b->composite = malloc(sizeof(int) * (size_t)w.count);
         b->parent = malloc(sizeof(int) * (size_t)w.count);
         b->factor = malloc(sizeof(int) * (size_t)w.count);
+        b->a = malloc(sizeof(double) * (size_t)d * (size_t)(order + 1));
+        b->rec = malloc(sizeof(double) * (size_t)d * (size_t)(order + 1));
+        b->inv_rec = malloc(sizeof(double) * (size_t)d * (size_t)(order + 1));
     }
     if (!b || !scratch || !b->germs || !b->alpha || !b->power || !b->composite ||
-        !b->parent || !b->factor) {
+        !b->parent || !b->factor || !b->a || !b->rec || !b->inv_rec) {
+        if (b && b->germs)
+            for (int k = 0; k < d; k++)
+                b->germs[k] = MQ_GERM_NORMAL; /* no references taken yet */
         mq_basis_free(b);
         free(scratch);
         mq_error_set(err, MQ_ERR_NOMEM, "basis: out of memory for %.6g terms in %d dimensions",
@@ -281,11 +310,15 @@ mq_basis *mq_basis_new_limited(const mq_germ *germs, int d, int order, double q,
     w.out = b->alpha;
     walk_degrees(&w, order, start);
     link_terms(b, start, scratch);
-    for (int g = 0; g < 2; g++)
-        for (int n = 1; n <= order; n++) {
-            b->rec[g][n] = recurrence((mq_germ)g, n);
-            b->inv_rec[g][n] = 1 / b->rec[g][n];
+    for (int k = 0; k < d; k++) {
+        mq_family_retain(germs[k]); /* the basis keeps its families alive */
+        size_t at = (size_t)k * (size_t)(order + 1);
+        for (int n = 0; n <= order; n++) {
+            b->a[at + n] = recurrence_a(germs[k], n);
+            b->rec[at + n] = n > 0 ? recurrence(germs[k], n) : 1;
+            b->inv_rec[at + n] = 1 / b->rec[at + n];
         }
+    }
     free(scratch);
     return b;
 }
@@ -311,12 +344,13 @@ void mq_basis_eval(const mq_basis *b, const double *xi, double *psi)
     psi[0] = 1;
     if (b->order > 0)
         for (int k = 0; k < b->d; k++) {
-            const double *rec = b->rec[b->germs[k]], *inv = b->inv_rec[b->germs[k]];
-            const int *at = b->power + (size_t)k * (size_t)stride;
-            double x = xi[k], prev = 1, cur = x * inv[1];
+            size_t row = (size_t)k * (size_t)stride;
+            const double *a = b->a + row, *rec = b->rec + row, *inv = b->inv_rec + row;
+            const int *at = b->power + row;
+            double x = xi[k], prev = 1, cur = (x - a[0]) * inv[1];
             psi[at[1]] = cur;
             for (int n = 1; n < b->order; n++) {
-                double next = (x * cur - rec[n] * prev) * inv[n + 1];
+                double next = ((x - a[n]) * cur - rec[n] * prev) * inv[n + 1];
                 prev = cur;
                 cur = next;
                 psi[at[n + 1]] = cur;

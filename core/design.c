@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "family.h"
 #include "mavuq/uq.h"
 #include "sobol_directions.h"
 #include "suggest.h"
@@ -105,9 +106,9 @@ static mq_errcode check_germs(const mq_germ *germs, int d, int min_d, mq_error *
     if (!germs && d > 0)
         return mq_error_set(err, MQ_ERR_INVALID, "germs: expected %d germs, got none", d);
     for (int k = 0; k < d; k++)
-        if (germs[k] != MQ_GERM_NORMAL && germs[k] != MQ_GERM_UNIFORM)
-            return mq_error_set(err, MQ_ERR_INVALID,
-                                "germs[%d]: expected normal (%d) or uniform (%d), got %d", k + 1,
+        if (!mq_germ_valid(germs[k]))
+            return mq_error_set(err, MQ_ERR_INVALID, "germs[%d]: expected normal (%d), uniform "
+                                "(%d) or a distribution's family, got %d", k + 1,
                                 MQ_GERM_NORMAL, MQ_GERM_UNIFORM, (int)germs[k]);
     return MQ_OK;
 }
@@ -342,12 +343,6 @@ static mq_errcode fill_sequence(mq_design_kind kind, const mq_germ *germs, int d
     return fill_sobol(germs, d, first, n, seed, 1, xi, err);
 }
 
-/* The germ's CDF at x: a germ value back to the unit interval. */
-static double germ_cdf(mq_germ g, double x)
-{
-    return g == MQ_GERM_UNIFORM ? (x + 1) / 2 : 0.5 * erfc(-x / sqrt(2.0));
-}
-
 /* The stratum of [0, 1) cut in n that holds u (the ends and NAN clamped). */
 static int stratum_of(double u, int n)
 {
@@ -376,7 +371,7 @@ static mq_errcode extend_lhs(const mq_germ *germs, int d, const mq_design *old, 
     for (int k = 0; k < d; k++) {
         memset(held, 0, (size_t)total);
         for (int i = 0; i < old->n; i++)
-            held[stratum_of(germ_cdf(germs[k], old->xi[(size_t)i * d + k]), total)] = 1;
+            held[stratum_of(mq_germ_cdf(germs[k], old->xi[(size_t)i * d + k]), total)] = 1;
         int nvacant = 0;
         for (int s = 0; s < total; s++)
             if (!held[s])
@@ -485,23 +480,29 @@ mq_errcode mq_gauss_rule(mq_germ g, int n, double *x, double *w, mq_error *err)
     if (n > MAX_GAUSS_POINTS)
         return mq_error_set(err, MQ_ERR_INVALID, "points: expected at most %d, got %d",
                             MAX_GAUSS_POINTS, n);
-    if (g != MQ_GERM_NORMAL && g != MQ_GERM_UNIFORM)
-        return mq_error_set(err, MQ_ERR_INVALID,
-                            "germ: expected normal (%d) or uniform (%d), got %d", MQ_GERM_NORMAL,
-                            MQ_GERM_UNIFORM, (int)g);
+    if (!mq_germ_valid(g))
+        return mq_error_set(err, MQ_ERR_INVALID, "germ: expected normal (%d), uniform (%d) or "
+                            "a distribution's family, got %d", MQ_GERM_NORMAL, MQ_GERM_UNIFORM,
+                            (int)g);
+    const mq_family *f = mq_family_get(g);
+    if (f && n > mq_family_degree(f) + 1)
+        return mq_error_set(err, MQ_ERR_INVALID, "points: expected at most %d for a germ of "
+                            "its own polynomials (%s), got %d", mq_family_degree(f) + 1,
+                            mq_family_method(f), n);
     /* Golub-Welsch: the nodes are the eigenvalues of the Jacobi matrix of
-     * the measure's monic recurrence p_{k+1} = x p_k - b_k^2 p_{k-1} (zero
-     * diagonal, off-diagonal b_k), the weights the squared first
+     * the measure's monic recurrence p_{k+1} = (x - a_k) p_k - b_k^2 p_{k-1}
+     * (diagonal a_k, off-diagonal b_k), the weights the squared first
      * components of its unit eigenvectors (the measure has mass 1). */
     double *work = malloc(sizeof(double) * (size_t)n * (size_t)(n + 1));
     if (!work)
         return mq_error_set(err, MQ_ERR_NOMEM, "points: out of memory for a %d-point rule", n);
     double *offdiag = work, *vectors = work + n;
     for (int k = 0; k < n; k++)
-        x[k] = 0;
+        x[k] = f ? mq_family_a(f)[k] : 0;
     for (int k = 1; k < n; k++)
-        offdiag[k - 1] = g == MQ_GERM_NORMAL ? sqrt((double)k)
-                                             : k / sqrt(4.0 * k * k - 1);
+        offdiag[k - 1] = f                    ? mq_family_b(f)[k]
+                         : g == MQ_GERM_NORMAL ? sqrt((double)k)
+                                               : k / sqrt(4.0 * k * k - 1);
     lapack_int info = LAPACKE_dstev(LAPACK_COL_MAJOR, 'V', n, x, offdiag, vectors, n);
     if (info != 0) {
         free(work);
@@ -512,6 +513,8 @@ mq_errcode mq_gauss_rule(mq_germ g, int n, double *x, double *w, mq_error *err)
     for (int k = 0; k < n; k++)
         w[k] = vectors[(size_t)k * n] * vectors[(size_t)k * n];
     free(work);
+    if (f)
+        return MQ_OK;
     /* Both measures are symmetric about 0, and so is the exact rule:
      * averaging mirrored nodes and weights removes rounding asymmetry and
      * puts the centre node of odd rules exactly at 0. */
@@ -748,23 +751,23 @@ static void append_smolyak(const rule_table *const *rules, int L, int *level, in
 static mq_errcode build_grid(mq_design_kind kind, const mq_germ *germs, int d, int L,
                              int raw, mq_design *out, mq_error *err)
 {
-    rule_table tables[2] = { { 0 }, { 0 } };
+    rule_table *tables = calloc((size_t)d, sizeof *tables); /* one per distinct germ */
     const rule_table **rules = malloc(sizeof *rules * (size_t)d);
     int *scratch = malloc(sizeof(int) * 2 * (size_t)d);
     point_list pts = { d, 0, malloc(sizeof(uint16_t) * (size_t)raw * (size_t)d),
                        malloc(sizeof(double) * (size_t)raw) };
     mq_errcode rc = MQ_OK;
-    if (!rules || !scratch || !pts.ids || !pts.w)
+    if (!tables || !rules || !scratch || !pts.ids || !pts.w)
         rc = mq_error_set(err, MQ_ERR_NOMEM, "level: out of memory for %d points", raw);
-    for (int g = 0; g < 2 && rc == MQ_OK; g++)
-        for (int k = 0; k < d; k++)
-            if (germs[k] == (mq_germ)g) {
-                rc = build_rules((mq_germ)g, L, &tables[g], err);
-                break;
-            }
+    for (int k = 0; k < d && rc == MQ_OK; k++) {
+        int same = 0;
+        while (same < k && germs[same] != germs[k])
+            same++;
+        rules[k] = &tables[same];
+        if (same == k)
+            rc = build_rules(germs[k], L, &tables[k], err);
+    }
     if (rc == MQ_OK) {
-        for (int k = 0; k < d; k++)
-            rules[k] = &tables[germs[k]];
         if (kind == MQ_DESIGN_TENSOR) {
             for (int k = 0; k < d; k++)
                 scratch[k] = L;
@@ -783,8 +786,9 @@ static mq_errcode build_grid(mq_design_kind kind, const mq_germ *germs, int d, i
             out->w[i] = pts.w[i];
         }
     }
-    free_rules(&tables[0]);
-    free_rules(&tables[1]);
+    for (int k = 0; tables && k < d; k++)
+        free_rules(&tables[k]);
+    free(tables);
     free(rules);
     free(scratch);
     free(pts.ids);

@@ -1,10 +1,9 @@
 /*
- * distributions.c - distributions written through an isoprobabilistic
- * transform of a germ: x = F^-1(G(xi)), G the germ's CDF (Phi for a normal
- * germ, (xi + 1) / 2 for a uniform one). A bounded support takes a uniform
- * germ (beta, triangular, truncated normal, log-uniform), an unbounded one
- * a normal germ (gamma, Weibull). The quantiles of beta and gamma invert
- * their regularized incomplete functions by bisection, to the last bits.
+ * distributions.c - the CDF, quantile function, support, moments and
+ * parameter checks of the distributions beyond the normal, uniform and
+ * lognormal: their germs and polynomials are their own (family.c). The
+ * quantiles of beta and gamma invert their regularized incomplete functions
+ * by bisection, to the last bits.
  *
  *   beta(alpha, beta, a, b)        on [a, b]
  *   gamma(k, theta)                shape k, scale theta
@@ -18,17 +17,10 @@
 
 #include "distributions.h"
 
-/* The germ's CDF at xi: the probability of the physical value. */
-static double germ_cdf(mq_germ g, double xi)
+/* Phi(z), the standard normal CDF. */
+static double normal_cdf(double z)
 {
-    return g == MQ_GERM_NORMAL ? 0.5 * erfc(-xi / sqrt(2.0)) : fmin(1, fmax(0, (xi + 1) / 2));
-}
-
-/* 1 - the germ's CDF at xi, computed as such: near 1 the CDF keeps no
- * digits of what it lacks, and the upper tail's quantiles need them. */
-static double germ_tail(mq_germ g, double xi)
-{
-    return g == MQ_GERM_NORMAL ? 0.5 * erfc(xi / sqrt(2.0)) : fmin(1, fmax(0, (1 - xi) / 2));
+    return 0.5 * erfc(-z / sqrt(2.0));
 }
 
 /* Phi^-1, through the germ quantile (in (0, 1)). */
@@ -142,9 +134,9 @@ static double cdf(const mq_dist *d, double x)
                       : 1 - (b - x) * (b - x) / ((b - a) * (b - c));
     }
     case MQ_DIST_TRUNCNORMAL: {
-        double lo = germ_cdf(MQ_GERM_NORMAL, (d->p3 - d->p1) / d->p2);
-        double hi = germ_cdf(MQ_GERM_NORMAL, (d->p4 - d->p1) / d->p2);
-        return (germ_cdf(MQ_GERM_NORMAL, (x - d->p1) / d->p2) - lo) / (hi - lo);
+        double lo = normal_cdf((d->p3 - d->p1) / d->p2);
+        double hi = normal_cdf((d->p4 - d->p1) / d->p2);
+        return (normal_cdf((x - d->p1) / d->p2) - lo) / (hi - lo);
     }
     case MQ_DIST_WEIBULL:
         return x <= 0 ? 0 : -expm1(-pow(x / d->p2, d->p1));
@@ -155,20 +147,17 @@ static double cdf(const mq_dist *d, double x)
     }
 }
 
-mq_germ mq_transformed_germ(const mq_dist *d)
+double mq_transformed_cdf(const mq_dist *d, double x)
 {
-    return d->kind == MQ_DIST_GAMMA || d->kind == MQ_DIST_WEIBULL ? MQ_GERM_NORMAL
-                                                                  : MQ_GERM_UNIFORM;
+    return cdf(d, x);
 }
 
-double mq_transformed_value(const mq_dist *d, double xi)
+double mq_transformed_quantile(const mq_dist *d, double u, double v)
 {
-    mq_germ g = mq_transformed_germ(d);
-    double u = germ_cdf(g, xi), v = germ_tail(g, xi); /* v = 1 - u, to its last digits */
     switch (d->kind) {
     case MQ_DIST_BETA:
         return d->p3 + (d->p4 - d->p3) * invert(cdf, &(mq_dist){ MQ_DIST_BETA, d->p1, d->p2, 0,
-                                                                1 }, u, 0, 1);
+                                                                1, 0 }, u, 0, 1);
     case MQ_DIST_GAMMA: {
         double hi = d->p2 * (d->p1 + 10 * sqrt(d->p1) + 10);
         while (cdf(d, hi) < u && hi < 1e300)
@@ -180,8 +169,8 @@ double mq_transformed_value(const mq_dist *d, double xi)
         return u < f ? a + sqrt(u * (b - a) * (c - a)) : b - sqrt(v * (b - a) * (b - c));
     }
     case MQ_DIST_TRUNCNORMAL: {
-        double lo = germ_cdf(MQ_GERM_NORMAL, (d->p3 - d->p1) / d->p2);
-        double hi = germ_cdf(MQ_GERM_NORMAL, (d->p4 - d->p1) / d->p2);
+        double lo = normal_cdf((d->p3 - d->p1) / d->p2);
+        double hi = normal_cdf((d->p4 - d->p1) / d->p2);
         double p = lo + u * (hi - lo);
         double x = d->p1 + d->p2 * normal_quantile(fmin(fmax(p, 1e-300), 1 - 1e-16));
         return fmin(d->p4, fmax(d->p3, x));
@@ -195,34 +184,27 @@ double mq_transformed_value(const mq_dist *d, double xi)
     }
 }
 
-mq_errcode mq_transformed_germ_of(const mq_dist *d, double x, double *xi, mq_error *err)
+void mq_transformed_support(const mq_dist *d, double *lo, double *hi)
 {
-    double lo = 0, hi = INFINITY;
+    *lo = 0;
+    *hi = INFINITY;
     switch (d->kind) {
     case MQ_DIST_BETA:
     case MQ_DIST_TRUNCNORMAL:
-        lo = d->p3;
-        hi = d->p4;
+        *lo = d->p3;
+        *hi = d->p4;
         break;
     case MQ_DIST_TRIANGULAR:
-        lo = d->p1;
-        hi = d->p3;
+        *lo = d->p1;
+        *hi = d->p3;
         break;
     case MQ_DIST_LOGUNIFORM:
-        lo = d->p1;
-        hi = d->p2;
+        *lo = d->p1;
+        *hi = d->p2;
         break;
     default:
         break;
     }
-    if (x < lo || x > hi)
-        return mq_error_set(err, MQ_ERR_INVALID, "expected a value in [%g, %g], got %g", lo, hi,
-                            x);
-    double u = cdf(d, x);
-    *xi = mq_transformed_germ(d) == MQ_GERM_NORMAL
-              ? normal_quantile(fmin(fmax(u, 1e-300), 1 - 1e-16))
-              : 2 * u - 1;
-    return MQ_OK;
 }
 
 void mq_transformed_moments(const mq_dist *d, double *mean, double *var)
@@ -246,7 +228,7 @@ void mq_transformed_moments(const mq_dist *d, double *mean, double *var)
     }
     case MQ_DIST_TRUNCNORMAL: {
         double al = (d->p3 - d->p1) / d->p2, be = (d->p4 - d->p1) / d->p2;
-        double z = germ_cdf(MQ_GERM_NORMAL, be) - germ_cdf(MQ_GERM_NORMAL, al);
+        double z = normal_cdf(be) - normal_cdf(al);
         double pa = exp(-al * al / 2) / sqrt(2 * 3.14159265358979323846);
         double pb = exp(-be * be / 2) / sqrt(2 * 3.14159265358979323846);
         double r = (pa - pb) / z;
@@ -318,8 +300,8 @@ mq_errcode mq_transformed_check(const mq_dist *d, mq_error *err)
         if (isnan(d->p3) || isnan(d->p4) || !(d->p4 > d->p3))
             return mq_error_set(err, MQ_ERR_INVALID, "hi: expected a bound > lo = %g, got %g",
                                 d->p3, d->p4);
-        if (!(germ_cdf(MQ_GERM_NORMAL, (d->p4 - d->p1) / d->p2) -
-                  germ_cdf(MQ_GERM_NORMAL, (d->p3 - d->p1) / d->p2) > 1e-300))
+        if (!(normal_cdf((d->p4 - d->p1) / d->p2) -
+                  normal_cdf((d->p3 - d->p1) / d->p2) > 1e-300))
             return mq_error_set(err, MQ_ERR_INVALID, "lo, hi: expected bounds the normal "
                                 "reaches, got [%g, %g], beyond 37 sigmas of mu", d->p3, d->p4);
         break;

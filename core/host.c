@@ -162,6 +162,9 @@ static const mq_host host = {
     .sparse_select = sparse_select,
     .svd = mq_svd,
     .matmul = matmul,
+    .germ_quantile = mq_germ_quantile,
+    .germ_cdf = mq_germ_cdf,
+    .space_values = mq_space_values,
 };
 
 const mq_host *mq_host_services(void)

@@ -41,10 +41,21 @@ typedef struct {
     long evals;
 } limit_state;
 
+/* The germ value of standard normal u: u itself for a normal germ, else
+ * the germ's quantile at Phi(u). */
+static double germ_of_normal(mq_germ g, double u)
+{
+    if (g == MQ_GERM_NORMAL)
+        return u;
+    if (g == MQ_GERM_UNIFORM)
+        return erf(u / sqrt(2.0));
+    return mq_germ_quantile(g, mq_germ_cdf(MQ_GERM_NORMAL, u));
+}
+
 static double margin(limit_state *g, const double *u)
 {
     for (int k = 0; k < g->d; k++)
-        g->xi[k] = g->germs[k] == MQ_GERM_NORMAL ? u[k] : erf(u[k] / sqrt(2.0));
+        g->xi[k] = germ_of_normal(g->germs[k], u[k]);
     double y;
     mq_surrogate_eval(g->s, 1, g->xi, g->o, 1, &y);
     g->evals++;
@@ -177,8 +188,7 @@ mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshol
                 out->method = MQ_PROBABILITY_IMPORTANCE;
                 out->draws = g.evals;
                 for (int j = 0; j < d && j < MQ_MAX_DESIGN_POINT; j++)
-                    out->design_point[j] = germs[j] == MQ_GERM_NORMAL
-                                               ? star[j] : erf(star[j] / sqrt(2.0));
+                    out->design_point[j] = germ_of_normal(germs[j], star[j]);
             }
             out->validation = mq_surrogate_validation(s, o);
         }

@@ -1,13 +1,18 @@
 /*
  * random.c - distributions and their germs: parameter checks, the map from
- * germ to physical value, germ quantiles (the inverse normal CDF after
+ * germ to physical value, the tables of empirical and tabulated
+ * distributions, germ quantiles (the inverse normal CDF after
  * Wichura, AS 241, Appl. Statist. 37, 1988) and a counter-based uniform
  * generator.
  */
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "distributions.h"
+#include "family.h"
 #include "mavuq/uq.h"
 
 /* ---- distributions ------------------------------------------------------ */
@@ -76,16 +81,119 @@ mq_errcode mq_dist_check(const mq_dist *d, mq_error *err)
             check_positive("sigma_log", d->p2, err) != MQ_OK)
             return MQ_ERR_INVALID;
         return check_moments(d, "mu_log, sigma_log", err);
+    case MQ_DIST_EMPIRICAL:
+    case MQ_DIST_TABULATED:
+        if (mq_family_get(d->germ))
+            return MQ_OK;
+        return mq_error_set(err, MQ_ERR_INVALID, "values: expected the table of an empirical "
+                            "or tabulated distribution, got none");
     default:
         return mq_transformed_check(d, err);
     }
 }
 
+/* Whether d's kind has its own polynomials. */
+static int has_family(const mq_dist *d)
+{
+    return d->kind > MQ_DIST_LOGNORMAL;
+}
+
+mq_errcode mq_dist_prepare(mq_dist *d, mq_error *err)
+{
+    if (d->kind == MQ_DIST_EMPIRICAL || d->kind == MQ_DIST_TABULATED)
+        return mq_error_set(err, MQ_ERR_INVALID, "kind: an empirical or tabulated distribution "
+                            "is made from its values (mq_dist_empirical, mq_dist_tabulated)");
+    mq_errcode rc = mq_dist_check(d, err);
+    if (rc != MQ_OK || !has_family(d))
+        return rc;
+    return mq_family_acquire(d, NULL, 0, &d->germ, err);
+}
+
+/* qsort order of doubles, ascending. */
+static int ascending(const void *pa, const void *pb)
+{
+    double a = *(const double *)pa, b = *(const double *)pb;
+    return (a > b) - (a < b);
+}
+
+/* The distribution of kind `kind` from n values x (sorted when `sort`). */
+static mq_errcode from_table(mq_dist *d, mq_dist_kind kind, const double *x, int n, int sort,
+                             mq_error *err)
+{
+    const char *what = kind == MQ_DIST_EMPIRICAL ? "values" : "quantiles";
+    if (n < 2)
+        return mq_error_set(err, MQ_ERR_INVALID, "%s: expected at least 2, got %d", what, n);
+    for (int i = 0; i < n; i++)
+        if (!isfinite(x[i])) {
+            char got[32];
+            return mq_error_set(err, MQ_ERR_INVALID, "%s[%d]: expected a finite number, got %s",
+                                what, i + 1, show(x[i], got, sizeof got));
+        }
+    double *sorted = malloc(sizeof(double) * (size_t)n);
+    if (!sorted)
+        return mq_error_set(err, MQ_ERR_NOMEM, "%s: out of memory for %d", what, n);
+    memcpy(sorted, x, sizeof(double) * (size_t)n);
+    if (sort)
+        qsort(sorted, (size_t)n, sizeof(double), ascending);
+    for (int i = 1; !sort && i < n; i++)
+        if (sorted[i] < sorted[i - 1]) {
+            free(sorted);
+            return mq_error_set(err, MQ_ERR_INVALID, "quantiles[%d]: expected a value >= "
+                                "quantiles[%d] = %g (a quantile function does not decrease), "
+                                "got %g", i + 1, i, x[i - 1], x[i]);
+        }
+    if (!(sorted[n - 1] > sorted[0])) {
+        free(sorted);
+        return mq_error_set(err, MQ_ERR_INVALID, "%s: expected at least two distinct values, "
+                            "got %d equal to %g", what, n, x[0]);
+    }
+    *d = (mq_dist){ kind, n, sorted[0], sorted[n - 1], 0, MQ_GERM_NORMAL };
+    mq_errcode rc = mq_family_acquire(d, sorted, n, &d->germ, err);
+    free(sorted);
+    return rc;
+}
+
+mq_errcode mq_dist_empirical(mq_dist *d, const double *x, int n, mq_error *err)
+{
+    return from_table(d, MQ_DIST_EMPIRICAL, x, n, 1, err);
+}
+
+mq_errcode mq_dist_tabulated(mq_dist *d, const double *q, int m, mq_error *err)
+{
+    return from_table(d, MQ_DIST_TABULATED, q, m, 0, err);
+}
+
+void mq_dist_retain(const mq_dist *d)
+{
+    if (has_family(d))
+        mq_family_retain(d->germ);
+}
+
+void mq_dist_release(const mq_dist *d)
+{
+    if (has_family(d))
+        mq_family_release(d->germ);
+}
+
 mq_germ mq_dist_germ(const mq_dist *d)
 {
-    if (d->kind > MQ_DIST_LOGNORMAL)
-        return mq_transformed_germ(d);
+    if (has_family(d)) /* an unprepared one has no germ: every check refuses -1 */
+        return mq_family_get(d->germ) ? d->germ : (mq_germ)-1;
     return d->kind == MQ_DIST_UNIFORM ? MQ_GERM_UNIFORM : MQ_GERM_NORMAL;
+}
+
+const char *mq_germ_family(mq_germ g)
+{
+    if (g == MQ_GERM_NORMAL || g == MQ_GERM_UNIFORM)
+        return g == MQ_GERM_UNIFORM ? "Legendre" : "Hermite";
+    const mq_family *f = mq_family_get(g);
+    return f ? mq_family_method(f) : NULL;
+}
+
+const mq_dist *mq_germ_dist(mq_germ g)
+{
+    const mq_family *f = mq_family_get(g);
+    return f ? mq_family_dist(f) : NULL;
 }
 
 void mq_dist_moments(const mq_dist *d, double *mean, double *var)
@@ -105,6 +213,12 @@ void mq_dist_moments(const mq_dist *d, double *mean, double *var)
         *var = expm1(s2) * exp(2 * d->p1 + s2);
         return;
     default:
+        if (d->kind == MQ_DIST_EMPIRICAL || d->kind == MQ_DIST_TABULATED) {
+            const mq_family *f = mq_family_get(d->germ);
+            *mean = f ? mq_family_mean(f) : NAN;
+            *var = f ? mq_family_std(f) * mq_family_std(f) : NAN;
+            return;
+        }
         mq_transformed_moments(d, mean, var);
     }
 }
@@ -118,9 +232,41 @@ double mq_dist_value(const mq_dist *d, double xi)
         return 0.5 * (d->p1 + d->p2) + 0.5 * (d->p2 - d->p1) * xi;
     case MQ_DIST_LOGNORMAL:
         return exp(d->p1 + d->p2 * xi);
-    default:
-        return mq_transformed_value(d, xi);
+    default: {
+        const mq_family *f = mq_family_get(d->germ);
+        if (!f)
+            return NAN;
+        double lo, hi;
+        mq_family_support(f, &lo, &hi);
+        return fmin(hi, fmax(lo, mq_family_mean(f) + mq_family_std(f) * xi));
     }
+    }
+}
+
+double mq_dist_quantile(const mq_dist *d, double u)
+{
+    if (isnan(u))
+        return NAN;
+    u = fmin(1, fmax(0, u));
+    if (!has_family(d))
+        return mq_dist_value(d, mq_germ_quantile(mq_dist_germ(d), u));
+    const mq_family *f = mq_family_get(d->germ);
+    return f ? mq_family_quantile(f, u) : NAN;
+}
+
+double mq_dist_cdf(const mq_dist *d, double x)
+{
+    if (!has_family(d)) {
+        double xi;
+        if (d->kind == MQ_DIST_LOGNORMAL && !(x > 0))
+            return isnan(x) ? NAN : 0;
+        if (d->kind == MQ_DIST_UNIFORM)
+            return isnan(x) ? NAN : fmin(1, fmax(0, (x - d->p1) / (d->p2 - d->p1)));
+        xi = d->kind == MQ_DIST_NORMAL ? (x - d->p1) / d->p2 : (log(x) - d->p1) / d->p2;
+        return mq_germ_cdf(MQ_GERM_NORMAL, xi);
+    }
+    const mq_family *f = mq_family_get(d->germ);
+    return f ? mq_family_cdf(f, x) : NAN;
 }
 
 mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err)
@@ -144,8 +290,18 @@ mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err
             return mq_error_set(err, MQ_ERR_INVALID, "expected a value > 0, got %s", given);
         *xi = (log(x) - d->p1) / d->p2;
         return MQ_OK;
-    default:
-        return mq_transformed_germ_of(d, x, xi, err);
+    default: {
+        const mq_family *f = mq_family_get(d->germ);
+        double lo, hi;
+        if (!f)
+            return mq_error_set(err, MQ_ERR_INVALID, "expected a prepared distribution");
+        mq_family_support(f, &lo, &hi);
+        if (x < lo || x > hi)
+            return mq_error_set(err, MQ_ERR_INVALID, "expected a value in [%g, %g], got %s", lo,
+                                hi, given);
+        *xi = (x - mq_family_mean(f)) / mq_family_std(f);
+        return MQ_OK;
+    }
     }
 }
 
@@ -210,9 +366,34 @@ double mq_germ_quantile(mq_germ g, double u)
 {
     if (g == MQ_GERM_UNIFORM)
         return 2 * u - 1;
+    if (g != MQ_GERM_NORMAL) {
+        const mq_family *f = mq_family_get(g);
+        return f ? (mq_family_quantile(f, u) - mq_family_mean(f)) / mq_family_std(f) : NAN;
+    }
     if (!(u > 0 && u < 1))
         return u == 0 ? -INFINITY : u == 1 ? INFINITY : NAN;
     return normal_quantile(u);
+}
+
+double mq_germ_cdf(mq_germ g, double xi)
+{
+    if (g == MQ_GERM_UNIFORM)
+        return isnan(xi) ? NAN : fmin(1, fmax(0, (xi + 1) / 2));
+    if (g == MQ_GERM_NORMAL)
+        return 0.5 * erfc(-xi / sqrt(2.0));
+    const mq_family *f = mq_family_get(g);
+    return f ? mq_family_cdf(f, mq_family_mean(f) + mq_family_std(f) * xi) : NAN;
+}
+
+int mq_germ_valid(mq_germ g)
+{
+    return g == MQ_GERM_NORMAL || g == MQ_GERM_UNIFORM || mq_family_get(g) != NULL;
+}
+
+int mq_germ_degree(mq_germ g)
+{
+    const mq_family *f = mq_family_get(g);
+    return f ? mq_family_degree(f) : INT_MAX;
 }
 
 /* ---- counter-based uniform numbers ------------------------------------ */

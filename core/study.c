@@ -60,6 +60,12 @@ double mq_space_value(const mq_space *s, int k, double xi)
     return mq_dist_value(&s->dists[k], xi);
 }
 
+void mq_space_values(const mq_space *s, const double *xi, double *x)
+{
+    for (int k = 0; k < s->d; k++)
+        x[k] = mq_dist_value(&s->dists[k], xi[k]);
+}
+
 mq_germ *mq_space_germs(const mq_space *s, int copies)
 {
     int n = copies * s->d;
@@ -150,7 +156,7 @@ mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, dou
         s->nout = nout;
         s->design.xi = malloc(sizeof(double) * (size_t)n * dd);
         s->design.w = design->w ? malloc(sizeof(double) * (size_t)n) : NULL;
-        s->space.dists = malloc(sizeof(mq_dist) * dd);
+        s->space.dists = calloc(dd, sizeof(mq_dist)); /* normal: no family to release */
         s->space.names = string_array(d);
         s->times = malloc(sizeof(double) * (size_t)(shape->ntimes > 0 ? shape->ntimes : 1));
         s->names = string_array(nnames);
@@ -179,6 +185,8 @@ mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, dou
         memcpy(s->design.w, design->w, sizeof(double) * (size_t)n);
     if (d > 0)
         memcpy(s->space.dists, shape->inputs, sizeof(mq_dist) * (size_t)d);
+    for (int k = 0; k < d; k++)
+        mq_dist_retain(&s->space.dists[k]);
     if (shape->ntimes > 0)
         memcpy(s->times, shape->times, sizeof(double) * (size_t)shape->ntimes);
     return s;
@@ -201,6 +209,8 @@ void mq_study_free(mq_study *s)
     for (int i = 0; s->reason && i < s->design.n; i++)
         free(s->reason[i]);
     mq_design_free(&s->design);
+    for (int k = 0; s->space.dists && k < s->space.d; k++)
+        mq_dist_release(&s->space.dists[k]);
     free(s->space.dists);
     free(s->times);
     free(s->Y);

@@ -40,6 +40,10 @@ static const struct {
       "a normal random input restricted to [lo, hi]" },
     { "weibull", "uq.weibull(k, lambda [, name])", "a Weibull random input" },
     { "loguniform", "uq.loguniform(a, b [, name])", "a log-uniform random input on [a, b]" },
+    { "empirical", "uq.empirical(values or { file=, column= } [, name])",
+      "the empirical distribution of data, each value of mass 1/n" },
+    { "distribution", "uq.distribution{ quantile=function(u), points=1000, name= }",
+      "a random input of a quantile function written in Lua, tabulated" },
     { "pce", "uq.pce(f, inputs, { method=, <its options>, samples=, design=, level=, seed=, "
       "scramble= })", "a surrogate (default: a PCE of order 2) of a Lua function of random "
       "inputs; help(uq.surrogate.<method>) lists a method's options" },
@@ -290,9 +294,10 @@ int lbind_help(lua_State *L)
         printf("random input %s: mean %.6g, std %.6g; germ %s%s; bind it to a number parameter "
                "or a vector element\n",
                lua_tostring(L, -1), r->offset + r->scale * mean, fabs(r->scale) * sqrt(var),
-               mq_dist_germ(&r->dist) == MQ_GERM_NORMAL ? "standard normal (Hermite)"
-                                                        : "uniform on [-1, 1] (Legendre)",
-               r->dist.kind > MQ_DIST_LOGNORMAL ? ", through its CDF and the input's quantile"
+               mq_dist_germ(&r->dist) == MQ_GERM_NORMAL    ? "standard normal (Hermite)"
+               : mq_dist_germ(&r->dist) == MQ_GERM_UNIFORM ? "uniform on [-1, 1] (Legendre)"
+                                                           : lbind_germ_name(mq_dist_germ(&r->dist)),
+               r->dist.kind > MQ_DIST_LOGNORMAL ? ", (x - mean) / std with its own polynomials"
                                                 : "");
     } else if (luaL_testudata(L, 1, SCENARIO_T)) {
         lua_getglobal(L, "tostring");

@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "lcsv.h"
 #include "lrandom.h"
 #include "lutil.h"
 
@@ -37,6 +38,8 @@ static const struct {
     { "truncnormal", 4, 4, { "mu", "sigma", "lo", "hi" }, { 0 } },
     { "weibull", 2, 2, { "k", "lambda" }, { 0 } },
     { "loguniform", 2, 2, { "a", "b" }, { 0 } },
+    { "empirical", 0, 0, { 0 }, { 0 } },  /* made from their values: uq.empirical, */
+    { "tabulated", 0, 0, { 0 }, { 0 } },  /* uq.distribution */
 };
 enum { NKINDS = sizeof kinds / sizeof *kinds };
 
@@ -50,6 +53,29 @@ static double param(const mq_dist *d, int i)
 random_input *lbind_test_random(lua_State *L, int idx)
 {
     return luaL_testudata(L, idx, RANDOM_T);
+}
+
+/* Push a new base input (a normal one until its distribution is set):
+ * its __gc gives back the distribution's family, so the distribution is
+ * set only once the userdata exists. */
+static random_input *new_input(lua_State *L)
+{
+    random_input *r = lua_newuserdatauv(L, sizeof *r, RANDOM_UVALUES);
+    r->dist = (mq_dist){ MQ_DIST_NORMAL, 0, 1, 0, 0, MQ_GERM_NORMAL };
+    r->name[0] = 0;
+    r->scale = 1;
+    r->offset = 0;
+    luaL_setmetatable(L, RANDOM_T);
+    return r;
+}
+
+/* __gc: the distribution's reference (a derived input holds one too). */
+static int random_gc(lua_State *L)
+{
+    random_input *r = lua_touserdata(L, 1);
+    mq_dist_release(&r->dist);
+    r->dist.kind = MQ_DIST_NORMAL;
+    return 0;
 }
 
 /* uq.normal, uq.uniform, ...: the kind is upvalue 1. Its required
@@ -84,16 +110,130 @@ static int random_new(lua_State *L)
     if (strlen(name) >= sizeof(((random_input *)0)->name))
         return luaL_error(L, "uq.%s: name: expected at most %d characters, got %d", fn,
                           (int)sizeof(((random_input *)0)->name) - 1, (int)strlen(name));
-    mq_dist d = { kind, p[0], p[1], np > 2 ? p[2] : 0, np > 3 ? p[3] : 0 };
+    mq_dist d = { kind, p[0], p[1], np > 2 ? p[2] : 0, np > 3 ? p[3] : 0, MQ_GERM_NORMAL };
+    random_input *r = new_input(L);
     mq_error err;
-    if (mq_dist_check(&d, &err) != MQ_OK)
+    if (mq_dist_prepare(&d, &err) != MQ_OK)
         return luaL_error(L, "uq.%s: %s", fn, err.msg);
-    random_input *r = lua_newuserdatauv(L, sizeof *r, 1);
-    r->dist = d;
+    r->dist = d; /* the userdata now holds d's family */
     strcpy(r->name, name);
-    r->scale = 1;
-    r->offset = 0;
-    luaL_setmetatable(L, RANDOM_T);
+    return 1;
+}
+
+/* Set the name at idx (none or nil: unnamed) on the input r. */
+static void set_name(lua_State *L, random_input *r, int idx, const char *fn)
+{
+    const char *name = lua_isnoneornil(L, idx) ? "" : lbind_text(L, idx, fn, "name");
+    if (strlen(name) >= sizeof r->name)
+        luaL_error(L, "%s: name: expected at most %d characters, got %d", fn,
+                   (int)sizeof r->name - 1, (int)strlen(name));
+    strcpy(r->name, name);
+}
+
+/* The numbers of the array at idx (what names it in errors) in a new
+ * userdata pushed on the stack; *n their count. */
+static double *array_numbers(lua_State *L, int idx, const char *fn, const char *what, int *n)
+{
+    lua_Integer len = luaL_len(L, idx);
+    if (len > 10000000)
+        luaL_error(L, "%s: %s: expected at most 10^7 values, got %I", fn, what, len);
+    double *x = lua_newuserdatauv(L, sizeof(double) * (size_t)(len > 0 ? len : 1), 0);
+    for (lua_Integer i = 1; i <= len; i++) {
+        int isnum;
+        x[i - 1] = lua_rawgeti(L, idx, i) == LUA_TNUMBER ? lua_tonumberx(L, -1, &isnum) : NAN;
+        if (lua_type(L, -1) != LUA_TNUMBER)
+            luaL_error(L, "%s: %s[%I]: expected a number, got %s", fn, what, i,
+                       luaL_typename(L, -1));
+        lua_pop(L, 1);
+    }
+    *n = (int)len;
+    return x;
+}
+
+/* uq.empirical(values [, name]) or uq.empirical({ file =, column = } [,
+ * name]): the empirical distribution of the values, each of mass 1/n. */
+static int random_empirical(lua_State *L)
+{
+    const char *fn = "uq.empirical";
+    lbind_check_args(L, 0, 2, fn, "(values or { file =, column = } [, name])");
+    lbind_check_table(L, 1, fn, "values");
+    lua_settop(L, 2); /* the name (or nil) stays at 2 */
+    int n, values = 1;
+    const char *what = "values";
+    if (lua_getfield(L, 1, "file") != LUA_TNIL) {
+        static const char *const known[] = { "file", "column", NULL };
+        lbind_check_keys(L, 1, fn, known);
+        const char *path = lbind_text(L, -1, fn, "file");
+        if (lua_getfield(L, 1, "column") == LUA_TNIL)
+            return luaL_error(L, "%s: column: expected the name of a column of %s, got nil", fn,
+                              path);
+        const char *column = lbind_text(L, -1, fn, "column");
+        lbind_read_csv(L, path, fn, "file");
+        lua_pop(L, 1); /* the names */
+        if (lua_getfield(L, -1, column) != LUA_TTABLE)
+            return luaL_error(L, "%s: column: expected a column of %s, got '%s'", fn, path,
+                              column);
+        values = lua_gettop(L);
+        what = column;
+    } else {
+        lua_pop(L, 1);
+    }
+    const double *x = array_numbers(L, values, fn, what, &n);
+    random_input *r = new_input(L);
+    mq_error err;
+    mq_dist d;
+    if (mq_dist_empirical(&d, x, n, &err) != MQ_OK)
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    r->dist = d;
+    set_name(L, r, 2, fn);
+    return 1;
+}
+
+/* uq.distribution{ quantile = function(u) ... end, points = 1000 [, name
+ * =] }: the distribution of a quantile function, tabulated at
+ * u = (i + 1/2) / points and linear between (Lua runs on this thread only:
+ * the ensembles' workers read the table). */
+static int random_tabulated(lua_State *L)
+{
+    const char *fn = "uq.distribution";
+    static const char *const known[] = { "quantile", "points", "name", NULL };
+    lbind_check_args(L, 0, 1, fn, "{ quantile = function(u), points = 1000, name = }");
+    lbind_check_table(L, 1, fn, "options");
+    lbind_check_keys(L, 1, fn, known);
+    if (lua_getfield(L, 1, "quantile") != LUA_TFUNCTION)
+        return luaL_error(L, "%s: quantile: expected a function of the probability u in "
+                             "(0, 1), got %s", fn, luaL_typename(L, -1));
+    int f = lua_gettop(L);
+    lua_Integer m = 1000;
+    if (lua_getfield(L, 1, "points") != LUA_TNIL)
+        m = lbind_check_integer(L, -1, fn, "points");
+    if (m < 2 || m > 100000)
+        return luaL_error(L, "%s: points: expected a whole number in [2, 100000], got %I", fn,
+                          m);
+    double *q = lua_newuserdatauv(L, sizeof(double) * (size_t)m, 0);
+    for (lua_Integer i = 0; i < m; i++) {
+        double u = (i + 0.5) / (double)m;
+        lua_pushvalue(L, f);
+        lua_pushnumber(L, u);
+        if (lua_pcall(L, 1, 1, 0) != LUA_OK)
+            return luaL_error(L, "%s: quantile(%f): %s", fn, u,
+                              lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1)
+                                                             : "an error that is no string");
+        if (lua_type(L, -1) != LUA_TNUMBER)
+            return luaL_error(L, "%s: quantile(%f): expected a number, got %s", fn, u,
+                              luaL_typename(L, -1));
+        q[i] = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+    }
+    random_input *r = new_input(L);
+    mq_error err;
+    mq_dist d;
+    if (mq_dist_tabulated(&d, q, (int)m, &err) != MQ_OK)
+        return luaL_error(L, "%s: quantile: %s", fn, err.msg);
+    r->dist = d;
+    lua_getfield(L, 1, "name");
+    set_name(L, r, -1, fn);
+    lua_pop(L, 1);
     return 1;
 }
 
@@ -117,6 +257,16 @@ int lbind_random_is_standard(const random_input *r)
            r->scale == 1 && r->offset == 0;
 }
 
+const char *lbind_germ_name(mq_germ g)
+{
+    static _Thread_local char buf[64];
+    const mq_dist *d = mq_germ_dist(g);
+    if (!d)
+        return g == MQ_GERM_NORMAL ? "normal" : g == MQ_GERM_UNIFORM ? "uniform" : "none";
+    snprintf(buf, sizeof buf, "standardized %s (%s)", kinds[d->kind].name, mq_germ_family(g));
+    return buf;
+}
+
 /* Push "normal(0.2, 0.1)", with " 'name'" when named, and "0.2 + 0.1 * "
  * before it for a derived input. */
 void lbind_push_random_string(lua_State *L, const random_input *r)
@@ -129,6 +279,10 @@ void lbind_push_random_string(lua_State *L, const random_input *r)
     else if (r->scale != 1)
         snprintf(affine, sizeof affine, "%.6g * ", r->scale);
     int at = snprintf(buf, sizeof buf, "%s%s(", affine, kinds[r->dist.kind].name);
+    if (r->dist.kind == MQ_DIST_EMPIRICAL || r->dist.kind == MQ_DIST_TABULATED)
+        at += snprintf(buf + at, sizeof buf - (size_t)at, "%.0f %s in [%.6g, %.6g]", r->dist.p1,
+                       r->dist.kind == MQ_DIST_EMPIRICAL ? "values" : "quantiles", r->dist.p2,
+                       r->dist.p3);
     for (int i = 0; i < kinds[r->dist.kind].nparams; i++)
         at += snprintf(buf + at, sizeof buf - (size_t)at, "%s%.6g", i ? ", " : "",
                        param(&r->dist, i));
@@ -146,11 +300,11 @@ static void push_affine(lua_State *L, int idx, double scale, double offset, cons
         luaL_error(L, "random input %s a number: expected a finite number%s, got one that "
                    "makes the scale %g and the offset %g", op, s == 0 ? " other than 0" : "", s,
                    o);
-    random_input *r = lua_newuserdatauv(L, sizeof *r, 1);
+    random_input *r = new_input(L);
     *r = *x;
+    mq_dist_retain(&r->dist);
     r->scale = s;
     r->offset = o;
-    luaL_setmetatable(L, RANDOM_T);
     lbind_push_random_base(L, idx);
     lua_setiuservalue(L, -2, 1);
 }
@@ -237,7 +391,7 @@ static int random_index(lua_State *L)
     else if (strcmp(key, "name") == 0)
         lua_pushstring(L, r->name);
     else if (strcmp(key, "germ") == 0)
-        lua_pushstring(L, mq_dist_germ(&r->dist) == MQ_GERM_NORMAL ? "normal" : "uniform");
+        lua_pushstring(L, lbind_germ_name(mq_dist_germ(&r->dist)));
     else if (strcmp(key, "mean") == 0) /* of the input itself: offset + scale X */
         lua_pushnumber(L, r->offset + r->scale * mean);
     else if (strcmp(key, "var") == 0)
@@ -272,7 +426,7 @@ static int random_complete(lua_State *L)
 void lbind_random_metatable(lua_State *L)
 {
     static const luaL_Reg meta[] = {
-        { "__tostring", random_tostring }, { "__index", random_index },
+        { "__tostring", random_tostring }, { "__index", random_index }, { "__gc", random_gc },
         { "__complete", random_complete }, { "__add", random_add }, { "__sub", random_sub },
         { "__mul", random_mul }, { "__div", random_div }, { "__unm", random_unm },
         { NULL, NULL },
@@ -285,9 +439,13 @@ void lbind_random_metatable(lua_State *L)
 
 void lbind_random_functions(lua_State *L)
 {
-    for (int k = 0; k < NKINDS; k++) {
+    for (int k = 0; k < MQ_DIST_EMPIRICAL; k++) {
         lua_pushinteger(L, k);
         lua_pushcclosure(L, random_new, 1);
         lua_setfield(L, -2, kinds[k].name);
     }
+    lua_pushcfunction(L, random_empirical);
+    lua_setfield(L, -2, "empirical");
+    lua_pushcfunction(L, random_tabulated);
+    lua_setfield(L, -2, "distribution");
 }

@@ -11,6 +11,8 @@
 #include "mavuq/uq.h"
 
 #define RANDOM_T "mavuq.random"
+/* A random input's user values: its base (derived inputs), its copula. */
+enum { RANDOM_BASE = 1, RANDOM_COPULA, RANDOM_UVALUES = RANDOM_COPULA };
 
 /* A random input: a distribution and an optional name, or an affine
  * function offset + scale X of another input X (its base, uservalue 1),
@@ -31,6 +33,9 @@ double lbind_random_nominal(const random_input *r);
 /* True when r is a standard-normal germ, uq.normal(0, 1) itself. */
 int lbind_random_is_standard(const random_input *r);
 void lbind_push_random_string(lua_State *L, const random_input *r);
+/* What a germ is called in r.germ and s:inputs(): "normal", "uniform", or
+ * its distribution's family ("Jacobi", "Laguerre", "Stieltjes"). */
+const char *lbind_germ_name(mq_germ g);
 void lbind_random_metatable(lua_State *L);
 /* Set uq.normal, uq.uniform, uq.lognormal in the table on top. */
 void lbind_random_functions(lua_State *L);

@@ -225,10 +225,10 @@ static int scenario_inputs(lua_State *L)
         lua_createtable(L, 0, 3);
         lua_rawgeti(L, names, k + 1);
         lua_setfield(L, -2, "name");
-        random_input r = { sp.dists[k], "", 1, 0 };
+        random_input r = { sp.dists[k], "", 1, 0 }; /* a view: sp.dists holds no reference */
         lbind_push_random_string(L, &r);
         lua_setfield(L, -2, "distribution");
-        lua_pushstring(L, sp.germs[k] == MQ_GERM_NORMAL ? "normal" : "uniform");
+        lua_pushstring(L, lbind_germ_name(sp.germs[k]));
         lua_setfield(L, -2, "germ");
         lua_rawseti(L, -2, k + 1);
     }

@@ -51,6 +51,7 @@ mavuq_c_test(test_surrogate)
 mavuq_c_test(test_sparse)
 mavuq_c_test(test_writes)
 mavuq_c_test(test_quantiles)
+mavuq_c_test(test_families)
 target_compile_definitions(test_surrogate PRIVATE
   QUADRATIC_PLUGIN="$<TARGET_FILE:test_plugin_quadratic>"
   QUADRATIC51_PLUGIN="$<TARGET_FILE:test_plugin_quadratic51>"

@@ -100,8 +100,8 @@ static void test_quantile(void)
 static void test_distributions(void)
 {
     mq_error err;
-    mq_dist normal = { MQ_DIST_NORMAL, 2, 0.5, 0, 0 }, uniform = { MQ_DIST_UNIFORM, 1, 3, 0, 0 };
-    mq_dist lognormal = { MQ_DIST_LOGNORMAL, 0.1, 0.2, 0, 0 };
+    mq_dist normal = { MQ_DIST_NORMAL, 2, 0.5, 0, 0, MQ_GERM_NORMAL }, uniform = { MQ_DIST_UNIFORM, 1, 3, 0, 0, MQ_GERM_NORMAL };
+    mq_dist lognormal = { MQ_DIST_LOGNORMAL, 0.1, 0.2, 0, 0, MQ_GERM_NORMAL };
     CHECK(mq_dist_check(&normal, &err) == MQ_OK, "%s", err.msg);
     CHECK(mq_dist_check(&uniform, &err) == MQ_OK, "%s", err.msg);
     CHECK(mq_dist_check(&lognormal, &err) == MQ_OK, "%s", err.msg);
@@ -117,22 +117,22 @@ static void test_distributions(void)
         mq_dist d;
         const char *msg;
     } bad[] = {
-        { { MQ_DIST_NORMAL, 0, -1, 0, 0 }, "sigma: expected a number > 0, got -1" },
-        { { MQ_DIST_NORMAL, 0, 0, 0, 0 }, "sigma: expected a number > 0, got 0" },
-        { { MQ_DIST_NORMAL, NAN, 1, 0, 0 }, "mu: expected a finite number, got nan" },
-        { { MQ_DIST_NORMAL, 0, INFINITY, 0, 0 }, "sigma: expected a finite number, got inf" },
-        { { MQ_DIST_UNIFORM, 2, 1, 0, 0 }, "b: expected a number > a = 2, got 1" },
-        { { MQ_DIST_UNIFORM, 2, 2, 0, 0 }, "b: expected a number > a = 2, got 2" },
-        { { MQ_DIST_UNIFORM, -INFINITY, 2, 0, 0 }, "a: expected a finite number, got -inf" },
-        { { MQ_DIST_UNIFORM, 0, NAN, 0, 0 }, "b: expected a finite number, got nan" },
-        { { MQ_DIST_LOGNORMAL, NAN, 1, 0, 0 }, "mu_log: expected a finite number, got nan" },
-        { { MQ_DIST_LOGNORMAL, 0, -0.5, 0, 0 }, "sigma_log: expected a number > 0, got -0.5" },
+        { { MQ_DIST_NORMAL, 0, -1, 0, 0, MQ_GERM_NORMAL }, "sigma: expected a number > 0, got -1" },
+        { { MQ_DIST_NORMAL, 0, 0, 0, 0, MQ_GERM_NORMAL }, "sigma: expected a number > 0, got 0" },
+        { { MQ_DIST_NORMAL, NAN, 1, 0, 0, MQ_GERM_NORMAL }, "mu: expected a finite number, got nan" },
+        { { MQ_DIST_NORMAL, 0, INFINITY, 0, 0, MQ_GERM_NORMAL }, "sigma: expected a finite number, got inf" },
+        { { MQ_DIST_UNIFORM, 2, 1, 0, 0, MQ_GERM_NORMAL }, "b: expected a number > a = 2, got 1" },
+        { { MQ_DIST_UNIFORM, 2, 2, 0, 0, MQ_GERM_NORMAL }, "b: expected a number > a = 2, got 2" },
+        { { MQ_DIST_UNIFORM, -INFINITY, 2, 0, 0, MQ_GERM_NORMAL }, "a: expected a finite number, got -inf" },
+        { { MQ_DIST_UNIFORM, 0, NAN, 0, 0, MQ_GERM_NORMAL }, "b: expected a finite number, got nan" },
+        { { MQ_DIST_LOGNORMAL, NAN, 1, 0, 0, MQ_GERM_NORMAL }, "mu_log: expected a finite number, got nan" },
+        { { MQ_DIST_LOGNORMAL, 0, -0.5, 0, 0, MQ_GERM_NORMAL }, "sigma_log: expected a number > 0, got -0.5" },
         /* each finite, their moments not */
-        { { MQ_DIST_UNIFORM, -1e308, 1e308, 0, 0 }, "a, b: expected a distribution of finite mean "
+        { { MQ_DIST_UNIFORM, -1e308, 1e308, 0, 0, MQ_GERM_NORMAL }, "a, b: expected a distribution of finite mean "
                                               "and variance, got -1e+308 and 1e+308" },
-        { { MQ_DIST_NORMAL, 0, 1e200, 0, 0 }, "mu, sigma: expected a distribution of finite mean" },
-        { { MQ_DIST_LOGNORMAL, 0, 30, 0, 0 }, "mu_log, sigma_log: expected a distribution of finite" },
-        { { MQ_DIST_LOGNORMAL, 800, 0.1, 0, 0 }, "(mean inf, variance inf)" },
+        { { MQ_DIST_NORMAL, 0, 1e200, 0, 0, MQ_GERM_NORMAL }, "mu, sigma: expected a distribution of finite mean" },
+        { { MQ_DIST_LOGNORMAL, 0, 30, 0, 0, MQ_GERM_NORMAL }, "mu_log, sigma_log: expected a distribution of finite" },
+        { { MQ_DIST_LOGNORMAL, 800, 0.1, 0, 0, MQ_GERM_NORMAL }, "(mean inf, variance inf)" },
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         err.msg[0] = '\0';
@@ -972,7 +972,7 @@ static void test_refusals(void)
               q.d == 0, "5 points of no dimension");
     mq_design_free(&q);
     CHECK(mq_design_sample(MQ_DESIGN_MC, bad_germ, 2, 5, 1, &q, &err) == MQ_ERR_INVALID, "germ 7");
-    CHECK_CONTAINS(err.msg, "germs[2]: expected normal (0) or uniform (1), got 7");
+    CHECK_CONTAINS(err.msg, "germs[2]: expected normal (0), uniform (1) or a distribution's family, got 7");
     CHECK(mq_design_sample(MQ_DESIGN_TENSOR, germs, 2, 5, 1, &q, &err) == MQ_ERR_INVALID,
           "tensor sampled");
     CHECK_CONTAINS(err.msg, "design: 'tensor' is a quadrature design; give a level, not samples");

@@ -45,7 +45,7 @@ static mq_study *run(const mq_ensemble_spec *spec, const mq_design *d, int threa
 
 static void test_threads_and_values(void)
 {
-    mq_dist mass = { MQ_DIST_NORMAL, 0.429, 0.02, 0, 0 };
+    mq_dist mass = { MQ_DIST_NORMAL, 0.429, 0.02, 0, 0, MQ_GERM_NORMAL };
     mq_ensemble_spec spec = make_spec(&mass);
     mq_germ g = MQ_GERM_NORMAL;
     mq_design d;
@@ -82,7 +82,7 @@ static void test_threads_and_values(void)
 static void test_failures_and_interrupt(void)
 {
     /* sigma so large that some masses are negative: those samples fail */
-    mq_dist mass = { MQ_DIST_NORMAL, 0.429, 0.4, 0, 0 };
+    mq_dist mass = { MQ_DIST_NORMAL, 0.429, 0.4, 0, 0, MQ_GERM_NORMAL };
     mq_ensemble_spec spec = make_spec(&mass);
     mq_germ g = MQ_GERM_NORMAL;
     mq_design d;
@@ -112,7 +112,7 @@ static void test_failures_and_interrupt(void)
 
 static void test_refusals(void)
 {
-    mq_dist mass = { MQ_DIST_NORMAL, 0.429, 0.02, 0, 0 };
+    mq_dist mass = { MQ_DIST_NORMAL, 0.429, 0.02, 0, 0, MQ_GERM_NORMAL };
     mq_ensemble_spec spec = make_spec(&mass);
     spec.channels = NULL; /* every channel */
     mq_germ g = MQ_GERM_NORMAL;

@@ -113,7 +113,7 @@ static void test_same_as_engine(void)
     mq_dist in[3];
     mq_germ germs[3];
     for (int k = 0; k < 3; k++) {
-        in[k] = (mq_dist){ MQ_DIST_UNIFORM, -PI, PI, 0, 0 };
+        in[k] = (mq_dist){ MQ_DIST_UNIFORM, -PI, PI, 0, 0, MQ_GERM_NORMAL };
         germs[k] = MQ_GERM_UNIFORM;
     }
     mq_error err;
@@ -305,7 +305,7 @@ static void test_defaults(void)
     mq_dist in[LINEAR_D];
     mq_germ germs[LINEAR_D];
     for (int k = 0; k < LINEAR_D; k++) {
-        in[k] = (mq_dist){ MQ_DIST_NORMAL, 0, 1, 0, 0 };
+        in[k] = (mq_dist){ MQ_DIST_NORMAL, 0, 1, 0, 0, MQ_GERM_NORMAL };
         germs[k] = MQ_GERM_NORMAL;
     }
     mq_design d;
@@ -432,8 +432,8 @@ static void test_example(mq_registry *r, const char *path, int minor)
     CHECK(c->abi_major == 5 && c->abi_minor == minor, "built for %d.%d, want 5.%d",
           c->abi_major, c->abi_minor, minor);
     mq_params *opt = mq_params_new(&c->schema);
-    mq_dist in[3] = { { MQ_DIST_NORMAL, 0, 1, 0, 0 }, { MQ_DIST_UNIFORM, -1, 1, 0, 0 },
-                      { MQ_DIST_NORMAL, 0, 1, 0, 0 } };
+    mq_dist in[3] = { { MQ_DIST_NORMAL, 0, 1, 0, 0, MQ_GERM_NORMAL }, { MQ_DIST_UNIFORM, -1, 1, 0, 0, MQ_GERM_NORMAL },
+                      { MQ_DIST_NORMAL, 0, 1, 0, 0, MQ_GERM_NORMAL } };
     mq_germ germs[3] = { MQ_GERM_NORMAL, MQ_GERM_UNIFORM, MQ_GERM_NORMAL };
     mq_design d;
     CHECK(mq_design_sample(MQ_DESIGN_LHS, germs, 3, 40, 5, &d, &err) == MQ_OK, "%s", err.msg);
@@ -475,7 +475,7 @@ static void test_sparse_saved(void)
     mq_dist in[3];
     mq_germ germs[3];
     for (int k = 0; k < 3; k++) {
-        in[k] = (mq_dist){ k == 2 ? MQ_DIST_NORMAL : MQ_DIST_UNIFORM, -PI, PI, 0, 0 };
+        in[k] = (mq_dist){ k == 2 ? MQ_DIST_NORMAL : MQ_DIST_UNIFORM, -PI, PI, 0, 0, MQ_GERM_NORMAL };
         germs[k] = k == 2 ? MQ_GERM_NORMAL : MQ_GERM_UNIFORM;
     }
     in[2].p1 = 0, in[2].p2 = 1;
@@ -535,7 +535,7 @@ static void test_sparse_saved(void)
  * says why. */
 static void test_too_few(void)
 {
-    mq_dist in = { MQ_DIST_UNIFORM, -1, 1, 0, 0 };
+    mq_dist in = { MQ_DIST_UNIFORM, -1, 1, 0, 0, MQ_GERM_NORMAL };
     mq_germ g = MQ_GERM_UNIFORM;
     mq_error err;
     mq_design d;

@@ -173,7 +173,7 @@ int main(void)
      * read as Monte Carlo */
     enum { T = 300 };
     mq_germ g = MQ_GERM_NORMAL;
-    mq_dist in = { MQ_DIST_NORMAL, 0, 1, 0, 0 };
+    mq_dist in = { MQ_DIST_NORMAL, 0, 1, 0, 0, MQ_GERM_NORMAL };
     mq_design d;
     CHECK(mq_design_sample(MQ_DESIGN_MC, &g, 1, 200, 1, &d, &err) == MQ_OK, "%s", err.msg);
     const char *series = "y", *names[2] = { "f", "g" };

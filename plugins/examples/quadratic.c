@@ -70,6 +70,13 @@ static surface *surface_new(const mq_fit_data *data, int cross, char *err, size_
         host->error(err, errlen, "inputs: expected at most 64, got %d", data->d);
         return NULL;
     }
+    for (int i = 0; i < data->d; i++)
+        if (data->germs[i] != MQ_GERM_NORMAL && data->germs[i] != MQ_GERM_UNIFORM) {
+            host->error(err, errlen, "inputs: expected normal or uniform germs (the closed "
+                        "forms need a symmetric law), got a family of its own for input %d",
+                        i + 1);
+            return NULL;
+        }
     surface *s = calloc(1, sizeof *s);
     int P = term_count(data->d, cross);
     if (s) {

@@ -48,7 +48,7 @@ extern "C" {
 #endif
 
 #define MQ_ABI_MAJOR 5
-#define MQ_ABI_MINOR 3
+#define MQ_ABI_MINOR 4
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -252,10 +252,16 @@ typedef struct {
 } mq_qp_settings;
 
 /* The standard variable a random input is written in, and the family of
- * orthonormal polynomials of its measure (minor 1). */
+ * orthonormal polynomials of its measure (minor 1). From minor 4 a germ
+ * may also be MQ_GERM_FAMILY or above: a distribution of the host with its
+ * own polynomials (Jacobi, Laguerre, or built from its measure), its germ
+ * the standardized variable (x - mean) / std. Such germs go wherever a
+ * germ goes (poly, basis_new, basis_new_limited); germ_quantile and germ_cdf
+ * sample and rank them. */
 typedef enum {
     MQ_GERM_NORMAL = 0,  /* standard normal; orthonormal Hermite He_n / sqrt(n!) */
-    MQ_GERM_UNIFORM      /* uniform on [-1, 1]; orthonormal Legendre sqrt(2n+1) P_n */
+    MQ_GERM_UNIFORM,     /* uniform on [-1, 1]; orthonormal Legendre sqrt(2n+1) P_n */
+    MQ_GERM_FAMILY       /* minor 4: the first germ value of the host's families */
 } mq_germ;
 
 /* The stochastic space of an ensemble: its random inputs, their
@@ -452,6 +458,18 @@ struct mq_host {
      * host's BLAS: what evaluating a surrogate at many points for many
      * outputs at once comes to. */
     void (*matmul)(int m, int n, int k, const double *a, const double *b, double *c);
+
+    /* ---- minor 4: germ families and dependent inputs -------------------- */
+
+    /* The value of germ g whose CDF is u in (0, 1), and g's CDF at xi: for
+     * every germ, the families included. */
+    double (*germ_quantile)(mq_germ g, double u);
+    double (*germ_cdf)(mq_germ g, double xi);
+    /* Every input's physical value at the germ point xi (d values) into x
+     * (d values): an input of a Gaussian copula depends on the germs of the
+     * inputs before it in its group, which space_value (one germ) takes at
+     * 0. */
+    void (*space_values)(const mq_space *s, const double *xi, double *x);
 };
 
 /* ---- plants ------------------------------------------------------------ */

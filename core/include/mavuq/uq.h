@@ -21,42 +21,77 @@ extern "C" {
 
 /* ---- germs and distributions ------------------------------------------ */
 
-/* mq_germ (standard normal or uniform germs) is in <mavuq/plugin.h>. */
+/* mq_germ (standard normal or uniform germs, or a family of the host) is
+ * in <mavuq/plugin.h>. */
 
 typedef enum {
     MQ_DIST_NORMAL = 0,  /* p1 = mu, p2 = sigma > 0:  mu + sigma xi */
     MQ_DIST_UNIFORM,     /* p1 = a < p2 = b:          (a + b)/2 + (b - a)/2 xi */
     MQ_DIST_LOGNORMAL,   /* p1 = mu_log, p2 = sigma_log > 0:  exp(mu_log + sigma_log xi) */
-    /* through the germ's CDF G, x = F^-1(G(xi)): a uniform germ for a bounded
-     * support, a normal one otherwise */
-    MQ_DIST_BETA,        /* p1 = alpha > 0, p2 = beta > 0 on [p3 = a, p4 = b] */
-    MQ_DIST_GAMMA,       /* p1 = shape k > 0, p2 = scale theta > 0 (normal germ) */
+    /* with their own polynomials (a germ family): xi = (x - mean) / std */
+    MQ_DIST_BETA,        /* p1 = alpha > 0, p2 = beta > 0 on [p3 = a, p4 = b]: Jacobi */
+    MQ_DIST_GAMMA,       /* p1 = shape k > 0, p2 = scale theta > 0: Laguerre */
     MQ_DIST_TRIANGULAR,  /* p1 = a <= p2 = mode c <= p3 = b, a < b */
     MQ_DIST_TRUNCNORMAL, /* p1 = mu, p2 = sigma > 0, on [p3 = lo, p4 = hi] */
-    MQ_DIST_WEIBULL,     /* p1 = shape k > 0, p2 = scale lambda > 0 (normal germ) */
-    MQ_DIST_LOGUNIFORM   /* 0 < p1 = a < p2 = b: log x uniform */
+    MQ_DIST_WEIBULL,     /* p1 = shape k > 0, p2 = scale lambda > 0 */
+    MQ_DIST_LOGUNIFORM,  /* 0 < p1 = a < p2 = b: log x uniform */
+    MQ_DIST_EMPIRICAL,   /* p1 = n values of mass 1/n, p2 = min, p3 = max */
+    MQ_DIST_TABULATED    /* p1 = m quantiles at (i + 1/2)/m, linear between, p2 = min, p3 = max */
 } mq_dist_kind;
 
 typedef struct {
     mq_dist_kind kind;
     double p1, p2, p3, p4;
+    mq_germ germ;  /* the family of a kind with its own polynomials (mq_dist_prepare) */
 } mq_dist;
 
-/* The mean and variance of d, in closed form. */
+/* The mean and variance of d (in closed form, or of its table). */
 MQ_API void mq_dist_moments(const mq_dist *d, double *mean, double *var);
 
 /* MQ_OK when d's parameters are valid (finite, sigma > 0, a < b); otherwise
  * an error naming the parameter, what was expected and what was given. */
 MQ_API mq_errcode mq_dist_check(const mq_dist *d, mq_error *err);
-/* The germ of d: normal for normal and lognormal, uniform for uniform. */
+/* mq_dist_check, then d's germ family made or shared (a reference the
+ * caller gives back with mq_dist_release) for the kinds with their own
+ * polynomials. */
+MQ_API mq_errcode mq_dist_prepare(mq_dist *d, mq_error *err);
+/* The empirical distribution of n >= 2 finite values (not all equal), or
+ * the tabulated one of a quantile function's values q at u_i = (i + 1/2)/m
+ * (non-decreasing), into *d, the values copied; a reference, as from
+ * mq_dist_prepare. */
+MQ_API mq_errcode mq_dist_empirical(mq_dist *d, const double *x, int n, mq_error *err);
+MQ_API mq_errcode mq_dist_tabulated(mq_dist *d, const double *q, int m, mq_error *err);
+/* One more reference to d's family (a copy that outlives its source), and
+ * one fewer (no-ops for the kinds without one). */
+MQ_API void mq_dist_retain(const mq_dist *d);
+MQ_API void mq_dist_release(const mq_dist *d);
+/* The germ of d: normal for normal and lognormal, uniform for uniform, its
+ * family for the others. */
 MQ_API mq_germ mq_dist_germ(const mq_dist *d);
 /* The physical value of d at germ value xi. */
 MQ_API double mq_dist_value(const mq_dist *d, double xi);
 /* The germ value *xi whose physical value is x (the inverse of
  * mq_dist_value), or an error when x lies outside d's support. */
 MQ_API mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err);
-/* The germ value whose CDF is u, for u in (0, 1): Phi^-1(u) or 2u - 1. */
+/* The quantile of d at probability u in [0, 1], and its CDF at x. */
+MQ_API double mq_dist_quantile(const mq_dist *d, double u);
+MQ_API double mq_dist_cdf(const mq_dist *d, double x);
+
+/* Whether g is a germ: normal, uniform, or a family while referenced. */
+MQ_API int mq_germ_valid(mq_germ g);
+/* How germ g's polynomials are found: "Hermite", "Legendre", "Jacobi",
+ * "Laguerre" or "Stieltjes" (NULL for no germ); and the distribution of
+ * a family (NULL for the normal and uniform germs). */
+MQ_API const char *mq_germ_family(mq_germ g);
+MQ_API const mq_dist *mq_germ_dist(mq_germ g);
+/* The highest polynomial degree germ g has (a family of an empirical
+ * distribution of n distinct values: n - 1, at most 40; normal and
+ * uniform: no limit but the basis's). */
+MQ_API int mq_germ_degree(mq_germ g);
+/* The germ value whose CDF is u, for u in (0, 1): Phi^-1(u), 2u - 1, or a
+ * family's standardized quantile; and the germ's CDF at xi. */
 MQ_API double mq_germ_quantile(mq_germ g, double u);
+MQ_API double mq_germ_cdf(mq_germ g, double xi);
 
 /* A uniform number in (0, 1) that depends only on (seed, i, j): a
  * counter-based generator, so sample i of a design never depends on how
@@ -319,6 +354,8 @@ MQ_API const mq_dist *mq_space_dist(const mq_space *s, int k);
 MQ_API mq_germ mq_space_germ(const mq_space *s, int k);
 MQ_API const char *mq_space_name(const mq_space *s, int k);
 MQ_API double mq_space_value(const mq_space *s, int k, double xi);
+/* Every input's physical value at germ point xi (d values) into x. */
+MQ_API void mq_space_values(const mq_space *s, const double *xi, double *x);
 /* The germs of s taken `copies` times side by side (copies d of them, at
  * least one element) in a new array for free(); NULL when out of memory. */
 MQ_API mq_germ *mq_space_germs(const mq_space *s, int copies);
@@ -569,7 +606,7 @@ typedef struct {
  * samples (Monte Carlo), or of `draws` draws of the surrogate (0: 10^5);
  * when fewer than 100 of those fail, by importance sampling with as many
  * draws around the design point, found on the surrogate in standard
- * normal space (a uniform germ is 2 Phi(u) - 1 of a normal u). */
+ * normal space (a germ is its quantile at Phi(u) of a normal u: 2 Phi(u) - 1 for a uniform one). */
 MQ_API mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshold,
                                         double level, long draws, mq_probability *out,
                                         mq_error *err);
