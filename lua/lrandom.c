@@ -240,7 +240,7 @@ static int random_tabulated(lua_State *L)
 void lbind_push_random_base(lua_State *L, int idx)
 {
     idx = lua_absindex(L, idx);
-    if (lua_getiuservalue(L, idx, 1) == LUA_TNIL) {
+    if (lua_getiuservalue(L, idx, RANDOM_BASE) == LUA_TNIL) {
         lua_pop(L, 1);
         lua_pushvalue(L, idx);
     }
@@ -306,7 +306,7 @@ static void push_affine(lua_State *L, int idx, double scale, double offset, cons
     r->scale = s;
     r->offset = o;
     lbind_push_random_base(L, idx);
-    lua_setiuservalue(L, -2, 1);
+    lua_setiuservalue(L, -2, RANDOM_BASE);
 }
 
 /* The number operand of an arithmetic with a random input (the other

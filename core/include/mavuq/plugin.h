@@ -466,9 +466,7 @@ struct mq_host {
     double (*germ_quantile)(mq_germ g, double u);
     double (*germ_cdf)(mq_germ g, double xi);
     /* Every input's physical value at the germ point xi (d values) into x
-     * (d values): an input of a Gaussian copula depends on the germs of the
-     * inputs before it in its group, which space_value (one germ) takes at
-     * 0. */
+     * (d values). */
     void (*space_values)(const mq_space *s, const double *xi, double *x);
 };
 
