@@ -17,10 +17,10 @@
 
 #include "distributions.h"
 
-/* Phi(z), the standard normal CDF. */
+/* Phi(z), through the germ CDF. */
 static double normal_cdf(double z)
 {
-    return 0.5 * erfc(-z / sqrt(2.0));
+    return mq_germ_cdf(MQ_GERM_NORMAL, z);
 }
 
 /* Phi^-1, through the germ quantile (in (0, 1)). */

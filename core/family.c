@@ -352,21 +352,16 @@ static void destroy(mq_family *f)
     free(f);
 }
 
-/* The mean and standard deviation of the table's measure, as sums. */
-static void table_moments(mq_family *f)
+/* The mean and standard deviation of the discrete measure m, as sums. */
+static void measure_moments(mq_family *f, const measure *m)
 {
-    measure m = { 0 };
     long double s = 0, s2 = 0;
-    if (discretize(f, &m) == 0) {
-        for (size_t i = 0; i < m.n; i++)
-            s += (long double)m.w[i] * m.x[i];
-        for (size_t i = 0; i < m.n; i++)
-            s2 += (long double)m.w[i] * (m.x[i] - (double)s) * (m.x[i] - (double)s);
-    }
-    f->mean = m.n ? (double)s : NAN;
-    f->std = m.n ? sqrt((double)s2) : NAN;
-    free(m.x);
-    free(m.w);
+    for (size_t i = 0; i < m->n; i++)
+        s += (long double)m->w[i] * m->x[i];
+    for (size_t i = 0; i < m->n; i++)
+        s2 += (long double)m->w[i] * (m->x[i] - (double)s) * (m->x[i] - (double)s);
+    f->mean = (double)s;
+    f->std = sqrt((double)s2);
 }
 
 /* A new family of d with its recurrence; NULL with err. */
@@ -379,44 +374,48 @@ static mq_family *create(const mq_dist *d, const double *table, int n, mq_error 
     }
     f->dist = *d;
     f->dist.germ = MQ_GERM_NORMAL;
-    if (table) {
+    measure m = { 0 };
+    int rc = 0;
+    if (table) { /* a table's moments are those of its measure */
         f->table = malloc(sizeof(double) * (size_t)n);
-        if (!f->table) {
-            destroy(f);
-            mq_error_set(err, MQ_ERR_NOMEM, "distribution: out of memory for %d values", n);
-            return NULL;
+        if (f->table) {
+            memcpy(f->table, table, sizeof(double) * (size_t)n);
+            f->n = n;
         }
-        memcpy(f->table, table, sizeof(double) * (size_t)n);
-        f->n = n;
-        table_moments(f);
+        rc = f->table ? discretize(f, &m) : -1;
+        if (rc == 0)
+            measure_moments(f, &m);
     } else {
         double var;
         mq_transformed_moments(d, &f->mean, &var);
         f->std = sqrt(var);
     }
-    if (!(f->std > 0) || !isfinite(f->mean) || !isfinite(f->std)) {
+    if (rc == 0 && (!(f->std > 0) || !isfinite(f->mean) || !isfinite(f->std))) {
+        free(m.x);
+        free(m.w);
         destroy(f);
         mq_error_set(err, MQ_ERR_INVALID, "values: expected a distribution of positive, "
                      "finite variance");
         return NULL;
     }
-    if (d->kind == MQ_DIST_BETA) {
+    if (rc == 0 && d->kind == MQ_DIST_BETA) {
         jacobi(f);
         f->method = "Jacobi";
-    } else if (d->kind == MQ_DIST_GAMMA) {
+    } else if (rc == 0 && d->kind == MQ_DIST_GAMMA) {
         laguerre(f);
         f->method = "Laguerre";
     } else {
-        measure m = { 0 };
-        int rc = discretize(f, &m) == 0 ? stieltjes(f, &m) : -1;
-        free(m.x);
-        free(m.w);
-        if (rc != 0) {
-            destroy(f);
-            mq_error_set(err, MQ_ERR_NOMEM, "distribution: out of memory for its polynomials");
-            return NULL;
-        }
+        if (rc == 0 && !table)
+            rc = discretize(f, &m);
+        rc = rc == 0 ? stieltjes(f, &m) : rc;
         f->method = "Stieltjes";
+    }
+    free(m.x);
+    free(m.w);
+    if (rc != 0) {
+        destroy(f);
+        mq_error_set(err, MQ_ERR_NOMEM, "distribution: out of memory for its polynomials");
+        return NULL;
     }
     return f;
 }
