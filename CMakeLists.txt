@@ -103,7 +103,7 @@ add_library(mavuq SHARED
   core/error.c core/suggest.c core/atomic_file.c core/params.c core/registry.c core/host.c
   core/instance.c core/rk4.c core/sim.c core/run.c core/metrics.c core/csv.c core/mission.c
   core/qp.c core/eigen.c core/mixer.c core/attitude.c core/thrust_limits.c
-  core/thrust_adapter.c core/random.c core/family.c core/design.c core/sobol_directions.c core/basis.c
+  core/thrust_adapter.c core/random.c core/family.c core/copula.c core/design.c core/sobol_directions.c core/basis.c
   core/pce.c core/sparse.c core/stats.c core/study.c core/surrogate.c core/result.c core/probability.c core/pick_freeze.c core/bootstrap.c core/distributions.c
   core/ensemble.c core/blas_threads.c
   $<TARGET_OBJECTS:mavuq_builtins>
@@ -120,7 +120,7 @@ set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
 
 # ---- the Lua binding and the mavuq program ---------------------------------
 set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lutil.c lua/linterrupt.c lua/lcsv.c lua/lcomponents.c lua/lmodel.c lua/lrun.c
-  lua/lscenario.c lua/lrandom.c lua/lresult.c lua/lfit.c lua/luq.c lua/lhelp.c lua/lplugins.c
+  lua/lscenario.c lua/lrandom.c lua/lresult.c lua/lfit.c lua/luq.c lua/lspace.c lua/lcopula.c lua/lhelp.c lua/lplugins.c
   lua/ldefine.c lua/lprogress.c lua/lplot.c)
 set(MAVUQ_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/mavuq/plugins)
 set_source_files_properties(lua/lplugins.c PROPERTIES COMPILE_DEFINITIONS

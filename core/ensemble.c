@@ -34,10 +34,11 @@ typedef struct {
     int next, finished, interrupted;
 } shared;
 
-/* One worker's parameter copies and output buffer. */
+/* One worker's parameter copies, input values and output buffer. */
 typedef struct {
     shared *sh;
     mq_params *part[MQ_PARTS];
+    double *values;
     double *outputs;
 } worker;
 
@@ -62,6 +63,7 @@ static const mq_component *spec_component(const mq_ensemble_spec *spec, int part
 static mq_errcode resolve(worker *w, const double *xi, mq_error *err)
 {
     const mq_ensemble_spec *spec = w->sh->spec;
+    mq_space_values(mq_study_space(w->sh->study), xi, w->values);
     for (int b = 0; b < spec->nbindings; b++) {
         const mq_binding *bd = &spec->bindings[b];
         mq_params *p = w->part[bd->part];
@@ -70,8 +72,7 @@ static mq_errcode resolve(worker *w, const double *xi, mq_error *err)
         if (!v)
             return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
         memcpy(v, cur.v, sizeof(double) * (size_t)cur.n);
-        double x = mq_dist_value(&spec->inputs[bd->input], xi[bd->input]);
-        v[bd->element] = bd->offset + (bd->scale == 0 ? 1 : bd->scale) * x;
+        v[bd->element] = bd->offset + (bd->scale == 0 ? 1 : bd->scale) * w->values[bd->input];
         mq_error inner;
         mq_errcode rc = mq_params_set(p, bd->param, v, cur.n, &inner);
         if (v != buf)
@@ -232,7 +233,8 @@ static mq_errcode make_workers(shared *sh, worker *ws, int threads, mq_error *er
     for (int t = 0; t < threads; t++) {
         ws[t].sh = sh;
         ws[t].outputs = malloc(sizeof(double) * (size_t)(mq_study_outputs(sh->study) + 1));
-        int ok = ws[t].outputs != NULL;
+        ws[t].values = malloc(sizeof(double) * (size_t)(sh->spec->ninputs + 1));
+        int ok = ws[t].outputs && ws[t].values;
         for (int part = 0; part < MQ_PARTS; part++) {
             const mq_params *p = spec_part(sh->spec, part);
             ws[t].part[part] = p ? mq_params_copy(p) : NULL;
@@ -249,6 +251,7 @@ static void free_workers(worker *ws, int threads)
     for (int t = 0; t < threads; t++) {
         for (int part = 0; part < MQ_PARTS; part++)
             mq_params_free(ws[t].part[part]);
+        free(ws[t].values);
         free(ws[t].outputs);
     }
     free(ws);
@@ -299,7 +302,8 @@ mq_errcode mq_ensemble_run(const mq_ensemble_spec *spec, const mq_design *design
             units[nch + m] = mq_run_metric_unit(nominal, m);
         }
         mq_study_shape shape = { ntimes, times, nch, names, units, nmetrics, names + nch,
-                                 units + nch, spec->inputs, spec->input_names };
+                                 units + nch, spec->inputs, spec->input_names,
+                                 spec->correlation };
         sh.study = mq_study_new(design, &shape, MAX_STUDY_BYTES, err);
         rc = sh.study ? make_workers(&sh, ws, threads, err) : err->code;
     }

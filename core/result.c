@@ -298,9 +298,14 @@ mq_errcode mq_result_write_samples(const mq_result *r, const char *path, mq_erro
     const mq_space *sp = mq_study_space(s);
     int d = mq_study_dim(s), ns = mq_study_series(s), nt = mq_study_times(s);
     int nm = mq_study_scalars(s), n = mq_study_samples(s);
+    double *x = malloc(sizeof(double) * (size_t)(d + 1));
     mq_atomic_file out;
-    if (mq_atomic_open(&out, path, err) != MQ_OK)
+    if (!x)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    if (mq_atomic_open(&out, path, err) != MQ_OK) {
+        free(x);
         return MQ_ERR_INVALID;
+    }
     FILE *f = out.f;
     fputs("sample,state", f);
     for (int k = 0; k < d; k++)
@@ -319,13 +324,15 @@ mq_errcode mq_result_write_samples(const mq_result *r, const char *path, mq_erro
         fprintf(f, "%d,%s", i + 1, st == 1 ? "done" : st < 0 ? "failed" : "pending");
         for (int k = 0; k < d; k++)
             fprintf(f, ",%.17g", xi[k]);
+        mq_space_values(sp, xi, x);
         for (int k = 0; k < d; k++)
-            fprintf(f, ",%.17g", mq_space_value(sp, k, xi[k]));
+            fprintf(f, ",%.17g", x[k]);
         for (int o = ns * nt; o < ns * nt + nm; o++)
             fprintf(f, ",%.15g", st == 1 ? mq_study_value(s, i, o) : NAN);
         for (int o = 0; o < ns * nt; o++)
             fprintf(f, ",%.15g", st == 1 ? mq_study_value(s, i, o) : NAN);
         fputc('\n', f);
     }
+    free(x);
     return mq_atomic_commit(&out, err);
 }

@@ -15,6 +15,7 @@ struct mq_space {
     int d;
     mq_dist *dists;
     char **names;
+    double *R, *L;             /* the copula's correlation and its factor, or NULL */
 };
 
 struct mq_study {
@@ -47,7 +48,7 @@ const mq_dist *mq_space_dist(const mq_space *s, int k)
 
 mq_germ mq_space_germ(const mq_space *s, int k)
 {
-    return mq_dist_germ(&s->dists[k]);
+    return mq_inputs_germ(s->dists, s->L, s->d, k);
 }
 
 const char *mq_space_name(const mq_space *s, int k)
@@ -57,13 +58,32 @@ const char *mq_space_name(const mq_space *s, int k)
 
 double mq_space_value(const mq_space *s, int k, double xi)
 {
-    return mq_dist_value(&s->dists[k], xi);
+    return mq_inputs_coupled(s->L, s->d, k) ? mq_input_at_score(&s->dists[k], xi)
+                                            : mq_dist_value(&s->dists[k], xi);
 }
 
 void mq_space_values(const mq_space *s, const double *xi, double *x)
 {
-    for (int k = 0; k < s->d; k++)
-        x[k] = mq_dist_value(&s->dists[k], xi[k]);
+    mq_inputs_values(s->dists, s->L, s->d, xi, x);
+}
+
+mq_errcode mq_space_germs_of(const mq_space *s, const double *x, double *xi, mq_error *err)
+{
+    int bad;
+    mq_error inner;
+    if (mq_inputs_germs_of(s->dists, s->L, s->d, x, xi, &bad, &inner) == MQ_OK)
+        return MQ_OK;
+    return mq_error_set(err, inner.code, "%s: %s", s->names[bad], inner.msg);
+}
+
+const double *mq_space_correlation(const mq_space *s)
+{
+    return s->R;
+}
+
+const double *mq_space_factor(const mq_space *s)
+{
+    return s->L;
 }
 
 mq_germ *mq_space_germs(const mq_space *s, int copies)
@@ -71,8 +91,28 @@ mq_germ *mq_space_germs(const mq_space *s, int copies)
     int n = copies * s->d;
     mq_germ *g = malloc(sizeof(mq_germ) * (size_t)(n > 0 ? n : 1));
     for (int k = 0; g && k < n; k++)
-        g[k] = mq_dist_germ(&s->dists[k % s->d]);
+        g[k] = mq_space_germ(s, k % s->d);
     return g;
+}
+
+/* Give the space of d inputs the copula of correlation R (NULL, or one
+ * without a correlation off the diagonal: independent inputs). */
+static mq_errcode set_copula(mq_space *sp, const double *R, mq_error *err)
+{
+    size_t dd = (size_t)sp->d * (size_t)sp->d;
+    int coupled = 0;
+    for (size_t i = 0; R && i < dd; i++)
+        coupled |= i % ((size_t)sp->d + 1) != 0 && R[i] != 0;
+    if (!coupled)
+        return MQ_OK;
+    if (!(sp->R = malloc(sizeof(double) * 2 * dd)))
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the inputs' correlation");
+    sp->L = sp->R + dd;
+    memcpy(sp->R, R, sizeof(double) * dd);
+    mq_error inner;
+    if (mq_correlation_factor(R, sp->d, sp->L, &inner) != MQ_OK)
+        return mq_error_set(err, inner.code, "inputs: correlation: %s", inner.msg);
+    return MQ_OK;
 }
 
 /* ---- the study ------------------------------------------------------------ */
@@ -187,6 +227,10 @@ mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, dou
         memcpy(s->space.dists, shape->inputs, sizeof(mq_dist) * (size_t)d);
     for (int k = 0; k < d; k++)
         mq_dist_retain(&s->space.dists[k]);
+    if (set_copula(&s->space, shape->correlation, err) != MQ_OK) {
+        mq_study_free(s);
+        return NULL;
+    }
     if (shape->ntimes > 0)
         memcpy(s->times, shape->times, sizeof(double) * (size_t)shape->ntimes);
     return s;
@@ -212,6 +256,7 @@ void mq_study_free(mq_study *s)
     for (int k = 0; s->space.dists && k < s->space.d; k++)
         mq_dist_release(&s->space.dists[k]);
     free(s->space.dists);
+    free(s->space.R); /* and the factor after it */
     free(s->times);
     free(s->Y);
     free(s->state);
@@ -357,6 +402,11 @@ static int differ(const mq_study *a, const mq_study *b, char *why, size_t len)
             strcmp(a->space.names[k], b->space.names[k]) != 0)
             return snprintf(why, len, "input %d: expected '%s' with the same distribution, got "
                             "'%s'", k + 1, a->space.names[k], b->space.names[k]);
+    size_t dd = (size_t)a->design.d * (size_t)a->design.d;
+    if (!a->space.R != !b->space.R ||
+        (a->space.R && memcmp(a->space.R, b->space.R, sizeof(double) * dd) != 0))
+        return snprintf(why, len, "expected the inputs' correlation of the first, got %s",
+                        b->space.R ? "another" : "independent inputs");
     return 0;
 }
 
@@ -381,7 +431,7 @@ mq_study *mq_study_join(const mq_study *a, const mq_study *b, double max_bytes, 
                              (const char *const *)a->units, a->nscalars,
                              (const char *const *)a->names + a->nseries,
                              (const char *const *)a->units + a->nseries, a->space.dists,
-                             (const char *const *)a->space.names };
+                             (const char *const *)a->space.names, a->space.R };
     mq_study *s = mq_study_new(&joined, &shape, max_bytes, err);
     free(joined.xi);
     if (!s)

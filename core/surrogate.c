@@ -546,6 +546,33 @@ int mq_surrogate_sobol2(const mq_surrogate *s, int k, double *second)
     return 0;
 }
 
+int mq_surrogate_sobol_group(const mq_surrogate *s, int k, const unsigned char *member,
+                             double *closed, double *total)
+{
+    const int *deg;
+    const double *c;
+    int P = mq_surrogate_expansion(s, k, &deg, &c), d = s->d;
+    if (P < 0)
+        return -1;
+    double var = 0, inside = 0, touching = 0;
+    for (int j = 0; j < P; j++) {
+        const int *a = deg + (size_t)j * (size_t)d;
+        int in = 0, out = 0;
+        for (int i = 0; i < d; i++) {
+            in += a[i] > 0 && member[i];
+            out += a[i] > 0 && !member[i];
+        }
+        if (in + out == 0)
+            continue;
+        var += c[j] * c[j];
+        inside += out == 0 ? c[j] * c[j] : 0;
+        touching += in > 0 ? c[j] * c[j] : 0;
+    }
+    *closed = var > 0 ? inside / var : 0;
+    *total = var > 0 ? touching / var : 0;
+    return 0;
+}
+
 mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double level,
                                   uint64_t seed, double *lo, double *hi, mq_error *err)
 {

@@ -44,6 +44,8 @@ static const struct {
       "the empirical distribution of data, each value of mass 1/n" },
     { "distribution", "uq.distribution{ quantile=function(u), points=1000, name= }",
       "a random input of a quantile function written in Lua, tabulated" },
+    { "correlate", "uq.correlate({ a, b, ... }, R) -> a, b, ...",
+      "the inputs in a Gaussian copula: R the correlation of their normal scores" },
     { "pce", "uq.pce(f, inputs, { method=, <its options>, samples=, design=, level=, seed=, "
       "scramble= })", "a surrogate (default: a PCE of order 2) of a Lua function of random "
       "inputs; help(uq.surrogate.<method>) lists a method's options" },

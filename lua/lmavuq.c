@@ -11,6 +11,7 @@
 #include <lauxlib.h>
 
 #include "lcomponents.h"
+#include "lcopula.h"
 #include "ldefine.h"
 #include "lfit.h"
 #include "lhelp.h"
@@ -87,6 +88,7 @@ int luaopen_mavuq(lua_State *L)
     lua_pushinteger(L, MQ_ABI_MINOR);
     lua_setfield(L, -2, "abi_minor");
     lbind_random_functions(L);
+    lbind_copula_functions(L);
     lbind_plot_functions(L);
     lbind_uq_functions(L);
     lbind_fit_functions(L);

@@ -11,8 +11,9 @@
 #include "mavuq/uq.h"
 
 #define RANDOM_T "mavuq.random"
-/* A random input's user value: its base (derived inputs). */
-enum { RANDOM_BASE = 1, RANDOM_UVALUES = RANDOM_BASE };
+/* A random input's user values: its base (derived inputs), and the
+ * Gaussian copula a base input is in (lcopula.c). */
+enum { RANDOM_BASE = 1, RANDOM_COPULA, RANDOM_UVALUES = RANDOM_COPULA };
 
 /* A random input: a distribution and an optional name, or an affine
  * function offset + scale X of another input X (its base, uservalue 1),

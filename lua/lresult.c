@@ -399,12 +399,16 @@ static int result_probability(lua_State *L)
         const mq_space *sp = mq_study_space(mq_result_study(r));
         lua_pushnumber(L, pr.beta);
         lua_setfield(L, -2, "beta");
-        lua_newtable(L);
-        for (int k = 0; k < mq_space_dim(sp) && k < MQ_MAX_DESIGN_POINT; k++) {
-            lua_pushnumber(L, mq_dist_value(mq_space_dist(sp, k), pr.design_point[k]));
-            lua_setfield(L, -2, mq_space_name(sp, k));
+        if (mq_space_dim(sp) <= MQ_MAX_DESIGN_POINT) {
+            double x[MQ_MAX_DESIGN_POINT];
+            mq_space_values(sp, pr.design_point, x);
+            lua_newtable(L);
+            for (int k = 0; k < mq_space_dim(sp); k++) {
+                lua_pushnumber(L, x[k]);
+                lua_setfield(L, -2, mq_space_name(sp, k));
+            }
+            lua_setfield(L, -2, "design_point");
         }
-        lua_setfield(L, -2, "design_point");
     }
     return 4;
 }
@@ -506,8 +510,6 @@ static int result_sample(lua_State *L)
     return 1;
 }
 
-/* r:sobol(name [, t]) -> { first = { input = S }, total = { input = ST } },
- * each value an array over time for a series without t. */
 /* Push { a = { b = S_ab, ... }, ... } (symmetric; arrays over time for a
  * series), the expansion's second-order indices, or nil without one. */
 static void push_second_order(lua_State *L, mq_surrogate *sur, target t, const mq_space *sp,
@@ -554,6 +556,72 @@ static void push_second_order(lua_State *L, mq_surrogate *sur, target t, const m
     lua_remove(L, top - 1); /* the work space */
 }
 
+/* Push { { inputs = { names }, closed =, total = }, ... }: the indices of
+ * each group of inputs correlated together (arrays over time for a
+ * series), or nil for independent inputs or without an expansion. */
+static void push_groups(lua_State *L, mq_surrogate *sur, target t, const mq_space *sp, int d)
+{
+    const double *R = mq_space_correlation(sp);
+    unsigned char *member = lua_newuserdatauv(L, (size_t)d + 1, 0);
+    int *group = lua_newuserdatauv(L, sizeof(int) * ((size_t)d + 1), 0);
+    double closed, total;
+    if (!R || mq_surrogate_sobol_group(sur, t.first, member, &closed, &total) != 0) {
+        lua_pop(L, 2);
+        lua_pushnil(L);
+        return;
+    }
+    for (int k = 0; k < d; k++)
+        group[k] = -1;
+    int ngroups = 0;
+    for (int k = 0; k < d; k++) { /* the components of R's graph, by flooding */
+        if (group[k] >= 0 || !mq_inputs_coupled(mq_space_factor(sp), d, k))
+            continue;
+        group[k] = ngroups;
+        for (int grew = 1; grew;) {
+            grew = 0;
+            for (int i = 0; i < d; i++)
+                for (int j = 0; group[i] == ngroups && j < d; j++)
+                    if (group[j] < 0 && R[(size_t)i * (size_t)d + (size_t)j] != 0)
+                        group[j] = ngroups, grew = 1;
+        }
+        ngroups++;
+    }
+    lua_createtable(L, ngroups, 0);
+    for (int g = 0; g < ngroups; g++) {
+        lua_createtable(L, 0, 3);
+        lua_newtable(L);
+        for (int k = 0, n = 0; k < d; k++) {
+            member[k] = group[k] == g;
+            if (member[k]) {
+                lua_pushstring(L, mq_space_name(sp, k));
+                lua_rawseti(L, -2, ++n);
+            }
+        }
+        lua_setfield(L, -2, "inputs");
+        if (t.series) {
+            lua_createtable(L, t.count, 0);
+            lua_createtable(L, t.count, 0);
+        }
+        for (int k = 0; k < t.count; k++) {
+            mq_surrogate_sobol_group(sur, t.first + k, member, &closed, &total);
+            lua_pushnumber(L, closed);
+            if (t.series)
+                lua_rawseti(L, -3, k + 1);
+            lua_pushnumber(L, total);
+            if (t.series)
+                lua_rawseti(L, -2, k + 1);
+        }
+        lua_setfield(L, -3, "total");
+        lua_setfield(L, -2, "closed");
+        lua_rawseti(L, -2, g + 1);
+    }
+    lua_replace(L, -3); /* over the work space */
+    lua_pop(L, 1);
+}
+
+/* r:sobol(name [, t] [, { bootstrap =, ci = }]) -> { first = { input = S },
+ * total = { input = ST }, second =, groups =, lo =, hi = }, each value an
+ * array over time for a series without t. */
 static int result_sobol(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
@@ -600,6 +668,11 @@ static int result_sobol(lua_State *L)
     push_second_order(L, sur, t, sp, d);
     if (!lua_isnil(L, -1))
         lua_setfield(L, -2, "second");
+    else
+        lua_pop(L, 1);
+    push_groups(L, sur, t, sp, d);
+    if (!lua_isnil(L, -1))
+        lua_setfield(L, -2, "groups");
     else
         lua_pop(L, 1);
     if (opts) { /* lo = { first =, total = }, hi = { ... }: the bootstrap's */
@@ -705,18 +778,20 @@ static void point_of(lua_State *L, int idx, const mq_space *sp, double *xi, cons
             luaL_error(L, "eval: %s: no input '%s' (inputs: see r:inputs())", where,
                        luaL_tolstring(L, -2, NULL));
     }
+    double *x = lua_newuserdatauv(L, sizeof(double) * (size_t)d, 0);
     for (int k = 0; k < d; k++) {
         const char *name = mq_space_name(sp, k);
         char what[96];
         snprintf(what, sizeof what, "%s.%s", where, name);
         if (lua_getfield(L, idx, name) == LUA_TNIL)
             luaL_error(L, "eval: %s: expected a value, got nil (every input needs one)", what);
-        double x = lbind_check_number(L, -1, "eval", what);
+        x[k] = lbind_check_number(L, -1, "eval", what);
         lua_pop(L, 1);
-        mq_error err;
-        if (mq_dist_germ_of(mq_space_dist(sp, k), x, &xi[k], &err) != MQ_OK)
-            luaL_error(L, "eval: %s: %s", what, err.msg);
     }
+    mq_error err;
+    if (mq_space_germs_of(sp, x, xi, &err) != MQ_OK)
+        luaL_error(L, "eval: %s.%s", where, err.msg);
+    lua_pop(L, 1);
 }
 
 /* The outputs r:eval returns: all, or those of the option `outputs`, each

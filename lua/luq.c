@@ -1,18 +1,10 @@
 /*
- * luq.c - uncertainty from Lua: a scenario's stochastic space, its ensembles
+ * luq.c - uncertainty from Lua: the ensembles of a scenario,
  * fitted by a surrogate method (s:surrogate{ method = ... }, s:pce{...} for
  * a PCE) or read as Monte Carlo (s:montecarlo{...}), the same on any Lua
  * function of random inputs (uq.pce, uq.montecarlo), surrogates of data
  * the user brings (uq.fit), and Sobol indices by pick-freeze (s:sobol,
- * uq.sobol).
- *
- * The stochastic space of a scenario lists its random inputs in a stable
- * order: the plant's, the controller's, then the disturbances' (in the
- * order listed), each in the order of its parameters and their elements; an
- * input used twice, itself or through an affine function of it (0.2 + 0.1 *
- * xi), counts once, where it is first met. An unnamed input is called
- * after that place, "<component>.<parameter>" or "<component>.<parameter>[k]".
- * A parameter of germs (MQ_GERMS) takes standard normals only.
+ * uq.sobol), over the stochastic space lspace.c gathers.
  */
 #include <math.h>
 #include <stdio.h>
@@ -30,16 +22,9 @@
 #include "lrandom.h"
 #include "lresult.h"
 #include "lscenario.h"
+#include "lspace.h"
 #include "luq.h"
 #include "lutil.h"
-
-/* The random inputs of a scenario or a function, and where they are bound. */
-typedef struct {
-    int ninputs, nbindings;
-    mq_dist *dists;
-    mq_binding *bindings;
-    mq_germ *germs;
-} space;
 
 /* The ensemble's options of a fit; the method's own (order, ...) are in
  * its schema. */
@@ -111,130 +96,6 @@ static double option(const mq_params *p, int i)
     return mq_params_get(p, i).v[0];
 }
 
-/* Add the base of input r (at stack idx) to the space, or find it there;
- * names and seen are stack indices of the name list and the base input ->
- * index map. Returns its index. */
-static int add_input(lua_State *L, space *sp, int idx, const char *place, int names, int seen)
-{
-    lbind_push_random_base(L, idx);
-    int base = lua_gettop(L);
-    lua_pushvalue(L, base);
-    if (lua_rawget(L, seen) == LUA_TNUMBER) {
-        int k = (int)lua_tointeger(L, -1);
-        lua_pop(L, 2);
-        return k;
-    }
-    lua_pop(L, 1);
-    random_input *r = lbind_test_random(L, base);
-    int k = sp->ninputs++;
-    sp->dists[k] = r->dist;
-    sp->germs[k] = mq_dist_germ(&r->dist);
-    lua_pushstring(L, r->name[0] ? r->name : place);
-    lua_rawseti(L, names, k + 1);
-    lua_pushinteger(L, k);
-    lua_rawset(L, seen); /* pops the base and k */
-    return k;
-}
-
-/* True when the scenario at sidx lists, besides m (its part `part`), another
- * disturbance model of the same component: their inputs' places then say
- * which entry they belong to. */
-static int another_of_the_same(lua_State *L, int sidx, int part, const model *m)
-{
-    int found = 0;
-    for (int j = MQ_PART_DISTURBANCE; j < MQ_PARTS && !found; j++) {
-        model *other = lbind_scenario_part(L, sidx, j);
-        found = j != part && other && other != m && other->c == m->c;
-        lua_pop(L, 1);
-    }
-    return found;
-}
-
-/* The stochastic space of the scenario at sidx: pushes the list of input
- * names and fills sp (its buffers kept on the stack below the names). */
-static void scenario_space(lua_State *L, int sidx, space *sp)
-{
-    enum { MAX = 512 };
-    memset(sp, 0, sizeof *sp);
-    sp->dists = lua_newuserdatauv(L, sizeof(mq_dist) * MAX, 0);
-    sp->bindings = lua_newuserdatauv(L, sizeof(mq_binding) * MAX, 0);
-    sp->germs = lua_newuserdatauv(L, sizeof(mq_germ) * MAX, 0);
-    lua_newtable(L);
-    int seen = lua_gettop(L);
-    lua_newtable(L);
-    int names = lua_gettop(L);
-    for (int part = 0; part < MQ_PARTS; part++) {
-        model *m = lbind_scenario_part(L, sidx, part);
-        if (!m) {
-            lua_pop(L, 1);
-            continue;
-        }
-        int midx = lua_gettop(L);
-        const mq_schema *schema = mq_params_schema(m->p);
-        char who[96];
-        snprintf(who, sizeof who, "%s", m->label);
-        if (part >= MQ_PART_DISTURBANCE && another_of_the_same(L, sidx, part, m))
-            snprintf(who, sizeof who, "disturbance[%d].%s", part - MQ_PART_DISTURBANCE + 1,
-                     m->label);
-        lbind_model_bindings(L, midx);
-        for (int i = 0; i < schema->nparams; i++) {
-            if (lua_rawgeti(L, -1, i + 1) != LUA_TTABLE) {
-                lua_pop(L, 1);
-                continue;
-            }
-            const mq_param *ps = &schema->params[i];
-            for (int e = 1; e <= (ps->type == MQ_VECTOR ? ps->size : 1); e++) {
-                if (lua_rawgeti(L, -1, e) == LUA_TNIL) {
-                    lua_pop(L, 1);
-                    continue;
-                }
-                if (sp->nbindings >= MAX)
-                    luaL_error(L, "scenario: expected at most %d random bindings", MAX);
-                char place[128];
-                if (ps->type == MQ_VECTOR)
-                    snprintf(place, sizeof place, "%s.%s[%d]", who, ps->name, e);
-                else
-                    snprintf(place, sizeof place, "%s.%s", who, ps->name);
-                const random_input *r = lbind_test_random(L, -1);
-                if ((ps->flags & MQ_GERMS) && !lbind_random_is_standard(r)) {
-                    lbind_push_random_string(L, r);
-                    luaL_error(L, "scenario: %s: expected a standard-normal germ, uq.normal(0, "
-                               "1), got %s", place, lua_tostring(L, -1));
-                }
-                int k = add_input(L, sp, lua_gettop(L), place, names, seen);
-                sp->bindings[sp->nbindings++] = (mq_binding){ part, i, e - 1, k, r->scale,
-                                                              r->offset };
-                lua_pop(L, 1);
-            }
-            lua_pop(L, 1);
-        }
-        lua_pop(L, 2);
-    }
-    lua_remove(L, seen);
-}
-
-/* s:inputs() -> { {name=, distribution=, germ=}, ... } */
-static int scenario_inputs(lua_State *L)
-{
-    lbind_check_args(L, 1, 0, "scenario:inputs", "()");
-    space sp;
-    scenario_space(L, 1, &sp);
-    int names = lua_gettop(L);
-    lua_createtable(L, sp.ninputs, 0);
-    for (int k = 0; k < sp.ninputs; k++) {
-        lua_createtable(L, 0, 3);
-        lua_rawgeti(L, names, k + 1);
-        lua_setfield(L, -2, "name");
-        random_input r = { sp.dists[k], "", 1, 0 }; /* a view: sp.dists holds no reference */
-        lbind_push_random_string(L, &r);
-        lua_setfield(L, -2, "distribution");
-        lua_pushstring(L, lbind_germ_name(sp.germs[k]));
-        lua_setfield(L, -2, "germ");
-        lua_rawseti(L, -2, k + 1);
-    }
-    return 1;
-}
-
 static int design_gc(lua_State *L)
 {
     mq_design_free(lua_touserdata(L, 1));
@@ -276,7 +137,7 @@ static mq_design *push_design(lua_State *L)
 
 /* Push (as a userdata freed by the collector) the design an options set
  * asks for, in the space's germs. */
-static mq_design *make_design(lua_State *L, const char *fn, mq_design_kind kind, const space *sp,
+static mq_design *make_design(lua_State *L, const char *fn, mq_design_kind kind, const lbind_space *sp,
                               int samples, int level, uint64_t seed, int scramble)
 {
     mq_design *d = push_design(L);
@@ -351,19 +212,6 @@ static const char **read_outputs(lua_State *L, int idx, int *n, const char *fn)
     return names;
 }
 
-/* The input names of the list at names_idx (n of them) as a Lua-owned
- * array (left on the stack). */
-static const char **names_array(lua_State *L, int names_idx, int n)
-{
-    const char **names = lua_newuserdatauv(L, sizeof(char *) * (size_t)(n + 1), 0);
-    for (int k = 0; k < n; k++) {
-        lua_rawgeti(L, names_idx, k + 1);
-        names[k] = lua_tostring(L, -1); /* kept alive by the list */
-        lua_pop(L, 1);
-    }
-    return names;
-}
-
 /* Run the ensemble of the scenario at sidx on design d (named design) into
  * a Monte Carlo result in b; seed numbers the runs' own random streams, and
  * a surrogate fit asks the models to be functions of their parameters
@@ -371,7 +219,7 @@ static const char **names_array(lua_State *L, int names_idx, int n)
 /* The ensemble spec of the scenario at sidx over the space sp (names at
  * names_idx), recording channels (NULL: all); pushes what it points to
  * (its input names and the run state its Lua models run on: pop 2). */
-static mq_ensemble_spec scenario_spec(lua_State *L, int sidx, const space *sp, int names_idx,
+static mq_ensemble_spec scenario_spec(lua_State *L, int sidx, const lbind_space *sp, int names_idx,
                                       uint64_t seed, int surrogate, const char **channels,
                                       int nchannels)
 {
@@ -382,7 +230,8 @@ static mq_ensemble_spec scenario_spec(lua_State *L, int sidx, const space *sp, i
     spec.seed = seed;
     spec.ninputs = sp->ninputs;
     spec.inputs = sp->dists;
-    spec.input_names = names_array(L, names_idx, sp->ninputs);
+    spec.correlation = sp->correlation;
+    spec.input_names = lbind_space_names(L, names_idx, sp->ninputs);
     spec.nbindings = sp->nbindings;
     spec.bindings = sp->bindings;
     spec.nchannels = nchannels;
@@ -393,7 +242,7 @@ static mq_ensemble_spec scenario_spec(lua_State *L, int sidx, const space *sp, i
 
 /* Refuse an ensemble of n samples of the scenario at sidx whose outputs
  * would not fit, before its design is made. */
-static void scenario_check(lua_State *L, int sidx, const space *sp, int names_idx,
+static void scenario_check(lua_State *L, int sidx, const lbind_space *sp, int names_idx,
                            int surrogate, const char **channels, int nchannels, int n,
                            const char *fn)
 {
@@ -419,7 +268,7 @@ static void note_interrupted(lua_State *L, const char *fn, const mq_study *study
 
 /* Run the ensemble of the scenario at sidx on the points of d into b.
  * Returns 1 when Ctrl-C stopped it: b then holds the samples done. */
-static int scenario_ensemble(lua_State *L, int sidx, const space *sp, int names_idx,
+static int scenario_ensemble(lua_State *L, int sidx, const lbind_space *sp, int names_idx,
                              const mq_design *d, int first, const char *design, int threads,
                              uint64_t seed, int surrogate, const char **channels,
                              int nchannels, const char *fn, result_box *b)
@@ -458,7 +307,7 @@ static int scenario_ensemble(lua_State *L, int sidx, const space *sp, int names_
 }
 
 /* Refuse a scenario's space without a random input: fn needs one. */
-static void need_inputs(lua_State *L, const space *sp, const char *fn)
+static void need_inputs(lua_State *L, const lbind_space *sp, const char *fn)
 {
     if (sp->ninputs == 0)
         luaL_error(L, "%s: no random inputs: give a parameter a random value, e.g. "
@@ -469,7 +318,7 @@ static void need_inputs(lua_State *L, const space *sp, const char *fn)
  * in space sp, scrambled when scramble is set; pushes it (Lua-owned) and
  * returns it. */
 static mq_design *fit_design(lua_State *L, const char *fn, const mq_params *p, int midx,
-                             const space *sp, int scramble)
+                             const lbind_space *sp, int scramble)
 {
     model *method = lua_touserdata(L, midx);
     mq_design_kind kind = (mq_design_kind)option(p, O_DESIGN);
@@ -505,8 +354,8 @@ static int scenario_fit(lua_State *L, int midx, const char *fn)
     mq_params *p = lbind_push_model(L, NULL, &fit_schema, fn, 0)->p;
     if (lua_istable(L, 2))
         lbind_split_options(L, 2, midx, lua_gettop(L), skip, fn);
-    space sp;
-    scenario_space(L, 1, &sp);
+    lbind_space sp;
+    lbind_scenario_space(L, 1, &sp);
     int names = lua_gettop(L), nch;
     const char **channels = read_outputs(L, 2, &nch, fn);
     mq_design_kind kind = (mq_design_kind)option(p, O_DESIGN);
@@ -572,8 +421,8 @@ static int scenario_montecarlo(lua_State *L)
     const char *fn = "scenario:montecarlo";
     lbind_check_args(L, 1, 1, fn, "({ options })");
     const mq_params *p = read_options(L, 2, &mc_schema, fn);
-    space sp;
-    scenario_space(L, 1, &sp);
+    lbind_space sp;
+    lbind_scenario_space(L, 1, &sp);
     int names = lua_gettop(L), nch;
     const char **channels = read_outputs(L, 2, &nch, fn);
     mq_design_kind kind = mc_designs[(int)option(p, M_DESIGN)];
@@ -592,39 +441,10 @@ static int scenario_montecarlo(lua_State *L)
     return 1;
 }
 
-/* The space of the inputs listed at idx (distinct random inputs); pushes
- * the list of their names. */
-static void function_space(lua_State *L, int idx, space *sp, const char *fn)
-{
-    lbind_check_table(L, idx, fn, "inputs");
-    int n = (int)luaL_len(L, idx);
-    memset(sp, 0, sizeof *sp);
-    sp->dists = lua_newuserdatauv(L, sizeof(mq_dist) * (size_t)(n + 1), 0);
-    sp->germs = lua_newuserdatauv(L, sizeof(mq_germ) * (size_t)(n + 1), 0);
-    lua_newtable(L);
-    int seen = lua_gettop(L);
-    lua_newtable(L);
-    int names = lua_gettop(L);
-    for (int k = 1; k <= n; k++) {
-        lua_rawgeti(L, idx, k);
-        if (!lbind_test_random(L, -1))
-            luaL_error(L, "%s: inputs[%d]: expected a random input (uq.normal, uq.uniform, "
-                          "uq.lognormal), got %s", fn, k, luaL_typename(L, -1));
-        char place[32];
-        snprintf(place, sizeof place, "x%d", k);
-        int before = sp->ninputs;
-        add_input(L, sp, lua_gettop(L), place, names, seen);
-        if (sp->ninputs == before)
-            luaL_error(L, "%s: inputs[%d]: the same random input is listed twice", fn, k);
-        lua_pop(L, 1);
-    }
-    lua_remove(L, seen);
-}
-
 /* The study of f's outputs at the n points of d: a number (scalar "y") or
  * an array of width numbers (series "y" over indices 1..width), made into
  * a Monte Carlo result in b. */
-static mq_study *function_shape(lua_State *L, const space *sp, int names_idx, const mq_design *d,
+static mq_study *function_shape(lua_State *L, const lbind_space *sp, int names_idx, const mq_design *d,
                                 int series, int width, const char *fn, result_box *b)
 {
     double *times = lua_newuserdatauv(L, sizeof(double) * (size_t)width, 0);
@@ -632,7 +452,8 @@ static mq_study *function_shape(lua_State *L, const space *sp, int names_idx, co
         times[k] = k + 1;
     const char *y = "y";
     mq_study_shape shape = { series ? width : 0, times, series, &y, NULL, !series, &y, NULL,
-                             sp->dists, names_array(L, names_idx, sp->ninputs) };
+                             sp->dists, lbind_space_names(L, names_idx, sp->ninputs),
+                             sp->correlation };
     mq_error err;
     mq_study *study = mq_study_new(d, &shape, 8.0e9, &err);
     lua_pop(L, 2);
@@ -649,7 +470,7 @@ static mq_study *function_shape(lua_State *L, const space *sp, int names_idx, co
  * the first result fixes the shape: a number (scalar "y") or an array
  * (series "y" over indices 1..k). Returns 1 when Ctrl-C stopped it: b
  * then holds the samples done (an error before the first). */
-static int function_study(lua_State *L, int fidx, const space *sp, int names_idx,
+static int function_study(lua_State *L, int fidx, const lbind_space *sp, int names_idx,
                           const mq_design *d, int surrogate, const char *fn, result_box *b)
 {
     mq_study *study = NULL;
@@ -659,14 +480,16 @@ static int function_study(lua_State *L, int fidx, const space *sp, int names_idx
     lbind_progress progress;
     lbind_progress_start(&progress);
     luaL_checkstack(L, sp->ninputs + 4, "too many inputs");
+    double *x = lua_newuserdatauv(L, sizeof(double) * (size_t)(sp->ninputs + 1), 0);
     for (int i = 0; i < d->n; i++) {
         unsigned stops = lbind_interrupt_stops();
         int failed = 0;
         if (!lbind_interrupt) {
             lua_pushvalue(L, fidx);
+            mq_inputs_values(sp->dists, sp->factor, sp->ninputs,
+                             d->xi + (size_t)i * (size_t)d->d, x);
             for (int k = 0; k < sp->ninputs; k++)
-                lua_pushnumber(L, mq_dist_value(&sp->dists[k],
-                                                d->xi[(size_t)i * (size_t)d->d + k]));
+                lua_pushnumber(L, x[k]);
             failed = lua_pcall(L, sp->ninputs, 1, 0) != LUA_OK;
         }
         if (lbind_interrupt || lbind_interrupt_stops() != stops) {
@@ -730,8 +553,8 @@ static int function_fit(lua_State *L, int midx, const char *fn)
     mq_params *p = lbind_push_model(L, NULL, &fit_schema, fn, 0)->p;
     if (lua_istable(L, 3))
         lbind_split_options(L, 3, midx, lua_gettop(L), skip, fn);
-    space sp;
-    function_space(L, 2, &sp, fn);
+    lbind_space sp;
+    lbind_function_space(L, 2, &sp, fn);
     int names = lua_gettop(L);
     mq_design_kind kind = (mq_design_kind)option(p, O_DESIGN);
     int scramble = read_scramble(L, 3, kind, fn);
@@ -777,8 +600,8 @@ static int function_montecarlo(lua_State *L)
     const char *fn = "uq.montecarlo";
     check_function_args(L, fn);
     const mq_params *p = read_options(L, 3, &mc_schema, fn);
-    space sp;
-    function_space(L, 2, &sp, fn);
+    lbind_space sp;
+    lbind_function_space(L, 2, &sp, fn);
     if (sp.ninputs == 0) /* a Lua function draws no noise of its own through mavuq */
         return luaL_error(L, "%s: inputs: expected at least one random input, got none", fn);
     int names = lua_gettop(L);
@@ -797,37 +620,51 @@ static int function_montecarlo(lua_State *L)
 
 /* Sample i's physical value of input k from the data at xidx: a row
  * x[i] (an array in the inputs' order, or values by name), or the CSV
- * column of the input's name (columns at cidx); its germ value. */
-static double data_germ(lua_State *L, int xidx, int cidx, const space *sp, int names, int i,
-                        int k, const char *fn)
+ * column of the input's name (columns at cidx); where it was found into
+ * what (len chars). */
+static double data_value(lua_State *L, int xidx, int cidx, int names, int i, int k,
+                         char *what, size_t len, const char *fn)
 {
     lua_rawgeti(L, names, k + 1);
     const char *name = lua_tostring(L, -1);
-    char what[96];
     if (cidx) {
-        snprintf(what, sizeof what, "x: column '%s' row %d", name, i + 1);
+        snprintf(what, len, "x: column '%s' row %d", name, i + 1);
         if (lua_getfield(L, cidx, name) != LUA_TTABLE)
             luaL_error(L, "%s: x: no column '%s' (the inputs' names are the columns)", fn, name);
         lua_rawgeti(L, -1, i + 1);
     } else {
-        snprintf(what, sizeof what, "x[%d]", i + 1);
+        snprintf(what, len, "x[%d]", i + 1);
         if (lua_rawgeti(L, xidx, i + 1) != LUA_TTABLE)
             luaL_error(L, "%s: %s: expected a row (values in the inputs' order, or by name), "
                           "got %s", fn, what, luaL_typename(L, -1));
         if (lua_getfield(L, -1, name) != LUA_TNIL) {
-            snprintf(what, sizeof what, "x[%d].%s", i + 1, name);
+            snprintf(what, len, "x[%d].%s", i + 1, name);
         } else {
             lua_pop(L, 1);
             lua_rawgeti(L, -1, k + 1);
-            snprintf(what, sizeof what, "x[%d][%d]", i + 1, k + 1);
+            snprintf(what, len, "x[%d][%d]", i + 1, k + 1);
         }
     }
-    double x = lbind_check_number(L, -1, fn, what), xi;
+    double x = lbind_check_number(L, -1, fn, what);
     lua_pop(L, 3);
+    return x;
+}
+
+/* The germ point of sample i of the data (see data_value) into xi, its
+ * physical values into x. */
+static void data_point(lua_State *L, int xidx, int cidx, const lbind_space *sp, int names, int i,
+                       double *x, double *xi, const char *fn)
+{
+    char what[96];
+    for (int k = 0; k < sp->ninputs; k++)
+        x[k] = data_value(L, xidx, cidx, names, i, k, what, sizeof what, fn);
+    int bad;
     mq_error err;
-    if (mq_dist_germ_of(&sp->dists[k], x, &xi, &err) != MQ_OK)
-        luaL_error(L, "%s: %s (input '%s'): %s", fn, what, name, err.msg);
-    return xi;
+    if (mq_inputs_germs_of(sp->dists, sp->factor, sp->ninputs, x, xi, &bad, &err) != MQ_OK) {
+        data_value(L, xidx, cidx, names, i, bad, what, sizeof what, fn);
+        lua_rawgeti(L, names, bad + 1);
+        luaL_error(L, "%s: %s (input '%s'): %s", fn, what, lua_tostring(L, -1), err.msg);
+    }
 }
 
 /* uq.fit{ inputs = {...}, x = rows or "file.csv", y = values or column
@@ -855,8 +692,8 @@ static int data_fit(lua_State *L)
     if (lua_getfield(L, 1, "inputs") != LUA_TTABLE)
         return luaL_error(L, "%s: inputs: expected an array of random inputs, got %s", fn,
                           luaL_typename(L, -1));
-    space sp;
-    function_space(L, lua_gettop(L), &sp, fn);
+    lbind_space sp;
+    lbind_function_space(L, lua_gettop(L), &sp, fn);
     int names = lua_gettop(L), d = sp.ninputs;
     if (d == 0)
         return luaL_error(L, "%s: inputs: expected at least one random input, got none", fn);
@@ -928,9 +765,10 @@ static int data_fit(lua_State *L)
         return luaL_error(L, "%s: out of memory for %d samples", fn, n);
     des->n = n;
     des->d = d;
+    double *row = lua_newuserdatauv(L, sizeof(double) * (size_t)d, 0);
     for (int i = 0; i < n; i++)
-        for (int k = 0; k < d; k++)
-            des->xi[(size_t)i * (size_t)d + k] = data_germ(L, xidx, cidx, &sp, names, i, k, fn);
+        data_point(L, xidx, cidx, &sp, names, i, row, des->xi + (size_t)i * (size_t)d, fn);
+    lua_pop(L, 1);
     /* the outputs: CSV columns (scalars), or y's numbers or arrays */
     int nout, series = 0;
     if (cidx) {
@@ -956,7 +794,7 @@ static int data_fit(lua_State *L)
         times[k] = k + 1;
     mq_study_shape shape = { series ? nout : 0, times, series, &yname, NULL,
                              series ? 0 : nout, cidx ? onames : &yname, NULL, sp.dists,
-                             names_array(L, names, d) };
+                             lbind_space_names(L, names, d), sp.correlation };
     mq_error err;
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
@@ -1091,8 +929,8 @@ static void push_pick_freeze(lua_State *L, const mq_study *study, int n, int d, 
     lua_remove(L, -2); /* the work space */
 }
 
-/* The pick-freeze design of the options p over the space sp; pushes it. */
-static mq_design *pick_freeze_design(lua_State *L, const mq_params *p, const space *sp,
+/* The pick-freeze design of the options p over the lbind_space sp; pushes it. */
+static mq_design *pick_freeze_design(lua_State *L, const mq_params *p, const lbind_space *sp,
                                      const char *fn)
 {
     mq_design *d = push_design(L);
@@ -1112,8 +950,8 @@ static int function_sobol(lua_State *L)
     const char *fn = "uq.sobol";
     check_function_args(L, fn);
     const mq_params *p = read_options(L, 3, &sobol_schema, fn);
-    space sp;
-    function_space(L, 2, &sp, fn);
+    lbind_space sp;
+    lbind_function_space(L, 2, &sp, fn);
     if (sp.ninputs == 0)
         return luaL_error(L, "%s: inputs: expected at least one random input, got none", fn);
     int names = lua_gettop(L);
@@ -1135,8 +973,8 @@ static int scenario_sobol(lua_State *L)
     const char *fn = "scenario:sobol";
     lbind_check_args(L, 1, 1, fn, "({ options })");
     const mq_params *p = read_options(L, 2, &sobol_schema, fn);
-    space sp;
-    scenario_space(L, 1, &sp);
+    lbind_space sp;
+    lbind_scenario_space(L, 1, &sp);
     int names = lua_gettop(L), nch;
     need_inputs(L, &sp, fn);
     const char **channels = read_outputs(L, 2, &nch, fn);
@@ -1162,7 +1000,7 @@ static lua_Integer int_field(lua_State *L, int idx, const char *key)
 
 /* The n points that continue the design of study (origin at oidx); pushes
  * them (Lua-owned). */
-static mq_design *next_points(lua_State *L, int oidx, const space *sp, const mq_study *study,
+static mq_design *next_points(lua_State *L, int oidx, const lbind_space *sp, const mq_study *study,
                               int n, const char *fn)
 {
     mq_design_kind kind = (mq_design_kind)int_field(L, oidx, "design");
@@ -1220,13 +1058,13 @@ static int result_enrich(lua_State *L)
     lua_getfield(L, oidx, "surrogate");
     int surrogate = lua_toboolean(L, -1);
     lua_pop(L, 1);
-    space sp;
+    lbind_space sp;
     int names, function = lua_isfunction(L, source);
     if (function) {
         lua_getfield(L, oidx, "inputs");
-        function_space(L, lua_gettop(L), &sp, fn);
+        lbind_function_space(L, lua_gettop(L), &sp, fn);
     } else {
-        scenario_space(L, source, &sp);
+        lbind_scenario_space(L, source, &sp);
     }
     names = lua_gettop(L);
     mq_design *d = next_points(L, oidx, &sp, study, n, fn);
@@ -1280,7 +1118,7 @@ void lbind_uq_functions(lua_State *L)
     lua_pushcfunction(L, function_sobol);
     lua_setfield(L, -2, "sobol");
     lbind_result_method(L, "enrich", result_enrich);
-    lbind_scenario_method(L, "inputs", scenario_inputs);
+    lbind_scenario_method(L, "inputs", lbind_scenario_inputs);
     lbind_scenario_method(L, "pce", scenario_pce);
     lbind_scenario_method(L, "surrogate", scenario_surrogate);
     lbind_scenario_method(L, "montecarlo", scenario_montecarlo);

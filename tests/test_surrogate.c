@@ -48,7 +48,7 @@ static mq_study *study_of(const mq_design *d, const mq_dist *inputs,
                           double (*f)(const double *), double (*g)(const double *))
 {
     const char *names[2] = { "f", "g" }, *units[2] = { "m", "" };
-    mq_study_shape shape = { 0, NULL, 0, NULL, NULL, g ? 2 : 1, names, units, inputs, NULL };
+    mq_study_shape shape = { 0, NULL, 0, NULL, NULL, g ? 2 : 1, names, units, inputs, NULL, NULL };
     mq_error err;
     mq_study *s = mq_study_new(d, &shape, 1e9, &err);
     CHECK(s != NULL, "%s", err.msg);
@@ -541,7 +541,7 @@ static void test_too_few(void)
     mq_design d;
     CHECK(mq_design_sample(MQ_DESIGN_LHS, &g, 1, 3, 1, &d, &err) == MQ_OK, "%s", err.msg);
     const char *names[1] = { "f" };
-    mq_study_shape shape = { 0, NULL, 0, NULL, NULL, 1, names, NULL, &in, NULL };
+    mq_study_shape shape = { 0, NULL, 0, NULL, NULL, 1, names, NULL, &in, NULL, NULL };
     mq_study *study = mq_study_new(&d, &shape, 1e9, &err);
     for (int done = 0; done < 2; done++) {
         if (done == 1) {

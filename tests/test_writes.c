@@ -180,7 +180,7 @@ int main(void)
     double times[T], y[T + 2];
     for (int k = 0; k < T; k++)
         times[k] = 0.01 * k;
-    mq_study_shape shape = { T, times, 1, &series, NULL, 2, names, NULL, &in, NULL };
+    mq_study_shape shape = { T, times, 1, &series, NULL, 2, names, NULL, &in, NULL, NULL };
     mq_study *study = mq_study_new(&d, &shape, 1e9, &err);
     for (int i = 0; i < 200; i++) {
         for (int k = 0; k < T; k++)

@@ -242,12 +242,23 @@ local function options(...)
   if rnd(6) == 1 then t[pick(keys)] = value(1) end
   return t
 end
+-- An m x m matrix with r off the diagonal: a correlation matrix for
+-- -1/(m - 1) < r < 1.
+local function correlation(m, r)
+  local R = {}
+  for i = 1, m do
+    R[i] = {}
+    for j = 1, m do R[i][j] = i == j and 1 or r end
+  end
+  return R
+end
 local function inputs()
   local list = {}
   for i = 1, rnd(1, 3) do
     list[i] = pick { uq.normal(0, 1, "n" .. i), uq.uniform(-1, 1, "u" .. i),
-                     uq.lognormal(0, 0.2, "l" .. i), value(1) }
+                     uq.lognormal(0, 0.2, "l" .. i), uq.gamma(2, 1, "g" .. i), value(1) }
   end
+  if #list >= 2 and rnd(3) == 1 then pcall(uq.correlate, list, correlation(#list, 0.4)) end
   return list
 end
 local function scenario_options()
@@ -314,6 +325,12 @@ local templates = {
   histogram = function() return { options("result", "output", "file", "csv") } end,
   sobol_plot = function() return { options("result", "output", "file") } end,
   define = function() return { options("name", "force") } end,
+  correlate = function()
+    local list = inputs()
+    local R = correlation(#list, pick { 0, 0.5, -0.5, -0.9, 0.99, 1, 2, 0 / 0 })
+    if rnd(4) == 1 then R[rnd(#R)] = value(1) end
+    return { list, R }
+  end,
 }
 templates.uniform, templates.lognormal = templates.normal, templates.normal
 

@@ -379,8 +379,9 @@ struct mq_host {
 
     /* ---- minor 1: stochastic spaces and polynomial chaos ---------------- */
 
-    /* Input k of a space: its germ, its physical value at germ value xi,
-     * and its name. */
+    /* Input k of a space: its germ, its physical value at germ value xi
+     * (for an input in a Gaussian copula, at normal score xi: the point's
+     * values come from space_values), and its name. */
     mq_germ (*space_germ)(const mq_space *s, int k);
     double (*space_value)(const mq_space *s, int k, double xi);
     const char *(*space_name)(const mq_space *s, int k);

@@ -344,11 +344,42 @@ MQ_API double mq_kde_bandwidth(const double *y, int n, double *work);
  * at the m points at, into out. */
 MQ_API void mq_kde(const double *y, int n, double h, const double *at, int m, double *out);
 
+/* ---- dependent inputs: a Gaussian copula (Nataf) ------------------------ */
+
+/* Inputs in a Gaussian copula: their normal scores z_k = Phi^-1(F_k(x_k))
+ * have the correlation matrix R = L L' (L lower triangular, by Cholesky).
+ * Their germs are independent standard normals xi with z = L xi, so x_k =
+ * F_k^-1(Phi(z_k)); a normal or lognormal input is its distribution's value
+ * at z_k itself. An input correlated with no other keeps its own germ. L
+ * (d x d, row-major) of NULL stands for independent inputs. */
+
+/* Check that R (d x d, row-major) is a correlation matrix: finite,
+ * symmetric and with ones on the diagonal (both to 1e-12), its other
+ * entries strictly inside (-1, 1), positive definite. Its Cholesky factor
+ * (read from R's lower triangle) into L (may be NULL). The error names the
+ * entry R[i][j] (from 1), or gives the smallest eigenvalue. */
+MQ_API mq_errcode mq_correlation_factor(const double *R, int d, double *L, mq_error *err);
+/* Whether input k is correlated with another under the factor L. */
+MQ_API int mq_inputs_coupled(const double *L, int d, int k);
+/* The germ of input k of the d inputs dists under L: normal when coupled,
+ * its distribution's own otherwise. */
+MQ_API mq_germ mq_inputs_germ(const mq_dist *dists, const double *L, int d, int k);
+/* The value of dist whose normal score is z: F^-1(Phi(z)). */
+MQ_API double mq_input_at_score(const mq_dist *dist, double z);
+/* The physical values x of the d inputs at germ point xi. */
+MQ_API void mq_inputs_values(const mq_dist *dists, const double *L, int d, const double *xi,
+                             double *x);
+/* The germ point xi of the physical values x (the inverse of
+ * mq_inputs_values), or an error for a value outside its distribution's
+ * support, with *bad the input's index (-1 on success). */
+MQ_API mq_errcode mq_inputs_germs_of(const mq_dist *dists, const double *L, int d,
+                                     const double *x, double *xi, int *bad, mq_error *err);
+
 /* ---- stochastic spaces ---------------------------------------------------- */
 
 /* The random inputs of a study (mq_space, declared in <mavuq/plugin.h>):
- * their number, and input k's distribution, germ, name and physical value
- * at germ value xi. */
+ * their number, and input k's distribution, germ, name, and physical value
+ * at germ value xi (for an input in a copula, at normal score xi). */
 MQ_API int mq_space_dim(const mq_space *s);
 MQ_API const mq_dist *mq_space_dist(const mq_space *s, int k);
 MQ_API mq_germ mq_space_germ(const mq_space *s, int k);
@@ -356,6 +387,14 @@ MQ_API const char *mq_space_name(const mq_space *s, int k);
 MQ_API double mq_space_value(const mq_space *s, int k, double xi);
 /* Every input's physical value at germ point xi (d values) into x. */
 MQ_API void mq_space_values(const mq_space *s, const double *xi, double *x);
+/* The germ point xi of the physical values x, or an error naming the
+ * input whose value lies outside its support. */
+MQ_API mq_errcode mq_space_germs_of(const mq_space *s, const double *x, double *xi,
+                                    mq_error *err);
+/* The correlation R of the inputs' normal scores (d x d, row-major) and
+ * its Cholesky factor; NULL for independent inputs. */
+MQ_API const double *mq_space_correlation(const mq_space *s);
+MQ_API const double *mq_space_factor(const mq_space *s);
 /* The germs of s taken `copies` times side by side (copies d of them, at
  * least one element) in a new array for free(); NULL when out of memory. */
 MQ_API mq_germ *mq_space_germs(const mq_space *s, int copies);
@@ -371,7 +410,8 @@ MQ_API mq_germ *mq_space_germs(const mq_space *s, int copies);
 typedef struct mq_study mq_study;
 
 /* The shape of a study: its outputs, their units (NULL for none) and its
- * inputs (d distributions and names; NULL names: x1, x2, ...). */
+ * inputs (d distributions and names, NULL names: x1, x2, ...; the
+ * correlation of their Gaussian copula, NULL for independent inputs). */
 typedef struct {
     int ntimes;
     const double *times;
@@ -383,6 +423,7 @@ typedef struct {
     const char *const *scalar_units;
     const mq_dist *inputs;
     const char *const *input_names;
+    const double *correlation;
 } mq_study_shape;
 
 /* A study of the design's points with every sample pending; what shape
@@ -501,6 +542,13 @@ MQ_API int mq_surrogate_expansion(const mq_surrogate *s, int k, const int **degr
  * the expansion in exactly those two germs; 0, or -1 when the method
  * gives no expansion (second untouched). */
 MQ_API int mq_surrogate_sobol2(const mq_surrogate *s, int k, double *second);
+/* The closed and total Sobol indices of output k for the group of germs
+ * with member[i] set: the share of the variance of the expansion's terms
+ * in those germs alone, and in any of them; 0, or -1 when the method gives
+ * no expansion. The germs of a copula's inputs as a group give indices of
+ * those inputs that do not depend on the Cholesky order. */
+MQ_API int mq_surrogate_sobol_group(const mq_surrogate *s, int k, const unsigned char *member,
+                                    double *closed, double *total);
 /* Bootstrap intervals at level (0.95, say) of output k's mean, variance,
  * first and total Sobol indices (lo and hi: 2 + 2d values in that order):
  * the method refitted to `replicates` resamplings of the done samples
@@ -650,6 +698,7 @@ typedef struct {
     int ninputs;
     const mq_dist *inputs;
     const char *const *input_names; /* ninputs names, or NULL: x1, x2, ... */
+    const double *correlation;      /* of the inputs' copula (mq_study_shape), or NULL */
     int nbindings;
     const mq_binding *bindings;
     int nchannels;
@@ -677,8 +726,8 @@ MQ_API int mq_blas_threads(void);
  * whose outputs would take more than mq_ensemble_run allows (8 GiB): its
  * nominal run, which must succeed, gives their shape. */
 MQ_API mq_errcode mq_ensemble_check(const mq_ensemble_spec *spec, int n, mq_error *err);
-/* Run spec at every point of design (germ values; each input's value is
- * mq_dist_value of its germ) on `threads` threads (0: every core). A
+/* Run spec at every point of design (germ values; the inputs' values are
+ * mq_inputs_values of them) on `threads` threads (0: every core). A
  * nominal run at the germ origin first fixes the output shape and checks
  * the scenario (its failure is an error). Samples are stored by index, so
  * the study is the same for any thread count. A sample whose parameters

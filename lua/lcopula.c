@@ -1,0 +1,206 @@
+/*
+ * lcopula.c - dependent inputs: uq.correlate({ a, b, c }, R) puts random
+ * inputs in a Gaussian copula whose normal scores have the correlation
+ * matrix R, and a stochastic space gathers the correlations of the inputs
+ * it holds.
+ *
+ * A copula is a table { <its base inputs>, R = <m x m numbers> } kept as
+ * user value RANDOM_COPULA of each of its inputs. An input is in one
+ * copula at most: correlating the same inputs again replaces theirs, and
+ * correlating one of them with others is refused. A space holding only
+ * some inputs of a copula takes their submatrix of R: the marginal of a
+ * Gaussian copula is the Gaussian copula of that submatrix.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include <lauxlib.h>
+
+#include "lcopula.h"
+#include "lrandom.h"
+#include "lutil.h"
+
+/* The most inputs of one copula (a space holds at most as many). */
+#define MAX_COPULA 512
+
+/* Push how the input at idx is called in messages: 'name', or its
+ * distribution. */
+static void push_label(lua_State *L, int idx)
+{
+    const random_input *r = lbind_test_random(L, idx);
+    if (r->name[0])
+        lua_pushfstring(L, "'%s'", r->name);
+    else
+        lbind_push_random_string(L, r);
+}
+
+/* The position (from 1) of the input at idx in the copula at cidx, or 0. */
+static int position(lua_State *L, int cidx, int idx)
+{
+    int m = (int)luaL_len(L, cidx);
+    for (int k = 1; k <= m; k++) {
+        lua_rawgeti(L, cidx, k);
+        int same = lua_rawequal(L, -1, idx);
+        lua_pop(L, 1);
+        if (same)
+            return k;
+    }
+    return 0;
+}
+
+/* Refuse to correlate the inputs listed at list (m of them) when one is in
+ * a copula of other inputs already. */
+static void check_not_elsewhere(lua_State *L, int list, int m, const char *fn)
+{
+    for (int k = 1; k <= m; k++) {
+        lua_rawgeti(L, list, k);
+        int input = lua_gettop(L);
+        if (lua_getiuservalue(L, input, RANDOM_COPULA) == LUA_TTABLE) {
+            int old = lua_gettop(L), same = (int)luaL_len(L, old) == m;
+            for (int j = 1; j <= m && same; j++) {
+                lua_rawgeti(L, list, j);
+                same = position(L, old, lua_gettop(L)) > 0;
+                lua_pop(L, 1);
+            }
+            if (!same) {
+                push_label(L, input);
+                luaL_error(L, "%s: inputs[%d] (%s) is in the copula of an earlier "
+                              "uq.correlate with other inputs: an input is in one copula; "
+                              "correlate all of them in one call", fn, k, lua_tostring(L, -1));
+            }
+        }
+        lua_pop(L, 2);
+    }
+}
+
+/* The matrix at idx: m rows of m numbers, into R. */
+static void read_matrix(lua_State *L, int idx, int m, double *R, const char *fn)
+{
+    lbind_check_table(L, idx, fn, "R");
+    if ((int)luaL_len(L, idx) != m)
+        luaL_error(L, "%s: R: expected %d rows (one per input), got %d", fn, m,
+                   (int)luaL_len(L, idx));
+    for (int i = 0; i < m; i++) {
+        if (lua_rawgeti(L, idx, i + 1) != LUA_TTABLE)
+            luaL_error(L, "%s: R[%d]: expected a row of %d numbers, got %s", fn, i + 1, m,
+                       luaL_typename(L, -1));
+        if ((int)luaL_len(L, -1) != m)
+            luaL_error(L, "%s: R[%d]: expected %d numbers, got %d", fn, i + 1, m,
+                       (int)luaL_len(L, -1));
+        for (int j = 0; j < m; j++) {
+            char what[32];
+            snprintf(what, sizeof what, "R[%d][%d]", i + 1, j + 1);
+            lua_rawgeti(L, -1, j + 1);
+            R[i * m + j] = lbind_check_number(L, -1, fn, what);
+            lua_pop(L, 1);
+        }
+        lua_pop(L, 1);
+    }
+}
+
+/* uq.correlate({ a, b, ... }, R) -> a, b, ...: the inputs (made by uq.normal,
+ * uq.beta, ...) in a Gaussian copula whose normal scores have the
+ * correlation matrix R. */
+static int correlate(lua_State *L)
+{
+    const char *fn = "uq.correlate";
+    lbind_check_args(L, 0, 2, fn, "({ inputs }, R)");
+    lbind_check_table(L, 1, fn, "inputs");
+    lua_settop(L, 2);
+    int m = (int)luaL_len(L, 1);
+    if (m < 2 || m > MAX_COPULA)
+        return luaL_error(L, "%s: inputs: expected 2 to %d random inputs, got %d", fn,
+                          MAX_COPULA, m);
+    luaL_checkstack(L, m + 8, "too many inputs");
+    for (int k = 1; k <= m; k++) {
+        lua_rawgeti(L, 1, k);
+        if (!lbind_test_random(L, -1))
+            return luaL_error(L, "%s: inputs[%d]: expected a random input (uq.normal, "
+                                 "uq.beta, ...), got %s", fn, k, luaL_typename(L, -1));
+        lbind_push_random_base(L, -1);
+        if (!lua_rawequal(L, -1, -2)) {
+            lbind_push_random_string(L, lbind_test_random(L, -2));
+            return luaL_error(L, "%s: inputs[%d]: expected a random input itself, got an "
+                                 "affine function of one (%s): correlate its input", fn, k,
+                              lua_tostring(L, -1));
+        }
+        lua_pop(L, 1);
+        for (int j = 1; j < k; j++) {
+            lua_rawgeti(L, 1, j);
+            if (lua_rawequal(L, -1, -2))
+                return luaL_error(L, "%s: inputs[%d]: the same random input as inputs[%d]", fn,
+                                  k, j);
+            lua_pop(L, 1);
+        }
+        lua_pop(L, 1);
+    }
+    double *R = lua_newuserdatauv(L, sizeof(double) * (size_t)m * (size_t)m, 0);
+    read_matrix(L, 2, m, R, fn);
+    mq_error err;
+    if (mq_correlation_factor(R, m, NULL, &err) != MQ_OK)
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    check_not_elsewhere(L, 1, m, fn);
+    lua_createtable(L, m, 1);
+    int copula = lua_gettop(L);
+    lua_pushvalue(L, -2);
+    lua_setfield(L, copula, "R");
+    for (int k = 1; k <= m; k++) {
+        lua_rawgeti(L, 1, k);
+        lua_rawseti(L, copula, k);
+    }
+    for (int k = 1; k <= m; k++) {
+        lua_rawgeti(L, 1, k);
+        lua_pushvalue(L, copula);
+        lua_setiuservalue(L, -2, RANDOM_COPULA);
+    }
+    return m;
+}
+
+int lbind_random_correlated(lua_State *L, int idx)
+{
+    lbind_push_random_base(L, idx);
+    int in = lua_getiuservalue(L, -1, RANDOM_COPULA) == LUA_TTABLE;
+    lua_pop(L, 2);
+    return in;
+}
+
+double *lbind_push_correlation(lua_State *L, int seen, int d)
+{
+    seen = lua_absindex(L, seen);
+    double *R = lua_newuserdatauv(L, sizeof(double) * (size_t)(d > 0 ? d * d : 1), 0);
+    int out = lua_gettop(L), coupled = 0;
+    for (int i = 0; i < d * d; i++)
+        R[i] = i % (d + 1) == 0;
+    for (lua_pushnil(L); lua_next(L, seen); lua_pop(L, 1)) {
+        int k = (int)lua_tointeger(L, -1), input = lua_gettop(L) - 1;
+        if (lua_getiuservalue(L, input, RANDOM_COPULA) != LUA_TTABLE) {
+            lua_pop(L, 1);
+            continue;
+        }
+        int copula = lua_gettop(L), m = (int)luaL_len(L, copula);
+        int p = position(L, copula, input);
+        lua_getfield(L, copula, "R");
+        const double *Rc = lua_touserdata(L, -1);
+        for (int q = 1; q <= m; q++) {
+            lua_rawgeti(L, copula, q);
+            if (q != p && lua_rawget(L, seen) == LUA_TNUMBER) {
+                int j = (int)lua_tointeger(L, -1);
+                R[k * d + j] = Rc[(p - 1) * m + (q - 1)];
+                coupled |= R[k * d + j] != 0;
+            }
+            lua_pop(L, 1);
+        }
+        lua_pop(L, 2);
+    }
+    if (coupled)
+        return R;
+    lua_pushnil(L);
+    lua_replace(L, out);
+    return NULL;
+}
+
+void lbind_copula_functions(lua_State *L)
+{
+    lua_pushcfunction(L, correlate);
+    lua_setfield(L, -2, "correlate");
+}
