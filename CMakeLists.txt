@@ -37,6 +37,13 @@ if(NOT LAPACKE_FOUND)
   message(FATAL_ERROR "mavuq needs LAPACKE (the C interface of LAPACK); not found. "
                       "${_debian_hint} liblapacke-dev")
 endif()
+if(PKG_CONFIG_FOUND)
+  pkg_search_module(HDF5 IMPORTED_TARGET hdf5 hdf5-serial)
+endif()
+if(NOT HDF5_FOUND)
+  message(FATAL_ERROR "mavuq needs HDF5 (study files); not found. "
+                      "${_debian_hint} libhdf5-dev")
+endif()
 find_package(BLAS)
 if(NOT BLAS_FOUND)
   message(FATAL_ERROR "mavuq needs a BLAS; not found. ${_debian_hint} libblas-dev")
@@ -105,14 +112,14 @@ add_library(mavuq SHARED
   core/qp.c core/eigen.c core/mixer.c core/attitude.c core/thrust_limits.c
   core/thrust_adapter.c core/random.c core/family.c core/copula.c core/design.c core/sobol_directions.c core/basis.c
   core/pce.c core/sparse.c core/stats.c core/study.c core/surrogate.c core/result.c core/probability.c core/pick_freeze.c core/bootstrap.c core/distributions.c
-  core/ensemble.c core/blas_threads.c
+  core/ensemble.c core/blas_threads.c core/study_file.c
   $<TARGET_OBJECTS:mavuq_builtins>
   ${CMAKE_CURRENT_BINARY_DIR}/builtins.c)
 target_include_directories(mavuq
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE core)
-target_link_libraries(mavuq PRIVATE mavuq_flags PkgConfig::LAPACKE ${BLAS_LIBRARIES}
+target_link_libraries(mavuq PRIVATE mavuq_flags PkgConfig::LAPACKE PkgConfig::HDF5 ${BLAS_LIBRARIES}
                       ${MATH_LIBRARY} ${CMAKE_DL_LIBS} Threads::Threads)
 set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
                                        SOVERSION ${PROJECT_VERSION_MAJOR}
@@ -120,7 +127,7 @@ set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
 
 # ---- the Lua binding and the mavuq program ---------------------------------
 set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lutil.c lua/linterrupt.c lua/lcsv.c lua/lcomponents.c lua/lmodel.c lua/lrun.c
-  lua/lscenario.c lua/lrandom.c lua/lresult.c lua/lfit.c lua/luq.c lua/lspace.c lua/lcopula.c lua/lhelp.c lua/lplugins.c
+  lua/lscenario.c lua/lrandom.c lua/lresult.c lua/lfit.c lua/luq.c lua/lspace.c lua/lcopula.c lua/lstudy.c lua/lhelp.c lua/lplugins.c
   lua/ldefine.c lua/lprogress.c lua/lplot.c)
 set(MAVUQ_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/mavuq/plugins)
 set_source_files_properties(lua/lplugins.c PROPERTIES COMPILE_DEFINITIONS

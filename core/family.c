@@ -516,6 +516,12 @@ double mq_family_std(const mq_family *f)
     return f->std;
 }
 
+int mq_family_table(const mq_family *f, const double **values)
+{
+    *values = f->table;
+    return f->table ? f->n : 0;
+}
+
 int mq_family_degree(const mq_family *f)
 {
     return f->degree;

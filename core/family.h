@@ -35,6 +35,9 @@ double mq_family_std(const mq_family *f);
  * orthonormal recurrence z q_n = b_{n+1} q_{n+1} + a_n q_n + b_n q_{n-1}:
  * a_0 .. a_degree, b_0 (unused, 1) .. b_degree. */
 int mq_family_degree(const mq_family *f);
+/* The sorted values of a table's family (an empirical or tabulated one):
+ * their number, 0 for the others (*values NULL). */
+int mq_family_table(const mq_family *f, const double **values);
 const double *mq_family_a(const mq_family *f);
 const double *mq_family_b(const mq_family *f);
 /* How its polynomials were found: "Jacobi", "Laguerre" or "Stieltjes". */

@@ -98,6 +98,30 @@ static int has_family(const mq_dist *d)
     return d->kind > MQ_DIST_LOGNORMAL;
 }
 
+static const char *const kind_names[] = { "normal", "uniform", "lognormal", "beta", "gamma",
+                                          "triangular", "truncnormal", "weibull", "loguniform",
+                                          "empirical", "tabulated" };
+
+const char *mq_dist_kind_name(mq_dist_kind kind)
+{
+    return (unsigned)kind <= MQ_DIST_TABULATED ? kind_names[kind] : NULL;
+}
+
+int mq_dist_kind_lookup(const char *name)
+{
+    for (int k = 0; k <= MQ_DIST_TABULATED; k++)
+        if (strcmp(kind_names[k], name) == 0)
+            return k;
+    return -1;
+}
+
+int mq_dist_table(const mq_dist *d, const double **values)
+{
+    const mq_family *f = d->kind >= MQ_DIST_EMPIRICAL ? mq_family_get(d->germ) : NULL;
+    *values = NULL;
+    return f ? mq_family_table(f, values) : 0;
+}
+
 mq_errcode mq_dist_prepare(mq_dist *d, mq_error *err)
 {
     if (d->kind == MQ_DIST_EMPIRICAL || d->kind == MQ_DIST_TABULATED)

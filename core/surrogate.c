@@ -676,11 +676,16 @@ mq_errcode mq_surrogate_save(const mq_surrogate *s, void *buf, size_t cap, size_
 }
 
 mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *options,
-                                mq_study *study, const void *buf, size_t len, mq_error *err)
+                                mq_study *study, const void *buf, size_t len,
+                                const mq_fit_report *report, mq_error *err)
 {
     mq_surrogate *s = surrogate_new(method, options, study, err);
     if (!s)
         return NULL;
+    if (report) {
+        s->report.condition = report->condition;
+        snprintf(s->report.warning, sizeof s->report.warning, "%s", report->warning);
+    }
     void *(*load)(const mq_component *, const mq_value *, const mq_fit_data *, const void *,
                   size_t, char *, size_t) = OP(s, load);
     mq_germ *germs = mq_space_germs(mq_study_space(study), 1);

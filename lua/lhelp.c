@@ -55,6 +55,7 @@ static const struct {
       "Sobol indices of a Lua function by pick-freeze, with bootstrap intervals" },
     { "fit", "uq.fit{ inputs=, x = rows or \"file.csv\", y=, method=, <its options> }",
       "a surrogate fitted to samples from elsewhere (rows or a CSV file)" },
+    { "load", "uq.load(path)", "a result saved in an HDF5 study file by r:save" },
     { "load_plugin", "uq.load_plugin(path or name)",
       "load a plugin (a name is searched in the plugin directory and MAVUQ_PLUGIN_PATH)" },
     { "plugins", "uq.plugins()", "the loaded plugins: kind, name, version, doc, origin, file" },
@@ -88,6 +89,8 @@ static const struct {
     { "enrich", "r:enrich{ samples = n }",
       "n more points continuing r's design; only they run, then fitted as r was" },
     { "points", "r:points()", "the germ points of r's done samples, in the order of r:sample" },
+    { "save", "r:save(path [, { description= }])",
+      "r in an HDF5 study file, every query the same after uq.load(path)" },
 };
 
 static const char *const run_help =
@@ -101,8 +104,9 @@ static const char *const result_help =
     "r:loo, r:eval(x or points [, { outputs=, t= }]), r:coefficients, r:terms(), r:times(), "
     "r:outputs(), "
     "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names [, { units = true }]]), "
-    "r:write_samples(path), r:points(), r:refit{ method=, ... }, r:enrich{ samples= }; fields "
-    "kind, method, status, samples, done, nterms, cond, warning";
+    "r:write_samples(path), r:save(path), r:points(), r:refit{ method=, ... }, "
+    "r:enrich{ samples= }; fields kind, method, status, samples, done, nterms, cond, warning, "
+    "description";
 
 /* Print tostring of the value at idx (a table as {a, b, ...}, a long one
  * cut after its first elements). */

@@ -25,6 +25,7 @@
 #include "lresult.h"
 #include "lrun.h"
 #include "lscenario.h"
+#include "lstudy.h"
 #include "luq.h"
 #include "lutil.h"
 
@@ -89,6 +90,7 @@ int luaopen_mavuq(lua_State *L)
     lua_setfield(L, -2, "abi_minor");
     lbind_random_functions(L);
     lbind_copula_functions(L);
+    lbind_study_functions(L);
     lbind_plot_functions(L);
     lbind_uq_functions(L);
     lbind_fit_functions(L);

@@ -1156,7 +1156,7 @@ static const luaL_Reg methods[] = {
 };
 
 /* Methods (upvalue 1), and the fields kind, method, status, samples, done,
- * nterms, cond, warning. */
+ * nterms, cond, warning, description. */
 static int result_index(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
@@ -1188,8 +1188,11 @@ static int result_index(lua_State *L)
     else if (strcmp(key, "warning") == 0 && !sur && mq_study_pending(s) > 0)
         lua_pushfstring(L, "interrupted: %d of %d samples done; the statistics are theirs",
                         mq_study_done(s), mq_study_samples(s));
+    else if (strcmp(key, "description") == 0 && lbind_push_origin(L, 1) == LUA_TTABLE)
+        lua_getfield(L, -1, "description"); /* a loaded result's, nil for the others */
     else if (strcmp(key, "method") == 0 || strcmp(key, "nterms") == 0 ||
-             strcmp(key, "cond") == 0 || strcmp(key, "warning") == 0)
+             strcmp(key, "cond") == 0 || strcmp(key, "warning") == 0 ||
+             strcmp(key, "description") == 0)
         lua_pushnil(L); /* Monte Carlo, or a surrogate without an expansion or a regression */
     else if (lua_getfield(L, lua_upvalueindex(1), key) == LUA_TNIL)
         return luaL_error(L, "result: no field or method '%s'", key);
@@ -1200,7 +1203,7 @@ static int result_index(lua_State *L)
 static int result_complete(lua_State *L)
 {
     static const char *const fields[] = { "kind",  "method", "status",  "samples", "done",
-                                          "nterms", "cond",  "warning", NULL };
+                                          "nterms", "cond",  "warning", "description", NULL };
     lbind_push_completion(L, RESULT_T, fields, NULL, 0);
     return 1;
 }

@@ -1044,7 +1044,11 @@ static int result_enrich(lua_State *L)
     if (mq_params_check_complete(p, &err) != MQ_OK)
         return luaL_error(L, "%s: %s", fn, err.msg);
     int n = (int)option(p, 0);
-    if (lbind_push_origin(L, 1) != LUA_TTABLE)
+    int has_source = lbind_push_origin(L, 1) == LUA_TTABLE &&
+                     lua_getfield(L, -1, "source") != LUA_TNIL;
+    if (has_source)
+        lua_pop(L, 1);
+    if (!has_source)
         return luaL_error(L, "%s: this result has no design to continue (it was not made by "
                              "an ensemble of this session)", fn);
     int oidx = lua_gettop(L);

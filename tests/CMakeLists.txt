@@ -53,6 +53,8 @@ mavuq_c_test(test_writes)
 mavuq_c_test(test_quantiles)
 mavuq_c_test(test_families)
 mavuq_c_test(test_copula)
+mavuq_c_test(test_study_file)
+target_link_libraries(test_study_file PRIVATE PkgConfig::HDF5)
 target_compile_definitions(test_surrogate PRIVATE
   QUADRATIC_PLUGIN="$<TARGET_FILE:test_plugin_quadratic>"
   QUADRATIC51_PLUGIN="$<TARGET_FILE:test_plugin_quadratic51>"
@@ -79,7 +81,7 @@ endif()
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
 foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models plot
     robustness aero turbulence parametric surrogates lua_errors sparse nul_bytes hostile_plugins
-    quantiles sensitivity surrogate_functions probability bootstrap density distributions copula
+    quantiles sensitivity surrogate_functions probability bootstrap density distributions copula study_file
     bad_input_corpus)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT

@@ -151,16 +151,16 @@ static void test_same_as_engine(void)
     unsigned char *bytes = malloc(len);
     size_t len2;
     CHECK(mq_surrogate_save(s, bytes, len, &len2, &err) == MQ_OK && len2 == len, "save");
-    mq_surrogate *back = mq_surrogate_load(reg_m, opt, study, bytes, len, &err);
+    mq_surrogate *back = mq_surrogate_load(reg_m, opt, study, bytes, len, NULL, &err);
     CHECK(back != NULL, "%s", err.msg);
     if (back)
         expect_same(back, p, 2, 3);
     mq_surrogate_free(back);
     bytes[3] ^= 1;
-    CHECK(mq_surrogate_load(reg_m, opt, study, bytes, len, &err) == NULL, "bad bytes loaded");
+    CHECK(mq_surrogate_load(reg_m, opt, study, bytes, len, NULL, &err) == NULL, "bad bytes loaded");
     CHECK_CONTAINS(err.msg, "expected a saved PCE");
     bytes[3] ^= 1;
-    CHECK(mq_surrogate_load(reg_m, opt, study, bytes, len - 8, &err) == NULL,
+    CHECK(mq_surrogate_load(reg_m, opt, study, bytes, len - 8, NULL, &err) == NULL,
           "short bytes loaded");
     CHECK_CONTAINS(err.msg, "bytes");
     free(bytes);
@@ -495,7 +495,7 @@ static void test_sparse_saved(void)
         CHECK(mq_surrogate_save(s, NULL, 0, &len, &err) == MQ_OK, "%s", err.msg);
         unsigned char *bytes = malloc(len);
         CHECK(mq_surrogate_save(s, bytes, len, &len2, &err) == MQ_OK && len2 == len, "save");
-        mq_surrogate *back = mq_surrogate_load(m, opt, study, bytes, len, &err);
+        mq_surrogate *back = mq_surrogate_load(m, opt, study, bytes, len, NULL, &err);
         CHECK(back != NULL, "%s", err.msg);
         for (int k = 0; back && k < 2; k++) {
             double m1, v1, m2, v2, f1[3], t1[3], f2[3], t2[3], xi[3] = { 0.3, -0.7, 1.9 }, y1, y2;
@@ -512,14 +512,14 @@ static void test_sparse_saved(void)
         }
         mq_surrogate_free(back);
         bytes[2] ^= 1;
-        CHECK(mq_surrogate_load(m, opt, study, bytes, len, &err) == NULL, "bad tag loaded");
+        CHECK(mq_surrogate_load(m, opt, study, bytes, len, NULL, &err) == NULL, "bad tag loaded");
         CHECK_CONTAINS(err.msg, "expected a saved sparse PCE");
         bytes[2] ^= 1;
-        CHECK(mq_surrogate_load(m, opt, study, bytes, len - 8, &err) == NULL, "cut bytes");
+        CHECK(mq_surrogate_load(m, opt, study, bytes, len - 8, NULL, &err) == NULL, "cut bytes");
         CHECK_CONTAINS(err.msg, "bytes");
         double other = 5;
         mq_params_set(opt, mq_params_index(opt, "max_order", NULL), &other, 1, NULL);
-        CHECK(mq_surrogate_load(m, opt, study, bytes, len, &err) == NULL, "other options");
+        CHECK(mq_surrogate_load(m, opt, study, bytes, len, NULL, &err) == NULL, "other options");
         CHECK_CONTAINS(err.msg, "candidates");
         free(bytes);
         mq_surrogate_free(s);

@@ -35,7 +35,7 @@ local strings = { "", "x", "a", "rz", "vz", "rx", "y", "mass", "rmse_x", "iadu_p
                   "quadrotor", "mpc", "pid", "openloop", "sine_gust", "wind", "dryden",
                   "one_cosine", "define", "plant", "controller", "disturbance", "surrogate",
                   "a\0b", "rz\0x", ("x"):rep(3000), "%s%n%d%", "'; rm -rf x", "\255\254",
-                  "out.csv", "out.svg", "out.png", "sub/none/out.csv", "/dev/full",
+                  "out.csv", "out.svg", "out.png", "out.h5", "sub/none/out.csv", "/dev/full",
                   "/nonexistent/out.csv", "<", ">", "total", "first", "seed_table2" }
 local keys = { "samples", "order", "outputs", "design", "seed", "threads", "level", "method",
                "truncation", "q", "plant", "controller", "disturbance", "waypoints", "speed",
@@ -321,6 +321,8 @@ local templates = {
   end,
   eval = function(o) return { o, { 0, 0, 0 } } end,
   write_csv = function(o) return { o, plausible.file(), pick { nil, { "rz" } } } end,
+  save = function(o) return { o, pick { "out.h5", "sub/none/out.h5", "/dev/full" } } end,
+  load = function() return { pick { "out.h5", "out.csv", "none.h5" } } end,
   tunnel = function() return { options("result", "output", "file", "csv", "compare") } end,
   histogram = function() return { options("result", "output", "file", "csv") } end,
   sobol_plot = function() return { options("result", "output", "file") } end,

@@ -73,6 +73,14 @@ MQ_API double mq_dist_value(const mq_dist *d, double xi);
 /* The germ value *xi whose physical value is x (the inverse of
  * mq_dist_value), or an error when x lies outside d's support. */
 MQ_API mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err);
+/* The name of a kind ("normal", "beta", ..., as uq.<name> makes it; NULL
+ * for no kind), and the kind of a name (-1 for none). */
+MQ_API const char *mq_dist_kind_name(mq_dist_kind kind);
+MQ_API int mq_dist_kind_lookup(const char *name);
+/* The values an empirical or tabulated distribution was made of (sorted;
+ * mq_dist_empirical or mq_dist_tabulated of them makes d again): their
+ * number, 0 for the other kinds. */
+MQ_API int mq_dist_table(const mq_dist *d, const double **values);
 /* The quantile of d at probability u in [0, 1], and its CDF at x. */
 MQ_API double mq_dist_quantile(const mq_dist *d, double u);
 MQ_API double mq_dist_cdf(const mq_dist *d, double x);
@@ -567,10 +575,11 @@ MQ_API int mq_surrogate_modes(const mq_surrogate *s, int k);
 MQ_API mq_errcode mq_surrogate_save(const mq_surrogate *s, void *buf, size_t cap, size_t *len,
                                     mq_error *err);
 /* The surrogate saved in buf (len bytes) by method with options, for the
- * space and outputs of study (kept referenced); NULL with err. */
+ * space and outputs of study (kept referenced), with the report of its fit
+ * (NULL: none); NULL with err. */
 MQ_API mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *options,
                                        mq_study *study, const void *buf, size_t len,
-                                       mq_error *err);
+                                       const mq_fit_report *report, mq_error *err);
 
 /* ---- results: the statistics of a study ------------------------------------ */
 
@@ -667,6 +676,27 @@ MQ_API mq_errcode mq_result_write_moments(mq_result *r, const char *path, const 
 /* Write every sample as CSV: its number, state, germ values, physical
  * input values, metrics, then every series value as <name>@<t>. */
 MQ_API mq_errcode mq_result_write_samples(const mq_result *r, const char *path, mq_error *err);
+
+/* ---- study files: results saved in HDF5 -------------------------------- */
+
+/* The layout version of the study files this build writes; it reads
+ * versions 1 to this one. */
+#define MQ_STUDY_FORMAT 1
+
+/* Save r in the HDF5 file at path, whole or not at all (written beside it,
+ * then renamed over it): its design, inputs, outputs and failures, its
+ * surrogate (method, options, state, expansion), what made the samples
+ * (description, may be NULL) and the versions. mavuq(7), STUDY FILES,
+ * gives the layout. */
+MQ_API mq_errcode mq_result_save(const mq_result *r, const char *path, const char *description,
+                                 mq_error *err);
+/* The result saved at path, its surrogate's method found in reg (a method
+ * without save and load ops refitted to the samples); *description (may be
+ * NULL) a malloc'd copy of what made them. Refuses, saying what: a file
+ * that is not a study, one of a newer format version, and a damaged one
+ * (checksums of every dataset and of the metadata). */
+MQ_API mq_result *mq_result_load(const char *path, const mq_registry *reg, char **description,
+                                 mq_error *err);
 
 /* ---- ensembles: a scenario run at every point of a design ------------- */
 

@@ -1,0 +1,97 @@
+/*
+ * lstudy.c - results that last: r:save(path [, { description = }]) writes
+ * a result into an HDF5 study file, and uq.load(path) gives it back, every
+ * query of it giving the same numbers (core/study_file.c).
+ *
+ * A saved result is described by what made its samples: the scenario's
+ * tostring, or the inputs of a Lua function, unless the call gives its
+ * own description. A loaded result has the field `description`; it keeps
+ * no scenario or function, so r:enrich cannot continue it.
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include <lauxlib.h>
+
+#include "lcomponents.h"
+#include "lresult.h"
+#include "lstudy.h"
+#include "lutil.h"
+
+/* Push the description of the result at idx: its origin's, or what made
+ * its samples ("" when it is not known). */
+static void push_description(lua_State *L, int idx)
+{
+    if (lbind_push_origin(L, idx) != LUA_TTABLE) {
+        lua_pop(L, 1);
+        lua_pushliteral(L, "");
+        return;
+    }
+    int origin = lua_gettop(L);
+    if (lua_getfield(L, origin, "description") == LUA_TSTRING) {
+        lua_remove(L, origin);
+        return;
+    }
+    lua_pop(L, 1);
+    int t = lua_getfield(L, origin, "source");
+    if (t == LUA_TFUNCTION) {
+        lua_pop(L, 1);
+        lua_pushliteral(L, "a Lua function of its inputs");
+    } else if (t != LUA_TNIL) {
+        luaL_tolstring(L, -1, NULL);
+        lua_remove(L, -2);
+    } else {
+        lua_pop(L, 1);
+        lua_pushliteral(L, "");
+    }
+    lua_remove(L, origin);
+}
+
+/* r:save(path [, { description = }]) -> path */
+static int result_save(lua_State *L)
+{
+    static const char *const known[] = { "description", NULL };
+    lbind_check_args(L, 1, 2, "save", "(path [, { description = }])");
+    mq_result *r = lbind_check_result(L, 1);
+    const char *path = lbind_text(L, 2, "save", "path");
+    int opts = lbind_opt_table(L, 3, "save", "options");
+    if (opts)
+        lbind_check_keys(L, 3, "save", known);
+    if (opts && lua_getfield(L, 3, "description") != LUA_TNIL)
+        lbind_text(L, -1, "save", "description");
+    else {
+        if (opts)
+            lua_pop(L, 1);
+        push_description(L, 1);
+    }
+    mq_error err;
+    if (mq_result_save(r, path, lua_tostring(L, -1), &err) != MQ_OK)
+        return luaL_error(L, "save: %s", err.msg);
+    lua_pushvalue(L, 2);
+    return 1;
+}
+
+/* uq.load(path) -> result */
+static int study_load(lua_State *L)
+{
+    lbind_check_args(L, 0, 1, "uq.load", "(path)");
+    const char *path = lbind_text(L, 1, "uq.load", "path");
+    result_box *b = lbind_push_result(L);
+    char *description;
+    mq_error err;
+    if (!(b->r = mq_result_load(path, lbind_registry(L), &description, &err)))
+        return luaL_error(L, "uq.load: %s", err.msg);
+    lua_createtable(L, 0, 1);
+    lua_pushstring(L, description ? description : "");
+    free(description);
+    lua_setfield(L, -2, "description");
+    lbind_set_origin(L, -2);
+    return 1;
+}
+
+void lbind_study_functions(lua_State *L)
+{
+    lua_pushcfunction(L, study_load);
+    lua_setfield(L, -2, "load");
+    lbind_result_method(L, "save", result_save);
+}

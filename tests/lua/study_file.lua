@@ -1,0 +1,166 @@
+-- study_file.lua - results saved with r:save and loaded with uq.load: every
+-- query of the loaded result returns the same numbers, bit for bit (moments
+-- with their standard errors, quantiles with intervals, probabilities,
+-- densities, samples, Sobol indices with groups, validation errors,
+-- evaluations, coefficients, the CSV exports byte for byte), for Monte
+-- Carlo with failed samples, a PCE by regression and by projection, a
+-- sparse PCE, a PCE of correlated, empirical and tabulated inputs, and a
+-- fit to data. h5dump (from the set-up's hdf5-tools) lists the datasets
+-- mavuq(7) documents. A truncated file, a flipped byte in the outputs, a
+-- file that is not HDF5 and a missing one are refused with a message.
+local check = require "check"
+local refused = check.refused
+uq.quiet(true)
+local dir = os.tmpname()
+os.remove(dir)
+assert(os.execute("mkdir -p " .. dir))
+
+-- a and b equal: numbers bit for bit (NaN as NaN), tables key by key
+local function same(a, b, what)
+  if type(a) == "number" and type(b) == "number" then
+    assert(a == b or (a ~= a and b ~= b), string.format("%s: %.17g ~= %.17g", what, a, b))
+  elseif type(a) == "table" and type(b) == "table" then
+    for k, v in pairs(a) do same(v, b[k], what .. "." .. tostring(k)) end
+    for k in pairs(b) do assert(a[k] ~= nil, what .. "." .. tostring(k) .. " only after loading") end
+  else
+    assert(a == b, string.format("%s: %s ~= %s", what, tostring(a), tostring(b)))
+  end
+end
+
+local function slurp(path)
+  local f = assert(io.open(path, "rb"))
+  local s = f:read("a")
+  f:close()
+  return s
+end
+
+-- every query of r, by name, as one table
+local function queries(r, path)
+  local q = { tostring = tostring(r), kind = r.kind, method = r.method, status = r.status,
+              samples = r.samples, done = r.done, nterms = r.nterms, cond = r.cond,
+              warning = r.warning, outputs = r:outputs(), metrics = r:metrics(),
+              inputs = r:inputs(), failures = r:failures(), points = r:points() }
+  local surrogate = r.kind ~= "montecarlo"
+  for _, name in ipairs(r:outputs()) do
+    local times = r:times()
+    local t = times[math.max(1, #times // 2)]
+    local series = #times > 0 and name ~= "y" or #r:metrics() == 0
+    local at = series and t or nil
+    local entry = { mean = { r:mean(name, at) }, var = { r:var(name, at) }, std = { r:std(name, at) },
+                    mean_all = series and r:mean(name) or nil,
+                    quantile = { r:quantile(name, { 0.1, 0.5, 0.9 }, at) },
+                    probability = { r:probability(name, ">", r:mean(name, at), at) },
+                    pdf = r:pdf(name, at, { points = 16 }),
+                    sample = r:sample(name, at) }
+    if surrogate then
+      entry.sobol = r:sobol(name, at)
+      entry.loo = r:loo(name, at)
+      entry.coefficients = r.nterms and r:coefficients(name, at) or nil
+    end
+    q[name] = entry
+  end
+  if surrogate then
+    local inputs = r:inputs()
+    local x = {}
+    for k = 1, #inputs do x[k] = 0.1 * k end
+    q.eval = r:eval(x)
+    q.terms = r.nterms and r:terms() or nil
+  end
+  r:write_csv(path .. ".csv")
+  r:write_samples(path .. ".samples.csv")
+  q.csv, q.samples_csv = slurp(path .. ".csv"), slurp(path .. ".samples.csv")
+  return q
+end
+
+local saved = 0
+local function round_trip(r, name)
+  local path = dir .. "/" .. name .. ".h5"
+  assert(r:save(path) == path, "save returns its path")
+  local back = uq.load(path)
+  same(queries(r, dir .. "/a_" .. name), queries(back, dir .. "/b_" .. name), name)
+  saved = saved + 1
+  return path, back
+end
+
+-- ---- Monte Carlo of a scenario, with failed samples -------------------------
+local q = uq.plant.quadrotor { position = { 0, 0, 10 } }
+local w = math.sqrt(q.mass * q.g / (4 * q.k_f))
+q.rotor_speeds = { w, w, w, w }
+local flaky = uq.disturbance.define {
+  name = "flaky", params = { { name = "x", default = 0 } },
+  force = function(t, state, p)
+    if p.x > 0.8 and t > 0.05 then error("gave up at x = " .. p.x) end
+    return 0.1 * p.x, 0, 0
+  end }
+local s = uq.scenario { plant = q, controller = uq.controller.openloop { speed = { w, w, w, w } },
+                        duration = 0.2, disturbance = flaky { x = uq.normal(0, 1, "x") } }
+local mc = s:montecarlo { samples = 60, seed = 2, outputs = { "rx", "rz" } }
+assert(#mc:failures() > 3, "failed samples to save")
+local mc_path, mc_back = round_trip(mc, "mc")
+assert(mc_back.description == tostring(s), "the description: " .. tostring(mc_back.description))
+refused({ "enrich", "no design to continue" }, mc_back.enrich, mc_back, { samples = 2 })
+
+-- ---- surrogates of a scenario -------------------------------------------------
+local gust = uq.scenario {
+  plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
+  disturbance = uq.disturbance.sine_gust { amplitude = { uq.normal(0.2, 0.05, "ax"),
+                                                         uq.uniform(0.1, 0.3, "ay"), 0.2 } },
+  waypoints = { { 0, 0, 0 }, { 0.2, 0, 0.1 } }, speed = 1 }
+round_trip(gust:pce { order = 2, samples = 30, outputs = { "rx", "ry" } }, "regression")
+round_trip(gust:pce { order = 2, design = "tensor", outputs = { "rx" } }, "projection")
+round_trip(gust:surrogate { method = "lars", max_order = 3, samples = 40, outputs = { "ry" } },
+           "lars")
+
+-- ---- inputs of every kind a file keeps ----------------------------------------
+local a, b = uq.correlate({ uq.normal(1, 2, "a"), uq.beta(2, 3, 0, 1, "b") },
+                          { { 1, 0.4 }, { 0.4, 1 } })
+local e = uq.empirical({ 1, 2, 2, 3, 5, 8 }, "e")
+local t = uq.distribution { quantile = function(u) return u * u end, points = 50, name = "t" }
+local f = function(x, y, z, v) return { x + y * z, x * y + v } end
+local fpath = round_trip(uq.pce(f, { a, b, e, t }, { order = 2, samples = 60 }), "inputs")
+local rows, ys = {}, {}
+for i = 1, 20 do
+  rows[i] = { a = 0.1 * i, b = i / 21, e = ({ 1, 2, 3, 5, 8 })[i % 5 + 1], t = (i / 21) ^ 2 }
+  ys[i] = f(rows[i].a, rows[i].b, rows[i].e, rows[i].t)[1]
+end
+round_trip(uq.fit { inputs = { a, b, e, t }, x = rows, y = ys, order = 1 }, "data")
+
+-- ---- the layout h5dump shows ----------------------------------------------------
+local p = assert(io.popen("h5dump -n 1 " .. fpath))
+local listing = p:read("a")
+p:close()
+for _, object in ipairs { "/design/points", "/inputs/names", "/inputs/kinds", "/inputs/parameters",
+                          "/inputs/correlation", "/inputs/table3", "/inputs/table4",
+                          "/outputs/times", "/outputs/series", "/outputs/series_units",
+                          "/outputs/scalars", "/outputs/scalar_units", "/outputs/values",
+                          "/outputs/state", "/outputs/reasons", "/surrogate/options/order",
+                          "/surrogate/state", "/surrogate/expansion/offsets",
+                          "/surrogate/expansion/degrees", "/surrogate/expansion/coefficients" } do
+  assert(listing:find(" " .. object .. "\n", 1, true), "h5dump does not list " .. object)
+end
+p = assert(io.popen("h5dump -a /format_version " .. fpath))
+assert(p:read("a"):find("(0): 1", 1, true), "h5dump reads format_version 1")
+p:close()
+
+-- ---- damaged files ------------------------------------------------------------------
+local bytes = slurp(mc_path)
+local function write(path, text)
+  local out = assert(io.open(path, "wb"))
+  out:write(text)
+  out:close()
+  return path
+end
+refused({ "uq.load", "damaged" }, uq.load, write(dir .. "/half.h5", bytes:sub(1, #bytes // 2)))
+-- a byte of the outputs flipped: the first done sample's rz at t = 0 is 10
+local at = bytes:find(string.pack("<d", mc:sample("rz", 0)[1]), 1, true)
+assert(at, "the outputs' bytes in the file")
+local flipped = bytes:sub(1, at + 2) .. string.char(bytes:byte(at + 3) ~ 0x10) .. bytes:sub(at + 4)
+refused({ "uq.load", "damaged" }, uq.load, write(dir .. "/flipped.h5", flipped))
+refused({ "uq.load", "expected a study file (HDF5)" }, uq.load, write(dir .. "/text.h5", "sample,x\n"))
+refused({ "uq.load", "cannot be read" }, uq.load, dir .. "/none.h5")
+refused({ "save", "expected a regular file" }, mc.save, mc, "/dev/null")
+refused({ "save", "options: no option 'bogus'" }, mc.save, mc, dir .. "/x.h5", { bogus = 1 })
+
+os.execute("rm -rf " .. dir)
+print(string.format("study_file: %d results saved and loaded, every query identical; all checks "
+                    .. "passed", saved))
