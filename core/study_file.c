@@ -144,26 +144,14 @@ static void write_attr_string(h5 *f, hid_t loc, const char *name, const char *v)
     H5Tclose(type);
 }
 
-static void write_attr_int(h5 *f, hid_t loc, const char *name, int v)
+/* Write the number attribute name of loc: *v of the native type. */
+static void write_attr_number(h5 *f, hid_t loc, const char *name, hid_t type, const void *v)
 {
     if (f->failed)
         return;
     hid_t space = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(loc, name, H5T_NATIVE_INT, space, H5P_DEFAULT, H5P_DEFAULT);
-    if (a < 0 || H5Awrite(a, H5T_NATIVE_INT, &v) < 0)
-        fail(f, name, "the attribute could not be written");
-    if (a >= 0)
-        H5Aclose(a);
-    H5Sclose(space);
-}
-
-static void write_attr_double(h5 *f, hid_t loc, const char *name, double v)
-{
-    if (f->failed)
-        return;
-    hid_t space = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(loc, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
-    if (a < 0 || H5Awrite(a, H5T_NATIVE_DOUBLE, &v) < 0)
+    hid_t a = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+    if (a < 0 || H5Awrite(a, type, v) < 0)
         fail(f, name, "the attribute could not be written");
     if (a >= 0)
         H5Aclose(a);
@@ -352,7 +340,7 @@ static void write_surrogate(h5 *f, const mq_surrogate *sur, const mq_study *s)
     const mq_schema *schema = mq_params_schema(opts);
     hid_t g = make_group(f, "/surrogate");
     write_attr_string(f, g, "method", method->name);
-    write_attr_double(f, g, "condition", mq_surrogate_report(sur)->condition);
+    write_attr_number(f, g, "condition", H5T_NATIVE_DOUBLE, &mq_surrogate_report(sur)->condition);
     write_attr_string(f, g, "warning", mq_surrogate_report(sur)->warning);
     hid_t o = f->failed ? -1 : H5Gcreate2(g, "options", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (!f->failed && o < 0)
@@ -421,7 +409,8 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const char *desc
     strftime(created, sizeof created, "%Y-%m-%dT%H:%M:%SZ", gmtime_r(&now, &utc));
     hid_t root = f.file;
     write_attr_string(&f, root, "format", FORMAT_NAME);
-    write_attr_int(&f, root, "format_version", MQ_STUDY_FORMAT);
+    int version = MQ_STUDY_FORMAT;
+    write_attr_number(&f, root, "format_version", H5T_NATIVE_INT, &version);
     write_attr_string(&f, root, "mavuq_version", MQ_VERSION_STRING);
     write_attr_string(&f, root, "abi", abi);
     write_attr_string(&f, root, "hdf5_version", hdf5);

@@ -1,5 +1,5 @@
--- check.lua - what the Lua tests share: near() and refused() assertions, and
--- the Ishigami function with its analytic indices.
+-- check.lua - what the Lua tests share: near() and refused() assertions, a
+-- file's content, and the Ishigami function with its analytic indices.
 local check = {}
 
 -- got within tol of want, or an error naming what.
@@ -15,6 +15,14 @@ function check.refused(want, f, ...)
   for _, w in ipairs(want) do
     assert(msg:find(w, 1, true), string.format("message %q lacks %q", msg, w))
   end
+end
+
+-- The whole content of a file, as bytes.
+function check.read(path)
+  local f = assert(io.open(path, "rb"))
+  local text = f:read("a")
+  f:close()
+  return text
 end
 
 -- The Ishigami function (a = 7, b = 0.1) of three inputs uniform on

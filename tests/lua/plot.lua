@@ -27,12 +27,7 @@ local function path(name)
   return made[#made]
 end
 
-local function read(file)
-  local f = assert(io.open(file, "rb"))
-  local text = f:read("a")
-  f:close()
-  return text
-end
+local read = check.read
 
 local function csv_lines(file)
   local lines = {}

@@ -27,12 +27,7 @@ local function same(a, b, what)
   end
 end
 
-local function slurp(path)
-  local f = assert(io.open(path, "rb"))
-  local s = f:read("a")
-  f:close()
-  return s
-end
+local slurp = check.read
 
 -- every query of r, by name, as one table
 local function queries(r, path)
