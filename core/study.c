@@ -379,7 +379,18 @@ mq_errcode mq_study_time_index(const mq_study *s, double t, int *k, mq_error *er
     return MQ_OK;
 }
 
-/* Why b cannot follow a in one study (a message into why), or 0. */
+/* Whether a and b are one distribution: the same kind and parameters, and
+ * for a table the same values (each process makes its own families). */
+static int same_dist(const mq_dist *a, const mq_dist *b)
+{
+    const double *ta, *tb;
+    int na = mq_dist_table(a, &ta), nb = mq_dist_table(b, &tb);
+    return a->kind == b->kind && a->p1 == b->p1 && a->p2 == b->p2 && a->p3 == b->p3 &&
+           a->p4 == b->p4 && na == nb && (na == 0 || memcmp(ta, tb, sizeof(double) * (size_t)na) == 0);
+}
+
+/* Why b's samples cannot stand beside a's in one study, its outputs and
+ * inputs not being the same (a message into why), or 0. */
 static int differ(const mq_study *a, const mq_study *b, char *why, size_t len)
 {
     if (a->design.d != b->design.d || a->nseries != b->nseries ||
@@ -387,8 +398,6 @@ static int differ(const mq_study *a, const mq_study *b, char *why, size_t len)
         return snprintf(why, len, "expected %d inputs, %d series x %d times and %d scalars, "
                         "got %d, %d x %d and %d", a->design.d, a->nseries, a->ntimes,
                         a->nscalars, b->design.d, b->nseries, b->ntimes, b->nscalars);
-    if (a->design.w || b->design.w)
-        return snprintf(why, len, "expected sampling designs, got a quadrature");
     for (int k = 0; k < a->ntimes; k++)
         if (a->times[k] != b->times[k])
             return snprintf(why, len, "time %d: expected %g, got %g", k + 1, a->times[k],
@@ -398,7 +407,7 @@ static int differ(const mq_study *a, const mq_study *b, char *why, size_t len)
             return snprintf(why, len, "output %d: expected '%s', got '%s'", j + 1, a->names[j],
                             b->names[j]);
     for (int k = 0; k < a->design.d; k++)
-        if (memcmp(&a->space.dists[k], &b->space.dists[k], sizeof(mq_dist)) != 0 ||
+        if (!same_dist(&a->space.dists[k], &b->space.dists[k]) ||
             strcmp(a->space.names[k], b->space.names[k]) != 0)
             return snprintf(why, len, "input %d: expected '%s' with the same distribution, got "
                             "'%s'", k + 1, a->space.names[k], b->space.names[k]);
@@ -410,10 +419,41 @@ static int differ(const mq_study *a, const mq_study *b, char *why, size_t len)
     return 0;
 }
 
+/* The shape of study a (pointing into it). */
+static mq_study_shape shape_of(const mq_study *a)
+{
+    return (mq_study_shape){ a->ntimes, a->times, a->nseries, (const char *const *)a->names,
+                             (const char *const *)a->units, a->nscalars,
+                             (const char *const *)a->names + a->nseries,
+                             (const char *const *)a->units + a->nseries, a->space.dists,
+                             (const char *const *)a->space.names, a->space.R };
+}
+
+/* Copy sample j of from into sample i of to (done or failed; pending
+ * stays pending). */
+static void copy_sample(mq_study *to, int i, const mq_study *from, int j)
+{
+    if (from->state[j] == 1)
+        mq_study_set(to, i, from->Y + (size_t)j * (size_t)from->nout);
+    else if (from->state[j] < 0)
+        mq_study_fail(to, i, from->reason[j]);
+}
+
+/* Whether points i of a and j of b are the same, bit for bit. */
+static int same_point(const mq_study *a, int i, const mq_study *b, int j)
+{
+    size_t d = (size_t)a->design.d;
+    return memcmp(a->design.xi + (size_t)i * d, b->design.xi + (size_t)j * d,
+                  sizeof(double) * d) == 0 &&
+           !a->design.w == !b->design.w && (!a->design.w || a->design.w[i] == b->design.w[j]);
+}
+
 mq_study *mq_study_join(const mq_study *a, const mq_study *b, double max_bytes, mq_error *err)
 {
     char why[256];
-    if (differ(a, b, why, sizeof why)) {
+    if (a->design.w || b->design.w)
+        snprintf(why, sizeof why, "expected sampling designs, got a quadrature");
+    if (a->design.w || b->design.w || differ(a, b, why, sizeof why)) {
         mq_error_set(err, MQ_ERR_INVALID, "samples: the studies do not match: %s", why);
         return NULL;
     }
@@ -427,24 +467,77 @@ mq_study *mq_study_join(const mq_study *a, const mq_study *b, double max_bytes, 
     memcpy(joined.xi, a->design.xi, sizeof(double) * (size_t)a->design.n * (size_t)d);
     memcpy(joined.xi + (size_t)a->design.n * (size_t)d, b->design.xi,
            sizeof(double) * (size_t)b->design.n * (size_t)d);
-    mq_study_shape shape = { a->ntimes, a->times, a->nseries, (const char *const *)a->names,
-                             (const char *const *)a->units, a->nscalars,
-                             (const char *const *)a->names + a->nseries,
-                             (const char *const *)a->units + a->nseries, a->space.dists,
-                             (const char *const *)a->space.names, a->space.R };
+    mq_study_shape shape = shape_of(a);
     mq_study *s = mq_study_new(&joined, &shape, max_bytes, err);
     free(joined.xi);
     if (!s)
         return NULL;
     const mq_study *part[2] = { a, b };
     for (int p = 0, i = 0; p < 2; p++)
-        for (int j = 0; j < part[p]->design.n; j++, i++) {
-            if (part[p]->state[j] == 1)
-                mq_study_set(s, i, part[p]->Y + (size_t)j * (size_t)s->nout);
-            else if (part[p]->state[j] < 0)
-                mq_study_fail(s, i, part[p]->reason[j]);
-        }
+        for (int j = 0; j < part[p]->design.n; j++, i++)
+            copy_sample(s, i, part[p], j);
     mq_study_set_design_name(s, a->design_name);
+    return s;
+}
+
+mq_study *mq_study_place(const mq_study *part, const mq_design *design, int lo,
+                         double max_bytes, mq_error *err)
+{
+    if (design->d != part->design.d || lo < 0 || lo + part->design.n > design->n) {
+        mq_error_set(err, MQ_ERR_INVALID, "samples: %d samples in %d dimensions do not fit at "
+                     "%d in a design of %d in %d", part->design.n, part->design.d, lo + 1,
+                     design->n, design->d);
+        return NULL;
+    }
+    mq_study_shape shape = shape_of(part);
+    mq_study *s = mq_study_new(design, &shape, max_bytes, err);
+    for (int j = 0; s && j < part->design.n; j++) {
+        if (!same_point(s, lo + j, part, j)) {
+            mq_error_set(err, MQ_ERR_INVALID, "samples: point %d is not the design's point %d",
+                         j + 1, lo + j + 1);
+            mq_study_free(s);
+            return NULL;
+        }
+        copy_sample(s, lo + j, part, j);
+    }
+    if (s)
+        mq_study_set_design_name(s, part->design_name);
+    return s;
+}
+
+mq_study *mq_study_merge(const mq_study *a, const mq_study *b, double max_bytes, mq_error *err)
+{
+    char why[256] = "";
+    int n = a->design.n;
+    if (b->design.n != n || !a->design.w != !b->design.w)
+        snprintf(why, sizeof why, "expected a design of %d %s, got %d %s", n,
+                 a->design.w ? "nodes" : "points", b->design.n, b->design.w ? "nodes" : "points");
+    else if (strcmp(a->design_name, b->design_name) != 0)
+        snprintf(why, sizeof why, "expected the design '%s', got '%s'", a->design_name,
+                 b->design_name);
+    else if (!differ(a, b, why, sizeof why))
+        for (int i = 0; i < n && !why[0]; i++)
+            if (!same_point(a, i, b, i))
+                snprintf(why, sizeof why, "point %d of the designs differs", i + 1);
+    if (b->design.n != n || !a->design.w != !b->design.w || why[0]) {
+        mq_error_set(err, MQ_ERR_INVALID, "samples: the studies are not of one design: %s", why);
+        return NULL;
+    }
+    mq_study_shape shape = shape_of(a);
+    mq_study *s = mq_study_new(&a->design, &shape, max_bytes, err);
+    for (int i = 0; s && i < n; i++) {
+        int both = a->state[i] == 1 && b->state[i] == 1;
+        if (both && memcmp(a->Y + (size_t)i * (size_t)a->nout, b->Y + (size_t)i * (size_t)b->nout,
+                           sizeof(double) * (size_t)a->nout) != 0) {
+            mq_error_set(err, MQ_ERR_INVALID, "samples: sample %d is done in both with other "
+                         "outputs", i + 1);
+            mq_study_free(s);
+            return NULL;
+        }
+        copy_sample(s, i, a->state[i] != 0 ? a : b, i);
+    }
+    if (s)
+        mq_study_set_design_name(s, a->design_name);
     return s;
 }
 

@@ -333,23 +333,30 @@ static void write_expansion(h5 *f, hid_t g, const mq_surrogate *sur, int nout, i
     free(coef);
 }
 
-static void write_surrogate(h5 *f, const mq_surrogate *sur, const mq_study *s)
+/* Make the group name holding a method: its name (attribute method) and
+ * its options' values (datasets options/<option>); returns the group. */
+static hid_t write_method(h5 *f, const char *name, const mq_component *method,
+                          const mq_params *opts)
 {
-    const mq_component *method = mq_surrogate_method(sur);
-    const mq_params *opts = mq_surrogate_options(sur);
     const mq_schema *schema = mq_params_schema(opts);
-    hid_t g = make_group(f, "/surrogate");
+    hid_t g = make_group(f, name);
     write_attr_string(f, g, "method", method->name);
-    write_attr_number(f, g, "condition", H5T_NATIVE_DOUBLE, &mq_surrogate_report(sur)->condition);
-    write_attr_string(f, g, "warning", mq_surrogate_report(sur)->warning);
     hid_t o = f->failed ? -1 : H5Gcreate2(g, "options", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (!f->failed && o < 0)
-        fail(f, "/surrogate/options", "the group could not be made");
+        fail(f, name, "its options' group could not be made");
     for (int i = 0; i < schema->nparams; i++) {
         mq_value v = mq_params_get(opts, i);
         write_doubles(f, o, schema->params[i].name, (hsize_t)v.n, 0, v.v);
     }
     close_group(o);
+    return g;
+}
+
+static void write_surrogate(h5 *f, const mq_surrogate *sur, const mq_study *s)
+{
+    hid_t g = write_method(f, "/surrogate", mq_surrogate_method(sur), mq_surrogate_options(sur));
+    write_attr_number(f, g, "condition", H5T_NATIVE_DOUBLE, &mq_surrogate_report(sur)->condition);
+    write_attr_string(f, g, "warning", mq_surrogate_report(sur)->warning);
     size_t len = 0;
     mq_error inner;
     if (!f->failed && mq_surrogate_save(sur, NULL, 0, &len, &inner) == MQ_OK) {
@@ -377,9 +384,10 @@ static int sync_path(const char *path)
     return rc;
 }
 
-mq_errcode mq_result_save(const mq_result *r, const char *path, const char *description,
+mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_info *info,
                           mq_error *err)
 {
+    const char *description = info && info->description ? info->description : "";
     mq_atomic_file out;
     if (mq_atomic_open(&out, path, err) != MQ_OK)
         return err->code;
@@ -416,12 +424,18 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const char *desc
     write_attr_string(&f, root, "hdf5_version", hdf5);
     write_attr_string(&f, root, "created", created);
     write_attr_string(&f, root, "kind", sur ? "surrogate" : "montecarlo");
-    write_attr_string(&f, root, "description", description ? description : "");
+    write_attr_string(&f, root, "description", description);
+    if (info && info->shards > 0) {
+        write_attr_number(&f, root, "shard", H5T_NATIVE_INT, &info->shard);
+        write_attr_number(&f, root, "shards", H5T_NATIVE_INT, &info->shards);
+    }
     write_design(&f, s);
     write_inputs(&f, mq_study_space(s));
     write_outputs(&f, s);
     if (sur)
         write_surrogate(&f, sur, s);
+    if (info && info->fit)
+        close_group(write_method(&f, "/fit", info->fit, info->fit_options));
     if (f.file >= 0 && H5Fclose(f.file) < 0)
         fail(&f, NULL, "could not be closed (is the disk full?)");
     if (!f.failed && sync_path(out.temp) != 0)
@@ -752,19 +766,27 @@ static mq_study *make_study(h5 *f, const contents *c)
 }
 
 /* The surrogate saved under /surrogate for study s, found in reg. */
-static mq_surrogate *read_surrogate(h5 *f, hid_t g, mq_study *s, const mq_registry *reg)
+/* The method of group g (named name), found in reg, and its options into
+ * *opts (made); NULL on failure. */
+static const mq_component *read_method(h5 *f, hid_t g, const char *name,
+                                       const mq_registry *reg, mq_params **opts)
 {
-    char *name = read_attr_string(f, g, "method", 0);
-    if (!name)
+    *opts = NULL;
+    char *method_name = read_attr_string(f, g, "method", 0);
+    if (!method_name)
         return NULL;
     mq_error inner;
-    const mq_component *method = mq_registry_find(reg, MQ_KIND_SURROGATE, name, &inner);
+    const mq_component *method = reg ? mq_registry_find(reg, MQ_KIND_SURROGATE, method_name,
+                                                        &inner) : NULL;
     if (!method)
-        fail(f, "/surrogate", "%s (load the plugin that brings it first)", inner.msg);
-    free(name);
-    mq_params *opts = f->failed ? NULL : mq_params_new(&method->schema);
-    hid_t o = open_group(f, "/surrogate/options", 0);
-    for (int i = 0; opts && !f->failed && i < method->schema.nparams; i++) {
+        fail(f, name, "%s (load the plugin that brings it first)",
+             reg ? inner.msg : "no registry of surrogate methods");
+    free(method_name);
+    *opts = f->failed ? NULL : mq_params_new(&method->schema);
+    hid_t o = f->failed ? -1 : H5Gopen2(g, "options", H5P_DEFAULT);
+    if (!f->failed && o < 0)
+        fail(f, name, "missing: the group options");
+    for (int i = 0; *opts && !f->failed && i < method->schema.nparams; i++) {
         const mq_param *ps = &method->schema.params[i];
         hsize_t dims[2];
         if (data_dims(f, o, ps->name, 1, dims) != 1) /* an option added since: its default */
@@ -775,10 +797,25 @@ static mq_surrogate *read_surrogate(h5 *f, hid_t g, mq_study *s, const mq_regist
             break;
         }
         read_data(f, o, ps->name, dims[0], 0, H5T_NATIVE_DOUBLE, v);
-        if (!f->failed && mq_params_set(opts, i, v, (int)dims[0], &inner) != MQ_OK)
-            fail(f, "/surrogate/options", "%s", inner.msg);
+        if (!f->failed && mq_params_set(*opts, i, v, (int)dims[0], &inner) != MQ_OK)
+            fail(f, name, "options: %s", inner.msg);
     }
     close_group(o);
+    if (f->failed) {
+        mq_params_free(*opts);
+        *opts = NULL;
+        return NULL;
+    }
+    return method;
+}
+
+static mq_surrogate *read_surrogate(h5 *f, hid_t g, mq_study *s, const mq_registry *reg)
+{
+    mq_params *opts;
+    const mq_component *method = read_method(f, g, "/surrogate", reg, &opts);
+    if (!method)
+        return NULL;
+    mq_error inner;
     mq_fit_report report = { sizeof report, NAN, "" };
     read_attr(f, g, "condition", H5T_NATIVE_DOUBLE, &report.condition);
     char *warning = read_attr_string(f, g, "warning", 0);
@@ -803,11 +840,37 @@ static mq_surrogate *read_surrogate(h5 *f, hid_t g, mq_study *s, const mq_regist
     return sur;
 }
 
-mq_result *mq_result_load(const char *path, const mq_registry *reg, char **description,
+/* What the file of f says besides its result into info. */
+static void read_info(h5 *f, const mq_registry *reg, mq_study_info *info)
+{
+    info->description = read_attr_string(f, f->file, "description", 1);
+    if (!f->failed && H5Aexists(f->file, "shards") > 0) {
+        read_attr(f, f->file, "shard", H5T_NATIVE_INT, &info->shard);
+        read_attr(f, f->file, "shards", H5T_NATIVE_INT, &info->shards);
+        if (!f->failed && !(info->shards >= 1 && info->shard >= 1 && info->shard <= info->shards))
+            fail(f, "shard", "expected shard i of n, 1 <= i <= n, got %d of %d", info->shard,
+                 info->shards);
+    }
+    hid_t g = open_group(f, "/fit", 1);
+    mq_params *opts = NULL;
+    if (g >= 0)
+        info->fit = read_method(f, g, "/fit", reg, &opts);
+    info->fit_options = opts;
+    close_group(g);
+}
+
+void mq_study_info_free(mq_study_info *info)
+{
+    free((char *)info->description);
+    mq_params_free((mq_params *)info->fit_options);
+    memset(info, 0, sizeof *info);
+}
+
+mq_result *mq_result_load(const char *path, const mq_registry *reg, mq_study_info *info,
                           mq_error *err)
 {
-    if (description)
-        *description = NULL;
+    mq_study_info got;
+    memset(&got, 0, sizeof got);
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
     h5 f = { -1, path, err, 0 };
     if (access(path, R_OK) != 0)
@@ -845,17 +908,16 @@ mq_result *mq_result_load(const char *path, const mq_registry *reg, char **descr
     if (!r)
         mq_surrogate_free(sur);
     mq_study_free(s); /* the result holds it */
-    if (r && description)
-        *description = read_attr_string(&f, f.file, "description", 1);
+    read_info(&f, reg, &got);
     if (f.file >= 0)
         H5Fclose(f.file);
+    if (f.failed || !info)
+        mq_study_info_free(&got);
     if (f.failed) {
         mq_result_free(r);
-        if (description) {
-            free(*description);
-            *description = NULL;
-        }
         return NULL;
     }
+    if (info)
+        *info = got;
     return r;
 }

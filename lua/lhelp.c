@@ -56,6 +56,8 @@ static const struct {
     { "fit", "uq.fit{ inputs=, x = rows or \"file.csv\", y=, method=, <its options> }",
       "a surrogate fitted to samples from elsewhere (rows or a CSV file)" },
     { "load", "uq.load(path)", "a result saved in an HDF5 study file by r:save" },
+    { "merge", "uq.merge{ files }",
+      "the result of an ensemble's shards (mavuq --shard i/n), fitted as it asks" },
     { "load_plugin", "uq.load_plugin(path or name)",
       "load a plugin (a name is searched in the plugin directory and MAVUQ_PLUGIN_PATH)" },
     { "plugins", "uq.plugins()", "the loaded plugins: kind, name, version, doc, origin, file" },

@@ -25,6 +25,7 @@
 #include "lresult.h"
 #include "lrun.h"
 #include "lscenario.h"
+#include "lshard.h"
 #include "lstudy.h"
 #include "luq.h"
 #include "lutil.h"
@@ -91,6 +92,7 @@ int luaopen_mavuq(lua_State *L)
     lbind_random_functions(L);
     lbind_copula_functions(L);
     lbind_study_functions(L);
+    lbind_shard_functions(L);
     lbind_plot_functions(L);
     lbind_uq_functions(L);
     lbind_fit_functions(L);

@@ -64,8 +64,9 @@ static int result_save(lua_State *L)
             lua_pop(L, 1);
         push_description(L, 1);
     }
+    mq_study_info info = { lua_tostring(L, -1), NULL, NULL, 0, 0 };
     mq_error err;
-    if (mq_result_save(r, path, lua_tostring(L, -1), &err) != MQ_OK)
+    if (mq_result_save(r, path, &info, &err) != MQ_OK)
         return luaL_error(L, "save: %s", err.msg);
     lua_pushvalue(L, 2);
     return 1;
@@ -77,13 +78,13 @@ static int study_load(lua_State *L)
     lbind_check_args(L, 0, 1, "uq.load", "(path)");
     const char *path = lbind_text(L, 1, "uq.load", "path");
     result_box *b = lbind_push_result(L);
-    char *description;
+    mq_study_info info;
     mq_error err;
-    if (!(b->r = mq_result_load(path, lbind_registry(L), &description, &err)))
+    if (!(b->r = mq_result_load(path, lbind_registry(L), &info, &err)))
         return luaL_error(L, "uq.load: %s", err.msg);
     lua_createtable(L, 0, 1);
-    lua_pushstring(L, description ? description : "");
-    free(description);
+    lua_pushstring(L, info.description ? info.description : "");
+    mq_study_info_free(&info);
     lua_setfield(L, -2, "description");
     lbind_set_origin(L, -2);
     return 1;

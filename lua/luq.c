@@ -22,6 +22,7 @@
 #include "lrandom.h"
 #include "lresult.h"
 #include "lscenario.h"
+#include "lshard.h"
 #include "lspace.h"
 #include "luq.h"
 #include "lutil.h"
@@ -275,7 +276,9 @@ static int scenario_ensemble(lua_State *L, int sidx, const lbind_space *sp, int 
 {
     mq_ensemble_spec spec = scenario_spec(L, sidx, sp, names_idx, seed, surrogate, channels,
                                           nchannels);
-    spec.first = first;
+    int lo, hi, sharded = lbind_shard_range(L, d->n, &lo, &hi);
+    mq_design part = { hi - lo, d->d, d->xi + (size_t)lo * (size_t)d->d, d->w ? d->w + lo : NULL };
+    spec.first = first + lo; /* a shard's samples keep their random streams */
     if (!surrogate && sp->ninputs == 0 && mq_loop_noise_source(&spec.loop, NULL, 0) < 0)
         fprintf(stderr, "%s: no random inputs, and no model draws its own noise: every run is "
                         "the same\n", fn);
@@ -290,12 +293,18 @@ static int scenario_ensemble(lua_State *L, int sidx, const lbind_space *sp, int 
     mq_error err;
     lbind_progress progress;
     lbind_progress_start(&progress);
-    mq_errcode rc = mq_ensemble_run(&spec, d, threads, lbind_progress_update, &progress,
+    mq_errcode rc = mq_ensemble_run(&spec, &part, threads, lbind_progress_update, &progress,
                                     &lbind_interrupt, &status, &study, &err);
     lbind_progress_end(&progress);
     lua_pop(L, 2);
     if (rc != MQ_OK)
         luaL_error(L, "%s: %s", fn, err.msg);
+    if (sharded) { /* the shard's samples in the whole design, the others pending */
+        mq_study *whole = mq_study_place(study, d, lo, 8.0 * (1 << 30), &err);
+        mq_study_free(study);
+        if (!(study = whole))
+            luaL_error(L, "%s: %s", fn, err.msg);
+    }
     mq_study_set_design_name(study, design);
     b->r = mq_result_new(study, NULL, &err);
     mq_study_free(study); /* the result holds it */
@@ -304,6 +313,25 @@ static int scenario_ensemble(lua_State *L, int sidx, const lbind_space *sp, int 
     if (status == MQ_ENSEMBLE_INTERRUPTED)
         note_interrupted(L, fn, study, surrogate);
     return status == MQ_ENSEMBLE_INTERRUPTED;
+}
+
+/* What follows an ensemble's runs, the result at stack index result (its
+ * origin kept): the fit by method (NULL: Monte Carlo; none when the
+ * ensemble was interrupted), or, in a shard, saving it with the fit for
+ * the merge to make. */
+static void finish(lua_State *L, int result, const model *method, int interrupted,
+                   const char *fn)
+{
+    result_box *b = lua_touserdata(L, result);
+    int lo, hi;
+    if (lbind_shard_range(L, 1, &lo, &hi)) {
+        lbind_warn_failures(fn, mq_result_study(b->r));
+        lbind_shard_save(L, result, method, fn);
+    } else if (method && !interrupted) {
+        lbind_fit(L, b, method, fn);
+    } else if (!interrupted) {
+        lbind_warn_failures(fn, mq_result_study(b->r));
+    }
 }
 
 /* Refuse a scenario's space without a random input: fn needs one. */
@@ -365,12 +393,12 @@ static int scenario_fit(lua_State *L, int midx, const char *fn)
     mq_design *d = fit_design(L, fn, p, midx, &sp, scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    if (!scenario_ensemble(L, 1, &sp, names, d, 0, mq_design_name(kind),
-                           (int)option(p, O_THREADS), (uint64_t)option(p, O_SEED), 1, channels,
-                           nch, fn, b))
-        lbind_fit(L, b, method, fn);
+    int interrupted = scenario_ensemble(L, 1, &sp, names, d, 0, mq_design_name(kind),
+                                        (int)option(p, O_THREADS), (uint64_t)option(p, O_SEED),
+                                        1, channels, nch, fn, b);
     keep_origin(L, result, 1, 0, 2, kind, (uint64_t)option(p, O_SEED), scramble,
                 (int)option(p, O_THREADS), 1);
+    finish(L, result, method, interrupted, fn);
     lua_pushvalue(L, result);
     return 1;
 }
@@ -434,9 +462,9 @@ static int scenario_montecarlo(lua_State *L)
     int result = lua_gettop(L);
     scenario_ensemble(L, 1, &sp, names, d, 0, mq_design_name(kind), (int)option(p, M_THREADS),
                       (uint64_t)option(p, M_SEED), 0, channels, nch, fn, b);
-    lbind_warn_failures(fn, mq_result_study(b->r));
     keep_origin(L, result, 1, 0, 2, kind, (uint64_t)option(p, M_SEED), scramble,
                 (int)option(p, M_THREADS), 0);
+    finish(L, result, NULL, 0, fn);
     lua_pushvalue(L, result);
     return 1;
 }
@@ -481,7 +509,11 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
     lbind_progress_start(&progress);
     luaL_checkstack(L, sp->ninputs + 4, "too many inputs");
     double *x = lua_newuserdatauv(L, sizeof(double) * (size_t)(sp->ninputs + 1), 0);
-    for (int i = 0; i < d->n; i++) {
+    int lo, hi;
+    if (lbind_shard_range(L, d->n, &lo, &hi) && lo == hi)
+        luaL_error(L, "%s: this shard has no sample of the %d (too many shards): a function's "
+                      "first sample gives the outputs' shape", fn, d->n);
+    for (int i = lo; i < hi; i++) {
         unsigned stops = lbind_interrupt_stops();
         int failed = 0;
         if (!lbind_interrupt) {
@@ -507,7 +539,7 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
             luaL_error(L, "%s: f failed at sample %d: %s", fn, i + 1, text);
         }
         int t = lua_type(L, -1);
-        if (i == 0) {
+        if (i == lo) {
             if (t != LUA_TNUMBER && t != LUA_TTABLE)
                 luaL_error(L, "%s: f: expected it to return a number or an array of numbers, "
                               "got %s", fn, luaL_typename(L, -1));
@@ -520,9 +552,9 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
             lua_insert(L, -2); /* the buffer below f's result */
         }
         if (series != (t == LUA_TTABLE) || (series && luaL_len(L, -1) != width)) {
-            luaL_error(L, "%s: f returned %s at sample %d, but %s at sample 1", fn,
+            luaL_error(L, "%s: f returned %s at sample %d, but %s at sample %d", fn,
                        series ? "another shape" : luaL_typename(L, -1), i + 1,
-                       series ? "an array" : "a number");
+                       series ? "an array" : "a number", lo + 1);
         }
         for (int k = 0; k < width; k++) {
             if (series && lua_rawgeti(L, -1, k + 1) != LUA_TNUMBER)
@@ -537,7 +569,7 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
         }
         lua_pop(L, 1);
         mq_study_set(study, i, out);
-        lbind_progress_update(&progress, i + 1, d->n);
+        lbind_progress_update(&progress, i + 1 - lo, hi - lo);
     }
     lbind_progress_end(&progress);
     lua_settop(L, top);
@@ -563,9 +595,8 @@ static int function_fit(lua_State *L, int midx, const char *fn)
     int result = lua_gettop(L);
     int interrupted = function_study(L, 1, &sp, names, d, 1, fn, b);
     mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));
-    if (!interrupted)
-        lbind_fit(L, b, method, fn);
     keep_origin(L, result, 1, 2, 3, kind, (uint64_t)option(p, O_SEED), scramble, 0, 1);
+    finish(L, result, method, interrupted, fn);
     lua_pushvalue(L, result);
     return 1;
 }
@@ -614,6 +645,7 @@ static int function_montecarlo(lua_State *L)
     function_study(L, 1, &sp, names, d, 0, fn, b);
     mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));
     keep_origin(L, result, 1, 2, 3, kind, (uint64_t)option(p, M_SEED), scramble, 0, 0);
+    finish(L, result, NULL, 0, fn);
     lua_pushvalue(L, result);
     return 1;
 }
@@ -949,6 +981,7 @@ static int function_sobol(lua_State *L)
 {
     const char *fn = "uq.sobol";
     check_function_args(L, fn);
+    lbind_shard_refuse(L, fn);
     const mq_params *p = read_options(L, 3, &sobol_schema, fn);
     lbind_space sp;
     lbind_function_space(L, 2, &sp, fn);
@@ -972,6 +1005,7 @@ static int scenario_sobol(lua_State *L)
 {
     const char *fn = "scenario:sobol";
     lbind_check_args(L, 1, 1, fn, "({ options })");
+    lbind_shard_refuse(L, fn);
     const mq_params *p = read_options(L, 2, &sobol_schema, fn);
     lbind_space sp;
     lbind_scenario_space(L, 1, &sp);
@@ -1039,6 +1073,7 @@ static int result_enrich(lua_State *L)
     static const mq_schema schema = { opts, 1, NULL, 0 };
     mq_result *r = lbind_check_result(L, 1);
     lbind_check_args(L, 1, 1, fn, "({ samples = n })");
+    lbind_shard_refuse(L, fn);
     const mq_params *p = read_options(L, 2, &schema, fn);
     mq_error err;
     if (mq_params_check_complete(p, &err) != MQ_OK)

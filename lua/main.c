@@ -42,6 +42,7 @@
 #include <lualib.h>
 
 #include "lmavuq.h"
+#include "lshard.h"
 #include "mavuq/mavuq.h"
 #include "pretty.h"
 
@@ -58,7 +59,8 @@
 #define WORD_BREAKS " \t\n\"\\'`@$><=;|&{}()[]+-*/%^#~,.:!?"
 
 /* Option flags found by collect_args. */
-enum { HAS_ERROR = 1, HAS_I = 2, HAS_V = 4, HAS_E = 8, HAS_H = 16, HAS_NOENV = 32 };
+enum { HAS_ERROR = 1, HAS_I = 2, HAS_V = 4, HAS_E = 8, HAS_H = 16, HAS_NOENV = 32,
+       HAS_SHARD = 64, HAS_MERGE = 128 };
 
 /* Outcomes of reading input, besides the LUA_* status of a compiled chunk. */
 enum { READ_EOF = -1, READ_INTR = -2 };
@@ -99,7 +101,8 @@ static int report(lua_State *L, int status)
 /* Write the usage text to out; bad (may be NULL) is the offending option. */
 static void print_usage(FILE *out, const char *bad)
 {
-    if (bad != NULL && (bad[1] == 'e' || bad[1] == 'l') && bad[2] == '\0')
+    if (bad != NULL && (((bad[1] == 'e' || bad[1] == 'l') && bad[2] == '\0') ||
+                        strcmp(bad, "--shard") == 0))
         fprintf(out, "%s: '%s' needs argument\n", PROGNAME, bad);
     else if (bad != NULL)
         fprintf(out, "%s: unrecognized option '%s'\n", PROGNAME, bad);
@@ -112,6 +115,9 @@ static void print_usage(FILE *out, const char *bad)
             "  -l mod     require library 'mod' into global 'mod'\n"
             "  -l g=mod   require library 'mod' into global 'g'\n"
             "  -v         show version information\n"
+            "  --shard i/n  run shard i of n of every ensemble, each saved to\n"
+            "             shard<i>of<n>.<k>.h5 (k: the ensemble's number in the script)\n"
+            "  --merge out files...  merge shard files into the study file out\n"
             "  -h, --help show this help\n"
             "  --         stop handling options\n"
             "  -          stop handling options and execute stdin\n",
@@ -210,9 +216,10 @@ static int dolibrary(lua_State *L, const char *spec)
 /* ---- command line ----------------------------------------------------- */
 
 /* Scan argv for options. Sets *script to the index of the script name (argc
- * when there is none) or, on a bad option, to that option's index.
+ * when there is none; after --merge, of its output file) or, on a bad
+ * option, to that option's index; *shard to the argument of --shard.
  * Returns the HAS_* flags. */
-static int collect_args(char **argv, int argc, int *script)
+static int collect_args(char **argv, int argc, int *script, const char **shard)
 {
     int flags = 0;
     for (int i = 1; i < argc; i++) {
@@ -224,7 +231,16 @@ static int collect_args(char **argv, int argc, int *script)
             *script = i + 1;
             return flags;
         }
-        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0)
+        if (strcmp(a, "--merge") == 0) {       /* its output and files follow */
+            *script = i + 1;
+            return flags | HAS_MERGE;
+        }
+        if (strcmp(a, "--shard") == 0) {
+            if (++i >= argc)
+                return flags | HAS_ERROR;
+            *shard = argv[i];
+            flags |= HAS_SHARD;
+        } else if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0)
             flags |= HAS_H;
         else if (strcmp(a, "-i") == 0)
             flags |= HAS_I;
@@ -759,7 +775,8 @@ static int pmain(lua_State *L)
 {
     int argc = (int)lua_tointeger(L, 1), script;
     char **argv = (char **)lua_touserdata(L, 2);
-    int flags = collect_args(argv, argc, &script);
+    const char *shard_text = NULL;
+    int flags = collect_args(argv, argc, &script, &shard_text), shard, shards;
     if (flags & (HAS_ERROR | HAS_H)) {
         print_usage(flags & HAS_ERROR ? stderr : stdout,
                     flags & HAS_ERROR ? argv[script] : NULL);
@@ -772,6 +789,18 @@ static int pmain(lua_State *L)
     }
     open_libraries(L, flags & HAS_NOENV);
     lua_gc(L, LUA_GCGEN, 0, 0);                /* as lua(1) does */
+    if (flags & HAS_MERGE) {
+        if (script >= argc)
+            return luaL_error(L, "--merge: expected the output file and the shards' files");
+        lbind_merge_command(L, argv[script], argv + script + 1, argc - script - 1);
+        lua_pushboolean(L, 1);
+        return 1;
+    }
+    if (flags & HAS_SHARD) {
+        if (!lbind_parse_shard(shard_text, &shard, &shards))
+            return luaL_error(L, "--shard: expected i/n with 1 <= i <= n, got '%s'", shard_text);
+        lbind_set_shard(L, shard, shards);
+    }
     create_arg_table(L, argv, argc, script);
     if ((!(flags & HAS_NOENV) && run_init(L) != LUA_OK)
         || !run_options(L, argv, script)

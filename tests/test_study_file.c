@@ -70,7 +70,8 @@ int main(void)
     mq_study *s;
     mq_result *r = make_result(&s);
     mq_error err;
-    CHECK(mq_result_save(r, path, "a test", &err) == MQ_OK, "%s", err.msg);
+    mq_study_info info = { "a test", NULL, NULL, 0, 0 };
+    CHECK(mq_result_save(r, path, &info, &err) == MQ_OK, "%s", err.msg);
 
     /* another program's view */
     double values[N * (T + 1)], points[N * D], state[N];
@@ -89,19 +90,20 @@ int main(void)
     }
 
     /* the loaded study: states, reasons, values */
-    char *description;
-    mq_result *back = mq_result_load(path, NULL, &description, &err);
+    mq_study_info got;
+    mq_result *back = mq_result_load(path, NULL, &got, &err);
     CHECK(back != NULL, "%s", err.msg);
     if (back) {
         mq_study *t = mq_result_study(back);
-        CHECK(strcmp(description, "a test") == 0, "description '%s'", description);
+        CHECK(strcmp(got.description, "a test") == 0 && got.shards == 0 && !got.fit,
+              "description '%s'", got.description);
         CHECK(mq_study_state(t, 2) == -1 && strcmp(mq_study_reason(t, 2), "a reason") == 0,
               "the failure and its reason");
         CHECK(mq_study_state(t, 4) == 0, "the pending sample");
         CHECK(strcmp(mq_study_unit(t, "y"), "m") == 0 && strcmp(mq_study_unit(t, "m"), "") == 0,
               "units");
         CHECK(strcmp(mq_study_design_name(t), mq_study_design_name(s)) == 0, "design name");
-        free(description);
+        mq_study_info_free(&got);
         mq_result_free(back);
     }
 

@@ -1,5 +1,7 @@
 -- check.lua - what the Lua tests share: near() and refused() assertions, a
--- file's content, and the Ishigami function with its analytic indices.
+-- file's content, every query of a result and a deep comparison, a
+-- scenario that fails some samples, and the Ishigami function with its
+-- analytic indices.
 local check = {}
 
 -- got within tol of want, or an error naming what.
@@ -40,6 +42,75 @@ function check.ishigami()
     mean = a / 2, V = V,
     S1 = 0.5 * (1 + b * pi ^ 4 / 5) ^ 2 / V, S2 = a ^ 2 / 8 / V, S13 = 8 * b ^ 2 * pi ^ 8 / 225 / V,
   }
+end
+
+-- A scenario of 0.2 s: a quadrotor hovering at 10 m (rotors at the hover
+-- speed) pushed by a Lua disturbance of force 0.1 x, x ~ N(0, 1) its random
+-- input, which fails the samples of x > 0.8 at t = 0.05 s.
+function check.flaky_scenario()
+  local q = uq.plant.quadrotor { position = { 0, 0, 10 } }
+  local w = math.sqrt(q.mass * q.g / (4 * q.k_f))
+  q.rotor_speeds = { w, w, w, w }
+  local flaky = uq.disturbance.define {
+    name = "flaky", params = { { name = "x", default = 0 } },
+    force = function(t, state, p)
+      if p.x > 0.8 and t > 0.05 then error("gave up at x = " .. p.x) end
+      return 0.1 * p.x, 0, 0
+    end }
+  return uq.scenario { plant = q, controller = uq.controller.openloop { speed = { w, w, w, w } },
+                       duration = 0.2, disturbance = flaky { x = uq.normal(0, 1, "x") } }
+end
+
+-- a and b equal, or an error naming what: numbers bit for bit (NaN as
+-- NaN), tables key by key.
+function check.same(a, b, what)
+  if type(a) == "number" and type(b) == "number" then
+    assert(a == b or (a ~= a and b ~= b), string.format("%s: %.17g ~= %.17g", what, a, b))
+  elseif type(a) == "table" and type(b) == "table" then
+    for k, v in pairs(a) do check.same(v, b[k], what .. "." .. tostring(k)) end
+    for k in pairs(b) do assert(a[k] ~= nil, what .. "." .. tostring(k) .. " only in the second") end
+  else
+    assert(a == b, string.format("%s: %s ~= %s", what, tostring(a), tostring(b)))
+  end
+end
+
+-- Every query of result r, by name, as one table (its CSV exports written
+-- to path .. ".csv" and path .. ".samples.csv", read back).
+function check.queries(r, path)
+  local q = { tostring = tostring(r), kind = r.kind, method = r.method, status = r.status,
+              samples = r.samples, done = r.done, nterms = r.nterms, cond = r.cond,
+              warning = r.warning, outputs = r:outputs(), metrics = r:metrics(),
+              inputs = r:inputs(), failures = r:failures(), points = r:points() }
+  local surrogate = r.kind ~= "montecarlo"
+  for _, name in ipairs(r:outputs()) do
+    local times = r:times()
+    local t = times[math.max(1, #times // 2)]
+    local series = #times > 0 and name ~= "y" or #r:metrics() == 0
+    local at = series and t or nil
+    local entry = { mean = { r:mean(name, at) }, var = { r:var(name, at) }, std = { r:std(name, at) },
+                    mean_all = series and r:mean(name) or nil,
+                    quantile = { r:quantile(name, { 0.1, 0.5, 0.9 }, at) },
+                    probability = { r:probability(name, ">", r:mean(name, at), at) },
+                    pdf = r:pdf(name, at, { points = 16 }),
+                    sample = r:sample(name, at) }
+    if surrogate then
+      entry.sobol = r:sobol(name, at)
+      entry.loo = r:loo(name, at)
+      entry.coefficients = r.nterms and r:coefficients(name, at) or nil
+    end
+    q[name] = entry
+  end
+  if surrogate then
+    local inputs = r:inputs()
+    local x = {}
+    for k = 1, #inputs do x[k] = 0.1 * k end
+    q.eval = r:eval(x)
+    q.terms = r.nterms and r:terms() or nil
+  end
+  r:write_csv(path .. ".csv")
+  r:write_samples(path .. ".samples.csv")
+  q.csv, q.samples_csv = check.read(path .. ".csv"), check.read(path .. ".samples.csv")
+  return q
 end
 
 return check

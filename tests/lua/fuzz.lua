@@ -323,6 +323,7 @@ local templates = {
   write_csv = function(o) return { o, plausible.file(), pick { nil, { "rz" } } } end,
   save = function(o) return { o, pick { "out.h5", "sub/none/out.h5", "/dev/full" } } end,
   load = function() return { pick { "out.h5", "out.csv", "none.h5" } } end,
+  merge = function() return { pick { { "out.h5" }, { "out.h5", "out.h5" }, { "none.h5" }, {} } } end,
   tunnel = function() return { options("result", "output", "file", "csv", "compare") } end,
   histogram = function() return { options("result", "output", "file", "csv") } end,
   sobol_plot = function() return { options("result", "output", "file") } end,

@@ -15,57 +15,7 @@ local dir = os.tmpname()
 os.remove(dir)
 assert(os.execute("mkdir -p " .. dir))
 
--- a and b equal: numbers bit for bit (NaN as NaN), tables key by key
-local function same(a, b, what)
-  if type(a) == "number" and type(b) == "number" then
-    assert(a == b or (a ~= a and b ~= b), string.format("%s: %.17g ~= %.17g", what, a, b))
-  elseif type(a) == "table" and type(b) == "table" then
-    for k, v in pairs(a) do same(v, b[k], what .. "." .. tostring(k)) end
-    for k in pairs(b) do assert(a[k] ~= nil, what .. "." .. tostring(k) .. " only after loading") end
-  else
-    assert(a == b, string.format("%s: %s ~= %s", what, tostring(a), tostring(b)))
-  end
-end
-
-local slurp = check.read
-
--- every query of r, by name, as one table
-local function queries(r, path)
-  local q = { tostring = tostring(r), kind = r.kind, method = r.method, status = r.status,
-              samples = r.samples, done = r.done, nterms = r.nterms, cond = r.cond,
-              warning = r.warning, outputs = r:outputs(), metrics = r:metrics(),
-              inputs = r:inputs(), failures = r:failures(), points = r:points() }
-  local surrogate = r.kind ~= "montecarlo"
-  for _, name in ipairs(r:outputs()) do
-    local times = r:times()
-    local t = times[math.max(1, #times // 2)]
-    local series = #times > 0 and name ~= "y" or #r:metrics() == 0
-    local at = series and t or nil
-    local entry = { mean = { r:mean(name, at) }, var = { r:var(name, at) }, std = { r:std(name, at) },
-                    mean_all = series and r:mean(name) or nil,
-                    quantile = { r:quantile(name, { 0.1, 0.5, 0.9 }, at) },
-                    probability = { r:probability(name, ">", r:mean(name, at), at) },
-                    pdf = r:pdf(name, at, { points = 16 }),
-                    sample = r:sample(name, at) }
-    if surrogate then
-      entry.sobol = r:sobol(name, at)
-      entry.loo = r:loo(name, at)
-      entry.coefficients = r.nterms and r:coefficients(name, at) or nil
-    end
-    q[name] = entry
-  end
-  if surrogate then
-    local inputs = r:inputs()
-    local x = {}
-    for k = 1, #inputs do x[k] = 0.1 * k end
-    q.eval = r:eval(x)
-    q.terms = r.nterms and r:terms() or nil
-  end
-  r:write_csv(path .. ".csv")
-  r:write_samples(path .. ".samples.csv")
-  q.csv, q.samples_csv = slurp(path .. ".csv"), slurp(path .. ".samples.csv")
-  return q
-end
+local same, queries = check.same, check.queries
 
 local saved = 0
 local function round_trip(r, name)
@@ -78,17 +28,7 @@ local function round_trip(r, name)
 end
 
 -- ---- Monte Carlo of a scenario, with failed samples -------------------------
-local q = uq.plant.quadrotor { position = { 0, 0, 10 } }
-local w = math.sqrt(q.mass * q.g / (4 * q.k_f))
-q.rotor_speeds = { w, w, w, w }
-local flaky = uq.disturbance.define {
-  name = "flaky", params = { { name = "x", default = 0 } },
-  force = function(t, state, p)
-    if p.x > 0.8 and t > 0.05 then error("gave up at x = " .. p.x) end
-    return 0.1 * p.x, 0, 0
-  end }
-local s = uq.scenario { plant = q, controller = uq.controller.openloop { speed = { w, w, w, w } },
-                        duration = 0.2, disturbance = flaky { x = uq.normal(0, 1, "x") } }
+local s = check.flaky_scenario()
 local mc = s:montecarlo { samples = 60, seed = 2, outputs = { "rx", "rz" } }
 assert(#mc:failures() > 3, "failed samples to save")
 local mc_path, mc_back = round_trip(mc, "mc")
@@ -138,7 +78,7 @@ assert(p:read("a"):find("(0): 1", 1, true), "h5dump reads format_version 1")
 p:close()
 
 -- ---- damaged files ------------------------------------------------------------------
-local bytes = slurp(mc_path)
+local bytes = check.read(mc_path)
 local function write(path, text)
   local out = assert(io.open(path, "wb"))
   out:write(text)

@@ -446,6 +446,17 @@ MQ_API mq_study *mq_study_new(const mq_design *design, const mq_study_shape *sha
  * would take more than max_bytes. */
 MQ_API mq_study *mq_study_join(const mq_study *a, const mq_study *b, double max_bytes,
                                mq_error *err);
+/* A study of design whose samples lo .. lo + n - 1 are those of part (a
+ * study of those n points of it: a shard), the others pending. NULL with
+ * err when part's points are not the design's there. */
+MQ_API mq_study *mq_study_place(const mq_study *part, const mq_design *design, int lo,
+                                double max_bytes, mq_error *err);
+/* A study of the design of a and b (the same points, outputs and inputs)
+ * holding each sample either has, done or failed: shards made whole. NULL
+ * with err naming what differs, or a sample done in both with other
+ * outputs. */
+MQ_API mq_study *mq_study_merge(const mq_study *a, const mq_study *b, double max_bytes,
+                                mq_error *err);
 /* Another reference to s (returned). References are taken and dropped by
  * one thread at a time. */
 MQ_API mq_study *mq_study_retain(mq_study *s);
@@ -683,20 +694,33 @@ MQ_API mq_errcode mq_result_write_samples(const mq_result *r, const char *path, 
  * versions 1 to this one. */
 #define MQ_STUDY_FORMAT 1
 
+/* What a study file says besides its result: what made the samples
+ * (description), and for a shard of an ensemble, which one it is (shard
+ * of shards, from 1; shards 0 for a whole ensemble) and the fit to make
+ * once the shards are merged (fit NULL: none, Monte Carlo). */
+typedef struct {
+    const char *description;
+    const mq_component *fit;
+    const mq_params *fit_options;
+    int shard, shards;
+} mq_study_info;
+
 /* Save r in the HDF5 file at path, whole or not at all (written beside it,
  * then renamed over it): its design, inputs, outputs and failures, its
- * surrogate (method, options, state, expansion), what made the samples
- * (description, may be NULL) and the versions. mavuq(7), STUDY FILES,
- * gives the layout. */
-MQ_API mq_errcode mq_result_save(const mq_result *r, const char *path, const char *description,
+ * surrogate (method, options, state, expansion), what info says (may be
+ * NULL) and the versions. mavuq(7), STUDY FILES, gives the layout. */
+MQ_API mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_info *info,
                                  mq_error *err);
 /* The result saved at path, its surrogate's method found in reg (a method
- * without save and load ops refitted to the samples); *description (may be
- * NULL) a malloc'd copy of what made them. Refuses, saying what: a file
- * that is not a study, one of a newer format version, and a damaged one
- * (checksums of every dataset and of the metadata). */
-MQ_API mq_result *mq_result_load(const char *path, const mq_registry *reg, char **description,
+ * without save and load ops refitted to the samples); into *info (may be
+ * NULL) what the file says, the caller's to give back with
+ * mq_study_info_free. Refuses, saying what: a file that is not a study,
+ * one of a newer format version, and a damaged one (checksums of every
+ * dataset and of the metadata). */
+MQ_API mq_result *mq_result_load(const char *path, const mq_registry *reg, mq_study_info *info,
                                  mq_error *err);
+/* Free what mq_result_load put in info (its description and fit options). */
+MQ_API void mq_study_info_free(mq_study_info *info);
 
 /* ---- ensembles: a scenario run at every point of a design ------------- */
 
