@@ -44,6 +44,13 @@ if(NOT HDF5_FOUND)
   message(FATAL_ERROR "mavuq needs HDF5 (study files); not found. "
                       "${_debian_hint} libhdf5-dev")
 endif()
+# MPI ensembles (mpirun -n N mavuq script.lua): on when Open MPI is found.
+find_package(MPI COMPONENTS C QUIET)
+option(MAVUQ_MPI "spread ensembles over the ranks of an MPI job" ${MPI_C_FOUND})
+if(MAVUQ_MPI AND NOT MPI_C_FOUND)
+  message(FATAL_ERROR "MAVUQ_MPI is on but MPI was not found. "
+                      "${_debian_hint} libopenmpi-dev openmpi-bin")
+endif()
 find_package(BLAS)
 if(NOT BLAS_FOUND)
   message(FATAL_ERROR "mavuq needs a BLAS; not found. ${_debian_hint} libblas-dev")
@@ -112,7 +119,7 @@ add_library(mavuq SHARED
   core/qp.c core/eigen.c core/mixer.c core/attitude.c core/thrust_limits.c
   core/thrust_adapter.c core/random.c core/family.c core/copula.c core/design.c core/sobol_directions.c core/basis.c
   core/pce.c core/sparse.c core/stats.c core/study.c core/surrogate.c core/result.c core/probability.c core/pick_freeze.c core/bootstrap.c core/distributions.c
-  core/ensemble.c core/blas_threads.c core/study_file.c
+  core/ensemble.c core/blas_threads.c core/study_file.c core/cluster.c
   $<TARGET_OBJECTS:mavuq_builtins>
   ${CMAKE_CURRENT_BINARY_DIR}/builtins.c)
 target_include_directories(mavuq
@@ -121,6 +128,10 @@ target_include_directories(mavuq
   PRIVATE core)
 target_link_libraries(mavuq PRIVATE mavuq_flags PkgConfig::LAPACKE PkgConfig::HDF5 ${BLAS_LIBRARIES}
                       ${MATH_LIBRARY} ${CMAKE_DL_LIBS} Threads::Threads)
+if(MAVUQ_MPI)
+  target_compile_definitions(mavuq PRIVATE MQ_WITH_MPI)
+  target_link_libraries(mavuq PRIVATE MPI::MPI_C)
+endif()
 set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
                                        SOVERSION ${PROJECT_VERSION_MAJOR}
                                        C_VISIBILITY_PRESET hidden)

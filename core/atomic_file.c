@@ -7,7 +7,8 @@
  * (/dev/stdout, a pipe, /dev/full) is written in place: it cannot be
  * replaced, and renaming over a device would destroy it. A link is
  * followed to the file it names, which is replaced in its own directory;
- * the new file keeps the old one's permissions.
+ * the new file keeps the old one's permissions. In an MPI job the files are
+ * rank 0's: the other ranks write to /dev/null.
  */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include <errno.h>
@@ -18,6 +19,7 @@
 #include <unistd.h>
 
 #include "mavuq/mavuq.h"
+#include "mavuq/uq.h"
 
 /* The permissions of a new file under the process's umask. */
 static mode_t new_file_mode(void)
@@ -38,6 +40,13 @@ static void release(mq_atomic_file *a)
 mq_errcode mq_atomic_open(mq_atomic_file *a, const char *path, mq_error *err)
 {
     memset(a, 0, sizeof *a);
+    if (mq_cluster_rank() > 0) { /* rank 0 of an MPI job writes the job's files */
+        if (!(a->f = fopen("/dev/null", "w")))
+            return mq_error_set(err, MQ_ERR_INVALID, "path: cannot write '%s': %s", path,
+                                strerror(errno));
+        a->path = path;
+        return MQ_OK;
+    }
     struct stat st, link;
     int exists = stat(path, &st) == 0;
     if (exists && !S_ISREG(st.st_mode)) {

@@ -388,6 +388,8 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
                           mq_error *err)
 {
     const char *description = info && info->description ? info->description : "";
+    if (mq_cluster_rank() > 0) /* rank 0 of an MPI job writes the job's files */
+        return MQ_OK;
     mq_atomic_file out;
     if (mq_atomic_open(&out, path, err) != MQ_OK)
         return err->code;

@@ -56,6 +56,8 @@ static const struct {
     { "fit", "uq.fit{ inputs=, x = rows or \"file.csv\", y=, method=, <its options> }",
       "a surrogate fitted to samples from elsewhere (rows or a CSV file)" },
     { "load", "uq.load(path)", "a result saved in an HDF5 study file by r:save" },
+    { "rank", "uq.rank() -> rank, size",
+      "this process's rank in its MPI job (from 0) and the job's size (0, 1 without MPI)" },
     { "merge", "uq.merge{ files }",
       "the result of an ensemble's shards (mavuq --shard i/n), fitted as it asks" },
     { "load_plugin", "uq.load_plugin(path or name)",

@@ -28,6 +28,7 @@
 #include "lplot.h"
 #include "lresult.h"
 #include "lutil.h"
+#include "mavuq/uq.h"
 
 enum { MAX_SIGMAS = 8, MAX_BINS = 10000 };
 static const char *const COLOR_RESULT = "#1f77b4", *const COLOR_COMPARE = "#d62728";
@@ -1051,6 +1052,24 @@ static int plot_pdf(lua_State *L)
     return finish_gnuplot(L, &f, gp);
 }
 
+/* A plot in an MPI job (upvalue 1: the plot function): rank 0 draws it;
+ * the other ranks return what it returns, the names of its files, and
+ * draw nothing. */
+static int on_rank0(lua_State *L)
+{
+    if (mq_cluster_rank() == 0) {
+        lua_pushvalue(L, lua_upvalueindex(1));
+        lua_insert(L, 1);
+        lua_call(L, lua_gettop(L) - 1, LUA_MULTRET);
+        return lua_gettop(L);
+    }
+    if (!lua_istable(L, 1))
+        return 0;
+    lua_getfield(L, 1, "file");
+    lua_getfield(L, 1, "csv");
+    return 2;
+}
+
 void lbind_plot_functions(lua_State *L)
 {
     static const luaL_Reg funcs[] = {
@@ -1061,6 +1080,11 @@ void lbind_plot_functions(lua_State *L)
         { "pdf", plot_pdf },
         { NULL, NULL },
     };
-    luaL_newlib(L, funcs);
+    lua_createtable(L, 0, 5);
+    for (const luaL_Reg *f = funcs; f->name; f++) {
+        lua_pushcfunction(L, f->func);
+        lua_pushcclosure(L, on_rank0, 1);
+        lua_setfield(L, -2, f->name);
+    }
     lua_setfield(L, -2, "plot");
 }

@@ -14,6 +14,10 @@
  * sample from the shard that ran it, and makes the fit once every sample
  * is there. Estimators that need every run at once (s:sobol, uq.sobol) and
  * r:enrich are refused in a shard.
+ *
+ * Under mpirun the same split runs in memory: rank r runs share r + 1 of
+ * the job's size, and the shares are gathered on every rank, which then
+ * goes on with the whole result (core/cluster.c).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -70,8 +74,18 @@ int lbind_shard_range(lua_State *L, int n, int *lo, int *hi)
         *hi = n;
         return 0;
     }
-    *lo = (int)((long long)n * (shard - 1) / shards);
-    *hi = (int)((long long)n * shard / shards);
+    mq_cluster_range(n, shard - 1, shards, lo, hi);
+    return 1;
+}
+
+int lbind_rank_range(int n, int *lo, int *hi)
+{
+    int size = mq_cluster_size();
+    *lo = 0;
+    *hi = n;
+    if (size == 1 || n < size) /* fewer samples than ranks: each runs them all */
+        return 0;
+    mq_cluster_range(n, mq_cluster_rank(), size, lo, hi);
     return 1;
 }
 
@@ -235,8 +249,20 @@ int lbind_merge_command(lua_State *L, const char *out, char **files, int n)
     return 0;
 }
 
+/* uq.rank() -> rank, size: this process's rank in its MPI job (from 0)
+ * and the job's number of processes (0, 1 without MPI). */
+static int rank(lua_State *L)
+{
+    lbind_check_args(L, 0, 0, "uq.rank", "()");
+    lua_pushinteger(L, mq_cluster_rank());
+    lua_pushinteger(L, mq_cluster_size());
+    return 2;
+}
+
 void lbind_shard_functions(lua_State *L)
 {
     lua_pushcfunction(L, merge);
     lua_setfield(L, -2, "merge");
+    lua_pushcfunction(L, rank);
+    lua_setfield(L, -2, "rank");
 }

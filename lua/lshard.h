@@ -1,6 +1,7 @@
 /*
- * lshard.h - ensembles split over processes for job arrays (private to
- * lua/): mavuq --shard i/n, uq.merge and mavuq --merge.
+ * lshard.h - ensembles split over processes (private to lua/): shards for
+ * job arrays (mavuq --shard i/n, uq.merge, mavuq --merge) and the ranks
+ * of an MPI job.
  */
 #ifndef LSHARD_H
 #define LSHARD_H
@@ -16,6 +17,10 @@ void lbind_set_shard(lua_State *L, int shard, int shards);
 /* The samples lo .. hi - 1 of an ensemble of n this process runs; 1 when
  * it is a shard, 0 (all of them) otherwise. */
 int lbind_shard_range(lua_State *L, int n, int *lo, int *hi);
+/* The samples lo .. hi - 1 of an ensemble of n this rank of an MPI job
+ * runs; 1 when they are its share, 0 (all of them) without MPI or with
+ * fewer samples than ranks. */
+int lbind_rank_range(int n, int *lo, int *hi);
 /* Refuse fn in a shard: it needs every run at once. */
 void lbind_shard_refuse(lua_State *L, const char *fn);
 /* Save the shard result at stack index result (its origin set) with the
@@ -25,7 +30,7 @@ void lbind_shard_save(lua_State *L, int result, const model *fit, const char *fn
 /* mavuq --merge out files...: merge the n shard files, save the result to
  * out and print it (raises errors). */
 int lbind_merge_command(lua_State *L, const char *out, char **files, int n);
-/* Set uq.merge in the module table on top. */
+/* Set uq.merge and uq.rank in the module table on top. */
 void lbind_shard_functions(lua_State *L);
 
 #endif

@@ -277,8 +277,9 @@ static int scenario_ensemble(lua_State *L, int sidx, const lbind_space *sp, int 
     mq_ensemble_spec spec = scenario_spec(L, sidx, sp, names_idx, seed, surrogate, channels,
                                           nchannels);
     int lo, hi, sharded = lbind_shard_range(L, d->n, &lo, &hi);
+    int ranked = !sharded && lbind_rank_range(d->n, &lo, &hi);
     mq_design part = { hi - lo, d->d, d->xi + (size_t)lo * (size_t)d->d, d->w ? d->w + lo : NULL };
-    spec.first = first + lo; /* a shard's samples keep their random streams */
+    spec.first = first + lo; /* a share's samples keep their random streams */
     if (!surrogate && sp->ninputs == 0 && mq_loop_noise_source(&spec.loop, NULL, 0) < 0)
         fprintf(stderr, "%s: no random inputs, and no model draws its own noise: every run is "
                         "the same\n", fn);
@@ -299,11 +300,20 @@ static int scenario_ensemble(lua_State *L, int sidx, const lbind_space *sp, int 
     lua_pop(L, 2);
     if (rc != MQ_OK)
         luaL_error(L, "%s: %s", fn, err.msg);
-    if (sharded) { /* the shard's samples in the whole design, the others pending */
+    if (sharded || ranked) { /* the share's samples in the whole design, the others pending */
         mq_study *whole = mq_study_place(study, d, lo, 8.0 * (1 << 30), &err);
         mq_study_free(study);
         if (!(study = whole))
             luaL_error(L, "%s: %s", fn, err.msg);
+    }
+    if (ranked) { /* every rank's share on every rank: each holds the whole study */
+        rc = mq_cluster_gather(study, &err);
+        status = mq_cluster_any(status == MQ_ENSEMBLE_INTERRUPTED) ? MQ_ENSEMBLE_INTERRUPTED
+                                                                    : MQ_ENSEMBLE_COMPLETED;
+        if (rc != MQ_OK) {
+            mq_study_free(study);
+            luaL_error(L, "%s: %s", fn, err.msg);
+        }
     }
     mq_study_set_design_name(study, design);
     b->r = mq_result_new(study, NULL, &err);
@@ -509,11 +519,12 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
     lbind_progress_start(&progress);
     luaL_checkstack(L, sp->ninputs + 4, "too many inputs");
     double *x = lua_newuserdatauv(L, sizeof(double) * (size_t)(sp->ninputs + 1), 0);
-    int lo, hi;
+    int lo, hi, interrupted = 0;
     if (lbind_shard_range(L, d->n, &lo, &hi) && lo == hi)
         luaL_error(L, "%s: this shard has no sample of the %d (too many shards): a function's "
                       "first sample gives the outputs' shape", fn, d->n);
-    for (int i = lo; i < hi; i++) {
+    int ranked = lbind_rank_range(d->n, &lo, &hi);
+    for (int i = lo; i < hi && !interrupted; i++) {
         unsigned stops = lbind_interrupt_stops();
         int failed = 0;
         if (!lbind_interrupt) {
@@ -525,12 +536,10 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
             failed = lua_pcall(L, sp->ninputs, 1, 0) != LUA_OK;
         }
         if (lbind_interrupt || lbind_interrupt_stops() != stops) {
-            lbind_progress_end(&progress);
             if (!study)
                 luaL_error(L, "%s: interrupted before the first sample was done", fn);
-            note_interrupted(L, fn, study, surrogate);
-            lua_settop(L, top);
-            return 1;
+            interrupted = 1;
+            break;
         }
         if (failed) {
             char text[MQ_ERRMSG_SIZE];
@@ -572,8 +581,16 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
         lbind_progress_update(&progress, i + 1 - lo, hi - lo);
     }
     lbind_progress_end(&progress);
+    if (ranked) { /* every rank's share on every rank */
+        mq_error err;
+        if (mq_cluster_gather(study, &err) != MQ_OK)
+            luaL_error(L, "%s: %s", fn, err.msg);
+        interrupted = mq_cluster_any(interrupted);
+    }
+    if (interrupted)
+        note_interrupted(L, fn, study, surrogate);
     lua_settop(L, top);
-    return 0;
+    return interrupted;
 }
 
 /* The fit of the function at 1 of the inputs at 2 by the method model at

@@ -44,6 +44,7 @@
 #include "lmavuq.h"
 #include "lshard.h"
 #include "mavuq/mavuq.h"
+#include "mavuq/uq.h"
 #include "pretty.h"
 
 #define PROGNAME "mavuq"
@@ -127,7 +128,8 @@ static void print_usage(FILE *out, const char *bad)
 
 /* ---- protected calls and Ctrl-C --------------------------------------- */
 
-/* Set the disposition of SIGINT to handler (no SA_RESTART). */
+/* Set the disposition of SIGINT, and of SIGTERM (what mpirun and batch
+ * systems send to stop a job), to handler (no SA_RESTART). */
 static void set_sigint(void (*handler)(int))
 {
     struct sigaction sa;
@@ -135,6 +137,7 @@ static void set_sigint(void (*handler)(int))
     sa.sa_flags = 0;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
 }
 
 /* SIGINT while a chunk runs: let a second Ctrl-C kill the program, make Lua
@@ -799,6 +802,9 @@ static int pmain(lua_State *L)
     if (flags & HAS_SHARD) {
         if (!lbind_parse_shard(shard_text, &shard, &shards))
             return luaL_error(L, "--shard: expected i/n with 1 <= i <= n, got '%s'", shard_text);
+        if (mq_cluster_size() > 1)
+            return luaL_error(L, "--shard: expected one process, got an MPI job of %d: the "
+                                 "ranks already share every ensemble", mq_cluster_size());
         lbind_set_shard(L, shard, shards);
     }
     create_arg_table(L, argv, argc, script);
@@ -822,6 +828,11 @@ static int pmain(lua_State *L)
  * result into the exit status. */
 int main(int argc, char **argv)
 {
+    mq_cluster_start(&argc, &argv);
+    if (mq_cluster_rank() > 0) { /* rank 0 of an MPI job prints for the job */
+        if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr))
+            mq_cluster_abort(EXIT_FAILURE);
+    }
     lua_State *L = luaL_newstate();
     int status, ok;
     if (L == NULL) {
@@ -840,5 +851,8 @@ int main(int argc, char **argv)
     ok = lua_toboolean(L, -1);
     report(L, status);
     lua_close(L);
+    if (!(status == LUA_OK && ok) && mq_cluster_size() > 1)
+        mq_cluster_abort(EXIT_FAILURE); /* the other ranks may wait for this one */
+    mq_cluster_stop();
     return (status == LUA_OK && ok) ? EXIT_SUCCESS : EXIT_FAILURE;
 }

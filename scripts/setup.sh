@@ -3,7 +3,8 @@
 # is missing (apt-get update first). Runs as root, or through sudo.
 set -eu
 packages="cmake make gcc pkg-config liblua5.4-dev lua5.4 libreadline-dev liblapacke-dev
-libblas-dev libopenblas-dev groff-base tmux gnuplot-nox libhdf5-dev hdf5-tools"
+libblas-dev libopenblas-dev groff-base tmux gnuplot-nox libhdf5-dev hdf5-tools
+libopenmpi-dev openmpi-bin"
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||

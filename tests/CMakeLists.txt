@@ -88,6 +88,19 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
 endforeach()
 
+# MPI ensembles: the Lua test starts mpirun -n 2 itself (as root, which Open
+# MPI refuses unless told so: CI runs as root).
+if(MAVUQ_MPI)
+  add_test(NAME lua_mpi COMMAND mavuq_shell ${_lua_dir}/mpi.lua ${MPIEXEC_EXECUTABLE})
+  set(_mpi_env "LUA_PATH=${_lua_dir}/?.lua;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  if(MAVUQ_SANITIZE) # full stacks, so that Open MPI's own allocations are told apart
+    list(APPEND _mpi_env
+      "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0"
+      "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_mpi.supp")
+  endif()
+  set_tests_properties(lua_mpi PROPERTIES ENVIRONMENT "${_mpi_env}")
+endif()
+
 # A gnuplot that fails: the error summarises it, the files are as they were.
 add_test(NAME lua_plot_failure COMMAND mavuq_shell ${_lua_dir}/plot_failure.lua)
 set_tests_properties(lua_plot_failure PROPERTIES ENVIRONMENT

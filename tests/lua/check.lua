@@ -44,6 +44,23 @@ function check.ishigami()
   }
 end
 
+-- A new empty directory (its path), for a test's files.
+function check.tempdir()
+  local dir = os.tmpname()
+  os.remove(dir)
+  assert(os.execute("mkdir -p " .. dir))
+  return dir
+end
+
+-- The ensembles fixtures/split_study.lua makes (in the global results),
+-- run in this process as the chunk "@split_study.lua": the chunk name of
+-- the script another process runs, so that error positions in failure
+-- reasons are the same.
+function check.run_split_study(fixtures)
+  assert(load(check.read(fixtures .. "/split_study.lua"), "@split_study.lua"))()
+  return results
+end
+
 -- A scenario of 0.2 s: a quadrotor hovering at 10 m (rotors at the hover
 -- speed) pushed by a Lua disturbance of force 0.1 x, x ~ N(0, 1) its random
 -- input, which fails the samples of x > 0.8 at t = 0.05 s.

@@ -11,9 +11,7 @@
 local check = require "check"
 local refused = check.refused
 uq.quiet(true)
-local dir = os.tmpname()
-os.remove(dir)
-assert(os.execute("mkdir -p " .. dir))
+local dir = check.tempdir()
 
 local same, queries = check.same, check.queries
 

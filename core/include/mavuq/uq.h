@@ -688,6 +688,30 @@ MQ_API mq_errcode mq_result_write_moments(mq_result *r, const char *path, const 
  * input values, metrics, then every series value as <name>@<t>. */
 MQ_API mq_errcode mq_result_write_samples(const mq_result *r, const char *path, mq_error *err);
 
+/* ---- the processes of an MPI job ----------------------------------------- */
+
+/* Every rank of a job started by mpirun runs the same script: each runs its
+ * share of every ensemble's samples, and gathering gives every rank the
+ * whole study. Without MPI (MAVUQ_MPI off), or without mpirun, a process is
+ * rank 0 of 1. */
+
+/* Start MPI (threads funneled: only the caller calls it), and finish it. */
+MQ_API void mq_cluster_start(int *argc, char ***argv);
+MQ_API void mq_cluster_stop(void);
+/* This process's rank, and the job's number of processes. */
+MQ_API int mq_cluster_rank(void);
+MQ_API int mq_cluster_size(void);
+/* Stop every process of the job with status (after an error on one). */
+MQ_API void mq_cluster_abort(int status);
+/* The samples lo .. hi - 1 of n that rank runs of size: floor(n rank /
+ * size) to floor(n (rank + 1) / size), the same split as shards. */
+MQ_API void mq_cluster_range(int n, int rank, int size, int *lo, int *hi);
+/* Make s whole on every rank, each holding the samples of its range (a
+ * collective call: every rank calls it, in the same order). */
+MQ_API mq_errcode mq_cluster_gather(mq_study *s, mq_error *err);
+/* Whether flag is set on any rank (collective). */
+MQ_API int mq_cluster_any(int flag);
+
 /* ---- study files: results saved in HDF5 -------------------------------- */
 
 /* The layout version of the study files this build writes; it reads

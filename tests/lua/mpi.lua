@@ -1,0 +1,62 @@
+-- mpi.lua MPIEXEC - ensembles spread over the ranks of an MPI job: the
+-- script fixtures/split_study.lua run by `mpirun -n 2 mavuq` saves its
+-- results (rank 0 writes them), and every query of them equals, bit for
+-- bit, the result of the same script in one process: PCEs on one and on
+-- two threads a rank, a Monte Carlo whose samples fail on both ranks
+-- (reported with their reasons like local ones), a Lua function's. Only
+-- rank 0 prints; an error on any rank, or SIGTERM to mpirun, stops the job
+-- with a failure.
+local check = require "check"
+local same, queries = check.same, check.queries
+uq.quiet(true)
+local mpiexec = assert(arg[1], "usage: mpi.lua MPIEXEC")
+local mavuq = assert(arg[-1], "the program's path")
+local fixtures = assert(arg[0]:match("^(.*)/[^/]*$"), "the test's directory") .. "/fixtures"
+local dir = check.tempdir()
+assert(os.execute(string.format("cp %q/split_study.lua %q", fixtures, dir)))
+local f = assert(io.open(dir .. "/empty.lua", "w"))
+f:close()
+local function job(code, file)
+  return os.execute(string.format("cd %s && %q -n 2 --oversubscribe %q -e %q %s "
+                                  .. ">%s/stdout 2>%s/stderr", dir, mpiexec, mavuq, code,
+                                  file or "split_study.lua", dir, dir))
+end
+assert(job("SAVE = 'mpi'"), "the MPI job: " .. check.read(dir .. "/stderr"))
+local _, printed = check.read(dir .. "/stdout"):gsub("printed once", "")
+assert(printed == 1, "rank 0 alone prints: " .. printed .. " times")
+
+local one = check.run_split_study(fixtures) -- the same script in this one process
+assert(#one[3]:failures() > 0, "failed samples")
+for k, r in ipairs(one) do
+  same(queries(r, dir .. "/one" .. k), queries(uq.load(dir .. "/mpi" .. k .. ".h5"),
+                                               dir .. "/mpi" .. k), "result " .. k)
+end
+
+-- uq.rank() is the rank's own; an error on rank 1 alone, while rank 0 waits
+-- for it in the first ensemble, stops the whole job
+assert(job("print('rank', uq.rank())", "empty.lua"), check.read(dir .. "/stderr"))
+assert(check.read(dir .. "/stdout") == "rank\t0\t2\n", "rank 0 of 2 prints its rank")
+assert(not job("if uq.rank() == 1 then error('stop here') end"), "the job failed")
+assert(check.read(dir .. "/stderr"):find("MPI_ABORT", 1, true), check.read(dir .. "/stderr"))
+
+-- SIGTERM to mpirun (what a batch system sends) stops both ranks: the
+-- ensemble stops, the script at its next line, the job with a failure
+f = assert(io.open(dir .. "/long.lua", "w"))
+f:write([[
+uq.quiet(true)
+local s = uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
+  disturbance = uq.disturbance.sine_gust { amplitude = { uq.normal(0.2, 0.05), 0.2, 0.2 } },
+  waypoints = { { 0, 0, 0 }, { 2, 0, 1 } }, speed = 1 }
+local r = s:montecarlo { samples = 1000000, outputs = { "rx" } }
+print("not reached", r.done)
+]])
+f:close()
+assert(os.execute(string.format("cd %s && (%q -n 2 --oversubscribe %q long.lua >stdout 2>stderr "
+                                .. "& pid=$!; sleep 3; kill -TERM $pid; wait $pid; "
+                                .. "echo $? >status)", dir, mpiexec, mavuq)))
+assert(tonumber(check.read(dir .. "/status")) ~= 0, "the stopped job fails")
+assert(check.read(dir .. "/stderr"):find("interrupted", 1, true), check.read(dir .. "/stderr"))
+assert(not check.read(dir .. "/stdout"):find("not reached", 1, true), "the script stopped")
+
+os.execute("rm -rf " .. dir)
+print("mpi: 4 results of a 2-rank job equal one process's, every query; all checks passed")
