@@ -480,25 +480,36 @@ mq_study *mq_study_join(const mq_study *a, const mq_study *b, double max_bytes, 
     return s;
 }
 
+mq_errcode mq_study_copy_samples(mq_study *to, int lo, const mq_study *part, mq_error *err)
+{
+    char why[256] = "";
+    if (lo < 0 || lo + part->design.n > to->design.n)
+        snprintf(why, sizeof why, "%d samples do not fit at %d in a design of %d",
+                 part->design.n, lo + 1, to->design.n);
+    else if (!differ(to, part, why, sizeof why))
+        for (int j = 0; j < part->design.n && !why[0]; j++)
+            if (!same_point(to, lo + j, part, j))
+                snprintf(why, sizeof why, "point %d is not the design's point %d", j + 1,
+                         lo + j + 1);
+    if (why[0])
+        return mq_error_set(err, MQ_ERR_INVALID, "samples: %s", why);
+    for (int j = 0; j < part->design.n; j++)
+        copy_sample(to, lo + j, part, j);
+    return MQ_OK;
+}
+
 mq_study *mq_study_place(const mq_study *part, const mq_design *design, int lo,
                          double max_bytes, mq_error *err)
 {
-    if (design->d != part->design.d || lo < 0 || lo + part->design.n > design->n) {
-        mq_error_set(err, MQ_ERR_INVALID, "samples: %d samples in %d dimensions do not fit at "
-                     "%d in a design of %d in %d", part->design.n, part->design.d, lo + 1,
-                     design->n, design->d);
-        return NULL;
-    }
     mq_study_shape shape = shape_of(part);
-    mq_study *s = mq_study_new(design, &shape, max_bytes, err);
-    for (int j = 0; s && j < part->design.n; j++) {
-        if (!same_point(s, lo + j, part, j)) {
-            mq_error_set(err, MQ_ERR_INVALID, "samples: point %d is not the design's point %d",
-                         j + 1, lo + j + 1);
-            mq_study_free(s);
-            return NULL;
-        }
-        copy_sample(s, lo + j, part, j);
+    mq_study *s = design->d == part->design.d ? mq_study_new(design, &shape, max_bytes, err)
+                                              : NULL;
+    if (design->d != part->design.d)
+        mq_error_set(err, MQ_ERR_INVALID, "samples: expected points of %d inputs, got %d",
+                     design->d, part->design.d);
+    if (s && mq_study_copy_samples(s, lo, part, err) != MQ_OK) {
+        mq_study_free(s);
+        return NULL;
     }
     if (s)
         mq_study_set_design_name(s, part->design_name);

@@ -427,6 +427,8 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
     write_attr_string(&f, root, "created", created);
     write_attr_string(&f, root, "kind", sur ? "surrogate" : "montecarlo");
     write_attr_string(&f, root, "description", description);
+    if (info && info->fingerprint)
+        write_attr_string(&f, root, "fingerprint", info->fingerprint);
     if (info && info->shards > 0) {
         write_attr_number(&f, root, "shard", H5T_NATIVE_INT, &info->shard);
         write_attr_number(&f, root, "shards", H5T_NATIVE_INT, &info->shards);
@@ -846,6 +848,7 @@ static mq_surrogate *read_surrogate(h5 *f, hid_t g, mq_study *s, const mq_regist
 static void read_info(h5 *f, const mq_registry *reg, mq_study_info *info)
 {
     info->description = read_attr_string(f, f->file, "description", 1);
+    info->fingerprint = read_attr_string(f, f->file, "fingerprint", 1);
     if (!f->failed && H5Aexists(f->file, "shards") > 0) {
         read_attr(f, f->file, "shard", H5T_NATIVE_INT, &info->shard);
         read_attr(f, f->file, "shards", H5T_NATIVE_INT, &info->shards);
@@ -864,6 +867,7 @@ static void read_info(h5 *f, const mq_registry *reg, mq_study_info *info)
 void mq_study_info_free(mq_study_info *info)
 {
     free((char *)info->description);
+    free((char *)info->fingerprint);
     mq_params_free((mq_params *)info->fit_options);
     memset(info, 0, sizeof *info);
 }

@@ -6,7 +6,6 @@
  * uq.pce and uq.montecarlo on Lua functions, plugins, help and plots. The
  * arrows run one way: this file uses the others, none uses it.
  */
-#include <time.h>
 
 #include <lauxlib.h>
 
@@ -44,9 +43,7 @@ void lmavuq_interrupt_clear(lua_State *L)
 static int wall_clock(lua_State *L)
 {
     lbind_check_args(L, 0, 0, "uq.clock", "()");
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    lua_pushnumber(L, (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec);
+    lua_pushnumber(L, lbind_clock());
     return 1;
 }
 

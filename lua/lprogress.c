@@ -16,7 +16,7 @@
 
 static int quiet;
 
-static double now(void)
+double lbind_clock(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -26,7 +26,7 @@ static double now(void)
 void lbind_progress_start(lbind_progress *p)
 {
     p->active = !quiet && isatty(STDERR_FILENO);
-    p->start = p->last = now();
+    p->start = p->last = lbind_clock();
     p->drawn = 0;
 }
 
@@ -35,7 +35,7 @@ void lbind_progress_update(void *ctx, int finished, int total)
     lbind_progress *p = ctx;
     if (!p->active)
         return;
-    double t = now();
+    double t = lbind_clock();
     if (finished < total && t - p->last < 0.1)
         return;
     p->last = t;

@@ -115,7 +115,7 @@ void lbind_shard_save(lua_State *L, int result, const model *fit, const char *fn
     lbind_push_origin(L, result);
     lua_getfield(L, -1, "source");
     mq_study_info info = { luaL_tolstring(L, -1, NULL), fit ? fit->c : NULL, fit ? fit->p : NULL,
-                           shard, shards };
+                           shard, shards, NULL };
     if (lua_isfunction(L, -2))
         info.description = "a Lua function of its inputs";
     mq_error err;
@@ -239,7 +239,7 @@ int lbind_merge_command(lua_State *L, const char *out, char **files, int n)
         return luaL_error(L, "%s: expected the shards' study files after %s, got none", fn, out);
     merge_files(L, lua_gettop(L), n, fn);
     lua_getfield(L, -1, "description");
-    mq_study_info info = { lua_tostring(L, -1), NULL, NULL, 0, 0 };
+    mq_study_info info = { lua_tostring(L, -1), NULL, NULL, 0, 0, NULL };
     mq_error err;
     if (mq_result_save(lbind_check_result(L, -2), out, &info, &err) != MQ_OK)
         return luaL_error(L, "%s: %s", fn, err.msg);

@@ -64,7 +64,7 @@ static int result_save(lua_State *L)
             lua_pop(L, 1);
         push_description(L, 1);
     }
-    mq_study_info info = { lua_tostring(L, -1), NULL, NULL, 0, 0 };
+    mq_study_info info = { lua_tostring(L, -1), NULL, NULL, 0, 0, NULL };
     mq_error err;
     if (mq_result_save(r, path, &info, &err) != MQ_OK)
         return luaL_error(L, "save: %s", err.msg);

@@ -14,6 +14,7 @@
 #include <lauxlib.h>
 
 #include "ldefine.h"
+#include "lcheckpoint.h"
 #include "lcsv.h"
 #include "lfit.h"
 #include "linterrupt.h"
@@ -79,7 +80,8 @@ static const mq_schema sobol_schema = { sobol_options, 6, NULL, 0 };
 enum { P_SAMPLES, P_DESIGN, P_SEED, P_THREADS, P_BOOTSTRAP, P_CI };
 
 /* The options read here rather than by a schema. */
-static const char *const own_keys[] = { "outputs", "scramble", NULL };
+static const char *const own_keys[] = { "outputs", "scramble", "checkpoint", "checkpoint_every",
+                                        NULL };
 
 /* Read the options table at idx (may be absent) against schema; pushes the
  * options model and returns its parameters. */
@@ -267,12 +269,126 @@ static void note_interrupted(lua_State *L, const char *fn, const mq_study *study
             surrogate ? " (no surrogate was fitted: r:refit{} fits one to them)" : "");
 }
 
-/* Run the ensemble of the scenario at sidx on the points of d into b.
- * Returns 1 when Ctrl-C stopped it: b then holds the samples done. */
+/* Where an ensemble keeps its checkpoint, and how often it saves it. */
+typedef struct {
+    const char *path;
+    double every;
+} checkpoint_plan;
+
+/* The checkpoint options of the table at idx: NULL without one (cp holds
+ * them otherwise). */
+static const checkpoint_plan *read_plan(lua_State *L, int idx, checkpoint_plan *cp,
+                                        const char *fn)
+{
+    cp->path = lbind_read_checkpoint(L, idx, &cp->every, fn);
+    return cp->path ? cp : NULL;
+}
+
+/* Refuse a checkpoint in a shard or an MPI job: each part would need its
+ * own file. */
+static void checkpoint_alone(lua_State *L, const char *fn)
+{
+    int lo, hi;
+    if (lbind_shard_range(L, 1, &lo, &hi) || mq_cluster_size() > 1)
+        luaL_error(L, "%s: checkpoint: expected a whole ensemble in one process, got a shard or "
+                      "an MPI rank", fn);
+}
+
+/* The progress of an ensemble run piece by piece: the pieces' counts
+ * offset by what was done before them. */
+typedef struct {
+    lbind_progress bar;
+    int base, total;
+} piece_progress;
+
+static void piece_update(void *ctx, int finished, int total)
+{
+    piece_progress *p = ctx;
+    (void)total;
+    lbind_progress_update(&p->bar, p->base + finished, p->total);
+}
+
+/* Replace b's result by one of study s (its reference given to the box). */
+static void set_study(lua_State *L, result_box *b, mq_study *s, const char *fn)
+{
+    mq_error err;
+    mq_result *r = mq_result_new(s, NULL, &err);
+    mq_study_free(s); /* the result holds it */
+    if (!r)
+        luaL_error(L, "%s: %s", fn, err.msg);
+    mq_result_free(b->r);
+    b->r = r;
+}
+
+/* Run spec at the points of d its checkpoint does not hold, piece by
+ * piece, into b (every sample run so far): saved every cp->every seconds,
+ * when Ctrl-C stops it and at the end. Returns 1 when Ctrl-C stopped it. */
+static int checkpointed_runs(lua_State *L, mq_ensemble_spec *spec, const mq_design *d,
+                             int first, const char *design, int threads,
+                             const checkpoint_plan *cp, const char *fn, result_box *b)
+{
+    checkpoint_alone(L, fn);
+    lbind_push_spec_fingerprint(L, spec);
+    const char *fingerprint = lua_tostring(L, -1);
+    lbind_checkpoint_load(L, cp->path, fingerprint, d, fn, b);
+    int piece = 16 * threads > 64 ? 16 * threads : 64, pending = 0;
+    for (int i = 0; i < d->n; i++)
+        pending += !b->r || mq_study_state(mq_result_study(b->r), i) == 0;
+    piece_progress progress = { { 0 }, 0, pending };
+    lbind_progress_start(&progress.bar);
+    mq_ensemble_status status = MQ_ENSEMBLE_COMPLETED;
+    double last = lbind_clock();
+    for (int i = 0; i < d->n && status == MQ_ENSEMBLE_COMPLETED;) {
+        const mq_study *have = b->r ? mq_result_study(b->r) : NULL;
+        if (have && mq_study_state(have, i) != 0) {
+            i++;
+            continue;
+        }
+        int j = i + 1;
+        while (j < d->n && j - i < piece && !(have && mq_study_state(have, j) != 0))
+            j++;
+        mq_design part = { j - i, d->d, d->xi + (size_t)i * (size_t)d->d, d->w ? d->w + i : NULL };
+        spec->first = first + i; /* each sample keeps its random stream */
+        mq_study *ran;
+        mq_error err;
+        mq_errcode rc = mq_ensemble_run(spec, &part, threads, piece_update, &progress,
+                                        &lbind_interrupt, &status, &ran, &err);
+        if (rc != MQ_OK) {
+            lbind_progress_end(&progress.bar);
+            luaL_error(L, "%s: %s", fn, err.msg);
+        }
+        mq_study_set_design_name(ran, design);
+        mq_study *whole = have ? NULL : mq_study_place(ran, d, i, 8.0 * (1 << 30), &err);
+        if (have)
+            rc = mq_study_copy_samples(mq_result_study(b->r), i, ran, &err);
+        mq_study_free(ran);
+        if (!have && whole)
+            set_study(L, b, whole, fn);
+        if ((have && rc != MQ_OK) || (!have && !whole)) {
+            lbind_progress_end(&progress.bar);
+            luaL_error(L, "%s: checkpoint '%s': %s", fn, cp->path, err.msg);
+        }
+        progress.base += j - i;
+        i = j;
+        if (status == MQ_ENSEMBLE_INTERRUPTED || lbind_clock() - last >= cp->every) {
+            lbind_checkpoint_save(L, cp->path, b, fingerprint, fn);
+            last = lbind_clock();
+        }
+    }
+    lbind_progress_end(&progress.bar);
+    lbind_checkpoint_save(L, cp->path, b, fingerprint, fn);
+    lua_pop(L, 1);
+    return status == MQ_ENSEMBLE_INTERRUPTED;
+}
+
+/* Run the ensemble of the scenario at sidx on the points of d into b, with
+ * its checkpoint cp (NULL: none). Returns 1 when Ctrl-C stopped it: b then
+ * holds the samples done. */
 static int scenario_ensemble(lua_State *L, int sidx, const lbind_space *sp, int names_idx,
                              const mq_design *d, int first, const char *design, int threads,
                              uint64_t seed, int surrogate, const char **channels,
-                             int nchannels, const char *fn, result_box *b)
+                             int nchannels, const checkpoint_plan *cp, const char *fn,
+                             result_box *b)
 {
     mq_ensemble_spec spec = scenario_spec(L, sidx, sp, names_idx, seed, surrogate, channels,
                                           nchannels);
@@ -289,6 +405,13 @@ static int scenario_ensemble(lua_State *L, int sidx, const lbind_space *sp, int 
     for (int j = 0; j < spec.loop.ndisturbances; j++)
         if (lbind_is_lua_model(L, spec.loop.disturbance[j]))
             threads = 1;
+    if (cp) {
+        int stopped = checkpointed_runs(L, &spec, d, first, design, threads, cp, fn, b);
+        lua_pop(L, 2);
+        if (stopped)
+            note_interrupted(L, fn, mq_result_study(b->r), surrogate);
+        return stopped;
+    }
     mq_study *study;
     mq_ensemble_status status;
     mq_error err;
@@ -386,7 +509,8 @@ static mq_design *fit_design(lua_State *L, const char *fn, const mq_params *p, i
  * options of the table at 2 (the method's go to it); pushes the result. */
 static int scenario_fit(lua_State *L, int midx, const char *fn)
 {
-    static const char *const skip[] = { "method", "outputs", "scramble", NULL };
+    static const char *const skip[] = { "method", "outputs", "scramble", "checkpoint",
+                                        "checkpoint_every", NULL };
     lbind_opt_table(L, 2, fn, "options");
     model *method = lua_touserdata(L, midx);
     mq_params *p = lbind_push_model(L, NULL, &fit_schema, fn, 0)->p;
@@ -403,9 +527,11 @@ static int scenario_fit(lua_State *L, int midx, const char *fn)
     mq_design *d = fit_design(L, fn, p, midx, &sp, scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
+    checkpoint_plan plan;
+    const checkpoint_plan *cp = read_plan(L, 2, &plan, fn);
     int interrupted = scenario_ensemble(L, 1, &sp, names, d, 0, mq_design_name(kind),
                                         (int)option(p, O_THREADS), (uint64_t)option(p, O_SEED),
-                                        1, channels, nch, fn, b);
+                                        1, channels, nch, cp, fn, b);
     keep_origin(L, result, 1, 0, 2, kind, (uint64_t)option(p, O_SEED), scramble,
                 (int)option(p, O_THREADS), 1);
     finish(L, result, method, interrupted, fn);
@@ -470,8 +596,10 @@ static int scenario_montecarlo(lua_State *L)
                                (uint64_t)option(p, M_SEED), scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
+    checkpoint_plan plan;
+    const checkpoint_plan *cp = read_plan(L, 2, &plan, fn);
     scenario_ensemble(L, 1, &sp, names, d, 0, mq_design_name(kind), (int)option(p, M_THREADS),
-                      (uint64_t)option(p, M_SEED), 0, channels, nch, fn, b);
+                      (uint64_t)option(p, M_SEED), 0, channels, nch, cp, fn, b);
     keep_origin(L, result, 1, 0, 2, kind, (uint64_t)option(p, M_SEED), scramble,
                 (int)option(p, M_THREADS), 0);
     finish(L, result, NULL, 0, fn);
@@ -509,22 +637,38 @@ static mq_study *function_shape(lua_State *L, const lbind_space *sp, int names_i
  * (series "y" over indices 1..k). Returns 1 when Ctrl-C stopped it: b
  * then holds the samples done (an error before the first). */
 static int function_study(lua_State *L, int fidx, const lbind_space *sp, int names_idx,
-                          const mq_design *d, int surrogate, const char *fn, result_box *b)
+                          const mq_design *d, int surrogate, const checkpoint_plan *cp,
+                          const char *fn, result_box *b)
 {
     mq_study *study = NULL;
-    int width = 0, series = 0;
+    int width = 0, series = 0, shaped = -1; /* the sample whose outputs gave the shape */
     double *out = NULL;
     int top = lua_gettop(L);
-    lbind_progress progress;
-    lbind_progress_start(&progress);
     luaL_checkstack(L, sp->ninputs + 4, "too many inputs");
     double *x = lua_newuserdatauv(L, sizeof(double) * (size_t)(sp->ninputs + 1), 0);
+    const char *fingerprint = NULL;
+    double last = lbind_clock();
+    if (cp) { /* resume: the checkpoint's samples, its shape */
+        checkpoint_alone(L, fn);
+        lbind_push_function_fingerprint(L, fidx);
+        fingerprint = lua_tostring(L, -1);
+        if (lbind_checkpoint_load(L, cp->path, fingerprint, d, fn, b)) {
+            study = mq_result_study(b->r);
+            series = mq_study_series(study) > 0;
+            width = series ? mq_study_times(study) : mq_study_scalars(study);
+            out = lua_newuserdatauv(L, sizeof(double) * (size_t)width, 0);
+        }
+    }
+    lbind_progress progress;
+    lbind_progress_start(&progress);
     int lo, hi, interrupted = 0;
     if (lbind_shard_range(L, d->n, &lo, &hi) && lo == hi)
         luaL_error(L, "%s: this shard has no sample of the %d (too many shards): a function's "
                       "first sample gives the outputs' shape", fn, d->n);
     int ranked = lbind_rank_range(d->n, &lo, &hi);
     for (int i = lo; i < hi && !interrupted; i++) {
+        if (study && mq_study_state(study, i) != 0) /* in the checkpoint */
+            continue;
         unsigned stops = lbind_interrupt_stops();
         int failed = 0;
         if (!lbind_interrupt) {
@@ -548,7 +692,7 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
             luaL_error(L, "%s: f failed at sample %d: %s", fn, i + 1, text);
         }
         int t = lua_type(L, -1);
-        if (i == lo) {
+        if (!study) {
             if (t != LUA_TNUMBER && t != LUA_TTABLE)
                 luaL_error(L, "%s: f: expected it to return a number or an array of numbers, "
                               "got %s", fn, luaL_typename(L, -1));
@@ -559,11 +703,14 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
             study = function_shape(L, sp, names_idx, d, series, width, fn, b);
             out = lua_newuserdatauv(L, sizeof(double) * (size_t)width, 0);
             lua_insert(L, -2); /* the buffer below f's result */
+            shaped = i;
         }
         if (series != (t == LUA_TTABLE) || (series && luaL_len(L, -1) != width)) {
-            luaL_error(L, "%s: f returned %s at sample %d, but %s at sample %d", fn,
+            luaL_error(L, "%s: f returned %s at sample %d, but %s %s", fn,
                        series ? "another shape" : luaL_typename(L, -1), i + 1,
-                       series ? "an array" : "a number", lo + 1);
+                       series ? "an array" : "a number",
+                       shaped < 0 ? "in the checkpoint"
+                                  : lua_pushfstring(L, "at sample %d", shaped + 1));
         }
         for (int k = 0; k < width; k++) {
             if (series && lua_rawgeti(L, -1, k + 1) != LUA_TNUMBER)
@@ -579,7 +726,13 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
         lua_pop(L, 1);
         mq_study_set(study, i, out);
         lbind_progress_update(&progress, i + 1 - lo, hi - lo);
+        if (cp && lbind_clock() - last >= cp->every) {
+            lbind_checkpoint_save(L, cp->path, b, fingerprint, fn);
+            last = lbind_clock();
+        }
     }
+    if (cp)
+        lbind_checkpoint_save(L, cp->path, b, fingerprint, fn);
     lbind_progress_end(&progress);
     if (ranked) { /* every rank's share on every rank */
         mq_error err;
@@ -597,7 +750,8 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
  * midx, with the options of the table at 3; pushes the result. */
 static int function_fit(lua_State *L, int midx, const char *fn)
 {
-    static const char *const skip[] = { "method", "outputs", "scramble", NULL };
+    static const char *const skip[] = { "method", "outputs", "scramble", "checkpoint",
+                                        "checkpoint_every", NULL };
     model *method = lua_touserdata(L, midx);
     mq_params *p = lbind_push_model(L, NULL, &fit_schema, fn, 0)->p;
     if (lua_istable(L, 3))
@@ -610,7 +764,9 @@ static int function_fit(lua_State *L, int midx, const char *fn)
     mq_design *d = fit_design(L, fn, p, midx, &sp, scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    int interrupted = function_study(L, 1, &sp, names, d, 1, fn, b);
+    checkpoint_plan plan;
+    const checkpoint_plan *cp = read_plan(L, 3, &plan, fn);
+    int interrupted = function_study(L, 1, &sp, names, d, 1, cp, fn, b);
     mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));
     keep_origin(L, result, 1, 2, 3, kind, (uint64_t)option(p, O_SEED), scramble, 0, 1);
     finish(L, result, method, interrupted, fn);
@@ -659,7 +815,8 @@ static int function_montecarlo(lua_State *L)
                                (uint64_t)option(p, M_SEED), scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    function_study(L, 1, &sp, names, d, 0, fn, b);
+    checkpoint_plan plan;
+    function_study(L, 1, &sp, names, d, 0, read_plan(L, 3, &plan, fn), fn, b);
     mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));
     keep_origin(L, result, 1, 2, 3, kind, (uint64_t)option(p, M_SEED), scramble, 0, 0);
     finish(L, result, NULL, 0, fn);
@@ -1007,7 +1164,7 @@ static int function_sobol(lua_State *L)
     int names = lua_gettop(L);
     mq_design *d = pick_freeze_design(L, p, &sp, fn);
     result_box *b = lbind_push_result(L);
-    if (function_study(L, 1, &sp, names, d, 0, fn, b))
+    if (function_study(L, 1, &sp, names, d, 0, NULL, fn, b))
         return luaL_error(L, "%s: interrupted: the estimate needs every run", fn);
     push_pick_freeze(L, mq_result_study(b->r), (int)option(p, P_SAMPLES), sp.ninputs, names, p,
                      fn);
@@ -1034,7 +1191,7 @@ static int scenario_sobol(lua_State *L)
     mq_design *d = pick_freeze_design(L, p, &sp, fn);
     result_box *b = lbind_push_result(L);
     if (scenario_ensemble(L, 1, &sp, names, d, 0, "pick-freeze", (int)option(p, P_THREADS),
-                          (uint64_t)option(p, P_SEED), 1, channels, nch, fn, b))
+                          (uint64_t)option(p, P_SEED), 1, channels, nch, NULL, fn, b))
         return luaL_error(L, "%s: interrupted: the estimate needs every run", fn);
     push_pick_freeze(L, mq_result_study(b->r), n, sp.ninputs, names, p, fn);
     return 1;
@@ -1127,7 +1284,7 @@ static int result_enrich(lua_State *L)
     result_box *part = lbind_push_result(L);
     int interrupted;
     if (function) {
-        interrupted = function_study(L, source, &sp, names, d, surrogate, fn, part);
+        interrupted = function_study(L, source, &sp, names, d, surrogate, NULL, fn, part);
     } else {
         int nch;
         const char **channels = read_outputs(L, oidx, &nch, fn);
@@ -1135,7 +1292,7 @@ static int result_enrich(lua_State *L)
                                         mq_study_design_name(study),
                                         (int)int_field(L, oidx, "threads"),
                                         (uint64_t)int_field(L, oidx, "seed"), surrogate,
-                                        channels, nch, fn, part);
+                                        channels, nch, NULL, fn, part);
     }
     mq_study *joined = mq_study_join(study, mq_result_study(part->r), 8.0e9, &err);
     if (!joined)

@@ -70,7 +70,7 @@ int main(void)
     mq_study *s;
     mq_result *r = make_result(&s);
     mq_error err;
-    mq_study_info info = { "a test", NULL, NULL, 0, 0 };
+    mq_study_info info = { "a test", NULL, NULL, 0, 0, NULL };
     CHECK(mq_result_save(r, path, &info, &err) == MQ_OK, "%s", err.msg);
 
     /* another program's view */

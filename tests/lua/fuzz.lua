@@ -44,7 +44,8 @@ local keys = { "samples", "order", "outputs", "design", "seed", "threads", "leve
                "sigmas", "min_order", "max_order", "units", "default", "min", "max",
                "interaction", "compression", "transform", "series", "scramble",
                "rotor_speeds", "preset", "horizon", "inertia", "k_f", "compare", "title",
-               "t", "total", "speed", "position", "mode", "bins", "names" }
+               "t", "total", "speed", "position", "mode", "bins", "names", "checkpoint",
+               "checkpoint_every" }
 
 -- What the __index of a table below raises: a user's error that reaches
 -- the caller as it is (it is not the API's to rename).
@@ -93,6 +94,7 @@ local plausible = {
   result = pooled("samples"),
   compare = pooled("samples"),
   mass = function() return rnd(2) == 1 and uq.normal(0.43, 0.01) or 0.43 end,
+  checkpoint = function() return pick { "ck.h5", "out.csv", "sub/none/ck.h5" } end,
   waypoints = function() return { { 0, 0, 0 }, { 0, 0, 0.02 } } end,
   speed = function() return 1 end,
   duration = function() return 0.01 * rnd(1, 3) end,
@@ -287,7 +289,7 @@ local templates = {
   end,
   montecarlo = function(o)
     if o then return { o, options("samples", "design", "seed", "outputs", "threads") } end
-    return { small_function(), inputs(), options("samples", "design", "seed") }
+    return { small_function(), inputs(), options("samples", "design", "seed", "checkpoint") }
   end,
   surrogate = function(o)
     return { o, options("method", "samples", "max_order", "design", "outputs") }

@@ -446,6 +446,11 @@ MQ_API mq_study *mq_study_new(const mq_design *design, const mq_study_shape *sha
  * would take more than max_bytes. */
 MQ_API mq_study *mq_study_join(const mq_study *a, const mq_study *b, double max_bytes,
                                mq_error *err);
+/* Copy the n samples of part (done or failed; pending ones stay as they
+ * are) into samples lo .. lo + n - 1 of to, a study of the same outputs
+ * and inputs whose points there are part's; err names what differs. */
+MQ_API mq_errcode mq_study_copy_samples(mq_study *to, int lo, const mq_study *part,
+                                        mq_error *err);
 /* A study of design whose samples lo .. lo + n - 1 are those of part (a
  * study of those n points of it: a shard), the others pending. NULL with
  * err when part's points are not the design's there. */
@@ -721,12 +726,15 @@ MQ_API int mq_cluster_any(int flag);
 /* What a study file says besides its result: what made the samples
  * (description), and for a shard of an ensemble, which one it is (shard
  * of shards, from 1; shards 0 for a whole ensemble) and the fit to make
- * once the shards are merged (fit NULL: none, Monte Carlo). */
+ * once the shards are merged (fit NULL: none, Monte Carlo); for a
+ * checkpoint, the text of the models and settings its samples ran with
+ * (fingerprint, NULL: none), which a resumed ensemble must match. */
 typedef struct {
     const char *description;
     const mq_component *fit;
     const mq_params *fit_options;
     int shard, shards;
+    const char *fingerprint;
 } mq_study_info;
 
 /* Save r in the HDF5 file at path, whole or not at all (written beside it,
