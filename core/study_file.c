@@ -36,6 +36,9 @@
 /* Rows of a chunk of a matrix: about 1 MiB of it. */
 #define CHUNK_BYTES (1 << 20)
 
+/* The column count read_data takes for a vector. */
+#define VECTOR ((hsize_t)-1)
+
 /* A file being written or read: once an error is set, every helper does
  * nothing, so that a sequence of them reads as the layout it writes. */
 typedef struct {
@@ -81,16 +84,18 @@ static void write_data(h5 *f, hid_t loc, const char *name, int rank, const hsize
 {
     if (f->failed)
         return;
-    hsize_t chunk[2] = { dims[0] > 0 ? dims[0] : 1, rank > 1 && dims[1] > 0 ? dims[1] : 1 };
-    size_t row = H5Tget_size(type) * (size_t)(rank > 1 ? chunk[1] : 1);
-    if (chunk[0] * row > CHUNK_BYTES)
+    int empty = dims[0] == 0 || (rank > 1 && dims[1] == 0);
+    hsize_t chunk[2] = { dims[0], rank > 1 ? dims[1] : 1 };
+    size_t row = H5Tget_size(type) * (size_t)chunk[1];
+    if (!empty && chunk[0] * row > CHUNK_BYTES)
         chunk[0] = CHUNK_BYTES / row > 0 ? CHUNK_BYTES / row : 1;
     hid_t space = H5Screate_simple(rank, dims, NULL);
     hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
-    H5Pset_chunk(plist, rank, chunk);
-    H5Pset_fletcher32(plist);
+    if (!empty) { /* an empty one has no chunk to checksum */
+        H5Pset_chunk(plist, rank, chunk);
+        H5Pset_fletcher32(plist);
+    }
     hid_t set = H5Dcreate2(loc, name, type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
-    int empty = dims[0] == 0 || (rank > 1 && dims[1] == 0);
     if (set < 0 || (!empty && H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
         fail(f, name, "could not be written (is the disk full?)");
     if (set >= 0)
@@ -99,11 +104,17 @@ static void write_data(h5 *f, hid_t loc, const char *name, int rank, const hsize
     H5Sclose(space);
 }
 
-static void write_doubles(h5 *f, hid_t loc, const char *name, hsize_t rows, hsize_t cols,
-                          const double *v)
+/* A rows x cols matrix, and a vector of n values. */
+static void write_matrix(h5 *f, hid_t loc, const char *name, hsize_t rows, hsize_t cols,
+                         const double *v)
 {
     hsize_t dims[2] = { rows, cols };
-    write_data(f, loc, name, cols ? 2 : 1, dims, H5T_NATIVE_DOUBLE, v);
+    write_data(f, loc, name, 2, dims, H5T_NATIVE_DOUBLE, v);
+}
+
+static void write_vector(h5 *f, hid_t loc, const char *name, hsize_t n, const double *v)
+{
+    write_data(f, loc, name, 1, &n, H5T_NATIVE_DOUBLE, v);
 }
 
 /* Write n strings as a dataset of fixed-length strings. */
@@ -222,9 +233,9 @@ static void write_design(h5 *f, const mq_study *s)
         memcpy(xi + (size_t)i * (size_t)d, mq_study_point(s, i), sizeof(double) * (size_t)d);
     hid_t g = make_group(f, "/design");
     write_attr_string(f, g, "name", mq_study_design_name(s));
-    write_doubles(f, g, "points", (hsize_t)n, (hsize_t)d, xi);
+    write_matrix(f, g, "points", (hsize_t)n, (hsize_t)d, xi);
     if (mq_study_weights(s))
-        write_doubles(f, g, "weights", (hsize_t)n, 0, mq_study_weights(s));
+        write_vector(f, g, "weights", (hsize_t)n, mq_study_weights(s));
     close_group(g);
     free(xi);
 }
@@ -249,12 +260,12 @@ static void write_inputs(h5 *f, const mq_space *sp)
         if (m > 0) {
             char name[32];
             snprintf(name, sizeof name, "table%d", k + 1);
-            write_doubles(f, g, name, (hsize_t)m, 0, table);
+            write_vector(f, g, name, (hsize_t)m, table);
         }
     }
-    write_doubles(f, g, "parameters", (hsize_t)d, 4, params);
+    write_matrix(f, g, "parameters", (hsize_t)d, 4, params);
     if (mq_space_correlation(sp))
-        write_doubles(f, g, "correlation", (hsize_t)d, (hsize_t)d, mq_space_correlation(sp));
+        write_matrix(f, g, "correlation", (hsize_t)d, (hsize_t)d, mq_space_correlation(sp));
     close_group(g);
     free(params);
 }
@@ -277,12 +288,12 @@ static void write_outputs(h5 *f, const mq_study *s)
         for (int k = 0; k < nt; k++)
             times[k] = mq_study_time(s, k);
         hid_t g = make_group(f, "/outputs");
-        write_doubles(f, g, "times", (hsize_t)nt, 0, times);
+        write_vector(f, g, "times", (hsize_t)nt, times);
         write_strings(f, g, "series", mq_study_series(s), series_name, s);
         write_strings(f, g, "series_units", mq_study_series(s), series_unit, s);
         write_strings(f, g, "scalars", mq_study_scalars(s), scalar_name, s);
         write_strings(f, g, "scalar_units", mq_study_scalars(s), scalar_unit, s);
-        write_doubles(f, g, "values", (hsize_t)n, (hsize_t)nout, Y);
+        write_matrix(f, g, "values", (hsize_t)n, (hsize_t)nout, Y);
         hsize_t dims[1] = { (hsize_t)n };
         write_data(f, g, "state", 1, dims, H5T_NATIVE_SCHAR, state);
         write_strings(f, g, "reasons", n, reason, s);
@@ -323,9 +334,9 @@ static void write_expansion(h5 *f, hid_t g, const mq_surrogate *sur, int nout, i
         hid_t e = H5Gcreate2(g, "expansion", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         if (e < 0)
             fail(f, "/surrogate/expansion", "the group could not be made");
-        write_doubles(f, e, "offsets", (hsize_t)nout + 1, 0, offsets);
-        write_doubles(f, e, "degrees", (hsize_t)total, (hsize_t)d, degrees);
-        write_doubles(f, e, "coefficients", (hsize_t)total, 0, coef);
+        write_vector(f, e, "offsets", (hsize_t)nout + 1, offsets);
+        write_matrix(f, e, "degrees", (hsize_t)total, (hsize_t)d, degrees);
+        write_vector(f, e, "coefficients", (hsize_t)total, coef);
         close_group(e);
     }
     free(offsets);
@@ -346,7 +357,7 @@ static hid_t write_method(h5 *f, const char *name, const mq_component *method,
         fail(f, name, "its options' group could not be made");
     for (int i = 0; i < schema->nparams; i++) {
         mq_value v = mq_params_get(opts, i);
-        write_doubles(f, o, schema->params[i].name, (hsize_t)v.n, 0, v.v);
+        write_vector(f, o, schema->params[i].name, (hsize_t)v.n, v.v);
     }
     close_group(o);
     return g;
@@ -481,21 +492,25 @@ static int data_dims(h5 *f, hid_t loc, const char *name, int optional, hsize_t d
     return rank;
 }
 
-/* Read dataset name of rows x cols (cols 0: a vector) of type into out. */
+/* Read dataset name, a matrix of rows x cols or (cols VECTOR) a vector
+ * of rows values, of type into out. */
 static void read_data(h5 *f, hid_t loc, const char *name, hsize_t rows, hsize_t cols,
                       hid_t type, void *out)
 {
     hsize_t dims[2];
-    int rank = data_dims(f, loc, name, 0, dims);
+    int rank = data_dims(f, loc, name, 0, dims), want = cols == VECTOR ? 1 : 2;
     if (rank < 0)
         return;
-    if (rank != (cols ? 2 : 1) || dims[0] != rows || (cols && dims[1] != cols)) {
-        fail(f, name, "expected %llu x %llu values, got %llu x %llu", (unsigned long long)rows,
-             (unsigned long long)(cols ? cols : 1), (unsigned long long)dims[0],
-             (unsigned long long)(rank > 1 ? dims[1] : 1));
+    if (rank != want || dims[0] != rows || (want == 2 && dims[1] != cols)) {
+        char expected[64], got[64];
+        snprintf(expected, sizeof expected, want == 2 ? "%llu x %llu values" : "%llu values",
+                 (unsigned long long)rows, (unsigned long long)cols);
+        snprintf(got, sizeof got, rank == 2 ? "%llu x %llu" : "%llu",
+                 (unsigned long long)dims[0], (unsigned long long)dims[1]);
+        fail(f, name, "expected %s, got %s", expected, got);
         return;
     }
-    if (rows == 0 || (cols && dims[1] == 0))
+    if (rows == 0 || (want == 2 && cols == 0))
         return;
     hid_t set = H5Dopen2(loc, name, H5P_DEFAULT);
     if (set < 0 || H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
@@ -646,7 +661,7 @@ static void read_design(h5 *f, contents *c)
     read_data(f, g, "points", (hsize_t)c->n, (hsize_t)c->d, H5T_NATIVE_DOUBLE, c->xi);
     if (data_dims(f, g, "weights", 1, dims) >= 0) {
         c->w = block(f, (size_t)c->n, sizeof(double));
-        read_data(f, g, "weights", (hsize_t)c->n, 0, H5T_NATIVE_DOUBLE, c->w);
+        read_data(f, g, "weights", (hsize_t)c->n, VECTOR, H5T_NATIVE_DOUBLE, c->w);
     }
     for (size_t i = 0; !f->failed && i < (size_t)c->n * (size_t)c->d; i++)
         if (!isfinite(c->xi[i]))
@@ -688,7 +703,7 @@ static void read_inputs(h5 *f, contents *c)
             snprintf(name, sizeof name, "table%d", k + 1);
             int m = data_dims(f, g, name, 0, dims) == 1 ? (int)dims[0] : 0;
             double *table = block(f, (size_t)m, sizeof(double));
-            read_data(f, g, name, (hsize_t)m, 0, H5T_NATIVE_DOUBLE, table);
+            read_data(f, g, name, (hsize_t)m, VECTOR, H5T_NATIVE_DOUBLE, table);
             rc = f->failed ? MQ_ERR_INVALID
                  : kind == MQ_DIST_EMPIRICAL ? mq_dist_empirical(&dist, table, m, &inner)
                                              : mq_dist_tabulated(&dist, table, m, &inner);
@@ -716,7 +731,7 @@ static void read_outputs(h5 *f, contents *c)
     c->nm = data_dims(f, g, "scalars", 0, dims) == 1 ? (int)dims[0] : 0;
     c->nout = c->ns * c->nt + c->nm;
     c->times = block(f, (size_t)c->nt, sizeof(double));
-    read_data(f, g, "times", (hsize_t)c->nt, 0, H5T_NATIVE_DOUBLE, c->times);
+    read_data(f, g, "times", (hsize_t)c->nt, VECTOR, H5T_NATIVE_DOUBLE, c->times);
     c->series = read_strings(f, g, "series", c->ns);
     c->series_units = read_strings(f, g, "series_units", c->ns);
     c->scalars = read_strings(f, g, "scalars", c->nm);
@@ -724,7 +739,7 @@ static void read_outputs(h5 *f, contents *c)
     c->Y = block(f, (size_t)c->n * (size_t)c->nout, sizeof(double));
     read_data(f, g, "values", (hsize_t)c->n, (hsize_t)c->nout, H5T_NATIVE_DOUBLE, c->Y);
     c->state = block(f, (size_t)c->n, 1);
-    read_data(f, g, "state", (hsize_t)c->n, 0, H5T_NATIVE_SCHAR, c->state);
+    read_data(f, g, "state", (hsize_t)c->n, VECTOR, H5T_NATIVE_SCHAR, c->state);
     c->reasons = read_strings(f, g, "reasons", c->n);
     for (int i = 0; !f->failed && i < c->n; i++) {
         if (c->state[i] < -1 || c->state[i] > 1)
@@ -800,7 +815,7 @@ static const mq_component *read_method(h5 *f, hid_t g, const char *name,
             fail(f, ps->name, "expected at most 64 values, got %llu", (unsigned long long)dims[0]);
             break;
         }
-        read_data(f, o, ps->name, dims[0], 0, H5T_NATIVE_DOUBLE, v);
+        read_data(f, o, ps->name, dims[0], VECTOR, H5T_NATIVE_DOUBLE, v);
         if (!f->failed && mq_params_set(*opts, i, v, (int)dims[0], &inner) != MQ_OK)
             fail(f, name, "options: %s", inner.msg);
     }
@@ -830,7 +845,7 @@ static mq_surrogate *read_surrogate(h5 *f, hid_t g, mq_study *s, const mq_regist
     hsize_t dims[2];
     if (!f->failed && data_dims(f, g, "state", 1, dims) == 1) {
         unsigned char *bytes = block(f, (size_t)dims[0], 1);
-        read_data(f, g, "state", dims[0], 0, H5T_NATIVE_UCHAR, bytes);
+        read_data(f, g, "state", dims[0], VECTOR, H5T_NATIVE_UCHAR, bytes);
         sur = f->failed ? NULL
                         : mq_surrogate_load(method, opts, s, bytes, (size_t)dims[0], &report,
                                             &inner);

@@ -3,9 +3,9 @@
 -- with their standard errors, quantiles with intervals, probabilities,
 -- densities, samples, Sobol indices with groups, validation errors,
 -- evaluations, coefficients, the CSV exports byte for byte), for Monte
--- Carlo with failed samples, a PCE by regression and by projection, a
--- sparse PCE, a PCE of correlated, empirical and tabulated inputs, and a
--- fit to data. h5dump (from the set-up's hdf5-tools) lists the datasets
+-- Carlo with failed samples and one without random inputs, a PCE by
+-- regression and by projection, a sparse PCE, a PCE of correlated,
+-- empirical and tabulated inputs, and a fit to data. h5dump (from the set-up's hdf5-tools) lists the datasets
 -- mavuq(7) documents. A truncated file, a flipped byte in the outputs, a
 -- file that is not HDF5 and a missing one are refused with a message.
 local check = require "check"
@@ -32,6 +32,11 @@ assert(#mc:failures() > 3, "failed samples to save")
 local mc_path, mc_back = round_trip(mc, "mc")
 assert(mc_back.description == tostring(s), "the description: " .. tostring(mc_back.description))
 refused({ "enrich", "no design to continue" }, mc_back.enrich, mc_back, { samples = 2 })
+
+-- ---- no random input at all: designs of 0 columns ----------------------------
+round_trip(uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.controller.openloop {},
+                         duration = 0.02 }:montecarlo { samples = 3, outputs = { "rz" } },
+           "no_inputs")
 
 -- ---- surrogates of a scenario -------------------------------------------------
 local gust = uq.scenario {
