@@ -531,10 +531,14 @@ static char **read_strings(h5 *f, hid_t loc, const char *name, int n)
     hid_t set = H5Dopen2(loc, name, H5P_DEFAULT), ftype = H5Dget_type(set);
     size_t len = H5Tget_class(ftype) == H5T_STRING && !H5Tis_variable_str(ftype)
                      ? H5Tget_size(ftype) : 0;
-    char **list = len ? malloc(sizeof(char *) * (size_t)(n + 1) + (size_t)n * (len + 1) + 1)
+    int huge = (double)n * (double)(len + 1) > (double)(1 << 30);
+    char **list = len && !huge
+                      ? malloc(sizeof(char *) * (size_t)(n + 1) + (size_t)n * (len + 1) + 1)
                       : NULL;
     if (!len)
         fail(f, name, "expected fixed-length strings");
+    else if (huge)
+        fail(f, name, "expected at most 1 GiB of strings, got %d of %zu bytes", n, len);
     else if (!list)
         fail(f, name, "out of memory");
     if (list) {
@@ -726,10 +730,15 @@ static void read_outputs(h5 *f, contents *c)
 {
     hid_t g = open_group(f, "/outputs", 0);
     hsize_t dims[2];
-    c->nt = data_dims(f, g, "times", 0, dims) == 1 ? (int)dims[0] : 0;
-    c->ns = data_dims(f, g, "series", 0, dims) == 1 ? (int)dims[0] : 0;
-    c->nm = data_dims(f, g, "scalars", 0, dims) == 1 ? (int)dims[0] : 0;
-    c->nout = c->ns * c->nt + c->nm;
+    /* counts beyond 10^8 are refused below, before any product of them */
+    c->nt = data_dims(f, g, "times", 0, dims) == 1 && dims[0] <= 100000000 ? (int)dims[0] : 0;
+    c->ns = data_dims(f, g, "series", 0, dims) == 1 && dims[0] <= 100000000 ? (int)dims[0] : 0;
+    c->nm = data_dims(f, g, "scalars", 0, dims) == 1 && dims[0] <= 100000000 ? (int)dims[0] : 0;
+    double outputs = (double)c->ns * c->nt + c->nm;
+    if (!f->failed && (outputs > 1e9 || (double)c->n * outputs * sizeof(double) > 8.0 * (1 << 30)))
+        fail(f, "/outputs", "expected at most 8 GiB of outputs, got %d samples of %d series x "
+             "%d times and %d scalars", c->n, c->ns, c->nt, c->nm);
+    c->nout = f->failed ? 0 : c->ns * c->nt + c->nm;
     c->times = block(f, (size_t)c->nt, sizeof(double));
     read_data(f, g, "times", (hsize_t)c->nt, VECTOR, H5T_NATIVE_DOUBLE, c->times);
     c->series = read_strings(f, g, "series", c->ns);
