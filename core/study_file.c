@@ -7,9 +7,10 @@
  * the versions that wrote it and what made the samples; groups /design,
  * /inputs, /outputs and, for a surrogate, /surrogate hold datasets of
  * float64, int8, uint8 and fixed-length strings. Every dataset is chunked
- * with a Fletcher-32 checksum and the metadata is written in the 1.8
- * format, which checksums it too, so that a damaged file is refused
- * rather than read as other numbers. The file is written beside its target
+ * with a Fletcher-32 checksum, the metadata is written in the 1.8 format,
+ * which checksums it too, and a digest of every dataset the loader reads
+ * is an attribute of the root, so that a damaged file is refused rather
+ * than read as other numbers. The file is written beside its target
  * and renamed over it once complete (atomic_file.c).
  *
  * A surrogate is kept as its method's name, its options and the bytes of
@@ -46,7 +47,31 @@ typedef struct {
     const char *path;
     mq_error *err;
     int failed;
+    uint64_t digest;   /* of the datasets the loader reads (see add_digest) */
+    int digesting;     /* whether the datasets written or read now are digested */
 } h5;
+
+/* Fold dataset name's bytes (len of them) into f's digest: FNV-1a of the
+ * name and bytes, combined by exclusive or, so that the order in which
+ * datasets are read does not matter. HDF5's checksums miss a damaged
+ * chunk index (its version 1 B-tree has none); the digest, an attribute
+ * of the checksummed root, does not. */
+static void add_digest(h5 *f, hid_t loc, const char *name, const void *bytes, size_t len)
+{
+    if (!f->digesting)
+        return;
+    char path[256] = "";
+    H5Iget_name(loc, path, sizeof path);
+    uint64_t h = 14695981039346656037ULL;
+    for (const char *c = path; *c; c++)
+        h = (h ^ (unsigned char)*c) * 1099511628211ULL;
+    h = (h ^ '/') * 1099511628211ULL;
+    for (const char *c = name; *c; c++)
+        h = (h ^ (unsigned char)*c) * 1099511628211ULL;
+    for (size_t i = 0; i < len; i++)
+        h = (h ^ ((const unsigned char *)bytes)[i]) * 1099511628211ULL;
+    f->digest ^= h;
+}
 
 /* Set the error of f (once): path, the object and why. */
 static void fail(h5 *f, const char *object, const char *fmt, ...)
@@ -98,6 +123,9 @@ static void write_data(h5 *f, hid_t loc, const char *name, int rank, const hsize
     hid_t set = H5Dcreate2(loc, name, type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
     if (set < 0 || (!empty && H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
         fail(f, name, "could not be written (is the disk full?)");
+    if (!empty)
+        add_digest(f, loc, name, data, H5Tget_size(type) * (size_t)dims[0] *
+                                      (size_t)(rank > 1 ? dims[1] : 1));
     if (set >= 0)
         H5Dclose(set);
     H5Pclose(plist);
@@ -355,10 +383,13 @@ static hid_t write_method(h5 *f, const char *name, const mq_component *method,
     hid_t o = f->failed ? -1 : H5Gcreate2(g, "options", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (!f->failed && o < 0)
         fail(f, name, "its options' group could not be made");
+    int digesting = f->digesting;
+    f->digesting = 0; /* options are checked by their schema, which may grow */
     for (int i = 0; i < schema->nparams; i++) {
         mq_value v = mq_params_get(opts, i);
         write_vector(f, o, schema->params[i].name, (hsize_t)v.n, v.v);
     }
+    f->digesting = digesting;
     close_group(o);
     return g;
 }
@@ -380,8 +411,11 @@ static void write_surrogate(h5 *f, const mq_surrogate *sur, const mq_study *s)
     }
     const int *deg;
     const double *c;
-    if (mq_study_outputs(s) > 0 && mq_surrogate_expansion(sur, 0, &deg, &c) >= 0)
+    if (mq_study_outputs(s) > 0 && mq_surrogate_expansion(sur, 0, &deg, &c) >= 0) {
+        f->digesting = 0; /* for other programs: the loader does not read it */
         write_expansion(f, g, sur, mq_study_outputs(s), mq_study_dim(s));
+        f->digesting = 1;
+    }
     close_group(g);
 }
 
@@ -414,7 +448,7 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* errors come back as messages, not on stderr */
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST); /* checksummed metadata */
-    h5 f = { H5Fcreate(out.temp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl), path, err, 0 };
+    h5 f = { H5Fcreate(out.temp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl), path, err, 0, 0, 1 };
     H5Pclose(fapl);
     if (f.file < 0)
         fail(&f, NULL, "could not be created");
@@ -451,6 +485,9 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
         write_surrogate(&f, sur, s);
     if (info && info->fit)
         close_group(write_method(&f, "/fit", info->fit, info->fit_options));
+    char digest[24];
+    snprintf(digest, sizeof digest, "%016llx", (unsigned long long)f.digest);
+    write_attr_string(&f, root, "digest", digest);
     if (f.file >= 0 && H5Fclose(f.file) < 0)
         fail(&f, NULL, "could not be closed (is the disk full?)");
     if (!f.failed && sync_path(out.temp) != 0)
@@ -515,6 +552,8 @@ static void read_data(h5 *f, hid_t loc, const char *name, hsize_t rows, hsize_t 
     hid_t set = H5Dopen2(loc, name, H5P_DEFAULT);
     if (set < 0 || H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
         fail(f, name, "could not be read: the file is damaged (a checksum does not match)");
+    else
+        add_digest(f, loc, name, out, H5Tget_size(type) * (size_t)rows * (size_t)(want == 2 ? cols : 1));
     if (set >= 0)
         H5Dclose(set);
 }
@@ -546,6 +585,8 @@ static char **read_strings(h5 *f, hid_t loc, const char *name, int n)
         hid_t mtype = string_type(len);
         if (!raw || (n > 0 && H5Dread(set, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw) < 0))
             fail(f, name, "could not be read: the file is damaged (a checksum does not match)");
+        else if (n > 0)
+            add_digest(f, loc, name, raw, (size_t)n * len);
         for (int i = 0; raw && !f->failed && i < n; i++) {
             list[i] = text + (size_t)i * (len + 1);
             memcpy(list[i], raw + (size_t)i * len, len);
@@ -814,6 +855,8 @@ static const mq_component *read_method(h5 *f, hid_t g, const char *name,
     hid_t o = f->failed ? -1 : H5Gopen2(g, "options", H5P_DEFAULT);
     if (!f->failed && o < 0)
         fail(f, name, "missing: the group options");
+    int digesting = f->digesting;
+    f->digesting = 0; /* as written */
     for (int i = 0; *opts && !f->failed && i < method->schema.nparams; i++) {
         const mq_param *ps = &method->schema.params[i];
         hsize_t dims[2];
@@ -828,6 +871,7 @@ static const mq_component *read_method(h5 *f, hid_t g, const char *name,
         if (!f->failed && mq_params_set(*opts, i, v, (int)dims[0], &inner) != MQ_OK)
             fail(f, name, "options: %s", inner.msg);
     }
+    f->digesting = digesting;
     close_group(o);
     if (f->failed) {
         mq_params_free(*opts);
@@ -902,7 +946,7 @@ mq_result *mq_result_load(const char *path, const mq_registry *reg, mq_study_inf
     mq_study_info got;
     memset(&got, 0, sizeof got);
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-    h5 f = { -1, path, err, 0 };
+    h5 f = { -1, path, err, 0, 0, 1 };
     if (access(path, R_OK) != 0)
         fail(&f, NULL, "cannot be read: %s", strerror(errno));
     else if (H5Fis_hdf5(path) <= 0)
@@ -939,6 +983,11 @@ mq_result *mq_result_load(const char *path, const mq_registry *reg, mq_study_inf
         mq_surrogate_free(sur);
     mq_study_free(s); /* the result holds it */
     read_info(&f, reg, &got);
+    char *digest = read_attr_string(&f, f.file, "digest", 0), computed[24];
+    snprintf(computed, sizeof computed, "%016llx", (unsigned long long)f.digest);
+    if (digest && strcmp(digest, computed) != 0)
+        fail(&f, NULL, "the file is damaged: its contents do not match their digest");
+    free(digest);
     if (f.file >= 0)
         H5Fclose(f.file);
     if (f.failed || !info)

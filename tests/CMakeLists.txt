@@ -88,6 +88,18 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
 endforeach()
 
+# Fault injection on study files. HDF5 1.10 keeps memory on the error paths
+# of damaged files: under the sanitizers its allocations are left out of
+# the leak check (lsan_hdf5.supp), every memory error still stops the test.
+add_test(NAME lua_study_damage COMMAND mavuq_shell ${_lua_dir}/study_damage.lua)
+set(_damage_env "LUA_PATH=${_lua_dir}/?.lua")
+if(MAVUQ_SANITIZE)
+  list(APPEND _damage_env
+    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0"
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_hdf5.supp")
+endif()
+set_tests_properties(lua_study_damage PROPERTIES ENVIRONMENT "${_damage_env}")
+
 # MPI ensembles: the Lua test starts mpirun -n 2 itself (as root, which Open
 # MPI refuses unless told so: CI runs as root).
 if(MAVUQ_MPI)
