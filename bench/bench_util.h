@@ -18,6 +18,14 @@ static inline double bench_now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* Seconds of CPU time the process has used, every thread's. */
+static inline double bench_cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static inline int bench_by_value(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -103,7 +111,7 @@ static inline void bench_seed_init(bench_seed *b, const mq_registry *reg)
     int amp = mq_params_index(b->gust, "amplitude", NULL);
     int freq = mq_params_index(b->gust, "frequency", NULL);
     for (int k = 0; k < 6; k++) {
-        b->inputs[k] = (mq_dist){ MQ_DIST_NORMAL, 0, 1 };
+        b->inputs[k] = (mq_dist){ .kind = MQ_DIST_NORMAL, .p1 = 0, .p2 = 1 };
         b->germs[k] = MQ_GERM_NORMAL;
         b->bindings[k] = k < 3 ? (mq_binding){ MQ_PART_DISTURBANCE, amp, k, k, 0.1, 0.2 }
                                : (mq_binding){ MQ_PART_DISTURBANCE, freq, k - 3, k, 0.3, MQ_PI };

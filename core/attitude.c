@@ -16,10 +16,14 @@ void mq_thrust_to_attitude(const double f[3], double yaw, double *thrust, double
     att[2] = yaw;
 }
 
-/* x wrapped into (-pi, pi]. */
+/* x wrapped into (-pi, pi]. Attitude errors are mostly well inside, where
+ * the turn to take is 0 (x + 0.0 is what the formula gives there: x, and +0
+ * for -0), without its division. */
 static double wrap_angle(double x)
 {
     const double pi = 3.14159265358979323846;
+    if (fabs(x) <= 3)
+        return x + 0.0;
     return x - 2 * pi * ceil((x - pi) / (2 * pi));
 }
 

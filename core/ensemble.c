@@ -3,19 +3,26 @@
  *
  * Workers take sample indices from a shared counter; each resolves the
  * random inputs of its sample into plain parameter values on its own copies
- * of the parameter sets, runs the simulation and stores the outputs in the
- * study at the sample's index. Nothing depends on which worker ran which
- * sample, so the study is the same for any number of threads.
+ * of the parameter sets and runs the simulation, which records the kept
+ * channels straight into the sample's row of the study (the worker is the
+ * first to touch that memory); the metrics follow them. Nothing depends on
+ * which worker ran which sample, so the study is the same for any number of
+ * threads.
  */
+#define _DEFAULT_SOURCE /* madvise */
 #include <math.h>
 #include <pthread.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include "blas_threads.h"
 #include "mavuq/uq.h"
+#include "run.h"
+#include "study_row.h"
 
 /* The largest study an ensemble may allocate. */
 #define MAX_STUDY_BYTES (8.0 * (1 << 30))
@@ -27,6 +34,8 @@ typedef struct {
     mq_study *study;
     int nch, ntimes, nmetrics;
     int *channel;            /* run channel of each recorded series */
+    int nrun, nspare;        /* the run's channels, and those the study leaves out */
+    int *slot;               /* per run channel: its series in a row (the first), or -1 */
     mq_progress_fn progress;
     void *ctx;
     const volatile sig_atomic_t *interrupt;
@@ -34,12 +43,13 @@ typedef struct {
     int next, finished, interrupted;
 } shared;
 
-/* One worker's parameter copies, input values and output buffer. */
+/* One worker's parameter copies, input values and where its run records. */
 typedef struct {
     shared *sh;
     mq_params *part[MQ_PARTS];
     double *values;
-    double *outputs;
+    double **series;         /* per run channel: where the sample's run records it */
+    double *spare;           /* the samples of the channels the study leaves out */
 } worker;
 
 /* The parameters of part MQ_PART_* of the spec's loop (NULL when absent). */
@@ -99,6 +109,18 @@ static mq_loop worker_loop(const worker *w, int i)
     return loop;
 }
 
+/* The place of row's series for the run: each kept channel in the row,
+ * the others in w's spare memory. */
+static mq_record_place row_place(worker *w, double *row)
+{
+    const shared *sh = w->sh;
+    size_t nt = (size_t)sh->ntimes;
+    for (int c = 0, spare = 0; c < sh->nrun; c++)
+        w->series[c] = sh->slot[c] >= 0 ? row + (size_t)sh->slot[c] * nt
+                                        : w->spare + (size_t)spare++ * nt;
+    return (mq_record_place){ sh->nrun, sh->ntimes, w->series };
+}
+
 /* Run sample i; store its outputs or why it failed. Returns 0, or 1 when
  * the run was interrupted (the sample stays pending). */
 static int run_sample(worker *w, int i)
@@ -108,8 +130,10 @@ static int run_sample(worker *w, int i)
     mq_error err;
     mq_run *run = NULL;
     mq_loop loop = worker_loop(w, i);
+    double *row = mq_study_row(sh->study, i);
+    mq_record_place place = row_place(w, row);
     if (resolve(w, xi, &err) != MQ_OK ||
-        mq_sim_run(&loop, sh->spec->settings, sh->interrupt, &run, &err) != MQ_OK) {
+        mq_sim_record(&loop, sh->spec->settings, sh->interrupt, &place, &run, &err) != MQ_OK) {
         mq_study_fail(sh->study, i, err.msg);
         return 0;
     }
@@ -125,13 +149,14 @@ static int run_sample(worker *w, int i)
                  sh->nmetrics);
         mq_study_fail(sh->study, i, why);
     } else {
-        double *o = w->outputs;
-        for (int s = 0; s < sh->nch; s++)
-            for (int k = 0; k < sh->ntimes; k++)
-                *o++ = mq_run_value(run, k, sh->channel[s]);
+        size_t nt = (size_t)sh->ntimes;
+        for (int s = 0; s < sh->nch; s++) /* a channel kept twice: the series recorded */
+            if (sh->slot[sh->channel[s]] != s)
+                memcpy(row + s * nt, row + (size_t)sh->slot[sh->channel[s]] * nt,
+                       sizeof(double) * nt);
         for (int m = 0; m < sh->nmetrics; m++)
-            *o++ = mq_run_metric_value(run, m);
-        mq_study_set(sh->study, i, w->outputs);
+            row[(size_t)sh->nch * nt + (size_t)m] = mq_run_metric_value(run, m);
+        mq_study_row_done(sh->study, i);
     }
     mq_run_free(run);
     return interrupted;
@@ -211,6 +236,36 @@ static mq_errcode pick_channels(const mq_ensemble_spec *spec, const mq_run *run,
     return MQ_OK;
 }
 
+/* Each run channel's series in a row (the first that keeps it, or -1)
+ * into sh->slot, and how many the study leaves out. */
+static void find_slots(shared *sh)
+{
+    sh->nspare = 0;
+    for (int c = 0; c < sh->nrun; c++)
+        sh->slot[c] = -1;
+    for (int s = sh->nch - 1; s >= 0; s--)
+        sh->slot[sh->channel[s]] = s;
+    for (int c = 0; c < sh->nrun; c++)
+        sh->nspare += sh->slot[c] < 0;
+}
+
+/* Ask for huge pages under the n rows of study s: the workers that first
+ * write them then fault in 2 MiB at a time rather than 4 KiB (Linux;
+ * elsewhere nothing). */
+static void advise_huge_pages(mq_study *s, int n)
+{
+#ifdef MADV_HUGEPAGE
+    const uintptr_t huge = (uintptr_t)2 << 20;
+    uintptr_t lo = (uintptr_t)mq_study_row(s, 0), hi = (uintptr_t)mq_study_row(s, n);
+    lo = (lo + huge - 1) & ~(huge - 1);
+    hi &= ~(huge - 1);
+    if (hi > lo)
+        madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
+#else
+    (void)s, (void)n;
+#endif
+}
+
 /* Start the workers (already holding their copies) and wait for them. */
 static void run_workers(worker *ws, int threads)
 {
@@ -227,14 +282,15 @@ static void run_workers(worker *ws, int threads)
     free(tid);
 }
 
-/* Copies of the parameter sets and an output buffer for each worker. */
+/* Copies of the parameter sets and the record's places for each worker. */
 static mq_errcode make_workers(shared *sh, worker *ws, int threads, mq_error *err)
 {
     for (int t = 0; t < threads; t++) {
         ws[t].sh = sh;
-        ws[t].outputs = malloc(sizeof(double) * (size_t)(mq_study_outputs(sh->study) + 1));
+        ws[t].series = malloc(sizeof(double *) * (size_t)(sh->nrun + 1));
+        ws[t].spare = malloc(sizeof(double) * ((size_t)sh->nspare * (size_t)sh->ntimes + 1));
         ws[t].values = malloc(sizeof(double) * (size_t)(sh->spec->ninputs + 1));
-        int ok = ws[t].outputs && ws[t].values;
+        int ok = ws[t].series && ws[t].spare && ws[t].values;
         for (int part = 0; part < MQ_PARTS; part++) {
             const mq_params *p = spec_part(sh->spec, part);
             ws[t].part[part] = p ? mq_params_copy(p) : NULL;
@@ -252,7 +308,8 @@ static void free_workers(worker *ws, int threads)
         for (int part = 0; part < MQ_PARTS; part++)
             mq_params_free(ws[t].part[part]);
         free(ws[t].values);
-        free(ws[t].outputs);
+        free(ws[t].series);
+        free(ws[t].spare);
     }
     free(ws);
 }
@@ -281,18 +338,20 @@ mq_errcode mq_ensemble_run(const mq_ensemble_spec *spec, const mq_design *design
         return rc;
     int nch = spec->channels ? spec->nchannels : mq_run_channels(nominal);
     int ntimes = mq_run_samples(nominal), nmetrics = mq_run_metric_count(nominal);
-    int *channel = malloc(sizeof(int) * (size_t)(nch + 1));
+    int nrun = mq_run_channels(nominal);
+    int *channel = malloc(sizeof(int) * (size_t)(nch + nrun + 1));
     const char **names = malloc(sizeof(char *) * 2 * (size_t)(nch + nmetrics + 1));
     const char **units = names + nch + nmetrics + 1;
     double *times = malloc(sizeof(double) * (size_t)(ntimes + 1));
     worker *ws = calloc((size_t)threads, sizeof *ws);
-    shared sh = { spec, design, NULL, nch, ntimes, nmetrics, channel, progress, ctx, interrupt,
-                  PTHREAD_MUTEX_INITIALIZER, 0, 0, 0 };
+    shared sh = { spec, design, NULL, nch, ntimes, nmetrics, channel, nrun, 0, channel + nch,
+                  progress, ctx, interrupt, PTHREAD_MUTEX_INITIALIZER, 0, 0, 0 };
     if (!channel || !names || !times || !ws)
         rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
     if (rc == MQ_OK)
         rc = pick_channels(spec, nominal, channel, names, err);
     if (rc == MQ_OK) {
+        find_slots(&sh);
         for (int k = 0; k < ntimes; k++)
             times[k] = mq_run_time(nominal, k);
         for (int c = 0; c < nch; c++)
@@ -305,6 +364,8 @@ mq_errcode mq_ensemble_run(const mq_ensemble_spec *spec, const mq_design *design
                                  units + nch, spec->inputs, spec->input_names,
                                  spec->correlation };
         sh.study = mq_study_new(design, &shape, MAX_STUDY_BYTES, err);
+        if (sh.study)
+            advise_huge_pages(sh.study, design->n);
         rc = sh.study ? make_workers(&sh, ws, threads, err) : err->code;
     }
     if (rc == MQ_OK) {

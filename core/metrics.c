@@ -50,7 +50,7 @@ static void add(mq_run *run, const char *name, const char *unit, double value)
 
 static double value(const mq_run *run, int k, int c)
 {
-    return run->data[(size_t)k * (size_t)run->nch + (size_t)c];
+    return run->series[c][k];
 }
 
 /* RMS of channel a minus channel b over the output samples. */

@@ -40,7 +40,8 @@ static mq_errcode alloc_channels(mq_run *run, int nlists, const mq_channel *cons
 }
 
 mq_run *mq_run_alloc(int nlists, const mq_channel *const *lists, const int *counts,
-                     int signal_list, long long cap, mq_error *err)
+                     int signal_list, long long cap, const mq_record_place *place,
+                     mq_error *err)
 {
     int nch = 0, signal0 = 0;
     for (int l = 0; l < nlists; l++) {
@@ -64,23 +65,27 @@ mq_run *mq_run_alloc(int nlists, const mq_channel *const *lists, const int *coun
         run->signal0 = signal0;
         run->nsignals = ns;
         run->times = malloc(sizeof(double) * (size_t)cap);
-        run->data = malloc(sizeof(double) * (size_t)cap * (size_t)(nch > 0 ? nch : 1));
+        run->series = malloc(sizeof(double *) * (size_t)(nch > 0 ? nch : 1));
+        if (!place)
+            run->data = malloc(sizeof(double) * (size_t)cap * (size_t)(nch > 0 ? nch : 1));
         run->signal_iadu = calloc((size_t)(ns > 0 ? ns : 1), sizeof(double));
         run->signal_max = calloc((size_t)(ns > 0 ? ns : 1), sizeof(double));
     }
-    if (!run || !run->times || !run->data || !run->signal_iadu || !run->signal_max ||
-        alloc_channels(run, nlists, lists, counts) != MQ_OK) {
+    if (!run || !run->times || !run->series || (!place && !run->data) || !run->signal_iadu ||
+        !run->signal_max || alloc_channels(run, nlists, lists, counts) != MQ_OK) {
         mq_run_free(run);
         mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the record of %lld samples", cap);
         return NULL;
     }
+    for (int c = 0; c < nch; c++)
+        run->series[c] = place ? place->series[c] : run->data + (size_t)c * (size_t)cap;
     return run;
 }
 
 void mq_run_record(mq_run *run, double t, const double *row)
 {
-    memcpy(run->data + (size_t)run->nsamples * (size_t)run->nch, row,
-           sizeof(double) * (size_t)run->nch);
+    for (int c = 0; c < run->nch; c++)
+        run->series[c][run->nsamples] = row[c];
     run->times[run->nsamples++] = t;
 }
 
@@ -90,6 +95,7 @@ void mq_run_free(mq_run *run)
         return;
     free(run->channels);
     free(run->times);
+    free(run->series);
     free(run->data);
     free(run->signal_iadu);
     free(run->signal_max);
@@ -154,7 +160,7 @@ double mq_run_time(const mq_run *run, int k)
 
 double mq_run_value(const mq_run *run, int k, int c)
 {
-    return run->data[(size_t)k * (size_t)run->nch + (size_t)c];
+    return run->series[c][k];
 }
 
 int mq_run_metric_count(const mq_run *run)

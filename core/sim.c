@@ -54,9 +54,16 @@ typedef struct {
     long long steps, stride; /* steps in all, steps between recorded samples */
 } plan;
 
-/* Whether every value of d is finite; if not, says which one in msg. */
+/* Whether every value of d is finite; if not, says which one in msg. A
+ * value that is not makes their sum not finite either, so the sum is
+ * looked at first. */
 static int wrench_is_finite(const mq_wrench *d, char *msg, size_t len)
 {
+    double all = 0;
+    for (int i = 0; i < 3; i++)
+        all += d->force[i] + d->torque[i] + d->wind[i];
+    if (isfinite(all))
+        return 1;
     static const char *const parts[] = { "force", "torque", "wind" };
     const double *v[] = { d->force, d->torque, d->wind };
     for (int p = 0; p < 3; p++)
@@ -68,13 +75,13 @@ static int wrench_is_finite(const mq_wrench *d, char *msg, size_t len)
                          i + 1, given);
                 return 0;
             }
-    return 1;
+    return 1; /* the sum overflowed */
 }
 
-/* The disturbances summed at (t, x); a failure is kept in s. */
-static mq_wrench disturbance_sum(loop_state *s, double t, const double *x)
+/* The disturbances summed at (t, x) into sum; a failure is kept in s. */
+static void disturbance_sum(loop_state *s, double t, const double *x, mq_wrench *sum)
 {
-    mq_wrench sum = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
+    *sum = (mq_wrench){ { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
     for (int j = 0; j < s->ndist && !s->dist_failed; j++) {
         mq_wrench d = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
         s->dist_msg[0] = '\0';
@@ -85,19 +92,19 @@ static mq_wrench disturbance_sum(loop_state *s, double t, const double *x)
             s->dist_failed = j + 1;
         }
         for (int i = 0; i < 3; i++) {
-            sum.force[i] += d.force[i];
-            sum.torque[i] += d.torque[i];
-            sum.wind[i] += d.wind[i];
+            sum->force[i] += d.force[i];
+            sum->torque[i] += d.torque[i];
+            sum->wind[i] += d.wind[i];
         }
     }
-    return sum;
 }
 
 /* dx at (t, x): the disturbances at this stage time, then the plant. */
 static void loop_deriv(void *ctx, double t, const double *x, double *dx)
 {
     loop_state *s = ctx;
-    mq_wrench d = disturbance_sum(s, t, x);
+    mq_wrench d;
+    disturbance_sum(s, t, x, &d);
     s->plant->deriv(s->plant_self, t, x, s->u, &d, dx);
 }
 
@@ -320,7 +327,8 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
             if (s->mission)
                 mq_mission_reference(s->mission, t, ref, vref);
             if (s->ndist > 0) {
-                mq_wrench d = disturbance_sum(s, t, x);
+                mq_wrench d;
+                disturbance_sum(s, t, x, &d);
                 if (s->dist_failed) {
                     fail_in(run, t, "disturbance", s->dist_name[s->dist_failed - 1], s->dist_msg);
                     return;
@@ -362,6 +370,13 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
 mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
                       const volatile sig_atomic_t *interrupt, mq_run **out, mq_error *err)
 {
+    return mq_sim_record(loop, settings, interrupt, NULL, out, err);
+}
+
+mq_errcode mq_sim_record(const mq_loop *loop, const mq_params *settings,
+                         const volatile sig_atomic_t *interrupt, const mq_record_place *place,
+                         mq_run **out, mq_error *err)
+{
     *out = NULL;
     plan pl = { 0 };
     mq_errcode rc = read_settings(settings, &pl, err);
@@ -400,7 +415,14 @@ mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
     int nx = s.plant->nx, counts[5] = { nx, s.plant->nu, s.ctrl->nsignals, s.mission ? 3 : 0,
                                         s.ndist > 0 ? 9 : 0 };
     long long cap = pl.steps / pl.stride + 1 + (pl.steps % pl.stride != 0);
-    mq_run *run = mq_run_alloc(5, lists, counts, 2, cap, err);
+    int nch = counts[0] + counts[1] + counts[2] + counts[3] + counts[4];
+    if (place && (place->nch != nch || place->cap != cap)) {
+        destroy_instances(loop, &s);
+        return mq_error_set(err, MQ_ERR_INVALID, "the record has %d channels of %lld samples, "
+                            "the place given for it %d of %lld", nch, cap, place->nch,
+                            place->cap);
+    }
+    mq_run *run = mq_run_alloc(5, lists, counts, 2, cap, place, err);
     int nrow = run ? run->nch : 0;
     double *buf = run ? calloc((size_t)(nrow + counts[2] + 5 * nx + 1), sizeof(double)) : NULL;
     if (!buf) {

@@ -609,3 +609,13 @@ double mq_study_value(const mq_study *s, int i, int o)
 {
     return s->Y[(size_t)i * (size_t)s->nout + (size_t)o];
 }
+
+double *mq_study_row(mq_study *s, int i)
+{
+    return s->Y + (size_t)i * (size_t)s->nout;
+}
+
+void mq_study_row_done(mq_study *s, int i)
+{
+    s->state[i] = 1;
+}

@@ -180,6 +180,18 @@ static void test_sine_gust(void)
         }
         mq_instance_free(self);
     }
+    /* the law at the last time asked is kept: asked again, and after an
+     * earlier time, the same numbers (on the torque, as p was left above) */
+    void *kept = make_disturbance(gust, p, 1e-3, 5, 0);
+    double x0[16] = { 0 };
+    const double ts[] = { 0.25, 0.25, 0.1, 0.25, 0 };
+    for (int j = 0; j < 5; j++) {
+        mq_wrench w = eval_disturbance(gust, kept, ts[j], x0);
+        for (int i = 0; i < 3; i++)
+            CHECK(w.torque[i] == amp[i] * sin(freq[i] * ts[j]), "t = %g: got %.17g", ts[j],
+                  w.torque[i]);
+    }
+    mq_instance_free(kept);
     /* the defaults: the seed's nominal gust, 0.2 N and pi rad/s on every axis */
     mq_params *d = mq_params_new(&gust->schema);
     void *self = make_disturbance(gust, d, 1e-3, 5, 0);

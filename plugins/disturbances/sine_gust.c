@@ -36,9 +36,13 @@ static const mq_param params[P_COUNT] = {
       "what the law drives: the force (ground frame) or the torque T^d (body frame)" },
 };
 
+/* RK4 asks for every stage time twice in a row or across steps (the two
+ * middle stages share theirs, a step's last is the next one's first, an
+ * output time is a step's first), so the law at the last time asked is kept. */
 typedef struct {
     double amp[3], freq[3];
     int on_torque;
+    double t, value[3];       /* the last time asked (NaN: none) and the law there */
 } sine_gust;
 
 static void *create(const mq_component *component, const mq_value *p, const mq_env *env,
@@ -51,6 +55,7 @@ static void *create(const mq_component *component, const mq_value *p, const mq_e
         return NULL;
     }
     s->on_torque = p[P_ACTS_ON].v[0] == 1;
+    s->t = NAN;
     for (int i = 0; i < 3; i++) {
         s->amp[i] = p[P_AMP].v[i];
         s->freq[i] = p[P_FREQ].v[i];
@@ -61,10 +66,15 @@ static void *create(const mq_component *component, const mq_value *p, const mq_e
 static int eval(void *self, double t, const double *x, mq_wrench *out, char *err, size_t errlen)
 {
     (void)x, (void)err, (void)errlen;
-    const sine_gust *s = self;
+    sine_gust *s = self;
+    if (t != s->t) {
+        for (int i = 0; i < 3; i++)
+            s->value[i] = s->amp[i] * sin(s->freq[i] * t);
+        s->t = t;
+    }
     double *target = s->on_torque ? out->torque : out->force;
     for (int i = 0; i < 3; i++)
-        target[i] = s->amp[i] * sin(s->freq[i] * t);
+        target[i] = s->value[i];
     return 0;
 }
 
