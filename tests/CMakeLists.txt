@@ -86,6 +86,9 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
+  if(MAVUQ_SANITIZE) # a statistical test may run fewer repetitions there (bootstrap.lua)
+    set_property(TEST lua_${t} APPEND PROPERTY ENVIRONMENT "MAVUQ_SANITIZED=1")
+  endif()
 endforeach()
 
 # Fault injection on study files. HDF5 1.10 keeps memory on the error paths

@@ -11,7 +11,12 @@ local ishigami, inputs, V = ish.f, ish.inputs, ish.V
 local S1, S2, S13 = ish.S1, ish.S2, ish.S13
 local truth = { first = { x1 = S1, x2 = S2, x3 = 0 }, total = { x1 = S1 + S13, x2 = S2, x3 = S13 } }
 
-local REPS = 100
+-- Under the sanitizers (MAVUQ_SANITIZED, set by the build) 25 repetitions
+-- run the same code for memory errors, and 19 coverings are asked
+-- (Binomial(25, 0.95) is below 19 with probability 2e-4); the release
+-- build runs the 100.
+local sanitized = os.getenv("MAVUQ_SANITIZED") ~= nil
+local REPS, ENOUGH = sanitized and 25 or 100, sanitized and 19 or 88
 local covered = { first = {}, total = {}, mean = 0, std = 0 }
 for rep = 1, REPS do
   local p = uq.pce(ishigami, inputs, { order = 8, samples = 400, seed = rep, design = "mc" })
@@ -35,7 +40,7 @@ local line = {}
 for _, kind in ipairs { "first", "total" } do
   for _, name in ipairs { "x1", "x2", "x3" } do
     line[#line + 1] = string.format("%s %s %d", kind, name, covered[kind][name])
-    assert(covered[kind][name] >= 88, string.format("PCE bootstrap %s %s covered %d of %d",
+    assert(covered[kind][name] >= ENOUGH, string.format("PCE bootstrap %s %s covered %d of %d",
                                                     kind, name, covered[kind][name], REPS))
   end
 end

@@ -4,8 +4,8 @@
 -- bit, the result of the same script in one process: PCEs on one and on
 -- two threads a rank, a Monte Carlo whose samples fail on both ranks
 -- (reported with their reasons like local ones), a Lua function's. Only
--- rank 0 prints; an error on any rank, or SIGTERM to mpirun, stops the job
--- with a failure.
+-- rank 0 prints; an error on any rank, or SIGTERM to the ranks, stops the
+-- job with a failure.
 local check = require "check"
 local same, queries = check.same, check.queries
 uq.quiet(true)
@@ -38,7 +38,7 @@ assert(job("print('rank', uq.rank())", "empty.lua"), check.read(dir .. "/stderr"
 assert(check.read(dir .. "/stdout") == "rank\t0\t2\n", "rank 0 of 2 prints its rank")
 assert(not job("if uq.rank() == 1 then error('stop here') end"), "the job failed")
 
--- SIGTERM to mpirun (what a batch system sends) stops both ranks: the
+-- SIGTERM to the ranks (what SLURM sends a job's tasks) stops both: the
 -- ensemble stops, the script at its next line, the job with a failure
 f = assert(io.open(dir .. "/long.lua", "w"))
 f:write([[
@@ -46,15 +46,18 @@ uq.quiet(true)
 local s = uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
   disturbance = uq.disturbance.sine_gust { amplitude = { uq.normal(0.2, 0.05), 0.2, 0.2 } },
   waypoints = { { 0, 0, 0 }, { 2, 0, 1 } }, speed = 1 }
-io.open("started", "w"):close()
+local pid = assert(io.open("/proc/self/stat")):read("n")
+local mark = assert(io.open("pid" .. uq.rank(), "w"))
+mark:write(pid, "\n")
+mark:close()
 local r = s:montecarlo { samples = 1000000, outputs = { "rx" } }
 print("not reached", r.done)
 ]])
 f:close()
 assert(os.execute(string.format("cd %s && (%q -n 2 --oversubscribe %q long.lua >stdout 2>stderr "
-                                .. "& pid=$!; n=0; while [ ! -f started ] && [ $n -lt 600 ]; "
-                                .. "do sleep 0.1; n=$((n + 1)); done; sleep 1; "
-                                .. "kill -TERM $pid; wait $pid; "
+                                .. "& job=$!; n=0; while [ ! -f pid0 -o ! -f pid1 ] && "
+                                .. "[ $n -lt 600 ]; do sleep 0.1; n=$((n + 1)); done; sleep 1; "
+                                .. "kill -TERM $(cat pid0) $(cat pid1); wait $job; "
                                 .. "echo $? >status)", dir, mpiexec, mavuq)))
 assert(tonumber(check.read(dir .. "/status")) ~= 0, "the stopped job fails")
 assert(check.read(dir .. "/stderr"):find("interrupted", 1, true), check.read(dir .. "/stderr"))
