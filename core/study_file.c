@@ -169,22 +169,9 @@ static void write_strings(h5 *f, hid_t loc, const char *name, int n,
     free(buf);
 }
 
-static void write_attr_string(h5 *f, hid_t loc, const char *name, const char *v)
-{
-    if (f->failed)
-        return;
-    hid_t type = string_type(strlen(v) + 1), space = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-    if (a < 0 || H5Awrite(a, type, v) < 0)
-        fail(f, name, "the attribute could not be written");
-    if (a >= 0)
-        H5Aclose(a);
-    H5Sclose(space);
-    H5Tclose(type);
-}
-
-/* Write the number attribute name of loc: *v of the native type. */
-static void write_attr_number(h5 *f, hid_t loc, const char *name, hid_t type, const void *v)
+/* Write the attribute name of loc: *v of type (a native number, or a
+ * string type). */
+static void write_attr(h5 *f, hid_t loc, const char *name, hid_t type, const void *v)
 {
     if (f->failed)
         return;
@@ -195,6 +182,13 @@ static void write_attr_number(h5 *f, hid_t loc, const char *name, hid_t type, co
     if (a >= 0)
         H5Aclose(a);
     H5Sclose(space);
+}
+
+static void write_attr_string(h5 *f, hid_t loc, const char *name, const char *v)
+{
+    hid_t type = string_type(strlen(v) + 1);
+    write_attr(f, loc, name, type, v);
+    H5Tclose(type);
 }
 
 static hid_t make_group(h5 *f, const char *name)
@@ -397,7 +391,7 @@ static hid_t write_method(h5 *f, const char *name, const mq_component *method,
 static void write_surrogate(h5 *f, const mq_surrogate *sur, const mq_study *s)
 {
     hid_t g = write_method(f, "/surrogate", mq_surrogate_method(sur), mq_surrogate_options(sur));
-    write_attr_number(f, g, "condition", H5T_NATIVE_DOUBLE, &mq_surrogate_report(sur)->condition);
+    write_attr(f, g, "condition", H5T_NATIVE_DOUBLE, &mq_surrogate_report(sur)->condition);
     write_attr_string(f, g, "warning", mq_surrogate_report(sur)->warning);
     size_t len = 0;
     mq_error inner;
@@ -465,7 +459,7 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
     hid_t root = f.file;
     write_attr_string(&f, root, "format", FORMAT_NAME);
     int version = MQ_STUDY_FORMAT;
-    write_attr_number(&f, root, "format_version", H5T_NATIVE_INT, &version);
+    write_attr(&f, root, "format_version", H5T_NATIVE_INT, &version);
     write_attr_string(&f, root, "mavuq_version", MQ_VERSION_STRING);
     write_attr_string(&f, root, "abi", abi);
     write_attr_string(&f, root, "hdf5_version", hdf5);
@@ -475,8 +469,8 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
     if (info && info->fingerprint)
         write_attr_string(&f, root, "fingerprint", info->fingerprint);
     if (info && info->shards > 0) {
-        write_attr_number(&f, root, "shard", H5T_NATIVE_INT, &info->shard);
-        write_attr_number(&f, root, "shards", H5T_NATIVE_INT, &info->shards);
+        write_attr(&f, root, "shard", H5T_NATIVE_INT, &info->shard);
+        write_attr(&f, root, "shards", H5T_NATIVE_INT, &info->shards);
     }
     write_design(&f, s);
     write_inputs(&f, mq_study_space(s));

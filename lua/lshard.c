@@ -28,6 +28,7 @@
 #include "lcomponents.h"
 #include "lresult.h"
 #include "lshard.h"
+#include "lstudy.h"
 #include "lutil.h"
 
 #define SHARD_KEY "mavuq.shard" /* in the Lua registry: { shard =, shards =, saved = } */
@@ -112,16 +113,13 @@ void lbind_shard_save(lua_State *L, int result, const model *fit, const char *fn
     char path[64];
     snprintf(path, sizeof path, "shard%dof%d.%d.h5", shard, shards, k);
     result_box *b = lua_touserdata(L, result);
-    lbind_push_origin(L, result);
-    lua_getfield(L, -1, "source");
-    mq_study_info info = { luaL_tolstring(L, -1, NULL), fit ? fit->c : NULL, fit ? fit->p : NULL,
+    lbind_push_description(L, result);
+    mq_study_info info = { lua_tostring(L, -1), fit ? fit->c : NULL, fit ? fit->p : NULL,
                            shard, shards, NULL };
-    if (lua_isfunction(L, -2))
-        info.description = "a Lua function of its inputs";
     mq_error err;
     if (mq_result_save(b->r, path, &info, &err) != MQ_OK)
         luaL_error(L, "%s: shard %d/%d: %s", fn, shard, shards, err.msg);
-    lua_pop(L, 3);
+    lua_pop(L, 1);
     const mq_study *s = mq_result_study(b->r);
     int lo, hi;
     lbind_shard_range(L, mq_study_samples(s), &lo, &hi);

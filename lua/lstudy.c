@@ -18,9 +18,7 @@
 #include "lstudy.h"
 #include "lutil.h"
 
-/* Push the description of the result at idx: its origin's, or what made
- * its samples ("" when it is not known). */
-static void push_description(lua_State *L, int idx)
+void lbind_push_description(lua_State *L, int idx)
 {
     if (lbind_push_origin(L, idx) != LUA_TTABLE) {
         lua_pop(L, 1);
@@ -62,7 +60,7 @@ static int result_save(lua_State *L)
     else {
         if (opts)
             lua_pop(L, 1);
-        push_description(L, 1);
+        lbind_push_description(L, 1);
     }
     mq_study_info info = { lua_tostring(L, -1), NULL, NULL, 0, 0, NULL };
     mq_error err;

@@ -36,15 +36,8 @@ for rep = 1, REPS do
     covered.std = covered.std + ((slo <= math.sqrt(V) and math.sqrt(V) <= shi) and 1 or 0)
   end
 end
-local line = {}
-for _, kind in ipairs { "first", "total" } do
-  for _, name in ipairs { "x1", "x2", "x3" } do
-    line[#line + 1] = string.format("%s %s %d", kind, name, covered[kind][name])
-    assert(covered[kind][name] >= ENOUGH, string.format("PCE bootstrap %s %s covered %d of %d",
-                                                    kind, name, covered[kind][name], REPS))
-  end
-end
-print("bootstrap: PCE 95% interval coverage over " .. REPS .. ": " .. table.concat(line, ", ")
+print("bootstrap: PCE 95% interval coverage over " .. REPS .. ": "
+      .. check.coverage(covered, ENOUGH, REPS, "PCE bootstrap")
       .. string.format("; mean %d and std %d of 20", covered.mean, covered.std))
 assert(covered.mean >= 15 and covered.std >= 15, "the moments' intervals")
 

@@ -44,6 +44,21 @@ function check.ishigami()
   }
 end
 
+-- The coverage counts covered[kind][name] of the first and total indices
+-- of x1, x2, x3 as one line "first x1 94, ...", each checked to be at least
+-- enough of reps (what names the estimator in the error).
+function check.coverage(covered, enough, reps, what)
+  local line = {}
+  for _, kind in ipairs { "first", "total" } do
+    for _, name in ipairs { "x1", "x2", "x3" } do
+      line[#line + 1] = string.format("%s %s %d", kind, name, covered[kind][name])
+      assert(covered[kind][name] >= enough, string.format("%s %s %s covered %d of %d", what,
+                                                          kind, name, covered[kind][name], reps))
+    end
+  end
+  return table.concat(line, ", ")
+end
+
 -- A new empty directory (its path), for a test's files.
 function check.tempdir()
   local dir = os.tmpname()

@@ -46,16 +46,8 @@ for rep = 1, REPS do
     end
   end
 end
-local line = {}
-for _, kind in ipairs { "first", "total" } do
-  for _, name in ipairs { "x1", "x2", "x3" } do
-    line[#line + 1] = string.format("%s %s %d", kind, name, covered[kind][name])
-    assert(covered[kind][name] >= 88, string.format("pick-freeze %s %s covered %d of %d", kind,
-                                                    name, covered[kind][name], REPS))
-  end
-end
 print("sensitivity: pick-freeze 95% bootstrap coverage over " .. REPS .. ": " ..
-      table.concat(line, ", "))
+      check.coverage(covered, 88, REPS, "pick-freeze"))
 -- a large estimate is near the analytic values
 local big = uq.sobol(ishigami, inputs, { samples = 50000, bootstrap = 0 }).y
 check.near(big.first.x1, S1, 0.02, "pick-freeze S1")
