@@ -5,9 +5,19 @@ foreach(b IN LISTS _benches)
   add_executable(${b} EXCLUDE_FROM_ALL ${b}.c)
   target_link_libraries(${b} PRIVATE mavuq_flags mavuq ${MATH_LIBRARY})
 endforeach()
+# The MPI speed-up, when MPI is built (Open MPI refuses to run as root
+# unless told so, as the MPI test does).
+set(_mpi_bench)
+if(MAVUQ_MPI)
+  set(_mpi_bench COMMAND ${CMAKE_COMMAND} -E env OMPI_ALLOW_RUN_AS_ROOT=1
+                 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 $<TARGET_FILE:mavuq_shell>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/mpi_speedup.lua ${MPIEXEC_EXECUTABLE})
+endif()
 add_custom_target(bench COMMAND bench_plant COMMAND bench_closed_loop COMMAND bench_pce
                   COMMAND bench_ensemble COMMAND bench_sparse
                   COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/sparse_accuracy.lua
                   COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/quantile_band.lua
                   COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/pick_freeze.lua
+                  COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/streaming.lua
+                  ${_mpi_bench}
                   DEPENDS ${_benches} mavuq_shell USES_TERMINAL)

@@ -83,6 +83,8 @@ mq_errcode mq_cluster_gather(mq_study *s, mq_error *err)
     int size = mq_cluster_size(), rank = mq_cluster_rank();
     if (size == 1)
         return MQ_OK;
+    if (mq_study_need_samples(s, "gather", err) != MQ_OK) /* the same on every rank */
+        return MQ_ERR_INVALID;
     int n = mq_study_samples(s), nout = mq_study_outputs(s);
     int shape[2] = { n, nout }, low[2], high[2];
     MPI_Allreduce(shape, low, 2, MPI_INT, MPI_MIN, MPI_COMM_WORLD);

@@ -139,6 +139,8 @@ mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshol
     mq_study *study = mq_result_study(r);
     mq_surrogate *s = mq_result_surrogate(r);
     if (!s) {
+        if (mq_study_need_samples(study, "probability", err) != MQ_OK)
+            return MQ_ERR_INVALID;
         double *y = malloc(sizeof(double) * (size_t)(mq_study_samples(study) + 1));
         if (!y)
             return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");

@@ -21,7 +21,9 @@ struct mq_result {
 mq_result *mq_result_new(mq_study *study, mq_surrogate *surrogate, mq_error *err)
 {
     mq_result *r = calloc(1, sizeof *r);
-    int room = surrogate ? MQ_SURROGATE_DRAWS : mq_study_samples(study);
+    int room = surrogate                         ? MQ_SURROGATE_DRAWS
+               : mq_study_keeps_samples(study) ? mq_study_samples(study)
+                                               : 1;
     if (r && !(r->work = malloc(sizeof(double) * (size_t)(room > 0 ? room : 1)))) {
         free(r);
         r = NULL;
@@ -59,7 +61,9 @@ mq_surrogate *mq_result_surrogate(const mq_result *r)
 void mq_result_stats(mq_result *r, int o, mq_sample_stats *out)
 {
     if (!r->surrogate) {
-        mq_sample_stats_compute(r->work, mq_study_column(r->study, o, r->work), out);
+        mq_moments m;
+        mq_study_moments(r->study, o, &m);
+        mq_moments_stats(&m, out);
         return;
     }
     mq_surrogate_moments(r->surrogate, o, &out->mean, &out->var);
@@ -190,6 +194,8 @@ mq_errcode mq_result_quantiles(mq_result *r, int first, int count, int nq, const
             return mq_error_set(err, MQ_ERR_INVALID, "q: expected a number in [0, 1], got %g",
                                 q[m]);
     if (!r->surrogate) {
+        if (mq_study_need_samples(r->study, "quantiles", err) != MQ_OK)
+            return MQ_ERR_INVALID;
         for (int k = 0; k < count; k++) {
             int done = mq_study_column(r->study, first + k, r->work);
             if (done < 1)
@@ -298,6 +304,8 @@ mq_errcode mq_result_write_samples(const mq_result *r, const char *path, mq_erro
     const mq_space *sp = mq_study_space(s);
     int d = mq_study_dim(s), ns = mq_study_series(s), nt = mq_study_times(s);
     int nm = mq_study_scalars(s), n = mq_study_samples(s);
+    if (mq_study_need_samples(s, "samples CSV", err) != MQ_OK)
+        return MQ_ERR_INVALID;
     double *x = malloc(sizeof(double) * (size_t)(d + 1));
     mq_atomic_file out;
     if (!x)

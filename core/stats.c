@@ -7,34 +7,9 @@
 
 void mq_sample_stats_compute(const double *y, int n, mq_sample_stats *out)
 {
-    *out = (mq_sample_stats){ NAN, NAN, NAN, NAN, NAN, NAN };
-    if (n < 1)
-        return; /* no sample: nothing is defined */
-    if (n < 2) {
-        out->mean = y[0]; /* one sample: a mean, no spread */
-        return;
-    }
-    double mean = 0;
-    for (int i = 0; i < n; i++)
-        mean += y[i];
-    mean /= n;
-    double m2 = 0, m4 = 0;
-    for (int i = 0; i < n; i++) {
-        double e = y[i] - mean, e2 = e * e;
-        m2 += e2;
-        m4 += e2 * e2;
-    }
-    m2 /= n;
-    m4 /= n;
-    double var = m2 * n / (n - 1);
-    /* Var(s^2) = (mu4 - (n - 3)/(n - 1) sigma^4) / n */
-    double var_of_var = (m4 - (double)(n - 3) / (n - 1) * var * var) / n;
-    out->mean = mean;
-    out->var = var;
-    out->std = sqrt(var);
-    out->se_mean = sqrt(var / n);
-    out->se_var = sqrt(fmax(var_of_var, 0));
-    out->se_std = out->std > 0 ? out->se_var / (2 * out->std) : 0;
+    mq_moments m;
+    mq_moments_sample(y, n, &m);
+    mq_moments_stats(&m, out);
 }
 
 static void swap(double *a, int i, int j)

@@ -29,7 +29,9 @@ struct mq_study {
     char **units;              /* nseries + nscalars */
     double *Y;                 /* n rows of nout outputs: each sample's outputs together,
                                   so that workers writing neighbouring samples do not
-                                  share cache lines */
+                                  share cache lines; NULL when it keeps moments only */
+    mq_moments *moments;       /* nout, of the samples folded so far, or NULL */
+    int folded;                /* the samples folded so far: 0 .. folded - 1 */
     signed char *state;        /* 0 pending, 1 done, -1 failed */
     char **reason;             /* per failed sample */
 };
@@ -167,14 +169,16 @@ static mq_errcode check_input_names(const char *const *names, int d, mq_error *e
     return MQ_OK;
 }
 
-mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, double max_bytes,
-                       mq_error *err)
+/* A study of the design's points, every sample pending, keeping each
+ * sample's outputs (rows) or their moments only. */
+static mq_study *make_study(const mq_design *design, const mq_study_shape *shape, int rows,
+                            double max_bytes, mq_error *err)
 {
     int n = design->n, d = design->d;
     if (check_input_names(shape->input_names, d, err) != MQ_OK)
         return NULL;
     int nout = shape->nseries * shape->ntimes + shape->nscalars;
-    double bytes = (double)n * nout * sizeof(double);
+    double bytes = (rows ? (double)n : 1.0) * nout * sizeof(double);
     if (bytes > max_bytes) {
         mq_error_set(err, MQ_ERR_NOMEM,
                      "samples: the outputs would take %.3g GiB (%d samples of %d outputs), more "
@@ -201,12 +205,15 @@ mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, dou
         s->times = malloc(sizeof(double) * (size_t)(shape->ntimes > 0 ? shape->ntimes : 1));
         s->names = string_array(nnames);
         s->units = string_array(nnames);
-        s->Y = malloc(sizeof(double) * (size_t)n * (size_t)(nout > 0 ? nout : 1));
+        if (rows)
+            s->Y = malloc(sizeof(double) * (size_t)n * (size_t)(nout > 0 ? nout : 1));
+        else
+            s->moments = malloc(sizeof(mq_moments) * (size_t)(nout > 0 ? nout : 1));
         s->state = calloc((size_t)(n > 0 ? n : 1), 1);
         s->reason = calloc((size_t)(n > 0 ? n : 1), sizeof(char *));
     }
     int ok = s && s->design.xi && (!design->w || s->design.w) && s->space.dists &&
-             s->space.names && s->times && s->names && s->units && s->Y &&
+             s->space.names && s->times && s->names && s->units && (s->Y || s->moments) &&
              s->state && s->reason;
     ok = ok && copy_strings(s->space.names, shape->input_names, d, 1) == 0;
     ok = ok && copy_strings(s->names, shape->series_names, shape->nseries, 0) == 0;
@@ -233,7 +240,21 @@ mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, dou
     }
     if (shape->ntimes > 0)
         memcpy(s->times, shape->times, sizeof(double) * (size_t)shape->ntimes);
+    for (int o = 0; s->moments && o < nout; o++)
+        s->moments[o] = (mq_moments){ 0, 0, 0, 0, 0, INFINITY, -INFINITY };
     return s;
+}
+
+mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, double max_bytes,
+                       mq_error *err)
+{
+    return make_study(design, shape, 1, max_bytes, err);
+}
+
+mq_study *mq_study_new_moments(const mq_design *design, const mq_study_shape *shape,
+                               mq_error *err)
+{
+    return make_study(design, shape, 0, 8.0 * (1 << 30), err);
 }
 
 mq_study *mq_study_retain(mq_study *s)
@@ -259,6 +280,7 @@ void mq_study_free(mq_study *s)
     free(s->space.R); /* and the factor after it */
     free(s->times);
     free(s->Y);
+    free(s->moments);
     free(s->state);
     free(s->reason);
     free(s);
@@ -391,7 +413,7 @@ static int same_dist(const mq_dist *a, const mq_dist *b)
 
 /* Why b's samples cannot stand beside a's in one study, its outputs and
  * inputs not being the same (a message into why), or 0. */
-static int differ(const mq_study *a, const mq_study *b, char *why, size_t len)
+static int differ_in_shape(const mq_study *a, const mq_study *b, char *why, size_t len)
 {
     if (a->design.d != b->design.d || a->nseries != b->nseries ||
         a->nscalars != b->nscalars || a->ntimes != b->ntimes)
@@ -417,6 +439,15 @@ static int differ(const mq_study *a, const mq_study *b, char *why, size_t len)
         return snprintf(why, len, "expected the inputs' correlation of the first, got %s",
                         b->space.R ? "another" : "independent inputs");
     return 0;
+}
+
+/* As differ_in_shape, and why not when either keeps moments only. */
+static int differ(const mq_study *a, const mq_study *b, char *why, size_t len)
+{
+    if (a->moments || b->moments)
+        return snprintf(why, len, "expected studies that keep their samples, got one that "
+                        "keeps moments only (store = \"moments\")");
+    return differ_in_shape(a, b, why, len);
 }
 
 /* The shape of study a (pointing into it). */
@@ -496,6 +527,21 @@ mq_errcode mq_study_copy_samples(mq_study *to, int lo, const mq_study *part, mq_
     for (int j = 0; j < part->design.n; j++)
         copy_sample(to, lo + j, part, j);
     return MQ_OK;
+}
+
+mq_study *mq_study_like(const mq_study *s, const mq_design *design, int samples,
+                        mq_error *err)
+{
+    if (design->d != s->design.d) {
+        mq_error_set(err, MQ_ERR_INVALID, "samples: expected points of %d inputs, got %d",
+                     s->design.d, design->d);
+        return NULL;
+    }
+    mq_study_shape shape = shape_of(s);
+    mq_study *t = make_study(design, &shape, samples, 8.0 * (1 << 30), err);
+    if (t)
+        mq_study_set_design_name(t, s->design_name);
+    return t;
 }
 
 mq_study *mq_study_place(const mq_study *part, const mq_design *design, int lo,
@@ -599,7 +645,7 @@ int mq_study_pending(const mq_study *s)
 int mq_study_column(const mq_study *s, int o, double *y)
 {
     int m = 0;
-    for (int i = 0; i < s->design.n; i++)
+    for (int i = 0; s->Y && i < s->design.n; i++)
         if (s->state[i] == 1)
             y[m++] = s->Y[(size_t)i * (size_t)s->nout + (size_t)o];
     return m;
@@ -607,7 +653,7 @@ int mq_study_column(const mq_study *s, int o, double *y)
 
 double mq_study_value(const mq_study *s, int i, int o)
 {
-    return s->Y[(size_t)i * (size_t)s->nout + (size_t)o];
+    return s->Y ? s->Y[(size_t)i * (size_t)s->nout + (size_t)o] : NAN;
 }
 
 double *mq_study_row(mq_study *s, int i)
@@ -618,4 +664,90 @@ double *mq_study_row(mq_study *s, int i)
 void mq_study_row_done(mq_study *s, int i)
 {
     s->state[i] = 1;
+}
+
+/* ---- moments ------------------------------------------------------------ */
+
+int mq_study_keeps_samples(const mq_study *s)
+{
+    return s->moments == NULL;
+}
+
+mq_errcode mq_study_need_samples(const mq_study *s, const char *what, mq_error *err)
+{
+    if (!s->moments)
+        return MQ_OK;
+    return mq_error_set(err, MQ_ERR_INVALID, "%s: expected a result that keeps its samples, got "
+                        "one that keeps moments only (store = \"moments\"); run the ensemble "
+                        "without it", what);
+}
+
+/* The moments of output o over the done samples among lo .. lo +
+ * MQ_MOMENTS_BLOCK - 1 of s (which keeps its samples). */
+static void block_moments(const mq_study *s, int o, int lo, mq_moments *out)
+{
+    double y[MQ_MOMENTS_BLOCK];
+    int m = 0, hi = lo + MQ_MOMENTS_BLOCK < s->design.n ? lo + MQ_MOMENTS_BLOCK : s->design.n;
+    for (int i = lo; i < hi; i++)
+        if (s->state[i] == 1)
+            y[m++] = s->Y[(size_t)i * (size_t)s->nout + (size_t)o];
+    mq_moments_block(y, m, out);
+}
+
+void mq_study_moments(const mq_study *s, int o, mq_moments *out)
+{
+    if (s->moments) {
+        *out = s->moments[o];
+        return;
+    }
+    *out = (mq_moments){ 0, 0, 0, 0, 0, INFINITY, -INFINITY };
+    for (int lo = 0; lo < s->design.n; lo += MQ_MOMENTS_BLOCK) {
+        mq_moments b;
+        block_moments(s, o, lo, &b);
+        mq_moments_merge(out, &b);
+    }
+}
+
+void mq_study_set_moments(mq_study *s, int folded, const mq_moments *m)
+{
+    memcpy(s->moments, m, sizeof(mq_moments) * (size_t)s->nout);
+    s->folded = folded;
+}
+
+int mq_study_folded(const mq_study *s)
+{
+    return s->moments ? s->folded : s->design.n;
+}
+
+mq_errcode mq_study_fold(mq_study *s, int lo, const mq_study *piece, mq_error *err)
+{
+    char why[256] = "";
+    int n = piece->design.n;
+    if (!s->moments || piece->moments)
+        snprintf(why, sizeof why, "expected samples folded into a study of moments");
+    else if (lo != s->folded || lo % MQ_MOMENTS_BLOCK != 0 || lo + n > s->design.n ||
+             (n % MQ_MOMENTS_BLOCK != 0 && lo + n != s->design.n))
+        snprintf(why, sizeof why, "expected whole blocks of %d from sample %d, got %d samples "
+                 "at %d", MQ_MOMENTS_BLOCK, s->folded + 1, n, lo + 1);
+    else if (!differ_in_shape(s, piece, why, sizeof why))
+        for (int j = 0; j < n && !why[0]; j++)
+            if (!same_point(s, lo + j, piece, j))
+                snprintf(why, sizeof why, "point %d is not the design's point %d", j + 1,
+                         lo + j + 1);
+    if (why[0])
+        return mq_error_set(err, MQ_ERR_INVALID, "samples: %s", why);
+    for (int b = 0; b < n; b += MQ_MOMENTS_BLOCK)
+        for (int o = 0; o < s->nout; o++) {
+            mq_moments m;
+            block_moments(piece, o, b, &m);
+            mq_moments_merge(&s->moments[o], &m);
+        }
+    for (int j = 0; j < n; j++) {
+        if (piece->state[j] == 1)
+            s->state[lo + j] = 1;
+        else if (piece->state[j] < 0)
+            mq_study_fail(s, lo + j, piece->reason[j]);
+    }
+    s->folded = lo + n;
+    return MQ_OK;
 }

@@ -30,6 +30,7 @@
 #include <unistd.h>
 
 #include "mavuq/uq.h"
+#include "study_row.h"
 
 /* What identifies a study file, and the layout this build writes and reads. */
 #define FORMAT_NAME "mavuq study"
@@ -292,10 +293,15 @@ static void write_inputs(h5 *f, const mq_space *sp)
     free(params);
 }
 
+/* The columns of /outputs/moments, one row per output. */
+enum { MOMENT_COLUMNS = 7 };
+
 static void write_outputs(h5 *f, const mq_study *s)
 {
     int n = mq_study_samples(s), nout = mq_study_outputs(s), nt = mq_study_times(s);
-    double *Y = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1) * (size_t)(nout > 0 ? nout : 1));
+    int rows = mq_study_keeps_samples(s) ? n : MOMENT_COLUMNS; /* of Y: values, or moments */
+    double *Y = malloc(sizeof(double) * (size_t)(rows > 0 ? rows : 1) *
+                       (size_t)(nout > 0 ? nout : 1));
     double *times = malloc(sizeof(double) * (size_t)(nt > 0 ? nt : 1));
     signed char *state = malloc((size_t)(n > 0 ? n : 1));
     if (!Y || !times || !state) {
@@ -303,9 +309,15 @@ static void write_outputs(h5 *f, const mq_study *s)
     } else {
         for (int i = 0; i < n; i++) {
             state[i] = (signed char)mq_study_state(s, i);
-            for (int o = 0; o < nout; o++)
+            for (int o = 0; rows == n && o < nout; o++)
                 Y[(size_t)i * (size_t)nout + (size_t)o] = state[i] == 1 ? mq_study_value(s, i, o)
                                                                         : NAN;
+        }
+        for (int o = 0; rows != n && o < nout; o++) {
+            mq_moments m;
+            mq_study_moments(s, o, &m);
+            double row[MOMENT_COLUMNS] = { m.n, m.mean, m.m2, m.m3, m.m4, m.min, m.max };
+            memcpy(Y + (size_t)o * MOMENT_COLUMNS, row, sizeof row);
         }
         for (int k = 0; k < nt; k++)
             times[k] = mq_study_time(s, k);
@@ -315,7 +327,10 @@ static void write_outputs(h5 *f, const mq_study *s)
         write_strings(f, g, "series_units", mq_study_series(s), series_unit, s);
         write_strings(f, g, "scalars", mq_study_scalars(s), scalar_name, s);
         write_strings(f, g, "scalar_units", mq_study_scalars(s), scalar_unit, s);
-        write_matrix(f, g, "values", (hsize_t)n, (hsize_t)nout, Y);
+        if (rows == n)
+            write_matrix(f, g, "values", (hsize_t)n, (hsize_t)nout, Y);
+        else
+            write_matrix(f, g, "moments", (hsize_t)nout, MOMENT_COLUMNS, Y);
         hsize_t dims[1] = { (hsize_t)n };
         write_data(f, g, "state", 1, dims, H5T_NATIVE_SCHAR, state);
         write_strings(f, g, "reasons", n, reason, s);
@@ -458,7 +473,7 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
     strftime(created, sizeof created, "%Y-%m-%dT%H:%M:%SZ", gmtime_r(&now, &utc));
     hid_t root = f.file;
     write_attr_string(&f, root, "format", FORMAT_NAME);
-    int version = MQ_STUDY_FORMAT;
+    int version = mq_study_keeps_samples(s) ? 1 : 2; /* 2: moments in place of values */
     write_attr(&f, root, "format_version", H5T_NATIVE_INT, &version);
     write_attr_string(&f, root, "mavuq_version", MQ_VERSION_STRING);
     write_attr_string(&f, root, "abi", abi);
@@ -656,7 +671,8 @@ static hid_t open_group(h5 *f, const char *name, int optional)
 typedef struct {
     int n, d, nt, ns, nm, nout;
     char *design_name;
-    double *xi, *w, *params, *R, *times, *Y;
+    double *xi, *w, *params, *R, *times, *Y; /* Y: the values, or the moments (moments) */
+    int moments;
     signed char *state;
     char **names, **kinds, **series, **series_units, **scalars, **scalar_units, **reasons;
     mq_dist *dists;
@@ -761,6 +777,26 @@ static void read_inputs(h5 *f, contents *c)
     close_group(g);
 }
 
+/* Refuse moments that cannot be those of the done samples: a count other
+ * than theirs, values that are not finite, min above max, or sums of even
+ * powers below 0. */
+static void check_moments(h5 *f, const contents *c)
+{
+    int done = 0;
+    for (int i = 0; i < c->n; i++)
+        done += c->state[i] == 1;
+    for (int o = 0; !f->failed && o < c->nout; o++) {
+        const double *m = c->Y + (size_t)o * MOMENT_COLUMNS;
+        int finite = 1;
+        for (int j = 1; j < MOMENT_COLUMNS; j++)
+            finite &= done == 0 || isfinite(m[j]);
+        if (m[0] != done || !finite || (done > 0 && !(m[5] <= m[6])) || m[2] < 0 || m[4] < 0)
+            fail(f, "/outputs/moments", "output %d: expected the moments of the %d done "
+                 "samples (their count, finite values, min <= max, sums of even powers >= 0)",
+                 o + 1, done);
+    }
+}
+
 static void read_outputs(h5 *f, contents *c)
 {
     hid_t g = open_group(f, "/outputs", 0);
@@ -770,7 +806,9 @@ static void read_outputs(h5 *f, contents *c)
     c->ns = data_dims(f, g, "series", 0, dims) == 1 && dims[0] <= 100000000 ? (int)dims[0] : 0;
     c->nm = data_dims(f, g, "scalars", 0, dims) == 1 && dims[0] <= 100000000 ? (int)dims[0] : 0;
     double outputs = (double)c->ns * c->nt + c->nm;
-    if (!f->failed && (outputs > 1e9 || (double)c->n * outputs * sizeof(double) > 8.0 * (1 << 30)))
+    c->moments = !f->failed && H5Lexists(g, "moments", H5P_DEFAULT) > 0;
+    int rows = c->moments ? MOMENT_COLUMNS : c->n;
+    if (!f->failed && (outputs > 1e9 || (double)rows * outputs * sizeof(double) > 8.0 * (1 << 30)))
         fail(f, "/outputs", "expected at most 8 GiB of outputs, got %d samples of %d series x "
              "%d times and %d scalars", c->n, c->ns, c->nt, c->nm);
     c->nout = f->failed ? 0 : c->ns * c->nt + c->nm;
@@ -780,8 +818,11 @@ static void read_outputs(h5 *f, contents *c)
     c->series_units = read_strings(f, g, "series_units", c->ns);
     c->scalars = read_strings(f, g, "scalars", c->nm);
     c->scalar_units = read_strings(f, g, "scalar_units", c->nm);
-    c->Y = block(f, (size_t)c->n * (size_t)c->nout, sizeof(double));
-    read_data(f, g, "values", (hsize_t)c->n, (hsize_t)c->nout, H5T_NATIVE_DOUBLE, c->Y);
+    c->Y = block(f, (size_t)rows * (size_t)c->nout, sizeof(double));
+    if (c->moments)
+        read_data(f, g, "moments", (hsize_t)c->nout, MOMENT_COLUMNS, H5T_NATIVE_DOUBLE, c->Y);
+    else
+        read_data(f, g, "values", (hsize_t)c->n, (hsize_t)c->nout, H5T_NATIVE_DOUBLE, c->Y);
     c->state = block(f, (size_t)c->n, 1);
     read_data(f, g, "state", (hsize_t)c->n, VECTOR, H5T_NATIVE_SCHAR, c->state);
     c->reasons = read_strings(f, g, "reasons", c->n);
@@ -789,11 +830,13 @@ static void read_outputs(h5 *f, contents *c)
         if (c->state[i] < -1 || c->state[i] > 1)
             fail(f, "/outputs/state", "sample %d: expected -1 (failed), 0 (pending) or 1 "
                  "(done), got %d", i + 1, c->state[i]);
-        for (int o = 0; c->state[i] == 1 && o < c->nout; o++)
+        for (int o = 0; !c->moments && c->state[i] == 1 && o < c->nout; o++)
             if (!isfinite(c->Y[(size_t)i * (size_t)c->nout + (size_t)o]))
                 fail(f, "/outputs/values", "sample %d, output %d: expected a finite value of a "
                      "done sample", i + 1, o + 1);
     }
+    if (c->moments)
+        check_moments(f, c);
     for (int k = 0; !f->failed && k < c->nt; k++)
         if (!isfinite(c->times[k]) || (k > 0 && !(c->times[k] > c->times[k - 1])))
             fail(f, "/outputs/times", "expected increasing finite times, got %g at %d",
@@ -813,13 +856,30 @@ static mq_study *make_study(h5 *f, const contents *c)
                              (const char *const *)c->scalar_units, c->dists,
                              (const char *const *)c->names, c->R };
     mq_error inner;
-    mq_study *s = mq_study_new(&design, &shape, 8.0 * (1 << 30), &inner);
+    mq_study *s = c->moments ? mq_study_new_moments(&design, &shape, &inner)
+                             : mq_study_new(&design, &shape, 8.0 * (1 << 30), &inner);
     if (!s) {
         fail(f, NULL, "%s", inner.msg);
         return NULL;
     }
+    if (c->moments) {
+        mq_moments *m = malloc(sizeof(mq_moments) * (size_t)(c->nout > 0 ? c->nout : 1));
+        if (!m) {
+            mq_study_free(s);
+            fail(f, NULL, "out of memory");
+            return NULL;
+        }
+        for (int o = 0; o < c->nout; o++) {
+            const double *v = c->Y + (size_t)o * MOMENT_COLUMNS;
+            m[o] = (mq_moments){ v[0], v[1], v[2], v[3], v[4], v[5], v[6] };
+        }
+        mq_study_set_moments(s, c->n, m);
+        free(m);
+    }
     for (int i = 0; i < c->n; i++) {
-        if (c->state[i] == 1)
+        if (c->state[i] == 1 && c->moments)
+            mq_study_row_done(s, i); /* a moments study: the state alone */
+        else if (c->state[i] == 1)
             mq_study_set(s, i, c->Y + (size_t)i * (size_t)c->nout);
         else if (c->state[i] < 0)
             mq_study_fail(s, i, c->reasons[i]);

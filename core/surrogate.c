@@ -254,6 +254,8 @@ static mq_errcode check_finite(mq_surrogate *s, mq_error *err)
 mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *options,
                                mq_study *study, mq_error *err)
 {
+    if (mq_study_need_samples(study, "fit", err) != MQ_OK)
+        return NULL;
     mq_surrogate *s = surrogate_new(method, options, study, err);
     if (!s)
         return NULL;

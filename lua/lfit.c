@@ -152,6 +152,7 @@ static int refit(lua_State *L)
 {
     const char *fn = "refit";
     mq_result *r = lbind_check_result(L, 1);
+    lbind_need_samples(L, r, fn);
     lbind_check_args(L, 1, 1, fn, "({ method=, options })");
     lbind_opt_table(L, 2, fn, "options");
     mq_study *study = mq_result_study(r);

@@ -49,7 +49,8 @@ static const struct {
     { "pce", "uq.pce(f, inputs, { method=, <its options>, samples=, design=, level=, seed=, "
       "scramble= })", "a surrogate (default: a PCE of order 2) of a Lua function of random "
       "inputs; help(uq.surrogate.<method>) lists a method's options" },
-    { "montecarlo", "uq.montecarlo(f, inputs, { samples=1000, design=, seed=, scramble= })",
+    { "montecarlo", "uq.montecarlo(f, inputs, { samples=1000, design=, seed=, scramble=, "
+                    "store=\"samples\" })",
       "Monte Carlo of a Lua function of random inputs" },
     { "sobol", "uq.sobol(f, inputs, { samples=1000, design=, seed=, bootstrap=200, ci=0.95 })",
       "Sobol indices of a Lua function by pick-freeze, with bootstrap intervals" },
@@ -101,7 +102,7 @@ static const char *const run_help =
     "a run: run.status, run.reason, run.t_end, #run; run:times(), run:series(name), "
     "run:sample(i), run:final(), run:channels(), run:metrics(), run:write_csv(path [, columns])";
 static const char *const result_help =
-    "a result: r:mean(name [, t]), r:var, r:std, "
+    "a result: r:mean(name [, t]), r:var, r:std, r:min(name [, t]), r:max, "
     "r:quantile(name, q or {q...} [, t] [, { draws=, ci= }]), "
     "r:probability(name, \"<\" or \">\", threshold [, t]), r:pdf(name [, t]), r:sample, "
     "r:sobol(name [, t]), "
@@ -109,8 +110,8 @@ static const char *const result_help =
     "r:outputs(), "
     "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names [, { units = true }]]), "
     "r:write_samples(path), r:save(path), r:points(), r:refit{ method=, ... }, "
-    "r:enrich{ samples= }; fields kind, method, status, samples, done, nterms, cond, warning, "
-    "description";
+    "r:enrich{ samples= }; fields kind, method, status, samples, store, done, nterms, cond, "
+    "warning, description";
 
 /* Print tostring of the value at idx (a table as {a, b, ...}, a long one
  * cut after its first elements). */
@@ -316,7 +317,7 @@ int lbind_help(lua_State *L)
         printf("%s\nmethods: s:run(), s:inputs(), s:pce{ order=, samples=, design=, level=, "
                "seed=, threads=, truncation=, outputs= }, s:surrogate{ method=, <its options>, "
                "samples=, design=, level=, seed=, threads=, outputs= }, s:montecarlo{ "
-               "samples=, design=, seed=, threads=, outputs= }\n", lua_tostring(L, -1));
+               "samples=, design=, seed=, threads=, outputs=, store= }\n", lua_tostring(L, -1));
     } else if (luaL_testudata(L, 1, RUN_T)) {
         printf("%s\n", run_help);
     } else if (luaL_testudata(L, 1, RESULT_T)) {

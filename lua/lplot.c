@@ -882,6 +882,7 @@ static int plot_histogram(lua_State *L)
     figure f;
     begin(L, &f, "uq.plot.histogram", fields);
     mq_result *r = get_result(L, &f, "result", 1);
+    lbind_need_samples(L, r, f.fn);
     int ridx = lua_gettop(L), series;
     lua_getfield(L, 1, "output");
     int oidx = lua_gettop(L);
@@ -987,6 +988,7 @@ static int plot_pdf(lua_State *L)
     figure f;
     begin(L, &f, "uq.plot.pdf", fields);
     mq_result *r = get_result(L, &f, "result", 1);
+    lbind_need_samples(L, r, f.fn);
     int ridx = lua_gettop(L), series;
     mq_result *c = get_result(L, &f, "compare", 0);
     int cidx = lua_gettop(L);

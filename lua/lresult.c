@@ -24,6 +24,13 @@ mq_result *lbind_check_result(lua_State *L, int idx)
     return b->r;
 }
 
+void lbind_need_samples(lua_State *L, const mq_result *r, const char *fn)
+{
+    mq_error err;
+    if (mq_study_need_samples(mq_result_study(r), fn, &err) != MQ_OK)
+        luaL_error(L, "%s", err.msg);
+}
+
 static int result_gc(lua_State *L)
 {
     result_box *b = lbind_check_self(L, 1, RESULT_T, "result");
@@ -216,6 +223,49 @@ static int result_std(lua_State *L)
     return moment(L, mq_result_std, "std", 2);
 }
 
+/* The least (which 0) or greatest value of output o over the done samples
+ * (NAN with none). */
+static double extreme(mq_result *r, int o, int which)
+{
+    mq_moments m;
+    mq_study_moments(mq_result_study(r), o, &m);
+    return m.n < 1 ? NAN : which ? m.max : m.min;
+}
+
+static double sample_min(mq_result *r, int o, double *se)
+{
+    (void)se;
+    return extreme(r, o, 0);
+}
+
+static double sample_max(mq_result *r, int o, double *se)
+{
+    (void)se;
+    return extreme(r, o, 1);
+}
+
+/* r:min(name [, t]), r:max(name [, t]): the extremes of a Monte Carlo
+ * result's done samples (also of one that keeps moments only). */
+static int range_end(lua_State *L, double (*f)(mq_result *, int, double *), const char *fn)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    if (mq_result_surrogate(r))
+        return luaL_error(L, "%s: expected a Monte Carlo result, got a surrogate (its "
+                             "r:quantile(name, 0) and 1 are its draws' extremes)", fn);
+    push_values(L, r, get_target(L, r, fn), f, 0);
+    return 1;
+}
+
+static int result_min(lua_State *L)
+{
+    return range_end(L, sample_min, "min");
+}
+
+static int result_max(lua_State *L)
+{
+    return range_end(L, sample_max, "max");
+}
+
 /* The surrogate of the result at 1, or an error: fn needs one. */
 static mq_surrogate *need_surrogate(lua_State *L, const mq_result *r, const char *fn)
 {
@@ -294,6 +344,7 @@ static int result_quantile(lua_State *L)
 {
     const char *fn = "quantile";
     mq_result *r = lbind_check_result(L, 1);
+    lbind_need_samples(L, r, fn);
     int draws = 0;
     double ci = 0.95;
     if (trailing_options(L, 4, 5)) {
@@ -360,6 +411,7 @@ static int result_probability(lua_State *L)
 {
     const char *fn = "probability";
     mq_result *r = lbind_check_result(L, 1);
+    lbind_need_samples(L, r, fn);
     long draws = 0;
     double ci = 0.95;
     if (trailing_options(L, 5, 6)) {
@@ -423,6 +475,7 @@ static int result_pdf(lua_State *L)
     const char *fn = "pdf";
     static const char *const known[] = { "points", "bandwidth", "at", NULL };
     mq_result *r = lbind_check_result(L, 1);
+    lbind_need_samples(L, r, fn);
     int opts = trailing_options(L, 3, 4);
     if (opts) {
         lbind_check_keys(L, opts, fn, known);
@@ -498,6 +551,7 @@ static int result_pdf(lua_State *L)
 static int result_sample(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
+    lbind_need_samples(L, r, "sample");
     int o = single_output(L, r, "sample");
     int room = mq_result_sample_room(r);
     double *y = lua_newuserdatauv(L, sizeof(double) * (size_t)(room + 1), 0);
@@ -1057,6 +1111,7 @@ static int result_write_samples(lua_State *L)
 {
     lbind_check_args(L, 1, 1, "write_samples", "(path)");
     mq_result *r = lbind_check_result(L, 1);
+    lbind_need_samples(L, r, "write_samples");
     const char *path = lbind_text(L, 2, "write_samples", "path");
     mq_error err;
     if (mq_result_write_samples(r, path, &err) != MQ_OK)
@@ -1132,6 +1187,8 @@ static int result_tostring(lua_State *L)
         lua_pushfstring(L, ", %d not run (interrupted)", pending);
         luaL_addvalue(&b);
     }
+    if (!mq_study_keeps_samples(s))
+        luaL_addstring(&b, "; moments only (store = \"moments\")");
     int T = mq_study_times(s), S = mq_study_series(s);
     for (int j = 0; sur && j < S; j++)
         add_fit_line(&b, box->r, mq_study_series_name(s, j), j * T, T, 1);
@@ -1144,6 +1201,7 @@ static int result_tostring(lua_State *L)
 static const luaL_Reg methods[] = {
     { "mean", result_mean },         { "var", result_var },
     { "std", result_std },           { "quantile", result_quantile },
+    { "min", result_min },           { "max", result_max },
     { "probability", result_probability }, { "pdf", result_pdf },
     { "sample", result_sample },     { "sobol", result_sobol },
     { "loo", result_loo },           { "eval", result_eval },
@@ -1155,7 +1213,7 @@ static const luaL_Reg methods[] = {
     { "write_samples", result_write_samples }, { NULL, NULL },
 };
 
-/* Methods (upvalue 1), and the fields kind, method, status, samples, done,
+/* Methods (upvalue 1), and the fields kind, method, status, samples, store, done,
  * nterms, cond, warning, description. */
 static int result_index(lua_State *L)
 {
@@ -1171,6 +1229,8 @@ static int result_index(lua_State *L)
         lua_pushstring(L, mq_study_pending(s) > 0 ? "interrupted" : "completed");
     else if (strcmp(key, "samples") == 0)
         lua_pushinteger(L, mq_study_samples(s));
+    else if (strcmp(key, "store") == 0)
+        lua_pushstring(L, mq_study_keeps_samples(s) ? "samples" : "moments");
     else if (strcmp(key, "done") == 0)
         lua_pushinteger(L, mq_study_done(s));
     else if (strcmp(key, "nterms") == 0 && most_terms(r) >= 0)
@@ -1202,8 +1262,9 @@ static int result_index(lua_State *L)
 /* __complete: fields and methods, for TAB completion. */
 static int result_complete(lua_State *L)
 {
-    static const char *const fields[] = { "kind",  "method", "status",  "samples", "done",
-                                          "nterms", "cond",  "warning", "description", NULL };
+    static const char *const fields[] = { "kind",  "method",  "status",  "samples",
+                                          "store", "done",    "nterms",  "cond",
+                                          "warning", "description", NULL };
     lbind_push_completion(L, RESULT_T, fields, NULL, 0);
     return 1;
 }

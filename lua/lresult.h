@@ -27,6 +27,8 @@ void lbind_set_origin(lua_State *L, int idx);
 int lbind_push_origin(lua_State *L, int idx);
 /* The result at idx (open), or a raised error. */
 mq_result *lbind_check_result(lua_State *L, int idx);
+/* Raise fn's error unless r keeps its samples (not moments only). */
+void lbind_need_samples(lua_State *L, const mq_result *r, const char *fn);
 /* Add a method r:<name>() of results (refit, from lfit.c). */
 void lbind_result_method(lua_State *L, const char *name, lua_CFunction fn);
 void lbind_result_metatable(lua_State *L);

@@ -54,9 +54,12 @@ static const mq_param mc_options[] = {
       "seed of the sampling design" },
     { "threads", MQ_INTEGER, 1, 0, NULL, 0, 0, 1024, 0, "", NULL,
       "simulation threads (0: every core)" },
+    { "store", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "samples|moments",
+      "what the result keeps: every sample's outputs, or their moments alone (memory that "
+      "does not grow with the samples; no quantiles, samples or fits)" },
 };
-static const mq_schema mc_schema = { mc_options, 4, NULL, 0 };
-enum { M_SAMPLES, M_DESIGN, M_SEED, M_THREADS };
+static const mq_schema mc_schema = { mc_options, 5, NULL, 0 };
+enum { M_SAMPLES, M_DESIGN, M_SEED, M_THREADS, M_STORE };
 /* The design kinds of mc_options' choices. */
 static const mq_design_kind mc_designs[] = { MQ_DESIGN_MC, MQ_DESIGN_LHS, MQ_DESIGN_HALTON,
                                              MQ_DESIGN_SOBOL };
@@ -381,6 +384,22 @@ static int checkpointed_runs(lua_State *L, mq_ensemble_spec *spec, const mq_desi
     return status == MQ_ENSEMBLE_INTERRUPTED;
 }
 
+/* The threads an ensemble of spec runs on: one when a model is written in
+ * Lua, which runs on one thread. Warns when every run would be the same. */
+static int ensemble_threads(lua_State *L, const mq_ensemble_spec *spec, const lbind_space *sp,
+                            int surrogate, int threads, const char *fn)
+{
+    if (!surrogate && sp->ninputs == 0 && mq_loop_noise_source(&spec->loop, NULL, 0) < 0)
+        fprintf(stderr, "%s: no random inputs, and no model draws its own noise: every run is "
+                        "the same\n", fn);
+    if (lbind_is_lua_model(L, spec->loop.plant) || lbind_is_lua_model(L, spec->loop.controller))
+        threads = 1;
+    for (int j = 0; j < spec->loop.ndisturbances; j++)
+        if (lbind_is_lua_model(L, spec->loop.disturbance[j]))
+            threads = 1;
+    return threads;
+}
+
 /* Run the ensemble of the scenario at sidx on the points of d into b, with
  * its checkpoint cp (NULL: none). Returns 1 when Ctrl-C stopped it: b then
  * holds the samples done. */
@@ -396,15 +415,7 @@ static int scenario_ensemble(lua_State *L, int sidx, const lbind_space *sp, int 
     int ranked = !sharded && lbind_rank_range(d->n, &lo, &hi);
     mq_design part = { hi - lo, d->d, d->xi + (size_t)lo * (size_t)d->d, d->w ? d->w + lo : NULL };
     spec.first = first + lo; /* a share's samples keep their random streams */
-    if (!surrogate && sp->ninputs == 0 && mq_loop_noise_source(&spec.loop, NULL, 0) < 0)
-        fprintf(stderr, "%s: no random inputs, and no model draws its own noise: every run is "
-                        "the same\n", fn);
-    /* Lua runs on one thread: a model written in Lua keeps the ensemble on it */
-    if (lbind_is_lua_model(L, spec.loop.plant) || lbind_is_lua_model(L, spec.loop.controller))
-        threads = 1;
-    for (int j = 0; j < spec.loop.ndisturbances; j++)
-        if (lbind_is_lua_model(L, spec.loop.disturbance[j]))
-            threads = 1;
+    threads = ensemble_threads(L, &spec, sp, surrogate, threads, fn);
     if (cp) {
         int stopped = checkpointed_runs(L, &spec, d, first, design, threads, cp, fn, b);
         lua_pop(L, 2);
@@ -445,6 +456,89 @@ static int scenario_ensemble(lua_State *L, int sidx, const lbind_space *sp, int 
         luaL_error(L, "%s: %s", fn, err.msg);
     if (status == MQ_ENSEMBLE_INTERRUPTED)
         note_interrupted(L, fn, study, surrogate);
+    return status == MQ_ENSEMBLE_INTERRUPTED;
+}
+
+/* ---- streamed Monte Carlo: moments alone (store = "moments") ---------- */
+
+/* The samples of a piece of a streamed ensemble: a block for each rank. */
+static int stream_piece(void)
+{
+    return MQ_MOMENTS_BLOCK * mq_cluster_size();
+}
+
+/* Refuse what a streamed ensemble cannot do: a checkpoint (cp) or a shard,
+ * which would need the samples, or their blocks, saved. */
+static void stream_alone(lua_State *L, const checkpoint_plan *cp, const char *fn)
+{
+    int lo, hi;
+    if (cp || lbind_shard_range(L, 1, &lo, &hi))
+        luaL_error(L, "%s: store: \"moments\" runs in one process or under MPI: expected no "
+                      "%s; run with store = \"samples\" for it", fn,
+                   cp ? "checkpoint" : "--shard");
+}
+
+/* Fold piece (a study of the samples lo .. of d; its reference taken) into
+ * the moments study of b, made of the first piece's shape. */
+static void fold_piece(lua_State *L, result_box *b, const mq_design *d, int lo, mq_study *piece,
+                       const char *fn)
+{
+    mq_error err;
+    if (!b->r) {
+        mq_study *m = mq_study_like(piece, d, 0, &err);
+        if (!m) {
+            mq_study_free(piece);
+            luaL_error(L, "%s: %s", fn, err.msg);
+        }
+        set_study(L, b, m, fn);
+    }
+    mq_errcode rc = mq_study_fold(mq_result_study(b->r), lo, piece, &err);
+    mq_study_free(piece);
+    if (rc != MQ_OK)
+        luaL_error(L, "%s: %s", fn, err.msg);
+}
+
+/* The ensemble of the scenario at sidx on the points of d, streamed into
+ * b piece by piece: each piece split over the ranks, gathered, folded,
+ * dropped. Returns 1 when Ctrl-C stopped it: b then holds the moments of
+ * the samples done. */
+static int scenario_moments(lua_State *L, int sidx, const lbind_space *sp, int names_idx,
+                            const mq_design *d, const char *design, int threads, uint64_t seed,
+                            const char **channels, int nchannels, const char *fn, result_box *b)
+{
+    mq_ensemble_spec spec = scenario_spec(L, sidx, sp, names_idx, seed, 0, channels, nchannels);
+    threads = ensemble_threads(L, &spec, sp, 0, threads, fn);
+    piece_progress progress = { { 0 }, 0, d->n };
+    lbind_progress_start(&progress.bar);
+    mq_ensemble_status status = MQ_ENSEMBLE_COMPLETED;
+    for (int lo = 0; lo < d->n && status == MQ_ENSEMBLE_COMPLETED; lo += stream_piece()) {
+        int n = d->n - lo < stream_piece() ? d->n - lo : stream_piece(), a, z;
+        mq_design whole = { n, d->d, d->xi + (size_t)lo * (size_t)d->d, NULL };
+        int ranked = lbind_rank_range(n, &a, &z);
+        mq_design part = { z - a, d->d, d->xi + (size_t)(lo + a) * (size_t)d->d, NULL };
+        spec.first = lo + a; /* each sample keeps its random stream */
+        mq_study *ran = NULL;
+        mq_error err;
+        mq_errcode rc = mq_ensemble_run(&spec, &part, threads, piece_update, &progress,
+                                        &lbind_interrupt, &status, &ran, &err);
+        if (rc == MQ_OK && ranked) { /* the piece whole on every rank */
+            mq_study *all = mq_study_place(ran, &whole, a, 8.0 * (1 << 30), &err);
+            mq_study_free(ran);
+            rc = (ran = all) ? mq_cluster_gather(all, &err) : err.code;
+            status = mq_cluster_any(status == MQ_ENSEMBLE_INTERRUPTED) ? MQ_ENSEMBLE_INTERRUPTED
+                                                                        : MQ_ENSEMBLE_COMPLETED;
+        }
+        if (rc != MQ_OK) {
+            mq_study_free(ran);
+            lbind_progress_end(&progress.bar);
+            luaL_error(L, "%s: %s", fn, err.msg);
+        }
+        mq_study_set_design_name(ran, design);
+        fold_piece(L, b, d, lo, ran, fn);
+        progress.base += n;
+    }
+    lbind_progress_end(&progress.bar);
+    lua_pop(L, 2);
     return status == MQ_ENSEMBLE_INTERRUPTED;
 }
 
@@ -591,15 +685,26 @@ static int scenario_montecarlo(lua_State *L)
     const char **channels = read_outputs(L, 2, &nch, fn);
     mq_design_kind kind = mc_designs[(int)option(p, M_DESIGN)];
     int scramble = read_scramble(L, 2, kind, fn);
-    scenario_check(L, 1, &sp, names, 0, channels, nch, (int)option(p, M_SAMPLES), fn);
+    int moments = (int)option(p, M_STORE) == 1; /* then a piece at a time is held */
+    scenario_check(L, 1, &sp, names, 0, channels, nch,
+                   moments ? stream_piece() : (int)option(p, M_SAMPLES), fn);
     mq_design *d = make_design(L, fn, kind, &sp, (int)option(p, M_SAMPLES), 0,
                                (uint64_t)option(p, M_SEED), scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
     checkpoint_plan plan;
     const checkpoint_plan *cp = read_plan(L, 2, &plan, fn);
-    scenario_ensemble(L, 1, &sp, names, d, 0, mq_design_name(kind), (int)option(p, M_THREADS),
-                      (uint64_t)option(p, M_SEED), 0, channels, nch, cp, fn, b);
+    if (moments) {
+        stream_alone(L, cp, fn);
+        if (scenario_moments(L, 1, &sp, names, d, mq_design_name(kind),
+                             (int)option(p, M_THREADS), (uint64_t)option(p, M_SEED), channels,
+                             nch, fn, b))
+            note_interrupted(L, fn, mq_result_study(b->r), 0);
+    } else {
+        scenario_ensemble(L, 1, &sp, names, d, 0, mq_design_name(kind),
+                          (int)option(p, M_THREADS), (uint64_t)option(p, M_SEED), 0, channels,
+                          nch, cp, fn, b);
+    }
     keep_origin(L, result, 1, 0, 2, kind, (uint64_t)option(p, M_SEED), scramble,
                 (int)option(p, M_THREADS), 0);
     finish(L, result, NULL, 0, fn);
@@ -632,13 +737,16 @@ static mq_study *function_shape(lua_State *L, const lbind_space *sp, int names_i
     return study;
 }
 
-/* Call f (at fidx) at every point of d with the physical input values;
- * the first result fixes the shape: a number (scalar "y") or an array
- * (series "y" over indices 1..k). Returns 1 when Ctrl-C stopped it: b
- * then holds the samples done (an error before the first). */
+/* Call f (at fidx) at every point of d, samples first + 1, ... of the
+ * ensemble (their numbers in messages), with the physical input values;
+ * the first result fixes the shape, unless b already holds a study of d
+ * (a piece of a streamed ensemble): a number (scalar "y") or an array
+ * (series "y" over indices 1..k). The progress goes to bar, offset by
+ * first (NULL: a bar of its own). Returns 1 when Ctrl-C stopped it: b then
+ * holds the samples done (an error before the first). */
 static int function_study(lua_State *L, int fidx, const lbind_space *sp, int names_idx,
-                          const mq_design *d, int surrogate, const checkpoint_plan *cp,
-                          const char *fn, result_box *b)
+                          const mq_design *d, int first, const checkpoint_plan *cp,
+                          piece_progress *bar, const char *fn, result_box *b)
 {
     mq_study *study = NULL;
     int width = 0, series = 0, shaped = -1; /* the sample whose outputs gave the shape */
@@ -652,15 +760,18 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
         checkpoint_alone(L, fn);
         lbind_push_function_fingerprint(L, fidx);
         fingerprint = lua_tostring(L, -1);
-        if (lbind_checkpoint_load(L, cp->path, fingerprint, d, fn, b)) {
-            study = mq_result_study(b->r);
-            series = mq_study_series(study) > 0;
-            width = series ? mq_study_times(study) : mq_study_scalars(study);
-            out = lua_newuserdatauv(L, sizeof(double) * (size_t)width, 0);
-        }
+        lbind_checkpoint_load(L, cp->path, fingerprint, d, fn, b);
     }
-    lbind_progress progress;
-    lbind_progress_start(&progress);
+    if (b->r) { /* the shape of the checkpoint's samples, or of the stream's */
+        study = mq_result_study(b->r);
+        series = mq_study_series(study) > 0;
+        width = series ? mq_study_times(study) : mq_study_scalars(study);
+        out = lua_newuserdatauv(L, sizeof(double) * (size_t)width, 0);
+    }
+    piece_progress own = { { 0 }, 0, d->n };
+    if (!bar)
+        lbind_progress_start(&own.bar);
+    piece_progress *progress = bar ? bar : &own;
     int lo, hi, interrupted = 0;
     if (lbind_shard_range(L, d->n, &lo, &hi) && lo == hi)
         luaL_error(L, "%s: this shard has no sample of the %d (too many shards): a function's "
@@ -687,9 +798,9 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
         }
         if (failed) {
             char text[MQ_ERRMSG_SIZE];
-            lbind_progress_end(&progress);
+            lbind_progress_end(&progress->bar);
             lbind_error_text(L, -1, text, sizeof text);
-            luaL_error(L, "%s: f failed at sample %d: %s", fn, i + 1, text);
+            luaL_error(L, "%s: f failed at sample %d: %s", fn, first + i + 1, text);
         }
         int t = lua_type(L, -1);
         if (!study) {
@@ -707,25 +818,27 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
         }
         if (series != (t == LUA_TTABLE) || (series && luaL_len(L, -1) != width)) {
             luaL_error(L, "%s: f returned %s at sample %d, but %s %s", fn,
-                       series ? "another shape" : luaL_typename(L, -1), i + 1,
+                       series ? "another shape" : luaL_typename(L, -1), first + i + 1,
                        series ? "an array" : "a number",
-                       shaped < 0 ? "in the checkpoint"
-                                  : lua_pushfstring(L, "at sample %d", shaped + 1));
+                       shaped >= 0 ? lua_pushfstring(L, "at sample %d", first + shaped + 1)
+                       : cp        ? "in the checkpoint"
+                                   : "at the samples before");
         }
         for (int k = 0; k < width; k++) {
             if (series && lua_rawgeti(L, -1, k + 1) != LUA_TNUMBER)
                 luaL_error(L, "%s: f returned a non-number at index %d of sample %d", fn, k + 1,
-                           i + 1);
+                           first + i + 1);
             out[k] = lua_tonumber(L, -1);
             if (!isfinite(out[k]))
                 luaL_error(L, "%s: f returned %s at index %d of sample %d; expected finite "
-                              "numbers", fn, isnan(out[k]) ? "nan" : "inf", k + 1, i + 1);
+                              "numbers", fn, isnan(out[k]) ? "nan" : "inf", k + 1,
+                           first + i + 1);
             if (series)
                 lua_pop(L, 1);
         }
         lua_pop(L, 1);
         mq_study_set(study, i, out);
-        lbind_progress_update(&progress, i + 1 - lo, hi - lo);
+        lbind_progress_update(&progress->bar, progress->base + i + 1 - lo, progress->total);
         if (cp && lbind_clock() - last >= cp->every) {
             lbind_checkpoint_save(L, cp->path, b, fingerprint, fn);
             last = lbind_clock();
@@ -733,17 +846,47 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
     }
     if (cp)
         lbind_checkpoint_save(L, cp->path, b, fingerprint, fn);
-    lbind_progress_end(&progress);
+    if (!bar)
+        lbind_progress_end(&own.bar);
     if (ranked) { /* every rank's share on every rank */
         mq_error err;
         if (mq_cluster_gather(study, &err) != MQ_OK)
             luaL_error(L, "%s: %s", fn, err.msg);
         interrupted = mq_cluster_any(interrupted);
     }
-    if (interrupted)
-        note_interrupted(L, fn, study, surrogate);
     lua_settop(L, top);
     return interrupted;
+}
+
+/* f (at fidx) at the points of d, streamed into b piece by piece as
+ * scenario_moments does. Returns 1 when Ctrl-C stopped it. */
+static int function_moments(lua_State *L, int fidx, const lbind_space *sp, int names_idx,
+                            const mq_design *d, const char *fn, result_box *b)
+{
+    int stopped = 0;
+    piece_progress progress = { { 0 }, 0, d->n };
+    lbind_progress_start(&progress.bar);
+    for (int lo = 0; lo < d->n && !stopped; lo += stream_piece()) {
+        int n = d->n - lo < stream_piece() ? d->n - lo : stream_piece();
+        mq_design part = { n, d->d, d->xi + (size_t)lo * (size_t)d->d, NULL };
+        result_box *pb = lbind_push_result(L);
+        mq_error err;
+        if (b->r) { /* the shape of the samples before */
+            mq_study *like = mq_study_like(mq_result_study(b->r), &part, 1, &err);
+            if (!like)
+                luaL_error(L, "%s: %s", fn, err.msg);
+            set_study(L, pb, like, fn);
+        }
+        stopped = function_study(L, fidx, sp, names_idx, &part, lo, NULL, &progress, fn, pb);
+        mq_study *ran = mq_study_retain(mq_result_study(pb->r));
+        mq_result_free(pb->r);
+        pb->r = NULL;
+        lua_pop(L, 1);
+        fold_piece(L, b, d, lo, ran, fn);
+        progress.base += n;
+    }
+    lbind_progress_end(&progress.bar);
+    return stopped;
 }
 
 /* The fit of the function at 1 of the inputs at 2 by the method model at
@@ -766,7 +909,9 @@ static int function_fit(lua_State *L, int midx, const char *fn)
     int result = lua_gettop(L);
     checkpoint_plan plan;
     const checkpoint_plan *cp = read_plan(L, 3, &plan, fn);
-    int interrupted = function_study(L, 1, &sp, names, d, 1, cp, fn, b);
+    int interrupted = function_study(L, 1, &sp, names, d, 0, cp, NULL, fn, b);
+    if (interrupted)
+        note_interrupted(L, fn, mq_result_study(b->r), 1);
     mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));
     keep_origin(L, result, 1, 2, 3, kind, (uint64_t)option(p, O_SEED), scramble, 0, 1);
     finish(L, result, method, interrupted, fn);
@@ -816,7 +961,13 @@ static int function_montecarlo(lua_State *L)
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
     checkpoint_plan plan;
-    function_study(L, 1, &sp, names, d, 0, read_plan(L, 3, &plan, fn), fn, b);
+    const checkpoint_plan *cp = read_plan(L, 3, &plan, fn);
+    int moments = (int)option(p, M_STORE) == 1;
+    if (moments)
+        stream_alone(L, cp, fn);
+    if (moments ? function_moments(L, 1, &sp, names, d, fn, b)
+                : function_study(L, 1, &sp, names, d, 0, cp, NULL, fn, b))
+        note_interrupted(L, fn, mq_result_study(b->r), 0);
     mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));
     keep_origin(L, result, 1, 2, 3, kind, (uint64_t)option(p, M_SEED), scramble, 0, 0);
     finish(L, result, NULL, 0, fn);
@@ -1164,7 +1315,7 @@ static int function_sobol(lua_State *L)
     int names = lua_gettop(L);
     mq_design *d = pick_freeze_design(L, p, &sp, fn);
     result_box *b = lbind_push_result(L);
-    if (function_study(L, 1, &sp, names, d, 0, NULL, fn, b))
+    if (function_study(L, 1, &sp, names, d, 0, NULL, NULL, fn, b))
         return luaL_error(L, "%s: interrupted: the estimate needs every run", fn);
     push_pick_freeze(L, mq_result_study(b->r), (int)option(p, P_SAMPLES), sp.ninputs, names, p,
                      fn);
@@ -1248,6 +1399,9 @@ static int result_enrich(lua_State *L)
     mq_result *r = lbind_check_result(L, 1);
     lbind_check_args(L, 1, 1, fn, "({ samples = n })");
     lbind_shard_refuse(L, fn);
+    mq_error need;
+    if (mq_study_need_samples(mq_result_study(r), fn, &need) != MQ_OK)
+        return luaL_error(L, "%s", need.msg);
     const mq_params *p = read_options(L, 2, &schema, fn);
     mq_error err;
     if (mq_params_check_complete(p, &err) != MQ_OK)
@@ -1284,7 +1438,10 @@ static int result_enrich(lua_State *L)
     result_box *part = lbind_push_result(L);
     int interrupted;
     if (function) {
-        interrupted = function_study(L, source, &sp, names, d, surrogate, NULL, fn, part);
+        interrupted = function_study(L, source, &sp, names, d, mq_study_samples(study), NULL,
+                                     NULL, fn, part);
+        if (interrupted)
+            note_interrupted(L, fn, mq_result_study(part->r), surrogate);
     } else {
         int nch;
         const char **channels = read_outputs(L, oidx, &nch, fn);

@@ -53,6 +53,7 @@ mavuq_c_test(test_writes)
 mavuq_c_test(test_quantiles)
 mavuq_c_test(test_families)
 mavuq_c_test(test_copula)
+mavuq_c_test(test_moments)
 mavuq_c_test(test_study_file)
 target_link_libraries(test_study_file PRIVATE PkgConfig::HDF5)
 target_compile_definitions(test_surrogate PRIVATE
@@ -81,7 +82,7 @@ endif()
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
 foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models plot
     robustness aero turbulence parametric surrogates lua_errors sparse nul_bytes hostile_plugins
-    quantiles sensitivity surrogate_functions probability bootstrap density distributions copula study_file shards checkpoint
+    quantiles sensitivity surrogate_functions probability bootstrap density distributions copula study_file shards checkpoint moments
     bad_input_corpus)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT

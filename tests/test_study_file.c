@@ -111,7 +111,9 @@ int main(void)
     set_version(path, MQ_STUDY_FORMAT + 1);
     CHECK(mq_result_load(path, NULL, NULL, &err) == NULL, "a newer version loaded");
     CHECK_CONTAINS(err.msg, "written by a newer one");
-    CHECK_CONTAINS(err.msg, "format version 2");
+    char newer[32];
+    snprintf(newer, sizeof newer, "format version %d", MQ_STUDY_FORMAT + 1);
+    CHECK_CONTAINS(err.msg, newer);
 
     /* an HDF5 file that is no study */
     hid_t f = H5Fcreate(plain, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);

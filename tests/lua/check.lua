@@ -78,8 +78,11 @@ end
 
 -- A scenario of 0.2 s: a quadrotor hovering at 10 m (rotors at the hover
 -- speed) pushed by a Lua disturbance of force 0.1 x, x ~ N(0, 1) its random
--- input, which fails the samples of x > 0.8 at t = 0.05 s.
+-- input, which fails the samples of x > 0.8 at t = 0.05 s. Made once (its
+-- disturbance is registered by name).
+local flaky_scenario
 function check.flaky_scenario()
+  if flaky_scenario then return flaky_scenario end
   local q = uq.plant.quadrotor { position = { 0, 0, 10 } }
   local w = math.sqrt(q.mass * q.g / (4 * q.k_f))
   q.rotor_speeds = { w, w, w, w }
@@ -89,8 +92,10 @@ function check.flaky_scenario()
       if p.x > 0.8 and t > 0.05 then error("gave up at x = " .. p.x) end
       return 0.1 * p.x, 0, 0
     end }
-  return uq.scenario { plant = q, controller = uq.controller.openloop { speed = { w, w, w, w } },
-                       duration = 0.2, disturbance = flaky { x = uq.normal(0, 1, "x") } }
+  flaky_scenario = uq.scenario { plant = q, duration = 0.2,
+                                 controller = uq.controller.openloop { speed = { w, w, w, w } },
+                                 disturbance = flaky { x = uq.normal(0, 1, "x") } }
+  return flaky_scenario
 end
 
 -- a and b equal, or an error naming what: numbers bit for bit (NaN as
@@ -104,6 +109,22 @@ function check.same(a, b, what)
   else
     assert(a == b, string.format("%s: %s ~= %s", what, tostring(a), tostring(b)))
   end
+end
+
+-- Every query a result of store = "moments" answers, by name, as one
+-- table.
+function check.moment_queries(r)
+  local q = { tostring = tostring(r), kind = r.kind, status = r.status, samples = r.samples,
+              done = r.done, warning = r.warning, outputs = r:outputs(), inputs = r:inputs(),
+              failures = r:failures(), points = r:points() }
+  for _, name in ipairs(r:outputs()) do
+    local times = r:times()
+    local at = #times > 1 and times[#times // 2] or nil
+    q[name] = { mean = { r:mean(name, at) }, var = { r:var(name, at) }, std = { r:std(name, at) },
+                min = r:min(name, at), max = r:max(name, at),
+                mean_all = at and { r:mean(name) } or nil, std_all = at and { r:std(name) } or nil }
+  end
+  return q
 end
 
 -- Every query of result r, by name, as one table (its CSV exports written

@@ -3,9 +3,10 @@
 -- results (rank 0 writes them), and every query of them equals, bit for
 -- bit, the result of the same script in one process: PCEs on one and on
 -- two threads a rank, a Monte Carlo whose samples fail on both ranks
--- (reported with their reasons like local ones), a Lua function's. Only
--- rank 0 prints; an error on any rank, or SIGTERM to the ranks, stops the
--- job with a failure.
+-- (reported with their reasons like local ones), a Lua function's; so do
+-- ensembles streamed into moments (store = "moments"). Only rank 0
+-- prints; an error on any rank, or SIGTERM to the ranks, stops the job
+-- with a failure.
 local check = require "check"
 local same, queries = check.same, check.queries
 uq.quiet(true)
@@ -30,6 +31,27 @@ assert(#one[3]:failures() > 0, "failed samples")
 for k, r in ipairs(one) do
   same(queries(r, dir .. "/one" .. k), queries(uq.load(dir .. "/mpi" .. k .. ".h5"),
                                                dir .. "/mpi" .. k), "result " .. k)
+end
+
+-- streamed ensembles (store = "moments"): the ranks' pieces gathered and
+-- folded in sample order give the moments of one process, which are those
+-- of the samples kept
+assert(os.execute(string.format("cp %q/moments_study.lua %q", fixtures, dir)))
+assert(job("SAVE = 'mom'", "moments_study.lua"), "the MPI job: " .. check.read(dir .. "/stderr"))
+local function run_moments(kept)
+  KEPT = kept
+  assert(load(check.read(fixtures .. "/moments_study.lua"), "@moments_study.lua"))()
+  KEPT = nil
+  return results
+end
+local streamed, kept = run_moments(false), run_moments(true)
+for k, r in ipairs(streamed) do
+  local mpi = uq.load(dir .. "/mom" .. k .. ".h5")
+  assert(mpi.store == "moments" and mpi.done > mpi.samples // 2, "streamed result " .. k)
+  same(check.moment_queries(r), check.moment_queries(mpi), "moments " .. k)
+  local q, qk = check.moment_queries(r), check.moment_queries(kept[k])
+  q.tostring, qk.tostring = nil, nil
+  same(q, qk, "moments " .. k .. " against the samples kept")
 end
 
 -- uq.rank() is the rank's own; an error on rank 1 alone, while rank 0 waits

@@ -5,7 +5,8 @@
 -- ensembles of fixtures/split_study.lua (PCE fits made at the merge, failed
 -- samples, a Lua function). Merging shards of other ensembles, or of another
 -- split, is refused; a missing shard leaves pending samples and no fit;
--- s:sobol is refused in a shard, as is a bad --shard.
+-- s:sobol and store = "moments" are refused in a shard, as is a bad
+-- --shard.
 local check = require "check"
 local same, queries, refused = check.same, check.queries, check.refused
 uq.quiet(true)
@@ -58,6 +59,12 @@ refused({ "uq.merge", "files: expected the shards' study files, got none" }, uq.
 assert(not shell(string.format("%q --shard 1/2 -e 'uq.sobol(function(x) return x end, "
                                .. "{ uq.normal(0, 1) })'", mavuq)), "s:sobol in a shard")
 assert(check.read(dir .. "/stderr"):find("uq.sobol: not in a shard (this is shard 1/2)", 1, true),
+       check.read(dir .. "/stderr"))
+assert(not shell(string.format("%q --shard 1/2 -e 'uq.montecarlo(function(x) return x end, "
+                               .. "{ uq.normal(0, 1) }, { store = \"moments\" })'", mavuq)),
+       "store = moments in a shard")
+assert(check.read(dir .. "/stderr"):find('uq.montecarlo: store: "moments" runs in one process or '
+                                         .. "under MPI: expected no --shard", 1, true),
        check.read(dir .. "/stderr"))
 assert(not shell(string.format("%q --shard 3/2 split_study.lua", mavuq)),
        "a shard beyond the count")

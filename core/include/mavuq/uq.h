@@ -324,13 +324,35 @@ MQ_API mq_errcode mq_sparse_select(const mq_sparse *s, mq_selector how, int ncan
  * variance, SE(mean) = std / sqrt(n), SE(var) from the fourth central
  * moment, SE(std) = SE(var) / (2 std) (0 when every sample is the same).
  * What n does not define is NAN, never 0: with no sample everything, with
- * one sample all but the mean. */
+ * one sample all but the mean. The moments are mq_moments_sample's. */
 typedef struct {
     double mean, var, std;
     double se_mean, se_var, se_std;
 } mq_sample_stats;
 
 MQ_API void mq_sample_stats_compute(const double *y, int n, mq_sample_stats *out);
+
+/* Running moments of a sample: its count, mean, the sums of the second,
+ * third and fourth powers of the deviations from the mean, and its least
+ * and greatest values (an empty sample: n 0, min +inf, max -inf). */
+typedef struct {
+    double n, mean, m2, m3, m4, min, max;
+} mq_moments;
+
+/* The block of a sample's moments: values 0..255, 256..511, ... of the
+ * sample (by index) are each reduced alone, then merged in index order. */
+#define MQ_MOMENTS_BLOCK 256
+
+/* The moments of n values (one block, n <= MQ_MOMENTS_BLOCK), by two
+ * passes. */
+MQ_API void mq_moments_block(const double *y, int n, mq_moments *out);
+/* Merge b into a: the moments of a's sample followed by b's (Chan et al.
+ * 1979, Pebay 2008); an empty side leaves the other as it is, bit for bit. */
+MQ_API void mq_moments_merge(mq_moments *a, const mq_moments *b);
+/* The moments of n values, block by block in index order. */
+MQ_API void mq_moments_sample(const double *y, int n, mq_moments *out);
+/* The statistics of mq_sample_stats_compute from moments. */
+MQ_API void mq_moments_stats(const mq_moments *m, mq_sample_stats *out);
 /* The q-quantile (q in [0, 1]) of n samples, linear between order
  * statistics (Hyndman-Fan type 7); work holds n doubles. */
 MQ_API double mq_sample_quantile(const double *y, int n, double q, double *work);
@@ -508,6 +530,42 @@ MQ_API int mq_study_pending(const mq_study *s);
 MQ_API int mq_study_column(const mq_study *s, int o, double *y);
 /* Output o of sample i (meaningful when the sample is done). */
 MQ_API double mq_study_value(const mq_study *s, int i, int o);
+
+/* A study that keeps, instead of each sample's outputs, their moments
+ * (mq_moments, one per output): its samples are run in pieces of whole
+ * blocks of MQ_MOMENTS_BLOCK, and each piece, a study of those points,
+ * folded into it in sample order. Its memory for outputs does not grow
+ * with the samples; the design's points and each sample's state are kept.
+ * mq_study_column gives no value of it, and mq_study_value NAN. */
+MQ_API mq_study *mq_study_new_moments(const mq_design *design, const mq_study_shape *shape,
+                                      mq_error *err);
+/* A study of design (pending) with the outputs, inputs and design name of
+ * s, keeping its samples (samples non-zero) or their moments. NULL with
+ * err when the points have another dimension, or out of memory. */
+MQ_API mq_study *mq_study_like(const mq_study *s, const mq_design *design, int samples,
+                               mq_error *err);
+/* Whether s keeps its samples' outputs (not moments only). */
+MQ_API int mq_study_keeps_samples(const mq_study *s);
+/* MQ_OK when s keeps its samples; otherwise an error saying that `what`
+ * (a query) needs them. */
+MQ_API mq_errcode mq_study_need_samples(const mq_study *s, const char *what, mq_error *err);
+/* Fold piece, a study that keeps its samples, of the points lo .. lo + n -
+ * 1 of the moments study s, into s: its done samples' moments, block by
+ * block, and every sample's state. lo must be where the last fold ended (0
+ * first), and n a multiple of MQ_MOMENTS_BLOCK unless the piece ends the
+ * design; err names what differs. */
+MQ_API mq_errcode mq_study_fold(mq_study *s, int lo, const mq_study *piece, mq_error *err);
+/* The samples folded into s so far (all of them for a study that keeps
+ * its samples). */
+MQ_API int mq_study_folded(const mq_study *s);
+/* The moments of output o over the done samples: for a study that keeps
+ * its samples, their blocks of sample indices 0 .. MQ_MOMENTS_BLOCK - 1,
+ * ... merged in order, each over its done samples; for a moments study,
+ * those folded. Both give the same bits for the same done samples. */
+MQ_API void mq_study_moments(const mq_study *s, int o, mq_moments *out);
+/* Give the moments study s the moments m (its nout outputs') of its
+ * first `folded` samples: a study read back from a file. */
+MQ_API void mq_study_set_moments(mq_study *s, int folded, const mq_moments *m);
 
 /* ---- surrogates: methods fitted to a study ---------------------------------- */
 
@@ -719,9 +777,10 @@ MQ_API int mq_cluster_any(int flag);
 
 /* ---- study files: results saved in HDF5 -------------------------------- */
 
-/* The layout version of the study files this build writes; it reads
- * versions 1 to this one. */
-#define MQ_STUDY_FORMAT 1
+/* The newest layout version of the study files this build writes (1: a
+ * study of samples; 2: one of moments only, /outputs/moments in place of
+ * /outputs/values); it reads versions 1 to this one. */
+#define MQ_STUDY_FORMAT 2
 
 /* What a study file says besides its result: what made the samples
  * (description), and for a shard of an ensemble, which one it is (shard
