@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "mavuq/uq.h"
+#include "study_row.h"
 
 #ifdef MQ_WITH_MPI
 #include <mpi.h>
@@ -95,80 +96,70 @@ mq_errcode mq_cluster_gather(mq_study *s, mq_error *err)
     int lo, hi;
     mq_cluster_range(n, rank, size, &lo, &hi);
     int mine = hi - lo;
-    /* what this rank ran: the states, the done rows, the reasons of failures */
-    signed char *state = malloc((size_t)(mine > 0 ? mine : 1));
-    size_t text = 1;
+    /* the reasons of this rank's failures, one after the other */
+    size_t text = 1, at = 0;
     for (int i = lo; i < hi; i++)
         if (mq_study_state(s, i) < 0)
             text += strlen(mq_study_reason(s, i)) + 1;
-    double *rows = malloc(sizeof(double) * (size_t)(mine > 0 ? mine : 1) *
-                          (size_t)(nout > 0 ? nout : 1));
     char *reasons = malloc(text);
     int *counts = malloc(sizeof(int) * 2 * (size_t)size), *displs = counts + size;
-    signed char *all_state = malloc((size_t)(n > 0 ? n : 1));
-    int ok = state && rows && reasons && counts && all_state, all_ok;
+    signed char *state = malloc((size_t)(n > 0 ? n : 1));
+    int ok = reasons && counts && state, all_ok;
     MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     mq_errcode rc = MQ_OK;
     if (!all_ok) {
         rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory to gather the ranks' samples");
     } else {
-        int done = 0;
-        size_t at = 0;
         for (int i = lo; i < hi; i++) {
-            state[i - lo] = (signed char)mq_study_state(s, i);
-            if (state[i - lo] == 1)
-                for (int o = 0; o < nout; o++)
-                    rows[(size_t)done * (size_t)nout + (size_t)o] = mq_study_value(s, i, o);
-            done += state[i - lo] == 1;
-            if (state[i - lo] < 0) {
+            state[i] = (signed char)mq_study_state(s, i);
+            if (state[i] < 0) {
                 size_t len = strlen(mq_study_reason(s, i)) + 1;
                 memcpy(reasons + at, mq_study_reason(s, i), len);
                 at += len;
             }
         }
+        /* the states, and every rank's rows straight into the study's (each
+         * rank's are in place already; a row is one datatype, so that the
+         * counts stay small) */
         gather_counts(mine, counts, displs, size);
-        MPI_Allgatherv(state, mine, MPI_SIGNED_CHAR, all_state, counts, displs,
+        MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, state, counts, displs,
                        MPI_SIGNED_CHAR, MPI_COMM_WORLD);
-        /* the done rows, then the reasons, of every rank */
-        long total_done = 0, total_text = 0;
-        for (int i = 0; i < n; i++)
-            total_done += all_state[i] == 1;
+        if (nout > 0) {
+            MPI_Datatype row;
+            MPI_Type_contiguous(nout, MPI_DOUBLE, &row);
+            MPI_Type_commit(&row);
+            MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, mq_study_row(s, 0), counts,
+                           displs, row, MPI_COMM_WORLD);
+            MPI_Type_free(&row);
+        }
+        /* then the reasons */
+        long total_text = 0;
         gather_counts((int)at, counts, displs, size);
         for (int r = 0; r < size; r++)
             total_text += counts[r];
         char *all_reasons = malloc((size_t)total_text + 1);
-        double *all_rows = malloc(sizeof(double) * (size_t)(total_done > 0 ? total_done : 1) *
-                                  (size_t)(nout > 0 ? nout : 1));
-        ok = all_reasons && all_rows;
+        ok = all_reasons != NULL;
         MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
         if (!all_ok) {
             rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory to gather the ranks' samples");
         } else {
             MPI_Allgatherv(reasons, (int)at, MPI_CHAR, all_reasons, counts, displs, MPI_CHAR,
                            MPI_COMM_WORLD);
-            gather_counts(done * nout, counts, displs, size);
-            MPI_Allgatherv(rows, done * nout, MPI_DOUBLE, all_rows, counts, displs, MPI_DOUBLE,
-                           MPI_COMM_WORLD);
-            const double *row = all_rows;
             const char *why = all_reasons;
             for (int i = 0; i < n; i++) {
                 int local = i >= lo && i < hi;
-                if (all_state[i] == 1 && !local)
-                    mq_study_set(s, i, row);
-                else if (all_state[i] < 0 && !local)
+                if (state[i] == 1 && !local)
+                    mq_study_row_done(s, i);
+                else if (state[i] < 0 && !local)
                     mq_study_fail(s, i, why);
-                row += all_state[i] == 1 ? nout : 0;
-                why += all_state[i] < 0 ? strlen(why) + 1 : 0;
+                why += state[i] < 0 ? strlen(why) + 1 : 0;
             }
         }
         free(all_reasons);
-        free(all_rows);
     }
     free(state);
-    free(rows);
     free(reasons);
     free(counts);
-    free(all_state);
     return rc;
 }
 

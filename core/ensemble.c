@@ -40,7 +40,8 @@ typedef struct {
     void *ctx;
     const volatile sig_atomic_t *interrupt;
     pthread_mutex_t lock;    /* guards next, finished and progress calls */
-    int next, finished, interrupted;
+    int start, next, end;    /* the samples start .. end - 1 to run, next the next one */
+    int finished, interrupted;
 } shared;
 
 /* One worker's parameter copies, input values and where its run records. */
@@ -169,18 +170,18 @@ static void *work(void *arg)
     for (;;) {
         pthread_mutex_lock(&sh->lock);
         int stop = sh->interrupted || (sh->interrupt && *sh->interrupt);
-        int i = stop ? sh->design->n : sh->next++;
+        int i = stop ? sh->end : sh->next++;
         if (stop)
             sh->interrupted = 1;
         pthread_mutex_unlock(&sh->lock);
-        if (i >= sh->design->n)
+        if (i >= sh->end)
             return NULL;
         int interrupted = run_sample(w, i);
         pthread_mutex_lock(&sh->lock);
         if (interrupted)
             sh->interrupted = 1;
         else if (sh->progress)
-            sh->progress(sh->ctx, ++sh->finished, sh->design->n);
+            sh->progress(sh->ctx, ++sh->finished, sh->end - sh->start);
         else
             ++sh->finished;
         pthread_mutex_unlock(&sh->lock);
@@ -250,8 +251,8 @@ static void find_slots(shared *sh)
 }
 
 /* Ask for huge pages under the n rows of study s: the workers that first
- * write them then fault in 2 MiB at a time rather than 4 KiB (Linux;
- * elsewhere nothing). */
+ * write them (or the gathering of the ranks' shares) then fault in 2 MiB
+ * at a time rather than 4 KiB (Linux; elsewhere nothing). */
 static void advise_huge_pages(mq_study *s, int n)
 {
 #ifdef MADV_HUGEPAGE
@@ -330,8 +331,12 @@ mq_errcode mq_ensemble_run(const mq_ensemble_spec *spec, const mq_design *design
         long cores = sysconf(_SC_NPROCESSORS_ONLN);
         threads = cores > 0 ? (int)cores : 1;
     }
-    if (threads > design->n)
-        threads = design->n > 0 ? design->n : 1;
+    int lo = spec->hi > 0 ? spec->lo : 0, hi = spec->hi > 0 ? spec->hi : design->n;
+    if (lo < 0 || lo > hi || hi > design->n)
+        return mq_error_set(err, MQ_ERR_INVALID, "samples: expected a range within the %d of "
+                            "the design, got %d .. %d", design->n, lo + 1, hi);
+    if (threads > hi - lo)
+        threads = hi > lo ? hi - lo : 1;
     mq_run *nominal;
     mq_errcode rc = nominal_run(spec, &nominal, err);
     if (rc != MQ_OK)
@@ -345,7 +350,7 @@ mq_errcode mq_ensemble_run(const mq_ensemble_spec *spec, const mq_design *design
     double *times = malloc(sizeof(double) * (size_t)(ntimes + 1));
     worker *ws = calloc((size_t)threads, sizeof *ws);
     shared sh = { spec, design, NULL, nch, ntimes, nmetrics, channel, nrun, 0, channel + nch,
-                  progress, ctx, interrupt, PTHREAD_MUTEX_INITIALIZER, 0, 0, 0 };
+                  progress, ctx, interrupt, PTHREAD_MUTEX_INITIALIZER, lo, lo, hi, 0, 0 };
     if (!channel || !names || !times || !ws)
         rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
     if (rc == MQ_OK)

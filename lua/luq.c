@@ -413,8 +413,7 @@ static int scenario_ensemble(lua_State *L, int sidx, const lbind_space *sp, int 
                                           nchannels);
     int lo, hi, sharded = lbind_shard_range(L, d->n, &lo, &hi);
     int ranked = !sharded && lbind_rank_range(d->n, &lo, &hi);
-    mq_design part = { hi - lo, d->d, d->xi + (size_t)lo * (size_t)d->d, d->w ? d->w + lo : NULL };
-    spec.first = first + lo; /* a share's samples keep their random streams */
+    spec.first = first;
     threads = ensemble_threads(L, &spec, sp, surrogate, threads, fn);
     if (cp) {
         int stopped = checkpointed_runs(L, &spec, d, first, design, threads, cp, fn, b);
@@ -428,18 +427,14 @@ static int scenario_ensemble(lua_State *L, int sidx, const lbind_space *sp, int 
     mq_error err;
     lbind_progress progress;
     lbind_progress_start(&progress);
-    mq_errcode rc = mq_ensemble_run(&spec, &part, threads, lbind_progress_update, &progress,
+    spec.lo = lo; /* a share: the others stay pending */
+    spec.hi = hi;
+    mq_errcode rc = mq_ensemble_run(&spec, d, threads, lbind_progress_update, &progress,
                                     &lbind_interrupt, &status, &study, &err);
     lbind_progress_end(&progress);
     lua_pop(L, 2);
     if (rc != MQ_OK)
         luaL_error(L, "%s: %s", fn, err.msg);
-    if (sharded || ranked) { /* the share's samples in the whole design, the others pending */
-        mq_study *whole = mq_study_place(study, d, lo, 8.0 * (1 << 30), &err);
-        mq_study_free(study);
-        if (!(study = whole))
-            luaL_error(L, "%s: %s", fn, err.msg);
-    }
     if (ranked) { /* every rank's share on every rank: each holds the whole study */
         rc = mq_cluster_gather(study, &err);
         status = mq_cluster_any(status == MQ_ENSEMBLE_INTERRUPTED) ? MQ_ENSEMBLE_INTERRUPTED
@@ -512,19 +507,16 @@ static int scenario_moments(lua_State *L, int sidx, const lbind_space *sp, int n
     lbind_progress_start(&progress.bar);
     mq_ensemble_status status = MQ_ENSEMBLE_COMPLETED;
     for (int lo = 0; lo < d->n && status == MQ_ENSEMBLE_COMPLETED; lo += stream_piece()) {
-        int n = d->n - lo < stream_piece() ? d->n - lo : stream_piece(), a, z;
-        mq_design whole = { n, d->d, d->xi + (size_t)lo * (size_t)d->d, NULL };
-        int ranked = lbind_rank_range(n, &a, &z);
-        mq_design part = { z - a, d->d, d->xi + (size_t)(lo + a) * (size_t)d->d, NULL };
-        spec.first = lo + a; /* each sample keeps its random stream */
+        int n = d->n - lo < stream_piece() ? d->n - lo : stream_piece();
+        mq_design piece = { n, d->d, d->xi + (size_t)lo * (size_t)d->d, NULL };
+        int ranked = lbind_rank_range(n, &spec.lo, &spec.hi);
+        spec.first = lo; /* each sample keeps its random stream */
         mq_study *ran = NULL;
         mq_error err;
-        mq_errcode rc = mq_ensemble_run(&spec, &part, threads, piece_update, &progress,
+        mq_errcode rc = mq_ensemble_run(&spec, &piece, threads, piece_update, &progress,
                                         &lbind_interrupt, &status, &ran, &err);
         if (rc == MQ_OK && ranked) { /* the piece whole on every rank */
-            mq_study *all = mq_study_place(ran, &whole, a, 8.0 * (1 << 30), &err);
-            mq_study_free(ran);
-            rc = (ran = all) ? mq_cluster_gather(all, &err) : err.code;
+            rc = mq_cluster_gather(ran, &err);
             status = mq_cluster_any(status == MQ_ENSEMBLE_INTERRUPTED) ? MQ_ENSEMBLE_INTERRUPTED
                                                                         : MQ_ENSEMBLE_COMPLETED;
         }

@@ -849,6 +849,8 @@ typedef struct {
     int nchannels;
     const char *const *channels;
     int first;
+    int lo, hi;                     /* the design's samples to run, lo .. hi - 1 (hi 0: every
+                                       one); the others stay pending: a rank's share */
 } mq_ensemble_spec;
 
 /* Called after each finished sample with how many are finished. */
@@ -872,7 +874,8 @@ MQ_API int mq_blas_threads(void);
  * nominal run, which must succeed, gives their shape. */
 MQ_API mq_errcode mq_ensemble_check(const mq_ensemble_spec *spec, int n, mq_error *err);
 /* Run spec at every point of design (germ values; the inputs' values are
- * mq_inputs_values of them) on `threads` threads (0: every core). A
+ * mq_inputs_values of them), or at those of spec's range, on `threads`
+ * threads (0: every core). A
  * nominal run at the germ origin first fixes the output shape and checks
  * the scenario (its failure is an error). Samples are stored by index, so
  * the study is the same for any thread count. A sample whose parameters
