@@ -3,7 +3,8 @@
  * thrust direction n = R_GB e3 is the vector's, the attitude loop at rest
  * giving hover, the loop's torque realised through the mixer, the clip into
  * the tilt cone, the thrust-vector controllers' adapter and its refused
- * limits, and the seed's gust (Eq. 27) on the force and the torque.
+ * limits, and the seed's gust (Eq. 27) on the force and the torque, and
+ * along the stage times of a long run.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -188,8 +189,7 @@ static void test_sine_gust(void)
     for (int j = 0; j < 5; j++) {
         mq_wrench w = eval_disturbance(gust, kept, ts[j], x0);
         for (int i = 0; i < 3; i++)
-            CHECK(w.torque[i] == amp[i] * sin(freq[i] * ts[j]), "t = %g: got %.17g", ts[j],
-                  w.torque[i]);
+            CHECK_NEAR(w.torque[i], amp[i] * sin(freq[i] * ts[j]), 1e-15);
     }
     mq_instance_free(kept);
     /* the defaults: the seed's nominal gust, 0.2 N and pi rad/s on every axis */
@@ -205,6 +205,48 @@ static void test_sine_gust(void)
     mq_registry_free(reg);
 }
 
+/* sin(w t) to an ulp, the product w t carried exactly (fma gives its
+ * rounding error). */
+static double sin_of_product(double w, double t)
+{
+    double hi = w * t, lo = fma(w, t, -hi);
+    return sin(hi) + cos(hi) * lo;
+}
+
+/* On the stage times of a run, which the gust follows by angle addition,
+ * every axis stays within 1e-14 of the amplitude of the true sine over a
+ * mission of 10 s; times off the grid and times asked out of order too. */
+static void test_sine_gust_stages(void)
+{
+    mq_registry *reg = mq_registry_new(NULL);
+    const mq_component *gust = component(reg, MQ_KIND_DISTURBANCE, "sine_gust");
+    mq_params *p = mq_params_new(&gust->schema);
+    const double amp[3] = { 0.2, -0.3, 5 }, freq[3] = { MQ_PI, 2.7, 4 }, dt = 1e-3;
+    set_param(p, "amplitude", 3, amp);
+    set_param(p, "frequency", 3, freq);
+    void *self = make_disturbance(gust, p, dt, 10, 0);
+    double x[16] = { 0 }, worst = 0;
+    for (long k = 0; k < 10000; k++) {
+        double t = (double)k * dt, t_end = (double)(k + 1) * dt, h2 = 0.5 * (t_end - t);
+        const double stage[4] = { t, t + h2, t + h2, t_end };
+        for (int j = 0; j < 4; j++) {
+            mq_wrench w = eval_disturbance(gust, self, stage[j], x);
+            for (int i = 0; i < 3; i++)
+                worst = fmax(worst, fabs(w.force[i] / amp[i] - sin_of_product(freq[i], stage[j])));
+        }
+    }
+    CHECK(worst <= 1e-14, "largest error %.3g of the amplitude, expected at most 1e-14", worst);
+    const double ts[] = { 3.3e-4, 7.25, 0.5, 1e-7, 9.0005, 9.0005, 2.00025 };
+    for (int j = 0; j < (int)(sizeof ts / sizeof ts[0]); j++) {
+        mq_wrench w = eval_disturbance(gust, self, ts[j], x);
+        for (int i = 0; i < 3; i++)
+            CHECK_NEAR(w.force[i] / amp[i], sin_of_product(freq[i], ts[j]), 1e-14);
+    }
+    mq_instance_free(self);
+    mq_params_free(p);
+    mq_registry_free(reg);
+}
+
 int main(void)
 {
     srand(7);
@@ -212,5 +254,6 @@ int main(void)
     test_attitude_loop();
     test_clip_and_limits();
     test_sine_gust();
+    test_sine_gust_stages();
     return check_report("test_thrust");
 }

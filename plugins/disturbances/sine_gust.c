@@ -36,13 +36,26 @@ static const mq_param params[P_COUNT] = {
       "what the law drives: the force (ground frame) or the torque T^d (body frame)" },
 };
 
-/* RK4 asks for every stage time twice in a row or across steps (the two
- * middle stages share theirs, a step's last is the next one's first, an
- * output time is a step's first), so the law at the last time asked is kept. */
+/* Every RK4 stage of a run falls on the grid of half steps, t = m dt/2 (to
+ * rounding), and each axis's sin(w t) is carried along that grid by angle
+ * addition: one half step turns (sin, cos) by the angle w dt/2, in the form
+ *   s' = s - (a s - b c),  c' = c - (a c + b s),  a = 2 sin^2(w dt/4), b = sin(w dt/2),
+ * whose small increments keep the rounding of a step below an ulp. A real
+ * sin and cos re-anchor the pair every ANCHOR half steps, so the error stays
+ * at rounding level (within 1e-14 of the amplitude over a mission). The
+ * value at m is always the anchor at m - m % ANCHOR turned m % ANCHOR times,
+ * whatever was asked before, so eval stays a function of t. Times off the
+ * grid get sin(). */
+enum { ANCHOR = 16 };
+
 typedef struct {
     double amp[3], freq[3];
     int on_torque;
-    double t, value[3];       /* the last time asked (NaN: none) and the law there */
+    double half, inv_half;    /* dt/2 and its inverse; half = 0: no grid */
+    double fmax;              /* the largest frequency */
+    double a[3], b[3];        /* one half step's turn: 2 sin^2(w half/2), sin(w half) */
+    long long m;              /* the grid point of s and c; -1: none yet */
+    double s[3], c[3];        /* sin and cos of w m half on every axis */
 } sine_gust;
 
 static void *create(const mq_component *component, const mq_value *p, const mq_env *env,
@@ -55,26 +68,59 @@ static void *create(const mq_component *component, const mq_value *p, const mq_e
         return NULL;
     }
     s->on_torque = p[P_ACTS_ON].v[0] == 1;
-    s->t = NAN;
+    s->half = env->dt > 0 ? env->dt / 2 : 0;
+    s->inv_half = s->half > 0 ? 1 / s->half : 0;
+    s->fmax = 0;
+    s->m = -1;
     for (int i = 0; i < 3; i++) {
         s->amp[i] = p[P_AMP].v[i];
         s->freq[i] = p[P_FREQ].v[i];
+        s->fmax = fmax(s->fmax, s->freq[i]);
+        double q = sin(s->freq[i] * s->half / 2);
+        s->a[i] = 2 * q * q;
+        s->b[i] = sin(s->freq[i] * s->half);
     }
     return s;
+}
+
+/* s and c of every axis at grid point m >= 0. */
+static void move_to(sine_gust *g, long long m)
+{
+    long long anchor = m - m % ANCHOR;
+    if (g->m < anchor || g->m > m) {
+        for (int i = 0; i < 3; i++) {
+            double angle = g->freq[i] * ((double)anchor * g->half);
+            g->s[i] = sin(angle);
+            g->c[i] = cos(angle);
+        }
+        g->m = anchor;
+    }
+    for (; g->m < m; g->m++)
+        for (int i = 0; i < 3; i++) {
+            double s = g->s[i], c = g->c[i];
+            g->s[i] = s - (g->a[i] * s - g->b[i] * c);
+            g->c[i] = c - (g->a[i] * c + g->b[i] * s);
+        }
 }
 
 static int eval(void *self, double t, const double *x, mq_wrench *out, char *err, size_t errlen)
 {
     (void)x, (void)err, (void)errlen;
-    sine_gust *s = self;
-    if (t != s->t) {
+    sine_gust *g = self;
+    double *target = g->on_torque ? out->torque : out->force;
+    double q = t * g->inv_half;
+    long long m = q >= 0 && q < 0x1p52 ? (long long)(q + 0.5) : -1;
+    /* t = (m + d / half) half: sin(w t) = s cos(w d) + c sin(w d) = s + c w d to
+     * rounding while |w d| < 1e-8 */
+    double d = t - (double)m * g->half;
+    if (g->half == 0 || m < 0 || fabs(d) * g->fmax >= 1e-8) {
         for (int i = 0; i < 3; i++)
-            s->value[i] = s->amp[i] * sin(s->freq[i] * t);
-        s->t = t;
+            target[i] = g->amp[i] * sin(g->freq[i] * t);
+        return 0;
     }
-    double *target = s->on_torque ? out->torque : out->force;
+    move_to(g, m);
     for (int i = 0; i < 3; i++)
-        target[i] = s->value[i];
+        target[i] = g->amp[i] * (g->s[i] + g->c[i] * (g->freq[i] * d));
     return 0;
 }
 

@@ -207,6 +207,26 @@ static void aerodynamics(const quadrotor *q, const double *x, const double R[9],
     T[2] = 0;
 }
 
+/* sin and cos of an attitude angle a: on |a| <= pi/4 their Taylor
+ * polynomials to a^17 and a^16, whose next terms are below 1e-19, libm
+ * beyond. */
+static void angle_sincos(double a, double *s, double *c)
+{
+    if (!(fabs(a) <= MQ_PI / 4)) {
+        *s = sin(a);
+        *c = cos(a);
+        return;
+    }
+    double z = a * a;
+    double ps = -1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880 +
+                z * (-1.0 / 39916800 + z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000 +
+                z * (1.0 / 355687428096000)))))));
+    double pc = 1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 + z * (-1.0 / 3628800 +
+                z * (1.0 / 479001600 + z * (-1.0 / 87178291200 + z * (1.0 / 20922789888000))))));
+    *s = a + a * z * ps;
+    *c = 1 + z * (-0.5 + z * pc);
+}
+
 static void deriv(void *self, double t, const double *x, const double *u, const mq_wrench *d,
                   double *dx)
 {
@@ -227,9 +247,10 @@ static void deriv(void *self, double t, const double *x, const double *u, const 
     q->host->mixer_forward(v, f, FT);
 
     /* kinematics (seed Eq. 8), the 1-2-3 sequence */
-    double sph = sin(x[6]), cph = cos(x[6]);
-    double sth = sin(x[7]), cth = cos(x[7]);
-    double sps = sin(x[8]), cps = cos(x[8]);
+    double sph, cph, sth, cth, sps, cps;
+    angle_sincos(x[6], &sph, &cph);
+    angle_sincos(x[7], &sth, &cth);
+    angle_sincos(x[8], &sps, &cps);
     double a = (cps * W[0] - sps * W[1]) / cth;
     dx[6] = a;
     dx[7] = sps * W[0] + cps * W[1];
