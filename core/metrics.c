@@ -3,7 +3,8 @@
  * DESIGN section 5), each present when the run has channels of the roles
  * it needs (found by role, so that a plant or controller may name its
  * channels as it likes):
- *   rmse_x, rmse_y, rmse_z  [m]    sqrt(mean over output times of (r - r_ref)^2)
+ *   rmse_x, rmse_y, rmse_z  [m]    sqrt(mean over output times of (r - r_ref)^2),
+ *                                  every output time from 0 to the duration
  *   iadu_phi                [deg]  sum over controller updates of |phi_cmd change|
  *   iadu_thrust             [N]    the same for thrust_cmd
  *   max_tilt                [deg]  largest acos(cos phi cos theta) at an output time
@@ -14,7 +15,9 @@
  * axis 0), thrust_cmd MQ_ROLE_THRUST_COMMAND, phi and theta the attitude
  * (MQ_ROLE_ATTITUDE, axes 0 and 1). IADU sums every integration step's
  * change; a command held between updates changes only at updates, so this
- * is the sum over updates.
+ * is the sum over updates. The metrics of commands (IADU, max_thrust,
+ * limited_updates) count the updates that act, those at t < duration: the
+ * update at t = duration is recorded, but no step follows it.
  */
 #include <math.h>
 
@@ -91,7 +94,7 @@ void mq_run_compute_metrics(mq_run *run)
     }
     if (thrust >= 0)
         add(run, "max_thrust", "N", run->signal_max[thrust]);
-    int limited = channel(run, MQ_ROLE_LIMITED_UPDATES, 0);
-    if (limited >= 0 && run->nsamples > 0)
-        add(run, "limited_updates", "", value(run, run->nsamples - 1, limited));
+    int limited = signal_index(run, MQ_ROLE_LIMITED_UPDATES, 0);
+    if (limited >= 0) /* a count that only grows: its largest is its last */
+        add(run, "limited_updates", "", run->signal_max[limited]);
 }

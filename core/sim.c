@@ -313,7 +313,9 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
             fail_in(run, t, "controller", s->ctrl_name, msg);
             return;
         }
-        for (int i = 0; i < ns; i++) {
+        /* the metrics of commands count those that act: the update at
+         * t = duration is recorded, but no step follows it */
+        for (int i = 0; i < ns && k < pl->steps; i++) {
             if (k > 0) {
                 run->signal_iadu[i] += fabs(sig[i] - prev[i]);
                 if (sig[i] > run->signal_max[i])

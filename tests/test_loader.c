@@ -26,7 +26,8 @@ static void test_good_plugin(mq_registry *reg)
     const mq_component *ol = component(reg, MQ_KIND_CONTROLLER, "openloop");
     mq_params *pp = mq_params_new(&quad->schema), *cp = mq_params_new(&ol->schema);
     mq_params *dp = mq_params_new(&push->schema);
-    double f[3] = { 0.3, -0.2, 1.0 }, c[3] = { 0, 0, 0.5 };
+    double f[3] = { 0.3, -0.2, 1.0 }, c[3] = { 0, 0, 0.5 }, rest[4] = { 0, 0, 0, 0 };
+    set_param(pp, "rotor_speeds", 4, rest); /* no thrust: the push and gravity alone */
     set_param(dp, "force", 3, f);
     set_param(dp, "cubic", 3, c);
     mq_params *s = sim_settings(1e-3, 2, 100);
@@ -147,6 +148,8 @@ static void test_lower_minor(mq_registry *reg)
     const mq_component *ol = component(reg, MQ_KIND_CONTROLLER, "openloop");
     mq_params *pp = mq_params_new(&quad->schema), *cp = mq_params_new(&ol->schema);
     mq_params *dp = mq_params_new(&c->schema), *s = sim_settings(1e-3, 1, 100);
+    double rest[4] = { 0, 0, 0, 0 };
+    set_param(pp, "rotor_speeds", 4, rest); /* no thrust: the push and gravity alone */
     mq_loop loop = { .plant = quad, .plant_params = pp, .controller = ol, .controller_params = cp,
                      .ndisturbances = 1, .disturbance = { c }, .disturbance_params = { dp } };
     mq_run *run = run_loop(&loop, s);

@@ -77,11 +77,39 @@ static void test_hover(void)
     mq_params_free(p);
 }
 
+/* By default the rotors start at the hover speed of the plant's own mass
+ * and k_f: whatever the first command, the vertical acceleration at t = 0
+ * is 0 (4 k_f w^2 = m g), for the defaults and for another mass and k_f. */
+static void test_hover_start(void)
+{
+    double masses[2] = { 0.429, 0.61 }, kfs[2] = { 8.050e-6, 6.5e-6 }, g = 9.80665;
+    double cmd[4] = { 0, 100, 500, 1000 };
+    mq_wrench none = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
+    for (int c = 0; c < 2; c++) {
+        mq_params *p = mq_params_new(&quad->schema);
+        if (c > 0) {
+            set_param(p, "mass", 1, &masses[c]);
+            set_param(p, "k_f", 1, &kfs[c]);
+        }
+        mq_vehicle veh;
+        mq_instance *self = make_plant(p, &veh);
+        double x[16], dx[16], w = sqrt(masses[c] * g / (4 * kfs[c]));
+        mq_plant_initial_state(self, x);
+        mq_plant_deriv(self, 0, x, cmd, &none, dx);
+        for (int i = 0; i < 4; i++)
+            CHECK_NEAR(x[12 + i], w, 1e-9 * w);
+        CHECK(fabs(dx[5]) < 1e-9, "a_z(0) = %g for mass %g", dx[5], masses[c]);
+        mq_instance_free(self);
+        mq_params_free(p);
+    }
+}
+
 static void test_free_fall(void)
 {
     mq_params *p = mq_params_new(&quad->schema);
     double r0[3] = { 0, 0, 10 }, zero[4] = { 0, 0, 0, 0 }, g = 9.80665;
     set_param(p, "position", 3, r0);
+    set_param(p, "rotor_speeds", 4, zero); /* at rest: no thrust at all */
     mq_run *run = fly(p, zero, 1e-3, 1.4);
     for (int k = 0; k < mq_run_samples(run); k++) {
         double t = mq_run_time(run, k);
@@ -197,9 +225,10 @@ static void test_rotor_step(void)
 {
     mq_params *p = mq_params_new(&quad->schema);
     double kw = 1.3, wbar = 500, cmd[4] = { wbar, wbar, wbar, wbar }, dt = 1e-3;
-    double up[3] = { 0, 0, 1e3 };
+    double up[3] = { 0, 0, 1e3 }, rest[4] = { 0, 0, 0, 0 };
     set_number(p, "k_w", kw);
     set_param(p, "position", 3, up);
+    set_param(p, "rotor_speeds", 4, rest);
     mq_run *run = fly(p, cmd, dt, 0.1);
     double tau = 4.718e-3, z = -dt / tau;
     double R = 1 + z + z * z / 2 + z * z * z / 6 + z * z * z * z / 24;
@@ -449,6 +478,7 @@ int main(void)
     openloop = component(reg, MQ_KIND_CONTROLLER, "openloop");
     srand(12345);
     test_hover();
+    test_hover_start();
     test_free_fall();
     test_mixer();
     test_thrust_direction();

@@ -21,7 +21,10 @@
 
 #include "mavuq/plugin.h"
 
-enum { P_HORIZON, P_QPOS, P_QVEL, P_R, P_FACES, P_COUNT };
+enum { P_HORIZON, P_QPOS, P_QVEL, P_R, P_FACES, P_PREVIEW, P_COUNT };
+
+/* What the horizon aims at (parameter preview). */
+enum { PREVIEW_TRAJECTORY, PREVIEW_HOLD, PREVIEW_HOLD_VELOCITY };
 
 static const double q_pos_def[3] = { 10, 10, 10 }, q_vel_def[3] = { 1, 1, 1 };
 static const double r_def[3] = { 2, 2, 2 };
@@ -37,6 +40,10 @@ static const mq_param params[P_COUNT] = {
       "input weight R on the thrust vector's deviation from hover, per axis" },
     { "faces", MQ_INTEGER, 1, 4, NULL, 0, 3, 64, 0, "", NULL,
       "faces of the pyramid inscribed in the tilt cone" },
+    { "preview", MQ_CHOICE, 1, 0, NULL, 0, 0, 2, 0, "", "trajectory|hold|hold_velocity",
+      "the reference over the horizon: the mission's at t + k Ts (trajectory), or the point "
+      "at t held with zero velocity (hold, a setpoint MPC) or with its velocity at t "
+      "(hold_velocity)" },
 };
 
 typedef struct {
@@ -44,6 +51,7 @@ typedef struct {
     const mq_mission *mission;
     mq_qp *qp;
     int N, rows;          /* horizon; constraint rows per step */
+    int preview;          /* PREVIEW_* */
     double Ts, mass, g;
     double qpos[3], qvel[3];
     double *P;            /* P[d] = Ts^2 (d + 1/2) / m: position effect of an input d steps back */
@@ -124,6 +132,7 @@ static void *create(const mq_component *component, const mq_value *p, const mq_t
     c->host = host;
     c->mission = env->env->mission;
     c->N = (int)p[P_HORIZON].v[0];
+    c->preview = (int)p[P_PREVIEW].v[0];
     c->rows = faces + 2;
     c->Ts = env->period;
     c->mass = v->mass;
@@ -161,14 +170,20 @@ static void *create(const mq_component *component, const mq_value *p, const mq_t
 }
 
 /* The QP's linear term 2 S'Q e for the free response's error e over the
- * horizon: e_k = A^k x0 - x_ref(t + k Ts). */
+ * horizon: e_k = A^k x0 - x_ref,k, the reference x_ref,k that of t + k Ts,
+ * or that of t held (its velocity 0 for PREVIEW_HOLD). */
 static void gradient(mpc *c, double t, const double *x)
 {
     int N = c->N;
-    double V = c->Ts / c->mass;
+    double V = c->Ts / c->mass, r[3], v[3];
+    if (c->preview != PREVIEW_TRAJECTORY) {
+        c->host->mission_reference(c->mission, t, r, v);
+        if (c->preview == PREVIEW_HOLD)
+            v[0] = v[1] = v[2] = 0;
+    }
     for (int k = 1; k <= N; k++) {
-        double r[3], v[3];
-        c->host->mission_reference(c->mission, t + k * c->Ts, r, v);
+        if (c->preview == PREVIEW_TRAJECTORY)
+            c->host->mission_reference(c->mission, t + k * c->Ts, r, v);
         for (int a = 0; a < 3; a++) {
             c->epos[3 * (k - 1) + a] = x[MQ_X_R + a] + k * c->Ts * x[MQ_X_V + a] - r[a];
             c->evel[3 * (k - 1) + a] = x[MQ_X_V + a] - v[a];

@@ -68,8 +68,9 @@ static const mq_param params[P_COUNT] = {
       "initial Euler 1-2-3 angles phi, theta, psi (|theta| < 90)" },
     { "body_rates", MQ_VECTOR, 3, 0, NULL, 0, -1e4, 1e4, 0, "rad/s", NULL,
       "initial body angular velocity Omega" },
-    { "rotor_speeds", MQ_VECTOR, 4, 0, NULL, 0, 0, 1e6, 0, "rad/s", NULL,
-      "initial rotor speeds omega_1..4" },
+    { "rotor_speeds", MQ_VECTOR, 4, -1, NULL, 0, -1, 1e6, 0, "rad/s", NULL,
+      "initial rotor speeds omega_1..4; -1 (or any negative value): the hover speed "
+      "sqrt(m g / (4 k_f)) of this vehicle's own mass and k_f" },
     { "gyroscopic", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "on|off",
       "the rotors' gyroscopic term I_r (Omega x e3) sum (-1)^i omega_i in the rotation" },
     { "rotors", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "first_order|ideal",
@@ -172,8 +173,10 @@ static void *create(const mq_component *component, const mq_value *p, const mq_e
         q->x0[6 + i] = p[P_ATTITUDE].v[i] * deg;
         q->x0[9 + i] = p[P_BODY_RATES].v[i];
     }
+    /* hover trim: the four rotors' thrust k_f w^2 carries the weight */
+    double hover = sqrt(v->mass * v->g / (4 * v->k_f));
     for (int i = 0; i < 4; i++)
-        q->x0[12 + i] = p[P_ROTOR_SPEEDS].v[i];
+        q->x0[12 + i] = p[P_ROTOR_SPEEDS].v[i] < 0 ? hover : p[P_ROTOR_SPEEDS].v[i];
     return q;
 }
 

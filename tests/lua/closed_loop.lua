@@ -2,7 +2,8 @@
 -- deg: tracking within 0.1 m (mpc) and 0.15 m (pid); at every controller step
 -- the thrust vector in the inscribed pyramid and f_min <= F <= f_max, with
 -- the limits worked out here from the vehicle; the vehicle's tilt within
--- phi_max; the metrics equal to what the record gives.
+-- phi_max; the metrics equal to what the record gives; a hover start; the
+-- MPC's preview.
 
 local seed = { { 1, 1, 0 }, { 1, 1, 1 }, { 2, 1, 1 }, { 2, 2, 1 }, { 1, 2, 1 }, { 1, 1, 1 } }
 local q = uq.plant.quadrotor {}
@@ -45,10 +46,41 @@ for i = 1, #run do
   assert(tilt <= phi_max * rad, string.format("tilt %.3f deg at sample %d", tilt / rad, i))
 end
 
--- IADU(phi_cmd) from the record (every step) equals the metric
-local pc, iadu = run:series("phi_cmd"), 0
-for i = 2, #pc do iadu = iadu + math.abs(pc[i] - pc[i - 1]) end
+-- IADU(phi_cmd) and IADU(F) from the record (every step) equal the
+-- metrics, and max_thrust its largest thrust command: the commands that
+-- act, every recorded one but the last (the update at t = duration, which
+-- no step follows)
+local pc, F_cmd, iadu, iadu_f, largest = run:series("phi_cmd"), run:series("thrust_cmd"), 0, 0, 0
+for i = 2, #pc - 1 do
+  iadu = iadu + math.abs(pc[i] - pc[i - 1])
+  iadu_f = iadu_f + math.abs(F_cmd[i] - F_cmd[i - 1])
+end
+for i = 1, #F_cmd - 1 do largest = math.max(largest, F_cmd[i]) end
 assert(math.abs(iadu / rad - m.iadu_phi) < 1e-9, iadu / rad .. " vs " .. m.iadu_phi)
+assert(math.abs(iadu_f - m.iadu_thrust) < 1e-9, iadu_f .. " vs " .. m.iadu_thrust)
+assert(largest == m.max_thrust, largest .. " vs " .. m.max_thrust)
+assert(F_cmd[#F_cmd] ~= F_cmd[#F_cmd - 1], "the last update changes the command (so it counts)")
+
+-- a mission starts in hover trim: the rotors at sqrt(m g / (4 k_f)), so
+-- that the vertical acceleration 4 k_f w^2 / m - g is 0 at t = 0, for a
+-- random mass too; a take-off from the ground with floor = 0 flies
+local w0 = run:series("omega1")[1]
+local a_z = 4 * q.k_f * w0 ^ 2 / q.mass - q.g
+assert(math.abs(a_z) < 1e-9, "a_z(0) = " .. a_z)
+local heavy = uq.scenario { plant = uq.plant.quadrotor { mass = uq.uniform(0.35, 0.55, "m") },
+                            controller = uq.controller.mpc {}, waypoints = seed, speed = 1,
+                            duration = 0.5 }
+local mc = heavy:montecarlo { samples = 8, outputs = { "omega1" }, seed = 3 }
+local omega0 = mc:sample("omega1", 0)
+for i, p in ipairs(mc:points()) do
+  local mass = 0.45 + 0.1 * p[1] -- the uniform germ on [-1, 1]
+  local want = math.sqrt(mass * q.g / (4 * q.k_f))
+  assert(math.abs(omega0[i] - want) < 1e-9 * want, string.format("sample %d: %g vs %g", i,
+                                                                  omega0[i], want))
+end
+local takeoff = uq.scenario { plant = q, controller = uq.controller.mpc {}, floor = 0,
+                              waypoints = { { 0, 0, 0 }, { 0, 0, 1 } }, speed = 0.5 }:run()
+assert(takeoff.status == "completed", "take-off: " .. tostring(takeoff.reason))
 
 -- RMSE from the 100 Hz record equals the metric; the reference is the path
 _, run = fly(uq.controller.mpc { phi_max = phi_max }, 100)
@@ -78,3 +110,31 @@ for _, k in ipairs { "rmse_x", "rmse_y", "rmse_z" } do
   assert(m[k] <= 0.15, string.format("pid %s = %.4f m > 0.15 m", k, m[k]))
 end
 print(string.format("closed_loop.lua: mpc and pid fly the mission; all checks passed"))
+
+-- the MPC's preview: "hold" aims at the reference point of now over the
+-- whole horizon (a setpoint MPC), so on the climb it lags the reference more
+-- than the trajectory's preview does, more so the faster the reference
+-- moves; "hold_velocity" (the point and its velocity held) lies between
+local function climb_lag(preview, v)
+  local r = uq.scenario { plant = q, controller = uq.controller.mpc { preview = preview },
+                          waypoints = seed, speed = v, output_rate = 100 }:run()
+  local t, rz, ref = r:times(), r:series("rz"), r:series("ref_z")
+  local lag, n = 0, 0
+  for i = 1, #t do
+    if t[i] > 0.1 and t[i] < 1 / v then lag, n = lag + ref[i] - rz[i], n + 1 end
+  end
+  return lag / n, r:metrics().rmse_x
+end
+local lags, rmses = {}, {}
+for _, v in ipairs { 0.5, 2 } do
+  for _, p in ipairs { "trajectory", "hold", "hold_velocity" } do
+    lags[p .. v], rmses[p .. v] = climb_lag(p, v)
+  end
+  assert(lags["hold" .. v] > lags["hold_velocity" .. v] and
+         lags["hold_velocity" .. v] > lags["trajectory" .. v],
+         string.format("v = %g: lags %.4f, %.4f, %.4f", v, lags["hold" .. v],
+                       lags["hold_velocity" .. v], lags["trajectory" .. v]))
+end
+assert(lags.hold2 > lags["hold0.5"] and rmses.hold2 > rmses["hold0.5"],
+       string.format("hold: lag %.4f -> %.4f, RMSE(r_x) %.4f -> %.4f as v goes 0.5 -> 2",
+                     lags["hold0.5"], lags.hold2, rmses["hold0.5"], rmses.hold2))

@@ -39,7 +39,7 @@ near(last.t, 3, 1e-12, "final time")
 for _, k in ipairs { "rx", "ry", "rz" } do near(last[k], 1, 1e-9, "hover " .. k) end
 
 -- free fall: r_z = r_z0 - g t^2 / 2 at every recorded sample
-local fall = uq.plant.quadrotor { position = { 0, 0, 20 } }
+local fall = uq.plant.quadrotor { position = { 0, 0, 20 }, rotor_speeds = { 0, 0, 0, 0 } }
 local off = uq.controller.openloop {}
 run = uq.simulate { plant = fall, controller = off, duration = 1.5, output_rate = 50 }
 local t, rz = run:times(), run:series("rz")
