@@ -37,17 +37,13 @@
 #define LUAMODEL_T "mavuq.luamodel"
 #define LUAMODELS_KEY "mavuq.luamodels" /* component pointer -> its userdata */
 
-enum { MAX_PARAMS = 32 };
-
 /* A component made in Lua: its descriptor, schema and strings, and the Lua
  * function it calls. */
 typedef struct {
     mq_component component;
-    mq_param params[MAX_PARAMS];
+    lbind_model_params schema;
     int force_ref;
-    char name[64], doc[256];
-    char pname[MAX_PARAMS][64], punit[MAX_PARAMS][32], pdoc[MAX_PARAMS][160];
-    double pdefs[MAX_PARAMS][16];
+    char name[LBIND_NAME_SIZE], doc[LBIND_DOC_SIZE];
 } lua_model;
 
 /* An instance: the parameter values as a Lua table, and the state table
@@ -64,18 +60,11 @@ lua_State *lbind_push_run_state(lua_State *L)
     return lua_newthread(L);
 }
 
-/* Make the tables of the instance (light userdata at 1) from the values
- * (light userdata at 2); run under lua_pcall, so that an error (out of
- * memory) becomes the create's failure instead of unwinding the core. */
-static int make_tables(lua_State *L)
+void lbind_push_values(lua_State *L, const mq_param *params, int np, const mq_value *p)
 {
-    lua_instance *in = lua_touserdata(L, 1);
-    const mq_value *p = lua_touserdata(L, 2);
-    const lua_model *m = in->model;
-    int np = m->component.schema.nparams;
     lua_createtable(L, 0, np);
     for (int i = 0; i < np; i++) {
-        if (m->params[i].type == MQ_NUMBER) {
+        if (params[i].type == MQ_NUMBER) {
             lua_pushnumber(L, p[i].v[0]);
         } else {
             lua_createtable(L, p[i].n, 0);
@@ -84,8 +73,19 @@ static int make_tables(lua_State *L)
                 lua_rawseti(L, -2, k + 1);
             }
         }
-        lua_setfield(L, -2, m->params[i].name);
+        lua_setfield(L, -2, params[i].name);
     }
+}
+
+/* Make the tables of the instance (light userdata at 1) from the values
+ * (light userdata at 2); run under lua_pcall, so that an error (out of
+ * memory) becomes the create's failure instead of unwinding the core. */
+static int make_tables(lua_State *L)
+{
+    lua_instance *in = lua_touserdata(L, 1);
+    const mq_value *p = lua_touserdata(L, 2);
+    const lua_model *m = in->model;
+    lbind_push_values(L, m->schema.params, m->component.schema.nparams, p);
     in->params_ref = luaL_ref(L, LUA_REGISTRYINDEX);
     lua_createtable(L, 0, 3);
     lua_createtable(L, 3, 0);
@@ -107,16 +107,21 @@ static void destroy(void *self)
     free(in);
 }
 
+lua_State *lbind_model_thread(const mq_env *env, char *err, size_t errlen)
+{
+    if (!env->context)
+        env->host->error(err, errlen, "a model written in Lua runs only in ensembles and runs "
+                         "started from Lua");
+    return env->context;
+}
+
 static void *create(const mq_component *component, const mq_value *p, const mq_env *env,
                     char *err, size_t errlen)
 {
     const lua_model *m = component->data;
-    lua_State *L = env->context;
-    if (!L) {
-        env->host->error(err, errlen, "a model written in Lua runs only in ensembles and runs "
-                         "started from Lua");
+    lua_State *L = lbind_model_thread(env, err, errlen);
+    if (!L)
         return NULL;
-    }
     lua_instance *in = malloc(sizeof *in);
     if (!in) {
         env->host->error(err, errlen, "out of memory");
@@ -206,28 +211,35 @@ static int call_force(lua_State *L)
 enum { MAX_NESTING = 8 };
 static int nesting;
 
-static int eval(void *self, double t, const double *x, mq_wrench *out, char *err, size_t errlen)
+int lbind_call_model(lua_State *L, lua_CFunction f, void *ud, const char *name,
+                     const char *what, char *err, size_t errlen)
 {
-    const lua_instance *in = self;
-    lua_State *L = in->L;
-    force_call fc = { in, t, x, { 0 } };
     if (nesting >= MAX_NESTING) {
-        snprintf(err, errlen, "%s: force: runs nested %d deep (a run inside a model's force "
-                 "inside a run ...): refused", in->model->name, nesting + 1);
+        snprintf(err, errlen, "%s: %s: runs nested %d deep (a run inside a model's %s inside a "
+                 "run ...): refused", name, what, nesting + 1, what);
         return -1;
     }
-    lua_pushcfunction(L, call_force);
-    lua_pushlightuserdata(L, &fc);
+    lua_pushcfunction(L, f);
+    lua_pushlightuserdata(L, ud);
     nesting++;
     int status = lua_pcall(L, 1, 0, 0);
     nesting--;
     if (status != LUA_OK) {
         char text[MQ_ERRMSG_SIZE];
         lbind_error_text(L, -1, text, sizeof text);
-        snprintf(err, errlen, "%s: force: %s", in->model->name, text);
+        snprintf(err, errlen, "%s: %s: %s", name, what, text);
         lua_pop(L, 1);
         return -1;
     }
+    return 0;
+}
+
+static int eval(void *self, double t, const double *x, mq_wrench *out, char *err, size_t errlen)
+{
+    const lua_instance *in = self;
+    force_call fc = { in, t, x, { 0 } };
+    if (lbind_call_model(in->L, call_force, &fc, in->model->name, "force", err, errlen) != 0)
+        return -1;
     for (int a = 0; a < 3; a++) {
         out->force[a] = fc.v[a];
         out->torque[a] = fc.v[3 + a];
@@ -240,128 +252,147 @@ static const mq_disturbance_ops ops = {
     .size = sizeof ops, .create = create, .destroy = destroy, .eval = eval,
 };
 
-/* The string field `key` of the table at idx, or def; raises an error when
- * it is not a string or longer than cap - 1. */
-static const char *string_field(lua_State *L, int idx, const char *key, const char *def,
-                                size_t cap, const char *where)
+const char *lbind_string_field(lua_State *L, int idx, const char *key, const char *def,
+                               size_t cap, const char *where, const char *fn)
 {
     int t = lua_getfield(L, idx, key);
     const char *s = def;
     if (t != LUA_TNIL) {
         if (t != LUA_TSTRING)
-            luaL_error(L, "uq.disturbance.define: %s%s: expected a string, got %s", where, key,
+            luaL_error(L, "%s: %s%s: expected a string, got %s", fn, where, key,
                        lua_typename(L, t));
         char what[64];
         snprintf(what, sizeof what, "%s%s", where, key);
-        s = lbind_text(L, -1, "uq.disturbance.define", what);
+        s = lbind_text(L, -1, fn, what);
     }
     if (!s)
-        luaL_error(L, "uq.disturbance.define: %s%s: expected a string, got nil", where, key);
+        luaL_error(L, "%s: %s%s: expected a string, got nil", fn, where, key);
     if (strlen(s) >= cap)
-        luaL_error(L, "uq.disturbance.define: %s%s: expected at most %d characters", where, key,
-                   (int)cap - 1);
+        luaL_error(L, "%s: %s%s: expected at most %d characters", fn, where, key, (int)cap - 1);
     lua_pop(L, 1);
     return s;
 }
 
-/* The number field `key` of the table at idx, or def. */
-static double number_field(lua_State *L, int idx, const char *key, double def, const char *where)
+double lbind_number_field(lua_State *L, int idx, const char *key, double def,
+                          const char *where, const char *fn)
 {
     int t = lua_getfield(L, idx, key);
     double x = def;
     if (t == LUA_TNUMBER)
         x = lua_tonumber(L, -1);
     else if (t != LUA_TNIL)
-        luaL_error(L, "uq.disturbance.define: %s%s: expected a number, got %s", where, key,
-                   lua_typename(L, t));
+        luaL_error(L, "%s: %s%s: expected a number, got %s", fn, where, key, lua_typename(L, t));
     lua_pop(L, 1);
     return x;
 }
 
-/* Read params[i] (a table at idx) into the model's schema entry i. */
-static void read_param(lua_State *L, lua_model *m, int i, int idx)
+void lbind_read_name(lua_State *L, char name[LBIND_NAME_SIZE], char doc[LBIND_DOC_SIZE],
+                     const char *default_doc, const char *fn)
+{
+    strcpy(name, lbind_string_field(L, 1, "name", NULL, LBIND_NAME_SIZE, "", fn));
+    strcpy(doc, lbind_string_field(L, 1, "doc", default_doc, LBIND_DOC_SIZE, "", fn));
+}
+
+/* Read params[i] (a table at idx) into entry i of the schema. */
+static void read_param(lua_State *L, lbind_model_params *m, int i, int idx, const char *fn)
 {
     char where[32];
     snprintf(where, sizeof where, "params[%d].", i + 1);
     mq_param *p = &m->params[i];
-    strcpy(m->pname[i], string_field(L, idx, "name", NULL, sizeof m->pname[i], where));
-    strcpy(m->punit[i], string_field(L, idx, "unit", "", sizeof m->punit[i], where));
-    strcpy(m->pdoc[i], string_field(L, idx, "doc", "", sizeof m->pdoc[i], where));
-    *p = (mq_param){ m->pname[i], MQ_NUMBER, 1, 0, NULL, 0,
-                     number_field(L, idx, "min", -HUGE_VAL, where),
-                     number_field(L, idx, "max", HUGE_VAL, where), 0, m->punit[i], NULL,
-                     m->pdoc[i] };
+    strcpy(m->name[i], lbind_string_field(L, idx, "name", NULL, sizeof m->name[i], where, fn));
+    strcpy(m->unit[i], lbind_string_field(L, idx, "unit", "", sizeof m->unit[i], where, fn));
+    strcpy(m->doc[i], lbind_string_field(L, idx, "doc", "", sizeof m->doc[i], where, fn));
+    *p = (mq_param){ m->name[i], MQ_NUMBER, 1, 0, NULL, 0,
+                     lbind_number_field(L, idx, "min", -HUGE_VAL, where, fn),
+                     lbind_number_field(L, idx, "max", HUGE_VAL, where, fn), 0, m->unit[i], NULL,
+                     m->doc[i] };
     int t = lua_getfield(L, idx, "default");
     if (t == LUA_TNUMBER) {
         p->def = lua_tonumber(L, -1);
     } else if (t == LUA_TTABLE) {
         int n = (int)luaL_len(L, -1);
         if (n < 1 || n > 16)
-            luaL_error(L, "uq.disturbance.define: %sdefault: expected 1 to 16 numbers, got %d",
-                       where, n);
+            luaL_error(L, "%s: %sdefault: expected 1 to 16 numbers, got %d", fn, where, n);
         for (int k = 0; k < n; k++) {
             if (lua_geti(L, -1, k + 1) != LUA_TNUMBER)
-                luaL_error(L, "uq.disturbance.define: %sdefault[%d]: expected a number, got %s",
-                           where, k + 1, luaL_typename(L, -1));
-            m->pdefs[i][k] = lua_tonumber(L, -1);
+                luaL_error(L, "%s: %sdefault[%d]: expected a number, got %s", fn, where, k + 1,
+                           luaL_typename(L, -1));
+            m->defs[i][k] = lua_tonumber(L, -1);
             lua_pop(L, 1);
         }
         p->type = MQ_VECTOR;
         p->size = n;
-        p->defs = m->pdefs[i];
+        p->defs = m->defs[i];
     } else {
-        luaL_error(L, "uq.disturbance.define: %sdefault: expected a number or a table of "
-                      "numbers, got %s", where, lua_typename(L, t));
+        luaL_error(L, "%s: %sdefault: expected a number or a table of numbers, got %s", fn,
+                   where, lua_typename(L, t));
     }
     lua_pop(L, 1);
+}
+
+int lbind_read_params(lua_State *L, int def_idx, int first, lbind_model_params *m,
+                      const char *fn)
+{
+    int np = 0;
+    if (lua_getfield(L, def_idx, "params") == LUA_TTABLE) {
+        np = (int)luaL_len(L, -1);
+        if (np > LBIND_MAX_PARAMS - first)
+            luaL_error(L, "%s: params: expected at most %d, got %d", fn,
+                       LBIND_MAX_PARAMS - first, np);
+        for (int i = 0; i < np; i++) {
+            if (lua_geti(L, -1, i + 1) != LUA_TTABLE)
+                luaL_error(L, "%s: params[%d]: expected a table, got %s", fn, i + 1,
+                           luaL_typename(L, -1));
+            read_param(L, m, first + i, lua_gettop(L), fn);
+            lua_pop(L, 1);
+        }
+    } else if (!lua_isnil(L, -1)) {
+        luaL_error(L, "%s: params: expected a table, got %s", fn, luaL_typename(L, -1));
+    }
+    lua_pop(L, 1);
+    return first + np;
+}
+
+const mq_component *lbind_register_model(lua_State *L, int reg_idx, mq_component *c,
+                                         int ud_idx, const char *fn)
+{
+    registry_box *rb = lua_touserdata(L, reg_idx);
+    mq_error err;
+    char origin[80];
+    snprintf(origin, sizeof origin, "lua:%s", c->name);
+    if (mq_registry_add(rb->reg, c, origin, &err) != MQ_OK)
+        luaL_error(L, "%s: %s", fn, err.msg);
+    /* what the registry holds: c, or a thrust-vector controller's adapter */
+    mq_kind kind = c->kind == MQ_KIND_THRUST_CONTROLLER ? MQ_KIND_CONTROLLER : c->kind;
+    const mq_component *held = mq_registry_find(rb->reg, kind, c->name, &err);
+    luaL_getsubtable(L, LUA_REGISTRYINDEX, LUAMODELS_KEY);
+    lua_pushlightuserdata(L, (void *)held);
+    lua_pushvalue(L, ud_idx);
+    lua_rawset(L, -3);
+    lua_pop(L, 1);
+    lbind_add_constructor(L, reg_idx, held);
+    return held;
 }
 
 /* uq.disturbance.define{ name=, doc=, params=, force= } -> the constructor */
 static int define(lua_State *L)
 {
-    lbind_check_table(L, 1, "uq.disturbance.define", "definition");
+    const char *fn = "uq.disturbance.define";
+    lbind_check_table(L, 1, fn, "definition");
     lua_model *m = lua_newuserdatauv(L, sizeof *m, 0);
     memset(m, 0, sizeof *m);
     int ud = lua_gettop(L);
-    strcpy(m->name, string_field(L, 1, "name", NULL, sizeof m->name, ""));
-    strcpy(m->doc, string_field(L, 1, "doc", "a disturbance written in Lua", sizeof m->doc, ""));
+    lbind_read_name(L, m->name, m->doc, "a disturbance written in Lua", fn);
+    int np = lbind_read_params(L, 1, 0, &m->schema, fn);
     if (lua_getfield(L, 1, "force") != LUA_TFUNCTION)
-        return luaL_error(L, "uq.disturbance.define: force: expected a function(t, state, p), "
-                             "got %s", luaL_typename(L, -1));
-    int np = 0;
-    if (lua_getfield(L, 1, "params") == LUA_TTABLE) {
-        np = (int)luaL_len(L, -1);
-        if (np > MAX_PARAMS)
-            return luaL_error(L, "uq.disturbance.define: params: expected at most %d, got %d",
-                              MAX_PARAMS, np);
-        for (int i = 0; i < np; i++) {
-            if (lua_geti(L, -1, i + 1) != LUA_TTABLE)
-                return luaL_error(L, "uq.disturbance.define: params[%d]: expected a table, got %s",
-                                  i + 1, luaL_typename(L, -1));
-            read_param(L, m, i, lua_gettop(L));
-            lua_pop(L, 1);
-        }
-    } else if (!lua_isnil(L, -1)) {
-        return luaL_error(L, "uq.disturbance.define: params: expected a table, got %s",
+        return luaL_error(L, "%s: force: expected a function(t, state, p), got %s", fn,
                           luaL_typename(L, -1));
-    }
-    lua_pop(L, 1);
     m->component = (mq_component){ MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_DISTURBANCE, m->name,
-                                   "lua", m->doc, { m->params, np, NULL, 0 },
+                                   "lua", m->doc, { m->schema.params, np, NULL, 0 },
                                    { .disturbance = &ops }, m };
-    registry_box *rb = lua_touserdata(L, lua_upvalueindex(1));
-    mq_error err;
-    char origin[80];
-    snprintf(origin, sizeof origin, "lua:%s", m->name);
-    if (mq_registry_add(rb->reg, &m->component, origin, &err) != MQ_OK)
-        return luaL_error(L, "uq.disturbance.define: %s", err.msg);
+    lbind_register_model(L, lua_upvalueindex(1), &m->component, ud, fn);
     /* registered: from here on the model lives as long as the state */
     m->force_ref = luaL_ref(L, LUA_REGISTRYINDEX); /* pops force */
-    luaL_getsubtable(L, LUA_REGISTRYINDEX, LUAMODELS_KEY);
-    lua_pushlightuserdata(L, &m->component);
-    lua_pushvalue(L, ud);
-    lua_rawset(L, -3);
-    lbind_add_constructor(L, lua_upvalueindex(1), &m->component);
     lua_getfield(L, LUA_REGISTRYINDEX, MODULE_KEY);
     lua_getfield(L, -1, "disturbance");
     lua_getfield(L, -1, m->name);

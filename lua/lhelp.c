@@ -69,6 +69,10 @@ static const struct {
     { "help", "uq.help([x])", "this help; help(x) describes x" },
     { "disturbance.define", "uq.disturbance.define{ name=, doc=, params=, force= }",
       "a disturbance written in Lua" },
+    { "controller.define", "uq.controller.define{ name=, doc=, period=0.01, commands=\"thrust\", "
+      "params=, update= }",
+      "a controller written in Lua: a thrust vector (through the shared attitude loop) or the "
+      "plant's commands" },
     { "blas_threads", "uq.blas_threads()",
       "the threads of the BLAS (OpenBLAS's count; 0 for a BLAS without threads)" },
     { "plot.tunnel", "uq.plot.tunnel{ result=, output=, sigmas={1, 3} or quantiles={...}, "

@@ -11,6 +11,7 @@
 
 #include "lcomponents.h"
 #include "lcopula.h"
+#include "lcontroller.h"
 #include "ldefine.h"
 #include "lfit.h"
 #include "lhelp.h"
@@ -95,5 +96,6 @@ int luaopen_mavuq(lua_State *L)
     lbind_fit_functions(L);
     lbind_add_constructors(L, reg_idx);
     lbind_define_functions(L, reg_idx);
+    lbind_controller_define(L, reg_idx);
     return 1;
 }

@@ -1,0 +1,347 @@
+/*
+ * lcontroller.c - controllers written in Lua:
+ *
+ *   uq.controller.define { name = "pd", doc = "...", period = 0.01,
+ *     commands = "thrust" (default) or "rotors",
+ *     params = { { name = "kp", default = { 2, 2, 3 }, unit = "1/s^2" }, ... },
+ *     update = function(t, state, reference, p, vehicle) return fx, fy, fz end }
+ *
+ * makes a component at run time, as uq.disturbance.define does (schema,
+ * help, random inputs bound to its parameters, the registry's checks).
+ * Every `period` the core calls update with the time, the state ({ t, r,
+ * v, x }: position and velocity in the ground frame, and every state of
+ * the plant in its order), the mission's reference at t ({ r, v }; nil
+ * without a mission), the parameter values by name and the vehicle the
+ * controller is designed for ({ mass, g, arm, J, k_f, k_tau, tau, k_w,
+ * w_max }, the nominal one in an ensemble; nil for a plant without one).
+ *
+ * commands = "thrust": a thrust-vector controller. update returns the
+ * thrust vector f (N, ground frame); the host clips it to the shared
+ * limits (the tilt cone, f_min, f_max cos phi_max) as pid does, holds it
+ * over the period and runs the shared attitude loop and mixer; the shared
+ * parameters (period, phi_max, ..., kp_attitude) come first in its schema,
+ * period's default the definition's.
+ *
+ * commands = "rotors": update returns the plant's commands (for the
+ * quadrotor its four rotor speeds, rad/s), held over the period; a
+ * parameter period comes first in its schema.
+ *
+ * A Lua error, or results that are not that many finite numbers, stops the
+ * run as failed, naming the model. Lua runs on one thread: an ensemble
+ * with a controller written in Lua runs on the calling thread.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <lauxlib.h>
+
+#include "lcomponents.h"
+#include "ldefine.h"
+#include "lutil.h"
+
+/* A controller made in Lua: its descriptor, schema, ops, and update. */
+typedef struct {
+    mq_component component;
+    lbind_model_params schema;
+    mq_thrust_ops thrust_ops;
+    mq_controller_ops rotor_ops;
+    int thrust;            /* 1: a thrust vector, 0: the plant's commands */
+    int update_ref;
+    double period;         /* the default period, s */
+    char name[LBIND_NAME_SIZE], doc[LBIND_DOC_SIZE];
+} lua_controller;
+
+/* An instance: its tables in the Lua registry (parameters, state,
+ * reference, vehicle), on the run's own Lua thread L; for a controller of
+ * commands, its schedule and the commands it holds. */
+typedef struct {
+    const lua_controller *model;
+    lua_State *L;
+    const mq_host *host;
+    const mq_mission *mission;
+    mq_thrust_limits limits;
+    int nx, nu;
+    int params_ref, state_ref, reference_ref, vehicle_ref;
+    long long every, step;  /* commands: an update every `every` steps; steps so far */
+    double held[16];        /* commands: what the last update gave */
+} lua_instance;
+
+static void destroy(void *self)
+{
+    lua_instance *in = self;
+    int refs[4] = { in->params_ref, in->state_ref, in->reference_ref, in->vehicle_ref };
+    for (int i = 0; i < 4; i++)
+        luaL_unref(in->L, LUA_REGISTRYINDEX, refs[i]);
+    free(in);
+}
+
+/* Push a vector of n numbers. */
+static void push_vector(lua_State *L, const double *v, int n)
+{
+    lua_createtable(L, n, 0);
+    for (int k = 0; k < n; k++) {
+        lua_pushnumber(L, v[k]);
+        lua_rawseti(L, -2, k + 1);
+    }
+}
+
+/* What make_tables builds from. */
+typedef struct {
+    lua_instance *in;
+    const mq_value *p;
+    int np;
+    const mq_vehicle *vehicle;
+} table_source;
+
+/* Make the instance's tables (from the table_source at 1); run under
+ * lua_pcall, so that running out of memory fails the create. */
+static int make_tables(lua_State *L)
+{
+    table_source *src = lua_touserdata(L, 1);
+    lua_instance *in = src->in;
+    lbind_push_values(L, in->model->schema.params + (in->model->thrust ? 0 : 1), src->np,
+                      src->p);
+    in->params_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    lua_createtable(L, 0, 4);
+    in->state_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    lua_createtable(L, 0, 2);
+    in->reference_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    const mq_vehicle *v = src->vehicle;
+    if (v) {
+        lua_createtable(L, 0, 9);
+        double scalars[8] = { v->mass, v->g, v->arm, v->k_f, v->k_tau, v->tau, v->k_w, v->w_max };
+        static const char *const names[8] = { "mass", "g", "arm", "k_f", "k_tau", "tau", "k_w",
+                                              "w_max" };
+        for (int i = 0; i < 8; i++) {
+            lua_pushnumber(L, scalars[i]);
+            lua_setfield(L, -2, names[i]);
+        }
+        push_vector(L, v->J, 3);
+        lua_setfield(L, -2, "J");
+        in->vehicle_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    }
+    return 0;
+}
+
+/* A new instance on the run's Lua thread, its tables made; NULL with err. */
+static lua_instance *make_instance(const lua_controller *m, const mq_env *env,
+                                   const mq_value *p, int np, const mq_vehicle *vehicle,
+                                   char *err, size_t errlen)
+{
+    lua_State *L = lbind_model_thread(env, err, errlen);
+    if (!L)
+        return NULL;
+    if (env->nu > 16) {
+        env->host->error(err, errlen, "expected a plant of at most 16 commands, got %d",
+                         env->nu);
+        return NULL;
+    }
+    lua_instance *in = calloc(1, sizeof *in);
+    if (!in) {
+        env->host->error(err, errlen, "out of memory");
+        return NULL;
+    }
+    *in = (lua_instance){ .model = m, .L = L, .host = env->host, .mission = env->mission,
+                          .nx = env->nx, .nu = env->nu, .params_ref = LUA_NOREF,
+                          .state_ref = LUA_NOREF, .reference_ref = LUA_NOREF,
+                          .vehicle_ref = LUA_NOREF };
+    table_source src = { in, p, np, vehicle };
+    if (lbind_call_model(L, make_tables, &src, m->name, "create", err, errlen) != 0) {
+        destroy(in);
+        return NULL;
+    }
+    return in;
+}
+
+static void *create_thrust(const mq_component *component, const mq_value *p,
+                           const mq_thrust_env *env, char *err, size_t errlen)
+{
+    const lua_controller *m = component->data;
+    lua_instance *in = make_instance(m, env->env, p, component->schema.nparams, env->vehicle,
+                                     err, errlen);
+    if (in)
+        in->limits = env->limits;
+    return in;
+}
+
+static void *create_rotors(const mq_component *component, const mq_value *p, const mq_env *env,
+                           char *err, size_t errlen)
+{
+    const lua_controller *m = component->data;
+    double period = p[0].v[0], steps = period / env->dt;
+    long long every = llround(steps);
+    if (every < 1 || fabs(steps - (double)every) > 1e-9 * steps) {
+        env->host->error(err, errlen, "period: expected a whole number of integration steps "
+                         "of dt = %g s, got %g s", env->dt, period);
+        return NULL;
+    }
+    const mq_vehicle *v = env->nominal ? env->nominal : env->vehicle;
+    lua_instance *in = make_instance(m, env, p + 1, component->schema.nparams - 1, v, err,
+                                     errlen);
+    if (in)
+        in->every = every;
+    return in;
+}
+
+/* What an update hands call_update, and the numbers it reads back. */
+typedef struct {
+    const lua_instance *in;
+    double t;
+    const double *x;
+    int want;          /* numbers to return */
+    double v[16];
+} update_call;
+
+/* Refill the table at idx's field `key` (made when missing) with n numbers. */
+static void fill_vector(lua_State *L, int idx, const char *key, const double *v, int n)
+{
+    if (lua_getfield(L, idx, key) != LUA_TTABLE) { /* the controller replaced it */
+        lua_pop(L, 1);
+        lua_createtable(L, n, 0);
+        lua_pushvalue(L, -1);
+        lua_setfield(L, idx, key);
+    }
+    for (int k = 0; k < n; k++) {
+        lua_pushnumber(L, v[k]);
+        lua_rawseti(L, -2, k + 1);
+    }
+    lua_pop(L, 1);
+}
+
+/* Call update(t, state, reference, p, vehicle) for the update_call (light
+ * userdata at 1) and read its numbers; run under lua_pcall. */
+static int call_update(lua_State *L)
+{
+    update_call *uc = lua_touserdata(L, 1);
+    const lua_instance *in = uc->in;
+    lua_settop(L, 0);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, in->model->update_ref);
+    lua_pushnumber(L, uc->t);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, in->state_ref);
+    lua_pushnumber(L, uc->t);
+    lua_setfield(L, 3, "t");
+    fill_vector(L, 3, "r", uc->x + MQ_X_R, 3);
+    fill_vector(L, 3, "v", uc->x + MQ_X_V, 3);
+    fill_vector(L, 3, "x", uc->x, in->nx);
+    if (in->mission) {
+        double r[3], v[3];
+        in->host->mission_reference(in->mission, uc->t, r, v);
+        lua_rawgeti(L, LUA_REGISTRYINDEX, in->reference_ref);
+        fill_vector(L, 4, "r", r, 3);
+        fill_vector(L, 4, "v", v, 3);
+    } else {
+        lua_pushnil(L);
+    }
+    lua_rawgeti(L, LUA_REGISTRYINDEX, in->params_ref);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, in->vehicle_ref); /* nil without a vehicle */
+    lua_call(L, 5, LUA_MULTRET);
+    int n = lua_gettop(L);
+    if (n != uc->want)
+        return luaL_error(L, "expected %d numbers (%s), got %d values", uc->want,
+                          in->model->thrust ? "fx, fy, fz: the thrust vector in N"
+                                            : "the plant's commands", n);
+    for (int k = 0; k < n; k++) {
+        int isnum;
+        uc->v[k] = lua_tonumberx(L, k + 1, &isnum);
+        if (!isnum || !isfinite(uc->v[k]))
+            return luaL_error(L, "value %d: expected a finite number, got %s", k + 1,
+                              isnum ? (isnan(uc->v[k]) ? "nan" : "inf")
+                                    : luaL_typename(L, k + 1));
+    }
+    return 0;
+}
+
+static int update_thrust(void *self, double t, const double *x, double f[3], int *active,
+                         char *err, size_t errlen)
+{
+    lua_instance *in = self;
+    update_call uc = { in, t, x, 3, { 0 } };
+    if (lbind_call_model(in->L, call_update, &uc, in->model->name, "update", err, errlen) != 0)
+        return -1;
+    memcpy(f, uc.v, 3 * sizeof(double));
+    *active = in->host->thrust_clip(&in->limits, f);
+    return 0;
+}
+
+static int update_rotors(void *self, double t, const double *x, double *u, double *signals,
+                         char *err, size_t errlen)
+{
+    (void)signals;
+    lua_instance *in = self;
+    if (in->step++ % in->every == 0) {
+        update_call uc = { in, t, x, in->nu, { 0 } };
+        if (lbind_call_model(in->L, call_update, &uc, in->model->name, "update", err,
+                             errlen) != 0)
+            return -1;
+        memcpy(in->held, uc.v, sizeof(double) * (size_t)in->nu);
+    }
+    memcpy(u, in->held, sizeof(double) * (size_t)in->nu);
+    return 0;
+}
+
+/* uq.controller.define{ name=, doc=, period=, commands=, params=, update= }
+ * -> the constructor */
+static int define(lua_State *L)
+{
+    const char *fn = "uq.controller.define";
+    lbind_check_table(L, 1, fn, "definition");
+    lua_controller *m = lua_newuserdatauv(L, sizeof *m, 0);
+    memset(m, 0, sizeof *m);
+    int ud = lua_gettop(L);
+    lbind_read_name(L, m->name, m->doc, "a controller written in Lua", fn);
+    const char *commands = lbind_string_field(L, 1, "commands", "thrust", 16, "", fn);
+    if (strcmp(commands, "thrust") != 0 && strcmp(commands, "rotors") != 0)
+        return luaL_error(L, "%s: commands: expected 'thrust' (a thrust vector) or 'rotors' "
+                             "(the plant's commands), got '%s'", fn, commands);
+    m->thrust = strcmp(commands, "thrust") == 0;
+    m->period = lbind_number_field(L, 1, "period", 0.01, "", fn);
+    if (!(m->period > 0 && m->period <= 10))
+        return luaL_error(L, "%s: period: expected a number in (0, 10] s, got %f", fn,
+                          m->period);
+    int first = 0;
+    if (!m->thrust) { /* its own period first, as the thrust controllers' comes first */
+        strcpy(m->schema.name[0], "period");
+        strcpy(m->schema.unit[0], "s");
+        strcpy(m->schema.doc[0], "update period (a whole number of integration steps)");
+        m->schema.params[0] = (mq_param){ m->schema.name[0], MQ_NUMBER, 1, m->period, NULL, 0,
+                                          0, 10, MQ_MIN_OPEN, m->schema.unit[0], NULL,
+                                          m->schema.doc[0] };
+        first = 1;
+    }
+    int np = lbind_read_params(L, 1, first, &m->schema, fn);
+    if (lua_getfield(L, 1, "update") != LUA_TFUNCTION)
+        return luaL_error(L, "%s: update: expected a function(t, state, reference, p, vehicle), "
+                             "got %s", fn, luaL_typename(L, -1));
+    m->thrust_ops = (mq_thrust_ops){ .size = sizeof m->thrust_ops, .default_period = m->period,
+                                     .create = create_thrust, .destroy = destroy,
+                                     .update = update_thrust };
+    m->rotor_ops = (mq_controller_ops){ .size = sizeof m->rotor_ops, .create = create_rotors,
+                                        .destroy = destroy, .update = update_rotors };
+    mq_component c = { MQ_ABI_MAJOR, MQ_ABI_MINOR,
+                       m->thrust ? MQ_KIND_THRUST_CONTROLLER : MQ_KIND_CONTROLLER, m->name,
+                       "lua", m->doc, { m->schema.params, np, NULL, 0 }, { 0 }, m };
+    if (m->thrust)
+        c.ops.thrust = &m->thrust_ops;
+    else
+        c.ops.controller = &m->rotor_ops;
+    m->component = c;
+    const mq_component *held = lbind_register_model(L, lua_upvalueindex(1), &m->component, ud,
+                                                    fn);
+    /* registered: from here on the model lives as long as the state */
+    m->update_ref = luaL_ref(L, LUA_REGISTRYINDEX); /* pops update */
+    lua_getfield(L, LUA_REGISTRYINDEX, MODULE_KEY);
+    lua_getfield(L, -1, "controller");
+    lua_getfield(L, -1, held->name);
+    return 1;
+}
+
+void lbind_controller_define(lua_State *L, int reg_idx)
+{
+    lua_getfield(L, -1, "controller");
+    lua_pushvalue(L, reg_idx);
+    lua_pushcclosure(L, define, 1);
+    lua_setfield(L, -2, "define");
+    lua_pop(L, 1);
+}
