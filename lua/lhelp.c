@@ -69,6 +69,10 @@ static const struct {
     { "help", "uq.help([x])", "this help; help(x) describes x" },
     { "disturbance.define", "uq.disturbance.define{ name=, doc=, params=, force= }",
       "a disturbance written in Lua" },
+    { "calibrate", "uq.calibrate{ model=, parameters=, start=, targets=, weights=, "
+                   "method=\"lm\", max_evaluations=, tolerance=, threads=, seed= }",
+      "model parameters fitted to observations by bounded least squares (Levenberg-Marquardt "
+      "or Nelder-Mead)" },
     { "controller.define", "uq.controller.define{ name=, doc=, period=0.01, commands=\"thrust\", "
       "params=, update= }",
       "a controller written in Lua: a thrust vector (through the shared attitude loop) or the "

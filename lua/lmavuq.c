@@ -11,6 +11,7 @@
 
 #include "lcomponents.h"
 #include "lcopula.h"
+#include "lcalibrate.h"
 #include "lcontroller.h"
 #include "ldefine.h"
 #include "lfit.h"
@@ -94,6 +95,7 @@ int luaopen_mavuq(lua_State *L)
     lbind_plot_functions(L);
     lbind_uq_functions(L);
     lbind_fit_functions(L);
+    lbind_calibrate_functions(L);
     lbind_add_constructors(L, reg_idx);
     lbind_define_functions(L, reg_idx);
     lbind_controller_define(L, reg_idx);

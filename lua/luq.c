@@ -225,9 +225,9 @@ static const char **read_outputs(lua_State *L, int idx, int *n, const char *fn)
 /* The ensemble spec of the scenario at sidx over the space sp (names at
  * names_idx), recording channels (NULL: all); pushes what it points to
  * (its input names and the run state its Lua models run on: pop 2). */
-static mq_ensemble_spec scenario_spec(lua_State *L, int sidx, const lbind_space *sp, int names_idx,
-                                      uint64_t seed, int surrogate, const char **channels,
-                                      int nchannels)
+mq_ensemble_spec lbind_scenario_spec(lua_State *L, int sidx, const lbind_space *sp,
+                                     int names_idx, uint64_t seed, int surrogate,
+                                     const char **channels, int nchannels)
 {
     mq_ensemble_spec spec;
     memset(&spec, 0, sizeof spec);
@@ -252,7 +252,7 @@ static void scenario_check(lua_State *L, int sidx, const lbind_space *sp, int na
                            int surrogate, const char **channels, int nchannels, int n,
                            const char *fn)
 {
-    mq_ensemble_spec spec = scenario_spec(L, sidx, sp, names_idx, 0, surrogate, channels,
+    mq_ensemble_spec spec = lbind_scenario_spec(L, sidx, sp, names_idx, 0, surrogate, channels,
                                           nchannels);
     mq_error err;
     mq_errcode rc = mq_ensemble_check(&spec, n, &err);
@@ -386,8 +386,8 @@ static int checkpointed_runs(lua_State *L, mq_ensemble_spec *spec, const mq_desi
 
 /* The threads an ensemble of spec runs on: one when a model is written in
  * Lua, which runs on one thread. Warns when every run would be the same. */
-static int ensemble_threads(lua_State *L, const mq_ensemble_spec *spec, const lbind_space *sp,
-                            int surrogate, int threads, const char *fn)
+int lbind_ensemble_threads(lua_State *L, const mq_ensemble_spec *spec, const lbind_space *sp,
+                           int surrogate, int threads, const char *fn)
 {
     if (!surrogate && sp->ninputs == 0 && mq_loop_noise_source(&spec->loop, NULL, 0) < 0)
         fprintf(stderr, "%s: no random inputs, and no model draws its own noise: every run is "
@@ -409,12 +409,12 @@ static int scenario_ensemble(lua_State *L, int sidx, const lbind_space *sp, int 
                              int nchannels, const checkpoint_plan *cp, const char *fn,
                              result_box *b)
 {
-    mq_ensemble_spec spec = scenario_spec(L, sidx, sp, names_idx, seed, surrogate, channels,
+    mq_ensemble_spec spec = lbind_scenario_spec(L, sidx, sp, names_idx, seed, surrogate, channels,
                                           nchannels);
     int lo, hi, sharded = lbind_shard_range(L, d->n, &lo, &hi);
     int ranked = !sharded && lbind_rank_range(d->n, &lo, &hi);
     spec.first = first;
-    threads = ensemble_threads(L, &spec, sp, surrogate, threads, fn);
+    threads = lbind_ensemble_threads(L, &spec, sp, surrogate, threads, fn);
     if (cp) {
         int stopped = checkpointed_runs(L, &spec, d, first, design, threads, cp, fn, b);
         lua_pop(L, 2);
@@ -501,8 +501,8 @@ static int scenario_moments(lua_State *L, int sidx, const lbind_space *sp, int n
                             const mq_design *d, const char *design, int threads, uint64_t seed,
                             const char **channels, int nchannels, const char *fn, result_box *b)
 {
-    mq_ensemble_spec spec = scenario_spec(L, sidx, sp, names_idx, seed, 0, channels, nchannels);
-    threads = ensemble_threads(L, &spec, sp, 0, threads, fn);
+    mq_ensemble_spec spec = lbind_scenario_spec(L, sidx, sp, names_idx, seed, 0, channels, nchannels);
+    threads = lbind_ensemble_threads(L, &spec, sp, 0, threads, fn);
     piece_progress progress = { { 0 }, 0, d->n };
     lbind_progress_start(&progress.bar);
     mq_ensemble_status status = MQ_ENSEMBLE_COMPLETED;

@@ -1,0 +1,567 @@
+/*
+ * lcalibrate.c - uq.calibrate: model parameters fitted to observed numbers
+ * by bounded nonlinear least squares (core/calibrate.c).
+ *
+ *   uq.calibrate { model = f, parameters = { a = { lo, hi }, b = uq.uniform(0, 1) },
+ *                  targets = { 1.2, 3.4 }, weights = { 1, 0.5 } }
+ *   uq.calibrate { model = scenario, targets = { rmse_x = 0.5,
+ *                  omega1 = { t = { 0.01, 0.02 }, value = { 300, 340 } } } }
+ *
+ * A function model takes the parameters by name and returns a number or an
+ * array, against an array (or a number) of targets; its parameters are
+ * given by their bounds, or by a distribution whose support (or central
+ * 1 - 2e-6 for an unbounded one) bounds them. A scenario's parameters are
+ * its random inputs, bounded by their supports (parameters = { name =
+ * { lo, hi } } narrows them); its targets are outputs by name: a metric's
+ * number, or a series' values at times t. Each residual is weight (model -
+ * target); every Jacobian's points run as one ensemble, in parallel.
+ * Models that draw their own noise see another stream at each point:
+ * calibrate deterministic ones.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <lauxlib.h>
+
+#include "lcalibrate.h"
+#include "linterrupt.h"
+#include "lrandom.h"
+#include "lscenario.h"
+#include "lspace.h"
+#include "luq.h"
+#include "lutil.h"
+
+static const char *const FN = "uq.calibrate";
+
+/* The most residuals a calibration takes. */
+enum { ROOM_TARGETS = 100000 };
+
+/* What the residual callback needs. */
+typedef struct {
+    lua_State *L;
+    int model;               /* stack index of the function or scenario */
+    int names;               /* stack index of the parameters' names (an array) */
+    int d, m;
+    const double *target, *weight;
+    /* a scenario's */
+    int scenario;
+    mq_ensemble_spec spec;
+    const lbind_space *sp;
+    int threads;
+    const int *output;       /* per residual: its output in the study */
+} model_call;
+
+/* The bounds of a distribution: its support where finite, else its central
+ * 1 - 2e-6; the start its median. */
+static void dist_bounds(const mq_dist *dist, double *lo, double *hi, double *start)
+{
+    *lo = mq_dist_quantile(dist, 0);
+    *hi = mq_dist_quantile(dist, 1);
+    if (!isfinite(*lo))
+        *lo = mq_dist_quantile(dist, 1e-6);
+    if (!isfinite(*hi))
+        *hi = mq_dist_quantile(dist, 1 - 1e-6);
+    *start = mq_dist_quantile(dist, 0.5);
+}
+
+/* Bounds { lo, hi } (the table at idx) of parameter `name`. */
+static void read_bounds(lua_State *L, int idx, const char *name, double *lo, double *hi)
+{
+    char what[96];
+    for (int k = 0; k < 2; k++) {
+        snprintf(what, sizeof what, "parameters.%s[%d]", name, k + 1);
+        lua_geti(L, idx, k + 1);
+        double v = lbind_check_number(L, -1, FN, what);
+        lua_pop(L, 1);
+        *(k ? hi : lo) = v;
+    }
+    if (!(*lo < *hi) || !isfinite(*lo) || !isfinite(*hi) || luaL_len(L, idx) != 2)
+        luaL_error(L, "%s: parameters.%s: expected { lo, hi }, two finite numbers lo < hi", FN,
+                   name);
+}
+
+/* Push the table { name = x[j] } of the parameters' values. */
+static void push_values(lua_State *L, int names, int d, const double *x)
+{
+    lua_createtable(L, 0, d);
+    for (int j = 0; j < d; j++) {
+        lua_geti(L, names, j + 1);
+        lua_pushnumber(L, x[j]);
+        lua_settable(L, -3);
+    }
+}
+
+/* The function's residuals at one point x into r; 0, 1 interrupted, -1
+ * with err. */
+static int function_residuals(model_call *mc, const double *x, double *r, mq_error *err)
+{
+    lua_State *L = mc->L;
+    unsigned stops = lbind_interrupt_stops();
+    lua_pushvalue(L, mc->model);
+    push_values(L, mc->names, mc->d, x);
+    int failed = lua_pcall(L, 1, 1, 0) != LUA_OK;
+    if (lbind_interrupt || lbind_interrupt_stops() != stops) {
+        lua_pop(L, 1);
+        return 1;
+    }
+    if (failed) {
+        char text[MQ_ERRMSG_SIZE];
+        lbind_error_text(L, -1, text, sizeof text);
+        lua_pop(L, 1);
+        mq_error_set(err, MQ_ERR_MODEL, "model failed: %s", text);
+        return -1;
+    }
+    int n = lua_type(L, -1) == LUA_TNUMBER ? 1 : lua_istable(L, -1) ? (int)luaL_len(L, -1) : -1;
+    if (n != mc->m) {
+        mq_error_set(err, MQ_ERR_MODEL, "model: expected %d number%s (one per target), got %s",
+                     mc->m, mc->m == 1 ? "" : "s",
+                     n < 0 ? luaL_typename(L, -1) : lua_pushfstring(L, "%d values", n));
+        lua_pop(L, n < 0 ? 1 : 2);
+        return -1;
+    }
+    for (int i = 0; i < n; i++) {
+        if (lua_istable(L, -1))
+            lua_geti(L, -1, i + 1);
+        else
+            lua_pushvalue(L, -1);
+        int isnum;
+        double y = lua_tonumberx(L, -1, &isnum);
+        lua_pop(L, 1);
+        if (!isnum || !isfinite(y)) {
+            mq_error_set(err, MQ_ERR_MODEL, "model: value %d: expected a finite number", i + 1);
+            lua_pop(L, 1);
+            return -1;
+        }
+        r[i] = mc->weight[i] * (y - mc->target[i]);
+    }
+    lua_pop(L, 1);
+    return 0;
+}
+
+/* The scenario's residuals at n points, run as one ensemble. */
+static int scenario_residuals(model_call *mc, int n, const double *x, double *r, mq_error *err)
+{
+    int d = mc->d;
+    double *xi = malloc(sizeof(double) * (size_t)n * (size_t)d);
+    if (!xi)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory"), -1;
+    for (int k = 0; k < n; k++) {
+        int bad;
+        mq_error inner;
+        if (mq_inputs_germs_of(mc->sp->dists, mc->sp->factor, d, x + (size_t)k * (size_t)d,
+                               xi + (size_t)k * (size_t)d, &bad, &inner) != MQ_OK) {
+            free(xi);
+            mq_error_set(err, MQ_ERR_INVALID, "parameter %d: %s", bad + 1, inner.msg);
+            return -1;
+        }
+    }
+    mq_design design = { n, d, xi, NULL };
+    mq_study *study = NULL;
+    mq_ensemble_status status;
+    mq_error inner;
+    mq_errcode rc = mq_ensemble_run(&mc->spec, &design, mc->threads, NULL, NULL,
+                                    &lbind_interrupt, &status, &study, &inner);
+    free(xi);
+    if (rc != MQ_OK) {
+        mq_error_set(err, rc, "%s", inner.msg);
+        return -1;
+    }
+    int out = 0;
+    for (int k = 0; k < n && out == 0; k++) {
+        if (mq_study_state(study, k) == 0) {
+            out = 1; /* interrupted */
+        } else if (mq_study_state(study, k) < 0) {
+            mq_error_set(err, MQ_ERR_MODEL, "the run at the parameters of evaluation %d failed: "
+                         "%s", k + 1, mq_study_reason(study, k));
+            out = -1;
+        }
+        for (int i = 0; out == 0 && i < mc->m; i++)
+            r[(size_t)k * (size_t)mc->m + (size_t)i] =
+                mc->weight[i] * (mq_study_value(study, k, mc->output[i]) - mc->target[i]);
+    }
+    mq_study_free(study);
+    if (out == 1)
+        lbind_interrupt_consume(mc->L);
+    return out;
+}
+
+static int residuals(void *ctx, int n, const double *x, double *r, mq_error *err)
+{
+    model_call *mc = ctx;
+    if (mc->scenario)
+        return scenario_residuals(mc, n, x, r, err);
+    for (int k = 0; k < n; k++) {
+        int rc = function_residuals(mc, x + (size_t)k * (size_t)mc->d,
+                                    r + (size_t)k * (size_t)mc->m, err);
+        if (rc != 0)
+            return rc;
+    }
+    return 0;
+}
+
+/* Push the string keys of the table at idx (`what` in messages), sorted,
+ * as an array; returns how many (at most `most`). */
+static int push_sorted_keys(lua_State *L, int idx, const char *what, int most)
+{
+    lua_newtable(L);
+    int keys = lua_gettop(L), n = 0;
+    lua_pushnil(L);
+    while (lua_next(L, idx)) {
+        lua_pop(L, 1);
+        if (lua_type(L, -1) != LUA_TSTRING)
+            luaL_error(L, "%s: %s: expected names as keys, got %s", FN, what,
+                       luaL_typename(L, -1));
+        if (n >= most)
+            luaL_error(L, "%s: %s: expected at most %d", FN, what, most);
+        lua_pushvalue(L, -1);
+        lua_rawseti(L, keys, ++n);
+    }
+    lua_getglobal(L, "table");
+    lua_getfield(L, -1, "sort");
+    lua_pushvalue(L, keys);
+    lua_call(L, 1, 0);
+    lua_pop(L, 1);
+    return n;
+}
+
+/* The parameters of a function model (the table at idx), sorted by name:
+ * pushes their names (an array); bounds and starts into lo, hi, x0. */
+static int function_parameters(lua_State *L, int idx, double *lo, double *hi, double *x0)
+{
+    if (!lua_istable(L, idx))
+        luaL_error(L, "%s: parameters: expected a table { name = { lo, hi } or a random input }, "
+                      "got %s", FN, luaL_typename(L, idx));
+    int d = push_sorted_keys(L, idx, "parameters", 64), names = lua_gettop(L);
+    for (int j = 0; j < d; j++) {
+        lua_rawgeti(L, names, j + 1);
+        const char *name = lua_tostring(L, -1);
+        lua_gettable(L, idx);
+        random_input *ri = lbind_test_random(L, -1);
+        if (ri) {
+            dist_bounds(&ri->dist, &lo[j], &hi[j], &x0[j]);
+        } else if (lua_istable(L, -1)) {
+            read_bounds(L, lua_gettop(L), name, &lo[j], &hi[j]);
+            x0[j] = (lo[j] + hi[j]) / 2;
+        } else {
+            luaL_error(L, "%s: parameters.%s: expected { lo, hi } or a random input, got %s", FN,
+                       name, luaL_typename(L, -1));
+        }
+        lua_pop(L, 1);
+    }
+    if (d == 0)
+        luaL_error(L, "%s: parameters: expected at least one, got none", FN);
+    return d;
+}
+
+/* Override the starts by name from the table at idx (start), each within
+ * its bounds. */
+static void read_starts(lua_State *L, int idx, int names, int d, const double *lo,
+                        const double *hi, double *x0)
+{
+    if (lua_isnoneornil(L, idx))
+        return;
+    lbind_check_table(L, idx, FN, "start");
+    for (int j = 0; j < d; j++) {
+        lua_rawgeti(L, names, j + 1);
+        const char *name = lua_tostring(L, -1);
+        if (lua_getfield(L, idx, name) != LUA_TNIL) {
+            char what[96];
+            snprintf(what, sizeof what, "start.%s", name);
+            x0[j] = lbind_check_number(L, -1, FN, what);
+            if (!(x0[j] >= lo[j] && x0[j] <= hi[j]))
+                luaL_error(L, "%s: start.%s: expected a number in [%f, %f], got %f", FN, name,
+                           lo[j], hi[j], x0[j]);
+        }
+        lua_pop(L, 2);
+    }
+}
+
+/* The targets and weights (tables or numbers at tidx and widx) of a
+ * function model into target and weight; returns m. */
+static int function_targets(lua_State *L, int tidx, int widx, double *target, double *weight,
+                            int room)
+{
+    int m = lua_type(L, tidx) == LUA_TNUMBER ? 1 : lua_istable(L, tidx) ? (int)luaL_len(L, tidx)
+                                                                         : 0;
+    if (m < 1 || m > room)
+        luaL_error(L, "%s: targets: expected a number or an array of 1 to %d numbers", FN, room);
+    for (int i = 0; i < m; i++) {
+        char what[32];
+        snprintf(what, sizeof what, "targets[%d]", i + 1);
+        if (lua_istable(L, tidx))
+            lua_geti(L, tidx, i + 1);
+        else
+            lua_pushvalue(L, tidx);
+        target[i] = lbind_check_number(L, -1, FN, what);
+        lua_pop(L, 1);
+        weight[i] = 1;
+        if (lua_type(L, widx) == LUA_TNUMBER) {
+            weight[i] = lua_tonumber(L, widx);
+        } else if (lua_istable(L, widx)) {
+            snprintf(what, sizeof what, "weights[%d]", i + 1);
+            lua_geti(L, widx, i + 1);
+            weight[i] = lbind_check_number(L, -1, FN, what);
+            lua_pop(L, 1);
+        } else if (!lua_isnil(L, widx)) {
+            luaL_error(L, "%s: weights: expected a number or an array, got %s", FN,
+                       luaL_typename(L, widx));
+        }
+    }
+    return m;
+}
+
+/* The outputs, targets and weights of a scenario model from the targets
+ * table at tidx ({ output = number, or { t = {...}, value = {...} } }) and
+ * the weights at widx (a number or a table by output, a number or an
+ * array each), resolved in the study of one nominal run; returns m. */
+static int scenario_targets(lua_State *L, model_call *mc, int tidx, int widx, int *output,
+                            double *target, double *weight, int room)
+{
+    lbind_check_table(L, tidx, FN, "targets");
+    int nk = push_sorted_keys(L, tidx, "targets", ROOM_TARGETS), keys = lua_gettop(L);
+    /* the outputs' shape, from one run at the germs' origin */
+    double *x0 = lua_newuserdatauv(L, sizeof(double) * (size_t)mc->d, 0);
+    for (int j = 0; j < mc->d; j++)
+        x0[j] = 0;
+    mq_design design = { 1, mc->d, x0, NULL };
+    mq_study *study = NULL;
+    mq_ensemble_status status;
+    mq_error err;
+    if (mq_ensemble_run(&mc->spec, &design, 1, NULL, NULL, NULL, &status, &study, &err) != MQ_OK)
+        luaL_error(L, "%s: model: %s", FN, err.msg);
+    int m = 0, nt = mq_study_times(study), ns = mq_study_series(study);
+    for (int q = 0; q < nk; q++) {
+        lua_rawgeti(L, keys, q + 1);
+        const char *name = lua_tostring(L, -1);
+        int series, index;
+        if (mq_study_find(study, name, &series, &index, &err) != MQ_OK) {
+            mq_study_free(study);
+            luaL_error(L, "%s: targets: %s", FN, err.msg);
+        }
+        lua_getfield(L, tidx, name);
+        int v = lua_gettop(L);
+        if (lua_istable(L, widx))
+            lua_getfield(L, widx, name); /* nil for none */
+        else
+            lua_pushvalue(L, widx); /* one weight for every target, or nil */
+        int w = lua_gettop(L);
+        int count = series ? (lua_istable(L, v) ? (lua_getfield(L, v, "value"),
+                                                     (int)luaL_len(L, -1)) : -1)
+                           : 1;
+        if (series) {
+            lua_pop(L, lua_istable(L, v) ? 1 : 0);
+            if (count < 1 || !lua_istable(L, v)) {
+                mq_study_free(study);
+                luaL_error(L, "%s: targets.%s: expected { t = {...}, value = {...} } for a "
+                              "series", FN, name);
+            }
+        }
+        if (m + count > room) {
+            mq_study_free(study);
+            luaL_error(L, "%s: targets: expected at most %d values", FN, room);
+        }
+        for (int i = 0; i < count; i++, m++) {
+            char what[96];
+            weight[m] = lua_type(L, w) == LUA_TNUMBER ? lua_tonumber(L, w) : 1;
+            if (!series) {
+                snprintf(what, sizeof what, "targets.%s", name);
+                target[m] = lbind_check_number(L, v, FN, what);
+                output[m] = ns * nt + index;
+                continue;
+            }
+            lua_getfield(L, v, "t");
+            lua_geti(L, -1, i + 1);
+            snprintf(what, sizeof what, "targets.%s.t[%d]", name, i + 1);
+            double t = lbind_check_number(L, -1, FN, what);
+            lua_pop(L, 2);
+            lua_getfield(L, v, "value");
+            lua_geti(L, -1, i + 1);
+            snprintf(what, sizeof what, "targets.%s.value[%d]", name, i + 1);
+            target[m] = lbind_check_number(L, -1, FN, what);
+            lua_pop(L, 2);
+            if (lua_istable(L, w)) {
+                lua_geti(L, w, i + 1);
+                snprintf(what, sizeof what, "weights.%s[%d]", name, i + 1);
+                weight[m] = lbind_check_number(L, -1, FN, what);
+                lua_pop(L, 1);
+            }
+            int k;
+            if (mq_study_time_index(study, t, &k, &err) != MQ_OK) {
+                mq_study_free(study);
+                luaL_error(L, "%s: targets.%s.t[%d]: %s", FN, name, i + 1, err.msg);
+            }
+            output[m] = index * nt + k;
+        }
+        lua_pop(L, 3);
+    }
+    mq_study_free(study);
+    lua_pop(L, 2);
+    if (m == 0)
+        luaL_error(L, "%s: targets: expected at least one, got none", FN);
+    return m;
+}
+
+static const char *const status_names[] = { "converged", "max_evaluations", "interrupted" };
+
+/* Push the fit as a table. */
+static void push_fit(lua_State *L, int names, int d, const mq_calibration *c, int m,
+                     const char *method)
+{
+    lua_createtable(L, 0, 12);
+    lua_pushvalue(L, names);
+    lua_setfield(L, -2, "names");
+    char report[64 * 120 + 160];
+    size_t at = (size_t)snprintf(report, sizeof report, "%s: %s after %d evaluations, cost %.6g",
+                                 method, status_names[c->status], c->evaluations, c->cost);
+    const char *fields[2] = { "parameters", "std_errors" };
+    for (int f = 0; f < 2; f++) {
+        lua_createtable(L, 0, d);
+        for (int j = 0; j < d; j++) {
+            lua_rawgeti(L, names, j + 1);
+            lua_pushnumber(L, f ? sqrt(c->cov[(size_t)j * (size_t)d + (size_t)j]) : c->x[j]);
+            lua_settable(L, -3);
+        }
+        lua_setfield(L, -2, fields[f]);
+    }
+    for (int j = 0; j < d && at < sizeof report; j++) {
+        lua_rawgeti(L, names, j + 1);
+        at += (size_t)snprintf(report + at, sizeof report - at, "\n  %.60s = %.6g +- %.2g",
+                               lua_tostring(L, -1), c->x[j],
+                               sqrt(c->cov[(size_t)j * (size_t)d + (size_t)j]));
+        lua_pop(L, 1);
+    }
+    lua_pushstring(L, report);
+    lua_setfield(L, -2, "report");
+    lua_createtable(L, d, 0);
+    for (int a = 0; a < d; a++) {
+        lua_createtable(L, d, 0);
+        for (int k = 0; k < d; k++) {
+            lua_pushnumber(L, c->cov[(size_t)a * (size_t)d + (size_t)k]);
+            lua_rawseti(L, -2, k + 1);
+        }
+        lua_rawseti(L, -2, a + 1);
+    }
+    lua_setfield(L, -2, "covariance");
+    lua_createtable(L, m, 0);
+    for (int i = 0; i < m; i++) {
+        lua_pushnumber(L, c->r[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+    lua_setfield(L, -2, "residuals");
+    lua_pushnumber(L, c->cost);
+    lua_setfield(L, -2, "cost");
+    lua_pushinteger(L, c->evaluations);
+    lua_setfield(L, -2, "evaluations");
+    lua_pushinteger(L, c->iterations);
+    lua_setfield(L, -2, "iterations");
+    lua_pushstring(L, status_names[c->status]);
+    lua_setfield(L, -2, "status");
+    lua_pushstring(L, method);
+    lua_setfield(L, -2, "method");
+}
+
+/* uq.calibrate{ model=, parameters=, start=, targets=, weights=, method="lm",
+ * max_evaluations=, tolerance=1e-10, threads=0, seed=1 } -> the fit */
+static int calibrate(lua_State *L)
+{
+    static const char *const known[] = { "model",  "parameters",      "start",
+                                         "targets", "weights",        "method",
+                                         "max_evaluations", "tolerance", "threads",
+                                         "seed",    NULL };
+    lbind_check_args(L, 0, 1, FN, "{ model=, parameters=, targets=, ... }");
+    lbind_check_table(L, 1, FN, "options");
+    lbind_check_keys(L, 1, FN, known);
+    lua_settop(L, 1);
+    lua_getfield(L, 1, "model");       /* 2 */
+    lua_getfield(L, 1, "parameters");  /* 3 */
+    lua_getfield(L, 1, "start");       /* 4 */
+    lua_getfield(L, 1, "targets");     /* 5 */
+    lua_getfield(L, 1, "weights");     /* 6 */
+    mq_calibrate_settings set;
+    mq_calibrate_defaults(&set);
+    const char *method = "lm";
+    if (lua_getfield(L, 1, "method") != LUA_TNIL) {
+        method = lbind_text(L, -1, FN, "method");
+        if (strcmp(method, "lm") != 0 && strcmp(method, "nelder_mead") != 0)
+            return luaL_error(L, "%s: method: expected 'lm' (Levenberg-Marquardt) or "
+                                 "'nelder_mead', got '%s'", FN, method);
+        set.method = strcmp(method, "lm") == 0 ? MQ_CALIBRATE_LM : MQ_CALIBRATE_NELDER_MEAD;
+    }
+    lua_pop(L, 1);
+    if (lua_getfield(L, 1, "max_evaluations") != LUA_TNIL)
+        set.max_evaluations = (int)lbind_check_integer(L, -1, FN, "max_evaluations");
+    if (lua_getfield(L, 1, "tolerance") != LUA_TNIL)
+        set.tolerance = lbind_check_number(L, -1, FN, "tolerance");
+    int threads = lua_getfield(L, 1, "threads") == LUA_TNIL
+                      ? 0 : (int)lbind_check_integer(L, -1, FN, "threads");
+    uint64_t seed = lua_getfield(L, 1, "seed") == LUA_TNIL
+                        ? 1 : (uint64_t)lbind_check_integer(L, -1, FN, "seed");
+    lua_settop(L, 6);
+
+    enum { ROOM = ROOM_TARGETS };
+    double *lo = lua_newuserdatauv(L, sizeof(double) * 64 * 3, 0), *hi = lo + 64, *x0 = hi + 64;
+    double *target = lua_newuserdatauv(L, sizeof(double) * ROOM * 2, 0), *weight = target + ROOM;
+    int *output = lua_newuserdatauv(L, sizeof(int) * ROOM, 0);
+    model_call mc;
+    memset(&mc, 0, sizeof mc);
+    mc.L = L;
+    mc.model = 2;
+    mc.target = target;
+    mc.weight = weight;
+    mc.output = output;
+    lbind_space sp;
+    if (lua_isfunction(L, 2)) {
+        mc.d = function_parameters(L, 3, lo, hi, x0);
+        mc.names = lua_gettop(L);
+        mc.m = function_targets(L, 5, 6, target, weight, ROOM);
+    } else if (luaL_testudata(L, 2, SCENARIO_T)) {
+        mc.scenario = 1;
+        lbind_scenario_space(L, 2, &sp);
+        mc.names = lua_gettop(L);
+        mc.d = sp.ninputs;
+        mc.sp = &sp;
+        if (mc.d == 0 || mc.d > 64)
+            return luaL_error(L, "%s: model: expected a scenario of 1 to 64 random inputs (its "
+                                 "parameters), got %d", FN, mc.d);
+        for (int j = 0; j < mc.d; j++)
+            dist_bounds(&sp.dists[j], &lo[j], &hi[j], &x0[j]);
+        if (!lua_isnil(L, 3)) { /* narrowed bounds, by input name */
+            lbind_check_table(L, 3, FN, "parameters");
+            for (int j = 0; j < mc.d; j++) {
+                lua_rawgeti(L, mc.names, j + 1);
+                const char *name = lua_tostring(L, -1);
+                if (lua_getfield(L, 3, name) != LUA_TNIL) {
+                    double a, z;
+                    read_bounds(L, lua_gettop(L), name, &a, &z);
+                    if (a < lo[j] || z > hi[j])
+                        return luaL_error(L, "%s: parameters.%s: expected bounds within the "
+                                             "input's [%f, %f]", FN, name, lo[j], hi[j]);
+                    lo[j] = a, hi[j] = z, x0[j] = fmin(z, fmax(a, x0[j]));
+                }
+                lua_pop(L, 2);
+            }
+        }
+        mc.spec = lbind_scenario_spec(L, 2, &sp, mc.names, seed, 0, NULL, 0);
+        mc.threads = lbind_ensemble_threads(L, &mc.spec, &sp, 1, threads, FN);
+        mc.m = scenario_targets(L, &mc, 5, 6, output, target, weight, ROOM);
+    } else {
+        return luaL_error(L, "%s: model: expected a function or a scenario, got %s", FN,
+                          luaL_typename(L, 2));
+    }
+    read_starts(L, 4, mc.names, mc.d, lo, hi, x0);
+    mq_calibration fit;
+    mq_error err;
+    if (mq_calibrate(mc.d, mc.m, lo, hi, x0, residuals, &mc, &set, &fit, &err) != MQ_OK)
+        return luaL_error(L, "%s: %s", FN, err.msg);
+    push_fit(L, mc.names, mc.d, &fit, mc.m, method);
+    mq_calibration_free(&fit);
+    return 1;
+}
+
+void lbind_calibrate_functions(lua_State *L)
+{
+    lua_pushcfunction(L, calibrate);
+    lua_setfield(L, -2, "calibrate");
+}
