@@ -265,7 +265,14 @@ static mq_errcode check_component(const mq_component *c, mq_error *err)
 static const mq_component *add(mq_registry *reg, const mq_component *c, void *handle,
                                const char *origin, mq_error *err)
 {
-    if (check_component(c, err) != MQ_OK)
+    /* a thrust-vector controller's presets may set the shared parameters:
+     * they are checked on the adapted schema below */
+    mq_component bare = *c;
+    if (c->kind == MQ_KIND_THRUST_CONTROLLER) {
+        bare.schema.presets = NULL;
+        bare.schema.npresets = 0;
+    }
+    if (check_component(&bare, err) != MQ_OK)
         return NULL;
     mq_component *owned = NULL;
     if (c->kind == MQ_KIND_THRUST_CONTROLLER) {

@@ -249,7 +249,8 @@ endif()
 # The seed's reproduction, each scenario in its quick mode: it checks its own
 # consistency (PCE against MC, tunnels widening with v, Sobol bounds, its CSV
 # and plot files) and fails when a check does.
-foreach(sc paper_table2 paper_fig4 paper_cost sensitivity tutorial parametric effects turbulence)
+foreach(sc paper_table2 paper_fig4 paper_cost sensitivity tutorial parametric effects turbulence
+    seed_calibrated)
   add_test(NAME scenario_${sc}_quick
     COMMAND mavuq_shell ${PROJECT_SOURCE_DIR}/scenarios/${sc}.lua quick
             out=${CMAKE_CURRENT_BINARY_DIR}/scenario_out)

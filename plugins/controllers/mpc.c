@@ -46,6 +46,22 @@ static const mq_param params[P_COUNT] = {
       "(hold_velocity)" },
 };
 
+/* The tuning scenarios/seed_calibrated.lua fits to the seed's Table 2 (the
+ * values it prints; r_thrust stays at its default). */
+static const double seed_q_position[3] = { 5.501, 3.374, 68.26 };
+static const double seed_q_velocity[3] = { 0.4905, 0.4372, 0.001 };
+static const double seed_kp[3] = { 52.26, 52.26, 25 }, seed_kd[3] = { 20.68, 20.68, 8 };
+static const double seed_horizon = 10, seed_preview = PREVIEW_HOLD_VELOCITY;
+static const mq_preset_value seed_values[] = {
+    { "q_position", seed_q_position, 3 }, { "q_velocity", seed_q_velocity, 3 },
+    { "kp_attitude", seed_kp, 3 },        { "kd_attitude", seed_kd, 3 },
+    { "horizon", &seed_horizon, 1 },      { "preview", &seed_preview, 1 },
+};
+static const mq_preset presets[] = {
+    { "seed_table2", "fitted to the seed's Table 2 by scenarios/seed_calibrated.lua",
+      seed_values, 6 },
+};
+
 typedef struct {
     const mq_host *host;
     const mq_mission *mission;
@@ -240,7 +256,7 @@ static const mq_thrust_ops ops = {
 static const mq_component mpc_component = {
     MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_THRUST_CONTROLLER, "mpc", "1.0",
     "linear MPC of the thrust vector with inscribed-pyramid constraints, and attitude loop",
-    { params, P_COUNT, NULL, 0 },
+    { params, P_COUNT, presets, 1 },
     { .thrust = &ops }, NULL,
 };
 

@@ -529,7 +529,8 @@ typedef struct {
  * psi_cmd, fx_cmd, fy_cmd, fz_cmd, active_limits and limited_updates. The
  * adapter refuses a plant that is not a multirotor, a run without a
  * mission, a period that is not a whole number of steps and limits that
- * exclude hover; it starts at hover, f = m g e3.
+ * exclude hover; it starts at hover, f = m g e3. Its presets may set the
+ * shared parameters as well as its own.
  */
 
 /* What a thrust-vector controller is made for. */
