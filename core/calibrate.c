@@ -38,9 +38,9 @@ typedef struct {
 static int evaluate(problem *p, int n, const double *x, double *r)
 {
     int rc = p->f(p->ctx, n, x, r, p->err);
-    p->evaluations += n;
-    if (rc != 0)
+    if (rc != 0) /* stopped or failed: the batch does not count */
         return rc;
+    p->evaluations += n;
     for (size_t i = 0; i < (size_t)n * (size_t)p->m; i++)
         if (!isfinite(r[i])) {
             mq_error_set(p->err, MQ_ERR_MODEL, "residual %zu at evaluation %d: expected a finite "

@@ -145,8 +145,10 @@ static int scenario_residuals(model_call *mc, int n, const double *x, double *r,
 {
     int d = mc->d;
     double *xi = malloc(sizeof(double) * (size_t)n * (size_t)d);
-    if (!xi)
-        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory"), -1;
+    if (!xi) {
+        mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+        return -1;
+    }
     for (int k = 0; k < n; k++) {
         int bad;
         mq_error inner;
@@ -182,8 +184,6 @@ static int scenario_residuals(model_call *mc, int n, const double *x, double *r,
                 mc->weight[i] * (mq_study_value(study, k, mc->output[i]) - mc->target[i]);
     }
     mq_study_free(study);
-    if (out == 1)
-        lbind_interrupt_consume(mc->L);
     return out;
 }
 
@@ -555,6 +555,11 @@ static int calibrate(lua_State *L)
     mq_error err;
     if (mq_calibrate(mc.d, mc.m, lo, hi, x0, residuals, &mc, &set, &fit, &err) != MQ_OK)
         return luaL_error(L, "%s: %s", FN, err.msg);
+    if (fit.status == MQ_CALIBRATE_INTERRUPTED) { /* the statement completes, the next stops */
+        fprintf(stderr, "%s: interrupted after %d evaluations; the fit so far is returned\n",
+                FN, fit.evaluations);
+        lbind_interrupt_consume(L);
+    }
     push_fit(L, mc.names, mc.d, &fit, mc.m, method);
     mq_calibration_free(&fit);
     return 1;

@@ -5,8 +5,8 @@
 -- the truth about 95% of the time; a synthetic closed loop (the quadrotor
 -- under a PD, a mass and a rotor time constant to find) is recovered from
 -- noisy records within 3 standard errors, its Jacobians run as ensembles;
--- Nelder-Mead finds the minimum of a residual that is not smooth; bad
--- input is refused naming the field.
+-- Nelder-Mead finds the minimum of a residual that is not smooth; Ctrl-C
+-- returns the fit so far; bad input is refused naming the field.
 local check = require "check"
 local refused = check.refused
 uq.quiet(true)
@@ -120,6 +120,30 @@ local nm = uq.calibrate { model = function(p) return math.abs(p.x - 0.3) + (p.y 
                           method = "nelder_mead" }
 assert(math.abs(nm.parameters.x - 0.3) < 1e-4 and math.abs(nm.parameters.y + 0.2) < 1e-2,
        nm.report)
+
+-- Ctrl-C (SIGINT from a background shell, in a child mavuq) stops a
+-- calibration at its next model run: the fit so far comes back, status
+-- "interrupted", and the code stops at the next line
+local dir = check.tempdir()
+local script = assert(io.open(dir .. "/stop.lua", "w"))
+script:write([[
+local calls = 0
+local ok, e = pcall(function()
+  fit = uq.calibrate { model = function(p) calls = calls + 1; if calls == 6 then os.execute("(sleep 0.1; kill -INT $PPID) &") while true do end end return (p.x - 0.3) ^ 2 end, parameters = { x = { 0, 1 } }, targets = 0 }
+  calls = -1
+end)
+print(ok, tostring(e):match("interrupted!$"), calls ~= -1, fit.status, fit.evaluations)
+]])
+script:close()
+local p = assert(io.popen(string.format("%q %q 2>%q", arg[-1], dir .. "/stop.lua",
+                                        dir .. "/stop.err")))
+local out = p:read("a")
+p:close()
+assert(out == "false\tinterrupted!\ttrue\tinterrupted\t5\n", "interrupted: " .. out)
+assert(check.read(dir .. "/stop.err"):find("uq.calibrate: interrupted after 5 evaluations; the fit "
+                                           .. "so far is returned", 1, true),
+       check.read(dir .. "/stop.err"))
+os.execute("rm -rf " .. dir)
 
 -- refused, naming the field
 local base = { model = line, parameters = { a = { -5, 5 }, b = { -5, 5 } }, targets = y }
