@@ -253,8 +253,15 @@ static mq_errcode check_component(const mq_component *c, mq_error *err)
                             c->doc ? "version" : "doc line");
     if ((rc = check_ops(c, err)) != MQ_OK)
         return rc;
+    /* a thrust-vector controller's presets may set the shared parameters:
+     * they are checked on the adapted schema (add) */
+    mq_schema schema = c->schema;
+    if (c->kind == MQ_KIND_THRUST_CONTROLLER) {
+        schema.presets = NULL;
+        schema.npresets = 0;
+    }
     mq_error inner;
-    if (mq_schema_validate(&c->schema, &inner) != MQ_OK)
+    if (mq_schema_validate(&schema, &inner) != MQ_OK)
         return mq_error_set(err, MQ_ERR_PLUGIN, "component '%s': %s", c->name, inner.msg);
     return check_parameter_names(c, err);
 }
@@ -265,14 +272,7 @@ static mq_errcode check_component(const mq_component *c, mq_error *err)
 static const mq_component *add(mq_registry *reg, const mq_component *c, void *handle,
                                const char *origin, mq_error *err)
 {
-    /* a thrust-vector controller's presets may set the shared parameters:
-     * they are checked on the adapted schema below */
-    mq_component bare = *c;
-    if (c->kind == MQ_KIND_THRUST_CONTROLLER) {
-        bare.schema.presets = NULL;
-        bare.schema.npresets = 0;
-    }
-    if (check_component(&bare, err) != MQ_OK)
+    if (check_component(c, err) != MQ_OK)
         return NULL;
     mq_component *owned = NULL;
     if (c->kind == MQ_KIND_THRUST_CONTROLLER) {
