@@ -430,6 +430,29 @@ mq_errcode mq_design_sobol(const mq_germ *germs, int d, int first, int n, uint64
     return rc;
 }
 
+mq_errcode mq_design_range(mq_design_kind kind, const mq_germ *germs, int d, int first, int n,
+                           uint64_t seed, int scramble, mq_design *out, mq_error *err)
+{
+    if (!out)
+        return mq_error_set(err, MQ_ERR_INVALID, "design: expected a design to fill, got none");
+    memset(out, 0, sizeof *out);
+    if (kind == MQ_DESIGN_LHS)
+        return mq_error_set(err, MQ_ERR_INVALID, "design: 'lhs' has no points by index (its "
+                            "strata depend on the sample count)");
+    if (check_sampling(kind, germs, d, n, err) != MQ_OK)
+        return MQ_ERR_INVALID;
+    if (first < 0 || n > INT_MAX - first)
+        return mq_error_set(err, MQ_ERR_INVALID, "first: expected 0 to %d, got %d",
+                            INT_MAX - n, first);
+    mq_errcode rc = alloc_design(out, n, d, 0, err);
+    if (rc == MQ_OK)
+        rc = kind == MQ_DESIGN_SOBOL ? fill_sobol(germs, d, first, n, seed, scramble, out->xi, err)
+                                     : fill_sequence(kind, germs, d, first, n, seed, out->xi, err);
+    if (rc != MQ_OK)
+        mq_design_free(out);
+    return rc;
+}
+
 mq_errcode mq_design_enrich(mq_design_kind kind, const mq_germ *germs, int d,
                             const mq_design *old, int n, uint64_t seed, mq_design *out,
                             mq_error *err)

@@ -198,7 +198,8 @@ static mq_study *make_study(const mq_design *design, const mq_study_shape *shape
         s->nseries = shape->nseries;
         s->nscalars = shape->nscalars;
         s->nout = nout;
-        s->design.xi = malloc(sizeof(double) * (size_t)n * dd);
+        /* a study of moments may keep no points */
+        s->design.xi = rows || design->xi ? malloc(sizeof(double) * (size_t)n * dd) : NULL;
         s->design.w = design->w ? malloc(sizeof(double) * (size_t)n) : NULL;
         s->space.dists = calloc(dd, sizeof(mq_dist)); /* normal: no family to release */
         s->space.names = string_array(d);
@@ -210,11 +211,13 @@ static mq_study *make_study(const mq_design *design, const mq_study_shape *shape
         else
             s->moments = malloc(sizeof(mq_moments) * (size_t)(nout > 0 ? nout : 1));
         s->state = calloc((size_t)(n > 0 ? n : 1), 1);
-        s->reason = calloc((size_t)(n > 0 ? n : 1), sizeof(char *));
+        /* samples fail from any worker: their reasons' room is made now; a
+         * study of moments, folded by one thread, makes it at its first */
+        s->reason = rows ? calloc((size_t)(n > 0 ? n : 1), sizeof(char *)) : NULL;
     }
-    int ok = s && s->design.xi && (!design->w || s->design.w) && s->space.dists &&
-             s->space.names && s->times && s->names && s->units && (s->Y || s->moments) &&
-             s->state && s->reason;
+    int ok = s && (s->design.xi || !(rows || design->xi)) && (!design->w || s->design.w) &&
+             s->space.dists && s->space.names && s->times && s->names && s->units &&
+             (s->Y || s->moments) && s->state && (s->reason || !rows);
     ok = ok && copy_strings(s->space.names, shape->input_names, d, 1) == 0;
     ok = ok && copy_strings(s->names, shape->series_names, shape->nseries, 0) == 0;
     ok = ok && copy_strings(s->names + shape->nseries, shape->scalar_names, shape->nscalars,
@@ -227,7 +230,8 @@ static mq_study *make_study(const mq_design *design, const mq_study_shape *shape
         mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %d samples of %d outputs", n, nout);
         return NULL;
     }
-    memcpy(s->design.xi, design->xi, sizeof(double) * (size_t)n * (size_t)d);
+    if (s->design.xi)
+        memcpy(s->design.xi, design->xi, sizeof(double) * (size_t)n * (size_t)d);
     if (design->w)
         memcpy(s->design.w, design->w, sizeof(double) * (size_t)n);
     if (d > 0)
@@ -294,8 +298,12 @@ void mq_study_set(mq_study *s, int i, const double *outputs)
 
 void mq_study_fail(mq_study *s, int i, const char *reason)
 {
-    free(s->reason[i]);
-    s->reason[i] = copy_string(reason);
+    if (!s->reason) /* a study of moments, at its first failure */
+        s->reason = calloc((size_t)s->design.n, sizeof(char *));
+    if (s->reason) {
+        free(s->reason[i]);
+        s->reason[i] = copy_string(reason);
+    }
     s->state[i] = -1;
 }
 
@@ -316,7 +324,7 @@ const mq_space *mq_study_space(const mq_study *s)
 
 const double *mq_study_point(const mq_study *s, int i)
 {
-    return s->design.xi + (size_t)i * (size_t)s->design.d;
+    return s->design.xi ? s->design.xi + (size_t)i * (size_t)s->design.d : NULL;
 }
 
 int mq_study_times(const mq_study *s)
@@ -467,13 +475,16 @@ static void copy_sample(mq_study *to, int i, const mq_study *from, int j)
     if (from->state[j] == 1)
         mq_study_set(to, i, from->Y + (size_t)j * (size_t)from->nout);
     else if (from->state[j] < 0)
-        mq_study_fail(to, i, from->reason[j]);
+        mq_study_fail(to, i, mq_study_reason(from, j));
 }
 
-/* Whether points i of a and j of b are the same, bit for bit. */
+/* Whether points i of a and j of b are the same, bit for bit (any point,
+ * when a keeps none). */
 static int same_point(const mq_study *a, int i, const mq_study *b, int j)
 {
     size_t d = (size_t)a->design.d;
+    if (!a->design.xi)
+        return 1;
     return memcmp(a->design.xi + (size_t)i * d, b->design.xi + (size_t)j * d,
                   sizeof(double) * d) == 0 &&
            !a->design.w == !b->design.w && (!a->design.w || a->design.w[i] == b->design.w[j]);
@@ -620,7 +631,7 @@ int mq_study_state(const mq_study *s, int i)
 
 const char *mq_study_reason(const mq_study *s, int i)
 {
-    return s->state[i] < 0 && s->reason[i] ? s->reason[i] : "";
+    return s->state[i] < 0 && s->reason && s->reason[i] ? s->reason[i] : "";
 }
 
 /* How many samples are in state. */
@@ -746,7 +757,7 @@ mq_errcode mq_study_fold(mq_study *s, int lo, const mq_study *piece, mq_error *e
         if (piece->state[j] == 1)
             s->state[lo + j] = 1;
         else if (piece->state[j] < 0)
-            mq_study_fail(s, lo + j, piece->reason[j]);
+            mq_study_fail(s, lo + j, mq_study_reason(piece, j));
     }
     s->folded = lo + n;
     return MQ_OK;

@@ -252,11 +252,14 @@ static void write_design(h5 *f, const mq_study *s)
         fail(f, "/design", "out of memory");
         return;
     }
-    for (int i = 0; i < n; i++)
+    int kept = n == 0 || mq_study_point(s, 0); /* a study of moments may keep none */
+    for (int i = 0; kept && i < n; i++)
         memcpy(xi + (size_t)i * (size_t)d, mq_study_point(s, i), sizeof(double) * (size_t)d);
     hid_t g = make_group(f, "/design");
     write_attr_string(f, g, "name", mq_study_design_name(s));
-    write_matrix(f, g, "points", (hsize_t)n, (hsize_t)d, xi);
+    write_matrix(f, g, "points", kept ? (hsize_t)n : 0, (hsize_t)d, xi);
+    if (!kept)
+        write_attr(f, g, "samples", H5T_NATIVE_INT, &n);
     if (mq_study_weights(s))
         write_vector(f, g, "weights", (hsize_t)n, mq_study_weights(s));
     close_group(g);
@@ -672,7 +675,7 @@ typedef struct {
     int n, d, nt, ns, nm, nout;
     char *design_name;
     double *xi, *w, *params, *R, *times, *Y; /* Y: the values, or the moments (moments) */
-    int moments;
+    int moments, pointless; /* pointless: a study of moments that keeps no points */
     signed char *state;
     char **names, **kinds, **series, **series_units, **scalars, **scalar_units, **reasons;
     mq_dist *dists;
@@ -712,13 +715,21 @@ static void read_design(h5 *f, contents *c)
         fail(f, "/design/points", "expected at most 10^8 samples of 10^5 inputs, got %llu x %llu",
              (unsigned long long)dims[0], (unsigned long long)dims[1]);
     c->design_name = read_attr_string(f, g, "name", 0);
-    c->xi = block(f, (size_t)c->n * (size_t)c->d, sizeof(double));
-    read_data(f, g, "points", (hsize_t)c->n, (hsize_t)c->d, H5T_NATIVE_DOUBLE, c->xi);
+    if (!f->failed && c->n == 0 && H5Aexists(g, "samples") > 0) { /* moments without points */
+        read_attr(f, g, "samples", H5T_NATIVE_INT, &c->n);
+        if (!f->failed && !(c->n >= 1 && c->n <= 100000000))
+            fail(f, "/design", "samples: expected 1 to 10^8, got %d", c->n);
+        c->pointless = 1;
+    }
+    if (!c->pointless) {
+        c->xi = block(f, (size_t)c->n * (size_t)c->d, sizeof(double));
+        read_data(f, g, "points", (hsize_t)c->n, (hsize_t)c->d, H5T_NATIVE_DOUBLE, c->xi);
+    }
     if (data_dims(f, g, "weights", 1, dims) >= 0) {
         c->w = block(f, (size_t)c->n, sizeof(double));
         read_data(f, g, "weights", (hsize_t)c->n, VECTOR, H5T_NATIVE_DOUBLE, c->w);
     }
-    for (size_t i = 0; !f->failed && i < (size_t)c->n * (size_t)c->d; i++)
+    for (size_t i = 0; !f->failed && c->xi && i < (size_t)c->n * (size_t)c->d; i++)
         if (!isfinite(c->xi[i]))
             fail(f, "/design/points", "expected finite germ values, got one at sample %zu",
                  i / (size_t)c->d + 1);
@@ -837,6 +848,9 @@ static void read_outputs(h5 *f, contents *c)
     }
     if (c->moments)
         check_moments(f, c);
+    else if (c->pointless)
+        fail(f, "/design/points", "expected %d points (the samples of a study that keeps "
+             "them), got none", c->n);
     for (int k = 0; !f->failed && k < c->nt; k++)
         if (!isfinite(c->times[k]) || (k > 0 && !(c->times[k] > c->times[k - 1])))
             fail(f, "/outputs/times", "expected increasing finite times, got %g at %d",

@@ -1032,6 +1032,7 @@ static int result_inputs(lua_State *L)
 static int result_points(lua_State *L)
 {
     lbind_check_args(L, 1, 0, "points", "()");
+    lbind_need_samples(L, lbind_check_result(L, 1), "points");
     const mq_study *s = mq_result_study(lbind_check_result(L, 1));
     int d = mq_study_dim(s), m = 0;
     lua_createtable(L, mq_study_done(s), 0);

@@ -462,6 +462,46 @@ static int stream_piece(void)
     return MQ_MOMENTS_BLOCK * mq_cluster_size();
 }
 
+/* Where a streamed ensemble's points come from: the design's (d->xi), or
+ * for a sequence (mc, halton, sobol: point i depends on (seed, i) alone)
+ * made a piece at a time, so that no point is kept. */
+typedef struct {
+    mq_design_kind kind;
+    uint64_t seed;
+    int scramble;
+} point_source;
+
+/* The design of n samples the stream runs: points only for lhs, whose
+ * strata need them all (pushed, as make_design does). */
+static mq_design *stream_design(lua_State *L, const char *fn, const point_source *ps,
+                                const lbind_space *sp, int n)
+{
+    if (ps->kind == MQ_DESIGN_LHS)
+        return make_design(L, fn, ps->kind, sp, n, 0, ps->seed, ps->scramble);
+    mq_design *d = push_design(L);
+    d->n = n;
+    d->d = sp->ninputs;
+    return d;
+}
+
+/* The points of samples lo .. lo + n - 1: the design's, or made into buf
+ * (room for a piece). */
+static const double *piece_points(lua_State *L, const mq_design *d, const point_source *ps,
+                                  const lbind_space *sp, int lo, int n, double *buf,
+                                  const char *fn)
+{
+    if (d->xi)
+        return d->xi + (size_t)lo * (size_t)d->d;
+    mq_design made;
+    mq_error err;
+    if (mq_design_range(ps->kind, sp->germs, d->d, lo, n, ps->seed, ps->scramble, &made,
+                        &err) != MQ_OK)
+        luaL_error(L, "%s: %s", fn, err.msg);
+    memcpy(buf, made.xi, sizeof(double) * (size_t)n * (size_t)d->d);
+    mq_design_free(&made);
+    return buf;
+}
+
 /* Refuse what a streamed ensemble cannot do: a checkpoint (cp) or a shard,
  * which would need the samples, or their blocks, saved. */
 static void stream_alone(lua_State *L, const checkpoint_plan *cp, const char *fn)
@@ -498,17 +538,20 @@ static void fold_piece(lua_State *L, result_box *b, const mq_design *d, int lo, 
  * dropped. Returns 1 when Ctrl-C stopped it: b then holds the moments of
  * the samples done. */
 static int scenario_moments(lua_State *L, int sidx, const lbind_space *sp, int names_idx,
-                            const mq_design *d, const char *design, int threads, uint64_t seed,
+                            const mq_design *d, const point_source *ps, int threads,
                             const char **channels, int nchannels, const char *fn, result_box *b)
 {
-    mq_ensemble_spec spec = lbind_scenario_spec(L, sidx, sp, names_idx, seed, 0, channels, nchannels);
+    double *buf = lua_newuserdatauv(L, sizeof(double) * (size_t)stream_piece() *
+                                           (size_t)(d->d > 0 ? d->d : 1), 0);
+    mq_ensemble_spec spec = lbind_scenario_spec(L, sidx, sp, names_idx, ps->seed, 0, channels,
+                                                nchannels);
     threads = lbind_ensemble_threads(L, &spec, sp, 0, threads, fn);
     piece_progress progress = { { 0 }, 0, d->n };
     lbind_progress_start(&progress.bar);
     mq_ensemble_status status = MQ_ENSEMBLE_COMPLETED;
     for (int lo = 0; lo < d->n && status == MQ_ENSEMBLE_COMPLETED; lo += stream_piece()) {
         int n = d->n - lo < stream_piece() ? d->n - lo : stream_piece();
-        mq_design piece = { n, d->d, d->xi + (size_t)lo * (size_t)d->d, NULL };
+        mq_design piece = { n, d->d, (double *)piece_points(L, d, ps, sp, lo, n, buf, fn), NULL };
         int ranked = lbind_rank_range(n, &spec.lo, &spec.hi);
         spec.first = lo; /* each sample keeps its random stream */
         mq_study *ran = NULL;
@@ -525,12 +568,12 @@ static int scenario_moments(lua_State *L, int sidx, const lbind_space *sp, int n
             lbind_progress_end(&progress.bar);
             luaL_error(L, "%s: %s", fn, err.msg);
         }
-        mq_study_set_design_name(ran, design);
+        mq_study_set_design_name(ran, mq_design_name(ps->kind));
         fold_piece(L, b, d, lo, ran, fn);
         progress.base += n;
     }
     lbind_progress_end(&progress.bar);
-    lua_pop(L, 2);
+    lua_pop(L, 3);
     return status == MQ_ENSEMBLE_INTERRUPTED;
 }
 
@@ -680,16 +723,17 @@ static int scenario_montecarlo(lua_State *L)
     int moments = (int)option(p, M_STORE) == 1; /* then a piece at a time is held */
     scenario_check(L, 1, &sp, names, 0, channels, nch,
                    moments ? stream_piece() : (int)option(p, M_SAMPLES), fn);
-    mq_design *d = make_design(L, fn, kind, &sp, (int)option(p, M_SAMPLES), 0,
-                               (uint64_t)option(p, M_SEED), scramble);
+    point_source ps = { kind, (uint64_t)option(p, M_SEED), scramble };
+    mq_design *d = moments ? stream_design(L, fn, &ps, &sp, (int)option(p, M_SAMPLES))
+                           : make_design(L, fn, kind, &sp, (int)option(p, M_SAMPLES), 0,
+                                         ps.seed, scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
     checkpoint_plan plan;
     const checkpoint_plan *cp = read_plan(L, 2, &plan, fn);
     if (moments) {
         stream_alone(L, cp, fn);
-        if (scenario_moments(L, 1, &sp, names, d, mq_design_name(kind),
-                             (int)option(p, M_THREADS), (uint64_t)option(p, M_SEED), channels,
+        if (scenario_moments(L, 1, &sp, names, d, &ps, (int)option(p, M_THREADS), channels,
                              nch, fn, b))
             note_interrupted(L, fn, mq_result_study(b->r), 0);
     } else {
@@ -853,14 +897,17 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
 /* f (at fidx) at the points of d, streamed into b piece by piece as
  * scenario_moments does. Returns 1 when Ctrl-C stopped it. */
 static int function_moments(lua_State *L, int fidx, const lbind_space *sp, int names_idx,
-                            const mq_design *d, const char *fn, result_box *b)
+                            const mq_design *d, const point_source *ps, const char *fn,
+                            result_box *b)
 {
     int stopped = 0;
+    double *buf = lua_newuserdatauv(L, sizeof(double) * (size_t)stream_piece() *
+                                           (size_t)(d->d > 0 ? d->d : 1), 0);
     piece_progress progress = { { 0 }, 0, d->n };
     lbind_progress_start(&progress.bar);
     for (int lo = 0; lo < d->n && !stopped; lo += stream_piece()) {
         int n = d->n - lo < stream_piece() ? d->n - lo : stream_piece();
-        mq_design part = { n, d->d, d->xi + (size_t)lo * (size_t)d->d, NULL };
+        mq_design part = { n, d->d, (double *)piece_points(L, d, ps, sp, lo, n, buf, fn), NULL };
         result_box *pb = lbind_push_result(L);
         mq_error err;
         if (b->r) { /* the shape of the samples before */
@@ -878,6 +925,7 @@ static int function_moments(lua_State *L, int fidx, const lbind_space *sp, int n
         progress.base += n;
     }
     lbind_progress_end(&progress.bar);
+    lua_pop(L, 1);
     return stopped;
 }
 
@@ -948,16 +996,18 @@ static int function_montecarlo(lua_State *L)
     int names = lua_gettop(L);
     mq_design_kind kind = mc_designs[(int)option(p, M_DESIGN)];
     int scramble = read_scramble(L, 3, kind, fn);
-    mq_design *d = make_design(L, fn, kind, &sp, (int)option(p, M_SAMPLES), 0,
-                               (uint64_t)option(p, M_SEED), scramble);
+    int moments = (int)option(p, M_STORE) == 1;
+    point_source ps = { kind, (uint64_t)option(p, M_SEED), scramble };
+    mq_design *d = moments ? stream_design(L, fn, &ps, &sp, (int)option(p, M_SAMPLES))
+                           : make_design(L, fn, kind, &sp, (int)option(p, M_SAMPLES), 0,
+                                         ps.seed, scramble);
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
     checkpoint_plan plan;
     const checkpoint_plan *cp = read_plan(L, 3, &plan, fn);
-    int moments = (int)option(p, M_STORE) == 1;
     if (moments)
         stream_alone(L, cp, fn);
-    if (moments ? function_moments(L, 1, &sp, names, d, fn, b)
+    if (moments ? function_moments(L, 1, &sp, names, d, &ps, fn, b)
                 : function_study(L, 1, &sp, names, d, 0, cp, NULL, fn, b))
         note_interrupted(L, fn, mq_result_study(b->r), 0);
     mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));

@@ -3,7 +3,8 @@
  * grouping of the blocks within rounding, an empty side leaving the other
  * bit for bit; studies: the moments of a study that keeps its samples
  * equal, bit for bit, those folded piece by piece into a moments study,
- * failed samples left out; folds out of order or of other points refused. */
+ * with or without its points, failed samples left out; folds out of order
+ * or of other points refused. */
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -148,10 +149,26 @@ static void studies(void)
         CHECK(mq_study_fold(folded, lo, piece, &err) != MQ_OK, "a fold out of order");
         mq_study_free(piece);
     }
-    mq_moments a, b;
+    mq_moments a, b, c;
     mq_study_moments(kept, 0, &a);
     mq_study_moments(folded, 0, &b);
     CHECK(same_moments(&a, &b), "kept and folded: mean %.17g and %.17g", a.mean, b.mean);
+
+    /* a study of moments that keeps no points: the same moments */
+    mq_design bare = { N, 1, NULL, NULL };
+    mq_study *pointless = scalar_study(N, &bare, 1);
+    for (int lo = 0; pointless && lo < N; lo += PIECE) {
+        int n = N - lo < PIECE ? N - lo : PIECE;
+        mq_design part = { n, 1, xi + lo, NULL };
+        mq_study *piece = mq_study_like(pointless, &part, 1, &err);
+        fill(piece, lo, n);
+        CHECK(mq_study_fold(pointless, lo, piece, &err) == MQ_OK, "fold: %s", err.msg);
+        mq_study_free(piece);
+    }
+    mq_study_moments(pointless, 0, &c);
+    CHECK(same_moments(&a, &c) && mq_study_point(pointless, 0) == NULL &&
+          strcmp(mq_study_reason(pointless, 3), "every seventh") == 0, "no points kept");
+    mq_study_free(pointless);
     CHECK(a.n == mq_study_done(kept) && mq_study_done(folded) == mq_study_done(kept) &&
           strcmp(mq_study_reason(folded, 3), "every seventh") == 0, "states and reasons");
     CHECK(!mq_study_keeps_samples(folded) && mq_study_column(folded, 0, xi) == 0 &&

@@ -116,7 +116,7 @@ end
 function check.moment_queries(r)
   local q = { tostring = tostring(r), kind = r.kind, status = r.status, samples = r.samples,
               done = r.done, warning = r.warning, outputs = r:outputs(), inputs = r:inputs(),
-              failures = r:failures(), points = r:points() }
+              failures = r:failures() }
   for _, name in ipairs(r:outputs()) do
     local times = r:times()
     local at = #times > 1 and times[#times // 2] or nil

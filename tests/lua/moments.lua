@@ -31,6 +31,10 @@ local y = kept:sample("y")
 table.sort(y)
 assert(streamed:min("y") == y[1] and streamed:max("y") == y[#y], "min and max")
 
+-- a Latin hypercube, whose strata need every point at once: its points kept
+same_moments(uq.montecarlo(f, inputs, { samples = 600, design = "lhs", store = "moments" }),
+             uq.montecarlo(f, inputs, { samples = 600, design = "lhs" }), "lhs")
+
 -- a series, on a Sobol' design whose size is no multiple of the block
 local g = function(x) return { x, x * x, math.exp(x) } end
 same_moments(uq.montecarlo(g, { uq.uniform(0, 1) }, { samples = 1001, design = "sobol", store = "moments" }),
@@ -87,8 +91,9 @@ assert(cut.status == "interrupted" and cut.done == 699,
        "interrupted: " .. cut.status .. ", " .. cut.done .. " done")
 same_moments(cut, stopped_run("samples"), "interrupted")
 
--- 10^6 runs: memory bounded (the design's points and a state a sample, not
--- the outputs), mean 2.5 and variance 49/3 - 6.25 of the closed form:
+-- 10^6 runs: memory bounded (a state byte a sample; the points of an mc,
+-- halton or sobol design are made a piece at a time and not kept), mean 2.5
+-- and variance 49/3 - 6.25 of the closed form:
 -- y = a (1 + b) + 2 b, E[a^2] = 5, E[(1 + b)^2] = 7/3, E[b + b^2] = 5/6
 local function peak_mb()
   local status = check.read("/proc/self/status")
@@ -113,6 +118,7 @@ refused({ "quantile: ", need }, streamed.quantile, streamed, "y", 0.5)
 refused({ "probability: ", need }, streamed.probability, streamed, "y", ">", 1)
 refused({ "pdf: ", need }, streamed.pdf, streamed, "y")
 refused({ "sample: ", need }, streamed.sample, streamed, "y")
+refused({ "points: ", need }, streamed.points, streamed)
 refused({ "write_samples: ", need }, streamed.write_samples, streamed, os.tmpname())
 refused({ "enrich: ", need }, streamed.enrich, streamed, { samples = 10 })
 refused({ "uq.plot.histogram: ", need }, uq.plot.histogram, { result = streamed, output = "y" })

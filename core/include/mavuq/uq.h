@@ -160,6 +160,13 @@ MQ_API mq_errcode mq_design_sample(mq_design_kind kind, const mq_germ *germs, in
  * (seed, i). */
 MQ_API mq_errcode mq_design_sobol(const mq_germ *germs, int d, int first, int n, uint64_t seed,
                                   int scramble, mq_design *out, mq_error *err);
+/* Points first .. first + n - 1 of the sampling design kind (mc, halton,
+ * sobol with scramble; not lhs, whose strata depend on the count): the
+ * same points as the design of any larger count has there, since point i
+ * depends only on (seed, i). */
+MQ_API mq_errcode mq_design_range(mq_design_kind kind, const mq_germ *germs, int d, int first,
+                                  int n, uint64_t seed, int scramble, mq_design *out,
+                                  mq_error *err);
 /* The n >= 1 new points (only them; old->n + n <= INT_MAX) that continue
  * old, a design made by mq_design_sample of the same kind, germs and seed
  * (old->d must be d):
@@ -496,6 +503,8 @@ MQ_API void mq_study_fail(mq_study *s, int i, const char *reason);
 MQ_API int mq_study_samples(const mq_study *s);
 MQ_API int mq_study_dim(const mq_study *s);
 MQ_API const mq_space *mq_study_space(const mq_study *s);
+/* The germ point of sample i (NULL for a study of moments that keeps no
+ * points). */
 MQ_API const double *mq_study_point(const mq_study *s, int i);
 MQ_API int mq_study_times(const mq_study *s);
 MQ_API double mq_study_time(const mq_study *s, int k);
@@ -535,8 +544,10 @@ MQ_API double mq_study_value(const mq_study *s, int i, int o);
  * (mq_moments, one per output): its samples are run in pieces of whole
  * blocks of MQ_MOMENTS_BLOCK, and each piece, a study of those points,
  * folded into it in sample order. Its memory for outputs does not grow
- * with the samples; the design's points and each sample's state are kept.
- * mq_study_column gives no value of it, and mq_study_value NAN. */
+ * with the samples; a state byte per sample is kept, the design's points
+ * too unless design->xi is NULL (then mq_study_point gives NULL, and a
+ * piece's points are taken as they come), and failures' reasons. mq_study_column gives no value
+ * of it, and mq_study_value NAN. */
 MQ_API mq_study *mq_study_new_moments(const mq_design *design, const mq_study_shape *shape,
                                       mq_error *err);
 /* A study of design (pending) with the outputs, inputs and design name of
