@@ -86,14 +86,15 @@ static int jacobian(problem *p, const double *x, const double *r, double *J, dou
     return 0;
 }
 
-/* A = J'J (d x d) and g = J'r. */
+/* A = J'J (d x d) and, unless g is NULL, g = J'r. */
 static void normal_equations(int m, int d, const double *J, const double *r, double *A, double *g)
 {
     for (int a = 0; a < d; a++) {
         double s = 0;
-        for (int i = 0; i < m; i++)
+        for (int i = 0; g && i < m; i++)
             s += J[(size_t)a * (size_t)m + (size_t)i] * r[i];
-        g[a] = s;
+        if (g)
+            g[a] = s;
         for (int b = 0; b <= a; b++) {
             double t = 0;
             for (int i = 0; i < m; i++)
@@ -106,21 +107,15 @@ static void normal_equations(int m, int d, const double *J, const double *r, dou
 /* cov = s^2 (J'J)^-1; NAN entries when J'J is singular or m <= d. */
 static void covariance(int m, int d, const double *J, double cost, double *cov)
 {
-    double *g = malloc(sizeof(double) * (size_t)d), *r = calloc((size_t)m, sizeof(double));
-    int ok = g && r;
-    if (ok) {
-        normal_equations(m, d, J, r, cov, g);
-        ok = m > d && LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', d, cov, d) == 0 &&
+    normal_equations(m, d, J, NULL, cov, NULL);
+    int ok = m > d && LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', d, cov, d) == 0 &&
              LAPACKE_dpotri(LAPACK_COL_MAJOR, 'L', d, cov, d) == 0;
-    }
     double s2 = m > d ? 2 * cost / (m - d) : NAN;
     for (int a = 0; a < d; a++)
         for (int b = 0; b <= a; b++) {
             double v = ok ? s2 * cov[(size_t)b * (size_t)d + (size_t)a] : NAN;
             cov[(size_t)a * (size_t)d + (size_t)b] = cov[(size_t)b * (size_t)d + (size_t)a] = v;
         }
-    free(g);
-    free(r);
 }
 
 /* Levenberg-Marquardt from x (fitted in place; residuals r, Jacobian J). */

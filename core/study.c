@@ -540,36 +540,37 @@ mq_errcode mq_study_copy_samples(mq_study *to, int lo, const mq_study *part, mq_
     return MQ_OK;
 }
 
-mq_study *mq_study_like(const mq_study *s, const mq_design *design, int samples,
-                        mq_error *err)
+/* A study of design (pending) with the outputs, inputs and design name of
+ * s, keeping samples (rows) or moments, of at most max_bytes of outputs. */
+static mq_study *study_like(const mq_study *s, const mq_design *design, int rows,
+                            double max_bytes, mq_error *err)
 {
     if (design->d != s->design.d) {
         mq_error_set(err, MQ_ERR_INVALID, "samples: expected points of %d inputs, got %d",
-                     s->design.d, design->d);
+                     design->d, s->design.d);
         return NULL;
     }
     mq_study_shape shape = shape_of(s);
-    mq_study *t = make_study(design, &shape, samples, 8.0 * (1 << 30), err);
+    mq_study *t = make_study(design, &shape, rows, max_bytes, err);
     if (t)
         mq_study_set_design_name(t, s->design_name);
     return t;
 }
 
+mq_study *mq_study_like(const mq_study *s, const mq_design *design, int samples,
+                        mq_error *err)
+{
+    return study_like(s, design, samples, 8.0 * (1 << 30), err);
+}
+
 mq_study *mq_study_place(const mq_study *part, const mq_design *design, int lo,
                          double max_bytes, mq_error *err)
 {
-    mq_study_shape shape = shape_of(part);
-    mq_study *s = design->d == part->design.d ? mq_study_new(design, &shape, max_bytes, err)
-                                              : NULL;
-    if (design->d != part->design.d)
-        mq_error_set(err, MQ_ERR_INVALID, "samples: expected points of %d inputs, got %d",
-                     design->d, part->design.d);
+    mq_study *s = study_like(part, design, 1, max_bytes, err);
     if (s && mq_study_copy_samples(s, lo, part, err) != MQ_OK) {
         mq_study_free(s);
         return NULL;
     }
-    if (s)
-        mq_study_set_design_name(s, part->design_name);
     return s;
 }
 

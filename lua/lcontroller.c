@@ -194,22 +194,6 @@ typedef struct {
     double v[16];
 } update_call;
 
-/* Refill the table at idx's field `key` (made when missing) with n numbers. */
-static void fill_vector(lua_State *L, int idx, const char *key, const double *v, int n)
-{
-    if (lua_getfield(L, idx, key) != LUA_TTABLE) { /* the controller replaced it */
-        lua_pop(L, 1);
-        lua_createtable(L, n, 0);
-        lua_pushvalue(L, -1);
-        lua_setfield(L, idx, key);
-    }
-    for (int k = 0; k < n; k++) {
-        lua_pushnumber(L, v[k]);
-        lua_rawseti(L, -2, k + 1);
-    }
-    lua_pop(L, 1);
-}
-
 /* Call update(t, state, reference, p, vehicle) for the update_call (light
  * userdata at 1) and read its numbers; run under lua_pcall. */
 static int call_update(lua_State *L)
@@ -222,15 +206,15 @@ static int call_update(lua_State *L)
     lua_rawgeti(L, LUA_REGISTRYINDEX, in->state_ref);
     lua_pushnumber(L, uc->t);
     lua_setfield(L, 3, "t");
-    fill_vector(L, 3, "r", uc->x + MQ_X_R, 3);
-    fill_vector(L, 3, "v", uc->x + MQ_X_V, 3);
-    fill_vector(L, 3, "x", uc->x, in->nx);
+    lbind_fill_vector(L, 3, "r", uc->x + MQ_X_R, 3);
+    lbind_fill_vector(L, 3, "v", uc->x + MQ_X_V, 3);
+    lbind_fill_vector(L, 3, "x", uc->x, in->nx);
     if (in->mission) {
         double r[3], v[3];
         in->host->mission_reference(in->mission, uc->t, r, v);
         lua_rawgeti(L, LUA_REGISTRYINDEX, in->reference_ref);
-        fill_vector(L, 4, "r", r, 3);
-        fill_vector(L, 4, "v", v, 3);
+        lbind_fill_vector(L, 4, "r", r, 3);
+        lbind_fill_vector(L, 4, "v", v, 3);
     } else {
         lua_pushnil(L);
     }

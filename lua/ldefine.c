@@ -142,25 +142,29 @@ static void *create(const mq_component *component, const mq_value *p, const mq_e
     return in;
 }
 
-/* Fill the state table on top from x: position and velocity. */
+void lbind_fill_vector(lua_State *L, int idx, const char *key, const double *v, int n)
+{
+    idx = lua_absindex(L, idx);
+    if (lua_getfield(L, idx, key) != LUA_TTABLE) { /* the model replaced it */
+        lua_pop(L, 1);
+        lua_createtable(L, n, 0);
+        lua_pushvalue(L, -1);
+        lua_setfield(L, idx, key);
+    }
+    for (int a = 0; a < n; a++) {
+        lua_pushnumber(L, v[a]);
+        lua_rawseti(L, -2, a + 1);
+    }
+    lua_pop(L, 1);
+}
+
+/* Fill the state table on top from x: the time, position and velocity. */
 static void fill_state(lua_State *L, double t, const double *x)
 {
-    static const char *const parts[] = { "r", "v" };
     lua_pushnumber(L, t);
     lua_setfield(L, -2, "t");
-    for (int k = 0; k < 2; k++) {
-        if (lua_getfield(L, -1, parts[k]) != LUA_TTABLE) { /* the model replaced it */
-            lua_pop(L, 1);
-            lua_createtable(L, 3, 0);
-            lua_pushvalue(L, -1);
-            lua_setfield(L, -3, parts[k]);
-        }
-        for (int a = 0; a < 3; a++) {
-            lua_pushnumber(L, x[3 * k + a]);
-            lua_rawseti(L, -2, a + 1);
-        }
-        lua_pop(L, 1);
-    }
+    lbind_fill_vector(L, -1, "r", x + MQ_X_R, 3);
+    lbind_fill_vector(L, -1, "v", x + MQ_X_V, 3);
 }
 
 /* What eval hands call_force. */

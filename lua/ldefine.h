@@ -54,6 +54,9 @@ int lbind_read_params(lua_State *L, int def_idx, int first, lbind_model_params *
  * controller's adapter). Raises fn's error when the registry refuses it. */
 const mq_component *lbind_register_model(lua_State *L, int reg_idx, mq_component *c,
                                          int ud_idx, const char *fn);
+/* Refill the table at idx's field `key` (made anew when the model replaced
+ * it) with the n numbers v. */
+void lbind_fill_vector(lua_State *L, int idx, const char *key, const double *v, int n);
 /* Push the parameter values p of the np params as a table by name. */
 void lbind_push_values(lua_State *L, const mq_param *params, int np, const mq_value *p);
 /* Call f(ud) protected on L, for a model's `what` (its function's name):
