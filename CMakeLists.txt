@@ -114,7 +114,7 @@ set_target_properties(mavuq_builtins PROPERTIES POSITION_INDEPENDENT_CODE ON
 
 # libmavuq exports what its public headers declare with MQ_API, nothing else.
 add_library(mavuq SHARED
-  core/error.c core/suggest.c core/atomic_file.c core/params.c core/registry.c core/host.c
+  core/error.c core/name.c core/suggest.c core/atomic_file.c core/params.c core/registry.c core/host.c
   core/instance.c core/rk4.c core/sim.c core/run.c core/metrics.c core/csv.c core/mission.c
   core/qp.c core/eigen.c core/mixer.c core/attitude.c core/thrust_limits.c
   core/thrust_adapter.c core/random.c core/family.c core/copula.c core/design.c core/sobol_directions.c core/basis.c

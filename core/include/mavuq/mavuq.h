@@ -57,6 +57,10 @@ MQ_API mq_errcode mq_error_set(mq_error *err, mq_errcode code, const char *fmt, 
 /* x as an error message gives a value: in as few digits as tell it apart
  * (100000001 is not 1e+08, the limit it exceeds), NaN as "nan". */
 MQ_API void mq_format_number(double x, char *buf, size_t len);
+/* MQ_OK when name is a name a user may give (an input, an output, a
+ * parameter): 1 to max bytes of valid UTF-8 without control characters;
+ * else err, naming what, says which rule it breaks (without echoing it). */
+MQ_API mq_errcode mq_name_check(const char *what, const char *name, size_t max, mq_error *err);
 
 /* ---- registry -------------------------------------------------------- */
 
