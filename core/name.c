@@ -1,7 +1,7 @@
 /* name.c - the one rule for the names users give to inputs, outputs and
  * parameters, shared by the API that takes them and the loader that reads
  * them back from a file: text a terminal, a CSV header and a plot title
- * show as it is. */
+ * show as it is; and the rule for longer text (descriptions, reasons). */
 #include <string.h>
 
 #include "mavuq/mavuq.h"
@@ -29,23 +29,40 @@ static int utf8_sequence(const unsigned char *s, unsigned long *code)
     return len;
 }
 
+/* MQ_OK when the len bytes of s are UTF-8 without control characters
+ * but, when `layout` is set, tabs and newlines; else err naming what. */
+static mq_errcode check_characters(const char *what, const unsigned char *s, size_t len,
+                                   int layout, mq_error *err)
+{
+    for (size_t i = 0; i < len;) {
+        unsigned long code;
+        int n = utf8_sequence(s + i, &code);
+        if (n == 0)
+            return mq_error_set(err, MQ_ERR_INVALID, "%s: expected UTF-8 text, got an invalid "
+                                "byte 0x%02x at byte %zu", what, s[i], i + 1);
+        if ((code < 0x20 || (code >= 0x7f && code <= 0x9f)) &&
+            !(layout && (code == '\t' || code == '\n')))
+            return mq_error_set(err, MQ_ERR_INVALID, "%s: expected text without control "
+                                "characters, got U+%04lX at byte %zu", what, code, i + 1);
+        i += (size_t)n;
+    }
+    return MQ_OK;
+}
+
 mq_errcode mq_name_check(const char *what, const char *name, size_t max, mq_error *err)
 {
     size_t len = name ? strlen(name) : 0;
     if (len == 0 || len > max)
         return mq_error_set(err, MQ_ERR_INVALID, "%s: expected a name of 1 to %zu bytes, got "
                             "%zu", what, max, len);
-    const unsigned char *s = (const unsigned char *)name;
-    for (size_t i = 0; i < len;) {
-        unsigned long code;
-        int n = utf8_sequence(s + i, &code);
-        if (n == 0)
-            return mq_error_set(err, MQ_ERR_INVALID, "%s: expected a name in UTF-8, got an "
-                                "invalid byte 0x%02x at byte %zu", what, s[i], i + 1);
-        if (code < 0x20 || (code >= 0x7f && code <= 0x9f))
-            return mq_error_set(err, MQ_ERR_INVALID, "%s: expected a name without control "
-                                "characters, got U+%04lX at byte %zu", what, code, i + 1);
-        i += (size_t)n;
-    }
-    return MQ_OK;
+    return check_characters(what, (const unsigned char *)name, len, 0, err);
+}
+
+mq_errcode mq_text_check(const char *what, const char *text, size_t max, mq_error *err)
+{
+    size_t len = text ? strlen(text) : 0;
+    if (len > max)
+        return mq_error_set(err, MQ_ERR_INVALID, "%s: expected at most %zu bytes of text, got "
+                            "%zu", what, max, len);
+    return check_characters(what, (const unsigned char *)(text ? text : ""), len, 1, err);
 }

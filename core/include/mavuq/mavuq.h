@@ -61,6 +61,10 @@ MQ_API void mq_format_number(double x, char *buf, size_t len);
  * parameter): 1 to max bytes of valid UTF-8 without control characters;
  * else err, naming what, says which rule it breaks (without echoing it). */
 MQ_API mq_errcode mq_name_check(const char *what, const char *name, size_t max, mq_error *err);
+/* MQ_OK when text is text a user gives (a description, a failure's
+ * reason): at most max bytes of valid UTF-8 whose only control characters
+ * are tabs and newlines; else err, naming what, says which rule it breaks. */
+MQ_API mq_errcode mq_text_check(const char *what, const char *text, size_t max, mq_error *err);
 
 /* ---- registry -------------------------------------------------------- */
 
