@@ -31,7 +31,8 @@ static void wilson(long k, long n, double level, mq_probability *out)
 
 /* What the surrogate sees at standard normal point u (d values): germs xi
  * (normal: u itself; uniform: 2 Phi(u) - 1) and the margin h, > 0 in the
- * failure region. */
+ * failure region. The first value of the surrogate refused (not finite)
+ * is kept in err, and every margin after it is NAN. */
 typedef struct {
     mq_surrogate *s;
     const mq_germ *germs;
@@ -39,6 +40,8 @@ typedef struct {
     double threshold;
     double *xi;  /* d values of work space */
     long evals;
+    mq_errcode rc;
+    mq_error *err;
 } limit_state;
 
 /* The germ value of standard normal u: u itself for a normal germ, else
@@ -56,10 +59,11 @@ static double margin(limit_state *g, const double *u)
 {
     for (int k = 0; k < g->d; k++)
         g->xi[k] = germ_of_normal(g->germs[k], u[k]);
-    double y;
-    mq_surrogate_eval(g->s, 1, g->xi, g->o, 1, &y);
+    double y = NAN;
+    if (g->rc == MQ_OK)
+        g->rc = mq_surrogate_eval(g->s, 1, g->xi, g->o, 1, &y, g->err);
     g->evals++;
-    return g->above ? y - g->threshold : g->threshold - y;
+    return g->rc != MQ_OK ? NAN : g->above ? y - g->threshold : g->threshold - y;
 }
 
 /* The design point u (d values): the point of h = 0 nearest the origin,
@@ -169,32 +173,34 @@ mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshol
     mq_errcode rc = !germs || !work ? mq_error_set(err, MQ_ERR_NOMEM, "out of memory")
                                     : mq_design_sample(MQ_DESIGN_MC, germs, d, (int)draws,
                                                        MQ_SURROGATE_SEED, &des, err);
-    limit_state g = { s, germs, d, o, above, threshold, work, 0 };
+    limit_state g = { s, germs, d, o, above, threshold, work, 0, MQ_OK, err };
+    double *y = rc == MQ_OK ? malloc(sizeof(double) * (size_t)draws) : NULL;
+    if (rc == MQ_OK && !y)
+        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %ld draws", draws);
+    if (rc == MQ_OK)
+        rc = mq_surrogate_eval(s, (int)draws, des.xi, o, 1, y, err);
     if (rc == MQ_OK) {
-        double *y = malloc(sizeof(double) * (size_t)draws);
-        if (!y) {
-            rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %ld draws", draws);
-        } else {
-            mq_surrogate_eval(s, (int)draws, des.xi, o, 1, y);
-            long k = 0;
-            for (long i = 0; i < draws; i++)
-                k += above ? y[i] > threshold : y[i] < threshold;
-            free(y);
-            wilson(k, draws, level, out);
-            out->method = MQ_PROBABILITY_DRAWS;
-            out->draws = draws;
-            double *star = work + d, *grad = star + d, *next = grad + d, *u = next + d;
-            if (k < ENOUGH_FAILURES && design_point(&g, star, grad, next) == 0) {
-                g.evals = 0;
-                importance(&g, star, draws, MQ_SURROGATE_SEED, level, u, out);
-                out->method = MQ_PROBABILITY_IMPORTANCE;
-                out->draws = g.evals;
-                for (int j = 0; j < d && j < MQ_MAX_DESIGN_POINT; j++)
-                    out->design_point[j] = germ_of_normal(germs[j], star[j]);
-            }
-            out->validation = mq_surrogate_validation(s, o);
+        long k = 0;
+        for (long i = 0; i < draws; i++)
+            k += above ? y[i] > threshold : y[i] < threshold;
+        free(y);
+        y = NULL;
+        wilson(k, draws, level, out);
+        out->method = MQ_PROBABILITY_DRAWS;
+        out->draws = draws;
+        double *star = work + d, *grad = star + d, *next = grad + d, *u = next + d;
+        if (k < ENOUGH_FAILURES && design_point(&g, star, grad, next) == 0) {
+            g.evals = 0;
+            importance(&g, star, draws, MQ_SURROGATE_SEED, level, u, out);
+            out->method = MQ_PROBABILITY_IMPORTANCE;
+            out->draws = g.evals;
+            for (int j = 0; j < d && j < MQ_MAX_DESIGN_POINT; j++)
+                out->design_point[j] = germ_of_normal(germs[j], star[j]);
         }
+        rc = g.rc; /* a value refused on the way to the design point, or around it */
+        out->validation = mq_surrogate_validation(s, o);
     }
+    free(y);
     mq_design_free(&des);
     free(work);
     free(germs);

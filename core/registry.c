@@ -215,6 +215,11 @@ static mq_errcode check_version(const mq_component *c, mq_error *err)
 {
     if (c->abi_major == MQ_ABI_MAJOR && c->abi_minor >= 0 && c->abi_minor <= MQ_ABI_MINOR)
         return MQ_OK;
+    if (c->abi_major == MQ_ABI_MAJOR && c->abi_minor < 0)
+        return mq_error_set(err, MQ_ERR_PLUGIN, "abi_minor: expected a minor version 0 to %d "
+                            "(MQ_ABI_MINOR of the <mavuq/plugin.h> it was built with), got %d; "
+                            "rebuild the plugin against this mavuq's <mavuq/plugin.h>",
+                            MQ_ABI_MINOR, c->abi_minor);
     char built[32];
     if (c->abi_major < 5) /* before 5 there was one number */
         snprintf(built, sizeof built, "%d", c->abi_major);
@@ -231,6 +236,59 @@ static mq_errcode check_version(const mq_component *c, mq_error *err)
                         "%d.%d (a plugin loads with a minor version up to the host's); update "
                         "mavuq, or rebuild the plugin against this mavuq's <mavuq/plugin.h>",
                         built, MQ_ABI_MAJOR, MQ_ABI_MINOR);
+}
+
+/* MQ_OK when every pointer of c's presets that the host follows is given
+ * and every count is at least 0: each preset's name (an identifier) and
+ * doc line, its values, each value's parameter name and, for a count
+ * above 0, its numbers. Checked before the schema check applies them
+ * (the parameters' own pointers are the schema check's); else an error
+ * naming the component, the preset and the field. */
+static mq_errcode check_presets(const mq_component *c, mq_error *err)
+{
+    const mq_schema *sc = &c->schema;
+    if (sc->npresets < 0 || (sc->npresets > 0 && !sc->presets))
+        return mq_error_set(err, MQ_ERR_PLUGIN, "%s '%s': schema.presets: expected an array "
+                            "of npresets presets, got %s with npresets = %d",
+                            mq_kind_name(c->kind), c->name, sc->presets ? "one" : "NULL",
+                            sc->npresets);
+    for (int k = 0; k < sc->npresets; k++) {
+        const mq_preset *pr = &sc->presets[k];
+        char field[64] = "", got[80] = "NULL";
+        const char *expected = NULL;
+        if (!mq_is_identifier(pr->name)) {
+            snprintf(field, sizeof field, "name");
+            expected = "an identifier";
+            if (pr->name)
+                snprintf(got, sizeof got, "'%.60s'", pr->name);
+        } else if (!pr->doc) {
+            snprintf(field, sizeof field, "doc");
+            expected = "a doc line";
+        } else if (pr->nvalues < 0 || (pr->nvalues > 0 && !pr->values)) {
+            snprintf(field, sizeof field, "values");
+            expected = "an array of nvalues values";
+            snprintf(got, sizeof got, "%s with nvalues = %d", pr->values ? "one" : "NULL",
+                     pr->nvalues);
+        }
+        for (int j = 0; !expected && j < pr->nvalues; j++) {
+            const mq_preset_value *v = &pr->values[j];
+            if (!mq_is_identifier(v->param)) {
+                snprintf(field, sizeof field, "values[%d].param", j + 1);
+                expected = "a parameter name";
+                if (v->param)
+                    snprintf(got, sizeof got, "'%.60s'", v->param);
+            } else if (v->n < 0 || (v->n > 0 && !v->v)) {
+                snprintf(field, sizeof field, "values[%d].v ('%.32s')", j + 1, v->param);
+                expected = "an array of n numbers";
+                snprintf(got, sizeof got, "%s with n = %d", v->v ? "one" : "NULL", v->n);
+            }
+        }
+        if (expected)
+            return mq_error_set(err, MQ_ERR_PLUGIN, "%s '%s': preset %d ('%.60s'): %s: expected "
+                                "%s, got %s", mq_kind_name(c->kind), c->name, k + 1,
+                                pr->name ? pr->name : "(null)", field, expected, got);
+    }
+    return MQ_OK;
 }
 
 /* The gate every component passes: ABI version, names, ops, schema. */
@@ -251,7 +309,7 @@ static mq_errcode check_component(const mq_component *c, mq_error *err)
     if (!c->doc || !c->version)
         return mq_error_set(err, MQ_ERR_PLUGIN, "component '%s' has no %s", c->name,
                             c->doc ? "version" : "doc line");
-    if ((rc = check_ops(c, err)) != MQ_OK)
+    if ((rc = check_ops(c, err)) != MQ_OK || (rc = check_presets(c, err)) != MQ_OK)
         return rc;
     /* a thrust-vector controller's presets may set the shared parameters:
      * they are checked on the adapted schema (add) */

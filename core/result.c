@@ -58,44 +58,48 @@ mq_surrogate *mq_result_surrogate(const mq_result *r)
     return r->surrogate;
 }
 
-void mq_result_stats(mq_result *r, int o, mq_sample_stats *out)
+mq_errcode mq_result_stats(mq_result *r, int o, mq_sample_stats *out, mq_error *err)
 {
     if (!r->surrogate) {
         mq_moments m;
         mq_study_moments(r->study, o, &m);
         mq_moments_stats(&m, out);
-        return;
+        return MQ_OK;
     }
-    mq_surrogate_moments(r->surrogate, o, &out->mean, &out->var);
-    out->std = sqrt(out->var);
     out->se_mean = out->se_var = out->se_std = NAN;
+    mq_errcode rc = mq_surrogate_moments(r->surrogate, o, &out->mean, &out->var, err);
+    out->std = sqrt(out->var);
+    return rc;
 }
 
-double mq_result_mean(mq_result *r, int o, double *se)
+mq_errcode mq_result_mean(mq_result *r, int o, double *value, double *se, mq_error *err)
 {
     mq_sample_stats st;
-    mq_result_stats(r, o, &st);
+    mq_errcode rc = mq_result_stats(r, o, &st, err);
+    *value = st.mean;
     if (se)
         *se = st.se_mean;
-    return st.mean;
+    return rc;
 }
 
-double mq_result_var(mq_result *r, int o, double *se)
+mq_errcode mq_result_var(mq_result *r, int o, double *value, double *se, mq_error *err)
 {
     mq_sample_stats st;
-    mq_result_stats(r, o, &st);
+    mq_errcode rc = mq_result_stats(r, o, &st, err);
+    *value = st.var;
     if (se)
         *se = st.se_var;
-    return st.var;
+    return rc;
 }
 
-double mq_result_std(mq_result *r, int o, double *se)
+mq_errcode mq_result_std(mq_result *r, int o, double *value, double *se, mq_error *err)
 {
     mq_sample_stats st;
-    mq_result_stats(r, o, &st);
+    mq_errcode rc = mq_result_stats(r, o, &st, err);
+    *value = st.std;
     if (se)
         *se = st.se_std;
-    return st.std;
+    return rc;
 }
 
 void mq_result_summary(mq_result *r, int first, int count, mq_fit_summary *out)
@@ -156,13 +160,16 @@ static const double *default_draws(mq_result *r)
     return r->points;
 }
 
-int mq_result_sample(mq_result *r, int o, double *y)
+int mq_result_sample(mq_result *r, int o, double *y, mq_error *err)
 {
     if (!r->surrogate)
         return mq_study_column(r->study, o, y);
-    if (!default_draws(r))
-        return 0;
-    mq_surrogate_eval(r->surrogate, MQ_SURROGATE_DRAWS, r->points, o, 1, y);
+    if (!default_draws(r)) {
+        mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %d draws", MQ_SURROGATE_DRAWS);
+        return -1;
+    }
+    if (mq_surrogate_eval(r->surrogate, MQ_SURROGATE_DRAWS, r->points, o, 1, y, err) != MQ_OK)
+        return -1;
     return MQ_SURROGATE_DRAWS;
 }
 
@@ -228,7 +235,8 @@ mq_errcode mq_result_quantiles(mq_result *r, int first, int count, int nq, const
     int blas = mq_blas_threads_set(1);
     for (int k0 = 0; rc == MQ_OK && k0 < count; k0 += block) {
         int nk = count - k0 < block ? count - k0 : block;
-        mq_surrogate_eval(r->surrogate, draws, points, first + k0, nk, y);
+        if ((rc = mq_surrogate_eval(r->surrogate, draws, points, first + k0, nk, y, err)) != MQ_OK)
+            break;
         for (int k = 0; k < nk; k++)
             mq_sample_quantiles(y + (size_t)k * (size_t)draws, draws, nq, q,
                                 out + (size_t)(k0 + k) * (size_t)nq);
@@ -286,7 +294,10 @@ mq_errcode mq_result_write_moments(mq_result *r, const char *path, const int *se
         for (int j = 0; j < ns; j++) {
             int o = (series ? series[j] : j) * nt + k;
             mq_sample_stats st;
-            mq_result_stats(r, o, &st);
+            if (mq_result_stats(r, o, &st, err) != MQ_OK) {
+                mq_atomic_abort(&out);
+                return MQ_ERR_MODEL;
+            }
             if (validation)
                 fprintf(f, ",%.12g,%.12g,%.6g", st.mean, st.std,
                         mq_surrogate_validation(r->surrogate, o));

@@ -4,7 +4,11 @@
  * Sobol indices estimated from quasi-random draws of the surrogate, a
  * validation error by 10-fold cross-validation. The draws and the cross-validation are made
  * when first needed and kept; a surrogate is queried by one thread at a
- * time.
+ * time. What a method answers is checked before it is passed on: its
+ * values finite wherever they are drawn, its moments and Sobol indices
+ * within the values they can take, its expansion (checked once, after the
+ * fit or the load, and kept) within the caps below, its saved bytes
+ * within the room they were given.
  */
 #include <math.h>
 #include <stdio.h>
@@ -19,9 +23,30 @@
 #include "mavuq/uq.h"
 
 enum { FOLDS = 10 };
+/* The most terms of an expansion, and the highest degree of a germ in a
+ * term: what the host's own bases may hold (uq.pce's cap), and a degree
+ * far beyond where orthonormal recurrences stay accurate. A term's
+ * degrees and an output's terms are read by every query of the expansion,
+ * which cannot see how much the method allocated: a count above the cap
+ * is refused before any is read. */
+enum { MAX_TERMS = 200000, MAX_DEGREE = 1000 };
+/* The most degrees (terms x germs) of an expansion, as of a host's basis. */
+static const double MAX_DEGREES = 1e8;
+/* Rounding a method's answers may carry: a Sobol index within this of
+ * [0, 1], a first-order index this far above its total, a variance down
+ * to -ROUNDING (1 + mean^2) are clipped into their range; beyond, they
+ * are refused. */
+static const double ROUNDING = 1e-12;
 /* A surrogate's variance this many standard errors above its samples' is
  * warned about. */
 static const double EXCESS_SE = 5;
+
+/* An output's expansion as the method gave it, once checked. */
+typedef struct {
+    int P;
+    const int *degrees;
+    const double *coefficients;
+} expansion_terms;
 
 struct mq_surrogate {
     const mq_component *method;
@@ -34,6 +59,7 @@ struct mq_surrogate {
     double *draws;      /* MQ_SURROGATE_DRAWS x d germ points, for the default moments */
     double *pairs;      /* MQ_SURROGATE_DRAWS / 2 points of 2d germs, for the default Sobol */
     double *validation; /* nout errors of the default cross-validation */
+    expansion_terms *terms; /* nout expansions, checked (NULL: the method has none) */
 };
 
 /* The op `member` of the method's table, or NULL. */
@@ -218,34 +244,164 @@ static void check_variance(mq_surrogate *s, const fit_input *in)
              "lower the degree or add samples", count, s->nout, EXCESS_SE, name, worst_ratio);
 }
 
-/* MQ_OK when s answers in finite numbers where it must: its values at the
- * germs' origin and, by its own op, its moments, for every output; else
- * an error naming the method and the first output that is not. */
-static mq_errcode check_finite(mq_surrogate *s, mq_error *err)
+/* MQ_ERR_MODEL with err: s's method gave `gave` for output o where
+ * `expected` was expected. */
+static mq_errcode refuse(const mq_surrogate *s, int o, const char *gave, const char *expected,
+                         mq_error *err)
 {
-    void (*moments)(void *, int, double *, double *) = OP(s, moments);
-    double *at = malloc(sizeof(double) * (size_t)s->nout);
-    double *origin = calloc((size_t)(s->d > 0 ? s->d : 1), sizeof(double));
-    mq_errcode rc = MQ_OK;
-    if (!at || !origin)
-        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-    else
-        s->ops->eval(s->self, 1, origin, 0, s->nout, at);
-    for (int o = 0; rc == MQ_OK && o < s->nout; o++) {
-        double mean = 0, var = 0;
-        if (moments)
-            moments(s->self, o, &mean, &var);
-        if (isfinite(at[o]) && isfinite(mean) && isfinite(var))
-            continue;
-        char name[96], v[3][32];
-        output_name(s->study, o, name, sizeof name);
-        mq_format_number(at[o], v[0], sizeof v[0]);
-        mq_format_number(mean, v[1], sizeof v[1]);
-        mq_format_number(var, v[2], sizeof v[2]);
-        rc = mq_error_set(err, MQ_ERR_MODEL, "%s: gave a non-finite answer for output %s "
-                          "(value %s at the germs' origin, mean %s, variance %s)",
-                          s->method->name, name, v[0], v[1], v[2]);
+    char name[96];
+    output_name(s->study, o, name, sizeof name);
+    return mq_error_set(err, MQ_ERR_MODEL, "%s: gave %s for output %s; expected %s",
+                        s->method->name, gave, name, expected);
+}
+
+/* MQ_OK when the values out (n x nk, column-major) of outputs k0 .. k0 +
+ * nk - 1 at the n points xi are finite; else an error naming the first
+ * that is not, with its point (its first germs). */
+static mq_errcode check_values(const mq_surrogate *s, int n, const double *xi, int k0, int nk,
+                               const double *out, mq_error *err)
+{
+    size_t all = (size_t)n * (size_t)nk, j = 0;
+    while (j < all && isfinite(out[j]))
+        j++;
+    if (j == all)
+        return MQ_OK;
+    int i = (int)(j % (size_t)n), shown = s->d < 4 ? s->d : 4;
+    char gave[192], v[32];
+    mq_format_number(out[j], v, sizeof v);
+    int at = snprintf(gave, sizeof gave, "the value %s at germ point %d of %d, xi = (", v, i + 1,
+                      n);
+    for (int m = 0; m < shown; m++) {
+        mq_format_number(xi[(size_t)i * (size_t)s->d + (size_t)m], v, sizeof v);
+        at += snprintf(gave + at, sizeof gave - (size_t)at, "%s%s", m ? ", " : "", v);
     }
+    snprintf(gave + at, sizeof gave - (size_t)at, "%s)", shown < s->d ? ", ..." : "");
+    return refuse(s, k0 + (int)(j / (size_t)n), gave, "a finite number", err);
+}
+
+/* MQ_OK when mean and var, the moments of output k, are finite and var
+ * at least 0 within rounding (clipped to 0); else an error. */
+static mq_errcode check_moments(const mq_surrogate *s, int k, double *mean, double *var,
+                                mq_error *err)
+{
+    if (isfinite(*mean) && isfinite(*var) && *var >= -ROUNDING * (1 + *mean * *mean)) {
+        *var = fmax(*var, 0);
+        return MQ_OK;
+    }
+    char gave[96], m[32], v[32];
+    mq_format_number(*mean, m, sizeof m);
+    mq_format_number(*var, v, sizeof v);
+    snprintf(gave, sizeof gave, "the mean %s and variance %s", m, v);
+    return refuse(s, k, gave, "a finite mean and a variance of at least 0", err);
+}
+
+/* MQ_OK when first and total (d each), the Sobol indices of output k, lie
+ * in [0, 1] and first[i] <= total[i], within rounding (clipped into
+ * place); else an error naming the first index that does not. */
+static mq_errcode check_indices(const mq_surrogate *s, int k, double *first, double *total,
+                                mq_error *err)
+{
+    for (int i = 0; i < s->d; i++) {
+        int inside = first[i] >= -ROUNDING && first[i] <= 1 + ROUNDING &&
+                     total[i] >= -ROUNDING && total[i] <= 1 + ROUNDING;
+        if (inside && first[i] <= total[i] + ROUNDING) {
+            total[i] = fmin(fmax(total[i], 0), 1);
+            first[i] = fmin(fmax(first[i], 0), total[i]);
+            continue;
+        }
+        char gave[160], f[32], t[32];
+        mq_format_number(first[i], f, sizeof f);
+        mq_format_number(total[i], t, sizeof t);
+        snprintf(gave, sizeof gave, "the Sobol indices first %s and total %s of input %s", f, t,
+                 mq_space_name(mq_study_space(s->study), i));
+        return refuse(s, k, gave, inside ? "a first-order index at most the total"
+                                         : "indices in [0, 1]", err);
+    }
+    return MQ_OK;
+}
+
+/* MQ_OK when output k's expansion, P terms of degrees deg and
+ * coefficients c as the method gave them, is one the host can read: at
+ * most MAX_TERMS terms and MAX_DEGREES degrees, arrays given for its
+ * terms, degrees 0 to MAX_DEGREE, finite coefficients. */
+static mq_errcode check_expansion(const mq_surrogate *s, int k, int P, const int *deg,
+                                  const double *c, mq_error *err)
+{
+    char gave[128], expected[96];
+    if (P < 0 || P > MAX_TERMS || (double)P * s->d > MAX_DEGREES) {
+        snprintf(gave, sizeof gave, "an expansion of %d terms in %d germs", P, s->d);
+        snprintf(expected, sizeof expected, "at most %d terms and %.3g degrees", MAX_TERMS,
+                 MAX_DEGREES);
+        return refuse(s, k, gave, P < 0 ? "a count of terms, or -1 for none" : expected, err);
+    }
+    if (P > 0 && (!deg || !c)) {
+        snprintf(gave, sizeof gave, "an expansion of %d terms without its %s", P,
+                 !deg ? "degrees" : "coefficients");
+        return refuse(s, k, gave, "both arrays", err);
+    }
+    for (int j = 0; j < P; j++) {
+        for (int i = 0; i < s->d; i++) {
+            int a = deg[(size_t)j * (size_t)s->d + (size_t)i];
+            if (a >= 0 && a <= MAX_DEGREE)
+                continue;
+            snprintf(gave, sizeof gave, "degree %d of germ %d in term %d", a, i + 1, j + 1);
+            snprintf(expected, sizeof expected, "degrees 0 to %d", MAX_DEGREE);
+            return refuse(s, k, gave, expected, err);
+        }
+        if (!isfinite(c[j])) {
+            char v[32];
+            mq_format_number(c[j], v, sizeof v);
+            snprintf(gave, sizeof gave, "the coefficient %s of term %d", v, j + 1);
+            return refuse(s, k, gave, "finite coefficients", err);
+        }
+    }
+    return MQ_OK;
+}
+
+/* Check and keep every output's expansion, when the method gives them:
+ * each (checked as above) or none, for every output alike. */
+static mq_errcode keep_expansions(mq_surrogate *s, mq_error *err)
+{
+    int (*expansion)(void *, int, const int **, const double **) = OP(s, expansion);
+    if (!expansion || s->nout < 1)
+        return MQ_OK;
+    s->terms = calloc((size_t)s->nout, sizeof *s->terms);
+    if (!s->terms)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    mq_errcode rc = MQ_OK;
+    for (int o = 0; rc == MQ_OK && o < s->nout; o++) {
+        expansion_terms *t = &s->terms[o];
+        t->P = expansion(s->self, o, &t->degrees, &t->coefficients);
+        int none = s->terms[0].P == -1;
+        if (o > 0 && (t->P == -1) != none)
+            rc = refuse(s, o, t->P == -1 ? "no expansion (-1)" : "an expansion",
+                        "an expansion of every output or of none, as of the first", err);
+        else if (t->P != -1)
+            rc = check_expansion(s, o, t->P, t->degrees, t->coefficients, err);
+    }
+    if (rc != MQ_OK || s->terms[0].P == -1) {
+        free(s->terms);
+        s->terms = NULL;
+    }
+    return rc;
+}
+
+/* MQ_OK when s answers what the host reads of it without asking again:
+ * finite values at the germs' origin and, by its own op, moments, for
+ * every output; its expansions (kept). Else an error naming the method,
+ * the output and what it gave. */
+static mq_errcode check_answers(mq_surrogate *s, mq_error *err)
+{
+    double *at = malloc(sizeof(double) * (size_t)(s->nout > 0 ? s->nout : 1));
+    double *origin = calloc((size_t)(s->d > 0 ? s->d : 1), sizeof(double));
+    mq_errcode rc = !at || !origin ? mq_error_set(err, MQ_ERR_NOMEM, "out of memory")
+                                   : mq_surrogate_eval(s, 1, origin, 0, s->nout, at, err);
+    for (int o = 0; rc == MQ_OK && OP(s, moments) && o < s->nout; o++) {
+        double mean, var;
+        rc = mq_surrogate_moments(s, o, &mean, &var, err);
+    }
+    if (rc == MQ_OK)
+        rc = keep_expansions(s, err);
     free(at);
     free(origin);
     return rc;
@@ -277,7 +433,7 @@ mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *opti
             if (!quadrature)
                 in.data.w = NULL;
             s->self = fit_with(s, &in, &s->report, err);
-            fitted = s->self && check_finite(s, err) == MQ_OK;
+            fitted = s->self && check_answers(s, err) == MQ_OK;
             if (fitted)
                 check_variance(s, &in);
             fit_input_free(&in);
@@ -302,6 +458,7 @@ void mq_surrogate_free(mq_surrogate *s)
     free(s->draws);
     free(s->pairs);
     free(s->validation);
+    free(s->terms);
     free(s);
 }
 
@@ -325,10 +482,11 @@ const mq_fit_report *mq_surrogate_report(const mq_surrogate *s)
     return &s->report;
 }
 
-void mq_surrogate_eval(const mq_surrogate *s, int n, const double *xi, int k0, int nk,
-                       double *out)
+mq_errcode mq_surrogate_eval(const mq_surrogate *s, int n, const double *xi, int k0, int nk,
+                             double *out, mq_error *err)
 {
     s->ops->eval(s->self, n, xi, k0, nk, out);
+    return check_values(s, n, xi, k0, nk, out, err);
 }
 
 /* n points of the study's germs, taken `copies` times side by side (n x
@@ -355,24 +513,28 @@ static const double *draws(mq_surrogate *s)
     return s->draws;
 }
 
-void mq_surrogate_moments(mq_surrogate *s, int k, double *mean, double *var)
+mq_errcode mq_surrogate_moments(mq_surrogate *s, int k, double *mean, double *var,
+                                mq_error *err)
 {
     void (*moments)(void *, int, double *, double *) = OP(s, moments);
+    *mean = *var = NAN; /* refused unless the method writes them */
     if (moments) {
         moments(s->self, k, mean, var);
-        return;
+        return check_moments(s, k, mean, var, err);
     }
     const double *xi = draws(s);
     double *y = xi ? malloc(sizeof(double) * MQ_SURROGATE_DRAWS) : NULL;
-    *mean = *var = NAN;
     if (!y)
-        return;
-    s->ops->eval(s->self, MQ_SURROGATE_DRAWS, xi, k, 1, y);
-    mq_sample_stats st;
-    mq_sample_stats_compute(y, MQ_SURROGATE_DRAWS, &st);
-    *mean = st.mean;
-    *var = st.var;
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the draws of the moments");
+    mq_errcode rc = mq_surrogate_eval(s, MQ_SURROGATE_DRAWS, xi, k, 1, y, err);
+    if (rc == MQ_OK) {
+        mq_sample_stats st;
+        mq_sample_stats_compute(y, MQ_SURROGATE_DRAWS, &st);
+        *mean = st.mean;
+        *var = st.var;
+    }
     free(y);
+    return rc;
 }
 
 /* Pick-freeze estimates from the draws: A their first half, B the second,
@@ -380,7 +542,8 @@ void mq_surrogate_moments(mq_surrogate *s, int k, double *mean, double *var)
  * over A and B, S_i = mean((f(B) - f0) (f(AB_i) - f(A))) / V (Saltelli
  * 2010, centred: the same expectation, a variance that does not grow with
  * the mean) and ST_i = mean((f(A) - f(AB_i))^2) / (2 V) (Jansen 1999). */
-static void sobol_by_draws(mq_surrogate *s, int k, double *first, double *total)
+static mq_errcode sobol_by_draws(mq_surrogate *s, int k, double *first, double *total,
+                                 mq_error *err)
 {
     const int N = MQ_SURROGATE_DRAWS / 2, d = s->d;
     if (!s->pairs)
@@ -392,7 +555,7 @@ static void sobol_by_draws(mq_surrogate *s, int k, double *first, double *total)
         first[i] = total[i] = f ? 0 : NAN;
     if (!f) {
         free(ab);
-        return;
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the draws of the indices");
     }
     double *fa = f, *fb = f + N, *fab = f + 2 * N;
     double *A = ab + (size_t)N * (size_t)d, *B = A + (size_t)N * (size_t)d;
@@ -400,14 +563,15 @@ static void sobol_by_draws(mq_surrogate *s, int k, double *first, double *total)
         memcpy(A + (size_t)r * d, pairs + (size_t)r * 2 * d, sizeof(double) * (size_t)d);
         memcpy(B + (size_t)r * d, pairs + ((size_t)r * 2 + 1) * d, sizeof(double) * (size_t)d);
     }
-    s->ops->eval(s->self, 2 * N, A, k, 1, f); /* f(A), then f(B) */
+    mq_errcode rc = mq_surrogate_eval(s, 2 * N, A, k, 1, f, err); /* f(A), then f(B) */
     mq_sample_stats st;
     mq_sample_stats_compute(f, 2 * N, &st);
-    for (int i = 0; i < d && st.var > 0; i++) {
+    for (int i = 0; rc == MQ_OK && i < d && st.var > 0; i++) {
         memcpy(ab, A, sizeof(double) * (size_t)N * (size_t)d);
         for (int r = 0; r < N; r++)
             ab[(size_t)r * d + i] = B[(size_t)r * d + i];
-        s->ops->eval(s->self, N, ab, k, 1, fab);
+        if ((rc = mq_surrogate_eval(s, N, ab, k, 1, fab, err)) != MQ_OK)
+            break;
         double sf = 0, st_sum = 0;
         for (int r = 0; r < N; r++) {
             sf += (fb[r] - st.mean) * (fab[r] - fa[r]);
@@ -418,15 +582,19 @@ static void sobol_by_draws(mq_surrogate *s, int k, double *first, double *total)
     }
     free(ab);
     free(f);
+    return rc;
 }
 
-void mq_surrogate_sobol(mq_surrogate *s, int k, double *first, double *total)
+mq_errcode mq_surrogate_sobol(mq_surrogate *s, int k, double *first, double *total,
+                              mq_error *err)
 {
     void (*sobol)(void *, int, double *, double *) = OP(s, sobol);
-    if (sobol)
-        sobol(s->self, k, first, total);
-    else
-        sobol_by_draws(s, k, first, total);
+    if (!sobol)
+        return sobol_by_draws(s, k, first, total, err);
+    for (int i = 0; i < s->d; i++)
+        first[i] = total[i] = NAN; /* refused unless the method writes them */
+    sobol(s->self, k, first, total);
+    return check_indices(s, k, first, total, err);
 }
 
 int mq_surrogate_validation_is_own(const mq_surrogate *s)
@@ -511,8 +679,11 @@ double mq_surrogate_validation(mq_surrogate *s, int k)
 int mq_surrogate_expansion(const mq_surrogate *s, int k, const int **degrees,
                            const double **coefficients)
 {
-    int (*expansion)(void *, int, const int **, const double **) = OP(s, expansion);
-    return expansion ? expansion(s->self, k, degrees, coefficients) : -1;
+    if (!s->terms)
+        return -1;
+    *degrees = s->terms[k].degrees;
+    *coefficients = s->terms[k].coefficients;
+    return s->terms[k].P;
 }
 
 int mq_surrogate_sobol2(const mq_surrogate *s, int k, double *second)
@@ -622,6 +793,9 @@ mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double
         }
         moments(self, 0, &v[0], &v[1]);
         sobol(self, 0, v + 2, v + 2 + d);
+        rc = check_moments(s, k, &v[0], &v[1], err);
+        if (rc == MQ_OK)
+            rc = check_indices(s, k, v + 2, v + 2 + d, err);
         void (*destroy)(void *) = OP(s, destroy);
         if (destroy)
             destroy(self);
@@ -634,10 +808,11 @@ mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double
      * out of the interval, which the percentiles alone would keep (an index
      * of 0 would never be covered). Clipped to the values each can take. */
     double q[2] = { (1 - level) / 2, (1 + level) / 2 }, bounds[2], theta[2];
-    moments(s->self, k, &theta[0], &theta[1]);
     double *index = v; /* the fitted indices, first then total */
     if (rc == MQ_OK)
-        sobol(s->self, k, index + 2, index + 2 + d);
+        rc = mq_surrogate_moments(s, k, &theta[0], &theta[1], err);
+    if (rc == MQ_OK)
+        rc = mq_surrogate_sobol(s, k, index + 2, index + 2 + d, err);
     for (int m = 0; rc == MQ_OK && m < nv; m++) {
         double at = m < 2 ? theta[m] : index[m];
         mq_sample_quantiles(est + (size_t)m * (size_t)replicates, replicates, 2, q, bounds);
@@ -673,7 +848,15 @@ mq_errcode mq_surrogate_save(const mq_surrogate *s, void *buf, size_t cap, size_
     if (!save || !OP(s, load))
         return mq_error_set(err, MQ_ERR_INVALID, "%s: the method cannot save a fitted "
                             "surrogate (it has no save and load ops)", s->method->name);
-    *len = save(s->self, buf, cap);
+    size_t n = save(s->self, buf, cap);
+    *len = 0; /* nothing to write, unless the bytes are accepted */
+    if (buf && n > cap)
+        return mq_error_set(err, MQ_ERR_MODEL, "%s: save gave %zu bytes into a buffer of %zu",
+                            s->method->name, n, cap);
+    if (buf && n == 0)
+        return mq_error_set(err, MQ_ERR_MODEL, "%s: save gave 0 bytes; expected at least one "
+                            "(a file without them could not be loaded)", s->method->name);
+    *len = n;
     return MQ_OK;
 }
 
@@ -708,7 +891,7 @@ mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *opt
                          msg[0] ? msg : "refused the bytes");
     }
     free(germs);
-    if (!s->self || check_finite(s, err) != MQ_OK) {
+    if (!s->self || check_answers(s, err) != MQ_OK) {
         mq_surrogate_free(s);
         return NULL;
     }

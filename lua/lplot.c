@@ -189,15 +189,6 @@ static const char *kind_of(const mq_result *r)
     return strcmp(family, "pce") == 0 ? "PCE" : family;
 }
 
-/* Mean and standard deviation of output o of r. */
-static void moments_of(mq_result *r, int o, double *mean, double *std)
-{
-    mq_sample_stats st;
-    mq_result_stats(r, o, &st);
-    *mean = st.mean;
-    *std = st.std;
-}
-
 /* True when an executable named gnuplot is in a directory of PATH. */
 static int gnuplot_on_path(void)
 {
@@ -296,6 +287,28 @@ static void abandon(figure *f)
     mq_atomic_abort(&f->data);
     if (f->temp)
         remove(f->csv);
+}
+
+/* Give up the figure whose CSV is being written to csv, and raise err. */
+static void give_up(lua_State *L, figure *f, FILE *csv, const mq_error *err)
+{
+    if (csv != f->data.f)
+        fclose(csv);
+    abandon(f);
+    luaL_error(L, "%s: %s", f->fn, err->msg);
+}
+
+/* Mean and standard deviation of output o of r, for the CSV of f being
+ * written to csv (given up on an error). */
+static void moments_of(lua_State *L, figure *f, FILE *csv, mq_result *r, int o, double *mean,
+                       double *std)
+{
+    mq_sample_stats st;
+    mq_error err;
+    if (mq_result_stats(r, o, &st, &err) != MQ_OK)
+        give_up(L, f, csv, &err);
+    *mean = st.mean;
+    *std = st.std;
 }
 
 /* Write `set <what> '<text>' noenhanced` (a label taken literally). */
@@ -521,12 +534,12 @@ static int quantile_tunnel(lua_State *L, figure *f, mq_result *r, mq_result *c,
     fputc('\n', csv);
     for (int k = 0; k < nt; k++) {
         double mean, sd;
-        moments_of(r, j * nt + k, &mean, &sd);
+        moments_of(L, f, csv, r, j * nt + k, &mean, &sd);
         fprintf(csv, "%.10g,%.17g", mq_study_time(mq_result_study(r), k), mean);
         for (int m = 0; m < nq; m++)
             fprintf(csv, ",%.17g", band[(size_t)k * nq + m]);
         if (c) {
-            moments_of(c, jc * nt + k, &mean, &sd);
+            moments_of(L, f, csv, c, jc * nt + k, &mean, &sd);
             fprintf(csv, ",%.17g", mean);
             for (int m = 0; m < nq; m++)
                 fprintf(csv, ",%.17g", cband[(size_t)k * nq + m]);
@@ -638,10 +651,10 @@ static int plot_tunnel(lua_State *L)
     fprintf(csv, "t,%s_mean,%s_std%s\n", name, name, c ? ",compare_mean,compare_std" : "");
     for (int k = 0; k < nt; k++) {
         double m, s;
-        moments_of(r, j * nt + k, &m, &s);
+        moments_of(L, &f, csv, r, j * nt + k, &m, &s);
         fprintf(csv, "%.10g,%.17g,%.17g", mq_study_time(mq_result_study(r), k), m, s);
         if (c) {
-            moments_of(c, jc * nt + k, &m, &s);
+            moments_of(L, &f, csv, c, jc * nt + k, &m, &s);
             fprintf(csv, ",%.17g,%.17g", m, s);
         }
         fputc('\n', csv);
@@ -734,7 +747,7 @@ static int plot_moments(lua_State *L)
         fprintf(csv, "%.10g", mq_study_time(s, i));
         for (int k = 0; k < n; k++) {
             double m, sd;
-            moments_of(r, pick[k] * nt + i, &m, &sd);
+            moments_of(L, &f, csv, r, pick[k] * nt + i, &m, &sd);
             fprintf(csv, ",%.17g,%.17g", m, sd);
         }
         fputc('\n', csv);
@@ -823,7 +836,9 @@ static int plot_sobol(lua_State *L)
     fputc('\n', csv);
     double top = 1;
     for (int i = 0; i < nt; i++) {
-        mq_surrogate_sobol(mq_result_surrogate(r), j * nt + i, S, ST);
+        mq_error err;
+        if (mq_surrogate_sobol(mq_result_surrogate(r), j * nt + i, S, ST, &err) != MQ_OK)
+            give_up(L, &f, csv, &err);
         fprintf(csv, "%.10g", mq_study_time(mq_result_study(r), i));
         double sum = 0;
         for (int k = 0; k < d; k++) {

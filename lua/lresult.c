@@ -94,13 +94,29 @@ static target get_target(lua_State *L, const mq_result *r, const char *fn)
     return target_at(L, r, fn, 2, 3);
 }
 
-/* Push the values f(r, output, &se) for the target: a number, or an array;
- * with want_se also their standard errors. */
-static void push_values(lua_State *L, mq_result *r, target t,
-                        double (*f)(mq_result *, int, double *), int want_se)
+/* A statistic of output o of a result into *v, its standard error into
+ * *se (may be NULL), or an error. */
+typedef mq_errcode (*statistic)(mq_result *r, int o, double *v, double *se, mq_error *err);
+
+/* The statistic f of output o of r, or an error naming fn. */
+static double value_of(lua_State *L, mq_result *r, int o, statistic f, double *se,
+                       const char *fn)
+{
+    double v;
+    mq_error err;
+    if (f(r, o, &v, se, &err) != MQ_OK)
+        luaL_error(L, "%s: %s", fn, err.msg);
+    return v;
+}
+
+/* Push the values f(r, output, ...) for the target: a number, or an array;
+ * with want_se also their standard errors; an error naming fn when one is
+ * refused. */
+static void push_values(lua_State *L, mq_result *r, target t, statistic f, int want_se,
+                        const char *fn)
 {
     if (!t.series) {
-        double e = 0, v = f(r, t.first, &e);
+        double e = 0, v = value_of(L, r, t.first, f, &e, fn);
         lua_pushnumber(L, v);
         if (want_se)
             lua_pushnumber(L, e);
@@ -110,7 +126,7 @@ static void push_values(lua_State *L, mq_result *r, target t,
     if (want_se)
         lua_createtable(L, t.count, 0);
     for (int k = 0; k < t.count; k++) {
-        double e = 0, v = f(r, t.first + k, &e);
+        double e = 0, v = value_of(L, r, t.first + k, f, &e, fn);
         lua_pushnumber(L, v);
         lua_rawseti(L, want_se ? -3 : -2, k + 1);
         if (want_se) {
@@ -179,15 +195,14 @@ static void bootstrap_of(lua_State *L, mq_result *r, target t, int idx, const ch
 /* r:mean(name [, t] [, { bootstrap =, ci = }]), r:var, r:std -> value
  * (and its standard error for Monte Carlo, or a surrogate's bootstrap
  * interval), or arrays over time. */
-static int moment(lua_State *L, double (*f)(mq_result *, int, double *), const char *fn,
-                  int which)
+static int moment(lua_State *L, statistic f, const char *fn, int which)
 {
     mq_result *r = lbind_check_result(L, 1);
     int opts = trailing_options(L, 3, 4);
     if (!opts) {
         target t = get_target(L, r, fn);
         int mc = mq_result_surrogate(r) == NULL;
-        push_values(L, r, t, f, mc);
+        push_values(L, r, t, f, mc, fn);
         return mc ? 2 : 1;
     }
     lua_insert(L, 1); /* the options below r, out of the target's arguments */
@@ -196,7 +211,7 @@ static int moment(lua_State *L, double (*f)(mq_result *, int, double *), const c
     int d = mq_study_dim(mq_result_study(r));
     double *b = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(2 + 2 * d), 0);
     bootstrap_of(L, r, t, 1, fn, b, b + 2 + 2 * d);
-    double v = f(r, t.first, NULL), var_lo = b[1], var_hi = b[2 + 2 * d + 1];
+    double v = value_of(L, r, t.first, f, NULL, fn), var_lo = b[1], var_hi = b[2 + 2 * d + 1];
     lua_pushnumber(L, v);
     if (which == 0) {
         lua_pushnumber(L, b[0]);
@@ -232,27 +247,29 @@ static double extreme(mq_result *r, int o, int which)
     return m.n < 1 ? NAN : which ? m.max : m.min;
 }
 
-static double sample_min(mq_result *r, int o, double *se)
+static mq_errcode sample_min(mq_result *r, int o, double *v, double *se, mq_error *err)
 {
-    (void)se;
-    return extreme(r, o, 0);
+    (void)se, (void)err;
+    *v = extreme(r, o, 0);
+    return MQ_OK;
 }
 
-static double sample_max(mq_result *r, int o, double *se)
+static mq_errcode sample_max(mq_result *r, int o, double *v, double *se, mq_error *err)
 {
-    (void)se;
-    return extreme(r, o, 1);
+    (void)se, (void)err;
+    *v = extreme(r, o, 1);
+    return MQ_OK;
 }
 
 /* r:min(name [, t]), r:max(name [, t]): the extremes of a Monte Carlo
  * result's done samples (also of one that keeps moments only). */
-static int range_end(lua_State *L, double (*f)(mq_result *, int, double *), const char *fn)
+static int range_end(lua_State *L, statistic f, const char *fn)
 {
     mq_result *r = lbind_check_result(L, 1);
     if (mq_result_surrogate(r))
         return luaL_error(L, "%s: expected a Monte Carlo result, got a surrogate (its "
                              "r:quantile(name, 0) and 1 are its draws' extremes)", fn);
-    push_values(L, r, get_target(L, r, fn), f, 0);
+    push_values(L, r, get_target(L, r, fn), f, 0, fn);
     return 1;
 }
 
@@ -275,10 +292,11 @@ static mq_surrogate *need_surrogate(lua_State *L, const mq_result *r, const char
     return s;
 }
 
-static double validation_of(mq_result *r, int o, double *se)
+static mq_errcode validation_of(mq_result *r, int o, double *v, double *se, mq_error *err)
 {
-    (void)se;
-    return mq_surrogate_validation(mq_result_surrogate(r), o);
+    (void)se, (void)err;
+    *v = mq_surrogate_validation(mq_result_surrogate(r), o);
+    return MQ_OK;
 }
 
 /* r:loo(name [, t]): the surrogate's validation error */
@@ -287,7 +305,7 @@ static int result_loo(lua_State *L)
     mq_result *r = lbind_check_result(L, 1);
     need_surrogate(L, r, "loo");
     target t = get_target(L, r, "loo");
-    push_values(L, r, t, validation_of, 0);
+    push_values(L, r, t, validation_of, 0, "loo");
     return 1;
 }
 
@@ -510,7 +528,10 @@ static int result_pdf(lua_State *L)
     int at_idx = lua_gettop(L);
     double *y = lua_newuserdatauv(L, sizeof(double) * (2 * (size_t)room + 2 * (size_t)m), 0);
     double *work = y + room, *x = work + room, *dens = x + m;
-    int n = mq_result_sample(r, t.first, y);
+    mq_error err;
+    int n = mq_result_sample(r, t.first, y, &err);
+    if (n < 0)
+        return luaL_error(L, "%s: %s", fn, err.msg);
     if (n < 2)
         return luaL_error(L, "%s: samples: expected at least 2 values, got %d", fn, n);
     if (h == 0)
@@ -555,7 +576,10 @@ static int result_sample(lua_State *L)
     int o = single_output(L, r, "sample");
     int room = mq_result_sample_room(r);
     double *y = lua_newuserdatauv(L, sizeof(double) * (size_t)(room + 1), 0);
-    int n = mq_result_sample(r, o, y);
+    mq_error err;
+    int n = mq_result_sample(r, o, y, &err);
+    if (n < 0)
+        return luaL_error(L, "sample: %s", err.msg);
     lua_createtable(L, n, 0);
     for (int i = 0; i < n; i++) {
         lua_pushnumber(L, y[i]);
@@ -694,7 +718,9 @@ static int result_sobol(lua_State *L)
     lua_newtable(L);
     int first = lua_gettop(L) - 1, total = first + 1;
     for (int k = 0; k < t.count; k++) {
-        mq_surrogate_sobol(sur, t.first + k, S, ST);
+        mq_error err;
+        if (mq_surrogate_sobol(sur, t.first + k, S, ST, &err) != MQ_OK)
+            return luaL_error(L, "sobol: %s", err.msg);
         for (int j = 0; j < d; j++) {
             const char *nm = mq_space_name(sp, j);
             for (int which = 0; which < 2; which++) {
@@ -951,7 +977,9 @@ static int result_eval(lua_State *L)
         lua_rawseti(L, result, i + 1);
     }
     for (int o = 0; o < nw; o++) {
-        mq_surrogate_eval(sur, n, xi, w[o].first, w[o].count, y);
+        mq_error err;
+        if (mq_surrogate_eval(sur, n, xi, w[o].first, w[o].count, y, &err) != MQ_OK)
+            return luaL_error(L, "eval: %s", err.msg);
         for (int i = 0; i < n; i++) {
             if (batch)
                 lua_rawgeti(L, result, i + 1);

@@ -4,13 +4,19 @@
 # layout of ABI 4), one claiming a newer minor, one without an entry, one
 # whose entry is data, one with a short ops table, a controller that fails
 # on purpose, one that takes a name of the API, and a disturbance and a
-# surrogate method that misbehave (NaN answers, failures without a message).
+# surrogate method that misbehave (NaN answers, failures without a message),
+# and a thrust controller with a preset value of no numbers.
 foreach(p push wrong_abi old_abi newer_minor no_entry entry_data short_ops faulty shadow
-    wild_gust wild_fit)
+    wild_gust wild_fit null_preset)
   add_library(test_plugin_${p} MODULE plugins/${p}.c)
   target_include_directories(test_plugin_${p} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
   target_link_libraries(test_plugin_${p} PRIVATE mavuq_flags)
 endforeach()
+# The newer minor's plugin claiming minor -1 instead.
+add_library(test_plugin_negative_minor MODULE plugins/newer_minor.c)
+target_include_directories(test_plugin_negative_minor PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+target_compile_definitions(test_plugin_negative_minor PRIVATE CLAIMED_MINOR=-1)
+target_link_libraries(test_plugin_negative_minor PRIVATE mavuq_flags)
 # A plugin built against the frozen header of ABI 5.0: a later minor must
 # load it.
 add_library(test_plugin_abi50 MODULE plugins/abi50.c)
@@ -67,6 +73,8 @@ target_compile_definitions(test_loader PRIVATE
   WRONG_ABI_PLUGIN="$<TARGET_FILE:test_plugin_wrong_abi>"
   OLD_ABI_PLUGIN="$<TARGET_FILE:test_plugin_old_abi>"
   NEWER_MINOR_PLUGIN="$<TARGET_FILE:test_plugin_newer_minor>"
+  NEGATIVE_MINOR_PLUGIN="$<TARGET_FILE:test_plugin_negative_minor>"
+  NULL_PRESET_PLUGIN="$<TARGET_FILE:test_plugin_null_preset>"
   ENTRY_DATA_PLUGIN="$<TARGET_FILE:test_plugin_entry_data>"
   SHADOW_PLUGIN="$<TARGET_FILE:test_plugin_shadow>"
   SHORT_OPS_PLUGIN="$<TARGET_FILE:test_plugin_short_ops>"

@@ -5,7 +5,9 @@
  * entry symbol, one whose entry is data, and a file that is no shared
  * object are refused with messages that say why; a second load of the same
  * name too; an ops table shorter than the host's loads and gets the
- * defaults of the ops it lacks.
+ * defaults of the ops it lacks. A negative minor version, and a descriptor
+ * with any pointer the registry follows missing (in its parameters or
+ * presets), are refused naming the component and the field.
  */
 #include <math.h>
 
@@ -82,6 +84,17 @@ static void test_refusals(mq_registry *reg)
     CHECK(mq_registry_load(reg, NEWER_MINOR_PLUGIN, &err) == NULL, "newer minor accepted");
     expect_text(err.msg, "ABI version %d.%d, newer", MQ_ABI_MAJOR, MQ_ABI_MINOR + 1);
     CHECK_CONTAINS(err.msg, "update mavuq");
+
+    /* a minor no header has */
+    CHECK(mq_registry_load(reg, NEGATIVE_MINOR_PLUGIN, &err) == NULL, "minor -1 accepted");
+    expect_text(err.msg, "abi_minor: expected a minor version 0 to %d", MQ_ABI_MINOR, 0);
+    CHECK_CONTAINS(err.msg, "got -1");
+    CHECK(strstr(err.msg, "newer") == NULL, "minor -1 called newer: %s", err.msg);
+    /* a thrust controller's preset value without its numbers */
+    CHECK(mq_registry_load(reg, NULL_PRESET_PLUGIN, &err) == NULL, "a NULL preset value");
+    CHECK_CONTAINS(err.msg, "thrust_controller 'null_preset': preset 1 ('stiff'): "
+                            "values[1].v ('gain'): expected an array of n numbers, got NULL "
+                            "with n = 1");
 
     CHECK(mq_registry_load(reg, NO_ENTRY_PLUGIN, &err) == NULL, "no entry accepted");
     CHECK_CONTAINS(err.msg, "no entry symbol 'mavuq_plugin'");
@@ -227,6 +240,74 @@ static void test_reserved_parameters(mq_registry *reg)
     CHECK(mq_registry_add(reg, &gust_s, "test", &err) == MQ_OK, "%s", err.msg);
 }
 
+/* Every pointer of a schema the registry follows, missing in turn from
+ * an otherwise good disturbance: each refused naming the component and the
+ * field, for every kind alike; the good one registers (in a registry of
+ * its own, which does not outlive it). */
+static void test_descriptor_pointers(void)
+{
+    static const mq_disturbance_ops dops = { .size = sizeof dops, .create = no_create,
+                                             .eval = no_eval };
+    static const double two[1] = { 2 };
+    enum { GOOD, PARAM_NAME, PARAM_UNIT, PARAM_DOC, CHOICES, PRESETS, PRESET_NAME, PRESET_DOC,
+           VALUES, VALUE_PARAM, VALUE_V, VALUE_COUNT, NVALUES, CASES };
+    static const char *const want[CASES] = {
+        NULL,
+        "parameter name '(null)' is not an identifier",
+        "parameter 'k' has no unit",
+        "parameter 'k' has no doc line",
+        "choice parameter 'shape' lists no choices",
+        "schema.presets: expected an array of npresets presets, got NULL with npresets = 1",
+        "preset 1 ('(null)'): name: expected an identifier, got NULL",
+        "preset 1 ('soft'): doc: expected a doc line, got NULL",
+        "preset 1 ('soft'): values: expected an array of nvalues values, got NULL with "
+        "nvalues = 1",
+        "preset 1 ('soft'): values[1].param: expected a parameter name, got NULL",
+        "preset 1 ('soft'): values[1].v ('k'): expected an array of n numbers, got NULL",
+        "preset 1 ('soft'): values[1].v ('k'): expected an array of n numbers, got one with "
+        "n = -1",
+        "preset 1 ('soft'): values: expected an array of nvalues values, got one with "
+        "nvalues = -2",
+    };
+    for (int c = 0; c < CASES; c++) {
+        mq_param p[2] = {
+            { "k", MQ_NUMBER, 1, 1, NULL, 0, 0, 10, 0, "N/m", NULL, "a stiffness" },
+            { "shape", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "round|flat", "a shape" },
+        };
+        mq_preset_value v = { "k", two, 1 };
+        mq_preset pr = { "soft", "a softer stiffness", &v, 1 };
+        mq_schema schema = { p, 2, &pr, 1 };
+        p[0].name = c == PARAM_NAME ? NULL : p[0].name;
+        p[0].unit = c == PARAM_UNIT ? NULL : p[0].unit;
+        p[0].doc = c == PARAM_DOC ? NULL : p[0].doc;
+        p[1].choices = c == CHOICES ? NULL : p[1].choices;
+        schema.presets = c == PRESETS ? NULL : schema.presets;
+        pr.name = c == PRESET_NAME ? NULL : pr.name;
+        pr.doc = c == PRESET_DOC ? NULL : pr.doc;
+        pr.values = c == VALUES ? NULL : pr.values;
+        pr.nvalues = c == NVALUES ? -2 : pr.nvalues;
+        v.param = c == VALUE_PARAM ? NULL : v.param;
+        v.v = c == VALUE_V ? NULL : v.v;
+        v.n = c == VALUE_COUNT ? -1 : v.n;
+        char name[32];
+        snprintf(name, sizeof name, "pointers%d", c);
+        mq_component d = { MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_DISTURBANCE, name, "1",
+                           "a disturbance missing a pointer", schema, { .disturbance = &dops },
+                           NULL };
+        mq_error err;
+        mq_registry *reg = mq_registry_new(NULL);
+        mq_errcode rc = mq_registry_add(reg, &d, "test", &err);
+        mq_registry_free(reg);
+        if (c == GOOD) {
+            CHECK(rc == MQ_OK, "the good descriptor: %s", err.msg);
+            continue;
+        }
+        CHECK(rc == MQ_ERR_PLUGIN, "case %d accepted", c);
+        CHECK_CONTAINS(err.msg, name);
+        CHECK_CONTAINS(err.msg, want[c]);
+    }
+}
+
 int main(void)
 {
     mq_registry *reg = mq_registry_new(NULL);
@@ -239,6 +320,7 @@ int main(void)
     test_short_table(reg);
     test_lower_minor(reg);
     test_reserved_parameters(reg);
+    test_descriptor_pointers();
     mq_registry_free(reg);
     return check_report("test_loader");
 }

@@ -5,8 +5,12 @@
  * grid); the generic defaults of the optional ops (moments and Sobol
  * indices from draws, 10-fold cross-validation) against the analytic
  * values of a linear model and a cross-validation worked out here; saving
- * and loading a PCE; the plans and refusals; and the example surrogate of
- * plugins/examples against the moments of a quadratic by Gauss quadrature.
+ * and loading a PCE; the plans and refusals; the example surrogate of
+ * plugins/examples against the moments of a quadratic by Gauss quadrature;
+ * and a method whose values are NaN away from the germs' origin, whose save
+ * overflows its buffer: the defaults drawn of it, the quantiles,
+ * probabilities and samples of its result, and its save are refused naming
+ * it.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -89,11 +93,12 @@ static void expect_same(mq_surrogate *s, const mq_pce *p, int nout, int d)
     double S[8], ST[8], E[8], ET[8];
     for (int k = 0; k < nout; k++) {
         double mean, var;
-        mq_surrogate_moments(s, k, &mean, &var);
+        mq_error err;
+        CHECK(mq_surrogate_moments(s, k, &mean, &var, &err) == MQ_OK, "%s", err.msg);
         CHECK(mean == mq_pce_mean(p, k) && var == mq_pce_variance(p, k),
               "output %d: moments %.17g %.17g, engine %.17g %.17g", k, mean, var,
               mq_pce_mean(p, k), mq_pce_variance(p, k));
-        mq_surrogate_sobol(s, k, S, ST);
+        CHECK(mq_surrogate_sobol(s, k, S, ST, &err) == MQ_OK, "%s", err.msg);
         mq_pce_sobol(p, k, E, ET);
         CHECK(memcmp(S, E, sizeof(double) * (size_t)d) == 0 &&
                   memcmp(ST, ET, sizeof(double) * (size_t)d) == 0,
@@ -102,7 +107,7 @@ static void expect_same(mq_surrogate *s, const mq_pce *p, int nout, int d)
         CHECK(loo == want || (isnan(loo) && isnan(want)), "output %d: LOO %.17g, engine %.17g",
               k, loo, want);
         double xi[3] = { 0.3, -0.7, 0.2 }, y;
-        mq_surrogate_eval(s, 1, xi, k, 1, &y);
+        CHECK(mq_surrogate_eval(s, 1, xi, k, 1, &y, &err) == MQ_OK, "%s", err.msg);
         CHECK(y == mq_pce_eval(p, k, xi), "output %d: value %.17g, engine %.17g", k, y,
               mq_pce_eval(p, k, xi));
     }
@@ -296,22 +301,32 @@ static double wiggly(const double *x)
     return linear_function(x) + 0.3 * sin(3 * x[0] * x[1]);
 }
 
+/* A study of n Monte Carlo points (seed) in LINEAR_D inputs N(0, 1), of
+ * the outputs linear_function and g (may be NULL); its design into *d, its
+ * germs into germs. */
+static mq_study *normal_study(int n, uint64_t seed, double (*g)(const double *),
+                              mq_germ *germs, mq_design *d)
+{
+    mq_dist in[LINEAR_D];
+    for (int k = 0; k < LINEAR_D; k++) {
+        in[k] = (mq_dist){ MQ_DIST_NORMAL, 0, 1, 0, 0, MQ_GERM_NORMAL };
+        germs[k] = MQ_GERM_NORMAL;
+    }
+    mq_error err;
+    CHECK(mq_design_sample(MQ_DESIGN_MC, germs, LINEAR_D, n, seed, d, &err) == MQ_OK, "%s",
+          err.msg);
+    return study_of(d, in, linear_function, g);
+}
+
 static void test_defaults(void)
 {
     mq_error err;
     CHECK(mq_registry_add(reg, &linear_component, "test", &err) == MQ_OK, "%s", err.msg);
     const mq_component *c = method("linear");
     mq_params *opt = mq_params_new(&c->schema);
-    mq_dist in[LINEAR_D];
     mq_germ germs[LINEAR_D];
-    for (int k = 0; k < LINEAR_D; k++) {
-        in[k] = (mq_dist){ MQ_DIST_NORMAL, 0, 1, 0, 0, MQ_GERM_NORMAL };
-        germs[k] = MQ_GERM_NORMAL;
-    }
     mq_design d;
-    CHECK(mq_design_sample(MQ_DESIGN_MC, germs, LINEAR_D, 200, 11, &d, &err) == MQ_OK, "%s",
-          err.msg);
-    mq_study *study = study_of(&d, in, linear_function, wiggly);
+    mq_study *study = normal_study(200, 11, wiggly, germs, &d);
     mq_surrogate *s = mq_surrogate_fit(c, opt, study, &err);
     CHECK(s != NULL, "%s", err.msg);
 
@@ -319,12 +334,12 @@ static void test_defaults(void)
     double var = 0, mean, v, S[LINEAR_D], ST[LINEAR_D];
     for (int k = 0; k < LINEAR_D; k++)
         var += lin_b[k] * lin_b[k];
-    mq_surrogate_moments(s, 0, &mean, &v);
+    CHECK(mq_surrogate_moments(s, 0, &mean, &v, &err) == MQ_OK, "%s", err.msg);
     double n = MQ_SURROGATE_DRAWS;
     CHECK(fabs(mean - 3) < 4 * sqrt(var / n), "default mean %.6f, analytic 3", mean);
     CHECK(fabs(v - var) < 4 * var * sqrt(2 / n), "default variance %.6f, analytic %.6f", v, var);
     /* Sobol: b_k^2 / var, and no interactions */
-    mq_surrogate_sobol(s, 0, S, ST);
+    CHECK(mq_surrogate_sobol(s, 0, S, ST, &err) == MQ_OK, "%s", err.msg);
     for (int k = 0; k < LINEAR_D; k++) {
         double want = lin_b[k] * lin_b[k] / var;
         CHECK(fabs(S[k] - want) < 0.005 && fabs(ST[k] - want) < 0.005,
@@ -441,14 +456,14 @@ static void test_example(mq_registry *r, const char *path, int minor)
     mq_surrogate *s = mq_surrogate_fit(c, opt, study, &err);
     CHECK(s != NULL, "%s", err.msg);
     double mean, var, want_mean, want_var;
-    mq_surrogate_moments(s, 0, &mean, &var);
+    CHECK(mq_surrogate_moments(s, 0, &mean, &var, &err) == MQ_OK, "%s", err.msg);
     quadratic_moments(germs, &want_mean, &want_var);
     CHECK_NEAR(mean, want_mean, 1e-12);
     CHECK_NEAR(var, want_var, 1e-12);
     printf("quadratic example: mean %.15g (Gauss %.15g), variance %.15g (Gauss %.15g)\n", mean,
            want_mean, var, want_var);
     double S[3], ST[3];
-    mq_surrogate_sobol(s, 0, S, ST);
+    CHECK(mq_surrogate_sobol(s, 0, S, ST, &err) == MQ_OK, "%s", err.msg);
     /* x3 enters alone: its first and total indices are its variance share,
      * Var(x3^2) = 2 */
     CHECK_NEAR(S[2], 2 / want_var, 1e-12);
@@ -499,12 +514,13 @@ static void test_sparse_saved(void)
         CHECK(back != NULL, "%s", err.msg);
         for (int k = 0; back && k < 2; k++) {
             double m1, v1, m2, v2, f1[3], t1[3], f2[3], t2[3], xi[3] = { 0.3, -0.7, 1.9 }, y1, y2;
-            mq_surrogate_moments(s, k, &m1, &v1);
-            mq_surrogate_moments(back, k, &m2, &v2);
-            mq_surrogate_sobol(s, k, f1, t1);
-            mq_surrogate_sobol(back, k, f2, t2);
-            mq_surrogate_eval(s, 1, xi, k, 1, &y1);
-            mq_surrogate_eval(back, 1, xi, k, 1, &y2);
+            mq_errcode rc = mq_surrogate_moments(s, k, &m1, &v1, &err);
+            rc |= mq_surrogate_moments(back, k, &m2, &v2, &err);
+            rc |= mq_surrogate_sobol(s, k, f1, t1, &err);
+            rc |= mq_surrogate_sobol(back, k, f2, t2, &err);
+            rc |= mq_surrogate_eval(s, 1, xi, k, 1, &y1, &err);
+            rc |= mq_surrogate_eval(back, 1, xi, k, 1, &y2, &err);
+            CHECK(rc == MQ_OK, "%s", err.msg);
             CHECK(m1 == m2 && v1 == v2 && y1 == y2 && memcmp(f1, f2, sizeof f1) == 0 &&
                       memcmp(t1, t2, sizeof t1) == 0 &&
                       mq_surrogate_validation(s, k) == mq_surrogate_validation(back, k),
@@ -549,9 +565,11 @@ static void test_too_few(void)
             mq_study_set(study, 0, &y);
         }
         mq_result *r = mq_result_new(study, NULL, &err);
-        double se_mean, se_std, se_var;
-        double mean = mq_result_mean(r, 0, &se_mean), std = mq_result_std(r, 0, &se_std);
-        double var = mq_result_var(r, 0, &se_var);
+        double se_mean, se_std, se_var, mean, std, var;
+        CHECK(mq_result_mean(r, 0, &mean, &se_mean, &err) == MQ_OK &&
+                  mq_result_std(r, 0, &std, &se_std, &err) == MQ_OK &&
+                  mq_result_var(r, 0, &var, &se_var, &err) == MQ_OK,
+              "Monte Carlo moments refused");
         CHECK(done ? mean == 0.25 : isnan(mean), "%d done: mean %g", done, mean);
         CHECK(isnan(std) && isnan(var) && isnan(se_mean) && isnan(se_std) && isnan(se_var),
               "%d done: std %g, var %g, SEs %g %g %g", done, std, var, se_mean, se_std, se_var);
@@ -578,6 +596,111 @@ static void test_too_few(void)
     mq_design_free(&d);
 }
 
+/* A method that is xi_1, and NaN beyond xi_1 = far_edge,
+ * whose save says it wrote 4096 bytes more than its buffer holds. */
+static int far_token;
+static double far_edge = 2;
+
+static void *far_fit(const mq_component *component, const mq_value *options,
+                     const mq_fit_data *data, mq_fit_report *report, char *err, size_t errlen)
+{
+    (void)component, (void)options, (void)data, (void)report, (void)err, (void)errlen;
+    return &far_token;
+}
+
+static void far_eval(void *self, int n, const double *xi, int k0, int nk, double *out)
+{
+    (void)self, (void)k0;
+    for (int i = 0; i < n * nk; i++)
+        out[i] = xi[(size_t)(i % n) * LINEAR_D] > far_edge ? NAN
+                                                           : xi[(size_t)(i % n) * LINEAR_D];
+}
+
+static size_t far_save(void *self, void *buf, size_t cap)
+{
+    (void)self;
+    return buf ? cap + 4096 : 4;
+}
+
+static void *far_load(const mq_component *component, const mq_value *options,
+                      const mq_fit_data *data, const void *buf, size_t len, char *err,
+                      size_t errlen)
+{
+    (void)component, (void)options, (void)data, (void)buf, (void)len, (void)err, (void)errlen;
+    return &far_token;
+}
+
+static const mq_surrogate_ops far_ops = {
+    .size = sizeof far_ops, .family = "far", .fit = far_fit, .eval = far_eval,
+    .save = far_save, .load = far_load,
+};
+
+static const mq_component far_component = {
+    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_SURROGATE, "far_nan", "0.1",
+    "test: NaN away from the origin", { NULL, 0, NULL, 0 }, { .surrogate = &far_ops }, NULL,
+};
+
+static void test_refused_answers(void)
+{
+    mq_error err;
+    CHECK(mq_registry_add(reg, &far_component, "test", &err) == MQ_OK, "%s", err.msg);
+    const mq_component *c = method("far_nan");
+    mq_params *opt = mq_params_new(&c->schema);
+    mq_germ germs[LINEAR_D];
+    mq_design d;
+    mq_study *study = normal_study(20, 3, NULL, germs, &d);
+    mq_surrogate *s = mq_surrogate_fit(c, opt, study, &err);
+    CHECK(s != NULL, "finite at the origin, so fitted: %s", err.msg);
+    if (!s)
+        return;
+    const char *want = "far_nan: gave the value nan at germ point ";
+    double mean = 0, var = 0, S[LINEAR_D], ST[LINEAR_D];
+    CHECK(mq_surrogate_moments(s, 0, &mean, &var, &err) == MQ_ERR_MODEL, "default moments %g %g",
+          mean, var);
+    CHECK_CONTAINS(err.msg, want);
+    CHECK_CONTAINS(err.msg, "for output f; expected a finite number");
+    CHECK(mq_surrogate_sobol(s, 0, S, ST, &err) == MQ_ERR_MODEL, "default Sobol indices");
+    CHECK_CONTAINS(err.msg, want);
+
+    /* its save: the length asked, then more than the buffer given */
+    size_t len = 1;
+    unsigned char bytes[4];
+    CHECK(mq_surrogate_save(s, NULL, 0, &len, &err) == MQ_OK && len == 4, "asked: %zu", len);
+    CHECK(mq_surrogate_save(s, bytes, sizeof bytes, &len, &err) == MQ_ERR_MODEL && len == 0,
+          "an overflowing save accepted (%zu bytes)", len);
+    CHECK_CONTAINS(err.msg, "far_nan: save gave 4100 bytes into a buffer of 4");
+
+    /* what its result draws */
+    mq_result *r = mq_result_new(study, s, &err);
+    double y[MQ_SURROGATE_DRAWS], q;
+    mq_sample_stats st;
+    mq_probability pr;
+    CHECK(mq_result_stats(r, 0, &st, &err) == MQ_ERR_MODEL, "the result's moments");
+    CHECK_CONTAINS(err.msg, want);
+    CHECK(mq_result_quantile(r, 0, 0.5, &q, &err) == MQ_ERR_MODEL, "a median of %g", q);
+    CHECK_CONTAINS(err.msg, want);
+    CHECK(mq_result_probability(r, 0, 1, 3, 0.95, 0, &pr, &err) == MQ_ERR_MODEL,
+          "a probability of %g", pr.p);
+    CHECK_CONTAINS(err.msg, want);
+    CHECK(mq_result_sample(r, 0, y, &err) == -1, "samples of NaN");
+    CHECK_CONTAINS(err.msg, want);
+    /* NaN beyond 4.2 only: the 20000 default draws, and so the first 10000
+     * a probability draws (a draw depends on the seed and its index
+     * alone), are finite; none is above 4.5, so the probability is sought
+     * around the design point, at xi_1 = 4.5, where it is NaN */
+    far_edge = 4.2;
+    double ends[2], at[2] = { 0, 1 };
+    CHECK(mq_result_quantiles(r, 0, 1, 2, at, MQ_SURROGATE_DRAWS, ends, &err) == MQ_OK &&
+              ends[1] < 4.2, "the draws' largest %g: %s", ends[1], err.msg);
+    CHECK(mq_result_probability(r, 0, 1, 4.5, 0.95, 10000, &pr, &err) == MQ_ERR_MODEL,
+          "a probability of %g beyond the design point", pr.p);
+    CHECK_CONTAINS(err.msg, "far_nan: gave the value nan at germ point 1 of 1, xi = (4.5");
+    mq_result_free(r);
+    mq_study_free(study);
+    mq_design_free(&d);
+    mq_params_free(opt);
+}
+
 int main(void)
 {
     reg = mq_registry_new(NULL);
@@ -585,6 +708,7 @@ int main(void)
     test_same_as_engine();
     test_sparse_saved();
     test_defaults();
+    test_refused_answers();
     test_example(reg, QUADRATIC_PLUGIN, MQ_ABI_MINOR);
     /* the same example built against the header of ABI 5.1, which knew no
      * modes op, no series in the fit data and no threads */

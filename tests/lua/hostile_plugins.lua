@@ -1,8 +1,17 @@
 -- hostile_plugins.lua - plugins that misbehave are refused or contained,
 -- each with a message that names the component and what it did: an entry
 -- that is data, a name of the API, NaN and infinite outputs, a huge force,
--- failures without a message or with one that is not terminated, and
--- surrogate methods that answer NaN. What was made before still works.
+-- failures without a message or with one that is not terminated, a
+-- thrust controller's preset value without its numbers, and a surrogate
+-- method whose every kind of answer is wrong in turn (wild_fit's modes):
+-- NaN values at the origin or away from it, NaN or negative moments, Sobol
+-- indices of 5, -1, NaN or a first order above the total, an expansion of
+-- 10^6 terms from a one-term array (after a fit or a load), without its
+-- degrees or coefficients, with a negative degree or a NaN coefficient,
+-- a save beyond its buffer or of no bytes. Each is refused by the fit, the
+-- load or the query, naming wild_fit and what it gave; answers within
+-- rounding of their range are clipped into it. What was made before still
+-- works.
 local check = require "check"
 local refused = check.refused
 local dir = assert(os.getenv("MAVUQ_TEST_PLUGINS"), "MAVUQ_TEST_PLUGINS names the plugins")
@@ -15,6 +24,11 @@ local before = uq.simulate { plant = uq.plant.quadrotor {}, controller = uq.cont
 refused({ "uq.load_plugin", "mavuq_plugin", "not a function" }, uq.load_plugin,
         plugin("entry_data"))
 refused({ "uq.load_plugin", "'define'", "reserved" }, uq.load_plugin, plugin("shadow"))
+refused({ "uq.load_plugin", "libtest_plugin_null_preset.so: thrust_controller 'null_preset': "
+          .. "preset 1 ('stiff'): values[1].v ('gain'): expected an array of n numbers, got NULL" },
+        uq.load_plugin, plugin("null_preset"))
+refused({ "uq.load_plugin", "abi_minor: expected a minor version 0 to", "got -1" },
+        uq.load_plugin, plugin("negative_minor"))
 assert(type(uq.disturbance.define) == "function", "uq.disturbance.define is still the API's")
 
 -- contained in a run: the run fails with the component's name and why
@@ -73,11 +87,67 @@ refused({ "uq.pce", "wild_fit: refused the samples" }, uq.pce, f, { xi },
 local okg, msgg = pcall(uq.pce, f, { xi }, { method = "wild_fit", mode = "garbage",
                                            samples = 10 })
 assert(not okg and msgg:find("wild_fit: xxx", 1, true) and #msgg < 700, msgg)
-refused({ "uq.pce", "wild_fit: gave a non-finite answer for output y",
-          "value nan at the germs' origin" }, uq.pce, f, { xi },
-        { method = "wild_fit", mode = "nan_eval", samples = 10 })
-refused({ "uq.pce", "wild_fit: gave a non-finite answer for output y", "variance nan" },
-        uq.pce, f, { xi }, { method = "wild_fit", mode = "nan_moments", samples = 10 })
+local function wild(mode) return uq.pce(f, { xi }, { method = "wild_fit", mode = mode,
+                                                     samples = 10 }) end
+-- refused by the fit: what the host reads without asking again
+refused({ "uq.pce", "wild_fit: gave the value nan at germ point 1 of 1, xi = (0) for output y; "
+          .. "expected a finite number" }, wild, "nan_eval")
+refused({ "uq.pce", "wild_fit: gave the mean 1 and variance nan for output y; expected a "
+          .. "finite mean and a variance of at least 0" }, wild, "nan_moments")
+refused({ "uq.pce", "wild_fit: gave the mean 1 and variance -1 for output y" }, wild,
+        "negative_variance")
+refused({ "uq.pce", "wild_fit: gave an expansion of 1000000 terms in 1 germs for output y; "
+          .. "expected at most 200000 terms" }, wild, "huge_expansion")
+refused({ "uq.pce", "wild_fit: gave an expansion of 1 terms without its degrees for output y" },
+        wild, "null_degrees")
+refused({ "uq.pce", "wild_fit: gave an expansion of 1 terms without its coefficients" }, wild,
+        "null_coefficients")
+refused({ "uq.pce", "wild_fit: gave degree -3 of germ 1 in term 1 for output y; expected "
+          .. "degrees 0 to 1000" }, wild, "negative_degree")
+refused({ "uq.pce", "wild_fit: gave the coefficient nan of term 1 for output y; expected finite "
+          .. "coefficients" }, wild, "nan_coefficient")
+
+-- refused by the query: NaN away from the origin, wherever a query draws
+local far = wild("nan_away_from_origin")
+assert(far:mean("y") == 1 and far:var("y") == 0, "its own moments stand")
+local nan_far = "wild_fit: gave the value nan at germ point "
+refused({ "quantile: " .. nan_far, "for output y; expected a finite number" }, far.quantile,
+        far, "y", 0.5)
+refused({ "probability: " .. nan_far }, far.probability, far, "y", ">", 0.5)
+refused({ "sample: " .. nan_far }, far.sample, far, "y")
+refused({ "pdf: " .. nan_far }, far.pdf, far, "y")
+refused({ "eval: wild_fit: gave the value nan at germ point 2 of 2, xi = (0.9) for output y" },
+        far.eval, far, { { 0.1 }, { 0.9 } })
+assert(far:eval({ 0.1 }).y == 1, "a value where it is finite")
+-- Sobol indices beyond [0, 1], or a first order above the total
+for mode, gave in pairs { sobol_five = "first 5 and total 5", sobol_negative = "first -1 and total -1",
+                          sobol_nan = "first nan and total nan" } do
+  refused({ "sobol: wild_fit: gave the Sobol indices " .. gave .. " of input at for output y; "
+            .. "expected indices in [0, 1]" }, function() return wild(mode):sobol("y") end)
+end
+refused({ "sobol: wild_fit: gave the Sobol indices first 0.6 and total 0.4 of input at",
+          "expected a first-order index at most the total" },
+        function() return wild("first_above_total"):sobol("y") end)
+-- within rounding of their range (1e-12): clipped into it
+local rounded = wild("rounded_variance")
+assert(rounded:var("y") == 0 and rounded:std("y") == 0, "a variance of -1e-14 is 0")
+local S = wild("rounded_sobol"):sobol("y")
+assert(S.first.at == 1 and S.total.at == 1, "indices of 1 + 1e-13 are 1")
+-- the good expansion: tostring reads it
+assert(tostring(rounded):find("y: 1 term, degree 0", 1, true), tostring(rounded))
+
+-- saved bytes: more than the buffer holds, or none, fail r:save
+local dir = check.tempdir()
+refused({ "save", "wild_fit: save gave 4100 bytes into a buffer of 4" },
+        function() return wild("save_overflow"):save(dir .. "/overflow.h5") end)
+refused({ "save", "wild_fit: save gave 0 bytes; expected at least one" },
+        function() return wild("save_empty"):save(dir .. "/empty.h5") end)
+-- an expansion refused after a load, as after a fit
+local path = dir .. "/huge.h5"
+assert(wild("load_huge_expansion"):save(path) == path)
+refused({ "uq.load", "wild_fit: gave an expansion of 1000000 terms in 1 germs for output y" },
+        uq.load, path)
+os.execute("rm -rf " .. dir)
 
 assert(before.status == "completed" and #before:times() == 11, "the run made before")
 print("hostile_plugins: all checks passed")

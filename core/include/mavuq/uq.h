@@ -607,7 +607,9 @@ MQ_API mq_errcode mq_surrogate_plan(const mq_component *method, const mq_params 
 /* Fit method with options (a complete parameter set of its schema) to the
  * done samples of study (kept referenced). Refuses a study without a done
  * sample, a quadrature method on a sampling design or with a sample
- * missing, and whatever the method refuses (its message). */
+ * missing, whatever the method refuses (its message), and a fit whose
+ * answers are refused (its values at the germs' origin, its own moments,
+ * its expansions; see below), naming the method and what it gave. */
 MQ_API mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *options,
                                       mq_study *study, mq_error *err);
 MQ_API void mq_surrogate_free(mq_surrogate *s);
@@ -616,18 +618,31 @@ MQ_API const mq_params *mq_surrogate_options(const mq_surrogate *s);
 MQ_API mq_study *mq_surrogate_study(const mq_surrogate *s);
 MQ_API const mq_fit_report *mq_surrogate_report(const mq_surrogate *s);
 /* Outputs k0 .. k0 + nk - 1 at n germ points xi (n x d, row-major) into
- * out, column-major n x nk. */
-MQ_API void mq_surrogate_eval(const mq_surrogate *s, int n, const double *xi, int k0, int nk,
-                              double *out);
-/* Mean and variance, first and total Sobol indices (d each), validation
- * error of output k; the expansion of output k (its number of terms, their
- * degrees and coefficients), or -1 when the method has none. */
-MQ_API void mq_surrogate_moments(mq_surrogate *s, int k, double *mean, double *var);
-MQ_API void mq_surrogate_sobol(mq_surrogate *s, int k, double *first, double *total);
+ * out, column-major n x nk. MQ_ERR_MODEL when the method gives a value
+ * that is not finite (err names the method, the output and the point). */
+MQ_API mq_errcode mq_surrogate_eval(const mq_surrogate *s, int n, const double *xi, int k0,
+                                    int nk, double *out, mq_error *err);
+/* Mean and variance of output k (*var clipped to 0 from within rounding:
+ * -1e-12 (1 + mean^2)); first and total Sobol indices (d each; a method's
+ * own clipped into [0, 1] and first <= total from within 1e-12).
+ * MQ_ERR_MODEL when the method answers beyond those (a NaN, a negative
+ * variance, an index of 5), or a value of the draws of a default is not
+ * finite; err names the method, the output and what it gave. */
+MQ_API mq_errcode mq_surrogate_moments(mq_surrogate *s, int k, double *mean, double *var,
+                                       mq_error *err);
+MQ_API mq_errcode mq_surrogate_sobol(mq_surrogate *s, int k, double *first, double *total,
+                                     mq_error *err);
+/* The validation error of output k. */
 MQ_API double mq_surrogate_validation(mq_surrogate *s, int k);
 /* True when the validation error is the method's own (leave-one-out for
  * the PCE regression), false when it is the default cross-validation. */
 MQ_API int mq_surrogate_validation_is_own(const mq_surrogate *s);
+/* The expansion of output k: its number of terms, their degrees (d per
+ * term) and coefficients, or -1 when the method has none. Asked of the
+ * method once, after the fit or the load, and checked then (at most
+ * 200000 terms and 10^8 degrees, both arrays given, degrees 0 to 1000,
+ * finite coefficients, an expansion of every output or of none): a fit or
+ * load that gives another is refused. */
 MQ_API int mq_surrogate_expansion(const mq_surrogate *s, int k, const int **degrees,
                                   const double **coefficients);
 /* The second-order (pairwise) Sobol indices of output k into second (d x
@@ -656,12 +671,15 @@ MQ_API mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates,
  * itself). */
 MQ_API int mq_surrogate_modes(const mq_surrogate *s, int k);
 /* The bytes of s into buf (cap bytes; buf may be NULL to ask); *len how
- * many it takes. MQ_ERR_INVALID when the method cannot save. */
+ * many it takes. MQ_ERR_INVALID when the method cannot save; MQ_ERR_MODEL
+ * (*len 0) when, given buf, it says it wrote more than cap bytes, or none
+ * (a surrogate is saved in at least one byte). */
 MQ_API mq_errcode mq_surrogate_save(const mq_surrogate *s, void *buf, size_t cap, size_t *len,
                                     mq_error *err);
 /* The surrogate saved in buf (len bytes) by method with options, for the
  * space and outputs of study (kept referenced), with the report of its fit
- * (NULL: none); NULL with err. */
+ * (NULL: none); NULL with err, also when its answers are refused as a
+ * fit's are. */
 MQ_API mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *options,
                                        mq_study *study, const void *buf, size_t len,
                                        const mq_fit_report *report, mq_error *err);
@@ -679,13 +697,14 @@ MQ_API void mq_result_free(mq_result *r);
 MQ_API mq_study *mq_result_study(const mq_result *r);
 MQ_API mq_surrogate *mq_result_surrogate(const mq_result *r);
 /* The moments of output o: the surrogate's (standard errors NAN), or those
- * of the done samples with their standard errors. */
-MQ_API void mq_result_stats(mq_result *r, int o, mq_sample_stats *out);
-/* One of them: the mean, variance or standard deviation of output o, its
- * standard error into *se (may be NULL). */
-MQ_API double mq_result_mean(mq_result *r, int o, double *se);
-MQ_API double mq_result_var(mq_result *r, int o, double *se);
-MQ_API double mq_result_std(mq_result *r, int o, double *se);
+ * of the done samples with their standard errors. An error when the
+ * surrogate's moments are refused (see mq_surrogate_moments). */
+MQ_API mq_errcode mq_result_stats(mq_result *r, int o, mq_sample_stats *out, mq_error *err);
+/* One of them: the mean, variance or standard deviation of output o into
+ * *value, its standard error into *se (may be NULL); errors as above. */
+MQ_API mq_errcode mq_result_mean(mq_result *r, int o, double *value, double *se, mq_error *err);
+MQ_API mq_errcode mq_result_var(mq_result *r, int o, double *value, double *se, mq_error *err);
+MQ_API mq_errcode mq_result_std(mq_result *r, int o, double *value, double *se, mq_error *err);
 /* What the fits of outputs first .. first + count - 1 are: the fewest and
  * most terms of their expansions and the highest total degree among the
  * terms (-1 when the method gives no expansion), the most compressed modes
@@ -703,8 +722,9 @@ MQ_API void mq_result_summary(mq_result *r, int first, int count, mq_fit_summary
 MQ_API int mq_result_sample_room(const mq_result *r);
 /* The values of output o: the surrogate at MQ_SURROGATE_DRAWS points
  * drawn from the germs (MQ_SURROGATE_SEED), or the done samples, into y
- * (room for mq_result_sample_room); returns how many. */
-MQ_API int mq_result_sample(mq_result *r, int o, double *y);
+ * (room for mq_result_sample_room); returns how many, or -1 with err
+ * (out of memory, or a value of the surrogate refused: not finite). */
+MQ_API int mq_result_sample(mq_result *r, int o, double *y, mq_error *err);
 /* The q-quantile (q in [0, 1]) of those values (type 7); an error without
  * a done sample. */
 MQ_API mq_errcode mq_result_quantile(mq_result *r, int o, double q, double *out, mq_error *err);
@@ -716,7 +736,8 @@ MQ_API int mq_result_default_draws(int nq, const double *q);
 /* The nq quantiles q of outputs first .. first + count - 1 into out
  * (count x nq, output after output): of the done samples, or of the
  * surrogate at `draws` random draws of the germs (MQ_SURROGATE_SEED; 0:
- * mq_result_default_draws), evaluated a block of outputs at a time. */
+ * mq_result_default_draws), evaluated a block of outputs at a time; an
+ * error when a value of the surrogate is refused (not finite). */
 MQ_API mq_errcode mq_result_quantiles(mq_result *r, int first, int count, int nq, const double *q,
                                       int draws, double *out, mq_error *err);
 /* How a probability was estimated. */
@@ -748,7 +769,9 @@ typedef struct {
  * samples (Monte Carlo), or of `draws` draws of the surrogate (0: 10^5);
  * when fewer than 100 of those fail, by importance sampling with as many
  * draws around the design point, found on the surrogate in standard
- * normal space (a germ is its quantile at Phi(u) of a normal u: 2 Phi(u) - 1 for a uniform one). */
+ * normal space (a germ is its quantile at Phi(u) of a normal u: 2 Phi(u) - 1 for a uniform one).
+ * An error when a value of the surrogate, at a draw or on the way to the
+ * design point, is refused (not finite). */
 MQ_API mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshold,
                                         double level, long draws, mq_probability *out,
                                         mq_error *err);
