@@ -8,10 +8,22 @@
  * /inputs, /outputs and, for a surrogate, /surrogate hold datasets of
  * float64, int8, uint8 and fixed-length strings. Every dataset is chunked
  * with a Fletcher-32 checksum, the metadata is written in the 1.8 format,
- * which checksums it too, and a digest of every dataset the loader reads
- * is an attribute of the root, so that a damaged file is refused rather
- * than read as other numbers. The file is written beside its target
- * and renamed over it once complete (atomic_file.c).
+ * which checksums it too, and two digests are attributes of the root: one
+ * of every dataset the loader reads, one (format minor 1) of every
+ * attribute and option, so that a damaged file is refused rather than
+ * read as other numbers.
+ *
+ * A file is built in memory (HDF5's core driver) and its image written
+ * whole through an atomic file (atomic_file.c), beside the target and
+ * renamed over it: a full disk or a file-size limit is an error of that
+ * one write, with the old file intact, and HDF5 never holds a file it
+ * could not close.
+ *
+ * A study file is untrusted input (shards from a cluster, a colleague's
+ * results): the loader reads every object through h5_checked.c's checks
+ * and then checks what it means (design against method, weights, germs
+ * within their support, names by the API's rule, states and reasons,
+ * moments that samples can have) before a study is made of it.
  *
  * A surrogate is kept as its method's name, its options and the bytes of
  * its save op, and loaded by its load op; with an expansion, its terms and
@@ -19,196 +31,40 @@
  * and load is refitted to the samples on loading.
  */
 #include <errno.h>
-#include <fcntl.h>
-#include <hdf5.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
-#include <unistd.h>
 
+#include "h5_checked.h"
 #include "mavuq/uq.h"
 #include "study_row.h"
 
-/* What identifies a study file, and the layout this build writes and reads. */
+/* What identifies a study file, and the format minor this build writes
+ * (1: the attributes and options have their digest, digest_metadata). */
 #define FORMAT_NAME "mavuq study"
+#define FORMAT_MINOR 1
 
-/* Rows of a chunk of a matrix: about 1 MiB of it. */
-#define CHUNK_BYTES (1 << 20)
-
-/* The column count read_data takes for a vector. */
-#define VECTOR ((hsize_t)-1)
-
-/* A file being written or read: once an error is set, every helper does
- * nothing, so that a sequence of them reads as the layout it writes. */
-typedef struct {
-    hid_t file;
-    const char *path;
-    mq_error *err;
-    int failed;
-    uint64_t digest;   /* of the datasets the loader reads (see add_digest) */
-    int digesting;     /* whether the datasets written or read now are digested */
-} h5;
-
-/* Fold dataset name's bytes (len of them) into f's digest: FNV-1a of the
- * name and bytes, combined by exclusive or, so that the order in which
- * datasets are read does not matter. HDF5's checksums miss a damaged
- * chunk index (its version 1 B-tree has none); the digest, an attribute
- * of the checksummed root, does not. */
-static void add_digest(h5 *f, hid_t loc, const char *name, const void *bytes, size_t len)
-{
-    if (!f->digesting)
-        return;
-    char path[256] = "";
-    H5Iget_name(loc, path, sizeof path);
-    uint64_t h = 14695981039346656037ULL;
-    for (const char *c = path; *c; c++)
-        h = (h ^ (unsigned char)*c) * 1099511628211ULL;
-    h = (h ^ '/') * 1099511628211ULL;
-    for (const char *c = name; *c; c++)
-        h = (h ^ (unsigned char)*c) * 1099511628211ULL;
-    for (size_t i = 0; i < len; i++)
-        h = (h ^ ((const unsigned char *)bytes)[i]) * 1099511628211ULL;
-    f->digest ^= h;
-}
-
-/* Set the error of f (once): path, the object and why. */
-static void fail(h5 *f, const char *object, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static void fail(h5 *f, const char *object, const char *fmt, ...)
-{
-    if (f->failed)
-        return;
-    char why[MQ_ERRMSG_SIZE];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(why, sizeof why, fmt, ap);
-    va_end(ap);
-    f->failed = 1;
-    mq_error_set(f->err, MQ_ERR_INVALID, "%s: %s%s%s", f->path, object ? object : "",
-                 object ? ": " : "", why);
-}
-
-/* ---- writing ------------------------------------------------------------- */
-
-/* A fixed-length string type of len bytes (at least 1). */
-static hid_t string_type(size_t len)
-{
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, len > 0 ? len : 1);
-    H5Tset_strpad(t, H5T_STR_NULLTERM);
-    H5Tset_cset(t, H5T_CSET_UTF8);
-    return t;
-}
-
-/* Write the dataset name (rank 1 or 2, dims) of type from data, chunked
- * by rows with a checksum. */
-static void write_data(h5 *f, hid_t loc, const char *name, int rank, const hsize_t *dims,
-                       hid_t type, const void *data)
-{
-    if (f->failed)
-        return;
-    int empty = dims[0] == 0 || (rank > 1 && dims[1] == 0);
-    hsize_t chunk[2] = { dims[0], rank > 1 ? dims[1] : 1 };
-    size_t row = H5Tget_size(type) * (size_t)chunk[1];
-    if (!empty && chunk[0] * row > CHUNK_BYTES)
-        chunk[0] = CHUNK_BYTES / row > 0 ? CHUNK_BYTES / row : 1;
-    hid_t space = H5Screate_simple(rank, dims, NULL);
-    hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
-    if (!empty) { /* an empty one has no chunk to checksum */
-        H5Pset_chunk(plist, rank, chunk);
-        H5Pset_fletcher32(plist);
-    }
-    hid_t set = H5Dcreate2(loc, name, type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
-    if (set < 0 || (!empty && H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
-        fail(f, name, "could not be written (is the disk full?)");
-    if (!empty)
-        add_digest(f, loc, name, data, H5Tget_size(type) * (size_t)dims[0] *
-                                      (size_t)(rank > 1 ? dims[1] : 1));
-    if (set >= 0)
-        H5Dclose(set);
-    H5Pclose(plist);
-    H5Sclose(space);
-}
+/* The longest name of an input, an output or a unit the loader takes: the
+ * API's own limit. */
+#define NAME_MAX_BYTES 63
 
 /* A rows x cols matrix, and a vector of n values. */
-static void write_matrix(h5 *f, hid_t loc, const char *name, hsize_t rows, hsize_t cols,
+static void write_matrix(h5c *f, hid_t loc, const char *name, hsize_t rows, hsize_t cols,
                          const double *v)
 {
     hsize_t dims[2] = { rows, cols };
-    write_data(f, loc, name, 2, dims, H5T_NATIVE_DOUBLE, v);
+    h5c_write_data(f, loc, name, 2, dims, H5T_NATIVE_DOUBLE, v);
 }
 
-static void write_vector(h5 *f, hid_t loc, const char *name, hsize_t n, const double *v)
+static void write_vector(h5c *f, hid_t loc, const char *name, hsize_t n, const double *v)
 {
-    write_data(f, loc, name, 1, &n, H5T_NATIVE_DOUBLE, v);
+    h5c_write_data(f, loc, name, 1, &n, H5T_NATIVE_DOUBLE, v);
 }
 
-/* Write n strings as a dataset of fixed-length strings. */
-static void write_strings(h5 *f, hid_t loc, const char *name, int n,
-                          const char *(*at)(const void *, int), const void *ctx)
-{
-    if (f->failed)
-        return;
-    size_t len = 1;
-    for (int i = 0; i < n; i++)
-        if (strlen(at(ctx, i)) + 1 > len)
-            len = strlen(at(ctx, i)) + 1;
-    char *buf = calloc((size_t)(n > 0 ? n : 1), len);
-    if (!buf) {
-        fail(f, name, "out of memory");
-        return;
-    }
-    for (int i = 0; i < n; i++)
-        memcpy(buf + (size_t)i * len, at(ctx, i), strlen(at(ctx, i)));
-    hid_t type = string_type(len);
-    hsize_t dims[1] = { (hsize_t)n };
-    write_data(f, loc, name, 1, dims, type, buf);
-    H5Tclose(type);
-    free(buf);
-}
-
-/* Write the attribute name of loc: *v of type (a native number, or a
- * string type). */
-static void write_attr(h5 *f, hid_t loc, const char *name, hid_t type, const void *v)
-{
-    if (f->failed)
-        return;
-    hid_t space = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-    if (a < 0 || H5Awrite(a, type, v) < 0)
-        fail(f, name, "the attribute could not be written");
-    if (a >= 0)
-        H5Aclose(a);
-    H5Sclose(space);
-}
-
-static void write_attr_string(h5 *f, hid_t loc, const char *name, const char *v)
-{
-    hid_t type = string_type(strlen(v) + 1);
-    write_attr(f, loc, name, type, v);
-    H5Tclose(type);
-}
-
-static hid_t make_group(h5 *f, const char *name)
-{
-    if (f->failed)
-        return -1;
-    hid_t g = H5Gcreate2(f->file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (g < 0)
-        fail(f, name, "the group could not be made");
-    return g;
-}
-
-static void close_group(hid_t g)
-{
-    if (g >= 0)
-        H5Gclose(g);
-}
-
-/* The string accessors write_strings takes. */
+/* The string accessors h5c_write_strings takes. */
 static const char *input_name(const void *sp, int k)
 {
     return mq_space_name(sp, k);
@@ -244,39 +100,39 @@ static const char *reason(const void *s, int i)
     return mq_study_state(s, i) < 0 ? mq_study_reason(s, i) : "";
 }
 
-static void write_design(h5 *f, const mq_study *s)
+static void write_design(h5c *f, const mq_study *s)
 {
     int n = mq_study_samples(s), d = mq_study_dim(s);
     double *xi = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1) * (size_t)(d > 0 ? d : 1));
     if (!xi) {
-        fail(f, "/design", "out of memory");
+        h5c_fail(f, "/design", "out of memory");
         return;
     }
     int kept = n == 0 || mq_study_point(s, 0); /* a study of moments may keep none */
     for (int i = 0; kept && i < n; i++)
         memcpy(xi + (size_t)i * (size_t)d, mq_study_point(s, i), sizeof(double) * (size_t)d);
-    hid_t g = make_group(f, "/design");
-    write_attr_string(f, g, "name", mq_study_design_name(s));
+    hid_t g = h5c_make_group(f, f->file, "/design");
+    h5c_write_attr_string(f, g, "name", mq_study_design_name(s));
     write_matrix(f, g, "points", kept ? (hsize_t)n : 0, (hsize_t)d, xi);
     if (!kept)
-        write_attr(f, g, "samples", H5T_NATIVE_INT, &n);
+        h5c_write_attr(f, g, "samples", H5T_NATIVE_INT, &n);
     if (mq_study_weights(s))
         write_vector(f, g, "weights", (hsize_t)n, mq_study_weights(s));
-    close_group(g);
+    h5c_close_group(g);
     free(xi);
 }
 
-static void write_inputs(h5 *f, const mq_space *sp)
+static void write_inputs(h5c *f, const mq_space *sp)
 {
     int d = mq_space_dim(sp);
     double *params = malloc(sizeof(double) * 4 * (size_t)(d > 0 ? d : 1));
     if (!params) {
-        fail(f, "/inputs", "out of memory");
+        h5c_fail(f, "/inputs", "out of memory");
         return;
     }
-    hid_t g = make_group(f, "/inputs");
-    write_strings(f, g, "names", d, input_name, sp);
-    write_strings(f, g, "kinds", d, input_kind, sp);
+    hid_t g = h5c_make_group(f, f->file, "/inputs");
+    h5c_write_strings(f, g, "names", d, input_name, sp);
+    h5c_write_strings(f, g, "kinds", d, input_kind, sp);
     for (int k = 0; k < d; k++) {
         const mq_dist *dist = mq_space_dist(sp, k);
         double p[4] = { dist->p1, dist->p2, dist->p3, dist->p4 };
@@ -292,14 +148,14 @@ static void write_inputs(h5 *f, const mq_space *sp)
     write_matrix(f, g, "parameters", (hsize_t)d, 4, params);
     if (mq_space_correlation(sp))
         write_matrix(f, g, "correlation", (hsize_t)d, (hsize_t)d, mq_space_correlation(sp));
-    close_group(g);
+    h5c_close_group(g);
     free(params);
 }
 
 /* The columns of /outputs/moments, one row per output. */
 enum { MOMENT_COLUMNS = 7 };
 
-static void write_outputs(h5 *f, const mq_study *s)
+static void write_outputs(h5c *f, const mq_study *s)
 {
     int n = mq_study_samples(s), nout = mq_study_outputs(s), nt = mq_study_times(s);
     int rows = mq_study_keeps_samples(s) ? n : MOMENT_COLUMNS; /* of Y: values, or moments */
@@ -308,7 +164,7 @@ static void write_outputs(h5 *f, const mq_study *s)
     double *times = malloc(sizeof(double) * (size_t)(nt > 0 ? nt : 1));
     signed char *state = malloc((size_t)(n > 0 ? n : 1));
     if (!Y || !times || !state) {
-        fail(f, "/outputs", "out of memory");
+        h5c_fail(f, "/outputs", "out of memory");
     } else {
         for (int i = 0; i < n; i++) {
             state[i] = (signed char)mq_study_state(s, i);
@@ -324,20 +180,20 @@ static void write_outputs(h5 *f, const mq_study *s)
         }
         for (int k = 0; k < nt; k++)
             times[k] = mq_study_time(s, k);
-        hid_t g = make_group(f, "/outputs");
+        hid_t g = h5c_make_group(f, f->file, "/outputs");
         write_vector(f, g, "times", (hsize_t)nt, times);
-        write_strings(f, g, "series", mq_study_series(s), series_name, s);
-        write_strings(f, g, "series_units", mq_study_series(s), series_unit, s);
-        write_strings(f, g, "scalars", mq_study_scalars(s), scalar_name, s);
-        write_strings(f, g, "scalar_units", mq_study_scalars(s), scalar_unit, s);
+        h5c_write_strings(f, g, "series", mq_study_series(s), series_name, s);
+        h5c_write_strings(f, g, "series_units", mq_study_series(s), series_unit, s);
+        h5c_write_strings(f, g, "scalars", mq_study_scalars(s), scalar_name, s);
+        h5c_write_strings(f, g, "scalar_units", mq_study_scalars(s), scalar_unit, s);
         if (rows == n)
             write_matrix(f, g, "values", (hsize_t)n, (hsize_t)nout, Y);
         else
             write_matrix(f, g, "moments", (hsize_t)nout, MOMENT_COLUMNS, Y);
         hsize_t dims[1] = { (hsize_t)n };
-        write_data(f, g, "state", 1, dims, H5T_NATIVE_SCHAR, state);
-        write_strings(f, g, "reasons", n, reason, s);
-        close_group(g);
+        h5c_write_data(f, g, "state", 1, dims, H5T_NATIVE_SCHAR, state);
+        h5c_write_strings(f, g, "reasons", n, reason, s);
+        h5c_close_group(g);
     }
     free(Y);
     free(times);
@@ -346,7 +202,7 @@ static void write_outputs(h5 *f, const mq_study *s)
 
 /* The terms and coefficients of every output's expansion, concatenated:
  * offsets[o] .. offsets[o + 1] - 1 are output o's. */
-static void write_expansion(h5 *f, hid_t g, const mq_surrogate *sur, int nout, int d)
+static void write_expansion(h5c *f, hid_t g, const mq_surrogate *sur, int nout, int d)
 {
     const int *deg;
     const double *c;
@@ -358,7 +214,7 @@ static void write_expansion(h5 *f, hid_t g, const mq_surrogate *sur, int nout, i
                              (size_t)(d > 0 ? d : 1));
     double *coef = malloc(sizeof(double) * (size_t)(total > 0 ? total : 1));
     if (!offsets || !degrees || !coef) {
-        fail(f, "/surrogate/expansion", "out of memory");
+        h5c_fail(f, "/surrogate/expansion", "out of memory");
     } else {
         long at = 0;
         for (int o = 0; o < nout; o++) {
@@ -373,11 +229,11 @@ static void write_expansion(h5 *f, hid_t g, const mq_surrogate *sur, int nout, i
         offsets[nout] = (double)at;
         hid_t e = H5Gcreate2(g, "expansion", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         if (e < 0)
-            fail(f, "/surrogate/expansion", "the group could not be made");
+            h5c_fail(f, "/surrogate/expansion", "the group could not be made");
         write_vector(f, e, "offsets", (hsize_t)nout + 1, offsets);
         write_matrix(f, e, "degrees", (hsize_t)total, (hsize_t)d, degrees);
         write_vector(f, e, "coefficients", (hsize_t)total, coef);
-        close_group(e);
+        h5c_close_group(e);
     }
     free(offsets);
     free(degrees);
@@ -386,59 +242,78 @@ static void write_expansion(h5 *f, hid_t g, const mq_surrogate *sur, int nout, i
 
 /* Make the group name holding a method: its name (attribute method) and
  * its options' values (datasets options/<option>); returns the group. */
-static hid_t write_method(h5 *f, const char *name, const mq_component *method,
+static hid_t write_method(h5c *f, const char *name, const mq_component *method,
                           const mq_params *opts)
 {
     const mq_schema *schema = mq_params_schema(opts);
-    hid_t g = make_group(f, name);
-    write_attr_string(f, g, "method", method->name);
+    hid_t g = h5c_make_group(f, f->file, name);
+    h5c_write_attr_string(f, g, "method", method->name);
     hid_t o = f->failed ? -1 : H5Gcreate2(g, "options", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (!f->failed && o < 0)
-        fail(f, name, "its options' group could not be made");
-    int digesting = f->digesting;
-    f->digesting = 0; /* options are checked by their schema, which may grow */
+        h5c_fail(f, name, "its options' group could not be made");
+    uint64_t *fold = f->fold;
+    f->fold = &f->meta; /* options are in the metadata's digest */
     for (int i = 0; i < schema->nparams; i++) {
         mq_value v = mq_params_get(opts, i);
         write_vector(f, o, schema->params[i].name, (hsize_t)v.n, v.v);
     }
-    f->digesting = digesting;
-    close_group(o);
+    f->fold = fold;
+    h5c_close_group(o);
     return g;
 }
 
-static void write_surrogate(h5 *f, const mq_surrogate *sur, const mq_study *s)
+static void write_surrogate(h5c *f, const mq_surrogate *sur, const mq_study *s)
 {
     hid_t g = write_method(f, "/surrogate", mq_surrogate_method(sur), mq_surrogate_options(sur));
-    write_attr(f, g, "condition", H5T_NATIVE_DOUBLE, &mq_surrogate_report(sur)->condition);
-    write_attr_string(f, g, "warning", mq_surrogate_report(sur)->warning);
+    h5c_write_attr(f, g, "condition", H5T_NATIVE_DOUBLE, &mq_surrogate_report(sur)->condition);
+    h5c_write_attr_string(f, g, "warning", mq_surrogate_report(sur)->warning);
     size_t len = 0;
     mq_error inner;
     if (!f->failed && mq_surrogate_save(sur, NULL, 0, &len, &inner) == MQ_OK) {
         unsigned char *bytes = malloc(len > 0 ? len : 1);
         if (!bytes || mq_surrogate_save(sur, bytes, len, &len, &inner) != MQ_OK)
-            fail(f, "/surrogate/state", "%s", bytes ? inner.msg : "out of memory");
+            h5c_fail(f, "/surrogate/state", "%s", bytes ? inner.msg : "out of memory");
         hsize_t dims[1] = { (hsize_t)len };
-        write_data(f, g, "state", 1, dims, H5T_NATIVE_UCHAR, bytes);
+        h5c_write_data(f, g, "state", 1, dims, H5T_NATIVE_UCHAR, bytes);
         free(bytes);
     }
     const int *deg;
     const double *c;
     if (mq_study_outputs(s) > 0 && mq_surrogate_expansion(sur, 0, &deg, &c) >= 0) {
-        f->digesting = 0; /* for other programs: the loader does not read it */
+        f->fold = NULL; /* for other programs: the loader does not read it */
         write_expansion(f, g, sur, mq_study_outputs(s), mq_study_dim(s));
-        f->digesting = 1;
+        f->fold = &f->digest;
     }
-    close_group(g);
+    h5c_close_group(g);
 }
 
-/* Sync the file at path to disk (HDF5 closes it without). */
-static int sync_path(const char *path)
+/* The file of f, made in memory, written through the atomic file out:
+ * the image whole, then renamed over the target. */
+static mq_errcode write_image(h5c *f, mq_atomic_file *out, mq_error *err)
 {
-    int fd = open(path, O_RDONLY);
-    int rc = fd >= 0 && fsync(fd) == 0 ? 0 : -1;
-    if (fd >= 0)
-        close(fd);
-    return rc;
+    void *image = NULL;
+    ssize_t size = -1;
+    if (!f->failed && H5Fflush(f->file, H5F_SCOPE_GLOBAL) >= 0)
+        size = H5Fget_file_image(f->file, NULL, 0);
+    if (!f->failed && size < 0)
+        h5c_fail(f, NULL, "could not be made (out of memory?)");
+    if (!f->failed && !(image = malloc((size_t)size > 0 ? (size_t)size : 1)))
+        h5c_fail(f, NULL, "out of memory for an image of %zd bytes", size);
+    if (!f->failed && H5Fget_file_image(f->file, image, (size_t)size) != size)
+        h5c_fail(f, NULL, "could not be made (out of memory?)");
+    if (f->file >= 0)
+        H5Fclose(f->file); /* in memory: nothing to flush, it cannot fail to close */
+    f->file = -1;
+    if (!f->failed) {
+        h5c_seal_image(image, (size_t)size);
+        fwrite(image, 1, (size_t)size, out->f);
+    }
+    free(image);
+    if (f->failed) {
+        mq_atomic_abort(out);
+        return err->code;
+    }
+    return mq_atomic_commit(out, err);
 }
 
 mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_info *info,
@@ -455,15 +330,15 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
         return mq_error_set(err, MQ_ERR_INVALID, "%s: expected a regular file for a study, got "
                             "a device or a pipe", path);
     }
-    if (mq_atomic_close(&out, err) != MQ_OK)
-        return err->code;
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* errors come back as messages, not on stderr */
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST); /* checksummed metadata */
-    h5 f = { H5Fcreate(out.temp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl), path, err, 0, 0, 1 };
+    H5Pset_fapl_core(fapl, 16 << 20, 0);                          /* in memory, no backing file */
+    h5c f = { H5Fcreate(out.temp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl), path, err, 0, 0, 0, NULL };
+    f.fold = &f.digest;
     H5Pclose(fapl);
     if (f.file < 0)
-        fail(&f, NULL, "could not be created");
+        h5c_fail(&f, NULL, "could not be created");
     const mq_study *s = mq_result_study(r);
     const mq_surrogate *sur = mq_result_surrogate(r);
     unsigned major, minor, release;
@@ -475,20 +350,22 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
     struct tm utc;
     strftime(created, sizeof created, "%Y-%m-%dT%H:%M:%SZ", gmtime_r(&now, &utc));
     hid_t root = f.file;
-    write_attr_string(&f, root, "format", FORMAT_NAME);
+    h5c_write_attr_string(&f, root, "format", FORMAT_NAME);
     int version = mq_study_keeps_samples(s) ? 1 : 2; /* 2: moments in place of values */
-    write_attr(&f, root, "format_version", H5T_NATIVE_INT, &version);
-    write_attr_string(&f, root, "mavuq_version", MQ_VERSION_STRING);
-    write_attr_string(&f, root, "abi", abi);
-    write_attr_string(&f, root, "hdf5_version", hdf5);
-    write_attr_string(&f, root, "created", created);
-    write_attr_string(&f, root, "kind", sur ? "surrogate" : "montecarlo");
-    write_attr_string(&f, root, "description", description);
+    int format_minor = FORMAT_MINOR;
+    h5c_write_attr(&f, root, "format_version", H5T_NATIVE_INT, &version);
+    h5c_write_attr(&f, root, "format_minor", H5T_NATIVE_INT, &format_minor);
+    h5c_write_attr_string(&f, root, "mavuq_version", MQ_VERSION_STRING);
+    h5c_write_attr_string(&f, root, "abi", abi);
+    h5c_write_attr_string(&f, root, "hdf5_version", hdf5);
+    h5c_write_attr_string(&f, root, "created", created);
+    h5c_write_attr_string(&f, root, "kind", sur ? "surrogate" : "montecarlo");
+    h5c_write_attr_string(&f, root, "description", description);
     if (info && info->fingerprint)
-        write_attr_string(&f, root, "fingerprint", info->fingerprint);
+        h5c_write_attr_string(&f, root, "fingerprint", info->fingerprint);
     if (info && info->shards > 0) {
-        write_attr(&f, root, "shard", H5T_NATIVE_INT, &info->shard);
-        write_attr(&f, root, "shards", H5T_NATIVE_INT, &info->shards);
+        h5c_write_attr(&f, root, "shard", H5T_NATIVE_INT, &info->shard);
+        h5c_write_attr(&f, root, "shards", H5T_NATIVE_INT, &info->shards);
     }
     write_design(&f, s);
     write_inputs(&f, mq_study_space(s));
@@ -496,370 +373,561 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
     if (sur)
         write_surrogate(&f, sur, s);
     if (info && info->fit)
-        close_group(write_method(&f, "/fit", info->fit, info->fit_options));
-    char digest[24];
-    snprintf(digest, sizeof digest, "%016llx", (unsigned long long)f.digest);
-    write_attr_string(&f, root, "digest", digest);
-    if (f.file >= 0 && H5Fclose(f.file) < 0)
-        fail(&f, NULL, "could not be closed (is the disk full?)");
-    if (!f.failed && sync_path(out.temp) != 0)
-        fail(&f, NULL, "could not be synced to disk");
-    if (f.failed) {
-        mq_atomic_abort(&out);
-        return err->code;
-    }
-    return mq_atomic_commit(&out, err);
+        h5c_close_group(write_method(&f, "/fit", info->fit, info->fit_options));
+    h5c_digest_metadata(&f); /* read back from the file in memory, as the loader reads it */
+    char digest[24], meta[24];
+    h5c_digest_text(f.digest, digest);
+    h5c_digest_text(f.meta, meta);
+    h5c_write_attr_string(&f, root, "digest", digest);
+    h5c_write_attr_string(&f, root, "digest_metadata", meta);
+    return write_image(&f, &out, err);
 }
 
 /* ---- reading -------------------------------------------------------------- */
 
-/* The dims of dataset name under loc (rank 1 or 2) into dims; -1 when
- * missing (an error unless optional). */
-static int data_dims(h5 *f, hid_t loc, const char *name, int optional, hsize_t dims[2])
-{
-    dims[0] = dims[1] = 0;
-    if (f->failed)
-        return -1;
-    if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) {
-        if (!optional)
-            fail(f, name, "missing: expected a dataset");
-        return -1;
-    }
-    hid_t set = H5Dopen2(loc, name, H5P_DEFAULT);
-    hid_t space = set >= 0 ? H5Dget_space(set) : -1;
-    int rank = space >= 0 ? H5Sget_simple_extent_ndims(space) : -1;
-    if (rank >= 1 && rank <= 2)
-        H5Sget_simple_extent_dims(space, dims, NULL);
-    if (space >= 0)
-        H5Sclose(space);
-    if (set >= 0)
-        H5Dclose(set);
-    if (rank < 1 || rank > 2) {
-        fail(f, name, "expected a dataset of rank 1 or 2");
-        return -1;
-    }
-    return rank;
-}
-
-/* Read dataset name, a matrix of rows x cols or (cols VECTOR) a vector
- * of rows values, of type into out. */
-static void read_data(h5 *f, hid_t loc, const char *name, hsize_t rows, hsize_t cols,
-                      hid_t type, void *out)
-{
-    hsize_t dims[2];
-    int rank = data_dims(f, loc, name, 0, dims), want = cols == VECTOR ? 1 : 2;
-    if (rank < 0)
-        return;
-    if (rank != want || dims[0] != rows || (want == 2 && dims[1] != cols)) {
-        char expected[64], got[64];
-        snprintf(expected, sizeof expected, want == 2 ? "%llu x %llu values" : "%llu values",
-                 (unsigned long long)rows, (unsigned long long)cols);
-        snprintf(got, sizeof got, rank == 2 ? "%llu x %llu" : "%llu",
-                 (unsigned long long)dims[0], (unsigned long long)dims[1]);
-        fail(f, name, "expected %s, got %s", expected, got);
-        return;
-    }
-    if (rows == 0 || (want == 2 && cols == 0))
-        return;
-    hid_t set = H5Dopen2(loc, name, H5P_DEFAULT);
-    if (set < 0 || H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
-        fail(f, name, "could not be read: the file is damaged (a checksum does not match)");
-    else
-        add_digest(f, loc, name, out, H5Tget_size(type) * (size_t)rows * (size_t)(want == 2 ? cols : 1));
-    if (set >= 0)
-        H5Dclose(set);
-}
-
-/* n strings of dataset name, in one malloc'd block of n pointers followed
- * by their text; NULL on failure. */
-static char **read_strings(h5 *f, hid_t loc, const char *name, int n)
-{
-    hsize_t dims[2];
-    if (data_dims(f, loc, name, 0, dims) != 1 || dims[0] != (hsize_t)n) {
-        fail(f, name, "expected %d strings, got %llu", n, (unsigned long long)dims[0]);
-        return NULL;
-    }
-    hid_t set = H5Dopen2(loc, name, H5P_DEFAULT), ftype = H5Dget_type(set);
-    size_t len = H5Tget_class(ftype) == H5T_STRING && !H5Tis_variable_str(ftype)
-                     ? H5Tget_size(ftype) : 0;
-    int huge = (double)n * (double)(len + 1) > (double)(1 << 30);
-    char **list = len && !huge
-                      ? malloc(sizeof(char *) * (size_t)(n + 1) + (size_t)n * (len + 1) + 1)
-                      : NULL;
-    if (!len)
-        fail(f, name, "expected fixed-length strings");
-    else if (huge)
-        fail(f, name, "expected at most 1 GiB of strings, got %d of %zu bytes", n, len);
-    else if (!list)
-        fail(f, name, "out of memory");
-    if (list) {
-        char *text = (char *)(list + n + 1), *raw = malloc((size_t)(n > 0 ? n : 1) * len);
-        hid_t mtype = string_type(len);
-        if (!raw || (n > 0 && H5Dread(set, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw) < 0))
-            fail(f, name, "could not be read: the file is damaged (a checksum does not match)");
-        else if (n > 0)
-            add_digest(f, loc, name, raw, (size_t)n * len);
-        for (int i = 0; raw && !f->failed && i < n; i++) {
-            list[i] = text + (size_t)i * (len + 1);
-            memcpy(list[i], raw + (size_t)i * len, len);
-            list[i][len] = '\0';
-        }
-        H5Tclose(mtype);
-        free(raw);
-    }
-    H5Tclose(ftype);
-    H5Dclose(set);
-    if (f->failed) {
-        free(list);
-        return NULL;
-    }
-    return list;
-}
-
-/* The string attribute name of loc into a malloc'd string (NULL when
- * missing: an error unless optional). */
-static char *read_attr_string(h5 *f, hid_t loc, const char *name, int optional)
-{
-    if (f->failed)
-        return NULL;
-    if (H5Aexists(loc, name) <= 0) {
-        if (!optional)
-            fail(f, name, "missing: expected an attribute");
-        return NULL;
-    }
-    hid_t a = H5Aopen(loc, name, H5P_DEFAULT), ftype = H5Aget_type(a);
-    size_t len = H5Tget_class(ftype) == H5T_STRING && !H5Tis_variable_str(ftype)
-                     ? H5Tget_size(ftype) : 0;
-    char *v = len ? calloc(len + 1, 1) : NULL;
-    hid_t mtype = string_type(len);
-    if (!v || H5Aread(a, mtype, v) < 0) {
-        fail(f, name, "expected a string attribute");
-        free(v);
-        v = NULL;
-    }
-    H5Tclose(mtype);
-    H5Tclose(ftype);
-    H5Aclose(a);
-    return v;
-}
-
-/* The number attribute name of loc, read as type into v. */
-static void read_attr(h5 *f, hid_t loc, const char *name, hid_t type, void *v)
-{
-    if (f->failed)
-        return;
-    hid_t a = H5Aexists(loc, name) > 0 ? H5Aopen(loc, name, H5P_DEFAULT) : -1;
-    if (a < 0 || H5Aread(a, type, v) < 0)
-        fail(f, name, "expected a number attribute");
-    if (a >= 0)
-        H5Aclose(a);
-}
-
-static hid_t open_group(h5 *f, const char *name, int optional)
-{
-    if (f->failed)
-        return -1;
-    if (H5Lexists(f->file, name, H5P_DEFAULT) <= 0) {
-        if (!optional)
-            fail(f, name, "missing: expected a group");
-        return -1;
-    }
-    hid_t g = H5Gopen2(f->file, name, H5P_DEFAULT);
-    if (g < 0)
-        fail(f, name, "expected a group");
-    return g;
-}
-
-/* What a study file holds, read before the study is made of it. */
+/* An option of a method's group as the file holds it. */
 typedef struct {
+    char name[64];
+    double v[64];
+    int n;
+} option;
+
+/* A method's group as the file holds it (/surrogate, /fit): its name and
+ * every dataset of its options. */
+typedef struct {
+    char *name;
+    option *options;
+    int count;
+} method_file;
+
+/* What a study file holds, read whole and checked for its form (and its
+ * digests) before anything it says is taken to mean something. */
+typedef struct {
+    int version, minor;
     int n, d, nt, ns, nm, nout;
-    char *design_name;
+    char *kind, *design_name;
     double *xi, *w, *params, *R, *times, *Y; /* Y: the values, or the moments (moments) */
     int moments, pointless; /* pointless: a study of moments that keeps no points */
     signed char *state;
     char **names, **kinds, **series, **series_units, **scalars, **scalar_units, **reasons;
+    double **tables; /* input k's table (empirical, tabulated), else NULL */
+    int *table_len;
     mq_dist *dists;
+    int surrogate;   /* whether the file has /surrogate */
+    method_file method, fit;
+    double condition;
+    char *warning;
+    unsigned char *saved; /* /surrogate/state, NULL when the method has no save op */
+    size_t saved_len;
+    mq_study_info info;
 } contents;
+
+static void free_method_file(method_file *m)
+{
+    free(m->name);
+    free(m->options);
+}
 
 static void free_contents(contents *c)
 {
     for (int k = 0; c->dists && k < c->d; k++)
         mq_dist_release(&c->dists[k]);
-    void *blocks[] = { c->design_name, c->xi, c->w, c->params, c->R, c->times, c->Y, c->state,
-                       c->names, c->kinds, c->series, c->series_units, c->scalars,
-                       c->scalar_units, c->reasons, c->dists };
+    for (int k = 0; c->tables && k < c->d; k++)
+        free(c->tables[k]);
+    void *blocks[] = { c->kind, c->design_name, c->xi, c->w, c->params, c->R, c->times, c->Y,
+                       c->state, c->names, c->kinds, c->series, c->series_units, c->scalars,
+                       c->scalar_units, c->reasons, c->tables, c->table_len, c->dists,
+                       c->warning, c->saved };
     for (size_t i = 0; i < sizeof blocks / sizeof *blocks; i++)
         free(blocks[i]);
+    free_method_file(&c->method);
+    free_method_file(&c->fit);
 }
 
 /* A malloc'd block of n values of size bytes (room for one at least). */
-static void *block(h5 *f, size_t n, size_t size)
+static void *block(h5c *f, size_t n, size_t size)
 {
     void *p = f->failed ? NULL : malloc((n > 0 ? n : 1) * size);
     if (!f->failed && !p)
-        fail(f, NULL, "out of memory");
+        h5c_fail(f, NULL, "out of memory");
     return p;
 }
 
-static void read_design(h5 *f, contents *c)
+/* A vector or matrix of float64 (cols H5C_VECTOR: a vector of rows). */
+static void read_numbers(h5c *f, hid_t loc, const char *name, hsize_t rows, hsize_t cols,
+                         double *out)
 {
-    hid_t g = open_group(f, "/design", 0);
-    hsize_t dims[2];
-    if (data_dims(f, g, "points", 0, dims) == 2) {
-        c->n = (int)dims[0];
-        c->d = (int)dims[1];
-    } else {
-        fail(f, "/design/points", "expected samples x inputs values");
+    h5c_read(f, loc, name, rows, cols, H5C_NUMBERS, H5T_NATIVE_DOUBLE, out);
+}
+
+/* Open the study file at path for f: a regular file (a FIFO or a device
+ * is refused before anything could block on it), HDF5 without a userblock,
+ * of this format and a version this build reads. */
+static void open_study(h5c *f, const char *path, contents *c)
+{
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        h5c_fail(f, NULL, "cannot be read: %s", strerror(errno));
+        return;
     }
-    if (!f->failed && (dims[0] > 100000000 || dims[1] > 100000))
-        fail(f, "/design/points", "expected at most 10^8 samples of 10^5 inputs, got %llu x %llu",
-             (unsigned long long)dims[0], (unsigned long long)dims[1]);
-    c->design_name = read_attr_string(f, g, "name", 0);
-    if (!f->failed && c->n == 0 && H5Aexists(g, "samples") > 0) { /* moments without points */
-        read_attr(f, g, "samples", H5T_NATIVE_INT, &c->n);
-        if (!f->failed && !(c->n >= 1 && c->n <= 100000000))
-            fail(f, "/design", "samples: expected 1 to 10^8, got %d", c->n);
+    if (!S_ISREG(st.st_mode)) {
+        h5c_fail(f, NULL, "expected a study file (a regular file), got %s",
+                 S_ISDIR(st.st_mode) ? "a directory" : S_ISFIFO(st.st_mode) ? "a FIFO"
+                 : S_ISSOCK(st.st_mode) ? "a socket" : "a device");
+        return;
+    }
+    if (H5Fis_hdf5(path) <= 0) {
+        h5c_fail(f, NULL, "expected a study file (HDF5), got a file that is not one or is "
+                 "damaged");
+        return;
+    }
+    if ((f->file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT)) < 0) {
+        h5c_fail(f, NULL, "could not be opened: the file is damaged");
+        return;
+    }
+    hid_t fcpl = H5Fget_create_plist(f->file);
+    hsize_t userblock = 0;
+    if (fcpl < 0 || H5Pget_userblock(fcpl, &userblock) < 0)
+        h5c_fail(f, NULL, "could not be read: the file is damaged");
+    else if (userblock > 0)
+        h5c_fail(f, NULL, "expected a study file, got an HDF5 file behind a userblock of %llu "
+                 "bytes", (unsigned long long)userblock);
+    if (fcpl >= 0)
+        H5Pclose(fcpl);
+    char *format = h5c_attr_text(f, f->file, "/", "format", 1);
+    if (!f->failed && (!format || strcmp(format, FORMAT_NAME) != 0))
+        h5c_fail(f, "/: attribute format", "expected a mavuq study file ('" FORMAT_NAME "'), "
+                 "got an HDF5 file %s", format ? "of another format" : "without it");
+    free(format);
+    if (h5c_attr_int(f, f->file, "/", "format_version", 0, -1e9, 1e9, &c->version) > 0 &&
+        (c->version < 1 || c->version > MQ_STUDY_FORMAT))
+        h5c_fail(f, "/: attribute format_version", "format version %d: this mavuq (%s) reads "
+                 "versions 1 to %d; %s", c->version, MQ_VERSION_STRING, MQ_STUDY_FORMAT,
+                 c->version > MQ_STUDY_FORMAT ? "the file was written by a newer one"
+                                              : "not a version");
+    h5c_attr_int(f, f->file, "/", "format_minor", 1, 0, 1e9, &c->minor);
+    c->kind = h5c_attr_text(f, f->file, "/", "kind", c->minor < 1);
+}
+
+static void read_design(h5c *f, contents *c)
+{
+    hid_t g = h5c_open_group(f, f->file, "/design", 0);
+    hsize_t dims[2];
+    if (h5c_dims(f, g, "points", 0, H5C_NUMBERS, dims) == 2) {
+        c->n = (int)(dims[0] <= H5C_MAX_ROWS ? dims[0] : 0);
+        c->d = (int)(dims[1] <= H5C_MAX_COLUMNS ? dims[1] : 0);
+    } else {
+        h5c_fail(f, "/design/points", "expected samples x inputs values");
+    }
+    if (!f->failed && (dims[0] > H5C_MAX_ROWS || dims[1] > H5C_MAX_COLUMNS))
+        h5c_fail(f, "/design/points", "expected at most 10^8 samples of 10^5 inputs, got "
+                 "%llu x %llu", (unsigned long long)dims[0], (unsigned long long)dims[1]);
+    c->design_name = h5c_attr_text(f, g, "/design", "name", 0);
+    /* a study of moments may keep no points: its samples counted apart */
+    if (!f->failed && c->n == 0 && (c->version == 2 || H5Aexists(g, "samples") > 0)) {
+        h5c_attr_int(f, g, "/design", "samples", 0, 1, H5C_MAX_ROWS, &c->n);
         c->pointless = 1;
     }
     if (!c->pointless) {
         c->xi = block(f, (size_t)c->n * (size_t)c->d, sizeof(double));
-        read_data(f, g, "points", (hsize_t)c->n, (hsize_t)c->d, H5T_NATIVE_DOUBLE, c->xi);
+        read_numbers(f, g, "points", (hsize_t)c->n, (hsize_t)c->d, c->xi);
     }
-    if (data_dims(f, g, "weights", 1, dims) >= 0) {
+    if (h5c_exists(f, g, "weights", 1, "a dataset") > 0) {
         c->w = block(f, (size_t)c->n, sizeof(double));
-        read_data(f, g, "weights", (hsize_t)c->n, VECTOR, H5T_NATIVE_DOUBLE, c->w);
+        read_numbers(f, g, "weights", (hsize_t)c->n, H5C_VECTOR, c->w);
     }
-    for (size_t i = 0; !f->failed && c->xi && i < (size_t)c->n * (size_t)c->d; i++)
-        if (!isfinite(c->xi[i]))
-            fail(f, "/design/points", "expected finite germ values, got one at sample %zu",
-                 i / (size_t)c->d + 1);
-    close_group(g);
+    h5c_close_group(g);
 }
 
-static void read_inputs(h5 *f, contents *c)
+static void read_inputs(h5c *f, contents *c)
 {
-    hid_t g = open_group(f, "/inputs", 0);
+    hid_t g = h5c_open_group(f, f->file, "/inputs", 0);
     int d = c->d;
-    c->names = read_strings(f, g, "names", d);
-    c->kinds = read_strings(f, g, "kinds", d);
+    c->names = h5c_read_strings(f, g, "names", d);
+    c->kinds = h5c_read_strings(f, g, "kinds", d);
     c->params = block(f, 4 * (size_t)d, sizeof(double));
-    read_data(f, g, "parameters", (hsize_t)d, 4, H5T_NATIVE_DOUBLE, c->params);
-    hsize_t dims[2];
-    if (data_dims(f, g, "correlation", 1, dims) >= 0) {
+    read_numbers(f, g, "parameters", (hsize_t)d, 4, c->params);
+    if (h5c_exists(f, g, "correlation", 1, "a dataset") > 0) {
         c->R = block(f, (size_t)d * (size_t)d, sizeof(double));
-        read_data(f, g, "correlation", (hsize_t)d, (hsize_t)d, H5T_NATIVE_DOUBLE, c->R);
+        read_numbers(f, g, "correlation", (hsize_t)d, (hsize_t)d, c->R);
+    }
+    c->tables = f->failed ? NULL : calloc((size_t)(d > 0 ? d : 1), sizeof(double *));
+    c->table_len = f->failed ? NULL : calloc((size_t)(d > 0 ? d : 1), sizeof(int));
+    if (!f->failed && (!c->tables || !c->table_len))
+        h5c_fail(f, "/inputs", "out of memory");
+    for (int k = 0; !f->failed && k < d; k++) {
+        int kind = mq_dist_kind_lookup(c->kinds[k]);
+        if (kind != MQ_DIST_EMPIRICAL && kind != MQ_DIST_TABULATED)
+            continue;
+        char name[32];
+        hsize_t dims[2];
+        snprintf(name, sizeof name, "table%d", k + 1);
+        if (h5c_dims(f, g, name, 0, H5C_NUMBERS, dims) != 1 || dims[0] > H5C_MAX_ROWS) {
+            h5c_fail(f, "/inputs", "%s: expected a vector of at most 10^8 values", name);
+            break;
+        }
+        c->table_len[k] = (int)dims[0];
+        c->tables[k] = block(f, (size_t)dims[0], sizeof(double));
+        read_numbers(f, g, name, dims[0], H5C_VECTOR, c->tables[k]);
+    }
+    h5c_close_group(g);
+}
+
+static void read_outputs(h5c *f, contents *c)
+{
+    hid_t g = h5c_open_group(f, f->file, "/outputs", 0);
+    hsize_t dims[2];
+    /* counts beyond 10^8 are refused below, before any product of them */
+    c->nt = h5c_dims(f, g, "times", 0, H5C_NUMBERS, dims) == 1 && dims[0] <= H5C_MAX_ROWS
+                ? (int)dims[0] : 0;
+    c->ns = h5c_dims(f, g, "series", 0, H5C_STRINGS, dims) == 1 && dims[0] <= H5C_MAX_ROWS
+                ? (int)dims[0] : 0;
+    c->nm = h5c_dims(f, g, "scalars", 0, H5C_STRINGS, dims) == 1 && dims[0] <= H5C_MAX_ROWS
+                ? (int)dims[0] : 0;
+    double outputs = (double)c->ns * c->nt + c->nm;
+    c->moments = h5c_exists(f, g, "moments", 1, "a dataset") > 0;
+    if (!f->failed && c->moments != (c->version == 2))
+        h5c_fail(f, "/: attribute format_version", "format version %d keeps /outputs/%s, got "
+                 "/outputs/%s", c->version, c->version == 2 ? "moments" : "values",
+                 c->moments ? "moments" : "values");
+    int rows = c->moments ? MOMENT_COLUMNS : c->n;
+    if (!f->failed && (outputs > 1e9 || (double)rows * outputs * sizeof(double) > 8.0 * (1 << 30)))
+        h5c_fail(f, "/outputs", "expected at most 8 GiB of outputs, got %d samples of %d series "
+                 "x %d times and %d scalars", c->n, c->ns, c->nt, c->nm);
+    c->nout = f->failed ? 0 : c->ns * c->nt + c->nm;
+    c->times = block(f, (size_t)c->nt, sizeof(double));
+    read_numbers(f, g, "times", (hsize_t)c->nt, H5C_VECTOR, c->times);
+    c->series = h5c_read_strings(f, g, "series", c->ns);
+    c->series_units = h5c_read_strings(f, g, "series_units", c->ns);
+    c->scalars = h5c_read_strings(f, g, "scalars", c->nm);
+    c->scalar_units = h5c_read_strings(f, g, "scalar_units", c->nm);
+    c->Y = block(f, (size_t)rows * (size_t)c->nout, sizeof(double));
+    if (c->moments)
+        read_numbers(f, g, "moments", (hsize_t)c->nout, MOMENT_COLUMNS, c->Y);
+    else
+        read_numbers(f, g, "values", (hsize_t)c->n, (hsize_t)c->nout, c->Y);
+    c->state = block(f, (size_t)c->n, 1);
+    h5c_read(f, g, "state", (hsize_t)c->n, H5C_VECTOR, H5C_BYTES, H5T_NATIVE_SCHAR, c->state);
+    c->reasons = h5c_read_strings(f, g, "reasons", c->n);
+    h5c_close_group(g);
+}
+
+/* The method's group path (/surrogate, /fit) as m: its attribute method
+ * and every dataset of its group options (their values folded into the
+ * metadata's digest). */
+static void read_method(h5c *f, hid_t g, const char *path, method_file *m)
+{
+    m->name = h5c_attr_text(f, g, path, "method", 0);
+    hid_t o = h5c_open_group(f, g, "options", 0);
+    H5G_info_t info = { 0 };
+    if (o >= 0 && (H5Gget_info(o, &info) < 0 || info.nlinks > H5C_MAX_OPTIONS))
+        h5c_fail(f, NULL, "%s/options: expected at most %d options", path, H5C_MAX_OPTIONS);
+    m->options = block(f, (size_t)info.nlinks, sizeof(option));
+    uint64_t *fold = f->fold;
+    f->fold = &f->meta;
+    for (hsize_t i = 0; !f->failed && i < info.nlinks; i++) {
+        option *op = &m->options[m->count++];
+        ssize_t len = H5Lget_name_by_idx(o, ".", H5_INDEX_NAME, H5_ITER_INC, i, op->name,
+                                         sizeof op->name, H5P_DEFAULT);
+        hsize_t dims[2];
+        char object[128];
+        snprintf(object, sizeof object, "%s/options/%s", path, len > 0 ? op->name : "");
+        if (len <= 0 || (size_t)len >= sizeof op->name)
+            h5c_fail(f, NULL, "%s/options: expected option names of 1 to %zu bytes", path,
+                     sizeof op->name - 1);
+        else if (h5c_dims(f, o, op->name, 0, H5C_NUMBERS, dims) != 1 || dims[0] > 64)
+            h5c_fail(f, object, "expected a vector of 1 to 64 values");
+        op->n = (int)dims[0];
+        read_numbers(f, o, op->name, dims[0], H5C_VECTOR, op->v);
+    }
+    f->fold = fold;
+    h5c_close_group(o);
+}
+
+static void read_surrogate(h5c *f, contents *c)
+{
+    hid_t g = h5c_open_group(f, f->file, "/surrogate", 1);
+    c->surrogate = g >= 0;
+    c->condition = NAN;
+    if (g < 0)
+        return;
+    read_method(f, g, "/surrogate", &c->method);
+    h5c_attr_number(f, g, "/surrogate", "condition", 0, &c->condition);
+    c->warning = h5c_attr_text(f, g, "/surrogate", "warning", 0);
+    hsize_t dims[2];
+    if (h5c_exists(f, g, "state", 1, "a dataset") > 0 &&
+        h5c_dims(f, g, "state", 0, H5C_BYTES, dims) == 1) {
+        c->saved_len = (size_t)dims[0];
+        c->saved = block(f, c->saved_len, 1);
+        h5c_read(f, g, "state", dims[0], H5C_VECTOR, H5C_BYTES, H5T_NATIVE_UCHAR, c->saved);
+    }
+    h5c_close_group(g);
+}
+
+/* What the file says besides its result: description, fingerprint, shard
+ * and the method of the fit to make once shards are merged. */
+static void read_info(h5c *f, contents *c)
+{
+    mq_study_info *info = &c->info;
+    info->description = h5c_attr_text(f, f->file, "/", "description", 1);
+    info->fingerprint = h5c_attr_text(f, f->file, "/", "fingerprint", 1);
+    if (h5c_attr_int(f, f->file, "/", "shards", 1, 1, 1e6, &info->shards) > 0)
+        h5c_attr_int(f, f->file, "/", "shard", 0, 1, info->shards, &info->shard);
+    else if (!f->failed && H5Aexists(f->file, "shard") > 0)
+        h5c_fail(f, "/: attribute shard", "expected it with the attribute shards, got it alone");
+    hid_t g = h5c_open_group(f, f->file, "/fit", 1);
+    if (g >= 0)
+        read_method(f, g, "/fit", &c->fit);
+    h5c_close_group(g);
+}
+
+/* Refuse a file whose digests do not match what was read: the datasets',
+ * and from format minor 1 (or wherever it is there) the metadata's. */
+static void check_digests(h5c *f, const contents *c)
+{
+    char computed[24], *digest = h5c_attr_text(f, f->file, "/", "digest", 0);
+    h5c_digest_text(f->digest, computed);
+    if (digest && strcmp(digest, computed) != 0)
+        h5c_fail(f, "/: attribute digest", "the file is damaged: its datasets do not match "
+                 "their digest");
+    free(digest);
+    if (!f->failed && c->minor < 1 && H5Aexists(f->file, "digest_metadata") <= 0)
+        return; /* written before the metadata had a digest */
+    h5c_digest_metadata(f);
+    char *meta = h5c_attr_text(f, f->file, "/", "digest_metadata", 0);
+    h5c_digest_text(f->meta, computed);
+    if (meta && strcmp(meta, computed) != 0)
+        h5c_fail(f, "/: attribute digest_metadata", "the file is damaged: its attributes and "
+                 "options do not match their digest");
+    free(meta);
+}
+
+/* ---- what the file means ---- */
+
+/* Whether the design named name is a quadrature (its samples weighted). */
+static int is_quadrature(const char *name)
+{
+    return strcmp(name, mq_design_name(MQ_DESIGN_TENSOR)) == 0 ||
+           strcmp(name, mq_design_name(MQ_DESIGN_SMOLYAK)) == 0;
+}
+
+/* Refuse a design that is none this build makes, weights on any but a
+ * quadrature (and none on one), weights that cannot be a rule's (a tensor
+ * grid's are positive, a Smolyak grid's may be negative; both sum to 1)
+ * and germ values that are not finite. */
+static void check_design(h5c *f, const contents *c)
+{
+    mq_design_kind kind;
+    if (strcmp(c->design_name, "data") != 0 &&
+        mq_design_lookup(c->design_name, &kind, NULL) != MQ_OK) {
+        h5c_fail(f, "/design: attribute name", "expected a design (mc, lhs, halton, sobol, "
+                 "tensor, smolyak, or data for uq.fit), got '%s'", c->design_name);
+        return;
+    }
+    if ((c->w != NULL) != is_quadrature(c->design_name)) {
+        h5c_fail(f, "/design/weights", "a '%s' design %s", c->design_name,
+                 c->w ? "has no weights (it is not a quadrature), got some"
+                      : "is a quadrature: expected its weights, got none");
+        return;
+    }
+    double sum = 0, size = 0;
+    int positive = strcmp(c->design_name, mq_design_name(MQ_DESIGN_TENSOR)) == 0;
+    for (int i = 0; !f->failed && c->w && i < c->n; i++) {
+        if (!isfinite(c->w[i]) || (positive && !(c->w[i] > 0)))
+            h5c_fail(f, "/design/weights", "expected %s weights, got %g at sample %d",
+                     positive ? "positive finite" : "finite", c->w[i], i + 1);
+        sum += c->w[i];
+        size += fabs(c->w[i]);
+    }
+    if (!f->failed && c->w && !(fabs(sum - 1) <= 1e-9 * size))
+        h5c_fail(f, "/design/weights", "expected weights summing to 1, got %.17g", sum);
+    for (size_t i = 0; !f->failed && c->xi && i < (size_t)c->n * (size_t)c->d; i++)
+        if (!isfinite(c->xi[i]))
+            h5c_fail(f, "/design/points", "expected finite germ values, got one at sample %zu",
+                     i / (size_t)c->d + 1);
+}
+
+/* Refuse a name that the API would not take (what names it), or that
+ * names an earlier one of list (n of them). */
+static void check_name(h5c *f, const char *what, const char *name, char **list, int n)
+{
+    mq_error inner;
+    if (f->failed)
+        return;
+    if (mq_name_check(what, name, NAME_MAX_BYTES, &inner) != MQ_OK)
+        h5c_fail(f, NULL, "%s", inner.msg);
+    for (int j = 0; !f->failed && j < n; j++)
+        if (strcmp(list[j], name) == 0)
+            h5c_fail(f, NULL, "%s: expected a name of its own, got '%s', the name of %d too",
+                     what, name, j + 1);
+}
+
+/* The inputs' distributions, made as their constructors make them: the
+ * file's parameters must be what they make (a table's count and range
+ * included), an empirical table sorted, a correlation a correlation. */
+static void check_inputs(h5c *f, contents *c)
+{
+    int d = c->d;
+    for (int k = 0; !f->failed && k < d; k++) {
+        char what[64];
+        snprintf(what, sizeof what, "/inputs/names: input %d", k + 1);
+        check_name(f, what, c->names[k], c->names, k);
     }
     c->dists = f->failed ? NULL : calloc((size_t)(d > 0 ? d : 1), sizeof(mq_dist));
     if (!f->failed && !c->dists)
-        fail(f, "/inputs", "out of memory");
+        h5c_fail(f, "/inputs", "out of memory");
     for (int k = 0; !f->failed && k < d; k++) {
         int kind = mq_dist_kind_lookup(c->kinds[k]);
-        char where[64];
-        snprintf(where, sizeof where, "/inputs: input %d ('%s')", k + 1, c->names[k]);
+        char where[128];
+        snprintf(where, sizeof where, "/inputs/kinds: input %d ('%s')", k + 1, c->names[k]);
         if (kind < 0) {
-            fail(f, where, "unknown distribution '%s'", c->kinds[k]);
+            h5c_fail(f, where, "unknown distribution '%s'", c->kinds[k]);
             break;
         }
         const double *p = c->params + 4 * k;
         mq_dist dist = { (mq_dist_kind)kind, p[0], p[1], p[2], p[3], MQ_GERM_NORMAL };
         mq_error inner;
         mq_errcode rc;
-        if (kind == MQ_DIST_EMPIRICAL || kind == MQ_DIST_TABULATED) {
-            char name[32];
-            snprintf(name, sizeof name, "table%d", k + 1);
-            int m = data_dims(f, g, name, 0, dims) == 1 ? (int)dims[0] : 0;
-            double *table = block(f, (size_t)m, sizeof(double));
-            read_data(f, g, name, (hsize_t)m, VECTOR, H5T_NATIVE_DOUBLE, table);
-            rc = f->failed ? MQ_ERR_INVALID
-                 : kind == MQ_DIST_EMPIRICAL ? mq_dist_empirical(&dist, table, m, &inner)
-                                             : mq_dist_tabulated(&dist, table, m, &inner);
-            free(table);
-        } else {
-            rc = mq_dist_prepare(&dist, &inner);
-        }
+        const double *table = c->tables[k];
+        int m = c->table_len[k];
+        snprintf(where, sizeof where, "/inputs/%s%d: input %d ('%s')", table ? "table" : "",
+                 table ? k + 1 : 0, k + 1, c->names[k]);
+        if (!table)
+            snprintf(where, sizeof where, "/inputs/parameters: input %d ('%s')", k + 1,
+                     c->names[k]);
+        for (int i = 1; kind == MQ_DIST_EMPIRICAL && i < m; i++)
+            if (!(table[i] >= table[i - 1])) {
+                h5c_fail(f, where, "expected sorted values, got %g after %g", table[i],
+                         table[i - 1]);
+                break;
+            }
         if (f->failed)
             break;
+        rc = kind == MQ_DIST_EMPIRICAL   ? mq_dist_empirical(&dist, table, m, &inner)
+             : kind == MQ_DIST_TABULATED ? mq_dist_tabulated(&dist, table, m, &inner)
+                                         : mq_dist_prepare(&dist, &inner);
         if (rc != MQ_OK) {
-            fail(f, where, "%s", inner.msg);
+            h5c_fail(f, where, "%s", inner.msg);
             break;
         }
         c->dists[k] = dist;
+        double made[4] = { dist.p1, dist.p2, dist.p3, dist.p4 };
+        for (int j = 0; j < 4; j++)
+            if (!(made[j] == p[j]) && !(isnan(made[j]) && isnan(p[j]))) {
+                h5c_fail(f, "/inputs/parameters", "input %d ('%s'): expected parameter %d of "
+                         "its %s to be %.17g, got %.17g", k + 1, c->names[k], j + 1,
+                         c->kinds[k], made[j], p[j]);
+                break;
+            }
     }
-    close_group(g);
+    if (!f->failed && c->R) {
+        double *L = block(f, (size_t)d * (size_t)d, sizeof(double));
+        mq_error inner;
+        if (L && mq_correlation_factor(c->R, d, L, &inner) != MQ_OK)
+            h5c_fail(f, "/inputs/correlation", "%s", inner.msg);
+        free(L);
+    }
 }
 
 /* Refuse moments that cannot be those of the done samples: a count other
- * than theirs, values that are not finite, min above max, or sums of even
- * powers below 0. */
-static void check_moments(h5 *f, const contents *c)
+ * than theirs, values that are not finite, a mean outside [min, max], sums
+ * of even powers below 0, or sums no samples have: M3^2 <= M2 M4
+ * (Cauchy-Schwarz), M2^2 <= n M4 and M2 <= n (max - min)^2 / 4
+ * (Popoviciu), each within rounding. */
+static void check_moments(h5c *f, const contents *c)
 {
     int done = 0;
     for (int i = 0; i < c->n; i++)
         done += c->state[i] == 1;
+    const double slack = 1e-9;
     for (int o = 0; !f->failed && o < c->nout; o++) {
         const double *m = c->Y + (size_t)o * MOMENT_COLUMNS;
+        double n = m[0], mean = m[1], m2 = m[2], m3 = m[3], m4 = m[4], lo = m[5], hi = m[6];
         int finite = 1;
         for (int j = 1; j < MOMENT_COLUMNS; j++)
             finite &= done == 0 || isfinite(m[j]);
-        if (m[0] != done || !finite || (done > 0 && !(m[5] <= m[6])) || m[2] < 0 || m[4] < 0)
-            fail(f, "/outputs/moments", "output %d: expected the moments of the %d done "
-                 "samples (their count, finite values, min <= max, sums of even powers >= 0)",
-                 o + 1, done);
+        double span = hi - lo, scale = fmax(fabs(lo), fabs(hi));
+        int sound = n == done && finite && m2 >= 0 && m4 >= 0;
+        if (sound && done > 0)
+            sound = lo <= hi && mean >= lo - slack * scale && mean <= hi + slack * scale &&
+                    m3 * m3 <= m2 * m4 * (1 + slack) && m2 * m2 <= n * m4 * (1 + slack) &&
+                    m2 <= n * span * span / 4 * (1 + slack) + slack * scale * scale;
+        if (!sound)
+            h5c_fail(f, "/outputs/moments", "output %d: expected the moments of the %d done "
+                     "samples (their count, finite values, min <= mean <= max, sums of even "
+                     "powers >= 0 that samples can have), got count %g, mean %g in [%g, %g], "
+                     "sums %g, %g, %g", o + 1, done, n, mean, lo, hi, m2, m3, m4);
     }
 }
 
-static void read_outputs(h5 *f, contents *c)
+/* Refuse output names the API would not give (every series and scalar a
+ * name of its own, units names or empty), times that do not increase,
+ * states and reasons that do not go together (a failed sample says why,
+ * the others say nothing), a done sample's value that is not finite, and
+ * moments no samples have. */
+static void check_outputs(h5c *f, const contents *c)
 {
-    hid_t g = open_group(f, "/outputs", 0);
-    hsize_t dims[2];
-    /* counts beyond 10^8 are refused below, before any product of them */
-    c->nt = data_dims(f, g, "times", 0, dims) == 1 && dims[0] <= 100000000 ? (int)dims[0] : 0;
-    c->ns = data_dims(f, g, "series", 0, dims) == 1 && dims[0] <= 100000000 ? (int)dims[0] : 0;
-    c->nm = data_dims(f, g, "scalars", 0, dims) == 1 && dims[0] <= 100000000 ? (int)dims[0] : 0;
-    double outputs = (double)c->ns * c->nt + c->nm;
-    c->moments = !f->failed && H5Lexists(g, "moments", H5P_DEFAULT) > 0;
-    int rows = c->moments ? MOMENT_COLUMNS : c->n;
-    if (!f->failed && (outputs > 1e9 || (double)rows * outputs * sizeof(double) > 8.0 * (1 << 30)))
-        fail(f, "/outputs", "expected at most 8 GiB of outputs, got %d samples of %d series x "
-             "%d times and %d scalars", c->n, c->ns, c->nt, c->nm);
-    c->nout = f->failed ? 0 : c->ns * c->nt + c->nm;
-    c->times = block(f, (size_t)c->nt, sizeof(double));
-    read_data(f, g, "times", (hsize_t)c->nt, VECTOR, H5T_NATIVE_DOUBLE, c->times);
-    c->series = read_strings(f, g, "series", c->ns);
-    c->series_units = read_strings(f, g, "series_units", c->ns);
-    c->scalars = read_strings(f, g, "scalars", c->nm);
-    c->scalar_units = read_strings(f, g, "scalar_units", c->nm);
-    c->Y = block(f, (size_t)rows * (size_t)c->nout, sizeof(double));
-    if (c->moments)
-        read_data(f, g, "moments", (hsize_t)c->nout, MOMENT_COLUMNS, H5T_NATIVE_DOUBLE, c->Y);
-    else
-        read_data(f, g, "values", (hsize_t)c->n, (hsize_t)c->nout, H5T_NATIVE_DOUBLE, c->Y);
-    c->state = block(f, (size_t)c->n, 1);
-    read_data(f, g, "state", (hsize_t)c->n, VECTOR, H5T_NATIVE_SCHAR, c->state);
-    c->reasons = read_strings(f, g, "reasons", c->n);
-    for (int i = 0; !f->failed && i < c->n; i++) {
-        if (c->state[i] < -1 || c->state[i] > 1)
-            fail(f, "/outputs/state", "sample %d: expected -1 (failed), 0 (pending) or 1 "
-                 "(done), got %d", i + 1, c->state[i]);
-        for (int o = 0; !c->moments && c->state[i] == 1 && o < c->nout; o++)
-            if (!isfinite(c->Y[(size_t)i * (size_t)c->nout + (size_t)o]))
-                fail(f, "/outputs/values", "sample %d, output %d: expected a finite value of a "
-                     "done sample", i + 1, o + 1);
+    int total = c->ns + c->nm;
+    char **all = malloc(sizeof(char *) * (size_t)(total > 0 ? total : 1));
+    if (!all)
+        h5c_fail(f, "/outputs", "out of memory");
+    for (int j = 0; all && !f->failed && j < total; j++) {
+        int series = j < c->ns, at = series ? j + 1 : j - c->ns + 1;
+        char what[64];
+        snprintf(what, sizeof what, "/outputs/%s: %d", series ? "series" : "scalars", at);
+        all[j] = series ? c->series[j] : c->scalars[j - c->ns];
+        check_name(f, what, all[j], all, j);
+        const char *unit = series ? c->series_units[j] : c->scalar_units[j - c->ns];
+        snprintf(what, sizeof what, "/outputs/%s_units: %d", series ? "series" : "scalar", at);
+        mq_error inner;
+        if (!f->failed && unit[0] && mq_name_check(what, unit, NAME_MAX_BYTES, &inner) != MQ_OK)
+            h5c_fail(f, NULL, "%s", inner.msg);
     }
-    if (c->moments)
-        check_moments(f, c);
-    else if (c->pointless)
-        fail(f, "/design/points", "expected %d points (the samples of a study that keeps "
-             "them), got none", c->n);
+    free(all);
     for (int k = 0; !f->failed && k < c->nt; k++)
         if (!isfinite(c->times[k]) || (k > 0 && !(c->times[k] > c->times[k - 1])))
-            fail(f, "/outputs/times", "expected increasing finite times, got %g at %d",
-                 c->times[k], k + 1);
-    close_group(g);
+            h5c_fail(f, "/outputs/times", "expected increasing finite times, got %g at %d",
+                     c->times[k], k + 1);
+    for (int i = 0; !f->failed && i < c->n; i++) {
+        if (c->state[i] < -1 || c->state[i] > 1)
+            h5c_fail(f, "/outputs/state", "sample %d: expected -1 (failed), 0 (pending) or 1 "
+                     "(done), got %d", i + 1, c->state[i]);
+        else if ((c->state[i] < 0) != (c->reasons[i][0] != '\0'))
+            h5c_fail(f, "/outputs/reasons", "sample %d: expected %s, got %s", i + 1,
+                     c->state[i] < 0 ? "why the failed sample failed"
+                                     : "no reason for a sample that did not fail",
+                     c->state[i] < 0 ? "none" : "one");
+        for (int o = 0; !f->failed && !c->moments && c->state[i] == 1 && o < c->nout; o++)
+            if (!isfinite(c->Y[(size_t)i * (size_t)c->nout + (size_t)o]))
+                h5c_fail(f, "/outputs/values", "sample %d, output %d: expected a finite value "
+                         "of a done sample", i + 1, o + 1);
+    }
+    if (!f->failed && c->moments)
+        check_moments(f, c);
+    else if (!f->failed && c->pointless)
+        h5c_fail(f, "/design/points", "expected %d points (the samples of a study that keeps "
+                 "them), got none", c->n);
+}
+
+/* Refuse germ points outside their germ's support (a uniform germ's
+ * [-1, 1], a bounded family's standardized range; a normal one has none). */
+static void check_germs(h5c *f, const contents *c, const mq_space *sp)
+{
+    for (int k = 0; !f->failed && c->xi && k < c->d; k++) {
+        mq_germ g = mq_space_germ(sp, k);
+        double lo = mq_germ_quantile(g, 0), hi = mq_germ_quantile(g, 1);
+        double slack = 1e-12 * (1 + fmax(isfinite(lo) ? fabs(lo) : 0, isfinite(hi) ? fabs(hi) : 0));
+        for (int i = 0; !f->failed && i < c->n; i++) {
+            double x = c->xi[(size_t)i * (size_t)c->d + (size_t)k];
+            if (x < lo - slack || x > hi + slack)
+                h5c_fail(f, "/design/points", "sample %d, input %d ('%s'): expected a germ "
+                         "value in [%g, %g], got %g", i + 1, k + 1, c->names[k], lo, hi, x);
+        }
+    }
 }
 
 /* The study of what c holds. */
-static mq_study *make_study(h5 *f, const contents *c)
+static mq_study *make_study(h5c *f, const contents *c)
 {
     if (f->failed)
         return NULL;
@@ -873,14 +941,19 @@ static mq_study *make_study(h5 *f, const contents *c)
     mq_study *s = c->moments ? mq_study_new_moments(&design, &shape, &inner)
                              : mq_study_new(&design, &shape, 8.0 * (1 << 30), &inner);
     if (!s) {
-        fail(f, NULL, "%s", inner.msg);
+        h5c_fail(f, NULL, "%s", inner.msg);
+        return NULL;
+    }
+    check_germs(f, c, mq_study_space(s));
+    if (f->failed) {
+        mq_study_free(s);
         return NULL;
     }
     if (c->moments) {
         mq_moments *m = malloc(sizeof(mq_moments) * (size_t)(c->nout > 0 ? c->nout : 1));
         if (!m) {
             mq_study_free(s);
-            fail(f, NULL, "out of memory");
+            h5c_fail(f, NULL, "out of memory");
             return NULL;
         }
         for (int o = 0; o < c->nout; o++) {
@@ -902,45 +975,36 @@ static mq_study *make_study(h5 *f, const contents *c)
     return s;
 }
 
-/* The surrogate saved under /surrogate for study s, found in reg. */
-/* The method of group g (named name), found in reg, and its options into
- * *opts (made); NULL on failure. */
-static const mq_component *read_method(h5 *f, hid_t g, const char *name,
+/* The method m names (path its group), found in reg, and its options
+ * into *opts (made, each checked by the method's schema; one the schema
+ * has since gained keeps its default); NULL on failure. */
+static const mq_component *find_method(h5c *f, const method_file *m, const char *path,
                                        const mq_registry *reg, mq_params **opts)
 {
     *opts = NULL;
-    char *method_name = read_attr_string(f, g, "method", 0);
-    if (!method_name)
+    if (f->failed)
         return NULL;
     mq_error inner;
-    const mq_component *method = reg ? mq_registry_find(reg, MQ_KIND_SURROGATE, method_name,
-                                                        &inner) : NULL;
-    if (!method)
-        fail(f, name, "%s (load the plugin that brings it first)",
-             reg ? inner.msg : "no registry of surrogate methods");
-    free(method_name);
-    *opts = f->failed ? NULL : mq_params_new(&method->schema);
-    hid_t o = f->failed ? -1 : H5Gopen2(g, "options", H5P_DEFAULT);
-    if (!f->failed && o < 0)
-        fail(f, name, "missing: the group options");
-    int digesting = f->digesting;
-    f->digesting = 0; /* as written */
-    for (int i = 0; *opts && !f->failed && i < method->schema.nparams; i++) {
-        const mq_param *ps = &method->schema.params[i];
-        hsize_t dims[2];
-        if (data_dims(f, o, ps->name, 1, dims) != 1) /* an option added since: its default */
+    char what[64];
+    snprintf(what, sizeof what, "%s: attribute method", path);
+    const mq_component *method = NULL;
+    if (mq_name_check(what, m->name, NAME_MAX_BYTES, &inner) != MQ_OK)
+        h5c_fail(f, NULL, "%s", inner.msg);
+    else if (!reg || !(method = mq_registry_find(reg, MQ_KIND_SURROGATE, m->name, &inner)))
+        h5c_fail(f, what, "%s (load the plugin that brings it first)",
+                 reg ? inner.msg : "no registry of surrogate methods");
+    else if (!(*opts = mq_params_new(&method->schema)))
+        h5c_fail(f, path, "out of memory");
+    for (int i = 0; *opts && !f->failed && i < m->count; i++) {
+        const option *op = &m->options[i];
+        int at = mq_params_index(*opts, op->name, NULL);
+        char object[128];
+        snprintf(object, sizeof object, "%s/options/%s", path, op->name);
+        if (at < 0) /* an option of a newer build's method: its files still load */
             continue;
-        double v[64];
-        if (dims[0] > 64) {
-            fail(f, ps->name, "expected at most 64 values, got %llu", (unsigned long long)dims[0]);
-            break;
-        }
-        read_data(f, o, ps->name, dims[0], VECTOR, H5T_NATIVE_DOUBLE, v);
-        if (!f->failed && mq_params_set(*opts, i, v, (int)dims[0], &inner) != MQ_OK)
-            fail(f, name, "options: %s", inner.msg);
+        if (mq_params_set(*opts, at, op->v, op->n, &inner) != MQ_OK)
+            h5c_fail(f, object, "%s", inner.msg);
     }
-    f->digesting = digesting;
-    close_group(o);
     if (f->failed) {
         mq_params_free(*opts);
         *opts = NULL;
@@ -949,55 +1013,48 @@ static const mq_component *read_method(h5 *f, hid_t g, const char *name,
     return method;
 }
 
-static mq_surrogate *read_surrogate(h5 *f, hid_t g, mq_study *s, const mq_registry *reg)
+/* The surrogate the file holds for study s: its method (a quadrature's
+ * needs every point of its grid done), report and saved bytes given to
+ * its load op, or a refit when the method saves nothing. */
+static mq_surrogate *make_surrogate(h5c *f, const contents *c, mq_study *s,
+                                    const mq_registry *reg)
 {
     mq_params *opts;
-    const mq_component *method = read_method(f, g, "/surrogate", reg, &opts);
+    const mq_component *method = find_method(f, &c->method, "/surrogate", reg, &opts);
     if (!method)
         return NULL;
+    mq_fit_report report = { sizeof report, c->condition, "" };
+    if (!(isnan(c->condition) || c->condition >= 1))
+        h5c_fail(f, "/surrogate: attribute condition", "expected a condition number >= 1 (or "
+                 "nan: none), got %g", c->condition);
+    else if (strlen(c->warning) >= sizeof report.warning)
+        h5c_fail(f, "/surrogate: attribute warning", "expected at most %zu bytes, got %zu",
+                 sizeof report.warning - 1, strlen(c->warning));
+    else if ((method->ops.surrogate->flags & MQ_SURROGATE_QUADRATURE) &&
+             (!c->w || mq_study_done(s) < c->n))
+        h5c_fail(f, "/surrogate: attribute method", "'%s' fits by quadrature: expected a "
+                 "quadrature design with every point done, got %s", method->name,
+                 c->w ? "points that failed or did not run" : "no weights");
+    snprintf(report.warning, sizeof report.warning, "%s", c->warning);
     mq_error inner;
-    mq_fit_report report = { sizeof report, NAN, "" };
-    read_attr(f, g, "condition", H5T_NATIVE_DOUBLE, &report.condition);
-    char *warning = read_attr_string(f, g, "warning", 0);
-    if (warning)
-        snprintf(report.warning, sizeof report.warning, "%s", warning);
-    free(warning);
     mq_surrogate *sur = NULL;
-    hsize_t dims[2];
-    if (!f->failed && data_dims(f, g, "state", 1, dims) == 1) {
-        unsigned char *bytes = block(f, (size_t)dims[0], 1);
-        read_data(f, g, "state", dims[0], VECTOR, H5T_NATIVE_UCHAR, bytes);
-        sur = f->failed ? NULL
-                        : mq_surrogate_load(method, opts, s, bytes, (size_t)dims[0], &report,
-                                            &inner);
-        free(bytes);
-    } else if (!f->failed) {
-        sur = mq_surrogate_fit(method, opts, s, &inner); /* no save op: refitted */
-    }
+    if (!f->failed)
+        sur = c->saved ? mq_surrogate_load(method, opts, s, c->saved, c->saved_len, &report,
+                                           &inner)
+                       : mq_surrogate_fit(method, opts, s, &inner); /* no save op: refitted */
     if (!f->failed && !sur)
-        fail(f, "/surrogate", "%s", inner.msg);
+        h5c_fail(f, "/surrogate", "%s", inner.msg);
     mq_params_free(opts);
     return sur;
 }
 
-/* What the file of f says besides its result into info. */
-static void read_info(h5 *f, const mq_registry *reg, mq_study_info *info)
+/* Refuse a kind that does not say whether the file holds a surrogate. */
+static void check_kind(h5c *f, const contents *c)
 {
-    info->description = read_attr_string(f, f->file, "description", 1);
-    info->fingerprint = read_attr_string(f, f->file, "fingerprint", 1);
-    if (!f->failed && H5Aexists(f->file, "shards") > 0) {
-        read_attr(f, f->file, "shard", H5T_NATIVE_INT, &info->shard);
-        read_attr(f, f->file, "shards", H5T_NATIVE_INT, &info->shards);
-        if (!f->failed && !(info->shards >= 1 && info->shard >= 1 && info->shard <= info->shards))
-            fail(f, "shard", "expected shard i of n, 1 <= i <= n, got %d of %d", info->shard,
-                 info->shards);
-    }
-    hid_t g = open_group(f, "/fit", 1);
-    mq_params *opts = NULL;
-    if (g >= 0)
-        info->fit = read_method(f, g, "/fit", reg, &opts);
-    info->fit_options = opts;
-    close_group(g);
+    if (c->kind && strcmp(c->kind, c->surrogate ? "surrogate" : "montecarlo") != 0)
+        h5c_fail(f, "/: attribute kind", "expected '%s' (the file %s /surrogate), got '%s'",
+                 c->surrogate ? "surrogate" : "montecarlo", c->surrogate ? "has" : "has no",
+                 c->kind);
 }
 
 void mq_study_info_free(mq_study_info *info)
@@ -1011,60 +1068,50 @@ void mq_study_info_free(mq_study_info *info)
 mq_result *mq_result_load(const char *path, const mq_registry *reg, mq_study_info *info,
                           mq_error *err)
 {
-    mq_study_info got;
-    memset(&got, 0, sizeof got);
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-    h5 f = { -1, path, err, 0, 0, 1 };
-    if (access(path, R_OK) != 0)
-        fail(&f, NULL, "cannot be read: %s", strerror(errno));
-    else if (H5Fis_hdf5(path) <= 0)
-        fail(&f, NULL, "expected a study file (HDF5), got a file that is not one or is "
-                       "damaged");
-    else if ((f.file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT)) < 0)
-        fail(&f, NULL, "could not be opened: the file is damaged");
-    char *format = read_attr_string(&f, f.file, "format", 1);
-    if (!f.failed && (!format || strcmp(format, FORMAT_NAME) != 0))
-        fail(&f, NULL, "expected a mavuq study file, got an HDF5 file without the attribute "
-                       "format = '" FORMAT_NAME "'");
-    free(format);
-    int version = 0;
-    read_attr(&f, f.file, "format_version", H5T_NATIVE_INT, &version);
-    if (!f.failed && (version < 1 || version > MQ_STUDY_FORMAT))
-        fail(&f, NULL, "format version %d: this mavuq (%s) reads versions 1 to %d; %s", version,
-             MQ_VERSION_STRING, MQ_STUDY_FORMAT,
-             version > MQ_STUDY_FORMAT ? "the file was written by a newer one" : "not a version");
+    h5c f = { -1, path, err, 0, 0, 0, NULL };
+    f.fold = &f.digest;
     contents c;
     memset(&c, 0, sizeof c);
+    open_study(&f, path, &c); /* the form: every object read and checked, */
     read_design(&f, &c);
     read_inputs(&f, &c);
     read_outputs(&f, &c);
+    read_surrogate(&f, &c);
+    read_info(&f, &c);
+    check_digests(&f, &c);    /* the digests: a damaged file is refused as damaged, */
+    if (!f.failed) {          /* then what it means */
+        check_kind(&f, &c);
+        check_design(&f, &c);
+    }
+    if (!f.failed)
+        check_inputs(&f, &c);
+    if (!f.failed)
+        check_outputs(&f, &c);
     mq_study *s = make_study(&f, &c);
-    free_contents(&c);
-    hid_t g = open_group(&f, "/surrogate", 1);
-    mq_surrogate *sur = g >= 0 ? read_surrogate(&f, g, s, reg) : NULL;
-    close_group(g);
+    mq_surrogate *sur = c.surrogate ? make_surrogate(&f, &c, s, reg) : NULL;
     mq_error inner;
     mq_result *r = f.failed ? NULL : mq_result_new(s, sur, &inner);
     if (!f.failed && !r)
-        fail(&f, NULL, "%s", inner.msg);
+        h5c_fail(&f, NULL, "%s", inner.msg);
     if (!r)
         mq_surrogate_free(sur);
     mq_study_free(s); /* the result holds it */
-    read_info(&f, reg, &got);
-    char *digest = read_attr_string(&f, f.file, "digest", 0), computed[24];
-    snprintf(computed, sizeof computed, "%016llx", (unsigned long long)f.digest);
-    if (digest && strcmp(digest, computed) != 0)
-        fail(&f, NULL, "the file is damaged: its contents do not match their digest");
-    free(digest);
+    mq_params *fit_options = NULL;
+    if (c.fit.name)
+        c.info.fit = find_method(&f, &c.fit, "/fit", reg, &fit_options);
+    c.info.fit_options = fit_options;
     if (f.file >= 0)
         H5Fclose(f.file);
     if (f.failed || !info)
-        mq_study_info_free(&got);
+        mq_study_info_free(&c.info);
+    else
+        *info = c.info;
+    memset(&c.info, 0, sizeof c.info);
+    free_contents(&c);
     if (f.failed) {
         mq_result_free(r);
         return NULL;
     }
-    if (info)
-        *info = got;
     return r;
 }

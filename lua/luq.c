@@ -748,11 +748,12 @@ static int scenario_montecarlo(lua_State *L)
     return 1;
 }
 
-/* The study of f's outputs at the n points of d: a number (scalar "y") or
- * an array of width numbers (series "y" over indices 1..width), made into
- * a Monte Carlo result in b. */
+/* The study of f's outputs at the n points of d (a design named design,
+ * NULL: none yet): a number (scalar "y") or an array of width numbers
+ * (series "y" over indices 1..width), made into a Monte Carlo result in b. */
 static mq_study *function_shape(lua_State *L, const lbind_space *sp, int names_idx, const mq_design *d,
-                                int series, int width, const char *fn, result_box *b)
+                                const char *design, int series, int width, const char *fn,
+                                result_box *b)
 {
     double *times = lua_newuserdatauv(L, sizeof(double) * (size_t)width, 0);
     for (int k = 0; k < width; k++)
@@ -766,6 +767,8 @@ static mq_study *function_shape(lua_State *L, const lbind_space *sp, int names_i
     lua_pop(L, 2);
     if (!study)
         luaL_error(L, "%s: %s", fn, err.msg);
+    if (design) /* a checkpoint saves it before the ensemble ends */
+        mq_study_set_design_name(study, design);
     b->r = mq_result_new(study, NULL, &err);
     mq_study_free(study); /* the result holds it */
     if (!b->r)
@@ -781,8 +784,9 @@ static mq_study *function_shape(lua_State *L, const lbind_space *sp, int names_i
  * first (NULL: a bar of its own). Returns 1 when Ctrl-C stopped it: b then
  * holds the samples done (an error before the first). */
 static int function_study(lua_State *L, int fidx, const lbind_space *sp, int names_idx,
-                          const mq_design *d, int first, const checkpoint_plan *cp,
-                          piece_progress *bar, const char *fn, result_box *b)
+                          const mq_design *d, const char *design, int first,
+                          const checkpoint_plan *cp, piece_progress *bar, const char *fn,
+                          result_box *b)
 {
     mq_study *study = NULL;
     int width = 0, series = 0, shaped = -1; /* the sample whose outputs gave the shape */
@@ -847,7 +851,7 @@ static int function_study(lua_State *L, int fidx, const lbind_space *sp, int nam
             width = series ? (int)luaL_len(L, -1) : 1;
             if (width < 1)
                 luaL_error(L, "%s: f returned an empty array", fn);
-            study = function_shape(L, sp, names_idx, d, series, width, fn, b);
+            study = function_shape(L, sp, names_idx, d, design, series, width, fn, b);
             out = lua_newuserdatauv(L, sizeof(double) * (size_t)width, 0);
             lua_insert(L, -2); /* the buffer below f's result */
             shaped = i;
@@ -916,7 +920,8 @@ static int function_moments(lua_State *L, int fidx, const lbind_space *sp, int n
                 luaL_error(L, "%s: %s", fn, err.msg);
             set_study(L, pb, like, fn);
         }
-        stopped = function_study(L, fidx, sp, names_idx, &part, lo, NULL, &progress, fn, pb);
+        stopped = function_study(L, fidx, sp, names_idx, &part, NULL, lo, NULL, &progress, fn,
+                                 pb);
         mq_study *ran = mq_study_retain(mq_result_study(pb->r));
         mq_result_free(pb->r);
         pb->r = NULL;
@@ -949,7 +954,8 @@ static int function_fit(lua_State *L, int midx, const char *fn)
     int result = lua_gettop(L);
     checkpoint_plan plan;
     const checkpoint_plan *cp = read_plan(L, 3, &plan, fn);
-    int interrupted = function_study(L, 1, &sp, names, d, 0, cp, NULL, fn, b);
+    int interrupted = function_study(L, 1, &sp, names, d, mq_design_name(kind), 0, cp, NULL,
+                                     fn, b);
     if (interrupted)
         note_interrupted(L, fn, mq_result_study(b->r), 1);
     mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));
@@ -1008,7 +1014,7 @@ static int function_montecarlo(lua_State *L)
     if (moments)
         stream_alone(L, cp, fn);
     if (moments ? function_moments(L, 1, &sp, names, d, &ps, fn, b)
-                : function_study(L, 1, &sp, names, d, 0, cp, NULL, fn, b))
+                : function_study(L, 1, &sp, names, d, mq_design_name(kind), 0, cp, NULL, fn, b))
         note_interrupted(L, fn, mq_result_study(b->r), 0);
     mq_study_set_design_name(mq_result_study(b->r), mq_design_name(kind));
     keep_origin(L, result, 1, 2, 3, kind, (uint64_t)option(p, M_SEED), scramble, 0, 0);
@@ -1357,7 +1363,7 @@ static int function_sobol(lua_State *L)
     int names = lua_gettop(L);
     mq_design *d = pick_freeze_design(L, p, &sp, fn);
     result_box *b = lbind_push_result(L);
-    if (function_study(L, 1, &sp, names, d, 0, NULL, NULL, fn, b))
+    if (function_study(L, 1, &sp, names, d, NULL, 0, NULL, NULL, fn, b))
         return luaL_error(L, "%s: interrupted: the estimate needs every run", fn);
     push_pick_freeze(L, mq_result_study(b->r), (int)option(p, P_SAMPLES), sp.ninputs, names, p,
                      fn);
@@ -1480,8 +1486,8 @@ static int result_enrich(lua_State *L)
     result_box *part = lbind_push_result(L);
     int interrupted;
     if (function) {
-        interrupted = function_study(L, source, &sp, names, d, mq_study_samples(study), NULL,
-                                     NULL, fn, part);
+        interrupted = function_study(L, source, &sp, names, d, NULL, mq_study_samples(study),
+                                     NULL, NULL, fn, part);
         if (interrupted)
             note_interrupted(L, fn, mq_result_study(part->r), surrogate);
     } else {
