@@ -2,9 +2,12 @@
  * lcsv.c - reading a CSV file of numbers (see lcsv.h).
  */
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <lauxlib.h>
 
@@ -39,10 +42,38 @@ static int blank(const char *line)
     return line[strspn(line, " \t\r\n")] == '\0';
 }
 
+/* The regular file at path opened for reading; NULL with errno set, EINVAL
+ * and *kind saying what it is for anything else (opened without blocking:
+ * a FIFO without a writer would hold the open until a signal). */
+static FILE *open_regular(const char *path, const char **kind)
+{
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY);
+    struct stat st;
+    *kind = NULL;
+    if (fd >= 0 && fstat(fd, &st) == 0 && !S_ISREG(st.st_mode)) {
+        *kind = S_ISDIR(st.st_mode) ? "a directory" : S_ISFIFO(st.st_mode) ? "a FIFO"
+                : "a device or a socket";
+        close(fd);
+        errno = EINVAL;
+        return NULL;
+    }
+    FILE *f = fd >= 0 && fcntl(fd, F_SETFL, 0) == 0 ? fdopen(fd, "r") : NULL;
+    if (!f && fd >= 0) {
+        int e = errno;
+        close(fd);
+        errno = e;
+    }
+    return f;
+}
+
 int lbind_read_csv(lua_State *L, const char *path, const char *fn, const char *field)
 {
     enum { MAX_COLUMNS = 4096, MAX_LINE = 1 << 16 };
-    FILE *f = fopen(path, "r");
+    const char *kind;
+    FILE *f = open_regular(path, &kind);
+    if (!f && kind)
+        return luaL_error(L, "%s: %s: expected a regular file, got '%s', %s", fn, field, path,
+                          kind);
     if (!f)
         return luaL_error(L, "%s: %s: cannot read '%s': %s", fn, field, path, strerror(errno));
     char *line = malloc(MAX_LINE);

@@ -7,7 +7,8 @@
 -- regression and by projection, a sparse PCE, a PCE of correlated,
 -- empirical and tabulated inputs, and a fit to data. h5dump (from the set-up's hdf5-tools) lists the datasets
 -- mavuq(7) documents. A truncated file, a flipped byte in the outputs, a
--- file that is not HDF5 and a missing one are refused with a message.
+-- file that is not HDF5, a missing one, a directory and a FIFO (at once) are
+-- refused with a message.
 local check = require "check"
 local refused = check.refused
 uq.quiet(true)
@@ -98,6 +99,25 @@ refused({ "uq.load", "expected a study file (HDF5)" }, uq.load, write(dir .. "/t
 refused({ "uq.load", "cannot be read" }, uq.load, dir .. "/none.h5")
 refused({ "save", "expected a regular file" }, mc.save, mc, "/dev/null")
 refused({ "save", "options: no option 'bogus'" }, mc.save, mc, dir .. "/x.h5", { bogus = 1 })
+
+-- ---- what is not a regular file is refused before it is opened ------------------
+-- A FIFO without a writer would block an open for reading: each refusal
+-- must come at once. A writer that opens it after 3 s (and gives up at 8)
+-- turns a regression into a slow answer that fails, not a hang.
+local fifo = dir .. "/pipe.h5"
+assert(os.execute("mkfifo " .. fifo), "mkfifo")
+os.execute("(timeout 8 sh -c 'sleep 3; : > " .. fifo .. "') >/dev/null 2>&1 &")
+for _, case in ipairs {
+  { "uq.load", function() return uq.load(fifo) end, "got a FIFO" },
+  { "uq.empirical", function() return uq.empirical { file = fifo, column = "x" } end,
+    "got '" .. fifo .. "', a FIFO" },
+} do
+  local t0 = uq.clock()
+  refused({ case[1], "a regular file", case[3] }, case[2])
+  local took = uq.clock() - t0
+  assert(took < 1, string.format("%s on a FIFO took %.2f s", case[1], took))
+end
+refused({ "uq.load", "expected a study file (a regular file), got a directory" }, uq.load, dir)
 
 os.execute("rm -rf " .. dir)
 print(string.format("study_file: %d results saved and loaded, every query identical; all checks "
