@@ -1,11 +1,37 @@
-/* csv.c - a run's record as CSV: a header line (the channel names, with
- * their units on request), then one line per sample; written whole or not
- * at all (mq_atomic_file). */
+/* csv.c - CSV files: fields quoted as RFC 4180 says where they need it,
+ * and a run's record: a header line (the channel names, with their units
+ * on request), then one line per sample; written whole or not at all
+ * (mq_atomic_file). */
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "csv.h"
 #include "run.h"
+
+void mq_csv_column(FILE *f, ...)
+{
+    fputc(',', f);
+    va_list ap;
+    va_start(ap, f);
+    int quote = 0;
+    for (const char *s; !quote && (s = va_arg(ap, const char *));)
+        quote = s[strcspn(s, ",\"\r\n")] != '\0';
+    va_end(ap);
+    if (quote)
+        fputc('"', f);
+    va_start(ap, f);
+    for (const char *s; (s = va_arg(ap, const char *));)
+        for (; *s; s++) {
+            if (quote && *s == '"')
+                fputc('"', f);
+            fputc(*s, f);
+        }
+    va_end(ap);
+    if (quote)
+        fputc('"', f);
+}
 
 mq_errcode mq_run_write_csv(const mq_run *run, const char *path, const char *const *columns,
                             int ncolumns, unsigned flags, mq_error *err)
@@ -33,10 +59,9 @@ mq_errcode mq_run_write_csv(const mq_run *run, const char *path, const char *con
     fputs(units ? "t [s]" : "t", f);
     for (int i = 0; i < n; i++) {
         const mq_channel *ch = &run->channels[idx[i]];
-        if (units && ch->unit[0])
-            fprintf(f, ",%s [%s]", ch->name, ch->unit);
-        else
-            fprintf(f, ",%s", ch->name);
+        int unit = units && ch->unit[0];
+        mq_csv_column(f, ch->name, unit ? " [" : "", unit ? ch->unit : "", unit ? "]" : "",
+                      (const char *)NULL);
     }
     fputc('\n', f);
     for (int k = 0; k < run->nsamples; k++) {

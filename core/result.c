@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "blas_threads.h"
+#include "csv.h"
 #include "mavuq/uq.h"
 
 struct mq_result {
@@ -257,9 +258,9 @@ mq_errcode mq_result_quantile(mq_result *r, int o, double q, double *out, mq_err
 /* Write a header column <name>_<what>, with " [unit]" when units. */
 static void put_column(FILE *f, const char *name, const char *what, const char *unit)
 {
-    fprintf(f, ",%s_%s", name, what);
-    if (unit && unit[0])
-        fprintf(f, " [%s]", unit);
+    int with = unit && unit[0];
+    mq_csv_column(f, name, "_", what, with ? " [" : "", with ? unit : "", with ? "]" : "",
+                  (const char *)NULL);
 }
 
 mq_errcode mq_result_write_moments(mq_result *r, const char *path, const int *series, int n,
@@ -328,14 +329,17 @@ mq_errcode mq_result_write_samples(const mq_result *r, const char *path, mq_erro
     FILE *f = out.f;
     fputs("sample,state", f);
     for (int k = 0; k < d; k++)
-        fprintf(f, ",xi:%s", mq_space_name(sp, k));
+        mq_csv_column(f, "xi:", mq_space_name(sp, k), (const char *)NULL);
     for (int k = 0; k < d; k++)
-        fprintf(f, ",%s", mq_space_name(sp, k));
+        mq_csv_column(f, mq_space_name(sp, k), (const char *)NULL);
     for (int m = 0; m < nm; m++)
-        fprintf(f, ",%s", mq_study_scalar_name(s, m));
+        mq_csv_column(f, mq_study_scalar_name(s, m), (const char *)NULL);
     for (int j = 0; j < ns; j++)
-        for (int k = 0; k < nt; k++)
-            fprintf(f, ",%s@%.10g", mq_study_series_name(s, j), mq_study_time(s, k));
+        for (int k = 0; k < nt; k++) {
+            char at[40];
+            snprintf(at, sizeof at, "@%.10g", mq_study_time(s, k));
+            mq_csv_column(f, mq_study_series_name(s, j), at, (const char *)NULL);
+        }
     fputc('\n', f);
     for (int i = 0; i < n; i++) {
         int st = mq_study_state(s, i);

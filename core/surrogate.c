@@ -30,6 +30,9 @@ enum { FOLDS = 10 };
  * which cannot see how much the method allocated: a count above the cap
  * is refused before any is read. */
 enum { MAX_TERMS = 200000, MAX_DEGREE = 1000 };
+/* The most samples and the highest quadrature level a plan may ask: those
+ * an ensemble may be given. */
+enum { MAX_PLAN_SAMPLES = 100000000, MAX_PLAN_LEVEL = 30 };
 /* The most degrees (terms x germs) of an expansion, as of a host's basis. */
 static const double MAX_DEGREES = 1e8;
 /* Rounding a method's answers may carry: a Sobol index within this of
@@ -127,6 +130,12 @@ mq_errcode mq_surrogate_plan(const mq_component *method, const mq_params *option
         return mq_error_set(err, MQ_ERR_INVALID, "%s: %s", method->name,
                             msg[0] ? msg : "refused its options");
     }
+    out->what[sizeof out->what - 1] = '\0';
+    if (out->min_samples < 0 || out->min_samples > MAX_PLAN_SAMPLES ||
+        out->level < 0 || out->level > MAX_PLAN_LEVEL)
+        return mq_error_set(err, MQ_ERR_MODEL, "%s: gave the plan of %d samples and level %d; "
+                            "expected 0 to %d samples and a level 0 to %d", method->name,
+                            out->min_samples, out->level, MAX_PLAN_SAMPLES, MAX_PLAN_LEVEL);
     return MQ_OK;
 }
 
@@ -189,6 +198,7 @@ static void *fit_with(const mq_surrogate *s, fit_input *in, mq_fit_report *repor
     if (blas > 0)
         mq_blas_threads_set(blas);
     msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
+    report->warning[sizeof report->warning - 1] = '\0'; /* and a warning */
     if (!self)
         mq_error_set(err, MQ_ERR_INVALID, "%s: %s", s->method->name,
                      msg[0] ? msg : "refused the samples");

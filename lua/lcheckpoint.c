@@ -6,15 +6,18 @@
  * only the others, and ends bit for bit where an uninterrupted run ends
  * (each sample runs with its own random stream, at its index).
  *
- * A checkpoint is refused, naming the difference, when it holds another
- * design (other points: another seed, sample count or design kind), other
- * inputs or outputs, or was made by other models: the file keeps the text
- * of the ensemble's models, parameters, bindings, settings and channels
- * (its fingerprint), or for a Lua function a digest of its bytecode (its
+ * A checkpoint is a regular file: a pipe or a device is refused before
+ * anything opens it (the open of a pipe would wait for a writer). It is
+ * refused, naming the difference, when it holds another design (other
+ * points: another seed, sample count or design kind), other inputs or
+ * outputs, or was made by other models: the file keeps the text of the
+ * ensemble's models, parameters, bindings, settings and channels (its
+ * fingerprint), or for a Lua function a digest of its bytecode (its
  * upvalues are not in it).
  */
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <lauxlib.h>
 
@@ -124,10 +127,14 @@ static void first_difference(const char *a, const char *b, char *here, char *the
 int lbind_checkpoint_load(lua_State *L, const char *path, const char *fingerprint,
                           const mq_design *d, const char *fn, result_box *out)
 {
-    FILE *probe = fopen(path, "rb");
-    if (!probe)
+    struct stat st;
+    if (stat(path, &st) != 0)
         return 0; /* nothing to resume */
-    fclose(probe);
+    if (!S_ISREG(st.st_mode))
+        return luaL_error(L, "%s: checkpoint: expected a regular file for a study, got '%s', "
+                             "%s", fn, path, S_ISFIFO(st.st_mode)  ? "a pipe"
+                                             : S_ISDIR(st.st_mode) ? "a directory"
+                                                                   : "a device or a socket");
     mq_study_info info;
     mq_error err;
     mq_result *r = mq_result_load(path, lbind_registry(L), &info, &err);

@@ -13,6 +13,7 @@
  * and the CSV opened before gnuplot starts: nothing raises while gnuplot or
  * the CSV is open.
  */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -20,6 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -129,9 +131,6 @@ static void begin(lua_State *L, figure *f, const char *fn, const char *const *fi
         lua_concat(L, 2);
         f->csv = lua_tostring(L, -1);
     }
-    if (f->csv && f->file && strcmp(f->csv, f->file) == 0)
-        luaL_error(L, "%s: csv: expected a file other than the plot's, got '%s' for both", fn,
-                   f->csv);
     f->title = get_string(L, f, "title");
 }
 
@@ -222,8 +221,63 @@ static const char *write_error(const mq_error *err)
     return strncmp(err->msg, "path: ", 6) == 0 ? err->msg + 6 : err->msg;
 }
 
+/* Give up the plot and data files being written (the old ones stay), and
+ * remove a temporary CSV. */
+static void abandon(figure *f)
+{
+    mq_atomic_abort(&f->plot);
+    mq_atomic_abort(&f->data);
+    if (f->temp)
+        remove(f->csv);
+}
+
+/* Give up the plot's files and raise when a, being written in place, is
+ * a pipe: gnuplot opens the plot's files by name, and would wait on one. */
+static void refuse_pipe(lua_State *L, figure *f, const mq_atomic_file *a, const char *field)
+{
+    struct stat st;
+    if (!a->f || a->temp || fstat(fileno(a->f), &st) != 0 || !S_ISFIFO(st.st_mode))
+        return;
+    const char *path = a->path;
+    abandon(f);
+    luaL_error(L, "%s: %s: expected a regular file or a device, got the pipe '%s' (gnuplot "
+                  "opens the plot's files by name)", f->fn, field, path);
+}
+
+/* The file that target names, its directory's links resolved, into buf
+ * (len bytes): 0, or -1 when its directory cannot be resolved. */
+static int resolved_name(const char *target, char *buf, size_t len)
+{
+    const char *slash = strrchr(target, '/');
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - target) + (slash == target) : 1,
+             slash ? target : ".");
+    char *real = realpath(dir, NULL);
+    if (!real)
+        return -1;
+    snprintf(buf, len, "%s/%s", real, slash ? slash + 1 : target);
+    free(real);
+    return 0;
+}
+
+/* True when the targets of a and b (their links followed) are one file:
+ * the same device and inode when both exist, the same resolved name when
+ * neither does. */
+static int same_target(const mq_atomic_file *a, const mq_atomic_file *b)
+{
+    const char *ta = a->real ? a->real : a->path, *tb = b->real ? b->real : b->path;
+    struct stat sa, sb;
+    int ea = stat(ta, &sa) == 0, eb = stat(tb, &sb) == 0;
+    if (ea || eb)
+        return ea && eb && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    char na[8192], nb[8192];
+    return resolved_name(ta, na, sizeof na) == 0 && resolved_name(tb, nb, sizeof nb) == 0 &&
+           strcmp(na, nb) == 0;
+}
+
 /* Check that gnuplot can run and the plot file be written, then open the
- * CSV (a temporary file when none is named). */
+ * CSV (a temporary file when none is named), refusing a CSV that is the
+ * plot file under another name. */
 static FILE *open_csv(lua_State *L, figure *f)
 {
     if (!gnuplot_on_path())
@@ -233,13 +287,21 @@ static FILE *open_csv(lua_State *L, figure *f)
     mq_error err;
     /* gnuplot draws into a temporary file beside the plot's (on standard
      * output when it cannot write it): it replaces the plot when all went well */
-    if (f->file && (mq_atomic_open(&f->plot, f->file, &err) != MQ_OK ||
-                    mq_atomic_close(&f->plot, &err) != MQ_OK))
+    if (f->file && mq_atomic_open(&f->plot, f->file, &err) != MQ_OK)
+        luaL_error(L, "%s: file: %s", f->fn, write_error(&err));
+    refuse_pipe(L, f, &f->plot, "file");
+    if (f->file && mq_atomic_close(&f->plot, &err) != MQ_OK)
         luaL_error(L, "%s: file: %s", f->fn, write_error(&err));
     if (f->csv) {
         if (mq_atomic_open(&f->data, f->csv, &err) != MQ_OK) {
             mq_atomic_abort(&f->plot);
             luaL_error(L, "%s: csv: %s", f->fn, write_error(&err));
+        }
+        refuse_pipe(L, f, &f->data, "csv");
+        if (f->file && same_target(&f->plot, &f->data)) {
+            abandon(f);
+            luaL_error(L, "%s: csv: expected a file other than the plot's, got '%s', which "
+                          "names the plot file '%s'", f->fn, f->csv, f->file);
         }
         return f->data.f;
     }
@@ -277,16 +339,6 @@ static void put_data(FILE *gp, const figure *f)
 {
     put_string(gp, f->data.temp ? f->data.temp : f->csv);
     fputs(" skip 1", gp);
-}
-
-/* Give up the plot and data files being written (the old ones stay), and
- * remove a temporary CSV. */
-static void abandon(figure *f)
-{
-    mq_atomic_abort(&f->plot);
-    mq_atomic_abort(&f->data);
-    if (f->temp)
-        remove(f->csv);
 }
 
 /* Give up the figure whose CSV is being written to csv, and raise err. */

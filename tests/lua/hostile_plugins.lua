@@ -9,9 +9,9 @@
 -- 10^6 terms from a one-term array (after a fit or a load), without its
 -- degrees or coefficients, with a negative degree or a NaN coefficient,
 -- a save beyond its buffer or of no bytes. Each is refused by the fit, the
--- load or the query, naming wild_fit and what it gave; answers within
--- rounding of their range are clipped into it. What was made before still
--- works.
+-- load or the query (a plot too, which gives its files up), naming wild_fit
+-- and what it gave; answers within rounding of their range are clipped
+-- into it. What was made before still works.
 local check = require "check"
 local refused = check.refused
 local dir = assert(os.getenv("MAVUQ_TEST_PLUGINS"), "MAVUQ_TEST_PLUGINS names the plugins")
@@ -107,6 +107,15 @@ refused({ "uq.pce", "wild_fit: gave degree -3 of germ 1 in term 1 for output y; 
 refused({ "uq.pce", "wild_fit: gave the coefficient nan of term 1 for output y; expected finite "
           .. "coefficients" }, wild, "nan_coefficient")
 
+-- a plan beyond what an ensemble may be given; a text cut at its buffer
+refused({ "uq.pce", "wild_fit: gave the plan of 2147483647 samples and level 0; expected 0 to "
+          .. "100000000 samples" }, uq.pce, f, { xi }, { method = "wild_fit", mode = "wild_plan" })
+uq.quiet(true)
+local planned = uq.pce(f, { xi }, { method = "wild_fit", mode = "long_warning", samples = 10 })
+uq.quiet(false)
+assert(#planned.warning == 511 and planned.warning == string.rep("w", 511),
+       "an unterminated warning is cut at its buffer")
+
 -- refused by the query: NaN away from the origin, wherever a query draws
 local far = wild("nan_away_from_origin")
 assert(far:mean("y") == 1 and far:var("y") == 0, "its own moments stand")
@@ -147,6 +156,20 @@ local path = dir .. "/huge.h5"
 assert(wild("load_huge_expansion"):save(path) == path)
 refused({ "uq.load", "wild_fit: gave an expansion of 1000000 terms in 1 germs for output y" },
         uq.load, path)
+-- a plot that meets a refused answer while it writes its CSV gives its files up
+local series = uq.scenario { plant = uq.plant.quadrotor { rotor_speeds = { hover, hover, hover, hover } },
+                             controller = ol, duration = 0.2, floor = -1e6,
+                             disturbance = uq.disturbance.sine_gust { amplitude = { 0.1 * xi, 0, 0 } } }
+  :surrogate { method = "wild_fit", mode = "sobol_five", samples = 10, outputs = { "rx" } }
+if os.execute("command -v gnuplot > /dev/null") then
+  refused({ "uq.plot.sobol: wild_fit: gave the Sobol indices first 5 and total 5 of input at for "
+            .. "output rx at t = 0" }, uq.plot.sobol,
+          { result = series, output = "rx", csv = dir .. "/sobol.csv", file = dir .. "/sobol.svg" })
+  local listing = io.popen("ls -A " .. dir):read("a")
+  assert(not listing:find("sobol", 1, true), "files left behind: " .. listing)
+else
+  print("hostile_plugins: gnuplot not on PATH, the plot's refusal not checked")
+end
 os.execute("rm -rf " .. dir)
 
 assert(before.status == "completed" and #before:times() == 11, "the run made before")

@@ -6,10 +6,13 @@
  * NaN, a first order above the total (or above 1 within rounding), whose
  * expansion claims 10^6 terms of a one-term array, lacks its degrees or
  * coefficients, has a negative degree or a NaN coefficient, or whose save
- * gives more bytes than its buffer holds, or none. In the other modes it is
+ * gives more bytes than its buffer holds, or none, whose plan asks for
+ * INT_MAX samples with a text that is not terminated, or whose fit's
+ * warning is not terminated. In the other modes it is
  * the constant 1 (mean 1, variance 0, indices 0, the one-term expansion
  * 1), saved as its mode; load_huge_expansion saves as one and loads back
  * as huge_expansion. */
+#include <limits.h>
 #include <math.h>
 #include <string.h>
 
@@ -19,7 +22,8 @@ enum {
     SILENT, GARBAGE, NAN_EVAL, NAN_MOMENTS, NEGATIVE_VARIANCE, ROUNDED_VARIANCE,
     NAN_AWAY_FROM_ORIGIN, SOBOL_FIVE, SOBOL_NEGATIVE, SOBOL_NAN, FIRST_ABOVE_TOTAL,
     ROUNDED_SOBOL, HUGE_EXPANSION, NULL_DEGREES, NULL_COEFFICIENTS, NEGATIVE_DEGREE,
-    NAN_COEFFICIENT, SAVE_OVERFLOW, SAVE_EMPTY, LOAD_HUGE_EXPANSION, MODES
+    NAN_COEFFICIENT, SAVE_OVERFLOW, SAVE_EMPTY, LOAD_HUGE_EXPANSION, WILD_PLAN,
+    LONG_WARNING, MODES
 };
 
 static const mq_param options[] = {
@@ -27,7 +31,7 @@ static const mq_param options[] = {
       "silent|garbage|nan_eval|nan_moments|negative_variance|rounded_variance|"
       "nan_away_from_origin|sobol_five|sobol_negative|sobol_nan|first_above_total|"
       "rounded_sobol|huge_expansion|null_degrees|null_coefficients|negative_degree|"
-      "nan_coefficient|save_overflow|save_empty|load_huge_expansion",
+      "nan_coefficient|save_overflow|save_empty|load_huge_expansion|wild_plan|long_warning",
       "how it misbehaves" },
 };
 
@@ -47,11 +51,24 @@ static wild *new_self(int mode, int d)
     return self;
 }
 
+static int plan(const mq_component *component, const mq_value *opt, const mq_fit_data *data,
+                mq_fit_plan *out, char *err, size_t errlen)
+{
+    (void)component, (void)data, (void)err, (void)errlen;
+    if ((int)opt[0].v[0] != WILD_PLAN)
+        return 0;
+    out->min_samples = INT_MAX;
+    memset(out->what, 'w', sizeof out->what);
+    return 0;
+}
+
 static void *fit(const mq_component *component, const mq_value *opt, const mq_fit_data *data,
                  mq_fit_report *report, char *err, size_t errlen)
 {
-    (void)component, (void)report;
+    (void)component;
     int mode = (int)opt[0].v[0];
+    if (mode == LONG_WARNING)
+        memset(report->warning, 'w', sizeof report->warning); /* not terminated */
     if (mode == SILENT)
         return NULL;
     if (mode == GARBAGE) {
@@ -134,7 +151,7 @@ static void *load(const mq_component *component, const mq_value *opt, const mq_f
 }
 
 static const mq_surrogate_ops ops = {
-    .size = sizeof ops, .family = "wild", .fit = fit, .eval = eval, .moments = moments,
+    .size = sizeof ops, .family = "wild", .plan = plan, .fit = fit, .eval = eval, .moments = moments,
     .sobol = sobol, .expansion = expansion, .save = save, .load = load,
 };
 

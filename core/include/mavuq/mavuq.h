@@ -272,7 +272,8 @@ MQ_API double mq_run_metric_value(const mq_run *run, int i);
 /* Flags of the CSV writers. */
 /* ---- files written whole or not at all ---------------------------------- */
 
-/* A file being written: f takes the bytes; path is the target. */
+/* A file being written: f takes the bytes; path is the target (NULL once
+ * a is committed or given up). */
 typedef struct {
     FILE *f;
     const char *path;
@@ -282,14 +283,17 @@ typedef struct {
 
 /* Start writing path (which must outlive a): into a temporary file in its
  * directory, or in place when path exists and is not a regular file (a
- * device or a pipe). A symbolic link to a file is followed: the file it
- * points to is replaced, in its own directory, and the link stays. The new
- * file gets the permissions of the one it replaces (of a new file under
- * the umask otherwise). An error names path and why. */
+ * device or a pipe, opened without blocking: a pipe no process reads is
+ * an error at once). A symbolic link is followed, dangling or not: the
+ * file it names is replaced or created, in its own directory, and the link
+ * stays; a loop of links is an error. The new file gets the permissions of
+ * the one it replaces (of a new file under the umask otherwise). From here
+ * until a is committed or given up, SIGXFSZ is ignored (a file-size limit
+ * is then a write error). An error names path and why. */
 MQ_API mq_errcode mq_atomic_open(mq_atomic_file *a, const char *path, mq_error *err);
 /* Flush, sync and close what was written (a->temp, when not NULL, then
  * holds it whole, for another program to read); on failure the temporary
- * file is removed and the error says why. */
+ * file is removed, a is given up and the error says why. */
 MQ_API mq_errcode mq_atomic_close(mq_atomic_file *a, mq_error *err);
 /* Close a if it is open, then put what was written in place of path
  * (rename); on any failure path is as it was, the temporary file is

@@ -600,7 +600,8 @@ typedef struct mq_surrogate mq_surrogate;
 /* What method needs for options in the space of d germs (see
  * mq_fit_plan); a method without a plan needs nothing the host can plan
  * (all zero). space may be NULL when the plan is asked before a study
- * exists. */
+ * exists. MQ_ERR_MODEL when the method plans more than 10^8 samples or a
+ * level above 30 (or below 0); its text is cut at its buffer. */
 MQ_API mq_errcode mq_surrogate_plan(const mq_component *method, const mq_params *options,
                                     const mq_space *space, int d, const mq_germ *germs,
                                     mq_fit_plan *out, mq_error *err);
