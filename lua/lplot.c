@@ -300,6 +300,9 @@ static FILE *open_csv(lua_State *L, figure *f)
         refuse_pipe(L, f, &f->data, "csv");
         if (f->file && same_target(&f->plot, &f->data)) {
             abandon(f);
+            if (strcmp(f->csv, f->file) == 0)
+                luaL_error(L, "%s: csv: expected a file other than the plot's, got '%s' for "
+                              "both", f->fn, f->csv);
             luaL_error(L, "%s: csv: expected a file other than the plot's, got '%s', which "
                           "names the plot file '%s'", f->fn, f->csv, f->file);
         }
