@@ -62,6 +62,15 @@ mavuq_c_test(test_copula)
 mavuq_c_test(test_moments)
 mavuq_c_test(test_study_file)
 target_link_libraries(test_study_file PRIVATE PkgConfig::HDF5)
+# Crafted study files, each refused naming the object or loaded as its
+# base; HDF5's allocations on the error paths of damaged files are left
+# out of the leak check, as for lua_study_damage below.
+mavuq_c_test(test_study_corpus)
+target_link_libraries(test_study_corpus PRIVATE PkgConfig::HDF5)
+if(MAVUQ_SANITIZE)
+  set_tests_properties(test_study_corpus PROPERTIES ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_hdf5.supp")
+endif()
 target_compile_definitions(test_surrogate PRIVATE
   QUADRATIC_PLUGIN="$<TARGET_FILE:test_plugin_quadratic>"
   QUADRATIC51_PLUGIN="$<TARGET_FILE:test_plugin_quadratic51>"
@@ -103,14 +112,18 @@ endforeach()
 # Fault injection on study files. HDF5 1.10 keeps memory on the error paths
 # of damaged files: under the sanitizers its allocations are left out of
 # the leak check (lsan_hdf5.supp), every memory error still stops the test.
+# The bit flips over every kind of study file (fewer under the sanitizers,
+# MAVUQ_SANITIZED; scripts/study_flips.sh runs many more). The suppressed
+# allocations are told by the frame that called malloc, which the fast
+# unwinder gives: the slow one made the test ten times slower.
 add_test(NAME lua_study_damage COMMAND mavuq_shell ${_lua_dir}/study_damage.lua)
 set(_damage_env "LUA_PATH=${_lua_dir}/?.lua")
 if(MAVUQ_SANITIZE)
-  list(APPEND _damage_env
-    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0"
+  list(APPEND _damage_env "MAVUQ_SANITIZED=1"
+    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1"
     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_hdf5.supp")
 endif()
-set_tests_properties(lua_study_damage PROPERTIES ENVIRONMENT "${_damage_env}")
+set_tests_properties(lua_study_damage PROPERTIES ENVIRONMENT "${_damage_env}" TIMEOUT 300)
 
 # MPI ensembles: the Lua test starts mpirun -n 2 itself (as root, which Open
 # MPI refuses unless told so: CI runs as root).

@@ -11,45 +11,9 @@
 
 #include "check.h"
 #include "mavuq/uq.h"
+#include "study_fixture.h"
 
-enum { N = 7, D = 2, T = 3 };
-
-static mq_result *make_result(mq_study **out)
-{
-    mq_dist in[D] = { { MQ_DIST_NORMAL, 1, 2, 0, 0, MQ_GERM_NORMAL },
-                      { MQ_DIST_UNIFORM, 0, 1, 0, 0, MQ_GERM_NORMAL } };
-    mq_germ g[D] = { MQ_GERM_NORMAL, MQ_GERM_UNIFORM };
-    mq_error err;
-    mq_design d;
-    CHECK(mq_design_sample(MQ_DESIGN_LHS, g, D, N, 3, &d, &err) == MQ_OK, "%s", err.msg);
-    const char *series[1] = { "y" }, *scalars[1] = { "m" }, *units[1] = { "m" };
-    double times[T] = { 0, 0.5, 1 };
-    mq_study_shape shape = { T, times, 1, series, units, 1, scalars, NULL, in, NULL, NULL };
-    mq_study *s = mq_study_new(&d, &shape, 1e9, &err);
-    CHECK(s != NULL, "%s", err.msg);
-    for (int i = 0; i < N; i++) {
-        const double *xi = mq_study_point(s, i);
-        double y[T + 1] = { xi[0], xi[0] + xi[1], xi[0] * xi[1], 10 * i };
-        if (i == 2)
-            mq_study_fail(s, i, "a reason");
-        else if (i != 4) /* 4 stays pending */
-            mq_study_set(s, i, y);
-    }
-    mq_design_free(&d);
-    *out = s;
-    return mq_result_new(s, NULL, &err);
-}
-
-/* Read dataset name of the file at path as doubles (n of them) into v. */
-static void read_doubles(const char *path, const char *name, double *v)
-{
-    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    hid_t set = H5Dopen2(f, name, H5P_DEFAULT);
-    CHECK(set >= 0 && H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) >= 0,
-          "read %s", name);
-    H5Dclose(set);
-    H5Fclose(f);
-}
+enum { N = FIXTURE_N, D = FIXTURE_D, T = FIXTURE_T };
 
 static void set_version(const char *path, int version)
 {
@@ -68,16 +32,16 @@ int main(void)
     snprintf(path, sizeof path, "%s/s.h5", dir);
     snprintf(plain, sizeof plain, "%s/plain.h5", dir);
     mq_study *s;
-    mq_result *r = make_result(&s);
+    mq_result *r = fixture_montecarlo(&s);
     mq_error err;
     mq_study_info info = { "a test", NULL, NULL, 0, 0, NULL };
     CHECK(mq_result_save(r, path, &info, &err) == MQ_OK, "%s", err.msg);
 
     /* another program's view */
     double values[N * (T + 1)], points[N * D], state[N];
-    read_doubles(path, "/outputs/values", values);
-    read_doubles(path, "/design/points", points);
-    read_doubles(path, "/outputs/state", state);
+    fixture_read_doubles(path, "/outputs/values", values);
+    fixture_read_doubles(path, "/design/points", points);
+    fixture_read_doubles(path, "/outputs/state", state);
     for (int i = 0; i < N; i++) {
         CHECK(state[i] == mq_study_state(s, i), "state %d: %g", i, state[i]);
         for (int k = 0; k < D; k++)
