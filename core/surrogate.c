@@ -61,7 +61,8 @@ struct mq_surrogate {
     mq_fit_report report;
     double *draws;      /* MQ_SURROGATE_DRAWS x d germ points, for the default moments */
     double *pairs;      /* MQ_SURROGATE_DRAWS / 2 points of 2d germs, for the default Sobol */
-    double *validation; /* nout errors of the default cross-validation */
+    double *validation; /* nout errors: the method's own, checked, or the default
+                           cross-validation's */
     expansion_terms *terms; /* nout expansions, checked (NULL: the method has none) */
 };
 
@@ -396,10 +397,33 @@ static mq_errcode keep_expansions(mq_surrogate *s, mq_error *err)
     return rc;
 }
 
+/* Check and keep every output's validation error, when the method gives
+ * its own: at least 0 (clipped from within rounding), or NaN for none. */
+static mq_errcode keep_validations(mq_surrogate *s, mq_error *err)
+{
+    double (*validation)(void *, int) = OP(s, validation);
+    if (!validation || s->nout < 1)
+        return MQ_OK;
+    s->validation = malloc(sizeof(double) * (size_t)s->nout);
+    if (!s->validation)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    for (int o = 0; o < s->nout; o++) {
+        double v = validation(s->self, o);
+        s->validation[o] = v > 0 ? v : isnan(v) ? v : 0;
+        if (isnan(v) || (isfinite(v) && v >= -ROUNDING))
+            continue;
+        char gave[64], text[32];
+        mq_format_number(v, text, sizeof text);
+        snprintf(gave, sizeof gave, "the validation error %s", text);
+        return refuse(s, o, gave, "a number of at least 0, or NaN for none", err);
+    }
+    return MQ_OK;
+}
+
 /* MQ_OK when s answers what the host reads of it without asking again:
  * finite values at the germs' origin and, by its own op, moments, for
- * every output; its expansions (kept). Else an error naming the method,
- * the output and what it gave. */
+ * every output; its expansions and own validation errors (kept). Else an
+ * error naming the method, the output and what it gave. */
 static mq_errcode check_answers(mq_surrogate *s, mq_error *err)
 {
     double *at = malloc(sizeof(double) * (size_t)(s->nout > 0 ? s->nout : 1));
@@ -412,6 +436,8 @@ static mq_errcode check_answers(mq_surrogate *s, mq_error *err)
     }
     if (rc == MQ_OK)
         rc = keep_expansions(s, err);
+    if (rc == MQ_OK)
+        rc = keep_validations(s, err);
     free(at);
     free(origin);
     return rc;
@@ -678,10 +704,7 @@ static void cross_validate(mq_surrogate *s)
 
 double mq_surrogate_validation(mq_surrogate *s, int k)
 {
-    double (*validation)(void *, int) = OP(s, validation);
-    if (validation)
-        return validation(s->self, k);
-    if (!s->validation)
+    if (!s->validation && !OP(s, validation))
         cross_validate(s);
     return s->validation ? s->validation[k] : NAN;
 }
@@ -879,7 +902,8 @@ mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *opt
         return NULL;
     if (report) {
         s->report.condition = report->condition;
-        snprintf(s->report.warning, sizeof s->report.warning, "%s", report->warning);
+        snprintf(s->report.warning, sizeof s->report.warning, "%.*s",
+                 (int)sizeof report->warning - 1, report->warning); /* terminated or not */
     }
     void *(*load)(const mq_component *, const mq_value *, const mq_fit_data *, const void *,
                   size_t, char *, size_t) = OP(s, load);

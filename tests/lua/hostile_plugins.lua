@@ -8,7 +8,8 @@
 -- indices of 5, -1, NaN or a first order above the total, an expansion of
 -- 10^6 terms from a one-term array (after a fit or a load), without its
 -- degrees or coefficients, with a negative degree or a NaN coefficient,
--- a save beyond its buffer or of no bytes. Each is refused by the fit, the
+-- a negative validation error, a plan beyond an ensemble's caps, a save
+-- beyond its buffer or of no bytes. Each is refused by the fit, the
 -- load or the query (a plot too, which gives its files up), naming wild_fit
 -- and what it gave; answers within rounding of their range are clipped
 -- into it. What was made before still works.
@@ -106,6 +107,8 @@ refused({ "uq.pce", "wild_fit: gave degree -3 of germ 1 in term 1 for output y; 
           .. "degrees 0 to 1000" }, wild, "negative_degree")
 refused({ "uq.pce", "wild_fit: gave the coefficient nan of term 1 for output y; expected finite "
           .. "coefficients" }, wild, "nan_coefficient")
+refused({ "uq.pce", "wild_fit: gave the validation error -1 for output y; expected a number of "
+          .. "at least 0, or NaN for none" }, wild, "negative_validation")
 
 -- a plan beyond what an ensemble may be given; a text cut at its buffer
 refused({ "uq.pce", "wild_fit: gave the plan of 2147483647 samples and level 0; expected 0 to "

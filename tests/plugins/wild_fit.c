@@ -8,9 +8,10 @@
  * coefficients, has a negative degree or a NaN coefficient, or whose save
  * gives more bytes than its buffer holds, or none, whose plan asks for
  * INT_MAX samples with a text that is not terminated, or whose fit's
- * warning is not terminated. In the other modes it is
+ * warning is not terminated, or whose validation error is -1. In the
+ * other modes it is
  * the constant 1 (mean 1, variance 0, indices 0, the one-term expansion
- * 1), saved as its mode; load_huge_expansion saves as one and loads back
+ * 1, no validation error: NaN), saved as its mode; load_huge_expansion saves as one and loads back
  * as huge_expansion. */
 #include <limits.h>
 #include <math.h>
@@ -23,7 +24,7 @@ enum {
     NAN_AWAY_FROM_ORIGIN, SOBOL_FIVE, SOBOL_NEGATIVE, SOBOL_NAN, FIRST_ABOVE_TOTAL,
     ROUNDED_SOBOL, HUGE_EXPANSION, NULL_DEGREES, NULL_COEFFICIENTS, NEGATIVE_DEGREE,
     NAN_COEFFICIENT, SAVE_OVERFLOW, SAVE_EMPTY, LOAD_HUGE_EXPANSION, WILD_PLAN,
-    LONG_WARNING, MODES
+    LONG_WARNING, NEGATIVE_VALIDATION, MODES
 };
 
 static const mq_param options[] = {
@@ -31,7 +32,8 @@ static const mq_param options[] = {
       "silent|garbage|nan_eval|nan_moments|negative_variance|rounded_variance|"
       "nan_away_from_origin|sobol_five|sobol_negative|sobol_nan|first_above_total|"
       "rounded_sobol|huge_expansion|null_degrees|null_coefficients|negative_degree|"
-      "nan_coefficient|save_overflow|save_empty|load_huge_expansion|wild_plan|long_warning",
+      "nan_coefficient|save_overflow|save_empty|load_huge_expansion|wild_plan|long_warning|"
+      "negative_validation",
       "how it misbehaves" },
 };
 
@@ -113,6 +115,12 @@ static void sobol(void *self, int k, double *first, double *total)
     total[0] = mode == FIRST_ABOVE_TOTAL ? 0.4 : mode == ROUNDED_SOBOL ? 1 + 1e-13 : first[0];
 }
 
+static double validation(void *self, int k)
+{
+    (void)k;
+    return ((const wild *)self)->mode == NEGATIVE_VALIDATION ? -1 : NAN;
+}
+
 static const int zero_degrees[8], negative_degrees[8] = { -3 };
 static const double one[1] = { 1 }, not_a_number[1] = { NAN };
 
@@ -152,7 +160,7 @@ static void *load(const mq_component *component, const mq_value *opt, const mq_f
 
 static const mq_surrogate_ops ops = {
     .size = sizeof ops, .family = "wild", .plan = plan, .fit = fit, .eval = eval, .moments = moments,
-    .sobol = sobol, .expansion = expansion, .save = save, .load = load,
+    .sobol = sobol, .validation = validation, .expansion = expansion, .save = save, .load = load,
 };
 
 static const mq_component wild_fit = {

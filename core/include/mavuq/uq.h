@@ -609,8 +609,9 @@ MQ_API mq_errcode mq_surrogate_plan(const mq_component *method, const mq_params 
  * done samples of study (kept referenced). Refuses a study without a done
  * sample, a quadrature method on a sampling design or with a sample
  * missing, whatever the method refuses (its message), and a fit whose
- * answers are refused (its values at the germs' origin, its own moments,
- * its expansions; see below), naming the method and what it gave. */
+ * answers are refused (its values at the germs' origin, its own moments
+ * and validation errors, its expansions; see below), naming the method
+ * and what it gave. */
 MQ_API mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *options,
                                       mq_study *study, mq_error *err);
 MQ_API void mq_surrogate_free(mq_surrogate *s);
@@ -633,7 +634,9 @@ MQ_API mq_errcode mq_surrogate_moments(mq_surrogate *s, int k, double *mean, dou
                                        mq_error *err);
 MQ_API mq_errcode mq_surrogate_sobol(mq_surrogate *s, int k, double *first, double *total,
                                      mq_error *err);
-/* The validation error of output k. */
+/* The validation error of output k: the method's own, asked once after
+ * the fit or the load and checked then (at least 0, or NaN for none), or
+ * the default cross-validation's. */
 MQ_API double mq_surrogate_validation(mq_surrogate *s, int k);
 /* True when the validation error is the method's own (leave-one-out for
  * the PCE regression), false when it is the default cross-validation. */
