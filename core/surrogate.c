@@ -334,7 +334,8 @@ static mq_errcode check_indices(const mq_surrogate *s, int k, double *first, dou
 /* MQ_OK when output k's expansion, P terms of degrees deg and
  * coefficients c as the method gave them, is one the host can read: at
  * most MAX_TERMS terms and MAX_DEGREES degrees, arrays given for its
- * terms, degrees 0 to MAX_DEGREE, finite coefficients. */
+ * terms, degrees 0 to MAX_DEGREE, finite coefficients whose squares sum
+ * to a finite number. */
 static mq_errcode check_expansion(const mq_surrogate *s, int k, int P, const int *deg,
                                   const double *c, mq_error *err)
 {
@@ -350,6 +351,7 @@ static mq_errcode check_expansion(const mq_surrogate *s, int k, int P, const int
                  !deg ? "degrees" : "coefficients");
         return refuse(s, k, gave, "both arrays", err);
     }
+    double squares = 0; /* the expansion's variance and its shares are sums of them */
     for (int j = 0; j < P; j++) {
         for (int i = 0; i < s->d; i++) {
             int a = deg[(size_t)j * (size_t)s->d + (size_t)i];
@@ -359,11 +361,13 @@ static mq_errcode check_expansion(const mq_surrogate *s, int k, int P, const int
             snprintf(expected, sizeof expected, "degrees 0 to %d", MAX_DEGREE);
             return refuse(s, k, gave, expected, err);
         }
-        if (!isfinite(c[j])) {
+        squares += c[j] * c[j];
+        if (!isfinite(squares)) {
             char v[32];
             mq_format_number(c[j], v, sizeof v);
             snprintf(gave, sizeof gave, "the coefficient %s of term %d", v, j + 1);
-            return refuse(s, k, gave, "finite coefficients", err);
+            return refuse(s, k, gave, "finite coefficients whose squares sum to a finite "
+                          "number", err);
         }
     }
     return MQ_OK;

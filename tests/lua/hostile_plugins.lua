@@ -106,7 +106,7 @@ refused({ "uq.pce", "wild_fit: gave an expansion of 1 terms without its coeffici
 refused({ "uq.pce", "wild_fit: gave degree -3 of germ 1 in term 1 for output y; expected "
           .. "degrees 0 to 1000" }, wild, "negative_degree")
 refused({ "uq.pce", "wild_fit: gave the coefficient nan of term 1 for output y; expected finite "
-          .. "coefficients" }, wild, "nan_coefficient")
+          .. "coefficients whose squares sum to a finite number" }, wild, "nan_coefficient")
 refused({ "uq.pce", "wild_fit: gave the validation error -1 for output y; expected a number of "
           .. "at least 0, or NaN for none" }, wild, "negative_validation")
 
