@@ -3,7 +3,11 @@
  * parameter checks of the distributions beyond the normal, uniform and
  * lognormal: their germs and polynomials are their own (family.c). The
  * quantiles of beta and gamma invert their regularized incomplete functions
- * by bisection, to the last bits.
+ * by bisection, to the last bits. A truncated normal in a tail (both bounds
+ * on one side of mu) works with the upper tail Q = 1 - Phi relative to its
+ * value at the near bound, through the Mills ratio Q / phi, so that
+ * [8.5, 9] or [30, 31] sigmas lose no digits to Phi(b) - Phi(a); its mean
+ * and variance are sums over the density relative to the near bound.
  *
  *   beta(alpha, beta, a, b)        on [a, b]
  *   gamma(k, theta)                shape k, scale theta
@@ -12,10 +16,16 @@
  *   weibull(k, lambda)             shape k, scale lambda
  *   loguniform(a, b)               log x uniform on [log a, log b], 0 < a < b
  */
+#include <float.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "distributions.h"
+
+#define SQRT_2PI 2.50662827463100050242
+#define SQRT1_2 0.70710678118654752440
 
 /* Phi(z), through the germ CDF. */
 static double normal_cdf(double z)
@@ -102,6 +112,174 @@ static double incomplete_gamma(double a, double x)
     return fmax(0, 1 - front * h);
 }
 
+/* ---- the truncated normal ------------------------------------------------ */
+
+/* The Mills ratio R(x) = Q(x) / phi(x) of the standard normal for x >= 0:
+ * below 3 from erfc, with exp(x^2 / 2) of x^2 split exactly in two (its
+ * rounding would cost x^2 ulps); from 3 on by the continued fraction
+ * 1 / (x + 1 / (x + 2 / (x + 3 / (x + ...)))) (modified Lentz), of 52
+ * terms at 3 and fewer beyond. */
+static double mills(double x)
+{
+    if (x < 3) {
+        double h = x * x, l = fma(x, x, -h);
+        return 0.5 * erfc(x * SQRT1_2) * exp(0.5 * h) * exp(0.5 * l) * SQRT_2PI;
+    }
+    if (isinf(x))
+        return 0;
+    const double tiny = 1e-300;
+    double f = x, c = x, dd = 0;
+    for (int n = 1; n < 200; n++) {
+        dd = x + n * dd;
+        dd = 1 / (fabs(dd) < tiny ? tiny : dd);
+        c = x + n / c;
+        c = fabs(c) < tiny ? tiny : c;
+        double del = c * dd;
+        f *= del;
+        if (fabs(del - 1) < 1e-16)
+            break;
+    }
+    return 1 / f;
+}
+
+/* A truncated normal in standard units: bounds [a, b] = (lo - mu, hi -
+ * mu) / sigma, reflected (z -> -z, flip -1) when b <= 0 so that b > 0.
+ * In a tail (a >= 0) its numbers are relative to the near bound: ra =
+ * R(a), logsb = log(Q(b) / Q(a)) and mass = 1 - Q(b) / Q(a); in the centre
+ * (a < 0 < b) pa = Phi(a), pb = Phi(b) and mass = pb - pa. */
+typedef struct {
+    double a, b;
+    int flip, tail;
+    double ra, logsb, pa, pb, mass;
+} tnorm;
+
+/* log(Q(y) / Q(a)) for y in [a, b] of a tail, ry = R(y). */
+static double tail_log_at(const tnorm *t, double y, double ry)
+{
+    if (y <= t->a)
+        return 0;
+    if (isinf(y))
+        return -INFINITY;
+    return -0.5 * (y - t->a) * (y + t->a) + log(ry / t->ra);
+}
+
+static double tail_log(const tnorm *t, double y)
+{
+    return tail_log_at(t, y, mills(y));
+}
+
+static tnorm tnorm_of(const mq_dist *d)
+{
+    tnorm t = { (d->p3 - d->p1) / d->p2, (d->p4 - d->p1) / d->p2, 1, 0, 0, 0, 0, 0, 0 };
+    if (t.b <= 0) {
+        double a = t.a;
+        t.a = -t.b;
+        t.b = -a;
+        t.flip = -1;
+    }
+    t.tail = t.a >= 0;
+    if (t.tail) {
+        t.ra = mills(t.a);
+        t.logsb = tail_log(&t, t.b);
+        t.mass = -expm1(t.logsb);
+    } else {
+        t.pa = normal_cdf(t.a);
+        t.pb = normal_cdf(t.b);
+        t.mass = t.pb - t.pa;
+    }
+    return t;
+}
+
+/* The CDF of t at the standard z. */
+static double tnorm_cdf(const tnorm *t, double z)
+{
+    if (isnan(z))
+        return NAN;
+    if (!t->tail)
+        return fmin(1, fmax(0, (normal_cdf(z) - t->pa) / t->mass));
+    double y = t->flip * z;
+    if (y <= t->a)
+        return t->flip > 0 ? 0 : 1;
+    if (y >= t->b)
+        return t->flip > 0 ? 1 : 0;
+    double ls = tail_log(t, y); /* below y: 1 - Q(y) / Q(a); above: Q(y) / Q(a) - Q(b) / Q(a) */
+    double p = t->flip > 0 ? -expm1(ls) : exp(ls) * -expm1(t->logsb - ls);
+    return fmin(1, fmax(0, p / t->mass));
+}
+
+/* The standard z where the CDF of t reaches u (v = 1 - u): in a tail by
+ * Newton's method on log(Q(y) / Q(a)), which is concave: after its first
+ * step it closes in from above, its derivative -1 / R(y). */
+static double tnorm_quantile(const tnorm *t, double u, double v)
+{
+    if (!t->tail) {
+        double p = t->pa + u * t->mass;
+        return normal_quantile(fmin(fmax(p, 1e-300), 1 - 1e-16));
+    }
+    if (t->flip < 0) { /* the reflected variable's quantile at v */
+        double w = u;
+        u = v;
+        v = w;
+    }
+    double y;
+    if (!(u > 0)) {
+        y = t->a;
+    } else if (!(v > 0)) {
+        y = t->b;
+    } else {
+        double target = u < 0.5 ? log1p(-u * t->mass) : log(v + u * exp(t->logsb));
+        y = t->a;
+        for (int it = 0; it < 100; it++) {
+            double ry = mills(y), next = y + (tail_log_at(t, y, ry) - target) * ry;
+            next = fmin(t->b, fmax(t->a, next));
+            if (!(fabs(next - y) > 2e-16 * fabs(next)))
+                break;
+            y = next;
+        }
+    }
+    return t->flip * y;
+}
+
+/* The 32-point Gauss-Legendre rule on [-1, 1] (weights of sum 1), made
+ * once. */
+static double gl_x[32], gl_w[32];
+static pthread_once_t gl_once = PTHREAD_ONCE_INIT;
+
+static void make_rule(void)
+{
+    mq_gauss_rule(MQ_GERM_UNIFORM, 32, gl_x, gl_w, NULL);
+}
+
+/* The mean of t in standard units less c, the near bound a of a tail or 0
+ * in the centre (times flip: the mean's offset from the bound that is its
+ * own), and its variance. The density relative to phi(c) at z = c + s is exp(-c s -
+ * s^2 / 2), summed by Gauss-Legendre panels over the s where it exceeds
+ * e^-60 (panels of at most e^-2.5 of decay), the variance about the mean
+ * in a second pass: no sum cancels, however far the tail. */
+static void tnorm_moments(const tnorm *t, double *mean, double *var)
+{
+    pthread_once(&gl_once, make_rule);
+    double c = t->tail ? t->a : 0;
+    double reach = 120 / (c + hypot(c, sqrt(120.0))); /* c s + s^2 / 2 = 60 */
+    double lo = fmax(t->a - c, t->tail ? 0 : -reach), hi = fmin(t->b - c, reach);
+    int panels = (int)fmin(256, fmax(1, ceil((hi - lo) / (reach / 24))));
+    double h = (hi - lo) / panels, s0 = 0, s1 = 0, s2 = 0;
+    for (int pass = 0; pass < 2; pass++)
+        for (int p = 0; p < panels; p++)
+            for (int j = 0; j < 32; j++) {
+                double s = lo + (p + 0.5) * h + 0.5 * h * gl_x[j];
+                double w = h * gl_w[j] * exp(-c * s - 0.5 * s * s);
+                if (pass == 0) {
+                    s0 += w;
+                    s1 += w * s;
+                } else {
+                    s2 += w * (s - s1 / s0) * (s - s1 / s0);
+                }
+            }
+    *mean = t->flip * (s1 / s0);
+    *var = s2 / s0;
+}
+
 /* The x in [lo, hi] where the increasing cdf(x) reaches p, by bisection. */
 static double invert(double (*cdf)(const mq_dist *, double), const mq_dist *d, double p,
                      double lo, double hi)
@@ -134,9 +312,8 @@ static double cdf(const mq_dist *d, double x)
                       : 1 - (b - x) * (b - x) / ((b - a) * (b - c));
     }
     case MQ_DIST_TRUNCNORMAL: {
-        double lo = normal_cdf((d->p3 - d->p1) / d->p2);
-        double hi = normal_cdf((d->p4 - d->p1) / d->p2);
-        return (normal_cdf((x - d->p1) / d->p2) - lo) / (hi - lo);
+        tnorm t = tnorm_of(d);
+        return tnorm_cdf(&t, (x - d->p1) / d->p2);
     }
     case MQ_DIST_WEIBULL:
         return x <= 0 ? 0 : -expm1(-pow(x / d->p2, d->p1));
@@ -169,11 +346,8 @@ double mq_transformed_quantile(const mq_dist *d, double u, double v)
         return u < f ? a + sqrt(u * (b - a) * (c - a)) : b - sqrt(v * (b - a) * (b - c));
     }
     case MQ_DIST_TRUNCNORMAL: {
-        double lo = normal_cdf((d->p3 - d->p1) / d->p2);
-        double hi = normal_cdf((d->p4 - d->p1) / d->p2);
-        double p = lo + u * (hi - lo);
-        double x = d->p1 + d->p2 * normal_quantile(fmin(fmax(p, 1e-300), 1 - 1e-16));
-        return fmin(d->p4, fmax(d->p3, x));
+        tnorm t = tnorm_of(d);
+        return fmin(d->p4, fmax(d->p3, d->p1 + d->p2 * tnorm_quantile(&t, u, v)));
     }
     case MQ_DIST_WEIBULL:
         return d->p2 * pow(-log(v), 1 / d->p1);
@@ -207,13 +381,37 @@ void mq_transformed_support(const mq_dist *d, double *lo, double *hi)
     }
 }
 
+/* Gamma(1 + 2h) / Gamma(1 + h)^2 - 1, the variance of a Weibull
+ * distribution of shape k = 1 / h over its squared mean: for small h (k >=
+ * 20) by the series of its logarithm, lgamma(1 + 2h) - 2 lgamma(1 + h) =
+ * sum over n >= 2 of (-1)^n zeta(n) (2^n - 2) h^n / n, whose terms do not
+ * cancel as Gamma(1 + 2h) - Gamma(1 + h)^2 does (all of them for k = 1e8). */
+static double weibull_spread(double h)
+{
+    if (h > 0.05)
+        return expm1(lgamma(1 + 2 * h) - 2 * lgamma(1 + h));
+    static const double zeta[] = { 0, 0, 1.6449340668482264, 1.2020569031595943,
+                                   1.0823232337111382, 1.0369277551433699, 1.0173430619844491,
+                                   1.0083492773819228, 1.0040773561979443, 1.0020083928260822,
+                                   1.0009945751278181, 1.0004941886041195, 1.0002460865533080,
+                                   1.0001227133475785, 1.0000612481350587, 1.0000305882363070,
+                                   1.0000152822594087, 1.0000076371976379, 1.0000038172932650 };
+    double sum = 0, hn = h, two = 2;
+    for (int n = 2; n < (int)(sizeof zeta / sizeof *zeta); n++) {
+        hn *= h;
+        two *= 2;
+        sum += (n % 2 ? -1 : 1) * zeta[n] * (two - 2) / n * hn;
+    }
+    return expm1(sum);
+}
+
 void mq_transformed_moments(const mq_dist *d, double *mean, double *var)
 {
     switch (d->kind) {
-    case MQ_DIST_BETA: {
-        double a = d->p1, b = d->p2, w = d->p4 - d->p3;
-        *mean = d->p3 + w * a / (a + b);
-        *var = w * w * a * b / ((a + b) * (a + b) * (a + b + 1));
+    case MQ_DIST_BETA: { /* as ratios, which hold for shapes up to 1e308 */
+        double a = d->p1, b = d->p2, w = d->p4 - d->p3, fa = a / (a + b), fb = b / (a + b);
+        *mean = d->p3 + w * fa;
+        *var = w * w * fa * (fb / (a + b + 1));
         return;
     }
     case MQ_DIST_GAMMA:
@@ -227,20 +425,17 @@ void mq_transformed_moments(const mq_dist *d, double *mean, double *var)
         return;
     }
     case MQ_DIST_TRUNCNORMAL: {
-        double al = (d->p3 - d->p1) / d->p2, be = (d->p4 - d->p1) / d->p2;
-        double z = normal_cdf(be) - normal_cdf(al);
-        double pa = exp(-al * al / 2) / sqrt(2 * 3.14159265358979323846);
-        double pb = exp(-be * be / 2) / sqrt(2 * 3.14159265358979323846);
-        double r = (pa - pb) / z;
-        double al_pa = isfinite(al) ? al * pa : 0, be_pb = isfinite(be) ? be * pb : 0;
-        *mean = d->p1 + d->p2 * r;
-        *var = d->p2 * d->p2 * (1 + (al_pa - be_pb) / z - r * r);
+        tnorm t = tnorm_of(d);
+        double m, v;
+        tnorm_moments(&t, &m, &v); /* from the near bound, which is exact */
+        *mean = (!t.tail ? d->p1 : t.flip > 0 ? d->p3 : d->p4) + d->p2 * m;
+        *var = d->p2 * d->p2 * v;
         return;
     }
     case MQ_DIST_WEIBULL: {
-        double g1 = tgamma(1 + 1 / d->p1), g2 = tgamma(1 + 2 / d->p1);
+        double g1 = tgamma(1 + 1 / d->p1);
         *mean = d->p2 * g1;
-        *var = d->p2 * d->p2 * (g2 - g1 * g1);
+        *var = d->p2 * d->p2 * g1 * g1 * weibull_spread(1 / d->p1);
         return;
     }
     case MQ_DIST_LOGUNIFORM: {
@@ -300,10 +495,11 @@ mq_errcode mq_transformed_check(const mq_dist *d, mq_error *err)
         if (isnan(d->p3) || isnan(d->p4) || !(d->p4 > d->p3))
             return mq_error_set(err, MQ_ERR_INVALID, "hi: expected a bound > lo = %g, got %g",
                                 d->p3, d->p4);
-        if (!(normal_cdf((d->p4 - d->p1) / d->p2) -
-                  normal_cdf((d->p3 - d->p1) / d->p2) > 1e-300))
-            return mq_error_set(err, MQ_ERR_INVALID, "lo, hi: expected bounds the normal "
-                                "reaches, got [%g, %g], beyond 37 sigmas of mu", d->p3, d->p4);
+        if (!(tnorm_of(d).mass > 0))
+            return mq_error_set(err, MQ_ERR_INVALID, "lo, hi: expected bounds whose interval "
+                                "has a probability under normal(%g, %g) that double precision "
+                                "holds, got [%g, %g], %g to %g sigmas from mu", d->p1, d->p2,
+                                d->p3, d->p4, (d->p3 - d->p1) / d->p2, (d->p4 - d->p1) / d->p2);
         break;
     case MQ_DIST_LOGUNIFORM:
         if ((rc = need("a", d->p1, 1, err)) || (rc = need("b", d->p2, 1, err)))
@@ -315,10 +511,32 @@ mq_errcode mq_transformed_check(const mq_dist *d, mq_error *err)
     default:
         return mq_error_set(err, MQ_ERR_INVALID, "kind: unknown distribution %d", (int)d->kind);
     }
+    /* a variance that is a normal double, and a spread of at least some hundred
+     * doubles about the mean, whose values would be one or a few otherwise */
     double mean, var;
     mq_transformed_moments(d, &mean, &var);
-    if (!isfinite(mean) || !isfinite(var))
-        return mq_error_set(err, MQ_ERR_INVALID, "parameters: expected a distribution of "
-                            "finite mean and variance, got mean %g, variance %g", mean, var);
-    return MQ_OK;
+    if (isfinite(mean) && isfinite(var) && var >= DBL_MIN && sqrt(var) >= 1e-13 * fabs(mean))
+        return MQ_OK;
+    static const char *const names[] = { [MQ_DIST_BETA] = "alpha, beta, a, b",
+                                         [MQ_DIST_GAMMA] = "k, theta",
+                                         [MQ_DIST_TRIANGULAR] = "a, c, b",
+                                         [MQ_DIST_TRUNCNORMAL] = "mu, sigma, lo, hi",
+                                         [MQ_DIST_WEIBULL] = "k, lambda",
+                                         [MQ_DIST_LOGUNIFORM] = "a, b" };
+    char given[160] = "", one[32];
+    const double p[4] = { d->p1, d->p2, d->p3, d->p4 };
+    for (int i = 0; i < (d->kind == MQ_DIST_BETA || d->kind == MQ_DIST_TRUNCNORMAL ? 4
+                         : d->kind == MQ_DIST_TRIANGULAR ? 3 : 2); i++) {
+        mq_format_number(p[i], one, sizeof one);
+        size_t at = strlen(given);
+        snprintf(given + at, sizeof given - at, "%s%s", i ? ", " : "", one);
+    }
+    if (isfinite(mean) && isfinite(var) && var >= DBL_MIN)
+        return mq_error_set(err, MQ_ERR_INVALID, "%s: expected a spread that double precision "
+                            "resolves, a standard deviation of at least 1e-13 of the mean, got "
+                            "%s: mean %g, standard deviation %g", names[d->kind], given, mean,
+                            sqrt(var));
+    return mq_error_set(err, MQ_ERR_INVALID, "%s: expected parameters of a finite mean and a "
+                        "variance > 0 in double precision, got %s: mean %g, variance %g",
+                        names[d->kind], given, mean, var);
 }

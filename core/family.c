@@ -108,7 +108,8 @@ static const double *legendre_rule(int points, const double **weights)
  * at the variable s of its panels. */
 typedef struct {
     const mq_dist *d;
-    double c; /* a shift keeping the density's exponent near 0 */
+    double c;      /* a shift keeping the density's exponent near 0 */
+    double origin; /* the physical value at s = 0 */
 } density;
 
 /* Appends the panels of width at most `width` covering [lo, hi] of the
@@ -133,14 +134,16 @@ static int add_panels(measure *m, double lo, double hi, double width, const dens
     return 0;
 }
 
-/* Truncated normal: s the standard normal variable. */
+/* Truncated normal: s the standard normal variable less c, the physical
+ * value c's bound (in a tail) or mu plus sigma s, so that s resolves the
+ * spread of 1 / c far from mu as well as the centre's. */
 static double truncnormal_value(const density *den, double s)
 {
-    return den->d->p1 + den->d->p2 * s;
+    return den->origin + den->d->p2 * s;
 }
 static double truncnormal_weight(const density *den, double s)
 {
-    return exp(-0.5 * (s - den->c) * (s + den->c));
+    return exp(-0.5 * s * (s + 2 * den->c));
 }
 /* Weibull: s = log t, t = (x / lambda)^k of unit exponential law. */
 static double weibull_value(const density *den, double s)
@@ -209,7 +212,7 @@ static int discretize(const mq_family *f, measure *m)
 static int discretize_raw(const mq_family *f, measure *m)
 {
     const mq_dist *d = &f->dist;
-    density den = { d, 0 };
+    density den = { d, 0, 0 };
     const int top = 2 * MQ_FAMILY_DEGREE + 2; /* the highest moment that matters */
     switch (d->kind) {
     case MQ_DIST_TRIANGULAR:
@@ -220,11 +223,15 @@ static int discretize_raw(const mq_family *f, measure *m)
                                           triangle_weight)
                              : 0;
     case MQ_DIST_TRUNCNORMAL: {
+        /* about its near bound c in a tail: where (s^2 - c^2) / 2 < 200, 20 sigmas in
+         * the centre, 200 / c (its exponential's scale 1 / c) far out */
         double lo = (d->p3 - d->p1) / d->p2, hi = (d->p4 - d->p1) / d->p2;
-        lo = fmax(lo, fmin(hi, 0) - 20);
-        hi = fmin(hi, fmax(lo, 0) + 20);
         den.c = lo > 0 ? lo : hi < 0 ? hi : 0;
-        return add_panels(m, lo, hi, 0.25, &den, truncnormal_value, truncnormal_weight);
+        den.origin = lo > 0 ? d->p3 : hi < 0 ? d->p4 : d->p1;
+        double reach = 400 / (fabs(den.c) + hypot(den.c, 20));
+        lo = lo > 0 ? 0 : fmax(lo - den.c, -reach);
+        hi = hi < 0 ? 0 : fmin(hi - den.c, reach);
+        return add_panels(m, lo, hi, reach / 80, &den, truncnormal_value, truncnormal_weight);
     }
     case MQ_DIST_WEIBULL:
         return add_panels(m, -50, log1p(top / d->p1) + 4, 0.1, &den, weibull_value,
@@ -310,18 +317,21 @@ static void jacobi(mq_family *f)
 {
     double A = f->dist.p2 - 1, B = f->dist.p1 - 1, alpha[MQ_FAMILY_DEGREE + 1],
            beta[MQ_FAMILY_DEGREE + 1];
+    /* as products of ratios, which neither overflow nor cancel for shapes up to
+     * 1e308; alpha[n] - alpha[0] = -4n (B - A) (A + B + n + 1) / (s (s + 2) (A + B + 2)) */
+    double ab = A + B;
     for (int n = 0; n <= MQ_FAMILY_DEGREE; n++) {
-        double s = 2.0 * n + A + B;
-        alpha[n] = n == 0 ? (B - A) / (A + B + 2) : (B * B - A * A) / (s * (s + 2));
+        double s = 2.0 * n + ab;
+        alpha[n] = n == 0 ? 0 : -4.0 * n * ((B - A) / s) * ((ab + n + 1) / (s + 2)) / (ab + 2);
         if (n == 1)
-            beta[n] = 4 * (1 + A) * (1 + B) / ((2 + A + B) * (2 + A + B) * (3 + A + B));
+            beta[n] = 4 * ((1 + A) / (2 + ab)) * ((1 + B) / (2 + ab)) / (3 + ab);
         else if (n > 1)
-            beta[n] = 4.0 * n * (n + A) * (n + B) * (n + A + B) / (s * s * (s + 1) * (s - 1));
+            beta[n] = 4.0 * n * ((n + A) / s) * ((n + B) / s) * ((n + ab) / (s + 1)) / (s - 1);
     }
     double sd = sqrt(beta[1]);
     f->b[0] = 1;
     for (int n = 0; n <= MQ_FAMILY_DEGREE; n++) {
-        f->a[n] = (alpha[n] - alpha[0]) / sd;
+        f->a[n] = alpha[n] / sd;
         if (n > 0)
             f->b[n] = sqrt(beta[n]) / sd;
     }
@@ -394,8 +404,9 @@ static mq_family *create(const mq_dist *d, const double *table, int n, mq_error 
         free(m.x);
         free(m.w);
         destroy(f);
-        mq_error_set(err, MQ_ERR_INVALID, "values: expected a distribution of positive, "
-                     "finite variance");
+        mq_error_set(err, MQ_ERR_INVALID, "%s: expected a distribution of positive, finite "
+                     "variance", !table ? "parameters" : d->kind == MQ_DIST_TABULATED
+                                                           ? "quantiles" : "values");
         return NULL;
     }
     if (rc == 0 && d->kind == MQ_DIST_BETA) {

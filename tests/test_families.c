@@ -85,6 +85,54 @@ static void truncnormal_moments(double mu, double sigma, double lo, double hi, d
     affine(t, mu, sigma, m);
 }
 
+/* The raw moments of mu + sigma Z for Z the standard normal on [lo, hi]
+ * (finite) in standard units, by Romberg integration in long double of
+ * x^j exp(-(z - c)(z + c) / 2), c the bound nearer 0: the trapezoid rule
+ * on up to 2^14 panels extrapolated by Richardson, independent of the
+ * Gauss panels of the code. */
+static void truncnormal_romberg(double mu, double sigma, double lo, double hi, double *m)
+{
+    enum { LEVELS = 15 };
+    long double c = lo > 0 ? lo : hi < 0 ? hi : 0, h = (long double)hi - lo;
+    long double sum[TOP + 1] = { 0 }, row[TOP + 1][LEVELS], next[LEVELS];
+    for (int k = 0; k < LEVELS; k++) {
+        long panels = 1L << k;
+        for (long i = k ? 1 : 0; i <= panels; i += k ? 2 : 1) { /* the new points */
+            long double z = lo + h * i / panels, x = mu + sigma * z;
+            long double xj = expl(-0.5L * (z - c) * (z + c)) * (k ? 1 : 0.5L);
+            for (int j = 0; j <= TOP; j++, xj *= x)
+                sum[j] += xj;
+        }
+        for (int j = 0; j <= TOP; j++) {
+            next[0] = sum[j] * h / panels;
+            long double four = 4;
+            for (int e = 1; e <= k; e++, four *= 4)
+                next[e] = next[e - 1] + (next[e - 1] - row[j][e - 1]) / (four - 1);
+            for (int e = 0; e <= k; e++)
+                row[j][e] = next[e];
+        }
+    }
+    for (int j = 0; j <= TOP; j++)
+        m[j] = (double)(row[j][LEVELS - 1] / row[0][LEVELS - 1]);
+}
+
+/* The mean and variance of normal(mu, sigma) on [lo, hi] in closed form,
+ * evaluated in long double: the mass Phi(b) - Phi(a) through erfcl of the
+ * tail it lies in, r = (phi(a) - phi(b)) / mass, mean mu + sigma r and
+ * variance sigma^2 (1 + (a phi(a) - b phi(b)) / mass - r^2). */
+static void truncnormal_closed(long double mu, long double sigma, long double lo,
+                               long double hi, long double *mean, long double *var)
+{
+    const long double rt2 = sqrtl(2.0L), rt2pi = sqrtl(2 * 3.14159265358979323846264338L);
+    long double a = (lo - mu) / sigma, b = (hi - mu) / sigma;
+    long double mass = a > 0 ? 0.5L * (erfcl(a / rt2) - erfcl(b / rt2))
+                             : 0.5L * (erfcl(-b / rt2) - erfcl(-a / rt2));
+    long double pa = isinf(a) ? 0 : expl(-a * a / 2) / rt2pi, pb = isinf(b) ? 0 : expl(-b * b / 2) / rt2pi;
+    long double r = (pa - pb) / mass;
+    *mean = mu + sigma * r;
+    *var = sigma * sigma * (1 + ((isinf(a) ? 0 : a * pa) - (isinf(b) ? 0 : b * pb)) / mass - r * r);
+}
+
 static void weibull_moments(double k, double lambda, double *m)
 {
     for (int j = 0; j <= TOP; j++)
@@ -199,6 +247,65 @@ static void check_quantiles(const char *name, const mq_dist *d)
     }
 }
 
+/* A truncated normal far in a tail or not: its mean and variance against
+ * the long double closed form (or, at [1000, inf), the asymptotic series of
+ * the Mills ratio R(a) = Q(a) / phi(a) = (1 - 1/a^2 + 3/a^4 - 15/a^6 +
+ * 105/a^8 ...) / a, mean 1 / R(a), variance 1 - (mean)(mean - a)), its
+ * CDF at the middle against the closed form, and its quantiles: in [lo,
+ * hi], non-decreasing, inverted by the CDF to what double resolves there. */
+static void check_truncnormal_tail(double mu, double sigma, double lo, double hi)
+{
+    char name[96];
+    snprintf(name, sizeof name, "truncnormal(%g, %g, %g, %g)", mu, sigma, lo, hi);
+    mq_dist d = { MQ_DIST_TRUNCNORMAL, mu, sigma, lo, hi, 0 };
+    mq_error err;
+    if (mq_dist_prepare(&d, &err) != MQ_OK) {
+        CHECK(0, "%s: %s", name, err.msg);
+        return;
+    }
+    long double mean, var, a = (lo - mu) / sigma;
+    if (isinf(hi) && a >= 1000) {
+        /* 1 - a R(a) = e, so 1 / R(a) - a = a e / (1 - e) without cancelling */
+        long double ia2 = 1 / (a * a), e = ia2 * (1 - ia2 * (3 - ia2 * (15 - ia2 * 105)));
+        long double over = a * e / (1 - e);
+        mean = lo + sigma * over;
+        var = sigma * sigma * (1 - (a + over) * over);
+    } else {
+        truncnormal_closed(mu, sigma, lo, hi, &mean, &var);
+    }
+    double m, v;
+    mq_dist_moments(&d, &m, &v);
+    printf("%-34s mean %.17g (want %.17Lg), variance %.17g (want %.17Lg)\n", name, m, mean, v,
+           var);
+    CHECK(fabsl(m - mean) <= 1e-14L * (fabsl(mean) + sqrtl(var)), "%s: mean %.17g, want %.17Lg",
+          name, m, mean);
+    CHECK(fabsl(v - var) <= 1e-11L * var, "%s: variance %.17g, want %.17Lg", name, v, var);
+    if (isfinite(hi)) {
+        const long double rt2 = sqrtl(2.0L);
+        long double b = (hi - mu) / sigma, z = (a + b) / 2, x = mu + sigma * z;
+        long double want = a > 0 ? (erfcl(a / rt2) - erfcl(z / rt2)) / (erfcl(a / rt2) - erfcl(b / rt2))
+                                 : (erfcl(-z / rt2) - erfcl(-a / rt2)) / (erfcl(-b / rt2) - erfcl(-a / rt2));
+        CHECK(fabsl(mq_dist_cdf(&d, (double)x) - want) <= 1e-13L, "%s: CDF(%Lg) = %.17g, want "
+              "%.17Lg", name, x, mq_dist_cdf(&d, (double)x), want);
+    }
+    double prev = -INFINITY;
+    int inside = 1, rising = 1, inverted = 1;
+    for (int i = 0; i <= 1000; i++) {
+        double u = i == 1 ? 1e-300 : i == 999 ? 1 - 0x1p-53 : i / 1000.0, q = mq_dist_quantile(&d, u);
+        inside &= q >= lo && q <= hi;
+        rising &= q >= prev;
+        double tol = 1e-12 + 8e-16 * fabs(q) / sqrt(v);
+        if (i > 0 && i < 1000 && !(fabs(mq_dist_cdf(&d, q) - u) <= tol)) {
+            CHECK(0, "%s: CDF(quantile(%.17g)) = %.17g", name, u, mq_dist_cdf(&d, q));
+            inverted = 0;
+        }
+        prev = q;
+    }
+    CHECK(inside && rising && inverted, "%s: quantiles inside %d, rising %d, inverted %d", name,
+          inside, rising, inverted);
+    mq_dist_release(&d);
+}
+
 /* A parametric distribution through its checks and family. */
 static void check_parametric(const char *name, mq_dist d, const double *m, int most)
 {
@@ -234,6 +341,29 @@ int main(void)
     truncnormal_moments(2, 1, -INFINITY, 3.5, m);
     check_parametric("truncnormal(2, 1, -inf, 3.5)",
                      (mq_dist){ MQ_DIST_TRUNCNORMAL, 2, 1, -INFINITY, 3.5, 0 }, m, 12);
+    /* in the tails, where Phi(b) - Phi(a) is 0 in double ([8.5, 9]) or all
+     * its digits cancel: against Romberg sums (standard units [30, 31] and
+     * [1000, 1000.2] shifted to [0, 1] and [0, inf)) */
+    truncnormal_romberg(0, 1, 8.5, 9, m);
+    check_parametric("truncnormal(0, 1, 8.5, 9)", (mq_dist){ MQ_DIST_TRUNCNORMAL, 0, 1, 8.5, 9, 0 },
+                     m, 20);
+    truncnormal_romberg(0, 1, -9, -8.5, m);
+    check_parametric("truncnormal(0, 1, -9, -8.5)",
+                     (mq_dist){ MQ_DIST_TRUNCNORMAL, 0, 1, -9, -8.5, 0 }, m, 20);
+    truncnormal_romberg(-30, 1, 30, 31, m);
+    check_parametric("truncnormal(-30, 1, 0, 1)", (mq_dist){ MQ_DIST_TRUNCNORMAL, -30, 1, 0, 1, 0 },
+                     m, 20);
+    truncnormal_romberg(-1000, 1, 1000, 1000.2, m);
+    check_parametric("truncnormal(-1000, 1, 0, inf)",
+                     (mq_dist){ MQ_DIST_TRUNCNORMAL, -1000, 1, 0, INFINITY, 0 }, m, 12);
+    check_truncnormal_tail(0, 1, 8.5, 9);
+    check_truncnormal_tail(0, 1, -9, -8.5);
+    check_truncnormal_tail(0, 1, 30, 31);
+    check_truncnormal_tail(0, 1, -31, -30);
+    check_truncnormal_tail(0, 1, -1, 1);
+    check_truncnormal_tail(1, 2, -0.5, 4);
+    check_truncnormal_tail(5, 0.5, 5 + 0.5 * 37, 5 + 0.5 * 38);
+    check_truncnormal_tail(0, 1, 1000, INFINITY);
     weibull_moments(1.5, 2, m);
     check_parametric("weibull(1.5, 2)", (mq_dist){ MQ_DIST_WEIBULL, 1.5, 2, 0, 0, 0 }, m, 12);
     loguniform_moments(0.5, 4, m);

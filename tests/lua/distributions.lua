@@ -7,7 +7,9 @@
 -- degree 1 in it: by projection on the 2-point Gauss rule of the germ, and
 -- by regression). Empirical distributions (from an array and from a CSV
 -- column) have the data's moments, a tabulated one those of its
--- piecewise-linear quantile function, summed here from the table.
+-- piecewise-linear quantile function, summed here from the table. Truncated
+-- normals 8.5 to 9 and 30 to 31 sigmas out have the moments of numerical
+-- integration, and their draws stay within their bounds.
 local check = require "check"
 local refused = check.refused
 local N = 1000000
@@ -26,6 +28,38 @@ local cases = {
   { uq.loguniform(1, 10, "x"), 9 / ln(10), (100 - 1) / (2 * ln(10)) - (9 / ln(10)) ^ 2,
     function(q) return 10 ^ q end },
 }
+-- truncated normals far in a tail, where Phi(b) - Phi(a) is 0 in double or
+-- cancels: their mean and variance by adaptive Simpson sums of the density
+-- relative to the near bound, exp(-(z - c)(z + c) / 2), the variance about
+-- the mean in a second sum
+local function simpson(f, a, b)
+  local function step(a, b, fa, fm, fb, whole, eps, depth)
+    local m = (a + b) / 2
+    local lm, rm = (a + m) / 2, (m + b) / 2
+    local flm, frm = f(lm), f(rm)
+    local left, right = (m - a) / 6 * (fa + 4 * flm + fm), (b - m) / 6 * (fm + 4 * frm + fb)
+    local delta = left + right - whole
+    if depth == 0 or math.abs(delta) <= 15 * eps then return left + right + delta / 15 end
+    return step(a, m, fa, flm, fm, left, eps / 2, depth - 1) +
+           step(m, b, fm, frm, fb, right, eps / 2, depth - 1)
+  end
+  local fa, fm, fb = f(a), f((a + b) / 2), f(b)
+  local whole = (b - a) / 6 * (fa + 4 * fm + fb)
+  return step(a, b, fa, fm, fb, whole, 1e-15 * math.abs(whole), 30)
+end
+local function tail_moments(mu, sigma, lo, hi)
+  local a, b = (lo - mu) / sigma, (hi - mu) / sigma
+  local c = a > 0 and a or b < 0 and b or 0
+  local g = function(z) return math.exp(-0.5 * (z - c) * (z + c)) end
+  local z0 = simpson(g, a, b)
+  local m = simpson(function(z) return (z - c) * g(z) end, a, b) / z0
+  local v = simpson(function(z) return (z - c - m) ^ 2 * g(z) end, a, b) / z0
+  return (c == a and lo or c == b and hi or mu) + sigma * m, sigma * sigma * v
+end
+for _, bounds in ipairs { { 0, 1, 8.5, 9 }, { 2, 0.5, 2 - 0.5 * 31, 2 - 0.5 * 30 } } do
+  local mean, var = tail_moments(table.unpack(bounds))
+  cases[#cases + 1] = { uq.truncnormal(bounds[1], bounds[2], bounds[3], bounds[4], "x"), mean, var }
+end
 -- an empirical distribution: the moments of its data (each of mass 1/n)
 local data, sum = {}, 0
 for i = 1, 400 do data[i] = 3 + math.sin(i) * (1 + (i % 7) / 7); sum = sum + data[i] end
@@ -58,6 +92,12 @@ for _, c in ipairs(cases) do
   local r = uq.montecarlo(function(v) return v end, { x }, { samples = N, seed = 7 })
   local m, se = r:mean("y")
   local v, sev = r:var("y")
+  if x.kind == "truncnormal" then -- every draw within the bounds
+    local low, high = math.huge, -math.huge
+    for _, y in ipairs(r:sample("y")) do low, high = math.min(low, y), math.max(high, y) end
+    assert(low >= x.lo and high <= x.hi, string.format("%s: draws in [%.17g, %.17g]", what, low,
+                                                       high))
+  end
   check.near(m, mean, 5 * se, what .. ": the draws' mean")
   check.near(v, var, 5 * sev, what .. ": the draws' variance")
   for _, q in ipairs { 0.1, 0.5, 0.9 } do
@@ -90,6 +130,24 @@ refused({ "uq.gamma", "theta", "got -1" }, uq.gamma, 1, -1)
 refused({ "uq.triangular", "c", "[0, 3]", "got 5" }, uq.triangular, 0, 5, 3)
 refused({ "uq.truncnormal", "hi", "> lo = 1", "got 0" }, uq.truncnormal, 0, 1, 1, 0)
 refused({ "uq.weibull", "k", "got nan" }, uq.weibull, 0 / 0, 1)
+-- a variance double precision cannot hold is refused naming the constructor's parameters
+refused({ "uq.gamma: k, theta:", "variance > 0", "got 2, 1e-200", "variance 0" }, uq.gamma, 2,
+        1e-200)
+refused({ "uq.weibull: k, lambda:", "variance > 0", "got 1e+200, 1" }, uq.weibull, 1e200, 1)
+refused({ "uq.beta: alpha, beta, a, b:", "variance > 0", "got 1e+308, 1e+308, 0, 1" }, uq.beta,
+        1e308, 1e308)
+refused({ "uq.beta: alpha, beta, a, b:", "a spread that double precision resolves",
+          "got 1e+150, 1e+150, 0, 1" }, uq.beta, 1e150, 1e150)
+-- a Weibull of large k: the variance lambda^2 pi^2 / (6 k^2) (1 + O(1/k)), its logarithm Gumbel
+check.near(uq.weibull(1e8, 2).var, 4 * math.pi ^ 2 / 6e16, 1e-7 * 4 * math.pi ^ 2 / 6e16,
+           "weibull(1e8, 2): variance")
+-- a truncated normal beyond what double precision resolves, and only there
+refused({ "uq.truncnormal: mu, sigma, lo, hi:", "variance > 0", "got 0, 1, 1e+200, 1e+201" },
+        uq.truncnormal, 0, 1, 1e200, 1e201)
+refused({ "uq.truncnormal: mu, sigma, lo, hi:", "a spread that double precision resolves" },
+        uq.truncnormal, 0, 1, 1e10, 1e10 + 1e-5)
+check.near(uq.truncnormal(0, 1, 1000, math.huge).var, 1e-6 - 6e-12 + 5e-17, 1e-20,
+           "truncnormal(0, 1, 1000, inf): variance 1/a^2 - 6/a^4 + 50/a^6")
 refused({ "uq.loguniform", "a", "got 0" }, uq.loguniform, 0, 1)
 refused({ "uq.triangular", "b", "got no value" }, uq.triangular, 0, 1)
 refused({ "eval", "x.x", "expected a value in [1, 3], got 5" }, function()
