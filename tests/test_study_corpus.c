@@ -1995,18 +1995,20 @@ static void semantic_cases(void)
         ATTR_S("/design", "name", "lhs"));
     run("projection_no_weights", PROJECTION, "/design", REHASHED, data_drop,
         DATA("/design/weights"));
-    /* methods relabelled */
-    run("lars_as_omp", LARS, "/surrogate", REHASHED, attr_string,
-        ATTR_S("/surrogate", "method", "omp"));
-    run("omp_as_lars", OMP, "/surrogate", REHASHED, attr_string,
-        ATTR_S("/surrogate", "method", "lars"));
+    /* methods relabelled: across state formats refused by the method's
+     * load; within one (lars and omp keep a sparse PCE, regression and
+     * projection a PCE) the file is a consistent one of the method it
+     * names, whose answers are its base's (a writer that recomputes the
+     * digests can write any file) */
+    run("lars_as_omp", LARS, SAME, REHASHED, attr_string, ATTR_S("/surrogate", "method", "omp"));
+    run("omp_as_lars", OMP, SAME, REHASHED, attr_string, ATTR_S("/surrogate", "method", "lars"));
     run("lars_as_projection", LARS, "/surrogate|/design", REHASHED, attr_string,
         ATTR_S("/surrogate", "method", "pce_projection"));
     run("lars_as_regression", LARS, "/surrogate", REHASHED, attr_string,
         ATTR_S("/surrogate", "method", "pce_regression"));
     run("regression_as_lars", REGRESSION, "/surrogate", REHASHED, attr_string,
         ATTR_S("/surrogate", "method", "lars"));
-    run("projection_as_regression", PROJECTION, "/surrogate|/design", REHASHED, attr_string,
+    run("projection_as_regression", PROJECTION, SAME, REHASHED, attr_string,
         ATTR_S("/surrogate", "method", "pce_regression"));
     run("method_unknown", REGRESSION, "/surrogate: attribute method", REHASHED, attr_string,
         ATTR_S("/surrogate", "method", "kriging"));
