@@ -162,11 +162,15 @@ static void set_constant(mq_pce *p, int k, int n, const double *y, const double 
 }
 
 /* mean_i ((y_i - yhat_i) / (1 - h_i))^2 / var(y) over n samples, var the
- * population variance (divided by n, like the mean of the numerator); 0
- * when y does not vary; NAN, undefined, when some h_i is 1 (n = P, say):
- * that sample cannot be left out. */
+ * population variance (divided by n, like the mean of the numerator); NAN,
+ * undefined, when some h_i is 1 (n = P, say, one sample of order 0): that
+ * sample cannot be left out, even when y does not vary; else 0 when y does
+ * not vary. */
 static double leave_one_out(int n, const double *y, const double *yhat, const double *h)
 {
+    for (int i = 0; i < n; i++)
+        if (1 - h[i] < LEVERAGE_GAP)
+            return NAN;
     if (is_constant(n, y))
         return 0;
     double mean = 0;
@@ -175,10 +179,7 @@ static double leave_one_out(int n, const double *y, const double *yhat, const do
     mean /= n;
     double var = 0, err = 0;
     for (int i = 0; i < n; i++) {
-        double gap = 1 - h[i];
-        if (gap < LEVERAGE_GAP)
-            return NAN;
-        double e = (y[i] - yhat[i]) / gap;
+        double e = (y[i] - yhat[i]) / (1 - h[i]);
         var += (y[i] - mean) * (y[i] - mean);
         err += e * e;
     }

@@ -35,8 +35,9 @@
 
 static const char *const FN = "uq.calibrate";
 
-/* The most residuals a calibration takes. */
-enum { ROOM_TARGETS = 100000 };
+/* The most residuals a calibration takes; the longest parameter name (an
+ * input's). */
+enum { ROOM_TARGETS = 100000, NAME_MAX_BYTES = 63 };
 
 /* What the residual callback needs. */
 typedef struct {
@@ -70,6 +71,8 @@ static void dist_bounds(const mq_dist *dist, double *lo, double *hi, double *sta
 static void read_bounds(lua_State *L, int idx, const char *name, double *lo, double *hi)
 {
     char what[96];
+    snprintf(what, sizeof what, "parameters.%s", name);
+    lua_Integer len = lbind_array_len(L, idx, FN, what);
     for (int k = 0; k < 2; k++) {
         snprintf(what, sizeof what, "parameters.%s[%d]", name, k + 1);
         lua_geti(L, idx, k + 1);
@@ -77,7 +80,7 @@ static void read_bounds(lua_State *L, int idx, const char *name, double *lo, dou
         lua_pop(L, 1);
         *(k ? hi : lo) = v;
     }
-    if (!(*lo < *hi) || !isfinite(*lo) || !isfinite(*hi) || luaL_len(L, idx) != 2)
+    if (!(*lo < *hi) || !isfinite(*lo) || !isfinite(*hi) || len != 2)
         luaL_error(L, "%s: parameters.%s: expected { lo, hi }, two finite numbers lo < hi", FN,
                    name);
 }
@@ -236,7 +239,7 @@ static int function_parameters(lua_State *L, int idx, double *lo, double *hi, do
     int d = push_sorted_keys(L, idx, "parameters", 64), names = lua_gettop(L);
     for (int j = 0; j < d; j++) {
         lua_rawgeti(L, names, j + 1);
-        const char *name = lua_tostring(L, -1);
+        const char *name = lbind_name(L, -1, FN, "parameters: name", NAME_MAX_BYTES);
         lua_gettable(L, idx);
         random_input *ri = lbind_test_random(L, -1);
         if (ri) {
@@ -255,6 +258,38 @@ static int function_parameters(lua_State *L, int idx, double *lo, double *hi, do
     return d;
 }
 
+/* Refuse a key of the table at idx (`what`, by parameter name) that is not
+ * one of the d names (the array at names): "start: no parameter 'c'
+ * (parameters: a, b)". */
+static void check_known(lua_State *L, int idx, int names, int d, const char *what)
+{
+    lua_pushnil(L);
+    while (lua_next(L, idx)) {
+        lua_pop(L, 1);
+        int known = 0;
+        for (int j = 0; j < d && !known; j++) {
+            lua_rawgeti(L, names, j + 1);
+            known = lua_rawequal(L, -1, -2);
+            lua_pop(L, 1);
+        }
+        if (known)
+            continue;
+        luaL_Buffer b;
+        luaL_buffinit(L, &b);
+        for (int j = 0; j < d; j++) {
+            lua_rawgeti(L, names, j + 1);
+            luaL_addstring(&b, j ? ", " : "");
+            luaL_addvalue(&b);
+        }
+        luaL_pushresult(&b);
+        if (lua_type(L, -2) == LUA_TSTRING)
+            luaL_error(L, "%s: %s: no parameter '%s' (parameters: %s)", FN, what,
+                       lua_tostring(L, -2), lua_tostring(L, -1));
+        luaL_error(L, "%s: %s: expected parameters by name, got a %s key (parameters: %s)", FN,
+                   what, luaL_typename(L, -2), lua_tostring(L, -1));
+    }
+}
+
 /* Override the starts by name from the table at idx (start), each within
  * its bounds. */
 static void read_starts(lua_State *L, int idx, int names, int d, const double *lo,
@@ -263,6 +298,7 @@ static void read_starts(lua_State *L, int idx, int names, int d, const double *l
     if (lua_isnoneornil(L, idx))
         return;
     lbind_check_table(L, idx, FN, "start");
+    check_known(L, idx, names, d, "start");
     for (int j = 0; j < d; j++) {
         lua_rawgeti(L, names, j + 1);
         const char *name = lua_tostring(L, -1);
@@ -283,10 +319,14 @@ static void read_starts(lua_State *L, int idx, int names, int d, const double *l
 static int function_targets(lua_State *L, int tidx, int widx, double *target, double *weight,
                             int room)
 {
-    int m = lua_type(L, tidx) == LUA_TNUMBER ? 1 : lua_istable(L, tidx) ? (int)luaL_len(L, tidx)
-                                                                         : 0;
+    lua_Integer m = lua_type(L, tidx) == LUA_TNUMBER ? 1
+                    : lua_istable(L, tidx)           ? lbind_array_len(L, tidx, FN, "targets")
+                                                     : 0;
     if (m < 1 || m > room)
         luaL_error(L, "%s: targets: expected a number or an array of 1 to %d numbers", FN, room);
+    if (lua_istable(L, widx) && lbind_array_len(L, widx, FN, "weights") != m)
+        luaL_error(L, "%s: weights: expected %I (one per target), got %I", FN, m,
+                   lbind_array_len(L, widx, FN, "weights"));
     for (int i = 0; i < m; i++) {
         char what[32];
         snprintf(what, sizeof what, "targets[%d]", i + 1);
@@ -309,7 +349,67 @@ static int function_targets(lua_State *L, int tidx, int widx, double *target, do
                        luaL_typename(L, widx));
         }
     }
-    return m;
+    return (int)m;
+}
+
+/* __gc of a study box: the study a raised error left behind. */
+static int study_gc(lua_State *L)
+{
+    mq_study **box = lua_touserdata(L, 1);
+    mq_study_free(*box);
+    *box = NULL;
+    return 0;
+}
+
+/* Push a box for a study that frees it when collected, so that an error
+ * raised while its targets are read loses nothing. */
+static mq_study **push_study_box(lua_State *L)
+{
+    mq_study **box = lua_newuserdatauv(L, sizeof *box, 0);
+    *box = NULL;
+    if (luaL_newmetatable(L, "mavuq.calibration_study")) {
+        lua_pushcfunction(L, study_gc);
+        lua_setfield(L, -2, "__gc");
+    }
+    lua_setmetatable(L, -2);
+    return box;
+}
+
+/* The number of values of the series target at v ({ t = {...}, value =
+ * {...} }, arrays of one length, as is its weights' array at w if any). */
+static int series_count(lua_State *L, int v, int w, const char *name)
+{
+    char what[96];
+    lua_Integer n[3] = { -1, -1, -1 };
+    if (lua_istable(L, v)) {
+        static const char *const fields[] = { "t", "value" };
+        for (int f = 0; f < 2; f++) {
+            snprintf(what, sizeof what, "targets.%s.%s", name, fields[f]);
+            if (lua_getfield(L, v, fields[f]) == LUA_TTABLE)
+                n[f] = lbind_array_len(L, -1, FN, what);
+            lua_pop(L, 1);
+        }
+        snprintf(what, sizeof what, "weights.%s", name);
+        if (lua_istable(L, w))
+            n[2] = lbind_array_len(L, w, FN, what);
+    }
+    const char *problem = NULL;
+    if (n[0] < 1 || n[1] < 1)
+        problem = lua_pushfstring(L, "%s: targets.%s: expected { t = {...}, value = {...} } "
+                                     "for a series, got %s", FN, name,
+                                  !lua_istable(L, v) ? luaL_typename(L, v)
+                                  : n[0] < 1         ? "no times t"
+                                                     : "no values");
+    else if (n[0] != n[1])
+        problem = lua_pushfstring(L, "%s: targets.%s: expected as many values as times t, got "
+                                     "%I times and %I value%s", FN, name, n[0], n[1],
+                                  n[1] == 1 ? "" : "s");
+    else if (lua_istable(L, w) && n[2] != n[1])
+        problem = lua_pushfstring(L, "%s: weights.%s: expected %I (one per value), got %I", FN,
+                                  name, n[1], n[2]);
+    if (problem)
+        lua_error(L);
+    return (int)n[1];
 }
 
 /* The outputs, targets and weights of a scenario model from the targets
@@ -326,18 +426,18 @@ static int scenario_targets(lua_State *L, model_call *mc, int tidx, int widx, in
     for (int j = 0; j < mc->d; j++)
         x0[j] = 0;
     mq_design design = { 1, mc->d, x0, NULL };
-    mq_study *study = NULL;
+    mq_study **box = push_study_box(L), *study = NULL;
     mq_ensemble_status status;
     mq_error err;
-    if (mq_ensemble_run(&mc->spec, &design, 1, NULL, NULL, NULL, &status, &study, &err) != MQ_OK)
+    if (mq_ensemble_run(&mc->spec, &design, 1, NULL, NULL, NULL, &status, box, &err) != MQ_OK)
         luaL_error(L, "%s: model: %s", FN, err.msg);
+    study = *box;
     int m = 0, nt = mq_study_times(study), ns = mq_study_series(study);
     for (int q = 0; q < nk; q++) {
         lua_rawgeti(L, keys, q + 1);
         const char *name = lua_tostring(L, -1);
         int series, index;
         if (mq_study_find(study, name, &series, &index, &err) != MQ_OK) {
-            mq_study_free(study);
             luaL_error(L, "%s: targets: %s", FN, err.msg);
         }
         lua_getfield(L, tidx, name);
@@ -347,19 +447,8 @@ static int scenario_targets(lua_State *L, model_call *mc, int tidx, int widx, in
         else
             lua_pushvalue(L, widx); /* one weight for every target, or nil */
         int w = lua_gettop(L);
-        int count = series ? (lua_istable(L, v) ? (lua_getfield(L, v, "value"),
-                                                     (int)luaL_len(L, -1)) : -1)
-                           : 1;
-        if (series) {
-            lua_pop(L, lua_istable(L, v) ? 1 : 0);
-            if (count < 1 || !lua_istable(L, v)) {
-                mq_study_free(study);
-                luaL_error(L, "%s: targets.%s: expected { t = {...}, value = {...} } for a "
-                              "series", FN, name);
-            }
-        }
+        int count = series ? series_count(L, v, w, name) : 1;
         if (m + count > room) {
-            mq_study_free(study);
             luaL_error(L, "%s: targets: expected at most %d values", FN, room);
         }
         for (int i = 0; i < count; i++, m++) {
@@ -389,7 +478,6 @@ static int scenario_targets(lua_State *L, model_call *mc, int tidx, int widx, in
             }
             int k;
             if (mq_study_time_index(study, t, &k, &err) != MQ_OK) {
-                mq_study_free(study);
                 luaL_error(L, "%s: targets.%s.t[%d]: %s", FN, name, i + 1, err.msg);
             }
             output[m] = index * nt + k;
@@ -397,7 +485,8 @@ static int scenario_targets(lua_State *L, model_call *mc, int tidx, int widx, in
         lua_pop(L, 3);
     }
     mq_study_free(study);
-    lua_pop(L, 2);
+    *box = NULL;
+    lua_pop(L, 3);
     if (m == 0)
         luaL_error(L, "%s: targets: expected at least one, got none", FN);
     return m;
@@ -529,6 +618,7 @@ static int calibrate(lua_State *L)
             dist_bounds(&sp.dists[j], &lo[j], &hi[j], &x0[j]);
         if (!lua_isnil(L, 3)) { /* narrowed bounds, by input name */
             lbind_check_table(L, 3, FN, "parameters");
+            check_known(L, 3, mc.names, mc.d, "parameters");
             for (int j = 0; j < mc.d; j++) {
                 lua_rawgeti(L, mc.names, j + 1);
                 const char *name = lua_tostring(L, -1);

@@ -77,14 +77,16 @@ static void check_not_elsewhere(lua_State *L, int list, int m, const char *fn)
 static void read_matrix(lua_State *L, int idx, int m, double *R, const char *fn)
 {
     lbind_check_table(L, idx, fn, "R");
-    if ((int)luaL_len(L, idx) != m)
+    if ((int)lbind_array_len(L, idx, fn, "R") != m)
         luaL_error(L, "%s: R: expected %d rows (one per input), got %d", fn, m,
                    (int)luaL_len(L, idx));
     for (int i = 0; i < m; i++) {
         if (lua_rawgeti(L, idx, i + 1) != LUA_TTABLE)
             luaL_error(L, "%s: R[%d]: expected a row of %d numbers, got %s", fn, i + 1, m,
                        luaL_typename(L, -1));
-        if ((int)luaL_len(L, -1) != m)
+        char row[32];
+        snprintf(row, sizeof row, "R[%d]", i + 1);
+        if ((int)lbind_array_len(L, -1, fn, row) != m)
             luaL_error(L, "%s: R[%d]: expected %d numbers, got %d", fn, i + 1, m,
                        (int)luaL_len(L, -1));
         for (int j = 0; j < m; j++) {
@@ -107,7 +109,7 @@ static int correlate(lua_State *L)
     lbind_check_args(L, 0, 2, fn, "({ inputs }, R)");
     lbind_check_table(L, 1, fn, "inputs");
     lua_settop(L, 2);
-    int m = (int)luaL_len(L, 1);
+    int m = (int)lbind_array_len(L, 1, fn, "inputs");
     if (m < 2 || m > MAX_COPULA)
         return luaL_error(L, "%s: inputs: expected 2 to %d random inputs, got %d", fn,
                           MAX_COPULA, m);

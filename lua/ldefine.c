@@ -304,6 +304,11 @@ static void read_param(lua_State *L, lbind_model_params *m, int i, int idx, cons
     snprintf(where, sizeof where, "params[%d].", i + 1);
     mq_param *p = &m->params[i];
     strcpy(m->name[i], lbind_string_field(L, idx, "name", NULL, sizeof m->name[i], where, fn));
+    char what[96];
+    mq_error err;
+    snprintf(what, sizeof what, "%s: %sname", fn, where);
+    if (mq_name_check(what, m->name[i], sizeof m->name[i] - 1, &err) != MQ_OK)
+        luaL_error(L, "%s", err.msg);
     strcpy(m->unit[i], lbind_string_field(L, idx, "unit", "", sizeof m->unit[i], where, fn));
     strcpy(m->doc[i], lbind_string_field(L, idx, "doc", "", sizeof m->doc[i], where, fn));
     *p = (mq_param){ m->name[i], MQ_NUMBER, 1, 0, NULL, 0,
@@ -314,10 +319,11 @@ static void read_param(lua_State *L, lbind_model_params *m, int i, int idx, cons
     if (t == LUA_TNUMBER) {
         p->def = lua_tonumber(L, -1);
     } else if (t == LUA_TTABLE) {
-        int n = (int)luaL_len(L, -1);
+        snprintf(what, sizeof what, "%sdefault", where);
+        lua_Integer n = lbind_array_len(L, -1, fn, what);
         if (n < 1 || n > 16)
-            luaL_error(L, "%s: %sdefault: expected 1 to 16 numbers, got %d", fn, where, n);
-        for (int k = 0; k < n; k++) {
+            luaL_error(L, "%s: %sdefault: expected 1 to 16 numbers, got %I", fn, where, n);
+        for (int k = 0; k < (int)n; k++) {
             if (lua_geti(L, -1, k + 1) != LUA_TNUMBER)
                 luaL_error(L, "%s: %sdefault[%d]: expected a number, got %s", fn, where, k + 1,
                            luaL_typename(L, -1));
@@ -325,7 +331,7 @@ static void read_param(lua_State *L, lbind_model_params *m, int i, int idx, cons
             lua_pop(L, 1);
         }
         p->type = MQ_VECTOR;
-        p->size = n;
+        p->size = (int)n;
         p->defs = m->defs[i];
     } else {
         luaL_error(L, "%s: %sdefault: expected a number or a table of numbers, got %s", fn,
@@ -339,10 +345,11 @@ int lbind_read_params(lua_State *L, int def_idx, int first, lbind_model_params *
 {
     int np = 0;
     if (lua_getfield(L, def_idx, "params") == LUA_TTABLE) {
-        np = (int)luaL_len(L, -1);
-        if (np > LBIND_MAX_PARAMS - first)
-            luaL_error(L, "%s: params: expected at most %d, got %d", fn,
-                       LBIND_MAX_PARAMS - first, np);
+        lua_Integer len = lbind_array_len(L, -1, fn, "params");
+        if (len > LBIND_MAX_PARAMS - first)
+            luaL_error(L, "%s: params: expected at most %d, got %I", fn,
+                       LBIND_MAX_PARAMS - first, len);
+        np = (int)len;
         for (int i = 0; i < np; i++) {
             if (lua_geti(L, -1, i + 1) != LUA_TTABLE)
                 luaL_error(L, "%s: params[%d]: expected a table, got %s", fn, i + 1,

@@ -85,7 +85,7 @@ static void push_param(lua_State *L, int midx, int i)
 static void read_row(lua_State *L, const model *m, int idx, const char *field, int n, double *out,
                      int bind)
 {
-    lua_Integer len = luaL_len(L, idx);
+    lua_Integer len = lbind_array_len(L, idx, m->label, field);
     if (len != n)
         luaL_error(L, "%s: %s: expected a table of %d numbers, got %d", m->label, field, n,
                    (int)len);
@@ -135,7 +135,8 @@ static double *read_value(lua_State *L, const model *m, const mq_param *s, int i
                    s->type == MQ_TABLE ? "rows of " : "", s->size,
                    r ? "a random input (only real-valued parameters take one)"
                      : luaL_typename(L, idx));
-    int cols = s->size, rows = s->type == MQ_TABLE ? (int)luaL_len(L, idx) : 1;
+    int cols = s->size,
+        rows = s->type == MQ_TABLE ? (int)lbind_array_len(L, idx, m->label, s->name) : 1;
     v = lua_newuserdatauv(L, sizeof(double) * (size_t)(rows * cols + 1), 0);
     if (s->type == MQ_VECTOR && (s->flags & MQ_LEADING)) {
         int given = (int)luaL_len(L, idx);
@@ -148,6 +149,7 @@ static double *read_value(lua_State *L, const model *m, const mq_param *s, int i
                            "element %d after %d", m->label, s->name, k, k, given);
             lua_pop(L, 1);
         }
+        lbind_array_len(L, idx, m->label, s->name); /* nor a key beyond them */
         for (int k = given; k < cols; k++)
             v[k] = s->defs ? s->defs[k] : s->def;
         read_row(L, m, idx, s->name, given, v, bind);

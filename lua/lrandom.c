@@ -43,6 +43,9 @@ static const struct {
 };
 enum { NKINDS = sizeof kinds / sizeof *kinds };
 
+/* The longest name an input takes (unnamed: "", x1, x2, ... by place). */
+enum { NAME_MAX_BYTES = sizeof(((random_input *)0)->name) - 1 };
+
 /* Parameter i of d. */
 static double param(const mq_dist *d, int i)
 {
@@ -105,11 +108,9 @@ static int random_new(lua_State *L)
                               lua_isnone(L, a + 1) ? "no value" : luaL_typename(L, a + 1));
         p[a] = lua_tonumber(L, a + 1);
     }
-    const char *name = lua_isnoneornil(L, given + 1) ? "" : lbind_text(L, given + 1, where,
-                                                                        "name");
-    if (strlen(name) >= sizeof(((random_input *)0)->name))
-        return luaL_error(L, "uq.%s: name: expected at most %d characters, got %d", fn,
-                          (int)sizeof(((random_input *)0)->name) - 1, (int)strlen(name));
+    const char *name = lua_isnoneornil(L, given + 1)
+                           ? ""
+                           : lbind_name(L, given + 1, where, "name", NAME_MAX_BYTES);
     mq_dist d = { kind, p[0], p[1], np > 2 ? p[2] : 0, np > 3 ? p[3] : 0, MQ_GERM_NORMAL };
     random_input *r = new_input(L);
     mq_error err;
@@ -123,18 +124,15 @@ static int random_new(lua_State *L)
 /* Set the name at idx (none or nil: unnamed) on the input r. */
 static void set_name(lua_State *L, random_input *r, int idx, const char *fn)
 {
-    const char *name = lua_isnoneornil(L, idx) ? "" : lbind_text(L, idx, fn, "name");
-    if (strlen(name) >= sizeof r->name)
-        luaL_error(L, "%s: name: expected at most %d characters, got %d", fn,
-                   (int)sizeof r->name - 1, (int)strlen(name));
-    strcpy(r->name, name);
+    strcpy(r->name, lua_isnoneornil(L, idx) ? "" : lbind_name(L, idx, fn, "name",
+                                                              NAME_MAX_BYTES));
 }
 
 /* The numbers of the array at idx (what names it in errors) in a new
  * userdata pushed on the stack; *n their count. */
 static double *array_numbers(lua_State *L, int idx, const char *fn, const char *what, int *n)
 {
-    lua_Integer len = luaL_len(L, idx);
+    lua_Integer len = lbind_array_len(L, idx, fn, what);
     if (len > 10000000)
         luaL_error(L, "%s: %s: expected at most 10^7 values, got %I", fn, what, len);
     double *x = lua_newuserdatauv(L, sizeof(double) * (size_t)(len > 0 ? len : 1), 0);

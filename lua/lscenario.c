@@ -60,7 +60,7 @@ static void take_disturbances(lua_State *L, const char *label, int idx)
 {
     int t = lua_getfield(L, idx, "disturbance");
     if (t == LUA_TTABLE) {
-        int n = (int)luaL_len(L, -1);
+        int n = (int)lbind_array_len(L, -1, label, "disturbance");
         if (n < 1 || n > MQ_MAX_DISTURBANCES)
             luaL_error(L, "%s: disturbance: expected a list of 1 to %d disturbance models, got "
                        "%d entries", label, MQ_MAX_DISTURBANCES, n);
@@ -96,14 +96,16 @@ static mq_mission *read_mission(lua_State *L, const char *label, int idx)
     if (ts != LUA_TNUMBER)
         luaL_error(L, "%s: speed: expected a number > 0 m/s, got %s", label, lua_typename(L, ts));
     double speed = lua_tonumber(L, -1);
-    int wp = lua_absindex(L, -2), n = (int)luaL_len(L, wp);
+    int wp = lua_absindex(L, -2), n = (int)lbind_array_len(L, wp, label, "waypoints");
     double *pts = lua_newuserdatauv(L, sizeof(double) * 3 * (size_t)(n > 0 ? n : 1), 0);
     for (int i = 1; i <= n; i++) {
         int t = lua_geti(L, wp, i);
         if (t != LUA_TTABLE)
             luaL_error(L, "%s: waypoints[%d]: expected a point {x, y, z}, got %s", label, i,
                        lua_typename(L, t));
-        if (luaL_len(L, -1) != 3)
+        char what[32];
+        snprintf(what, sizeof what, "waypoints[%d]", i);
+        if (lbind_array_len(L, -1, label, what) != 3)
             luaL_error(L, "%s: waypoints[%d]: expected a point {x, y, z}, got a table of %d "
                           "values", label, i, (int)luaL_len(L, -1));
         for (int a = 0; a < 3; a++) {

@@ -205,7 +205,7 @@ const char **lbind_space_names(lua_State *L, int names_idx, int n)
 void lbind_function_space(lua_State *L, int idx, lbind_space *sp, const char *fn)
 {
     lbind_check_table(L, idx, fn, "inputs");
-    int n = (int)luaL_len(L, idx);
+    int n = (int)lbind_array_len(L, idx, fn, "inputs");
     memset(sp, 0, sizeof *sp);
     sp->dists = lua_newuserdatauv(L, sizeof(mq_dist) * (size_t)(n + 1), 0);
     sp->germs = lua_newuserdatauv(L, sizeof(mq_germ) * (size_t)(n + 1), 0);

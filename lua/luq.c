@@ -205,7 +205,7 @@ static const char **read_outputs(lua_State *L, int idx, int *n, const char *fn)
     if (!lua_istable(L, -1))
         luaL_error(L, "%s: outputs: expected a table of channel names, got %s", fn,
                    luaL_typename(L, -1));
-    int tab = lua_gettop(L), len = (int)luaL_len(L, tab);
+    int tab = lua_gettop(L), len = (int)lbind_array_len(L, tab, fn, "outputs");
     const char **names = lua_newuserdatauv(L, sizeof(char *) * (size_t)(len + 1), 0);
     for (int k = 1; k <= len; k++) {
         if (lua_rawgeti(L, tab, k) != LUA_TSTRING)
@@ -1055,12 +1055,43 @@ static double data_value(lua_State *L, int xidx, int cidx, int names, int i, int
     return x;
 }
 
+/* Refuse a key of the row x[i] (the table at row) that is neither a place
+ * 1 to d nor an input's name (the array at names): no value is left out. */
+static void check_row(lua_State *L, int row, int names, int d, int i, const char *fn)
+{
+    lua_pushnil(L);
+    while (lua_next(L, row)) {
+        lua_pop(L, 1);
+        int known = lua_isinteger(L, -1) && lua_tointeger(L, -1) >= 1 &&
+                    lua_tointeger(L, -1) <= d;
+        for (int k = 0; k < d && !known && lua_type(L, -1) == LUA_TSTRING; k++) {
+            lua_rawgeti(L, names, k + 1);
+            known = lua_rawequal(L, -1, -2);
+            lua_pop(L, 1);
+        }
+        if (known)
+            continue;
+        if (lua_isinteger(L, -1))
+            luaL_error(L, "%s: x[%d]: expected a row of %d value%s (one per input), got one at "
+                          "[%I]", fn, i + 1, d, d == 1 ? "" : "s", lua_tointeger(L, -1));
+        if (lua_type(L, -1) == LUA_TSTRING)
+            luaL_error(L, "%s: x[%d]: expected values by the inputs' names, got '%s', no "
+                          "input's", fn, i + 1, lua_tostring(L, -1));
+        luaL_error(L, "%s: x[%d]: expected keys 1 to %d or the inputs' names, got a %s key", fn,
+                   i + 1, d, luaL_typename(L, -1));
+    }
+}
+
 /* The germ point of sample i of the data (see data_value) into xi, its
  * physical values into x. */
 static void data_point(lua_State *L, int xidx, int cidx, const lbind_space *sp, int names, int i,
                        double *x, double *xi, const char *fn)
 {
     char what[96];
+    if (!cidx && lua_rawgeti(L, xidx, i + 1) == LUA_TTABLE)
+        check_row(L, lua_gettop(L), names, sp->ninputs, i, fn);
+    if (!cidx)
+        lua_pop(L, 1);
     for (int k = 0; k < sp->ninputs; k++)
         x[k] = data_value(L, xidx, cidx, names, i, k, what, sizeof what, fn);
     int bad;
@@ -1150,11 +1181,11 @@ static int data_fit(lua_State *L)
             return luaL_error(L, "%s: y: '%s' has no column besides the inputs'", fn,
                               lua_tostring(L, xidx));
     } else if (xt == LUA_TTABLE) {
-        n = (int)luaL_len(L, xidx);
+        n = (int)lbind_array_len(L, xidx, fn, "x");
         if (lua_getfield(L, 1, "y") != LUA_TTABLE)
             return luaL_error(L, "%s: y: expected an array of the samples' outputs, got %s", fn,
                               luaL_typename(L, -1));
-        if ((int)luaL_len(L, -1) != n)
+        if ((int)lbind_array_len(L, -1, fn, "y") != n)
             return luaL_error(L, "%s: y: expected %d values (one per row of x), got %d", fn, n,
                               (int)luaL_len(L, -1));
     } else {
@@ -1181,7 +1212,7 @@ static int data_fit(lua_State *L)
     } else {
         lua_rawgeti(L, yidx, 1);
         series = lua_istable(L, -1);
-        nout = series ? (int)luaL_len(L, -1) : 1;
+        nout = series ? (int)lbind_array_len(L, -1, fn, "y[1]") : 1;
         lua_pop(L, 1);
         if (nout < 1)
             return luaL_error(L, "%s: y[1]: expected a number or a non-empty array, got an "
@@ -1191,7 +1222,7 @@ static int data_fit(lua_State *L)
     const char *yname = "y";
     for (int k = 0; cidx && k < nout; k++) {
         lua_rawgeti(L, outs, k + 1);
-        onames[k] = lua_tostring(L, -1); /* kept alive by the array */
+        onames[k] = lbind_name(L, -1, fn, "y: a column's name", 63); /* kept by the array */
         lua_pop(L, 1);
     }
     double *times = lua_newuserdatauv(L, sizeof(double) * (size_t)nout, 0);
@@ -1219,12 +1250,14 @@ static int data_fit(lua_State *L)
                 lua_getfield(L, cidx, onames[k]);
                 lua_rawgeti(L, -1, i + 1);
             } else if (series) {
-                snprintf(what, sizeof what, "y[%d][%d]", i + 1, k + 1);
-                if (lua_rawgeti(L, yidx, i + 1) != LUA_TTABLE || luaL_len(L, -1) != nout)
+                snprintf(what, sizeof what, "y[%d]", i + 1);
+                if (lua_rawgeti(L, yidx, i + 1) != LUA_TTABLE ||
+                    (k == 0 && lbind_array_len(L, -1, fn, what) != nout))
                     return luaL_error(L, "%s: y[%d]: expected an array of %d numbers as y[1], "
                                          "got %s", fn, i + 1, nout,
                                       lua_istable(L, -1) ? "another length" : luaL_typename(L, -1));
                 lua_rawgeti(L, -1, k + 1);
+                snprintf(what, sizeof what, "y[%d][%d]", i + 1, k + 1);
             } else {
                 snprintf(what, sizeof what, "y[%d]", i + 1);
                 lua_pushnil(L);

@@ -23,6 +23,58 @@ const char *lbind_text(lua_State *L, int idx, const char *fn, const char *what)
     return s;
 }
 
+const char *lbind_name(lua_State *L, int idx, const char *fn, const char *what, size_t max)
+{
+    const char *s = lbind_text(L, idx, fn, what);
+    char field[128];
+    mq_error err;
+    snprintf(field, sizeof field, "%s: %s", fn, what);
+    if (mq_name_check(field, s, max, &err) != MQ_OK)
+        luaL_error(L, "%s", err.msg);
+    return s;
+}
+
+lua_Integer lbind_array_len(lua_State *L, int idx, const char *fn, const char *what)
+{
+    idx = lua_absindex(L, idx);
+    if (!lua_istable(L, idx))
+        return luaL_len(L, idx);
+    if (lua_getmetatable(L, idx)) {
+        lua_pop(L, 1);
+        return luaL_len(L, idx);
+    }
+    lua_Integer n = (lua_Integer)lua_rawlen(L, idx), key = 0;
+    int bad = 0, other = 0; /* the smallest integer key out of 1..n; a key of another type */
+    lua_pushnil(L);
+    while (lua_next(L, idx)) {
+        lua_pop(L, 1);
+        if (lua_isinteger(L, -1)) {
+            lua_Integer k = lua_tointeger(L, -1);
+            if ((k < 1 || k > n) && (!bad || k < key)) {
+                bad = 1;
+                key = k;
+            }
+        } else if (!other) {
+            lua_pushvalue(L, -1); /* kept below the key lua_next goes on from */
+            lua_insert(L, -2);
+            other = lua_gettop(L) - 1;
+        }
+    }
+    if (bad && key > n)
+        luaL_error(L, "%s: %s: expected an array (keys 1 to n, no holes), got key [%I] after "
+                   "a hole at [%I]", fn, what, key, n + 1);
+    if (bad)
+        luaL_error(L, "%s: %s: expected an array (keys 1 to n), got key [%I]", fn, what, key);
+    if (other && lua_type(L, other) == LUA_TSTRING)
+        luaL_error(L, "%s: %s: expected an array (keys 1 to n), got key '%s'", fn, what,
+                   lua_tostring(L, other));
+    if (other)
+        luaL_error(L, "%s: %s: expected an array (keys 1 to n), got a %s key%s", fn, what,
+                   luaL_typename(L, other),
+                   lua_type(L, other) == LUA_TNUMBER ? " that is no integer" : "");
+    return n;
+}
+
 void lbind_check_args(lua_State *L, int self, int most, const char *fn, const char *usage)
 {
     int n = lua_gettop(L) - self;

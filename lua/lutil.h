@@ -19,6 +19,19 @@ void lbind_push_names(lua_State *L, const char *const *list, const char *const *
  * raised error "fn: what: expected ..., got ...". */
 const char *lbind_text(lua_State *L, int idx, const char *fn, const char *what);
 
+/* The name at idx (a string, or a number as its text) that becomes an
+ * input, output, parameter or series name: mq_name_check's rule of 1 to
+ * max bytes of UTF-8 without control characters, else a raised error
+ * "fn: what: expected a name ..., got ...". */
+const char *lbind_name(lua_State *L, int idx, const char *fn, const char *what, size_t max);
+
+/* The length n of the array at idx (a table), refusing one that is no
+ * sequence: every key an integer 1 to n, so that no value is silently
+ * left out ({ 1, 2, [5] = 3 }, { 1, x = 2 }): "fn: what: expected an array
+ * (keys 1 to n) ..., got key [5] after a hole at [3]". A table with a
+ * metatable is taken at its length (__len, __index) unchecked. */
+lua_Integer lbind_array_len(lua_State *L, int idx, const char *fn, const char *what);
+
 /* Refuse more than `most` arguments, after `self` (1 for a method, whose
  * object is argument 1; else 0): "fn: expected usage, got n arguments". */
 void lbind_check_args(lua_State *L, int self, int most, const char *fn, const char *usage);

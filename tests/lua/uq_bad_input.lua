@@ -106,6 +106,102 @@ refused({ "scenario:montecarlo", "got 2 arguments" }, s.montecarlo, s, { samples
 refused({ "refit", "got 2 arguments" }, good.refit, good, {}, 1)
 refused({ "enrich", "got 2 arguments" }, good.enrich, good, { samples = 1 }, 1)
 
+-- names users give follow one rule (1 to 63 bytes of UTF-8, no control
+-- characters), wherever a name becomes an input's, a parameter's or an output's
+refused({ "uq.normal: name:", "without control characters", "got U+000A at byte 3" },
+        uq.normal, 0, 1, "ab\ncd")
+refused({ "uq.beta: name:", "UTF-8", "invalid byte 0xff at byte 2" }, uq.beta, 2, 3, "a\xffb")
+refused({ "uq.uniform: name:", "1 to 63 bytes", "got 64" }, uq.uniform, 0, 1, ("n"):rep(64))
+refused({ "uq.gamma: name:", "without control characters", "got U+007F at byte 1" },
+        uq.gamma, 2, 1, "\x7f")
+refused({ "uq.empirical: name:", "without control characters", "got U+0009" }, uq.empirical,
+        { 1, 2 }, "a\tb")
+refused({ "uq.distribution: name:", "UTF-8", "got an invalid byte 0xc0" }, uq.distribution,
+        { quantile = function(u) return u end, points = 4, name = "\xc0\x80" })
+refused({ "uq.normal: name:", "NUL" }, uq.normal, 0, 1, "a\0b")
+assert(uq.normal(0, 1, ("n"):rep(63)).name == ("n"):rep(63), "63 bytes make a name")
+assert(uq.normal(0, 1, "vitesse \u{e9}\u{e9}").name == "vitesse \u{e9}\u{e9}", "UTF-8 makes a name")
+assert(uq.normal(0, 1).name == "", "an input may stay unnamed")
+refused({ "uq.disturbance.define: params[1].name:", "without control characters",
+          "got U+000A" }, uq.disturbance.define,
+        { name = "bad_param", params = { { name = "k\n", default = 1 } },
+          force = function() return { 0, 0, 0 } end })
+refused({ "uq.controller.define: params[1].name:", "UTF-8" }, uq.controller.define,
+        { name = "bad_param_ctrl", params = { { name = "\xff", default = 1 } },
+          update = function() return { 0, 0, 0 } end })
+local line = function(p) return { p.a, p.a + p.b } end
+refused({ "uq.calibrate: parameters: name:", "NUL" }, uq.calibrate,
+        { model = line, parameters = { ["a\0b"] = { 0, 1 } }, targets = { 1, 2 } })
+refused({ "uq.calibrate: parameters: name:", "without control characters", "U+000A" },
+        uq.calibrate, { model = line, parameters = { ["a\n"] = { 0, 1 } }, targets = { 1, 2 } })
+
+-- uq.calibrate reads every field it is given
+refused({ "uq.calibrate: start: no parameter 'c'", "parameters: a, b" }, uq.calibrate,
+        { model = line, parameters = { a = { 0, 1 }, b = { 0, 1 } }, start = { c = 0.5 },
+          targets = { 1, 2 } })
+refused({ "uq.calibrate: weights: expected 2 (one per target), got 3" }, uq.calibrate,
+        { model = line, parameters = { a = { 0, 1 }, b = { 0, 1 } }, targets = { 1, 2 },
+          weights = { 1, 1, 1 } })
+refused({ "uq.calibrate: targets:", "got key [4] after a hole at [3]" }, uq.calibrate,
+        { model = line, parameters = { a = { 0, 1 }, b = { 0, 1 } },
+          targets = { 1, 2, [4] = 3 } })
+refused({ "uq.calibrate: parameters.a:", "got key [4] after a hole at [3]" }, uq.calibrate,
+        { model = line, parameters = { a = { 0, 1, [4] = 2 }, b = { 0, 1 } }, targets = { 1, 2 } })
+refused({ "uq.calibrate: targets.rx: expected as many values as times t, got 2 times and 1 value" },
+        uq.calibrate, { model = s, targets = { rx = { t = { 0.5, 1 }, value = { 0.1 } } } })
+refused({ "uq.calibrate: weights.rx: expected 2 (one per value), got 1" }, uq.calibrate,
+        { model = s, targets = { rx = { t = { 0.5, 1 }, value = { 0.1, 0.2 } } },
+          weights = { rx = { 1 } } })
+refused({ "uq.calibrate: parameters: no parameter 'xi9'", "parameters: xi1" }, uq.calibrate,
+        { model = s, parameters = { xi9 = { -1, 1 } }, targets = { rx = { t = { 1 }, value = { 0 } } } })
+local fitted = uq.calibrate { model = line, parameters = { a = { 0, 2 }, b = { 0, 2 } },
+                              start = { a = 0.5 }, targets = { 1, 2 } }
+check.near(fitted.parameters.a, 1, 1e-6, "a calibration with a start by name")
+
+-- uq.fit reads every value of a row: none longer than the inputs, no unknown key
+local u, v = uq.uniform(0, 1, "u"), uq.uniform(0, 1, "v")
+refused({ "uq.fit: x[2]: expected a row of 2 values (one per input), got one at [3]" }, uq.fit,
+        { inputs = { u, v }, x = { { 0.1, 0.2 }, { 0.3, 0.4, 0.5 }, { 0.5, 0.6 } },
+          y = { 1, 2, 3 }, order = 1 })
+refused({ "uq.fit: x[1]: expected values by the inputs' names, got 'w', no input's" }, uq.fit,
+        { inputs = { u, v }, x = { { u = 0.1, v = 0.2, w = 0.3 }, { 0.3, 0.4 }, { 0.5, 0.6 } },
+          y = { 1, 2, 3 }, order = 1 })
+refused({ "uq.fit: x:", "got key [5] after a hole at [4]" }, uq.fit,
+        { inputs = { u, v }, x = { { 0.1, 0.2 }, { 0.3, 0.4 }, { 0.5, 0.6 }, [5] = { 0.7, 0.8 } },
+          y = { 1, 2, 3 }, order = 1 })
+refused({ "uq.fit: y:", "got key 'extra'" }, uq.fit,
+        { inputs = { u, v }, x = { { 0.1, 0.2 }, { 0.3, 0.4 }, { 0.5, 0.6 } },
+          y = { 1, 2, 3, extra = 4 }, order = 1 })
+local byname = uq.fit { inputs = { u, v }, y = { 1, 2, 3, 4 }, order = 1,
+                        x = { { u = 0.1, v = 0.2 }, { 0.3, 0.8 }, { 0.9, v = 0.4 }, { v = 0.7, u = 0.6 } } }
+assert(byname.done == 4, "rows by place and by name are read")
+
+-- one sample of order 0: the expansion interpolates it, and its leave-one-out
+-- error is undefined, NaN as the warning says, even for an output that does not vary
+local one = uq.fit { inputs = { u }, x = { { 0.3 } }, y = { 2 }, order = 0 }
+assert(one:loo("y") ~= one:loo("y"), "the LOO of one sample: got " .. tostring(one:loo("y")))
+assert(not tostring(one):find("LOO", 1, true), "a summary shows an undefined LOO: " .. tostring(one))
+
+-- an array is a sequence 1..n: a hole or another key is refused, naming it
+refused({ "uq.empirical: values:", "got key [5] after a hole at [3]" }, uq.empirical,
+        { 1, 2, [5] = 3 })
+refused({ "uq.empirical: values:", "got key 'x'" }, uq.empirical, { 1, 2, x = 3 })
+refused({ "uq.empirical: values:", "got key [0]" }, uq.empirical, { [0] = 0, 1, 2 })
+refused({ "uq.empirical: values:", "a number key that is no integer" }, uq.empirical,
+        { 1, 2, [2.5] = 3 })
+refused({ "uq.correlate: R[2]:", "got key [4] after a hole at [3]" }, uq.correlate,
+        { uq.normal(0, 1), uq.normal(0, 1) }, { { 1, 0.5 }, { 0.5, 1, [4] = 0 } })
+refused({ "uq.montecarlo: inputs:", "got key [3] after a hole" }, uq.montecarlo,
+        function(a) return a end, { uq.normal(0, 1), [3] = uq.normal(0, 1) })
+refused({ "scenario: waypoints:", "got key [4] after a hole at [3]" }, uq.scenario,
+        { plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
+          waypoints = { { 0, 0, 0 }, { 0, 0, 1 }, [4] = { 1, 1, 1 } }, speed = 1 })
+refused({ "waypoints[2]:", "got key 'w'" }, uq.scenario,
+        { plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
+          waypoints = { { 0, 0, 0 }, { 0, 0, 1, w = 2 } }, speed = 1 })
+refused({ "sine_gust: amplitude:", "got key [5] after a hole at [3]" },
+        uq.disturbance.sine_gust, { amplitude = { 0.1, 0.2, [5] = 0.3 } })
+
 -- what was made before the errors is intact
 assert(good.done == 4 and #good:std("rx") == #good:times(), tostring(good))
 print("uq_bad_input.lua: all checks passed")
