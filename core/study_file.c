@@ -316,6 +316,15 @@ static mq_errcode write_image(h5c *f, mq_atomic_file *out, mq_error *err)
     return mq_atomic_commit(out, err);
 }
 
+/* The step by which the file of s grows in memory: about its values'
+ * bytes, so that it is seldom copied to grow. */
+static size_t memory_step(const mq_study *s)
+{
+    double n = mq_study_samples(s), rows = mq_study_keeps_samples(s) ? n : MOMENT_COLUMNS;
+    double bytes = 8 * (n * mq_study_dim(s) + rows * mq_study_outputs(s)) + 2 * n;
+    return (size_t)fmin(fmax(bytes * 1.25, 1 << 20), 1 << 30);
+}
+
 mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_info *info,
                           mq_error *err)
 {
@@ -330,16 +339,16 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
         return mq_error_set(err, MQ_ERR_INVALID, "%s: expected a regular file for a study, got "
                             "a device or a pipe", path);
     }
+    const mq_study *s = mq_result_study(r);
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* errors come back as messages, not on stderr */
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST); /* checksummed metadata */
-    H5Pset_fapl_core(fapl, 16 << 20, 0);                          /* in memory, no backing file */
+    H5Pset_fapl_core(fapl, memory_step(s), 0); /* in memory, no backing file */
     h5c f = { H5Fcreate(out.temp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl), path, err, 0, 0, 0, NULL };
     f.fold = &f.digest;
     H5Pclose(fapl);
     if (f.file < 0)
         h5c_fail(&f, NULL, "could not be created");
-    const mq_study *s = mq_result_study(r);
     const mq_surrogate *sur = mq_result_surrogate(r);
     unsigned major, minor, release;
     H5get_libversion(&major, &minor, &release);
