@@ -8,9 +8,9 @@
 #
 # flips is per kind of samples, a quarter of it per surrogate: the
 # defaults make 16 000 flips of the four kinds of samples and 4 000 of the
-# four surrogates, about 5 minutes in a release build. It uses the build in build/ (BUILD=dir names another,
-# e.g. a sanitize build, whose leak check then leaves HDF5's own
-# allocations out as ctest does).
+# four surrogates, 5 to 10 minutes in a release build. It uses the build
+# in build/ (BUILD=dir names another, e.g. a sanitize build, whose leak
+# check then leaves HDF5's own allocations out as ctest does).
 set -eu
 cd "$(dirname "$0")/.."
 flips=${1:-4000}
