@@ -81,6 +81,15 @@ static int random_gc(lua_State *L)
     return 0;
 }
 
+/* The name at idx for an input of fn, by the rule of names; none, nil or
+ * "" leave it unnamed. */
+static const char *input_name(lua_State *L, int idx, const char *fn)
+{
+    if (lua_isnoneornil(L, idx) || (lua_type(L, idx) == LUA_TSTRING && lua_rawlen(L, idx) == 0))
+        return "";
+    return lbind_name(L, idx, fn, "name", NAME_MAX_BYTES);
+}
+
 /* uq.normal, uq.uniform, ...: the kind is upvalue 1. Its required
  * parameters, then the optional ones, then a name. */
 static int random_new(lua_State *L)
@@ -108,9 +117,7 @@ static int random_new(lua_State *L)
                               lua_isnone(L, a + 1) ? "no value" : luaL_typename(L, a + 1));
         p[a] = lua_tonumber(L, a + 1);
     }
-    const char *name = lua_isnoneornil(L, given + 1)
-                           ? ""
-                           : lbind_name(L, given + 1, where, "name", NAME_MAX_BYTES);
+    const char *name = input_name(L, given + 1, where);
     mq_dist d = { kind, p[0], p[1], np > 2 ? p[2] : 0, np > 3 ? p[3] : 0, MQ_GERM_NORMAL };
     random_input *r = new_input(L);
     mq_error err;
@@ -121,11 +128,10 @@ static int random_new(lua_State *L)
     return 1;
 }
 
-/* Set the name at idx (none or nil: unnamed) on the input r. */
+/* Set the name at idx (none, nil or "": unnamed) on the input r. */
 static void set_name(lua_State *L, random_input *r, int idx, const char *fn)
 {
-    strcpy(r->name, lua_isnoneornil(L, idx) ? "" : lbind_name(L, idx, fn, "name",
-                                                              NAME_MAX_BYTES));
+    strcpy(r->name, input_name(L, idx, fn));
 }
 
 /* The numbers of the array at idx (what names it in errors) in a new

@@ -121,7 +121,7 @@ refused({ "uq.distribution: name:", "UTF-8", "got an invalid byte 0xc0" }, uq.di
 refused({ "uq.normal: name:", "NUL" }, uq.normal, 0, 1, "a\0b")
 assert(uq.normal(0, 1, ("n"):rep(63)).name == ("n"):rep(63), "63 bytes make a name")
 assert(uq.normal(0, 1, "vitesse \u{e9}\u{e9}").name == "vitesse \u{e9}\u{e9}", "UTF-8 makes a name")
-assert(uq.normal(0, 1).name == "", "an input may stay unnamed")
+assert(uq.normal(0, 1).name == "" and uq.normal(0, 1, "").name == "", "an input may stay unnamed")
 refused({ "uq.disturbance.define: params[1].name:", "without control characters",
           "got U+000A" }, uq.disturbance.define,
         { name = "bad_param", params = { { name = "k\n", default = 1 } },
