@@ -516,7 +516,7 @@ static void push_fit(lua_State *L, int names, int d, const mq_calibration *c, in
     }
     for (int j = 0; j < d && at < sizeof report; j++) {
         lua_rawgeti(L, names, j + 1);
-        at += (size_t)snprintf(report + at, sizeof report - at, "\n  %.60s = %.6g +- %.2g",
+        at += (size_t)snprintf(report + at, sizeof report - at, "\n  %s = %.6g +- %.2g",
                                lua_tostring(L, -1), c->x[j],
                                sqrt(c->cov[(size_t)j * (size_t)d + (size_t)j]));
         lua_pop(L, 1);

@@ -157,6 +157,10 @@ refused({ "uq.calibrate: parameters: no parameter 'xi9'", "parameters: xi1" }, u
 local fitted = uq.calibrate { model = line, parameters = { a = { 0, 2 }, b = { 0, 2 } },
                               start = { a = 0.5 }, targets = { 1, 2 } }
 check.near(fitted.parameters.a, 1, 1e-6, "a calibration with a start by name")
+local long = ("\u{e9}"):rep(31) .. "a" -- 63 bytes, whole in the report
+local lf = uq.calibrate { model = function(p) return p[long] end, parameters = { [long] = { 0, 2 } },
+                          targets = 1 }
+assert(lf.report:find("\n  " .. long .. " = ", 1, true), "a long name cut in the report: " .. lf.report)
 
 -- uq.fit reads every value of a row: none longer than the inputs, no unknown key
 local u, v = uq.uniform(0, 1, "u"), uq.uniform(0, 1, "v")
