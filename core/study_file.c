@@ -111,8 +111,12 @@ static void write_design(h5c *f, const mq_study *s)
     int kept = n == 0 || mq_study_point(s, 0); /* a study of moments may keep none */
     for (int i = 0; kept && i < n; i++)
         memcpy(xi + (size_t)i * (size_t)d, mq_study_point(s, i), sizeof(double) * (size_t)d);
+    const char *name = mq_study_design_name(s);
+    if (!name[0] && mq_study_weights(s))
+        h5c_fail(f, "/design", "a weighted design needs its name to be saved (tensor or "
+                 "smolyak: mq_study_set_design_name), got none");
     hid_t g = h5c_make_group(f, f->file, "/design");
-    h5c_write_attr_string(f, g, "name", mq_study_design_name(s));
+    h5c_write_attr_string(f, g, "name", name[0] ? name : "data"); /* unnamed: the caller's points */
     write_matrix(f, g, "points", kept ? (hsize_t)n : 0, (hsize_t)d, xi);
     if (!kept)
         h5c_write_attr(f, g, "samples", H5T_NATIVE_INT, &n);

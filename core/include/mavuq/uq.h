@@ -523,7 +523,9 @@ MQ_API mq_errcode mq_study_find(const mq_study *s, const char *name, int *series
  * outside the recorded times by more than one output period. */
 MQ_API mq_errcode mq_study_time_index(const mq_study *s, double t, int *k, mq_error *err);
 /* The design's name ("lhs", ...) as given to mq_study_set_design_name
- * ("" before), and its weights (NULL for sampling designs). */
+ * ("" before: mq_result_save then calls the points "data", the caller's;
+ * a weighted design must be named), and its weights (NULL for sampling
+ * designs). */
 MQ_API void mq_study_set_design_name(mq_study *s, const char *name);
 MQ_API const char *mq_study_design_name(const mq_study *s);
 MQ_API const double *mq_study_weights(const mq_study *s);
