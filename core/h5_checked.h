@@ -5,7 +5,7 @@
  * its values all stored) before a byte of it is read, and every refusal
  * names the object and says what was expected and what was found. The
  * digests that tell a damaged file from a sound one are folded here, on
- * writing and on reading alike. Core-private: study_file.c's door to HDF5.
+ * writing and on reading alike. Core-private: the study files' door to HDF5 (study_save.c, study_load.c).
  */
 #ifndef MQ_H5_CHECKED_H
 #define MQ_H5_CHECKED_H

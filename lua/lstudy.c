@@ -1,7 +1,7 @@
 /*
  * lstudy.c - results that last: r:save(path [, { description = }]) writes
  * a result into an HDF5 study file, and uq.load(path) gives it back, every
- * query of it giving the same numbers (core/study_file.c).
+ * query of it giving the same numbers (core/study_save.c, core/study_load.c).
  *
  * A saved result is described by what made its samples: the scenario's
  * tostring, or the inputs of a Lua function, unless the call gives its
