@@ -213,10 +213,15 @@ add_test(NAME exports COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/exports.sh $<TARGET
 add_test(NAME layering COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/layering.lua
   ${PROJECT_SOURCE_DIR})
 
-# The sessions the README shows print what it says.
-add_test(NAME readme_transcripts COMMAND mavuq_shell ${_lua_dir}/readme_transcripts.lua
-  ${PROJECT_SOURCE_DIR}/README.md $<TARGET_FILE:mavuq_shell> ${PROJECT_BINARY_DIR})
-set_tests_properties(readme_transcripts PROPERTIES TIMEOUT 600)
+# The sessions the README shows print what it says. In the release build
+# only: they check the documentation, and their scenarios run under the
+# sanitizers as the scenario tests (their quick modes) and the Lua tests;
+# under them this replay alone took 190 s of its 600.
+if(NOT MAVUQ_SANITIZE)
+  add_test(NAME readme_transcripts COMMAND mavuq_shell ${_lua_dir}/readme_transcripts.lua
+    ${PROJECT_SOURCE_DIR}/README.md $<TARGET_FILE:mavuq_shell> ${PROJECT_BINARY_DIR})
+  set_tests_properties(readme_transcripts PROPERTIES TIMEOUT 600)
+endif()
 
 # The listings of the man pages are the files they name.
 add_test(NAME man_listings COMMAND mavuq_shell ${_lua_dir}/man_listings.lua ${PROJECT_SOURCE_DIR}
