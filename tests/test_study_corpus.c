@@ -977,6 +977,15 @@ static void attr_drop(hid_t f, const void *arg)
     drop_attr(f, a->obj, a->name);
 }
 
+/* The file as a build before format minor 1 wrote it: without the minor
+ * and the metadata digest, which such a build never checks. */
+static void as_minor_0(hid_t f, const void *arg)
+{
+    (void)arg;
+    drop_attr(f, "/", "format_minor");
+    drop_attr(f, "/", "digest_metadata");
+}
+
 /* Format minor 1 without the metadata digest it needs. */
 static void minor_without_metadata(hid_t f, const void *arg)
 {
@@ -1671,6 +1680,10 @@ static void attribute_cases(void)
     /* minor 1 needs the metadata digest */
     run("format_minor_1_no_metadata_digest", MC, "/: attribute digest_metadata", AS_IS,
         minor_without_metadata, NULL);
+    /* files of format minor 0 still load, as they were written */
+    run("format_minor_0_mc", MC, SAME, AS_IS, as_minor_0, NULL);
+    run("format_minor_0_moments", MOMENTS, SAME, AS_IS, as_minor_0, NULL);
+    run("format_minor_0_lars", LARS, SAME, AS_IS, as_minor_0, NULL);
     run("digest_short", MC, "/: attribute digest", AS_IS, attr_string,
         ATTR_S("/", "digest", "0123456789abcde"));
     run("digest_not_hex", MC, "/: attribute digest", AS_IS, attr_string,
