@@ -10,4 +10,10 @@
 /* vsnprintf into buf (len bytes), a NaN written "nan" whatever its sign. */
 void mq_message_vformat(char *buf, size_t len, const char *fmt, va_list ap);
 
+/* Make text (in place) pass mq_text_check: each byte of invalid UTF-8 and
+ * each control character but a tab and a newline becomes '?'. For text
+ * that comes from a model (a failure's reason), kept and saved as it is
+ * shown. */
+void mq_text_clean(char *text);
+
 #endif

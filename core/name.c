@@ -1,9 +1,11 @@
 /* name.c - the one rule for the names users give to inputs, outputs and
  * parameters, shared by the API that takes them and the loader that reads
  * them back from a file: text a terminal, a CSV header and a plot title
- * show as it is; and the rule for longer text (descriptions, reasons). */
+ * show as it is; and the rule for longer text (descriptions, reasons),
+ * with the cleaning that makes a model's text pass it. */
 #include <string.h>
 
+#include "message.h"
 #include "mavuq/mavuq.h"
 
 /* The length of the UTF-8 sequence at s (1 to 4), or 0 when it is not a
@@ -65,4 +67,21 @@ mq_errcode mq_text_check(const char *what, const char *text, size_t max, mq_erro
         return mq_error_set(err, MQ_ERR_INVALID, "%s: expected at most %zu bytes of text, got "
                             "%zu", what, max, len);
     return check_characters(what, (const unsigned char *)(text ? text : ""), len, 1, err);
+}
+
+void mq_text_clean(char *text)
+{
+    unsigned char *s = (unsigned char *)text;
+    for (size_t i = 0; s[i];) {
+        unsigned long code;
+        int n = utf8_sequence(s + i, &code);
+        int control = n > 0 && (code < 0x20 || (code >= 0x7f && code <= 0x9f)) &&
+                      code != '\t' && code != '\n';
+        if (n == 0 || control) {
+            for (int k = 0; k < (n > 0 ? n : 1); k++)
+                s[i + (size_t)k] = '?';
+            n = n > 0 ? n : 1;
+        }
+        i += (size_t)n;
+    }
 }

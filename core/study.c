@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "message.h"
 #include "mavuq/uq.h"
 #include "suggest.h"
 
@@ -302,7 +303,9 @@ void mq_study_fail(mq_study *s, int i, const char *reason)
         s->reason = calloc((size_t)s->design.n, sizeof(char *));
     if (s->reason) {
         free(s->reason[i]);
-        s->reason[i] = copy_string(reason);
+        s->reason[i] = copy_string(reason && reason[0] ? reason : "failed (no reason given)");
+        if (s->reason[i]) /* a model's text, shown and saved: UTF-8 without controls */
+            mq_text_clean(s->reason[i]);
     }
     s->state[i] = -1;
 }

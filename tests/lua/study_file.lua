@@ -34,6 +34,29 @@ local mc_path, mc_back = round_trip(mc, "mc")
 assert(mc_back.description == tostring(s), "the description: " .. tostring(mc_back.description))
 refused({ "enrich", "no design to continue" }, mc_back.enrich, mc_back, { samples = 2 })
 
+-- ---- a model's reasons with control characters and bytes that are not UTF-8 --
+-- A failure's reason is a model's text: kept as text a terminal shows (each
+-- control character but tab and newline, and each invalid byte, a '?'), so
+-- that the file r:save writes is one uq.load takes.
+local rude = uq.disturbance.define {
+  name = "rude", params = { { name = "x", default = 0 } },
+  force = function(t, state, p)
+    if p.x > 0.5 and t > 0.05 then error("bad\r\27[1m\255 x\tat\n" .. p.x, 0) end
+    return 0, 0, 0
+  end }
+local q = uq.plant.quadrotor { position = { 0, 0, 10 } }
+local w = math.sqrt(q.mass * q.g / (4 * q.k_f))
+local rude_mc = uq.scenario { plant = q, duration = 0.1,
+                              controller = uq.controller.openloop { speed = { w, w, w, w } },
+                              disturbance = rude { x = uq.normal(0, 1, "x") } }:montecarlo {
+  samples = 20, seed = 3, outputs = { "rz" } }
+local failures = rude_mc:failures()
+assert(#failures > 0, "failed samples of the rude disturbance")
+for _, f in ipairs(failures) do
+  assert(f.reason:find("bad??[1m? x\tat\n", 1, true), "a reason made text: " .. f.reason)
+end
+round_trip(rude_mc, "rude_reasons")
+
 -- ---- no random input at all: designs of 0 columns ----------------------------
 round_trip(uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.controller.openloop {},
                          duration = 0.02 }:montecarlo { samples = 3, outputs = { "rz" } },
