@@ -21,6 +21,7 @@
 #include "bootstrap.h"
 #include "instance.h"
 #include "mavuq/uq.h"
+#include "message.h"
 
 enum { FOLDS = 10 };
 /* The most terms of an expansion, and the highest degree of a germ in a
@@ -199,10 +200,19 @@ static void *fit_with(const mq_surrogate *s, fit_input *in, mq_fit_report *repor
     if (blas > 0)
         mq_blas_threads_set(blas);
     msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
-    report->warning[sizeof report->warning - 1] = '\0'; /* and a warning */
+    report->warning[sizeof report->warning - 1] = '\0'; /* and a warning, */
+    mq_text_clean(report->warning); /* shown and saved as text */
     if (!self)
         mq_error_set(err, MQ_ERR_INVALID, "%s: %s", s->method->name,
                      msg[0] ? msg : "refused the samples");
+    else if (!(isnan(report->condition) || report->condition >= 1)) {
+        mq_error_set(err, MQ_ERR_MODEL, "%s: gave the condition number %g; expected one >= 1 "
+                     "(or nan: none)", s->method->name, report->condition);
+        void (*destroy)(void *) = OP(s, destroy);
+        if (destroy)
+            destroy(self);
+        self = NULL;
+    }
     free(germs);
     return self;
 }

@@ -118,6 +118,18 @@ local planned = uq.pce(f, { xi }, { method = "wild_fit", mode = "long_warning", 
 uq.quiet(false)
 assert(#planned.warning == 511 and planned.warning == string.rep("w", 511),
        "an unterminated warning is cut at its buffer")
+-- a warning is kept as text (so that a study file holds it as shown); a
+-- condition number below 1 is none a matrix has
+uq.quiet(true)
+local rude = uq.pce(f, { xi }, { method = "wild_fit", mode = "control_warning", samples = 10 })
+uq.quiet(false)
+assert(rude.warning == "bad??[1m? fit", "a warning made text: " .. rude.warning)
+local rude_path = os.tmpname()
+rude:save(rude_path)
+assert(uq.load(rude_path).warning == rude.warning, "the warning saved and loaded")
+os.remove(rude_path)
+refused({ "uq.pce", "wild_fit: gave the condition number 0.5; expected one >= 1 (or nan: none)" },
+        wild, "low_condition")
 
 -- refused by the query: NaN away from the origin, wherever a query draws
 local far = wild("nan_away_from_origin")

@@ -8,7 +8,8 @@
  * coefficients, has a negative degree or a NaN coefficient, or whose save
  * gives more bytes than its buffer holds, or none, whose plan asks for
  * INT_MAX samples with a text that is not terminated, or whose fit's
- * warning is not terminated, or whose validation error is -1. In the
+ * warning is not terminated or holds control characters, whose condition
+ * number is 0.5, or whose validation error is -1. In the
  * other modes it is
  * the constant 1 (mean 1, variance 0, indices 0, the one-term expansion
  * 1, no validation error: NaN), saved as its mode; load_huge_expansion saves as one and loads back
@@ -24,7 +25,7 @@ enum {
     NAN_AWAY_FROM_ORIGIN, SOBOL_FIVE, SOBOL_NEGATIVE, SOBOL_NAN, FIRST_ABOVE_TOTAL,
     ROUNDED_SOBOL, HUGE_EXPANSION, NULL_DEGREES, NULL_COEFFICIENTS, NEGATIVE_DEGREE,
     NAN_COEFFICIENT, SAVE_OVERFLOW, SAVE_EMPTY, LOAD_HUGE_EXPANSION, WILD_PLAN,
-    LONG_WARNING, NEGATIVE_VALIDATION, MODES
+    LONG_WARNING, NEGATIVE_VALIDATION, CONTROL_WARNING, LOW_CONDITION, MODES
 };
 
 static const mq_param options[] = {
@@ -33,7 +34,7 @@ static const mq_param options[] = {
       "nan_away_from_origin|sobol_five|sobol_negative|sobol_nan|first_above_total|"
       "rounded_sobol|huge_expansion|null_degrees|null_coefficients|negative_degree|"
       "nan_coefficient|save_overflow|save_empty|load_huge_expansion|wild_plan|long_warning|"
-      "negative_validation",
+      "negative_validation|control_warning|low_condition",
       "how it misbehaves" },
 };
 
@@ -71,6 +72,10 @@ static void *fit(const mq_component *component, const mq_value *opt, const mq_fi
     int mode = (int)opt[0].v[0];
     if (mode == LONG_WARNING)
         memset(report->warning, 'w', sizeof report->warning); /* not terminated */
+    if (mode == CONTROL_WARNING)
+        strcpy(report->warning, "bad\r\033[1m\377 fit");
+    if (mode == LOW_CONDITION)
+        report->condition = 0.5;
     if (mode == SILENT)
         return NULL;
     if (mode == GARBAGE) {
