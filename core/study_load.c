@@ -426,9 +426,10 @@ static void check_inputs(h5c *f, contents *c)
         mq_errcode rc;
         const double *table = c->tables[k];
         int m = c->table_len[k];
-        snprintf(where, sizeof where, "/inputs/%s%d: input %d ('%s')", table ? "table" : "",
-                 table ? k + 1 : 0, k + 1, c->names[k]);
-        if (!table)
+        if (table) /* where its values are: its table, or its parameters */
+            snprintf(where, sizeof where, "/inputs/table%d: input %d ('%s')", k + 1, k + 1,
+                     c->names[k]);
+        else
             snprintf(where, sizeof where, "/inputs/parameters: input %d ('%s')", k + 1,
                      c->names[k]);
         for (int i = 1; kind == MQ_DIST_EMPIRICAL && i < m; i++)
