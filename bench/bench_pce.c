@@ -28,7 +28,7 @@ static double unit(void)
 
 static double gauss(void)
 {
-    return sqrt(-2 * log(unit())) * cos(6.283185307179586 * unit());
+    return sqrt(-2 * log(unit())) * cos((2 * MQ_PI) * unit());
 }
 
 int main(void)

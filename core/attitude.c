@@ -21,10 +21,9 @@ void mq_thrust_to_attitude(const double f[3], double yaw, double *thrust, double
  * for -0), without its division. */
 static double wrap_angle(double x)
 {
-    const double pi = 3.14159265358979323846;
     if (fabs(x) <= 3)
         return x + 0.0;
-    return x - 2 * pi * ceil((x - pi) / (2 * pi));
+    return x - 2 * MQ_PI * ceil((x - MQ_PI) / (2 * MQ_PI));
 }
 
 void mq_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,

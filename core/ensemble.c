@@ -25,7 +25,6 @@
 #include "study_row.h"
 
 /* The largest study an ensemble may allocate. */
-#define MAX_STUDY_BYTES (8.0 * (1 << 30))
 
 /* What every worker shares. */
 typedef struct {
@@ -214,11 +213,11 @@ mq_errcode mq_ensemble_check(const mq_ensemble_spec *spec, int n, mq_error *err)
     double nout = (double)nch * mq_run_samples(nominal) + mq_run_metric_count(nominal);
     double bytes = (double)n * nout * sizeof(double);
     mq_run_free(nominal);
-    if (bytes > MAX_STUDY_BYTES)
+    if (bytes > MQ_STUDY_MAX_BYTES)
         return mq_error_set(err, MQ_ERR_NOMEM, "samples: the outputs would take %.3g GiB (%d "
                             "samples of %.0f outputs), more than the %.3g GiB limit; use fewer "
                             "samples or record fewer channels", bytes / (1 << 30), n, nout,
-                            MAX_STUDY_BYTES / (1 << 30));
+                            MQ_STUDY_MAX_BYTES / (1 << 30));
     return MQ_OK;
 }
 
@@ -368,7 +367,7 @@ mq_errcode mq_ensemble_run(const mq_ensemble_spec *spec, const mq_design *design
         mq_study_shape shape = { ntimes, times, nch, names, units, nmetrics, names + nch,
                                  units + nch, spec->inputs, spec->input_names,
                                  spec->correlation };
-        sh.study = mq_study_new(design, &shape, MAX_STUDY_BYTES, err);
+        sh.study = mq_study_new(design, &shape, MQ_STUDY_MAX_BYTES, err);
         if (sh.study)
             advise_huge_pages(sh.study, design->n);
         rc = sh.study ? make_workers(&sh, ws, threads, err) : err->code;

@@ -16,6 +16,7 @@
  * not matter.
  */
 #include "h5_checked.h"
+#include "mavuq/uq.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -26,7 +27,6 @@
 /* Rows of a chunk of a matrix: about 1 MiB of it. */
 #define CHUNK_BYTES (1 << 20)
 /* The most bytes of values one dataset may claim. */
-#define MAX_DATA_BYTES (8.0 * (1 << 30))
 
 static const uint64_t FNV_BASIS = 14695981039346656037ULL;
 
@@ -354,7 +354,7 @@ static int check_dataset(h5c *f, hid_t set, const char *object, h5c_class cls, h
         return -1;
     }
     double count = (double)dims[0] * (rank > 1 ? (double)dims[1] : 1);
-    if (count * (double)size > MAX_DATA_BYTES) {
+    if (count * (double)size > MQ_STUDY_MAX_BYTES) {
         h5c_fail(f, object, "expected at most 8 GiB of values, got %.0f of %zu bytes", count,
                  size);
         return -1;

@@ -9,10 +9,6 @@ struct mq_instance {
     void *self;
 };
 
-/* The op `member` of the size-prefixed ops table *ops of type `type`, or
- * NULL when the table is too short to hold it (built before it existed). */
-#define MQ_OPTIONAL(type, ops, member) (MQ_HAS(type, ops, member) ? (ops)->member : NULL)
-
 /* An instance of c from the values p for env (size and host filled in
  * here), by the create op of c's kind; NULL with err set by the op. */
 void *mq_component_create(const mq_component *c, const mq_value *p, const mq_env *env,

@@ -14,7 +14,6 @@
 #include <string.h>
 
 #include "builtins.h"
-#include "instance.h"
 #include "mavuq/mavuq.h"
 #include "schema.h"
 #include "suggest.h"

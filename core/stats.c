@@ -168,7 +168,7 @@ double mq_kde_bandwidth(const double *y, int n, double *work)
 
 void mq_kde(const double *y, int n, double h, const double *at, int m, double *out)
 {
-    double norm = 1 / (n * h * sqrt(2 * 3.14159265358979323846));
+    double norm = 1 / (n * h * sqrt(2 * MQ_PI));
     for (int j = 0; j < m; j++) {
         double sum = 0;
         for (int i = 0; i < n; i++) {

@@ -259,7 +259,7 @@ mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, dou
 mq_study *mq_study_new_moments(const mq_design *design, const mq_study_shape *shape,
                                mq_error *err)
 {
-    return make_study(design, shape, 0, 8.0 * (1 << 30), err);
+    return make_study(design, shape, 0, MQ_STUDY_MAX_BYTES, err);
 }
 
 mq_study *mq_study_retain(mq_study *s)
@@ -563,7 +563,7 @@ static mq_study *study_like(const mq_study *s, const mq_design *design, int rows
 mq_study *mq_study_like(const mq_study *s, const mq_design *design, int samples,
                         mq_error *err)
 {
-    return study_like(s, design, samples, 8.0 * (1 << 30), err);
+    return study_like(s, design, samples, MQ_STUDY_MAX_BYTES, err);
 }
 
 mq_study *mq_study_place(const mq_study *part, const mq_design *design, int lo,

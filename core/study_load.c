@@ -227,7 +227,8 @@ static void read_outputs(h5c *f, contents *c)
                  "/outputs/%s", c->version, c->version == 2 ? "moments" : "values",
                  c->moments ? "moments" : "values");
     int rows = c->moments ? MOMENT_COLUMNS : c->n;
-    if (!f->failed && (outputs > 1e9 || (double)rows * outputs * sizeof(double) > 8.0 * (1 << 30)))
+    if (!f->failed &&
+        (outputs > 1e9 || (double)rows * outputs * sizeof(double) > MQ_STUDY_MAX_BYTES))
         h5c_fail(f, "/outputs", "expected at most 8 GiB of outputs, got %d samples of %d series "
                  "x %d times and %d scalars", c->n, c->ns, c->nt, c->nm);
     c->nout = f->failed ? 0 : c->ns * c->nt + c->nm;
@@ -576,7 +577,7 @@ static mq_study *make_study(h5c *f, const contents *c)
                              (const char *const *)c->names, c->R };
     mq_error inner;
     mq_study *s = c->moments ? mq_study_new_moments(&design, &shape, &inner)
-                             : mq_study_new(&design, &shape, 8.0 * (1 << 30), &inner);
+                             : mq_study_new(&design, &shape, MQ_STUDY_MAX_BYTES, &inner);
     if (!s) {
         h5c_fail(f, NULL, "%s", inner.msg);
         return NULL;

@@ -173,7 +173,7 @@ static void merge_files(lua_State *L, int files, int n, const char *fn)
         } else {
             int fits = same_fit(&first, &other), counts = other.shards == first.shards;
             mq_study *merged = fits && counts ? mq_study_merge(whole, mq_result_study(r),
-                                                               8.0 * (1 << 30), &err)
+                                                               MQ_STUDY_MAX_BYTES, &err)
                                               : NULL;
             if (!merged)
                 snprintf(why, sizeof why, "%s: %s", path,

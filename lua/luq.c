@@ -361,7 +361,7 @@ static int checkpointed_runs(lua_State *L, mq_ensemble_spec *spec, const mq_desi
             luaL_error(L, "%s: %s", fn, err.msg);
         }
         mq_study_set_design_name(ran, design);
-        mq_study *whole = have ? NULL : mq_study_place(ran, d, i, 8.0 * (1 << 30), &err);
+        mq_study *whole = have ? NULL : mq_study_place(ran, d, i, MQ_STUDY_MAX_BYTES, &err);
         if (have)
             rc = mq_study_copy_samples(mq_result_study(b->r), i, ran, &err);
         mq_study_free(ran);
@@ -763,7 +763,7 @@ static mq_study *function_shape(lua_State *L, const lbind_space *sp, int names_i
                              sp->dists, lbind_space_names(L, names_idx, sp->ninputs),
                              sp->correlation };
     mq_error err;
-    mq_study *study = mq_study_new(d, &shape, 8.0e9, &err);
+    mq_study *study = mq_study_new(d, &shape, MQ_STUDY_MAX_BYTES, &err);
     lua_pop(L, 2);
     if (!study)
         luaL_error(L, "%s: %s", fn, err.msg);
@@ -1234,7 +1234,7 @@ static int data_fit(lua_State *L)
     mq_error err;
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    mq_study *study = mq_study_new(des, &shape, 8.0e9, &err);
+    mq_study *study = mq_study_new(des, &shape, MQ_STUDY_MAX_BYTES, &err);
     if (!study)
         return luaL_error(L, "%s: %s", fn, err.msg);
     b->r = mq_result_new(study, NULL, &err);
@@ -1532,7 +1532,8 @@ static int result_enrich(lua_State *L)
                                         (uint64_t)int_field(L, oidx, "seed"), surrogate,
                                         channels, nch, NULL, fn, part);
     }
-    mq_study *joined = mq_study_join(study, mq_result_study(part->r), 8.0e9, &err);
+    mq_study *joined =
+        mq_study_join(study, mq_result_study(part->r), MQ_STUDY_MAX_BYTES, &err);
     if (!joined)
         return luaL_error(L, "%s: %s", fn, err.msg);
     result_box *b = lbind_push_result(L);

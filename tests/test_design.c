@@ -584,7 +584,7 @@ static void test_sobol_scrambling(void)
  * (uniform germs: u = (xi + 1) / 2). */
 static double sine_product_error(mq_design_kind kind, int d, int n, int seeds)
 {
-    const double pi = 3.14159265358979323846;
+    const double pi = MQ_PI;
     mq_germ germs[8];
     for (int k = 0; k < d; k++)
         germs[k] = MQ_GERM_UNIFORM;
@@ -614,7 +614,7 @@ static double sine_product_error(mq_design_kind kind, int d, int n, int seeds)
  * Carlo's as n^-1/2): 16 times the points, at least 30 times less error. */
 static void test_sobol_integration(void)
 {
-    const double pi = 3.14159265358979323846;
+    const double pi = MQ_PI;
     double se = sqrt(pow(pi * pi / 8, 5) - 1) / sqrt(4096.0);
     double mc = sine_product_error(MQ_DESIGN_MC, 5, 4096, 8);
     double sobol = sine_product_error(MQ_DESIGN_SOBOL, 5, 4096, 8);

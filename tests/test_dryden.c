@@ -32,7 +32,7 @@
 #include "fixture.h"
 #include "test_random.h"
 
-static const double PI = 3.14159265358979323846;
+static const double PI = MQ_PI;
 static const double state[16]; /* the turbulence does not read the state */
 
 /* The test's parameters: tau = length / speed = (2.5, 1.5, 1) s. */

@@ -14,7 +14,7 @@
 #include "test_random.h"
 #include "mavuq/uq.h"
 
-static const double PI = 3.14159265358979323846;
+static const double PI = MQ_PI;
 
 /* A germ value drawn from g's measure. */
 static double draw(mq_germ g)

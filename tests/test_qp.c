@@ -18,7 +18,7 @@ static double uniform(double a, double b)
 static double gauss(void)
 {
     double u = uniform(1e-12, 1), v = uniform(0, 1);
-    return sqrt(-2 * log(u)) * cos(2 * 3.14159265358979323846 * v);
+    return sqrt(-2 * log(u)) * cos(2 * MQ_PI * v);
 }
 
 /* A random symmetric positive definite n x n matrix: M'M + n I / 10. */

@@ -6,6 +6,8 @@
 #include <math.h>
 #include <stdint.h>
 
+#include "mavuq/plugin.h"
+
 static uint64_t test_rng_state = 0x9e3779b97f4a7c15u;
 
 /* A uniform number in (0, 1). */
@@ -21,7 +23,7 @@ static inline double unit(void)
 /* A standard normal number (Box-Muller). */
 static inline double gauss(void)
 {
-    return sqrt(-2 * log(unit())) * cos(2 * 3.14159265358979323846 * unit());
+    return sqrt(-2 * log(unit())) * cos(2 * MQ_PI * unit());
 }
 
 #endif

@@ -27,7 +27,7 @@
 #include "mavuq/uq.h"
 #include "study_fixture.h"
 
-static const double PI = 3.14159265358979323846;
+static const double PI = MQ_PI;
 
 /* ---- the base files ------------------------------------------------------- */
 

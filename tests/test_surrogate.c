@@ -20,7 +20,7 @@
 #include "test_random.h"
 #include "mavuq/uq.h"
 
-static const double PI = 3.14159265358979323846;
+static const double PI = MQ_PI;
 
 static mq_registry *reg;
 

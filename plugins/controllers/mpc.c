@@ -113,13 +113,13 @@ static void build_constraints(mpc *c, int faces, const mq_thrust_limits *lim)
 {
     int n = 3 * c->N;
     double weight = c->mass * c->g;
-    double kappa = tan(lim->tilt_max) * cos(3.14159265358979323846 / faces);
+    double kappa = tan(lim->tilt_max) * cos(MQ_PI / faces);
     memset(c->C, 0, sizeof(double) * (size_t)(c->rows * c->N) * (size_t)n);
     for (int k = 0; k < c->N; k++) {
         double *row = c->C + (size_t)(k * c->rows) * (size_t)n + 3 * k;
         double *d = c->d + k * c->rows;
         for (int j = 0; j < faces; j++, row += n) {
-            double beta = 2 * 3.14159265358979323846 * j / faces;
+            double beta = 2 * MQ_PI * j / faces;
             row[0] = cos(beta);
             row[1] = sin(beta);
             row[2] = -kappa;

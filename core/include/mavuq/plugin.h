@@ -70,6 +70,9 @@ extern "C" {
  * the host before it calls an optional op. */
 #define MQ_HAS(type, ptr, member) \
     ((ptr)->size >= offsetof(type, member) + sizeof(((const type *)0)->member))
+/* The op `member` of the size-prefixed ops table *ops of type `type`, or
+ * NULL when the table is too short to hold it (built before it existed). */
+#define MQ_OPTIONAL(type, ops, member) (MQ_HAS(type, ops, member) ? (ops)->member : NULL)
 
 typedef enum {
     MQ_KIND_PLANT = 0,

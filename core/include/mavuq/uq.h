@@ -463,6 +463,10 @@ typedef struct {
     const double *correlation;
 } mq_study_shape;
 
+/* The most bytes of outputs a study may hold (8 GiB): the limit every
+ * ensemble, merge, join and load of libmavuq applies. */
+#define MQ_STUDY_MAX_BYTES (8.0 * (1 << 30))
+
 /* A study of the design's points with every sample pending; what shape
  * points to is copied. NULL with err when two inputs have the same name
  * (naming both), when out of memory, or when the outputs would take more
