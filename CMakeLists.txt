@@ -118,7 +118,7 @@ add_library(mavuq SHARED
   core/instance.c core/rk4.c core/sim.c core/run.c core/metrics.c core/csv.c core/mission.c
   core/qp.c core/eigen.c core/mixer.c core/attitude.c core/thrust_limits.c
   core/thrust_adapter.c core/random.c core/family.c core/copula.c core/design.c core/sobol_directions.c core/basis.c
-  core/pce.c core/sparse.c core/stats.c core/moments.c core/calibrate.c core/study.c core/surrogate.c core/result.c core/probability.c core/pick_freeze.c core/bootstrap.c core/distributions.c
+  core/pce.c core/sparse.c core/stats.c core/moments.c core/calibrate.c core/space.c core/engine.c core/checkpoint.c core/scenario_model.c core/function_model.c core/study.c core/surrogate.c core/result.c core/probability.c core/pick_freeze.c core/bootstrap.c core/distributions.c
   core/ensemble.c core/blas_threads.c core/study_save.c core/study_load.c core/h5_checked.c core/cluster.c
   $<TARGET_OBJECTS:mavuq_builtins>
   ${CMAKE_CURRENT_BINARY_DIR}/builtins.c)
@@ -138,7 +138,7 @@ set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
 
 # ---- the Lua binding and the mavuq program ---------------------------------
 set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lutil.c lua/linterrupt.c lua/lcsv.c lua/lcomponents.c lua/lmodel.c lua/lrun.c
-  lua/lscenario.c lua/lrandom.c lua/lresult.c lua/lfit.c lua/luq.c lua/lspace.c lua/lcopula.c lua/lstudy.c lua/lshard.c lua/lcheckpoint.c lua/lhelp.c lua/lplugins.c
+  lua/lscenario.c lua/lrandom.c lua/lresult.c lua/lfit.c lua/lensemble.c lua/lsource.c lua/lfunction.c lua/lsobol.c lua/ldata.c lua/lenrich.c lua/lspace.c lua/lcopula.c lua/lstudy.c lua/lshard.c lua/lhelp.c lua/lplugins.c
   lua/ldefine.c lua/lprogress.c lua/lcontroller.c lua/lcalibrate.c lua/lplot.c)
 set(MAVUQ_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/mavuq/plugins)
 set_source_files_properties(lua/lplugins.c PROPERTIES COMPILE_DEFINITIONS

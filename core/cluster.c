@@ -10,10 +10,14 @@
  * srun), a process is rank 0 of 1, MPI is not started, and gathering is a
  * no-op.
  */
+#include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "mavuq/uq.h"
+#include "cluster.h"
+#include "mavuq/engine.h"
+#include "message.h"
 #include "study_row.h"
 
 #ifdef MQ_WITH_MPI
@@ -38,13 +42,115 @@ void mq_cluster_start(int *argc, char ***argv)
         started = 1;
 }
 
+/* What a rank is about to do, as the ranks compare it before an ensemble
+ * and at the end: { step, its number, digest of the ensemble's text,
+ * digest of its points }. */
+enum { STEP_ENSEMBLE = 1, STEP_STOP = 2, STEP_WORDS = 4 };
+static uint64_t ensembles; /* the ensembles this rank entered */
+
+/* Every rank's record into all (size * STEP_WORDS words, MPI_Allgather's
+ * new array, NULL when out of memory); the first rank whose record is not
+ * rank 0's, or 0 when they agree. */
+static int exchange(const uint64_t mine[STEP_WORDS], uint64_t **all)
+{
+    int size = mq_cluster_size();
+    *all = malloc(sizeof(uint64_t) * STEP_WORDS * (size_t)size);
+    uint64_t dummy[STEP_WORDS];
+    MPI_Allgather(mine, STEP_WORDS, MPI_UINT64_T, *all ? *all : dummy, *all ? STEP_WORDS : 0,
+                  MPI_UINT64_T, MPI_COMM_WORLD);
+    for (int r = 1; *all && r < size; r++)
+        if (memcmp(*all, *all + (size_t)r * STEP_WORDS, sizeof(uint64_t) * STEP_WORDS) != 0)
+            return r;
+    return 0;
+}
+
 void mq_cluster_stop(void)
 {
     int finalized;
     MPI_Finalized(&finalized);
+    if (started && !finalized && mq_cluster_size() > 1) {
+        /* a rank still in an ensemble would wait for this one forever */
+        uint64_t mine[STEP_WORDS] = { STEP_STOP, 0, 0, 0 }, *all;
+        int r = exchange(mine, &all);
+        for (int k = 0; all && r > 0 && k < mq_cluster_size(); k++)
+            if (all[(size_t)k * STEP_WORDS] == STEP_ENSEMBLE) {
+                fprintf(stderr, "mavuq: rank %d ended its script while rank %d entered its "
+                        "ensemble %llu: every rank must run the same ensembles; stopping the "
+                        "job\n", mq_cluster_rank(), k,
+                        (unsigned long long)all[(size_t)k * STEP_WORDS + 1]);
+                free(all);
+                MPI_Abort(MPI_COMM_WORLD, 1);
+            }
+        free(all);
+    }
     if (started && !finalized)
         MPI_Finalize();
     started = 0;
+}
+
+/* The text of every rank (each gives its own), gathered; NULL when out of
+ * memory. *at gets each rank's offset. */
+static char *gather_texts(const char *text, int *at)
+{
+    int size = mq_cluster_size(), len = (int)strlen(text) + 1, *lens = at + size;
+    MPI_Allgather(&len, 1, MPI_INT, lens, 1, MPI_INT, MPI_COMM_WORLD);
+    long total = 0;
+    for (int r = 0; r < size; r++) {
+        at[r] = (int)total;
+        total += lens[r];
+    }
+    char *all = malloc((size_t)total);
+    int ok = all != NULL, all_ok;
+    MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (all_ok)
+        MPI_Allgatherv(text, len, MPI_CHAR, all, lens, at, MPI_CHAR, MPI_COMM_WORLD);
+    if (!all_ok) {
+        free(all);
+        return NULL;
+    }
+    return all;
+}
+
+mq_errcode mq_cluster_agree(const char *text, uint64_t points, mq_error *err)
+{
+    int size = mq_cluster_size();
+    if (size == 1)
+        return MQ_OK;
+    uint64_t mine[STEP_WORDS] = { STEP_ENSEMBLE, ++ensembles,
+                                  mq_digest(MQ_DIGEST_START, text, strlen(text)), points };
+    uint64_t *all;
+    int r = exchange(mine, &all);
+    if (!all)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory to compare the ranks");
+    const uint64_t *theirs = all + (size_t)r * STEP_WORDS;
+    mq_errcode rc = MQ_OK;
+    if (r == 0) {
+        /* the ranks agree */
+    } else if (theirs[0] == STEP_STOP || all[0] == STEP_STOP) {
+        rc = mq_error_set(err, MQ_ERR_INVALID, "rank %d ended its script while rank %d entered "
+                          "its ensemble %llu: every rank must run the same ensembles",
+                          theirs[0] == STEP_STOP ? r : 0, theirs[0] == STEP_STOP ? 0 : r,
+                          (unsigned long long)(theirs[0] == STEP_STOP ? all[1] : theirs[1]));
+    } else if (theirs[1] != all[1]) {
+        rc = mq_error_set(err, MQ_ERR_INVALID, "rank %d entered its ensemble %llu while rank 0 "
+                          "entered its ensemble %llu: every rank must run the same ensembles",
+                          r, (unsigned long long)theirs[1], (unsigned long long)all[1]);
+    } else if (theirs[2] != all[2]) {
+        int *at = malloc(sizeof(int) * 2 * (size_t)size);
+        char *texts = at ? gather_texts(text, at) : NULL;
+        char here[160] = "?", there[160] = "?";
+        if (texts)
+            mq_text_first_difference(texts, texts + at[r], here, there, sizeof here);
+        rc = mq_error_set(err, MQ_ERR_INVALID, "the ranks run different ensembles: rank 0 "
+                          "'%s', rank %d '%s'", here, r, there);
+        free(texts);
+        free(at);
+    } else {
+        rc = mq_error_set(err, MQ_ERR_INVALID, "rank %d runs other points than rank 0: another "
+                          "design, sample count or seed", r);
+    }
+    free(all);
+    return rc;
 }
 
 int mq_cluster_rank(void)
@@ -202,6 +308,12 @@ mq_errcode mq_cluster_gather(mq_study *s, mq_error *err)
 {
     (void)s;
     (void)err;
+    return MQ_OK;
+}
+
+mq_errcode mq_cluster_agree(const char *text, uint64_t points, mq_error *err)
+{
+    (void)text, (void)points, (void)err;
     return MQ_OK;
 }
 

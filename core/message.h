@@ -16,4 +16,9 @@ void mq_message_vformat(char *buf, size_t len, const char *fmt, va_list ap);
  * shown. */
 void mq_text_clean(char *text);
 
+/* The first line where the texts a and b differ, into here and there (len
+ * bytes each; "(nothing)" past a text's end). */
+void mq_text_first_difference(const char *a, const char *b, char *here, char *there,
+                              size_t len);
+
 #endif

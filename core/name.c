@@ -3,6 +3,7 @@
  * them back from a file: text a terminal, a CSV header and a plot title
  * show as it is; and the rule for longer text (descriptions, reasons),
  * with the cleaning that makes a model's text pass it. */
+#include <stdio.h>
 #include <string.h>
 
 #include "message.h"
@@ -84,4 +85,18 @@ void mq_text_clean(char *text)
         }
         i += (size_t)n;
     }
+}
+
+void mq_text_first_difference(const char *a, const char *b, char *here, char *there,
+                              size_t len)
+{
+    while (*a && *b) {
+        size_t na = strcspn(a, "\n"), nb = strcspn(b, "\n");
+        if (na != nb || strncmp(a, b, na) != 0)
+            break;
+        a += na + (a[na] == '\n');
+        b += nb + (b[nb] == '\n');
+    }
+    snprintf(here, len, "%.*s", (int)strcspn(a, "\n"), *a ? a : "(nothing)");
+    snprintf(there, len, "%.*s", (int)strcspn(b, "\n"), *b ? b : "(nothing)");
 }

@@ -9,15 +9,10 @@
 #include <string.h>
 
 #include "message.h"
-#include "mavuq/uq.h"
+#include "mavuq/engine.h"
+#include "space.h"
+#include "study_row.h"
 #include "suggest.h"
-
-struct mq_space {
-    int d;
-    mq_dist *dists;
-    char **names;
-    double *R, *L;             /* the copula's correlation and its factor, or NULL */
-};
 
 struct mq_study {
     int refs;
@@ -35,88 +30,8 @@ struct mq_study {
     int folded;                /* the samples folded so far: 0 .. folded - 1 */
     signed char *state;        /* 0 pending, 1 done, -1 failed */
     char **reason;             /* per failed sample */
+    char *fingerprint;         /* of what made the samples (engine.h), or NULL */
 };
-
-/* ---- the space ------------------------------------------------------------ */
-
-int mq_space_dim(const mq_space *s)
-{
-    return s->d;
-}
-
-const mq_dist *mq_space_dist(const mq_space *s, int k)
-{
-    return &s->dists[k];
-}
-
-mq_germ mq_space_germ(const mq_space *s, int k)
-{
-    return mq_inputs_germ(s->dists, s->L, s->d, k);
-}
-
-const char *mq_space_name(const mq_space *s, int k)
-{
-    return s->names[k];
-}
-
-double mq_space_value(const mq_space *s, int k, double xi)
-{
-    return mq_inputs_coupled(s->L, s->d, k) ? mq_input_at_score(&s->dists[k], xi)
-                                            : mq_dist_value(&s->dists[k], xi);
-}
-
-void mq_space_values(const mq_space *s, const double *xi, double *x)
-{
-    mq_inputs_values(s->dists, s->L, s->d, xi, x);
-}
-
-mq_errcode mq_space_germs_of(const mq_space *s, const double *x, double *xi, mq_error *err)
-{
-    int bad;
-    mq_error inner;
-    if (mq_inputs_germs_of(s->dists, s->L, s->d, x, xi, &bad, &inner) == MQ_OK)
-        return MQ_OK;
-    return mq_error_set(err, inner.code, "%s: %s", s->names[bad], inner.msg);
-}
-
-const double *mq_space_correlation(const mq_space *s)
-{
-    return s->R;
-}
-
-const double *mq_space_factor(const mq_space *s)
-{
-    return s->L;
-}
-
-mq_germ *mq_space_germs(const mq_space *s, int copies)
-{
-    int n = copies * s->d;
-    mq_germ *g = malloc(sizeof(mq_germ) * (size_t)(n > 0 ? n : 1));
-    for (int k = 0; g && k < n; k++)
-        g[k] = mq_space_germ(s, k % s->d);
-    return g;
-}
-
-/* Give the space of d inputs the copula of correlation R (NULL, or one
- * without a correlation off the diagonal: independent inputs). */
-static mq_errcode set_copula(mq_space *sp, const double *R, mq_error *err)
-{
-    size_t dd = (size_t)sp->d * (size_t)sp->d;
-    int coupled = 0;
-    for (size_t i = 0; R && i < dd; i++)
-        coupled |= i % ((size_t)sp->d + 1) != 0 && R[i] != 0;
-    if (!coupled)
-        return MQ_OK;
-    if (!(sp->R = malloc(sizeof(double) * 2 * dd)))
-        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the inputs' correlation");
-    sp->L = sp->R + dd;
-    memcpy(sp->R, R, sizeof(double) * dd);
-    mq_error inner;
-    if (mq_correlation_factor(R, sp->d, sp->L, &inner) != MQ_OK)
-        return mq_error_set(err, inner.code, "inputs: correlation: %s", inner.msg);
-    return MQ_OK;
-}
 
 /* ---- the study ------------------------------------------------------------ */
 
@@ -130,15 +45,12 @@ static char *copy_string(const char *s)
     return c;
 }
 
-/* Copy n strings (NULL list: "" each, or x1, x2, ... when numbered) into
- * the array `out` of n pointers; 0, or -1 when out of memory. */
-static int copy_strings(char **out, const char *const *list, int n, int numbered)
+/* Copy n strings (NULL list: "" each) into the array `out` of n pointers;
+ * 0, or -1 when out of memory. */
+static int copy_strings(char **out, const char *const *list, int n)
 {
     for (int j = 0; j < n; j++) {
-        char name[24] = "";
-        if (!list && numbered)
-            snprintf(name, sizeof name, "x%d", j + 1);
-        if (!(out[j] = copy_string(list ? list[j] : name)))
+        if (!(out[j] = copy_string(list ? list[j] : "")))
             return -1;
     }
     return 0;
@@ -179,14 +91,8 @@ static mq_study *make_study(const mq_design *design, const mq_study_shape *shape
     if (check_input_names(shape->input_names, d, err) != MQ_OK)
         return NULL;
     int nout = shape->nseries * shape->ntimes + shape->nscalars;
-    double bytes = (rows ? (double)n : 1.0) * nout * sizeof(double);
-    if (bytes > max_bytes) {
-        mq_error_set(err, MQ_ERR_NOMEM,
-                     "samples: the outputs would take %.3g GiB (%d samples of %d outputs), more "
-                     "than the %.3g GiB limit; use fewer samples or record fewer channels",
-                     bytes / (1 << 30), n, nout, max_bytes / (1 << 30));
+    if (mq_study_check_size(rows ? n : 1, shape, max_bytes, err) != MQ_OK)
         return NULL;
-    }
     mq_study *s = calloc(1, sizeof *s);
     int nnames = shape->nseries + shape->nscalars;
     size_t dd = (size_t)(d > 0 ? d : 1);
@@ -194,7 +100,6 @@ static mq_study *make_study(const mq_design *design, const mq_study_shape *shape
         s->refs = 1;
         s->design.n = n;
         s->design.d = d;
-        s->space.d = d;
         s->ntimes = shape->ntimes;
         s->nseries = shape->nseries;
         s->nscalars = shape->nscalars;
@@ -202,8 +107,6 @@ static mq_study *make_study(const mq_design *design, const mq_study_shape *shape
         /* a study of moments may keep no points */
         s->design.xi = rows || design->xi ? malloc(sizeof(double) * (size_t)n * dd) : NULL;
         s->design.w = design->w ? malloc(sizeof(double) * (size_t)n) : NULL;
-        s->space.dists = calloc(dd, sizeof(mq_dist)); /* normal: no family to release */
-        s->space.names = string_array(d);
         s->times = malloc(sizeof(double) * (size_t)(shape->ntimes > 0 ? shape->ntimes : 1));
         s->names = string_array(nnames);
         s->units = string_array(nnames);
@@ -217,15 +120,11 @@ static mq_study *make_study(const mq_design *design, const mq_study_shape *shape
         s->reason = rows ? calloc((size_t)(n > 0 ? n : 1), sizeof(char *)) : NULL;
     }
     int ok = s && (s->design.xi || !(rows || design->xi)) && (!design->w || s->design.w) &&
-             s->space.dists && s->space.names && s->times && s->names && s->units &&
-             (s->Y || s->moments) && s->state && (s->reason || !rows);
-    ok = ok && copy_strings(s->space.names, shape->input_names, d, 1) == 0;
-    ok = ok && copy_strings(s->names, shape->series_names, shape->nseries, 0) == 0;
-    ok = ok && copy_strings(s->names + shape->nseries, shape->scalar_names, shape->nscalars,
-                            0) == 0;
-    ok = ok && copy_strings(s->units, shape->series_units, shape->nseries, 0) == 0;
-    ok = ok && copy_strings(s->units + shape->nseries, shape->scalar_units, shape->nscalars,
-                            0) == 0;
+             s->times && s->names && s->units && (s->Y || s->moments) && s->state && (s->reason || !rows);
+    ok = ok && copy_strings(s->names, shape->series_names, shape->nseries) == 0;
+    ok = ok && copy_strings(s->names + shape->nseries, shape->scalar_names, shape->nscalars) == 0;
+    ok = ok && copy_strings(s->units, shape->series_units, shape->nseries) == 0;
+    ok = ok && copy_strings(s->units + shape->nseries, shape->scalar_units, shape->nscalars) == 0;
     if (!ok) {
         mq_study_free(s);
         mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %d samples of %d outputs", n, nout);
@@ -235,11 +134,8 @@ static mq_study *make_study(const mq_design *design, const mq_study_shape *shape
         memcpy(s->design.xi, design->xi, sizeof(double) * (size_t)n * (size_t)d);
     if (design->w)
         memcpy(s->design.w, design->w, sizeof(double) * (size_t)n);
-    if (d > 0)
-        memcpy(s->space.dists, shape->inputs, sizeof(mq_dist) * (size_t)d);
-    for (int k = 0; k < d; k++)
-        mq_dist_retain(&s->space.dists[k]);
-    if (set_copula(&s->space, shape->correlation, err) != MQ_OK) {
+    if (space_init(&s->space, d, shape->inputs, shape->input_names, shape->correlation, err) !=
+        MQ_OK) {
         mq_study_free(s);
         return NULL;
     }
@@ -248,6 +144,20 @@ static mq_study *make_study(const mq_design *design, const mq_study_shape *shape
     for (int o = 0; s->moments && o < nout; o++)
         s->moments[o] = (mq_moments){ 0, 0, 0, 0, 0, INFINITY, -INFINITY };
     return s;
+}
+
+mq_errcode mq_study_check_size(int n, const mq_study_shape *shape, double max_bytes,
+                               mq_error *err)
+{
+    int nout = shape->nseries * shape->ntimes + shape->nscalars;
+    double bytes = (double)n * nout * sizeof(double);
+    if (bytes > max_bytes)
+        return mq_error_set(err, MQ_ERR_NOMEM,
+                            "samples: the outputs would take %.3g GiB (%d samples of %d "
+                            "outputs), more than the %.3g GiB limit; use fewer samples or "
+                            "record fewer channels", bytes / (1 << 30), n, nout,
+                            max_bytes / (1 << 30));
+    return MQ_OK;
 }
 
 mq_study *mq_study_new(const mq_design *design, const mq_study_shape *shape, double max_bytes,
@@ -275,19 +185,16 @@ void mq_study_free(mq_study *s)
     int nnames = s->nseries + s->nscalars;
     free_strings(s->names, nnames);
     free_strings(s->units, nnames);
-    free_strings(s->space.names, s->space.d);
     for (int i = 0; s->reason && i < s->design.n; i++)
         free(s->reason[i]);
     mq_design_free(&s->design);
-    for (int k = 0; s->space.dists && k < s->space.d; k++)
-        mq_dist_release(&s->space.dists[k]);
-    free(s->space.dists);
-    free(s->space.R); /* and the factor after it */
+    space_clear(&s->space);
     free(s->times);
     free(s->Y);
     free(s->moments);
     free(s->state);
     free(s->reason);
+    free(s->fingerprint);
     free(s);
 }
 
@@ -452,12 +359,20 @@ static int differ_in_shape(const mq_study *a, const mq_study *b, char *why, size
     return 0;
 }
 
-/* As differ_in_shape, and why not when either keeps moments only. */
+/* As differ_in_shape, and why not when either keeps moments only or when
+ * other ensembles made them (their fingerprints differ). */
 static int differ(const mq_study *a, const mq_study *b, char *why, size_t len)
 {
     if (a->moments || b->moments)
         return snprintf(why, len, "expected studies that keep their samples, got one that "
                         "keeps moments only (store = \"moments\")");
+    if (!a->fingerprint != !b->fingerprint ||
+        (a->fingerprint && strcmp(a->fingerprint, b->fingerprint) != 0)) {
+        char here[120], there[120];
+        mq_text_first_difference(a->fingerprint ? a->fingerprint : "",
+                                 b->fingerprint ? b->fingerprint : "", here, there, sizeof here);
+        return snprintf(why, len, "made by another ensemble: '%s' against '%s'", here, there);
+    }
     return differ_in_shape(a, b, why, len);
 }
 
@@ -522,6 +437,10 @@ mq_study *mq_study_join(const mq_study *a, const mq_study *b, double max_bytes, 
         for (int j = 0; j < part[p]->design.n; j++, i++)
             copy_sample(s, i, part[p], j);
     mq_study_set_design_name(s, a->design_name);
+    if (mq_study_set_fingerprint(s, a->fingerprint, err) != MQ_OK) {
+        mq_study_free(s);
+        return NULL;
+    }
     return s;
 }
 
@@ -557,6 +476,10 @@ static mq_study *study_like(const mq_study *s, const mq_design *design, int rows
     mq_study *t = make_study(design, &shape, rows, max_bytes, err);
     if (t)
         mq_study_set_design_name(t, s->design_name);
+    if (t && mq_study_set_fingerprint(t, s->fingerprint, err) != MQ_OK) {
+        mq_study_free(t);
+        return NULL;
+    }
     return t;
 }
 
@@ -610,7 +533,26 @@ mq_study *mq_study_merge(const mq_study *a, const mq_study *b, double max_bytes,
     }
     if (s)
         mq_study_set_design_name(s, a->design_name);
+    if (s && mq_study_set_fingerprint(s, a->fingerprint, err) != MQ_OK) {
+        mq_study_free(s);
+        return NULL;
+    }
     return s;
+}
+
+const char *mq_study_fingerprint(const mq_study *s)
+{
+    return s->fingerprint;
+}
+
+mq_errcode mq_study_set_fingerprint(mq_study *s, const char *text, mq_error *err)
+{
+    char *copy = text ? copy_string(text) : NULL;
+    if (text && !copy)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    free(s->fingerprint);
+    s->fingerprint = copy;
+    return MQ_OK;
 }
 
 void mq_study_set_design_name(mq_study *s, const char *name)

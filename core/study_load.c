@@ -17,7 +17,7 @@
 #include <sys/stat.h>
 
 #include "h5_checked.h"
-#include "mavuq/uq.h"
+#include "mavuq/engine.h"
 #include "study_file.h"
 #include "study_row.h"
 
@@ -727,8 +727,10 @@ mq_result *mq_result_load(const char *path, const mq_registry *reg, mq_study_inf
     if (!f.failed)
         check_outputs(&f, &c);
     mq_study *s = make_study(&f, &c);
-    mq_surrogate *sur = c.surrogate ? make_surrogate(&f, &c, s, reg) : NULL;
     mq_error inner;
+    if (s && c.info.fingerprint && mq_study_set_fingerprint(s, c.info.fingerprint, &inner) != MQ_OK)
+        h5c_fail(&f, NULL, "%s", inner.msg);
+    mq_surrogate *sur = c.surrogate ? make_surrogate(&f, &c, s, reg) : NULL;
     mq_result *r = f.failed ? NULL : mq_result_new(s, sur, &inner);
     if (!f.failed && !r)
         h5c_fail(&f, NULL, "%s", inner.msg);

@@ -12,5 +12,9 @@
 double *mq_study_row(mq_study *s, int i);
 /* Mark sample i done with the outputs written in its row. */
 void mq_study_row_done(mq_study *s, int i);
+/* MQ_OK when n samples of shape's outputs take at most max_bytes; else an
+ * error giving the estimate. */
+mq_errcode mq_study_check_size(int n, const mq_study_shape *shape, double max_bytes,
+                               mq_error *err);
 
 #endif

@@ -15,7 +15,7 @@
 #include <time.h>
 
 #include "h5_checked.h"
-#include "mavuq/uq.h"
+#include "mavuq/engine.h"
 #include "study_file.h"
 
 /* A rows x cols matrix, and a vector of n values. */
@@ -338,8 +338,10 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
     h5c_write_attr_string(&f, root, "created", created);
     h5c_write_attr_string(&f, root, "kind", sur ? "surrogate" : "montecarlo");
     h5c_write_attr_string(&f, root, "description", description);
-    if (info && info->fingerprint)
-        h5c_write_attr_string(&f, root, "fingerprint", info->fingerprint);
+    const char *fingerprint = info && info->fingerprint ? info->fingerprint
+                                                        : mq_study_fingerprint(s);
+    if (fingerprint)
+        h5c_write_attr_string(&f, root, "fingerprint", fingerprint);
     if (info && info->shards > 0) {
         h5c_write_attr(&f, root, "shard", H5T_NATIVE_INT, &info->shard);
         h5c_write_attr(&f, root, "shards", H5T_NATIVE_INT, &info->shards);

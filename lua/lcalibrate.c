@@ -30,7 +30,7 @@
 #include "lrandom.h"
 #include "lscenario.h"
 #include "lspace.h"
-#include "luq.h"
+#include "lsource.h"
 #include "lutil.h"
 
 static const char *const FN = "uq.calibrate";

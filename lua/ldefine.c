@@ -32,10 +32,12 @@
 
 #include "lcomponents.h"
 #include "ldefine.h"
+#include "lfunction.h"
 #include "lutil.h"
 
 #define LUAMODEL_T "mavuq.luamodel"
 #define LUAMODELS_KEY "mavuq.luamodels" /* component pointer -> its userdata */
+#define LUACODE_KEY "mavuq.luacode"     /* component pointer -> the digest of its code */
 
 /* A component made in Lua: its descriptor, schema and strings, and the Lua
  * function it calls. */
@@ -364,6 +366,8 @@ int lbind_read_params(lua_State *L, int def_idx, int first, lbind_model_params *
     return first + np;
 }
 
+static void push_code(lua_State *L, const char *name);
+
 const mq_component *lbind_register_model(lua_State *L, int reg_idx, mq_component *c,
                                          int ud_idx, const char *fn)
 {
@@ -381,8 +385,68 @@ const mq_component *lbind_register_model(lua_State *L, int reg_idx, mq_component
     lua_pushvalue(L, ud_idx);
     lua_rawset(L, -3);
     lua_pop(L, 1);
+    push_code(L, c->name);
+    luaL_getsubtable(L, LUA_REGISTRYINDEX, LUACODE_KEY);
+    lua_pushlightuserdata(L, (void *)held);
+    lua_pushvalue(L, -3);
+    lua_rawset(L, -3);
+    lua_pop(L, 2);
     lbind_add_constructor(L, reg_idx, held);
     return held;
+}
+
+static int compare_names(const void *a, const void *b)
+{
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* Push the text of the code of the definition at index 1 (the model
+ * `name`): a line with the digest of each of its functions' bytecode, in
+ * the order of their keys. */
+static void push_code(lua_State *L, const char *name)
+{
+    enum { MAX_FUNCTIONS = 32 };
+    const char *keys[MAX_FUNCTIONS];
+    int n = 0;
+    lua_pushnil(L);
+    while (lua_next(L, 1)) {
+        if (lua_type(L, -2) == LUA_TSTRING && lua_isfunction(L, -1) && n < MAX_FUNCTIONS)
+            keys[n++] = lua_tostring(L, -2); /* kept alive by the definition */
+        lua_pop(L, 1);
+    }
+    qsort(keys, (size_t)n, sizeof *keys, compare_names);
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    for (int k = 0; k < n; k++) {
+        lua_getfield(L, 1, keys[k]);
+        uint64_t h;
+        int dumped = lbind_bytecode_digest(L, -1, &h);
+        lua_pop(L, 1);
+        lua_pushfstring(L, "lua model %s: %s ", name, keys[k]);
+        luaL_addvalue(&b);
+        char line[48];
+        if (dumped)
+            snprintf(line, sizeof line, "bytecode %016llx\n", (unsigned long long)h);
+        else
+            snprintf(line, sizeof line, "a C function\n");
+        luaL_addstring(&b, line);
+    }
+    luaL_pushresult(&b);
+}
+
+void lbind_push_model_code(lua_State *L, const mq_component *c)
+{
+    if (lua_getfield(L, LUA_REGISTRYINDEX, LUACODE_KEY) != LUA_TTABLE) {
+        lua_pop(L, 1);
+        lua_pushliteral(L, "");
+        return;
+    }
+    lua_pushlightuserdata(L, (void *)c);
+    if (lua_rawget(L, -2) != LUA_TSTRING) {
+        lua_pop(L, 1);
+        lua_pushliteral(L, "");
+    }
+    lua_remove(L, -2);
 }
 
 /* uq.disturbance.define{ name=, doc=, params=, force= } -> the constructor */

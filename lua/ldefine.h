@@ -23,6 +23,10 @@ typedef struct {
 void lbind_define_functions(lua_State *L, int reg_idx);
 /* True when component c was defined in Lua (then it runs on one thread). */
 int lbind_is_lua_model(lua_State *L, const mq_component *c);
+/* Push the text of the code of component c when it was defined in Lua (a
+ * line with the digest of each of its functions' bytecode), else "": what
+ * a fingerprint adds to the component's name and parameters. */
+void lbind_push_model_code(lua_State *L, const mq_component *c);
 /* Push a new Lua thread for a run or an ensemble to hand its models in
  * loop.context: the models written in Lua run on it. Keep it on the stack
  * while the run lasts. */

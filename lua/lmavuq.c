@@ -13,7 +13,10 @@
 #include "lcopula.h"
 #include "lcalibrate.h"
 #include "lcontroller.h"
+#include "ldata.h"
 #include "ldefine.h"
+#include "lenrich.h"
+#include "lensemble.h"
 #include "lfit.h"
 #include "lhelp.h"
 #include "linterrupt.h"
@@ -27,8 +30,8 @@
 #include "lrun.h"
 #include "lscenario.h"
 #include "lshard.h"
+#include "lsobol.h"
 #include "lstudy.h"
-#include "luq.h"
 #include "lutil.h"
 
 void lmavuq_interrupt(lua_State *L)
@@ -93,7 +96,10 @@ int luaopen_mavuq(lua_State *L)
     lbind_study_functions(L);
     lbind_shard_functions(L);
     lbind_plot_functions(L);
-    lbind_uq_functions(L);
+    lbind_ensemble_functions(L);
+    lbind_sobol_functions(L);
+    lbind_data_functions(L);
+    lbind_enrich_functions(L);
     lbind_fit_functions(L);
     lbind_calibrate_functions(L);
     lbind_add_constructors(L, reg_idx);

@@ -22,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <lauxlib.h>
 
@@ -52,8 +53,7 @@ void lbind_set_shard(lua_State *L, int shard, int shards)
     lua_setfield(L, LUA_REGISTRYINDEX, SHARD_KEY);
 }
 
-/* The shard and shard count of this process (0 0 when it runs whole). */
-static void get_shard(lua_State *L, int *shard, int *shards)
+int lbind_shard(lua_State *L, int *shard, int *shards)
 {
     *shard = *shards = 0;
     if (lua_getfield(L, LUA_REGISTRYINDEX, SHARD_KEY) == LUA_TTABLE) {
@@ -64,12 +64,13 @@ static void get_shard(lua_State *L, int *shard, int *shards)
         lua_pop(L, 2);
     }
     lua_pop(L, 1);
+    return *shards > 0;
 }
 
 int lbind_shard_range(lua_State *L, int n, int *lo, int *hi)
 {
     int shard, shards;
-    get_shard(L, &shard, &shards);
+    lbind_shard(L, &shard, &shards);
     if (shards == 0) {
         *lo = 0;
         *hi = n;
@@ -79,21 +80,10 @@ int lbind_shard_range(lua_State *L, int n, int *lo, int *hi)
     return 1;
 }
 
-int lbind_rank_range(int n, int *lo, int *hi)
-{
-    int size = mq_cluster_size();
-    *lo = 0;
-    *hi = n;
-    if (size == 1 || n < size) /* fewer samples than ranks: each runs them all */
-        return 0;
-    mq_cluster_range(n, mq_cluster_rank(), size, lo, hi);
-    return 1;
-}
-
 void lbind_shard_refuse(lua_State *L, const char *fn)
 {
     int shard, shards;
-    get_shard(L, &shard, &shards);
+    lbind_shard(L, &shard, &shards);
     if (shards > 0)
         luaL_error(L, "%s: not in a shard (this is shard %d/%d): it needs every run at once; "
                       "merge the shards, or run it without --shard", fn, shard, shards);
@@ -102,7 +92,7 @@ void lbind_shard_refuse(lua_State *L, const char *fn)
 void lbind_shard_save(lua_State *L, int result, const model *fit, const char *fn)
 {
     int shard, shards;
-    get_shard(L, &shard, &shards);
+    lbind_shard(L, &shard, &shards);
     lua_getfield(L, LUA_REGISTRYINDEX, SHARD_KEY);
     lua_getfield(L, -1, "saved");
     int k = (int)lua_tointeger(L, -1) + 1;
@@ -225,9 +215,24 @@ static int merge(lua_State *L)
     return 1;
 }
 
+/* Whether the paths a and b name one file (both exist: the same device
+ * and inode), or are the same text. */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    if (stat(a, &sa) == 0 && stat(b, &sb) == 0)
+        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    return strcmp(a, b) == 0;
+}
+
 int lbind_merge_command(lua_State *L, const char *out, char **files, int n)
 {
     const char *fn = "mavuq --merge";
+    for (int k = 0; k < n; k++)
+        if (same_file(out, files[k]))
+            return luaL_error(L, "%s: the output '%s' is the shard file %d ('%s'): the merge "
+                                 "would write over one of its inputs; name another output", fn,
+                              out, k + 1, files[k]);
     lua_createtable(L, n, 0);
     for (int k = 0; k < n; k++) {
         lua_pushstring(L, files[k]);

@@ -17,10 +17,9 @@ void lbind_set_shard(lua_State *L, int shard, int shards);
 /* The samples lo .. hi - 1 of an ensemble of n this process runs; 1 when
  * it is a shard, 0 (all of them) otherwise. */
 int lbind_shard_range(lua_State *L, int n, int *lo, int *hi);
-/* The samples lo .. hi - 1 of an ensemble of n this rank of an MPI job
- * runs; 1 when they are its share, 0 (all of them) without MPI or with
- * fewer samples than ranks. */
-int lbind_rank_range(int n, int *lo, int *hi);
+/* This process's shard and shard count: 1 when it is a shard, 0 (0 of 0)
+ * when it runs whole. */
+int lbind_shard(lua_State *L, int *shard, int *shards);
 /* Refuse fn in a shard: it needs every run at once. */
 void lbind_shard_refuse(lua_State *L, const char *fn);
 /* Save the shard result at stack index result (its origin set) with the

@@ -286,3 +286,15 @@ void lbind_add_method(lua_State *L, const char *type, const char *name, lua_CFun
     lua_setfield(L, -2, name);
     lua_pop(L, 3);
 }
+
+void *lbind_push_collected(lua_State *L, size_t size, const char *type, lua_CFunction gc)
+{
+    void *p = lua_newuserdatauv(L, size, 0);
+    memset(p, 0, size);
+    if (luaL_newmetatable(L, type)) {
+        lua_pushcfunction(L, gc);
+        lua_setfield(L, -2, "__gc");
+    }
+    lua_setmetatable(L, -2);
+    return p;
+}

@@ -81,4 +81,9 @@ void lbind_add_method(lua_State *L, const char *type, const char *name, lua_CFun
 void lbind_push_completion(lua_State *L, const char *type, const char *const *fields,
                            const char *const *names, int n);
 
+/* Push a userdata of size bytes, zeroed, of metatable `type` (made at its
+ * first use) whose __gc is gc: C memory it holds is freed by the collector,
+ * also when an error ends the function that pushed it. */
+void *lbind_push_collected(lua_State *L, size_t size, const char *type, lua_CFunction gc);
+
 #endif

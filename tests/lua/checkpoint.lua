@@ -45,14 +45,15 @@ for _, case in ipairs { { "killed.h5", "KILL" }, { "stopped.h5", "INT" } } do
 end
 
 -- a PCE of a function: the second call finds every sample in the checkpoint
+-- (each call runs g once at the nominal point, for the outputs' shape)
 local calls = 0
 local x = uq.normal(0, 1, "x")
 local function g(v) calls = calls + 1 return v * v + v end
 local path = dir .. "/pce.h5"
 local first = uq.pce(g, { x }, { order = 2, samples = 20, checkpoint = path })
-assert(calls == 20, calls .. " calls")
+assert(calls == 21, calls .. " calls")
 local again = uq.pce(g, { x }, { order = 2, samples = 20, checkpoint = path })
-assert(calls == 20, "resumed from a complete checkpoint, still " .. calls .. " calls")
+assert(calls == 22, "resumed from a complete checkpoint, still " .. calls .. " calls")
 same(queries(first, dir .. "/pce1"), queries(again, dir .. "/pce2"), "the PCE")
 
 -- what is refused, saying why

@@ -56,7 +56,8 @@ local function has(text, want, what)
   assert(text:find(want, 1, true), string.format("%s: %q lacks %q", what, text, want))
 end
 
--- A Lua function interrupted in its 50th call: 49 samples done, their mean
+-- A Lua function interrupted in its 50th call (the first is at the nominal
+-- point): 48 samples done, their mean
 -- computed here from their inputs.
 do
   local out, err, code = child("function", [[
@@ -78,13 +79,13 @@ print(tostring(r))
 print(pcall(r.enrich, r, { samples = 10 }))
 ]])
   local l = stopped(out, code)
-  assert(l[1][1] == "interrupted" and l[1][2] == "49" and l[1][3] == "1000" and l[1][4] == "49",
+  assert(l[1][1] == "interrupted" and l[1][2] == "48" and l[1][3] == "1000" and l[1][4] == "48",
          out)
   assert(math.abs(tonumber(l[1][5])) < 1e-15 and l[1][6] == "true", out)
-  has(l[1][7], "interrupted: 49 of 1000 samples done", "r.warning")
-  has(out, "49 done, 0 failed, 951 not run (interrupted)", "tostring(r)")
-  has(out, "enrich: this result was interrupted (951 of its 1000 samples not run)", "r:enrich")
-  has(err, "uq.montecarlo: interrupted after 49 of 1000 samples; the result holds them",
+  has(l[1][7], "interrupted: 48 of 1000 samples done", "r.warning")
+  has(out, "48 done, 0 failed, 952 not run (interrupted)", "tostring(r)")
+  has(out, "enrich: this result was interrupted (952 of its 1000 samples not run)", "r:enrich")
+  has(err, "uq.montecarlo: interrupted after 48 of 1000 samples; the result holds them",
       "stderr")
 end
 

@@ -155,7 +155,7 @@ local tab_run = uq.simulate { plant = uq.plant.quadrotor {}, controller = uq.con
                               speed = 1 }
 assert(tab_run.reason:find("my error object", 1, true), tab_run.reason)
 local ok, msg = pcall(uq.montecarlo, function() error(E) end, { uq.normal(0, 1) }, { samples = 2 })
-assert(not ok and msg:find("f failed at sample 1: my error object", 1, true), msg)
+assert(not ok and msg:find("f failed at the nominal point: my error object", 1, true), msg)
 
 -- the state survives all that
 assert(#uq.plugins() == 1 and uq.disturbance.steady == wind, "state intact")

@@ -82,12 +82,12 @@ r:save(%q)
   w:close()
   assert(os.execute(string.format("%q %q 2>%q/cut.err", mavuq, script, dir)),
          check.read(dir .. "/cut.err"))
-  assert(check.read(dir .. "/cut.err"):find("interrupted after 699 of 2000 samples", 1, true),
+  assert(check.read(dir .. "/cut.err"):find("interrupted after 698 of 2000 samples", 1, true),
          "the note: " .. check.read(dir .. "/cut.err"))
   return uq.load(path)
 end
 local cut = stopped_run("moments")
-assert(cut.status == "interrupted" and cut.done == 699,
+assert(cut.status == "interrupted" and cut.done == 698, -- the first call: the nominal point
        "interrupted: " .. cut.status .. ", " .. cut.done .. " done")
 same_moments(cut, stopped_run("samples"), "interrupted")
 

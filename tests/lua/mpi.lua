@@ -60,6 +60,27 @@ assert(job("print('rank', uq.rank())", "empty.lua"), check.read(dir .. "/stderr"
 assert(check.read(dir .. "/stdout") == "rank\t0\t2\n", "rank 0 of 2 prints its rank")
 assert(not job("if uq.rank() == 1 then error('stop here') end"), "the job failed")
 
+-- ranks that would run different ensembles are refused before any sample
+-- runs, naming the difference: other seeds, other functions; and an
+-- ensemble entered by one rank alone is reported and stops the job rather
+-- than waiting forever
+local function refused_job(code, words)
+  assert(not job(code, "empty.lua"), "the job failed: " .. code)
+  local err = check.read(dir .. "/stderr")
+  for _, w in ipairs(words) do assert(err:find(w, 1, true), w .. " in: " .. err) end
+end
+refused_job("uq.montecarlo(function(x) return x end, { uq.normal(0, 1) }, "
+            .. "{ samples = 10, seed = 1 + uq.rank() })",
+            { "uq.montecarlo: the ranks run different ensembles: rank 0 'streams: seed 1', "
+              .. "rank 1 'streams: seed 2'" })
+refused_job("uq.montecarlo(load('return function(x) return x + ' .. uq.rank() .. ' end')(), "
+            .. "{ uq.normal(0, 1) }, { samples = 10 })",
+            { "the ranks run different ensembles: rank 0 'function: bytecode",
+              "rank 1 'function: bytecode" })
+refused_job("if uq.rank() == 0 then uq.montecarlo(function(x) return x end, "
+            .. "{ uq.normal(0, 1) }, { samples = 10 }) end",
+            { "rank 1 ended its script while rank 0 entered its ensemble 1" })
+
 -- SIGTERM to the ranks (what SLURM sends a job's tasks) stops both: the
 -- ensemble stops, the script at its next line, the job with a failure
 f = assert(io.open(dir .. "/long.lua", "w"))

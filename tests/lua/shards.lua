@@ -56,6 +56,46 @@ local partial = uq.merge(shards(1, { 1, 3 }))
 assert(partial.kind == "montecarlo" and partial.done == 31 - 10, "two of three shards: " ..
        tostring(partial))
 refused({ "uq.merge", "files: expected the shards' study files, got none" }, uq.merge, {})
+
+-- shards of ensembles that differ only in what runs (the same inputs,
+-- seed and counts) are refused at the merge, naming the difference: another
+-- controller, and a disturbance written in Lua with other code
+local function shard_of(i, body)
+  local script = string.format("%s/other%d.lua", dir, i)
+  local w = assert(io.open(script, "w"))
+  w:write("uq.quiet(true)\n", body)
+  w:close()
+  assert(shell(string.format("%q --shard %d/2 other%d.lua >/dev/null", mavuq, i, i)),
+         check.read(dir .. "/stderr"))
+  local path = string.format("%s/shard%dof2.1.h5", dir, i)
+  local kept = string.format("%s/other%d.h5", dir, i)
+  assert(os.rename(path, kept))
+  return kept
+end
+local scenario_with = [[
+local gust = uq.disturbance.define { name = "gust", params = { { name = "a", default = 0 } },
+  force = function(t, state, p) return %s, 0, 0 end }
+local s = uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.controller.%s {},
+  disturbance = gust { a = uq.normal(0.1, 0.02) }, waypoints = { { 0, 0, 0 }, { 0.2, 0, 0 } },
+  speed = 1, duration = 1 }
+s:montecarlo { samples = 8, seed = 3, outputs = { "rx" } }
+]]
+local pid1 = shard_of(1, scenario_with:format("p.a", "pid"))
+local mpc2 = shard_of(2, scenario_with:format("p.a", "mpc"))
+refused({ "uq.merge", "made by another ensemble", "controller pid", "controller mpc" }, uq.merge,
+        { pid1, mpc2 })
+local code2 = shard_of(2, scenario_with:format("2 * p.a", "pid"))
+refused({ "uq.merge", "made by another ensemble", "lua model gust: force bytecode" }, uq.merge,
+        { pid1, code2 })
+local pid2 = shard_of(2, scenario_with:format("p.a", "pid"))
+assert(uq.merge { pid1, pid2 }.done == 8, "the shards of one ensemble merge")
+
+-- mavuq --merge never writes over one of its inputs
+local before = check.read(pid1)
+assert(not shell(string.format("%q --merge %q %q %q", mavuq, pid1, pid1, pid2)), "over an input")
+assert(check.read(dir .. "/stderr"):find("the merge would write over one of its inputs", 1, true),
+       check.read(dir .. "/stderr"))
+assert(check.read(pid1) == before, "the input is as it was")
 assert(not shell(string.format("%q --shard 1/2 -e 'uq.sobol(function(x) return x end, "
                                .. "{ uq.normal(0, 1) })'", mavuq)), "s:sobol in a shard")
 assert(check.read(dir .. "/stderr"):find("uq.sobol: not in a shard (this is shard 1/2)", 1, true),

@@ -138,7 +138,8 @@ for _, design in ipairs { "sobol", "halton", "mc" } do
   calls = 0
   local r = uq.montecarlo(counted, wave_inputs, { samples = 150, design = design, seed = 4 })
   local r2 = r:enrich { samples = 150 }
-  assert(calls == 300, design .. ": " .. calls .. " runs for 150 + 150")
+  -- each ensemble runs f once more, at the nominal point, for the outputs' shape
+  assert(calls == 302, design .. ": " .. calls .. " runs for 150 + 150 and 2 nominal")
   assert(r.samples == 150 and r2.samples == 300, design .. ": the first result is kept")
   local once = uq.montecarlo(counted, wave_inputs, { samples = 300, design = design, seed = 4 })
   local y2, y = r2:sample("y"), once:sample("y")
@@ -157,7 +158,7 @@ calls = 0
 local sp = uq.pce(counted, wave_inputs, { method = "omp", samples = 40, design = "sobol",
                                            max_order = 2 })
 local sp2 = sp:enrich { samples = 24 }
-assert(calls == 64 and sp2.method == "omp" and sp2.samples == 64, tostring(sp2))
+assert(calls == 66 and sp2.method == "omp" and sp2.samples == 64, tostring(sp2))
 check.near(sp2:mean("y"), 0 + 0 + 1e6 * 0.5, 1e-6, "the mean of a linear function")
 -- an unscrambled Sobol' sequence continues unscrambled
 local plain = uq.montecarlo(counted, wave_inputs, { samples = 8, design = "sobol", scramble = false })

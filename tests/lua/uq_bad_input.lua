@@ -61,7 +61,8 @@ refused({ "uq.pce", "inputs[1]", "expected a random input", "got number" }, uq.p
 refused({ "uq.pce", "inputs[2]", "listed twice" }, uq.pce, f, { xi, xi })
 refused({ "uq.pce", "f", "a number or an array", "got string" }, uq.pce,
         function() return "x" end, { xi })
-refused({ "uq.montecarlo", "sample 1", "boom" }, uq.montecarlo, function() error("boom") end,
+refused({ "uq.montecarlo", "f failed at the nominal point", "boom" }, uq.montecarlo,
+        function() error("boom") end,
         { xi }, { samples = 10 })
 
 -- queries

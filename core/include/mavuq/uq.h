@@ -944,8 +944,6 @@ typedef struct {
     int nchannels;
     const char *const *channels;
     int first;
-    int lo, hi;                     /* the design's samples to run, lo .. hi - 1 (hi 0: every
-                                       one); the others stay pending: a rank's share */
 } mq_ensemble_spec;
 
 /* Called after each finished sample with how many are finished. */
@@ -964,19 +962,17 @@ typedef enum { MQ_ENSEMBLE_COMPLETED = 0, MQ_ENSEMBLE_INTERRUPTED } mq_ensemble_
  * the BLAS's threads. */
 MQ_API int mq_blas_threads(void);
 
-/* Refuse, before its design is made, an ensemble of n samples of spec
- * whose outputs would take more than mq_ensemble_run allows (8 GiB): its
- * nominal run, which must succeed, gives their shape. */
-MQ_API mq_errcode mq_ensemble_check(const mq_ensemble_spec *spec, int n, mq_error *err);
 /* Run spec at every point of design (germ values; the inputs' values are
- * mq_inputs_values of them), or at those of spec's range, on `threads`
- * threads (0: every core). A
- * nominal run at the germ origin first fixes the output shape and checks
- * the scenario (its failure is an error). Samples are stored by index, so
- * the study is the same for any thread count. A sample whose parameters
- * are refused or whose run fails is marked failed with the reason. progress
- * (may be NULL) is called serially. interrupt (may be NULL) stops the
- * ensemble; finished samples are kept. *status says how it ended. */
+ * mq_inputs_values of them) on `threads` threads (0: every core): the
+ * scenario as a model of the engine (<mavuq/engine.h>, which gives
+ * checkpoints, shards, streamed moments and MPI ranks), its samples'
+ * streams numbered from spec->first. A nominal run first fixes the output
+ * shape and checks the scenario (its failure is an error). Samples are
+ * stored by index, so the study is the same for any thread count. A sample
+ * whose parameters are refused or whose run fails is marked failed with
+ * the reason. progress (may be NULL) is called serially. interrupt (may be
+ * NULL) stops the ensemble; finished samples are kept. *status says how it
+ * ended. */
 MQ_API mq_errcode mq_ensemble_run(const mq_ensemble_spec *spec, const mq_design *design, int threads,
                            mq_progress_fn progress, void *ctx,
                            const volatile sig_atomic_t *interrupt, mq_ensemble_status *status,

@@ -1,0 +1,581 @@
+/*
+ * engine.c - the ensemble engine (engine.h): a model run at every point of
+ * a design.
+ *
+ * An ensemble runs in pieces: one piece of every sample to run, or, with a
+ * checkpoint, pieces of a few times the workers' count between which the
+ * checkpoint is saved when its period has passed, or, storing moments,
+ * pieces of MQ_MOMENTS_BLOCK samples per rank that are run, gathered,
+ * folded into the moments and dropped. Within a piece the workers take
+ * sample indices from a shared counter and the model writes each sample's
+ * outputs straight into its row of the study. Nothing depends on which
+ * worker ran which sample, so the study is the same for any number of
+ * threads; each sample runs with its own random stream, at its number,
+ * so it is the same in any piece, shard or rank.
+ */
+#define _DEFAULT_SOURCE /* madvise */
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "blas_threads.h"
+#include "checkpoint.h"
+#include "cluster.h"
+#include "mavuq/engine.h"
+#include "space.h"
+#include "study_row.h"
+
+/* Samples between two looks at a checkpoint's clock, per worker, and at
+ * least. */
+#define CHECKPOINT_PIECE_PER_WORKER 16
+#define CHECKPOINT_PIECE_MIN 64
+
+void mq_plan_defaults(mq_plan *plan)
+{
+    memset(plan, 0, sizeof *plan);
+    plan->seed = 1;
+    plan->kind = MQ_DESIGN_MC;
+    plan->design_seed = 1;
+    plan->scramble = 1;
+    plan->checkpoint_every = 5;
+}
+
+uint64_t mq_digest(uint64_t h, const void *bytes, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ ((const unsigned char *)bytes)[i]) * 1099511628211ULL;
+    return h;
+}
+
+void mq_model_free(mq_model *m)
+{
+    if (m && MQ_OPTIONAL(mq_model_ops, m->ops, destroy))
+        m->ops->destroy(m->self);
+}
+
+/* Seconds on a monotonic clock. */
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* A digest of the design's points, or of how the engine makes them. */
+static uint64_t points_digest(const mq_design *design, const mq_plan *plan)
+{
+    int64_t head[5] = { design->n, design->d, plan->first, design->xi ? -1 : (int64_t)plan->kind,
+                        design->xi ? -1 : plan->scramble };
+    uint64_t h = mq_digest(MQ_DIGEST_START, head, sizeof head);
+    if (!design->xi)
+        return mq_digest(h, &plan->design_seed, sizeof plan->design_seed);
+    return mq_digest(h, design->xi, sizeof(double) * (size_t)design->n * (size_t)design->d);
+}
+
+/* One ensemble in progress. */
+typedef struct {
+    const mq_model *model;
+    const mq_space *space;
+    const mq_plan *plan;
+    int workers, nout;
+    /* the piece running: samples next .. end - 1 (skipping those not
+       pending), their rows in target at i - offset, their points at
+       points + (i - offset) d */
+    mq_study *target;
+    int offset;
+    const double *points;
+    pthread_mutex_t lock;      /* guards what follows */
+    int next, end;
+    int finished, total;       /* for progress */
+    int runs, interrupted, failed;
+    char error[MQ_ERRMSG_SIZE];
+} engine;
+
+/* One worker's buffers: the inputs' physical values and a reason. */
+typedef struct {
+    engine *e;
+    int id;
+    double *x;
+    char reason[MQ_ERRMSG_SIZE];
+} worker;
+
+/* Run sample i of the piece on w. */
+static void run_sample(worker *w, int i)
+{
+    engine *e = w->e;
+    int d = e->space->d, row = i - e->offset;
+    const double *xi = e->points + (size_t)row * (size_t)d;
+    mq_space_values(e->space, xi, w->x);
+    w->reason[0] = '\0';
+    mq_sample s = { e->plan->first + i, w->id, xi, w->x,
+                    mq_random_word(e->plan->seed, (uint64_t)e->plan->first + (uint64_t)i),
+                    e->plan->interrupt, mq_study_row(e->target, row), w->reason,
+                    sizeof w->reason };
+    mq_sample_status st = e->model->ops->run(e->model->self, &s);
+    pthread_mutex_lock(&e->lock);
+    e->runs++;
+    if (st == MQ_SAMPLE_DONE) {
+        mq_study_row_done(e->target, row);
+    } else if (st == MQ_SAMPLE_FAILED) {
+        mq_study_fail(e->target, row, w->reason);
+    } else if (st == MQ_SAMPLE_INTERRUPTED) {
+        e->interrupted = 1; /* the sample stays pending */
+    } else if (!e->failed) {
+        e->failed = 1;
+        snprintf(e->error, sizeof e->error, "%s", w->reason[0] ? w->reason : "the model "
+                 "stopped the ensemble without a reason");
+    }
+    if (st == MQ_SAMPLE_DONE || st == MQ_SAMPLE_FAILED) {
+        e->finished++;
+        if (e->plan->progress)
+            e->plan->progress(e->plan->progress_ctx, e->finished, e->total);
+    }
+    pthread_mutex_unlock(&e->lock);
+}
+
+static void *work(void *arg)
+{
+    worker *w = arg;
+    engine *e = w->e;
+    for (;;) {
+        pthread_mutex_lock(&e->lock);
+        int stop = e->interrupted || e->failed || (e->plan->interrupt && *e->plan->interrupt);
+        int i = e->next;
+        while (!stop && i < e->end && mq_study_state(e->target, i - e->offset) != 0)
+            i++; /* done already: resumed from a checkpoint */
+        e->next = i + 1;
+        if (stop && !e->failed)
+            e->interrupted = 1;
+        pthread_mutex_unlock(&e->lock);
+        if (stop || i >= e->end)
+            return NULL;
+        run_sample(w, i);
+    }
+}
+
+/* Run samples lo .. hi - 1 that are pending in target (rows at i - offset,
+ * points there) on the workers. */
+static void run_piece(engine *e, worker *ws, mq_study *target, int offset,
+                      const double *points, int lo, int hi)
+{
+    e->target = target;
+    e->offset = offset;
+    e->points = points;
+    e->next = lo;
+    e->end = hi;
+    int threads = e->workers < hi - lo ? e->workers : hi - lo > 0 ? hi - lo : 1;
+    pthread_t tid[threads];
+    int started = 0;
+    int blas = mq_blas_threads_set(1); /* the workers are the parallelism */
+    for (int t = 1; t < threads; t++)
+        if (pthread_create(&tid[t], NULL, work, &ws[t]) == 0)
+            started = t;
+        else
+            break;
+    work(&ws[0]); /* the calling thread works too */
+    for (int t = 1; t <= started; t++)
+        pthread_join(tid[t], NULL);
+    if (blas > 0)
+        mq_blas_threads_set(blas);
+}
+
+/* ---- setting up ---------------------------------------------------------- */
+
+/* MQ_OK when the arguments make an ensemble; else an error naming the
+ * field. */
+static mq_errcode check_arguments(const mq_model *model, const mq_space *space,
+                                  const mq_design *design, const mq_plan *plan, mq_error *err)
+{
+    if (!model || !model->ops || model->ops->size < offsetof(mq_model_ops, close) ||
+        !model->ops->open || !model->ops->run)
+        return mq_error_set(err, MQ_ERR_INVALID, "model: expected an ops table with open and "
+                            "run, got %s", model && model->ops ? "one without them" : "none");
+    if (!space || !design || !plan)
+        return mq_error_set(err, MQ_ERR_INVALID, "%s: expected one, got NULL",
+                            !space ? "space" : !design ? "design" : "plan");
+    if (design->d != space->d)
+        return mq_error_set(err, MQ_ERR_INVALID, "design: expected %d dimensions (one per "
+                            "random input), got %d", space->d, design->d);
+    if (design->n < 0 || plan->first < 0 || design->n > INT32_MAX - plan->first)
+        return mq_error_set(err, MQ_ERR_INVALID, "design: expected 0 .. %d points after the "
+                            "first %d, got %d", INT32_MAX - plan->first, plan->first, design->n);
+    if (plan->threads < 0 || plan->threads > 1024)
+        return mq_error_set(err, MQ_ERR_INVALID, "threads: expected a number in [0, 1024] "
+                            "(0: every core), got %d", plan->threads);
+    if (plan->shards < 0 || plan->shard < (plan->shards > 0) || plan->shard > plan->shards)
+        return mq_error_set(err, MQ_ERR_INVALID, "shard: expected shard i of n with 1 <= i <= "
+                            "n, got %d of %d", plan->shard, plan->shards);
+    if (plan->store == MQ_STORE_MOMENTS && (plan->checkpoint || plan->shards > 0))
+        return mq_error_set(err, MQ_ERR_INVALID, "store: \"moments\" runs in one process or "
+                            "under MPI: expected no %s; run with store = \"samples\" for it",
+                            plan->checkpoint ? "checkpoint" : "--shard");
+    if (plan->checkpoint && (plan->shards > 0 || mq_cluster_size() > 1))
+        return mq_error_set(err, MQ_ERR_INVALID, "checkpoint: expected a whole ensemble in one "
+                            "process, got a shard or an MPI rank");
+    if (plan->checkpoint && !(plan->checkpoint_every >= 0 && plan->checkpoint_every <= 1e6))
+        return mq_error_set(err, MQ_ERR_INVALID, "checkpoint_every: expected seconds in [0, "
+                            "1e6], got %g", plan->checkpoint_every);
+    return MQ_OK;
+}
+
+/* The workers an ensemble of n samples runs on. */
+static int worker_count(const mq_model *model, const mq_plan *plan, int n)
+{
+    int threads = plan->threads;
+    if (threads == 0) {
+        long cores = sysconf(_SC_NPROCESSORS_ONLN);
+        threads = cores > 0 ? (int)cores : 1;
+    }
+    int most = MQ_OPTIONAL(mq_model_ops, model->ops, concurrency)
+                   ? model->ops->concurrency(model->self) : threads;
+    if (most >= 1 && threads > most)
+        threads = most;
+    return threads < n ? threads : n > 0 ? n : 1;
+}
+
+/* The text the samples of the ensemble depend on besides their points:
+ * the model's and the random streams' seed, in a new string (NULL when
+ * out of memory). */
+static char *ensemble_fingerprint(const mq_model *model, const mq_plan *plan)
+{
+    const char *text = MQ_OPTIONAL(mq_model_ops, model->ops, fingerprint)
+                           ? model->ops->fingerprint(model->self) : NULL;
+    if (!text)
+        text = "model: without a fingerprint\n";
+    size_t len = strlen(text) + 64;
+    char *all = malloc(len);
+    if (all)
+        snprintf(all, len, "%sstreams: seed %llu\n", text, (unsigned long long)plan->seed);
+    return all;
+}
+
+/* The points of every sample of a design given without them, made as the
+ * plan says into *made. */
+static mq_errcode make_points(const mq_space *space, const mq_design *design,
+                              const mq_plan *plan, mq_design *made, mq_error *err)
+{
+    mq_germ *germs = mq_space_germs(space, 1);
+    if (!germs)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    mq_errcode rc = plan->kind == MQ_DESIGN_SOBOL
+                        ? mq_design_sobol(germs, space->d, 0, design->n, plan->design_seed,
+                                          plan->scramble, made, err)
+                        : mq_design_sample(plan->kind, germs, space->d, design->n,
+                                           plan->design_seed, made, err);
+    free(germs);
+    return rc;
+}
+
+/* Ask for huge pages under the n rows of study s: the workers that first
+ * write them (or the gathering of the ranks' shares) then fault in 2 MiB
+ * at a time rather than 4 KiB (Linux; elsewhere nothing). */
+static void advise_huge_pages(mq_study *s, int n)
+{
+#ifdef MADV_HUGEPAGE
+    const uintptr_t huge = (uintptr_t)2 << 20;
+    uintptr_t lo = (uintptr_t)mq_study_row(s, 0), hi = (uintptr_t)mq_study_row(s, n);
+    lo = (lo + huge - 1) & ~(huge - 1);
+    hi &= ~(huge - 1);
+    if (hi > lo)
+        madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
+#else
+    (void)s, (void)n;
+#endif
+}
+
+/* ---- the ways an ensemble runs ----------------------------------------- */
+
+/* The samples of study (every one kept) that this process runs, lo .. hi -
+ * 1: its shard, its rank's share (*ranked set: to be gathered), or all. */
+static void own_range(const mq_plan *plan, int n, int *lo, int *hi, int *ranked)
+{
+    *lo = 0;
+    *hi = n;
+    *ranked = 0;
+    if (plan->shards > 0) {
+        mq_cluster_range(n, plan->shard - 1, plan->shards, lo, hi);
+    } else if (mq_cluster_size() > 1 && n >= mq_cluster_size()) {
+        /* fewer samples than ranks: each runs them all */
+        mq_cluster_range(n, mq_cluster_rank(), mq_cluster_size(), lo, hi);
+        *ranked = 1;
+    }
+}
+
+/* Run the samples of study (which keeps them) that this process owns; with
+ * a checkpoint, in pieces between which it is saved. */
+static mq_errcode run_kept(engine *e, worker *ws, mq_study *study, const char *fingerprint,
+                           mq_engine_report *report, mq_error *err)
+{
+    int lo, hi, ranked, n = mq_study_samples(study);
+    own_range(e->plan, n, &lo, &hi, &ranked);
+    report->lo = lo;
+    report->hi = hi;
+    for (int i = lo; i < hi; i++)
+        e->total += mq_study_state(study, i) == 0;
+    const double *points = mq_study_point(study, 0);
+    int piece = hi - lo;
+    if (e->plan->checkpoint) {
+        piece = CHECKPOINT_PIECE_PER_WORKER * e->workers;
+        piece = piece > CHECKPOINT_PIECE_MIN ? piece : CHECKPOINT_PIECE_MIN;
+    }
+    double last = now();
+    for (int i = lo; i < hi && !e->interrupted && !e->failed; i += piece) {
+        run_piece(e, ws, study, 0, points, i, i + piece < hi ? i + piece : hi);
+        if (e->plan->checkpoint && !e->failed &&
+            (e->interrupted || now() - last >= e->plan->checkpoint_every)) {
+            if (checkpoint_save(e->plan->checkpoint, study, fingerprint, err) != MQ_OK)
+                return err->code;
+            last = now();
+        }
+    }
+    if (e->failed)
+        return mq_error_set(err, MQ_ERR_MODEL, "%s", e->error);
+    if (e->plan->checkpoint && checkpoint_save(e->plan->checkpoint, study, fingerprint, err) !=
+                                   MQ_OK)
+        return err->code;
+    if (ranked) { /* every rank's share on every rank */
+        mq_errcode rc = mq_cluster_gather(study, err);
+        e->interrupted = mq_cluster_any(e->interrupted);
+        if (rc != MQ_OK)
+            return rc;
+    }
+    return MQ_OK;
+}
+
+/* Run every sample of design into the moments study m, a piece at a time:
+ * each piece split over the ranks, gathered, folded and dropped. */
+static mq_errcode run_streamed(engine *e, worker *ws, mq_study *m, const mq_design *design,
+                               const mq_study_shape *shape, mq_engine_report *report,
+                               mq_error *err)
+{
+    int d = e->space->d, size = mq_cluster_size(), step = MQ_MOMENTS_BLOCK * size;
+    mq_germ *germs = design->xi ? NULL : mq_space_germs(e->space, 1);
+    if (!design->xi && !germs)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    e->total = design->n;
+    report->lo = 0;
+    report->hi = design->n;
+    mq_errcode rc = MQ_OK;
+    for (int lo = 0; lo < design->n && rc == MQ_OK && !e->interrupted; lo += step) {
+        int n = design->n - lo < step ? design->n - lo : step;
+        mq_design part = { n, d, design->xi ? design->xi + (size_t)lo * (size_t)d : NULL, NULL };
+        if (!design->xi)
+            rc = mq_design_range(e->plan->kind, germs, d, lo, n, e->plan->design_seed,
+                                 e->plan->scramble, &part, err);
+        mq_study *piece = rc == MQ_OK ? mq_study_new(&part, shape, MQ_STUDY_MAX_BYTES, err)
+                                      : NULL;
+        if (!piece && rc == MQ_OK)
+            rc = err->code;
+        if (piece) {
+            int plo = 0, phi = n, ranked = size > 1 && n >= size;
+            if (ranked)
+                mq_cluster_range(n, mq_cluster_rank(), size, &plo, &phi);
+            run_piece(e, ws, piece, lo, mq_study_point(piece, 0), lo + plo, lo + phi);
+            if (e->failed)
+                rc = mq_error_set(err, MQ_ERR_MODEL, "%s", e->error);
+            if (rc == MQ_OK && ranked) {
+                rc = mq_cluster_gather(piece, err);
+                e->interrupted = mq_cluster_any(e->interrupted);
+            }
+            if (rc == MQ_OK) {
+                mq_study_set_design_name(piece, mq_study_design_name(m));
+                rc = mq_study_fold(m, lo, piece, err);
+            }
+            mq_study_free(piece);
+        }
+        if (!design->xi)
+            mq_design_free(&part);
+    }
+    free(germs);
+    return rc;
+}
+
+/* ---- the engine -------------------------------------------------------- */
+
+/* The study the ensemble fills: of design's points (made when it has
+ * none), the model's outputs and the space's inputs, with what a
+ * checkpoint holds already. */
+static mq_study *make_study(const engine *e, const mq_design *design,
+                            const mq_study_shape *shape, const char *fingerprint, int *resumed,
+                            mq_error *err)
+{
+    const mq_plan *plan = e->plan;
+    if (plan->store == MQ_STORE_MOMENTS) {
+        mq_study *m = mq_study_new_moments(design, shape, err);
+        if (m && plan->design_name)
+            mq_study_set_design_name(m, plan->design_name);
+        if (m && mq_study_set_fingerprint(m, fingerprint, err) != MQ_OK) {
+            mq_study_free(m);
+            return NULL;
+        }
+        return m;
+    }
+    if (mq_study_check_size(design->n, shape, MQ_STUDY_MAX_BYTES, err) != MQ_OK)
+        return NULL;
+    mq_design made = { 0, 0, NULL, NULL };
+    if (!design->xi && make_points(e->space, design, plan, &made, err) != MQ_OK)
+        return NULL;
+    mq_study *s = mq_study_new(design->xi ? design : &made, shape, MQ_STUDY_MAX_BYTES, err);
+    mq_design_free(&made);
+    if (s && plan->design_name)
+        mq_study_set_design_name(s, plan->design_name);
+    if (s && mq_study_set_fingerprint(s, fingerprint, err) != MQ_OK) {
+        mq_study_free(s);
+        return NULL;
+    }
+    if (s && plan->checkpoint &&
+        checkpoint_resume(plan->checkpoint, s, fingerprint, resumed, err) != MQ_OK) {
+        mq_study_free(s);
+        return NULL;
+    }
+    if (s)
+        advise_huge_pages(s, design->n);
+    return s;
+}
+
+/* Workers' buffers for e; NULL when out of memory. */
+static worker *make_workers(engine *e)
+{
+    worker *ws = calloc((size_t)e->workers, sizeof *ws);
+    for (int t = 0; ws && t < e->workers; t++) {
+        ws[t].e = e;
+        ws[t].id = t;
+        if (!(ws[t].x = malloc(sizeof(double) * (size_t)(e->space->d + 1)))) {
+            for (int k = 0; k < t; k++)
+                free(ws[k].x);
+            free(ws);
+            return NULL;
+        }
+    }
+    return ws;
+}
+
+static void free_workers(worker *ws, int n)
+{
+    for (int t = 0; ws && t < n; t++)
+        free(ws[t].x);
+    free(ws);
+}
+
+/* Open the model at the nominal point (every germ at its origin): the
+ * outputs' shape into *shape, with the space's inputs. */
+static mq_errcode open_model(engine *e, mq_study_shape *shape, mq_error *err)
+{
+    int d = e->space->d;
+    double *xi0 = calloc((size_t)(2 * d + 1), sizeof(double));
+    if (!xi0)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    double *x0 = xi0 + d;
+    mq_space_values(e->space, xi0, x0);
+    memset(shape, 0, sizeof *shape);
+    mq_errcode rc = e->model->ops->open(e->model->self, e->workers, xi0, x0, shape, err);
+    free(xi0);
+    shape->inputs = e->space->dists;
+    shape->input_names = (const char *const *)e->space->names;
+    shape->correlation = e->space->R;
+    return rc;
+}
+
+mq_errcode mq_engine_run(const mq_model *model, const mq_space *space,
+                         const mq_design *design, const mq_plan *plan, mq_study **out,
+                         mq_engine_report *report, mq_error *err)
+{
+    *out = NULL;
+    mq_engine_report own;
+    report = report ? report : &own;
+    memset(report, 0, sizeof *report);
+    mq_errcode rc = check_arguments(model, space, design, plan, err);
+    if (rc != MQ_OK)
+        return rc;
+    engine e = { model, space, plan, worker_count(model, plan, design->n), 0, NULL, 0, NULL,
+                 PTHREAD_MUTEX_INITIALIZER, 0, 0, 0, 0, 0, 0, 0, "" };
+    char *fingerprint = ensemble_fingerprint(model, plan);
+    if (!fingerprint)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    if (plan->checkpoint && !(MQ_OPTIONAL(mq_model_ops, model->ops, fingerprint) &&
+                              model->ops->fingerprint(model->self)))
+        rc = mq_error_set(err, MQ_ERR_INVALID, "checkpoint: expected a model with a "
+                          "fingerprint, to know its samples again; this one has none");
+    if (rc == MQ_OK && plan->shards == 0)
+        rc = mq_cluster_agree(fingerprint, points_digest(design, plan), err);
+    mq_design made = { 0, 0, NULL, NULL }; /* the points of a Latin hypercube streamed */
+    if (rc == MQ_OK && plan->store == MQ_STORE_MOMENTS && !design->xi &&
+        plan->kind == MQ_DESIGN_LHS && (rc = make_points(space, design, plan, &made, err)) ==
+                                           MQ_OK)
+        design = &made;
+    mq_study_shape shape;
+    int opened = 0;
+    if (rc == MQ_OK) {
+        rc = open_model(&e, &shape, err);
+        opened = 1;
+        e.runs = rc == MQ_OK; /* the nominal run */
+    }
+    mq_study *study = NULL;
+    worker *ws = NULL;
+    if (rc == MQ_OK && !(study = make_study(&e, design, &shape, fingerprint, &report->resumed,
+                                            err)))
+        rc = err->code;
+    if (rc == MQ_OK && !(ws = make_workers(&e)))
+        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the workers");
+    if (rc == MQ_OK)
+        rc = plan->store == MQ_STORE_MOMENTS
+                 ? run_streamed(&e, ws, study, design, &shape, report, err)
+                 : run_kept(&e, ws, study, fingerprint, report, err);
+    free_workers(ws, e.workers);
+    if (opened && MQ_OPTIONAL(mq_model_ops, model->ops, close))
+        model->ops->close(model->self);
+    free(fingerprint);
+    mq_design_free(&made);
+    pthread_mutex_destroy(&e.lock);
+    report->runs = e.runs;
+    report->status = e.interrupted ? MQ_ENSEMBLE_INTERRUPTED : MQ_ENSEMBLE_COMPLETED;
+    if (rc != MQ_OK) {
+        mq_study_free(study);
+        return rc;
+    }
+    *out = study;
+    return MQ_OK;
+}
+
+mq_errcode mq_engine_enrich(const mq_model *model, const mq_study *study, int n,
+                            const mq_plan *plan, mq_study **out, mq_engine_report *report,
+                            mq_error *err)
+{
+    *out = NULL;
+    if (mq_study_need_samples(study, "enrich", err) != MQ_OK)
+        return err->code;
+    if (n < 1)
+        return mq_error_set(err, MQ_ERR_INVALID, "samples: expected at least 1 point to add, "
+                            "got %d", n);
+    if (mq_study_pending(study) > 0)
+        return mq_error_set(err, MQ_ERR_INVALID, "this result was interrupted (%d of its %d "
+                            "samples not run): its design has holes; run the ensemble again "
+                            "to complete it", mq_study_pending(study), mq_study_samples(study));
+    const mq_space *space = mq_study_space(study);
+    int old_n = mq_study_samples(study), d = mq_study_dim(study);
+    mq_design old = { old_n, d, (double *)mq_study_point(study, 0), NULL }, next = { 0 };
+    mq_germ *germs = mq_space_germs(space, 1);
+    if (!germs)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    mq_errcode rc = plan->kind == MQ_DESIGN_SOBOL && !plan->scramble
+                        ? mq_design_sobol(germs, d, old_n, n, plan->design_seed, 0, &next, err)
+                        : mq_design_enrich(plan->kind, germs, d, &old, n, plan->design_seed,
+                                           &next, err);
+    free(germs);
+    mq_study *part = NULL;
+    mq_plan more = *plan;
+    more.first = plan->first + old_n; /* the new points go on numbering the old */
+    more.design_name = mq_study_design_name(study);
+    if (rc == MQ_OK)
+        rc = mq_engine_run(model, space, &next, &more, &part, report, err);
+    mq_design_free(&next);
+    if (rc != MQ_OK)
+        return rc;
+    *out = mq_study_join(study, part, MQ_STUDY_MAX_BYTES, err);
+    mq_study_free(part);
+    return *out ? MQ_OK : err->code;
+}

@@ -1,0 +1,378 @@
+/*
+ * scenario_model.c - a scenario as a model of the engine (engine.h).
+ *
+ * Each worker has its own copies of the parameter sets; a sample resolves
+ * its random inputs into plain parameter values on them and runs the
+ * closed loop, which records the kept channels straight into the sample's
+ * row (the worker is the first to touch that memory); the metrics follow
+ * them. Its fingerprint is the text of the loop's components, their
+ * parameters, the bindings, the settings and the recorded channels.
+ */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mavuq/engine.h"
+#include "run.h"
+
+/* One worker's parameter copies and where its run records. */
+typedef struct {
+    mq_params *part[MQ_PARTS];
+    double **series;         /* per run channel: where the sample's run records it */
+    double *spare;           /* the samples of the channels the study leaves out */
+} worker;
+
+typedef struct {
+    mq_model model;
+    const mq_ensemble_spec *spec;
+    char *fingerprint;
+    /* made by open */
+    mq_run *nominal;
+    int nch, ntimes, nmetrics;
+    int *channel;            /* run channel of each recorded series */
+    int nrun, nspare;        /* the run's channels, and those the study leaves out */
+    int *slot;               /* per run channel: its series in a row (the first), or -1 */
+    const char **names, **units;
+    double *times;
+    int nworkers;
+    worker *ws;
+} scenario;
+
+/* The parameters of part MQ_PART_* of the spec's loop (NULL when absent). */
+static const mq_params *spec_part(const mq_ensemble_spec *spec, int part)
+{
+    int j = part - MQ_PART_DISTURBANCE;
+    return part == MQ_PART_PLANT           ? spec->loop.plant_params
+           : part == MQ_PART_CONTROLLER    ? spec->loop.controller_params
+           : j < spec->loop.ndisturbances ? spec->loop.disturbance_params[j]
+                                           : NULL;
+}
+
+static const mq_component *spec_component(const mq_ensemble_spec *spec, int part)
+{
+    return part == MQ_PART_PLANT        ? spec->loop.plant
+           : part == MQ_PART_CONTROLLER ? spec->loop.controller
+                                        : spec->loop.disturbance[part - MQ_PART_DISTURBANCE];
+}
+
+/* ---- the fingerprint ---------------------------------------------------- */
+
+/* A growing text. */
+typedef struct {
+    char *s;
+    size_t len, cap;
+    int failed;
+} text;
+
+static void add(text *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+static void add(text *t, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    if (t->failed || n < 0)
+        return;
+    if (t->len + (size_t)n + 1 > t->cap) {
+        size_t cap = 2 * (t->len + (size_t)n + 1);
+        char *s = realloc(t->s, cap);
+        if (!s) {
+            t->failed = 1;
+            return;
+        }
+        t->s = s;
+        t->cap = cap;
+    }
+    va_start(ap, fmt);
+    vsnprintf(t->s + t->len, t->cap - t->len, fmt, ap);
+    va_end(ap);
+    t->len += (size_t)n;
+}
+
+/* "label: name = values" lines for every parameter of p. */
+static void add_params(text *t, const char *label, const mq_params *p)
+{
+    if (!p)
+        return;
+    const mq_schema *schema = mq_params_schema(p);
+    for (int i = 0; i < schema->nparams; i++) {
+        mq_value v = mq_params_get(p, i);
+        add(t, "%s: %s =", label, schema->params[i].name);
+        for (int k = 0; k < v.n; k++)
+            add(t, " %.17g", v.v[k]);
+        add(t, "\n");
+    }
+}
+
+/* The text of what spec runs, and extra; NULL when out of memory. */
+static char *spec_fingerprint(const mq_ensemble_spec *spec, const char *extra)
+{
+    text t = { NULL, 0, 0, 0 };
+    char label[96];
+    snprintf(label, sizeof label, "plant %s", spec->loop.plant->name);
+    add_params(&t, label, spec->loop.plant_params);
+    snprintf(label, sizeof label, "controller %s", spec->loop.controller->name);
+    add_params(&t, label, spec->loop.controller_params);
+    for (int j = 0; j < spec->loop.ndisturbances; j++) {
+        snprintf(label, sizeof label, "disturbance %d %s", j + 1, spec->loop.disturbance[j]->name);
+        add_params(&t, label, spec->loop.disturbance_params[j]);
+    }
+    add_params(&t, "settings", spec->settings);
+    for (int k = 0; k < spec->nbindings; k++) {
+        const mq_binding *bd = &spec->bindings[k];
+        add(&t, "binding: part %d parameter %d [%d] = input %d * %.17g + %.17g\n", bd->part,
+            bd->param + 1, bd->element + 1, bd->input + 1, bd->scale, bd->offset);
+    }
+    add(&t, "channels:");
+    for (int c = 0; spec->channels && c < spec->nchannels; c++)
+        add(&t, " %s", spec->channels[c]);
+    add(&t, spec->channels ? "\n" : " all\n");
+    add(&t, "%s", extra ? extra : "");
+    if (t.failed) {
+        free(t.s);
+        return NULL;
+    }
+    return t.s;
+}
+
+/* ---- samples --------------------------------------------------------- */
+
+/* Give every bound parameter of w its value at the inputs' values x. */
+static mq_errcode resolve(const scenario *sc, worker *w, const double *x, mq_error *err)
+{
+    const mq_ensemble_spec *spec = sc->spec;
+    for (int b = 0; b < spec->nbindings; b++) {
+        const mq_binding *bd = &spec->bindings[b];
+        mq_params *p = w->part[bd->part];
+        mq_value cur = mq_params_get(p, bd->param);
+        double buf[64], *v = cur.n <= 64 ? buf : malloc(sizeof(double) * (size_t)cur.n);
+        if (!v)
+            return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+        memcpy(v, cur.v, sizeof(double) * (size_t)cur.n);
+        v[bd->element] = bd->offset + (bd->scale == 0 ? 1 : bd->scale) * x[bd->input];
+        mq_error inner;
+        mq_errcode rc = mq_params_set(p, bd->param, v, cur.n, &inner);
+        if (v != buf)
+            free(v);
+        if (rc != MQ_OK)
+            return mq_error_set(err, rc, "%s: %s", spec_component(spec, bd->part)->name,
+                                inner.msg);
+    }
+    return MQ_OK;
+}
+
+/* The loop of worker w for a sample of random stream `stream`: the spec's
+ * loop with w's parameter copies. */
+static mq_loop worker_loop(const scenario *sc, const worker *w, uint64_t stream)
+{
+    mq_loop loop = sc->spec->loop;
+    if (!loop.nominal_plant_params) /* the controller is designed for the nominal plant */
+        loop.nominal_plant_params = loop.plant_params;
+    loop.plant_params = w->part[MQ_PART_PLANT];
+    loop.controller_params = w->part[MQ_PART_CONTROLLER];
+    for (int j = 0; j < loop.ndisturbances; j++)
+        loop.disturbance_params[j] = w->part[MQ_PART_DISTURBANCE + j];
+    loop.stream = stream;
+    return loop;
+}
+
+/* The place of row's series for the run: each kept channel in the row,
+ * the others in w's spare memory. */
+static mq_record_place row_place(const scenario *sc, worker *w, double *row)
+{
+    size_t nt = (size_t)sc->ntimes;
+    for (int c = 0, spare = 0; c < sc->nrun; c++)
+        w->series[c] = sc->slot[c] >= 0 ? row + (size_t)sc->slot[c] * nt
+                                        : w->spare + (size_t)spare++ * nt;
+    return (mq_record_place){ sc->nrun, sc->ntimes, w->series };
+}
+
+static mq_sample_status scenario_run(void *self, const mq_sample *s)
+{
+    scenario *sc = self;
+    worker *w = &sc->ws[s->worker];
+    mq_error err;
+    mq_run *run = NULL;
+    mq_loop loop = worker_loop(sc, w, s->stream);
+    mq_record_place place = row_place(sc, w, s->outputs);
+    if (resolve(sc, w, s->x, &err) != MQ_OK ||
+        mq_sim_record(&loop, sc->spec->settings, s->interrupt, &place, &run, &err) != MQ_OK) {
+        snprintf(s->reason, s->reason_size, "%s", err.msg);
+        return MQ_SAMPLE_FAILED;
+    }
+    mq_sample_status st = MQ_SAMPLE_DONE;
+    if (mq_run_get_status(run) == MQ_RUN_INTERRUPTED) {
+        st = MQ_SAMPLE_INTERRUPTED;
+    } else if (mq_run_get_status(run) != MQ_RUN_COMPLETED) {
+        snprintf(s->reason, s->reason_size, "%s", mq_run_reason(run));
+        st = MQ_SAMPLE_FAILED;
+    } else if (mq_run_samples(run) != sc->ntimes || mq_run_metric_count(run) != sc->nmetrics) {
+        snprintf(s->reason, s->reason_size, "the run recorded %d samples and %d metrics, "
+                 "expected %d and %d as the nominal run", mq_run_samples(run),
+                 mq_run_metric_count(run), sc->ntimes, sc->nmetrics);
+        st = MQ_SAMPLE_FAILED;
+    } else {
+        size_t nt = (size_t)sc->ntimes;
+        for (int c = 0; c < sc->nch; c++) /* a channel kept twice: the series recorded */
+            if (sc->slot[sc->channel[c]] != c)
+                memcpy(s->outputs + c * nt, s->outputs + (size_t)sc->slot[sc->channel[c]] * nt,
+                       sizeof(double) * nt);
+        for (int m = 0; m < sc->nmetrics; m++)
+            s->outputs[(size_t)sc->nch * nt + (size_t)m] = mq_run_metric_value(run, m);
+    }
+    mq_run_free(run);
+    return st;
+}
+
+/* ---- open and close ---------------------------------------------------- */
+
+/* The nominal run: it fixes the shape of the outputs. */
+static mq_errcode nominal_run(const mq_ensemble_spec *spec, mq_run **out, mq_error *err)
+{
+    mq_error inner;
+    mq_errcode rc = mq_sim_run(&spec->loop, spec->settings, NULL, out, &inner);
+    if (rc != MQ_OK)
+        return mq_error_set(err, rc, "%s", inner.msg);
+    if (mq_run_get_status(*out) != MQ_RUN_COMPLETED) {
+        rc = mq_error_set(err, MQ_ERR_MODEL, "the nominal run (every input at its germ's origin) "
+                          "failed: %s", mq_run_reason(*out));
+        mq_run_free(*out);
+        *out = NULL;
+    }
+    return rc;
+}
+
+/* Resolve the recorded channels of the spec in the nominal run. */
+static mq_errcode pick_channels(scenario *sc, mq_error *err)
+{
+    const mq_ensemble_spec *spec = sc->spec;
+    for (int s = 0; s < sc->nch; s++) {
+        mq_error inner;
+        sc->channel[s] = spec->channels ? mq_run_channel_index(sc->nominal, spec->channels[s],
+                                                               &inner)
+                                        : s;
+        if (sc->channel[s] < 0)
+            return mq_error_set(err, MQ_ERR_NOTFOUND, "outputs[%d]: %s", s + 1, inner.msg);
+        sc->names[s] = mq_run_channel_name(sc->nominal, sc->channel[s]);
+        sc->units[s] = mq_run_channel(sc->nominal, sc->channel[s])->unit;
+    }
+    sc->nspare = 0;
+    for (int c = 0; c < sc->nrun; c++)
+        sc->slot[c] = -1;
+    for (int s = sc->nch - 1; s >= 0; s--)
+        sc->slot[sc->channel[s]] = s;
+    for (int c = 0; c < sc->nrun; c++)
+        sc->nspare += sc->slot[c] < 0;
+    return MQ_OK;
+}
+
+static void scenario_close(void *self)
+{
+    scenario *sc = self;
+    for (int t = 0; sc->ws && t < sc->nworkers; t++) {
+        for (int part = 0; part < MQ_PARTS; part++)
+            mq_params_free(sc->ws[t].part[part]);
+        free(sc->ws[t].series);
+        free(sc->ws[t].spare);
+    }
+    free(sc->ws);
+    mq_run_free(sc->nominal);
+    free(sc->channel);
+    free(sc->names);
+    free(sc->times);
+    sc->ws = NULL;
+    sc->nominal = NULL;
+    sc->channel = NULL;
+    sc->names = NULL;
+    sc->times = NULL;
+}
+
+/* Copies of the parameter sets and the record's places for each worker. */
+static mq_errcode make_workers(scenario *sc, mq_error *err)
+{
+    if (!(sc->ws = calloc((size_t)sc->nworkers, sizeof *sc->ws)))
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the workers");
+    for (int t = 0; t < sc->nworkers; t++) {
+        worker *w = &sc->ws[t];
+        w->series = malloc(sizeof(double *) * (size_t)(sc->nrun + 1));
+        w->spare = malloc(sizeof(double) * ((size_t)sc->nspare * (size_t)sc->ntimes + 1));
+        int ok = w->series && w->spare;
+        for (int part = 0; part < MQ_PARTS; part++) {
+            const mq_params *p = spec_part(sc->spec, part);
+            w->part[part] = p ? mq_params_copy(p) : NULL;
+            ok &= !p || w->part[part];
+        }
+        if (!ok)
+            return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the workers");
+    }
+    return MQ_OK;
+}
+
+static mq_errcode scenario_open(void *self, int workers, const double *xi0, const double *x0,
+                                mq_study_shape *shape, mq_error *err)
+{
+    scenario *sc = self;
+    const mq_ensemble_spec *spec = sc->spec;
+    (void)xi0, (void)x0; /* the nominal run is the loop's nominal parameters */
+    mq_errcode rc = nominal_run(spec, &sc->nominal, err);
+    if (rc != MQ_OK)
+        return rc;
+    sc->nworkers = workers;
+    sc->nrun = mq_run_channels(sc->nominal);
+    sc->nch = spec->channels ? spec->nchannels : sc->nrun;
+    sc->ntimes = mq_run_samples(sc->nominal);
+    sc->nmetrics = mq_run_metric_count(sc->nominal);
+    sc->channel = malloc(sizeof(int) * (size_t)(sc->nch + sc->nrun + 1));
+    sc->slot = sc->channel ? sc->channel + sc->nch : NULL;
+    sc->names = malloc(sizeof(char *) * 2 * (size_t)(sc->nch + sc->nmetrics + 1));
+    sc->units = sc->names ? sc->names + sc->nch + sc->nmetrics + 1 : NULL;
+    sc->times = malloc(sizeof(double) * (size_t)(sc->ntimes + 1));
+    if (!sc->channel || !sc->names || !sc->times)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    if ((rc = pick_channels(sc, err)) != MQ_OK)
+        return rc;
+    for (int k = 0; k < sc->ntimes; k++)
+        sc->times[k] = mq_run_time(sc->nominal, k);
+    for (int m = 0; m < sc->nmetrics; m++) {
+        sc->names[sc->nch + m] = mq_run_metric_name(sc->nominal, m);
+        sc->units[sc->nch + m] = mq_run_metric_unit(sc->nominal, m);
+    }
+    *shape = (mq_study_shape){ sc->ntimes, sc->times, sc->nch, sc->names, sc->units,
+                               sc->nmetrics, sc->names + sc->nch, sc->units + sc->nch,
+                               NULL, NULL, NULL };
+    return make_workers(sc, err);
+}
+
+static const char *scenario_fingerprint(void *self)
+{
+    return ((scenario *)self)->fingerprint;
+}
+
+static void scenario_destroy(void *self)
+{
+    scenario *sc = self;
+    free(sc->fingerprint);
+    free(sc);
+}
+
+static const mq_model_ops scenario_ops = {
+    sizeof(mq_model_ops), scenario_open, scenario_run, scenario_close, scenario_fingerprint,
+    NULL, scenario_destroy,
+};
+
+mq_model *mq_scenario_model_new(const mq_ensemble_spec *spec, const char *extra, mq_error *err)
+{
+    scenario *sc = calloc(1, sizeof *sc);
+    if (sc)
+        sc->fingerprint = spec_fingerprint(spec, extra);
+    if (!sc || !sc->fingerprint) {
+        free(sc);
+        mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+        return NULL;
+    }
+    sc->spec = spec;
+    sc->model = (mq_model){ &scenario_ops, sc };
+    return &sc->model;
+}

@@ -1,0 +1,25 @@
+/* space.h - the stochastic space of a study or an ensemble (core-private):
+ * its inputs' distributions, names and copula, embedded in a study. */
+#ifndef MQ_SPACE_H
+#define MQ_SPACE_H
+
+#include "mavuq/uq.h"
+
+struct mq_space {
+    int d;
+    mq_dist *dists;
+    char **names;
+    double *R, *L;             /* the copula's correlation and its factor, or NULL */
+};
+
+/* Fill *sp, zeroed, with copies of the d distributions (each retained),
+ * the names (NULL: x1, x2, ...) and the correlation R of their Gaussian
+ * copula (NULL, or one without a correlation off the diagonal: independent
+ * inputs); an error (out of memory, R not a correlation) leaves what was
+ * made for space_clear. */
+mq_errcode space_init(mq_space *sp, int d, const mq_dist *dists, const char *const *names,
+                      const double *R, mq_error *err);
+/* Free what space_init made in *sp. */
+void space_clear(mq_space *sp);
+
+#endif

@@ -1,0 +1,126 @@
+/*
+ * lenrich.c - r:enrich{ samples = n }: a result's design continued by n
+ * points (the next points of its sequence, or an extended Latin
+ * hypercube) that only they run, by the scenario or function that made
+ * it (its origin), then fitted as the result was (or Monte Carlo).
+ */
+#include <lauxlib.h>
+
+#include "lenrich.h"
+#include "lensemble.h"
+#include "lfit.h"
+#include "linterrupt.h"
+#include "lmodel.h"
+#include "lprogress.h"
+#include "lshard.h"
+#include "lutil.h"
+
+/* The integer field key of the table at idx. */
+static lua_Integer int_field(lua_State *L, int idx, const char *key)
+{
+    lua_getfield(L, idx, key);
+    lua_Integer v = lua_tointeger(L, -1);
+    lua_pop(L, 1);
+    return v;
+}
+
+/* Push the source of the origin at oidx (its runs a surrogate's or not). */
+static lbind_source *push_origin_source(lua_State *L, int oidx, int surrogate, const char *fn)
+{
+    lua_getfield(L, oidx, "source");
+    int source = lua_gettop(L);
+    if (lua_isfunction(L, source)) {
+        lua_getfield(L, oidx, "inputs");
+        return lbind_push_function_source(L, source, lua_gettop(L), fn);
+    }
+    int nch;
+    const char **channels = lbind_read_outputs(L, oidx, &nch, fn);
+    return lbind_push_scenario_source(L, source, surrogate, channels, nch, fn);
+}
+
+/* Fit b as the result r was fitted (by its method and options). */
+static void refit_as(lua_State *L, const mq_result *r, result_box *b, const char *fn)
+{
+    const mq_surrogate *own = mq_result_surrogate(r);
+    model *method = lbind_push_model(L, mq_surrogate_method(own), NULL, NULL, 0);
+    mq_params *copy = mq_params_copy(mq_surrogate_options(own));
+    if (!copy)
+        luaL_error(L, "%s: out of memory", fn);
+    mq_params_free(method->p);
+    method->p = copy;
+    lbind_fit(L, b, method, fn);
+    lua_pop(L, 1);
+}
+
+/* r:enrich{ samples = n } -> result */
+static int result_enrich(lua_State *L)
+{
+    const char *fn = "enrich";
+    static const mq_param opts[] = {
+        { "samples", MQ_INTEGER, 1, 0, NULL, 0, 1, 1e8, MQ_REQUIRED, "", NULL,
+          "points to add to the design" },
+    };
+    static const mq_schema schema = { opts, 1, NULL, 0 };
+    mq_result *r = lbind_check_result(L, 1);
+    lbind_check_args(L, 1, 1, fn, "({ samples = n })");
+    lbind_shard_refuse(L, fn);
+    mq_error err;
+    if (mq_study_need_samples(mq_result_study(r), fn, &err) != MQ_OK)
+        return luaL_error(L, "%s", err.msg);
+    const mq_params *p = lbind_read_options(L, 2, &schema, fn);
+    if (mq_params_check_complete(p, &err) != MQ_OK)
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    int has_source = lbind_push_origin(L, 1) == LUA_TTABLE &&
+                     lua_getfield(L, -1, "source") != LUA_TNIL;
+    if (has_source)
+        lua_pop(L, 1);
+    if (!has_source)
+        return luaL_error(L, "%s: this result has no design to continue (it was not made by "
+                             "an ensemble of this session)", fn);
+    int oidx = lua_gettop(L);
+    lua_getfield(L, oidx, "surrogate");
+    int surrogate = lua_toboolean(L, -1);
+    lua_getfield(L, oidx, "scramble");
+    int scramble = lua_toboolean(L, -1);
+    lua_pop(L, 2);
+    lbind_source *src = push_origin_source(L, oidx, surrogate, fn);
+    mq_plan plan;
+    mq_plan_defaults(&plan);
+    plan.kind = (mq_design_kind)int_field(L, oidx, "design");
+    plan.seed = plan.design_seed = (uint64_t)int_field(L, oidx, "seed");
+    plan.scramble = scramble;
+    plan.threads = src->threads == 1 ? 1 : (int)int_field(L, oidx, "threads");
+    lbind_progress bar;
+    lbind_progress_start(&bar);
+    plan.progress = lbind_progress_update;
+    plan.progress_ctx = &bar;
+    plan.interrupt = &lbind_interrupt;
+    mq_study *joined;
+    mq_engine_report report;
+    mq_errcode rc = mq_engine_enrich(src->model, mq_result_study(r),
+                                     (int)mq_params_get(p, 0).v[0], &plan, &joined, &report,
+                                     &err);
+    lbind_progress_end(&bar);
+    if (rc != MQ_OK)
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    result_box *b = lbind_push_result(L);
+    b->r = mq_result_new(joined, NULL, &err);
+    mq_study_free(joined); /* the result holds it */
+    if (!b->r)
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    int interrupted = report.status == MQ_ENSEMBLE_INTERRUPTED;
+    if (interrupted)
+        lbind_note_interrupted(L, fn, joined, surrogate);
+    if (mq_result_surrogate(r) && !interrupted)
+        refit_as(L, r, b, fn);
+    else
+        lbind_warn_failures(fn, joined);
+    lua_pushvalue(L, oidx);
+    lbind_set_origin(L, -2);
+    return 1;
+}
+
+void lbind_enrich_functions(lua_State *L)
+{
+    lbind_result_method(L, "enrich", result_enrich);
+}

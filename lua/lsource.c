@@ -1,0 +1,135 @@
+/*
+ * lsource.c - what an ensemble runs: a scenario (its loop, the random
+ * inputs bound into its parameters, the channels it records) or a Lua
+ * function of random inputs, made a model of the engine over the space of
+ * those inputs. A scenario's fingerprint adds, to its components' names
+ * and parameters, the bytecode of the models written in Lua.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include <lauxlib.h>
+
+#include "ldefine.h"
+#include "lfunction.h"
+#include "lscenario.h"
+#include "lsource.h"
+#include "lutil.h"
+
+#define SOURCE_T "mavuq.source"
+
+static int source_gc(lua_State *L)
+{
+    lbind_source *src = lua_touserdata(L, 1);
+    if (!src->function)
+        mq_model_free(src->model);
+    mq_space_free(src->space);
+    src->model = NULL;
+    src->space = NULL;
+    return 0;
+}
+
+/* Push an empty source, freed by the collector. */
+static lbind_source *push_source(lua_State *L)
+{
+    return lbind_push_collected(L, sizeof(lbind_source), SOURCE_T, source_gc);
+}
+
+/* The space of src's inputs (names at src->names) for the engine. */
+static void make_space(lua_State *L, lbind_source *src, const char *fn)
+{
+    const char **names = lbind_space_names(L, src->names, src->sp.ninputs);
+    mq_error err;
+    src->space = mq_space_new(src->sp.ninputs, src->sp.dists, names, src->sp.correlation, &err);
+    lua_pop(L, 1);
+    if (!src->space)
+        luaL_error(L, "%s: %s", fn, err.msg);
+}
+
+mq_ensemble_spec lbind_scenario_spec(lua_State *L, int sidx, const lbind_space *sp,
+                                     int names_idx, uint64_t seed, int surrogate,
+                                     const char **channels, int nchannels)
+{
+    mq_ensemble_spec spec;
+    memset(&spec, 0, sizeof spec);
+    spec.settings = lbind_scenario_loop(L, sidx, &spec.loop);
+    spec.loop.pure = surrogate;
+    spec.seed = seed;
+    spec.ninputs = sp->ninputs;
+    spec.inputs = sp->dists;
+    spec.correlation = sp->correlation;
+    spec.input_names = lbind_space_names(L, names_idx, sp->ninputs);
+    spec.nbindings = sp->nbindings;
+    spec.bindings = sp->bindings;
+    spec.nchannels = nchannels;
+    spec.channels = channels;
+    spec.loop.context = lbind_push_run_state(L); /* the ensemble's Lua models run on it */
+    return spec;
+}
+
+int lbind_ensemble_threads(lua_State *L, const mq_ensemble_spec *spec, const lbind_space *sp,
+                           int surrogate, int threads, const char *fn)
+{
+    if (!surrogate && sp->ninputs == 0 && mq_loop_noise_source(&spec->loop, NULL, 0) < 0)
+        fprintf(stderr, "%s: no random inputs, and no model draws its own noise: every run is "
+                        "the same\n", fn);
+    if (lbind_is_lua_model(L, spec->loop.plant) || lbind_is_lua_model(L, spec->loop.controller))
+        threads = 1;
+    for (int j = 0; j < spec->loop.ndisturbances; j++)
+        if (lbind_is_lua_model(L, spec->loop.disturbance[j]))
+            threads = 1;
+    return threads;
+}
+
+/* Push the code of the loop's models written in Lua, one after the other. */
+static void push_lua_code(lua_State *L, const mq_loop *loop)
+{
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    const mq_component *parts[2 + MQ_MAX_DISTURBANCES] = { loop->plant, loop->controller };
+    for (int j = 0; j < loop->ndisturbances; j++)
+        parts[2 + j] = loop->disturbance[j];
+    for (int k = 0; k < 2 + loop->ndisturbances; k++) {
+        lbind_push_model_code(L, parts[k]);
+        luaL_addvalue(&b);
+    }
+    luaL_pushresult(&b);
+}
+
+lbind_source *lbind_push_scenario_source(lua_State *L, int sidx, int surrogate,
+                                         const char **channels, int nchannels, const char *fn)
+{
+    sidx = lua_absindex(L, sidx);
+    lbind_source *src = push_source(L);
+    int at = lua_gettop(L);
+    lbind_scenario_space(L, sidx, &src->sp);
+    src->names = lua_gettop(L);
+    src->spec = lbind_scenario_spec(L, sidx, &src->sp, src->names, 0, surrogate, channels,
+                                    nchannels);
+    src->threads = lbind_ensemble_threads(L, &src->spec, &src->sp, surrogate, 1024, fn);
+    push_lua_code(L, &src->spec.loop);
+    mq_error err;
+    src->model = mq_scenario_model_new(&src->spec, lua_tostring(L, -1), &err);
+    lua_pop(L, 1);
+    if (!src->model)
+        luaL_error(L, "%s: %s", fn, err.msg);
+    make_space(L, src, fn);
+    lua_pushvalue(L, at); /* the source on top, what it points to below */
+    return src;
+}
+
+lbind_source *lbind_push_function_source(lua_State *L, int fidx, int inputs, const char *fn)
+{
+    fidx = lua_absindex(L, fidx);
+    inputs = lua_absindex(L, inputs);
+    lbind_source *src = push_source(L);
+    int at = lua_gettop(L);
+    src->function = 1;
+    src->threads = 1;
+    lbind_function_space(L, inputs, &src->sp, fn);
+    src->names = lua_gettop(L);
+    src->model = lbind_push_function_model(L, fidx, src->sp.ninputs);
+    make_space(L, src, fn);
+    lua_pushvalue(L, at);
+    return src;
+}
