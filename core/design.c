@@ -1,11 +1,10 @@
 /*
  * design.c - designs of experiments in germ space: Monte Carlo, Latin
  * hypercube, scrambled Halton and Owen-scrambled Sobol' samples, and their
- * nested enrichment; Gauss rules of the germ measures (Golub-Welsch), their
- * tensor grids and Smolyak sparse grids (combination technique, coinciding
- * points merged).
+ * nested enrichment; the Gauss rules of the germ measures (computed by
+ * gauss_rules.c), their tensor grids and Smolyak sparse grids (combination
+ * technique, coinciding points merged).
  */
-#include <lapacke.h>
 #include <limits.h>
 #include <math.h>
 #include <stdint.h>
@@ -14,6 +13,7 @@
 #include <string.h>
 
 #include "family.h"
+#include "gauss_rules.h"
 #include "mavuq/uq.h"
 #include "sobol_directions.h"
 #include "suggest.h"
@@ -512,45 +512,11 @@ mq_errcode mq_gauss_rule(mq_germ g, int n, double *x, double *w, mq_error *err)
         return mq_error_set(err, MQ_ERR_INVALID, "points: expected at most %d for a germ of "
                             "its own polynomials (%s), got %d", mq_family_degree(f) + 1,
                             mq_family_method(f), n);
-    /* Golub-Welsch: the nodes are the eigenvalues of the Jacobi matrix of
-     * the measure's monic recurrence p_{k+1} = (x - a_k) p_k - b_k^2 p_{k-1}
-     * (diagonal a_k, off-diagonal b_k), the weights the squared first
-     * components of its unit eigenvectors (the measure has mass 1). */
-    double *work = malloc(sizeof(double) * (size_t)n * (size_t)(n + 1));
-    if (!work)
-        return mq_error_set(err, MQ_ERR_NOMEM, "points: out of memory for a %d-point rule", n);
-    double *offdiag = work, *vectors = work + n;
-    for (int k = 0; k < n; k++)
-        x[k] = f ? mq_family_a(f)[k] : 0;
-    for (int k = 1; k < n; k++)
-        offdiag[k - 1] = f                    ? mq_family_b(f)[k]
-                         : g == MQ_GERM_NORMAL ? sqrt((double)k)
-                                               : k / sqrt(4.0 * k * k - 1);
-    lapack_int info = LAPACKE_dstev(LAPACK_COL_MAJOR, 'V', n, x, offdiag, vectors, n);
-    if (info != 0) {
-        free(work);
-        return mq_error_set(err, MQ_ERR_INVALID,
-                            "points: the %d-point Gauss rule did not converge (LAPACK info %d)",
-                            n, (int)info);
-    }
-    for (int k = 0; k < n; k++)
-        w[k] = vectors[(size_t)k * n] * vectors[(size_t)k * n];
-    free(work);
     if (f)
-        return MQ_OK;
-    /* Both measures are symmetric about 0, and so is the exact rule:
-     * averaging mirrored nodes and weights removes rounding asymmetry and
-     * puts the centre node of odd rules exactly at 0. */
-    for (int k = 0; k < n / 2; k++) {
-        int mirror = n - 1 - k;
-        double node = 0.5 * (x[mirror] - x[k]), weight = 0.5 * (w[k] + w[mirror]);
-        x[k] = -node;
-        x[mirror] = node;
-        w[k] = w[mirror] = weight;
-    }
-    if (n % 2)
-        x[n / 2] = 0;
-    return MQ_OK;
+        return mq_gauss_recurrence_rule(n, mq_family_a(f), mq_family_b(f), x, w, err);
+    if (g == MQ_GERM_NORMAL)
+        return mq_gauss_hermite_rule(n, x, w, err);
+    return mq_gauss_legendre_rule(n, x, w, err);
 }
 
 /* ---- quadrature grids ----------------------------------------------------- */

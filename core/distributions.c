@@ -23,21 +23,11 @@
 #include <string.h>
 
 #include "distributions.h"
+#include "gauss_rules.h"
+#include "normal.h"
 
 #define SQRT_2PI 2.50662827463100050242
 #define SQRT1_2 0.70710678118654752440
-
-/* Phi(z), through the germ CDF. */
-static double normal_cdf(double z)
-{
-    return mq_germ_cdf(MQ_GERM_NORMAL, z);
-}
-
-/* Phi^-1, through the germ quantile (in (0, 1)). */
-static double normal_quantile(double p)
-{
-    return mq_germ_quantile(MQ_GERM_NORMAL, p);
-}
 
 /* Continued fraction of the incomplete beta function (modified Lentz). */
 static double beta_fraction(double a, double b, double x)
@@ -183,8 +173,8 @@ static tnorm tnorm_of(const mq_dist *d)
         t.logsb = tail_log(&t, t.b);
         t.mass = -expm1(t.logsb);
     } else {
-        t.pa = normal_cdf(t.a);
-        t.pb = normal_cdf(t.b);
+        t.pa = mq_normal_cdf(t.a);
+        t.pb = mq_normal_cdf(t.b);
         t.mass = t.pb - t.pa;
     }
     return t;
@@ -196,7 +186,7 @@ static double tnorm_cdf(const tnorm *t, double z)
     if (isnan(z))
         return NAN;
     if (!t->tail)
-        return fmin(1, fmax(0, (normal_cdf(z) - t->pa) / t->mass));
+        return fmin(1, fmax(0, (mq_normal_cdf(z) - t->pa) / t->mass));
     double y = t->flip * z;
     if (y <= t->a)
         return t->flip > 0 ? 0 : 1;
@@ -214,7 +204,7 @@ static double tnorm_quantile(const tnorm *t, double u, double v)
 {
     if (!t->tail) {
         double p = t->pa + u * t->mass;
-        return normal_quantile(fmin(fmax(p, 1e-300), 1 - 1e-16));
+        return mq_normal_quantile(fmin(fmax(p, 1e-300), 1 - 1e-16));
     }
     if (t->flip < 0) { /* the reflected variable's quantile at v */
         double w = u;
@@ -247,7 +237,7 @@ static pthread_once_t gl_once = PTHREAD_ONCE_INIT;
 
 static void make_rule(void)
 {
-    mq_gauss_rule(MQ_GERM_UNIFORM, 32, gl_x, gl_w, NULL);
+    mq_gauss_legendre_rule(32, gl_x, gl_w, NULL);
 }
 
 /* The mean of t in standard units less c, the near bound a of a tail or 0

@@ -34,6 +34,7 @@
 
 #include "distributions.h"
 #include "family.h"
+#include "gauss_rules.h"
 
 enum {
     MAX_FAMILIES = 65536,    /* families alive at once */
@@ -92,8 +93,8 @@ static pthread_once_t rules_once = PTHREAD_ONCE_INIT;
 
 static void make_rules(void)
 {
-    mq_gauss_rule(MQ_GERM_UNIFORM, PANEL_NODES, panel_x, panel_w, NULL);
-    mq_gauss_rule(MQ_GERM_UNIFORM, SEGMENT_NODES, segment_x, segment_w, NULL);
+    mq_gauss_legendre_rule(PANEL_NODES, panel_x, panel_w, NULL);
+    mq_gauss_legendre_rule(SEGMENT_NODES, segment_x, segment_w, NULL);
 }
 
 /* The nodes of the rule of `points` points, its weights into *weights. */

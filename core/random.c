@@ -1,9 +1,8 @@
 /*
  * random.c - distributions and their germs: parameter checks, the map from
  * germ to physical value, the tables of empirical and tabulated
- * distributions, germ quantiles (the inverse normal CDF after
- * Wichura, AS 241, Appl. Statist. 37, 1988) and a counter-based uniform
- * generator.
+ * distributions, and each germ's quantile and CDF, passed on to the
+ * standard normal (normal.c), the uniform, or the germ's family (family.c).
  */
 #include <limits.h>
 #include <math.h>
@@ -14,6 +13,7 @@
 #include "distributions.h"
 #include "family.h"
 #include "mavuq/uq.h"
+#include "normal.h"
 
 /* ---- distributions ------------------------------------------------------ */
 
@@ -331,61 +331,6 @@ mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err
 
 /* ---- germ quantiles ----------------------------------------------------- */
 
-/* The degree-7 polynomial c[0] + c[1] x + ... + c[7] x^7 (Horner). */
-static double poly7(const double c[8], double x)
-{
-    double s = c[7];
-    for (int k = 6; k >= 0; k--)
-        s = s * x + c[k];
-    return s;
-}
-
-/* Phi^-1(p) for p in (0, 1), about 1e-16 relative (AS 241, PPND16): a
- * rational function of (p - 1/2)^2 in the centre, and of sqrt(-log(tail
- * probability)) in two ranges of the tails. */
-static double normal_quantile(double p)
-{
-    static const double centre_num[8] = {
-        3.3871328727963666080e0, 1.3314166789178437745e2, 1.9715909503065514427e3,
-        1.3731693765509461125e4, 4.5921953931549871457e4, 6.7265770927008700853e4,
-        3.3430575583588128105e4, 2.5090809287301226727e3 };
-    static const double centre_den[8] = {
-        1.0, 4.2313330701600911252e1, 6.8718700749205790830e2, 5.3941960214247511077e3,
-        2.1213794301586595867e4, 3.9307895800092710610e4, 2.8729085735721942674e4,
-        5.2264952788528545610e3 };
-    static const double near_num[8] = {
-        1.42343711074968357734e0, 4.63033784615654529590e0, 5.76949722146069140550e0,
-        3.64784832476320460504e0, 1.27045825245236838258e0, 2.41780725177450611770e-1,
-        2.27238449892691845833e-2, 7.74545014278341407640e-4 };
-    static const double near_den[8] = {
-        1.0, 2.05319162663775882187e0, 1.67638483018380384940e0, 6.89767334985100004550e-1,
-        1.48103976427480074590e-1, 1.51986665636164571966e-2, 5.47593808499534494600e-4,
-        1.05075007164441684324e-9 };
-    static const double far_num[8] = {
-        6.65790464350110377720e0, 5.46378491116411436990e0, 1.78482653991729133580e0,
-        2.96560571828504891230e-1, 2.65321895265761230930e-2, 1.24266094738807843860e-3,
-        2.71155556874348757815e-5, 2.01033439929228813265e-7 };
-    static const double far_den[8] = {
-        1.0, 5.99832206555887937690e-1, 1.36929880922735805310e-1, 1.48753612908506148525e-2,
-        7.86869131145613259100e-4, 1.84631831751005468180e-5, 1.42151175831644588870e-7,
-        2.04426310338993978564e-15 };
-
-    double q = p - 0.5;
-    if (fabs(q) <= 0.425) {
-        double r = 0.180625 - q * q;
-        return q * poly7(centre_num, r) / poly7(centre_den, r);
-    }
-    double r = sqrt(-log(q < 0 ? p : 1 - p)), x;
-    if (r <= 5) {
-        r -= 1.6;
-        x = poly7(near_num, r) / poly7(near_den, r);
-    } else {
-        r -= 5;
-        x = poly7(far_num, r) / poly7(far_den, r);
-    }
-    return q < 0 ? -x : x;
-}
-
 double mq_germ_quantile(mq_germ g, double u)
 {
     if (g == MQ_GERM_UNIFORM)
@@ -394,9 +339,7 @@ double mq_germ_quantile(mq_germ g, double u)
         const mq_family *f = mq_family_get(g);
         return f ? (mq_family_quantile(f, u) - mq_family_mean(f)) / mq_family_std(f) : NAN;
     }
-    if (!(u > 0 && u < 1))
-        return u == 0 ? -INFINITY : u == 1 ? INFINITY : NAN;
-    return normal_quantile(u);
+    return mq_normal_quantile(u);
 }
 
 double mq_germ_cdf(mq_germ g, double xi)
@@ -404,7 +347,7 @@ double mq_germ_cdf(mq_germ g, double xi)
     if (g == MQ_GERM_UNIFORM)
         return isnan(xi) ? NAN : fmin(1, fmax(0, (xi + 1) / 2));
     if (g == MQ_GERM_NORMAL)
-        return 0.5 * erfc(-xi / sqrt(2.0));
+        return mq_normal_cdf(xi);
     const mq_family *f = mq_family_get(g);
     return f ? mq_family_cdf(f, mq_family_mean(f) + mq_family_std(f) * xi) : NAN;
 }
@@ -418,54 +361,4 @@ int mq_germ_degree(mq_germ g)
 {
     const mq_family *f = mq_family_get(g);
     return f ? mq_family_degree(f) : INT_MAX;
-}
-
-/* ---- counter-based uniform numbers ------------------------------------ */
-
-/* The splitmix64 finalizer: a bijection of 64-bit words in which every
- * input bit affects every output bit. */
-static uint64_t mix64(uint64_t z)
-{
-    z = (z ^ (z >> 30)) * UINT64_C(0xbf58476d1ce4e5b9);
-    z = (z ^ (z >> 27)) * UINT64_C(0x94d049bb133111eb);
-    return z ^ (z >> 31);
-}
-
-double mq_random_unit(uint64_t seed, uint64_t i, uint64_t j)
-{
-    const uint64_t golden = UINT64_C(0x9e3779b97f4a7c15); /* 2^64 / golden ratio, odd */
-    uint64_t h = mix64(seed + golden);
-    h = mix64(h ^ (i * golden + UINT64_C(0x632be59bd9b4e019)));
-    h = mix64(h ^ (j * UINT64_C(0xd6e8feb86659fd93) + UINT64_C(0x85ebca77c2b2ae63)));
-    /* 53 bits k / 2^53, k = 0 replaced by the next word of the chain: every
-     * value is a double in (0, 1), symmetric about 1/2 */
-    uint64_t k = h >> 11;
-    while (k == 0) {
-        h = mix64(h + golden);
-        k = h >> 11;
-    }
-    return (double)k * 0x1p-53;
-}
-
-/* A uniform number in (0, 1) from the top 53 bits of h, never 0 or 1. */
-static double unit_of(uint64_t h)
-{
-    return ((double)(h >> 11) + 0.5) * 0x1p-53;
-}
-
-void mq_random_units(uint64_t seed, uint64_t stream, uint64_t key, uint64_t index, double u[2])
-{
-    const uint64_t golden = UINT64_C(0x9e3779b97f4a7c15);
-    uint64_t h = mix64(seed + golden);
-    h = mix64(h ^ (stream * golden + UINT64_C(0x632be59bd9b4e019)));
-    h = mix64(h ^ (key * UINT64_C(0xd6e8feb86659fd93) + UINT64_C(0x85ebca77c2b2ae63)));
-    h = mix64(h ^ (index * UINT64_C(0xc2b2ae3d27d4eb4f) + UINT64_C(0x165667b19e3779f9)));
-    u[0] = unit_of(h);
-    u[1] = unit_of(mix64(h + golden));
-}
-
-uint64_t mq_random_word(uint64_t seed, uint64_t i)
-{
-    const uint64_t golden = UINT64_C(0x9e3779b97f4a7c15);
-    return mix64(mix64(seed + golden) ^ (i * UINT64_C(0xd6e8feb86659fd93) + golden));
 }
