@@ -209,9 +209,13 @@ set_tests_properties(man_examples PROPERTIES
 # libmavuq exports exactly its public API; the Lua module, luaopen_mavuq.
 add_test(NAME exports COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/exports.sh $<TARGET_FILE:mavuq>
   ${PROJECT_SOURCE_DIR}/core/include/mavuq $<TARGET_FILE:mavuq_lua_module>)
-# The include graph: no circle in lua/, no core-private header outside core/.
+# The include graph and the call graph: no circle of includes in lua/ nor of
+# calls between the files of core/ and of lua/ (read from the objects of
+# libmavuq, the Lua binding and the shell), no long file in lua/, no
+# core-private header outside core/.
 add_test(NAME layering COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/layering.lua
-  ${PROJECT_SOURCE_DIR})
+  ${PROJECT_SOURCE_DIR} $<TARGET_OBJECTS:mavuq> $<TARGET_OBJECTS:mavuq_lua>
+  $<TARGET_OBJECTS:mavuq_shell> COMMAND_EXPAND_LISTS)
 
 # The sessions the README shows print what it says. In the release build
 # only: they check the documentation, and their scenarios run under the
