@@ -209,6 +209,9 @@ set_tests_properties(man_examples PROPERTIES
 # libmavuq exports exactly its public API; the Lua module, luaopen_mavuq.
 add_test(NAME exports COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/exports.sh $<TARGET_FILE:mavuq>
   ${PROJECT_SOURCE_DIR}/core/include/mavuq $<TARGET_FILE:mavuq_lua_module>)
+# Each public header compiles alone (C11, every warning an error).
+add_test(NAME headers_alone COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/headers_alone.sh
+  ${CMAKE_C_COMPILER} ${PROJECT_SOURCE_DIR}/core/include)
 # The include graph and the call graph: no circle of includes in lua/ nor of
 # calls between the files of core/ and of lua/ (read from the objects of
 # libmavuq, the Lua binding and the shell), no long file in lua/, no

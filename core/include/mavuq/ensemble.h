@@ -1,0 +1,96 @@
+/*
+ * ensemble.h - ensembles: a scenario run at every point of a design. Part of
+ * <mavuq/uq.h>.
+ */
+#ifndef MAVUQ_ENSEMBLE_H
+#define MAVUQ_ENSEMBLE_H
+
+#include <signal.h>
+#include <stdint.h>
+
+#include "mavuq/design.h"
+#include "mavuq/dist.h"
+#include "mavuq/mavuq.h"
+#include "mavuq/study.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The parts of a loop: disturbance j is part MQ_PART_DISTURBANCE + j. */
+enum { MQ_PART_PLANT = 0, MQ_PART_CONTROLLER, MQ_PART_DISTURBANCE,
+       MQ_PARTS = MQ_PART_DISTURBANCE + MQ_MAX_DISTURBANCES };
+
+/* A random input bound to one number of a scenario's parameters: element
+ * `element` of parameter `param` of part `part` takes the value offset +
+ * scale X, X the value of input `input` of the stochastic space: scale 1
+ * (or 0, an unset scale, taken as 1) and offset 0 bind X itself; another
+ * affine map lets one input drive several terms with their own
+ * coefficients. */
+typedef struct {
+    int part, param, element, input;
+    double scale, offset;
+} mq_binding;
+
+/* What an ensemble runs: the loop with its nominal parameters (set
+ * loop.pure for a surrogate fit), settings, the stochastic space and
+ * its bindings, the recorded channels (NULL for all), and the seed of the
+ * runs' own random streams: sample i runs with loop.stream =
+ * mq_random_word(seed, first + i), first the number of the design's first
+ * point in a design it continues (0 for a design of its own). */
+typedef struct {
+    mq_loop loop;
+    uint64_t seed;
+    const mq_params *settings;
+    int ninputs;
+    const mq_dist *inputs;
+    const char *const *input_names; /* ninputs names, or NULL: x1, x2, ... */
+    const double *correlation;      /* of the inputs' copula (mq_study_shape), or NULL */
+    int nbindings;
+    const mq_binding *bindings;
+    int nchannels;
+    const char *const *channels;
+    int first;
+    int lo, hi;                     /* the design's samples to run, lo .. hi - 1 (hi 0: every
+                                       one); the others stay pending: a rank's share */
+} mq_ensemble_spec;
+
+/* Called after each finished sample with how many are finished. */
+typedef void (*mq_progress_fn)(void *ctx, int finished, int total);
+
+/* How an ensemble ended. */
+typedef enum { MQ_ENSEMBLE_COMPLETED = 0, MQ_ENSEMBLE_INTERRUPTED } mq_ensemble_status;
+
+/* The thread count of the BLAS: OpenBLAS's openblas_get_num_threads(), or
+ * 0 for a BLAS without thread control. The policy of ensembles: while
+ * their workers run, the BLAS runs on one thread (the workers are the
+ * parallelism; a model calling LAPACK in every run, dryden's eigensolver
+ * say, would otherwise start the BLAS's own threads from every worker,
+ * which then spin against each other); the former count is restored before
+ * mq_ensemble_run returns, whatever happened. Fits after an ensemble use
+ * the BLAS's threads. */
+MQ_API int mq_blas_threads(void);
+
+/* Refuse, before its design is made, an ensemble of n samples of spec
+ * whose outputs would take more than mq_ensemble_run allows (8 GiB): its
+ * nominal run, which must succeed, gives their shape. */
+MQ_API mq_errcode mq_ensemble_check(const mq_ensemble_spec *spec, int n, mq_error *err);
+/* Run spec at every point of design (germ values; the inputs' values are
+ * mq_inputs_values of them), or at those of spec's range, on `threads`
+ * threads (0: every core). A
+ * nominal run at the germ origin first fixes the output shape and checks
+ * the scenario (its failure is an error). Samples are stored by index, so
+ * the study is the same for any thread count. A sample whose parameters
+ * are refused or whose run fails is marked failed with the reason. progress
+ * (may be NULL) is called serially. interrupt (may be NULL) stops the
+ * ensemble; finished samples are kept. *status says how it ended. */
+MQ_API mq_errcode mq_ensemble_run(const mq_ensemble_spec *spec, const mq_design *design, int threads,
+                           mq_progress_fn progress, void *ctx,
+                           const volatile sig_atomic_t *interrupt, mq_ensemble_status *status,
+                           mq_study **out, mq_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

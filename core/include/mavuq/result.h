@@ -1,0 +1,119 @@
+/*
+ * result.h - results: the statistics of a study. Part of <mavuq/uq.h>.
+ */
+#ifndef MAVUQ_RESULT_H
+#define MAVUQ_RESULT_H
+
+#include "mavuq/mavuq.h"
+#include "mavuq/statistics.h"
+#include "mavuq/study.h"
+#include "mavuq/surrogate.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* A study read as Monte Carlo samples, or through a surrogate fitted to
+ * it: the estimators users ask for. */
+typedef struct mq_result mq_result;
+
+/* A result of study (kept referenced) and surrogate (owned; NULL for Monte
+ * Carlo); NULL when out of memory. */
+MQ_API mq_result *mq_result_new(mq_study *study, mq_surrogate *surrogate, mq_error *err);
+MQ_API void mq_result_free(mq_result *r);
+MQ_API mq_study *mq_result_study(const mq_result *r);
+MQ_API mq_surrogate *mq_result_surrogate(const mq_result *r);
+/* The moments of output o: the surrogate's (standard errors NAN), or those
+ * of the done samples with their standard errors. An error when the
+ * surrogate's moments are refused (see mq_surrogate_moments). */
+MQ_API mq_errcode mq_result_stats(mq_result *r, int o, mq_sample_stats *out, mq_error *err);
+/* One of them: the mean, variance or standard deviation of output o into
+ * *value, its standard error into *se (may be NULL); errors as above. */
+MQ_API mq_errcode mq_result_mean(mq_result *r, int o, double *value, double *se, mq_error *err);
+MQ_API mq_errcode mq_result_var(mq_result *r, int o, double *value, double *se, mq_error *err);
+MQ_API mq_errcode mq_result_std(mq_result *r, int o, double *value, double *se, mq_error *err);
+/* What the fits of outputs first .. first + count - 1 are: the fewest and
+ * most terms of their expansions and the highest total degree among the
+ * terms (-1 when the method gives no expansion), the most compressed modes
+ * they come from, and the largest of the method's own validation errors
+ * with its output (the first, and NAN, when it has none: the default
+ * cross-validation is not run for a summary). Zeros for Monte Carlo. */
+typedef struct {
+    int terms_min, terms_max, degree, modes;
+    double validation;
+    int worst;
+} mq_fit_summary;
+MQ_API void mq_result_summary(mq_result *r, int first, int count, mq_fit_summary *out);
+/* How many values mq_result_sample gives: MQ_SURROGATE_DRAWS for a
+ * surrogate, the number of samples for Monte Carlo. */
+MQ_API int mq_result_sample_room(const mq_result *r);
+/* The values of output o: the surrogate at MQ_SURROGATE_DRAWS points
+ * drawn from the germs (MQ_SURROGATE_SEED), or the done samples, into y
+ * (room for mq_result_sample_room); returns how many, or -1 with err
+ * (out of memory, or a value of the surrogate refused: not finite). */
+MQ_API int mq_result_sample(mq_result *r, int o, double *y, mq_error *err);
+/* The q-quantile (q in [0, 1]) of those values (type 7); an error without
+ * a done sample. */
+MQ_API mq_errcode mq_result_quantile(mq_result *r, int o, double q, double *out, mq_error *err);
+/* The most draws of a surrogate for its quantiles and probabilities. */
+#define MQ_MAX_DRAWS 10000000
+/* The draws a surrogate's quantiles q (nq of them) default to: 100 beyond
+ * the most extreme, at least MQ_SURROGATE_DRAWS, at most MQ_MAX_DRAWS. */
+MQ_API int mq_result_default_draws(int nq, const double *q);
+/* The nq quantiles q of outputs first .. first + count - 1 into out
+ * (count x nq, output after output): of the done samples, or of the
+ * surrogate at `draws` random draws of the germs (MQ_SURROGATE_SEED; 0:
+ * mq_result_default_draws), evaluated a block of outputs at a time; an
+ * error when a value of the surrogate is refused (not finite). */
+MQ_API mq_errcode mq_result_quantiles(mq_result *r, int first, int count, int nq, const double *q,
+                                      int draws, double *out, mq_error *err);
+/* How a probability was estimated. */
+typedef enum {
+    MQ_PROBABILITY_SAMPLES = 0,  /* the done samples (Monte Carlo): Wilson's interval */
+    MQ_PROBABILITY_DRAWS,        /* draws of the surrogate: Wilson's interval of the draws */
+    MQ_PROBABILITY_IMPORTANCE    /* importance sampling of the surrogate around its design
+                                    point: the normal interval of the weighted mean */
+} mq_probability_method;
+
+/* The germ values of a design point kept in an mq_probability. */
+#define MQ_MAX_DESIGN_POINT 64
+
+/* A probability, its interval at the level asked (which covers the
+ * sampling error only: a surrogate's own error is its validation error,
+ * given beside), how it was found and from how many evaluations. */
+typedef struct {
+    double p, lo, hi;
+    mq_probability_method method;
+    long draws;
+    double beta;        /* the design point's distance from the origin in standard normal
+                           space (importance sampling), else NAN */
+    double validation;  /* the surrogate's validation error of the output, NAN for MC */
+    double design_point[MQ_MAX_DESIGN_POINT]; /* its germ values (importance sampling) */
+} mq_probability;
+
+/* The probability that output o lies above (above = 1) or below the
+ * threshold, with its interval at level (0.95, say): the share of the done
+ * samples (Monte Carlo), or of `draws` draws of the surrogate (0: 10^5);
+ * when fewer than 100 of those fail, by importance sampling with as many
+ * draws around the design point, found on the surrogate in standard
+ * normal space (a germ is its quantile at Phi(u) of a normal u: 2 Phi(u) - 1 for a uniform one).
+ * An error when a value of the surrogate, at a draw or on the way to the
+ * design point, is refused (not finite). */
+MQ_API mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshold,
+                                        double level, long draws, mq_probability *out,
+                                        mq_error *err);
+/* Write the moments of the series listed (n indices; NULL for all) over
+ * time as CSV: t, <name>_mean, <name>_std, then <name>_loo (a surrogate's
+ * own validation error) or <name>_cv (the default cross-validation), or
+ * <name>_mean_se, <name>_std_se (Monte Carlo). flags: MQ_CSV_UNITS. */
+MQ_API mq_errcode mq_result_write_moments(mq_result *r, const char *path, const int *series,
+                                          int n, unsigned flags, mq_error *err);
+/* Write every sample as CSV: its number, state, germ values, physical
+ * input values, metrics, then every series value as <name>@<t>. */
+MQ_API mq_errcode mq_result_write_samples(const mq_result *r, const char *path, mq_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,41 @@
+/*
+ * space.h - stochastic spaces: the random inputs of a study. Part of
+ * <mavuq/uq.h>.
+ */
+#ifndef MAVUQ_SPACE_H
+#define MAVUQ_SPACE_H
+
+#include "mavuq/dist.h"
+#include "mavuq/mavuq.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The random inputs of a study (mq_space, declared in <mavuq/plugin.h>):
+ * their number, and input k's distribution, germ, name, and physical value
+ * at germ value xi (for an input in a copula, at normal score xi). */
+MQ_API int mq_space_dim(const mq_space *s);
+MQ_API const mq_dist *mq_space_dist(const mq_space *s, int k);
+MQ_API mq_germ mq_space_germ(const mq_space *s, int k);
+MQ_API const char *mq_space_name(const mq_space *s, int k);
+MQ_API double mq_space_value(const mq_space *s, int k, double xi);
+/* Every input's physical value at germ point xi (d values) into x. */
+MQ_API void mq_space_values(const mq_space *s, const double *xi, double *x);
+/* The germ point xi of the physical values x, or an error naming the
+ * input whose value lies outside its support. */
+MQ_API mq_errcode mq_space_germs_of(const mq_space *s, const double *x, double *xi,
+                                    mq_error *err);
+/* The correlation R of the inputs' normal scores (d x d, row-major) and
+ * its Cholesky factor; NULL for independent inputs. */
+MQ_API const double *mq_space_correlation(const mq_space *s);
+MQ_API const double *mq_space_factor(const mq_space *s);
+/* The germs of s taken `copies` times side by side (copies d of them, at
+ * least one element) in a new array for free(); NULL when out of memory. */
+MQ_API mq_germ *mq_space_germs(const mq_space *s, int copies);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
