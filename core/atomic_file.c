@@ -18,7 +18,9 @@
  * which would kill the process, is ignored from the first open until the
  * last atomic file is committed or given up (several may be open at once:
  * a plot and its data), then restored; the write fails with EFBIG instead.
- * In an MPI job the files are rank 0's: the other ranks write to /dev/null.
+ * A program may make every atomic file go nowhere (mq_atomic_discard): what
+ * the shell does on the ranks of an MPI job but rank 0, which would
+ * otherwise write the same files; libmavuq itself never decides it.
  */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include <errno.h>
@@ -32,7 +34,6 @@
 #include <unistd.h>
 
 #include "mavuq/mavuq.h"
-#include "mavuq/uq.h"
 
 enum {
     MAX_LINKS = 40,  /* links followed in a row before a loop is assumed, as Linux does */
@@ -193,10 +194,18 @@ static mq_errcode open_in_place(mq_atomic_file *a, const char *path, const struc
     return opened(a, path);
 }
 
+/* Set by mq_atomic_discard: every atomic file goes to /dev/null. */
+static int discarding;
+
+void mq_atomic_discard(int discard)
+{
+    discarding = discard != 0;
+}
+
 mq_errcode mq_atomic_open(mq_atomic_file *a, const char *path, mq_error *err)
 {
     memset(a, 0, sizeof *a);
-    if (mq_cluster_rank() > 0) { /* rank 0 of an MPI job writes the job's files */
+    if (discarding) {
         if (!(a->f = fopen("/dev/null", "w")))
             return mq_error_set(err, MQ_ERR_INVALID, "path: cannot write '%s': %s", path,
                                 strerror(errno));

@@ -15,7 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cluster.h"
+#include "cluster_agree.h"
 #include "mavuq/engine.h"
 #include "message.h"
 #include "study_row.h"

@@ -24,9 +24,9 @@
 
 #include "blas_threads.h"
 #include "checkpoint.h"
-#include "cluster.h"
+#include "cluster_agree.h"
 #include "mavuq/engine.h"
-#include "space.h"
+#include "space_struct.h"
 #include "study_row.h"
 
 /* Samples between two looks at a checkpoint's clock, per worker, and at
@@ -42,13 +42,6 @@ void mq_plan_defaults(mq_plan *plan)
     plan->design_seed = 1;
     plan->scramble = 1;
     plan->checkpoint_every = 5;
-}
-
-uint64_t mq_digest(uint64_t h, const void *bytes, size_t n)
-{
-    for (size_t i = 0; i < n; i++)
-        h = (h ^ ((const unsigned char *)bytes)[i]) * 1099511628211ULL;
-    return h;
 }
 
 void mq_model_free(mq_model *m)

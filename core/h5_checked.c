@@ -26,16 +26,6 @@
 
 /* Rows of a chunk of a matrix: about 1 MiB of it. */
 #define CHUNK_BYTES (1 << 20)
-/* The most bytes of values one dataset may claim. */
-
-static const uint64_t FNV_BASIS = 14695981039346656037ULL;
-
-static uint64_t fnv(uint64_t h, const void *bytes, size_t len)
-{
-    for (size_t i = 0; i < len; i++)
-        h = (h ^ ((const unsigned char *)bytes)[i]) * 1099511628211ULL;
-    return h;
-}
 
 void h5c_fail(h5c *f, const char *object, const char *fmt, ...)
 {
@@ -71,10 +61,10 @@ static void fold_dataset(h5c *f, hid_t loc, const char *name, const void *bytes,
         return;
     char at[256] = "";
     H5Iget_name(loc, at, sizeof at);
-    uint64_t h = fnv(FNV_BASIS, at, strlen(at));
-    h = fnv(h, "/", 1);
-    h = fnv(h, name, strlen(name));
-    *f->fold ^= fnv(h, bytes, len);
+    uint64_t h = mq_digest(MQ_DIGEST_START, at, strlen(at));
+    h = mq_digest(h, "/", 1);
+    h = mq_digest(h, name, strlen(name));
+    *f->fold ^= mq_digest(h, bytes, len);
 }
 
 /* ---- writing ------------------------------------------------------------- */
@@ -611,12 +601,12 @@ static herr_t digest_attribute(hid_t loc, const char *name, const H5A_info_t *in
         H5Tclose(t);
     if (a >= 0)
         H5Aclose(a);
-    uint64_t h = fnv(FNV_BASIS, w->object, strlen(w->object));
-    h = fnv(fnv(fnv(h, "@", 1), name, strlen(name)), "=", 1);
+    uint64_t h = mq_digest(MQ_DIGEST_START, w->object, strlen(w->object));
+    h = mq_digest(mq_digest(mq_digest(h, "@", 1), name, strlen(name)), "=", 1);
     if (text) {
         char *v = h5c_attr_text(f, loc, w->object, name, 0);
         if (v)
-            h = fnv(h, v, strlen(v));
+            h = mq_digest(h, v, strlen(v));
         free(v);
     } else {
         double v;
@@ -626,7 +616,7 @@ static herr_t digest_attribute(hid_t loc, const char *name, const H5A_info_t *in
             memcpy(&bits, &v, sizeof bits);
             for (int i = 0; i < 8; i++)
                 le[i] = (unsigned char)(bits >> (8 * i));
-            h = fnv(h, le, sizeof le);
+            h = mq_digest(h, le, sizeof le);
         }
     }
     f->meta ^= h;

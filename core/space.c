@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "mavuq/engine.h"
-#include "space.h"
+#include "space_struct.h"
 
 int mq_space_dim(const mq_space *s)
 {

@@ -10,7 +10,7 @@
 
 #include "message.h"
 #include "mavuq/engine.h"
-#include "space.h"
+#include "space_struct.h"
 #include "study_row.h"
 #include "suggest.h"
 

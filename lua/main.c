@@ -829,9 +829,10 @@ static int pmain(lua_State *L)
 int main(int argc, char **argv)
 {
     mq_cluster_start(&argc, &argv);
-    if (mq_cluster_rank() > 0) { /* rank 0 of an MPI job prints for the job */
+    if (mq_cluster_rank() > 0) { /* rank 0 of an MPI job prints and writes for the job */
         if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr))
             mq_cluster_abort(EXIT_FAILURE);
+        mq_atomic_discard(1);
     }
     lua_State *L = luaL_newstate();
     int status, ok;

@@ -328,6 +328,29 @@ static void check_quoted_names(void)
     mq_design_free(&d);
 }
 
+/* With mq_atomic_discard every atomic write goes nowhere: an existing
+ * file stays as it was and no file is made; without it, the same writes
+ * land (what a program's own ranks need). */
+static void check_discard(void)
+{
+    char kept[512], none[512]; /* in_dir's buffer is reused */
+    snprintf(kept, sizeof kept, "%s", in_dir("kept.csv"));
+    snprintf(none, sizeof none, "%s", in_dir("none.csv"));
+    put(kept, "as it was\n");
+    mq_error err;
+    mq_atomic_discard(1);
+    CHECK(write_moments(kept, &err) == MQ_OK && write_moments(none, &err) == MQ_OK, "%s",
+          err.msg);
+    CHECK(strcmp(content(kept), "as it was\n") == 0, "a discarded write replaced the file");
+    CHECK(access(none, F_OK) != 0, "a discarded write made a file");
+    mq_atomic_discard(0);
+    CHECK(write_moments(none, &err) == MQ_OK, "%s", err.msg);
+    CHECK(access(none, F_OK) == 0 && strncmp(content(none), "t,", 2) == 0,
+          "the write after the discard: '%s'", content(none));
+    remove(kept);
+    remove(none);
+}
+
 int main(void)
 {
     snprintf(dir, sizeof dir, "%s/mavuq-writes-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR")
@@ -373,6 +396,7 @@ int main(void)
     check_writer(write_samples, "samples.csv");
     check_size_signal();
     check_quoted_names();
+    check_discard();
 
     mq_result_free(result);
     mq_study_free(study);

@@ -32,17 +32,6 @@
 extern "C" {
 #endif
 
-/* ---- stochastic spaces ------------------------------------------------- */
-
-/* A space of d random inputs (mq_space): copies of the distributions, the
- * names (NULL: x1, x2, ...) and the correlation R of their Gaussian copula
- * (d x d, row-major; NULL for independent inputs). NULL with err when out
- * of memory or R is no correlation. */
-MQ_API mq_space *mq_space_new(int d, const mq_dist *dists, const char *const *names,
-                              const double *R, mq_error *err);
-/* Free a space made by mq_space_new (NULL is allowed). */
-MQ_API void mq_space_free(mq_space *s);
-
 /* ---- models -------------------------------------------------------------- */
 
 /* How one run of a model ended. */
@@ -196,11 +185,6 @@ MQ_API mq_model *mq_function_model_new(mq_function_fn f, void *ctx, int nout,
 
 /* Free model m by its destroy op (NULL is allowed). */
 MQ_API void mq_model_free(mq_model *m);
-
-/* The 64-bit FNV-1a digest of n bytes, continuing h (start with
- * MQ_DIGEST_START): the digest of a model's code in a fingerprint. */
-#define MQ_DIGEST_START 14695981039346656037ULL
-MQ_API uint64_t mq_digest(uint64_t h, const void *bytes, size_t n);
 
 #ifdef __cplusplus
 }

@@ -12,6 +12,7 @@
 
 #include <signal.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #include "mavuq/eigen.h"
@@ -65,6 +66,12 @@ MQ_API mq_errcode mq_name_check(const char *what, const char *name, size_t max, 
  * reason): at most max bytes of valid UTF-8 whose only control characters
  * are tabs and newlines; else err, naming what, says which rule it breaks. */
 MQ_API mq_errcode mq_text_check(const char *what, const char *text, size_t max, mq_error *err);
+
+/* The 64-bit FNV-1a digest of n bytes, continuing h (start with
+ * MQ_DIGEST_START): the one digest of libmavuq, of study files' contents
+ * and of models' code in fingerprints. */
+#define MQ_DIGEST_START 14695981039346656037ULL
+MQ_API uint64_t mq_digest(uint64_t h, const void *bytes, size_t n);
 
 /* ---- registry -------------------------------------------------------- */
 
@@ -291,6 +298,11 @@ typedef struct {
  * until a is committed or given up, SIGXFSZ is ignored (a file-size limit
  * is then a write error). An error names path and why. */
 MQ_API mq_errcode mq_atomic_open(mq_atomic_file *a, const char *path, mq_error *err);
+/* From now on, with discard non-zero, every atomic file this process opens
+ * is written to /dev/null and replaces nothing (0, the default: written as
+ * above). For a program whose processes would write the same files (the
+ * ranks of an MPI job but one); libmavuq never sets it itself. */
+MQ_API void mq_atomic_discard(int discard);
 /* Flush, sync and close what was written (a->temp, when not NULL, then
  * holds it whole, for another program to read); on failure the temporary
  * file is removed, a is given up and the error says why. */

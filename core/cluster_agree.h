@@ -1,7 +1,7 @@
-/* cluster.h - what the ranks of an MPI job agree on (core-private; the
- * rest of cluster.c is public in <mavuq/uq.h>). */
-#ifndef MQ_CLUSTER_H
-#define MQ_CLUSTER_H
+/* cluster_agree.h - what the ranks of an MPI job agree on (core-private; the
+ * rest of cluster.c is public in <mavuq/cluster.h>). */
+#ifndef MQ_CLUSTER_AGREE_H
+#define MQ_CLUSTER_AGREE_H
 
 #include <stdint.h>
 

@@ -1,7 +1,7 @@
-/* space.h - the stochastic space of a study or an ensemble (core-private):
+/* space_struct.h - the stochastic space of a study or an ensemble (core-private):
  * its inputs' distributions, names and copula, embedded in a study. */
-#ifndef MQ_SPACE_H
-#define MQ_SPACE_H
+#ifndef MQ_SPACE_STRUCT_H
+#define MQ_SPACE_STRUCT_H
 
 #include "mavuq/uq.h"
 
