@@ -69,12 +69,17 @@ static uint64_t points_digest(const mq_design *design, const mq_plan *plan)
     return mq_digest(h, design->xi, sizeof(double) * (size_t)design->n * (size_t)design->d);
 }
 
-/* One ensemble in progress. */
-typedef struct {
+/* One ensemble in progress: an open model and its workers. */
+struct mq_engine {
     const mq_model *model;
     const mq_space *space;
+    mq_plan plan_copy;
     const mq_plan *plan;
-    int workers, nout;
+    int workers, first;       /* first: the number of the design's first point */
+    char *fingerprint;
+    mq_study_shape shape;     /* the model's, valid while it is open */
+    int opened;
+    struct worker *ws;
     /* the piece running: samples next .. end - 1 (skipping those not
        pending), their rows in target at i - offset, their points at
        points + (i - offset) d */
@@ -86,10 +91,11 @@ typedef struct {
     int finished, total;       /* for progress */
     int runs, interrupted, failed;
     char error[MQ_ERRMSG_SIZE];
-} engine;
+};
+typedef struct mq_engine engine;
 
 /* One worker's buffers: the inputs' physical values and a reason. */
-typedef struct {
+typedef struct worker {
     engine *e;
     int id;
     double *x;
@@ -104,8 +110,8 @@ static void run_sample(worker *w, int i)
     const double *xi = e->points + (size_t)row * (size_t)d;
     mq_space_values(e->space, xi, w->x);
     w->reason[0] = '\0';
-    mq_sample s = { e->plan->first + i, w->id, xi, w->x,
-                    mq_random_word(e->plan->seed, (uint64_t)e->plan->first + (uint64_t)i),
+    mq_sample s = { e->first + i, w->id, xi, w->x,
+                    mq_random_word(e->plan->seed, (uint64_t)e->first + (uint64_t)i),
                     e->plan->interrupt, mq_study_row(e->target, row), w->reason,
                     sizeof w->reason };
     mq_sample_status st = e->model->ops->run(e->model->self, &s);
@@ -180,22 +186,16 @@ static void run_piece(engine *e, worker *ws, mq_study *target, int offset,
 
 /* MQ_OK when the arguments make an ensemble; else an error naming the
  * field. */
-static mq_errcode check_arguments(const mq_model *model, const mq_space *space,
-                                  const mq_design *design, const mq_plan *plan, mq_error *err)
+static mq_errcode check_plan(const mq_model *model, const mq_space *space, const mq_plan *plan,
+                             mq_error *err)
 {
     if (!model || !model->ops || model->ops->size < offsetof(mq_model_ops, close) ||
         !model->ops->open || !model->ops->run)
         return mq_error_set(err, MQ_ERR_INVALID, "model: expected an ops table with open and "
                             "run, got %s", model && model->ops ? "one without them" : "none");
-    if (!space || !design || !plan)
+    if (!space || !plan)
         return mq_error_set(err, MQ_ERR_INVALID, "%s: expected one, got NULL",
-                            !space ? "space" : !design ? "design" : "plan");
-    if (design->d != space->d)
-        return mq_error_set(err, MQ_ERR_INVALID, "design: expected %d dimensions (one per "
-                            "random input), got %d", space->d, design->d);
-    if (design->n < 0 || plan->first < 0 || design->n > INT32_MAX - plan->first)
-        return mq_error_set(err, MQ_ERR_INVALID, "design: expected 0 .. %d points after the "
-                            "first %d, got %d", INT32_MAX - plan->first, plan->first, design->n);
+                            !space ? "space" : "plan");
     if (plan->threads < 0 || plan->threads > 1024)
         return mq_error_set(err, MQ_ERR_INVALID, "threads: expected a number in [0, 1024] "
                             "(0: every core), got %d", plan->threads);
@@ -212,6 +212,25 @@ static mq_errcode check_arguments(const mq_model *model, const mq_space *space,
     if (plan->checkpoint && !(plan->checkpoint_every >= 0 && plan->checkpoint_every <= 1e6))
         return mq_error_set(err, MQ_ERR_INVALID, "checkpoint_every: expected seconds in [0, "
                             "1e6], got %g", plan->checkpoint_every);
+    if (plan->checkpoint && !(MQ_OPTIONAL(mq_model_ops, model->ops, fingerprint) &&
+                              model->ops->fingerprint(model->self)))
+        return mq_error_set(err, MQ_ERR_INVALID, "checkpoint: expected a model with a "
+                            "fingerprint, to know its samples again; this one has none");
+    return MQ_OK;
+}
+
+/* MQ_OK when design's points (numbered from first) are of the space. */
+static mq_errcode check_design(const mq_space *space, const mq_design *design, int first,
+                               mq_error *err)
+{
+    if (!design)
+        return mq_error_set(err, MQ_ERR_INVALID, "design: expected one, got NULL");
+    if (design->d != space->d)
+        return mq_error_set(err, MQ_ERR_INVALID, "design: expected %d dimensions (one per "
+                            "random input), got %d", space->d, design->d);
+    if (design->n < 0 || first < 0 || design->n > INT32_MAX - first)
+        return mq_error_set(err, MQ_ERR_INVALID, "design: expected 0 .. %d points after the "
+                            "first %d, got %d", INT32_MAX - first, first, design->n);
     return MQ_OK;
 }
 
@@ -455,8 +474,8 @@ static void free_workers(worker *ws, int n)
 }
 
 /* Open the model at the nominal point (every germ at its origin): the
- * outputs' shape into *shape, with the space's inputs. */
-static mq_errcode open_model(engine *e, mq_study_shape *shape, mq_error *err)
+ * outputs' shape into e->shape, with the space's inputs. */
+static mq_errcode open_model(engine *e, mq_error *err)
 {
     int d = e->space->d;
     double *xi0 = calloc((size_t)(2 * d + 1), sizeof(double));
@@ -464,13 +483,116 @@ static mq_errcode open_model(engine *e, mq_study_shape *shape, mq_error *err)
         return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
     double *x0 = xi0 + d;
     mq_space_values(e->space, xi0, x0);
-    memset(shape, 0, sizeof *shape);
-    mq_errcode rc = e->model->ops->open(e->model->self, e->workers, xi0, x0, shape, err);
+    memset(&e->shape, 0, sizeof e->shape);
+    mq_errcode rc = e->model->ops->open(e->model->self, e->workers, xi0, x0, &e->shape, err);
     free(xi0);
-    shape->inputs = e->space->dists;
-    shape->input_names = (const char *const *)e->space->names;
-    shape->correlation = e->space->R;
+    e->opened = 1;
+    e->runs = rc == MQ_OK; /* the nominal run */
+    e->shape.inputs = e->space->dists;
+    e->shape.input_names = (const char *const *)e->space->names;
+    e->shape.correlation = e->space->R;
     return rc;
+}
+
+/* An engine for designs of up to n points (the workers' count). */
+static engine *engine_open(const mq_model *model, const mq_space *space, const mq_plan *plan,
+                           int n, mq_error *err)
+{
+    if (check_plan(model, space, plan, err) != MQ_OK)
+        return NULL;
+    engine *e = calloc(1, sizeof *e);
+    if (!e) {
+        mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+        return NULL;
+    }
+    e->model = model;
+    e->space = space;
+    e->plan_copy = *plan;
+    e->plan = &e->plan_copy;
+    e->first = plan->first;
+    e->workers = worker_count(model, plan, n);
+    pthread_mutex_init(&e->lock, NULL);
+    mq_errcode rc = (e->fingerprint = ensemble_fingerprint(model, plan))
+                        ? open_model(e, err)
+                        : mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    if (rc == MQ_OK && !(e->ws = make_workers(e)))
+        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the workers");
+    if (rc != MQ_OK) {
+        mq_engine_close(e);
+        return NULL;
+    }
+    return e;
+}
+
+void mq_engine_close(mq_engine *e)
+{
+    if (!e)
+        return;
+    free_workers(e->ws, e->workers);
+    if (e->opened && MQ_OPTIONAL(mq_model_ops, e->model->ops, close))
+        e->model->ops->close(e->model->self);
+    free(e->fingerprint);
+    pthread_mutex_destroy(&e->lock);
+    free(e);
+}
+
+/* Ready e for another ensemble of its model. */
+static void engine_reset(engine *e, int first)
+{
+    e->first = first;
+    e->next = e->end = e->finished = e->total = 0;
+    e->interrupted = e->failed = 0;
+    e->error[0] = '\0';
+}
+
+/* The report of e's ensemble, runs made since `before`. */
+static void engine_report(const engine *e, int before, mq_engine_report *report)
+{
+    report->runs = e->runs - before;
+    report->status = e->interrupted ? MQ_ENSEMBLE_INTERRUPTED : MQ_ENSEMBLE_COMPLETED;
+}
+
+mq_engine *mq_engine_open(const mq_model *model, const mq_space *space, const mq_plan *plan,
+                          mq_error *err)
+{
+    if (plan && (plan->checkpoint || plan->shards > 0 || plan->store == MQ_STORE_MOMENTS)) {
+        mq_error_set(err, MQ_ERR_INVALID, "plan: expected no checkpoint, shard or stored "
+                     "moments for an open model (they are of one ensemble: mq_engine_run)");
+        return NULL;
+    }
+    return engine_open(model, space, plan, INT32_MAX, err);
+}
+
+mq_errcode mq_engine_points(mq_engine *e, const mq_design *design, int first, mq_study **out,
+                            mq_engine_report *report, mq_error *err)
+{
+    *out = NULL;
+    mq_engine_report own;
+    report = report ? report : &own;
+    memset(report, 0, sizeof *report);
+    mq_errcode rc = check_design(e->space, design, first, err);
+    if (rc != MQ_OK)
+        return rc;
+    int before = e->runs;
+    engine_reset(e, first);
+    mq_plan plan = *e->plan;
+    plan.first = first;
+    if ((rc = mq_cluster_agree(e->fingerprint, points_digest(design, &plan), err)) != MQ_OK)
+        return rc;
+    mq_study *study = make_study(e, design, &e->shape, e->fingerprint, &report->resumed, err);
+    rc = study ? run_kept(e, e->ws, study, e->fingerprint, report, err) : err->code;
+    engine_report(e, before, report);
+    if (rc != MQ_OK) {
+        mq_study_free(study);
+        return rc;
+    }
+    *out = study;
+    return MQ_OK;
+}
+
+const mq_study_shape *mq_engine_shape(const mq_engine *e)
+{
+    return &e->shape;
 }
 
 mq_errcode mq_engine_run(const mq_model *model, const mq_space *space,
@@ -481,51 +603,36 @@ mq_errcode mq_engine_run(const mq_model *model, const mq_space *space,
     mq_engine_report own;
     report = report ? report : &own;
     memset(report, 0, sizeof *report);
-    mq_errcode rc = check_arguments(model, space, design, plan, err);
+    mq_errcode rc = check_plan(model, space, plan, err);
+    if (rc == MQ_OK)
+        rc = check_design(space, design, plan->first, err);
+    if (rc == MQ_OK && plan->shards == 0) { /* before any run: the ranks run the same */
+        char *fingerprint = ensemble_fingerprint(model, plan);
+        rc = fingerprint ? mq_cluster_agree(fingerprint, points_digest(design, plan), err)
+                         : mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+        free(fingerprint);
+    }
     if (rc != MQ_OK)
         return rc;
-    engine e = { model, space, plan, worker_count(model, plan, design->n), 0, NULL, 0, NULL,
-                 PTHREAD_MUTEX_INITIALIZER, 0, 0, 0, 0, 0, 0, 0, "" };
-    char *fingerprint = ensemble_fingerprint(model, plan);
-    if (!fingerprint)
-        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-    if (plan->checkpoint && !(MQ_OPTIONAL(mq_model_ops, model->ops, fingerprint) &&
-                              model->ops->fingerprint(model->self)))
-        rc = mq_error_set(err, MQ_ERR_INVALID, "checkpoint: expected a model with a "
-                          "fingerprint, to know its samples again; this one has none");
-    if (rc == MQ_OK && plan->shards == 0)
-        rc = mq_cluster_agree(fingerprint, points_digest(design, plan), err);
     mq_design made = { 0, 0, NULL, NULL }; /* the points of a Latin hypercube streamed */
-    if (rc == MQ_OK && plan->store == MQ_STORE_MOMENTS && !design->xi &&
-        plan->kind == MQ_DESIGN_LHS && (rc = make_points(space, design, plan, &made, err)) ==
-                                           MQ_OK)
+    if (plan->store == MQ_STORE_MOMENTS && !design->xi && plan->kind == MQ_DESIGN_LHS) {
+        if ((rc = make_points(space, design, plan, &made, err)) != MQ_OK)
+            return rc;
         design = &made;
-    mq_study_shape shape;
-    int opened = 0;
-    if (rc == MQ_OK) {
-        rc = open_model(&e, &shape, err);
-        opened = 1;
-        e.runs = rc == MQ_OK; /* the nominal run */
     }
-    mq_study *study = NULL;
-    worker *ws = NULL;
-    if (rc == MQ_OK && !(study = make_study(&e, design, &shape, fingerprint, &report->resumed,
-                                            err)))
+    engine *e = engine_open(model, space, plan, design->n, err);
+    mq_study *study = e ? make_study(e, design, &e->shape, e->fingerprint, &report->resumed, err)
+                        : NULL;
+    if (!study)
         rc = err->code;
-    if (rc == MQ_OK && !(ws = make_workers(&e)))
-        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the workers");
-    if (rc == MQ_OK)
-        rc = plan->store == MQ_STORE_MOMENTS
-                 ? run_streamed(&e, ws, study, design, &shape, report, err)
-                 : run_kept(&e, ws, study, fingerprint, report, err);
-    free_workers(ws, e.workers);
-    if (opened && MQ_OPTIONAL(mq_model_ops, model->ops, close))
-        model->ops->close(model->self);
-    free(fingerprint);
+    else if (plan->store == MQ_STORE_MOMENTS)
+        rc = run_streamed(e, e->ws, study, design, &e->shape, report, err);
+    else
+        rc = run_kept(e, e->ws, study, e->fingerprint, report, err);
+    if (e)
+        engine_report(e, 0, report);
+    mq_engine_close(e);
     mq_design_free(&made);
-    pthread_mutex_destroy(&e.lock);
-    report->runs = e.runs;
-    report->status = e.interrupted ? MQ_ENSEMBLE_INTERRUPTED : MQ_ENSEMBLE_COMPLETED;
     if (rc != MQ_OK) {
         mq_study_free(study);
         return rc;

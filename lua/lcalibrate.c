@@ -39,19 +39,17 @@ static const char *const FN = "uq.calibrate";
  * input's). */
 enum { ROOM_TARGETS = 100000, NAME_MAX_BYTES = 63 };
 
-/* What the residual callback needs. */
+/* What the residual callback needs: the model as a source of the engine
+ * (a function of the parameters by name, or a scenario of its random
+ * inputs), and each residual's output and target. */
 typedef struct {
-    lua_State *L;
-    int model;               /* stack index of the function or scenario */
+    lbind_source *src;
+    mq_engine *engine;       /* the model, open: its nominal run made once */
     int names;               /* stack index of the parameters' names (an array) */
     int d, m;
     const double *target, *weight;
-    /* a scenario's */
-    int scenario;
-    mq_ensemble_spec spec;
-    const lbind_space *sp;
-    int threads;
     const int *output;       /* per residual: its output in the study */
+    uint64_t seed;
 } model_call;
 
 /* The bounds of a distribution: its support where finite, else its central
@@ -85,94 +83,94 @@ static void read_bounds(lua_State *L, int idx, const char *name, double *lo, dou
                    name);
 }
 
-/* Push the table { name = x[j] } of the parameters' values. */
-static void push_values(lua_State *L, int names, int d, const double *x)
+/* __gc of a study box: the study a raised error left behind. */
+static int study_gc(lua_State *L)
 {
-    lua_createtable(L, 0, d);
-    for (int j = 0; j < d; j++) {
-        lua_geti(L, names, j + 1);
-        lua_pushnumber(L, x[j]);
-        lua_settable(L, -3);
-    }
-}
-
-/* The function's residuals at one point x into r; 0, 1 interrupted, -1
- * with err. */
-static int function_residuals(model_call *mc, const double *x, double *r, mq_error *err)
-{
-    lua_State *L = mc->L;
-    unsigned stops = lbind_interrupt_stops();
-    lua_pushvalue(L, mc->model);
-    push_values(L, mc->names, mc->d, x);
-    int failed = lua_pcall(L, 1, 1, 0) != LUA_OK;
-    if (lbind_interrupt || lbind_interrupt_stops() != stops) {
-        lua_pop(L, 1);
-        return 1;
-    }
-    if (failed) {
-        char text[MQ_ERRMSG_SIZE];
-        lbind_error_text(L, -1, text, sizeof text);
-        lua_pop(L, 1);
-        mq_error_set(err, MQ_ERR_MODEL, "model failed: %s", text);
-        return -1;
-    }
-    int n = lua_type(L, -1) == LUA_TNUMBER ? 1 : lua_istable(L, -1) ? (int)luaL_len(L, -1) : -1;
-    if (n != mc->m) {
-        mq_error_set(err, MQ_ERR_MODEL, "model: expected %d number%s (one per target), got %s",
-                     mc->m, mc->m == 1 ? "" : "s",
-                     n < 0 ? luaL_typename(L, -1) : lua_pushfstring(L, "%d values", n));
-        lua_pop(L, n < 0 ? 1 : 2);
-        return -1;
-    }
-    for (int i = 0; i < n; i++) {
-        if (lua_istable(L, -1))
-            lua_geti(L, -1, i + 1);
-        else
-            lua_pushvalue(L, -1);
-        int isnum;
-        double y = lua_tonumberx(L, -1, &isnum);
-        lua_pop(L, 1);
-        if (!isnum || !isfinite(y)) {
-            mq_error_set(err, MQ_ERR_MODEL, "model: value %d: expected a finite number", i + 1);
-            lua_pop(L, 1);
-            return -1;
-        }
-        r[i] = mc->weight[i] * (y - mc->target[i]);
-    }
-    lua_pop(L, 1);
+    mq_study **box = lua_touserdata(L, 1);
+    mq_study_free(*box);
+    *box = NULL;
     return 0;
 }
 
-/* The scenario's residuals at n points, run as one ensemble. */
-static int scenario_residuals(model_call *mc, int n, const double *x, double *r, mq_error *err)
+/* Push a box for a study that frees it when collected, so that an error
+ * raised while its targets are read loses nothing. */
+static mq_study **push_study_box(lua_State *L)
 {
+    mq_study **box = lua_newuserdatauv(L, sizeof *box, 0);
+    *box = NULL;
+    if (luaL_newmetatable(L, "mavuq.calibration_study")) {
+        lua_pushcfunction(L, study_gc);
+        lua_setfield(L, -2, "__gc");
+    }
+    lua_setmetatable(L, -2);
+    return box;
+}
+
+/* __gc of the open model's box. */
+static int engine_gc(lua_State *L)
+{
+    mq_engine **box = lua_touserdata(L, 1);
+    mq_engine_close(*box);
+    *box = NULL;
+    return 0;
+}
+
+/* Open mc's model (its nominal run) in a box the collector closes, pushed. */
+static void open_model(lua_State *L, model_call *mc, int threads)
+{
+    mq_engine **box = lbind_push_collected(L, sizeof *box, "mavuq.calibration_model", engine_gc);
+    mq_plan plan;
+    mq_plan_defaults(&plan);
+    plan.seed = mc->seed;
+    plan.threads = mc->src->threads == 1 ? 1 : threads;
+    plan.interrupt = &lbind_interrupt;
+    mq_error err;
+    if (!(*box = mq_engine_open(mc->src->model, mc->src->space, &plan, &err)))
+        luaL_error(L, "%s: model: %s", FN, err.msg);
+    mc->engine = *box;
+}
+
+/* Run the model at the n points x of the parameters' values as one
+ * ensemble (none: a study of the outputs' shape alone) into *out: 0, or -1
+ * with err. */
+static int run_points(const model_call *mc, int n, const double *x, mq_study **out,
+                      mq_error *err)
+{
+    const mq_space *space = mc->src->space;
     int d = mc->d;
-    double *xi = malloc(sizeof(double) * (size_t)n * (size_t)d);
+    double *xi = malloc(sizeof(double) * ((size_t)n * (size_t)d + 1));
     if (!xi) {
         mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
         return -1;
     }
     for (int k = 0; k < n; k++) {
-        int bad;
         mq_error inner;
-        if (mq_inputs_germs_of(mc->sp->dists, mc->sp->factor, d, x + (size_t)k * (size_t)d,
-                               xi + (size_t)k * (size_t)d, &bad, &inner) != MQ_OK) {
+        if (mq_space_germs_of(space, x + (size_t)k * (size_t)d, xi + (size_t)k * (size_t)d,
+                              &inner) != MQ_OK) {
             free(xi);
-            mq_error_set(err, MQ_ERR_INVALID, "parameter %d: %s", bad + 1, inner.msg);
+            mq_error_set(err, MQ_ERR_INVALID, "parameters: %s", inner.msg);
             return -1;
         }
     }
     mq_design design = { n, d, xi, NULL };
-    mq_study *study = NULL;
-    mq_ensemble_status status;
     mq_error inner;
-    mq_errcode rc = mq_ensemble_run(&mc->spec, &design, mc->threads, NULL, NULL,
-                                    &lbind_interrupt, &status, &study, &inner);
+    mq_errcode rc = mq_engine_points(mc->engine, &design, 0, out, NULL, &inner);
     free(xi);
     if (rc != MQ_OK) {
-        mq_error_set(err, rc, "%s", inner.msg);
+        mq_error_set(err, rc, "model: %s", inner.msg);
         return -1;
     }
+    return 0;
+}
+
+/* The residuals of the model at n points x, run as one ensemble; 0, 1
+ * interrupted, -1 with err. */
+static int residuals(void *ctx, int n, const double *x, double *r, mq_error *err)
+{
+    model_call *mc = ctx;
+    mq_study *study = NULL;
+    if (run_points(mc, n, x, &study, err) != 0)
+        return -1;
     int out = 0;
     for (int k = 0; k < n && out == 0; k++) {
         if (mq_study_state(study, k) == 0) {
@@ -190,18 +188,16 @@ static int scenario_residuals(model_call *mc, int n, const double *x, double *r,
     return out;
 }
 
-static int residuals(void *ctx, int n, const double *x, double *r, mq_error *err)
+/* Push a box holding the study of the model's outputs' shape (its nominal
+ * run), freed when collected, so that an error raised while the targets
+ * are read loses nothing; returns the study. */
+static mq_study *push_shape(lua_State *L, const model_call *mc)
 {
-    model_call *mc = ctx;
-    if (mc->scenario)
-        return scenario_residuals(mc, n, x, r, err);
-    for (int k = 0; k < n; k++) {
-        int rc = function_residuals(mc, x + (size_t)k * (size_t)mc->d,
-                                    r + (size_t)k * (size_t)mc->m, err);
-        if (rc != 0)
-            return rc;
-    }
-    return 0;
+    mq_study **box = push_study_box(L);
+    mq_error err;
+    if (run_points(mc, 0, NULL, box, &err) != 0)
+        luaL_error(L, "%s: %s", FN, err.msg);
+    return *box;
 }
 
 /* Push the string keys of the table at idx (`what` in messages), sorted,
@@ -315,9 +311,10 @@ static void read_starts(lua_State *L, int idx, int names, int d, const double *l
 }
 
 /* The targets and weights (tables or numbers at tidx and widx) of a
- * function model into target and weight; returns m. */
-static int function_targets(lua_State *L, int tidx, int widx, double *target, double *weight,
-                            int room)
+ * function model into target and weight, each of the function's output i
+ * (output[i]), as many as it returns at the nominal point; returns m. */
+static int function_targets(lua_State *L, const model_call *mc, int tidx, int widx, int *output,
+                            double *target, double *weight, int room)
 {
     lua_Integer m = lua_type(L, tidx) == LUA_TNUMBER ? 1
                     : lua_istable(L, tidx)           ? lbind_array_len(L, tidx, FN, "targets")
@@ -348,31 +345,15 @@ static int function_targets(lua_State *L, int tidx, int widx, double *target, do
             luaL_error(L, "%s: weights: expected a number or an array, got %s", FN,
                        luaL_typename(L, widx));
         }
+        output[i] = i;
     }
+    mq_study *shape = push_shape(L, mc);
+    int n = mq_study_outputs(shape);
+    if (n != m)
+        luaL_error(L, "%s: model: expected %d number%s (one per target), got %d value%s", FN,
+                   (int)m, m == 1 ? "" : "s", n, n == 1 ? "" : "s");
+    lua_pop(L, 1);
     return (int)m;
-}
-
-/* __gc of a study box: the study a raised error left behind. */
-static int study_gc(lua_State *L)
-{
-    mq_study **box = lua_touserdata(L, 1);
-    mq_study_free(*box);
-    *box = NULL;
-    return 0;
-}
-
-/* Push a box for a study that frees it when collected, so that an error
- * raised while its targets are read loses nothing. */
-static mq_study **push_study_box(lua_State *L)
-{
-    mq_study **box = lua_newuserdatauv(L, sizeof *box, 0);
-    *box = NULL;
-    if (luaL_newmetatable(L, "mavuq.calibration_study")) {
-        lua_pushcfunction(L, study_gc);
-        lua_setfield(L, -2, "__gc");
-    }
-    lua_setmetatable(L, -2);
-    return box;
 }
 
 /* The number of values of the series target at v ({ t = {...}, value =
@@ -421,17 +402,8 @@ static int scenario_targets(lua_State *L, model_call *mc, int tidx, int widx, in
 {
     lbind_check_table(L, tidx, FN, "targets");
     int nk = push_sorted_keys(L, tidx, "targets", ROOM_TARGETS), keys = lua_gettop(L);
-    /* the outputs' shape, from one run at the germs' origin */
-    double *x0 = lua_newuserdatauv(L, sizeof(double) * (size_t)mc->d, 0);
-    for (int j = 0; j < mc->d; j++)
-        x0[j] = 0;
-    mq_design design = { 1, mc->d, x0, NULL };
-    mq_study **box = push_study_box(L), *study = NULL;
-    mq_ensemble_status status;
+    mq_study *study = push_shape(L, mc);
     mq_error err;
-    if (mq_ensemble_run(&mc->spec, &design, 1, NULL, NULL, NULL, &status, box, &err) != MQ_OK)
-        luaL_error(L, "%s: model: %s", FN, err.msg);
-    study = *box;
     int m = 0, nt = mq_study_times(study), ns = mq_study_series(study);
     for (int q = 0; q < nk; q++) {
         lua_rawgeti(L, keys, q + 1);
@@ -484,9 +456,7 @@ static int scenario_targets(lua_State *L, model_call *mc, int tidx, int widx, in
         }
         lua_pop(L, 3);
     }
-    mq_study_free(study);
-    *box = NULL;
-    lua_pop(L, 3);
+    lua_pop(L, 2); /* the keys, and the shape's box (the collector frees it) */
     if (m == 0)
         luaL_error(L, "%s: targets: expected at least one, got none", FN);
     return m;
@@ -595,27 +565,29 @@ static int calibrate(lua_State *L)
     int *output = lua_newuserdatauv(L, sizeof(int) * ROOM, 0);
     model_call mc;
     memset(&mc, 0, sizeof mc);
-    mc.L = L;
-    mc.model = 2;
     mc.target = target;
     mc.weight = weight;
     mc.output = output;
-    lbind_space sp;
+    mc.seed = seed;
     if (lua_isfunction(L, 2)) {
         mc.d = function_parameters(L, 3, lo, hi, x0);
         mc.names = lua_gettop(L);
-        mc.m = function_targets(L, 5, 6, target, weight, ROOM);
+        mq_dist *box = lua_newuserdatauv(L, sizeof(mq_dist) * (size_t)mc.d, 0);
+        for (int j = 0; j < mc.d; j++) /* the box of the bounds */
+            box[j] = (mq_dist){ MQ_DIST_UNIFORM, lo[j], hi[j], 0, 0, MQ_GERM_UNIFORM };
+        mc.src = lbind_push_named_function_source(L, 2, mc.names, mc.d, box, FN);
+        open_model(L, &mc, threads);
+        mc.m = function_targets(L, &mc, 5, 6, output, target, weight, ROOM);
     } else if (luaL_testudata(L, 2, SCENARIO_T)) {
-        mc.scenario = 1;
-        lbind_scenario_space(L, 2, &sp);
-        mc.names = lua_gettop(L);
-        mc.d = sp.ninputs;
-        mc.sp = &sp;
+        mc.src = lbind_push_scenario_source(L, 2, 0, NULL, 0, FN);
+        const lbind_space *sp = &mc.src->sp;
+        mc.names = mc.src->names;
+        mc.d = sp->ninputs;
         if (mc.d == 0 || mc.d > 64)
             return luaL_error(L, "%s: model: expected a scenario of 1 to 64 random inputs (its "
                                  "parameters), got %d", FN, mc.d);
         for (int j = 0; j < mc.d; j++)
-            dist_bounds(&sp.dists[j], &lo[j], &hi[j], &x0[j]);
+            dist_bounds(&sp->dists[j], &lo[j], &hi[j], &x0[j]);
         if (!lua_isnil(L, 3)) { /* narrowed bounds, by input name */
             lbind_check_table(L, 3, FN, "parameters");
             check_known(L, 3, mc.names, mc.d, "parameters");
@@ -633,8 +605,7 @@ static int calibrate(lua_State *L)
                 lua_pop(L, 2);
             }
         }
-        mc.spec = lbind_scenario_spec(L, 2, &sp, mc.names, seed, 0, NULL, 0);
-        mc.threads = lbind_ensemble_threads(L, &mc.spec, &sp, 1, threads, FN);
+        open_model(L, &mc, threads);
         mc.m = scenario_targets(L, &mc, 5, 6, output, target, weight, ROOM);
     } else {
         return luaL_error(L, "%s: model: expected a function or a scenario, got %s", FN,

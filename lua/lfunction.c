@@ -1,7 +1,8 @@
 /*
  * lfunction.c - a Lua function of random inputs as a model of the engine
  * (<mavuq/engine.h>): f(x1, ..., xd), called with the inputs' physical
- * values, returns a number (the scalar "y") or an array of numbers (the
+ * values (or f{ a = x1, ... } by their names, as a calibration calls it),
+ * returns a number (the scalar "y") or an array of numbers (the
  * series "y" over the indices 1 .. k), the same shape at every sample as
  * at the nominal point, where the engine calls it first.
  *
@@ -28,7 +29,7 @@
 typedef struct {
     mq_model model;
     lua_State *L;
-    int fidx, d;
+    int fidx, d, names;       /* names: the stack index of the inputs' names, or 0 */
     int series, width;        /* the shape of f's answer at the nominal point */
     double *times;            /* a series' "times": 1 .. width */
     char fingerprint[64];
@@ -69,9 +70,18 @@ static int protected_call(lua_State *L)
     lua_function *fn = c->fn;
     luaL_checkstack(L, fn->d + 4, "too many inputs");
     lua_pushvalue(L, 2);
-    for (int k = 0; k < fn->d; k++)
-        lua_pushnumber(L, c->x[k]);
-    if (lua_pcall(L, fn->d, 1, 0) != LUA_OK) {
+    if (fn->names) { /* by name: the names are at 3 */
+        lua_createtable(L, 0, fn->d);
+        for (int k = 0; k < fn->d; k++) {
+            lua_rawgeti(L, 3, k + 1);
+            lua_pushnumber(L, c->x[k]);
+            lua_rawset(L, -3);
+        }
+    } else {
+        for (int k = 0; k < fn->d; k++)
+            lua_pushnumber(L, c->x[k]);
+    }
+    if (lua_pcall(L, fn->names ? 1 : fn->d, 1, 0) != LUA_OK) {
         char text[MQ_ERRMSG_SIZE];
         lbind_error_text(L, -1, text, sizeof text);
         return luaL_error(L, "f failed at %s: %s", where(L, c), text);
@@ -115,7 +125,9 @@ static mq_sample_status call_f(lua_function *fn, call *c, char *why, size_t len)
     lua_pushcfunction(L, protected_call);
     lua_pushlightuserdata(L, c);
     lua_pushvalue(L, fn->fidx);
-    int failed = lua_pcall(L, 2, 0, 0) != LUA_OK;
+    if (fn->names)
+        lua_pushvalue(L, fn->names);
+    int failed = lua_pcall(L, fn->names ? 3 : 2, 0, 0) != LUA_OK;
     if (failed)
         lbind_error_text(L, -1, why, len);
     lua_settop(L, lua_gettop(L) - failed);
@@ -204,14 +216,16 @@ static int function_gc(lua_State *L)
     return 0;
 }
 
-mq_model *lbind_push_function_model(lua_State *L, int fidx, int d)
+mq_model *lbind_push_function_model(lua_State *L, int fidx, int d, int names)
 {
     fidx = lua_absindex(L, fidx);
+    names = names ? lua_absindex(L, names) : 0;
     lua_function *fn = lbind_push_collected(L, sizeof *fn, FUNCTION_MODEL_T, function_gc);
     fn->model = (mq_model){ &function_ops, fn };
     fn->L = L;
     fn->fidx = fidx;
     fn->d = d;
+    fn->names = names;
     uint64_t h;
     if (lbind_bytecode_digest(L, fidx, &h))
         snprintf(fn->fingerprint, sizeof fn->fingerprint, "function: bytecode %016llx\n",

@@ -46,15 +46,17 @@ static void make_space(lua_State *L, lbind_source *src, const char *fn)
         luaL_error(L, "%s: %s", fn, err.msg);
 }
 
-mq_ensemble_spec lbind_scenario_spec(lua_State *L, int sidx, const lbind_space *sp,
-                                     int names_idx, uint64_t seed, int surrogate,
-                                     const char **channels, int nchannels)
+/* The ensemble spec of the scenario at sidx over the space sp (names at
+ * names_idx), recording channels (NULL: all); pushes what it points to
+ * (its input names and the run state its Lua models run on). */
+static mq_ensemble_spec scenario_spec(lua_State *L, int sidx, const lbind_space *sp,
+                                      int names_idx, int surrogate, const char **channels,
+                                      int nchannels)
 {
     mq_ensemble_spec spec;
     memset(&spec, 0, sizeof spec);
     spec.settings = lbind_scenario_loop(L, sidx, &spec.loop);
     spec.loop.pure = surrogate;
-    spec.seed = seed;
     spec.ninputs = sp->ninputs;
     spec.inputs = sp->dists;
     spec.correlation = sp->correlation;
@@ -67,8 +69,11 @@ mq_ensemble_spec lbind_scenario_spec(lua_State *L, int sidx, const lbind_space *
     return spec;
 }
 
-int lbind_ensemble_threads(lua_State *L, const mq_ensemble_spec *spec, const lbind_space *sp,
-                           int surrogate, int threads, const char *fn)
+/* The threads an ensemble of spec runs on: one when a model is written in
+ * Lua, which runs on one thread. Warns (fn's) when every run would be the
+ * same. */
+static int ensemble_threads(lua_State *L, const mq_ensemble_spec *spec, const lbind_space *sp,
+                            int surrogate, int threads, const char *fn)
 {
     if (!surrogate && sp->ninputs == 0 && mq_loop_noise_source(&spec->loop, NULL, 0) < 0)
         fprintf(stderr, "%s: no random inputs, and no model draws its own noise: every run is "
@@ -104,9 +109,8 @@ lbind_source *lbind_push_scenario_source(lua_State *L, int sidx, int surrogate,
     int at = lua_gettop(L);
     lbind_scenario_space(L, sidx, &src->sp);
     src->names = lua_gettop(L);
-    src->spec = lbind_scenario_spec(L, sidx, &src->sp, src->names, 0, surrogate, channels,
-                                    nchannels);
-    src->threads = lbind_ensemble_threads(L, &src->spec, &src->sp, surrogate, 1024, fn);
+    src->spec = scenario_spec(L, sidx, &src->sp, src->names, surrogate, channels, nchannels);
+    src->threads = ensemble_threads(L, &src->spec, &src->sp, surrogate, 1024, fn);
     push_lua_code(L, &src->spec.loop);
     mq_error err;
     src->model = mq_scenario_model_new(&src->spec, lua_tostring(L, -1), &err);
@@ -118,18 +122,42 @@ lbind_source *lbind_push_scenario_source(lua_State *L, int sidx, int surrogate,
     return src;
 }
 
-lbind_source *lbind_push_function_source(lua_State *L, int fidx, int inputs, const char *fn)
+/* Push the source of the Lua function at fidx (absolute) over the space
+ * its inputs give: the list at inputs, or (inputs 0) the d plain
+ * distributions dists called by the names at `names`. */
+static lbind_source *push_function(lua_State *L, int fidx, int inputs, int names, int d,
+                                   const mq_dist *dists, const char *fn)
 {
-    fidx = lua_absindex(L, fidx);
-    inputs = lua_absindex(L, inputs);
     lbind_source *src = push_source(L);
     int at = lua_gettop(L);
     src->function = 1;
     src->threads = 1;
-    lbind_function_space(L, inputs, &src->sp, fn);
-    src->names = lua_gettop(L);
-    src->model = lbind_push_function_model(L, fidx, src->sp.ninputs);
+    if (inputs) {
+        lbind_function_space(L, inputs, &src->sp, fn);
+        src->names = lua_gettop(L);
+    } else {
+        src->names = names;
+        src->sp.ninputs = d;
+        src->sp.dists = lua_newuserdatauv(L, sizeof(mq_dist) * (size_t)(d + 1), 0);
+        src->sp.germs = lua_newuserdatauv(L, sizeof(mq_germ) * (size_t)(d + 1), 0);
+        for (int k = 0; k < d; k++) {
+            src->sp.dists[k] = dists[k];
+            src->sp.germs[k] = mq_dist_germ(&dists[k]);
+        }
+    }
+    src->model = lbind_push_function_model(L, fidx, src->sp.ninputs, inputs ? 0 : names);
     make_space(L, src, fn);
-    lua_pushvalue(L, at);
+    lua_pushvalue(L, at); /* the source on top, what it points to below */
     return src;
+}
+
+lbind_source *lbind_push_function_source(lua_State *L, int fidx, int inputs, const char *fn)
+{
+    return push_function(L, lua_absindex(L, fidx), lua_absindex(L, inputs), 0, 0, NULL, fn);
+}
+
+lbind_source *lbind_push_named_function_source(lua_State *L, int fidx, int names, int d,
+                                               const mq_dist *dists, const char *fn)
+{
+    return push_function(L, lua_absindex(L, fidx), 0, lua_absindex(L, names), d, dists, fn);
 }

@@ -32,16 +32,9 @@ lbind_source *lbind_push_scenario_source(lua_State *L, int sidx, int surrogate,
  * at inputs. */
 lbind_source *lbind_push_function_source(lua_State *L, int fidx, int inputs, const char *fn);
 
-/* The ensemble spec of the scenario at sidx over the space sp (names at
- * names_idx), recording channels (NULL: all); pushes what it points to
- * (its input names and the run state its Lua models run on: pop 2). */
-mq_ensemble_spec lbind_scenario_spec(lua_State *L, int sidx, const lbind_space *sp,
-                                     int names_idx, uint64_t seed, int surrogate,
-                                     const char **channels, int nchannels);
-/* The threads an ensemble of spec runs on: one when a model is written in
- * Lua, which runs on one thread. Warns (fn's) when every run would be the
- * same. */
-int lbind_ensemble_threads(lua_State *L, const mq_ensemble_spec *spec, const lbind_space *sp,
-                           int surrogate, int threads, const char *fn);
-
+/* Push the source of the Lua function at fidx called with its d inputs by
+ * name (the array at names), of the distributions dists (plain ones, no
+ * copula; copied): a calibration's model. */
+lbind_source *lbind_push_named_function_source(lua_State *L, int fidx, int names, int d,
+                                               const mq_dist *dists, const char *fn);
 #endif

@@ -7,7 +7,7 @@
  * moments equal to those of the stored samples; shards merged into the
  * whole study, and shards of another model refused naming the difference;
  * an interrupt that keeps what was done; a model's error and bad plans
- * refused naming the field. Every output is checked against the function
+ * refused naming the field; a model kept open for several designs. Every output is checked against the function
  * evaluated again at the study's own points.
  */
 #include <signal.h>
@@ -397,6 +397,35 @@ static void test_scenario(void)
     mq_registry_free(reg);
 }
 
+/* An open model: its nominal run once, then only the points asked for,
+ * each design numbered from its first. */
+static void test_open_model(void)
+{
+    counter c = { 0 };
+    mq_model *m = model_of(&c, "f\n");
+    mq_plan p = plan_of(MQ_DESIGN_MC, 2);
+    mq_error err;
+    mq_engine *e = mq_engine_open(m, space, &p, &err);
+    CHECK(e != NULL && c.calls == 1, "open: %d calls", (int)c.calls);
+    CHECK(e && mq_engine_shape(e)->nscalars == 2, "the shape");
+    double xi[2 * 3] = { 0, 0, 0.5, -0.5, -1, 1 };
+    mq_design d = { 3, 2, xi, NULL };
+    mq_study *a = NULL, *b = NULL;
+    mq_engine_report rep;
+    CHECK(e && mq_engine_points(e, &d, 0, &a, &rep, &err) == MQ_OK && rep.runs == 3,
+          "3 points: %d runs", rep.runs);
+    CHECK(e && mq_engine_points(e, &d, 10, &b, &rep, &err) == MQ_OK && rep.runs == 3, "again");
+    CHECK(c.calls == 7 && a && b && outputs_right(a) && outputs_right(b), "%d calls",
+          (int)c.calls);
+    p.store = MQ_STORE_MOMENTS;
+    CHECK(mq_engine_open(m, space, &p, &err) == NULL, "moments in an open model");
+    CHECK_CONTAINS(err.msg, "expected no checkpoint, shard or stored moments");
+    mq_study_free(a);
+    mq_study_free(b);
+    mq_engine_close(e);
+    mq_model_free(m);
+}
+
 int main(void)
 {
     mq_dist in[2] = { { MQ_DIST_NORMAL, 1, 2, 0, 0, MQ_GERM_NORMAL },
@@ -413,6 +442,7 @@ int main(void)
     test_enrich();
     test_statuses();
     test_scenario();
+    test_open_model();
     mq_space_free(space);
     return check_report("test_engine");
 }

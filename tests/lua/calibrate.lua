@@ -123,7 +123,8 @@ assert(math.abs(nm.parameters.x - 0.3) < 1e-4 and math.abs(nm.parameters.y + 0.2
 
 -- Ctrl-C (SIGINT from a background shell, in a child mavuq) stops a
 -- calibration at its next model run: the fit so far comes back, status
--- "interrupted", and the code stops at the next line
+-- "interrupted", and the code stops at the next line (the model's first
+-- call is its nominal run: the sixth call is the fifth evaluation)
 local dir = check.tempdir()
 local script = assert(io.open(dir .. "/stop.lua", "w"))
 script:write([[
@@ -139,8 +140,8 @@ local p = assert(io.popen(string.format("%q %q 2>%q", arg[-1], dir .. "/stop.lua
                                         dir .. "/stop.err")))
 local out = p:read("a")
 p:close()
-assert(out == "false\tinterrupted!\ttrue\tinterrupted\t5\n", "interrupted: " .. out)
-assert(check.read(dir .. "/stop.err"):find("uq.calibrate: interrupted after 5 evaluations; the fit "
+assert(out == "false\tinterrupted!\ttrue\tinterrupted\t4\n", "interrupted: " .. out)
+assert(check.read(dir .. "/stop.err"):find("uq.calibrate: interrupted after 4 evaluations; the fit "
                                            .. "so far is returned", 1, true),
        check.read(dir .. "/stop.err"))
 os.execute("rm -rf " .. dir)
@@ -162,7 +163,7 @@ refused({ fn .. "parameters.a: expected { lo, hi } or a random input, got string
         uq.calibrate, with { parameters = { a = "x", b = { -5, 5 } } })
 refused({ fn .. "model: expected 20 numbers (one per target), got 3 values" }, uq.calibrate,
         with { model = function() return { 1, 2, 3 } end })
-refused({ fn .. "model failed: ", "boom" }, uq.calibrate,
+refused({ fn .. "model: f failed at the nominal point: ", "boom" }, uq.calibrate,
         with { model = function() error("boom") end })
 refused({ fn .. "start.a: expected a number in [" }, uq.calibrate, with { start = { a = 9 } })
 refused({ fn .. "targets: expected a number or an array" }, uq.calibrate,

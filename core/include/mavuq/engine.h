@@ -146,6 +146,24 @@ MQ_API mq_errcode mq_engine_run(const mq_model *model, const mq_space *space,
                                 const mq_design *design, const mq_plan *plan, mq_study **out,
                                 mq_engine_report *report, mq_error *err);
 
+/* An ensemble's model kept open for several designs: the nominal run
+ * made once, at mq_engine_open (the outputs' shape: mq_engine_shape),
+ * then mq_engine_points runs the points of each design it is given as
+ * mq_engine_run would (threads, MPI ranks, random streams numbered from
+ * first), into a new study each time: what a calibration's Jacobians, an
+ * adaptive design or any method that asks for points as it goes needs.
+ * The plan's checkpoint, shards and stored moments are refused here: they
+ * are of one ensemble (mq_engine_run). */
+typedef struct mq_engine mq_engine;
+MQ_API mq_engine *mq_engine_open(const mq_model *model, const mq_space *space,
+                                 const mq_plan *plan, mq_error *err);
+MQ_API mq_errcode mq_engine_points(mq_engine *e, const mq_design *design, int first,
+                                   mq_study **out, mq_engine_report *report, mq_error *err);
+/* The shape of the open model's outputs (and the space's inputs). */
+MQ_API const mq_study_shape *mq_engine_shape(const mq_engine *e);
+/* Close the model (NULL is allowed). */
+MQ_API void mq_engine_close(mq_engine *e);
+
 /* The study of `study` with n more points that continue its design (the
  * next points of its sequence, or an extended Latin hypercube; its kind,
  * seeds and scrambling as plan says), only they run, by model, with plan's
