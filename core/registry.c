@@ -2,8 +2,9 @@
  * registry.c - the known components. Built-in components and plugins loaded
  * with dlopen() go through the same gate: the ABI version (major equal to
  * the host's, minor not above it), then a check of the whole descriptor
- * (names, ops tables and their sizes, channels, schema), then
- * registration. A thrust-vector controller is registered as the controller
+ * (identifiers, ops tables and their sizes, channels, schema), then the
+ * program's own check (mq_registry_set_check: names a program reads
+ * itself are its business, not the registry's), then registration. A thrust-vector controller is registered as the controller
  * the thrust adapter makes of it.
  */
 #define _GNU_SOURCE /* dladdr1, to check that the entry symbol is a function */
@@ -29,6 +30,8 @@ typedef struct {
 struct mq_registry {
     entry *entries;
     int count, cap;
+    mq_registry_check_fn check; /* the program's own check, or NULL */
+    void *check_ctx;
 };
 
 static const char *const kind_names[MQ_KIND_COUNT] = { "plant", "controller", "disturbance",
@@ -40,29 +43,6 @@ const char *mq_kind_name(mq_kind kind)
 }
 
 
-/* Names the Lua API gives the tables of every kind (uq.disturbance.define
- * makes a model written in Lua): no component may take them. */
-static const char *const reserved_names[] = { "define", NULL };
-/* Keys the Lua API reads itself from a constructor's table (a preset), and
- * from a fit's besides a surrogate method's options (the ensemble's): no
- * parameter may take them, or it could never be set. */
-static const char *const reserved_params[] = { "preset", NULL };
-static const char *const reserved_options[] = { "preset", "method", "samples", "design",
-                                                "level", "seed", "threads", "outputs",
-                                                "scramble", NULL };
-
-/* MQ_OK when no parameter of c takes a name the API reserves for its kind. */
-static mq_errcode check_parameter_names(const mq_component *c, mq_error *err)
-{
-    const char *const *reserved =
-        c->kind == MQ_KIND_SURROGATE ? reserved_options : reserved_params;
-    for (int i = 0; i < c->schema.nparams; i++)
-        for (const char *const *r = reserved; *r; r++)
-            if (c->schema.params[i].name && strcmp(c->schema.params[i].name, *r) == 0)
-                return mq_error_set(err, MQ_ERR_PLUGIN, "component '%s': parameter name '%s' "
-                                    "is reserved: the API reads '%s' itself", c->name, *r, *r);
-    return MQ_OK;
-}
 /* MQ_OK when a size-prefixed ops table of `size` bytes holds at least the
  * `required` bytes of its required part and no more than the host's
  * `host_size`; else an error naming the table. */
@@ -301,10 +281,6 @@ static mq_errcode check_component(const mq_component *c, mq_error *err)
     if (!mq_is_identifier(c->name))
         return mq_error_set(err, MQ_ERR_PLUGIN, "component name '%s' is not an identifier",
                             c->name ? c->name : "(null)");
-    for (const char *const *r = reserved_names; *r; r++)
-        if (strcmp(c->name, *r) == 0)
-            return mq_error_set(err, MQ_ERR_PLUGIN, "component name '%s' is reserved: "
-                                "uq.<kind>.%s is the API's, for every kind", c->name, *r);
     if (!c->doc || !c->version)
         return mq_error_set(err, MQ_ERR_PLUGIN, "component '%s' has no %s", c->name,
                             c->doc ? "version" : "doc line");
@@ -320,7 +296,7 @@ static mq_errcode check_component(const mq_component *c, mq_error *err)
     mq_error inner;
     if (mq_schema_validate(&schema, &inner) != MQ_OK)
         return mq_error_set(err, MQ_ERR_PLUGIN, "component '%s': %s", c->name, inner.msg);
-    return check_parameter_names(c, err);
+    return MQ_OK;
 }
 
 /* Check c and append it (adapted, for a thrust-vector controller); handle
@@ -329,7 +305,7 @@ static mq_errcode check_component(const mq_component *c, mq_error *err)
 static const mq_component *add(mq_registry *reg, const mq_component *c, void *handle,
                                const char *origin, mq_error *err)
 {
-    if (check_component(c, err) != MQ_OK)
+    if (check_component(c, err) != MQ_OK || (reg->check && reg->check(reg->check_ctx, c, err)))
         return NULL;
     mq_component *owned = NULL;
     if (c->kind == MQ_KIND_THRUST_CONTROLLER) {
@@ -456,6 +432,12 @@ mq_errcode mq_registry_add(mq_registry *reg, const mq_component *c, const char *
     if (!add(reg, c, NULL, origin, &inner))
         return mq_error_set(err, inner.code, "%s", inner.msg);
     return MQ_OK;
+}
+
+void mq_registry_set_check(mq_registry *reg, mq_registry_check_fn check, void *ctx)
+{
+    reg->check = check;
+    reg->check_ctx = ctx;
 }
 
 int mq_registry_count(const mq_registry *reg)

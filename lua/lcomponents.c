@@ -9,6 +9,7 @@
 
 #include "lcomponents.h"
 #include "lmodel.h"
+#include "lreserved.h"
 #include "lutil.h"
 
 #define REGISTRY_KEY "mavuq.registry.box" /* the module's registry, in the Lua registry */
@@ -38,6 +39,10 @@ registry_box *lbind_push_registry(lua_State *L)
     mq_error err;
     if (!(rb->reg = mq_registry_new(&err)))
         luaL_error(L, "mavuq: %s", err.msg);
+    mq_registry_set_check(rb->reg, lbind_check_names, NULL);
+    for (int i = 0; i < mq_registry_count(rb->reg); i++) /* the built-ins, registered before */
+        if (lbind_check_names(NULL, mq_registry_at(rb->reg, i), &err) != MQ_OK)
+            luaL_error(L, "mavuq: %s", err.msg);
     lua_pushvalue(L, -1);
     lua_setfield(L, LUA_REGISTRYINDEX, REGISTRY_KEY);
     return rb;

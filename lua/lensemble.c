@@ -16,29 +16,12 @@
 #include "linterrupt.h"
 #include "lmodel.h"
 #include "lprogress.h"
+#include "lreserved.h"
 #include "lresult.h"
 #include "lscenario.h"
 #include "lshard.h"
 #include "lsource.h"
 #include "lutil.h"
-
-/* The ensemble's options of a fit; the method's own (order, ...) are in
- * its schema. */
-static const mq_param fit_options[] = {
-    { "samples", MQ_INTEGER, 1, 0, NULL, 0, 0, 1e8, 0, "", NULL,
-      "regression samples (0: twice the least number the method needs)" },
-    { "design", MQ_CHOICE, 1, 1, NULL, 0, 0, 5, 0, "", "mc|lhs|halton|tensor|smolyak|sobol",
-      "design of experiments; tensor and smolyak are quadratures (s:pce fits them by "
-      "projection)" },
-    { "level", MQ_INTEGER, 1, 0, NULL, 0, 0, 30, 0, "", NULL,
-      "quadrature level of tensor and smolyak designs (0: the method's, order + 1 for a PCE)" },
-    { "seed", MQ_INTEGER, 1, 1, NULL, 0, 0, 9007199254740992.0, 0, "", NULL,
-      "seed of the sampling design" },
-    { "threads", MQ_INTEGER, 1, 0, NULL, 0, 0, 1024, 0, "", NULL,
-      "simulation threads (0: every core)" },
-};
-static const mq_schema fit_schema = { fit_options, 5, NULL, 0 };
-enum { O_SAMPLES, O_DESIGN, O_LEVEL, O_SEED, O_THREADS };
 
 static const mq_param mc_options[] = {
     { "samples", MQ_INTEGER, 1, 1000, NULL, 0, 2, 1e8, 0, "", NULL, "number of runs" },
@@ -58,12 +41,10 @@ enum { M_SAMPLES, M_DESIGN, M_SEED, M_THREADS, M_STORE };
 static const mq_design_kind mc_designs[] = { MQ_DESIGN_MC, MQ_DESIGN_LHS, MQ_DESIGN_HALTON,
                                              MQ_DESIGN_SOBOL };
 
-/* The options of an ensemble read here rather than by a schema, and
- * those of a fit (the method too). */
+/* The options of an ensemble read here rather than by a schema (a fit's,
+ * with the method: lreserved.c). */
 static const char *const own_keys[] = { "outputs", "scramble", "checkpoint", "checkpoint_every",
                                         NULL };
-const char *const lbind_fit_keys[] = { "method", "outputs", "scramble", "checkpoint",
-                                       "checkpoint_every", NULL };
 
 /* Where an ensemble's arguments are on the stack: the scenario or the
  * function, the function's inputs (0 for a scenario), the options table. */
@@ -268,7 +249,7 @@ static mq_design *fit_design(lua_State *L, const char *fn, const mq_params *p, i
                              const lbind_space *sp, mq_plan *plan)
 {
     model *method = lua_touserdata(L, midx);
-    mq_design_kind kind = (mq_design_kind)option(p, O_DESIGN);
+    mq_design_kind kind = (mq_design_kind)option(p, LBIND_FIT_DESIGN);
     int quadrature = mq_design_is_quadrature(kind);
     if (sp->ninputs == 0)
         luaL_error(L, "%s: no random inputs: give a parameter a random value, e.g. "
@@ -277,7 +258,7 @@ static mq_design *fit_design(lua_State *L, const char *fn, const mq_params *p, i
         luaL_error(L, "%s: design: method '%s' fits by quadrature: expected 'tensor' or "
                       "'smolyak', got '%s'", fn, method->c->name, mq_design_name(kind));
     mq_fit_plan fit = lbind_plan(L, method, sp->ninputs, sp->germs, fn);
-    int samples = (int)option(p, O_SAMPLES), level = (int)option(p, O_LEVEL);
+    int samples = (int)option(p, LBIND_FIT_SAMPLES), level = (int)option(p, LBIND_FIT_LEVEL);
     if (!quadrature && samples == 0) {
         if (fit.min_samples < 1)
             luaL_error(L, "%s: samples: expected a number of runs (method '%s' has no "
@@ -306,15 +287,15 @@ static mq_design *fit_design(lua_State *L, const char *fn, const mq_params *p, i
 static int ensemble_fit(lua_State *L, const ensemble_args *a, int midx, const char *fn)
 {
     lbind_opt_table(L, a->opts, fn, "options");
-    mq_params *p = lbind_push_model(L, NULL, &fit_schema, fn, 0)->p;
+    mq_params *p = lbind_push_model(L, NULL, &lbind_fit_schema, fn, 0)->p;
     if (lua_istable(L, a->opts))
         lbind_split_options(L, a->opts, midx, lua_gettop(L), lbind_fit_keys, fn);
     lbind_source *src = push_source(L, a, 1, fn);
     mq_plan plan;
     mq_plan_defaults(&plan);
-    plan.seed = plan.design_seed = (uint64_t)option(p, O_SEED);
-    plan.threads = (int)option(p, O_THREADS);
-    mq_design_kind kind = (mq_design_kind)option(p, O_DESIGN);
+    plan.seed = plan.design_seed = (uint64_t)option(p, LBIND_FIT_SEED);
+    plan.threads = (int)option(p, LBIND_FIT_THREADS);
+    mq_design_kind kind = (mq_design_kind)option(p, LBIND_FIT_DESIGN);
     plan.scramble = read_scramble(L, a->opts, kind, fn);
     read_checkpoint(L, a->opts, &plan, fn);
     mq_design *d = fit_design(L, fn, p, midx, &src->sp, &plan);

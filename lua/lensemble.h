@@ -11,10 +11,6 @@
 #include "lresult.h"
 #include "lsource.h"
 
-/* The keys of a fit's options table that are the binding's, not the
- * method's or the ensemble's schema: no surrogate option may take them. */
-extern const char *const lbind_fit_keys[];
-
 /* Set uq.pce and uq.montecarlo in the module table on top, and add the
  * scenario methods inputs, pce, surrogate and montecarlo. */
 void lbind_ensemble_functions(lua_State *L);

@@ -3,11 +3,12 @@
 # Test plugins: a good one, ones built for another major ABI (and the old
 # layout of ABI 4), one claiming a newer minor, one without an entry, one
 # whose entry is data, one with a short ops table, a controller that fails
-# on purpose, one that takes a name of the API, and a disturbance and a
+# on purpose, one that takes a name of the API, a surrogate with an option
+# named as a fit's own key (clash), and a disturbance and a
 # surrogate method that misbehave (NaN answers, failures without a message),
 # and a thrust controller with a preset value of no numbers.
 foreach(p push wrong_abi old_abi newer_minor no_entry entry_data short_ops faulty shadow
-    wild_gust wild_fit null_preset)
+    wild_gust wild_fit null_preset clash)
   add_library(test_plugin_${p} MODULE plugins/${p}.c)
   target_include_directories(test_plugin_${p} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
   target_link_libraries(test_plugin_${p} PRIVATE mavuq_flags)

@@ -101,8 +101,6 @@ static void test_refusals(mq_registry *reg)
     CHECK(mq_registry_load(reg, ENTRY_DATA_PLUGIN, &err) == NULL, "data entry accepted");
     CHECK_CONTAINS(err.msg, "is not a function");
 
-    CHECK(mq_registry_load(reg, SHADOW_PLUGIN, &err) == NULL, "a component named define");
-    CHECK_CONTAINS(err.msg, "component name 'define' is reserved");
 
     CHECK(mq_registry_load(reg, __FILE__, &err) == NULL, "a C file accepted");
     CHECK_CONTAINS(err.msg, "not a loadable shared object");
@@ -202,10 +200,21 @@ static void no_surrogate_eval(void *self, int n, const double *xi, int k0, int n
     (void)self, (void)n, (void)xi, (void)k0, (void)nk, (void)out;
 }
 
-/* A parameter that takes a key the API reads itself could never be set:
- * "preset" for every kind, the ensemble's options (samples, ...) for a
- * surrogate method. */
-static void test_reserved_parameters(mq_registry *reg)
+/* The registry checks identifiers, not the names a program reads itself:
+ * a component called "define" and parameters called "preset" or "samples"
+ * register; a program's own check (mq_registry_set_check) refuses them
+ * before they are registered, with its message. */
+static mq_errcode refuse_samples(void *ctx, const mq_component *c, mq_error *err)
+{
+    ++*(int *)ctx;
+    for (int i = 0; i < c->schema.nparams; i++)
+        if (strcmp(c->schema.params[i].name, "samples") == 0)
+            return mq_error_set(err, MQ_ERR_PLUGIN, "'%s' takes 'samples', this program's",
+                                c->name);
+    return MQ_OK;
+}
+
+static void test_program_check(mq_registry *reg)
 {
     static const mq_param preset[] = {
         { "preset", MQ_NUMBER, 1, 0, NULL, 0, 0, 1, 0, "", NULL, "shadowed" },
@@ -233,11 +242,19 @@ static void test_reserved_parameters(mq_registry *reg)
         NULL,
     };
     mq_error err;
-    CHECK(mq_registry_add(reg, &gust, "test", &err) != MQ_OK, "a parameter named preset");
-    CHECK_CONTAINS(err.msg, "component 'gust_p': parameter name 'preset' is reserved");
+    CHECK(mq_registry_add(reg, &gust, "test", &err) == MQ_OK, "a parameter named preset: %s",
+          err.msg);
+    CHECK(mq_registry_load(reg, SHADOW_PLUGIN, &err) != NULL, "a component named define: %s",
+          err.msg);
+    int asked = 0, count = mq_registry_count(reg);
+    mq_registry_set_check(reg, refuse_samples, &asked);
     CHECK(mq_registry_add(reg, &fit, "test", &err) != MQ_OK, "an option named samples");
-    CHECK_CONTAINS(err.msg, "component 'fit_s': parameter name 'samples' is reserved");
+    CHECK_CONTAINS(err.msg, "'fit_s' takes 'samples', this program's");
+    CHECK(mq_registry_count(reg) == count, "a refused component was registered");
+    CHECK(mq_registry_add(reg, &gust_s, "test", &err) == MQ_ERR_PLUGIN, "gust_s refused too");
+    mq_registry_set_check(reg, NULL, NULL);
     CHECK(mq_registry_add(reg, &gust_s, "test", &err) == MQ_OK, "%s", err.msg);
+    CHECK(asked == 2, "the check was asked %d times", asked);
 }
 
 /* Every pointer of a schema the registry follows, missing in turn from
@@ -319,7 +336,7 @@ int main(void)
     test_refusals(reg);
     test_short_table(reg);
     test_lower_minor(reg);
-    test_reserved_parameters(reg);
+    test_program_check(reg);
     test_descriptor_pointers();
     mq_registry_free(reg);
     return check_report("test_loader");

@@ -25,6 +25,13 @@ local before = uq.simulate { plant = uq.plant.quadrotor {}, controller = uq.cont
 refused({ "uq.load_plugin", "mavuq_plugin", "not a function" }, uq.load_plugin,
         plugin("entry_data"))
 refused({ "uq.load_plugin", "'define'", "reserved" }, uq.load_plugin, plugin("shadow"))
+-- a surrogate option named as a fit's own key never reaches the method:
+-- refused at load, naming the clash, and not registered (loading it again
+-- says the same, not "already registered")
+for _ = 1, 2 do
+  refused({ "uq.load_plugin", "component 'clash': parameter name 'checkpoint' is reserved",
+            "as an option of the ensemble a fit runs" }, uq.load_plugin, plugin("clash"))
+end
 refused({ "uq.load_plugin", "libtest_plugin_null_preset.so: thrust_controller 'null_preset': "
           .. "preset 1 ('stiff'): values[1].v ('gain'): expected an array of n numbers, got NULL" },
         uq.load_plugin, plugin("null_preset"))

@@ -92,6 +92,16 @@ MQ_API const mq_component *mq_registry_load(mq_registry *reg, const char *path, 
  * c alive as long as the registry. */
 MQ_API mq_errcode mq_registry_add(mq_registry *reg, const mq_component *c, const char *origin,
                            mq_error *err);
+/* A program's own check of a component about to be registered (after the
+ * registry's, which checks identifiers, ops and schemas): MQ_OK, or an
+ * error (its message says why) that refuses the component. */
+typedef mq_errcode (*mq_registry_check_fn)(void *ctx, const mq_component *c, mq_error *err);
+/* Check every component added from now on (loaded or added) with check
+ * (NULL: none), before it is registered: a program that reads names of its
+ * own beside a component's parameters (the Lua binding: a constructor's
+ * preset, a fit's samples) refuses one that takes them. The components
+ * already there are the program's to check. */
+MQ_API void mq_registry_set_check(mq_registry *reg, mq_registry_check_fn check, void *ctx);
 /* Number of components, and the i-th one (0 <= i < count), in load order. */
 MQ_API int mq_registry_count(const mq_registry *reg);
 MQ_API const mq_component *mq_registry_at(const mq_registry *reg, int i);
