@@ -17,6 +17,7 @@
 #include "ldefine.h"
 #include "lenrich.h"
 #include "lensemble.h"
+#include "lexport.h"
 #include "lfit.h"
 #include "lhelp.h"
 #include "linterrupt.h"
@@ -31,7 +32,9 @@
 #include "lscenario.h"
 #include "lshard.h"
 #include "lsobol.h"
+#include "lstatistics.h"
 #include "lstudy.h"
+#include "lsurrogate.h"
 #include "lutil.h"
 
 void lmavuq_interrupt(lua_State *L)
@@ -67,6 +70,9 @@ int luaopen_mavuq(lua_State *L)
     lbind_scenario_metatable(L);
     lbind_random_metatable(L);
     lbind_result_metatable(L);
+    lbind_statistics_methods(L);
+    lbind_surrogate_methods(L);
+    lbind_export_methods(L);
     lbind_push_registry(L);
     int reg_idx = lua_gettop(L);
 

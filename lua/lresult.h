@@ -1,11 +1,12 @@
 /*
  * lresult.h - results (private to lua/): a study read as Monte Carlo
  * samples or through a fitted surrogate; the statistics are the core's
- * (mq_result), this binds them.
+ * (mq_result), the binding's files add their methods to this type.
  */
 #ifndef LRESULT_H
 #define LRESULT_H
 
+#include <lauxlib.h>
 #include <lua.h>
 
 #include "mavuq/uq.h"
@@ -31,6 +32,11 @@ mq_result *lbind_check_result(lua_State *L, int idx);
 void lbind_need_samples(lua_State *L, const mq_result *r, const char *fn);
 /* Add a method r:<name>() of results (refit, from lfit.c). */
 void lbind_result_method(lua_State *L, const char *name, lua_CFunction fn);
+/* Add the methods of list (ended by { NULL, NULL }) to results. */
+void lbind_result_methods(lua_State *L, const luaL_Reg *list);
+/* Make the metatable of results, with the methods that describe one
+ * (outputs, metrics, times, inputs, points, failures); the others are
+ * added to it afterwards. */
 void lbind_result_metatable(lua_State *L);
 
 #endif

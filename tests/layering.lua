@@ -19,7 +19,6 @@
 local LONG_LUA_FILES_ALLOWED = {
   ["lua/lcalibrate.c"] = true,
   ["lua/lplot.c"] = true,
-  ["lua/lresult.c"] = true,
   ["lua/main.c"] = true,
 }
 local LUA_MAX_LINES = 600

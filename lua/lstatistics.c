@@ -1,0 +1,391 @@
+/*
+ * lstatistics.c - the statistics of a result's outputs, from its Monte
+ * Carlo samples or its surrogate (the core's mq_result): r:mean, r:var and
+ * r:std with their standard errors or a bootstrap interval, r:min and
+ * r:max, r:quantile with its interval, r:probability of an output beyond a
+ * threshold, r:pdf (a kernel density estimate) and r:sample.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <lauxlib.h>
+
+#include "lquery.h"
+#include "lresult.h"
+#include "lstatistics.h"
+#include "lutil.h"
+
+/* r:mean(name [, t] [, { bootstrap =, ci = }]), r:var, r:std -> value
+ * (and its standard error for Monte Carlo, or a surrogate's bootstrap
+ * interval), or arrays over time. */
+static int moment(lua_State *L, query_statistic f, const char *fn, int which)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    int opts = lbind_trailing_options(L, 3, 4);
+    if (!opts) {
+        query_target t = lbind_get_target(L, r, fn);
+        int mc = mq_result_surrogate(r) == NULL;
+        lbind_push_statistic(L, r, t, f, mc, fn);
+        return mc ? 2 : 1;
+    }
+    lua_insert(L, 1); /* the options below r, out of the target's arguments */
+    lbind_check_args(L, 2, 2, fn, "(name [, t] [, { bootstrap =, ci = }])");
+    query_target t = lbind_target_at(L, r, fn, 3, 4);
+    int d = mq_study_dim(mq_result_study(r));
+    double *b = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(2 + 2 * d), 0);
+    lbind_bootstrap_of(L, r, t, 1, fn, b, b + 2 + 2 * d);
+    double v = lbind_statistic_of(L, r, t.first, f, NULL, fn), var_lo = b[1],
+           var_hi = b[2 + 2 * d + 1];
+    lua_pushnumber(L, v);
+    if (which == 0) {
+        lua_pushnumber(L, b[0]);
+        lua_pushnumber(L, b[2 + 2 * d]);
+    } else {
+        lua_pushnumber(L, which == 1 ? var_lo : sqrt(var_lo));
+        lua_pushnumber(L, which == 1 ? var_hi : sqrt(var_hi));
+    }
+    return 3;
+}
+
+static int result_mean(lua_State *L)
+{
+    return moment(L, mq_result_mean, "mean", 0);
+}
+
+static int result_var(lua_State *L)
+{
+    return moment(L, mq_result_var, "var", 1);
+}
+
+static int result_std(lua_State *L)
+{
+    return moment(L, mq_result_std, "std", 2);
+}
+
+/* The least (which 0) or greatest value of output o over the done samples
+ * (NAN with none). */
+static double extreme(mq_result *r, int o, int which)
+{
+    mq_moments m;
+    mq_study_moments(mq_result_study(r), o, &m);
+    return m.n < 1 ? NAN : which ? m.max : m.min;
+}
+
+static mq_errcode sample_min(mq_result *r, int o, double *v, double *se, mq_error *err)
+{
+    (void)se, (void)err;
+    *v = extreme(r, o, 0);
+    return MQ_OK;
+}
+
+static mq_errcode sample_max(mq_result *r, int o, double *v, double *se, mq_error *err)
+{
+    (void)se, (void)err;
+    *v = extreme(r, o, 1);
+    return MQ_OK;
+}
+
+/* r:min(name [, t]), r:max(name [, t]): the extremes of a Monte Carlo
+ * result's done samples (also of one that keeps moments only). */
+static int range_end(lua_State *L, query_statistic f, const char *fn)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    if (mq_result_surrogate(r))
+        return luaL_error(L, "%s: expected a Monte Carlo result, got a surrogate (its "
+                             "r:quantile(name, 0) and 1 are its draws' extremes)", fn);
+    lbind_push_statistic(L, r, lbind_get_target(L, r, fn), f, 0, fn);
+    return 1;
+}
+
+static int result_min(lua_State *L)
+{
+    return range_end(L, sample_min, "min");
+}
+
+static int result_max(lua_State *L)
+{
+    return range_end(L, sample_max, "max");
+}
+
+/* The options table of r:quantile: draws (a surrogate's) and ci (the
+ * level of Monte Carlo's interval). */
+static void quantile_options_of(lua_State *L, int idx, int *draws, double *ci, const char *fn)
+{
+    static const char *const known[] = { "draws", "ci", NULL };
+    lbind_check_keys(L, idx, fn, known);
+    if (lua_getfield(L, idx, "draws") != LUA_TNIL) {
+        lua_Integer n = lbind_check_integer(L, -1, fn, "draws");
+        if (n < 1 || n > MQ_MAX_DRAWS)
+            luaL_error(L, "%s: draws: expected an integer in [1, %d], got %I", fn,
+                       MQ_MAX_DRAWS, n);
+        *draws = (int)n;
+    }
+    if (lua_getfield(L, idx, "ci") != LUA_TNIL) {
+        *ci = lbind_check_number(L, -1, fn, "ci");
+        if (!(*ci > 0 && *ci < 1))
+            luaL_error(L, "%s: ci: expected a level in (0, 1), got %f", fn, *ci);
+    }
+    lua_pop(L, 2);
+}
+
+/* Push value v[k * stride] for k < count: a number (count 1 and no
+ * series) or an array over time. */
+static void push_band(lua_State *L, const double *v, int count, int stride, int series)
+{
+    if (!series) {
+        lua_pushnumber(L, v[0]);
+        return;
+    }
+    lua_createtable(L, count, 0);
+    for (int k = 0; k < count; k++) {
+        lua_pushnumber(L, v[(size_t)k * (size_t)stride]);
+        lua_rawseti(L, -2, k + 1);
+    }
+}
+
+/* r:quantile(name, q [, t] [, { draws =, ci = }]) -> the q-quantile (q a
+ * number, or an array of them: then an array, one per q), an array over
+ * time for a series without t; for Monte Carlo also the bounds of its
+ * distribution-free interval at level ci (0.95), by order statistics. */
+static int result_quantile(lua_State *L)
+{
+    const char *fn = "quantile";
+    mq_result *r = lbind_check_result(L, 1);
+    lbind_need_samples(L, r, fn);
+    int draws = 0;
+    double ci = 0.95;
+    if (lbind_trailing_options(L, 4, 5)) {
+        quantile_options_of(L, lua_gettop(L), &draws, &ci, "quantile");
+        lua_pop(L, 1);
+    }
+    lbind_check_args(L, 1, 3, fn, "(name, q [, t] [, { draws =, ci = }])");
+    if (lua_isnone(L, 3))
+        return luaL_error(L, "%s: q: expected a number or an array of numbers, got no value",
+                          fn);
+    lua_settop(L, 4);
+    query_target t = lbind_target_at(L, r, fn, 2, 4);
+    int many = lua_istable(L, 3);
+    int nq = many ? (int)luaL_len(L, 3) : 1;
+    if (many && (nq < 1 || nq > 1000))
+        return luaL_error(L, "%s: q: expected an array of 1 to 1000 numbers, got %d", fn, nq);
+    int mc = mq_result_surrogate(r) == NULL;
+    size_t cells = (size_t)nq * (size_t)t.count;
+    double *q = lua_newuserdatauv(L, sizeof(double) * ((size_t)nq + cells * 3), 0);
+    double *v = q + nq, *lo = v + cells, *hi = lo + cells;
+    for (int m = 0; m < nq; m++) {
+        char what[32];
+        snprintf(what, sizeof what, "q[%d]", m + 1);
+        if (many)
+            lua_rawgeti(L, 3, m + 1);
+        q[m] = lbind_check_number(L, many ? -1 : 3, fn, many ? what : "q");
+        if (many)
+            lua_pop(L, 1);
+    }
+    mq_error err;
+    if (mq_result_quantiles(r, t.first, t.count, nq, q, draws, v, &err) != MQ_OK)
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    if (mc) {
+        double *y = lua_newuserdatauv(L, sizeof(double) * (size_t)mq_study_samples(
+                                                             mq_result_study(r)), 0);
+        for (int k = 0; k < t.count; k++) {
+            int n = mq_study_column(mq_result_study(r), t.first + k, y);
+            for (int m = 0; m < nq; m++)
+                mq_sample_quantile_interval(y, n, q[m], ci, lo + (size_t)k * nq + m,
+                                            hi + (size_t)k * nq + m);
+        }
+        lua_pop(L, 1);
+    }
+    for (int which = 0; which < (mc ? 3 : 1); which++) {
+        const double *base = which == 0 ? v : which == 1 ? lo : hi;
+        if (!many) {
+            push_band(L, base, t.count, nq, t.series);
+            continue;
+        }
+        lua_createtable(L, nq, 0);
+        for (int m = 0; m < nq; m++) {
+            push_band(L, base + m, t.count, nq, t.series);
+            lua_rawseti(L, -2, m + 1);
+        }
+    }
+    return mc ? 3 : 1;
+}
+
+/* r:probability(name, "<" or ">", threshold [, t] [, { draws =, ci = }])
+ * -> p, lo, hi, { method =, draws =, beta =, validation =, design_point = }:
+ * the probability that one output lies beyond the threshold, its interval
+ * at level ci (0.95), and how it was found. */
+static int result_probability(lua_State *L)
+{
+    const char *fn = "probability";
+    mq_result *r = lbind_check_result(L, 1);
+    lbind_need_samples(L, r, fn);
+    long draws = 0;
+    double ci = 0.95;
+    if (lbind_trailing_options(L, 5, 6)) {
+        int draws_i = 0;
+        quantile_options_of(L, lua_gettop(L), &draws_i, &ci, "probability");
+        draws = draws_i;
+        lua_pop(L, 1);
+    }
+    lbind_check_args(L, 1, 4, fn, "(name, \"<\" or \">\", threshold [, t] [, { draws =, ci = }])");
+    const char *op = lbind_text(L, 3, fn, "comparison");
+    if (strcmp(op, "<") != 0 && strcmp(op, ">") != 0)
+        return luaL_error(L, "%s: comparison: expected \"<\" or \">\", got \"%s\"", fn, op);
+    double threshold = lbind_check_number(L, 4, fn, "threshold");
+    lua_settop(L, 5);
+    query_target t = lbind_target_at(L, r, fn, 2, 5);
+    if (t.series)
+        return luaL_error(L, "%s: '%s' is a series: give a time t", fn, lua_tostring(L, 2));
+    mq_probability pr;
+    mq_error err;
+    if (mq_result_probability(r, t.first, op[0] == '>', threshold, ci, draws, &pr, &err) !=
+        MQ_OK)
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    static const char *const methods[] = { "samples", "draws", "importance sampling" };
+    lua_pushnumber(L, pr.p);
+    lua_pushnumber(L, pr.lo);
+    lua_pushnumber(L, pr.hi);
+    lua_createtable(L, 0, 5);
+    lua_pushstring(L, methods[pr.method]);
+    lua_setfield(L, -2, "method");
+    lua_pushinteger(L, pr.draws);
+    lua_setfield(L, -2, "draws");
+    if (!isnan(pr.validation)) {
+        lua_pushnumber(L, pr.validation);
+        lua_setfield(L, -2, "validation");
+    }
+    if (pr.method == MQ_PROBABILITY_IMPORTANCE) {
+        const mq_space *sp = mq_study_space(mq_result_study(r));
+        lua_pushnumber(L, pr.beta);
+        lua_setfield(L, -2, "beta");
+        if (mq_space_dim(sp) <= MQ_MAX_DESIGN_POINT) {
+            double x[MQ_MAX_DESIGN_POINT];
+            mq_space_values(sp, pr.design_point, x);
+            lua_newtable(L);
+            for (int k = 0; k < mq_space_dim(sp); k++) {
+                lua_pushnumber(L, x[k]);
+                lua_setfield(L, -2, mq_space_name(sp, k));
+            }
+            lua_setfield(L, -2, "design_point");
+        }
+    }
+    return 4;
+}
+
+/* r:pdf(name [, t] [, { points = 200, bandwidth =, at = {...} }]) -> { x =
+ * {...}, density = {...}, bandwidth = h }: a Gaussian kernel density
+ * estimate of one output from r:sample's values, by Silverman's rule of
+ * thumb unless a bandwidth is given, on a grid over the values' range
+ * widened by 3 h, or at the points `at`. */
+static int result_pdf(lua_State *L)
+{
+    const char *fn = "pdf";
+    static const char *const known[] = { "points", "bandwidth", "at", NULL };
+    mq_result *r = lbind_check_result(L, 1);
+    lbind_need_samples(L, r, fn);
+    int opts = lbind_trailing_options(L, 3, 4);
+    if (opts) {
+        lbind_check_keys(L, opts, fn, known);
+        lua_insert(L, 1); /* the options below r, out of the target's arguments */
+    }
+    int base = opts ? 1 : 0;
+    lbind_check_args(L, 1 + base, 2, fn, "(name [, t] [, { points =, bandwidth =, at = }])");
+    query_target t = lbind_target_at(L, r, fn, 2 + base, 3 + base);
+    if (t.count != 1)
+        return luaL_error(L, "%s: '%s' is a series: give a time t", fn,
+                          lua_tostring(L, 2 + base));
+    int room = mq_result_sample_room(r), m = 200;
+    double h = 0;
+    if (opts && lua_getfield(L, 1, "points") != LUA_TNIL) {
+        lua_Integer k = lbind_check_integer(L, -1, fn, "points");
+        if (k < 2 || k > 100000)
+            return luaL_error(L, "%s: points: expected an integer in [2, 100000], got %I", fn, k);
+        m = (int)k;
+    }
+    if (opts && lua_getfield(L, 1, "bandwidth") != LUA_TNIL) {
+        h = lbind_check_number(L, -1, fn, "bandwidth");
+        if (!(h > 0 && isfinite(h)))
+            return luaL_error(L, "%s: bandwidth: expected a number > 0, got %f", fn, h);
+    }
+    int given = opts && lua_getfield(L, 1, "at") != LUA_TNIL;
+    if (given) {
+        lbind_check_table(L, -1, fn, "at");
+        m = (int)luaL_len(L, -1);
+        if (m < 1 || m > 100000)
+            return luaL_error(L, "%s: at: expected 1 to 100000 points, got %d", fn, m);
+    }
+    int at_idx = lua_gettop(L);
+    double *y = lua_newuserdatauv(L, sizeof(double) * (2 * (size_t)room + 2 * (size_t)m), 0);
+    double *work = y + room, *x = work + room, *dens = x + m;
+    mq_error err;
+    int n = mq_result_sample(r, t.first, y, &err);
+    if (n < 0)
+        return luaL_error(L, "%s: %s", fn, err.msg);
+    if (n < 2)
+        return luaL_error(L, "%s: samples: expected at least 2 values, got %d", fn, n);
+    if (h == 0)
+        h = mq_kde_bandwidth(y, n, work);
+    double lo = y[0], hi = y[0];
+    for (int i = 1; i < n; i++) {
+        lo = fmin(lo, y[i]);
+        hi = fmax(hi, y[i]);
+    }
+    for (int j = 0; j < m; j++) {
+        if (given) {
+            char what[32];
+            snprintf(what, sizeof what, "at[%d]", j + 1);
+            lua_rawgeti(L, at_idx, j + 1);
+            x[j] = lbind_check_number(L, -1, fn, what);
+            lua_pop(L, 1);
+        } else {
+            x[j] = lo - 3 * h + (hi - lo + 6 * h) * j / (m - 1);
+        }
+    }
+    mq_kde(y, n, h, x, m, dens);
+    lua_createtable(L, 0, 3);
+    for (int which = 0; which < 2; which++) {
+        lua_createtable(L, m, 0);
+        for (int j = 0; j < m; j++) {
+            lua_pushnumber(L, which ? dens[j] : x[j]);
+            lua_rawseti(L, -2, j + 1);
+        }
+        lua_setfield(L, -2, which ? "density" : "x");
+    }
+    lua_pushnumber(L, h);
+    lua_setfield(L, -2, "bandwidth");
+    return 1;
+}
+
+/* r:sample(name [, t]) -> the samples of an output (surrogate draws for a
+ * surrogate), for histograms, densities and higher moments. */
+static int result_sample(lua_State *L)
+{
+    mq_result *r = lbind_check_result(L, 1);
+    lbind_need_samples(L, r, "sample");
+    int o = lbind_single_output(L, r, "sample");
+    int room = mq_result_sample_room(r);
+    double *y = lua_newuserdatauv(L, sizeof(double) * (size_t)(room + 1), 0);
+    mq_error err;
+    int n = mq_result_sample(r, o, y, &err);
+    if (n < 0)
+        return luaL_error(L, "sample: %s", err.msg);
+    lua_createtable(L, n, 0);
+    for (int i = 0; i < n; i++) {
+        lua_pushnumber(L, y[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+    return 1;
+}
+
+void lbind_statistics_methods(lua_State *L)
+{
+    static const luaL_Reg methods[] = {
+        { "mean", result_mean },         { "var", result_var },
+        { "std", result_std },           { "quantile", result_quantile },
+        { "min", result_min },           { "max", result_max },
+        { "probability", result_probability }, { "pdf", result_pdf },
+        { "sample", result_sample },     { NULL, NULL },
+    };
+    lbind_result_methods(L, methods);
+}
