@@ -4,7 +4,8 @@
 
 #include <lua.h>
 
-/* Set uq.plot (tunnel, moments, sobol, histogram) in the module table on top. */
+/* Set uq.plot (tunnel, moments, sobol, histogram, pdf) in the module table
+ * on top. */
 void lbind_plot_functions(lua_State *L);
 
 #endif

@@ -1,0 +1,216 @@
+/*
+ * lplotdensity.c - figures of the distribution of one output (a scalar,
+ * or a series at a time t): uq.plot.histogram of its samples, and
+ * uq.plot.pdf, its kernel density estimate, a second result's on the same
+ * points.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <lauxlib.h>
+
+#include "lplotdensity.h"
+#include "lplotfigure.h"
+#include "lresult.h"
+#include "lutil.h"
+
+enum { MAX_BINS = 10000 };
+
+/* The output time nearest the field t of the options, for a series (an
+ * error without one, or outside the record); 0 for a scalar. */
+static double time_of(lua_State *L, const figure *f, mq_result *r, const char *name, int series)
+{
+    int given = lbind_plot_field(L, f, "t", LUA_TNUMBER, "a number") == LUA_TNUMBER;
+    double t = 0;
+    if (given && series) {
+        int k;
+        mq_error err;
+        if (mq_study_time_index(mq_result_study(r), lua_tonumber(L, -1), &k, &err) != MQ_OK)
+            luaL_error(L, "%s: %s", f->fn, err.msg);
+        t = mq_study_time(mq_result_study(r), k);
+    } else if (series) {
+        luaL_error(L, "%s: t: '%s' is a series: expected a time t, got nil", f->fn, name);
+    }
+    lua_pop(L, 1);
+    return t;
+}
+
+int lbind_plot_histogram(lua_State *L)
+{
+    lbind_check_args(L, 0, 1, "uq.plot.histogram", "{ options }");
+    static const char *const fields[] = { "result", "output", "t",     "bins",
+                                          "file",   "csv",    "title", NULL };
+    figure f;
+    lbind_plot_begin(L, &f, "uq.plot.histogram", fields);
+    mq_result *r = lbind_plot_result(L, &f, "result", 1);
+    lbind_need_samples(L, r, f.fn);
+    int ridx = lua_gettop(L), series;
+    lua_getfield(L, 1, "output");
+    int oidx = lua_gettop(L);
+    const char *name = lua_tostring(L, oidx);
+    lbind_plot_output(L, &f, r, oidx, "output", &series);
+    double t = time_of(L, &f, r, name, series);
+    int bins = 30;
+    if (lbind_plot_field(L, &f, "bins", LUA_TNUMBER, "an integer") == LUA_TNUMBER) {
+        lua_Number v = lua_tonumber(L, -1);
+        if (!(v >= 1 && v <= MAX_BINS && v == floor(v)))
+            luaL_error(L, "%s: bins: expected an integer in [1, %d], got %s", f.fn, MAX_BINS,
+                       luaL_tolstring(L, -1, NULL));
+        bins = (int)v;
+    }
+    lua_getfield(L, ridx, "sample");
+    lua_pushvalue(L, ridx);
+    lua_pushvalue(L, oidx);
+    if (series)
+        lua_pushnumber(L, t);
+    lua_call(L, 2 + series, 1);
+    int n = (int)luaL_len(L, -1);
+    if (n < 1)
+        luaL_error(L, "%s: result: no done sample of '%s'", f.fn, name);
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    double *y = lua_newuserdatauv(L, sizeof(double) * (size_t)n, 0);
+    int *count = lua_newuserdatauv(L, sizeof(int) * (size_t)bins, 0);
+    for (int i = 0; i < n; i++) {
+        lua_rawgeti(L, -3, i + 1);
+        y[i] = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+        if (!isfinite(y[i]))
+            luaL_error(L, "%s: output: sample %d of '%s' is not a finite number", f.fn, i + 1,
+                       name);
+        lo = fmin(lo, y[i]);
+        hi = fmax(hi, y[i]);
+    }
+    if (!(hi > lo)) { /* every sample equal: one bin around it */
+        lo -= 0.5;
+        hi += 0.5;
+    }
+    double w = (hi - lo) / bins;
+    memset(count, 0, sizeof(int) * (size_t)bins);
+    for (int i = 0; i < n; i++) {
+        int b = (int)((y[i] - lo) / w);
+        count[b < 0 ? 0 : b < bins ? b : bins - 1]++;
+    }
+    FILE *csv = lbind_gnuplot_open_csv(L, &f);
+    fputs("bin_center,density\n", csv);
+    for (int b = 0; b < bins; b++)
+        fprintf(csv, "%.17g,%.17g\n", lo + (b + 0.5) * w, count[b] / (n * w));
+    FILE *gp = lbind_gnuplot_start(L, &f, csv);
+    char text[256], sym[128], at[64] = "";
+    lbind_plot_label(sym, sizeof sym, r, name, 0);
+    if (series)
+        snprintf(at, sizeof at, " at t = %g s", t);
+    if (mq_result_surrogate(r))
+        snprintf(text, sizeof text, "%s%s: %s, %d surrogate draws", sym, at, lbind_plot_kind(r),
+                 n);
+    else
+        snprintf(text, sizeof text, "%s%s: MC, %d samples", sym, at, n);
+    lbind_gnuplot_title(gp, &f, text);
+    lbind_plot_label(text, sizeof text, r, name, 1);
+    lbind_gnuplot_set(gp, "xlabel", text);
+    const char *unit = lbind_plot_unit(r, name);
+    snprintf(text, sizeof text, "density%s%s%s", unit ? " [1/" : "", unit ? unit : "",
+             unit ? "]" : "");
+    lbind_gnuplot_ylabel(gp, &f, text, 0);
+    fprintf(gp, "set xrange [%.17g:%.17g]\nset yrange [0:*]\nset boxwidth %.17g absolute\n"
+                "plot ", lo, hi, w);
+    lbind_gnuplot_data(gp, &f);
+    fprintf(gp, " using 1:2 with boxes lc rgb '%s' fs solid 0.5 border title '%s %s' "
+                "noenhanced\n",
+            COLOR_RESULT, mq_result_surrogate(r) ? lbind_plot_kind(r) : "MC",
+            mq_result_surrogate(r) ? "surrogate draws" : "samples");
+    return lbind_gnuplot_finish(L, &f, gp);
+}
+
+/* The kernel density estimate of output `name` (at time t for a series)
+ * of the result at ridx by r:pdf, at `points` points or at the array
+ * at_idx (0: none); pushes its table. */
+static void push_pdf(lua_State *L, int ridx, const char *name, int series, double t, int at_idx)
+{
+    lua_getfield(L, ridx, "pdf");
+    lua_pushvalue(L, ridx);
+    lua_pushstring(L, name);
+    if (series)
+        lua_pushnumber(L, t);
+    lua_createtable(L, 0, 1);
+    if (at_idx) {
+        lua_pushvalue(L, at_idx);
+        lua_setfield(L, -2, "at");
+    }
+    lua_call(L, 3 + series, 1);
+}
+
+int lbind_plot_pdf(lua_State *L)
+{
+    lbind_check_args(L, 0, 1, "uq.plot.pdf", "{ options }");
+    static const char *const fields[] = { "result", "output", "t",     "compare",
+                                          "file",   "csv",    "title", NULL };
+    figure f;
+    lbind_plot_begin(L, &f, "uq.plot.pdf", fields);
+    mq_result *r = lbind_plot_result(L, &f, "result", 1);
+    lbind_need_samples(L, r, f.fn);
+    int ridx = lua_gettop(L), series;
+    mq_result *c = lbind_plot_result(L, &f, "compare", 0);
+    int cidx = lua_gettop(L);
+    lua_getfield(L, 1, "output");
+    int oidx = lua_gettop(L);
+    const char *name = lua_tostring(L, oidx);
+    lbind_plot_output(L, &f, r, oidx, "output", &series);
+    double t = time_of(L, &f, r, name, series);
+    push_pdf(L, ridx, name, series, t, 0);
+    int pidx = lua_gettop(L);
+    lua_getfield(L, pidx, "x");
+    int xidx = lua_gettop(L), m = (int)luaL_len(L, xidx);
+    lua_getfield(L, pidx, "density");
+    int didx = lua_gettop(L), cd = 0;
+    if (c) {
+        int cs;
+        lbind_plot_output(L, &f, c, oidx, "output", &cs);
+        push_pdf(L, cidx, name, cs, t, xidx);
+        lua_getfield(L, -1, "density");
+        cd = lua_gettop(L);
+    }
+    FILE *csv = lbind_gnuplot_open_csv(L, &f);
+    fprintf(csv, "%s,density%s\n", name, c ? ",compare_density" : "");
+    for (int j = 1; j <= m; j++) {
+        lua_rawgeti(L, xidx, j);
+        lua_rawgeti(L, didx, j);
+        fprintf(csv, "%.17g,%.17g", lua_tonumber(L, -2), lua_tonumber(L, -1));
+        lua_pop(L, 2);
+        if (c) {
+            lua_rawgeti(L, cd, j);
+            fprintf(csv, ",%.17g", lua_tonumber(L, -1));
+            lua_pop(L, 1);
+        }
+        fputc('\n', csv);
+    }
+    FILE *gp = lbind_gnuplot_start(L, &f, csv);
+    char text[256], sym[128], at[64] = "";
+    lbind_plot_label(sym, sizeof sym, r, name, 0);
+    if (series)
+        snprintf(at, sizeof at, " at t = %g s", t);
+    lua_getfield(L, pidx, "bandwidth");
+    snprintf(text, sizeof text, "%s%s: %s, kernel density (h = %.3g)", sym, at, lbind_plot_kind(r),
+             lua_tonumber(L, -1));
+    lua_pop(L, 1);
+    lbind_gnuplot_title(gp, &f, text);
+    lbind_plot_label(text, sizeof text, r, name, 1);
+    lbind_gnuplot_set(gp, "xlabel", text);
+    const char *unit = lbind_plot_unit(r, name);
+    snprintf(text, sizeof text, "density%s%s%s", unit ? " [1/" : "", unit ? unit : "",
+             unit ? "]" : "");
+    lbind_gnuplot_ylabel(gp, &f, text, 0);
+    fputs("set yrange [0:*]\nplot ", gp);
+    lbind_gnuplot_data(gp, &f);
+    fprintf(gp, " using 1:2 with lines lw 2 lc rgb '%s' title '%s' noenhanced", COLOR_RESULT,
+            lbind_plot_kind(r));
+    if (c) {
+        fputs(", \\\n  ", gp);
+        lbind_gnuplot_data(gp, &f);
+        fprintf(gp, " using 1:3 with lines dt 2 lw 2 lc rgb '%s' title '%s' noenhanced",
+                COLOR_COMPARE,
+                strcmp(lbind_plot_kind(c), lbind_plot_kind(r)) == 0 ? "compare" : lbind_plot_kind(c));
+    }
+    fputc('\n', gp);
+    return lbind_gnuplot_finish(L, &f, gp);
+}
