@@ -147,7 +147,8 @@ set_source_files_properties(lua/lplugins.c PROPERTIES COMPILE_DEFINITIONS
 add_library(mavuq_lua OBJECT ${MAVUQ_LUA_SOURCES})
 target_link_libraries(mavuq_lua PUBLIC mavuq_flags mavuq PkgConfig::LUA)
 
-add_executable(mavuq_shell lua/main.c lua/pretty.c)
+add_executable(mavuq_shell lua/main.c lua/docall.c lua/repl.c lua/input.c lua/complete.c
+  lua/pretty.c)
 target_include_directories(mavuq_shell PRIVATE lua ${READLINE_INCLUDE_DIR})
 target_link_libraries(mavuq_shell PRIVATE mavuq_flags mavuq_lua mavuq PkgConfig::LUA
                       ${READLINE_LIBRARY} ${MATH_LIBRARY})

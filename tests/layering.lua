@@ -18,7 +18,6 @@
 -- enough (the test then asks for its removal), and none may join it.
 local LONG_LUA_FILES_ALLOWED = {
   ["lua/lcalibrate.c"] = true,
-  ["lua/main.c"] = true,
 }
 local LUA_MAX_LINES = 600
 
