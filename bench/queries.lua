@@ -12,7 +12,10 @@ package.path = arg[0]:gsub("[^/]*$", "") .. "../tests/lua/?.lua;" .. package.pat
 local check = require "check"
 local threads = tonumber(arg[1] or "1")
 local rank = uq.rank()
-if rank > 0 then io.output("/dev/null") end -- every rank holds the same results
+if rank > 0 then -- every rank holds the same results; rank 0 prints and writes them
+  io.output("/dev/null")
+  check.read = function() return "" end
+end
 uq.quiet(true)
 local dir = os.tmpname()
 os.remove(dir)
