@@ -13,12 +13,8 @@
 --   * a plugin (plugins/*/) includes of the project only <mavuq/plugin.h>
 --     and the private headers of its own directory.
 
--- The files of lua/ longer than LUA_MAX_LINES today, while they are being
--- split: this list must shrink to empty. A file leaves it when it is short
--- enough (the test then asks for its removal), and none may join it.
-local LONG_LUA_FILES_ALLOWED = {
-  ["lua/lcalibrate.c"] = true,
-}
+-- The longest a file of lua/ may be: a file past it holds more than one
+-- concept; split it.
 local LUA_MAX_LINES = 600
 
 local root = assert(arg[1], "usage: layering.lua SOURCE_DIR OBJECT...")
@@ -227,18 +223,9 @@ for _, f in ipairs(sources) do
   if f:match("^lua/") then
     local lines = 0
     for _ in io.lines(root .. "/" .. f) do lines = lines + 1 end
-    if lines > LUA_MAX_LINES and not LONG_LUA_FILES_ALLOWED[f] then
+    if lines > LUA_MAX_LINES then
       faults[#faults + 1] = string.format("%s: %d lines, more than %d", f, lines, LUA_MAX_LINES)
-    elseif lines <= LUA_MAX_LINES and LONG_LUA_FILES_ALLOWED[f] then
-      faults[#faults + 1] = string.format("%s: %d lines now: take it off "
-                                          .. "LONG_LUA_FILES_ALLOWED", f, lines)
     end
-  end
-end
-for _, f in ipairs(sorted_keys(LONG_LUA_FILES_ALLOWED)) do
-  local file = io.open(root .. "/" .. f)
-  if file then file:close() else
-    faults[#faults + 1] = f .. ": no such file: take it off LONG_LUA_FILES_ALLOWED"
   end
 end
 
@@ -250,6 +237,5 @@ print(string.format("layering: %d files read, %d arrows of includes in lua/; %d 
 for _, f in ipairs(faults) do print("  " .. f) end
 assert(#faults == 0, #faults .. " layering faults")
 print("layering: no circle of includes in lua/ nor of calls in core/ and lua/, no file of lua/ "
-      .. "over " .. LUA_MAX_LINES .. " lines but " .. #sorted_keys(LONG_LUA_FILES_ALLOWED)
-      .. " allowed for now, no core-private header outside core/, plugins on "
+      .. "over " .. LUA_MAX_LINES .. " lines, no core-private header outside core/, plugins on "
       .. "<mavuq/plugin.h> alone")
