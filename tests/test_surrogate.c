@@ -715,10 +715,15 @@ int main(void)
     mq_registry *old = mq_registry_new(NULL);
     test_example(old, QUADRATIC51_PLUGIN, 1);
     mq_registry_free(old);
-    /* and against the header of ABI 5.2, which knew no matmul service */
-    old = mq_registry_new(NULL);
-    test_example(old, QUADRATIC52_PLUGIN, 2);
-    mq_registry_free(old);
+    /* against the header of ABI 5.2, which knew no matmul service; of
+     * 5.3, which knew no germ families; of 5.4, the last before the
+     * component's own data and parallel_for */
+    const char *const frozen[] = { QUADRATIC52_PLUGIN, QUADRATIC53_PLUGIN, QUADRATIC54_PLUGIN };
+    for (int minor = 2; minor <= 4; minor++) {
+        old = mq_registry_new(NULL);
+        test_example(old, frozen[minor - 2], minor);
+        mq_registry_free(old);
+    }
     mq_registry_free(reg);
     return check_report("test_surrogate");
 }
