@@ -9,6 +9,7 @@
 #include <cblas.h>
 
 #include "message.h"
+#include "parallel.h"
 #include "mavuq/eigen.h"
 #include "mavuq/mission.h"
 #include "mavuq/multirotor.h"
@@ -165,6 +166,7 @@ static const mq_host host = {
     .germ_quantile = mq_germ_quantile,
     .germ_cdf = mq_germ_cdf,
     .space_values = mq_space_values,
+    .parallel_for = mq_parallel_for,
 };
 
 const mq_host *mq_host_services(void)

@@ -57,8 +57,30 @@ static int blas_threads(lua_State *L)
     return 1;
 }
 
+/* The state closes: the core stops reading the Ctrl-C flag, which lives
+ * in this module (unloaded with the state when `require "mavuq"` loaded it). */
+static int forget_interrupt(lua_State *L)
+{
+    (void)L;
+    mq_parallel_interrupt(NULL);
+    return 0;
+}
+
+/* Ctrl-C stops the host's parallel loops too, while the state is open. */
+static void share_interrupt(lua_State *L)
+{
+    mq_parallel_interrupt(&lbind_interrupt);
+    lua_newuserdatauv(L, 0, 0);
+    lua_createtable(L, 0, 1);
+    lua_pushcfunction(L, forget_interrupt);
+    lua_setfield(L, -2, "__gc");
+    lua_setmetatable(L, -2);
+    lua_setfield(L, LUA_REGISTRYINDEX, "mavuq.interrupt");
+}
+
 int luaopen_mavuq(lua_State *L)
 {
+    share_interrupt(L);
     lbind_model_metatable(L);
     lbind_run_metatable(L);
     lbind_scenario_metatable(L);

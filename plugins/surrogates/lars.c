@@ -9,12 +9,14 @@
  */
 #include "sparse_pce.h"
 
+static const mq_selector selector = MQ_SELECT_LARS;
+
 static const mq_component lars = {
     MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_SURROGATE, "lars", "1.0",
     "sparse polynomial chaos expansion: terms chosen by least angle regression (hybrid),"
     " degree adaptive, trajectories by their SVD modes",
     { sparse_options, SP_OPTIONS, NULL, 0 },
-    { .surrogate = &sparse_ops }, NULL,
+    { .surrogate = &sparse_ops }, &selector,
 };
 
 MQ_PLUGIN(lars)

@@ -7,12 +7,14 @@
  */
 #include "sparse_pce.h"
 
+static const mq_selector selector = MQ_SELECT_ALL;
+
 static const mq_component ols = {
     MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_SURROGATE, "ols", "1.0",
     "polynomial chaos expansion by least squares on every candidate,"
     " degree adaptive, trajectories by their SVD modes",
     { sparse_options, SP_OPTIONS, NULL, 0 },
-    { .surrogate = &sparse_ops }, NULL,
+    { .surrogate = &sparse_ops }, &selector,
 };
 
 MQ_PLUGIN(ols)

@@ -8,12 +8,14 @@
  */
 #include "sparse_pce.h"
 
+static const mq_selector selector = MQ_SELECT_OMP;
+
 static const mq_component omp = {
     MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_SURROGATE, "omp", "1.0",
     "sparse polynomial chaos expansion: terms chosen by orthogonal matching pursuit,"
     " degree adaptive, trajectories by their SVD modes",
     { sparse_options, SP_OPTIONS, NULL, 0 },
-    { .surrogate = &sparse_ops }, NULL,
+    { .surrogate = &sparse_ops }, &selector,
 };
 
 MQ_PLUGIN(omp)

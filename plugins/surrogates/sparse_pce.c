@@ -36,11 +36,10 @@
  * polynomials: bounded where no sample is, where Hermite polynomials of
  * high degree swing.
  *
- * The series and the scalars are fitted as tasks on data->threads threads
- * (MQ_SURROGATE_THREADS), each writing only its own group.
+ * The series and the scalars are fitted as tasks on the host's worker
+ * threads (parallel_for), each writing only its own group.
  */
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -481,80 +480,38 @@ done:
     return rc;
 }
 
-/* ---- the fits as tasks on threads --------------------------------------------- */
+/* ---- the fits as tasks ---------------------------------------------------------- */
 
 /* The fit's tasks, one per group: a series by its modes (the first
- * `series` groups), or an output by itself; done by threads that take the
- * next task in turn. Each writes its own group and outputs, so the fit is
- * the same on any number of threads; the error kept is the first task's. */
+ * `series` groups), or an output by itself, run by the host's
+ * parallel_for. Each writes its own group and outputs, so the fit is the
+ * same on any number of threads; the error kept is that of the first task
+ * that fails, in task order. */
 typedef struct {
     const fitter *f;
     sparse *s;
     const mq_fit_data *data;
     int series, T;
     double compression;
-    int ntasks, next, failed;  /* the next task, the first that failed (ntasks: none) */
-    char err[MQ_ERRMSG_SIZE];
-    pthread_mutex_t lock;
 } work;
 
-/* Do task t with the fitter f and the scratch pos (P ints). */
-static int do_task(const work *w, const fitter *f, int t, int *pos)
+/* Task t of the work ctx, with a fitter of its own whose errors go to err. */
+static int do_task(void *ctx, int t, char *err, size_t errlen)
 {
-    const mq_fit_data *data = w->data;
-    int n = data->n;
-    if (t < w->series)
-        return fit_modes(f, w->s, data->y + (size_t)t * (size_t)w->T * (size_t)n, t * w->T,
-                         w->T, w->compression, &w->s->groups[t], pos);
-    int k = w->series * w->T + (t - w->series); /* the output of a group of its own */
-    return fit_output(f, w->s, data->y, k, t, pos);
-}
-
-static void *worker_main(void *arg)
-{
-    work *w = arg;
-    char err[MQ_ERRMSG_SIZE] = "";
+    const work *w = ctx;
     fitter f = *w->f;
     f.err = err;
-    f.errlen = sizeof err;
-    int *pos = malloc(sizeof(int) * (size_t)f.P);
-    for (;;) {
-        pthread_mutex_lock(&w->lock);
-        int t = w->next < w->failed ? w->next++ : w->ntasks;
-        pthread_mutex_unlock(&w->lock);
-        if (t >= w->ntasks)
-            break;
-        if (!pos)
-            snprintf(err, sizeof err, "out of memory for a fit of %d terms", f.P);
-        if (!pos || do_task(w, &f, t, pos) != 0) {
-            pthread_mutex_lock(&w->lock);
-            if (t < w->failed) {
-                w->failed = t;
-                snprintf(w->err, sizeof w->err, "%s", err);
-            }
-            pthread_mutex_unlock(&w->lock);
-        }
-    }
+    f.errlen = errlen;
+    int *pos = malloc(sizeof(int) * (size_t)f.P), n = w->data->n, rc;
+    if (!pos)
+        return f.host->error(err, errlen, "out of memory for a fit of %d terms", f.P);
+    if (t < w->series)
+        rc = fit_modes(&f, w->s, w->data->y + (size_t)t * (size_t)w->T * (size_t)n, t * w->T,
+                       w->T, w->compression, &w->s->groups[t], pos);
+    else /* the output of a group of its own */
+        rc = fit_output(&f, w->s, w->data->y, w->series * w->T + (t - w->series), t, pos);
     free(pos);
-    return NULL;
-}
-
-/* Run w's tasks on `threads` threads (the caller's among them); 0, or -1
- * with w->err. */
-static int run_tasks(work *w, int threads)
-{
-    if (threads > w->ntasks)
-        threads = w->ntasks;
-    pthread_t *ids = threads > 1 ? malloc(sizeof(pthread_t) * (size_t)(threads - 1)) : NULL;
-    int started = 0;
-    while (ids && started < threads - 1 &&
-           pthread_create(&ids[started], NULL, worker_main, w) == 0)
-        started++;
-    worker_main(w);
-    for (int i = 0; i < started; i++)
-        pthread_join(ids[i], NULL);
-    free(ids);
-    return w->failed < w->ntasks ? -1 : 0;
+    return rc;
 }
 
 /* ---- candidates, plan and fit ------------------------------------------------ */
@@ -636,12 +593,10 @@ static mq_basis *candidates(const mq_host *host, const mq_germ *germs, int d, in
     return b;
 }
 
-/* How the method chooses its terms: by its name. */
+/* How the method chooses its terms: the selector its descriptor carries. */
 static mq_selector selector_of(const mq_component *component)
 {
-    return strcmp(component->name, "omp") == 0   ? MQ_SELECT_OMP
-           : strcmp(component->name, "ols") == 0 ? MQ_SELECT_ALL
-                                                 : MQ_SELECT_LARS;
+    return *(const mq_selector *)component->data;
 }
 
 /* The least number of samples for the options. */
@@ -746,12 +701,9 @@ static void *sparse_fit(const mq_component *component, const mq_value *options,
         goto fail;
     free(A);
     A = NULL;
-    work w = { &f, s, data, by_modes ? series : 0, T, options[SP_COMPRESSION].v[0],
-               s->ngroups, 0, s->ngroups, "", PTHREAD_MUTEX_INITIALIZER };
-    if (run_tasks(&w, MQ_HAS(mq_fit_data, data, threads) ? data->threads : 1) != 0) {
-        host->error(err, errlen, "%s", w.err);
+    work w = { &f, s, data, by_modes ? series : 0, T, options[SP_COMPRESSION].v[0] };
+    if (host->parallel_for(s->ngroups, do_task, &w, err, errlen) != 0)
         goto fail;
-    }
     fitter_free(&f);
     return s;
 fail:

@@ -2,7 +2,7 @@
  * sparse_pce.h - what the sparse polynomial chaos surrogates share
  * (private to plugins/surrogates/): their options and their ops. lars,
  * omp and ols differ only in how terms are chosen from the candidate basis
- * (mq_selector), which the ops read from the method's name.
+ * (mq_selector), which each method's descriptor carries as its data.
  */
 #ifndef SPARSE_PCE_H
 #define SPARSE_PCE_H

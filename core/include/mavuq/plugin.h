@@ -19,8 +19,8 @@
  *
  * A plugin needs this header alone and links nothing of libmavuq: what it
  * would call (missions, the QP solver, the eigensolver, the multirotor
- * helpers, random numbers, error messages) comes through the host services
- * table, env->host, handed to every create.
+ * helpers, random numbers, parallel loops, error messages) comes through
+ * the host services table, env->host, handed to every create.
  *
  * Versions. The descriptor records MQ_ABI_MAJOR and MQ_ABI_MINOR of the
  * header it was built with; the loader takes a plugin of its own major
@@ -48,7 +48,7 @@ extern "C" {
 #endif
 
 #define MQ_ABI_MAJOR 5
-#define MQ_ABI_MINOR 4
+#define MQ_ABI_MINOR 5
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -472,6 +472,22 @@ struct mq_host {
     /* Every input's physical value at the germ point xi (d values) into x
      * (d values). */
     void (*space_values)(const mq_space *s, const double *xi, double *x);
+
+    /* ---- minor 5: parallel loops ------------------------------------------ */
+
+    /* body(ctx, i, err, errlen) for every i in [0, n), on the host's worker
+     * threads (the caller's among them), several at once and in any order,
+     * returning when every body has: the results are the same on any
+     * number of threads when body i writes only what is i's own. Indices
+     * are handed out in increasing order; a body that returns non-zero,
+     * its reason in err (errlen bytes), stops the handing, and so does an
+     * interrupt of the host (Ctrl-C in the shell); the bodies under way
+     * end. 0 when every body ran and returned 0; else -1 with err holding
+     * the reason of the least i that failed (every index below it ran, as
+     * in a serial loop) or saying that the loop was interrupted. A loop
+     * started within a body runs serially on that body's thread. */
+    int (*parallel_for)(int n, int (*body)(void *ctx, int i, char *err, size_t errlen),
+                        void *ctx, char *err, size_t errlen);
 };
 
 /* ---- plants ------------------------------------------------------------ */
@@ -617,7 +633,8 @@ typedef struct {
      * others are scalars */
     int nseries, ntimes;
     int threads;             /* minor 2: the threads a fit may run (>= 1; more than 1 only for
-                                a method flagged MQ_SURROGATE_THREADS) */
+                                a method flagged MQ_SURROGATE_THREADS; from minor 5 a method
+                                runs its parallel parts by host->parallel_for instead) */
 } mq_fit_data;
 
 /* How a fit went, apart from its errors: what the host shows beside the
@@ -709,8 +726,11 @@ struct mq_component {
         const mq_disturbance_ops *disturbance;
         const mq_surrogate_ops *surrogate; /* minor 1 */
     } ops;
-    const void *data;  /* for components made at run time (their create reads
-                          it from the descriptor); NULL in plugins */
+    const void *data;  /* minor 5: the component's own data, which its ops read from
+                          the descriptor they receive (create, capabilities, plan, fit,
+                          load); the host never reads it. One ops table may so serve
+                          several components. Components made at run time keep theirs
+                          there too; before minor 5, NULL in plugins */
 };
 
 /* The entry function of a component: MQ_PLUGIN(id) { return &descriptor; }.

@@ -963,6 +963,10 @@ typedef enum { MQ_ENSEMBLE_COMPLETED = 0, MQ_ENSEMBLE_INTERRUPTED } mq_ensemble_
  * mq_ensemble_run returns, whatever happened. Fits after an ensemble use
  * the BLAS's threads. */
 MQ_API int mq_blas_threads(void);
+/* The flag that interrupts the host's parallel loops (the host service
+ * parallel_for): the program's Ctrl-C flag, or NULL (the default) for
+ * none. Once it is raised, a loop starts no further index and fails. */
+MQ_API void mq_parallel_interrupt(const volatile sig_atomic_t *flag);
 
 /* Refuse, before its design is made, an ensemble of n samples of spec
  * whose outputs would take more than mq_ensemble_run allows (8 GiB): its
