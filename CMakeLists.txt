@@ -120,7 +120,7 @@ add_library(mavuq SHARED
   core/thrust_adapter.c core/random.c core/family.c core/copula.c core/design.c core/sobol_directions.c core/basis.c
   core/pce.c core/sparse.c core/stats.c core/moments.c core/calibrate.c core/study.c core/surrogate.c core/result.c core/probability.c core/pick_freeze.c core/bootstrap.c core/distributions.c
   core/ensemble.c core/blas_threads.c core/study_save.c core/study_load.c core/h5_checked.c core/cluster.c
-  core/parallel.c
+  core/parallel.c core/expansion.c
   $<TARGET_OBJECTS:mavuq_builtins>
   ${CMAKE_CURRENT_BINARY_DIR}/builtins.c)
 target_include_directories(mavuq

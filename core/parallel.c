@@ -112,6 +112,11 @@ static void *run_bodies(void *arg)
     return NULL;
 }
 
+int mq_parallel_inside(void)
+{
+    return in_body;
+}
+
 int mq_parallel_for(int n, mq_parallel_body body, void *ctx, char *err, size_t errlen)
 {
     if (n <= 0)

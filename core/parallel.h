@@ -19,5 +19,7 @@ typedef int (*mq_parallel_body)(void *ctx, int i, char *err, size_t errlen);
  * interrupted. A loop started from within a body, and one that finds the
  * cores taken by the loops running, runs on its caller's thread alone. */
 int mq_parallel_for(int n, mq_parallel_body body, void *ctx, char *err, size_t errlen);
+/* True on a thread that runs a body of a parallel loop. */
+int mq_parallel_inside(void);
 
 #endif

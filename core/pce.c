@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "expansion.h"
 #include "mavuq/uq.h"
 
 /* Fitted values are formed for this many doubles' worth of outputs at a time. */
@@ -29,9 +30,6 @@ struct mq_pce {
     int size, dim, nout;
     double *coef;    /* size x nout: output k's coefficients at coef + k size */
     double *loo;     /* nout leave-one-out errors, NAN for projection */
-    int *only;       /* per term: the one dimension of nonzero degree, or -1 */
-    int *uses;       /* the dimensions of nonzero degree of term j at */
-    int *uses_start; /* uses[uses_start[j] .. uses_start[j + 1]) */
 };
 
 #define COL(M, rows, j) ((M) + (size_t)(j) * (size_t)(rows))
@@ -42,23 +40,14 @@ void mq_pce_free(mq_pce *p)
         return;
     free(p->coef);
     free(p->loo);
-    free(p->only);
-    free(p->uses);
-    free(p->uses_start);
     free(p);
 }
 
-/* An expansion of nout outputs on b with room for its coefficients and what
- * each term involves filled in; NULL with err when out of memory. */
+/* An expansion of nout outputs on b with room for its coefficients; NULL
+ * with err when out of memory. */
 static mq_pce *pce_new(const mq_basis *b, int nout, mq_error *err)
 {
     int P = mq_basis_size(b), d = mq_basis_dim(b);
-    size_t nonzero = 0;
-    for (int j = 0; j < P; j++) {
-        const int *alpha = mq_basis_term(b, j);
-        for (int k = 0; k < d; k++)
-            nonzero += alpha[k] > 0;
-    }
     mq_pce *p = calloc(1, sizeof *p);
     if (p) {
         p->basis = b;
@@ -67,26 +56,13 @@ static mq_pce *pce_new(const mq_basis *b, int nout, mq_error *err)
         p->nout = nout;
         p->coef = malloc(sizeof(double) * (size_t)P * (size_t)nout);
         p->loo = malloc(sizeof(double) * (size_t)nout);
-        p->only = malloc(sizeof(int) * (size_t)P);
-        p->uses = malloc(sizeof(int) * (nonzero > 0 ? nonzero : 1));
-        p->uses_start = malloc(sizeof(int) * ((size_t)P + 1));
     }
-    if (!p || !p->coef || !p->loo || !p->only || !p->uses || !p->uses_start) {
+    if (!p || !p->coef || !p->loo) {
         mq_pce_free(p);
         mq_error_set(err, MQ_ERR_NOMEM,
                      "outputs: out of memory for %d outputs of %d coefficients", nout, P);
         return NULL;
     }
-    int at = 0;
-    for (int j = 0; j < P; j++) {
-        const int *alpha = mq_basis_term(b, j);
-        p->uses_start[j] = at;
-        for (int k = 0; k < d; k++)
-            if (alpha[k] > 0)
-                p->uses[at++] = k;
-        p->only[j] = at - p->uses_start[j] == 1 ? p->uses[at - 1] : -1;
-    }
-    p->uses_start[P] = at;
     return p;
 }
 
@@ -394,35 +370,32 @@ const double *mq_pce_coefficients(const mq_pce *p, int k)
     return COL(p->coef, p->size, k);
 }
 
+/* Output k of p as an expansion: the basis's terms and k's coefficients. */
+static mq_expansion output_expansion(const mq_pce *p, int k)
+{
+    return (mq_expansion){ p->size, p->dim, mq_basis_term(p->basis, 0), COL(p->coef, p->size, k) };
+}
+
 double mq_pce_mean(const mq_pce *p, int k)
 {
-    return COL(p->coef, p->size, k)[0];
+    mq_expansion e = output_expansion(p, k);
+    double mean, var;
+    mq_expansion_moments(&e, &mean, &var);
+    return mean;
 }
 
 double mq_pce_variance(const mq_pce *p, int k)
 {
-    const double *c = COL(p->coef, p->size, k);
-    double var = 0;
-    for (int j = 1; j < p->size; j++)
-        var += c[j] * c[j];
+    mq_expansion e = output_expansion(p, k);
+    double mean, var;
+    mq_expansion_moments(&e, &mean, &var);
     return var;
 }
 
 void mq_pce_sobol(const mq_pce *p, int k, double *first, double *total)
 {
-    const double *c = COL(p->coef, p->size, k);
-    double var = mq_pce_variance(p, k);
-    for (int m = 0; m < p->dim; m++)
-        first[m] = total[m] = 0;
-    if (!(var > 0))
-        return;
-    for (int j = 1; j < p->size; j++) {
-        double share = c[j] * c[j] / var;
-        if (p->only[j] >= 0)
-            first[p->only[j]] += share;
-        for (int u = p->uses_start[j]; u < p->uses_start[j + 1]; u++)
-            total[p->uses[u]] += share;
-    }
+    mq_expansion e = output_expansion(p, k);
+    mq_expansion_sobol(&e, &(mq_sobol_shares){ .first = first, .total = total });
 }
 
 double mq_pce_loo(const mq_pce *p, int k)

@@ -1,10 +1,11 @@
 /*
  * surrogate.c - surrogate methods fitted to a study, through their ops,
  * and the generic defaults of the ops a method leaves out: moments and
- * Sobol indices estimated from quasi-random draws of the surrogate, a
- * validation error by 10-fold cross-validation. The draws and the cross-validation are made
- * when first needed and kept; a surrogate is queried by one thread at a
- * time. What a method answers is checked before it is passed on: its
+ * Sobol indices from the coefficients of the method's expansion when it
+ * gives one (expansion.c), else estimated from quasi-random draws of the
+ * surrogate, a validation error by 10-fold cross-validation. The draws and
+ * the cross-validation are made when first needed and kept; a surrogate
+ * is queried by one thread at a time. What a method answers is checked before it is passed on: its
  * values finite wherever they are drawn, its moments and Sobol indices
  * within the values they can take, its expansion (checked once, after the
  * fit or the load, and kept) within the caps below, its saved bytes
@@ -19,9 +20,11 @@
 
 #include "blas_threads.h"
 #include "bootstrap.h"
+#include "expansion.h"
 #include "instance.h"
 #include "mavuq/uq.h"
 #include "message.h"
+#include "parallel.h"
 
 enum { FOLDS = 10 };
 /* The most terms of an expansion, and the highest degree of a germ in a
@@ -45,13 +48,6 @@ static const double ROUNDING = 1e-12;
  * warned about. */
 static const double EXCESS_SE = 5;
 
-/* An output's expansion as the method gave it, once checked. */
-typedef struct {
-    int P;
-    const int *degrees;
-    const double *coefficients;
-} expansion_terms;
-
 struct mq_surrogate {
     const mq_component *method;
     const mq_surrogate_ops *ops;
@@ -64,11 +60,45 @@ struct mq_surrogate {
     double *pairs;      /* MQ_SURROGATE_DRAWS / 2 points of 2d germs, for the default Sobol */
     double *validation; /* nout errors: the method's own, checked, or the default
                            cross-validation's */
-    expansion_terms *terms; /* nout expansions, checked (NULL: the method has none) */
+    mq_expansion *terms; /* nout expansions as the method gave them, checked (NULL: the
+                            method has none) */
 };
 
 /* The op `member` of the method's table, or NULL. */
 #define OP(s, member) MQ_OPTIONAL(mq_surrogate_ops, (s)->ops, member)
+
+/* Output k's kept expansion, or NULL when the method gives none. */
+static const mq_expansion *kept_expansion(const mq_surrogate *s, int k)
+{
+    return s->terms ? &s->terms[k] : NULL;
+}
+
+/* The mean and variance of output k of self, a fitted instance of s's
+ * method whose expansion of that output is e (NULL: none): by the
+ * method's own op, else from e's coefficients. 0, or -1 when neither gives
+ * them (nothing written). Unchecked. */
+static int exact_moments(const mq_surrogate *s, void *self, int k, const mq_expansion *e,
+                         double *mean, double *var)
+{
+    void (*moments)(void *, int, double *, double *) = OP(s, moments);
+    if (moments)
+        moments(self, k, mean, var);
+    else if (e)
+        mq_expansion_moments(e, mean, var);
+    return moments || e ? 0 : -1;
+}
+
+/* The same for the first and total Sobol indices (d each). */
+static int exact_sobol(const mq_surrogate *s, void *self, int k, const mq_expansion *e,
+                       double *first, double *total)
+{
+    void (*sobol)(void *, int, double *, double *) = OP(s, sobol);
+    if (sobol)
+        sobol(self, k, first, total);
+    else if (e)
+        mq_expansion_sobol(e, &(mq_sobol_shares){ .first = first, .total = total });
+    return sobol || e ? 0 : -1;
+}
 
 /* The done samples of study, as a fit takes them: the points (n x d), the
  * outputs column-major, the weights; `keep` (may be NULL) keeps sample i
@@ -190,7 +220,8 @@ static void *fit_with(const mq_surrogate *s, fit_input *in, mq_fit_report *repor
     in->data.germs = germs;
     char msg[MQ_ERRMSG_SIZE] = "";
     int blas = 0;
-    if (s->ops->flags & MQ_SURROGATE_THREADS) { /* its threads, one per core, are the parallelism */
+    if ((s->ops->flags & MQ_SURROGATE_THREADS) && !mq_parallel_inside()) {
+        /* its threads, one per core, are the parallelism */
         long cores = sysconf(_SC_NPROCESSORS_ONLN);
         in->data.threads = cores > 1 ? (int)cores : 1;
         blas = mq_blas_threads_set(1);
@@ -236,17 +267,17 @@ static void output_name(const mq_study *study, int o, char *buf, size_t len)
  * leave-one-out error, measured at the samples, cannot see. */
 static void check_variance(mq_surrogate *s, const fit_input *in)
 {
-    void (*moments)(void *, int, double *, double *) = OP(s, moments);
     int n = in->data.n;
-    if (!moments || s->report.warning[0] || n < 10 || in->data.w)
+    double mean, var;
+    if (exact_moments(s, s->self, 0, kept_expansion(s, 0), &mean, &var) != 0 ||
+        s->report.warning[0] || n < 10 || in->data.w)
         return;
     int count = 0, worst = -1;
     double worst_ratio = 0;
     for (int o = 0; o < s->nout; o++) {
         mq_sample_stats st;
         mq_sample_stats_compute(in->y + (size_t)o * (size_t)n, n, &st);
-        double mean, var;
-        moments(s->self, o, &mean, &var);
+        exact_moments(s, s->self, o, kept_expansion(s, o), &mean, &var);
         if (var - st.var > EXCESS_SE * st.se_var && st.var > 0) {
             count++;
             if (var / st.var > worst_ratio) {
@@ -395,7 +426,8 @@ static mq_errcode keep_expansions(mq_surrogate *s, mq_error *err)
         return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
     mq_errcode rc = MQ_OK;
     for (int o = 0; rc == MQ_OK && o < s->nout; o++) {
-        expansion_terms *t = &s->terms[o];
+        mq_expansion *t = &s->terms[o];
+        t->d = s->d;
         t->P = expansion(s->self, o, &t->degrees, &t->coefficients);
         int none = s->terms[0].P == -1;
         if (o > 0 && (t->P == -1) != none)
@@ -566,12 +598,9 @@ static const double *draws(mq_surrogate *s)
 mq_errcode mq_surrogate_moments(mq_surrogate *s, int k, double *mean, double *var,
                                 mq_error *err)
 {
-    void (*moments)(void *, int, double *, double *) = OP(s, moments);
     *mean = *var = NAN; /* refused unless the method writes them */
-    if (moments) {
-        moments(s->self, k, mean, var);
+    if (exact_moments(s, s->self, k, kept_expansion(s, k), mean, var) == 0)
         return check_moments(s, k, mean, var, err);
-    }
     const double *xi = draws(s);
     double *y = xi ? malloc(sizeof(double) * MQ_SURROGATE_DRAWS) : NULL;
     if (!y)
@@ -638,13 +667,11 @@ static mq_errcode sobol_by_draws(mq_surrogate *s, int k, double *first, double *
 mq_errcode mq_surrogate_sobol(mq_surrogate *s, int k, double *first, double *total,
                               mq_error *err)
 {
-    void (*sobol)(void *, int, double *, double *) = OP(s, sobol);
-    if (!sobol)
-        return sobol_by_draws(s, k, first, total, err);
     for (int i = 0; i < s->d; i++)
         first[i] = total[i] = NAN; /* refused unless the method writes them */
-    sobol(s->self, k, first, total);
-    return check_indices(s, k, first, total, err);
+    if (exact_sobol(s, s->self, k, kept_expansion(s, k), first, total) == 0)
+        return check_indices(s, k, first, total, err);
+    return sobol_by_draws(s, k, first, total, err);
 }
 
 int mq_surrogate_validation_is_own(const mq_surrogate *s)
@@ -735,72 +762,115 @@ int mq_surrogate_expansion(const mq_surrogate *s, int k, const int **degrees,
 
 int mq_surrogate_sobol2(const mq_surrogate *s, int k, double *second)
 {
-    const int *deg;
-    const double *c;
-    int P = mq_surrogate_expansion(s, k, &deg, &c), d = s->d;
-    if (P < 0)
+    if (!s->terms)
         return -1;
-    memset(second, 0, sizeof(double) * (size_t)d * (size_t)d);
-    double var = 0;
-    for (int j = 0; j < P; j++) {
-        const int *a = deg + (size_t)j * (size_t)d;
-        int used = 0, first = -1, other = -1;
-        for (int i = 0; i < d; i++)
-            if (a[i] > 0) {
-                used++;
-                if (first < 0)
-                    first = i;
-                else
-                    other = i;
-            }
-        if (used == 0)
-            continue;
-        var += c[j] * c[j];
-        if (used == 2) {
-            second[(size_t)first * (size_t)d + (size_t)other] += c[j] * c[j];
-            second[(size_t)other * (size_t)d + (size_t)first] += c[j] * c[j];
-        }
-    }
-    for (int i = 0; i < d * d; i++)
-        second[i] = var > 0 ? second[i] / var : 0;
+    mq_expansion_sobol(&s->terms[k], &(mq_sobol_shares){ .second = second });
     return 0;
 }
 
 int mq_surrogate_sobol_group(const mq_surrogate *s, int k, const unsigned char *member,
                              double *closed, double *total)
 {
-    const int *deg;
-    const double *c;
-    int P = mq_surrogate_expansion(s, k, &deg, &c), d = s->d;
-    if (P < 0)
+    if (!s->terms)
         return -1;
-    double var = 0, inside = 0, touching = 0;
-    for (int j = 0; j < P; j++) {
-        const int *a = deg + (size_t)j * (size_t)d;
-        int in = 0, out = 0;
-        for (int i = 0; i < d; i++) {
-            in += a[i] > 0 && member[i];
-            out += a[i] > 0 && !member[i];
-        }
-        if (in + out == 0)
-            continue;
-        var += c[j] * c[j];
-        inside += out == 0 ? c[j] * c[j] : 0;
-        touching += in > 0 ? c[j] * c[j] : 0;
-    }
-    *closed = var > 0 ? inside / var : 0;
-    *total = var > 0 ? touching / var : 0;
+    mq_expansion_sobol(&s->terms[k], &(mq_sobol_shares){ .member = member, .closed = closed,
+                                                         .touching = total });
     return 0;
+}
+
+/* What the replicates of a bootstrap share: the done samples, the output
+ * k, and where each writes its estimates (est, nv columns of `replicates`)
+ * and the code of its error (codes). */
+typedef struct {
+    const mq_surrogate *s;
+    const fit_input *all;
+    int k, replicates, nv;
+    uint64_t seed;
+    double *est;
+    mq_errcode *codes;
+} bootstrap_work;
+
+/* The mean, variance and Sobol indices of output 0 of self, a refit of
+ * s's method to output k, into v (2 + 2d values): by the method's own ops,
+ * else from the refit's expansion (checked as a fit's); checked as the
+ * fit's answers are. */
+static mq_errcode refit_answers(const mq_surrogate *s, void *self, int k, double *v,
+                                mq_error *err)
+{
+    int d = s->d;
+    mq_expansion e = { -1, d, NULL, NULL };
+    mq_errcode rc = MQ_OK;
+    int (*expansion)(void *, int, const int **, const double **) = OP(s, expansion);
+    if (!OP(s, moments) || !OP(s, sobol)) { /* the fit's answers came from its expansion */
+        e.P = expansion(self, 0, &e.degrees, &e.coefficients);
+        rc = e.P == -1 ? refuse(s, k, "no expansion (-1) of a refit", "an expansion, as of "
+                                "the fit", err)
+                       : check_expansion(s, k, e.P, e.degrees, e.coefficients, err);
+    }
+    for (int m = 0; m < 2 + 2 * d; m++)
+        v[m] = NAN; /* refused unless written */
+    if (rc == MQ_OK) {
+        exact_moments(s, self, 0, &e, &v[0], &v[1]);
+        exact_sobol(s, self, 0, &e, v + 2, v + 2 + d);
+        rc = check_moments(s, k, &v[0], &v[1], err);
+    }
+    return rc == MQ_OK ? check_indices(s, k, v + 2, v + 2 + d, err) : rc;
+}
+
+/* Replicate b of the bootstrap ctx (a body of mq_parallel_for): the
+ * method refitted to a resampling of the done samples, its answers
+ * written to its place; 0, or -1 with msg. */
+static int replicate(void *ctx, int b, char *msg, size_t len)
+{
+    const bootstrap_work *w = ctx;
+    const mq_surrogate *s = w->s;
+    int n = w->all->data.n, d = s->d;
+    fit_input one = *w->all;
+    one.xi = malloc(sizeof(double) * (size_t)n * (size_t)(d > 0 ? d : 1));
+    one.y = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    double *v = malloc(sizeof(double) * (size_t)w->nv);
+    mq_error err;
+    mq_errcode rc = !one.xi || !one.y || !v ? mq_error_set(&err, MQ_ERR_NOMEM, "out of memory")
+                                            : MQ_OK;
+    const double *y = w->all->y + (size_t)w->k * (size_t)n;
+    for (int j = 0; rc == MQ_OK && j < n; j++) { /* row j: a done sample drawn at random */
+        int r = mq_bootstrap_row(w->seed, b, j, n);
+        memcpy(one.xi + (size_t)j * (size_t)d, w->all->xi + (size_t)r * (size_t)d,
+               sizeof(double) * (size_t)d);
+        one.y[j] = y[r];
+    }
+    one.data.xi = one.xi;
+    one.data.y = one.y;
+    one.data.nout = 1;
+    one.data.nseries = one.data.ntimes = 0;
+    mq_fit_report report = { sizeof report, NAN, "" };
+    void *self = rc == MQ_OK ? fit_with(s, &one, &report, &err) : NULL;
+    if (rc == MQ_OK && !self)
+        rc = MQ_ERR_INVALID;
+    if (self) {
+        rc = refit_answers(s, self, w->k, v, &err);
+        void (*destroy)(void *) = OP(s, destroy);
+        if (destroy)
+            destroy(self);
+    }
+    for (int m = 0; rc == MQ_OK && m < w->nv; m++)
+        w->est[(size_t)m * (size_t)w->replicates + (size_t)b] = v[m];
+    w->codes[b] = rc;
+    if (rc != MQ_OK)
+        snprintf(msg, len, "%s", err.msg);
+    free(one.xi);
+    free(one.y);
+    free(v);
+    return rc == MQ_OK ? 0 : -1;
 }
 
 mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double level,
                                   uint64_t seed, double *lo, double *hi, mq_error *err)
 {
-    void (*moments)(void *, int, double *, double *) = OP(s, moments);
-    void (*sobol)(void *, int, double *, double *) = OP(s, sobol);
-    if (!moments || !sobol)
+    if ((!OP(s, moments) || !OP(s, sobol)) && !s->terms)
         return mq_error_set(err, MQ_ERR_INVALID, "bootstrap: method '%s' gives no moments and "
-                            "Sobol indices of its own to refit", s->method->name);
+                            "Sobol indices to refit, of its own or from an expansion",
+                            s->method->name);
     if (mq_study_weights(s->study))
         return mq_error_set(err, MQ_ERR_INVALID, "bootstrap: a quadrature's nodes cannot be "
                             "resampled (fit a sampling design)");
@@ -811,43 +881,20 @@ mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double
     rc = fit_input_make(s->study, NULL, &all, err);
     if (rc != MQ_OK)
         return rc;
-    int n = all.data.n, d = s->d, nv = 2 + 2 * d;
-    fit_input one = all;
-    one.xi = malloc(sizeof(double) * (size_t)n * (size_t)(d > 0 ? d : 1));
-    one.y = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    int d = s->d, nv = 2 + 2 * d;
     double *est = malloc(sizeof(double) * (size_t)replicates * (size_t)nv);
     double *v = malloc(sizeof(double) * (size_t)nv);
-    if (!one.xi || !one.y || !est || !v)
+    mq_errcode *codes = calloc((size_t)replicates, sizeof *codes);
+    if (!est || !v || !codes)
         rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-    const double *y = all.y + (size_t)k * (size_t)n;
-    for (int b = 0; rc == MQ_OK && b < replicates; b++) {
-        for (int j = 0; j < n; j++) { /* row j of the replicate: a done sample drawn at random */
-            int r = mq_bootstrap_row(seed, b, j, n);
-            memcpy(one.xi + (size_t)j * (size_t)d, all.xi + (size_t)r * (size_t)d,
-                   sizeof(double) * (size_t)d);
-            one.y[j] = y[r];
-        }
-        one.data = all.data;
-        one.data.xi = one.xi;
-        one.data.y = one.y;
-        one.data.nout = 1;
-        one.data.nseries = one.data.ntimes = 0;
-        mq_fit_report report = { sizeof report, NAN, "" };
-        void *self = fit_with(s, &one, &report, err);
-        if (!self) {
-            rc = MQ_ERR_INVALID;
-            break;
-        }
-        moments(self, 0, &v[0], &v[1]);
-        sobol(self, 0, v + 2, v + 2 + d);
-        rc = check_moments(s, k, &v[0], &v[1], err);
-        if (rc == MQ_OK)
-            rc = check_indices(s, k, v + 2, v + 2 + d, err);
-        void (*destroy)(void *) = OP(s, destroy);
-        if (destroy)
-            destroy(self);
-        for (int m = 0; m < nv; m++)
-            est[(size_t)m * (size_t)replicates + (size_t)b] = v[m];
+    /* the replicates on the host's threads, each writing its own estimates */
+    bootstrap_work w = { s, &all, k, replicates, nv, seed, est, codes };
+    char msg[MQ_ERRMSG_SIZE];
+    if (rc == MQ_OK && mq_parallel_for(replicates, replicate, &w, msg, sizeof msg) != 0) {
+        int b = 0; /* the first replicate that failed, whose message msg is */
+        while (b < replicates && codes[b] == MQ_OK)
+            b++;
+        rc = mq_error_set(err, b < replicates ? codes[b] : MQ_ERR_INVALID, "%s", msg);
     }
     /* the basic bootstrap, 2 theta - the replicates' upper and lower
      * quantiles: shares of the variance are sums of squared coefficients,
@@ -876,8 +923,7 @@ mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double
     }
     free(est);
     free(v);
-    free(one.xi);
-    free(one.y);
+    free(codes);
     fit_input_free(&all);
     return rc;
 }

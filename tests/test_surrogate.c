@@ -13,6 +13,7 @@
  * it.
  */
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -405,6 +406,95 @@ static void test_defaults(void)
     mq_params_free(opt);
 }
 
+/* ---- a surrogate with an expansion and no moments or Sobol ops ------------ */
+
+/* The fits of the probe below. */
+static atomic_int probe_fits;
+
+/* linear_fit, counted. */
+static void *probe_fit(const mq_component *component, const mq_value *options,
+                       const mq_fit_data *data, mq_fit_report *report, char *err, size_t errlen)
+{
+    atomic_fetch_add(&probe_fits, 1);
+    return linear_fit(component, options, data, report, err, errlen);
+}
+
+/* The degrees of the terms 1, xi_1, ..., xi_d (d = LINEAR_D). */
+static const int linear_degrees[LINEAR_D + 1][LINEAR_D] = { { 0, 0, 0 }, { 1, 0, 0 },
+                                                            { 0, 1, 0 }, { 0, 0, 1 } };
+
+/* The linear surface in normal germs is its expansion on the orthonormal
+ * Hermite polynomials He_0 = 1 and He_1(xi) = xi. */
+static int linear_expansion(void *self, int k, const int **degrees, const double **coefficients)
+{
+    const linear *l = self;
+    *degrees = &linear_degrees[0][0];
+    *coefficients = l->c[k];
+    return LINEAR_D + 1;
+}
+
+static const mq_surrogate_ops probe_ops = {
+    .size = sizeof probe_ops, .family = "linear", .fit = probe_fit, .destroy = free,
+    .eval = linear_eval, .expansion = linear_expansion,
+};
+
+static const mq_component probe_component = {
+    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_SURROGATE, "linear_expansion", "0.1",
+    "test: a linear surface with its expansion, no moments or Sobol ops",
+    { NULL, 0, NULL, 0 }, { .surrogate = &probe_ops }, NULL,
+};
+
+/* The moments and Sobol indices of a method that gives an expansion and no
+ * moments or Sobol ops are the host's from the coefficients: for the exact
+ * linear output 3 + 2 x1 - x2 + 0.5 x3 of N(0, 1) inputs, the mean 3, the
+ * variance 5.25 and the indices b_k^2 / 5.25 (no interaction), bootstrap
+ * intervals too (every refit is the same line). */
+static void test_expansion_defaults(void)
+{
+    mq_error err;
+    mq_germ germs[LINEAR_D];
+    mq_design d;
+    mq_study *study = normal_study(60, 5, wiggly, germs, &d);
+    mq_params *opt = mq_params_new(&probe_component.schema);
+    mq_surrogate *s = mq_surrogate_fit(&probe_component, opt, study, &err);
+    CHECK(s != NULL, "%s", err.msg);
+    double mean, var, S[LINEAR_D], ST[LINEAR_D], S2[LINEAR_D * LINEAR_D], closed, total;
+    CHECK(mq_surrogate_moments(s, 0, &mean, &var, &err) == MQ_OK, "%s", err.msg);
+    CHECK_NEAR(mean, 3, 1e-12);
+    CHECK_NEAR(var, 5.25, 1e-12);
+    CHECK(mq_surrogate_sobol(s, 0, S, ST, &err) == MQ_OK, "%s", err.msg);
+    CHECK(mq_surrogate_sobol2(s, 0, S2) == 0, "second-order indices of an expansion");
+    unsigned char first_two[LINEAR_D] = { 1, 1, 0 };
+    CHECK(mq_surrogate_sobol_group(s, 0, first_two, &closed, &total) == 0, "group indices");
+    for (int k = 0; k < LINEAR_D; k++) {
+        CHECK_NEAR(S[k], lin_b[k] * lin_b[k] / 5.25, 1e-12);
+        CHECK(S[k] == ST[k], "input %d: a first-order index %.17g, total %.17g, of a sum of "
+              "single-germ terms", k + 1, S[k], ST[k]);
+        for (int j = 0; j < LINEAR_D; j++)
+            CHECK(S2[k * LINEAR_D + j] == 0, "second-order index (%d, %d): %g", k, j,
+                  S2[k * LINEAR_D + j]);
+    }
+    CHECK_NEAR(closed, 5.0 / 5.25, 1e-12);
+    CHECK(closed == total, "the group of inputs 1 and 2: closed %.17g, total %.17g", closed,
+          total);
+    /* the cross-validation refits (no validation op) and the bootstrap's */
+    CHECK(mq_surrogate_validation(s, 0) < 1e-20, "cross-validation of an exact fit");
+    double lo[2 + 2 * LINEAR_D], hi[2 + 2 * LINEAR_D];
+    CHECK(mq_surrogate_bootstrap(s, 0, 20, 0.9, 1, lo, hi, &err) == MQ_OK, "%s", err.msg);
+    CHECK_NEAR(lo[0], 3, 1e-9);
+    CHECK_NEAR(hi[0], 3, 1e-9);
+    CHECK_NEAR(lo[1], 5.25, 1e-9);
+    CHECK_NEAR(hi[2 + LINEAR_D], lin_b[0] * lin_b[0] / 5.25, 1e-9);
+    CHECK(probe_fits == 1 + 10 + 20, "fits %d: expected the fit, 10 folds and 20 replicates",
+          (int)probe_fits);
+    printf("expansion defaults: mean %.15g, variance %.15g, S1 %.15g in %d fits\n", mean, var,
+           S[0], (int)probe_fits);
+    mq_surrogate_free(s);
+    mq_params_free(opt);
+    mq_study_free(study);
+    mq_design_free(&d);
+}
+
 /* ---- the example surrogate ------------------------------------------------ */
 
 /* 1 + 2 x1 - x2 + 0.5 x1^2 + 0.3 x1 x2 - 0.2 x2^2 + x3^2 in the germs. */
@@ -708,6 +798,7 @@ int main(void)
     test_same_as_engine();
     test_sparse_saved();
     test_defaults();
+    test_expansion_defaults();
     test_refused_answers();
     test_example(reg, QUADRATIC_PLUGIN, MQ_ABI_MINOR);
     /* the same example built against the header of ABI 5.1, which knew no

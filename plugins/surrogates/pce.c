@@ -1,7 +1,8 @@
 /*
  * pce.c - the ops the polynomial chaos surrogates share: bases of order
- * `order` with the hyperbolic truncation q, and the moments, Sobol
- * indices, leave-one-out errors and values of the host's expansions.
+ * `order` with the hyperbolic truncation q, and the expansions,
+ * leave-one-out errors and values of the host's expansions (their moments
+ * and Sobol indices are the host's defaults from the expansion).
  *
  * Saved bytes: the tag "mavuq-pce 1\n" (16 bytes), then doubles in the
  * host's byte order: d, nout, the number of terms P, the P x nout
@@ -143,19 +144,6 @@ void pce_eval(void *self, int n, const double *xi, int k0, int nk, double *out)
     }
     free(psi);
     free(c);
-}
-
-void pce_moments(void *self, int k, double *mean, double *var)
-{
-    const pce_fit *f = self;
-    *mean = f->host->pce_mean(f->pce, k);
-    *var = f->host->pce_variance(f->pce, k);
-}
-
-void pce_sobol(void *self, int k, double *first, double *total)
-{
-    const pce_fit *f = self;
-    f->host->pce_sobol(f->pce, k, first, total);
 }
 
 double pce_validation(void *self, int k)

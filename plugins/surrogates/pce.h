@@ -35,8 +35,6 @@ int pce_terms(const mq_host *host, const mq_value *options, int d, const mq_germ
 /* The ops both share. */
 void pce_destroy(void *self);
 void pce_eval(void *self, int n, const double *xi, int k0, int nk, double *out);
-void pce_moments(void *self, int k, double *mean, double *var);
-void pce_sobol(void *self, int k, double *first, double *total);
 double pce_validation(void *self, int k);
 int pce_expansion(void *self, int k, const int **degrees, const double **coefficients);
 size_t pce_save(void *self, void *buf, size_t cap);

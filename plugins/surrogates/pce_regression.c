@@ -3,7 +3,8 @@
  * (DESIGN section 6): every term of the basis of total degree `order`
  * (hyperbolic truncation `truncation`) fitted to the done samples by one QR
  * of the design matrix for all outputs; moments and Sobol indices from the
- * coefficients, the leave-one-out error from the hat matrix. It needs at
+ * coefficients (by the host, from the expansion), the leave-one-out error
+ * from the hat matrix. It needs at
  * least as many samples as terms, and warns when the design matrix is
  * ill-conditioned. On a quadrature design it fits the points by least
  * squares, ignoring the weights.
@@ -62,8 +63,6 @@ static const mq_surrogate_ops ops = {
     .fit = fit,
     .destroy = pce_destroy,
     .eval = pce_eval,
-    .moments = pce_moments,
-    .sobol = pce_sobol,
     .validation = pce_validation,
     .expansion = pce_expansion,
     .save = pce_save,

@@ -24,7 +24,8 @@
  * sum_i V_ti z_i(xi), so its coefficients are mu(t) e_0 + sd(t) sum_i V_ti
  * c_i on the union of the modes' terms: means, variances (with every cross
  * term between modes: var(t) = sd(t)^2 sum_ij V_ti V_tj sum_k c_ik c_jk)
- * and Sobol indices follow from them exactly. The leave-one-out error at t
+ * and Sobol indices follow from them exactly (the host's, from the
+ * expansion). The leave-one-out error at t
  * is the mean square of the recombined residuals, sum_i V_ti r_i (r_i mode
  * i's leave-one-out residuals, corrected) plus the part of the modes left
  * out, over the variance of the samples at t. A time at which every sample
@@ -173,45 +174,6 @@ static const group *output(const sparse *s, int k, const double **c)
     const group *g = &s->groups[s->group_of[k]];
     *c = g->coef + (size_t)(k - g->first) * (size_t)g->nterms;
     return g;
-}
-
-static void sparse_moments(void *self, int k, double *mean, double *var)
-{
-    const double *c;
-    const group *g = output(self, k, &c);
-    *mean = 0;
-    *var = 0;
-    for (int u = 0; u < g->nterms; u++) {
-        if (g->col[u] == 0)
-            *mean = c[u];
-        else
-            *var += c[u] * c[u];
-    }
-}
-
-static void sparse_sobol(void *self, int k, double *first, double *total)
-{
-    const sparse *s = self;
-    const double *c;
-    const group *g = output(s, k, &c);
-    double mean, var;
-    sparse_moments(self, k, &mean, &var);
-    for (int m = 0; m < s->d; m++)
-        first[m] = total[m] = 0;
-    if (!(var > 0))
-        return;
-    for (int u = 0; u < g->nterms; u++) {
-        const int *alpha = g->alpha + (size_t)u * (size_t)s->d;
-        int used = 0, last = -1;
-        for (int m = 0; m < s->d; m++)
-            if (alpha[m] > 0) {
-                used++;
-                last = m;
-                total[m] += c[u] * c[u] / var;
-            }
-        if (used == 1)
-            first[last] += c[u] * c[u] / var;
-    }
 }
 
 static double sparse_validation(void *self, int k)
@@ -907,8 +869,6 @@ const mq_surrogate_ops sparse_ops = {
     .fit = sparse_fit,
     .destroy = sparse_destroy,
     .eval = sparse_eval,
-    .moments = sparse_moments,
-    .sobol = sparse_sobol,
     .validation = sparse_validation,
     .expansion = sparse_expansion,
     .save = sparse_save,

@@ -680,18 +680,21 @@ typedef struct {
     /* Required: outputs k0 .. k0 + nk - 1 at the n points xi (n x d,
      * row-major) into out, column-major n x nk: out[j n + i]. */
     void (*eval)(void *self, int n, const double *xi, int k0, int nk, double *out);
-    /* Optional: mean and variance of output k (default: from draws of
-     * eval). */
+    /* Optional: mean and variance of output k (default: from the
+     * coefficients of its expansion when the method gives one, else from
+     * draws of eval). */
     void (*moments)(void *self, int k, double *mean, double *var);
     /* Optional: first-order and total Sobol indices of output k, d each,
-     * zeros when it does not vary (default: pick-freeze estimates from
+     * zeros when it does not vary (default: from the coefficients of its
+     * expansion when the method gives one, else pick-freeze estimates from
      * draws of eval). */
     void (*sobol)(void *self, int k, double *first, double *total);
     /* Optional: a validation error of output k, relative to its variance
      * (default: 10-fold cross-validation by refits). */
     double (*validation)(void *self, int k);
     /* Optional: output k as an expansion on an orthonormal polynomial
-     * basis: its number of terms, with their degrees (d per term, term
+     * basis (products of the germs' orthonormal polynomials, each term
+     * once): its number of terms, with their degrees (d per term, term
      * after term) and coefficients (default: none, -1). */
     int (*expansion)(void *self, int k, const int **degrees, const double **coefficients);
     /* Optional: the bytes of the fitted surrogate into buf (cap bytes; NULL

@@ -588,11 +588,13 @@ MQ_API void mq_study_set_moments(mq_study *s, int folded, const mq_moments *m);
 
 /* A surrogate fitted by a component of kind MQ_KIND_SURROGATE (its ops in
  * <mavuq/plugin.h>). The wrappers below give the defaults of the ops a
- * method leaves out: moments from MQ_SURROGATE_DRAWS quasi-random draws of
- * the surrogate (a scrambled Halton sequence in the germs; random draws
- * beyond 100 dimensions), Sobol indices by pick-freeze estimates (Saltelli
- * 2010, centred, for the first order, Jansen 1999 for the total) from
- * MQ_SURROGATE_DRAWS / 2 quasi-random pairs of points, and a validation
+ * method leaves out: moments and Sobol indices from the coefficients of
+ * its expansion when it gives one; else moments from MQ_SURROGATE_DRAWS
+ * quasi-random draws of the surrogate (a scrambled Halton sequence in the
+ * germs; random draws beyond 100 dimensions), Sobol indices by
+ * pick-freeze estimates (Saltelli 2010, centred, for the first order,
+ * Jansen 1999 for the total) from MQ_SURROGATE_DRAWS / 2 quasi-random
+ * pairs of points; and a validation
  * error by 10-fold cross-validation (refits on nine tenths of the samples,
  * in sample order i mod 10, predicting the tenth; NAN on a quadrature
  * design or below 10 samples). */
@@ -672,9 +674,11 @@ MQ_API int mq_surrogate_sobol_group(const mq_surrogate *s, int k, const unsigned
  * the method refitted to `replicates` resamplings of the done samples
  * (seeded), with its options, on that output alone; the basic bootstrap
  * (2 theta minus the replicates' quantiles), which takes out the upward
- * bias of squared coefficients, clipped to [0, 1] for an index. Refused for a
- * quadrature (its nodes are not a sample) and for a method without
- * moments and Sobol ops of its own. */
+ * bias of squared coefficients, clipped to [0, 1] for an index. The
+ * replicates are refitted on the host's threads, each from its own
+ * resampling: the same intervals on any number of them. Refused for a
+ * quadrature (its nodes are not a sample) and for a method that gives
+ * neither moments and Sobol ops of its own nor an expansion. */
 MQ_API mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double level,
                                          uint64_t seed, double *lo, double *hi, mq_error *err);
 /* How many compressed modes output k was recombined from (0: fitted by
