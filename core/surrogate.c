@@ -208,7 +208,9 @@ static mq_surrogate *surrogate_new(const mq_component *method, const mq_params *
     return s;
 }
 
-/* Fit s's method to in; the fitted instance, or NULL with err. */
+/* Fit s's method to in; the fitted instance, or NULL with err. Every fit
+ * goes through here (the first, the refits of r:refit, of the
+ * cross-validation and of the bootstrap), with the BLAS on one thread. */
 static void *fit_with(const mq_surrogate *s, fit_input *in, mq_fit_report *report,
                       mq_error *err)
 {
@@ -219,17 +221,14 @@ static void *fit_with(const mq_surrogate *s, fit_input *in, mq_fit_report *repor
     }
     in->data.germs = germs;
     char msg[MQ_ERRMSG_SIZE] = "";
-    int blas = 0;
     if ((s->ops->flags & MQ_SURROGATE_THREADS) && !mq_parallel_inside()) {
-        /* its threads, one per core, are the parallelism */
-        long cores = sysconf(_SC_NPROCESSORS_ONLN);
+        long cores = sysconf(_SC_NPROCESSORS_ONLN); /* threads of its own, one per core */
         in->data.threads = cores > 1 ? (int)cores : 1;
-        blas = mq_blas_threads_set(1);
     }
+    mq_blas_serial_begin(); /* every fit's policy: see mq_blas_threads */
     void *self = s->ops->fit(s->method, mq_params_values(s->options), &in->data, report, msg,
                              sizeof msg);
-    if (blas > 0)
-        mq_blas_threads_set(blas);
+    mq_blas_serial_end();
     msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
     report->warning[sizeof report->warning - 1] = '\0'; /* and a warning, */
     mq_text_clean(report->warning); /* shown and saved as text */
@@ -890,12 +889,14 @@ mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double
     /* the replicates on the host's threads, each writing its own estimates */
     bootstrap_work w = { s, &all, k, replicates, nv, seed, est, codes };
     char msg[MQ_ERRMSG_SIZE];
+    mq_blas_serial_begin();
     if (rc == MQ_OK && mq_parallel_for(replicates, replicate, &w, msg, sizeof msg) != 0) {
         int b = 0; /* the first replicate that failed, whose message msg is */
         while (b < replicates && codes[b] == MQ_OK)
             b++;
         rc = mq_error_set(err, b < replicates ? codes[b] : MQ_ERR_INVALID, "%s", msg);
     }
+    mq_blas_serial_end();
     /* the basic bootstrap, 2 theta - the replicates' upper and lower
      * quantiles: shares of the variance are sums of squared coefficients,
      * which the noise of a refit pushes up; the reflection takes that bias

@@ -12,6 +12,8 @@
  * probabilities and samples of its result, and its save are refused naming
  * it.
  */
+#define _GNU_SOURCE /* RTLD_DEFAULT */
+#include <dlfcn.h>
 #include <math.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -24,6 +26,17 @@
 static const double PI = MQ_PI;
 
 static mq_registry *reg;
+
+/* OpenBLAS's setter of its thread count, found in the process (NULL with
+ * another BLAS): the engine is asked with the thread count of a fit, and
+ * the policy of fits is seen from a count of 2. */
+static void (*set_blas_threads)(int);
+
+static void blas_threads_to(int n)
+{
+    if (set_blas_threads)
+        set_blas_threads(n);
+}
 
 static const mq_component *method(const char *name)
 {
@@ -123,6 +136,8 @@ static void test_same_as_engine(void)
         germs[k] = MQ_GERM_UNIFORM;
     }
     mq_error err;
+    int blas = mq_blas_threads();
+    blas_threads_to(1); /* the engine's sums as a fit's, which runs the BLAS on one thread */
     /* regression on 400 LHS points, order 8 */
     mq_design d;
     CHECK(mq_design_sample(MQ_DESIGN_LHS, germs, 3, 400, 7, &d, &err) == MQ_OK, "%s", err.msg);
@@ -214,6 +229,7 @@ static void test_same_as_engine(void)
     mq_study_free(study);
     mq_design_free(&q);
     free(Y);
+    blas_threads_to(blas);
 }
 
 /* ---- a surrogate with the required ops only -------------------------------- */
@@ -408,14 +424,22 @@ static void test_defaults(void)
 
 /* ---- a surrogate with an expansion and no moments or Sobol ops ------------ */
 
-/* The fits of the probe below. */
-static atomic_int probe_fits;
+/* The fits of the probe below, and the fewest and most BLAS threads they
+ * saw. */
+static atomic_int probe_fits, probe_threads_min = 1000, probe_threads_max = -1;
 
-/* linear_fit, counted. */
+/* linear_fit, seeing the BLAS's thread count. */
 static void *probe_fit(const mq_component *component, const mq_value *options,
                        const mq_fit_data *data, mq_fit_report *report, char *err, size_t errlen)
 {
+    int t = mq_blas_threads();
     atomic_fetch_add(&probe_fits, 1);
+    for (int m = atomic_load(&probe_threads_min); t < m;)
+        if (atomic_compare_exchange_weak(&probe_threads_min, &m, t))
+            break;
+    for (int m = atomic_load(&probe_threads_max); t > m;)
+        if (atomic_compare_exchange_weak(&probe_threads_max, &m, t))
+            break;
     return linear_fit(component, options, data, report, err, errlen);
 }
 
@@ -448,10 +472,15 @@ static const mq_component probe_component = {
  * moments or Sobol ops are the host's from the coefficients: for the exact
  * linear output 3 + 2 x1 - x2 + 0.5 x3 of N(0, 1) inputs, the mean 3, the
  * variance 5.25 and the indices b_k^2 / 5.25 (no interaction), bootstrap
- * intervals too (every refit is the same line). */
+ * intervals too (every refit is the same line). Every fit, refit and
+ * bootstrap replicate runs the BLAS on one thread (from 2 before), and the
+ * count is back after. */
 static void test_expansion_defaults(void)
 {
     mq_error err;
+    int blas = mq_blas_threads();
+    blas_threads_to(2);
+    int before = mq_blas_threads();
     mq_germ germs[LINEAR_D];
     mq_design d;
     mq_study *study = normal_study(60, 5, wiggly, germs, &d);
@@ -487,12 +516,22 @@ static void test_expansion_defaults(void)
     CHECK_NEAR(hi[2 + LINEAR_D], lin_b[0] * lin_b[0] / 5.25, 1e-9);
     CHECK(probe_fits == 1 + 10 + 20, "fits %d: expected the fit, 10 folds and 20 replicates",
           (int)probe_fits);
-    printf("expansion defaults: mean %.15g, variance %.15g, S1 %.15g in %d fits\n", mean, var,
-           S[0], (int)probe_fits);
+    if (before > 1)
+        CHECK(probe_threads_min == 1 && probe_threads_max == 1,
+              "the BLAS ran on %d to %d threads in the fits, expected 1",
+              (int)probe_threads_min, (int)probe_threads_max);
+    else
+        printf("the BLAS has %d threads: its count in the fits is not seen\n", before);
+    CHECK(mq_blas_threads() == before, "the BLAS has %d threads after the fits, %d before",
+          mq_blas_threads(), before);
+    printf("expansion defaults: mean %.15g, variance %.15g, S1 %.15g; BLAS threads %d in %d "
+           "fits (%d before)\n", mean, var, S[0], (int)probe_threads_max, (int)probe_fits,
+           before);
     mq_surrogate_free(s);
     mq_params_free(opt);
     mq_study_free(study);
     mq_design_free(&d);
+    blas_threads_to(blas);
 }
 
 /* ---- the example surrogate ------------------------------------------------ */
@@ -793,6 +832,8 @@ static void test_refused_answers(void)
 
 int main(void)
 {
+    void *setter = dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    memcpy(&set_blas_threads, &setter, sizeof setter); /* POSIX: a function pointer survives */
     reg = mq_registry_new(NULL);
     test_too_few();
     test_same_as_engine();

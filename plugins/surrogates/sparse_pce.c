@@ -864,7 +864,6 @@ fail:
 const mq_surrogate_ops sparse_ops = {
     .size = sizeof sparse_ops,
     .family = "pce",
-    .flags = MQ_SURROGATE_THREADS,
     .plan = sparse_plan,
     .fit = sparse_fit,
     .destroy = sparse_destroy,

@@ -4,9 +4,11 @@
 -- bit, the result of the same script in one process: PCEs on one and on
 -- two threads a rank, a Monte Carlo whose samples fail on both ranks
 -- (reported with their reasons like local ones), a Lua function's; so do
--- ensembles streamed into moments (store = "moments"). Only rank 0
--- prints; an error on any rank, or SIGTERM to the ranks, stops the job
--- with a failure.
+-- ensembles streamed into moments (store = "moments"), and fits whose
+-- sums the BLAS's threads would round differently (fixtures/blas_fits.lua:
+-- every fit runs the BLAS on one thread) under mpirun -n 1 and -n 2. Only
+-- rank 0 prints; an error on any rank, or SIGTERM to the ranks, stops the
+-- job with a failure.
 local check = require "check"
 local same, queries = check.same, check.queries
 uq.quiet(true)
@@ -17,10 +19,10 @@ local dir = check.tempdir()
 assert(os.execute(string.format("cp %q/split_study.lua %q", fixtures, dir)))
 local f = assert(io.open(dir .. "/empty.lua", "w"))
 f:close()
-local function job(code, file)
-  return os.execute(string.format("cd %s && %q -n 2 --oversubscribe %q -e %q %s "
-                                  .. ">%s/stdout 2>%s/stderr", dir, mpiexec, mavuq, code,
-                                  file or "split_study.lua", dir, dir))
+local function job(code, file, ranks)
+  return os.execute(string.format("cd %s && %q -n %d --oversubscribe %q -e %q %s "
+                                  .. ">%s/stdout 2>%s/stderr", dir, mpiexec, ranks or 2, mavuq,
+                                  code, file or "split_study.lua", dir, dir))
 end
 assert(job("SAVE = 'mpi'"), "the MPI job: " .. check.read(dir .. "/stderr"))
 local _, printed = check.read(dir .. "/stdout"):gsub("printed once", "")
@@ -52,6 +54,33 @@ for k, r in ipairs(streamed) do
   local q, qk = check.moment_queries(r), check.moment_queries(kept[k])
   q.tostring, qk.tostring = nil, nil
   same(q, qk, "moments " .. k .. " against the samples kept")
+end
+
+-- a regression and a sparse PCE whose BLAS would run 2 threads alone (on
+-- 2 cores) and 1 under mpirun give the same bits alone, on 1 rank and on 2
+local function lines(text)
+  local t = {}
+  for l in text:gmatch("[^\n]+") do t[#t + 1] = l end
+  return t
+end
+assert(os.execute(string.format("cp %q/blas_fits.lua %q", fixtures, dir)))
+OUT = dir .. "/alone"
+assert(load(check.read(fixtures .. "/blas_fits.lua"), "@blas_fits.lua"))()
+local alone = lines(check.read(OUT))
+assert(#alone == 100, "the moments of 2 fits of 50 outputs: " .. #alone .. " lines")
+for ranks = 1, 2 do
+  assert(job("OUT = 'ranks" .. ranks .. "'", "blas_fits.lua", ranks),
+         "the MPI job: " .. check.read(dir .. "/stderr"))
+  local got, differ, first = lines(check.read(dir .. "/ranks" .. ranks)), 0, nil
+  for i = 1, math.max(#got, #alone) do
+    if got[i] ~= alone[i] then
+      differ, first = differ + 1, first or i
+    end
+  end
+  assert(differ == 0, string.format("mpirun -n %d: %d of %d moments differ from one process's "
+                                    .. "(first: line %d, %s against %s; BLAS threads alone: %d)",
+                                    ranks, differ, #alone, first or 0, tostring(got[first]),
+                                    tostring(alone[first]), uq.blas_threads()))
 end
 
 -- uq.rank() is the rank's own; an error on rank 1 alone, while rank 0 waits
@@ -86,4 +115,5 @@ assert(check.read(dir .. "/stderr"):find("interrupted", 1, true), check.read(dir
 assert(not check.read(dir .. "/stdout"):find("not reached", 1, true), "the script stopped")
 
 os.execute("rm -rf " .. dir)
-print("mpi: 4 results of a 2-rank job equal one process's, every query; all checks passed")
+print("mpi: 4 results of a 2-rank job equal one process's, every query, and the moments "
+      .. "of 2 fits on 1 and 2 ranks; all checks passed")

@@ -658,8 +658,9 @@ typedef struct {
 #define MQ_SURROGATE_QUADRATURE 1u  /* fits by quadrature: needs the weights of a tensor or
                                        Smolyak design */
 #define MQ_SURROGATE_THREADS 2u     /* minor 2: fits on data->threads threads of its own (one
-                                       per core); the host runs the BLAS on one thread
-                                       meanwhile, so that they do not spin against its own */
+                                       per core); the host runs the BLAS on one thread in
+                                       every fit (for every method), so that they do not spin
+                                       against its own */
 
 typedef struct {
     size_t size;             /* sizeof(mq_surrogate_ops) */

@@ -964,8 +964,12 @@ typedef enum { MQ_ENSEMBLE_COMPLETED = 0, MQ_ENSEMBLE_INTERRUPTED } mq_ensemble_
  * parallelism; a model calling LAPACK in every run, dryden's eigensolver
  * say, would otherwise start the BLAS's own threads from every worker,
  * which then spin against each other); the former count is restored before
- * mq_ensemble_run returns, whatever happened. Fits after an ensemble use
- * the BLAS's threads. */
+ * mq_ensemble_run returns, whatever happened. So does every surrogate fit
+ * (mq_surrogate_fit, the refits of the cross-validation and the
+ * bootstrap): its parallelism is the host's own threads (parallel_for),
+ * and its sums are those of one thread in any process, where OpenBLAS
+ * would take a thread per core the process may use (2 alone, 1 under
+ * mpirun binding it to a core) and round them differently. */
 MQ_API int mq_blas_threads(void);
 /* The flag that interrupts the host's parallel loops (the host service
  * parallel_for): the program's Ctrl-C flag, or NULL (the default) for
