@@ -10,12 +10,21 @@
 #define MQ_EXPANSION_H
 
 /* An output's expansion: P distinct terms in d germs, the degrees of term
- * j at degrees + j d and its coefficient at coefficients[j]. */
+ * j at degrees + j d and its coefficient at coefficients[j]; and, when the
+ * expansion's owner keeps them (NULL otherwise: found in the degrees at
+ * each call), the germs of nonzero degree of term j at uses[uses_start[j]
+ * .. uses_start[j + 1]), in increasing order, which make the sums below
+ * cost what the terms' germs do rather than P d. */
 typedef struct {
     int P, d;
     const int *degrees;
     const double *coefficients;
+    const int *uses, *uses_start;
 } mq_expansion;
+
+/* The lists uses and uses_start of the P terms in d germs (degrees as
+ * above) in new arrays for free(); -1 when out of memory. */
+int mq_expansion_term_germs(int P, int d, const int *degrees, int **uses, int **uses_start);
 
 /* The mean, the coefficient of the constant term (0 without one), and the
  * variance, the sum of the squares of the other terms' coefficients in

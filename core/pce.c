@@ -30,6 +30,7 @@ struct mq_pce {
     int size, dim, nout;
     double *coef;    /* size x nout: output k's coefficients at coef + k size */
     double *loo;     /* nout leave-one-out errors, NAN for projection */
+    int *uses, *uses_start; /* the germs of each term (mq_expansion_term_germs) */
 };
 
 #define COL(M, rows, j) ((M) + (size_t)(j) * (size_t)(rows))
@@ -40,6 +41,8 @@ void mq_pce_free(mq_pce *p)
         return;
     free(p->coef);
     free(p->loo);
+    free(p->uses);
+    free(p->uses_start);
     free(p);
 }
 
@@ -57,7 +60,8 @@ static mq_pce *pce_new(const mq_basis *b, int nout, mq_error *err)
         p->coef = malloc(sizeof(double) * (size_t)P * (size_t)nout);
         p->loo = malloc(sizeof(double) * (size_t)nout);
     }
-    if (!p || !p->coef || !p->loo) {
+    if (!p || !p->coef || !p->loo ||
+        mq_expansion_term_germs(P, d, mq_basis_term(b, 0), &p->uses, &p->uses_start) != 0) {
         mq_pce_free(p);
         mq_error_set(err, MQ_ERR_NOMEM,
                      "outputs: out of memory for %d outputs of %d coefficients", nout, P);
@@ -373,15 +377,13 @@ const double *mq_pce_coefficients(const mq_pce *p, int k)
 /* Output k of p as an expansion: the basis's terms and k's coefficients. */
 static mq_expansion output_expansion(const mq_pce *p, int k)
 {
-    return (mq_expansion){ p->size, p->dim, mq_basis_term(p->basis, 0), COL(p->coef, p->size, k) };
+    return (mq_expansion){ p->size, p->dim, mq_basis_term(p->basis, 0), COL(p->coef, p->size, k),
+                           p->uses, p->uses_start };
 }
 
 double mq_pce_mean(const mq_pce *p, int k)
 {
-    mq_expansion e = output_expansion(p, k);
-    double mean, var;
-    mq_expansion_moments(&e, &mean, &var);
-    return mean;
+    return COL(p->coef, p->size, k)[0]; /* the basis's first term is its constant one */
 }
 
 double mq_pce_variance(const mq_pce *p, int k)

@@ -797,7 +797,7 @@ static mq_errcode refit_answers(const mq_surrogate *s, void *self, int k, double
                                 mq_error *err)
 {
     int d = s->d;
-    mq_expansion e = { -1, d, NULL, NULL };
+    mq_expansion e = { -1, d, NULL, NULL, NULL, NULL };
     mq_errcode rc = MQ_OK;
     int (*expansion)(void *, int, const int **, const double **) = OP(s, expansion);
     if (!OP(s, moments) || !OP(s, sobol)) { /* the fit's answers came from its expansion */
