@@ -1,4 +1,5 @@
-/* mission.c - waypoints to a reference moving at constant speed. */
+/* mission.c - waypoints to a reference moving at constant speed; the
+ * mission as a parameter set of its schema. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,11 +9,25 @@
 #include "mavuq/mission.h"
 
 struct mq_mission {
+    mq_params *params;  /* what it was made from: speed and waypoints */
     int n;
-    double *p;     /* n x 3 */
-    double *s;     /* arc length at each point */
+    const double *p;    /* n x 3: the waypoints in params */
+    double *s;          /* arc length at each point */
     double speed;
 };
+
+static const mq_param mission_params[] = {
+    { "speed", MQ_NUMBER, 1, 0, NULL, 0, 0, INFINITY, MQ_MIN_OPEN | MQ_REQUIRED, "m/s", NULL,
+      "speed of the reference along the path" },
+    { "waypoints", MQ_TABLE, 3, 0, NULL, 0, -INFINITY, INFINITY, MQ_REQUIRED, "m", NULL,
+      "the points x, y, z of the path, the first being the start" },
+};
+static const mq_schema mission_schema = { mission_params, 2, NULL, 0 };
+
+const mq_schema *mq_mission_schema(void)
+{
+    return &mission_schema;
+}
 
 /* Report why a mission cannot be made: fmt with the value x as given
  * (a %s); returns NULL. */
@@ -25,40 +40,38 @@ static mq_mission *refuse(char *errmsg, int errlen, const char *fmt, double x)
     return NULL;
 }
 
-mq_mission *mq_mission_new(const double *points, int npoints, double speed, char *errmsg,
-                           int errlen)
+/* The mission of the checked and complete parameter set p, which it takes
+ * (freed when refused). */
+static mq_mission *make(mq_params *p, char *errmsg, int errlen)
 {
-    if (npoints < 2)
+    mq_value points = mq_params_get(p, MQ_MISSION_WAYPOINTS);
+    int n = points.n / 3;
+    if (n < 2) {
+        mq_params_free(p);
         return refuse(errmsg, errlen,
                       "waypoints: expected at least two points (a start and a waypoint), got %s",
-                      npoints);
-    for (int i = 0; i < 3 * npoints; i++)
-        if (!isfinite(points[i])) {
-            char fmt[96];
-            snprintf(fmt, sizeof fmt, "waypoints[%d][%d]: expected a finite number, got %%s",
-                     i / 3 + 1, i % 3 + 1);
-            return refuse(errmsg, errlen, fmt, points[i]);
-        }
-    if (!(speed > 0 && isfinite(speed)))
-        return refuse(errmsg, errlen, "speed: expected a number > 0 m/s, got %s", speed);
+                      n);
+    }
     mq_mission *m = calloc(1, sizeof *m);
     if (m) {
-        m->p = malloc(sizeof(double) * 3 * (size_t)npoints);
-        m->s = malloc(sizeof(double) * (size_t)npoints);
+        m->params = p;
+        m->s = malloc(sizeof(double) * (size_t)n);
     }
-    if (!m || !m->p || !m->s) {
+    if (!m || !m->s) {
+        if (!m)
+            mq_params_free(p);
         mq_mission_free(m);
-        return refuse(errmsg, errlen, "waypoints: out of memory for %g points", npoints);
+        return refuse(errmsg, errlen, "waypoints: out of memory for %s points", n);
     }
-    m->n = npoints;
-    m->speed = speed;
-    memcpy(m->p, points, sizeof(double) * 3 * (size_t)npoints);
+    m->n = n;
+    m->p = points.v;
+    m->speed = mq_params_get(p, MQ_MISSION_SPEED).v[0];
     m->s[0] = 0;
-    for (int i = 1; i < npoints; i++) {
+    for (int i = 1; i < n; i++) {
         const double *a = m->p + 3 * (i - 1), *b = m->p + 3 * i;
         m->s[i] = m->s[i - 1] + hypot(hypot(b[0] - a[0], b[1] - a[1]), b[2] - a[2]);
     }
-    if (!(m->s[npoints - 1] > 0)) {
+    if (!(m->s[n - 1] > 0)) {
         mq_mission_free(m);
         return refuse(errmsg, errlen, "waypoints: expected a path of positive length, got %s m",
                       0);
@@ -66,13 +79,52 @@ mq_mission *mq_mission_new(const double *points, int npoints, double speed, char
     return m;
 }
 
+mq_mission *mq_mission_from_params(const mq_params *p, char *errmsg, int errlen)
+{
+    mq_error err;
+    if (mq_params_schema(p) != &mission_schema)
+        mq_error_set(&err, MQ_ERR_INVALID, "mission: expected the parameters of the mission's "
+                     "schema (mq_mission_schema), got another parameter set");
+    else if (mq_params_check_complete(p, &err) == MQ_OK) {
+        mq_params *copy = mq_params_copy(p);
+        if (copy)
+            return make(copy, errmsg, errlen);
+        mq_error_set(&err, MQ_ERR_NOMEM, "mission: out of memory");
+    }
+    if (errmsg && errlen > 0)
+        snprintf(errmsg, (size_t)errlen, "%s", err.msg);
+    return NULL;
+}
+
+mq_mission *mq_mission_new(const double *points, int npoints, double speed, char *errmsg,
+                           int errlen)
+{
+    mq_params *p = mq_params_new(&mission_schema);
+    mq_error err;
+    if (!p)
+        mq_error_set(&err, MQ_ERR_NOMEM, "mission: out of memory");
+    else if (mq_params_set(p, MQ_MISSION_WAYPOINTS, points, npoints > 0 ? 3 * npoints : 0,
+                           &err) == MQ_OK &&
+             mq_params_set(p, MQ_MISSION_SPEED, &speed, 1, &err) == MQ_OK)
+        return make(p, errmsg, errlen);
+    mq_params_free(p);
+    if (errmsg && errlen > 0)
+        snprintf(errmsg, (size_t)errlen, "%s", err.msg);
+    return NULL;
+}
+
 void mq_mission_free(mq_mission *m)
 {
     if (!m)
         return;
-    free(m->p);
+    mq_params_free(m->params);
     free(m->s);
     free(m);
+}
+
+const mq_params *mq_mission_params(const mq_mission *m)
+{
+    return m->params;
 }
 
 void mq_mission_reference(const mq_mission *m, double t, double r[3], double v[3])

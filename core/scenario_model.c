@@ -1,12 +1,16 @@
 /*
  * scenario_model.c - a scenario as a model of the engine (engine.h).
  *
- * Each worker has its own copies of the parameter sets; a sample resolves
- * its random inputs into plain parameter values on them and runs the
+ * Each worker has its own copies of the parameter sets, the mission's
+ * among them; a sample resolves its random inputs into plain parameter
+ * values on them (and, when the mission has random inputs, makes the
+ * worker's mission of its resolved speed and waypoints) and runs the
  * closed loop, which records the kept channels straight into the sample's
  * row (the worker is the first to touch that memory); the metrics follow
- * them. Its fingerprint is the text of the loop's components, their
- * parameters, the bindings, the settings and the recorded channels.
+ * them. The settings are the spec's for every sample: the duration made
+ * from the nominal mission gives every sample the same output times. Its
+ * fingerprint is the text of the loop's components, their parameters, the
+ * mission's, the settings, the bindings and the recorded channels.
  */
 #include <stdarg.h>
 #include <stdio.h>
@@ -19,6 +23,7 @@
 /* One worker's parameter copies and where its run records. */
 typedef struct {
     mq_params *part[MQ_PARTS];
+    mq_mission *mission;     /* of part[MQ_PART_MISSION] when it has random inputs */
     double **series;         /* per run channel: where the sample's run records it */
     double *spare;           /* the samples of the channels the study leaves out */
 } worker;
@@ -27,6 +32,7 @@ typedef struct {
     mq_model model;
     const mq_ensemble_spec *spec;
     char *fingerprint;
+    int mission_bound;       /* some binding is the mission's */
     /* made by open */
     mq_run *nominal;
     int nch, ntimes, nmetrics;
@@ -43,17 +49,22 @@ typedef struct {
 static const mq_params *spec_part(const mq_ensemble_spec *spec, int part)
 {
     int j = part - MQ_PART_DISTURBANCE;
+    if (part == MQ_PART_MISSION)
+        return spec->loop.mission ? mq_mission_params(spec->loop.mission) : NULL;
     return part == MQ_PART_PLANT           ? spec->loop.plant_params
            : part == MQ_PART_CONTROLLER    ? spec->loop.controller_params
            : j < spec->loop.ndisturbances ? spec->loop.disturbance_params[j]
                                            : NULL;
 }
 
-static const mq_component *spec_component(const mq_ensemble_spec *spec, int part)
+/* What part MQ_PART_* is called in a sample's failure: its component's
+ * name, or "mission". */
+static const char *part_name(const mq_ensemble_spec *spec, int part)
 {
-    return part == MQ_PART_PLANT        ? spec->loop.plant
-           : part == MQ_PART_CONTROLLER ? spec->loop.controller
-                                        : spec->loop.disturbance[part - MQ_PART_DISTURBANCE];
+    return part == MQ_PART_PLANT        ? spec->loop.plant->name
+           : part == MQ_PART_CONTROLLER ? spec->loop.controller->name
+           : part == MQ_PART_MISSION    ? "mission"
+                                        : spec->loop.disturbance[part - MQ_PART_DISTURBANCE]->name;
 }
 
 /* ---- the fingerprint ---------------------------------------------------- */
@@ -119,6 +130,7 @@ static char *spec_fingerprint(const mq_ensemble_spec *spec, const char *extra)
         snprintf(label, sizeof label, "disturbance %d %s", j + 1, spec->loop.disturbance[j]->name);
         add_params(&t, label, spec->loop.disturbance_params[j]);
     }
+    add_params(&t, "mission", spec_part(spec, MQ_PART_MISSION));
     add_params(&t, "settings", spec->settings);
     for (int k = 0; k < spec->nbindings; k++) {
         const mq_binding *bd = &spec->bindings[k];
@@ -157,9 +169,22 @@ static mq_errcode resolve(const scenario *sc, worker *w, const double *x, mq_err
         if (v != buf)
             free(v);
         if (rc != MQ_OK)
-            return mq_error_set(err, rc, "%s: %s", spec_component(spec, bd->part)->name,
-                                inner.msg);
+            return mq_error_set(err, rc, "%s: %s", part_name(spec, bd->part), inner.msg);
     }
+    return MQ_OK;
+}
+
+/* With random inputs in the mission, make w's mission of its resolved
+ * parameters and fly it in loop (the spec's nominal mission otherwise). */
+static mq_errcode resolve_mission(const scenario *sc, worker *w, mq_loop *loop, mq_error *err)
+{
+    if (!sc->mission_bound)
+        return MQ_OK;
+    char why[MQ_ERRMSG_SIZE];
+    mq_mission_free(w->mission);
+    if (!(w->mission = mq_mission_from_params(w->part[MQ_PART_MISSION], why, sizeof why)))
+        return mq_error_set(err, MQ_ERR_INVALID, "mission: %s", why);
+    loop->mission = w->mission;
     return MQ_OK;
 }
 
@@ -197,7 +222,7 @@ static mq_sample_status scenario_run(void *self, const mq_sample *s)
     mq_run *run = NULL;
     mq_loop loop = worker_loop(sc, w, s->stream);
     mq_record_place place = row_place(sc, w, s->outputs);
-    if (resolve(sc, w, s->x, &err) != MQ_OK ||
+    if (resolve(sc, w, s->x, &err) != MQ_OK || resolve_mission(sc, w, &loop, &err) != MQ_OK ||
         mq_sim_record(&loop, sc->spec->settings, s->interrupt, &place, &run, &err) != MQ_OK) {
         snprintf(s->reason, s->reason_size, "%s", err.msg);
         return MQ_SAMPLE_FAILED;
@@ -274,6 +299,7 @@ static void scenario_close(void *self)
     for (int t = 0; sc->ws && t < sc->nworkers; t++) {
         for (int part = 0; part < MQ_PARTS; part++)
             mq_params_free(sc->ws[t].part[part]);
+        mq_mission_free(sc->ws[t].mission);
         free(sc->ws[t].series);
         free(sc->ws[t].spare);
     }
@@ -362,8 +388,34 @@ static const mq_model_ops scenario_ops = {
     NULL, scenario_destroy,
 };
 
+/* MQ_OK when every binding of spec names a number of its loop and an input
+ * of its space: a binding to a part the loop lacks (a mission, say, in a
+ * loop without one) is refused here rather than met by a sample. */
+static mq_errcode check_bindings(const mq_ensemble_spec *spec, mq_error *err)
+{
+    for (int b = 0; b < spec->nbindings; b++) {
+        const mq_binding *bd = &spec->bindings[b];
+        const mq_params *p = bd->part >= 0 && bd->part < MQ_PARTS ? spec_part(spec, bd->part)
+                                                                   : NULL;
+        if (!p)
+            return mq_error_set(err, MQ_ERR_INVALID, "bindings[%d]: expected a part of the "
+                                "loop, got part %d, which it has not", b + 1, bd->part);
+        if (bd->param < 0 || bd->param >= mq_params_schema(p)->nparams ||
+            bd->element < 0 || bd->element >= mq_params_get(p, bd->param).n)
+            return mq_error_set(err, MQ_ERR_INVALID, "bindings[%d]: expected a number of %s's "
+                                "parameters, got parameter %d, element %d", b + 1,
+                                part_name(spec, bd->part), bd->param + 1, bd->element + 1);
+        if (bd->input < 0 || bd->input >= spec->ninputs)
+            return mq_error_set(err, MQ_ERR_INVALID, "bindings[%d]: expected an input in 1 .. "
+                                "%d, got %d", b + 1, spec->ninputs, bd->input + 1);
+    }
+    return MQ_OK;
+}
+
 mq_model *mq_scenario_model_new(const mq_ensemble_spec *spec, const char *extra, mq_error *err)
 {
+    if (check_bindings(spec, err) != MQ_OK)
+        return NULL;
     scenario *sc = calloc(1, sizeof *sc);
     if (sc)
         sc->fingerprint = spec_fingerprint(spec, extra);
@@ -373,6 +425,8 @@ mq_model *mq_scenario_model_new(const mq_ensemble_spec *spec, const char *extra,
         return NULL;
     }
     sc->spec = spec;
+    for (int b = 0; b < spec->nbindings; b++)
+        sc->mission_bound |= spec->bindings[b].part == MQ_PART_MISSION;
     sc->model = (mq_model){ &scenario_ops, sc };
     return &sc->model;
 }

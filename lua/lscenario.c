@@ -6,6 +6,15 @@
  *
  * A scenario refers to its models (it does not copy them): changing a
  * model's parameter changes the next run.
+ *
+ * The mission is a part too, its parameters those of mq_mission_schema():
+ * its speed and each coordinate of its waypoints is a number or a random
+ * input. The scenario keeps the nominal mission (random inputs at their
+ * nominal values), which a run flies and which sets the default duration,
+ * and the random inputs as a model keeps them (lmodel.c), uservalue
+ * UV_MISSION: bindings[MQ_MISSION_SPEED + 1] = { [1] = input },
+ * bindings[MQ_MISSION_WAYPOINTS + 1] = { [3 (i - 1) + k] = input } for
+ * coordinate k of point i.
  */
 #include <stdio.h>
 #include <string.h>
@@ -14,12 +23,14 @@
 
 #include "ldefine.h"
 #include "linterrupt.h"
+#include "lrandom.h"
 #include "lrun.h"
 #include "lscenario.h"
 #include "lutil.h"
 
 /* Uservalues of a scenario userdata. */
-enum { UV_PLANT = 1, UV_CONTROLLER, UV_DISTURBANCE, UV_SETTINGS, UV_COUNT = UV_SETTINGS };
+enum { UV_PLANT = 1, UV_CONTROLLER, UV_DISTURBANCE, UV_SETTINGS, UV_MISSION,
+       UV_COUNT = UV_MISSION };
 
 typedef struct {
     mq_mission *mission;
@@ -79,8 +90,35 @@ static void take_disturbances(lua_State *L, const char *label, int idx)
     lua_setiuservalue(L, -2, UV_DISTURBANCE);
 }
 
-/* The mission from fields waypoints and speed of the table at idx, or NULL
- * when there are no waypoints. */
+/* The number or random input on top of the stack (popped) as element e of
+ * mission parameter param: its value, or the random input's nominal value
+ * with the input kept in bindings[param + 1][e + 1] of the table at bind.
+ * False, nothing popped, for any other value. */
+static int take_number(lua_State *L, int bind, int param, int e, double *x)
+{
+    random_input *r = lbind_test_random(L, -1);
+    if (!r && lua_type(L, -1) != LUA_TNUMBER)
+        return 0;
+    *x = r ? lbind_random_nominal(r) : lua_tonumber(L, -1);
+    if (!r) {
+        lua_pop(L, 1);
+        return 1;
+    }
+    if (lua_rawgeti(L, bind, param + 1) == LUA_TNIL) {
+        lua_pop(L, 1);
+        lua_newtable(L);
+        lua_pushvalue(L, -1);
+        lua_rawseti(L, bind, param + 1);
+    }
+    lua_rotate(L, -2, 1); /* the input on top of its parameter's table */
+    lua_rawseti(L, -2, e + 1);
+    lua_pop(L, 1);
+    return 1;
+}
+
+/* The nominal mission from fields waypoints and speed of the table at idx,
+ * its random inputs' table pushed; NULL, nil pushed, when there are no
+ * waypoints. */
 static mq_mission *read_mission(lua_State *L, const char *label, int idx)
 {
     int tw = lua_getfield(L, idx, "waypoints"), ts = lua_getfield(L, idx, "speed");
@@ -88,16 +126,20 @@ static mq_mission *read_mission(lua_State *L, const char *label, int idx)
         if (ts != LUA_TNIL)
             luaL_error(L, "%s: speed: given without waypoints", label);
         lua_pop(L, 2);
+        lua_pushnil(L);
         return NULL;
     }
     if (tw != LUA_TTABLE)
         luaL_error(L, "%s: waypoints: expected a table of points {x, y, z}, got %s", label,
                    lua_typename(L, tw));
-    if (ts != LUA_TNUMBER)
-        luaL_error(L, "%s: speed: expected a number > 0 m/s, got %s", label, lua_typename(L, ts));
-    double speed = lua_tonumber(L, -1);
     int wp = lua_absindex(L, -2), n = (int)lbind_array_len(L, wp, label, "waypoints");
-    double *pts = lua_newuserdatauv(L, sizeof(double) * 3 * (size_t)(n > 0 ? n : 1), 0);
+    double *pts = lua_newuserdatauv(L, sizeof(double) * 3 * (size_t)(n > 0 ? n : 1), 0), speed;
+    lua_newtable(L);
+    int bind = lua_gettop(L);
+    lua_pushvalue(L, wp + 1);
+    if (!take_number(L, bind, MQ_MISSION_SPEED, 0, &speed))
+        luaL_error(L, "%s: speed: expected a number > 0 m/s or a random input, got %s", label,
+                   luaL_typename(L, -1));
     for (int i = 1; i <= n; i++) {
         int t = lua_geti(L, wp, i);
         if (t != LUA_TTABLE)
@@ -109,19 +151,24 @@ static mq_mission *read_mission(lua_State *L, const char *label, int idx)
             luaL_error(L, "%s: waypoints[%d]: expected a point {x, y, z}, got a table of %d "
                           "values", label, i, (int)luaL_len(L, -1));
         for (int a = 0; a < 3; a++) {
-            if (lua_geti(L, -1, a + 1) != LUA_TNUMBER)
-                luaL_error(L, "%s: waypoints[%d][%d]: expected a number, got %s", label, i, a + 1,
-                           luaL_typename(L, -1));
-            pts[3 * (i - 1) + a] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
+            int e = 3 * (i - 1) + a;
+            lua_geti(L, -1, a + 1);
+            if (!take_number(L, bind, MQ_MISSION_WAYPOINTS, e, &pts[e]))
+                luaL_error(L, "%s: waypoints[%d][%d]: expected a number or a random input, got "
+                           "%s", label, i, a + 1, luaL_typename(L, -1));
         }
         lua_pop(L, 1);
     }
     char msg[256];
     mq_mission *m = mq_mission_new(pts, n, speed, msg, sizeof msg);
-    lua_pop(L, 3);
+    lua_pushnil(L);
+    int random = lua_next(L, bind);
+    lua_settop(L, bind);
     if (!m)
-        luaL_error(L, "%s: %s", label, msg);
+        luaL_error(L, "%s: %s%s", label, msg,
+                   random ? " (its random inputs at their nominal values)" : "");
+    lua_replace(L, wp); /* the random inputs, in place of the waypoints */
+    lua_settop(L, wp);
     return m;
 }
 
@@ -136,6 +183,7 @@ static void push_scenario(lua_State *L, const char *label)
     take_part(L, label, 1, "controller", MQ_KIND_CONTROLLER, UV_CONTROLLER);
     take_disturbances(L, label, 1);
     s->mission = read_mission(L, label, 1);
+    lua_setiuservalue(L, -2, UV_MISSION);
     lbind_push_model(L, NULL, mq_sim_schema(), label, lua_upvalueindex(1));
     int settings = lua_gettop(L);
     lbind_set_params(L, settings, 1, own_keys);
@@ -262,8 +310,23 @@ static int scenario_gc(lua_State *L)
     return 0;
 }
 
-/* Push the mission's points as { {x, y, z}, ... }. */
-static void push_waypoints(lua_State *L, const mq_mission *m)
+/* Push element e of mission parameter param of the scenario at idx as
+ * given: its random input, or the number x. */
+static void push_mission_number(lua_State *L, int idx, int param, int e, double x)
+{
+    lua_getiuservalue(L, idx, UV_MISSION);
+    int top = lua_gettop(L);
+    if (lua_rawgeti(L, top, param + 1) == LUA_TTABLE && lua_rawgeti(L, -1, e + 1) != LUA_TNIL) {
+        lua_replace(L, top);
+        lua_settop(L, top);
+        return;
+    }
+    lua_settop(L, top - 1);
+    lua_pushnumber(L, x);
+}
+
+/* Push the mission's points as given, { {x, y, z}, ... }: a new table. */
+static void push_waypoints(lua_State *L, int idx, const mq_mission *m)
 {
     int n = mq_mission_points(m);
     lua_createtable(L, n, 0);
@@ -271,14 +334,22 @@ static void push_waypoints(lua_State *L, const mq_mission *m)
         const double *p = mq_mission_point(m, i);
         lua_createtable(L, 3, 0);
         for (int a = 0; a < 3; a++) {
-            lua_pushnumber(L, p[a]);
+            push_mission_number(L, idx, MQ_MISSION_WAYPOINTS, 3 * i + a, p[a]);
             lua_rawseti(L, -2, a + 1);
         }
         lua_rawseti(L, -2, i + 1);
     }
 }
 
-/* s.plant, s.controller, s.disturbance, s.waypoints, s.speed, a setting
+const mq_params *lbind_scenario_mission(lua_State *L, int sidx)
+{
+    scenario *s = check_scenario(L, sidx);
+    lua_getiuservalue(L, sidx, UV_MISSION);
+    return s->mission ? mq_mission_params(s->mission) : NULL;
+}
+
+/* s.plant, s.controller, s.disturbance, s.waypoints and s.speed (as given:
+ * random inputs as themselves), a setting
  * (s.duration, s.dt, ...), or a method (upvalue 1): s:run and the
  * ensembles luq.c adds. */
 static int scenario_index(lua_State *L)
@@ -303,9 +374,9 @@ static int scenario_index(lua_State *L)
         return 1; /* a method */
     lua_pop(L, 1);
     if (strcmp(key, "waypoints") == 0 && s->mission)
-        push_waypoints(L, s->mission);
+        push_waypoints(L, 1, s->mission);
     else if (strcmp(key, "speed") == 0 && s->mission)
-        lua_pushnumber(L, mq_mission_speed(s->mission));
+        push_mission_number(L, 1, MQ_MISSION_SPEED, 0, mq_mission_speed(s->mission));
     else if (strcmp(key, "waypoints") == 0 || strcmp(key, "speed") == 0)
         lua_pushnil(L);
     else {
@@ -337,8 +408,11 @@ static int scenario_tostring(lua_State *L)
     if (loop.ndisturbances == 0)
         luaL_addstring(&b, "none");
     if (s->mission) {
-        lua_pushfstring(L, ", %d waypoints at %f m/s (path %f m)", mq_mission_points(s->mission),
-                        mq_mission_speed(s->mission), mq_mission_length(s->mission));
+        push_mission_number(L, 1, MQ_MISSION_SPEED, 0, mq_mission_speed(s->mission));
+        lua_pushfstring(L, ", %d waypoints at %s m/s (path %f m)", mq_mission_points(s->mission),
+                        luaL_tolstring(L, -1, NULL), mq_mission_length(s->mission));
+        lua_replace(L, -3);
+        lua_pop(L, 1);
         luaL_addvalue(&b);
     }
     lua_pushfstring(L, ", duration %f s", duration);

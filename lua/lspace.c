@@ -4,12 +4,15 @@
  * the correlation of the copulas they are in; and s:inputs().
  *
  * A scenario lists its random inputs in this order: the plant's, the
- * controller's, then the disturbances' (in the order listed), each in the
- * order of its parameters and their elements; an input used twice, itself
- * or through an affine function of it (0.2 + 0.1 * xi), counts once, where
- * it is first met. An unnamed input is called after that place,
- * "<component>.<parameter>" or "<component>.<parameter>[k]". A parameter
- * of germs (MQ_GERMS) takes independent standard normals only.
+ * controller's, the disturbances' (in the order listed), then the
+ * mission's, each in the order of its parameters and their elements (the
+ * mission: its speed, then its waypoints point after point, x, y, z); an
+ * input used twice, itself or through an affine function of it (0.2 + 0.1
+ * * xi), counts once, where it is first met. An unnamed input is called
+ * after that place, "<component>.<parameter>" or
+ * "<component>.<parameter>[k]", and for the mission "mission.speed" or
+ * "mission.waypoints[i][k]" (coordinate k of point i). A parameter of
+ * germs (MQ_GERMS) takes independent standard normals only.
  */
 #include <stdio.h>
 #include <string.h>
@@ -22,6 +25,9 @@
 #include "lscenario.h"
 #include "lspace.h"
 #include "lutil.h"
+
+/* The most random bindings of a scenario (and so its most inputs). */
+enum { MAX_BINDINGS = 512 };
 
 /* The correlation of the inputs of sp (seen: base -> index) and its
  * factor, kept on the stack below the names at `names`; inputs in a
@@ -73,7 +79,7 @@ static int add_input(lua_State *L, lbind_space *sp, int idx, const char *place, 
 static int another_of_the_same(lua_State *L, int sidx, int part, const model *m)
 {
     int found = 0;
-    for (int j = MQ_PART_DISTURBANCE; j < MQ_PARTS && !found; j++) {
+    for (int j = MQ_PART_DISTURBANCE; j < MQ_PART_MISSION && !found; j++) {
         model *other = lbind_scenario_part(L, sidx, j);
         found = j != part && other && other != m && other->c == m->c;
         lua_pop(L, 1);
@@ -81,69 +87,85 @@ static int another_of_the_same(lua_State *L, int sidx, int part, const model *m)
     return found;
 }
 
+/* Add the random inputs bound in part `part` of a scenario to sp: its
+ * parameters p, their random inputs in the table at `bound`
+ * (bound[param][element] = input, as lmodel.c keeps them), named after
+ * who; names and seen as for add_input. */
+static void add_part(lua_State *L, lbind_space *sp, int part, const mq_params *p, int bound,
+                     const char *who, int names, int seen)
+{
+    const mq_schema *schema = mq_params_schema(p);
+    for (int i = 0; i < schema->nparams; i++) {
+        if (lua_rawgeti(L, bound, i + 1) != LUA_TTABLE) {
+            lua_pop(L, 1);
+            continue;
+        }
+        const mq_param *ps = &schema->params[i];
+        for (int e = 1; e <= mq_params_get(p, i).n; e++) {
+            if (lua_rawgeti(L, -1, e) == LUA_TNIL) {
+                lua_pop(L, 1);
+                continue;
+            }
+            if (sp->nbindings >= MAX_BINDINGS)
+                luaL_error(L, "scenario: expected at most %d random bindings", MAX_BINDINGS);
+            char place[128];
+            if (ps->type == MQ_TABLE)
+                snprintf(place, sizeof place, "%s.%s[%d][%d]", who, ps->name,
+                         (e - 1) / ps->size + 1, (e - 1) % ps->size + 1);
+            else if (ps->type == MQ_VECTOR)
+                snprintf(place, sizeof place, "%s.%s[%d]", who, ps->name, e);
+            else
+                snprintf(place, sizeof place, "%s.%s", who, ps->name);
+            const random_input *r = lbind_test_random(L, -1);
+            if ((ps->flags & MQ_GERMS) && !lbind_random_is_standard(r)) {
+                lbind_push_random_string(L, r);
+                luaL_error(L, "scenario: %s: expected a standard-normal germ, uq.normal(0, "
+                           "1), got %s", place, lua_tostring(L, -1));
+            }
+            if ((ps->flags & MQ_GERMS) && lbind_random_correlated(L, -1))
+                luaL_error(L, "scenario: %s: expected independent standard-normal germs, "
+                           "got one in a copula (uq.correlate)", place);
+            int k = add_input(L, sp, lua_gettop(L), place, names, seen);
+            sp->bindings[sp->nbindings++] = (mq_binding){ part, i, e - 1, k, r->scale,
+                                                          r->offset };
+            lua_pop(L, 1);
+        }
+        lua_pop(L, 1);
+    }
+}
+
 /* The stochastic space of the scenario at sidx: pushes the list of input
  * names and fills sp (its buffers kept on the stack below the names). */
 void lbind_scenario_space(lua_State *L, int sidx, lbind_space *sp)
 {
-    enum { MAX = 512 };
     memset(sp, 0, sizeof *sp);
-    sp->dists = lua_newuserdatauv(L, sizeof(mq_dist) * MAX, 0);
-    sp->bindings = lua_newuserdatauv(L, sizeof(mq_binding) * MAX, 0);
-    sp->germs = lua_newuserdatauv(L, sizeof(mq_germ) * MAX, 0);
+    sp->dists = lua_newuserdatauv(L, sizeof(mq_dist) * MAX_BINDINGS, 0);
+    sp->bindings = lua_newuserdatauv(L, sizeof(mq_binding) * MAX_BINDINGS, 0);
+    sp->germs = lua_newuserdatauv(L, sizeof(mq_germ) * MAX_BINDINGS, 0);
     lua_newtable(L);
     int seen = lua_gettop(L);
     lua_newtable(L);
     int names = lua_gettop(L);
-    for (int part = 0; part < MQ_PARTS; part++) {
+    for (int part = 0; part < MQ_PART_MISSION; part++) {
         model *m = lbind_scenario_part(L, sidx, part);
         if (!m) {
             lua_pop(L, 1);
             continue;
         }
         int midx = lua_gettop(L);
-        const mq_schema *schema = mq_params_schema(m->p);
         char who[96];
         snprintf(who, sizeof who, "%s", m->label);
         if (part >= MQ_PART_DISTURBANCE && another_of_the_same(L, sidx, part, m))
             snprintf(who, sizeof who, "disturbance[%d].%s", part - MQ_PART_DISTURBANCE + 1,
                      m->label);
         lbind_model_bindings(L, midx);
-        for (int i = 0; i < schema->nparams; i++) {
-            if (lua_rawgeti(L, -1, i + 1) != LUA_TTABLE) {
-                lua_pop(L, 1);
-                continue;
-            }
-            const mq_param *ps = &schema->params[i];
-            for (int e = 1; e <= (ps->type == MQ_VECTOR ? ps->size : 1); e++) {
-                if (lua_rawgeti(L, -1, e) == LUA_TNIL) {
-                    lua_pop(L, 1);
-                    continue;
-                }
-                if (sp->nbindings >= MAX)
-                    luaL_error(L, "scenario: expected at most %d random bindings", MAX);
-                char place[128];
-                if (ps->type == MQ_VECTOR)
-                    snprintf(place, sizeof place, "%s.%s[%d]", who, ps->name, e);
-                else
-                    snprintf(place, sizeof place, "%s.%s", who, ps->name);
-                const random_input *r = lbind_test_random(L, -1);
-                if ((ps->flags & MQ_GERMS) && !lbind_random_is_standard(r)) {
-                    lbind_push_random_string(L, r);
-                    luaL_error(L, "scenario: %s: expected a standard-normal germ, uq.normal(0, "
-                               "1), got %s", place, lua_tostring(L, -1));
-                }
-                if ((ps->flags & MQ_GERMS) && lbind_random_correlated(L, -1))
-                    luaL_error(L, "scenario: %s: expected independent standard-normal germs, "
-                               "got one in a copula (uq.correlate)", place);
-                int k = add_input(L, sp, lua_gettop(L), place, names, seen);
-                sp->bindings[sp->nbindings++] = (mq_binding){ part, i, e - 1, k, r->scale,
-                                                              r->offset };
-                lua_pop(L, 1);
-            }
-            lua_pop(L, 1);
-        }
+        add_part(L, sp, part, m->p, lua_gettop(L), who, names, seen);
         lua_pop(L, 2);
     }
+    const mq_params *mission = lbind_scenario_mission(L, sidx);
+    if (mission)
+        add_part(L, sp, MQ_PART_MISSION, mission, lua_gettop(L), "mission", names, seen);
+    lua_pop(L, 1);
     gather_copulas(L, sp, seen, names);
     lua_remove(L, seen);
 }

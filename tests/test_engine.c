@@ -7,8 +7,9 @@
  * moments equal to those of the stored samples; shards merged into the
  * whole study, and shards of another model refused naming the difference;
  * an interrupt that keeps what was done; a model's error and bad plans
- * refused naming the field; a model kept open for several designs. Every output is checked against the function
- * evaluated again at the study's own points.
+ * refused naming the field; a model kept open for several designs; a
+ * scenario whose mission's speed is a random input. Every output is
+ * checked against the function evaluated again at the study's own points.
  */
 #include <signal.h>
 #include <stdatomic.h>
@@ -397,6 +398,63 @@ static void test_scenario(void)
     mq_registry_free(reg);
 }
 
+/* The mission as a part: a speed bound through an affine map of an input
+ * moves each sample's reference to speed * t along the first segment; a
+ * speed <= 0 fails its sample alone, naming the mission; the fingerprint
+ * holds the mission's nominal parameters; a binding to the mission of a
+ * loop without one is refused. */
+static void test_scenario_mission(void)
+{
+    mq_error err;
+    mq_registry *reg = mq_registry_new(NULL);
+    const mq_component *quad = component(reg, MQ_KIND_PLANT, "quadrotor"),
+                       *ol = component(reg, MQ_KIND_CONTROLLER, "openloop");
+    mq_params *pp = mq_params_new(&quad->schema), *cp = mq_params_new(&ol->schema),
+              *sp = sim_settings(1e-3, 1, 10);
+    const double wp[] = { 0, 0, 1, 2, 0, 1 };
+    mq_mission *mission = mq_mission_new(wp, 2, 1, NULL, 0);
+    /* speed = 2 x - 1.5, x uniform on [0.5, 1.5] (x = 1 + xi / 2) */
+    mq_binding bind = { MQ_PART_MISSION, MQ_MISSION_SPEED, 0, 0, 2, -1.5 };
+    mq_dist x = { MQ_DIST_UNIFORM, 0.5, 1.5, 0, 0, MQ_GERM_UNIFORM };
+    static const char *const channels[] = { "ref_x" };
+    mq_ensemble_spec spec = {
+        .loop = { .plant = quad, .plant_params = pp, .controller = ol, .controller_params = cp,
+                  .mission = mission },
+        .settings = sp, .ninputs = 1, .inputs = &x, .nbindings = 1, .bindings = &bind,
+        .nchannels = 1, .channels = channels };
+    mq_space *space1 = mq_space_new(1, &x, NULL, NULL, &err);
+    mq_model *m = mq_scenario_model_new(&spec, NULL, &err);
+    double xi[] = { 0.8, -1, 0, -0.5 }, speed[] = { 1.3, -0.5, 0.5, 0 };
+    mq_design d = { 4, 1, xi, NULL };
+    mq_study *s = NULL;
+    mq_plan p = plan_of(MQ_DESIGN_MC, 2);
+    CHECK(m && mq_engine_run(m, space1, &d, &p, &s, NULL, &err) == MQ_OK, "%s", err.msg);
+    CHECK(s && mq_study_times(s) == 11 && mq_study_done(s) == 2, "11 times, 2 done");
+    for (int i = 0; s && i < 4; i++) {
+        if (speed[i] <= 0) {
+            CHECK(mq_study_state(s, i) == -1, "sample %d of speed %g ran", i, speed[i]);
+            CHECK_CONTAINS(mq_study_reason(s, i), "mission: speed: expected a number > 0 m/s");
+            continue;
+        }
+        for (int k = 0; k < 11; k++)
+            CHECK_NEAR(mq_study_value(s, i, k), speed[i] * mq_study_time(s, k), 1e-12);
+    }
+    CHECK_CONTAINS(s ? mq_study_fingerprint(s) : "", "mission: speed = 1\n"
+                   "mission: waypoints = 0 0 1 2 0 1\n");
+    CHECK_CONTAINS(s ? mq_study_fingerprint(s) : "", "binding: part 10 parameter 1 [1]");
+    mq_study_free(s);
+    mq_model_free(m);
+    spec.loop.mission = NULL;
+    CHECK(mq_scenario_model_new(&spec, NULL, &err) == NULL, "a binding to no mission");
+    CHECK_CONTAINS(err.msg, "bindings[1]: expected a part of the loop, got part 10");
+    mq_space_free(space1);
+    mq_mission_free(mission);
+    mq_params_free(pp);
+    mq_params_free(cp);
+    mq_params_free(sp);
+    mq_registry_free(reg);
+}
+
 /* An open model: its nominal run once, then only the points asked for,
  * each design numbered from its first. */
 static void test_open_model(void)
@@ -442,6 +500,7 @@ int main(void)
     test_enrich();
     test_statuses();
     test_scenario();
+    test_scenario_mission();
     test_open_model();
     mq_space_free(space);
     return check_report("test_engine");

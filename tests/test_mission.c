@@ -1,10 +1,13 @@
 /*
  * test_mission.c - the waypoint reference: positions and velocities worked
  * out by hand along the seed's square, the hold at the end, zero-length
- * segments, the default duration, and refused missions.
+ * segments, the default duration, refused missions, and the mission as a
+ * parameter set of its schema.
  */
+#include <string.h>
+
 #include "check.h"
-#include "mavuq/mission.h"
+#include "mavuq/mavuq.h"
 
 static const double square[] = { 1, 1, 0, 1, 1, 1, 2, 1, 1, 2, 2, 1, 1, 2, 1, 1, 1, 1 };
 
@@ -68,10 +71,57 @@ static void test_refusals(void)
     CHECK_CONTAINS(msg, "got -1");
 }
 
+/* The mission as a parameter set: made from one, it flies its numbers and
+ * gives them back; what the schema refuses and what it cannot say (the
+ * count of points, a zero length, another schema, a missing speed). */
+static void test_params(void)
+{
+    char msg[160];
+    const mq_schema *schema = mq_mission_schema();
+    CHECK(schema->nparams == 2 && strcmp(schema->params[MQ_MISSION_SPEED].name, "speed") == 0 &&
+              strcmp(schema->params[MQ_MISSION_WAYPOINTS].name, "waypoints") == 0,
+          "the mission's schema");
+    mq_params *p = mq_params_new(schema);
+    mq_error err;
+    double speed = 0.5;
+    CHECK(mq_params_set(p, MQ_MISSION_WAYPOINTS, square, 18, &err) == MQ_OK, "%s", err.msg);
+    CHECK(mq_mission_from_params(p, msg, sizeof msg) == NULL, "a mission without a speed");
+    CHECK_CONTAINS(msg, "speed: required");
+    CHECK(mq_params_set(p, MQ_MISSION_SPEED, &speed, 1, &err) == MQ_OK, "%s", err.msg);
+    mq_mission *m = mq_mission_from_params(p, msg, sizeof msg);
+    CHECK(m != NULL, "%s", msg);
+    speed = 2; /* the mission keeps its own copy */
+    mq_params_set(p, MQ_MISSION_SPEED, &speed, 1, &err);
+    CHECK_NEAR(mq_mission_speed(m), 0.5, 0);
+    expect_ref(m, 3, 1.5, 1, 1, 0.5, 0, 0); /* as test_square, 1.5 m along */
+    mq_value w = mq_params_get(mq_mission_params(m), MQ_MISSION_WAYPOINTS);
+    CHECK(w.n == 18 && memcmp(w.v, square, sizeof square) == 0, "the points given back");
+    mq_mission_free(m);
+    speed = 0;
+    CHECK(mq_params_set(p, MQ_MISSION_SPEED, &speed, 1, &err) != MQ_OK, "speed 0 accepted");
+    CHECK_CONTAINS(err.msg, "speed: expected a number > 0 m/s, got 0");
+    const double bad[] = { 0, 0, 0, 1, 1.0 / 0.0, 0 };
+    CHECK(mq_params_set(p, MQ_MISSION_WAYPOINTS, bad, 6, &err) != MQ_OK, "infinity accepted");
+    CHECK_CONTAINS(err.msg, "waypoints[2][2]: expected a finite number m, got inf");
+    CHECK(mq_params_set(p, MQ_MISSION_WAYPOINTS, square, 3, &err) == MQ_OK, "%s", err.msg);
+    CHECK(mq_mission_from_params(p, msg, sizeof msg) == NULL, "one point accepted");
+    CHECK_CONTAINS(msg, "waypoints: expected at least two points (a start and a waypoint), got 1");
+    const double same[] = { 1, 1, 0, 1, 1, 0 };
+    CHECK(mq_params_set(p, MQ_MISSION_WAYPOINTS, same, 6, &err) == MQ_OK, "%s", err.msg);
+    CHECK(mq_mission_from_params(p, msg, sizeof msg) == NULL, "zero length accepted");
+    CHECK_CONTAINS(msg, "positive length");
+    mq_params_free(p);
+    mq_params *other = mq_params_new(mq_sim_schema());
+    CHECK(mq_mission_from_params(other, msg, sizeof msg) == NULL, "the settings as a mission");
+    CHECK_CONTAINS(msg, "expected the parameters of the mission's schema");
+    mq_params_free(other);
+}
+
 int main(void)
 {
     test_square();
     test_repeated_point();
     test_refusals();
+    test_params();
     return check_report("test_mission");
 }

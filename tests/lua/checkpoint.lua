@@ -58,8 +58,8 @@ same(queries(first, dir .. "/pce1"), queries(again, dir .. "/pce2"), "the PCE")
 
 -- what is refused, saying why
 CHECKPOINT, SPEED = dir .. "/killed.h5", 1.5
-refused({ "scenario:montecarlo: checkpoint", "was made by another ensemble", "here 'settings" },
-        assert(load(scenario)))
+refused({ "scenario:montecarlo: checkpoint", "was made by another ensemble",
+          "here 'mission: speed = 1.5', there 'mission: speed = 1'" }, assert(load(scenario)))
 SPEED = nil
 refused({ "uq.pce: checkpoint", "was made by another ensemble", "function: bytecode" },
         uq.pce, function(v) return v end, { x }, { order = 2, samples = 20, checkpoint = path })

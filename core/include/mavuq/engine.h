@@ -185,7 +185,9 @@ MQ_API mq_errcode mq_study_set_fingerprint(mq_study *s, const char *text, mq_err
  * are the channels over time and the run's metrics. extra (may be NULL)
  * is added to its fingerprint: what spec does not say, such as the code of
  * a model written in another language. spec and what it points to must
- * outlive the model. NULL with err when out of memory. */
+ * outlive the model. NULL with err when a binding names a number the
+ * loop does not have (a part it lacks, a parameter or element beyond its
+ * own) or an input beyond spec's, or when out of memory. */
 MQ_API mq_model *mq_scenario_model_new(const mq_ensemble_spec *spec, const char *extra,
                                        mq_error *err);
 

@@ -17,9 +17,12 @@
 extern "C" {
 #endif
 
-/* The parts of a loop: disturbance j is part MQ_PART_DISTURBANCE + j. */
+/* The parts of a loop: disturbance j is part MQ_PART_DISTURBANCE + j; the
+ * mission (its parameters of mq_mission_schema(): speed and waypoints),
+ * after every disturbance, is MQ_PART_MISSION. */
 enum { MQ_PART_PLANT = 0, MQ_PART_CONTROLLER, MQ_PART_DISTURBANCE,
-       MQ_PARTS = MQ_PART_DISTURBANCE + MQ_MAX_DISTURBANCES };
+       MQ_PART_MISSION = MQ_PART_DISTURBANCE + MQ_MAX_DISTURBANCES,
+       MQ_PARTS };
 
 /* A random input bound to one number of a scenario's parameters: element
  * `element` of parameter `param` of part `part` takes the value offset +
@@ -33,8 +36,9 @@ typedef struct {
 } mq_binding;
 
 /* What an ensemble runs: the loop with its nominal parameters (set
- * loop.pure for a surrogate fit), settings, the stochastic space and
- * its bindings, the recorded channels (NULL for all), and the seed of the
+ * loop.pure for a surrogate fit; loop.mission, the nominal mission, has
+ * the parameters of part MQ_PART_MISSION), settings, the stochastic space
+ * and its bindings, the recorded channels (NULL for all), and the seed of the
  * runs' own random streams: sample i runs with loop.stream =
  * mq_random_word(seed, first + i), first the number of the design's first
  * point in a design it continues (0 for a design of its own). */
@@ -76,10 +80,12 @@ MQ_API int mq_blas_threads(void);
  * streams numbered from spec->first. A nominal run first fixes the output
  * shape and checks the scenario (its failure is an error). Samples are
  * stored by index, so the study is the same for any thread count. A sample
- * whose parameters are refused or whose run fails is marked failed with
- * the reason. progress (may be NULL) is called serially. interrupt (may be
- * NULL) stops the ensemble; finished samples are kept. *status says how it
- * ended. */
+ * whose parameters are refused (a sampled speed <= 0 among them) or whose
+ * run fails is marked failed with the reason; the settings, the duration
+ * among them, are the same for every sample, so that every sample has the
+ * nominal run's output times. progress (may be NULL) is called serially.
+ * interrupt (may be NULL) stops the ensemble; finished samples are kept.
+ * *status says how it ended. */
 MQ_API mq_errcode mq_ensemble_run(const mq_ensemble_spec *spec, const mq_design *design, int threads,
                            mq_progress_fn progress, void *ctx,
                            const volatile sig_atomic_t *interrupt, mq_ensemble_status *status,
