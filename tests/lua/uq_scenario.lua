@@ -44,11 +44,19 @@ assert(s2.plant.mass == m and tostring(s2.plant.inertia[2]) == "normal(0.002986,
 local p2 = s2:pce { order = 1, samples = 12, outputs = { "rz" } }
 assert(p2.done == 12 and #p2:inputs() == 4, tostring(p2))
 
+-- Under the sanitizers (MAVUQ_SANITIZED) Monte Carlo runs 300 times: the
+-- same checks on standard errors 1.8 times wider (the PCE's runs, which
+-- decide where its LOO holds, are the same).
 local out = { "rx", "ry", "rz" }
-local mc = s:montecarlo { samples = 1000, seed = 2, outputs = out }
-assert(mc.done == 1000, tostring(mc))
+local mc_runs = os.getenv("MAVUQ_SANITIZED") and 300 or 1000
+local mc = s:montecarlo { samples = mc_runs, seed = 2, outputs = out }
+assert(mc.done == mc_runs, tostring(mc))
+-- the order 2 fit is the order 3 one's runs refitted (r:refit runs nothing
+-- and fits as s:pce does on the same design)
+local fits = { [3] = s:pce { order = 3, samples = 300, design = "lhs", seed = 1, outputs = out } }
+fits[2] = fits[3]:refit { order = 2 }
 for _, order in ipairs { 2, 3 } do
-  local p = s:pce { order = order, samples = 300, design = "lhs", seed = 1, outputs = out }
+  local p = fits[order]
   assert(p.done == 300 and p.nterms == (order == 2 and 28 or 84), tostring(p))
   for _, ch in ipairs(out) do
     local sp, loo = p:std(ch), p:loo(ch)
