@@ -12,14 +12,19 @@ uq.quiet(true)
 local mavuq = assert(arg[-1], "the program's path")
 local dir = check.tempdir()
 
-local scenario = [[
+-- The ensemble is long against its first checkpoint (after a piece of 64
+-- samples), so that the stop comes midway: 1500 samples, 400 under the
+-- sanitizers (MAVUQ_SANITIZED), where that piece takes as long, in
+-- proportion, as the whole.
+local samples = os.getenv("MAVUQ_SANITIZED") and 400 or 1500
+local scenario = string.format([[
 uq.quiet(true)
 local s = uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
   disturbance = uq.disturbance.sine_gust { amplitude = { uq.normal(0.2, 0.05, "ax"), 0.2, 0.2 } },
   waypoints = { { 0, 0, 0 }, { 0.5, 0, 0.2 } }, speed = SPEED or 1 }
-return s:montecarlo { samples = 1500, outputs = { "rx" }, checkpoint = CHECKPOINT,
+return s:montecarlo { samples = %d, outputs = { "rx" }, checkpoint = CHECKPOINT,
                       checkpoint_every = 0.1 }
-]]
+]], samples)
 local f = assert(io.open(dir .. "/run.lua", "w"))
 f:write(scenario)
 f:close()
