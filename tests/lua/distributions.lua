@@ -9,10 +9,11 @@
 -- column) have the data's moments, a tabulated one those of its
 -- piecewise-linear quantile function, summed here from the table. Truncated
 -- normals 8.5 to 9 and 30 to 31 sigmas out have the moments of numerical
--- integration, and their draws stay within their bounds.
+-- integration, and their draws stay within their bounds. Under the
+-- sanitizers (MAVUQ_SANITIZED) the same checks run on 10^5 draws.
 local check = require "check"
 local refused = check.refused
-local N = 1000000
+local N = os.getenv("MAVUQ_SANITIZED") and 100000 or 1000000
 local ln = math.log
 local cases = {
   { uq.beta(2, 3, 1, 3, "x"), 1 + 2 * 2 / 5, 4 * 6 / (25 * 6) },
