@@ -80,7 +80,12 @@ local s = uq.scenario { plant = Q {}, controller = uq.controller.pid {},
   disturbance = uq.disturbance.sine_gust { amplitude = { uq.normal(0.2, 0.05, "ax"), 0, 0 },
                                            frequency = { uq.uniform(2, 4, "fx"), 1, 1 } },
   waypoints = { { 0, 0, 0 }, { 1, 0, 0.5 } }, speed = 1, duration = 2 }
-local closed = s:montecarlo { samples = 10000, seed = 9, outputs = { "rx" } }
+-- Under the sanitizers (MAVUQ_SANITIZED) 2000 of these runs validate: on
+-- them LOO / error is 1.108 (1.105 on the 10 000), and over the five
+-- blocks of 2000 of the 10 000 that ratio spreads by 0.054 (standard
+-- deviation): the tolerance of 0.3 is 3.6 of them away.
+local closed = s:montecarlo { samples = os.getenv("MAVUQ_SANITIZED") and 2000 or 10000, seed = 9,
+                              outputs = { "rx" } }
 local p = s:surrogate { method = "lars", samples = 200, design = "lhs", seed = 3, outputs = { "rx" },
                         max_order = 6 }
 local loo, err = p:loo("rmse_x"), validation_error(p, closed, "rmse_x")
