@@ -14,13 +14,16 @@ local function scenario(dryden)
   }
 end
 
+-- 400 runs, 100 under the sanitizers (MAVUQ_SANITIZED): the same checks
+-- on standard errors twice as wide
+local runs = os.getenv("MAVUQ_SANITIZED") and 100 or 400
 local noise = scenario { mean = { 2, 0, 0 }, speed = 3, realisation = "noise" }
-local mc = noise:montecarlo { samples = 400, seed = 3, threads = 2, outputs = { "wind_x" } }
+local mc = noise:montecarlo { samples = runs, seed = 3, threads = 2, outputs = { "wind_x" } }
 local sd, se = mc:std("wind_x", 2)
 print(string.format("noise: std(wind_x) = %.3f +- %.3f m/s, sigma_u = %.2f", sd, se, sigma_u))
 check.near(sd, sigma_u, 4 * se, "noise: std of the wind")
-check.near(mc:mean("wind_x", 2), 2, 4 * sd / math.sqrt(400), "noise: mean of the wind")
-local again = noise:montecarlo { samples = 400, seed = 3, threads = 1, outputs = { "wind_x" } }
+check.near(mc:mean("wind_x", 2), 2, 4 * sd / math.sqrt(runs), "noise: mean of the wind")
+local again = noise:montecarlo { samples = runs, seed = 3, threads = 1, outputs = { "wind_x" } }
 assert(again:std("wind_x", 2) == sd, "the same seed gives the same runs on 1 thread as on 2")
 -- enriched, the new runs draw the noise they would have drawn in one ensemble
 local part = noise:montecarlo { samples = 20, seed = 3, outputs = { "wind_x" } }
@@ -29,7 +32,7 @@ local joined = part:enrich { samples = 20 }
 for i, w in ipairs(whole:sample("wind_x", 2)) do
   assert(joined:sample("wind_x", 2)[i] == w, "enriched noise run " .. i .. " differs")
 end
-local other = noise:montecarlo { samples = 400, seed = 4, outputs = { "wind_x" } }
+local other = noise:montecarlo { samples = runs, seed = 4, outputs = { "wind_x" } }
 assert(other:std("wind_x", 2) ~= sd, "another seed, other realisations")
 
 local xi = {}
