@@ -130,9 +130,10 @@ set_tests_properties(lua_study_damage PROPERTIES ENVIRONMENT "${_damage_env}" TI
 if(MAVUQ_MPI)
   add_test(NAME lua_mpi COMMAND mavuq_shell ${_lua_dir}/mpi.lua ${MPIEXEC_EXECUTABLE})
   set(_mpi_env "LUA_PATH=${_lua_dir}/?.lua;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-  if(MAVUQ_SANITIZE) # full stacks, so that Open MPI's own allocations are told apart
-    list(APPEND _mpi_env
-      "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0"
+  if(MAVUQ_SANITIZE) # the ranks with full stacks, so that Open MPI's own allocations are told
+    list(APPEND _mpi_env # apart (the test's own process, which starts no MPI, with fast ones)
+      "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1"
+      "MAVUQ_RANK_ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0"
       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_mpi.supp")
   endif()
   set_tests_properties(lua_mpi PROPERTIES ENVIRONMENT "${_mpi_env}")

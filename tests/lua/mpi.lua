@@ -17,9 +17,15 @@ local dir = check.tempdir()
 assert(os.execute(string.format("cp %q/split_study.lua %q", fixtures, dir)))
 local f = assert(io.open(dir .. "/empty.lua", "w"))
 f:close()
+-- mpiexec, with the ranks' own sanitizer options when the build gives them
+-- (MAVUQ_RANK_ASAN_OPTIONS: the full stacks that tell Open MPI's
+-- allocations apart, which would slow this process's queries tenfold)
+local rank_options = os.getenv("MAVUQ_RANK_ASAN_OPTIONS")
+local launch = (rank_options and string.format("ASAN_OPTIONS=%q ", rank_options) or "")
+               .. string.format("%q", mpiexec)
 local function job(code, file)
-  return os.execute(string.format("cd %s && %q -n 2 --oversubscribe %q -e %q %s "
-                                  .. ">%s/stdout 2>%s/stderr", dir, mpiexec, mavuq, code,
+  return os.execute(string.format("cd %s && %s -n 2 --oversubscribe %q -e %q %s "
+                                  .. ">%s/stdout 2>%s/stderr", dir, launch, mavuq, code,
                                   file or "split_study.lua", dir, dir))
 end
 assert(job("SAVE = 'mpi'"), "the MPI job: " .. check.read(dir .. "/stderr"))
@@ -76,11 +82,11 @@ local r = s:montecarlo { samples = 1000000, outputs = { "rx" } }
 print("not reached", r.done)
 ]])
 f:close()
-assert(os.execute(string.format("cd %s && (%q -n 2 --oversubscribe %q long.lua >stdout 2>stderr "
+assert(os.execute(string.format("cd %s && (%s -n 2 --oversubscribe %q long.lua >stdout 2>stderr "
                                 .. "& job=$!; n=0; while [ ! -f pid0 -o ! -f pid1 ] && "
                                 .. "[ $n -lt 600 ]; do sleep 0.1; n=$((n + 1)); done; sleep 1; "
                                 .. "kill -TERM $(cat pid0) $(cat pid1); wait $job; "
-                                .. "echo $? >status)", dir, mpiexec, mavuq)))
+                                .. "echo $? >status)", dir, launch, mavuq)))
 assert(tonumber(check.read(dir .. "/status")) ~= 0, "the stopped job fails")
 assert(check.read(dir .. "/stderr"):find("interrupted", 1, true), check.read(dir .. "/stderr"))
 assert(not check.read(dir .. "/stdout"):find("not reached", 1, true), "the script stopped")
