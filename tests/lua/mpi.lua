@@ -67,7 +67,10 @@ assert(check.read(dir .. "/stdout") == "rank\t0\t2\n", "rank 0 of 2 prints its r
 assert(not job("if uq.rank() == 1 then error('stop here') end"), "the job failed")
 
 -- SIGTERM to the ranks (what SLURM sends a job's tasks) stops both: the
--- ensemble stops, the script at its next line, the job with a failure
+-- ensemble stops, the script at its next line, the job with a failure.
+-- Its 20 000 samples are far more than the ranks run in the second before
+-- the signal (a few hundred); a million took them up to 14 s after it,
+-- setting aside the result of that size.
 f = assert(io.open(dir .. "/long.lua", "w"))
 f:write([[
 uq.quiet(true)
@@ -78,7 +81,7 @@ local pid = assert(io.open("/proc/self/stat")):read("n")
 local mark = assert(io.open("pid" .. uq.rank(), "w"))
 mark:write(pid, "\n")
 mark:close()
-local r = s:montecarlo { samples = 1000000, outputs = { "rx" } }
+local r = s:montecarlo { samples = 20000, outputs = { "rx" } }
 print("not reached", r.done)
 ]])
 f:close()
