@@ -109,6 +109,11 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
   endif()
 endforeach()
 
+# The bootstrap's refits are small least-squares problems: on two BLAS
+# threads, beside the test ctest -j2 runs on the other core, they spun for
+# each other (50 s alone, 140 to 250 s in the suite); on one, 29 s.
+set_property(TEST lua_bootstrap APPEND PROPERTY ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+
 # Fault injection on study files. HDF5 1.10 keeps memory on the error paths
 # of damaged files: under the sanitizers its allocations are left out of
 # the leak check (lsan_hdf5.supp), every memory error still stops the test.
