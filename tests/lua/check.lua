@@ -98,17 +98,40 @@ function check.flaky_scenario()
   return flaky_scenario
 end
 
+-- The name of the element at keys[1..depth] of what.
+local function element_name(what, keys, depth)
+  local name = what
+  for i = 1, depth do name = name .. "." .. tostring(keys[i]) end
+  return name
+end
+
+-- check.same below at the element keys[1..depth] of what: the message is
+-- made only when it is raised (formatting every element's took most of a
+-- comparison of a surrogate's 20 000 draws).
+local function same_at(a, b, what, keys, depth)
+  if type(a) == "number" and type(b) == "number" then
+    if not (a == b or (a ~= a and b ~= b)) then
+      error(string.format("%s: %.17g ~= %.17g", element_name(what, keys, depth), a, b), 0)
+    end
+  elseif type(a) == "table" and type(b) == "table" then
+    for k, v in pairs(a) do
+      keys[depth + 1] = k
+      same_at(v, b[k], what, keys, depth + 1)
+    end
+    for k in pairs(b) do
+      keys[depth + 1] = k
+      if a[k] == nil then error(element_name(what, keys, depth + 1) .. " only in the second", 0) end
+    end
+  elseif a ~= b then
+    error(string.format("%s: %s ~= %s", element_name(what, keys, depth), tostring(a),
+                        tostring(b)), 0)
+  end
+end
+
 -- a and b equal, or an error naming what: numbers bit for bit (NaN as
 -- NaN), tables key by key.
 function check.same(a, b, what)
-  if type(a) == "number" and type(b) == "number" then
-    assert(a == b or (a ~= a and b ~= b), string.format("%s: %.17g ~= %.17g", what, a, b))
-  elseif type(a) == "table" and type(b) == "table" then
-    for k, v in pairs(a) do check.same(v, b[k], what .. "." .. tostring(k)) end
-    for k in pairs(b) do assert(a[k] ~= nil, what .. "." .. tostring(k) .. " only in the second") end
-  else
-    assert(a == b, string.format("%s: %s ~= %s", what, tostring(a), tostring(b)))
-  end
+  same_at(a, b, what, {}, 0)
 end
 
 -- Every query a result of store = "moments" answers, by name, as one
