@@ -151,7 +151,9 @@ function check.moment_queries(r)
 end
 
 -- Every query of result r, by name, as one table (its CSV exports written
--- to path .. ".csv" and path .. ".samples.csv", read back).
+-- to path .. ".csv" and path .. ".samples.csv", read back). A surrogate's
+-- probability is drawn 10^4 times: the default 10^5 took most of the
+-- queries' time, and an answer that two results share is compared.
 function check.queries(r, path)
   local q = { tostring = tostring(r), kind = r.kind, method = r.method, status = r.status,
               samples = r.samples, done = r.done, nterms = r.nterms, cond = r.cond,
@@ -166,7 +168,8 @@ function check.queries(r, path)
     local entry = { mean = { r:mean(name, at) }, var = { r:var(name, at) }, std = { r:std(name, at) },
                     mean_all = series and r:mean(name) or nil,
                     quantile = { r:quantile(name, { 0.1, 0.5, 0.9 }, at) },
-                    probability = { r:probability(name, ">", r:mean(name, at), at) },
+                    probability = { r:probability(name, ">", r:mean(name, at), at,
+                                                  { draws = 10000 }) },
                     pdf = r:pdf(name, at, { points = 16 }),
                     sample = r:sample(name, at) }
     if surrogate then
