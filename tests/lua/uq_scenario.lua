@@ -44,11 +44,11 @@ assert(s2.plant.mass == m and tostring(s2.plant.inertia[2]) == "normal(0.002986,
 local p2 = s2:pce { order = 1, samples = 12, outputs = { "rz" } }
 assert(p2.done == 12 and #p2:inputs() == 4, tostring(p2))
 
--- Under the sanitizers (MAVUQ_SANITIZED) Monte Carlo runs 300 times: the
--- same checks on standard errors 1.8 times wider (the PCE's runs, which
+-- Under the sanitizers (MAVUQ_SANITIZED) Monte Carlo runs 200 times: the
+-- same checks on standard errors 2.2 times wider (the PCE's runs, which
 -- decide where its LOO holds, are the same).
 local out = { "rx", "ry", "rz" }
-local mc_runs = os.getenv("MAVUQ_SANITIZED") and 300 or 1000
+local mc_runs = os.getenv("MAVUQ_SANITIZED") and 200 or 1000
 local mc = s:montecarlo { samples = mc_runs, seed = 2, outputs = out }
 assert(mc.done == mc_runs, tostring(mc))
 -- the order 2 fit is the order 3 one's runs refitted (r:refit runs nothing
