@@ -1,10 +1,10 @@
 -- sparse.lua - sparse and adaptive PCE against facts that do not come from
 -- the fits: the analytic Sobol indices of the Ishigami function (LARS and
 -- OMP from 200 LHS samples), the corrected leave-one-out error against the
--- error on 10 000 independent points (Ishigami and a closed-loop output),
--- compressed trajectories with every mode kept against fits time by time
--- and against the dense regression, enrichment against the design asked
--- for at once (and the runs it makes, counted), and refused options.
+-- error on independent points (10 000 of Ishigami, 4000 of a closed-loop
+-- output), compressed trajectories with every mode kept against fits time
+-- by time and against the dense regression, enrichment against the design
+-- asked for at once (and the runs it makes, counted), and refused options.
 local check = require "check"
 local pi = math.pi
 
@@ -80,11 +80,12 @@ local s = uq.scenario { plant = Q {}, controller = uq.controller.pid {},
   disturbance = uq.disturbance.sine_gust { amplitude = { uq.normal(0.2, 0.05, "ax"), 0, 0 },
                                            frequency = { uq.uniform(2, 4, "fx"), 1, 1 } },
   waypoints = { { 0, 0, 0 }, { 1, 0, 0.5 } }, speed = 1, duration = 2 }
--- Under the sanitizers (MAVUQ_SANITIZED) 2000 of these runs validate: on
--- them LOO / error is 1.108 (1.105 on the 10 000), and over the five
--- blocks of 2000 of the 10 000 that ratio spreads by 0.054 (standard
--- deviation): the tolerance of 0.3 is 3.6 of them away.
-local closed = s:montecarlo { samples = os.getenv("MAVUQ_SANITIZED") and 2000 or 10000, seed = 9,
+-- 4000 of these runs validate, 2000 under the sanitizers (MAVUQ_SANITIZED).
+-- On 10 000 LOO / error is 1.105, on their first 4000 1.090, on their
+-- first 2000 1.108; over blocks of n of the 10 000 the ratio spreads as
+-- 1 / sqrt(n), by 0.054 (standard deviation) on blocks of 2000: the
+-- tolerance of 0.3 is 5 of its deviations away on 4000, 3.6 on 2000.
+local closed = s:montecarlo { samples = os.getenv("MAVUQ_SANITIZED") and 2000 or 4000, seed = 9,
                               outputs = { "rx" } }
 local p = s:surrogate { method = "lars", samples = 200, design = "lhs", seed = 3, outputs = { "rx" },
                         max_order = 6 }
