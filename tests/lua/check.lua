@@ -98,17 +98,40 @@ function check.flaky_scenario()
   return flaky_scenario
 end
 
+-- The name of the element at keys[1..depth] of what.
+local function element_name(what, keys, depth)
+  local name = what
+  for i = 1, depth do name = name .. "." .. tostring(keys[i]) end
+  return name
+end
+
+-- check.same below at the element keys[1..depth] of what: the message is
+-- made only when it is raised (formatting every element's took most of a
+-- comparison of a surrogate's 20 000 draws).
+local function same_at(a, b, what, keys, depth)
+  if type(a) == "number" and type(b) == "number" then
+    if not (a == b or (a ~= a and b ~= b)) then
+      error(string.format("%s: %.17g ~= %.17g", element_name(what, keys, depth), a, b), 0)
+    end
+  elseif type(a) == "table" and type(b) == "table" then
+    for k, v in pairs(a) do
+      keys[depth + 1] = k
+      same_at(v, b[k], what, keys, depth + 1)
+    end
+    for k in pairs(b) do
+      keys[depth + 1] = k
+      if a[k] == nil then error(element_name(what, keys, depth + 1) .. " only in the second", 0) end
+    end
+  elseif a ~= b then
+    error(string.format("%s: %s ~= %s", element_name(what, keys, depth), tostring(a),
+                        tostring(b)), 0)
+  end
+end
+
 -- a and b equal, or an error naming what: numbers bit for bit (NaN as
 -- NaN), tables key by key.
 function check.same(a, b, what)
-  if type(a) == "number" and type(b) == "number" then
-    assert(a == b or (a ~= a and b ~= b), string.format("%s: %.17g ~= %.17g", what, a, b))
-  elseif type(a) == "table" and type(b) == "table" then
-    for k, v in pairs(a) do check.same(v, b[k], what .. "." .. tostring(k)) end
-    for k in pairs(b) do assert(a[k] ~= nil, what .. "." .. tostring(k) .. " only in the second") end
-  else
-    assert(a == b, string.format("%s: %s ~= %s", what, tostring(a), tostring(b)))
-  end
+  same_at(a, b, what, {}, 0)
 end
 
 -- Every query a result of store = "moments" answers, by name, as one
@@ -128,7 +151,9 @@ function check.moment_queries(r)
 end
 
 -- Every query of result r, by name, as one table (its CSV exports written
--- to path .. ".csv" and path .. ".samples.csv", read back).
+-- to path .. ".csv" and path .. ".samples.csv", read back). A surrogate's
+-- probability is drawn 10^4 times: the default 10^5 took most of the
+-- queries' time, and an answer that two results share is compared.
 function check.queries(r, path)
   local q = { tostring = tostring(r), kind = r.kind, method = r.method, status = r.status,
               samples = r.samples, done = r.done, nterms = r.nterms, cond = r.cond,
@@ -143,7 +168,8 @@ function check.queries(r, path)
     local entry = { mean = { r:mean(name, at) }, var = { r:var(name, at) }, std = { r:std(name, at) },
                     mean_all = series and r:mean(name) or nil,
                     quantile = { r:quantile(name, { 0.1, 0.5, 0.9 }, at) },
-                    probability = { r:probability(name, ">", r:mean(name, at), at) },
+                    probability = { r:probability(name, ">", r:mean(name, at), at,
+                                                  { draws = 10000 }) },
                     pdf = r:pdf(name, at, { points = 16 }),
                     sample = r:sample(name, at) }
     if surrogate then

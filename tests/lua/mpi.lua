@@ -19,9 +19,15 @@ local dir = check.tempdir()
 assert(os.execute(string.format("cp %q/split_study.lua %q", fixtures, dir)))
 local f = assert(io.open(dir .. "/empty.lua", "w"))
 f:close()
+-- mpiexec, with the ranks' own sanitizer options when the build gives them
+-- (MAVUQ_RANK_ASAN_OPTIONS: the full stacks that tell Open MPI's
+-- allocations apart, which would slow this process's queries tenfold)
+local rank_options = os.getenv("MAVUQ_RANK_ASAN_OPTIONS")
+local launch = (rank_options and string.format("ASAN_OPTIONS=%q ", rank_options) or "")
+               .. string.format("%q", mpiexec)
 local function job(code, file, ranks)
-  return os.execute(string.format("cd %s && %q -n %d --oversubscribe %q -e %q %s "
-                                  .. ">%s/stdout 2>%s/stderr", dir, mpiexec, ranks or 2, mavuq,
+  return os.execute(string.format("cd %s && %s -n %d --oversubscribe %q -e %q %s "
+                                  .. ">%s/stdout 2>%s/stderr", dir, launch, ranks or 2, mavuq,
                                   code, file or "split_study.lua", dir, dir))
 end
 assert(job("SAVE = 'mpi'"), "the MPI job: " .. check.read(dir .. "/stderr"))
@@ -111,7 +117,10 @@ refused_job("if uq.rank() == 0 then uq.montecarlo(function(x) return x end, "
             { "rank 1 ended its script while rank 0 entered its ensemble 1" })
 
 -- SIGTERM to the ranks (what SLURM sends a job's tasks) stops both: the
--- ensemble stops, the script at its next line, the job with a failure
+-- ensemble stops, the script at its next line, the job with a failure.
+-- Its 20 000 samples are far more than the ranks run in the second before
+-- the signal (a few hundred); a million took them up to 14 s after it,
+-- setting aside the result of that size.
 f = assert(io.open(dir .. "/long.lua", "w"))
 f:write([[
 uq.quiet(true)
@@ -122,15 +131,15 @@ local pid = assert(io.open("/proc/self/stat")):read("n")
 local mark = assert(io.open("pid" .. uq.rank(), "w"))
 mark:write(pid, "\n")
 mark:close()
-local r = s:montecarlo { samples = 1000000, outputs = { "rx" } }
+local r = s:montecarlo { samples = 20000, outputs = { "rx" } }
 print("not reached", r.done)
 ]])
 f:close()
-assert(os.execute(string.format("cd %s && (%q -n 2 --oversubscribe %q long.lua >stdout 2>stderr "
+assert(os.execute(string.format("cd %s && (%s -n 2 --oversubscribe %q long.lua >stdout 2>stderr "
                                 .. "& job=$!; n=0; while [ ! -f pid0 -o ! -f pid1 ] && "
                                 .. "[ $n -lt 600 ]; do sleep 0.1; n=$((n + 1)); done; sleep 1; "
                                 .. "kill -TERM $(cat pid0) $(cat pid1); wait $job; "
-                                .. "echo $? >status)", dir, mpiexec, mavuq)))
+                                .. "echo $? >status)", dir, launch, mavuq)))
 assert(tonumber(check.read(dir .. "/status")) ~= 0, "the stopped job fails")
 assert(check.read(dir .. "/stderr"):find("interrupted", 1, true), check.read(dir .. "/stderr"))
 assert(not check.read(dir .. "/stdout"):find("not reached", 1, true), "the script stopped")
