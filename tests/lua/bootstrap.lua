@@ -14,9 +14,13 @@ local truth = { first = { x1 = S1, x2 = S2, x3 = 0 }, total = { x1 = S1 + S13, x
 -- Under the sanitizers (MAVUQ_SANITIZED, set by the build) 25 repetitions
 -- run the same code for memory errors, and 19 coverings are asked
 -- (Binomial(25, 0.95) is below 19 with probability 2e-4); the release
--- build runs the 100.
+-- build runs the 100. The moments' intervals, on 20 repetitions (15
+-- coverings asked, Binomial(20, 0.95) below with probability 3e-4), run on
+-- 10 there (7 asked, 1e-3): their 80 refits a repetition were two thirds
+-- of the test's time under the sanitizers.
 local sanitized = os.getenv("MAVUQ_SANITIZED") ~= nil
 local REPS, ENOUGH = sanitized and 25 or 100, sanitized and 19 or 88
+local MOMENT_REPS, MOMENTS_ENOUGH = sanitized and 10 or 20, sanitized and 7 or 15
 local covered = { first = {}, total = {}, mean = 0, std = 0 }
 for rep = 1, REPS do
   local p = uq.pce(ishigami, inputs, { order = 8, samples = 400, seed = rep, design = "mc" })
@@ -28,7 +32,7 @@ for rep = 1, REPS do
       covered[kind][name] = (covered[kind][name] or 0) + ((lo <= want and want <= hi) and 1 or 0)
     end
   end
-  if rep <= 20 then -- the moments' intervals, on fewer repetitions
+  if rep <= MOMENT_REPS then -- the moments' intervals, on fewer repetitions
     local m, mlo, mhi = p:mean("y", { bootstrap = 40, seed = rep })
     local s, slo, shi = p:std("y", { bootstrap = 40, seed = rep })
     assert(mlo <= mhi and slo <= shi and slo >= 0, "ordered bounds, a std not below 0")
@@ -38,8 +42,8 @@ for rep = 1, REPS do
 end
 print("bootstrap: PCE 95% interval coverage over " .. REPS .. ": "
       .. check.coverage(covered, ENOUGH, REPS, "PCE bootstrap")
-      .. string.format("; mean %d and std %d of 20", covered.mean, covered.std))
-assert(covered.mean >= 15 and covered.std >= 15, "the moments' intervals")
+      .. string.format("; mean %d and std %d of %d", covered.mean, covered.std, MOMENT_REPS))
+assert(covered.mean >= MOMENTS_ENOUGH and covered.std >= MOMENTS_ENOUGH, "the moments' intervals")
 
 -- refusals
 local mc = uq.montecarlo(ishigami, inputs, { samples = 20 })
