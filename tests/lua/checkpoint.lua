@@ -13,10 +13,10 @@ local mavuq = assert(arg[-1], "the program's path")
 local dir = check.tempdir()
 
 -- The ensemble is long against its first checkpoint (after a piece of 64
--- samples), so that the stop comes midway: 1500 samples, 400 under the
--- sanitizers (MAVUQ_SANITIZED), where that piece takes as long, in
--- proportion, as the whole.
-local samples = os.getenv("MAVUQ_SANITIZED") and 400 or 1500
+-- samples), so that the stop comes midway: 1500 samples, 250 under the
+-- sanitizers (MAVUQ_SANITIZED), whose samples take 30 ms: the 186 after
+-- that piece leave the stop more than 5 s.
+local samples = os.getenv("MAVUQ_SANITIZED") and 250 or 1500
 local scenario = string.format([[
 uq.quiet(true)
 local s = uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
