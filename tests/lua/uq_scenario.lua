@@ -99,13 +99,14 @@ near(o2 / o1, 2, 0.05, "the offset doubles with the mass error")
 near(om1 / o1, -1, 0.05, "a lighter vehicle rises as much")
 assert(math.abs(final(pid_m, 2)) < 0.01 * math.abs(o2), "the pid's integral removes the offset")
 
--- metrics are outputs too
-local p = s:pce { order = 2, samples = 120, seed = 5, outputs = { "rx" } }
+-- metrics are outputs too (of the order 2 fit above)
+local p = fits[2]
 names = {}
 for _, name in ipairs(p:metrics()) do names[name] = true end
 assert(names.rmse_x and names.iadu_phi and names.max_tilt, "metrics listed")
 local m_rmse, mc_rmse = p:mean("rmse_x"), mc:mean("rmse_x")
 local _, se_rmse = mc:mean("rmse_x")
+print(string.format("RMSE(r_x) mean: PCE %.5f, MC %.5f (SE %.5f)", m_rmse, mc_rmse, se_rmse))
 assert(math.abs(m_rmse - mc_rmse) < 4 * se_rmse, "RMSE(r_x) mean: PCE vs MC")
 local S = p:sobol("rmse_x")
 assert(S.first.xi1 > 0 and S.total.xi1 >= S.first.xi1 - 1e-12, "Sobol of a metric")
