@@ -128,7 +128,7 @@ if(MAVUQ_SANITIZE)
     "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1"
     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_hdf5.supp")
 endif()
-set_tests_properties(lua_study_damage PROPERTIES ENVIRONMENT "${_damage_env}" TIMEOUT 300)
+set_tests_properties(lua_study_damage PROPERTIES ENVIRONMENT "${_damage_env}")
 
 # MPI ensembles: the Lua test starts mpirun -n 2 itself (as root, which Open
 # MPI refuses unless told so: CI runs as root).
@@ -156,8 +156,7 @@ set_tests_properties(lua_plot_failure PROPERTIES ENVIRONMENT
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_out)
 add_test(NAME lua_fuzz COMMAND sh -c "\"$0\" \"$1\" 1 20000 >/dev/null"
   $<TARGET_FILE:mavuq_shell> ${_lua_dir}/fuzz.lua)
-set_tests_properties(lua_fuzz PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_out
-  TIMEOUT 600)
+set_tests_properties(lua_fuzz PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_out)
 
 # Ctrl-C keeps what was done: children of mavuq interrupt themselves.
 add_test(NAME lua_interrupt COMMAND mavuq_shell ${_lua_dir}/interrupt.lua
@@ -222,11 +221,10 @@ add_test(NAME layering COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/layering.
 # The sessions the README shows print what it says. In the release build
 # only: they check the documentation, and their scenarios run under the
 # sanitizers as the scenario tests (their quick modes) and the Lua tests;
-# under them this replay alone took 190 s of its 600.
+# under them this replay alone took 190 s.
 if(NOT MAVUQ_SANITIZE)
   add_test(NAME readme_transcripts COMMAND mavuq_shell ${_lua_dir}/readme_transcripts.lua
     ${PROJECT_SOURCE_DIR}/README.md $<TARGET_FILE:mavuq_shell> ${PROJECT_BINARY_DIR})
-  set_tests_properties(readme_transcripts PROPERTIES TIMEOUT 600)
 endif()
 
 # The listings of the man pages are the files they name.
@@ -261,7 +259,6 @@ add_test(NAME scenario_first_flight COMMAND ${CMAKE_COMMAND}
 # The interactive shell through a pseudo-terminal (tmux): multi-line input,
 # pretty printing, TAB completion, Ctrl-C during an ensemble, history file.
 add_test(NAME repl_pty COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repl_pty.sh $<TARGET_FILE:mavuq_shell>)
-set_tests_properties(repl_pty PROPERTIES TIMEOUT 120)
 
 # The example plugin as a user builds it: mavuq installed into a temporary
 # prefix, plugins/examples built there with its Makefile and pkg-config, and
@@ -274,7 +271,7 @@ if(MAVUQ_MAKE AND PKG_CONFIG_FOUND)
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND})
   # a sanitized module cannot be loaded by the stock interpreter (the
   # sanitizers' runtime must come first): that step is skipped then
-  set_tests_properties(plugin_example_out_of_tree PROPERTIES TIMEOUT 300
+  set_tests_properties(plugin_example_out_of_tree PROPERTIES
     ENVIRONMENT "MAKE=${MAVUQ_MAKE};PKG_CONFIG=${PKG_CONFIG_EXECUTABLE};MAVUQ_SANITIZED=$<BOOL:${MAVUQ_SANITIZE}>")
 endif()
 
@@ -286,5 +283,61 @@ foreach(sc paper_table2 paper_fig4 paper_cost sensitivity tutorial parametric ef
   add_test(NAME scenario_${sc}_quick
     COMMAND mavuq_shell ${PROJECT_SOURCE_DIR}/scenarios/${sc}.lua quick
             out=${CMAKE_CURRENT_BINARY_DIR}/scenario_out)
-  set_tests_properties(scenario_${sc}_quick PROPERTIES TIMEOUT 600)
+endforeach()
+
+# Time limits. The seconds each test took on a quiet 2-core machine under
+# ctest -j2 (release build, sanitizers); its TIMEOUT is five times its
+# build's, and at least 60 s, so that a test grown three times slower
+# fails here rather than under ctest's default of 1500 s. ctest -j2 also
+# starts the longest first (COST), so that none runs alone at the end.
+# Every other test takes under 4 s in either build.
+set(_test_seconds
+  # test                            release  sanitizers
+  lua_uq_scenario                   9        45
+  scenario_paper_fig4_quick         6        42
+  lua_bootstrap                     24       30
+  scenario_paper_table2_quick       3        36
+  lua_sparse                        5        35
+  scenario_seed_calibrated_quick    3        34
+  lua_mpi                           9        32
+  lua_checkpoint                    16       25
+  scenario_effects_quick            2        25
+  lua_turbulence                    4        21
+  lua_fuzz                          5        19
+  test_dryden                       5        19
+  lua_interrupt                     10       19
+  scenario_turbulence_quick         1        15
+  man_examples                      2        15
+  scenario_paper_cost_quick         1        13
+  lua_distributions                 35       11
+  scenario_tutorial_quick           1        11
+  lua_study_damage                  14       10
+  lua_shards                        2        8
+  lua_moments                       2        6
+  lua_sensitivity                   2        5
+  lua_plot                          2        5
+  lua_copula                        4        5
+  lua_study_file                    2        5
+  lua_surrogates                    1        5
+  repl_pty                          4        4
+  scenario_sensitivity_quick        2        4
+  readme_transcripts                26       0)
+get_property(_all_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${_all_tests} PROPERTIES TIMEOUT 60)
+list(LENGTH _test_seconds _n)
+math(EXPR _last "${_n} - 3")
+foreach(i RANGE 0 ${_last} 3)
+  list(GET _test_seconds ${i} _name)
+  math(EXPR _column "${i} + 1")
+  if(MAVUQ_SANITIZE)
+    math(EXPR _column "${i} + 2")
+  endif()
+  list(GET _test_seconds ${_column} _seconds)
+  math(EXPR _limit "5 * ${_seconds}")
+  if(_limit LESS 60)
+    set(_limit 60)
+  endif()
+  if(TEST ${_name})
+    set_tests_properties(${_name} PROPERTIES TIMEOUT ${_limit} COST ${_seconds})
+  endif()
 endforeach()
