@@ -32,8 +32,8 @@ local joined = part:enrich { samples = 20 }
 for i, w in ipairs(whole:sample("wind_x", 2)) do
   assert(joined:sample("wind_x", 2)[i] == w, "enriched noise run " .. i .. " differs")
 end
-local other = noise:montecarlo { samples = runs, seed = 4, outputs = { "wind_x" } }
-assert(other:std("wind_x", 2) ~= sd, "another seed, other realisations")
+local other = noise:montecarlo { samples = 40, seed = 4, outputs = { "wind_x" } }
+assert(other:std("wind_x", 2) ~= whole:std("wind_x", 2), "another seed, other realisations")
 
 local xi = {}
 for k = 1, 12 do xi[k] = uq.normal(0, 1) end
