@@ -12,8 +12,18 @@ os.remove(dir)
 assert(os.execute("mkdir " .. dir))
 
 -- Lua source that makes the running mavuq get SIGINT within 0.1 s (once:
--- a second Ctrl-C kills the program).
-local ctrl_c = [[os.execute("(sleep 0.1; kill -INT $PPID) &")]]
+-- a second Ctrl-C kills the program); the file `sent` appears once it is sent.
+local sent = dir .. "/sent"
+local ctrl_c = string.format([[os.remove(%q) os.execute("(sleep 0.1; kill -INT $PPID; : >%s) &")]],
+                             sent, sent)
+
+-- Lua source that spins (the Lua code of a disturbance, which the signal
+-- does not stop) until the signal is sent and 0.05 s more, 3 s at most.
+local spin = string.format([[
+local t0, seen = os.clock(), nil
+while os.clock() - t0 < 3 and not (seen and os.clock() - seen > 0.05) do
+  seen = seen or (io.open(%q) and os.clock())
+end]], sent)
 
 -- Run script (its text) in a child mavuq: its stdout, stderr, exit code.
 local function child(name, script)
@@ -96,7 +106,7 @@ local spin = uq.disturbance.define { name = "spin", params = { { name = "x", def
   force = function(t)
     if t == 0 then
       n = n + 1
-      if n == 40 then ]] .. ctrl_c .. [[ local t0 = os.clock() while os.clock() - t0 < 3 do end end
+      if n == 40 then ]] .. ctrl_c .. spin .. [[ end
     end
     return 0, 0, 0
   end }
@@ -151,7 +161,7 @@ local spin = uq.disturbance.define { name = "spin",
   force = function(t)
     if t >= 0.5 and not sent then
       sent = true
-      ]] .. ctrl_c .. [[ local t0 = os.clock() while os.clock() - t0 < 3 do end
+      ]] .. ctrl_c .. spin .. [[
     end
     return 0, 0, 0
   end }
