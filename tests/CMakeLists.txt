@@ -104,7 +104,7 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
-  if(MAVUQ_SANITIZE) # a statistical test may run fewer repetitions there (bootstrap.lua)
+  if(MAVUQ_SANITIZE) # a test may check the same on less data there (fewer repetitions or runs)
     set_property(TEST lua_${t} APPEND PROPERTY ENVIRONMENT "MAVUQ_SANITIZED=1")
   endif()
 endforeach()
@@ -286,11 +286,12 @@ foreach(sc paper_table2 paper_fig4 paper_cost sensitivity tutorial parametric ef
 endforeach()
 
 # Time limits. The seconds each test took on a quiet 2-core machine under
-# ctest -j2 (release build, sanitizers); its TIMEOUT is five times its
-# build's, and at least 60 s, so that a test grown three times slower
-# fails here rather than under ctest's default of 1500 s. ctest -j2 also
-# starts the longest first (COST), so that none runs alone at the end.
-# Every other test takes under 4 s in either build.
+# ctest -j2 (release build, sanitizers); its TIMEOUT is six times its
+# build's, and at least 60 s: a machine loaded by other work made tests up
+# to 3.4 times slower, and a test grown slower than that fails here rather
+# than under ctest's default of 1500 s. ctest -j2 also starts the longest
+# first (COST), so that none runs alone at the end. Every other test takes
+# under 4 s in either build.
 set(_test_seconds
   # test                            release  sanitizers
   lua_uq_scenario                   9        45
@@ -333,7 +334,7 @@ foreach(i RANGE 0 ${_last} 3)
     math(EXPR _column "${i} + 2")
   endif()
   list(GET _test_seconds ${_column} _seconds)
-  math(EXPR _limit "5 * ${_seconds}")
+  math(EXPR _limit "6 * ${_seconds}")
   if(_limit LESS 60)
     set(_limit 60)
   endif()
