@@ -13,17 +13,17 @@ assert(os.execute("mkdir " .. dir))
 
 -- Lua source that makes the running mavuq get SIGINT within 0.1 s (once:
 -- a second Ctrl-C kills the program); the file `sent` appears once it is sent.
-local sent = dir .. "/sent"
+local sent_file = dir .. "/sent"
 local ctrl_c = string.format([[os.remove(%q) os.execute("(sleep 0.1; kill -INT $PPID; : >%s) &")]],
-                             sent, sent)
+                             sent_file, sent_file)
 
 -- Lua source that spins (the Lua code of a disturbance, which the signal
 -- does not stop) until the signal is sent and 0.05 s more, 3 s at most.
-local spin = string.format([[
+local spin_until_sent = string.format([[
 local t0, seen = os.clock(), nil
 while os.clock() - t0 < 3 and not (seen and os.clock() - seen > 0.05) do
   seen = seen or (io.open(%q) and os.clock())
-end]], sent)
+end]], sent_file)
 
 -- Run script (its text) in a child mavuq: its stdout, stderr, exit code.
 local function child(name, script)
@@ -106,7 +106,7 @@ local spin = uq.disturbance.define { name = "spin", params = { { name = "x", def
   force = function(t)
     if t == 0 then
       n = n + 1
-      if n == 40 then ]] .. ctrl_c .. spin .. [[ end
+      if n == 40 then ]] .. ctrl_c .. spin_until_sent .. [[ end
     end
     return 0, 0, 0
   end }
@@ -161,7 +161,7 @@ local spin = uq.disturbance.define { name = "spin",
   force = function(t)
     if t >= 0.5 and not sent then
       sent = true
-      ]] .. ctrl_c .. spin .. [[
+      ]] .. ctrl_c .. spin_until_sent .. [[
     end
     return 0, 0, 0
   end }
