@@ -408,19 +408,31 @@ static mq_errcode run_streamed(engine *e, worker *ws, mq_study *m, const mq_desi
 
 /* ---- the engine -------------------------------------------------------- */
 
+/* Give study s what made its samples: the plan's design name, the
+ * fingerprint, and the provenance (made: the engine made the points). */
+static mq_errcode label(mq_study *s, const mq_plan *plan, const char *fingerprint, int made,
+                        mq_error *err)
+{
+    if (plan->design_name)
+        mq_study_set_design_name(s, plan->design_name);
+    mq_provenance p = { 1, plan->seed, made, made ? plan->design_seed : 0,
+                        made && plan->kind == MQ_DESIGN_SOBOL ? plan->scramble : 0 };
+    mq_study_set_provenance(s, &p);
+    return mq_study_set_fingerprint(s, fingerprint, err);
+}
+
 /* The study the ensemble fills: of design's points (made when it has
- * none), the model's outputs and the space's inputs, with what a
- * checkpoint holds already. */
-static mq_study *make_study(const engine *e, const mq_design *design,
+ * none, or when made says the engine made them), the model's outputs and
+ * the space's inputs, with what a checkpoint holds already. */
+static mq_study *make_study(const engine *e, const mq_design *design, int made,
                             const mq_study_shape *shape, const char *fingerprint, int *resumed,
                             mq_error *err)
 {
     const mq_plan *plan = e->plan;
+    made = made || !design->xi;
     if (plan->store == MQ_STORE_MOMENTS) {
         mq_study *m = mq_study_new_moments(design, shape, err);
-        if (m && plan->design_name)
-            mq_study_set_design_name(m, plan->design_name);
-        if (m && mq_study_set_fingerprint(m, fingerprint, err) != MQ_OK) {
+        if (m && label(m, plan, fingerprint, made, err) != MQ_OK) {
             mq_study_free(m);
             return NULL;
         }
@@ -428,14 +440,12 @@ static mq_study *make_study(const engine *e, const mq_design *design,
     }
     if (mq_study_check_size(design->n, shape, MQ_STUDY_MAX_BYTES, err) != MQ_OK)
         return NULL;
-    mq_design made = { 0, 0, NULL, NULL };
-    if (!design->xi && make_points(e->space, design, plan, &made, err) != MQ_OK)
+    mq_design points = { 0, 0, NULL, NULL };
+    if (!design->xi && make_points(e->space, design, plan, &points, err) != MQ_OK)
         return NULL;
-    mq_study *s = mq_study_new(design->xi ? design : &made, shape, MQ_STUDY_MAX_BYTES, err);
-    mq_design_free(&made);
-    if (s && plan->design_name)
-        mq_study_set_design_name(s, plan->design_name);
-    if (s && mq_study_set_fingerprint(s, fingerprint, err) != MQ_OK) {
+    mq_study *s = mq_study_new(design->xi ? design : &points, shape, MQ_STUDY_MAX_BYTES, err);
+    mq_design_free(&points);
+    if (s && label(s, plan, fingerprint, made, err) != MQ_OK) {
         mq_study_free(s);
         return NULL;
     }
@@ -579,7 +589,7 @@ mq_errcode mq_engine_points(mq_engine *e, const mq_design *design, int first, mq
     plan.first = first;
     if ((rc = mq_cluster_agree(e->fingerprint, points_digest(design, &plan), err)) != MQ_OK)
         return rc;
-    mq_study *study = make_study(e, design, &e->shape, e->fingerprint, &report->resumed, err);
+    mq_study *study = make_study(e, design, 0, &e->shape, e->fingerprint, &report->resumed, err);
     rc = study ? run_kept(e, e->ws, study, e->fingerprint, report, err) : err->code;
     engine_report(e, before, report);
     if (rc != MQ_OK) {
@@ -621,7 +631,8 @@ mq_errcode mq_engine_run(const mq_model *model, const mq_space *space,
         design = &made;
     }
     engine *e = engine_open(model, space, plan, design->n, err);
-    mq_study *study = e ? make_study(e, design, &e->shape, e->fingerprint, &report->resumed, err)
+    mq_study *study = e ? make_study(e, design, made.xi != NULL, &e->shape, e->fingerprint,
+                                     &report->resumed, err)
                         : NULL;
     if (!study)
         rc = err->code;
@@ -655,21 +666,29 @@ mq_errcode mq_engine_enrich(const mq_model *model, const mq_study *study, int n,
         return mq_error_set(err, MQ_ERR_INVALID, "this result was interrupted (%d of its %d "
                             "samples not run): its design has holes; run the ensemble again "
                             "to complete it", mq_study_pending(study), mq_study_samples(study));
+    const mq_provenance *made = mq_study_provenance(study);
+    mq_design_kind kind;
+    if (!made->made || mq_design_lookup(mq_study_design_name(study), &kind, NULL) != MQ_OK)
+        return mq_error_set(err, MQ_ERR_INVALID, "this result's design cannot be continued: "
+                            "expected points the ensemble made (its design, seed and "
+                            "scrambling kept), got %s '%s'",
+                            made->made ? "a design" : "the points of", mq_study_design_name(study));
     const mq_space *space = mq_study_space(study);
     int old_n = mq_study_samples(study), d = mq_study_dim(study);
     mq_design old = { old_n, d, (double *)mq_study_point(study, 0), NULL }, next = { 0 };
     mq_germ *germs = mq_space_germs(space, 1);
     if (!germs)
         return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-    mq_errcode rc = plan->kind == MQ_DESIGN_SOBOL && !plan->scramble
-                        ? mq_design_sobol(germs, d, old_n, n, plan->design_seed, 0, &next, err)
-                        : mq_design_enrich(plan->kind, germs, d, &old, n, plan->design_seed,
-                                           &next, err);
+    mq_errcode rc = kind == MQ_DESIGN_SOBOL && !made->scramble
+                        ? mq_design_sobol(germs, d, old_n, n, made->design_seed, 0, &next, err)
+                        : mq_design_enrich(kind, germs, d, &old, n, made->design_seed, &next,
+                                           err);
     free(germs);
     mq_study *part = NULL;
     mq_plan more = *plan;
     more.first = plan->first + old_n; /* the new points go on numbering the old */
     more.design_name = mq_study_design_name(study);
+    more.seed = made->seed;
     if (rc == MQ_OK)
         rc = mq_engine_run(model, space, &next, &more, &part, report, err);
     mq_design_free(&next);

@@ -534,8 +534,11 @@ char *h5c_attr_text(h5c *f, hid_t loc, const char *object, const char *name, int
     return v;
 }
 
-int h5c_attr_number(h5c *f, hid_t loc, const char *object, const char *name, int optional,
-                    double *v)
+/* Attribute name of loc (object its path) read as mem_type into v: a
+ * number (or, with unsigned_only, an unsigned integer); 1 read, 0
+ * missing (an error unless optional), -1 refused. */
+static int read_number_attr(h5c *f, hid_t loc, const char *object, const char *name,
+                            int optional, int unsigned_only, hid_t mem_type, void *v)
 {
     char what[512];
     snprintf(what, sizeof what, "%s: attribute %s", object, name);
@@ -545,13 +548,22 @@ int h5c_attr_number(h5c *f, hid_t loc, const char *object, const char *name, int
         return present ? -1 : 0;
     hid_t t = H5Aget_type(a);
     H5T_class_t c = H5Tget_class(t);
-    if (c != H5T_INTEGER && c != H5T_FLOAT)
+    if (!unsigned_only && c != H5T_INTEGER && c != H5T_FLOAT)
         h5c_fail(f, what, "expected a number, got %s", class_name(c));
-    else if (H5Aread(a, H5T_NATIVE_DOUBLE, v) < 0)
+    else if (unsigned_only && (c != H5T_INTEGER || H5Tget_sign(t) != H5T_SGN_NONE))
+        h5c_fail(f, what, "expected an unsigned integer, got %s",
+                 c == H5T_INTEGER ? "a signed integer" : class_name(c));
+    else if (H5Aread(a, mem_type, v) < 0)
         h5c_fail(f, what, "could not be read: the file is damaged");
     H5Tclose(t);
     H5Aclose(a);
     return f->failed ? -1 : 1;
+}
+
+int h5c_attr_number(h5c *f, hid_t loc, const char *object, const char *name, int optional,
+                    double *v)
+{
+    return read_number_attr(f, loc, object, name, optional, 0, H5T_NATIVE_DOUBLE, v);
 }
 
 int h5c_attr_int(h5c *f, hid_t loc, const char *object, const char *name, int optional,
@@ -572,6 +584,12 @@ int h5c_attr_int(h5c *f, hid_t loc, const char *object, const char *name, int op
     }
     *v = (int)x;
     return 1;
+}
+
+int h5c_attr_u64(h5c *f, hid_t loc, const char *object, const char *name, int optional,
+                 uint64_t *v)
+{
+    return read_number_attr(f, loc, object, name, optional, 1, H5T_NATIVE_UINT64, v);
 }
 
 /* ---- digests -------------------------------------------------------------- */

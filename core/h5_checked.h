@@ -103,6 +103,10 @@ int h5c_attr_number(h5c *f, hid_t loc, const char *object, const char *name, int
 /* The integer attribute name of loc in [lo, hi] into *v: as h5c_attr_number. */
 int h5c_attr_int(h5c *f, hid_t loc, const char *object, const char *name, int optional,
                  double lo, double hi, int *v);
+/* The unsigned 64-bit integer attribute name of loc (an integer type) into
+ * *v: as h5c_attr_number. */
+int h5c_attr_u64(h5c *f, hid_t loc, const char *object, const char *name, int optional,
+                 uint64_t *v);
 
 /* ---- digests ---- */
 

@@ -31,6 +31,7 @@ struct mq_study {
     signed char *state;        /* 0 pending, 1 done, -1 failed */
     char **reason;             /* per failed sample */
     char *fingerprint;         /* of what made the samples (engine.h), or NULL */
+    mq_provenance provenance;  /* how they were made (engine.h) */
 };
 
 /* ---- the study ------------------------------------------------------------ */
@@ -376,6 +377,15 @@ static int differ(const mq_study *a, const mq_study *b, char *why, size_t len)
     return differ_in_shape(a, b, why, len);
 }
 
+/* Give t the design name, fingerprint and provenance of s: a study made
+ * of the samples of s (a join, a merge, a part of its design). */
+static mq_errcode copy_origin(mq_study *t, const mq_study *s, mq_error *err)
+{
+    mq_study_set_design_name(t, s->design_name);
+    t->provenance = s->provenance;
+    return mq_study_set_fingerprint(t, s->fingerprint, err);
+}
+
 /* The shape of study a (pointing into it). */
 static mq_study_shape shape_of(const mq_study *a)
 {
@@ -436,8 +446,7 @@ mq_study *mq_study_join(const mq_study *a, const mq_study *b, double max_bytes, 
     for (int p = 0, i = 0; p < 2; p++)
         for (int j = 0; j < part[p]->design.n; j++, i++)
             copy_sample(s, i, part[p], j);
-    mq_study_set_design_name(s, a->design_name);
-    if (mq_study_set_fingerprint(s, a->fingerprint, err) != MQ_OK) {
+    if (copy_origin(s, a, err) != MQ_OK) {
         mq_study_free(s);
         return NULL;
     }
@@ -474,9 +483,7 @@ static mq_study *study_like(const mq_study *s, const mq_design *design, int rows
     }
     mq_study_shape shape = shape_of(s);
     mq_study *t = make_study(design, &shape, rows, max_bytes, err);
-    if (t)
-        mq_study_set_design_name(t, s->design_name);
-    if (t && mq_study_set_fingerprint(t, s->fingerprint, err) != MQ_OK) {
+    if (t && copy_origin(t, s, err) != MQ_OK) {
         mq_study_free(t);
         return NULL;
     }
@@ -531,9 +538,7 @@ mq_study *mq_study_merge(const mq_study *a, const mq_study *b, double max_bytes,
         }
         copy_sample(s, i, a->state[i] != 0 ? a : b, i);
     }
-    if (s)
-        mq_study_set_design_name(s, a->design_name);
-    if (s && mq_study_set_fingerprint(s, a->fingerprint, err) != MQ_OK) {
+    if (s && copy_origin(s, a, err) != MQ_OK) {
         mq_study_free(s);
         return NULL;
     }
@@ -553,6 +558,16 @@ mq_errcode mq_study_set_fingerprint(mq_study *s, const char *text, mq_error *err
     free(s->fingerprint);
     s->fingerprint = copy;
     return MQ_OK;
+}
+
+const mq_provenance *mq_study_provenance(const mq_study *s)
+{
+    return &s->provenance;
+}
+
+void mq_study_set_provenance(mq_study *s, const mq_provenance *p)
+{
+    s->provenance = *p;
 }
 
 void mq_study_set_design_name(mq_study *s, const char *name)

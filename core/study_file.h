@@ -20,9 +20,11 @@
 #define MQ_STUDY_FILE_H
 
 /* What identifies a study file, and the format minor this build writes
- * (1: the attributes and options have their digest, digest_metadata). */
+ * (1: the attributes and options have their digest, digest_metadata; 2:
+ * /design keeps its provenance, the attributes stream_seed, seed and
+ * scramble, optional). */
 #define FORMAT_NAME "mavuq study"
-#define FORMAT_MINOR 1
+#define FORMAT_MINOR 2
 
 /* The longest name of an input, an output or a unit the loader takes: the
  * API's own limit. */

@@ -56,6 +56,7 @@ typedef struct {
     unsigned char *saved; /* /surrogate/state, NULL when the method has no save op */
     size_t saved_len;
     mq_study_info info;
+    mq_provenance provenance; /* /design's stream_seed, seed and scramble, when there */
 } contents;
 
 static void free_method_file(method_file *m)
@@ -159,6 +160,11 @@ static void read_design(h5c *f, contents *c)
         h5c_fail(f, "/design/points", "expected at most 10^8 samples of 10^5 inputs, got "
                  "%llu x %llu", (unsigned long long)dims[0], (unsigned long long)dims[1]);
     c->design_name = h5c_attr_text(f, g, "/design", "name", 0);
+    mq_provenance *p = &c->provenance;
+    p->runs = h5c_attr_u64(f, g, "/design", "stream_seed", 1, &p->seed) > 0;
+    p->made = h5c_attr_u64(f, g, "/design", "seed", 1, &p->design_seed) > 0;
+    if (p->made)
+        h5c_attr_int(f, g, "/design", "scramble", 0, 0, 1, &p->scramble);
     /* a study of moments may keep no points: its samples counted apart */
     if (!f->failed && c->n == 0 && (c->version == 2 || H5Aexists(g, "samples") > 0)) {
         h5c_attr_int(f, g, "/design", "samples", 0, 1, H5C_MAX_ROWS, &c->n);
@@ -359,6 +365,12 @@ static void check_design(h5c *f, const contents *c)
         mq_design_lookup(c->design_name, &kind, NULL) != MQ_OK) {
         h5c_fail(f, "/design: attribute name", "expected a design (mc, lhs, halton, sobol, "
                  "tensor, smolyak, or data for uq.fit), got '%s'", c->design_name);
+        return;
+    }
+    if (c->provenance.made && (strcmp(c->design_name, "data") == 0 ||
+                               is_quadrature(c->design_name))) {
+        h5c_fail(f, "/design: attribute seed", "a design made from a seed is a sampling "
+                 "design (mc, lhs, halton or sobol), got '%s'", c->design_name);
         return;
     }
     if ((c->w != NULL) != is_quadrature(c->design_name)) {
@@ -610,6 +622,7 @@ static mq_study *make_study(h5c *f, const contents *c)
             mq_study_fail(s, i, c->reasons[i]);
     }
     mq_study_set_design_name(s, c->design_name);
+    mq_study_set_provenance(s, &c->provenance);
     return s;
 }
 

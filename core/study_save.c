@@ -89,6 +89,13 @@ static void write_design(h5c *f, const mq_study *s)
         h5c_write_attr(f, g, "samples", H5T_NATIVE_INT, &n);
     if (mq_study_weights(s))
         write_vector(f, g, "weights", (hsize_t)n, mq_study_weights(s));
+    const mq_provenance *p = mq_study_provenance(s);
+    if (p->runs)
+        h5c_write_attr(f, g, "stream_seed", H5T_NATIVE_UINT64, &p->seed);
+    if (p->made) {
+        h5c_write_attr(f, g, "seed", H5T_NATIVE_UINT64, &p->design_seed);
+        h5c_write_attr(f, g, "scramble", H5T_NATIVE_INT, &p->scramble);
+    }
     h5c_close_group(g);
     free(xi);
 }

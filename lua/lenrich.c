@@ -80,15 +80,10 @@ static int result_enrich(lua_State *L)
     int oidx = lua_gettop(L);
     lua_getfield(L, oidx, "surrogate");
     int surrogate = lua_toboolean(L, -1);
-    lua_getfield(L, oidx, "scramble");
-    int scramble = lua_toboolean(L, -1);
-    lua_pop(L, 2);
+    lua_pop(L, 1);
     lbind_source *src = push_origin_source(L, oidx, surrogate, fn);
-    mq_plan plan;
+    mq_plan plan; /* the design and the seeds are the study's */
     mq_plan_defaults(&plan);
-    plan.kind = (mq_design_kind)int_field(L, oidx, "design");
-    plan.seed = plan.design_seed = (uint64_t)int_field(L, oidx, "seed");
-    plan.scramble = scramble;
     plan.threads = src->threads == 1 ? 1 : (int)int_field(L, oidx, "threads");
     lbind_progress bar;
     lbind_progress_start(&bar);

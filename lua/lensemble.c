@@ -156,13 +156,13 @@ static lbind_source *push_source(lua_State *L, const ensemble_args *a, int surro
     return lbind_push_scenario_source(L, a->source, surrogate, channels, nch, fn);
 }
 
-/* Keep, as the origin of the result at result, what made its samples: the
- * ensemble's arguments a (its outputs), the design kind, seed and
- * scrambling, the threads, and whether the runs were for a surrogate. */
-static void keep_origin(lua_State *L, int result, const ensemble_args *a, mq_design_kind kind,
-                        uint64_t seed, int scramble, int threads, int surrogate)
+/* Keep, as the origin of the result at result, what runs its samples: the
+ * ensemble's arguments a (its outputs), the threads, and whether the runs
+ * were for a surrogate (the design's provenance is the study's). */
+static void keep_origin(lua_State *L, int result, const ensemble_args *a, int threads,
+                        int surrogate)
 {
-    lua_createtable(L, 0, 8);
+    lua_createtable(L, 0, 5);
     lua_pushvalue(L, a->source);
     lua_setfield(L, -2, "source");
     if (a->inputs) {
@@ -173,12 +173,6 @@ static void keep_origin(lua_State *L, int result, const ensemble_args *a, mq_des
         lua_getfield(L, a->opts, "outputs");
         lua_setfield(L, -2, "outputs");
     }
-    lua_pushinteger(L, kind);
-    lua_setfield(L, -2, "design");
-    lua_pushinteger(L, (lua_Integer)seed);
-    lua_setfield(L, -2, "seed");
-    lua_pushboolean(L, scramble);
-    lua_setfield(L, -2, "scramble");
     lua_pushinteger(L, threads);
     lua_setfield(L, -2, "threads");
     lua_pushboolean(L, surrogate);
@@ -302,7 +296,7 @@ static int ensemble_fit(lua_State *L, const ensemble_args *a, int midx, const ch
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
     int interrupted = lbind_run_source(L, src, d, &plan, 1, fn, b);
-    keep_origin(L, result, a, kind, plan.seed, plan.scramble, a->inputs ? 0 : plan.threads, 1);
+    keep_origin(L, result, a, a->inputs ? 0 : plan.threads, 1);
     finish(L, result, lua_touserdata(L, midx), interrupted, fn);
     lua_pushvalue(L, result);
     return 1;
@@ -330,8 +324,7 @@ static int ensemble_montecarlo(lua_State *L, const ensemble_args *a, const char 
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
     lbind_run_source(L, src, d, &plan, 0, fn, b);
-    keep_origin(L, result, a, plan.kind, plan.seed, plan.scramble, a->inputs ? 0 : plan.threads,
-                0);
+    keep_origin(L, result, a, a->inputs ? 0 : plan.threads, 0);
     finish(L, result, NULL, 0, fn);
     lua_pushvalue(L, result);
     return 1;

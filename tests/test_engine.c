@@ -308,6 +308,78 @@ static void test_enrich(void)
     }
 }
 
+/* The study keeps how its samples were made; a study saved and loaded is
+ * enriched by that provenance alone (whatever design and seeds the plan
+ * says), as if the whole design had run at once; points the caller gave
+ * cannot be continued. */
+static void test_provenance(const char *dir)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/engine_provenance_%d.h5", dir, (int)getpid());
+    for (int scramble = 0; scramble <= 1; scramble++) {
+        counter c = { 0 }, wc = { 0 };
+        mq_model *m = model_of(&c, "f\n"), *wm = model_of(&wc, "f\n");
+        mq_plan p = plan_of(MQ_DESIGN_SOBOL, 2);
+        p.seed = 5;
+        p.scramble = scramble;
+        mq_engine_report rep;
+        mq_study *part = run(m, 40, &p, &rep);
+        const mq_provenance *made = mq_study_provenance(part);
+        CHECK(made->runs && made->seed == 5 && made->made && made->design_seed == 11 &&
+                  made->scramble == scramble,
+              "provenance: runs %d seed %llu made %d design seed %llu scramble %d", made->runs,
+              (unsigned long long)made->seed, made->made, (unsigned long long)made->design_seed,
+              made->scramble);
+        mq_error err;
+        mq_result *r = mq_result_new(part, NULL, &err);
+        CHECK(r && mq_result_save(r, path, NULL, &err) == MQ_OK, "save: %s", err.msg);
+        mq_result *back = mq_result_load(path, NULL, NULL, &err);
+        CHECK(back != NULL, "load: %s", err.msg);
+        const mq_provenance *loaded = mq_study_provenance(mq_result_study(back));
+        CHECK(loaded->runs == made->runs && loaded->seed == made->seed &&
+                  loaded->made == made->made && loaded->design_seed == made->design_seed &&
+                  loaded->scramble == made->scramble,
+              "loaded: runs %d seed %llu made %d design seed %llu scramble %d", loaded->runs,
+              (unsigned long long)loaded->seed, loaded->made,
+              (unsigned long long)loaded->design_seed, loaded->scramble);
+        mq_plan other = plan_of(MQ_DESIGN_MC, 1); /* its design and seeds are not the study's */
+        other.design_seed = 99;
+        other.seed = 98;
+        other.scramble = !scramble;
+        mq_study *joined = NULL;
+        CHECK(mq_engine_enrich(m, mq_result_study(back), 24, &other, &joined, &rep, &err) ==
+                  MQ_OK,
+              "enrich the loaded study: %s", err.msg);
+        mq_study *whole = run(wm, 64, &p, &rep);
+        CHECK(joined && same_study(whole, joined) &&
+                  !strcmp(mq_study_fingerprint(joined), mq_study_fingerprint(whole)),
+              "scramble %d: the loaded study enriched differs from 64 runs at once", scramble);
+        mq_study_free(joined);
+        mq_study_free(whole);
+        mq_result_free(back);
+        mq_result_free(r);
+        mq_study_free(part);
+        mq_model_free(m);
+        mq_model_free(wm);
+    }
+    unlink(path);
+    counter c = { 0 };
+    mq_model *m = model_of(&c, "f\n");
+    double xi[4] = { 0.1, 0.2, -0.3, 0.4 };
+    mq_design given = { 2, 2, xi, NULL };
+    mq_plan p = plan_of(MQ_DESIGN_LHS, 1);
+    mq_study *s = NULL, *joined = NULL;
+    mq_error err;
+    CHECK(mq_engine_run(m, space, &given, &p, &s, NULL, &err) == MQ_OK, "%s", err.msg);
+    CHECK(s && mq_study_provenance(s)->runs && !mq_study_provenance(s)->made,
+          "given points: made %d", s ? mq_study_provenance(s)->made : -1);
+    CHECK(s && mq_engine_enrich(m, s, 5, &p, &joined, NULL, &err) != MQ_OK &&
+              strstr(err.msg, "cannot be continued"),
+          "given points enriched: %s", joined ? "made" : err.msg);
+    mq_study_free(s);
+    mq_model_free(m);
+}
+
 /* An interrupt keeps the samples done; a failure is a status; the model's
  * error and bad plans are errors naming the field. */
 static void test_statuses(void)
@@ -498,6 +570,7 @@ int main(void)
     test_checkpoint(dir);
     test_shards();
     test_enrich();
+    test_provenance(dir);
     test_statuses();
     test_scenario();
     test_scenario_mission();

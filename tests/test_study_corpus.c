@@ -25,6 +25,7 @@
 #include "check.h"
 #include "fixture.h"
 #include "mavuq/uq.h"
+#include "mavuq/engine.h"
 #include "study_fixture.h"
 
 static const double PI = MQ_PI;
@@ -168,6 +169,7 @@ static mq_result *make_base(int b, mq_study_info *info)
         CHECK(mq_design_sample(MQ_DESIGN_SOBOL, g, 3, 64, 3, &d, &err) == MQ_OK, "%s", err.msg);
         s = scalar_study(&d, in, NULL, "sobol", -1);
         mq_design_free(&d);
+        mq_study_set_provenance(s, &(mq_provenance){ 1, 9, 1, 3, 0 }); /* as an ensemble's */
         return fitted(s, b == LARS ? "lars" : "omp", "max_order", 3);
     case PROJECTION:
         CHECK(mq_design_quadrature(MQ_DESIGN_TENSOR, g, 2, 3, &d, &err) == MQ_OK, "%s", err.msg);
@@ -916,6 +918,7 @@ static hid_t number_type(const char *name)
            : strcmp(name, "float") == 0          ? H5T_NATIVE_FLOAT
            : strcmp(name, "int") == 0            ? H5T_NATIVE_INT
            : strcmp(name, "int64") == 0          ? H5T_NATIVE_INT64
+           : strcmp(name, "uint64") == 0         ? H5T_NATIVE_UINT64
                                                  : H5T_NATIVE_UCHAR;
 }
 
@@ -930,6 +933,15 @@ static void attr_string(hid_t f, const void *arg)
 {
     const attr_arg *a = arg;
     put_attr_string(f, a->obj, a->name, a->s, H5T_CSET_UTF8);
+}
+
+/* /design's seed and scrambling, as an ensemble that made its points
+ * writes them. */
+static void attr_seeded(hid_t f, const void *arg)
+{
+    (void)arg;
+    put_attr_number(f, "/design", "seed", H5T_NATIVE_UINT64, 4);
+    put_attr_number(f, "/design", "scramble", H5T_NATIVE_INT, 0);
 }
 
 /* The attribute's own text, in the ASCII charset. */
@@ -1560,6 +1572,9 @@ static void attribute_cases(void)
         { REGRESSION, "/surrogate", "condition", "/surrogate: attribute condition" },
         { REGRESSION, "/surrogate", "warning", "/surrogate: attribute warning" },
         { LARS, "/surrogate", "method", "/surrogate: attribute method" },
+        { LARS, "/design", "stream_seed", "/design: attribute stream_seed" },
+        { LARS, "/design", "seed", "/design: attribute seed" },
+        { LARS, "/design", "scramble", "/design: attribute scramble" },
     };
     for (size_t i = 0; i < sizeof read / sizeof *read; i++) {
         run_attr("array", &read[i], read[i].expect, attr_array);
@@ -1672,6 +1687,19 @@ static void attribute_cases(void)
             attr_number, ATTR_X("/design", "samples", samples[i]));
     }
     run("samples_missing", MOMENTS, "/design", AS_IS, attr_drop, ATTR("/design", "samples"));
+    /* the design's provenance: seeds are unsigned 64-bit integers, a
+     * scrambling 0 or 1, and only a sampling design has a seed */
+    run("signed_stream_seed", LARS, "/design: attribute stream_seed", AS_IS, attr_number,
+        &(attr_arg){ "/design", "stream_seed", 9, "int64" });
+    run("float_seed", LARS, "/design: attribute seed", AS_IS, attr_number,
+        &(attr_arg){ "/design", "seed", 3, "float" });
+    run("scramble_2", LARS, "/design: attribute scramble", AS_IS, attr_number,
+        &(attr_arg){ "/design", "scramble", 2, "int" });
+    run("seed_without_scramble", MC, "/design: attribute scramble", REHASHED, attr_number,
+        &(attr_arg){ "/design", "seed", 4, "uint64" });
+    run("seed_of_tensor", PROJECTION, "/design: attribute seed", REHASHED, attr_seeded, NULL);
+    run("stream_seed_alone", MC, "", REHASHED, attr_number,
+        &(attr_arg){ "/design", "stream_seed", 4, "uint64" });
     /* format_minor: an integer from 0 */
     run("format_minor_1.5", MC, "/: attribute format_minor", AS_IS, attr_number,
         ATTR_X("/", "format_minor", 1.5));

@@ -165,9 +165,11 @@ MQ_API const mq_study_shape *mq_engine_shape(const mq_engine *e);
 MQ_API void mq_engine_close(mq_engine *e);
 
 /* The study of `study` with n more points that continue its design (the
- * next points of its sequence, or an extended Latin hypercube; its kind,
- * seeds and scrambling as plan says), only they run, by model, with plan's
- * stream seed: the points are numbered on from the study's. Into *out. */
+ * next points of its sequence, or an extended Latin hypercube), only they
+ * run, by model: the design's kind, seeds and scrambling, and the runs'
+ * stream seed, are the study's provenance (an error when the engine did
+ * not make its points); plan gives the threads, progress, interrupt and
+ * first; the points are numbered on from the study's. Into *out. */
 MQ_API mq_errcode mq_engine_enrich(const mq_model *model, const mq_study *study, int n,
                                    const mq_plan *plan, mq_study **out,
                                    mq_engine_report *report, mq_error *err);
@@ -176,6 +178,21 @@ MQ_API mq_errcode mq_engine_enrich(const mq_model *model, const mq_study *study,
  * not made by the engine), and setting it (copied; NULL clears it). */
 MQ_API const char *mq_study_fingerprint(const mq_study *s);
 MQ_API mq_errcode mq_study_set_fingerprint(mq_study *s, const char *text, mq_error *err);
+
+/* How the samples of a study were made: the seed of the runs' random
+ * streams and, when the engine made the design's points, the rule it made
+ * them by (the design's kind is its name, mq_study_design_name; its seed;
+ * Owen's scrambling of a Sobol' design). mq_engine_enrich continues that
+ * rule. A study the engine did not run has runs 0. */
+typedef struct {
+    int runs;             /* 1: the engine ran the samples (seed is theirs) */
+    uint64_t seed;        /* of the runs' random streams */
+    int made;             /* 1: the engine made the points (design_seed, scramble) */
+    uint64_t design_seed;
+    int scramble;
+} mq_provenance;
+MQ_API const mq_provenance *mq_study_provenance(const mq_study *s);
+MQ_API void mq_study_set_provenance(mq_study *s, const mq_provenance *p);
 
 /* ---- models of libmavuq ----------------------------------------------- */
 
