@@ -19,5 +19,6 @@ add_custom_target(bench COMMAND bench_plant COMMAND bench_closed_loop COMMAND be
                   COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/quantile_band.lua
                   COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/pick_freeze.lua
                   COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/streaming.lua
+                  COMMAND mavuq_shell ${CMAKE_CURRENT_SOURCE_DIR}/nominal_runs.lua
                   ${_mpi_bench}
                   DEPENDS ${_benches} mavuq_shell USES_TERMINAL)

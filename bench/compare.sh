@@ -6,7 +6,8 @@
 # (default 5), the two alternating, and every figure it prints is shown as
 # the median over the rounds for each build and their ratio new / base.
 # Build the benchmarks of both first (cmake --build DIR --target
-# bench_plant bench_closed_loop bench_pce bench_ensemble).
+# bench_plant bench_closed_loop bench_pce bench_ensemble mavuq_shell);
+# nominal_runs.lua (beside this script) runs in each build's shell.
 #
 # The cores of a shared machine need not run alike, so bench_plant,
 # bench_closed_loop and bench_pce run on one CPU for both builds
@@ -17,20 +18,26 @@ base=$1
 new=$2
 rounds=${3:-5}
 cpu=${COMPARE_CPU:-$(($(nproc) - 1))}
+here=$(dirname "$0")
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/mavuq-compare.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 
-for b in bench_plant bench_closed_loop bench_pce bench_ensemble; do
+# The benchmark b of the build in directory $1.
+bench() {
     case $b in
-    bench_plant | bench_closed_loop | bench_pce) pin="taskset -c $cpu" ;;
-    *) pin="" ;;
+    bench_plant | bench_closed_loop | bench_pce) taskset -c "$cpu" "$1/bench/$b" ;;
+    nominal_runs) "$1/mavuq" "$here/nominal_runs.lua" ;;
+    *) "$1/bench/$b" ;;
     esac
+}
+
+for b in bench_plant bench_closed_loop bench_pce bench_ensemble nominal_runs; do
     : > "$tmp/base"
     : > "$tmp/new"
     r=0
     while [ "$r" -lt "$rounds" ]; do
-        $pin "$base/bench/$b" >> "$tmp/base"
-        $pin "$new/bench/$b" >> "$tmp/new"
+        bench "$base" >> "$tmp/base"
+        bench "$new" >> "$tmp/new"
         r=$((r + 1))
     done
     echo "$b (median of $rounds runs each)"
