@@ -30,6 +30,16 @@ const char *mq_space_name(const mq_space *s, int k)
     return s->names[k];
 }
 
+const mq_dist *mq_space_dists(const mq_space *s)
+{
+    return s->dists;
+}
+
+const char *const *mq_space_names(const mq_space *s)
+{
+    return (const char *const *)s->names;
+}
+
 double mq_space_value(const mq_space *s, int k, double xi)
 {
     return mq_inputs_coupled(s->L, s->d, k) ? mq_input_at_score(&s->dists[k], xi)

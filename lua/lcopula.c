@@ -7,8 +7,9 @@
  * A copula is a table { <its base inputs>, R = <m x m numbers> } kept as
  * user value RANDOM_COPULA of each of its inputs. An input is in one
  * copula at most: correlating the same inputs again replaces theirs, and
- * correlating one of them with others is refused. A space holding only
- * some inputs of a copula takes their submatrix of R: the marginal of a
+ * correlating one of them with others is refused. A space gets the
+ * copulas of its inputs (mq_space_builder_correlate), and holding only
+ * some inputs of one, takes their submatrix of R: the marginal of a
  * Gaussian copula is the Gaussian copula of that submatrix.
  */
 #include <stdio.h>
@@ -20,7 +21,7 @@
 #include "lrandom.h"
 #include "lutil.h"
 
-/* The most inputs of one copula (a space holds at most as many). */
+/* The most inputs of one copula. */
 #define MAX_COPULA 512
 
 /* Push how the input at idx is called in messages: 'name', or its
@@ -158,47 +159,35 @@ static int correlate(lua_State *L)
     return m;
 }
 
-int lbind_random_correlated(lua_State *L, int idx)
+void lbind_copula_add(lua_State *L, int idx, mq_space_builder *b, int given, const char *fn)
 {
-    lbind_push_random_base(L, idx);
-    int in = lua_getiuservalue(L, -1, RANDOM_COPULA) == LUA_TTABLE;
-    lua_pop(L, 2);
-    return in;
-}
-
-double *lbind_push_correlation(lua_State *L, int seen, int d)
-{
-    seen = lua_absindex(L, seen);
-    double *R = lua_newuserdatauv(L, sizeof(double) * (size_t)(d > 0 ? d * d : 1), 0);
-    int out = lua_gettop(L), coupled = 0;
-    for (int i = 0; i < d * d; i++)
-        R[i] = i % (d + 1) == 0;
-    for (lua_pushnil(L); lua_next(L, seen); lua_pop(L, 1)) {
-        int k = (int)lua_tointeger(L, -1), input = lua_gettop(L) - 1;
-        if (lua_getiuservalue(L, input, RANDOM_COPULA) != LUA_TTABLE) {
-            lua_pop(L, 1);
-            continue;
-        }
-        int copula = lua_gettop(L), m = (int)luaL_len(L, copula);
-        int p = position(L, copula, input);
-        lua_getfield(L, copula, "R");
-        const double *Rc = lua_touserdata(L, -1);
-        for (int q = 1; q <= m; q++) {
-            lua_rawgeti(L, copula, q);
-            if (q != p && lua_rawget(L, seen) == LUA_TNUMBER) {
-                int j = (int)lua_tointeger(L, -1);
-                R[k * d + j] = Rc[(p - 1) * m + (q - 1)];
-                coupled |= R[k * d + j] != 0;
-            }
-            lua_pop(L, 1);
-        }
-        lua_pop(L, 2);
+    idx = lua_absindex(L, idx);
+    given = lua_absindex(L, given);
+    if (lua_getiuservalue(L, idx, RANDOM_COPULA) != LUA_TTABLE) {
+        lua_pop(L, 1);
+        return;
     }
-    if (coupled)
-        return R;
-    lua_pushnil(L);
-    lua_replace(L, out);
-    return NULL;
+    int copula = lua_gettop(L);
+    lua_pushvalue(L, copula);
+    if (lua_rawget(L, given) != LUA_TNIL) {
+        lua_pop(L, 2);
+        return;
+    }
+    lua_pop(L, 1);
+    int m = (int)luaL_len(L, copula);
+    const void **keys = lua_newuserdatauv(L, sizeof(void *) * (size_t)m, 0);
+    for (int q = 0; q < m; q++) {
+        lua_rawgeti(L, copula, q + 1);
+        keys[q] = lua_topointer(L, -1); /* the identity of each of its base inputs */
+        lua_pop(L, 1);
+    }
+    lua_getfield(L, copula, "R");
+    mq_error err;
+    if (mq_space_builder_correlate(b, m, keys, lua_touserdata(L, -1), &err) != MQ_OK)
+        luaL_error(L, "%s: %s", fn, err.msg);
+    lua_pop(L, 2);
+    lua_pushboolean(L, 1);
+    lua_rawset(L, given); /* pops the copula too */
 }
 
 void lbind_copula_functions(lua_State *L)

@@ -226,7 +226,7 @@ static int data_fit(lua_State *L)
         times[k] = k + 1;
     mq_study_shape shape = { series ? nout : 0, times, series, &yname, NULL,
                              series ? 0 : nout, cidx ? onames : &yname, NULL, sp.dists,
-                             lbind_space_names(L, names, d), sp.correlation };
+                             mq_space_names(sp.space), sp.correlation };
     mq_error err;
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);

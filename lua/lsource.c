@@ -23,9 +23,7 @@ static int source_gc(lua_State *L)
     lbind_source *src = lua_touserdata(L, 1);
     if (!src->function)
         mq_model_free(src->model);
-    mq_space_free(src->space);
     src->model = NULL;
-    src->space = NULL;
     return 0;
 }
 
@@ -35,23 +33,11 @@ static lbind_source *push_source(lua_State *L)
     return lbind_push_collected(L, sizeof(lbind_source), SOURCE_T, source_gc);
 }
 
-/* The space of src's inputs (names at src->names) for the engine. */
-static void make_space(lua_State *L, lbind_source *src, const char *fn)
-{
-    const char **names = lbind_space_names(L, src->names, src->sp.ninputs);
-    mq_error err;
-    src->space = mq_space_new(src->sp.ninputs, src->sp.dists, names, src->sp.correlation, &err);
-    lua_pop(L, 1);
-    if (!src->space)
-        luaL_error(L, "%s: %s", fn, err.msg);
-}
-
-/* The ensemble spec of the scenario at sidx over the space sp (names at
- * names_idx), recording channels (NULL: all); pushes what it points to
- * (its input names and the run state its Lua models run on). */
+/* The ensemble spec of the scenario at sidx over the space sp, recording
+ * channels (NULL: all); pushes what it points to (the run state its Lua
+ * models run on). */
 static mq_ensemble_spec scenario_spec(lua_State *L, int sidx, const lbind_space *sp,
-                                      int names_idx, int surrogate, const char **channels,
-                                      int nchannels)
+                                      int surrogate, const char **channels, int nchannels)
 {
     mq_ensemble_spec spec;
     memset(&spec, 0, sizeof spec);
@@ -60,7 +46,7 @@ static mq_ensemble_spec scenario_spec(lua_State *L, int sidx, const lbind_space 
     spec.ninputs = sp->ninputs;
     spec.inputs = sp->dists;
     spec.correlation = sp->correlation;
-    spec.input_names = lbind_space_names(L, names_idx, sp->ninputs);
+    spec.input_names = mq_space_names(sp->space);
     spec.nbindings = sp->nbindings;
     spec.bindings = sp->bindings;
     spec.nchannels = nchannels;
@@ -109,7 +95,8 @@ lbind_source *lbind_push_scenario_source(lua_State *L, int sidx, int surrogate,
     int at = lua_gettop(L);
     lbind_scenario_space(L, sidx, &src->sp);
     src->names = lua_gettop(L);
-    src->spec = scenario_spec(L, sidx, &src->sp, src->names, surrogate, channels, nchannels);
+    src->space = src->sp.space;
+    src->spec = scenario_spec(L, sidx, &src->sp, surrogate, channels, nchannels);
     src->threads = ensemble_threads(L, &src->spec, &src->sp, surrogate, 1024, fn);
     push_lua_code(L, &src->spec.loop);
     mq_error err;
@@ -117,7 +104,6 @@ lbind_source *lbind_push_scenario_source(lua_State *L, int sidx, int surrogate,
     lua_pop(L, 1);
     if (!src->model)
         luaL_error(L, "%s: %s", fn, err.msg);
-    make_space(L, src, fn);
     lua_pushvalue(L, at); /* the source on top, what it points to below */
     return src;
 }
@@ -132,21 +118,13 @@ static lbind_source *push_function(lua_State *L, int fidx, int inputs, int names
     int at = lua_gettop(L);
     src->function = 1;
     src->threads = 1;
-    if (inputs) {
+    if (inputs)
         lbind_function_space(L, inputs, &src->sp, fn);
-        src->names = lua_gettop(L);
-    } else {
-        src->names = names;
-        src->sp.ninputs = d;
-        src->sp.dists = lua_newuserdatauv(L, sizeof(mq_dist) * (size_t)(d + 1), 0);
-        src->sp.germs = lua_newuserdatauv(L, sizeof(mq_germ) * (size_t)(d + 1), 0);
-        for (int k = 0; k < d; k++) {
-            src->sp.dists[k] = dists[k];
-            src->sp.germs[k] = mq_dist_germ(&dists[k]);
-        }
-    }
+    else
+        lbind_named_space(L, names, d, dists, &src->sp, fn);
+    src->names = lua_gettop(L);
+    src->space = src->sp.space;
     src->model = lbind_push_function_model(L, fidx, src->sp.ninputs, inputs ? 0 : names);
-    make_space(L, src, fn);
     lua_pushvalue(L, at); /* the source on top, what it points to below */
     return src;
 }

@@ -11,16 +11,16 @@
 #include "lspace.h"
 #include "mavuq/engine.h"
 
-/* A model and its space, kept on the Lua stack (a userdata: its model and
- * space are freed by the collector), with what they point to below it. */
+/* A model and its space, kept on the Lua stack (a userdata: its model is
+ * freed by the collector), with what they point to below it. */
 typedef struct {
-    lbind_space sp;           /* the random inputs (buffers on the stack) */
+    lbind_space sp;           /* the random inputs (kept on the stack) */
     int names;                /* stack index of the inputs' names */
     int function;             /* a Lua function's, not a scenario's */
     int threads;              /* the most threads: 1 when a model is written in Lua */
     mq_ensemble_spec spec;    /* a scenario's loop, bindings and channels */
     mq_model *model;
-    mq_space *space;
+    mq_space *space;          /* sp's */
 } lbind_source;
 
 /* Push the source of the scenario at sidx (runs for a surrogate: models

@@ -10,26 +10,31 @@
 
 #include "mavuq/uq.h"
 
-/* The random inputs of a scenario or a function, and where they are bound;
- * the correlation of their normal scores and its Cholesky factor (NULL
- * for independent inputs). Its buffers live on the Lua stack. */
+/* The random inputs of a scenario or a function (the space, made by
+ * mq_space_builder_finish), where they are bound, their germs, and the
+ * correlation of their normal scores and its Cholesky factor (NULL for
+ * independent inputs). What it points to lives on the Lua stack. */
 typedef struct {
     int ninputs, nbindings;
-    mq_dist *dists;
-    mq_binding *bindings;
-    mq_germ *germs;
-    double *correlation, *factor;
+    const mq_dist *dists;
+    const mq_binding *bindings;
+    const mq_germ *germs;
+    const double *correlation, *factor;
+    mq_space *space;
 } lbind_space;
 
 /* The stochastic space of the scenario at sidx: pushes the list of input
- * names and fills sp (its buffers kept on the stack below the names). */
+ * names and fills sp (what it points to kept on the stack below the
+ * names). */
 void lbind_scenario_space(lua_State *L, int sidx, lbind_space *sp);
 /* The space of the inputs listed at idx (distinct random inputs); pushes
- * the list of their names (its buffers below). */
+ * the list of their names (what sp points to below). */
 void lbind_function_space(lua_State *L, int idx, lbind_space *sp, const char *fn);
-/* The input names of the list at names_idx (n of them) as a Lua-owned
- * array (left on the stack). */
-const char **lbind_space_names(lua_State *L, int names_idx, int n);
+/* The space of d independent inputs of the distributions dists, called
+ * by the names listed at names_idx; pushes the list of their names (what
+ * sp points to below). */
+void lbind_named_space(lua_State *L, int names_idx, int d, const mq_dist *dists,
+                       lbind_space *sp, const char *fn);
 /* s:inputs() */
 int lbind_scenario_inputs(lua_State *L);
 

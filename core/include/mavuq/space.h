@@ -29,6 +29,10 @@ MQ_API const mq_dist *mq_space_dist(const mq_space *s, int k);
 MQ_API mq_germ mq_space_germ(const mq_space *s, int k);
 MQ_API const char *mq_space_name(const mq_space *s, int k);
 MQ_API double mq_space_value(const mq_space *s, int k, double xi);
+/* The d distributions and the d names, in the inputs' order (what an
+ * mq_ensemble_spec takes as inputs and input_names). */
+MQ_API const mq_dist *mq_space_dists(const mq_space *s);
+MQ_API const char *const *mq_space_names(const mq_space *s);
 /* Every input's physical value at germ point xi (d values) into x. */
 MQ_API void mq_space_values(const mq_space *s, const double *xi, double *x);
 /* The germ point xi of the physical values x, or an error naming the

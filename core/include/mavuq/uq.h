@@ -17,6 +17,7 @@
  *   <mavuq/calibrate.h>   calibration of model parameters
  *   <mavuq/study_io.h>    study files: results saved in HDF5
  *   <mavuq/ensemble.h>    ensembles: a scenario run at every point of a design
+ *   <mavuq/space_builder.h> the space of a study built from its inputs' places
  */
 #ifndef MAVUQ_UQ_H
 #define MAVUQ_UQ_H
@@ -37,5 +38,6 @@
 #include "mavuq/calibrate.h"
 #include "mavuq/study_io.h"
 #include "mavuq/ensemble.h"
+#include "mavuq/space_builder.h"
 
 #endif
