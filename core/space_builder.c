@@ -339,6 +339,9 @@ mq_errcode mq_space_builder_correlate(mq_space_builder *b, int m, const void *co
     if (m < 1)
         return mq_error_set(err, MQ_ERR_INVALID, "copula %d: m: expected at least 1 input, got "
                             "%d", g + 1, m);
+    if (!keys || !R)
+        return mq_error_set(err, MQ_ERR_INVALID, "copula %d: %s: expected an array, got NULL",
+                            g + 1, keys ? "R" : "keys");
     mq_error inner;
     mq_errcode rc = check_keys(b, g, m, keys, err);
     if (rc == MQ_OK && (rc = mq_correlation_factor(R, m, NULL, &inner)) != MQ_OK)
@@ -362,35 +365,38 @@ mq_errcode mq_space_builder_correlate(mq_space_builder *b, int m, const void *co
 }
 
 /* The correlation of b's d inputs from their copulas into R (d x d): the
- * identity, with each copula's correlations between inputs of the space. */
-static void assemble(const mq_space_builder *b, double *R)
+ * identity, with each copula's correlations between inputs of the space;
+ * where has room for the inputs of the largest copula. */
+static void assemble(const mq_space_builder *b, double *R, int *where)
 {
-    int d = b->ninputs;
-    for (int i = 0; i < d * d; i++)
+    size_t d = (size_t)b->ninputs;
+    for (size_t i = 0; i < d * d; i++)
         R[i] = i % (d + 1) == 0;
     for (int g = 0; g < b->ncopulas; g++) {
         const copula *c = &b->copulas[g];
-        for (int p = 0; p < c->m; p++) {
-            int i = find_input(b, c->keys[p]);
-            for (int q = 0; i >= 0 && q < c->m; q++) {
-                int j = q == p ? -1 : find_input(b, c->keys[q]);
-                if (j >= 0)
-                    R[(size_t)i * (size_t)d + (size_t)j] = c->R[p * c->m + q];
-            }
-        }
+        for (int q = 0; q < c->m; q++)
+            where[q] = find_input(b, c->keys[q]);
+        for (int p = 0; p < c->m; p++)
+            for (int q = 0; q < c->m; q++)
+                if (q != p && where[p] >= 0 && where[q] >= 0)
+                    R[(size_t)where[p] * d + (size_t)where[q]] =
+                        c->R[(size_t)p * (size_t)c->m + (size_t)q];
     }
 }
 
 mq_space *mq_space_builder_finish(const mq_space_builder *b, mq_binding **bindings,
                                   int *nbindings, mq_error *err)
 {
-    int d = b->ninputs, room = d > 0 ? d : 1;
+    int d = b->ninputs, room = d > 0 ? d : 1, largest = 1;
+    for (int g = 0; g < b->ncopulas; g++)
+        largest = b->copulas[g].m > largest ? b->copulas[g].m : largest;
     mq_dist *dists = malloc(sizeof(mq_dist) * (size_t)room);
     const char **names = malloc(sizeof(char *) * (size_t)room);
     double *R = b->ncopulas ? malloc(sizeof(double) * (size_t)room * (size_t)room) : NULL;
+    int *where = malloc(sizeof(int) * (size_t)largest);
     mq_binding *copy = bindings ? malloc(sizeof(mq_binding) * (size_t)(b->nbindings + 1)) : NULL;
     mq_space *space = NULL;
-    if (!dists || !names || (b->ncopulas && !R) || (bindings && !copy)) {
+    if (!dists || !names || (b->ncopulas && !R) || !where || (bindings && !copy)) {
         mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %d random inputs", d);
     } else {
         for (int k = 0; k < d; k++) {
@@ -398,12 +404,13 @@ mq_space *mq_space_builder_finish(const mq_space_builder *b, mq_binding **bindin
             names[k] = b->inputs[k].name;
         }
         if (R)
-            assemble(b, R);
+            assemble(b, R, where);
         space = mq_space_new(d, dists, names, R, err);
     }
     free(dists);
     free(names);
     free(R);
+    free(where);
     if (space && bindings) {
         if (b->nbindings > 0)
             memcpy(copy, b->bindings, sizeof(mq_binding) * (size_t)b->nbindings);

@@ -352,6 +352,8 @@ static void test_refusals(void)
     REFUSED_RC(mq_space_builder_correlate(b, 2, none, R, &err), "copula 2: keys[2]", "got NULL");
     REFUSED_RC(mq_space_builder_correlate(b, 0, none, R, &err), "copula 2: m",
             "expected at least 1 input, got 0");
+    REFUSED_RC(mq_space_builder_correlate(b, 2, fresh, NULL, &err),
+               "copula 2: R: expected an array, got NULL");
     /* places of the loop */
     REFUSED(mq_space_builder_bind(b, &k1, &uniform, NULL, MQ_PART_DISTURBANCE + 1, 0, 0, 1, 0,
                                   &err), "part: expected a part of the loop", "got part 3");
