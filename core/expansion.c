@@ -78,6 +78,26 @@ void mq_expansion_moments(const mq_expansion *e, double *mean, double *var)
     *var = v;
 }
 
+/* Add the share of a term in the `used` germs listed to the second-order
+ * index of its pair and to the shares of the group out->member says. */
+static void add_group_shares(const mq_sobol_shares *out, size_t d, const int *germs, int used,
+                             double share)
+{
+    if (out->second && used == 2) {
+        out->second[(size_t)germs[0] * d + (size_t)germs[1]] += share;
+        out->second[(size_t)germs[1] * d + (size_t)germs[0]] += share;
+    }
+    if (!out->member)
+        return;
+    int in = 0;
+    for (int u = 0; u < used; u++)
+        in += out->member[germs[u]] != 0;
+    if (out->closed && in == used)
+        *out->closed += share;
+    if (out->touching && in > 0)
+        *out->touching += share;
+}
+
 void mq_expansion_sobol(const mq_expansion *e, const mq_sobol_shares *out)
 {
     size_t d = (size_t)e->d;
@@ -107,6 +127,7 @@ void mq_expansion_sobol(const mq_expansion *e, const mq_sobol_shares *out)
         }
         return;
     }
+    int groups = out->second || out->member; /* shares beyond the first and total ones */
     for (int j = 0; j < e->P; j++) {
         int used;
         const int *germs = term_germs(e, j, buf, &used);
@@ -117,17 +138,8 @@ void mq_expansion_sobol(const mq_expansion *e, const mq_sobol_shares *out)
             out->first[germs[0]] += share;
         for (int u = 0; out->total && u < used; u++)
             out->total[germs[u]] += share;
-        if (out->second && used == 2) {
-            out->second[(size_t)germs[0] * d + (size_t)germs[1]] += share;
-            out->second[(size_t)germs[1] * d + (size_t)germs[0]] += share;
-        }
-        int in = 0;
-        for (int u = 0; out->member && u < used; u++)
-            in += out->member[germs[u]] != 0;
-        if (out->member && out->closed && in == used)
-            *out->closed += share;
-        if (out->member && out->touching && in > 0)
-            *out->touching += share;
+        if (groups)
+            add_group_shares(out, d, germs, used, share);
     }
     if (buf != local)
         free(buf);
