@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "mavuq/mavuq.h"
 #include "suggest.h"
 
 enum { MAX_WORD = 64 };
@@ -62,4 +63,15 @@ void mq_suggest_phrase(char *buf, int len, const char *word, mq_name_at name_at,
         snprintf(buf, (size_t)len, " (did you mean '%s'?)", name_at(list, i));
     else if (len > 0)
         buf[0] = '\0';
+}
+
+/* The i-th name of an array of names. */
+static const char *array_at(const void *list, int i)
+{
+    return ((const char *const *)list)[i];
+}
+
+int mq_suggest_name(const char *word, const char *const *names, int n)
+{
+    return mq_suggest(word, array_at, names, n);
 }

@@ -121,6 +121,20 @@ static void test_defaults_and_values(void)
     mq_params_free(p);
 }
 
+/* mq_suggest_name: a typo of one of the names gives its index; a word
+ * far from every name, none. */
+static void test_suggest_name(void)
+{
+    static const char *const names[] = { "points", "bandwidth", "at", "max_evaluations" };
+    CHECK(mq_suggest_name("pionts", names, 4) == 0, "a swap of two letters is one edit");
+    CHECK(mq_suggest_name("BANDWITH", names, 4) == 1, "case is ignored, one letter missing");
+    CHECK(mq_suggest_name("ta", names, 4) == 2, "a short word: one edit");
+    CHECK(mq_suggest_name("max_evalutions", names, 4) == 3, "a long word: a few edits");
+    CHECK(mq_suggest_name("colour", names, 4) == -1, "nothing near colour");
+    CHECK(mq_suggest_name("xy", names, 4) == -1, "two edits are too many in a short word");
+    CHECK(mq_suggest_name("points", names, 0) == -1, "no names, no suggestion");
+}
+
 static void test_bad_schemas(void)
 {
     mq_error err;
@@ -205,6 +219,7 @@ static void test_sim_settings(void)
 int main(void)
 {
     test_defaults_and_values();
+    test_suggest_name();
     test_bad_schemas();
     test_sim_settings();
     return check_report("test_params");

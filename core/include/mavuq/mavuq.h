@@ -66,6 +66,11 @@ MQ_API mq_errcode mq_name_check(const char *what, const char *name, size_t max, 
  * reason): at most max bytes of valid UTF-8 whose only control characters
  * are tabs and newlines; else err, naming what, says which rule it breaks. */
 MQ_API mq_errcode mq_text_check(const char *what, const char *text, size_t max, mq_error *err);
+/* The index of the name among the n names that word most likely
+ * misspells (case-insensitive edit distance, a swap of two neighbouring
+ * letters one edit), or -1 when none is close enough to be a plausible
+ * typo: the "did you mean 'x'?" of every unknown name. */
+MQ_API int mq_suggest_name(const char *word, const char *const *names, int n);
 
 /* The 64-bit FNV-1a digest of n bytes, continuing h (start with
  * MQ_DIGEST_START): the one digest of libmavuq, of study files' contents
