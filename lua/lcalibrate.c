@@ -18,6 +18,7 @@
  * Models that draw their own noise see another stream at each point:
  * calibrate deterministic ones.
  */
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -342,9 +343,6 @@ static int function_targets(lua_State *L, const model_call *mc, int tidx, int wi
             lua_geti(L, widx, i + 1);
             weight[i] = lbind_check_number(L, -1, FN, what);
             lua_pop(L, 1);
-        } else if (!lua_isnil(L, widx)) {
-            luaL_error(L, "%s: weights: expected a number or an array, got %s", FN,
-                       luaL_typename(L, widx));
         }
         output[i] = i;
     }
@@ -463,42 +461,53 @@ static int scenario_targets(lua_State *L, model_call *mc, int tidx, int widx, in
     return m;
 }
 
+static const lbind_option calibrate_options[] = {
+    { .name = "model", .kind = OPT_FUNCTION | OPT_OBJECT, .type = SCENARIO_T,
+      .flags = OPT_REQUIRED,
+      .doc = "a function of the parameters by name, or a scenario of its random inputs" },
+    { .name = "parameters", .kind = OPT_TABLE,
+      .doc = "name = { lo, hi } or a random input (a scenario's: narrowed bounds)" },
+    { .name = "start", .kind = OPT_TABLE,
+      .doc = "name = the first guess (default: the middle, or a distribution's median)" },
+    { .name = "targets", .kind = OPT_NUMBER | OPT_TABLE, .flags = OPT_REQUIRED,
+      .doc = "what the model's outputs should be: numbers, or by output name" },
+    { .name = "weights", .kind = OPT_NUMBER | OPT_TABLE,
+      .doc = "each residual's weight, as the targets are given (default 1)" },
+    { .name = "method", .kind = OPT_CHOICE, .def = "lm",
+      .choices = (const char *const[]){ "lm", "nelder_mead", NULL },
+      .doc = "Levenberg-Marquardt, or Nelder-Mead for a residual that is not smooth" },
+    { .name = "max_evaluations", .kind = OPT_INTEGER, .def = "0", .min = 0, .max = INT_MAX,
+      .doc = "the most model runs (0: 100 (d + 1))" },
+    { .name = "tolerance", .kind = OPT_NUMBER, .def = "1e-10", .min = 0, .max = 1,
+      .flags = OPT_MIN_OPEN | OPT_MAX_OPEN, .doc = "the relative change that stops the fit" },
+    { .name = "threads", .kind = OPT_INTEGER, .def = "0", .min = 0, .max = 1024,
+      .doc = "simulation threads (0: every core)" },
+    { .name = "seed", .kind = OPT_INTEGER, .def = "1", .doc = "the seed of the model's runs" },
+};
+enum { C_METHOD = 5, C_MAX_EVALUATIONS, C_TOLERANCE, C_THREADS, C_SEED };
+const lbind_options lbind_calibrate_options = {
+    "uq.calibrate", "uq.calibrate{...}",
+    "model parameters fitted to observations by bounded least squares (Levenberg-Marquardt or "
+    "Nelder-Mead)", calibrate_options, LBIND_COUNT(calibrate_options)
+};
+
 /* uq.calibrate{ model=, parameters=, start=, targets=, weights=, method="lm",
  * max_evaluations=, tolerance=1e-10, threads=0, seed=1 } -> the fit */
 static int calibrate(lua_State *L)
 {
-    static const char *const known[] = { "model",  "parameters",      "start",
-                                         "targets", "weights",        "method",
-                                         "max_evaluations", "tolerance", "threads",
-                                         "seed",    NULL };
-    lbind_check_args(L, 0, 1, FN, "{ model=, parameters=, targets=, ... }");
+    lbind_check_args(L, 0, 1, FN, "{ options }");
     lbind_check_table(L, 1, FN, "options");
-    lbind_check_keys(L, 1, FN, known);
     lua_settop(L, 1);
-    lua_getfield(L, 1, "model");       /* 2 */
-    lua_getfield(L, 1, "parameters");  /* 3 */
-    lua_getfield(L, 1, "start");       /* 4 */
-    lua_getfield(L, 1, "targets");     /* 5 */
-    lua_getfield(L, 1, "weights");     /* 6 */
+    /* model at 2, parameters 3, start 4, targets 5, weights 6, then the settings */
+    int o = lbind_options_read(L, 1, &lbind_calibrate_options);
     mq_calibrate_settings set;
     mq_calibrate_defaults(&set);
-    const char *method = "lm";
-    if (lua_getfield(L, 1, "method") != LUA_TNIL) {
-        method = lbind_text(L, -1, FN, "method");
-        if (strcmp(method, "lm") != 0 && strcmp(method, "nelder_mead") != 0)
-            return luaL_error(L, "%s: method: expected 'lm' (Levenberg-Marquardt) or "
-                                 "'nelder_mead', got '%s'", FN, method);
-        set.method = strcmp(method, "lm") == 0 ? MQ_CALIBRATE_LM : MQ_CALIBRATE_NELDER_MEAD;
-    }
-    lua_pop(L, 1);
-    if (lua_getfield(L, 1, "max_evaluations") != LUA_TNIL)
-        set.max_evaluations = (int)lbind_check_integer(L, -1, FN, "max_evaluations");
-    if (lua_getfield(L, 1, "tolerance") != LUA_TNIL)
-        set.tolerance = lbind_check_number(L, -1, FN, "tolerance");
-    int threads = lua_getfield(L, 1, "threads") == LUA_TNIL
-                      ? 0 : (int)lbind_check_integer(L, -1, FN, "threads");
-    uint64_t seed = lua_getfield(L, 1, "seed") == LUA_TNIL
-                        ? 1 : (uint64_t)lbind_check_integer(L, -1, FN, "seed");
+    const char *method = calibrate_options[C_METHOD].choices[lua_tointeger(L, o + C_METHOD)];
+    set.method = lua_tointeger(L, o + C_METHOD) == 0 ? MQ_CALIBRATE_LM : MQ_CALIBRATE_NELDER_MEAD;
+    set.max_evaluations = (int)lua_tointeger(L, o + C_MAX_EVALUATIONS);
+    set.tolerance = lua_tonumber(L, o + C_TOLERANCE);
+    int threads = (int)lua_tointeger(L, o + C_THREADS);
+    uint64_t seed = (uint64_t)lua_tointeger(L, o + C_SEED);
     lua_settop(L, 6);
 
     enum { ROOM = ROOM_TARGETS };
@@ -520,7 +529,7 @@ static int calibrate(lua_State *L)
         mc.src = lbind_push_named_function_source(L, 2, mc.names, mc.d, box, FN);
         open_model(L, &mc, threads);
         mc.m = function_targets(L, &mc, 5, 6, output, target, weight, ROOM);
-    } else if (luaL_testudata(L, 2, SCENARIO_T)) {
+    } else { /* a scenario */
         mc.src = lbind_push_scenario_source(L, 2, 0, NULL, 0, FN);
         const lbind_space *sp = &mc.src->sp;
         mc.names = mc.src->names;
@@ -549,9 +558,6 @@ static int calibrate(lua_State *L)
         }
         open_model(L, &mc, threads);
         mc.m = scenario_targets(L, &mc, 5, 6, output, target, weight, ROOM);
-    } else {
-        return luaL_error(L, "%s: model: expected a function or a scenario, got %s", FN,
-                          luaL_typename(L, 2));
     }
     read_starts(L, 4, mc.names, mc.d, lo, hi, x0);
     mq_calibration fit;

@@ -11,7 +11,14 @@
 
 #include "lexport.h"
 #include "lresult.h"
+#include "lrun.h"
 #include "lutil.h"
+
+const lbind_options lbind_write_csv_options = {
+    "write_csv", "r:write_csv(path [, names [, {...}]])",
+    "moments over time as CSV: t, then each series' mean and std (and its validation "
+    "error or standard errors)", lbind_csv_options, 1
+};
 
 /* r:write_csv(path [, {series names} [, { units = true }]]) -> path:
  * moments over time (see mq_result_write_moments). */
@@ -21,11 +28,10 @@ static int result_write_csv(lua_State *L)
     mq_result *r = lbind_check_result(L, 1);
     const char *path = lbind_text(L, 2, "write_csv", "path");
     const mq_study *s = mq_result_study(r);
-    unsigned flags = 0;
-    if (!lua_isnoneornil(L, 4)) {
-        lbind_check_table(L, 4, "write_csv", "options");
-        flags = lbind_csv_flags(L, 4, "write_csv");
-    }
+    lua_settop(L, 4);
+    unsigned flags = lua_toboolean(L, lbind_options_read(L, 4, &lbind_write_csv_options))
+                         ? MQ_CSV_UNITS : 0;
+    lua_pop(L, 1);
     int wanted = lua_istable(L, 3) ? (int)luaL_len(L, 3) : 0;
     int *pick = lua_newuserdatauv(L, sizeof(int) * (size_t)(wanted + 1), 0);
     for (int k = 1; k <= wanted; k++) {

@@ -7,6 +7,11 @@
 
 #include <lua.h>
 
+#include "loptions.h"
+
+/* The options of r:write_csv. */
+extern const lbind_options lbind_write_csv_options;
+
 /* Add the methods write_csv and write_samples to results (their metatable
  * made first). */
 void lbind_export_methods(lua_State *L);

@@ -18,6 +18,7 @@
 /* What every plot shares: its function name, output, CSV and title. */
 typedef struct {
     const char *fn;        /* "uq.plot.tunnel", for messages */
+    int opt;               /* the stack index of the first of its options' values */
     const char *file;      /* the plot file; NULL draws on the terminal */
     int png;               /* file is a PNG (else an SVG) */
     const char *csv;       /* the data file */

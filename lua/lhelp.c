@@ -11,115 +11,128 @@
 
 #include <lauxlib.h>
 
+#include "lcalibrate.h"
 #include "lcomponents.h"
+#include "lexport.h"
 #include "lhelp.h"
 #include "lutil.h"
 #include "lmodel.h"
+#include "lplotdensity.h"
+#include "lplotseries.h"
+#include "lplottunnel.h"
 #include "lrandom.h"
 #include "lresult.h"
 #include "lrun.h"
 #include "lscenario.h"
+#include "lstatistics.h"
+#include "lstudy.h"
+#include "lsurrogate.h"
 
-/* One line per function of the module. */
+/* One line per function of the module: its usage and doc, or for one that
+ * takes a table of options, its schema. */
 static const struct {
     const char *name, *usage, *doc;
+    const lbind_options *options;
 } functions[] = {
-    { "components", "uq.components()", "every component: kind, name, version, doc, origin" },
+    { "components", "uq.components()", "every component: kind, name, version, doc, origin", NULL },
     { "scenario", "uq.scenario{ plant=, controller=, disturbance=, waypoints=, speed=, ... }",
       "a scenario: s:run(), s:inputs(), s:pce{...}, s:surrogate{...}, s:montecarlo{...}, "
-      "s:sobol{...}" },
-    { "simulate", "uq.simulate{ ... }", "uq.scenario{ ... }:run() in one call" },
-    { "normal", "uq.normal(mu, sigma [, name])", "a normal random input (Hermite germ)" },
-    { "uniform", "uq.uniform(a, b [, name])", "a uniform random input (Legendre germ)" },
+      "s:sobol{...}", NULL },
+    { "simulate", "uq.simulate{ ... }", "uq.scenario{ ... }:run() in one call", NULL },
+    { "normal", "uq.normal(mu, sigma [, name])", "a normal random input (Hermite germ)", NULL },
+    { "uniform", "uq.uniform(a, b [, name])", "a uniform random input (Legendre germ)", NULL },
     { "lognormal", "uq.lognormal(mu_log, sigma_log [, name])",
-      "a lognormal random input, exp(mu_log + sigma_log xi)" },
-    { "beta", "uq.beta(alpha, beta [, a, b] [, name])", "a beta random input on [a, b]" },
-    { "gamma", "uq.gamma(k, theta [, name])", "a gamma random input, shape k, scale theta" },
-    { "triangular", "uq.triangular(a, c, b [, name])", "a triangular random input, mode c" },
+      "a lognormal random input, exp(mu_log + sigma_log xi)", NULL },
+    { "beta", "uq.beta(alpha, beta [, a, b] [, name])", "a beta random input on [a, b]", NULL },
+    { "gamma", "uq.gamma(k, theta [, name])", "a gamma random input, shape k, scale theta", NULL },
+    { "triangular", "uq.triangular(a, c, b [, name])", "a triangular random input, mode c", NULL },
     { "truncnormal", "uq.truncnormal(mu, sigma, lo, hi [, name])",
-      "a normal random input restricted to [lo, hi]" },
-    { "weibull", "uq.weibull(k, lambda [, name])", "a Weibull random input" },
-    { "loguniform", "uq.loguniform(a, b [, name])", "a log-uniform random input on [a, b]" },
-    { "empirical", "uq.empirical(values or { file=, column= } [, name])",
-      "the empirical distribution of data, each value of mass 1/n" },
-    { "distribution", "uq.distribution{ quantile=function(u), points=1000, name= }",
-      "a random input of a quantile function written in Lua, tabulated" },
+      "a normal random input restricted to [lo, hi]", NULL },
+    { "weibull", "uq.weibull(k, lambda [, name])", "a Weibull random input", NULL },
+    { "loguniform", "uq.loguniform(a, b [, name])", "a log-uniform random input on [a, b]", NULL },
+    { "empirical", NULL, NULL, &lbind_empirical_options },
+    { "distribution", NULL, NULL, &lbind_tabulated_options },
     { "correlate", "uq.correlate({ a, b, ... }, R) -> a, b, ...",
-      "the inputs in a Gaussian copula: R the correlation of their normal scores" },
+      "the inputs in a Gaussian copula: R the correlation of their normal scores", NULL },
     { "pce", "uq.pce(f, inputs, { method=, <its options>, samples=, design=, level=, seed=, "
       "scramble= })", "a surrogate (default: a PCE of order 2) of a Lua function of random "
-      "inputs; help(uq.surrogate.<method>) lists a method's options" },
+      "inputs; help(uq.surrogate.<method>) lists a method's options", NULL },
     { "montecarlo", "uq.montecarlo(f, inputs, { samples=1000, design=, seed=, scramble=, "
                     "store=\"samples\" })",
-      "Monte Carlo of a Lua function of random inputs" },
+      "Monte Carlo of a Lua function of random inputs", NULL },
     { "sobol", "uq.sobol(f, inputs, { samples=1000, design=, seed=, bootstrap=200, ci=0.95 })",
-      "Sobol indices of a Lua function by pick-freeze, with bootstrap intervals" },
+      "Sobol indices of a Lua function by pick-freeze, with bootstrap intervals", NULL },
     { "fit", "uq.fit{ inputs=, x = rows or \"file.csv\", y=, method=, <its options> }",
-      "a surrogate fitted to samples from elsewhere (rows or a CSV file)" },
-    { "load", "uq.load(path)", "a result saved in an HDF5 study file by r:save" },
+      "a surrogate fitted to samples from elsewhere (rows or a CSV file)", NULL },
+    { "load", "uq.load(path)", "a result saved in an HDF5 study file by r:save", NULL },
     { "rank", "uq.rank() -> rank, size",
-      "this process's rank in its MPI job (from 0) and the job's size (0, 1 without MPI)" },
+      "this process's rank in its MPI job (from 0) and the job's size (0, 1 without MPI)", NULL },
     { "merge", "uq.merge{ files }",
-      "the result of an ensemble's shards (mavuq --shard i/n), fitted as it asks" },
+      "the result of an ensemble's shards (mavuq --shard i/n), fitted as it asks", NULL },
     { "load_plugin", "uq.load_plugin(path or name)",
-      "load a plugin (a name is searched in the plugin directory and MAVUQ_PLUGIN_PATH)" },
-    { "plugins", "uq.plugins()", "the loaded plugins: kind, name, version, doc, origin, file" },
-    { "quiet", "uq.quiet(flag)", "silence (true) or show (false) the progress bar" },
-    { "clock", "uq.clock()", "seconds on a monotonic wall clock, to time long runs" },
-    { "help", "uq.help([x])", "this help; help(x) describes x" },
+      "load a plugin (a name is searched in the plugin directory and MAVUQ_PLUGIN_PATH)", NULL },
+    { "plugins", "uq.plugins()", "the loaded plugins: kind, name, version, doc, origin, file",
+      NULL },
+    { "quiet", "uq.quiet(flag)", "silence (true) or show (false) the progress bar", NULL },
+    { "clock", "uq.clock()", "seconds on a monotonic wall clock, to time long runs", NULL },
+    { "help", "uq.help([x])", "this help; help(x) describes x", NULL },
     { "disturbance.define", "uq.disturbance.define{ name=, doc=, params=, force= }",
-      "a disturbance written in Lua" },
-    { "calibrate", "uq.calibrate{ model=, parameters=, start=, targets=, weights=, "
-                   "method=\"lm\", max_evaluations=, tolerance=, threads=, seed= }",
-      "model parameters fitted to observations by bounded least squares (Levenberg-Marquardt "
-      "or Nelder-Mead)" },
+      "a disturbance written in Lua", NULL },
+    { "calibrate", NULL, NULL, &lbind_calibrate_options },
     { "controller.define", "uq.controller.define{ name=, doc=, period=0.01, commands=\"thrust\", "
       "params=, update= }",
       "a controller written in Lua: a thrust vector (through the shared attitude loop) or the "
-      "plant's commands" },
+      "plant's commands", NULL },
     { "blas_threads", "uq.blas_threads()",
-      "the threads of the BLAS (OpenBLAS's count; 0 for a BLAS without threads)" },
-    { "plot.tunnel", "uq.plot.tunnel{ result=, output=, sigmas={1, 3} or quantiles={...}, "
-      "compare=, file=, csv=, title= }",
-      "mean +- k sigma (or quantile bands) of a series over time, another result's on top" },
-    { "plot.pdf", "uq.plot.pdf{ result=, output=, t=, compare=, file=, csv=, title= }",
-      "the kernel density of one output, another result's on top" },
-    { "plot.moments", "uq.plot.moments{ result=, outputs={...}, file=, csv=, title= }",
-      "the means and stds of several series over time" },
-    { "plot.sobol", "uq.plot.sobol{ result=, output=, index=\"first\", file=, csv=, title= }",
-      "a surrogate's Sobol indices of a series over time, stacked" },
-    { "plot.histogram", "uq.plot.histogram{ result=, output=, t=, bins=30, file=, csv=, "
-      "title= }", "the density of one output, from the samples or 20000 surrogate draws" },
+      "the threads of the BLAS (OpenBLAS's count; 0 for a BLAS without threads)", NULL },
+    { "plot.tunnel", NULL, NULL, &lbind_tunnel_options },
+    { "plot.pdf", NULL, NULL, &lbind_plot_pdf_options },
+    { "plot.moments", NULL, NULL, &lbind_moments_options },
+    { "plot.sobol", NULL, NULL, &lbind_plot_sobol_options },
+    { "plot.histogram", NULL, NULL, &lbind_histogram_options },
 };
 
-/* The methods of results that help(r.<method>) describes. */
+/* The methods that help(x.<method>) describes: of results (r:...) and runs. */
 static const struct {
-    const char *name, *usage, *doc;
-} result_methods[] = {
-    { "refit", "r:refit{ method=, <its options> }",
+    const char *type, *name, *usage, *doc;
+    const lbind_options *options;
+} methods[] = {
+    { RESULT_T, "refit", "r:refit{ method=, <its options> }",
       "a surrogate of r's samples fitted anew, by another method or other options, without "
-      "running them" },
-    { "enrich", "r:enrich{ samples = n }",
-      "n more points continuing r's design; only they run, then fitted as r was" },
-    { "points", "r:points()", "the germ points of r's done samples, in the order of r:sample" },
-    { "save", "r:save(path [, { description= }])",
-      "r in an HDF5 study file, every query the same after uq.load(path)" },
+      "running them", NULL },
+    { RESULT_T, "enrich", "r:enrich{ samples = n }",
+      "n more points continuing r's design; only they run, then fitted as r was", NULL },
+    { RESULT_T, "points", "r:points()",
+      "the germ points of r's done samples, in the order of r:sample", NULL },
+    { RESULT_T, "save", NULL, NULL, &lbind_save_options },
+    { RESULT_T, "mean", NULL, NULL, &lbind_moment_options[0] },
+    { RESULT_T, "var", NULL, NULL, &lbind_moment_options[1] },
+    { RESULT_T, "std", NULL, NULL, &lbind_moment_options[2] },
+    { RESULT_T, "quantile", NULL, NULL, &lbind_quantile_options },
+    { RESULT_T, "probability", NULL, NULL, &lbind_probability_options },
+    { RESULT_T, "pdf", NULL, NULL, &lbind_pdf_options },
+    { RESULT_T, "sobol", NULL, NULL, &lbind_sobol_options },
+    { RESULT_T, "eval", NULL, NULL, &lbind_eval_options },
+    { RESULT_T, "write_csv", NULL, NULL, &lbind_write_csv_options },
+    { RUN_T, "write_csv", NULL, NULL, &lbind_run_csv_options },
 };
 
 static const char *const run_help =
     "a run: run.status, run.reason, run.t_end, #run; run:times(), run:series(name), "
-    "run:sample(i), run:final(), run:channels(), run:metrics(), run:write_csv(path [, columns])";
+    "run:sample(i), run:final(), run:channels(), run:metrics(), "
+    "run:write_csv(path [, columns [, options]]); help(run.<method>) lists a method's options";
 static const char *const result_help =
-    "a result: r:mean(name [, t]), r:var, r:std, r:min(name [, t]), r:max, "
-    "r:quantile(name, q or {q...} [, t] [, { draws=, ci= }]), "
-    "r:probability(name, \"<\" or \">\", threshold [, t]), r:pdf(name [, t]), r:sample, "
-    "r:sobol(name [, t]), "
-    "r:loo, r:eval(x or points [, { outputs=, t= }]), r:coefficients, r:terms(), r:times(), "
+    "a result: r:mean(name [, t] [, options]), r:var, r:std, r:min(name [, t]), r:max, "
+    "r:quantile(name, q or {q...} [, t] [, options]), "
+    "r:probability(name, \"<\" or \">\", threshold [, t] [, options]), "
+    "r:pdf(name [, t] [, options]), r:sample, "
+    "r:sobol(name [, t] [, options]), "
+    "r:loo, r:eval(x or points [, options]), r:coefficients, r:terms(), r:times(), "
     "r:outputs(), "
-    "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names [, { units = true }]]), "
-    "r:write_samples(path), r:save(path), r:points(), r:refit{ method=, ... }, "
+    "r:metrics(), r:inputs(), r:failures(), r:write_csv(path [, names [, options]]), "
+    "r:write_samples(path), r:save(path [, options]), r:points(), r:refit{ method=, ... }, "
     "r:enrich{ samples= }; fields kind, method, status, samples, store, done, nterms, cond, "
-    "warning, description";
+    "warning, description; help(r.<method>) lists a method's options";
 
 /* Print tostring of the value at idx (a table as {a, b, ...}, a long one
  * cut after its first elements). */
@@ -231,13 +244,19 @@ static void overview(lua_State *L)
         printf("  %-12s %-14s %s\n", mq_kind_name(c->kind), c->name, c->doc);
     }
     printf("\nfunctions:\n");
-    for (size_t k = 0; k < sizeof functions / sizeof *functions; k++)
-        printf("  %-44s %s\n", functions[k].usage, functions[k].doc);
+    for (size_t k = 0; k < sizeof functions / sizeof *functions; k++) {
+        const lbind_options *o = functions[k].options;
+        if (o)
+            lbind_options_push_usage(L, o);
+        printf("  %-44s %s\n", o ? lua_tostring(L, -1) : functions[k].usage,
+               o ? o->doc : functions[k].doc);
+        if (o)
+            lua_pop(L, 1);
+    }
     printf("\nmodels, scenarios, runs, results and random inputs print themselves; "
            "help(x) describes x.\n");
 }
 
-/* Help on the function at idx when it is one of the module's. */
 /* Push the value at the dotted path name ("plot.tunnel") in the table at
  * idx, or nil. */
 static void push_dotted(lua_State *L, int idx, const char *name)
@@ -257,6 +276,31 @@ static void push_dotted(lua_State *L, int idx, const char *name)
     }
 }
 
+/* Print the help of a function: its schema's, or its usage and doc. */
+static void print_function(lua_State *L, const char *usage, const char *doc,
+                           const lbind_options *options)
+{
+    if (options)
+        lbind_options_print(L, options);
+    else
+        printf("%s\n  %s\n", usage, doc);
+}
+
+/* Push method `name` of the metatable `type`, or nil. */
+static void push_method(lua_State *L, const char *type, const char *name)
+{
+    luaL_getmetatable(L, type);
+    if (lua_getfield(L, -1, "__index") == LUA_TFUNCTION && lua_getupvalue(L, -1, 1) &&
+        lua_istable(L, -1))
+        lua_getfield(L, -1, name);
+    else
+        lua_pushnil(L);
+    lua_replace(L, -4);
+    lua_settop(L, lua_gettop(L) - 2);
+}
+
+/* Help on the function at idx when it is one of the module's or a method
+ * that methods[] describes; returns whether it was. */
 static int function_help(lua_State *L, int idx)
 {
     if (lua_tocfunction(L, idx) == lbind_model_new) {
@@ -272,26 +316,21 @@ static int function_help(lua_State *L, int idx)
         int same = lua_rawequal(L, -1, idx);
         lua_pop(L, 1);
         if (same) {
-            printf("%s\n  %s\n", functions[k].usage, functions[k].doc);
+            print_function(L, functions[k].usage, functions[k].doc, functions[k].options);
             lua_pop(L, 1);
             return 1;
         }
     }
     lua_pop(L, 1);
-    luaL_getmetatable(L, RESULT_T);
-    lua_getfield(L, -1, "__index");
-    int methods = lua_getupvalue(L, -1, 1) ? lua_gettop(L) : 0;
-    for (size_t k = 0; methods && k < sizeof result_methods / sizeof *result_methods; k++) {
-        lua_getfield(L, methods, result_methods[k].name);
+    for (size_t k = 0; k < sizeof methods / sizeof *methods; k++) {
+        push_method(L, methods[k].type, methods[k].name);
         int same = lua_rawequal(L, -1, idx);
         lua_pop(L, 1);
         if (same) {
-            printf("%s\n  %s\n", result_methods[k].usage, result_methods[k].doc);
-            lua_settop(L, methods - 3);
+            print_function(L, methods[k].usage, methods[k].doc, methods[k].options);
             return 1;
         }
     }
-    lua_settop(L, methods ? methods - 3 : lua_gettop(L) - 2);
     return 0;
 }
 

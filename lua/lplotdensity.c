@@ -17,48 +17,68 @@
 
 enum { MAX_BINS = 10000 };
 
-/* The output time nearest the field t of the options, for a series (an
- * error without one, or outside the record); 0 for a scalar. */
+/* The options of a plot of one output (a scalar, or a series at a time t). */
+#define OUTPUT_OPTIONS                                                                   \
+    { .name = "output", .kind = OPT_STRING, .flags = OPT_REQUIRED,                       \
+      .doc = "the output whose distribution is drawn" },                                 \
+    { .name = "t", .kind = OPT_NUMBER, .doc = "the time of a series (the output time nearest it)" }
+enum { D_RESULT, D_OUTPUT, D_T, D_OWN };
+
+static const lbind_option histogram_options[] = {
+    LBIND_PLOT_RESULT,
+    OUTPUT_OPTIONS,
+    { .name = "bins", .kind = OPT_INTEGER, .def = "30", .min = 1, .max = MAX_BINS,
+      .doc = "the bins, of equal width over the values' range" },
+    LBIND_PLOT_FILES,
+};
+const lbind_options lbind_histogram_options = {
+    "uq.plot.histogram", "uq.plot.histogram{...}",
+    "the density of one output, from the samples or 20000 surrogate draws", histogram_options,
+    LBIND_COUNT(histogram_options)
+};
+
+static const lbind_option pdf_options[] = {
+    LBIND_PLOT_RESULT,
+    OUTPUT_OPTIONS,
+    { .name = "compare", .kind = OPT_OBJECT, .type = RESULT_T,
+      .doc = "a second result, its density on the same points dashed" },
+    LBIND_PLOT_FILES,
+};
+const lbind_options lbind_plot_pdf_options = {
+    "uq.plot.pdf", "uq.plot.pdf{...}", "the kernel density of one output, another result's on top",
+    pdf_options, LBIND_COUNT(pdf_options)
+};
+
+/* The output time nearest the option t, for a series (an error without
+ * one, or outside the record); 0 for a scalar. */
 static double time_of(lua_State *L, const figure *f, mq_result *r, const char *name, int series)
 {
-    int given = lbind_plot_field(L, f, "t", LUA_TNUMBER, "a number") == LUA_TNUMBER;
     double t = 0;
-    if (given && series) {
+    if (!lua_isnil(L, f->opt + D_T) && series) {
         int k;
         mq_error err;
-        if (mq_study_time_index(mq_result_study(r), lua_tonumber(L, -1), &k, &err) != MQ_OK)
+        if (mq_study_time_index(mq_result_study(r), lua_tonumber(L, f->opt + D_T), &k, &err) !=
+            MQ_OK)
             luaL_error(L, "%s: %s", f->fn, err.msg);
         t = mq_study_time(mq_result_study(r), k);
     } else if (series) {
         luaL_error(L, "%s: t: '%s' is a series: expected a time t, got nil", f->fn, name);
     }
-    lua_pop(L, 1);
     return t;
 }
 
 int lbind_plot_histogram(lua_State *L)
 {
     lbind_check_args(L, 0, 1, "uq.plot.histogram", "{ options }");
-    static const char *const fields[] = { "result", "output", "t",     "bins",
-                                          "file",   "csv",    "title", NULL };
     figure f;
-    lbind_plot_begin(L, &f, "uq.plot.histogram", fields);
-    mq_result *r = lbind_plot_result(L, &f, "result", 1);
+    lbind_plot_begin(L, &f, &lbind_histogram_options);
+    mq_result *r = lbind_plot_result(L, &f, f.opt + D_RESULT, "result");
     lbind_need_samples(L, r, f.fn);
-    int ridx = lua_gettop(L), series;
-    lua_getfield(L, 1, "output");
-    int oidx = lua_gettop(L);
+    int ridx = f.opt + D_RESULT, oidx = f.opt + D_OUTPUT, series;
     const char *name = lua_tostring(L, oidx);
     lbind_plot_output(L, &f, r, oidx, "output", &series);
     double t = time_of(L, &f, r, name, series);
-    int bins = 30;
-    if (lbind_plot_field(L, &f, "bins", LUA_TNUMBER, "an integer") == LUA_TNUMBER) {
-        lua_Number v = lua_tonumber(L, -1);
-        if (!(v >= 1 && v <= MAX_BINS && v == floor(v)))
-            luaL_error(L, "%s: bins: expected an integer in [1, %d], got %s", f.fn, MAX_BINS,
-                       luaL_tolstring(L, -1, NULL));
-        bins = (int)v;
-    }
+    int bins = (int)lua_tointeger(L, f.opt + D_OWN);
     lua_getfield(L, ridx, "sample");
     lua_pushvalue(L, ridx);
     lua_pushvalue(L, oidx);
@@ -143,17 +163,12 @@ static void push_pdf(lua_State *L, int ridx, const char *name, int series, doubl
 int lbind_plot_pdf(lua_State *L)
 {
     lbind_check_args(L, 0, 1, "uq.plot.pdf", "{ options }");
-    static const char *const fields[] = { "result", "output", "t",     "compare",
-                                          "file",   "csv",    "title", NULL };
     figure f;
-    lbind_plot_begin(L, &f, "uq.plot.pdf", fields);
-    mq_result *r = lbind_plot_result(L, &f, "result", 1);
+    lbind_plot_begin(L, &f, &lbind_plot_pdf_options);
+    mq_result *r = lbind_plot_result(L, &f, f.opt + D_RESULT, "result");
     lbind_need_samples(L, r, f.fn);
-    int ridx = lua_gettop(L), series;
-    mq_result *c = lbind_plot_result(L, &f, "compare", 0);
-    int cidx = lua_gettop(L);
-    lua_getfield(L, 1, "output");
-    int oidx = lua_gettop(L);
+    int ridx = f.opt + D_RESULT, cidx = f.opt + D_OWN, oidx = f.opt + D_OUTPUT, series;
+    mq_result *c = lbind_plot_result(L, &f, cidx, "compare");
     const char *name = lua_tostring(L, oidx);
     lbind_plot_output(L, &f, r, oidx, "output", &series);
     double t = time_of(L, &f, r, name, series);

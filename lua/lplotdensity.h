@@ -6,6 +6,12 @@
 
 #include <lua.h>
 
+#include "loptions.h"
+
+/* The options of uq.plot.histogram and uq.plot.pdf. */
+extern const lbind_options lbind_histogram_options;
+extern const lbind_options lbind_plot_pdf_options;
+
 /* uq.plot.histogram{ result=, output=, t=, bins=30, file=, csv=, title= }
  * -> file, csv: the density of the samples of one output (a scalar, or a
  * series at time t): r:sample's values, the surrogate's draws for a PCE. */

@@ -1,7 +1,7 @@
 /*
  * lplotfigure.c - what every figure of uq.plot reads from its one table of
- * options: the fields it takes (any other is refused by name), the plot
- * file (.svg or .png; none draws on the terminal), the CSV and the title;
+ * options (by its schema): the plot file (.svg or .png; none draws on the
+ * terminal), the CSV and the title;
  * the results it draws and their outputs; and how a legend or an axis
  * names them: the kind of a result, an output's symbol and unit.
  */
@@ -12,81 +12,44 @@
 #include <lauxlib.h>
 
 #include "lplotfigure.h"
-#include "lresult.h"
 #include "lutil.h"
 
-void lbind_plot_begin(lua_State *L, figure *f, const char *fn, const char *const *fields)
+void lbind_plot_begin(lua_State *L, figure *f, const lbind_options *s)
 {
     memset(f, 0, sizeof *f);
-    f->fn = fn;
+    f->fn = s->fn;
     if (!lua_istable(L, 1))
-        luaL_error(L, "%s: expected a table of options { result = ..., ... }, got %s", fn,
+        luaL_error(L, "%s: expected a table of options { result = ..., ... }, got %s", f->fn,
                    luaL_typename(L, 1));
     lua_settop(L, 1);
-    lua_pushnil(L);
-    while (lua_next(L, 1)) {
-        const char *const *k = fields;
-        while (*k && !(lua_type(L, -2) == LUA_TSTRING && strcmp(*k, lua_tostring(L, -2)) == 0))
-            k++;
-        if (!*k) {
-            luaL_Buffer b;
-            luaL_buffinit(L, &b);
-            for (k = fields; *k; k++) {
-                luaL_addstring(&b, k == fields ? "" : ", ");
-                luaL_addstring(&b, *k);
-            }
-            luaL_pushresult(&b);
-            const char *key = luaL_tolstring(L, -3, NULL);
-            luaL_error(L, "%s: no field '%s' (fields: %s)", fn, key, lua_tostring(L, -2));
-        }
-        lua_pop(L, 1);
-    }
-    if ((f->file = lbind_plot_string(L, f, "file"))) {
+    f->opt = lbind_options_read(L, 1, s);
+    int files = f->opt + s->n - 3; /* file, csv, title */
+    if ((f->file = lua_tostring(L, files))) {
         const char *ext = strrchr(f->file, '.');
         if (ext && strchr(ext, '/'))
             ext = NULL;
         if (!ext || (strcasecmp(ext, ".svg") != 0 && strcasecmp(ext, ".png") != 0))
-            luaL_error(L, "%s: file: expected a name ending in .svg or .png, got '%s'", fn,
+            luaL_error(L, "%s: file: expected a name ending in .svg or .png, got '%s'", f->fn,
                        f->file);
         f->png = strcasecmp(ext, ".png") == 0;
     }
-    if (!(f->csv = lbind_plot_string(L, f, "csv")) && f->file) {
+    if (!(f->csv = lua_tostring(L, files + 1)) && f->file) {
         lua_pushlstring(L, f->file, (size_t)(strrchr(f->file, '.') - f->file));
         lua_pushliteral(L, ".plot.csv"); /* not the name of a CSV the user writes */
         lua_concat(L, 2);
         f->csv = lua_tostring(L, -1);
     }
-    f->title = lbind_plot_string(L, f, "title");
+    f->title = lua_tostring(L, files + 2);
 }
 
-int lbind_plot_field(lua_State *L, const figure *f, const char *key, int type,
-                     const char *what)
+mq_result *lbind_plot_result(lua_State *L, const figure *f, int idx, const char *what)
 {
-    int t = lua_getfield(L, 1, key);
-    if (t != type && t != LUA_TNIL)
-        luaL_error(L, "%s: %s: expected %s, got %s", f->fn, key, what, luaL_typename(L, -1));
-    return t;
-}
-
-const char *lbind_plot_string(lua_State *L, const figure *f, const char *key)
-{
-    return lbind_plot_field(L, f, key, LUA_TSTRING, "a string") == LUA_TNIL
-               ? NULL
-               : lbind_text(L, -1, f->fn, key);
-}
-
-mq_result *lbind_plot_result(lua_State *L, const figure *f, const char *key, int required)
-{
-    lua_getfield(L, 1, key);
-    result_box *b = luaL_testudata(L, -1, RESULT_T);
-    if (!b && (required || !lua_isnil(L, -1)))
-        luaL_error(L, "%s: %s: expected a result of s:pce or s:montecarlo, got %s", f->fn, key,
-                   luaL_typename(L, -1));
+    result_box *b = luaL_testudata(L, idx, RESULT_T);
     if (b && !b->r)
-        luaL_error(L, "%s: %s: the result is closed", f->fn, key);
+        luaL_error(L, "%s: %s: the result is closed", f->fn, what);
     if (b && mq_study_done(mq_result_study(b->r)) == 0)
         luaL_error(L, "%s: %s: expected a result with samples done, got none of its %d (see "
-                      ":failures())", f->fn, key, mq_study_samples(mq_result_study(b->r)));
+                      ":failures())", f->fn, what, mq_study_samples(mq_result_study(b->r)));
     return b ? b->r : NULL;
 }
 

@@ -12,27 +12,35 @@
 #include <lua.h>
 
 #include "lgnuplot.h"
+#include "loptions.h"
+#include "lresult.h"
 #include "mavuq/uq.h"
 
 /* The colours of the result drawn and of the one it is compared with. */
 #define COLOR_RESULT "#1f77b4"
 #define COLOR_COMPARE "#d62728"
 
-/* Start figure f of function fn (its messages' name) from the options
- * table, argument 1: refuse a key not in fields (NULL-terminated), read
- * its file (.svg or .png), csv (by default the file's name with .plot.csv)
- * and title. The stack keeps what f points to. */
-void lbind_plot_begin(lua_State *L, figure *f, const char *fn, const char *const *fields);
-/* Push field `key` of the options (argument 1); its type, or an error
- * naming it when it is neither `type` (`what` in the message) nor nil. */
-int lbind_plot_field(lua_State *L, const figure *f, const char *key, int type,
-                     const char *what);
-/* The string field key (left on the stack), or NULL when absent. */
-const char *lbind_plot_string(lua_State *L, const figure *f, const char *key);
+/* The options every plot takes: the result drawn, first in its schema, and
+ * the files and title, last. */
+#define LBIND_PLOT_RESULT                                                                    \
+    { .name = "result", .kind = OPT_OBJECT, .type = RESULT_T, .flags = OPT_REQUIRED,        \
+      .doc = "the result drawn (of s:pce, s:montecarlo, ...), with samples done" }
+#define LBIND_PLOT_FILES                                                                     \
+    { .name = "file", .kind = OPT_STRING,                                                    \
+      .doc = "the plot file, .svg or .png (default: text on the terminal)" },                \
+    { .name = "csv", .kind = OPT_STRING,                                                     \
+      .doc = "the file of the plotted data (default: the plot file's name with .plot.csv)" }, \
+    { .name = "title", .kind = OPT_STRING, .doc = "the title (default: the plot's own)" }
 
-/* The result in field key (left on the stack), open and with samples
- * done; NULL when absent and not required, else a raised error. */
-mq_result *lbind_plot_result(lua_State *L, const figure *f, const char *key, int required);
+/* Start figure f from the options table, argument 1, of the schema s (its
+ * result first, LBIND_PLOT_FILES last): read the options (their values
+ * from f->opt on), the file (.svg or .png), csv (by default the file's
+ * name with .plot.csv) and title. The stack keeps what f points to. */
+void lbind_plot_begin(lua_State *L, figure *f, const lbind_options *s);
+
+/* The result at idx (an option's value), open and with samples done; NULL
+ * for nil; `what` names the option in messages. */
+mq_result *lbind_plot_result(lua_State *L, const figure *f, int idx, const char *what);
 /* The output of b named by the string at idx (field `what` in messages):
  * its index among the series (*series 1) or the scalars (*series 0). */
 int lbind_plot_output(lua_State *L, const figure *f, const mq_result *b, int idx,

@@ -13,16 +13,24 @@
 #include "lplotseries.h"
 #include "lutil.h"
 
+static const lbind_option moments_options[] = {
+    LBIND_PLOT_RESULT,
+    { .name = "outputs", .kind = OPT_TABLE, .flags = OPT_REQUIRED,
+      .doc = "the names of the series drawn" },
+    LBIND_PLOT_FILES,
+};
+const lbind_options lbind_moments_options = {
+    "uq.plot.moments", "uq.plot.moments{...}", "the means and stds of several series over time",
+    moments_options, LBIND_COUNT(moments_options)
+};
+
 int lbind_plot_moments(lua_State *L)
 {
     lbind_check_args(L, 0, 1, "uq.plot.moments", "{ options }");
-    static const char *const fields[] = { "result", "outputs", "file", "csv", "title", NULL };
     figure f;
-    lbind_plot_begin(L, &f, "uq.plot.moments", fields);
-    mq_result *r = lbind_plot_result(L, &f, "result", 1);
-    if (lbind_plot_field(L, &f, "outputs", LUA_TTABLE, "a table of series names") != LUA_TTABLE)
-        luaL_error(L, "%s: outputs: expected a table of series names, got nil", f.fn);
-    int tab = lua_gettop(L), n = (int)luaL_len(L, tab);
+    lbind_plot_begin(L, &f, &lbind_moments_options);
+    mq_result *r = lbind_plot_result(L, &f, f.opt, "result");
+    int tab = f.opt + 1, n = (int)luaL_len(L, tab);
     if (n < 1)
         luaL_error(L, "%s: outputs: expected at least one series name, got an empty table",
                    f.fn);
@@ -102,24 +110,34 @@ static void put_csv_field(FILE *csv, const char *s)
     fputc('"', csv);
 }
 
+static const lbind_option sobol_options[] = {
+    LBIND_PLOT_RESULT,
+    { .name = "output", .kind = OPT_STRING, .flags = OPT_REQUIRED,
+      .doc = "the series whose indices are drawn" },
+    { .name = "index", .kind = OPT_CHOICE, .def = "first",
+      .choices = (const char *const[]){ "first", "total", NULL },
+      .doc = "first-order or total indices" },
+    LBIND_PLOT_FILES,
+};
+enum { S_RESULT, S_OUTPUT, S_INDEX };
+const lbind_options lbind_plot_sobol_options = {
+    "uq.plot.sobol", "uq.plot.sobol{...}",
+    "a surrogate's Sobol indices of a series over time, stacked", sobol_options,
+    LBIND_COUNT(sobol_options)
+};
+
 int lbind_plot_sobol(lua_State *L)
 {
     lbind_check_args(L, 0, 1, "uq.plot.sobol", "{ options }");
-    static const char *const fields[] = { "result", "output", "index", "file",
-                                          "csv",    "title",  NULL };
     figure f;
-    lbind_plot_begin(L, &f, "uq.plot.sobol", fields);
-    mq_result *r = lbind_plot_result(L, &f, "result", 1);
+    lbind_plot_begin(L, &f, &lbind_plot_sobol_options);
+    mq_result *r = lbind_plot_result(L, &f, f.opt + S_RESULT, "result");
     if (!mq_result_surrogate(r))
         luaL_error(L, "%s: result: expected a PCE result or another surrogate (Sobol indices "
                       "come from it), got a Monte Carlo result", f.fn);
-    lua_getfield(L, 1, "output");
-    const char *name = lua_tostring(L, -1);
-    int j = lbind_plot_series(L, &f, r, -1, "output");
-    const char *index = lbind_plot_string(L, &f, "index");
-    int total = index && strcmp(index, "total") == 0;
-    if (index && !total && strcmp(index, "first") != 0)
-        luaL_error(L, "%s: index: expected \"first\" or \"total\", got '%s'", f.fn, index);
+    const char *name = lua_tostring(L, f.opt + S_OUTPUT);
+    int j = lbind_plot_series(L, &f, r, f.opt + S_OUTPUT, "output");
+    int total = lua_tointeger(L, f.opt + S_INDEX) == 1;
     const mq_space *sp = mq_study_space(mq_result_study(r));
     int d = mq_space_dim(sp), nt = mq_study_times(mq_result_study(r));
     double *S = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)d, 0), *ST = S + d;

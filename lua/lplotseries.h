@@ -6,6 +6,12 @@
 
 #include <lua.h>
 
+#include "loptions.h"
+
+/* The options of uq.plot.moments and uq.plot.sobol. */
+extern const lbind_options lbind_moments_options;
+extern const lbind_options lbind_plot_sobol_options;
+
 /* uq.plot.moments{ result=, outputs={...}, file=, csv=, title= } -> file,
  * csv: the mean (top panel) and std (bottom) of several series over time. */
 int lbind_plot_moments(lua_State *L);

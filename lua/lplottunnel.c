@@ -15,35 +15,43 @@
 
 enum { MAX_SIGMAS = 8 };
 
-/* The quantiles option of uq.plot.tunnel into q (sorted, at most
- * MAX_SIGMAS): probabilities in (0, 1); returns how many (0: not given). */
-static int read_quantiles(lua_State *L, const figure *f, double *q)
+static const lbind_option tunnel_options[] = {
+    LBIND_PLOT_RESULT,
+    { .name = "output", .kind = OPT_STRING, .flags = OPT_REQUIRED,
+      .doc = "the series drawn over time" },
+    { .name = "sigmas", .kind = OPT_NUMBERS, .def = "{1, 3}", .min = 0, .max = HUGE_VAL,
+      .flags = OPT_MIN_OPEN, .most = MAX_SIGMAS, .doc = "the bands mean +- k std, a k each" },
+    { .name = "quantiles", .kind = OPT_NUMBERS, .min = 0, .max = 1,
+      .flags = OPT_MIN_OPEN | OPT_MAX_OPEN, .most = MAX_SIGMAS,
+      .doc = "bands between quantiles instead, the sorted list's ends pairwise inwards" },
+    { .name = "compare", .kind = OPT_OBJECT, .type = RESULT_T,
+      .doc = "a second result over the same times, its mean and bands as lines on top" },
+    LBIND_PLOT_FILES,
+};
+enum { T_RESULT, T_OUTPUT, T_SIGMAS, T_QUANTILES, T_COMPARE };
+const lbind_options lbind_tunnel_options = {
+    "uq.plot.tunnel", "uq.plot.tunnel{...}",
+    "mean +- k sigma (or quantile bands) of a series over time, another result's on top",
+    tunnel_options, LBIND_COUNT(tunnel_options)
+};
+
+/* The numbers of the array at idx (at most MAX_SIGMAS) into v, sorted;
+ * returns how many. */
+static int sorted_numbers(lua_State *L, int idx, double *v)
 {
-    if (lbind_plot_field(L, f, "quantiles", LUA_TTABLE, "an array of probabilities") !=
-        LUA_TTABLE) {
+    int n = (int)luaL_len(L, idx);
+    for (int k = 0; k < n; k++) {
+        lua_geti(L, idx, k + 1);
+        double x = lua_tonumber(L, -1);
         lua_pop(L, 1);
-        return 0;
-    }
-    int nq = (int)luaL_len(L, -1);
-    if (nq < 1 || nq > MAX_SIGMAS)
-        luaL_error(L, "%s: quantiles: expected 1 to %d probabilities, got %d", f->fn,
-                   MAX_SIGMAS, nq);
-    for (int k = 0; k < nq; k++) {
-        int isnum = lua_geti(L, -1, k + 1) == LUA_TNUMBER;
-        double v = lua_tonumber(L, -1);
-        if (!isnum || !(v > 0 && v < 1))
-            luaL_error(L, "%s: quantiles[%d]: expected a probability in (0, 1), got %s", f->fn,
-                       k + 1, luaL_tolstring(L, -1, NULL));
         int at = k; /* insertion in increasing order */
-        while (at > 0 && q[at - 1] > v) {
-            q[at] = q[at - 1];
+        while (at > 0 && v[at - 1] > x) {
+            v[at] = v[at - 1];
             at--;
         }
-        q[at] = v;
-        lua_pop(L, 1);
+        v[at] = x;
     }
-    lua_pop(L, 1);
-    return nq;
+    return n;
 }
 
 /* The nq quantiles q of series j of r at each of its nt times (nt x nq);
@@ -135,18 +143,15 @@ static int quantile_tunnel(lua_State *L, figure *f, mq_result *r, mq_result *c,
 int lbind_plot_tunnel(lua_State *L)
 {
     lbind_check_args(L, 0, 1, "uq.plot.tunnel", "{ options }");
-    static const char *const fields[] = { "result", "output", "sigmas",    "compare", "file",
-                                          "csv",    "title",  "quantiles", NULL };
     figure f;
-    lbind_plot_begin(L, &f, "uq.plot.tunnel", fields);
-    mq_result *r = lbind_plot_result(L, &f, "result", 1);
-    mq_result *c = lbind_plot_result(L, &f, "compare", 0);
-    lua_getfield(L, 1, "output");
-    const char *name = lua_tostring(L, -1);
-    int j = lbind_plot_series(L, &f, r, -1, "output"), jc = 0;
+    lbind_plot_begin(L, &f, &lbind_tunnel_options);
+    mq_result *r = lbind_plot_result(L, &f, f.opt + T_RESULT, "result");
+    mq_result *c = lbind_plot_result(L, &f, f.opt + T_COMPARE, "compare");
+    const char *name = lua_tostring(L, f.opt + T_OUTPUT);
+    int j = lbind_plot_series(L, &f, r, f.opt + T_OUTPUT, "output"), jc = 0;
     int nt = mq_study_times(mq_result_study(r));
     if (c) {
-        jc = lbind_plot_series(L, &f, c, -1, "compare");
+        jc = lbind_plot_series(L, &f, c, f.opt + T_OUTPUT, "compare");
         int ok = mq_study_times(mq_result_study(c)) == nt;
         for (int k = 0; ok && k < nt; k++)
             ok = fabs(mq_study_time(mq_result_study(c), k) -
@@ -162,31 +167,20 @@ int lbind_plot_tunnel(lua_State *L)
                        f.fn, msg);
         }
     }
-    double q[MAX_SIGMAS];
-    int nq = read_quantiles(L, &f, q);
-    if (nq > 0) {
-        lua_getfield(L, 1, "sigmas");
-        if (!lua_isnil(L, -1))
+    if (!lua_isnil(L, f.opt + T_QUANTILES)) {
+        if (lua_getfield(L, 1, "sigmas") != LUA_TNIL) /* given, not its default */
             luaL_error(L, "%s: sigmas and quantiles: expected one kind of band, got both",
                        f.fn);
-        lua_pop(L, 1);
+        double q[MAX_SIGMAS];
+        int nq = sorted_numbers(L, f.opt + T_QUANTILES, q);
         return quantile_tunnel(L, &f, r, c, name, j, jc, nq, q);
     }
-    double sigmas[MAX_SIGMAS] = { 1, 3 };
-    int ns = 2;
-    if (lbind_plot_field(L, &f, "sigmas", LUA_TTABLE, "a table of positive numbers") ==
-        LUA_TTABLE) {
-        ns = (int)luaL_len(L, -1);
-        if (ns < 1 || ns > MAX_SIGMAS)
-            luaL_error(L, "%s: sigmas: expected 1 to %d numbers, got %d", f.fn, MAX_SIGMAS, ns);
-        for (int k = 0; k < ns; k++) {
-            int isnum = lua_geti(L, -1, k + 1) == LUA_TNUMBER;
-            sigmas[k] = lua_tonumber(L, -1);
-            if (!isnum || !(sigmas[k] > 0 && isfinite(sigmas[k])))
-                luaL_error(L, "%s: sigmas[%d]: expected a positive number, got %s", f.fn, k + 1,
-                           luaL_tolstring(L, -1, NULL));
-            lua_pop(L, 1);
-        }
+    double sigmas[MAX_SIGMAS];
+    int ns = (int)luaL_len(L, f.opt + T_SIGMAS);
+    for (int k = 0; k < ns; k++) {
+        lua_geti(L, f.opt + T_SIGMAS, k + 1);
+        sigmas[k] = lua_tonumber(L, -1);
+        lua_pop(L, 1);
     }
     FILE *csv = lbind_gnuplot_open_csv(L, &f);
     fprintf(csv, "t,%s_mean,%s_std%s\n", name, name, c ? ",compare_mean,compare_std" : "");

@@ -6,6 +6,11 @@
 
 #include <lua.h>
 
+#include "loptions.h"
+
+/* The options of uq.plot.tunnel. */
+extern const lbind_options lbind_tunnel_options;
+
 /* uq.plot.tunnel{ result=, output=, sigmas={1, 3} or quantiles={...},
  * compare=, file=, csv=, title= } -> file, csv: the mean of a series over
  * time in bands of mean +- k std for each k of sigmas, or between the

@@ -79,48 +79,29 @@ int lbind_trailing_options(lua_State *L, int fewest, int most)
     return n >= fewest && n <= most && lua_istable(L, n) ? n : 0;
 }
 
-/* The bootstrap options { bootstrap = replicates, ci = level, seed = } of
- * the table at idx into *n, *level and *seed. */
-static void bootstrap_options(lua_State *L, int idx, const char *fn, int *n, double *level,
-                              uint64_t *seed)
-{
-    static const char *const known[] = { "bootstrap", "ci", "seed", NULL };
-    lbind_check_keys(L, idx, fn, known);
-    *n = 200;
-    *level = 0.95;
-    *seed = 1;
-    if (lua_getfield(L, idx, "bootstrap") != LUA_TNIL) {
-        lua_Integer b = lbind_check_integer(L, -1, fn, "bootstrap");
-        if (b < 2 || b > 100000)
-            luaL_error(L, "%s: bootstrap: expected an integer in [2, 100000], got %I", fn, b);
-        *n = (int)b;
-    }
-    if (lua_getfield(L, idx, "ci") != LUA_TNIL) {
-        *level = lbind_check_number(L, -1, fn, "ci");
-        if (!(*level > 0 && *level < 1))
-            luaL_error(L, "%s: ci: expected a level in (0, 1), got %f", fn, *level);
-    }
-    if (lua_getfield(L, idx, "seed") != LUA_TNIL)
-        *seed = (uint64_t)lbind_check_integer(L, -1, fn, "seed");
-    lua_pop(L, 3);
-}
+const lbind_option lbind_bootstrap_options[LBIND_BOOTSTRAP_OPTIONS] = {
+    { .name = "bootstrap", .kind = OPT_INTEGER, .def = "200", .min = 2, .max = 100000,
+      .doc = "replicates: the surrogate refitted to that many resamplings of its samples" },
+    { .name = "ci", .kind = OPT_NUMBER, .def = "0.95", .min = 0, .max = 1,
+      .flags = OPT_MIN_OPEN | OPT_MAX_OPEN, .doc = "the level of the interval" },
+    { .name = "seed", .kind = OPT_INTEGER, .def = "1", .doc = "seed of the resamplings" },
+};
 
-void lbind_bootstrap_of(lua_State *L, mq_result *r, query_target t, int idx, const char *fn,
-                        double *lo, double *hi)
+void lbind_bootstrap_of(lua_State *L, mq_result *r, query_target t, int idx,
+                        const lbind_options *s, double *lo, double *hi)
 {
+    int o = lbind_options_read(L, idx, s);
     if (!mq_result_surrogate(r))
         luaL_error(L, "%s: bootstrap: a Monte Carlo result gives standard errors of its own "
-                      "(the second value)", fn);
+                      "(the second value)", s->fn);
     if (t.count != 1)
-        luaL_error(L, "%s: bootstrap: refits one output at a time: give a time t", fn);
-    int n;
-    double level;
-    uint64_t seed;
-    bootstrap_options(L, idx, fn, &n, &level, &seed);
+        luaL_error(L, "%s: bootstrap: refits one output at a time: give a time t", s->fn);
     mq_error err;
-    if (mq_surrogate_bootstrap(mq_result_surrogate(r), t.first, n, level, seed, lo, hi, &err) !=
-        MQ_OK)
-        luaL_error(L, "%s: %s", fn, err.msg);
+    if (mq_surrogate_bootstrap(mq_result_surrogate(r), t.first, (int)lua_tointeger(L, o),
+                               lua_tonumber(L, o + 1), (uint64_t)lua_tointeger(L, o + 2), lo, hi,
+                               &err) != MQ_OK)
+        luaL_error(L, "%s: %s", s->fn, err.msg);
+    lua_pop(L, LBIND_BOOTSTRAP_OPTIONS);
 }
 
 int lbind_single_output(lua_State *L, const mq_result *r, const char *fn)

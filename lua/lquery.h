@@ -8,6 +8,8 @@
 
 #include <lua.h>
 
+#include "loptions.h"
+
 #include "mavuq/uq.h"
 
 /* What a query is about: the outputs it covers (one, or a series over
@@ -46,10 +48,14 @@ void lbind_push_statistic(lua_State *L, mq_result *r, query_target t, query_stat
  * between `fewest` and `most` of them (r included) and the last is a
  * table; else 0. */
 int lbind_trailing_options(lua_State *L, int fewest, int most);
+/* The options of a bootstrap interval, { bootstrap =, ci =, seed = }. */
+#define LBIND_BOOTSTRAP_OPTIONS 3
+extern const lbind_option lbind_bootstrap_options[LBIND_BOOTSTRAP_OPTIONS];
 /* The bootstrap bounds (lo, hi: 2 + 2d values) of the surrogate output of
- * target t, asked with the options { bootstrap =, ci =, seed = } at idx;
- * an error naming fn for a series without a time or a Monte Carlo result. */
-void lbind_bootstrap_of(lua_State *L, mq_result *r, query_target t, int idx, const char *fn,
-                        double *lo, double *hi);
+ * target t, asked with the options at idx (s: the schema of the calling
+ * method, of lbind_bootstrap_options); an error naming s->fn for a series
+ * without a time or a Monte Carlo result. */
+void lbind_bootstrap_of(lua_State *L, mq_result *r, query_target t, int idx,
+                        const lbind_options *s, double *lo, double *hi);
 
 #endif

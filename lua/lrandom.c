@@ -154,8 +154,21 @@ static double *array_numbers(lua_State *L, int idx, const char *fn, const char *
     return x;
 }
 
+static const lbind_option empirical_options[] = {
+    { .name = "file", .kind = OPT_STRING, .flags = OPT_REQUIRED,
+      .doc = "a CSV file with a header line of column names" },
+    { .name = "column", .kind = OPT_STRING, .flags = OPT_REQUIRED,
+      .doc = "the column of the file whose values are taken" },
+};
+const lbind_options lbind_empirical_options = {
+    "uq.empirical", "uq.empirical(values or {...} [, name])",
+    "the empirical distribution of data (an array of numbers or a column of a CSV file), "
+    "each value of mass 1/n", empirical_options, LBIND_COUNT(empirical_options)
+};
+
 /* uq.empirical(values [, name]) or uq.empirical({ file =, column = } [,
- * name]): the empirical distribution of the values, each of mass 1/n. */
+ * name]): the empirical distribution of the values, each of mass 1/n. A
+ * table of names alone is the options. */
 static int random_empirical(lua_State *L)
 {
     const char *fn = "uq.empirical";
@@ -164,14 +177,12 @@ static int random_empirical(lua_State *L)
     lua_settop(L, 2); /* the name (or nil) stays at 2 */
     int n, values = 1;
     const char *what = "values";
-    if (lua_getfield(L, 1, "file") != LUA_TNIL) {
-        static const char *const known[] = { "file", "column", NULL };
-        lbind_check_keys(L, 1, fn, known);
-        const char *path = lbind_text(L, -1, fn, "file");
-        if (lua_getfield(L, 1, "column") == LUA_TNIL)
-            return luaL_error(L, "%s: column: expected the name of a column of %s, got nil", fn,
-                              path);
-        const char *column = lbind_text(L, -1, fn, "column");
+    lua_pushnil(L);
+    int options = lua_rawlen(L, 1) == 0 && lua_next(L, 1);
+    lua_settop(L, 2);
+    if (options) {
+        int o = lbind_options_read(L, 1, &lbind_empirical_options);
+        const char *path = lua_tostring(L, o), *column = lua_tostring(L, o + 1);
         lbind_read_csv(L, path, fn, "file");
         lua_pop(L, 1); /* the names */
         if (lua_getfield(L, -1, column) != LUA_TTABLE)
@@ -179,8 +190,6 @@ static int random_empirical(lua_State *L)
                               column);
         values = lua_gettop(L);
         what = column;
-    } else {
-        lua_pop(L, 1);
     }
     const double *x = array_numbers(L, values, fn, what, &n);
     random_input *r = new_input(L);
@@ -193,27 +202,32 @@ static int random_empirical(lua_State *L)
     return 1;
 }
 
+static const lbind_option tabulated_options[] = {
+    { .name = "quantile", .kind = OPT_FUNCTION, .flags = OPT_REQUIRED,
+      .doc = "the quantile function, of the probability u in (0, 1)" },
+    { .name = "points", .kind = OPT_INTEGER, .def = "1000", .min = 2, .max = 100000,
+      .doc = "the table's points, u = (i + 1/2) / points" },
+    { .name = "name", .kind = OPT_STRING, .doc = "the input's name" },
+};
+enum { T_QUANTILE, T_POINTS, T_NAME };
+const lbind_options lbind_tabulated_options = {
+    "uq.distribution", "uq.distribution{...}",
+    "a random input of a quantile function written in Lua, tabulated", tabulated_options,
+    LBIND_COUNT(tabulated_options)
+};
+
 /* uq.distribution{ quantile = function(u) ... end, points = 1000 [, name
  * =] }: the distribution of a quantile function, tabulated at
  * u = (i + 1/2) / points and linear between (Lua runs on this thread only:
  * the ensembles' workers read the table). */
 static int random_tabulated(lua_State *L)
 {
-    const char *fn = "uq.distribution";
-    static const char *const known[] = { "quantile", "points", "name", NULL };
-    lbind_check_args(L, 0, 1, fn, "{ quantile = function(u), points = 1000, name = }");
+    const char *fn = lbind_tabulated_options.fn;
+    lbind_check_args(L, 0, 1, fn, "{ options }");
     lbind_check_table(L, 1, fn, "options");
-    lbind_check_keys(L, 1, fn, known);
-    if (lua_getfield(L, 1, "quantile") != LUA_TFUNCTION)
-        return luaL_error(L, "%s: quantile: expected a function of the probability u in "
-                             "(0, 1), got %s", fn, luaL_typename(L, -1));
-    int f = lua_gettop(L);
-    lua_Integer m = 1000;
-    if (lua_getfield(L, 1, "points") != LUA_TNIL)
-        m = lbind_check_integer(L, -1, fn, "points");
-    if (m < 2 || m > 100000)
-        return luaL_error(L, "%s: points: expected a whole number in [2, 100000], got %I", fn,
-                          m);
+    int o = lbind_options_read(L, 1, &lbind_tabulated_options);
+    int f = o + T_QUANTILE;
+    lua_Integer m = lua_tointeger(L, o + T_POINTS);
     double *q = lua_newuserdatauv(L, sizeof(double) * (size_t)m, 0);
     for (lua_Integer i = 0; i < m; i++) {
         double u = (i + 0.5) / (double)m;
@@ -235,9 +249,7 @@ static int random_tabulated(lua_State *L)
     if (mq_dist_tabulated(&d, q, (int)m, &err) != MQ_OK)
         return luaL_error(L, "%s: quantile: %s", fn, err.msg);
     r->dist = d;
-    lua_getfield(L, 1, "name");
-    set_name(L, r, -1, fn);
-    lua_pop(L, 1);
+    set_name(L, r, o + T_NAME, fn);
     return 1;
 }
 

@@ -8,9 +8,16 @@
 
 #include <lua.h>
 
+#include "loptions.h"
+
 #include "mavuq/uq.h"
 
 #define RANDOM_T "mavuq.random"
+
+/* The options of uq.empirical (its table of a file's column) and of
+ * uq.distribution. */
+extern const lbind_options lbind_empirical_options;
+extern const lbind_options lbind_tabulated_options;
 /* A random input's user values: its base (derived inputs), and the
  * Gaussian copula a base input is in (lcopula.c). */
 enum { RANDOM_BASE = 1, RANDOM_COPULA, RANDOM_UVALUES = RANDOM_COPULA };

@@ -148,17 +148,25 @@ static int run_metrics(lua_State *L)
     return 1;
 }
 
+const lbind_option lbind_csv_options[1] = {
+    { .name = "units", .kind = OPT_BOOLEAN, .def = "false",
+      .doc = "the header names each column with its unit: \"rx [m]\"" },
+};
+const lbind_options lbind_run_csv_options = {
+    "run:write_csv", "run:write_csv(path [, columns [, {...}]])",
+    "the record as CSV: t, then the columns (default every channel), a line per sample",
+    lbind_csv_options, 1
+};
+
 /* run:write_csv(path [, { columns } [, { units = true }]]) -> path */
 static int run_write_csv(lua_State *L)
 {
     lbind_check_args(L, 1, 3, "run:write_csv", "(path [, columns [, options]])");
     mq_run *r = check_run(L, 1);
     const char *path = lbind_text(L, 2, "run:write_csv", "path");
-    unsigned flags = 0;
-    if (!lua_isnoneornil(L, 4)) {
-        lbind_check_table(L, 4, "run:write_csv", "options");
-        flags = lbind_csv_flags(L, 4, "run:write_csv");
-    }
+    lua_settop(L, 4);
+    unsigned flags = lua_toboolean(L, lbind_options_read(L, 4, &lbind_run_csv_options))
+                         ? MQ_CSV_UNITS : 0;
     const char *cols[256];
     int n = 0;
     if (!lua_isnoneornil(L, 3)) {

@@ -16,11 +16,25 @@
 #include "lstatistics.h"
 #include "lutil.h"
 
+const lbind_options lbind_moment_options[3] = {
+    { "mean", "r:mean(name [, t] [, {...}])",
+      "the mean of an output, with its standard error (Monte Carlo) or, given options, the "
+      "bootstrap interval of a surrogate's", lbind_bootstrap_options, LBIND_BOOTSTRAP_OPTIONS },
+    { "var", "r:var(name [, t] [, {...}])",
+      "the variance of an output, with its standard error (Monte Carlo) or, given options, the "
+      "bootstrap interval of a surrogate's", lbind_bootstrap_options, LBIND_BOOTSTRAP_OPTIONS },
+    { "std", "r:std(name [, t] [, {...}])",
+      "the standard deviation of an output, with its standard error (Monte Carlo) or, given "
+      "options, the bootstrap interval of a surrogate's", lbind_bootstrap_options,
+      LBIND_BOOTSTRAP_OPTIONS },
+};
+
 /* r:mean(name [, t] [, { bootstrap =, ci = }]), r:var, r:std -> value
  * (and its standard error for Monte Carlo, or a surrogate's bootstrap
  * interval), or arrays over time. */
-static int moment(lua_State *L, query_statistic f, const char *fn, int which)
+static int moment(lua_State *L, query_statistic f, int which)
 {
+    const char *fn = lbind_moment_options[which].fn;
     mq_result *r = lbind_check_result(L, 1);
     int opts = lbind_trailing_options(L, 3, 4);
     if (!opts) {
@@ -30,11 +44,11 @@ static int moment(lua_State *L, query_statistic f, const char *fn, int which)
         return mc ? 2 : 1;
     }
     lua_insert(L, 1); /* the options below r, out of the target's arguments */
-    lbind_check_args(L, 2, 2, fn, "(name [, t] [, { bootstrap =, ci = }])");
+    lbind_check_args(L, 2, 2, fn, "(name [, t] [, options])");
     query_target t = lbind_target_at(L, r, fn, 3, 4);
     int d = mq_study_dim(mq_result_study(r));
     double *b = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(2 + 2 * d), 0);
-    lbind_bootstrap_of(L, r, t, 1, fn, b, b + 2 + 2 * d);
+    lbind_bootstrap_of(L, r, t, 1, &lbind_moment_options[which], b, b + 2 + 2 * d);
     double v = lbind_statistic_of(L, r, t.first, f, NULL, fn), var_lo = b[1],
            var_hi = b[2 + 2 * d + 1];
     lua_pushnumber(L, v);
@@ -50,17 +64,17 @@ static int moment(lua_State *L, query_statistic f, const char *fn, int which)
 
 static int result_mean(lua_State *L)
 {
-    return moment(L, mq_result_mean, "mean", 0);
+    return moment(L, mq_result_mean, 0);
 }
 
 static int result_var(lua_State *L)
 {
-    return moment(L, mq_result_var, "var", 1);
+    return moment(L, mq_result_var, 1);
 }
 
 static int result_std(lua_State *L)
 {
-    return moment(L, mq_result_std, "std", 2);
+    return moment(L, mq_result_std, 2);
 }
 
 /* The least (which 0) or greatest value of output o over the done samples
@@ -108,26 +122,25 @@ static int result_max(lua_State *L)
     return range_end(L, sample_max, "max");
 }
 
-/* The options table of r:quantile: draws (a surrogate's) and ci (the
- * level of Monte Carlo's interval). */
-static void quantile_options_of(lua_State *L, int idx, int *draws, double *ci, const char *fn)
-{
-    static const char *const known[] = { "draws", "ci", NULL };
-    lbind_check_keys(L, idx, fn, known);
-    if (lua_getfield(L, idx, "draws") != LUA_TNIL) {
-        lua_Integer n = lbind_check_integer(L, -1, fn, "draws");
-        if (n < 1 || n > MQ_MAX_DRAWS)
-            luaL_error(L, "%s: draws: expected an integer in [1, %d], got %I", fn,
-                       MQ_MAX_DRAWS, n);
-        *draws = (int)n;
-    }
-    if (lua_getfield(L, idx, "ci") != LUA_TNIL) {
-        *ci = lbind_check_number(L, -1, fn, "ci");
-        if (!(*ci > 0 && *ci < 1))
-            luaL_error(L, "%s: ci: expected a level in (0, 1), got %f", fn, *ci);
-    }
-    lua_pop(L, 2);
-}
+/* The options of r:quantile and r:probability. */
+static const lbind_option draw_options[] = {
+    { .name = "draws", .kind = OPT_INTEGER, .min = 1, .max = MQ_MAX_DRAWS,
+      .doc = "a surrogate's random draws (by default 20000 for quantiles, 10^5 for a "
+             "probability)" },
+    { .name = "ci", .kind = OPT_NUMBER, .def = "0.95", .min = 0, .max = 1,
+      .flags = OPT_MIN_OPEN | OPT_MAX_OPEN, .doc = "the level of the interval" },
+};
+enum { D_DRAWS, D_CI };
+const lbind_options lbind_quantile_options = {
+    "quantile", "r:quantile(name, q or {q...} [, t] [, {...}])",
+    "the q-quantile of an output, with Monte Carlo's distribution-free interval",
+    draw_options, LBIND_COUNT(draw_options)
+};
+const lbind_options lbind_probability_options = {
+    "probability", "r:probability(name, \"<\" or \">\", threshold [, t] [, {...}])",
+    "the probability that an output lies beyond the threshold, its interval and how it was "
+    "found", draw_options, LBIND_COUNT(draw_options)
+};
 
 /* Push value v[k * stride] for k < count: a number (count 1 and no
  * series) or an array over time. */
@@ -156,10 +169,12 @@ static int result_quantile(lua_State *L)
     int draws = 0;
     double ci = 0.95;
     if (lbind_trailing_options(L, 4, 5)) {
-        quantile_options_of(L, lua_gettop(L), &draws, &ci, "quantile");
-        lua_pop(L, 1);
+        int o = lbind_options_read(L, lua_gettop(L), &lbind_quantile_options);
+        draws = (int)lua_tointeger(L, o + D_DRAWS);
+        ci = lua_tonumber(L, o + D_CI);
+        lua_settop(L, o - 2);
     }
-    lbind_check_args(L, 1, 3, fn, "(name, q [, t] [, { draws =, ci = }])");
+    lbind_check_args(L, 1, 3, fn, "(name, q [, t] [, options])");
     if (lua_isnone(L, 3))
         return luaL_error(L, "%s: q: expected a number or an array of numbers, got no value",
                           fn);
@@ -223,12 +238,12 @@ static int result_probability(lua_State *L)
     long draws = 0;
     double ci = 0.95;
     if (lbind_trailing_options(L, 5, 6)) {
-        int draws_i = 0;
-        quantile_options_of(L, lua_gettop(L), &draws_i, &ci, "probability");
-        draws = draws_i;
-        lua_pop(L, 1);
+        int o = lbind_options_read(L, lua_gettop(L), &lbind_probability_options);
+        draws = (long)lua_tointeger(L, o + D_DRAWS);
+        ci = lua_tonumber(L, o + D_CI);
+        lua_settop(L, o - 2);
     }
-    lbind_check_args(L, 1, 4, fn, "(name, \"<\" or \">\", threshold [, t] [, { draws =, ci = }])");
+    lbind_check_args(L, 1, 4, fn, "(name, \"<\" or \">\", threshold [, t] [, options])");
     const char *op = lbind_text(L, 3, fn, "comparison");
     if (strcmp(op, "<") != 0 && strcmp(op, ">") != 0)
         return luaL_error(L, "%s: comparison: expected \"<\" or \">\", got \"%s\"", fn, op);
@@ -273,6 +288,21 @@ static int result_probability(lua_State *L)
     return 4;
 }
 
+static const lbind_option pdf_options[] = {
+    { .name = "points", .kind = OPT_INTEGER, .def = "200", .min = 2, .max = 100000,
+      .doc = "the grid's points, over the values' range widened by 3 h" },
+    { .name = "bandwidth", .kind = OPT_NUMBER, .min = 0, .max = HUGE_VAL,
+      .flags = OPT_MIN_OPEN, .doc = "the kernel's bandwidth h (default: Silverman's rule)" },
+    { .name = "at", .kind = OPT_NUMBERS, .most = 100000,
+      .doc = "the points of the estimate, instead of the grid" },
+};
+enum { P_POINTS, P_BANDWIDTH, P_AT };
+const lbind_options lbind_pdf_options = {
+    "pdf", "r:pdf(name [, t] [, {...}])",
+    "a Gaussian kernel density estimate of one output from r:sample's values: { x =, "
+    "density =, bandwidth = }", pdf_options, LBIND_COUNT(pdf_options)
+};
+
 /* r:pdf(name [, t] [, { points = 200, bandwidth =, at = {...} }]) -> { x =
  * {...}, density = {...}, bandwidth = h }: a Gaussian kernel density
  * estimate of one output from r:sample's values, by Silverman's rule of
@@ -280,42 +310,26 @@ static int result_probability(lua_State *L)
  * widened by 3 h, or at the points `at`. */
 static int result_pdf(lua_State *L)
 {
-    const char *fn = "pdf";
-    static const char *const known[] = { "points", "bandwidth", "at", NULL };
+    const char *fn = lbind_pdf_options.fn;
     mq_result *r = lbind_check_result(L, 1);
     lbind_need_samples(L, r, fn);
     int opts = lbind_trailing_options(L, 3, 4);
-    if (opts) {
-        lbind_check_keys(L, opts, fn, known);
+    if (opts)
         lua_insert(L, 1); /* the options below r, out of the target's arguments */
-    }
     int base = opts ? 1 : 0;
-    lbind_check_args(L, 1 + base, 2, fn, "(name [, t] [, { points =, bandwidth =, at = }])");
+    lbind_check_args(L, 1 + base, 2, fn, "(name [, t] [, options])");
+    lua_settop(L, 3 + base);
+    int o = lbind_options_read(L, opts ? 1 : 0, &lbind_pdf_options);
     query_target t = lbind_target_at(L, r, fn, 2 + base, 3 + base);
     if (t.count != 1)
         return luaL_error(L, "%s: '%s' is a series: give a time t", fn,
                           lua_tostring(L, 2 + base));
-    int room = mq_result_sample_room(r), m = 200;
-    double h = 0;
-    if (opts && lua_getfield(L, 1, "points") != LUA_TNIL) {
-        lua_Integer k = lbind_check_integer(L, -1, fn, "points");
-        if (k < 2 || k > 100000)
-            return luaL_error(L, "%s: points: expected an integer in [2, 100000], got %I", fn, k);
-        m = (int)k;
-    }
-    if (opts && lua_getfield(L, 1, "bandwidth") != LUA_TNIL) {
-        h = lbind_check_number(L, -1, fn, "bandwidth");
-        if (!(h > 0 && isfinite(h)))
-            return luaL_error(L, "%s: bandwidth: expected a number > 0, got %f", fn, h);
-    }
-    int given = opts && lua_getfield(L, 1, "at") != LUA_TNIL;
-    if (given) {
-        lbind_check_table(L, -1, fn, "at");
-        m = (int)luaL_len(L, -1);
-        if (m < 1 || m > 100000)
-            return luaL_error(L, "%s: at: expected 1 to 100000 points, got %d", fn, m);
-    }
-    int at_idx = lua_gettop(L);
+    int room = mq_result_sample_room(r), m = (int)lua_tointeger(L, o + P_POINTS);
+    double h = lua_tonumber(L, o + P_BANDWIDTH); /* 0: Silverman's */
+    int given = !lua_isnil(L, o + P_AT);
+    if (given)
+        m = (int)luaL_len(L, o + P_AT);
+    int at_idx = o + P_AT;
     double *y = lua_newuserdatauv(L, sizeof(double) * (2 * (size_t)room + 2 * (size_t)m), 0);
     double *work = y + room, *x = work + room, *dens = x + m;
     mq_error err;
@@ -333,10 +347,8 @@ static int result_pdf(lua_State *L)
     }
     for (int j = 0; j < m; j++) {
         if (given) {
-            char what[32];
-            snprintf(what, sizeof what, "at[%d]", j + 1);
             lua_rawgeti(L, at_idx, j + 1);
-            x[j] = lbind_check_number(L, -1, fn, what);
+            x[j] = lua_tonumber(L, -1);
             lua_pop(L, 1);
         } else {
             x[j] = lo - 3 * h + (hi - lo + 6 * h) * j / (m - 1);

@@ -45,23 +45,26 @@ void lbind_push_description(lua_State *L, int idx)
     lua_remove(L, origin);
 }
 
+static const lbind_option save_option[] = {
+    { .name = "description", .kind = OPT_STRING,
+      .doc = "what the file says made its samples (default: the scenario, or the function's "
+             "inputs)" },
+};
+const lbind_options lbind_save_options = {
+    "save", "r:save(path [, {...}])",
+    "r in an HDF5 study file, every query the same after uq.load(path)", save_option,
+    LBIND_COUNT(save_option)
+};
+
 /* r:save(path [, { description = }]) -> path */
 static int result_save(lua_State *L)
 {
-    static const char *const known[] = { "description", NULL };
-    lbind_check_args(L, 1, 2, "save", "(path [, { description = }])");
+    lbind_check_args(L, 1, 2, "save", "(path [, options])");
     mq_result *r = lbind_check_result(L, 1);
     const char *path = lbind_text(L, 2, "save", "path");
-    int opts = lbind_opt_table(L, 3, "save", "options");
-    if (opts)
-        lbind_check_keys(L, 3, "save", known);
-    if (opts && lua_getfield(L, 3, "description") != LUA_TNIL)
-        lbind_text(L, -1, "save", "description");
-    else {
-        if (opts)
-            lua_pop(L, 1);
+    int o = lbind_options_read(L, 3, &lbind_save_options);
+    if (lua_isnil(L, o))
         lbind_push_description(L, 1);
-    }
     mq_study_info info = { lua_tostring(L, -1), NULL, NULL, 0, 0, NULL };
     mq_error err;
     if (mq_result_save(r, path, &info, &err) != MQ_OK)

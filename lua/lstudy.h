@@ -6,6 +6,11 @@
 
 #include <lua.h>
 
+#include "loptions.h"
+
+/* The options of r:save. */
+extern const lbind_options lbind_save_options;
+
 /* Push the description of the result at idx: its origin's (a loaded
  * one's), or what made its samples, the scenario's tostring or "a Lua
  * function of its inputs" ("" when it is not known). */

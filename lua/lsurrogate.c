@@ -151,6 +151,12 @@ static void push_groups(lua_State *L, mq_surrogate *sur, query_target t, const m
     lua_pop(L, 1);
 }
 
+const lbind_options lbind_sobol_options = {
+    "sobol", "r:sobol(name [, t] [, {...}])",
+    "a surrogate's Sobol indices (first, total, second, groups), with bootstrap intervals "
+    "(lo, hi) given options", lbind_bootstrap_options, LBIND_BOOTSTRAP_OPTIONS
+};
+
 /* r:sobol(name [, t] [, { bootstrap =, ci = }]) -> { first = { input = S },
  * total = { input = ST }, second =, groups =, lo =, hi = }, each value an
  * array over time for a series without t. */
@@ -164,7 +170,7 @@ static int result_sobol(lua_State *L)
     query_target t =
         opts ? lbind_target_at(L, r, "sobol", 3, 4) : lbind_get_target(L, r, "sobol");
     if (opts)
-        lbind_check_args(L, 2, 2, "sobol", "(name [, t] [, { bootstrap =, ci = }])");
+        lbind_check_args(L, 2, 2, "sobol", "(name [, t] [, options])");
     const mq_space *sp = mq_study_space(mq_result_study(r));
     int d = mq_space_dim(sp);
     double *S = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(d + 1), 0), *ST = S + d;
@@ -212,7 +218,7 @@ static int result_sobol(lua_State *L)
         lua_pop(L, 1);
     if (opts) { /* lo = { first =, total = }, hi = { ... }: the bootstrap's */
         double *b = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(2 + 2 * d), 0);
-        lbind_bootstrap_of(L, r, t, 1, "sobol", b, b + 2 + 2 * d);
+        lbind_bootstrap_of(L, r, t, 1, &lbind_sobol_options, b, b + 2 + 2 * d);
         lua_insert(L, -2); /* b stays, below the table */
         for (int side = 0; side < 2; side++) {
             const double *v = b + (size_t)side * (size_t)(2 + 2 * d);
@@ -336,35 +342,37 @@ typedef struct {
     const char *name;
 } wanted;
 
-/* The outputs wanted by the options at opts (0: none), pushed as a
- * userdata; returns how many. */
-static int eval_outputs(lua_State *L, const mq_study *s, int opts, wanted **out)
+static const lbind_option eval_options[] = {
+    { .name = "outputs", .kind = OPT_TABLE,
+      .doc = "the names of the outputs returned (default: every output)" },
+    { .name = "t", .kind = OPT_NUMBER, .doc = "a time: each series at the output time nearest it" },
+};
+enum { E_OUTPUTS, E_T };
+const lbind_options lbind_eval_options = {
+    "eval", "r:eval(x or points [, {...}])",
+    "the surrogate at a point (an array of germ values, or the inputs' values by name) or at "
+    "each of an array of points", eval_options, LBIND_COUNT(eval_options)
+};
+
+/* The outputs wanted by the options read at o, pushed as a userdata;
+ * returns how many. */
+static int eval_outputs(lua_State *L, const mq_study *s, int o, wanted **out)
 {
     int ns = mq_study_series(s), nm = mq_study_scalars(s), nt = mq_study_times(s);
-    int listed = opts && lua_getfield(L, opts, "outputs") != LUA_TNIL;
-    if (opts && !listed)
-        lua_pop(L, 1); /* the nil */
-    if (listed)
-        lbind_check_table(L, -1, "eval", "outputs");
-    int n = listed ? (int)luaL_len(L, -1) : ns + nm;
+    int listed = !lua_isnil(L, o + E_OUTPUTS);
+    int n = listed ? (int)luaL_len(L, o + E_OUTPUTS) : ns + nm;
     wanted *w = lua_newuserdatauv(L, sizeof(wanted) * (size_t)(n > 0 ? n : 1), 0);
     int k = -1;
-    if (opts) {
-        if (lua_getfield(L, opts, "t") != LUA_TNIL) {
-            mq_error err;
-            if (mq_study_time_index(s, lbind_check_number(L, -1, "eval", "t"), &k, &err) !=
-                MQ_OK)
-                luaL_error(L, "eval: %s", err.msg);
-        }
-        lua_pop(L, 1);
-    }
+    mq_error err;
+    if (!lua_isnil(L, o + E_T) &&
+        mq_study_time_index(s, lua_tonumber(L, o + E_T), &k, &err) != MQ_OK)
+        luaL_error(L, "eval: %s", err.msg);
     for (int i = 0; i < n; i++) {
         int series, index;
         if (listed) {
             char what[32];
             snprintf(what, sizeof what, "outputs[%d]", i + 1);
-            lua_geti(L, -2, i + 1);
-            mq_error err;
+            lua_geti(L, o + E_OUTPUTS, i + 1);
             if (mq_study_find(s, lbind_text(L, -1, "eval", what), &series, &index, &err) != MQ_OK)
                 luaL_error(L, "eval: %s: %s", what, err.msg);
             lua_pop(L, 1);
@@ -377,8 +385,6 @@ static int eval_outputs(lua_State *L, const mq_study *s, int opts, wanted **out)
         w[i].first = series ? index * nt + (k < 0 ? 0 : k) : ns * nt + index;
         w[i].count = w[i].series ? nt : 1;
     }
-    if (listed)
-        lua_remove(L, -2);
     *out = w;
     return n;
 }
@@ -390,14 +396,12 @@ static int eval_outputs(lua_State *L, const mq_study *s, int opts, wanted **out)
  * outputs, and a time picks one value of a series. */
 static int result_eval(lua_State *L)
 {
-    lbind_check_args(L, 1, 2, "eval", "(x or points [, { outputs =, t = }])");
+    lbind_check_args(L, 1, 2, "eval", "(x or points [, options])");
     mq_result *r = lbind_check_result(L, 1);
     mq_surrogate *sur = need_surrogate(L, r, "eval");
     lbind_check_table(L, 2, "eval", "x");
-    static const char *const known[] = { "outputs", "t", NULL };
-    int opts = lbind_opt_table(L, 3, "eval", "options") ? 3 : 0;
-    if (opts)
-        lbind_check_keys(L, opts, "eval", known);
+    lua_settop(L, 3);
+    int opts = lbind_options_read(L, 3, &lbind_eval_options);
     const mq_study *s = mq_result_study(r);
     const mq_space *sp = mq_study_space(s);
     int d = mq_space_dim(sp);

@@ -7,6 +7,12 @@
 
 #include <lua.h>
 
+#include "loptions.h"
+
+/* The options of r:sobol and r:eval. */
+extern const lbind_options lbind_sobol_options;
+extern const lbind_options lbind_eval_options;
+
 /* Add the surrogate's methods to results (their metatable made first). */
 void lbind_surrogate_methods(lua_State *L);
 

@@ -1,6 +1,6 @@
 /*
  * lutil.c - helpers of the Lua binding: strings for C (no embedded NUL),
- * name lists for TAB completion, CSV options, and methods added to a
+ * name lists for TAB completion, checked arguments, and methods added to a
  * type's metatable by another file (so that arrows between the files run
  * one way).
  */
@@ -158,29 +158,6 @@ void *lbind_check_self(lua_State *L, int idx, const char *type, const char *what
     return p;
 }
 
-void lbind_check_keys(lua_State *L, int idx, const char *fn, const char *const *known)
-{
-    idx = lua_absindex(L, idx);
-    for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
-        const char *key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "";
-        int k = 0;
-        while (known[k] && strcmp(known[k], key) != 0)
-            k++;
-        if (known[k])
-            continue;
-        luaL_Buffer b;
-        luaL_buffinit(L, &b);
-        for (k = 0; known[k]; k++) {
-            if (k > 0)
-                luaL_addstring(&b, ", ");
-            luaL_addstring(&b, known[k]);
-        }
-        luaL_pushresult(&b);
-        const char *list = lua_tostring(L, -1), *given = luaL_tolstring(L, -3, NULL);
-        luaL_error(L, "%s: options: no option '%s' (options: %s)", fn, given, list);
-    }
-}
-
 int lbind_closed(lua_State *L, const char *type, const char *what)
 {
     push_method_name(L, type);
@@ -242,22 +219,6 @@ void lbind_push_names(lua_State *L, const char *const *list, const char *const *
         lua_pushstring(L, names[i]);
         lua_rawseti(L, -2, ++k);
     }
-}
-
-unsigned lbind_csv_flags(lua_State *L, int idx, const char *fn)
-{
-    unsigned flags = 0;
-    lua_pushnil(L);
-    while (lua_next(L, idx)) {
-        if (lua_type(L, -2) != LUA_TSTRING || strcmp(lua_tostring(L, -2), "units") != 0)
-            luaL_error(L, "%s: options: no option '%s' (options: units)", fn,
-                       luaL_tolstring(L, -2, NULL));
-        if (!lua_isboolean(L, -1))
-            luaL_error(L, "%s: units: expected a boolean, got %s", fn, luaL_typename(L, -1));
-        flags = lua_toboolean(L, -1) ? flags | MQ_CSV_UNITS : flags & ~MQ_CSV_UNITS;
-        lua_pop(L, 1);
-    }
-    return flags;
 }
 
 void lbind_push_completion(lua_State *L, const char *type, const char *const *fields,

@@ -1,6 +1,6 @@
 /*
  * lutil.h - what every file of the Lua binding may use (private to lua/):
- * strings for C, name lists for completion, and CSV options.
+ * strings for C, name lists for completion, and checked arguments.
  */
 #ifndef LUTIL_H
 #define LUTIL_H
@@ -54,10 +54,6 @@ void *lbind_check_self(lua_State *L, int idx, const char *type, const char *what
  * was called on one already closed: "result:mean: this result is closed". */
 int lbind_closed(lua_State *L, const char *type, const char *what);
 
-/* Refuse a key of the options table at idx that is not among known
- * (NULL-terminated): "fn: options: no option 'k' (options: a, b)". */
-void lbind_check_keys(lua_State *L, int idx, const char *fn, const char *const *known);
-
 /* Arguments checked with errors "fn: what: expected <kind>, got <given>"
  * (luaL's name the function '?' when it is called through a variable):
  * a table at idx; an optional one (returns 1 when there is one); a number;
@@ -66,10 +62,6 @@ void lbind_check_table(lua_State *L, int idx, const char *fn, const char *what);
 int lbind_opt_table(lua_State *L, int idx, const char *fn, const char *what);
 double lbind_check_number(lua_State *L, int idx, const char *fn, const char *what);
 lua_Integer lbind_check_integer(lua_State *L, int idx, const char *fn, const char *what);
-
-/* The CSV writers' flags from the options table at idx ({ units = true }),
- * or a raised error naming fn and the unknown option. */
-unsigned lbind_csv_flags(lua_State *L, int idx, const char *fn);
 
 /* Add function fn as method `name` of the methods table of the metatable
  * `type` (its __index holds the table as upvalue 1). */

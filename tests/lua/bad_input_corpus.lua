@@ -361,8 +361,8 @@ bad("eval", "no input 'c'", "r:inputs()", p.eval, p, { a = 0, b = 0.5, c = 1 })
 bad("eval", "points[2]", "got number", p.eval, p, { { a = 0, b = 0.5 }, 3 })
 bad("eval", "points[2].a", "got string", p.eval, p, { { a = 0, b = 0.5 }, { a = "x", b = 0 } })
 bad("eval", "outputs[1]", "no output 'yy'", p.eval, p, { 0, 0 }, { outputs = { "yy" } })
-bad("eval", "no option 'output'", "(options: outputs, t)", p.eval, p, { 0, 0 },
-    { output = "y" })
+bad("eval", "no option 'output' (did you mean 'outputs'?)", "(options: outputs, t)", p.eval, p,
+    { 0, 0 }, { output = "y" })
 bad("sample", "rzz", "did you mean 'rz'", mc.sample, mc, "rzz")
 bad("write_csv", "path", "got no value", mc.write_csv, mc)
 bad("write_csv", "names[1]", "did you mean 'rz'", mc.write_csv, mc, "m.csv", { "rzz" })
@@ -450,7 +450,7 @@ bad("run:metrics", "expected ()", "got 1 argument", run.metrics, run, 1)
 bad("run:write_csv", "expected (path [, columns [, options]])", "got 4 arguments",
     run.write_csv, run, "x.csv", nil, {}, 1)
 bad("mean", "expected (name [, t])", "got 3 arguments", mc.mean, mc, "rz", 1, 2)
-bad("eval", "expected (x or points [, { outputs =, t = }])", "got 3 arguments", p.eval, p,
+bad("eval", "expected (x or points [, options])", "got 3 arguments", p.eval, p,
     { 0, 0 }, {}, 1)
 bad("coefficients", "expected (name [, t])", "got 3 arguments", pl.coefficients, pl, "y", 1, 2)
 bad("terms", "expected ([name [, t]])", "got 3 arguments", pl.terms, pl, "y", 1, 2)

@@ -155,7 +155,7 @@ local function with(changes)
   return o
 end
 local fn = "uq.calibrate: "
-refused({ fn .. "method: expected 'lm' (Levenberg-Marquardt) or 'nelder_mead', got 'newton'" },
+refused({ fn .. "option 'method': expected one of 'lm', 'nelder_mead', got 'newton'" },
         uq.calibrate, with { method = "newton" })
 refused({ fn .. "parameters.a: expected { lo, hi }" }, uq.calibrate,
         with { parameters = { a = { 5, -5 }, b = { -5, 5 } } })
@@ -166,9 +166,11 @@ refused({ fn .. "model: expected 20 numbers (one per target), got 3 values" }, u
 refused({ fn .. "model: f failed at the nominal point: ", "boom" }, uq.calibrate,
         with { model = function() error("boom") end })
 refused({ fn .. "start.a: expected a number in [" }, uq.calibrate, with { start = { a = 9 } })
-refused({ fn .. "targets: expected a number or an array" }, uq.calibrate,
+refused({ fn .. "option 'targets': expected a number or a table, got string" }, uq.calibrate,
         with { targets = "y" })
-refused({ fn .. "model: expected a function or a scenario, got number" }, uq.calibrate,
+refused({ fn .. "targets: expected a number or an array of 1 to" }, uq.calibrate,
+        with { targets = {} })
+refused({ fn .. "option 'model': expected a function or a scenario, got number" }, uq.calibrate,
         with { model = 3 })
 refused({ fn .. "targets: no output 'rzz'", "rz" }, uq.calibrate,
         { model = s, targets = { rzz = 1 } })
@@ -178,5 +180,14 @@ refused({ fn .. "targets.rz.t[1]: t: expected a time in [0, 2]" }, uq.calibrate,
         { model = s, targets = { rz = { t = { 9 }, value = { 1 } } } })
 refused({ fn .. "parameters.mass: expected bounds within the input's" }, uq.calibrate,
         { model = s, parameters = { mass = { 0.1, 0.5 } }, targets = { rmse_z = 0 } })
-refused({ fn .. "options: no option 'colour'" }, uq.calibrate, with { colour = 1 })
+refused({ fn .. "no option 'colour' (options: model, parameters, start, targets, weights, " ..
+          "method, max_evaluations, tolerance, threads, seed)" }, uq.calibrate, with { colour = 1 })
+refused({ fn .. "no option 'tolerence' (did you mean 'tolerance'?)" }, uq.calibrate,
+        with { tolerence = 1e-6 })
+refused({ fn .. "option 'method': expected one of 'lm', 'nelder_mead', got 'nelder-mead' " ..
+          "(did you mean 'nelder_mead'?)" }, uq.calibrate, with { method = "nelder-mead" })
+refused({ fn .. "option 'tolerance': expected a number in (0, 1), got 2" }, uq.calibrate,
+        with { tolerance = 2 })
+refused({ fn .. "option 'max_evaluations': expected an integer in [0, 2147483647], got 1.5" },
+        uq.calibrate, with { max_evaluations = 1.5 })
 print("calibrate: ok")

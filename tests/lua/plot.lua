@@ -159,24 +159,27 @@ local function with(t)
   return o
 end
 local T = uq.plot.tunnel
-refused({ "uq.plot.tunnel: result: expected a result of s:pce or s:montecarlo, got nil" }, T,
+refused({ "uq.plot.tunnel: option 'result': expected a result, got nil" }, T,
         { output = "rx" })
-refused({ "uq.plot.tunnel: result: expected a result", "got table" }, T, with { result = {} })
+refused({ "uq.plot.tunnel: option 'result': expected a result, got table" }, T,
+        with { result = {} })
 refused({ "uq.plot.tunnel: output: no output 'rxx' (did you mean 'rx'?)" }, T,
         with { output = "rxx" })
-refused({ "uq.plot.tunnel: output: expected an output name, got nil" }, T, { result = p })
+refused({ "uq.plot.tunnel: option 'output': expected a string, got nil" }, T, { result = p })
 refused({ "uq.plot.tunnel: output: expected a series over time, got the scalar 'rmse_x'" }, T,
         with { output = "rmse_x" })
 refused({ "uq.plot.tunnel: file: expected a name ending in .svg or .png, got 'x.pdf'" }, T,
         with { file = "x.pdf" })
-refused({ "uq.plot.tunnel: file: expected a string, got number" }, T, with { file = 3 })
-refused({ "uq.plot.tunnel: no field 'sigma' (fields: result, output, sigmas," }, T,
+refused({ "uq.plot.tunnel: option 'file': expected a string, got number" }, T, with { file = 3 })
+refused({ "uq.plot.tunnel: no option 'sigma' (did you mean 'sigmas'?) (options: result, " ..
+          "output, sigmas," }, T,
         with { sigma = { 1 } })
-refused({ "uq.plot.tunnel: sigmas[2]: expected a positive number, got -1" }, T,
+refused({ "uq.plot.tunnel: option 'sigmas[2]': expected a number > 0, got -1" }, T,
         with { sigmas = { 1, -1 } })
-refused({ "uq.plot.tunnel: sigmas: expected a table of positive numbers, got number" }, T,
+refused({ "uq.plot.tunnel: option 'sigmas': expected an array of 1 to 8 numbers > 0, got number" },
+        T,
         with { sigmas = 2 })
-refused({ "uq.plot.tunnel: compare: expected a result of s:pce or s:montecarlo, got string" },
+refused({ "uq.plot.tunnel: option 'compare': expected a result, got string" },
         T, with { compare = "mc" })
 local fr = uq.montecarlo(function(a) return { a, a } end, { uq.normal(0, 1, "a") },
                          { samples = 5 })
@@ -205,20 +208,22 @@ refused({ "uq.plot.tunnel: csv: cannot write" }, T,
         with { file = kept, csv = dir .. "/no/x.csv" })
 assert(io.open(kept):read("a") == "the user's own\n", "a refused plot changed the file")
 os.remove(kept)
-refused({ "uq.plot.moments: outputs: expected a table of series names, got nil" },
+refused({ "uq.plot.moments: option 'outputs': expected a table, got nil" },
         uq.plot.moments, { result = p })
 refused({ "uq.plot.moments: outputs[2]: no output 'rz'" }, uq.plot.moments,
         { result = p, outputs = { "rx", "rz" } })
 refused({ "uq.plot.sobol: result: expected a PCE result", "got a Monte Carlo result" },
         uq.plot.sobol, { result = mc, output = "rx" })
-refused({ "uq.plot.sobol: index: expected \"first\" or \"total\", got 'both'" }, uq.plot.sobol,
+refused({ "uq.plot.sobol: option 'index': expected one of 'first', 'total', got 'both'" },
+        uq.plot.sobol,
         with { index = "both" })
 local H = uq.plot.histogram
 refused({ "uq.plot.histogram: t: 'rx' is a series: expected a time t, got nil" }, H, r)
 refused({ "uq.plot.histogram: t: expected a time in [0, 5], got 9" }, H, with { t = 9 })
-refused({ "uq.plot.histogram: bins: expected an integer in [1, 10000], got 0" }, H,
+refused({ "uq.plot.histogram: option 'bins': expected an integer in [1, 10000], got 0" }, H,
         { result = p, output = "rmse_x", bins = 0 })
-refused({ "uq.plot.histogram: no field 'bin'" }, H, { result = p, output = "rmse_x", bin = 3 })
+refused({ "uq.plot.histogram: no option 'bin' (did you mean 'bins'?)" }, H,
+        { result = p, output = "rmse_x", bin = 3 })
 
 -- gnuplot missing, failing, and the terminal's temporary CSV removed: in a
 -- child mavuq with another PATH

@@ -121,7 +121,8 @@ refused({ "uq.load", "damaged" }, uq.load, write(dir .. "/flipped.h5", flipped))
 refused({ "uq.load", "expected a study file (HDF5)" }, uq.load, write(dir .. "/text.h5", "sample,x\n"))
 refused({ "uq.load", "cannot be read" }, uq.load, dir .. "/none.h5")
 refused({ "save", "expected a regular file" }, mc.save, mc, "/dev/null")
-refused({ "save", "options: no option 'bogus'" }, mc.save, mc, dir .. "/x.h5", { bogus = 1 })
+refused({ "save: no option 'bogus' (options: description)" }, mc.save, mc, dir .. "/x.h5",
+        { bogus = 1 })
 
 -- ---- what is not a regular file is refused before it is opened ------------------
 -- A FIFO without a writer would block an open for reading: each refusal
