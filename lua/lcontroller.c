@@ -265,25 +265,40 @@ static int update_rotors(void *self, double t, const double *x, double *u, doubl
     return 0;
 }
 
+static const lbind_option define_options[] = {
+    LBIND_DEFINE_NAME("a controller written in Lua"),
+    { .name = "period", .kind = OPT_NUMBER, .def = "0.01", .min = 0, .max = 10,
+      .flags = OPT_MIN_OPEN, .doc = "the update period in seconds" },
+    { .name = "commands", .kind = OPT_CHOICE, .def = "thrust",
+      .choices = (const char *const[]){ "thrust", "rotors", NULL },
+      .doc = "what update returns: a thrust vector (through the shared attitude loop), or "
+             "the plant's commands" },
+    { .name = "params", .kind = OPT_TABLE, .entries = &lbind_param_options,
+      .doc = "its parameters, an array" },
+    { .name = "update", .kind = OPT_FUNCTION, .flags = OPT_REQUIRED,
+      .doc = "update(t, state, reference, p, vehicle) -> the commands" },
+};
+enum { C_NAME, C_DOC, C_PERIOD, C_COMMANDS, C_PARAMS, C_UPDATE };
+const lbind_options lbind_controller_define_options = {
+    "uq.controller.define", "uq.controller.define{...}",
+    "a controller written in Lua: a thrust vector (through the shared attitude loop) or the "
+    "plant's commands", define_options, LBIND_COUNT(define_options)
+};
+
 /* uq.controller.define{ name=, doc=, period=, commands=, params=, update= }
  * -> the constructor */
 static int define(lua_State *L)
 {
-    const char *fn = "uq.controller.define";
+    const char *fn = lbind_controller_define_options.fn;
     lbind_check_table(L, 1, fn, "definition");
+    lua_settop(L, 1);
     lua_controller *m = lua_newuserdatauv(L, sizeof *m, 0);
     memset(m, 0, sizeof *m);
     int ud = lua_gettop(L);
-    lbind_read_name(L, m->name, m->doc, "a controller written in Lua", fn);
-    const char *commands = lbind_string_field(L, 1, "commands", "thrust", 16, "", fn);
-    if (strcmp(commands, "thrust") != 0 && strcmp(commands, "rotors") != 0)
-        return luaL_error(L, "%s: commands: expected 'thrust' (a thrust vector) or 'rotors' "
-                             "(the plant's commands), got '%s'", fn, commands);
-    m->thrust = strcmp(commands, "thrust") == 0;
-    m->period = lbind_number_field(L, 1, "period", 0.01, "", fn);
-    if (!(m->period > 0 && m->period <= 10))
-        return luaL_error(L, "%s: period: expected a number in (0, 10] s, got %f", fn,
-                          m->period);
+    int o = lbind_options_read(L, 1, &lbind_controller_define_options);
+    lbind_read_name(L, o + C_NAME, m->name, m->doc);
+    m->thrust = lua_tointeger(L, o + C_COMMANDS) == 0;
+    m->period = lua_tonumber(L, o + C_PERIOD);
     int first = 0;
     if (!m->thrust) { /* its own period first, as the thrust controllers' comes first */
         strcpy(m->schema.name[0], "period");
@@ -294,10 +309,7 @@ static int define(lua_State *L)
                                           m->schema.doc[0] };
         first = 1;
     }
-    int np = lbind_read_params(L, 1, first, &m->schema, fn);
-    if (lua_getfield(L, 1, "update") != LUA_TFUNCTION)
-        return luaL_error(L, "%s: update: expected a function(t, state, reference, p, vehicle), "
-                             "got %s", fn, luaL_typename(L, -1));
+    int np = lbind_read_params(L, o + C_PARAMS, first, &m->schema, fn);
     m->thrust_ops = (mq_thrust_ops){ .size = sizeof m->thrust_ops, .default_period = m->period,
                                      .create = create_thrust, .destroy = destroy,
                                      .update = update_thrust };
@@ -314,6 +326,7 @@ static int define(lua_State *L)
     const mq_component *held = lbind_register_model(L, lua_upvalueindex(1), &m->component, ud,
                                                     fn);
     /* registered: from here on the model lives as long as the state */
+    lua_pushvalue(L, o + C_UPDATE);
     m->update_ref = luaL_ref(L, LUA_REGISTRYINDEX); /* pops update */
     lua_getfield(L, LUA_REGISTRYINDEX, MODULE_KEY);
     lua_getfield(L, -1, "controller");

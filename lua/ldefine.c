@@ -258,112 +258,79 @@ static const mq_disturbance_ops ops = {
     .size = sizeof ops, .create = create, .destroy = destroy, .eval = eval,
 };
 
-const char *lbind_string_field(lua_State *L, int idx, const char *key, const char *def,
-                               size_t cap, const char *where, const char *fn)
+static const lbind_option param_options[] = {
+    { .name = "name", .kind = OPT_STRING, .most = 63, .flags = OPT_REQUIRED,
+      .doc = "the parameter's name" },
+    { .name = "default", .kind = OPT_NUMBER | OPT_NUMBERS, .most = 16, .flags = OPT_REQUIRED,
+      .doc = "its value unless given: a number, or the numbers of a vector" },
+    { .name = "unit", .kind = OPT_STRING, .most = 31, .def = "", .doc = "its unit" },
+    { .name = "min", .kind = OPT_NUMBER, .doc = "the least value it takes (default: none)" },
+    { .name = "max", .kind = OPT_NUMBER, .doc = "the greatest value it takes (default: none)" },
+    { .name = "doc", .kind = OPT_STRING, .most = 159, .def = "", .doc = "one line on it" },
+};
+enum { P_NAME, P_DEFAULT, P_UNIT, P_MIN, P_MAX, P_DOC };
+const lbind_options lbind_param_options = {
+    "params[i]", "{...}", "a parameter of a model written in Lua", param_options,
+    LBIND_COUNT(param_options)
+};
+
+void lbind_read_name(lua_State *L, int o, char name[LBIND_NAME_SIZE], char doc[LBIND_DOC_SIZE])
 {
-    int t = lua_getfield(L, idx, key);
-    const char *s = def;
-    if (t != LUA_TNIL) {
-        if (t != LUA_TSTRING)
-            luaL_error(L, "%s: %s%s: expected a string, got %s", fn, where, key,
-                       lua_typename(L, t));
-        char what[64];
-        snprintf(what, sizeof what, "%s%s", where, key);
-        s = lbind_text(L, -1, fn, what);
-    }
-    if (!s)
-        luaL_error(L, "%s: %s%s: expected a string, got nil", fn, where, key);
-    if (strlen(s) >= cap)
-        luaL_error(L, "%s: %s%s: expected at most %d characters", fn, where, key, (int)cap - 1);
-    lua_pop(L, 1);
-    return s;
+    strcpy(name, lua_tostring(L, o));
+    strcpy(doc, lua_tostring(L, o + 1));
 }
 
-double lbind_number_field(lua_State *L, int idx, const char *key, double def,
-                          const char *where, const char *fn)
+/* Read the parameter (the table at idx, entry i + 1 of the definition's
+ * params) into entry `at` of the schema. */
+static void read_param(lua_State *L, lbind_model_params *m, int at, int idx, int i,
+                       const char *fn)
 {
-    int t = lua_getfield(L, idx, key);
-    double x = def;
-    if (t == LUA_TNUMBER)
-        x = lua_tonumber(L, -1);
-    else if (t != LUA_TNIL)
-        luaL_error(L, "%s: %s%s: expected a number, got %s", fn, where, key, lua_typename(L, t));
-    lua_pop(L, 1);
-    return x;
-}
-
-void lbind_read_name(lua_State *L, char name[LBIND_NAME_SIZE], char doc[LBIND_DOC_SIZE],
-                     const char *default_doc, const char *fn)
-{
-    strcpy(name, lbind_string_field(L, 1, "name", NULL, LBIND_NAME_SIZE, "", fn));
-    strcpy(doc, lbind_string_field(L, 1, "doc", default_doc, LBIND_DOC_SIZE, "", fn));
-}
-
-/* Read params[i] (a table at idx) into entry i of the schema. */
-static void read_param(lua_State *L, lbind_model_params *m, int i, int idx, const char *fn)
-{
-    char where[32];
-    snprintf(where, sizeof where, "params[%d].", i + 1);
-    mq_param *p = &m->params[i];
-    strcpy(m->name[i], lbind_string_field(L, idx, "name", NULL, sizeof m->name[i], where, fn));
+    lbind_options entry = lbind_param_options; /* its messages name the entry */
+    entry.fn = lua_pushfstring(L, "%s: params[%d]", fn, i + 1);
+    int o = lbind_options_read(L, idx, &entry);
+    mq_param *p = &m->params[at];
+    strcpy(m->name[at], lua_tostring(L, o + P_NAME));
     char what[96];
     mq_error err;
-    snprintf(what, sizeof what, "%s: %sname", fn, where);
-    if (mq_name_check(what, m->name[i], sizeof m->name[i] - 1, &err) != MQ_OK)
+    snprintf(what, sizeof what, "%s: params[%d].name", fn, i + 1);
+    if (mq_name_check(what, m->name[at], sizeof m->name[at] - 1, &err) != MQ_OK)
         luaL_error(L, "%s", err.msg);
-    strcpy(m->unit[i], lbind_string_field(L, idx, "unit", "", sizeof m->unit[i], where, fn));
-    strcpy(m->doc[i], lbind_string_field(L, idx, "doc", "", sizeof m->doc[i], where, fn));
-    *p = (mq_param){ m->name[i], MQ_NUMBER, 1, 0, NULL, 0,
-                     lbind_number_field(L, idx, "min", -HUGE_VAL, where, fn),
-                     lbind_number_field(L, idx, "max", HUGE_VAL, where, fn), 0, m->unit[i], NULL,
-                     m->doc[i] };
-    int t = lua_getfield(L, idx, "default");
-    if (t == LUA_TNUMBER) {
-        p->def = lua_tonumber(L, -1);
-    } else if (t == LUA_TTABLE) {
-        snprintf(what, sizeof what, "%sdefault", where);
-        lua_Integer n = lbind_array_len(L, -1, fn, what);
-        if (n < 1 || n > 16)
-            luaL_error(L, "%s: %sdefault: expected 1 to 16 numbers, got %I", fn, where, n);
-        for (int k = 0; k < (int)n; k++) {
-            if (lua_geti(L, -1, k + 1) != LUA_TNUMBER)
-                luaL_error(L, "%s: %sdefault[%d]: expected a number, got %s", fn, where, k + 1,
-                           luaL_typename(L, -1));
-            m->defs[i][k] = lua_tonumber(L, -1);
+    strcpy(m->unit[at], lua_tostring(L, o + P_UNIT));
+    strcpy(m->doc[at], lua_tostring(L, o + P_DOC));
+    *p = (mq_param){ m->name[at], MQ_NUMBER, 1, lua_tonumber(L, o + P_DEFAULT), NULL, 0,
+                     lua_isnil(L, o + P_MIN) ? -HUGE_VAL : lua_tonumber(L, o + P_MIN),
+                     lua_isnil(L, o + P_MAX) ? HUGE_VAL : lua_tonumber(L, o + P_MAX), 0,
+                     m->unit[at], NULL, m->doc[at] };
+    if (lua_istable(L, o + P_DEFAULT)) {
+        int n = (int)luaL_len(L, o + P_DEFAULT);
+        for (int k = 0; k < n; k++) {
+            lua_geti(L, o + P_DEFAULT, k + 1);
+            m->defs[at][k] = lua_tonumber(L, -1);
             lua_pop(L, 1);
         }
         p->type = MQ_VECTOR;
-        p->size = (int)n;
-        p->defs = m->defs[i];
-    } else {
-        luaL_error(L, "%s: %sdefault: expected a number or a table of numbers, got %s", fn,
-                   where, lua_typename(L, t));
+        p->size = n;
+        p->defs = m->defs[at];
     }
-    lua_pop(L, 1);
+    lua_settop(L, o - 2);
 }
 
-int lbind_read_params(lua_State *L, int def_idx, int first, lbind_model_params *m,
-                      const char *fn)
+int lbind_read_params(lua_State *L, int idx, int first, lbind_model_params *m, const char *fn)
 {
-    int np = 0;
-    if (lua_getfield(L, def_idx, "params") == LUA_TTABLE) {
-        lua_Integer len = lbind_array_len(L, -1, fn, "params");
-        if (len > LBIND_MAX_PARAMS - first)
-            luaL_error(L, "%s: params: expected at most %d, got %I", fn,
-                       LBIND_MAX_PARAMS - first, len);
-        np = (int)len;
-        for (int i = 0; i < np; i++) {
-            if (lua_geti(L, -1, i + 1) != LUA_TTABLE)
-                luaL_error(L, "%s: params[%d]: expected a table, got %s", fn, i + 1,
-                           luaL_typename(L, -1));
-            read_param(L, m, first + i, lua_gettop(L), fn);
-            lua_pop(L, 1);
-        }
-    } else if (!lua_isnil(L, -1)) {
-        luaL_error(L, "%s: params: expected a table, got %s", fn, luaL_typename(L, -1));
+    if (lua_isnil(L, idx))
+        return first;
+    lua_Integer np = lbind_array_len(L, idx, fn, "params");
+    if (np > LBIND_MAX_PARAMS - first)
+        luaL_error(L, "%s: params: expected at most %d, got %I", fn, LBIND_MAX_PARAMS - first,
+                   np);
+    for (int i = 0; i < (int)np; i++) {
+        if (lua_geti(L, idx, i + 1) != LUA_TTABLE)
+            luaL_error(L, "%s: params[%d]: expected a table, got %s", fn, i + 1,
+                       luaL_typename(L, -1));
+        read_param(L, m, first + i, lua_gettop(L), i, fn);
+        lua_pop(L, 1);
     }
-    lua_pop(L, 1);
-    return first + np;
+    return first + (int)np;
 }
 
 static void push_code(lua_State *L, const char *name);
@@ -449,24 +416,37 @@ void lbind_push_model_code(lua_State *L, const mq_component *c)
     lua_remove(L, -2);
 }
 
+static const lbind_option define_options[] = {
+    LBIND_DEFINE_NAME("a disturbance written in Lua"),
+    { .name = "params", .kind = OPT_TABLE, .entries = &lbind_param_options,
+      .doc = "its parameters, an array" },
+    { .name = "force", .kind = OPT_FUNCTION, .flags = OPT_REQUIRED,
+      .doc = "force(t, state, p) -> the force (and torque, wind): 3, 6 or 9 numbers" },
+};
+enum { D_NAME, D_DOC, D_PARAMS, D_FORCE };
+const lbind_options lbind_define_options = {
+    "uq.disturbance.define", "uq.disturbance.define{...}", "a disturbance written in Lua",
+    define_options, LBIND_COUNT(define_options)
+};
+
 /* uq.disturbance.define{ name=, doc=, params=, force= } -> the constructor */
 static int define(lua_State *L)
 {
-    const char *fn = "uq.disturbance.define";
+    const char *fn = lbind_define_options.fn;
     lbind_check_table(L, 1, fn, "definition");
+    lua_settop(L, 1);
     lua_model *m = lua_newuserdatauv(L, sizeof *m, 0);
     memset(m, 0, sizeof *m);
     int ud = lua_gettop(L);
-    lbind_read_name(L, m->name, m->doc, "a disturbance written in Lua", fn);
-    int np = lbind_read_params(L, 1, 0, &m->schema, fn);
-    if (lua_getfield(L, 1, "force") != LUA_TFUNCTION)
-        return luaL_error(L, "%s: force: expected a function(t, state, p), got %s", fn,
-                          luaL_typename(L, -1));
+    int o = lbind_options_read(L, 1, &lbind_define_options);
+    lbind_read_name(L, o + D_NAME, m->name, m->doc);
+    int np = lbind_read_params(L, o + D_PARAMS, 0, &m->schema, fn);
     m->component = (mq_component){ MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_DISTURBANCE, m->name,
                                    "lua", m->doc, { m->schema.params, np, NULL, 0 },
                                    { .disturbance = &ops }, m };
     lbind_register_model(L, lua_upvalueindex(1), &m->component, ud, fn);
     /* registered: from here on the model lives as long as the state */
+    lua_pushvalue(L, o + D_FORCE);
     m->force_ref = luaL_ref(L, LUA_REGISTRYINDEX); /* pops force */
     lua_getfield(L, LUA_REGISTRYINDEX, MODULE_KEY);
     lua_getfield(L, -1, "disturbance");

@@ -7,6 +7,7 @@
 
 #include <lua.h>
 
+#include "loptions.h"
 #include "mavuq/plugin.h"
 
 enum { LBIND_MAX_PARAMS = 32, LBIND_NAME_SIZE = 64, LBIND_DOC_SIZE = 256 };
@@ -32,26 +33,27 @@ void lbind_push_model_code(lua_State *L, const mq_component *c);
  * while the run lasts. */
 lua_State *lbind_push_run_state(lua_State *L);
 
-/* The string field `key` of the table at idx (def when absent; NULL: it
- * is required), at most cap - 1 bytes; errors say fn and where (a prefix
- * of the field's name such as "params[2]."). */
-const char *lbind_string_field(lua_State *L, int idx, const char *key, const char *def,
-                               size_t cap, const char *where, const char *fn);
-/* The number field `key` of the table at idx, or def. */
-double lbind_number_field(lua_State *L, int idx, const char *key, double def,
-                          const char *where, const char *fn);
-/* The name and doc line of the definition at index 1 (a table, checked;
- * doc default_doc when absent), into name and doc. */
-void lbind_read_name(lua_State *L, char name[LBIND_NAME_SIZE], char doc[LBIND_DOC_SIZE],
-                     const char *default_doc, const char *fn);
+/* The options of uq.disturbance.define, and of each entry of a definition's
+ * params. */
+extern const lbind_options lbind_define_options;
+extern const lbind_options lbind_param_options;
+/* The options every definition starts with: its name and doc line
+ * (default_doc when not given). */
+#define LBIND_DEFINE_NAME(default_doc)                                                      \
+    { .name = "name", .kind = OPT_STRING, .most = LBIND_NAME_SIZE - 1, .flags = OPT_REQUIRED, \
+      .doc = "its name, an identifier: the constructor is uq.<kind>.<name>" },              \
+    { .name = "doc", .kind = OPT_STRING, .most = LBIND_DOC_SIZE - 1, .def = default_doc,     \
+      .doc = "one line on it" }
+/* The name and doc line of a definition (the values of LBIND_DEFINE_NAME's
+ * options at o and o + 1) into name and doc. */
+void lbind_read_name(lua_State *L, int o, char name[LBIND_NAME_SIZE], char doc[LBIND_DOC_SIZE]);
 /* The Lua thread a run hands its models written in Lua (env->context), or
  * NULL with err saying they run only in runs started from Lua. */
 lua_State *lbind_model_thread(const mq_env *env, char *err, size_t errlen);
-/* Read the definition's params (the table at def_idx) into m from entry
- * first on: { name=, default = number or {numbers}, unit=, min=, max=,
- * doc= } each; returns first plus their number. */
-int lbind_read_params(lua_State *L, int def_idx, int first, lbind_model_params *m,
-                      const char *fn);
+/* Read a definition's params (the array at idx, or nil for none; each
+ * entry of lbind_param_options) into m from entry first on; returns first
+ * plus their number. */
+int lbind_read_params(lua_State *L, int idx, int first, lbind_model_params *m, const char *fn);
 /* Register c (made in Lua, its userdata at ud_idx, which then lives as
  * long as the state) in the registry at reg_idx, mark it as written in Lua
  * and add its constructor; returns the registered component (a thrust

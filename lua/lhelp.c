@@ -13,6 +13,8 @@
 
 #include "lcalibrate.h"
 #include "lcomponents.h"
+#include "lcontroller.h"
+#include "ldefine.h"
 #include "lexport.h"
 #include "lhelp.h"
 #include "lutil.h"
@@ -76,13 +78,9 @@ static const struct {
     { "quiet", "uq.quiet(flag)", "silence (true) or show (false) the progress bar", NULL },
     { "clock", "uq.clock()", "seconds on a monotonic wall clock, to time long runs", NULL },
     { "help", "uq.help([x])", "this help; help(x) describes x", NULL },
-    { "disturbance.define", "uq.disturbance.define{ name=, doc=, params=, force= }",
-      "a disturbance written in Lua", NULL },
+    { "disturbance.define", NULL, NULL, &lbind_define_options },
     { "calibrate", NULL, NULL, &lbind_calibrate_options },
-    { "controller.define", "uq.controller.define{ name=, doc=, period=0.01, commands=\"thrust\", "
-      "params=, update= }",
-      "a controller written in Lua: a thrust vector (through the shared attitude loop) or the "
-      "plant's commands", NULL },
+    { "controller.define", NULL, NULL, &lbind_controller_define_options },
     { "blas_threads", "uq.blas_threads()",
       "the threads of the BLAS (OpenBLAS's count; 0 for a BLAS without threads)", NULL },
     { "plot.tunnel", NULL, NULL, &lbind_tunnel_options },

@@ -77,6 +77,8 @@ static void expectation(const lbind_option *o, char *buf, size_t len)
             append_range(buf, len, o);
         } else if (bit == OPT_OBJECT) {
             append(buf, len, "a %s", object_name(o));
+        } else if (bit == OPT_STRING && o->most > 0) {
+            append(buf, len, "a string of at most %d bytes", o->most);
         } else {
             append(buf, len, "a %s", kind_names[k]);
         }
@@ -214,6 +216,9 @@ static void check_value(lua_State *L, const lbind_options *s, const lbind_option
         char what[96];
         snprintf(what, sizeof what, "option '%s'", o->name);
         const char *given = lbind_text(L, -1, s->fn, what);
+        if ((bit & OPT_STRING) && o->most > 0 && lua_rawlen(L, -1) > (size_t)o->most)
+            refuse(L, s, o->name, o,
+                   lua_pushfstring(L, "%d bytes", (int)lua_rawlen(L, -1)));
         if (bit & OPT_CHOICE) {
             lua_pushinteger(L, choice_index(L, s, o, given));
             lua_replace(L, -2);
@@ -317,14 +322,14 @@ void lbind_options_push_usage(lua_State *L, const lbind_options *s)
 static int says_more(const lbind_option *o)
 {
     int ranged = (o->kind & (OPT_NUMBER | OPT_INTEGER)) && o->min < o->max;
-    return ranged || (o->kind & (OPT_CHOICE | OPT_NUMBERS)) || (o->kind & (o->kind - 1));
+    return ranged || (o->kind & (OPT_CHOICE | OPT_NUMBERS)) || (o->kind & (o->kind - 1)) ||
+           ((o->kind & OPT_STRING) && o->most > 0);
 }
 
-void lbind_options_print(lua_State *L, const lbind_options *s)
+/* Print the options of s, each indented by `indent` spaces, the options of
+ * an array's entries under it. */
+static void print_options(lua_State *L, const lbind_options *s, int indent)
 {
-    lbind_options_push_usage(L, s);
-    printf("%s\n  %s\noptions:\n", lua_tostring(L, -1), s->doc);
-    lua_pop(L, 1);
     for (int i = 0; i < s->n; i++) {
         const lbind_option *o = &s->options[i];
         char kind[64] = "", more[384] = "";
@@ -344,8 +349,20 @@ void lbind_options_print(lua_State *L, const lbind_options *s)
         }
         if (o->flags & OPT_REQUIRED)
             append(more, sizeof more, "%srequired", more[0] ? "; " : "");
-        printf("  %-16s %-12s %s\n", o->name, kind, o->doc);
+        printf("%*s%-*s %-12s %s\n", indent, "", 18 - indent, o->name, kind, o->doc);
         if (more[0])
-            printf("  %-16s %-12s %s\n", "", "", more);
+            printf("%*s%-12s %s\n", 19, "", "", more);
+        if (o->entries) {
+            printf("%*seach entry of %s:\n", indent + 2, "", o->name);
+            print_options(L, o->entries, indent + 4);
+        }
     }
+}
+
+void lbind_options_print(lua_State *L, const lbind_options *s)
+{
+    lbind_options_push_usage(L, s);
+    printf("%s\n  %s\noptions:\n", lua_tostring(L, -1), s->doc);
+    lua_pop(L, 1);
+    print_options(L, s, 2);
 }

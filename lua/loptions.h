@@ -17,11 +17,13 @@ enum {
     OPT_INTEGER = 1u << 1,  /* an integer (or a float of an integer's value), in [min, max]
                                when min < max */
     OPT_BOOLEAN = 1u << 2,
-    OPT_STRING = 1u << 3,   /* a string without NUL bytes */
+    OPT_STRING = 1u << 3,   /* a string without NUL bytes, of at most `most` bytes when
+                               most > 0 */
     OPT_CHOICE = 1u << 4,   /* one of the strings `choices` */
     OPT_NUMBERS = 1u << 5,  /* an array of 1 to `most` numbers, each in [min, max] when
                                min < max */
-    OPT_TABLE = 1u << 6,    /* a table, whose contents the function reads */
+    OPT_TABLE = 1u << 6,    /* a table, whose contents the function reads (an array of
+                               tables of the options `entries` when they are given) */
     OPT_FUNCTION = 1u << 7,
     OPT_OBJECT = 1u << 8    /* a userdata of metatable `type` (RESULT_T: "a result") */
 };
@@ -31,6 +33,8 @@ enum {
 #define OPT_MAX_OPEN 2u /* the range excludes max */
 #define OPT_REQUIRED 4u /* no default: the caller must give it */
 
+struct lbind_options;
+
 /* One option of a function. */
 typedef struct {
     const char *name;
@@ -39,14 +43,16 @@ typedef struct {
                                    "lm", "true", "{1, 3}"); NULL: none */
     double min, max;            /* the range of a number (see kind) */
     unsigned flags;             /* OPT_MIN_OPEN, OPT_MAX_OPEN, OPT_REQUIRED */
-    int most;                   /* NUMBERS: the longest array */
+    int most;                   /* NUMBERS: the longest array; STRING: the longest string */
     const char *const *choices; /* CHOICE: the names, NULL-terminated */
     const char *type;           /* OBJECT: the metatable */
+    const struct lbind_options *entries; /* TABLE: the options of each element, read by
+                                            the function, shown by help */
     const char *doc;            /* one line */
 } lbind_option;
 
 /* The options of one function, and how help shows it. */
-typedef struct {
+typedef struct lbind_options {
     const char *fn;             /* the function in messages: "uq.calibrate", "pdf" */
     const char *usage;          /* how it is called, "{...}" standing for the options:
                                    "r:pdf(name [, t] [, {...}])" */

@@ -102,13 +102,14 @@ assert(why:find("update: ", 1, true) and why:find("lost", 1, true), why)
 
 -- bad definitions and parameters, refused naming the field
 local def = "uq.controller.define: "
-refused({ def .. "commands: expected 'thrust' (a thrust vector) or 'rotors'", "got 'torque'" },
+refused({ def .. "option 'commands': expected one of 'thrust', 'rotors', got 'torque'" },
         uq.controller.define, { name = "c1", commands = "torque", update = print })
-refused({ def .. "update: expected a function(t, state, reference, p, vehicle), got nil" },
+refused({ def .. "option 'update': expected a function, got nil" },
         uq.controller.define, { name = "c2" })
-refused({ def .. "period: expected a number in (0, 10] s" }, uq.controller.define,
+refused({ def .. "option 'period': expected a number in (0, 10], got -1" }, uq.controller.define,
         { name = "c3", period = -1, update = print })
-refused({ def .. "params[1].default: expected a number or a table of numbers, got string" },
+refused({ def .. "params[1]: option 'default': expected a number or an array of 1 to 16 " ..
+          "numbers, got string" },
         uq.controller.define, { name = "c4", params = { { name = "k", default = "x" } },
                                 update = print })
 refused({ def .. "a controller named 'pd' is already registered" }, uq.controller.define,

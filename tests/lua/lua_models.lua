@@ -57,12 +57,19 @@ failed_with(function() return 1, 0 / 0, 3 end, { "value 2", "got nan" })
 failed_with(function() return 1, 2 end, { "expected 3, 6 or 9 numbers", "got 2 values" })
 failed_with(function() error("no wind today") end, { "no wind today" })
 
-refused({ "uq.disturbance.define", "force", "expected a function" }, uq.disturbance.define,
-        { name = "nofun" })
-refused({ "uq.disturbance.define", "name", "expected a string, got nil" },
+refused({ "uq.disturbance.define: option 'force': expected a function, got nil" },
+        uq.disturbance.define, { name = "nofun" })
+refused({ "uq.disturbance.define: option 'name': expected a string of at most 63 bytes, got nil" },
         uq.disturbance.define, { force = print })
-refused({ "uq.disturbance.define", "params[1].default", "expected a number or a table" },
+refused({ "uq.disturbance.define: params[1]: option 'default': expected a number or an array " ..
+          "of 1 to 16 numbers, got nil" },
         uq.disturbance.define, { name = "x1", force = print, params = { { name = "k" } } })
+refused({ "uq.disturbance.define: no option 'parms' (did you mean 'params'?) (options: name, " ..
+          "doc, params, force)" }, uq.disturbance.define,
+        { name = "x1", force = print, parms = { { name = "k", default = 1 } } })
+refused({ "uq.disturbance.define: params[1]: no option 'units' (did you mean 'unit'?) " ..
+          "(options: name, default, unit, min, max, doc)" }, uq.disturbance.define,
+        { name = "x1", force = print, params = { { name = "k", default = 1, units = "m" } } })
 refused({ "uq.disturbance.define", "already registered" }, uq.disturbance.define,
         { name = "steady", force = print })
 refused({ "uq.disturbance.define", "not an identifier" }, uq.disturbance.define,
