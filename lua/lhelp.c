@@ -284,17 +284,19 @@ static void print_function(lua_State *L, const char *usage, const char *doc,
         printf("%s\n  %s\n", usage, doc);
 }
 
-/* Push method `name` of the metatable `type`, or nil. */
+/* Push method `name` of the metatable `type` (its __index's upvalue 1
+ * holds the methods), or nil. */
 static void push_method(lua_State *L, const char *type, const char *name)
 {
+    int top = lua_gettop(L);
     luaL_getmetatable(L, type);
     if (lua_getfield(L, -1, "__index") == LUA_TFUNCTION && lua_getupvalue(L, -1, 1) &&
         lua_istable(L, -1))
         lua_getfield(L, -1, name);
     else
         lua_pushnil(L);
-    lua_replace(L, -4);
-    lua_settop(L, lua_gettop(L) - 2);
+    lua_replace(L, top + 1);
+    lua_settop(L, top + 1);
 }
 
 /* Help on the function at idx when it is one of the module's or a method

@@ -70,8 +70,8 @@ static void expectation(const lbind_option *o, char *buf, size_t len)
             append_range(buf, len, o);
         } else if (bit == OPT_CHOICE) {
             append(buf, len, "one of ");
-            for (int k = 0; o->choices[k]; k++)
-                append(buf, len, "%s'%s'", k ? ", " : "", o->choices[k]);
+            for (int j = 0; o->choices[j]; j++)
+                append(buf, len, "%s'%s'", j ? ", " : "", o->choices[j]);
         } else if (bit == OPT_NUMBERS) {
             append(buf, len, "an array of 1 to %d numbers", o->most);
             append_range(buf, len, o);
@@ -110,7 +110,7 @@ static void check_number(lua_State *L, int idx, const lbind_options *s, const ch
     if (!ok) {
         char given[32];
         mq_format_number(x, given, sizeof given);
-        lbind_option element = *o; /* an element of NUMBERS: a number of the range */
+        lbind_option element = *o; /* what a number of o must be, not o's other kinds */
         element.kind = integer ? OPT_INTEGER : OPT_NUMBER;
         refuse(L, s, name, &element, given);
     }
@@ -238,17 +238,14 @@ static void push_default(lua_State *L, const lbind_options *s, const lbind_optio
     } else if (o->kind & OPT_BOOLEAN) {
         lua_pushboolean(L, strcmp(o->def, "true") == 0);
     } else if (o->kind & OPT_CHOICE) {
-        int n = 0;
-        while (strcmp(o->choices[n], o->def) != 0)
-            n++;
-        lua_pushinteger(L, n);
+        lua_pushinteger(L, choice_index(L, s, o, o->def));
     } else if (o->kind & OPT_NUMBERS) { /* "{1, 3}" */
         lua_newtable(L);
+        char *end;
         const char *p = o->def + 1;
-        for (int k = 1; *p && *p != '}'; k++) {
-            char *end;
-            lua_pushnumber(L, strtod(p, &end));
-            lua_rawseti(L, -2, k);
+        for (double x = strtod(p, &end); end != p; x = strtod(p, &end)) {
+            lua_pushnumber(L, x);
+            lua_rawseti(L, -2, (lua_Integer)lua_rawlen(L, -2) + 1);
             p = end + strspn(end, ", ");
         }
     } else if (o->kind & (OPT_NUMBER | OPT_INTEGER)) {
