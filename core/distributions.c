@@ -1,13 +1,14 @@
 /*
  * distributions.c - the CDF, quantile function, support, moments and
  * parameter checks of the distributions beyond the normal, uniform and
- * lognormal: their germs and polynomials are their own (family.c). The
- * quantiles of beta and gamma invert their regularized incomplete functions
- * by bisection, to the last bits. A truncated normal in a tail (both bounds
- * on one side of mu) works with the upper tail Q = 1 - Phi relative to its
- * value at the near bound, through the Mills ratio Q / phi, so that
- * [8.5, 9] or [30, 31] sigmas lose no digits to Phi(b) - Phi(a); its mean
- * and variance are sums over the density relative to the near bound.
+ * lognormal: their germs and polynomials are their own (family.c). Beta
+ * and gamma go through the incomplete functions and their inverses
+ * (incomplete.c), the truncated normal through its band integrals
+ * (truncnormal.c); the others are in closed form, each quantile written
+ * from the end of the support its probability is nearest, so that both
+ * tails keep their digits: Weibull's from -log1p(-u) in the lower half and
+ * -log(1 - u) in the upper, the log-uniform's as a power of b / a from a or
+ * from b.
  *
  *   beta(alpha, beta, a, b)        on [a, b]
  *   gamma(k, theta)                shape k, scale theta
@@ -18,280 +19,39 @@
  */
 #include <float.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "distributions.h"
-#include "gauss_rules.h"
-#include "normal.h"
+#include "incomplete.h"
+#include "truncnormal.h"
 
-#define SQRT_2PI 2.50662827463100050242
-#define SQRT1_2 0.70710678118654752440
-
-/* Continued fraction of the incomplete beta function (modified Lentz). */
-static double beta_fraction(double a, double b, double x)
+/* log(b / a) of a log-uniform distribution, without overflow or
+ * cancelling. */
+static double log_width(const mq_dist *d)
 {
-    const double tiny = 1e-300;
-    double qab = a + b, qap = a + 1, qam = a - 1, c = 1, d = 1 - qab * x / qap;
-    d = 1 / (fabs(d) < tiny ? tiny : d);
-    double h = d;
-    for (int m = 1; m <= 300; m++) {
-        int m2 = 2 * m;
-        double aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-        d = 1 + aa * d;
-        c = 1 + aa / c;
-        d = 1 / (fabs(d) < tiny ? tiny : d);
-        c = fabs(c) < tiny ? tiny : c;
-        h *= d * c;
-        aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-        d = 1 + aa * d;
-        c = 1 + aa / c;
-        d = 1 / (fabs(d) < tiny ? tiny : d);
-        c = fabs(c) < tiny ? tiny : c;
-        double del = d * c;
-        h *= del;
-        if (fabs(del - 1) < 1e-16)
-            break;
-    }
-    return h;
-}
-
-/* The regularized incomplete beta function I_x(a, b). */
-static double incomplete_beta(double a, double b, double x)
-{
-    if (x <= 0)
-        return 0;
-    if (x >= 1)
-        return 1;
-    double front = exp(lgamma(a + b) - lgamma(a) - lgamma(b) + a * log(x) + b * log1p(-x));
-    if (x < (a + 1) / (a + b + 2))
-        return front * beta_fraction(a, b, x) / a;
-    return 1 - front * beta_fraction(b, a, 1 - x) / b;
-}
-
-/* The regularized lower incomplete gamma function P(a, x). */
-static double incomplete_gamma(double a, double x)
-{
-    if (x <= 0)
-        return 0;
-    double front = exp(-x + a * log(x) - lgamma(a));
-    if (x < a + 1) { /* the series */
-        double term = 1 / a, sum = term;
-        for (int n = 1; n < 1000 && fabs(term) > 1e-17 * fabs(sum); n++) {
-            term *= x / (a + n);
-            sum += term;
-        }
-        return fmin(1, front * sum);
-    }
-    const double tiny = 1e-300; /* the continued fraction of Q = 1 - P (Lentz) */
-    double b = x + 1 - a, c = 1 / tiny, d = 1 / b, h = d;
-    for (int i = 1; i < 1000; i++) {
-        double an = -i * (i - a);
-        b += 2;
-        d = an * d + b;
-        d = fabs(d) < tiny ? tiny : d;
-        c = b + an / c;
-        c = fabs(c) < tiny ? tiny : c;
-        d = 1 / d;
-        double del = d * c;
-        h *= del;
-        if (fabs(del - 1) < 1e-16)
-            break;
-    }
-    return fmax(0, 1 - front * h);
-}
-
-/* ---- the truncated normal ------------------------------------------------ */
-
-/* The Mills ratio R(x) = Q(x) / phi(x) of the standard normal for x >= 0:
- * below 3 from erfc, with exp(x^2 / 2) of x^2 split exactly in two (its
- * rounding would cost x^2 ulps); from 3 on by the continued fraction
- * 1 / (x + 1 / (x + 2 / (x + 3 / (x + ...)))) (modified Lentz), of 52
- * terms at 3 and fewer beyond. */
-static double mills(double x)
-{
-    if (x < 3) {
-        double h = x * x, l = fma(x, x, -h);
-        return 0.5 * erfc(x * SQRT1_2) * exp(0.5 * h) * exp(0.5 * l) * SQRT_2PI;
-    }
-    if (isinf(x))
-        return 0;
-    const double tiny = 1e-300;
-    double f = x, c = x, dd = 0;
-    for (int n = 1; n < 200; n++) {
-        dd = x + n * dd;
-        dd = 1 / (fabs(dd) < tiny ? tiny : dd);
-        c = x + n / c;
-        c = fabs(c) < tiny ? tiny : c;
-        double del = c * dd;
-        f *= del;
-        if (fabs(del - 1) < 1e-16)
-            break;
-    }
-    return 1 / f;
-}
-
-/* A truncated normal in standard units: bounds [a, b] = (lo - mu, hi -
- * mu) / sigma, reflected (z -> -z, flip -1) when b <= 0 so that b > 0.
- * In a tail (a >= 0) its numbers are relative to the near bound: ra =
- * R(a), logsb = log(Q(b) / Q(a)) and mass = 1 - Q(b) / Q(a); in the centre
- * (a < 0 < b) pa = Phi(a), pb = Phi(b) and mass = pb - pa. */
-typedef struct {
-    double a, b;
-    int flip, tail;
-    double ra, logsb, pa, pb, mass;
-} tnorm;
-
-/* log(Q(y) / Q(a)) for y in [a, b] of a tail, ry = R(y). */
-static double tail_log_at(const tnorm *t, double y, double ry)
-{
-    if (y <= t->a)
-        return 0;
-    if (isinf(y))
-        return -INFINITY;
-    return -0.5 * (y - t->a) * (y + t->a) + log(ry / t->ra);
-}
-
-static double tail_log(const tnorm *t, double y)
-{
-    return tail_log_at(t, y, mills(y));
-}
-
-static tnorm tnorm_of(const mq_dist *d)
-{
-    tnorm t = { (d->p3 - d->p1) / d->p2, (d->p4 - d->p1) / d->p2, 1, 0, 0, 0, 0, 0, 0 };
-    if (t.b <= 0) {
-        double a = t.a;
-        t.a = -t.b;
-        t.b = -a;
-        t.flip = -1;
-    }
-    t.tail = t.a >= 0;
-    if (t.tail) {
-        t.ra = mills(t.a);
-        t.logsb = tail_log(&t, t.b);
-        t.mass = -expm1(t.logsb);
-    } else {
-        t.pa = mq_normal_cdf(t.a);
-        t.pb = mq_normal_cdf(t.b);
-        t.mass = t.pb - t.pa;
-    }
-    return t;
-}
-
-/* The CDF of t at the standard z. */
-static double tnorm_cdf(const tnorm *t, double z)
-{
-    if (isnan(z))
-        return NAN;
-    if (!t->tail)
-        return fmin(1, fmax(0, (mq_normal_cdf(z) - t->pa) / t->mass));
-    double y = t->flip * z;
-    if (y <= t->a)
-        return t->flip > 0 ? 0 : 1;
-    if (y >= t->b)
-        return t->flip > 0 ? 1 : 0;
-    double ls = tail_log(t, y); /* below y: 1 - Q(y) / Q(a); above: Q(y) / Q(a) - Q(b) / Q(a) */
-    double p = t->flip > 0 ? -expm1(ls) : exp(ls) * -expm1(t->logsb - ls);
-    return fmin(1, fmax(0, p / t->mass));
-}
-
-/* The standard z where the CDF of t reaches u (v = 1 - u): in a tail by
- * Newton's method on log(Q(y) / Q(a)), which is concave: after its first
- * step it closes in from above, its derivative -1 / R(y). */
-static double tnorm_quantile(const tnorm *t, double u, double v)
-{
-    if (!t->tail) {
-        double p = t->pa + u * t->mass;
-        return mq_normal_quantile(fmin(fmax(p, 1e-300), 1 - 1e-16));
-    }
-    if (t->flip < 0) { /* the reflected variable's quantile at v */
-        double w = u;
-        u = v;
-        v = w;
-    }
-    double y;
-    if (!(u > 0)) {
-        y = t->a;
-    } else if (!(v > 0)) {
-        y = t->b;
-    } else {
-        double target = u < 0.5 ? log1p(-u * t->mass) : log(v + u * exp(t->logsb));
-        y = t->a;
-        for (int it = 0; it < 100; it++) {
-            double ry = mills(y), next = y + (tail_log_at(t, y, ry) - target) * ry;
-            next = fmin(t->b, fmax(t->a, next));
-            if (!(fabs(next - y) > 2e-16 * fabs(next)))
-                break;
-            y = next;
-        }
-    }
-    return t->flip * y;
-}
-
-/* The 32-point Gauss-Legendre rule on [-1, 1] (weights of sum 1), made
- * once. */
-static double gl_x[32], gl_w[32];
-static pthread_once_t gl_once = PTHREAD_ONCE_INIT;
-
-static void make_rule(void)
-{
-    mq_gauss_legendre_rule(32, gl_x, gl_w, NULL);
-}
-
-/* The mean of t in standard units less c, the near bound a of a tail or 0
- * in the centre (times flip: the mean's offset from the bound that is its
- * own), and its variance. The density relative to phi(c) at z = c + s is exp(-c s -
- * s^2 / 2), summed by Gauss-Legendre panels over the s where it exceeds
- * e^-60 (panels of at most e^-2.5 of decay), the variance about the mean
- * in a second pass: no sum cancels, however far the tail. */
-static void tnorm_moments(const tnorm *t, double *mean, double *var)
-{
-    pthread_once(&gl_once, make_rule);
-    double c = t->tail ? t->a : 0;
-    double reach = 120 / (c + hypot(c, sqrt(120.0))); /* c s + s^2 / 2 = 60 */
-    double lo = fmax(t->a - c, t->tail ? 0 : -reach), hi = fmin(t->b - c, reach);
-    int panels = (int)fmin(256, fmax(1, ceil((hi - lo) / (reach / 24))));
-    double h = (hi - lo) / panels, s0 = 0, s1 = 0, s2 = 0;
-    for (int pass = 0; pass < 2; pass++)
-        for (int p = 0; p < panels; p++)
-            for (int j = 0; j < 32; j++) {
-                double s = lo + (p + 0.5) * h + 0.5 * h * gl_x[j];
-                double w = h * gl_w[j] * exp(-c * s - 0.5 * s * s);
-                if (pass == 0) {
-                    s0 += w;
-                    s1 += w * s;
-                } else {
-                    s2 += w * (s - s1 / s0) * (s - s1 / s0);
-                }
-            }
-    *mean = t->flip * (s1 / s0);
-    *var = s2 / s0;
-}
-
-/* The x in [lo, hi] where the increasing cdf(x) reaches p, by bisection. */
-static double invert(double (*cdf)(const mq_dist *, double), const mq_dist *d, double p,
-                     double lo, double hi)
-{
-    for (int it = 0; it < 200 && hi - lo > 1e-15 * (fabs(lo) + fabs(hi)); it++) {
-        double mid = 0.5 * (lo + hi);
-        if (cdf(d, mid) < p)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    return 0.5 * (lo + hi);
+    double r = (d->p2 - d->p1) / d->p1;
+    return isfinite(r) ? log1p(r) : log(d->p2) - log(d->p1);
 }
 
 /* The CDF of d at x. */
 static double cdf(const mq_dist *d, double x)
 {
     switch (d->kind) {
-    case MQ_DIST_BETA:
-        return incomplete_beta(d->p1, d->p2, (x - d->p3) / (d->p4 - d->p3));
-    case MQ_DIST_GAMMA:
-        return incomplete_gamma(d->p1, x / d->p2);
+    case MQ_DIST_BETA: {
+        double w = d->p4 - d->p3, lp, lq, front;
+        if (isnan(x))
+            return NAN;
+        mq_beta_log_tails(d->p1, d->p2, (x - d->p3) / w, (d->p4 - x) / w, &lp, &lq, &front);
+        return exp(lp);
+    }
+    case MQ_DIST_GAMMA: {
+        double lp, lq, front;
+        if (isnan(x))
+            return NAN;
+        mq_gamma_log_tails(d->p1, x / d->p2, &lp, &lq, &front);
+        return exp(lp);
+    }
     case MQ_DIST_TRIANGULAR: {
         double a = d->p1, c = d->p2, b = d->p3;
         if (x <= a)
@@ -301,14 +61,12 @@ static double cdf(const mq_dist *d, double x)
         return x <= c ? (x - a) * (x - a) / ((b - a) * (c - a))
                       : 1 - (b - x) * (b - x) / ((b - a) * (b - c));
     }
-    case MQ_DIST_TRUNCNORMAL: {
-        tnorm t = tnorm_of(d);
-        return tnorm_cdf(&t, (x - d->p1) / d->p2);
-    }
+    case MQ_DIST_TRUNCNORMAL:
+        return mq_truncnormal_cdf(d, x);
     case MQ_DIST_WEIBULL:
         return x <= 0 ? 0 : -expm1(-pow(x / d->p2, d->p1));
     case MQ_DIST_LOGUNIFORM:
-        return x <= d->p1 ? 0 : x >= d->p2 ? 1 : log(x / d->p1) / log(d->p2 / d->p1);
+        return x <= d->p1 ? 0 : x >= d->p2 ? 1 : log(x / d->p1) / log_width(d);
     default:
         return NAN;
     }
@@ -322,27 +80,24 @@ double mq_transformed_cdf(const mq_dist *d, double x)
 double mq_transformed_quantile(const mq_dist *d, double u, double v)
 {
     switch (d->kind) {
-    case MQ_DIST_BETA:
-        return d->p3 + (d->p4 - d->p3) * invert(cdf, &(mq_dist){ MQ_DIST_BETA, d->p1, d->p2, 0,
-                                                                1, 0 }, u, 0, 1);
-    case MQ_DIST_GAMMA: {
-        double hi = d->p2 * (d->p1 + 10 * sqrt(d->p1) + 10);
-        while (cdf(d, hi) < u && hi < 1e300)
-            hi *= 2;
-        return invert(cdf, d, u, 0, hi);
+    case MQ_DIST_BETA: {
+        double w = d->p4 - d->p3;
+        return u <= v ? fmin(d->p4, d->p3 + w * mq_beta_lower_quantile(d->p1, d->p2, u))
+                      : fmax(d->p3, d->p4 - w * mq_beta_lower_quantile(d->p2, d->p1, v));
     }
+    case MQ_DIST_GAMMA:
+        return d->p2 * mq_gamma_quantile(d->p1, u, v);
     case MQ_DIST_TRIANGULAR: {
         double a = d->p1, c = d->p2, b = d->p3, f = (c - a) / (b - a);
         return u < f ? a + sqrt(u * (b - a) * (c - a)) : b - sqrt(v * (b - a) * (b - c));
     }
-    case MQ_DIST_TRUNCNORMAL: {
-        tnorm t = tnorm_of(d);
-        return fmin(d->p4, fmax(d->p3, d->p1 + d->p2 * tnorm_quantile(&t, u, v)));
-    }
+    case MQ_DIST_TRUNCNORMAL:
+        return mq_truncnormal_quantile(d, u, v);
     case MQ_DIST_WEIBULL:
-        return d->p2 * pow(-log(v), 1 / d->p1);
+        return d->p2 * pow(u <= v ? -log1p(-u) : -log(v), 1 / d->p1);
     case MQ_DIST_LOGUNIFORM:
-        return d->p1 * exp(u * log(d->p2 / d->p1));
+        return u <= v ? fmin(d->p2, d->p1 * exp(u * log_width(d)))
+                      : fmax(d->p1, d->p2 * exp(-v * log_width(d)));
     default:
         return NAN;
     }
@@ -369,6 +124,22 @@ void mq_transformed_support(const mq_dist *d, double *lo, double *hi)
     default:
         break;
     }
+}
+
+/* h coth h - 1, for h > 0: by its series sum 2^2n B_2n h^2n / (2n)! up to
+ * h = 0.3 (the first term cancels beyond in the closed form), then in
+ * closed form. */
+static double coth_excess(double h)
+{
+    if (h > 0.3)
+        return h / tanh(h) - 1;
+    static const double c[] = { 1.0 / 3, -1.0 / 45, 2.0 / 945, -1.0 / 4725, 2.0 / 93555,
+                                -1382.0 / 638512875, 4.0 / 18243225, -3617.0 / 162820783125,
+                                87734.0 / 38979295480125 };
+    double h2 = h * h, sum = 0;
+    for (int n = 8; n >= 0; n--)
+        sum = sum * h2 + c[n];
+    return sum * h2;
 }
 
 /* Gamma(1 + 2h) / Gamma(1 + h)^2 - 1, the variance of a Weibull
@@ -414,24 +185,19 @@ void mq_transformed_moments(const mq_dist *d, double *mean, double *var)
         *var = (a * a + b * b + c * c - a * b - a * c - b * c) / 18;
         return;
     }
-    case MQ_DIST_TRUNCNORMAL: {
-        tnorm t = tnorm_of(d);
-        double m, v;
-        tnorm_moments(&t, &m, &v); /* from the near bound, which is exact */
-        *mean = (!t.tail ? d->p1 : t.flip > 0 ? d->p3 : d->p4) + d->p2 * m;
-        *var = d->p2 * d->p2 * v;
+    case MQ_DIST_TRUNCNORMAL:
+        mq_truncnormal_moments(d, mean, var);
         return;
-    }
     case MQ_DIST_WEIBULL: {
         double g1 = tgamma(1 + 1 / d->p1);
         *mean = d->p2 * g1;
         *var = d->p2 * d->p2 * g1 * g1 * weibull_spread(1 / d->p1);
         return;
     }
-    case MQ_DIST_LOGUNIFORM: {
-        double l = log(d->p2 / d->p1);
+    case MQ_DIST_LOGUNIFORM: { /* var = mean^2 (h coth h - 1), h = log(b / a) / 2 */
+        double l = log_width(d);
         *mean = (d->p2 - d->p1) / l;
-        *var = (d->p2 * d->p2 - d->p1 * d->p1) / (2 * l) - *mean * *mean;
+        *var = *mean * *mean * coth_excess(0.5 * l);
         return;
     }
     default:
@@ -485,7 +251,7 @@ mq_errcode mq_transformed_check(const mq_dist *d, mq_error *err)
         if (isnan(d->p3) || isnan(d->p4) || !(d->p4 > d->p3))
             return mq_error_set(err, MQ_ERR_INVALID, "hi: expected a bound > lo = %g, got %g",
                                 d->p3, d->p4);
-        if (!(tnorm_of(d).mass > 0))
+        if (!mq_truncnormal_resolved(d))
             return mq_error_set(err, MQ_ERR_INVALID, "lo, hi: expected bounds whose interval "
                                 "has a probability under normal(%g, %g) that double precision "
                                 "holds, got [%g, %g], %g to %g sigmas from mu", d->p1, d->p2,

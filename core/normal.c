@@ -1,10 +1,14 @@
 /*
- * normal.c - the standard normal distribution: its CDF through erfc and its
- * quantile function after Wichura (AS 241, Appl. Statist. 37, 1988).
+ * normal.c - the standard normal distribution: its CDF through erfc, its
+ * quantile function after Wichura (AS 241, Appl. Statist. 37, 1988), and
+ * the Mills ratio of its upper tail.
  */
 #include <math.h>
 
 #include "normal.h"
+
+#define SQRT_2PI 2.50662827463100050242
+#define SQRT1_2 0.70710678118654752440
 
 /* The degree-7 polynomial c[0] + c[1] x + ... + c[7] x^7 (Horner). */
 static double poly7(const double c[8], double x)
@@ -71,4 +75,31 @@ double mq_normal_quantile(double p)
 double mq_normal_cdf(double z)
 {
     return 0.5 * erfc(-z / sqrt(2.0));
+}
+
+/* Below 3 from erfc, with exp(x^2 / 2) of x^2 split exactly in two (its
+ * rounding would cost x^2 ulps); from 3 on by the continued fraction
+ * 1 / (x + 1 / (x + 2 / (x + 3 / (x + ...)))) (modified Lentz), of 52
+ * terms at 3 and fewer beyond. */
+double mq_normal_mills(double x)
+{
+    if (x < 3) {
+        double h = x * x, l = fma(x, x, -h);
+        return 0.5 * erfc(x * SQRT1_2) * exp(0.5 * h) * exp(0.5 * l) * SQRT_2PI;
+    }
+    if (isinf(x))
+        return 0;
+    const double tiny = 1e-300;
+    double f = x, c = x, dd = 0;
+    for (int n = 1; n < 200; n++) {
+        dd = x + n * dd;
+        dd = 1 / (fabs(dd) < tiny ? tiny : dd);
+        c = x + n / c;
+        c = fabs(c) < tiny ? tiny : c;
+        double del = c * dd;
+        f *= del;
+        if (fabs(del - 1) < 1e-16)
+            break;
+    }
+    return 1 / f;
 }
