@@ -81,9 +81,11 @@ double mq_transformed_quantile(const mq_dist *d, double u, double v)
 {
     switch (d->kind) {
     case MQ_DIST_BETA: {
-        double w = d->p4 - d->p3;
-        return u <= v ? fmin(d->p4, d->p3 + w * mq_beta_lower_quantile(d->p1, d->p2, u))
-                      : fmax(d->p3, d->p4 - w * mq_beta_lower_quantile(d->p2, d->p1, v));
+        int from_one;
+        double w = d->p4 - d->p3, t = mq_beta_quantile(d->p1, d->p2, u, v, &from_one);
+        if (!(u > 0) || !(v > 0))
+            return u > 0 ? d->p4 : d->p3;
+        return from_one ? fmax(d->p3, d->p4 - w * t) : fmin(d->p4, d->p3 + w * t);
     }
     case MQ_DIST_GAMMA:
         return d->p2 * mq_gamma_quantile(d->p1, u, v);

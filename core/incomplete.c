@@ -52,10 +52,17 @@ static double log1pmx(double t)
     return -t * t / (2 + t) + 2 * sum;
 }
 
-/* log r - (r - 1) for r > 0: -(the deviance of r from 1). */
-static double log_minus_linear(double r)
+/* log r - t for r = 1 + t > 0 (t given apart, from an exact difference,
+ * for its digits near r = 1): -(the deviance of r from 1). */
+static double log_minus_linear(double r, double t)
 {
-    return fabs(r - 1) <= 0.5 ? log1pmx(r - 1) : log(r) - (r - 1);
+    return fabs(t) <= 0.5 ? log1pmx(t) : log(r) - t;
+}
+
+/* r = x s / n and t = r - 1 from one rounding of x s - n (fma). */
+static double ratio_deviance(double x, double s, double n)
+{
+    return log_minus_linear(x * s / n, fma(x, s, -n) / n);
 }
 
 /* The remainder of Stirling's series, lgamma(z) - ((z - 1/2) log z - z +
@@ -106,8 +113,7 @@ static double gamma_log_front(double a, double x)
     if (a < 20)
         return a * log(x) - x - lgamma(a + 1);
     double lambda = x / a;
-    double dev = lambda > 0 && lambda >= DBL_MIN ? -log_minus_linear(lambda)
-                                                 : lambda - 1 - (log(x) - log(a));
+    double dev = lambda >= DBL_MIN ? -ratio_deviance(x, 1, a) : lambda - 1 - (log(x) - log(a));
     return -a * dev - stirling_rest(a) - LOG_SQRT_2PI - 0.5 * log(a);
 }
 
@@ -128,7 +134,7 @@ void mq_gamma_log_tails(double a, double x, double *lp, double *lq, double *lfro
     double front = gamma_log_front(a, x), lambda = x / a;
     *lfront = front;
     if (a >= 30 && fabs(lambda - 1) <= 0.3) { /* Temme */
-        double dev = -log_minus_linear(lambda), eta = copysign(sqrt(2 * dev), lambda - 1);
+        double dev = -ratio_deviance(x, 1, a), eta = copysign(sqrt(2 * dev), lambda - 1);
         double ra = sqrt(a), s = temme_sum(a, eta) / ra, scale = -a * dev - LOG_SQRT_2PI;
         if (eta >= 0) {
             *lq = scale + log(mq_normal_mills(eta * ra) + s);
@@ -216,13 +222,13 @@ static double beta_log_front(double a, double b, double x, double y)
     if (a < 20 && b < 20)
         return a * log(x) + b * log(y) + lgamma(s) - lgamma(a) - lgamma(b);
     if (a >= 20 && b >= 20) /* every lgamma by Stirling: only deviances remain */
-        return a * log_minus_linear(x * s / a) + b * log_minus_linear(y * s / b) +
+        return a * ratio_deviance(x, s, a) + b * ratio_deviance(y, s, b) +
                0.5 * log(a / s * b) - LOG_SQRT_2PI + stirling_rest(s) - stirling_rest(a) -
                stirling_rest(b);
     /* one shape small (m, at its variable t), one large (n, at w) */
     int a_small = a < b;
     double m = a_small ? a : b, n = a_small ? b : a, t = a_small ? x : y, w = a_small ? y : x;
-    return m * log(t * s) - t * s + n * log_minus_linear(w * s / n) - 0.5 * log1p(m / n) +
+    return m * log(t * s) - t * s + n * ratio_deviance(w, s, n) - 0.5 * log1p(m / n) +
            stirling_rest(s) - stirling_rest(n) - lgamma(m);
 }
 
@@ -274,9 +280,12 @@ void mq_beta_log_tails(double a, double b, double x, double y, double *lp, doubl
     }
 }
 
-/* The lower quantile equation of beta(a, b): log I_x less log u. */
+/* The quantile equation of beta(a, b) for a root x <= 1/2: log I_x less
+ * log u in the lower half (u <= v), log v less log(1 - I_x) in the upper,
+ * increasing in x. */
 typedef struct {
     double a, b, target;
+    int upper;
 } beta_equation;
 
 static double beta_gap(void *ctx, double x, double *slope)
@@ -284,18 +293,29 @@ static double beta_gap(void *ctx, double x, double *slope)
     const beta_equation *e = ctx;
     double lp, lq, front;
     mq_beta_log_tails(e->a, e->b, x, 1 - x, &lp, &lq, &front);
-    *slope = exp(front - log1p(-x) - lp); /* x density / I_x */
-    return lp - e->target;
+    /* x density / the tail: d log(tail) / d log x, up to its sign */
+    *slope = exp(front - log1p(-x) - (e->upper ? lq : lp));
+    return e->upper ? e->target - lq : lp - e->target;
 }
 
-double mq_beta_lower_quantile(double a, double b, double u)
+/* The root x <= 1/2 of I_x(a, b) = u (v = 1 - u). */
+static double beta_near_zero(double a, double b, double u, double v)
 {
-    if (!(u > 0))
-        return 0;
     /* I_x = x^a / (a B(a, b)) (1 - O(x)) at small x */
     double small = (log(u) + log(a) + lgamma(a) + lgamma(b) - lgamma(a + b)) / a;
-    if (small < log(DBL_MIN) - 1)
+    if (u <= v && small < log(DBL_MIN) - 1)
         return exp(small);
-    beta_equation e = { a, b, log(u) };
-    return mq_root_increasing(beta_gap, &e, fmin(0.5, exp(small)), 0, 1, MQ_ROOT_LOG);
+    beta_equation e = { a, b, u <= v ? log(u) : log(v), u > v };
+    double guess = u <= v ? fmin(0.25, exp(small)) : 0.25;
+    return mq_root_increasing(beta_gap, &e, guess, 0, 0.5, MQ_ROOT_LOG);
+}
+
+double mq_beta_quantile(double a, double b, double u, double v, int *from_one)
+{
+    double lp, lq, front;
+    mq_beta_log_tails(a, b, 0.5, 0.5, &lp, &lq, &front);
+    *from_one = u > exp(lp); /* the root beyond 1/2: 1 - x from beta(b, a) */
+    if (!(u > 0) || !(v > 0))
+        return 0;
+    return *from_one ? beta_near_zero(b, a, v, u) : beta_near_zero(a, b, u, v);
 }

@@ -16,8 +16,9 @@ double mq_gamma_quantile(double a, double u, double v);
  * log(x^a y^b / B(a, b)) into *lfront. */
 void mq_beta_log_tails(double a, double b, double x, double y, double *lp, double *lq,
                        double *lfront);
-/* The x where I_x(a, b) = u, for u <= 1/2 or so (the upper half: 1 less
- * the lower quantile of beta(b, a) at 1 - u). */
-double mq_beta_lower_quantile(double a, double b, double u);
+/* The x where I_x(a, b) = u (v = 1 - u), or, with *from_one set when
+ * that x is beyond 1/2, 1 - x (so that a quantile near 1 keeps the digits
+ * of its distance from 1). */
+double mq_beta_quantile(double a, double b, double u, double v, int *from_one);
 
 #endif

@@ -14,14 +14,17 @@
 
 /* The midpoint of [lo, hi]: geometric for log steps once both ends are
  * positive and finite; from an infinite end, a doubling away from the
- * other; towards 0 from hi with log steps while lo is 0. */
+ * other; towards 0 from hi with log steps while lo is 0; arithmetic once
+ * the ends are within a factor 4. */
 static double midpoint(double lo, double hi, int scale)
 {
     if (isinf(hi))
         return scale == MQ_ROOT_LOG ? fmax(2 * lo, DBL_MIN) : lo + fmax(1, fabs(lo));
-    if (scale == MQ_ROOT_LOG)
-        return lo > 0 ? exp(0.5 * (log(lo) + log(hi))) : hi / 1024;
-    return 0.5 * (lo + hi);
+    if (scale == MQ_ROOT_LOG && !(lo > 0))
+        return hi / 1024;
+    if (scale == MQ_ROOT_LOG && hi > 4 * lo)
+        return sqrt(lo) * sqrt(hi);
+    return lo + 0.5 * (hi - lo);
 }
 
 double mq_root_increasing(mq_root_fn f, void *ctx, double x, double lo, double hi, int scale)

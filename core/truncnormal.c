@@ -62,10 +62,11 @@ static double band_from(double x, double h)
  * mu) / sigma, reflected (z -> -z, flip -1) when b <= 0 or only a is
  * infinite, so that b > 0 and a is finite unless both are; c = max(a, 0)
  * the point nearest 0; mass the band of [a, b]. The bound a is physical lo
- * (flip 1) or hi (flip -1). */
+ * (flip 1) or hi (flip -1); width = (hi - lo) / sigma, exact where b - a
+ * is not (a narrow interval far from mu). */
 typedef struct {
     const mq_dist *d;
-    double a, b, c, mass;
+    double a, b, c, width, mass;
     int flip;
 } tnorm;
 
@@ -89,7 +90,8 @@ static double density(const tnorm *t, double y)
 
 static tnorm tnorm_of(const mq_dist *d)
 {
-    tnorm t = { d, (d->p3 - d->p1) / d->p2, (d->p4 - d->p1) / d->p2, 0, 0, 1 };
+    tnorm t = { d, (d->p3 - d->p1) / d->p2, (d->p4 - d->p1) / d->p2, 0, (d->p4 - d->p3) / d->p2,
+                0, 1 };
     if (t.b <= 0 || (isinf(t.a) && isfinite(t.b))) {
         double a = t.a;
         t.a = -t.b;
@@ -97,7 +99,7 @@ static tnorm tnorm_of(const mq_dist *d)
         t.flip = -1;
     }
     t.c = fmax(t.a, 0);
-    t.mass = isinf(t.a) ? SQRT_2PI : band(&t, t.a, t.b - t.a);
+    t.mass = isinf(t.a) ? SQRT_2PI : band(&t, t.a, t.width);
     return t;
 }
 
@@ -132,12 +134,15 @@ double mq_truncnormal_cdf(const mq_dist *d, double x)
     double below = band(&t, t.a, sa) / t.mass; /* of the reflected variable */
     double above = isinf(sb) ? band(&t, t.a + sa, INFINITY) / t.mass
                              : band(&t, t.b - sb, sb) / t.mass;
-    return fmin(1, fmax(0, t.flip > 0 ? below : above));
+    /* the smaller directly, the larger as 1 less the smaller */
+    double mine = t.flip > 0 ? below : above, other = t.flip > 0 ? above : below;
+    return fmin(1, fmax(0, mine <= other ? mine : 1 - other));
 }
 
-/* The equation of a quantile: a band of the reflected variable reaching
- * `target`, as a function of the distance s from a (lower half) or from
- * b (upper half; from a, decreasing, when b is infinite). */
+/* The equation of a quantile: the logarithm of a band of the reflected
+ * variable less that of `target` (concave: the bands are log-concave),
+ * as a function of the distance s from a (lower half) or from b (upper
+ * half; from a, decreasing, when b is infinite). */
 typedef struct {
     const tnorm *t;
     double target;
@@ -148,17 +153,11 @@ static double quantile_gap(void *ctx, double s, double *slope)
 {
     const equation *e = ctx;
     const tnorm *t = e->t;
-    switch (e->half) {
-    case 0:
-        *slope = density(t, t->a + s);
-        return band(t, t->a, s) - e->target;
-    case 1:
-        *slope = density(t, t->b - s);
-        return band(t, t->b - s, s) - e->target;
-    default:
-        *slope = density(t, t->a + s);
-        return e->target - band(t, t->a + s, INFINITY);
-    }
+    double y = e->half == 1 ? t->b - s : t->a + s;
+    double mass = e->half == 0 ? band(t, t->a, s) : e->half == 1 ? band(t, y, s)
+                                                                 : band(t, y, INFINITY);
+    *slope = density(t, y) / mass;
+    return e->half == 2 ? log(e->target) - log(mass) : log(mass) - log(e->target);
 }
 
 double mq_truncnormal_quantile(const mq_dist *d, double u, double v)
@@ -175,27 +174,26 @@ double mq_truncnormal_quantile(const mq_dist *d, double u, double v)
         return physical(&t, 0, 0);
     if (isinf(t.a)) /* no bound: the normal itself */
         return d->p1 + d->p2 * (u <= v ? mq_normal_quantile(u) : -mq_normal_quantile(v));
-    double width = t.b - t.a;
-    equation e = { &t, 0, 0 };
-    double guess = 0;
+    /* first guesses: in a tail the distance where the density at the bound
+     * would hold the probability, across the centre Phi^-1 of it */
+    equation e = { &t, u <= v ? u * t.mass : v * t.mass, 0 };
+    double guess, s;
     if (u <= v) {
-        e.target = u * t.mass;
-        if (t.a < 0) /* across the centre: Phi^-1 of the probability, from a */
-            guess = mq_normal_quantile(mq_normal_cdf(t.a) + u * t.mass * INV_SQRT_2PI) - t.a;
-        double s = mq_root_increasing(quantile_gap, &e, guess, 0, width, MQ_ROOT_LINEAR);
+        guess = t.a < 0 ? mq_normal_quantile(mq_normal_cdf(t.a) + e.target * INV_SQRT_2PI) - t.a
+                        : e.target / density(&t, t.a);
+        s = mq_root_increasing(quantile_gap, &e, guess, 0, t.width, MQ_ROOT_LINEAR);
         return physical(&t, s, 1);
     }
-    e.target = v * t.mass;
     if (isinf(t.b)) {
         e.half = 2;
-        guess = t.a < 0 ? -mq_normal_quantile(v * t.mass * INV_SQRT_2PI) - t.a : 0;
-        double s = mq_root_increasing(quantile_gap, &e, guess, 0, INFINITY, MQ_ROOT_LINEAR);
+        guess = t.a < 0 ? -mq_normal_quantile(e.target * INV_SQRT_2PI) - t.a : 0;
+        s = mq_root_increasing(quantile_gap, &e, guess, 0, INFINITY, MQ_ROOT_LINEAR);
         return physical(&t, s, 1);
     }
     e.half = 1;
-    if (t.a < 0)
-        guess = t.b + mq_normal_quantile(mq_normal_cdf(-t.b) + v * t.mass * INV_SQRT_2PI);
-    double s = mq_root_increasing(quantile_gap, &e, guess, 0, width, MQ_ROOT_LINEAR);
+    guess = t.a < 0 ? t.b + mq_normal_quantile(mq_normal_cdf(-t.b) + e.target * INV_SQRT_2PI)
+                    : e.target / density(&t, t.b);
+    s = mq_root_increasing(quantile_gap, &e, guess, 0, t.width, MQ_ROOT_LINEAR);
     return physical(&t, s, 0);
 }
 
