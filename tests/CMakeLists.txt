@@ -316,6 +316,7 @@ set(_test_seconds
   lua_sparse                        5        29
   scenario_seed_calibrated_quick    4        26
   lua_mpi                           7        22
+  test_dist_tails                   4        21
   lua_bootstrap                     36       17
   lua_checkpoint                    17       13
   lua_distributions                 47       12
