@@ -26,7 +26,12 @@
  * N x K matrix of the step's columns; tr((A'A)^-1) = |R^-1|_F^2 is updated
  * per step. The path stops when its best error has not fallen for
  * max(MIN_PATIENCE, 10% of the longest path) steps, when the residual
- * vanishes, or at K = min(candidates + 1, N - 1) terms. A step that cannot
+ * vanishes, or at K = min(candidates + 1, N / 2) terms (N - 1 below
+ * N = 4): past N / 2
+ * the correction is above 3 and climbing (N / (N - K) alone doubles), and
+ * the error no longer ranks the steps: on the borehole function OMP kept
+ * K = N - 2 terms whose corrected error was 1e-4 of their error on new
+ * points (the terms were chosen on the same samples). A step that cannot
  * leave every sample out (K = N, or a leverage of 1) has no error (NAN):
  * it is never kept, but the last step of MQ_SELECT_ALL, which then reports
  * NAN.
@@ -454,7 +459,8 @@ mq_errcode mq_sparse_select(const mq_sparse *s, mq_selector how, int ncand, cons
     if (how == MQ_SELECT_ALL && ncand + 1 > n)
         return mq_error_set(err, MQ_ERR_INVALID, "samples: expected at least P = %d samples "
                             "for %d terms, got %d", ncand + 1, ncand + 1, n);
-    int limit = how == MQ_SELECT_ALL ? ncand + 1 : ncand + 1 < n - 1 ? ncand + 1 : n - 1;
+    int longest = n / 2 >= 2 ? n / 2 : n - 1;
+    int limit = how == MQ_SELECT_ALL ? ncand + 1 : ncand + 1 < longest ? ncand + 1 : longest;
     path p = { .s = s, .y = y, .ncand = ncand, .best = -1, .limit = limit };
     p.patience = limit / 10 > MIN_PATIENCE ? limit / 10 : MIN_PATIENCE;
     p.cand = malloc(sizeof(int) * (size_t)(ncand > 0 ? ncand : 1));

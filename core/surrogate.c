@@ -44,9 +44,11 @@ static const double MAX_DEGREES = 1e8;
  * to -ROUNDING (1 + mean^2) are clipped into their range; beyond, they
  * are refused. */
 static const double ROUNDING = 1e-12;
-/* A surrogate's variance this many standard errors above its samples' is
- * warned about. */
-static const double EXCESS_SE = 5;
+/* A surrogate's mean or variance this many standard errors of its
+ * samples' mean or variance away from theirs is warned about: a correct
+ * fit's moments follow its samples' far closer (they are fitted to them),
+ * and a few standard errors on many outputs happen by chance. */
+static const double MOMENT_SE = 4;
 
 struct mq_surrogate {
     const mq_component *method;
@@ -258,41 +260,77 @@ static void output_name(const mq_study *study, int o, char *buf, size_t len)
         snprintf(buf, len, "%s", mq_study_scalar_name(study, o - S * T));
 }
 
-/* Warn in s's report, unless it has a warning, when the variance of an
- * output's surrogate (by the method's own moments) exceeds the variance
- * of its samples by more than EXCESS_SE standard errors of the latter:
- * the surrogate's variance then comes from where no sample is (terms of
- * high degree in normal germs swinging in the tails), which a
- * leave-one-out error, measured at the samples, cannot see. */
-static void check_variance(mq_surrogate *s, const fit_input *in)
+/* The fit check's finding on one kind of departure: how many outputs
+ * depart, and the one that departs most (in standard errors). */
+typedef struct {
+    int count, worst;
+    double ratio, z;
+} departure;
+
+/* Count output o in d when it departs by z standard errors (its moment's
+ * ratio to the samples' is ratio). */
+static void depart(departure *d, int o, double z, double ratio)
+{
+    if (!(z > MOMENT_SE))
+        return;
+    if (d->count++ == 0 || z > d->z) {
+        d->worst = o;
+        d->z = z;
+        d->ratio = ratio;
+    }
+}
+
+/* Append to buf (len) the clause of d, "; "-separated: the moment's name,
+ * how it departs, and why and what to do. */
+static void add_clause(const mq_surrogate *s, const departure *d, const char *moment,
+                       const char *how, const char *why, char *buf, size_t len)
+{
+    if (d->count == 0)
+        return;
+    char name[96];
+    output_name(s->study, d->worst, name, sizeof name);
+    size_t at = strlen(buf);
+    snprintf(buf + at, len - at, "%sthe %s of %d of %d outputs %s their samples' by more than "
+             "%g standard errors (most: %s, %.3g times): %s", at ? "; " : "", moment, d->count,
+             s->nout, how, MOMENT_SE, name, d->ratio, why);
+}
+
+/* Warn in s's report, unless it has a warning, when the mean or the
+ * variance of an output's surrogate (by the method's own moments) departs
+ * from its samples' by more than MOMENT_SE standard errors of theirs. A
+ * variance above comes from where no sample is (terms of high degree in
+ * normal germs swinging in the tails), which an error measured at the
+ * samples cannot see; a variance below or a mean away, from a fit that
+ * misses part of the response. */
+static void check_moments_fit(mq_surrogate *s, const fit_input *in)
 {
     int n = in->data.n;
     double mean, var;
     if (exact_moments(s, s->self, 0, kept_expansion(s, 0), &mean, &var) != 0 ||
         s->report.warning[0] || n < 10 || in->data.w)
         return;
-    int count = 0, worst = -1;
-    double worst_ratio = 0;
+    departure high = { 0 }, low = { 0 }, off = { 0 };
     for (int o = 0; o < s->nout; o++) {
         mq_sample_stats st;
         mq_sample_stats_compute(in->y + (size_t)o * (size_t)n, n, &st);
         exact_moments(s, s->self, o, kept_expansion(s, o), &mean, &var);
-        if (var - st.var > EXCESS_SE * st.se_var && st.var > 0) {
-            count++;
-            if (var / st.var > worst_ratio) {
-                worst_ratio = var / st.var;
-                worst = o;
-            }
-        }
+        if (!(st.var > ROUNDING * (1 + st.mean * st.mean)))
+            continue; /* a constant up to rounding: nothing to check */
+        if (st.se_var > 0)
+            depart(var > st.var ? &high : &low, o, fabs(var - st.var) / st.se_var,
+                   var / st.var);
+        if (st.se_mean > 0)
+            depart(&off, o, fabs(mean - st.mean) / st.se_mean,
+                   st.mean != 0 ? mean / st.mean : NAN);
     }
-    if (count == 0)
-        return;
-    char name[96];
-    output_name(s->study, worst, name, sizeof name);
-    snprintf(s->report.warning, sizeof s->report.warning, "the variance of %d of %d outputs "
-             "exceeds their samples' by more than %g standard errors (most: %s, %.3g times): "
-             "it comes from where no sample is, terms of high degree swinging in the tails; "
-             "lower the degree or add samples", count, s->nout, EXCESS_SE, name, worst_ratio);
+    char *w = s->report.warning;
+    size_t len = sizeof s->report.warning;
+    add_clause(s, &high, "variance", "exceeds", "it comes from where no sample is, terms of "
+               "high degree swinging in the tails; lower the degree or add samples", w, len);
+    add_clause(s, &low, "variance", "falls short of", "the fit misses part of the response; raise "
+               "the degree or add samples", w, len);
+    add_clause(s, &off, "mean", "departs from", "the fit misses part of the response; raise the "
+               "degree or add samples", w, len);
 }
 
 /* MQ_ERR_MODEL with err: s's method gave `gave` for output o where
@@ -516,7 +554,7 @@ mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *opti
             s->self = fit_with(s, &in, &s->report, err);
             fitted = s->self && check_answers(s, err) == MQ_OK;
             if (fitted)
-                check_variance(s, &in);
+                check_moments_fit(s, &in);
             fit_input_free(&in);
         }
     }

@@ -9,9 +9,23 @@
  * are its terms of q-norm at most p.
  *
  * Degree adaptivity: each fit runs for p = min_order, min_order + 1, ...,
- * max_order and keeps the degree of the smallest corrected leave-one-out
- * error; it stops after DEGREE_PATIENCE degrees in a row without a smaller
- * one, or at an exact fit.
+ * max_order and keeps the degree of the smallest error; it stops after
+ * DEGREE_PATIENCE degrees in a row without a smaller one, or at an exact
+ * fit.
+ *
+ * The error of a degree: the corrected leave-one-out error of its
+ * selection while it keeps at most LOO_TRUSTED of the N samples' number in
+ * terms. Beyond, that error was measured on the samples that chose the
+ * terms and is optimistic (OMP on the borehole function, 8 inputs: K = 25
+ * terms of N = 100 reported 0.23 to 0.9 of the error on 10^4 new points,
+ * K = 50 of 200 0.27 to 0.74, K = N - 2 1e-4); the degree's error is then
+ * that of CV_FOLDS-fold cross-validation of the whole selection: sample i
+ * in fold i mod CV_FOLDS, each fold predicted by the selector run anew on
+ * the other samples (the path, its step and for ols its least squares
+ * refitted without them). Their residuals stand for the leave-one-out ones
+ * wherever these are used (the modes of a series below). A degree whose
+ * folds would hold fewer samples than its terms and one is not tried, but
+ * the first.
  *
  * Series (series = "modes"): the n x T matrix of a channel's samples over
  * its T times, centred by its mean over the samples mu(t) and scaled by
@@ -49,6 +63,12 @@
 
 /* Degrees in a row without a smaller error before the degree stops rising. */
 enum { DEGREE_PATIENCE = 2 };
+/* The folds of the cross-validation of a selection (fewer, one sample
+ * each, below as many samples). */
+enum { CV_FOLDS = 10 };
+/* The most terms, as a share of the samples, whose corrected
+ * leave-one-out error is taken as the error of a selection. */
+static const double LOO_TRUSTED = 0.2;
 
 const mq_param sparse_options[SP_OPTIONS] = {
     { "min_order", MQ_INTEGER, 1, 1, NULL, 0, 0, 30, 0, "", NULL,
@@ -98,6 +118,7 @@ typedef struct {
     mq_selector how;
     int n, P, min_order, max_order;
     mq_sparse *design;
+    double *A;        /* n x P: the design matrix, column-major */
     int *term;        /* P: the term of the basis in each column */
     int *ncand;       /* max_order + 1 */
     char *err;
@@ -217,13 +238,80 @@ static int target_init(target *t, int n, int P)
     return 0;
 }
 
+/* The number of folds of the cross-validation of n samples. */
+static int folds_of(int n)
+{
+    return n < CV_FOLDS ? n : CV_FOLDS;
+}
+
+/* The residuals of the cross-validation of the selection among the first
+ * ncand candidates for z (n values) into res, and their mean square over
+ * the variance of z into *error (see the top of the file); 0, or -1 with
+ * f->err. */
+static int cross_validate(const fitter *f, int ncand, const double *z, double *res,
+                          double *error)
+{
+    const mq_host *host = f->host;
+    int n = f->n, folds = folds_of(n), cols = ncand + 1, rc = 0;
+    double *A = malloc(sizeof(double) * (size_t)n * (size_t)cols);
+    double *y = malloc(sizeof(double) * (size_t)n), *coef = malloc(sizeof(double) * (size_t)cols);
+    int *terms = malloc(sizeof(int) * (size_t)cols);
+    if (!A || !y || !coef || !terms)
+        rc = host->error(f->err, f->errlen, "out of memory for the cross-validation of %d "
+                         "terms", cols);
+    for (int k = 0; k < folds && rc == 0; k++) {
+        int m = 0;
+        for (int i = 0; i < n; i++)
+            m += i % folds != k;
+        for (int i = 0, r = 0; i < n; i++)
+            if (i % folds != k) {
+                for (int j = 0; j < cols; j++)
+                    A[(size_t)j * (size_t)m + (size_t)r] = f->A[(size_t)j * (size_t)n + (size_t)i];
+                y[r++] = z[i];
+            }
+        mq_sparse *design = host->sparse_new(m, cols, A, f->err, f->errlen);
+        double loo;
+        int nt = design ? host->sparse_select(design, f->how, ncand, NULL, y, terms, coef, NULL,
+                                              &loo, f->err, f->errlen)
+                        : -1;
+        if (design)
+            host->sparse_free(design);
+        if (nt < 0) {
+            rc = -1;
+            break;
+        }
+        for (int i = k; i < n; i += folds) {
+            double v = 0;
+            for (int u = 0; u < nt; u++)
+                v += coef[u] * f->A[(size_t)terms[u] * (size_t)n + (size_t)i];
+            res[i] = z[i] - v;
+        }
+    }
+    if (rc == 0) {
+        double mean = 0, var = 0, sq = 0;
+        for (int i = 0; i < n; i++)
+            mean += z[i] / n;
+        for (int i = 0; i < n; i++) {
+            var += (z[i] - mean) * (z[i] - mean);
+            sq += res[i] * res[i];
+        }
+        *error = var > 0 ? sq / var : 0;
+    }
+    free(A);
+    free(y);
+    free(coef);
+    free(terms);
+    return rc;
+}
+
 /* Fit z (n values) with the degree adaptive; 0, or -1 with f->err. */
 static int fit_target(const fitter *f, const double *z, target *out)
 {
     target trial;
     if (target_init(&trial, f->n, f->P) != 0)
         return f->host->error(f->err, f->errlen, "out of memory for a fit of %d terms", f->P);
-    int found = 0, worse = 0, rc = 0;
+    int found = 0, worse = 0, rc = 0, smallest_fold = f->n - (f->n + folds_of(f->n) - 1) /
+                                                             folds_of(f->n);
     for (int p = f->min_order; p <= f->max_order; p++) {
         if (p > f->min_order && f->ncand[p] == f->ncand[p - 1])
             continue; /* no new candidate */
@@ -234,10 +322,18 @@ static int fit_target(const fitter *f, const double *z, target *out)
                                     f->ncand[p] + 1, p, f->n);
             break;
         }
+        if (found && f->how == MQ_SELECT_ALL && f->ncand[p] + 1 > smallest_fold)
+            break; /* its folds could not be fitted */
         double loo;
         int nt = f->host->sparse_select(f->design, f->how, f->ncand[p], NULL, z, trial.terms,
                                         trial.coef, trial.res, &loo, f->err, f->errlen);
         if (nt < 0) {
+            rc = -1;
+            break;
+        }
+        if (nt > LOO_TRUSTED * f->n && loo > 0 &&
+            (f->how != MQ_SELECT_ALL || f->ncand[p] + 1 <= smallest_fold) &&
+            cross_validate(f, f->ncand[p], z, trial.res, &loo) != 0) {
             rc = -1;
             break;
         }
@@ -661,12 +757,12 @@ static void *sparse_fit(const mq_component *component, const mq_value *options,
     free(psi);
     if (!(f.design = host->sparse_new(n, s->P, A, err, errlen)))
         goto fail;
-    free(A);
-    A = NULL;
+    f.A = A;
     work w = { &f, s, data, by_modes ? series : 0, T, options[SP_COMPRESSION].v[0] };
     if (host->parallel_for(s->ngroups, do_task, &w, err, errlen) != 0)
         goto fail;
     fitter_free(&f);
+    free(A);
     return s;
 fail:
     fitter_free(&f);

@@ -43,7 +43,8 @@ MQ_API void mq_sparse_free(mq_sparse *s);
  * step of the smallest corrected leave-one-out error kept (for
  * MQ_SELECT_ALL the last, which needs n > ncand). The path stops after
  * max(10, limit / 10) steps without a smaller error, at an exact fit, or
- * at limit = min(ncand + 1, n - 1) terms. Columns that depend on the
+ * at limit = min(ncand + 1, n / 2) terms (n - 1 below n = 4; beyond n / 2
+ * the corrected error of a selection no longer ranks its steps). Columns that depend on the
  * model's are passed over. A step costs O(n c) for c the largest candidate
  * column: order the columns so that candidate sets are prefixes. */
 MQ_API mq_errcode mq_sparse_select(const mq_sparse *s, mq_selector how, int ncand,

@@ -1,0 +1,82 @@
+-- fit_errors.lua - the error a fit reports against the error on new points,
+-- and the fit check against the moments of the samples. The borehole
+-- function (closed form; 8 inputs with their usual distributions, Harper
+-- and Gupta 1983) from 100 and 200 LHS samples by lars, omp and ols, over
+-- seeds: the reported error is never below a third of the error on 10^4
+-- new points, and within a factor 3 of it in most fits (the error of the
+-- selection by cross-validation when the terms are many; the corrected
+-- leave-one-out error of OMP's own selection was 1e-4 to 1e-7 of it).
+local sanitized = os.getenv("MAVUQ_SANITIZED") == "1"
+local pi = math.pi
+
+local function borehole(rw, r, Tu, Hu, Tl, Hl, L, Kw)
+  local lg = math.log(r / rw)
+  return 2 * pi * Tu * (Hu - Hl) / (lg * (1 + 2 * L * Tu / (lg * rw^2 * Kw) + Tu / Tl))
+end
+local inputs = { uq.normal(0.10, 0.0161812, "rw"), uq.lognormal(7.71, 1.0056, "r"),
+  uq.uniform(63070, 115600, "Tu"), uq.uniform(990, 1110, "Hu"), uq.uniform(63.1, 116, "Tl"),
+  uq.uniform(700, 820, "Hl"), uq.uniform(1120, 1680, "L"), uq.uniform(9855, 12045, "Kw") }
+
+-- The mean squared error of p's output y at the done samples of v over their variance.
+local function validation_error(p, v)
+  local points, y = v:points(), v:sample("y")
+  local mean, sum, var = 0, 0, 0
+  for i = 1, #y do mean = mean + y[i] / #y end
+  for i = 1, #y do
+    local e = p:eval(points[i]).y - y[i]
+    sum, var = sum + e * e, var + (y[i] - mean)^2
+  end
+  return sum / var
+end
+
+local validation = uq.montecarlo(borehole, inputs, { samples = sanitized and 2000 or 10000,
+                                                     seed = 99 })
+local seeds = sanitized and 1 or 3
+local fits, within = 0, 0
+for _, n in ipairs { 100, 200 } do
+  for _, method in ipairs { "lars", "omp", "ols" } do
+    for seed = 1, seeds do
+      local p = uq.pce(borehole, inputs, { method = method, samples = n, design = "lhs",
+                                           seed = seed })
+      local reported, actual = p:loo("y"), validation_error(p, validation)
+      assert(reported >= actual / 3, string.format("%s, N = %d, seed %d: reported %.3g, "
+        .. "error on new points %.3g", method, n, seed, reported, actual))
+      fits = fits + 1
+      if reported <= 3 * actual then within = within + 1 end
+    end
+  end
+end
+assert(within >= 2 / 3 * fits, string.format("%d of %d fits within a factor 3", within, fits))
+print(string.format("borehole: %d of %d reported errors within a factor 3 of the error on new "
+                    .. "points, none below a third of it", within, fits))
+
+-- The fit check, two-sided: order 1 on a strongly quadratic response of
+-- uniform inputs (y = a + 2.1 a^2 + 0.3 b: the linear part holds 0.48 of
+-- the variance, its std is 30% below the samples') from 300 samples is
+-- warned about on every seed; correct fits on 12 to 15 samples never are.
+local uniforms = { uq.uniform(-1, 1, "a"), uq.uniform(-1, 1, "b") }
+local function quadratic(a, b) return a + 2.1 * a * a + 0.3 * b end
+local variance = 1 / 3 + 2.1^2 * 4 / 45 + 0.09 / 3
+local repeats, flagged, false_alarms, correct = sanitized and 3 or 10, 0, 0, 0
+for seed = 1, repeats do
+  local p = uq.pce(quadratic, uniforms, { order = 1, samples = 300, design = "lhs", seed = seed })
+  assert(p:std("y") < 0.75 * math.sqrt(variance), "order 1 misses the quadratic part")
+  if p.warning and p.warning:find("variance of 1 of 1 outputs falls short of their samples'",
+                                  1, true) then
+    flagged = flagged + 1
+  end
+  for _, options in ipairs { { order = 2, samples = 12 }, { method = "lars", samples = 15 },
+                             { method = "omp", samples = 15 },
+                             { method = "ols", samples = 15, max_order = 2 } } do
+    options.seed, options.design = seed, "lhs"
+    local q = uq.pce(quadratic, uniforms, options)
+    correct = correct + 1
+    if q.warning then false_alarms = false_alarms + 1 end
+  end
+end
+assert(flagged == repeats, string.format("%d of %d too-small variances warned about", flagged,
+                                         repeats))
+assert(false_alarms == 0, string.format("%d of %d correct fits warned about", false_alarms,
+                                        correct))
+print(string.format("fit check: %d of %d too-small variances warned about, %d of %d correct "
+                    .. "fits", flagged, repeats, false_alarms, correct))
