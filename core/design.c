@@ -92,6 +92,7 @@ void mq_design_free(mq_design *design)
         return;
     free(design->xi);
     free(design->w);
+    free(design->u);
     memset(design, 0, sizeof *design);
 }
 
@@ -113,8 +114,10 @@ static mq_errcode check_germs(const mq_germ *germs, int d, int min_d, mq_error *
     return MQ_OK;
 }
 
-/* Gives out room for n points in d dimensions, with weights when weighted. */
-static mq_errcode alloc_design(mq_design *out, int n, int d, int weighted, mq_error *err)
+/* Gives out room for n points in d dimensions, with weights when weighted
+ * and the probabilities they were drawn at when drawn. */
+static mq_errcode alloc_design(mq_design *out, int n, int d, int weighted, int drawn,
+                               mq_error *err)
 {
     size_t room = d > 0 ? (size_t)d : 1; /* points of no dimension still get a pointer */
     if ((size_t)n > SIZE_MAX / sizeof(double) / room)
@@ -122,7 +125,8 @@ static mq_errcode alloc_design(mq_design *out, int n, int d, int weighted, mq_er
                             "design: %d points in %d dimensions do not fit in memory", n, d);
     out->xi = malloc(sizeof(double) * (size_t)n * room);
     out->w = weighted ? malloc(sizeof(double) * (size_t)n) : NULL;
-    if (!out->xi || (weighted && !out->w)) {
+    out->u = drawn ? malloc(sizeof(double) * (size_t)n * room) : NULL;
+    if (!out->xi || (weighted && !out->w) || (drawn && !out->u)) {
         mq_design_free(out);
         return mq_error_set(err, MQ_ERR_NOMEM,
                             "design: out of memory for %d points in %d dimensions", n, d);
@@ -130,6 +134,15 @@ static mq_errcode alloc_design(mq_design *out, int n, int d, int weighted, mq_er
     out->n = n;
     out->d = d;
     return MQ_OK;
+}
+
+/* Coordinate k of point i of out drawn at probability u: its germ value,
+ * the germ's quantile of u, and u itself. */
+static void place(mq_design *out, int i, int k, mq_germ g, double u)
+{
+    size_t at = (size_t)i * (size_t)out->d + (size_t)k;
+    out->xi[at] = mq_germ_quantile(g, u);
+    out->u[at] = u;
 }
 
 /* u moved inside (0, 1) when rounding put it on an end. */
@@ -181,17 +194,17 @@ static mq_errcode check_sampling(mq_design_kind kind, const mq_germ *germs, int 
 
 /* Independent draws: point i, coordinate k from mq_random_unit(seed, i, k),
  * for i = first..first + n - 1. */
-static void fill_mc(const mq_germ *germs, int d, int first, int n, uint64_t seed, double *xi)
+static void fill_mc(const mq_germ *germs, int d, int first, int n, uint64_t seed,
+                    mq_design *out)
 {
     for (int i = 0; i < n; i++)
         for (int k = 0; k < d; k++)
-            xi[(size_t)i * d + k] =
-                mq_germ_quantile(germs[k], mq_random_unit(seed, (uint64_t)first + i, k));
+            place(out, i, k, germs[k], mq_random_unit(seed, (uint64_t)first + i, k));
 }
 
 /* Latin hypercube: in dimension k point i lies in stratum perm_k[i] of n,
  * at the position mq_random_unit(seed, i, k) within it. */
-static mq_errcode fill_lhs(const mq_germ *germs, int d, int n, uint64_t seed, double *xi,
+static mq_errcode fill_lhs(const mq_germ *germs, int d, int n, uint64_t seed, mq_design *out,
                            mq_error *err)
 {
     int *perm = malloc(sizeof(int) * (size_t)n);
@@ -201,7 +214,7 @@ static mq_errcode fill_lhs(const mq_germ *germs, int d, int n, uint64_t seed, do
         draw_permutation(perm, n, seed ^ LHS_STREAM, (uint64_t)k, 0);
         for (int i = 0; i < n; i++) {
             double u = (perm[i] + mq_random_unit(seed, i, k)) / n;
-            xi[(size_t)i * d + k] = mq_germ_quantile(germs[k], strictly_inside(u));
+            place(out, i, k, germs[k], strictly_inside(u));
         }
     }
     free(perm);
@@ -238,7 +251,7 @@ static int digit_positions(int base)
  * plain Halton in high dimensions and keeps each coordinate's
  * stratification. */
 static mq_errcode fill_halton(const mq_germ *germs, int d, int first, int n, uint64_t seed,
-                              double *xi, mq_error *err)
+                              mq_design *out, mq_error *err)
 {
     int largest = 0;
     for (int k = 0; k < d; k++) {
@@ -262,7 +275,7 @@ static mq_errcode fill_halton(const mq_germ *germs, int d, int first, int n, uin
                 rest /= (unsigned)base;
                 scale /= base;
             }
-            xi[(size_t)i * d + k] = mq_germ_quantile(germs[k], strictly_inside(u));
+            place(out, i, k, germs[k], strictly_inside(u));
         }
     }
     free(perm);
@@ -306,7 +319,7 @@ static uint32_t owen_scramble(uint32_t x, uint64_t seed, int k)
  * finite, and inside every dyadic interval of length >= 2^-32 that holds
  * X 2^-32, so the germ quantile keeps each stratification of the integers. */
 static mq_errcode fill_sobol(const mq_germ *germs, int d, int first, int n, uint64_t seed,
-                             int scramble, double *xi, mq_error *err)
+                             int scramble, mq_design *out, mq_error *err)
 {
     size_t room = d > 0 ? (size_t)d : 1;
     uint32_t *v = malloc(sizeof(uint32_t) * MQ_SOBOL_BITS * room);
@@ -322,7 +335,7 @@ static mq_errcode fill_sobol(const mq_germ *germs, int d, int first, int n, uint
             uint32_t x = sobol_integer(v + (size_t)k * MQ_SOBOL_BITS, index);
             if (scramble)
                 x = owen_scramble(x, seed, k);
-            xi[(size_t)i * d + k] = mq_germ_quantile(germs[k], (x + 0.5) * 0x1p-32);
+            place(out, i, k, germs[k], (x + 0.5) * 0x1p-32);
         }
     }
     free(v);
@@ -330,17 +343,17 @@ static mq_errcode fill_sobol(const mq_germ *germs, int d, int first, int n, uint
 }
 
 /* Points first..first + n - 1 of the sequence kind (mc, halton or sobol,
- * scrambled) into xi. */
+ * scrambled) into out. */
 static mq_errcode fill_sequence(mq_design_kind kind, const mq_germ *germs, int d, int first,
-                                int n, uint64_t seed, double *xi, mq_error *err)
+                                int n, uint64_t seed, mq_design *out, mq_error *err)
 {
     if (kind == MQ_DESIGN_MC) {
-        fill_mc(germs, d, first, n, seed, xi);
+        fill_mc(germs, d, first, n, seed, out);
         return MQ_OK;
     }
     if (kind == MQ_DESIGN_HALTON)
-        return fill_halton(germs, d, first, n, seed, xi, err);
-    return fill_sobol(germs, d, first, n, seed, 1, xi, err);
+        return fill_halton(germs, d, first, n, seed, out, err);
+    return fill_sobol(germs, d, first, n, seed, 1, out, err);
 }
 
 /* The stratum of [0, 1) cut in n that holds u (the ends and NAN clamped). */
@@ -356,7 +369,7 @@ static int stratum_of(double u, int n)
  * mixed with old->n (the permutations from it ^ LHS_STREAM, as in
  * fill_lhs), so that successive enrichments of a design differ. */
 static mq_errcode extend_lhs(const mq_germ *germs, int d, const mq_design *old, int n,
-                             uint64_t seed, double *xi, mq_error *err)
+                             uint64_t seed, mq_design *out, mq_error *err)
 {
     int total = old->n + n;
     int *vacant = malloc(sizeof(int) * (size_t)total), *perm = malloc(sizeof(int) * (size_t)total);
@@ -379,7 +392,7 @@ static mq_errcode extend_lhs(const mq_germ *germs, int d, const mq_design *old, 
         draw_permutation(perm, nvacant, draws ^ LHS_STREAM, (uint64_t)k, 0);
         for (int j = 0; j < n; j++) {
             double u = (vacant[perm[j]] + mq_random_unit(draws, (uint64_t)j, (uint64_t)k)) / total;
-            xi[(size_t)j * d + k] = mq_germ_quantile(germs[k], strictly_inside(u));
+            place(out, j, k, germs[k], strictly_inside(u));
         }
     }
     free(vacant);
@@ -400,13 +413,13 @@ mq_errcode mq_design_sample(mq_design_kind kind, const mq_germ *germs, int d, in
                             mq_design_name(kind));
     if (check_sampling(kind, germs, d, n, err) != MQ_OK)
         return MQ_ERR_INVALID;
-    mq_errcode rc = alloc_design(out, n, d, 0, err);
+    mq_errcode rc = alloc_design(out, n, d, 0, 1, err);
     if (rc != MQ_OK)
         return rc;
     if (kind == MQ_DESIGN_LHS)
-        rc = fill_lhs(germs, d, n, seed, out->xi, err);
+        rc = fill_lhs(germs, d, n, seed, out, err);
     else
-        rc = fill_sequence(kind, germs, d, 0, n, seed, out->xi, err);
+        rc = fill_sequence(kind, germs, d, 0, n, seed, out, err);
     if (rc != MQ_OK)
         mq_design_free(out);
     return rc;
@@ -422,9 +435,9 @@ mq_errcode mq_design_sobol(const mq_germ *germs, int d, int first, int n, uint64
         return MQ_ERR_INVALID;
     if (first < 0)
         return mq_error_set(err, MQ_ERR_INVALID, "first: expected at least 0, got %d", first);
-    mq_errcode rc = alloc_design(out, n, d, 0, err);
+    mq_errcode rc = alloc_design(out, n, d, 0, 1, err);
     if (rc == MQ_OK)
-        rc = fill_sobol(germs, d, first, n, seed, scramble, out->xi, err);
+        rc = fill_sobol(germs, d, first, n, seed, scramble, out, err);
     if (rc != MQ_OK)
         mq_design_free(out);
     return rc;
@@ -444,10 +457,10 @@ mq_errcode mq_design_range(mq_design_kind kind, const mq_germ *germs, int d, int
     if (first < 0 || n > INT_MAX - first)
         return mq_error_set(err, MQ_ERR_INVALID, "first: expected 0 to %d, got %d",
                             INT_MAX - n, first);
-    mq_errcode rc = alloc_design(out, n, d, 0, err);
+    mq_errcode rc = alloc_design(out, n, d, 0, 1, err);
     if (rc == MQ_OK)
-        rc = kind == MQ_DESIGN_SOBOL ? fill_sobol(germs, d, first, n, seed, scramble, out->xi, err)
-                                     : fill_sequence(kind, germs, d, first, n, seed, out->xi, err);
+        rc = kind == MQ_DESIGN_SOBOL ? fill_sobol(germs, d, first, n, seed, scramble, out, err)
+                                     : fill_sequence(kind, germs, d, first, n, seed, out, err);
     if (rc != MQ_OK)
         mq_design_free(out);
     return rc;
@@ -482,13 +495,13 @@ mq_errcode mq_design_enrich(mq_design_kind kind, const mq_germ *germs, int d,
         return mq_error_set(err, MQ_ERR_INVALID,
                             "samples: expected at most %d after the %d points of old, got %d",
                             INT_MAX - old->n, old->n, n);
-    mq_errcode rc = alloc_design(out, n, d, 0, err);
+    mq_errcode rc = alloc_design(out, n, d, 0, 1, err);
     if (rc != MQ_OK)
         return rc;
     if (kind == MQ_DESIGN_LHS)
-        rc = extend_lhs(germs, d, old, n, seed, out->xi, err);
+        rc = extend_lhs(germs, d, old, n, seed, out, err);
     else
-        rc = fill_sequence(kind, germs, d, old->n, n, seed, out->xi, err);
+        rc = fill_sequence(kind, germs, d, old->n, n, seed, out, err);
     if (rc != MQ_OK)
         mq_design_free(out);
     return rc;
@@ -767,7 +780,7 @@ static mq_errcode build_grid(mq_design_kind kind, const mq_germ *germs, int d, i
         }
     }
     if (rc == MQ_OK)
-        rc = alloc_design(out, pts.count, d, 1, err);
+        rc = alloc_design(out, pts.count, d, 1, 0, err);
     if (rc == MQ_OK) {
         for (int i = 0; i < pts.count; i++) {
             for (int k = 0; k < d; k++)

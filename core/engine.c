@@ -82,10 +82,12 @@ struct mq_engine {
     struct worker *ws;
     /* the piece running: samples next .. end - 1 (skipping those not
        pending), their rows in target at i - offset, their points at
-       points + (i - offset) d */
+       points + (i - offset) d and the probabilities they were drawn at
+       (or NULL) at probabilities + (i - offset) d */
     mq_study *target;
     int offset;
-    const double *points;
+    const double *points, *probabilities;
+    double *drawn;             /* the probabilities of the points the engine made, or NULL */
     pthread_mutex_t lock;      /* guards what follows */
     int next, end;
     int finished, total;       /* for progress */
@@ -108,7 +110,9 @@ static void run_sample(worker *w, int i)
     engine *e = w->e;
     int d = e->space->d, row = i - e->offset;
     const double *xi = e->points + (size_t)row * (size_t)d;
-    mq_space_values(e->space, xi, w->x);
+    space_values_drawn(e->space, xi,
+                       e->probabilities ? e->probabilities + (size_t)row * (size_t)d : NULL,
+                       w->x);
     w->reason[0] = '\0';
     mq_sample s = { e->first + i, w->id, xi, w->x,
                     mq_random_word(e->plan->seed, (uint64_t)e->first + (uint64_t)i),
@@ -157,13 +161,15 @@ static void *work(void *arg)
 }
 
 /* Run samples lo .. hi - 1 that are pending in target (rows at i - offset,
- * points there) on the workers. */
+ * points and the probabilities they were drawn at, or NULL, there) on the
+ * workers. */
 static void run_piece(engine *e, worker *ws, mq_study *target, int offset,
-                      const double *points, int lo, int hi)
+                      const double *points, const double *probabilities, int lo, int hi)
 {
     e->target = target;
     e->offset = offset;
     e->points = points;
+    e->probabilities = probabilities;
     e->next = lo;
     e->end = hi;
     int threads = e->workers < hi - lo ? e->workers : hi - lo > 0 ? hi - lo : 1;
@@ -317,10 +323,11 @@ static void own_range(const mq_plan *plan, int n, int *lo, int *hi, int *ranked)
     }
 }
 
-/* Run the samples of study (which keeps them) that this process owns; with
- * a checkpoint, in pieces between which it is saved. */
-static mq_errcode run_kept(engine *e, worker *ws, mq_study *study, const char *fingerprint,
-                           mq_engine_report *report, mq_error *err)
+/* Run the samples of study (which keeps them) that this process owns, its
+ * points drawn at probabilities (NULL: not known); with a checkpoint, in
+ * pieces between which it is saved. */
+static mq_errcode run_kept(engine *e, worker *ws, mq_study *study, const double *probabilities,
+                           const char *fingerprint, mq_engine_report *report, mq_error *err)
 {
     int lo, hi, ranked, n = mq_study_samples(study);
     own_range(e->plan, n, &lo, &hi, &ranked);
@@ -336,7 +343,7 @@ static mq_errcode run_kept(engine *e, worker *ws, mq_study *study, const char *f
     }
     double last = now();
     for (int i = lo; i < hi && !e->interrupted && !e->failed; i += piece) {
-        run_piece(e, ws, study, 0, points, i, i + piece < hi ? i + piece : hi);
+        run_piece(e, ws, study, 0, points, probabilities, i, i + piece < hi ? i + piece : hi);
         if (e->plan->checkpoint && !e->failed &&
             (e->interrupted || now() - last >= e->plan->checkpoint_every)) {
             if (checkpoint_save(e->plan->checkpoint, study, fingerprint, err) != MQ_OK)
@@ -374,7 +381,9 @@ static mq_errcode run_streamed(engine *e, worker *ws, mq_study *m, const mq_desi
     mq_errcode rc = MQ_OK;
     for (int lo = 0; lo < design->n && rc == MQ_OK && !e->interrupted; lo += step) {
         int n = design->n - lo < step ? design->n - lo : step;
-        mq_design part = { n, d, design->xi ? design->xi + (size_t)lo * (size_t)d : NULL, NULL };
+        size_t at = (size_t)lo * (size_t)d;
+        mq_design part = { n, d, design->xi ? design->xi + at : NULL, NULL,
+                           design->u ? design->u + at : NULL };
         if (!design->xi)
             rc = mq_design_range(e->plan->kind, germs, d, lo, n, e->plan->design_seed,
                                  e->plan->scramble, &part, err);
@@ -386,7 +395,7 @@ static mq_errcode run_streamed(engine *e, worker *ws, mq_study *m, const mq_desi
             int plo = 0, phi = n, ranked = size > 1 && n >= size;
             if (ranked)
                 mq_cluster_range(n, mq_cluster_rank(), size, &plo, &phi);
-            run_piece(e, ws, piece, lo, mq_study_point(piece, 0), lo + plo, lo + phi);
+            run_piece(e, ws, piece, lo, mq_study_point(piece, 0), part.u, lo + plo, lo + phi);
             if (e->failed)
                 rc = mq_error_set(err, MQ_ERR_MODEL, "%s", e->error);
             if (rc == MQ_OK && ranked) {
@@ -424,7 +433,7 @@ static mq_errcode label(mq_study *s, const mq_plan *plan, const char *fingerprin
 /* The study the ensemble fills: of design's points (made when it has
  * none, or when made says the engine made them), the model's outputs and
  * the space's inputs, with what a checkpoint holds already. */
-static mq_study *make_study(const engine *e, const mq_design *design, int made,
+static mq_study *make_study(engine *e, const mq_design *design, int made,
                             const mq_study_shape *shape, const char *fingerprint, int *resumed,
                             mq_error *err)
 {
@@ -440,10 +449,13 @@ static mq_study *make_study(const engine *e, const mq_design *design, int made,
     }
     if (mq_study_check_size(design->n, shape, MQ_STUDY_MAX_BYTES, err) != MQ_OK)
         return NULL;
-    mq_design points = { 0, 0, NULL, NULL };
+    mq_design points = { 0, 0, NULL, NULL, NULL };
     if (!design->xi && make_points(e->space, design, plan, &points, err) != MQ_OK)
         return NULL;
     mq_study *s = mq_study_new(design->xi ? design : &points, shape, MQ_STUDY_MAX_BYTES, err);
+    free(e->drawn);
+    e->drawn = points.u; /* the samples' inputs are taken at them */
+    points.u = NULL;
     mq_design_free(&points);
     if (s && label(s, plan, fingerprint, made, err) != MQ_OK) {
         mq_study_free(s);
@@ -542,6 +554,7 @@ void mq_engine_close(mq_engine *e)
     if (e->opened && MQ_OPTIONAL(mq_model_ops, e->model->ops, close))
         e->model->ops->close(e->model->self);
     free(e->fingerprint);
+    free(e->drawn);
     pthread_mutex_destroy(&e->lock);
     free(e);
 }
@@ -590,7 +603,7 @@ mq_errcode mq_engine_points(mq_engine *e, const mq_design *design, int first, mq
     if ((rc = mq_cluster_agree(e->fingerprint, points_digest(design, &plan), err)) != MQ_OK)
         return rc;
     mq_study *study = make_study(e, design, 0, &e->shape, e->fingerprint, &report->resumed, err);
-    rc = study ? run_kept(e, e->ws, study, e->fingerprint, report, err) : err->code;
+    rc = study ? run_kept(e, e->ws, study, design->u, e->fingerprint, report, err) : err->code;
     engine_report(e, before, report);
     if (rc != MQ_OK) {
         mq_study_free(study);
@@ -624,7 +637,7 @@ mq_errcode mq_engine_run(const mq_model *model, const mq_space *space,
     }
     if (rc != MQ_OK)
         return rc;
-    mq_design made = { 0, 0, NULL, NULL }; /* the points of a Latin hypercube streamed */
+    mq_design made = { 0, 0, NULL, NULL, NULL }; /* the points of a Latin hypercube streamed */
     if (plan->store == MQ_STORE_MOMENTS && !design->xi && plan->kind == MQ_DESIGN_LHS) {
         if ((rc = make_points(space, design, plan, &made, err)) != MQ_OK)
             return rc;
@@ -639,7 +652,8 @@ mq_errcode mq_engine_run(const mq_model *model, const mq_space *space,
     else if (plan->store == MQ_STORE_MOMENTS)
         rc = run_streamed(e, e->ws, study, design, &e->shape, report, err);
     else
-        rc = run_kept(e, e->ws, study, e->fingerprint, report, err);
+        rc = run_kept(e, e->ws, study, design->xi ? design->u : e->drawn, e->fingerprint,
+                      report, err);
     if (e)
         engine_report(e, 0, report);
     mq_engine_close(e);
@@ -675,7 +689,7 @@ mq_errcode mq_engine_enrich(const mq_model *model, const mq_study *study, int n,
                             made->made ? "a design" : "the points of", mq_study_design_name(study));
     const mq_space *space = mq_study_space(study);
     int old_n = mq_study_samples(study), d = mq_study_dim(study);
-    mq_design old = { old_n, d, (double *)mq_study_point(study, 0), NULL }, next = { 0 };
+    mq_design old = { old_n, d, (double *)mq_study_point(study, 0), NULL, NULL }, next = { 0 };
     mq_germ *germs = mq_space_germs(space, 1);
     if (!germs)
         return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");

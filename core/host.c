@@ -65,7 +65,7 @@ static mq_pce *pce_projection(const mq_basis *b, int n, const double *xi, const 
                               int nout, const double *Y, char *err, size_t errlen)
 {
     mq_error e;
-    mq_design q = { n, b ? mq_basis_dim(b) : 0, (double *)xi, (double *)w };
+    mq_design q = { n, b ? mq_basis_dim(b) : 0, (double *)xi, (double *)w, NULL };
     mq_pce *p = mq_pce_projection(b, &q, nout, Y, &e);
     if (!p)
         host_error(err, errlen, "%s", e.msg);

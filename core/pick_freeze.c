@@ -15,6 +15,22 @@
 #include "bootstrap.h"
 #include "mavuq/uq.h"
 
+/* The rows of the pick-freeze design from the n rows v of a 2d-germ
+ * design (its points, or their probabilities) into out: A, B, then A with
+ * column i of B for each input i. */
+static void hybrids(int n, int d, const double *v, double *out)
+{
+    for (int block = 0; block < d + 2; block++)
+        for (int j = 0; j < n; j++) {
+            const double *a = v + (size_t)j * 2 * (size_t)d, *b = a + d;
+            double *x = out + ((size_t)block * (size_t)n + (size_t)j) * (size_t)d;
+            /* block 0: A, 1: B, 2 + i: A with column i of B */
+            memcpy(x, block == 1 ? b : a, sizeof(double) * (size_t)d);
+            if (block >= 2)
+                x[block - 2] = b[block - 2];
+        }
+}
+
 mq_errcode mq_design_pick_freeze(mq_design_kind kind, const mq_germ *germs, int d, int n,
                                  uint64_t seed, mq_design *out, mq_error *err)
 {
@@ -37,21 +53,16 @@ mq_errcode mq_design_pick_freeze(mq_design_kind kind, const mq_germ *germs, int 
         return rc;
     size_t rows = (size_t)n * (size_t)(d + 2);
     out->xi = malloc(sizeof(double) * rows * (size_t)d);
-    if (!out->xi) {
+    out->u = malloc(sizeof(double) * rows * (size_t)d);
+    if (!out->xi || !out->u) {
+        mq_design_free(out);
         mq_design_free(&base);
         return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %zu points", rows);
     }
     out->n = (int)rows;
     out->d = d;
-    for (int block = 0; block < d + 2; block++)
-        for (int j = 0; j < n; j++) {
-            const double *a = base.xi + (size_t)j * 2 * (size_t)d, *b = a + d;
-            double *x = out->xi + ((size_t)block * (size_t)n + (size_t)j) * (size_t)d;
-            /* block 0: A, 1: B, 2 + i: A with column i of B */
-            memcpy(x, block == 1 ? b : a, sizeof(double) * (size_t)d);
-            if (block >= 2)
-                x[block - 2] = b[block - 2];
-        }
+    hybrids(n, d, base.xi, out->xi);
+    hybrids(n, d, base.u, out->u); /* the probabilities they were drawn at */
     mq_design_free(&base);
     return MQ_OK;
 }

@@ -51,6 +51,14 @@ void mq_space_values(const mq_space *s, const double *xi, double *x)
     mq_inputs_values(s->dists, s->L, s->d, xi, x);
 }
 
+void space_values_drawn(const mq_space *sp, const double *xi, const double *u, double *x)
+{
+    mq_inputs_values(sp->dists, sp->L, sp->d, xi, x);
+    for (int k = 0; u && k < sp->d; k++)
+        if (mq_dist_germ(&sp->dists[k]) >= MQ_GERM_FAMILY && !mq_inputs_coupled(sp->L, sp->d, k))
+            x[k] = mq_dist_quantile(&sp->dists[k], u[k]);
+}
+
 mq_errcode mq_space_germs_of(const mq_space *s, const double *x, double *xi, mq_error *err)
 {
     int bad;

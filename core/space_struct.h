@@ -22,4 +22,12 @@ mq_errcode space_init(mq_space *sp, int d, const mq_dist *dists, const char *con
 /* Free what space_init made in *sp. */
 void space_clear(mq_space *sp);
 
+/* Every input's physical value at germ point xi into x, as
+ * mq_space_values, but an input outside a copula whose germ is its
+ * family's standardized variable takes its distribution's quantile of the
+ * probability u[k] its germ value was drawn at (u NULL: none known): a
+ * germ value resolves x only to about 1e-16 of the standard deviation,
+ * which merges the values nearest a bound. */
+void space_values_drawn(const mq_space *sp, const double *xi, const double *u, double *x);
+
 #endif

@@ -429,7 +429,7 @@ mq_study *mq_study_join(const mq_study *a, const mq_study *b, double max_bytes, 
     }
     int n = a->design.n + b->design.n, d = a->design.d;
     mq_design joined = { n, d, malloc(sizeof(double) * (size_t)n * (size_t)(d > 0 ? d : 1)),
-                         NULL };
+                         NULL, NULL };
     if (!joined.xi) {
         mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %d samples", n);
         return NULL;

@@ -581,7 +581,7 @@ static mq_study *make_study(h5c *f, const contents *c)
 {
     if (f->failed)
         return NULL;
-    mq_design design = { c->n, c->d, c->xi, c->w };
+    mq_design design = { c->n, c->d, c->xi, c->w, NULL };
     mq_study_shape shape = { c->nt, c->times, c->ns, (const char *const *)c->series,
                              (const char *const *)c->series_units, c->nm,
                              (const char *const *)c->scalars,

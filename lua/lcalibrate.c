@@ -154,7 +154,7 @@ static int run_points(const model_call *mc, int n, const double *x, mq_study **o
             return -1;
         }
     }
-    mq_design design = { n, d, xi, NULL };
+    mq_design design = { n, d, xi, NULL, NULL };
     mq_error inner;
     mq_errcode rc = mq_engine_points(mc->engine, &design, 0, out, NULL, &inner);
     free(xi);

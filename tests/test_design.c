@@ -669,13 +669,13 @@ static void test_enrich(void)
     memcpy(all, parts[0].xi, sizeof(double) * 600);
     for (int step = 1; step <= 2; step++) {
         int had = 150 << (step - 1), total = 2 * had;
-        mq_design old = { had, 4, all, NULL };
+        mq_design old = { had, 4, all, NULL, NULL };
         CHECK(mq_design_enrich(MQ_DESIGN_LHS, germs, 4, &old, had, 5, &parts[step], &err) ==
                   MQ_OK, "%s", err.msg);
         if (parts[step].n != had)
             continue;
         memcpy(all + (size_t)had * 4, parts[step].xi, sizeof(double) * (size_t)had * 4);
-        mq_design whole = { total, 4, all, NULL };
+        mq_design whole = { total, 4, all, NULL, NULL };
         int *count = calloc((size_t)total, sizeof(int));
         for (int k = 0; k < 4; k++) {
             memset(count, 0, sizeof(int) * (size_t)total);
@@ -752,7 +752,7 @@ static void test_enrich_refusals(void)
     CHECK(mq_design_enrich(MQ_DESIGN_LHS, germs, 2, &q, 4, 1, &out, &err) == MQ_ERR_INVALID,
           "a quadrature design enriched as lhs");
     CHECK_CONTAINS(err.msg, "old: expected a sampling design, got one with quadrature weights");
-    mq_design huge = { INT_MAX - 5, 2, old.xi, NULL };
+    mq_design huge = { INT_MAX - 5, 2, old.xi, NULL, NULL };
     CHECK(mq_design_enrich(MQ_DESIGN_HALTON, germs, 2, &huge, 10, 1, &out, &err) ==
               MQ_ERR_INVALID, "more than INT_MAX points");
     CHECK_CONTAINS(err.msg, "samples: expected at most 5 after the 2147483642 points of old, "

@@ -13,8 +13,11 @@
  *     the tail probability (plus what the doubles next to the quantile
  *     resolve, and 32 ulps of the tail's logarithm), and the mean inside
  *     the support;
- *   - 10^5 draws (quantiles of counter-based uniforms) of loguniform(1e-10,
- *     1e10), weibull(0.1, 1), gamma(1e-3, 1) and gamma(1e6, 1) pass a
+ *   - 10^5 draws of loguniform(1e-10, 1e10), weibull(0.1, 1), gamma(1e-3,
+ *     1) and gamma(1e6, 1), as quantiles of counter-based uniforms and as
+ *     the inputs of the samples of an ensemble (y = x; the engine's Monte
+ *     Carlo, and for the first two its Latin hypercube and Sobol'
+ *     designs too), pass a
  *     Kolmogorov-Smirnov test at p > 0.01, none at the lower bound but
  *     what lies below the smallest double (47.5% of gamma(1e-3), its
  *     CDF at 2^-1075, round to 0: the test's CDF has that atom there),
@@ -24,6 +27,7 @@
 #include <stdlib.h>
 
 #include "check.h"
+#include "mavuq/engine.h"
 #include "mavuq/uq.h"
 
 enum { DRAWS = 100000 };
@@ -182,15 +186,54 @@ static double kolmogorov_p(double lambda)
     return fmin(1, fmax(0, sum));
 }
 
-/* DRAWS quantiles of uniforms against the closed-form CDF. */
-static void check_draws(const char *name, mq_dist d, uint64_t seed)
+/* The ensemble's model: its output is its input. */
+static int identity(void *ctx, const double *x, double *y, char *why, size_t len)
+{
+    (void)ctx, (void)why, (void)len;
+    y[0] = x[0];
+    return 0;
+}
+
+/* DRAWS values of d into x: quantiles of counter-based uniforms (kind
+ * -1), or the inputs of an ensemble's samples over a design of kind that
+ * the engine makes. */
+static void draw(const mq_dist *d, int kind, uint64_t seed, double *x)
+{
+    if (kind < 0) {
+        for (int i = 0; i < DRAWS; i++)
+            x[i] = mq_dist_quantile(d, mq_random_unit(seed, (uint64_t)i, 0));
+        return;
+    }
+    static const char *const names[] = { "y" };
+    mq_error err;
+    mq_space *space = mq_space_new(1, d, NULL, NULL, &err);
+    mq_model *m = space ? mq_function_model_new(identity, NULL, 1, names, 1, "y = x\n", &err)
+                        : NULL;
+    mq_plan plan;
+    mq_plan_defaults(&plan);
+    plan.kind = (mq_design_kind)kind;
+    plan.design_seed = seed;
+    plan.threads = 1;
+    mq_design design = { DRAWS, 1, NULL, NULL, NULL };
+    mq_study *s = NULL;
+    CHECK(m && mq_engine_run(m, space, &design, &plan, &s, NULL, &err) == MQ_OK, "%s", err.msg);
+    CHECK(s && mq_study_column(s, 0, x) == DRAWS, "the ensemble's samples are not all done");
+    mq_study_free(s);
+    mq_model_free(m);
+    mq_space_free(space);
+}
+
+/* DRAWS values of d (by draw) against the closed-form CDF. */
+static void check_draws(const char *what, mq_dist d, int kind, uint64_t seed)
 {
     d = prepared(d);
     double *x = malloc(sizeof(double) * DRAWS), lo = mq_dist_quantile(&d, 0), sum = 0, mean, var;
     mq_dist_moments(&d, &mean, &var);
+    char name[96];
+    snprintf(name, sizeof name, "%s, %s", what, kind < 0 ? "quantiles" : mq_design_name(kind));
+    draw(&d, kind, seed, x);
     int at_bound = 0;
     for (int i = 0; i < DRAWS; i++) {
-        x[i] = mq_dist_quantile(&d, mq_random_unit(seed, (uint64_t)i, 0));
         at_bound += x[i] == lo;
         sum += x[i];
     }
@@ -252,9 +295,17 @@ int main(void)
     };
     for (size_t i = 0; i < sizeof all / sizeof *all; i++)
         check_invariants(all[i].name, all[i].d);
-    check_draws("loguniform(1e-10, 1e10)", (mq_dist){ MQ_DIST_LOGUNIFORM, 1e-10, 1e10, 0, 0, 0 }, 11);
-    check_draws("weibull(0.1, 1)", (mq_dist){ MQ_DIST_WEIBULL, 0.1, 1, 0, 0, 0 }, 12);
-    check_draws("gamma(1e-3, 1)", (mq_dist){ MQ_DIST_GAMMA, 1e-3, 1, 0, 0, 0 }, 13);
-    check_draws("gamma(1e6, 1)", (mq_dist){ MQ_DIST_GAMMA, 1e6, 1, 0, 0, 0 }, 14);
+    /* every sampling design places its points by the same probabilities:
+     * the gammas' quantiles, slow to invert, through the Monte Carlo alone */
+    static const int kinds[] = { -1, MQ_DESIGN_MC, MQ_DESIGN_LHS, MQ_DESIGN_SOBOL };
+    for (size_t k = 0; k < sizeof kinds / sizeof *kinds; k++) {
+        check_draws("loguniform(1e-10, 1e10)",
+                    (mq_dist){ MQ_DIST_LOGUNIFORM, 1e-10, 1e10, 0, 0, 0 }, kinds[k], 11);
+        check_draws("weibull(0.1, 1)", (mq_dist){ MQ_DIST_WEIBULL, 0.1, 1, 0, 0, 0 }, kinds[k], 12);
+        if (k > 1)
+            continue;
+        check_draws("gamma(1e-3, 1)", (mq_dist){ MQ_DIST_GAMMA, 1e-3, 1, 0, 0, 0 }, kinds[k], 13);
+        check_draws("gamma(1e6, 1)", (mq_dist){ MQ_DIST_GAMMA, 1e6, 1, 0, 0, 0 }, kinds[k], 14);
+    }
     return check_report("test_dist_tails");
 }

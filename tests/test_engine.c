@@ -67,7 +67,7 @@ static mq_model *model_of(counter *c, const char *fingerprint)
 /* An ensemble of n points of `kind` made by the engine, as plan says. */
 static mq_study *run(mq_model *m, int n, mq_plan *plan, mq_engine_report *rep)
 {
-    mq_design d = { n, 2, NULL, NULL };
+    mq_design d = { n, 2, NULL, NULL, NULL };
     mq_study *s = NULL;
     mq_error err;
     if (mq_engine_run(m, space, &d, plan, &s, rep, &err) != MQ_OK) {
@@ -215,7 +215,7 @@ static void test_checkpoint(const char *dir)
     /* another model's checkpoint is refused, naming the difference */
     counter other_c = { 0 };
     mq_model *other = model_of(&other_c, "g\n");
-    mq_design d = { 1500, 2, NULL, NULL };
+    mq_design d = { 1500, 2, NULL, NULL, NULL };
     mq_study *s = NULL;
     mq_error err;
     CHECK(mq_engine_run(other, space, &d, &p, &s, NULL, &err) == MQ_ERR_INVALID && !s,
@@ -366,7 +366,7 @@ static void test_provenance(const char *dir)
     counter c = { 0 };
     mq_model *m = model_of(&c, "f\n");
     double xi[4] = { 0.1, 0.2, -0.3, 0.4 };
-    mq_design given = { 2, 2, xi, NULL };
+    mq_design given = { 2, 2, xi, NULL, NULL };
     mq_plan p = plan_of(MQ_DESIGN_LHS, 1);
     mq_study *s = NULL, *joined = NULL;
     mq_error err;
@@ -400,7 +400,7 @@ static void test_statuses(void)
     mq_study_free(s);
     mq_model_free(m);
 
-    mq_design d = { 10, 3, NULL, NULL };
+    mq_design d = { 10, 3, NULL, NULL, NULL };
     mq_error err;
     mq_model *n = model_of(&c, "f\n");
     CHECK(mq_engine_run(n, space, &d, &p, &s, NULL, &err) == MQ_ERR_INVALID, "dimensions");
@@ -445,7 +445,7 @@ static void test_scenario(void)
         .nchannels = 1, .channels = channels };
     mq_space *sp1 = mq_space_new(1, &mass, NULL, NULL, &err);
     mq_model *m = mq_scenario_model_new(&spec, "extra text\n", &err);
-    mq_design d = { 30, 1, NULL, NULL };
+    mq_design d = { 30, 1, NULL, NULL, NULL };
     mq_study *a = NULL, *b = NULL;
     mq_plan p = plan_of(MQ_DESIGN_LHS, 1);
     mq_engine_report ra, rb;
@@ -497,7 +497,7 @@ static void test_scenario_mission(void)
     mq_space *space1 = mq_space_new(1, &x, NULL, NULL, &err);
     mq_model *m = mq_scenario_model_new(&spec, NULL, &err);
     double xi[] = { 0.8, -1, 0, -0.5 }, speed[] = { 1.3, -0.5, 0.5, 0 };
-    mq_design d = { 4, 1, xi, NULL };
+    mq_design d = { 4, 1, xi, NULL, NULL };
     mq_study *s = NULL;
     mq_plan p = plan_of(MQ_DESIGN_MC, 2);
     CHECK(m && mq_engine_run(m, space1, &d, &p, &s, NULL, &err) == MQ_OK, "%s", err.msg);
@@ -539,7 +539,7 @@ static void test_open_model(void)
     CHECK(e != NULL && c.calls == 1, "open: %d calls", (int)c.calls);
     CHECK(e && mq_engine_shape(e)->nscalars == 2, "the shape");
     double xi[2 * 3] = { 0, 0, 0.5, -0.5, -1, 1 };
-    mq_design d = { 3, 2, xi, NULL };
+    mq_design d = { 3, 2, xi, NULL, NULL };
     mq_study *a = NULL, *b = NULL;
     mq_engine_report rep;
     CHECK(e && mq_engine_points(e, &d, 0, &a, &rep, &err) == MQ_OK && rep.runs == 3,

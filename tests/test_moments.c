@@ -134,13 +134,13 @@ static void studies(void)
     double xi[N];
     for (int i = 0; i < N; i++)
         xi[i] = i * 1e-3;
-    mq_design d = { N, 1, xi, NULL };
+    mq_design d = { N, 1, xi, NULL, NULL };
     mq_study *kept = scalar_study(N, &d, 0), *folded = scalar_study(N, &d, 1);
     fill(kept, 0, N);
     mq_error err;
     for (int lo = 0; lo < N; lo += PIECE) {
         int n = N - lo < PIECE ? N - lo : PIECE;
-        mq_design part = { n, 1, xi + lo, NULL };
+        mq_design part = { n, 1, xi + lo, NULL, NULL };
         mq_study *piece = mq_study_like(folded, &part, 1, &err);
         CHECK(piece && mq_study_keeps_samples(piece), "piece: %s", err.msg);
         fill(piece, lo, n);
@@ -155,11 +155,11 @@ static void studies(void)
     CHECK(same_moments(&a, &b), "kept and folded: mean %.17g and %.17g", a.mean, b.mean);
 
     /* a study of moments that keeps no points: the same moments */
-    mq_design bare = { N, 1, NULL, NULL };
+    mq_design bare = { N, 1, NULL, NULL, NULL };
     mq_study *pointless = scalar_study(N, &bare, 1);
     for (int lo = 0; pointless && lo < N; lo += PIECE) {
         int n = N - lo < PIECE ? N - lo : PIECE;
-        mq_design part = { n, 1, xi + lo, NULL };
+        mq_design part = { n, 1, xi + lo, NULL, NULL };
         mq_study *piece = mq_study_like(pointless, &part, 1, &err);
         fill(piece, lo, n);
         CHECK(mq_study_fold(pointless, lo, piece, &err) == MQ_OK, "fold: %s", err.msg);
@@ -178,12 +178,12 @@ static void studies(void)
 
     /* refused: a piece of other points, or not of whole blocks */
     mq_study *fresh = scalar_study(N, &d, 1);
-    mq_design shifted = { MQ_MOMENTS_BLOCK, 1, xi + 1, NULL };
+    mq_design shifted = { MQ_MOMENTS_BLOCK, 1, xi + 1, NULL, NULL };
     mq_study *other = mq_study_like(fresh, &shifted, 1, &err);
     CHECK(mq_study_fold(fresh, 0, other, &err) != MQ_OK, "a piece of other points");
     CHECK_CONTAINS(err.msg, "point 1 is not the design's point 1");
     mq_study_free(other);
-    mq_design short_part = { 10, 1, xi, NULL };
+    mq_design short_part = { 10, 1, xi, NULL, NULL };
     other = mq_study_like(fresh, &short_part, 1, &err);
     CHECK(mq_study_fold(fresh, 0, other, &err) != MQ_OK, "a piece of part of a block");
     CHECK_CONTAINS(err.msg, "expected whole blocks of 256");

@@ -114,7 +114,7 @@ static mq_design tensor_grid(const mq_germ *germs, int d, int points)
     for (int k = 0; k < d; k++)
         n *= points;
     mq_design q = { n, d, malloc(sizeof(double) * (size_t)(n * d)),
-                    malloc(sizeof(double) * (size_t)n) };
+                    malloc(sizeof(double) * (size_t)n), NULL };
     for (int i = 0; i < n; i++) {
         int rest = i;
         q.w[i] = 1;
@@ -800,7 +800,7 @@ static void test_refusals(void)
     CHECK(!mq_pce_regression(b, n, xi, 0, Y, NULL, &err), "no outputs");
     CHECK_CONTAINS(err.msg, "outputs: expected at least 1, got 0");
 
-    mq_design sampling = { n, 6, xi, NULL };
+    mq_design sampling = { n, 6, xi, NULL, NULL };
     CHECK(!mq_pce_projection(b, &sampling, 1, Y, &err), "projection without weights");
     CHECK_CONTAINS(err.msg, "without weights");
     mq_design q = tensor_grid(germs, 2, 3);

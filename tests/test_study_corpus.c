@@ -51,7 +51,7 @@ static const mq_component *method(const char *name)
 static void germs_of(const mq_dist *in, int d, const double *R, mq_germ *g)
 {
     double xi[8] = { 0 };
-    mq_design one = { 1, d, xi, NULL };
+    mq_design one = { 1, d, xi, NULL, NULL };
     const char *names[1] = { "f" };
     mq_study_shape shape = { 0, NULL, 0, NULL, NULL, 1, names, NULL, in, NULL, R };
     mq_error err;
@@ -111,7 +111,7 @@ static mq_result *moments_result(void)
     mq_germ g = MQ_GERM_NORMAL;
     const char *names[2] = { "f", "g" };
     mq_study_shape shape = { 0, NULL, 0, NULL, NULL, 2, names, NULL, &in, NULL, NULL };
-    mq_design none = { N, 1, NULL, NULL }, part;
+    mq_design none = { N, 1, NULL, NULL, NULL }, part;
     mq_error err;
     mq_study *s = mq_study_new_moments(&none, &shape, &err);
     CHECK(s != NULL, "%s", err.msg);

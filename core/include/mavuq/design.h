@@ -32,11 +32,16 @@ MQ_API mq_errcode mq_design_lookup(const char *name, mq_design_kind *kind, mq_er
 MQ_API int mq_design_is_quadrature(mq_design_kind kind);
 
 /* n points in d germ dimensions: xi row-major (n x d); w the quadrature
- * weights (summing to 1), NULL for sampling designs. */
+ * weights (summing to 1), NULL for sampling designs; u, for the sampling
+ * designs made here, the probability each coordinate was drawn at (n x d:
+ * xi = the germ's quantile of u), NULL otherwise. An input's value is its
+ * distribution's quantile of u: exact in the tails, where a germ value
+ * near a bound no longer tells the values there apart. */
 typedef struct {
     int n, d;
     double *xi;
     double *w;
+    double *u;
 } mq_design;
 
 /* A sampling design (mc, lhs, halton, sobol) of n points for the d >= 0
