@@ -96,6 +96,14 @@ void mq_design_free(mq_design *design)
     memset(design, 0, sizeof *design);
 }
 
+double *mq_design_take_points(mq_design *design)
+{
+    double *xi = design->xi;
+    design->xi = NULL;
+    mq_design_free(design);
+    return xi;
+}
+
 /* ---- shared checks and allocation ----------------------------------------- */
 
 /* MQ_OK when germs holds d >= min_d valid germs. */

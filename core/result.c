@@ -153,8 +153,7 @@ static const double *default_draws(mq_result *r)
         mq_design des;
         if (germs && mq_design_sample(MQ_DESIGN_MC, germs, mq_space_dim(sp), MQ_SURROGATE_DRAWS,
                                       MQ_SURROGATE_SEED, &des, NULL) == MQ_OK) {
-            r->points = des.xi;
-            free(des.w);
+            r->points = mq_design_take_points(&des);
         }
         free(germs);
     }

@@ -579,11 +579,11 @@ static double *quasi_random(const mq_surrogate *s, int n, int copies)
     int dims = copies * s->d;
     mq_germ *g = mq_space_germs(mq_study_space(s->study), copies);
     mq_design des = { 0, 0, NULL, NULL, NULL };
-    if (g && mq_design_sample(dims <= 100 ? MQ_DESIGN_HALTON : MQ_DESIGN_MC, g, dims, n,
-                              MQ_SURROGATE_SEED, &des, NULL) == MQ_OK)
-        free(des.w);
+    if (g)
+        mq_design_sample(dims <= 100 ? MQ_DESIGN_HALTON : MQ_DESIGN_MC, g, dims, n,
+                         MQ_SURROGATE_SEED, &des, NULL);
     free(g);
-    return des.xi;
+    return mq_design_take_points(&des);
 }
 
 /* The points of the default moments (made once). */

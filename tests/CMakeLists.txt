@@ -312,11 +312,11 @@ set(_test_seconds
   # test                            release  sanitizers
   scenario_paper_fig4_quick         5        44
   lua_uq_scenario                   9        44
+  test_dist_tails                   9        42
   scenario_paper_table2_quick       4        31
   lua_sparse                        5        29
   scenario_seed_calibrated_quick    4        26
   lua_mpi                           7        22
-  test_dist_tails                   4        21
   lua_bootstrap                     36       17
   lua_checkpoint                    17       13
   lua_distributions                 47       12

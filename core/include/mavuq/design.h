@@ -117,6 +117,9 @@ MQ_API mq_errcode mq_sobol_pick_freeze_ci(const double *y, int n, int d, int rep
                                           mq_error *err);
 /* Free the arrays of a design (the struct itself is the caller's). */
 MQ_API void mq_design_free(mq_design *design);
+/* The points of design (xi, for free()), the rest of it freed: design is
+ * left empty. */
+MQ_API double *mq_design_take_points(mq_design *design);
 /* The n-point Gauss rule of germ g's measure: nodes x (ascending) and
  * weights w summing to 1; exact for polynomials of degree 2n - 1. */
 MQ_API mq_errcode mq_gauss_rule(mq_germ g, int n, double *x, double *w, mq_error *err);
