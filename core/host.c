@@ -167,6 +167,7 @@ static const mq_host host = {
     .germ_cdf = mq_germ_cdf,
     .space_values = mq_space_values,
     .parallel_for = mq_parallel_for,
+    .germ_continuous = mq_germ_continuous,
 };
 
 const mq_host *mq_host_services(void)

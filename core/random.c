@@ -357,6 +357,15 @@ int mq_germ_valid(mq_germ g)
     return g == MQ_GERM_NORMAL || g == MQ_GERM_UNIFORM || mq_family_get(g) != NULL;
 }
 
+int mq_germ_continuous(mq_germ g)
+{
+    if (g == MQ_GERM_NORMAL || g == MQ_GERM_UNIFORM)
+        return 1;
+    const mq_family *f = mq_family_get(g);
+    const double *values;
+    return f && mq_family_table(f, &values) == 0;
+}
+
 int mq_germ_degree(mq_germ g)
 {
     const mq_family *f = mq_family_get(g);

@@ -4,8 +4,8 @@
  * to 1e-12 of the raw moment E[X^j] written from the distribution's own
  * formulas (products of Gamma-function ratios, the truncated normal's
  * moment recurrence, sums over an empirical table), its polynomials are
- * orthonormal under that rule, and a germ's quantile and CDF invert each
- * other. Families are shared by equal distributions and freed with their
+ * orthonormal under that rule, a germ's quantile and CDF invert each
+ * other, and only the empirical and tabulated germs hold atoms. Families are shared by equal distributions and freed with their
  * last reference.
  */
 #include <stdlib.h>
@@ -317,12 +317,16 @@ static void check_parametric(const char *name, mq_dist d, const double *m, int m
     check_rules(name, &d, m, most);
     check_orthonormal(name, mq_dist_germ(&d), 12);
     check_quantiles(name, &d);
+    CHECK(mq_germ_continuous(mq_dist_germ(&d)) == 1, "%s: a germ without a density", name);
     mq_dist_release(&d);
 }
 
 int main(void)
 {
     double m[TOP + 1];
+    CHECK(mq_germ_continuous(MQ_GERM_NORMAL) && mq_germ_continuous(MQ_GERM_UNIFORM) &&
+              !mq_germ_continuous((mq_germ)(MQ_GERM_FAMILY + 65535)),
+          "the normal and uniform germs have densities; no germ has none");
     beta_moments(2, 5, 0, 1, m);
     check_parametric("beta(2, 5)", (mq_dist){ MQ_DIST_BETA, 2, 5, 0, 1, 0 }, m, 20);
     beta_moments(0.5, 0.7, 1, 3, m);
@@ -385,11 +389,13 @@ int main(void)
     empirical_moments(data, N, m);
     check_rules("empirical(500 logistic values)", &d, m, 20);
     check_orthonormal("empirical", mq_dist_germ(&d), 12);
+    CHECK(mq_germ_continuous(mq_dist_germ(&d)) == 0, "empirical: its values are atoms");
     mq_dist_release(&d);
     CHECK(mq_dist_tabulated(&d, q, N, &err) == MQ_OK, "%s", err.msg);
     tabulated_moments(q, N, m);
     check_rules("tabulated(exponential, 500)", &d, m, 12);
     check_quantiles("tabulated", &d);
+    CHECK(mq_germ_continuous(mq_dist_germ(&d)) == 0, "tabulated: its ends are atoms");
     mq_dist_release(&d);
 
     /* a family of 5 distinct values has polynomials of degree 4 at most */

@@ -849,9 +849,11 @@ int main(void)
     mq_registry_free(old);
     /* against the header of ABI 5.2, which knew no matmul service; of
      * 5.3, which knew no germ families; of 5.4, the last before the
-     * component's own data and parallel_for */
-    const char *const frozen[] = { QUADRATIC52_PLUGIN, QUADRATIC53_PLUGIN, QUADRATIC54_PLUGIN };
-    for (int minor = 2; minor <= 4; minor++) {
+     * component's own data and parallel_for; of 5.5, the last before
+     * germ_continuous */
+    const char *const frozen[] = { QUADRATIC52_PLUGIN, QUADRATIC53_PLUGIN, QUADRATIC54_PLUGIN,
+                                   QUADRATIC55_PLUGIN };
+    for (int minor = 2; minor <= 5; minor++) {
         old = mq_registry_new(NULL);
         test_example(old, frozen[minor - 2], minor);
         mq_registry_free(old);

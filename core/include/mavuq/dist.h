@@ -94,6 +94,11 @@ MQ_API int mq_germ_degree(mq_germ g);
  * family's standardized quantile; and the germ's CDF at xi. */
 MQ_API double mq_germ_quantile(mq_germ g, double u);
 MQ_API double mq_germ_cdf(mq_germ g, double xi);
+/* Whether germ g has a density (no atom), so that 2 mq_germ_cdf(g, xi) - 1
+ * is uniform on [-1, 1]: 1 for the normal and uniform germs and every
+ * family but the empirical and tabulated ones, 0 for those and for a value
+ * that is no germ. */
+MQ_API int mq_germ_continuous(mq_germ g);
 
 #ifdef __cplusplus
 }

@@ -48,7 +48,7 @@ extern "C" {
 #endif
 
 #define MQ_ABI_MAJOR 5
-#define MQ_ABI_MINOR 5
+#define MQ_ABI_MINOR 6
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -260,7 +260,8 @@ typedef struct {
  * own polynomials (Jacobi, Laguerre, or built from its measure), its germ
  * the standardized variable (x - mean) / std. Such germs go wherever a
  * germ goes (poly, basis_new, basis_new_limited); germ_quantile and germ_cdf
- * sample and rank them. */
+ * sample and rank them, and germ_continuous (minor 6) says whether the CDF
+ * maps one to a uniform variable. */
 typedef enum {
     MQ_GERM_NORMAL = 0,  /* standard normal; orthonormal Hermite He_n / sqrt(n!) */
     MQ_GERM_UNIFORM,     /* uniform on [-1, 1]; orthonormal Legendre sqrt(2n+1) P_n */
@@ -488,6 +489,15 @@ struct mq_host {
      * started within a body runs serially on that body's thread. */
     int (*parallel_for)(int n, int (*body)(void *ctx, int i, char *err, size_t errlen),
                         void *ctx, char *err, size_t errlen);
+
+    /* ---- minor 6: germs with a density ------------------------------------ */
+
+    /* 1 when germ g has a density (no value of a probability of its own),
+     * so that u = 2 germ_cdf(g, xi) - 1 is uniform on [-1, 1]: the normal
+     * and uniform germs and every family but the empirical and tabulated
+     * ones (whose values, or ends, hold atoms); 0 for those and for a
+     * value that is no germ. */
+    int (*germ_continuous)(mq_germ g);
 };
 
 /* ---- plants ------------------------------------------------------------ */
