@@ -293,25 +293,36 @@ double mq_dist_cdf(const mq_dist *d, double x)
     return f ? mq_family_cdf(f, x) : NAN;
 }
 
-mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err)
+/* The error of a value x outside [lo, hi] (lo = hi = NAN: not finite;
+ * hi = NAN: not above lo), x formatted only then. */
+static mq_errcode value_outside(double x, double lo, double hi, mq_error *err)
 {
     char given[32];
     mq_format_number(x, given, sizeof given);
-    if (!isfinite(x))
+    if (isnan(lo))
         return mq_error_set(err, MQ_ERR_INVALID, "expected a finite value, got %s", given);
+    if (isnan(hi))
+        return mq_error_set(err, MQ_ERR_INVALID, "expected a value > %g, got %s", lo, given);
+    return mq_error_set(err, MQ_ERR_INVALID, "expected a value in [%g, %g], got %s", lo, hi,
+                        given);
+}
+
+mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err)
+{
+    if (!isfinite(x))
+        return value_outside(x, NAN, NAN, err);
     switch (d->kind) {
     case MQ_DIST_NORMAL:
         *xi = (x - d->p1) / d->p2;
         return MQ_OK;
     case MQ_DIST_UNIFORM:
         if (x < d->p1 || x > d->p2)
-            return mq_error_set(err, MQ_ERR_INVALID, "expected a value in [%g, %g], got %s",
-                                d->p1, d->p2, given);
+            return value_outside(x, d->p1, d->p2, err);
         *xi = (2 * x - d->p1 - d->p2) / (d->p2 - d->p1);
         return MQ_OK;
     case MQ_DIST_LOGNORMAL:
         if (!(x > 0))
-            return mq_error_set(err, MQ_ERR_INVALID, "expected a value > 0, got %s", given);
+            return value_outside(x, 0, NAN, err);
         *xi = (log(x) - d->p1) / d->p2;
         return MQ_OK;
     default: {
@@ -321,8 +332,7 @@ mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err
             return mq_error_set(err, MQ_ERR_INVALID, "expected a prepared distribution");
         mq_family_support(f, &lo, &hi);
         if (x < lo || x > hi)
-            return mq_error_set(err, MQ_ERR_INVALID, "expected a value in [%g, %g], got %s", lo,
-                                hi, given);
+            return value_outside(x, lo, hi, err);
         *xi = (x - mq_family_mean(f)) / mq_family_std(f);
         return MQ_OK;
     }

@@ -32,10 +32,15 @@
  * is the same is that constant exactly. series = "times" fits every time
  * by itself; scalars (metrics) are always fitted by themselves.
  *
- * Transform (transform = "uniform"): every normal germ xi enters the basis
- * as u = erf(xi / sqrt 2), uniform on [-1, 1], through Legendre
+ * Transform (transform = "uniform"): every germ xi with a density enters
+ * the basis as u = 2 F(xi) - 1, F its own CDF (erf(xi / sqrt 2) for a
+ * normal one), uniform on [-1, 1] under xi's law, through Legendre
  * polynomials: bounded where no sample is, where Hermite polynomials of
- * high degree swing.
+ * high degree swing, and orthonormal under the inputs' own measure, so
+ * that the moments and Sobol indices from the coefficients stay exact.
+ * A uniform germ is its own u; an empirical or tabulated one, whose
+ * values (or ends) are atoms that no CDF spreads uniformly, keeps its own
+ * polynomials, bounded already.
  *
  * The series and the scalars are fitted as tasks on the host's worker
  * threads (parallel_for), each writing only its own group.
@@ -64,8 +69,8 @@ const mq_param sparse_options[SP_OPTIONS] = {
     { "compression", MQ_NUMBER, 1, 1e-8, NULL, 0, 0, 1, MQ_MAX_OPEN, "", NULL,
       "share of a channel's variance the modes left out may hold (0: keep every mode)" },
     { "transform", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "none|uniform",
-      "polynomials of each input's own germ (none), or of normal germs mapped to uniform ones "
-      "by u = erf(xi / sqrt 2) (uniform)" },
+      "polynomials of each input's own germ (none), or Legendre polynomials of u = 2 F(xi) - 1, "
+      "each germ with a density mapped to a uniform one by its CDF F (uniform)" },
 };
 
 /* Outputs first .. first + count - 1 on one set of terms. */
@@ -82,8 +87,8 @@ typedef struct {
 typedef struct {
     const mq_host *host;
     mq_basis *basis;  /* the candidates */
-    mq_germ *germs;   /* d: the inputs' germs */
-    int transform;    /* normal germs mapped to uniform ones before the basis */
+    mq_germ *germs;   /* 2 d: the inputs' germs, then the basis's */
+    int transform;    /* germs with a density mapped to uniform ones before the basis */
     int d, nout, P, ngroups;
     group *groups;
     int *group_of;    /* nout */
@@ -132,13 +137,66 @@ static void sparse_destroy(void *self)
     free(s);
 }
 
+/* Whether input k enters the basis mapped: a germ other than the uniform
+ * one whose basis germ is uniform. */
+static int mapped(const sparse *s, int k)
+{
+    return s->germs[s->d + k] == MQ_GERM_UNIFORM && s->germs[k] != MQ_GERM_UNIFORM;
+}
+
 /* The basis's variables at germ point xi into u (d values): xi itself, or
- * with transform its normal germs mapped to [-1, 1] by erf(xi / sqrt 2),
- * uniform when xi is standard normal. */
+ * for a mapped germ 2 F(xi) - 1, uniform on [-1, 1] under xi's law (the
+ * normal's in closed form, erf(xi / sqrt 2)). */
 static void basis_point(const sparse *s, const double *xi, double *u)
 {
+    for (int k = 0; k < s->d; k++) {
+        mq_germ g = s->germs[k];
+        u[k] = !mapped(s, k)          ? xi[k]
+               : g == MQ_GERM_NORMAL ? erf(xi[k] / sqrt(2.0))
+                                     : 2 * s->host->germ_cdf(g, xi[k]) - 1;
+    }
+}
+
+/* The germ of the basis for an input of germ g: g itself, or with
+ * transform the uniform germ when g has a density (a host before
+ * germ_continuous maps the normal germ alone). */
+static mq_germ basis_germ(const mq_host *host, int transform, mq_germ g)
+{
+    if (!transform || g == MQ_GERM_UNIFORM)
+        return g;
+    if (g == MQ_GERM_NORMAL)
+        return MQ_GERM_UNIFORM;
+    int density = MQ_HAS(mq_host, host, germ_continuous) && host->germ_continuous(g);
+    return density ? MQ_GERM_UNIFORM : g;
+}
+
+/* The germs of s (d set, transform read) for inputs of the given germs:
+ * theirs, then the basis's. 0, or -1 when out of memory. */
+static int set_germs(sparse *s, const mq_germ *germs)
+{
+    s->germs = malloc(sizeof(mq_germ) * (size_t)(2 * s->d));
+    if (!s->germs)
+        return -1;
+    for (int k = 0; k < s->d; k++) {
+        s->germs[k] = germs[k];
+        s->germs[s->d + k] = basis_germ(s->host, s->transform, germs[k]);
+    }
+    return 0;
+}
+
+/* The names of the saved transforms (saved_transform). */
+static const char *const transform_names[3] = { "none", "uniform (normal germs)",
+                                                "uniform (every germ with a density)" };
+
+/* The transform as saved: 0 none, 1 the normal germs alone mapped (as
+ * every saved surrogate before the others were), 2 a germ of a family
+ * mapped too. */
+static int saved_transform(const sparse *s)
+{
+    int families = 0;
     for (int k = 0; k < s->d; k++)
-        u[k] = s->transform && s->germs[k] == MQ_GERM_NORMAL ? erf(xi[k] / sqrt(2.0)) : xi[k];
+        families |= mapped(s, k) && s->germs[k] != MQ_GERM_NORMAL;
+    return !s->transform ? 0 : families ? 2 : 1;
 }
 
 /* Every candidate at germ point xi into psi; u holds d values of room. */
@@ -625,15 +683,10 @@ static void *sparse_fit(const mq_component *component, const mq_value *options,
     s->d = d;
     s->nout = data->nout;
     s->transform = options[SP_TRANSFORM].v[0] == 1;
-    s->germs = malloc(sizeof(mq_germ) * (size_t)(2 * d));
     double *A = NULL;
-    if (!s->germs) {
+    if (set_germs(s, data->germs) != 0) {
         host->error(err, errlen, "out of memory");
         goto fail;
-    }
-    for (int k = 0; k < d; k++) { /* the inputs' germs, then the basis's */
-        s->germs[k] = data->germs[k];
-        s->germs[d + k] = s->transform ? MQ_GERM_UNIFORM : data->germs[k];
     }
     s->basis = candidates(host, s->germs + d, d, f.max_order, "max_order", options, err,
                           errlen);
@@ -680,8 +733,8 @@ fail:
 static const char save_tag[16] = "mavuq-sparse 1\n";
 
 /* The doubles of s's bytes after the tag, into v when not NULL; returns
- * how many. Layout: d, nout, P, ngroups, transform; the nout leave-one-out
- * errors; per group: first, count, modes, degree, nterms, the nterms
+ * how many. Layout: d, nout, P, ngroups, transform (saved_transform); the
+ * nout leave-one-out errors; per group: first, count, modes, degree, nterms, the nterms
  * columns, the count x nterms coefficients. */
 static size_t save_values(const sparse *s, double *v)
 {
@@ -691,7 +744,7 @@ static size_t save_values(const sparse *s, double *v)
     PUT(s->nout);
     PUT(s->P);
     PUT(s->ngroups);
-    PUT(s->transform);
+    PUT(saved_transform(s));
     for (int k = 0; k < s->nout; k++)
         PUT(s->loo[k]);
     for (int g = 0; g < s->ngroups; g++) {
@@ -807,32 +860,31 @@ static void *sparse_load(const mq_component *component, const mq_value *options,
     memcpy(v, (const char *)buf + head, sizeof(double) * count);
     reader r = { v, 0, count, 0 };
     int d = read_int(&r, 1, 1e6), nout = read_int(&r, 1, 1e9), P = read_int(&r, 1, 1e9);
-    int ngroups = read_int(&r, 1, 1e9), transform = read_int(&r, 0, 1);
+    int ngroups = read_int(&r, 1, 1e9), transform = read_int(&r, 0, 2);
     s->host = host;
-    s->d = d;
+    s->d = data->d;
     s->nout = nout;
-    s->transform = transform;
-    int want_transform = options[SP_TRANSFORM].v[0] == 1;
+    s->transform = options[SP_TRANSFORM].v[0] == 1;
+    if (set_germs(s, data->germs) != 0) {
+        host->error(err, errlen, "out of memory");
+        goto fail;
+    }
+    int want_transform = saved_transform(s);
     if (r.bad || d != data->d || nout != data->nout || transform != want_transform) {
         host->error(err, errlen, "bytes: expected a sparse PCE of %d outputs in %d inputs with "
                     "transform %s, got %d outputs in %d inputs with transform %s", data->nout,
-                    data->d, want_transform ? "uniform" : "none", nout, d,
-                    transform ? "uniform" : "none");
+                    data->d, transform_names[want_transform], nout, d,
+                    transform_names[transform]);
         goto fail;
     }
-    s->germs = malloc(sizeof(mq_germ) * (size_t)(2 * d));
     s->groups = calloc((size_t)ngroups, sizeof(group));
     s->group_of = malloc(sizeof(int) * (size_t)nout);
     s->loo = malloc(sizeof(double) * (size_t)nout);
-    if (!s->germs || !s->groups || !s->group_of || !s->loo) {
+    if (!s->groups || !s->group_of || !s->loo) {
         host->error(err, errlen, "out of memory");
         goto fail;
     }
     s->ngroups = ngroups;
-    for (int k = 0; k < d; k++) {
-        s->germs[k] = data->germs[k];
-        s->germs[d + k] = transform ? MQ_GERM_UNIFORM : data->germs[k];
-    }
     s->basis = candidates(host, s->germs + d, d, (int)options[SP_MAX_ORDER].v[0], "max_order",
                           options, err, errlen);
     if (!s->basis)
