@@ -734,8 +734,8 @@ static const char save_tag[16] = "mavuq-sparse 1\n";
 
 /* The doubles of s's bytes after the tag, into v when not NULL; returns
  * how many. Layout: d, nout, P, ngroups, transform (saved_transform); the
- * nout leave-one-out errors; per group: first, count, modes, degree, nterms, the nterms
- * columns, the count x nterms coefficients. */
+ * nout leave-one-out errors; per group: first, count, modes, degree,
+ * nterms, the nterms columns, the count x nterms coefficients. */
 static size_t save_values(const sparse *s, double *v)
 {
     size_t at = 0;

@@ -74,6 +74,18 @@ for _, method in ipairs { "lars", "omp" } do
   assert(u:terms("y")[2] and #u:terms("y")[2] == 2, "terms in two inputs")
 end
 
+-- a beta input through its own CDF: y = 10 b + 0.5 n, b beta(2, 5) on [0, 0.2]:
+-- Var b = 0.04 alpha beta / ((alpha + beta)^2 (alpha + beta + 1)), S_b = 100 Var b / Var y
+-- (test_transform checks every distribution; this is the shell's view of it)
+local var_b = 100 * 0.04 * 10 / (49 * 8)
+for _, method in ipairs { "lars", "omp", "ols" } do
+  local r = uq.pce(function(b, n) return 10 * b + 0.5 * n end,
+                   { uq.beta(2, 5, 0, 0.2, "b"), uq.normal(0, 1, "n") },
+                   { method = method, samples = 200, transform = "uniform" })
+  check.near(r:var("y"), var_b + 0.25, 0.02 * (var_b + 0.25), method .. " beta: variance")
+  check.near(r:sobol("y").first.b, var_b / (var_b + 0.25), 0.01, method .. " beta: S_b")
+end
+
 -- a closed-loop output: the RMSE of r_x under a gust of random amplitude and frequency
 local Q = uq.plant.quadrotor
 local s = uq.scenario { plant = Q {}, controller = uq.controller.pid {},
