@@ -322,6 +322,7 @@ set(_test_seconds
   lua_bootstrap                     36       17
   lua_checkpoint                    17       13
   lua_distributions                 47       12
+  test_transform                    2        12
   test_dryden                       6        11
   man_examples                      2        11
   scenario_turbulence_quick         2        10
