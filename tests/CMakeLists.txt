@@ -25,11 +25,11 @@ target_include_directories(test_plugin_abi50 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(test_plugin_abi50 PRIVATE mavuq_flags)
 # The example surrogate of plugins/examples, built here for the C test, and
 # against the frozen header of each earlier minor with surrogates (5.1 to
-# 5.4): a later minor must load them all.
+# 5.5): a later minor must load them all.
 add_library(test_plugin_quadratic MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
 target_include_directories(test_plugin_quadratic PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(test_plugin_quadratic PRIVATE mavuq_flags ${MATH_LIBRARY})
-foreach(minor 1 2 3 4)
+foreach(minor 1 2 3 4 5)
   add_library(test_plugin_quadratic5${minor} MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
   target_include_directories(test_plugin_quadratic5${minor} PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.${minor})
@@ -63,6 +63,7 @@ mavuq_c_test(test_sparse)
 mavuq_c_test(test_writes)
 mavuq_c_test(test_quantiles)
 mavuq_c_test(test_families)
+mavuq_c_test(test_transform)
 mavuq_c_test(test_dist_tails)
 mavuq_c_test(test_copula)
 mavuq_c_test(test_space_builder)
@@ -83,7 +84,8 @@ target_compile_definitions(test_surrogate PRIVATE
   QUADRATIC51_PLUGIN="$<TARGET_FILE:test_plugin_quadratic51>"
   QUADRATIC52_PLUGIN="$<TARGET_FILE:test_plugin_quadratic52>"
   QUADRATIC53_PLUGIN="$<TARGET_FILE:test_plugin_quadratic53>"
-  QUADRATIC54_PLUGIN="$<TARGET_FILE:test_plugin_quadratic54>")
+  QUADRATIC54_PLUGIN="$<TARGET_FILE:test_plugin_quadratic54>"
+  QUADRATIC55_PLUGIN="$<TARGET_FILE:test_plugin_quadratic55>")
 target_compile_definitions(test_failures PRIVATE
   FAULTY_PLUGIN="$<TARGET_FILE:test_plugin_faulty>")
 target_compile_definitions(test_loader PRIVATE
@@ -320,6 +322,7 @@ set(_test_seconds
   lua_bootstrap                     36       17
   lua_checkpoint                    17       13
   lua_distributions                 47       12
+  test_transform                    2        12
   test_dryden                       6        11
   man_examples                      2        11
   scenario_turbulence_quick         2        10
