@@ -13,10 +13,16 @@
  *
  * The covariance of the fit is s^2 (J'J)^-1 at the solution, s^2 = 2 cost /
  * (m - d) the residuals' variance (for m > d): the Gauss-Newton
- * approximation, exact for a model linear in x.
+ * approximation, exact for a model linear in x. A caution goes with a fit
+ * whose s^2 is far above 1 or whose parameters are not identifiable apart.
+ *
+ * Every point evaluated is clamped into the box first, so that a step
+ * that lands past a bound by rounding is evaluated on it.
  */
 #include <float.h>
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -28,23 +34,59 @@
 typedef struct {
     int d, m;
     const double *lo, *hi;
+    const char *const *names; /* NULL: x1, x2, ... */
     mq_residual_fn f;
     void *ctx;
     int evaluations, max_evaluations;
     mq_error *err;
 } problem;
 
-/* Residuals at n points; MQ_OK, or the callback's error (interrupt: 1). */
-static int evaluate(problem *p, int n, const double *x, double *r)
+/* The name of parameter j (buf holds a made-up one). */
+static const char *name_of(const problem *p, int j, char buf[16])
 {
+    if (p->names && p->names[j])
+        return p->names[j];
+    snprintf(buf, 16, "x%d", j + 1);
+    return buf;
+}
+
+/* The point x as "a = 1, b = 2" into buf (cut short with "..."). */
+static const char *describe(const problem *p, const double *x, char *buf, size_t len)
+{
+    size_t at = 0;
+    buf[0] = '\0';
+    for (int j = 0; j < p->d && at < len; j++) {
+        char own[16];
+        at += (size_t)snprintf(buf + at, len - at, "%s%s = %.17g", j ? ", " : "",
+                               name_of(p, j, own), x[j]);
+    }
+    if (at >= len && len > 4)
+        memcpy(buf + len - 4, "...", 4);
+    return buf;
+}
+
+static void clamp(const problem *p, double *x)
+{
+    for (int j = 0; j < p->d; j++)
+        x[j] = fmin(p->hi[j], fmax(p->lo[j], x[j]));
+}
+
+/* Residuals at n points, each clamped into the box first; MQ_OK, or the
+ * callback's error (interrupt: 1), or -1 for a residual not finite. */
+static int evaluate(problem *p, int n, double *x, double *r)
+{
+    for (int k = 0; k < n; k++)
+        clamp(p, x + (size_t)k * (size_t)p->d);
     int rc = p->f(p->ctx, n, x, r, p->err);
     if (rc != 0) /* stopped or failed: the batch does not count */
         return rc;
     p->evaluations += n;
     for (size_t i = 0; i < (size_t)n * (size_t)p->m; i++)
         if (!isfinite(r[i])) {
-            mq_error_set(p->err, MQ_ERR_MODEL, "residual %zu at evaluation %d: expected a finite "
-                         "number, got %g", i % (size_t)p->m + 1, p->evaluations, r[i]);
+            char at[256];
+            mq_error_set(p->err, MQ_ERR_MODEL, "residual %zu at %s: expected a finite number, "
+                         "got %g", i % (size_t)p->m + 1,
+                         describe(p, x + i / (size_t)p->m * (size_t)p->d, at, sizeof at), r[i]);
             return -1;
         }
     return 0;
@@ -58,20 +100,17 @@ static double half_square(const double *r, int m)
     return s / 2;
 }
 
-static void clamp(const problem *p, double *x)
-{
-    for (int j = 0; j < p->d; j++)
-        x[j] = fmin(p->hi[j], fmax(p->lo[j], x[j]));
-}
-
 /* The forward-difference Jacobian J (m x d, column-major) at x with
- * residuals r: one batch of d points, each stepping inward at a bound. */
+ * residuals r: one batch of d points, each stepping inward at a bound (a
+ * step at most half the box's width); -1 with an error naming the
+ * parameter whose derivatives are not finite (their squares overflow). */
 static int jacobian(problem *p, const double *x, const double *r, double *J, double *pts,
                     double *rs)
 {
     int d = p->d, m = p->m;
     for (int j = 0; j < d; j++) {
-        double step = sqrt(DBL_EPSILON) * fmax(fabs(x[j]), 1e-3 * (p->hi[j] - p->lo[j]));
+        double width = p->hi[j] - p->lo[j];
+        double step = fmin(sqrt(DBL_EPSILON) * fmax(fabs(x[j]), 1e-3 * width), width / 2);
         memcpy(pts + (size_t)j * (size_t)d, x, sizeof(double) * (size_t)d);
         pts[(size_t)j * (size_t)d + (size_t)j] += x[j] + step <= p->hi[j] ? step : -step;
     }
@@ -79,9 +118,20 @@ static int jacobian(problem *p, const double *x, const double *r, double *J, dou
     if (rc != 0)
         return rc;
     for (int j = 0; j < d; j++) {
-        double hj = pts[(size_t)j * (size_t)d + (size_t)j] - x[j]; /* the step as taken */
-        for (int i = 0; i < m; i++)
-            J[(size_t)j * (size_t)m + (size_t)i] = (rs[(size_t)j * (size_t)m + (size_t)i] - r[i]) / hj;
+        double hj = pts[(size_t)j * (size_t)d + (size_t)j] - x[j], square = 0; /* the step as taken */
+        for (int i = 0; i < m; i++) {
+            double e = (rs[(size_t)j * (size_t)m + (size_t)i] - r[i]) / hj;
+            J[(size_t)j * (size_t)m + (size_t)i] = e;
+            square += e * e;
+        }
+        if (!isfinite(square)) {
+            char own[16], at[256];
+            mq_error_set(p->err, MQ_ERR_MODEL, "the derivatives of the residuals by %s at %s: "
+                         "expected finite numbers, got a sum of squares of %g: scale the "
+                         "residuals down (weights)", name_of(p, j, own),
+                         describe(p, x, at, sizeof at), square);
+            return -1;
+        }
     }
     return 0;
 }
@@ -104,17 +154,16 @@ static void normal_equations(int m, int d, const double *J, const double *r, dou
     }
 }
 
-/* cov = s^2 (J'J)^-1; NAN entries when J'J is singular or m <= d. */
-static void covariance(int m, int d, const double *J, double cost, double *cov)
+/* inverse = (J'J)^-1; NAN entries when J'J is singular or m <= d. */
+static void inverse_normal(int m, int d, const double *J, double *inverse)
 {
-    normal_equations(m, d, J, NULL, cov, NULL);
-    int ok = m > d && LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', d, cov, d) == 0 &&
-             LAPACKE_dpotri(LAPACK_COL_MAJOR, 'L', d, cov, d) == 0;
-    double s2 = m > d ? 2 * cost / (m - d) : NAN;
+    normal_equations(m, d, J, NULL, inverse, NULL);
+    int ok = m > d && LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', d, inverse, d) == 0 &&
+             LAPACKE_dpotri(LAPACK_COL_MAJOR, 'L', d, inverse, d) == 0;
     for (int a = 0; a < d; a++)
         for (int b = 0; b <= a; b++) {
-            double v = ok ? s2 * cov[(size_t)b * (size_t)d + (size_t)a] : NAN;
-            cov[(size_t)a * (size_t)d + (size_t)b] = cov[(size_t)b * (size_t)d + (size_t)a] = v;
+            double v = ok ? inverse[(size_t)b * (size_t)d + (size_t)a] : NAN;
+            inverse[(size_t)a * (size_t)d + (size_t)b] = inverse[(size_t)b * (size_t)d + (size_t)a] = v;
         }
 }
 
@@ -156,7 +205,6 @@ static int levenberg_marquardt(problem *p, double tol, double *x, double *r, dou
             }
             for (int a = 0; a < d; a++)
                 trial[a] = x[a] + step[a];
-            clamp(p, trial);
             if ((rc = evaluate(p, 1, trial, rt)) != 0)
                 break;
             double c = half_square(rt, m);
@@ -262,7 +310,6 @@ static int nelder_mead(problem *p, double tol, double *x, double *r, int *iterat
                 c[j] += v[(size_t)k * (size_t)d + (size_t)j] / (n - 1);
             t1[j] = c[j] + (c[j] - worst[j]); /* reflection */
         }
-        clamp(p, t1);
         if ((rc = evaluate(p, 1, t1, r1)) != 0)
             break;
         double f1 = half_square(r1, m), fnew = f1;
@@ -270,7 +317,6 @@ static int nelder_mead(problem *p, double tol, double *x, double *r, int *iterat
         if (f1 < fv[0]) { /* expansion */
             for (int j = 0; j < d; j++)
                 t2[j] = c[j] + 2 * (c[j] - worst[j]);
-            clamp(p, t2);
             if ((rc = evaluate(p, 1, t2, r2)) != 0)
                 break;
             double f2 = half_square(r2, m);
@@ -324,7 +370,92 @@ static int nelder_mead(problem *p, double tol, double *x, double *r, int *iterat
 
 void mq_calibrate_defaults(mq_calibrate_settings *s)
 {
-    *s = (mq_calibrate_settings){ MQ_CALIBRATE_LM, 0, 1e-10 };
+    *s = (mq_calibrate_settings){ MQ_CALIBRATE_LM, 0, 1e-10, NULL };
+}
+
+/* Each parameter's place in the box (-1 on its lower bound, 1 on its
+ * upper, 0 inside); a converged fit with one on a bound is at_bound. */
+static void find_bounds(const problem *p, mq_calibration *out)
+{
+    int any = 0;
+    for (int j = 0; j < p->d; j++) {
+        out->bound[j] = out->x[j] <= p->lo[j] ? -1 : out->x[j] >= p->hi[j] ? 1 : 0;
+        any |= out->bound[j] != 0;
+    }
+    if (any && out->status == MQ_CALIBRATE_CONVERGED)
+        out->status = MQ_CALIBRATE_AT_BOUND;
+}
+
+/* Append a sentence of the caution ("; " between them), cut short. */
+static void add_caution(mq_calibration *out, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+static void add_caution(mq_calibration *out, const char *fmt, ...)
+{
+    size_t at = strlen(out->caution), room = sizeof out->caution;
+    if (at + 4 >= room)
+        return;
+    if (at > 0)
+        at += (size_t)snprintf(out->caution + at, room - at, "; ");
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(out->caution + at, room - at, fmt, ap);
+    va_end(ap);
+    if (n > 0 && at + (size_t)n >= room)
+        memcpy(out->caution + room - 4, "...", 4);
+}
+
+/* The caution of a fit (out->caution; "" for none) of Jacobian J and
+ * (J'J)^-1 `inverse`: no covariance for m <= d, a singular J'J (the
+ * parameters the residuals do not depend on named), s2 far above 1 (above
+ * 4 and the 0.999 quantile of chi^2(m - d) / (m - d), by Wilson and
+ * Hilferty's cube), a standard error above the width of the parameter's
+ * bounds, and each pair of parameters whose correlation is within 1e-3 of
+ * +-1. */
+static void caution(const problem *p, const double *J, const double *inverse,
+                    mq_calibration *out)
+{
+    int d = p->d, m = p->m;
+    char a[16], b[16];
+    if (m <= d) {
+        add_caution(out, "no covariance: %d residual%s for %d parameters (the fit is not "
+                    "determined by them)", m, m == 1 ? "" : "s", d);
+        return;
+    }
+    if (isnan(inverse[0])) {
+        add_caution(out, "J'J is singular: the parameters are not identifiable from these "
+                    "residuals");
+        for (int j = 0; j < d; j++) {
+            double square = 0;
+            for (int i = 0; i < m; i++)
+                square += J[(size_t)j * (size_t)m + (size_t)i] * J[(size_t)j * (size_t)m + (size_t)i];
+            if (square == 0)
+                add_caution(out, "the residuals do not depend on %s", name_of(p, j, a));
+        }
+        return;
+    }
+    double nu = m - d, z = 3.090232306167813; /* the normal's 0.999 quantile */
+    double cube = 1 - 2 / (9 * nu) + z * sqrt(2 / (9 * nu));
+    if (out->s2 > fmax(4, cube * cube * cube))
+        add_caution(out, "s^2 = %.3g: the residuals are %.2g times the noise the weights assume "
+                    "(1/weight): the model misfits the targets, or the weights are too large",
+                    out->s2, sqrt(out->s2));
+    for (int j = 0; j < d; j++) {
+        double se = sqrt(out->s2 * inverse[(size_t)j * (size_t)d + (size_t)j]);
+        if (se > p->hi[j] - p->lo[j])
+            add_caution(out, "%s: its standard error, %.2g, exceeds the width of its bounds, "
+                        "%.2g: the targets hardly determine it", name_of(p, j, a), se,
+                        p->hi[j] - p->lo[j]);
+    }
+    for (int j = 0; j < d; j++)
+        for (int k = j + 1; k < d; k++) {
+            double rho = inverse[(size_t)j * (size_t)d + (size_t)k] /
+                         sqrt(inverse[(size_t)j * (size_t)d + (size_t)j] *
+                              inverse[(size_t)k * (size_t)d + (size_t)k]);
+            if (fabs(rho) > 1 - 1e-3)
+                add_caution(out, "%s and %s are not identifiable apart (correlation %.12g): "
+                            "the residuals fix a combination of them", name_of(p, j, a),
+                            name_of(p, k, b), rho);
+        }
 }
 
 mq_errcode mq_calibrate(int d, int m, const double *lo, const double *hi, const double *x0,
@@ -336,29 +467,44 @@ mq_errcode mq_calibrate(int d, int m, const double *lo, const double *hi, const 
         return mq_error_set(err, MQ_ERR_INVALID, "parameters: expected 1 to 64, got %d", d);
     if (m < 1)
         return mq_error_set(err, MQ_ERR_INVALID, "targets: expected at least one, got none");
+    problem p = { d, m, lo, hi, set->names, f, ctx, 0,
+                  set->max_evaluations > 0 ? set->max_evaluations : 100 * (d + 1), err };
     for (int j = 0; j < d; j++)
         if (!(lo[j] < hi[j]) || !isfinite(lo[j]) || !isfinite(hi[j]) ||
-            !(x0[j] >= lo[j] && x0[j] <= hi[j]))
-            return mq_error_set(err, MQ_ERR_INVALID, "parameter %d: expected finite bounds lo < "
-                                "hi with the start between them, got [%g, %g] and %g", j + 1,
-                                lo[j], hi[j], x0[j]);
+            !(x0[j] >= lo[j] && x0[j] <= hi[j])) {
+            char own[16];
+            return mq_error_set(err, MQ_ERR_INVALID, "%s: expected finite bounds lo < hi with "
+                                "the start between them, got [%g, %g] and %g",
+                                name_of(&p, j, own), lo[j], hi[j], x0[j]);
+        }
     if (set->max_evaluations < 0 || !(set->tolerance > 0 && set->tolerance < 1))
         return mq_error_set(err, MQ_ERR_INVALID, "settings: expected max_evaluations >= 0 and a "
                             "tolerance in (0, 1), got %d and %g", set->max_evaluations,
                             set->tolerance);
-    problem p = { d, m, lo, hi, f, ctx, 0,
-                  set->max_evaluations > 0 ? set->max_evaluations : 100 * (d + 1), err };
     out->x = malloc(sizeof(double) * (size_t)d);
     out->r = malloc(sizeof(double) * (size_t)m);
     out->cov = malloc(sizeof(double) * (size_t)d * (size_t)d);
+    out->bound = malloc(sizeof(int) * (size_t)d);
     double *J = malloc(sizeof(double) * (size_t)m * (size_t)d);
-    if (!out->x || !out->r || !out->cov || !J) {
+    if (!out->x || !out->r || !out->cov || !out->bound || !J) {
         free(J);
         mq_calibration_free(out);
         return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %d residuals", m);
     }
     memcpy(out->x, x0, sizeof(double) * (size_t)d);
     int rc = evaluate(&p, 1, out->x, out->r);
+    if (rc == 0 && !isfinite(half_square(out->r, m))) {
+        int big = 0;
+        for (int i = 1; i < m; i++)
+            if (fabs(out->r[i]) > fabs(out->r[big]))
+                big = i;
+        char at[256];
+        mq_error_set(err, MQ_ERR_MODEL, "the cost at the start (%s): expected a finite number, "
+                     "got %g: the squares of residuals as large as %g (residual %d) overflow; "
+                     "scale them down (weights)", describe(&p, out->x, at, sizeof at),
+                     half_square(out->r, m), out->r[big], big + 1);
+        rc = -1;
+    }
     if (rc == 0 && set->method == MQ_CALIBRATE_NELDER_MEAD) {
         rc = nelder_mead(&p, set->tolerance, out->x, out->r, &out->iterations, &out->status);
         double *pts = malloc(sizeof(double) * (size_t)d * (size_t)d);
@@ -382,11 +528,17 @@ mq_errcode mq_calibrate(int d, int m, const double *lo, const double *hi, const 
         return err->code ? err->code : MQ_ERR_MODEL;
     }
     out->cost = half_square(out->r, m);
-    if (out->status == MQ_CALIBRATE_INTERRUPTED)
+    out->s2 = m > d ? 2 * out->cost / (m - d) : NAN;
+    find_bounds(&p, out);
+    if (out->status == MQ_CALIBRATE_INTERRUPTED) {
         for (size_t i = 0; i < (size_t)d * (size_t)d; i++)
             out->cov[i] = NAN;
-    else
-        covariance(m, d, J, out->cost, out->cov);
+    } else {
+        inverse_normal(m, d, J, out->cov);
+        caution(&p, J, out->cov, out);
+        for (size_t i = 0; i < (size_t)d * (size_t)d; i++)
+            out->cov[i] *= out->s2; /* s2 (J'J)^-1 */
+    }
     free(J);
     return MQ_OK;
 }
@@ -396,5 +548,7 @@ void mq_calibration_free(mq_calibration *c)
     free(c->x);
     free(c->r);
     free(c->cov);
+    free(c->bound);
     c->x = c->r = c->cov = NULL;
+    c->bound = NULL;
 }

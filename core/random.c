@@ -329,6 +329,24 @@ mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err
     }
 }
 
+void mq_dist_support(const mq_dist *d, double *lo, double *hi)
+{
+    *lo = -INFINITY;
+    *hi = INFINITY;
+    if (d->kind == MQ_DIST_UNIFORM) {
+        *lo = d->p1;
+        *hi = d->p2;
+    } else if (d->kind == MQ_DIST_LOGNORMAL) {
+        *lo = 0;
+    } else if (has_family(d)) {
+        const mq_family *f = mq_family_get(d->germ);
+        if (f)
+            mq_family_support(f, lo, hi);
+        else
+            *lo = *hi = NAN;
+    }
+}
+
 /* ---- germ quantiles ----------------------------------------------------- */
 
 double mq_germ_quantile(mq_germ g, double u)

@@ -10,7 +10,8 @@
  * them. The settings are the spec's for every sample: the duration made
  * from the nominal mission gives every sample the same output times. Its
  * fingerprint is the text of the loop's components, their parameters, the
- * mission's, the settings, the bindings and the recorded channels.
+ * mission's, the settings, the bindings, the recorded channels and which
+ * plant the controller is designed for.
  */
 #include <stdarg.h>
 #include <stdio.h>
@@ -141,6 +142,8 @@ static char *spec_fingerprint(const mq_ensemble_spec *spec, const char *extra)
     for (int c = 0; spec->channels && c < spec->nchannels; c++)
         add(&t, " %s", spec->channels[c]);
     add(&t, spec->channels ? "\n" : " all\n");
+    if (spec->design_per_sample)
+        add(&t, "the controller designed for each sample's plant\n");
     add(&t, "%s", extra ? extra : "");
     if (t.failed) {
         free(t.s);
@@ -193,7 +196,9 @@ static mq_errcode resolve_mission(const scenario *sc, worker *w, mq_loop *loop, 
 static mq_loop worker_loop(const scenario *sc, const worker *w, uint64_t stream)
 {
     mq_loop loop = sc->spec->loop;
-    if (!loop.nominal_plant_params) /* the controller is designed for the nominal plant */
+    if (sc->spec->design_per_sample) /* the controller is designed for the sample's plant */
+        loop.nominal_plant_params = NULL;
+    else if (!loop.nominal_plant_params) /* or for the nominal one */
         loop.nominal_plant_params = loop.plant_params;
     loop.plant_params = w->part[MQ_PART_PLANT];
     loop.controller_params = w->part[MQ_PART_CONTROLLER];

@@ -16,7 +16,11 @@
  * number, or a series' values at times t. Each residual is weight (model -
  * target); every Jacobian's points run as one ensemble, in parallel.
  * Models that draw their own noise see another stream at each point:
- * calibrate deterministic ones.
+ * calibrate deterministic ones. A scenario's controller is designed on
+ * each candidate's vehicle (design = "nominal": on the scenario's nominal
+ * one, as in an ensemble). A fit that should not be trusted as it stands
+ * (s^2 far above 1, parameters not identifiable apart) carries a caution,
+ * printed once.
  */
 #include <limits.h>
 #include <math.h>
@@ -54,15 +58,23 @@ typedef struct {
     uint64_t seed;
 } model_call;
 
-/* The bounds of a distribution: its support where finite, else its central
- * 1 - 2e-6; the start its median. */
+/* Whether x is a value of dist (within its support, ends included). */
+static int in_support(const mq_dist *dist, double x)
+{
+    double xi;
+    mq_error err;
+    return isfinite(x) && mq_dist_germ_of(dist, x, &xi, &err) == MQ_OK;
+}
+
+/* The bounds of a distribution: the ends of its support, exactly, where
+ * they are values of it, else its central 1 - 2e-6; the start its
+ * median. */
 static void dist_bounds(const mq_dist *dist, double *lo, double *hi, double *start)
 {
-    *lo = mq_dist_quantile(dist, 0);
-    *hi = mq_dist_quantile(dist, 1);
-    if (!isfinite(*lo))
+    mq_dist_support(dist, lo, hi);
+    if (!in_support(dist, *lo))
         *lo = mq_dist_quantile(dist, 1e-6);
-    if (!isfinite(*hi))
+    if (!in_support(dist, *hi))
         *hi = mq_dist_quantile(dist, 1 - 1e-6);
     *start = mq_dist_quantile(dist, 0.5);
 }
@@ -483,8 +495,12 @@ static const lbind_option calibrate_options[] = {
     { .name = "threads", .kind = OPT_INTEGER, .def = "0", .min = 0, .max = 1024,
       .doc = "simulation threads (0: every core)" },
     { .name = "seed", .kind = OPT_INTEGER, .def = "1", .doc = "the seed of the model's runs" },
+    { .name = "design", .kind = OPT_CHOICE, .def = "candidate",
+      .choices = (const char *const[]){ "candidate", "nominal", NULL },
+      .doc = "a scenario's controller designed on each candidate's vehicle, or on the "
+             "scenario's nominal one (its inputs at their germs' origin), as in an ensemble" },
 };
-enum { C_METHOD = 5, C_MAX_EVALUATIONS, C_TOLERANCE, C_THREADS, C_SEED };
+enum { C_METHOD = 5, C_MAX_EVALUATIONS, C_TOLERANCE, C_THREADS, C_SEED, C_DESIGN };
 const lbind_options lbind_calibrate_options = {
     "uq.calibrate", "uq.calibrate{...}",
     "model parameters fitted to observations by bounded least squares (Levenberg-Marquardt or "
@@ -492,7 +508,8 @@ const lbind_options lbind_calibrate_options = {
 };
 
 /* uq.calibrate{ model=, parameters=, start=, targets=, weights=, method="lm",
- * max_evaluations=, tolerance=1e-10, threads=0, seed=1 } -> the fit */
+ * max_evaluations=, tolerance=1e-10, threads=0, seed=1, design="candidate" }
+ * -> the fit; its caution, if any, printed (stderr) */
 static int calibrate(lua_State *L)
 {
     lbind_check_args(L, 0, 1, FN, "{ options }");
@@ -508,6 +525,11 @@ static int calibrate(lua_State *L)
     set.tolerance = lua_tonumber(L, o + C_TOLERANCE);
     int threads = (int)lua_tointeger(L, o + C_THREADS);
     uint64_t seed = (uint64_t)lua_tointeger(L, o + C_SEED);
+    int design_per_candidate = lua_tointeger(L, o + C_DESIGN) == 0;
+    if (lua_isfunction(L, 2) && lua_getfield(L, 1, "design") != LUA_TNIL)
+        return luaL_error(L, "%s: option 'design': expected none for a function model (it "
+                             "designs its own controllers), got '%s'", FN,
+                          calibrate_options[C_DESIGN].choices[lua_tointeger(L, o + C_DESIGN)]);
     lua_settop(L, 6);
 
     enum { ROOM = ROOM_TARGETS };
@@ -530,7 +552,7 @@ static int calibrate(lua_State *L)
         open_model(L, &mc, threads);
         mc.m = function_targets(L, &mc, 5, 6, output, target, weight, ROOM);
     } else { /* a scenario */
-        mc.src = lbind_push_scenario_source(L, 2, 0, NULL, 0, FN);
+        mc.src = lbind_push_candidate_source(L, 2, design_per_candidate, FN);
         const lbind_space *sp = &mc.src->sp;
         mc.names = mc.src->names;
         mc.d = sp->ninputs;
@@ -560,10 +582,19 @@ static int calibrate(lua_State *L)
         mc.m = scenario_targets(L, &mc, 5, 6, output, target, weight, ROOM);
     }
     read_starts(L, 4, mc.names, mc.d, lo, hi, x0);
+    const char *names[64];
+    for (int j = 0; j < mc.d; j++) { /* the strings stay in the array at mc.names */
+        lua_rawgeti(L, mc.names, j + 1);
+        names[j] = lua_tostring(L, -1);
+        lua_pop(L, 1);
+    }
+    set.names = names;
     mq_calibration fit;
     mq_error err;
     if (mq_calibrate(mc.d, mc.m, lo, hi, x0, residuals, &mc, &set, &fit, &err) != MQ_OK)
         return luaL_error(L, "%s: %s", FN, err.msg);
+    if (fit.caution[0])
+        fprintf(stderr, "%s: caution: %s\n", FN, fit.caution);
     if (fit.status == MQ_CALIBRATE_INTERRUPTED) { /* the statement completes, the next stops */
         fprintf(stderr, "%s: interrupted after %d evaluations; the fit so far is returned\n",
                 FN, fit.evaluations);

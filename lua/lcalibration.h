@@ -8,8 +8,9 @@
 
 /* Push the fit c of d parameters (their names in the array at names) to m
  * residuals by method ("lm", "nelder_mead") as a table: names, parameters
- * and std_errors by name, covariance, residuals, cost, evaluations,
- * iterations, status, method and report. */
+ * and std_errors by name, at_bound (by name, "lower" or "upper", for those
+ * on a bound), covariance, residuals, cost, s2, evaluations, iterations,
+ * status, caution (nil for none), method and report. */
 void lbind_push_calibration(lua_State *L, int names, int d, const mq_calibration *c, int m,
                             const char *method);
 

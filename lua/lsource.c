@@ -87,8 +87,10 @@ static void push_lua_code(lua_State *L, const mq_loop *loop)
     luaL_pushresult(&b);
 }
 
-lbind_source *lbind_push_scenario_source(lua_State *L, int sidx, int surrogate,
-                                         const char **channels, int nchannels, const char *fn)
+/* Push the source of the scenario at sidx (see lbind_push_scenario_source),
+ * its controller designed for each sample's plant when design_per_sample. */
+static lbind_source *push_scenario(lua_State *L, int sidx, int surrogate, int design_per_sample,
+                                   const char **channels, int nchannels, const char *fn)
 {
     sidx = lua_absindex(L, sidx);
     lbind_source *src = push_source(L);
@@ -97,6 +99,7 @@ lbind_source *lbind_push_scenario_source(lua_State *L, int sidx, int surrogate,
     src->names = lua_gettop(L);
     src->space = src->sp.space;
     src->spec = scenario_spec(L, sidx, &src->sp, surrogate, channels, nchannels);
+    src->spec.design_per_sample = design_per_sample;
     src->threads = ensemble_threads(L, &src->spec, &src->sp, surrogate, 1024, fn);
     push_lua_code(L, &src->spec.loop);
     mq_error err;
@@ -106,6 +109,18 @@ lbind_source *lbind_push_scenario_source(lua_State *L, int sidx, int surrogate,
         luaL_error(L, "%s: %s", fn, err.msg);
     lua_pushvalue(L, at); /* the source on top, what it points to below */
     return src;
+}
+
+lbind_source *lbind_push_scenario_source(lua_State *L, int sidx, int surrogate,
+                                         const char **channels, int nchannels, const char *fn)
+{
+    return push_scenario(L, sidx, surrogate, 0, channels, nchannels, fn);
+}
+
+lbind_source *lbind_push_candidate_source(lua_State *L, int sidx, int design_per_sample,
+                                          const char *fn)
+{
+    return push_scenario(L, sidx, 0, design_per_sample, NULL, 0, fn);
 }
 
 /* Push the source of the Lua function at fidx (absolute) over the space

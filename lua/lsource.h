@@ -28,6 +28,11 @@ typedef struct {
  * all). Warns (fn's) when every run would be the same. */
 lbind_source *lbind_push_scenario_source(lua_State *L, int sidx, int surrogate,
                                          const char **channels, int nchannels, const char *fn);
+/* Push the source of the scenario at sidx as a calibration's model (every
+ * channel recorded): its controller designed for each candidate's plant
+ * when design_per_sample, else for the nominal one as in an ensemble. */
+lbind_source *lbind_push_candidate_source(lua_State *L, int sidx, int design_per_sample,
+                                          const char *fn);
 /* Push the source of the Lua function at fidx of the random inputs listed
  * at inputs. */
 lbind_source *lbind_push_function_source(lua_State *L, int fidx, int inputs, const char *fn);

@@ -181,7 +181,8 @@ refused({ fn .. "targets.rz.t[1]: t: expected a time in [0, 2]" }, uq.calibrate,
 refused({ fn .. "parameters.mass: expected bounds within the input's" }, uq.calibrate,
         { model = s, parameters = { mass = { 0.1, 0.5 } }, targets = { rmse_z = 0 } })
 refused({ fn .. "no option 'colour' (options: model, parameters, start, targets, weights, " ..
-          "method, max_evaluations, tolerance, threads, seed)" }, uq.calibrate, with { colour = 1 })
+          "method, max_evaluations, tolerance, threads, seed, design)" }, uq.calibrate,
+        with { colour = 1 })
 refused({ fn .. "no option 'tolerence' (did you mean 'tolerance'?)" }, uq.calibrate,
         with { tolerence = 1e-6 })
 refused({ fn .. "option 'method': expected one of 'lm', 'nelder_mead', got 'nelder-mead' " ..

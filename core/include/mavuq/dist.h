@@ -67,6 +67,9 @@ MQ_API double mq_dist_value(const mq_dist *d, double xi);
 /* The germ value *xi whose physical value is x (the inverse of
  * mq_dist_value), or an error when x lies outside d's support. */
 MQ_API mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err);
+/* The ends of d's support, exactly as mq_dist_germ_of bounds it (an
+ * infinite end where it is unbounded; lognormal's 0 is an open end). */
+MQ_API void mq_dist_support(const mq_dist *d, double *lo, double *hi);
 /* The name of a kind ("normal", "beta", ..., as uq.<name> makes it; NULL
  * for no kind), and the kind of a name (-1 for none). */
 MQ_API const char *mq_dist_kind_name(mq_dist_kind kind);

@@ -41,7 +41,11 @@ typedef struct {
  * and its bindings, the recorded channels (NULL for all), and the seed of the
  * runs' own random streams: sample i runs with loop.stream =
  * mq_random_word(seed, first + i), first the number of the design's first
- * point in a design it continues (0 for a design of its own). */
+ * point in a design it continues (0 for a design of its own). The
+ * controller of each sample is designed for the nominal plant (loop.
+ * nominal_plant_params, or loop.plant_params: its controller does not know
+ * the sampled plant), or with design_per_sample for the sample's own (a
+ * calibration's candidate vehicle, whose controller was designed for it). */
 typedef struct {
     mq_loop loop;
     uint64_t seed;
@@ -55,6 +59,7 @@ typedef struct {
     int nchannels;
     const char *const *channels;
     int first;
+    int design_per_sample;
 } mq_ensemble_spec;
 
 /* Called after each finished sample with how many are finished. */
