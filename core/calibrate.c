@@ -404,33 +404,51 @@ static void add_caution(mq_calibration *out, const char *fmt, ...)
         memcpy(out->caution + room - 4, "...", 4);
 }
 
+/* The caution of a singular J'J (of Jacobian J): it names the parameters
+ * the residuals do not depend on, and each pair whose derivatives are
+ * parallel within 1e-3. */
+static void singular_caution(const problem *p, const double *J, mq_calibration *out)
+{
+    int d = p->d;
+    char a[16], b[16];
+    add_caution(out, "J'J is singular: the parameters are not identifiable from these residuals");
+    double *A = malloc(sizeof(double) * (size_t)d * (size_t)d);
+    if (!A)
+        return;
+    normal_equations(p->m, d, J, NULL, A, NULL);
+    for (int j = 0; j < d; j++) {
+        double ajj = A[(size_t)j * (size_t)d + (size_t)j];
+        if (ajj == 0)
+            add_caution(out, "the residuals do not depend on %s", name_of(p, j, a));
+        for (int k = j + 1; k < d && ajj > 0; k++) {
+            double akk = A[(size_t)k * (size_t)d + (size_t)k];
+            double cosine = A[(size_t)j * (size_t)d + (size_t)k] / sqrt(ajj * akk);
+            if (akk > 0 && fabs(cosine) > 1 - 1e-3)
+                add_caution(out, "%s and %s are not identifiable apart (the cosine of their "
+                            "derivatives %.12g)", name_of(p, j, a), name_of(p, k, b), cosine);
+        }
+    }
+    free(A);
+}
+
 /* The caution of a fit (out->caution; "" for none) of Jacobian J and
- * (J'J)^-1 `inverse`: no covariance for m <= d, a singular J'J (the
- * parameters the residuals do not depend on named), s2 far above 1 (above
- * 4 and the 0.999 quantile of chi^2(m - d) / (m - d), by Wilson and
- * Hilferty's cube), a standard error above the width of the parameter's
- * bounds, and each pair of parameters whose correlation is within 1e-3 of
- * +-1. */
+ * (J'J)^-1 `inverse`: no covariance for m <= d; a singular J'J
+ * (singular_caution); s2 far above 1 (above 4 and the 0.999 quantile of
+ * chi^2(m - d) / (m - d), by Wilson and Hilferty's cube); a standard
+ * error above the width of the parameter's bounds; and each pair of
+ * parameters whose correlation is within 1e-3 of +-1. */
 static void caution(const problem *p, const double *J, const double *inverse,
                     mq_calibration *out)
 {
     int d = p->d, m = p->m;
     char a[16], b[16];
     if (m <= d) {
-        add_caution(out, "no covariance: %d residual%s for %d parameters (the fit is not "
-                    "determined by them)", m, m == 1 ? "" : "s", d);
+        add_caution(out, "no standard errors: %d residual%s for %d parameter%s (s^2 needs "
+                    "more residuals than parameters)", m, m == 1 ? "" : "s", d, d == 1 ? "" : "s");
         return;
     }
     if (isnan(inverse[0])) {
-        add_caution(out, "J'J is singular: the parameters are not identifiable from these "
-                    "residuals");
-        for (int j = 0; j < d; j++) {
-            double square = 0;
-            for (int i = 0; i < m; i++)
-                square += J[(size_t)j * (size_t)m + (size_t)i] * J[(size_t)j * (size_t)m + (size_t)i];
-            if (square == 0)
-                add_caution(out, "the residuals do not depend on %s", name_of(p, j, a));
-        }
+        singular_caution(p, J, out);
         return;
     }
     double nu = m - d, z = 3.090232306167813; /* the normal's 0.999 quantile */

@@ -44,10 +44,28 @@ typedef struct {
     int index;
 } call;
 
-/* Where a call is, in messages: "sample 4" or "the nominal point". */
+/* Where a call is, in messages: "sample 4", with its inputs by name when
+ * f takes them so ("sample 4 (a = 0.5, b = 2)", the names at stack index
+ * 3), or "the nominal point". */
 static const char *where(lua_State *L, const call *c)
 {
-    return c->out ? lua_pushfstring(L, "sample %d", c->index + 1) : "the nominal point";
+    if (!c->out)
+        return "the nominal point";
+    if (!c->fn->names)
+        return lua_pushfstring(L, "sample %d", c->index + 1);
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    lua_pushfstring(L, "sample %d (", c->index + 1);
+    luaL_addvalue(&b);
+    for (int k = 0; k < c->fn->d; k++) {
+        lua_rawgeti(L, 3, k + 1);
+        lua_pushfstring(L, "%s%s = %f", k ? ", " : "", lua_tostring(L, -1), c->x[k]);
+        lua_remove(L, -2);
+        luaL_addvalue(&b);
+    }
+    luaL_addchar(&b, ')');
+    luaL_pushresult(&b);
+    return lua_tostring(L, -1);
 }
 
 /* The number at the top as output k of the call's answer. */

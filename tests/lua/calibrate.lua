@@ -11,18 +11,7 @@ local check = require "check"
 local refused = check.refused
 uq.quiet(true)
 
--- a deterministic noise: normal deviates from a seeded sequence
-local function noise(seed)
-  local state = seed
-  return function()
-    local u = {}
-    for k = 1, 2 do
-      state = (state * 1103515245 + 12345) % 2147483648
-      u[k] = (state + 0.5) / 2147483648
-    end
-    return math.sqrt(-2 * math.log(u[1])) * math.cos(2 * math.pi * u[2])
-  end
-end
+local noise = check.normal_noise
 
 -- y = a + b t: the closed-form OLS fit and covariance s^2 (X'X)^-1
 local t, y, draw = {}, {}, noise(7)

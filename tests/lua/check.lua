@@ -1,5 +1,5 @@
--- check.lua - what the Lua tests share: near() and refused() assertions, a
--- file's content, every query of a result and a deep comparison, a
+-- check.lua - what the Lua tests share: near() and refused() assertions,
+-- seeded normal noise, a file's content, every query of a result and a deep comparison, a
 -- scenario that fails some samples, and the Ishigami function with its
 -- analytic indices.
 local check = {}
@@ -8,6 +8,20 @@ local check = {}
 function check.near(got, want, tol, what)
   assert(math.abs(got - want) <= tol,
          string.format("%s: got %.17g, want %.17g (tol %g)", what, got, want, tol))
+end
+
+-- A deterministic source of standard normal deviates: Box-Muller on a
+-- seeded linear congruential sequence (the same numbers on every machine).
+function check.normal_noise(seed)
+  local state = seed
+  return function()
+    local u = {}
+    for k = 1, 2 do
+      state = (state * 1103515245 + 12345) % 2147483648
+      u[k] = (state + 0.5) / 2147483648
+    end
+    return math.sqrt(-2 * math.log(u[1])) * math.cos(2 * math.pi * u[2])
+  end
 end
 
 -- f(...) raises an error whose message contains every string of want.
