@@ -329,6 +329,7 @@ set(_test_seconds
   scenario_paper_cost_quick         2        9
   lua_shards                        2        9
   scenario_tutorial_quick           1        8
+  lua_calibrate_status              2        8
   lua_turbulence                    4        8
   lua_sensitivity                   2        8
   lua_moments                       2        8

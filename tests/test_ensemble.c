@@ -2,14 +2,16 @@
  * test_ensemble.c - ensembles: the same study for one and two threads (bit
  * for bit), the nominal and sampled parameter values each sample ran with,
  * samples whose parameters are refused recorded as failed with the reason,
- * an interrupt that keeps what was done, and a request too large for memory
- * refused with its estimate.
+ * an interrupt that keeps what was done, a request too large for memory
+ * refused with its estimate, and a controller designed for each sample's
+ * plant or for the nominal one.
  */
 #include <math.h>
 #include <string.h>
 
 #include "check.h"
 #include "fixture.h"
+#include "mavuq/engine.h"
 #include "mavuq/uq.h"
 
 static mq_registry *reg;
@@ -136,6 +138,50 @@ static void test_refusals(void)
     mq_design_free(&d);
 }
 
+/* A climb under the PID with the mass random: designed for each sample's
+ * own vehicle (design_per_sample), the controller's thrust scales with the
+ * mass it knows and every sample climbs alike (r_z the same to rounding);
+ * designed for the nominal 0.429 kg, the heavier samples lag. */
+static void test_design_per_sample(void)
+{
+    const mq_component *pid = component(reg, MQ_KIND_CONTROLLER, "pid");
+    mq_params *plant = mq_params_new(&quad->schema), *ctrl = mq_params_new(&pid->schema);
+    const double wp[] = { 0, 0, 1, 0, 0, 2 };
+    mq_mission *mission = mq_mission_new(wp, 2, 1, NULL, 0);
+    mq_dist mass = { MQ_DIST_UNIFORM, 0.35, 0.55, 0, 0, MQ_GERM_UNIFORM };
+    mq_error err;
+    mq_binding bind = { MQ_PART_PLANT, mq_params_index(plant, "mass", &err), 0, 0, 1, 0 };
+    static const char *const channels[] = { "rz" };
+    mq_ensemble_spec spec = {
+        .loop = { .plant = quad, .plant_params = plant, .controller = pid,
+                  .controller_params = ctrl, .mission = mission },
+        .settings = sp, .ninputs = 1, .inputs = &mass, .nbindings = 1, .bindings = &bind,
+        .nchannels = 1, .channels = channels };
+    double xi[] = { -1, -0.3, 0.4, 1 };
+    mq_design d = { 4, 1, xi, NULL };
+    for (int per_sample = 1; per_sample >= 0; per_sample--) {
+        spec.design_per_sample = per_sample;
+        mq_study *s = NULL;
+        mq_ensemble_status st;
+        CHECK(mq_ensemble_run(&spec, &d, 2, NULL, NULL, NULL, &st, &s, &err) == MQ_OK, "%s",
+              err.msg);
+        double spread = 0;
+        for (int k = 0; s && k < mq_study_times(s); k++)
+            for (int i = 1; i < 4; i++)
+                spread = fmax(spread, fabs(mq_study_value(s, i, k) - mq_study_value(s, 0, k)));
+        if (per_sample)
+            CHECK(spread < 1e-9, "designed per sample, r_z spreads by %g m", spread);
+        else
+            CHECK(spread > 1e-3, "designed for the nominal mass, r_z spreads by %g m", spread);
+        CHECK(s && (strstr(mq_study_fingerprint(s), "designed for each sample") != NULL) ==
+                       per_sample, "the fingerprint tells the design");
+        mq_study_free(s);
+    }
+    mq_mission_free(mission);
+    mq_params_free(plant);
+    mq_params_free(ctrl);
+}
+
 int main(void)
 {
     reg = mq_registry_new(NULL);
@@ -151,6 +197,7 @@ int main(void)
     test_threads_and_values();
     test_failures_and_interrupt();
     test_refusals();
+    test_design_per_sample();
     mq_params_free(pp);
     mq_params_free(cp);
     mq_params_free(sp);
