@@ -57,7 +57,7 @@ static const char *describe(const problem *p, const double *x, char *buf, size_t
     buf[0] = '\0';
     for (int j = 0; j < p->d && at < len; j++) {
         char own[16];
-        at += (size_t)snprintf(buf + at, len - at, "%s%s = %.17g", j ? ", " : "",
+        at += (size_t)snprintf(buf + at, len - at, "%s%s = %.12g", j ? ", " : "",
                                name_of(p, j, own), x[j]);
     }
     if (at >= len && len > 4)

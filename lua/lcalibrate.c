@@ -52,6 +52,7 @@ typedef struct {
     lbind_source *src;
     mq_engine *engine;       /* the model, open: its nominal run made once */
     int names;               /* stack index of the parameters' names (an array) */
+    const char *const *name; /* the same names, for messages */
     int d, m;
     const double *target, *weight;
     const int *output;       /* per residual: its output in the study */
@@ -190,8 +191,13 @@ static int residuals(void *ctx, int n, const double *x, double *r, mq_error *err
         if (mq_study_state(study, k) == 0) {
             out = 1; /* interrupted */
         } else if (mq_study_state(study, k) < 0) {
-            mq_error_set(err, MQ_ERR_MODEL, "the run at the parameters of evaluation %d failed: "
-                         "%s", k + 1, mq_study_reason(study, k));
+            char at[256];
+            size_t len = 0;
+            for (int j = 0; j < mc->d && len < sizeof at; j++)
+                len += (size_t)snprintf(at + len, sizeof at - len, "%s%s = %.12g", j ? ", " : "",
+                                        mc->name[j], x[(size_t)k * (size_t)mc->d + (size_t)j]);
+            mq_error_set(err, MQ_ERR_MODEL, "the run at %s failed: %s", at,
+                         mq_study_reason(study, k));
             out = -1;
         }
         for (int i = 0; out == 0 && i < mc->m; i++)
@@ -588,7 +594,7 @@ static int calibrate(lua_State *L)
         names[j] = lua_tostring(L, -1);
         lua_pop(L, 1);
     }
-    set.names = names;
+    set.names = mc.name = names;
     mq_calibration fit;
     mq_error err;
     if (mq_calibrate(mc.d, mc.m, lo, hi, x0, residuals, &mc, &set, &fit, &err) != MQ_OK)

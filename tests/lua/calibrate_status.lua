@@ -61,6 +61,15 @@ local function loop(mass, k_f, waypoints)
 end
 local climb_and_go = { { 0, 0, 0 }, { 0, 0, 1 }, { 1, 0, 1 } }
 
+-- a run that fails names its point: at the heavy end of the mass's box,
+-- where a rotor speed of 2000 rad/s draws the fit, the hover thrust (31.4
+-- N) lies above the PID's limit, f_max cos(phi_max) = 24.5 N (f_max 0.8
+-- of the rotors' most, 4 k_f w_max^2 = 35.3 N at the default k_f, w_max)
+refused({ fn .. "the run at mass = 3.2 failed: pid: f_max_ratio: expected the hover thrust" },
+        uq.calibrate, { model = loop(uq.uniform(0.3, 3.2, "mass"), nil,
+                                     { { 0, 0, 0 }, { 0, 0, 1 } }),
+                        targets = { omega1 = { t = { 1 }, value = { 2000 } } } })
+
 -- a scenario's k_f beyond its box: the fit on the upper bound exactly (a
 -- greater k_f turns the rotors slower), where it was once clamped an ulp
 -- past it and refused
