@@ -23,7 +23,6 @@
  * printed once.
  */
 #include <limits.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,9 +30,9 @@
 #include <lauxlib.h>
 
 #include "lcalibrate.h"
+#include "lcalibrate_parameters.h"
 #include "lcalibration.h"
 #include "linterrupt.h"
-#include "lrandom.h"
 #include "lscenario.h"
 #include "lspace.h"
 #include "lsource.h"
@@ -41,9 +40,8 @@
 
 static const char *const FN = "uq.calibrate";
 
-/* The most residuals a calibration takes; the longest parameter name (an
- * input's). */
-enum { ROOM_TARGETS = 100000, NAME_MAX_BYTES = 63 };
+/* The most residuals a calibration takes. */
+enum { ROOM_TARGETS = 100000 };
 
 /* What the residual callback needs: the model as a source of the engine
  * (a function of the parameters by name, or a scenario of its random
@@ -58,45 +56,6 @@ typedef struct {
     const int *output;       /* per residual: its output in the study */
     uint64_t seed;
 } model_call;
-
-/* Whether x is a value of dist (within its support, ends included). */
-static int in_support(const mq_dist *dist, double x)
-{
-    double xi;
-    mq_error err;
-    return isfinite(x) && mq_dist_germ_of(dist, x, &xi, &err) == MQ_OK;
-}
-
-/* The bounds of a distribution: the ends of its support, exactly, where
- * they are values of it, else its central 1 - 2e-6; the start its
- * median. */
-static void dist_bounds(const mq_dist *dist, double *lo, double *hi, double *start)
-{
-    mq_dist_support(dist, lo, hi);
-    if (!in_support(dist, *lo))
-        *lo = mq_dist_quantile(dist, 1e-6);
-    if (!in_support(dist, *hi))
-        *hi = mq_dist_quantile(dist, 1 - 1e-6);
-    *start = mq_dist_quantile(dist, 0.5);
-}
-
-/* Bounds { lo, hi } (the table at idx) of parameter `name`. */
-static void read_bounds(lua_State *L, int idx, const char *name, double *lo, double *hi)
-{
-    char what[96];
-    snprintf(what, sizeof what, "parameters.%s", name);
-    lua_Integer len = lbind_array_len(L, idx, FN, what);
-    for (int k = 0; k < 2; k++) {
-        snprintf(what, sizeof what, "parameters.%s[%d]", name, k + 1);
-        lua_geti(L, idx, k + 1);
-        double v = lbind_check_number(L, -1, FN, what);
-        lua_pop(L, 1);
-        *(k ? hi : lo) = v;
-    }
-    if (!(*lo < *hi) || !isfinite(*lo) || !isfinite(*hi) || len != 2)
-        luaL_error(L, "%s: parameters.%s: expected { lo, hi }, two finite numbers lo < hi", FN,
-                   name);
-}
 
 /* __gc of a study box: the study a raised error left behind. */
 static int study_gc(lua_State *L)
@@ -220,116 +179,6 @@ static mq_study *push_shape(lua_State *L, const model_call *mc)
     return *box;
 }
 
-/* Push the string keys of the table at idx (`what` in messages), sorted,
- * as an array; returns how many (at most `most`). */
-static int push_sorted_keys(lua_State *L, int idx, const char *what, int most)
-{
-    lua_newtable(L);
-    int keys = lua_gettop(L), n = 0;
-    lua_pushnil(L);
-    while (lua_next(L, idx)) {
-        lua_pop(L, 1);
-        if (lua_type(L, -1) != LUA_TSTRING)
-            luaL_error(L, "%s: %s: expected names as keys, got %s", FN, what,
-                       luaL_typename(L, -1));
-        if (n >= most)
-            luaL_error(L, "%s: %s: expected at most %d", FN, what, most);
-        lua_pushvalue(L, -1);
-        lua_rawseti(L, keys, ++n);
-    }
-    lua_getglobal(L, "table");
-    lua_getfield(L, -1, "sort");
-    lua_pushvalue(L, keys);
-    lua_call(L, 1, 0);
-    lua_pop(L, 1);
-    return n;
-}
-
-/* The parameters of a function model (the table at idx), sorted by name:
- * pushes their names (an array); bounds and starts into lo, hi, x0. */
-static int function_parameters(lua_State *L, int idx, double *lo, double *hi, double *x0)
-{
-    if (!lua_istable(L, idx))
-        luaL_error(L, "%s: parameters: expected a table { name = { lo, hi } or a random input }, "
-                      "got %s", FN, luaL_typename(L, idx));
-    int d = push_sorted_keys(L, idx, "parameters", 64), names = lua_gettop(L);
-    for (int j = 0; j < d; j++) {
-        lua_rawgeti(L, names, j + 1);
-        const char *name = lbind_name(L, -1, FN, "parameters: name", NAME_MAX_BYTES);
-        lua_gettable(L, idx);
-        random_input *ri = lbind_test_random(L, -1);
-        if (ri) {
-            dist_bounds(&ri->dist, &lo[j], &hi[j], &x0[j]);
-        } else if (lua_istable(L, -1)) {
-            read_bounds(L, lua_gettop(L), name, &lo[j], &hi[j]);
-            x0[j] = (lo[j] + hi[j]) / 2;
-        } else {
-            luaL_error(L, "%s: parameters.%s: expected { lo, hi } or a random input, got %s", FN,
-                       name, luaL_typename(L, -1));
-        }
-        lua_pop(L, 1);
-    }
-    if (d == 0)
-        luaL_error(L, "%s: parameters: expected at least one, got none", FN);
-    return d;
-}
-
-/* Refuse a key of the table at idx (`what`, by parameter name) that is not
- * one of the d names (the array at names): "start: no parameter 'c'
- * (parameters: a, b)". */
-static void check_known(lua_State *L, int idx, int names, int d, const char *what)
-{
-    lua_pushnil(L);
-    while (lua_next(L, idx)) {
-        lua_pop(L, 1);
-        int known = 0;
-        for (int j = 0; j < d && !known; j++) {
-            lua_rawgeti(L, names, j + 1);
-            known = lua_rawequal(L, -1, -2);
-            lua_pop(L, 1);
-        }
-        if (known)
-            continue;
-        luaL_Buffer b;
-        luaL_buffinit(L, &b);
-        for (int j = 0; j < d; j++) {
-            lua_rawgeti(L, names, j + 1);
-            luaL_addstring(&b, j ? ", " : "");
-            luaL_addvalue(&b);
-        }
-        luaL_pushresult(&b);
-        if (lua_type(L, -2) == LUA_TSTRING)
-            luaL_error(L, "%s: %s: no parameter '%s' (parameters: %s)", FN, what,
-                       lua_tostring(L, -2), lua_tostring(L, -1));
-        luaL_error(L, "%s: %s: expected parameters by name, got a %s key (parameters: %s)", FN,
-                   what, luaL_typename(L, -2), lua_tostring(L, -1));
-    }
-}
-
-/* Override the starts by name from the table at idx (start), each within
- * its bounds. */
-static void read_starts(lua_State *L, int idx, int names, int d, const double *lo,
-                        const double *hi, double *x0)
-{
-    if (lua_isnoneornil(L, idx))
-        return;
-    lbind_check_table(L, idx, FN, "start");
-    check_known(L, idx, names, d, "start");
-    for (int j = 0; j < d; j++) {
-        lua_rawgeti(L, names, j + 1);
-        const char *name = lua_tostring(L, -1);
-        if (lua_getfield(L, idx, name) != LUA_TNIL) {
-            char what[96];
-            snprintf(what, sizeof what, "start.%s", name);
-            x0[j] = lbind_check_number(L, -1, FN, what);
-            if (!(x0[j] >= lo[j] && x0[j] <= hi[j]))
-                luaL_error(L, "%s: start.%s: expected a number in [%f, %f], got %f", FN, name,
-                           lo[j], hi[j], x0[j]);
-        }
-        lua_pop(L, 2);
-    }
-}
-
 /* The targets and weights (tables or numbers at tidx and widx) of a
  * function model into target and weight, each of the function's output i
  * (output[i]), as many as it returns at the nominal point; returns m. */
@@ -418,7 +267,7 @@ static int scenario_targets(lua_State *L, model_call *mc, int tidx, int widx, in
                             double *target, double *weight, int room)
 {
     lbind_check_table(L, tidx, FN, "targets");
-    int nk = push_sorted_keys(L, tidx, "targets", ROOM_TARGETS), keys = lua_gettop(L);
+    int nk = lbind_calibrate_sorted_keys(L, tidx, "targets", ROOM_TARGETS), keys = lua_gettop(L);
     mq_study *study = push_shape(L, mc);
     mq_error err;
     int m = 0, nt = mq_study_times(study), ns = mq_study_series(study);
@@ -549,7 +398,7 @@ static int calibrate(lua_State *L)
     mc.output = output;
     mc.seed = seed;
     if (lua_isfunction(L, 2)) {
-        mc.d = function_parameters(L, 3, lo, hi, x0);
+        mc.d = lbind_calibrate_function_parameters(L, 3, lo, hi, x0);
         mc.names = lua_gettop(L);
         mq_dist *box = lua_newuserdatauv(L, sizeof(mq_dist) * (size_t)mc.d, 0);
         for (int j = 0; j < mc.d; j++) /* the box of the bounds */
@@ -565,29 +414,11 @@ static int calibrate(lua_State *L)
         if (mc.d == 0 || mc.d > 64)
             return luaL_error(L, "%s: model: expected a scenario of 1 to 64 random inputs (its "
                                  "parameters), got %d", FN, mc.d);
-        for (int j = 0; j < mc.d; j++)
-            dist_bounds(&sp->dists[j], &lo[j], &hi[j], &x0[j]);
-        if (!lua_isnil(L, 3)) { /* narrowed bounds, by input name */
-            lbind_check_table(L, 3, FN, "parameters");
-            check_known(L, 3, mc.names, mc.d, "parameters");
-            for (int j = 0; j < mc.d; j++) {
-                lua_rawgeti(L, mc.names, j + 1);
-                const char *name = lua_tostring(L, -1);
-                if (lua_getfield(L, 3, name) != LUA_TNIL) {
-                    double a, z;
-                    read_bounds(L, lua_gettop(L), name, &a, &z);
-                    if (a < lo[j] || z > hi[j])
-                        return luaL_error(L, "%s: parameters.%s: expected bounds within the "
-                                             "input's [%f, %f]", FN, name, lo[j], hi[j]);
-                    lo[j] = a, hi[j] = z, x0[j] = fmin(z, fmax(a, x0[j]));
-                }
-                lua_pop(L, 2);
-            }
-        }
+        lbind_calibrate_scenario_parameters(L, 3, mc.names, mc.d, sp->dists, lo, hi, x0);
         open_model(L, &mc, threads);
         mc.m = scenario_targets(L, &mc, 5, 6, output, target, weight, ROOM);
     }
-    read_starts(L, 4, mc.names, mc.d, lo, hi, x0);
+    lbind_calibrate_starts(L, 4, mc.names, mc.d, lo, hi, x0);
     const char *names[64];
     for (int j = 0; j < mc.d; j++) { /* the strings stay in the array at mc.names */
         lua_rawgeti(L, mc.names, j + 1);
