@@ -252,17 +252,25 @@ double mq_dist_value(const mq_dist *d, double xi)
     switch (d->kind) {
     case MQ_DIST_NORMAL:
         return d->p1 + d->p2 * xi;
-    case MQ_DIST_UNIFORM:
-        return 0.5 * (d->p1 + d->p2) + 0.5 * (d->p2 - d->p1) * xi;
+    case MQ_DIST_UNIFORM: {
+        double v = 0.5 * (d->p1 + d->p2) + 0.5 * (d->p2 - d->p1) * xi;
+        if (fabs(xi) > 1) /* beyond the support: the line on */
+            return v;
+        return xi == 1 ? d->p2 : xi == -1 ? d->p1 : fmin(d->p2, fmax(d->p1, v));
+    }
     case MQ_DIST_LOGNORMAL:
         return exp(d->p1 + d->p2 * xi);
     default: {
         const mq_family *f = mq_family_get(d->germ);
         if (!f)
             return NAN;
-        double lo, hi;
+        double lo, hi, mean = mq_family_mean(f), std = mq_family_std(f);
         mq_family_support(f, &lo, &hi);
-        return fmin(hi, fmax(lo, mq_family_mean(f) + mq_family_std(f) * xi));
+        if (xi <= (lo - mean) / std) /* the ends exactly, as mq_dist_germ_of gives them */
+            return lo;
+        if (xi >= (hi - mean) / std)
+            return hi;
+        return fmin(hi, fmax(lo, mean + std * xi));
     }
     }
 }
@@ -307,7 +315,8 @@ mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err
         if (x < d->p1 || x > d->p2)
             return mq_error_set(err, MQ_ERR_INVALID, "expected a value in [%g, %g], got %s",
                                 d->p1, d->p2, given);
-        *xi = (2 * x - d->p1 - d->p2) / (d->p2 - d->p1);
+        *xi = x == d->p1 ? -1 : x == d->p2 ? 1 /* the ends exactly, as mq_dist_value takes them */
+                         : fmin(1, fmax(-1, (2 * x - d->p1 - d->p2) / (d->p2 - d->p1)));
         return MQ_OK;
     case MQ_DIST_LOGNORMAL:
         if (!(x > 0))

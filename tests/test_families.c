@@ -5,8 +5,10 @@
  * formulas (products of Gamma-function ratios, the truncated normal's
  * moment recurrence, sums over an empirical table), its polynomials are
  * orthonormal under that rule, and a germ's quantile and CDF invert each
- * other. Families are shared by equal distributions and freed with their
- * last reference.
+ * other, and a bounded support's ends go to a germ value and back exactly
+ * (a uniform's too: [6e-6, 1e-5] and [0.1, 0.3], whose ends the affine map
+ * misses by an ulp). Families are shared by equal distributions and freed
+ * with their last reference.
  */
 #include <stdlib.h>
 
@@ -306,6 +308,23 @@ static void check_truncnormal_tail(double mu, double sigma, double lo, double hi
     mq_dist_release(&d);
 }
 
+/* Each finite end of d's support to its germ value and back, exactly. */
+static void check_ends(const char *name, const mq_dist *d)
+{
+    double ends[2];
+    mq_dist_support(d, &ends[0], &ends[1]);
+    for (int k = 0; k < 2; k++) {
+        double xi;
+        mq_error err;
+        if (!isfinite(ends[k]))
+            continue;
+        CHECK(mq_dist_germ_of(d, ends[k], &xi, &err) == MQ_OK, "%s: end %.17g: %s", name, ends[k],
+              err.msg);
+        CHECK(mq_dist_value(d, xi) == ends[k], "%s: end %.17g comes back as %.17g", name,
+              ends[k], mq_dist_value(d, xi));
+    }
+}
+
 /* A parametric distribution through its checks and family. */
 static void check_parametric(const char *name, mq_dist d, const double *m, int most)
 {
@@ -317,12 +336,22 @@ static void check_parametric(const char *name, mq_dist d, const double *m, int m
     check_rules(name, &d, m, most);
     check_orthonormal(name, mq_dist_germ(&d), 12);
     check_quantiles(name, &d);
+    check_ends(name, &d);
     mq_dist_release(&d);
 }
 
 int main(void)
 {
     double m[TOP + 1];
+    const mq_dist narrow[] = { { MQ_DIST_UNIFORM, 6e-6, 1e-5, 0, 0, MQ_GERM_UNIFORM },
+                               { MQ_DIST_UNIFORM, 0.1, 0.3, 0, 0, MQ_GERM_UNIFORM } };
+    for (int k = 0; k < 2; k++) {
+        double lo, hi;
+        mq_dist_support(&narrow[k], &lo, &hi);
+        CHECK(lo == narrow[k].p1 && hi == narrow[k].p2, "uniform(%g, %g): support [%.17g, %.17g]",
+              narrow[k].p1, narrow[k].p2, lo, hi);
+        check_ends("a narrow uniform", &narrow[k]);
+    }
     beta_moments(2, 5, 0, 1, m);
     check_parametric("beta(2, 5)", (mq_dist){ MQ_DIST_BETA, 2, 5, 0, 1, 0 }, m, 20);
     beta_moments(0.5, 0.7, 1, 3, m);

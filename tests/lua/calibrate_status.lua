@@ -38,12 +38,18 @@ refused({ fn .. "model: f returned nan at index 1 of sample 1 (speed = ",
           parameters = { speed = { 0, 4 } }, targets = 3 })
 
 -- on a bound: y = a against a target above the box ends on its upper end
--- exactly (the support of uq.uniform(6e-6, 1e-5) is [6e-6, 1e-5]), "at_bound"
-local up = uq.calibrate { model = function(p) return { p.a, 2 * p.a } end,
+-- exactly (the support of uq.uniform(6e-6, 1e-5) is [6e-6, 1e-5]), "at_bound";
+-- the model is never called past it, not even by an ulp
+local most = -math.huge
+local up = uq.calibrate { model = function(p)
+                            most = math.max(most, p.a)
+                            return { p.a, 2 * p.a }
+                          end,
                           parameters = { a = uq.uniform(6e-6, 1e-5) }, targets = { 2e-5, 4e-5 },
                           weights = 1e5 }
 assert(up.status == "at_bound" and up.parameters.a == 1e-5 and up.at_bound.a == "upper",
        string.format("%s: a = %.17g", up.report, up.parameters.a))
+assert(most == 1e-5, string.format("the model was called at a = %.17g", most))
 assert(up.report:find("a = 1e-05 +- ", 1, true) and up.report:find("(on its upper bound)", 1, true),
        up.report)
 local down = uq.calibrate { model = function(p) return p.a end, parameters = { a = { 2, 5 } },

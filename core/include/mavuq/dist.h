@@ -62,7 +62,9 @@ MQ_API void mq_dist_release(const mq_dist *d);
 /* The germ of d: normal for normal and lognormal, uniform for uniform, its
  * family for the others. */
 MQ_API mq_germ mq_dist_germ(const mq_dist *d);
-/* The physical value of d at germ value xi. */
+/* The physical value of d at germ value xi, within d's support where the
+ * germ's is (a bounded support's ends exactly at the germ values that
+ * mq_dist_germ_of gives them). */
 MQ_API double mq_dist_value(const mq_dist *d, double xi);
 /* The germ value *xi whose physical value is x (the inverse of
  * mq_dist_value), or an error when x lies outside d's support. */
