@@ -16,10 +16,13 @@
  * number, or a series' values at times t. Each residual is weight (model -
  * target); every Jacobian's points run as one ensemble, in parallel.
  * Models that draw their own noise see another stream at each point:
- * calibrate deterministic ones.
+ * calibrate deterministic ones. A scenario's controller is designed on
+ * each candidate's vehicle (design = "nominal": on the scenario's nominal
+ * one, as in an ensemble). A fit that should not be trusted as it stands
+ * (s^2 far above 1, parameters not identifiable apart) carries a caution,
+ * printed once.
  */
 #include <limits.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,9 +30,9 @@
 #include <lauxlib.h>
 
 #include "lcalibrate.h"
+#include "lcalibrate_parameters.h"
 #include "lcalibration.h"
 #include "linterrupt.h"
-#include "lrandom.h"
 #include "lscenario.h"
 #include "lspace.h"
 #include "lsource.h"
@@ -37,9 +40,8 @@
 
 static const char *const FN = "uq.calibrate";
 
-/* The most residuals a calibration takes; the longest parameter name (an
- * input's). */
-enum { ROOM_TARGETS = 100000, NAME_MAX_BYTES = 63 };
+/* The most residuals a calibration takes. */
+enum { ROOM_TARGETS = 100000 };
 
 /* What the residual callback needs: the model as a source of the engine
  * (a function of the parameters by name, or a scenario of its random
@@ -48,42 +50,12 @@ typedef struct {
     lbind_source *src;
     mq_engine *engine;       /* the model, open: its nominal run made once */
     int names;               /* stack index of the parameters' names (an array) */
+    const char *const *name; /* the same names, for messages */
     int d, m;
     const double *target, *weight;
     const int *output;       /* per residual: its output in the study */
     uint64_t seed;
 } model_call;
-
-/* The bounds of a distribution: its support where finite, else its central
- * 1 - 2e-6; the start its median. */
-static void dist_bounds(const mq_dist *dist, double *lo, double *hi, double *start)
-{
-    *lo = mq_dist_quantile(dist, 0);
-    *hi = mq_dist_quantile(dist, 1);
-    if (!isfinite(*lo))
-        *lo = mq_dist_quantile(dist, 1e-6);
-    if (!isfinite(*hi))
-        *hi = mq_dist_quantile(dist, 1 - 1e-6);
-    *start = mq_dist_quantile(dist, 0.5);
-}
-
-/* Bounds { lo, hi } (the table at idx) of parameter `name`. */
-static void read_bounds(lua_State *L, int idx, const char *name, double *lo, double *hi)
-{
-    char what[96];
-    snprintf(what, sizeof what, "parameters.%s", name);
-    lua_Integer len = lbind_array_len(L, idx, FN, what);
-    for (int k = 0; k < 2; k++) {
-        snprintf(what, sizeof what, "parameters.%s[%d]", name, k + 1);
-        lua_geti(L, idx, k + 1);
-        double v = lbind_check_number(L, -1, FN, what);
-        lua_pop(L, 1);
-        *(k ? hi : lo) = v;
-    }
-    if (!(*lo < *hi) || !isfinite(*lo) || !isfinite(*hi) || len != 2)
-        luaL_error(L, "%s: parameters.%s: expected { lo, hi }, two finite numbers lo < hi", FN,
-                   name);
-}
 
 /* __gc of a study box: the study a raised error left behind. */
 static int study_gc(lua_State *L)
@@ -178,8 +150,13 @@ static int residuals(void *ctx, int n, const double *x, double *r, mq_error *err
         if (mq_study_state(study, k) == 0) {
             out = 1; /* interrupted */
         } else if (mq_study_state(study, k) < 0) {
-            mq_error_set(err, MQ_ERR_MODEL, "the run at the parameters of evaluation %d failed: "
-                         "%s", k + 1, mq_study_reason(study, k));
+            char at[256];
+            size_t len = 0;
+            for (int j = 0; j < mc->d && len < sizeof at; j++)
+                len += (size_t)snprintf(at + len, sizeof at - len, "%s%s = %.12g", j ? ", " : "",
+                                        mc->name[j], x[(size_t)k * (size_t)mc->d + (size_t)j]);
+            mq_error_set(err, MQ_ERR_MODEL, "the run at %s failed: %s", at,
+                         mq_study_reason(study, k));
             out = -1;
         }
         for (int i = 0; out == 0 && i < mc->m; i++)
@@ -200,116 +177,6 @@ static mq_study *push_shape(lua_State *L, const model_call *mc)
     if (run_points(mc, 0, NULL, box, &err) != 0)
         luaL_error(L, "%s: %s", FN, err.msg);
     return *box;
-}
-
-/* Push the string keys of the table at idx (`what` in messages), sorted,
- * as an array; returns how many (at most `most`). */
-static int push_sorted_keys(lua_State *L, int idx, const char *what, int most)
-{
-    lua_newtable(L);
-    int keys = lua_gettop(L), n = 0;
-    lua_pushnil(L);
-    while (lua_next(L, idx)) {
-        lua_pop(L, 1);
-        if (lua_type(L, -1) != LUA_TSTRING)
-            luaL_error(L, "%s: %s: expected names as keys, got %s", FN, what,
-                       luaL_typename(L, -1));
-        if (n >= most)
-            luaL_error(L, "%s: %s: expected at most %d", FN, what, most);
-        lua_pushvalue(L, -1);
-        lua_rawseti(L, keys, ++n);
-    }
-    lua_getglobal(L, "table");
-    lua_getfield(L, -1, "sort");
-    lua_pushvalue(L, keys);
-    lua_call(L, 1, 0);
-    lua_pop(L, 1);
-    return n;
-}
-
-/* The parameters of a function model (the table at idx), sorted by name:
- * pushes their names (an array); bounds and starts into lo, hi, x0. */
-static int function_parameters(lua_State *L, int idx, double *lo, double *hi, double *x0)
-{
-    if (!lua_istable(L, idx))
-        luaL_error(L, "%s: parameters: expected a table { name = { lo, hi } or a random input }, "
-                      "got %s", FN, luaL_typename(L, idx));
-    int d = push_sorted_keys(L, idx, "parameters", 64), names = lua_gettop(L);
-    for (int j = 0; j < d; j++) {
-        lua_rawgeti(L, names, j + 1);
-        const char *name = lbind_name(L, -1, FN, "parameters: name", NAME_MAX_BYTES);
-        lua_gettable(L, idx);
-        random_input *ri = lbind_test_random(L, -1);
-        if (ri) {
-            dist_bounds(&ri->dist, &lo[j], &hi[j], &x0[j]);
-        } else if (lua_istable(L, -1)) {
-            read_bounds(L, lua_gettop(L), name, &lo[j], &hi[j]);
-            x0[j] = (lo[j] + hi[j]) / 2;
-        } else {
-            luaL_error(L, "%s: parameters.%s: expected { lo, hi } or a random input, got %s", FN,
-                       name, luaL_typename(L, -1));
-        }
-        lua_pop(L, 1);
-    }
-    if (d == 0)
-        luaL_error(L, "%s: parameters: expected at least one, got none", FN);
-    return d;
-}
-
-/* Refuse a key of the table at idx (`what`, by parameter name) that is not
- * one of the d names (the array at names): "start: no parameter 'c'
- * (parameters: a, b)". */
-static void check_known(lua_State *L, int idx, int names, int d, const char *what)
-{
-    lua_pushnil(L);
-    while (lua_next(L, idx)) {
-        lua_pop(L, 1);
-        int known = 0;
-        for (int j = 0; j < d && !known; j++) {
-            lua_rawgeti(L, names, j + 1);
-            known = lua_rawequal(L, -1, -2);
-            lua_pop(L, 1);
-        }
-        if (known)
-            continue;
-        luaL_Buffer b;
-        luaL_buffinit(L, &b);
-        for (int j = 0; j < d; j++) {
-            lua_rawgeti(L, names, j + 1);
-            luaL_addstring(&b, j ? ", " : "");
-            luaL_addvalue(&b);
-        }
-        luaL_pushresult(&b);
-        if (lua_type(L, -2) == LUA_TSTRING)
-            luaL_error(L, "%s: %s: no parameter '%s' (parameters: %s)", FN, what,
-                       lua_tostring(L, -2), lua_tostring(L, -1));
-        luaL_error(L, "%s: %s: expected parameters by name, got a %s key (parameters: %s)", FN,
-                   what, luaL_typename(L, -2), lua_tostring(L, -1));
-    }
-}
-
-/* Override the starts by name from the table at idx (start), each within
- * its bounds. */
-static void read_starts(lua_State *L, int idx, int names, int d, const double *lo,
-                        const double *hi, double *x0)
-{
-    if (lua_isnoneornil(L, idx))
-        return;
-    lbind_check_table(L, idx, FN, "start");
-    check_known(L, idx, names, d, "start");
-    for (int j = 0; j < d; j++) {
-        lua_rawgeti(L, names, j + 1);
-        const char *name = lua_tostring(L, -1);
-        if (lua_getfield(L, idx, name) != LUA_TNIL) {
-            char what[96];
-            snprintf(what, sizeof what, "start.%s", name);
-            x0[j] = lbind_check_number(L, -1, FN, what);
-            if (!(x0[j] >= lo[j] && x0[j] <= hi[j]))
-                luaL_error(L, "%s: start.%s: expected a number in [%f, %f], got %f", FN, name,
-                           lo[j], hi[j], x0[j]);
-        }
-        lua_pop(L, 2);
-    }
 }
 
 /* The targets and weights (tables or numbers at tidx and widx) of a
@@ -400,7 +267,7 @@ static int scenario_targets(lua_State *L, model_call *mc, int tidx, int widx, in
                             double *target, double *weight, int room)
 {
     lbind_check_table(L, tidx, FN, "targets");
-    int nk = push_sorted_keys(L, tidx, "targets", ROOM_TARGETS), keys = lua_gettop(L);
+    int nk = lbind_calibrate_sorted_keys(L, tidx, "targets", ROOM_TARGETS), keys = lua_gettop(L);
     mq_study *study = push_shape(L, mc);
     mq_error err;
     int m = 0, nt = mq_study_times(study), ns = mq_study_series(study);
@@ -483,8 +350,12 @@ static const lbind_option calibrate_options[] = {
     { .name = "threads", .kind = OPT_INTEGER, .def = "0", .min = 0, .max = 1024,
       .doc = "simulation threads (0: every core)" },
     { .name = "seed", .kind = OPT_INTEGER, .def = "1", .doc = "the seed of the model's runs" },
+    { .name = "design", .kind = OPT_CHOICE, .def = "candidate",
+      .choices = (const char *const[]){ "candidate", "nominal", NULL },
+      .doc = "a scenario's controller designed on each candidate's vehicle, or on the "
+             "scenario's nominal one (its inputs at their germs' origin), as in an ensemble" },
 };
-enum { C_METHOD = 5, C_MAX_EVALUATIONS, C_TOLERANCE, C_THREADS, C_SEED };
+enum { C_METHOD = 5, C_MAX_EVALUATIONS, C_TOLERANCE, C_THREADS, C_SEED, C_DESIGN };
 const lbind_options lbind_calibrate_options = {
     "uq.calibrate", "uq.calibrate{...}",
     "model parameters fitted to observations by bounded least squares (Levenberg-Marquardt or "
@@ -492,7 +363,8 @@ const lbind_options lbind_calibrate_options = {
 };
 
 /* uq.calibrate{ model=, parameters=, start=, targets=, weights=, method="lm",
- * max_evaluations=, tolerance=1e-10, threads=0, seed=1 } -> the fit */
+ * max_evaluations=, tolerance=1e-10, threads=0, seed=1, design="candidate" }
+ * -> the fit; its caution, if any, printed (stderr) */
 static int calibrate(lua_State *L)
 {
     lbind_check_args(L, 0, 1, FN, "{ options }");
@@ -508,6 +380,11 @@ static int calibrate(lua_State *L)
     set.tolerance = lua_tonumber(L, o + C_TOLERANCE);
     int threads = (int)lua_tointeger(L, o + C_THREADS);
     uint64_t seed = (uint64_t)lua_tointeger(L, o + C_SEED);
+    int design_per_candidate = lua_tointeger(L, o + C_DESIGN) == 0;
+    if (lua_isfunction(L, 2) && lua_getfield(L, 1, "design") != LUA_TNIL)
+        return luaL_error(L, "%s: option 'design': expected none for a function model (it "
+                             "designs its own controllers), got '%s'", FN,
+                          calibrate_options[C_DESIGN].choices[lua_tointeger(L, o + C_DESIGN)]);
     lua_settop(L, 6);
 
     enum { ROOM = ROOM_TARGETS };
@@ -521,7 +398,7 @@ static int calibrate(lua_State *L)
     mc.output = output;
     mc.seed = seed;
     if (lua_isfunction(L, 2)) {
-        mc.d = function_parameters(L, 3, lo, hi, x0);
+        mc.d = lbind_calibrate_function_parameters(L, 3, lo, hi, x0);
         mc.names = lua_gettop(L);
         mq_dist *box = lua_newuserdatauv(L, sizeof(mq_dist) * (size_t)mc.d, 0);
         for (int j = 0; j < mc.d; j++) /* the box of the bounds */
@@ -530,40 +407,31 @@ static int calibrate(lua_State *L)
         open_model(L, &mc, threads);
         mc.m = function_targets(L, &mc, 5, 6, output, target, weight, ROOM);
     } else { /* a scenario */
-        mc.src = lbind_push_scenario_source(L, 2, 0, NULL, 0, FN);
+        mc.src = lbind_push_candidate_source(L, 2, design_per_candidate, FN);
         const lbind_space *sp = &mc.src->sp;
         mc.names = mc.src->names;
         mc.d = sp->ninputs;
         if (mc.d == 0 || mc.d > 64)
             return luaL_error(L, "%s: model: expected a scenario of 1 to 64 random inputs (its "
                                  "parameters), got %d", FN, mc.d);
-        for (int j = 0; j < mc.d; j++)
-            dist_bounds(&sp->dists[j], &lo[j], &hi[j], &x0[j]);
-        if (!lua_isnil(L, 3)) { /* narrowed bounds, by input name */
-            lbind_check_table(L, 3, FN, "parameters");
-            check_known(L, 3, mc.names, mc.d, "parameters");
-            for (int j = 0; j < mc.d; j++) {
-                lua_rawgeti(L, mc.names, j + 1);
-                const char *name = lua_tostring(L, -1);
-                if (lua_getfield(L, 3, name) != LUA_TNIL) {
-                    double a, z;
-                    read_bounds(L, lua_gettop(L), name, &a, &z);
-                    if (a < lo[j] || z > hi[j])
-                        return luaL_error(L, "%s: parameters.%s: expected bounds within the "
-                                             "input's [%f, %f]", FN, name, lo[j], hi[j]);
-                    lo[j] = a, hi[j] = z, x0[j] = fmin(z, fmax(a, x0[j]));
-                }
-                lua_pop(L, 2);
-            }
-        }
+        lbind_calibrate_scenario_parameters(L, 3, mc.names, mc.d, sp->dists, lo, hi, x0);
         open_model(L, &mc, threads);
         mc.m = scenario_targets(L, &mc, 5, 6, output, target, weight, ROOM);
     }
-    read_starts(L, 4, mc.names, mc.d, lo, hi, x0);
+    lbind_calibrate_starts(L, 4, mc.names, mc.d, lo, hi, x0);
+    const char *names[64];
+    for (int j = 0; j < mc.d; j++) { /* the strings stay in the array at mc.names */
+        lua_rawgeti(L, mc.names, j + 1);
+        names[j] = lua_tostring(L, -1);
+        lua_pop(L, 1);
+    }
+    set.names = mc.name = names;
     mq_calibration fit;
     mq_error err;
     if (mq_calibrate(mc.d, mc.m, lo, hi, x0, residuals, &mc, &set, &fit, &err) != MQ_OK)
         return luaL_error(L, "%s: %s", FN, err.msg);
+    if (fit.caution[0])
+        fprintf(stderr, "%s: caution: %s\n", FN, fit.caution);
     if (fit.status == MQ_CALIBRATE_INTERRUPTED) { /* the statement completes, the next stops */
         fprintf(stderr, "%s: interrupted after %d evaluations; the fit so far is returned\n",
                 FN, fit.evaluations);

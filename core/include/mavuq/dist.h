@@ -62,11 +62,16 @@ MQ_API void mq_dist_release(const mq_dist *d);
 /* The germ of d: normal for normal and lognormal, uniform for uniform, its
  * family for the others. */
 MQ_API mq_germ mq_dist_germ(const mq_dist *d);
-/* The physical value of d at germ value xi. */
+/* The physical value of d at germ value xi, within d's support where the
+ * germ's is (a bounded support's ends exactly at the germ values that
+ * mq_dist_germ_of gives them). */
 MQ_API double mq_dist_value(const mq_dist *d, double xi);
 /* The germ value *xi whose physical value is x (the inverse of
  * mq_dist_value), or an error when x lies outside d's support. */
 MQ_API mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err);
+/* The ends of d's support, exactly as mq_dist_germ_of bounds it (an
+ * infinite end where it is unbounded; lognormal's 0 is an open end). */
+MQ_API void mq_dist_support(const mq_dist *d, double *lo, double *hi);
 /* The name of a kind ("normal", "beta", ..., as uq.<name> makes it; NULL
  * for no kind), and the kind of a name (-1 for none). */
 MQ_API const char *mq_dist_kind_name(mq_dist_kind kind);
