@@ -5,12 +5,16 @@
  * around the design point (the most likely failure in standard normal
  * space, found by the Hasofer-Lind-Rackwitz-Fiessler iteration on the
  * surrogate). Where the iteration finds no design point, the draws'
- * estimate and interval stand.
+ * estimate and interval stand. The surrogate's own error joins the
+ * interval through the bootstrap: its refits to resampled samples, each
+ * estimated from the same draws (common random numbers, so that their
+ * spread is the fit's and not the draws' noise).
  */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "bootstrap.h"
 #include "mavuq/uq.h"
 
 /* Draws of a surrogate that must see this many failures before the plain
@@ -99,12 +103,38 @@ static int design_point(limit_state *g, double *u, double *grad, double *next)
     return -1;
 }
 
-/* Importance sampling with n draws of N(u*, I): p is the mean of the
- * failure indicator times phi(u) / phi(u - u*). */
-static void importance(limit_state *g, const double *star, long n, uint64_t seed, double level,
-                       double *u, mq_probability *out)
+/* The failures among a surrogate's values: above or below the threshold,
+ * each weighted by weight[i] (NULL: 1, plain draws). */
+typedef struct {
+    int above;
+    double threshold;
+    const double *weight;
+} failures;
+
+/* The statistic of the draws (mq_draws_statistic) that a probability is:
+ * est[0] the sum of the failures' weights over the n draws (their count
+ * for plain draws), est[1] the sum of their squares. */
+static void failure_sums(const void *ctx, double *y, long n, double *est)
 {
-    double beta2 = 0, sum = 0, sum2 = 0;
+    const failures *f = ctx;
+    double sum = 0, sum2 = 0;
+    for (long i = 0; i < n; i++)
+        if (f->above ? y[i] > f->threshold : y[i] < f->threshold) {
+            double w = f->weight ? f->weight[i] : 1;
+            sum += w;
+            sum2 += w * w;
+        }
+    est[0] = sum;
+    est[1] = sum2;
+}
+
+/* Importance sampling's points: n draws u = u* + v, v of N(0, I) from
+ * seed, as germ points xi (n x d), each with its weight phi(u) / phi(u -
+ * u*) = exp(-u* . v - beta^2 / 2). */
+static void importance_points(const limit_state *g, const double *star, long n, uint64_t seed,
+                              double *xi, double *weight)
+{
+    double beta2 = 0;
     for (int k = 0; k < g->d; k++)
         beta2 += star[k] * star[k];
     for (long i = 0; i < n; i++) {
@@ -112,95 +142,157 @@ static void importance(limit_state *g, const double *star, long n, uint64_t seed
         for (int k = 0; k < g->d; k++) {
             double v = mq_germ_quantile(MQ_GERM_NORMAL,
                                         mq_random_unit(seed, (uint64_t)i, (uint64_t)k));
-            u[k] = star[k] + v;
+            xi[(size_t)i * (size_t)g->d + (size_t)k] = germ_of_normal(g->germs[k], star[k] + v);
             dot += star[k] * v;
         }
-        if (margin(g, u) > 0) {
-            double w = exp(-dot - beta2 / 2);
-            sum += w;
-            sum2 += w * w;
-        }
+        weight[i] = exp(-dot - beta2 / 2);
     }
-    double p = sum / (double)n, var = (sum2 / (double)n - p * p) / (double)(n > 1 ? n - 1 : 1);
+}
+
+/* The weighted mean's normal interval at level from the sums of n
+ * weights (failure_sums) into out. */
+static void normal_interval(const double sums[2], long n, double level, mq_probability *out)
+{
+    double p = sums[0] / (double)n;
+    double var = (sums[1] / (double)n - p * p) / (double)(n > 1 ? n - 1 : 1);
     double z = mq_germ_quantile(MQ_GERM_NORMAL, 0.5 + level / 2), se = sqrt(fmax(var, 0));
     out->p = p;
     out->lo = fmax(0, p - z * se);
     out->hi = fmin(1, p + z * se);
-    out->beta = sqrt(beta2);
+}
+
+/* The probability of the done samples of Monte Carlo result r into out. */
+static mq_errcode of_samples(mq_result *r, int o, int above, double threshold, double level,
+                             mq_probability *out, mq_error *err)
+{
+    mq_study *study = mq_result_study(r);
+    if (mq_study_need_samples(study, "probability", err) != MQ_OK)
+        return MQ_ERR_INVALID;
+    double *y = malloc(sizeof(double) * (size_t)(mq_study_samples(study) + 1));
+    if (!y)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    long n = mq_study_column(study, o, y), k = 0;
+    for (long i = 0; i < n; i++)
+        k += above ? y[i] > threshold : y[i] < threshold;
+    free(y);
+    if (n < 1)
+        return mq_error_set(err, MQ_ERR_INVALID, "samples: none done, no probability to "
+                            "estimate");
+    wilson(k, n, level, out);
+    out->method = MQ_PROBABILITY_SAMPLES;
+    out->draws = n;
+    return MQ_OK;
+}
+
+/* The surrogate's error joined to out's interval of the draws: the refits
+ * of opt's bootstrap evaluated at the first m = min(n, MQ_REFIT_DRAWS) of
+ * the points xi with the weights of f (y: the fit's values there), each
+ * refit's probability moved onto the fit's by its difference from the
+ * fit's on those m (common random numbers: the difference is the fit's,
+ * nearly free of the draws' noise), and joined (mq_bootstrap_join). */
+static mq_errcode join_refits(mq_surrogate *s, int o, const mq_draw_options *opt, long n,
+                              const double *xi, double *y, const failures *f,
+                              mq_probability *out, mq_error *err)
+{
+    out->draws_lo = out->lo;
+    out->draws_hi = out->hi;
+    if (opt->bootstrap == 0 || mq_study_weights(mq_surrogate_study(s)))
+        return MQ_OK; /* asked for none, or a quadrature: no sample to resample */
+    long m = n < MQ_REFIT_DRAWS ? n : MQ_REFIT_DRAWS;
+    double fit[2], *est = NULL;
+    failure_sums(f, y, m, fit);
+    mq_errcode rc = mq_surrogate_replicate_draws(s, o, opt->bootstrap,
+                                                 mq_random_word(opt->seed, 2), m, xi, 2,
+                                                 failure_sums, f, &est, err);
+    int kept = rc == MQ_OK ? mq_bootstrap_moved(est, opt->bootstrap, 0, out->p * (double)m,
+                                                fit[0], est, err)
+                           : -1;
+    if (rc == MQ_OK && kept < 0)
+        rc = MQ_ERR_INVALID;
+    if (rc == MQ_OK) {
+        for (int b = 0; b < kept; b++)
+            est[b] /= (double)m; /* each refit's probability */
+        mq_bootstrap_join(out->p, out->lo, out->hi, est, kept, opt->level, &out->lo, &out->hi);
+        out->lo = fmax(0, out->lo);
+        out->hi = fmin(1, out->hi);
+        out->bootstrap = kept;
+    }
+    free(est);
+    return rc;
 }
 
 mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshold,
-                                 double level, long draws, mq_probability *out, mq_error *err)
+                                 const mq_draw_options *opt, mq_probability *out,
+                                 mq_error *err)
 {
     memset(out, 0, sizeof *out);
-    out->beta = out->validation = NAN;
+    out->beta = out->validation = out->draws_lo = out->draws_hi = NAN;
+    double level = opt->level;
     if (!(level > 0 && level < 1))
         return mq_error_set(err, MQ_ERR_INVALID, "ci: expected a level in (0, 1), got %g",
                             level);
     if (!isfinite(threshold))
         return mq_error_set(err, MQ_ERR_INVALID, "threshold: expected a finite number, got %g",
                             threshold);
-    mq_study *study = mq_result_study(r);
     mq_surrogate *s = mq_result_surrogate(r);
-    if (!s) {
-        if (mq_study_need_samples(study, "probability", err) != MQ_OK)
-            return MQ_ERR_INVALID;
-        double *y = malloc(sizeof(double) * (size_t)(mq_study_samples(study) + 1));
-        if (!y)
-            return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-        long n = mq_study_column(study, o, y), k = 0;
-        for (long i = 0; i < n; i++)
-            k += above ? y[i] > threshold : y[i] < threshold;
-        free(y);
-        if (n < 1)
-            return mq_error_set(err, MQ_ERR_INVALID, "samples: none done, no probability to "
-                                "estimate");
-        wilson(k, n, level, out);
-        out->method = MQ_PROBABILITY_SAMPLES;
-        out->draws = n;
-        return MQ_OK;
-    }
-    if (draws <= 0)
-        draws = 100000;
+    if (!s)
+        return of_samples(r, o, above, threshold, level, out, err);
+    long draws = opt->draws > 0 ? opt->draws : 100000;
     if (draws > MQ_MAX_DRAWS)
         return mq_error_set(err, MQ_ERR_INVALID, "draws: expected at most %d, got %ld",
                             MQ_MAX_DRAWS, draws);
-    const mq_space *sp = mq_study_space(study);
+    if (opt->bootstrap != 0 && mq_bootstrap_check(opt->bootstrap, level, err) != MQ_OK)
+        return MQ_ERR_INVALID;
+    const mq_space *sp = mq_study_space(mq_result_study(r));
     int d = mq_space_dim(sp);
     mq_germ *germs = mq_space_germs(sp, 1);
-    double *work = malloc(sizeof(double) * (size_t)(5 * d + 1));
+    double *work = malloc(sizeof(double) * (size_t)(4 * d + 1));
+    double *y = malloc(sizeof(double) * (size_t)draws), *weight = NULL;
     mq_design des = { 0 };
-    mq_errcode rc = !germs || !work ? mq_error_set(err, MQ_ERR_NOMEM, "out of memory")
-                                    : mq_design_sample(MQ_DESIGN_MC, germs, d, (int)draws,
-                                                       MQ_SURROGATE_SEED, &des, err);
+    mq_errcode rc = !germs || !work || !y
+                        ? mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %ld draws", draws)
+                        : mq_design_sample(MQ_DESIGN_MC, germs, d, (int)draws,
+                                           mq_random_word(opt->seed, 0), &des, err);
     limit_state g = { s, germs, d, o, above, threshold, work, 0, MQ_OK, err };
-    double *y = rc == MQ_OK ? malloc(sizeof(double) * (size_t)draws) : NULL;
-    if (rc == MQ_OK && !y)
-        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %ld draws", draws);
+    failures f = { above, threshold, NULL };
+    double sums[2];
     if (rc == MQ_OK)
         rc = mq_surrogate_eval(s, (int)draws, des.xi, o, 1, y, err);
     if (rc == MQ_OK) {
-        long k = 0;
-        for (long i = 0; i < draws; i++)
-            k += above ? y[i] > threshold : y[i] < threshold;
-        free(y);
-        y = NULL;
-        wilson(k, draws, level, out);
+        failure_sums(&f, y, draws, sums);
+        wilson((long)sums[0], draws, level, out);
         out->method = MQ_PROBABILITY_DRAWS;
         out->draws = draws;
-        double *star = work + d, *grad = star + d, *next = grad + d, *u = next + d;
-        if (k < ENOUGH_FAILURES && design_point(&g, star, grad, next) == 0) {
-            g.evals = 0;
-            importance(&g, star, draws, MQ_SURROGATE_SEED, level, u, out);
-            out->method = MQ_PROBABILITY_IMPORTANCE;
-            out->draws = g.evals;
-            for (int j = 0; j < d && j < MQ_MAX_DESIGN_POINT; j++)
-                out->design_point[j] = germ_of_normal(germs[j], star[j]);
+        double *star = work + d, *grad = star + d, *next = grad + d;
+        if (sums[0] < ENOUGH_FAILURES && design_point(&g, star, grad, next) == 0) {
+            if (!(weight = malloc(sizeof(double) * (size_t)draws)))
+                rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %ld draws", draws);
+            if (rc == MQ_OK) { /* the draws' points replaced by importance sampling's */
+                importance_points(&g, star, draws, mq_random_word(opt->seed, 1), des.xi, weight);
+                f.weight = weight;
+                rc = mq_surrogate_eval(s, (int)draws, des.xi, o, 1, y, err);
+            }
+            if (rc == MQ_OK) {
+                failure_sums(&f, y, draws, sums);
+                normal_interval(sums, draws, level, out);
+                out->method = MQ_PROBABILITY_IMPORTANCE;
+                out->draws = g.evals + draws;
+                double beta2 = 0;
+                for (int j = 0; j < d; j++)
+                    beta2 += star[j] * star[j];
+                out->beta = sqrt(beta2);
+                for (int j = 0; j < d && j < MQ_MAX_DESIGN_POINT; j++)
+                    out->design_point[j] = germ_of_normal(germs[j], star[j]);
+            }
         }
-        rc = g.rc; /* a value refused on the way to the design point, or around it */
+        if (rc == MQ_OK)
+            rc = g.rc; /* a value refused on the way to the design point */
+        if (rc == MQ_OK)
+            rc = join_refits(s, o, opt, draws, des.xi, y, &f, out, err);
         out->validation = mq_surrogate_validation(s, o);
     }
     free(y);
+    free(weight);
     mq_design_free(&des);
     free(work);
     free(germs);

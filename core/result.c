@@ -10,6 +10,7 @@
 
 #include "blas_threads.h"
 #include "csv.h"
+#include "mavuq/engine.h"
 #include "mavuq/uq.h"
 
 struct mq_result {
@@ -172,6 +173,24 @@ int mq_result_sample(mq_result *r, int o, double *y, mq_error *err)
     if (mq_surrogate_eval(r->surrogate, MQ_SURROGATE_DRAWS, r->points, o, 1, y, err) != MQ_OK)
         return -1;
     return MQ_SURROGATE_DRAWS;
+}
+
+uint64_t mq_result_draw_seed(const mq_result *r)
+{
+    const mq_study *study = mq_result_study(r);
+    const mq_provenance *p = mq_study_provenance(study);
+    if (p->made)
+        return p->design_seed;
+    if (p->runs)
+        return p->seed;
+    uint64_t h = MQ_DIGEST_START;
+    int d = mq_study_dim(study);
+    for (int i = 0; i < mq_study_samples(study); i++) {
+        const double *xi = mq_study_point(study, i);
+        if (xi && mq_study_state(study, i) == 1)
+            h = mq_digest(h, xi, sizeof(double) * (size_t)d);
+    }
+    return h;
 }
 
 int mq_result_default_draws(int nq, const double *q)

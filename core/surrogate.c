@@ -779,7 +779,9 @@ int mq_surrogate_sobol_group(const mq_surrogate *s, int k, const unsigned char *
 
 /* What the replicates of a bootstrap share: the done samples, the output
  * k, and where each writes its estimates (est, nv columns of `replicates`)
- * and the code of its error (codes). */
+ * and the code of its error (codes); for a statistic of draws, the n germ
+ * points xi its refits are evaluated at and the statistic (NULL: the
+ * moments and Sobol indices of the refits). */
 typedef struct {
     const mq_surrogate *s;
     const fit_input *all;
@@ -787,6 +789,10 @@ typedef struct {
     uint64_t seed;
     double *est;
     mq_errcode *codes;
+    long n;
+    const double *xi;
+    mq_draws_statistic statistic;
+    const void *ctx;
 } bootstrap_work;
 
 /* The mean, variance and Sobol indices of output 0 of self, a refit of
@@ -816,9 +822,25 @@ static mq_errcode refit_answers(const mq_surrogate *s, void *self, int k, double
     return rc == MQ_OK ? check_indices(s, k, v + 2, v + 2 + d, err) : rc;
 }
 
+/* The statistic w asks of self, a refit of s's method to output k, into
+ * v: its values at w's draws, checked as the fit's are, reduced. */
+static mq_errcode refit_draws(const bootstrap_work *w, void *self, double *v, mq_error *err)
+{
+    const mq_surrogate *s = w->s;
+    double *y = malloc(sizeof(double) * (size_t)(w->n > 0 ? w->n : 1));
+    if (!y)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %ld draws", w->n);
+    s->ops->eval(self, (int)w->n, w->xi, 0, 1, y);
+    mq_errcode rc = check_values(s, (int)w->n, w->xi, w->k, 1, y, err);
+    if (rc == MQ_OK)
+        w->statistic(w->ctx, y, w->n, v);
+    free(y);
+    return rc;
+}
+
 /* Replicate b of the bootstrap ctx (a body of mq_parallel_for): the
- * method refitted to a resampling of the done samples, its answers
- * written to its place; 0, or -1 with msg. */
+ * method refitted to a resampling of the done samples, its answers (or
+ * the statistic of its draws) written to its place; 0, or -1 with msg. */
 static int replicate(void *ctx, int b, char *msg, size_t len)
 {
     const bootstrap_work *w = ctx;
@@ -844,13 +866,19 @@ static int replicate(void *ctx, int b, char *msg, size_t len)
     one.data.nseries = one.data.ntimes = 0;
     mq_fit_report report = { sizeof report, NAN, "" };
     void *self = rc == MQ_OK ? fit_with(s, &one, &report, &err) : NULL;
-    if (rc == MQ_OK && !self)
+    int refused = rc == MQ_OK && !self;
+    if (refused)
         rc = MQ_ERR_INVALID;
     if (self) {
-        rc = refit_answers(s, self, w->k, v, &err);
+        rc = w->statistic ? refit_draws(w, self, v, &err) : refit_answers(s, self, w->k, v, &err);
         void (*destroy)(void *) = OP(s, destroy);
         if (destroy)
             destroy(self);
+    }
+    if (refused && w->statistic) { /* left out: NAN estimates */
+        for (int m = 0; m < w->nv; m++)
+            v[m] = NAN;
+        rc = MQ_OK;
     }
     for (int m = 0; rc == MQ_OK && m < w->nv; m++)
         w->est[(size_t)m * (size_t)w->replicates + (size_t)b] = v[m];
@@ -863,40 +891,57 @@ static int replicate(void *ctx, int b, char *msg, size_t len)
     return rc == MQ_OK ? 0 : -1;
 }
 
-mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double level,
-                                  uint64_t seed, double *lo, double *hi, mq_error *err)
+/* The replicates of w (its s, k, replicates, nv, seed and what each
+ * answers) refitted on the host's threads, each writing its estimates to
+ * w->est (nv x replicates, allocated here: freed by the caller, also on
+ * an error). Refused for a method without moments to refit and for a
+ * quadrature. */
+static mq_errcode run_replicates(bootstrap_work *w, mq_error *err)
 {
-    if ((!OP(s, moments) || !OP(s, sobol)) && !s->terms)
+    const mq_surrogate *s = w->s;
+    w->est = NULL;
+    if (!w->statistic && (!OP(s, moments) || !OP(s, sobol)) && !s->terms)
         return mq_error_set(err, MQ_ERR_INVALID, "bootstrap: method '%s' gives no moments and "
                             "Sobol indices to refit, of its own or from an expansion",
                             s->method->name);
     if (mq_study_weights(s->study))
         return mq_error_set(err, MQ_ERR_INVALID, "bootstrap: a quadrature's nodes cannot be "
                             "resampled (fit a sampling design)");
+    fit_input all;
+    mq_errcode rc = fit_input_make(s->study, NULL, &all, err);
+    if (rc != MQ_OK)
+        return rc;
+    w->all = &all;
+    w->est = malloc(sizeof(double) * (size_t)w->replicates * (size_t)w->nv);
+    w->codes = calloc((size_t)w->replicates, sizeof *w->codes);
+    if (!w->est || !w->codes)
+        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    char msg[MQ_ERRMSG_SIZE];
+    mq_blas_serial_begin();
+    if (rc == MQ_OK && mq_parallel_for(w->replicates, replicate, w, msg, sizeof msg) != 0) {
+        int b = 0; /* the first replicate that failed, whose message msg is */
+        while (b < w->replicates && w->codes[b] == MQ_OK)
+            b++;
+        rc = mq_error_set(err, b < w->replicates ? w->codes[b] : MQ_ERR_INVALID, "%s", msg);
+    }
+    mq_blas_serial_end();
+    free(w->codes);
+    fit_input_free(&all);
+    return rc;
+}
+
+mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double level,
+                                  uint64_t seed, double *lo, double *hi, mq_error *err)
+{
     mq_errcode rc = mq_bootstrap_check(replicates, level, err);
     if (rc != MQ_OK)
         return rc;
-    fit_input all;
-    rc = fit_input_make(s->study, NULL, &all, err);
-    if (rc != MQ_OK)
-        return rc;
     int d = s->d, nv = 2 + 2 * d;
-    double *est = malloc(sizeof(double) * (size_t)replicates * (size_t)nv);
-    double *v = malloc(sizeof(double) * (size_t)nv);
-    mq_errcode *codes = calloc((size_t)replicates, sizeof *codes);
-    if (!est || !v || !codes)
+    bootstrap_work w = { .s = s, .k = k, .replicates = replicates, .nv = nv, .seed = seed };
+    rc = run_replicates(&w, err);
+    double *est = w.est, *v = malloc(sizeof(double) * (size_t)nv);
+    if (rc == MQ_OK && !v)
         rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-    /* the replicates on the host's threads, each writing its own estimates */
-    bootstrap_work w = { s, &all, k, replicates, nv, seed, est, codes };
-    char msg[MQ_ERRMSG_SIZE];
-    mq_blas_serial_begin();
-    if (rc == MQ_OK && mq_parallel_for(replicates, replicate, &w, msg, sizeof msg) != 0) {
-        int b = 0; /* the first replicate that failed, whose message msg is */
-        while (b < replicates && codes[b] == MQ_OK)
-            b++;
-        rc = mq_error_set(err, b < replicates ? codes[b] : MQ_ERR_INVALID, "%s", msg);
-    }
-    mq_blas_serial_end();
     /* the basic bootstrap, 2 theta - the replicates' upper and lower
      * quantiles: shares of the variance are sums of squared coefficients,
      * which the noise of a refit pushes up; the reflection takes that bias
@@ -924,8 +969,18 @@ mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double
     }
     free(est);
     free(v);
-    free(codes);
-    fit_input_free(&all);
+    return rc;
+}
+
+mq_errcode mq_surrogate_replicate_draws(mq_surrogate *s, int k, int replicates, uint64_t seed,
+                                        long n, const double *xi, int nv,
+                                        mq_draws_statistic statistic, const void *ctx,
+                                        double **est, mq_error *err)
+{
+    bootstrap_work w = { .s = s, .k = k, .replicates = replicates, .nv = nv, .seed = seed,
+                         .n = n, .xi = xi, .statistic = statistic, .ctx = ctx };
+    mq_errcode rc = run_replicates(&w, err);
+    *est = w.est;
     return rc;
 }
 

@@ -122,11 +122,11 @@ static int result_max(lua_State *L)
     return range_end(L, sample_max, "max");
 }
 
-/* The options of r:quantile and r:probability. */
+/* The options of r:quantile. */
 static const lbind_option draw_options[] = {
     { .name = "draws", .kind = OPT_INTEGER, .min = 1, .max = MQ_MAX_DRAWS,
-      .doc = "a surrogate's random draws (by default 20000 for quantiles, 10^5 for a "
-             "probability)" },
+      .doc = "a surrogate's random draws (by default 20000, or 100 beyond the most extreme "
+             "quantile)" },
     { .name = "ci", .kind = OPT_NUMBER, .def = "0.95", .min = 0, .max = 1,
       .flags = OPT_MIN_OPEN | OPT_MAX_OPEN, .doc = "the level of the interval" },
 };
@@ -136,10 +136,23 @@ const lbind_options lbind_quantile_options = {
     "the q-quantile of an output, with Monte Carlo's distribution-free interval",
     draw_options, LBIND_COUNT(draw_options)
 };
+static const lbind_option probability_options[] = {
+    { .name = "draws", .kind = OPT_INTEGER, .min = 1, .max = MQ_MAX_DRAWS,
+      .doc = "a surrogate's random draws (by default 10^5)" },
+    { .name = "ci", .kind = OPT_NUMBER, .def = "0.95", .min = 0, .max = 1,
+      .flags = OPT_MIN_OPEN | OPT_MAX_OPEN, .doc = "the level of the interval" },
+    { .name = "bootstrap", .kind = OPT_INTEGER, .def = "200", .min = 0, .max = 100000,
+      .doc = "a surrogate's refits to resamplings of its samples, whose spread joins the "
+             "interval (0: the draws' noise alone)" },
+    { .name = "seed", .kind = OPT_INTEGER,
+      .doc = "seed of a surrogate's draws and resamplings (by default the run's)" },
+};
+enum { PR_DRAWS, PR_CI, PR_BOOTSTRAP, PR_SEED };
 const lbind_options lbind_probability_options = {
     "probability", "r:probability(name, \"<\" or \">\", threshold [, t] [, {...}])",
-    "the probability that an output lies beyond the threshold, its interval and how it was "
-    "found", draw_options, LBIND_COUNT(draw_options)
+    "the probability that an output lies beyond the threshold, its interval (a surrogate's "
+    "with its own error) and how it was found", probability_options,
+    LBIND_COUNT(probability_options)
 };
 
 /* Push value v[k * stride] for k < count: a number (count 1 and no
@@ -235,14 +248,14 @@ static int result_probability(lua_State *L)
     const char *fn = "probability";
     mq_result *r = lbind_check_result(L, 1);
     lbind_need_samples(L, r, fn);
-    long draws = 0;
-    double ci = 0.95;
-    if (lbind_trailing_options(L, 5, 6)) {
-        int o = lbind_options_read(L, lua_gettop(L), &lbind_probability_options);
-        draws = (long)lua_tointeger(L, o + D_DRAWS);
-        ci = lua_tonumber(L, o + D_CI);
-        lua_settop(L, o - 2);
-    }
+    int given = lbind_trailing_options(L, 5, 6);
+    int o = lbind_options_read(L, given, &lbind_probability_options);
+    mq_draw_options opt = {
+        .level = lua_tonumber(L, o + PR_CI), .draws = (long)lua_tointeger(L, o + PR_DRAWS),
+        .bootstrap = (int)lua_tointeger(L, o + PR_BOOTSTRAP),
+        .seed = lua_isnil(L, o + PR_SEED) ? mq_result_draw_seed(r)
+                                          : (uint64_t)lua_tointeger(L, o + PR_SEED) };
+    lua_settop(L, given ? given - 1 : o - 1);
     lbind_check_args(L, 1, 4, fn, "(name, \"<\" or \">\", threshold [, t] [, options])");
     const char *op = lbind_text(L, 3, fn, "comparison");
     if (strcmp(op, "<") != 0 && strcmp(op, ">") != 0)
@@ -254,8 +267,7 @@ static int result_probability(lua_State *L)
         return luaL_error(L, "%s: '%s' is a series: give a time t", fn, lua_tostring(L, 2));
     mq_probability pr;
     mq_error err;
-    if (mq_result_probability(r, t.first, op[0] == '>', threshold, ci, draws, &pr, &err) !=
-        MQ_OK)
+    if (mq_result_probability(r, t.first, op[0] == '>', threshold, &opt, &pr, &err) != MQ_OK)
         return luaL_error(L, "%s: %s", fn, err.msg);
     static const char *const methods[] = { "samples", "draws", "importance sampling" };
     lua_pushnumber(L, pr.p);

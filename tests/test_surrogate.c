@@ -808,20 +808,23 @@ static void test_refused_answers(void)
     CHECK_CONTAINS(err.msg, want);
     CHECK(mq_result_quantile(r, 0, 0.5, &q, &err) == MQ_ERR_MODEL, "a median of %g", q);
     CHECK_CONTAINS(err.msg, want);
-    CHECK(mq_result_probability(r, 0, 1, 3, 0.95, 0, &pr, &err) == MQ_ERR_MODEL,
+    mq_draw_options popt = { .level = 0.95, .seed = 1 };
+    CHECK(mq_result_probability(r, 0, 1, 3, &popt, &pr, &err) == MQ_ERR_MODEL,
           "a probability of %g", pr.p);
     CHECK_CONTAINS(err.msg, want);
     CHECK(mq_result_sample(r, 0, y, &err) == -1, "samples of NaN");
     CHECK_CONTAINS(err.msg, want);
-    /* NaN beyond 4.2 only: the 20000 default draws, and so the first 10000
-     * a probability draws (a draw depends on the seed and its index
-     * alone), are finite; none is above 4.5, so the probability is sought
-     * around the design point, at xi_1 = 4.5, where it is NaN */
+    /* NaN beyond 4.2 only: the 20000 default draws, and the 10000 a
+     * probability of seed 1 draws, are finite (Phi(-4.2) = 1.3e-5: a draw
+     * beyond is told by the message, naming it); none is above 4.5, so the
+     * probability is sought around the design point, at xi_1 = 4.5, where
+     * it is NaN */
     far_edge = 4.2;
     double ends[2], at[2] = { 0, 1 };
     CHECK(mq_result_quantiles(r, 0, 1, 2, at, MQ_SURROGATE_DRAWS, ends, &err) == MQ_OK &&
               ends[1] < 4.2, "the draws' largest %g: %s", ends[1], err.msg);
-    CHECK(mq_result_probability(r, 0, 1, 4.5, 0.95, 10000, &pr, &err) == MQ_ERR_MODEL,
+    popt.draws = 10000;
+    CHECK(mq_result_probability(r, 0, 1, 4.5, &popt, &pr, &err) == MQ_ERR_MODEL,
           "a probability of %g beyond the design point", pr.p);
     CHECK_CONTAINS(err.msg, "far_nan: gave the value nan at germ point 1 of 1, xi = (4.5");
     mq_result_free(r);

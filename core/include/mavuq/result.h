@@ -78,9 +78,29 @@ typedef enum {
 /* The germ values of a design point kept in an mq_probability. */
 #define MQ_MAX_DESIGN_POINT 64
 
-/* A probability, its interval at the level asked (which covers the
- * sampling error only: a surrogate's own error is its validation error,
- * given beside), how it was found and from how many evaluations. */
+/* How a surrogate's probability is drawn: the interval's level (in (0,
+ * 1)), the draws (0: 10^5), the refits of the bootstrap whose spread
+ * joins the interval (0: none, the draws' noise alone), and the seed of
+ * the draws and of the resamplings (mq_result_draw_seed: the run's). */
+typedef struct {
+    double level;
+    long draws;
+    int bootstrap;
+    uint64_t seed;
+} mq_draw_options;
+
+/* The seed of a surrogate's draws by default: the run's (its design's
+ * seed when the engine made the points, else its runs' seed), or for
+ * samples from elsewhere the digest of their points, so that the draws
+ * change with the samples and are the same for the same ones. */
+MQ_API uint64_t mq_result_draw_seed(const mq_result *r);
+
+/* A probability, its interval at the level asked, how it was found and
+ * from how many evaluations. A surrogate's interval joins the noise of
+ * its draws (draws_lo, draws_hi) and the spread of its bootstrap's refits,
+ * side by side: p - lo = sqrt((p - draws_lo)^2 + (p - q_lo)^2), hi
+ * likewise, q_lo and q_hi the refits' quantiles at the level, each
+ * estimated from the same draws as p. */
 typedef struct {
     double p, lo, hi;
     mq_probability_method method;
@@ -89,18 +109,25 @@ typedef struct {
                            space (importance sampling), else NAN */
     double validation;  /* the surrogate's validation error of the output, NAN for MC */
     double design_point[MQ_MAX_DESIGN_POINT]; /* its germ values (importance sampling) */
+    double draws_lo, draws_hi; /* the interval of the draws' noise alone */
+    int bootstrap;      /* the refits in the interval (0: none) */
 } mq_probability;
 
 /* The probability that output o lies above (above = 1) or below the
- * threshold, with its interval at level (0.95, say): the share of the done
- * samples (Monte Carlo), or of `draws` draws of the surrogate (0: 10^5);
- * when fewer than 100 of those fail, by importance sampling with as many
- * draws around the design point, found on the surrogate in standard
- * normal space (a germ is its quantile at Phi(u) of a normal u: 2 Phi(u) - 1 for a uniform one).
- * An error when a value of the surrogate, at a draw or on the way to the
- * design point, is refused (not finite). */
+ * threshold, with its interval at opt's level: the share of the done
+ * samples (Monte Carlo; opt's other fields unused), or of opt's draws of
+ * the surrogate; when fewer than 100 of those fail, by importance
+ * sampling with as many draws around the design point, found on the
+ * surrogate in standard normal space (a germ is its quantile at Phi(u) of
+ * a normal u: 2 Phi(u) - 1 for a uniform one). With opt's bootstrap, the
+ * surrogate refitted to that many resamplings of its samples, each refit
+ * evaluated at the same draws (with the same weights): their spread
+ * joins the interval (see mq_probability); a quadrature, which cannot be
+ * resampled, keeps the draws' interval (bootstrap 0). An error when a
+ * value of the surrogate or of a refit, at a draw or on the way to the
+ * design point, is refused (not finite), or when a refit fails. */
 MQ_API mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshold,
-                                        double level, long draws, mq_probability *out,
+                                        const mq_draw_options *opt, mq_probability *out,
                                         mq_error *err);
 /* Write the moments of the series listed (n indices; NULL for all) over
  * time as CSV: t, <name>_mean, <name>_std, then <name>_loo (a surrogate's

@@ -1,0 +1,107 @@
+-- covering.lua - a surrogate's probability intervals cover the truth over
+-- repetitions with different seeds of the samples. The linear limit state
+-- g = beta - (x1 + ... + xd) / sqrt(d) in standard normal inputs fails
+-- (g < 0) with probability Phi(-beta). Each repetition fits its own
+-- samples (uq.pce of seed rep, or uq.fit of rows drawn by Lua's generator
+-- seeded with rep), and the surrogate's draws follow the run's seed.
+--   * Exact fits (order 1 of g itself): in d = 2 and 6 at beta = 3 and 5
+--     (by plain draws where 100 failures are expected among them, else
+--     by importance sampling), the 95% interval covers
+--     Phi(-beta) in at least 90 of 100 repetitions (Binomial(100, 0.95) is
+--     below 90 with probability 0.028).
+--   * Fits with their own error: order 1 fitted to 100 samples of g plus
+--     independent noise of std 0.3, whose regression targets g: the
+--     interval with the bootstrap of the fit (50 refits here, 200 by
+--     default) covers Phi(-3) in at least 90 of 100, where the draws'
+--     noise alone covers it in fewer than 70 (the surrogate's error is
+--     larger than the draws').
+--   * Importance sampling's draws differ between seeds and are the same
+--     for the same seed.
+-- Under the sanitizers (MAVUQ_SANITIZED) 25 repetitions run the same code
+-- for memory errors and 19 coverings are asked (Binomial(25, 0.95) is
+-- below 19 with probability 2e-4); the uncovered share of the draws'
+-- noise alone is not asked there.
+local sanitized = os.getenv("MAVUQ_SANITIZED") ~= nil
+local REPS, ENOUGH = sanitized and 25 or 100, sanitized and 19 or 90
+local PHI = { [3] = 1.3498980316300946e-3, [5] = 2.866515718791939e-7 }
+
+local function normals(d)
+  local x = {}
+  for k = 1, d do x[k] = uq.normal(0, 1, "x" .. k) end
+  return x
+end
+
+local function limit_state(d, beta)
+  return function(...)
+    local s = 0
+    for _, v in ipairs { ... } do s = s + v end
+    return beta - s / math.sqrt(d)
+  end
+end
+
+-- How many of REPS intervals from fit(rep) cover P, and the methods seen.
+local function coverings(fit, P, options)
+  local covered, methods = 0, {}
+  for rep = 1, REPS do
+    local v, lo, hi, info = fit(rep):probability("y", "<", 0, options)
+    assert(lo <= v and v <= hi, string.format("p = %g outside [%g, %g]", v, lo, hi))
+    covered = covered + ((lo <= P and P <= hi) and 1 or 0)
+    methods[info.method] = true
+  end
+  return covered, methods
+end
+
+-- exact fits: the refits all agree, a few of them are enough to show it
+for _, case in ipairs { { 2, 3, 100000 }, { 6, 3, 20000 }, { 2, 5, 100000 }, { 6, 5, 20000 } } do
+  local d, beta, draws = case[1], case[2], case[3]
+  local inputs, g = normals(d), limit_state(d, beta)
+  local covered, methods = coverings(function(rep)
+    return uq.pce(g, inputs, { order = 1, samples = 10 * (d + 1), seed = rep })
+  end, PHI[beta], { draws = draws, bootstrap = 10 })
+  local want = draws * PHI[beta] < 100 and "importance sampling" or "draws"
+  assert(methods[want], string.format("d %d, beta %g: no answer by %s", d, beta, want))
+  assert(covered >= ENOUGH, string.format("d %d, beta %g, %d draws: %d of %d intervals cover "
+                                          .. "Phi(-beta); expected at least %d", d, beta, draws,
+                                          covered, REPS, ENOUGH))
+  print(string.format("covering: d %d, beta %g, %d draws: %d of %d cover", d, beta, draws,
+                      covered, REPS))
+end
+
+-- samples with noise: the fit's own error joins the interval
+local function standard_normal()
+  return math.sqrt(-2 * math.log(1 - math.random())) * math.cos(2 * math.pi * math.random())
+end
+local inputs, g = normals(2), limit_state(2, 3)
+local function noisy(rep)
+  math.randomseed(rep)
+  local rows, ys = {}, {}
+  for i = 1, 100 do
+    rows[i] = { standard_normal(), standard_normal() }
+    ys[i] = g(rows[i][1], rows[i][2]) + 0.3 * standard_normal()
+  end
+  return uq.fit { inputs = inputs, x = rows, y = ys, order = 1 }
+end
+local with = coverings(noisy, PHI[3], { draws = 20000, bootstrap = 50 })
+assert(with >= ENOUGH, string.format("noisy samples: %d of %d intervals cover Phi(-3) with the "
+                                     .. "bootstrap; expected at least %d", with, REPS, ENOUGH))
+if not sanitized then
+  local without = coverings(noisy, PHI[3], { draws = 20000, bootstrap = 0 })
+  assert(without < 70, string.format("noisy samples: the draws' noise alone covers %d of %d; "
+                                     .. "expected fewer than 70 (is the fit's error there?)",
+                                     without, REPS))
+  print(string.format("covering: noisy samples, %d of %d cover (%d by the draws' noise alone)",
+                      with, REPS, without))
+end
+
+-- importance sampling's draws follow the seed
+local p = uq.pce(limit_state(2, 5), normals(2), { order = 1, seed = 1 })
+local a, _, _, how = p:probability("y", "<", 0, { seed = 1 })
+local b = p:probability("y", "<", 0, { seed = 2 })
+local again = p:probability("y", "<", 0, { seed = 1 })
+assert(how.method == "importance sampling", how.method)
+assert(a ~= b, "the same importance sampling for two seeds")
+assert(a == again, "another importance sampling for the same seed")
+local run = p:probability("y", "<", 0)
+local other = uq.pce(limit_state(2, 5), normals(2), { order = 1, seed = 2 }):probability("y", "<", 0)
+assert(run ~= other, "the draws of two runs of different seeds are the same")
+print("covering: all checks passed")
