@@ -129,11 +129,16 @@ static const lbind_option draw_options[] = {
              "quantile)" },
     { .name = "ci", .kind = OPT_NUMBER, .def = "0.95", .min = 0, .max = 1,
       .flags = OPT_MIN_OPEN | OPT_MAX_OPEN, .doc = "the level of the interval" },
+    { .name = "bootstrap", .kind = OPT_INTEGER, .min = 0, .max = 100000,
+      .doc = "given, a surrogate's interval too, with that many refits to resamplings of its "
+             "samples (0: the draws' noise alone)" },
+    { .name = "seed", .kind = OPT_INTEGER, .def = "1", .doc = "seed of the resamplings" },
 };
-enum { D_DRAWS, D_CI };
+enum { D_DRAWS, D_CI, D_BOOTSTRAP, D_SEED };
 const lbind_options lbind_quantile_options = {
     "quantile", "r:quantile(name, q or {q...} [, t] [, {...}])",
-    "the q-quantile of an output, with Monte Carlo's distribution-free interval",
+    "the q-quantile of an output, with Monte Carlo's distribution-free interval, or a "
+    "surrogate's with its own error given a bootstrap",
     draw_options, LBIND_COUNT(draw_options)
 };
 static const lbind_option probability_options[] = {
@@ -170,21 +175,26 @@ static void push_band(lua_State *L, const double *v, int count, int stride, int 
     }
 }
 
-/* r:quantile(name, q [, t] [, { draws =, ci = }]) -> the q-quantile (q a
- * number, or an array of them: then an array, one per q), an array over
- * time for a series without t; for Monte Carlo also the bounds of its
- * distribution-free interval at level ci (0.95), by order statistics. */
+/* r:quantile(name, q [, t] [, { draws =, ci =, bootstrap =, seed = }]) ->
+ * the q-quantile (q a number, or an array of them: then an array, one per
+ * q), an array over time for a series without t; for Monte Carlo also the
+ * bounds of its distribution-free interval at level ci (0.95), by order
+ * statistics; for a surrogate given a bootstrap (one output), the bounds
+ * of the interval of its draws and refits. */
 static int result_quantile(lua_State *L)
 {
     const char *fn = "quantile";
     mq_result *r = lbind_check_result(L, 1);
     lbind_need_samples(L, r, fn);
-    int draws = 0;
+    int draws = 0, bootstrap = -1; /* -1: no surrogate interval asked */
     double ci = 0.95;
+    uint64_t seed = 1;
     if (lbind_trailing_options(L, 4, 5)) {
         int o = lbind_options_read(L, lua_gettop(L), &lbind_quantile_options);
         draws = (int)lua_tointeger(L, o + D_DRAWS);
         ci = lua_tonumber(L, o + D_CI);
+        bootstrap = lua_isnil(L, o + D_BOOTSTRAP) ? -1 : (int)lua_tointeger(L, o + D_BOOTSTRAP);
+        seed = (uint64_t)lua_tointeger(L, o + D_SEED);
         lua_settop(L, o - 2);
     }
     lbind_check_args(L, 1, 3, fn, "(name, q [, t] [, options])");
@@ -211,8 +221,17 @@ static int result_quantile(lua_State *L)
             lua_pop(L, 1);
     }
     mq_error err;
-    if (mq_result_quantiles(r, t.first, t.count, nq, q, draws, v, &err) != MQ_OK)
+    int bands = mc || bootstrap >= 0; /* the interval's bounds too */
+    if (!mc && bootstrap >= 0) {
+        if (t.count != 1)
+            return luaL_error(L, "%s: bootstrap: refits one output at a time: give a time t", fn);
+        mq_draw_options opt = { .level = ci, .draws = draws, .bootstrap = bootstrap,
+                                .seed = seed };
+        if (mq_result_quantile_interval(r, t.first, nq, q, &opt, v, lo, hi, &err) != MQ_OK)
+            return luaL_error(L, "%s: %s", fn, err.msg);
+    } else if (mq_result_quantiles(r, t.first, t.count, nq, q, draws, v, &err) != MQ_OK) {
         return luaL_error(L, "%s: %s", fn, err.msg);
+    }
     if (mc) {
         double *y = lua_newuserdatauv(L, sizeof(double) * (size_t)mq_study_samples(
                                                              mq_result_study(r)), 0);
@@ -224,7 +243,7 @@ static int result_quantile(lua_State *L)
         }
         lua_pop(L, 1);
     }
-    for (int which = 0; which < (mc ? 3 : 1); which++) {
+    for (int which = 0; which < (bands ? 3 : 1); which++) {
         const double *base = which == 0 ? v : which == 1 ? lo : hi;
         if (!many) {
             push_band(L, base, t.count, nq, t.series);
@@ -236,7 +255,7 @@ static int result_quantile(lua_State *L)
             lua_rawseti(L, -2, m + 1);
         }
     }
-    return mc ? 3 : 1;
+    return bands ? 3 : 1;
 }
 
 /* r:probability(name, "<" or ">", threshold [, t] [, { draws =, ci = }])

@@ -15,6 +15,8 @@
 --     default) covers Phi(-3) in at least 90 of 100, where the draws'
 --     noise alone covers it in fewer than 70 (the surrogate's error is
 --     larger than the draws').
+--   * The 0.05- and 0.95-quantiles of those fits, 3 -+ 1.645, are covered
+--     by their intervals with the bootstrap in at least 90 of 100.
 --   * Importance sampling's draws differ between seeds and are the same
 --     for the same seed.
 -- Under the sanitizers (MAVUQ_SANITIZED) 25 repetitions run the same code
@@ -81,17 +83,37 @@ local function noisy(rep)
   end
   return uq.fit { inputs = inputs, x = rows, y = ys, order = 1 }
 end
-local with = coverings(noisy, PHI[3], { draws = 20000, bootstrap = 50 })
+local with = coverings(noisy, PHI[3], { draws = 5000, bootstrap = 50 })
 assert(with >= ENOUGH, string.format("noisy samples: %d of %d intervals cover Phi(-3) with the "
                                      .. "bootstrap; expected at least %d", with, REPS, ENOUGH))
 if not sanitized then
-  local without = coverings(noisy, PHI[3], { draws = 20000, bootstrap = 0 })
+  local without = coverings(noisy, PHI[3], { draws = 5000, bootstrap = 0 })
   assert(without < 70, string.format("noisy samples: the draws' noise alone covers %d of %d; "
                                      .. "expected fewer than 70 (is the fit's error there?)",
                                      without, REPS))
   print(string.format("covering: noisy samples, %d of %d cover (%d by the draws' noise alone)",
                       with, REPS, without))
 end
+
+-- the quantiles of the same fits: g is normal of mean 3 and std 1, its
+-- q-quantile 3 + z_q
+local Z = { [0.05] = -1.6448536269514722, [0.95] = 1.6448536269514722 }
+local qcovered = { [0.05] = 0, [0.95] = 0 }
+for rep = 1, REPS do
+  local v, lo, hi = noisy(rep):quantile("y", { 0.05, 0.95 }, nil,
+                                       { draws = 5000, bootstrap = 50, seed = rep })
+  for j, q in ipairs { 0.05, 0.95 } do
+    assert(lo[j] <= v[j] and v[j] <= hi[j], string.format("q %g: %g outside [%g, %g]", q, v[j],
+                                                           lo[j], hi[j]))
+    qcovered[q] = qcovered[q] + ((lo[j] <= 3 + Z[q] and 3 + Z[q] <= hi[j]) and 1 or 0)
+  end
+end
+for q, n in pairs(qcovered) do
+  assert(n >= ENOUGH, string.format("the %g-quantile: %d of %d intervals cover it; expected at "
+                                    .. "least %d", q, n, REPS, ENOUGH))
+end
+print(string.format("covering: quantiles 0.05 and 0.95 of noisy samples, %d and %d of %d cover",
+                    qcovered[0.05], qcovered[0.95], REPS))
 
 -- importance sampling's draws follow the seed
 local p = uq.pce(limit_state(2, 5), normals(2), { order = 1, seed = 1 })

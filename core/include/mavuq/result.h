@@ -129,6 +129,20 @@ typedef struct {
 MQ_API mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshold,
                                         const mq_draw_options *opt, mq_probability *out,
                                         mq_error *err);
+/* The nq quantiles q of surrogate result r's output o into v, as
+ * mq_result_quantiles gives them at opt's draws (0: the default; the same
+ * draws, of MQ_SURROGATE_SEED), with their intervals at opt's level into
+ * lo and hi: the draws' order-statistic interval
+ * (mq_sample_quantile_interval: their noise; NAN where too few draws lie
+ * beyond), joined as a probability's is (mq_probability) with the spread
+ * of opt's bootstrap refits (0: none; a quadrature has none), each
+ * evaluated at the first 20000 draws and moved onto v by its difference
+ * from the fit's quantiles there; opt's seed is the resamplings'. An
+ * error for Monte Carlo (its interval is its samples'), when a value is
+ * refused, or when the method refuses more than half of the refits. */
+MQ_API mq_errcode mq_result_quantile_interval(mq_result *r, int o, int nq, const double *q,
+                                              const mq_draw_options *opt, double *v,
+                                              double *lo, double *hi, mq_error *err);
 /* Write the moments of the series listed (n indices; NULL for all) over
  * time as CSV: t, <name>_mean, <name>_std, then <name>_loo (a surrogate's
  * own validation error) or <name>_cv (the default cross-validation), or
