@@ -258,8 +258,9 @@ static int result_quantile(lua_State *L)
     return bands ? 3 : 1;
 }
 
-/* r:probability(name, "<" or ">", threshold [, t] [, { draws =, ci = }])
- * -> p, lo, hi, { method =, draws =, beta =, validation =, design_point = }:
+/* r:probability(name, "<" or ">", threshold [, t] [, { draws =, ci =,
+ * bootstrap =, seed = }]) -> p, lo, hi, { method =, draws =, beta =,
+ * validation =, bootstrap =, draws_lo =, draws_hi =, design_point = }:
  * the probability that one output lies beyond the threshold, its interval
  * at level ci (0.95), and how it was found. */
 static int result_probability(lua_State *L)
@@ -292,7 +293,7 @@ static int result_probability(lua_State *L)
     lua_pushnumber(L, pr.p);
     lua_pushnumber(L, pr.lo);
     lua_pushnumber(L, pr.hi);
-    lua_createtable(L, 0, 5);
+    lua_createtable(L, 0, 8);
     lua_pushstring(L, methods[pr.method]);
     lua_setfield(L, -2, "method");
     lua_pushinteger(L, pr.draws);
@@ -300,6 +301,14 @@ static int result_probability(lua_State *L)
     if (!isnan(pr.validation)) {
         lua_pushnumber(L, pr.validation);
         lua_setfield(L, -2, "validation");
+    }
+    if (pr.method != MQ_PROBABILITY_SAMPLES) {
+        lua_pushinteger(L, pr.bootstrap);
+        lua_setfield(L, -2, "bootstrap");
+        lua_pushnumber(L, pr.draws_lo);
+        lua_setfield(L, -2, "draws_lo");
+        lua_pushnumber(L, pr.draws_hi);
+        lua_setfield(L, -2, "draws_hi");
     }
     if (pr.method == MQ_PROBABILITY_IMPORTANCE) {
         const mq_space *sp = mq_study_space(mq_result_study(r));

@@ -21,10 +21,14 @@
 --     for the same seed.
 -- Under the sanitizers (MAVUQ_SANITIZED) 25 repetitions run the same code
 -- for memory errors and 19 coverings are asked (Binomial(25, 0.95) is
--- below 19 with probability 2e-4); the uncovered share of the draws'
--- noise alone is not asked there.
+-- below 19 with probability 2e-4), with at most 5000 draws and 20
+-- refits where more are asked here (the intervals include the draws'
+-- noise whatever their number); the uncovered share of the draws' noise
+-- alone is not asked there.
 local sanitized = os.getenv("MAVUQ_SANITIZED") ~= nil
 local REPS, ENOUGH = sanitized and 25 or 100, sanitized and 19 or 90
+local function draws_of(n) return sanitized and math.min(n, 5000) or n end
+local REFITS = sanitized and 20 or 50
 local PHI = { [3] = 1.3498980316300946e-3, [5] = 2.866515718791939e-7 }
 
 local function normals(d)
@@ -47,6 +51,8 @@ local function coverings(fit, P, options)
   for rep = 1, REPS do
     local v, lo, hi, info = fit(rep):probability("y", "<", 0, options)
     assert(lo <= v and v <= hi, string.format("p = %g outside [%g, %g]", v, lo, hi))
+    assert(info.bootstrap == options.bootstrap and lo <= info.draws_lo and info.draws_hi <= hi,
+           "the draws' interval within the one with the refits")
     covered = covered + ((lo <= P and P <= hi) and 1 or 0)
     methods[info.method] = true
   end
@@ -55,7 +61,7 @@ end
 
 -- exact fits: the refits all agree, a few of them are enough to show it
 for _, case in ipairs { { 2, 3, 100000 }, { 6, 3, 20000 }, { 2, 5, 100000 }, { 6, 5, 20000 } } do
-  local d, beta, draws = case[1], case[2], case[3]
+  local d, beta, draws = case[1], case[2], draws_of(case[3])
   local inputs, g = normals(d), limit_state(d, beta)
   local covered, methods = coverings(function(rep)
     return uq.pce(g, inputs, { order = 1, samples = 10 * (d + 1), seed = rep })
@@ -83,7 +89,7 @@ local function noisy(rep)
   end
   return uq.fit { inputs = inputs, x = rows, y = ys, order = 1 }
 end
-local with = coverings(noisy, PHI[3], { draws = 5000, bootstrap = 50 })
+local with = coverings(noisy, PHI[3], { draws = 5000, bootstrap = REFITS })
 assert(with >= ENOUGH, string.format("noisy samples: %d of %d intervals cover Phi(-3) with the "
                                      .. "bootstrap; expected at least %d", with, REPS, ENOUGH))
 if not sanitized then
@@ -101,7 +107,7 @@ local Z = { [0.05] = -1.6448536269514722, [0.95] = 1.6448536269514722 }
 local qcovered = { [0.05] = 0, [0.95] = 0 }
 for rep = 1, REPS do
   local v, lo, hi = noisy(rep):quantile("y", { 0.05, 0.95 }, nil,
-                                       { draws = 5000, bootstrap = 50, seed = rep })
+                                       { draws = 5000, bootstrap = REFITS, seed = rep })
   for j, q in ipairs { 0.05, 0.95 } do
     assert(lo[j] <= v[j] and v[j] <= hi[j], string.format("q %g: %g outside [%g, %g]", q, v[j],
                                                            lo[j], hi[j]))

@@ -49,6 +49,12 @@ for _, T in ipairs { 1.9, 1.99 } do
   assert(slo <= P and P <= shi, string.format("T %g: [%g, %g] misses %g (%s)", T, slo, shi, P,
                                               sinfo.method))
 end
+-- a quadrature's nodes are no sample: its interval is the draws' alone
+local quad = uq.pce(f, { x1, x2 }, { order = 1, design = "tensor", method = "pce_projection" })
+local _, qlo, qhi, qinfo = quad:probability("y", ">", 3 + 1.2815515655446004 * math.sqrt(5))
+assert(qinfo.bootstrap == 0 and qlo == qinfo.draws_lo and qhi == qinfo.draws_hi,
+       "a quadrature's interval, the draws' alone")
+refused({ "probability", "bootstrap", "got 1" }, p.probability, p, "y", ">", 1, { bootstrap = 1 })
 refused({ "probability", "comparison", "expected \"<\" or \">\"", "got \"=\"" }, p.probability,
         p, "y", "=", 1)
 refused({ "probability", "threshold", "got string" }, p.probability, p, "y", ">", "high")
