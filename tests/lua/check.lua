@@ -152,8 +152,9 @@ end
 
 -- Every query of result r, by name, as one table (its CSV exports written
 -- to path .. ".csv" and path .. ".samples.csv", read back). A surrogate's
--- probability is drawn 10^4 times: the default 10^5 took most of the
--- queries' time, and an answer that two results share is compared.
+-- probability is drawn 10^4 times with 5 refits: the default 10^5 and 200
+-- took most of the queries' time, and an answer that two results share
+-- (its draws and resamplings from the run's seed) is compared.
 function check.queries(r, path)
   local q = { tostring = tostring(r), kind = r.kind, method = r.method, status = r.status,
               samples = r.samples, done = r.done, nterms = r.nterms, cond = r.cond,
@@ -169,7 +170,7 @@ function check.queries(r, path)
                     mean_all = series and r:mean(name) or nil,
                     quantile = { r:quantile(name, { 0.1, 0.5, 0.9 }, at) },
                     probability = { r:probability(name, ">", r:mean(name, at), at,
-                                                  { draws = 10000 }) },
+                                                  { draws = 10000, bootstrap = 5 }) },
                     pdf = r:pdf(name, at, { points = 16 }),
                     sample = r:sample(name, at) }
     if surrogate then
