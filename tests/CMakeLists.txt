@@ -334,7 +334,7 @@ set(_test_seconds
   lua_study_file                    2        7
   lua_plot                          2        6
   lua_fuzz                          8        6
-  lua_covering                      8        10
+  lua_covering                      10       16
   scenario_sensitivity_quick        1        5
   lua_copula                        3        5
   repl_pty                          4        4
