@@ -122,24 +122,42 @@ static int result_max(lua_State *L)
     return range_end(L, sample_max, "max");
 }
 
-/* The options of r:quantile and r:probability. */
+/* The options of r:quantile. */
 static const lbind_option draw_options[] = {
     { .name = "draws", .kind = OPT_INTEGER, .min = 1, .max = MQ_MAX_DRAWS,
-      .doc = "a surrogate's random draws (by default 20000 for quantiles, 10^5 for a "
-             "probability)" },
+      .doc = "a surrogate's random draws (by default 20000, or 100 beyond the most extreme "
+             "quantile)" },
     { .name = "ci", .kind = OPT_NUMBER, .def = "0.95", .min = 0, .max = 1,
       .flags = OPT_MIN_OPEN | OPT_MAX_OPEN, .doc = "the level of the interval" },
+    { .name = "bootstrap", .kind = OPT_INTEGER, .min = 0, .max = 100000,
+      .doc = "given, a surrogate's interval too, with that many refits to resamplings of its "
+             "samples (0: the draws' noise alone)" },
+    { .name = "seed", .kind = OPT_INTEGER, .def = "1", .doc = "seed of the resamplings" },
 };
-enum { D_DRAWS, D_CI };
+enum { D_DRAWS, D_CI, D_BOOTSTRAP, D_SEED };
 const lbind_options lbind_quantile_options = {
     "quantile", "r:quantile(name, q or {q...} [, t] [, {...}])",
-    "the q-quantile of an output, with Monte Carlo's distribution-free interval",
+    "the q-quantile of an output, with Monte Carlo's distribution-free interval, or a "
+    "surrogate's with its own error given a bootstrap",
     draw_options, LBIND_COUNT(draw_options)
 };
+static const lbind_option probability_options[] = {
+    { .name = "draws", .kind = OPT_INTEGER, .min = 1, .max = MQ_MAX_DRAWS,
+      .doc = "a surrogate's random draws (by default 10^5)" },
+    { .name = "ci", .kind = OPT_NUMBER, .def = "0.95", .min = 0, .max = 1,
+      .flags = OPT_MIN_OPEN | OPT_MAX_OPEN, .doc = "the level of the interval" },
+    { .name = "bootstrap", .kind = OPT_INTEGER, .def = "200", .min = 0, .max = 100000,
+      .doc = "a surrogate's refits to resamplings of its samples, whose spread joins the "
+             "interval (0: the draws' noise alone)" },
+    { .name = "seed", .kind = OPT_INTEGER,
+      .doc = "seed of a surrogate's draws and resamplings (by default the run's)" },
+};
+enum { PR_DRAWS, PR_CI, PR_BOOTSTRAP, PR_SEED };
 const lbind_options lbind_probability_options = {
     "probability", "r:probability(name, \"<\" or \">\", threshold [, t] [, {...}])",
-    "the probability that an output lies beyond the threshold, its interval and how it was "
-    "found", draw_options, LBIND_COUNT(draw_options)
+    "the probability that an output lies beyond the threshold, its interval (a surrogate's "
+    "with its own error) and how it was found", probability_options,
+    LBIND_COUNT(probability_options)
 };
 
 /* Push value v[k * stride] for k < count: a number (count 1 and no
@@ -157,21 +175,26 @@ static void push_band(lua_State *L, const double *v, int count, int stride, int 
     }
 }
 
-/* r:quantile(name, q [, t] [, { draws =, ci = }]) -> the q-quantile (q a
- * number, or an array of them: then an array, one per q), an array over
- * time for a series without t; for Monte Carlo also the bounds of its
- * distribution-free interval at level ci (0.95), by order statistics. */
+/* r:quantile(name, q [, t] [, { draws =, ci =, bootstrap =, seed = }]) ->
+ * the q-quantile (q a number, or an array of them: then an array, one per
+ * q), an array over time for a series without t; for Monte Carlo also the
+ * bounds of its distribution-free interval at level ci (0.95), by order
+ * statistics; for a surrogate given a bootstrap (one output), the bounds
+ * of the interval of its draws and refits. */
 static int result_quantile(lua_State *L)
 {
     const char *fn = "quantile";
     mq_result *r = lbind_check_result(L, 1);
     lbind_need_samples(L, r, fn);
-    int draws = 0;
+    int draws = 0, bootstrap = -1; /* -1: no surrogate interval asked */
     double ci = 0.95;
+    uint64_t seed = 1;
     if (lbind_trailing_options(L, 4, 5)) {
         int o = lbind_options_read(L, lua_gettop(L), &lbind_quantile_options);
         draws = (int)lua_tointeger(L, o + D_DRAWS);
         ci = lua_tonumber(L, o + D_CI);
+        bootstrap = lua_isnil(L, o + D_BOOTSTRAP) ? -1 : (int)lua_tointeger(L, o + D_BOOTSTRAP);
+        seed = (uint64_t)lua_tointeger(L, o + D_SEED);
         lua_settop(L, o - 2);
     }
     lbind_check_args(L, 1, 3, fn, "(name, q [, t] [, options])");
@@ -198,8 +221,17 @@ static int result_quantile(lua_State *L)
             lua_pop(L, 1);
     }
     mq_error err;
-    if (mq_result_quantiles(r, t.first, t.count, nq, q, draws, v, &err) != MQ_OK)
+    int bands = mc || bootstrap >= 0; /* the interval's bounds too */
+    if (!mc && bootstrap >= 0) {
+        if (t.count != 1)
+            return luaL_error(L, "%s: bootstrap: refits one output at a time: give a time t", fn);
+        mq_draw_options opt = { .level = ci, .draws = draws, .bootstrap = bootstrap,
+                                .seed = seed };
+        if (mq_result_quantile_interval(r, t.first, nq, q, &opt, v, lo, hi, &err) != MQ_OK)
+            return luaL_error(L, "%s: %s", fn, err.msg);
+    } else if (mq_result_quantiles(r, t.first, t.count, nq, q, draws, v, &err) != MQ_OK) {
         return luaL_error(L, "%s: %s", fn, err.msg);
+    }
     if (mc) {
         double *y = lua_newuserdatauv(L, sizeof(double) * (size_t)mq_study_samples(
                                                              mq_result_study(r)), 0);
@@ -211,7 +243,7 @@ static int result_quantile(lua_State *L)
         }
         lua_pop(L, 1);
     }
-    for (int which = 0; which < (mc ? 3 : 1); which++) {
+    for (int which = 0; which < (bands ? 3 : 1); which++) {
         const double *base = which == 0 ? v : which == 1 ? lo : hi;
         if (!many) {
             push_band(L, base, t.count, nq, t.series);
@@ -223,11 +255,12 @@ static int result_quantile(lua_State *L)
             lua_rawseti(L, -2, m + 1);
         }
     }
-    return mc ? 3 : 1;
+    return bands ? 3 : 1;
 }
 
-/* r:probability(name, "<" or ">", threshold [, t] [, { draws =, ci = }])
- * -> p, lo, hi, { method =, draws =, beta =, validation =, design_point = }:
+/* r:probability(name, "<" or ">", threshold [, t] [, { draws =, ci =,
+ * bootstrap =, seed = }]) -> p, lo, hi, { method =, draws =, beta =,
+ * validation =, bootstrap =, draws_lo =, draws_hi =, design_point = }:
  * the probability that one output lies beyond the threshold, its interval
  * at level ci (0.95), and how it was found. */
 static int result_probability(lua_State *L)
@@ -235,14 +268,14 @@ static int result_probability(lua_State *L)
     const char *fn = "probability";
     mq_result *r = lbind_check_result(L, 1);
     lbind_need_samples(L, r, fn);
-    long draws = 0;
-    double ci = 0.95;
-    if (lbind_trailing_options(L, 5, 6)) {
-        int o = lbind_options_read(L, lua_gettop(L), &lbind_probability_options);
-        draws = (long)lua_tointeger(L, o + D_DRAWS);
-        ci = lua_tonumber(L, o + D_CI);
-        lua_settop(L, o - 2);
-    }
+    int given = lbind_trailing_options(L, 5, 6);
+    int o = lbind_options_read(L, given, &lbind_probability_options);
+    mq_draw_options opt = {
+        .level = lua_tonumber(L, o + PR_CI), .draws = (long)lua_tointeger(L, o + PR_DRAWS),
+        .bootstrap = (int)lua_tointeger(L, o + PR_BOOTSTRAP),
+        .seed = lua_isnil(L, o + PR_SEED) ? mq_result_draw_seed(r)
+                                          : (uint64_t)lua_tointeger(L, o + PR_SEED) };
+    lua_settop(L, given ? given - 1 : o - 1);
     lbind_check_args(L, 1, 4, fn, "(name, \"<\" or \">\", threshold [, t] [, options])");
     const char *op = lbind_text(L, 3, fn, "comparison");
     if (strcmp(op, "<") != 0 && strcmp(op, ">") != 0)
@@ -254,14 +287,13 @@ static int result_probability(lua_State *L)
         return luaL_error(L, "%s: '%s' is a series: give a time t", fn, lua_tostring(L, 2));
     mq_probability pr;
     mq_error err;
-    if (mq_result_probability(r, t.first, op[0] == '>', threshold, ci, draws, &pr, &err) !=
-        MQ_OK)
+    if (mq_result_probability(r, t.first, op[0] == '>', threshold, &opt, &pr, &err) != MQ_OK)
         return luaL_error(L, "%s: %s", fn, err.msg);
     static const char *const methods[] = { "samples", "draws", "importance sampling" };
     lua_pushnumber(L, pr.p);
     lua_pushnumber(L, pr.lo);
     lua_pushnumber(L, pr.hi);
-    lua_createtable(L, 0, 5);
+    lua_createtable(L, 0, 8);
     lua_pushstring(L, methods[pr.method]);
     lua_setfield(L, -2, "method");
     lua_pushinteger(L, pr.draws);
@@ -269,6 +301,14 @@ static int result_probability(lua_State *L)
     if (!isnan(pr.validation)) {
         lua_pushnumber(L, pr.validation);
         lua_setfield(L, -2, "validation");
+    }
+    if (pr.method != MQ_PROBABILITY_SAMPLES) {
+        lua_pushinteger(L, pr.bootstrap);
+        lua_setfield(L, -2, "bootstrap");
+        lua_pushnumber(L, pr.draws_lo);
+        lua_setfield(L, -2, "draws_lo");
+        lua_pushnumber(L, pr.draws_hi);
+        lua_setfield(L, -2, "draws_hi");
     }
     if (pr.method == MQ_PROBABILITY_IMPORTANCE) {
         const mq_space *sp = mq_study_space(mq_result_study(r));

@@ -110,7 +110,7 @@ endif()
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
 foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models plot
     robustness aero turbulence parametric surrogates lua_errors sparse nul_bytes hostile_plugins
-    quantiles sensitivity surrogate_functions probability bootstrap density distributions copula study_file shards checkpoint moments controllers calibrate
+    quantiles sensitivity surrogate_functions probability covering bootstrap density distributions copula study_file shards checkpoint moments controllers calibrate
     calibrate_status
     bad_input_corpus file_targets mission options)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
@@ -339,6 +339,7 @@ set(_test_seconds
   lua_study_file                    2        7
   lua_plot                          2        6
   lua_fuzz                          8        6
+  lua_covering                      10       16
   scenario_sensitivity_quick        1        5
   lua_copula                        3        5
   repl_pty                          4        4
