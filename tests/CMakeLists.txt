@@ -313,18 +313,21 @@ endforeach()
 # under 4 s in either build.
 set(_test_seconds
   # test                            release  sanitizers
+  test_dist_tails                   9        68
+  lua_mpi                           7        48
   scenario_paper_fig4_quick         5        44
   lua_uq_scenario                   9        44
-  test_dist_tails                   9        42
   scenario_paper_table2_quick       4        31
+  lua_fuzz                          8        30
   lua_sparse                        5        29
   scenario_seed_calibrated_quick    4        26
-  lua_mpi                           7        22
+  lua_checkpoint                    17       22
+  test_dryden                       6        18
   lua_bootstrap                     36       17
-  lua_checkpoint                    17       13
+  lua_turbulence                    4        16
+  lua_covering                      10       16
   lua_distributions                 47       12
   test_transform                    2        12
-  test_dryden                       6        11
   man_examples                      2        11
   scenario_turbulence_quick         2        10
   scenario_effects_quick            2        10
@@ -333,13 +336,10 @@ set(_test_seconds
   lua_shards                        2        9
   scenario_tutorial_quick           1        8
   lua_calibrate_status              2        8
-  lua_turbulence                    4        8
   lua_sensitivity                   2        8
   lua_moments                       2        8
   lua_study_file                    2        7
   lua_plot                          2        6
-  lua_fuzz                          8        6
-  lua_covering                      10       16
   scenario_sensitivity_quick        1        5
   lua_copula                        3        5
   repl_pty                          4        4
