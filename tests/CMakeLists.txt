@@ -25,11 +25,11 @@ target_include_directories(test_plugin_abi50 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(test_plugin_abi50 PRIVATE mavuq_flags)
 # The example surrogate of plugins/examples, built here for the C test, and
 # against the frozen header of each earlier minor with surrogates (5.1 to
-# 5.4): a later minor must load them all.
+# 5.5): a later minor must load them all.
 add_library(test_plugin_quadratic MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
 target_include_directories(test_plugin_quadratic PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(test_plugin_quadratic PRIVATE mavuq_flags ${MATH_LIBRARY})
-foreach(minor 1 2 3 4)
+foreach(minor 1 2 3 4 5)
   add_library(test_plugin_quadratic5${minor} MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
   target_include_directories(test_plugin_quadratic5${minor} PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.${minor})
@@ -63,6 +63,7 @@ mavuq_c_test(test_sparse)
 mavuq_c_test(test_writes)
 mavuq_c_test(test_quantiles)
 mavuq_c_test(test_families)
+mavuq_c_test(test_transform)
 mavuq_c_test(test_dist_tails)
 mavuq_c_test(test_copula)
 mavuq_c_test(test_space_builder)
@@ -83,7 +84,8 @@ target_compile_definitions(test_surrogate PRIVATE
   QUADRATIC51_PLUGIN="$<TARGET_FILE:test_plugin_quadratic51>"
   QUADRATIC52_PLUGIN="$<TARGET_FILE:test_plugin_quadratic52>"
   QUADRATIC53_PLUGIN="$<TARGET_FILE:test_plugin_quadratic53>"
-  QUADRATIC54_PLUGIN="$<TARGET_FILE:test_plugin_quadratic54>")
+  QUADRATIC54_PLUGIN="$<TARGET_FILE:test_plugin_quadratic54>"
+  QUADRATIC55_PLUGIN="$<TARGET_FILE:test_plugin_quadratic55>")
 target_compile_definitions(test_failures PRIVATE
   FAULTY_PLUGIN="$<TARGET_FILE:test_plugin_faulty>")
 target_compile_definitions(test_loader PRIVATE
@@ -108,7 +110,8 @@ endif()
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
 foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models plot
     robustness aero turbulence parametric surrogates lua_errors sparse nul_bytes hostile_plugins
-    quantiles sensitivity surrogate_functions probability bootstrap density distributions copula study_file shards checkpoint moments controllers calibrate
+    quantiles sensitivity surrogate_functions probability covering bootstrap density distributions copula study_file shards checkpoint moments controllers calibrate
+    calibrate_status
     bad_input_corpus file_targets mission options fit_errors)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
@@ -310,17 +313,21 @@ endforeach()
 # under 4 s in either build.
 set(_test_seconds
   # test                            release  sanitizers
+  test_dist_tails                   9        68
+  lua_mpi                           7        48
   scenario_paper_fig4_quick         5        44
   lua_uq_scenario                   9        44
   scenario_paper_table2_quick       4        31
+  lua_fuzz                          8        30
   lua_sparse                        5        29
   scenario_seed_calibrated_quick    4        26
-  lua_mpi                           7        22
-  test_dist_tails                   4        21
+  lua_checkpoint                    17       22
+  test_dryden                       6        18
   lua_bootstrap                     36       17
-  lua_checkpoint                    17       13
+  lua_turbulence                    4        16
+  lua_covering                      10       16
   lua_distributions                 47       12
-  test_dryden                       6        11
+  test_transform                    2        12
   man_examples                      2        11
   scenario_turbulence_quick         2        10
   scenario_effects_quick            2        10
@@ -328,12 +335,11 @@ set(_test_seconds
   scenario_paper_cost_quick         2        9
   lua_shards                        2        9
   scenario_tutorial_quick           1        8
-  lua_turbulence                    4        8
+  lua_calibrate_status              2        8
   lua_sensitivity                   2        8
   lua_moments                       2        8
   lua_study_file                    2        7
   lua_plot                          2        6
-  lua_fuzz                          8        6
   scenario_sensitivity_quick        1        5
   lua_copula                        3        5
   repl_pty                          4        4

@@ -4,86 +4,18 @@
  * to 1e-12 of the raw moment E[X^j] written from the distribution's own
  * formulas (products of Gamma-function ratios, the truncated normal's
  * moment recurrence, sums over an empirical table), its polynomials are
- * orthonormal under that rule, and a germ's quantile and CDF invert each
- * other. Families are shared by equal distributions and freed with their
+ * orthonormal under that rule, a germ's quantile and CDF invert each
+ * other, only the empirical and tabulated germs hold atoms, and a bounded
+ * support's ends go to a germ value and back exactly (a uniform's too:
+ * [6e-6, 1e-5] and [0.1, 0.3], whose ends the affine map misses by an
+ * ulp). Families are shared by equal distributions and freed with their
  * last reference.
  */
 #include <stdlib.h>
 
 #include "check.h"
 #include "mavuq/uq.h"
-
-enum { TOP = 40 }; /* raw moments 0 .. TOP */
-
-/* Binomial coefficient C(n, k). */
-static double choose(int n, int k)
-{
-    double c = 1;
-    for (int i = 1; i <= k; i++)
-        c = c * (n - k + i) / i;
-    return c;
-}
-
-/* The moments of shift + scale T into m, from those of T in t. */
-static void affine(const double *t, double shift, double scale, double *m)
-{
-    for (int j = 0; j <= TOP; j++) {
-        m[j] = 0;
-        for (int i = 0; i <= j; i++)
-            m[j] += choose(j, i) * pow(shift, j - i) * pow(scale, i) * t[i];
-    }
-}
-
-static void beta_moments(double a, double b, double lo, double hi, double *m)
-{
-    double t[TOP + 1] = { 1 };
-    for (int j = 1; j <= TOP; j++)
-        t[j] = t[j - 1] * (a + j - 1) / (a + b + j - 1);
-    affine(t, lo, hi - lo, m);
-}
-
-static void gamma_moments(double k, double theta, double *m)
-{
-    m[0] = 1;
-    for (int j = 1; j <= TOP; j++)
-        m[j] = m[j - 1] * theta * (k + j - 1);
-}
-
-static void triangular_moments(double a, double c, double b, double *m)
-{
-    for (int j = 0; j <= TOP; j++)
-        m[j] = 2 / ((b - a) * (j + 1) * (j + 2)) *
-               ((pow(b, j + 2) - pow(c, j + 2)) / (b - c) -
-                (pow(c, j + 2) - pow(a, j + 2)) / (c - a));
-}
-
-/* The integral of z^j phi(z) over [0, c], c >= 0: 2^((j-1)/2) gamma((j+1)/2,
- * c^2/2) / sqrt(2 pi), the lower incomplete gamma function by its series
- * x^s e^-x sum_n x^n / (s (s+1) ... (s+n)), or Gamma(s) for c infinite. */
-static double half_moment(int j, double c)
-{
-    double s = (j + 1) / 2.0, front = pow(2, (j - 1) / 2.0) / sqrt(2 * MQ_PI);
-    if (isinf(c))
-        return front * tgamma(s);
-    double x = c * c / 2, term = 1 / s, sum = term;
-    for (int n = 1; n < 10000 && term > 1e-18 * sum; n++) {
-        term *= x / (s + n);
-        sum += term;
-    }
-    return front * pow(x, s) * exp(-x) * sum;
-}
-
-/* Truncation to [lo, hi] with lo < 0 < hi in standard units: the halves
- * [0, hi] and [lo, 0] apart, each by the incomplete gamma function. */
-static void truncnormal_moments(double mu, double sigma, double lo, double hi, double *m)
-{
-    double al = (lo - mu) / sigma, be = (hi - mu) / sigma, t[TOP + 1];
-    for (int j = 0; j <= TOP; j++)
-        t[j] = half_moment(j, be) + (j % 2 ? -1 : 1) * half_moment(j, -al);
-    for (int j = TOP; j >= 0; j--)
-        t[j] /= t[0];
-    affine(t, mu, sigma, m);
-}
+#include "raw_moments.h"
 
 /* The raw moments of mu + sigma Z for Z the standard normal on [lo, hi]
  * (finite) in standard units, by Romberg integration in long double of
@@ -133,48 +65,6 @@ static void truncnormal_closed(long double mu, long double sigma, long double lo
     *var = sigma * sigma * (1 + ((isinf(a) ? 0 : a * pa) - (isinf(b) ? 0 : b * pb)) / mass - r * r);
 }
 
-static void weibull_moments(double k, double lambda, double *m)
-{
-    for (int j = 0; j <= TOP; j++)
-        m[j] = pow(lambda, j) * tgamma(1 + j / k);
-}
-
-static void loguniform_moments(double a, double b, double *m)
-{
-    m[0] = 1;
-    for (int j = 1; j <= TOP; j++)
-        m[j] = (pow(b, j) - pow(a, j)) / (j * log(b / a));
-}
-
-static void normal_moments(double mu, double sigma, double *m)
-{
-    double t[TOP + 1] = { 1, 0 };
-    for (int j = 2; j <= TOP; j++)
-        t[j] = (j - 1) * t[j - 2];
-    affine(t, mu, sigma, m);
-}
-
-static void empirical_moments(const double *x, int n, double *m)
-{
-    for (int j = 0; j <= TOP; j++) {
-        m[j] = 0;
-        for (int i = 0; i < n; i++)
-            m[j] += pow(x[i], j) / n;
-    }
-}
-
-/* A piecewise-linear quantile through q at (i + 1/2) / n: atoms of 1/(2n)
- * at both ends, uniform pieces of 1/n between. */
-static void tabulated_moments(const double *q, int n, double *m)
-{
-    for (int j = 0; j <= TOP; j++) {
-        m[j] = 0.5 / n * (pow(q[0], j) + pow(q[n - 1], j));
-        for (int i = 0; i + 1 < n; i++)
-            m[j] += q[i + 1] > q[i] ? (pow(q[i + 1], j + 1) - pow(q[i], j + 1)) /
-                                          ((j + 1) * (q[i + 1] - q[i]) * n)
-                                    : pow(q[i], j) / n;
-    }
-}
 
 /* The Gauss rules of d's germ against the moments m, up to n points. */
 static void check_rules(const char *name, const mq_dist *d, const double *m, int most)
@@ -306,6 +196,23 @@ static void check_truncnormal_tail(double mu, double sigma, double lo, double hi
     mq_dist_release(&d);
 }
 
+/* Each finite end of d's support to its germ value and back, exactly. */
+static void check_ends(const char *name, const mq_dist *d)
+{
+    double ends[2];
+    mq_dist_support(d, &ends[0], &ends[1]);
+    for (int k = 0; k < 2; k++) {
+        double xi;
+        mq_error err;
+        if (!isfinite(ends[k]))
+            continue;
+        CHECK(mq_dist_germ_of(d, ends[k], &xi, &err) == MQ_OK, "%s: end %.17g: %s", name, ends[k],
+              err.msg);
+        CHECK(mq_dist_value(d, xi) == ends[k], "%s: end %.17g comes back as %.17g", name,
+              ends[k], mq_dist_value(d, xi));
+    }
+}
+
 /* A parametric distribution through its checks and family. */
 static void check_parametric(const char *name, mq_dist d, const double *m, int most)
 {
@@ -317,12 +224,26 @@ static void check_parametric(const char *name, mq_dist d, const double *m, int m
     check_rules(name, &d, m, most);
     check_orthonormal(name, mq_dist_germ(&d), 12);
     check_quantiles(name, &d);
+    CHECK(mq_germ_continuous(mq_dist_germ(&d)) == 1, "%s: a germ without a density", name);
+    check_ends(name, &d);
     mq_dist_release(&d);
 }
 
 int main(void)
 {
     double m[TOP + 1];
+    CHECK(mq_germ_continuous(MQ_GERM_NORMAL) && mq_germ_continuous(MQ_GERM_UNIFORM) &&
+              !mq_germ_continuous((mq_germ)(MQ_GERM_FAMILY + 65535)),
+          "the normal and uniform germs have densities; no germ has none");
+    const mq_dist narrow[] = { { MQ_DIST_UNIFORM, 6e-6, 1e-5, 0, 0, MQ_GERM_UNIFORM },
+                               { MQ_DIST_UNIFORM, 0.1, 0.3, 0, 0, MQ_GERM_UNIFORM } };
+    for (int k = 0; k < 2; k++) {
+        double lo, hi;
+        mq_dist_support(&narrow[k], &lo, &hi);
+        CHECK(lo == narrow[k].p1 && hi == narrow[k].p2, "uniform(%g, %g): support [%.17g, %.17g]",
+              narrow[k].p1, narrow[k].p2, lo, hi);
+        check_ends("a narrow uniform", &narrow[k]);
+    }
     beta_moments(2, 5, 0, 1, m);
     check_parametric("beta(2, 5)", (mq_dist){ MQ_DIST_BETA, 2, 5, 0, 1, 0 }, m, 20);
     beta_moments(0.5, 0.7, 1, 3, m);
@@ -385,11 +306,13 @@ int main(void)
     empirical_moments(data, N, m);
     check_rules("empirical(500 logistic values)", &d, m, 20);
     check_orthonormal("empirical", mq_dist_germ(&d), 12);
+    CHECK(mq_germ_continuous(mq_dist_germ(&d)) == 0, "empirical: its values are atoms");
     mq_dist_release(&d);
     CHECK(mq_dist_tabulated(&d, q, N, &err) == MQ_OK, "%s", err.msg);
     tabulated_moments(q, N, m);
     check_rules("tabulated(exponential, 500)", &d, m, 12);
     check_quantiles("tabulated", &d);
+    CHECK(mq_germ_continuous(mq_dist_germ(&d)) == 0, "tabulated: its ends are atoms");
     mq_dist_release(&d);
 
     /* a family of 5 distinct values has polynomials of degree 4 at most */

@@ -11,18 +11,7 @@ local check = require "check"
 local refused = check.refused
 uq.quiet(true)
 
--- a deterministic noise: normal deviates from a seeded sequence
-local function noise(seed)
-  local state = seed
-  return function()
-    local u = {}
-    for k = 1, 2 do
-      state = (state * 1103515245 + 12345) % 2147483648
-      u[k] = (state + 0.5) / 2147483648
-    end
-    return math.sqrt(-2 * math.log(u[1])) * math.cos(2 * math.pi * u[2])
-  end
-end
+local noise = check.normal_noise
 
 -- y = a + b t: the closed-form OLS fit and covariance s^2 (X'X)^-1
 local t, y, draw = {}, {}, noise(7)
@@ -181,7 +170,8 @@ refused({ fn .. "targets.rz.t[1]: t: expected a time in [0, 2]" }, uq.calibrate,
 refused({ fn .. "parameters.mass: expected bounds within the input's" }, uq.calibrate,
         { model = s, parameters = { mass = { 0.1, 0.5 } }, targets = { rmse_z = 0 } })
 refused({ fn .. "no option 'colour' (options: model, parameters, start, targets, weights, " ..
-          "method, max_evaluations, tolerance, threads, seed)" }, uq.calibrate, with { colour = 1 })
+          "method, max_evaluations, tolerance, threads, seed, design)" }, uq.calibrate,
+        with { colour = 1 })
 refused({ fn .. "no option 'tolerence' (did you mean 'tolerance'?)" }, uq.calibrate,
         with { tolerence = 1e-6 })
 refused({ fn .. "option 'method': expected one of 'lm', 'nelder_mead', got 'nelder-mead' " ..

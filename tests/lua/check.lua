@@ -1,5 +1,5 @@
--- check.lua - what the Lua tests share: near() and refused() assertions, a
--- file's content, every query of a result and a deep comparison, a
+-- check.lua - what the Lua tests share: near() and refused() assertions,
+-- seeded normal noise, a file's content, every query of a result and a deep comparison, a
 -- scenario that fails some samples, and the Ishigami function with its
 -- analytic indices.
 local check = {}
@@ -8,6 +8,20 @@ local check = {}
 function check.near(got, want, tol, what)
   assert(math.abs(got - want) <= tol,
          string.format("%s: got %.17g, want %.17g (tol %g)", what, got, want, tol))
+end
+
+-- A deterministic source of standard normal deviates: Box-Muller on a
+-- seeded linear congruential sequence (the same numbers on every machine).
+function check.normal_noise(seed)
+  local state = seed
+  return function()
+    local u = {}
+    for k = 1, 2 do
+      state = (state * 1103515245 + 12345) % 2147483648
+      u[k] = (state + 0.5) / 2147483648
+    end
+    return math.sqrt(-2 * math.log(u[1])) * math.cos(2 * math.pi * u[2])
+  end
 end
 
 -- f(...) raises an error whose message contains every string of want.
@@ -152,8 +166,9 @@ end
 
 -- Every query of result r, by name, as one table (its CSV exports written
 -- to path .. ".csv" and path .. ".samples.csv", read back). A surrogate's
--- probability is drawn 10^4 times: the default 10^5 took most of the
--- queries' time, and an answer that two results share is compared.
+-- probability is drawn 10^4 times with 5 refits: the default 10^5 and 200
+-- took most of the queries' time, and an answer that two results share
+-- (its draws and resamplings from the run's seed) is compared.
 function check.queries(r, path)
   local q = { tostring = tostring(r), kind = r.kind, method = r.method, status = r.status,
               samples = r.samples, done = r.done, nterms = r.nterms, cond = r.cond,
@@ -169,7 +184,7 @@ function check.queries(r, path)
                     mean_all = series and r:mean(name) or nil,
                     quantile = { r:quantile(name, { 0.1, 0.5, 0.9 }, at) },
                     probability = { r:probability(name, ">", r:mean(name, at), at,
-                                                  { draws = 10000 }) },
+                                                  { draws = 10000, bootstrap = 5 }) },
                     pdf = r:pdf(name, at, { points = 16 }),
                     sample = r:sample(name, at) }
     if surrogate then

@@ -62,11 +62,16 @@ MQ_API void mq_dist_release(const mq_dist *d);
 /* The germ of d: normal for normal and lognormal, uniform for uniform, its
  * family for the others. */
 MQ_API mq_germ mq_dist_germ(const mq_dist *d);
-/* The physical value of d at germ value xi. */
+/* The physical value of d at germ value xi, within d's support where the
+ * germ's is (a bounded support's ends exactly at the germ values that
+ * mq_dist_germ_of gives them). */
 MQ_API double mq_dist_value(const mq_dist *d, double xi);
 /* The germ value *xi whose physical value is x (the inverse of
  * mq_dist_value), or an error when x lies outside d's support. */
 MQ_API mq_errcode mq_dist_germ_of(const mq_dist *d, double x, double *xi, mq_error *err);
+/* The ends of d's support, exactly as mq_dist_germ_of bounds it (an
+ * infinite end where it is unbounded; lognormal's 0 is an open end). */
+MQ_API void mq_dist_support(const mq_dist *d, double *lo, double *hi);
 /* The name of a kind ("normal", "beta", ..., as uq.<name> makes it; NULL
  * for no kind), and the kind of a name (-1 for none). */
 MQ_API const char *mq_dist_kind_name(mq_dist_kind kind);
@@ -94,6 +99,11 @@ MQ_API int mq_germ_degree(mq_germ g);
  * family's standardized quantile; and the germ's CDF at xi. */
 MQ_API double mq_germ_quantile(mq_germ g, double u);
 MQ_API double mq_germ_cdf(mq_germ g, double xi);
+/* Whether germ g has a density (no atom), so that 2 mq_germ_cdf(g, xi) - 1
+ * is uniform on [-1, 1]: 1 for the normal and uniform germs and every
+ * family but the empirical and tabulated ones, 0 for those and for a value
+ * that is no germ. */
+MQ_API int mq_germ_continuous(mq_germ g);
 
 #ifdef __cplusplus
 }
