@@ -50,6 +50,13 @@ static const double ROUNDING = 1e-12;
  * and a few standard errors on many outputs happen by chance. */
 static const double MOMENT_SE = 4;
 
+/* How the moments of one output's surrogate depart from its samples':
+ * each moment's distance in standard errors of the samples' and its
+ * ratio to theirs (z 0: none or not checked). */
+typedef struct {
+    double var_z, var_ratio, mean_z, mean_ratio;
+} departure;
+
 struct mq_surrogate {
     const mq_component *method;
     const mq_surrogate_ops *ops;
@@ -64,6 +71,8 @@ struct mq_surrogate {
                            cross-validation's */
     mq_expansion *terms; /* nout expansions as the method gave them, checked (NULL: the
                             method has none) */
+    departure *departures; /* nout: how each output's moments depart from its samples' */
+    int method_warned;     /* the report's warning is the method's own, about every output */
 };
 
 /* The op `member` of the method's table, or NULL. */
@@ -191,8 +200,11 @@ static mq_surrogate *surrogate_new(const mq_component *method, const mq_params *
                          : "the options are not those of the method");
         return NULL;
     }
+    int nout = mq_study_outputs(study);
     mq_surrogate *s = calloc(1, sizeof *s);
-    if (s && !(s->options = mq_params_copy(options))) {
+    if (s && (!(s->departures = calloc((size_t)(nout > 0 ? nout : 1), sizeof *s->departures)) ||
+              !(s->options = mq_params_copy(options)))) {
+        free(s->departures);
         free(s);
         s = NULL;
     }
@@ -204,7 +216,7 @@ static mq_surrogate *surrogate_new(const mq_component *method, const mq_params *
     s->ops = method->ops.surrogate;
     s->study = mq_study_retain(study);
     s->d = mq_study_dim(study);
-    s->nout = mq_study_outputs(study);
+    s->nout = nout;
     s->report.size = sizeof s->report;
     s->report.condition = NAN;
     return s;
@@ -260,77 +272,141 @@ static void output_name(const mq_study *study, int o, char *buf, size_t len)
         snprintf(buf, len, "%s", mq_study_scalar_name(study, o - S * T));
 }
 
-/* The fit check's finding on one kind of departure: how many outputs
- * depart, and the one that departs most (in standard errors). */
-typedef struct {
-    int count, worst;
-    double ratio, z;
-} departure;
+/* The kinds of departure the fit check tells apart, each with what it
+ * means and what to do. */
+enum { VARIANCE_ABOVE, VARIANCE_BELOW, MEAN_AWAY, DEPARTURE_KINDS };
+static const struct {
+    const char *moment, *how, *why;
+} KINDS[DEPARTURE_KINDS] = {
+    { "variance", "exceeds", "it comes from where no sample is, terms of high degree swinging "
+      "in the tails; lower the degree or add samples" },
+    { "variance", "falls short of", "the fit misses part of the response; raise the degree or "
+      "add samples" },
+    { "mean", "departs from", "the fit misses part of the response; raise the degree or add "
+      "samples" },
+};
 
-/* Count output o in d when it departs by z standard errors (its moment's
- * ratio to the samples' is ratio). */
-static void depart(departure *d, int o, double z, double ratio)
+/* The kind of departure of d, the first of the variance's and the mean's
+ * beyond MOMENT_SE standard errors (its z and ratio into *z, *ratio), or
+ * -1 for none. */
+static int departure_kind(const departure *d, double *z, double *ratio)
 {
-    if (!(z > MOMENT_SE))
-        return;
-    if (d->count++ == 0 || z > d->z) {
-        d->worst = o;
-        d->z = z;
-        d->ratio = ratio;
+    if (d->var_z > MOMENT_SE) {
+        *z = d->var_z;
+        *ratio = d->var_ratio;
+        return d->var_ratio > 1 ? VARIANCE_ABOVE : VARIANCE_BELOW;
     }
+    *z = d->mean_z;
+    *ratio = d->mean_ratio;
+    return d->mean_z > MOMENT_SE ? MEAN_AWAY : -1;
 }
 
-/* Append to buf (len) the clause of d, "; "-separated: the moment's name,
- * how it departs, and why and what to do. */
-static void add_clause(const mq_surrogate *s, const departure *d, const char *moment,
-                       const char *how, const char *why, char *buf, size_t len)
-{
-    if (d->count == 0)
-        return;
-    char name[96];
-    output_name(s->study, d->worst, name, sizeof name);
-    size_t at = strlen(buf);
-    snprintf(buf + at, len - at, "%sthe %s of %d of %d outputs %s their samples' by more than "
-             "%g standard errors (most: %s, %.3g times): %s", at ? "; " : "", moment, d->count,
-             s->nout, how, MOMENT_SE, name, d->ratio, why);
-}
-
-/* Warn in s's report, unless it has a warning, when the mean or the
- * variance of an output's surrogate (by the method's own moments) departs
- * from its samples' by more than MOMENT_SE standard errors of theirs. A
- * variance above comes from where no sample is (terms of high degree in
- * normal germs swinging in the tails), which an error measured at the
- * samples cannot see; a variance below or a mean away, from a fit that
- * misses part of the response. */
-static void check_moments_fit(mq_surrogate *s, const fit_input *in)
+/* Measure into s->departures how the moments of each output's surrogate
+ * (by the method's own moments) depart from those of its samples in;
+ * nothing when the method gives no moments, the samples are too few or
+ * weighted (a quadrature's). */
+static void measure_departures(mq_surrogate *s, const fit_input *in)
 {
     int n = in->data.n;
     double mean, var;
-    if (exact_moments(s, s->self, 0, kept_expansion(s, 0), &mean, &var) != 0 ||
-        s->report.warning[0] || n < 10 || in->data.w)
+    if (exact_moments(s, s->self, 0, kept_expansion(s, 0), &mean, &var) != 0 || n < 10 ||
+        in->data.w)
         return;
-    departure high = { 0 }, low = { 0 }, off = { 0 };
     for (int o = 0; o < s->nout; o++) {
         mq_sample_stats st;
         mq_sample_stats_compute(in->y + (size_t)o * (size_t)n, n, &st);
         exact_moments(s, s->self, o, kept_expansion(s, o), &mean, &var);
         if (!(st.var > ROUNDING * (1 + st.mean * st.mean)))
             continue; /* a constant up to rounding: nothing to check */
-        if (st.se_var > 0)
-            depart(var > st.var ? &high : &low, o, fabs(var - st.var) / st.se_var,
-                   var / st.var);
-        if (st.se_mean > 0)
-            depart(&off, o, fabs(mean - st.mean) / st.se_mean,
-                   st.mean != 0 ? mean / st.mean : NAN);
+        departure *d = &s->departures[o];
+        if (st.se_var > 0) {
+            d->var_z = fabs(var - st.var) / st.se_var;
+            d->var_ratio = var / st.var;
+        }
+        if (st.se_mean > 0) {
+            d->mean_z = fabs(mean - st.mean) / st.se_mean;
+            d->mean_ratio = st.mean != 0 ? mean / st.mean : NAN;
+        }
     }
+}
+
+/* Warn in s's report, unless the method did, when the mean or the
+ * variance of an output's surrogate departs from its samples' by more
+ * than MOMENT_SE standard errors of theirs: one clause per kind, with how
+ * many outputs and the one that departs most. A variance above comes from
+ * where no sample is (terms of high degree in normal germs swinging in
+ * the tails), which an error measured at the samples cannot see; a
+ * variance below or a mean away, from a fit that misses part of the
+ * response. A method's own warning covers every output. */
+static void check_moments_fit(mq_surrogate *s, const fit_input *in)
+{
+    if (s->report.warning[0]) {
+        s->method_warned = 1;
+        return;
+    }
+    measure_departures(s, in);
     char *w = s->report.warning;
     size_t len = sizeof s->report.warning;
-    add_clause(s, &high, "variance", "exceeds", "it comes from where no sample is, terms of "
-               "high degree swinging in the tails; lower the degree or add samples", w, len);
-    add_clause(s, &low, "variance", "falls short of", "the fit misses part of the response; raise "
-               "the degree or add samples", w, len);
-    add_clause(s, &off, "mean", "departs from", "the fit misses part of the response; raise the "
-               "degree or add samples", w, len);
+    for (int kind = 0; kind < DEPARTURE_KINDS; kind++) {
+        int count = 0, worst = 0;
+        double worst_z = 0, worst_ratio = 0, z, ratio;
+        for (int o = 0; o < s->nout; o++) {
+            if (departure_kind(&s->departures[o], &z, &ratio) != kind)
+                continue;
+            if (count++ == 0 || z > worst_z) {
+                worst = o;
+                worst_z = z;
+                worst_ratio = ratio;
+            }
+        }
+        if (count == 0)
+            continue;
+        char name[96];
+        output_name(s->study, worst, name, sizeof name);
+        size_t at = strlen(w);
+        snprintf(w + at, len - at, "%sthe %s of %d of %d outputs %s their samples' by more "
+                 "than %g standard errors (most: %s, %.3g times): %s", at ? "; " : "",
+                 KINDS[kind].moment, count, s->nout, KINDS[kind].how, MOMENT_SE, name,
+                 worst_ratio, KINDS[kind].why);
+    }
+}
+
+/* The departures of loaded s measured anew from its study's samples (none
+ * when it keeps moments only); a saved warning with no output departing
+ * was the method's own. */
+static void remeasure_departures(mq_surrogate *s)
+{
+    fit_input in;
+    mq_error ignored;
+    if (mq_study_keeps_samples(s->study) &&
+        fit_input_make(s->study, NULL, &in, &ignored) == MQ_OK) {
+        if (!(s->ops->flags & MQ_SURROGATE_QUADRATURE))
+            in.data.w = NULL; /* as the fit took them */
+        measure_departures(s, &in);
+        fit_input_free(&in);
+    }
+    double z, ratio;
+    int departs = 0;
+    for (int o = 0; o < s->nout && !departs; o++)
+        departs = departure_kind(&s->departures[o], &z, &ratio) >= 0;
+    s->method_warned = s->report.warning[0] && !departs;
+}
+
+int mq_surrogate_output_warning(const mq_surrogate *s, int o, char *buf, size_t len)
+{
+    double z, ratio;
+    int kind = o >= 0 && o < s->nout ? departure_kind(&s->departures[o], &z, &ratio) : -1;
+    if (kind < 0 && !s->method_warned)
+        return 0;
+    char name[96];
+    output_name(s->study, o, name, sizeof name);
+    if (kind < 0)
+        snprintf(buf, len, "the fit of %s: %s", name, s->report.warning);
+    else
+        snprintf(buf, len, "the %s of %s %s its samples' by more than %g standard errors (%.3g "
+                 "times): %s", KINDS[kind].moment, name, KINDS[kind].how, MOMENT_SE, ratio,
+                 KINDS[kind].why);
+    return 1;
 }
 
 /* MQ_ERR_MODEL with err: s's method gave `gave` for output o where
@@ -578,6 +654,7 @@ void mq_surrogate_free(mq_surrogate *s)
     free(s->pairs);
     free(s->validation);
     free(s->terms);
+    free(s->departures);
     free(s);
 }
 
@@ -1083,5 +1160,6 @@ mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *opt
         mq_surrogate_free(s);
         return NULL;
     }
+    remeasure_departures(s);
     return s;
 }

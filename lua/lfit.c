@@ -139,9 +139,7 @@ void lbind_fit(lua_State *L, result_box *b, const model *method, const char *fn)
     }
     mq_result_free(b->r);
     b->r = r;
-    const char *warning = mq_surrogate_report(s)->warning;
-    if (warning[0])
-        fprintf(stderr, "%s: warning: %s\n", fn, warning);
+    b->fit_warned = 0;
 }
 
 /* r:refit{ method =, <its options> } -> a surrogate of r's samples (of a

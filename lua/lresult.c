@@ -31,6 +31,18 @@ void lbind_need_samples(lua_State *L, const mq_result *r, const char *fn)
         luaL_error(L, "%s", err.msg);
 }
 
+void lbind_warn_fit(lua_State *L, int idx, query_target t, const char *fn)
+{
+    result_box *b = lbind_check_self(L, idx, RESULT_T, "result");
+    const mq_surrogate *s = b->r ? mq_result_surrogate(b->r) : NULL;
+    char why[2 * MQ_ERRMSG_SIZE];
+    for (int o = t.first; s && !b->fit_warned && o < t.first + t.count; o++)
+        if (mq_surrogate_output_warning(s, o, why, sizeof why)) {
+            fprintf(stderr, "%s: warning: %s\n", fn, why);
+            b->fit_warned = 1;
+        }
+}
+
 static int result_gc(lua_State *L)
 {
     result_box *b = lbind_check_self(L, 1, RESULT_T, "result");
@@ -43,6 +55,7 @@ result_box *lbind_push_result(lua_State *L)
 {
     result_box *b = lua_newuserdatauv(L, sizeof *b, 1);
     b->r = NULL;
+    b->fit_warned = 0;
     luaL_setmetatable(L, RESULT_T);
     return b;
 }
@@ -264,8 +277,11 @@ static int result_index(lua_State *L)
         lua_pushinteger(L, most_terms(r));
     else if (strcmp(key, "cond") == 0 && sur && !isnan(mq_surrogate_report(sur)->condition))
         lua_pushnumber(L, mq_surrogate_report(sur)->condition);
-    else if (strcmp(key, "warning") == 0 && sur && mq_surrogate_report(sur)->warning[0])
+    else if (strcmp(key, "warning") == 0 && sur && mq_surrogate_report(sur)->warning[0]) {
         lua_pushstring(L, mq_surrogate_report(sur)->warning);
+        /* the script has the caution: no query need repeat it */
+        ((result_box *)lua_touserdata(L, 1))->fit_warned = 1;
+    }
     else if (strcmp(key, "warning") == 0 && !sur && mq_study_done(s) < 2)
         lua_pushfstring(L, "%d of %d samples done: %s", mq_study_done(s), mq_study_samples(s),
                         mq_study_done(s) == 0

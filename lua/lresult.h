@@ -9,12 +9,15 @@
 #include <lauxlib.h>
 #include <lua.h>
 
+#include "lquery.h"
+
 #include "mavuq/uq.h"
 
 #define RESULT_T "mavuq.result"
 
 typedef struct {
     mq_result *r;
+    int fit_warned; /* a flagged output's warning was printed (once per result) */
 } result_box;
 
 /* Push an empty result box: whatever is stored in its r is freed with it,
@@ -28,6 +31,10 @@ void lbind_set_origin(lua_State *L, int idx);
 int lbind_push_origin(lua_State *L, int idx);
 /* The result at idx (open), or a raised error. */
 mq_result *lbind_check_result(lua_State *L, int idx);
+/* Print fn's warning about the first output of t that the fit check of
+ * the result at idx flagged, unless the result printed one already or the
+ * script read its r.warning. */
+void lbind_warn_fit(lua_State *L, int idx, query_target t, const char *fn);
 /* Raise fn's error unless r keeps its samples (not moments only). */
 void lbind_need_samples(lua_State *L, const mq_result *r, const char *fn);
 /* Add a method r:<name>() of results (refit, from lfit.c). */

@@ -39,6 +39,7 @@ static int moment(lua_State *L, query_statistic f, int which)
     int opts = lbind_trailing_options(L, 3, 4);
     if (!opts) {
         query_target t = lbind_get_target(L, r, fn);
+        lbind_warn_fit(L, 1, t, fn);
         int mc = mq_result_surrogate(r) == NULL;
         lbind_push_statistic(L, r, t, f, mc, fn);
         return mc ? 2 : 1;
@@ -46,6 +47,7 @@ static int moment(lua_State *L, query_statistic f, int which)
     lua_insert(L, 1); /* the options below r, out of the target's arguments */
     lbind_check_args(L, 2, 2, fn, "(name [, t] [, options])");
     query_target t = lbind_target_at(L, r, fn, 3, 4);
+    lbind_warn_fit(L, 2, t, fn);
     int d = mq_study_dim(mq_result_study(r));
     double *b = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(2 + 2 * d), 0);
     lbind_bootstrap_of(L, r, t, 1, &lbind_moment_options[which], b, b + 2 + 2 * d);
@@ -203,6 +205,7 @@ static int result_quantile(lua_State *L)
                           fn);
     lua_settop(L, 4);
     query_target t = lbind_target_at(L, r, fn, 2, 4);
+    lbind_warn_fit(L, 1, t, fn);
     int many = lua_istable(L, 3);
     int nq = many ? (int)luaL_len(L, 3) : 1;
     if (many && (nq < 1 || nq > 1000))
@@ -285,6 +288,7 @@ static int result_probability(lua_State *L)
     query_target t = lbind_target_at(L, r, fn, 2, 5);
     if (t.series)
         return luaL_error(L, "%s: '%s' is a series: give a time t", fn, lua_tostring(L, 2));
+    lbind_warn_fit(L, 1, t, fn);
     mq_probability pr;
     mq_error err;
     if (mq_result_probability(r, t.first, op[0] == '>', threshold, &opt, &pr, &err) != MQ_OK)
@@ -364,6 +368,7 @@ static int result_pdf(lua_State *L)
     if (t.count != 1)
         return luaL_error(L, "%s: '%s' is a series: give a time t", fn,
                           lua_tostring(L, 2 + base));
+    lbind_warn_fit(L, 1 + base, t, fn);
     int room = mq_result_sample_room(r), m = (int)lua_tointeger(L, o + P_POINTS);
     double h = lua_tonumber(L, o + P_BANDWIDTH); /* 0: Silverman's */
     int given = !lua_isnil(L, o + P_AT);

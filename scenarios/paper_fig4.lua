@@ -8,7 +8,9 @@
 -- the mean and of the std in units of Monte Carlo's standard error, over
 -- the whole mission and where the PCE's leave-one-out error is below 0.02,
 -- and for both PCEs the share of the output times at which their mean and
--- std are within 3 standard errors of Monte Carlo's.
+-- std are within 3 standard errors of Monte Carlo's, with each fit check's
+-- caution (r.warning: the times whose moments depart from their samples')
+-- beside the comparison it explains.
 --
 --   mavuq scenarios/paper_fig4.lua [quick] [variant=seed] [out=DIR]
 --
@@ -35,6 +37,7 @@ print(string.format("Fig. 4: r_x tunnels at phi_max = 30 deg, PCE order %d on %d
 for _, v in ipairs(speeds) do
   local s = seed.scenario(v, 30, variant)
   local p = s:pce { order = order, samples = pce_runs, seed = 1, outputs = { "rx" } }
+  local cautions = { { "PCE", p.warning } }
   local mc = s:montecarlo { samples = mc_runs, seed = 2, outputs = { "rx" } }
   local pm, ps, loo = p:mean("rx"), p:std("rx"), p:loo("rx")
   local mm, mse = mc:mean("rx")
@@ -55,6 +58,7 @@ for _, v in ipairs(speeds) do
                                                       .. "LOO < 0.02", dm_ok, ds_ok))
   early[#early + 1] = sum / n
   local sparse = p:refit(seed.sparse_options)
+  cautions[2] = { "sparse PCE", sparse.warning }
   local name = string.format("%s/paper_fig4_v%g", dir, v)
   for _, ext in ipairs { ".svg", ".png" } do
     uq.plot.tunnel { result = p, output = "rx", sigmas = { 1, 3 }, compare = mc, file = name .. ext,
@@ -71,6 +75,9 @@ for _, v in ipairs(speeds) do
   print(string.format("    within 3 SE of MC at both mean and std: PCE order %d %5.1f%% of the times, "
                       .. "sparse PCE (omp) %5.1f%%", order, 100 * seed.share_within(p, mc, "rx"),
                       100 * seed.share_within(sparse, mc, "rx")))
+  for _, c in ipairs(cautions) do
+    if c[2] then print(string.format("    %s fit check: %s", c[1], c[2])) end
+  end
   seed.check_file(name .. ".svg", "<?xml")
   seed.check_file(name .. ".png")
   seed.check_file(name .. "_sparse.svg", "<?xml")

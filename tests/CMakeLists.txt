@@ -303,6 +303,11 @@ foreach(sc paper_table2 paper_fig4 paper_cost sensitivity tutorial parametric ef
     COMMAND mavuq_shell ${PROJECT_SOURCE_DIR}/scenarios/${sc}.lua quick
             out=${CMAKE_CURRENT_BINARY_DIR}/scenario_out)
 endforeach()
+# The paper's scenarios query only what their tables show and read the fit
+# checks' cautions into their reports: a warning printed (a query of an
+# output its fit flagged, or a warning at a fit) fails them.
+set_tests_properties(scenario_paper_table2_quick scenario_paper_fig4_quick PROPERTIES
+  FAIL_REGULAR_EXPRESSION "warning:")
 
 # Time limits. The seconds each test took on a quiet 2-core machine under
 # ctest -j2 (release build, sanitizers); its TIMEOUT is six times its

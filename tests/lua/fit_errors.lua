@@ -80,3 +80,67 @@ assert(false_alarms == 0, string.format("%d of %d correct fits warned about", fa
                                         correct))
 print(string.format("fit check: %d of %d too-small variances warned about, %d of %d correct "
                     .. "fits", flagged, repeats, false_alarms, correct))
+
+-- The warning rule, in a child mavuq whose stderr is read: the fit prints
+-- nothing; y at t = 1 (the quadratic, order 1: flagged) warns once, at its
+-- first query, and y at t = 2 (linear, which order 1 fits exactly) never;
+-- a refit (order 1 again) is a result of its own and warns once again, one whose
+-- r.warning the script read does not, and a loaded result warns as the
+-- saved one did.
+local check = require "check"
+local dir = check.tempdir()
+local child = assert(io.open(dir .. "/rule.lua", "w"))
+child:write(string.format([[
+local uniforms = { uq.uniform(-1, 1, "a"), uq.uniform(-1, 1, "b") }
+local p = uq.pce(function(a, b) return { a + 2.1 * a * a + 0.3 * b, a + 0.3 * b } end, uniforms,
+                 { order = 1, samples = 300, design = "lhs", seed = 1 })
+local function queries(r, t)
+  r:mean("y", t); r:std("y", t); r:var("y", t); r:sobol("y", t); r:quantile("y", 0.5, t)
+  r:probability("y", ">", 0, t); r:pdf("y", t)
+end
+io.stderr:write("fitted\n")
+queries(p, 2)
+io.stderr:write("unflagged queried\n")
+queries(p, 1)
+queries(p, 1)
+io.stderr:write("flagged queried\n")
+p:refit { order = 1 }:quantile("y", 0.5, 1)
+io.stderr:write("refit queried\n")
+local told = p:refit { order = 1 }
+assert(told.warning)
+queries(told, 1)
+io.stderr:write("told queried\n")
+p:save(%q)
+local back = uq.load(%q)
+queries(back, 2)
+back:sobol("y", 1)
+io.stderr:write("loaded queried\n")
+]], dir .. "/rule.h5", dir .. "/rule.h5"))
+child:close()
+local run = assert(io.popen(string.format("%q %q 2>%q", arg[-1], dir .. "/rule.lua",
+                                          dir .. "/rule.err")))
+run:read("a")
+assert(run:close(), "the child ran")
+local err = check.read(dir .. "/rule.err")
+local falls_short = "warning: the variance of y at t = 1 falls short of its samples' by more "
+  .. "than 4 standard errors ("
+local want = { { "fitted", nil }, { "unflagged queried", nil },
+               { "flagged queried", "mean: " .. falls_short },
+               { "refit queried", "quantile: " .. falls_short }, { "told queried", nil },
+               { "loaded queried", "sobol: " .. falls_short } }
+local at = 1
+for _, step in ipairs(want) do
+  local stop = assert(err:find(step[1] .. "\n", at, true), step[1] .. " in " .. err)
+  local between = err:sub(at, stop - 1)
+  if step[2] then
+    assert(between:sub(1, #step[2]) == step[2] and select(2, between:gsub("\n", "")) == 1,
+           "before '" .. step[1] .. "' one line: " .. step[2] .. "..., got: " .. between)
+    assert(between:find("raise the degree or add samples", 1, true), between)
+  else
+    assert(between == "", "before '" .. step[1] .. "' nothing, got: " .. between)
+  end
+  at = stop + #step[1] + 1
+end
+assert(at == #err + 1, "nothing after the last step: " .. err:sub(at))
+os.execute("rm -rf " .. dir)
+print("warning rule: the fit silent, the flagged output warned once per result, the other never")

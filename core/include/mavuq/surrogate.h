@@ -54,6 +54,12 @@ MQ_API const mq_component *mq_surrogate_method(const mq_surrogate *s);
 MQ_API const mq_params *mq_surrogate_options(const mq_surrogate *s);
 MQ_API mq_study *mq_surrogate_study(const mq_surrogate *s);
 MQ_API const mq_fit_report *mq_surrogate_report(const mq_surrogate *s);
+/* 1 when the fit check flagged output o of s (its mean or variance away
+ * from its samples' by more than 4 standard errors of theirs, or a
+ * caution of the method's about the whole fit), with a sentence naming
+ * the output, how it departs and what to do into buf (len); else 0. The
+ * report's warning sums up every flagged output. */
+MQ_API int mq_surrogate_output_warning(const mq_surrogate *s, int o, char *buf, size_t len);
 /* Outputs k0 .. k0 + nk - 1 at n germ points xi (n x d, row-major) into
  * out, column-major n x nk. MQ_ERR_MODEL when the method gives a value
  * that is not finite (err names the method, the output and the point). */
