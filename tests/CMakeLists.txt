@@ -345,6 +345,7 @@ set(_test_seconds
   lua_moments                       2        8
   lua_study_file                    2        7
   lua_plot                          2        6
+  lua_fit_errors                    4        6
   scenario_sensitivity_quick        1        5
   lua_copula                        3        5
   repl_pty                          4        4
