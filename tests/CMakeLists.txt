@@ -112,7 +112,7 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
     robustness aero turbulence parametric surrogates lua_errors sparse nul_bytes hostile_plugins
     quantiles sensitivity surrogate_functions probability covering bootstrap density distributions copula study_file shards checkpoint moments controllers calibrate
     calibrate_status
-    bad_input_corpus file_targets mission options)
+    bad_input_corpus file_targets mission options fit_errors)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
@@ -303,6 +303,11 @@ foreach(sc paper_table2 paper_fig4 paper_cost sensitivity tutorial parametric ef
     COMMAND mavuq_shell ${PROJECT_SOURCE_DIR}/scenarios/${sc}.lua quick
             out=${CMAKE_CURRENT_BINARY_DIR}/scenario_out)
 endforeach()
+# The paper's scenarios query only what their tables show and read the fit
+# checks' cautions into their reports: a warning printed (a query of an
+# output its fit flagged, or a warning at a fit) fails them.
+set_tests_properties(scenario_paper_table2_quick scenario_paper_fig4_quick PROPERTIES
+  FAIL_REGULAR_EXPRESSION "warning:")
 
 # Time limits. The seconds each test took on a quiet 2-core machine under
 # ctest -j2 (release build, sanitizers); its TIMEOUT is six times its
@@ -340,6 +345,7 @@ set(_test_seconds
   lua_moments                       2        8
   lua_study_file                    2        7
   lua_plot                          2        6
+  lua_fit_errors                    4        6
   scenario_sensitivity_quick        1        5
   lua_copula                        3        5
   repl_pty                          4        4
