@@ -102,16 +102,25 @@ static mq_sparse *sparse_new(int n, int P, const double *A, char *err, size_t er
     return s;
 }
 
+static int sparse_select_path(const mq_sparse *s, mq_selector how, int ncand, const int *cand,
+                              const double *y, const mq_path_request *req, int *terms,
+                              double *coef, double *residuals, double *loo, char *err,
+                              size_t errlen)
+{
+    mq_error e;
+    mq_selection sel = { 0, terms, coef, residuals, 0, 0 };
+    if (mq_sparse_select_path(s, how, ncand, cand, y, req, &sel, &e) != MQ_OK)
+        return host_error(err, errlen, "%s", e.msg);
+    *loo = sel.loo;
+    return sel.nterms;
+}
+
 static int sparse_select(const mq_sparse *s, mq_selector how, int ncand, const int *cand,
                          const double *y, int *terms, double *coef, double *residuals,
                          double *loo, char *err, size_t errlen)
 {
-    mq_error e;
-    mq_selection sel = { 0, terms, coef, residuals, 0, 0 };
-    if (mq_sparse_select(s, how, ncand, cand, y, &sel, &e) != MQ_OK)
-        return host_error(err, errlen, "%s", e.msg);
-    *loo = sel.loo;
-    return sel.nterms;
+    return sparse_select_path(s, how, ncand, cand, y, NULL, terms, coef, residuals, loo, err,
+                              errlen);
 }
 
 static const mq_host host = {
@@ -168,6 +177,7 @@ static const mq_host host = {
     .space_values = mq_space_values,
     .parallel_for = mq_parallel_for,
     .germ_continuous = mq_germ_continuous,
+    .sparse_select_path = sparse_select_path,
 };
 
 const mq_host *mq_host_services(void)

@@ -35,6 +35,11 @@
  * leave every sample out (K = N, or a leverage of 1) has no error (NAN):
  * it is never kept, but the last step of MQ_SELECT_ALL, which then reports
  * NAN.
+ *
+ * Cross-validation along the path (mq_sparse_select_path): the path of a
+ * fold's design predicts the fold's held-out rows at each of its steps,
+ * so that the error of every number of terms is known from one path per
+ * fold, and a selection can then keep a given number of terms.
  */
 #include <cblas.h>
 #include <float.h>
@@ -266,7 +271,37 @@ typedef struct {
     model m;
     int best, since;  /* the step of the smallest error, steps since it fell */
     int patience, limit;
+    const mq_path_request *req; /* NULL, or what the caller asked more */
+    double *held_b;   /* nheld x limit: R^-T of the held-out rows, column k for term k */
 } path;
+
+/* The held-out rows' predictions at the model's new step of k + 1 terms:
+ * with b = R^-T a for a held-out row a (forward substitution, one entry
+ * per step), the prediction of the step of k + 1 terms is
+ * a' R^-1 (Q'y) = sum_{j <= k} b_j (Q'y)_j, so each step adds one term to
+ * the last prediction. */
+static void predict_held(path *p)
+{
+    const mq_path_request *r = p->req;
+    if (!r || r->nheld <= 0)
+        return;
+    const model *m = &p->m;
+    int nh = r->nheld, k = m->k - 1;
+    const double *Rk = COL(m->R, m->room, k);
+    double *b = COL(p->held_b, nh, k);
+    memcpy(b, COL(r->held, nh, m->col[k]), sizeof(double) * (size_t)nh);
+    if (k > 0)
+        cblas_dgemv(CblasColMajor, CblasNoTrans, nh, k, -1.0, p->held_b, nh, Rk, 1, 1.0, b, 1);
+    cblas_dscal(nh, 1 / Rk[k], b, 1);
+    if (k >= r->room)
+        return;
+    double *pred = COL(r->held_pred, nh, k);
+    if (k > 0)
+        memcpy(pred, COL(r->held_pred, nh, k - 1), sizeof(double) * (size_t)nh);
+    else
+        memset(pred, 0, sizeof(double) * (size_t)nh);
+    cblas_daxpy(nh, m->qy[k], b, 1, pred, 1);
+}
 
 /* Record the model's new step; true when the path should go on. */
 static int path_step(path *p)
@@ -289,7 +324,10 @@ static int path_add(path *p, int slot)
 {
     int j = p->cand[slot];
     p->open[slot] = 0;
-    return model_append(&p->m, COL(p->s->A, p->s->n, j), j, p->s->norm[j]);
+    if (model_append(&p->m, COL(p->s->A, p->s->n, j), j, p->s->norm[j]) != 0)
+        return -1;
+    predict_held(p);
+    return 0;
 }
 
 /* The open candidate of the largest |c_j|, or -1. */
@@ -386,10 +424,11 @@ static void run_lars(path *p)
     }
 }
 
-/* Every candidate in order: the last step is the least squares of all. */
+/* Every candidate in order (up to the limit a kept step sets): the last
+ * step is the least squares of all. */
 static mq_errcode run_all(path *p, mq_error *err)
 {
-    for (int i = 0; i < p->ncand; i++)
+    for (int i = 0; i < p->ncand && p->m.k < p->limit; i++)
         if (path_add(p, i) != 0)
             return mq_error_set(err, MQ_ERR_INVALID, "samples: the design matrix is "
                                 "rank-deficient: term %d depends on the terms before it; "
@@ -406,6 +445,7 @@ static void path_free(path *p)
     free(p->a);
     free(p->u);
     free(p->w);
+    free(p->held_b);
     model_free(&p->m);
 }
 
@@ -438,10 +478,46 @@ static void keep_step(const path *p, int K, mq_selection *out)
     }
 }
 
+/* The request's fields checked against the design s: MQ_OK, or an error
+ * naming the field. */
+static mq_errcode check_request(const mq_sparse *s, const mq_path_request *r, mq_error *err)
+{
+    if (r->keep < 0)
+        return mq_error_set(err, MQ_ERR_INVALID, "keep: expected 0 (the smallest error) or a "
+                            "number of terms >= 1, got %d", r->keep);
+    if (r->nheld < 0 || (r->nheld > 0 && (!r->held || !r->held_pred || r->room < 1)))
+        return mq_error_set(err, MQ_ERR_INVALID, "held: expected nheld >= 0 rows of %d "
+                            "columns with room >= 1 for their predictions, got nheld = %d, "
+                            "room = %d%s", s->P, r->nheld, r->room,
+                            r->nheld > 0 && (!r->held || !r->held_pred) ? " and no buffer" : "");
+    return MQ_OK;
+}
+
+/* The held-out predictions past the path's last step: the last's. */
+static void repeat_last_prediction(const path *p)
+{
+    const mq_path_request *r = p->req;
+    if (!r || r->nheld <= 0)
+        return;
+    for (int k = p->m.k; k < r->room; k++)
+        memcpy(COL(r->held_pred, r->nheld, k), COL(r->held_pred, r->nheld, k - 1),
+               sizeof(double) * (size_t)r->nheld);
+}
+
 mq_errcode mq_sparse_select(const mq_sparse *s, mq_selector how, int ncand, const int *cand,
                             const double *y, mq_selection *out, mq_error *err)
 {
+    return mq_sparse_select_path(s, how, ncand, cand, y, NULL, out, err);
+}
+
+mq_errcode mq_sparse_select_path(const mq_sparse *s, mq_selector how, int ncand,
+                                 const int *cand, const double *y, const mq_path_request *req,
+                                 mq_selection *out, mq_error *err)
+{
     int n = s->n, P = s->P;
+    mq_errcode checked = req ? check_request(s, req, err) : MQ_OK;
+    if (checked != MQ_OK)
+        return checked;
     if (how != MQ_SELECT_LARS && how != MQ_SELECT_OMP && how != MQ_SELECT_ALL)
         return mq_error_set(err, MQ_ERR_INVALID, "selector: expected lars, omp or all (0, 1, "
                             "2), got %d", (int)how);
@@ -461,8 +537,13 @@ mq_errcode mq_sparse_select(const mq_sparse *s, mq_selector how, int ncand, cons
                             "for %d terms, got %d", ncand + 1, ncand + 1, n);
     int longest = n / 2 >= 2 ? n / 2 : n - 1;
     int limit = how == MQ_SELECT_ALL ? ncand + 1 : ncand + 1 < longest ? ncand + 1 : longest;
-    path p = { .s = s, .y = y, .ncand = ncand, .best = -1, .limit = limit };
-    p.patience = limit / 10 > MIN_PATIENCE ? limit / 10 : MIN_PATIENCE;
+    int keep = req ? req->keep : 0;
+    if (keep > 0 && keep < limit)
+        limit = keep;
+    path p = { .s = s, .y = y, .ncand = ncand, .best = -1, .limit = limit, .req = req };
+    p.patience = keep > 0 ? limit : limit / 10 > MIN_PATIENCE ? limit / 10 : MIN_PATIENCE;
+    if (req && req->nheld > 0)
+        p.held_b = malloc(sizeof(double) * (size_t)req->nheld * (size_t)limit);
     p.cand = malloc(sizeof(int) * (size_t)(ncand > 0 ? ncand : 1));
     p.open = malloc((size_t)(ncand > 0 ? ncand : 1));
     p.c = malloc(sizeof(double) * (size_t)P);
@@ -470,7 +551,7 @@ mq_errcode mq_sparse_select(const mq_sparse *s, mq_selector how, int ncand, cons
     p.u = malloc(sizeof(double) * (size_t)n);
     p.w = malloc(sizeof(double) * (size_t)limit);
     if (!p.cand || !p.open || !p.c || !p.a || !p.u || !p.w ||
-        model_init(&p.m, n, limit, y) != 0) {
+        (req && req->nheld > 0 && !p.held_b) || model_init(&p.m, n, limit, y) != 0) {
         path_free(&p);
         return mq_error_set(err, MQ_ERR_NOMEM, "samples: out of memory for a selection of "
                             "%d terms from %d samples", limit, n);
@@ -484,6 +565,7 @@ mq_errcode mq_sparse_select(const mq_sparse *s, mq_selector how, int ncand, cons
     }
     mq_errcode rc = MQ_OK;
     model_append(&p.m, s->A, 0, 1); /* the constant: never dependent */
+    predict_held(&p);
     if (path_step(&p) || how == MQ_SELECT_ALL) {
         if (how == MQ_SELECT_LARS)
             run_lars(&p);
@@ -493,6 +575,9 @@ mq_errcode mq_sparse_select(const mq_sparse *s, mq_selector how, int ncand, cons
             rc = run_all(&p, err);
     }
     out->steps = p.m.k;
+    if (keep > 0)
+        p.best = p.m.k - 1;
+    repeat_last_prediction(&p);
     if (rc == MQ_OK)
         keep_step(&p, p.best + 1, out);
     if (rc == MQ_OK && !(p.m.var > 0)) { /* exactly the constant, without rounding */

@@ -4,10 +4,15 @@
  * and coefficients) by LARS and OMP from fewer samples than the basis has
  * terms; least squares on every candidate equal to the dense QR fit; the
  * corrected leave-one-out error against its definition computed by brute
- * force (n refits) times the Chapelle factor; a constant output; refusals.
+ * force (n refits) times the Chapelle factor; a constant output; refusals;
+ * the held-out predictions along a path against least squares by LAPACK's
+ * dgels on each step's terms, and a kept number of terms.
  */
+#include <lapacke.h>
+#undef I /* complex.h's, which lapacke.h includes: the inverse below is I */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "check.h"
 #include "test_random.h"
@@ -249,11 +254,88 @@ static void test_interaction_cap(void)
     CHECK_CONTAINS(err.msg, "interaction");
 }
 
+/* Cross-validation along the path: a design of 80 samples predicts 25
+ * held-out ones at every step; each step's prediction equals the least
+ * squares (dgels) of the training samples on that step's terms, which
+ * keep = K returns; columns past the path's end repeat its last. */
+static void test_held_out_path(mq_selector how, const char *name)
+{
+    enum { D = 3, N = 80, H = 25, ROOM = 60 };
+    mq_germ germs[D] = { MQ_GERM_UNIFORM, MQ_GERM_UNIFORM, MQ_GERM_UNIFORM };
+    mq_error err;
+    mq_basis *b = mq_basis_new(germs, D, 5, 1, &err);
+    int P = mq_basis_size(b);
+    double *xi, *A = design_matrix(b, N + H, &xi), *y = malloc(sizeof(double) * (N + H));
+    for (int i = 0; i < N + H; i++) {
+        const double *x = xi + i * D;
+        y[i] = exp(x[0]) * cos(2 * x[1]) + x[2] * x[2] * x[0] + 0.01 * (2 * unit() - 1);
+    }
+    double *train = malloc(sizeof(double) * N * P), *held = malloc(sizeof(double) * H * P);
+    for (int j = 0; j < P; j++) {
+        memcpy(train + (size_t)j * N, A + (size_t)j * (N + H), sizeof(double) * N);
+        memcpy(held + (size_t)j * H, A + (size_t)j * (N + H) + N, sizeof(double) * H);
+    }
+    mq_sparse *s = mq_sparse_new(N, P, train, &err);
+    double *pred = malloc(sizeof(double) * H * ROOM), *coef = malloc(sizeof(double) * P);
+    int *terms = malloc(sizeof(int) * P);
+    mq_path_request req = { 0, H, held, ROOM, pred };
+    mq_selection sel = { 0, terms, coef, NULL, 0, 0 };
+    CHECK(mq_sparse_select_path(s, how, P - 1, NULL, y, &req, &sel, &err) == MQ_OK, "%s: %s",
+          name, err.msg);
+    int steps = sel.steps;
+    CHECK(steps >= 5 && (how == MQ_SELECT_ALL ? steps == P : steps <= N / 2), "%s: %d steps",
+          name, steps);
+    for (int K = 1; K <= steps && K <= ROOM; K++) {
+        mq_path_request keep = { K, 0, NULL, 0, NULL };
+        CHECK(mq_sparse_select_path(s, how, P - 1, NULL, y, &keep, &sel, &err) == MQ_OK, "%s",
+              err.msg);
+        CHECK(sel.nterms == K, "%s: keep %d gave %d terms", name, K, sel.nterms);
+        double *Ak = malloc(sizeof(double) * N * K), rhs[N];
+        for (int u = 0; u < K; u++)
+            memcpy(Ak + (size_t)u * N, train + (size_t)terms[u] * N, sizeof(double) * N);
+        memcpy(rhs, y, sizeof rhs);
+        CHECK(LAPACKE_dgels(LAPACK_COL_MAJOR, 'N', N, K, 1, Ak, N, rhs, N) == 0, "dgels");
+        double worst = 0;
+        for (int i = 0; i < H; i++) {
+            double v = 0;
+            for (int u = 0; u < K; u++)
+                v += rhs[u] * held[(size_t)terms[u] * H + i];
+            worst = fmax(worst, fabs(v - pred[(size_t)(K - 1) * H + i]));
+        }
+        CHECK(worst < 1e-9, "%s: step of %d terms predicts %.3g away from dgels", name, K, worst);
+        for (int u = 0; u < K; u++)
+            CHECK_NEAR(coef[u], rhs[u], 1e-8);
+        free(Ak);
+    }
+    for (int k = steps; k < ROOM; k++)
+        CHECK(memcmp(pred + (size_t)k * H, pred + (size_t)(steps - 1) * H, sizeof(double) * H) == 0,
+              "%s: column %d past the path's end is not its last", name, k + 1);
+    mq_path_request bad = { -1, 0, NULL, 0, NULL };
+    CHECK(mq_sparse_select_path(s, how, P - 1, NULL, y, &bad, &sel, &err) == MQ_ERR_INVALID &&
+              strstr(err.msg, "keep:"), "%s: keep = -1: %s", name, err.msg);
+    mq_path_request no_buffer = { 0, H, held, ROOM, NULL };
+    CHECK(mq_sparse_select_path(s, how, P - 1, NULL, y, &no_buffer, &sel, &err) ==
+              MQ_ERR_INVALID && strstr(err.msg, "held:"), "%s: no buffer: %s", name, err.msg);
+    mq_sparse_free(s);
+    mq_basis_free(b);
+    free(xi);
+    free(A);
+    free(y);
+    free(train);
+    free(held);
+    free(pred);
+    free(coef);
+    free(terms);
+}
+
 int main(void)
 {
     test_interaction_cap();
     test_exact_recovery(MQ_SELECT_LARS, "lars");
     test_exact_recovery(MQ_SELECT_OMP, "omp");
     test_all_and_loo();
+    test_held_out_path(MQ_SELECT_LARS, "lars");
+    test_held_out_path(MQ_SELECT_OMP, "omp");
+    test_held_out_path(MQ_SELECT_ALL, "all");
     return check_report("test_sparse");
 }

@@ -853,10 +853,10 @@ int main(void)
     /* against the header of ABI 5.2, which knew no matmul service; of
      * 5.3, which knew no germ families; of 5.4, the last before the
      * component's own data and parallel_for; of 5.5, the last before
-     * germ_continuous */
+     * germ_continuous; of 5.6, the last before sparse_select_path */
     const char *const frozen[] = { QUADRATIC52_PLUGIN, QUADRATIC53_PLUGIN, QUADRATIC54_PLUGIN,
-                                   QUADRATIC55_PLUGIN };
-    for (int minor = 2; minor <= 5; minor++) {
+                                   QUADRATIC55_PLUGIN, QUADRATIC56_PLUGIN };
+    for (int minor = 2; minor <= 6; minor++) {
         old = mq_registry_new(NULL);
         test_example(old, frozen[minor - 2], minor);
         mq_registry_free(old);

@@ -48,7 +48,7 @@ extern "C" {
 #endif
 
 #define MQ_ABI_MAJOR 5
-#define MQ_ABI_MINOR 6
+#define MQ_ABI_MINOR 7
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -284,6 +284,18 @@ typedef enum {
 } mq_selector;
 /* A candidate basis's design matrix ready for sparse selections (minor 2). */
 typedef struct mq_sparse mq_sparse;
+/* What a sparse selection may do beyond keeping the step of the smallest
+ * corrected leave-one-out error (minor 7), for cross-validation along its
+ * path: every field zero asks nothing. */
+typedef struct {
+    int keep;             /* K >= 1: keep the step of K terms (the path's last when it
+                             ends sooner), the path going on to K whatever its error */
+    int nheld;            /* samples held out of the design, predicted at every step */
+    const double *held;   /* nheld x P: their rows of the design matrix, column-major */
+    int room;             /* steps of held_pred */
+    double *held_pred;    /* nheld x room: column k the predictions of the step of k + 1
+                             terms; the columns past the path's last step repeat it */
+} mq_path_request;
 
 /* What a run hands every instance it makes. Fields a kind has no use for
  * are zero (a plant is made before there is a vehicle). */
@@ -498,6 +510,16 @@ struct mq_host {
      * ones (whose values, or ends, hold atoms); 0 for those and for a
      * value that is no germ. */
     int (*germ_continuous)(mq_germ g);
+
+    /* ---- minor 7: cross-validation along a sparse path ------------------ */
+
+    /* sparse_select asked more by req (NULL: nothing): the step it keeps,
+     * and the predictions of held-out samples at every step of the path
+     * (mq_path_request). */
+    int (*sparse_select_path)(const mq_sparse *s, mq_selector how, int ncand, const int *cand,
+                              const double *y, const mq_path_request *req, int *terms,
+                              double *coef, double *residuals, double *loo, char *err,
+                              size_t errlen);
 };
 
 /* ---- plants ------------------------------------------------------------ */

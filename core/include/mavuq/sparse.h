@@ -50,6 +50,15 @@ MQ_API void mq_sparse_free(mq_sparse *s);
 MQ_API mq_errcode mq_sparse_select(const mq_sparse *s, mq_selector how, int ncand,
                                    const int *cand, const double *y, mq_selection *out,
                                    mq_error *err);
+/* mq_sparse_select asked more by req (NULL: nothing; mq_path_request in
+ * <mavuq/plugin.h>): with req->keep = K the path runs to K terms and keeps
+ * that step; with req->nheld > 0 the held-out rows are predicted at every
+ * step (O(nheld k) for the step of k terms), which is cross-validation
+ * along the whole path for the price of one path per fold. */
+MQ_API mq_errcode mq_sparse_select_path(const mq_sparse *s, mq_selector how, int ncand,
+                                        const int *cand, const double *y,
+                                        const mq_path_request *req, mq_selection *out,
+                                        mq_error *err);
 
 #ifdef __cplusplus
 }
