@@ -84,7 +84,8 @@ set(MAVUQ_BUILTIN_PLUGINS
     surrogates/pce_projection
     surrogates/lars
     surrogates/omp
-    surrogates/ols)
+    surrogates/ols
+    surrogates/auto)
 
 # A plugin's other source files, beside plugins/<name>.c, and those that
 # several built-in plugins share.

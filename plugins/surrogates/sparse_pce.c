@@ -93,55 +93,9 @@ const mq_param sparse_options[SP_OPTIONS] = {
       "each germ with a density mapped to a uniform one by its CDF F (uniform)" },
 };
 
-/* Outputs first .. first + count - 1 on one set of terms. */
-typedef struct {
-    int first, count;
-    int modes;     /* SVD modes fitted; 0 when the outputs were fitted themselves */
-    int degree;    /* the highest candidate degree of the fits kept */
-    int nterms;
-    int *col;      /* the terms' columns in the candidate basis, ascending */
-    int *alpha;    /* nterms x d degrees */
-    double *coef;  /* count x nterms, output after output */
-} group;
-
-typedef struct {
-    const mq_host *host;
-    mq_basis *basis;  /* the candidates */
-    mq_germ *germs;   /* 2 d: the inputs' germs, then the basis's */
-    int transform;    /* germs with a density mapped to uniform ones before the basis */
-    int d, nout, P, ngroups;
-    group *groups;
-    int *group_of;    /* nout */
-    double *loo;      /* nout */
-} sparse;
-
-/* What every target's fit shares: the data, and the design matrix with
- * its columns in the order of the q-norm of their terms, so that the
- * candidates of degree p are its columns 1 .. ncand[p]. */
-typedef struct {
-    const mq_host *host;
-    mq_selector how;
-    int n, P, min_order, max_order;
-    mq_sparse *design;
-    double *A;        /* n x P: the design matrix, column-major */
-    int *term;        /* P: the term of the basis in each column */
-    int *ncand;       /* max_order + 1 */
-    char *err;
-    size_t errlen;
-} fitter;
-
-/* One target's fit: its terms, coefficients, residuals, error, degree. */
-typedef struct {
-    int nterms, degree;
-    int *terms;
-    double *coef;
-    double *res;
-    double loo;
-} target;
-
 /* ---- the fitted surrogate ------------------------------------------------ */
 
-static void sparse_destroy(void *self)
+void sparse_destroy(void *self)
 {
     sparse *s = self;
     for (int g = 0; g < s->ngroups; g++) {
@@ -193,7 +147,7 @@ static mq_germ basis_germ(const mq_host *host, int transform, mq_germ g)
 
 /* The germs of s (d set, transform read) for inputs of the given germs:
  * theirs, then the basis's. 0, or -1 when out of memory. */
-static int set_germs(sparse *s, const mq_germ *germs)
+int set_germs(sparse *s, const mq_germ *germs)
 {
     s->germs = malloc(sizeof(mq_germ) * (size_t)(2 * s->d));
     if (!s->germs)
@@ -221,13 +175,13 @@ static int saved_transform(const sparse *s)
 }
 
 /* Every candidate at germ point xi into psi; u holds d values of room. */
-static void candidates_at(const sparse *s, const double *xi, double *u, double *psi)
+void candidates_at(const sparse *s, const double *xi, double *u, double *psi)
 {
     basis_point(s, xi, u);
     s->host->basis_eval(s->basis, u, psi);
 }
 
-static void sparse_eval(void *self, int n, const double *xi, int k0, int nk, double *out)
+void sparse_eval(void *self, int n, const double *xi, int k0, int nk, double *out)
 {
     const sparse *s = self;
     double *psi = malloc(sizeof(double) * (size_t)(s->P + s->d));
@@ -255,19 +209,19 @@ static const group *output(const sparse *s, int k, const double **c)
     return g;
 }
 
-static double sparse_validation(void *self, int k)
+double sparse_validation(void *self, int k)
 {
     const sparse *s = self;
     return s->loo[k];
 }
 
-static int sparse_modes(void *self, int k)
+int sparse_modes(void *self, int k)
 {
     const double *c;
     return output(self, k, &c)->modes;
 }
 
-static int sparse_expansion(void *self, int k, const int **degrees, const double **coefficients)
+int sparse_expansion(void *self, int k, const int **degrees, const double **coefficients)
 {
     const group *g = output(self, k, coefficients);
     *degrees = g->alpha;
@@ -276,14 +230,14 @@ static int sparse_expansion(void *self, int k, const int **degrees, const double
 
 /* ---- fitting one target -------------------------------------------------- */
 
-static void target_free(target *t)
+void target_free(target *t)
 {
     free(t->terms);
     free(t->coef);
     free(t->res);
 }
 
-static int target_init(target *t, int n, int P)
+int target_init(target *t, int n, int P)
 {
     memset(t, 0, sizeof *t);
     t->terms = malloc(sizeof(int) * (size_t)P);
@@ -422,7 +376,7 @@ static int fit_target(const fitter *f, const double *z, target *out)
  * candidate columns, the constant always among them), with room for
  * count x nterms coefficients, zeroed; pos (P ints) maps a column to its
  * place. 0, or -1 when out of memory. */
-static int group_terms(const sparse *s, group *g, const target *t, int m, int count, int *pos)
+int group_terms(const sparse *s, group *g, const target *t, int m, int count, int *pos)
 {
     for (int j = 0; j < s->P; j++)
         pos[j] = -1;
@@ -453,7 +407,7 @@ static int group_terms(const sparse *s, group *g, const target *t, int m, int co
 }
 
 /* True when the n values y are all the same. */
-static int is_constant(int n, const double *y)
+int is_constant(int n, const double *y)
 {
     for (int i = 1; i < n; i++)
         if (y[i] != y[0])
@@ -500,99 +454,136 @@ static int modes_kept(int r, const double *sv, double eps)
     return m;
 }
 
-/* Series block Y (n x T, column-major) of outputs first.. fitted by its
- * SVD modes into group g. */
-static int fit_modes(const fitter *f, sparse *s, const double *Y, int first, int T, double eps,
-                     group *g, int *pos)
+void modes_free(modes *md)
+{
+    free(md->mu);
+    free(md->sd);
+    free(md->Yc);
+    free(md->sv);
+    free(md->U);
+    free(md->Vt);
+    memset(md, 0, sizeof *md);
+}
+
+int modes_of(const fitter *f, const double *Y, int T, double eps, modes *md)
 {
     const mq_host *host = f->host;
-    int n = f->n, r = n < T ? n : T, rc = -1, m = 0;
-    double *mu = malloc(sizeof(double) * (size_t)T), *sd = malloc(sizeof(double) * (size_t)T);
-    double *Yc = malloc(sizeof(double) * (size_t)n * (size_t)T);
+    int n = f->n, r = n < T ? n : T;
+    memset(md, 0, sizeof *md);
+    md->T = T;
+    md->r = r;
+    md->mu = malloc(sizeof(double) * (size_t)T);
+    md->sd = malloc(sizeof(double) * (size_t)T);
+    md->Yc = malloc(sizeof(double) * (size_t)n * (size_t)T);
     double *work = malloc(sizeof(double) * (size_t)n * (size_t)T);
-    double *sv = malloc(sizeof(double) * (size_t)r);
-    double *U = malloc(sizeof(double) * (size_t)n * (size_t)r);
-    double *Vt = malloc(sizeof(double) * (size_t)r * (size_t)T);
-    double *z = malloc(sizeof(double) * (size_t)n);
-    target *t = calloc((size_t)r, sizeof(target));
-    if (!mu || !sd || !Yc || !work || !sv || !U || !Vt || !z || !t) {
-        host->error(f->err, f->errlen, "out of memory for the modes of %d x %d outputs", n, T);
-        goto done;
+    md->sv = malloc(sizeof(double) * (size_t)r);
+    md->U = malloc(sizeof(double) * (size_t)n * (size_t)r);
+    md->Vt = malloc(sizeof(double) * (size_t)r * (size_t)T);
+    if (!md->mu || !md->sd || !md->Yc || !work || !md->sv || !md->U || !md->Vt) {
+        free(work);
+        modes_free(md);
+        return host->error(f->err, f->errlen, "out of memory for the modes of %d x %d outputs",
+                           n, T);
     }
     for (int k = 0; k < T; k++) {
         const double *y = Y + (size_t)k * (size_t)n;
-        double mean = 0;
+        double *yc = md->Yc + (size_t)k * (size_t)n, mean = 0, sq = 0;
         for (int i = 0; i < n; i++)
             mean += y[i];
-        mu[k] = mean / n;
-        double sq = 0;
+        md->mu[k] = mean / n;
         for (int i = 0; i < n; i++) {
-            Yc[(size_t)k * n + i] = y[i] - mu[k];
-            sq += Yc[(size_t)k * n + i] * Yc[(size_t)k * n + i];
+            yc[i] = y[i] - md->mu[k];
+            sq += yc[i] * yc[i];
         }
-        sd[k] = is_constant(n, y) ? 0 : sqrt(sq / n);
+        md->sd[k] = is_constant(n, y) ? 0 : sqrt(sq / n);
         for (int i = 0; i < n; i++)
-            Yc[(size_t)k * n + i] = sd[k] > 0 ? Yc[(size_t)k * n + i] / sd[k] : 0;
+            yc[i] = md->sd[k] > 0 ? yc[i] / md->sd[k] : 0;
     }
-    memcpy(work, Yc, sizeof(double) * (size_t)n * (size_t)T);
-    if (host->svd(n, T, work, sv, U, Vt, f->err, f->errlen) != 0)
-        goto done;
-    m = modes_kept(r, sv, eps);
-    for (int i = 0; i < m; i++) {
-        for (int l = 0; l < n; l++)
-            z[l] = sv[i] * U[(size_t)i * n + l];
-        if (target_init(&t[i], n, f->P) != 0) {
-            host->error(f->err, f->errlen, "out of memory for mode %d", i + 1);
-            goto done;
-        }
-        if (fit_target(f, z, &t[i]) != 0)
-            goto done;
+    memcpy(work, md->Yc, sizeof(double) * (size_t)n * (size_t)T);
+    int rc = host->svd(n, T, work, md->sv, md->U, md->Vt, f->err, f->errlen);
+    free(work);
+    if (rc != 0) {
+        modes_free(md);
+        return -1;
     }
+    md->m = modes_kept(r, md->sv, eps);
+    return 0;
+}
+
+void mode_values(const modes *md, int n, int i, double *z)
+{
+    for (int l = 0; l < n; l++)
+        z[l] = md->sv[i] * md->U[(size_t)i * (size_t)n + (size_t)l];
+}
+
+int modes_group(const fitter *f, sparse *s, const double *Y, int first, const modes *md,
+                const target *t, group *g, int *pos)
+{
+    int n = f->n, T = md->T, r = md->r, m = md->m;
     g->first = first;
     g->modes = m;
-    if (group_terms(s, g, t, m, T, pos) != 0) {
-        host->error(f->err, f->errlen, "out of memory for %d outputs", T);
-        goto done;
-    }
+    if (group_terms(s, g, t, m, T, pos) != 0)
+        return f->host->error(f->err, f->errlen, "out of memory for %d outputs", T);
     for (int k = 0; k < T; k++) {
         double *c = g->coef + (size_t)k * (size_t)g->nterms;
-        const double *y = Y + (size_t)k * (size_t)n;
+        const double *y = Y + (size_t)k * (size_t)n, *yc = md->Yc + (size_t)k * (size_t)n;
         s->group_of[first + k] = (int)(g - s->groups);
         if (is_constant(n, y)) { /* exactly that constant, without rounding */
             c[0] = y[0];
             s->loo[first + k] = 0;
             continue;
         }
-        c[0] = mu[k];
+        c[0] = md->mu[k];
         for (int i = 0; i < m; i++) {
-            double phi = sd[k] * Vt[(size_t)k * r + i];
+            double phi = md->sd[k] * md->Vt[(size_t)k * r + i];
             for (int u = 0; u < t[i].nterms; u++)
                 c[pos[t[i].terms[u]]] += phi * t[i].coef[u];
         }
         /* residual of sample l: Yc - sum_i V_ki (S_i U_li - r_li) */
         double sq = 0, var = 0;
         for (int l = 0; l < n; l++) {
-            double e = Yc[(size_t)k * n + l];
+            double e = yc[l];
             for (int i = 0; i < m; i++)
-                e -= Vt[(size_t)k * r + i] * (sv[i] * U[(size_t)i * n + l] - t[i].res[l]);
+                e -= md->Vt[(size_t)k * r + i] * (md->sv[i] * md->U[(size_t)i * n + l] - t[i].res[l]);
             sq += e * e;
-            var += Yc[(size_t)k * n + l] * Yc[(size_t)k * n + l];
+            var += yc[l] * yc[l];
         }
         s->loo[first + k] = sq / var;
     }
-    rc = 0;
+    return 0;
+}
+
+/* Series block Y (n x T, column-major) of outputs first.. fitted by its
+ * SVD modes into group g. */
+static int fit_modes(const fitter *f, sparse *s, const double *Y, int first, int T, double eps,
+                     group *g, int *pos)
+{
+    modes md;
+    if (modes_of(f, Y, T, eps, &md) != 0)
+        return -1;
+    int n = f->n, rc = -1;
+    double *z = malloc(sizeof(double) * (size_t)n);
+    target *t = calloc((size_t)(md.m > 0 ? md.m : 1), sizeof(target));
+    if (!z || !t) {
+        f->host->error(f->err, f->errlen, "out of memory for the modes of %d x %d outputs", n, T);
+        goto done;
+    }
+    for (int i = 0; i < md.m; i++) {
+        mode_values(&md, n, i, z);
+        if (target_init(&t[i], n, f->P) != 0) {
+            f->host->error(f->err, f->errlen, "out of memory for mode %d", i + 1);
+            goto done;
+        }
+        if (fit_target(f, z, &t[i]) != 0)
+            goto done;
+    }
+    rc = modes_group(f, s, Y, first, &md, t, g, pos);
 done:
-    for (int i = 0; t && i < r; i++)
+    for (int i = 0; t && i < md.m; i++)
         target_free(&t[i]);
     free(t);
-    free(mu);
-    free(sd);
-    free(Yc);
-    free(work);
-    free(sv);
-    free(U);
-    free(Vt);
     free(z);
+    modes_free(&md);
     return rc;
 }
 
@@ -651,7 +642,7 @@ static void term_orders(const mq_host *host, const mq_basis *b, int P, int d, do
 
 /* The columns of f in order of their terms' q-norm degree (basis order
  * within a degree), and how many candidates each degree has. */
-static int order_columns(fitter *f, const mq_basis *b, int d, double q)
+int order_columns(fitter *f, const mq_basis *b, int d, double q)
 {
     int *order = malloc(sizeof(int) * (size_t)f->P);
     f->term = malloc(sizeof(int) * (size_t)f->P);
@@ -672,12 +663,17 @@ static int order_columns(fitter *f, const mq_basis *b, int d, double q)
     return 0;
 }
 
-static void fitter_free(fitter *f)
+void fitter_free(fitter *f)
 {
     free(f->term);
     free(f->ncand);
+    free(f->A);
     if (f->design)
         f->host->sparse_free(f->design);
+    f->term = NULL;
+    f->ncand = NULL;
+    f->A = NULL;
+    f->design = NULL;
 }
 
 /* The options' orders, checked: min_order <= max_order. */
@@ -692,15 +688,15 @@ static int read_orders(const mq_host *host, const mq_value *options, int *lo, in
     return 0;
 }
 
-/* The candidates of degree at most `order` (the option `field`) for the
- * options: the host's basis, whose errors name the option as the user
- * gave it rather than the engine's "order". */
+/* The candidates of degree at most `order` (the option `field`), q-norm q
+ * and at most `interaction` inputs in a term: the host's basis, whose
+ * errors name the option as the user gave it rather than the engine's
+ * "order". */
 static mq_basis *candidates(const mq_host *host, const mq_germ *germs, int d, int order,
-                            const char *field, const mq_value *options, char *err,
+                            const char *field, double q, int interaction, char *err,
                             size_t errlen)
 {
-    mq_basis *b = host->basis_new_limited(germs, d, order, options[SP_Q].v[0],
-                                          (int)options[SP_INTERACTION].v[0], err, errlen);
+    mq_basis *b = host->basis_new_limited(germs, d, order, q, interaction, err, errlen);
     if (!b && strncmp(err, "order: ", 7) == 0) {
         char why[MQ_ERRMSG_SIZE];
         snprintf(why, sizeof why, "%s", err + 7);
@@ -725,7 +721,8 @@ static int sparse_plan(const mq_component *component, const mq_value *options,
     if (read_orders(host, options, &lo, &hi, err, errlen) != 0)
         return -1;
     mq_basis *b = candidates(host, data->germs, data->d, how == MQ_SELECT_ALL ? lo : hi,
-                             how == MQ_SELECT_ALL ? "min_order" : "max_order", options, err,
+                             how == MQ_SELECT_ALL ? "min_order" : "max_order",
+                             options[SP_Q].v[0], (int)options[SP_INTERACTION].v[0], err,
                              errlen);
     if (!b)
         return -1;
@@ -745,11 +742,68 @@ static int sparse_plan(const mq_component *component, const mq_value *options,
 
 /* The number of groups of a fit: one per scalar, and per series one (modes)
  * or one per time. */
-static int count_groups(const mq_fit_data *data, int by_modes)
+int count_groups(const mq_fit_data *data, int by_modes)
 {
     int series = MQ_HAS(mq_fit_data, data, ntimes) ? data->nseries : 0;
     int T = series > 0 ? data->ntimes : 0;
     return by_modes ? data->nout - series * T + series : data->nout;
+}
+
+sparse *sparse_prepare(const mq_fit_data *data, const fitter *how, int transform, double q,
+                       int interaction, int by_modes, fitter *f)
+{
+    const mq_host *host = data->host;
+    int n = data->n, d = data->d;
+    *f = *how;
+    f->n = n;
+    sparse *s = calloc(1, sizeof *s);
+    if (!s) {
+        host->error(f->err, f->errlen, "out of memory");
+        return NULL;
+    }
+    s->host = host;
+    s->d = d;
+    s->nout = data->nout;
+    s->transform = transform;
+    double *psi = NULL;
+    if (set_germs(s, data->germs) != 0) {
+        host->error(f->err, f->errlen, "out of memory");
+        goto fail;
+    }
+    s->basis = candidates(host, s->germs + d, d, f->max_order, "max_order", q, interaction,
+                          f->err, f->errlen);
+    if (!s->basis)
+        goto fail;
+    s->P = f->P = host->basis_size(s->basis);
+    s->ngroups = count_groups(data, by_modes);
+    s->groups = calloc((size_t)s->ngroups, sizeof(group));
+    s->group_of = malloc(sizeof(int) * (size_t)data->nout);
+    s->loo = malloc(sizeof(double) * (size_t)data->nout);
+    f->A = malloc(sizeof(double) * (size_t)n * (size_t)s->P);
+    psi = malloc(sizeof(double) * (size_t)(s->P + d));
+    if (!s->groups || !s->group_of || !s->loo || !f->A || !psi ||
+        order_columns(f, s->basis, d, q) != 0) {
+        host->error(f->err, f->errlen, "out of memory for %d outputs of %d candidate terms",
+                    data->nout, s->P);
+        goto fail;
+    }
+    for (int k = 0; k < data->nout; k++)
+        s->group_of[k] = -1;
+    for (int i = 0; i < n; i++) {
+        candidates_at(s, data->xi + (size_t)i * (size_t)d, psi + s->P, psi);
+        for (int j = 0; j < s->P; j++)
+            f->A[(size_t)j * (size_t)n + (size_t)i] = psi[f->term[j]];
+    }
+    free(psi);
+    psi = NULL;
+    if (!(f->design = host->sparse_new(n, s->P, f->A, f->err, f->errlen)))
+        goto fail;
+    return s;
+fail:
+    free(psi);
+    fitter_free(f);
+    sparse_destroy(s);
+    return NULL;
 }
 
 static void *sparse_fit(const mq_component *component, const mq_value *options,
@@ -757,71 +811,31 @@ static void *sparse_fit(const mq_component *component, const mq_value *options,
                         size_t errlen)
 {
     (void)report;
-    mq_selector how = selector_of(component);
     const mq_host *host = data->host;
-    int n = data->n, d = data->d;
     int series = MQ_HAS(mq_fit_data, data, ntimes) ? data->nseries : 0;
     int T = series > 0 ? data->ntimes : 0;
     int by_modes = options[SP_SERIES].v[0] == 0 && series > 0;
-    fitter f = { .host = host, .how = how, .n = n, .err = err, .errlen = errlen };
-    if (read_orders(host, options, &f.min_order, &f.max_order, err, errlen) != 0)
+    fitter how = { .host = host, .how = selector_of(component), .err = err, .errlen = errlen };
+    if (read_orders(host, options, &how.min_order, &how.max_order, err, errlen) != 0)
         return NULL;
-    if (n < 3) {
-        host->error(err, errlen, "samples: expected at least 3 for a sparse fit, got %d", n);
-        return NULL;
-    }
-    sparse *s = calloc(1, sizeof *s);
-    if (!s) {
-        host->error(err, errlen, "out of memory");
+    if (data->n < 3) {
+        host->error(err, errlen, "samples: expected at least 3 for a sparse fit, got %d",
+                    data->n);
         return NULL;
     }
-    s->host = host;
-    s->d = d;
-    s->nout = data->nout;
-    s->transform = options[SP_TRANSFORM].v[0] == 1;
-    double *A = NULL;
-    if (set_germs(s, data->germs) != 0) {
-        host->error(err, errlen, "out of memory");
-        goto fail;
-    }
-    s->basis = candidates(host, s->germs + d, d, f.max_order, "max_order", options, err,
-                          errlen);
-    if (!s->basis)
-        goto fail;
-    s->P = f.P = host->basis_size(s->basis);
-    s->ngroups = count_groups(data, by_modes);
-    s->groups = calloc((size_t)s->ngroups, sizeof(group));
-    s->group_of = malloc(sizeof(int) * (size_t)data->nout);
-    s->loo = malloc(sizeof(double) * (size_t)data->nout);
-    A = malloc(sizeof(double) * (size_t)n * (size_t)s->P);
-    double *psi = malloc(sizeof(double) * (size_t)(s->P + d));
-    if (!s->groups || !s->group_of || !s->loo || !A || !psi ||
-        order_columns(&f, s->basis, d, options[SP_Q].v[0]) != 0) {
-        free(psi);
-        host->error(err, errlen, "out of memory for %d outputs of %d candidate terms",
-                    data->nout, s->P);
-        goto fail;
-    }
-    for (int i = 0; i < n; i++) {
-        candidates_at(s, data->xi + (size_t)i * (size_t)d, psi + s->P, psi);
-        for (int j = 0; j < s->P; j++)
-            A[(size_t)j * (size_t)n + (size_t)i] = psi[f.term[j]];
-    }
-    free(psi);
-    if (!(f.design = host->sparse_new(n, s->P, A, err, errlen)))
-        goto fail;
-    f.A = A;
+    fitter f;
+    sparse *s = sparse_prepare(data, &how, options[SP_TRANSFORM].v[0] == 1, options[SP_Q].v[0],
+                               (int)options[SP_INTERACTION].v[0], by_modes, &f);
+    if (!s)
+        return NULL;
     work w = { &f, s, data, by_modes ? series : 0, T, options[SP_COMPRESSION].v[0] };
-    if (host->parallel_for(s->ngroups, do_task, &w, err, errlen) != 0)
-        goto fail;
+    int rc = host->parallel_for(s->ngroups, do_task, &w, err, errlen);
     fitter_free(&f);
-    free(A);
+    if (rc != 0) {
+        sparse_destroy(s);
+        return NULL;
+    }
     return s;
-fail:
-    fitter_free(&f);
-    free(A);
-    sparse_destroy(s);
-    return NULL;
 }
 
 /* ---- saved bytes ------------------------------------------------------------- */
@@ -982,7 +996,7 @@ static void *sparse_load(const mq_component *component, const mq_value *options,
     }
     s->ngroups = ngroups;
     s->basis = candidates(host, s->germs + d, d, (int)options[SP_MAX_ORDER].v[0], "max_order",
-                          options, err, errlen);
+                          options[SP_Q].v[0], (int)options[SP_INTERACTION].v[0], err, errlen);
     if (!s->basis)
         goto fail;
     s->P = host->basis_size(s->basis);

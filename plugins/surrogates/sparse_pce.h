@@ -2,7 +2,8 @@
  * sparse_pce.h - what the sparse polynomial chaos surrogates share
  * (private to plugins/surrogates/): their options and their ops. lars,
  * omp and ols differ only in how terms are chosen from the candidate basis
- * (mq_selector), which each method's descriptor carries as its data.
+ * (mq_selector), which each method's descriptor carries as its data. The
+ * auto method (auto.c) builds its surrogates of the same pieces.
  */
 #ifndef SPARSE_PCE_H
 #define SPARSE_PCE_H
@@ -16,5 +17,99 @@ enum { SP_MIN_ORDER, SP_MAX_ORDER, SP_Q, SP_INTERACTION, SP_SERIES, SP_COMPRESSI
 extern const mq_param sparse_options[SP_OPTIONS];
 /* Their ops. */
 extern const mq_surrogate_ops sparse_ops;
+
+/* ---- what the auto method shares with them (auto.c) -------------------- */
+
+/* Outputs first .. first + count - 1 on one set of terms. */
+typedef struct {
+    int first, count;
+    int modes;     /* SVD modes fitted; 0 when the outputs were fitted themselves */
+    int degree;    /* the highest candidate degree of the fits kept */
+    int nterms;
+    int *col;      /* the terms' columns in the candidate basis, ascending */
+    int *alpha;    /* nterms x d degrees */
+    double *coef;  /* count x nterms, output after output */
+} group;
+
+typedef struct {
+    const mq_host *host;
+    mq_basis *basis;  /* the candidates */
+    mq_germ *germs;   /* 2 d: the inputs' germs, then the basis's */
+    int transform;    /* germs with a density mapped to uniform ones before the basis */
+    int d, nout, P, ngroups;
+    group *groups;
+    int *group_of;    /* nout */
+    double *loo;      /* nout */
+} sparse;
+
+/* What every target's fit shares: the data, and the design matrix with
+ * its columns in the order of the q-norm of their terms, so that the
+ * candidates of degree p are its columns 1 .. ncand[p]. */
+typedef struct {
+    const mq_host *host;
+    mq_selector how;
+    int n, P, min_order, max_order;
+    mq_sparse *design;
+    double *A;        /* n x P: the design matrix, column-major */
+    int *term;        /* P: the term of the basis in each column */
+    int *ncand;       /* max_order + 1 */
+    char *err;
+    size_t errlen;
+} fitter;
+
+/* One target's fit: its terms, coefficients, residuals, error, degree. */
+typedef struct {
+    int nterms, degree;
+    int *terms;
+    double *coef;
+    double *res;
+    double loo;
+} target;
+
+/* The SVD modes of a series block: its mean mu and std sd over the
+ * samples at each of its T times, the centred and scaled block Yc (n x T),
+ * its thin SVD (r = min(n, T): sv, U n x r, Vt r x T) and the m modes kept. */
+typedef struct {
+    int T, r, m;
+    double *mu, *sd, *Yc, *sv, *U, *Vt;
+} modes;
+
+/* The surrogate of data's shape (by_modes: a series by its modes) whose
+ * candidates are the basis of degree how->max_order, q-norm q and at most
+ * `interaction` inputs a term, of the inputs' own germs or (transform)
+ * their uniform maps; its fitter *f is how's with the design matrix of
+ * data's samples. No output is fitted yet (group_of -1). NULL with
+ * how->err. */
+sparse *sparse_prepare(const mq_fit_data *data, const fitter *how, int transform, double q,
+                       int interaction, int by_modes, fitter *f);
+void fitter_free(fitter *f);
+void sparse_destroy(void *self);
+void sparse_eval(void *self, int n, const double *xi, int k0, int nk, double *out);
+double sparse_validation(void *self, int k);
+int sparse_modes(void *self, int k);
+int sparse_expansion(void *self, int k, const int **degrees, const double **coefficients);
+/* The number of groups of a fit: one per scalar, and per series one
+ * (by_modes) or one per time. */
+int count_groups(const mq_fit_data *data, int by_modes);
+/* A target with room for P terms and n residuals; 0, or -1. */
+int target_init(target *t, int n, int P);
+void target_free(target *t);
+/* True when the n values y are all the same. */
+int is_constant(int n, const double *y);
+/* The modes of series block Y (n x T, column-major), leaving at most eps
+ * of its variance out; 0, or -1 with f->err. */
+int modes_of(const fitter *f, const double *Y, int T, double eps, modes *md);
+void modes_free(modes *md);
+/* Mode i's values at the n samples (its singular value times U's column). */
+void mode_values(const modes *md, int n, int i, double *z);
+/* Group g of s: outputs first .. first + T - 1 of block Y recombined from
+ * the fits t of the md->m modes (terms in candidate columns), with their
+ * validation errors from the fits' residuals; pos has room for s->P. 0, or
+ * -1 with f->err. */
+int modes_group(const fitter *f, sparse *s, const double *Y, int first, const modes *md,
+                const target *t, group *g, int *pos);
+/* Give group g the union of the terms of the m fits t, room for count x
+ * nterms coefficients; 0, or -1 when out of memory. */
+int group_terms(const sparse *s, group *g, const target *t, int m, int count, int *pos);
 
 #endif

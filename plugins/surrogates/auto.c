@@ -1,0 +1,738 @@
+/*
+ * auto.c - the surrogate method that chooses: a sparse polynomial chaos
+ * expansion whose germ polynomials, q-norm, selector, degree and number of
+ * terms come from K-fold cross-validation, per output (per mode of a
+ * series), with nothing for the user to tune.
+ *
+ * Candidate sets: the inputs' own germ polynomials and, when some input
+ * has a density and is not uniform, Legendre polynomials of u = 2 F(xi) - 1
+ * (transform = "uniform" of lars and omp); each with q = 0.5, 0.75 and 1,
+ * of degree up to max_order or the highest whose candidates stay within
+ * max(CAP_LEAST, CAP_PER_SAMPLE N). Selectors: LARS and OMP.
+ *
+ * The error of a choice (set, selector, degree p, number of terms K) for a
+ * target z: the folds are the samples i mod F; the path of each fold's
+ * other samples predicts the fold at every step (mq_path_request), so one
+ * path per fold and degree gives the error of every K:
+ *     cv(p, K) = sum over folds of |z_fold - prediction|^2 / (N var z).
+ * For each set and selector the degree rises while min_K cv falls (two
+ * degrees without a smaller one stop it); the choice's score is that
+ * error or, when larger, the gap of its moments: a fit whose mean or
+ * standard deviation, from its coefficients, lies farther from the
+ * samples' than two standard errors of theirs is off by at least the
+ * excess where no sample is, which cross-validation cannot see
+ * (E (f - z)^2 >= (E f - E z)^2 + (sd f - sd z)^2).
+ *
+ * A series chooses its set and selector once, by the variance-weighted
+ * score of its leading modes (those holding LEADING_SHARE of the
+ * variance, at most LEADING_MODES): the modes of one channel share their
+ * polynomials, so that each time's expansion is one expansion. Every mode
+ * then has its own degree and number of terms by its own cross-validation,
+ * and its terms are fitted on every sample by the path kept at K terms.
+ *
+ * The error reported is not the score that chose: the smallest of many
+ * cross-validated errors is optimistic. Each target's error is that of its
+ * choice plus the bias estimate of Tibshirani and Tibshirani (2009): the
+ * mean over folds of the fold's error of the choice less the smallest
+ * error that fold gave any choice tried for the target; or the moment gap
+ * when larger. The held-out residuals of the choice, scaled to it, stand
+ * for the leave-one-out ones in a series' error at each time.
+ *
+ * The fit keeps one surrogate of sparse_pce.c per candidate set chosen by
+ * some output; an output is evaluated and queried through its own.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sparse_pce.h"
+
+enum { AUTO_MAX_ORDER, AUTO_SERIES, AUTO_COMPRESSION, AUTO_FOLDS, AUTO_OPTIONS };
+
+/* The q-norms tried, the number of candidate sets at most (own germs and
+ * uniform maps, each q). */
+static const double QS[] = { 0.5, 0.75, 1 };
+enum { NQ = sizeof QS / sizeof QS[0], MAX_SETS = 2 * NQ, NSELECTORS = 2 };
+/* The most candidates of a set: max(CAP_LEAST, CAP_PER_SAMPLE N). */
+enum { CAP_LEAST = 200, CAP_PER_SAMPLE = 5 };
+/* Degrees in a row without a smaller error before the degree stops. */
+enum { DEGREE_PATIENCE = 2 };
+/* The leading modes of a series that choose its set and selector. */
+enum { LEADING_MODES = 3 };
+static const double LEADING_SHARE = 0.9;
+
+static const mq_param auto_options[AUTO_OPTIONS] = {
+    { "max_order", MQ_INTEGER, 1, 10, NULL, 0, 1, 30, 0, "", NULL,
+      "highest degree tried (for each q-norm, up to the degree whose candidates stay within "
+      "max(200, 5 N))" },
+    { "series", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "modes|times",
+      "a channel over time: fitted by the SVD modes of its samples (modes) or time by time" },
+    { "compression", MQ_NUMBER, 1, 1e-8, NULL, 0, 0, 1, MQ_MAX_OPEN, "", NULL,
+      "share of a channel's variance the modes left out may hold (0: keep every mode)" },
+    { "folds", MQ_INTEGER, 1, 5, NULL, 0, 2, 20, 0, "", NULL,
+      "folds of the cross-validation that chooses (samples i mod folds)" },
+};
+
+static const mq_selector SELECTORS[NSELECTORS] = { MQ_SELECT_LARS, MQ_SELECT_OMP };
+
+/* A candidate set with its folds: the training samples' design and the
+ * held-out rows of the design matrix of each. */
+typedef struct {
+    sparse *s;
+    fitter f;
+    int folds;
+    mq_sparse **train; /* folds */
+    double **held;     /* folds: nheld x P */
+    int *nheld;        /* folds */
+} cset;
+
+/* The fitted surrogate: the sets some output chose, and each output's. */
+typedef struct {
+    const mq_host *host;
+    int nout, nsets;
+    sparse *sub[MAX_SETS];
+    int *owner; /* nout */
+} chosen;
+
+/* What the fit shares with its tasks. */
+typedef struct {
+    const mq_fit_data *data;
+    cset *sets;
+    int nsets, series, T, folds;
+    double compression;
+    int *choice; /* per group: its set */
+} work;
+
+/* One choice's fit of a target. */
+typedef struct {
+    int set, how, degree, K;
+    double cv, gap, error;
+    double *fold_error; /* folds: the fold's error of this choice */
+    double *res;        /* n: held-out residuals */
+    target t;           /* its terms fitted on every sample */
+} trial;
+
+/* ---- the surrogate -------------------------------------------------------- */
+
+static void auto_destroy(void *self)
+{
+    chosen *c = self;
+    for (int j = 0; j < c->nsets; j++)
+        if (c->sub[j])
+            sparse_destroy(c->sub[j]);
+    free(c->owner);
+    free(c);
+}
+
+static void auto_eval(void *self, int n, const double *xi, int k0, int nk, double *out)
+{
+    const chosen *c = self;
+    for (int j = 0; j < nk;) {
+        int run = 1, owner = c->owner[k0 + j];
+        while (j + run < nk && c->owner[k0 + j + run] == owner)
+            run++;
+        sparse_eval(c->sub[owner], n, xi, k0 + j, run, out + (size_t)j * (size_t)n);
+        j += run;
+    }
+}
+
+static double auto_validation(void *self, int k)
+{
+    const chosen *c = self;
+    return sparse_validation(c->sub[c->owner[k]], k);
+}
+
+static int auto_modes(void *self, int k)
+{
+    const chosen *c = self;
+    return sparse_modes(c->sub[c->owner[k]], k);
+}
+
+static int auto_expansion(void *self, int k, const int **degrees, const double **coefficients)
+{
+    const chosen *c = self;
+    return sparse_expansion(c->sub[c->owner[k]], k, degrees, coefficients);
+}
+
+/* ---- candidate sets ---------------------------------------------------------- */
+
+static void cset_free(cset *c)
+{
+    for (int k = 0; c->train && k < c->folds; k++)
+        if (c->train[k])
+            c->f.host->sparse_free(c->train[k]);
+    for (int k = 0; c->held && k < c->folds; k++)
+        free(c->held[k]);
+    free(c->train);
+    free(c->held);
+    free(c->nheld);
+    fitter_free(&c->f);
+    if (c->s)
+        sparse_destroy(c->s);
+    memset(c, 0, sizeof *c);
+}
+
+/* The highest degree up to `most` whose basis of q-norm q stays within
+ * cap candidates (at least 1). */
+static int capped_degree(const mq_host *host, const mq_germ *germs, int d, double q, int most,
+                         int cap)
+{
+    int p = 1;
+    while (p < most) {
+        char why[MQ_ERRMSG_SIZE];
+        mq_basis *b = host->basis_new_limited(germs, d, p + 1, q, 0, why, sizeof why);
+        int size = b ? host->basis_size(b) : cap + 1;
+        if (b)
+            host->basis_free(b);
+        if (size > cap)
+            break;
+        p++;
+    }
+    return p;
+}
+
+/* Candidate set c: the candidates of the germs (own, or transform) at q
+ * with its folds. 0, or -1 with how->err. */
+static int cset_init(cset *c, const mq_fit_data *data, const fitter *how, int transform,
+                     double q, int by_modes, int folds)
+{
+    const mq_host *host = data->host;
+    int n = data->n;
+    memset(c, 0, sizeof *c);
+    c->s = sparse_prepare(data, how, transform, q, 0, by_modes, &c->f);
+    if (!c->s)
+        return -1;
+    int P = c->f.P;
+    c->folds = folds;
+    c->train = calloc((size_t)folds, sizeof *c->train);
+    c->held = calloc((size_t)folds, sizeof *c->held);
+    c->nheld = calloc((size_t)folds, sizeof *c->nheld);
+    double *rows = malloc(sizeof(double) * (size_t)n * (size_t)P);
+    if (!c->train || !c->held || !c->nheld || !rows) {
+        free(rows);
+        return host->error(how->err, how->errlen, "out of memory for %d folds of %d x %d",
+                           folds, n, P);
+    }
+    for (int k = 0; k < folds; k++) {
+        int m = 0, h = 0;
+        for (int i = 0; i < n; i++)
+            h += i % folds == k;
+        m = n - h;
+        c->nheld[k] = h;
+        c->held[k] = malloc(sizeof(double) * (size_t)h * (size_t)P);
+        if (!c->held[k])
+            break;
+        for (int j = 0; j < P; j++) {
+            const double *a = c->f.A + (size_t)j * (size_t)n;
+            for (int i = 0, r = 0, s = 0; i < n; i++)
+                if (i % folds == k)
+                    c->held[k][(size_t)j * (size_t)h + (size_t)s++] = a[i];
+                else
+                    rows[(size_t)j * (size_t)m + (size_t)r++] = a[i];
+        }
+        c->train[k] = host->sparse_new(m, P, rows, how->err, how->errlen);
+        if (!c->train[k]) {
+            free(rows);
+            return -1;
+        }
+    }
+    free(rows);
+    for (int k = 0; k < folds; k++)
+        if (!c->held[k])
+            return host->error(how->err, how->errlen, "out of memory for the folds");
+    return 0;
+}
+
+/* ---- cross-validation of one target ------------------------------------------------ */
+
+static void trial_free(trial *t)
+{
+    free(t->fold_error);
+    free(t->res);
+    target_free(&t->t);
+    memset(t, 0, sizeof *t);
+}
+
+static int trial_init(trial *t, int n, int P, int folds)
+{
+    memset(t, 0, sizeof *t);
+    t->fold_error = malloc(sizeof(double) * (size_t)folds);
+    t->res = malloc(sizeof(double) * (size_t)n);
+    if (!t->fold_error || !t->res || target_init(&t->t, n, P) != 0) {
+        trial_free(t);
+        return -1;
+    }
+    t->cv = INFINITY;
+    return 0;
+}
+
+/* The population variance of the n values z. */
+static double variance_of(int n, const double *z)
+{
+    double mean = 0, var = 0;
+    for (int i = 0; i < n; i++)
+        mean += z[i] / n;
+    for (int i = 0; i < n; i++)
+        var += (z[i] - mean) * (z[i] - mean);
+    return var / n;
+}
+
+/* The cross-validation of selector `how` on set c for target z: the best
+ * degree and number of terms into *out (set, how, degree, K, cv,
+ * fold_error, res), every fold's smallest error of any step folded into
+ * fold_min. 0, or -1 with err. */
+static int cross_validate(const cset *c, mq_selector how, const double *z, double *fold_min,
+                          trial *out, char *err, size_t errlen)
+{
+    const fitter *f = &c->f;
+    const mq_host *host = f->host;
+    int n = f->n, F = c->folds, P = f->P, smallest = n;
+    for (int k = 0; k < F; k++)
+        smallest = n - c->nheld[k] < smallest ? n - c->nheld[k] : smallest;
+    double var = variance_of(n, z);
+    int room_most = smallest / 2 > 1 ? smallest / 2 : 1, maxh = 0;
+    for (int k = 0; k < F; k++)
+        maxh = c->nheld[k] > maxh ? c->nheld[k] : maxh;
+    double *pred = malloc(sizeof(double) * (size_t)maxh * (size_t)room_most);
+    double *ztrain = malloc(sizeof(double) * (size_t)n), *coef = malloc(sizeof(double) * P);
+    double *sq = malloc(sizeof(double) * (size_t)F * (size_t)room_most);
+    double *resid = malloc(sizeof(double) * (size_t)n * (size_t)room_most);
+    int *terms = malloc(sizeof(int) * (size_t)P), rc = 0, worse = 0;
+    if (!pred || !ztrain || !coef || !sq || !resid || !terms)
+        rc = host->error(err, errlen, "out of memory for the cross-validation of %d samples", n);
+    for (int p = 1; rc == 0 && p <= f->max_order; p++) {
+        int ncand = f->ncand[p];
+        if (p > 1 && ncand == f->ncand[p - 1])
+            continue;
+        int room = ncand + 1 < room_most ? ncand + 1 : room_most;
+        for (int k = 0; k < F && rc == 0; k++) {
+            int m = 0, h = c->nheld[k];
+            for (int i = 0; i < n; i++)
+                if (i % F != k)
+                    ztrain[m++] = z[i];
+            mq_path_request req = { 0, h, c->held[k], room, pred };
+            double loo;
+            if (host->sparse_select_path(c->train[k], how, ncand, NULL, ztrain, &req, terms, coef,
+                                         NULL, &loo, err, errlen) < 0) {
+                rc = -1;
+                break;
+            }
+            for (int K = 0; K < room; K++) {
+                double s = 0;
+                for (int i = k, l = 0; i < n; i += F, l++) {
+                    double e = z[i] - pred[(size_t)K * (size_t)h + (size_t)l];
+                    resid[(size_t)K * (size_t)n + (size_t)i] = e;
+                    s += e * e;
+                }
+                sq[(size_t)k * (size_t)room_most + (size_t)K] = s;
+            }
+        }
+        if (rc != 0)
+            break;
+        int best = 0;
+        double best_cv = INFINITY;
+        for (int K = 0; K < room; K++) {
+            double total = 0;
+            for (int k = 0; k < F; k++)
+                total += sq[(size_t)k * (size_t)room_most + (size_t)K];
+            double cv = var > 0 ? total / (n * var) : 0;
+            if (cv < best_cv) {
+                best_cv = cv;
+                best = K;
+            }
+        }
+        for (int k = 0; k < F; k++)
+            for (int K = 0; K < room; K++) {
+                double e = var > 0 ? sq[(size_t)k * (size_t)room_most + (size_t)K] /
+                                         (c->nheld[k] * var)
+                                   : 0;
+                fold_min[k] = e < fold_min[k] ? e : fold_min[k];
+            }
+        if (best_cv < out->cv) {
+            out->degree = p;
+            out->K = best + 1;
+            out->cv = best_cv;
+            for (int k = 0; k < F; k++)
+                out->fold_error[k] = var > 0 ? sq[(size_t)k * (size_t)room_most + (size_t)best] /
+                                                   (c->nheld[k] * var)
+                                             : 0;
+            memcpy(out->res, resid + (size_t)best * (size_t)n, sizeof(double) * (size_t)n);
+            worse = 0;
+        } else if (++worse >= DEGREE_PATIENCE) {
+            break;
+        }
+        if (best_cv == 0)
+            break;
+    }
+    free(pred);
+    free(ztrain);
+    free(coef);
+    free(sq);
+    free(resid);
+    free(terms);
+    return rc;
+}
+
+/* The gap of the moments of a fit of z (coefficients c on orthonormal
+ * terms, the constant first) beyond two standard errors of the samples',
+ * relative to the variance of z. */
+static double moment_gap(int n, const double *z, int nterms, const double *c)
+{
+    double mean = 0, m2 = 0, m4 = 0, fit = 0;
+    for (int i = 0; i < n; i++)
+        mean += z[i] / n;
+    for (int i = 0; i < n; i++) {
+        double e = (z[i] - mean) * (z[i] - mean);
+        m2 += e / n;
+        m4 += e * e / n;
+    }
+    if (!(m2 > 0))
+        return 0;
+    for (int u = 1; u < nterms; u++)
+        fit += c[u] * c[u];
+    double sd = sqrt(m2), kurtosis = m4 / (m2 * m2);
+    double se_mean = sd / sqrt(n), se_sd = sd * sqrt(fmax(kurtosis - 1, 0) / (4.0 * n));
+    double dm = fmax(fabs(c[0] - mean) - 2 * se_mean, 0);
+    double ds = fmax(fabs(sqrt(fit) - sd) - 2 * se_sd, 0);
+    return (dm * dm + ds * ds) / m2;
+}
+
+/* The terms of trial t fitted on every sample (the path kept at its K),
+ * its moment gap; 0, or -1 with err. */
+static int fit_kept(const cset *c, const double *z, trial *t, char *err, size_t errlen)
+{
+    const fitter *f = &c->f;
+    mq_path_request req = { t->K, 0, NULL, 0, NULL };
+    double loo;
+    int nt = f->host->sparse_select_path(f->design, SELECTORS[t->how], f->ncand[t->degree], NULL,
+                                         z, &req, t->t.terms, t->t.coef, NULL, &loo, err, errlen);
+    if (nt < 0)
+        return -1;
+    t->t.nterms = nt;
+    t->t.degree = t->degree;
+    t->gap = moment_gap(f->n, z, nt, t->t.coef);
+    for (int u = 0; u < nt; u++)
+        t->t.terms[u] = f->term[t->t.terms[u]];
+    return 0;
+}
+
+/* The best choice of selector how on set c for z, fitted: 0, or -1. */
+static int choose_on(const cset *c, int set, int how, const double *z, double *fold_min,
+                     trial *t, char *err, size_t errlen)
+{
+    t->set = set;
+    t->how = how;
+    t->cv = INFINITY;
+    if (cross_validate(c, SELECTORS[how], z, fold_min, t, err, errlen) != 0)
+        return -1;
+    return fit_kept(c, z, t, err, errlen);
+}
+
+/* Trial t's reported error and residuals: its cross-validated error plus
+ * the optimism of the smallest (the folds' minima), or its moment gap. */
+static void report_error(trial *t, int n, int folds, const double *fold_min)
+{
+    double bias = 0;
+    for (int k = 0; k < folds; k++)
+        bias += (t->fold_error[k] - fold_min[k]) / folds;
+    t->error = fmax(t->cv + bias, t->gap);
+    double scale = t->cv > 0 ? sqrt(t->error / t->cv) : 0;
+    for (int i = 0; i < n; i++)
+        t->res[i] *= scale;
+    memcpy(t->t.res, t->res, sizeof(double) * (size_t)n);
+    t->t.loo = t->error;
+}
+
+/* ---- one group -------------------------------------------------------------------- */
+
+/* The targets of a group: a series' modes, or one output's values. */
+typedef struct {
+    int count, leading;
+    double *z;      /* count x n */
+    double *weight; /* leading: shares of the leading modes' variance */
+} targets;
+
+/* The choice for the targets tg: every set and selector scored on the
+ * leading targets, the best kept for all. The fits into t (count of
+ * them), the set into *set. 0, or -1 with err. */
+static int choose(const work *w, const targets *tg, trial *t, int *set, char *err,
+                  size_t errlen)
+{
+    int n = w->data->n, F = w->folds, rc = 0, best_set = 0, best_how = 0;
+    int P = 0;
+    for (int j = 0; j < w->nsets; j++)
+        P = w->sets[j].f.P > P ? w->sets[j].f.P : P;
+    double *fold_min = malloc(sizeof(double) * (size_t)F * (size_t)(tg->count > 0 ? tg->count : 1));
+    trial *now = calloc((size_t)(tg->leading > 0 ? tg->leading : 1), sizeof(trial));
+    if (!fold_min || !now) {
+        free(fold_min);
+        free(now);
+        return w->data->host->error(err, errlen, "out of memory for a choice");
+    }
+    for (int i = 0; i < F * tg->count; i++)
+        fold_min[i] = INFINITY;
+    for (int i = 0; i < tg->leading && rc == 0; i++)
+        if (trial_init(&now[i], n, P, F) != 0 || trial_init(&t[i], n, P, F) != 0)
+            rc = w->data->host->error(err, errlen, "out of memory for a choice");
+    double best_score = INFINITY;
+    for (int j = 0; j < w->nsets && rc == 0; j++)
+        for (int h = 0; h < NSELECTORS && rc == 0; h++) {
+            double score = 0;
+            for (int i = 0; i < tg->leading && rc == 0; i++) {
+                rc = choose_on(&w->sets[j], j, h, tg->z + (size_t)i * (size_t)n,
+                               fold_min + (size_t)i * (size_t)F, &now[i], err, errlen);
+                score += tg->weight[i] * fmax(now[i].cv, now[i].gap);
+            }
+            if (rc == 0 && score < best_score) {
+                best_score = score;
+                best_set = j;
+                best_how = h;
+                for (int i = 0; i < tg->leading; i++) {
+                    trial swap = t[i];
+                    t[i] = now[i];
+                    now[i] = swap;
+                }
+            }
+        }
+    for (int i = tg->leading; i < tg->count && rc == 0; i++) {
+        if (trial_init(&t[i], n, P, F) != 0)
+            rc = w->data->host->error(err, errlen, "out of memory for a choice");
+        else
+            rc = choose_on(&w->sets[best_set], best_set, best_how, tg->z + (size_t)i * (size_t)n,
+                           fold_min + (size_t)i * (size_t)F, &t[i], err, errlen);
+    }
+    for (int i = 0; i < tg->count && rc == 0; i++)
+        report_error(&t[i], n, F, fold_min + (size_t)i * (size_t)F);
+    for (int i = 0; i < tg->leading; i++)
+        trial_free(&now[i]);
+    free(now);
+    free(fold_min);
+    *set = best_set;
+    return rc;
+}
+
+/* The leading targets of a series' modes and their weights. */
+static void lead(const modes *md, targets *tg)
+{
+    double total = 0, held = 0;
+    for (int i = 0; i < md->m; i++)
+        total += md->sv[i] * md->sv[i];
+    tg->leading = 0;
+    while (tg->leading < md->m && tg->leading < LEADING_MODES &&
+           (tg->leading == 0 || held < LEADING_SHARE * total)) {
+        held += md->sv[tg->leading] * md->sv[tg->leading];
+        tg->leading++;
+    }
+    for (int i = 0; i < tg->leading; i++)
+        tg->weight[i] = md->sv[i] * md->sv[i] / held;
+}
+
+/* Task g: group g's choice and fit into its set's surrogate. */
+static int do_group(void *ctx, int g, char *err, size_t errlen)
+{
+    const work *w = ctx;
+    const mq_fit_data *data = w->data;
+    int n = data->n, rc = -1, set = 0;
+    fitter f = w->sets[0].f;
+    f.err = err;
+    f.errlen = errlen;
+    modes md = { 0 };
+    targets tg = { 0 };
+    trial *t = NULL;
+    int *pos = NULL;
+    const double *Y = NULL;
+    int first;
+    if (g < w->series) {
+        first = g * w->T;
+        Y = data->y + (size_t)first * (size_t)n;
+        if (modes_of(&f, Y, w->T, w->compression, &md) != 0)
+            return -1;
+        tg.count = md.m;
+    } else {
+        first = w->series * w->T + (g - w->series);
+        tg.count = 1;
+    }
+    tg.z = malloc(sizeof(double) * (size_t)n * (size_t)(tg.count > 0 ? tg.count : 1));
+    tg.weight = malloc(sizeof(double) * LEADING_MODES);
+    t = calloc((size_t)(tg.count > 0 ? tg.count : 1), sizeof(trial));
+    int P = 0;
+    for (int j = 0; j < w->nsets; j++)
+        P = w->sets[j].f.P > P ? w->sets[j].f.P : P;
+    pos = malloc(sizeof(int) * (size_t)P);
+    if (!tg.z || !tg.weight || !t || !pos) {
+        data->host->error(err, errlen, "out of memory for output %d", first + 1);
+        goto done;
+    }
+    if (Y) {
+        for (int i = 0; i < md.m; i++)
+            mode_values(&md, n, i, tg.z + (size_t)i * (size_t)n);
+        lead(&md, &tg);
+    } else {
+        memcpy(tg.z, data->y + (size_t)first * (size_t)n, sizeof(double) * (size_t)n);
+        tg.leading = 1;
+        tg.weight[0] = 1;
+    }
+    if (tg.count > 0 && choose(w, &tg, t, &set, err, errlen) != 0)
+        goto done;
+    cset *c = &w->sets[set];
+    fitter fs = c->f;
+    fs.err = err;
+    fs.errlen = errlen;
+    target *fits = malloc(sizeof(target) * (size_t)(tg.count > 0 ? tg.count : 1));
+    if (!fits) {
+        data->host->error(err, errlen, "out of memory for output %d", first + 1);
+        goto done;
+    }
+    for (int i = 0; i < tg.count; i++)
+        fits[i] = t[i].t;
+    group *gr = &c->s->groups[g];
+    if (Y) {
+        rc = modes_group(&fs, c->s, Y, first, &md, fits, gr, pos);
+    } else if (group_terms(c->s, gr, fits, 1, 1, pos) != 0) {
+        rc = data->host->error(err, errlen, "out of memory for output %d", first + 1);
+    } else {
+        gr->first = first;
+        for (int u = 0; u < fits[0].nterms; u++)
+            gr->coef[pos[fits[0].terms[u]]] = fits[0].coef[u];
+        c->s->group_of[first] = g;
+        c->s->loo[first] = fits[0].loo;
+        rc = 0;
+    }
+    free(fits);
+    w->choice[g] = set;
+done:
+    for (int i = 0; t && i < tg.count; i++)
+        trial_free(&t[i]);
+    free(t);
+    free(tg.z);
+    free(tg.weight);
+    free(pos);
+    modes_free(&md);
+    return rc;
+}
+
+/* ---- plan and fit ------------------------------------------------------------------------ */
+
+static int auto_plan(const mq_component *component, const mq_value *options,
+                     const mq_fit_data *data, mq_fit_plan *out, char *err, size_t errlen)
+{
+    (void)component;
+    (void)err;
+    (void)errlen;
+    int folds = (int)options[AUTO_FOLDS].v[0], least = 2 * (data->d + 1);
+    least = least > 2 * folds ? least : 2 * folds;
+    out->min_samples = least > 10 ? least : 10;
+    snprintf(out->what, sizeof out->what, "a sparse choice in %d inputs cross-validated in %d "
+             "folds", data->d, folds);
+    return 0;
+}
+
+static void *auto_fit(const mq_component *component, const mq_value *options,
+                      const mq_fit_data *data, mq_fit_report *report, char *err, size_t errlen)
+{
+    (void)component;
+    (void)report;
+    const mq_host *host = data->host;
+    int n = data->n, d = data->d, folds = (int)options[AUTO_FOLDS].v[0];
+    int series = MQ_HAS(mq_fit_data, data, ntimes) ? data->nseries : 0;
+    int T = series > 0 ? data->ntimes : 0;
+    int by_modes = options[AUTO_SERIES].v[0] == 0 && series > 0;
+    if (!MQ_HAS(mq_host, host, sparse_select_path)) {
+        host->error(err, errlen, "auto: this host has no sparse_select_path (ABI 5.7)");
+        return NULL;
+    }
+    if (n < 2 * folds) {
+        host->error(err, errlen, "samples: expected at least %d for %d folds, got %d",
+                    2 * folds, folds, n);
+        return NULL;
+    }
+    chosen *out = calloc(1, sizeof *out);
+    cset sets[MAX_SETS];
+    memset(sets, 0, sizeof sets);
+    int nsets = 0, cap = CAP_PER_SAMPLE * n > CAP_LEAST ? CAP_PER_SAMPLE * n : CAP_LEAST;
+    int ngroups = count_groups(data, by_modes);
+    int *choice = calloc((size_t)ngroups, sizeof(int));
+    if (!out || !choice) {
+        host->error(err, errlen, "out of memory");
+        goto fail;
+    }
+    out->host = host;
+    out->nout = data->nout;
+    for (int transform = 0; transform <= 1; transform++)
+        for (int qi = 0; qi < NQ; qi++) {
+            fitter how = { .host = host, .min_order = 1, .err = err, .errlen = errlen };
+            how.max_order = capped_degree(host, data->germs, d, QS[qi],
+                                          (int)options[AUTO_MAX_ORDER].v[0], cap);
+            if (cset_init(&sets[nsets], data, &how, transform, QS[qi], by_modes, folds) != 0) {
+                cset_free(&sets[nsets]);
+                goto fail;
+            }
+            int differs = 0;
+            for (int k = 0; k < d; k++)
+                differs |= sets[nsets].s->germs[d + k] != sets[nsets].s->germs[k];
+            if (transform && !differs) { /* the same polynomials as the own germs' */
+                cset_free(&sets[nsets]);
+                break;
+            }
+            nsets++;
+        }
+    work w = { data, sets, nsets, by_modes ? series : 0, T, folds,
+               options[AUTO_COMPRESSION].v[0], choice };
+    if (host->parallel_for(ngroups, do_group, &w, err, errlen) != 0)
+        goto fail;
+    out->owner = malloc(sizeof(int) * (size_t)data->nout);
+    if (!out->owner) {
+        host->error(err, errlen, "out of memory");
+        goto fail;
+    }
+    for (int j = 0; j < nsets; j++) {
+        int used = 0;
+        for (int g = 0; g < ngroups; g++)
+            used |= choice[g] == j;
+        if (used) {
+            out->sub[out->nsets] = sets[j].s;
+            sets[j].s = NULL;
+            for (int k = 0; k < data->nout; k++)
+                if (out->sub[out->nsets]->group_of[k] >= 0)
+                    out->owner[k] = out->nsets;
+            out->nsets++;
+        }
+        cset_free(&sets[j]);
+    }
+    free(choice);
+    return out;
+fail:
+    for (int j = 0; j < MAX_SETS; j++)
+        if (sets[j].s || sets[j].train)
+            cset_free(&sets[j]);
+    free(choice);
+    if (out)
+        auto_destroy(out);
+    return NULL;
+}
+
+static const mq_surrogate_ops auto_ops = {
+    .size = sizeof auto_ops,
+    .family = "pce",
+    .plan = auto_plan,
+    .fit = auto_fit,
+    .destroy = auto_destroy,
+    .eval = auto_eval,
+    .validation = auto_validation,
+    .expansion = auto_expansion,
+    .modes = auto_modes,
+};
+
+static const mq_component auto_method = {
+    MQ_ABI_MAJOR, MQ_ABI_MINOR, MQ_KIND_SURROGATE, "auto", "1.0",
+    "sparse polynomial chaos expansion with nothing to tune: germ polynomials, q-norm, "
+    "selector, degree and terms chosen per output by K-fold cross-validation",
+    { auto_options, AUTO_OPTIONS, NULL, 0 },
+    { .surrogate = &auto_ops }, NULL,
+};
+
+MQ_PLUGIN(auto)
+{
+    return &auto_method;
+}
