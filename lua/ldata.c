@@ -115,7 +115,7 @@ static int data_fit(lua_State *L)
     lua_settop(L, 1);
     if (lua_getfield(L, 1, "method") == LUA_TNIL) {
         lua_pop(L, 1);
-        lua_pushliteral(L, "pce_regression");
+        lua_pushstring(L, lbind_default_method(L, 1, 0));
     }
     model *method = lbind_push_method(L, -1, fn);
     int midx = lua_gettop(L);

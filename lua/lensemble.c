@@ -330,27 +330,30 @@ static int ensemble_montecarlo(lua_State *L, const ensemble_args *a, const char 
     return 1;
 }
 
-/* The method of s:pce and uq.pce: projection on a quadrature design (the
- * option design of the table at idx), regression otherwise; pushes it. */
-static int pce_method(lua_State *L, int idx, const char *fn)
+/* The method of s:pce (classic) and of s:surrogate and uq.pce without
+ * one: projection on a quadrature design (the option design of the table
+ * at idx), else for s:pce regression, for the others
+ * lbind_default_method's (auto unless the table sets an order); pushes it. */
+static int pce_method(lua_State *L, int idx, int classic, const char *fn)
 {
-    const char *name = "pce_regression";
+    int quadrature = 0;
     if (lua_istable(L, idx) && lua_getfield(L, idx, "design") == LUA_TSTRING) {
         mq_design_kind kind;
-        if (mq_design_lookup(lbind_text(L, -1, fn, "design"), &kind, NULL) == MQ_OK &&
-            mq_design_is_quadrature(kind))
-            name = "pce_projection";
+        quadrature = mq_design_lookup(lbind_text(L, -1, fn, "design"), &kind, NULL) == MQ_OK &&
+                     mq_design_is_quadrature(kind);
     }
     if (lua_istable(L, idx))
         lua_pop(L, 1);
-    lua_pushstring(L, name);
+    lua_pushstring(L, quadrature ? "pce_projection"
+                      : classic  ? "pce_regression"
+                                 : lbind_default_method(L, idx, 0));
     lbind_push_method(L, -1, fn);
     return lua_gettop(L);
 }
 
-/* The method the options at idx name (field method), pushed; fn's error
- * without one when `required`, else the PCE's (pce_method). */
-static int method_of(lua_State *L, int idx, int required, const char *fn)
+/* The method the options at idx name (field method), pushed; without
+ * one the PCE's (pce_method: auto unless they set an order). */
+static int method_of(lua_State *L, int idx, const char *fn)
 {
     if (lua_istable(L, idx) && lua_getfield(L, idx, "method") != LUA_TNIL) {
         lbind_push_method(L, -1, fn);
@@ -358,10 +361,7 @@ static int method_of(lua_State *L, int idx, int required, const char *fn)
     }
     if (lua_istable(L, idx))
         lua_pop(L, 1);
-    if (required)
-        luaL_error(L, "%s: method: expected the name of a surrogate method (see "
-                      "uq.components()), got nil", fn);
-    return pce_method(L, idx, fn);
+    return pce_method(L, idx, 0, fn);
 }
 
 /* s:pce{ order=, truncation=, samples=, design=, level=, seed=, threads=,
@@ -372,7 +372,7 @@ static int scenario_pce(lua_State *L)
     const char *fn = "scenario:pce";
     lbind_check_args(L, 1, 1, fn, "({ options })");
     ensemble_args a = { 1, 0, 2 };
-    return ensemble_fit(L, &a, pce_method(L, 2, fn), fn);
+    return ensemble_fit(L, &a, pce_method(L, 2, 1, fn), fn);
 }
 
 /* s:surrogate{ method=, <its options>, samples=, design=, level=, seed=,
@@ -382,7 +382,7 @@ static int scenario_surrogate(lua_State *L)
     const char *fn = "scenario:surrogate";
     lbind_check_args(L, 1, 1, fn, "({ method=, options })");
     ensemble_args a = { 1, 0, 2 };
-    return ensemble_fit(L, &a, method_of(L, 2, 1, fn), fn);
+    return ensemble_fit(L, &a, method_of(L, 2, fn), fn);
 }
 
 /* s:montecarlo{ samples=, design=, seed=, threads=, outputs= } -> result */
@@ -411,7 +411,7 @@ static int function_pce(lua_State *L)
     const char *fn = "uq.pce";
     lbind_check_function_args(L, fn);
     ensemble_args a = { 1, 2, 3 };
-    return ensemble_fit(L, &a, method_of(L, 3, 0, fn), fn);
+    return ensemble_fit(L, &a, method_of(L, 3, fn), fn);
 }
 
 /* uq.montecarlo(f, inputs, opts) -> result */

@@ -42,6 +42,19 @@ model *lbind_push_method(lua_State *L, int idx, const char *fn)
     return m;
 }
 
+const char *lbind_default_method(lua_State *L, int idx, int quadrature)
+{
+    if (quadrature)
+        return "pce_projection";
+    int classic = 0;
+    if (lua_istable(L, idx)) {
+        classic = lua_getfield(L, idx, "order") != LUA_TNIL;
+        classic |= lua_getfield(L, idx, "truncation") != LUA_TNIL;
+        lua_pop(L, 2);
+    }
+    return classic ? "pce_regression" : "auto";
+}
+
 /* True when key is among skip (NULL-terminated). */
 static int skipped(const char *key, const char *const *skip)
 {
@@ -144,8 +157,8 @@ void lbind_fit(lua_State *L, result_box *b, const model *method, const char *fn)
 
 /* r:refit{ method =, <its options> } -> a surrogate of r's samples (of a
  * surrogate or a Monte Carlo result) fitted anew; it shares r's study.
- * The method defaults to r's own, or for Monte Carlo to pce_projection on
- * a quadrature design and pce_regression otherwise. */
+ * The method defaults to r's own given other options, else to
+ * lbind_default_method's (auto with no options at all). */
 static int refit(lua_State *L)
 {
     const char *fn = "refit";
@@ -155,10 +168,15 @@ static int refit(lua_State *L)
     lbind_opt_table(L, 2, fn, "options");
     mq_study *study = mq_result_study(r);
     const mq_surrogate *own = mq_result_surrogate(r);
+    int options = 0;
+    if (lua_istable(L, 2)) {
+        lua_pushnil(L);
+        options = lua_next(L, 2) != 0;
+        lua_settop(L, 2);
+    }
     if (!lua_istable(L, 2) || lua_getfield(L, 2, "method") == LUA_TNIL)
-        lua_pushstring(L, own                     ? mq_surrogate_method(own)->name
-                          : mq_study_weights(study) ? "pce_projection"
-                                                    : "pce_regression");
+        lua_pushstring(L, own && options ? mq_surrogate_method(own)->name
+                                         : lbind_default_method(L, 2, mq_study_weights(study) != NULL));
     lbind_push_method(L, -1, fn);
     int midx = lua_gettop(L);
     model *method = lua_touserdata(L, midx);

@@ -17,6 +17,10 @@
  * copy of the given one; its errors name fn, which must be a constant)
  * and returns it; raises an error naming fn. */
 model *lbind_push_method(lua_State *L, int idx, const char *fn);
+/* The method of options that name none, at idx (a table, or nil): a
+ * classic PCE where they set its order or truncation (pce_projection on a
+ * quadrature design), else auto, which chooses. */
+const char *lbind_default_method(lua_State *L, int idx, int quadrature);
 /* Set the options in the table at idx: those of the method model at
  * midx go to it, those of the host model at hidx to that one; keys in
  * skip (NULL-terminated) are the caller's; another key is an error with

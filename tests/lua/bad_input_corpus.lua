@@ -291,7 +291,6 @@ bad("scenario:pce", "truncation", "got 1.5", g.pce, g, { truncation = 1.5 })
 bad("scenario:pce", "samples", "got 1", g.pce, g, { order = 2, samples = 1 })
 bad("scenario:pce", "ordr", "did you mean 'order'", g.pce, g, { ordr = 2 })
 bad("scenario:pce", "design", "got 'mcmc'", g.pce, g, { design = "mcmc" })
-bad("scenario:surrogate", "method", "got nil", g.surrogate, g, {})
 bad("scenario:surrogate", "method", "'larss'", g.surrogate, g, { method = "larss" })
 bad("scenario:surrogate", "method", "got number", g.surrogate, g, { method = 3 })
 bad("scenario:surrogate", "max_order", "got 0", g.surrogate, g, { method = "lars",

@@ -66,7 +66,11 @@ refused({ "scenario:surrogate", "design", "fits by quadrature", "got 'lhs'" }, s
         { method = "pce_projection", order = 2 })
 
 -- bad calls name what is wrong
-refused({ "scenario:surrogate", "method", "got nil" }, s.surrogate, s, { order = 2 })
+-- without a method: auto, or the classic PCE where an order is set
+local chooser = s:surrogate { samples = 30, outputs = { "rz" } }
+assert(chooser.method == "auto" and chooser.samples == 30, tostring(chooser))
+local classic = s:surrogate { order = 1, samples = 30, outputs = { "rz" } }
+assert(classic.method == "pce_regression", tostring(classic))
 refused({ "scenario:surrogate", "method", "no surrogate named 'kriging'" }, s.surrogate, s,
         { method = "kriging" })
 refused({ "scenario:surrogate", "no parameter 'ordr'", "did you mean 'order'" }, s.surrogate, s,
