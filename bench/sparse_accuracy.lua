@@ -1,7 +1,8 @@
 -- sparse_accuracy.lua - how well PCE holds over the seed's whole mission
 -- (v = 1 m/s, phi_max = 30 deg, Eq. 27's gust): the share of the output
 -- times of r_x at which the mean and the std are both within 3 standard
--- errors of a 10 000-run Monte Carlo, for the full PCE of order 3 and for
+-- errors of a 10 000-run Monte Carlo, for the full PCE of order 3, for the
+-- default method auto with no options on 300 and on 150 runs, and for
 -- the lars and omp surrogates (seed.sparse_options' degree, q and transform)
 -- on 300 Latin-hypercube runs, each enriched by doubling until its share
 -- reaches 90% or the runs reach `most`. Prints the figures; asserts
@@ -32,6 +33,11 @@ end
 print("share of the 800 output times t > 0 of r_x within 3 SE of Monte Carlo:")
 local full = s:pce { order = 3, samples = 300, seed = 1, outputs = { "rx" } }
 row("PCE order 3, 300 runs", full, 0)
+t0 = uq.clock()
+row("auto (no options), 300 runs", full:refit {}, uq.clock() - t0)
+local half = s:pce { order = 1, samples = 150, seed = 1, outputs = { "rx" } }
+t0 = uq.clock()
+row("auto (no options), 150 runs", half:refit {}, uq.clock() - t0)
 for _, method in ipairs { "lars", "omp" } do
   options.method = method
   t0 = uq.clock()

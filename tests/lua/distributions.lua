@@ -5,7 +5,8 @@
 -- of a physical value back to it, and a PCE of y = x that gives the mean
 -- and variance to 1e-10 (each germ has its own polynomials, so y = x is of
 -- degree 1 in it: by projection on the 2-point Gauss rule of the germ, and
--- by regression). Empirical distributions (from an array and from a CSV
+-- by regression, and by the default method auto, which also has the mean
+-- of y = x^2 to 1e-10). Empirical distributions (from an array and from a CSV
 -- column) have the data's moments, a tabulated one those of its
 -- piecewise-linear quantile function, summed here from the table. Truncated
 -- normals 8.5 to 9 and 30 to 31 sigmas out have the moments of numerical
@@ -123,6 +124,13 @@ for _, c in ipairs(cases) do
     check.near(e:mean("y"), mean, 1e-10 * (1 + math.abs(mean)), what .. ": a PCE's mean " .. i)
     check.near(e:var("y"), var, 1e-10 * var, what .. ": a PCE's variance " .. i)
   end
+  -- the default method, which chooses its polynomials: y = x and y = x^2 exactly
+  local chosen = uq.pce(function(v) return { v, v * v } end, { x }, { samples = 40 })
+  assert(chosen.method == "auto", tostring(chosen))
+  local cm, cv = chosen:mean("y"), chosen:var("y")
+  check.near(cm[1], mean, 1e-10 * (1 + math.abs(mean)), what .. ": auto's mean of x")
+  check.near(cv[1], var, 1e-10 * var, what .. ": auto's variance of x")
+  check.near(cm[2], var + mean * mean, 1e-10 * (var + mean * mean), what .. ": auto's mean of x^2")
 end
 -- refusals, naming the parameter and the value
 refused({ "uq.beta", "alpha", "got 0" }, uq.beta, 0, 1)
