@@ -30,13 +30,7 @@ for seed = 1, seeds do
   end
 end
 
-local function borehole(rw, r, Tu, Hu, Tl, Hl, L, Kw)
-  local lg = math.log(r / rw)
-  return 2 * pi * Tu * (Hu - Hl) / (lg * (1 + 2 * L * Tu / (lg * rw^2 * Kw) + Tu / Tl))
-end
-local inputs = { uq.normal(0.10, 0.0161812, "rw"), uq.lognormal(7.71, 1.0056, "r"),
-  uq.uniform(63070, 115600, "Tu"), uq.uniform(990, 1110, "Hu"), uq.uniform(63.1, 116, "Tl"),
-  uq.uniform(700, 820, "Hl"), uq.uniform(1120, 1680, "L"), uq.uniform(9855, 12045, "Kw") }
+local borehole, inputs = require("borehole").f, require("borehole").inputs
 local new = uq.montecarlo(borehole, inputs, { samples = sanitized and 2000 or 10000, seed = 99 })
 local points, y = new:points(), new:sample("y")
 for seed = 1, seeds do

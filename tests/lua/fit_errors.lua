@@ -7,15 +7,8 @@
 -- selection by cross-validation when the terms are many; the corrected
 -- leave-one-out error of OMP's own selection was 1e-4 to 1e-7 of it).
 local sanitized = os.getenv("MAVUQ_SANITIZED") == "1"
-local pi = math.pi
 
-local function borehole(rw, r, Tu, Hu, Tl, Hl, L, Kw)
-  local lg = math.log(r / rw)
-  return 2 * pi * Tu * (Hu - Hl) / (lg * (1 + 2 * L * Tu / (lg * rw^2 * Kw) + Tu / Tl))
-end
-local inputs = { uq.normal(0.10, 0.0161812, "rw"), uq.lognormal(7.71, 1.0056, "r"),
-  uq.uniform(63070, 115600, "Tu"), uq.uniform(990, 1110, "Hu"), uq.uniform(63.1, 116, "Tl"),
-  uq.uniform(700, 820, "Hl"), uq.uniform(1120, 1680, "L"), uq.uniform(9855, 12045, "Kw") }
+local borehole, inputs = require("borehole").f, require("borehole").inputs
 
 -- The mean squared error of p's output y at the done samples of v over their variance.
 local function validation_error(p, v)
