@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "bootstrap.h"
+#include "importance.h"
 #include "mavuq/uq.h"
 
 /* Draws of a surrogate that must see this many failures before the plain
@@ -128,21 +129,18 @@ static void failure_sums(const void *ctx, double *y, long n, double *est)
     est[1] = sum2;
 }
 
-/* Importance sampling's points: n draws u = u* + v, v of N(0, I) from
- * seed, as germ points xi (n x d), each with its weight phi(u) / phi(u -
- * u*) = exp(-u* . v - beta^2 / 2). */
-static void importance_points(const limit_state *g, const double *star, long n, uint64_t seed,
-                              double *xi, double *weight)
+void mq_importance_points(const mq_germ *germs, int d, const double *star, long n,
+                          uint64_t seed, double *xi, double *weight)
 {
     double beta2 = 0;
-    for (int k = 0; k < g->d; k++)
+    for (int k = 0; k < d; k++)
         beta2 += star[k] * star[k];
     for (long i = 0; i < n; i++) {
         double dot = 0;
-        for (int k = 0; k < g->d; k++) {
+        for (int k = 0; k < d; k++) {
             double v = mq_germ_quantile(MQ_GERM_NORMAL,
                                         mq_random_unit(seed, (uint64_t)i, (uint64_t)k));
-            xi[(size_t)i * (size_t)g->d + (size_t)k] = germ_of_normal(g->germs[k], star[k] + v);
+            xi[(size_t)i * (size_t)d + (size_t)k] = germ_of_normal(germs[k], star[k] + v);
             dot += star[k] * v;
         }
         weight[i] = exp(-dot - beta2 / 2);
@@ -268,7 +266,8 @@ mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshol
             if (!(weight = malloc(sizeof(double) * (size_t)draws)))
                 rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %ld draws", draws);
             if (rc == MQ_OK) { /* the draws' points replaced by importance sampling's */
-                importance_points(&g, star, draws, mq_random_word(opt->seed, 1), des.xi, weight);
+                mq_importance_points(germs, d, star, draws, mq_random_word(opt->seed, 1), des.xi,
+                                     weight);
                 f.weight = weight;
                 rc = mq_surrogate_eval(s, (int)draws, des.xi, o, 1, y, err);
             }

@@ -22,7 +22,7 @@
 #include "bootstrap.h"
 #include "expansion.h"
 #include "instance.h"
-#include "mavuq/uq.h"
+#include "mavuq/engine.h" /* mq_study_provenance: whether the engine drew the points */
 #include "message.h"
 #include "parallel.h"
 
@@ -152,7 +152,8 @@ static mq_errcode fit_input_make(const mq_study *study, const unsigned char *kee
     }
     in->data = (mq_fit_data){ sizeof(mq_fit_data), mq_host_services(), sp, d, NULL, m, in->xi,
                               keep ? NULL : mq_study_weights(study), nout, in->y,
-                              mq_study_series(study), mq_study_times(study), 1 };
+                              mq_study_series(study), mq_study_times(study), 1,
+                              mq_study_provenance(study)->made && !mq_study_weights(study) };
     return MQ_OK;
 }
 
@@ -166,7 +167,7 @@ mq_errcode mq_surrogate_plan(const mq_component *method, const mq_params *option
     int (*plan)(const mq_component *, const mq_value *, const mq_fit_data *, mq_fit_plan *,
                 char *, size_t) = MQ_OPTIONAL(mq_surrogate_ops, ops, plan);
     mq_fit_data shape = { sizeof shape, mq_host_services(), space, d, germs, 0, NULL, NULL, 0,
-                          NULL, 0, 0, 1 };
+                          NULL, 0, 0, 1, 0 };
     char msg[MQ_ERRMSG_SIZE] = "";
     if (plan && plan(method, mq_params_values(options), &shape, out, msg, sizeof msg) != 0) {
         msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
@@ -303,14 +304,15 @@ static int departure_kind(const departure *d, double *z, double *ratio)
 
 /* Measure into s->departures how the moments of each output's surrogate
  * (by the method's own moments) depart from those of its samples in;
- * nothing when the method gives no moments, the samples are too few or
- * weighted (a quadrature's). */
+ * nothing when the method gives no moments, the samples are too few, or
+ * are no draws of the inputs' law (chosen points, a quadrature's): their
+ * moments then estimate nothing. */
 static void measure_departures(mq_surrogate *s, const fit_input *in)
 {
     int n = in->data.n;
     double mean, var;
     if (exact_moments(s, s->self, 0, kept_expansion(s, 0), &mean, &var) != 0 || n < 10 ||
-        in->data.w)
+        in->data.w || !in->data.drawn)
         return;
     for (int o = 0; o < s->nout; o++) {
         mq_sample_stats st;
@@ -1148,7 +1150,7 @@ mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *opt
     else {
         mq_fit_data shape = { sizeof shape, mq_host_services(), mq_study_space(study), s->d,
                               germs, 0, NULL, NULL, s->nout, NULL, mq_study_series(study),
-                              mq_study_times(study), 1 };
+                              mq_study_times(study), 1, 0 };
         s->self = load(method, mq_params_values(options), &shape, buf, len, msg, sizeof msg);
         msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
         if (!s->self)

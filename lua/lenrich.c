@@ -1,12 +1,15 @@
 /*
- * lenrich.c - r:enrich{ samples = n }: a result's design continued by n
- * points (the next points of its sequence, or an extended Latin
- * hypercube) that only they run, by the scenario or function that made
- * it (its origin), then fitted as the result was (or Monte Carlo).
+ * lenrich.c - more runs of the model that made a result (its origin):
+ * r:enrich{ samples = n }, its design continued by n points (the next
+ * points of its sequence, or an extended Latin hypercube) that only they
+ * run, then fitted as the result was (or Monte Carlo); and the runs of a
+ * probability's refinement (r:probability with refine =), at the draws
+ * whose side of the threshold the surrogate cannot tell.
  */
 #include <lauxlib.h>
 
 #include "lenrich.h"
+#include "mavuq/refine.h"
 #include "lensemble.h"
 #include "lfit.h"
 #include "linterrupt.h"
@@ -36,6 +39,31 @@ static lbind_source *push_origin_source(lua_State *L, int oidx, int surrogate, c
     int nch;
     const char **channels = lbind_read_outputs(L, oidx, &nch, fn);
     return lbind_push_scenario_source(L, source, surrogate, channels, nch, fn);
+}
+
+/* The origin of result ridx pushed (at *oidx; *surrogate: its runs a
+ * surrogate's) and its model's source above it, with a plan of its
+ * threads and Ctrl-C; fn's error, saying what is missing, when the result
+ * has none. */
+static lbind_source *push_model_of(lua_State *L, int ridx, mq_plan *plan, int *oidx,
+                                   int *surrogate, const char *missing, const char *fn)
+{
+    int has_source = lbind_push_origin(L, ridx) == LUA_TTABLE &&
+                     lua_getfield(L, -1, "source") != LUA_TNIL;
+    if (has_source)
+        lua_pop(L, 1);
+    if (!has_source)
+        luaL_error(L, "%s: this result has no %s (it was not made by an ensemble of this "
+                      "session)", fn, missing);
+    *oidx = lua_gettop(L);
+    lua_getfield(L, *oidx, "surrogate");
+    *surrogate = lua_toboolean(L, -1);
+    lua_pop(L, 1);
+    lbind_source *src = push_origin_source(L, *oidx, *surrogate, fn);
+    mq_plan_defaults(plan);
+    plan->threads = src->threads == 1 ? 1 : (int)int_field(L, *oidx, "threads");
+    plan->interrupt = &lbind_interrupt;
+    return src;
 }
 
 /* Fit b as the result r was fitted (by its method and options). */
@@ -70,26 +98,14 @@ static int result_enrich(lua_State *L)
     const mq_params *p = lbind_read_options(L, 2, &schema, fn);
     if (mq_params_check_complete(p, &err) != MQ_OK)
         return luaL_error(L, "%s: %s", fn, err.msg);
-    int has_source = lbind_push_origin(L, 1) == LUA_TTABLE &&
-                     lua_getfield(L, -1, "source") != LUA_TNIL;
-    if (has_source)
-        lua_pop(L, 1);
-    if (!has_source)
-        return luaL_error(L, "%s: this result has no design to continue (it was not made by "
-                             "an ensemble of this session)", fn);
-    int oidx = lua_gettop(L);
-    lua_getfield(L, oidx, "surrogate");
-    int surrogate = lua_toboolean(L, -1);
-    lua_pop(L, 1);
-    lbind_source *src = push_origin_source(L, oidx, surrogate, fn);
     mq_plan plan; /* the design and the seeds are the study's */
-    mq_plan_defaults(&plan);
-    plan.threads = src->threads == 1 ? 1 : (int)int_field(L, oidx, "threads");
+    int oidx, surrogate;
+    lbind_source *src = push_model_of(L, 1, &plan, &oidx, &surrogate, "design to continue",
+                                      fn);
     lbind_progress bar;
     lbind_progress_start(&bar);
     plan.progress = lbind_progress_update;
     plan.progress_ctx = &bar;
-    plan.interrupt = &lbind_interrupt;
     mq_study *joined;
     mq_engine_report report;
     mq_errcode rc = mq_engine_enrich(src->model, mq_result_study(r),
@@ -113,6 +129,39 @@ static int result_enrich(lua_State *L)
     lua_pushvalue(L, oidx);
     lbind_set_origin(L, -2);
     return 1;
+}
+
+void lbind_refine_probability(lua_State *L, int ridx, int o, int above, double threshold,
+                              const mq_draw_options *opt, const mq_refine_options *ref,
+                              mq_refine_report *report, const char *fn)
+{
+    ridx = lua_absindex(L, ridx);
+    mq_result *r = lbind_check_result(L, ridx);
+    lbind_shard_refuse(L, fn);
+    if (!mq_result_surrogate(r))
+        luaL_error(L, "%s: refine: expected a surrogate result, got Monte Carlo (its "
+                      "probability is its samples')", fn);
+    int base = lua_gettop(L), oidx, surrogate;
+    mq_plan plan;
+    lbind_source *src = push_model_of(L, ridx, &plan, &oidx, &surrogate, "model to run",
+                                      fn);
+    lbind_progress bar;
+    lbind_progress_start(&bar);
+    plan.progress = lbind_progress_update;
+    plan.progress_ctx = &bar;
+    mq_result *refined;
+    mq_error err;
+    mq_errcode rc = mq_result_refine(r, src->model, &plan, o, above, threshold, opt, ref,
+                                     &refined, report, &err);
+    lbind_progress_end(&bar);
+    if (rc != MQ_OK)
+        luaL_error(L, "%s: refine: %s", fn, err.msg);
+    result_box *b = lbind_push_result(L);
+    b->r = refined;
+    lua_pushvalue(L, oidx);
+    lbind_set_origin(L, -2);
+    lua_replace(L, base + 1);
+    lua_settop(L, base + 1);
 }
 
 void lbind_enrich_functions(lua_State *L)

@@ -11,6 +11,7 @@
 
 #include <lauxlib.h>
 
+#include "lenrich.h"
 #include "lquery.h"
 #include "lresult.h"
 #include "lstatistics.h"
@@ -153,8 +154,13 @@ static const lbind_option probability_options[] = {
              "interval (0: the draws' noise alone)" },
     { .name = "seed", .kind = OPT_INTEGER,
       .doc = "seed of a surrogate's draws and resamplings (by default the run's)" },
+    { .name = "refine", .kind = OPT_INTEGER, .def = "0", .min = 0, .max = 100000,
+      .doc = "the most model runs a surrogate's probability may add where the surrogate "
+             "cannot tell the side of the threshold (active learning; 0: none)" },
+    { .name = "batch", .kind = OPT_INTEGER, .def = "20", .min = 1, .max = 10000,
+      .doc = "the runs a refinement adds per step" },
 };
-enum { PR_DRAWS, PR_CI, PR_BOOTSTRAP, PR_SEED };
+enum { PR_DRAWS, PR_CI, PR_BOOTSTRAP, PR_SEED, PR_REFINE, PR_BATCH };
 const lbind_options lbind_probability_options = {
     "probability", "r:probability(name, \"<\" or \">\", threshold [, t] [, {...}])",
     "the probability that an output lies beyond the threshold, its interval (a surrogate's "
@@ -261,11 +267,28 @@ static int result_quantile(lua_State *L)
     return bands ? 3 : 1;
 }
 
+/* Say on stderr how a refinement ended (fn's note, what to do). */
+static void note_refined(const mq_refine_report *rep, int budget, const char *fn)
+{
+    if (rep->status == MQ_REFINE_SETTLED)
+        fprintf(stderr, "%s: refined by %d model runs: the surrogate's error no longer widens "
+                "the interval\n", fn, rep->runs);
+    else if (rep->status == MQ_REFINE_BUDGET)
+        fprintf(stderr, "%s: refined by %d model runs, the budget: the surrogate still cannot "
+                "tell the side of the threshold everywhere; its interval includes that (a "
+                "larger refine = goes on)\n", fn, rep->runs);
+    else
+        fprintf(stderr, "%s: refinement interrupted after %d model runs of at most %d\n", fn,
+                rep->runs, budget);
+}
+
 /* r:probability(name, "<" or ">", threshold [, t] [, { draws =, ci =,
- * bootstrap =, seed = }]) -> p, lo, hi, { method =, draws =, beta =,
- * validation =, bootstrap =, draws_lo =, draws_hi =, design_point = }:
- * the probability that one output lies beyond the threshold, its interval
- * at level ci (0.95), and how it was found. */
+ * bootstrap =, seed =, refine =, batch = }]) -> p, lo, hi, { method =,
+ * draws =, beta =, validation =, bootstrap =, draws_lo =, draws_hi =,
+ * design_point =, refined =, runs =, refine = }: the probability that one
+ * output lies beyond the threshold, its interval at level ci (0.95), and
+ * how it was found; with refine = n, of the surrogate refined by at most
+ * n model runs (the refined result kept as refined). */
 static int result_probability(lua_State *L)
 {
     const char *fn = "probability";
@@ -278,6 +301,8 @@ static int result_probability(lua_State *L)
         .bootstrap = (int)lua_tointeger(L, o + PR_BOOTSTRAP),
         .seed = lua_isnil(L, o + PR_SEED) ? mq_result_draw_seed(r)
                                           : (uint64_t)lua_tointeger(L, o + PR_SEED) };
+    mq_refine_options ref = { (int)lua_tointeger(L, o + PR_REFINE),
+                              (int)lua_tointeger(L, o + PR_BATCH), 0 };
     lua_settop(L, given ? given - 1 : o - 1);
     lbind_check_args(L, 1, 4, fn, "(name, \"<\" or \">\", threshold [, t] [, options])");
     const char *op = lbind_text(L, 3, fn, "comparison");
@@ -289,6 +314,15 @@ static int result_probability(lua_State *L)
     if (t.series)
         return luaL_error(L, "%s: '%s' is a series: give a time t", fn, lua_tostring(L, 2));
     lbind_warn_fit(L, 1, t, fn);
+    mq_refine_report refined = { MQ_REFINE_SETTLED, 0, 0 };
+    int refining = ref.budget > 0;
+    if (refining) { /* the refined result answers, and is kept in the table */
+        lbind_refine_probability(L, 1, t.first, op[0] == '>', threshold, &opt, &ref, &refined,
+                                 fn);
+        r = lbind_check_result(L, -1);
+        note_refined(&refined, ref.budget, fn);
+    }
+    int at = lua_gettop(L);
     mq_probability pr;
     mq_error err;
     if (mq_result_probability(r, t.first, op[0] == '>', threshold, &opt, &pr, &err) != MQ_OK)
@@ -313,6 +347,15 @@ static int result_probability(lua_State *L)
         lua_setfield(L, -2, "draws_lo");
         lua_pushnumber(L, pr.draws_hi);
         lua_setfield(L, -2, "draws_hi");
+    }
+    if (refining) {
+        static const char *const statuses[] = { "settled", "budget", "interrupted" };
+        lua_pushvalue(L, at);
+        lua_setfield(L, -2, "refined");
+        lua_pushinteger(L, refined.runs);
+        lua_setfield(L, -2, "runs");
+        lua_pushstring(L, statuses[refined.status]);
+        lua_setfield(L, -2, "refine");
     }
     if (pr.method == MQ_PROBABILITY_IMPORTANCE) {
         const mq_space *sp = mq_study_space(mq_result_study(r));

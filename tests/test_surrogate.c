@@ -382,7 +382,7 @@ static void test_defaults(void)
                 y[m++] = mq_study_value(study, i, 1);
             }
         mq_fit_data data = { sizeof data, mq_host_services(), NULL, LINEAR_D, germs, m, xi, NULL,
-                             1, y, 0, 0, 1 };
+                             1, y, 0, 0, 1, 1 };
         char msg[MQ_ERRMSG_SIZE];
         linear *l = linear_fit(c, NULL, &data, NULL, msg, sizeof msg);
         for (int i = f; i < 200; i += 10) {

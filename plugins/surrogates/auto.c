@@ -21,7 +21,9 @@
  * standard deviation, from its coefficients, lies farther from the
  * samples' than two standard errors of theirs is off by at least the
  * excess where no sample is, which cross-validation cannot see
- * (E (f - z)^2 >= (E f - E z)^2 + (sd f - sd z)^2).
+ * (E (f - z)^2 >= (E f - E z)^2 + (sd f - sd z)^2). The gap counts only
+ * where the samples are draws of the inputs' law (mq_fit_data's drawn):
+ * chosen points' moments estimate nothing.
  *
  * A series chooses its set and selector once, by the variance-weighted
  * score of its leading modes (those holding LEADING_SHARE of the
@@ -81,6 +83,7 @@ static const mq_selector SELECTORS[NSELECTORS] = { MQ_SELECT_LARS, MQ_SELECT_OMP
 typedef struct {
     sparse *s;
     fitter f;
+    int drawn;         /* the samples are draws of the inputs' law: their moments count */
     int folds;
     mq_sparse **train; /* folds */
     double **held;     /* folds: nheld x P */
@@ -204,6 +207,7 @@ static int cset_init(cset *c, const mq_fit_data *data, const fitter *how, int tr
     if (!c->s)
         return -1;
     int P = c->f.P;
+    c->drawn = MQ_HAS(mq_fit_data, data, drawn) && data->drawn;
     c->folds = folds;
     c->train = calloc((size_t)folds, sizeof *c->train);
     c->held = calloc((size_t)folds, sizeof *c->held);
@@ -411,7 +415,7 @@ static int fit_kept(const cset *c, const double *z, trial *t, char *err, size_t 
         return -1;
     t->t.nterms = nt;
     t->t.degree = t->degree;
-    t->gap = moment_gap(f->n, z, nt, t->t.coef);
+    t->gap = c->drawn ? moment_gap(f->n, z, nt, t->t.coef) : 0;
     for (int u = 0; u < nt; u++)
         t->t.terms[u] = f->term[t->t.terms[u]];
     return 0;

@@ -667,6 +667,10 @@ typedef struct {
     int threads;             /* minor 2: the threads a fit may run (>= 1; more than 1 only for
                                 a method flagged MQ_SURROGATE_THREADS; from minor 5 a method
                                 runs its parallel parts by host->parallel_for instead) */
+    int drawn;               /* minor 7: 1 when the points are draws of the inputs' law (a
+                                sampling design the engine made, or a resampling of one), so
+                                that the samples' moments estimate the outputs'; 0 for points
+                                from elsewhere or chosen (a refinement's) */
 } mq_fit_data;
 
 /* How a fit went, apart from its errors: what the host shows beside the

@@ -1,0 +1,66 @@
+/*
+ * refine.h - a surrogate's probability refined by running its model where
+ * the surrogate cannot tell the side of the threshold (active learning),
+ * through the engine (<mavuq/engine.h>, which it includes).
+ */
+#ifndef MAVUQ_REFINE_H
+#define MAVUQ_REFINE_H
+
+#include "mavuq/engine.h"
+#include "mavuq/result.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* How a refinement spends its runs. */
+typedef struct {
+    int budget;  /* the most model runs it adds (>= 1) */
+    int batch;   /* runs added per step (0: MQ_REFINE_BATCH) */
+    int judges;  /* bootstrap refits that judge the draws at each step (0: MQ_REFINE_JUDGES) */
+} mq_refine_options;
+
+enum { MQ_REFINE_BATCH = 20, MQ_REFINE_JUDGES = 20 };
+
+/* How a refinement ended. */
+typedef enum {
+    MQ_REFINE_SETTLED = 0,   /* the surrogate's error no longer dominates the interval:
+                                the spread of its refits' probabilities is within the
+                                draws' interval, and the threshold within the samples'
+                                values */
+    MQ_REFINE_BUDGET,        /* the budget was spent first */
+    MQ_REFINE_INTERRUPTED    /* the plan's interrupt stopped the runs */
+} mq_refine_status;
+
+typedef struct {
+    mq_refine_status status;
+    int runs;   /* model runs added */
+    int steps;  /* fits judged */
+} mq_refine_report;
+
+/* Surrogate result r's probability that output o lies above (above = 1)
+ * or below the threshold, refined: at each step the method of r is
+ * fitted to output o of the samples so far and judged by ref's bootstrap
+ * refits at the probability's draws (the first MQ_REFIT_DRAWS of opt's;
+ * importance sampling's when the probability is found so); when the
+ * threshold lies beyond every sample's value, or the spread of the
+ * refits' probabilities is wider than the draws' interval, the
+ * model runs at the batch of draws whose side of the threshold is least
+ * certain (the smallest |mean - threshold| / std over the refits, apart
+ * from one another), through the engine (plan's threads, progress and
+ * interrupt; its seed and design name the study's), and the step
+ * repeats, within ref's budget. Into *out a surrogate result of every
+ * output: r's method fitted to r's samples and the runs added (their
+ * points the refinement's: the study no longer continues its design).
+ * Errors: r without a surrogate or samples, a bad option (named), the
+ * model's or a fit's. */
+MQ_API mq_errcode mq_result_refine(mq_result *r, const mq_model *model, const mq_plan *plan,
+                                   int o, int above, double threshold,
+                                   const mq_draw_options *opt, const mq_refine_options *ref,
+                                   mq_result **out, mq_refine_report *report, mq_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

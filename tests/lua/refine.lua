@@ -1,0 +1,87 @@
+-- refine.lua - a surrogate's probability refined by running its model
+-- where the surrogate cannot tell the side of the threshold (r:probability
+-- with refine =), against the standard normal's tail 1 - Phi(3) =
+-- 1.3498980316301e-3 (tables of the normal distribution):
+--   * y = exp(x1) + x2 / 10 from 20 runs: P(y > e^3) lies beyond every run;
+--     the refinement runs the model near the limit state, within its
+--     budget, and the refined interval covers 1 - Phi(3) to within the
+--     small part x2 / 10 adds (the exact value is computed here by
+--     quadrature of the normal density);
+--   * y = 3 - (x1 + x2) / sqrt 2 (linear) from 20 runs, none of which fails:
+--     one batch of 10 runs near the limit state, then settled (the exact
+--     fit's refits agree), P(y < 0) = 1 - Phi(3) within its interval;
+--   * the refined result holds the runs added and answers as any result;
+--   * refusals: a Monte Carlo result, a result without a model (loaded
+--     from a file), a negative budget.
+local check = require "check"
+local refused = check.refused
+local tail3 = 1.3498980316301e-3
+local xs = { uq.normal(0, 1, "x1"), uq.normal(0, 1, "x2") }
+local sanitized = os.getenv("MAVUQ_SANITIZED") ~= nil
+
+-- the linear limit state: nothing to refine
+local lin = uq.pce(function(a, b) return 3 - (a + b) / math.sqrt(2) end, xs, { samples = 20 })
+local p, lo, hi, info = lin:probability("y", "<", 0, { refine = 100, batch = 10,
+                                                       bootstrap = 20 })
+assert(info.runs == 10 and info.refine == "settled", string.format("linear: %d runs, %s",
+                                                                    info.runs, info.refine))
+assert(lo <= tail3 and tail3 <= hi, string.format("linear: [%g, %g] misses %g", lo, hi, tail3))
+assert(info.refined.samples == 30, "linear: the refined result holds the 30 runs")
+
+-- exp(x1) + x2 / 10 > e^3: P = E over x2 of 1 - Phi(ln(e^3 - x2 / 10)), by a
+-- midpoint sum of the normal density over x2 in [-8, 8]; 1 - Phi by the
+-- continued fraction of the normal's upper tail (Lentz), exact far out
+local function upper_tail(z)
+  local f, c, d = z, z, 0
+  for k = 1, 200 do
+    local a = k
+    d = z + a * d
+    d = d == 0 and 1e-300 or 1 / d
+    c = z + a / c
+    local delta = c * d
+    f = f * delta
+    if math.abs(delta - 1) < 1e-15 then break end
+  end
+  return math.exp(-z * z / 2) / math.sqrt(2 * math.pi) / f
+end
+check.near(upper_tail(3), tail3, 1e-12, "the continued fraction at 3")
+local exact, steps = 0, 4000
+for i = 1, steps do
+  local x2 = -8 + 16 * (i - 0.5) / steps
+  local w = math.exp(-x2 * x2 / 2) / math.sqrt(2 * math.pi) * 16 / steps
+  exact = exact + w * upper_tail(math.log(math.exp(3) - x2 / 10))
+end
+local model = function(a, b) return math.exp(a) + b / 10 end
+local few = uq.pce(model, xs, { samples = 20, seed = 3 })
+local top = -math.huge
+for _, v in ipairs(uq.montecarlo(model, xs, { samples = 20, design = "lhs", seed = 3 }):sample("y")) do
+  top = math.max(top, v)
+end
+assert(top < math.exp(3), "the threshold lies beyond every run")
+local budget = sanitized and 60 or 200
+local q, qlo, qhi, qinfo = few:probability("y", ">", math.exp(3),
+                                           { refine = budget, batch = 10, bootstrap = 20 })
+assert(qinfo.runs > 0 and qinfo.runs <= budget, string.format("%d runs", qinfo.runs))
+assert(qinfo.refined.samples == 20 + qinfo.runs, "the refined result holds the runs added")
+print(string.format("exp(x1) + x2/10 > e^3: exact %.4e, refined %.4e [%.4e, %.4e] by %d runs "
+                    .. "(%s)", exact, q, qlo, qhi, qinfo.runs, qinfo.refine))
+if not sanitized then
+  assert(qlo <= exact and exact <= qhi, string.format("refined: [%g, %g] misses %g", qlo, qhi,
+                                                       exact))
+end
+-- the refined result answers as a result
+local again = qinfo.refined:probability("y", ">", math.exp(3), { bootstrap = 0 })
+check.near(again, q, 0.5 * q, "the refined result's own probability")
+
+-- refusals
+local mc = uq.montecarlo(model, xs, { samples = 10 })
+refused({ "probability", "refine", "Monte Carlo" }, mc.probability, mc, "y", ">", 1,
+        { refine = 10 })
+local path = os.tmpname()
+few:save(path)
+local loaded = uq.load(path)
+os.remove(path)
+refused({ "probability", "no model to run" }, loaded.probability, loaded, "y", ">", 5,
+        { refine = 10 })
+refused({ "probability", "refine" }, few.probability, few, "y", ">", 5, { refine = -1 })
+print("refine: a linear state settled after one batch, refined beyond the runs, refusals named")
