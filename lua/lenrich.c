@@ -43,10 +43,11 @@ static lbind_source *push_origin_source(lua_State *L, int oidx, int surrogate, c
 
 /* The origin of result ridx pushed (at *oidx; *surrogate: its runs a
  * surrogate's) and its model's source above it, with a plan of its
- * threads and Ctrl-C; fn's error, saying what is missing, when the result
- * has none. */
-static lbind_source *push_model_of(lua_State *L, int ridx, mq_plan *plan, int *oidx,
-                                   int *surrogate, const char *missing, const char *fn)
+ * threads, Ctrl-C and the progress bar (started: the caller ends it);
+ * fn's error, saying what is missing, when the result has none. */
+static lbind_source *push_model_of(lua_State *L, int ridx, mq_plan *plan, lbind_progress *bar,
+                                   int *oidx, int *surrogate, const char *missing,
+                                   const char *fn)
 {
     int has_source = lbind_push_origin(L, ridx) == LUA_TTABLE &&
                      lua_getfield(L, -1, "source") != LUA_TNIL;
@@ -63,6 +64,9 @@ static lbind_source *push_model_of(lua_State *L, int ridx, mq_plan *plan, int *o
     mq_plan_defaults(plan);
     plan->threads = src->threads == 1 ? 1 : (int)int_field(L, *oidx, "threads");
     plan->interrupt = &lbind_interrupt;
+    lbind_progress_start(bar);
+    plan->progress = lbind_progress_update;
+    plan->progress_ctx = bar;
     return src;
 }
 
@@ -100,12 +104,9 @@ static int result_enrich(lua_State *L)
         return luaL_error(L, "%s: %s", fn, err.msg);
     mq_plan plan; /* the design and the seeds are the study's */
     int oidx, surrogate;
-    lbind_source *src = push_model_of(L, 1, &plan, &oidx, &surrogate, "design to continue",
-                                      fn);
     lbind_progress bar;
-    lbind_progress_start(&bar);
-    plan.progress = lbind_progress_update;
-    plan.progress_ctx = &bar;
+    lbind_source *src = push_model_of(L, 1, &plan, &bar, &oidx, &surrogate,
+                                      "design to continue", fn);
     mq_study *joined;
     mq_engine_report report;
     mq_errcode rc = mq_engine_enrich(src->model, mq_result_study(r),
@@ -143,12 +144,9 @@ void lbind_refine_probability(lua_State *L, int ridx, int o, int above, double t
                       "probability is its samples')", fn);
     int base = lua_gettop(L), oidx, surrogate;
     mq_plan plan;
-    lbind_source *src = push_model_of(L, ridx, &plan, &oidx, &surrogate, "model to run",
-                                      fn);
     lbind_progress bar;
-    lbind_progress_start(&bar);
-    plan.progress = lbind_progress_update;
-    plan.progress_ctx = &bar;
+    lbind_source *src = push_model_of(L, ridx, &plan, &bar, &oidx, &surrogate, "model to run",
+                                      fn);
     mq_result *refined;
     mq_error err;
     mq_errcode rc = mq_result_refine(r, src->model, &plan, o, above, threshold, opt, ref,
