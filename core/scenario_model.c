@@ -6,11 +6,11 @@
  * values on them (and, when the mission has random inputs, makes the
  * worker's mission of its resolved speed and waypoints) and runs the
  * closed loop, which records the kept channels straight into the sample's
- * row (the worker is the first to touch that memory); the metrics follow
- * them. The settings are the spec's for every sample: the duration made
+ * row (the worker is the first to touch that memory); the kept metrics
+ * follow them. The settings are the spec's for every sample: the duration made
  * from the nominal mission gives every sample the same output times. Its
  * fingerprint is the text of the loop's components, their parameters, the
- * mission's, the settings, the bindings, the recorded channels and which
+ * mission's, the settings, the bindings, the outputs named and which
  * plant the controller is designed for.
  */
 #include <stdarg.h>
@@ -20,6 +20,7 @@
 
 #include "mavuq/engine.h"
 #include "run.h"
+#include "suggest.h"
 
 /* One worker's parameter copies and where its run records. */
 typedef struct {
@@ -36,8 +37,9 @@ typedef struct {
     int mission_bound;       /* some binding is the mission's */
     /* made by open */
     mq_run *nominal;
-    int nch, ntimes, nmetrics;
+    int nch, ntimes, nmetrics, nkept;
     int *channel;            /* run channel of each recorded series */
+    int *metric;             /* run metric of each kept scalar (nkept of them) */
     int nrun, nspare;        /* the run's channels, and those the study leaves out */
     int *slot;               /* per run channel: its series in a row (the first), or -1 */
     const char **names, **units;
@@ -249,8 +251,9 @@ static mq_sample_status scenario_run(void *self, const mq_sample *s)
             if (sc->slot[sc->channel[c]] != c)
                 memcpy(s->outputs + c * nt, s->outputs + (size_t)sc->slot[sc->channel[c]] * nt,
                        sizeof(double) * nt);
-        for (int m = 0; m < sc->nmetrics; m++)
-            s->outputs[(size_t)sc->nch * nt + (size_t)m] = mq_run_metric_value(run, m);
+        for (int m = 0; m < sc->nkept; m++)
+            s->outputs[(size_t)sc->nch * nt + (size_t)m] =
+                mq_run_metric_value(run, sc->metric[m]);
     }
     mq_run_free(run);
     return st;
@@ -274,19 +277,60 @@ static mq_errcode nominal_run(const mq_ensemble_spec *spec, mq_run **out, mq_err
     return rc;
 }
 
-/* Resolve the recorded channels of the spec in the nominal run. */
-static mq_errcode pick_channels(scenario *sc, mq_error *err)
+/* The i-th name of the nominal run's channels, then of its metrics. */
+static const char *output_at(const void *list, int i)
+{
+    const mq_run *run = list;
+    int nch = mq_run_channels(run);
+    return i < nch ? mq_run_channel_name(run, i) : mq_run_metric_name(run, i - nch);
+}
+
+/* The index of the nominal run's metric called name, or -1. */
+static int metric_index(const mq_run *run, const char *name)
+{
+    for (int m = 0; m < mq_run_metric_count(run); m++)
+        if (strcmp(mq_run_metric_name(run, m), name) == 0)
+            return m;
+    return -1;
+}
+
+/* Resolve the spec's outputs in the nominal run: each name a channel
+ * (kept as a series) or else a metric (kept as a scalar); every channel
+ * without names, every metric when they name none. */
+static mq_errcode pick_outputs(scenario *sc, mq_error *err)
 {
     const mq_ensemble_spec *spec = sc->spec;
-    for (int s = 0; s < sc->nch; s++) {
+    const mq_run *run = sc->nominal;
+    sc->nch = spec->channels ? 0 : sc->nrun;
+    for (int c = 0; c < sc->nch; c++)
+        sc->channel[c] = c;
+    sc->nkept = 0;
+    for (int s = 0; spec->channels && s < spec->nchannels; s++) {
+        const char *name = spec->channels[s];
         mq_error inner;
-        sc->channel[s] = spec->channels ? mq_run_channel_index(sc->nominal, spec->channels[s],
-                                                               &inner)
-                                        : s;
-        if (sc->channel[s] < 0)
-            return mq_error_set(err, MQ_ERR_NOTFOUND, "outputs[%d]: %s", s + 1, inner.msg);
-        sc->names[s] = mq_run_channel_name(sc->nominal, sc->channel[s]);
-        sc->units[s] = mq_run_channel(sc->nominal, sc->channel[s])->unit;
+        int c = mq_run_channel_index(run, name, &inner), m = c < 0 ? metric_index(run, name) : -1;
+        if (c >= 0) {
+            sc->channel[sc->nch++] = c;
+        } else if (m >= 0) {
+            sc->metric[sc->nkept++] = m;
+        } else {
+            char hint[96];
+            mq_suggest_phrase(hint, sizeof hint, name, output_at, run,
+                              sc->nrun + sc->nmetrics);
+            return mq_error_set(err, MQ_ERR_NOTFOUND, "outputs[%d]: no channel or metric '%s'%s",
+                                s + 1, name, hint);
+        }
+    }
+    if (sc->nkept == 0)
+        for (; sc->nkept < sc->nmetrics; sc->nkept++)
+            sc->metric[sc->nkept] = sc->nkept;
+    for (int s = 0; s < sc->nch; s++) {
+        sc->names[s] = mq_run_channel_name(run, sc->channel[s]);
+        sc->units[s] = mq_run_channel(run, sc->channel[s])->unit;
+    }
+    for (int m = 0; m < sc->nkept; m++) {
+        sc->names[sc->nch + m] = mq_run_metric_name(run, sc->metric[m]);
+        sc->units[sc->nch + m] = mq_run_metric_unit(run, sc->metric[m]);
     }
     sc->nspare = 0;
     for (int c = 0; c < sc->nrun; c++)
@@ -315,7 +359,7 @@ static void scenario_close(void *self)
     free(sc->times);
     sc->ws = NULL;
     sc->nominal = NULL;
-    sc->channel = NULL;
+    sc->channel = sc->slot = sc->metric = NULL;
     sc->names = NULL;
     sc->times = NULL;
 }
@@ -352,26 +396,25 @@ static mq_errcode scenario_open(void *self, int workers, const double *xi0, cons
         return rc;
     sc->nworkers = workers;
     sc->nrun = mq_run_channels(sc->nominal);
-    sc->nch = spec->channels ? spec->nchannels : sc->nrun;
     sc->ntimes = mq_run_samples(sc->nominal);
     sc->nmetrics = mq_run_metric_count(sc->nominal);
-    sc->channel = malloc(sizeof(int) * (size_t)(sc->nch + sc->nrun + 1));
-    sc->slot = sc->channel ? sc->channel + sc->nch : NULL;
-    sc->names = malloc(sizeof(char *) * 2 * (size_t)(sc->nch + sc->nmetrics + 1));
-    sc->units = sc->names ? sc->names + sc->nch + sc->nmetrics + 1 : NULL;
+    /* room for every output named or, without names, every channel and metric */
+    size_t room = (size_t)(spec->channels ? spec->nchannels : 0) + (size_t)sc->nrun
+                  + (size_t)sc->nmetrics + 1;
+    sc->channel = malloc(sizeof(int) * 3 * room);
+    sc->slot = sc->channel ? sc->channel + room : NULL;
+    sc->metric = sc->channel ? sc->channel + 2 * room : NULL;
+    sc->names = malloc(sizeof(char *) * 2 * room);
+    sc->units = sc->names ? sc->names + room : NULL;
     sc->times = malloc(sizeof(double) * (size_t)(sc->ntimes + 1));
     if (!sc->channel || !sc->names || !sc->times)
         return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-    if ((rc = pick_channels(sc, err)) != MQ_OK)
+    if ((rc = pick_outputs(sc, err)) != MQ_OK)
         return rc;
     for (int k = 0; k < sc->ntimes; k++)
         sc->times[k] = mq_run_time(sc->nominal, k);
-    for (int m = 0; m < sc->nmetrics; m++) {
-        sc->names[sc->nch + m] = mq_run_metric_name(sc->nominal, m);
-        sc->units[sc->nch + m] = mq_run_metric_unit(sc->nominal, m);
-    }
     *shape = (mq_study_shape){ sc->ntimes, sc->times, sc->nch, sc->names, sc->units,
-                               sc->nmetrics, sc->names + sc->nch, sc->units + sc->nch,
+                               sc->nkept, sc->names + sc->nch, sc->units + sc->nch,
                                NULL, NULL, NULL };
     return make_workers(sc, err);
 }

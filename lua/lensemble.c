@@ -106,13 +106,13 @@ const char **lbind_read_outputs(lua_State *L, int idx, int *n, const char *fn)
         return NULL;
     }
     if (!lua_istable(L, -1))
-        luaL_error(L, "%s: outputs: expected a table of channel names, got %s", fn,
+        luaL_error(L, "%s: outputs: expected a table of channel and metric names, got %s", fn,
                    luaL_typename(L, -1));
     int tab = lua_gettop(L), len = (int)lbind_array_len(L, tab, fn, "outputs");
     const char **names = lua_newuserdatauv(L, sizeof(char *) * (size_t)(len + 1), 0);
     for (int k = 1; k <= len; k++) {
         if (lua_rawgeti(L, tab, k) != LUA_TSTRING)
-            luaL_error(L, "%s: outputs[%d]: expected a channel name, got %s", fn, k,
+            luaL_error(L, "%s: outputs[%d]: expected a channel or metric name, got %s", fn, k,
                        luaL_typename(L, -1));
         names[k - 1] = lbind_text(L, -1, fn, "outputs"); /* kept alive by the table */
         lua_pop(L, 1);

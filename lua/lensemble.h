@@ -20,8 +20,9 @@ void lbind_ensemble_functions(lua_State *L);
 mq_params *lbind_read_options(lua_State *L, int idx, const mq_schema *schema, const char *fn);
 /* Push a design the collector frees (empty). */
 mq_design *lbind_push_design(lua_State *L);
-/* The recorded channels of the options table at idx (field outputs), as a
- * Lua-owned array (pushed when there is one); NULL for every channel. */
+/* The outputs to keep of the options table at idx (field outputs: names of
+ * recorded channels and of metrics), as a Lua-owned array (pushed when
+ * there is one); NULL for every channel and metric. */
 const char **lbind_read_outputs(lua_State *L, int idx, int *n, const char *fn);
 /* The arguments f, inputs[, opts] of the function estimators, checked. */
 void lbind_check_function_args(lua_State *L, const char *fn);

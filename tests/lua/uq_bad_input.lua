@@ -37,8 +37,10 @@ refused({ "scenario:pce", "design", "'mc', 'lhs'", "did you mean 'lhs'" }, s.pce
 refused({ "scenario:pce", "truncation", "(0, 1]", "got 1.5" }, s.pce, s, { truncation = 1.5 })
 refused({ "scenario:pce", "truncation", "got 0" }, s.pce, s, { truncation = 0 })
 refused({ "scenario:pce", "no parameter 'ordr'", "did you mean 'order'" }, s.pce, s, { ordr = 2 })
-refused({ "scenario:pce", "outputs[1]", "no channel 'rxx'", "did you mean 'rx'" }, s.pce, s,
-        { order = 1, outputs = { "rxx" } })
+refused({ "scenario:pce", "outputs[1]", "no channel or metric 'rxx'", "did you mean 'rx'" },
+        s.pce, s, { order = 1, outputs = { "rxx" } })
+refused({ "scenario:pce", "outputs[2]", "no channel or metric 'rmse_xx'",
+          "did you mean 'rmse_x'" }, s.pce, s, { order = 1, outputs = { "rx", "rmse_xx" } })
 refused({ "scenario:montecarlo", "samples", "got 1" }, s.montecarlo, s, { samples = 1 })
 refused({ "scenario:montecarlo", "design", "'mc', 'lhs', 'halton'", "got 'tensor'" },
         s.montecarlo, s, { design = "tensor" })

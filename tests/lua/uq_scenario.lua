@@ -3,7 +3,8 @@
 -- samples against Monte Carlo on 1000 runs. Where the PCE's leave-one-out
 -- error says the surrogate holds (LOO < 0.02), its std of r_x, r_y, r_z
 -- agrees with Monte Carlo's within 4 of MC's standard errors. Also: the
--- stochastic space's order, metrics as outputs, one or two threads giving
+-- stochastic space's order, metrics as outputs (and named as the only ones
+-- kept), one or two threads giving
 -- the same numbers, and the CSV exports.
 
 local near = require("check").near
@@ -122,6 +123,19 @@ local m1 = s:montecarlo { samples = 16, seed = 4, threads = 1, outputs = { "rz" 
 local m2 = s:montecarlo { samples = 16, seed = 4, threads = 2, outputs = { "rz" } }
 local v1, v2 = m1:std("rz"), m2:std("rz")
 for k = 1, #v1 do assert(v1[k] == v2[k], "MC std at sample " .. k) end
+
+-- outputs may name metrics: the channels named, then the metrics named
+-- alone, each sample's value the one kept beside every metric
+local some = s:montecarlo { samples = 16, seed = 4, outputs = { "iadu_phi", "rz", "rmse_x" } }
+assert(table.concat(some:outputs(), " ") == "rz iadu_phi rmse_x",
+       table.concat(some:outputs(), " "))
+assert(some:mean("rmse_x") == m1:mean("rmse_x") and some:std("iadu_phi") == m1:std("iadu_phi"),
+       "a metric kept alone has the values kept beside every metric")
+local rz_some = some:mean("rz")
+for k = 1, #rz_some do assert(rz_some[k] == m1:mean("rz")[k], "r_z mean at sample " .. k) end
+assert(not pcall(some.mean, some, "max_tilt"), "a metric not named is not kept")
+local only = s:pce { order = 1, samples = 14, outputs = { "rmse_z" } }
+assert(table.concat(only:outputs(), " ") == "rmse_z", table.concat(only:outputs(), " "))
 
 -- CSV exports: moments over time, and every sample with its inputs
 local path = os.tmpname()

@@ -198,8 +198,8 @@ MQ_API void mq_study_set_provenance(mq_study *s, const mq_provenance *p);
 
 /* A scenario as a model: spec's loop at each sample, its random inputs
  * bound as spec says (spec->inputs, seed, first and range are the engine's
- * business here and are not read), recording spec's channels; the outputs
- * are the channels over time and the run's metrics. extra (may be NULL)
+ * business here and are not read), keeping the outputs spec names; they
+ * are the channels kept over time and the metrics kept. extra (may be NULL)
  * is added to its fingerprint: what spec does not say, such as the code of
  * a model written in another language. spec and what it points to must
  * outlive the model. NULL with err when a binding names a number the

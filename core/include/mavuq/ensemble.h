@@ -38,14 +38,16 @@ typedef struct {
 /* What an ensemble runs: the loop with its nominal parameters (set
  * loop.pure for a surrogate fit; loop.mission, the nominal mission, has
  * the parameters of part MQ_PART_MISSION), settings, the stochastic space
- * and its bindings, the recorded channels (NULL for all), and the seed of the
- * runs' own random streams: sample i runs with loop.stream =
- * mq_random_word(seed, first + i), first the number of the design's first
- * point in a design it continues (0 for a design of its own). The
- * controller of each sample is designed for the nominal plant (loop.
- * nominal_plant_params, or loop.plant_params: its controller does not know
- * the sampled plant), or with design_per_sample for the sample's own (a
- * calibration's candidate vehicle, whose controller was designed for it). */
+ * and its bindings, the outputs kept (channels: names of recorded channels
+ * and of metrics; NULL for every channel; every metric when it names
+ * none), and the seed of the runs' own random streams: sample i runs with
+ * loop.stream = mq_random_word(seed, first + i), first the number of the
+ * design's first point in a design it continues (0 for a design of its
+ * own). The controller of each sample is designed for the nominal plant
+ * (loop.nominal_plant_params, or loop.plant_params: its controller does
+ * not know the sampled plant), or with design_per_sample for the sample's
+ * own (a calibration's candidate vehicle, whose controller was designed
+ * for it). */
 typedef struct {
     mq_loop loop;
     uint64_t seed;
