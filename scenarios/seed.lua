@@ -76,15 +76,33 @@ function seed.gust(variant)
 end
 
 -- The seed's scenario at speed v [m/s] and tilt bound phi_max [deg], with
--- its random gust (variant "corrected" by default, or "seed").
-function seed.scenario(v, phi_max, variant)
+-- its random gust (variant "corrected" by default, or "seed"), flown by the
+-- MPC of DESIGN section 5 or, given a preset's name, by that preset's.
+function seed.scenario(v, phi_max, variant, preset)
   return uq.scenario {
     plant = uq.plant.quadrotor { preset = "ardrone2" },
-    controller = uq.controller.mpc { phi_max = phi_max },
+    controller = uq.controller.mpc { phi_max = phi_max, preset = preset },
     disturbance = seed.gust(variant),
     waypoints = seed.waypoints,
     speed = v,
   }
+end
+
+-- The orders of a total-degree PCE in d inputs that `runs` runs fit with at
+-- least two runs a term (s:pce's default: twice the number of terms): a
+-- regression closer to interpolation has terms the runs cannot pin down.
+function seed.orders_for(d, runs)
+  local orders, terms = {}, d + 1 -- terms = binomial(order + d, d)
+  while 2 * terms <= runs do
+    orders[#orders + 1] = #orders + 1
+    terms = terms * (#orders + 1 + d) // (#orders + 1)
+  end
+  return orders
+end
+
+-- Whether ours lies within 25 % of the seed's value theirs.
+function seed.within_25(ours, theirs)
+  return math.abs(ours / theirs - 1) <= 0.25
 end
 
 -- The PCE of result r's samples whose order (among `orders`) has the

@@ -134,7 +134,7 @@ local function print_table(title, y)
       local ours, theirs = y[(i - 1) * 5 + k], cell[2 + k]
       local ratio = ours / theirs
       parts[k] = string.format("%7.3f %7.3f %5.2f", ours, theirs, ratio)
-      if math.abs(ratio - 1) <= 0.25 then
+      if seed.within_25(ours, theirs) then
         within = within + 1
         if k <= 3 then rmse_within = rmse_within + 1 end
       end

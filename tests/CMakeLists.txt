@@ -303,6 +303,9 @@ foreach(sc paper_table2 paper_fig4 paper_cost sensitivity tutorial parametric ef
     COMMAND mavuq_shell ${PROJECT_SOURCE_DIR}/scenarios/${sc}.lua quick
             out=${CMAKE_CURRENT_BINARY_DIR}/scenario_out)
 endforeach()
+# Table 2 fits the five indexes it shows alone: a warning printed, about
+# an output it does not show or a candidate order it drops, fails it.
+set_tests_properties(scenario_paper_table2_quick PROPERTIES FAIL_REGULAR_EXPRESSION "warning:")
 
 # Time limits. The seconds each test took on a quiet 2-core machine under
 # ctest -j2 (release build, sanitizers); its TIMEOUT is six times its
@@ -317,7 +320,7 @@ set(_test_seconds
   lua_mpi                           7        48
   scenario_paper_fig4_quick         5        44
   lua_uq_scenario                   9        44
-  scenario_paper_table2_quick       4        31
+  scenario_paper_table2_quick       6        37
   lua_fuzz                          8        30
   lua_sparse                        5        29
   scenario_seed_calibrated_quick    4        26
