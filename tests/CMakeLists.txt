@@ -25,11 +25,11 @@ target_include_directories(test_plugin_abi50 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(test_plugin_abi50 PRIVATE mavuq_flags)
 # The example surrogate of plugins/examples, built here for the C test, and
 # against the frozen header of each earlier minor with surrogates (5.1 to
-# 5.5): a later minor must load them all.
+# 5.6): a later minor must load them all.
 add_library(test_plugin_quadratic MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
 target_include_directories(test_plugin_quadratic PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(test_plugin_quadratic PRIVATE mavuq_flags ${MATH_LIBRARY})
-foreach(minor 1 2 3 4 5)
+foreach(minor 1 2 3 4 5 6)
   add_library(test_plugin_quadratic5${minor} MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
   target_include_directories(test_plugin_quadratic5${minor} PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.${minor})
@@ -60,6 +60,7 @@ mavuq_c_test(test_surrogate)
 target_link_libraries(test_surrogate PRIVATE ${CMAKE_DL_LIBS})
 mavuq_c_test(test_parallel)
 mavuq_c_test(test_sparse)
+target_link_libraries(test_sparse PRIVATE PkgConfig::LAPACKE) # dgels, the reference least squares
 mavuq_c_test(test_writes)
 mavuq_c_test(test_quantiles)
 mavuq_c_test(test_families)
@@ -85,7 +86,8 @@ target_compile_definitions(test_surrogate PRIVATE
   QUADRATIC52_PLUGIN="$<TARGET_FILE:test_plugin_quadratic52>"
   QUADRATIC53_PLUGIN="$<TARGET_FILE:test_plugin_quadratic53>"
   QUADRATIC54_PLUGIN="$<TARGET_FILE:test_plugin_quadratic54>"
-  QUADRATIC55_PLUGIN="$<TARGET_FILE:test_plugin_quadratic55>")
+  QUADRATIC55_PLUGIN="$<TARGET_FILE:test_plugin_quadratic55>"
+  QUADRATIC56_PLUGIN="$<TARGET_FILE:test_plugin_quadratic56>")
 target_compile_definitions(test_failures PRIVATE
   FAULTY_PLUGIN="$<TARGET_FILE:test_plugin_faulty>")
 target_compile_definitions(test_loader PRIVATE
@@ -112,7 +114,7 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
     robustness aero turbulence parametric surrogates lua_errors sparse nul_bytes hostile_plugins
     quantiles sensitivity surrogate_functions probability covering bootstrap density distributions copula study_file shards checkpoint moments controllers calibrate
     calibrate_status
-    bad_input_corpus file_targets mission options)
+    bad_input_corpus file_targets mission options fit_errors auto_method)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
@@ -303,9 +305,11 @@ foreach(sc paper_table2 paper_fig4 paper_cost sensitivity tutorial parametric ef
     COMMAND mavuq_shell ${PROJECT_SOURCE_DIR}/scenarios/${sc}.lua quick
             out=${CMAKE_CURRENT_BINARY_DIR}/scenario_out)
 endforeach()
-# Table 2 fits the five indexes it shows alone: a warning printed, about
-# an output it does not show or a candidate order it drops, fails it.
-set_tests_properties(scenario_paper_table2_quick PROPERTIES FAIL_REGULAR_EXPRESSION "warning:")
+# The paper's scenarios query only what their tables show and read the fit
+# checks' cautions into their reports: a warning printed (a query of an
+# output its fit flagged, or a warning at a fit) fails them.
+set_tests_properties(scenario_paper_table2_quick scenario_paper_fig4_quick PROPERTIES
+  FAIL_REGULAR_EXPRESSION "warning:")
 
 # Time limits. The seconds each test took on a quiet 2-core machine under
 # ctest -j2 (release build, sanitizers); its TIMEOUT is six times its
@@ -343,6 +347,7 @@ set(_test_seconds
   lua_moments                       2        8
   lua_study_file                    2        7
   lua_plot                          2        6
+  lua_fit_errors                    4        6
   scenario_sensitivity_quick        1        5
   lua_copula                        3        5
   repl_pty                          4        4

@@ -9,9 +9,23 @@
  * are its terms of q-norm at most p.
  *
  * Degree adaptivity: each fit runs for p = min_order, min_order + 1, ...,
- * max_order and keeps the degree of the smallest corrected leave-one-out
- * error; it stops after DEGREE_PATIENCE degrees in a row without a smaller
- * one, or at an exact fit.
+ * max_order and keeps the degree of the smallest error; it stops after
+ * DEGREE_PATIENCE degrees in a row without a smaller one, or at an exact
+ * fit.
+ *
+ * The error of a degree: the corrected leave-one-out error of its
+ * selection while it keeps at most LOO_TRUSTED of the N samples' number in
+ * terms. Beyond, that error was measured on the samples that chose the
+ * terms and is optimistic (OMP on the borehole function, 8 inputs: K = 25
+ * terms of N = 100 reported 0.23 to 0.9 of the error on 10^4 new points,
+ * K = 50 of 200 0.27 to 0.74, K = N - 2 1e-4); the degree's error is then
+ * that of CV_FOLDS-fold cross-validation of the whole selection: sample i
+ * in fold i mod CV_FOLDS, each fold predicted by the selector run anew on
+ * the other samples (the path, its step and for ols its least squares
+ * refitted without them). Their residuals stand for the leave-one-out ones
+ * wherever these are used (the modes of a series below). A degree whose
+ * folds would hold fewer samples than its terms and one is not tried, but
+ * the first.
  *
  * Series (series = "modes"): the n x T matrix of a channel's samples over
  * its T times, centred by its mean over the samples mu(t) and scaled by
@@ -54,6 +68,12 @@
 
 /* Degrees in a row without a smaller error before the degree stops rising. */
 enum { DEGREE_PATIENCE = 2 };
+/* The folds of the cross-validation of a selection (fewer, one sample
+ * each, below as many samples). */
+enum { CV_FOLDS = 10 };
+/* The most terms, as a share of the samples, whose corrected
+ * leave-one-out error is taken as the error of a selection. */
+static const double LOO_TRUSTED = 0.2;
 
 const mq_param sparse_options[SP_OPTIONS] = {
     { "min_order", MQ_INTEGER, 1, 1, NULL, 0, 0, 30, 0, "", NULL,
@@ -73,54 +93,9 @@ const mq_param sparse_options[SP_OPTIONS] = {
       "each germ with a density mapped to a uniform one by its CDF F (uniform)" },
 };
 
-/* Outputs first .. first + count - 1 on one set of terms. */
-typedef struct {
-    int first, count;
-    int modes;     /* SVD modes fitted; 0 when the outputs were fitted themselves */
-    int degree;    /* the highest candidate degree of the fits kept */
-    int nterms;
-    int *col;      /* the terms' columns in the candidate basis, ascending */
-    int *alpha;    /* nterms x d degrees */
-    double *coef;  /* count x nterms, output after output */
-} group;
-
-typedef struct {
-    const mq_host *host;
-    mq_basis *basis;  /* the candidates */
-    mq_germ *germs;   /* 2 d: the inputs' germs, then the basis's */
-    int transform;    /* germs with a density mapped to uniform ones before the basis */
-    int d, nout, P, ngroups;
-    group *groups;
-    int *group_of;    /* nout */
-    double *loo;      /* nout */
-} sparse;
-
-/* What every target's fit shares: the data, and the design matrix with
- * its columns in the order of the q-norm of their terms, so that the
- * candidates of degree p are its columns 1 .. ncand[p]. */
-typedef struct {
-    const mq_host *host;
-    mq_selector how;
-    int n, P, min_order, max_order;
-    mq_sparse *design;
-    int *term;        /* P: the term of the basis in each column */
-    int *ncand;       /* max_order + 1 */
-    char *err;
-    size_t errlen;
-} fitter;
-
-/* One target's fit: its terms, coefficients, residuals, error, degree. */
-typedef struct {
-    int nterms, degree;
-    int *terms;
-    double *coef;
-    double *res;
-    double loo;
-} target;
-
 /* ---- the fitted surrogate ------------------------------------------------ */
 
-static void sparse_destroy(void *self)
+void sparse_destroy(void *self)
 {
     sparse *s = self;
     for (int g = 0; g < s->ngroups; g++) {
@@ -172,7 +147,7 @@ static mq_germ basis_germ(const mq_host *host, int transform, mq_germ g)
 
 /* The germs of s (d set, transform read) for inputs of the given germs:
  * theirs, then the basis's. 0, or -1 when out of memory. */
-static int set_germs(sparse *s, const mq_germ *germs)
+int set_germs(sparse *s, const mq_germ *germs)
 {
     s->germs = malloc(sizeof(mq_germ) * (size_t)(2 * s->d));
     if (!s->germs)
@@ -200,13 +175,13 @@ static int saved_transform(const sparse *s)
 }
 
 /* Every candidate at germ point xi into psi; u holds d values of room. */
-static void candidates_at(const sparse *s, const double *xi, double *u, double *psi)
+void candidates_at(const sparse *s, const double *xi, double *u, double *psi)
 {
     basis_point(s, xi, u);
     s->host->basis_eval(s->basis, u, psi);
 }
 
-static void sparse_eval(void *self, int n, const double *xi, int k0, int nk, double *out)
+void sparse_eval(void *self, int n, const double *xi, int k0, int nk, double *out)
 {
     const sparse *s = self;
     double *psi = malloc(sizeof(double) * (size_t)(s->P + s->d));
@@ -234,19 +209,19 @@ static const group *output(const sparse *s, int k, const double **c)
     return g;
 }
 
-static double sparse_validation(void *self, int k)
+double sparse_validation(void *self, int k)
 {
     const sparse *s = self;
     return s->loo[k];
 }
 
-static int sparse_modes(void *self, int k)
+int sparse_modes(void *self, int k)
 {
     const double *c;
     return output(self, k, &c)->modes;
 }
 
-static int sparse_expansion(void *self, int k, const int **degrees, const double **coefficients)
+int sparse_expansion(void *self, int k, const int **degrees, const double **coefficients)
 {
     const group *g = output(self, k, coefficients);
     *degrees = g->alpha;
@@ -255,14 +230,14 @@ static int sparse_expansion(void *self, int k, const int **degrees, const double
 
 /* ---- fitting one target -------------------------------------------------- */
 
-static void target_free(target *t)
+void target_free(target *t)
 {
     free(t->terms);
     free(t->coef);
     free(t->res);
 }
 
-static int target_init(target *t, int n, int P)
+int target_init(target *t, int n, int P)
 {
     memset(t, 0, sizeof *t);
     t->terms = malloc(sizeof(int) * (size_t)P);
@@ -275,13 +250,80 @@ static int target_init(target *t, int n, int P)
     return 0;
 }
 
+/* The number of folds of the cross-validation of n samples. */
+static int folds_of(int n)
+{
+    return n < CV_FOLDS ? n : CV_FOLDS;
+}
+
+/* The residuals of the cross-validation of the selection among the first
+ * ncand candidates for z (n values) into res, and their mean square over
+ * the variance of z into *error (see the top of the file); 0, or -1 with
+ * f->err. */
+static int cross_validate(const fitter *f, int ncand, const double *z, double *res,
+                          double *error)
+{
+    const mq_host *host = f->host;
+    int n = f->n, folds = folds_of(n), cols = ncand + 1, rc = 0;
+    double *A = malloc(sizeof(double) * (size_t)n * (size_t)cols);
+    double *y = malloc(sizeof(double) * (size_t)n), *coef = malloc(sizeof(double) * (size_t)cols);
+    int *terms = malloc(sizeof(int) * (size_t)cols);
+    if (!A || !y || !coef || !terms)
+        rc = host->error(f->err, f->errlen, "out of memory for the cross-validation of %d "
+                         "terms", cols);
+    for (int k = 0; k < folds && rc == 0; k++) {
+        int m = 0;
+        for (int i = 0; i < n; i++)
+            m += i % folds != k;
+        for (int i = 0, r = 0; i < n; i++)
+            if (i % folds != k) {
+                for (int j = 0; j < cols; j++)
+                    A[(size_t)j * (size_t)m + (size_t)r] = f->A[(size_t)j * (size_t)n + (size_t)i];
+                y[r++] = z[i];
+            }
+        mq_sparse *design = host->sparse_new(m, cols, A, f->err, f->errlen);
+        double loo;
+        int nt = design ? host->sparse_select(design, f->how, ncand, NULL, y, terms, coef, NULL,
+                                              &loo, f->err, f->errlen)
+                        : -1;
+        if (design)
+            host->sparse_free(design);
+        if (nt < 0) {
+            rc = -1;
+            break;
+        }
+        for (int i = k; i < n; i += folds) {
+            double v = 0;
+            for (int u = 0; u < nt; u++)
+                v += coef[u] * f->A[(size_t)terms[u] * (size_t)n + (size_t)i];
+            res[i] = z[i] - v;
+        }
+    }
+    if (rc == 0) {
+        double mean = 0, var = 0, sq = 0;
+        for (int i = 0; i < n; i++)
+            mean += z[i] / n;
+        for (int i = 0; i < n; i++) {
+            var += (z[i] - mean) * (z[i] - mean);
+            sq += res[i] * res[i];
+        }
+        *error = var > 0 ? sq / var : 0;
+    }
+    free(A);
+    free(y);
+    free(coef);
+    free(terms);
+    return rc;
+}
+
 /* Fit z (n values) with the degree adaptive; 0, or -1 with f->err. */
 static int fit_target(const fitter *f, const double *z, target *out)
 {
     target trial;
     if (target_init(&trial, f->n, f->P) != 0)
         return f->host->error(f->err, f->errlen, "out of memory for a fit of %d terms", f->P);
-    int found = 0, worse = 0, rc = 0;
+    int found = 0, worse = 0, rc = 0, smallest_fold = f->n - (f->n + folds_of(f->n) - 1) /
+                                                             folds_of(f->n);
     for (int p = f->min_order; p <= f->max_order; p++) {
         if (p > f->min_order && f->ncand[p] == f->ncand[p - 1])
             continue; /* no new candidate */
@@ -292,10 +334,18 @@ static int fit_target(const fitter *f, const double *z, target *out)
                                     f->ncand[p] + 1, p, f->n);
             break;
         }
+        if (found && f->how == MQ_SELECT_ALL && f->ncand[p] + 1 > smallest_fold)
+            break; /* its folds could not be fitted */
         double loo;
         int nt = f->host->sparse_select(f->design, f->how, f->ncand[p], NULL, z, trial.terms,
                                         trial.coef, trial.res, &loo, f->err, f->errlen);
         if (nt < 0) {
+            rc = -1;
+            break;
+        }
+        if (nt > LOO_TRUSTED * f->n && loo > 0 &&
+            (f->how != MQ_SELECT_ALL || f->ncand[p] + 1 <= smallest_fold) &&
+            cross_validate(f, f->ncand[p], z, trial.res, &loo) != 0) {
             rc = -1;
             break;
         }
@@ -326,7 +376,7 @@ static int fit_target(const fitter *f, const double *z, target *out)
  * candidate columns, the constant always among them), with room for
  * count x nterms coefficients, zeroed; pos (P ints) maps a column to its
  * place. 0, or -1 when out of memory. */
-static int group_terms(const sparse *s, group *g, const target *t, int m, int count, int *pos)
+int group_terms(const sparse *s, group *g, const target *t, int m, int count, int *pos)
 {
     for (int j = 0; j < s->P; j++)
         pos[j] = -1;
@@ -357,7 +407,7 @@ static int group_terms(const sparse *s, group *g, const target *t, int m, int co
 }
 
 /* True when the n values y are all the same. */
-static int is_constant(int n, const double *y)
+int is_constant(int n, const double *y)
 {
     for (int i = 1; i < n; i++)
         if (y[i] != y[0])
@@ -404,99 +454,136 @@ static int modes_kept(int r, const double *sv, double eps)
     return m;
 }
 
-/* Series block Y (n x T, column-major) of outputs first.. fitted by its
- * SVD modes into group g. */
-static int fit_modes(const fitter *f, sparse *s, const double *Y, int first, int T, double eps,
-                     group *g, int *pos)
+void modes_free(modes *md)
+{
+    free(md->mu);
+    free(md->sd);
+    free(md->Yc);
+    free(md->sv);
+    free(md->U);
+    free(md->Vt);
+    memset(md, 0, sizeof *md);
+}
+
+int modes_of(const fitter *f, const double *Y, int T, double eps, modes *md)
 {
     const mq_host *host = f->host;
-    int n = f->n, r = n < T ? n : T, rc = -1, m = 0;
-    double *mu = malloc(sizeof(double) * (size_t)T), *sd = malloc(sizeof(double) * (size_t)T);
-    double *Yc = malloc(sizeof(double) * (size_t)n * (size_t)T);
+    int n = f->n, r = n < T ? n : T;
+    memset(md, 0, sizeof *md);
+    md->T = T;
+    md->r = r;
+    md->mu = malloc(sizeof(double) * (size_t)T);
+    md->sd = malloc(sizeof(double) * (size_t)T);
+    md->Yc = malloc(sizeof(double) * (size_t)n * (size_t)T);
     double *work = malloc(sizeof(double) * (size_t)n * (size_t)T);
-    double *sv = malloc(sizeof(double) * (size_t)r);
-    double *U = malloc(sizeof(double) * (size_t)n * (size_t)r);
-    double *Vt = malloc(sizeof(double) * (size_t)r * (size_t)T);
-    double *z = malloc(sizeof(double) * (size_t)n);
-    target *t = calloc((size_t)r, sizeof(target));
-    if (!mu || !sd || !Yc || !work || !sv || !U || !Vt || !z || !t) {
-        host->error(f->err, f->errlen, "out of memory for the modes of %d x %d outputs", n, T);
-        goto done;
+    md->sv = malloc(sizeof(double) * (size_t)r);
+    md->U = malloc(sizeof(double) * (size_t)n * (size_t)r);
+    md->Vt = malloc(sizeof(double) * (size_t)r * (size_t)T);
+    if (!md->mu || !md->sd || !md->Yc || !work || !md->sv || !md->U || !md->Vt) {
+        free(work);
+        modes_free(md);
+        return host->error(f->err, f->errlen, "out of memory for the modes of %d x %d outputs",
+                           n, T);
     }
     for (int k = 0; k < T; k++) {
         const double *y = Y + (size_t)k * (size_t)n;
-        double mean = 0;
+        double *yc = md->Yc + (size_t)k * (size_t)n, mean = 0, sq = 0;
         for (int i = 0; i < n; i++)
             mean += y[i];
-        mu[k] = mean / n;
-        double sq = 0;
+        md->mu[k] = mean / n;
         for (int i = 0; i < n; i++) {
-            Yc[(size_t)k * n + i] = y[i] - mu[k];
-            sq += Yc[(size_t)k * n + i] * Yc[(size_t)k * n + i];
+            yc[i] = y[i] - md->mu[k];
+            sq += yc[i] * yc[i];
         }
-        sd[k] = is_constant(n, y) ? 0 : sqrt(sq / n);
+        md->sd[k] = is_constant(n, y) ? 0 : sqrt(sq / n);
         for (int i = 0; i < n; i++)
-            Yc[(size_t)k * n + i] = sd[k] > 0 ? Yc[(size_t)k * n + i] / sd[k] : 0;
+            yc[i] = md->sd[k] > 0 ? yc[i] / md->sd[k] : 0;
     }
-    memcpy(work, Yc, sizeof(double) * (size_t)n * (size_t)T);
-    if (host->svd(n, T, work, sv, U, Vt, f->err, f->errlen) != 0)
-        goto done;
-    m = modes_kept(r, sv, eps);
-    for (int i = 0; i < m; i++) {
-        for (int l = 0; l < n; l++)
-            z[l] = sv[i] * U[(size_t)i * n + l];
-        if (target_init(&t[i], n, f->P) != 0) {
-            host->error(f->err, f->errlen, "out of memory for mode %d", i + 1);
-            goto done;
-        }
-        if (fit_target(f, z, &t[i]) != 0)
-            goto done;
+    memcpy(work, md->Yc, sizeof(double) * (size_t)n * (size_t)T);
+    int rc = host->svd(n, T, work, md->sv, md->U, md->Vt, f->err, f->errlen);
+    free(work);
+    if (rc != 0) {
+        modes_free(md);
+        return -1;
     }
+    md->m = modes_kept(r, md->sv, eps);
+    return 0;
+}
+
+void mode_values(const modes *md, int n, int i, double *z)
+{
+    for (int l = 0; l < n; l++)
+        z[l] = md->sv[i] * md->U[(size_t)i * (size_t)n + (size_t)l];
+}
+
+int modes_group(const fitter *f, sparse *s, const double *Y, int first, const modes *md,
+                const target *t, group *g, int *pos)
+{
+    int n = f->n, T = md->T, r = md->r, m = md->m;
     g->first = first;
     g->modes = m;
-    if (group_terms(s, g, t, m, T, pos) != 0) {
-        host->error(f->err, f->errlen, "out of memory for %d outputs", T);
-        goto done;
-    }
+    if (group_terms(s, g, t, m, T, pos) != 0)
+        return f->host->error(f->err, f->errlen, "out of memory for %d outputs", T);
     for (int k = 0; k < T; k++) {
         double *c = g->coef + (size_t)k * (size_t)g->nterms;
-        const double *y = Y + (size_t)k * (size_t)n;
+        const double *y = Y + (size_t)k * (size_t)n, *yc = md->Yc + (size_t)k * (size_t)n;
         s->group_of[first + k] = (int)(g - s->groups);
         if (is_constant(n, y)) { /* exactly that constant, without rounding */
             c[0] = y[0];
             s->loo[first + k] = 0;
             continue;
         }
-        c[0] = mu[k];
+        c[0] = md->mu[k];
         for (int i = 0; i < m; i++) {
-            double phi = sd[k] * Vt[(size_t)k * r + i];
+            double phi = md->sd[k] * md->Vt[(size_t)k * r + i];
             for (int u = 0; u < t[i].nterms; u++)
                 c[pos[t[i].terms[u]]] += phi * t[i].coef[u];
         }
         /* residual of sample l: Yc - sum_i V_ki (S_i U_li - r_li) */
         double sq = 0, var = 0;
         for (int l = 0; l < n; l++) {
-            double e = Yc[(size_t)k * n + l];
+            double e = yc[l];
             for (int i = 0; i < m; i++)
-                e -= Vt[(size_t)k * r + i] * (sv[i] * U[(size_t)i * n + l] - t[i].res[l]);
+                e -= md->Vt[(size_t)k * r + i] * (md->sv[i] * md->U[(size_t)i * n + l] - t[i].res[l]);
             sq += e * e;
-            var += Yc[(size_t)k * n + l] * Yc[(size_t)k * n + l];
+            var += yc[l] * yc[l];
         }
         s->loo[first + k] = sq / var;
     }
-    rc = 0;
+    return 0;
+}
+
+/* Series block Y (n x T, column-major) of outputs first.. fitted by its
+ * SVD modes into group g. */
+static int fit_modes(const fitter *f, sparse *s, const double *Y, int first, int T, double eps,
+                     group *g, int *pos)
+{
+    modes md;
+    if (modes_of(f, Y, T, eps, &md) != 0)
+        return -1;
+    int n = f->n, rc = -1;
+    double *z = malloc(sizeof(double) * (size_t)n);
+    target *t = calloc((size_t)(md.m > 0 ? md.m : 1), sizeof(target));
+    if (!z || !t) {
+        f->host->error(f->err, f->errlen, "out of memory for the modes of %d x %d outputs", n, T);
+        goto done;
+    }
+    for (int i = 0; i < md.m; i++) {
+        mode_values(&md, n, i, z);
+        if (target_init(&t[i], n, f->P) != 0) {
+            f->host->error(f->err, f->errlen, "out of memory for mode %d", i + 1);
+            goto done;
+        }
+        if (fit_target(f, z, &t[i]) != 0)
+            goto done;
+    }
+    rc = modes_group(f, s, Y, first, &md, t, g, pos);
 done:
-    for (int i = 0; t && i < r; i++)
+    for (int i = 0; t && i < md.m; i++)
         target_free(&t[i]);
     free(t);
-    free(mu);
-    free(sd);
-    free(Yc);
-    free(work);
-    free(sv);
-    free(U);
-    free(Vt);
     free(z);
+    modes_free(&md);
     return rc;
 }
 
@@ -555,7 +642,7 @@ static void term_orders(const mq_host *host, const mq_basis *b, int P, int d, do
 
 /* The columns of f in order of their terms' q-norm degree (basis order
  * within a degree), and how many candidates each degree has. */
-static int order_columns(fitter *f, const mq_basis *b, int d, double q)
+int order_columns(fitter *f, const mq_basis *b, int d, double q)
 {
     int *order = malloc(sizeof(int) * (size_t)f->P);
     f->term = malloc(sizeof(int) * (size_t)f->P);
@@ -576,12 +663,17 @@ static int order_columns(fitter *f, const mq_basis *b, int d, double q)
     return 0;
 }
 
-static void fitter_free(fitter *f)
+void fitter_free(fitter *f)
 {
     free(f->term);
     free(f->ncand);
+    free(f->A);
     if (f->design)
         f->host->sparse_free(f->design);
+    f->term = NULL;
+    f->ncand = NULL;
+    f->A = NULL;
+    f->design = NULL;
 }
 
 /* The options' orders, checked: min_order <= max_order. */
@@ -596,15 +688,15 @@ static int read_orders(const mq_host *host, const mq_value *options, int *lo, in
     return 0;
 }
 
-/* The candidates of degree at most `order` (the option `field`) for the
- * options: the host's basis, whose errors name the option as the user
- * gave it rather than the engine's "order". */
+/* The candidates of degree at most `order` (the option `field`), q-norm q
+ * and at most `interaction` inputs in a term: the host's basis, whose
+ * errors name the option as the user gave it rather than the engine's
+ * "order". */
 static mq_basis *candidates(const mq_host *host, const mq_germ *germs, int d, int order,
-                            const char *field, const mq_value *options, char *err,
+                            const char *field, double q, int interaction, char *err,
                             size_t errlen)
 {
-    mq_basis *b = host->basis_new_limited(germs, d, order, options[SP_Q].v[0],
-                                          (int)options[SP_INTERACTION].v[0], err, errlen);
+    mq_basis *b = host->basis_new_limited(germs, d, order, q, interaction, err, errlen);
     if (!b && strncmp(err, "order: ", 7) == 0) {
         char why[MQ_ERRMSG_SIZE];
         snprintf(why, sizeof why, "%s", err + 7);
@@ -629,7 +721,8 @@ static int sparse_plan(const mq_component *component, const mq_value *options,
     if (read_orders(host, options, &lo, &hi, err, errlen) != 0)
         return -1;
     mq_basis *b = candidates(host, data->germs, data->d, how == MQ_SELECT_ALL ? lo : hi,
-                             how == MQ_SELECT_ALL ? "min_order" : "max_order", options, err,
+                             how == MQ_SELECT_ALL ? "min_order" : "max_order",
+                             options[SP_Q].v[0], (int)options[SP_INTERACTION].v[0], err,
                              errlen);
     if (!b)
         return -1;
@@ -649,11 +742,68 @@ static int sparse_plan(const mq_component *component, const mq_value *options,
 
 /* The number of groups of a fit: one per scalar, and per series one (modes)
  * or one per time. */
-static int count_groups(const mq_fit_data *data, int by_modes)
+int count_groups(const mq_fit_data *data, int by_modes)
 {
     int series = MQ_HAS(mq_fit_data, data, ntimes) ? data->nseries : 0;
     int T = series > 0 ? data->ntimes : 0;
     return by_modes ? data->nout - series * T + series : data->nout;
+}
+
+sparse *sparse_prepare(const mq_fit_data *data, const fitter *how, int transform, double q,
+                       int interaction, int by_modes, fitter *f)
+{
+    const mq_host *host = data->host;
+    int n = data->n, d = data->d;
+    *f = *how;
+    f->n = n;
+    sparse *s = calloc(1, sizeof *s);
+    if (!s) {
+        host->error(f->err, f->errlen, "out of memory");
+        return NULL;
+    }
+    s->host = host;
+    s->d = d;
+    s->nout = data->nout;
+    s->transform = transform;
+    double *psi = NULL;
+    if (set_germs(s, data->germs) != 0) {
+        host->error(f->err, f->errlen, "out of memory");
+        goto fail;
+    }
+    s->basis = candidates(host, s->germs + d, d, f->max_order, "max_order", q, interaction,
+                          f->err, f->errlen);
+    if (!s->basis)
+        goto fail;
+    s->P = f->P = host->basis_size(s->basis);
+    s->ngroups = count_groups(data, by_modes);
+    s->groups = calloc((size_t)s->ngroups, sizeof(group));
+    s->group_of = malloc(sizeof(int) * (size_t)data->nout);
+    s->loo = malloc(sizeof(double) * (size_t)data->nout);
+    f->A = malloc(sizeof(double) * (size_t)n * (size_t)s->P);
+    psi = malloc(sizeof(double) * (size_t)(s->P + d));
+    if (!s->groups || !s->group_of || !s->loo || !f->A || !psi ||
+        order_columns(f, s->basis, d, q) != 0) {
+        host->error(f->err, f->errlen, "out of memory for %d outputs of %d candidate terms",
+                    data->nout, s->P);
+        goto fail;
+    }
+    for (int k = 0; k < data->nout; k++)
+        s->group_of[k] = -1;
+    for (int i = 0; i < n; i++) {
+        candidates_at(s, data->xi + (size_t)i * (size_t)d, psi + s->P, psi);
+        for (int j = 0; j < s->P; j++)
+            f->A[(size_t)j * (size_t)n + (size_t)i] = psi[f->term[j]];
+    }
+    free(psi);
+    psi = NULL;
+    if (!(f->design = host->sparse_new(n, s->P, f->A, f->err, f->errlen)))
+        goto fail;
+    return s;
+fail:
+    free(psi);
+    fitter_free(f);
+    sparse_destroy(s);
+    return NULL;
 }
 
 static void *sparse_fit(const mq_component *component, const mq_value *options,
@@ -661,71 +811,31 @@ static void *sparse_fit(const mq_component *component, const mq_value *options,
                         size_t errlen)
 {
     (void)report;
-    mq_selector how = selector_of(component);
     const mq_host *host = data->host;
-    int n = data->n, d = data->d;
     int series = MQ_HAS(mq_fit_data, data, ntimes) ? data->nseries : 0;
     int T = series > 0 ? data->ntimes : 0;
     int by_modes = options[SP_SERIES].v[0] == 0 && series > 0;
-    fitter f = { .host = host, .how = how, .n = n, .err = err, .errlen = errlen };
-    if (read_orders(host, options, &f.min_order, &f.max_order, err, errlen) != 0)
+    fitter how = { .host = host, .how = selector_of(component), .err = err, .errlen = errlen };
+    if (read_orders(host, options, &how.min_order, &how.max_order, err, errlen) != 0)
         return NULL;
-    if (n < 3) {
-        host->error(err, errlen, "samples: expected at least 3 for a sparse fit, got %d", n);
-        return NULL;
-    }
-    sparse *s = calloc(1, sizeof *s);
-    if (!s) {
-        host->error(err, errlen, "out of memory");
+    if (data->n < 3) {
+        host->error(err, errlen, "samples: expected at least 3 for a sparse fit, got %d",
+                    data->n);
         return NULL;
     }
-    s->host = host;
-    s->d = d;
-    s->nout = data->nout;
-    s->transform = options[SP_TRANSFORM].v[0] == 1;
-    double *A = NULL;
-    if (set_germs(s, data->germs) != 0) {
-        host->error(err, errlen, "out of memory");
-        goto fail;
-    }
-    s->basis = candidates(host, s->germs + d, d, f.max_order, "max_order", options, err,
-                          errlen);
-    if (!s->basis)
-        goto fail;
-    s->P = f.P = host->basis_size(s->basis);
-    s->ngroups = count_groups(data, by_modes);
-    s->groups = calloc((size_t)s->ngroups, sizeof(group));
-    s->group_of = malloc(sizeof(int) * (size_t)data->nout);
-    s->loo = malloc(sizeof(double) * (size_t)data->nout);
-    A = malloc(sizeof(double) * (size_t)n * (size_t)s->P);
-    double *psi = malloc(sizeof(double) * (size_t)(s->P + d));
-    if (!s->groups || !s->group_of || !s->loo || !A || !psi ||
-        order_columns(&f, s->basis, d, options[SP_Q].v[0]) != 0) {
-        free(psi);
-        host->error(err, errlen, "out of memory for %d outputs of %d candidate terms",
-                    data->nout, s->P);
-        goto fail;
-    }
-    for (int i = 0; i < n; i++) {
-        candidates_at(s, data->xi + (size_t)i * (size_t)d, psi + s->P, psi);
-        for (int j = 0; j < s->P; j++)
-            A[(size_t)j * (size_t)n + (size_t)i] = psi[f.term[j]];
-    }
-    free(psi);
-    if (!(f.design = host->sparse_new(n, s->P, A, err, errlen)))
-        goto fail;
-    free(A);
-    A = NULL;
+    fitter f;
+    sparse *s = sparse_prepare(data, &how, options[SP_TRANSFORM].v[0] == 1, options[SP_Q].v[0],
+                               (int)options[SP_INTERACTION].v[0], by_modes, &f);
+    if (!s)
+        return NULL;
     work w = { &f, s, data, by_modes ? series : 0, T, options[SP_COMPRESSION].v[0] };
-    if (host->parallel_for(s->ngroups, do_task, &w, err, errlen) != 0)
-        goto fail;
+    int rc = host->parallel_for(s->ngroups, do_task, &w, err, errlen);
     fitter_free(&f);
+    if (rc != 0) {
+        sparse_destroy(s);
+        return NULL;
+    }
     return s;
-fail:
-    fitter_free(&f);
-    free(A);
-    sparse_destroy(s);
-    return NULL;
 }
 
 /* ---- saved bytes ------------------------------------------------------------- */
@@ -886,7 +996,7 @@ static void *sparse_load(const mq_component *component, const mq_value *options,
     }
     s->ngroups = ngroups;
     s->basis = candidates(host, s->germs + d, d, (int)options[SP_MAX_ORDER].v[0], "max_order",
-                          options, err, errlen);
+                          options[SP_Q].v[0], (int)options[SP_INTERACTION].v[0], err, errlen);
     if (!s->basis)
         goto fail;
     s->P = host->basis_size(s->basis);

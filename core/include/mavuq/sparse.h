@@ -43,12 +43,22 @@ MQ_API void mq_sparse_free(mq_sparse *s);
  * step of the smallest corrected leave-one-out error kept (for
  * MQ_SELECT_ALL the last, which needs n > ncand). The path stops after
  * max(10, limit / 10) steps without a smaller error, at an exact fit, or
- * at limit = min(ncand + 1, n - 1) terms. Columns that depend on the
+ * at limit = min(ncand + 1, n / 2) terms (n - 1 below n = 4; beyond n / 2
+ * the corrected error of a selection no longer ranks its steps). Columns that depend on the
  * model's are passed over. A step costs O(n c) for c the largest candidate
  * column: order the columns so that candidate sets are prefixes. */
 MQ_API mq_errcode mq_sparse_select(const mq_sparse *s, mq_selector how, int ncand,
                                    const int *cand, const double *y, mq_selection *out,
                                    mq_error *err);
+/* mq_sparse_select asked more by req (NULL: nothing; mq_path_request in
+ * <mavuq/plugin.h>): with req->keep = K the path runs to K terms and keeps
+ * that step; with req->nheld > 0 the held-out rows are predicted at every
+ * step (O(nheld k) for the step of k terms), which is cross-validation
+ * along the whole path for the price of one path per fold. */
+MQ_API mq_errcode mq_sparse_select_path(const mq_sparse *s, mq_selector how, int ncand,
+                                        const int *cand, const double *y,
+                                        const mq_path_request *req, mq_selection *out,
+                                        mq_error *err);
 
 #ifdef __cplusplus
 }
