@@ -8,7 +8,7 @@
 -- under both tunings beside the seed's value and the ratios ours / seed,
 -- counts the means within 25 % of the seed's, and writes the table as CSV.
 -- The fits keep the five indexes alone (outputs): a fit's caution is
--- about one of them.
+-- about one of them, and is printed under its cell.
 --
 --   mavuq scenarios/paper_table2.lua [quick] [variant=seed] [out=DIR]
 --
@@ -65,7 +65,7 @@ for _, cell in ipairs(cells) do
     local s = seed.scenario(v, phi, variant, t.preset)
     local runs = s:pce { order = 1, samples = samples, seed = 1, outputs = seed.metrics }
     local p, order, loo = seed.best_order(runs, orders, seed.metrics)
-    fits[i] = { scenario = s, pce = p, order = order, loo = loo }
+    fits[i] = { scenario = s, pce = p, order = order, loo = loo, caution = p.warning }
     table.move({ order, loo }, 1, 2, #row + 1, row)
   end
   print(string.format("v = %g m/s, phi_max = %d deg (order, LOO: DESIGN 5 %d, %.4f; seed_table2 "
@@ -84,6 +84,9 @@ for _, cell in ipairs(cells) do
     print(string.format("  %-16s %-22s %-22s %9.4f %10.2f %12.2f", seed.metric_labels[k], text[1],
                         text[2], theirs, ratio[1], ratio[2]))
     if k <= 3 and math.abs(ratio[2] - 1) < math.abs(ratio[1] - 1) then nearer = nearer + 1 end
+  end
+  for i, f in ipairs(fits) do
+    if f.caution then print(string.format("  %s fit check: %s", tunings[i].label, f.caution)) end
   end
   for k = 1, #row do row[k] = string.format("%.6g", row[k]) end
   csv:write(table.concat(row, ","), "\n")
