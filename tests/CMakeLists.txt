@@ -324,7 +324,7 @@ set(_test_seconds
   lua_mpi                           7        48
   scenario_paper_fig4_quick         5        44
   lua_uq_scenario                   9        44
-  scenario_paper_table2_quick       4        31
+  scenario_paper_table2_quick       6        37
   lua_fuzz                          8        30
   lua_sparse                        5        29
   scenario_seed_calibrated_quick    4        26
