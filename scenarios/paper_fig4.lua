@@ -2,9 +2,9 @@
 -- (mean +- 1 sigma and +- 3 sigma over time) at phi_max = 30 deg for
 -- v in {0.5, 1, 2} m/s, from a PCE of 300 Latin-hypercube runs (order 3)
 -- and from 1000 Monte Carlo runs, drawn together (SVG and PNG) with their
--- CSV, and beside it the tunnel of a sparse PCE of the same runs (omp,
--- degree up to 10, q = 0.6, normal germs mapped to uniform ones; see
--- mavuq(7), SURROGATE METHODS). Prints the largest PCE-vs-MC difference of
+-- CSV, and beside it the tunnel of a sparse PCE of the same runs by the
+-- default method auto, which chooses its polynomials, q-norm, selector,
+-- degree and terms by cross-validation (mavuq(7), SURROGATE METHODS). Prints the largest PCE-vs-MC difference of
 -- the mean and of the std in units of Monte Carlo's standard error, over
 -- the whole mission and where the PCE's leave-one-out error is below 0.02,
 -- and for both PCEs the share of the output times at which their mean and
@@ -57,7 +57,7 @@ for _, v in ipairs(speeds) do
   seed.check(dm_ok <= 4 and ds_ok <= 4, string.format("PCE and MC differ by %.2f / %.2f SE where "
                                                       .. "LOO < 0.02", dm_ok, ds_ok))
   early[#early + 1] = sum / n
-  local sparse = p:refit(seed.sparse_options)
+  local sparse = p:refit {} -- the default method, auto
   cautions[2] = { "sparse PCE", sparse.warning }
   local name = string.format("%s/paper_fig4_v%g", dir, v)
   for _, ext in ipairs { ".svg", ".png" } do
@@ -66,14 +66,14 @@ for _, v in ipairs(speeds) do
                      title = string.format("r_x tunnel, v = %g m/s, phi_max = 30 deg", v) }
     uq.plot.tunnel { result = sparse, output = "rx", sigmas = { 1, 3 }, compare = mc,
                      file = name .. "_sparse" .. ext, csv = name .. "_sparse.csv",
-                     title = string.format("r_x tunnel, sparse PCE, v = %g m/s, phi_max = 30 deg",
+                     title = string.format("r_x tunnel, sparse PCE (auto), v = %g m/s, phi_max = 30 deg",
                                            v) }
   end
   print(string.format("  v = %-3g  max |mean diff| %6.2f SE, max |std diff| %6.2f SE; where LOO "
                       .. "< 0.02 (%d of %d times): %5.2f SE and %5.2f SE; largest std %.4f m",
                       v, dm, ds, held, #pm - 1, dm_ok, ds_ok, top))
   print(string.format("    within 3 SE of MC at both mean and std: PCE order %d %5.1f%% of the times, "
-                      .. "sparse PCE (omp) %5.1f%%", order, 100 * seed.share_within(p, mc, "rx"),
+                      .. "sparse PCE (auto) %5.1f%%", order, 100 * seed.share_within(p, mc, "rx"),
                       100 * seed.share_within(sparse, mc, "rx")))
   for _, c in ipairs(cautions) do
     if c[2] then print(string.format("    %s fit check: %s", c[1], c[2])) end

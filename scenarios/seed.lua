@@ -103,11 +103,11 @@ function seed.best_order(r, orders, names)
   return best, best_order, best_loo
 end
 
--- The sparse PCE that holds over the seed's whole mission (bench/
--- sparse_accuracy.lua measures it): orthogonal matching pursuit over the
--- candidates of degree up to 10 with the hyperbolic truncation q = 0.6, the
--- normal germs mapped to uniform ones, so that the expansion is bounded
--- where no run is.
+-- A tuned sparse PCE that holds over the seed's whole mission, which
+-- bench/sparse_accuracy.lua measures beside the default method auto:
+-- orthogonal matching pursuit over the candidates of degree up to 10 with
+-- the hyperbolic truncation q = 0.6, the normal germs mapped to uniform
+-- ones, so that the expansion is bounded where no run is.
 seed.sparse_options = { method = "omp", max_order = 10, q = 0.6, transform = "uniform" }
 
 -- The share of the output times t > 0 of series name at which result r's
