@@ -64,7 +64,10 @@ target_compile_features(mavuq_flags INTERFACE c_std_11)
 target_compile_definitions(mavuq_flags INTERFACE _POSIX_C_SOURCE=200809L)
 target_compile_options(mavuq_flags INTERFACE -Wall -Wextra $<$<BOOL:${MAVUQ_WERROR}>:-Werror>)
 if(MAVUQ_SANITIZE)
-  set(_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # -O1 (after the build type's own -O): the sanitizers' checks stay, and the
+  # suite runs two to three times faster than at -O0, as AddressSanitizer's
+  # documentation recommends for usable speed.
+  set(_san -O1 -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_compile_options(mavuq_flags INTERFACE ${_san})
   target_link_options(mavuq_flags INTERFACE ${_san})
 endif()

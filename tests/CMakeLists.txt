@@ -317,7 +317,9 @@ set_tests_properties(scenario_paper_table2_quick scenario_paper_fig4_quick PROPE
 # to 3.4 times slower, and a test grown slower than that fails here rather
 # than under ctest's default of 1500 s. ctest -j2 also starts the longest
 # first (COST), so that none runs alone at the end. Every other test takes
-# under 4 s in either build.
+# under 4 s in either build. The sanitizers' seconds were measured at -O0;
+# at -O1 (CMakeLists.txt) the suite takes about half as long, so they are
+# upper bounds.
 set(_test_seconds
   # test                            release  sanitizers
   test_dist_tails                   9        68

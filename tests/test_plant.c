@@ -237,7 +237,7 @@ static void test_rotor_step(void)
         double exact = kw * wbar * (1 - exp(-t / tau));
         double rk4 = kw * wbar * (1 - pow(R, n));
         for (int i = 1; i <= 4; i++) {
-            char name[16];
+            char name[24]; /* room for any int, as the compiler counts it */
             snprintf(name, sizeof name, "omega%d", i);
             CHECK_NEAR(channel(run, k, name), rk4, 1e-9 * kw * wbar);
             /* RK4's global error on this decay stays below (dt/tau)^4/24 */

@@ -626,7 +626,7 @@ static void rehash(hid_t f)
     for (size_t i = 0; i < sizeof strings / sizeof *strings; i++)
         h ^= optional_hash(f, strings[i][0], strings[i][1], H5T_NATIVE_DOUBLE);
     for (int k = 1; k <= 64; k++) {
-        char name[16];
+        char name[24]; /* room for any int, as the compiler counts it */
         snprintf(name, sizeof name, "table%d", k);
         h ^= optional_hash(f, "/inputs", name, H5T_NATIVE_DOUBLE);
     }
