@@ -271,7 +271,7 @@ static mq_errcode judge(const mq_surrogate *model_fit, mq_study *cur, int o, int
         rc = pool_of(sp, &p, opt, m, xi, w, err);
     if (rc == MQ_OK)
         rc = mq_surrogate_eval(mq_result_surrogate(res), (int)m, xi, 0, 1, y, err);
-    if (rc == MQ_OK)
+    if (rc == MQ_OK && !beyond) /* beyond every run, the refits would agree anyway */
         rc = mq_surrogate_replicate_draws(mq_result_surrogate(res), 0, judges,
                                           mq_random_word(opt->seed, 3), m, xi, (int)m,
                                           values_of, NULL, &est, err);

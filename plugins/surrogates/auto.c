@@ -8,7 +8,8 @@
  * has a density and is not uniform, Legendre polynomials of u = 2 F(xi) - 1
  * (transform = "uniform" of lars and omp); each with q = 0.5, 0.75 and 1,
  * of degree up to max_order or the highest whose candidates stay within
- * max(CAP_LEAST, CAP_PER_SAMPLE N). Selectors: LARS and OMP.
+ * max(CAP_LEAST, CAP_PER_SAMPLE N). Selectors: LARS and OMP, their paths
+ * up to N/2 terms of the folds' samples, and MOST_STEPS.
  *
  * The error of a choice (set, selector, degree p, number of terms K) for a
  * target z: the folds are the samples i mod F; the path of each fold's
@@ -60,6 +61,9 @@ enum { NQ = sizeof QS / sizeof QS[0], MAX_SETS = 2 * NQ, NSELECTORS = 2 };
 enum { CAP_LEAST = 200, CAP_PER_SAMPLE = 5 };
 /* Degrees in a row without a smaller error before the degree stops. */
 enum { DEGREE_PATIENCE = 2 };
+/* The most terms a cross-validated path may reach (its held-out
+ * predictions take a column per step for every sample). */
+enum { MOST_STEPS = 500 };
 /* The leading modes of a series that choose its set and selector. */
 enum { LEADING_MODES = 3 };
 static const double LEADING_SHARE = 0.9;
@@ -296,6 +300,7 @@ static int cross_validate(const cset *c, mq_selector how, const double *z, doubl
         smallest = n - c->nheld[k] < smallest ? n - c->nheld[k] : smallest;
     double var = variance_of(n, z);
     int room_most = smallest / 2 > 1 ? smallest / 2 : 1, maxh = 0;
+    room_most = room_most < MOST_STEPS ? room_most : MOST_STEPS;
     for (int k = 0; k < F; k++)
         maxh = c->nheld[k] > maxh ? c->nheld[k] : maxh;
     double *pred = malloc(sizeof(double) * (size_t)maxh * (size_t)room_most);
