@@ -107,6 +107,7 @@ typedef struct {
     const mq_fit_data *data;
     cset *sets;
     int nsets, series, T, folds;
+    int P; /* the most candidates of a set */
     double compression;
     int *choice; /* per group: its set */
 } work;
@@ -116,8 +117,7 @@ typedef struct {
     int set, how, degree, K;
     double cv, gap, error;
     double *fold_error; /* folds: the fold's error of this choice */
-    double *res;        /* n: held-out residuals */
-    target t;           /* its terms fitted on every sample */
+    target t;           /* its terms fitted on every sample; t.res its held-out residuals */
 } trial;
 
 /* ---- the surrogate -------------------------------------------------------- */
@@ -257,7 +257,6 @@ static int cset_init(cset *c, const mq_fit_data *data, const fitter *how, int tr
 static void trial_free(trial *t)
 {
     free(t->fold_error);
-    free(t->res);
     target_free(&t->t);
     memset(t, 0, sizeof *t);
 }
@@ -266,8 +265,7 @@ static int trial_init(trial *t, int n, int P, int folds)
 {
     memset(t, 0, sizeof *t);
     t->fold_error = malloc(sizeof(double) * (size_t)folds);
-    t->res = malloc(sizeof(double) * (size_t)n);
-    if (!t->fold_error || !t->res || target_init(&t->t, n, P) != 0) {
+    if (!t->fold_error || target_init(&t->t, n, P) != 0) {
         trial_free(t);
         return -1;
     }
@@ -275,20 +273,9 @@ static int trial_init(trial *t, int n, int P, int folds)
     return 0;
 }
 
-/* The population variance of the n values z. */
-static double variance_of(int n, const double *z)
-{
-    double mean = 0, var = 0;
-    for (int i = 0; i < n; i++)
-        mean += z[i] / n;
-    for (int i = 0; i < n; i++)
-        var += (z[i] - mean) * (z[i] - mean);
-    return var / n;
-}
-
 /* The cross-validation of selector `how` on set c for target z: the best
  * degree and number of terms into *out (set, how, degree, K, cv,
- * fold_error, res), every fold's smallest error of any step folded into
+ * fold_error, t.res), every fold's smallest error of any step folded into
  * fold_min. 0, or -1 with err. */
 static int cross_validate(const cset *c, mq_selector how, const double *z, double *fold_min,
                           trial *out, char *err, size_t errlen)
@@ -366,7 +353,7 @@ static int cross_validate(const cset *c, mq_selector how, const double *z, doubl
                 out->fold_error[k] = var > 0 ? sq[(size_t)k * (size_t)room_most + (size_t)best] /
                                                    (c->nheld[k] * var)
                                              : 0;
-            memcpy(out->res, resid + (size_t)best * (size_t)n, sizeof(double) * (size_t)n);
+            memcpy(out->t.res, resid + (size_t)best * (size_t)n, sizeof(double) * (size_t)n);
             worse = 0;
         } else if (++worse >= DEGREE_PATIENCE) {
             break;
@@ -448,8 +435,7 @@ static void report_error(trial *t, int n, int folds, const double *fold_min)
     t->error = fmax(t->cv + bias, t->gap);
     double scale = t->cv > 0 ? sqrt(t->error / t->cv) : 0;
     for (int i = 0; i < n; i++)
-        t->res[i] *= scale;
-    memcpy(t->t.res, t->res, sizeof(double) * (size_t)n);
+        t->t.res[i] *= scale;
     t->t.loo = t->error;
 }
 
@@ -468,10 +454,7 @@ typedef struct {
 static int choose(const work *w, const targets *tg, trial *t, int *set, char *err,
                   size_t errlen)
 {
-    int n = w->data->n, F = w->folds, rc = 0, best_set = 0, best_how = 0;
-    int P = 0;
-    for (int j = 0; j < w->nsets; j++)
-        P = w->sets[j].f.P > P ? w->sets[j].f.P : P;
+    int n = w->data->n, F = w->folds, rc = 0, best_set = 0, best_how = 0, P = w->P;
     double *fold_min = malloc(sizeof(double) * (size_t)F * (size_t)(tg->count > 0 ? tg->count : 1));
     trial *now = calloc((size_t)(tg->leading > 0 ? tg->leading : 1), sizeof(trial));
     if (!fold_min || !now) {
@@ -565,10 +548,7 @@ static int do_group(void *ctx, int g, char *err, size_t errlen)
     tg.z = malloc(sizeof(double) * (size_t)n * (size_t)(tg.count > 0 ? tg.count : 1));
     tg.weight = malloc(sizeof(double) * LEADING_MODES);
     t = calloc((size_t)(tg.count > 0 ? tg.count : 1), sizeof(trial));
-    int P = 0;
-    for (int j = 0; j < w->nsets; j++)
-        P = w->sets[j].f.P > P ? w->sets[j].f.P : P;
-    pos = malloc(sizeof(int) * (size_t)P);
+    pos = malloc(sizeof(int) * (size_t)w->P);
     if (!tg.z || !tg.weight || !t || !pos) {
         data->host->error(err, errlen, "out of memory for output %d", first + 1);
         goto done;
@@ -686,7 +666,10 @@ static void *auto_fit(const mq_component *component, const mq_value *options,
             }
             nsets++;
         }
-    work w = { data, sets, nsets, by_modes ? series : 0, T, folds,
+    int widest = 0;
+    for (int j = 0; j < nsets; j++)
+        widest = sets[j].f.P > widest ? sets[j].f.P : widest;
+    work w = { data, sets, nsets, by_modes ? series : 0, T, folds, widest,
                options[AUTO_COMPRESSION].v[0], choice };
     if (host->parallel_for(ngroups, do_group, &w, err, errlen) != 0)
         goto fail;

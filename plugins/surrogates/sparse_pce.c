@@ -250,6 +250,16 @@ int target_init(target *t, int n, int P)
     return 0;
 }
 
+double variance_of(int n, const double *z)
+{
+    double mean = 0, var = 0;
+    for (int i = 0; i < n; i++)
+        mean += z[i] / n;
+    for (int i = 0; i < n; i++)
+        var += (z[i] - mean) * (z[i] - mean);
+    return var / n;
+}
+
 /* The number of folds of the cross-validation of n samples. */
 static int folds_of(int n)
 {
@@ -300,14 +310,10 @@ static int cross_validate(const fitter *f, int ncand, const double *z, double *r
         }
     }
     if (rc == 0) {
-        double mean = 0, var = 0, sq = 0;
+        double var = variance_of(n, z), sq = 0;
         for (int i = 0; i < n; i++)
-            mean += z[i] / n;
-        for (int i = 0; i < n; i++) {
-            var += (z[i] - mean) * (z[i] - mean);
             sq += res[i] * res[i];
-        }
-        *error = var > 0 ? sq / var : 0;
+        *error = var > 0 ? sq / (n * var) : 0;
     }
     free(A);
     free(y);

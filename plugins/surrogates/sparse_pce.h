@@ -96,6 +96,8 @@ int target_init(target *t, int n, int P);
 void target_free(target *t);
 /* True when the n values y are all the same. */
 int is_constant(int n, const double *y);
+/* The population variance of the n values z. */
+double variance_of(int n, const double *z);
 /* The modes of series block Y (n x T, column-major), leaving at most eps
  * of its variance out; 0, or -1 with f->err. */
 int modes_of(const fitter *f, const double *Y, int T, double eps, modes *md);
