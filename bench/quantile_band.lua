@@ -29,7 +29,8 @@ local t0 = uq.clock()
 local worst = 0
 for k = 1, T do
   for m = 1, 3 do
-    worst = math.max(worst, math.abs(p:quantile("y", q[m], k) - band[m][k]))
+    local one = p:quantile("y", q[m], k, { bootstrap = 0, refine = 0 })
+    worst = math.max(worst, math.abs(one - band[m][k]))
   end
 end
 local by_time = uq.clock() - t0

@@ -1,12 +1,13 @@
 -- tails.lua - the closed loop's tails by the default method, refined by
--- running the model (r:probability with refine =): for r_x at t = 3 s and
+-- running the model (r:probability's default refinement): for r_x at t = 3 s and
 -- 7 s and the RMSE of r_x over the seed's mission (v = 1 m/s, phi_max =
 -- 30 deg, Eq. 27's gust), the probability of exceeding the 0.99 and
 -- 0.999 quantiles of a 10 000-run Monte Carlo, from 300 LHS runs and at
 -- most 300 more, beside Monte Carlo's Wilson interval. Prints, for each,
--- the surrogate's answer before and after the refinement, the runs it
--- added and whether the refined answer lies in Monte Carlo's interval.
--- Asserts nothing.
+-- the surrogate's answer (its default interval: 200 refits and the local
+-- error) before (refine = 0) and after the refinement, the runs it added
+-- and whether the refined answer lies in Monte Carlo's interval and
+-- Monte Carlo's answer in the refined interval. Asserts nothing.
 --
 --   mavuq bench/tails.lua [mc=10000] [runs=300] [budget=300]
 
@@ -33,16 +34,15 @@ for _, c in ipairs { { "rx", 3 }, { "rx", 7 }, { "rmse_x" } } do
     local name, t = c[1], c[2]
     local threshold = t and mc:quantile(name, q, t) or mc:quantile(name, q)
     local m, mlo, mhi = mc:probability(name, ">", threshold, t)
-    local a, alo, ahi = p:probability(name, ">", threshold, t, { bootstrap = 0 })
+    local a, alo, ahi = p:probability(name, ">", threshold, t, { refine = 0 })
     t0 = uq.clock()
-    local r, rlo, rhi, info = p:probability(name, ">", threshold, t,
-                                            { refine = budget, bootstrap = 50 })
+    local r, rlo, rhi, info = p:probability(name, ">", threshold, t, { refine = budget })
     local ok = r >= mlo and r <= mhi
     inside, total = inside + (ok and 1 or 0), total + 1
     print(string.format("%-8s %5.3f  %.2e [%.2e, %.2e]  %.2e [%.2e, %.2e]  %.2e [%.2e, %.2e] "
-                        .. "%5d  %s (%s, %.0f s)", name .. (t and "@" .. t or ""), q, m, mlo, mhi,
-                        a, alo, ahi, r, rlo, rhi, info.runs, ok and "yes" or "no", info.refine,
-                        uq.clock() - t0))
+                        .. "%5d  %s, MC's in it: %s (%s, %.0f s)", name .. (t and "@" .. t or ""),
+                        q, m, mlo, mhi, a, alo, ahi, r, rlo, rhi, info.runs, ok and "yes" or "no",
+                        (m >= rlo and m <= rhi) and "yes" or "no", info.refine, uq.clock() - t0))
   end
 end
 print(string.format("refined within Monte Carlo's 95%% interval: %d of %d, from %d runs and at "

@@ -36,6 +36,29 @@ mq_errcode mq_surrogate_replicate_draws(mq_surrogate *s, int k, int replicates, 
                                         mq_draws_statistic statistic, const void *ctx,
                                         double **est, mq_error *err);
 
+/* The held-out residuals of output k at the done samples: the method
+ * refitted (as a bootstrap's refits are, by its refit op when it has one)
+ * without each of `folds` folds (contiguous blocks of the done samples,
+ * so that a refinement's runs, added batch after batch, are held out
+ * with their neighbours), predicting it: (*res)[j] = (*y)[j] - the prediction, y the samples'
+ * values; *n of each, the done samples in order (allocated: freed by the
+ * caller, also after an error); NAN for a fold whose refit the method
+ * refused. On the host's threads. Refused for a quadrature. */
+mq_errcode mq_surrogate_held_out(mq_surrogate *s, int k, int folds, double **y, double **res,
+                                 int *n, mq_error *err);
+/* The folds of the held-out residuals that tell the surrogate's error
+ * near a value, and the samples nearest it whose residuals tell it. */
+enum { MQ_LOCAL_FOLDS = 10, MQ_LOCAL_SAMPLES = 20 };
+/* The surrogate's error near value `at`: the root mean square of the
+ * held-out residuals res of the MQ_LOCAL_SAMPLES samples whose values y
+ * (n of each) lie nearest `at` (NAN residuals left out); NAN when none. */
+double mq_local_error(const double *y, const double *res, int n, double at);
+/* The surrogate's error of output k near value `at` (mq_local_error of its
+ * held-out residuals, mq_surrogate_held_out in MQ_LOCAL_FOLDS folds) into
+ * *sigma; NAN for a quadrature or fewer than 2 MQ_LOCAL_FOLDS samples. */
+mq_errcode mq_surrogate_local_error(mq_surrogate *s, int k, int nat, const double *at,
+                                    double *sigma, mq_error *err);
+
 /* The draws each refit of a statistic of draws is evaluated at (the first
  * of the fit's): the refits' differences from the fit need fewer than the
  * fit's own estimate, and the refits are many. */

@@ -8,7 +8,9 @@
  * estimate and interval stand. The surrogate's own error joins the
  * interval through the bootstrap: its refits to resampled samples, each
  * estimated from the same draws (common random numbers, so that their
- * spread is the fit's and not the draws' noise).
+ * spread is the fit's and not the draws' noise); and through its local
+ * error (local_error.c), the probability beyond the threshold moved by
+ * that error either way, which the refits, sharing a fit's bias, miss.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -219,12 +221,42 @@ static mq_errcode join_refits(mq_surrogate *s, int o, const mq_draw_options *opt
     return rc;
 }
 
+/* The surrogate's local error near the threshold joined to out's interval
+ * (when the bootstrap is asked): the probabilities of the n values y
+ * (with the weights of f) beyond the threshold moved by z local_error
+ * either way, their distances from p added in quadrature to each side. */
+static mq_errcode join_local_error(mq_surrogate *s, int o, const mq_draw_options *opt, long n,
+                                   double *y, const failures *f, mq_probability *out,
+                                   mq_error *err)
+{
+    if (opt->bootstrap == 0)
+        return MQ_OK;
+    double sigma;
+    mq_errcode rc = mq_surrogate_local_error(s, o, 1, &f->threshold, &sigma, err);
+    out->local_error = sigma;
+    if (rc != MQ_OK || !(sigma > 0))
+        return rc;
+    double z = mq_germ_quantile(MQ_GERM_NORMAL, 0.5 + opt->level / 2), moved[2];
+    for (int side = 0; side < 2; side++) {
+        failures g = *f;
+        g.threshold += (side ? 1 : -1) * z * sigma;
+        double sums[2];
+        failure_sums(&g, y, n, sums);
+        moved[side] = sums[0] / (double)n;
+    }
+    double below = fmax(0, out->p - fmin(moved[0], moved[1]));
+    double beyond = fmax(0, fmax(moved[0], moved[1]) - out->p);
+    out->lo = fmax(0, out->p - hypot(out->p - out->lo, below));
+    out->hi = fmin(1, out->p + hypot(out->hi - out->p, beyond));
+    return MQ_OK;
+}
+
 mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshold,
                                  const mq_draw_options *opt, mq_probability *out,
                                  mq_error *err)
 {
     memset(out, 0, sizeof *out);
-    out->beta = out->validation = out->draws_lo = out->draws_hi = NAN;
+    out->beta = out->validation = out->draws_lo = out->draws_hi = out->local_error = NAN;
     double level = opt->level;
     if (!(level > 0 && level < 1))
         return mq_error_set(err, MQ_ERR_INVALID, "ci: expected a level in (0, 1), got %g",
@@ -288,6 +320,8 @@ mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshol
             rc = g.rc; /* a value refused on the way to the design point */
         if (rc == MQ_OK)
             rc = join_refits(s, o, opt, draws, des.xi, y, &f, out, err);
+        if (rc == MQ_OK)
+            rc = join_local_error(s, o, opt, draws, y, &f, out, err);
         out->validation = mq_surrogate_validation(s, o);
     }
     free(y);

@@ -3,8 +3,11 @@
  * the surrogate's own error: the order-statistic interval of its draws
  * (their noise), joined with the spread of the bootstrap's refits, each
  * evaluated at the same draws (common random numbers, so that a refit's
- * difference from the fit is the fit's and not the draws' noise).
+ * difference from the fit is the fit's and not the draws' noise); and with
+ * the surrogate's local error there (local_error.c), z times it added in
+ * quadrature to each side.
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -54,6 +57,26 @@ static mq_errcode join_refits(mq_surrogate *s, int o, const quantile_levels *l,
     return rc;
 }
 
+/* The surrogate's local error near each of the nq quantiles v, z times
+ * it (z the normal quantile of level) added in quadrature to each side of
+ * [lo, hi]. */
+static mq_errcode join_local_error(mq_surrogate *s, int o, int nq, double level,
+                                   const double *v, double *lo, double *hi, mq_error *err)
+{
+    double *sigma = malloc(sizeof(double) * (size_t)nq);
+    if (!sigma)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    mq_errcode rc = mq_surrogate_local_error(s, o, nq, v, sigma, err);
+    double z = mq_germ_quantile(MQ_GERM_NORMAL, 0.5 + level / 2);
+    for (int j = 0; rc == MQ_OK && j < nq; j++)
+        if (sigma[j] > 0) {
+            lo[j] = v[j] - hypot(v[j] - lo[j], z * sigma[j]);
+            hi[j] = v[j] + hypot(hi[j] - v[j], z * sigma[j]);
+        }
+    free(sigma);
+    return rc;
+}
+
 mq_errcode mq_result_quantile_interval(mq_result *r, int o, int nq, const double *q,
                                        const mq_draw_options *opt, double *v, double *lo,
                                        double *hi, mq_error *err)
@@ -88,6 +111,8 @@ mq_errcode mq_result_quantile_interval(mq_result *r, int o, int nq, const double
     quantile_levels l = { nq, q };
     if (rc == MQ_OK && opt->bootstrap != 0 && !mq_study_weights(mq_result_study(r)))
         rc = join_refits(s, o, &l, opt, m, des.xi, head, v, lo, hi, err);
+    if (rc == MQ_OK && opt->bootstrap != 0)
+        rc = join_local_error(s, o, nq, opt->level, v, lo, hi, err);
     mq_design_free(&des);
     free(y);
     free(germs);

@@ -1,8 +1,10 @@
 /*
- * refine.c - active learning of a probability: the model runs where the
- * surrogate cannot tell the side of the threshold, until the surrogate's
- * own error no longer widens the probability's interval (or the budget
- * ends).
+ * refine.c - active learning of a probability or a quantile: the model
+ * runs where the surrogate cannot tell the side of the threshold, until
+ * the surrogate's own error no longer widens the answer's interval (or the
+ * budget ends). A quantile's threshold is the fit's quantile at each step,
+ * and its refits' spread is that of their quantiles against the draws'
+ * order-statistic interval.
  *
  * The judge of a draw is the bootstrap (as Marelli and Sudret 2018 judge
  * a sparse PCE for reliability): refits of the method to resampled
@@ -31,6 +33,14 @@
 
 /* Chosen draws are at least this far apart in germ space, per sqrt(d). */
 static const double MIN_APART = 0.05;
+
+/* What a refinement aims at: the probability beyond a threshold, or the
+ * quantile at a level (its threshold the fit's quantile at each step). */
+typedef struct {
+    int above;
+    double threshold;
+    double level; /* a quantile's, in (0, 1); 0 for a probability */
+} aim;
 
 /* The name of output o of study s. */
 static const char *output_name(const mq_study *s, int o)
@@ -170,9 +180,10 @@ static int choose_batch(int d, long m, const double *xi, const double *U, int k,
 
 /* The learning function at the m pool draws into U: |mean - threshold| /
  * std over the refits' values est (m x B, draw after draw; NAN refits left
- * out), or beyond the samples the fit's distance y from the threshold. */
+ * out), the std joined in quadrature by the local error sigma (0: none),
+ * or beyond the samples the fit's distance y from the threshold. */
 static void learning(long m, int B, const double *est, const double *y, double threshold,
-                     int beyond, double *U)
+                     int beyond, double sigma, double *U)
 {
     for (long j = 0; j < m; j++) {
         if (beyond) {
@@ -190,9 +201,19 @@ static void learning(long m, int B, const double *est, const double *y, double t
             }
         }
         double mean = n ? sum / n : y[j], var = n > 1 ? (sum2 - sum * mean) / (n - 1) : 0;
-        double sd = sqrt(fmax(var, 0));
+        double sd = sqrt(fmax(var, 0) + sigma * sigma);
         U[j] = sd > 0 ? fabs(mean - threshold) / sd : INFINITY;
     }
+}
+
+/* The weighted share of the m values y (weights w) beyond the threshold. */
+static double share_beyond(long m, const double *y, const double *w, int above,
+                           double threshold)
+{
+    double sum = 0;
+    for (long j = 0; j < m; j++)
+        sum += (above ? y[j] > threshold : y[j] < threshold) ? w[j] : 0;
+    return sum / (double)m;
 }
 
 /* The spread at `level` of the refits' probabilities on the pool (m draws
@@ -231,14 +252,59 @@ static double refit_spread(long m, int B, const double *est, const double *w, in
     return width;
 }
 
+/* The q-quantile of each refit's m values (est, m x B; NAN refits left
+ * out) into qb; returns how many. */
+static int refit_quantiles(long m, int B, const double *est, double q, double *qb)
+{
+    double *col = malloc(sizeof(double) * (size_t)m);
+    int kept = 0;
+    for (int b = 0; col && b < B; b++) {
+        int valid = 1;
+        for (long j = 0; j < m && valid; j++)
+            valid = !isnan(col[j] = est[(size_t)j * (size_t)B + (size_t)b]);
+        if (valid)
+            mq_sample_quantiles(col, (int)m, 1, &q, &qb[kept++]);
+    }
+    free(col);
+    return kept;
+}
+
+/* The quantile aim a at the fit's values y on the pool (m of them): its
+ * threshold and the width of the draws' order-statistic interval at
+ * `level` into *noise (INFINITY when too few draws lie beyond); the
+ * refits' spread (est, m x B) into *spread. */
+static void quantile_step(aim *a, long m, const double *y, int B, const double *est,
+                          double level, double *noise, double *spread)
+{
+    double *work = malloc(sizeof(double) * (size_t)m), *qb = malloc(sizeof(double) * (size_t)B);
+    *noise = *spread = INFINITY;
+    if (work && qb) {
+        memcpy(work, y, sizeof(double) * (size_t)m);
+        mq_sample_quantiles(work, (int)m, 1, &a->level, &a->threshold);
+        double lo, hi;
+        mq_sample_quantile_interval(work, (int)m, a->level, level, &lo, &hi);
+        if (isfinite(lo) && isfinite(hi))
+            *noise = hi - lo;
+        int kept = est ? refit_quantiles(m, B, est, a->level, qb) : 0;
+        if (kept >= 2) {
+            double q[2] = { (1 - level) / 2, (1 + level) / 2 }, bounds[2];
+            mq_sample_quantiles(qb, kept, 2, q, bounds);
+            *spread = bounds[1] - bounds[0];
+        }
+    }
+    free(qb);
+    free(work);
+}
+
 /* One step: output o of study cur fitted and judged: *settled, or the
  * batch to run into chosen (*nchosen of room k). The fit's probability
  * from opt's draws with their noise alone; its judges refitted at the
  * first MQ_REFIT_DRAWS of those draws, whose probabilities' spread is
- * the surrogate's error. */
-static mq_errcode judge(const mq_surrogate *model_fit, mq_study *cur, int o, int above,
-                        double threshold, const mq_draw_options *opt, int judges, int k,
-                        int *settled, double *chosen, int *nchosen, mq_error *err)
+ * the surrogate's error. A quantile's draws are plain ones, its threshold
+ * the fit's quantile on them. */
+static mq_errcode judge(const mq_surrogate *model_fit, mq_study *cur, int o, aim a,
+                        const mq_draw_options *opt, int judges, int k, int *settled,
+                        double *chosen, int *nchosen, mq_error *err)
 {
     *settled = 0;
     *nchosen = 0;
@@ -253,11 +319,11 @@ static mq_errcode judge(const mq_surrogate *model_fit, mq_study *cur, int o, int
         mq_surrogate_free(fit);
     mq_draw_options plain = *opt;
     plain.bootstrap = 0;
-    mq_probability p;
-    if (rc == MQ_OK)
-        rc = mq_result_probability(res, 0, above, threshold, &plain, &p, err);
+    mq_probability p = { .method = MQ_PROBABILITY_DRAWS, .draws = MQ_REFIT_DRAWS };
+    if (rc == MQ_OK && a.level == 0)
+        rc = mq_result_probability(res, 0, a.above, a.threshold, &plain, &p, err);
     const mq_space *sp = mq_study_space(one);
-    int d = mq_space_dim(sp), beyond = beyond_samples(one, above, threshold);
+    int d = mq_space_dim(sp), beyond = 0;
     long m = rc == MQ_OK && p.method == MQ_PROBABILITY_DRAWS && p.draws < MQ_REFIT_DRAWS
                  ? p.draws
                  : MQ_REFIT_DRAWS;
@@ -271,15 +337,31 @@ static mq_errcode judge(const mq_surrogate *model_fit, mq_study *cur, int o, int
         rc = pool_of(sp, &p, opt, m, xi, w, err);
     if (rc == MQ_OK)
         rc = mq_surrogate_eval(mq_result_surrogate(res), (int)m, xi, 0, 1, y, err);
+    double noise = p.hi - p.lo, spread = INFINITY;
+    if (rc == MQ_OK && a.level > 0) /* the threshold first: the fit's quantile */
+        quantile_step(&a, m, y, 0, NULL, opt->level, &noise, &spread);
+    beyond = beyond_samples(one, a.above, a.threshold);
     if (rc == MQ_OK && !beyond) /* beyond every run, the refits would agree anyway */
         rc = mq_surrogate_replicate_draws(mq_result_surrogate(res), 0, judges,
                                           mq_random_word(opt->seed, 3), m, xi, (int)m,
                                           values_of, NULL, &est, err);
-    if (rc == MQ_OK && !beyond &&
-        refit_spread(m, judges, est, w, above, threshold, opt->level) <= p.hi - p.lo) {
+    if (rc == MQ_OK && !beyond && a.level > 0)
+        quantile_step(&a, m, y, judges, est, opt->level, &noise, &spread);
+    else if (rc == MQ_OK && !beyond)
+        spread = refit_spread(m, judges, est, w, a.above, a.threshold, opt->level);
+    double sigma = NAN, moved = 0; /* the local error, and the answer's width it makes */
+    if (rc == MQ_OK && !beyond)
+        rc = mq_surrogate_local_error(mq_result_surrogate(res), 0, 1, &a.threshold, &sigma, err);
+    if (rc == MQ_OK && sigma > 0) {
+        double z = mq_germ_quantile(MQ_GERM_NORMAL, 0.5 + opt->level / 2);
+        moved = a.level > 0 ? 2 * z * sigma
+                            : fabs(share_beyond(m, y, w, a.above, a.threshold + z * sigma) -
+                                   share_beyond(m, y, w, a.above, a.threshold - z * sigma));
+    }
+    if (rc == MQ_OK && !beyond && hypot(spread, moved) <= noise) {
         *settled = 1;
     } else if (rc == MQ_OK) {
-        learning(m, judges, est, y, threshold, beyond, U);
+        learning(m, judges, est, y, a.threshold, beyond, sigma > 0 ? sigma : 0, U);
         *nchosen = choose_batch(d, m, xi, U, k, chosen);
         *settled = *nchosen == 0; /* no draw left whose side is uncertain */
     }
@@ -316,10 +398,10 @@ static mq_errcode run_batch(mq_engine *e, mq_study *cur, int d, int k, double *c
     return MQ_OK;
 }
 
-mq_errcode mq_result_refine(mq_result *r, const mq_model *model, const mq_plan *plan, int o,
-                            int above, double threshold, const mq_draw_options *opt,
-                            const mq_refine_options *ref, mq_result **out,
-                            mq_refine_report *report, mq_error *err)
+/* The refinement of r's output o towards aim a (mq_result_refine). */
+static mq_errcode refine(mq_result *r, const mq_model *model, const mq_plan *plan, int o, aim a,
+                         const mq_draw_options *opt, const mq_refine_options *ref,
+                         mq_result **out, mq_refine_report *report, mq_error *err)
 {
     *out = NULL;
     memset(report, 0, sizeof *report);
@@ -330,6 +412,9 @@ mq_errcode mq_result_refine(mq_result *r, const mq_model *model, const mq_plan *
                             "Monte Carlo (its probability is its samples')");
     if (mq_study_need_samples(study, "refine", err) != MQ_OK)
         return MQ_ERR_INVALID;
+    if (mq_study_weights(study))
+        return mq_error_set(err, MQ_ERR_INVALID, "refine: expected a sampling design, got a "
+                            "quadrature (its nodes take no chosen point)");
     if (o < 0 || o >= mq_study_outputs(study))
         return mq_error_set(err, MQ_ERR_INVALID, "output: expected 0 to %d, got %d",
                             mq_study_outputs(study) - 1, o);
@@ -356,8 +441,7 @@ mq_errcode mq_result_refine(mq_result *r, const mq_model *model, const mq_plan *
     report->status = MQ_REFINE_BUDGET;
     while (rc == MQ_OK) {
         int settled, k = batch < ref->budget - report->runs ? batch : ref->budget - report->runs;
-        rc = judge(given, cur, o, above, threshold, opt, judges, k > 0 ? k : 1, &settled, chosen,
-                   &k, err);
+        rc = judge(given, cur, o, a, opt, judges, k > 0 ? k : 1, &settled, chosen, &k, err);
         report->steps++;
         if (rc != MQ_OK)
             break;
@@ -382,7 +466,7 @@ mq_errcode mq_result_refine(mq_result *r, const mq_model *model, const mq_plan *
     }
     mq_engine_close(e);
     free(chosen);
-    if (rc == MQ_OK) {
+    if (rc == MQ_OK && report->runs > 0) { /* with none added, r stands */
         mq_surrogate *fit = mq_surrogate_fit(mq_surrogate_method(given),
                                              mq_surrogate_options(given), cur, err);
         *out = fit ? mq_result_new(cur, fit, err) : NULL;
@@ -394,4 +478,27 @@ mq_errcode mq_result_refine(mq_result *r, const mq_model *model, const mq_plan *
     }
     mq_study_free(cur);
     return rc;
+}
+
+mq_errcode mq_result_refine(mq_result *r, const mq_model *model, const mq_plan *plan, int o,
+                            int above, double threshold, const mq_draw_options *opt,
+                            const mq_refine_options *ref, mq_result **out,
+                            mq_refine_report *report, mq_error *err)
+{
+    aim a = { above != 0, threshold, 0 };
+    return refine(r, model, plan, o, a, opt, ref, out, report, err);
+}
+
+mq_errcode mq_result_refine_quantile(mq_result *r, const mq_model *model, const mq_plan *plan,
+                                     int o, double level, const mq_draw_options *opt,
+                                     const mq_refine_options *ref, mq_result **out,
+                                     mq_refine_report *report, mq_error *err)
+{
+    *out = NULL;
+    memset(report, 0, sizeof *report);
+    if (!(level > 0 && level < 1))
+        return mq_error_set(err, MQ_ERR_INVALID, "refine: expected a quantile's level in "
+                            "(0, 1), got %g", level);
+    aim a = { level > 0.5, NAN, level };
+    return refine(r, model, plan, o, a, opt, ref, out, report, err);
 }

@@ -223,10 +223,12 @@ static mq_surrogate *surrogate_new(const mq_component *method, const mq_params *
     return s;
 }
 
-/* Fit s's method to in; the fitted instance, or NULL with err. Every fit
- * goes through here (the first, the refits of r:refit, of the
- * cross-validation and of the bootstrap), with the BLAS on one thread. */
-static void *fit_with(const mq_surrogate *s, fit_input *in, mq_fit_report *report,
+/* Fit s's method to in, or with like >= 0 refit output `like` of s to in
+ * the way s's fit made it (the method's refit op, when it has one); the
+ * fitted instance, or NULL with err. Every fit goes through here (the
+ * first, the refits of r:refit, of the cross-validation and of the
+ * bootstrap), with the BLAS on one thread. */
+static void *fit_with(const mq_surrogate *s, int like, fit_input *in, mq_fit_report *report,
                       mq_error *err)
 {
     mq_germ *germs = mq_space_germs(mq_study_space(s->study), 1);
@@ -241,8 +243,11 @@ static void *fit_with(const mq_surrogate *s, fit_input *in, mq_fit_report *repor
         in->data.threads = cores > 1 ? (int)cores : 1;
     }
     mq_blas_serial_begin(); /* every fit's policy: see mq_blas_threads */
-    void *self = s->ops->fit(s->method, mq_params_values(s->options), &in->data, report, msg,
-                             sizeof msg);
+    void *(*refit)(void *, int, const mq_fit_data *, mq_fit_report *, char *, size_t) =
+        like >= 0 ? OP(s, refit) : NULL;
+    void *self = refit ? refit(s->self, like, &in->data, report, msg, sizeof msg)
+                       : s->ops->fit(s->method, mq_params_values(s->options), &in->data,
+                                     report, msg, sizeof msg);
     mq_blas_serial_end();
     msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
     report->warning[sizeof report->warning - 1] = '\0'; /* and a warning, */
@@ -629,7 +634,7 @@ mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *opti
         if (fit_input_make(study, NULL, &in, err) == MQ_OK) {
             if (!quadrature)
                 in.data.w = NULL;
-            s->self = fit_with(s, &in, &s->report, err);
+            s->self = fit_with(s, -1, &in, &s->report, err);
             fitted = s->self && check_answers(s, err) == MQ_OK;
             if (fitted)
                 check_moments_fit(s, &in);
@@ -821,7 +826,7 @@ static void cross_validate(mq_surrogate *s)
         mq_fit_report report = { sizeof report, NAN, "" };
         void *self = NULL;
         if (m > 0 && fit_input_make(s->study, keep, &in, NULL) == MQ_OK) {
-            self = fit_with(s, &in, &report, NULL);
+            self = fit_with(s, -1, &in, &report, NULL);
             fit_input_free(&in);
         }
         ok = m == 0 || self != NULL;
@@ -982,7 +987,7 @@ static int replicate(void *ctx, int b, char *msg, size_t len)
     one.data.nout = 1;
     one.data.nseries = one.data.ntimes = 0;
     mq_fit_report report = { sizeof report, NAN, "" };
-    void *self = rc == MQ_OK ? fit_with(s, &one, &report, &err) : NULL;
+    void *self = rc == MQ_OK ? fit_with(s, w->k, &one, &report, &err) : NULL;
     int refused = rc == MQ_OK && !self;
     if (refused)
         rc = MQ_ERR_INVALID;
@@ -1098,6 +1103,116 @@ mq_errcode mq_surrogate_replicate_draws(mq_surrogate *s, int k, int replicates, 
                          .n = n, .xi = xi, .statistic = statistic, .ctx = ctx };
     mq_errcode rc = run_replicates(&w, err);
     *est = w.est;
+    return rc;
+}
+
+/* What the folds of a held-out estimate share: the done samples, output
+ * k, the residuals each writes and the code of its error. */
+typedef struct {
+    const mq_surrogate *s;
+    const fit_input *all;
+    int k, folds;
+    double *res;
+    mq_errcode *codes;
+} held_work;
+
+/* The fold of done sample j of n: contiguous blocks, so that the runs a
+ * refinement added, in the order of its batches, are held out a block of
+ * batches at a time (their neighbours, chosen beside them, held out with
+ * them); a design's own points are in no order that blocks would bias. */
+static int fold_of(int j, int n, int folds)
+{
+    return (int)((long)j * folds / n);
+}
+
+/* Fold f of ctx (a body of mq_parallel_for): the method refitted to the
+ * done samples outside fold f, predicting fold f into their residuals
+ * (NAN when the method refused the refit); 0, or -1 with msg. */
+static int held_out_fold(void *ctx, int f, char *msg, size_t len)
+{
+    const held_work *w = ctx;
+    const mq_surrogate *s = w->s;
+    int n = w->all->data.n, d = s->d, m = 0, h = 0;
+    const double *y = w->all->y + (size_t)w->k * (size_t)n;
+    fit_input one = *w->all;
+    size_t rows = (size_t)(n > 0 ? n : 1) * (size_t)(d > 0 ? d : 1);
+    one.xi = malloc(sizeof(double) * rows);
+    one.y = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    double *held = malloc(sizeof(double) * rows), *pred = malloc(sizeof(double) * (size_t)n);
+    mq_error err;
+    mq_errcode rc = !one.xi || !one.y || !held || !pred
+                        ? mq_error_set(&err, MQ_ERR_NOMEM, "out of memory")
+                        : MQ_OK;
+    for (int j = 0; rc == MQ_OK && j < n; j++) {
+        const double *x = w->all->xi + (size_t)j * (size_t)d;
+        if (fold_of(j, n, w->folds) != f) {
+            memcpy(one.xi + (size_t)m * (size_t)d, x, sizeof(double) * (size_t)d);
+            one.y[m++] = y[j];
+        } else {
+            memcpy(held + (size_t)h++ * (size_t)d, x, sizeof(double) * (size_t)d);
+        }
+    }
+    one.data.n = m;
+    one.data.xi = one.xi;
+    one.data.y = one.y;
+    one.data.nout = 1;
+    one.data.nseries = one.data.ntimes = 0;
+    mq_fit_report report = { sizeof report, NAN, "" };
+    void *self = rc == MQ_OK && h > 0 ? fit_with(s, w->k, &one, &report, &err) : NULL;
+    if (self) {
+        s->ops->eval(self, h, held, 0, 1, pred);
+        rc = check_values(s, h, held, w->k, 1, pred, &err);
+        void (*destroy)(void *) = OP(s, destroy);
+        if (destroy)
+            destroy(self);
+    }
+    for (int j = 0, l = 0; rc == MQ_OK && j < n; j++)
+        if (fold_of(j, n, w->folds) == f)
+            w->res[j] = self ? y[j] - pred[l++] : NAN; /* a refit refused: left out */
+    w->codes[f] = rc;
+    if (rc != MQ_OK)
+        snprintf(msg, len, "%s", err.msg);
+    free(one.xi);
+    free(one.y);
+    free(held);
+    free(pred);
+    return rc == MQ_OK ? 0 : -1;
+}
+
+mq_errcode mq_surrogate_held_out(mq_surrogate *s, int k, int folds, double **y, double **res,
+                                 int *n, mq_error *err)
+{
+    *y = *res = NULL;
+    *n = 0;
+    if (mq_study_weights(s->study))
+        return mq_error_set(err, MQ_ERR_INVALID, "held out: a quadrature's nodes are no "
+                            "sample to hold out");
+    fit_input all;
+    mq_errcode rc = fit_input_make(s->study, NULL, &all, err);
+    if (rc != MQ_OK)
+        return rc;
+    int m = all.data.n;
+    held_work w = { s, &all, k, folds, malloc(sizeof(double) * (size_t)(m > 0 ? m : 1)),
+                    calloc((size_t)folds, sizeof(mq_errcode)) };
+    *y = malloc(sizeof(double) * (size_t)(m > 0 ? m : 1));
+    if (!w.res || !w.codes || !*y)
+        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
+    char msg[MQ_ERRMSG_SIZE];
+    mq_blas_serial_begin();
+    if (rc == MQ_OK && mq_parallel_for(folds < m ? folds : m, held_out_fold, &w, msg,
+                                       sizeof msg) != 0) {
+        int f = 0; /* the first fold that failed, whose message msg is */
+        while (f < folds && w.codes[f] == MQ_OK)
+            f++;
+        rc = mq_error_set(err, f < folds ? w.codes[f] : MQ_ERR_INVALID, "%s", msg);
+    }
+    mq_blas_serial_end();
+    if (rc == MQ_OK)
+        memcpy(*y, all.y + (size_t)k * (size_t)m, sizeof(double) * (size_t)m);
+    free(w.codes);
+    fit_input_free(&all);
+    *res = w.res;
+    *n = rc == MQ_OK ? m : 0;
     return rc;
 }
 

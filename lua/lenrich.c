@@ -3,8 +3,8 @@
  * r:enrich{ samples = n }, its design continued by n points (the next
  * points of its sequence, or an extended Latin hypercube) that only they
  * run, then fitted as the result was (or Monte Carlo); and the runs of a
- * probability's refinement (r:probability with refine =), at the draws
- * whose side of the threshold the surrogate cannot tell.
+ * probability's or a quantile's refinement (r:probability, r:quantile), at
+ * the draws whose side of the threshold the surrogate cannot tell.
  */
 #include <lauxlib.h>
 
@@ -132,16 +132,29 @@ static int result_enrich(lua_State *L)
     return 1;
 }
 
-void lbind_refine_probability(lua_State *L, int ridx, int o, int above, double threshold,
-                              const mq_draw_options *opt, const mq_refine_options *ref,
-                              mq_refine_report *report, const char *fn)
+int lbind_can_refine(lua_State *L, int ridx)
+{
+    ridx = lua_absindex(L, ridx);
+    int shard, shards, top = lua_gettop(L);
+    lbind_shard(L, &shard, &shards);
+    mq_result *r = lbind_check_result(L, ridx);
+    int can = shards == 0 && mq_result_surrogate(r) && !mq_study_weights(mq_result_study(r)) &&
+              lbind_push_origin(L, ridx) == LUA_TTABLE &&
+              lua_getfield(L, -1, "source") != LUA_TNIL;
+    lua_settop(L, top);
+    return can;
+}
+
+void lbind_refine(lua_State *L, int ridx, int o, int above, double threshold, double level,
+                  const mq_draw_options *opt, const mq_refine_options *ref,
+                  mq_refine_report *report, const char *fn)
 {
     ridx = lua_absindex(L, ridx);
     mq_result *r = lbind_check_result(L, ridx);
     lbind_shard_refuse(L, fn);
     if (!mq_result_surrogate(r))
         luaL_error(L, "%s: refine: expected a surrogate result, got Monte Carlo (its "
-                      "probability is its samples')", fn);
+                      "answer is its samples')", fn);
     int base = lua_gettop(L), oidx, surrogate;
     mq_plan plan;
     lbind_progress bar;
@@ -149,15 +162,21 @@ void lbind_refine_probability(lua_State *L, int ridx, int o, int above, double t
                                       fn);
     mq_result *refined;
     mq_error err;
-    mq_errcode rc = mq_result_refine(r, src->model, &plan, o, above, threshold, opt, ref,
-                                     &refined, report, &err);
+    mq_errcode rc = level > 0 ? mq_result_refine_quantile(r, src->model, &plan, o, level, opt,
+                                                          ref, &refined, report, &err)
+                              : mq_result_refine(r, src->model, &plan, o, above, threshold,
+                                                 opt, ref, &refined, report, &err);
     lbind_progress_end(&bar);
     if (rc != MQ_OK)
-        luaL_error(L, "%s: refine: %s", fn, err.msg);
-    result_box *b = lbind_push_result(L);
-    b->r = refined;
-    lua_pushvalue(L, oidx);
-    lbind_set_origin(L, -2);
+        luaL_error(L, "%s: %s", fn, err.msg);
+    if (refined) {
+        result_box *b = lbind_push_result(L);
+        b->r = refined;
+        lua_pushvalue(L, oidx);
+        lbind_set_origin(L, -2);
+    } else { /* settled without a run: the result stands */
+        lua_pushvalue(L, ridx);
+    }
     lua_replace(L, base + 1);
     lua_settop(L, base + 1);
 }

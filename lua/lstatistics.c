@@ -133,15 +133,25 @@ static const lbind_option draw_options[] = {
     { .name = "ci", .kind = OPT_NUMBER, .def = "0.95", .min = 0, .max = 1,
       .flags = OPT_MIN_OPEN | OPT_MAX_OPEN, .doc = "the level of the interval" },
     { .name = "bootstrap", .kind = OPT_INTEGER, .min = 0, .max = 100000,
-      .doc = "given, a surrogate's interval too, with that many refits to resamplings of its "
-             "samples (0: the draws' noise alone)" },
+      .doc = "a surrogate's refits to resamplings of its samples, whose spread joins its "
+             "interval (by default 200 for one q of one output, else no interval; 0: the "
+             "draws' noise alone)" },
     { .name = "seed", .kind = OPT_INTEGER, .def = "1", .doc = "seed of the resamplings" },
+    { .name = "refine", .kind = OPT_INTEGER, .min = 0, .max = 100000,
+      .doc = "the most model runs one quantile of one output may add where the surrogate "
+             "cannot tell the side of it (active learning; by default the result's samples "
+             "when its model is at hand; 0: none)" },
+    { .name = "batch", .kind = OPT_INTEGER, .def = "20", .min = 1, .max = 10000,
+      .doc = "the runs a refinement adds per step" },
 };
-enum { D_DRAWS, D_CI, D_BOOTSTRAP, D_SEED };
+enum { D_DRAWS, D_CI, D_BOOTSTRAP, D_SEED, D_REFINE, D_BATCH };
+/* A surrogate quantile's refits by default, as a probability's. */
+enum { DEFAULT_REFITS = 200 };
 const lbind_options lbind_quantile_options = {
     "quantile", "r:quantile(name, q or {q...} [, t] [, {...}])",
-    "the q-quantile of an output, with Monte Carlo's distribution-free interval, or a "
-    "surrogate's with its own error given a bootstrap",
+    "the q-quantile of an output, with Monte Carlo's distribution-free interval, or for a "
+    "surrogate's one q of one output an interval with its own error, refined by running "
+    "its model where it cannot tell",
     draw_options, LBIND_COUNT(draw_options)
 };
 static const lbind_option probability_options[] = {
@@ -154,9 +164,10 @@ static const lbind_option probability_options[] = {
              "interval (0: the draws' noise alone)" },
     { .name = "seed", .kind = OPT_INTEGER,
       .doc = "seed of a surrogate's draws and resamplings (by default the run's)" },
-    { .name = "refine", .kind = OPT_INTEGER, .def = "0", .min = 0, .max = 100000,
+    { .name = "refine", .kind = OPT_INTEGER, .min = 0, .max = 100000,
       .doc = "the most model runs a surrogate's probability may add where the surrogate "
-             "cannot tell the side of the threshold (active learning; 0: none)" },
+             "cannot tell the side of the threshold (active learning; by default the "
+             "result's samples when its model is at hand; 0: none)" },
     { .name = "batch", .kind = OPT_INTEGER, .def = "20", .min = 1, .max = 10000,
       .doc = "the runs a refinement adds per step" },
 };
@@ -183,30 +194,99 @@ static void push_band(lua_State *L, const double *v, int count, int stride, int 
     }
 }
 
-/* r:quantile(name, q [, t] [, { draws =, ci =, bootstrap =, seed = }]) ->
- * the q-quantile (q a number, or an array of them: then an array, one per
- * q), an array over time for a series without t; for Monte Carlo also the
- * bounds of its distribution-free interval at level ci (0.95), by order
- * statistics; for a surrogate given a bootstrap (one output), the bounds
- * of the interval of its draws and refits. */
+/* Say on stderr how a refinement ended (fn's note, what to do). */
+static void note_refined(const mq_refine_report *rep, int budget, const char *fn)
+{
+    if (rep->status == MQ_REFINE_SETTLED && rep->runs == 0)
+        return; /* the surrogate was already trustworthy there: nothing to say */
+    if (rep->status == MQ_REFINE_SETTLED)
+        fprintf(stderr, "%s: refined by %d model runs: the surrogate's error no longer widens "
+                "the interval\n", fn, rep->runs);
+    else if (rep->status == MQ_REFINE_BUDGET)
+        fprintf(stderr, "%s: refined by %d model runs, the budget: the surrogate still cannot "
+                "tell the side of the threshold everywhere; its interval includes that (a "
+                "larger refine = goes on)\n", fn, rep->runs);
+    else
+        fprintf(stderr, "%s: refinement interrupted after %d model runs of at most %d\n", fn,
+                rep->runs, budget);
+}
+
+/* The option refine (n, or -1 when not given) read at idx. */
+static int refine_option(lua_State *L, int idx)
+{
+    return lua_isnil(L, idx) ? -1 : (int)lua_tointeger(L, idx);
+}
+
+/* The budget of a refinement: the option n, or when not given (-1) the
+ * result's samples when its model is at hand and `one` (one answer of one
+ * output of a surrogate) is true, else 0. */
+static int refine_budget(lua_State *L, int n, int ridx, int one, const char *fn)
+{
+    if (n >= 0) {
+        if (n > 0 && !one)
+            luaL_error(L, "%s: refine: refines one answer of one output of a surrogate: give "
+                          "one q in (0, 1) and, for a series, a time t", fn);
+        return n;
+    }
+    if (!one || !lbind_can_refine(L, ridx))
+        return 0;
+    return mq_study_samples(mq_result_study(lbind_check_result(L, ridx)));
+}
+
+/* Refine the answer (a probability beyond threshold, or the quantile at
+ * level > 0) of output o of the result at ridx within budget, if any:
+ * pushes the result that answers (the refined one, or the result itself)
+ * and notes on stderr how it ended. */
+static void refine_answer(lua_State *L, int ridx, int o, int above, double threshold,
+                          double level, const mq_draw_options *opt, int budget, int batch,
+                          mq_refine_report *rep, const char *fn)
+{
+    mq_refine_options ref = { budget, batch, 0 };
+    *rep = (mq_refine_report){ MQ_REFINE_SETTLED, 0, 0 };
+    if (budget <= 0) {
+        lua_pushvalue(L, ridx);
+        return;
+    }
+    lbind_refine(L, ridx, o, above, threshold, level, opt, &ref, rep, fn);
+    note_refined(rep, budget, fn);
+}
+
+/* Into the table on top: the refined result at `at`, its runs added and
+ * how the refinement ended. */
+static void set_refined(lua_State *L, int at, const mq_refine_report *rep)
+{
+    static const char *const statuses[] = { "settled", "budget", "interrupted" };
+    lua_pushvalue(L, at);
+    lua_setfield(L, -2, "refined");
+    lua_pushinteger(L, rep->runs);
+    lua_setfield(L, -2, "runs");
+    lua_pushstring(L, statuses[rep->status]);
+    lua_setfield(L, -2, "refine");
+}
+
+/* r:quantile(name, q [, t] [, { draws =, ci =, bootstrap =, seed =,
+ * refine =, batch = }]) -> the q-quantile (q a number, or an array of
+ * them: then an array, one per q), an array over time for a series
+ * without t; for Monte Carlo also the bounds of its distribution-free
+ * interval at level ci (0.95), by order statistics; for a surrogate, of
+ * one q of one output, the bounds of the interval of its draws and
+ * refits, and a table of its bootstrap and refinement (refined =, runs =,
+ * refine =); of more, those bounds given a bootstrap. */
 static int result_quantile(lua_State *L)
 {
     const char *fn = "quantile";
     mq_result *r = lbind_check_result(L, 1);
     lbind_need_samples(L, r, fn);
-    int draws = 0, bootstrap = -1; /* -1: no surrogate interval asked */
-    double ci = 0.95;
-    uint64_t seed = 1;
-    if (lbind_trailing_options(L, 4, 5)) {
-        int o = lbind_options_read(L, lua_gettop(L), &lbind_quantile_options);
-        draws = (int)lua_tointeger(L, o + D_DRAWS);
-        ci = lua_tonumber(L, o + D_CI);
-        bootstrap = lua_isnil(L, o + D_BOOTSTRAP) ? -1 : (int)lua_tointeger(L, o + D_BOOTSTRAP);
-        seed = (uint64_t)lua_tointeger(L, o + D_SEED);
-        lua_settop(L, o - 2);
-    }
+    int given = lbind_trailing_options(L, 4, 5);
+    int o = lbind_options_read(L, given, &lbind_quantile_options);
+    int draws = (int)lua_tointeger(L, o + D_DRAWS), batch = (int)lua_tointeger(L, o + D_BATCH);
+    double ci = lua_tonumber(L, o + D_CI);
+    int bootstrap = lua_isnil(L, o + D_BOOTSTRAP) ? -1 : (int)lua_tointeger(L, o + D_BOOTSTRAP);
+    uint64_t seed = (uint64_t)lua_tointeger(L, o + D_SEED);
+    int refine = refine_option(L, o + D_REFINE);
+    lua_settop(L, given ? given - 1 : o - 1);
     lbind_check_args(L, 1, 3, fn, "(name, q [, t] [, options])");
-    if (lua_isnone(L, 3))
+    if (lua_isnoneornil(L, 3))
         return luaL_error(L, "%s: q: expected a number or an array of numbers, got no value",
                           fn);
     lua_settop(L, 4);
@@ -230,12 +310,20 @@ static int result_quantile(lua_State *L)
             lua_pop(L, 1);
     }
     mq_error err;
+    /* one answer of one output of a surrogate, within the draws' extremes */
+    int one = !mc && !many && t.count == 1 && q[0] > 0 && q[0] < 1;
+    int budget = refine_budget(L, refine, 1, one, fn);
+    if (one && bootstrap < 0)
+        bootstrap = DEFAULT_REFITS;
     int bands = mc || bootstrap >= 0; /* the interval's bounds too */
+    mq_refine_report rep;
+    mq_draw_options opt = { .level = ci, .draws = draws, .bootstrap = bootstrap, .seed = seed };
+    refine_answer(L, 1, t.first, 0, 0, q[0], &opt, budget, batch, &rep, fn);
+    r = lbind_check_result(L, -1);
+    int at = lua_gettop(L);
     if (!mc && bootstrap >= 0) {
         if (t.count != 1)
             return luaL_error(L, "%s: bootstrap: refits one output at a time: give a time t", fn);
-        mq_draw_options opt = { .level = ci, .draws = draws, .bootstrap = bootstrap,
-                                .seed = seed };
         if (mq_result_quantile_interval(r, t.first, nq, q, &opt, v, lo, hi, &err) != MQ_OK)
             return luaL_error(L, "%s: %s", fn, err.msg);
     } else if (mq_result_quantiles(r, t.first, t.count, nq, q, draws, v, &err) != MQ_OK) {
@@ -264,31 +352,24 @@ static int result_quantile(lua_State *L)
             lua_rawseti(L, -2, m + 1);
         }
     }
-    return bands ? 3 : 1;
-}
-
-/* Say on stderr how a refinement ended (fn's note, what to do). */
-static void note_refined(const mq_refine_report *rep, int budget, const char *fn)
-{
-    if (rep->status == MQ_REFINE_SETTLED)
-        fprintf(stderr, "%s: refined by %d model runs: the surrogate's error no longer widens "
-                "the interval\n", fn, rep->runs);
-    else if (rep->status == MQ_REFINE_BUDGET)
-        fprintf(stderr, "%s: refined by %d model runs, the budget: the surrogate still cannot "
-                "tell the side of the threshold everywhere; its interval includes that (a "
-                "larger refine = goes on)\n", fn, rep->runs);
-    else
-        fprintf(stderr, "%s: refinement interrupted after %d model runs of at most %d\n", fn,
-                rep->runs, budget);
+    if (!one)
+        return bands ? 3 : 1;
+    lua_createtable(L, 0, 4);
+    lua_pushinteger(L, bootstrap);
+    lua_setfield(L, -2, "bootstrap");
+    if (budget > 0)
+        set_refined(L, at, &rep);
+    return 4;
 }
 
 /* r:probability(name, "<" or ">", threshold [, t] [, { draws =, ci =,
  * bootstrap =, seed =, refine =, batch = }]) -> p, lo, hi, { method =,
  * draws =, beta =, validation =, bootstrap =, draws_lo =, draws_hi =,
- * design_point =, refined =, runs =, refine = }: the probability that one
- * output lies beyond the threshold, its interval at level ci (0.95), and
- * how it was found; with refine = n, of the surrogate refined by at most
- * n model runs (the refined result kept as refined). */
+ * local_error =, design_point =, refined =, runs =, refine = }: the
+ * probability that one output lies beyond the threshold, its interval at
+ * level ci (0.95), and how it was found; for a surrogate, of it refined by
+ * at most `refine` model runs (by default its samples when its model is at
+ * hand; the refined result kept as refined). */
 static int result_probability(lua_State *L)
 {
     const char *fn = "probability";
@@ -301,8 +382,7 @@ static int result_probability(lua_State *L)
         .bootstrap = (int)lua_tointeger(L, o + PR_BOOTSTRAP),
         .seed = lua_isnil(L, o + PR_SEED) ? mq_result_draw_seed(r)
                                           : (uint64_t)lua_tointeger(L, o + PR_SEED) };
-    mq_refine_options ref = { (int)lua_tointeger(L, o + PR_REFINE),
-                              (int)lua_tointeger(L, o + PR_BATCH), 0 };
+    int batch = (int)lua_tointeger(L, o + PR_BATCH), refine = refine_option(L, o + PR_REFINE);
     lua_settop(L, given ? given - 1 : o - 1);
     lbind_check_args(L, 1, 4, fn, "(name, \"<\" or \">\", threshold [, t] [, options])");
     const char *op = lbind_text(L, 3, fn, "comparison");
@@ -314,14 +394,10 @@ static int result_probability(lua_State *L)
     if (t.series)
         return luaL_error(L, "%s: '%s' is a series: give a time t", fn, lua_tostring(L, 2));
     lbind_warn_fit(L, 1, t, fn);
-    mq_refine_report refined = { MQ_REFINE_SETTLED, 0, 0 };
-    int refining = ref.budget > 0;
-    if (refining) { /* the refined result answers, and is kept in the table */
-        lbind_refine_probability(L, 1, t.first, op[0] == '>', threshold, &opt, &ref, &refined,
-                                 fn);
-        r = lbind_check_result(L, -1);
-        note_refined(&refined, ref.budget, fn);
-    }
+    int budget = refine_budget(L, refine, 1, 1, fn);
+    mq_refine_report refined; /* the refined result answers, and is kept in the table */
+    refine_answer(L, 1, t.first, op[0] == '>', threshold, 0, &opt, budget, batch, &refined, fn);
+    r = lbind_check_result(L, -1);
     int at = lua_gettop(L);
     mq_probability pr;
     mq_error err;
@@ -347,16 +423,13 @@ static int result_probability(lua_State *L)
         lua_setfield(L, -2, "draws_lo");
         lua_pushnumber(L, pr.draws_hi);
         lua_setfield(L, -2, "draws_hi");
+        if (!isnan(pr.local_error)) {
+            lua_pushnumber(L, pr.local_error);
+            lua_setfield(L, -2, "local_error");
+        }
     }
-    if (refining) {
-        static const char *const statuses[] = { "settled", "budget", "interrupted" };
-        lua_pushvalue(L, at);
-        lua_setfield(L, -2, "refined");
-        lua_pushinteger(L, refined.runs);
-        lua_setfield(L, -2, "runs");
-        lua_pushstring(L, statuses[refined.status]);
-        lua_setfield(L, -2, "refine");
-    }
+    if (budget > 0)
+        set_refined(L, at, &refined);
     if (pr.method == MQ_PROBABILITY_IMPORTANCE) {
         const mq_space *sp = mq_study_space(mq_result_study(r));
         lua_pushnumber(L, pr.beta);

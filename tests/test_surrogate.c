@@ -853,10 +853,11 @@ int main(void)
     /* against the header of ABI 5.2, which knew no matmul service; of
      * 5.3, which knew no germ families; of 5.4, the last before the
      * component's own data and parallel_for; of 5.5, the last before
-     * germ_continuous; of 5.6, the last before sparse_select_path */
+     * germ_continuous; of 5.6, the last before sparse_select_path; of
+     * 5.7, the last before the refit op */
     const char *const frozen[] = { QUADRATIC52_PLUGIN, QUADRATIC53_PLUGIN, QUADRATIC54_PLUGIN,
-                                   QUADRATIC55_PLUGIN, QUADRATIC56_PLUGIN };
-    for (int minor = 2; minor <= 6; minor++) {
+                                   QUADRATIC55_PLUGIN, QUADRATIC56_PLUGIN, QUADRATIC57_PLUGIN };
+    for (int minor = 2; minor <= 7; minor++) {
         old = mq_registry_new(NULL);
         test_example(old, frozen[minor - 2], minor);
         mq_registry_free(old);

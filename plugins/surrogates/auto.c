@@ -87,6 +87,8 @@ static const mq_selector SELECTORS[NSELECTORS] = { MQ_SELECT_LARS, MQ_SELECT_OMP
 typedef struct {
     sparse *s;
     fitter f;
+    int transform;     /* its polynomials: the germs' own (0) or of their uniform maps */
+    double q;
     int drawn;         /* the samples are draws of the inputs' law: their moments count */
     int folds;
     mq_sparse **train; /* folds */
@@ -94,12 +96,22 @@ typedef struct {
     int *nheld;        /* folds */
 } cset;
 
-/* The fitted surrogate: the sets some output chose, and each output's. */
+/* What the fit chose for an output, which its refits keep: the
+ * polynomials, q-norm and selector (with the highest degree its set
+ * offered and the folds that chose). */
+typedef struct {
+    int transform, how, max_order, folds;
+    double q;
+} pick;
+
+/* The fitted surrogate: the sets some output chose, and each output's,
+ * with its pick. */
 typedef struct {
     const mq_host *host;
     int nout, nsets;
     sparse *sub[MAX_SETS];
     int *owner; /* nout */
+    pick *picks; /* nout */
 } chosen;
 
 /* What the fit shares with its tasks. */
@@ -110,6 +122,7 @@ typedef struct {
     int P; /* the most candidates of a set */
     double compression;
     int *choice; /* per group: its set */
+    pick *picks; /* per output */
 } work;
 
 /* One choice's fit of a target. */
@@ -129,6 +142,7 @@ static void auto_destroy(void *self)
         if (c->sub[j])
             sparse_destroy(c->sub[j]);
     free(c->owner);
+    free(c->picks);
     free(c);
 }
 
@@ -210,6 +224,8 @@ static int cset_init(cset *c, const mq_fit_data *data, const fitter *how, int tr
     c->s = sparse_prepare(data, how, transform, q, 0, by_modes, &c->f);
     if (!c->s)
         return -1;
+    c->transform = transform;
+    c->q = q;
     int P = c->f.P;
     c->drawn = MQ_HAS(mq_fit_data, data, drawn) && data->drawn;
     c->folds = folds;
@@ -394,22 +410,33 @@ static double moment_gap(int n, const double *z, int nterms, const double *c)
     return (dm * dm + ds * ds) / m2;
 }
 
+/* Target z fitted on every sample of f by selector how's path over the
+ * candidates of degree p, kept at K terms, into t (its terms those of the
+ * basis); 0, or -1 with err. */
+static int path_kept(const fitter *f, int how, int p, int K, const double *z, target *t,
+                     char *err, size_t errlen)
+{
+    mq_path_request req = { K, 0, NULL, 0, NULL };
+    double loo;
+    int nt = f->host->sparse_select_path(f->design, SELECTORS[how], f->ncand[p], NULL, z, &req,
+                                         t->terms, t->coef, NULL, &loo, err, errlen);
+    if (nt < 0)
+        return -1;
+    t->nterms = nt;
+    t->degree = p;
+    t->loo = loo;
+    for (int u = 0; u < nt; u++)
+        t->terms[u] = f->term[t->terms[u]];
+    return 0;
+}
+
 /* The terms of trial t fitted on every sample (the path kept at its K),
  * its moment gap; 0, or -1 with err. */
 static int fit_kept(const cset *c, const double *z, trial *t, char *err, size_t errlen)
 {
-    const fitter *f = &c->f;
-    mq_path_request req = { t->K, 0, NULL, 0, NULL };
-    double loo;
-    int nt = f->host->sparse_select_path(f->design, SELECTORS[t->how], f->ncand[t->degree], NULL,
-                                         z, &req, t->t.terms, t->t.coef, NULL, &loo, err, errlen);
-    if (nt < 0)
+    if (path_kept(&c->f, t->how, t->degree, t->K, z, &t->t, err, errlen) != 0)
         return -1;
-    t->t.nterms = nt;
-    t->t.degree = t->degree;
-    t->gap = c->drawn ? moment_gap(f->n, z, nt, t->t.coef) : 0;
-    for (int u = 0; u < nt; u++)
-        t->t.terms[u] = f->term[t->t.terms[u]];
+    t->gap = c->drawn ? moment_gap(c->f.n, z, t->t.nterms, t->t.coef) : 0;
     return 0;
 }
 
@@ -520,6 +547,21 @@ static void lead(const modes *md, targets *tg)
         tg->weight[i] = md->sv[i] * md->sv[i] / held;
 }
 
+/* Output `first` of s, group g, the scalar fitted as fit: its terms and
+ * coefficients, its error fit's; 0, or -1 when out of memory. */
+static int keep_scalar(sparse *s, int g, int first, const target *fit, int *pos)
+{
+    group *gr = &s->groups[g];
+    if (group_terms(s, gr, fit, 1, 1, pos) != 0)
+        return -1;
+    gr->first = first;
+    for (int u = 0; u < fit->nterms; u++)
+        gr->coef[pos[fit->terms[u]]] = fit->coef[u];
+    s->group_of[first] = g;
+    s->loo[first] = fit->loo;
+    return 0;
+}
+
 /* Task g: group g's choice and fit into its set's surrogate. */
 static int do_group(void *ctx, int g, char *err, size_t errlen)
 {
@@ -576,20 +618,15 @@ static int do_group(void *ctx, int g, char *err, size_t errlen)
     for (int i = 0; i < tg.count; i++)
         fits[i] = t[i].t;
     group *gr = &c->s->groups[g];
-    if (Y) {
+    if (Y)
         rc = modes_group(&fs, c->s, Y, first, &md, fits, gr, pos);
-    } else if (group_terms(c->s, gr, fits, 1, 1, pos) != 0) {
-        rc = data->host->error(err, errlen, "out of memory for output %d", first + 1);
-    } else {
-        gr->first = first;
-        for (int u = 0; u < fits[0].nterms; u++)
-            gr->coef[pos[fits[0].terms[u]]] = fits[0].coef[u];
-        c->s->group_of[first] = g;
-        c->s->loo[first] = fits[0].loo;
-        rc = 0;
-    }
+    else if ((rc = keep_scalar(c->s, g, first, &fits[0], pos)) != 0)
+        data->host->error(err, errlen, "out of memory for output %d", first + 1);
     free(fits);
     w->choice[g] = set;
+    /* a series' times keep its group's terms: their union over the modes */
+    for (int k = first; rc == 0 && k < first + (Y ? w->T : 1); k++)
+        w->picks[k] = (pick){ c->transform, t[0].how, c->f.max_order, w->folds, c->q };
 done:
     for (int i = 0; t && i < tg.count; i++)
         trial_free(&t[i]);
@@ -642,7 +679,9 @@ static void *auto_fit(const mq_component *component, const mq_value *options,
     int nsets = 0, cap = CAP_PER_SAMPLE * n > CAP_LEAST ? CAP_PER_SAMPLE * n : CAP_LEAST;
     int ngroups = count_groups(data, by_modes);
     int *choice = calloc((size_t)ngroups, sizeof(int));
-    if (!out || !choice) {
+    if (out)
+        out->picks = calloc((size_t)(data->nout > 0 ? data->nout : 1), sizeof(pick));
+    if (!out || !choice || !out->picks) {
         host->error(err, errlen, "out of memory");
         goto fail;
     }
@@ -670,7 +709,7 @@ static void *auto_fit(const mq_component *component, const mq_value *options,
     for (int j = 0; j < nsets; j++)
         widest = sets[j].f.P > widest ? sets[j].f.P : widest;
     work w = { data, sets, nsets, by_modes ? series : 0, T, folds, widest,
-               options[AUTO_COMPRESSION].v[0], choice };
+               options[AUTO_COMPRESSION].v[0], choice, out->picks };
     if (host->parallel_for(ngroups, do_group, &w, err, errlen) != 0)
         goto fail;
     out->owner = malloc(sizeof(int) * (size_t)data->nout);
@@ -704,6 +743,55 @@ fail:
     return NULL;
 }
 
+/* Output k of self refitted to data (one output) within its fit's
+ * choice: the same polynomials, q-norm and selector, the degree and the
+ * number of terms chosen anew by the same cross-validation, so that a
+ * refit costs a twelfth of a fit or less. */
+static void *auto_refit(void *self, int k, const mq_fit_data *data, mq_fit_report *report,
+                        char *err, size_t errlen)
+{
+    (void)report;
+    const chosen *c = self;
+    const pick *pk = &c->picks[k];
+    const mq_host *host = data->host;
+    int n = data->n, F = pk->folds;
+    fitter how = { .host = host, .min_order = 1, .max_order = pk->max_order, .err = err,
+                   .errlen = errlen };
+    cset set;
+    trial t = { 0 };
+    int rc = cset_init(&set, data, &how, pk->transform, pk->q, 0, F);
+    chosen *out = rc == 0 ? calloc(1, sizeof *out) : NULL;
+    int *pos = rc == 0 ? malloc(sizeof(int) * (size_t)set.s->P) : NULL;
+    double *fold_min = malloc(sizeof(double) * (size_t)F);
+    if (rc == 0 && (!out || !pos || !fold_min || trial_init(&t, n, set.f.P, F) != 0 ||
+                    !(out->owner = calloc(1, sizeof(int))) ||
+                    !(out->picks = malloc(sizeof(pick)))))
+        rc = host->error(err, errlen, "out of memory for a refit");
+    for (int i = 0; i < F && fold_min; i++)
+        fold_min[i] = INFINITY;
+    if (rc == 0)
+        rc = choose_on(&set, 0, pk->how, data->y, fold_min, &t, err, errlen);
+    if (rc == 0 && (rc = keep_scalar(set.s, 0, 0, &t.t, pos)) != 0)
+        host->error(err, errlen, "out of memory for a refit");
+    if (rc == 0) {
+        out->host = host;
+        out->nout = 1;
+        *out->picks = *pk;
+        out->sub[0] = set.s;
+        out->nsets = 1;
+        set.s = NULL;
+    }
+    trial_free(&t);
+    free(pos);
+    free(fold_min);
+    cset_free(&set);
+    if (rc != 0 && out) {
+        auto_destroy(out);
+        out = NULL;
+    }
+    return out;
+}
+
 static const mq_surrogate_ops auto_ops = {
     .size = sizeof auto_ops,
     .family = "pce",
@@ -714,6 +802,7 @@ static const mq_surrogate_ops auto_ops = {
     .validation = auto_validation,
     .expansion = auto_expansion,
     .modes = auto_modes,
+    .refit = auto_refit,
 };
 
 static const mq_component auto_method = {

@@ -168,7 +168,9 @@ end
 -- to path .. ".csv" and path .. ".samples.csv", read back). A surrogate's
 -- probability is drawn 10^4 times with 5 refits: the default 10^5 and 200
 -- took most of the queries' time, and an answer that two results share
--- (its draws and resamplings from the run's seed) is compared.
+-- (its draws and resamplings from the run's seed) is compared; it is not
+-- refined (refine = 0): a loaded result has no model to run, and the
+-- answers of the surrogate itself are compared.
 function check.queries(r, path)
   local q = { tostring = tostring(r), kind = r.kind, method = r.method, status = r.status,
               samples = r.samples, done = r.done, nterms = r.nterms, cond = r.cond,
@@ -184,7 +186,7 @@ function check.queries(r, path)
                     mean_all = series and r:mean(name) or nil,
                     quantile = { r:quantile(name, { 0.1, 0.5, 0.9 }, at) },
                     probability = { r:probability(name, ">", r:mean(name, at), at,
-                                                  { draws = 10000, bootstrap = 5 }) },
+                                                  { draws = 10000, bootstrap = 5, refine = 0 }) },
                     pdf = r:pdf(name, at, { points = 16 }),
                     sample = r:sample(name, at) }
     if surrogate then

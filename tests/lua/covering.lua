@@ -17,6 +17,13 @@
 --     larger than the draws').
 --   * The 0.05- and 0.95-quantiles of those fits, 3 -+ 1.645, are covered
 --     by their intervals with the bootstrap in at least 90 of 100.
+--   * The four-branch series system (four_branch.lua: kinks where its
+--     branches meet, P = 4.457e-3 by polar integration), the default
+--     method on 500 runs: its interval (50 refits and the local error,
+--     20000 draws) covers P in at least 36 of 40 repetitions (90%;
+--     bench/coverage.lua repeats it 100 times, refined too).
+-- The intervals are those of the surrogates themselves (refine = 0:
+-- tests/lua/refine.lua checks the refinement).
 --   * Importance sampling's draws differ between seeds and are the same
 --     for the same seed.
 -- Under the sanitizers (MAVUQ_SANITIZED) 25 repetitions run the same code
@@ -45,16 +52,19 @@ local function limit_state(d, beta)
   end
 end
 
--- How many of REPS intervals from fit(rep) cover P, and the methods seen.
-local function coverings(fit, P, options)
+-- How many of REPS intervals from fit(rep) cover P, and the methods seen;
+-- each answer's table to check_info when given.
+local function coverings(fit, P, options, check_info)
   local covered, methods = 0, {}
   for rep = 1, REPS do
     local v, lo, hi, info = fit(rep):probability("y", "<", 0, options)
+    assert(info.refine == nil, "not refined")
     assert(lo <= v and v <= hi, string.format("p = %g outside [%g, %g]", v, lo, hi))
     assert(info.bootstrap == options.bootstrap and lo <= info.draws_lo and info.draws_hi <= hi,
            "the draws' interval within the one with the refits")
     covered = covered + ((lo <= P and P <= hi) and 1 or 0)
     methods[info.method] = true
+    if check_info then check_info(info) end
   end
   return covered, methods
 end
@@ -65,7 +75,9 @@ for _, case in ipairs { { 2, 3, 100000 }, { 6, 3, 20000 }, { 2, 5, 100000 }, { 6
   local inputs, g = normals(d), limit_state(d, beta)
   local covered, methods = coverings(function(rep)
     return uq.pce(g, inputs, { order = 1, samples = 10 * (d + 1), seed = rep })
-  end, PHI[beta], { draws = draws, bootstrap = 10 })
+  end, PHI[beta], { draws = draws, bootstrap = 10, refine = 0 }, function(info)
+    assert(info.local_error < 1e-9, "an exact fit's local error: " .. info.local_error)
+  end)
   local want = draws * PHI[beta] < 100 and "importance sampling" or "draws"
   assert(methods[want], string.format("d %d, beta %g: no answer by %s", d, beta, want))
   assert(covered >= ENOUGH, string.format("d %d, beta %g, %d draws: %d of %d intervals cover "
@@ -89,11 +101,18 @@ local function noisy(rep)
   end
   return uq.fit { inputs = inputs, x = rows, y = ys, order = 1 }
 end
-local with = coverings(noisy, PHI[3], { draws = 5000, bootstrap = REFITS })
+-- the local error, the held-out residuals of the 20 runs nearest the
+-- threshold, is the noise's std 0.3 (their root mean square over 20 has a
+-- relative standard error of about 0.16)
+local with = coverings(noisy, PHI[3], { draws = 5000, bootstrap = REFITS, refine = 0 },
+                       function(info)
+  assert(info.local_error > 0.15 and info.local_error < 0.5,
+         "the noise's std 0.3 as the local error: " .. info.local_error)
+end)
 assert(with >= ENOUGH, string.format("noisy samples: %d of %d intervals cover Phi(-3) with the "
                                      .. "bootstrap; expected at least %d", with, REPS, ENOUGH))
 if not sanitized then
-  local without = coverings(noisy, PHI[3], { draws = 5000, bootstrap = 0 })
+  local without = coverings(noisy, PHI[3], { draws = 5000, bootstrap = 0, refine = 0 })
   assert(without < 70, string.format("noisy samples: the draws' noise alone covers %d of %d; "
                                      .. "expected fewer than 70 (is the fit's error there?)",
                                      without, REPS))
@@ -120,6 +139,22 @@ for q, n in pairs(qcovered) do
 end
 print(string.format("covering: quantiles 0.05 and 0.95 of noisy samples, %d and %d of %d cover",
                     qcovered[0.05], qcovered[0.95], REPS))
+
+-- the four-branch series system from 500 runs of the default method
+local fb = require "four_branch"
+local FB_REPS, FB_ENOUGH = sanitized and 5 or 40, sanitized and 4 or 36
+local fb_covered = 0
+for rep = 1, FB_REPS do
+  local r = uq.pce(fb.g, fb.inputs, { samples = 500, seed = rep })
+  local v, lo, hi, info = r:probability("y", "<", 0, { draws = draws_of(20000),
+                                                        bootstrap = REFITS, refine = 0 })
+  assert(lo <= v and v <= hi and info.local_error > 0, "the local error joins the interval")
+  fb_covered = fb_covered + ((lo <= fb.exact and fb.exact <= hi) and 1 or 0)
+end
+assert(fb_covered >= FB_ENOUGH, string.format("four-branch: %d of %d intervals cover %g; "
+                                              .. "expected at least %d", fb_covered, FB_REPS,
+                                              fb.exact, FB_ENOUGH))
+print(string.format("covering: four-branch from 500 runs, %d of %d cover", fb_covered, FB_REPS))
 
 -- importance sampling's draws follow the seed
 local p = uq.pce(limit_state(2, 5), normals(2), { order = 1, seed = 1 })

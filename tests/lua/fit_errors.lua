@@ -79,7 +79,8 @@ print(string.format("fit check: %d of %d too-small variances warned about, %d of
 -- first query, and y at t = 2 (linear, which order 1 fits exactly) never;
 -- a refit (order 1 again) is a result of its own and warns once again, one whose
 -- r.warning the script read does not, and a loaded result warns as the
--- saved one did.
+-- saved one did (quantiles and probabilities unrefined: a refinement says
+-- how it ended on a line of its own).
 local check = require "check"
 local dir = check.tempdir()
 local child = assert(io.open(dir .. "/rule.lua", "w"))
@@ -88,8 +89,9 @@ local uniforms = { uq.uniform(-1, 1, "a"), uq.uniform(-1, 1, "b") }
 local p = uq.pce(function(a, b) return { a + 2.1 * a * a + 0.3 * b, a + 0.3 * b } end, uniforms,
                  { order = 1, samples = 300, design = "lhs", seed = 1 })
 local function queries(r, t)
-  r:mean("y", t); r:std("y", t); r:var("y", t); r:sobol("y", t); r:quantile("y", 0.5, t)
-  r:probability("y", ">", 0, t); r:pdf("y", t)
+  r:mean("y", t); r:std("y", t); r:var("y", t); r:sobol("y", t)
+  r:quantile("y", 0.5, t, { refine = 0 }); r:probability("y", ">", 0, t, { refine = 0 })
+  r:pdf("y", t)
 end
 io.stderr:write("fitted\n")
 queries(p, 2)
@@ -97,7 +99,7 @@ io.stderr:write("unflagged queried\n")
 queries(p, 1)
 queries(p, 1)
 io.stderr:write("flagged queried\n")
-p:refit { order = 1 }:quantile("y", 0.5, 1)
+p:refit { order = 1 }:quantile("y", 0.5, 1, { refine = 0 })
 io.stderr:write("refit queried\n")
 local told = p:refit { order = 1 }
 assert(told.warning)

@@ -11,8 +11,13 @@
 --     one batch of 10 runs near the limit state, then settled (the exact
 --     fit's refits agree), P(y < 0) = 1 - Phi(3) within its interval;
 --   * the refined result holds the runs added and answers as any result;
+--   * the quantile of the same output at level Phi(3), whose exact value
+--     is the root of the exact tail above (bisection), refined from the
+--     20 runs: its interval covers it;
+--   * by default a probability of a result with its model refines itself
+--     (budget: its runs), one without (loaded) does not;
 --   * refusals: a Monte Carlo result, a result without a model (loaded
---     from a file), a negative budget.
+--     from a file), a negative budget, a refined quantile of many q.
 local check = require "check"
 local refused = check.refused
 local tail3 = 1.3498980316301e-3
@@ -45,12 +50,17 @@ local function upper_tail(z)
   return math.exp(-z * z / 2) / math.sqrt(2 * math.pi) / f
 end
 check.near(upper_tail(3), tail3, 1e-12, "the continued fraction at 3")
-local exact, steps = 0, 4000
-for i = 1, steps do
-  local x2 = -8 + 16 * (i - 0.5) / steps
-  local w = math.exp(-x2 * x2 / 2) / math.sqrt(2 * math.pi) * 16 / steps
-  exact = exact + w * upper_tail(math.log(math.exp(3) - x2 / 10))
+-- P(y > t) by the midpoint sum over x2
+local function tail_above(t)
+  local sum, steps = 0, 4000
+  for i = 1, steps do
+    local x2 = -8 + 16 * (i - 0.5) / steps
+    local w = math.exp(-x2 * x2 / 2) / math.sqrt(2 * math.pi) * 16 / steps
+    sum = sum + w * upper_tail(math.log(t - x2 / 10))
+  end
+  return sum
 end
+local exact = tail_above(math.exp(3))
 local model = function(a, b) return math.exp(a) + b / 10 end
 local few = uq.pce(model, xs, { samples = 20, seed = 3 })
 local top = -math.huge
@@ -73,6 +83,29 @@ end
 local again = qinfo.refined:probability("y", ">", math.exp(3), { bootstrap = 0 })
 check.near(again, q, 0.5 * q, "the refined result's own probability")
 
+-- the quantile at level Phi(3): the root of P(y > t) = 1 - Phi(3)
+local lo_t, hi_t = math.exp(2.5), math.exp(3.5)
+for _ = 1, 60 do
+  local mid = (lo_t + hi_t) / 2
+  if tail_above(mid) > tail3 then lo_t = mid else hi_t = mid end
+end
+local q_exact = (lo_t + hi_t) / 2
+local v, vlo, vhi, vinfo = few:quantile("y", 1 - tail3, { refine = budget, batch = 10,
+                                                           bootstrap = 20 })
+assert(vinfo.runs > 0 and vinfo.runs <= budget and vinfo.bootstrap == 20,
+       string.format("the quantile: %d runs", vinfo.runs))
+assert(vinfo.refined.samples == 20 + vinfo.runs, "the refined result holds the runs added")
+print(string.format("the %.6f-quantile: exact %.4f, refined %.4f [%.4f, %.4f] by %d runs (%s)",
+                    1 - tail3, q_exact, v, vlo, vhi, vinfo.runs, vinfo.refine))
+if not sanitized then
+  assert(vlo <= q_exact and q_exact <= vhi, string.format("refined quantile: [%g, %g] misses %g",
+                                                          vlo, vhi, q_exact))
+end
+
+-- by default a result with its model refines itself, within its runs
+local _, _, _, dinfo = few:probability("y", ">", math.exp(3), { batch = 10, bootstrap = 20 })
+assert(dinfo.refine and dinfo.runs <= 20, "the default budget: the result's 20 runs")
+
 -- refusals
 local mc = uq.montecarlo(model, xs, { samples = 10 })
 refused({ "probability", "refine", "Monte Carlo" }, mc.probability, mc, "y", ">", 1,
@@ -84,4 +117,8 @@ os.remove(path)
 refused({ "probability", "no model to run" }, loaded.probability, loaded, "y", ">", 5,
         { refine = 10 })
 refused({ "probability", "refine" }, few.probability, few, "y", ">", 5, { refine = -1 })
+refused({ "quantile", "refine", "one q in (0, 1)" }, few.quantile, few, "y", { 0.1, 0.9 },
+        { refine = 10 })
+local _, _, _, linfo = loaded:probability("y", ">", 5, { bootstrap = 20 })
+assert(linfo.refine == nil, "a loaded result is not refined")
 print("refine: a linear state settled after one batch, refined beyond the runs, refusals named")

@@ -48,7 +48,7 @@ extern "C" {
 #endif
 
 #define MQ_ABI_MAJOR 5
-#define MQ_ABI_MINOR 7
+#define MQ_ABI_MINOR 8
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -747,6 +747,16 @@ typedef struct {
      * samples, say) output k was recombined from; 0 when it was fitted by
      * itself (default: 0). */
     int (*modes)(void *self, int k);
+    /* Optional (minor 8): a refit of output k of self to data (one output,
+     * a resampling of the samples self was fitted to, for the refits of a
+     * bootstrap), made the way self's fit was made for output k: what
+     * that fit chose among its options (a basis, a selector, a number of
+     * terms) kept, the rest fitted anew, so that a method whose fit is a
+     * costly choice refits at the cost of one fit of its choice. It may
+     * not change self. As fit: NULL with err (default: fit with the
+     * options). */
+    void *(*refit)(void *self, int k, const mq_fit_data *data, mq_fit_report *report,
+                   char *err, size_t errlen);
 } mq_surrogate_ops;
 
 /* ---- the descriptor ------------------------------------------------------ */

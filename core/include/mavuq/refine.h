@@ -1,6 +1,7 @@
 /*
- * refine.h - a surrogate's probability refined by running its model where
- * the surrogate cannot tell the side of the threshold (active learning),
+ * refine.h - a surrogate's probability or quantile refined by running its
+ * model where the surrogate cannot tell the side of the threshold (active
+ * learning),
  * through the engine (<mavuq/engine.h>, which it includes).
  */
 #ifndef MAVUQ_REFINE_H
@@ -51,13 +52,28 @@ typedef struct {
  * interrupt; its seed and design name the study's), and the step
  * repeats, within ref's budget. Into *out a surrogate result of every
  * output: r's method fitted to r's samples and the runs added (their
- * points the refinement's: the study no longer continues its design).
+ * points the refinement's: the study no longer continues its design); or
+ * NULL when settled with no run added (r stands).
  * Errors: r without a surrogate or samples, a bad option (named), the
  * model's or a fit's. */
 MQ_API mq_errcode mq_result_refine(mq_result *r, const mq_model *model, const mq_plan *plan,
                                    int o, int above, double threshold,
                                    const mq_draw_options *opt, const mq_refine_options *ref,
                                    mq_result **out, mq_refine_report *report, mq_error *err);
+
+/* Surrogate result r's quantile of output o at `level` (in (0, 1)),
+ * refined as mq_result_refine refines a probability: at each step the
+ * threshold is the fit's quantile at the first MQ_REFIT_DRAWS of opt's
+ * plain draws (the tail above it for a level above 0.5, else below), and
+ * the step is settled when the spread of the refits' quantiles there lies
+ * within the draws' order-statistic interval (mq_sample_quantile_interval)
+ * and the threshold within the samples' values. Errors as
+ * mq_result_refine's, and a level outside (0, 1). */
+MQ_API mq_errcode mq_result_refine_quantile(mq_result *r, const mq_model *model,
+                                            const mq_plan *plan, int o, double level,
+                                            const mq_draw_options *opt,
+                                            const mq_refine_options *ref, mq_result **out,
+                                            mq_refine_report *report, mq_error *err);
 
 #ifdef __cplusplus
 }

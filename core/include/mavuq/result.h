@@ -97,10 +97,12 @@ MQ_API uint64_t mq_result_draw_seed(const mq_result *r);
 
 /* A probability, its interval at the level asked, how it was found and
  * from how many evaluations. A surrogate's interval joins the noise of
- * its draws (draws_lo, draws_hi) and the spread of its bootstrap's refits,
- * side by side: p - lo = sqrt((p - draws_lo)^2 + (p - q_lo)^2), hi
- * likewise, q_lo and q_hi the refits' quantiles at the level, each
- * estimated from the same draws as p. */
+ * its draws (draws_lo, draws_hi), the spread of its bootstrap's refits and
+ * its local error, side by side: p - lo = sqrt((p - draws_lo)^2 +
+ * (p - q_lo)^2 + (p - s_lo)^2), hi likewise, q_lo and q_hi the refits'
+ * quantiles at the level, s_lo and s_hi the probabilities beyond the
+ * threshold moved by z local_error either way (z the normal quantile of
+ * the level), each estimated from the same draws as p. */
 typedef struct {
     double p, lo, hi;
     mq_probability_method method;
@@ -111,6 +113,10 @@ typedef struct {
     double design_point[MQ_MAX_DESIGN_POINT]; /* its germ values (importance sampling) */
     double draws_lo, draws_hi; /* the interval of the draws' noise alone */
     int bootstrap;      /* the refits in the interval (0: none) */
+    double local_error; /* the surrogate's error near the threshold: the root mean square
+                           of the held-out residuals of the MQ_LOCAL_SAMPLES (20) samples
+                           whose values lie nearest it, in 10 folds; NAN for none (MC, a
+                           quadrature, no bootstrap, fewer than 20 samples) */
 } mq_probability;
 
 /* The probability that output o lies above (above = 1) or below the
