@@ -9,7 +9,8 @@
  * values finite wherever they are drawn, its moments and Sobol indices
  * within the values they can take, its expansion (checked once, after the
  * fit or the load, and kept) within the caps below, its saved bytes
- * within the room they were given.
+ * within the room they were given. Its refits (the bootstrap, held-out
+ * folds) are surrogate_refits.c's.
  */
 #include <math.h>
 #include <stdio.h>
@@ -19,12 +20,12 @@
 #include <unistd.h>
 
 #include "blas_threads.h"
-#include "bootstrap.h"
 #include "expansion.h"
 #include "instance.h"
 #include "mavuq/engine.h" /* mq_study_provenance: whether the engine drew the points */
 #include "message.h"
 #include "parallel.h"
+#include "surrogate_struct.h"
 
 enum { FOLDS = 10 };
 /* The most terms of an expansion, and the highest degree of a germ in a
@@ -50,34 +51,6 @@ static const double ROUNDING = 1e-12;
  * and a few standard errors on many outputs happen by chance. */
 static const double MOMENT_SE = 4;
 
-/* How the moments of one output's surrogate depart from its samples':
- * each moment's distance in standard errors of the samples' and its
- * ratio to theirs (z 0: none or not checked). */
-typedef struct {
-    double var_z, var_ratio, mean_z, mean_ratio;
-} departure;
-
-struct mq_surrogate {
-    const mq_component *method;
-    const mq_surrogate_ops *ops;
-    mq_params *options;
-    mq_study *study;
-    void *self;
-    int d, nout;
-    mq_fit_report report;
-    double *draws;      /* MQ_SURROGATE_DRAWS x d germ points, for the default moments */
-    double *pairs;      /* MQ_SURROGATE_DRAWS / 2 points of 2d germs, for the default Sobol */
-    double *validation; /* nout errors: the method's own, checked, or the default
-                           cross-validation's */
-    mq_expansion *terms; /* nout expansions as the method gave them, checked (NULL: the
-                            method has none) */
-    departure *departures; /* nout: how each output's moments depart from its samples' */
-    int method_warned;     /* the report's warning is the method's own, about every output */
-};
-
-/* The op `member` of the method's table, or NULL. */
-#define OP(s, member) MQ_OPTIONAL(mq_surrogate_ops, (s)->ops, member)
-
 /* Output k's kept expansion, or NULL when the method gives none. */
 static const mq_expansion *kept_expansion(const mq_surrogate *s, int k)
 {
@@ -88,8 +61,8 @@ static const mq_expansion *kept_expansion(const mq_surrogate *s, int k)
  * method whose expansion of that output is e (NULL: none): by the
  * method's own op, else from e's coefficients. 0, or -1 when neither gives
  * them (nothing written). Unchecked. */
-static int exact_moments(const mq_surrogate *s, void *self, int k, const mq_expansion *e,
-                         double *mean, double *var)
+int mq_surrogate_exact_moments(const mq_surrogate *s, void *self, int k, const mq_expansion *e,
+                               double *mean, double *var)
 {
     void (*moments)(void *, int, double *, double *) = OP(s, moments);
     if (moments)
@@ -100,8 +73,8 @@ static int exact_moments(const mq_surrogate *s, void *self, int k, const mq_expa
 }
 
 /* The same for the first and total Sobol indices (d each). */
-static int exact_sobol(const mq_surrogate *s, void *self, int k, const mq_expansion *e,
-                       double *first, double *total)
+int mq_surrogate_exact_sobol(const mq_surrogate *s, void *self, int k, const mq_expansion *e,
+                             double *first, double *total)
 {
     void (*sobol)(void *, int, double *, double *) = OP(s, sobol);
     if (sobol)
@@ -111,22 +84,14 @@ static int exact_sobol(const mq_surrogate *s, void *self, int k, const mq_expans
     return sobol || e ? 0 : -1;
 }
 
-/* The done samples of study, as a fit takes them: the points (n x d), the
- * outputs column-major, the weights; `keep` (may be NULL) keeps sample i
- * when keep[i] is set. Arrays owned by the caller. */
-typedef struct {
-    mq_fit_data data;
-    double *xi, *y;
-} fit_input;
-
-static void fit_input_free(fit_input *in)
+void mq_fit_input_free(fit_input *in)
 {
     free(in->xi);
     free(in->y);
 }
 
-static mq_errcode fit_input_make(const mq_study *study, const unsigned char *keep, fit_input *in,
-                                 mq_error *err)
+mq_errcode mq_fit_input_make(const mq_study *study, const unsigned char *keep, fit_input *in,
+                             mq_error *err)
 {
     const mq_space *sp = mq_study_space(study);
     int n = mq_study_samples(study), d = mq_study_dim(study), nout = mq_study_outputs(study);
@@ -138,7 +103,7 @@ static mq_errcode fit_input_make(const mq_study *study, const unsigned char *kee
     in->xi = malloc(sizeof(double) * rows * (size_t)(d > 0 ? d : 1));
     in->y = malloc(sizeof(double) * rows * (size_t)(nout > 0 ? nout : 1));
     if (!in->xi || !in->y) {
-        fit_input_free(in);
+        mq_fit_input_free(in);
         return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the fit of %d samples", m);
     }
     size_t r = 0;
@@ -228,8 +193,8 @@ static mq_surrogate *surrogate_new(const mq_component *method, const mq_params *
  * fitted instance, or NULL with err. Every fit goes through here (the
  * first, the refits of r:refit, of the cross-validation and of the
  * bootstrap), with the BLAS on one thread. */
-static void *fit_with(const mq_surrogate *s, int like, fit_input *in, mq_fit_report *report,
-                      mq_error *err)
+void *mq_surrogate_fit_with(const mq_surrogate *s, int like, fit_input *in, mq_fit_report *report,
+                            mq_error *err)
 {
     mq_germ *germs = mq_space_germs(mq_study_space(s->study), 1);
     if (!germs) {
@@ -316,13 +281,13 @@ static void measure_departures(mq_surrogate *s, const fit_input *in)
 {
     int n = in->data.n;
     double mean, var;
-    if (exact_moments(s, s->self, 0, kept_expansion(s, 0), &mean, &var) != 0 || n < 10 ||
-        in->data.w || !in->data.drawn)
+    if (mq_surrogate_exact_moments(s, s->self, 0, kept_expansion(s, 0), &mean, &var) != 0 ||
+        n < 10 || in->data.w || !in->data.drawn)
         return;
     for (int o = 0; o < s->nout; o++) {
         mq_sample_stats st;
         mq_sample_stats_compute(in->y + (size_t)o * (size_t)n, n, &st);
-        exact_moments(s, s->self, o, kept_expansion(s, o), &mean, &var);
+        mq_surrogate_exact_moments(s, s->self, o, kept_expansion(s, o), &mean, &var);
         if (!(st.var > ROUNDING * (1 + st.mean * st.mean)))
             continue; /* a constant up to rounding: nothing to check */
         departure *d = &s->departures[o];
@@ -386,11 +351,11 @@ static void remeasure_departures(mq_surrogate *s)
     fit_input in;
     mq_error ignored;
     if (mq_study_keeps_samples(s->study) &&
-        fit_input_make(s->study, NULL, &in, &ignored) == MQ_OK) {
+        mq_fit_input_make(s->study, NULL, &in, &ignored) == MQ_OK) {
         if (!(s->ops->flags & MQ_SURROGATE_QUADRATURE))
             in.data.w = NULL; /* as the fit took them */
         measure_departures(s, &in);
-        fit_input_free(&in);
+        mq_fit_input_free(&in);
     }
     double z, ratio;
     int departs = 0;
@@ -418,8 +383,8 @@ int mq_surrogate_output_warning(const mq_surrogate *s, int o, char *buf, size_t 
 
 /* MQ_ERR_MODEL with err: s's method gave `gave` for output o where
  * `expected` was expected. */
-static mq_errcode refuse(const mq_surrogate *s, int o, const char *gave, const char *expected,
-                         mq_error *err)
+mq_errcode mq_surrogate_refuse(const mq_surrogate *s, int o, const char *gave, const char *expected,
+                               mq_error *err)
 {
     char name[96];
     output_name(s->study, o, name, sizeof name);
@@ -430,8 +395,8 @@ static mq_errcode refuse(const mq_surrogate *s, int o, const char *gave, const c
 /* MQ_OK when the values out (n x nk, column-major) of outputs k0 .. k0 +
  * nk - 1 at the n points xi are finite; else an error naming the first
  * that is not, with its point (its first germs). */
-static mq_errcode check_values(const mq_surrogate *s, int n, const double *xi, int k0, int nk,
-                               const double *out, mq_error *err)
+mq_errcode mq_surrogate_check_values(const mq_surrogate *s, int n, const double *xi, int k0, int nk,
+                                     const double *out, mq_error *err)
 {
     size_t all = (size_t)n * (size_t)nk, j = 0;
     while (j < all && isfinite(out[j]))
@@ -448,13 +413,13 @@ static mq_errcode check_values(const mq_surrogate *s, int n, const double *xi, i
         at += snprintf(gave + at, sizeof gave - (size_t)at, "%s%s", m ? ", " : "", v);
     }
     snprintf(gave + at, sizeof gave - (size_t)at, "%s)", shown < s->d ? ", ..." : "");
-    return refuse(s, k0 + (int)(j / (size_t)n), gave, "a finite number", err);
+    return mq_surrogate_refuse(s, k0 + (int)(j / (size_t)n), gave, "a finite number", err);
 }
 
 /* MQ_OK when mean and var, the moments of output k, are finite and var
  * at least 0 within rounding (clipped to 0); else an error. */
-static mq_errcode check_moments(const mq_surrogate *s, int k, double *mean, double *var,
-                                mq_error *err)
+mq_errcode mq_surrogate_check_moments(const mq_surrogate *s, int k, double *mean, double *var,
+                                      mq_error *err)
 {
     if (isfinite(*mean) && isfinite(*var) && *var >= -ROUNDING * (1 + *mean * *mean)) {
         *var = fmax(*var, 0);
@@ -464,14 +429,14 @@ static mq_errcode check_moments(const mq_surrogate *s, int k, double *mean, doub
     mq_format_number(*mean, m, sizeof m);
     mq_format_number(*var, v, sizeof v);
     snprintf(gave, sizeof gave, "the mean %s and variance %s", m, v);
-    return refuse(s, k, gave, "a finite mean and a variance of at least 0", err);
+    return mq_surrogate_refuse(s, k, gave, "a finite mean and a variance of at least 0", err);
 }
 
 /* MQ_OK when first and total (d each), the Sobol indices of output k, lie
  * in [0, 1] and first[i] <= total[i], within rounding (clipped into
  * place); else an error naming the first index that does not. */
-static mq_errcode check_indices(const mq_surrogate *s, int k, double *first, double *total,
-                                mq_error *err)
+mq_errcode mq_surrogate_check_indices(const mq_surrogate *s, int k, double *first, double *total,
+                                      mq_error *err)
 {
     for (int i = 0; i < s->d; i++) {
         int inside = first[i] >= -ROUNDING && first[i] <= 1 + ROUNDING &&
@@ -486,7 +451,7 @@ static mq_errcode check_indices(const mq_surrogate *s, int k, double *first, dou
         mq_format_number(total[i], t, sizeof t);
         snprintf(gave, sizeof gave, "the Sobol indices first %s and total %s of input %s", f, t,
                  mq_space_name(mq_study_space(s->study), i));
-        return refuse(s, k, gave, inside ? "a first-order index at most the total"
+        return mq_surrogate_refuse(s, k, gave, inside ? "a first-order index at most the total"
                                          : "indices in [0, 1]", err);
     }
     return MQ_OK;
@@ -497,20 +462,21 @@ static mq_errcode check_indices(const mq_surrogate *s, int k, double *first, dou
  * most MAX_TERMS terms and MAX_DEGREES degrees, arrays given for its
  * terms, degrees 0 to MAX_DEGREE, finite coefficients whose squares sum
  * to a finite number. */
-static mq_errcode check_expansion(const mq_surrogate *s, int k, int P, const int *deg,
-                                  const double *c, mq_error *err)
+mq_errcode mq_surrogate_check_expansion(const mq_surrogate *s, int k, int P, const int *deg,
+                                        const double *c, mq_error *err)
 {
     char gave[128], expected[96];
     if (P < 0 || P > MAX_TERMS || (double)P * s->d > MAX_DEGREES) {
         snprintf(gave, sizeof gave, "an expansion of %d terms in %d germs", P, s->d);
         snprintf(expected, sizeof expected, "at most %d terms and %.3g degrees", MAX_TERMS,
                  MAX_DEGREES);
-        return refuse(s, k, gave, P < 0 ? "a count of terms, or -1 for none" : expected, err);
+        return mq_surrogate_refuse(s, k, gave,
+                                   P < 0 ? "a count of terms, or -1 for none" : expected, err);
     }
     if (P > 0 && (!deg || !c)) {
         snprintf(gave, sizeof gave, "an expansion of %d terms without its %s", P,
                  !deg ? "degrees" : "coefficients");
-        return refuse(s, k, gave, "both arrays", err);
+        return mq_surrogate_refuse(s, k, gave, "both arrays", err);
     }
     double squares = 0; /* the expansion's variance and its shares are sums of them */
     for (int j = 0; j < P; j++) {
@@ -520,15 +486,15 @@ static mq_errcode check_expansion(const mq_surrogate *s, int k, int P, const int
                 continue;
             snprintf(gave, sizeof gave, "degree %d of germ %d in term %d", a, i + 1, j + 1);
             snprintf(expected, sizeof expected, "degrees 0 to %d", MAX_DEGREE);
-            return refuse(s, k, gave, expected, err);
+            return mq_surrogate_refuse(s, k, gave, expected, err);
         }
         squares += c[j] * c[j];
         if (!isfinite(squares)) {
             char v[32];
             mq_format_number(c[j], v, sizeof v);
             snprintf(gave, sizeof gave, "the coefficient %s of term %d", v, j + 1);
-            return refuse(s, k, gave, "finite coefficients whose squares sum to a finite "
-                          "number", err);
+            return mq_surrogate_refuse(s, k, gave, "finite coefficients whose squares sum to a "
+                                       "finite number", err);
         }
     }
     return MQ_OK;
@@ -551,10 +517,11 @@ static mq_errcode keep_expansions(mq_surrogate *s, mq_error *err)
         t->P = expansion(s->self, o, &t->degrees, &t->coefficients);
         int none = s->terms[0].P == -1;
         if (o > 0 && (t->P == -1) != none)
-            rc = refuse(s, o, t->P == -1 ? "no expansion (-1)" : "an expansion",
-                        "an expansion of every output or of none, as of the first", err);
+            rc = mq_surrogate_refuse(s, o, t->P == -1 ? "no expansion (-1)" : "an expansion",
+                                     "an expansion of every output or of none, as of the first",
+                                     err);
         else if (t->P != -1)
-            rc = check_expansion(s, o, t->P, t->degrees, t->coefficients, err);
+            rc = mq_surrogate_check_expansion(s, o, t->P, t->degrees, t->coefficients, err);
     }
     if (rc != MQ_OK || s->terms[0].P == -1) {
         free(s->terms);
@@ -581,7 +548,7 @@ static mq_errcode keep_validations(mq_surrogate *s, mq_error *err)
         char gave[64], text[32];
         mq_format_number(v, text, sizeof text);
         snprintf(gave, sizeof gave, "the validation error %s", text);
-        return refuse(s, o, gave, "a number of at least 0, or NaN for none", err);
+        return mq_surrogate_refuse(s, o, gave, "a number of at least 0, or NaN for none", err);
     }
     return MQ_OK;
 }
@@ -631,14 +598,14 @@ mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *opti
                      "none of %d", n);
     else {
         fit_input in;
-        if (fit_input_make(study, NULL, &in, err) == MQ_OK) {
+        if (mq_fit_input_make(study, NULL, &in, err) == MQ_OK) {
             if (!quadrature)
                 in.data.w = NULL;
-            s->self = fit_with(s, -1, &in, &s->report, err);
+            s->self = mq_surrogate_fit_with(s, -1, &in, &s->report, err);
             fitted = s->self && check_answers(s, err) == MQ_OK;
             if (fitted)
                 check_moments_fit(s, &in);
-            fit_input_free(&in);
+            mq_fit_input_free(&in);
         }
     }
     if (!fitted) {
@@ -689,7 +656,7 @@ mq_errcode mq_surrogate_eval(const mq_surrogate *s, int n, const double *xi, int
                              double *out, mq_error *err)
 {
     s->ops->eval(s->self, n, xi, k0, nk, out);
-    return check_values(s, n, xi, k0, nk, out, err);
+    return mq_surrogate_check_values(s, n, xi, k0, nk, out, err);
 }
 
 /* n points of the study's germs, taken `copies` times side by side (n x
@@ -720,8 +687,8 @@ mq_errcode mq_surrogate_moments(mq_surrogate *s, int k, double *mean, double *va
                                 mq_error *err)
 {
     *mean = *var = NAN; /* refused unless the method writes them */
-    if (exact_moments(s, s->self, k, kept_expansion(s, k), mean, var) == 0)
-        return check_moments(s, k, mean, var, err);
+    if (mq_surrogate_exact_moments(s, s->self, k, kept_expansion(s, k), mean, var) == 0)
+        return mq_surrogate_check_moments(s, k, mean, var, err);
     const double *xi = draws(s);
     double *y = xi ? malloc(sizeof(double) * MQ_SURROGATE_DRAWS) : NULL;
     if (!y)
@@ -790,8 +757,8 @@ mq_errcode mq_surrogate_sobol(mq_surrogate *s, int k, double *first, double *tot
 {
     for (int i = 0; i < s->d; i++)
         first[i] = total[i] = NAN; /* refused unless the method writes them */
-    if (exact_sobol(s, s->self, k, kept_expansion(s, k), first, total) == 0)
-        return check_indices(s, k, first, total, err);
+    if (mq_surrogate_exact_sobol(s, s->self, k, kept_expansion(s, k), first, total) == 0)
+        return mq_surrogate_check_indices(s, k, first, total, err);
     return sobol_by_draws(s, k, first, total, err);
 }
 
@@ -825,9 +792,9 @@ static void cross_validate(mq_surrogate *s)
         fit_input in;
         mq_fit_report report = { sizeof report, NAN, "" };
         void *self = NULL;
-        if (m > 0 && fit_input_make(s->study, keep, &in, NULL) == MQ_OK) {
-            self = fit_with(s, -1, &in, &report, NULL);
-            fit_input_free(&in);
+        if (m > 0 && mq_fit_input_make(s->study, keep, &in, NULL) == MQ_OK) {
+            self = mq_surrogate_fit_with(s, -1, &in, &report, NULL);
+            mq_fit_input_free(&in);
         }
         ok = m == 0 || self != NULL;
         if (!self)
@@ -897,323 +864,6 @@ int mq_surrogate_sobol_group(const mq_surrogate *s, int k, const unsigned char *
     mq_expansion_sobol(&s->terms[k], &(mq_sobol_shares){ .member = member, .closed = closed,
                                                          .touching = total });
     return 0;
-}
-
-/* What the replicates of a bootstrap share: the done samples, the output
- * k, and where each writes its estimates (est, nv columns of `replicates`)
- * and the code of its error (codes); for a statistic of draws, the n germ
- * points xi its refits are evaluated at and the statistic (NULL: the
- * moments and Sobol indices of the refits). */
-typedef struct {
-    const mq_surrogate *s;
-    const fit_input *all;
-    int k, replicates, nv;
-    uint64_t seed;
-    double *est;
-    mq_errcode *codes;
-    long n;
-    const double *xi;
-    mq_draws_statistic statistic;
-    const void *ctx;
-} bootstrap_work;
-
-/* The mean, variance and Sobol indices of output 0 of self, a refit of
- * s's method to output k, into v (2 + 2d values): by the method's own ops,
- * else from the refit's expansion (checked as a fit's); checked as the
- * fit's answers are. */
-static mq_errcode refit_answers(const mq_surrogate *s, void *self, int k, double *v,
-                                mq_error *err)
-{
-    int d = s->d;
-    mq_expansion e = { -1, d, NULL, NULL, NULL, NULL };
-    mq_errcode rc = MQ_OK;
-    int (*expansion)(void *, int, const int **, const double **) = OP(s, expansion);
-    if (!OP(s, moments) || !OP(s, sobol)) { /* the fit's answers came from its expansion */
-        e.P = expansion(self, 0, &e.degrees, &e.coefficients);
-        rc = e.P == -1 ? refuse(s, k, "no expansion (-1) of a refit", "an expansion, as of "
-                                "the fit", err)
-                       : check_expansion(s, k, e.P, e.degrees, e.coefficients, err);
-    }
-    for (int m = 0; m < 2 + 2 * d; m++)
-        v[m] = NAN; /* refused unless written */
-    if (rc == MQ_OK) {
-        exact_moments(s, self, 0, &e, &v[0], &v[1]);
-        exact_sobol(s, self, 0, &e, v + 2, v + 2 + d);
-        rc = check_moments(s, k, &v[0], &v[1], err);
-    }
-    return rc == MQ_OK ? check_indices(s, k, v + 2, v + 2 + d, err) : rc;
-}
-
-/* The statistic w asks of self, a refit of s's method to output k, into
- * v: its values at w's draws, checked as the fit's are, reduced. */
-static mq_errcode refit_draws(const bootstrap_work *w, void *self, double *v, mq_error *err)
-{
-    const mq_surrogate *s = w->s;
-    double *y = malloc(sizeof(double) * (size_t)(w->n > 0 ? w->n : 1));
-    if (!y)
-        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %ld draws", w->n);
-    s->ops->eval(self, (int)w->n, w->xi, 0, 1, y);
-    mq_errcode rc = check_values(s, (int)w->n, w->xi, w->k, 1, y, err);
-    if (rc == MQ_OK)
-        w->statistic(w->ctx, y, w->n, v);
-    free(y);
-    return rc;
-}
-
-/* Replicate b of the bootstrap ctx (a body of mq_parallel_for): the
- * method refitted to a resampling of the done samples, its answers (or
- * the statistic of its draws) written to its place; 0, or -1 with msg. */
-static int replicate(void *ctx, int b, char *msg, size_t len)
-{
-    const bootstrap_work *w = ctx;
-    const mq_surrogate *s = w->s;
-    int n = w->all->data.n, d = s->d;
-    fit_input one = *w->all;
-    one.xi = malloc(sizeof(double) * (size_t)n * (size_t)(d > 0 ? d : 1));
-    one.y = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
-    double *v = malloc(sizeof(double) * (size_t)w->nv);
-    mq_error err;
-    mq_errcode rc = !one.xi || !one.y || !v ? mq_error_set(&err, MQ_ERR_NOMEM, "out of memory")
-                                            : MQ_OK;
-    const double *y = w->all->y + (size_t)w->k * (size_t)n;
-    for (int j = 0; rc == MQ_OK && j < n; j++) { /* row j: a done sample drawn at random */
-        int r = mq_bootstrap_row(w->seed, b, j, n);
-        memcpy(one.xi + (size_t)j * (size_t)d, w->all->xi + (size_t)r * (size_t)d,
-               sizeof(double) * (size_t)d);
-        one.y[j] = y[r];
-    }
-    one.data.xi = one.xi;
-    one.data.y = one.y;
-    one.data.nout = 1;
-    one.data.nseries = one.data.ntimes = 0;
-    mq_fit_report report = { sizeof report, NAN, "" };
-    void *self = rc == MQ_OK ? fit_with(s, w->k, &one, &report, &err) : NULL;
-    int refused = rc == MQ_OK && !self;
-    if (refused)
-        rc = MQ_ERR_INVALID;
-    if (self) {
-        rc = w->statistic ? refit_draws(w, self, v, &err) : refit_answers(s, self, w->k, v, &err);
-        void (*destroy)(void *) = OP(s, destroy);
-        if (destroy)
-            destroy(self);
-    }
-    if (refused && w->statistic) { /* left out: NAN estimates */
-        for (int m = 0; m < w->nv; m++)
-            v[m] = NAN;
-        rc = MQ_OK;
-    }
-    for (int m = 0; rc == MQ_OK && m < w->nv; m++)
-        w->est[(size_t)m * (size_t)w->replicates + (size_t)b] = v[m];
-    w->codes[b] = rc;
-    if (rc != MQ_OK)
-        snprintf(msg, len, "%s", err.msg);
-    free(one.xi);
-    free(one.y);
-    free(v);
-    return rc == MQ_OK ? 0 : -1;
-}
-
-/* The replicates of w (its s, k, replicates, nv, seed and what each
- * answers) refitted on the host's threads, each writing its estimates to
- * w->est (nv x replicates, allocated here: freed by the caller, also on
- * an error). Refused for a method without moments to refit and for a
- * quadrature. */
-static mq_errcode run_replicates(bootstrap_work *w, mq_error *err)
-{
-    const mq_surrogate *s = w->s;
-    w->est = NULL;
-    if (!w->statistic && (!OP(s, moments) || !OP(s, sobol)) && !s->terms)
-        return mq_error_set(err, MQ_ERR_INVALID, "bootstrap: method '%s' gives no moments and "
-                            "Sobol indices to refit, of its own or from an expansion",
-                            s->method->name);
-    if (mq_study_weights(s->study))
-        return mq_error_set(err, MQ_ERR_INVALID, "bootstrap: a quadrature's nodes cannot be "
-                            "resampled (fit a sampling design)");
-    fit_input all;
-    mq_errcode rc = fit_input_make(s->study, NULL, &all, err);
-    if (rc != MQ_OK)
-        return rc;
-    w->all = &all;
-    w->est = malloc(sizeof(double) * (size_t)w->replicates * (size_t)w->nv);
-    w->codes = calloc((size_t)w->replicates, sizeof *w->codes);
-    if (!w->est || !w->codes)
-        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-    char msg[MQ_ERRMSG_SIZE];
-    mq_blas_serial_begin();
-    if (rc == MQ_OK && mq_parallel_for(w->replicates, replicate, w, msg, sizeof msg) != 0) {
-        int b = 0; /* the first replicate that failed, whose message msg is */
-        while (b < w->replicates && w->codes[b] == MQ_OK)
-            b++;
-        rc = mq_error_set(err, b < w->replicates ? w->codes[b] : MQ_ERR_INVALID, "%s", msg);
-    }
-    mq_blas_serial_end();
-    free(w->codes);
-    fit_input_free(&all);
-    return rc;
-}
-
-mq_errcode mq_surrogate_bootstrap(mq_surrogate *s, int k, int replicates, double level,
-                                  uint64_t seed, double *lo, double *hi, mq_error *err)
-{
-    mq_errcode rc = mq_bootstrap_check(replicates, level, err);
-    if (rc != MQ_OK)
-        return rc;
-    int d = s->d, nv = 2 + 2 * d;
-    bootstrap_work w = { .s = s, .k = k, .replicates = replicates, .nv = nv, .seed = seed };
-    rc = run_replicates(&w, err);
-    double *est = w.est, *v = malloc(sizeof(double) * (size_t)nv);
-    if (rc == MQ_OK && !v)
-        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-    /* the basic bootstrap, 2 theta - the replicates' upper and lower
-     * quantiles: shares of the variance are sums of squared coefficients,
-     * which the noise of a refit pushes up; the reflection takes that bias
-     * out of the interval, which the percentiles alone would keep (an index
-     * of 0 would never be covered). Clipped to the values each can take. */
-    double q[2] = { (1 - level) / 2, (1 + level) / 2 }, bounds[2], theta[2];
-    double *index = v; /* the fitted indices, first then total */
-    if (rc == MQ_OK)
-        rc = mq_surrogate_moments(s, k, &theta[0], &theta[1], err);
-    if (rc == MQ_OK)
-        rc = mq_surrogate_sobol(s, k, index + 2, index + 2 + d, err);
-    for (int m = 0; rc == MQ_OK && m < nv; m++) {
-        double at = m < 2 ? theta[m] : index[m];
-        mq_sample_quantiles(est + (size_t)m * (size_t)replicates, replicates, 2, q, bounds);
-        lo[m] = 2 * at - bounds[1];
-        hi[m] = 2 * at - bounds[0];
-        if (m >= 1) { /* a variance or an index: at least 0; an index at most 1 */
-            lo[m] = fmax(lo[m], 0);
-            hi[m] = fmax(hi[m], 0);
-        }
-        if (m >= 2) {
-            lo[m] = fmin(lo[m], 1);
-            hi[m] = fmin(hi[m], 1);
-        }
-    }
-    free(est);
-    free(v);
-    return rc;
-}
-
-mq_errcode mq_surrogate_replicate_draws(mq_surrogate *s, int k, int replicates, uint64_t seed,
-                                        long n, const double *xi, int nv,
-                                        mq_draws_statistic statistic, const void *ctx,
-                                        double **est, mq_error *err)
-{
-    bootstrap_work w = { .s = s, .k = k, .replicates = replicates, .nv = nv, .seed = seed,
-                         .n = n, .xi = xi, .statistic = statistic, .ctx = ctx };
-    mq_errcode rc = run_replicates(&w, err);
-    *est = w.est;
-    return rc;
-}
-
-/* What the folds of a held-out estimate share: the done samples, output
- * k, the residuals each writes and the code of its error. */
-typedef struct {
-    const mq_surrogate *s;
-    const fit_input *all;
-    int k, folds;
-    double *res;
-    mq_errcode *codes;
-} held_work;
-
-/* The fold of done sample j of n: contiguous blocks, so that the runs a
- * refinement added, in the order of its batches, are held out a block of
- * batches at a time (their neighbours, chosen beside them, held out with
- * them); a design's own points are in no order that blocks would bias. */
-static int fold_of(int j, int n, int folds)
-{
-    return (int)((long)j * folds / n);
-}
-
-/* Fold f of ctx (a body of mq_parallel_for): the method refitted to the
- * done samples outside fold f, predicting fold f into their residuals
- * (NAN when the method refused the refit); 0, or -1 with msg. */
-static int held_out_fold(void *ctx, int f, char *msg, size_t len)
-{
-    const held_work *w = ctx;
-    const mq_surrogate *s = w->s;
-    int n = w->all->data.n, d = s->d, m = 0, h = 0;
-    const double *y = w->all->y + (size_t)w->k * (size_t)n;
-    fit_input one = *w->all;
-    size_t rows = (size_t)(n > 0 ? n : 1) * (size_t)(d > 0 ? d : 1);
-    one.xi = malloc(sizeof(double) * rows);
-    one.y = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
-    double *held = malloc(sizeof(double) * rows), *pred = malloc(sizeof(double) * (size_t)n);
-    mq_error err;
-    mq_errcode rc = !one.xi || !one.y || !held || !pred
-                        ? mq_error_set(&err, MQ_ERR_NOMEM, "out of memory")
-                        : MQ_OK;
-    for (int j = 0; rc == MQ_OK && j < n; j++) {
-        const double *x = w->all->xi + (size_t)j * (size_t)d;
-        if (fold_of(j, n, w->folds) != f) {
-            memcpy(one.xi + (size_t)m * (size_t)d, x, sizeof(double) * (size_t)d);
-            one.y[m++] = y[j];
-        } else {
-            memcpy(held + (size_t)h++ * (size_t)d, x, sizeof(double) * (size_t)d);
-        }
-    }
-    one.data.n = m;
-    one.data.xi = one.xi;
-    one.data.y = one.y;
-    one.data.nout = 1;
-    one.data.nseries = one.data.ntimes = 0;
-    mq_fit_report report = { sizeof report, NAN, "" };
-    void *self = rc == MQ_OK && h > 0 ? fit_with(s, w->k, &one, &report, &err) : NULL;
-    if (self) {
-        s->ops->eval(self, h, held, 0, 1, pred);
-        rc = check_values(s, h, held, w->k, 1, pred, &err);
-        void (*destroy)(void *) = OP(s, destroy);
-        if (destroy)
-            destroy(self);
-    }
-    for (int j = 0, l = 0; rc == MQ_OK && j < n; j++)
-        if (fold_of(j, n, w->folds) == f)
-            w->res[j] = self ? y[j] - pred[l++] : NAN; /* a refit refused: left out */
-    w->codes[f] = rc;
-    if (rc != MQ_OK)
-        snprintf(msg, len, "%s", err.msg);
-    free(one.xi);
-    free(one.y);
-    free(held);
-    free(pred);
-    return rc == MQ_OK ? 0 : -1;
-}
-
-mq_errcode mq_surrogate_held_out(mq_surrogate *s, int k, int folds, double **y, double **res,
-                                 int *n, mq_error *err)
-{
-    *y = *res = NULL;
-    *n = 0;
-    if (mq_study_weights(s->study))
-        return mq_error_set(err, MQ_ERR_INVALID, "held out: a quadrature's nodes are no "
-                            "sample to hold out");
-    fit_input all;
-    mq_errcode rc = fit_input_make(s->study, NULL, &all, err);
-    if (rc != MQ_OK)
-        return rc;
-    int m = all.data.n;
-    held_work w = { s, &all, k, folds, malloc(sizeof(double) * (size_t)(m > 0 ? m : 1)),
-                    calloc((size_t)folds, sizeof(mq_errcode)) };
-    *y = malloc(sizeof(double) * (size_t)(m > 0 ? m : 1));
-    if (!w.res || !w.codes || !*y)
-        rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-    char msg[MQ_ERRMSG_SIZE];
-    mq_blas_serial_begin();
-    if (rc == MQ_OK && mq_parallel_for(folds < m ? folds : m, held_out_fold, &w, msg,
-                                       sizeof msg) != 0) {
-        int f = 0; /* the first fold that failed, whose message msg is */
-        while (f < folds && w.codes[f] == MQ_OK)
-            f++;
-        rc = mq_error_set(err, f < folds ? w.codes[f] : MQ_ERR_INVALID, "%s", msg);
-    }
-    mq_blas_serial_end();
-    if (rc == MQ_OK)
-        memcpy(*y, all.y + (size_t)k * (size_t)m, sizeof(double) * (size_t)m);
-    free(w.codes);
-    fit_input_free(&all);
-    *res = w.res;
-    *n = rc == MQ_OK ? m : 0;
-    return rc;
 }
 
 int mq_surrogate_modes(const mq_surrogate *s, int k)
