@@ -169,6 +169,8 @@ void lbind_refine(lua_State *L, int ridx, int o, int above, double threshold, do
     lbind_progress_end(&bar);
     if (rc != MQ_OK)
         luaL_error(L, "%s: %s", fn, err.msg);
+    if (report->status == MQ_REFINE_INTERRUPTED) /* the answer of the runs done, then stop */
+        lbind_interrupt_consume(L);
     if (refined) {
         result_box *b = lbind_push_result(L);
         b->r = refined;

@@ -136,6 +136,31 @@ print(r.status, r.done, r.samples, r.kind, r:mean("rz", 0.5) - m, #r:failures(),
       "stderr")
 end
 
+-- A probability's refinement interrupted in the model's 30th call (the
+-- fit took the nominal point and 20 runs): the answer is that of the
+-- runs done, its table says so, and stderr says how many of the budget.
+do
+  local out, err, code = child("refine", [[
+local n = 0
+local function f(a, b)
+  n = n + 1
+  if n == 30 then ]] .. ctrl_c .. [[ while true do end end
+  return math.exp(a) + b / 10
+end
+local r = uq.pce(f, { uq.normal(0, 1, "a"), uq.normal(0, 1, "b") }, { samples = 20, order = 3 })
+local ok, e = pcall(function()
+  p, lo, hi, how = r:probability("y", ">", math.exp(3), { refine = 100, batch = 5 })
+  print("after the statement")
+end)
+print(ok, e:match("interrupted!$"))
+print(how.refine, how.runs, how.refined.samples, lo <= p and p <= hi)
+]])
+  local l = stopped(out, code)
+  assert(l[1][1] == "interrupted" and tonumber(l[1][2]) < 100 and l[1][4] == "true", out)
+  assert(tonumber(l[1][3]) == 20 + tonumber(l[1][2]), out)
+  has(err, "probability: refinement interrupted after", "stderr")
+end
+
 -- A fit interrupted: no surrogate is fitted; r:refit{} fits the done runs.
 do
   local out, err, code = child("pce", scenario .. [[
