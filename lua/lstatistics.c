@@ -211,6 +211,32 @@ static void note_refined(const mq_refine_report *rep, int budget, const char *fn
                 rep->runs, budget);
 }
 
+/* Whether every done run of output o of r lies on the safe side of the
+ * threshold (none above it, for above; none below, else): a surrogate's
+ * answer there is its extrapolation, which no refit questions. */
+static int beyond_runs(mq_result *r, int o, int above, double threshold)
+{
+    const mq_study *s = mq_result_study(r);
+    for (int i = 0; i < mq_study_samples(s); i++)
+        if (mq_study_state(s, i) > 0) {
+            double y = mq_study_value(s, i, o);
+            if (above ? y > threshold : y < threshold)
+                return 0;
+        }
+    return 1;
+}
+
+/* For an unrefined surrogate answer beyond every run (beyond_runs): say so
+ * on stderr and set beyond = true in the table on top. */
+static void caution_beyond(lua_State *L, const char *fn)
+{
+    fprintf(stderr, "%s: caution: beyond every run's value, where the surrogate's tail is its "
+            "extrapolation and its interval may not hold the answer; refine = n runs the "
+            "model there\n", fn);
+    lua_pushboolean(L, 1);
+    lua_setfield(L, -2, "beyond");
+}
+
 /* The option refine (n, or -1 when not given) read at idx. */
 static int refine_option(lua_State *L, int idx)
 {
@@ -354,11 +380,13 @@ static int result_quantile(lua_State *L)
     }
     if (!one)
         return bands ? 3 : 1;
-    lua_createtable(L, 0, 4);
+    lua_createtable(L, 0, 5);
     lua_pushinteger(L, bootstrap);
     lua_setfield(L, -2, "bootstrap");
     if (budget > 0)
         set_refined(L, at, &rep);
+    else if (beyond_runs(r, t.first, q[0] > 0.5, v[0]))
+        caution_beyond(L, fn);
     return 4;
 }
 
@@ -430,6 +458,8 @@ static int result_probability(lua_State *L)
     }
     if (budget > 0)
         set_refined(L, at, &refined);
+    else if (mq_result_surrogate(r) && beyond_runs(r, t.first, op[0] == '>', threshold))
+        caution_beyond(L, fn);
     if (pr.method == MQ_PROBABILITY_IMPORTANCE) {
         const mq_space *sp = mq_study_space(mq_result_study(r));
         lua_pushnumber(L, pr.beta);

@@ -15,7 +15,9 @@
 --     is the root of the exact tail above (bisection), refined from the
 --     20 runs: its interval covers it;
 --   * by default a probability of a result with its model refines itself
---     (budget: its runs), one without (loaded) does not;
+--     (budget: its runs), one without (loaded) does not, and its answer
+--     beyond every run is cautioned (beyond = true), as an unrefined
+--     quantile's is;
 --   * refusals: a Monte Carlo result, a result without a model (loaded
 --     from a file), a negative budget, a refined quantile of many q.
 local check = require "check"
@@ -121,4 +123,9 @@ refused({ "quantile", "refine", "one q in (0, 1)" }, few.quantile, few, "y", { 0
         { refine = 10 })
 local _, _, _, linfo = loaded:probability("y", ">", 5, { bootstrap = 20 })
 assert(linfo.refine == nil, "a loaded result is not refined")
+-- unrefined beyond every run: cautioned, in the table (and on stderr)
+local _, _, _, binfo = loaded:probability("y", ">", math.exp(3), { bootstrap = 20 })
+assert(binfo.beyond == true and linfo.beyond == nil, "beyond every run, and not")
+local _, _, _, qbinfo = few:quantile("y", 0.9999, { refine = 0, bootstrap = 20 })
+assert(qbinfo.beyond == true, "a quantile beyond every run")
 print("refine: a linear state settled after one batch, refined beyond the runs, refusals named")
