@@ -26,9 +26,9 @@ enum { MQ_REFINE_BATCH = 20, MQ_REFINE_JUDGES = 20 };
 /* How a refinement ended. */
 typedef enum {
     MQ_REFINE_SETTLED = 0,   /* the surrogate's error no longer dominates the interval:
-                                the spread of its refits' probabilities is within the
-                                draws' interval, and the threshold within the samples'
-                                values */
+                                the spread of its refits' probabilities and the width its
+                                local error makes, together, are within the draws'
+                                interval, and the threshold within the samples' values */
     MQ_REFINE_BUDGET,        /* the budget was spent first */
     MQ_REFINE_INTERRUPTED    /* the plan's interrupt stopped the runs */
 } mq_refine_status;
@@ -43,19 +43,23 @@ typedef struct {
  * or below the threshold, refined: at each step the method of r is
  * fitted to output o of the samples so far and judged by ref's bootstrap
  * refits at the probability's draws (the first MQ_REFIT_DRAWS of opt's;
- * importance sampling's when the probability is found so); when the
- * threshold lies beyond every sample's value, or the spread of the
- * refits' probabilities is wider than the draws' interval, the
- * model runs at the batch of draws whose side of the threshold is least
- * certain (the smallest |mean - threshold| / std over the refits, apart
- * from one another), through the engine (plan's threads, progress and
+ * importance sampling's when the probability is found so) and by its
+ * local error near the threshold (the held-out residuals of the samples
+ * whose values lie nearest it); when the threshold lies beyond every
+ * sample's value, or the spread of the refits' probabilities and the
+ * width the local error makes (the probabilities beyond the threshold
+ * moved by z times it either way), in quadrature, exceed the draws'
+ * interval, the model runs at the batch of draws whose side of the
+ * threshold is least certain (the smallest |mean - threshold| / std, the
+ * refits' std joined by the local error, apart from one another), through
+ * the engine (plan's threads, progress and
  * interrupt; its seed and design name the study's), and the step
  * repeats, within ref's budget. Into *out a surrogate result of every
  * output: r's method fitted to r's samples and the runs added (their
  * points the refinement's: the study no longer continues its design); or
  * NULL when settled with no run added (r stands).
- * Errors: r without a surrogate or samples, a bad option (named), the
- * model's or a fit's. */
+ * Errors: r without a surrogate or samples, a quadrature's result, a bad
+ * option (named), the model's or a fit's. */
 MQ_API mq_errcode mq_result_refine(mq_result *r, const mq_model *model, const mq_plan *plan,
                                    int o, int above, double threshold,
                                    const mq_draw_options *opt, const mq_refine_options *ref,
@@ -65,9 +69,10 @@ MQ_API mq_errcode mq_result_refine(mq_result *r, const mq_model *model, const mq
  * refined as mq_result_refine refines a probability: at each step the
  * threshold is the fit's quantile at the first MQ_REFIT_DRAWS of opt's
  * plain draws (the tail above it for a level above 0.5, else below), and
- * the step is settled when the spread of the refits' quantiles there lies
- * within the draws' order-statistic interval (mq_sample_quantile_interval)
- * and the threshold within the samples' values. Errors as
+ * the step is settled when the spread of the refits' quantiles there and
+ * twice z times the local error, in quadrature, lie within the draws'
+ * order-statistic interval (mq_sample_quantile_interval) and the
+ * threshold within the samples' values. Errors as
  * mq_result_refine's, and a level outside (0, 1). */
 MQ_API mq_errcode mq_result_refine_quantile(mq_result *r, const mq_model *model,
                                             const mq_plan *plan, int o, double level,
