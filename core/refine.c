@@ -90,20 +90,6 @@ static void values_of(const void *ctx, double *y, long n, double *est)
     memcpy(est, y, sizeof(double) * (size_t)n);
 }
 
-/* Whether every done sample of output 0 of study one lies on the safe side
- * of the threshold: the failure region holds no run. */
-static int beyond_samples(const mq_study *one, int above, double threshold)
-{
-    int n = mq_study_samples(one);
-    for (int i = 0; i < n; i++)
-        if (mq_study_state(one, i) > 0) {
-            double y = mq_study_value(one, i, 0);
-            if (above ? y > threshold : y < threshold)
-                return 0;
-        }
-    return 1;
-}
-
 /* The pool of draws the step judges: the first m of the probability's
  * (plain draws of opt's seed, or around the design point for importance
  * sampling), into xi (m x d) with their weights (1 for plain draws). */
@@ -270,30 +256,40 @@ static int refit_quantiles(long m, int B, const double *est, double q, double *q
 }
 
 /* The quantile aim a at the fit's values y on the pool (m of them): its
- * threshold and the width of the draws' order-statistic interval at
- * `level` into *noise (INFINITY when too few draws lie beyond); the
- * refits' spread (est, m x B) into *spread. */
-static void quantile_step(aim *a, long m, const double *y, int B, const double *est,
-                          double level, double *noise, double *spread)
+ * threshold, the fit's quantile there, and the width of the draws'
+ * order-statistic interval at `level` into *noise (INFINITY when too few
+ * draws lie beyond); an error when out of memory. */
+static mq_errcode quantile_aim(aim *a, long m, const double *y, double level, double *noise,
+                               mq_error *err)
 {
-    double *work = malloc(sizeof(double) * (size_t)m), *qb = malloc(sizeof(double) * (size_t)B);
-    *noise = *spread = INFINITY;
-    if (work && qb) {
-        memcpy(work, y, sizeof(double) * (size_t)m);
-        mq_sample_quantiles(work, (int)m, 1, &a->level, &a->threshold);
-        double lo, hi;
-        mq_sample_quantile_interval(work, (int)m, a->level, level, &lo, &hi);
-        if (isfinite(lo) && isfinite(hi))
-            *noise = hi - lo;
-        int kept = est ? refit_quantiles(m, B, est, a->level, qb) : 0;
-        if (kept >= 2) {
-            double q[2] = { (1 - level) / 2, (1 + level) / 2 }, bounds[2];
-            mq_sample_quantiles(qb, kept, 2, q, bounds);
-            *spread = bounds[1] - bounds[0];
-        }
+    double *work = malloc(sizeof(double) * (size_t)m);
+    *noise = INFINITY;
+    if (!work)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %ld draws", m);
+    memcpy(work, y, sizeof(double) * (size_t)m);
+    mq_sample_quantiles(work, (int)m, 1, &a->level, &a->threshold);
+    double lo, hi;
+    mq_sample_quantile_interval(work, (int)m, a->level, level, &lo, &hi);
+    if (isfinite(lo) && isfinite(hi))
+        *noise = hi - lo;
+    free(work);
+    return MQ_OK;
+}
+
+/* The spread at `level` of the refits' q-quantiles (est, m x B; NAN
+ * refits left out): the width between their quantiles, INFINITY for
+ * fewer than 2. */
+static double quantile_spread(long m, int B, const double *est, double q, double level)
+{
+    double *qb = malloc(sizeof(double) * (size_t)(B > 0 ? B : 1)), width = INFINITY;
+    int kept = qb ? refit_quantiles(m, B, est, q, qb) : 0;
+    if (kept >= 2) {
+        double at[2] = { (1 - level) / 2, (1 + level) / 2 }, bounds[2];
+        mq_sample_quantiles(qb, kept, 2, at, bounds);
+        width = bounds[1] - bounds[0];
     }
     free(qb);
-    free(work);
+    return width;
 }
 
 /* One step: output o of study cur fitted and judged: *settled, or the
@@ -339,14 +335,14 @@ static mq_errcode judge(const mq_surrogate *model_fit, mq_study *cur, int o, aim
         rc = mq_surrogate_eval(mq_result_surrogate(res), (int)m, xi, 0, 1, y, err);
     double noise = p.hi - p.lo, spread = INFINITY;
     if (rc == MQ_OK && a.level > 0) /* the threshold first: the fit's quantile */
-        quantile_step(&a, m, y, 0, NULL, opt->level, &noise, &spread);
-    beyond = beyond_samples(one, a.above, a.threshold);
+        rc = quantile_aim(&a, m, y, opt->level, &noise, err);
+    beyond = mq_study_none_beyond(one, 0, a.above, a.threshold);
     if (rc == MQ_OK && !beyond) /* beyond every run, the refits would agree anyway */
         rc = mq_surrogate_replicate_draws(mq_result_surrogate(res), 0, judges,
                                           mq_random_word(opt->seed, 3), m, xi, (int)m,
                                           values_of, NULL, &est, err);
     if (rc == MQ_OK && !beyond && a.level > 0)
-        quantile_step(&a, m, y, judges, est, opt->level, &noise, &spread);
+        spread = quantile_spread(m, judges, est, a.level, opt->level);
     else if (rc == MQ_OK && !beyond)
         spread = refit_spread(m, judges, est, w, a.above, a.threshold, opt->level);
     double sigma = NAN, moved = 0; /* the local error, and the answer's width it makes */

@@ -628,6 +628,17 @@ double mq_study_value(const mq_study *s, int i, int o)
     return s->Y ? s->Y[(size_t)i * (size_t)s->nout + (size_t)o] : NAN;
 }
 
+int mq_study_none_beyond(const mq_study *s, int o, int above, double threshold)
+{
+    for (int i = 0; s->Y && i < s->design.n; i++)
+        if (s->state[i] == 1) {
+            double y = s->Y[(size_t)i * (size_t)s->nout + (size_t)o];
+            if (above ? y > threshold : y < threshold)
+                return 0;
+        }
+    return 1;
+}
+
 double *mq_study_row(mq_study *s, int i)
 {
     return s->Y + (size_t)i * (size_t)s->nout;

@@ -41,6 +41,17 @@ static lbind_source *push_origin_source(lua_State *L, int oidx, int surrogate, c
     return lbind_push_scenario_source(L, source, surrogate, channels, nch, fn);
 }
 
+/* Push the origin of result ridx (or nil): whether it has its model's
+ * source. */
+static int push_origin_with_model(lua_State *L, int ridx)
+{
+    int has = lbind_push_origin(L, ridx) == LUA_TTABLE &&
+              lua_getfield(L, -1, "source") != LUA_TNIL;
+    if (has)
+        lua_pop(L, 1);
+    return has;
+}
+
 /* The origin of result ridx pushed (at *oidx; *surrogate: its runs a
  * surrogate's) and its model's source above it, with a plan of its
  * threads, Ctrl-C and the progress bar (started: the caller ends it);
@@ -49,11 +60,7 @@ static lbind_source *push_model_of(lua_State *L, int ridx, mq_plan *plan, lbind_
                                    int *oidx, int *surrogate, const char *missing,
                                    const char *fn)
 {
-    int has_source = lbind_push_origin(L, ridx) == LUA_TTABLE &&
-                     lua_getfield(L, -1, "source") != LUA_TNIL;
-    if (has_source)
-        lua_pop(L, 1);
-    if (!has_source)
+    if (!push_origin_with_model(L, ridx))
         luaL_error(L, "%s: this result has no %s (it was not made by an ensemble of this "
                       "session)", fn, missing);
     *oidx = lua_gettop(L);
@@ -139,8 +146,7 @@ int lbind_can_refine(lua_State *L, int ridx)
     lbind_shard(L, &shard, &shards);
     mq_result *r = lbind_check_result(L, ridx);
     int can = shards == 0 && mq_result_surrogate(r) && !mq_study_weights(mq_result_study(r)) &&
-              lbind_push_origin(L, ridx) == LUA_TTABLE &&
-              lua_getfield(L, -1, "source") != LUA_TNIL;
+              push_origin_with_model(L, ridx);
     lua_settop(L, top);
     return can;
 }

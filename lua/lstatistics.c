@@ -211,23 +211,8 @@ static void note_refined(const mq_refine_report *rep, int budget, const char *fn
                 rep->runs, budget);
 }
 
-/* Whether every done run of output o of r lies on the safe side of the
- * threshold (none above it, for above; none below, else): a surrogate's
- * answer there is its extrapolation, which no refit questions. */
-static int beyond_runs(mq_result *r, int o, int above, double threshold)
-{
-    const mq_study *s = mq_result_study(r);
-    for (int i = 0; i < mq_study_samples(s); i++)
-        if (mq_study_state(s, i) > 0) {
-            double y = mq_study_value(s, i, o);
-            if (above ? y > threshold : y < threshold)
-                return 0;
-        }
-    return 1;
-}
-
-/* For an unrefined surrogate answer beyond every run (beyond_runs): say so
- * on stderr and set beyond = true in the table on top. */
+/* For an unrefined surrogate answer beyond every run (mq_study_none_beyond):
+ * say so on stderr and set beyond = true in the table on top. */
 static void caution_beyond(lua_State *L, const char *fn)
 {
     fprintf(stderr, "%s: caution: beyond every run's value, where the surrogate's tail is its "
@@ -385,7 +370,7 @@ static int result_quantile(lua_State *L)
     lua_setfield(L, -2, "bootstrap");
     if (budget > 0)
         set_refined(L, at, &rep);
-    else if (beyond_runs(r, t.first, q[0] > 0.5, v[0]))
+    else if (mq_study_none_beyond(mq_result_study(r), t.first, q[0] > 0.5, v[0]))
         caution_beyond(L, fn);
     return 4;
 }
@@ -458,7 +443,8 @@ static int result_probability(lua_State *L)
     }
     if (budget > 0)
         set_refined(L, at, &refined);
-    else if (mq_result_surrogate(r) && beyond_runs(r, t.first, op[0] == '>', threshold))
+    else if (mq_result_surrogate(r) &&
+             mq_study_none_beyond(mq_result_study(r), t.first, op[0] == '>', threshold))
         caution_beyond(L, fn);
     if (pr.method == MQ_PROBABILITY_IMPORTANCE) {
         const mq_space *sp = mq_study_space(mq_result_study(r));

@@ -121,6 +121,10 @@ MQ_API int mq_study_pending(const mq_study *s);
 MQ_API int mq_study_column(const mq_study *s, int o, double *y);
 /* Output o of sample i (meaningful when the sample is done). */
 MQ_API double mq_study_value(const mq_study *s, int i, int o);
+/* 1 when no done sample's output o lies beyond the threshold (above it
+ * for above = 1, else below): a surrogate's answer there is its
+ * extrapolation; else 0. */
+MQ_API int mq_study_none_beyond(const mq_study *s, int o, int above, double threshold);
 
 /* A study that keeps, instead of each sample's outputs, their moments
  * (mq_moments, one per output): its samples are run in pieces of whole
