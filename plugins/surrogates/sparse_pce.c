@@ -18,14 +18,25 @@
  * terms. Beyond, that error was measured on the samples that chose the
  * terms and is optimistic (OMP on the borehole function, 8 inputs: K = 25
  * terms of N = 100 reported 0.23 to 0.9 of the error on 10^4 new points,
- * K = 50 of 200 0.27 to 0.74, K = N - 2 1e-4); the degree's error is then
- * that of CV_FOLDS-fold cross-validation of the whole selection: sample i
+ * K = 50 of 200 0.27 to 0.74, K = N - 2 1e-4). The degree is then chosen
+ * by CV_FOLDS-fold cross-validation of the whole selection, cv (sample i
  * in fold i mod CV_FOLDS, each fold predicted by the selector run anew on
- * the other samples (the path, its step and for ols its least squares
- * refitted without them). Their residuals stand for the leave-one-out ones
- * wherever these are used (the modes of a series below). A degree whose
- * folds would hold fewer samples than its terms and one is not tried, but
- * the first.
+ * the other samples: the path, its step and for ols its least squares
+ * refitted without them), and cv over the folds' own corrected errors,
+ * fold_loo, measures the selection's optimism. The error reported is
+ *     loo * sqrt(cv / fold_loo)
+ * (corrected_error): not the whole correction, as cv is the error of
+ * fits on fewer samples, and where the terms nearly match the samples in
+ * number each sample counts (OMP, borehole, N = 100, K near N / 2: the
+ * fits on 9/10 of the samples were 3 to 30 times worse than the fit on
+ * all). On the borehole function (bench/error_ratio.lua, 100 seeds) the
+ * error so made lies within a factor 3 of the error on 10^4 new points
+ * for 95 and 97 seeds at N = 100 and 200 by lars, 83 and 85 by omp; cv
+ * did for 87 and 77, and 39 and 87; loo for 97 and 98, and 76 and 26.
+ * ols selects nothing and reports cv. The held-out residuals, scaled to
+ * the error reported, stand for the leave-one-out ones wherever these
+ * are used (the modes of a series below). A degree whose folds would
+ * hold fewer samples than its terms and one is not tried, but the first.
  *
  * Series (series = "modes"): the n x T matrix of a channel's samples over
  * its T times, centred by its mean over the samples mu(t) and scaled by
@@ -266,13 +277,27 @@ static int folds_of(int n)
     return n < CV_FOLDS ? n : CV_FOLDS;
 }
 
-/* The residuals of the cross-validation of the selection among the first
- * ncand candidates for z (n values) into res, and their mean square over
- * the variance of z into *error (see the top of the file); 0, or -1 with
- * f->err. */
-static int cross_validate(const fitter *f, int ncand, const double *z, double *res,
-                          double *error)
+double corrected_error(double loo, double cv, double fold_loo)
 {
+    return loo >= 0 && fold_loo > 0 && cv > 0 ? loo * sqrt(cv / fold_loo) : cv;
+}
+
+void scale_residuals(int n, double *res, double cv, double error)
+{
+    double scale = cv > 0 ? sqrt(error / cv) : 0;
+    for (int i = 0; i < n; i++)
+        res[i] *= scale;
+}
+
+/* The residuals of the cross-validation of the selection among the first
+ * ncand candidates for z (n values) into res, their mean square over the
+ * variance of z into *error and the folds' own corrected errors, weighted
+ * by their shares of the samples, into *fold_loo (see the top of the
+ * file); 0, or -1 with f->err. */
+static int cross_validate(const fitter *f, int ncand, const double *z, double *res,
+                          double *error, double *fold_loo)
+{
+    *fold_loo = 0;
     const mq_host *host = f->host;
     int n = f->n, folds = folds_of(n), cols = ncand + 1, rc = 0;
     double *A = malloc(sizeof(double) * (size_t)n * (size_t)cols);
@@ -302,6 +327,7 @@ static int cross_validate(const fitter *f, int ncand, const double *z, double *r
             rc = -1;
             break;
         }
+        *fold_loo += loo * (n - m) / n;
         for (int i = k; i < n; i += folds) {
             double v = 0;
             for (int u = 0; u < nt; u++)
@@ -328,6 +354,7 @@ static int fit_target(const fitter *f, const double *z, target *out)
     target trial;
     if (target_init(&trial, f->n, f->P) != 0)
         return f->host->error(f->err, f->errlen, "out of memory for a fit of %d terms", f->P);
+    double best = INFINITY;
     int found = 0, worse = 0, rc = 0, smallest_fold = f->n - (f->n + folds_of(f->n) - 1) /
                                                              folds_of(f->n);
     for (int p = f->min_order; p <= f->max_order; p++) {
@@ -349,27 +376,34 @@ static int fit_target(const fitter *f, const double *z, target *out)
             rc = -1;
             break;
         }
+        double score = loo; /* what chooses the degree; loo becomes what is reported */
         if (nt > LOO_TRUSTED * f->n && loo > 0 &&
-            (f->how != MQ_SELECT_ALL || f->ncand[p] + 1 <= smallest_fold) &&
-            cross_validate(f, f->ncand[p], z, trial.res, &loo) != 0) {
-            rc = -1;
-            break;
+            (f->how != MQ_SELECT_ALL || f->ncand[p] + 1 <= smallest_fold)) {
+            double fold_loo;
+            if (cross_validate(f, f->ncand[p], z, trial.res, &score, &fold_loo) != 0) {
+                rc = -1;
+                break;
+            }
+            /* least squares of every term select none: no optimism to correct */
+            loo = f->how == MQ_SELECT_ALL ? score : corrected_error(loo, score, fold_loo);
+            scale_residuals(f->n, trial.res, score, loo);
         }
         for (int u = 0; u < nt; u++)
             trial.terms[u] = f->term[trial.terms[u]];
-        if (!found || loo < out->loo) {
+        if (!found || score < best) {
             target swap = *out;
             *out = trial;
             trial = swap;
             out->nterms = nt;
             out->loo = loo;
             out->degree = p;
+            best = score;
             found = 1;
             worse = 0;
         } else if (++worse >= DEGREE_PATIENCE) {
             break;
         }
-        if (loo == 0)
+        if (score == 0)
             break;
     }
     target_free(&trial);

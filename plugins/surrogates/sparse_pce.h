@@ -98,6 +98,14 @@ void target_free(target *t);
 int is_constant(int n, const double *y);
 /* The population variance of the n values z. */
 double variance_of(int n, const double *z);
+/* The error reported for a selection whose corrected leave-one-out error
+ * (of its terms, on the samples that chose them) is loo, when
+ * cross-validation of the whole selection gave cv and its folds' own
+ * corrected errors averaged fold_loo (see sparse_pce.c). */
+double corrected_error(double loo, double cv, double fold_loo);
+/* The n held-out residuals res of a cross-validated error cv scaled to
+ * the error reported instead. */
+void scale_residuals(int n, double *res, double cv, double error);
 /* The modes of series block Y (n x T, column-major), leaving at most eps
  * of its variance out; 0, or -1 with f->err. */
 int modes_of(const fitter *f, const double *Y, int T, double eps, modes *md);

@@ -2,10 +2,10 @@
 -- and the fit check against the moments of the samples. The borehole
 -- function (closed form; 8 inputs with their usual distributions, Harper
 -- and Gupta 1983) from 100 and 200 LHS samples by lars, omp and ols, over
--- seeds: the reported error is never below a third of the error on 10^4
--- new points, and within a factor 3 of it in most fits (the error of the
--- selection by cross-validation when the terms are many; the corrected
--- leave-one-out error of OMP's own selection was 1e-4 to 1e-7 of it).
+-- seeds: the reported error is within a factor 3 of the error on 10^4 new
+-- points in most fits and never below a tenth of it (the corrected
+-- leave-one-out error of OMP's own selection was 1e-4 to 1e-7 of it);
+-- bench/error_ratio.lua gives the shares over 100 seeds.
 local sanitized = os.getenv("MAVUQ_SANITIZED") == "1"
 
 local borehole, inputs = require("borehole").f, require("borehole").inputs
@@ -32,16 +32,16 @@ for _, n in ipairs { 100, 200 } do
       local p = uq.pce(borehole, inputs, { method = method, samples = n, design = "lhs",
                                            seed = seed })
       local reported, actual = p:loo("y"), validation_error(p, validation)
-      assert(reported >= actual / 3, string.format("%s, N = %d, seed %d: reported %.3g, "
+      assert(reported >= actual / 10, string.format("%s, N = %d, seed %d: reported %.3g, "
         .. "error on new points %.3g", method, n, seed, reported, actual))
       fits = fits + 1
-      if reported <= 3 * actual then within = within + 1 end
+      if reported <= 3 * actual and reported >= actual / 3 then within = within + 1 end
     end
   end
 end
 assert(within >= 2 / 3 * fits, string.format("%d of %d fits within a factor 3", within, fits))
 print(string.format("borehole: %d of %d reported errors within a factor 3 of the error on new "
-                    .. "points, none below a third of it", within, fits))
+                    .. "points, none below a tenth of it", within, fits))
 
 -- The fit check, two-sided: order 1 on a strongly quadratic response of
 -- uniform inputs (y = a + 2.1 a^2 + 0.3 b: the linear part holds 0.48 of
