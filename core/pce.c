@@ -19,6 +19,7 @@
 
 #include "expansion.h"
 #include "mavuq/uq.h"
+#include "rounding.h"
 
 /* Fitted values are formed for this many doubles' worth of outputs at a time. */
 enum { FIT_BLOCK = 1 << 18 };
@@ -120,16 +121,7 @@ static mq_errcode check_data(const mq_basis *b, int n, const double *xi, int nou
     return MQ_OK;
 }
 
-/* True when the n values y are all the same. */
-static int is_constant(int n, const double *y)
-{
-    for (int i = 1; i < n; i++)
-        if (y[i] != y[0])
-            return 0;
-    return 1;
-}
-
-/* Give output k of p, whose n values y do not vary, the exact expansion of
+/* Give output k of p, whose n values y do not vary (rounding.h), the expansion of
  * a constant (c_0 = y times the weights' sum, nothing else) in place of a
  * fit that would carry rounding errors into its variance and Sobol indices. */
 static void set_constant(mq_pce *p, int k, int n, const double *y, const double *w)
@@ -151,7 +143,7 @@ static double leave_one_out(int n, const double *y, const double *yhat, const do
     for (int i = 0; i < n; i++)
         if (1 - h[i] < LEVERAGE_GAP)
             return NAN;
-    if (is_constant(n, y))
+    if (mq_values_agree(n, y))
         return 0;
     double mean = 0;
     for (int i = 0; i < n; i++)
@@ -285,7 +277,7 @@ mq_pce *mq_pce_regression(const mq_basis *b, int n, const double *xi, int nout, 
     cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, CblasNoTrans, CblasNonUnit, P, nout, 1.0,
                 R, P, p->coef, P);
     for (int k = 0; k < nout; k++)
-        if (is_constant(n, COL(Y, n, k)))
+        if (mq_values_agree(n, COL(Y, n, k)))
             set_constant(p, k, n, COL(Y, n, k), NULL);
     if (cond)
         *cond = cond_value;
@@ -334,7 +326,7 @@ mq_pce *mq_pce_projection(const mq_basis *b, const mq_design *q, int nout, const
     cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, P, nout, q->n, 1.0, A, q->n, Y, q->n,
                 0.0, p->coef, P);
     for (int k = 0; k < nout; k++) {
-        if (is_constant(q->n, COL(Y, q->n, k)))
+        if (mq_values_agree(q->n, COL(Y, q->n, k)))
             set_constant(p, k, q->n, COL(Y, q->n, k), q->w);
         p->loo[k] = NAN;
     }

@@ -14,6 +14,7 @@
 
 #include "bootstrap.h"
 #include "mavuq/uq.h"
+#include "rounding.h"
 
 /* The rows of the pick-freeze design from the n rows v of a 2d-germ
  * design (its points, or their probabilities) into out: A, B, then A with
@@ -71,17 +72,19 @@ void mq_sobol_pick_freeze(const double *y, int n, int d, const int *rows, double
                           double *total)
 {
     const double *fa = y, *fb = y + n;
-    double mean = 0, var = 0;
+    double mean = 0, var = 0, lo = INFINITY, hi = -INFINITY;
     for (int j = 0; j < n; j++) {
         int r = rows ? rows[j] : j;
         mean += fa[r] + fb[r];
+        lo = fmin(lo, fmin(fa[r], fb[r]));
+        hi = fmax(hi, fmax(fa[r], fb[r]));
     }
     mean /= 2.0 * n;
     for (int j = 0; j < n; j++) {
         int r = rows ? rows[j] : j;
         var += (fa[r] - mean) * (fa[r] - mean) + (fb[r] - mean) * (fb[r] - mean);
     }
-    var /= 2.0 * n - 1;
+    var = mq_spread_is_rounding(lo, hi) ? 0 : var / (2.0 * n - 1); /* constant: no index */
     for (int i = 0; i < d; i++) {
         const double *fab = y + (size_t)(2 + i) * (size_t)n;
         double s = 0, st = 0;

@@ -36,6 +36,9 @@
  * it is never kept, but the last step of MQ_SELECT_ALL, which then reports
  * NAN.
  *
+ * Values y that do not vary but for rounding (rounding.h) are their
+ * constant: the constant term alone, its error 0.
+ *
  * Cross-validation along the path (mq_sparse_select_path): the path of a
  * fold's design predicts the fold's held-out rows at each of its steps,
  * so that the error of every number of terms is known from one path per
@@ -48,6 +51,7 @@
 #include <string.h>
 
 #include "mavuq/uq.h"
+#include "rounding.h"
 
 /* Steps without a better error before a path stops, at least. */
 enum { MIN_PATIENCE = 10 };
@@ -183,12 +187,10 @@ static int model_init(model *m, int n, int room, const double *y)
     for (int i = 0; i < n; i++)
         mean += y[i];
     mean /= n;
-    int constant = 1;
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < n; i++)
         m->var += (y[i] - mean) * (y[i] - mean);
-        constant &= y[i] == y[0];
-    }
-    m->var = constant ? 0 : m->var / n; /* no rounding error makes a constant vary */
+    /* no rounding error makes a constant vary */
+    m->var = mq_values_agree(n, y) ? 0 : m->var / n;
     return 0;
 }
 
@@ -580,7 +582,8 @@ mq_errcode mq_sparse_select_path(const mq_sparse *s, mq_selector how, int ncand,
     repeat_last_prediction(&p);
     if (rc == MQ_OK)
         keep_step(&p, p.best + 1, out);
-    if (rc == MQ_OK && !(p.m.var > 0)) { /* exactly the constant, without rounding */
+    if (rc == MQ_OK && !(p.m.var > 0)) { /* the constant alone, without rounding */
+        out->nterms = 1;
         out->coef[0] = y[0];
         for (int i = 0; out->residuals && i < n; i++)
             out->residuals[i] = 0;

@@ -25,6 +25,7 @@
 #include "mavuq/engine.h" /* mq_study_provenance: whether the engine drew the points */
 #include "message.h"
 #include "parallel.h"
+#include "rounding.h"
 #include "surrogate_struct.h"
 
 enum { FOLDS = 10 };
@@ -288,7 +289,7 @@ static void measure_departures(mq_surrogate *s, const fit_input *in)
         mq_sample_stats st;
         mq_sample_stats_compute(in->y + (size_t)o * (size_t)n, n, &st);
         mq_surrogate_exact_moments(s, s->self, o, kept_expansion(s, o), &mean, &var);
-        if (!(st.var > ROUNDING * (1 + st.mean * st.mean)))
+        if (mq_values_agree(n, in->y + (size_t)o * (size_t)n))
             continue; /* a constant up to rounding: nothing to check */
         departure *d = &s->departures[o];
         if (st.se_var > 0) {
@@ -822,7 +823,7 @@ static void cross_validate(mq_surrogate *s)
         mq_sample_stats st;
         mq_sample_stats_compute(y, mq_study_column(s->study, o, y), &st);
         double pop = st.var * (done - 1) / done;
-        s->validation[o] = pop > 0 ? sse[o] / done / pop : 0;
+        s->validation[o] = pop > 0 && !mq_values_agree(done, y) ? sse[o] / done / pop : 0;
     }
     free(y);
     free(sse);

@@ -381,6 +381,8 @@ static int cross_validate(const cset *c, mq_selector how, const double *z, trial
  * relative to the variance of z. */
 static double moment_gap(int n, const double *z, int nterms, const double *c)
 {
+    if (is_constant(n, z))
+        return 0;
     double mean = 0, m2 = 0, m4 = 0, fit = 0;
     for (int i = 0; i < n; i++)
         mean += z[i] / n;
@@ -466,9 +468,12 @@ static int report_error(const cset *c, const double *z, trial *t, char *err, siz
                                         ztrain, &req, terms, coef, NULL, &loo, err, errlen) < 0)
             rc = -1;
         else
-            fold_loo += loo * c->nheld[k] / n;
+            fold_loo += loo * variance_of(m, ztrain) * c->nheld[k] / n;
     }
+    double var = variance_of(n, z);
     if (rc == 0) {
+        /* the folds' errors are relative to their own samples' variance */
+        fold_loo = var > 0 ? fold_loo / var : 0;
         t->error = fmax(corrected_error(t->t.loo, t->cv, fold_loo), t->gap);
         scale_residuals(n, t->t.res, t->cv, t->error);
         t->t.loo = t->error;

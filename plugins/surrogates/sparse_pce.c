@@ -31,7 +31,7 @@
  * fits on 9/10 of the samples were 3 to 30 times worse than the fit on
  * all). On the borehole function (bench/error_ratio.lua, 100 seeds) the
  * error so made lies within a factor 3 of the error on 10^4 new points
- * for 95 and 97 seeds at N = 100 and 200 by lars, 83 and 85 by omp; cv
+ * for 95 and 96 seeds at N = 100 and 200 by lars, 84 and 85 by omp; cv
  * did for 87 and 77, and 39 and 87; loo for 97 and 98, and 76 and 26.
  * ols selects nothing and reports cv. The held-out residuals, scaled to
  * the error reported, stand for the leave-one-out ones wherever these
@@ -54,7 +54,8 @@
  * is the mean square of the recombined residuals, sum_i V_ti r_i (r_i mode
  * i's leave-one-out residuals, corrected) plus the part of the modes left
  * out, over the variance of the samples at t. A time at which every sample
- * is the same is that constant exactly. series = "times" fits every time
+ * is the same (but for rounding: is_constant) is that constant. series =
+ * "times" fits every time
  * by itself; scalars (metrics) are always fitted by themselves.
  *
  * Transform (transform = "uniform"): every germ xi with a density enters
@@ -85,6 +86,10 @@ enum { CV_FOLDS = 10 };
 /* The most terms, as a share of the samples, whose corrected
  * leave-one-out error is taken as the error of a selection. */
 static const double LOO_TRUSTED = 0.2;
+/* Values that agree to within this share of their largest magnitude do
+ * not vary: the host's rule (core/rounding.h), so that an output constant
+ * but for rounding is that constant, its error 0. */
+static const double ROUNDING = 1e-12;
 
 const mq_param sparse_options[SP_OPTIONS] = {
     { "min_order", MQ_INTEGER, 1, 1, NULL, 0, 0, 30, 0, "", NULL,
@@ -263,6 +268,8 @@ int target_init(target *t, int n, int P)
 
 double variance_of(int n, const double *z)
 {
+    if (is_constant(n, z))
+        return 0;
     double mean = 0, var = 0;
     for (int i = 0; i < n; i++)
         mean += z[i] / n;
@@ -327,7 +334,7 @@ static int cross_validate(const fitter *f, int ncand, const double *z, double *r
             rc = -1;
             break;
         }
-        *fold_loo += loo * (n - m) / n;
+        *fold_loo += loo * variance_of(m, y) * (n - m) / n; /* relative to var z below */
         for (int i = k; i < n; i += folds) {
             double v = 0;
             for (int u = 0; u < nt; u++)
@@ -340,6 +347,7 @@ static int cross_validate(const fitter *f, int ncand, const double *z, double *r
         for (int i = 0; i < n; i++)
             sq += res[i] * res[i];
         *error = var > 0 ? sq / (n * var) : 0;
+        *fold_loo = var > 0 ? *fold_loo / var : 0;
     }
     free(A);
     free(y);
@@ -446,13 +454,15 @@ int group_terms(const sparse *s, group *g, const target *t, int m, int count, in
     return 0;
 }
 
-/* True when the n values y are all the same. */
 int is_constant(int n, const double *y)
 {
-    for (int i = 1; i < n; i++)
-        if (y[i] != y[0])
-            return 0;
-    return 1;
+    double lo = INFINITY, hi = -INFINITY, big = 0;
+    for (int i = 0; i < n; i++) {
+        lo = y[i] < lo ? y[i] : lo;
+        hi = y[i] > hi ? y[i] : hi;
+        big = fabs(y[i]) > big ? fabs(y[i]) : big;
+    }
+    return n < 2 || hi - lo <= ROUNDING * big;
 }
 
 /* Output k (column k of y) fitted by itself into group g. */

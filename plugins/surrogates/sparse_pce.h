@@ -94,9 +94,10 @@ int count_groups(const mq_fit_data *data, int by_modes);
 /* A target with room for P terms and n residuals; 0, or -1. */
 int target_init(target *t, int n, int P);
 void target_free(target *t);
-/* True when the n values y are all the same. */
+/* True when the n values y do not vary: they agree to within ROUNDING of
+ * the largest |y_i| (see sparse_pce.c). */
 int is_constant(int n, const double *y);
-/* The population variance of the n values z. */
+/* The population variance of the n values z; 0 when they do not vary. */
 double variance_of(int n, const double *z);
 /* The error reported for a selection whose corrected leave-one-out error
  * (of its terms, on the samples that chose them) is loo, when
