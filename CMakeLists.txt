@@ -140,6 +140,8 @@ endif()
 set_target_properties(mavuq PROPERTIES VERSION ${PROJECT_VERSION}
                                        SOVERSION ${PROJECT_VERSION_MAJOR}
                                        C_VISIBILITY_PRESET hidden)
+# The public headers are C11: a program built with mavuq::mavuq is too.
+target_compile_features(mavuq INTERFACE c_std_11)
 
 # ---- the Lua binding and the mavuq program ---------------------------------
 set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lutil.c lua/loptions.c lua/linterrupt.c lua/lcsv.c lua/lcomponents.c lua/lmodel.c lua/lrun.c
@@ -172,7 +174,7 @@ set_target_properties(mavuq_lua_module PROPERTIES OUTPUT_NAME mavuq PREFIX ""
   INSTALL_RPATH "$ORIGIN/../.." C_VISIBILITY_PRESET hidden)
 
 # ---- install ---------------------------------------------------------------
-install(TARGETS mavuq LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS mavuq EXPORT mavuqTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS mavuq_shell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS mavuq_lua_module LIBRARY DESTINATION ${MAVUQ_LUA_CMOD_DIR})
 install(DIRECTORY DESTINATION ${MAVUQ_PLUGIN_DIR})
@@ -199,7 +201,36 @@ foreach(_d LIBDIR INCLUDEDIR)
   endif()
 endforeach()
 configure_file(mavuq-plugin.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mavuq-plugin.pc @ONLY)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mavuq-plugin.pc DESTINATION ${MAVUQ_PC_DIR})
+# The pkg-config file of libmavuq for C programs. libmavuq is a shared
+# library that names its own dependencies: a program links -lmavuq alone;
+# Libs.private lists what libmavuq links, for a `pkg-config --static` query.
+set(_pc_private ${LAPACKE_LDFLAGS} ${BLAS_LIBRARIES} ${HDF5_LDFLAGS} -lm ${CMAKE_THREAD_LIBS_INIT})
+foreach(_lib IN LISTS CMAKE_DL_LIBS)
+  list(APPEND _pc_private -l${_lib})
+endforeach()
+if(MAVUQ_MPI)
+  list(APPEND _pc_private ${MPI_C_LIBRARIES})
+endif()
+list(REMOVE_DUPLICATES _pc_private)
+list(JOIN _pc_private " " MAVUQ_PC_LIBS_PRIVATE)
+configure_file(mavuq.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mavuq.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mavuq-plugin.pc ${CMAKE_CURRENT_BINARY_DIR}/mavuq.pc
+        DESTINATION ${MAVUQ_PC_DIR})
+# The CMake package: find_package(mavuq) gives the imported target
+# mavuq::mavuq (the headers and libmavuq), relocated with the prefix.
+include(CMakePackageConfigHelpers)
+set(MAVUQ_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/mavuq)
+install(EXPORT mavuqTargets NAMESPACE mavuq:: DESTINATION ${MAVUQ_CMAKE_DIR})
+configure_package_config_file(mavuqConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/mavuqConfig.cmake INSTALL_DESTINATION ${MAVUQ_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mavuqConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mavuqConfig.cmake
+        ${CMAKE_CURRENT_BINARY_DIR}/mavuqConfigVersion.cmake DESTINATION ${MAVUQ_CMAKE_DIR})
+# The example plugins, for users to copy and build (mavuq-plugin(3)); the
+# script that tests them needs the build tree and stays behind.
+install(DIRECTORY plugins/examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples
+        PATTERN test_out_of_tree.sh EXCLUDE)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavuq/scenarios)
 
 # ---- tests and benchmarks --------------------------------------------------

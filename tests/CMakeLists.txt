@@ -297,6 +297,25 @@ if(MAVUQ_MAKE AND PKG_CONFIG_FOUND)
     ENVIRONMENT "MAKE=${MAVUQ_MAKE};PKG_CONFIG=${PKG_CONFIG_EXECUTABLE};MAVUQ_SANITIZED=$<BOOL:${MAVUQ_SANITIZE}>")
 endif()
 
+# libmavuq as a C program's library: mavuq installed into a temporary
+# prefix, tests/install/app.c built there through pkg-config and through
+# find_package(mavuq), each checking the registry's built-in components
+# and closed-form moments through the public API. Under the sanitizers the
+# app is built with their flags too (their runtime must be loaded first).
+set(_builtin_names "")
+foreach(p IN LISTS MAVUQ_BUILTIN_PLUGINS)
+  get_filename_component(_name ${p} NAME)
+  list(APPEND _builtin_names ${_name})
+endforeach()
+add_test(NAME c_library_installed
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR}
+          ${CMAKE_INSTALL_DOCDIR} ${CMAKE_COMMAND} ${CMAKE_GENERATOR} ${CMAKE_C_COMPILER}
+          ${_builtin_names})
+list(JOIN _san " " _app_cflags)
+set_tests_properties(c_library_installed PROPERTIES
+  ENVIRONMENT "PKG_CONFIG=${PKG_CONFIG_EXECUTABLE};APP_CFLAGS=${_app_cflags}")
+
 # The seed's reproduction, each scenario in its quick mode: it checks its own
 # consistency (PCE against MC, tunnels widening with v, Sobol bounds, its CSV
 # and plot files) and fails when a check does.

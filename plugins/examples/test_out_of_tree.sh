@@ -24,21 +24,9 @@ src=$2
 libdir=${3:-lib}
 cmake=${4:-cmake}
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/mavuq-plugin-test.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-trap 'exit 1' HUP INT TERM
-prefix=$tmp/prefix
-
-echo "== install into $prefix"
-"$cmake" --install "$build" --prefix "$prefix" > "$tmp/install.log" 2>&1 || {
-    cat "$tmp/install.log" >&2
-    echo "cmake --install failed" >&2
-    exit 1
-}
-for f in "$prefix/bin/mavuq" "$prefix/$libdir/pkgconfig/mavuq-plugin.pc" \
-         "$prefix/include/mavuq/plugin.h"; do
-    [ -e "$f" ] || { echo "not installed: $f" >&2; exit 1; }
-done
+. "$src/tests/install/temp_install.sh"
+install_mavuq "$build" "$cmake" bin/mavuq "$libdir/pkgconfig/mavuq-plugin.pc" \
+    include/mavuq/plugin.h
 
 echo "== build the examples with their Makefile"
 mkdir "$tmp/example"
