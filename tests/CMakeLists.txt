@@ -253,13 +253,13 @@ endif()
 add_test(NAME man_listings COMMAND mavuq_shell ${_lua_dir}/man_listings.lua ${PROJECT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/man/mavuq-plugin.3)
 
-# The man pages (mavuq(1), mavuq(7), mavuq-plugin(3)) render without a warning.
+# Every man page renders without a warning of groff -ww, with no request
+# shown as text and no word run into the punctuation of an alternating-font
+# macro before it.
 find_program(GROFF groff)
+file(GLOB _man_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/man/*.[1-9])
 if(GROFF)
-  add_test(NAME man_pages_lint COMMAND ${CMAKE_COMMAND} -DPROGRAM=${GROFF}
-    "-DARGS=-ww;-man;-z;${PROJECT_SOURCE_DIR}/man/mavuq.1;${PROJECT_SOURCE_DIR}/man/mavuq.7;${PROJECT_SOURCE_DIR}/man/mavuq-plugin.3"
-    -DSTATUS=zero "-DSTDERR=^$"
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+  add_test(NAME man_pages_lint COMMAND mavuq_shell ${_lua_dir}/man_lint.lua ${GROFF} ${_man_pages})
 endif()
 
 # The scenarios shipped with mavuq run to the end and write what they say.

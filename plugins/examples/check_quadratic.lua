@@ -50,7 +50,14 @@ assert(math.abs(so.first.Fx - 1) < 1e-9 and math.abs(so.total.Fz) < 1e-9, "Sobol
 -- it has no validation op: the host's 10-fold cross-validation, about 0 on an exact fit
 local cv = r:loo("rx", t)
 assert(cv >= 0 and cv < 1e-12, "cross-validation error " .. cv)
--- and no save: the host says so
+-- and no save and load: a study file keeps its samples, and loading refits them
+local file = os.tmpname()
+r:save(file)
+local loaded = uq.load(file)
+os.remove(file)
+assert(loaded.method == "quadratic" and loaded:mean("rx", t) == r:mean("rx", t) and
+       loaded:std("rz", t) == r:std("rz", t), "the saved fit, loaded: method " ..
+       tostring(loaded.method) .. ", mean rx " .. loaded:mean("rx", t))
 -- the same runs refitted by the built-in PCE give the same moments
 local p = r:refit { method = "pce_regression", order = 1 }
 assert(math.abs(p:mean("rx", t) - r:mean("rx", t)) < 1e-9, "the refit by a PCE")

@@ -5,7 +5,8 @@
  * (the cross terms only with cross = "on"), with its mean, variance and
  * Sobol indices in closed form. It leaves out the optional ops
  * `validation` and `save`/`load`: the host gives the default of the first
- * (10-fold cross-validation) and says that it cannot be saved.
+ * (10-fold cross-validation), and a study file saved of its fit keeps the
+ * samples, which loading refits.
  *
  * The closed forms hold for independent germs with symmetric laws, whose
  * moments m2 = E xi^2 and m4 = E xi^4 are 1 and 3 (standard normal) or 1/3
