@@ -249,6 +249,11 @@ if(NOT MAVUQ_SANITIZE)
     ${PROJECT_SOURCE_DIR}/README.md $<TARGET_FILE:mavuq_shell> ${PROJECT_BINARY_DIR})
 endif()
 
+# The plugin ABI version mavuq-plugin(3), mavuq(7) and the README state is
+# that of <mavuq/plugin.h>.
+add_test(NAME abi_documented COMMAND mavuq_shell ${_lua_dir}/abi_documented.lua
+  ${PROJECT_SOURCE_DIR})
+
 # The listings of the man pages are the files they name.
 add_test(NAME man_listings COMMAND mavuq_shell ${_lua_dir}/man_listings.lua ${PROJECT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/man/mavuq-plugin.3)
