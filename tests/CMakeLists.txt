@@ -381,6 +381,7 @@ set(_test_seconds
   lua_copula                        3        5
   repl_pty                          4        4
   lua_surrogates                    1        4
+  c_library_installed               3        3
   readme_transcripts                29       0)
 get_property(_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${_all_tests} PROPERTIES TIMEOUT 60)

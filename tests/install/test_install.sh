@@ -6,12 +6,14 @@
 # CMAKE_INSTALL_LIBDIR and CMAKE_INSTALL_DOCDIR), check that the example
 # plugins are installed under DOCDIR/examples as plugins/examples holds
 # them, then build tests/install/app.c out of the source tree twice, as
-# the README says a user does: with CC and the flags of `pkg-config
-# --cflags --libs mavuq`, and with CMake through find_package(mavuq)
-# (GENERATOR, CMAKE_PREFIX_PATH the prefix). Each binary must use the
-# installed libmavuq and pass app.c's checks (the registry holds the
-# built-in components NAME... and no other; closed-form moments and Sobol
-# indices of a function of two random inputs by PCE and Monte Carlo).
+# the README says a user does: by the README's `cc app.c` command (with CC
+# and pkg-config's flags of mavuq), and with CMake through
+# find_package(mavuq) (GENERATOR, CMAKE_PREFIX_PATH the prefix), by
+# tests/install/CMakeLists.txt, which holds the README's lines of CMake.
+# Each binary must use the installed libmavuq and pass app.c's checks
+# (the registry holds the built-in components NAME... and no other;
+# closed-form moments and Sobol indices of a function of two random inputs
+# by PCE and Monte Carlo).
 # PKG_CONFIG names pkg-config; APP_CFLAGS are added to the app's compile
 # and link (the sanitizers' flags in a sanitized build, whose libmavuq
 # needs their runtime loaded first).
@@ -59,13 +61,26 @@ PKG_CONFIG_PATH=$prefix/$libdir/pkgconfig
 export PKG_CONFIG_PATH
 mkdir "$tmp/pc"
 cp "$src/tests/install/app.c" "$tmp/pc/"
-# shellcheck disable=SC2046 # pkg-config's flags are words
-(cd "$tmp/pc" && "$cc" $app_cflags -std=c11 -Wall -Wextra -Werror app.c -o app \
-    $("$pkg_config" --cflags --libs mavuq) \
-    -Wl,-rpath,"$("$pkg_config" --variable=libdir mavuq)" -lm)
+# the command the README shows (its lines from "cc app.c" to one without
+# a final backslash), run with CC, PKG_CONFIG, warnings as errors and libm
+command=$(sed -n '/^cc app\.c /,/[^\\]$/p' "$src/README.md")
+[ -n "$command" ] || { echo "README.md shows no command 'cc app.c ...'" >&2; exit 1; }
+echo "$command"
+command=$(printf '%s\n' "$command" | sed 's/^cc /"$cc" $app_cflags -std=c11 -Wall -Wextra -Werror /;
+    s/\$(pkg-config /$("$pkg_config" /g')
+(cd "$tmp/pc" && eval "$command -lm")
 run_app "$tmp/pc/app" "$@"
 
 echo "== build with find_package(mavuq)"
+# the README's lines of CMake are those of tests/install/CMakeLists.txt
+sed -n '/^```cmake$/,/^```$/p' "$src/README.md" | sed '1d;$d' > "$tmp/readme.cmake"
+[ -s "$tmp/readme.cmake" ] || { echo "README.md shows no CMake example" >&2; exit 1; }
+while read -r line; do
+    grep -qxF "$line" "$src/tests/install/CMakeLists.txt" || {
+        echo "README.md's CMake line is not in tests/install/CMakeLists.txt: $line" >&2
+        exit 1
+    }
+done < "$tmp/readme.cmake"
 "$cmake" -G "$generator" -S "$src/tests/install" -B "$tmp/cmake" -DCMAKE_C_COMPILER="$cc" \
     -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_C_FLAGS="$app_cflags -Wall -Wextra -Werror" \
     > "$tmp/configure.log" 2>&1 || {
