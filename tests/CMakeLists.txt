@@ -249,17 +249,22 @@ if(NOT MAVUQ_SANITIZE)
     ${PROJECT_SOURCE_DIR}/README.md $<TARGET_FILE:mavuq_shell> ${PROJECT_BINARY_DIR})
 endif()
 
+# The plugin ABI version mavuq-plugin(3), mavuq(7) and the README state is
+# that of <mavuq/plugin.h>.
+add_test(NAME abi_documented COMMAND mavuq_shell ${_lua_dir}/abi_documented.lua
+  ${PROJECT_SOURCE_DIR})
+
 # The listings of the man pages are the files they name.
 add_test(NAME man_listings COMMAND mavuq_shell ${_lua_dir}/man_listings.lua ${PROJECT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/man/mavuq-plugin.3)
 
-# The man pages (mavuq(1), mavuq(7), mavuq-plugin(3)) render without a warning.
+# Every man page renders without a warning of groff -ww, with no request
+# shown as text and no word run into the punctuation of an alternating-font
+# macro before it.
 find_program(GROFF groff)
+file(GLOB _man_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/man/*.[1-9])
 if(GROFF)
-  add_test(NAME man_pages_lint COMMAND ${CMAKE_COMMAND} -DPROGRAM=${GROFF}
-    "-DARGS=-ww;-man;-z;${PROJECT_SOURCE_DIR}/man/mavuq.1;${PROJECT_SOURCE_DIR}/man/mavuq.7;${PROJECT_SOURCE_DIR}/man/mavuq-plugin.3"
-    -DSTATUS=zero "-DSTDERR=^$"
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+  add_test(NAME man_pages_lint COMMAND mavuq_shell ${_lua_dir}/man_lint.lua ${GROFF} ${_man_pages})
 endif()
 
 # The scenarios shipped with mavuq run to the end and write what they say.
@@ -296,6 +301,25 @@ if(MAVUQ_MAKE AND PKG_CONFIG_FOUND)
   set_tests_properties(plugin_example_out_of_tree PROPERTIES
     ENVIRONMENT "MAKE=${MAVUQ_MAKE};PKG_CONFIG=${PKG_CONFIG_EXECUTABLE};MAVUQ_SANITIZED=$<BOOL:${MAVUQ_SANITIZE}>")
 endif()
+
+# libmavuq as a C program's library: mavuq installed into a temporary
+# prefix, tests/install/app.c built there through pkg-config and through
+# find_package(mavuq), each checking the registry's built-in components
+# and closed-form moments through the public API. Under the sanitizers the
+# app is built with their flags too (their runtime must be loaded first).
+set(_builtin_names "")
+foreach(p IN LISTS MAVUQ_BUILTIN_PLUGINS)
+  get_filename_component(_name ${p} NAME)
+  list(APPEND _builtin_names ${_name})
+endforeach()
+add_test(NAME c_library_installed
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR}
+          ${CMAKE_INSTALL_DOCDIR} ${CMAKE_COMMAND} ${CMAKE_GENERATOR} ${CMAKE_C_COMPILER}
+          ${_builtin_names})
+list(JOIN _san " " _app_cflags)
+set_tests_properties(c_library_installed PROPERTIES
+  ENVIRONMENT "PKG_CONFIG=${PKG_CONFIG_EXECUTABLE};APP_CFLAGS=${_app_cflags}")
 
 # The seed's reproduction, each scenario in its quick mode: it checks its own
 # consistency (PCE against MC, tunnels widening with v, Sobol bounds, its CSV
@@ -358,6 +382,7 @@ set(_test_seconds
   lua_copula                        3        5
   repl_pty                          4        4
   lua_surrogates                    1        4
+  c_library_installed               3        3
   readme_transcripts                29       0)
 get_property(_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${_all_tests} PROPERTIES TIMEOUT 60)
