@@ -269,15 +269,17 @@ FILE *lbind_gnuplot_start(lua_State *L, figure *f, FILE *csv)
     if (!f->file)
         fputs("set terminal dumb 100,30\n", gp);
     else if (f->png)
-        fputs("set terminal pngcairo size 1000,600 enhanced font \"Sans,11\"\n", gp);
+        fprintf(gp, "set terminal pngcairo size %d,%d enhanced font \"Sans,11\"\n", f->width,
+                f->height);
     else
-        fputs("set terminal svg size 1000,600 dynamic enhanced font \"Sans,12\"\n", gp);
+        fprintf(gp, "set terminal svg size %d,%d dynamic enhanced font \"Sans,12\"\n",
+                f->width, f->height);
     if (f->file) {
         fputs("set output ", gp);
         lbind_gnuplot_string(gp, f->plot.temp ? f->plot.temp : f->file);
         fputc('\n', gp);
     }
-    fputs("set datafile separator ','\nset key outside right top\nset grid\n", gp);
+    fputs("set datafile separator ','\nset key outside below center horizontal\nset grid\n", gp);
     return gp;
 }
 
@@ -322,8 +324,23 @@ void lbind_gnuplot_xlabel(FILE *gp, const char *name)
     lbind_gnuplot_set(gp, "xlabel", strcmp(name, "y") == 0 ? "index k" : "t [s]");
 }
 
-void lbind_gnuplot_title(FILE *gp, const figure *f, const char *def)
+void lbind_gnuplot_heading(FILE *gp, const figure *f, const char *def, const char *provenance)
 {
-    lbind_gnuplot_set(gp, "title", f->title ? f->title : def);
+    lbind_gnuplot_string(gp, f->title ? f->title : def);
+    fputs(".\"\\n\".", gp);
+    lbind_gnuplot_string(gp, provenance);
+}
+
+void lbind_gnuplot_title(FILE *gp, const figure *f, const char *def, const char *provenance)
+{
+    fputs("set title ", gp);
+    lbind_gnuplot_heading(gp, f, def, provenance);
+    fputs(" noenhanced\n", gp);
+}
+
+void lbind_gnuplot_xrange(FILE *gp, double lo, double hi)
+{
+    if (hi > lo)
+        fprintf(gp, "set xrange [%.17g:%.17g]\n", lo, hi);
 }
 

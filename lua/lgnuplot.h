@@ -15,7 +15,7 @@
 
 #include "mavuq/uq.h"
 
-/* What every plot shares: its function name, output, CSV and title. */
+/* What every plot shares: its function name, output, CSV, title and size. */
 typedef struct {
     const char *fn;        /* "uq.plot.tunnel", for messages */
     int opt;               /* the stack index of the first of its options' values */
@@ -28,6 +28,7 @@ typedef struct {
     mq_atomic_file data;   /* csv being written, when it is not temporary */
     mq_atomic_file plot;   /* the plot file gnuplot writes: its temporary file */
     const char *title;     /* NULL: the plot's own */
+    int width, height;     /* of the plot file, in pixels */
     void (*sigpipe)(int);  /* SIGPIPE's handler while gnuplot runs */
 } figure;
 
@@ -60,7 +61,14 @@ void lbind_gnuplot_xlabel(FILE *gp, const char *name);
  * for a file, room for the label on the text terminal, which draws it
  * only horizontally). */
 void lbind_gnuplot_ylabel(FILE *gp, const figure *f, const char *text, int margin);
-/* Write the title: the caller's (f->title), else def. */
-void lbind_gnuplot_title(FILE *gp, const figure *f, const char *def);
+/* Write the heading of a plot as a gnuplot string expression: the
+ * caller's title (f->title), else def, over the line provenance that names
+ * the results drawn. */
+void lbind_gnuplot_heading(FILE *gp, const figure *f, const char *def, const char *provenance);
+/* Write the title: the heading of def and provenance. */
+void lbind_gnuplot_title(FILE *gp, const figure *f, const char *def, const char *provenance);
+/* Write the x range from lo to hi, the ends of the data, when hi > lo
+ * (else gnuplot's autoscale, which widens a single point). */
+void lbind_gnuplot_xrange(FILE *gp, double lo, double hi);
 
 #endif

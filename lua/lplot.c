@@ -12,8 +12,10 @@
  *   uq.plot.histogram  density of the samples of one output
  *   uq.plot.pdf        kernel density estimate of one output
  *                      (both lplotdensity.c)
- * Each returns the plot file (nil for the terminal) and the CSV file (nil
- * when it was a temporary one). Everything is validated, the data computed
+ * Each heading names where the results drawn come from (their methods,
+ * runs and designs), each legend their methods, and the x axis spans the
+ * data. Each returns the plot file (nil for the terminal) and the CSV file
+ * (nil when it was a temporary one). Everything is validated, the data computed
  * and the CSV opened before gnuplot starts: nothing raises while gnuplot or
  * the CSV is open (lplotfigure.c reads the options, lgnuplot.c runs
  * gnuplot). In an MPI job, rank 0 alone draws.

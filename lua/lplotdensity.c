@@ -116,16 +116,14 @@ int lbind_plot_histogram(lua_State *L)
     for (int b = 0; b < bins; b++)
         fprintf(csv, "%.17g,%.17g\n", lo + (b + 0.5) * w, count[b] / (n * w));
     FILE *gp = lbind_gnuplot_start(L, &f, csv);
-    char text[256], sym[128], at[64] = "";
+    char text[256], sym[128], at[64] = "", prov[PROVENANCE_LEN];
     lbind_plot_label(sym, sizeof sym, r, name, 0);
     if (series)
         snprintf(at, sizeof at, " at t = %g s", t);
-    if (mq_result_surrogate(r))
-        snprintf(text, sizeof text, "%s%s: %s, %d surrogate draws", sym, at, lbind_plot_kind(r),
-                 n);
-    else
-        snprintf(text, sizeof text, "%s%s: MC, %d samples", sym, at, n);
-    lbind_gnuplot_title(gp, &f, text);
+    snprintf(text, sizeof text, "%s%s: histogram of %d %s", sym, at, n,
+             mq_result_surrogate(r) ? "surrogate draws" : "samples");
+    lbind_plot_provenance(prov, sizeof prov, r, NULL);
+    lbind_gnuplot_title(gp, &f, text, prov);
     lbind_plot_label(text, sizeof text, r, name, 1);
     lbind_gnuplot_set(gp, "xlabel", text);
     const char *unit = lbind_plot_unit(r, name);
@@ -137,7 +135,7 @@ int lbind_plot_histogram(lua_State *L)
     lbind_gnuplot_data(gp, &f);
     fprintf(gp, " using 1:2 with boxes lc rgb '%s' fs solid 0.5 border title '%s %s' "
                 "noenhanced\n",
-            COLOR_RESULT, mq_result_surrogate(r) ? lbind_plot_kind(r) : "MC",
+            COLOR_RESULT, lbind_plot_method(r),
             mq_result_surrogate(r) ? "surrogate draws" : "samples");
     return lbind_gnuplot_finish(L, &f, gp);
 }
@@ -200,31 +198,36 @@ int lbind_plot_pdf(lua_State *L)
         fputc('\n', csv);
     }
     FILE *gp = lbind_gnuplot_start(L, &f, csv);
-    char text[256], sym[128], at[64] = "";
+    char text[256], sym[128], at[64] = "", prov[PROVENANCE_LEN];
     lbind_plot_label(sym, sizeof sym, r, name, 0);
     if (series)
         snprintf(at, sizeof at, " at t = %g s", t);
     lua_getfield(L, pidx, "bandwidth");
-    snprintf(text, sizeof text, "%s%s: %s, kernel density (h = %.3g)", sym, at, lbind_plot_kind(r),
-             lua_tonumber(L, -1));
+    snprintf(text, sizeof text, "%s%s: kernel density (h = %.3g)", sym, at, lua_tonumber(L, -1));
     lua_pop(L, 1);
-    lbind_gnuplot_title(gp, &f, text);
+    lbind_plot_provenance(prov, sizeof prov, r, c);
+    lbind_gnuplot_title(gp, &f, text, prov);
     lbind_plot_label(text, sizeof text, r, name, 1);
     lbind_gnuplot_set(gp, "xlabel", text);
     const char *unit = lbind_plot_unit(r, name);
     snprintf(text, sizeof text, "density%s%s%s", unit ? " [1/" : "", unit ? unit : "",
              unit ? "]" : "");
     lbind_gnuplot_ylabel(gp, &f, text, 0);
+    lua_rawgeti(L, xidx, 1);
+    lua_rawgeti(L, xidx, m);
+    lbind_gnuplot_xrange(gp, lua_tonumber(L, -2), lua_tonumber(L, -1));
+    lua_pop(L, 2);
     fputs("set yrange [0:*]\nplot ", gp);
     lbind_gnuplot_data(gp, &f);
-    fprintf(gp, " using 1:2 with lines lw 2 lc rgb '%s' title '%s' noenhanced", COLOR_RESULT,
-            lbind_plot_kind(r));
+    fputs(" using 1:2 with lines lw 2 lc rgb '" COLOR_RESULT "' title ", gp);
+    lbind_gnuplot_string(gp, lbind_plot_method(r));
+    fputs(" noenhanced", gp);
     if (c) {
         fputs(", \\\n  ", gp);
         lbind_gnuplot_data(gp, &f);
-        fprintf(gp, " using 1:3 with lines dt 2 lw 2 lc rgb '%s' title '%s' noenhanced",
-                COLOR_COMPARE,
-                strcmp(lbind_plot_kind(c), lbind_plot_kind(r)) == 0 ? "compare" : lbind_plot_kind(c));
+        fputs(" using 1:3 with lines dt (10,6) lw 2.5 lc rgb '" COLOR_COMPARE "' title ", gp);
+        lbind_gnuplot_string(gp, lbind_plot_compare_name(r, c));
+        fputs(" noenhanced", gp);
     }
     fputc('\n', gp);
     return lbind_gnuplot_finish(L, &f, gp);

@@ -20,6 +20,9 @@
 #define COLOR_RESULT "#1f77b4"
 #define COLOR_COMPARE "#d62728"
 
+/* Room for the line naming the results drawn (lbind_plot_provenance). */
+enum { PROVENANCE_LEN = 400 };
+
 /* The options every plot takes: the result drawn, first in its schema, and
  * the files and title, last. */
 #define LBIND_PLOT_RESULT                                                                    \
@@ -30,12 +33,16 @@
       .doc = "the plot file, .svg or .png (default: text on the terminal)" },                \
     { .name = "csv", .kind = OPT_STRING,                                                     \
       .doc = "the file of the plotted data (default: the plot file's name with .plot.csv)" }, \
-    { .name = "title", .kind = OPT_STRING, .doc = "the title (default: the plot's own)" }
+    { .name = "title", .kind = OPT_STRING,                                                   \
+      .doc = "the title, above the line naming the results drawn (default: the plot's own)" }, \
+    { .name = "size", .kind = OPT_NUMBERS, .def = "{1000, 600}", .min = 100, .max = 10000,   \
+      .most = 2, .doc = "the plot file's width and height in pixels" }
 
 /* Start figure f from the options table, argument 1, of the schema s (its
  * result first, LBIND_PLOT_FILES last): read the options (their values
  * from f->opt on), the file (.svg or .png), csv (by default the file's
- * name with .plot.csv) and title. The stack keeps what f points to. */
+ * name with .plot.csv), title and size (of a file only). The stack keeps
+ * what f points to. */
 void lbind_plot_begin(lua_State *L, figure *f, const lbind_options *s);
 
 /* The result at idx (an option's value), open and with samples done; NULL
@@ -49,8 +56,18 @@ int lbind_plot_output(lua_State *L, const figure *f, const mq_result *b, int idx
 int lbind_plot_series(lua_State *L, const figure *f, const mq_result *b, int idx,
                       const char *what);
 
-/* The kind of a result in legends: "MC", "PCE", or the surrogate's family. */
-const char *lbind_plot_kind(const mq_result *r);
+/* The name of a result in legends: "Monte Carlo", or its surrogate
+ * method's ("auto", "pce_regression", ...). */
+const char *lbind_plot_method(const mq_result *r);
+/* The legend's name of c, compared with r: its method's, or "compare"
+ * when that is r's too. */
+const char *lbind_plot_compare_name(const mq_result *r, const mq_result *c);
+/* Where the results drawn come from, into buf (PROVENANCE_LEN): r's
+ * method (a surrogate's with its family), its done runs and their design,
+ * "auto (PCE), 300 LHS runs", and with c (NULL: none) " vs " c's,
+ * "Monte Carlo, 1000 random runs" (after "compare: " when the methods
+ * are the same). */
+void lbind_plot_provenance(char *buf, size_t size, const mq_result *r, const mq_result *c);
 /* The unit of output name of r, or NULL when it has none. */
 const char *lbind_plot_unit(const mq_result *r, const char *name);
 /* The symbol of output name into buf: r_x for rx, v_y for vy, else the

@@ -67,13 +67,13 @@ int lbind_plot_moments(lua_State *L)
         same = same && (u == unit || (u && unit && strcmp(u, unit) == 0));
     }
     FILE *gp = lbind_gnuplot_start(L, &f, csv);
-    char text[256];
-    snprintf(text, sizeof text, "mean and standard deviation: %s (%d samples)", lbind_plot_kind(r),
-             mq_study_done(s));
+    char text[256], prov[PROVENANCE_LEN];
+    lbind_plot_provenance(prov, sizeof prov, r, NULL);
     fputs("set multiplot layout 2,1 title ", gp);
-    lbind_gnuplot_string(gp, f.title ? f.title : text);
+    lbind_gnuplot_heading(gp, &f, "mean and standard deviation", prov);
     fputs(" noenhanced\n", gp);
     lbind_gnuplot_xlabel(gp, mq_study_series_name(s, pick[0]));
+    lbind_gnuplot_xrange(gp, mq_study_time(s, 0), mq_study_time(s, nt - 1));
     for (int panel = 0, margin = 0; panel < 2; panel++) {
         snprintf(text, sizeof text, "%s%s%s%s", panel ? "std" : "mean", same && unit ? " [" : "",
                  same && unit ? unit : "", same && unit ? "]" : "");
@@ -163,13 +163,15 @@ int lbind_plot_sobol(lua_State *L)
         fputc('\n', csv);
     }
     FILE *gp = lbind_gnuplot_start(L, &f, csv);
-    char text[256], sym[128];
+    char text[256], sym[128], prov[PROVENANCE_LEN];
     lbind_plot_label(sym, sizeof sym, r, name, 0);
-    snprintf(text, sizeof text, "%s: %s Sobol indices, stacked (%s, %d samples)", sym,
-             total ? "total" : "first-order", lbind_plot_kind(r),
-             mq_study_done(mq_result_study(r)));
-    lbind_gnuplot_title(gp, &f, text);
+    snprintf(text, sizeof text, "%s: %s Sobol indices, stacked", sym,
+             total ? "total" : "first-order");
+    lbind_plot_provenance(prov, sizeof prov, r, NULL);
+    lbind_gnuplot_title(gp, &f, text, prov);
     lbind_gnuplot_xlabel(gp, name);
+    lbind_gnuplot_xrange(gp, mq_study_time(mq_result_study(r), 0),
+                         mq_study_time(mq_result_study(r), nt - 1));
     lbind_gnuplot_ylabel(gp, &f, "Sobol index", 0);
     fprintf(gp, "set yrange [0:%.17g]\nplot ", top);
     for (int k = 0; k < d; k++) {

@@ -1,7 +1,9 @@
 /*
  * lplottunnel.c - uq.plot.tunnel: the mean of a series over time inside
  * bands, mean +- k std for each k of sigmas or between pairs of quantiles,
- * and the mean and bands of a second result (compare) as lines on top.
+ * and the mean and bands of a second result (compare) as dashed lines on
+ * top, over white halos that keep them visible on the bands. The heading
+ * names where both come from; t runs over the output times, no further.
  */
 #include <math.h>
 #include <stdio.h>
@@ -67,8 +69,114 @@ static double *band_of(lua_State *L, const figure *f, mq_result *r, int j, int n
     return v;
 }
 
+/* Start element *n of the plot command (after a separator from the
+ * previous one): its data source. */
+static void element(FILE *gp, const figure *f, int *n)
+{
+    if ((*n)++)
+        fputs(", \\\n  ", gp);
+    lbind_gnuplot_data(gp, f);
+}
+
+/* Write `title "<a><b>"` for a plot element, or notitle when a is NULL. */
+static void element_title(FILE *gp, const char *a, const char *b)
+{
+    if (!a) {
+        fputs(" notitle", gp);
+        return;
+    }
+    char text[160];
+    snprintf(text, sizeof text, "%s%s", a, b);
+    fputs(" title ", gp);
+    lbind_gnuplot_string(gp, text);
+    fputs(" noenhanced", gp);
+}
+
+/* Write r's band between the columns `using` ("1:lo:hi"), the b-th of nb
+ * from the widest (the lightest), named name + what. */
+static void result_band(FILE *gp, const figure *f, int *n, const char *using, int b, int nb,
+                        const char *name, const char *what)
+{
+    element(gp, f, n);
+    fprintf(gp, " using %s with filledcurves fs transparent solid %.2f noborder lc rgb '%s'",
+            using, 0.12 + 0.18 * b / (nb > 1 ? nb - 1 : 1), COLOR_RESULT);
+    element_title(gp, name, what);
+}
+
+/* Write a line at column expression `using`: r's solid, or compare's
+ * dashed (pattern `dashes`, wide enough to show over r's bands); named
+ * name + what (name NULL: no title). With halo, the white line a file
+ * draws beneath a line of compare instead, which keeps it visible on the
+ * darkest band (the terminal, which draws in characters, draws none). */
+static void line(FILE *gp, const figure *f, int *n, const char *using, const char *dashes,
+                 int halo, const char *name, const char *what)
+{
+    if (halo && !f->file)
+        return;
+    element(gp, f, n);
+    if (halo)
+        fprintf(gp, " using %s with lines lw 5 lc rgb 'white' notitle", using);
+    else if (!dashes)
+        fprintf(gp, " using %s with lines lw 2 lc rgb '%s'", using, COLOR_RESULT);
+    else
+        fprintf(gp, " using %s with lines dt %s lw 2.5 lc rgb '%s'", using, dashes,
+                COLOR_COMPARE);
+    if (!halo)
+        element_title(gp, name, what);
+}
+
+/* The dash pattern of compare's band lines, by band (cycled), and its mean's. */
+static const char *band_dashes(int b)
+{
+    static const char *const dashes[] = { "(2,3)", "(12,4,2,4)", "(12,4,2,4,2,4)" };
+    return dashes[b % 3];
+}
+#define MEAN_DASHES "(10,6)"
+
+/* Write the heading and axes of a tunnel of output name of r: def, or the
+ * caller's title, over the provenance of r and c; t over the output times. */
+static void tunnel_axes(FILE *gp, const figure *f, const mq_result *r, const mq_result *c,
+                        const char *name, const char *def)
+{
+    char prov[PROVENANCE_LEN], text[256];
+    lbind_plot_provenance(prov, sizeof prov, r, c);
+    lbind_gnuplot_title(gp, f, def, prov);
+    lbind_gnuplot_xlabel(gp, name);
+    const mq_study *s = mq_result_study(r);
+    lbind_gnuplot_xrange(gp, mq_study_time(s, 0), mq_study_time(s, mq_study_times(s) - 1));
+    lbind_plot_label(text, sizeof text, r, name, 1);
+    lbind_gnuplot_ylabel(gp, f, text, 0);
+}
+
+/* Write compare's lines mean +- k std for the ns k of sigmas (its columns
+ * 4 and 5), named ck, or their halos. */
+static void sigma_lines(FILE *gp, const figure *f, int *n, int ns, const double *sigmas,
+                        const char *ck, int halo)
+{
+    for (int k = 0; k < ns; k++)
+        for (int side = 0; side < 2; side++) {
+            char using[64], text[32];
+            snprintf(using, sizeof using, "1:($4%c%.17g*$5)", side ? '-' : '+', sigmas[k]);
+            snprintf(text, sizeof text, " ±%gσ", sigmas[k]);
+            line(gp, f, n, using, band_dashes(k), halo, side ? NULL : ck, text);
+        }
+}
+
+/* Write compare's nq quantile lines (its columns after its mean, the
+ * third), named ck, or their halos. */
+static void quantile_lines(FILE *gp, const figure *f, int *n, int nq, const double *q,
+                           const char *ck, int halo)
+{
+    for (int m = 0; m < nq; m++) {
+        char using[32], text[32];
+        snprintf(using, sizeof using, "1:%d", 4 + nq + m);
+        snprintf(text, sizeof text, " q%g", q[m]);
+        line(gp, f, n, using, band_dashes(m < nq - 1 - m ? m : nq - 1 - m), halo, ck, text);
+    }
+}
+
 /* The tunnel of uq.plot.tunnel in quantiles: r's bands between q[b] and
- * q[nq - 1 - b], its mean, compare's quantiles and mean dashed. */
+ * q[nq - 1 - b], its mean, compare's quantiles and mean dashed on top. */
 static int quantile_tunnel(lua_State *L, figure *f, mq_result *r, mq_result *c,
                            const char *name, int j, int jc, int nq, const double *q)
 {
@@ -98,43 +206,31 @@ static int quantile_tunnel(lua_State *L, figure *f, mq_result *r, mq_result *c,
         }
         fputc('\n', csv);
     }
-    const char *rk = lbind_plot_kind(r);
-    const char *ck = !c ? NULL
-                     : strcmp(lbind_plot_kind(c), lbind_plot_kind(r)) == 0 ? "compare"
-                     : lbind_plot_kind(c);
+    const char *rk = lbind_plot_method(r), *ck = c ? lbind_plot_compare_name(r, c) : NULL;
     FILE *gp = lbind_gnuplot_start(L, f, csv);
-    char text[256], sym[128];
+    char text[256], sym[128], using[64];
     lbind_plot_label(sym, sizeof sym, r, name, 0);
-    snprintf(text, sizeof text, "%s: %s, quantiles", sym, rk);
-    lbind_gnuplot_title(gp, f, text);
-    lbind_gnuplot_xlabel(gp, name);
-    lbind_plot_label(text, sizeof text, r, name, 1);
-    lbind_gnuplot_ylabel(gp, f, text, 0);
+    snprintf(text, sizeof text, "%s: mean and quantiles", sym);
+    tunnel_axes(gp, f, r, c, name, text);
     fputs("plot ", gp);
+    int n = 0;
     for (int b = 0; b < nq / 2; b++) {
-        lbind_gnuplot_data(gp, f);
-        fprintf(gp, " using 1:%d:%d with filledcurves fs transparent solid %.2f noborder "
-                    "lc rgb '%s' title '%s %g..%g' noenhanced, \\\n  ", 3 + b, 3 + nq - 1 - b,
-                0.12 + 0.18 * b / (nq / 2 > 1 ? nq / 2 - 1 : 1), COLOR_RESULT, rk, q[b],
-                q[nq - 1 - b]);
+        snprintf(using, sizeof using, "1:%d:%d", 3 + b, 3 + nq - 1 - b);
+        snprintf(text, sizeof text, " %g..%g", q[b], q[nq - 1 - b]);
+        result_band(gp, f, &n, using, b, nq / 2, rk, text);
     }
+    if (c)
+        quantile_lines(gp, f, &n, nq, q, ck, 1);
     if (nq % 2) {
-        lbind_gnuplot_data(gp, f);
-        fprintf(gp, " using 1:%d with lines lw 1.5 lc rgb '%s' title '%s q%g' noenhanced, "
-                    "\\\n  ", 3 + nq / 2, COLOR_RESULT, rk, q[nq / 2]);
+        snprintf(using, sizeof using, "1:%d", 3 + nq / 2);
+        snprintf(text, sizeof text, " q%g", q[nq / 2]);
+        line(gp, f, &n, using, NULL, 0, rk, text);
     }
-    lbind_gnuplot_data(gp, f);
-    fprintf(gp, " using 1:2 with lines lw 2 lc rgb '%s' title '%s mean' noenhanced",
-            COLOR_RESULT, rk);
-    for (int m = 0; c && m <= nq; m++) {
-        fputs(", \\\n  ", gp);
-        lbind_gnuplot_data(gp, f);
-        if (m == 0)
-            fprintf(gp, " using 1:%d with lines dt 2 lw 2 lc rgb '%s' title '%s mean' "
-                        "noenhanced", 3 + nq, COLOR_COMPARE, ck);
-        else
-            fprintf(gp, " using 1:%d with lines dt 3 lw 1.5 lc rgb '%s' title '%s q%g' "
-                        "noenhanced", 3 + nq + m, COLOR_COMPARE, ck, q[m - 1]);
+    line(gp, f, &n, "1:2", NULL, 0, rk, " mean");
+    if (c) {
+        snprintf(using, sizeof using, "1:%d", 3 + nq);
+        line(gp, f, &n, using, MEAN_DASHES, 0, ck, " mean");
+        quantile_lines(gp, f, &n, nq, q, ck, 0);
     }
     fputc('\n', gp);
     return lbind_gnuplot_finish(L, f, gp);
@@ -194,55 +290,30 @@ int lbind_plot_tunnel(lua_State *L)
         }
         fputc('\n', csv);
     }
-    /* the legend names the results by kind; two of a kind: the second "compare" */
-    const char *rk = lbind_plot_kind(r);
-    const char *ck = !c ? NULL
-                     : strcmp(lbind_plot_kind(c), lbind_plot_kind(r)) == 0 ? "compare"
-                     : lbind_plot_kind(c);
+    const char *rk = lbind_plot_method(r), *ck = c ? lbind_plot_compare_name(r, c) : NULL;
     FILE *gp = lbind_gnuplot_start(L, &f, csv);
-    char text[256], sym[128];
+    char text[256], sym[128], using[128];
     lbind_plot_label(sym, sizeof sym, r, name, 0);
-    if (c)
-        snprintf(text, sizeof text, "%s: %s (%d samples) and %s (%d samples)", sym,
-                 lbind_plot_kind(r), mq_study_done(mq_result_study(r)), lbind_plot_kind(c),
-                 mq_study_done(mq_result_study(c)));
-    else
-        snprintf(text, sizeof text, "%s: %s (%d samples)", sym, lbind_plot_kind(r),
-                 mq_study_done(mq_result_study(r)));
-    lbind_gnuplot_title(gp, &f, text);
-    lbind_gnuplot_xlabel(gp, name);
-    lbind_plot_label(text, sizeof text, r, name, 1);
-    lbind_gnuplot_ylabel(gp, &f, text, 0);
+    size_t at = (size_t)snprintf(text, sizeof text, "%s: mean", sym);
+    for (int k = 0; k < ns && at < sizeof text; k++)
+        at += (size_t)snprintf(text + at, sizeof text - at, "%s ±%gσ", k ? "," : "", sigmas[k]);
+    tunnel_axes(gp, &f, r, c, name, text);
     fputs("plot ", gp);
+    int n = 0;
     for (int k = 0; k < ns; k++) {
         int wider = 0; /* the widest band is the lightest */
         for (int i = 0; i < ns; i++)
             wider += sigmas[i] > sigmas[k];
-        lbind_gnuplot_data(gp, &f);
-        fprintf(gp, " using 1:($2-%.17g*$3):($2+%.17g*$3) with filledcurves "
-                    "fs transparent solid %.2f noborder lc rgb '%s' title '%s ±%gσ' "
-                    "noenhanced, \\\n  ", sigmas[k], sigmas[k],
-                0.12 + 0.18 * wider / (ns > 1 ? ns - 1 : 1), COLOR_RESULT, rk, sigmas[k]);
+        snprintf(using, sizeof using, "1:($2-%.17g*$3):($2+%.17g*$3)", sigmas[k], sigmas[k]);
+        snprintf(text, sizeof text, " ±%gσ", sigmas[k]);
+        result_band(gp, &f, &n, using, wider, ns, rk, text);
     }
-    lbind_gnuplot_data(gp, &f);
-    fprintf(gp, " using 1:2 with lines lw 2 lc rgb '%s' title '%s mean' noenhanced",
-            COLOR_RESULT, rk);
+    if (c)
+        sigma_lines(gp, &f, &n, ns, sigmas, ck, 1);
+    line(gp, &f, &n, "1:2", NULL, 0, rk, " mean");
     if (c) {
-        fputs(", \\\n  ", gp);
-        lbind_gnuplot_data(gp, &f);
-        fprintf(gp, " using 1:4 with lines dt 2 lw 2 lc rgb '%s' title '%s mean' noenhanced",
-                COLOR_COMPARE, ck);
-        for (int k = 0; k < ns; k++)
-            for (int side = 0; side < 2; side++) {
-                fputs(", \\\n  ", gp);
-                lbind_gnuplot_data(gp, &f);
-                fprintf(gp, " using 1:($4%c%.17g*$5) with lines dt %d lw 1.5 lc rgb '%s' ",
-                        side ? '-' : '+', sigmas[k], 3 + k % 3, COLOR_COMPARE);
-                if (side)
-                    fputs("notitle", gp);
-                else
-                    fprintf(gp, "title '%s ±%gσ' noenhanced", ck, sigmas[k]);
-            }
+        line(gp, &f, &n, "1:4", MEAN_DASHES, 0, ck, " mean");
+        sigma_lines(gp, &f, &n, ns, sigmas, ck, 0);
     }
     fputc('\n', gp);
     return lbind_gnuplot_finish(L, &f, gp);

@@ -164,6 +164,14 @@ add_test(NAME lua_plot_failure COMMAND mavuq_shell ${_lua_dir}/plot_failure.lua)
 set_tests_properties(lua_plot_failure PROPERTIES ENVIRONMENT
   "LUA_PATH=${_lua_dir}/?.lua;PATH=${_lua_dir}/fixtures/fake_gnuplot:$ENV{PATH}")
 
+# What a plot says and spans, read from the script the real gnuplot is
+# given and the range it drew (fixtures/kept_gnuplot keeps both).
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plot_provenance)
+add_test(NAME lua_plot_provenance COMMAND mavuq_shell ${_lua_dir}/plot_provenance.lua)
+set_tests_properties(lua_plot_provenance PROPERTIES
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plot_provenance ENVIRONMENT
+  "LUA_PATH=${_lua_dir}/?.lua;PATH=${_lua_dir}/fixtures/kept_gnuplot:$ENV{PATH}")
+
 # The API fuzzer: 20 000 seeded random calls (under the sanitizers in the
 # sanitize build), in a directory of their own for the files they write;
 # its summary goes to stderr, what the calls print to stdout is dropped.

@@ -1,7 +1,7 @@
 -- check.lua - what the Lua tests share: near() and refused() assertions,
 -- seeded normal noise, a file's content, every query of a result and a deep comparison, a
--- scenario that fails some samples, and the Ishigami function with its
--- analytic indices.
+-- scenario that fails some samples, one under a random gust, and the Ishigami function with
+-- its analytic indices.
 local check = {}
 
 -- got within tol of want, or an error naming what.
@@ -110,6 +110,18 @@ function check.flaky_scenario()
                                  controller = uq.controller.openloop { speed = { w, w, w, w } },
                                  disturbance = flaky { x = uq.normal(0, 1, "x") } }
   return flaky_scenario
+end
+
+-- A mission of 1 m up then 1 m along x at speed (m/s), then 3 s of hover,
+-- under a sine gust of two random germs: xi1 in the x amplitude, xi4 in
+-- the x frequency.
+function check.gust_scenario(speed)
+  return uq.scenario {
+    plant = uq.plant.quadrotor {}, controller = uq.controller.mpc {},
+    disturbance = uq.disturbance.sine_gust {
+      amplitude = { 0.2 + 0.1 * uq.normal(0, 1, "xi1"), 0.2, 0.2 },
+      frequency = { math.pi + 0.3 * uq.normal(0, 1, "xi4"), math.pi, math.pi } },
+    waypoints = { { 1, 1, 0 }, { 1, 1, 1 }, { 2, 1, 1 } }, speed = speed }
 end
 
 -- The name of the element at keys[1..depth] of what.

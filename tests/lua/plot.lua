@@ -6,12 +6,7 @@ local check = require "check"
 local refused = check.refused
 
 uq.quiet(true)
-local s = uq.scenario {
-  plant = uq.plant.quadrotor {}, controller = uq.controller.mpc {},
-  disturbance = uq.disturbance.sine_gust {
-    amplitude = { 0.2 + 0.1 * uq.normal(0, 1, "xi1"), 0.2, 0.2 },
-    frequency = { math.pi + 0.3 * uq.normal(0, 1, "xi4"), math.pi, math.pi } },
-  waypoints = { { 1, 1, 0 }, { 1, 1, 1 }, { 2, 1, 1 } }, speed = 1 }
+local s = check.gust_scenario(1)
 local p = s:pce { order = 2, samples = 20, outputs = { "rx", "ry" } }
 local mc = s:montecarlo { samples = 40, outputs = { "rx", "ry" } }
 local times = p:times()
@@ -66,7 +61,8 @@ for _, ext in ipairs { "svg", "png" } do
   local f, c = uq.plot.tunnel { result = p, output = "rx", sigmas = { 1, 3 }, compare = mc,
                                 file = file }
   assert(f == file and c == dir .. "/tunnel.plot.csv", "tunnel returns the plot and its CSV")
-  drawn(file, { "t [s]", "r_x [m]", "PCE mean", "PCE ±1σ", "PCE ±3σ", "MC mean", "MC ±3σ" })
+  drawn(file, { "t [s]", "r_x [m]", "pce_regression mean", "pce_regression ±1σ",
+                 "pce_regression ±3σ", "Monte Carlo mean", "Monte Carlo ±3σ" })
 end
 made[#made + 1] = dir .. "/tunnel.plot.csv"
 local lines = csv_lines(dir .. "/tunnel.plot.csv")
@@ -85,7 +81,7 @@ end
 local f, c = uq.plot.tunnel { result = mc, output = "ry", sigmas = { 2 }, file = path("mc.svg"),
                               csv = path("mc_data.csv"), title = "my 'title'" }
 assert(f == dir .. "/mc.svg" and c == dir .. "/mc_data.csv")
-drawn(f, { "r_y [m]", "MC ±2σ", "MC mean", "my 'title'" })
+drawn(f, { "r_y [m]", "Monte Carlo ±2σ", "Monte Carlo mean", "my 'title'" })
 lines = csv_lines(c)
 assert(lines[1] == "t,ry_mean,ry_std" and #lines == nt + 1, lines[1])
 near_rel(fields(lines[nt + 1])[3], mc:std("ry", times[nt]), "MC ry_std")
@@ -126,10 +122,10 @@ end
 for _, ext in ipairs { "svg", "png" } do
   local file = path("hist." .. ext)
   uq.plot.histogram { result = p, output = "rmse_x", file = file }
-  drawn(file, { "rmse_x [m]", "density [1/m]", "PCE surrogate draws", "20000" })
+  drawn(file, { "rmse_x [m]", "density [1/m]", "pce_regression surrogate draws", "20000" })
   file = path("hist_mc." .. ext)
   uq.plot.histogram { result = mc, output = "rx", t = 3, bins = 10, file = file }
-  drawn(file, { "r_x [m]", "MC samples", "t = 3 s" })
+  drawn(file, { "r_x [m]", "Monte Carlo samples", "t = 3 s" })
 end
 for name, bins in pairs { hist = 30, hist_mc = 10 } do
   made[#made + 1] = dir .. "/" .. name .. ".plot.csv"
