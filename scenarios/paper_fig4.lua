@@ -10,7 +10,9 @@
 -- and for both PCEs the share of the output times at which their mean and
 -- std are within 3 standard errors of Monte Carlo's, with each fit check's
 -- caution (r.warning: the times whose moments depart from their samples')
--- beside the comparison it explains.
+-- beside the comparison it explains. The sparse tunnel at the fastest speed
+-- is also drawn at 800 x 500 as DIR/tunnel.png, the README's figure
+-- (docs/tunnel.png is a copy of results/tunnel.png).
 --
 --   mavuq scenarios/paper_fig4.lua [quick] [variant=seed] [out=DIR]
 --
@@ -66,8 +68,14 @@ for _, v in ipairs(speeds) do
                      title = string.format("r_x tunnel, v = %g m/s, phi_max = 30 deg", v) }
     uq.plot.tunnel { result = sparse, output = "rx", sigmas = { 1, 3 }, compare = mc,
                      file = name .. "_sparse" .. ext, csv = name .. "_sparse.csv",
-                     title = string.format("r_x tunnel, sparse PCE (auto), v = %g m/s, phi_max = 30 deg",
+                     title = string.format("r_x tunnel, sparse PCE, v = %g m/s, phi_max = 30 deg",
                                            v) }
+  end
+  if v == speeds[#speeds] then -- the README's figure, small
+    uq.plot.tunnel { result = sparse, output = "rx", sigmas = { 1, 3 }, compare = mc,
+                     file = dir .. "/tunnel.png", csv = dir .. "/tunnel.csv", size = { 800, 500 },
+                     title = string.format("r_x of a quadrotor in a random gust, v = %g m/s", v) }
+    seed.check_file(dir .. "/tunnel.png")
   end
   print(string.format("  v = %-3g  max |mean diff| %6.2f SE, max |std diff| %6.2f SE; where LOO "
                       .. "< 0.02 (%d of %d times): %5.2f SE and %5.2f SE; largest std %.4f m",
