@@ -181,7 +181,7 @@ install(DIRECTORY DESTINATION ${MAVUQ_PLUGIN_DIR})
 install(DIRECTORY core/include/mavuq DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES man/mavuq.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES man/mavuq.7 DESTINATION ${CMAKE_INSTALL_MANDIR}/man7)
-install(FILES man/mavuq-plugin.3 DESTINATION ${CMAKE_INSTALL_MANDIR}/man3)
+install(FILES man/mavuq.3 man/mavuq-plugin.3 DESTINATION ${CMAKE_INSTALL_MANDIR}/man3)
 # The pkg-config file for plugin authors (mavuq-plugin(3)). Its prefix is
 # ${pcfiledir} and the way back up from the pkgconfig directory, so the
 # installed file stays right under whatever `cmake --install --prefix` says.

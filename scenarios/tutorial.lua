@@ -1,5 +1,5 @@
 -- tutorial.lua - from a deterministic flight to uncertainty tunnels, the way
--- the README's walkthrough goes; every step prints what it does.
+-- the README's first session goes; every step prints what it does.
 --
 --   mavuq scenarios/tutorial.lua [quick] [out=DIR]
 

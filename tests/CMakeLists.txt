@@ -257,6 +257,15 @@ if(NOT MAVUQ_SANITIZE)
     ${PROJECT_SOURCE_DIR}/README.md $<TARGET_FILE:mavuq_shell> ${PROJECT_BINARY_DIR})
 endif()
 
+# The README's fresh-clone transcript is what the main job prints: the
+# scenarios scripts/run.sh runs, run as it runs them (release build only, as
+# the transcripts above).
+if(NOT MAVUQ_SANITIZE)
+  add_test(NAME readme_fresh_clone COMMAND mavuq_shell ${_lua_dir}/readme_fresh_clone.lua
+    ${PROJECT_SOURCE_DIR}/README.md $<TARGET_FILE:mavuq_shell> ${PROJECT_BINARY_DIR}
+    ${PROJECT_SOURCE_DIR})
+endif()
+
 # The plugin ABI version mavuq-plugin(3), mavuq(7) and the README state is
 # that of <mavuq/plugin.h>.
 add_test(NAME abi_documented COMMAND mavuq_shell ${_lua_dir}/abi_documented.lua
@@ -391,7 +400,8 @@ set(_test_seconds
   repl_pty                          4        4
   lua_surrogates                    1        4
   c_library_installed               3        3
-  readme_transcripts                29       0)
+  readme_transcripts                29       0
+  readme_fresh_clone                25       0)
 get_property(_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${_all_tests} PROPERTIES TIMEOUT 60)
 list(LENGTH _test_seconds _n)
