@@ -432,7 +432,8 @@ static mq_errcode label(mq_study *s, const mq_plan *plan, const char *fingerprin
 
 /* The study the ensemble fills: of design's points (made when it has
  * none, or when made says the engine made them), the model's outputs and
- * the space's inputs, with what a checkpoint holds already. */
+ * the space's inputs, with what a checkpoint holds already (told to the
+ * plan's resumed). */
 static mq_study *make_study(engine *e, const mq_design *design, int made,
                             const mq_study_shape *shape, const char *fingerprint, int *resumed,
                             mq_error *err)
@@ -466,6 +467,8 @@ static mq_study *make_study(engine *e, const mq_design *design, int made,
         mq_study_free(s);
         return NULL;
     }
+    if (s && plan->resumed && *resumed > 0)
+        plan->resumed(plan->resumed_ctx, *resumed, design->n);
     if (s)
         advise_huge_pages(s, design->n);
     return s;

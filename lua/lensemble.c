@@ -17,6 +17,7 @@
 #include "lmodel.h"
 #include "lprogress.h"
 #include "lreserved.h"
+#include "lresume.h"
 #include "lresult.h"
 #include "lscenario.h"
 #include "lshard.h"
@@ -190,7 +191,7 @@ void lbind_note_interrupted(lua_State *L, const char *fn, const mq_study *study,
 }
 
 int lbind_run_source(lua_State *L, const lbind_source *src, const mq_design *d, mq_plan *plan,
-                     int surrogate, const char *fn, result_box *b)
+                     int surrogate, const char *fn, const char *call, result_box *b)
 {
     if (src->threads == 1)
         plan->threads = 1;
@@ -200,6 +201,9 @@ int lbind_run_source(lua_State *L, const lbind_source *src, const mq_design *d, 
     plan->progress = lbind_progress_update;
     plan->progress_ctx = &bar;
     plan->interrupt = &lbind_interrupt;
+    lbind_resume_note note = { fn, plan->checkpoint };
+    plan->resumed = lbind_note_resumed;
+    plan->resumed_ctx = &note;
     mq_study *study;
     mq_engine_report report;
     mq_error err;
@@ -214,6 +218,8 @@ int lbind_run_source(lua_State *L, const lbind_source *src, const mq_design *d, 
         return luaL_error(L, "%s: %s", fn, err.msg);
     if (report.status == MQ_ENSEMBLE_INTERRUPTED)
         lbind_note_interrupted(L, fn, study, surrogate);
+    if (report.status == MQ_ENSEMBLE_INTERRUPTED && plan->checkpoint && call)
+        lbind_note_checkpointed(fn, plan->checkpoint, call);
     return report.status == MQ_ENSEMBLE_INTERRUPTED;
 }
 
@@ -293,9 +299,10 @@ static int ensemble_fit(lua_State *L, const ensemble_args *a, int midx, const ch
     plan.scramble = read_scramble(L, a->opts, kind, fn);
     read_checkpoint(L, a->opts, &plan, fn);
     mq_design *d = fit_design(L, fn, p, midx, &src->sp, &plan);
+    const char *call = plan.checkpoint ? lbind_push_call(L, fn, a->inputs != 0, a->opts) : NULL;
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    int interrupted = lbind_run_source(L, src, d, &plan, 1, fn, b);
+    int interrupted = lbind_run_source(L, src, d, &plan, 1, fn, call, b);
     keep_origin(L, result, a, a->inputs ? 0 : plan.threads, 1);
     finish(L, result, lua_touserdata(L, midx), interrupted, fn);
     lua_pushvalue(L, result);
@@ -321,9 +328,10 @@ static int ensemble_montecarlo(lua_State *L, const ensemble_args *a, const char 
     mq_design *d = lbind_push_design(L); /* made by the engine */
     d->n = (int)option(p, M_SAMPLES);
     d->d = src->sp.ninputs;
+    const char *call = plan.checkpoint ? lbind_push_call(L, fn, a->inputs != 0, a->opts) : NULL;
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    lbind_run_source(L, src, d, &plan, 0, fn, b);
+    lbind_run_source(L, src, d, &plan, 0, fn, call, b);
     keep_origin(L, result, a, a->inputs ? 0 : plan.threads, 0);
     finish(L, result, NULL, 0, fn);
     lua_pushvalue(L, result);

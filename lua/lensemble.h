@@ -31,10 +31,11 @@ void lbind_check_function_args(lua_State *L, const char *fn);
  * interrupt. */
 void lbind_note_interrupted(lua_State *L, const char *fn, const mq_study *study, int surrogate);
 /* Run src at the points of d (made by the engine when it has none) as
- * plan says (its shard, progress and interrupt set here) into b; the runs
- * are a surrogate's (for the note of an interrupt). Returns 1 when Ctrl-C
- * stopped it: b then holds the samples done. */
+ * plan says (its shard, progress, interrupt and resume note set here)
+ * into b; the runs are a surrogate's (for the note of an interrupt); call
+ * is the text of the call that resumes it from plan's checkpoint (NULL:
+ * none). Returns 1 when Ctrl-C stopped it: b then holds the samples done. */
 int lbind_run_source(lua_State *L, const lbind_source *src, const mq_design *d, mq_plan *plan,
-                     int surrogate, const char *fn, result_box *b);
+                     int surrogate, const char *fn, const char *call, result_box *b);
 
 #endif

@@ -170,7 +170,7 @@ static int pick_freeze(lua_State *L, int inputs, int opts, const char *fn)
     plan.threads = (int)option(p, P_THREADS);
     plan.design_name = "pick-freeze";
     result_box *b = lbind_push_result(L);
-    if (lbind_run_source(L, src, d, &plan, 1, fn, b))
+    if (lbind_run_source(L, src, d, &plan, 1, fn, NULL, b))
         return luaL_error(L, "%s: interrupted: the estimate needs every run", fn);
     push_pick_freeze(L, mq_result_study(b->r), (int)option(p, P_SAMPLES), src->sp.ninputs,
                      src->names, p, fn);

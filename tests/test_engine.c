@@ -166,8 +166,25 @@ static void test_moments(void)
     mq_model_free(mm);
 }
 
-/* A checkpoint: the run count with one, a resume from a complete one, and
- * one resumed after its process was killed. */
+/* What the plan's resumed hook was told: how often, what, and the model's
+ * calls then (of counter c). */
+typedef struct {
+    int times, samples, n, calls_then;
+    const counter *c;
+} told_resume;
+
+static void tell_resume(void *ctx, int samples, int n)
+{
+    told_resume *t = ctx;
+    t->times++;
+    t->samples = samples;
+    t->n = n;
+    t->calls_then = (int)t->c->calls;
+}
+
+/* A checkpoint: the run count with one, a resume from a complete one (the
+ * plan's resumed hook told before any sample runs), and one resumed after
+ * its process was killed. */
 static void test_checkpoint(const char *dir)
 {
     char path[512];
@@ -199,10 +216,16 @@ static void test_checkpoint(const char *dir)
     mq_model *m = model_of(&c, "f\n");
     mq_plan p = plan_of(MQ_DESIGN_MC, 2);
     p.checkpoint = path;
+    told_resume told = { 0, 0, 0, 0, &c };
+    p.resumed = tell_resume;
+    p.resumed_ctx = &told;
     mq_study *resumed = run(m, 1500, &p, &rep);
     CHECK(rep.resumed > 0 && rep.resumed < 700, "resumed %d samples", rep.resumed);
     CHECK(c.calls == 1500 - rep.resumed + 1 && rep.runs == (int)c.calls,
           "%d calls for %d samples not in the checkpoint", (int)c.calls, 1500 - rep.resumed);
+    CHECK(told.times == 1 && told.samples == rep.resumed && told.n == 1500 &&
+          told.calls_then == 1, "resumed told %d times: %d of %d, after %d calls", told.times,
+          told.samples, told.n, told.calls_then);
     CHECK(same_study(whole, resumed), "the resumed ensemble differs from the whole one");
 
     counter again_c = { 0 };

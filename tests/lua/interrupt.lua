@@ -6,6 +6,8 @@
 -- it recorded; the statement that received the result completes and the
 -- code stops at its next line with "interrupted!" (caught here by pcall,
 -- as the shell catches it, so that the script can query what it got).
+-- With a checkpoint, stderr names it and the call that resumes, and that
+-- call resumes.
 local prog = assert(arg[1], "usage: interrupt.lua path/to/mavuq")
 local dir = os.tmpname()
 os.remove(dir)
@@ -99,6 +101,52 @@ print(pcall(r.enrich, r, { samples = 10 }))
       "stderr")
 end
 
+-- The same with a checkpoint: stderr names the file and the call that
+-- resumes the ensemble. That call, made by another child whose function
+-- stops nowhere (the same bytecode: STOP is a global), says it resumed
+-- the 48 samples, runs only the 952 others (with the nominal run, 953
+-- calls) and ends with every sample, whose mean is that of x^2 for x
+-- uniform on (0, 1): 1/3, within 4 standard errors (sqrt(1/5 - 1/9) / sqrt(1000)).
+do
+  local path = dir .. "/ck.h5"
+  local prelude = [[
+local n = 0
+local function f(x)
+  n = n + 1
+  if n == STOP then ]] .. ctrl_c .. [[ while true do end end
+  return x * x
+end
+local inputs = { uq.uniform(0, 1, "x") }
+]]
+  local out, err, code = child("checkpointed", "STOP = 50\n" .. prelude .. string.format([[
+local ok, e = pcall(function()
+  r = uq.montecarlo(f, inputs, { samples = 1000, seed = 7, checkpoint = %q })
+  print("after the statement")
+end)
+print(ok, e:match("interrupted!$"))
+print(r.done)
+]], path))
+  local l = stopped(out, code)
+  assert(l[1][1] == "48", out)
+  has(err, "uq.montecarlo: interrupted after 48 of 1000 samples; the result holds them", "stderr")
+  local call = err:match("uq%.montecarlo: saved in the checkpoint " .. path:gsub("%p", "%%%0")
+                         .. "; the same call resumes from there: ([^\n]*)\n")
+  assert(call, "the checkpoint and the call that resumes: " .. err)
+  assert(call == string.format('uq.montecarlo(f, inputs, { checkpoint = %q, samples = 1000, '
+                               .. 'seed = 7 })', path), call)
+  out, err, code = child("resumed", "STOP = -1\n" .. prelude .. [[
+local r = ]] .. call .. [[
+
+print(r.done, r.samples, n, r:mean("y"))
+]])
+  assert(code == 0, err)
+  has(err, "uq.montecarlo: resumed from " .. path .. ": 48 of 1000 samples done, 952 to run",
+      "stderr")
+  l = fields(out)
+  assert(l[1][1] == "1000" and l[1][2] == "1000" and l[1][3] == "953", out)
+  assert(math.abs(tonumber(l[1][4]) - 1 / 3) < 4 * math.sqrt(1 / 5 - 1 / 9) / math.sqrt(1000), out)
+end
+
 -- Ensembles of a scenario whose Lua disturbance sends the signal at its
 -- 40th call at t = 0 and then spins: the sample under way is not done.
 local scenario = [[
@@ -162,12 +210,16 @@ print(how.refine, how.runs, how.refined.samples, lo <= p and p <= hi)
 end
 
 -- A fit interrupted: no surrogate is fitted; r:refit{} fits the done runs.
+-- Its checkpoint's note writes the call of a scenario's method, with the
+-- array of its outputs.
 do
-  local out, err, code = child("pce", scenario .. [[
+  local path = dir .. "/pce.h5"
+  local out, err, code = child("pce", scenario .. string.format([[
 local ok, e = pcall(function()
-  r = s:pce { samples = 50, order = 1, outputs = { "rz" } }
+  r = s:pce { samples = 50, order = 1, outputs = { "rz" }, checkpoint = %q }
   print("after the statement")
 end)
+]], path) .. [[
 print(ok, e:match("interrupted!$"))
 local p = r:refit {}
 print(r.status, r.kind, r.done, p.kind, p.done, p.status)
@@ -177,6 +229,9 @@ print(r.status, r.kind, r.done, p.kind, p.done, p.status)
   assert(l[1][3] == l[1][5] and l[1][6] == "interrupted", out)
   has(err, "scenario:pce: interrupted after", "stderr")
   has(err, "no surrogate was fitted: r:refit{} fits one to them", "stderr")
+  has(err, string.format('scenario:pce: saved in the checkpoint %s; the same call resumes from '
+                         .. 'there: s:pce { checkpoint = %q, order = 1, outputs = { "rz" }, '
+                         .. 'samples = 50 }\n', path, path), "stderr")
 end
 
 -- One run: it stops at its next step and keeps what it recorded.

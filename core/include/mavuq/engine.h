@@ -119,6 +119,10 @@ typedef struct {
     void *progress_ctx;
     const volatile sig_atomic_t *interrupt; /* set: the ensemble stops, its finished samples
                                                kept (NULL) */
+    /* Called once, before any sample runs, when the checkpoint held
+     * samples (done or failed): how many of the design's n (NULL). */
+    void (*resumed)(void *ctx, int samples, int n);
+    void *resumed_ctx;
 } mq_plan;
 
 /* The defaults of every field of *plan. */
