@@ -184,9 +184,15 @@ static void keep_origin(lua_State *L, int result, const ensemble_args *a, int th
 void lbind_note_interrupted(lua_State *L, const char *fn, const mq_study *study, int surrogate)
 {
     lbind_interrupt_consume(L);
-    int n = mq_study_samples(study);
-    fprintf(stderr, "%s: interrupted after %d of %d samples; the result holds them%s\n", fn,
-            n - mq_study_pending(study), n,
+    int lo, hi, run = 0, shard, shards;
+    lbind_shard_range(L, mq_study_samples(study), &lo, &hi);
+    for (int i = lo; i < hi; i++)
+        run += mq_study_state(study, i) != 0;
+    char of_shard[64] = "";
+    if (lbind_shard(L, &shard, &shards))
+        snprintf(of_shard, sizeof of_shard, " of shard %d of %d", shard, shards);
+    fprintf(stderr, "%s: interrupted after %d of %d samples%s; the result holds them%s\n", fn,
+            run, hi - lo, of_shard,
             surrogate ? " (no surrogate was fitted: r:refit{} fits one to them)" : "");
 }
 
@@ -225,14 +231,16 @@ int lbind_run_source(lua_State *L, const lbind_source *src, const mq_design *d, 
 
 /* What follows an ensemble's runs, the result at stack index result (its
  * origin kept): the fit by method (NULL: Monte Carlo; none when the
- * ensemble was interrupted), or, in a shard, saving it with the fit for
- * the merge to make. */
+ * ensemble was interrupted), or, in a shard, marking it the shard's and
+ * saving it with the fit for the merge to make. */
 static void finish(lua_State *L, int result, const model *method, int interrupted,
                    const char *fn)
 {
     result_box *b = lua_touserdata(L, result);
     int shard, shards;
     if (lbind_shard(L, &shard, &shards)) {
+        b->shard = shard;
+        b->shards = shards;
         lbind_warn_failures(fn, mq_result_study(b->r));
         lbind_shard_save(L, result, method, fn);
     } else if (method && !interrupted) {

@@ -53,6 +53,7 @@ static int result_write_csv(lua_State *L)
     if (mq_result_write_moments(r, path, lua_istable(L, 3) ? pick : NULL, wanted, flags, &err) !=
         MQ_OK)
         return luaL_error(L, "write_csv: %s", err.msg);
+    lbind_note_shard(L, 1, "write_csv");
     lua_pushvalue(L, 2);
     return 1;
 }

@@ -188,6 +188,9 @@ static int refit(lua_State *L)
         lbind_split_options(L, 2, midx, lua_gettop(L), skip, fn);
     }
     result_box *b = lbind_push_result(L);
+    const result_box *from = lua_touserdata(L, 1);
+    b->shard = from->shard; /* the same runs: a shard's alone */
+    b->shards = from->shards;
     mq_error err;
     if (!(b->r = mq_result_new(study, NULL, &err)))
         return luaL_error(L, "%s: %s", fn, err.msg);

@@ -69,6 +69,9 @@ static const struct {
     { "load", "uq.load(path)", "a result saved in an HDF5 study file by r:save", NULL },
     { "rank", "uq.rank() -> rank, size",
       "this process's rank in its MPI job (from 0) and the job's size (0, 1 without MPI)", NULL },
+    { "shard", "uq.shard() -> i, n",
+      "this process's shard (from 1) and the shard count under mavuq --shard i/n; nil outside "
+      "a shard", NULL },
     { "merge", "uq.merge{ files }",
       "the result of an ensemble's shards (mavuq --shard i/n), fitted as it asks", NULL },
     { "load_plugin", "uq.load_plugin(path or name)",

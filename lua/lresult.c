@@ -31,8 +31,56 @@ void lbind_need_samples(lua_State *L, const mq_result *r, const char *fn)
         luaL_error(L, "%s", err.msg);
 }
 
-void lbind_warn_fit(lua_State *L, int idx, query_target t, const char *fn)
+/* The pending samples of the result in b: those of its shard (all of
+ * them for a whole ensemble's) into *own, the other shards' into *others. */
+static void count_pending(const result_box *b, int *own, int *others)
 {
+    const mq_study *s = mq_result_study(b->r);
+    int n = mq_study_samples(s), lo = 0, hi = n;
+    *own = mq_study_pending(s);
+    *others = 0;
+    if (b->shards == 0)
+        return;
+    mq_cluster_range(n, b->shard - 1, b->shards, &lo, &hi);
+    for (int i = 0; i < n; i++)
+        if (mq_study_state(s, i) == 0 && (i < lo || i >= hi))
+            ++*others;
+    *own -= *others;
+}
+
+/* The pending samples of the result in b within its shard (all of them
+ * for a whole ensemble's). */
+static int own_pending(const result_box *b)
+{
+    int own, others;
+    count_pending(b, &own, &others);
+    return own;
+}
+
+/* Push the caution that the statistics of the shard result in b are its
+ * samples' alone. */
+static void push_shard_caution(lua_State *L, const result_box *b)
+{
+    const mq_study *s = mq_result_study(b->r);
+    lua_pushfstring(L, "shard %d of %d (partial): the numbers are of its %d done samples alone, "
+                       "not of the ensemble's %d; uq.merge of the shards' files gives the whole",
+                    b->shard, b->shards, mq_study_done(s), mq_study_samples(s));
+}
+
+void lbind_note_shard(lua_State *L, int idx, const char *fn)
+{
+    result_box *b = lbind_check_self(L, idx, RESULT_T, "result");
+    if (!b->r || b->shards == 0 || b->shard_noted)
+        return;
+    push_shard_caution(L, b);
+    fprintf(stderr, "%s: %s\n", fn, lua_tostring(L, -1));
+    lua_pop(L, 1);
+    b->shard_noted = 1;
+}
+
+void lbind_query_notes(lua_State *L, int idx, query_target t, const char *fn)
+{
+    lbind_note_shard(L, idx, fn);
     result_box *b = lbind_check_self(L, idx, RESULT_T, "result");
     const mq_surrogate *s = b->r ? mq_result_surrogate(b->r) : NULL;
     char why[2 * MQ_ERRMSG_SIZE];
@@ -56,6 +104,8 @@ result_box *lbind_push_result(lua_State *L)
     result_box *b = lua_newuserdatauv(L, sizeof *b, 1);
     b->r = NULL;
     b->fit_warned = 0;
+    b->shard = b->shards = 0;
+    b->shard_noted = 0;
     luaL_setmetatable(L, RESULT_T);
     return b;
 }
@@ -217,7 +267,8 @@ static int result_tostring(lua_State *L)
     }
     const mq_study *s = mq_result_study(box->r);
     const mq_surrogate *sur = mq_result_surrogate(box->r);
-    int n = mq_study_samples(s), done = mq_study_done(s), pending = mq_study_pending(s);
+    int n = mq_study_samples(s), done = mq_study_done(s), pending, others;
+    count_pending(box, &pending, &others);
     char head[160];
     if (!sur)
         snprintf(head, sizeof head, "montecarlo");
@@ -229,10 +280,15 @@ static int result_tostring(lua_State *L)
     lua_pushfstring(L, "%s, %d samples (%s), %d inputs, %d series x %d times + %d scalars; "
                        "%d done, %d failed", head, n, mq_study_design_name(s), mq_study_dim(s),
                     mq_study_series(s), mq_study_times(s), mq_study_scalars(s), done,
-                    n - done - pending);
+                    n - done - pending - others);
     luaL_addvalue(&b);
     if (pending > 0) {
         lua_pushfstring(L, ", %d not run (interrupted)", pending);
+        luaL_addvalue(&b);
+    }
+    if (box->shards > 0) {
+        lua_pushfstring(L, ", %d in other shards; shard %d of %d (partial)", others, box->shard,
+                        box->shards);
         luaL_addvalue(&b);
     }
     if (!mq_study_keeps_samples(s))
@@ -258,6 +314,7 @@ static const luaL_Reg methods[] = {
 static int result_index(lua_State *L)
 {
     mq_result *r = lbind_check_result(L, 1);
+    result_box *box = lua_touserdata(L, 1);
     const char *key = lbind_text(L, 2, "result", "field");
     const mq_surrogate *sur = mq_result_surrogate(r);
     const mq_study *s = mq_result_study(r);
@@ -266,7 +323,7 @@ static int result_index(lua_State *L)
     else if (strcmp(key, "method") == 0 && sur)
         lua_pushstring(L, mq_surrogate_method(sur)->name);
     else if (strcmp(key, "status") == 0)
-        lua_pushstring(L, mq_study_pending(s) > 0 ? "interrupted" : "completed");
+        lua_pushstring(L, own_pending(box) > 0 ? "interrupted" : "completed");
     else if (strcmp(key, "samples") == 0)
         lua_pushinteger(L, mq_study_samples(s));
     else if (strcmp(key, "store") == 0)
@@ -288,7 +345,11 @@ static int result_index(lua_State *L)
                             ? "no statistic is defined (NaN)"
                             : "the mean is one sample's; spreads and standard errors need 2 "
                               "(NaN)");
-    else if (strcmp(key, "warning") == 0 && !sur && mq_study_pending(s) > 0)
+    else if (strcmp(key, "warning") == 0 && box->shards > 0) {
+        push_shard_caution(L, box);
+        box->shard_noted = 1; /* the script has it */
+    }
+    else if (strcmp(key, "warning") == 0 && !sur && own_pending(box) > 0)
         lua_pushfstring(L, "interrupted: %d of %d samples done; the statistics are theirs",
                         mq_study_done(s), mq_study_samples(s));
     else if (strcmp(key, "description") == 0 && lbind_push_origin(L, 1) == LUA_TTABLE)

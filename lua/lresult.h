@@ -17,7 +17,10 @@
 
 typedef struct {
     mq_result *r;
-    int fit_warned; /* a flagged output's warning was printed (once per result) */
+    int fit_warned;    /* a flagged output's warning was printed (once per result) */
+    int shard, shards; /* the result of shard `shard` (from 1) of `shards` alone, its
+                          other samples in the other shards; 0 0: a whole ensemble's */
+    int shard_noted;   /* a query said the numbers are the shard's (once per result) */
 } result_box;
 
 /* Push an empty result box: whatever is stored in its r is freed with it,
@@ -31,10 +34,14 @@ void lbind_set_origin(lua_State *L, int idx);
 int lbind_push_origin(lua_State *L, int idx);
 /* The result at idx (open), or a raised error. */
 mq_result *lbind_check_result(lua_State *L, int idx);
-/* Print fn's warning about the first output of t that the fit check of
- * the result at idx flagged, unless the result printed one already or the
- * script read its r.warning. */
-void lbind_warn_fit(lua_State *L, int idx, query_target t, const char *fn);
+/* Print the notes of query fn of the output t of the result at idx, each
+ * once per result and not once the script read its r.warning: that its
+ * numbers are a shard's alone (lbind_note_shard), and the warning about
+ * the first output of t that the fit check flagged. */
+void lbind_query_notes(lua_State *L, int idx, query_target t, const char *fn);
+/* Print, once per result, that the numbers of query fn of the result at
+ * idx are those of its shard alone, when it is a shard's. */
+void lbind_note_shard(lua_State *L, int idx, const char *fn);
 /* Raise fn's error unless r keeps its samples (not moments only). */
 void lbind_need_samples(lua_State *L, const mq_result *r, const char *fn);
 /* Add a method r:<name>() of results (refit, from lfit.c). */

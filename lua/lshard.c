@@ -262,8 +262,25 @@ static int rank(lua_State *L)
     return 2;
 }
 
+/* uq.shard() -> i, n: this process's shard (from 1) and the shard count
+ * (mavuq --shard i/n), or nil outside a shard. */
+static int shard_of_process(lua_State *L)
+{
+    lbind_check_args(L, 0, 0, "uq.shard", "()");
+    int shard, shards;
+    if (!lbind_shard(L, &shard, &shards)) {
+        lua_pushnil(L);
+        return 1;
+    }
+    lua_pushinteger(L, shard);
+    lua_pushinteger(L, shards);
+    return 2;
+}
+
 void lbind_shard_functions(lua_State *L)
 {
+    lua_pushcfunction(L, shard_of_process);
+    lua_setfield(L, -2, "shard");
     lua_pushcfunction(L, merge);
     lua_setfield(L, -2, "merge");
     lua_pushcfunction(L, rank);

@@ -40,7 +40,7 @@ static int moment(lua_State *L, query_statistic f, int which)
     int opts = lbind_trailing_options(L, 3, 4);
     if (!opts) {
         query_target t = lbind_get_target(L, r, fn);
-        lbind_warn_fit(L, 1, t, fn);
+        lbind_query_notes(L, 1, t, fn);
         int mc = mq_result_surrogate(r) == NULL;
         lbind_push_statistic(L, r, t, f, mc, fn);
         return mc ? 2 : 1;
@@ -48,7 +48,7 @@ static int moment(lua_State *L, query_statistic f, int which)
     lua_insert(L, 1); /* the options below r, out of the target's arguments */
     lbind_check_args(L, 2, 2, fn, "(name [, t] [, options])");
     query_target t = lbind_target_at(L, r, fn, 3, 4);
-    lbind_warn_fit(L, 2, t, fn);
+    lbind_query_notes(L, 2, t, fn);
     int d = mq_study_dim(mq_result_study(r));
     double *b = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(2 + 2 * d), 0);
     lbind_bootstrap_of(L, r, t, 1, &lbind_moment_options[which], b, b + 2 + 2 * d);
@@ -112,6 +112,7 @@ static int range_end(lua_State *L, query_statistic f, const char *fn)
         return luaL_error(L, "%s: expected a Monte Carlo result, got a surrogate (its "
                              "r:quantile(name, 0) and 1 are its draws' extremes)", fn);
     lbind_push_statistic(L, r, lbind_get_target(L, r, fn), f, 0, fn);
+    lbind_note_shard(L, 1, fn);
     return 1;
 }
 
@@ -302,7 +303,7 @@ static int result_quantile(lua_State *L)
                           fn);
     lua_settop(L, 4);
     query_target t = lbind_target_at(L, r, fn, 2, 4);
-    lbind_warn_fit(L, 1, t, fn);
+    lbind_query_notes(L, 1, t, fn);
     int many = lua_istable(L, 3);
     int nq = many ? (int)luaL_len(L, 3) : 1;
     if (many && (nq < 1 || nq > 1000))
@@ -406,7 +407,7 @@ static int result_probability(lua_State *L)
     query_target t = lbind_target_at(L, r, fn, 2, 5);
     if (t.series)
         return luaL_error(L, "%s: '%s' is a series: give a time t", fn, lua_tostring(L, 2));
-    lbind_warn_fit(L, 1, t, fn);
+    lbind_query_notes(L, 1, t, fn);
     int budget = refine_budget(L, refine, 1, 1, fn);
     mq_refine_report refined; /* the refined result answers, and is kept in the table */
     refine_answer(L, 1, t.first, op[0] == '>', threshold, 0, &opt, budget, batch, &refined, fn);
@@ -500,7 +501,7 @@ static int result_pdf(lua_State *L)
     if (t.count != 1)
         return luaL_error(L, "%s: '%s' is a series: give a time t", fn,
                           lua_tostring(L, 2 + base));
-    lbind_warn_fit(L, 1 + base, t, fn);
+    lbind_query_notes(L, 1 + base, t, fn);
     int room = mq_result_sample_room(r), m = (int)lua_tointeger(L, o + P_POINTS);
     double h = lua_tonumber(L, o + P_BANDWIDTH); /* 0: Silverman's */
     int given = !lua_isnil(L, o + P_AT);
@@ -559,6 +560,7 @@ static int result_sample(lua_State *L)
     int n = mq_result_sample(r, o, y, &err);
     if (n < 0)
         return luaL_error(L, "sample: %s", err.msg);
+    lbind_note_shard(L, 1, "sample");
     lua_createtable(L, n, 0);
     for (int i = 0; i < n; i++) {
         lua_pushnumber(L, y[i]);

@@ -83,6 +83,8 @@ static int study_load(lua_State *L)
     mq_error err;
     if (!(b->r = mq_result_load(path, lbind_registry(L), &info, &err)))
         return luaL_error(L, "uq.load: %s", err.msg);
+    b->shard = info.shard;
+    b->shards = info.shards;
     lua_createtable(L, 0, 1);
     lua_pushstring(L, info.description ? info.description : "");
     mq_study_info_free(&info);

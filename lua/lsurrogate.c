@@ -171,7 +171,7 @@ static int result_sobol(lua_State *L)
         opts ? lbind_target_at(L, r, "sobol", 3, 4) : lbind_get_target(L, r, "sobol");
     if (opts)
         lbind_check_args(L, 2, 2, "sobol", "(name [, t] [, options])");
-    lbind_warn_fit(L, 1 + opts, t, "sobol");
+    lbind_query_notes(L, 1 + opts, t, "sobol");
     const mq_space *sp = mq_study_space(mq_result_study(r));
     int d = mq_space_dim(sp);
     double *S = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(d + 1), 0), *ST = S + d;

@@ -27,13 +27,15 @@ while os.clock() - t0 < 3 and not (seen and os.clock() - seen > 0.05) do
   seen = seen or (io.open(%q) and os.clock())
 end]], sent_file)
 
--- Run script (its text) in a child mavuq: its stdout, stderr, exit code.
-local function child(name, script)
+-- Run script (its text) in a child mavuq (with the options before it, in
+-- the directory dir): its stdout, stderr, exit code.
+local function child(name, script, options)
   local path, err = dir .. "/" .. name .. ".lua", dir .. "/" .. name .. ".err"
   local f = assert(io.open(path, "w"))
   f:write(script)
   f:close()
-  local p = assert(io.popen(string.format("%q %q 2>%q", prog, path, err)))
+  local p = assert(io.popen(string.format("cd %q && %q %s %q 2>%q", dir, prog, options or "",
+                                          path, err)))
   local out = p:read("a")
   local _, _, code = p:close()
   local e = assert(io.open(err)):read("a")
@@ -68,22 +70,26 @@ local function has(text, want, what)
   assert(text:find(want, 1, true), string.format("%s: %q lacks %q", what, text, want))
 end
 
+-- Lua source of f(x) = x^2 whose call number `at` (Lua source: a number or
+-- a global) sends the child Ctrl-C and spins until it stops the code.
+local function squares_stopped_at(at)
+  return "local n = 0\nlocal function f(x)\n  n = n + 1\n  if n == " .. at .. " then "
+         .. ctrl_c .. " while true do end end\n  return x * x\nend\n"
+end
+
+-- Lua source of a pcall that runs statement, then prints what it gave
+-- (the first line that stopped() reads).
+local function stopped_statement(statement)
+  return "local ok, e = pcall(function()\n  " .. statement .. "\n  print(\"after the statement\")\n"
+         .. "end)\nprint(ok, e:match(\"interrupted!$\"))\n"
+end
+
 -- A Lua function interrupted in its 50th call (the first is at the nominal
 -- point): 48 samples done, their mean
 -- computed here from their inputs.
 do
-  local out, err, code = child("function", [[
-local n = 0
-local function f(x)
-  n = n + 1
-  if n == 50 then ]] .. ctrl_c .. [[ while true do end end
-  return x * x
-end
-local ok, e = pcall(function()
-  r = uq.montecarlo(f, { uq.uniform(0, 1, "x") }, { samples = 1000 })
-  print("after the statement")
-end)
-print(ok, e:match("interrupted!$"))
+  local out, err, code = child("function", squares_stopped_at(50) .. stopped_statement(
+    'r = uq.montecarlo(f, { uq.uniform(0, 1, "x") }, { samples = 1000 })') .. [[
 local sum, m = 0, 0
 for _, p in ipairs(r:points()) do local x = (p[1] + 1) / 2 sum = sum + x * x m = m + 1 end
 print(r.status, r.done, r.samples, m, r:mean("y") - sum / m, r:std("y") > 0, r.warning)
@@ -109,23 +115,10 @@ end
 -- uniform on (0, 1): 1/3, within 4 standard errors (sqrt(1/5 - 1/9) / sqrt(1000)).
 do
   local path = dir .. "/ck.h5"
-  local prelude = [[
-local n = 0
-local function f(x)
-  n = n + 1
-  if n == STOP then ]] .. ctrl_c .. [[ while true do end end
-  return x * x
-end
-local inputs = { uq.uniform(0, 1, "x") }
-]]
-  local out, err, code = child("checkpointed", "STOP = 50\n" .. prelude .. string.format([[
-local ok, e = pcall(function()
-  r = uq.montecarlo(f, inputs, { samples = 1000, seed = 7, checkpoint = %q })
-  print("after the statement")
-end)
-print(ok, e:match("interrupted!$"))
-print(r.done)
-]], path))
+  local prelude = squares_stopped_at("STOP") .. 'local inputs = { uq.uniform(0, 1, "x") }\n'
+  local out, err, code = child("checkpointed", "STOP = 50\n" .. prelude .. stopped_statement(
+    string.format("r = uq.montecarlo(f, inputs, { samples = 1000, seed = 7, checkpoint = %q })",
+                  path)) .. "print(r.done)\n")
   local l = stopped(out, code)
   assert(l[1][1] == "48", out)
   has(err, "uq.montecarlo: interrupted after 48 of 1000 samples; the result holds them", "stderr")
@@ -145,6 +138,23 @@ print(r.done, r.samples, n, r:mean("y"))
   l = fields(out)
   assert(l[1][1] == "1000" and l[1][2] == "1000" and l[1][3] == "953", out)
   assert(math.abs(tonumber(l[1][4]) - 1 / 3) < 4 * math.sqrt(1 / 5 - 1 / 9) / math.sqrt(1000), out)
+end
+
+-- The same in shard 2 of 3 of 60 samples, which runs samples 21 .. 40:
+-- the note counts the shard's 20 samples, 8 of them done (the 10th call,
+-- after the nominal one and 8 samples, is stopped), and print tells the
+-- 12 not run from the 40 of the other shards.
+do
+  local out, err, code = child("shard", squares_stopped_at(10) .. stopped_statement(
+    'r = uq.montecarlo(f, { uq.uniform(0, 1, "x") }, { samples = 60 })') .. [[
+print(r.status, tostring(r))
+]], "--shard 2/3")
+  local l = stopped(out, code)
+  assert(l[1][1] == "interrupted", out)
+  has(l[1][2], "8 done, 0 failed, 12 not run (interrupted), 40 in other shards; shard 2 of 3 "
+      .. "(partial)", "tostring(r)")
+  has(err, "uq.montecarlo: interrupted after 8 of 20 samples of shard 2 of 3; the result holds "
+      .. "them", "stderr")
 end
 
 -- Ensembles of a scenario whose Lua disturbance sends the signal at its

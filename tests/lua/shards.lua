@@ -6,7 +6,8 @@
 -- samples, a Lua function). Merging shards of other ensembles, or of another
 -- split, is refused; a missing shard leaves pending samples and no fit;
 -- s:sobol and store = "moments" are refused in a shard, as is a bad
--- --shard.
+-- --shard. A shard's result says it is partial (shard i of n), its queries
+-- that their numbers are the shard's, and uq.shard() says which shard.
 local check = require "check"
 local same, queries, refused = check.same, check.queries, check.refused
 uq.quiet(true)
@@ -41,6 +42,58 @@ for k, r in ipairs(one) do
   same(queries(r, dir .. "/one" .. k), queries(merged[k], dir .. "/merged" .. k),
        "ensemble " .. k)
 end
+
+-- A shard knows it is one (uq.shard(): i and n, nil outside), and its
+-- result says it is partial: print names the shard and counts the other
+-- shards' samples as theirs (the split of mavuq(1): shard i of n runs
+-- samples floor(N (i - 1) / n) + 1 .. floor(N i / n)), its status is
+-- completed, r.warning and the first query's note on stderr say its
+-- numbers are its samples' alone; and they are: its mean is that of the
+-- one-process result's samples of that range. So is the shard's file
+-- once loaded, and a refit of the shard's result.
+assert(uq.shard() == nil, "outside a shard: nil")
+local part = [[
+uq.quiet(true)
+print(uq.shard())
+local r = uq.montecarlo(function(x) return x * x end, { uq.uniform(0, 1, "x") },
+                        { samples = 50, seed = 5 })
+print(r)
+print(r.status, r:mean("y"))
+print(r:std("y"))
+print(r.warning)
+print(r:refit { order = 2 })
+]]
+assert(os.execute("mkdir " .. dir .. "/part")) -- its shard files apart from the others'
+local f = assert(io.open(dir .. "/part/part.lua", "w"))
+f:write(part)
+f:close()
+assert(shell(string.format("cd part && %q --shard 2/3 part.lua >%s/out", mavuq, dir)),
+       "shard 2/3")
+local lo, hi = 50 * (2 - 1) // 3 + 1, 50 * 2 // 3 -- 17 .. 33: 17 samples
+local out, err = check.read(dir .. "/out"), check.read(dir .. "/stderr")
+local lines = {}
+for l in out:gmatch("[^\n]+") do lines[#lines + 1] = l end
+assert(lines[1] == "2\t3", "uq.shard() in shard 2/3: " .. lines[1])
+local marked = string.format("%d done, 0 failed, %d in other shards; shard 2 of 3 (partial)",
+                             hi - lo + 1, 50 - (hi - lo + 1))
+assert(lines[2]:find(marked, 1, true), "the shard's print: " .. lines[2])
+assert(not out:find("not run", 1, true), "no sample of this shard is not run: " .. out)
+local caution = string.format("shard 2 of 3 (partial): the numbers are of its %d done samples "
+                              .. "alone, not of the ensemble's 50", hi - lo + 1)
+assert(err:find("mean: " .. caution, 1, true), "the query's note: " .. err)
+local _, notes = err:gsub("shard 2 of 3 %(partial%)", "")
+assert(notes == 1, "one note for the result's queries: " .. err)
+assert(lines[5]:find(caution, 1, true), "r.warning: " .. lines[5])
+assert(lines[6]:find(marked, 1, true), "a refit of the shard: " .. lines[6])
+local status, mean = lines[3]:match("^(%a+)\t(%S+)\t")
+assert(status == "completed", "the shard's status: " .. lines[3])
+local whole = uq.montecarlo(function(x) return x * x end, { uq.uniform(0, 1, "x") },
+                            { samples = 50, seed = 5 })
+local ys, sum = whole:sample("y"), 0
+for i = lo, hi do sum = sum + ys[i] end
+check.near(tonumber(mean), sum / (hi - lo + 1), 1e-12, "the shard's mean, of its samples")
+local loaded = uq.load(dir .. "/part/shard2of3.1.h5")
+assert(tostring(loaded):find(marked, 1, true), "the loaded shard: " .. tostring(loaded))
 
 -- mavuq --merge writes the merged study
 assert(shell(string.format("%q --merge whole.h5 %s >/dev/null", mavuq,
