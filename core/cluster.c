@@ -153,6 +153,11 @@ mq_errcode mq_cluster_agree(const char *text, uint64_t points, mq_error *err)
     return rc;
 }
 
+int mq_cluster_launched(void)
+{
+    return started;
+}
+
 int mq_cluster_rank(void)
 {
     int rank = 0;
@@ -287,6 +292,11 @@ void mq_cluster_start(int *argc, char ***argv)
 
 void mq_cluster_stop(void)
 {
+}
+
+int mq_cluster_launched(void)
+{
+    return 0;
 }
 
 int mq_cluster_rank(void)

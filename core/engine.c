@@ -365,17 +365,34 @@ static mq_errcode run_kept(engine *e, worker *ws, mq_study *study, const double 
     return MQ_OK;
 }
 
+/* The samples plo .. phi - 1 of a streamed piece of n that this rank of
+ * size runs: 1 when the piece is split over the ranks (fewer samples than
+ * ranks: each runs them all). */
+static int piece_share(int n, int size, int *plo, int *phi)
+{
+    *plo = 0;
+    *phi = n;
+    if (size == 1 || n < size)
+        return 0;
+    mq_cluster_range(n, mq_cluster_rank(), size, plo, phi);
+    return 1;
+}
+
 /* Run every sample of design into the moments study m, a piece at a time:
  * each piece split over the ranks, gathered, folded and dropped. */
 static mq_errcode run_streamed(engine *e, worker *ws, mq_study *m, const mq_design *design,
                                const mq_study_shape *shape, mq_engine_report *report,
                                mq_error *err)
 {
-    int d = e->space->d, size = mq_cluster_size(), step = MQ_MOMENTS_BLOCK * size;
+    int d = e->space->d, size = mq_cluster_size(), step = MQ_MOMENTS_BLOCK * size, plo, phi;
     mq_germ *germs = design->xi ? NULL : mq_space_germs(e->space, 1);
     if (!design->xi && !germs)
         return mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-    e->total = design->n;
+    e->total = 0; /* this rank's samples, for progress */
+    for (int lo = 0; lo < design->n; lo += step) {
+        piece_share(design->n - lo < step ? design->n - lo : step, size, &plo, &phi);
+        e->total += phi - plo;
+    }
     report->lo = 0;
     report->hi = design->n;
     mq_errcode rc = MQ_OK;
@@ -392,9 +409,7 @@ static mq_errcode run_streamed(engine *e, worker *ws, mq_study *m, const mq_desi
         if (!piece && rc == MQ_OK)
             rc = err->code;
         if (piece) {
-            int plo = 0, phi = n, ranked = size > 1 && n >= size;
-            if (ranked)
-                mq_cluster_range(n, mq_cluster_rank(), size, &plo, &phi);
+            int ranked = piece_share(n, size, &plo, &phi);
             run_piece(e, ws, piece, lo, mq_study_point(piece, 0), part.u, lo + plo, lo + phi);
             if (e->failed)
                 rc = mq_error_set(err, MQ_ERR_MODEL, "%s", e->error);

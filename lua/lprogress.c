@@ -6,8 +6,19 @@
  *
  * redrawn at most ten times a second. The callback is called serially by
  * the ensemble's workers and touches no Lua state.
+ *
+ * In an MPI job rank 0 alone draws it, for the samples it runs (its share,
+ * the others running theirs at about its pace):
+ *
+ *   [##########..........]  150/300 on rank 0 of 4   61.2 runs/s  ETA 2 s
+ *
+ * when the job's stderr is a terminal: rank 0's own stderr is then a pipe
+ * to the launcher (mpirun, its parent), which copies what comes through
+ * to its own stderr, so that is the one asked (on Linux, through /proc).
  */
+#include <fcntl.h>
 #include <stdio.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -15,6 +26,22 @@
 #include "lutil.h"
 
 static int quiet;
+
+/* Whether this process is rank 0 of an MPI job whose launcher, its
+ * parent, copies the pipe of its stderr to a terminal. */
+static int launcher_on_terminal(void)
+{
+    struct stat own, parent;
+    char path[64];
+    snprintf(path, sizeof path, "/proc/%ld/fd/2", (long)getppid());
+    if (!mq_cluster_launched() || mq_cluster_rank() != 0 || fstat(STDERR_FILENO, &own) != 0 ||
+        !S_ISFIFO(own.st_mode) || stat(path, &parent) != 0 || !S_ISCHR(parent.st_mode))
+        return 0;
+    int fd = open(path, O_RDONLY | O_NOCTTY | O_NONBLOCK), terminal = fd >= 0 && isatty(fd);
+    if (fd >= 0)
+        close(fd);
+    return terminal;
+}
 
 double lbind_clock(void)
 {
@@ -25,7 +52,8 @@ double lbind_clock(void)
 
 void lbind_progress_start(lbind_progress *p)
 {
-    p->active = !quiet && isatty(STDERR_FILENO);
+    p->active = !quiet && (isatty(STDERR_FILENO) || launcher_on_terminal());
+    p->ranks = mq_cluster_size();
     p->start = p->last = lbind_clock();
     p->drawn = 0;
 }
@@ -47,7 +75,11 @@ void lbind_progress_update(void *ctx, int finished, int total)
     bar[WIDTH] = '\0';
     double rate = finished / (t - p->start > 1e-9 ? t - p->start : 1e-9);
     double eta = rate > 0 ? (total - finished) / rate : 0;
-    fprintf(stderr, "\r[%s] %6d/%d %8.1f runs/s  ETA %.0f s   ", bar, finished, total, rate, eta);
+    char share[32] = "";
+    if (p->ranks > 1)
+        snprintf(share, sizeof share, " on rank 0 of %d", p->ranks);
+    fprintf(stderr, "\r[%s] %6d/%d%s %8.1f runs/s  ETA %.0f s   ", bar, finished, total, share,
+            rate, eta);
     fflush(stderr);
     p->drawn = 1;
 }

@@ -6,6 +6,7 @@
 
 typedef struct {
     int active, drawn;
+    int ranks; /* of the MPI job (1: none); rank 0 draws its share */
     double start, last;
 } lbind_progress;
 

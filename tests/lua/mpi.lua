@@ -7,8 +7,9 @@
 -- ensembles streamed into moments (store = "moments"), and fits whose
 -- sums the BLAS's threads would round differently (fixtures/blas_fits.lua:
 -- every fit runs the BLAS on one thread) under mpirun -n 1 and -n 2. Only
--- rank 0 prints; an error on any rank, or SIGTERM to the ranks, stops the
--- job with a failure.
+-- rank 0 prints, and draws the progress bar of its share when the job's
+-- stderr is a terminal; an error on any rank, or SIGTERM to the ranks,
+-- stops the job with a failure.
 local check = require "check"
 local same, queries = check.same, check.queries
 uq.quiet(true)
@@ -88,6 +89,34 @@ for ranks = 1, 2 do
                                     ranks, differ, #alone, first or 0, tostring(got[first]),
                                     tostring(alone[first]), uq.blas_threads()))
 end
+
+-- The progress bar: under mpirun rank 0 alone draws it, for its share (of
+-- 301 samples on 2 ranks, rank 0 runs floor(301 / 2) = 150, rank 1 151),
+-- when the job's stderr is a terminal (script(1) gives mpirun one), as one
+-- process draws it for its 301; and not when the job's stderr is a file.
+assert(os.execute("command -v script >/dev/null"), "script(1) (util-linux) runs the bar's job")
+f = assert(io.open(dir .. "/bar.lua", "w"))
+f:write([[
+local r = uq.montecarlo(function(x) return x end, { uq.normal(0, 1) }, { samples = 301 })
+print(r.done)
+]])
+f:close()
+local function on_terminal(command)
+  f = assert(io.open(dir .. "/bar.sh", "w"))
+  f:write("cd ", dir, " && ", command, "\n")
+  f:close()
+  assert(os.execute(string.format("script -qec 'sh %s/bar.sh' /dev/null >%s/terminal </dev/null",
+                                  dir, dir)), "the job on a terminal")
+  return check.read(dir .. "/terminal")
+end
+local terminal = on_terminal(string.format("%s -n 2 --oversubscribe %q bar.lua", launch, mavuq))
+assert(terminal:find("%]%s+150/150 on rank 0 of 2%s+[%d.]+ runs/s"), "rank 0's bar: " .. terminal)
+assert(not terminal:find("151/151", 1, true), "rank 1 draws no bar: " .. terminal)
+assert(terminal:find("301\r?\n"), "the job ran: " .. terminal)
+local alone = on_terminal(string.format("%q bar.lua", mavuq))
+assert(alone:find("%]%s+301/301%s+[%d.]+ runs/s"), "one process's bar: " .. alone)
+assert(job("", "bar.lua"), check.read(dir .. "/stderr"))
+assert(not check.read(dir .. "/stderr"):find("runs/s", 1, true), "no bar into a file")
 
 -- uq.rank() is the rank's own; an error on rank 1 alone, while rank 0 waits
 -- for it in the first ensemble, stops the whole job

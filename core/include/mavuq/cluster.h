@@ -19,6 +19,10 @@ extern "C" {
 /* Start MPI (threads funneled: only the caller calls it), and finish it. */
 MQ_API void mq_cluster_start(int *argc, char ***argv);
 MQ_API void mq_cluster_stop(void);
+/* Whether this process is a rank of an MPI job (started by a launcher,
+ * MPI running), also of a job of one process: its standard output and
+ * error then go through the launcher. */
+MQ_API int mq_cluster_launched(void);
 /* This process's rank, and the job's number of processes. */
 MQ_API int mq_cluster_rank(void);
 MQ_API int mq_cluster_size(void);
