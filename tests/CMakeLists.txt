@@ -324,7 +324,7 @@ set_tests_properties(scenario_paper_table2_quick scenario_paper_fig4_quick PROPE
 set(_test_seconds
   # test                            release  sanitizers
   test_dist_tails                   9        68
-  lua_mpi                           7        48
+  lua_mpi                           8        48
   scenario_paper_fig4_quick         5        44
   lua_uq_scenario                   9        44
   scenario_paper_table2_quick       6        37
@@ -345,7 +345,7 @@ set(_test_seconds
   scenario_effects_quick            2        10
   lua_study_damage                  19       10
   scenario_paper_cost_quick         2        9
-  lua_shards                        2        9
+  lua_shards                        3        9
   scenario_tutorial_quick           1        8
   lua_calibrate_status              2        8
   lua_sensitivity                   2        8
@@ -353,6 +353,7 @@ set(_test_seconds
   lua_study_file                    2        7
   lua_plot                          2        6
   lua_fit_errors                    4        6
+  lua_interrupt                     2        6
   scenario_sensitivity_quick        1        5
   lua_copula                        3        5
   repl_pty                          4        4
