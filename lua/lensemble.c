@@ -17,6 +17,7 @@
 #include "lmodel.h"
 #include "lprogress.h"
 #include "lreserved.h"
+#include "lresume.h"
 #include "lresult.h"
 #include "lscenario.h"
 #include "lshard.h"
@@ -183,14 +184,20 @@ static void keep_origin(lua_State *L, int result, const ensemble_args *a, int th
 void lbind_note_interrupted(lua_State *L, const char *fn, const mq_study *study, int surrogate)
 {
     lbind_interrupt_consume(L);
-    int n = mq_study_samples(study);
-    fprintf(stderr, "%s: interrupted after %d of %d samples; the result holds them%s\n", fn,
-            n - mq_study_pending(study), n,
+    int lo, hi, run = 0, shard, shards;
+    lbind_shard_range(L, mq_study_samples(study), &lo, &hi);
+    for (int i = lo; i < hi; i++)
+        run += mq_study_state(study, i) != 0;
+    char of_shard[64] = "";
+    if (lbind_shard(L, &shard, &shards))
+        snprintf(of_shard, sizeof of_shard, " of shard %d of %d", shard, shards);
+    fprintf(stderr, "%s: interrupted after %d of %d samples%s; the result holds them%s\n", fn,
+            run, hi - lo, of_shard,
             surrogate ? " (no surrogate was fitted: r:refit{} fits one to them)" : "");
 }
 
 int lbind_run_source(lua_State *L, const lbind_source *src, const mq_design *d, mq_plan *plan,
-                     int surrogate, const char *fn, result_box *b)
+                     int surrogate, const char *fn, const char *call, result_box *b)
 {
     if (src->threads == 1)
         plan->threads = 1;
@@ -200,6 +207,9 @@ int lbind_run_source(lua_State *L, const lbind_source *src, const mq_design *d, 
     plan->progress = lbind_progress_update;
     plan->progress_ctx = &bar;
     plan->interrupt = &lbind_interrupt;
+    lbind_resume_note note = { fn, plan->checkpoint };
+    plan->resumed = lbind_note_resumed;
+    plan->resumed_ctx = &note;
     mq_study *study;
     mq_engine_report report;
     mq_error err;
@@ -214,19 +224,23 @@ int lbind_run_source(lua_State *L, const lbind_source *src, const mq_design *d, 
         return luaL_error(L, "%s: %s", fn, err.msg);
     if (report.status == MQ_ENSEMBLE_INTERRUPTED)
         lbind_note_interrupted(L, fn, study, surrogate);
+    if (report.status == MQ_ENSEMBLE_INTERRUPTED && plan->checkpoint && call)
+        lbind_note_checkpointed(fn, plan->checkpoint, call);
     return report.status == MQ_ENSEMBLE_INTERRUPTED;
 }
 
 /* What follows an ensemble's runs, the result at stack index result (its
  * origin kept): the fit by method (NULL: Monte Carlo; none when the
- * ensemble was interrupted), or, in a shard, saving it with the fit for
- * the merge to make. */
+ * ensemble was interrupted), or, in a shard, marking it the shard's and
+ * saving it with the fit for the merge to make. */
 static void finish(lua_State *L, int result, const model *method, int interrupted,
                    const char *fn)
 {
     result_box *b = lua_touserdata(L, result);
     int shard, shards;
     if (lbind_shard(L, &shard, &shards)) {
+        b->shard = shard;
+        b->shards = shards;
         lbind_warn_failures(fn, mq_result_study(b->r));
         lbind_shard_save(L, result, method, fn);
     } else if (method && !interrupted) {
@@ -293,9 +307,10 @@ static int ensemble_fit(lua_State *L, const ensemble_args *a, int midx, const ch
     plan.scramble = read_scramble(L, a->opts, kind, fn);
     read_checkpoint(L, a->opts, &plan, fn);
     mq_design *d = fit_design(L, fn, p, midx, &src->sp, &plan);
+    const char *call = plan.checkpoint ? lbind_push_call(L, fn, a->inputs != 0, a->opts) : NULL;
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    int interrupted = lbind_run_source(L, src, d, &plan, 1, fn, b);
+    int interrupted = lbind_run_source(L, src, d, &plan, 1, fn, call, b);
     keep_origin(L, result, a, a->inputs ? 0 : plan.threads, 1);
     finish(L, result, lua_touserdata(L, midx), interrupted, fn);
     lua_pushvalue(L, result);
@@ -321,9 +336,10 @@ static int ensemble_montecarlo(lua_State *L, const ensemble_args *a, const char 
     mq_design *d = lbind_push_design(L); /* made by the engine */
     d->n = (int)option(p, M_SAMPLES);
     d->d = src->sp.ninputs;
+    const char *call = plan.checkpoint ? lbind_push_call(L, fn, a->inputs != 0, a->opts) : NULL;
     result_box *b = lbind_push_result(L);
     int result = lua_gettop(L);
-    lbind_run_source(L, src, d, &plan, 0, fn, b);
+    lbind_run_source(L, src, d, &plan, 0, fn, call, b);
     keep_origin(L, result, a, a->inputs ? 0 : plan.threads, 0);
     finish(L, result, NULL, 0, fn);
     lua_pushvalue(L, result);
