@@ -799,6 +799,142 @@ static void *auto_refit(void *self, int k, const mq_fit_data *data, mq_fit_repor
     return out;
 }
 
+/* ---- saved bytes ------------------------------------------------------------- */
+
+static const char auto_tag[16] = "mavuq-auto 1\n";
+
+/* Doubles per output in the saved bytes: owner, transform, how, max_order,
+ * folds, q. */
+enum { PICK_VALUES = 6 };
+
+/* The bytes of a fit: the tag, then doubles: nout, nsets; per output its
+ * set and pick; per set the length of its sparse surrogate's bytes, then
+ * those bytes (sparse_save: a whole number of doubles). A set's
+ * candidates are remade on load from the pick of an output it holds. */
+static size_t auto_save(void *self, void *buf, size_t cap)
+{
+    const chosen *c = self;
+    size_t len = sizeof auto_tag + sizeof(double) * (2 + (size_t)PICK_VALUES * c->nout);
+    size_t sub[MAX_SETS];
+    for (int j = 0; j < c->nsets; j++) {
+        sub[j] = sparse_save(c->sub[j], NULL, 0);
+        if (sub[j] == 0)
+            return 0;
+        len += sizeof(double) + sub[j];
+    }
+    if (!buf || cap < len)
+        return len;
+    char *at = buf;
+    memcpy(at, auto_tag, sizeof auto_tag);
+    at += sizeof auto_tag;
+    double head[2] = { c->nout, c->nsets };
+    memcpy(at, head, sizeof head);
+    at += sizeof head;
+    for (int k = 0; k < c->nout; k++) {
+        const pick *pk = &c->picks[k];
+        double v[PICK_VALUES] = { c->owner[k], pk->transform, pk->how, pk->max_order,
+                                  pk->folds, pk->q };
+        memcpy(at, v, sizeof v);
+        at += sizeof v;
+    }
+    for (int j = 0; j < c->nsets; j++) {
+        double n = (double)sub[j];
+        memcpy(at, &n, sizeof n);
+        at += sizeof n;
+        if (sparse_save(c->sub[j], at, sub[j]) != sub[j])
+            return 0;
+        at += sub[j];
+    }
+    return len;
+}
+
+/* The next double of the saved bytes at *at (end at end), a whole number
+ * in [lo, hi]; -1 when there is none or it is out of range. */
+static double read_whole(const char **at, const char *end, double lo, double hi)
+{
+    double x;
+    if ((size_t)(end - *at) < sizeof x)
+        return -1;
+    memcpy(&x, *at, sizeof x);
+    *at += sizeof x;
+    return x >= lo && x <= hi && x == floor(x) ? x : -1;
+}
+
+static void *auto_load(const mq_component *component, const mq_value *options,
+                       const mq_fit_data *data, const void *buf, size_t len, char *err,
+                       size_t errlen)
+{
+    (void)component;
+    (void)options;
+    const mq_host *host = data->host;
+    const char *at = buf, *end = at + len;
+    if (len < sizeof auto_tag || memcmp(buf, auto_tag, sizeof auto_tag) != 0) {
+        host->error(err, errlen, "bytes: expected a saved auto fit (tag \"mavuq-auto 1\"), got "
+                    "%zu bytes of something else", len);
+        return NULL;
+    }
+    at += sizeof auto_tag;
+    int nout = (int)read_whole(&at, end, 1, 1e9), nsets = (int)read_whole(&at, end, 1, MAX_SETS);
+    chosen *c = calloc(1, sizeof *c);
+    if (c && nout == data->nout && nsets > 0) {
+        c->owner = malloc(sizeof(int) * (size_t)nout);
+        c->picks = malloc(sizeof(pick) * (size_t)nout);
+    }
+    if (!c || nout != data->nout || nsets < 1 || !c->owner || !c->picks) {
+        host->error(err, errlen, !c || (nout == data->nout && nsets > 0)
+                    ? "out of memory" : "bytes: expected an auto fit of %d outputs, got %d "
+                    "outputs in %d sets", data->nout, nout, nsets);
+        if (c)
+            auto_destroy(c);
+        return NULL;
+    }
+    c->host = host;
+    c->nout = nout;
+    int bad = 0;
+    for (int k = 0; k < nout && !bad; k++) {
+        pick *pk = &c->picks[k];
+        c->owner[k] = (int)read_whole(&at, end, 0, nsets - 1);
+        pk->transform = (int)read_whole(&at, end, 0, 1);
+        pk->how = (int)read_whole(&at, end, 0, NSELECTORS - 1);
+        pk->max_order = (int)read_whole(&at, end, 1, 30);
+        pk->folds = (int)read_whole(&at, end, 2, 20);
+        if ((size_t)(end - at) < sizeof pk->q)
+            bad = 1;
+        else
+            memcpy(&pk->q, at, sizeof pk->q);
+        at += bad ? 0 : sizeof pk->q;
+        bad |= c->owner[k] < 0 || pk->transform < 0 || pk->how < 0 || pk->max_order < 0 ||
+               pk->folds < 0 || !(pk->q > 0 && pk->q <= 1);
+    }
+    for (int j = 0; j < nsets && !bad; j++) {
+        double n = read_whole(&at, end, 1, 1e15);
+        int owner = -1;
+        for (int k = 0; k < nout && owner < 0; k++)
+            owner = c->owner[k] == j ? k : -1;
+        if (n < 0 || n > (double)(end - at) || owner < 0) {
+            bad = 1;
+            break;
+        }
+        const pick *pk = &c->picks[owner];
+        c->sub[j] = sparse_from_bytes(data, pk->transform, pk->q, pk->max_order, 0, 0, at,
+                                      (size_t)n, err, errlen);
+        if (!c->sub[j]) {
+            auto_destroy(c);
+            return NULL;
+        }
+        c->nsets = j + 1;
+        at += (size_t)n;
+    }
+    for (int k = 0; k < nout && !bad; k++)
+        bad = c->sub[c->owner[k]]->group_of[k] < 0;
+    if (bad || at != end) {
+        host->error(err, errlen, "bytes: the saved auto fit is damaged or cut (%zu bytes)", len);
+        auto_destroy(c);
+        return NULL;
+    }
+    return c;
+}
+
 static const mq_surrogate_ops auto_ops = {
     .size = sizeof auto_ops,
     .family = "pce",
@@ -810,6 +946,8 @@ static const mq_surrogate_ops auto_ops = {
     .expansion = auto_expansion,
     .modes = auto_modes,
     .refit = auto_refit,
+    .save = auto_save,
+    .load = auto_load,
 };
 
 static const mq_component auto_method = {

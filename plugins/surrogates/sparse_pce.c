@@ -893,22 +893,29 @@ static void *sparse_fit(const mq_component *component, const mq_value *options,
 static const char save_tag[16] = "mavuq-sparse 1\n";
 
 /* The doubles of s's bytes after the tag, into v when not NULL; returns
- * how many. Layout: d, nout, P, ngroups, transform (saved_transform); the
- * nout leave-one-out errors; per group: first, count, modes, degree,
- * nterms, the nterms columns, the count x nterms coefficients. */
+ * how many. Layout: d, nout, P, the number of groups fitted, transform
+ * (saved_transform); the nout leave-one-out errors; per group fitted:
+ * first, count, modes, degree, nterms, the nterms columns, the count x
+ * nterms coefficients. A group without terms (of an output another
+ * surrogate holds, in auto's sets) is left out. */
 static size_t save_values(const sparse *s, double *v)
 {
     size_t at = 0;
+    int fitted = 0;
+    for (int g = 0; g < s->ngroups; g++)
+        fitted += s->groups[g].nterms > 0;
 #define PUT(x) (v ? (void)(v[at] = (double)(x)) : (void)0, at++)
     PUT(s->d);
     PUT(s->nout);
     PUT(s->P);
-    PUT(s->ngroups);
+    PUT(fitted);
     PUT(saved_transform(s));
     for (int k = 0; k < s->nout; k++)
         PUT(s->loo[k]);
     for (int g = 0; g < s->ngroups; g++) {
         const group *gr = &s->groups[g];
+        if (gr->nterms == 0)
+            continue;
         PUT(gr->first);
         PUT(gr->count);
         PUT(gr->modes);
@@ -923,7 +930,7 @@ static size_t save_values(const sparse *s, double *v)
     return at;
 }
 
-static size_t sparse_save(void *self, void *buf, size_t cap)
+size_t sparse_save(void *self, void *buf, size_t cap)
 {
     size_t count = save_values(self, NULL), len = sizeof save_tag + count * sizeof(double);
     if (!buf || cap < len)
@@ -996,11 +1003,10 @@ static int load_groups(sparse *s, reader *r)
     return r->bad || r->at != r->count ? -1 : 0;
 }
 
-static void *sparse_load(const mq_component *component, const mq_value *options,
-                         const mq_fit_data *data, const void *buf, size_t len, char *err,
-                         size_t errlen)
+sparse *sparse_from_bytes(const mq_fit_data *data, int transform, double q, int max_order,
+                          int interaction, int every_output, const void *buf, size_t len,
+                          char *err, size_t errlen)
 {
-    (void)component;
     const mq_host *host = data->host;
     size_t head = sizeof save_tag, count = len > head ? (len - head) / sizeof(double) : 0;
     if (len < head + 5 * sizeof(double) || (len - head) % sizeof(double) != 0 ||
@@ -1020,21 +1026,21 @@ static void *sparse_load(const mq_component *component, const mq_value *options,
     memcpy(v, (const char *)buf + head, sizeof(double) * count);
     reader r = { v, 0, count, 0 };
     int d = read_int(&r, 1, 1e6), nout = read_int(&r, 1, 1e9), P = read_int(&r, 1, 1e9);
-    int ngroups = read_int(&r, 1, 1e9), transform = read_int(&r, 0, 2);
+    int ngroups = read_int(&r, 1, 1e9), saved = read_int(&r, 0, 2);
     s->host = host;
     s->d = data->d;
     s->nout = nout;
-    s->transform = options[SP_TRANSFORM].v[0] == 1;
+    s->transform = transform;
     if (set_germs(s, data->germs) != 0) {
         host->error(err, errlen, "out of memory");
         goto fail;
     }
     int want_transform = saved_transform(s);
-    if (r.bad || d != data->d || nout != data->nout || transform != want_transform) {
+    if (r.bad || d != data->d || nout != data->nout || saved != want_transform) {
         host->error(err, errlen, "bytes: expected a sparse PCE of %d outputs in %d inputs with "
                     "transform %s, got %d outputs in %d inputs with transform %s", data->nout,
                     data->d, transform_names[want_transform], nout, d,
-                    transform_names[transform]);
+                    transform_names[saved]);
         goto fail;
     }
     s->groups = calloc((size_t)ngroups, sizeof(group));
@@ -1045,8 +1051,8 @@ static void *sparse_load(const mq_component *component, const mq_value *options,
         goto fail;
     }
     s->ngroups = ngroups;
-    s->basis = candidates(host, s->germs + d, d, (int)options[SP_MAX_ORDER].v[0], "max_order",
-                          options[SP_Q].v[0], (int)options[SP_INTERACTION].v[0], err, errlen);
+    s->basis = candidates(host, s->germs + d, d, max_order, "max_order", q, interaction, err,
+                          errlen);
     if (!s->basis)
         goto fail;
     s->P = host->basis_size(s->basis);
@@ -1058,7 +1064,7 @@ static void *sparse_load(const mq_component *component, const mq_value *options,
     for (int k = 0; k < nout; k++)
         s->group_of[k] = -1;
     int rc = load_groups(s, &r);
-    for (int k = 0; rc == 0 && k < nout; k++)
+    for (int k = 0; rc == 0 && every_output && k < nout; k++)
         rc = s->group_of[k] < 0 ? -1 : 0;
     if (rc != 0) {
         host->error(err, errlen, "bytes: the groups of the saved sparse PCE are damaged or cut "
@@ -1071,6 +1077,16 @@ fail:
     free(v);
     sparse_destroy(s);
     return NULL;
+}
+
+static void *sparse_load(const mq_component *component, const mq_value *options,
+                         const mq_fit_data *data, const void *buf, size_t len, char *err,
+                         size_t errlen)
+{
+    (void)component;
+    return sparse_from_bytes(data, options[SP_TRANSFORM].v[0] == 1, options[SP_Q].v[0],
+                             (int)options[SP_MAX_ORDER].v[0],
+                             (int)options[SP_INTERACTION].v[0], 1, buf, len, err, errlen);
 }
 
 const mq_surrogate_ops sparse_ops = {

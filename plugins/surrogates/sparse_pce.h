@@ -88,6 +88,17 @@ void sparse_eval(void *self, int n, const double *xi, int k0, int nk, double *ou
 double sparse_validation(void *self, int k);
 int sparse_modes(void *self, int k);
 int sparse_expansion(void *self, int k, const int **degrees, const double **coefficients);
+/* The bytes of fitted surrogate self into buf (cap bytes; NULL and 0 to
+ * ask): how many it takes (the save op). */
+size_t sparse_save(void *self, void *buf, size_t cap);
+/* The surrogate saved in buf (len bytes) for data's space, its candidates
+ * made as a fit with transform, q, max_order and interaction makes them;
+ * every output fitted in it when every_output, else only those the bytes
+ * hold (the others' group_of -1). NULL with err when the bytes are of
+ * something else, another space or other candidates, or damaged. */
+sparse *sparse_from_bytes(const mq_fit_data *data, int transform, double q, int max_order,
+                          int interaction, int every_output, const void *buf, size_t len,
+                          char *err, size_t errlen);
 /* The number of groups of a fit: one per scalar, and per series one
  * (by_modes) or one per time. */
 int count_groups(const mq_fit_data *data, int by_modes);

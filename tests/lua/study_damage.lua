@@ -1,8 +1,8 @@
 -- study_damage.lua - fault injection on study files of every kind: Monte
 -- Carlo of a function, Monte Carlo of a scenario whose samples fail, a
 -- study of moments (store = "moments", with failures), correlated, beta,
--- empirical and tabulated inputs, PCE by regression, sparse PCE by lars
--- and by omp, and projection on a tensor grid. Copies of each saved
+-- empirical and tabulated inputs, PCE by regression, sparse PCE by lars,
+-- by omp and by auto, and projection on a tensor grid. Copies of each saved
 -- file, each with one bit flipped at a random place, and some truncated at
 -- random lengths: every load either is refused with a message naming
 -- uq.load, or gives back a result whose every query is the saved one's:
@@ -73,6 +73,9 @@ local kinds = {
     end },
   { "omp", share = 4, function()
       return uq.pce(f3, box, { method = "omp", max_order = 3, samples = 40, seed = 4 })
+    end },
+  { "auto", share = 4, function()
+      return uq.pce(f3, box, { samples = 40, seed = 4 })
     end },
   { "projection", share = 4, function()
       return uq.pce(f2, two, { order = 2, design = "tensor" })

@@ -72,6 +72,8 @@ round_trip(gust:pce { order = 2, samples = 30, outputs = { "rx", "ry" } }, "regr
 round_trip(gust:pce { order = 2, design = "tensor", outputs = { "rx" } }, "projection")
 round_trip(gust:surrogate { method = "lars", max_order = 3, samples = 40, outputs = { "ry" } },
            "lars")
+-- the default method keeps its choice (sets, picks, terms) in the file: loaded, not refitted
+local auto_path = round_trip(gust:surrogate { samples = 40, outputs = { "rx", "ry" } }, "auto")
 
 -- ---- inputs of every kind a file keeps ----------------------------------------
 local a, b = uq.correlate({ uq.normal(1, 2, "a"), uq.beta(2, 3, 0, 1, "b") },
@@ -100,6 +102,9 @@ for _, object in ipairs { "/design/points", "/inputs/names", "/inputs/kinds", "/
                           "/surrogate/expansion/degrees", "/surrogate/expansion/coefficients" } do
   assert(listing:find(" " .. object .. "\n", 1, true), "h5dump does not list " .. object)
 end
+p = assert(io.popen("h5dump -n 1 " .. auto_path))
+assert(p:read("a"):find(" /surrogate/state\n", 1, true), "auto saves its fit's state")
+p:close()
 p = assert(io.popen("h5dump -a /format_version " .. fpath))
 assert(p:read("a"):find("(0): 1", 1, true), "h5dump reads format_version 1")
 p:close()
