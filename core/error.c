@@ -1,4 +1,5 @@
-/* error.c - filling an mq_error; messages write NaN as "nan". */
+/* error.c - filling an mq_error; messages write NaN as "nan", numbers and
+ * times in digits that tell them apart. */
 #include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
@@ -42,6 +43,31 @@ void mq_format_number(double x, char *buf, size_t len)
     for (int digits = 6; digits <= 17; digits++) {
         snprintf(buf, len, "%.*g", digits, x);
         if (strtod(buf, NULL) == x)
+            return;
+    }
+}
+
+void mq_format_time(double t, double resolution, char *buf, size_t len)
+{
+    if (!(resolution > 0) || !isfinite(t)) {
+        mq_format_number(t, buf, len);
+        return;
+    }
+    /* from the digits of its whole part on: 100000 s, not 1e+05 s */
+    int whole = fabs(t) >= 1 ? (int)floor(log10(fabs(t))) + 1 : 1;
+    for (int digits = whole < 17 ? whole : 17; digits <= 17; digits++) {
+        snprintf(buf, len, "%.*g", digits, t);
+        if (fabs(strtod(buf, NULL) - t) < resolution / 2)
+            return;
+    }
+}
+
+void mq_format_apart(double a, double b, char *abuf, char *bbuf, size_t len)
+{
+    for (int digits = 6; digits <= 17; digits++) {
+        snprintf(abuf, len, "%.*g", digits, a);
+        snprintf(bbuf, len, "%.*g", digits, b);
+        if (strcmp(abuf, bbuf) != 0 || a == b)
             return;
     }
 }

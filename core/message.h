@@ -10,6 +10,11 @@
 /* vsnprintf into buf (len bytes), a NaN written "nan" whatever its sign. */
 void mq_message_vformat(char *buf, size_t len, const char *fmt, va_list ap);
 
+/* Two numbers that differ, a and b, into abuf and bbuf (len bytes each) in
+ * the fewest digits, 6 at least, that tell them apart (-74734.31 < -74734.3
+ * rather than -74734.3 < -74734.3). */
+void mq_format_apart(double a, double b, char *abuf, char *bbuf, size_t len);
+
 /* Make text (in place) pass mq_text_check: each byte of invalid UTF-8 and
  * each control character but a tab and a newline becomes '?'. For text
  * that comes from a model (a failure's reason), kept and saved as it is

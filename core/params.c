@@ -33,15 +33,18 @@ void mq_param_expectation(const mq_param *s, char *buf, size_t len)
     const char *what = whole ? "a whole number" : "a number";
     int lo = isfinite(s->min), hi = isfinite(s->max);
     const char *unit = s->unit[0] ? " " : "";
+    char min[32], max[32]; /* exact: a limit of 2^53 reads 9007199254740992, not 9.0072e+15 */
+    mq_format_number(s->min, min, sizeof min);
+    mq_format_number(s->max, max, sizeof max);
     if (lo && hi)
-        snprintf(buf, len, "%s in %c%g, %g%c%s%s", what, s->flags & MQ_MIN_OPEN ? '(' : '[',
-                 s->min, s->max, s->flags & MQ_MAX_OPEN ? ')' : ']', unit, s->unit);
+        snprintf(buf, len, "%s in %c%s, %s%c%s%s", what, s->flags & MQ_MIN_OPEN ? '(' : '[', min,
+                 max, s->flags & MQ_MAX_OPEN ? ')' : ']', unit, s->unit);
     else if (lo)
-        snprintf(buf, len, "%s %s %g%s%s", what, s->flags & MQ_MIN_OPEN ? ">" : ">=", s->min,
-                 unit, s->unit);
+        snprintf(buf, len, "%s %s %s%s%s", what, s->flags & MQ_MIN_OPEN ? ">" : ">=", min, unit,
+                 s->unit);
     else if (hi)
-        snprintf(buf, len, "%s %s %g%s%s", what, s->flags & MQ_MAX_OPEN ? "<" : "<=", s->max,
-                 unit, s->unit);
+        snprintf(buf, len, "%s %s %s%s%s", what, s->flags & MQ_MAX_OPEN ? "<" : "<=", max, unit,
+                 s->unit);
     else
         snprintf(buf, len, "a finite %s%s%s", whole ? "whole number" : "number", unit, s->unit);
 }
@@ -154,10 +157,12 @@ static mq_errcode check_value(const mq_param *s, const double *v, int n, mq_erro
     }
     if (s->type == MQ_CHOICE) {
         int k = choice_count(s->choices);
-        if (!(v[0] >= 0 && v[0] < k && v[0] == floor(v[0])))
-            return mq_error_set(err, MQ_ERR_INVALID, "%s: expected a choice index in [0, %d), got %g",
-                                s->name, k, v[0]);
-        return MQ_OK;
+        if (v[0] >= 0 && v[0] < k && v[0] == floor(v[0]))
+            return MQ_OK;
+        char given[32];
+        mq_format_number(v[0], given, sizeof given);
+        return mq_error_set(err, MQ_ERR_INVALID, "%s: expected a choice index in [0, %d), got %s",
+                            s->name, k, given);
     }
     for (int i = 0; i < n; i++) {
         int elem = s->type == MQ_VECTOR || s->type == MQ_TABLE ? i + 1 : 0;

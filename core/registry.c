@@ -78,6 +78,29 @@ static mq_errcode check_channels(const mq_component *c, const char *what,
     return MQ_OK;
 }
 
+/* MQ_OK when no channel of c (adapted, for a thrust-vector controller)
+ * takes the name of a metric: an ensemble's outputs name channels and
+ * metrics alike, so the metric could not be named; else an error naming
+ * both. */
+static mq_errcode check_metric_names(const mq_component *c, mq_error *err)
+{
+    int nx = c->kind == MQ_KIND_PLANT ? c->ops.plant->nx : 0;
+    for (int i = 0; i < mq_component_channel_count(c); i++) {
+        const char *name = mq_component_channel(c, i)->name;
+        for (int m = 0; mq_metric_name(m); m++)
+            if (strcmp(name, mq_metric_name(m)) == 0)
+                return mq_error_set(err, MQ_ERR_PLUGIN, "%s '%s': %s[%d] ('%s'): expected a "
+                                    "channel name that is no metric's, got the name of the "
+                                    "metric '%s' (channels and metrics share the outputs' "
+                                    "names)", mq_kind_name(c->kind), c->name,
+                                    c->kind == MQ_KIND_CONTROLLER ? "signals"
+                                    : i < nx                      ? "states"
+                                                                  : "inputs",
+                                    (i < nx ? i : i - nx) + 1, name, mq_metric_name(m));
+    }
+    return MQ_OK;
+}
+
 /* A plant's first six states must be r and v, in their roles. */
 static mq_errcode check_layout(const mq_component *c, const mq_channel *states, mq_error *err)
 {
@@ -318,6 +341,10 @@ static const mq_component *add(mq_registry *reg, const mq_component *c, void *ha
             return NULL;
         }
         c = owned;
+    }
+    if (check_metric_names(c, err) != MQ_OK) {
+        mq_thrust_adapter_free(owned);
+        return NULL;
     }
     for (int i = 0; i < reg->count; i++)
         if (reg->entries[i].c->kind == c->kind && strcmp(reg->entries[i].c->name, c->name) == 0) {

@@ -117,6 +117,11 @@ double mq_run_end_time(const mq_run *run)
     return run->t_end;
 }
 
+double mq_run_step(const mq_run *run)
+{
+    return run->dt;
+}
+
 int mq_run_samples(const mq_run *run)
 {
     return run->nsamples;

@@ -15,6 +15,7 @@ struct mq_run {
     mq_run_status status;
     char reason[MQ_ERRMSG_SIZE];
     double t_end;
+    double dt;             /* the integration step */
     int nsamples, cap, nch;
     mq_channel *channels;  /* nch channels, in one block with their names and units */
     double *times;     /* cap output times */

@@ -12,6 +12,7 @@
 
 #include "instance.h"
 #include "mavuq/mission.h"
+#include "message.h"
 #include "run.h"
 
 static const mq_param sim_params[] = {
@@ -268,9 +269,11 @@ static int first_non_finite(int n, const double *x)
 /* Mark the run failed at time t with a reason. */
 static void fail(mq_run *run, double t, const char *what, const char *detail)
 {
+    char at[32];
+    mq_format_time(t, run->dt, at, sizeof at);
     run->status = MQ_RUN_FAILED;
     run->t_end = t;
-    snprintf(run->reason, sizeof run->reason, "%.80s%.400s at t = %g s", what, detail, t);
+    snprintf(run->reason, sizeof run->reason, "%.80s%.400s at t = %.20s s", what, detail, at);
 }
 
 /* Stop run at t as failed by the component `name` of kind `kind`, for the
@@ -344,8 +347,10 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
         if (k == pl->steps)
             return;
         if (interrupt && *interrupt) {
+            char at[32];
+            mq_format_time(t, pl->dt, at, sizeof at);
             run->status = MQ_RUN_INTERRUPTED;
-            snprintf(run->reason, sizeof run->reason, "interrupted at t = %g s", t);
+            snprintf(run->reason, sizeof run->reason, "interrupted at t = %s s", at);
             return;
         }
         mq_rk4_step(loop_deriv, s, t, (double)(k + 1) * pl->dt, nx, x, work);
@@ -362,7 +367,9 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
             return;
         }
         if (x[MQ_X_R + 2] < pl->floor) {
-            snprintf(msg, sizeof msg, "(r_z = %g m < floor = %g m)", x[MQ_X_R + 2], pl->floor);
+            char z[32], floor[32];
+            mq_format_apart(x[MQ_X_R + 2], pl->floor, z, floor, sizeof z);
+            snprintf(msg, sizeof msg, "(r_z = %s m < floor = %s m)", z, floor);
             fail(run, t + pl->dt, "below the floor ", msg);
             return;
         }
@@ -434,6 +441,7 @@ mq_errcode mq_sim_record(const mq_loop *loop, const mq_params *settings,
         destroy_instances(loop, &s);
         return err ? err->code : MQ_ERR_NOMEM;
     }
+    run->dt = pl.dt;
     double *row = buf, *prev = row + nrow, *work = prev + counts[2];
     mq_plant_initial_state(&(mq_instance){ loop->plant, s.plant_self }, row);
     if (s.mission)

@@ -248,6 +248,15 @@ double mq_study_time(const mq_study *s, int k)
     return s->times[k];
 }
 
+void mq_study_format_time(const mq_study *s, double t, char *buf, size_t len)
+{
+    double step = 0;
+    for (int k = 1; k < s->ntimes; k++)
+        if (step == 0 || s->times[k] - s->times[k - 1] < step)
+            step = s->times[k] - s->times[k - 1];
+    mq_format_time(t, step, buf, len);
+}
+
 int mq_study_series(const mq_study *s)
 {
     return s->nseries;
@@ -305,9 +314,14 @@ mq_errcode mq_study_time_index(const mq_study *s, double t, int *k, mq_error *er
     int n = s->ntimes;
     double first = s->times[0], last = s->times[n - 1];
     double period = n > 1 ? (last - first) / (n - 1) : 0;
-    if (!(t >= first - period && t <= last + period))
-        return mq_error_set(err, MQ_ERR_INVALID, "t: expected a time in [%g, %g], got %g", first,
-                            last, t);
+    if (!(t >= first - period && t <= last + period)) {
+        char from[32], to[32], given[32];
+        mq_study_format_time(s, first, from, sizeof from);
+        mq_study_format_time(s, last, to, sizeof to);
+        mq_format_number(t, given, sizeof given);
+        return mq_error_set(err, MQ_ERR_INVALID, "t: expected a time in [%s, %s], got %s", from,
+                            to, given);
+    }
     int lo = 0, hi = n - 1;
     while (hi - lo > 1) {
         int mid = (lo + hi) / 2;
@@ -340,9 +354,12 @@ static int differ_in_shape(const mq_study *a, const mq_study *b, char *why, size
                         "got %d, %d x %d and %d", a->design.d, a->nseries, a->ntimes,
                         a->nscalars, b->design.d, b->nseries, b->ntimes, b->nscalars);
     for (int k = 0; k < a->ntimes; k++)
-        if (a->times[k] != b->times[k])
-            return snprintf(why, len, "time %d: expected %g, got %g", k + 1, a->times[k],
-                            b->times[k]);
+        if (a->times[k] != b->times[k]) {
+            char want[32], got[32]; /* every digit: the two differ */
+            mq_format_number(a->times[k], want, sizeof want);
+            mq_format_number(b->times[k], got, sizeof got);
+            return snprintf(why, len, "time %d: expected %s, got %s", k + 1, want, got);
+        }
     for (int j = 0; j < a->nseries + a->nscalars; j++)
         if (strcmp(a->names[j], b->names[j]) != 0)
             return snprintf(why, len, "output %d: expected '%s', got '%s'", j + 1, a->names[j],

@@ -535,9 +535,12 @@ static void check_outputs(h5c *f, const contents *c)
     }
     free(all);
     for (int k = 0; !f->failed && k < c->nt; k++)
-        if (!isfinite(c->times[k]) || (k > 0 && !(c->times[k] > c->times[k - 1])))
-            h5c_fail(f, "/outputs/times", "expected increasing finite times, got %g at %d",
-                     c->times[k], k + 1);
+        if (!isfinite(c->times[k]) || (k > 0 && !(c->times[k] > c->times[k - 1]))) {
+            char given[32];
+            mq_format_number(c->times[k], given, sizeof given);
+            h5c_fail(f, "/outputs/times", "expected increasing finite times, got %s at %d",
+                     given, k + 1);
+        }
     for (int i = 0; !f->failed && i < c->n; i++) {
         if (c->state[i] < -1 || c->state[i] > 1)
             h5c_fail(f, "/outputs/state", "sample %d: expected -1 (failed), 0 (pending) or 1 "

@@ -236,10 +236,11 @@ void *mq_surrogate_fit_with(const mq_surrogate *s, int like, fit_input *in, mq_f
 static void output_name(const mq_study *study, int o, char *buf, size_t len)
 {
     int T = mq_study_times(study), S = mq_study_series(study);
-    if (o < S * T)
-        snprintf(buf, len, "%s at t = %g", mq_study_series_name(study, o / T),
-                 mq_study_time(study, o % T));
-    else
+    if (o < S * T) {
+        char at[32];
+        mq_study_format_time(study, mq_study_time(study, o % T), at, sizeof at);
+        snprintf(buf, len, "%s at t = %s", mq_study_series_name(study, o / T), at);
+    } else
         snprintf(buf, len, "%s", mq_study_scalar_name(study, o - S * T));
 }
 

@@ -190,6 +190,53 @@ void lbind_copula_add(lua_State *L, int idx, mq_space_builder *b, int given, con
     lua_rawset(L, given); /* pops the copula too */
 }
 
+/* Push the copula of the random input at idx (its base's), or nil. */
+static int push_copula(lua_State *L, int idx)
+{
+    lbind_push_random_base(L, idx);
+    int type = lua_getiuservalue(L, -1, RANDOM_COPULA);
+    lua_remove(L, -2);
+    return type == LUA_TTABLE;
+}
+
+int lbind_copula_size(lua_State *L, int idx)
+{
+    int m = push_copula(L, idx) ? (int)luaL_len(L, -1) : 0;
+    lua_pop(L, 1);
+    return m;
+}
+
+void lbind_push_correlation(lua_State *L, int idx)
+{
+    idx = lua_absindex(L, idx);
+    if (!push_copula(L, idx))
+        return; /* nil */
+    int copula = lua_gettop(L), m = (int)luaL_len(L, copula);
+    lbind_push_random_base(L, idx);
+    int k = position(L, copula, lua_gettop(L)) - 1;
+    lua_pop(L, 1);
+    lua_getfield(L, copula, "R");
+    const double *R = lua_touserdata(L, -1);
+    lua_pop(L, 1); /* the copula keeps R */
+    /* a derived input of negative scale has the base's normal score negated */
+    double sign = lbind_test_random(L, idx)->scale < 0 ? -1 : 1;
+    lua_createtable(L, 0, m - 1);
+    for (int j = 0; j < m; j++) {
+        if (j == k)
+            continue;
+        lua_rawgeti(L, copula, j + 1);
+        const random_input *other = lbind_test_random(L, -1);
+        lua_pop(L, 1);
+        if (other->name[0])
+            lua_pushstring(L, other->name);
+        else
+            lua_pushinteger(L, j + 1);
+        lua_pushnumber(L, sign * R[k * m + j]);
+        lua_rawset(L, -3);
+    }
+    lua_remove(L, copula);
+}
+
 void lbind_copula_functions(lua_State *L)
 {
     lua_pushcfunction(L, correlate);

@@ -69,6 +69,8 @@ static FILE *open_regular(const char *path, const char **kind)
 int lbind_read_csv(lua_State *L, const char *path, const char *fn, const char *field)
 {
     enum { MAX_COLUMNS = 4096, MAX_LINE = 1 << 16 };
+    if (!path[0])
+        return luaL_error(L, "%s: %s: expected a file's path, got an empty string", fn, field);
     const char *kind;
     FILE *f = open_regular(path, &kind);
     if (!f && kind)

@@ -135,7 +135,7 @@ static void read_checkpoint(lua_State *L, int idx, mq_plan *plan, const char *fn
     }
     lua_pop(L, 1);
     if (lua_getfield(L, idx, "checkpoint") != LUA_TNIL)
-        plan->checkpoint = lbind_text(L, -1, fn, "checkpoint"); /* the options table keeps it */
+        plan->checkpoint = lbind_path(L, -1, fn, "checkpoint"); /* the options table keeps it */
     lua_pop(L, 1);
 }
 

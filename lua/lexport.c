@@ -26,7 +26,7 @@ static int result_write_csv(lua_State *L)
 {
     lbind_check_args(L, 1, 3, "write_csv", "(path [, names [, options]])");
     mq_result *r = lbind_check_result(L, 1);
-    const char *path = lbind_text(L, 2, "write_csv", "path");
+    const char *path = lbind_path(L, 2, "write_csv", "path");
     const mq_study *s = mq_result_study(r);
     lua_settop(L, 4);
     unsigned flags = lua_toboolean(L, lbind_options_read(L, 4, &lbind_write_csv_options))
@@ -63,7 +63,7 @@ static int result_write_samples(lua_State *L)
     lbind_check_args(L, 1, 1, "write_samples", "(path)");
     mq_result *r = lbind_check_result(L, 1);
     lbind_need_samples(L, r, "write_samples");
-    const char *path = lbind_text(L, 2, "write_samples", "path");
+    const char *path = lbind_path(L, 2, "write_samples", "path");
     mq_error err;
     if (mq_result_write_samples(r, path, &err) != MQ_OK)
         return luaL_error(L, "write_samples: %s", err.msg);

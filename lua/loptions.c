@@ -46,13 +46,16 @@ static void append_range(char *buf, size_t len, const lbind_option *o)
     if (!(o->min < o->max))
         return;
     int lo = isfinite(o->min), hi = isfinite(o->max);
+    char min[32], max[32]; /* exact: a limit of 2^53 reads 9007199254740992 */
+    mq_format_number(o->min, min, sizeof min);
+    mq_format_number(o->max, max, sizeof max);
     if (lo && hi)
-        append(buf, len, " in %c%.15g, %.15g%c", o->flags & OPT_MIN_OPEN ? '(' : '[', o->min,
-               o->max, o->flags & OPT_MAX_OPEN ? ')' : ']');
+        append(buf, len, " in %c%s, %s%c", o->flags & OPT_MIN_OPEN ? '(' : '[', min, max,
+               o->flags & OPT_MAX_OPEN ? ')' : ']');
     else if (lo)
-        append(buf, len, " %s %.15g", o->flags & OPT_MIN_OPEN ? ">" : ">=", o->min);
+        append(buf, len, " %s %s", o->flags & OPT_MIN_OPEN ? ">" : ">=", min);
     else
-        append(buf, len, " %s %.15g", o->flags & OPT_MAX_OPEN ? "<" : "<=", o->max);
+        append(buf, len, " %s %s", o->flags & OPT_MAX_OPEN ? "<" : "<=", max);
 }
 
 /* What a value of o must be, "an integer in [2, 100000]", "a function or a

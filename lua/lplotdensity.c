@@ -67,6 +67,16 @@ static double time_of(lua_State *L, const figure *f, mq_result *r, const char *n
     return t;
 }
 
+/* " at t = <t> s" for a series into buf, "" for a scalar. */
+static void time_label(mq_result *r, int series, double t, char *buf, size_t len)
+{
+    char time[32];
+    buf[0] = '\0';
+    mq_study_format_time(mq_result_study(r), t, time, sizeof time);
+    if (series)
+        snprintf(buf, len, " at t = %s s", time);
+}
+
 int lbind_plot_histogram(lua_State *L)
 {
     lbind_check_args(L, 0, 1, "uq.plot.histogram", "{ options }");
@@ -116,10 +126,9 @@ int lbind_plot_histogram(lua_State *L)
     for (int b = 0; b < bins; b++)
         fprintf(csv, "%.17g,%.17g\n", lo + (b + 0.5) * w, count[b] / (n * w));
     FILE *gp = lbind_gnuplot_start(L, &f, csv);
-    char text[256], sym[128], at[64] = "";
+    char text[256], sym[128], at[64];
     lbind_plot_label(sym, sizeof sym, r, name, 0);
-    if (series)
-        snprintf(at, sizeof at, " at t = %g s", t);
+    time_label(r, series, t, at, sizeof at);
     if (mq_result_surrogate(r))
         snprintf(text, sizeof text, "%s%s: %s, %d surrogate draws", sym, at, lbind_plot_kind(r),
                  n);
@@ -200,10 +209,9 @@ int lbind_plot_pdf(lua_State *L)
         fputc('\n', csv);
     }
     FILE *gp = lbind_gnuplot_start(L, &f, csv);
-    char text[256], sym[128], at[64] = "";
+    char text[256], sym[128], at[64];
     lbind_plot_label(sym, sizeof sym, r, name, 0);
-    if (series)
-        snprintf(at, sizeof at, " at t = %g s", t);
+    time_label(r, series, t, at, sizeof at);
     lua_getfield(L, pidx, "bandwidth");
     snprintf(text, sizeof text, "%s%s: %s, kernel density (h = %.3g)", sym, at, lbind_plot_kind(r),
              lua_tonumber(L, -1));

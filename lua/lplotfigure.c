@@ -33,6 +33,8 @@ void lbind_plot_begin(lua_State *L, figure *f, const lbind_options *s)
                        f->file);
         f->png = strcasecmp(ext, ".png") == 0;
     }
+    if (!lua_isnil(L, files + 1))
+        lbind_path(L, files + 1, f->fn, "csv");
     if (!(f->csv = lua_tostring(L, files + 1)) && f->file) {
         lua_pushlstring(L, f->file, (size_t)(strrchr(f->file, '.') - f->file));
         lua_pushliteral(L, ".plot.csv"); /* not the name of a CSV the user writes */

@@ -60,8 +60,11 @@ static void find_plugin(lua_State *L, const char *name)
         }
         d += len + (d[len] == ':');
     }
+    size_t len = strlen(name);
+    int suffixed = len > 3 && strcmp(name + len - 3, ".so") == 0;
     luaL_error(L, "uq.load_plugin: no plugin '%s.so' in the plugin directories (%s); give a "
-                  "path or set MAVUQ_PLUGIN_PATH", name, dirs);
+                  "path or set MAVUQ_PLUGIN_PATH%s", name, dirs,
+               suffixed ? " (a name comes without .so: give a file by its path, ./name.so)" : "");
 }
 
 /* uq.load_plugin(path or name) -> { kind, name, version, doc, origin } */
@@ -69,7 +72,11 @@ int lbind_load_plugin(lua_State *L)
 {
     lbind_check_args(L, 0, 1, "uq.load_plugin", "(path or name)");
     registry_box *rb = lua_touserdata(L, lua_upvalueindex(1));
-    const char *what = lbind_text(L, 1, "uq.load_plugin", "path");
+    const char *what = lbind_text(L, 1, "uq.load_plugin", "path_or_name");
+    if (!what[0])
+        return luaL_error(L, "uq.load_plugin: path_or_name: expected the path of a shared object "
+                             "(with a '/') or a plugin's name (looked for as <name>.so in the "
+                             "plugin directories), got an empty string");
     if (strchr(what, '/'))
         lua_pushvalue(L, 1);
     else

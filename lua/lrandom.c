@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "lcopula.h"
 #include "lcsv.h"
 #include "lrandom.h"
 #include "lutil.h"
@@ -378,14 +379,20 @@ static int random_unm(lua_State *L)
     return 1;
 }
 
+/* Its distribution and name, and the copula it is in. */
 static int random_tostring(lua_State *L)
 {
     lbind_push_random_string(L, lbind_check_self(L, 1, RANDOM_T, "random input"));
+    int m = lbind_copula_size(L, 1);
+    if (m > 0) {
+        lua_pushfstring(L, " (in a Gaussian copula of %d inputs: .correlation)", m);
+        lua_concat(L, 2);
+    }
     return 1;
 }
 
 /* r.kind, r.name, r.germ, the parameters by name, r.mean, r.var, r.scale,
- * r.offset. */
+ * r.offset, r.correlation (nil outside a copula). */
 static int random_index(lua_State *L)
 {
     random_input *r = lbind_check_self(L, 1, RANDOM_T, "random input");
@@ -412,6 +419,8 @@ static int random_index(lua_State *L)
         lua_pushnumber(L, r->offset + r->scale * mean);
     else if (strcmp(key, "var") == 0)
         lua_pushnumber(L, r->scale * r->scale * var);
+    else if (strcmp(key, "correlation") == 0)
+        lbind_push_correlation(L, 1);
     else {
         luaL_Buffer b;
         luaL_buffinit(L, &b);
@@ -421,7 +430,7 @@ static int random_index(lua_State *L)
         }
         luaL_pushresult(&b);
         return luaL_error(L, "%s: no field '%s' (fields: kind, name, germ, %smean, var, scale, "
-                             "offset)", kinds[kind].name, key, lua_tostring(L, -1));
+                             "offset, correlation)", kinds[kind].name, key, lua_tostring(L, -1));
     }
     return 1;
 }
@@ -430,8 +439,9 @@ static int random_index(lua_State *L)
 static int random_complete(lua_State *L)
 {
     random_input *r = lbind_check_self(L, 1, RANDOM_T, "random input");
-    const char *fields[12] = { "kind", "name", "germ", "mean", "var", "scale", "offset" };
-    int n = 7;
+    const char *fields[13] = { "kind", "name", "germ", "mean", "var", "scale", "offset",
+                               "correlation" };
+    int n = 8;
     for (int i = 0; i < kinds[r->dist.kind].nparams; i++)
         fields[n++] = kinds[r->dist.kind].params[i];
     fields[n] = NULL;

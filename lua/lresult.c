@@ -180,29 +180,45 @@ static int most_terms(mq_result *r)
 static const double ROUNDING = 1e-12;
 
 /* Add to b one line on the fit of the outputs of name (first .. first +
- * count - 1; a series of count times, or a scalar). */
+ * count - 1; a series of count times, or a scalar): what the method says
+ * of it (modes, terms, degree, its own validation error, as r:loo gives
+ * it: "error", whatever way the method makes it); none when it says
+ * nothing. */
 static void add_fit_line(luaL_Buffer *b, mq_result *r, const char *name, int first, int count,
                          int series)
 {
     mq_fit_summary f;
     mq_result_summary(r, first, count, &f);
+    if (f.modes == 0 && f.terms_max < 0 && isnan(f.validation))
+        return;
     char line[256];
     int at = snprintf(line, sizeof line, "\n  %s:", name);
-    if (f.modes > 0)
-        at += snprintf(line + at, sizeof line - (size_t)at, " %d modes,", f.modes);
-    if (f.terms_max >= 0 && f.terms_min < f.terms_max)
-        at += snprintf(line + at, sizeof line - (size_t)at, " %d..%d terms, degree %d",
-                       f.terms_min, f.terms_max, f.degree);
-    else if (f.terms_max >= 0)
-        at += snprintf(line + at, sizeof line - (size_t)at, " %d term%s, degree %d",
-                       f.terms_max, f.terms_max == 1 ? "" : "s", f.degree);
-    if (!isnan(f.validation) && f.validation > 0 && f.validation < ROUNDING)
-        snprintf(line + at, sizeof line - (size_t)at, ", LOO < %g", ROUNDING);
-    else if (!isnan(f.validation) && series)
-        snprintf(line + at, sizeof line - (size_t)at, ", LOO <= %.3g (t = %g)", f.validation,
-                 mq_study_time(mq_result_study(r), f.worst - first));
-    else if (!isnan(f.validation))
-        snprintf(line + at, sizeof line - (size_t)at, ", LOO %.3g", f.validation);
+    const char *sep = " ";
+    if (f.modes > 0) {
+        at += snprintf(line + at, sizeof line - (size_t)at, " %d modes", f.modes);
+        sep = ", ";
+    }
+    if (f.terms_max >= 0) {
+        if (f.terms_min < f.terms_max)
+            at += snprintf(line + at, sizeof line - (size_t)at, "%s%d..%d terms", sep,
+                           f.terms_min, f.terms_max);
+        else
+            at += snprintf(line + at, sizeof line - (size_t)at, "%s%d term%s", sep, f.terms_max,
+                           f.terms_max == 1 ? "" : "s");
+        at += snprintf(line + at, sizeof line - (size_t)at, ", degree %d", f.degree);
+        sep = ", ";
+    }
+    if (!isnan(f.validation) && f.validation > 0 && f.validation < ROUNDING) {
+        snprintf(line + at, sizeof line - (size_t)at, "%serror < %g", sep, ROUNDING);
+    } else if (!isnan(f.validation) && series) {
+        const mq_study *s = mq_result_study(r);
+        char time[32];
+        mq_study_format_time(s, mq_study_time(s, f.worst - first), time, sizeof time);
+        snprintf(line + at, sizeof line - (size_t)at, "%serror <= %.3g (t = %s)", sep,
+                 f.validation, time);
+    } else if (!isnan(f.validation)) {
+        snprintf(line + at, sizeof line - (size_t)at, "%serror %.3g", sep, f.validation);
+    }
     luaL_addstring(b, line);
 }
 
@@ -331,7 +347,7 @@ void lbind_result_metatable(lua_State *L)
     };
     luaL_newmetatable(L, RESULT_T);
     luaL_setfuncs(L, meta, 0);
-    luaL_newlib(L, methods);
+    lbind_push_methods(L, RESULT_T, methods);
     lua_pushcclosure(L, result_index, 1);
     lua_setfield(L, -2, "__index");
     lbind_read_only(L, "result", "r:refit{...} and r:enrich{...} make new ones");

@@ -44,10 +44,11 @@ static int run_tostring(lua_State *L)
     }
     mq_run *r = rb->run;
     int n = mq_run_samples(r);
-    lua_pushfstring(L, "run %s: %d samples of %d channels, t = 0 .. %f s%s%s",
-                    status_names[mq_run_get_status(r)], n, mq_run_channels(r),
-                    n ? mq_run_time(r, n - 1) : 0.0, mq_run_reason(r)[0] ? "; " : "",
-                    mq_run_reason(r));
+    char last[32]; /* in the digits of the reason's time */
+    mq_format_time(n ? mq_run_time(r, n - 1) : 0, mq_run_step(r), last, sizeof last);
+    lua_pushfstring(L, "run %s: %d samples of %d channels, t = 0 .. %s s%s%s",
+                    status_names[mq_run_get_status(r)], n, mq_run_channels(r), last,
+                    mq_run_reason(r)[0] ? "; " : "", mq_run_reason(r));
     return 1;
 }
 
@@ -163,7 +164,7 @@ static int run_write_csv(lua_State *L)
 {
     lbind_check_args(L, 1, 3, "run:write_csv", "(path [, columns [, options]])");
     mq_run *r = check_run(L, 1);
-    const char *path = lbind_text(L, 2, "run:write_csv", "path");
+    const char *path = lbind_path(L, 2, "run:write_csv", "path");
     lua_settop(L, 4);
     unsigned flags = lua_toboolean(L, lbind_options_read(L, 4, &lbind_run_csv_options))
                          ? MQ_CSV_UNITS : 0;
@@ -241,7 +242,7 @@ void lbind_run_metatable(lua_State *L)
     };
     luaL_newmetatable(L, RUN_T);
     luaL_setfuncs(L, meta, 0);
-    luaL_newlib(L, run_methods);
+    lbind_push_methods(L, RUN_T, run_methods);
     lua_pushcclosure(L, run_index, 1);
     lua_setfield(L, -2, "__index");
     lbind_read_only(L, "run", "it records what was flown");

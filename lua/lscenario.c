@@ -351,7 +351,7 @@ const mq_params *lbind_scenario_mission(lua_State *L, int sidx)
 /* s.plant, s.controller, s.disturbance, s.waypoints and s.speed (as given:
  * random inputs as themselves), a setting
  * (s.duration, s.dt, ...), or a method (upvalue 1): s:run and the
- * ensembles luq.c adds. */
+ * ensembles lensemble.c and lsobol.c add. */
 static int scenario_index(lua_State *L)
 {
     scenario *s = check_scenario(L, 1);
@@ -448,9 +448,8 @@ void lbind_scenario_metatable(lua_State *L)
     };
     luaL_newmetatable(L, SCENARIO_T);
     luaL_setfuncs(L, meta, 0);
-    lua_newtable(L); /* the methods; luq.c adds the ensembles' */
-    lua_pushcfunction(L, scenario_run);
-    lua_setfield(L, -2, "run");
+    static const luaL_Reg methods[] = { { "run", scenario_run }, { NULL, NULL } };
+    lbind_push_methods(L, SCENARIO_T, methods); /* the ensembles' are added to them */
     lua_pushcclosure(L, scenario_index, 1);
     lua_setfield(L, -2, "__index");
     lbind_read_only(L, "scenario", "set its models' parameters, or make another scenario");

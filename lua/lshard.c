@@ -143,7 +143,7 @@ static void merge_files(lua_State *L, int files, int n, const char *fn)
         char what[32];
         snprintf(what, sizeof what, "files[%d]", k);
         lua_rawgeti(L, files, k);
-        lbind_text(L, -1, fn, what);
+        lbind_path(L, -1, fn, what);
         lua_pop(L, 1);
     }
     result_box *b = lbind_push_result(L);

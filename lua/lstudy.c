@@ -61,7 +61,7 @@ static int result_save(lua_State *L)
 {
     lbind_check_args(L, 1, 2, "save", "(path [, options])");
     mq_result *r = lbind_check_result(L, 1);
-    const char *path = lbind_text(L, 2, "save", "path");
+    const char *path = lbind_path(L, 2, "save", "path");
     int o = lbind_options_read(L, 3, &lbind_save_options);
     if (lua_isnil(L, o))
         lbind_push_description(L, 1);
@@ -77,7 +77,7 @@ static int result_save(lua_State *L)
 static int study_load(lua_State *L)
 {
     lbind_check_args(L, 0, 1, "uq.load", "(path)");
-    const char *path = lbind_text(L, 1, "uq.load", "path");
+    const char *path = lbind_path(L, 1, "uq.load", "path");
     result_box *b = lbind_push_result(L);
     mq_study_info info;
     mq_error err;

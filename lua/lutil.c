@@ -23,6 +23,14 @@ const char *lbind_text(lua_State *L, int idx, const char *fn, const char *what)
     return s;
 }
 
+const char *lbind_path(lua_State *L, int idx, const char *fn, const char *what)
+{
+    const char *s = lbind_text(L, idx, fn, what);
+    if (!s[0])
+        luaL_error(L, "%s: %s: expected a file's path, got an empty string", fn, what);
+    return s;
+}
+
 const char *lbind_name(lua_State *L, int idx, const char *fn, const char *what, size_t max)
 {
     const char *s = lbind_text(L, idx, fn, what);
@@ -146,16 +154,62 @@ static void push_method_name(lua_State *L, const char *type)
     lua_pushliteral(L, "?");
 }
 
+/* The type of the value at idx as messages give it ("no value" when none). */
+static const char *given_type(lua_State *L, int idx)
+{
+    return lua_isnone(L, idx) ? "no value" : luaL_typename(L, idx);
+}
+
+/* Raise "what:name: expected a <what> as argument idx (call its methods
+ * with a colon, x:name(...)), got <given>". */
+static int refuse_self(lua_State *L, int idx, const char *what, const char *name,
+                       const char *given)
+{
+    return luaL_error(L, "%s:%s: expected a %s as argument %d (call its methods with a colon, "
+                      "x:%s(...)), got %s", what, name, what, idx, name, given);
+}
+
 void *lbind_check_self(lua_State *L, int idx, const char *type, const char *what)
 {
     void *p = luaL_testudata(L, idx, type);
     if (!p) {
+        const char *given = given_type(L, idx); /* before a name goes on the stack */
         push_method_name(L, type);
-        const char *name = lua_tostring(L, -1);
-        luaL_error(L, "%s:%s: expected a %s as argument %d (call its methods with a colon, "
-                   "x:%s(...)), got %s", what, name, what, idx, name, luaL_typename(L, idx));
+        refuse_self(L, idx, what, lua_tostring(L, -1), given);
     }
     return p;
+}
+
+/* A method of a userdata type: it refuses anything but an object of the
+ * type as its first argument, then runs the C function (upvalues: the
+ * metatable's name, the type's name in messages, the method's name and
+ * the function, which reads no upvalue of its own). */
+static int checked_method(lua_State *L)
+{
+    if (!luaL_testudata(L, 1, lua_tostring(L, lua_upvalueindex(1))))
+        refuse_self(L, 1, lua_tostring(L, lua_upvalueindex(2)),
+                    lua_tostring(L, lua_upvalueindex(3)), given_type(L, 1));
+    return lua_tocfunction(L, lua_upvalueindex(4))(L);
+}
+
+/* Push method `name` of metatable type as a checked_method of fn. */
+static void push_method(lua_State *L, const char *type, const char *name, lua_CFunction fn)
+{
+    const char *dot = strrchr(type, '.');
+    lua_pushstring(L, type);
+    lua_pushstring(L, dot ? dot + 1 : type);
+    lua_pushstring(L, name);
+    lua_pushcfunction(L, fn);
+    lua_pushcclosure(L, checked_method, 4);
+}
+
+void lbind_push_methods(lua_State *L, const char *type, const luaL_Reg *list)
+{
+    lua_newtable(L);
+    for (; list && list->name; list++) {
+        push_method(L, type, list->name, list->func);
+        lua_setfield(L, -2, list->name);
+    }
 }
 
 int lbind_closed(lua_State *L, const char *type, const char *what)
@@ -243,7 +297,7 @@ void lbind_add_method(lua_State *L, const char *type, const char *name, lua_CFun
     luaL_getmetatable(L, type);
     lua_getfield(L, -1, "__index");
     lua_getupvalue(L, -1, 1);
-    lua_pushcfunction(L, fn);
+    push_method(L, type, name, fn);
     lua_setfield(L, -2, name);
     lua_pop(L, 3);
 }

@@ -19,6 +19,10 @@ void lbind_push_names(lua_State *L, const char *const *list, const char *const *
  * raised error "fn: what: expected ..., got ...". */
 const char *lbind_text(lua_State *L, int idx, const char *fn, const char *what);
 
+/* The path of a file at idx: lbind_text's string, refusing an empty one
+ * ("fn: what: expected a file's path, got an empty string"). */
+const char *lbind_path(lua_State *L, int idx, const char *fn, const char *what);
+
 /* The name at idx (a string, or a number as its text) that becomes an
  * input, output, parameter or series name: mq_name_check's rule of 1 to
  * max bytes of UTF-8 without control characters, else a raised error
@@ -63,8 +67,16 @@ int lbind_opt_table(lua_State *L, int idx, const char *fn, const char *what);
 double lbind_check_number(lua_State *L, int idx, const char *fn, const char *what);
 lua_Integer lbind_check_integer(lua_State *L, int idx, const char *fn, const char *what);
 
+/* Push a new methods table of the metatable `type` (a type's __index
+ * holds it as upvalue 1) with the functions of list (may be NULL). Every
+ * method refuses anything but an object of the type as argument 1, with
+ * the same words for every method of every type: "result:mean: expected a
+ * result as argument 1 (call its methods with a colon, x:mean(...)), got
+ * table" ("got no value" for a call without arguments); the functions
+ * read no upvalues. */
+void lbind_push_methods(lua_State *L, const char *type, const luaL_Reg *list);
 /* Add function fn as method `name` of the methods table of the metatable
- * `type` (its __index holds the table as upvalue 1). */
+ * `type`, checked as lbind_push_methods's are. */
 void lbind_add_method(lua_State *L, const char *type, const char *name, lua_CFunction fn);
 
 /* Push what __complete returns for an object of the metatable `type`: the

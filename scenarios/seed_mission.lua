@@ -28,7 +28,7 @@ local rows = {
   { "rmse_x", "m", "RMSE(r_x)" }, { "rmse_y", "m", "RMSE(r_y)" }, { "rmse_z", "m", "RMSE(r_z)" },
   { "iadu_phi", "deg", "IADU(phi_cmd)" }, { "iadu_thrust", "N", "IADU(F_cmd)" },
   { "max_tilt", "deg", "largest tilt" }, { "max_thrust", "N", "largest thrust command" },
-  { "limited_updates", "", "MPC updates with a constraint active" },
+  { "limited_count", "", "MPC updates with a constraint active" },
 }
 for _, r in ipairs(rows) do
   print(string.format("  %-38s %10.4f %s", r[3], m[r[1]], r[2]))

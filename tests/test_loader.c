@@ -7,7 +7,8 @@
  * name too; an ops table shorter than the host's loads and gets the
  * defaults of the ops it lacks. A negative minor version, and a descriptor
  * with any pointer the registry follows missing (in its parameters or
- * presets), are refused naming the component and the field.
+ * presets), are refused naming the component and the field. A channel
+ * named as a metric is refused naming the channel and the metric.
  */
 #include <math.h>
 
@@ -325,6 +326,51 @@ static void test_descriptor_pointers(void)
     }
 }
 
+/* A plant input and a controller signal named as metrics: each refused,
+ * naming the component, the channel and the metric; the same descriptors
+ * with other names register. */
+static void test_metric_names(mq_registry *reg)
+{
+    mq_error err;
+    const mq_component *quad = mq_registry_find(reg, MQ_KIND_PLANT, "quadrotor", &err);
+    const mq_component *mpc = mq_registry_find(reg, MQ_KIND_CONTROLLER, "mpc", &err);
+    CHECK(quad && mpc, "the built-ins: %s", err.msg);
+    if (!quad || !mpc)
+        return;
+    const mq_plant_ops *qo = quad->ops.plant;
+    const mq_controller_ops *co = mpc->ops.controller;
+    CHECK(qo->nu >= 2 && co->nsignals >= 3, "the built-ins' channels");
+    /* static: the registry keeps pointers to what it registers */
+    static mq_channel inputs[16], signals[16];
+    static mq_plant_ops po;
+    static mq_controller_ops cops;
+    static mq_component plant, ctrl;
+    memcpy(inputs, qo->inputs, sizeof *inputs * (size_t)qo->nu);
+    memcpy(signals, co->signals, sizeof *signals * (size_t)co->nsignals);
+    inputs[1].name = "rmse_z";
+    signals[2].name = "max_thrust";
+    po = *qo;
+    cops = *co;
+    po.inputs = inputs;
+    cops.signals = signals;
+    plant = *quad;
+    ctrl = *mpc;
+    plant.name = "named_plant";
+    plant.ops.plant = &po;
+    ctrl.name = "named_controller";
+    ctrl.ops.controller = &cops;
+    CHECK(mq_registry_add(reg, &plant, "test", &err) == MQ_ERR_PLUGIN, "a plant input rmse_z");
+    CHECK_CONTAINS(err.msg, "plant 'named_plant': inputs[2] ('rmse_z')");
+    CHECK_CONTAINS(err.msg, "the metric 'rmse_z'");
+    CHECK(mq_registry_add(reg, &ctrl, "test", &err) == MQ_ERR_PLUGIN, "a signal max_thrust");
+    CHECK_CONTAINS(err.msg, "controller 'named_controller': signals[3] ('max_thrust')");
+    CHECK_CONTAINS(err.msg, "the metric 'max_thrust'");
+    inputs[1].name = "rotor_cmd2";
+    signals[2].name = "thrust_peak";
+    CHECK(mq_registry_add(reg, &plant, "test", &err) == MQ_OK, "%s", err.msg);
+    CHECK(mq_registry_add(reg, &ctrl, "test", &err) == MQ_OK, "%s", err.msg);
+}
+
 int main(void)
 {
     mq_registry *reg = mq_registry_new(NULL);
@@ -338,6 +384,7 @@ int main(void)
     test_lower_minor(reg);
     test_program_check(reg);
     test_descriptor_pointers();
+    test_metric_names(reg);
     mq_registry_free(reg);
     return check_report("test_loader");
 }

@@ -105,8 +105,8 @@ local loo, err = p:loo("rmse_x"), validation_error(p, closed, "rmse_x")
 assert(loo > 1e-8, "closed loop: the error should be far above rounding, got " .. loo)
 assert(math.abs(loo / err - 1) <= 0.3, string.format("closed loop: corrected LOO %.4g against "
                                                      .. "the validation error %.4g", loo, err))
-assert(tostring(p):find("rx: %d+ modes, %d+ terms, degree %d, LOO <= "), tostring(p))
-assert(tostring(p):find("rmse_x: %d+ terms, degree %d, LOO "), tostring(p))
+assert(tostring(p):find("rx: %d+ modes, %d+ terms, degree %d, error <= "), tostring(p))
+assert(tostring(p):find("rmse_x: %d+ terms, degree %d, error "), tostring(p))
 
 -- compression is exact: every mode kept and one degree, least squares on
 -- the modes equals least squares time by time, and the dense regression

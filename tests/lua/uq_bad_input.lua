@@ -187,7 +187,7 @@ assert(byname.done == 4, "rows by place and by name are read")
 -- error is undefined, NaN as the warning says, even for an output that does not vary
 local one = uq.fit { inputs = { u }, x = { { 0.3 } }, y = { 2 }, order = 0 }
 assert(one:loo("y") ~= one:loo("y"), "the LOO of one sample: got " .. tostring(one:loo("y")))
-assert(not tostring(one):find("LOO", 1, true), "a summary shows an undefined LOO: " .. tostring(one))
+assert(not tostring(one):find("error", 1, true), "a summary shows an undefined error: " .. tostring(one))
 
 -- an array is a sequence 1..n: a hole or another key is refused, naming it
 refused({ "uq.empirical: values:", "got key [5] after a hole at [3]" }, uq.empirical,

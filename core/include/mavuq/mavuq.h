@@ -58,6 +58,12 @@ MQ_API mq_errcode mq_error_set(mq_error *err, mq_errcode code, const char *fmt, 
 /* x as an error message gives a value: in as few digits as tell it apart
  * (100000001 is not 1e+08, the limit it exceeds), NaN as "nan". */
 MQ_API void mq_format_number(double x, char *buf, size_t len);
+/* A time t (s) on a grid of step `resolution` (an integration step, the
+ * spacing of output times) as messages give it: in the fewest significant
+ * digits that stay within resolution / 2 of t, so that two times of the
+ * grid never print alike (0.001 and 0.002, 1234.567 and 1234.568; 0.3 for
+ * 3 * 0.1), and as mq_format_number does without a resolution (<= 0). */
+MQ_API void mq_format_time(double t, double resolution, char *buf, size_t len);
 /* MQ_OK when name is a name a user may give (an input, an output, a
  * parameter): 1 to max bytes of valid UTF-8 without control characters;
  * else err, naming what, says which rule it breaks (without echoing it). */
@@ -272,6 +278,9 @@ MQ_API mq_run_status mq_run_get_status(const mq_run *run);
 /* Why a run did not complete ("" when it did), and the time it stopped. */
 MQ_API const char *mq_run_reason(const mq_run *run);
 MQ_API double mq_run_end_time(const mq_run *run);
+/* The integration step the run was flown with (s): the resolution its
+ * times print at (mq_format_time). */
+MQ_API double mq_run_step(const mq_run *run);
 /* Recorded samples (output times) and channels. */
 MQ_API int mq_run_samples(const mq_run *run);
 MQ_API int mq_run_channels(const mq_run *run);
@@ -284,13 +293,18 @@ MQ_API int mq_run_channel_index(const mq_run *run, const char *name, mq_error *e
 MQ_API double mq_run_time(const mq_run *run, int k);
 MQ_API double mq_run_value(const mq_run *run, int k, int c);
 /* Metrics of the run (rmse_x, rmse_y, rmse_z, iadu_phi, iadu_thrust,
- * max_tilt, max_thrust, limited_updates, each when the run has channels of
+ * max_tilt, max_thrust, limited_count, each when the run has channels of
  * the roles it needs; see core/metrics.c): count, name, unit and value of
  * the i-th. */
 MQ_API int mq_run_metric_count(const mq_run *run);
 MQ_API const char *mq_run_metric_name(const mq_run *run, int i);
 MQ_API const char *mq_run_metric_unit(const mq_run *run, int i);
 MQ_API double mq_run_metric_value(const mq_run *run, int i);
+/* The name of the i-th metric a run may have (from 0, in the order above;
+ * NULL past the last). Metrics and channels share one namespace: no
+ * channel may take one of these names (the registry refuses a component
+ * whose channel does). */
+MQ_API const char *mq_metric_name(int i);
 /* Flags of the CSV writers. */
 /* ---- files written whole or not at all ---------------------------------- */
 

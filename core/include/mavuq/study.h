@@ -88,6 +88,10 @@ MQ_API const mq_space *mq_study_space(const mq_study *s);
 MQ_API const double *mq_study_point(const mq_study *s, int i);
 MQ_API int mq_study_times(const mq_study *s);
 MQ_API double mq_study_time(const mq_study *s, int k);
+/* Output time t as messages give it, into buf: mq_format_time at the
+ * smallest spacing of the output times, so that two of them never print
+ * alike. */
+MQ_API void mq_study_format_time(const mq_study *s, double t, char *buf, size_t len);
 MQ_API int mq_study_series(const mq_study *s);
 MQ_API const char *mq_study_series_name(const mq_study *s, int j);
 MQ_API int mq_study_scalars(const mq_study *s);
