@@ -47,6 +47,11 @@ for _, c in ipairs(checks) do
 end
 local so = r:sobol("rx", t)
 assert(math.abs(so.first.Fx - 1) < 1e-9 and math.abs(so.total.Fz) < 1e-9, "Sobol indices of rx")
+-- it gives no expansion and no error of its own: printed, the result has
+-- no line for the outputs it tells nothing of
+local text = tostring(r)
+assert(text:find("response surface (quadratic), 30 samples", 1, true) and not text:find("\n"),
+       "printed: " .. text)
 -- it has no validation op: the host's 10-fold cross-validation, about 0 on an exact fit
 local cv = r:loo("rx", t)
 assert(cv >= 0 and cv < 1e-12, "cross-validation error " .. cv)
