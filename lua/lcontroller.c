@@ -4,16 +4,24 @@
  *   uq.controller.define { name = "pd", doc = "...", period = 0.01,
  *     commands = "thrust" (default) or "rotors",
  *     params = { { name = "kp", default = { 2, 2, 3 }, unit = "1/s^2" }, ... },
- *     update = function(t, state, reference, p, vehicle) return fx, fy, fz end }
+ *     init = function(p, vehicle) return { integral = { 0, 0, 0 } } end,  -- optional
+ *     update = function(t, state, reference, p, vehicle, data) return fx, fy, fz end }
  *
  * makes a component at run time, as uq.disturbance.define does (schema,
  * help, random inputs bound to its parameters, the registry's checks).
  * Every `period` the core calls update with the time, the state ({ t, r,
  * v, x }: position and velocity in the ground frame, and every state of
  * the plant in its order), the mission's reference at t ({ r, v }; nil
- * without a mission), the parameter values by name and the vehicle the
+ * without a mission), the parameter values by name (with the update
+ * period, also for a thrust-vector controller whose shared parameters the
+ * host reads itself) and the vehicle the
  * controller is designed for ({ mass, g, arm, J, k_f, k_tau, tau, k_w,
- * w_max }, the nominal one in an ensemble; nil for a plant without one).
+ * w_max }, the nominal one in an ensemble; nil for a plant without one),
+ * and the run's own data: what init(p, vehicle) returned when the run made
+ * its instance (each run, each sample of an ensemble, has its own, so that
+ * an integrator starts at zero in every run). Instances are made per run,
+ * and an ensemble with a model written in Lua runs on one thread, so no
+ * two runs share the data.
  *
  * commands = "thrust": a thrust-vector controller. update returns the
  * thrust vector f (N, ground frame); the host clips it to the shared
@@ -48,14 +56,15 @@ typedef struct {
     mq_thrust_ops thrust_ops;
     mq_controller_ops rotor_ops;
     int thrust;            /* 1: a thrust vector, 0: the plant's commands */
-    int update_ref;
+    int update_ref, init_ref; /* init_ref LUA_NOREF without init */
     double period;         /* the default period, s */
     char name[LBIND_NAME_SIZE], doc[LBIND_DOC_SIZE];
 } lua_controller;
 
 /* An instance: its tables in the Lua registry (parameters, state,
- * reference, vehicle), on the run's own Lua thread L; for a controller of
- * commands, its schedule and the commands it holds. */
+ * reference, vehicle) and the run's own data (init's), on the run's own
+ * Lua thread L; for a controller of commands, its schedule and the
+ * commands it holds. */
 typedef struct {
     const lua_controller *model;
     lua_State *L;
@@ -63,7 +72,7 @@ typedef struct {
     const mq_mission *mission;
     mq_thrust_limits limits;
     int nx, nu;
-    int params_ref, state_ref, reference_ref, vehicle_ref;
+    int params_ref, state_ref, reference_ref, vehicle_ref, data_ref;
     long long every, step;  /* commands: an update every `every` steps; steps so far */
     double held[16];        /* commands: what the last update gave */
 } lua_instance;
@@ -71,8 +80,9 @@ typedef struct {
 static void destroy(void *self)
 {
     lua_instance *in = self;
-    int refs[4] = { in->params_ref, in->state_ref, in->reference_ref, in->vehicle_ref };
-    for (int i = 0; i < 4; i++)
+    int refs[5] = { in->params_ref, in->state_ref, in->reference_ref, in->vehicle_ref,
+                    in->data_ref };
+    for (int i = 0; i < 5; i++)
         luaL_unref(in->L, LUA_REGISTRYINDEX, refs[i]);
     free(in);
 }
@@ -92,6 +102,7 @@ typedef struct {
     lua_instance *in;
     const mq_value *p;
     int np;
+    double period;
     const mq_vehicle *vehicle;
 } table_source;
 
@@ -103,6 +114,8 @@ static int make_tables(lua_State *L)
     lua_instance *in = src->in;
     lbind_push_values(L, in->model->schema.params + (in->model->thrust ? 0 : 1), src->np,
                       src->p);
+    lua_pushnumber(L, src->period); /* the first parameter of both kinds, kept apart */
+    lua_setfield(L, -2, "period");
     in->params_ref = luaL_ref(L, LUA_REGISTRYINDEX);
     lua_createtable(L, 0, 4);
     in->state_ref = luaL_ref(L, LUA_REGISTRYINDEX);
@@ -127,8 +140,8 @@ static int make_tables(lua_State *L)
 
 /* A new instance on the run's Lua thread, its tables made; NULL with err. */
 static lua_instance *make_instance(const lua_controller *m, const mq_env *env,
-                                   const mq_value *p, int np, const mq_vehicle *vehicle,
-                                   char *err, size_t errlen)
+                                   const mq_value *p, int np, double period,
+                                   const mq_vehicle *vehicle, char *err, size_t errlen)
 {
     lua_State *L = lbind_model_thread(env, err, errlen);
     if (!L)
@@ -146,9 +159,11 @@ static lua_instance *make_instance(const lua_controller *m, const mq_env *env,
     *in = (lua_instance){ .model = m, .L = L, .host = env->host, .mission = env->mission,
                           .nx = env->nx, .nu = env->nu, .params_ref = LUA_NOREF,
                           .state_ref = LUA_NOREF, .reference_ref = LUA_NOREF,
-                          .vehicle_ref = LUA_NOREF };
-    table_source src = { in, p, np, vehicle };
-    if (lbind_call_model(L, make_tables, &src, m->name, "create", err, errlen) != 0) {
+                          .vehicle_ref = LUA_NOREF, .data_ref = LUA_NOREF };
+    table_source src = { in, p, np, period, vehicle };
+    if (lbind_call_model(L, make_tables, &src, m->name, "create", err, errlen) != 0 ||
+        lbind_call_init(L, m->init_ref, in->params_ref, in->vehicle_ref, m->name, &in->data_ref,
+                        err, errlen) != 0) {
         destroy(in);
         return NULL;
     }
@@ -159,8 +174,8 @@ static void *create_thrust(const mq_component *component, const mq_value *p,
                            const mq_thrust_env *env, char *err, size_t errlen)
 {
     const lua_controller *m = component->data;
-    lua_instance *in = make_instance(m, env->env, p, component->schema.nparams, env->vehicle,
-                                     err, errlen);
+    lua_instance *in = make_instance(m, env->env, p, component->schema.nparams, env->period,
+                                     env->vehicle, err, errlen);
     if (in)
         in->limits = env->limits;
     return in;
@@ -178,8 +193,8 @@ static void *create_rotors(const mq_component *component, const mq_value *p, con
         return NULL;
     }
     const mq_vehicle *v = env->nominal ? env->nominal : env->vehicle;
-    lua_instance *in = make_instance(m, env, p + 1, component->schema.nparams - 1, v, err,
-                                     errlen);
+    lua_instance *in = make_instance(m, env, p + 1, component->schema.nparams - 1, period, v,
+                                     err, errlen);
     if (in)
         in->every = every;
     return in;
@@ -194,8 +209,8 @@ typedef struct {
     double v[16];
 } update_call;
 
-/* Call update(t, state, reference, p, vehicle) for the update_call (light
- * userdata at 1) and read its numbers; run under lua_pcall. */
+/* Call update(t, state, reference, p, vehicle, data) for the update_call
+ * (light userdata at 1) and read its numbers; run under lua_pcall. */
 static int call_update(lua_State *L)
 {
     update_call *uc = lua_touserdata(L, 1);
@@ -220,7 +235,8 @@ static int call_update(lua_State *L)
     }
     lua_rawgeti(L, LUA_REGISTRYINDEX, in->params_ref);
     lua_rawgeti(L, LUA_REGISTRYINDEX, in->vehicle_ref); /* nil without a vehicle */
-    lua_call(L, 5, LUA_MULTRET);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, in->data_ref);    /* nil without init */
+    lua_call(L, 6, LUA_MULTRET);
     int n = lua_gettop(L);
     if (n != uc->want)
         return luaL_error(L, "expected %d numbers (%s), got %d values", uc->want,
@@ -275,18 +291,19 @@ static const lbind_option define_options[] = {
              "the plant's commands" },
     { .name = "params", .kind = OPT_TABLE, .entries = &lbind_param_options,
       .doc = "its parameters, an array" },
+    LBIND_DEFINE_INIT("p, vehicle"),
     { .name = "update", .kind = OPT_FUNCTION, .flags = OPT_REQUIRED,
-      .doc = "update(t, state, reference, p, vehicle) -> the commands" },
+      .doc = "update(t, state, reference, p, vehicle, data) -> the commands" },
 };
-enum { C_NAME, C_DOC, C_PERIOD, C_COMMANDS, C_PARAMS, C_UPDATE };
+enum { C_NAME, C_DOC, C_PERIOD, C_COMMANDS, C_PARAMS, C_INIT, C_UPDATE };
 const lbind_options lbind_controller_define_options = {
     "uq.controller.define", "uq.controller.define{...}",
     "a controller written in Lua: a thrust vector (through the shared attitude loop) or the "
     "plant's commands", define_options, LBIND_COUNT(define_options)
 };
 
-/* uq.controller.define{ name=, doc=, period=, commands=, params=, update= }
- * -> the constructor */
+/* uq.controller.define{ name=, doc=, period=, commands=, params=, init=,
+ * update= } -> the constructor */
 static int define(lua_State *L)
 {
     const char *fn = lbind_controller_define_options.fn;
@@ -328,6 +345,7 @@ static int define(lua_State *L)
     /* registered: from here on the model lives as long as the state */
     lua_pushvalue(L, o + C_UPDATE);
     m->update_ref = luaL_ref(L, LUA_REGISTRYINDEX); /* pops update */
+    m->init_ref = lbind_ref_optional(L, o + C_INIT);
     lua_getfield(L, LUA_REGISTRYINDEX, MODULE_KEY);
     lua_getfield(L, -1, "controller");
     lua_getfield(L, -1, held->name);

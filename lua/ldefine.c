@@ -4,15 +4,19 @@
  *   uq.disturbance.define { name = "wind", doc = "...",
  *     params = { { name = "force", default = { 0, 0, 0 }, unit = "N", min = -100, max = 100,
  *                  doc = "..." }, ... },
- *     force = function(t, state, p) return fx, fy, fz [, tx, ty, tz [, wx, wy, wz]] end }
+ *     init = function(p) return { ... } end,   -- optional
+ *     force = function(t, state, p, data) return fx, fy, fz [, tx, ty, tz [, wx, wy, wz]] end }
  *
  * makes a component at run time: its schema comes from `params` (a number
  * default makes a number parameter, a table default a vector), it passes
  * the registry's checks like a plugin, and uq.disturbance.<name> builds its
  * models, random inputs included. At every RK4 stage the core calls
  * `force` with the time, the state ({ t, r, v }: position and velocity in
- * the ground frame, the first six states of every plant) and the parameter
- * values by name; it must return 3, 6 or 9 finite numbers
+ * the ground frame, the first six states of every plant), the parameter
+ * values by name and the run's own data: what init(p) returned when the
+ * run made its instance (each run, each sample of an ensemble, has its
+ * own: an integrator, a filter's state, a gust's phase start afresh); it
+ * must return 3, 6 or 9 finite numbers
  * (force in the ground frame, N; torque in the body frame, N m; wind in the
  * ground frame, m/s), or the run fails naming the model. Lua runs on one
  * thread: an ensemble with a model written in Lua runs on the calling
@@ -44,17 +48,18 @@
 typedef struct {
     mq_component component;
     lbind_model_params schema;
-    int force_ref;
+    int force_ref, init_ref; /* init_ref LUA_NOREF without init */
     char name[LBIND_NAME_SIZE], doc[LBIND_DOC_SIZE];
 } lua_model;
 
-/* An instance: the parameter values as a Lua table, and the state table
- * handed to force, both kept in the Lua registry; L is the run's own Lua
- * thread (env->context), which outlives the instance. */
+/* An instance: the parameter values as a Lua table, the state table
+ * handed to force and the run's own data (init's), kept in the Lua
+ * registry; L is the run's own Lua thread (env->context), which outlives
+ * the instance. */
 typedef struct {
     const lua_model *model;
     lua_State *L;
-    int params_ref, state_ref;
+    int params_ref, state_ref, data_ref;
 } lua_instance;
 
 lua_State *lbind_push_run_state(lua_State *L)
@@ -106,6 +111,7 @@ static void destroy(void *self)
     lua_instance *in = self;
     luaL_unref(in->L, LUA_REGISTRYINDEX, in->params_ref);
     luaL_unref(in->L, LUA_REGISTRYINDEX, in->state_ref);
+    luaL_unref(in->L, LUA_REGISTRYINDEX, in->data_ref);
     free(in);
 }
 
@@ -129,7 +135,7 @@ static void *create(const mq_component *component, const mq_value *p, const mq_e
         env->host->error(err, errlen, "out of memory");
         return NULL;
     }
-    *in = (lua_instance){ m, L, LUA_NOREF, LUA_NOREF };
+    *in = (lua_instance){ m, L, LUA_NOREF, LUA_NOREF, LUA_NOREF };
     lua_pushcfunction(L, make_tables);
     lua_pushlightuserdata(L, in);
     lua_pushlightuserdata(L, (void *)p);
@@ -138,6 +144,11 @@ static void *create(const mq_component *component, const mq_value *p, const mq_e
         lbind_error_text(L, -1, text, sizeof text);
         env->host->error(err, errlen, "%s: %s", m->name, text);
         lua_pop(L, 1);
+        destroy(in);
+        return NULL;
+    }
+    if (lbind_call_init(L, m->init_ref, in->params_ref, LUA_NOREF, m->name, &in->data_ref, err,
+                        errlen) != 0) {
         destroy(in);
         return NULL;
     }
@@ -177,7 +188,7 @@ typedef struct {
     double v[9];
 } force_call;
 
-/* Call force(t, state, p) for the force_call (light userdata at 1) and
+/* Call force(t, state, p, data) for the force_call (light userdata at 1) and
  * read its 3, 6 or 9 finite numbers; run under lua_pcall: any error, the
  * model's own or a bad result, becomes the message of the failure. */
 static int call_force(lua_State *L)
@@ -190,7 +201,8 @@ static int call_force(lua_State *L)
     lua_rawgeti(L, LUA_REGISTRYINDEX, in->state_ref);
     fill_state(L, fc->t, fc->x);
     lua_rawgeti(L, LUA_REGISTRYINDEX, in->params_ref);
-    lua_call(L, 3, LUA_MULTRET);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, in->data_ref); /* nil without init */
+    lua_call(L, 4, LUA_MULTRET);
     int n = lua_gettop(L);
     if (n != 3 && n != 6 && n != 9) {
         lua_pushfstring(L, "expected 3, 6 or 9 numbers (fx, fy, fz [, tx, ty, tz [, wx, wy, "
@@ -237,6 +249,37 @@ int lbind_call_model(lua_State *L, lua_CFunction f, void *ud, const char *name,
         lua_pop(L, 1);
         return -1;
     }
+    return 0;
+}
+
+/* What call_init reads and fills. */
+typedef struct {
+    int init_ref, params_ref, vehicle_ref, data_ref;
+} init_call;
+
+/* init(p, vehicle) for the init_call (light userdata at 1), its first
+ * result kept; run under lua_pcall. */
+static int call_init(lua_State *L)
+{
+    init_call *ic = lua_touserdata(L, 1);
+    lua_settop(L, 0);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, ic->init_ref);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, ic->params_ref);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, ic->vehicle_ref);
+    lua_call(L, 2, 1);
+    ic->data_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    return 0;
+}
+
+int lbind_call_init(lua_State *L, int init_ref, int params_ref, int vehicle_ref,
+                    const char *name, int *data_ref, char *err, size_t errlen)
+{
+    if (init_ref == LUA_NOREF)
+        return 0;
+    init_call ic = { init_ref, params_ref, vehicle_ref, LUA_NOREF };
+    if (lbind_call_model(L, call_init, &ic, name, "init", err, errlen) != 0)
+        return -1;
+    *data_ref = ic.data_ref;
     return 0;
 }
 
@@ -335,6 +378,14 @@ int lbind_read_params(lua_State *L, int idx, int first, lbind_model_params *m, c
 
 static void push_code(lua_State *L, const char *name);
 
+int lbind_ref_optional(lua_State *L, int idx)
+{
+    if (lua_isnil(L, idx))
+        return LUA_NOREF;
+    lua_pushvalue(L, idx);
+    return luaL_ref(L, LUA_REGISTRYINDEX);
+}
+
 const mq_component *lbind_register_model(lua_State *L, int reg_idx, mq_component *c,
                                          int ud_idx, const char *fn)
 {
@@ -420,16 +471,18 @@ static const lbind_option define_options[] = {
     LBIND_DEFINE_NAME("a disturbance written in Lua"),
     { .name = "params", .kind = OPT_TABLE, .entries = &lbind_param_options,
       .doc = "its parameters, an array" },
+    LBIND_DEFINE_INIT("p"),
     { .name = "force", .kind = OPT_FUNCTION, .flags = OPT_REQUIRED,
-      .doc = "force(t, state, p) -> the force (and torque, wind): 3, 6 or 9 numbers" },
+      .doc = "force(t, state, p, data) -> the force (and torque, wind): 3, 6 or 9 numbers" },
 };
-enum { D_NAME, D_DOC, D_PARAMS, D_FORCE };
+enum { D_NAME, D_DOC, D_PARAMS, D_INIT, D_FORCE };
 const lbind_options lbind_define_options = {
     "uq.disturbance.define", "uq.disturbance.define{...}", "a disturbance written in Lua",
     define_options, LBIND_COUNT(define_options)
 };
 
-/* uq.disturbance.define{ name=, doc=, params=, force= } -> the constructor */
+/* uq.disturbance.define{ name=, doc=, params=, init=, force= } -> the
+ * constructor */
 static int define(lua_State *L)
 {
     const char *fn = lbind_define_options.fn;
@@ -448,6 +501,7 @@ static int define(lua_State *L)
     /* registered: from here on the model lives as long as the state */
     lua_pushvalue(L, o + D_FORCE);
     m->force_ref = luaL_ref(L, LUA_REGISTRYINDEX); /* pops force */
+    m->init_ref = lbind_ref_optional(L, o + D_INIT);
     lua_getfield(L, LUA_REGISTRYINDEX, MODULE_KEY);
     lua_getfield(L, -1, "disturbance");
     lua_getfield(L, -1, m->name);

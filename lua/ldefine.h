@@ -60,11 +60,27 @@ int lbind_read_params(lua_State *L, int idx, int first, lbind_model_params *m, c
  * controller's adapter). Raises fn's error when the registry refuses it. */
 const mq_component *lbind_register_model(lua_State *L, int reg_idx, mq_component *c,
                                          int ud_idx, const char *fn);
+/* A registry reference to the value at idx (a definition's optional
+ * function), or LUA_NOREF for nil. */
+int lbind_ref_optional(lua_State *L, int idx);
 /* Refill the table at idx's field `key` (made anew when the model replaced
  * it) with the n numbers v. */
 void lbind_fill_vector(lua_State *L, int idx, const char *key, const double *v, int n);
 /* Push the parameter values p of the np params as a table by name. */
 void lbind_push_values(lua_State *L, const mq_param *params, int np, const mq_value *p);
+/* The option `init` of a definition: its optional function of the run's
+ * own data. */
+#define LBIND_DEFINE_INIT(args)                                                              \
+    { .name = "init", .kind = OPT_FUNCTION,                                                   \
+      .doc = "init(" args ") -> the run's own data (a table, say), handed back at every call; "\
+             "none: nil" }
+/* For an instance of a definition whose init is the function at registry
+ * reference init_ref (LUA_NOREF: none, *data_ref stays LUA_NOREF): call
+ * init(params, vehicle) (the tables at those references; LUA_NOREF gives
+ * nil) once, protected, and keep its first result at *data_ref, the run's
+ * own data. 0, or -1 with err "<name>: init: <message>". */
+int lbind_call_init(lua_State *L, int init_ref, int params_ref, int vehicle_ref,
+                    const char *name, int *data_ref, char *err, size_t errlen);
 /* Call f(ud) protected on L, for a model's `what` (its function's name):
  * 0, or -1 with err "<name>: <what>: <message>". Bounds how deep such calls
  * nest (a run inside a model inside a run...). */

@@ -65,7 +65,7 @@ refused({ "uq.disturbance.define: params[1]: option 'default': expected a number
           "of 1 to 16 numbers, got nil" },
         uq.disturbance.define, { name = "x1", force = print, params = { { name = "k" } } })
 refused({ "uq.disturbance.define: no option 'parms' (did you mean 'params'?) (options: name, " ..
-          "doc, params, force)" }, uq.disturbance.define,
+          "doc, params, init, force)" }, uq.disturbance.define,
         { name = "x1", force = print, parms = { { name = "k", default = 1 } } })
 refused({ "uq.disturbance.define: params[1]: no option 'units' (did you mean 'unit'?) " ..
           "(options: name, default, unit, min, max, doc)" }, uq.disturbance.define,
