@@ -78,26 +78,36 @@ static mq_errcode check_channels(const mq_component *c, const char *what,
     return MQ_OK;
 }
 
-/* MQ_OK when no channel of c (adapted, for a thrust-vector controller)
- * takes the name of a metric: an ensemble's outputs name channels and
- * metrics alike, so the metric could not be named; else an error naming
- * both. */
-static mq_errcode check_metric_names(const mq_component *c, mq_error *err)
+/* MQ_OK when none of the n channels ch (c's `what`) takes the name of a
+ * metric: an ensemble's outputs name channels and metrics alike, so the
+ * metric could not be named; else an error naming both. */
+static mq_errcode check_metric_names(const mq_component *c, const char *what,
+                                     const mq_channel *ch, int n, mq_error *err)
 {
-    int nx = c->kind == MQ_KIND_PLANT ? c->ops.plant->nx : 0;
-    for (int i = 0; i < mq_component_channel_count(c); i++) {
-        const char *name = mq_component_channel(c, i)->name;
+    for (int i = 0; i < n; i++)
         for (int m = 0; mq_metric_name(m); m++)
-            if (strcmp(name, mq_metric_name(m)) == 0)
+            if (strcmp(ch[i].name, mq_metric_name(m)) == 0)
                 return mq_error_set(err, MQ_ERR_PLUGIN, "%s '%s': %s[%d] ('%s'): expected a "
                                     "channel name that is no metric's, got the name of the "
                                     "metric '%s' (channels and metrics share the outputs' "
-                                    "names)", mq_kind_name(c->kind), c->name,
-                                    c->kind == MQ_KIND_CONTROLLER ? "signals"
-                                    : i < nx                      ? "states"
-                                                                  : "inputs",
-                                    (i < nx ? i : i - nx) + 1, name, mq_metric_name(m));
+                                    "names)", mq_kind_name(c->kind), c->name, what, i + 1,
+                                    ch[i].name, mq_metric_name(m));
+    return MQ_OK;
+}
+
+/* check_metric_names for every channel c records (adapted, for a
+ * thrust-vector controller): a plant's states and inputs, a controller's
+ * signals. */
+static mq_errcode check_channel_names(const mq_component *c, mq_error *err)
+{
+    if (c->kind == MQ_KIND_PLANT) {
+        const mq_plant_ops *o = c->ops.plant;
+        mq_errcode rc = check_metric_names(c, "states", o->states, o->nx, err);
+        return rc != MQ_OK ? rc : check_metric_names(c, "inputs", o->inputs, o->nu, err);
     }
+    if (c->kind == MQ_KIND_CONTROLLER)
+        return check_metric_names(c, "signals", c->ops.controller->signals,
+                                  c->ops.controller->nsignals, err);
     return MQ_OK;
 }
 
@@ -342,7 +352,7 @@ static const mq_component *add(mq_registry *reg, const mq_component *c, void *ha
         }
         c = owned;
     }
-    if (check_metric_names(c, err) != MQ_OK) {
+    if (check_channel_names(c, err) != MQ_OK) {
         mq_thrust_adapter_free(owned);
         return NULL;
     }

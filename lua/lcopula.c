@@ -10,7 +10,9 @@
  * correlating one of them with others is refused. A space gets the
  * copulas of its inputs (mq_space_builder_correlate), and holding only
  * some inputs of one, takes their submatrix of R: the marginal of a
- * Gaussian copula is the Gaussian copula of that submatrix.
+ * Gaussian copula is the Gaussian copula of that submatrix. A random
+ * input of a copula says so when printed, and x.correlation reads its row
+ * of R (this file adds both to the random input's metatable).
  */
 #include <stdio.h>
 #include <string.h>
@@ -190,7 +192,8 @@ void lbind_copula_add(lua_State *L, int idx, mq_space_builder *b, int given, con
     lua_rawset(L, given); /* pops the copula too */
 }
 
-/* Push the copula of the random input at idx (its base's), or nil. */
+/* Push the copula of the random input at idx (its base's), or nil; true
+ * when it is in one. */
 static int push_copula(lua_State *L, int idx)
 {
     lbind_push_random_base(L, idx);
@@ -199,14 +202,11 @@ static int push_copula(lua_State *L, int idx)
     return type == LUA_TTABLE;
 }
 
-int lbind_copula_size(lua_State *L, int idx)
-{
-    int m = push_copula(L, idx) ? (int)luaL_len(L, -1) : 0;
-    lua_pop(L, 1);
-    return m;
-}
-
-void lbind_push_correlation(lua_State *L, int idx)
+/* Push the correlations of the random input at idx with the other inputs
+ * of its copula, { name = r } (an unnamed one by its place in the list
+ * given to uq.correlate, [k] = r; negated for a derived input of negative
+ * scale, whose normal score is its base's negated), or nil outside one. */
+static void push_correlation(lua_State *L, int idx)
 {
     idx = lua_absindex(L, idx);
     if (!push_copula(L, idx))
@@ -237,8 +237,45 @@ void lbind_push_correlation(lua_State *L, int idx)
     lua_remove(L, copula);
 }
 
+/* The __index of a random input: x.correlation here, the other fields by
+ * lrandom.c's __index (upvalue 1, a C function called as this one, so
+ * that its errors name the caller's line). */
+static int random_index(lua_State *L)
+{
+    if (lua_type(L, 2) == LUA_TSTRING && strcmp(lua_tostring(L, 2), "correlation") == 0 &&
+        lbind_test_random(L, 1)) {
+        push_correlation(L, 1);
+        return 1;
+    }
+    return lua_tocfunction(L, lua_upvalueindex(1))(L);
+}
+
+/* The __tostring of a random input: lrandom.c's (upvalue 1), and the
+ * copula it is in. */
+static int random_tostring(lua_State *L)
+{
+    lua_tocfunction(L, lua_upvalueindex(1))(L);
+    if (push_copula(L, 1)) {
+        lua_pushfstring(L, " (in a Gaussian copula of %d inputs: .correlation)",
+                        (int)luaL_len(L, -1));
+        lua_replace(L, -2);
+        lua_concat(L, 2);
+    } else {
+        lua_pop(L, 1);
+    }
+    return 1;
+}
+
 void lbind_copula_functions(lua_State *L)
 {
+    luaL_getmetatable(L, RANDOM_T);
+    lua_getfield(L, -1, "__index");
+    lua_pushcclosure(L, random_index, 1);
+    lua_setfield(L, -2, "__index");
+    lua_getfield(L, -1, "__tostring");
+    lua_pushcclosure(L, random_tostring, 1);
+    lua_setfield(L, -2, "__tostring");
+    lua_pop(L, 1);
     lua_pushcfunction(L, correlate);
     lua_setfield(L, -2, "correlate");
 }

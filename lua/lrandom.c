@@ -17,7 +17,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "lcopula.h"
 #include "lcsv.h"
 #include "lrandom.h"
 #include "lutil.h"
@@ -379,20 +378,15 @@ static int random_unm(lua_State *L)
     return 1;
 }
 
-/* Its distribution and name, and the copula it is in. */
+/* Its distribution and name (lcopula.c adds the copula it is in). */
 static int random_tostring(lua_State *L)
 {
     lbind_push_random_string(L, lbind_check_self(L, 1, RANDOM_T, "random input"));
-    int m = lbind_copula_size(L, 1);
-    if (m > 0) {
-        lua_pushfstring(L, " (in a Gaussian copula of %d inputs: .correlation)", m);
-        lua_concat(L, 2);
-    }
     return 1;
 }
 
 /* r.kind, r.name, r.germ, the parameters by name, r.mean, r.var, r.scale,
- * r.offset, r.correlation (nil outside a copula). */
+ * r.offset (lcopula.c adds r.correlation, which the list of fields names). */
 static int random_index(lua_State *L)
 {
     random_input *r = lbind_check_self(L, 1, RANDOM_T, "random input");
@@ -419,8 +413,6 @@ static int random_index(lua_State *L)
         lua_pushnumber(L, r->offset + r->scale * mean);
     else if (strcmp(key, "var") == 0)
         lua_pushnumber(L, r->scale * r->scale * var);
-    else if (strcmp(key, "correlation") == 0)
-        lbind_push_correlation(L, 1);
     else {
         luaL_Buffer b;
         luaL_buffinit(L, &b);
