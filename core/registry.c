@@ -78,6 +78,39 @@ static mq_errcode check_channels(const mq_component *c, const char *what,
     return MQ_OK;
 }
 
+/* MQ_OK when none of the n channels ch (c's `what`) takes the name of a
+ * metric: an ensemble's outputs name channels and metrics alike, so the
+ * metric could not be named; else an error naming both. */
+static mq_errcode check_metric_names(const mq_component *c, const char *what,
+                                     const mq_channel *ch, int n, mq_error *err)
+{
+    for (int i = 0; i < n; i++)
+        for (int m = 0; mq_metric_name(m); m++)
+            if (strcmp(ch[i].name, mq_metric_name(m)) == 0)
+                return mq_error_set(err, MQ_ERR_PLUGIN, "%s '%s': %s[%d] ('%s'): expected a "
+                                    "channel name that is no metric's, got the name of the "
+                                    "metric '%s' (channels and metrics share the outputs' "
+                                    "names)", mq_kind_name(c->kind), c->name, what, i + 1,
+                                    ch[i].name, mq_metric_name(m));
+    return MQ_OK;
+}
+
+/* check_metric_names for every channel c records (adapted, for a
+ * thrust-vector controller): a plant's states and inputs, a controller's
+ * signals. */
+static mq_errcode check_channel_names(const mq_component *c, mq_error *err)
+{
+    if (c->kind == MQ_KIND_PLANT) {
+        const mq_plant_ops *o = c->ops.plant;
+        mq_errcode rc = check_metric_names(c, "states", o->states, o->nx, err);
+        return rc != MQ_OK ? rc : check_metric_names(c, "inputs", o->inputs, o->nu, err);
+    }
+    if (c->kind == MQ_KIND_CONTROLLER)
+        return check_metric_names(c, "signals", c->ops.controller->signals,
+                                  c->ops.controller->nsignals, err);
+    return MQ_OK;
+}
+
 /* A plant's first six states must be r and v, in their roles. */
 static mq_errcode check_layout(const mq_component *c, const mq_channel *states, mq_error *err)
 {
@@ -318,6 +351,10 @@ static const mq_component *add(mq_registry *reg, const mq_component *c, void *ha
             return NULL;
         }
         c = owned;
+    }
+    if (check_channel_names(c, err) != MQ_OK) {
+        mq_thrust_adapter_free(owned);
+        return NULL;
     }
     for (int i = 0; i < reg->count; i++)
         if (reg->entries[i].c->kind == c->kind && strcmp(reg->entries[i].c->name, c->name) == 0) {

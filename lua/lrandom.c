@@ -378,6 +378,7 @@ static int random_unm(lua_State *L)
     return 1;
 }
 
+/* Its distribution and name (lcopula.c adds the copula it is in). */
 static int random_tostring(lua_State *L)
 {
     lbind_push_random_string(L, lbind_check_self(L, 1, RANDOM_T, "random input"));
@@ -385,7 +386,7 @@ static int random_tostring(lua_State *L)
 }
 
 /* r.kind, r.name, r.germ, the parameters by name, r.mean, r.var, r.scale,
- * r.offset. */
+ * r.offset (lcopula.c adds r.correlation, which the list of fields names). */
 static int random_index(lua_State *L)
 {
     random_input *r = lbind_check_self(L, 1, RANDOM_T, "random input");
@@ -421,7 +422,7 @@ static int random_index(lua_State *L)
         }
         luaL_pushresult(&b);
         return luaL_error(L, "%s: no field '%s' (fields: kind, name, germ, %smean, var, scale, "
-                             "offset)", kinds[kind].name, key, lua_tostring(L, -1));
+                             "offset, correlation)", kinds[kind].name, key, lua_tostring(L, -1));
     }
     return 1;
 }
@@ -430,8 +431,9 @@ static int random_index(lua_State *L)
 static int random_complete(lua_State *L)
 {
     random_input *r = lbind_check_self(L, 1, RANDOM_T, "random input");
-    const char *fields[12] = { "kind", "name", "germ", "mean", "var", "scale", "offset" };
-    int n = 7;
+    const char *fields[13] = { "kind", "name", "germ", "mean", "var", "scale", "offset",
+                               "correlation" };
+    int n = 8;
     for (int i = 0; i < kinds[r->dist.kind].nparams; i++)
         fields[n++] = kinds[r->dist.kind].params[i];
     fields[n] = NULL;
