@@ -88,12 +88,14 @@ set(MAVUQ_BUILTIN_PLUGINS
     surrogates/lars
     surrogates/omp
     surrogates/ols
-    surrogates/auto)
+    surrogates/auto
+    surrogates/kriging)
 
 # A plugin's other source files, beside plugins/<name>.c, and those that
 # several built-in plugins share.
 set(MAVUQ_PLUGIN_EXTRA_dryden plugins/disturbances/dryden_kl.c
     plugins/disturbances/dryden_sines.c plugins/disturbances/dryden_noise.c)
+set(MAVUQ_PLUGIN_EXTRA_kriging plugins/surrogates/kriging_gp.c)
 set(MAVUQ_BUILTIN_SHARED plugins/surrogates/pce.c plugins/surrogates/sparse_pce.c)
 
 set(MQ_BUILTIN_DECLS "")

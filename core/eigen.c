@@ -1,8 +1,9 @@
 /*
  * eigen.c - the largest eigenpairs of a symmetric matrix: LAPACK's dsyevr
  * (relatively robust representations) asked for the top k by index, so the
- * cost is one tridiagonalisation plus O(n k) per pair; and the thin SVD by
- * LAPACK's divide and conquer, dgesdd.
+ * cost is one tridiagonalisation plus O(n k) per pair; the thin SVD by
+ * LAPACK's divide and conquer, dgesdd; and the Cholesky factor, dpotrf and
+ * dpotrs.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -57,4 +58,25 @@ int mq_svd(int m, int n, double *a, double *s, double *u, double *vt, char *msg,
     else if (info != 0)
         snprintf(msg, len, "svd: LAPACK dgesdd failed (info %d) on %d x %d", (int)info, m, n);
     return info == 0 ? 0 : -1;
+}
+
+int mq_cholesky(int n, double *a, char *msg, size_t len)
+{
+    if (n < 1) {
+        snprintf(msg, len, "cholesky: expected a matrix of at least 1 x 1, got %d x %d", n, n);
+        return -1;
+    }
+    lapack_int info = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', n, a, n);
+    if (info < 0) {
+        snprintf(msg, len, "cholesky: LAPACK dpotrf refused argument %d", (int)-info);
+        return -1;
+    }
+    return (int)info;
+}
+
+void mq_cholesky_solve(int n, const double *l, int nrhs, double *b)
+{
+    if (n < 1 || nrhs < 1)
+        return;
+    LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'L', n, nrhs, l, n, b, n);
 }

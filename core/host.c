@@ -178,6 +178,8 @@ static const mq_host host = {
     .parallel_for = mq_parallel_for,
     .germ_continuous = mq_germ_continuous,
     .sparse_select_path = sparse_select_path,
+    .cholesky = mq_cholesky,
+    .cholesky_solve = mq_cholesky_solve,
 };
 
 const mq_host *mq_host_services(void)

@@ -660,6 +660,38 @@ mq_errcode mq_surrogate_eval(const mq_surrogate *s, int n, const double *xi, int
     return mq_surrogate_check_values(s, n, xi, k0, nk, out, err);
 }
 
+int mq_surrogate_has_variance(const mq_surrogate *s)
+{
+    return OP(s, eval_variance) != NULL;
+}
+
+mq_errcode mq_surrogate_eval_variance(const mq_surrogate *s, int n, const double *xi, int k0,
+                                      int nk, double *out, double *var, mq_error *err)
+{
+    void (*eval_variance)(void *, int, const double *, int, int, double *, double *) =
+        OP(s, eval_variance);
+    if (!eval_variance)
+        return mq_error_set(err, MQ_ERR_INVALID, "%s: the method gives no variance of its "
+                            "predictions (kriging does)", s->method->name);
+    eval_variance(s->self, n, xi, k0, nk, out, var);
+    mq_errcode rc = mq_surrogate_check_values(s, n, xi, k0, nk, out, err);
+    size_t all = (size_t)n * (size_t)nk;
+    for (size_t j = 0; rc == MQ_OK && j < all; j++) {
+        double scale = 1 + out[j] * out[j];
+        if (isfinite(var[j]) && var[j] >= -ROUNDING * scale) {
+            var[j] = fmax(var[j], 0);
+            continue;
+        }
+        char gave[96], v[32];
+        mq_format_number(var[j], v, sizeof v);
+        snprintf(gave, sizeof gave, "the prediction variance %s at germ point %d of %d", v,
+                 (int)(j % (size_t)n) + 1, n);
+        rc = mq_surrogate_refuse(s, k0 + (int)(j / (size_t)n), gave, "a finite number >= 0",
+                                 err);
+    }
+    return rc;
+}
+
 /* n points of the study's germs, taken `copies` times side by side (n x
  * copies d): a scrambled Halton sequence, whose error falls faster than
  * random draws' on smooth outputs, or random draws beyond its 100

@@ -347,8 +347,11 @@ static const lbind_option eval_options[] = {
     { .name = "outputs", .kind = OPT_TABLE,
       .doc = "the names of the outputs returned (default: every output)" },
     { .name = "t", .kind = OPT_NUMBER, .doc = "a time: each series at the output time nearest it" },
+    { .name = "variance", .kind = OPT_BOOLEAN, .def = "false",
+      .doc = "also return the variances of the predictions, a second table of the same shape "
+             "(a method with a prediction variance: kriging)" },
 };
-enum { E_OUTPUTS, E_T };
+enum { E_OUTPUTS, E_T, E_VARIANCE };
 const lbind_options lbind_eval_options = {
     "eval", "r:eval(x or points [, {...}])",
     "the surrogate at a point (an array of germ values, or the inputs' values by name) or at "
@@ -390,11 +393,49 @@ static int eval_outputs(lua_State *L, const mq_study *s, int o, wanted **out)
     return n;
 }
 
-/* r:eval(x [, { outputs = {...}, t = }]) -> { output = value or array over
- * time }: the surrogate at a point x, an array of d germ values or the
- * inputs' physical values by name ({ mass = 0.45 }), or at each point of
- * an array of them (then an array of such tables); the options limit the
- * outputs, and a time picks one value of a series. */
+/* A table of the shape r:eval returns for n points (batch: an array of n
+ * tables), pushed; its index. */
+static int push_result(lua_State *L, int nw, int n, int batch)
+{
+    lua_createtable(L, batch ? n : 0, batch ? 0 : nw);
+    int result = lua_gettop(L);
+    for (int i = 0; batch && i < n; i++) {
+        lua_createtable(L, 0, nw);
+        lua_rawseti(L, result, i + 1);
+    }
+    return result;
+}
+
+/* Output w's values y (n x w->count, column-major) at the n points into
+ * the result table at index result. */
+static void set_values(lua_State *L, int result, const wanted *w, int n, int batch,
+                       const double *y)
+{
+    for (int i = 0; i < n; i++) {
+        if (batch)
+            lua_rawgeti(L, result, i + 1);
+        if (w->series) {
+            lua_createtable(L, w->count, 0);
+            for (int k = 0; k < w->count; k++) {
+                lua_pushnumber(L, y[(size_t)k * (size_t)n + (size_t)i]);
+                lua_rawseti(L, -2, k + 1);
+            }
+        } else {
+            lua_pushnumber(L, y[i]);
+        }
+        lua_setfield(L, batch ? -2 : result, w->name);
+        if (batch)
+            lua_pop(L, 1);
+    }
+}
+
+/* r:eval(x [, { outputs = {...}, t =, variance = }]) -> { output = value
+ * or array over time } [, variances of the same shape]: the surrogate at a
+ * point x, an array of d germ values or the inputs' physical values by
+ * name ({ mass = 0.45 }), or at each point of an array of them (then an
+ * array of such tables); the options limit the outputs, a time picks one
+ * value of a series, and variance = true returns the prediction variances
+ * beside the values. */
 static int result_eval(lua_State *L)
 {
     lbind_check_args(L, 1, 2, "eval", "(x or points [, options])");
@@ -414,11 +455,16 @@ static int result_eval(lua_State *L)
         return luaL_error(L, "eval: points: expected at most 10000000, got %d", n);
     wanted *w;
     int nw = eval_outputs(L, s, opts, &w);
+    int variance = lua_toboolean(L, opts + E_VARIANCE);
+    if (variance && !mq_surrogate_has_variance(sur))
+        return luaL_error(L, "eval: variance: the method %s gives no prediction variance "
+                          "(kriging does)", mq_surrogate_method(sur)->name);
     int most = 1;
     for (int i = 0; i < nw; i++)
         most = w[i].count > most ? w[i].count : most;
-    double *xi = lua_newuserdatauv(L, sizeof(double) * (size_t)n * (size_t)(d + most), 0);
-    double *y = xi + (size_t)n * (size_t)d;
+    size_t room = (size_t)n * ((size_t)d + (variance ? 2 : 1) * (size_t)most);
+    double *xi = lua_newuserdatauv(L, sizeof(double) * room, 0);
+    double *y = xi + (size_t)n * (size_t)d, *var = y + (size_t)n * (size_t)most;
     for (int i = 0; i < n; i++) {
         char where[32] = "x";
         if (batch) {
@@ -430,34 +476,20 @@ static int result_eval(lua_State *L)
         if (batch)
             lua_pop(L, 1);
     }
-    lua_createtable(L, batch ? n : 0, batch ? 0 : nw);
-    int result = lua_gettop(L);
-    for (int i = 0; batch && i < n; i++) {
-        lua_createtable(L, 0, nw);
-        lua_rawseti(L, result, i + 1);
-    }
+    int result = push_result(L, nw, n, batch);
+    int variances = variance ? push_result(L, nw, n, batch) : 0;
     for (int o = 0; o < nw; o++) {
         mq_error err;
-        if (mq_surrogate_eval(sur, n, xi, w[o].first, w[o].count, y, &err) != MQ_OK)
+        mq_errcode rc = variance
+            ? mq_surrogate_eval_variance(sur, n, xi, w[o].first, w[o].count, y, var, &err)
+            : mq_surrogate_eval(sur, n, xi, w[o].first, w[o].count, y, &err);
+        if (rc != MQ_OK)
             return luaL_error(L, "eval: %s", err.msg);
-        for (int i = 0; i < n; i++) {
-            if (batch)
-                lua_rawgeti(L, result, i + 1);
-            if (w[o].series) {
-                lua_createtable(L, w[o].count, 0);
-                for (int k = 0; k < w[o].count; k++) {
-                    lua_pushnumber(L, y[(size_t)k * (size_t)n + (size_t)i]);
-                    lua_rawseti(L, -2, k + 1);
-                }
-            } else {
-                lua_pushnumber(L, y[i]);
-            }
-            lua_setfield(L, -2, w[o].name);
-            if (batch)
-                lua_pop(L, 1);
-        }
+        set_values(L, result, &w[o], n, batch, y);
+        if (variance)
+            set_values(L, variances, &w[o], n, batch, var);
     }
-    return 1;
+    return variance ? 2 : 1;
 }
 
 void lbind_surrogate_methods(lua_State *L)

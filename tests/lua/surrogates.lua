@@ -71,8 +71,8 @@ local chooser = s:surrogate { samples = 30, outputs = { "rz" } }
 assert(chooser.method == "auto" and chooser.samples == 30, tostring(chooser))
 local classic = s:surrogate { order = 1, samples = 30, outputs = { "rz" } }
 assert(classic.method == "pce_regression", tostring(classic))
-refused({ "scenario:surrogate", "method", "no surrogate named 'kriging'" }, s.surrogate, s,
-        { method = "kriging" })
+refused({ "scenario:surrogate", "method", "no surrogate named 'krigeage'" }, s.surrogate, s,
+        { method = "krigeage" })
 refused({ "scenario:surrogate", "no parameter 'ordr'", "did you mean 'order'" }, s.surrogate, s,
         { method = "pce_regression", ordr = 2 })
 refused({ "scenario:surrogate", "no parameter 'zzzz'", "options of pce_regression: order, "

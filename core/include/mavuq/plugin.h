@@ -48,7 +48,7 @@ extern "C" {
 #endif
 
 #define MQ_ABI_MAJOR 5
-#define MQ_ABI_MINOR 8
+#define MQ_ABI_MINOR 9
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -520,6 +520,18 @@ struct mq_host {
                               const double *y, const mq_path_request *req, int *terms,
                               double *coef, double *residuals, double *loo, char *err,
                               size_t errlen);
+
+    /* ---- minor 9: Cholesky factors ---------------------------------------- */
+
+    /* The Cholesky factor L (a = L L') of the symmetric positive definite
+     * n x n matrix a (column-major; its lower triangle read and overwritten
+     * by L): LAPACK's dpotrf. 0; k > 0 when the leading minor of order k
+     * is not positive definite (add a jitter to the diagonal and retry, or
+     * refuse); -1 with msg on bad sizes. */
+    int (*cholesky)(int n, double *a, char *msg, size_t len);
+    /* Solve a x = b for nrhs right-hand sides (b n x nrhs, column-major,
+     * overwritten by x), l a's factor by cholesky: LAPACK's dpotrs. */
+    void (*cholesky_solve)(int n, const double *l, int nrhs, double *b);
 };
 
 /* ---- plants ------------------------------------------------------------ */
@@ -757,6 +769,15 @@ typedef struct {
      * options). */
     void *(*refit)(void *self, int k, const mq_fit_data *data, mq_fit_report *report,
                    char *err, size_t errlen);
+    /* Optional (minor 9): the values of outputs k0 .. k0 + nk - 1 at the n
+     * points xi, as eval, into out, and the variances of the surrogate's
+     * prediction there (of a Gaussian process: its posterior variance
+     * given the samples, the trend's included, the noise of a nugget
+     * not) into var, both column-major n x nk (default: none, the host
+     * refuses to give a variance). What an active learning asks to find
+     * where the surrogate is unsure. */
+    void (*eval_variance)(void *self, int n, const double *xi, int k0, int nk, double *out,
+                          double *var);
 } mq_surrogate_ops;
 
 /* ---- the descriptor ------------------------------------------------------ */

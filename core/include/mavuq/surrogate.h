@@ -65,6 +65,17 @@ MQ_API int mq_surrogate_output_warning(const mq_surrogate *s, int o, char *buf, 
  * that is not finite (err names the method, the output and the point). */
 MQ_API mq_errcode mq_surrogate_eval(const mq_surrogate *s, int n, const double *xi, int k0,
                                     int nk, double *out, mq_error *err);
+/* True when s's method gives the variance of its predictions (its
+ * eval_variance op: Kriging). */
+MQ_API int mq_surrogate_has_variance(const mq_surrogate *s);
+/* As mq_surrogate_eval, and the variances of the predictions into var
+ * (n x nk, column-major, clipped to 0 from within rounding). MQ_ERR_INVALID
+ * when the method gives none (see mq_surrogate_has_variance), MQ_ERR_MODEL
+ * when it gives a value or variance that is not finite or a negative
+ * variance. */
+MQ_API mq_errcode mq_surrogate_eval_variance(const mq_surrogate *s, int n, const double *xi,
+                                             int k0, int nk, double *out, double *var,
+                                             mq_error *err);
 /* Mean and variance of output k (*var clipped to 0 from within rounding:
  * -1e-12 (1 + mean^2)); first and total Sobol indices (d each; a method's
  * own clipped into [0, 1] and first <= total from within 1e-12).
