@@ -58,6 +58,11 @@ mavuq_c_test(test_dryden)
 mavuq_c_test(test_eigen)
 mavuq_c_test(test_surrogate)
 target_link_libraries(test_surrogate PRIVATE ${CMAKE_DL_LIBS})
+# One Gaussian process of the kriging plugin, its source built in; with
+# `export DIR` it writes the data of the OpenTURNS comparison.
+mavuq_c_test(test_kriging)
+target_sources(test_kriging PRIVATE ${PROJECT_SOURCE_DIR}/plugins/surrogates/kriging_gp.c)
+target_include_directories(test_kriging PRIVATE ${PROJECT_SOURCE_DIR}/plugins/surrogates)
 mavuq_c_test(test_parallel)
 mavuq_c_test(test_sparse)
 target_link_libraries(test_sparse PRIVATE PkgConfig::LAPACKE) # dgels, the reference least squares
@@ -300,6 +305,15 @@ add_test(NAME scenario_first_flight COMMAND ${CMAKE_COMMAND}
   -DPROGRAM=$<TARGET_FILE:mavuq_shell> -DARGS=${PROJECT_SOURCE_DIR}/scenarios/first_flight.lua
   -DSTATUS=zero "-DSTDOUT=run completed.*3.00 "
   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+
+# The kriging plugin's Gaussian process against OpenTURNS (Debian's
+# python3-openturns, run by the system's /usr/bin/python3): test_kriging
+# exports Ishigami from 100 runs and its predictions and likelihoods, the
+# script fits the same with OpenTURNS' KrigingAlgorithm and compares.
+add_test(NAME kriging_openturns
+  COMMAND sh -c "mkdir -p \"$2\" && \"$1\" export \"$2\" && /usr/bin/python3 \"$3\" \"$2\""
+          sh $<TARGET_FILE:test_kriging> ${CMAKE_CURRENT_BINARY_DIR}/kriging_openturns
+          ${CMAKE_CURRENT_SOURCE_DIR}/kriging_openturns.py)
 
 # The interactive shell through a pseudo-terminal (tmux): multi-line input,
 # pretty printing, TAB completion, Ctrl-C during an ensemble, history file.

@@ -303,6 +303,18 @@ int kr_process_make(const kr_data *data, const double *theta, double eta, kr_pro
                            "nugget > 0 for noisy outputs, got %g", data->n,
                            JITTER_LAST * (1 + eta), eta);
     }
+    if (out->jitter > 0 && eta == 0)
+        for (size_t k = 0; k < n; k++)
+            for (size_t i = k + 1; i < n; i++)
+                if (memcmp(data->x + i * d, data->x + k * d, sizeof(double) * d) == 0 &&
+                    data->y[i] != data->y[k]) {
+                    kr_process_free(out);
+                    return host->error(err, errlen, "nugget: samples %zu and %zu are at one "
+                                       "point with different outputs (%g and %g), which no "
+                                       "process interpolates; expected a nugget > 0 or "
+                                       "fit_nugget = on for noisy outputs, got 0", k + 1,
+                                       i + 1, data->y[k], data->y[i]);
+                }
     double yalpha;
     if (trend_fit(data, out->L, out->CiF, out->G, out->beta, out->alpha, &yalpha) != 0) {
         kr_process_free(out);
@@ -555,7 +567,7 @@ void kr_predict(const mq_host *host, const kr_process *p, int m, const double *x
                 const double *f, double *mean, double *var)
 {
     int n = p->n, d = p->d, np = p->p;
-    size_t room = (size_t)n * BLOCK * (var ? 2 : 1) + (size_t)(np > 0 ? np : 1);
+    size_t room = (size_t)n * BLOCK * (var ? 2 : 1) + 2 * (size_t)(np + 1);
     double *k = malloc(sizeof(double) * room);
     if (!k) { /* no answer that could pass for one */
         for (int i = 0; i < m; i++) {
