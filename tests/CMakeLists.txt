@@ -121,7 +121,8 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
     robustness aero turbulence parametric surrogates lua_errors sparse nul_bytes hostile_plugins
     quantiles sensitivity surrogate_functions probability covering bootstrap density distributions copula study_file shards checkpoint moments controllers calibrate
     calibrate_status
-    bad_input_corpus file_targets mission options fit_errors auto_method refine rounding_constant)
+    bad_input_corpus file_targets mission options fit_errors auto_method refine rounding_constant
+    kriging)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
@@ -334,6 +335,16 @@ if(MAVUQ_MAKE AND PKG_CONFIG_FOUND)
     ENVIRONMENT "MAKE=${MAVUQ_MAKE};PKG_CONFIG=${PKG_CONFIG_EXECUTABLE};MAVUQ_SANITIZED=$<BOOL:${MAVUQ_SANITIZE}>")
 endif()
 
+# The kriging plugin's sources built by a third party against the installed
+# prefix through pkg-config, loaded by path and fitted.
+if(PKG_CONFIG_FOUND)
+  add_test(NAME plugin_kriging_out_of_tree
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/kriging_out_of_tree.sh
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND})
+  set_tests_properties(plugin_kriging_out_of_tree PROPERTIES
+    ENVIRONMENT "PKG_CONFIG=${PKG_CONFIG_EXECUTABLE};CC=${CMAKE_C_COMPILER}")
+endif()
+
 # libmavuq as a C program's library: mavuq installed into a temporary
 # prefix, tests/install/app.c built there through pkg-config and through
 # find_package(mavuq), each checking the registry's built-in components
@@ -415,6 +426,9 @@ set(_test_seconds
   lua_copula                        3        5
   repl_pty                          4        4
   lua_surrogates                    1        4
+  lua_kriging                       9        60
+  kriging_openturns                 2        8
+  plugin_kriging_out_of_tree        6        20
   c_library_installed               3        3
   readme_transcripts                29       0
   readme_fresh_clone                25       0)

@@ -45,7 +45,7 @@ enum { O_TREND, O_DEGREE, O_KERNEL, O_NUGGET, O_FIT_NUGGET, O_STARTS, O_EVALUATI
        O_SCALE_BOUNDS, O_SCALES, O_COMPRESSION, O_OPTIONS };
 enum { TREND_CONSTANT, TREND_LINEAR, TREND_POLYNOMIAL, TREND_PCE };
 /* The most inputs whose length-scales may be given. */
-enum { MOST_SCALES = 100 };
+enum { MOST_SCALES = 64 };
 
 static const double scale_bounds[2] = { 0.01, 10 };
 
@@ -756,7 +756,7 @@ static int kriging_plan(const mq_component *component, const mq_value *opt,
     if (rc == 0) {
         int p = sh.trend == TREND_CONSTANT || sh.trend == TREND_PCE ? 1 : sh.P;
         out->min_samples = p + 2;
-        snprintf(out->what, sizeof out->what, "a Gaussian process on a trend of %d terms in %d "
+        snprintf(out->what, sizeof out->what, "Gaussian process on %d trend terms in %d "
                  "inputs", p, data->d);
     }
     shared_free(&sh);
