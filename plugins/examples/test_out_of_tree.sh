@@ -37,19 +37,7 @@ export PKG_CONFIG_PATH
 ${MAKE:-make} -C "$tmp/example"
 plugin=$tmp/example/constant_force.so
 surrogate=$tmp/example/quadratic.so
-for so in "$plugin" "$surrogate"; do
-    [ -f "$so" ] || { echo "the Makefile made no $so" >&2; exit 1; }
-    # it needs nothing of libmavuq: no mq_ symbol undefined, no libmavuq needed
-    if nm -D --undefined-only "$so" | grep -q ' mq_'; then
-        nm -D --undefined-only "$so" >&2
-        echo "$so calls into libmavuq" >&2
-        exit 1
-    fi
-    if readelf -d "$so" | grep NEEDED | grep -q mavuq; then
-        echo "$so links libmavuq" >&2
-        exit 1
-    fi
-done
+standalone_plugin "$plugin" "$surrogate"
 
 echo "== fly it with the installed mavuq"
 cat > "$tmp/example/check.lua" <<'EOF'

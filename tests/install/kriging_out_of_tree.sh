@@ -35,15 +35,7 @@ so=$tmp/kriging/kriging_copy.so
 ${CC:-cc} -O2 -Wall -Wextra -Werror -shared -fPIC $(${PKG_CONFIG:-pkg-config} --cflags mavuq-plugin) \
     -DKRIGING_NAME='"kriging_copy"' "$tmp/kriging/kriging.c" "$tmp/kriging/kriging_gp.c" \
     -o "$so" -Wl,-z,defs $(${PKG_CONFIG:-pkg-config} --libs mavuq-plugin) -lm
-if nm -D --undefined-only "$so" | grep -q ' mq_'; then
-    nm -D --undefined-only "$so" >&2
-    echo "$so calls into libmavuq" >&2
-    exit 1
-fi
-if readelf -d "$so" | grep NEEDED | grep -q mavuq; then
-    echo "$so links libmavuq" >&2
-    exit 1
-fi
+standalone_plugin "$so"
 
 echo "== load and fit it"
 cat > "$tmp/kriging/check.lua" <<'LUA'

@@ -1,5 +1,5 @@
 # temp_install.sh, sourced by the tests that build against an installed
-# mavuq (sh has no arguments for a sourced file: it defines a function).
+# mavuq (sh has no arguments for a sourced file: it defines functions).
 #
 # install_mavuq BUILD CMAKE FILE...: mavuq installed from BUILD by CMAKE
 # into $prefix, in the fresh temporary directory $tmp, removed when the
@@ -19,5 +19,22 @@ install_mavuq() {
     shift 2
     for f in "$@"; do
         [ -e "$prefix/$f" ] || { echo "not installed: $prefix/$f" >&2; exit 1; }
+    done
+}
+
+# standalone_plugin SO...: each plugin needs nothing of libmavuq (no mq_
+# symbol undefined, no libmavuq needed), or the test fails.
+standalone_plugin() {
+    for so in "$@"; do
+        [ -f "$so" ] || { echo "no $so was made" >&2; exit 1; }
+        if nm -D --undefined-only "$so" | grep -q ' mq_'; then
+            nm -D --undefined-only "$so" >&2
+            echo "$so calls into libmavuq" >&2
+            exit 1
+        fi
+        if readelf -d "$so" | grep NEEDED | grep -q mavuq; then
+            echo "$so links libmavuq" >&2
+            exit 1
+        fi
     done
 }
