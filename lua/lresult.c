@@ -237,22 +237,24 @@ static void add_fit_line(luaL_Buffer *b, mq_result *r, const char *name, int fir
     mq_fit_summary f;
     mq_result_summary(r, first, count, &f);
     char line[256];
-    int at = snprintf(line, sizeof line, "\n  %s:", name);
+    int at = snprintf(line, sizeof line, "\n  %s:", name), bare = at;
     if (f.modes > 0)
-        at += snprintf(line + at, sizeof line - (size_t)at, " %d modes,", f.modes);
+        at += snprintf(line + at, sizeof line - (size_t)at, " %d modes", f.modes);
+    const char *sep = at > bare ? "," : ""; /* a method without expansions shows no terms */
     if (f.terms_max >= 0 && f.terms_min < f.terms_max)
-        at += snprintf(line + at, sizeof line - (size_t)at, " %d..%d terms, degree %d",
+        at += snprintf(line + at, sizeof line - (size_t)at, "%s %d..%d terms, degree %d", sep,
                        f.terms_min, f.terms_max, f.degree);
     else if (f.terms_max >= 0)
-        at += snprintf(line + at, sizeof line - (size_t)at, " %d term%s, degree %d",
+        at += snprintf(line + at, sizeof line - (size_t)at, "%s %d term%s, degree %d", sep,
                        f.terms_max, f.terms_max == 1 ? "" : "s", f.degree);
+    sep = at > bare ? "," : "";
     if (!isnan(f.validation) && f.validation > 0 && f.validation < ROUNDING)
-        snprintf(line + at, sizeof line - (size_t)at, ", LOO < %g", ROUNDING);
+        snprintf(line + at, sizeof line - (size_t)at, "%s LOO < %g", sep, ROUNDING);
     else if (!isnan(f.validation) && series)
-        snprintf(line + at, sizeof line - (size_t)at, ", LOO <= %.3g (t = %g)", f.validation,
-                 mq_study_time(mq_result_study(r), f.worst - first));
+        snprintf(line + at, sizeof line - (size_t)at, "%s LOO <= %.3g (t = %g)", sep,
+                 f.validation, mq_study_time(mq_result_study(r), f.worst - first));
     else if (!isnan(f.validation))
-        snprintf(line + at, sizeof line - (size_t)at, ", LOO %.3g", f.validation);
+        snprintf(line + at, sizeof line - (size_t)at, "%s LOO %.3g", sep, f.validation);
     luaL_addstring(b, line);
 }
 
