@@ -426,9 +426,9 @@ set(_test_seconds
   lua_copula                        3        5
   repl_pty                          4        4
   lua_surrogates                    1        4
-  lua_kriging                       9        60
-  kriging_openturns                 2        8
-  plugin_kriging_out_of_tree        6        20
+  lua_kriging                       7        8
+  kriging_openturns                 2        2
+  plugin_kriging_out_of_tree        2        2
   c_library_installed               3        3
   readme_transcripts                29       0
   readme_fresh_clone                25       0)

@@ -2052,9 +2052,9 @@ static void semantic_cases(void)
     run("projection_as_regression", PROJECTION, SAME, REHASHED, attr_string,
         ATTR_S("/surrogate", "method", "pce_regression"));
     run("method_unknown", REGRESSION, "/surrogate: attribute method", REHASHED, attr_string,
-        ATTR_S("/surrogate", "method", "kriging"));
+        ATTR_S("/surrogate", "method", "krigeage"));
     run("fit_method_unknown", SHARD, "/fit: attribute method", REHASHED, attr_string,
-        ATTR_S("/fit", "method", "kriging"));
+        ATTR_S("/fit", "method", "krigeage"));
     /* options out of their schema */
     run("option_order_2.5", REGRESSION, "/surrogate/options/order", REHASHED, number_set,
         DATA_AT("/surrogate/options/order", 0, 2.5));

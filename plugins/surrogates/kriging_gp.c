@@ -142,7 +142,7 @@ static int trend_fit(const kr_data *data, const double *L, double *CiF, double *
     if (p > 0 && host->cholesky(p, G, msg, sizeof msg) != 0)
         return -1;
     for (int a = 0; a < p; a++) /* G's upper triangle: its diagonal must be positive */
-        if (!(G[(size_t)a * p + a] > 1e-13 * fabs(G[0])))
+        if (!(G[(size_t)a * p + a] > 1e-8 * fabs(G[0])))
             return -1;
     if (p > 0)
         host->cholesky_solve(p, G, 1, beta);

@@ -360,7 +360,7 @@ bad("eval", "no input 'c'", "r:inputs()", p.eval, p, { a = 0, b = 0.5, c = 1 })
 bad("eval", "points[2]", "got number", p.eval, p, { { a = 0, b = 0.5 }, 3 })
 bad("eval", "points[2].a", "got string", p.eval, p, { { a = 0, b = 0.5 }, { a = "x", b = 0 } })
 bad("eval", "outputs[1]", "no output 'yy'", p.eval, p, { 0, 0 }, { outputs = { "yy" } })
-bad("eval", "no option 'output' (did you mean 'outputs'?)", "(options: outputs, t)", p.eval, p,
+bad("eval", "no option 'output' (did you mean 'outputs'?)", "(options: outputs, t, variance)", p.eval, p,
     { 0, 0 }, { output = "y" })
 bad("sample", "rzz", "did you mean 'rz'", mc.sample, mc, "rzz")
 bad("write_csv", "path", "got no value", mc.write_csv, mc)

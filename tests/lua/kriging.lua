@@ -9,7 +9,8 @@
 -- study file keeps the fit (the same values, and variances to rounding,
 -- after uq.load);
 -- bootstrap intervals, probabilities and Sobol indices come from the
--- host's defaults; bad options are refused naming the field.
+-- host's defaults; bad options, and a trend its runs cannot determine, are
+-- refused naming the field.
 package.path = arg[0]:gsub("[^/]*$", "") .. "?.lua;" .. package.path
 local check = require "check"
 local sanitized = os.getenv("MAVUQ_SANITIZED") == "1"
@@ -127,4 +128,11 @@ check.refused({ "samples: expected at least 86", "Gaussian process on 84 trend t
 check.refused({ "nugget", "at one point with different outputs" }, uq.fit,
               { inputs = { uq.uniform(0, 1, "u") }, x = { { 0.5 }, { 0.5 }, { 0.2 } },
                 y = { 1, 2, 3 }, method = "kriging", scales = { 0.3 } })
+local line = {}
+for i = 1, 8 do line[i] = { i / 10, i / 10 } end
+local ys = {}
+for i = 1, 8 do ys[i] = i * i / 100 end
+check.refused({ "trend: its 3 terms are not determined by the 8 samples" }, uq.fit,
+              { inputs = { uq.uniform(0, 1, "u"), uq.uniform(0, 1, "v") }, x = line, y = ys,
+                method = "kriging", trend = "linear", scales = { 0.3, 0.3 } })
 print("kriging: all checks passed")
