@@ -25,11 +25,11 @@ target_include_directories(test_plugin_abi50 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(test_plugin_abi50 PRIVATE mavuq_flags)
 # The example surrogate of plugins/examples, built here for the C test, and
 # against the frozen header of each earlier minor with surrogates (5.1 to
-# 5.7): a later minor must load them all.
+# 5.8): a later minor must load them all.
 add_library(test_plugin_quadratic MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
 target_include_directories(test_plugin_quadratic PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(test_plugin_quadratic PRIVATE mavuq_flags ${MATH_LIBRARY})
-foreach(minor 1 2 3 4 5 6 7)
+foreach(minor 1 2 3 4 5 6 7 8)
   add_library(test_plugin_quadratic5${minor} MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
   target_include_directories(test_plugin_quadratic5${minor} PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.${minor})
@@ -58,6 +58,11 @@ mavuq_c_test(test_dryden)
 mavuq_c_test(test_eigen)
 mavuq_c_test(test_surrogate)
 target_link_libraries(test_surrogate PRIVATE ${CMAKE_DL_LIBS})
+# One Gaussian process of the kriging plugin, its source built in; with
+# `export DIR` it writes the data of the OpenTURNS comparison.
+mavuq_c_test(test_kriging)
+target_sources(test_kriging PRIVATE ${PROJECT_SOURCE_DIR}/plugins/surrogates/kriging_gp.c)
+target_include_directories(test_kriging PRIVATE ${PROJECT_SOURCE_DIR}/plugins/surrogates)
 mavuq_c_test(test_parallel)
 mavuq_c_test(test_sparse)
 target_link_libraries(test_sparse PRIVATE PkgConfig::LAPACKE) # dgels, the reference least squares
@@ -88,7 +93,8 @@ target_compile_definitions(test_surrogate PRIVATE
   QUADRATIC54_PLUGIN="$<TARGET_FILE:test_plugin_quadratic54>"
   QUADRATIC55_PLUGIN="$<TARGET_FILE:test_plugin_quadratic55>"
   QUADRATIC56_PLUGIN="$<TARGET_FILE:test_plugin_quadratic56>"
-  QUADRATIC57_PLUGIN="$<TARGET_FILE:test_plugin_quadratic57>")
+  QUADRATIC57_PLUGIN="$<TARGET_FILE:test_plugin_quadratic57>"
+  QUADRATIC58_PLUGIN="$<TARGET_FILE:test_plugin_quadratic58>")
 target_compile_definitions(test_failures PRIVATE
   FAULTY_PLUGIN="$<TARGET_FILE:test_plugin_faulty>")
 target_compile_definitions(test_loader PRIVATE
@@ -116,7 +122,7 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
     quantiles sensitivity surrogate_functions probability covering bootstrap density distributions copula study_file shards checkpoint moments controllers calibrate
     calibrate_status
     bad_input_corpus file_targets mission options fit_errors auto_method refine names_messages
-    run_data rounding_constant)
+    run_data rounding_constant kriging)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
@@ -301,6 +307,15 @@ add_test(NAME scenario_first_flight COMMAND ${CMAKE_COMMAND}
   -DSTATUS=zero "-DSTDOUT=run completed.*3.00 "
   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
 
+# The kriging plugin's Gaussian process against OpenTURNS (Debian's
+# python3-openturns, run by the system's /usr/bin/python3): test_kriging
+# exports Ishigami from 100 runs and its predictions and likelihoods, the
+# script fits the same with OpenTURNS' KrigingAlgorithm and compares.
+add_test(NAME kriging_openturns
+  COMMAND sh -c "mkdir -p \"$2\" && \"$1\" export \"$2\" && /usr/bin/python3 \"$3\" \"$2\""
+          sh $<TARGET_FILE:test_kriging> ${CMAKE_CURRENT_BINARY_DIR}/kriging_openturns
+          ${CMAKE_CURRENT_SOURCE_DIR}/kriging_openturns.py)
+
 # The interactive shell through a pseudo-terminal (tmux): multi-line input,
 # pretty printing, TAB completion, Ctrl-C during an ensemble, history file.
 add_test(NAME repl_pty COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repl_pty.sh $<TARGET_FILE:mavuq_shell>)
@@ -318,6 +333,16 @@ if(MAVUQ_MAKE AND PKG_CONFIG_FOUND)
   # sanitizers' runtime must come first): that step is skipped then
   set_tests_properties(plugin_example_out_of_tree PROPERTIES
     ENVIRONMENT "MAKE=${MAVUQ_MAKE};PKG_CONFIG=${PKG_CONFIG_EXECUTABLE};MAVUQ_SANITIZED=$<BOOL:${MAVUQ_SANITIZE}>")
+endif()
+
+# The kriging plugin's sources built by a third party against the installed
+# prefix through pkg-config, loaded by path and fitted.
+if(PKG_CONFIG_FOUND)
+  add_test(NAME plugin_kriging_out_of_tree
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/kriging_out_of_tree.sh
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND})
+  set_tests_properties(plugin_kriging_out_of_tree PROPERTIES
+    ENVIRONMENT "PKG_CONFIG=${PKG_CONFIG_EXECUTABLE};CC=${CMAKE_C_COMPILER}")
 endif()
 
 # libmavuq as a C program's library: mavuq installed into a temporary
@@ -401,6 +426,9 @@ set(_test_seconds
   lua_copula                        3        5
   repl_pty                          4        4
   lua_surrogates                    1        4
+  lua_kriging                       7        8
+  kriging_openturns                 2        2
+  plugin_kriging_out_of_tree        2        2
   c_library_installed               3        3
   readme_transcripts                29       0
   readme_fresh_clone                25       0)
