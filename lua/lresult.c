@@ -299,8 +299,7 @@ static int result_tostring(lua_State *L)
                     n - done - pending - others);
     luaL_addvalue(&b);
     if (pending > 0) {
-        lua_pushfstring(L, box->merged ? ", %d in none of the merged files"
-                                       : ", %d not run (interrupted)", pending);
+        lua_pushfstring(L, ", %d not run (interrupted)", pending);
         luaL_addvalue(&b);
     }
     if (box->shards > 0) {

@@ -21,7 +21,6 @@ typedef struct {
     int shard, shards; /* the result of shard `shard` (from 1) of `shards` alone, its
                           other samples in the other shards; 0 0: a whole ensemble's */
     int shard_noted;   /* a query said the numbers are the shard's (once per result) */
-    int merged;        /* merged from shard files: a sample not done is in none of them */
 } result_box;
 
 /* Push an empty result box: whatever is stored in its r is freed with it,

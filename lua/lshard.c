@@ -188,7 +188,6 @@ static void merge_files(lua_State *L, int files, int n, const char *fn)
         fprintf(stderr, "%s: %d of %d samples are in none of the files: the result is Monte "
                         "Carlo of those done; the fit (%s) needs every shard\n", fn, pending,
                 mq_study_samples(whole), first.fit->name);
-    b->merged = 1;
     if (!why[0] && !(b->r = mq_result_new(whole, sur, &err))) {
         mq_surrogate_free(sur);
         snprintf(why, sizeof why, "%s", err.msg);

@@ -108,9 +108,6 @@ refused({ "uq.merge", "not of one design" }, uq.merge, { shards(3)[1], shards(4)
 local partial = uq.merge(shards(1, { 1, 3 }))
 assert(partial.kind == "montecarlo" and partial.done == 31 - 10, "two of three shards: " ..
        tostring(partial))
-assert(tostring(partial):find(", 10 in none of the merged files", 1, true) and
-       not tostring(partial):find("interrupted", 1, true),
-       "a missing shard's samples are in none of the files: " .. tostring(partial))
 refused({ "uq.merge", "files: expected the shards' study files, got none" }, uq.merge, {})
 
 -- shards of ensembles that differ only in what runs (the same inputs,
