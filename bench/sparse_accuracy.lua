@@ -2,7 +2,8 @@
 -- (v = 1 m/s, phi_max = 30 deg, Eq. 27's gust): the share of the output
 -- times of r_x at which the mean and the std are both within 3 standard
 -- errors of a 10 000-run Monte Carlo, for the full PCE of order 3, for the
--- default method auto with no options on 300 and on 150 runs, and for
+-- default method auto with no options on 300 and on 150 runs, for
+-- kriging with its constant trend and as PC-Kriging on the same 300, and for
 -- the lars and omp surrogates (seed.sparse_options' degree, q and transform)
 -- on 300 Latin-hypercube runs, each enriched by doubling until its share
 -- reaches 90% or the runs reach `most`. Prints the figures; asserts
@@ -38,6 +39,12 @@ row("auto (no options), 300 runs", full:refit {}, uq.clock() - t0)
 local half = s:pce { order = 1, samples = 150, seed = 1, outputs = { "rx" } }
 t0 = uq.clock()
 row("auto (no options), 150 runs", half:refit {}, uq.clock() - t0)
+for _, k in ipairs { { "kriging, 300 runs", { method = "kriging" } },
+                     { "PC-Kriging (degree 5), 300 runs",
+                       { method = "kriging", trend = "pce", degree = 5 } } } do
+  t0 = uq.clock()
+  row(k[1], full:refit(k[2]), uq.clock() - t0)
+end
 for _, method in ipairs { "lars", "omp" } do
   options.method = method
   t0 = uq.clock()
