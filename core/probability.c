@@ -11,6 +11,9 @@
  * spread is the fit's and not the draws' noise); and through its local
  * error (local_error.c), the probability beyond the threshold moved by
  * that error either way, which the refits, sharing a fit's bias, miss.
+ * A method that gives its prediction variance (Kriging) has its own
+ * error instead: the draws whose side of the threshold it leaves
+ * uncertain widen the interval (join_margin).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -18,6 +21,7 @@
 
 #include "bootstrap.h"
 #include "importance.h"
+#include "mavuq/refine.h"
 #include "mavuq/uq.h"
 
 /* Draws of a surrogate that must see this many failures before the plain
@@ -251,12 +255,49 @@ static mq_errcode join_local_error(mq_surrogate *s, int o, const mq_draw_options
     return MQ_OK;
 }
 
+/* The surrogate's own error, by its prediction variance (Kriging), joined
+ * to out's interval: the share of the n draws xi (weights of f, values
+ * y) whose U = |y - threshold| / std is below MQ_REFINE_CERTAIN_U into
+ * out->uncertain; the probability counting none of those beyond the
+ * threshold, and every one of them, bound the surrogate's sign error
+ * (the margin of Dubourg 2011, Schoebi, Sudret and Marelli 2017), their
+ * distances from p added in quadrature to the draws' sides. */
+static mq_errcode join_margin(mq_surrogate *s, int o, long n, const double *xi, double *y,
+                              const failures *f, mq_probability *out, mq_error *err)
+{
+    double *var = malloc(sizeof(double) * (size_t)n);
+    if (!var)
+        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %ld draws", n);
+    mq_errcode rc = mq_surrogate_eval_variance(s, (int)n, xi, o, 1, y, var, err);
+    double certain = 0, uncertain = 0; /* the weights beyond: certainly, and maybe */
+    long doubtful = 0;
+    for (long i = 0; rc == MQ_OK && i < n; i++) {
+        double w = f->weight ? f->weight[i] : 1, sd = sqrt(var[i]);
+        int beyond = f->above ? y[i] > f->threshold : y[i] < f->threshold;
+        if (fabs(y[i] - f->threshold) < MQ_REFINE_CERTAIN_U * sd) {
+            doubtful++;
+            uncertain += w;
+        } else if (beyond) {
+            certain += w;
+        }
+    }
+    free(var);
+    if (rc != MQ_OK)
+        return rc;
+    double least = certain / (double)n, most = (certain + uncertain) / (double)n;
+    out->uncertain = (double)doubtful / (double)n;
+    out->lo = fmax(0, out->p - hypot(out->p - out->lo, fmax(0, out->p - least)));
+    out->hi = fmin(1, out->p + hypot(out->hi - out->p, fmax(0, most - out->p)));
+    return MQ_OK;
+}
+
 mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshold,
                                  const mq_draw_options *opt, mq_probability *out,
                                  mq_error *err)
 {
     memset(out, 0, sizeof *out);
     out->beta = out->validation = out->draws_lo = out->draws_hi = out->local_error = NAN;
+    out->uncertain = NAN;
     double level = opt->level;
     if (!(level > 0 && level < 1))
         return mq_error_set(err, MQ_ERR_INVALID, "ci: expected a level in (0, 1), got %g",
@@ -267,7 +308,7 @@ mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshol
     mq_surrogate *s = mq_result_surrogate(r);
     if (!s)
         return of_samples(r, o, above, threshold, level, out, err);
-    long draws = opt->draws > 0 ? opt->draws : 100000;
+    long draws = opt->draws > 0 ? opt->draws : MQ_PROBABILITY_DEFAULT_DRAWS;
     if (draws > MQ_MAX_DRAWS)
         return mq_error_set(err, MQ_ERR_INVALID, "draws: expected at most %d, got %ld",
                             MQ_MAX_DRAWS, draws);
@@ -318,9 +359,16 @@ mq_errcode mq_result_probability(mq_result *r, int o, int above, double threshol
         }
         if (rc == MQ_OK)
             rc = g.rc; /* a value refused on the way to the design point */
+        /* the surrogate's error: its own variance's, or its refits' and local error's */
+        int own = opt->bootstrap != 0 && mq_surrogate_has_variance(s);
+        mq_draw_options refits = *opt;
+        if (own)
+            refits.bootstrap = 0;
         if (rc == MQ_OK)
-            rc = join_refits(s, o, opt, draws, des.xi, y, &f, out, err);
-        if (rc == MQ_OK)
+            rc = join_refits(s, o, &refits, draws, des.xi, y, &f, out, err);
+        if (rc == MQ_OK && own)
+            rc = join_margin(s, o, draws, des.xi, y, &f, out, err);
+        else if (rc == MQ_OK)
             rc = join_local_error(s, o, opt, draws, y, &f, out, err);
         out->validation = mq_surrogate_validation(s, o);
     }

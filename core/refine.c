@@ -18,6 +18,12 @@
  * run yet, and the refits, fitted to the same samples, agree on their
  * extrapolation; the draws nearest the threshold run first.
  *
+ * A method that gives its prediction variance (Kriging) is its own judge,
+ * as in AK-MCS proper: U's std is the prediction's, over every draw of
+ * the probability, without refits, and the step settles when no draw's U
+ * is below MQ_REFINE_CERTAIN_U. The loop is the same; only the source of
+ * the std and the rule that settles differ.
+ *
  * Each step fits output o alone (a study of that one output), so that a
  * step costs a fit of one output and its refits; the result at the end is
  * the method fitted to every output of the enlarged study.
@@ -28,6 +34,7 @@
 
 #include "bootstrap.h"
 #include "importance.h"
+#include "learning.h"
 #include "mavuq/refine.h"
 #include "mavuq/uq.h"
 
@@ -164,18 +171,14 @@ static int choose_batch(int d, long m, const double *xi, const double *U, int k,
     return found;
 }
 
-/* The learning function at the m pool draws into U: |mean - threshold| /
- * std over the refits' values est (m x B, draw after draw; NAN refits left
- * out), the std joined in quadrature by the local error sigma (0: none),
- * or beyond the samples the fit's distance y from the threshold. */
-static void learning(long m, int B, const double *est, const double *y, double threshold,
-                     int beyond, double sigma, double *U)
+/* The std of each of the m pool draws into sd (y: the fit's values,
+ * replaced by the mean): over the refits' values est (m x B, draw after
+ * draw; NAN refits left out), joined in quadrature by the local error
+ * sigma (0: none). */
+static void refit_moments(long m, int B, const double *est, double sigma, double *y,
+                          double *sd)
 {
     for (long j = 0; j < m; j++) {
-        if (beyond) {
-            U[j] = fabs(y[j] - threshold);
-            continue;
-        }
         double sum = 0, sum2 = 0;
         int n = 0;
         for (int b = 0; b < B; b++) {
@@ -187,9 +190,22 @@ static void learning(long m, int B, const double *est, const double *y, double t
             }
         }
         double mean = n ? sum / n : y[j], var = n > 1 ? (sum2 - sum * mean) / (n - 1) : 0;
-        double sd = sqrt(fmax(var, 0) + sigma * sigma);
-        U[j] = sd > 0 ? fabs(mean - threshold) / sd : INFINITY;
+        y[j] = mean;
+        sd[j] = sqrt(fmax(var, 0) + sigma * sigma);
     }
+}
+
+/* The learning function |mean - threshold| / sd at the m pool draws into
+ * U (INFINITY where sd is 0); returns its smallest. */
+static double learning(long m, const double *mean, const double *sd, double threshold,
+                       double *U)
+{
+    double least = INFINITY;
+    for (long j = 0; j < m; j++) {
+        U[j] = sd[j] > 0 ? fabs(mean[j] - threshold) / sd[j] : INFINITY;
+        least = fmin(least, U[j]);
+    }
+    return least;
 }
 
 /* The weighted share of the m values y (weights w) beyond the threshold. */
@@ -293,17 +309,23 @@ static double quantile_spread(long m, int B, const double *est, double q, double
 }
 
 /* One step: output o of study cur fitted and judged: *settled, or the
- * batch to run into chosen (*nchosen of room k). The fit's probability
- * from opt's draws with their noise alone; its judges refitted at the
- * first MQ_REFIT_DRAWS of those draws, whose probabilities' spread is
- * the surrogate's error. A quantile's draws are plain ones, its threshold
+ * batch to run into chosen (*nchosen of room k); the smallest U into
+ * *min_u and whether the method's prediction variance judged into
+ * *variance. The fit's probability from opt's draws with their noise
+ * alone. Its judges: a method's prediction variance at every one of
+ * those draws (AK-MCS), settled when each draw's U reaches
+ * MQ_REFINE_CERTAIN_U; else its refits at the first MQ_REFIT_DRAWS of
+ * them, whose probabilities' spread is the surrogate's error. A
+ * quantile's draws are the first MQ_REFIT_DRAWS plain ones, its threshold
  * the fit's quantile on them. */
 static mq_errcode judge(const mq_surrogate *model_fit, mq_study *cur, int o, aim a,
                         const mq_draw_options *opt, int judges, int k, int *settled,
-                        double *chosen, int *nchosen, mq_error *err)
+                        double *chosen, int *nchosen, double *min_u, int *variance,
+                        mq_error *err)
 {
     *settled = 0;
     *nchosen = 0;
+    *min_u = NAN;
     mq_study *one = one_output(cur, o, err);
     if (!one)
         return err->code;
@@ -313,6 +335,8 @@ static mq_errcode judge(const mq_surrogate *model_fit, mq_study *cur, int o, aim
     mq_errcode rc = res ? MQ_OK : err->code;
     if (!res && fit)
         mq_surrogate_free(fit);
+    int own = res && mq_surrogate_has_variance(fit); /* the std source */
+    *variance = own;
     mq_draw_options plain = *opt;
     plain.bootstrap = 0;
     mq_probability p = { .method = MQ_PROBABILITY_DRAWS, .draws = MQ_REFIT_DRAWS };
@@ -320,33 +344,39 @@ static mq_errcode judge(const mq_surrogate *model_fit, mq_study *cur, int o, aim
         rc = mq_result_probability(res, 0, a.above, a.threshold, &plain, &p, err);
     const mq_space *sp = mq_study_space(one);
     int d = mq_space_dim(sp), beyond = 0;
-    long m = rc == MQ_OK && p.method == MQ_PROBABILITY_DRAWS && p.draws < MQ_REFIT_DRAWS
+    long every = opt->draws > 0 ? opt->draws : MQ_PROBABILITY_DEFAULT_DRAWS;
+    long m = own && a.level == 0 ? every
+             : rc == MQ_OK && p.method == MQ_PROBABILITY_DRAWS && p.draws < MQ_REFIT_DRAWS
                  ? p.draws
                  : MQ_REFIT_DRAWS;
     double *xi = rc == MQ_OK ? malloc(sizeof(double) * (size_t)m * (size_t)(d > 0 ? d : 1)) : NULL;
     double *y = rc == MQ_OK ? malloc(sizeof(double) * (size_t)m) : NULL;
     double *w = rc == MQ_OK ? malloc(sizeof(double) * (size_t)m) : NULL;
+    double *sd = rc == MQ_OK ? malloc(sizeof(double) * (size_t)m) : NULL;
     double *U = rc == MQ_OK ? malloc(sizeof(double) * (size_t)m) : NULL, *est = NULL;
-    if (rc == MQ_OK && (!xi || !y || !w || !U))
+    if (rc == MQ_OK && (!xi || !y || !w || !sd || !U))
         rc = mq_error_set(err, MQ_ERR_NOMEM, "out of memory for %ld draws", m);
     if (rc == MQ_OK)
         rc = pool_of(sp, &p, opt, m, xi, w, err);
-    if (rc == MQ_OK)
+    if (rc == MQ_OK && own) /* its variance into sd, and then its std */
+        rc = mq_surrogate_eval_variance(mq_result_surrogate(res), (int)m, xi, 0, 1, y, sd, err);
+    else if (rc == MQ_OK)
         rc = mq_surrogate_eval(mq_result_surrogate(res), (int)m, xi, 0, 1, y, err);
     double noise = p.hi - p.lo, spread = INFINITY;
     if (rc == MQ_OK && a.level > 0) /* the threshold first: the fit's quantile */
         rc = quantile_aim(&a, m, y, opt->level, &noise, err);
     beyond = mq_study_none_beyond(one, 0, a.above, a.threshold);
-    if (rc == MQ_OK && !beyond) /* beyond every run, the refits would agree anyway */
+    int refits = !own && !beyond; /* beyond every run, the refits would agree anyway */
+    if (rc == MQ_OK && refits)
         rc = mq_surrogate_replicate_draws(mq_result_surrogate(res), 0, judges,
                                           mq_random_word(opt->seed, 3), m, xi, (int)m,
                                           values_of, NULL, &est, err);
-    if (rc == MQ_OK && !beyond && a.level > 0)
+    if (rc == MQ_OK && refits && a.level > 0)
         spread = quantile_spread(m, judges, est, a.level, opt->level);
-    else if (rc == MQ_OK && !beyond)
+    else if (rc == MQ_OK && refits)
         spread = refit_spread(m, judges, est, w, a.above, a.threshold, opt->level);
     double sigma = NAN, moved = 0; /* the local error, and the answer's width it makes */
-    if (rc == MQ_OK && !beyond)
+    if (rc == MQ_OK && refits)
         rc = mq_surrogate_local_error(mq_result_surrogate(res), 0, 1, &a.threshold, &sigma, err);
     if (rc == MQ_OK && sigma > 0) {
         double z = mq_germ_quantile(MQ_GERM_NORMAL, 0.5 + opt->level / 2);
@@ -354,15 +384,25 @@ static mq_errcode judge(const mq_surrogate *model_fit, mq_study *cur, int o, aim
                             : fabs(share_beyond(m, y, w, a.above, a.threshold + z * sigma) -
                                    share_beyond(m, y, w, a.above, a.threshold - z * sigma));
     }
-    if (rc == MQ_OK && !beyond && hypot(spread, moved) <= noise) {
+    if (rc == MQ_OK) {
+        for (long j = 0; own && j < m; j++)
+            sd[j] = sqrt(sd[j]);
+        if (refits)
+            refit_moments(m, judges, est, sigma > 0 ? sigma : 0, y, sd);
+        for (long j = 0; !own && !refits && j < m; j++)
+            sd[j] = 1; /* beyond: the fit's distance from the threshold */
+        *min_u = learning(m, y, sd, a.threshold, U);
+    }
+    if (rc == MQ_OK && !beyond &&
+        (own ? *min_u >= MQ_REFINE_CERTAIN_U : hypot(spread, moved) <= noise)) {
         *settled = 1;
     } else if (rc == MQ_OK) {
-        learning(m, judges, est, y, a.threshold, beyond, sigma > 0 ? sigma : 0, U);
         *nchosen = choose_batch(d, m, xi, U, k, chosen);
         *settled = *nchosen == 0; /* no draw left whose side is uncertain */
     }
     free(est);
     free(U);
+    free(sd);
     free(w);
     free(y);
     free(xi);
@@ -372,28 +412,6 @@ static mq_errcode judge(const mq_surrogate *model_fit, mq_study *cur, int o, aim
     return rc;
 }
 
-/* The study of cur with the model run at the k points chosen (numbered
- * on from cur's samples) into *next; the engine's report into rep. */
-static mq_errcode run_batch(mq_engine *e, mq_study *cur, int d, int k, double *chosen,
-                            mq_study **next, mq_engine_report *rep, mq_error *err)
-{
-    mq_design points = { k, d, chosen, NULL, NULL };
-    mq_study *part = NULL;
-    mq_errcode rc = mq_engine_points(e, &points, mq_study_samples(cur), &part, rep, err);
-    if (rc != MQ_OK)
-        return rc;
-    *next = mq_study_join(cur, part, MQ_STUDY_MAX_BYTES, err);
-    mq_study_free(part);
-    if (!*next)
-        return err->code;
-    mq_provenance pv = *mq_study_provenance(*next);
-    pv.made = 0; /* its points are no longer its design's alone */
-    pv.design_seed = 0;
-    pv.scramble = 0;
-    mq_study_set_provenance(*next, &pv);
-    return MQ_OK;
-}
-
 /* The refinement of r's output o towards aim a (mq_result_refine). */
 static mq_errcode refine(mq_result *r, const mq_model *model, const mq_plan *plan, int o, aim a,
                          const mq_draw_options *opt, const mq_refine_options *ref,
@@ -401,6 +419,7 @@ static mq_errcode refine(mq_result *r, const mq_model *model, const mq_plan *pla
 {
     *out = NULL;
     memset(report, 0, sizeof *report);
+    report->min_u = NAN;
     mq_surrogate *given = mq_result_surrogate(r);
     mq_study *study = mq_result_study(r);
     if (!given)
@@ -423,12 +442,7 @@ static mq_errcode refine(mq_result *r, const mq_model *model, const mq_plan *pla
     int batch = ref->batch ? ref->batch : MQ_REFINE_BATCH;
     int judges = ref->judges ? ref->judges : MQ_REFINE_JUDGES;
     int d = mq_study_dim(study);
-    mq_plan open_plan = *plan;
-    const mq_provenance *pv = mq_study_provenance(study);
-    if (pv->runs)
-        open_plan.seed = pv->seed;
-    open_plan.design_name = mq_study_design_name(study);
-    mq_engine *e = mq_engine_open(model, mq_study_space(study), &open_plan, err);
+    mq_engine *e = mq_learning_engine(model, study, plan, err);
     if (!e)
         return err->code;
     double *chosen = malloc(sizeof(double) * (size_t)batch * (size_t)(d > 0 ? d : 1));
@@ -437,7 +451,8 @@ static mq_errcode refine(mq_result *r, const mq_model *model, const mq_plan *pla
     report->status = MQ_REFINE_BUDGET;
     while (rc == MQ_OK) {
         int settled, k = batch < ref->budget - report->runs ? batch : ref->budget - report->runs;
-        rc = judge(given, cur, o, a, opt, judges, k > 0 ? k : 1, &settled, chosen, &k, err);
+        rc = judge(given, cur, o, a, opt, judges, k > 0 ? k : 1, &settled, chosen, &k,
+                   &report->min_u, &report->variance, err);
         report->steps++;
         if (rc != MQ_OK)
             break;
@@ -449,7 +464,7 @@ static mq_errcode refine(mq_result *r, const mq_model *model, const mq_plan *pla
             break;
         mq_study *next = NULL;
         mq_engine_report rep;
-        rc = run_batch(e, cur, d, k, chosen, &next, &rep, err);
+        rc = mq_learning_run(e, cur, d, k, chosen, &next, &rep, err);
         if (rc != MQ_OK)
             break;
         mq_study_free(cur);

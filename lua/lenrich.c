@@ -2,7 +2,8 @@
  * lenrich.c - more runs of the model that made a result (its origin):
  * r:enrich{ samples = n }, its design continued by n points (the next
  * points of its sequence, or an extended Latin hypercube) that only they
- * run, then fitted as the result was (or Monte Carlo); and the runs of a
+ * run, then fitted as the result was (or Monte Carlo), or with where =
+ * "variance" the points where a Kriging is least sure; and the runs of a
  * probability's or a quantile's refinement (r:probability, r:quantile), at
  * the draws whose side of the threshold the surrogate cannot tell.
  */
@@ -91,17 +92,21 @@ static void refit_as(lua_State *L, const mq_result *r, result_box *b, const char
     lua_pop(L, 1);
 }
 
-/* r:enrich{ samples = n } -> result */
+/* r:enrich{ samples = n [, where = "design" or "variance"] } -> result:
+ * the design continued, or (where = "variance") the points of largest
+ * prediction variance (mq_result_explore) */
 static int result_enrich(lua_State *L)
 {
     const char *fn = "enrich";
     static const mq_param opts[] = {
         { "samples", MQ_INTEGER, 1, 0, NULL, 0, 1, 1e8, MQ_REQUIRED, "", NULL,
           "points to add to the design" },
+        { "where", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "design|variance",
+          "the design's next points, or those of largest prediction variance (kriging)" },
     };
-    static const mq_schema schema = { opts, 1, NULL, 0 };
+    static const mq_schema schema = { opts, 2, NULL, 0 };
     mq_result *r = lbind_check_result(L, 1);
-    lbind_check_args(L, 1, 1, fn, "({ samples = n })");
+    lbind_check_args(L, 1, 1, fn, "({ samples = n [, where = \"design\" or \"variance\"] })");
     lbind_shard_refuse(L, fn);
     mq_error err;
     if (mq_study_need_samples(mq_result_study(r), fn, &err) != MQ_OK)
@@ -109,28 +114,38 @@ static int result_enrich(lua_State *L)
     const mq_params *p = lbind_read_options(L, 2, &schema, fn);
     if (mq_params_check_complete(p, &err) != MQ_OK)
         return luaL_error(L, "%s: %s", fn, err.msg);
+    int n = (int)mq_params_get(p, 0).v[0], variance = mq_params_get(p, 1).v[0] == 1;
+    const mq_surrogate *own = mq_result_surrogate(r);
+    if (variance && (!own || !mq_surrogate_has_variance(own)))
+        return luaL_error(L, "%s: where: \"variance\" expected a method that gives its "
+                          "prediction variance (kriging), got %s", fn,
+                          own ? mq_surrogate_method(own)->name : "Monte Carlo");
     mq_plan plan; /* the design and the seeds are the study's */
     int oidx, surrogate;
     lbind_progress bar;
     lbind_source *src = push_model_of(L, 1, &plan, &bar, &oidx, &surrogate,
-                                      "design to continue", fn);
-    mq_study *joined;
+                                      variance ? "model to run" : "design to continue", fn);
+    mq_study *joined = NULL;
+    mq_result *explored = NULL;
     mq_engine_report report;
-    mq_errcode rc = mq_engine_enrich(src->model, mq_result_study(r),
-                                     (int)mq_params_get(p, 0).v[0], &plan, &joined, &report,
-                                     &err);
+    mq_errcode rc = variance ? mq_result_explore(r, src->model, &plan, n, &explored, &report,
+                                                 &err)
+                             : mq_engine_enrich(src->model, mq_result_study(r), n, &plan,
+                                                &joined, &report, &err);
     lbind_progress_end(&bar);
     if (rc != MQ_OK)
         return luaL_error(L, "%s: %s", fn, err.msg);
     result_box *b = lbind_push_result(L);
-    b->r = mq_result_new(joined, NULL, &err);
-    mq_study_free(joined); /* the result holds it */
+    b->r = explored ? explored : mq_result_new(joined, NULL, &err);
+    if (joined)
+        mq_study_free(joined); /* the result holds it */
     if (!b->r)
         return luaL_error(L, "%s: %s", fn, err.msg);
+    joined = mq_result_study(b->r);
     int interrupted = report.status == MQ_ENSEMBLE_INTERRUPTED;
     if (interrupted)
         lbind_note_interrupted(L, fn, joined, surrogate);
-    if (mq_result_surrogate(r) && !interrupted)
+    if (own && !interrupted && !explored)
         refit_as(L, r, b, fn);
     else
         lbind_warn_failures(fn, joined);

@@ -200,7 +200,11 @@ static void note_refined(const mq_refine_report *rep, int budget, const char *fn
 {
     if (rep->status == MQ_REFINE_SETTLED && rep->runs == 0)
         return; /* the surrogate was already trustworthy there: nothing to say */
-    if (rep->status == MQ_REFINE_SETTLED)
+    if (rep->status == MQ_REFINE_SETTLED && rep->variance)
+        fprintf(stderr, "%s: refined by %d model runs: the prediction variance leaves no "
+                "draw's side of the threshold uncertain (U >= %g)\n", fn, rep->runs,
+                MQ_REFINE_CERTAIN_U);
+    else if (rep->status == MQ_REFINE_SETTLED)
         fprintf(stderr, "%s: refined by %d model runs: the surrogate's error no longer widens "
                 "the interval\n", fn, rep->runs);
     else if (rep->status == MQ_REFINE_BUDGET)
@@ -254,7 +258,7 @@ static void refine_answer(lua_State *L, int ridx, int o, int above, double thres
                           mq_refine_report *rep, const char *fn)
 {
     mq_refine_options ref = { budget, batch, 0 };
-    *rep = (mq_refine_report){ MQ_REFINE_SETTLED, 0, 0 };
+    *rep = (mq_refine_report){ MQ_REFINE_SETTLED, 0, 0, 0, NAN };
     if (budget <= 0) {
         lua_pushvalue(L, ridx);
         return;
@@ -274,6 +278,12 @@ static void set_refined(lua_State *L, int at, const mq_refine_report *rep)
     lua_setfield(L, -2, "runs");
     lua_pushstring(L, statuses[rep->status]);
     lua_setfield(L, -2, "refine");
+    lua_pushstring(L, rep->variance ? "variance" : "bootstrap");
+    lua_setfield(L, -2, "judge");
+    if (!isnan(rep->min_u)) {
+        lua_pushnumber(L, rep->min_u);
+        lua_setfield(L, -2, "min_u");
+    }
 }
 
 /* r:quantile(name, q [, t] [, { draws =, ci =, bootstrap =, seed =,
@@ -440,6 +450,10 @@ static int result_probability(lua_State *L)
         if (!isnan(pr.local_error)) {
             lua_pushnumber(L, pr.local_error);
             lua_setfield(L, -2, "local_error");
+        }
+        if (!isnan(pr.uncertain)) {
+            lua_pushnumber(L, pr.uncertain);
+            lua_setfield(L, -2, "uncertain");
         }
     }
     if (budget > 0)

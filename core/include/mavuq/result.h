@@ -57,6 +57,8 @@ MQ_API int mq_result_sample(mq_result *r, int o, double *y, mq_error *err);
 MQ_API mq_errcode mq_result_quantile(mq_result *r, int o, double q, double *out, mq_error *err);
 /* The most draws of a surrogate for its quantiles and probabilities. */
 #define MQ_MAX_DRAWS 10000000
+/* The draws of a surrogate's probability by default. */
+#define MQ_PROBABILITY_DEFAULT_DRAWS 100000
 /* The draws a surrogate's quantiles q (nq of them) default to: 100 beyond
  * the most extreme, at least MQ_SURROGATE_DRAWS, at most MQ_MAX_DRAWS. */
 MQ_API int mq_result_default_draws(int nq, const double *q);
@@ -102,7 +104,11 @@ MQ_API uint64_t mq_result_draw_seed(const mq_result *r);
  * (p - q_lo)^2 + (p - s_lo)^2), hi likewise, q_lo and q_hi the refits'
  * quantiles at the level, s_lo and s_hi the probabilities beyond the
  * threshold moved by z local_error either way (z the normal quantile of
- * the level), each estimated from the same draws as p. */
+ * the level), each estimated from the same draws as p. A method that
+ * gives its prediction variance (mq_surrogate_has_variance) joins its own
+ * error instead of the refits' and the local error's: s_lo counts none
+ * of the uncertain draws (U = |y - threshold| / std below 2) beyond the
+ * threshold, s_hi every one of them. */
 typedef struct {
     double p, lo, hi;
     mq_probability_method method;
@@ -117,6 +123,10 @@ typedef struct {
                            of the held-out residuals of the MQ_LOCAL_SAMPLES (20) samples
                            whose values lie nearest it, in 10 folds; NAN for none (MC, a
                            quadrature, no bootstrap, fewer than 20 samples) */
+    double uncertain;   /* a method with prediction variance (Kriging): the share of the
+                           draws whose side of the threshold it leaves uncertain, U below
+                           MQ_REFINE_CERTAIN_U, in place of the refits and the local
+                           error; NAN otherwise */
 } mq_probability;
 
 /* The probability that output o lies above (above = 1) or below the
