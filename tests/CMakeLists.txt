@@ -122,7 +122,7 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
     quantiles sensitivity surrogate_functions probability covering bootstrap density distributions copula study_file shards checkpoint moments controllers calibrate
     calibrate_status
     bad_input_corpus file_targets mission options fit_errors auto_method refine rounding_constant
-    kriging)
+    kriging ak_mcs)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
@@ -135,6 +135,9 @@ endforeach()
 # threads, beside the test ctest -j2 runs on the other core, they spun for
 # each other (50 s alone, 140 to 250 s in the suite); on one, 29 s.
 set_property(TEST lua_bootstrap APPEND PROPERTY ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+# A Kriging's predictions at 10^5 draws are solves of a few hundred
+# right-hand sides at a time: two BLAS threads spin for each other there.
+set_property(TEST lua_ak_mcs APPEND PROPERTY ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 
 # Fault injection on study files. HDF5 1.10 keeps memory on the error paths
 # of damaged files: under the sanitizers its allocations are left out of
@@ -427,6 +430,7 @@ set(_test_seconds
   repl_pty                          4        4
   lua_surrogates                    1        4
   lua_kriging                       9        60
+  lua_ak_mcs                        15       60
   kriging_openturns                 2        8
   plugin_kriging_out_of_tree        6        20
   c_library_installed               3        3
