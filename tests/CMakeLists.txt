@@ -405,7 +405,7 @@ set(_test_seconds
   test_dryden                       6        18
   lua_bootstrap                     36       17
   lua_turbulence                    4        16
-  lua_distributions                 47       16
+  lua_distributions                 10       16
   lua_covering                      45       16
   lua_quantiles                     6        28
   lua_refine                        2        15
@@ -435,7 +435,7 @@ set(_test_seconds
   plugin_kriging_out_of_tree        2        2
   c_library_installed               3        3
   readme_transcripts                29       0
-  readme_fresh_clone                25       0)
+  readme_fresh_clone                9        0)
 get_property(_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${_all_tests} PROPERTIES TIMEOUT 60)
 list(LENGTH _test_seconds _n)

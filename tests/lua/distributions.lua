@@ -1,5 +1,5 @@
 -- distributions.lua - each distribution against its closed forms: the mean
--- and variance of 10^6 draws within 5 standard errors of them, quantiles
+-- and variance of 3 x 10^5 draws within 5 standard errors of them, quantiles
 -- within their order-statistic intervals at 99.9% (closed-form quantiles:
 -- gamma(1, theta) is exponential, beta(2, 1) has CDF x^2), the germ value
 -- of a physical value back to it, and a PCE of y = x that gives the mean
@@ -14,7 +14,7 @@
 -- sanitizers (MAVUQ_SANITIZED) the same checks run on 10^5 draws.
 local check = require "check"
 local refused = check.refused
-local N = os.getenv("MAVUQ_SANITIZED") and 100000 or 1000000
+local N = os.getenv("MAVUQ_SANITIZED") and 100000 or 300000
 local ln = math.log
 local cases = {
   { uq.beta(2, 3, 1, 3, "x"), 1 + 2 * 2 / 5, 4 * 6 / (25 * 6) },

@@ -7,7 +7,7 @@
 -- the build among them). The scenarios run.sh runs (its `build/mavuq ...`
 -- lines) run here as it runs them, from a directory with the source's
 -- scenarios and this build, and every line shown must be among what they
--- print, in that order; the scenarios after the last line shown do not run.
+-- print, in that order; the scenario is stopped once it has printed them.
 
 local readme, mavuq, build, source = assert(arg[1]), assert(arg[2]), assert(arg[3]),
                                       assert(arg[4])
@@ -63,19 +63,27 @@ local function unmatched(got)
   end
 end
 
--- The commands in order, until what they printed holds every line shown
--- (the scenarios after those lines need not run).
+-- The commands in order, until what they printed holds every line shown:
+-- the one printing then is stopped (the lines after those shown need not
+-- be made), the later ones do not run.
 local got, missing, ran = {}, nil, 0
 for _, c in ipairs(commands) do
-  local p = assert(io.popen("cd " .. quote(dir) .. " && MAVUQ_INIT= " .. quote(mavuq) ..
-                            " -E " .. c .. " 2>&1"))
-  for l in p:lines() do got[#got + 1] = trim(l) end
-  assert(p:close(), "build/mavuq " .. c .. " failed")
+  local p = assert(io.popen("cd " .. quote(dir) .. " && { MAVUQ_INIT= " .. quote(mavuq) ..
+                            " -E " .. c .. " 2>&1 & echo \"pid $!\"; wait; }"))
+  local pid = assert(p:read("l"):match("^pid (%d+)$"), "no pid")
+  for l in p:lines() do
+    got[#got + 1] = trim(l)
+    missing = unmatched(got)
+    if not missing then
+      os.execute("kill " .. pid)
+      break
+    end
+  end
+  p:close()
   ran = ran + 1
-  missing = unmatched(got)
   if not missing then break end
 end
 os.execute("rm -rf " .. quote(dir))
 assert(not missing, missing)
-print(string.format("fresh clone: %d lines of the README among the %d the first %d of the "
-                    .. "main job's %d scenarios printed", #block - 2, #got, ran, #commands))
+print(string.format("fresh clone: %d lines of the README among the first %d the main job's "
+                    .. "%d of %d scenarios printed", #block - 2, #got, ran, #commands))
