@@ -848,18 +848,6 @@ static size_t auto_save(void *self, void *buf, size_t cap)
     return len;
 }
 
-/* The next double of the saved bytes at *at (end at end), a whole number
- * in [lo, hi]; -1 when there is none or it is out of range. */
-static double read_whole(const char **at, const char *end, double lo, double hi)
-{
-    double x;
-    if ((size_t)(end - *at) < sizeof x)
-        return -1;
-    memcpy(&x, *at, sizeof x);
-    *at += sizeof x;
-    return x >= lo && x <= hi && x == floor(x) ? x : -1;
-}
-
 static void *auto_load(const mq_component *component, const mq_value *options,
                        const mq_fit_data *data, const void *buf, size_t len, char *err,
                        size_t errlen)
@@ -867,67 +855,68 @@ static void *auto_load(const mq_component *component, const mq_value *options,
     (void)component;
     (void)options;
     const mq_host *host = data->host;
-    const char *at = buf, *end = at + len;
-    if (len < sizeof auto_tag || memcmp(buf, auto_tag, sizeof auto_tag) != 0) {
+    size_t head = sizeof auto_tag, count = len > head ? (len - head) / sizeof(double) : 0;
+    if (len < head || (len - head) % sizeof(double) != 0 || memcmp(buf, auto_tag, head) != 0) {
         host->error(err, errlen, "bytes: expected a saved auto fit (tag \"mavuq-auto 1\"), got "
                     "%zu bytes of something else", len);
         return NULL;
     }
-    at += sizeof auto_tag;
-    int nout = (int)read_whole(&at, end, 1, 1e9), nsets = (int)read_whole(&at, end, 1, MAX_SETS);
+    double *v = malloc(sizeof(double) * (count > 0 ? count : 1));
     chosen *c = calloc(1, sizeof *c);
-    if (c && nout == data->nout && nsets > 0) {
+    if (v)
+        memcpy(v, (const char *)buf + head, sizeof(double) * count);
+    reader r = { v, 0, v ? count : 0, 0 };
+    int nout = read_int(&r, 1, 1e9), nsets = read_int(&r, 1, MAX_SETS);
+    if (c && v && nout == data->nout && !r.bad) {
         c->owner = malloc(sizeof(int) * (size_t)nout);
         c->picks = malloc(sizeof(pick) * (size_t)nout);
     }
-    if (!c || nout != data->nout || nsets < 1 || !c->owner || !c->picks) {
-        host->error(err, errlen, !c || (nout == data->nout && nsets > 0)
+    if (!c || !v || r.bad || nout != data->nout || !c->owner || !c->picks) {
+        host->error(err, errlen, !c || !v || (!r.bad && nout == data->nout)
                     ? "out of memory" : "bytes: expected an auto fit of %d outputs, got %d "
                     "outputs in %d sets", data->nout, nout, nsets);
+        free(v);
         if (c)
             auto_destroy(c);
         return NULL;
     }
     c->host = host;
     c->nout = nout;
-    int bad = 0;
-    for (int k = 0; k < nout && !bad; k++) {
+    for (int k = 0; k < nout && !r.bad; k++) {
         pick *pk = &c->picks[k];
-        c->owner[k] = (int)read_whole(&at, end, 0, nsets - 1);
-        pk->transform = (int)read_whole(&at, end, 0, 1);
-        pk->how = (int)read_whole(&at, end, 0, NSELECTORS - 1);
-        pk->max_order = (int)read_whole(&at, end, 1, 30);
-        pk->folds = (int)read_whole(&at, end, 2, 20);
-        if ((size_t)(end - at) < sizeof pk->q)
-            bad = 1;
-        else
-            memcpy(&pk->q, at, sizeof pk->q);
-        at += bad ? 0 : sizeof pk->q;
-        bad |= c->owner[k] < 0 || pk->transform < 0 || pk->how < 0 || pk->max_order < 0 ||
-               pk->folds < 0 || !(pk->q > 0 && pk->q <= 1);
+        c->owner[k] = read_int(&r, 0, nsets - 1);
+        pk->transform = read_int(&r, 0, 1);
+        pk->how = read_int(&r, 0, NSELECTORS - 1);
+        pk->max_order = read_int(&r, 1, 30);
+        pk->folds = read_int(&r, 2, 20);
+        pk->q = read_real(&r);
+        r.bad |= !(pk->q > 0 && pk->q <= 1);
     }
-    for (int j = 0; j < nsets && !bad; j++) {
-        double n = read_whole(&at, end, 1, 1e15);
+    for (int j = 0; j < nsets && !r.bad; j++) {
+        size_t n = (size_t)read_int(&r, 1, 1e9); /* bytes: a whole number of doubles */
         int owner = -1;
         for (int k = 0; k < nout && owner < 0; k++)
             owner = c->owner[k] == j ? k : -1;
-        if (n < 0 || n > (double)(end - at) || owner < 0) {
-            bad = 1;
+        if (r.bad || n % sizeof(double) != 0 || n / sizeof(double) > r.count - r.at ||
+            owner < 0) {
+            r.bad = 1;
             break;
         }
         const pick *pk = &c->picks[owner];
-        c->sub[j] = sparse_from_bytes(data, pk->transform, pk->q, pk->max_order, 0, 0, at,
-                                      (size_t)n, err, errlen);
+        c->sub[j] = sparse_from_bytes(data, pk->transform, pk->q, pk->max_order, 0, 0,
+                                      r.v + r.at, n, err, errlen);
         if (!c->sub[j]) {
+            free(v);
             auto_destroy(c);
             return NULL;
         }
         c->nsets = j + 1;
-        at += (size_t)n;
+        r.at += n / sizeof(double);
     }
-    for (int k = 0; k < nout && !bad; k++)
-        bad = c->sub[c->owner[k]]->group_of[k] < 0;
-    if (bad || at != end) {
+    for (int k = 0; k < nout && !r.bad; k++)
+        r.bad = c->sub[c->owner[k]]->group_of[k] < 0;
+    free(v);
+    if (r.bad || r.at != r.count) {
         host->error(err, errlen, "bytes: the saved auto fit is damaged or cut (%zu bytes)", len);
         auto_destroy(c);
         return NULL;

@@ -945,15 +945,7 @@ size_t sparse_save(void *self, void *buf, size_t cap)
     return len;
 }
 
-/* Reads the saved doubles in order, refusing to run past their end. */
-typedef struct {
-    const double *v;
-    size_t at, count;
-    int bad;
-} reader;
-
-/* The next value (NAN, and r bad, past the end). */
-static double read_real(reader *r)
+double read_real(reader *r)
 {
     if (r->at < r->count)
         return r->v[r->at++];
@@ -961,8 +953,7 @@ static double read_real(reader *r)
     return NAN;
 }
 
-/* The next value, which must be a whole number in [lo, hi]. */
-static int read_int(reader *r, double lo, double hi)
+int read_int(reader *r, double lo, double hi)
 {
     double x = read_real(r);
     if (!(x >= lo && x <= hi && x == floor(x)))

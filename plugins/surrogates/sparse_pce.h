@@ -88,6 +88,17 @@ void sparse_eval(void *self, int n, const double *xi, int k0, int nk, double *ou
 double sparse_validation(void *self, int k);
 int sparse_modes(void *self, int k);
 int sparse_expansion(void *self, int k, const int **degrees, const double **coefficients);
+/* Reads saved doubles in order, refusing to run past their end. */
+typedef struct {
+    const double *v;
+    size_t at, count;
+    int bad;
+} reader;
+/* The next value (NAN, and r bad, past the end). */
+double read_real(reader *r);
+/* The next value, which must be a whole number in [lo, hi] (0, and r
+ * bad, when it is not). */
+int read_int(reader *r, double lo, double hi);
 /* The bytes of fitted surrogate self into buf (cap bytes; NULL and 0 to
  * ask): how many it takes (the save op). */
 size_t sparse_save(void *self, void *buf, size_t cap);
