@@ -83,6 +83,8 @@ set(MAVUQ_BUILTIN_PLUGINS
     disturbances/wind
     disturbances/one_cosine
     disturbances/dryden
+    sensors/noisy
+    sensors/kalman
     surrogates/pce_regression
     surrogates/pce_projection
     surrogates/lars
@@ -96,7 +98,8 @@ set(MAVUQ_BUILTIN_PLUGINS
 set(MAVUQ_PLUGIN_EXTRA_dryden plugins/disturbances/dryden_kl.c
     plugins/disturbances/dryden_sines.c plugins/disturbances/dryden_noise.c)
 set(MAVUQ_PLUGIN_EXTRA_kriging plugins/surrogates/kriging_gp.c)
-set(MAVUQ_BUILTIN_SHARED plugins/surrogates/pce.c plugins/surrogates/sparse_pce.c)
+set(MAVUQ_BUILTIN_SHARED plugins/surrogates/pce.c plugins/surrogates/sparse_pce.c
+    plugins/sensors/measurement.c)
 
 set(MQ_BUILTIN_DECLS "")
 set(MQ_BUILTIN_ENTRIES "")

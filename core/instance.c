@@ -28,6 +28,9 @@ void *mq_component_create(const mq_component *c, const mq_value *p, const mq_env
     case MQ_KIND_DISTURBANCE:
         self = c->ops.disturbance->create(c, p, &full, err, errlen);
         break;
+    case MQ_KIND_SENSOR:
+        self = c->ops.sensor->create(c, p, &full, err, errlen);
+        break;
     default:
         snprintf(err, errlen, "a %s has no instances", mq_kind_name(c->kind));
         break;
@@ -48,6 +51,8 @@ void mq_component_destroy(const mq_component *c, void *self)
         destroy = MQ_OPTIONAL(mq_controller_ops, c->ops.controller, destroy);
     else if (c->kind == MQ_KIND_DISTURBANCE)
         destroy = MQ_OPTIONAL(mq_disturbance_ops, c->ops.disturbance, destroy);
+    else if (c->kind == MQ_KIND_SENSOR)
+        destroy = MQ_OPTIONAL(mq_sensor_ops, c->ops.sensor, destroy);
     if (destroy)
         destroy(self);
 }
@@ -58,6 +63,8 @@ int mq_component_channel_count(const mq_component *c)
         return c->ops.plant->nx + c->ops.plant->nu;
     if (c->kind == MQ_KIND_CONTROLLER)
         return c->ops.controller->nsignals;
+    if (c->kind == MQ_KIND_SENSOR)
+        return c->ops.sensor->nsignals;
     return 0;
 }
 
@@ -67,6 +74,8 @@ const mq_channel *mq_component_channel(const mq_component *c, int i)
         return NULL;
     if (c->kind == MQ_KIND_CONTROLLER)
         return &c->ops.controller->signals[i];
+    if (c->kind == MQ_KIND_SENSOR)
+        return &c->ops.sensor->signals[i];
     int nx = c->ops.plant->nx;
     return i < nx ? &c->ops.plant->states[i] : &c->ops.plant->inputs[i - nx];
 }
@@ -156,9 +165,10 @@ unsigned mq_disturbance_capabilities(const mq_component *c, const mq_params *p, 
         whylen = sizeof local;
     }
     why[0] = '\0';
-    if (c->kind != MQ_KIND_DISTURBANCE)
-        return 0;
     unsigned (*caps)(const mq_component *, const mq_value *, char *, size_t) =
-        MQ_OPTIONAL(mq_disturbance_ops, c->ops.disturbance, capabilities);
+        c->kind == MQ_KIND_DISTURBANCE ? MQ_OPTIONAL(mq_disturbance_ops, c->ops.disturbance,
+                                                     capabilities)
+        : c->kind == MQ_KIND_SENSOR    ? MQ_OPTIONAL(mq_sensor_ops, c->ops.sensor, capabilities)
+                                       : NULL;
     return caps ? caps(c, mq_params_values(p), why, whylen) : 0;
 }

@@ -35,7 +35,8 @@ struct mq_registry {
 };
 
 static const char *const kind_names[MQ_KIND_COUNT] = { "plant", "controller", "disturbance",
-                                                       "thrust_controller", "surrogate" };
+                                                       "thrust_controller", "surrogate",
+                                                       "sensor" };
 
 const char *mq_kind_name(mq_kind kind)
 {
@@ -108,6 +109,9 @@ static mq_errcode check_channel_names(const mq_component *c, mq_error *err)
     if (c->kind == MQ_KIND_CONTROLLER)
         return check_metric_names(c, "signals", c->ops.controller->signals,
                                   c->ops.controller->nsignals, err);
+    if (c->kind == MQ_KIND_SENSOR)
+        return check_metric_names(c, "signals", c->ops.sensor->signals,
+                                  c->ops.sensor->nsignals, err);
     return MQ_OK;
 }
 
@@ -194,6 +198,26 @@ static mq_errcode check_ops(const mq_component *c, mq_error *err)
             missing = "create";
         else if (!o->eval)
             missing = "eval";
+        break;
+    }
+    case MQ_KIND_SENSOR: {
+        const mq_sensor_ops *o = c->ops.sensor;
+        if (c->abi_minor < 11)
+            return mq_error_set(err, MQ_ERR_PLUGIN, "%s: kind: expected a kind of ABI 5.%d, "
+                                "got the sensor kind, new in 5.11", c->name, c->abi_minor);
+        if (!o)
+            missing = "ops.sensor";
+        else if ((rc = check_size(c, "ops.sensor", o->size, END_OF(mq_sensor_ops, measure),
+                                  sizeof *o, err)) != MQ_OK)
+            return rc;
+        else if (!o->create)
+            missing = "create";
+        else if (!o->measure)
+            missing = "measure";
+        else if (o->nsignals < 0)
+            missing = "nsignals";
+        else
+            return check_channels(c, "signals", o->signals, o->nsignals, err);
         break;
     }
     case MQ_KIND_SURROGATE: {

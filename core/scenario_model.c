@@ -10,8 +10,9 @@
  * follow them. The settings are the spec's for every sample: the duration made
  * from the nominal mission gives every sample the same output times. Its
  * fingerprint is the text of the loop's components, their parameters, the
- * mission's, the settings, the bindings, the outputs named and which
- * plant the controller is designed for.
+ * mission's, the sensor's (when the loop has one), the settings, the
+ * bindings, the outputs named and which plant the controller is designed
+ * for.
  */
 #include <stdarg.h>
 #include <stdio.h>
@@ -54,6 +55,8 @@ static const mq_params *spec_part(const mq_ensemble_spec *spec, int part)
     int j = part - MQ_PART_DISTURBANCE;
     if (part == MQ_PART_MISSION)
         return spec->loop.mission ? mq_mission_params(spec->loop.mission) : NULL;
+    if (part == MQ_PART_SENSOR)
+        return spec->loop.sensor ? spec->loop.sensor_params : NULL;
     return part == MQ_PART_PLANT           ? spec->loop.plant_params
            : part == MQ_PART_CONTROLLER    ? spec->loop.controller_params
            : j < spec->loop.ndisturbances ? spec->loop.disturbance_params[j]
@@ -67,6 +70,7 @@ static const char *part_name(const mq_ensemble_spec *spec, int part)
     return part == MQ_PART_PLANT        ? spec->loop.plant->name
            : part == MQ_PART_CONTROLLER ? spec->loop.controller->name
            : part == MQ_PART_MISSION    ? "mission"
+           : part == MQ_PART_SENSOR     ? spec->loop.sensor->name
                                         : spec->loop.disturbance[part - MQ_PART_DISTURBANCE]->name;
 }
 
@@ -134,6 +138,10 @@ static char *spec_fingerprint(const mq_ensemble_spec *spec, const char *extra)
         add_params(&t, label, spec->loop.disturbance_params[j]);
     }
     add_params(&t, "mission", spec_part(spec, MQ_PART_MISSION));
+    if (spec->loop.sensor) { /* a loop without one keeps the text it always had */
+        snprintf(label, sizeof label, "sensor %s", spec->loop.sensor->name);
+        add_params(&t, label, spec->loop.sensor_params);
+    }
     add_params(&t, "settings", spec->settings);
     for (int k = 0; k < spec->nbindings; k++) {
         const mq_binding *bd = &spec->bindings[k];
@@ -206,6 +214,7 @@ static mq_loop worker_loop(const scenario *sc, const worker *w, uint64_t stream)
     loop.controller_params = w->part[MQ_PART_CONTROLLER];
     for (int j = 0; j < loop.ndisturbances; j++)
         loop.disturbance_params[j] = w->part[MQ_PART_DISTURBANCE + j];
+    loop.sensor_params = w->part[MQ_PART_SENSOR];
     loop.stream = stream;
     return loop;
 }

@@ -1,9 +1,10 @@
 /*
- * sim.c - the closed-loop simulation: plant, controller and disturbance
- * instances made from their parameter sets, fixed-step RK4 with the
+ * sim.c - the closed-loop simulation: plant, controller, disturbance and
+ * sensor instances made from their parameter sets, fixed-step RK4 with the
  * controller's commands held over each step and the disturbances evaluated
- * and summed at every stage, the record at the output rate, how the run
- * ended, and its metrics.
+ * and summed at every stage, the sensor's state given to the controller in
+ * place of the true one at every step, the record at the output rate, how
+ * the run ended, and its metrics.
  */
 #include <math.h>
 #include <stdio.h>
@@ -38,12 +39,15 @@ typedef struct {
     void *plant_self;
     const mq_controller_ops *ctrl;
     void *ctrl_self;
+    const mq_sensor_ops *sensor;      /* NULL: the controller sees the true state */
+    void *sensor_self;
     int ndist;
     const mq_disturbance_ops *dist[MQ_MAX_DISTURBANCES];
     void *dist_self[MQ_MAX_DISTURBANCES];
     const mq_mission *mission;
     const double *u;
     const char *ctrl_name;            /* the components' names, for failures */
+    const char *sensor_name;
     const char *dist_name[MQ_MAX_DISTURBANCES];
     int dist_failed;                  /* 1 + the disturbance that reported failure ... */
     char dist_msg[MQ_ERRMSG_SIZE];    /* ... for this reason */
@@ -129,6 +133,8 @@ static void destroy_instances(const mq_loop *loop, loop_state *s)
 {
     for (int j = 0; j < s->ndist; j++)
         mq_component_destroy(loop->disturbance[j], s->dist_self[j]);
+    if (loop->sensor)
+        mq_component_destroy(loop->sensor, s->sensor_self);
     mq_component_destroy(loop->controller, s->ctrl_self);
     mq_component_destroy(loop->plant, s->plant_self);
 }
@@ -153,6 +159,9 @@ int mq_loop_noise_source(const mq_loop *loop, char *why, size_t whylen)
         if (mq_disturbance_capabilities(loop->disturbance[j], loop->disturbance_params[j], why,
                                         whylen) & MQ_CAP_OWN_NOISE)
             return j;
+    if (loop->sensor && mq_disturbance_capabilities(loop->sensor, loop->sensor_params, why,
+                                                    whylen) & MQ_CAP_OWN_NOISE)
+        return MQ_MAX_DISTURBANCES;
     return -1;
 }
 
@@ -165,7 +174,8 @@ static mq_errcode check_pure(const mq_loop *loop, mq_error *err)
         return MQ_OK;
     return mq_error_set(err, MQ_ERR_MODEL, "%s: draws its own random numbers%s%s%s, so it is "
                         "no function of the random inputs and a surrogate (a PCE) cannot "
-                        "represent it: use Monte Carlo", loop->disturbance[j]->name,
+                        "represent it: use Monte Carlo",
+                        j == MQ_MAX_DISTURBANCES ? loop->sensor->name : loop->disturbance[j]->name,
                         why[0] ? " (" : "", why, why[0] ? ")" : "");
 }
 
@@ -178,6 +188,8 @@ static mq_errcode create_instances(const mq_loop *loop, const plan *pl, loop_sta
     s->plant = loop->plant->ops.plant;
     s->ctrl = loop->controller->ops.controller;
     s->ctrl_name = loop->controller->name;
+    s->sensor = loop->sensor ? loop->sensor->ops.sensor : NULL;
+    s->sensor_name = loop->sensor ? loop->sensor->name : NULL;
     s->ndist = loop->ndisturbances;
     for (int j = 0; j < s->ndist; j++) {
         s->dist[j] = loop->disturbance[j]->ops.disturbance;
@@ -210,9 +222,15 @@ static mq_errcode create_instances(const mq_loop *loop, const plan *pl, loop_sta
                                                mq_params_values(loop->controller_params), &cenv,
                                                msg, sizeof msg);
         }
+        if (s->ctrl_self && loop->sensor) {
+            failed = loop->sensor;
+            s->sensor_self = mq_component_create(loop->sensor,
+                                                 mq_params_values(loop->sensor_params), &cenv,
+                                                 msg, sizeof msg);
+        }
     }
-    int made = 0;
-    while (s->ctrl_self && made < s->ndist) {
+    int sensed = !loop->sensor || s->sensor_self, made = 0;
+    while (s->ctrl_self && sensed && made < s->ndist) {
         failed = loop->disturbance[made];
         s->dist_self[made] = mq_component_create(
             failed, mq_params_values(loop->disturbance_params[made]), &env, msg, sizeof msg);
@@ -220,7 +238,7 @@ static mq_errcode create_instances(const mq_loop *loop, const plan *pl, loop_sta
             break;
         made++;
     }
-    if (s->plant_self && s->ctrl_self && made == s->ndist)
+    if (s->plant_self && s->ctrl_self && sensed && made == s->ndist)
         return MQ_OK;
     destroy_instances(loop, s);
     return mq_error_set(err, MQ_ERR_MODEL, "%s: %.400s", failed->name,
@@ -295,17 +313,47 @@ static int reference_orders(const mq_mission *m)
     return !m ? 0 : mq_mission_path(m) == MQ_PATH_MINIMUM_SNAP ? MIN_SNAP_ORDERS : 1;
 }
 
+/* What the controller sees at step time t into seen: the sensor's state
+ * from the true state x and the commands u held over the step that ended
+ * at t, or x itself without a sensor (seen is then x). 0, or -1 with the
+ * run failed. */
+static int sense(loop_state *s, mq_run *run, double t, const double *x, const double *u,
+                 double *sensor_sig, double *seen)
+{
+    if (!s->sensor)
+        return 0;
+    int nx = s->plant->nx;
+    char msg[MQ_ERRMSG_SIZE] = "";
+    memcpy(seen, x, sizeof(double) * (size_t)nx);
+    if (s->sensor->measure(s->sensor_self, t, x, u, seen, sensor_sig, msg, sizeof msg) != 0) {
+        msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
+        fail_in(run, t, "sensor", s->sensor_name, msg);
+        return -1;
+    }
+    int bad = first_non_finite(nx, seen);
+    if (bad < 0)
+        return 0;
+    char given[32];
+    mq_format_number(seen[bad], given, sizeof given);
+    snprintf(msg, sizeof msg, "gave a non-finite state (%s = %s)", s->plant->states[bad].name,
+             given);
+    fail_in(run, t, "sensor", s->sensor_name, msg);
+    return -1;
+}
+
 /* Step the loop and record until the end, a failure or an interrupt. row
- * holds a record row: state, commands, signals, reference, then the
- * disturbances' sum (force, torque, wind) when there are any. */
+ * holds a record row: state, commands, signals, reference, the
+ * disturbances' sum (force, torque, wind) when there are any, then the
+ * sensor's signals; seen has room for the state the sensor gives. */
 static void simulate(loop_state *s, mq_run *run, const plan *pl,
                      const volatile sig_atomic_t *interrupt, double *row, double *prev,
-                     double *work)
+                     double *seen, double *work)
 {
     int nx = s->plant->nx, nu = s->plant->nu, ns = s->ctrl->nsignals;
     double *x = row, *u = row + nx, *sig = u + nu, *ref = sig + ns, vref[3];
     int nref = reference_orders(s->mission);
-    double *dist = ref + 3 * nref;
+    double *dist = ref + 3 * nref, *sensor_sig = dist + (s->ndist > 0 ? 9 : 0);
+    const double *controller_x = s->sensor ? seen : x;
     char msg[MQ_ERRMSG_SIZE] = "";
     s->u = u;
     run->status = MQ_RUN_COMPLETED;
@@ -313,7 +361,9 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
         double t = (double)k * pl->dt;
         run->t_end = t;
         msg[0] = '\0';
-        if (s->ctrl->update(s->ctrl_self, t, x, u, sig, msg, sizeof msg) != 0) {
+        if (sense(s, run, t, x, u, sensor_sig, seen) != 0)
+            return;
+        if (s->ctrl->update(s->ctrl_self, t, controller_x, u, sig, msg, sizeof msg) != 0) {
             msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
             fail_in(run, t, "controller", s->ctrl_name, msg);
             return;
@@ -413,6 +463,8 @@ mq_errcode mq_sim_record(const mq_loop *loop, const mq_params *settings,
     for (int j = 0; rc == MQ_OK && j < loop->ndisturbances; j++)
         rc = check_part("disturbance", MQ_KIND_DISTURBANCE, loop->disturbance[j],
                         loop->disturbance_params[j], err);
+    if (rc == MQ_OK && loop->sensor)
+        rc = check_part("sensor", MQ_KIND_SENSOR, loop->sensor, loop->sensor_params, err);
     if (rc == MQ_OK)
         rc = check_pure(loop, err);
     if (rc != MQ_OK)
@@ -446,22 +498,22 @@ mq_errcode mq_sim_record(const mq_loop *loop, const mq_params *settings,
         { "wind_x", "m/s", MQ_ROLE_WIND, 0 },    { "wind_y", "m/s", MQ_ROLE_WIND, 1 },
         { "wind_z", "m/s", MQ_ROLE_WIND, 2 },
     };
-    const mq_channel *lists[5] = { s.plant->states, s.plant->inputs, s.ctrl->signals, ref,
-                                   dist };
-    int nx = s.plant->nx, counts[5] = { nx, s.plant->nu, s.ctrl->nsignals,
+    const mq_channel *lists[6] = { s.plant->states, s.plant->inputs, s.ctrl->signals, ref,
+                                   dist, s.sensor ? s.sensor->signals : NULL };
+    int nx = s.plant->nx, counts[6] = { nx, s.plant->nu, s.ctrl->nsignals,
                                         3 * reference_orders(s.mission),
-                                        s.ndist > 0 ? 9 : 0 };
+                                        s.ndist > 0 ? 9 : 0, s.sensor ? s.sensor->nsignals : 0 };
     long long cap = pl.steps / pl.stride + 1 + (pl.steps % pl.stride != 0);
-    int nch = counts[0] + counts[1] + counts[2] + counts[3] + counts[4];
+    int nch = counts[0] + counts[1] + counts[2] + counts[3] + counts[4] + counts[5];
     if (place && (place->nch != nch || place->cap != cap)) {
         destroy_instances(loop, &s);
         return mq_error_set(err, MQ_ERR_INVALID, "the record has %d channels of %lld samples, "
                             "the place given for it %d of %lld", nch, cap, place->nch,
                             place->cap);
     }
-    mq_run *run = mq_run_alloc(5, lists, counts, 2, cap, place, err);
+    mq_run *run = mq_run_alloc(6, lists, counts, 2, cap, place, err);
     int nrow = run ? run->nch : 0;
-    double *buf = run ? calloc((size_t)(nrow + counts[2] + 5 * nx + 1), sizeof(double)) : NULL;
+    double *buf = run ? calloc((size_t)(nrow + counts[2] + 6 * nx + 1), sizeof(double)) : NULL;
     if (!buf) {
         if (run)
             mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
@@ -470,11 +522,11 @@ mq_errcode mq_sim_record(const mq_loop *loop, const mq_params *settings,
         return err ? err->code : MQ_ERR_NOMEM;
     }
     run->dt = pl.dt;
-    double *row = buf, *prev = row + nrow, *work = prev + counts[2];
+    double *row = buf, *prev = row + nrow, *seen = prev + counts[2], *work = seen + nx;
     mq_plant_initial_state(&(mq_instance){ loop->plant, s.plant_self }, row);
     if (s.mission)
         memcpy(row + MQ_X_R, mq_mission_point(s.mission, 0), 3 * sizeof(double));
-    simulate(&s, run, &pl, interrupt, row, prev, work);
+    simulate(&s, run, &pl, interrupt, row, prev, seen, work);
     mq_run_compute_metrics(run);
     free(buf);
     destroy_instances(loop, &s);

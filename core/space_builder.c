@@ -175,6 +175,8 @@ static const mq_params *part_params(const mq_space_builder *b, int part)
     int j = part - MQ_PART_DISTURBANCE;
     if (part == MQ_PART_MISSION)
         return loop->mission ? mq_mission_params(loop->mission) : NULL;
+    if (part == MQ_PART_SENSOR)
+        return loop->sensor ? loop->sensor_params : NULL;
     return part == MQ_PART_PLANT        ? loop->plant_params
            : part == MQ_PART_CONTROLLER ? loop->controller_params
            : j >= 0 && j < loop->ndisturbances ? loop->disturbance_params[j]
@@ -195,6 +197,8 @@ static const char *part_name(const mq_space_builder *b, int part, char *prefix, 
         return loop->controller->name;
     if (part == MQ_PART_MISSION)
         return "mission";
+    if (part == MQ_PART_SENSOR)
+        return loop->sensor->name;
     for (int other = 0; other < loop->ndisturbances; other++)
         if (loop->disturbance[other] == loop->disturbance[j] &&
             loop->disturbance_params[other] != loop->disturbance_params[j])

@@ -15,7 +15,7 @@
 #define REGISTRY_KEY "mavuq.registry.box" /* the module's registry, in the Lua registry */
 
 const mq_kind lbind_kinds[] = { MQ_KIND_PLANT, MQ_KIND_CONTROLLER, MQ_KIND_DISTURBANCE,
-                                MQ_KIND_SURROGATE };
+                                MQ_KIND_SURROGATE, MQ_KIND_SENSOR };
 const int lbind_nkinds = (int)(sizeof lbind_kinds / sizeof *lbind_kinds);
 
 static int registry_gc(lua_State *L)

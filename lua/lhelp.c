@@ -42,7 +42,8 @@ static const struct {
     const lbind_options *options;
 } functions[] = {
     { "components", "uq.components()", "every component: kind, name, version, doc, origin", NULL },
-    { "scenario", "uq.scenario{ plant=, controller=, disturbance=, waypoints=, speed=, ... }",
+    { "scenario",
+      "uq.scenario{ plant=, controller=, disturbance=, sensor=, waypoints=, speed=, ... }",
       "a scenario: s:run(), s:inputs(), s:pce{...}, s:surrogate{...}, s:montecarlo{...}, "
       "s:sobol{...}", NULL },
     { "simulate", "uq.simulate{ ... }", "uq.scenario{ ... }:run() in one call", NULL },

@@ -1,7 +1,8 @@
 /*
  * lscenario.c - scenarios: a plant, a controller, no disturbance, one, or a
- * list of them (their forces, torques and winds add), an optional waypoint
- * mission and the simulation settings; s:run() flies it. uq.simulate{...}
+ * list of them (their forces, torques and winds add), an optional sensor
+ * (what the controller sees), an optional waypoint mission and the
+ * simulation settings; s:run() flies it. uq.simulate{...}
  * is uq.scenario{...}:run().
  *
  * A scenario refers to its models (it does not copy them): changing a
@@ -29,15 +30,15 @@
 #include "lutil.h"
 
 /* Uservalues of a scenario userdata. */
-enum { UV_PLANT = 1, UV_CONTROLLER, UV_DISTURBANCE, UV_SETTINGS, UV_MISSION,
-       UV_COUNT = UV_MISSION };
+enum { UV_PLANT = 1, UV_CONTROLLER, UV_DISTURBANCE, UV_SETTINGS, UV_MISSION, UV_SENSOR,
+       UV_COUNT = UV_SENSOR };
 
 typedef struct {
     mq_mission *mission;
 } scenario;
 
-static const char *const own_keys[] = { "plant", "controller", "disturbance", "waypoints",
-                                        "speed", "path", NULL };
+static const char *const own_keys[] = { "plant", "controller", "disturbance", "sensor",
+                                        "waypoints", "speed", "path", NULL };
 
 static scenario *check_scenario(lua_State *L, int idx)
 {
@@ -209,6 +210,9 @@ static void push_scenario(lua_State *L, const char *label)
     take_part(L, label, 1, "plant", MQ_KIND_PLANT, UV_PLANT);
     take_part(L, label, 1, "controller", MQ_KIND_CONTROLLER, UV_CONTROLLER);
     take_disturbances(L, label, 1);
+    if (lua_getfield(L, 1, "sensor") != LUA_TNIL)
+        check_model(L, label, -1, "sensor", MQ_KIND_SENSOR);
+    lua_setiuservalue(L, -2, UV_SENSOR);
     s->mission = read_mission(L, label, 1);
     lua_setiuservalue(L, -2, UV_MISSION);
     lbind_push_model(L, NULL, mq_sim_schema(), label, lua_upvalueindex(1));
@@ -256,6 +260,8 @@ model *lbind_scenario_part(lua_State *L, int sidx, int which)
     check_scenario(L, sidx);
     if (which < MQ_PART_DISTURBANCE)
         return part(L, sidx, UV_PLANT + which);
+    if (which == MQ_PART_SENSOR)
+        return part(L, sidx, UV_SENSOR);
     int j = which - MQ_PART_DISTURBANCE;
     if (lua_getiuservalue(L, sidx, UV_DISTURBANCE) == LUA_TTABLE) {
         lua_rawgeti(L, -1, j + 1);
@@ -271,10 +277,12 @@ const mq_params *lbind_scenario_loop(lua_State *L, int sidx, mq_loop *loop)
 {
     scenario *s = check_scenario(L, sidx);
     model *plant = part(L, sidx, UV_PLANT), *ctrl = part(L, sidx, UV_CONTROLLER);
-    model *settings = part(L, sidx, UV_SETTINGS);
-    lua_pop(L, 3); /* the scenario keeps them */
+    model *settings = part(L, sidx, UV_SETTINGS), *sensor = part(L, sidx, UV_SENSOR);
+    lua_pop(L, 4); /* the scenario keeps them */
     *loop = (mq_loop){ .plant = plant->c, .plant_params = plant->p, .controller = ctrl->c,
-                       .controller_params = ctrl->p, .mission = s->mission };
+                       .controller_params = ctrl->p, .mission = s->mission,
+                       .sensor = sensor ? sensor->c : NULL,
+                       .sensor_params = sensor ? sensor->p : NULL };
     for (int j = 0; j < MQ_MAX_DISTURBANCES; j++) {
         model *d = lbind_scenario_part(L, sidx, MQ_PART_DISTURBANCE + j);
         lua_pop(L, 1);
@@ -381,7 +389,7 @@ static const char *path_name(const mq_mission *m)
     return mq_mission_path(m) == MQ_PATH_MINIMUM_SNAP ? "minimum_snap" : "segments";
 }
 
-/* s.plant, s.controller, s.disturbance, s.waypoints, s.speed (as given:
+/* s.plant, s.controller, s.disturbance, s.sensor, s.waypoints, s.speed (as given:
  * random inputs as themselves) and s.path, a setting
  * (s.duration, s.dt, ...), or a method (upvalue 1): s:run and the
  * ensembles lensemble.c and lsobol.c add. */
@@ -403,6 +411,10 @@ static int scenario_index(lua_State *L)
             }
             return 1;
         }
+    if (strcmp(key, "sensor") == 0) {
+        lua_getiuservalue(L, 1, UV_SENSOR);
+        return 1;
+    }
     if (lua_getfield(L, lua_upvalueindex(1), key) != LUA_TNIL)
         return 1; /* a method */
     lua_pop(L, 1);
@@ -420,7 +432,8 @@ static int scenario_index(lua_State *L)
         mq_error err;
         if (mq_params_index(settings->p, key, &err) < 0)
             return luaL_error(L, "scenario: no field '%s' (fields: plant, controller, "
-                                 "disturbance, waypoints, speed, path and the settings; %s)", key,
+                                 "disturbance, sensor, waypoints, speed, path and the "
+                                 "settings; %s)", key,
                               err.msg);
         lua_getfield(L, -1, key);
     }
@@ -443,6 +456,10 @@ static int scenario_tostring(lua_State *L)
     }
     if (loop.ndisturbances == 0)
         luaL_addstring(&b, "none");
+    if (loop.sensor) {
+        lua_pushfstring(L, ", sensor %s", loop.sensor->name);
+        luaL_addvalue(&b);
+    }
     if (s->mission) {
         push_mission_number(L, 1, MQ_MISSION_SPEED, 0, mq_mission_speed(s->mission));
         lua_pushfstring(L, ", %d waypoints at %s m/s (path %f m%s)",
@@ -463,8 +480,8 @@ static int scenario_tostring(lua_State *L)
 /* __complete: fields, settings and methods, for TAB completion. */
 static int scenario_complete(lua_State *L)
 {
-    static const char *const names[] = { "plant", "controller", "disturbance", "waypoints",
-                                         "speed", NULL };
+    static const char *const names[] = { "plant", "controller", "disturbance", "sensor",
+                                         "waypoints", "speed", NULL };
     const mq_schema *s = mq_sim_schema();
     const char *settings[16];
     int n = 0;

@@ -1,7 +1,7 @@
 /*
  * lscenario.h - scenarios (private to lua/): a plant, a controller, up to
- * MQ_MAX_DISTURBANCES disturbances, an optional mission and the simulation
- * settings.
+ * MQ_MAX_DISTURBANCES disturbances, an optional sensor, an optional mission
+ * and the simulation settings.
  */
 #ifndef LSCENARIO_H
 #define LSCENARIO_H
@@ -18,9 +18,9 @@ int lbind_simulate(lua_State *L);
 void lbind_scenario_metatable(lua_State *L);
 /* Add a method s:<name>() of scenarios (the ensembles of luq.c). */
 void lbind_scenario_method(lua_State *L, const char *name, lua_CFunction fn);
-/* Push the model of part MQ_PART_* (below MQ_PART_MISSION) of the
- * scenario at sidx and return it (NULL, nil pushed, for an absent
- * disturbance). */
+/* Push the model of part MQ_PART_* (below MQ_PART_MISSION, or
+ * MQ_PART_SENSOR) of the scenario at sidx and return it (NULL, nil pushed,
+ * for an absent disturbance or sensor). */
 model *lbind_scenario_part(lua_State *L, int sidx, int part);
 /* Push the random inputs of the mission of the scenario at sidx (by
  * parameter and element, as a model's bindings: lmodel.c) and return the

@@ -131,7 +131,9 @@ void lbind_scenario_space(lua_State *L, int sidx, lbind_space *sp)
     mq_space_builder *b = push_builder(L, &loop, "scenario")->builder;
     lua_newtable(L);
     int given = lua_gettop(L);
-    for (int part = 0; part < MQ_PART_MISSION; part++) {
+    for (int part = 0; part < MQ_PARTS; part++) {
+        if (part == MQ_PART_MISSION) /* not a model: below */
+            continue;
         model *m = lbind_scenario_part(L, sidx, part);
         if (m) {
             lbind_model_bindings(L, lua_gettop(L));

@@ -19,9 +19,10 @@ extern "C" {
 
 /* The parts of a loop: disturbance j is part MQ_PART_DISTURBANCE + j; the
  * mission (its parameters of mq_mission_schema(): speed and waypoints),
- * after every disturbance, is MQ_PART_MISSION. */
+ * after every disturbance, is MQ_PART_MISSION; the sensor follows it. */
 enum { MQ_PART_PLANT = 0, MQ_PART_CONTROLLER, MQ_PART_DISTURBANCE,
        MQ_PART_MISSION = MQ_PART_DISTURBANCE + MQ_MAX_DISTURBANCES,
+       MQ_PART_SENSOR,
        MQ_PARTS };
 
 /* A random input bound to one number of a scenario's parameters: element

@@ -122,8 +122,9 @@ MQ_API const char *mq_registry_origin(const mq_registry *reg, int i);
  * closest known name as a suggestion). */
 MQ_API const mq_component *mq_registry_find(const mq_registry *reg, mq_kind kind,
                                      const char *name, mq_error *err);
-/* "plant", "controller", "disturbance" or "thrust_controller" (a kind a
- * plugin may bring: the registry holds it as a controller). */
+/* "plant", "controller", "disturbance", "thrust_controller" (a kind a
+ * plugin may bring: the registry holds it as a controller), "surrogate" or
+ * "sensor". */
 MQ_API const char *mq_kind_name(mq_kind kind);
 
 /* ---- parameter sets -------------------------------------------------- */
@@ -166,7 +167,7 @@ MQ_API mq_errcode mq_params_check_complete(const mq_params *p, mq_error *err);
 MQ_API const mq_host *mq_host_services(void);
 
 /* The channels component c records: a plant its states, then its
- * commands; a controller its signals; others none. Their number, and the
+ * commands; a controller or a sensor its signals; others none. Their number, and the
  * i-th (NULL outside [0, count)). */
 MQ_API int mq_component_channel_count(const mq_component *c);
 MQ_API const mq_channel *mq_component_channel(const mq_component *c, int i);
@@ -196,9 +197,9 @@ MQ_API int mq_controller_update(const mq_instance *in, double t, const double *x
  * non-zero with err. */
 MQ_API int mq_disturbance_eval(const mq_instance *in, double t, const double *x,
                                mq_wrench *out, char *err, size_t errlen);
-/* What disturbance c does for the parameter set p: MQ_CAP_* (0 when it
- * does not say), and in why (whylen bytes; may be NULL) which parameters
- * make it so ("" when it does not say). */
+/* What disturbance or sensor c does for the parameter set p: MQ_CAP_* (0
+ * when it does not say, and for other kinds), and in why (whylen bytes;
+ * may be NULL) which parameters make it so ("" when it does not say). */
 MQ_API unsigned mq_disturbance_capabilities(const mq_component *c, const mq_params *p, char *why,
                                             size_t whylen);
 
@@ -239,8 +240,9 @@ typedef struct mq_run mq_run;
 
 /* What a run simulates: a plant, a controller, and up to
  * MQ_MAX_DISTURBANCES disturbances (their forces, torques and winds add),
- * each a parameter set of its component, and optionally a mission (its
- * start point becomes the initial position). */
+ * each a parameter set of its component, optionally a sensor (the
+ * controller sees the state it gives instead of the true one) and a
+ * mission (its start point becomes the initial position). */
 typedef struct {
     const mq_component *plant;
     const mq_params *plant_params;
@@ -258,6 +260,9 @@ typedef struct {
                                               surrogate fit): a disturbance that
                                               draws its own noise is refused */
     void *context;                         /* handed to every instance as env->context */
+    const mq_component *sensor;            /* what the controller sees of the state;
+                                              NULL: the true state */
+    const mq_params *sensor_params;
 } mq_loop;
 
 /* Simulate loop with fixed-step RK4 under settings (from mq_sim_schema), the
@@ -271,7 +276,8 @@ MQ_API mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
                       const volatile sig_atomic_t *interrupt, mq_run **out,
                       mq_error *err);
 /* The index of loop's first disturbance that draws its own random numbers
- * (MQ_CAP_OWN_NOISE), with its reason in why (may be NULL), or -1. */
+ * (MQ_CAP_OWN_NOISE), with its reason in why (may be NULL): its sensor's,
+ * when it draws them, is MQ_MAX_DISTURBANCES; -1 for none. */
 MQ_API int mq_loop_noise_source(const mq_loop *loop, char *why, size_t whylen);
 MQ_API void mq_run_free(mq_run *run);
 MQ_API mq_run_status mq_run_get_status(const mq_run *run);

@@ -48,7 +48,7 @@ extern "C" {
 #endif
 
 #define MQ_ABI_MAJOR 5
-#define MQ_ABI_MINOR 10
+#define MQ_ABI_MINOR 11
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -81,6 +81,7 @@ typedef enum {
     MQ_KIND_THRUST_CONTROLLER, /* a controller of the thrust vector: the host wraps it in
                                   the shared attitude loop and registers a controller */
     MQ_KIND_SURROGATE,         /* minor 1: a surrogate method fitted to an ensemble */
+    MQ_KIND_SENSOR,            /* minor 11: what the controller sees of the state */
     MQ_KIND_COUNT              /* the host's number of kinds */
 } mq_kind;
 
@@ -637,7 +638,7 @@ typedef struct {
 
 /* ---- disturbances --------------------------------------------------------- */
 
-/* Capabilities of a disturbance for given parameter values. */
+/* Capabilities of a disturbance (or, from minor 11, a sensor) for given parameter values. */
 #define MQ_CAP_OWN_NOISE 1u  /* draws its own random numbers from the run's stream: not a
                                 function of its parameters, so a surrogate fit refuses it */
 #define MQ_CAP_GERMS 2u      /* a function of finitely many standard germs, its MQ_GERMS
@@ -663,6 +664,42 @@ typedef struct {
     unsigned (*capabilities)(const mq_component *component, const mq_value *params, char *why,
                              size_t whylen);
 } mq_disturbance_ops;
+
+/* ---- sensors (minor 11) ------------------------------------------------------
+ * What the controller sees of the state: a measurement model, a state
+ * estimator. At every integration step, before the controller's update,
+ * the host hands the sensor the true state, and the controller gets the
+ * state the sensor gives instead. A loop has at most one sensor; without
+ * one the controller sees the true state. The record, the disturbances
+ * and the metrics keep the true state. A sensor that draws noise draws it
+ * from the run's stream (host->random_units with a seed parameter and
+ * env->stream) and says so by its capabilities (MQ_CAP_OWN_NOISE), as a
+ * disturbance does.
+ */
+typedef struct {
+    size_t size;                /* sizeof(mq_sensor_ops) */
+    int nsignals;               /* recorded channels: an estimate, its covariance */
+    const mq_channel *signals;  /* nsignals channels */
+    /* Required: an instance of component for env (host, dt, duration,
+     * stream, mission, the plant's nx and nu, its vehicle when it has
+     * one), or NULL with err set. */
+    void *(*create)(const mq_component *component, const mq_value *params, const mq_env *env,
+                    char *err, size_t errlen);
+    /* Optional: free an instance. */
+    void (*destroy)(void *self);
+    /* Required: at step time t (every step, t increasing), from the true
+     * state x (nx) and the commands u_prev (nu) held over the step that
+     * ended at t (zeros at t = 0), the state the controller sees into seen
+     * (nx; the host copies x there first, so that a state the sensor does
+     * not model passes through unchanged) and the signals (nsignals).
+     * Returns 0, or non-zero with err set to why the run must stop. */
+    int (*measure)(void *self, double t, const double *x, const double *u_prev, double *seen,
+                   double *signals, char *err, size_t errlen);
+    /* Optional: what the model does for these parameter values, MQ_CAP_*,
+     * as a disturbance's capabilities (default: 0). */
+    unsigned (*capabilities)(const mq_component *component, const mq_value *params, char *why,
+                             size_t whylen);
+} mq_sensor_ops;
 
 /* ---- surrogates (minor 1) ----------------------------------------------------
  * A surrogate method fits the outputs of an ensemble, in germ space, and
@@ -810,6 +847,7 @@ struct mq_component {
         const mq_thrust_ops *thrust;
         const mq_disturbance_ops *disturbance;
         const mq_surrogate_ops *surrogate; /* minor 1 */
+        const mq_sensor_ops *sensor;       /* minor 11 */
     } ops;
     const void *data;  /* minor 5: the component's own data, which its ops read from
                           the descriptor they receive (create, capabilities, plan, fit,
