@@ -315,8 +315,8 @@ static int reference_orders(const mq_mission *m)
 
 /* What the controller sees at step time t into seen: the sensor's state
  * from the true state x and the commands u held over the step that ended
- * at t, or x itself without a sensor (seen is then x). 0, or -1 with the
- * run failed. */
+ * at t (without a sensor nothing: the controller reads x). 0, or -1 with
+ * the run failed. */
 static int sense(loop_state *s, mq_run *run, double t, const double *x, const double *u,
                  double *sensor_sig, double *seen)
 {

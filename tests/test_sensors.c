@@ -161,8 +161,9 @@ static double mean_nees(mq_params *kp, int runs)
 
 /* On the straight flight, position measured at 10 Hz with 0.1 m of noise
  * and the accelerometer's 0.5 m/s^2: the mean NEES over the runs within
- * the two-sided 99% bounds of chi-square(6 runs) / runs; a filter that
- * assumes twice (or half) the noise is out of them. */
+ * the two-sided 99% bounds of chi-square(6 runs) / runs, and so with the
+ * velocity measured too; a filter that assumes twice (or half) the noise
+ * is out of them. */
 static void test_nees(void)
 {
     int runs = 120;
@@ -177,6 +178,11 @@ static void test_nees(void)
     printf("NEES over %d runs: %.3f, 99%% bounds [%.3f, %.3f] (6 dof)\n", runs, tuned, lo, hi);
     CHECK(tuned >= lo && tuned <= hi, "the tuned filter's NEES %.3f out of [%.3f, %.3f]", tuned,
           lo, hi);
+    set_vector3(kp, "velocity_std", 0.05);
+    double with_velocity = mean_nees(kp, runs);
+    printf("NEES with the velocity measured: %.3f\n", with_velocity);
+    CHECK(with_velocity >= lo && with_velocity <= hi, "the tuned filter's NEES %.3f with the "
+          "velocity measured out of [%.3f, %.3f]", with_velocity, lo, hi);
     for (int j = 0; j < 2; j++) {
         double scale = j == 0 ? 2 : 0.5;
         set_number(kp, "noise_scale", scale);
@@ -306,6 +312,24 @@ static int pass_through(void *self, double t, const double *x, const double *u_p
     return 0;
 }
 
+/* A measure that sees no y after t = 0.1 s. */
+static int blind(void *self, double t, const double *x, const double *u_prev, double *seen,
+                 double *signals, char *err, size_t errlen)
+{
+    (void)self, (void)x, (void)u_prev, (void)signals, (void)err, (void)errlen;
+    if (t > 0.1)
+        seen[MQ_X_R + 1] = NAN;
+    return 0;
+}
+
+/* A measure that fails after t = 0.2 s. */
+static int lost(void *self, double t, const double *x, const double *u_prev, double *seen,
+                double *signals, char *err, size_t errlen)
+{
+    (void)self, (void)x, (void)u_prev, (void)seen, (void)signals;
+    return t > 0.2 ? snprintf(err, errlen, "lost its fix") < 0 ? -1 : 1 : 0;
+}
+
 static void *make_nothing(const mq_component *c, const mq_value *p, const mq_env *env,
                           char *err, size_t errlen)
 {
@@ -347,6 +371,28 @@ static void test_registry_checks(void)
     CHECK_CONTAINS(registered(&c), "sensor 'probe' lacks a valid measure");
     c.ops.sensor = &bad_signal;
     CHECK_CONTAINS(registered(&c), "rmse_x");
+
+    /* a state that is not finite, or a failed measure, stops the run with
+     * the sensor named */
+    mq_sensor_ops blind_ops = good;
+    blind_ops.measure = blind;
+    c.ops.sensor = &blind_ops;
+    mq_params *p = mq_params_new(&c.schema);
+    mq_loop loop = straight_loop(&c, p);
+    mq_run *run = run_loop(&loop, settings);
+    CHECK(mq_run_get_status(run) == MQ_RUN_FAILED, "a blind sensor's run did not fail");
+    CHECK_CONTAINS(mq_run_reason(run), "sensor 'probe': gave a non-finite state (ry = nan) at "
+                   "t = 0.101 s");
+    mq_run_free(run);
+    blind_ops.measure = lost;
+    run = run_loop(&loop, settings);
+    CHECK_CONTAINS(mq_run_reason(run), "sensor 'probe': lost its fix at t = 0.201 s");
+    mq_run_free(run);
+    blind_ops.measure = pass_through;
+    run = run_loop(&loop, settings);
+    CHECK(mq_run_get_status(run) == MQ_RUN_COMPLETED, "%s", mq_run_reason(run));
+    mq_run_free(run);
+    mq_params_free(p);
 }
 
 int main(void)
