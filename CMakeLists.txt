@@ -85,6 +85,7 @@ set(MAVUQ_BUILTIN_PLUGINS
     disturbances/dryden
     sensors/noisy
     sensors/kalman
+    sensors/complementary
     surrogates/pce_regression
     surrogates/pce_projection
     surrogates/lars

@@ -472,7 +472,7 @@ set(_test_seconds
   test_mcmc                         2        9
   lua_bayes                         5        27
   lua_bayes_closed_loop             12       23
-  test_sensors                      3        9
+  test_sensors                      3        10
   lua_sensors                       1        1)
 get_property(_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${_all_tests} PROPERTIES TIMEOUT 60)

@@ -3,7 +3,8 @@
  * gives the controller the true state (the run equals the one without a
  * sensor bit for bit), the Kalman filter's error has the covariance it
  * predicts (NEES within its chi-square bounds, and out of them for a
- * mistuned filter), the metrics measure the true state, bad parameters are
+ * mistuned filter), the complementary filter removes the attitude's noise
+ * as its low-pass does, the metrics measure the true state, bad parameters are
  * refused naming the field, a sensor that draws noise is refused where a
  * run must be pure, and the registry refuses malformed sensors.
  */
@@ -194,6 +195,77 @@ static void test_nees(void)
     mq_params_free(kp);
 }
 
+/* The root mean square of seen_<name> - <name> over the samples of run
+ * from time t0 on. */
+static double rms_error(const mq_run *run, const char *name, double t0)
+{
+    char seen[32];
+    snprintf(seen, sizeof seen, "seen_%s", name);
+    double sum = 0;
+    int n = 0;
+    for (int k = 0; k < mq_run_samples(run); k++)
+        if (mq_run_time(run, k) >= t0) {
+            double e = channel(run, k, seen) - channel(run, k, name);
+            sum += e * e;
+            n++;
+        }
+    return sqrt(sum / n);
+}
+
+/* complementary: without noise its attitude is the true one but for the
+ * integration of the gyro; with white noise of std s on the measured
+ * angles at every step, its error is that of the measurement through the
+ * filter's low-pass, x += g (z - x) with g = 1 - exp(-dt / time_constant):
+ * a stationary std of s sqrt(g / (2 - g)) while the vehicle hovers, below
+ * a fifth of s on the straight flight, where noisy sees s itself. */
+static void test_complementary(void)
+{
+    const mq_component *cf = component(reg, MQ_KIND_SENSOR, "complementary");
+    mq_params *cp = sensor_params("complementary");
+    mq_loop loop = straight_loop(cf, cp);
+    mq_run *run = run_loop(&loop, settings);
+    double worst = 0;
+    for (int a = 0; a < 3; a++) {
+        static const char *const angles[] = { "phi", "theta", "psi" };
+        worst = fmax(worst, rms_error(run, angles[a], 0));
+    }
+    CHECK(worst < 1e-4, "complementary of zeros: its attitude %.3g rad from the true one", worst);
+    mq_run_free(run);
+
+    double s = 0.05, tau = 0.5, dt = 1e-3, g = 1 - exp(-dt / tau);
+    set_vector3(cp, "attitude_std", s);
+    set_number(cp, "time_constant", tau);
+    run = run_loop(&loop, settings);
+    double flight = rms_error(run, "theta", 3 * tau); /* past the first measurement's error */
+    mq_run_free(run);
+    mq_params *np = sensor_params("noisy");
+    set_vector3(np, "attitude_std", s);
+    loop = straight_loop(component(reg, MQ_KIND_SENSOR, "noisy"), np);
+    run = run_loop(&loop, settings);
+    double raw = rms_error(run, "theta", 3 * tau);
+    mq_run_free(run);
+    printf("attitude error on the straight flight: %.4f rad filtered, %.4f rad measured\n",
+           flight, raw);
+    CHECK(flight < s / 5, "complementary: %.4f rad of error, more than a fifth of %g", flight, s);
+    CHECK(fabs(raw - s) < 0.1 * s, "noisy: %.4f rad of error, not the measurement's %g", raw, s);
+
+    const double point[6] = { 0, 0, 1, 0.01, 0, 1 };
+    mq_mission *hover = mq_mission_new(point, 2, 1, NULL, 0);
+    mq_params *long_settings = sim_settings(dt, 10, 100);
+    loop = straight_loop(cf, cp);
+    loop.mission = hover;
+    run = run_loop(&loop, long_settings);
+    double steady = rms_error(run, "theta", 3 * tau), want = s * sqrt(g / (2 - g));
+    printf("attitude error hovering: %.5f rad, the low-pass's %.5f rad\n", steady, want);
+    CHECK(steady > 0.6 * want && steady < 1.5 * want, "complementary hovering: %.5f rad of "
+          "error, the low-pass gives %.5f", steady, want);
+    mq_run_free(run);
+    mq_params_free(long_settings);
+    mq_mission_free(hover);
+    mq_params_free(np);
+    mq_params_free(cp);
+}
+
 /* With noise and a bias on what the controller sees, rmse_x is that of
  * the true position rx against ref_x, not of what the controller saw (the
  * bias flies the vehicle off the reference, so that what it sees is on
@@ -250,8 +322,8 @@ static void refusal(const char *sensor, const char *name, int n, const double *v
 static void test_bad_input(void)
 {
     char msg[MQ_ERRMSG_SIZE];
-    static const char *const sensors[] = { "noisy", "kalman" };
-    for (int s = 0; s < 2; s++) {
+    static const char *const sensors[] = { "noisy", "kalman", "complementary" };
+    for (int s = 0; s < 3; s++) {
         /* 300 Hz at dt = 1 ms is 3.33 steps */
         refusal(sensors[s], "rate", 1, (const double[]){ 300 }, msg);
         CHECK_CONTAINS(msg, "rate: expected a rate whose period is a whole number of steps");
@@ -410,6 +482,7 @@ int main(void)
     pid_params = mq_params_new(&component(reg, MQ_KIND_CONTROLLER, "pid")->schema);
     test_zero_noise();
     test_nees();
+    test_complementary();
     test_metrics_true_state();
     test_bad_input();
     test_own_noise();

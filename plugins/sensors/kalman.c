@@ -202,8 +202,7 @@ static int measure(void *self, double t, const double *x, const double *u_prev, 
 static unsigned capabilities(const mq_component *component, const mq_value *p, char *why,
                              size_t whylen)
 {
-    (void)component;
-    unsigned caps = measurement_capabilities(params, p, why, whylen);
+    unsigned caps = measurement_capabilities(component, p, why, whylen);
     for (int i = P_ACCELERATION_STD; !caps && i <= P_INITIAL_STD; i++)
         if (measurement_any(p[i].v, p[i].n)) {
             snprintf(why, whylen, "%s is not zero", params[i].name);

@@ -86,12 +86,12 @@ int measurement_any(const double *std, int n)
     return 0;
 }
 
-unsigned measurement_capabilities(const mq_param *schema, const mq_value *p, char *why,
+unsigned measurement_capabilities(const mq_component *component, const mq_value *p, char *why,
                                   size_t whylen)
 {
     for (int g = 0; g < GROUPS; g++)
         if (measurement_any(p[M_STD + g].v, 3)) {
-            snprintf(why, whylen, "%s is not zero", schema[M_STD + g].name);
+            snprintf(why, whylen, "%s is not zero", component->schema.params[M_STD + g].name);
             return MQ_CAP_OWN_NOISE;
         }
     return 0;

@@ -74,9 +74,10 @@ int measurement_init(measurement *m, const mq_value *p, const mq_env *env, char 
 int measurement_step(measurement *m, const double *x);
 /* Two independent standard normals of key and index of m's stream. */
 void measurement_normals(const measurement *m, uint64_t key, uint64_t index, double z[2]);
-/* MQ_CAP_OWN_NOISE when some standard deviation of the shared parameters
- * p is not zero, with the first such parameter named in why. */
-unsigned measurement_capabilities(const mq_param *schema, const mq_value *p, char *why,
+/* The capabilities op of a sensor whose schema starts with the shared
+ * parameters: MQ_CAP_OWN_NOISE when some standard deviation among them is
+ * not zero, with the first such parameter named in why. */
+unsigned measurement_capabilities(const mq_component *component, const mq_value *p, char *why,
                                   size_t whylen);
 /* The standard deviations in std (n numbers) not all zero. */
 int measurement_any(const double *std, int n);

@@ -42,13 +42,6 @@ static int measure(void *self, double t, const double *x, const double *u_prev, 
     return 0;
 }
 
-static unsigned capabilities(const mq_component *component, const mq_value *p, char *why,
-                             size_t whylen)
-{
-    (void)component;
-    return measurement_capabilities(params, p, why, whylen);
-}
-
 static const mq_sensor_ops ops = {
     .size = sizeof ops,
     .nsignals = MEASURED_STATES,
@@ -56,7 +49,7 @@ static const mq_sensor_ops ops = {
     .create = create,
     .destroy = free,
     .measure = measure,
-    .capabilities = capabilities,
+    .capabilities = measurement_capabilities,
 };
 
 static const mq_component noisy = {

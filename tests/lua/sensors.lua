@@ -1,7 +1,8 @@
 -- sensors.lua - sensors through scenarios: uq.sensor and the scenario's
 -- sensor field, what a run records of it, bad parameters refused naming
 -- the field, an ensemble of a noisy sensor the same on 1 and 2 threads,
--- a bias as a random input (a PCE of it fitted, the noise refused).
+-- saved and loaded whole, its checkpoint refused by an ensemble of another
+-- sensor, a bias as a random input (a PCE of it fitted, the noise refused).
 local check = require "check"
 
 local function scenario(sensor)
@@ -16,7 +17,8 @@ local kinds = {}
 for _, c in ipairs(uq.components()) do
   if c.kind == "sensor" then kinds[c.name] = true end
 end
-assert(kinds.noisy and kinds.kalman, "uq.components() lists the sensors noisy and kalman")
+assert(kinds.noisy and kinds.kalman and kinds.complementary,
+       "uq.components() lists the sensors noisy, kalman and complementary")
 
 -- the field, the text and the record
 local bare = scenario(nil)
@@ -52,6 +54,23 @@ for _, name in ipairs(outputs) do
   end
 end
 assert(one:sample("rmse_x")[1] ~= one:sample("rmse_x")[2], "runs draw their own noise")
+
+-- a study file of it, and a checkpoint that knows its sensor
+local dir = check.tempdir()
+assert(one:save(dir .. "/noisy.h5"))
+check.same(check.queries(one, dir .. "/a"), check.queries(uq.load(dir .. "/noisy.h5"), dir .. "/b"),
+           "the noisy ensemble saved and loaded")
+local path = dir .. "/checkpoint.h5"
+local first = s:montecarlo { samples = 6, seed = 5, outputs = outputs, checkpoint = path }
+assert(first:sample("rmse_x")[4] == one:sample("rmse_x")[4], "a checkpointed ensemble runs the same")
+check.refused({ "checkpoint", "was made by another ensemble", "sensor noisy: seed = 2" }, function()
+  noisy.seed = 2
+  return s:montecarlo { samples = 6, seed = 5, outputs = outputs, checkpoint = path }
+end)
+noisy.seed = 1
+check.refused({ "checkpoint", "was made by another ensemble" }, function()
+  return bare:montecarlo { samples = 6, seed = 5, outputs = { "rmse_x" }, checkpoint = path }
+end)
 
 -- a bias as a random input: a function of it, which a PCE fits; noise is refused
 local biased = scenario(uq.sensor.noisy { position_bias = { uq.uniform(-0.2, 0.2, "bias_x"), 0, 0 } })
