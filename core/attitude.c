@@ -1,7 +1,8 @@
 /*
  * attitude.c - from a thrust vector to rotor-speed commands: the thrust
  * and attitude commands it implies, and the attitude loop with the inverse
- * mixer (DESIGN section 5).
+ * mixer of the x quadrotor or the allocation of any rotors (DESIGN
+ * section 5).
  */
 #include <math.h>
 
@@ -26,23 +27,43 @@ static double wrap_angle(double x)
     return x - 2 * MQ_PI * ceil((x - MQ_PI) / (2 * MQ_PI));
 }
 
-void mq_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
-                         double thrust, const double att_cmd[3], double wbar[4])
+/* The attitude loop's torques at state x: Omega x (J Omega), which
+ * cancels the rigid body's own coupling, plus J (kp err - kd Omega). */
+static void attitude_torques(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
+                             const double att_cmd[3], double T[3])
 {
     const double *alpha = x + MQ_X_ALPHA, *W = x + MQ_X_OMEGA;
     double JW[3] = { v->J[0] * W[0], v->J[1] * W[1], v->J[2] * W[2] };
-    double FT[4] = { thrust, 0, 0, 0 }, f[4];
-    /* Omega x (J Omega) cancels the rigid body's own coupling */
     double cross[3] = { W[1] * JW[2] - W[2] * JW[1], W[2] * JW[0] - W[0] * JW[2],
                         W[0] * JW[1] - W[1] * JW[0] };
     for (int i = 0; i < 3; i++) {
         double err = wrap_angle(att_cmd[i] - alpha[i]);
-        FT[1 + i] = cross[i] + v->J[i] * (k->kp[i] * err - k->kd[i] * W[i]);
+        T[i] = cross[i] + v->J[i] * (k->kp[i] * err - k->kd[i] * W[i]);
     }
+}
+
+void mq_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
+                         double thrust, const double att_cmd[3], double wbar[4])
+{
+    double FT[4] = { thrust, 0, 0, 0 }, f[4];
+    attitude_torques(v, k, x, att_cmd, FT + 1);
     mq_mixer_inverse(v, FT, f);
     double fmax = v->k_f * v->w_max * v->w_max;
     for (int i = 0; i < 4; i++) {
         double fi = f[i] < 0 ? 0 : f[i] > fmax ? fmax : f[i];
         wbar[i] = sqrt(fi / v->k_f) / v->k_w;
     }
+}
+
+int mq_attitude_control_rotors(const mq_allocation *a, const mq_attitude_gains *k,
+                               const double *x, double thrust, const double att_cmd[3],
+                               double *wbar)
+{
+    const mq_vehicle *v = mq_allocation_vehicle(a);
+    double w[6] = { 0, 0, thrust, 0, 0, 0 }, f[MQ_ROTORS_MAX];
+    attitude_torques(v, k, x, att_cmd, w + 3);
+    int stages = mq_allocate(a, w, f);
+    for (int i = 0; i < v->nrotors; i++)
+        wbar[i] = sqrt(f[i] / v->rotor[i].k_f) / v->k_w;
+    return stages;
 }

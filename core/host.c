@@ -181,6 +181,11 @@ static const mq_host host = {
     .cholesky = mq_cholesky,
     .cholesky_solve = mq_cholesky_solve,
     .cholesky_inverse = mq_cholesky_inverse,
+    .rotor_wrench = mq_rotor_wrench,
+    .allocation_new = mq_allocation_new,
+    .allocation_free = mq_allocation_free,
+    .allocate = mq_allocate,
+    .attitude_control_rotors = mq_attitude_control_rotors,
 };
 
 const mq_host *mq_host_services(void)

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "instance.h"
+#include "mavuq/multirotor.h"
 
 void *mq_component_create(const mq_component *c, const mq_value *p, const mq_env *env,
                           char *err, size_t errlen)
@@ -130,7 +131,9 @@ int mq_plant_vehicle(const mq_instance *in, mq_vehicle *out)
     void (*vehicle)(void *, mq_vehicle *) = MQ_OPTIONAL(mq_plant_ops, in->c->ops.plant, vehicle);
     if (!vehicle)
         return -1;
+    memset(out, 0, sizeof *out); /* a plant of an earlier minor fills a prefix */
     vehicle(in->self, out);
+    mq_vehicle_rotors(out);
     return 0;
 }
 

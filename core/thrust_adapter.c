@@ -3,8 +3,11 @@
  * adapter: a controller of kind MQ_KIND_THRUST_CONTROLLER gives a thrust
  * vector every period; the adapter adds the shared parameters to its
  * schema, checks the plant and the limits, calls it when due, holds its
- * thrust vector between updates and runs the attitude loop and the mixer
- * at every integration step, recording the thrust-loop signals.
+ * thrust vector between updates and runs the attitude loop and the
+ * allocation at every integration step, recording the thrust-loop
+ * signals. The seed's x quadrotor keeps the seed's loop (the inverse mixer,
+ * each rotor thrust clamped), so that its published figures stay; every
+ * other vehicle gets the allocation with its saturation priority.
  */
 #include <math.h>
 #include <stdio.h>
@@ -24,7 +27,8 @@ static const mq_param shared_params[MQ_TL_PARAMS] = {
     { "phi_max", MQ_NUMBER, 1, 30, NULL, 0, 0, 90, MQ_MIN_OPEN | MQ_MAX_OPEN, "deg", NULL,
       "largest tilt of the thrust vector from the vertical" },
     { "f_max_ratio", MQ_NUMBER, 1, 0.8, NULL, 0, 0, 1, MQ_MIN_OPEN, "", NULL,
-      "f_max as a fraction of the rotors' full thrust 4 k_f w_max^2; f_z <= f_max cos(phi_max)" },
+      "f_max as a fraction of the rotors' full thrust, sum k_f w_max^2 along body Z (4 k_f "
+      "w_max^2 on a quadrotor); f_z <= f_max cos(phi_max)" },
     { "f_min_ratio", MQ_NUMBER, 1, 0.1, NULL, 0, 0, 1, MQ_MAX_OPEN, "", NULL,
       "f_min as a fraction of the weight m g; f_z >= f_min" },
     { "yaw", MQ_NUMBER, 1, 0, NULL, 0, -180, 180, 0, "deg", NULL, "yaw command psi" },
@@ -56,6 +60,7 @@ typedef struct {
     const mq_thrust_ops *ops;
     void *inner;
     mq_vehicle vehicle;  /* the one designed for */
+    mq_allocation *allocation;  /* of vehicle's rotors; NULL for the seed's x quadrotor */
     mq_thrust_limits limits;
     mq_attitude_gains gains;
     double yaw;          /* rad */
@@ -81,6 +86,7 @@ static void destroy(void *self)
     adapter *a = self;
     if (a->inner && a->ops->destroy)
         a->ops->destroy(a->inner);
+    mq_allocation_free(a->allocation);
     free(a);
 }
 
@@ -90,11 +96,19 @@ static void *create(const mq_component *c, const mq_value *p, const mq_env *env,
                     size_t errlen)
 {
     const mq_component *inner = c->data;
-    const mq_vehicle *v = env->nominal ? env->nominal : env->vehicle;
-    if (!v || env->nx < MQ_X_ROTORS || env->nu != 4) {
-        snprintf(err, errlen, "expected a quadrotor plant (a vehicle description, 4 rotor "
-                              "commands), got a plant with %d commands%s",
-                 env->nu, v ? "" : " and no vehicle description");
+    const mq_vehicle *given = env->nominal ? env->nominal : env->vehicle;
+    mq_vehicle rotors;
+    const mq_vehicle *v = given ? &rotors : NULL;
+    if (given) {
+        rotors = *given;
+        mq_vehicle_rotors(&rotors);
+    }
+    if (!v || v->nrotors < 4 || env->nu != v->nrotors || env->nx < MQ_X_ROTORS + env->nu) {
+        snprintf(err, errlen, "expected a multirotor plant (a vehicle description of at least 4 "
+                              "rotors, a command and a speed state for each), got a plant with "
+                              "%d commands%s", env->nu, !v ? " and no vehicle description"
+                              : v->nrotors != env->nu ? " for a vehicle of another rotor count"
+                              : "");
         return NULL;
     }
     if (!env->mission) {
@@ -123,6 +137,10 @@ static void *create(const mq_component *c, const mq_value *p, const mq_env *env,
         return NULL;
     }
     a->vehicle = *v;
+    if (!mq_vehicle_is_x_quadrotor(v) && !(a->allocation = mq_allocation_new(v, err, errlen))) {
+        destroy(a);
+        return NULL;
+    }
     for (int i = 0; i < 3; i++) {
         a->gains.kp[i] = p[MQ_TL_KP_ATTITUDE].v[i];
         a->gains.kd[i] = p[MQ_TL_KD_ATTITUDE].v[i];
@@ -150,7 +168,10 @@ static int update(void *self, double t, const double *x, double *u, double *sig,
             return -1;
         set_thrust(a, f, active);
     }
-    mq_attitude_control(&a->vehicle, &a->gains, x, a->thrust, a->att, u);
+    if (a->allocation)
+        mq_attitude_control_rotors(a->allocation, &a->gains, x, a->thrust, a->att, u);
+    else /* the seed's loop, whose saturation clamps each rotor */
+        mq_attitude_control(&a->vehicle, &a->gains, x, a->thrust, a->att, u);
     sig[SIG_THRUST] = a->thrust;
     sig[SIG_PHI] = a->att[0];
     sig[SIG_THETA] = a->att[1];

@@ -12,7 +12,7 @@ int mq_thrust_limits_make(const mq_vehicle *v, double tilt_max_deg, double f_max
                           double f_min_ratio, mq_thrust_limits *out, char *err, size_t errlen)
 {
     double tilt = tilt_max_deg * MQ_PI / 180;
-    double weight = v->mass * v->g, full = 4 * v->k_f * v->w_max * v->w_max;
+    double weight = v->mass * v->g, full = mq_vehicle_full_thrust(v);
     out->tilt_max = tilt;
     out->f_max = f_max_ratio * full;
     out->f_min = f_min_ratio * weight;

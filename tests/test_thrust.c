@@ -18,8 +18,10 @@ static double uniform(double a, double b)
     return a + (b - a) * (rand() / (RAND_MAX + 1.0));
 }
 
-static const mq_vehicle ardrone2 = { 0.429, 9.80665, 0.1785, { 2.238e-3, 2.986e-3, 4.804e-3 },
-                                     2.030e-5, 8.050e-6, 2.423e-7, 4.718e-3, 1, 1047 };
+static const mq_vehicle ardrone2 = { .mass = 0.429, .g = 9.80665, .arm = 0.1785,
+                                     .J = { 2.238e-3, 2.986e-3, 4.804e-3 },
+                                     .rotor_inertia = 2.030e-5, .k_f = 8.050e-6,
+                                     .k_tau = 2.423e-7, .tau = 4.718e-3, .k_w = 1, .w_max = 1047 };
 
 static void test_thrust_to_attitude(void)
 {

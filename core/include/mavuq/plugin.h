@@ -35,7 +35,9 @@
  * mq_preset, mq_schema, mq_value, mq_channel: arrays or embedded;
  * mq_wrench, mq_vehicle, mq_attitude_gains, mq_thrust_limits,
  * mq_qp_settings: embedded in instances or passed by value) - is a new
- * major. mavuq-plugin(3) has the rules.
+ * major, with one exception: mq_vehicle grew at its end in minor 11 (the
+ * host zeroes it before a plant fills it in, and a plugin of an earlier
+ * minor copies and reads a prefix). mavuq-plugin(3) has the rules.
  */
 #ifndef MAVUQ_PLUGIN_H
 #define MAVUQ_PLUGIN_H
@@ -48,7 +50,7 @@ extern "C" {
 #endif
 
 #define MQ_ABI_MAJOR 5
-#define MQ_ABI_MINOR 10
+#define MQ_ABI_MINOR 11
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -198,6 +200,8 @@ typedef struct mq_component mq_component;
 typedef struct mq_mission mq_mission;
 /* A dense QP solver made through the host services. */
 typedef struct mq_qp mq_qp;
+/* A vehicle's wrench allocation (host service allocation_new). */
+typedef struct mq_allocation mq_allocation;
 /* The host services, below. */
 typedef struct mq_host mq_host;
 
@@ -216,8 +220,28 @@ typedef struct {
  * 1-2-3 angles, body rates, then the rotor speeds. */
 enum { MQ_X_R = 0, MQ_X_V = 3, MQ_X_ALPHA = 6, MQ_X_OMEGA = 9, MQ_X_ROTORS = 12 };
 
+/* The largest number of rotors a vehicle describes. */
+#define MQ_ROTORS_MAX 8
+
+/* One rotor (minor 11): where it is, where it pushes and how it turns. Its
+ * thrust is f = k_f w^2 along axis; its reaction torque on the body is
+ * -spin k_tau w^2 along axis (spin +1: the rotor turns counterclockwise
+ * about axis), beside the moment position x f axis of its thrust. */
+typedef struct {
+    double position[3];  /* hub, body frame (X forward, Y left, Z up), m */
+    double axis[3];      /* unit thrust direction, body frame */
+    int spin;            /* +1 or -1 */
+    double k_f;          /* thrust coefficient, N/(rad/s)^2 */
+    double k_tau;        /* drag-torque coefficient, N m/(rad/s)^2 */
+    double tau;          /* time constant, s */
+    double w_max;        /* largest speed command, rad/s */
+} mq_rotor;
+
 /* A multirotor's physical description, in SI units, as a plant exposes it to
- * controllers (a controller designs itself on these numbers). */
+ * controllers (a controller designs itself on these numbers). nrotors == 0
+ * (a plant built before minor 11) means the seed's "x" quadrotor of the
+ * fields before it; the host fills its rotors in before a controller sees
+ * it, so a controller always finds nrotors >= 1. */
 typedef struct {
     double mass;           /* kg */
     double g;              /* gravitational acceleration, m/s^2 */
@@ -229,6 +253,10 @@ typedef struct {
     double tau;            /* rotor time constant, s */
     double k_w;            /* rotor speed gain */
     double w_max;          /* maximum rotor speed command, rad/s */
+    /* minor 11: the rotors, commanded in this order (k_w above applies to
+     * all) */
+    int nrotors;
+    mq_rotor rotor[MQ_ROTORS_MAX];
 } mq_vehicle;
 
 /* Gains of the attitude loop: T = Omega x (J Omega) + J (kp (att_cmd - alpha)
@@ -382,7 +410,8 @@ struct mq_host {
                          size_t len);
 
     /* The "x" quadrotor's mixer: total thrust and torques FT = Gamma f of
-     * rotor thrusts f, and f = Gamma^-1 FT (not clamped). */
+     * rotor thrusts f, and f = Gamma^-1 FT (not clamped); for the x
+     * quadrotor only (any number of rotors: rotor_wrench and allocate). */
     void (*mixer_forward)(const mq_vehicle *v, const double f[4], double FT[4]);
     void (*mixer_inverse)(const mq_vehicle *v, const double FT[4], double f[4]);
     /* A thrust vector f (ground frame, N) to the thrust command |f| and the
@@ -391,7 +420,8 @@ struct mq_host {
     void (*thrust_to_attitude)(const double f[3], double yaw, double *thrust, double att[3]);
     /* Rotor speed commands that realise a thrust and attitude command at
      * state x (multirotor layout): the attitude loop, the inverse mixer,
-     * each rotor thrust clamped to [0, k_f w_max^2]. */
+     * each rotor thrust clamped to [0, k_f w_max^2]; for the x quadrotor
+     * only (any number of rotors: attitude_control_rotors). */
     void (*attitude_control)(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
                              double thrust, const double att_cmd[3], double wbar[4]);
     /* Clip f into the limits: f_z into [f_min, f_max cos(tilt_max)], then
@@ -546,6 +576,32 @@ struct mq_host {
      * cholesky (its lower triangle read): LAPACK's dpotri. 0, or -1 with msg
      * on bad sizes or a singular factor. */
     int (*cholesky_inverse)(int n, const double *l, double *inv, char *msg, size_t len);
+
+    /* ---- minor 11: any number of rotors ------------------------------------ */
+
+    /* The body wrench w = [force; torque] (body frame) of rotor thrusts f
+     * (v's nrotors, or 4 for nrotors == 0): w = A f with A's column i
+     * [a_i; p_i x a_i - spin_i (k_tau_i / k_f_i) a_i]. */
+    void (*rotor_wrench)(const mq_vehicle *v, const double *f, double w[6]);
+    /* The allocation of v: A's pseudo-inverse, made once; NULL with err
+     * naming `rotors` when the rotors cannot give the collective thrust and
+     * the three torques independently, or cannot hover within [0, k_f
+     * w_max^2] each. */
+    mq_allocation *(*allocation_new)(const mq_vehicle *v, char *err, size_t errlen);
+    void (*allocation_free)(mq_allocation *a);
+    /* Rotor thrusts f (nrotors) for a body wrench w = [0, 0, F, Tx, Ty, Tz]
+     * (w[0], w[1] are read as 0): f = A^+ w when every f_i is within
+     * [0, k_f_i w_max_i^2]; otherwise the yaw torque is scaled down first,
+     * then the collective thrust moved to the nearest feasible value, then
+     * the roll and pitch torques scaled, then each thrust clamped. Returns
+     * how many of those four stages acted (0 unsaturated). */
+    int (*allocate)(const mq_allocation *a, const double w[6], double *f);
+    /* attitude_control for any number of rotors: the attitude loop's
+     * torques, allocate, the speed commands sqrt(f_i / k_f_i) / k_w into
+     * wbar (nrotors). Returns what allocate returned. */
+    int (*attitude_control_rotors)(const mq_allocation *a, const mq_attitude_gains *k,
+                                   const double *x, double thrust, const double att_cmd[3],
+                                   double *wbar);
 };
 
 /* ---- plants ------------------------------------------------------------ */
