@@ -25,11 +25,11 @@ target_include_directories(test_plugin_abi50 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(test_plugin_abi50 PRIVATE mavuq_flags)
 # The example surrogate of plugins/examples, built here for the C test, and
 # against the frozen header of each earlier minor with surrogates (5.1 to
-# 5.9): a later minor must load them all.
+# 5.10): a later minor must load them all.
 add_library(test_plugin_quadratic MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
 target_include_directories(test_plugin_quadratic PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(test_plugin_quadratic PRIVATE mavuq_flags ${MATH_LIBRARY})
-foreach(minor 1 2 3 4 5 6 7 8 9)
+foreach(minor 1 2 3 4 5 6 7 8 9 10)
   add_library(test_plugin_quadratic5${minor} MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
   target_include_directories(test_plugin_quadratic5${minor} PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.${minor})
@@ -51,6 +51,7 @@ mavuq_c_test(test_qp)
 mavuq_c_test(test_mission)
 mavuq_c_test(test_min_snap)
 mavuq_c_test(test_thrust)
+mavuq_c_test(test_allocation)
 mavuq_c_test(test_design)
 mavuq_c_test(test_pce)
 mavuq_c_test(test_ensemble)
@@ -99,7 +100,8 @@ target_compile_definitions(test_surrogate PRIVATE
   QUADRATIC56_PLUGIN="$<TARGET_FILE:test_plugin_quadratic56>"
   QUADRATIC57_PLUGIN="$<TARGET_FILE:test_plugin_quadratic57>"
   QUADRATIC58_PLUGIN="$<TARGET_FILE:test_plugin_quadratic58>"
-  QUADRATIC59_PLUGIN="$<TARGET_FILE:test_plugin_quadratic59>")
+  QUADRATIC59_PLUGIN="$<TARGET_FILE:test_plugin_quadratic59>"
+  QUADRATIC510_PLUGIN="$<TARGET_FILE:test_plugin_quadratic510>")
 target_compile_definitions(test_failures PRIVATE
   FAULTY_PLUGIN="$<TARGET_FILE:test_plugin_faulty>")
 target_compile_definitions(test_loader PRIVATE
@@ -128,7 +130,7 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
     calibrate_status
     bad_input_corpus file_targets mission options fit_errors auto_method refine names_messages
     run_data rounding_constant kriging kriging_moments ak_mcs
-    morris shapley reliability bayes bayes_closed_loop minimum_snap lua_threads)
+    morris shapley reliability bayes bayes_closed_loop minimum_snap lua_threads multirotors)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
@@ -469,7 +471,9 @@ set(_test_seconds
   reliability_openturns             1        3
   test_mcmc                         2        9
   lua_bayes                         5        27
-  lua_bayes_closed_loop             12       23)
+  lua_bayes_closed_loop             12       23
+  test_allocation                   1        2
+  lua_multirotors                   2        12)
 get_property(_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${_all_tests} PROPERTIES TIMEOUT 60)
 list(LENGTH _test_seconds _n)
