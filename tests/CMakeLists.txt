@@ -23,6 +23,11 @@ target_link_libraries(test_plugin_negative_minor PRIVATE mavuq_flags)
 add_library(test_plugin_abi50 MODULE plugins/abi50.c)
 target_include_directories(test_plugin_abi50 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.0)
 target_link_libraries(test_plugin_abi50 PRIVATE mavuq_flags)
+# A plant built against the frozen header of ABI 5.10, whose vehicle
+# description ends before the rotors: a later minor fills them in.
+add_library(test_plugin_plant510 MODULE plugins/plant510.c)
+target_include_directories(test_plugin_plant510 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.10)
+target_link_libraries(test_plugin_plant510 PRIVATE mavuq_flags)
 # The example surrogate of plugins/examples, built here for the C test, and
 # against the frozen header of each earlier minor with surrogates (5.1 to
 # 5.10): a later minor must load them all.
@@ -115,6 +120,7 @@ target_compile_definitions(test_loader PRIVATE
   SHADOW_PLUGIN="$<TARGET_FILE:test_plugin_shadow>"
   SHORT_OPS_PLUGIN="$<TARGET_FILE:test_plugin_short_ops>"
   ABI50_PLUGIN="$<TARGET_FILE:test_plugin_abi50>"
+  PLANT510_PLUGIN="$<TARGET_FILE:test_plugin_plant510>"
   NO_ENTRY_PLUGIN="$<TARGET_FILE:test_plugin_no_entry>")
 
 # Lua tests: each script asserts what it checks; mavuq exits non-zero on failure.

@@ -11,9 +11,11 @@
  * named as a metric is refused naming the channel and the metric.
  */
 #include <math.h>
+#include <string.h>
 
 #include "check.h"
 #include "fixture.h"
+#include "mavuq/mission.h"
 
 static void test_good_plugin(mq_registry *reg)
 {
@@ -172,6 +174,53 @@ static void test_lower_minor(mq_registry *reg)
     mq_params_free(pp);
     mq_params_free(cp);
     mq_params_free(dp);
+    mq_params_free(s);
+}
+
+/* A plant of ABI 5.10 describes no rotors: the host zeroes what lies past
+ * its description, fills in the seed's x quadrotor from its fields, and
+ * the MPC flies it, its rotors' thrusts k_f w^2 summing to its thrust
+ * command. */
+static void test_plant_before_rotors(mq_registry *reg)
+{
+    mq_error err;
+    const mq_component *c = mq_registry_load(reg, PLANT510_PLUGIN, &err);
+    CHECK(c != NULL, "%s", err.msg);
+    if (!c)
+        return;
+    mq_params *pp = mq_params_new(&c->schema);
+    mq_env env = { .dt = 1e-3, .duration = 1 };
+    mq_instance *in = mq_instance_new(c, pp, &env, &err);
+    mq_vehicle v;
+    memset(&v, 0xff, sizeof v);
+    CHECK(in && mq_plant_vehicle(in, &v) == 0, "plant510 describes its vehicle");
+    CHECK(v.nrotors == 4, "nrotors %d, 4 filled in", v.nrotors);
+    double a = 0.1785 / sqrt(2.0);
+    CHECK_NEAR(v.rotor[0].position[0], a, 1e-15);
+    CHECK_NEAR(v.rotor[0].position[1], a, 1e-15);
+    CHECK(v.rotor[0].spin == -1 && v.rotor[1].spin == 1, "rotor 1 clockwise, 2 not");
+    CHECK(v.rotor[4].k_f == 0, "past the rotors: zero, not what the buffer held");
+    mq_instance_free(in);
+    const mq_component *mpc = component(reg, MQ_KIND_CONTROLLER, "mpc");
+    mq_params *cp = mq_params_new(&mpc->schema), *s = sim_settings(1e-3, 0.1, 100);
+    char msg[256];
+    mq_mission *m = mq_mission_new((const double[]){ 0, 0, 1, 0, 1, 1 }, 2, 1, msg, sizeof msg);
+    CHECK(m != NULL, "%s", msg);
+    mq_loop loop = { .plant = c, .plant_params = pp, .controller = mpc, .controller_params = cp,
+                     .mission = m };
+    mq_run *run = run_loop(&loop, s);
+    CHECK(mq_run_get_status(run) == MQ_RUN_COMPLETED, "%s", mq_run_reason(run));
+    double total = 0;
+    for (int i = 1; i <= 4; i++) {
+        char name[16];
+        snprintf(name, sizeof name, "u%d", i);
+        total += 8.050e-6 * pow(channel(run, 1, name), 2);
+    }
+    CHECK_NEAR(total, channel(run, 1, "thrust_cmd"), 1e-12);
+    mq_run_free(run);
+    mq_mission_free(m);
+    mq_params_free(pp);
+    mq_params_free(cp);
     mq_params_free(s);
 }
 
@@ -382,6 +431,7 @@ int main(void)
     test_refusals(reg);
     test_short_table(reg);
     test_lower_minor(reg);
+    test_plant_before_rotors(reg);
     test_program_check(reg);
     test_descriptor_pointers();
     test_metric_names(reg);
