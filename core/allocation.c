@@ -13,6 +13,7 @@
 
 #include "mavuq/eigen.h"
 #include "mavuq/multirotor.h"
+#include "thrust_adapter.h"
 
 struct mq_allocation {
     mq_vehicle vehicle;
@@ -240,5 +241,5 @@ int mq_allocate(const mq_allocation *a, const double w[6], double *f)
         clamped |= fabs(c - f[i]) > 1e-9 * a->f_max[i];
         f[i] = c;
     }
-    return clamped ? 4 : stage;
+    return clamped ? MQ_ALLOCATION_CLAMPED : stage;
 }

@@ -7,6 +7,7 @@
 #include <math.h>
 
 #include "mavuq/multirotor.h"
+#include "thrust_adapter.h"
 
 void mq_thrust_to_attitude(const double f[3], double yaw, double *thrust, double att[3])
 {
@@ -42,17 +43,26 @@ static void attitude_torques(const mq_vehicle *v, const mq_attitude_gains *k, co
     }
 }
 
-void mq_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
-                         double thrust, const double att_cmd[3], double wbar[4])
+int mq_seed_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
+                              double thrust, const double att_cmd[3], double wbar[4])
 {
     double FT[4] = { thrust, 0, 0, 0 }, f[4];
     attitude_torques(v, k, x, att_cmd, FT + 1);
     mq_mixer_inverse(v, FT, f);
     double fmax = v->k_f * v->w_max * v->w_max;
+    int clamped = 0;
     for (int i = 0; i < 4; i++) {
         double fi = f[i] < 0 ? 0 : f[i] > fmax ? fmax : f[i];
+        clamped |= fi != f[i];
         wbar[i] = sqrt(fi / v->k_f) / v->k_w;
     }
+    return clamped ? MQ_ALLOCATION_CLAMPED : 0;
+}
+
+void mq_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
+                         double thrust, const double att_cmd[3], double wbar[4])
+{
+    mq_seed_attitude_control(v, k, x, thrust, att_cmd, wbar);
 }
 
 int mq_attitude_control_rotors(const mq_allocation *a, const mq_attitude_gains *k,

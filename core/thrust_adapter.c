@@ -41,7 +41,7 @@ static const mq_param shared_params[MQ_TL_PARAMS] = {
 /* Recorded signals, in this order. */
 enum {
     SIG_THRUST, SIG_PHI, SIG_THETA, SIG_PSI, SIG_FX, SIG_FY, SIG_FZ, SIG_ACTIVE, SIG_LIMITED,
-    SIGNALS
+    SIG_SATURATION, SIGNALS
 };
 static const mq_channel signals[SIGNALS] = {
     { "thrust_cmd", "N", MQ_ROLE_THRUST_COMMAND, 0 },
@@ -53,6 +53,7 @@ static const mq_channel signals[SIGNALS] = {
     { "fz_cmd", "N", MQ_ROLE_THRUST_VECTOR, 2 },
     { "active_limits", "", MQ_ROLE_ACTIVE_LIMITS, 0 },
     { "limited_updates", "", MQ_ROLE_LIMITED_UPDATES, 0 },
+    { "allocation_stage", "", MQ_ROLE_NONE, 0 },
 };
 
 /* An adapted controller: the inner instance and the loop around it. */
@@ -168,10 +169,9 @@ static int update(void *self, double t, const double *x, double *u, double *sig,
             return -1;
         set_thrust(a, f, active);
     }
-    if (a->allocation)
-        mq_attitude_control_rotors(a->allocation, &a->gains, x, a->thrust, a->att, u);
-    else /* the seed's loop, whose saturation clamps each rotor */
-        mq_attitude_control(&a->vehicle, &a->gains, x, a->thrust, a->att, u);
+    int stage = a->allocation
+                    ? mq_attitude_control_rotors(a->allocation, &a->gains, x, a->thrust, a->att, u)
+                    : mq_seed_attitude_control(&a->vehicle, &a->gains, x, a->thrust, a->att, u);
     sig[SIG_THRUST] = a->thrust;
     sig[SIG_PHI] = a->att[0];
     sig[SIG_THETA] = a->att[1];
@@ -181,6 +181,7 @@ static int update(void *self, double t, const double *x, double *u, double *sig,
     sig[SIG_FZ] = a->f[2];
     sig[SIG_ACTIVE] = a->active;
     sig[SIG_LIMITED] = (double)a->limited;
+    sig[SIG_SATURATION] = stage;
     a->step++;
     return 0;
 }

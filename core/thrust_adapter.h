@@ -17,6 +17,15 @@ enum {
 mq_component *mq_thrust_adapter_new(const mq_component *inner, mq_error *err);
 void mq_thrust_adapter_free(mq_component *c);
 
+/* The last saturation stage of an allocation that acted (mq_allocate):
+ * the clamp of every thrust. */
+#define MQ_ALLOCATION_CLAMPED 4
+
+/* mq_attitude_control, the seed's loop of the x quadrotor, returning
+ * MQ_ALLOCATION_CLAMPED when a rotor thrust was clamped, else 0. */
+int mq_seed_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
+                              double thrust, const double att_cmd[3], double wbar[4]);
+
 /* Limits from the tilt bound (deg), f_max as a fraction of the rotors' full
  * thrust and f_min as a fraction of the weight; 0, or -1 with err naming the
  * parameter at fault. */

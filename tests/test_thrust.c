@@ -110,7 +110,7 @@ static void test_clip_and_limits(void)
             CHECK(strcmp(c->schema.params[i].name, shared[i]) == 0, "%s: parameter %d is %s",
                   c->name, i + 1, c->schema.params[i].name);
         CHECK_NEAR(c->schema.params[0].def, controllers[k].period, 0);
-        CHECK(mq_component_channel_count(c) == 9 &&
+        CHECK(mq_component_channel_count(c) == 10 &&
                   strcmp(mq_component_channel(c, 0)->name, "thrust_cmd") == 0 &&
                   mq_component_channel(c, 0)->role == MQ_ROLE_THRUST_COMMAND,
               "%s: the thrust-loop signals", c->name);

@@ -5,7 +5,8 @@
 -- vehicles more loosely); then rotor faults: a hexarotor of PPNNPN spins
 -- survives the death of rotor 1 at t = 2 s, a quadrotor does not and the
 -- run fails below the floor, a loss of severity 0 is the fault-free run bit
--- for bit, and a stuck rotor holds its speed from the fault on.
+-- for bit, and a stuck rotor holds its speed from the fault on; the
+-- saturation stage each step records.
 
 local seed = { { 1, 1, 0 }, { 1, 1, 1 }, { 2, 1, 1 }, { 2, 2, 1 }, { 1, 2, 1 }, { 1, 1, 1 } }
 
@@ -51,6 +52,30 @@ local hm = hex:metrics()
 for _, k in ipairs { "rmse_x", "rmse_y", "rmse_z" } do
   assert(hm[k] < 0.25, string.format("hexarotor, rotor 1 dead: %s = %.4f m", k, hm[k]))
 end
+-- the saturation stage recorded: on the x quadrotor (the seed's loop) 0,
+-- or 4 exactly when a rotor command sits at a bound (0 or w_max, a thrust
+-- clamped); on the hexarotor the priority's stages 1 to 3 act too
+local function stages(run, nrotors, w_max)
+  local stage, seen, cmd = run:series("allocation_stage"), {}, {}
+  for k = 1, nrotors do cmd[k] = run:series("omega_cmd" .. k) end
+  for i = 1, #stage - 1 do -- the last sample's commands are those of no step
+    local at_bound = false
+    for k = 1, nrotors do
+      at_bound = at_bound or cmd[k][i] == 0 or math.abs(cmd[k][i] - w_max) <= 1e-12 * w_max
+    end
+    seen[stage[i]] = true
+    if nrotors == 4 then
+      assert((stage[i] == 4) == at_bound, string.format("sample %d: stage %d, a command at a "
+                                                        .. "bound: %s", i, stage[i], at_bound))
+    end
+  end
+  return seen
+end
+local q = uq.plant.quadrotor {}
+local seen = stages(fly(q, uq.controller.pid {}), 4, q.w_max)
+assert(seen[4] and not (seen[1] or seen[2] or seen[3]), "the seed's loop only clamps")
+seen = stages(hex, 6, 838)
+assert(seen[1] or seen[2] or seen[3], "the hexarotor's priority acts")
 local quad = fly(uq.plant.quadrotor(dead), uq.controller.pid {})
 assert(quad.status == "failed" and quad.reason:find("below the floor", 1, true),
        "quadrotor, rotor 1 dead: " .. quad.status .. " " .. tostring(quad.reason))

@@ -65,8 +65,8 @@ MQ_API const mq_vehicle *mq_allocation_vehicle(const mq_allocation *a);
  * w_max_i^2]; otherwise, in this order until feasible: the yaw torque
  * scaled down, the collective thrust moved to the nearest feasible value
  * (without yaw, whose largest feasible part is then added back), the
- * roll and pitch torques scaled down, each thrust clamped. Returns how
- * many of those stages acted. */
+ * roll and pitch torques scaled down, each thrust clamped. Returns the
+ * last of those stages that acted, 1 to 4 (0 unsaturated). */
 MQ_API int mq_allocate(const mq_allocation *a, const double w[6], double *f);
 
 /* mq_attitude_control for any number of rotors: the same torques, then

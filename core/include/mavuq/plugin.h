@@ -594,7 +594,7 @@ struct mq_host {
      * [0, k_f_i w_max_i^2]; otherwise the yaw torque is scaled down first,
      * then the collective thrust moved to the nearest feasible value, then
      * the roll and pitch torques scaled, then each thrust clamped. Returns
-     * how many of those four stages acted (0 unsaturated). */
+     * the last of those stages that acted, 1 to 4 (0 unsaturated). */
     int (*allocate)(const mq_allocation *a, const double w[6], double *f);
     /* attitude_control for any number of rotors: the attitude loop's
      * torques, allocate, the speed commands sqrt(f_i / k_f_i) / k_w into
@@ -657,9 +657,10 @@ typedef struct {
  * N) of a multirotor every `period`. The host adapts it into a controller:
  * its schema gets the shared parameters first (period, phi_max,
  * f_max_ratio, f_min_ratio, yaw, kp_attitude, kd_attitude), and between
- * updates the host holds f and runs the attitude loop and the mixer at
+ * updates the host holds f and runs the attitude loop and the allocation at
  * every step, recording the signals thrust_cmd, phi_cmd, theta_cmd,
- * psi_cmd, fx_cmd, fy_cmd, fz_cmd, active_limits and limited_updates. The
+ * psi_cmd, fx_cmd, fy_cmd, fz_cmd, active_limits, limited_updates and
+ * (minor 11) allocation_stage. The
  * adapter refuses a plant that is not a multirotor, a run without a
  * mission, a period that is not a whole number of steps and limits that
  * exclude hover; it starts at hover, f = m g e3. Its presets may set the
