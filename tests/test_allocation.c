@@ -295,7 +295,8 @@ static void check_trim(const char *plant, const char *param, const char *value)
 static void test_trim(void)
 {
     static const char *const cases[][3] = {
-        { "quadrotor", "", "" },          { "quadrotor", "layout", "plus" },
+        { "quadrotor", "", "" },          { "quadrotor", "preset", "ardrone2_aero" },
+        { "quadrotor", "layout", "plus" },
         { "quadrotor", "preset", "hummingbird" }, { "quadrotor", "preset", "pelican" },
         { "quadrotor", "preset", "crazyflie" },   { "hexarotor", "", "" },
         { "hexarotor", "layout", "plus" },        { "hexarotor", "spins", "ppnnpn" },

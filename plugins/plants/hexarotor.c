@@ -3,9 +3,10 @@
  * rotors on a ring, 60 deg apart, numbered counterclockwise seen from
  * above, rotor 1 turning counterclockwise and the others alternating
  * (body frame X forward, Y left, Z up). Layouts: x, rotor 1 at 30 deg from
- * X_B; plus, rotor 1 on X_B. rotor_tilt tilts each rotor about its own
- * arm, rotor 1 by +rotor_tilt (its thrust leaning clockwise about the
- * arm), rotor 2 by -rotor_tilt and so on, as in the tilted hexarotors
+ * X_B; plus, rotor 1 on X_B. Spins: alternating (PNPNPN), or PPNNPN.
+ * rotor_tilt tilts each rotor about its own arm, rotor 1 by +rotor_tilt
+ * (right-handed about the arm's outward direction), rotor 2 by -rotor_tilt
+ * and so on, as in the tilted hexarotors
  * that reach a full wrench (Rajappa, Ryll, Buelthoff and Franchi, ICRA
  * 2015). Defaults: the AscTec Firefly of RotorS (firefly.xacro).
  *
@@ -29,8 +30,9 @@ static const mq_param params[P_COUNT] = {
       "tilt of each rotor about its arm, alternating in sign from rotor to rotor; 0: all "
       "thrusts along Z_B" },
     { "spins", MQ_CHOICE, 1, 0, NULL, 0, 0, 1, 0, "", "alternating|ppnnpn",
-      "rotor spins from rotor 1: alternating (PNPNPN, the Firefly's), or PPNNPN (Du, Quan and "
-      "Cai 2015), which keeps hover and yaw with any one rotor dead" },
+      "rotor spins from rotor 1: alternating (PNPNPN, the Firefly's), or PPNNPN (Du, Quan, Yang "
+      "and Cai 2015), which keeps hover with every torque in reach when rotor 1, 2, 3 or 4 "
+      "dies" },
 };
 
 static const mq_preset presets[] = {
