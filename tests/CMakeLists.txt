@@ -388,7 +388,7 @@ set_tests_properties(c_library_installed PROPERTIES
 # consistency (PCE against MC, tunnels widening with v, Sobol bounds, its CSV
 # and plot files) and fails when a check does.
 foreach(sc paper_table2 paper_fig4 paper_cost sensitivity tutorial parametric effects turbulence
-    seed_calibrated rotor_fault)
+    seed_calibrated rotor_fault airframes)
   add_test(NAME scenario_${sc}_quick
     COMMAND mavuq_shell ${PROJECT_SOURCE_DIR}/scenarios/${sc}.lua quick
             out=${CMAKE_CURRENT_BINARY_DIR}/scenario_out)
@@ -480,7 +480,8 @@ set(_test_seconds
   lua_bayes_closed_loop             12       23
   test_allocation                   1        1
   lua_multirotors                   1        2
-  scenario_rotor_fault_quick        4        10)
+  scenario_rotor_fault_quick        4        10
+  scenario_airframes_quick          1        2)
 get_property(_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${_all_tests} PROPERTIES TIMEOUT 60)
 list(LENGTH _test_seconds _n)
