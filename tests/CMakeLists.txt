@@ -479,8 +479,8 @@ set(_test_seconds
   lua_bayes                         5        27
   lua_bayes_closed_loop             12       23
   test_allocation                   1        1
-  lua_multirotors                   1        2
-  scenario_rotor_fault_quick        4        10
+  lua_multirotors                   1        3
+  scenario_rotor_fault_quick        4        15
   scenario_airframes_quick          1        2)
 get_property(_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${_all_tests} PROPERTIES TIMEOUT 60)

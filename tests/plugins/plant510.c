@@ -3,7 +3,6 @@
  * the rotors: a multirotor state that stays where it starts, described as
  * the AR Drone 2. A later minor must fill its rotors in (the seed's x
  * quadrotor) and fly a thrust-vector controller on it. */
-#include <stdio.h>
 #include <string.h>
 
 #include "mavuq/plugin.h"
@@ -14,22 +13,22 @@
 
 /* States x0 .. x15 with the multirotor layout's roles, commands u1 .. u4,
  * filled in when the plugin is loaded. */
-static char names[20][4];
 static mq_channel states[16], inputs[4];
 
 static void name_channels(void)
 {
+    static const char *const names[20] = { "x0", "x1", "x2", "x3", "x4", "x5", "x6",
+                                           "x7", "x8", "x9", "x10", "x11", "x12", "x13",
+                                           "x14", "x15", "u1", "u2", "u3", "u4" };
     static const mq_role roles[5] = { MQ_ROLE_POSITION, MQ_ROLE_VELOCITY, MQ_ROLE_ATTITUDE,
                                       MQ_ROLE_BODY_RATE, MQ_ROLE_ROTOR_SPEED };
-    for (int i = 0; i < 20; i++) {
-        int state = i < 16;
-        snprintf(names[i], sizeof names[i], state ? "x%d" : "u%d", state ? i : i - 15);
-        mq_channel c = { names[i], "", state ? roles[i < 12 ? i / 3 : 4] : MQ_ROLE_ROTOR_COMMAND,
-                         state ? (i < 12 ? i % 3 : i - 12) : i - 16 };
-        if (state)
-            states[i] = c;
-        else
-            inputs[i - 16] = c;
+    for (int i = 0; i < 16; i++) {
+        mq_channel c = { names[i], "", roles[i < 12 ? i / 3 : 4], i < 12 ? i % 3 : i - 12 };
+        states[i] = c;
+    }
+    for (int i = 0; i < 4; i++) {
+        mq_channel c = { names[16 + i], "", MQ_ROLE_ROTOR_COMMAND, i };
+        inputs[i] = c;
     }
 }
 
