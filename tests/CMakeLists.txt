@@ -23,6 +23,11 @@ target_link_libraries(test_plugin_negative_minor PRIVATE mavuq_flags)
 add_library(test_plugin_abi50 MODULE plugins/abi50.c)
 target_include_directories(test_plugin_abi50 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.0)
 target_link_libraries(test_plugin_abi50 PRIVATE mavuq_flags)
+# A plant built against the frozen header of ABI 5.10, whose vehicle
+# description ends before the rotors: a later minor fills them in.
+add_library(test_plugin_plant510 MODULE plugins/plant510.c)
+target_include_directories(test_plugin_plant510 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.10)
+target_link_libraries(test_plugin_plant510 PRIVATE mavuq_flags)
 # The example surrogate of plugins/examples, built here for the C test, and
 # against the frozen header of each earlier minor with surrogates (5.1 to
 # 5.10): a later minor must load them all.
@@ -51,6 +56,7 @@ mavuq_c_test(test_qp)
 mavuq_c_test(test_mission)
 mavuq_c_test(test_min_snap)
 mavuq_c_test(test_thrust)
+mavuq_c_test(test_allocation)
 mavuq_c_test(test_design)
 mavuq_c_test(test_pce)
 mavuq_c_test(test_ensemble)
@@ -115,6 +121,7 @@ target_compile_definitions(test_loader PRIVATE
   SHADOW_PLUGIN="$<TARGET_FILE:test_plugin_shadow>"
   SHORT_OPS_PLUGIN="$<TARGET_FILE:test_plugin_short_ops>"
   ABI50_PLUGIN="$<TARGET_FILE:test_plugin_abi50>"
+  PLANT510_PLUGIN="$<TARGET_FILE:test_plugin_plant510>"
   NO_ENTRY_PLUGIN="$<TARGET_FILE:test_plugin_no_entry>")
 
 # Lua tests: each script asserts what it checks; mavuq exits non-zero on failure.
@@ -130,7 +137,7 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
     calibrate_status
     bad_input_corpus file_targets mission options fit_errors auto_method refine names_messages
     run_data rounding_constant kriging kriging_moments ak_mcs
-    morris shapley reliability bayes bayes_closed_loop minimum_snap lua_threads sensors)
+    morris shapley reliability bayes bayes_closed_loop minimum_snap lua_threads sensors multirotors)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
@@ -382,7 +389,7 @@ set_tests_properties(c_library_installed PROPERTIES
 # consistency (PCE against MC, tunnels widening with v, Sobol bounds, its CSV
 # and plot files) and fails when a check does.
 foreach(sc paper_table2 paper_fig4 paper_cost sensitivity tutorial parametric effects turbulence
-    seed_calibrated)
+    seed_calibrated rotor_fault airframes)
   add_test(NAME scenario_${sc}_quick
     COMMAND mavuq_shell ${PROJECT_SOURCE_DIR}/scenarios/${sc}.lua quick
             out=${CMAKE_CURRENT_BINARY_DIR}/scenario_out)
@@ -473,7 +480,11 @@ set(_test_seconds
   lua_bayes                         5        27
   lua_bayes_closed_loop             12       23
   test_sensors                      3        10
-  lua_sensors                       1        1)
+  lua_sensors                       1        1
+  test_allocation                   1        1
+  lua_multirotors                   1        3
+  scenario_rotor_fault_quick        4        15
+  scenario_airframes_quick          1        2)
 get_property(_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${_all_tests} PROPERTIES TIMEOUT 60)
 list(LENGTH _test_seconds _n)
