@@ -5,14 +5,17 @@
 -- mission at 1 m/s without gust. The mission fails when the vehicle loses
 -- its height, RMSE(r_z) above 0.5 m (the floor is put out of reach, so that
 -- a falling vehicle's run completes and counts). Monte Carlo beside a
--- Kriging surrogate of RMSE(r_z) fitted to fewer runs and refined near the
--- threshold, each probability with its interval; then the quadrotor by
--- Monte Carlo for contrast. RMSE(r_z) is flat until the rotor can no longer
--- carry its share and then climbs by two orders of magnitude: a cliff that
--- a stationary Gaussian process fits poorly. On 150 runs refined by 150
--- the Kriging says 0.36 [0.13, 0.65] where 1000 Monte Carlo runs say 0.090
--- [0.074, 0.109]: here the surrogate is no substitute, and its interval
--- does not cover the answer either.
+-- surrogate fitted to fewer runs and refined near the threshold, each
+-- probability with its interval; then the quadrotor by Monte Carlo for
+-- contrast. RMSE(r_z) is flat until the rotor can no longer carry its
+-- share and then climbs by two orders of magnitude (0.1 m to 40 m): the
+-- surrogates fit its logarithm, a step of about 6 instead of 40 m, and
+-- are asked P(log RMSE(r_z) > log 0.5), the same event. On 150 runs
+-- refined by 150, the default method and the Kriging both say 0.099
+-- [0.089, 0.11] where 1000 Monte Carlo runs say 0.090 [0.074, 0.109].
+-- Fitted to RMSE(r_z) itself, a Kriging of the same runs said 0.36
+-- [0.13, 0.65]: a stationary Gaussian process is over-confident across
+-- a cliff (mavuq(7), kriging).
 --
 --   mavuq scenarios/rotor_fault.lua [quick] [runs=N] [threads=N]
 --
@@ -50,14 +53,25 @@ local mc = hex:montecarlo { samples = runs, seed = 1, threads = threads, outputs
 seed.check(#mc:failures() == 0, "a hexarotor run failed: " .. tostring((mc:failures()[1] or {}).reason))
 local P, lo, hi = mc:probability("rmse_z", ">", threshold)
 show(string.format("hexarotor, Monte Carlo of %d runs", runs), P, lo, hi, "Wilson")
-local kr = hex:surrogate { method = "kriging", samples = fit_runs, seed = 2, threads = threads,
-                           outputs = { "rmse_z" } }
-local Pk, lok, hik, how = kr:probability("rmse_z", ">", threshold, { refine = fit_runs })
-show(string.format("hexarotor, Kriging of %d runs, refined by up to %d", fit_runs, fit_runs), Pk,
-     lok, hik, how.method)
-print(string.format("  the surrogate's answer is %.1f times Monte Carlo's; its interval %s "
-                    .. "Monte Carlo's", Pk / P, (lok <= hi and lo <= hik) and "meets"
-                    or "misses"))
+-- the surrogates' model: one run of the hexarotor at a severity and an
+-- onset, its log RMSE(r_z)
+local function log_rmse_z(severity, onset)
+  local run = uq.scenario {
+    plant = uq.plant.hexarotor { fault = "loss", fault_rotor = 2, fault_severity = severity,
+                                 fault_time = onset },
+    controller = uq.controller.pid {}, waypoints = seed.waypoints, speed = 1, floor = -1e5 }:run()
+  seed.check(run.status == "completed", "a hexarotor run: " .. tostring(run.reason))
+  return math.log(run:metrics().rmse_z)
+end
+local inputs = { uq.uniform(0, 1, "severity"), uq.uniform(1, 6, "onset") }
+for _, method in ipairs { "auto", "kriging" } do
+  local r = uq.pce(log_rmse_z, inputs, { method = method, samples = fit_runs, seed = 2 })
+  local Pk, lok, hik, how = r:probability("y", ">", math.log(threshold), { refine = fit_runs })
+  show(string.format("hexarotor, %s of %d runs, refined by up to %d", method, fit_runs,
+                     fit_runs), Pk, lok, hik, how.method)
+  print(string.format("    %.2f times Monte Carlo's answer; its interval %s Monte Carlo's", Pk / P,
+                      (lok <= hi and lo <= hik) and "meets" or "misses"))
+end
 
 local quad = mission("quadrotor")
 local qmc = quad:montecarlo { samples = runs, seed = 1, threads = threads, outputs = {} }
