@@ -10,8 +10,14 @@
 -- dynamics, the gyroscopic term, rotor drag with blade flapping and body
 -- drag (preset "ardrone2_aero", whose aerodynamic coefficients are assumed
 -- values, see mavuq(7)). Each other variant leaves one effect out; the last
--- is the seed's own model, with no aerodynamics at all. Deterministic
--- disturbances are flown once; random ones (the seed's gust, Dryden
+-- is the seed's own model, with no aerodynamics at all. Then the reference
+-- with a sensor between it and the MPC (noisy: every state measured at 100
+-- Hz with small noise; kalman: position at 10 Hz with 5 cm of noise,
+-- filtered with an accelerometer), and other airframes with the
+-- reference's aerodynamic coefficients (quadrotor plus, the Firefly
+-- hexarotor, the coaxial X8 octorotor; the MPC keeps its default weights,
+-- set for the AR Drone 2). Deterministic disturbances are flown once (a
+-- sensor with noise by Monte Carlo all the same); random ones (the seed's gust, Dryden
 -- turbulence, the gust with a torque) by Monte Carlo with the same runs for
 -- every variant (common random numbers), so that a change is read from
 -- paired differences: mean change +- its standard error. Writes
@@ -33,6 +39,19 @@ local variants = {
   { name = "no rotor drag/flapping", plant = { rotor_drag = 0, flapping_height = 0 } },
   { name = "no body drag", plant = { body_drag = 0 } },
   { name = "seed model (no aero)", plant = { preset = "ardrone2" } },
+  -- what the controller sees: the reference vehicle with a sensor
+  { name = "sensed, noisy", plant = {}, sensor = function()
+      return uq.sensor.noisy { position_std = { 0.01, 0.01, 0.01 },
+                               velocity_std = { 0.02, 0.02, 0.02 },
+                               attitude_std = { 2e-3, 2e-3, 2e-3 },
+                               rate_std = { 5e-3, 5e-3, 5e-3 }, rate = 100 } end },
+  { name = "sensed, Kalman", plant = {}, sensor = function()
+      return uq.sensor.kalman { position_std = { 0.05, 0.05, 0.05 }, rate = 10,
+                                acceleration_std = { 0.5, 0.5, 0.5 } } end },
+  -- other airframes, with the reference's aerodynamic coefficients
+  { name = "quadrotor plus", plant = { layout = "plus" } },
+  { name = "hexarotor (Firefly)", kind = "hexarotor", plant = {} },
+  { name = "octorotor coaxial X8", kind = "octorotor", plant = { layout = "coaxial_x8" } },
 }
 
 -- n standard-normal germs named prefix1..prefixn.
@@ -67,23 +86,34 @@ local disturbances = {
                                                        frequency = frequency } } end },
 }
 
+-- The aerodynamic coefficients of the reference, given to other airframes.
+local aero = { "rotor_drag", "flapping_height", "body_drag" }
+
 -- The scenario of variant v under disturbance d.
 local function scenario(v, d)
-  local p = { preset = "ardrone2_aero" }
+  local p = {}
+  if v.kind then
+    local reference = uq.plant.quadrotor { preset = "ardrone2_aero" }
+    for _, k in ipairs(aero) do p[k] = reference[k] end
+  else
+    p.preset = "ardrone2_aero"
+  end
   for k, x in pairs(v.plant) do p[k] = x end
   return uq.scenario {
-    plant = uq.plant.quadrotor(p),
+    plant = uq.plant[v.kind or "quadrotor"](p),
     controller = uq.controller.mpc { phi_max = phi_max },
     disturbance = d.make(),
+    sensor = v.sensor and v.sensor(),
     waypoints = seed.waypoints, speed = speed,
   }
 end
 
--- The five indexes of variant v under d: per run (random d) or one run.
+-- The five indexes of variant v under d: per run (random d, or a sensor
+-- with noise) or one run.
 local function indexes(v, d)
   local s = scenario(v, d)
   local out = {}
-  if d.random then
+  if d.random or v.sensor then
     local r = s:montecarlo { samples = runs, seed = 7, outputs = {} }
     seed.check(r.done == runs, string.format("%s, %s: %d of %d runs done", v.name, d.name,
                                              r.done, runs))
@@ -102,10 +132,10 @@ local function paired(x, ref)
   local n, mx, md = #x, 0, 0
   for i = 1, n do
     mx = mx + x[i] / n
-    md = md + (x[i] - ref[i]) / n
+    md = md + (x[i] - (ref[i] or ref[1])) / n
   end
   local ss = 0
-  for i = 1, n do ss = ss + (x[i] - ref[i] - md) ^ 2 end
+  for i = 1, n do ss = ss + (x[i] - (ref[i] or ref[1]) - md) ^ 2 end
   local se = n > 1 and math.sqrt(ss / (n - 1) / n) or 0
   return mx, md, se
 end
@@ -135,7 +165,7 @@ for _, d in ipairs(disturbances) do
       seed.check(mean >= 0 and mean == mean, string.format("%s, %s: %s = %g", v.name, d.name, m, mean))
       if v == variants[1] then
         cells[#cells + 1] = string.format("%20.4f", mean)
-      elseif d.random then
+      elseif d.random or v.sensor then
         cells[#cells + 1] = string.format("%8.4f %+6.4f[%.4f]", mean, diff, se)
       else
         cells[#cells + 1] = string.format("%11.4f %+8.4f", mean, diff)
