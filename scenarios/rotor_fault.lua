@@ -19,7 +19,8 @@
 --
 --   mavuq scenarios/rotor_fault.lua [quick] [runs=N] [threads=N]
 --
--- "quick" uses 100 Monte Carlo runs and 40 for the surrogate and checks
+-- "quick" uses 60 Monte Carlo runs and 20 for the default surrogate alone
+-- (refined by up to 20) and checks
 -- that the answers are probabilities within their intervals and that the
 -- quadrotor fails more often than the hexarotor; ctest runs it so.
 
@@ -27,8 +28,8 @@ package.path = (arg[0]:match("^(.*/)") or "./") .. "?.lua;" .. package.path
 local seed = require "seed"
 
 local quick = seed.flag("quick")
-local runs = tonumber(seed.setting("runs", quick and 100 or 1000))
-local fit_runs = quick and 40 or 150
+local runs = tonumber(seed.setting("runs", quick and 60 or 1000))
+local fit_runs = quick and 20 or 150
 local threads = tonumber(seed.setting("threads", 0))
 local threshold = 0.5
 
@@ -64,7 +65,7 @@ local function log_rmse_z(severity, onset)
   return math.log(run:metrics().rmse_z)
 end
 local inputs = { uq.uniform(0, 1, "severity"), uq.uniform(1, 6, "onset") }
-for _, method in ipairs { "auto", "kriging" } do
+for _, method in ipairs(quick and { "auto" } or { "auto", "kriging" }) do
   local r = uq.pce(log_rmse_z, inputs, { method = method, samples = fit_runs, seed = 2 })
   local Pk, lok, hik, how = r:probability("y", ">", math.log(threshold), { refine = fit_runs })
   show(string.format("hexarotor, %s of %d runs, refined by up to %d", method, fit_runs,

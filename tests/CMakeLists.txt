@@ -336,6 +336,9 @@ add_test(NAME kriging_openturns
           sh $<TARGET_FILE:test_kriging> ${CMAKE_CURRENT_BINARY_DIR}/kriging_openturns
           $<TARGET_FILE:mavuq_shell> ${_lua_dir}/kriging_closed_loop_export.lua
           ${PROJECT_SOURCE_DIR}/scenarios ${CMAKE_CURRENT_SOURCE_DIR}/kriging_openturns.py)
+if(MAVUQ_SANITIZE)
+  set_tests_properties(kriging_openturns PROPERTIES ENVIRONMENT "MAVUQ_SANITIZED=1")
+endif()
 
 # The interactive shell through a pseudo-terminal (tmux): multi-line input,
 # pretty printing, TAB completion, Ctrl-C during an ensemble, history file.
@@ -465,7 +468,7 @@ set(_test_seconds
   lua_kriging                       7        8
   lua_kriging_moments               4        8
   lua_ak_mcs                        15       60
-  kriging_openturns                 12       60
+  kriging_openturns                 12       25
   plugin_kriging_out_of_tree        2        2
   c_library_installed               3        3
   readme_transcripts                29       0
@@ -483,7 +486,7 @@ set(_test_seconds
   lua_sensors                       1        1
   test_allocation                   1        1
   lua_multirotors                   1        3
-  scenario_rotor_fault_quick        4        15
+  scenario_rotor_fault_quick        3        12
   scenario_airframes_quick          1        2)
 get_property(_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${_all_tests} PROPERTIES TIMEOUT 60)

@@ -397,7 +397,8 @@ static void export_borehole(const char *dir)
 }
 
 /* The seed scenario's RMSE(r_x) as tests/lua/kriging_closed_loop_export.lua
- * wrote it into DIR: 120 runs in its six normal germs, 1000 new ones. */
+ * wrote it into DIR: 120 runs in its six normal germs, and the new ones
+ * (1000, fewer under the sanitizers), at least 100. */
 static void export_closed_loop(const char *dir)
 {
     enum { N = 120, M = 1000, D = 6 };
@@ -405,7 +406,8 @@ static void export_closed_loop(const char *dir)
     static const double theta[D] = { 2, 2, 2, 2, 2, 2 };
     data_set c = { "closed_loop", N, D, M, x, y, xn, yn, theta };
     REQUIRE(read_points(dir, &c, "samples.csv", N, x, y) == N);
-    REQUIRE(read_points(dir, &c, "new.csv", M, xn, yn) == M);
+    c.m = read_points(dir, &c, "new.csv", M, xn, yn);
+    REQUIRE(c.m >= 100);
     export_fits(dir, &c);
 }
 

@@ -116,11 +116,15 @@ static void test_clip_and_limits(void)
               "%s: the thrust-loop signals", c->name);
 
         /* moving along x from rest: the thrust vector changes only at updates */
+        CHECK(c->ops.controller->nsignals <= 16, "%s: %d signals", c->name,
+              c->ops.controller->nsignals);
+        if (c->ops.controller->nsignals > 16)
+            continue;
         mq_params *p = mq_params_new(&c->schema);
         mq_error err;
         mq_instance *in = adapted(c, p, mission, &err);
         CHECK(in != NULL, "%s", err.msg);
-        double x[16] = { 0 }, u[4], sig[9], last = 0;
+        double x[16] = { 0 }, u[4], sig[16], last = 0;
         char msg[MQ_ERRMSG_SIZE];
         for (int i = 12; i < 16; i++)
             x[i] = sqrt(ardrone2.mass * ardrone2.g / (4 * ardrone2.k_f));

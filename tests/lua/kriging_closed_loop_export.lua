@@ -2,7 +2,9 @@
 -- tests/kriging_openturns.py: the seed's scenario (scenarios/seed.lua,
 -- v = 1 m/s, phi_max = 30 deg, its six normal germs of the gust) flown by
 -- mavuq, its metric RMSE(r_x) at 120 LHS runs (the fit) and at 1000
--- random runs of another seed (the new points), written as
+-- random runs of another seed (the new points; 250 under the sanitizers,
+-- MAVUQ_SANITIZED, where the runs cost 4 times more and the comparison is
+-- the release build's), written as
 -- DIR/closed_loop_samples.csv and DIR/closed_loop_new.csv: a row a run,
 -- its germ point and the metric.
 local scenarios, dir = arg[1], arg[2]
@@ -32,5 +34,6 @@ end
 
 write("closed_loop_samples.csv", s:montecarlo { samples = 120, design = "lhs", seed = 1,
                                                   outputs = { "rmse_x" } })
-write("closed_loop_new.csv", s:montecarlo { samples = 1000, design = "mc", seed = 2,
+local new_runs = os.getenv("MAVUQ_SANITIZED") == "1" and 250 or 1000
+write("closed_loop_new.csv", s:montecarlo { samples = new_runs, design = "mc", seed = 2,
                                               outputs = { "rmse_x" } })
