@@ -28,26 +28,50 @@ static double wrap_angle(double x)
     return x - 2 * MQ_PI * ceil((x - MQ_PI) / (2 * MQ_PI));
 }
 
+/* The Euler angle errors e (phi, theta, psi) as a rotation in the body
+ * frame at attitude alpha, in place: the body rates of Euler rates e of the
+ * 1-2-3 sequence (the plant's kinematics inverted), Omega = (c psi c theta
+ * phi' + s psi theta', -s psi c theta phi' + c psi theta', psi' + s theta
+ * phi'). */
+static void to_body(const double alpha[3], double e[3])
+{
+    double ct = cos(alpha[1]), st = sin(alpha[1]), cp = cos(alpha[2]), sp = sin(alpha[2]);
+    double roll = e[0], pitch = e[1];
+    e[0] = cp * ct * roll + sp * pitch;
+    e[1] = -sp * ct * roll + cp * pitch;
+    e[2] += st * roll;
+}
+
 /* The attitude loop's torques at state x: Omega x (J Omega), which
- * cancels the rigid body's own coupling, plus J (kp err - kd Omega). */
+ * cancels the rigid body's own coupling, plus J (kp err - kd (Omega -
+ * rate_cmd)). rate_cmd NULL is the seed's loop, for a yaw held near 0: the
+ * Euler angle errors taken as the body's (exact at yaw 0, level); given
+ * (a turning yaw), the errors turned into the body frame first, and the
+ * body rates rate_cmd fed forward. */
 static void attitude_torques(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
-                             const double att_cmd[3], double T[3])
+                             const double att_cmd[3], const double *rate_cmd, double T[3])
 {
     const double *alpha = x + MQ_X_ALPHA, *W = x + MQ_X_OMEGA;
     double JW[3] = { v->J[0] * W[0], v->J[1] * W[1], v->J[2] * W[2] };
     double cross[3] = { W[1] * JW[2] - W[2] * JW[1], W[2] * JW[0] - W[0] * JW[2],
                         W[0] * JW[1] - W[1] * JW[0] };
+    double err[3];
+    for (int i = 0; i < 3; i++)
+        err[i] = wrap_angle(att_cmd[i] - alpha[i]);
+    if (rate_cmd)
+        to_body(alpha, err);
     for (int i = 0; i < 3; i++) {
-        double err = wrap_angle(att_cmd[i] - alpha[i]);
-        T[i] = cross[i] + v->J[i] * (k->kp[i] * err - k->kd[i] * W[i]);
+        double rate_err = rate_cmd ? W[i] - rate_cmd[i] : W[i];
+        T[i] = cross[i] + v->J[i] * (k->kp[i] * err[i] - k->kd[i] * rate_err);
     }
 }
 
 int mq_seed_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
-                              double thrust, const double att_cmd[3], double wbar[4])
+                              double thrust, const double att_cmd[3], const double *rate_cmd,
+                              double wbar[4])
 {
     double FT[4] = { thrust, 0, 0, 0 }, f[4];
-    attitude_torques(v, k, x, att_cmd, FT + 1);
+    attitude_torques(v, k, x, att_cmd, rate_cmd, FT + 1);
     mq_mixer_inverse(v, FT, f);
     double fmax = v->k_f * v->w_max * v->w_max;
     int clamped = 0;
@@ -62,16 +86,23 @@ int mq_seed_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, co
 void mq_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
                          double thrust, const double att_cmd[3], double wbar[4])
 {
-    mq_seed_attitude_control(v, k, x, thrust, att_cmd, wbar);
+    mq_seed_attitude_control(v, k, x, thrust, att_cmd, NULL, wbar);
 }
 
 int mq_attitude_control_rotors(const mq_allocation *a, const mq_attitude_gains *k,
                                const double *x, double thrust, const double att_cmd[3],
                                double *wbar)
 {
+    return mq_rotor_attitude_control(a, k, x, thrust, att_cmd, NULL, wbar);
+}
+
+int mq_rotor_attitude_control(const mq_allocation *a, const mq_attitude_gains *k,
+                              const double *x, double thrust, const double att_cmd[3],
+                              const double *rate_cmd, double *wbar)
+{
     const mq_vehicle *v = mq_allocation_vehicle(a);
     double w[6] = { 0, 0, thrust, 0, 0, 0 }, f[MQ_ROTORS_MAX];
-    attitude_torques(v, k, x, att_cmd, w + 3);
+    attitude_torques(v, k, x, att_cmd, rate_cmd, w + 3);
     int stages = mq_allocate(a, w, f);
     for (int i = 0; i < v->nrotors; i++)
         wbar[i] = sqrt(f[i] / v->rotor[i].k_f) / v->k_w;

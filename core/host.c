@@ -186,6 +186,7 @@ static const mq_host host = {
     .allocation_free = mq_allocation_free,
     .allocate = mq_allocate,
     .attitude_control_rotors = mq_attitude_control_rotors,
+    .mission_heading = mq_mission_heading,
 };
 
 const mq_host *mq_host_services(void)

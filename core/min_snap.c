@@ -2,7 +2,7 @@
  * min_snap.c - minimum-snap polynomials through waypoints: the equality
  * constrained QP min c'Hc subject to Ac = b, solved as its KKT system
  * [H A'; A 0] [c; lambda] = [0; b] by LAPACK's dgesv on one BLAS thread,
- * the three axes as three right-hand sides of one factorisation. H is
+ * the axes as right-hand sides of one factorisation. H is
  * singular (the powers below 4 cost no snap) but positive definite on the
  * null space of A, so the KKT matrix is not singular.
  */
@@ -37,9 +37,9 @@ void mq_min_snap_eval(const double *c, double T, double s, int n, double *d)
 }
 
 /* The system being built: the KKT matrix kkt (n x n, column-major), the
- * right-hand sides rhs (n x 3) and the next constraint row. */
+ * right-hand sides rhs (n x naxes) and the next constraint row. */
 typedef struct {
-    int n, row;
+    int n, naxes, row;
     double *kkt, *rhs;
     const double *times;
 } kkt_system;
@@ -57,21 +57,21 @@ static void add_term(kkt_system *sy, int seg, int j, double s, double sign)
     }
 }
 
-/* Close the current constraint row with right-hand sides value (3, or NULL
- * for zeros). */
+/* Close the current constraint row with right-hand sides value (naxes, or
+ * NULL for zeros). */
 static void end_row(kkt_system *sy, const double *value)
 {
-    for (int a = 0; a < 3; a++)
+    for (int a = 0; a < sy->naxes; a++)
         sy->rhs[(size_t)a * sy->n + sy->row] = value ? value[a] : 0;
     sy->row++;
 }
 
-int mq_min_snap_solve(int nseg, const double *points, const double *times, double *coef,
-                      char *msg, size_t len)
+int mq_min_snap_solve(int nseg, int naxes, const double *points, const double *times,
+                      double *coef, char *msg, size_t len)
 {
     int nvar = NC * nseg, ncon = 2 * nseg + 6 + 4 * (nseg - 1), n = nvar + ncon;
-    kkt_system sy = { n, nvar, calloc((size_t)n * (size_t)n, sizeof(double)),
-                  calloc((size_t)n * 3, sizeof(double)), times };
+    kkt_system sy = { n, naxes, nvar, calloc((size_t)n * (size_t)n, sizeof(double)),
+                      calloc((size_t)n * (size_t)naxes, sizeof(double)), times };
     lapack_int *pivots = malloc(sizeof(lapack_int) * (size_t)n);
     if (!sy.kkt || !sy.rhs || !pivots) {
         free(sy.kkt);
@@ -94,9 +94,9 @@ int mq_min_snap_solve(int nseg, const double *points, const double *times, doubl
     }
     for (int i = 0; i < nseg; i++) { /* the waypoints */
         add_term(&sy, i, 0, 0, 1);
-        end_row(&sy, points + 3 * i);
+        end_row(&sy, points + naxes * i);
         add_term(&sy, i, 0, 1, 1);
-        end_row(&sy, points + 3 * (i + 1));
+        end_row(&sy, points + naxes * (i + 1));
     }
     for (int j = 1; j <= 3; j++) { /* rest at both ends */
         add_term(&sy, 0, j, 0, 1);
@@ -111,15 +111,15 @@ int mq_min_snap_solve(int nseg, const double *points, const double *times, doubl
             end_row(&sy, NULL);
         }
     mq_blas_serial_begin(); /* a small system: threads would cost more than they save */
-    lapack_int info = LAPACKE_dgesv(LAPACK_COL_MAJOR, n, 3, sy.kkt, n, pivots, sy.rhs, n);
+    lapack_int info = LAPACKE_dgesv(LAPACK_COL_MAJOR, n, naxes, sy.kkt, n, pivots, sy.rhs, n);
     mq_blas_serial_end();
     if (info == 0)
         for (int i = 0; i < nseg; i++)
-            for (int a = 0; a < 3; a++)
+            for (int a = 0; a < naxes; a++)
                 for (int k = 0; k < NC; k++)
-                    coef[(3 * i + a) * NC + k] = sy.rhs[(size_t)a * n + i * NC + k];
+                    coef[(naxes * i + a) * NC + k] = sy.rhs[(size_t)a * n + i * NC + k];
     else
-        snprintf(msg, len, "minimum snap: the KKT kkt_system of %d segments is singular (LAPACK "
+        snprintf(msg, len, "minimum snap: the KKT system of %d segments is singular (LAPACK "
                  "dgesv info %d)", nseg, (int)info);
     free(sy.kkt);
     free(sy.rhs);

@@ -1,6 +1,7 @@
 /* mission.c - waypoints to a reference: straight segments at constant
  * speed, or minimum-snap polynomials (min_snap.c) timed by the segments'
- * lengths at that speed; the mission as a parameter set of its schema. */
+ * lengths at that speed, and the heading along the same times; the mission
+ * as a parameter set of its schema. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,6 +19,8 @@ struct mq_mission {
     double speed;
     mq_path path;
     double *coef;       /* MQ_PATH_MINIMUM_SNAP: the segments' polynomials (min_snap.h) */
+    double *heading;    /* n headings (rad), or NULL when none were given */
+    double *heading_coef; /* MQ_PATH_MINIMUM_SNAP with headings: the heading's polynomials */
 };
 
 static const mq_param mission_params[] = {
@@ -28,8 +31,11 @@ static const mq_param mission_params[] = {
     { "path", MQ_CHOICE, 1, MQ_PATH_SEGMENTS, NULL, 0, 0, 1, 0, "", "segments|minimum_snap",
       "straight segments at the speed, or minimum-snap polynomials through the waypoints "
       "(each segment lasting its length / speed, at rest at both ends)" },
+    { "headings", MQ_TABLE, 1, 0, NULL, 0, -INFINITY, INFINITY, 0, "deg", NULL,
+      "the yaw angle at each waypoint, taken as given (0, 90, 180 turn one way), reached "
+      "along the path's times; none: heading 0 throughout" },
 };
-static const mq_schema mission_schema = { mission_params, 3, NULL, 0 };
+static const mq_schema mission_schema = { mission_params, 4, NULL, 0 };
 
 const mq_schema *mq_mission_schema(void)
 {
@@ -73,11 +79,40 @@ static int plan_min_snap(mq_mission *m, char *errmsg, int errlen)
         }
     }
     char why[MQ_ERRMSG_SIZE];
-    int ok = mq_min_snap_solve(nseg, m->p, times, m->coef, why, sizeof why) == 0;
+    int ok = mq_min_snap_solve(nseg, 3, m->p, times, m->coef, why, sizeof why) == 0;
+    if (ok && m->heading) {
+        m->heading_coef = malloc(sizeof(double) * MQ_MIN_SNAP_COEFS * (size_t)nseg);
+        ok = m->heading_coef && mq_min_snap_solve(nseg, 1, m->heading, times, m->heading_coef,
+                                                  why, sizeof why) == 0;
+        if (!m->heading_coef)
+            snprintf(why, sizeof why, "headings: out of memory for the polynomials of %d "
+                     "segments", nseg);
+    }
     free(times);
     if (!ok && errmsg && errlen > 0)
         snprintf(errmsg, (size_t)errlen, "%s", why);
     return ok;
+}
+
+/* Keep m's headings h (deg) in rad: none, or one per waypoint; 0 with
+ * errmsg for another count or when memory runs out. */
+static int take_headings(mq_mission *m, mq_value h, char *errmsg, int errlen)
+{
+    if (h.n == 0)
+        return 1;
+    if (h.n != m->n) {
+        if (errmsg && errlen > 0)
+            snprintf(errmsg, (size_t)errlen, "headings: expected one angle (deg) per waypoint, "
+                     "%d, got %d", m->n, h.n);
+        return 0;
+    }
+    if (!(m->heading = malloc(sizeof(double) * (size_t)m->n))) {
+        refuse(errmsg, errlen, "headings: out of memory for %s angles", m->n);
+        return 0;
+    }
+    for (int i = 0; i < m->n; i++)
+        m->heading[i] = h.v[i] * MQ_PI / 180;
+    return 1;
 }
 
 /* The mission of the checked and complete parameter set p, which it takes
@@ -116,6 +151,10 @@ static mq_mission *make(mq_params *p, char *errmsg, int errlen)
         return refuse(errmsg, errlen, "waypoints: expected a path of positive length, got %s m",
                       0);
     }
+    if (!take_headings(m, mq_params_get(p, MQ_MISSION_HEADINGS), errmsg, errlen)) {
+        mq_mission_free(m);
+        return NULL;
+    }
     m->path = (mq_path)mq_params_get(p, MQ_MISSION_PATH).v[0];
     if (m->path == MQ_PATH_MINIMUM_SNAP && !plan_min_snap(m, errmsg, errlen)) {
         mq_mission_free(m);
@@ -141,8 +180,9 @@ mq_mission *mq_mission_from_params(const mq_params *p, char *errmsg, int errlen)
     return NULL;
 }
 
-mq_mission *mq_mission_new_path(const double *points, int npoints, double speed, mq_path path,
-                                char *errmsg, int errlen)
+mq_mission *mq_mission_new_headings(const double *points, int npoints, double speed,
+                                    mq_path path, const double *headings, int nheadings,
+                                    char *errmsg, int errlen)
 {
     mq_params *p = mq_params_new(&mission_schema);
     mq_error err;
@@ -152,12 +192,20 @@ mq_mission *mq_mission_new_path(const double *points, int npoints, double speed,
     else if (mq_params_set(p, MQ_MISSION_WAYPOINTS, points, npoints > 0 ? 3 * npoints : 0,
                            &err) == MQ_OK &&
              mq_params_set(p, MQ_MISSION_SPEED, &speed, 1, &err) == MQ_OK &&
-             mq_params_set(p, MQ_MISSION_PATH, &choice, 1, &err) == MQ_OK)
+             mq_params_set(p, MQ_MISSION_PATH, &choice, 1, &err) == MQ_OK &&
+             mq_params_set(p, MQ_MISSION_HEADINGS, headings, nheadings > 0 ? nheadings : 0,
+                           &err) == MQ_OK)
         return make(p, errmsg, errlen);
     mq_params_free(p);
     if (errmsg && errlen > 0)
         snprintf(errmsg, (size_t)errlen, "%s", err.msg);
     return NULL;
+}
+
+mq_mission *mq_mission_new_path(const double *points, int npoints, double speed, mq_path path,
+                                char *errmsg, int errlen)
+{
+    return mq_mission_new_headings(points, npoints, speed, path, NULL, 0, errmsg, errlen);
 }
 
 mq_mission *mq_mission_new(const double *points, int npoints, double speed, char *errmsg,
@@ -173,6 +221,8 @@ void mq_mission_free(mq_mission *m)
     mq_params_free(m->params);
     free(m->s);
     free(m->coef);
+    free(m->heading);
+    free(m->heading_coef);
     free(m);
 }
 
@@ -237,6 +287,41 @@ void mq_mission_reference(const mq_mission *m, double t, double r[3], double v[3
         r[i] = a[i] + f * (b[i] - a[i]);
         v[i] = m->speed * (b[i] - a[i]) / seg;
     }
+}
+
+int mq_mission_has_headings(const mq_mission *m)
+{
+    return m->heading != NULL;
+}
+
+void mq_mission_heading_derivatives(const mq_mission *m, double t, int n, double *d)
+{
+    double dist = m->speed * t, len = m->s[m->n - 1];
+    memset(d, 0, sizeof(double) * (size_t)n);
+    if (!m->heading)
+        return;
+    if (dist < 0 || dist >= len) {
+        d[0] = m->heading[dist < 0 ? 0 : m->n - 1];
+        return;
+    }
+    int lo = segment_at(m, dist);
+    double seg = m->s[lo + 1] - m->s[lo], f = (dist - m->s[lo]) / seg;
+    if (m->path == MQ_PATH_MINIMUM_SNAP) {
+        mq_min_snap_eval(m->heading_coef + lo * MQ_MIN_SNAP_COEFS, seg / m->speed, f, n, d);
+        return;
+    }
+    double turn = m->heading[lo + 1] - m->heading[lo];
+    d[0] = m->heading[lo] + f * turn;
+    if (n > 1)
+        d[1] = turn * m->speed / seg;
+}
+
+void mq_mission_heading(const mq_mission *m, double t, double *psi, double *rate)
+{
+    double d[2];
+    mq_mission_heading_derivatives(m, t, 2, d);
+    *psi = d[0];
+    *rate = d[1];
 }
 
 double mq_mission_length(const mq_mission *m)

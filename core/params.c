@@ -66,7 +66,7 @@ static mq_errcode check_number(const mq_param *s, int elem, double x, mq_error *
         return MQ_OK;
     char expect[160], field[96];
     mq_param_expectation(s, expect, sizeof expect);
-    if (elem > 0 && s->type == MQ_TABLE)
+    if (elem > 0 && s->type == MQ_TABLE && s->size > 1)
         snprintf(field, sizeof field, "%s[%d][%d]", s->name, (elem - 1) / s->size + 1,
                  (elem - 1) % s->size + 1);
     else if (elem > 0)

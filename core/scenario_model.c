@@ -109,7 +109,9 @@ static void add(text *t, const char *fmt, ...)
     t->len += (size_t)n;
 }
 
-/* "label: name = values" lines for every parameter of p. */
+/* "label: name = values" lines for every parameter of p but the mission's
+ * headings when it has none (so that a mission without them keeps the text
+ * it had before they existed). */
 static void add_params(text *t, const char *label, const mq_params *p)
 {
     if (!p)
@@ -117,6 +119,8 @@ static void add_params(text *t, const char *label, const mq_params *p)
     const mq_schema *schema = mq_params_schema(p);
     for (int i = 0; i < schema->nparams; i++) {
         mq_value v = mq_params_get(p, i);
+        if (schema == mq_mission_schema() && i == MQ_MISSION_HEADINGS && v.n == 0)
+            continue;
         add(t, "%s: %s =", label, schema->params[i].name);
         for (int k = 0; k < v.n; k++)
             add(t, " %.17g", v.v[k]);

@@ -313,6 +313,14 @@ static int reference_orders(const mq_mission *m)
     return !m ? 0 : mq_mission_path(m) == MQ_PATH_MINIMUM_SNAP ? MIN_SNAP_ORDERS : 1;
 }
 
+/* The heading channels recorded for mission m: none without headings, the
+ * heading on segments, and its rate too on minimum-snap polynomials. */
+static int heading_channels(const mq_mission *m)
+{
+    return !m || !mq_mission_has_headings(m) ? 0
+           : mq_mission_path(m) == MQ_PATH_MINIMUM_SNAP ? 2 : 1;
+}
+
 /* What the controller sees at step time t into seen: the sensor's state
  * from the true state x and the commands u held over the step that ended
  * at t (without a sensor nothing: the controller reads x). 0, or -1 with
@@ -342,8 +350,8 @@ static int sense(loop_state *s, mq_run *run, double t, const double *x, const do
 }
 
 /* Step the loop and record until the end, a failure or an interrupt. row
- * holds a record row: state, commands, signals, reference, the
- * disturbances' sum (force, torque, wind) when there are any, then the
+ * holds a record row: state, commands, signals, reference, the heading
+ * reference when the mission has headings, the disturbances' sum (force, torque, wind) when there are any, then the
  * sensor's signals; seen has room for the state the sensor gives. */
 static void simulate(loop_state *s, mq_run *run, const plan *pl,
                      const volatile sig_atomic_t *interrupt, double *row, double *prev,
@@ -351,8 +359,9 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
 {
     int nx = s->plant->nx, nu = s->plant->nu, ns = s->ctrl->nsignals;
     double *x = row, *u = row + nx, *sig = u + nu, *ref = sig + ns, vref[3];
-    int nref = reference_orders(s->mission);
-    double *dist = ref + 3 * nref, *sensor_sig = dist + (s->ndist > 0 ? 9 : 0);
+    int nref = reference_orders(s->mission), nhead = heading_channels(s->mission);
+    double *heading = ref + 3 * nref, *dist = heading + nhead;
+    double *sensor_sig = dist + (s->ndist > 0 ? 9 : 0), heading_rate;
     const double *controller_x = s->sensor ? seen : x;
     char msg[MQ_ERRMSG_SIZE] = "";
     s->u = u;
@@ -394,6 +403,8 @@ static void simulate(loop_state *s, mq_run *run, const plan *pl,
                 mq_mission_reference(s->mission, t, ref, vref);
             else if (nref > 1)
                 mq_mission_derivatives(s->mission, t, nref, (double (*)[3])ref);
+            if (nhead > 0)
+                mq_mission_heading(s->mission, t, heading, nhead > 1 ? heading + 1 : &heading_rate);
             if (s->ndist > 0) {
                 mq_wrench d;
                 disturbance_sum(s, t, x, &d);
@@ -491,6 +502,10 @@ mq_errcode mq_sim_record(const mq_loop *loop, const mq_params *settings,
         { "ref_sy", "m/s^4", MQ_ROLE_REFERENCE_SNAP, 1 },
         { "ref_sz", "m/s^4", MQ_ROLE_REFERENCE_SNAP, 2 },
     };
+    static const mq_channel heading[2] = {
+        { "ref_psi", "rad", MQ_ROLE_REFERENCE_HEADING, 2 },
+        { "ref_psi_rate", "rad/s", MQ_ROLE_REFERENCE_HEADING_RATE, 2 },
+    };
     static const mq_channel dist[9] = {
         { "dist_fx", "N", MQ_ROLE_FORCE, 0 },    { "dist_fy", "N", MQ_ROLE_FORCE, 1 },
         { "dist_fz", "N", MQ_ROLE_FORCE, 2 },    { "dist_tx", "N m", MQ_ROLE_TORQUE, 0 },
@@ -498,20 +513,23 @@ mq_errcode mq_sim_record(const mq_loop *loop, const mq_params *settings,
         { "wind_x", "m/s", MQ_ROLE_WIND, 0 },    { "wind_y", "m/s", MQ_ROLE_WIND, 1 },
         { "wind_z", "m/s", MQ_ROLE_WIND, 2 },
     };
-    const mq_channel *lists[6] = { s.plant->states, s.plant->inputs, s.ctrl->signals, ref,
-                                   dist, s.sensor ? s.sensor->signals : NULL };
-    int nx = s.plant->nx, counts[6] = { nx, s.plant->nu, s.ctrl->nsignals,
+    const mq_channel *lists[7] = { s.plant->states, s.plant->inputs, s.ctrl->signals, ref,
+                                   heading, dist, s.sensor ? s.sensor->signals : NULL };
+    int nx = s.plant->nx, counts[7] = { nx, s.plant->nu, s.ctrl->nsignals,
                                         3 * reference_orders(s.mission),
-                                        s.ndist > 0 ? 9 : 0, s.sensor ? s.sensor->nsignals : 0 };
+                                        heading_channels(s.mission), s.ndist > 0 ? 9 : 0,
+                                        s.sensor ? s.sensor->nsignals : 0 };
     long long cap = pl.steps / pl.stride + 1 + (pl.steps % pl.stride != 0);
-    int nch = counts[0] + counts[1] + counts[2] + counts[3] + counts[4] + counts[5];
+    int nch = 0;
+    for (int i = 0; i < 7; i++)
+        nch += counts[i];
     if (place && (place->nch != nch || place->cap != cap)) {
         destroy_instances(loop, &s);
         return mq_error_set(err, MQ_ERR_INVALID, "the record has %d channels of %lld samples, "
                             "the place given for it %d of %lld", nch, cap, place->nch,
                             place->cap);
     }
-    mq_run *run = mq_run_alloc(6, lists, counts, 2, cap, place, err);
+    mq_run *run = mq_run_alloc(7, lists, counts, 2, cap, place, err);
     int nrow = run ? run->nch : 0;
     double *buf = run ? calloc((size_t)(nrow + counts[2] + 6 * nx + 1), sizeof(double)) : NULL;
     if (!buf) {

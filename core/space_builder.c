@@ -213,10 +213,10 @@ static void place_name(const mq_space_builder *b, const mq_binding *bd, char *bu
     const char *who = part_name(b, bd->part, prefix, sizeof prefix);
     const mq_param *ps = &mq_params_schema(part_params(b, bd->part))->params[bd->param];
     char index[48] = "";
-    if (ps->type == MQ_TABLE)
+    if (ps->type == MQ_TABLE && ps->size > 1)
         snprintf(index, sizeof index, "[%d][%d]", bd->element / ps->size + 1,
                  bd->element % ps->size + 1);
-    else if (ps->type == MQ_VECTOR)
+    else if (ps->type == MQ_VECTOR || ps->type == MQ_TABLE)
         snprintf(index, sizeof index, "[%d]", bd->element + 1);
     snprintf(buf, len, "%s%s.%s%s", prefix, who, ps->name, index);
 }

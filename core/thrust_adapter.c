@@ -5,7 +5,9 @@
  * schema, checks the plant and the limits, calls it when due, holds its
  * thrust vector between updates and runs the attitude loop and the
  * allocation at every integration step, recording the thrust-loop
- * signals. The seed's x quadrotor keeps the seed's loop (the inverse mixer,
+ * signals. The yaw command is the yaw parameter plus the mission's heading
+ * reference at each step, its rate fed forward to the yaw rate loop. The
+ * seed's x quadrotor keeps the seed's loop (the inverse mixer,
  * each rotor thrust clamped), so that its published figures stay; every
  * other vehicle gets the allocation with its saturation priority.
  */
@@ -14,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mavuq/mission.h"
 #include "mavuq/multirotor.h"
 #include "thrust_adapter.h"
 
@@ -31,7 +34,8 @@ static const mq_param shared_params[MQ_TL_PARAMS] = {
       "w_max^2 on a quadrotor); f_z <= f_max cos(phi_max)" },
     { "f_min_ratio", MQ_NUMBER, 1, 0.1, NULL, 0, 0, 1, MQ_MAX_OPEN, "", NULL,
       "f_min as a fraction of the weight m g; f_z >= f_min" },
-    { "yaw", MQ_NUMBER, 1, 0, NULL, 0, -180, 180, 0, "deg", NULL, "yaw command psi" },
+    { "yaw", MQ_NUMBER, 1, 0, NULL, 0, -180, 180, 0, "deg", NULL,
+      "yaw command psi: an offset to the mission's heading reference (0 without headings)" },
     { "kp_attitude", MQ_VECTOR, 3, 0, kp_default, 0, 0, 1e6, 0, "1/s^2", NULL,
       "attitude loop proportional gains (phi, theta, psi)" },
     { "kd_attitude", MQ_VECTOR, 3, 0, kd_default, 0, 0, 1e6, 0, "1/s", NULL,
@@ -65,6 +69,7 @@ typedef struct {
     mq_thrust_limits limits;
     mq_attitude_gains gains;
     double yaw;          /* rad */
+    const mq_mission *heading;  /* the mission when it has headings, else NULL */
     long period_steps;   /* integration steps per update */
     long step;           /* steps taken */
     double f[3], thrust, att[3];
@@ -147,6 +152,7 @@ static void *create(const mq_component *c, const mq_value *p, const mq_env *env,
         a->gains.kd[i] = p[MQ_TL_KD_ATTITUDE].v[i];
     }
     a->yaw = p[MQ_TL_YAW].v[0] * MQ_PI / 180;
+    a->heading = mq_mission_has_headings(env->mission) ? env->mission : NULL;
     double hover[3] = { 0, 0, v->mass * v->g };
     set_thrust(a, hover, 0);
     mq_thrust_env tenv = { sizeof tenv, env, &a->vehicle, a->limits, period };
@@ -169,9 +175,17 @@ static int update(void *self, double t, const double *x, double *u, double *sig,
             return -1;
         set_thrust(a, f, active);
     }
-    int stage = a->allocation
-                    ? mq_attitude_control_rotors(a->allocation, &a->gains, x, a->thrust, a->att, u)
-                    : mq_seed_attitude_control(&a->vehicle, &a->gains, x, a->thrust, a->att, u);
+    double rates[3] = { 0, 0, 0 }, *rate_cmd = NULL;
+    if (a->heading) {
+        double psi;
+        mq_mission_heading(a->heading, t, &psi, &rates[2]);
+        a->att[2] = a->yaw + psi;
+        rate_cmd = rates;
+    }
+    int stage = a->allocation ? mq_rotor_attitude_control(a->allocation, &a->gains, x, a->thrust,
+                                                          a->att, rate_cmd, u)
+                              : mq_seed_attitude_control(&a->vehicle, &a->gains, x, a->thrust,
+                                                         a->att, rate_cmd, u);
     sig[SIG_THRUST] = a->thrust;
     sig[SIG_PHI] = a->att[0];
     sig[SIG_THETA] = a->att[1];

@@ -15,7 +15,8 @@
  * and the random inputs as a model keeps them (lmodel.c), uservalue
  * UV_MISSION: bindings[MQ_MISSION_SPEED + 1] = { [1] = input },
  * bindings[MQ_MISSION_WAYPOINTS + 1] = { [3 (i - 1) + k] = input } for
- * coordinate k of point i.
+ * coordinate k of point i, bindings[MQ_MISSION_HEADINGS + 1] = { [i] =
+ * input } for the heading of point i.
  */
 #include <stdio.h>
 #include <string.h>
@@ -38,7 +39,7 @@ typedef struct {
 } scenario;
 
 static const char *const own_keys[] = { "plant", "controller", "disturbance", "sensor",
-                                        "waypoints", "speed", "path", NULL };
+                                        "waypoints", "speed", "path", "headings", NULL };
 
 static scenario *check_scenario(lua_State *L, int idx)
 {
@@ -141,18 +142,47 @@ static mq_path read_path(lua_State *L, const char *label, int idx)
     return path;
 }
 
-/* The nominal mission from fields waypoints, speed and path of the table at
- * idx, its random inputs' table pushed; NULL, nil pushed, when there are no
- * waypoints. */
+/* The headings of field headings of the table at idx, their random inputs
+ * kept in the table at bind: a new userdata of their numbers pushed (deg),
+ * their count in *n, 0 when the field is nil. */
+static const double *read_headings(lua_State *L, const char *label, int idx, int bind, int *n)
+{
+    int type = lua_getfield(L, idx, "headings");
+    *n = 0;
+    if (type == LUA_TNIL) {
+        lua_pop(L, 1);
+        return NULL;
+    }
+    if (type != LUA_TTABLE)
+        luaL_error(L, "%s: headings: expected a list of angles (deg), one per waypoint, got %s",
+                   label, lua_typename(L, type));
+    int list = lua_gettop(L);
+    *n = (int)lbind_array_len(L, list, label, "headings");
+    double *h = lua_newuserdatauv(L, sizeof(double) * (size_t)(*n > 0 ? *n : 1), 0);
+    for (int i = 1; i <= *n; i++) {
+        lua_geti(L, list, i);
+        if (!take_number(L, bind, MQ_MISSION_HEADINGS, i - 1, &h[i - 1]))
+            luaL_error(L, "%s: headings[%d]: expected a number (deg) or a random input, got %s",
+                       label, i, luaL_typename(L, -1));
+    }
+    lua_remove(L, list);
+    return h;
+}
+
+/* The nominal mission from fields waypoints, speed, path and headings of
+ * the table at idx, its random inputs' table pushed; NULL, nil pushed, when
+ * there are no waypoints. */
 static mq_mission *read_mission(lua_State *L, const char *label, int idx)
 {
     int tw = lua_getfield(L, idx, "waypoints"), ts = lua_getfield(L, idx, "speed");
     if (tw == LUA_TNIL) {
         if (ts != LUA_TNIL)
             luaL_error(L, "%s: speed: given without waypoints", label);
-        if (lua_getfield(L, idx, "path") != LUA_TNIL)
-            luaL_error(L, "%s: path: given without waypoints", label);
-        lua_pop(L, 3);
+        static const char *const others[] = { "path", "headings" };
+        for (int i = 0; i < 2; i++)
+            if (lua_getfield(L, idx, others[i]) != LUA_TNIL)
+                luaL_error(L, "%s: %s: given without waypoints", label, others[i]);
+        lua_pop(L, 4);
         lua_pushnil(L);
         return NULL;
     }
@@ -187,8 +217,10 @@ static mq_mission *read_mission(lua_State *L, const char *label, int idx)
         }
         lua_pop(L, 1);
     }
+    int nh;
+    const double *h = read_headings(L, label, idx, bind, &nh);
     char msg[256];
-    mq_mission *m = mq_mission_new_path(pts, n, speed, path, msg, sizeof msg);
+    mq_mission *m = mq_mission_new_headings(pts, n, speed, path, h, nh, msg, sizeof msg);
     lua_pushnil(L);
     int random = lua_next(L, bind);
     lua_settop(L, bind);
@@ -376,6 +408,22 @@ static void push_waypoints(lua_State *L, int idx, const mq_mission *m)
     }
 }
 
+/* Push the mission's headings as given, { psi, ... } (deg): a new table,
+ * or nil when it has none. */
+static void push_headings(lua_State *L, int idx, const mq_mission *m)
+{
+    mq_value h = mq_params_get(mq_mission_params(m), MQ_MISSION_HEADINGS);
+    if (h.n == 0) {
+        lua_pushnil(L);
+        return;
+    }
+    lua_createtable(L, h.n, 0);
+    for (int i = 0; i < h.n; i++) {
+        push_mission_number(L, idx, MQ_MISSION_HEADINGS, i, h.v[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+}
+
 const mq_params *lbind_scenario_mission(lua_State *L, int sidx)
 {
     scenario *s = check_scenario(L, sidx);
@@ -389,8 +437,8 @@ static const char *path_name(const mq_mission *m)
     return mq_mission_path(m) == MQ_PATH_MINIMUM_SNAP ? "minimum_snap" : "segments";
 }
 
-/* s.plant, s.controller, s.disturbance, s.sensor, s.waypoints, s.speed (as given:
- * random inputs as themselves) and s.path, a setting
+/* s.plant, s.controller, s.disturbance, s.sensor, s.waypoints, s.speed,
+ * s.headings (as given: random inputs as themselves) and s.path, a setting
  * (s.duration, s.dt, ...), or a method (upvalue 1): s:run and the
  * ensembles lensemble.c and lsobol.c add. */
 static int scenario_index(lua_State *L)
@@ -424,16 +472,18 @@ static int scenario_index(lua_State *L)
         push_mission_number(L, 1, MQ_MISSION_SPEED, 0, mq_mission_speed(s->mission));
     else if (strcmp(key, "path") == 0 && s->mission)
         lua_pushstring(L, path_name(s->mission));
+    else if (strcmp(key, "headings") == 0 && s->mission)
+        push_headings(L, 1, s->mission);
     else if (strcmp(key, "waypoints") == 0 || strcmp(key, "speed") == 0 ||
-             strcmp(key, "path") == 0)
+             strcmp(key, "path") == 0 || strcmp(key, "headings") == 0)
         lua_pushnil(L);
     else {
         model *settings = part(L, 1, UV_SETTINGS);
         mq_error err;
         if (mq_params_index(settings->p, key, &err) < 0)
             return luaL_error(L, "scenario: no field '%s' (fields: plant, controller, "
-                                 "disturbance, sensor, waypoints, speed, path and the "
-                                 "settings; %s)", key,
+                                 "disturbance, sensor, waypoints, speed, path, headings "
+                                 "and the settings; %s)", key,
                               err.msg);
         lua_getfield(L, -1, key);
     }
@@ -481,7 +531,7 @@ static int scenario_tostring(lua_State *L)
 static int scenario_complete(lua_State *L)
 {
     static const char *const names[] = { "plant", "controller", "disturbance", "sensor",
-                                         "waypoints", "speed", NULL };
+                                         "waypoints", "speed", "headings", NULL };
     const mq_schema *s = mq_sim_schema();
     const char *settings[16];
     int n = 0;

@@ -137,7 +137,8 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
     calibrate_status
     bad_input_corpus file_targets mission options fit_errors auto_method refine names_messages
     run_data rounding_constant kriging kriging_moments ak_mcs
-    morris shapley reliability bayes bayes_closed_loop minimum_snap lua_threads sensors multirotors)
+    morris shapley reliability bayes bayes_closed_loop minimum_snap headings lua_threads sensors
+    multirotors)
   add_test(NAME lua_${t} COMMAND mavuq_shell ${_lua_dir}/${t}.lua)
   set_tests_properties(lua_${t} PROPERTIES ENVIRONMENT
     "LUA_PATH=${_lua_dir}/?.lua;MAVUQ_PLUGIN_PATH=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_TEST_PLUGINS=$<TARGET_FILE_DIR:test_plugin_push>;MAVUQ_BLAS=${_blas_kind}")
@@ -483,6 +484,7 @@ set(_test_seconds
   lua_sensors                       1        1
   test_allocation                   1        1
   lua_multirotors                   1        3
+  lua_headings                      1        2
   scenario_rotor_fault_quick        4        15
   scenario_airframes_quick          1        2)
 get_property(_all_tests DIRECTORY PROPERTY TESTS)

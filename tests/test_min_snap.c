@@ -14,6 +14,17 @@
  *   - segment durations are length / speed: the path ends at length / speed;
  *   - a mission made from its parameter set has the path given there;
  *   - refused: a repeated waypoint, named.
+ * The heading, a fourth flat output on the segments' times:
+ *   - on the square it passes each heading at its waypoint, rests at both
+ *     ends and its derivatives 0 to 4 agree from left and right at every
+ *     interior waypoint to 1e-9; its rate is the time derivative of the
+ *     heading (a central difference agrees);
+ *   - headings equal to the x coordinates (in rad) give the x polynomial:
+ *     the same minimisation on the same times;
+ *   - on one segment it is the closed-form polynomial above;
+ *   - on segments it goes linearly in time, held after the end;
+ *   - without headings the heading is 0; a count other than one per
+ *     waypoint is refused, named.
  */
 #include <math.h>
 #include <string.h>
@@ -132,11 +143,121 @@ static void test_refusals(void)
     CHECK_CONTAINS(msg, "waypoints: expected at least two points");
 }
 
+/* The mission along the square at 1 m/s with headings h (deg). */
+static mq_mission *headed_square(mq_path path, const double *h, int nh, char *msg, int len)
+{
+    return mq_mission_new_headings(square, 6, 1, path, h, nh, msg, len);
+}
+
+/* |left - right| of the heading's derivative j at waypoint time t of m,
+ * relative to max(1, |right|). */
+static double heading_jump(const mq_mission *m, double t, int j)
+{
+    double left[8], right[8];
+    mq_mission_heading_derivatives(m, nextafter(t, 0), 8, left);
+    mq_mission_heading_derivatives(m, t, 8, right);
+    return fabs(left[j] - right[j]) / fmax(1, fabs(right[j]));
+}
+
+static void test_heading_min_snap(void)
+{
+    const double deg[6] = { 0, 90, 180, 180, 270, 360 };
+    char msg[200];
+    mq_mission *m = headed_square(MQ_PATH_MINIMUM_SNAP, deg, 6, msg, sizeof msg);
+    CHECK(m != NULL && mq_mission_has_headings(m), "%s", msg);
+    for (int i = 0; i < 6; i++) { /* waypoint i at t = i */
+        double d[8];
+        mq_mission_heading_derivatives(m, i == 5 ? nextafter(5, 0) : i, 8, d);
+        CHECK_NEAR(d[0], deg[i] * MQ_PI / 180, 1e-9);
+        if (i == 0 || i == 5) {
+            for (int j = 1; j <= 3; j++)
+                CHECK(fabs(d[j]) < 1e-9, "end %d: heading derivative %d = %g", i + 1, j, d[j]);
+            continue;
+        }
+        for (int j = 0; j <= 4; j++)
+            CHECK(heading_jump(m, i, j) < 1e-9, "waypoint %d: heading derivative %d jumps by %g",
+                  i + 1, j, heading_jump(m, i, j));
+    }
+    double psi, rate;
+    mq_mission_heading(m, 7, &psi, &rate); /* held after the end */
+    CHECK(psi == 2 * MQ_PI && rate == 0, "after the end: %g, %g", psi, rate);
+    for (int k = 1; k < 50; k++) { /* the rate, a central difference of the heading */
+        double t = k * 0.1 + 0.013, h = 1e-5, a, b, dummy;
+        mq_mission_heading(m, t, &psi, &rate);
+        mq_mission_heading(m, t - h, &a, &dummy);
+        mq_mission_heading(m, t + h, &b, &dummy);
+        CHECK_NEAR(rate, (b - a) / (2 * h), 1e-6);
+    }
+    mq_mission_free(m);
+
+    /* headings of the square's x coordinates (as rad): the x polynomial */
+    double x_deg[6];
+    for (int i = 0; i < 6; i++)
+        x_deg[i] = square[3 * i] * 180 / MQ_PI;
+    m = headed_square(MQ_PATH_MINIMUM_SNAP, x_deg, 6, msg, sizeof msg);
+    CHECK(m != NULL, "%s", msg);
+    for (int k = 0; k <= 50; k++) {
+        double d[5][3], hd[5];
+        mq_mission_derivatives(m, k * 0.1, 5, d);
+        mq_mission_heading_derivatives(m, k * 0.1, 5, hd);
+        for (int j = 0; j < 5; j++)
+            CHECK(fabs(hd[j] - d[j][0]) < 1e-9 * fmax(1, fabs(d[j][0])),
+                  "t = %g: heading derivative %d %.17g, x's %.17g", k * 0.1, j, hd[j], d[j][0]);
+    }
+    mq_mission_free(m);
+
+    /* one segment: the closed form of test_one_segment */
+    const double pts[] = { 1, -2, 0.5, 4, 2, 0.5 }, ends[2] = { -30, 60 };
+    double T = 5 / 2.0, a = -MQ_PI / 6, b = MQ_PI / 3;
+    m = mq_mission_new_headings(pts, 2, 2, MQ_PATH_MINIMUM_SNAP, ends, 2, msg, sizeof msg);
+    CHECK(m != NULL, "%s", msg);
+    for (int k = 0; k <= 10; k++) {
+        double s = k / 10.0, shape = s * s * s * s * (35 - 84 * s + 70 * s * s - 20 * s * s * s);
+        mq_mission_heading(m, s * T, &psi, &rate);
+        CHECK_NEAR(psi, a + (b - a) * shape, 1e-12);
+        CHECK_NEAR(rate, (b - a) * 140 * pow(s * (1 - s), 3) / T, 1e-12);
+    }
+    mq_mission_free(m);
+}
+
+static void test_heading_segments(void)
+{
+    const double deg[6] = { 0, 90, 180, 180, 270, 360 };
+    char msg[200];
+    mq_mission *m = headed_square(MQ_PATH_SEGMENTS, deg, 6, msg, sizeof msg);
+    CHECK(m != NULL, "%s", msg);
+    double psi, rate;
+    mq_mission_heading(m, 1.25, &psi, &rate); /* a quarter into the second segment */
+    CHECK_NEAR(psi, (90 + 0.25 * 90) * MQ_PI / 180, 1e-12);
+    CHECK_NEAR(rate, MQ_PI / 2, 1e-12);
+    mq_mission_heading(m, 2.5, &psi, &rate); /* no turn on the third */
+    CHECK(psi == MQ_PI && rate == 0, "third segment: %g, %g", psi, rate);
+    mq_mission_heading(m, 9, &psi, &rate);
+    CHECK(psi == 2 * MQ_PI && rate == 0, "after the end: %g, %g", psi, rate);
+    mq_mission_heading(m, -1, &psi, &rate);
+    CHECK(psi == 0 && rate == 0, "before the start: %g, %g", psi, rate);
+    mq_mission_free(m);
+
+    m = mq_mission_new_path(square, 6, 1, MQ_PATH_MINIMUM_SNAP, msg, sizeof msg);
+    CHECK(m && !mq_mission_has_headings(m), "%s", msg);
+    mq_mission_heading(m, 1.5, &psi, &rate);
+    CHECK(psi == 0 && rate == 0, "without headings: %g, %g", psi, rate);
+    mq_mission_free(m);
+
+    CHECK(headed_square(MQ_PATH_SEGMENTS, deg, 4, msg, sizeof msg) == NULL, "4 headings accepted");
+    CHECK_CONTAINS(msg, "headings: expected one angle (deg) per waypoint, 6, got 4");
+    const double bad[6] = { 0, 90, NAN, 0, 0, 0 };
+    CHECK(headed_square(MQ_PATH_SEGMENTS, bad, 6, msg, sizeof msg) == NULL, "nan accepted");
+    CHECK_CONTAINS(msg, "headings[3]: expected");
+}
+
 int main(void)
 {
     test_one_segment();
     test_square();
     test_params();
     test_refusals();
+    test_heading_min_snap();
+    test_heading_segments();
     return check_report("test_min_snap");
 }

@@ -78,9 +78,10 @@ static void test_params(void)
 {
     char msg[160];
     const mq_schema *schema = mq_mission_schema();
-    CHECK(schema->nparams == 3 && strcmp(schema->params[MQ_MISSION_SPEED].name, "speed") == 0 &&
+    CHECK(schema->nparams == 4 && strcmp(schema->params[MQ_MISSION_SPEED].name, "speed") == 0 &&
               strcmp(schema->params[MQ_MISSION_WAYPOINTS].name, "waypoints") == 0 &&
-              strcmp(schema->params[MQ_MISSION_PATH].name, "path") == 0,
+              strcmp(schema->params[MQ_MISSION_PATH].name, "path") == 0 &&
+              strcmp(schema->params[MQ_MISSION_HEADINGS].name, "headings") == 0,
           "the mission's schema");
     mq_params *p = mq_params_new(schema);
     mq_error err;

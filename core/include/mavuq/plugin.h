@@ -181,7 +181,10 @@ typedef enum {
     MQ_ROLE_REFERENCE_VELOCITY,     /* m/s */
     MQ_ROLE_REFERENCE_ACCELERATION, /* m/s^2 */
     MQ_ROLE_REFERENCE_JERK,         /* m/s^3 */
-    MQ_ROLE_REFERENCE_SNAP          /* m/s^4 */
+    MQ_ROLE_REFERENCE_SNAP,         /* m/s^4 */
+    /* minor 11: a mission's heading reference and its rate (the host's) */
+    MQ_ROLE_REFERENCE_HEADING,      /* rad */
+    MQ_ROLE_REFERENCE_HEADING_RATE  /* rad/s */
 } mq_role;
 
 /* A recorded channel: its name (an identifier), unit ("" for none) and
@@ -603,6 +606,9 @@ struct mq_host {
     int (*attitude_control_rotors)(const mq_allocation *a, const mq_attitude_gains *k,
                                    const double *x, double thrust, const double att_cmd[3],
                                    double *wbar);
+    /* The mission's heading reference psi (rad) and its rate (rad/s) at t:
+     * 0 and 0 for a mission without headings (mavuq(7) MISSIONS). */
+    void (*mission_heading)(const mq_mission *m, double t, double *psi, double *psi_rate);
 };
 
 /* ---- plants ------------------------------------------------------------ */
