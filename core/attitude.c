@@ -43,13 +43,13 @@ static void to_body(const double alpha[3], double e[3])
 }
 
 /* The attitude loop's torques at state x: Omega x (J Omega), which
- * cancels the rigid body's own coupling, plus J (kp err - kd (Omega -
- * rate_cmd)). rate_cmd NULL is the seed's loop, for a yaw held near 0: the
- * Euler angle errors taken as the body's (exact at yaw 0, level); given
- * (a turning yaw), the errors turned into the body frame first, and the
- * body rates rate_cmd fed forward. */
+ * cancels the rigid body's own coupling, plus J (kp err - kd Omega). ref
+ * NULL is the seed's loop, for a yaw held near 0: the Euler angle errors
+ * taken as the body's (exact at yaw 0, level). With ref (a turning yaw) the
+ * errors are turned into the body frame first, and the reference's rates
+ * and accelerations fed forward: J (kp err - kd (Omega - rate) + accel). */
 static void attitude_torques(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
-                             const double att_cmd[3], const double *rate_cmd, double T[3])
+                             const double att_cmd[3], const mq_rate_reference *ref, double T[3])
 {
     const double *alpha = x + MQ_X_ALPHA, *W = x + MQ_X_OMEGA;
     double JW[3] = { v->J[0] * W[0], v->J[1] * W[1], v->J[2] * W[2] };
@@ -58,20 +58,23 @@ static void attitude_torques(const mq_vehicle *v, const mq_attitude_gains *k, co
     double err[3];
     for (int i = 0; i < 3; i++)
         err[i] = wrap_angle(att_cmd[i] - alpha[i]);
-    if (rate_cmd)
-        to_body(alpha, err);
-    for (int i = 0; i < 3; i++) {
-        double rate_err = rate_cmd ? W[i] - rate_cmd[i] : W[i];
-        T[i] = cross[i] + v->J[i] * (k->kp[i] * err[i] - k->kd[i] * rate_err);
+    if (!ref) {
+        for (int i = 0; i < 3; i++)
+            T[i] = cross[i] + v->J[i] * (k->kp[i] * err[i] - k->kd[i] * W[i]);
+        return;
     }
+    to_body(alpha, err);
+    for (int i = 0; i < 3; i++)
+        T[i] = cross[i] + v->J[i] * (k->kp[i] * err[i] - k->kd[i] * (W[i] - ref->rate[i]) +
+                                     ref->accel[i]);
 }
 
 int mq_seed_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
-                              double thrust, const double att_cmd[3], const double *rate_cmd,
-                              double wbar[4])
+                              double thrust, const double att_cmd[3],
+                              const mq_rate_reference *ref, double wbar[4])
 {
     double FT[4] = { thrust, 0, 0, 0 }, f[4];
-    attitude_torques(v, k, x, att_cmd, rate_cmd, FT + 1);
+    attitude_torques(v, k, x, att_cmd, ref, FT + 1);
     mq_mixer_inverse(v, FT, f);
     double fmax = v->k_f * v->w_max * v->w_max;
     int clamped = 0;
@@ -98,11 +101,11 @@ int mq_attitude_control_rotors(const mq_allocation *a, const mq_attitude_gains *
 
 int mq_rotor_attitude_control(const mq_allocation *a, const mq_attitude_gains *k,
                               const double *x, double thrust, const double att_cmd[3],
-                              const double *rate_cmd, double *wbar)
+                              const mq_rate_reference *ref, double *wbar)
 {
     const mq_vehicle *v = mq_allocation_vehicle(a);
     double w[6] = { 0, 0, thrust, 0, 0, 0 }, f[MQ_ROTORS_MAX];
-    attitude_torques(v, k, x, att_cmd, rate_cmd, w + 3);
+    attitude_torques(v, k, x, att_cmd, ref, w + 3);
     int stages = mq_allocate(a, w, f);
     for (int i = 0; i < v->nrotors; i++)
         wbar[i] = sqrt(f[i] / v->rotor[i].k_f) / v->k_w;

@@ -6,7 +6,7 @@
  * thrust vector between updates and runs the attitude loop and the
  * allocation at every integration step, recording the thrust-loop
  * signals. The yaw command is the yaw parameter plus the mission's heading
- * reference at each step, its rate fed forward to the yaw rate loop. The
+ * reference at each step, its rate and acceleration fed forward. The
  * seed's x quadrotor keeps the seed's loop (the inverse mixer,
  * each rotor thrust clamped), so that its published figures stay; every
  * other vehicle gets the allocation with its saturation priority.
@@ -175,17 +175,19 @@ static int update(void *self, double t, const double *x, double *u, double *sig,
             return -1;
         set_thrust(a, f, active);
     }
-    double rates[3] = { 0, 0, 0 }, *rate_cmd = NULL;
-    if (a->heading) {
-        double psi;
-        mq_mission_heading(a->heading, t, &psi, &rates[2]);
-        a->att[2] = a->yaw + psi;
-        rate_cmd = rates;
+    mq_rate_reference turn = { { 0, 0, 0 }, { 0, 0, 0 } }, *ref = NULL;
+    if (a->heading) { /* the heading's rate and acceleration as the body's about Z */
+        double d[3];
+        mq_mission_heading_derivatives(a->heading, t, 3, d);
+        a->att[2] = a->yaw + d[0];
+        turn.rate[2] = d[1];
+        turn.accel[2] = d[2];
+        ref = &turn;
     }
     int stage = a->allocation ? mq_rotor_attitude_control(a->allocation, &a->gains, x, a->thrust,
-                                                          a->att, rate_cmd, u)
+                                                          a->att, ref, u)
                               : mq_seed_attitude_control(&a->vehicle, &a->gains, x, a->thrust,
-                                                         a->att, rate_cmd, u);
+                                                         a->att, ref, u);
     sig[SIG_THRUST] = a->thrust;
     sig[SIG_PHI] = a->att[0];
     sig[SIG_THETA] = a->att[1];

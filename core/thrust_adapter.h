@@ -21,17 +21,24 @@ void mq_thrust_adapter_free(mq_component *c);
  * the clamp of every thrust. */
 #define MQ_ALLOCATION_CLAMPED 4
 
-/* mq_attitude_control, the seed's loop of the x quadrotor, with body rate
- * commands rate_cmd (3, or NULL for 0) fed forward, returning
- * MQ_ALLOCATION_CLAMPED when a rotor thrust was clamped, else 0. */
+/* What a turning attitude command adds to the attitude loop: the body
+ * rates (rad/s) and their derivatives (rad/s^2) of the commanded attitude,
+ * fed forward. */
+typedef struct {
+    double rate[3], accel[3];
+} mq_rate_reference;
+
+/* mq_attitude_control, the seed's loop of the x quadrotor, returning
+ * MQ_ALLOCATION_CLAMPED when a rotor thrust was clamped, else 0; with ref
+ * (NULL: none) the loop of a turning yaw (attitude.c). */
 int mq_seed_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, const double *x,
-                              double thrust, const double att_cmd[3], const double *rate_cmd,
-                              double wbar[4]);
-/* mq_attitude_control_rotors with body rate commands rate_cmd (3, or NULL
- * for 0) fed forward. */
+                              double thrust, const double att_cmd[3],
+                              const mq_rate_reference *ref, double wbar[4]);
+/* mq_attitude_control_rotors, with ref (NULL: none) the loop of a turning
+ * yaw (attitude.c). */
 int mq_rotor_attitude_control(const mq_allocation *a, const mq_attitude_gains *k,
                               const double *x, double thrust, const double att_cmd[3],
-                              const double *rate_cmd, double *wbar);
+                              const mq_rate_reference *ref, double *wbar);
 
 /* Limits from the tilt bound (deg), f_max as a fraction of the rotors' full
  * thrust and f_min as a fraction of the weight; 0, or -1 with err naming the

@@ -5,6 +5,9 @@
 --     PID along segments and minimum-snap polynomials: the vehicle's psi
 --     follows ref_psi (largest and RMS error printed, bounded), and the
 --     position RMSE is within 2 % of the same flight without headings;
+--   * the same turns on the hexarotor (the allocation's loop) at 0.5 m/s
+--     along minimum-snap polynomials: psi within 0.01 rad of ref_psi, the
+--     position RMSE within 2 % of the flight without headings;
 --   * the record: ref_psi (and ref_psi_rate on minimum snap, the central
 --     difference of ref_psi), psi_cmd = yaw + ref_psi, and ref_psi at each
 --     waypoint's time its heading; without headings no heading channel and
@@ -81,6 +84,23 @@ for _, name in ipairs { "mpc", "pid" } do
     end
   end
 end
+
+-- the hexarotor, slower: at 1 m/s these turns ask more yaw torque than its
+-- rotors give beside the thrust vector, which the allocation keeps first
+local function hexarotor(headings)
+  return uq.simulate { plant = uq.plant.hexarotor {},
+                       controller = uq.controller.mpc { input_reference = "trajectory" },
+                       waypoints = square, speed = 0.5, path = "minimum_snap",
+                       headings = headings }
+end
+local hex, hex_plain = hexarotor(turns), hexarotor(nil)
+local psi, ref, worst = hex:series("psi"), hex:series("ref_psi"), 0
+for i = 1, #psi do worst = math.max(worst, math.abs(psi[i] - ref[i])) end
+print(string.format("hexarotor, minimum_snap at 0.5 m/s: psi - ref_psi largest %.4f rad; "
+                    .. "position RMSE %.5f m with headings, %.5f m without", worst, rmse(hex),
+                    rmse(hex_plain)))
+assert(worst < 0.01, "the hexarotor's psi follows its reference: " .. worst)
+assert(math.abs(rmse(hex) - rmse(hex_plain)) < 0.02 * rmse(hex_plain), "hexarotor's position")
 
 -- read back, and random headings: each sample turns to its own last one
 local h = uq.uniform(60, 120, "h")
