@@ -11,8 +11,9 @@
  * help, random inputs bound to its parameters, the registry's checks).
  * Every `period` the core calls update with the time, the state ({ t, r,
  * v, x }: position and velocity in the ground frame, and every state of
- * the plant in its order), the mission's reference at t ({ r, v }; nil
- * without a mission), the parameter values by name (with the update
+ * the plant in its order), the mission's reference at t ({ r, v }, and
+ * psi, psi_rate when the mission has headings; nil without a mission), the
+ * parameter values by name (with the update
  * period, also for a thrust-vector controller whose shared parameters the
  * host reads itself) and the vehicle the
  * controller is designed for ({ mass, g, arm, J, k_f, k_tau, tau, k_w,
@@ -70,6 +71,7 @@ typedef struct {
     lua_State *L;
     const mq_host *host;
     const mq_mission *mission;
+    int headed;         /* the mission has headings */
     mq_thrust_limits limits;
     int nx, nu;
     int params_ref, state_ref, reference_ref, vehicle_ref, data_ref;
@@ -157,6 +159,7 @@ static lua_instance *make_instance(const lua_controller *m, const mq_env *env,
         return NULL;
     }
     *in = (lua_instance){ .model = m, .L = L, .host = env->host, .mission = env->mission,
+                          .headed = env->mission && mq_mission_has_headings(env->mission),
                           .nx = env->nx, .nu = env->nu, .params_ref = LUA_NOREF,
                           .state_ref = LUA_NOREF, .reference_ref = LUA_NOREF,
                           .vehicle_ref = LUA_NOREF, .data_ref = LUA_NOREF };
@@ -230,6 +233,14 @@ static int call_update(lua_State *L)
         lua_rawgeti(L, LUA_REGISTRYINDEX, in->reference_ref);
         lbind_fill_vector(L, 4, "r", r, 3);
         lbind_fill_vector(L, 4, "v", v, 3);
+        if (in->headed) {
+            double psi, rate;
+            in->host->mission_heading(in->mission, uc->t, &psi, &rate);
+            lua_pushnumber(L, psi);
+            lua_setfield(L, 4, "psi");
+            lua_pushnumber(L, rate);
+            lua_setfield(L, 4, "psi_rate");
+        }
     } else {
         lua_pushnil(L);
     }

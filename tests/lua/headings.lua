@@ -12,6 +12,8 @@
 --     difference of ref_psi), psi_cmd = yaw + ref_psi, and ref_psi at each
 --     waypoint's time its heading; without headings no heading channel and
 --     psi_cmd the yaw parameter throughout;
+--   * a Lua-defined controller's reference holds psi and psi_rate, the
+--     recorded ref_psi and ref_psi_rate, only when the mission has headings;
 --   * s.headings reads back as given; an ensemble over a random heading
 --     turns each sample to its own last heading;
 --   * bad input named: a count other than one per waypoint, a non-number,
@@ -101,6 +103,29 @@ print(string.format("hexarotor, minimum_snap at 0.5 m/s: psi - ref_psi largest %
                     rmse(hex_plain)))
 assert(worst < 0.01, "the hexarotor's psi follows its reference: " .. worst)
 assert(math.abs(rmse(hex) - rmse(hex_plain)) < 0.02 * rmse(hex_plain), "hexarotor's position")
+
+-- a Lua-defined controller sees the heading in its reference: what it saw
+-- is the recorded ref_psi at those times (and nothing without headings)
+local seen = {}
+local hover = uq.controller.define {
+  name = "hover_seeing", doc = "holds the hover thrust, keeps the headings it is given",
+  commands = "thrust", period = 0.01,
+  update = function(t, state, reference, p, vehicle)
+    seen[#seen + 1] = { t, reference.psi, reference.psi_rate }
+    return 0, 0, vehicle.mass * vehicle.g
+  end }
+local lua_run = flight(hover {}, "minimum_snap", turns):run()
+assert(#seen > 100, "updates seen: " .. #seen)
+local lua_step = lua_run:sample(2).t - lua_run:sample(1).t
+for k = 1, #seen, 37 do
+  local t, psi, rate = seen[k][1], seen[k][2], seen[k][3]
+  local row = lua_run:sample(math.floor(t / lua_step + 0.5) + 1)
+  near(psi, row.ref_psi, 1e-15, "reference.psi at " .. t .. " s")
+  near(rate, row.ref_psi_rate, 1e-15, "reference.psi_rate at " .. t .. " s")
+end
+seen = {}
+flight(hover {}, "minimum_snap"):run()
+assert(#seen > 100 and seen[1][2] == nil, "no reference.psi without headings")
 
 -- read back, and random headings: each sample turns to its own last one
 local h = uq.uniform(60, 120, "h")
