@@ -66,8 +66,10 @@ target_compile_options(mavuq_flags INTERFACE -Wall -Wextra $<$<BOOL:${MAVUQ_WERR
 if(MAVUQ_SANITIZE)
   # -O1 (after the build type's own -O): the sanitizers' checks stay, and the
   # suite runs two to three times faster than at -O0, as AddressSanitizer's
-  # documentation recommends for usable speed.
-  set(_san -O1 -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # documentation recommends for usable speed. -g1 (after the build type's
+  # -g): the line tables the reports' stacks need, built faster.
+  set(_san -O1 -g1 -fsanitize=address,undefined -fno-sanitize-recover=all
+      -fno-omit-frame-pointer)
   target_compile_options(mavuq_flags INTERFACE ${_san})
   target_link_options(mavuq_flags INTERFACE ${_san})
 endif()

@@ -147,13 +147,6 @@ foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input l
   endif()
 endforeach()
 
-# The bootstrap's refits are small least-squares problems: on two BLAS
-# threads, beside the test ctest -j2 runs on the other core, they spun for
-# each other (50 s alone, 140 to 250 s in the suite); on one, 29 s.
-set_property(TEST lua_bootstrap APPEND PROPERTY ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
-# A Kriging's predictions at 10^5 draws are solves of a few hundred
-# right-hand sides at a time: two BLAS threads spin for each other there.
-set_property(TEST lua_ak_mcs APPEND PROPERTY ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 
 # Fault injection on study files. HDF5 1.10 keeps memory on the error paths
 # of damaged files: under the sanitizers its allocations are left out of
@@ -180,6 +173,7 @@ if(MAVUQ_MPI)
     list(APPEND _mpi_env # apart (the test's own process, which starts no MPI, with fast ones)
       "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1"
       "MAVUQ_RANK_ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0"
+      "MAVUQ_RANK_ASAN_QUICK_OPTIONS=detect_leaks=0:abort_on_error=1"
       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_mpi.supp")
   endif()
   set_tests_properties(lua_mpi PROPERTIES ENVIRONMENT "${_mpi_env}")
@@ -492,6 +486,12 @@ set(_test_seconds
   scenario_airframes_quick          1        2)
 get_property(_all_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${_all_tests} PROPERTIES TIMEOUT 60)
+# Every test runs OpenBLAS on one thread: beside the test ctest -j2 runs on
+# the other core, two BLAS threads spin for each other (lua_bootstrap's
+# small least-squares refits took 50 s alone, 140 to 250 s in the suite,
+# 29 s on one thread). test_surrogate sets two itself where it checks the
+# fits' BLAS threads.
+set_property(TEST ${_all_tests} APPEND PROPERTY ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 list(LENGTH _test_seconds _n)
 math(EXPR _last "${_n} - 3")
 foreach(i RANGE 0 ${_last} 3)

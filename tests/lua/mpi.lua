@@ -22,13 +22,23 @@ local f = assert(io.open(dir .. "/empty.lua", "w"))
 f:close()
 -- mpiexec, with the ranks' own sanitizer options when the build gives them
 -- (MAVUQ_RANK_ASAN_OPTIONS: the full stacks that tell Open MPI's
--- allocations apart, which would slow this process's queries tenfold)
-local rank_options = os.getenv("MAVUQ_RANK_ASAN_OPTIONS")
-local launch = (rank_options and string.format("ASAN_OPTIONS=%q ", rank_options) or "")
-               .. string.format("%q", mpiexec)
+-- allocations apart, which would slow this process's queries tenfold).
+-- The leak check, whose full stacks make a rank's exit take seconds, runs
+-- on the jobs of the two studies (split_study.lua, moments_study.lua: the
+-- gathering and saving of results); the other jobs' ranks run with the
+-- sanitizers' checks but MAVUQ_RANK_ASAN_QUICK_OPTIONS, without it.
+local function launcher(options)
+  return (options and string.format("ASAN_OPTIONS=%q ", options) or "")
+         .. string.format("%q", mpiexec)
+end
+local launch = launcher(os.getenv("MAVUQ_RANK_ASAN_OPTIONS"))
+local quick_launch = launcher(os.getenv("MAVUQ_RANK_ASAN_QUICK_OPTIONS")
+                              or os.getenv("MAVUQ_RANK_ASAN_OPTIONS"))
 local function job(code, file, ranks)
+  local studies = file == nil or file == "moments_study.lua"
   return os.execute(string.format("cd %s && %s -n %d --oversubscribe %q -e %q %s "
-                                  .. ">%s/stdout 2>%s/stderr", dir, launch, ranks or 2, mavuq,
+                                  .. ">%s/stdout 2>%s/stderr", dir,
+                                  studies and launch or quick_launch, ranks or 2, mavuq,
                                   code, file or "split_study.lua", dir, dir))
 end
 assert(job("SAVE = 'mpi'"), "the MPI job: " .. check.read(dir .. "/stderr"))
@@ -109,7 +119,8 @@ local function on_terminal(command)
                                   dir, dir)), "the job on a terminal")
   return check.read(dir .. "/terminal")
 end
-local terminal = on_terminal(string.format("%s -n 2 --oversubscribe %q bar.lua", launch, mavuq))
+local terminal = on_terminal(string.format("%s -n 2 --oversubscribe %q bar.lua", quick_launch,
+                                           mavuq))
 assert(terminal:find("%]%s+150/150 on rank 0 of 2%s+[%d.]+ runs/s"), "rank 0's bar: " .. terminal)
 assert(not terminal:find("151/151", 1, true), "rank 1 draws no bar: " .. terminal)
 assert(terminal:find("301\r?\n"), "the job ran: " .. terminal)
@@ -168,7 +179,7 @@ assert(os.execute(string.format("cd %s && (%s -n 2 --oversubscribe %q long.lua >
                                 .. "& job=$!; n=0; while [ ! -f pid0 -o ! -f pid1 ] && "
                                 .. "[ $n -lt 600 ]; do sleep 0.1; n=$((n + 1)); done; sleep 1; "
                                 .. "kill -TERM $(cat pid0) $(cat pid1); wait $job; "
-                                .. "echo $? >status)", dir, launch, mavuq)))
+                                .. "echo $? >status)", dir, quick_launch, mavuq)))
 assert(tonumber(check.read(dir .. "/status")) ~= 0, "the stopped job fails")
 assert(check.read(dir .. "/stderr"):find("interrupted", 1, true), check.read(dir .. "/stderr"))
 assert(not check.read(dir .. "/stdout"):find("not reached", 1, true), "the script stopped")

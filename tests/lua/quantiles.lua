@@ -37,10 +37,12 @@ local tail = p:quantile("y", 0.001, T)
 local se = 3 * math.sqrt(0.001 * 0.999 / 100000) / density(z[0.001])
 check.near(tail, 2 + 3 * z[0.001], 5 * se, "q 0.001 from the default draws")
 
--- a band is the quantiles asked time by time (the same draws)
+-- a band is the quantiles asked time by time (the same draws; the
+-- quantile at a time without its interval: 200 refits at each of the 50
+-- were most of the test's time under the sanitizers)
 local one = p:quantile("y", 0.95)
 for k = 1, T do
-  check.near(one[k], p:quantile("y", 0.95, k), 1e-12, "band against time " .. k)
+  check.near(one[k], p:quantile("y", 0.95, k, { bootstrap = 0 }), 1e-12, "band against time " .. k)
 end
 -- a scalar with an array of q: an array of numbers
 local s = uq.pce(function(x) return 2 + 3 * x end, { a }, { order = 1 })
