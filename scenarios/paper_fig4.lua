@@ -21,7 +21,8 @@
 -- Checks: stds are non-negative, zero at the start (the start is certain)
 -- and positive later, and PCE agrees with MC within 4 standard errors
 -- where its LOO error is below 0.02. "quick" flies v = 0.5 and 2 with 40
--- PCE runs (order 2) and 200 Monte Carlo runs; ctest runs it so.
+-- PCE runs (order 2) and 200 Monte Carlo runs (100 under the sanitizers);
+-- ctest runs it so.
 
 package.path = (arg[0]:match("^(.*/)") or "./") .. "?.lua;" .. package.path
 local seed = require "seed"
@@ -30,7 +31,9 @@ local quick = seed.flag("quick")
 local variant = seed.setting("variant", "corrected")
 local dir = seed.out_dir()
 local speeds, pce_runs, order, mc_runs = { 0.5, 1, 2 }, 300, 3, 1000
-if quick then speeds, pce_runs, order, mc_runs = { 0.5, 2 }, 40, 2, 200 end
+if quick then
+  speeds, pce_runs, order, mc_runs = { 0.5, 2 }, 40, 2, seed.sanitized and 100 or 200
+end
 
 local shared_end = 5 / speeds[#speeds] + 3 -- the fastest mission (5 m of path) lasts this long
 local early = {}

@@ -92,7 +92,8 @@ for _, cell in ipairs(cells) do
   csv:write(table.concat(row, ","), "\n")
   if quick then -- the PCE means agree with Monte Carlo within its error
     for i, f in ipairs(fits) do
-      local mc = f.scenario:montecarlo { samples = 200, seed = 7, outputs = seed.metrics }
+      local mc = f.scenario:montecarlo { samples = seed.sanitized and 100 or 200, seed = 7,
+                                         outputs = seed.metrics }
       for _, m in ipairs(seed.metrics) do
         local mean, se = mc:mean(m)
         seed.check(math.abs(f.pce:mean(m) - mean) <= 4 * se + 1e-12,

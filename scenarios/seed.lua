@@ -26,6 +26,11 @@ seed.metric_labels = { "RMSE(r_x) [m]", "RMSE(r_y) [m]", "RMSE(r_z) [m]", "IADU(
 -- Table 3 of the seed (MATLAB/Simulink): seconds for PCE and for Monte Carlo
 seed.cost = { pce = 255, mc = 6035 }
 
+-- Whether the shell runs under the sanitizers (MAVUQ_SANITIZED, which the
+-- test suite sets there): the quick modes then check with half their
+-- Monte Carlo runs, each run being several times dearer.
+seed.sanitized = os.getenv("MAVUQ_SANITIZED") ~= nil
+
 -- The word `word` among the script's arguments.
 function seed.flag(word)
   for _, a in ipairs(arg or {}) do
