@@ -351,8 +351,9 @@ static int sense(loop_state *s, mq_run *run, double t, const double *x, const do
 
 /* Step the loop and record until the end, a failure or an interrupt. row
  * holds a record row: state, commands, signals, reference, the heading
- * reference when the mission has headings, the disturbances' sum (force, torque, wind) when there are any, then the
- * sensor's signals; seen has room for the state the sensor gives. */
+ * reference when the mission has headings, the disturbances' sum (force,
+ * torque, wind) when there are any, then the sensor's signals; seen has
+ * room for the state the sensor gives. */
 static void simulate(loop_state *s, mq_run *run, const plan *pl,
                      const volatile sig_atomic_t *interrupt, double *row, double *prev,
                      double *seen, double *work)

@@ -53,6 +53,7 @@ typedef struct {
     double gyro_inertia;  /* I_r, or 0 without the gyroscopic term */
     int ideal_rotors;
     double rotor_drag, flapping_height, body_drag;
+    double column[MQ_ROTORS_MAX][6];  /* A's columns: the body wrench of a unit thrust */
     int fault, fault_rotor;      /* FAULT_*, the rotor from 0 */
     double fault_keep, fault_time;  /* 1 - s, t0 */
     double x0[12 + MQ_ROTORS_MAX];
@@ -150,6 +151,11 @@ void *rc_create(int n, const mq_value *p, rc_layout_fn layout, int legacy_x, con
         r->tau = v->tau;
         r->w_max = v->w_max;
         q->tilted |= r->axis[0] != 0 || r->axis[1] != 0;
+    }
+    for (int i = 0; i < n; i++) {
+        double unit[MQ_ROTORS_MAX] = { 0 };
+        unit[i] = 1;
+        env->host->rotor_wrench(v, unit, q->column[i]);
     }
     q->inv_mass = 1 / v->mass;
     q->inv_tau = 1 / v->tau;
@@ -281,11 +287,13 @@ void rc_deriv(void *self, double t, const double *x, const double *u, const mq_w
         G[1] = -(gyro * W[0]);
         G[2] = -0.0; /* adds nothing, not even a sign to a zero */
     } else {
-        double wrench[6], h[3] = { 0, 0, 0 };
-        q->host->rotor_wrench(v, f, wrench);
-        for (int i = 0; i < q->n; i++)
+        double wrench[6] = { 0, 0, 0, 0, 0, 0 }, h[3] = { 0, 0, 0 };
+        for (int i = 0; i < q->n; i++) {
+            for (int j = 0; j < 6; j++)
+                wrench[j] += f[i] * q->column[i][j];
             for (int j = 0; j < 3; j++)
                 h[j] += q->gyro_inertia * v->rotor[i].spin * w[i] * v->rotor[i].axis[j];
+        }
         for (int j = 0; j < 3; j++) {
             Fb[j] = wrench[j];
             T[j] = wrench[3 + j];
