@@ -63,6 +63,10 @@ add_library(mavuq_flags INTERFACE)
 target_compile_features(mavuq_flags INTERFACE c_std_11)
 target_compile_definitions(mavuq_flags INTERFACE _POSIX_C_SOURCE=200809L)
 target_compile_options(mavuq_flags INTERFACE -Wall -Wextra $<$<BOOL:${MAVUQ_WERROR}>:-Werror>)
+# No fused multiply-add the source does not write: a batch of runs
+# (plugins/plants/rotorcraft_batch.c, built for AVX2 and the baseline) then
+# does each run's arithmetic exactly as the run alone does.
+target_compile_options(mavuq_flags INTERFACE -ffp-contract=off)
 if(MAVUQ_SANITIZE)
   # -O1 (after the build type's own -O): the sanitizers' checks stay, and the
   # suite runs two to three times faster than at -O0, as AddressSanitizer's
@@ -104,7 +108,7 @@ set(MAVUQ_PLUGIN_EXTRA_dryden plugins/disturbances/dryden_kl.c
     plugins/disturbances/dryden_sines.c plugins/disturbances/dryden_noise.c)
 set(MAVUQ_PLUGIN_EXTRA_kriging plugins/surrogates/kriging_gp.c)
 set(MAVUQ_BUILTIN_SHARED plugins/surrogates/pce.c plugins/surrogates/sparse_pce.c
-    plugins/sensors/measurement.c plugins/plants/rotorcraft.c)
+    plugins/sensors/measurement.c plugins/plants/rotorcraft.c plugins/plants/rotorcraft_batch.c)
 
 set(MQ_BUILTIN_DECLS "")
 set(MQ_BUILTIN_ENTRIES "")
@@ -129,7 +133,7 @@ set_target_properties(mavuq_builtins PROPERTIES POSITION_INDEPENDENT_CODE ON
 # libmavuq exports what its public headers declare with MQ_API, nothing else.
 add_library(mavuq SHARED
   core/error.c core/digest.c core/name.c core/suggest.c core/atomic_file.c core/params.c core/registry.c core/host.c
-  core/instance.c core/rk4.c core/sim.c core/run.c core/metrics.c core/csv.c core/mission.c core/min_snap.c
+  core/instance.c core/rk4.c core/sim.c core/sim_batch.c core/run.c core/metrics.c core/csv.c core/mission.c core/min_snap.c
   core/qp.c core/eigen.c core/mixer.c core/rotors.c core/allocation.c core/attitude.c core/thrust_limits.c
   core/thrust_adapter.c core/random.c core/normal.c core/root.c core/incomplete.c core/truncnormal.c core/counter_rng.c core/gauss_rules.c core/family.c core/copula.c core/design.c core/quadrature.c core/sobol_directions.c core/basis.c
   core/pce.c core/sparse.c core/rounding.c core/stats.c core/moments.c core/calibrate.c core/space.c core/space_builder.c core/engine.c core/checkpoint.c core/scenario_model.c core/function_model.c core/study.c core/surrogate.c core/surrogate_refits.c core/result.c core/probability.c core/learning.c core/refine.c core/explore.c core/local_error.c core/quantile_interval.c core/pick_freeze.c core/bootstrap.c core/distributions.c

@@ -7,8 +7,10 @@
  * checkpoint is saved when its period has passed, or, storing moments,
  * pieces of MQ_MOMENTS_BLOCK samples per rank that are run, gathered,
  * folded into the moments and dropped. Within a piece the workers take
- * sample indices from a shared counter and the model writes each sample's
- * outputs straight into its row of the study. Nothing depends on which
+ * sample indices from a shared counter, a batch of them at a time when the
+ * model runs batches (each sample of a batch on a worker slot of its own),
+ * and the model writes each sample's outputs straight into its row of the
+ * study. Nothing depends on which
  * worker ran which sample, so the study is the same for any number of
  * threads; each sample runs with its own random stream, at its number,
  * so it is the same in any piece, shard or rank.
@@ -33,6 +35,8 @@
  * least. */
 #define CHECKPOINT_PIECE_PER_WORKER 16
 #define CHECKPOINT_PIECE_MIN 64
+/* The most samples a worker runs at once, whatever a model asks. */
+#define MAX_BATCH 64
 
 void mq_plan_defaults(mq_plan *plan)
 {
@@ -76,6 +80,7 @@ struct mq_engine {
     mq_plan plan_copy;
     const mq_plan *plan;
     int workers, first;       /* first: the number of the design's first point */
+    int batch;                /* samples a worker runs at once: the model's batch, or 1 */
     char *fingerprint;
     mq_study_shape shape;     /* the model's, valid while it is open */
     int opened;
@@ -96,7 +101,9 @@ struct mq_engine {
 };
 typedef struct mq_engine engine;
 
-/* One worker's buffers: the inputs' physical values and a reason. */
+/* One worker slot's buffers: the inputs' physical values and a reason. A
+ * thread works on `batch` slots in a row, each running one sample of its
+ * batch. */
 typedef struct worker {
     engine *e;
     int id;
@@ -104,8 +111,8 @@ typedef struct worker {
     char reason[MQ_ERRMSG_SIZE];
 } worker;
 
-/* Run sample i of the piece on w. */
-static void run_sample(worker *w, int i)
+/* The sample of row i of the piece for slot w. */
+static mq_sample sample_of(worker *w, int i)
 {
     engine *e = w->e;
     int d = e->space->d, row = i - e->offset;
@@ -114,11 +121,17 @@ static void run_sample(worker *w, int i)
                        e->probabilities ? e->probabilities + (size_t)row * (size_t)d : NULL,
                        w->x);
     w->reason[0] = '\0';
-    mq_sample s = { e->first + i, w->id, xi, w->x,
-                    mq_random_word(e->plan->seed, (uint64_t)e->first + (uint64_t)i),
-                    e->plan->interrupt, mq_study_row(e->target, row), w->reason,
-                    sizeof w->reason };
-    mq_sample_status st = e->model->ops->run(e->model->self, &s);
+    return (mq_sample){ e->first + i, w->id, xi, w->x,
+                        mq_random_word(e->plan->seed, (uint64_t)e->first + (uint64_t)i),
+                        e->plan->interrupt, mq_study_row(e->target, row), w->reason,
+                        sizeof w->reason };
+}
+
+/* Keep how sample i of the piece, run on slot w, ended. */
+static void finish_sample(worker *w, int i, mq_sample_status st)
+{
+    engine *e = w->e;
+    int row = i - e->offset;
     pthread_mutex_lock(&e->lock);
     e->runs++;
     if (st == MQ_SAMPLE_DONE) {
@@ -140,23 +153,42 @@ static void run_sample(worker *w, int i)
     pthread_mutex_unlock(&e->lock);
 }
 
+/* Run samples rows[0 .. n - 1] of the piece on slots w[0 .. n - 1]. */
+static void run_samples(worker *w, const int *rows, int n)
+{
+    engine *e = w->e;
+    mq_sample s[n];
+    mq_sample_status st[n];
+    for (int l = 0; l < n; l++)
+        s[l] = sample_of(&w[l], rows[l]);
+    if (n == 1)
+        st[0] = e->model->ops->run(e->model->self, &s[0]);
+    else
+        e->model->ops->run_batch(e->model->self, s, n, st);
+    for (int l = 0; l < n; l++)
+        finish_sample(&w[l], rows[l], st[l]);
+}
+
 static void *work(void *arg)
 {
     worker *w = arg;
     engine *e = w->e;
     for (;;) {
+        int rows[e->batch], n = 0;
         pthread_mutex_lock(&e->lock);
         int stop = e->interrupted || e->failed || (e->plan->interrupt && *e->plan->interrupt);
         int i = e->next;
-        while (!stop && i < e->end && mq_study_state(e->target, i - e->offset) != 0)
-            i++; /* done already: resumed from a checkpoint */
-        e->next = i + 1;
+        for (; !stop && n < e->batch && i < e->end; i++)
+            if (mq_study_state(e->target, i - e->offset) == 0) /* else done already: resumed
+                                                                  from a checkpoint */
+                rows[n++] = i;
+        e->next = i;
         if (stop && !e->failed)
             e->interrupted = 1;
         pthread_mutex_unlock(&e->lock);
-        if (stop || i >= e->end)
+        if (n == 0)
             return NULL;
-        run_sample(w, i);
+        run_samples(w, rows, n);
     }
 }
 
@@ -177,7 +209,7 @@ static void run_piece(engine *e, worker *ws, mq_study *target, int offset,
     int started = 0;
     int blas = mq_blas_threads_set(1); /* the workers are the parallelism */
     for (int t = 1; t < threads; t++)
-        if (pthread_create(&tid[t], NULL, work, &ws[t]) == 0)
+        if (pthread_create(&tid[t], NULL, work, &ws[t * e->batch]) == 0)
             started = t;
         else
             break;
@@ -202,6 +234,10 @@ static mq_errcode check_plan(const mq_model *model, const mq_space *space, const
     if (!space || !plan)
         return mq_error_set(err, MQ_ERR_INVALID, "%s: expected one, got NULL",
                             !space ? "space" : "plan");
+    if (plan->batch < 0 || plan->batch > 1024)
+        return mq_error_set(err, MQ_ERR_INVALID, "batch: expected a number in [0, 1024] (0: "
+                            "the model's batches, 1: one sample at a time), got %d",
+                            plan->batch);
     if (plan->threads < 0 || plan->threads > 1024)
         return mq_error_set(err, MQ_ERR_INVALID, "threads: expected a number in [0, 1024] "
                             "(0: every core), got %d", plan->threads);
@@ -253,6 +289,17 @@ static int worker_count(const mq_model *model, const mq_plan *plan, int n)
     if (most >= 1 && threads > most)
         threads = most;
     return threads < n ? threads : n > 0 ? n : 1;
+}
+
+/* The samples a worker runs at once: the model's batch, at most the
+ * plan's, or 1. */
+static int model_batch(const mq_model *model, const mq_plan *plan)
+{
+    if (!MQ_OPTIONAL(mq_model_ops, model->ops, run_batch) ||
+        !MQ_OPTIONAL(mq_model_ops, model->ops, batch))
+        return 1;
+    int n = model->ops->batch(model->self), most = plan->batch > 0 ? plan->batch : MAX_BATCH;
+    return n < 1 ? 1 : n > most ? most : n;
 }
 
 /* The text the samples of the ensemble depend on besides their points:
@@ -492,8 +539,8 @@ static mq_study *make_study(engine *e, const mq_design *design, int made,
 /* Workers' buffers for e; NULL when out of memory. */
 static worker *make_workers(engine *e)
 {
-    worker *ws = calloc((size_t)e->workers, sizeof *ws);
-    for (int t = 0; ws && t < e->workers; t++) {
+    worker *ws = calloc((size_t)(e->workers * e->batch), sizeof *ws);
+    for (int t = 0; ws && t < e->workers * e->batch; t++) {
         ws[t].e = e;
         ws[t].id = t;
         if (!(ws[t].x = malloc(sizeof(double) * (size_t)(e->space->d + 1)))) {
@@ -524,7 +571,8 @@ static mq_errcode open_model(engine *e, mq_error *err)
     double *x0 = xi0 + d;
     mq_space_values(e->space, xi0, x0);
     memset(&e->shape, 0, sizeof e->shape);
-    mq_errcode rc = e->model->ops->open(e->model->self, e->workers, xi0, x0, &e->shape, err);
+    mq_errcode rc = e->model->ops->open(e->model->self, e->workers * e->batch, xi0, x0,
+                                        &e->shape, err);
     free(xi0);
     e->opened = 1;
     e->runs = rc == MQ_OK; /* the nominal run */
@@ -551,6 +599,7 @@ static engine *engine_open(const mq_model *model, const mq_space *space, const m
     e->plan = &e->plan_copy;
     e->first = plan->first;
     e->workers = worker_count(model, plan, n);
+    e->batch = model_batch(model, plan);
     pthread_mutex_init(&e->lock, NULL);
     mq_errcode rc = (e->fingerprint = ensemble_fingerprint(model, plan))
                         ? open_model(e, err)
@@ -568,7 +617,7 @@ void mq_engine_close(mq_engine *e)
 {
     if (!e)
         return;
-    free_workers(e->ws, e->workers);
+    free_workers(e->ws, e->workers * e->batch);
     if (e->opened && MQ_OPTIONAL(mq_model_ops, e->model->ops, close))
         e->model->ops->close(e->model->self);
     free(e->fingerprint);

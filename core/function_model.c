@@ -65,8 +65,9 @@ static void function_destroy(void *self)
 }
 
 static const mq_model_ops function_ops = {
-    sizeof(mq_model_ops), function_open, function_run, NULL, function_fingerprint,
-    function_concurrency, function_destroy,
+    .size = sizeof(mq_model_ops), .open = function_open, .run = function_run,
+    .fingerprint = function_fingerprint, .concurrency = function_concurrency,
+    .destroy = function_destroy,
 };
 
 mq_model *mq_function_model_new(mq_function_fn f, void *ctx, int nout,

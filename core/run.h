@@ -53,5 +53,13 @@ void mq_run_compute_metrics(mq_run *run);
 mq_errcode mq_sim_record(const mq_loop *loop, const mq_params *settings,
                          const volatile sig_atomic_t *interrupt, const mq_record_place *place,
                          mq_run **out, mq_error *err);
+/* mq_sim_record of loops[0 .. n - 1] (n <= MQ_BATCH, loops of the same
+ * components, their parameters free), each recording into places[l]: the
+ * runs are integrated together when the plant has batched ops, and are
+ * bit for bit those mq_sim_record makes. Lane l's outcome: rc[l], and
+ * out[l] (a run) or err[l]. */
+void mq_sim_record_batch(const mq_loop *const *loops, int n, const mq_params *settings,
+                         const volatile sig_atomic_t *interrupt, const mq_record_place *places,
+                         mq_run **out, mq_errcode *rc, mq_error *err);
 
 #endif

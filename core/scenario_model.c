@@ -234,19 +234,27 @@ static mq_record_place row_place(const scenario *sc, worker *w, double *row)
     return (mq_record_place){ sc->nrun, sc->ntimes, w->series };
 }
 
-static mq_sample_status scenario_run(void *self, const mq_sample *s)
+/* Ready sample s on its worker: its parameters resolved, its loop and the
+ * place of its record. MQ_OK, or an error with the reason in s. */
+static mq_errcode prepare(scenario *sc, const mq_sample *s, mq_loop *loop,
+                          mq_record_place *place)
 {
-    scenario *sc = self;
     worker *w = &sc->ws[s->worker];
     mq_error err;
-    mq_run *run = NULL;
-    mq_loop loop = worker_loop(sc, w, s->stream);
-    mq_record_place place = row_place(sc, w, s->outputs);
-    if (resolve(sc, w, s->x, &err) != MQ_OK || resolve_mission(sc, w, &loop, &err) != MQ_OK ||
-        mq_sim_record(&loop, sc->spec->settings, s->interrupt, &place, &run, &err) != MQ_OK) {
+    *loop = worker_loop(sc, w, s->stream);
+    *place = row_place(sc, w, s->outputs);
+    mq_errcode rc = resolve(sc, w, s->x, &err);
+    if (rc == MQ_OK)
+        rc = resolve_mission(sc, w, loop, &err);
+    if (rc != MQ_OK)
         snprintf(s->reason, s->reason_size, "%s", err.msg);
-        return MQ_SAMPLE_FAILED;
-    }
+    return rc;
+}
+
+/* How sample s ended with run (freed here): its kept metrics after the
+ * series the run recorded into its row. */
+static mq_sample_status finish(const scenario *sc, const mq_sample *s, mq_run *run)
+{
     mq_sample_status st = MQ_SAMPLE_DONE;
     if (mq_run_get_status(run) == MQ_RUN_INTERRUPTED) {
         st = MQ_SAMPLE_INTERRUPTED;
@@ -270,6 +278,58 @@ static mq_sample_status scenario_run(void *self, const mq_sample *s)
     }
     mq_run_free(run);
     return st;
+}
+
+static mq_sample_status scenario_run(void *self, const mq_sample *s)
+{
+    scenario *sc = self;
+    mq_error err;
+    mq_run *run = NULL;
+    mq_loop loop;
+    mq_record_place place;
+    if (prepare(sc, s, &loop, &place) != MQ_OK)
+        return MQ_SAMPLE_FAILED;
+    if (mq_sim_record(&loop, sc->spec->settings, s->interrupt, &place, &run, &err) != MQ_OK) {
+        snprintf(s->reason, s->reason_size, "%s", err.msg);
+        return MQ_SAMPLE_FAILED;
+    }
+    return finish(sc, s, run);
+}
+
+static void scenario_run_batch(void *self, const mq_sample *s, int n, mq_sample_status *st)
+{
+    scenario *sc = self;
+    mq_loop loop[MQ_BATCH];
+    const mq_loop *loops[MQ_BATCH];
+    mq_record_place place[MQ_BATCH];
+    mq_run *run[MQ_BATCH];
+    mq_errcode rc[MQ_BATCH];
+    mq_error err[MQ_BATCH];
+    int lane[MQ_BATCH], m = 0;
+    for (int l = 0; l < n; l++) {
+        st[l] = MQ_SAMPLE_FAILED;
+        if (prepare(sc, &s[l], &loop[m], &place[m]) == MQ_OK) {
+            loops[m] = &loop[m];
+            lane[m++] = l;
+        }
+    }
+    if (m == 0)
+        return;
+    mq_sim_record_batch(loops, m, sc->spec->settings, s[0].interrupt, place, run, rc, err);
+    for (int k = 0; k < m; k++) {
+        const mq_sample *one = &s[lane[k]];
+        if (rc[k] != MQ_OK)
+            snprintf(one->reason, one->reason_size, "%s", err[k].msg);
+        else
+            st[lane[k]] = finish(sc, one, run[k]);
+    }
+}
+
+/* Batches of MQ_BATCH samples when the plant integrates them together. */
+static int scenario_batch(void *self)
+{
+    const mq_plant_ops *plant = ((scenario *)self)->spec->loop.plant->ops.plant;
+    return MQ_OPTIONAL(mq_plant_ops, plant, batch_new) ? MQ_BATCH : 1;
 }
 
 /* ---- open and close ---------------------------------------------------- */
@@ -445,8 +505,9 @@ static void scenario_destroy(void *self)
 }
 
 static const mq_model_ops scenario_ops = {
-    sizeof(mq_model_ops), scenario_open, scenario_run, scenario_close, scenario_fingerprint,
-    NULL, scenario_destroy,
+    .size = sizeof(mq_model_ops), .open = scenario_open, .run = scenario_run,
+    .close = scenario_close, .fingerprint = scenario_fingerprint, .destroy = scenario_destroy,
+    .run_batch = scenario_run_batch, .batch = scenario_batch,
 };
 
 /* MQ_OK when every binding of spec names a number of its loop and an input

@@ -14,7 +14,7 @@
 #include "instance.h"
 #include "mavuq/mission.h"
 #include "message.h"
-#include "run.h"
+#include "sim_loop.h"
 
 static const mq_param sim_params[] = {
     { "dt", MQ_NUMBER, 1, 1e-3, NULL, 0, 0, 1, MQ_MIN_OPEN, "s", NULL,
@@ -32,32 +32,6 @@ const mq_schema *mq_sim_schema(void)
 {
     return &sim_schema;
 }
-
-/* The instances of one run and the commands held over the current step. */
-typedef struct {
-    const mq_plant_ops *plant;
-    void *plant_self;
-    const mq_controller_ops *ctrl;
-    void *ctrl_self;
-    const mq_sensor_ops *sensor;      /* NULL: the controller sees the true state */
-    void *sensor_self;
-    int ndist;
-    const mq_disturbance_ops *dist[MQ_MAX_DISTURBANCES];
-    void *dist_self[MQ_MAX_DISTURBANCES];
-    const mq_mission *mission;
-    const double *u;
-    const char *ctrl_name;            /* the components' names, for failures */
-    const char *sensor_name;
-    const char *dist_name[MQ_MAX_DISTURBANCES];
-    int dist_failed;                  /* 1 + the disturbance that reported failure ... */
-    char dist_msg[MQ_ERRMSG_SIZE];    /* ... for this reason */
-} loop_state;
-
-/* What the settings ask for. */
-typedef struct {
-    double dt, floor;
-    long long steps, stride; /* steps in all, steps between recorded samples */
-} plan;
 
 /* Whether every value of d is finite; if not, says which one in msg. A
  * value that is not makes their sum not finite either, so the sum is
@@ -83,33 +57,47 @@ static int wrench_is_finite(const mq_wrench *d, char *msg, size_t len)
     return 1; /* the sum overflowed */
 }
 
-/* The disturbances summed at (t, x) into sum; a failure is kept in s. */
-static void disturbance_sum(loop_state *s, double t, const double *x, mq_wrench *sum)
+void sim_disturbance_add(sim_instances *s, int j, const mq_wrench *d, mq_wrench *sum)
+{
+    if (!wrench_is_finite(d, s->dist_msg, sizeof s->dist_msg))
+        s->dist_failed = j + 1;
+    for (int i = 0; i < 3; i++) {
+        sum->force[i] += d->force[i];
+        sum->torque[i] += d->torque[i];
+        sum->wind[i] += d->wind[i];
+    }
+}
+
+void sim_disturbance_eval(sim_instances *s, int j, double t, const double *x, mq_wrench *sum)
+{
+    mq_wrench d = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
+    s->dist_msg[0] = '\0';
+    if (s->dist[j]->eval(s->dist_self[j], t, x, &d, s->dist_msg, sizeof s->dist_msg) == 0) {
+        sim_disturbance_add(s, j, &d, sum);
+        return;
+    }
+    s->dist_failed = j + 1;
+    s->dist_msg[sizeof s->dist_msg - 1] = '\0'; /* a message left unterminated */
+    for (int i = 0; i < 3; i++) {
+        sum->force[i] += d.force[i];
+        sum->torque[i] += d.torque[i];
+        sum->wind[i] += d.wind[i];
+    }
+}
+
+void sim_disturbance_sum(sim_instances *s, double t, const double *x, mq_wrench *sum)
 {
     *sum = (mq_wrench){ { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
-    for (int j = 0; j < s->ndist && !s->dist_failed; j++) {
-        mq_wrench d = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
-        s->dist_msg[0] = '\0';
-        if (s->dist[j]->eval(s->dist_self[j], t, x, &d, s->dist_msg, sizeof s->dist_msg) != 0) {
-            s->dist_failed = j + 1;
-            s->dist_msg[sizeof s->dist_msg - 1] = '\0'; /* a message left unterminated */
-        } else if (!wrench_is_finite(&d, s->dist_msg, sizeof s->dist_msg)) {
-            s->dist_failed = j + 1;
-        }
-        for (int i = 0; i < 3; i++) {
-            sum->force[i] += d.force[i];
-            sum->torque[i] += d.torque[i];
-            sum->wind[i] += d.wind[i];
-        }
-    }
+    for (int j = 0; j < s->ndist && !s->dist_failed; j++)
+        sim_disturbance_eval(s, j, t, x, sum);
 }
 
 /* dx at (t, x): the disturbances at this stage time, then the plant. */
 static void loop_deriv(void *ctx, double t, const double *x, double *dx)
 {
-    loop_state *s = ctx;
+    sim_instances *s = ctx;
     mq_wrench d;
-    disturbance_sum(s, t, x, &d);
+    sim_disturbance_sum(s, t, x, &d);
     s->plant->deriv(s->plant_self, t, x, s->u, &d, dx);
 }
 
@@ -129,7 +117,7 @@ static mq_errcode check_part(const char *role, mq_kind k, const mq_component *c,
     return MQ_OK;
 }
 
-static void destroy_instances(const mq_loop *loop, loop_state *s)
+static void destroy_instances(const mq_loop *loop, sim_instances *s)
 {
     for (int j = 0; j < s->ndist; j++)
         mq_component_destroy(loop->disturbance[j], s->dist_self[j]);
@@ -180,7 +168,7 @@ static mq_errcode check_pure(const mq_loop *loop, mq_error *err)
 }
 
 /* Make the instances; on error none is left. */
-static mq_errcode create_instances(const mq_loop *loop, const plan *pl, loop_state *s,
+static mq_errcode create_instances(const mq_loop *loop, const sim_plan *pl, sim_instances *s,
                                    mq_error *err)
 {
     char msg[MQ_ERRMSG_SIZE] = "";
@@ -245,8 +233,7 @@ static mq_errcode create_instances(const mq_loop *loop, const plan *pl, loop_sta
                         msg[0] ? msg : "refused its parameters");
 }
 
-/* Read the settings into a plan. */
-static mq_errcode read_settings(const mq_params *settings, plan *pl, mq_error *err)
+mq_errcode sim_read_settings(const mq_params *settings, sim_plan *pl, mq_error *err)
 {
     if (!settings || mq_params_schema(settings) != &sim_schema)
         return mq_error_set(err, MQ_ERR_INVALID, "settings: expected the simulation settings");
@@ -325,7 +312,7 @@ static int heading_channels(const mq_mission *m)
  * from the true state x and the commands u held over the step that ended
  * at t (without a sensor nothing: the controller reads x). 0, or -1 with
  * the run failed. */
-static int sense(loop_state *s, mq_run *run, double t, const double *x, const double *u,
+static int sense(sim_instances *s, mq_run *run, double t, const double *x, const double *u,
                  double *sensor_sig, double *seen)
 {
     if (!s->sensor)
@@ -349,123 +336,152 @@ static int sense(loop_state *s, mq_run *run, double t, const double *x, const do
     return -1;
 }
 
-/* Step the loop and record until the end, a failure or an interrupt. row
- * holds a record row: state, commands, signals, reference, the heading
- * reference when the mission has headings, the disturbances' sum (force,
- * torque, wind) when there are any, then the sensor's signals; seen has
- * room for the state the sensor gives. */
-static void simulate(loop_state *s, mq_run *run, const plan *pl,
-                     const volatile sig_atomic_t *interrupt, double *row, double *prev,
-                     double *seen, double *work)
+/* The parts of a lane's row: state, commands, signals, reference, the
+ * heading reference when the mission has headings, the disturbances' sum
+ * (force, torque, wind) when there are any, then the sensor's signals. */
+typedef struct {
+    double *x, *u, *sig, *ref, *heading, *dist, *sensor_sig;
+    int nref, nhead;
+} row_parts;
+
+static row_parts parts_of(const sim_lane *lane)
 {
-    int nx = s->plant->nx, nu = s->plant->nu, ns = s->ctrl->nsignals;
-    double *x = row, *u = row + nx, *sig = u + nu, *ref = sig + ns, vref[3];
-    int nref = reference_orders(s->mission), nhead = heading_channels(s->mission);
-    double *heading = ref + 3 * nref, *dist = heading + nhead;
-    double *sensor_sig = dist + (s->ndist > 0 ? 9 : 0), heading_rate;
-    const double *controller_x = s->sensor ? seen : x;
-    char msg[MQ_ERRMSG_SIZE] = "";
-    s->u = u;
-    run->status = MQ_RUN_COMPLETED;
-    for (long long k = 0;; k++) {
-        double t = (double)k * pl->dt;
-        run->t_end = t;
-        msg[0] = '\0';
-        if (sense(s, run, t, x, u, sensor_sig, seen) != 0)
-            return;
-        if (s->ctrl->update(s->ctrl_self, t, controller_x, u, sig, msg, sizeof msg) != 0) {
-            msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
-            fail_in(run, t, "controller", s->ctrl_name, msg);
-            return;
-        }
-        int bad = first_non_finite(nu, u);
-        if (bad >= 0) {
-            char given[32];
-            mq_format_number(u[bad], given, sizeof given);
-            snprintf(msg, sizeof msg, "gave a non-finite command (%s = %s)",
-                     s->plant->inputs[bad].name, given);
-            fail_in(run, t, "controller", s->ctrl_name, msg);
-            return;
-        }
-        /* the metrics of commands count those that act: the update at
-         * t = duration is recorded, but no step follows it */
-        for (int i = 0; i < ns && k < pl->steps; i++) {
-            if (k > 0) {
-                run->signal_iadu[i] += fabs(sig[i] - prev[i]);
-                if (sig[i] > run->signal_max[i])
-                    run->signal_max[i] = sig[i];
-            } else {
-                run->signal_max[i] = sig[i];
-            }
-            prev[i] = sig[i];
-        }
-        if (k % pl->stride == 0 || k == pl->steps) {
-            if (nref == 1)
-                mq_mission_reference(s->mission, t, ref, vref);
-            else if (nref > 1)
-                mq_mission_derivatives(s->mission, t, nref, (double (*)[3])ref);
-            if (nhead > 0)
-                mq_mission_heading(s->mission, t, heading, nhead > 1 ? heading + 1 : &heading_rate);
-            if (s->ndist > 0) {
-                mq_wrench d;
-                disturbance_sum(s, t, x, &d);
-                if (s->dist_failed) {
-                    fail_in(run, t, "disturbance", s->dist_name[s->dist_failed - 1], s->dist_msg);
-                    return;
-                }
-                memcpy(dist, d.force, 3 * sizeof(double));
-                memcpy(dist + 3, d.torque, 3 * sizeof(double));
-                memcpy(dist + 6, d.wind, 3 * sizeof(double));
-            }
-            mq_run_record(run, t, row);
-        }
-        if (k == pl->steps)
-            return;
-        if (interrupt && *interrupt) {
-            char at[32];
-            mq_format_time(t, pl->dt, at, sizeof at);
-            run->status = MQ_RUN_INTERRUPTED;
-            snprintf(run->reason, sizeof run->reason, "interrupted at t = %s s", at);
-            return;
-        }
-        mq_rk4_step(loop_deriv, s, t, (double)(k + 1) * pl->dt, nx, x, work);
+    const sim_instances *s = &lane->s;
+    row_parts r;
+    r.nref = reference_orders(s->mission);
+    r.nhead = heading_channels(s->mission);
+    r.x = lane->row;
+    r.u = r.x + s->plant->nx;
+    r.sig = r.u + s->plant->nu;
+    r.ref = r.sig + s->ctrl->nsignals;
+    r.heading = r.ref + 3 * r.nref;
+    r.dist = r.heading + r.nhead;
+    r.sensor_sig = r.dist + (s->ndist > 0 ? 9 : 0);
+    return r;
+}
+
+int sim_records_at(const sim_plan *pl, long long k)
+{
+    return k % pl->stride == 0 || k == pl->steps;
+}
+
+/* Record the sample of step time t, with the disturbances' sum dist (NULL:
+ * evaluated here). 1, or 0 with the run failed. */
+static int record(sim_lane *lane, double t, const mq_wrench *dist)
+{
+    sim_instances *s = &lane->s;
+    row_parts r = parts_of(lane);
+    double vref[3], heading_rate;
+    if (r.nref == 1)
+        mq_mission_reference(s->mission, t, r.ref, vref);
+    else if (r.nref > 1)
+        mq_mission_derivatives(s->mission, t, r.nref, (double (*)[3])r.ref);
+    if (r.nhead > 0)
+        mq_mission_heading(s->mission, t, r.heading, r.nhead > 1 ? r.heading + 1 : &heading_rate);
+    if (s->ndist > 0) {
+        mq_wrench d;
+        if (dist)
+            d = *dist;
+        else
+            sim_disturbance_sum(s, t, r.x, &d);
         if (s->dist_failed) {
-            fail_in(run, t, "disturbance", s->dist_name[s->dist_failed - 1], s->dist_msg);
-            return;
+            fail_in(lane->run, t, "disturbance", s->dist_name[s->dist_failed - 1], s->dist_msg);
+            return 0;
         }
-        int i = first_non_finite(nx, x);
-        if (i >= 0) {
-            char given[32];
-            mq_format_number(x[i], given, sizeof given);
-            snprintf(msg, sizeof msg, "(%s = %s)", s->plant->states[i].name, given);
-            fail(run, t + pl->dt, "non-finite state ", msg);
-            return;
-        }
-        if (x[MQ_X_R + 2] < pl->floor) {
-            char z[32], floor[32];
-            mq_format_apart(x[MQ_X_R + 2], pl->floor, z, floor, sizeof z);
-            snprintf(msg, sizeof msg, "(r_z = %s m < floor = %s m)", z, floor);
-            fail(run, t + pl->dt, "below the floor ", msg);
-            return;
-        }
+        memcpy(r.dist, d.force, 3 * sizeof(double));
+        memcpy(r.dist + 3, d.torque, 3 * sizeof(double));
+        memcpy(r.dist + 6, d.wind, 3 * sizeof(double));
     }
+    mq_run_record(lane->run, t, lane->row);
+    return 1;
 }
 
-mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
-                      const volatile sig_atomic_t *interrupt, mq_run **out, mq_error *err)
+int sim_step_begin(sim_lane *lane, const sim_plan *pl, long long k, const mq_wrench *dist,
+                   const volatile sig_atomic_t *interrupt)
 {
-    return mq_sim_record(loop, settings, interrupt, NULL, out, err);
+    sim_instances *s = &lane->s;
+    mq_run *run = lane->run;
+    row_parts r = parts_of(lane);
+    int nu = s->plant->nu, ns = s->ctrl->nsignals;
+    const double *controller_x = s->sensor ? lane->seen : r.x;
+    char msg[MQ_ERRMSG_SIZE] = "";
+    double t = (double)k * pl->dt;
+    run->t_end = t;
+    if (sense(s, run, t, r.x, r.u, r.sensor_sig, lane->seen) != 0)
+        return 0;
+    if (s->ctrl->update(s->ctrl_self, t, controller_x, r.u, r.sig, msg, sizeof msg) != 0) {
+        msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
+        fail_in(run, t, "controller", s->ctrl_name, msg);
+        return 0;
+    }
+    int bad = first_non_finite(nu, r.u);
+    if (bad >= 0) {
+        char given[32];
+        mq_format_number(r.u[bad], given, sizeof given);
+        snprintf(msg, sizeof msg, "gave a non-finite command (%s = %s)",
+                 s->plant->inputs[bad].name, given);
+        fail_in(run, t, "controller", s->ctrl_name, msg);
+        return 0;
+    }
+    /* the metrics of commands count those that act: the update at
+     * t = duration is recorded, but no step follows it */
+    for (int i = 0; i < ns && k < pl->steps; i++) {
+        if (k > 0) {
+            run->signal_iadu[i] += fabs(r.sig[i] - lane->prev[i]);
+            if (r.sig[i] > run->signal_max[i])
+                run->signal_max[i] = r.sig[i];
+        } else {
+            run->signal_max[i] = r.sig[i];
+        }
+        lane->prev[i] = r.sig[i];
+    }
+    if (sim_records_at(pl, k) && !record(lane, t, dist))
+        return 0;
+    if (k == pl->steps)
+        return 0;
+    if (interrupt && *interrupt) {
+        char at[32];
+        mq_format_time(t, pl->dt, at, sizeof at);
+        run->status = MQ_RUN_INTERRUPTED;
+        snprintf(run->reason, sizeof run->reason, "interrupted at t = %s s", at);
+        return 0;
+    }
+    return 1;
 }
 
-mq_errcode mq_sim_record(const mq_loop *loop, const mq_params *settings,
-                         const volatile sig_atomic_t *interrupt, const mq_record_place *place,
-                         mq_run **out, mq_error *err)
+int sim_step_end(sim_lane *lane, const sim_plan *pl, long long k)
 {
-    *out = NULL;
-    plan pl = { 0 };
-    mq_errcode rc = read_settings(settings, &pl, err);
-    if (rc == MQ_OK)
-        rc = check_part("plant", MQ_KIND_PLANT, loop->plant, loop->plant_params, err);
+    sim_instances *s = &lane->s;
+    mq_run *run = lane->run;
+    const double *x = lane->row;
+    double t = (double)k * pl->dt;
+    char msg[MQ_ERRMSG_SIZE];
+    if (s->dist_failed) {
+        fail_in(run, t, "disturbance", s->dist_name[s->dist_failed - 1], s->dist_msg);
+        return 0;
+    }
+    int i = first_non_finite(s->plant->nx, x);
+    if (i >= 0) {
+        char given[32];
+        mq_format_number(x[i], given, sizeof given);
+        snprintf(msg, sizeof msg, "(%s = %s)", s->plant->states[i].name, given);
+        fail(run, t + pl->dt, "non-finite state ", msg);
+        return 0;
+    }
+    if (x[MQ_X_R + 2] < pl->floor) {
+        char z[32], floor[32];
+        mq_format_apart(x[MQ_X_R + 2], pl->floor, z, floor, sizeof z);
+        snprintf(msg, sizeof msg, "(r_z = %s m < floor = %s m)", z, floor);
+        fail(run, t + pl->dt, "below the floor ", msg);
+        return 0;
+    }
+    return 1;
+}
+
+/* Check the loop's parts against their components. */
+static mq_errcode check_loop(const mq_loop *loop, mq_error *err)
+{
+    mq_errcode rc = check_part("plant", MQ_KIND_PLANT, loop->plant, loop->plant_params, err);
     if (rc == MQ_OK)
         rc = check_part("controller", MQ_KIND_CONTROLLER, loop->controller,
                         loop->controller_params, err);
@@ -479,11 +495,19 @@ mq_errcode mq_sim_record(const mq_loop *loop, const mq_params *settings,
         rc = check_part("sensor", MQ_KIND_SENSOR, loop->sensor, loop->sensor_params, err);
     if (rc == MQ_OK)
         rc = check_pure(loop, err);
+    return rc;
+}
+
+mq_errcode sim_lane_open(const mq_loop *loop, const sim_plan *pl, const mq_record_place *place,
+                         sim_lane *lane, mq_error *err)
+{
+    memset(lane, 0, sizeof *lane);
+    lane->loop = loop;
+    mq_errcode rc = check_loop(loop, err);
     if (rc != MQ_OK)
         return rc;
-
-    loop_state s;
-    rc = create_instances(loop, &pl, &s, err);
+    sim_instances *s = &lane->s;
+    rc = create_instances(loop, pl, s, err);
     if (rc != MQ_OK)
         return rc;
     static const mq_channel ref[3 * MIN_SNAP_ORDERS] = {
@@ -514,18 +538,18 @@ mq_errcode mq_sim_record(const mq_loop *loop, const mq_params *settings,
         { "wind_x", "m/s", MQ_ROLE_WIND, 0 },    { "wind_y", "m/s", MQ_ROLE_WIND, 1 },
         { "wind_z", "m/s", MQ_ROLE_WIND, 2 },
     };
-    const mq_channel *lists[7] = { s.plant->states, s.plant->inputs, s.ctrl->signals, ref,
-                                   heading, dist, s.sensor ? s.sensor->signals : NULL };
-    int nx = s.plant->nx, counts[7] = { nx, s.plant->nu, s.ctrl->nsignals,
-                                        3 * reference_orders(s.mission),
-                                        heading_channels(s.mission), s.ndist > 0 ? 9 : 0,
-                                        s.sensor ? s.sensor->nsignals : 0 };
-    long long cap = pl.steps / pl.stride + 1 + (pl.steps % pl.stride != 0);
+    const mq_channel *lists[7] = { s->plant->states, s->plant->inputs, s->ctrl->signals, ref,
+                                   heading, dist, s->sensor ? s->sensor->signals : NULL };
+    int nx = s->plant->nx, counts[7] = { nx, s->plant->nu, s->ctrl->nsignals,
+                                         3 * reference_orders(s->mission),
+                                         heading_channels(s->mission), s->ndist > 0 ? 9 : 0,
+                                         s->sensor ? s->sensor->nsignals : 0 };
+    long long cap = pl->steps / pl->stride + 1 + (pl->steps % pl->stride != 0);
     int nch = 0;
     for (int i = 0; i < 7; i++)
         nch += counts[i];
     if (place && (place->nch != nch || place->cap != cap)) {
-        destroy_instances(loop, &s);
+        destroy_instances(loop, s);
         return mq_error_set(err, MQ_ERR_INVALID, "the record has %d channels of %lld samples, "
                             "the place given for it %d of %lld", nch, cap, place->nch,
                             place->cap);
@@ -537,18 +561,61 @@ mq_errcode mq_sim_record(const mq_loop *loop, const mq_params *settings,
         if (run)
             mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
         mq_run_free(run);
-        destroy_instances(loop, &s);
+        destroy_instances(loop, s);
         return err ? err->code : MQ_ERR_NOMEM;
     }
-    run->dt = pl.dt;
-    double *row = buf, *prev = row + nrow, *seen = prev + counts[2], *work = seen + nx;
-    mq_plant_initial_state(&(mq_instance){ loop->plant, s.plant_self }, row);
-    if (s.mission)
-        memcpy(row + MQ_X_R, mq_mission_point(s.mission, 0), 3 * sizeof(double));
-    simulate(&s, run, &pl, interrupt, row, prev, seen, work);
-    mq_run_compute_metrics(run);
-    free(buf);
-    destroy_instances(loop, &s);
-    *out = run;
+    run->dt = pl->dt;
+    run->status = MQ_RUN_COMPLETED;
+    lane->run = run;
+    lane->buf = lane->row = buf;
+    lane->prev = buf + nrow;
+    lane->seen = lane->prev + counts[2];
+    lane->work = lane->seen + nx;
+    s->u = lane->row + nx;
+    mq_plant_initial_state(&(mq_instance){ loop->plant, s->plant_self }, lane->row);
+    if (s->mission)
+        memcpy(lane->row + MQ_X_R, mq_mission_point(s->mission, 0), 3 * sizeof(double));
+    return MQ_OK;
+}
+
+void sim_lane_close(sim_lane *lane, mq_run **out)
+{
+    mq_run_compute_metrics(lane->run);
+    free(lane->buf);
+    destroy_instances(lane->loop, &lane->s);
+    *out = lane->run;
+}
+
+void sim_lane_simulate(sim_lane *lane, const sim_plan *pl, const volatile sig_atomic_t *interrupt)
+{
+    int nx = lane->s.plant->nx;
+    for (long long k = 0; sim_step_begin(lane, pl, k, NULL, interrupt); k++) {
+        mq_rk4_step(loop_deriv, &lane->s, (double)k * pl->dt, (double)(k + 1) * pl->dt, nx,
+                    lane->row, lane->work);
+        if (!sim_step_end(lane, pl, k))
+            return;
+    }
+}
+
+mq_errcode mq_sim_run(const mq_loop *loop, const mq_params *settings,
+                      const volatile sig_atomic_t *interrupt, mq_run **out, mq_error *err)
+{
+    return mq_sim_record(loop, settings, interrupt, NULL, out, err);
+}
+
+mq_errcode mq_sim_record(const mq_loop *loop, const mq_params *settings,
+                         const volatile sig_atomic_t *interrupt, const mq_record_place *place,
+                         mq_run **out, mq_error *err)
+{
+    *out = NULL;
+    sim_plan pl = { 0 };
+    sim_lane lane;
+    mq_errcode rc = sim_read_settings(settings, &pl, err);
+    if (rc == MQ_OK)
+        rc = sim_lane_open(loop, &pl, place, &lane, err);
+    if (rc != MQ_OK)
+        return rc;
+    sim_lane_simulate(&lane, &pl, interrupt);
+    sim_lane_close(&lane, out);
     return MQ_OK;
 }

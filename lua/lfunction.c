@@ -223,8 +223,9 @@ static int function_concurrency(void *self)
 }
 
 static const mq_model_ops function_ops = {
-    sizeof(mq_model_ops), function_open, function_run, function_close, function_fingerprint,
-    function_concurrency, NULL,
+    .size = sizeof(mq_model_ops), .open = function_open, .run = function_run,
+    .close = function_close, .fingerprint = function_fingerprint,
+    .concurrency = function_concurrency,
 };
 
 /* string.dump as a lua_Writer: fold the chunk into the digest. */

@@ -119,8 +119,9 @@ static void model_destroy(void *self)
 }
 
 static const mq_model_ops workers_ops = {
-    sizeof(mq_model_ops), model_open, model_run, model_close, model_fingerprint,
-    model_concurrency, model_destroy,
+    .size = sizeof(mq_model_ops), .open = model_open, .run = model_run, .close = model_close,
+    .fingerprint = model_fingerprint, .concurrency = model_concurrency,
+    .destroy = model_destroy,
 };
 
 mq_model *lbind_workers_model_new(mq_model *inner, lua_State *from, const lbind_root *roots,

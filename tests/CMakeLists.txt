@@ -30,11 +30,11 @@ target_include_directories(test_plugin_plant510 PRIVATE ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(test_plugin_plant510 PRIVATE mavuq_flags)
 # The example surrogate of plugins/examples, built here for the C test, and
 # against the frozen header of each earlier minor with surrogates (5.1 to
-# 5.10): a later minor must load them all.
+# 5.11): a later minor must load them all.
 add_library(test_plugin_quadratic MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
 target_include_directories(test_plugin_quadratic PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(test_plugin_quadratic PRIVATE mavuq_flags ${MATH_LIBRARY})
-foreach(minor 1 2 3 4 5 6 7 8 9 10)
+foreach(minor 1 2 3 4 5 6 7 8 9 10 11)
   add_library(test_plugin_quadratic5${minor} MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
   target_include_directories(test_plugin_quadratic5${minor} PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.${minor})
@@ -107,7 +107,8 @@ target_compile_definitions(test_surrogate PRIVATE
   QUADRATIC57_PLUGIN="$<TARGET_FILE:test_plugin_quadratic57>"
   QUADRATIC58_PLUGIN="$<TARGET_FILE:test_plugin_quadratic58>"
   QUADRATIC59_PLUGIN="$<TARGET_FILE:test_plugin_quadratic59>"
-  QUADRATIC510_PLUGIN="$<TARGET_FILE:test_plugin_quadratic510>")
+  QUADRATIC510_PLUGIN="$<TARGET_FILE:test_plugin_quadratic510>"
+  QUADRATIC511_PLUGIN="$<TARGET_FILE:test_plugin_quadratic511>")
 target_compile_definitions(test_failures PRIVATE
   FAULTY_PLUGIN="$<TARGET_FILE:test_plugin_faulty>")
 target_compile_definitions(test_loader PRIVATE

@@ -894,11 +894,13 @@ int main(void)
      * germ_continuous; of 5.6, the last before sparse_select_path; of
      * 5.7, the last before the refit op; of 5.8, the last before the
      * Cholesky services and the eval_variance op; of 5.9, the last before
-     * cholesky_inverse; of 5.10, the last before the sensors and rotors */
+     * cholesky_inverse; of 5.10, the last before the sensors and rotors;
+     * of 5.11, the last before batches */
     const char *const frozen[] = { QUADRATIC52_PLUGIN, QUADRATIC53_PLUGIN, QUADRATIC54_PLUGIN,
                                    QUADRATIC55_PLUGIN, QUADRATIC56_PLUGIN, QUADRATIC57_PLUGIN,
-                                   QUADRATIC58_PLUGIN, QUADRATIC59_PLUGIN, QUADRATIC510_PLUGIN };
-    for (int minor = 2; minor <= 10; minor++) {
+                                   QUADRATIC58_PLUGIN, QUADRATIC59_PLUGIN, QUADRATIC510_PLUGIN,
+                                   QUADRATIC511_PLUGIN };
+    for (int minor = 2; minor <= 11; minor++) {
         old = mq_registry_new(NULL);
         test_example(old, frozen[minor - 2], minor);
         mq_registry_free(old);

@@ -20,8 +20,6 @@
 
 #include "rotorcraft.h"
 
-enum { FAULT_NONE, FAULT_LOSS, FAULT_STUCK };
-
 const mq_channel rc_states[12 + MQ_ROTORS_MAX] = {
     { "rx", "m", MQ_ROLE_POSITION, 0 },           { "ry", "m", MQ_ROLE_POSITION, 1 },
     { "rz", "m", MQ_ROLE_POSITION, 2 },           { "vx", "m/s", MQ_ROLE_VELOCITY, 0 },
@@ -45,19 +43,6 @@ const mq_channel rc_inputs[MQ_ROTORS_MAX] = {
     { "omega_cmd8", "rad/s", MQ_ROLE_ROTOR_COMMAND, 7 },
 };
 
-typedef struct {
-    const mq_host *host;
-    mq_vehicle veh;
-    int n, legacy_x, tilted;
-    double inv_mass, inv_J[3], inv_tau;
-    double gyro_inertia;  /* I_r, or 0 without the gyroscopic term */
-    int ideal_rotors;
-    double rotor_drag, flapping_height, body_drag;
-    double column[MQ_ROTORS_MAX][6];  /* A's columns: the body wrench of a unit thrust */
-    int fault, fault_rotor;      /* FAULT_*, the rotor from 0 */
-    double fault_keep, fault_time;  /* 1 - s, t0 */
-    double x0[12 + MQ_ROTORS_MAX];
-} rotorcraft;
 
 /* cos and sin of deg degrees, exact at the multiples of 90. */
 static void cos_sin_deg(double deg, double *c, double *s)
@@ -86,7 +71,7 @@ void rc_ring(int n, double arm, double first, double step, const int *spins, mq_
 
 /* The hover trim of q's vehicle into speeds: its allocation of the weight.
  * 0, or -1 with err when the rotors cannot hover. */
-static int hover_speeds(const rotorcraft *q, double *speeds, char *err, size_t errlen)
+static int hover_speeds(const rc_plant *q, double *speeds, char *err, size_t errlen)
 {
     const mq_vehicle *v = &q->veh;
     if (q->legacy_x) { /* the seed's: the four rotors' thrust k_f w^2 carries the weight */
@@ -120,7 +105,7 @@ void *rc_create(int n, const mq_value *p, rc_layout_fn layout, int legacy_x, con
                          "(an ideal rotor has no speed of its own to hold), got stuck");
         return NULL;
     }
-    rotorcraft *q = calloc(1, sizeof *q);
+    rc_plant *q = calloc(1, sizeof *q);
     if (!q) {
         env->host->error(err, errlen, "out of memory");
         return NULL;
@@ -196,19 +181,19 @@ void rc_destroy(void *self)
 
 void rc_initial_state(void *self, double *x)
 {
-    const rotorcraft *q = self;
+    const rc_plant *q = self;
     for (int i = 0; i < 12 + q->n; i++)
         x[i] = q->x0[i];
 }
 
 void rc_vehicle(void *self, mq_vehicle *out)
 {
-    *out = ((const rotorcraft *)self)->veh;
+    *out = ((const rc_plant *)self)->veh;
 }
 
 /* The aerodynamic force F (ground frame) and torque T (body frame) on q at
  * state x with total thrust `thrust` in the wind. R is R_GB, row-major. */
-static void aerodynamics(const rotorcraft *q, const double *x, const double R[9], double thrust,
+static void aerodynamics(const rc_plant *q, const double *x, const double R[9], double thrust,
                          const double wind[3], double F[3], double T[3])
 {
     double va[3] = { x[3] - wind[0], x[4] - wind[1], x[5] - wind[2] };
@@ -246,7 +231,7 @@ static void angle_sincos(double a, double *s, double *c)
 
 /* The rotors at time t: speeds w (the state, or the commanded ones when
  * ideal), their derivatives into dx, thrusts f with the fault applied. */
-static void rotor_thrusts(const rotorcraft *q, double t, const double *x, const double *u,
+static void rotor_thrusts(const rc_plant *q, double t, const double *x, const double *u,
                           double *w, double *f, double *dx)
 {
     const mq_vehicle *v = &q->veh;
@@ -268,7 +253,7 @@ static void rotor_thrusts(const rotorcraft *q, double t, const double *x, const 
 void rc_deriv(void *self, double t, const double *x, const double *u, const mq_wrench *d,
               double *dx)
 {
-    const rotorcraft *q = self;
+    const rc_plant *q = self;
     const mq_vehicle *v = &q->veh;
     const double *vel = x + 3, *W = x + 9;
 

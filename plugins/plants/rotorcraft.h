@@ -78,6 +78,24 @@ enum {
       "loss of effectiveness s of a loss fault: 1, a dead rotor" },                             \
     { "fault_time", MQ_NUMBER, 1, 0, NULL, 0, 0, 1e6, 0, "s", NULL, "onset t0 of the fault" }
 
+/* The kinds of rotor fault, parameter fault's choices. */
+enum { FAULT_NONE, FAULT_LOSS, FAULT_STUCK };
+
+/* An instance of a multirotor plant. */
+typedef struct {
+    const mq_host *host;
+    mq_vehicle veh;
+    int n, legacy_x, tilted;
+    double inv_mass, inv_J[3], inv_tau;
+    double gyro_inertia;  /* I_r, or 0 without the gyroscopic term */
+    int ideal_rotors;
+    double rotor_drag, flapping_height, body_drag;
+    double column[MQ_ROTORS_MAX][6];  /* A's columns: the body wrench of a unit thrust */
+    int fault, fault_rotor;      /* FAULT_*, the rotor from 0 */
+    double fault_keep, fault_time;  /* 1 - s, t0 */
+    double x0[12 + MQ_ROTORS_MAX];
+} rc_plant;
+
 /* The recorded states of a plant of n rotors: the first 12 + n of these. */
 extern const mq_channel rc_states[12 + MQ_ROTORS_MAX];
 /* Its commands: the first n of these. */
@@ -103,11 +121,17 @@ void rc_initial_state(void *self, double *x);
 void rc_deriv(void *self, double t, const double *x, const double *u, const mq_wrench *d,
               double *dx);
 void rc_vehicle(void *self, mq_vehicle *out);
+/* The batched ops (rotorcraft_batch.c). */
+void *rc_batch_new(void *const *selves, int lanes);
+void rc_batch_free(void *batch);
+void rc_deriv_batch(void *batch, double t, const double *x, const double *u,
+                    const mq_wrench_batch *d, double *dx);
 
 /* The ops of a plant of N rotors, whose create calls rc_create. */
 #define RC_OPS(N, CREATE)                                                                     \
     { .size = sizeof(mq_plant_ops), .nx = 12 + (N), .nu = (N), .states = rc_states,            \
       .inputs = rc_inputs, .create = CREATE, .destroy = rc_destroy,                            \
-      .initial_state = rc_initial_state, .deriv = rc_deriv, .vehicle = rc_vehicle }
+      .initial_state = rc_initial_state, .deriv = rc_deriv, .vehicle = rc_vehicle,          \
+      .batch_new = rc_batch_new, .batch_free = rc_batch_free, .deriv_batch = rc_deriv_batch }
 
 #endif

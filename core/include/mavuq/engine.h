@@ -80,6 +80,15 @@ typedef struct {
     int (*concurrency)(void *self);
     /* Optional. Free the model (mq_model_free calls it). */
     void (*destroy)(void *self);
+    /* Optional, with batch. Run the samples s[0 .. n - 1] together (n at
+     * most what batch says; their workers distinct, as are those of
+     * concurrent calls), how each ended into st[i]: for each exactly what
+     * run gives it. */
+    void (*run_batch)(void *self, const mq_sample *s, int n, mq_sample_status *st);
+    /* Optional, with run_batch. The most samples run_batch takes (1: the
+     * engine calls run alone), asked before open: open's `workers` then
+     * counts every sample that may run at once, threads times this. */
+    int (*batch)(void *self);
 } mq_model_ops;
 
 /* A model: its ops and its instance. */
@@ -123,6 +132,10 @@ typedef struct {
      * samples (done or failed): how many of the design's n (NULL). */
     void (*resumed)(void *ctx, int samples, int n);
     void *resumed_ctx;
+    /* The most samples a worker runs at once (0): 0, as many as the model
+     * batches (a scenario whose plant integrates batches: MQ_BATCH); 1, one
+     * at a time. The samples are the same either way, bit for bit. */
+    int batch;
 } mq_plan;
 
 /* The defaults of every field of *plan. */

@@ -50,7 +50,7 @@ extern "C" {
 #endif
 
 #define MQ_ABI_MAJOR 5
-#define MQ_ABI_MINOR 11
+#define MQ_ABI_MINOR 12
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -219,6 +219,22 @@ typedef struct {
     double torque[3];
     double wind[3];
 } mq_wrench;
+
+/* Batches (minor 12). An ensemble may integrate several samples of one
+ * loop together, MQ_BATCH lanes at a time: a plant or a disturbance that
+ * offers the batched ops gets the lanes' values as structures of arrays,
+ * value i of lane l at [i * MQ_BATCH + l] (lanes the batch does not fill
+ * hold values it may compute on and ignore). What a batched op gives a
+ * lane is what its one-sample op gives that lane's instance, bit for bit:
+ * the same operations in the same order. */
+#define MQ_BATCH 4
+
+/* The wrenches of a batch's lanes, each member's lane l at [.][l]. */
+typedef struct {
+    double force[3][MQ_BATCH];
+    double torque[3][MQ_BATCH];
+    double wind[3][MQ_BATCH];
+} mq_wrench_batch;
 
 /* Offsets in a multirotor's state: position, velocity (ground frame), Euler
  * 1-2-3 angles, body rates, then the rotor speeds. */
@@ -637,6 +653,19 @@ typedef struct {
     /* Optional: the vehicle description, for controllers that need one
      * (default: none). */
     void (*vehicle)(void *self, mq_vehicle *out);
+    /* ---- minor 12: batches (MQ_BATCH above) ------------------------------ */
+    /* Optional: what deriv_batch needs of the instances selves[0 .. lanes -
+     * 1] (lanes <= MQ_BATCH), made once for a batch of runs; NULL when they
+     * cannot share a batch (different layouts, say) or out of memory: the
+     * host then integrates them one at a time. deriv_batch and batch_free
+     * are required with it. */
+    void *(*batch_new)(void *const *selves, int lanes);
+    void (*batch_free)(void *batch);
+    /* The derivative of every lane at time t, each lane's exactly as deriv
+     * of its instance: x, u and dx structures of arrays of nx, nu and nx
+     * values, d the lanes' wrenches. */
+    void (*deriv_batch)(void *batch, double t, const double *x, const double *u,
+                        const mq_wrench_batch *d, double *dx);
 } mq_plant_ops;
 
 /* ---- controllers -------------------------------------------------------- */
@@ -726,6 +755,17 @@ typedef struct {
      * (whylen bytes) which parameters make it so, for messages. */
     unsigned (*capabilities)(const mq_component *component, const mq_value *params, char *why,
                              size_t whylen);
+    /* ---- minor 12: batches (MQ_BATCH above) ------------------------------ */
+    /* Optional: a batch of the instances selves[0 .. lanes - 1], as a
+     * plant's batch_new; eval_batch and batch_free are required with it.
+     * For the runs of a batch the host calls eval_batch in place of eval,
+     * at the times and in the order it would call eval. */
+    void *(*batch_new)(void *const *selves, int lanes);
+    void (*batch_free)(void *batch);
+    /* The disturbance of every lane at time t and states x (a structure of
+     * arrays of the plant's nx values) into out, which the core zeroes
+     * first. It cannot fail: a model whose eval may fail offers no batch. */
+    void (*eval_batch)(void *batch, double t, const double *x, mq_wrench_batch *out);
 } mq_disturbance_ops;
 
 /* ---- sensors (minor 11) ------------------------------------------------------

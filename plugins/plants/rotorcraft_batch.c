@@ -1,0 +1,271 @@
+/*
+ * rotorcraft_batch.c - rotorcraft.c's derivative for MQ_BATCH instances at
+ * once (the plant ops batch_new, batch_free and deriv_batch), each lane
+ * through the very operations of rc_deriv in their order, so that a lane
+ * is bit for bit its instance alone: the same polynomial sin and cos of
+ * the attitude (libm's beyond pi/4, lane by lane), no fused multiply-add.
+ *
+ * The lanes are GCC vector types of MQ_BATCH doubles, which the compiler
+ * maps on the machine's registers. deriv_batch is built twice (GCC's
+ * target_clones): for AVX2, four doubles a register, and for the baseline
+ * x86-64 (SSE2, two), and the loader picks the one the running processor
+ * has. AVX2's clone does not enable FMA, and the sources are built with
+ * -ffp-contract=off, so neither clone fuses what rc_deriv does not.
+ *
+ * Lanes batch when they share what decides rc_deriv's branches: the
+ * number of rotors, the seed's x arithmetic or the general one, tilt,
+ * ideal rotors, aerodynamics, the fault's kind and rotor. Their numbers
+ * (mass, inertia, rotor constants, fault onset ...) are free.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rotorcraft.h"
+
+/* The helpers below that take and return vectors are static and inlined:
+ * no call of them crosses an ABI, whose rules for 32-byte vectors without
+ * AVX GCC would otherwise warn of. */
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+typedef double vd __attribute__((vector_size(MQ_BATCH * sizeof(double))));
+typedef long long vm __attribute__((vector_size(MQ_BATCH * sizeof(long long))));
+
+/* The lanes' constants, each a vector of its lanes' values. */
+typedef struct {
+    int n, legacy_x, tilted, ideal_rotors, aero, fault, fault_rotor;
+    vd inv_mass, inv_J[3], J[3], g, inv_tau, k_w, w_max, k_f;
+    vd mixer_a, mixer_c;              /* the seed's mixer: l / sqrt 2, k_tau / k_f */
+    vd gyro_inertia;
+    vd column[MQ_ROTORS_MAX][6];
+    vd gyro_spin[MQ_ROTORS_MAX];      /* I_r spin_i */
+    vd axis[MQ_ROTORS_MAX][3];
+    vd rotor_drag, flapping_height, body_drag;
+    vd fault_keep, fault_time;
+} lanes;
+
+static inline vd load(const double *p)
+{
+    vd v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static inline void store(double *p, vd v)
+{
+    memcpy(p, &v, sizeof v);
+}
+
+static inline vd splat(double a)
+{
+    vd v;
+    for (int l = 0; l < MQ_BATCH; l++)
+        v[l] = a;
+    return v;
+}
+
+/* Where mask m is set, a; elsewhere b. */
+static inline vd pick(vm m, vd a, vd b)
+{
+    return (vd)(((vm)a & m) | ((vm)b & ~m));
+}
+
+/* rotorcraft.c's angle_sincos, lane by lane. */
+static inline void angle_sincos(vd a, vd *s, vd *c)
+{
+    vd z = a * a;
+    vd ps = -1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880 +
+            z * (-1.0 / 39916800 + z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000 +
+            z * (1.0 / 355687428096000)))))));
+    vd pc = 1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 + z * (-1.0 / 3628800 +
+            z * (1.0 / 479001600 + z * (-1.0 / 87178291200 + z * (1.0 / 20922789888000))))));
+    *s = a + a * z * ps;
+    *c = 1 + z * (-0.5 + z * pc);
+    for (int l = 0; l < MQ_BATCH; l++)
+        if (!(fabs(a[l]) <= MQ_PI / 4)) {
+            (*s)[l] = sin(a[l]);
+            (*c)[l] = cos(a[l]);
+        }
+}
+
+/* Whether rc_deriv takes its aerodynamic branch for q. */
+static int has_aero(const rc_plant *q)
+{
+    return q->rotor_drag > 0 || q->body_drag > 0;
+}
+
+void *rc_batch_new(void *const *selves, int n)
+{
+    const rc_plant *first = selves[0];
+    lanes *b;
+    if (posix_memalign((void **)&b, sizeof(vd), sizeof *b) != 0)
+        return NULL;
+    memset(b, 0, sizeof *b);
+    b->n = first->n;
+    b->legacy_x = first->legacy_x;
+    b->tilted = first->tilted;
+    b->ideal_rotors = first->ideal_rotors;
+    b->aero = has_aero(first);
+    b->fault = first->fault;
+    b->fault_rotor = first->fault_rotor;
+    for (int l = 0; l < MQ_BATCH; l++) {
+        const rc_plant *q = selves[l < n ? l : 0]; /* lanes past n: copies of the first */
+        if (q->n != b->n || q->legacy_x != b->legacy_x || q->tilted != b->tilted ||
+            q->ideal_rotors != b->ideal_rotors || has_aero(q) != b->aero ||
+            q->fault != b->fault || q->fault_rotor != b->fault_rotor) {
+            free(b);
+            return NULL;
+        }
+        const mq_vehicle *v = &q->veh;
+        b->inv_mass[l] = q->inv_mass;
+        for (int i = 0; i < 3; i++) {
+            b->inv_J[i][l] = q->inv_J[i];
+            b->J[i][l] = v->J[i];
+        }
+        b->g[l] = v->g;
+        b->inv_tau[l] = q->inv_tau;
+        b->k_w[l] = v->k_w;
+        b->w_max[l] = v->w_max;
+        b->k_f[l] = v->k_f;
+        b->mixer_a[l] = v->arm / sqrt(2.0);
+        b->mixer_c[l] = v->k_tau / v->k_f;
+        b->gyro_inertia[l] = q->gyro_inertia;
+        for (int i = 0; i < b->n; i++) {
+            for (int j = 0; j < 6; j++)
+                b->column[i][j][l] = q->column[i][j];
+            b->gyro_spin[i][l] = q->gyro_inertia * v->rotor[i].spin;
+            for (int j = 0; j < 3; j++)
+                b->axis[i][j][l] = v->rotor[i].axis[j];
+        }
+        b->rotor_drag[l] = q->rotor_drag;
+        b->flapping_height[l] = q->flapping_height;
+        b->body_drag[l] = q->body_drag;
+        b->fault_keep[l] = q->fault_keep;
+        b->fault_time[l] = q->fault_time;
+    }
+    return b;
+}
+
+void rc_batch_free(void *batch)
+{
+    free(batch);
+}
+
+/* rc_deriv's rotor_thrusts: speeds w, thrusts f, the speeds' derivatives
+ * into dx. */
+static inline void rotor_thrusts(const lanes *b, double t, const double *x, const double *u,
+                                 vd *w, vd *f, double *dx)
+{
+    vm faulty = splat(t) >= b->fault_time;
+    for (int i = 0; i < b->n; i++) {
+        vd ui = load(u + i * MQ_BATCH);
+        vd target = b->k_w * pick(ui < 0, splat(0), pick(ui > b->w_max, b->w_max, ui));
+        w[i] = b->ideal_rotors ? target : load(x + (12 + i) * MQ_BATCH);
+        f[i] = b->k_f * w[i] * w[i];
+        vd rate = b->ideal_rotors ? splat(0) : (target - w[i]) * b->inv_tau;
+        if (i == b->fault_rotor && b->fault == FAULT_LOSS)
+            f[i] = pick(faulty, f[i] * b->fault_keep, f[i]);
+        else if (i == b->fault_rotor && b->fault == FAULT_STUCK)
+            rate = pick(faulty, splat(0), rate);
+        store(dx + (12 + i) * MQ_BATCH, rate);
+    }
+}
+
+__attribute__((target_clones("avx2", "default")))
+void rc_deriv_batch(void *batch, double t, const double *x, const double *u,
+                    const mq_wrench_batch *d, double *dx)
+{
+    const lanes *b = batch;
+    vd X[12];
+    for (int i = 0; i < 12; i++)
+        X[i] = load(x + i * MQ_BATCH);
+    const vd *vel = X + 3, *W = X + 9;
+
+    vd w[MQ_ROTORS_MAX], f[MQ_ROTORS_MAX], Fb[3] = { splat(0), splat(0), splat(0) }, T[3], G[3];
+    rotor_thrusts(b, t, x, u, w, f, dx);
+    if (b->legacy_x) {
+        Fb[2] = f[0] + f[1] + f[2] + f[3];
+        T[0] = b->mixer_a * (f[0] - f[1] - f[2] + f[3]);
+        T[1] = b->mixer_a * (-f[0] - f[1] + f[2] + f[3]);
+        T[2] = b->mixer_c * (f[0] - f[1] + f[2] - f[3]);
+        vd gyro = b->gyro_inertia * (-w[0] + w[1] - w[2] + w[3]);
+        G[0] = gyro * W[1];
+        G[1] = -(gyro * W[0]);
+        G[2] = splat(-0.0);
+    } else {
+        vd wrench[6], h[3];
+        for (int j = 0; j < 6; j++)
+            wrench[j] = splat(0);
+        for (int j = 0; j < 3; j++)
+            h[j] = splat(0);
+        for (int i = 0; i < b->n; i++) {
+            for (int j = 0; j < 6; j++)
+                wrench[j] += f[i] * b->column[i][j];
+            for (int j = 0; j < 3; j++)
+                h[j] += b->gyro_spin[i] * w[i] * b->axis[i][j];
+        }
+        for (int j = 0; j < 3; j++) {
+            Fb[j] = wrench[j];
+            T[j] = wrench[3 + j];
+        }
+        G[0] = h[1] * W[2] - h[2] * W[1];
+        G[1] = h[2] * W[0] - h[0] * W[2];
+        G[2] = h[0] * W[1] - h[1] * W[0];
+    }
+
+    vd sph, cph, sth, cth, sps, cps;
+    angle_sincos(X[6], &sph, &cph);
+    angle_sincos(X[7], &sth, &cth);
+    angle_sincos(X[8], &sps, &cps);
+    vd a = (cps * W[0] - sps * W[1]) / cth;
+    vd D[12];
+    D[6] = a;
+    D[7] = sps * W[0] + cps * W[1];
+    D[8] = W[2] - sth * a;
+
+    vd JW[3] = { b->J[0] * W[0], b->J[1] * W[1], b->J[2] * W[2] };
+    vd torque[3], force[3], wind[3];
+    for (int i = 0; i < 3; i++) {
+        torque[i] = load(d->torque[i]);
+        force[i] = load(d->force[i]);
+        wind[i] = load(d->wind[i]);
+    }
+    D[9] = (JW[1] * W[2] - JW[2] * W[1] + G[0] + T[0] + torque[0]) * b->inv_J[0];
+    D[10] = (JW[2] * W[0] - JW[0] * W[2] + G[1] + T[1] + torque[1]) * b->inv_J[1];
+    D[11] = (JW[0] * W[1] - JW[1] * W[0] + G[2] + T[2] + torque[2]) * b->inv_J[2];
+
+    vd Fm = Fb[2] * b->inv_mass;
+    D[0] = vel[0];
+    D[1] = vel[1];
+    D[2] = vel[2];
+    D[3] = Fm * sth + force[0] * b->inv_mass;
+    D[4] = -Fm * sph * cth + force[1] * b->inv_mass;
+    D[5] = Fm * cph * cth - b->g + force[2] * b->inv_mass;
+
+    if (b->tilted || b->aero) {
+        const vd R[9] = {
+            cth * cps, -cth * sps, sth,
+            sph * sth * cps + cph * sps, -sph * sth * sps + cph * cps, -sph * cth,
+            -cph * sth * cps + sph * sps, cph * sth * sps + sph * cps, cph * cth,
+        };
+        for (int i = 0; b->tilted && i < 3; i++)
+            D[3 + i] += (R[3 * i] * Fb[0] + R[3 * i + 1] * Fb[1]) * b->inv_mass;
+        if (b->aero) {
+            vd va[3] = { X[3] - wind[0], X[4] - wind[1], X[5] - wind[2] };
+            vd sq = va[0] * va[0] + va[1] * va[1] + va[2] * va[2], speed;
+            for (int l = 0; l < MQ_BATCH; l++)
+                speed[l] = sqrt(sq[l]);
+            vd bx = R[0] * va[0] + R[3] * va[1] + R[6] * va[2];
+            vd by = R[1] * va[0] + R[4] * va[1] + R[7] * va[2];
+            vd fb[2] = { -b->rotor_drag * Fb[2] * bx, -b->rotor_drag * Fb[2] * by };
+            vd Ta[3] = { -b->flapping_height * fb[1], b->flapping_height * fb[0], splat(0) };
+            for (int i = 0; i < 3; i++) {
+                vd Fa = R[3 * i] * fb[0] + R[3 * i + 1] * fb[1] - b->body_drag * speed * va[i];
+                D[3 + i] += Fa * b->inv_mass;
+                D[9 + i] += Ta[i] * b->inv_J[i];
+            }
+        }
+    }
+    for (int i = 0; i < 12; i++)
+        store(dx + i * MQ_BATCH, D[i]);
+}
