@@ -67,6 +67,10 @@ target_compile_options(mavuq_flags INTERFACE -Wall -Wextra $<$<BOOL:${MAVUQ_WERR
 # (plugins/plants/rotorcraft_batch.c, built for AVX2 and the baseline) then
 # does each run's arithmetic exactly as the run alone does.
 target_compile_options(mavuq_flags INTERFACE -ffp-contract=off)
+# The batched loops take square roots of lanes that cannot be negative:
+# without errno to set, the compiler computes them as one vector.
+set_source_files_properties(core/attitude.c plugins/plants/rotorcraft_batch.c PROPERTIES
+                            COMPILE_OPTIONS -fno-math-errno)
 if(MAVUQ_SANITIZE)
   # -O1 (after the build type's own -O): the sanitizers' checks stay, and the
   # suite runs two to three times faster than at -O0, as AddressSanitizer's

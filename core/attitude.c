@@ -6,6 +6,7 @@
  */
 #include <math.h>
 
+#include "lanes.h"
 #include "mavuq/multirotor.h"
 #include "thrust_adapter.h"
 
@@ -110,4 +111,70 @@ int mq_rotor_attitude_control(const mq_allocation *a, const mq_attitude_gains *k
     for (int i = 0; i < v->nrotors; i++)
         wbar[i] = sqrt(f[i] / v->rotor[i].k_f) / v->k_w;
     return stages;
+}
+
+void mq_seed_attitude_lanes_make(const mq_vehicle *const *v, const mq_attitude_gains *const *k,
+                                 mq_seed_attitude_lanes *out)
+{
+    for (int l = 0; l < MQ_BATCH; l++) {
+        for (int i = 0; i < 3; i++) {
+            out->J[i][l] = v[l]->J[i];
+            out->kp[i][l] = k[l]->kp[i];
+            out->kd[i][l] = k[l]->kd[i];
+        }
+        /* mq_mixer_inverse's divisors and the clamp's bound, as they compute them */
+        out->four_a[l] = 4 * (v[l]->arm / sqrt(2.0));
+        out->four_c[l] = 4 * (v[l]->k_tau / v[l]->k_f);
+        out->fmax[l] = v[l]->k_f * v[l]->w_max * v[l]->w_max;
+        out->k_f[l] = v[l]->k_f;
+        out->k_w[l] = v[l]->k_w;
+    }
+}
+
+/* Where mask m is set, a; elsewhere b. */
+#define PICK(m, a, b) ((lanes_v)(((lanes_mask)(a) & (m)) | ((lanes_mask)(b) & ~(m))))
+
+/* mq_seed_attitude_control_batch, built for AVX2 and the baseline (static:
+ * a clone's resolver is then no symbol the library exports). */
+__attribute__((target_clones("avx2", "default")))
+static void seed_attitude_lanes(const mq_seed_attitude_lanes *c, const double *x,
+                                const double *thrust, const double *att, double *wbar,
+                                int *stage)
+{
+    const lanes_v *X = (const lanes_v *)x, *alpha = X + MQ_X_ALPHA, *W = X + MQ_X_OMEGA;
+    const lanes_v *cmd = (const lanes_v *)att;
+    lanes_v JW[3], T[3];
+    for (int i = 0; i < 3; i++)
+        JW[i] = c->J[i] * W[i];
+    lanes_v cross[3] = { W[1] * JW[2] - W[2] * JW[1], W[2] * JW[0] - W[0] * JW[2],
+                         W[0] * JW[1] - W[1] * JW[0] };
+    for (int i = 0; i < 3; i++) {
+        lanes_v d = cmd[i] - alpha[i], err = d + 0.0;
+        for (int l = 0; l < MQ_BATCH; l++)
+            if (!(fabs(d[l]) <= 3))
+                err[l] = wrap_angle(d[l]);
+        T[i] = cross[i] + c->J[i] * (c->kp[i] * err - c->kd[i] * W[i]);
+    }
+    lanes_v F = *(const lanes_v *)thrust / 4, Xa = T[0] / c->four_a, Ya = T[1] / c->four_a;
+    lanes_v Za = T[2] / c->four_c;
+    lanes_v f[4] = { F + Xa - Ya + Za, F - Xa - Ya - Za, F - Xa + Ya + Za, F + Xa + Ya - Za };
+    lanes_v *out = (lanes_v *)wbar, zero = { 0 };
+    lanes_mask clamped = { 0 };
+    for (int r = 0; r < 4; r++) {
+        lanes_v fi = PICK(f[r] < 0, zero, PICK(f[r] > c->fmax, c->fmax, f[r])), q = fi / c->k_f;
+        clamped |= fi != f[r];
+        lanes_v root;
+        for (int l = 0; l < MQ_BATCH; l++)
+            root[l] = sqrt(q[l]);
+        out[r] = root / c->k_w;
+    }
+    for (int l = 0; l < MQ_BATCH; l++)
+        stage[l] = clamped[l] ? MQ_ALLOCATION_CLAMPED : 0;
+}
+
+void mq_seed_attitude_control_batch(const mq_seed_attitude_lanes *c, const double *x,
+                                    const double *thrust, const double *att, double *wbar,
+                                    int *stage)
+{
+    seed_attitude_lanes(c, x, thrust, att, wbar, stage);
 }

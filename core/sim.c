@@ -265,7 +265,10 @@ mq_errcode sim_read_settings(const mq_params *settings, sim_plan *pl, mq_error *
 /* Index of the first non-finite element of x, or -1 when all are finite. */
 static int first_non_finite(int n, const double *x)
 {
+    double zeros = 0; /* x[i] * 0 is 0 when x[i] is finite, NaN when not */
     for (int i = 0; i < n; i++)
+        zeros += x[i] * 0;
+    for (int i = 0; zeros != 0 && i < n; i++)
         if (!isfinite(x[i]))
             return i;
     return -1;
@@ -318,7 +321,8 @@ static int sense(sim_instances *s, mq_run *run, double t, const double *x, const
     if (!s->sensor)
         return 0;
     int nx = s->plant->nx;
-    char msg[MQ_ERRMSG_SIZE] = "";
+    char msg[MQ_ERRMSG_SIZE];
+    msg[0] = '\0';
     memcpy(seen, x, sizeof(double) * (size_t)nx);
     if (s->sensor->measure(s->sensor_self, t, x, u, seen, sensor_sig, msg, sizeof msg) != 0) {
         msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
@@ -336,18 +340,11 @@ static int sense(sim_instances *s, mq_run *run, double t, const double *x, const
     return -1;
 }
 
-/* The parts of a lane's row: state, commands, signals, reference, the
- * heading reference when the mission has headings, the disturbances' sum
- * (force, torque, wind) when there are any, then the sensor's signals. */
-typedef struct {
-    double *x, *u, *sig, *ref, *heading, *dist, *sensor_sig;
-    int nref, nhead;
-} row_parts;
-
-static row_parts parts_of(const sim_lane *lane)
+/* The parts of the lane's row. */
+static sim_row parts_of(const sim_lane *lane)
 {
     const sim_instances *s = &lane->s;
-    row_parts r;
+    sim_row r;
     r.nref = reference_orders(s->mission);
     r.nhead = heading_channels(s->mission);
     r.x = lane->row;
@@ -370,7 +367,7 @@ int sim_records_at(const sim_plan *pl, long long k)
 static int record(sim_lane *lane, double t, const mq_wrench *dist)
 {
     sim_instances *s = &lane->s;
-    row_parts r = parts_of(lane);
+    sim_row r = lane->parts;
     double vref[3], heading_rate;
     if (r.nref == 1)
         mq_mission_reference(s->mission, t, r.ref, vref);
@@ -396,24 +393,53 @@ static int record(sim_lane *lane, double t, const mq_wrench *dist)
     return 1;
 }
 
+int sim_step_sense(sim_lane *lane, const sim_plan *pl, long long k)
+{
+    sim_instances *s = &lane->s;
+    sim_row r = lane->parts;
+    double t = (double)k * pl->dt;
+    lane->run->t_end = t;
+    return sense(s, lane->run, t, r.x, r.u, r.sensor_sig, lane->seen) == 0;
+}
+
+const double *sim_controller_state(const sim_lane *lane)
+{
+    return lane->s.sensor ? lane->seen : lane->row;
+}
+
+void sim_controller_failed(sim_lane *lane, const sim_plan *pl, long long k, char *msg,
+                           size_t len)
+{
+    msg[len - 1] = '\0'; /* a message left unterminated */
+    fail_in(lane->run, (double)k * pl->dt, "controller", lane->s.ctrl_name, msg);
+}
+
 int sim_step_begin(sim_lane *lane, const sim_plan *pl, long long k, const mq_wrench *dist,
                    const volatile sig_atomic_t *interrupt)
 {
-    sim_instances *s = &lane->s;
-    mq_run *run = lane->run;
-    row_parts r = parts_of(lane);
-    int nu = s->plant->nu, ns = s->ctrl->nsignals;
-    const double *controller_x = s->sensor ? lane->seen : r.x;
-    char msg[MQ_ERRMSG_SIZE] = "";
-    double t = (double)k * pl->dt;
-    run->t_end = t;
-    if (sense(s, run, t, r.x, r.u, r.sensor_sig, lane->seen) != 0)
+    if (!sim_step_sense(lane, pl, k))
         return 0;
-    if (s->ctrl->update(s->ctrl_self, t, controller_x, r.u, r.sig, msg, sizeof msg) != 0) {
-        msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
-        fail_in(run, t, "controller", s->ctrl_name, msg);
+    sim_instances *s = &lane->s;
+    sim_row r = lane->parts;
+    char msg[MQ_ERRMSG_SIZE];
+    msg[0] = '\0'; /* not the whole buffer zeroed at every step */
+    if (s->ctrl->update(s->ctrl_self, (double)k * pl->dt, sim_controller_state(lane), r.u, r.sig,
+                        msg, sizeof msg) != 0) {
+        sim_controller_failed(lane, pl, k, msg, sizeof msg);
         return 0;
     }
+    return sim_step_commanded(lane, pl, k, dist, interrupt);
+}
+
+int sim_step_commanded(sim_lane *lane, const sim_plan *pl, long long k, const mq_wrench *dist,
+                       const volatile sig_atomic_t *interrupt)
+{
+    sim_instances *s = &lane->s;
+    mq_run *run = lane->run;
+    sim_row r = lane->parts;
+    int nu = s->plant->nu, ns = s->ctrl->nsignals;
+    double t = (double)k * pl->dt;
+    char msg[MQ_ERRMSG_SIZE];
     int bad = first_non_finite(nu, r.u);
     if (bad >= 0) {
         char given[32];
@@ -425,15 +451,16 @@ int sim_step_begin(sim_lane *lane, const sim_plan *pl, long long k, const mq_wre
     }
     /* the metrics of commands count those that act: the update at
      * t = duration is recorded, but no step follows it */
+    double *iadu = run->signal_iadu, *most = run->signal_max, *prev = lane->prev;
     for (int i = 0; i < ns && k < pl->steps; i++) {
         if (k > 0) {
-            run->signal_iadu[i] += fabs(r.sig[i] - lane->prev[i]);
-            if (r.sig[i] > run->signal_max[i])
-                run->signal_max[i] = r.sig[i];
+            iadu[i] += fabs(r.sig[i] - prev[i]);
+            if (r.sig[i] > most[i])
+                most[i] = r.sig[i];
         } else {
-            run->signal_max[i] = r.sig[i];
+            most[i] = r.sig[i];
         }
-        lane->prev[i] = r.sig[i];
+        prev[i] = r.sig[i];
     }
     if (sim_records_at(pl, k) && !record(lane, t, dist))
         return 0;
@@ -572,6 +599,7 @@ mq_errcode sim_lane_open(const mq_loop *loop, const sim_plan *pl, const mq_recor
     lane->seen = lane->prev + counts[2];
     lane->work = lane->seen + nx;
     s->u = lane->row + nx;
+    lane->parts = parts_of(lane);
     mq_plant_initial_state(&(mq_instance){ loop->plant, s->plant_self }, lane->row);
     if (s->mission)
         memcpy(lane->row + MQ_X_R, mq_mission_point(s->mission, 0), 3 * sizeof(double));

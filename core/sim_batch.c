@@ -9,10 +9,12 @@
  * of mq_sim_record bit for bit. A plant without batched ops, or lanes it
  * refuses to batch, run one after the other.
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "instance.h"
+#include "lanes.h"
 #include "sim_loop.h"
 
 /* The batch in flight: its lanes, which of them still run, and the
@@ -25,8 +27,13 @@ typedef struct {
     void *plant_batch;
     const mq_disturbance_ops *dist[MQ_MAX_DISTURBANCES];
     void *dist_batch[MQ_MAX_DISTURBANCES]; /* NULL: that disturbance one lane at a time */
+    const mq_controller_ops *ctrl;
+    void *ctrl_batch;                      /* NULL: the controllers one lane at a time */
+    int ns;                                /* their signals */
     double *X, *U, *work;                  /* nx, nu and 5 nx values per lane */
     double *xl;                            /* one lane's state, for a disturbance alone */
+    double *seen, *sig;                    /* the sensors' states (nx), the signals (ns) */
+    char ctrl_msg[MQ_BATCH][MQ_ERRMSG_SIZE];
 } batch;
 
 /* Lane l's copy of the n values of the structure of arrays v into out. */
@@ -36,78 +43,184 @@ static void lane_values(const double *v, int n, int l, double *out)
         out[i] = v[i * MQ_BATCH + l];
 }
 
+/* Whether every lane of the batched wrench w is finite: the sum of a
+ * lane's values is, when they are (when it is not, sim_disturbance_add
+ * looks at them one by one). */
+static int lanes_finite(const mq_wrench_batch *w)
+{
+    const lanes_v *v = (const lanes_v *)&w->force[0][0];
+    lanes_v all = v[0] + v[1] + v[2] + v[3] + v[4] + v[5] + v[6] + v[7] + v[8];
+    lanes_v zero = all - all; /* 0 where finite, NaN elsewhere */
+    int finite = 1;
+    for (int l = 0; l < MQ_BATCH; l++)
+        finite &= zero[l] == 0;
+    return finite;
+}
+
+/* Lane l of the batched wrench w. */
+static mq_wrench lane_wrench(const mq_wrench_batch *w, int l)
+{
+    mq_wrench d;
+    for (int i = 0; i < 3; i++) {
+        d.force[i] = w->force[i][l];
+        d.torque[i] = w->torque[i][l];
+        d.wind[i] = w->wind[i][l];
+    }
+    return d;
+}
+
+/* Lane l of sum as the wrench its run alone sums into. */
+static void lane_into(mq_wrench_batch *sum, int l, const mq_wrench *d)
+{
+    for (int i = 0; i < 3; i++) {
+        sum->force[i][l] = d->force[i];
+        sum->torque[i][l] = d->torque[i];
+        sum->wind[i][l] = d->wind[i];
+    }
+}
+
+/* w zeroed by vector stores (a memset of it would be a string
+ * instruction, slow to start). */
+static void zero_wrench(mq_wrench_batch *w)
+{
+    lanes_v *v = (lanes_v *)&w->force[0][0], z = { 0 };
+    v[0] = z, v[1] = z, v[2] = z, v[3] = z, v[4] = z, v[5] = z, v[6] = z, v[7] = z, v[8] = z;
+}
+
 /* The disturbances of every running lane at (t, X), summed into sum as
- * each lane's run alone sums them. */
+ * each lane's run alone sums them (a lane that has ended, or whose
+ * disturbance failed during the step, is not recorded from this step on:
+ * its sum is any). */
+__attribute__((target_clones("avx2", "default")))
 static void batch_disturbances(batch *b, double t, const double *X, mq_wrench_batch *sum)
 {
-    memset(sum, 0, sizeof *sum);
-    mq_wrench each[MQ_BATCH];
-    for (int l = 0; l < b->n; l++)
-        each[l] = (mq_wrench){ { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
+    zero_wrench(sum);
     for (int j = 0; j < b->ndist; j++) {
         mq_wrench_batch out;
-        if (b->dist_batch[j]) {
-            memset(&out, 0, sizeof out);
+        int whole = b->dist_batch[j] != NULL; /* every lane that counts finite: added at once */
+        if (whole) {
+            zero_wrench(&out);
             b->dist[j]->eval_batch(b->dist_batch[j], t, X, &out);
+        }
+        for (int l = 0; l < b->n && whole; l++)
+            whole = b->active[l] && !b->lane[l]->s.dist_failed;
+        whole = whole && lanes_finite(&out);
+        if (whole) {
+            lanes_v *to = (lanes_v *)&sum->force[0][0];
+            const lanes_v *from = (const lanes_v *)&out.force[0][0];
+            for (int i = 0; i < 9; i++)
+                to[i] += from[i];
+            continue;
         }
         for (int l = 0; l < b->n; l++) {
             sim_instances *s = &b->lane[l]->s;
             if (!b->active[l] || s->dist_failed)
                 continue;
-            if (!b->dist_batch[j]) {
+            mq_wrench acc = lane_wrench(sum, l);
+            if (b->dist_batch[j]) {
+                mq_wrench d = lane_wrench(&out, l);
+                sim_disturbance_add(s, j, &d, &acc);
+            } else {
                 lane_values(X, b->nx, l, b->xl);
-                sim_disturbance_eval(s, j, t, b->xl, &each[l]);
-                continue;
+                sim_disturbance_eval(s, j, t, b->xl, &acc);
             }
-            mq_wrench d;
-            for (int i = 0; i < 3; i++) {
-                d.force[i] = out.force[i][l];
-                d.torque[i] = out.torque[i][l];
-                d.wind[i] = out.wind[i][l];
-            }
-            sim_disturbance_add(s, j, &d, &each[l]);
+            lane_into(sum, l, &acc);
         }
     }
-    for (int l = 0; l < b->n; l++)
-        for (int i = 0; i < 3; i++) {
-            sum->force[i][l] = each[l].force[i];
-            sum->torque[i][l] = each[l].torque[i];
-            sum->wind[i][l] = each[l].wind[i];
-        }
 }
 
 /* RK4's right-hand side on the structure of arrays X. */
-static void batch_deriv(void *ctx, double t, const double *X, double *DX)
+static void batch_deriv(batch *b, double t, const double *X, double *DX)
 {
-    batch *b = ctx;
     mq_wrench_batch d;
     batch_disturbances(b, t, X, &d);
     b->plant->deriv_batch(b->plant_batch, t, X, b->U, &d, DX);
 }
 
-/* Lane l's state and commands into X and U. */
-static void gather(batch *b, int l, const sim_lane *from)
+/* mq_rk4_step on the structure of arrays X (nx values of every lane):
+ * its operations, element by element, lane after lane of a value. */
+__attribute__((target_clones("avx2", "default")))
+static void batch_rk4_step(batch *b, double t, double t_end)
+{
+    int n = b->nx;
+    lanes_v *X = (lanes_v *)b->X, *k1 = (lanes_v *)b->work, *k2 = k1 + n, *k3 = k2 + n;
+    lanes_v *k4 = k3 + n, *xs = k4 + n;
+    double h = t_end - t, h2 = 0.5 * h, h6 = h / 6.0;
+    batch_deriv(b, t, b->X, b->work);
+    for (int i = 0; i < n; i++)
+        xs[i] = X[i] + h2 * k1[i];
+    batch_deriv(b, t + h2, (double *)xs, (double *)k2);
+    for (int i = 0; i < n; i++)
+        xs[i] = X[i] + h2 * k2[i];
+    batch_deriv(b, t + h2, (double *)xs, (double *)k3);
+    for (int i = 0; i < n; i++)
+        xs[i] = X[i] + h * k3[i];
+    batch_deriv(b, t_end, (double *)xs, (double *)k4);
+    for (int i = 0; i < n; i++)
+        X[i] += h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+}
+
+/* Lane l's state (when `state`) and commands into X and U. */
+static void gather(batch *b, int l, const sim_lane *from, int state)
 {
     const double *x = from->row, *u = from->row + b->nx;
-    for (int i = 0; i < b->nx; i++)
+    for (int i = 0; state && i < b->nx; i++)
         b->X[i * MQ_BATCH + l] = x[i];
     for (int i = 0; i < b->nu; i++)
         b->U[i * MQ_BATCH + l] = u[i];
 }
 
-/* Step the lanes until each run has ended. */
+/* Lane `from`'s state and commands into lane `to`'s place. */
+static void copy_lane(batch *b, int to, int from)
+{
+    for (int i = 0; i < b->nx; i++)
+        b->X[i * MQ_BATCH + to] = b->X[i * MQ_BATCH + from];
+    for (int i = 0; i < b->nu; i++)
+        b->U[i * MQ_BATCH + to] = b->U[i * MQ_BATCH + from];
+}
+
+/* The sensors and the controllers of the running lanes at step k, the
+ * controllers' update at once: the commands into U and the lanes' rows. */
+static void batch_update(batch *b, const sim_plan *pl, long long k)
+{
+    int failed[MQ_BATCH] = { 0 }, sensed = b->lane[0]->s.sensor != NULL;
+    for (int l = 0; l < b->n; l++)
+        if (b->active[l] && (b->active[l] = sim_step_sense(b->lane[l], pl, k)) && sensed)
+            for (int i = 0; i < b->nx; i++)
+                b->seen[i * MQ_BATCH + l] = b->lane[l]->seen[i];
+    b->ctrl->update_batch(b->ctrl_batch, (double)k * pl->dt, sensed ? b->seen : b->X, b->active,
+                          b->U, b->sig, failed, &b->ctrl_msg[0][0], MQ_ERRMSG_SIZE);
+    for (int l = 0; l < b->n; l++) {
+        if (!b->active[l])
+            continue;
+        if (failed[l]) {
+            sim_controller_failed(b->lane[l], pl, k, b->ctrl_msg[l], MQ_ERRMSG_SIZE);
+            b->active[l] = 0;
+            continue;
+        }
+        double *u = b->lane[l]->row + b->nx, *sig = u + b->nu;
+        for (int i = 0; i < b->nu; i++)
+            u[i] = b->U[i * MQ_BATCH + l];
+        for (int i = 0; i < b->ns; i++)
+            sig[i] = b->sig[i * MQ_BATCH + l];
+    }
+}
+
+/* Step the lanes until each run has ended. X keeps the running lanes'
+ * states from step to step (a step changes no state but by its
+ * integration); their rows get them after each. */
 static void batch_simulate(batch *b, const sim_plan *pl, const volatile sig_atomic_t *interrupt)
 {
+    for (int l = 0; l < MQ_BATCH; l++)
+        gather(b, l, b->lane[l < b->n ? l : 0], 1);
     for (long long k = 0;; k++) {
         double t = (double)k * pl->dt;
         mq_wrench_batch at;
         int records = sim_records_at(pl, k) && b->ndist > 0;
-        if (records) {
-            for (int l = 0; l < b->n; l++)
-                if (b->active[l])
-                    gather(b, l, b->lane[l]);
+        if (records)
             batch_disturbances(b, t, b->X, &at);
-        }
+        if (b->ctrl_batch)
+            batch_update(b, pl, k);
         int first = -1;
         for (int l = 0; l < b->n; l++) {
             if (!b->active[l])
@@ -118,16 +231,23 @@ static void batch_simulate(batch *b, const sim_plan *pl, const volatile sig_atom
                 d.torque[i] = at.torque[i][l];
                 d.wind[i] = at.wind[i][l];
             }
-            b->active[l] = sim_step_begin(b->lane[l], pl, k, records ? &d : NULL, interrupt);
+            const mq_wrench *given = records ? &d : NULL;
+            b->active[l] = b->ctrl_batch
+                               ? sim_step_commanded(b->lane[l], pl, k, given, interrupt)
+                               : sim_step_begin(b->lane[l], pl, k, given, interrupt);
             if (b->active[l] && first < 0)
                 first = l;
         }
         if (first < 0)
             return;
+        for (int l = 0; l < b->n && !b->ctrl_batch; l++)
+            if (b->active[l])
+                gather(b, l, b->lane[l], 0);
         /* a lane that has ended computes on a running lane's values, ignored */
         for (int l = 0; l < MQ_BATCH; l++)
-            gather(b, l, b->lane[l < b->n && b->active[l] ? l : first]);
-        mq_rk4_step(batch_deriv, b, t, (double)(k + 1) * pl->dt, b->nx * MQ_BATCH, b->X, b->work);
+            if (l >= b->n || !b->active[l])
+                copy_lane(b, l, first);
+        batch_rk4_step(b, t, (double)(k + 1) * pl->dt);
         for (int l = 0; l < b->n; l++) {
             if (!b->active[l])
                 continue;
@@ -149,7 +269,7 @@ static int batch_open(batch *b, sim_lane *const *lanes, int n)
         return -1;
     for (int l = 1; l < n; l++) { /* the lanes of one loop, parameters aside */
         const sim_instances *s = &lanes[l]->s;
-        int same = s->plant == plant && s->ndist == s0->ndist;
+        int same = s->plant == plant && s->ctrl == s0->ctrl && s->ndist == s0->ndist;
         for (int j = 0; same && j < s->ndist; j++)
             same = s->dist[j] == s0->dist[j];
         if (!same)
@@ -166,7 +286,8 @@ static int batch_open(batch *b, sim_lane *const *lanes, int n)
     b->nx = plant->nx;
     b->nu = plant->nu;
     b->ndist = s0->ndist;
-    size_t room = (size_t)MQ_BATCH * (size_t)(7 * b->nx + b->nu) + (size_t)b->nx;
+    b->ns = s0->ctrl->nsignals;
+    size_t room = (size_t)MQ_BATCH * (size_t)(8 * b->nx + b->nu + b->ns) + (size_t)b->nx;
     b->X = malloc(sizeof(double) * room);
     if (!b->X || !(b->plant_batch = plant->batch_new(selves, n))) {
         free(b->X);
@@ -175,6 +296,15 @@ static int batch_open(batch *b, sim_lane *const *lanes, int n)
     b->U = b->X + MQ_BATCH * b->nx;
     b->work = b->U + MQ_BATCH * b->nu;
     b->xl = b->work + 5 * MQ_BATCH * b->nx;
+    b->seen = b->xl + b->nx;
+    b->sig = b->seen + MQ_BATCH * b->nx;
+    b->ctrl = s0->ctrl;
+    if (MQ_OPTIONAL(mq_controller_ops, b->ctrl, batch_new) && b->ctrl->batch_free &&
+        b->ctrl->update_batch) {
+        for (int l = 0; l < n; l++)
+            selves[l] = lanes[l]->s.ctrl_self;
+        b->ctrl_batch = b->ctrl->batch_new(selves, n);
+    }
     for (int j = 0; j < b->ndist; j++) {
         const mq_disturbance_ops *d = b->dist[j] = s0->dist[j];
         if (!MQ_OPTIONAL(mq_disturbance_ops, d, batch_new) || !d->batch_free || !d->eval_batch)
@@ -188,6 +318,8 @@ static int batch_open(batch *b, sim_lane *const *lanes, int n)
 
 static void batch_close(batch *b)
 {
+    if (b->ctrl_batch)
+        b->ctrl->batch_free(b->ctrl_batch);
     for (int j = 0; j < b->ndist; j++)
         if (b->dist_batch[j])
             b->dist[j]->batch_free(b->dist_batch[j]);

@@ -38,6 +38,14 @@ typedef struct {
     char dist_msg[MQ_ERRMSG_SIZE];    /* ... for this reason */
 } sim_instances;
 
+/* The parts of a lane's row: state, commands, signals, reference, the
+ * heading reference when the mission has headings, the disturbances' sum
+ * (force, torque, wind) when there are any, then the sensor's signals. */
+typedef struct {
+    double *x, *u, *sig, *ref, *heading, *dist, *sensor_sig;
+    int nref, nhead;
+} sim_row;
+
 /* One run in progress: its loop, instances, record and buffers. */
 typedef struct {
     const mq_loop *loop;
@@ -48,6 +56,7 @@ typedef struct {
     double *prev;         /* the signals at the step before */
     double *seen;         /* the state the sensor gives */
     double *work;         /* RK4's */
+    sim_row parts;        /* of row */
 } sim_lane;
 
 /* The plan of settings (the simulation settings' parameters). */
@@ -80,6 +89,18 @@ void sim_disturbance_add(sim_instances *s, int j, const mq_wrench *d, mq_wrench 
  * run has ended (its status says how). */
 int sim_step_begin(sim_lane *lane, const sim_plan *pl, long long k, const mq_wrench *dist,
                    const volatile sig_atomic_t *interrupt);
+
+/* sim_step_begin in its three parts, for a batch whose controller updates
+ * its lanes together: the sensor (1, or 0 when the run has ended), the
+ * controller's update from sim_controller_state (sim_controller_failed
+ * when it failed, with its message msg of len bytes), then the rest
+ * (sim_step_commanded, returning as sim_step_begin). */
+int sim_step_sense(sim_lane *lane, const sim_plan *pl, long long k);
+const double *sim_controller_state(const sim_lane *lane);
+void sim_controller_failed(sim_lane *lane, const sim_plan *pl, long long k, char *msg,
+                           size_t len);
+int sim_step_commanded(sim_lane *lane, const sim_plan *pl, long long k, const mq_wrench *dist,
+                       const volatile sig_atomic_t *interrupt);
 
 /* What follows the integration of step k: a disturbance's failure, a state
  * not finite, below the floor. 1 when the run goes on, 0 when it failed. */

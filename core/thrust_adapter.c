@@ -74,6 +74,7 @@ typedef struct {
     const mq_mission *heading;  /* the mission when it has headings, else NULL */
     long period_steps;   /* integration steps per update */
     long step;           /* steps taken */
+    int nx;              /* the plant's state size */
     double f[3], thrust, att[3];
     int active;
     long limited;
@@ -130,6 +131,7 @@ static void *create(const mq_component *c, const mq_value *p, const mq_env *env,
         return NULL;
     }
     a->ops = inner->ops.thrust;
+    a->nx = env->nx;
     double period = p[MQ_TL_PERIOD].v[0], steps = period / env->dt;
     a->period_steps = lround(steps);
     if (a->period_steps < 1 || fabs(steps - (double)a->period_steps) > 1e-9 * steps) {
@@ -206,6 +208,81 @@ static int update(void *self, double t, const double *x, double *u, double *sig,
     return 0;
 }
 
+/* The signals of update, lane l of the structure of arrays sig. */
+static void lane_signals(const adapter *a, int stage, double *sig, int l)
+{
+    const double values[SIGNALS] = { a->thrust, a->att[0], a->att[1], a->att[2], a->f[0],
+                                     a->f[1], a->f[2], a->active, (double)a->limited, stage };
+    for (int i = 0; i < SIGNALS; i++)
+        sig[i * MQ_BATCH + l] = values[i];
+}
+
+/* A batch of adapters: the seed's loop of the x quadrotor at yaw 0, its
+ * vehicles' and gains' lanes. */
+typedef struct {
+    adapter *lane[MQ_BATCH];
+    int n;
+    mq_seed_attitude_lanes loop;
+} adapter_batch;
+
+/* Lanes batch when each runs the seed's loop (no allocation, no heading,
+ * yaw 0) on the same schedule; their vehicles and gains are free. */
+static void *batch_new(void *const *selves, int n)
+{
+    adapter_batch *b = malloc(sizeof *b);
+    if (!b)
+        return NULL;
+    const mq_vehicle *v[MQ_BATCH];
+    const mq_attitude_gains *k[MQ_BATCH];
+    adapter *first = selves[0];
+    b->n = n;
+    for (int l = 0; l < MQ_BATCH; l++) {
+        adapter *a = b->lane[l] = selves[l < n ? l : 0]; /* lanes past n: the first's */
+        if (a->allocation || a->heading || a->yaw != 0 || a->period_steps != first->period_steps ||
+            a->step != first->step || a->nx != first->nx) {
+            free(b);
+            return NULL;
+        }
+        v[l] = &a->vehicle;
+        k[l] = &a->gains;
+    }
+    mq_seed_attitude_lanes_make(v, k, &b->loop);
+    return b;
+}
+
+/* update of every running lane: the inner controllers one by one on their
+ * schedule, the attitude loops at once. */
+static void update_batch(void *batch, double t, const double *x, const int *running, double *u,
+                         double *sig, int *failed, char *err, size_t errlen)
+{
+    adapter_batch *b = batch;
+    double thrust[MQ_BATCH], att[3 * MQ_BATCH], xl[MQ_X_ROTORS + MQ_ROTORS_MAX];
+    for (int l = 0; l < MQ_BATCH; l++) {
+        adapter *a = b->lane[l];
+        if (l < b->n && running[l] && a->step % a->period_steps == 0) {
+            for (int i = 0; i < a->nx; i++)
+                xl[i] = x[i * MQ_BATCH + l];
+            double f[3] = { a->f[0], a->f[1], a->f[2] };
+            int active = 0;
+            if (a->ops->update(a->inner, t, xl, f, &active, err + (size_t)l * errlen, errlen)) {
+                failed[l] = 1;
+                continue;
+            }
+            set_thrust(a, f, active);
+        }
+        thrust[l] = a->thrust;
+        for (int i = 0; i < 3; i++)
+            att[i * MQ_BATCH + l] = a->att[i];
+    }
+    int stage[MQ_BATCH];
+    mq_seed_attitude_control_batch(&b->loop, x, thrust, att, u, stage);
+    for (int l = 0; l < b->n; l++)
+        if (running[l] && !failed[l]) {
+            lane_signals(b->lane[l], stage[l], sig, l);
+            b->lane[l]->step++;
+        }
+}
+
 static const mq_controller_ops adapter_ops = {
     .size = sizeof adapter_ops,
     .nsignals = SIGNALS,
@@ -213,6 +290,9 @@ static const mq_controller_ops adapter_ops = {
     .create = create,
     .destroy = destroy,
     .update = update,
+    .batch_new = batch_new,
+    .batch_free = free,
+    .update_batch = update_batch,
 };
 
 /* The adapted component and its merged parameter array, in one block. */

@@ -2,6 +2,7 @@
 #ifndef MQ_THRUST_ADAPTER_H
 #define MQ_THRUST_ADAPTER_H
 
+#include "lanes.h"
 #include "mavuq/mavuq.h"
 
 /* The parameters the adapter puts before the controller's own. */
@@ -39,6 +40,22 @@ int mq_seed_attitude_control(const mq_vehicle *v, const mq_attitude_gains *k, co
 int mq_rotor_attitude_control(const mq_allocation *a, const mq_attitude_gains *k,
                               const double *x, double thrust, const double att_cmd[3],
                               const mq_rate_reference *ref, double *wbar);
+
+/* What mq_seed_attitude_control_batch needs of MQ_BATCH lanes' vehicles
+ * and gains (mq_seed_attitude_lanes_make: lane l of v[l] and k[l]). */
+typedef struct {
+    lanes_v J[3], kp[3], kd[3];
+    lanes_v four_a, four_c, fmax, k_f, k_w;
+} mq_seed_attitude_lanes;
+void mq_seed_attitude_lanes_make(const mq_vehicle *const *v, const mq_attitude_gains *const *k,
+                                 mq_seed_attitude_lanes *out);
+/* mq_seed_attitude_control without ref of every lane at once, each lane
+ * bit for bit: states x (a structure of arrays of the plant's state),
+ * thrusts thrust[l], commands att[i * MQ_BATCH + l]; the speed commands
+ * into wbar (a structure of arrays of 4), what each returned into stage. */
+void mq_seed_attitude_control_batch(const mq_seed_attitude_lanes *c, const double *x,
+                                    const double *thrust, const double *att, double *wbar,
+                                    int *stage);
 
 /* Limits from the tilt bound (deg), f_max as a fraction of the rotors' full
  * thrust and f_min as a fraction of the weight; 0, or -1 with err naming the

@@ -124,8 +124,108 @@ static int eval(void *self, double t, const double *x, mq_wrench *out, char *err
     return 0;
 }
 
+/* A value of every lane as one GCC vector (aligned as a double is,
+ * aliasing doubles): a batch's arithmetic is each lane's, element by
+ * element. */
+typedef double lanes_v __attribute__((vector_size(MQ_BATCH * sizeof(double)), aligned(8),
+                                      may_alias));
+
+/* A batch: the lanes' gusts side by side, a vector of lanes per axis, on
+ * one grid point m, so that eval_batch turns them all at once. */
+typedef struct {
+    int on_torque;
+    double half, inv_half;
+    long long m;
+    double fmax[MQ_BATCH];
+    lanes_v amp[3], freq[3], a[3], b[3], s[3], c[3];
+} sine_gust_batch;
+
+/* Lanes batch when they act on the same part with the same step. */
+static void *batch_new(void *const *selves, int lanes)
+{
+    const sine_gust *first = selves[0];
+    sine_gust_batch *b = malloc(sizeof *b);
+    if (!b)
+        return NULL;
+    b->on_torque = first->on_torque;
+    b->half = first->half;
+    b->inv_half = first->inv_half;
+    b->m = -1;
+    for (int l = 0; l < MQ_BATCH; l++) {
+        const sine_gust *g = selves[l < lanes ? l : 0]; /* lanes past n: the first's */
+        if (g->on_torque != b->on_torque || g->half != b->half) {
+            free(b);
+            return NULL;
+        }
+        b->fmax[l] = g->fmax;
+        for (int i = 0; i < 3; i++) {
+            b->amp[i][l] = g->amp[i];
+            b->freq[i][l] = g->freq[i];
+            b->a[i][l] = g->a[i];
+            b->b[i][l] = g->b[i];
+        }
+    }
+    return b;
+}
+
+/* move_to for every lane. */
+static void batch_move_to(sine_gust_batch *g, long long m)
+{
+    long long anchor = m - m % ANCHOR;
+    if (g->m < anchor || g->m > m) {
+        for (int i = 0; i < 3; i++)
+            for (int l = 0; l < MQ_BATCH; l++) {
+                double angle = g->freq[i][l] * ((double)anchor * g->half);
+                g->s[i][l] = sin(angle);
+                g->c[i][l] = cos(angle);
+            }
+        g->m = anchor;
+    }
+    for (; g->m < m; g->m++)
+        for (int i = 0; i < 3; i++) {
+            lanes_v s = g->s[i], c = g->c[i];
+            g->s[i] = s - (g->a[i] * s - g->b[i] * c);
+            g->c[i] = c - (g->a[i] * c + g->b[i] * s);
+        }
+}
+
+/* eval for every lane: each lane's grid test with its own frequencies. */
+__attribute__((target_clones("avx2", "default")))
+static void eval_batch(void *batch, double t, const double *x, mq_wrench_batch *out)
+{
+    (void)x;
+    sine_gust_batch *g = batch;
+    double (*target)[MQ_BATCH] = g->on_torque ? out->torque : out->force;
+    double q = t * g->inv_half;
+    long long m = q >= 0 && q < 0x1p52 ? (long long)(q + 0.5) : -1;
+    double d = t - (double)m * g->half;
+    int grid[MQ_BATCH], all = 1;
+    for (int l = 0; l < MQ_BATCH; l++) {
+        grid[l] = g->half != 0 && m >= 0 && !(fabs(d) * g->fmax[l] >= 1e-8);
+        all &= grid[l];
+    }
+    if (all) { /* the common case: every lane on the grid */
+        batch_move_to(g, m);
+        lanes_v *to = (lanes_v *)target;
+        for (int i = 0; i < 3; i++)
+            to[i] = g->amp[i] * (g->s[i] + g->c[i] * (g->freq[i] * d));
+        return;
+    }
+    for (int l = 0; l < MQ_BATCH; l++) {
+        if (!grid[l]) {
+            for (int i = 0; i < 3; i++)
+                target[i][l] = g->amp[i][l] * sin(g->freq[i][l] * t);
+            continue;
+        }
+        batch_move_to(g, m);
+        for (int i = 0; i < 3; i++)
+            target[i][l] = g->amp[i][l] * (g->s[i][l] + g->c[i][l] * (g->freq[i][l] * d));
+    }
+}
+
 static const mq_disturbance_ops ops = {
     .size = sizeof ops, .create = create, .destroy = free, .eval = eval,
+    .batch_new = batch_new, .batch_free = free, .eval_batch = eval_batch,
 };
 
 static const mq_component sine_gust_component = {

@@ -23,13 +23,12 @@
 
 #include "rotorcraft.h"
 
-/* The helpers below that take and return vectors are static and inlined:
- * no call of them crosses an ABI, whose rules for 32-byte vectors without
- * AVX GCC would otherwise warn of. */
-#pragma GCC diagnostic ignored "-Wpsabi"
 
 typedef double vd __attribute__((vector_size(MQ_BATCH * sizeof(double))));
 typedef long long vm __attribute__((vector_size(MQ_BATCH * sizeof(long long))));
+/* A value of every lane read and written in place in the host's
+ * structures of arrays (aligned as doubles are, aliasing them). */
+typedef double vu __attribute__((vector_size(MQ_BATCH * sizeof(double)), aligned(8), may_alias));
 
 /* The lanes' constants, each a vector of its lanes' values. */
 typedef struct {
@@ -44,36 +43,16 @@ typedef struct {
     vd fault_keep, fault_time;
 } lanes;
 
-static inline vd load(const double *p)
-{
-    vd v;
-    memcpy(&v, p, sizeof v);
-    return v;
-}
-
-static inline void store(double *p, vd v)
-{
-    memcpy(p, &v, sizeof v);
-}
-
-static inline vd splat(double a)
-{
-    vd v;
-    for (int l = 0; l < MQ_BATCH; l++)
-        v[l] = a;
-    return v;
-}
-
+/* a in every lane (a - 0 is a, -0 included). Macros, not functions, so
+ * that no vector crosses a call. */
+#define SPLAT(a) ((a) - (vd){ 0 })
 /* Where mask m is set, a; elsewhere b. */
-static inline vd pick(vm m, vd a, vd b)
-{
-    return (vd)(((vm)a & m) | ((vm)b & ~m));
-}
+#define PICK(m, a, b) ((vd)(((vm)(a) & (m)) | ((vm)(b) & ~(m))))
 
 /* rotorcraft.c's angle_sincos, lane by lane. */
-static inline void angle_sincos(vd a, vd *s, vd *c)
+static inline void angle_sincos(const vu *angle, vd *s, vd *c)
 {
-    vd z = a * a;
+    vd a = *angle, z = a * a;
     vd ps = -1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880 +
             z * (-1.0 / 39916800 + z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000 +
             z * (1.0 / 355687428096000)))))));
@@ -153,36 +132,36 @@ void rc_batch_free(void *batch)
 
 /* rc_deriv's rotor_thrusts: speeds w, thrusts f, the speeds' derivatives
  * into dx. */
-static inline void rotor_thrusts(const lanes *b, double t, const double *x, const double *u,
-                                 vd *w, vd *f, double *dx)
+static inline void rotor_thrusts(const lanes *b, double t, const vu *x, const vu *u, vd *w,
+                                 vd *f, vu *dx)
 {
-    vm faulty = splat(t) >= b->fault_time;
+    vm faulty = SPLAT(t) >= b->fault_time;
     for (int i = 0; i < b->n; i++) {
-        vd ui = load(u + i * MQ_BATCH);
-        vd target = b->k_w * pick(ui < 0, splat(0), pick(ui > b->w_max, b->w_max, ui));
-        w[i] = b->ideal_rotors ? target : load(x + (12 + i) * MQ_BATCH);
+        vd ui = u[i];
+        vd target = b->k_w * PICK(ui < 0, SPLAT(0), PICK(ui > b->w_max, b->w_max, ui));
+        w[i] = b->ideal_rotors ? target : (vd)x[12 + i];
         f[i] = b->k_f * w[i] * w[i];
-        vd rate = b->ideal_rotors ? splat(0) : (target - w[i]) * b->inv_tau;
+        vd rate = b->ideal_rotors ? SPLAT(0) : (target - w[i]) * b->inv_tau;
         if (i == b->fault_rotor && b->fault == FAULT_LOSS)
-            f[i] = pick(faulty, f[i] * b->fault_keep, f[i]);
+            f[i] = PICK(faulty, f[i] * b->fault_keep, f[i]);
         else if (i == b->fault_rotor && b->fault == FAULT_STUCK)
-            rate = pick(faulty, splat(0), rate);
-        store(dx + (12 + i) * MQ_BATCH, rate);
+            rate = PICK(faulty, SPLAT(0), rate);
+        dx[12 + i] = rate;
     }
 }
 
+/* rc_deriv_batch, built for AVX2 and the baseline (static: a clone's
+ * resolver is then no symbol the library exports). */
 __attribute__((target_clones("avx2", "default")))
-void rc_deriv_batch(void *batch, double t, const double *x, const double *u,
-                    const mq_wrench_batch *d, double *dx)
+static void deriv_lanes(void *batch, double t, const double *x, const double *u,
+                        const mq_wrench_batch *d, double *dx)
 {
     const lanes *b = batch;
-    vd X[12];
-    for (int i = 0; i < 12; i++)
-        X[i] = load(x + i * MQ_BATCH);
-    const vd *vel = X + 3, *W = X + 9;
+    const vu *X = (const vu *)x, *vel = X + 3, *W = X + 9;
+    vu *D = (vu *)dx;
 
-    vd w[MQ_ROTORS_MAX], f[MQ_ROTORS_MAX], Fb[3] = { splat(0), splat(0), splat(0) }, T[3], G[3];
-    rotor_thrusts(b, t, x, u, w, f, dx);
+    vd w[MQ_ROTORS_MAX], f[MQ_ROTORS_MAX], Fb[3] = { SPLAT(0), SPLAT(0), SPLAT(0) }, T[3], G[3];
+    rotor_thrusts(b, t, X, (const vu *)u, w, f, D);
     if (b->legacy_x) {
         Fb[2] = f[0] + f[1] + f[2] + f[3];
         T[0] = b->mixer_a * (f[0] - f[1] - f[2] + f[3]);
@@ -191,13 +170,13 @@ void rc_deriv_batch(void *batch, double t, const double *x, const double *u,
         vd gyro = b->gyro_inertia * (-w[0] + w[1] - w[2] + w[3]);
         G[0] = gyro * W[1];
         G[1] = -(gyro * W[0]);
-        G[2] = splat(-0.0);
+        G[2] = SPLAT(-0.0);
     } else {
         vd wrench[6], h[3];
         for (int j = 0; j < 6; j++)
-            wrench[j] = splat(0);
+            wrench[j] = SPLAT(0);
         for (int j = 0; j < 3; j++)
-            h[j] = splat(0);
+            h[j] = SPLAT(0);
         for (int i = 0; i < b->n; i++) {
             for (int j = 0; j < 6; j++)
                 wrench[j] += f[i] * b->column[i][j];
@@ -214,22 +193,17 @@ void rc_deriv_batch(void *batch, double t, const double *x, const double *u,
     }
 
     vd sph, cph, sth, cth, sps, cps;
-    angle_sincos(X[6], &sph, &cph);
-    angle_sincos(X[7], &sth, &cth);
-    angle_sincos(X[8], &sps, &cps);
+    angle_sincos(&X[6], &sph, &cph);
+    angle_sincos(&X[7], &sth, &cth);
+    angle_sincos(&X[8], &sps, &cps);
     vd a = (cps * W[0] - sps * W[1]) / cth;
-    vd D[12];
     D[6] = a;
     D[7] = sps * W[0] + cps * W[1];
     D[8] = W[2] - sth * a;
 
     vd JW[3] = { b->J[0] * W[0], b->J[1] * W[1], b->J[2] * W[2] };
-    vd torque[3], force[3], wind[3];
-    for (int i = 0; i < 3; i++) {
-        torque[i] = load(d->torque[i]);
-        force[i] = load(d->force[i]);
-        wind[i] = load(d->wind[i]);
-    }
+    const vu *torque = (const vu *)d->torque, *force = (const vu *)d->force;
+    const vu *wind = (const vu *)d->wind;
     D[9] = (JW[1] * W[2] - JW[2] * W[1] + G[0] + T[0] + torque[0]) * b->inv_J[0];
     D[10] = (JW[2] * W[0] - JW[0] * W[2] + G[1] + T[1] + torque[1]) * b->inv_J[1];
     D[11] = (JW[0] * W[1] - JW[1] * W[0] + G[2] + T[2] + torque[2]) * b->inv_J[2];
@@ -258,7 +232,7 @@ void rc_deriv_batch(void *batch, double t, const double *x, const double *u,
             vd bx = R[0] * va[0] + R[3] * va[1] + R[6] * va[2];
             vd by = R[1] * va[0] + R[4] * va[1] + R[7] * va[2];
             vd fb[2] = { -b->rotor_drag * Fb[2] * bx, -b->rotor_drag * Fb[2] * by };
-            vd Ta[3] = { -b->flapping_height * fb[1], b->flapping_height * fb[0], splat(0) };
+            vd Ta[3] = { -b->flapping_height * fb[1], b->flapping_height * fb[0], SPLAT(0) };
             for (int i = 0; i < 3; i++) {
                 vd Fa = R[3 * i] * fb[0] + R[3 * i + 1] * fb[1] - b->body_drag * speed * va[i];
                 D[3 + i] += Fa * b->inv_mass;
@@ -266,6 +240,10 @@ void rc_deriv_batch(void *batch, double t, const double *x, const double *u,
             }
         }
     }
-    for (int i = 0; i < 12; i++)
-        store(dx + i * MQ_BATCH, D[i]);
+}
+
+void rc_deriv_batch(void *batch, double t, const double *x, const double *u,
+                    const mq_wrench_batch *d, double *dx)
+{
+    deriv_lanes(batch, t, x, u, d, dx);
 }

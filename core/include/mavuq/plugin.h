@@ -686,6 +686,19 @@ typedef struct {
      * run must stop. */
     int (*update)(void *self, double t, const double *x, double *u, double *signals, char *err,
                   size_t errlen);
+    /* ---- minor 12: batches (MQ_BATCH above) ------------------------------ */
+    /* Optional: a batch of the instances selves[0 .. lanes - 1], as a
+     * plant's batch_new; update_batch and batch_free are required with it.
+     * For the runs of a batch the host calls update_batch in place of
+     * update, at every step. */
+    void *(*batch_new)(void *const *selves, int lanes);
+    void (*batch_free)(void *batch);
+    /* update of every lane l whose running[l] is set, each exactly as
+     * update of its instance: x, u and signals structures of arrays of nx,
+     * nu and nsignals values. A lane whose update fails gets failed[l] set
+     * and why in err + l * errlen (MQ_BATCH buffers of errlen bytes). */
+    void (*update_batch)(void *batch, double t, const double *x, const int *running, double *u,
+                         double *signals, int *failed, char *err, size_t errlen);
 } mq_controller_ops;
 
 /* ---- thrust-vector controllers ------------------------------------------
