@@ -66,6 +66,9 @@ mavuq_c_test(test_failures)
 mavuq_c_test(test_disturbances)
 mavuq_c_test(test_dryden)
 mavuq_c_test(test_sensors)
+# Batched runs bit for bit their runs alone: the plants' batched derivative
+# and ensembles one sample at a time against batches.
+mavuq_c_test(test_batch)
 mavuq_c_test(test_eigen)
 mavuq_c_test(test_surrogate)
 target_link_libraries(test_surrogate PRIVATE ${CMAKE_DL_LIBS})
@@ -483,6 +486,7 @@ set(_test_seconds
   lua_bayes                         5        27
   lua_bayes_closed_loop             12       23
   test_sensors                      3        10
+  test_batch                        2        7
   lua_sensors                       1        1
   test_allocation                   1        1
   lua_multirotors                   1        3
