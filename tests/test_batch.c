@@ -22,7 +22,8 @@
  * three at once (the order of their sum shows in three), the sensors, and
  * open-loop commands beyond the rotors' range.
  * That each ensemble did run batches is checked by the plant's batch_new
- * accepting the parameters of its first samples.
+ * accepting the parameters of its first samples, and the disturbances'
+ * where they offer batches.
  */
 #include <math.h>
 #include <stdint.h>
@@ -98,18 +99,28 @@ static mq_params *params_of(const mq_component *c, const char *preset)
     return p;
 }
 
-/* An instance of plant c for parameters p, as a run makes it. */
-static void *plant_new(const mq_component *c, const mq_params *p)
+/* An instance of plant or disturbance c for parameters p in env, as a run
+ * makes it (the host's services in env). */
+static void *instance_new(const mq_component *c, const mq_params *p, mq_env env)
 {
-    mq_env env = { .size = sizeof env, .host = mq_host_services(), .dt = 1e-3,
-                   .duration = 10, .nx = c->ops.plant->nx, .nu = c->ops.plant->nu };
+    env.size = sizeof env;
+    env.host = mq_host_services();
     char err[MQ_ERRMSG_SIZE] = "";
-    void *self = c->ops.plant->create(c, mq_params_values(p), &env, err, sizeof err);
+    void *self = c->kind == MQ_KIND_PLANT
+                     ? c->ops.plant->create(c, mq_params_values(p), &env, err, sizeof err)
+                     : c->ops.disturbance->create(c, mq_params_values(p), &env, err, sizeof err);
     if (!self) {
         fprintf(stderr, "%s: %s\n", c->name, err);
         exit(2);
     }
     return self;
+}
+
+/* An instance of plant c for parameters p in a run of 10 s at dt = 1e-3. */
+static void *plant_new(const mq_component *c, const mq_params *p)
+{
+    return instance_new(c, p, (mq_env){ .dt = 1e-3, .duration = 10, .nx = c->ops.plant->nx,
+                                        .nu = c->ops.plant->nu });
 }
 
 /* ---- the plants' batched derivative ---------------------------------------- */
@@ -528,37 +539,53 @@ static void compare_studies(const char *label, const char *how, const mq_study *
     }
 }
 
-/* Whether the plant of spec batches its first samples of study s: their
- * plant parameters resolved as the bindings say, their instances handed
- * to batch_new. */
-static int plant_batches(const mq_ensemble_spec *spec, const mq_study *s)
+/* Whether the plant (part MQ_PART_PLANT) or disturbance of spec's loop
+ * batches the first samples of study s: their parameters resolved as the
+ * bindings say, their instances handed to batch_new. 1 when it batches
+ * them, 0 when it refuses, -1 when it offers no batches. */
+static int part_batches(const mq_ensemble_spec *spec, const mq_study *s, int part)
 {
-    const mq_component *c = spec->loop.plant;
+    const mq_loop *loop = &spec->loop;
+    int plant = part == MQ_PART_PLANT, j = part - MQ_PART_DISTURBANCE;
+    const mq_component *c = plant ? loop->plant : loop->disturbance[j];
+    const mq_params *nominal = plant ? loop->plant_params : loop->disturbance_params[j];
+    void *(*batch_new)(void *const *, int) =
+        plant ? MQ_OPTIONAL(mq_plant_ops, c->ops.plant, batch_new)
+              : MQ_OPTIONAL(mq_disturbance_ops, c->ops.disturbance, batch_new);
+    void (*batch_free)(void *) = plant ? c->ops.plant->batch_free : c->ops.disturbance->batch_free;
+    void (*destroy)(void *) = plant ? c->ops.plant->destroy
+                                    : MQ_OPTIONAL(mq_disturbance_ops, c->ops.disturbance, destroy);
+    if (!batch_new)
+        return -1;
+    const mq_plant_ops *p = loop->plant->ops.plant;
+    mq_env env = { .dt = mq_params_get(spec->settings, MQ_SIM_DT).v[0],
+                   .duration = mq_params_get(spec->settings, MQ_SIM_DURATION).v[0],
+                   .mission = loop->mission, .nx = p->nx, .nu = p->nu };
     int lanes = mq_study_samples(s) < MQ_BATCH ? mq_study_samples(s) : MQ_BATCH;
     void *self[MQ_BATCH];
     double x[mq_study_dim(s)];
     for (int l = 0; l < lanes; l++) {
-        mq_params *p = mq_params_copy(spec->loop.plant_params);
+        mq_params *own = mq_params_copy(nominal);
         mq_space_values(mq_study_space(s), mq_study_point(s, l), x);
         for (int k = 0; k < spec->nbindings; k++) {
             const mq_binding *bd = &spec->bindings[k];
-            if (bd->part != MQ_PART_PLANT)
+            if (bd->part != part)
                 continue;
-            mq_value cur = mq_params_get(p, bd->param);
+            mq_value cur = mq_params_get(own, bd->param);
             double v[cur.n];
             memcpy(v, cur.v, sizeof(double) * (size_t)cur.n);
             v[bd->element] = bd->offset + (bd->scale == 0 ? 1 : bd->scale) * x[bd->input];
             mq_error err;
-            CHECK(mq_params_set(p, bd->param, v, cur.n, &err) == MQ_OK, "%s", err.msg);
+            CHECK(mq_params_set(own, bd->param, v, cur.n, &err) == MQ_OK, "%s", err.msg);
         }
-        self[l] = plant_new(c, p);
-        mq_params_free(p);
+        self[l] = instance_new(c, own, env);
+        mq_params_free(own);
     }
-    void *batch = c->ops.plant->batch_new(self, lanes);
+    void *batch = batch_new(self, lanes);
     if (batch)
-        c->ops.plant->batch_free(batch);
-    for (int l = 0; l < lanes; l++)
-        c->ops.plant->destroy(self[l]);
+        batch_free(batch);
+    for (int l = 0; destroy && l < lanes; l++)
+        destroy(self[l]);
     return batch != NULL;
 }
 
@@ -577,12 +604,23 @@ static void check_ensemble(const char *label, const mq_ensemble_spec *spec, int 
              *two = ensemble(m, space, n, 0, 2);
     compare_studies(label, "in batches", alone, batched);
     compare_studies(label, "in batches on 2 threads", alone, two);
-    CHECK(plant_batches(spec, alone), "%s: the plant refuses to batch the first samples",
-          label);
+    CHECK(part_batches(spec, alone, MQ_PART_PLANT) == 1,
+          "%s: the plant does not batch the first samples", label);
+    char batched_parts[128] = "plant";
+    for (int j = 0; j < spec->loop.ndisturbances; j++) {
+        int batches = part_batches(spec, alone, MQ_PART_DISTURBANCE + j);
+        CHECK(batches != 0, "%s: %s refuses to batch the first samples", label,
+              spec->loop.disturbance[j]->name);
+        if (batches == 1)
+            snprintf(batched_parts + strlen(batched_parts),
+                     sizeof batched_parts - strlen(batched_parts), ", %s",
+                     spec->loop.disturbance[j]->name);
+    }
     int failed = 0;
     for (int i = 0; i < n; i++)
         failed += mq_study_state(alone, i) == -1;
-    printf("%-44s %2d samples: %2d done, %2d failed\n", label, n, mq_study_done(alone), failed);
+    printf("%-40s %2d samples: %2d done, %d failed; batched: %s\n", label, n,
+           mq_study_done(alone), failed, batched_parts);
     mq_study_free(alone);
     mq_study_free(batched);
     mq_study_free(two);
@@ -797,17 +835,20 @@ static void test_disturbances(void)
         check_ensemble(k ? "sine_gust on the torque" : "sine_gust on the force", &sc.spec, 6);
         scenario_free(&sc);
     }
-    {
+    static const char *const shapes[] = { "bump", "ramp" };
+    for (int k = 0; k < 2; k++) {
         scenario sc;
         scenario_init(&sc, "quadrotor", "ardrone2_aero", "pid", 2);
         mq_params *c = scenario_disturbance(&sc, "one_cosine");
-        apply(c, (setting[SETTINGS]){ { "shape", "bump", 0 } });
+        apply(c, (setting[SETTINGS]){ { "shape", shapes[k], 0 } });
         bind(&sc, MQ_PART_DISTURBANCE, "amplitude", 0, 1, 4, 0);
         bind(&sc, MQ_PART_DISTURBANCE, "direction", 1, -1, 2, 0);
         bind(&sc, MQ_PART_DISTURBANCE, "start", 0, 0.1, 0.8, 0);
         bind(&sc, MQ_PART_DISTURBANCE, "duration", 0, 0.2, 1, 0);
         bind_airframe(&sc);
-        check_ensemble("one_cosine", &sc.spec, 6);
+        char label[32];
+        snprintf(label, sizeof label, "one_cosine %s", shapes[k]);
+        check_ensemble(label, &sc.spec, 6);
         scenario_free(&sc);
     }
     {
