@@ -14,12 +14,14 @@
  * ideal rotors, aerodynamics, the fault's kind or its rotor.
  *
  * Ensembles through the engine: each run one sample at a time on one
- * thread, in batches on one thread and in batches on two, every output,
- * state and failure reason of every sample the same: the seed's mission
+ * thread, in batches on one thread and in batches on two, every sample's
+ * state, failure reason and outputs (a failed one's series up to its end)
+ * the same: the seed's mission
  * (a partial last batch), rotor losses on the hexarotor and the
  * octorotor, a dead rotor whose runs fall below the floor at different
  * times while the other lanes fly on, every built-in disturbance, two and
- * three at once (the order of their sum shows in three), the sensors, and
+ * three at once (the order of their sum shows in three), samples whose
+ * parameters are refused beside samples that run, the sensors, and
  * open-loop commands beyond the rotors' range.
  * That each ensemble did run batches is checked by the plant's batch_new
  * accepting the parameters of its first samples, and the disturbances'
@@ -488,6 +490,7 @@ static void output_name(const mq_study *s, int o, char *buf, size_t len)
         snprintf(buf, len, "%s", mq_study_scalar_name(s, o - series));
 }
 
+/* Whether texts a and b are alike, NULL read as "". */
 static int same_text(const char *a, const char *b)
 {
     return strcmp(a ? a : "", b ? b : "") == 0;
@@ -590,8 +593,8 @@ static int part_batches(const mq_ensemble_spec *spec, const mq_study *s, int par
 }
 
 /* spec's n samples one at a time on one thread, in batches on one thread
- * and in batches on two: the same, bit for bit. */
-static void check_ensemble(const char *label, const mq_ensemble_spec *spec, int n)
+ * and in batches on two: the same, bit for bit. Returns how many failed. */
+static int check_ensemble(const char *label, const mq_ensemble_spec *spec, int n)
 {
     mq_error err;
     mq_space *space = mq_space_new(spec->ninputs, spec->inputs, NULL, NULL, &err);
@@ -626,6 +629,7 @@ static void check_ensemble(const char *label, const mq_ensemble_spec *spec, int 
     mq_study_free(two);
     mq_model_free(m);
     mq_space_free(space);
+    return failed;
 }
 
 /* The loop of an ensemble case and what it owns. Its random inputs are
@@ -857,8 +861,10 @@ static void test_disturbances(void)
         scenario_disturbance(&sc, "wind");
         for (int i = 0; i < 3; i++)
             bind(&sc, MQ_PART_DISTURBANCE, "velocity", i, -3, 6, 0);
-        bind(&sc, MQ_PART_DISTURBANCE, "start", 0, 0, 1, 0);
-        check_ensemble("wind", &sc.spec, 6);
+        /* a start after the run's 2 s is refused: lanes that never run */
+        bind(&sc, MQ_PART_DISTURBANCE, "start", 0, 0, 3, 0);
+        CHECK(check_ensemble("wind, some starts refused", &sc.spec, 8) > 0,
+              "no start refused");
         scenario_free(&sc);
     }
     for (int r = 0; r < 3; r++) {
