@@ -265,10 +265,10 @@ mq_errcode sim_read_settings(const mq_params *settings, sim_plan *pl, mq_error *
 /* Index of the first non-finite element of x, or -1 when all are finite. */
 static int first_non_finite(int n, const double *x)
 {
-    double zeros = 0; /* x[i] * 0 is 0 when x[i] is finite, NaN when not */
+    int finite = 1; /* x - x is 0 when x is finite, NaN when not */
     for (int i = 0; i < n; i++)
-        zeros += x[i] * 0;
-    for (int i = 0; zeros != 0 && i < n; i++)
+        finite &= x[i] - x[i] == 0;
+    for (int i = 0; !finite && i < n; i++)
         if (!isfinite(x[i]))
             return i;
     return -1;

@@ -57,6 +57,13 @@ mavuq_c_test(test_mission)
 mavuq_c_test(test_min_snap)
 mavuq_c_test(test_thrust)
 mavuq_c_test(test_allocation)
+# The multirotors' sin and cos, a plugin source's own function, built here
+# with its source (it needs <mavuq/plugin.h> alone).
+add_executable(test_sincos test_sincos.c ${PROJECT_SOURCE_DIR}/plugins/plants/rotorcraft.c)
+target_include_directories(test_sincos PRIVATE ${PROJECT_SOURCE_DIR}/core/include
+                           ${PROJECT_SOURCE_DIR}/plugins/plants)
+target_link_libraries(test_sincos PRIVATE mavuq_flags ${MATH_LIBRARY})
+add_test(NAME test_sincos COMMAND test_sincos)
 mavuq_c_test(test_design)
 mavuq_c_test(test_pce)
 mavuq_c_test(test_ensemble)
@@ -489,6 +496,7 @@ set(_test_seconds
   test_batch                        2        7
   lua_sensors                       1        1
   test_allocation                   1        1
+  test_sincos                       1        2
   lua_multirotors                   1        3
   lua_headings                      1        2
   scenario_rotor_fault_quick        3        12

@@ -169,7 +169,8 @@ static void *batch_new(void *const *selves, int lanes)
 }
 
 /* move_to for every lane. */
-static void batch_move_to(sine_gust_batch *g, long long m)
+__attribute__((always_inline))
+static inline void batch_move_to(sine_gust_batch *g, long long m)
 {
     long long anchor = m - m % ANCHOR;
     if (g->m < anchor || g->m > m) {

@@ -209,24 +209,25 @@ static void aerodynamics(const rc_plant *q, const double *x, const double R[9], 
     T[2] = 0;
 }
 
-/* sin and cos of an attitude angle a: on |a| <= pi/4 their Taylor
- * polynomials to a^17 and a^16, whose next terms are below 1e-19, libm
- * beyond. */
-static void angle_sincos(double a, double *s, double *c)
+void rc_sincos(double a, double *s, double *c)
 {
+    double k = 0, r = a;
     if (!(fabs(a) <= MQ_PI / 4)) {
-        *s = sin(a);
-        *c = cos(a);
-        return;
+        if (!(fabs(a) <= RC_SINCOS_REDUCED)) { /* beyond, or not a number */
+            *s = sin(a);
+            *c = cos(a);
+            return;
+        }
+        k = a * RC_TWO_OVER_PI + RC_ROUNDER - RC_ROUNDER;
+        r = a - k * RC_HALF_PI_1 - k * RC_HALF_PI_2 - k * RC_HALF_PI_3;
     }
-    double z = a * a;
-    double ps = -1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880 +
-                z * (-1.0 / 39916800 + z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000 +
-                z * (1.0 / 355687428096000)))))));
-    double pc = 1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 + z * (-1.0 / 3628800 +
-                z * (1.0 / 479001600 + z * (-1.0 / 87178291200 + z * (1.0 / 20922789888000))))));
-    *s = a + a * z * ps;
-    *c = 1 + z * (-0.5 + z * pc);
+    double z = r * r;
+    double ps = RC_SIN_POLY(z), pc = RC_COS_POLY(z);
+    double sr = r + r * z * ps, cr = 1 + z * (-0.5 + z * pc);
+    long long q = (long long)k & 3;
+    double sq = q & 1 ? cr : sr, cq = q & 1 ? sr : cr;
+    *s = q & 2 ? -sq : sq;
+    *c = (q + 1) & 2 ? -cq : cq;
 }
 
 /* The rotors at time t: speeds w (the state, or the commanded ones when
@@ -290,9 +291,9 @@ void rc_deriv(void *self, double t, const double *x, const double *u, const mq_w
 
     /* kinematics (seed Eq. 8), the 1-2-3 sequence */
     double sph, cph, sth, cth, sps, cps;
-    angle_sincos(x[6], &sph, &cph);
-    angle_sincos(x[7], &sth, &cth);
-    angle_sincos(x[8], &sps, &cps);
+    rc_sincos(x[6], &sph, &cph);
+    rc_sincos(x[7], &sth, &cth);
+    rc_sincos(x[8], &sps, &cps);
     double a = (cps * W[0] - sps * W[1]) / cth;
     dx[6] = a;
     dx[7] = sps * W[0] + cps * W[1];

@@ -121,6 +121,29 @@ void rc_initial_state(void *self, double *x);
 void rc_deriv(void *self, double t, const double *x, const double *u, const mq_wrench *d,
               double *dx);
 void rc_vehicle(void *self, mq_vehicle *out);
+/* sin and cos of an attitude angle a, without libm on |a| <= 2^20: on
+ * |a| <= pi/4 their Taylor polynomials to a^17 and a^16 (RC_SIN_POLY,
+ * RC_COS_POLY: sin a = a + a z P_s(z), cos a = 1 + z (-1/2 + z P_c(z)),
+ * z = a^2), whose next terms are below 1e-19; beyond, the same on
+ * a - k pi/2 for the nearest whole k (pi/2 in three parts, Cody and Waite,
+ * the first two exact times any such k), turned by k quarter turns. libm
+ * beyond 2^20 and for what is not a number. The batched derivative
+ * computes the very same, lane by lane. */
+void rc_sincos(double a, double *s, double *c);
+#define RC_SINCOS_REDUCED 0x1p20
+#define RC_TWO_OVER_PI 0.63661977236758134308
+#define RC_ROUNDER 0x1.8p52 /* x + this - this: x rounded to the nearest whole */
+#define RC_HALF_PI_1 0x1.921fb54400000p+0
+#define RC_HALF_PI_2 0x1.0b4611a600000p-34
+#define RC_HALF_PI_3 0x1.3198a2e037073p-69
+#define RC_SIN_POLY(z)                                                                       \
+    (-1.0 / 6 + (z) * (1.0 / 120 + (z) * (-1.0 / 5040 + (z) * (1.0 / 362880 +                \
+     (z) * (-1.0 / 39916800 + (z) * (1.0 / 6227020800 + (z) * (-1.0 / 1307674368000 +        \
+     (z) * (1.0 / 355687428096000))))))))
+#define RC_COS_POLY(z)                                                                       \
+    (1.0 / 24 + (z) * (-1.0 / 720 + (z) * (1.0 / 40320 + (z) * (-1.0 / 3628800 +             \
+     (z) * (1.0 / 479001600 + (z) * (-1.0 / 87178291200 + (z) * (1.0 / 20922789888000)))))))
+
 /* The batched ops (rotorcraft_batch.c). */
 void *rc_batch_new(void *const *selves, int lanes);
 void rc_batch_free(void *batch);

@@ -49,19 +49,29 @@ typedef struct {
 /* Where mask m is set, a; elsewhere b. */
 #define PICK(m, a, b) ((vd)(((vm)(a) & (m)) | ((vm)(b) & ~(m))))
 
-/* rotorcraft.c's angle_sincos, lane by lane. */
+/* rc_sincos, lane by lane (inlined, always: built once for the baseline
+ * and called from the AVX2 clone, it would run there without AVX2). */
+__attribute__((always_inline))
 static inline void angle_sincos(const vu *angle, vd *s, vd *c)
 {
-    vd a = *angle, z = a * a;
-    vd ps = -1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880 +
-            z * (-1.0 / 39916800 + z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000 +
-            z * (1.0 / 355687428096000)))))));
-    vd pc = 1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 + z * (-1.0 / 3628800 +
-            z * (1.0 / 479001600 + z * (-1.0 / 87178291200 + z * (1.0 / 20922789888000))))));
-    *s = a + a * z * ps;
-    *c = 1 + z * (-0.5 + z * pc);
+    vd a = *angle, magnitude = (vd)((vm)a & ~(vm)SPLAT(-0.0));
+    vm far = ~(magnitude <= MQ_PI / 4), huge = ~(magnitude <= RC_SINCOS_REDUCED);
+    /* k + RC_ROUNDER holds k in its low bits, two's complement (0 where
+     * not far): k's quadrant is theirs */
+    vd shifted = PICK(far, a * RC_TWO_OVER_PI + RC_ROUNDER, SPLAT(RC_ROUNDER));
+    vd k = shifted - RC_ROUNDER;
+    vd r = a - k * RC_HALF_PI_1 - k * RC_HALF_PI_2 - k * RC_HALF_PI_3, z = r * r;
+    vd sr = r + r * z * RC_SIN_POLY(z), cr = 1 + z * (-0.5 + z * RC_COS_POLY(z));
+    vm q = (vm)shifted & 3;
+    vm odd = (q & 1) != 0, negative_sin = (q & 2) != 0, negative_cos = ((q + 1) & 2) != 0;
+    vd sq = PICK(odd, cr, sr), cq = PICK(odd, sr, cr);
+    *s = PICK(negative_sin, -sq, sq);
+    *c = PICK(negative_cos, -cq, cq);
+    int any = 0;
     for (int l = 0; l < MQ_BATCH; l++)
-        if (!(fabs(a[l]) <= MQ_PI / 4)) {
+        any |= huge[l] != 0;
+    for (int l = 0; any && l < MQ_BATCH; l++)
+        if (huge[l]) {
             (*s)[l] = sin(a[l]);
             (*c)[l] = cos(a[l]);
         }
@@ -132,6 +142,7 @@ void rc_batch_free(void *batch)
 
 /* rc_deriv's rotor_thrusts: speeds w, thrusts f, the speeds' derivatives
  * into dx. */
+__attribute__((always_inline))
 static inline void rotor_thrusts(const lanes *b, double t, const vu *x, const vu *u, vd *w,
                                  vd *f, vu *dx)
 {
