@@ -431,37 +431,45 @@ int sim_step_begin(sim_lane *lane, const sim_plan *pl, long long k, const mq_wre
     return sim_step_commanded(lane, pl, k, dist, interrupt);
 }
 
-int sim_step_commanded(sim_lane *lane, const sim_plan *pl, long long k, const mq_wrench *dist,
-                       const volatile sig_atomic_t *interrupt)
+int sim_step_commands_finite(sim_lane *lane, const sim_plan *pl, long long k)
 {
     sim_instances *s = &lane->s;
+    const double *u = lane->parts.u;
+    int bad = first_non_finite(s->plant->nu, u);
+    if (bad < 0)
+        return 1;
+    char msg[MQ_ERRMSG_SIZE], given[32];
+    mq_format_number(u[bad], given, sizeof given);
+    snprintf(msg, sizeof msg, "gave a non-finite command (%s = %s)", s->plant->inputs[bad].name,
+             given);
+    fail_in(lane->run, (double)k * pl->dt, "controller", s->ctrl_name, msg);
+    return 0;
+}
+
+/* The signals' metrics of step k: they count the commands that act (the
+ * update at t = duration is recorded, but no step follows it). */
+static void signal_metrics(sim_lane *lane, const sim_plan *pl, long long k)
+{
     mq_run *run = lane->run;
-    sim_row r = lane->parts;
-    int nu = s->plant->nu, ns = s->ctrl->nsignals;
-    double t = (double)k * pl->dt;
-    char msg[MQ_ERRMSG_SIZE];
-    int bad = first_non_finite(nu, r.u);
-    if (bad >= 0) {
-        char given[32];
-        mq_format_number(r.u[bad], given, sizeof given);
-        snprintf(msg, sizeof msg, "gave a non-finite command (%s = %s)",
-                 s->plant->inputs[bad].name, given);
-        fail_in(run, t, "controller", s->ctrl_name, msg);
-        return 0;
-    }
-    /* the metrics of commands count those that act: the update at
-     * t = duration is recorded, but no step follows it */
+    const double *sig = lane->parts.sig;
     double *iadu = run->signal_iadu, *most = run->signal_max, *prev = lane->prev;
-    for (int i = 0; i < ns && k < pl->steps; i++) {
+    for (int i = 0; i < lane->s.ctrl->nsignals && k < pl->steps; i++) {
         if (k > 0) {
-            iadu[i] += fabs(r.sig[i] - prev[i]);
-            if (r.sig[i] > most[i])
-                most[i] = r.sig[i];
+            iadu[i] += fabs(sig[i] - prev[i]);
+            if (sig[i] > most[i])
+                most[i] = sig[i];
         } else {
-            most[i] = r.sig[i];
+            most[i] = sig[i];
         }
-        prev[i] = r.sig[i];
+        prev[i] = sig[i];
     }
+}
+
+int sim_step_close(sim_lane *lane, const sim_plan *pl, long long k, const mq_wrench *dist,
+                   const volatile sig_atomic_t *interrupt)
+{
+    mq_run *run = lane->run;
+    double t = (double)k * pl->dt;
     if (sim_records_at(pl, k) && !record(lane, t, dist))
         return 0;
     if (k == pl->steps)
@@ -474,6 +482,15 @@ int sim_step_commanded(sim_lane *lane, const sim_plan *pl, long long k, const mq
         return 0;
     }
     return 1;
+}
+
+int sim_step_commanded(sim_lane *lane, const sim_plan *pl, long long k, const mq_wrench *dist,
+                       const volatile sig_atomic_t *interrupt)
+{
+    if (!sim_step_commands_finite(lane, pl, k))
+        return 0;
+    signal_metrics(lane, pl, k);
+    return sim_step_close(lane, pl, k, dist, interrupt);
 }
 
 int sim_step_end(sim_lane *lane, const sim_plan *pl, long long k)

@@ -33,6 +33,8 @@ typedef struct {
     double *X, *U, *work;                  /* nx, nu and 5 nx values per lane */
     double *xl;                            /* one lane's state, for a disturbance alone */
     double *seen, *sig;                    /* the sensors' states (nx), the signals (ns) */
+    double *iadu, *most, *prev;            /* the signals' metrics (ns), with a batched
+                                              controller: the runs' own, kept here */
     char ctrl_msg[MQ_BATCH][MQ_ERRMSG_SIZE];
 } batch;
 
@@ -190,71 +192,185 @@ static void batch_update(batch *b, const sim_plan *pl, long long k)
                 b->seen[i * MQ_BATCH + l] = b->lane[l]->seen[i];
     b->ctrl->update_batch(b->ctrl_batch, (double)k * pl->dt, sensed ? b->seen : b->X, b->active,
                           b->U, b->sig, failed, &b->ctrl_msg[0][0], MQ_ERRMSG_SIZE);
+    for (int l = 0; l < b->n; l++)
+        if (b->active[l] && failed[l]) {
+            sim_controller_failed(b->lane[l], pl, k, b->ctrl_msg[l], MQ_ERRMSG_SIZE);
+            b->active[l] = 0;
+        }
+}
+
+/* Where mask m is set, a; elsewhere b. */
+#define PICK(m, a, b) ((lanes_v)(((lanes_mask)(a) & (m)) | ((lanes_mask)(b) & ~(m))))
+
+/* The mask of the lanes `on` of the batch: all ones where on[l]. */
+__attribute__((always_inline))
+static inline void lanes_on(const batch *b, const int *on, lanes_mask *m)
+{
+    *m = (lanes_mask){ 0 };
+    for (int l = 0; l < b->n; l++)
+        (*m)[l] = on[l] ? -1 : 0;
+}
+
+/* Per lane, whether its n values of the structure of arrays v are finite. */
+__attribute__((always_inline))
+static inline void lanes_all_finite(const double *v, int n, int *finite)
+{
+    const lanes_v *w = (const lanes_v *)v;
+    lanes_mask all = ~(lanes_mask){ 0 };
+    for (int i = 0; i < n; i++)
+        all &= w[i] - w[i] == 0; /* NaN where not finite */
+    for (int l = 0; l < MQ_BATCH; l++)
+        finite[l] = all[l] != 0;
+}
+
+/* signal_metrics of sim.c for the lanes `on`, in lane vectors. */
+__attribute__((always_inline))
+static inline void batch_metrics(batch *b, const sim_plan *pl, long long k, const int *on)
+{
+    if (k >= pl->steps)
+        return;
+    lanes_mask m, magnitude = ~(lanes_mask)(-(lanes_v){ 0 }); /* all but the sign */
+    lanes_on(b, on, &m);
+    lanes_v *sig = (lanes_v *)b->sig, *iadu = (lanes_v *)b->iadu, *most = (lanes_v *)b->most;
+    lanes_v *prev = (lanes_v *)b->prev;
+    for (int i = 0; i < b->ns; i++) {
+        if (k > 0) {
+            lanes_v change = (lanes_v)((lanes_mask)(sig[i] - prev[i]) & magnitude);
+            iadu[i] = PICK(m, iadu[i] + change, iadu[i]);
+            most[i] = PICK(m & (sig[i] > most[i]), sig[i], most[i]);
+        } else {
+            most[i] = PICK(m, sig[i], most[i]);
+        }
+        prev[i] = PICK(m, sig[i], prev[i]);
+    }
+}
+
+/* Lane l's metrics between the batch and its run: into the batch (`in`)
+ * or back. */
+static void lane_metrics(batch *b, int l, int in)
+{
+    mq_run *run = b->lane[l]->run;
+    double *prev = b->lane[l]->prev;
+    for (int i = 0; i < b->ns; i++) {
+        double *batch_side[3] = { &b->iadu[i * MQ_BATCH + l], &b->most[i * MQ_BATCH + l],
+                                  &b->prev[i * MQ_BATCH + l] };
+        double *run_side[3] = { &run->signal_iadu[i], &run->signal_max[i], &prev[i] };
+        for (int j = 0; j < 3; j++)
+            *(in ? batch_side[j] : run_side[j]) = *(in ? run_side[j] : batch_side[j]);
+    }
+}
+
+/* Lane l's row from the batch: the state, and the commands and signals
+ * when the controllers updated together. */
+static void fill_row(batch *b, int l)
+{
+    double *x = b->lane[l]->row, *u = x + b->nx, *sig = u + b->nu;
+    lane_values(b->X, b->nx, l, x);
+    if (!b->ctrl_batch)
+        return;
+    lane_values(b->U, b->nu, l, u);
+    lane_values(b->sig, b->ns, l, sig);
+}
+
+/* What follows the controllers' update at step k for the lanes whose
+ * controllers updated together: the commands checked, the metrics, the
+ * record, the end. A row is filled only where something reads it: a
+ * recorded sample, a failure's message. 1 when a lane runs on. */
+__attribute__((target_clones("avx2", "default")))
+static int batch_commanded(batch *b, const sim_plan *pl, long long k,
+                           const mq_wrench_batch *at, const volatile sig_atomic_t *interrupt)
+{
+    int finite[MQ_BATCH], records = sim_records_at(pl, k), any = 0;
+    lanes_all_finite(b->U, b->nu, finite);
+    for (int l = 0; l < b->n; l++)
+        if (b->active[l] && !finite[l]) {
+            fill_row(b, l);
+            b->active[l] = sim_step_commands_finite(b->lane[l], pl, k);
+        }
+    batch_metrics(b, pl, k, b->active);
     for (int l = 0; l < b->n; l++) {
         if (!b->active[l])
             continue;
-        if (failed[l]) {
-            sim_controller_failed(b->lane[l], pl, k, b->ctrl_msg[l], MQ_ERRMSG_SIZE);
-            b->active[l] = 0;
-            continue;
+        mq_wrench d;
+        for (int i = 0; at && i < 3; i++) {
+            d.force[i] = at->force[i][l];
+            d.torque[i] = at->torque[i][l];
+            d.wind[i] = at->wind[i][l];
         }
-        double *u = b->lane[l]->row + b->nx, *sig = u + b->nu;
-        for (int i = 0; i < b->nu; i++)
-            u[i] = b->U[i * MQ_BATCH + l];
-        for (int i = 0; i < b->ns; i++)
-            sig[i] = b->sig[i * MQ_BATCH + l];
+        if (records)
+            fill_row(b, l);
+        b->active[l] = sim_step_close(b->lane[l], pl, k, at ? &d : NULL, interrupt);
+        any |= b->active[l];
+    }
+    return any;
+}
+
+/* What follows the integration of step k, as sim_step_end, the states
+ * checked in lane vectors first. */
+__attribute__((target_clones("avx2", "default")))
+static void batch_step_end(batch *b, const sim_plan *pl, long long k)
+{
+    int finite[MQ_BATCH];
+    lanes_all_finite(b->X, b->nx, finite);
+    const double *z = b->X + (MQ_X_R + 2) * MQ_BATCH;
+    for (int l = 0; l < b->n; l++) {
+        if (!b->active[l])
+            continue;
+        int sensed = b->lane[l]->s.sensor != NULL;
+        if (!b->ctrl_batch || sensed || b->lane[l]->s.dist_failed || !finite[l] ||
+            z[l] < pl->floor) {
+            fill_row(b, l);
+            b->active[l] = sim_step_end(b->lane[l], pl, k);
+        }
     }
 }
 
 /* Step the lanes until each run has ended. X keeps the running lanes'
  * states from step to step (a step changes no state but by its
- * integration); their rows get them after each. */
+ * integration); their rows get them when something reads them. */
 static void batch_simulate(batch *b, const sim_plan *pl, const volatile sig_atomic_t *interrupt)
 {
     for (int l = 0; l < MQ_BATCH; l++)
         gather(b, l, b->lane[l < b->n ? l : 0], 1);
+    for (int l = 0; l < b->n && b->ctrl_batch; l++)
+        lane_metrics(b, l, 1);
     for (long long k = 0;; k++) {
         double t = (double)k * pl->dt;
         mq_wrench_batch at;
-        int records = sim_records_at(pl, k) && b->ndist > 0;
+        int records = sim_records_at(pl, k) && b->ndist > 0, first = -1;
         if (records)
             batch_disturbances(b, t, b->X, &at);
-        if (b->ctrl_batch)
+        if (b->ctrl_batch) {
             batch_update(b, pl, k);
-        int first = -1;
+            if (!batch_commanded(b, pl, k, records ? &at : NULL, interrupt))
+                break;
+        }
         for (int l = 0; l < b->n; l++) {
-            if (!b->active[l])
-                continue;
-            mq_wrench d;
-            for (int i = 0; records && i < 3; i++) {
-                d.force[i] = at.force[i][l];
-                d.torque[i] = at.torque[i][l];
-                d.wind[i] = at.wind[i][l];
+            if (b->active[l] && !b->ctrl_batch) {
+                mq_wrench d;
+                for (int i = 0; records && i < 3; i++) {
+                    d.force[i] = at.force[i][l];
+                    d.torque[i] = at.torque[i][l];
+                    d.wind[i] = at.wind[i][l];
+                }
+                b->active[l] = sim_step_begin(b->lane[l], pl, k, records ? &d : NULL, interrupt);
+                if (b->active[l])
+                    gather(b, l, b->lane[l], 0);
             }
-            const mq_wrench *given = records ? &d : NULL;
-            b->active[l] = b->ctrl_batch
-                               ? sim_step_commanded(b->lane[l], pl, k, given, interrupt)
-                               : sim_step_begin(b->lane[l], pl, k, given, interrupt);
             if (b->active[l] && first < 0)
                 first = l;
         }
         if (first < 0)
-            return;
-        for (int l = 0; l < b->n && !b->ctrl_batch; l++)
-            if (b->active[l])
-                gather(b, l, b->lane[l], 0);
+            break;
         /* a lane that has ended computes on a running lane's values, ignored */
         for (int l = 0; l < MQ_BATCH; l++)
             if (l >= b->n || !b->active[l])
                 copy_lane(b, l, first);
         batch_rk4_step(b, t, (double)(k + 1) * pl->dt);
-        for (int l = 0; l < b->n; l++) {
-            if (!b->active[l])
-                continue;
-            lane_values(b->X, b->nx, l, b->lane[l]->row);
-            b->active[l] = sim_step_end(b->lane[l], pl, k);
-        }
+        batch_step_end(b, pl, k);
     }
+    for (int l = 0; l < b->n && b->ctrl_batch; l++)
+        lane_metrics(b, l, 0);
 }
 
 /* Make the batch objects of the n open lanes; 0, or -1 when the plant
@@ -287,7 +403,7 @@ static int batch_open(batch *b, sim_lane *const *lanes, int n)
     b->nu = plant->nu;
     b->ndist = s0->ndist;
     b->ns = s0->ctrl->nsignals;
-    size_t room = (size_t)MQ_BATCH * (size_t)(8 * b->nx + b->nu + b->ns) + (size_t)b->nx;
+    size_t room = (size_t)MQ_BATCH * (size_t)(8 * b->nx + b->nu + 4 * b->ns) + (size_t)b->nx;
     b->X = malloc(sizeof(double) * room);
     if (!b->X || !(b->plant_batch = plant->batch_new(selves, n))) {
         free(b->X);
@@ -298,6 +414,9 @@ static int batch_open(batch *b, sim_lane *const *lanes, int n)
     b->xl = b->work + 5 * MQ_BATCH * b->nx;
     b->seen = b->xl + b->nx;
     b->sig = b->seen + MQ_BATCH * b->nx;
+    b->iadu = b->sig + MQ_BATCH * b->ns;
+    b->most = b->iadu + MQ_BATCH * b->ns;
+    b->prev = b->most + MQ_BATCH * b->ns;
     b->ctrl = s0->ctrl;
     if (MQ_OPTIONAL(mq_controller_ops, b->ctrl, batch_new) && b->ctrl->batch_free &&
         b->ctrl->update_batch) {

@@ -101,6 +101,14 @@ void sim_controller_failed(sim_lane *lane, const sim_plan *pl, long long k, char
                            size_t len);
 int sim_step_commanded(sim_lane *lane, const sim_plan *pl, long long k, const mq_wrench *dist,
                        const volatile sig_atomic_t *interrupt);
+/* sim_step_commanded in its three parts, for a batch that keeps the
+ * signals' metrics itself: the commands checked (1 when finite, 0 when
+ * the run has ended), the metrics of step k (the signals' sum of |change|
+ * and largest value, over the steps k < steps), then the record, the end
+ * and the interrupt (sim_step_close, returning as sim_step_begin). */
+int sim_step_commands_finite(sim_lane *lane, const sim_plan *pl, long long k);
+int sim_step_close(sim_lane *lane, const sim_plan *pl, long long k, const mq_wrench *dist,
+                   const volatile sig_atomic_t *interrupt);
 
 /* What follows the integration of step k: a disturbance's failure, a state
  * not finite, below the floor. 1 when the run goes on, 0 when it failed. */

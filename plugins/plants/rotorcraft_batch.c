@@ -49,10 +49,11 @@ typedef struct {
 /* Where mask m is set, a; elsewhere b. */
 #define PICK(m, a, b) ((vd)(((vm)(a) & (m)) | ((vm)(b) & ~(m))))
 
-/* rc_sincos, lane by lane (inlined, always: built once for the baseline
- * and called from the AVX2 clone, it would run there without AVX2). */
+/* rc_sincos, lane by lane, but for the lanes `beyond` the reduction
+ * (inlined, always: built once for the baseline and called from the AVX2
+ * clone, it would run there without AVX2). */
 __attribute__((always_inline))
-static inline void angle_sincos(const vu *angle, vd *s, vd *c)
+static inline void angle_sincos(const vu *angle, vd *s, vd *c, vm *beyond)
 {
     vd a = *angle, magnitude = (vd)((vm)a & ~(vm)SPLAT(-0.0));
     vm far = ~(magnitude <= MQ_PI / 4), huge = ~(magnitude <= RC_SINCOS_REDUCED);
@@ -67,13 +68,17 @@ static inline void angle_sincos(const vu *angle, vd *s, vd *c)
     vd sq = PICK(odd, cr, sr), cq = PICK(odd, sr, cr);
     *s = PICK(negative_sin, -sq, sq);
     *c = PICK(negative_cos, -cq, cq);
-    int any = 0;
+    *beyond = huge;
+}
+
+/* libm's sin and cos of the lanes of a beyond the reduction (rare: no
+ * branch of it among the polynomials' operations). */
+static void sincos_beyond(const vu *a, const vm *beyond, vd *s, vd *c)
+{
     for (int l = 0; l < MQ_BATCH; l++)
-        any |= huge[l] != 0;
-    for (int l = 0; any && l < MQ_BATCH; l++)
-        if (huge[l]) {
-            (*s)[l] = sin(a[l]);
-            (*c)[l] = cos(a[l]);
+        if ((*beyond)[l]) {
+            (*s)[l] = sin((*a)[l]);
+            (*c)[l] = cos((*a)[l]);
         }
 }
 
@@ -204,9 +209,19 @@ static void deriv_lanes(void *batch, double t, const double *x, const double *u,
     }
 
     vd sph, cph, sth, cth, sps, cps;
-    angle_sincos(&X[6], &sph, &cph);
-    angle_sincos(&X[7], &sth, &cth);
-    angle_sincos(&X[8], &sps, &cps);
+    vm beyond[3];
+    angle_sincos(&X[6], &sph, &cph, &beyond[0]);
+    angle_sincos(&X[7], &sth, &cth, &beyond[1]);
+    angle_sincos(&X[8], &sps, &cps, &beyond[2]);
+    vm far = beyond[0] | beyond[1] | beyond[2];
+    long long any = 0;
+    for (int l = 0; l < MQ_BATCH; l++)
+        any |= far[l];
+    if (any) {
+        sincos_beyond(&X[6], &beyond[0], &sph, &cph);
+        sincos_beyond(&X[7], &beyond[1], &sth, &cth);
+        sincos_beyond(&X[8], &beyond[2], &sps, &cps);
+    }
     vd a = (cps * W[0] - sps * W[1]) / cth;
     D[6] = a;
     D[7] = sps * W[0] + cps * W[1];
