@@ -44,6 +44,14 @@ if(NOT HDF5_FOUND)
   message(FATAL_ERROR "mavuq needs HDF5 (study files); not found. "
                       "${_debian_hint} libhdf5-dev")
 endif()
+# zlib: study files' chunks deflated on every core (HDF5's own filter is
+# one thread), bytes HDF5's deflate filter reads.
+if(PKG_CONFIG_FOUND)
+  pkg_search_module(ZLIB IMPORTED_TARGET zlib)
+endif()
+if(NOT ZLIB_FOUND)
+  message(FATAL_ERROR "mavuq needs zlib (study files); not found. ${_debian_hint} zlib1g-dev")
+endif()
 # MPI ensembles (mpirun -n N mavuq script.lua): on when Open MPI is found.
 find_package(MPI COMPONENTS C QUIET)
 option(MAVUQ_MPI "spread ensembles over the ranks of an MPI job" ${MPI_C_FOUND})
@@ -144,8 +152,8 @@ target_include_directories(mavuq
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE core)
-target_link_libraries(mavuq PRIVATE mavuq_flags PkgConfig::LAPACKE PkgConfig::HDF5 ${BLAS_LIBRARIES}
-                      ${MATH_LIBRARY} ${CMAKE_DL_LIBS} Threads::Threads)
+target_link_libraries(mavuq PRIVATE mavuq_flags PkgConfig::LAPACKE PkgConfig::HDF5 PkgConfig::ZLIB
+                      ${BLAS_LIBRARIES} ${MATH_LIBRARY} ${CMAKE_DL_LIBS} Threads::Threads)
 if(MAVUQ_MPI)
   target_compile_definitions(mavuq PRIVATE MQ_WITH_MPI)
   target_link_libraries(mavuq PRIVATE MPI::MPI_C)
@@ -220,7 +228,7 @@ configure_file(mavuq-plugin.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mavuq-plugin.pc @O
 # The pkg-config file of libmavuq for C programs. libmavuq is a shared
 # library that names its own dependencies: a program links -lmavuq alone;
 # Libs.private lists what libmavuq links, for a `pkg-config --static` query.
-set(_pc_private ${LAPACKE_LDFLAGS} ${BLAS_LIBRARIES} ${HDF5_LDFLAGS} -lm ${CMAKE_THREAD_LIBS_INIT})
+set(_pc_private ${LAPACKE_LDFLAGS} ${BLAS_LIBRARIES} ${HDF5_LDFLAGS} ${ZLIB_LDFLAGS} -lm ${CMAKE_THREAD_LIBS_INIT})
 foreach(_lib IN LISTS CMAKE_DL_LIBS)
   list(APPEND _pc_private -l${_lib})
 endforeach()

@@ -75,7 +75,8 @@ mq_errcode checkpoint_resume(const char *path, mq_study *study, const char *fing
 mq_errcode checkpoint_save(const char *path, mq_study *study, const char *fingerprint,
                            mq_error *err)
 {
-    mq_study_info info = { "a checkpoint of an ensemble", NULL, NULL, 0, 0, fingerprint };
+    mq_study_info info = { "a checkpoint of an ensemble", NULL, NULL, 0, 0, fingerprint,
+                           MQ_STUDY_COMPRESSION };
     mq_error inner;
     mq_result *r = mq_result_new(study, NULL, &inner);
     mq_errcode rc = r ? mq_result_save(r, path, &info, &inner) : inner.code;

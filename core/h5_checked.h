@@ -37,6 +37,7 @@ typedef struct {
     uint64_t digest;   /* of the datasets the loader reads (root attribute digest) */
     uint64_t meta;     /* of the attributes and options (root attribute digest_metadata) */
     uint64_t *fold;
+    int compression;   /* writing: the deflate level of the datasets, 0 (none) to 9 */
 } h5c;
 
 /* What a dataset holds: numbers (float64), bytes
@@ -60,7 +61,8 @@ void h5c_path(hid_t loc, const char *name, char *buf, size_t len);
 /* A fixed-length UTF-8 string type of len bytes (at least 1). */
 hid_t h5c_string_type(size_t len);
 /* The dataset name (rank 1 or 2, dims) of type from data, chunked with a
- * checksum, folded into *f->fold. */
+ * checksum (and, at f->compression 1 to 9, shuffled and deflated, its
+ * chunks filtered on every core), folded into *f->fold. */
 void h5c_write_data(h5c *f, hid_t loc, const char *name, int rank, const hsize_t *dims,
                     hid_t type, const void *data);
 /* n strings, string i being at(ctx, i), as a dataset of fixed-length strings. */
@@ -85,6 +87,9 @@ hid_t h5c_open_group(h5c *f, hid_t loc, const char *name, int optional);
  * checked (see the top); -1 when missing (an error unless optional) or
  * refused. */
 int h5c_dims(h5c *f, hid_t loc, const char *name, int optional, h5c_class cls, hsize_t dims[2]);
+/* Whether the dataset name under loc holds strings: 1, 0 for another type
+ * (h5c_dims says which it must be), -1 missing or refused. */
+int h5c_holds_strings(h5c *f, hid_t loc, const char *name);
 /* Read dataset name, rows x cols values (cols H5C_VECTOR: a vector of
  * rows) of cls, as mtype into out, folded into *f->fold. */
 void h5c_read(h5c *f, hid_t loc, const char *name, hsize_t rows, hsize_t cols, h5c_class cls,

@@ -92,7 +92,7 @@ static int choice_count(const char *choices)
 }
 
 /* Copies the i-th name of a '|'-separated list into buf. */
-static void choice_name(const char *choices, int i, char *buf, size_t len)
+void mq_choice_name(const char *choices, int i, char *buf, size_t len)
 {
     const char *c = choices;
     for (; i > 0 && *c; c++)
@@ -113,7 +113,7 @@ typedef struct {
 static const char *choice_at(const void *list, int i)
 {
     choice_list *cl = (choice_list *)list;
-    choice_name(cl->choices, i, cl->buf, sizeof cl->buf);
+    mq_choice_name(cl->choices, i, cl->buf, sizeof cl->buf);
     return cl->buf;
 }
 
@@ -123,7 +123,7 @@ static int choice_index(const char *choices, const char *name)
     char buf[64];
     int n = choice_count(choices);
     for (int i = 0; i < n; i++) {
-        choice_name(choices, i, buf, sizeof buf);
+        mq_choice_name(choices, i, buf, sizeof buf);
         if (strcmp(buf, name) == 0)
             return i;
     }
@@ -318,7 +318,7 @@ mq_errcode mq_params_set_choice(mq_params *p, int i, const char *choice, mq_erro
         char hint[96], names[256] = "", buf[64];
         int n = choice_count(s->choices);
         for (int j = 0; j < n; j++) {
-            choice_name(s->choices, j, buf, sizeof buf);
+            mq_choice_name(s->choices, j, buf, sizeof buf);
             size_t used = strlen(names);
             snprintf(names + used, sizeof names - used, "%s'%s'", j ? ", " : "", buf);
         }

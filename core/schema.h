@@ -13,4 +13,8 @@ mq_errcode mq_schema_validate(const mq_schema *schema, mq_error *err);
  * digit). */
 int mq_is_identifier(const char *s);
 
+/* The name of choice i of choices (names separated by '|') into buf (len
+ * bytes, the name cut to fit). */
+void mq_choice_name(const char *choices, int i, char *buf, size_t len);
+
 #endif

@@ -661,6 +661,11 @@ double *mq_study_row(mq_study *s, int i)
     return s->Y + (size_t)i * (size_t)s->nout;
 }
 
+const double *mq_study_rows(const mq_study *s)
+{
+    return s->Y;
+}
+
 void mq_study_row_done(mq_study *s, int i)
 {
     s->state[i] = 1;

@@ -21,19 +21,23 @@
 #include "study_file.h"
 #include "study_row.h"
 
-/* An option of a method's group as the file holds it. */
+/* An option of a method's group as the file holds it: numbers, or the
+ * name of a choice (choice non-empty). */
 typedef struct {
     char name[64];
     double v[64];
     int n;
+    char choice[64];
 } option;
 
-/* A method's group as the file holds it (/surrogate, /fit): its name and
- * every dataset of its options. */
+/* A method's group as the file holds it (/surrogate, /fit): its name,
+ * every dataset of its options and whether its choices must be names
+ * (format minor 3). */
 typedef struct {
     char *name;
     option *options;
     int count;
+    int named_choices;
 } method_file;
 
 /* What a study file holds, read whole and checked for its form (and its
@@ -41,7 +45,7 @@ typedef struct {
 typedef struct {
     int version, minor;
     int n, d, nt, ns, nm, nout;
-    char *kind, *design_name;
+    char *kind, *store, *design_name; /* store: from format minor 3 */
     double *xi, *w, *params, *R, *times, *Y; /* Y: the values, or the moments (moments) */
     int moments, pointless; /* pointless: a study of moments that keeps no points */
     signed char *state;
@@ -71,7 +75,7 @@ static void free_contents(contents *c)
         mq_dist_release(&c->dists[k]);
     for (int k = 0; c->tables && k < c->d; k++)
         free(c->tables[k]);
-    void *blocks[] = { c->kind, c->design_name, c->xi, c->w, c->params, c->R, c->times, c->Y,
+    void *blocks[] = { c->kind, c->store, c->design_name, c->xi, c->w, c->params, c->R, c->times, c->Y,
                        c->state, c->names, c->kinds, c->series, c->series_units, c->scalars,
                        c->scalar_units, c->reasons, c->tables, c->table_len, c->dists,
                        c->warning, c->saved };
@@ -144,6 +148,7 @@ static void open_study(h5c *f, const char *path, contents *c)
                                               : "not a version");
     h5c_attr_int(f, f->file, "/", "format_minor", 1, 0, 1e9, &c->minor);
     c->kind = h5c_attr_text(f, f->file, "/", "kind", c->minor < 1);
+    c->store = h5c_attr_text(f, f->file, "/", "store", c->minor < 3);
 }
 
 static void read_design(h5c *f, contents *c)
@@ -215,6 +220,21 @@ static void read_inputs(h5c *f, contents *c)
     h5c_close_group(g);
 }
 
+/* The n samples' states of /outputs/state (of g) by name (format minor 3)
+ * into state. */
+static void read_states(h5c *f, hid_t g, int n, signed char *state)
+{
+    char **names = h5c_read_strings(f, g, "state", n);
+    for (int i = 0; names && !f->failed && i < n; i++) {
+        int st = study_state_lookup(names[i]);
+        if (st < -1)
+            h5c_fail(f, "/outputs/state", "sample %d: expected 'done', 'failed' or 'pending', "
+                     "got '%s'", i + 1, names[i]);
+        state[i] = (signed char)st;
+    }
+    free(names);
+}
+
 static void read_outputs(h5c *f, contents *c)
 {
     hid_t g = h5c_open_group(f, f->file, "/outputs", 0);
@@ -250,16 +270,44 @@ static void read_outputs(h5c *f, contents *c)
     else
         read_numbers(f, g, "values", (hsize_t)c->n, (hsize_t)c->nout, c->Y);
     c->state = block(f, (size_t)c->n, 1);
-    h5c_read(f, g, "state", (hsize_t)c->n, H5C_VECTOR, H5C_BYTES, H5T_NATIVE_SCHAR, c->state);
+    if (c->minor >= 3)
+        read_states(f, g, c->n, c->state);
+    else
+        h5c_read(f, g, "state", (hsize_t)c->n, H5C_VECTOR, H5C_BYTES, H5T_NATIVE_SCHAR,
+                 c->state);
     c->reasons = h5c_read_strings(f, g, "reasons", c->n);
     h5c_close_group(g);
 }
 
+/* Option op of a method's options group o (object its path): a vector of
+ * 1 to 64 numbers, or (named: format minor 3) a choice's name, a string. */
+static void read_option(h5c *f, hid_t o, const char *object, int named, option *op)
+{
+    hsize_t dims[2];
+    if (named && h5c_holds_strings(f, o, op->name) > 0) {
+        char **text = h5c_read_strings(f, o, op->name, 1);
+        if (text && strlen(text[0]) >= sizeof op->choice)
+            h5c_fail(f, object, "expected the name of a choice of at most %zu bytes, got %zu",
+                     sizeof op->choice - 1, strlen(text[0]));
+        else if (text && !text[0][0])
+            h5c_fail(f, object, "expected the name of a choice, got an empty string");
+        else if (text)
+            snprintf(op->choice, sizeof op->choice, "%s", text[0]);
+        free(text);
+        return;
+    }
+    if (h5c_dims(f, o, op->name, 0, H5C_NUMBERS, dims) != 1 || dims[0] > 64)
+        h5c_fail(f, object, "expected a vector of 1 to 64 values");
+    op->n = (int)dims[0];
+    read_numbers(f, o, op->name, dims[0], H5C_VECTOR, op->v);
+}
+
 /* The method's group path (/surrogate, /fit) as m: its attribute method
  * and every dataset of its group options (their values folded into the
- * metadata's digest). */
-static void read_method(h5c *f, hid_t g, const char *path, method_file *m)
+ * metadata's digest); a file of format minor 3 names its choices. */
+static void read_method(h5c *f, hid_t g, const char *path, int minor, method_file *m)
 {
+    m->named_choices = minor >= 3;
     m->name = h5c_attr_text(f, g, path, "method", 0);
     hid_t o = h5c_open_group(f, g, "options", 0);
     H5G_info_t info = { 0 };
@@ -270,18 +318,16 @@ static void read_method(h5c *f, hid_t g, const char *path, method_file *m)
     f->fold = &f->meta;
     for (hsize_t i = 0; !f->failed && i < info.nlinks; i++) {
         option *op = &m->options[m->count++];
+        memset(op, 0, sizeof *op);
         ssize_t len = H5Lget_name_by_idx(o, ".", H5_INDEX_NAME, H5_ITER_INC, i, op->name,
                                          sizeof op->name, H5P_DEFAULT);
-        hsize_t dims[2];
         char object[128];
         snprintf(object, sizeof object, "%s/options/%s", path, len > 0 ? op->name : "");
         if (len <= 0 || (size_t)len >= sizeof op->name)
             h5c_fail(f, NULL, "%s/options: expected option names of 1 to %zu bytes", path,
                      sizeof op->name - 1);
-        else if (h5c_dims(f, o, op->name, 0, H5C_NUMBERS, dims) != 1 || dims[0] > 64)
-            h5c_fail(f, object, "expected a vector of 1 to 64 values");
-        op->n = (int)dims[0];
-        read_numbers(f, o, op->name, dims[0], H5C_VECTOR, op->v);
+        else
+            read_option(f, o, object, m->named_choices, op);
     }
     f->fold = fold;
     h5c_close_group(o);
@@ -294,7 +340,7 @@ static void read_surrogate(h5c *f, contents *c)
     c->condition = NAN;
     if (g < 0)
         return;
-    read_method(f, g, "/surrogate", &c->method);
+    read_method(f, g, "/surrogate", c->minor, &c->method);
     h5c_attr_number(f, g, "/surrogate", "condition", 0, &c->condition);
     c->warning = h5c_attr_text(f, g, "/surrogate", "warning", 0);
     hsize_t dims[2];
@@ -320,7 +366,7 @@ static void read_info(h5c *f, contents *c)
         h5c_fail(f, "/: attribute shard", "expected it with the attribute shards, got it alone");
     hid_t g = h5c_open_group(f, f->file, "/fit", 1);
     if (g >= 0)
-        read_method(f, g, "/fit", &c->fit);
+        read_method(f, g, "/fit", c->minor, &c->fit);
     h5c_close_group(g);
 }
 
@@ -656,7 +702,13 @@ static const mq_component *find_method(h5c *f, const method_file *m, const char 
         snprintf(object, sizeof object, "%s/options/%s", path, op->name);
         if (at < 0) /* an option of a newer build's method: its files still load */
             continue;
-        if (mq_params_set(*opts, at, op->v, op->n, &inner) != MQ_OK)
+        const mq_param *param = &method->schema.params[at];
+        if (op->choice[0] && mq_params_set_choice(*opts, at, op->choice, &inner) != MQ_OK)
+            h5c_fail(f, object, "%s", inner.msg);
+        else if (!op->choice[0] && m->named_choices && param->type == MQ_CHOICE)
+            h5c_fail(f, object, "expected the name of a choice (%s), got numbers",
+                     param->choices);
+        else if (!op->choice[0] && mq_params_set(*opts, at, op->v, op->n, &inner) != MQ_OK)
             h5c_fail(f, object, "%s", inner.msg);
     }
     if (f->failed) {
@@ -711,6 +763,15 @@ static void check_kind(h5c *f, const contents *c)
                  c->kind);
 }
 
+/* Refuse a store that does not say what /outputs keeps. */
+static void check_store(h5c *f, const contents *c)
+{
+    const char *kept = c->moments ? "moments" : "samples";
+    if (c->store && strcmp(c->store, kept) != 0)
+        h5c_fail(f, "/: attribute store", "expected '%s' (the file keeps /outputs/%s), got '%s'",
+                 kept, c->moments ? "moments" : "values", c->store);
+}
+
 void mq_study_info_free(mq_study_info *info)
 {
     free((char *)info->description);
@@ -723,7 +784,7 @@ mq_result *mq_result_load(const char *path, const mq_registry *reg, mq_study_inf
                           mq_error *err)
 {
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-    h5c f = { -1, path, err, 0, 0, 0, NULL };
+    h5c f = { -1, path, err, 0, 0, 0, NULL, 0 };
     f.fold = &f.digest;
     contents c;
     memset(&c, 0, sizeof c);
@@ -736,6 +797,7 @@ mq_result *mq_result_load(const char *path, const mq_registry *reg, mq_study_inf
     check_digests(&f, &c);    /* the digests: a damaged file is refused as damaged, */
     if (!f.failed) {          /* then what it means */
         check_kind(&f, &c);
+        check_store(&f, &c);
         check_design(&f, &c);
     }
     if (!f.failed)

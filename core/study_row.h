@@ -10,6 +10,8 @@
  * rows of the samples one after the other (i = mq_study_samples(s) is
  * their end). They count once mq_study_row_done marks the sample done. */
 double *mq_study_row(mq_study *s, int i);
+/* The outputs of every sample, row after row, for reading. */
+const double *mq_study_rows(const mq_study *s);
 /* Mark sample i done with the outputs written in its row. */
 void mq_study_row_done(mq_study *s, int i);
 /* MQ_OK when n samples of shape's outputs take at most max_bytes; else an

@@ -17,6 +17,8 @@
 #include "h5_checked.h"
 #include "mavuq/engine.h"
 #include "study_file.h"
+#include "schema.h"
+#include "study_row.h"
 
 /* A rows x cols matrix, and a vector of n values. */
 static void write_matrix(h5c *f, hid_t loc, const char *name, hsize_t rows, hsize_t cols,
@@ -65,6 +67,17 @@ static const char *scalar_unit(const void *s, int j)
 static const char *reason(const void *s, int i)
 {
     return mq_study_state(s, i) < 0 ? mq_study_reason(s, i) : "";
+}
+
+static const char *state_name(const void *s, int i)
+{
+    return study_state_name(mq_study_state(s, i));
+}
+
+static const char *text(const void *v, int i)
+{
+    (void)i;
+    return v;
 }
 
 static void write_design(h5c *f, const mq_study *s)
@@ -130,29 +143,43 @@ static void write_inputs(h5c *f, const mq_space *sp)
     free(params);
 }
 
+/* The values or moments of s (rows of them, nout each) as /outputs keeps
+ * them: the study's own rows when every sample is done, else a copy in
+ * *copy (NaN where a sample is not done); NULL when out of memory. */
+static const double *output_rows(const mq_study *s, int rows, double **copy)
+{
+    int n = mq_study_samples(s), nout = mq_study_outputs(s);
+    *copy = NULL;
+    if (rows == n && mq_study_done(s) == n && n > 0 && nout > 0)
+        return mq_study_rows(s);
+    double *Y = malloc(sizeof(double) * (size_t)(rows > 0 ? rows : 1) *
+                       (size_t)(nout > 0 ? nout : 1));
+    if (!Y)
+        return NULL;
+    for (int i = 0; rows == n && i < n; i++)
+        for (int o = 0; o < nout; o++)
+            Y[(size_t)i * (size_t)nout + (size_t)o] = mq_study_state(s, i) == 1
+                                                          ? mq_study_value(s, i, o) : NAN;
+    for (int o = 0; rows != n && o < nout; o++) {
+        mq_moments m;
+        mq_study_moments(s, o, &m);
+        double row[MOMENT_COLUMNS] = { m.n, m.mean, m.m2, m.m3, m.m4, m.min, m.max };
+        memcpy(Y + (size_t)o * MOMENT_COLUMNS, row, sizeof row);
+    }
+    *copy = Y;
+    return Y;
+}
+
 static void write_outputs(h5c *f, const mq_study *s)
 {
     int n = mq_study_samples(s), nout = mq_study_outputs(s), nt = mq_study_times(s);
     int rows = mq_study_keeps_samples(s) ? n : MOMENT_COLUMNS; /* of Y: values, or moments */
-    double *Y = malloc(sizeof(double) * (size_t)(rows > 0 ? rows : 1) *
-                       (size_t)(nout > 0 ? nout : 1));
+    double *copy;
+    const double *Y = output_rows(s, rows, &copy);
     double *times = malloc(sizeof(double) * (size_t)(nt > 0 ? nt : 1));
-    signed char *state = malloc((size_t)(n > 0 ? n : 1));
-    if (!Y || !times || !state) {
+    if (!Y || !times) {
         h5c_fail(f, "/outputs", "out of memory");
     } else {
-        for (int i = 0; i < n; i++) {
-            state[i] = (signed char)mq_study_state(s, i);
-            for (int o = 0; rows == n && o < nout; o++)
-                Y[(size_t)i * (size_t)nout + (size_t)o] = state[i] == 1 ? mq_study_value(s, i, o)
-                                                                        : NAN;
-        }
-        for (int o = 0; rows != n && o < nout; o++) {
-            mq_moments m;
-            mq_study_moments(s, o, &m);
-            double row[MOMENT_COLUMNS] = { m.n, m.mean, m.m2, m.m3, m.m4, m.min, m.max };
-            memcpy(Y + (size_t)o * MOMENT_COLUMNS, row, sizeof row);
-        }
         for (int k = 0; k < nt; k++)
             times[k] = mq_study_time(s, k);
         hid_t g = h5c_make_group(f, f->file, "/outputs");
@@ -165,14 +192,12 @@ static void write_outputs(h5c *f, const mq_study *s)
             write_matrix(f, g, "values", (hsize_t)n, (hsize_t)nout, Y);
         else
             write_matrix(f, g, "moments", (hsize_t)nout, MOMENT_COLUMNS, Y);
-        hsize_t dims[1] = { (hsize_t)n };
-        h5c_write_data(f, g, "state", 1, dims, H5T_NATIVE_SCHAR, state);
+        h5c_write_strings(f, g, "state", n, state_name, s);
         h5c_write_strings(f, g, "reasons", n, reason, s);
         h5c_close_group(g);
     }
-    free(Y);
+    free(copy);
     free(times);
-    free(state);
 }
 
 /* The terms and coefficients of every output's expansion, concatenated:
@@ -216,7 +241,8 @@ static void write_expansion(h5c *f, hid_t g, const mq_surrogate *sur, int nout, 
 }
 
 /* Make the group name holding a method: its name (attribute method) and
- * its options' values (datasets options/<option>); returns the group. */
+ * its options' values (datasets options/<option>: a choice its name, a
+ * string; others their numbers); returns the group. */
 static hid_t write_method(h5c *f, const char *name, const mq_component *method,
                           const mq_params *opts)
 {
@@ -229,8 +255,15 @@ static hid_t write_method(h5c *f, const char *name, const mq_component *method,
     uint64_t *fold = f->fold;
     f->fold = &f->meta; /* options are in the metadata's digest */
     for (int i = 0; i < schema->nparams; i++) {
+        const mq_param *param = &schema->params[i];
         mq_value v = mq_params_get(opts, i);
-        write_vector(f, o, schema->params[i].name, (hsize_t)v.n, v.v);
+        char choice[64];
+        if (param->type == MQ_CHOICE) {
+            mq_choice_name(param->choices, (int)v.v[0], choice, sizeof choice);
+            h5c_write_strings(f, o, param->name, 1, text, choice);
+        } else {
+            write_vector(f, o, param->name, (hsize_t)v.n, v.v);
+        }
     }
     f->fold = fold;
     h5c_close_group(o);
@@ -291,19 +324,25 @@ static mq_errcode write_image(h5c *f, mq_atomic_file *out, mq_error *err)
     return mq_atomic_commit(out, err);
 }
 
-/* The step by which the file of s grows in memory: about its values'
- * bytes, so that it is seldom copied to grow. */
+/* The step by which the file of s grows in memory: an eighth of its
+ * values' bytes (at least 1 MiB), so that the memory HDF5 zeroes ahead of
+ * the file is an eighth at most, and it grows a few times (by realloc,
+ * which moves large blocks without copying them). */
 static size_t memory_step(const mq_study *s)
 {
     double n = mq_study_samples(s), rows = mq_study_keeps_samples(s) ? n : MOMENT_COLUMNS;
     double bytes = 8 * (n * mq_study_dim(s) + rows * mq_study_outputs(s)) + 2 * n;
-    return (size_t)fmin(fmax(bytes * 1.25, 1 << 20), 1 << 30);
+    return (size_t)fmin(fmax(bytes / 8, 1 << 20), 1 << 30);
 }
 
 mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_info *info,
                           mq_error *err)
 {
     const char *description = info && info->description ? info->description : "";
+    int compression = info ? info->compression : MQ_STUDY_COMPRESSION;
+    if (compression < 0 || compression > 9)
+        return mq_error_set(err, MQ_ERR_INVALID, "%s: compression: expected a deflate level "
+                            "from 0 (none) to 9, got %d", path, compression);
     if (mq_cluster_rank() > 0) /* rank 0 of an MPI job writes the job's files */
         return MQ_OK;
     mq_atomic_file out;
@@ -319,7 +358,8 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST); /* checksummed metadata */
     H5Pset_fapl_core(fapl, memory_step(s), 0); /* in memory, no backing file */
-    h5c f = { H5Fcreate(out.temp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl), path, err, 0, 0, 0, NULL };
+    h5c f = { H5Fcreate(out.temp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl), path, err, 0, 0, 0, NULL,
+              compression };
     f.fold = &f.digest;
     H5Pclose(fapl);
     if (f.file < 0)
@@ -339,6 +379,7 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
     int format_minor = FORMAT_MINOR;
     h5c_write_attr(&f, root, "format_version", H5T_NATIVE_INT, &version);
     h5c_write_attr(&f, root, "format_minor", H5T_NATIVE_INT, &format_minor);
+    h5c_write_attr_string(&f, root, "store", version == 1 ? "samples" : "moments");
     h5c_write_attr_string(&f, root, "mavuq_version", MQ_VERSION_STRING);
     h5c_write_attr_string(&f, root, "abi", abi);
     h5c_write_attr_string(&f, root, "hdf5_version", hdf5);

@@ -1,5 +1,6 @@
 /*
- * lstudy.c - results that last: r:save(path [, { description = }]) writes
+ * lstudy.c - results that last: r:save(path [, { description =,
+ * compression = }]) writes
  * a result into an HDF5 study file, and uq.load(path) gives it back, every
  * query of it giving the same numbers (core/study_save.c, core/study_load.c).
  *
@@ -45,10 +46,17 @@ void lbind_push_description(lua_State *L, int idx)
     lua_remove(L, origin);
 }
 
+/* The default level as help and the option's default write it. */
+#define LEVEL_TEXT(level) #level
+#define DEFAULT_LEVEL(level) LEVEL_TEXT(level)
+
 static const lbind_option save_option[] = {
     { .name = "description", .kind = OPT_STRING,
       .doc = "what the file says made its samples (default: the scenario, or the function's "
              "inputs)" },
+    { .name = "compression", .kind = OPT_INTEGER, .def = DEFAULT_LEVEL(MQ_STUDY_COMPRESSION),
+      .min = 0, .max = 9,
+      .doc = "the deflate level of the datasets: 0 (none) to 9 (smallest, slowest)" },
 };
 const lbind_options lbind_save_options = {
     "save", "r:save(path [, {...}])",
@@ -56,16 +64,19 @@ const lbind_options lbind_save_options = {
     LBIND_COUNT(save_option)
 };
 
-/* r:save(path [, { description = }]) -> path */
+/* r:save(path [, { description =, compression = }]) -> path */
 static int result_save(lua_State *L)
 {
     lbind_check_args(L, 1, 2, "save", "(path [, options])");
     mq_result *r = lbind_check_result(L, 1);
     const char *path = lbind_path(L, 2, "save", "path");
     int o = lbind_options_read(L, 3, &lbind_save_options);
+    int compression = (int)lua_tointeger(L, o + 1);
     if (lua_isnil(L, o))
         lbind_push_description(L, 1);
-    mq_study_info info = { lua_tostring(L, -1), NULL, NULL, 0, 0, NULL };
+    else
+        lua_pushvalue(L, o);
+    mq_study_info info = { lua_tostring(L, -1), NULL, NULL, 0, 0, NULL, compression };
     mq_error err;
     if (mq_result_save(r, path, &info, &err) != MQ_OK)
         return luaL_error(L, "save: %s", err.msg);

@@ -4,7 +4,7 @@
 set -eu
 packages="cmake make gcc pkg-config liblua5.4-dev lua5.4 libreadline-dev liblapacke-dev
 libblas-dev libopenblas-dev groff-base tmux gnuplot-nox libhdf5-dev hdf5-tools
-libopenmpi-dev openmpi-bin python3-openturns"
+libopenmpi-dev openmpi-bin python3-openturns zlib1g-dev python3-h5py"
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||

@@ -133,7 +133,7 @@ endif()
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
 foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models plot
     robustness aero turbulence parametric surrogates lua_errors sparse nul_bytes hostile_plugins
-    quantiles sensitivity surrogate_functions probability covering bootstrap density distributions copula study_file shards checkpoint moments controllers calibrate
+    quantiles sensitivity surrogate_functions probability covering bootstrap density distributions copula study_file study_minors shards checkpoint moments controllers calibrate
     calibrate_status
     bad_input_corpus file_targets mission options fit_errors auto_method refine names_messages
     run_data rounding_constant kriging kriging_moments ak_mcs
@@ -414,6 +414,15 @@ add_test(NAME reliability_openturns
   COMMAND sh -c "mkdir -p \"$2\" && \"$1\" \"$3\" \"$2\" && /usr/bin/python3 \"$4\" \"$2\""
           sh $<TARGET_FILE:mavuq_shell> ${CMAKE_CURRENT_BINARY_DIR}/reliability_openturns
           ${_lua_dir}/reliability_export.lua ${CMAKE_CURRENT_SOURCE_DIR}/reliability_openturns.py)
+
+# Study files read by h5py (Debian's python3-h5py, run by the system's
+# /usr/bin/python3): study_h5py_export.lua saves studies and what mavuq
+# says of them, the script reads the files as another program would.
+add_test(NAME study_h5py
+  COMMAND sh -c "mkdir -p \"$2\" && \"$1\" \"$3\" \"$2\" && /usr/bin/python3 \"$4\" \"$2\""
+          sh $<TARGET_FILE:mavuq_shell> ${CMAKE_CURRENT_BINARY_DIR}/study_h5py
+          ${_lua_dir}/study_h5py_export.lua ${CMAKE_CURRENT_SOURCE_DIR}/study_h5py.py)
+set_tests_properties(study_h5py PROPERTIES ENVIRONMENT "LUA_PATH=${_lua_dir}/?.lua")
 
 # Time limits. The seconds each test took on a quiet 2-core machine under
 # ctest -j2 (release build, sanitizers); its TIMEOUT is six times its

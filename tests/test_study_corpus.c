@@ -520,6 +520,87 @@ static void set_string(hid_t f, const char *path, int at, const char *v)
     free_strings(list, n);
 }
 
+/* ---- the layout of format minor 1 ------------------------------------------ */
+
+/* The index of choice name among choices ('|'-separated), or -1. */
+static int choice_index(const char *choices, const char *name)
+{
+    size_t len = strlen(name);
+    int i = 0;
+    for (const char *c = choices; c; c = strchr(c, '|') ? strchr(c, '|') + 1 : NULL, i++)
+        if (strncmp(c, name, len) == 0 && (c[len] == '|' || c[len] == '\0'))
+            return i;
+    return -1;
+}
+
+/* The choices of the options group path (of the method its parent's
+ * attribute method names) as their indices, float64 (format minor 1). */
+static void options_as_numbers(hid_t f, const char *group, const char *path)
+{
+    if (H5Lexists(f, group, H5P_DEFAULT) <= 0)
+        return;
+    char name[64];
+    must(attr_is_string(f, group, "method", name, sizeof name), group);
+    const mq_component *c = method(name);
+    hid_t g = H5Gopen2(f, path, H5P_DEFAULT);
+    H5G_info_t info;
+    must(g >= 0 && H5Gget_info(g, &info) >= 0, path);
+    for (hsize_t i = 0; i < info.nlinks; i++) {
+        char option[64], at[160];
+        H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, option, sizeof option,
+                           H5P_DEFAULT);
+        snprintf(at, sizeof at, "%s/%s", path, option);
+        hid_t set = H5Dopen2(f, at, H5P_DEFAULT), t = H5Dget_type(set);
+        int text = H5Tget_class(t) == H5T_STRING;
+        H5Tclose(t);
+        H5Dclose(set);
+        for (int k = 0; text && k < c->schema.nparams; k++)
+            if (strcmp(c->schema.params[k].name, option) == 0) {
+                int n;
+                char **v = get_strings(f, at, &n);
+                double x = choice_index(c->schema.params[k].choices, v[0]);
+                must(x >= 0, at);
+                put_doubles(f, at, 1, 0, &x);
+                free_strings(v, n);
+            }
+    }
+    H5Gclose(g);
+}
+
+/* The states by name (format minor 3) as int8: 1 done, -1 failed, 0
+ * pending (a mutation: arg unused). */
+static void states_as_int8(hid_t f, const void *arg)
+{
+    (void)arg;
+    hid_t set = H5Dopen2(f, "/outputs/state", H5P_DEFAULT), t = H5Dget_type(set);
+    int text = H5Tget_class(t) == H5T_STRING;
+    H5Tclose(t);
+    H5Dclose(set);
+    if (text) {
+        int n;
+        char **v = get_strings(f, "/outputs/state", &n);
+        signed char *state = calloc((size_t)n + 1, 1);
+        for (int i = 0; i < n; i++)
+            state[i] = strcmp(v[i], "done") == 0 ? 1 : strcmp(v[i], "failed") == 0 ? -1 : 0;
+        hsize_t dims[1] = { (hsize_t)n };
+        put_data(f, "/outputs/state", H5T_NATIVE_SCHAR, 1, dims, state);
+        free(state);
+        free_strings(v, n);
+    }
+}
+
+/* The file as format minor 1 lays it out (what this file's cases were
+ * written for): the states as int8, the options' choices as their
+ * indices, no attribute store. */
+static void as_minor_1_layout(hid_t f)
+{
+    if (H5Aexists(f, "store") > 0)
+        drop_attr(f, "/", "store");
+    states_as_int8(f, NULL);
+    options_as_numbers(f, "/surrogate", "/surrogate/options");
+    options_as_numbers(f, "/fit", "/fit/options");
+}
+
 /* ---- the digests of format minor 1 ---------------------------------------- */
 
 static uint64_t fnv(uint64_t h, const void *bytes, size_t len)
@@ -608,10 +689,9 @@ static herr_t option_hash(hid_t g, const char *name, const H5L_info_t *info, voi
     return 0;
 }
 
-/* Give the file format minor 1 and the digests of what it holds now. */
-static void rehash(hid_t f)
+/* Give the file the digests of what it holds now. */
+static void digests(hid_t f)
 {
-    put_attr_number(f, "/", "format_minor", H5T_NATIVE_INT, 1);
     uint64_t h = 0;
     const char *const numbers[][2] = { { "/design", "points" }, { "/inputs", "parameters" },
                                        { "/outputs", "times" }, { "/outputs", "values" },
@@ -659,6 +739,13 @@ static void rehash(hid_t f)
     put_attr_string(f, "/", "digest_metadata", hex, H5T_CSET_UTF8);
 }
 
+/* Give the file format minor 1 and the digests of what it holds now. */
+static void rehash(hid_t f)
+{
+    put_attr_number(f, "/", "format_minor", H5T_NATIVE_INT, 1);
+    digests(f);
+}
+
 /* ---- the cases ------------------------------------------------------------- */
 
 /* What a case must give: a refusal whose message (after "<file>: ") names
@@ -668,8 +755,10 @@ static void rehash(hid_t f)
 #define LOADS ""
 
 /* How a file is made from its base: as is (its digests those of the
- * base), or REHASHED: format minor 1 with both digests recomputed. */
-enum { AS_IS, REHASHED };
+ * base), REHASHED: format minor 1 with both digests recomputed (laid out
+ * as minor 1 first, as_minor_1_layout), or REDIGESTED: its digests
+ * recomputed, of the minor and layout the base was written in. */
+enum { AS_IS, REHASHED, REDIGESTED };
 
 typedef void (*mutation)(hid_t f, const void *arg);
 
@@ -792,10 +881,14 @@ static void run(const char *name, int b, const char *expect, int how, mutation f
     copy_file(base_path[b], case_path);
     hid_t f = H5Fopen(case_path, H5F_ACC_RDWR, H5P_DEFAULT);
     must(f >= 0, case_path);
+    if (how == REHASHED)
+        as_minor_1_layout(f);
     if (fn)
         fn(f, arg);
     if (how == REHASHED)
         rehash(f);
+    if (how == REDIGESTED)
+        digests(f);
     must(H5Fclose(f) >= 0, case_path);
     int status;
     char *answer = load_in_child(case_path, &status);
@@ -994,6 +1087,8 @@ static void attr_drop(hid_t f, const void *arg)
 static void as_minor_0(hid_t f, const void *arg)
 {
     (void)arg;
+    as_minor_1_layout(f);
+    rehash(f);
     drop_attr(f, "/", "format_minor");
     drop_attr(f, "/", "digest_metadata");
 }
@@ -1002,7 +1097,8 @@ static void as_minor_0(hid_t f, const void *arg)
 static void minor_without_metadata(hid_t f, const void *arg)
 {
     (void)arg;
-    put_attr_number(f, "/", "format_minor", H5T_NATIVE_INT, 1);
+    as_minor_1_layout(f);
+    rehash(f);
     if (H5Aexists(f, "digest_metadata") > 0)
         drop_attr(f, "/", "digest_metadata");
 }
@@ -1124,10 +1220,31 @@ static void data_resized(hid_t f, const void *arg)
     free(v);
 }
 
-/* The states of /outputs/state (malloc'd, room for `more` after them;
- * their count into *n). */
+/* Whether /outputs/state holds the states by name (format minor 3). */
+static int states_named(hid_t f)
+{
+    hid_t set = H5Dopen2(f, "/outputs/state", H5P_DEFAULT), t = H5Dget_type(set);
+    must(set >= 0, "/outputs/state");
+    int named = H5Tget_class(t) == H5T_STRING;
+    H5Tclose(t);
+    H5Dclose(set);
+    return named;
+}
+
+/* The states of /outputs/state, by name or int8 (malloc'd, room for
+ * `more` after them; their count into *n). */
 static signed char *get_state(hid_t f, hsize_t *n, size_t more)
 {
+    if (states_named(f)) {
+        int count;
+        char **v = get_strings(f, "/outputs/state", &count);
+        signed char *s = calloc((size_t)count + more + 1, 1);
+        for (int i = 0; i < count; i++)
+            s[i] = strcmp(v[i], "done") == 0 ? 1 : strcmp(v[i], "failed") == 0 ? -1 : 0;
+        free_strings(v, count);
+        *n = (hsize_t)count;
+        return s;
+    }
     hsize_t dims[4];
     double *v = get_doubles(f, "/outputs/state", dims, NULL);
     signed char *s = calloc(dims[0] + more + 1, 1);
@@ -1138,6 +1255,20 @@ static signed char *get_state(hid_t f, hsize_t *n, size_t more)
     return s;
 }
 
+/* The n states s written as the file holds them, by name or int8. */
+static void put_state(hid_t f, hsize_t n, const signed char *s)
+{
+    if (!states_named(f)) {
+        put_data(f, "/outputs/state", H5T_NATIVE_SCHAR, 1, &n, s);
+        return;
+    }
+    char **v = calloc(n + 1, sizeof(char *));
+    for (hsize_t i = 0; i < n; i++)
+        v[i] = s[i] == 1 ? "done" : s[i] == -1 ? "failed" : "pending";
+    put_strings_as(f, "/outputs/state", (int)n, v, H5T_CSET_UTF8, H5T_STR_NULLTERM);
+    free(v);
+}
+
 /* The state with a->x samples more (done) or fewer. */
 static void state_resized(hid_t f, const void *arg)
 {
@@ -1145,8 +1276,7 @@ static void state_resized(hid_t f, const void *arg)
     hsize_t n;
     signed char *s = get_state(f, &n, 1);
     s[n] = 1;
-    n = (hsize_t)((double)n + a->x);
-    put_data(f, "/outputs/state", H5T_NATIVE_SCHAR, 1, &n, s);
+    put_state(f, (hsize_t)((double)n + a->x), s);
     free(s);
 }
 
@@ -1157,7 +1287,7 @@ static void set_state(hid_t f, const void *arg)
     hsize_t n;
     signed char *s = get_state(f, &n, 0);
     s[a->at] = (signed char)a->x;
-    put_data(f, "/outputs/state", H5T_NATIVE_SCHAR, 1, &n, s);
+    put_state(f, n, s);
     free(s);
 }
 
@@ -1761,7 +1891,11 @@ static void dataset_cases(void)
                      strrchr(classes[i].path, '/') + 1, classes[i].type ? "_" : "",
                      classes[i].type ? classes[i].type : "");
         data_arg a = { .path = classes[i].path, .rank = 1, .dims = { 3 }, .s = classes[i].type };
-        run(name, classes[i].base, classes[i].path, AS_IS, classes[i].fn, &a);
+        /* an option and the states: names from minor 3, numbers before */
+        int numbers = strstr(classes[i].path, "/options/") ||
+                      strcmp(classes[i].path, "/outputs/state") == 0;
+        run(name, classes[i].base, classes[i].path, numbers ? REHASHED : AS_IS, classes[i].fn,
+            &a);
     }
     /* the single-precision float of a float64's value: another class */
     run("class_points_float32", MC, "/design/points", AS_IS, data_retyped,
@@ -2013,7 +2147,8 @@ static void put_weights(hid_t f, const void *arg)
 {
     (void)arg;
     hsize_t dims[4];
-    double *v = get_doubles(f, "/outputs/state", dims, NULL);
+    data_dims(f, "/outputs/state", dims);
+    double *v = calloc(dims[0] + 1, sizeof(double));
     for (hsize_t i = 0; i < dims[0]; i++)
         v[i] = 1.0 / (double)dims[0];
     put_doubles(f, "/design/weights", dims[0], 0, v);
@@ -2236,10 +2371,92 @@ static void semantic_cases(void)
      * in /surrogate/state, which the method's own load checks */
 }
 
+/* Dataset a->path as one string, a->s. */
+static void one_string(hid_t f, const void *arg)
+{
+    const data_arg *a = arg;
+    char *v[1] = { (char *)a->s };
+    put_strings_as(f, a->path, 1, v, H5T_CSET_UTF8, H5T_STR_NULLTERM);
+}
+
+/* Dataset a->path as one number, a->x. */
+static void one_number(hid_t f, const void *arg)
+{
+    const data_arg *a = arg;
+    put_doubles(f, a->path, 1, 0, &a->x);
+}
+
+/* The first chunk of dataset a->path as stored, changed: a->at 0 one byte
+ * flipped in its middle (its Fletcher-32 checksum no longer matches), 1 cut
+ * to half with the checksum's filter marked skipped (its deflate stream
+ * ends early), 2 its stream's bytes reversed, the checksum skipped. */
+static void chunk_damaged(hid_t f, const void *arg)
+{
+    const data_arg *a = arg;
+    hid_t set = H5Dopen2(f, a->path, H5P_DEFAULT);
+    hsize_t offset[2] = { 0, 0 }, size;
+    uint32_t mask;
+    must(set >= 0 && H5Dget_chunk_storage_size(set, offset, &size) >= 0 && size > 8, a->path);
+    unsigned char *raw = malloc(size);
+    must(H5Dread_chunk(set, H5P_DEFAULT, offset, &mask, raw) >= 0, a->path);
+    if (a->at == 0) {
+        raw[size / 2] ^= 0x10;
+    } else if (a->at == 1) {
+        size /= 2;
+        mask |= 1u << 2; /* shuffle, deflate, fletcher32: the third filter skipped */
+    } else {
+        for (hsize_t i = 0; i < (size - 4) / 2; i++) {
+            unsigned char c = raw[i];
+            raw[i] = raw[size - 5 - i];
+            raw[size - 5 - i] = c;
+        }
+        mask |= 1u << 2;
+    }
+    must(H5Dwrite_chunk(set, H5P_DEFAULT, mask, offset, size, raw) >= 0, a->path);
+    free(raw);
+    H5Dclose(set);
+}
+
+/* Files of format minor 3 (their digests recomputed): choices by name,
+ * states by name, the store; and deflated chunks damaged, refused as
+ * damaged rather than read as other numbers. */
+static void minor_3_cases(void)
+{
+    run("choice_unknown", OMP, "/surrogate/options/transform", REDIGESTED, one_string,
+        DATA_S("/surrogate/options/transform", 0, "sideways"));
+    run("choice_empty", OMP, "/surrogate/options/transform", REDIGESTED, one_string,
+        DATA_S("/surrogate/options/transform", 0, ""));
+    run("choice_as_number", OMP, "/surrogate/options/transform", REDIGESTED, one_number,
+        DATA_X("/surrogate/options/transform", 1));
+    run("choice_of_a_number", REGRESSION, "/surrogate/options/order", REDIGESTED, one_string,
+        DATA_S("/surrogate/options/order", 0, "two"));
+    run("choice_of_the_fit", SHARD, "/fit/options/", REDIGESTED, one_string,
+        DATA_S("/fit/options/order", 0, "none"));
+    run("state_unknown", MC, "/outputs/state", REDIGESTED, string_set,
+        DATA_S("/outputs/state", 1, "finished"));
+    run("state_int8", MC, "/outputs/state", REDIGESTED, states_as_int8, NULL);
+    run("store_other", MC, "/: attribute store", REDIGESTED, attr_string,
+        ATTR_S("/", "store", "moments"));
+    run("store_of_moments", MOMENTS, "/: attribute store", REDIGESTED, attr_string,
+        ATTR_S("/", "store", "samples"));
+    run("store_missing", MC, "/: attribute store", REDIGESTED, attr_drop, ATTR("/", "store"));
+    run("store_number", MC, "/: attribute store", REDIGESTED, attr_number,
+        ATTR_X("/", "store", 1));
+    const char *const chunked[] = { "/outputs/values", "/design/points", "/outputs/state" };
+    const char *const damage[] = { "flipped", "cut", "reversed" };
+    for (size_t i = 0; i < sizeof chunked / sizeof *chunked; i++)
+        for (size_t k = 0; k < 3; k++) {
+            char name[64];
+            snprintf(name, sizeof name, "chunk_%s_%s", damage[k], strrchr(chunked[i], '/') + 1);
+            run(name, MC, chunked[i], AS_IS, chunk_damaged, DATA_AT(chunked[i], k, 0));
+        }
+}
+
 /* Rehash (format minor 1), then the changes of arg: the digests no
  * longer match. */
 static void after_rehash(hid_t f, const void *arg)
 {
+    as_minor_1_layout(f);
     rehash(f);
     several(f, arg);
 }
@@ -2294,7 +2511,7 @@ int main(void)
     CHECK(mkdtemp(dir) != NULL, "a temporary directory");
     reg = mq_registry_new(NULL);
     for (int b = 0; b < NBASES; b++) {
-        mq_study_info info = { "a corpus base", NULL, NULL, 0, 0, NULL };
+        mq_study_info info = { "a corpus base", NULL, NULL, 0, 0, NULL, MQ_STUDY_COMPRESSION };
         mq_result *r = make_base(b, &info);
         mq_error err;
         snprintf(base_path[b], sizeof base_path[b], "%s/base_%s.h5", dir, base_name[b]);
@@ -2326,6 +2543,7 @@ int main(void)
     link_cases();
     semantic_cases();
     digest_cases();
+    minor_3_cases();
     printf("%d cases: %d refused naming the object, %d loaded as expected\n", cases,
            refused_named, loaded_ok);
     for (int b = 0; b < NBASES; b++) {

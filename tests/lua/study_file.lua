@@ -110,7 +110,9 @@ assert(p:read("a"):find("(0): 1", 1, true), "h5dump reads format_version 1")
 p:close()
 
 -- ---- damaged files ------------------------------------------------------------------
-local bytes = check.read(mc_path)
+-- at compression 0 the values are in the file as they are: one of them is found and flipped
+local plain_path = mc:save(dir .. "/plain.h5", { compression = 0 })
+local bytes = check.read(plain_path)
 local function write(path, text)
   local out = assert(io.open(path, "wb"))
   out:write(text)
@@ -126,8 +128,14 @@ refused({ "uq.load", "damaged" }, uq.load, write(dir .. "/flipped.h5", flipped))
 refused({ "uq.load", "expected a study file (HDF5)" }, uq.load, write(dir .. "/text.h5", "sample,x\n"))
 refused({ "uq.load", "cannot be read" }, uq.load, dir .. "/none.h5")
 refused({ "save", "expected a regular file" }, mc.save, mc, "/dev/null")
-refused({ "save: no option 'bogus' (options: description)" }, mc.save, mc, dir .. "/x.h5",
-        { bogus = 1 })
+refused({ "save: no option 'bogus' (options: description, compression)" }, mc.save, mc,
+        dir .. "/x.h5", { bogus = 1 })
+refused({ "save: option 'compression': expected an integer in [0, 9], got 10" }, mc.save, mc,
+        dir .. "/x.h5", { compression = 10 })
+refused({ "save: option 'compression'", "got 1.5" }, mc.save, mc, dir .. "/x.h5",
+        { compression = 1.5 })
+refused({ "save: option 'compression'", "got string" }, mc.save, mc, dir .. "/x.h5",
+        { compression = "high" })
 
 -- ---- what is not a regular file is refused before it is opened ------------------
 -- A FIFO without a writer would block an open for reading: each refusal

@@ -16,24 +16,35 @@ extern "C" {
  * /outputs/values); it reads versions 1 to this one. */
 #define MQ_STUDY_FORMAT 2
 
+/* The deflate level of study files when the caller gives none
+ * (mq_result_save with info NULL, r:save without compression): the level
+ * whose files are within a few percent of level 9's at a fraction of its
+ * time (mavuq(7), STUDY FILES). */
+#define MQ_STUDY_COMPRESSION 1
+
 /* What a study file says besides its result: what made the samples
  * (description), and for a shard of an ensemble, which one it is (shard
  * of shards, from 1; shards 0 for a whole ensemble) and the fit to make
  * once the shards are merged (fit NULL: none, Monte Carlo); for a
  * checkpoint, the text of the models and settings its samples ran with
- * (fingerprint, NULL: none), which a resumed ensemble must match. */
+ * (fingerprint, NULL: none), which a resumed ensemble must match. On
+ * saving, compression is the deflate level of the datasets: 0 (none: the
+ * values stored as they are) to 9 (the smallest files),
+ * MQ_STUDY_COMPRESSION the default; loading sets it to 0. */
 typedef struct {
     const char *description;
     const mq_component *fit;
     const mq_params *fit_options;
     int shard, shards;
     const char *fingerprint;
+    int compression;
 } mq_study_info;
 
 /* Save r in the HDF5 file at path, whole or not at all (written beside it,
  * then renamed over it): its design, inputs, outputs and failures, its
  * surrogate (method, options, state, expansion), what info says (may be
- * NULL) and the versions. mavuq(7), STUDY FILES, gives the layout. */
+ * NULL: MQ_STUDY_COMPRESSION and nothing else) and the versions. Refuses
+ * a compression outside 0 to 9. mavuq(7), STUDY FILES, gives the layout. */
 MQ_API mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_info *info,
                                  mq_error *err);
 /* The result saved at path, its surrogate's method found in reg (a method
