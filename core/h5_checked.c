@@ -156,6 +156,7 @@ typedef struct {
     hsize_t dims[2], chunk[2], per_row;
     size_t size, first;
     uint64_t digest;
+    unsigned char done[CHUNK_BATCH + 1]; /* by index of the batch's loop */
     unsigned char *out[CHUNK_BATCH];
     size_t bytes[CHUNK_BATCH];
     hsize_t offset[CHUNK_BATCH][2];
@@ -260,12 +261,28 @@ static int filter_chunk(void *ctx, int i, char *err, size_t errlen)
 static int batch_item(void *ctx, int i, char *err, size_t errlen)
 {
     chunk_batch *b = ctx;
-    if (!b->digesting)
-        return filter_chunk(ctx, i, err, errlen);
-    if (i > 0)
-        return filter_chunk(ctx, i - 1, err, errlen);
-    size_t count = (size_t)b->dims[0] * (size_t)b->dims[1];
-    b->digest = mq_digest(b->digest, b->data, count * b->size);
+    int rc = 0;
+    if (!b->digesting || i > 0)
+        rc = filter_chunk(ctx, i - b->digesting, err, errlen);
+    else
+        b->digest = mq_digest(b->digest, b->data,
+                              (size_t)b->dims[0] * (size_t)b->dims[1] * b->size);
+    b->done[i] = rc == 0;
+    return rc;
+}
+
+/* The n items of b's loop on every core; those an interrupt (Ctrl-C) left
+ * undone then on this thread, so that a study is saved whole even then
+ * (an ensemble's checkpoint on Ctrl-C); 0, or -1 with the reason in err. */
+static int run_batch(chunk_batch *b, int n, char *err, size_t errlen)
+{
+    memset(b->done, 0, sizeof b->done);
+    int rc = mq_parallel_for(n, batch_item, b, err, errlen);
+    if (rc == 0 || !mq_parallel_interrupted())
+        return rc;
+    for (int i = 0; i < n; i++)
+        if (!b->done[i] && batch_item(b, i, err, errlen) != 0)
+            return -1;
     return 0;
 }
 
@@ -291,7 +308,7 @@ static int write_deflated(hid_t set, int rank, const hsize_t *dims, const hsize_
     for (; rc == 0 && b.first < chunks; b.first += CHUNK_BATCH) {
         int n = (int)(chunks - b.first < CHUNK_BATCH ? chunks - b.first : CHUNK_BATCH);
         memset(b.out, 0, sizeof b.out);
-        rc = mq_parallel_for(n + b.digesting, batch_item, &b, err, errlen);
+        rc = run_batch(&b, n + b.digesting, err, errlen);
         if (b.digesting && rc == 0)
             *digest = b.digest;
         b.digesting = 0;

@@ -5,13 +5,15 @@
  * datasets shuffled, deflated at the level asked and checksummed, a large
  * matrix in chunks of at most 1 MiB cut across both of its dimensions;
  * every compression level from 0 to 9 loads back bit for bit (a study
- * whose outputs are noise, zeros, held values and smooth ones); and what
+ * whose outputs are noise, zeros, held values and smooth ones), and a
+ * file saved while an interrupt is raised is whole; and what
  * the loader refuses: a file written by a newer format version (the
  * attribute rewritten here through HDF5) and an HDF5 file that is no
  * study; and a save into a missing directory or over a directory, or at
  * a compression level that is none.
  */
 #include <hdf5.h>
+#include <signal.h>
 #include <stdint.h>
 #include <stdlib.h>
 
@@ -111,6 +113,29 @@ static mq_result *wide_result(void)
     return r;
 }
 
+/* Save r at level, load it back and compare its values byte for byte. */
+static void round_trip(mq_result *r, const char *path, int level)
+{
+    const mq_study *s = mq_result_study(r);
+    int n = mq_study_samples(s), nout = mq_study_outputs(s);
+    mq_error err;
+    mq_study_info info = { "levels", NULL, NULL, 0, 0, NULL, level };
+    CHECK(mq_result_save(r, path, &info, &err) == MQ_OK, "level %d: %s", level, err.msg);
+    mq_result *back = mq_result_load(path, NULL, NULL, &err);
+    CHECK(back != NULL, "level %d: %s", level, back ? "" : err.msg);
+    if (!back)
+        return;
+    const mq_study *t = mq_result_study(back);
+    int same = mq_study_samples(t) == n && mq_study_outputs(t) == nout;
+    for (int i = 0; same && i < n; i++)
+        for (int o = 0; same && o < nout; o++) {
+            double a = mq_study_value(s, i, o), b = mq_study_value(t, i, o);
+            same = memcmp(&a, &b, sizeof a) == 0;
+        }
+    CHECK(same, "level %d: the values loaded are not the values saved", level);
+    mq_result_free(back);
+}
+
 /* Save r at every compression level, load it back and compare its values
  * byte for byte; the filters each level gives. */
 static void every_level(mq_result *r, const char *path)
@@ -118,22 +143,7 @@ static void every_level(mq_result *r, const char *path)
     const mq_study *s = mq_result_study(r);
     int n = mq_study_samples(s), nout = mq_study_outputs(s);
     for (int level = 0; level <= 9; level++) {
-        mq_error err;
-        mq_study_info info = { "levels", NULL, NULL, 0, 0, NULL, level };
-        CHECK(mq_result_save(r, path, &info, &err) == MQ_OK, "level %d: %s", level, err.msg);
-        mq_result *back = mq_result_load(path, NULL, NULL, &err);
-        CHECK(back != NULL, "level %d: %s", level, back ? "" : err.msg);
-        if (!back)
-            continue;
-        const mq_study *t = mq_result_study(back);
-        int same = mq_study_samples(t) == n && mq_study_outputs(t) == nout;
-        for (int i = 0; same && i < n; i++)
-            for (int o = 0; same && o < nout; o++) {
-                double a = mq_study_value(s, i, o), b = mq_study_value(t, i, o);
-                same = memcmp(&a, &b, sizeof a) == 0;
-            }
-        CHECK(same, "level %d: the values loaded are not the values saved", level);
-        mq_result_free(back);
+        round_trip(r, path, level);
         H5Z_filter_t ids[8];
         unsigned deflate = 0;
         hsize_t chunk[2];
@@ -232,6 +242,12 @@ int main(void)
     /* every level, bit for bit */
     mq_result *wide = wide_result();
     every_level(wide, path);
+    /* saved whole while an interrupt is raised (an ensemble's checkpoint on
+     * Ctrl-C): the parallel loops it stops are finished on one thread */
+    static volatile sig_atomic_t raised = 1;
+    mq_parallel_interrupt(&raised);
+    round_trip(wide, path, MQ_STUDY_COMPRESSION);
+    mq_parallel_interrupt(NULL);
     mq_result_free(wide);
 
     mq_result_free(r);
