@@ -228,7 +228,8 @@ configure_file(mavuq-plugin.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mavuq-plugin.pc @O
 # The pkg-config file of libmavuq for C programs. libmavuq is a shared
 # library that names its own dependencies: a program links -lmavuq alone;
 # Libs.private lists what libmavuq links, for a `pkg-config --static` query.
-set(_pc_private ${LAPACKE_LDFLAGS} ${BLAS_LIBRARIES} ${HDF5_LDFLAGS} ${ZLIB_LDFLAGS} -lm ${CMAKE_THREAD_LIBS_INIT})
+set(_pc_private ${LAPACKE_LDFLAGS} ${BLAS_LIBRARIES} ${HDF5_LDFLAGS} ${ZLIB_LDFLAGS} -lm
+                 ${CMAKE_THREAD_LIBS_INIT})
 foreach(_lib IN LISTS CMAKE_DL_LIBS)
   list(APPEND _pc_private -l${_lib})
 endforeach()

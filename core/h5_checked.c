@@ -34,8 +34,10 @@
 #include <string.h>
 #include <zlib.h>
 
-/* The most bytes of one chunk, and the chunks deflated at once. */
+/* The most bytes of one chunk, the fewest columns of a matrix's (unless
+ * it has fewer), and the chunks deflated at once. */
 #define CHUNK_BYTES (1 << 20)
+#define CHUNK_WIDTH 64
 #define CHUNK_BATCH 64
 
 
@@ -100,7 +102,9 @@ hid_t h5c_string_type(size_t len)
  * rows as along its columns (k x k chunks, k the square root of its size in
  * CHUNK_BYTES), so that reading one column (an output over every sample)
  * and reading one row (a sample over every output) each decode about k
- * chunks; a vector is cut along its length. Each dimension is then cut
+ * chunks, but no narrower than CHUNK_WIDTH columns (a narrow matrix, an
+ * expansion's degrees, in whole rows): a chunk's rows are runs of
+ * memory; a vector is cut along its length. Each dimension is then cut
  * evenly, so that the chunks at its end, which HDF5 stores whole, are
  * nearly full. */
 static void chunk_shape(int rank, const hsize_t *dims, size_t size, hsize_t chunk[2])
@@ -108,6 +112,8 @@ static void chunk_shape(int rank, const hsize_t *dims, size_t size, hsize_t chun
     double bytes = (double)dims[0] * (double)(rank > 1 ? dims[1] : 1) * (double)size;
     hsize_t cols = rank > 1 ? dims[1] : 1, k = (hsize_t)ceil(sqrt(bytes / CHUNK_BYTES));
     chunk[1] = rank > 1 && k > 1 ? (cols + k - 1) / k : cols;
+    if (chunk[1] < CHUNK_WIDTH)
+        chunk[1] = cols < CHUNK_WIDTH ? cols : CHUNK_WIDTH;
     hsize_t fit = CHUNK_BYTES / (chunk[1] * size);
     chunk[0] = fit < 1 ? 1 : fit < dims[0] ? fit : dims[0];
     fit = CHUNK_BYTES / (chunk[0] * size); /* the rows all in one chunk: wider ones */

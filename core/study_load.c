@@ -75,10 +75,10 @@ static void free_contents(contents *c)
         mq_dist_release(&c->dists[k]);
     for (int k = 0; c->tables && k < c->d; k++)
         free(c->tables[k]);
-    void *blocks[] = { c->kind, c->store, c->design_name, c->xi, c->w, c->params, c->R, c->times, c->Y,
-                       c->state, c->names, c->kinds, c->series, c->series_units, c->scalars,
-                       c->scalar_units, c->reasons, c->tables, c->table_len, c->dists,
-                       c->warning, c->saved };
+    void *blocks[] = { c->kind, c->store, c->design_name, c->xi, c->w, c->params, c->R,
+                       c->times, c->Y, c->state, c->names, c->kinds, c->series,
+                       c->series_units, c->scalars, c->scalar_units, c->reasons, c->tables,
+                       c->table_len, c->dists, c->warning, c->saved };
     for (size_t i = 0; i < sizeof blocks / sizeof *blocks; i++)
         free(blocks[i]);
     free_method_file(&c->method);

@@ -133,7 +133,8 @@ endif()
 set(_lua_dir ${CMAKE_CURRENT_SOURCE_DIR}/lua)
 foreach(t openloop bad_input closed_loop uq_functions uq_scenario uq_bad_input lua_models plot
     robustness aero turbulence parametric surrogates lua_errors sparse nul_bytes hostile_plugins
-    quantiles sensitivity surrogate_functions probability covering bootstrap density distributions copula study_file study_minors shards checkpoint moments controllers calibrate
+    quantiles sensitivity surrogate_functions probability covering bootstrap density distributions copula study_file shards checkpoint moments controllers calibrate
+    study_minors
     calibrate_status
     bad_input_corpus file_targets mission options fit_errors auto_method refine names_messages
     run_data rounding_constant kriging kriging_moments ak_mcs

@@ -59,7 +59,8 @@ def filters(f, name, level):
     f.visititems(visit)
 
 
-files = {name: h5py.File("%s/%s.h5" % (folder, name), "r") for name in ("mc", "mc6", "omp", "kriging")}
+files = {name: h5py.File("%s/%s.h5" % (folder, name), "r")
+         for name in ("mc", "mc6", "omp", "kriging")}
 for name, f in files.items():
     text_attributes(f, name)
     filters(f, name, 6 if name == "mc6" else None)
@@ -98,13 +99,15 @@ for s in series:
     columns += at
 columns += list(mc["/outputs/scalars"].asstr()[()])
 values = mc["/outputs/values"][()]
-check(values.shape == (len(rows), len(columns)), "mc: /outputs/values of shape %s" % (values.shape,))
+check(values.shape == (len(rows), len(columns)),
+      "mc: /outputs/values of shape %s" % (values.shape,))
 compared = 0
 for i, row in enumerate(rows):
     for j, column in enumerate(columns):
         got = values[i, j]
         if row["state"] != "done":
-            check(math.isnan(got), "mc: sample %d (%s): %s = %r" % (i + 1, row["state"], column, got))
+            check(math.isnan(got),
+                  "mc: sample %d (%s): %s = %r" % (i + 1, row["state"], column, got))
             continue
         want = float(row[column])
         check(abs(got - want) <= 1e-14 * max(1.0, abs(want)),

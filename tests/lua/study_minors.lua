@@ -13,8 +13,8 @@ local dir = check.tempdir()
 
 local function compare(file, fresh, name)
   local old = uq.load(data .. file)
-  check.same(check.queries(old, dir .. "/old_" .. name), check.queries(fresh, dir .. "/new_" .. name),
-             name .. ": minor 2 against afresh")
+  check.same(check.queries(old, dir .. "/old_" .. name),
+             check.queries(fresh, dir .. "/new_" .. name), name .. ": minor 2 against afresh")
   local again = uq.load(old:save(dir .. "/" .. name .. ".h5"))
   check.same(check.queries(again, dir .. "/again_" .. name),
              check.queries(fresh, dir .. "/fresh_" .. name), name .. ": saved again")
