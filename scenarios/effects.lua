@@ -22,13 +22,13 @@
 -- every variant (common random numbers), so that a change is read from
 -- paired differences: mean change +- its standard error. Writes
 -- effects.csv. "quick" flies 6 runs per random disturbance (ctest runs it
--- so, with self-checks).
+-- so, with self-checks; 3 under the sanitizers, MAVUQ_SANITIZED).
 
 package.path = (arg[0]:match("^(.*/)") or "./") .. "?.lua;" .. package.path
 local seed = require "seed"
 
 local quick = seed.flag("quick")
-local runs = tonumber(seed.setting("runs", quick and 6 or 100))
+local runs = tonumber(seed.setting("runs", quick and (seed.sanitized and 3 or 6) or 100))
 local dir = seed.out_dir()
 local speed, phi_max = 1, 20
 

@@ -12,13 +12,14 @@
 -- The response is heavy-tailed: in strong gusts the airspeed exceeds what
 -- phi_max allows against the drag and the vehicle is blown off, so the std
 -- is dominated by a few runs while the robust spread follows the bulk.
--- Writes turbulence.csv; "quick" flies 40 runs each (ctest runs it so).
+-- Writes turbulence.csv; "quick" flies 40 runs each (ctest runs it so; 20
+-- under the sanitizers, MAVUQ_SANITIZED).
 
 package.path = (arg[0]:match("^(.*/)") or "./") .. "?.lua;" .. package.path
 local seed = require "seed"
 
 local quick = seed.flag("quick")
-local runs = tonumber(seed.setting("runs", quick and 40 or 2000))
+local runs = tonumber(seed.setting("runs", quick and (seed.sanitized and 20 or 40) or 2000))
 local dir = seed.out_dir()
 local duration, outputs = 5, { "rx", "rz" }
 

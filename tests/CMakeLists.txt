@@ -409,8 +409,9 @@ endforeach()
 # output its fit flagged, or a warning at a fit) fails them.
 set_tests_properties(scenario_paper_table2_quick scenario_paper_fig4_quick PROPERTIES
   FAIL_REGULAR_EXPRESSION "warning:")
-if(MAVUQ_SANITIZE) # their quick checks on half the Monte Carlo runs (scenarios/seed.lua)
-  set_tests_properties(scenario_paper_table2_quick scenario_paper_fig4_quick PROPERTIES
+if(MAVUQ_SANITIZE) # their quick checks on fewer Monte Carlo runs (scenarios/seed.lua)
+  set_tests_properties(scenario_paper_table2_quick scenario_paper_fig4_quick
+    scenario_effects_quick scenario_turbulence_quick PROPERTIES
     ENVIRONMENT "MAVUQ_SANITIZED=1")
 endif()
 
