@@ -183,8 +183,12 @@ set(MAVUQ_LUA_SOURCES lua/lmavuq.c lua/lutil.c lua/loptions.c lua/linterrupt.c l
 set(MAVUQ_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/mavuq/plugins)
 set_source_files_properties(lua/lplugins.c PROPERTIES COMPILE_DEFINITIONS
   MAVUQ_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/mavuq/plugins")
+# Compiled once for the shell and the module below: position independent,
+# and hidden but for the module's entry (luaopen_mavuq).
 add_library(mavuq_lua OBJECT ${MAVUQ_LUA_SOURCES})
 target_link_libraries(mavuq_lua PUBLIC mavuq_flags mavuq PkgConfig::LUA)
+set_target_properties(mavuq_lua PROPERTIES POSITION_INDEPENDENT_CODE ON
+                                           C_VISIBILITY_PRESET hidden)
 
 add_executable(mavuq_shell lua/main.c lua/docall.c lua/repl.c lua/input.c lua/complete.c
   lua/pretty.c)
@@ -197,9 +201,7 @@ set_target_properties(mavuq_shell PROPERTIES OUTPUT_NAME mavuq
 # The same binding as a module for the stock interpreter (`require "mavuq"`):
 # it takes the Lua API from the interpreter, so it does not link liblua.
 set(MAVUQ_LUA_CMOD_DIR ${CMAKE_INSTALL_LIBDIR}/lua/5.4)
-add_library(mavuq_lua_module MODULE ${MAVUQ_LUA_SOURCES})
-target_include_directories(mavuq_lua_module PRIVATE
-  $<TARGET_PROPERTY:PkgConfig::LUA,INTERFACE_INCLUDE_DIRECTORIES>)
+add_library(mavuq_lua_module MODULE $<TARGET_OBJECTS:mavuq_lua>)
 target_link_libraries(mavuq_lua_module PRIVATE mavuq_flags mavuq)
 set_target_properties(mavuq_lua_module PROPERTIES OUTPUT_NAME mavuq PREFIX ""
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lua
