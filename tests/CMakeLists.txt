@@ -209,7 +209,13 @@ set_tests_properties(lua_plot_provenance PROPERTIES
 # its summary goes to stderr, what the calls print to stdout is dropped.
 # scripts/fuzz.sh runs it longer, over many seeds.
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_out)
-add_test(NAME lua_fuzz COMMAND sh -c "\"$0\" \"$1\" 1 20000 >/dev/null"
+# 20 000 calls; 10 000 under the sanitizers, where each costs about three
+# times as much (scripts/fuzz.sh runs longer campaigns there).
+set(_fuzz_calls 20000)
+if(MAVUQ_SANITIZE)
+  set(_fuzz_calls 10000)
+endif()
+add_test(NAME lua_fuzz COMMAND sh -c "\"$0\" \"$1\" 1 ${_fuzz_calls} >/dev/null"
   $<TARGET_FILE:mavuq_shell> ${_lua_dir}/fuzz.lua)
 set_tests_properties(lua_fuzz PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_out)
 
