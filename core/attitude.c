@@ -131,8 +131,6 @@ void mq_seed_attitude_lanes_make(const mq_vehicle *const *v, const mq_attitude_g
     }
 }
 
-/* Where mask m is set, a; elsewhere b. */
-#define PICK(m, a, b) ((lanes_v)(((lanes_mask)(a) & (m)) | ((lanes_mask)(b) & ~(m))))
 
 /* mq_seed_attitude_control_batch, built for AVX2 and the baseline (static:
  * a clone's resolver is then no symbol the library exports). */
@@ -161,7 +159,8 @@ static void seed_attitude_lanes(const mq_seed_attitude_lanes *c, const double *x
     lanes_v *out = (lanes_v *)wbar, zero = { 0 };
     lanes_mask clamped = { 0 };
     for (int r = 0; r < 4; r++) {
-        lanes_v fi = PICK(f[r] < 0, zero, PICK(f[r] > c->fmax, c->fmax, f[r])), q = fi / c->k_f;
+        lanes_v fi = LANES_PICK(f[r] < 0, zero, LANES_PICK(f[r] > c->fmax, c->fmax, f[r]));
+        lanes_v q = fi / c->k_f;
         clamped |= fi != f[r];
         lanes_v root;
         for (int l = 0; l < MQ_BATCH; l++)

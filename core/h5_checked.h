@@ -5,7 +5,9 @@
  * its values all stored) before a byte of it is read, and every refusal
  * names the object and says what was expected and what was found. The
  * digests that tell a damaged file from a sound one are folded here, on
- * writing and on reading alike. Core-private: the study files' door to HDF5 (study_save.c, study_load.c).
+ * writing and on reading alike. Core-private: the study files' door to
+ * HDF5 (study_save.c, study_load.c, study_meaning.c; the chunks written
+ * through h5_chunks.c).
  */
 #ifndef MQ_H5_CHECKED_H
 #define MQ_H5_CHECKED_H
@@ -133,5 +135,9 @@ void h5c_digest_text(uint64_t digest, char buf[24]);
  * checksum that of the open file, so that no reader would open it; the
  * checksum is made again (superblock versions 2 and 3; others have none). */
 void h5c_seal_image(unsigned char *image, size_t size);
+
+/* A malloc'd block of n values of size bytes (room for one at least);
+ * NULL with f failed when out of memory (or when f has failed already). */
+void *h5c_block(h5c *f, size_t n, size_t size);
 
 #endif

@@ -15,4 +15,8 @@ typedef double lanes_v __attribute__((vector_size(MQ_BATCH * sizeof(double)), al
 typedef long long lanes_mask __attribute__((vector_size(MQ_BATCH * sizeof(long long)),
                                             aligned(8), may_alias));
 
+/* Lane by lane: a where the mask m is set, b elsewhere (a macro, so that no
+ * vector crosses a call). */
+#define LANES_PICK(m, a, b) ((lanes_v)(((lanes_mask)(a) & (m)) | ((lanes_mask)(b) & ~(m))))
+
 #endif

@@ -199,8 +199,6 @@ static void batch_update(batch *b, const sim_plan *pl, long long k)
         }
 }
 
-/* Where mask m is set, a; elsewhere b. */
-#define PICK(m, a, b) ((lanes_v)(((lanes_mask)(a) & (m)) | ((lanes_mask)(b) & ~(m))))
 
 /* The mask of the lanes `on` of the batch: all ones where on[l]. */
 __attribute__((always_inline))
@@ -236,12 +234,12 @@ static inline void batch_metrics(batch *b, const sim_plan *pl, long long k, cons
     for (int i = 0; i < b->ns; i++) {
         if (k > 0) {
             lanes_v change = (lanes_v)((lanes_mask)(sig[i] - prev[i]) & magnitude);
-            iadu[i] = PICK(m, iadu[i] + change, iadu[i]);
-            most[i] = PICK(m & (sig[i] > most[i]), sig[i], most[i]);
+            iadu[i] = LANES_PICK(m, iadu[i] + change, iadu[i]);
+            most[i] = LANES_PICK(m & (sig[i] > most[i]), sig[i], most[i]);
         } else {
-            most[i] = PICK(m, sig[i], most[i]);
+            most[i] = LANES_PICK(m, sig[i], most[i]);
         }
-        prev[i] = PICK(m, sig[i], prev[i]);
+        prev[i] = LANES_PICK(m, sig[i], prev[i]);
     }
 }
 
@@ -292,11 +290,8 @@ static int batch_commanded(batch *b, const sim_plan *pl, long long k,
         if (!b->active[l])
             continue;
         mq_wrench d;
-        for (int i = 0; at && i < 3; i++) {
-            d.force[i] = at->force[i][l];
-            d.torque[i] = at->torque[i][l];
-            d.wind[i] = at->wind[i][l];
-        }
+        if (at)
+            d = lane_wrench(at, l);
         if (records)
             fill_row(b, l);
         b->active[l] = sim_step_close(b->lane[l], pl, k, at ? &d : NULL, interrupt);
@@ -348,11 +343,8 @@ static void batch_simulate(batch *b, const sim_plan *pl, const volatile sig_atom
         for (int l = 0; l < b->n; l++) {
             if (b->active[l] && !b->ctrl_batch) {
                 mq_wrench d;
-                for (int i = 0; records && i < 3; i++) {
-                    d.force[i] = at.force[i][l];
-                    d.torque[i] = at.torque[i][l];
-                    d.wind[i] = at.wind[i][l];
-                }
+                if (records)
+                    d = lane_wrench(&at, l);
                 b->active[l] = sim_step_begin(b->lane[l], pl, k, records ? &d : NULL, interrupt);
                 if (b->active[l])
                     gather(b, l, b->lane[l], 0);

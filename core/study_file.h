@@ -10,7 +10,7 @@
  * level, shuffled and deflated; a matrix in chunks of at most 1 MiB cut
  * about as many times along its rows as along its columns, so that one
  * output over every sample and one sample over every output each read
- * about the square root of its chunks (h5_checked.c). The metadata is
+ * about the square root of its chunks (h5_chunks.c). The metadata is
  * written in the 1.8 format, which checksums it too, and two
  * digests are attributes of the root: one of every dataset the loader
  * reads, one (format minor 1) of every attribute and option, so that a
@@ -31,7 +31,7 @@
  * /design keeps its provenance, the attributes stream_seed, seed and
  * scramble, optional; 3: every choice a string - an option that is a
  * choice its name, /outputs/state the samples' states by name, the root
- * attribute store - and the datasets deflated, see h5_checked.c). */
+ * attribute store - and the datasets deflated, see h5_chunks.c). */
 #define FORMAT_NAME "mavuq study"
 #define FORMAT_MINOR 3
 
