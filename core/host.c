@@ -187,6 +187,9 @@ static const mq_host host = {
     .allocate = mq_allocate,
     .attitude_control_rotors = mq_attitude_control_rotors,
     .mission_heading = mq_mission_heading,
+    .qp_batch_new = mq_qp_batch_new,
+    .qp_batch_free = mq_qp_batch_free,
+    .qp_batch_solve = mq_qp_batch_solve,
 };
 
 const mq_host *mq_host_services(void)

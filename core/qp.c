@@ -17,27 +17,7 @@
 #include <string.h>
 
 #include "mavuq/qp.h"
-
-struct mq_qp {
-    int n, m;
-    mq_qp_settings set;
-    double *J0;     /* L^-T, column-major n x n */
-    double *J;      /* current J, column-major */
-    double *R;      /* upper triangle, column-major n x n, q x q used */
-    int *nz_start;  /* normal n_i = -C_i by its nonzeros: nz_col, nz_val[nz_start[i] ..
-                       nz_start[i+1]) (MPC constraints are sparse) */
-    int *nz_col;
-    double *nz_val;
-    double *norm;   /* |C_i| */
-    double *b;      /* -d */
-    int *active;    /* the q active constraints, in R's column order */
-    char *is_active;
-    double *u;      /* their multipliers; u[q] is the one being added */
-    double *dv, *z, *r, *w;
-    int q, iterations;
-};
-
-#define COL(M, n, j) ((M) + (size_t)(j) * (size_t)(n))
+#include "qp_state.h"
 
 mq_qp_settings mq_qp_settings_default(int n, int m)
 {
@@ -142,6 +122,7 @@ mq_qp *mq_qp_new(int n, int m, const double *H, const double *C,
 void mq_qp_reset(mq_qp *qp)
 {
     memcpy(qp->J, qp->J0, sizeof(double) * (size_t)qp->n * (size_t)qp->n);
+    qp->pristine = 1;
     for (int i = 0; i < qp->q; i++)
         qp->is_active[qp->active[i]] = 0;
     qp->q = 0;
@@ -240,6 +221,7 @@ static void step_directions(mq_qp *qp)
 static void add_constraint(mq_qp *qp, int p)
 {
     int n = qp->n, q = qp->q;
+    qp->pristine = 0;
     for (int j = n - 1; j > q; j--) {
         if (qp->dv[j] == 0)
             continue;
@@ -260,6 +242,7 @@ static void add_constraint(mq_qp *qp, int p)
 static void drop_constraint(mq_qp *qp, int k, int extra)
 {
     int n = qp->n, q = qp->q;
+    qp->pristine = 0;
     qp->is_active[qp->active[k]] = 0;
     for (int j = k; j < q - 1; j++) {
         memcpy(COL(qp->R, n, j), COL(qp->R, n, j + 1), sizeof(double) * (size_t)(j + 2));

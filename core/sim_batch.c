@@ -38,6 +38,12 @@ typedef struct {
     char ctrl_msg[MQ_BATCH][MQ_ERRMSG_SIZE];
 } batch;
 
+/* A batch's wrenches on the stack, aligned as a whole lane vector is:
+ * their values are stored and loaded again as vectors within each
+ * derivative, and a vector that straddles two cache lines is not forwarded
+ * from its store to its load. */
+#define WRENCH_ALIGNED __attribute__((aligned(MQ_BATCH * sizeof(double))))
+
 /* Lane l's copy of the n values of the structure of arrays v into out. */
 static void lane_values(const double *v, int n, int l, double *out)
 {
@@ -98,7 +104,7 @@ static void batch_disturbances(batch *b, double t, const double *X, mq_wrench_ba
 {
     zero_wrench(sum);
     for (int j = 0; j < b->ndist; j++) {
-        mq_wrench_batch out;
+        mq_wrench_batch out WRENCH_ALIGNED;
         int whole = b->dist_batch[j] != NULL; /* every lane that counts finite: added at once */
         if (whole) {
             zero_wrench(&out);
@@ -134,7 +140,7 @@ static void batch_disturbances(batch *b, double t, const double *X, mq_wrench_ba
 /* RK4's right-hand side on the structure of arrays X. */
 static void batch_deriv(batch *b, double t, const double *X, double *DX)
 {
-    mq_wrench_batch d;
+    mq_wrench_batch d WRENCH_ALIGNED;
     batch_disturbances(b, t, X, &d);
     b->plant->deriv_batch(b->plant_batch, t, X, b->U, &d, DX);
 }
@@ -331,7 +337,7 @@ static void batch_simulate(batch *b, const sim_plan *pl, const volatile sig_atom
         lane_metrics(b, l, 1);
     for (long long k = 0;; k++) {
         double t = (double)k * pl->dt;
-        mq_wrench_batch at;
+        mq_wrench_batch at WRENCH_ALIGNED;
         int records = sim_records_at(pl, k) && b->ndist > 0, first = -1;
         if (records)
             batch_disturbances(b, t, b->X, &at);

@@ -223,7 +223,16 @@ typedef struct {
     adapter *lane[MQ_BATCH];
     int n;
     mq_seed_attitude_lanes loop;
+    void *inner; /* the inner controllers' batch, or NULL: they update one by one */
 } adapter_batch;
+
+static void batch_free(void *batch)
+{
+    adapter_batch *b = batch;
+    if (b && b->inner)
+        b->lane[0]->ops->batch_free(b->inner);
+    free(b);
+}
 
 /* Lanes batch when each runs the seed's loop (no allocation, no heading,
  * yaw 0) on the same schedule; their vehicles and gains are free. */
@@ -239,7 +248,7 @@ static void *batch_new(void *const *selves, int n)
     for (int l = 0; l < MQ_BATCH; l++) {
         adapter *a = b->lane[l] = selves[l < n ? l : 0]; /* lanes past n: the first's */
         if (a->allocation || a->heading || a->yaw != 0 || a->period_steps != first->period_steps ||
-            a->step != first->step || a->nx != first->nx) {
+            a->step != first->step || a->nx != first->nx || a->ops != first->ops) {
             free(b);
             return NULL;
         }
@@ -247,29 +256,61 @@ static void *batch_new(void *const *selves, int n)
         k[l] = &a->gains;
     }
     mq_seed_attitude_lanes_make(v, k, &b->loop);
+    const mq_thrust_ops *ops = first->ops;
+    void *inner[MQ_BATCH];
+    for (int l = 0; l < n; l++)
+        inner[l] = b->lane[l]->inner;
+    b->inner = MQ_OPTIONAL(mq_thrust_ops, ops, batch_new) && ops->batch_free && ops->update_batch
+                   ? ops->batch_new(inner, n)
+                   : NULL;
     return b;
 }
 
-/* update of every running lane: the inner controllers one by one on their
- * schedule, the attitude loops at once. */
+/* The inner controllers' update of the lanes due at t: at once when they
+ * batch, else one by one. */
+static void inner_updates(adapter_batch *b, double t, const double *x, const int *due,
+                          int *failed, char *err, size_t errlen)
+{
+    double f[3 * MQ_BATCH], xl[MQ_X_ROTORS + MQ_ROTORS_MAX];
+    int active[MQ_BATCH] = { 0 };
+    for (int l = 0; l < MQ_BATCH; l++)
+        for (int i = 0; i < 3; i++)
+            f[i * MQ_BATCH + l] = b->lane[l]->f[i];
+    if (b->inner)
+        b->lane[0]->ops->update_batch(b->inner, t, x, due, f, active, failed, err, errlen);
+    for (int l = 0; l < b->n; l++) {
+        adapter *a = b->lane[l];
+        if (!due[l])
+            continue;
+        double fl[3] = { f[l], f[MQ_BATCH + l], f[2 * MQ_BATCH + l] };
+        if (!b->inner) {
+            for (int i = 0; i < a->nx; i++)
+                xl[i] = x[i * MQ_BATCH + l];
+            failed[l] = a->ops->update(a->inner, t, xl, fl, &active[l],
+                                       err + (size_t)l * errlen, errlen) != 0;
+        }
+        if (!failed[l])
+            set_thrust(a, fl, active[l]);
+    }
+}
+
+/* update of every running lane: the inner controllers on their schedule,
+ * the attitude loops at once. */
 static void update_batch(void *batch, double t, const double *x, const int *running, double *u,
                          double *sig, int *failed, char *err, size_t errlen)
 {
     adapter_batch *b = batch;
-    double thrust[MQ_BATCH], att[3 * MQ_BATCH], xl[MQ_X_ROTORS + MQ_ROTORS_MAX];
+    double thrust[MQ_BATCH], att[3 * MQ_BATCH];
+    int due[MQ_BATCH] = { 0 }, any = 0;
+    for (int l = 0; l < b->n; l++) {
+        adapter *a = b->lane[l];
+        due[l] = running[l] && a->step % a->period_steps == 0;
+        any |= due[l];
+    }
+    if (any)
+        inner_updates(b, t, x, due, failed, err, errlen);
     for (int l = 0; l < MQ_BATCH; l++) {
         adapter *a = b->lane[l];
-        if (l < b->n && running[l] && a->step % a->period_steps == 0) {
-            for (int i = 0; i < a->nx; i++)
-                xl[i] = x[i * MQ_BATCH + l];
-            double f[3] = { a->f[0], a->f[1], a->f[2] };
-            int active = 0;
-            if (a->ops->update(a->inner, t, xl, f, &active, err + (size_t)l * errlen, errlen)) {
-                failed[l] = 1;
-                continue;
-            }
-            set_thrust(a, f, active);
-        }
         thrust[l] = a->thrust;
         for (int i = 0; i < 3; i++)
             att[i * MQ_BATCH + l] = a->att[i];
@@ -291,7 +332,7 @@ static const mq_controller_ops adapter_ops = {
     .destroy = destroy,
     .update = update,
     .batch_new = batch_new,
-    .batch_free = free,
+    .batch_free = batch_free,
     .update_batch = update_batch,
 };
 

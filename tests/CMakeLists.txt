@@ -30,11 +30,11 @@ target_include_directories(test_plugin_plant510 PRIVATE ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(test_plugin_plant510 PRIVATE mavuq_flags)
 # The example surrogate of plugins/examples, built here for the C test, and
 # against the frozen header of each earlier minor with surrogates (5.1 to
-# 5.11): a later minor must load them all.
+# 5.12): a later minor must load them all.
 add_library(test_plugin_quadratic MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
 target_include_directories(test_plugin_quadratic PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(test_plugin_quadratic PRIVATE mavuq_flags ${MATH_LIBRARY})
-foreach(minor 1 2 3 4 5 6 7 8 9 10 11)
+foreach(minor 1 2 3 4 5 6 7 8 9 10 11 12)
   add_library(test_plugin_quadratic5${minor} MODULE ${PROJECT_SOURCE_DIR}/plugins/examples/quadratic.c)
   target_include_directories(test_plugin_quadratic5${minor} PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/abi/5.${minor})
@@ -53,6 +53,13 @@ endfunction()
 mavuq_c_test(test_plant)
 mavuq_c_test(test_params)
 mavuq_c_test(test_qp)
+# The MPC's batch against its lanes alone: the plugin's source built as a
+# module, so that the test holds the thrust-vector component itself.
+add_library(test_plugin_mpc MODULE ${PROJECT_SOURCE_DIR}/plugins/controllers/mpc.c)
+target_include_directories(test_plugin_mpc PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+target_link_libraries(test_plugin_mpc PRIVATE mavuq_flags ${MATH_LIBRARY})
+mavuq_c_test(test_mpc_batch)
+target_compile_definitions(test_mpc_batch PRIVATE MPC_PLUGIN="$<TARGET_FILE:test_plugin_mpc>")
 mavuq_c_test(test_mission)
 mavuq_c_test(test_min_snap)
 mavuq_c_test(test_thrust)
@@ -118,7 +125,8 @@ target_compile_definitions(test_surrogate PRIVATE
   QUADRATIC58_PLUGIN="$<TARGET_FILE:test_plugin_quadratic58>"
   QUADRATIC59_PLUGIN="$<TARGET_FILE:test_plugin_quadratic59>"
   QUADRATIC510_PLUGIN="$<TARGET_FILE:test_plugin_quadratic510>"
-  QUADRATIC511_PLUGIN="$<TARGET_FILE:test_plugin_quadratic511>")
+  QUADRATIC511_PLUGIN="$<TARGET_FILE:test_plugin_quadratic511>"
+  QUADRATIC512_PLUGIN="$<TARGET_FILE:test_plugin_quadratic512>")
 target_compile_definitions(test_failures PRIVATE
   FAULTY_PLUGIN="$<TARGET_FILE:test_plugin_faulty>")
 target_compile_definitions(test_loader PRIVATE

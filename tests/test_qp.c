@@ -1,11 +1,13 @@
 /*
  * test_qp.c - the dual active-set QP solver: the KKT conditions on random
  * and degenerate problems of the MPC's size, the optimum found by
- * enumerating every active set on tiny problems, infeasibility, and warm
- * starts that agree with cold starts.
+ * enumerating every active set on tiny problems, infeasibility, warm
+ * starts that agree with cold starts, and batches of solvers that give
+ * each lane its own solve's bits.
  */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "check.h"
 #include "linsolve.h"
@@ -285,6 +287,95 @@ static void test_warm_start(void)
     free(C);
 }
 
+/* An MPC-shaped problem: n = 3 N inputs, each row of C on one input's
+ * three components. */
+static void sparse_problem(int n, int m, double *H, double *C)
+{
+    random_spd(n, H);
+    memset(C, 0, sizeof(double) * (size_t)(m * n));
+    for (int k = 0; k < m; k++) {
+        int at = 3 * (k % (n / 3));
+        for (int a = 0; a < 3; a++)
+            C[k * n + at + a] = gauss();
+    }
+}
+
+/* A batch of four solvers against four twins solved one at a time, over a
+ * sequence whose linear terms mostly leave the constraints slack and now
+ * and then make some bind (so that lanes hold active sets, and rotated J
+ * after they drop them), with lanes left out, a non-finite linear term and
+ * a batch of three: the same x, status, iterations and active sets, bit
+ * for bit. Solvers of different problems do not batch. */
+static void test_batch_solves(void)
+{
+    enum { N = 30, M = 60 };
+    double *H = malloc(sizeof(double) * N * N), *C = malloc(sizeof(double) * M * N);
+    sparse_problem(N, M, H, C);
+    for (int lanes = MQ_BATCH; lanes >= MQ_BATCH - 1; lanes--) {
+        mq_qp *qp[MQ_BATCH], *twin[MQ_BATCH];
+        double d[MQ_BATCH][M], g[N * MQ_BATCH], x[N * MQ_BATCH], gl[N], xl[N];
+        const double *dl[MQ_BATCH];
+        for (int l = 0; l < MQ_BATCH; l++) {
+            qp[l] = mq_qp_new(N, M, H, C, NULL, NULL, 0);
+            twin[l] = mq_qp_new(N, M, H, C, NULL, NULL, 0);
+            for (int k = 0; k < M; k++)
+                d[l][k] = uniform(0.5, 2); /* x = 0 feasible */
+            dl[l] = d[l];
+        }
+        mq_qp_batch *b = mq_qp_batch_new(qp, lanes);
+        CHECK(b != NULL, "a batch of %d solvers of one problem", lanes);
+        int differ = 0, bound = 0;
+        for (int step = 0; step < 300 && b; step++) {
+            int solve[MQ_BATCH];
+            double scale = step % 7 == 3 ? 40 : 0.3;
+            for (int l = 0; l < MQ_BATCH; l++) {
+                solve[l] = step % 11 != l + 2;
+                for (int i = 0; i < N; i++)
+                    g[i * MQ_BATCH + l] = scale * (1 + l) * gauss();
+            }
+            if (step == 150)
+                g[5 * MQ_BATCH + 1] = INFINITY;
+            memset(x, 0, sizeof x);
+            mq_qp_status st[MQ_BATCH];
+            mq_qp_batch_solve(b, solve, g, dl, x, st);
+            for (int l = 0; l < lanes; l++) {
+                if (!solve[l])
+                    continue;
+                for (int i = 0; i < N; i++)
+                    gl[i] = g[i * MQ_BATCH + l];
+                mq_qp_status want = mq_qp_solve(twin[l], gl, d[l], xl, NULL);
+                for (int i = 0; i < N; i++)
+                    differ += memcmp(&xl[i], &x[i * MQ_BATCH + l], sizeof(double)) != 0;
+                differ += want != st[l] || mq_qp_iterations(twin[l]) != mq_qp_iterations(qp[l]) ||
+                          mq_qp_active_count(twin[l]) != mq_qp_active_count(qp[l]);
+                bound += mq_qp_active_count(twin[l]) > 0;
+            }
+        }
+        CHECK(differ == 0, "batch of %d: %d values or statuses differ from the solves alone",
+              lanes, differ);
+        CHECK(bound > 50, "batch of %d: constraints bound in only %d solves", lanes, bound);
+        mq_qp_batch_free(b);
+        for (int l = 0; l < MQ_BATCH; l++) {
+            mq_qp_free(qp[l]);
+            mq_qp_free(twin[l]);
+        }
+    }
+    mq_qp *pair[2] = { mq_qp_new(N, M, H, C, NULL, NULL, 0), NULL };
+    C[7] += 1; /* another problem */
+    pair[1] = mq_qp_new(N, M, H, C, NULL, NULL, 0);
+    CHECK(mq_qp_batch_new(pair, 2) == NULL, "solvers of different C in one batch");
+    mq_qp_free(pair[1]);
+    C[7] -= 1;
+    H[1] += 1e-9;
+    H[N] += 1e-9;
+    pair[1] = mq_qp_new(N, M, H, C, NULL, NULL, 0);
+    CHECK(mq_qp_batch_new(pair, 2) == NULL, "solvers of different H in one batch");
+    mq_qp_free(pair[0]);
+    mq_qp_free(pair[1]);
+    free(H);
+    free(C);
+}
+
 int main(void)
 {
     srand(2024);
@@ -293,5 +384,6 @@ int main(void)
     test_tiny_enumeration();
     test_infeasible();
     test_warm_start();
+    test_batch_solves();
     return check_report("test_qp");
 }

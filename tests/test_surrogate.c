@@ -895,12 +895,13 @@ int main(void)
      * 5.7, the last before the refit op; of 5.8, the last before the
      * Cholesky services and the eval_variance op; of 5.9, the last before
      * cholesky_inverse; of 5.10, the last before the sensors and rotors;
-     * of 5.11, the last before batches */
+     * of 5.11, the last before batches; of 5.12, the last before the
+     * thrust controllers' batches and the batched QP */
     const char *const frozen[] = { QUADRATIC52_PLUGIN, QUADRATIC53_PLUGIN, QUADRATIC54_PLUGIN,
                                    QUADRATIC55_PLUGIN, QUADRATIC56_PLUGIN, QUADRATIC57_PLUGIN,
                                    QUADRATIC58_PLUGIN, QUADRATIC59_PLUGIN, QUADRATIC510_PLUGIN,
-                                   QUADRATIC511_PLUGIN };
-    for (int minor = 2; minor <= 11; minor++) {
+                                   QUADRATIC511_PLUGIN, QUADRATIC512_PLUGIN };
+    for (int minor = 2; minor <= 12; minor++) {
         old = mq_registry_new(NULL);
         test_example(old, frozen[minor - 2], minor);
         mq_registry_free(old);

@@ -285,12 +285,162 @@ static int update(void *self, double t, const double *x, double f[3], int *activ
     return 0;
 }
 
+/* ---- batches ------------------------------------------------------------ */
+
+/* A value of every lane as one GCC vector (aligned as a double is,
+ * aliasing doubles): a batch's arithmetic is each lane's, element by
+ * element. */
+typedef double lanes_v __attribute__((vector_size(MQ_BATCH * sizeof(double)), aligned(8),
+                                      may_alias));
+
+/* A batch of MPCs that share their horizon, period, preview and mission
+ * and whose QPs are one problem: the gradients of every lane at once, the
+ * QPs through the host's batched solve. Lanes past n are the first's. */
+typedef struct {
+    mpc *lane[MQ_BATCH];
+    int n;
+    mq_qp_batch *qp;
+    lanes_v qpos[3], qvel_v[3], rweight[3], mass; /* qvel_v: q_velocity Ts / m */
+    lanes_v *P, *epos, *evel, *grad, *du;         /* N, 3N, 3N, 3N, 3N */
+} mpc_batch;
+
+static void batch_free(void *batch)
+{
+    mpc_batch *b = batch;
+    if (!b)
+        return;
+    if (b->qp)
+        b->lane[0]->host->qp_batch_free(b->qp);
+    free(b->P);
+    free(b);
+}
+
+static void *batch_new(void *const *selves, int lanes)
+{
+    mpc *first = selves[0];
+    mq_qp *qps[MQ_BATCH];
+    for (int l = 0; l < lanes; l++) {
+        const mpc *c = selves[l];
+        if (c->N != first->N || c->preview != first->preview || c->Ts != first->Ts ||
+            c->input_reference != first->input_reference || c->mission != first->mission)
+            return NULL;
+        qps[l] = c->qp;
+    }
+    mpc_batch *b = calloc(1, sizeof *b);
+    int N = first->N;
+    if (!b || !(b->P = malloc(sizeof(lanes_v) * (size_t)(13 * N)))) {
+        free(b);
+        return NULL;
+    }
+    b->epos = b->P + N;
+    b->evel = b->epos + 3 * N;
+    b->grad = b->evel + 3 * N;
+    b->du = b->grad + 3 * N;
+    b->n = lanes;
+    for (int l = 0; l < MQ_BATCH; l++) {
+        const mpc *c = b->lane[l] = selves[l < lanes ? l : 0];
+        double V = c->Ts / c->mass;
+        for (int a = 0; a < 3; a++) {
+            b->qpos[a][l] = c->qpos[a];
+            b->qvel_v[a][l] = c->qvel[a] * V;
+            b->rweight[a][l] = c->rweight[a];
+        }
+        b->mass[l] = c->mass;
+        for (int k = 0; k < N; k++)
+            b->P[k][l] = c->P[k];
+    }
+    if (!(b->qp = first->host->qp_batch_new(qps, lanes))) {
+        batch_free(b);
+        return NULL;
+    }
+    return b;
+}
+
+/* gradient and add_input_reference of every lane, x the structure of
+ * arrays of the states: each lane's operations in their order. */
+__attribute__((target_clones("avx2", "default")))
+static void batch_gradient(mpc_batch *b, double t, const double *x)
+{
+    const mpc *c = b->lane[0];
+    const lanes_v *X = (const lanes_v *)x;
+    int N = c->N;
+    double r[3], v[3];
+    if (c->preview != PREVIEW_TRAJECTORY) {
+        c->host->mission_reference(c->mission, t, r, v);
+        if (c->preview == PREVIEW_HOLD)
+            v[0] = v[1] = v[2] = 0;
+    }
+    for (int k = 1; k <= N; k++) {
+        if (c->preview == PREVIEW_TRAJECTORY)
+            c->host->mission_reference(c->mission, t + k * c->Ts, r, v);
+        for (int a = 0; a < 3; a++) {
+            b->epos[3 * (k - 1) + a] = X[MQ_X_R + a] + k * c->Ts * X[MQ_X_V + a] - r[a];
+            b->evel[3 * (k - 1) + a] = X[MQ_X_V + a] - v[a];
+        }
+    }
+    for (int i = 0; i < N; i++)
+        for (int a = 0; a < 3; a++) {
+            lanes_v sp = { 0 }, sv = { 0 };
+            for (int k = i + 1; k <= N; k++) {
+                sp += b->P[k - 1 - i] * b->epos[3 * (k - 1) + a];
+                sv += b->evel[3 * (k - 1) + a];
+            }
+            b->grad[3 * i + a] = 2 * (b->qpos[a] * sp + b->qvel_v[a] * sv);
+        }
+    if (c->input_reference != INPUT_TRAJECTORY)
+        return;
+    double v0[3], v1[3];
+    c->host->mission_reference(c->mission, t, r, v0);
+    for (int k = 0; k < N; k++) {
+        c->host->mission_reference(c->mission, t + (k + 1) * c->Ts, r, v1);
+        for (int a = 0; a < 3; a++) {
+            b->grad[3 * k + a] -= 2 * b->rweight[a] * b->mass * (v1[a] - v0[a]) / c->Ts;
+            v0[a] = v1[a];
+        }
+    }
+}
+
+/* update of the due lanes: the gradients together, then the QPs. */
+static void update_batch(void *batch, double t, const double *x, const int *due, double *f,
+                         int *active, int *failed, char *err, size_t errlen)
+{
+    mpc_batch *b = batch;
+    const double *d[MQ_BATCH];
+    mq_qp_status st[MQ_BATCH];
+    int n = 3 * b->lane[0]->N;
+    batch_gradient(b, t, x);
+    for (int l = 0; l < MQ_BATCH; l++)
+        d[l] = b->lane[l]->d;
+    b->lane[0]->host->qp_batch_solve(b->qp, due, (const double *)b->grad, d, (double *)b->du,
+                                     st);
+    for (int l = 0; l < b->n; l++) {
+        mpc *c = b->lane[l];
+        if (!due[l])
+            continue;
+        if (st[l] != MQ_QP_SOLVED) {
+            c->host->error(err + (size_t)l * errlen, errlen, "QP %s",
+                           st[l] == MQ_QP_INFEASIBLE ? "infeasible" : "iteration limit reached");
+            failed[l] = 1;
+            continue;
+        }
+        for (int i = 0; i < n; i++)
+            c->du[i] = b->du[i][l];
+        f[l] = c->du[0];
+        f[MQ_BATCH + l] = c->du[1];
+        f[2 * MQ_BATCH + l] = c->du[2] + c->mass * c->g;
+        active[l] = active_on_first(c);
+    }
+}
+
 static const mq_thrust_ops ops = {
     .size = sizeof ops,
     .default_period = 0.05,
     .create = create,
     .destroy = destroy,
     .update = update,
+    .batch_new = batch_new,
+    .batch_free = batch_free,
+    .update_batch = update_batch,
 };
 
 static const mq_component mpc_component = {

@@ -50,7 +50,7 @@ extern "C" {
 #endif
 
 #define MQ_ABI_MAJOR 5
-#define MQ_ABI_MINOR 12
+#define MQ_ABI_MINOR 13
 /* Name of the entry symbol of a plugin shared object. */
 #define MQ_PLUGIN_ENTRY "mavuq_plugin"
 /* pi, which strict C11 does not define */
@@ -204,6 +204,8 @@ typedef struct mq_component mq_component;
 typedef struct mq_mission mq_mission;
 /* A dense QP solver made through the host services. */
 typedef struct mq_qp mq_qp;
+/* A batch of such solvers of one problem (minor 13, host service qp_batch_new). */
+typedef struct mq_qp_batch mq_qp_batch;
 /* A vehicle's wrench allocation (host service allocation_new). */
 typedef struct mq_allocation mq_allocation;
 /* The host services, below. */
@@ -625,6 +627,20 @@ struct mq_host {
     /* The mission's heading reference psi (rad) and its rate (rad/s) at t:
      * 0 and 0 for a mission without headings (mavuq(7) MISSIONS). */
     void (*mission_heading)(const mq_mission *m, double t, double *psi, double *psi_rate);
+
+    /* ---- minor 13: QP solves in batches ----------------------------------- */
+
+    /* A batch of the solvers qps[0 .. lanes - 1] (lanes <= MQ_BATCH), made
+     * from the same H, C and settings; NULL when they differ or memory runs
+     * out. qp_batch_solve solves the problem of every lane l whose solve[l]
+     * is set, each exactly as qp_solve of its solver (no multipliers): g
+     * and x structures of arrays of n values, d[l] lane l's bounds (m),
+     * status[l] how it ended. Lanes whose solvers hold no active constraint
+     * and stay feasible are solved at once; the others one by one. */
+    mq_qp_batch *(*qp_batch_new)(mq_qp *const *qps, int lanes);
+    void (*qp_batch_free)(mq_qp_batch *batch);
+    void (*qp_batch_solve)(mq_qp_batch *batch, const int *solve, const double *g,
+                           const double *const *d, double *x, mq_qp_status *status);
 };
 
 /* ---- plants ------------------------------------------------------------ */
@@ -739,6 +755,21 @@ typedef struct {
      * or non-zero with err set to why the run must stop. */
     int (*update)(void *self, double t, const double *x, double f[3], int *active, char *err,
                   size_t errlen);
+    /* ---- minor 13: batches (MQ_BATCH above) ------------------------------ */
+    /* Optional: a batch of the instances selves[0 .. lanes - 1], as a
+     * plant's batch_new; update_batch and batch_free are required with it.
+     * For the runs of a batch the host calls update_batch in place of
+     * update, at the update times. */
+    void *(*batch_new)(void *const *selves, int lanes);
+    void (*batch_free)(void *batch);
+    /* update of every lane l whose due[l] is set, each exactly as update of
+     * its instance: x the structure of arrays of the plant's nx values, f
+     * that of the three components (each lane's last thrust vector on
+     * entry), active[l] 0 before the call. A lane whose update fails gets
+     * failed[l] set and why in err + l * errlen (MQ_BATCH buffers of errlen
+     * bytes). */
+    void (*update_batch)(void *batch, double t, const double *x, const int *due, double *f,
+                         int *active, int *failed, char *err, size_t errlen);
 } mq_thrust_ops;
 
 /* ---- disturbances --------------------------------------------------------- */

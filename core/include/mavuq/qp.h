@@ -31,6 +31,20 @@ MQ_API void mq_qp_free(mq_qp *qp);
  * lambda >= 0, lambda_i (C x - d)_i = 0). */
 MQ_API mq_qp_status mq_qp_solve(mq_qp *qp, const double *g, const double *d, double *x,
                                 double *lambda);
+/* A batch of the solvers qps[0 .. lanes - 1] (1 <= lanes <= MQ_BATCH),
+ * which must have been made from the same H, C and settings: NULL when
+ * they were not, or memory runs out. It refers to the solvers, which
+ * outlive it. */
+MQ_API mq_qp_batch *mq_qp_batch_new(mq_qp *const *qps, int lanes);
+MQ_API void mq_qp_batch_free(mq_qp_batch *batch);
+/* mq_qp_solve of every lane l whose solve[l] is set, with g and x the
+ * structures of arrays of the lanes' linear terms and minimizers (value i
+ * of lane l at [i * MQ_BATCH + l]), d[l] lane l's bounds and status[l] its
+ * status; each lane's solver ends as its own solve leaves it, bit for bit.
+ * The lanes whose solvers hold no active constraint and whose unconstrained
+ * minimizer is feasible are solved at once, the others one by one. */
+MQ_API void mq_qp_batch_solve(mq_qp_batch *batch, const int *solve, const double *g,
+                              const double *const *d, double *x, mq_qp_status *status);
 /* Forget the warm-start active set. */
 MQ_API void mq_qp_reset(mq_qp *qp);
 /* Active-set changes in the last solve, and the size of its active set. */
