@@ -148,7 +148,7 @@ add_library(mavuq SHARED
   core/instance.c core/rk4.c core/sim.c core/sim_batch.c core/run.c core/metrics.c core/csv.c core/mission.c core/min_snap.c
   core/qp.c core/eigen.c core/mixer.c core/rotors.c core/allocation.c core/attitude.c core/thrust_limits.c
   core/thrust_adapter.c core/random.c core/normal.c core/root.c core/incomplete.c core/truncnormal.c core/counter_rng.c core/gauss_rules.c core/family.c core/copula.c core/design.c core/quadrature.c core/sobol_directions.c core/basis.c
-  core/pce.c core/sparse.c core/rounding.c core/stats.c core/moments.c core/calibrate.c core/space.c core/space_builder.c core/engine.c core/checkpoint.c core/scenario_model.c core/function_model.c core/study.c core/surrogate.c core/surrogate_refits.c core/result.c core/probability.c core/learning.c core/refine.c core/explore.c core/local_error.c core/quantile_interval.c core/pick_freeze.c core/bootstrap.c core/distributions.c
+  core/pce.c core/sparse.c core/rounding.c core/stats.c core/moments.c core/calibrate.c core/space.c core/space_builder.c core/engine.c core/checkpoint.c core/scenario_model.c core/function_model.c core/study.c core/surrogate.c core/surrogate_instance.c core/surrogate_checks.c core/surrogate_departures.c core/surrogate_refits.c core/result.c core/probability.c core/learning.c core/refine.c core/explore.c core/local_error.c core/quantile_interval.c core/pick_freeze.c core/bootstrap.c core/distributions.c
   core/ensemble.c core/blas_threads.c core/study_save.c core/study_load.c core/study_meaning.c core/h5_checked.c core/h5_chunks.c core/cluster.c
   core/parallel.c core/expansion.c
   core/morris.c core/shapley.c

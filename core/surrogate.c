@@ -5,123 +5,27 @@
  * gives one (expansion.c), else estimated from quasi-random draws of the
  * surrogate, a validation error by 10-fold cross-validation. The draws and
  * the cross-validation are made when first needed and kept; a surrogate
- * is queried by one thread at a time. What a method answers is checked before it is passed on: its
- * values finite wherever they are drawn, its moments and Sobol indices
- * within the values they can take, its expansion (checked once, after the
- * fit or the load, and kept) within the caps below, its saved bytes
- * within the room they were given. Its refits (the bootstrap, held-out
- * folds) are surrogate_refits.c's.
+ * is queried by one thread at a time. What a method answers is checked
+ * (surrogate_checks.c) before it is passed on, its expansion once, after
+ * the fit or the load, and kept; its saved bytes within the room they
+ * were given. The method's instance is fitted by surrogate_instance.c,
+ * the departures of its moments from its samples' are
+ * surrogate_departures.c's, its refits (the bootstrap, held-out folds)
+ * surrogate_refits.c's.
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include <unistd.h>
-
-#include "blas_threads.h"
 #include "expansion.h"
-#include "instance.h"
-#include "mavuq/engine.h" /* mq_study_provenance: whether the engine drew the points */
-#include "message.h"
-#include "parallel.h"
 #include "rounding.h"
 #include "surrogate_struct.h"
 
 enum { FOLDS = 10 };
-/* The most terms of an expansion, and the highest degree of a germ in a
- * term: what the host's own bases may hold (uq.pce's cap), and a degree
- * far beyond where orthonormal recurrences stay accurate. A term's
- * degrees and an output's terms are read by every query of the expansion,
- * which cannot see how much the method allocated: a count above the cap
- * is refused before any is read. */
-enum { MAX_TERMS = 200000, MAX_DEGREE = 1000 };
 /* The most samples and the highest quadrature level a plan may ask: those
  * an ensemble may be given. */
 enum { MAX_PLAN_SAMPLES = 100000000, MAX_PLAN_LEVEL = 30 };
-/* The most degrees (terms x germs) of an expansion, as of a host's basis. */
-static const double MAX_DEGREES = 1e8;
-/* Rounding a method's answers may carry: a Sobol index within this of
- * [0, 1], a first-order index this far above its total, a variance down
- * to -ROUNDING (1 + mean^2) are clipped into their range; beyond, they
- * are refused. */
-static const double ROUNDING = 1e-12;
-/* A surrogate's mean or variance this many standard errors of its
- * samples' mean or variance away from theirs is warned about: a correct
- * fit's moments follow its samples' far closer (they are fitted to them),
- * and a few standard errors on many outputs happen by chance. */
-static const double MOMENT_SE = 4;
-
-/* Output k's kept expansion, or NULL when the method gives none. */
-static const mq_expansion *kept_expansion(const mq_surrogate *s, int k)
-{
-    return s->terms ? &s->terms[k] : NULL;
-}
-
-/* The mean and variance of output k of self, a fitted instance of s's
- * method whose expansion of that output is e (NULL: none): by the
- * method's own op, else from e's coefficients. 0, or -1 when neither gives
- * them (nothing written). Unchecked. */
-int mq_surrogate_exact_moments(const mq_surrogate *s, void *self, int k, const mq_expansion *e,
-                               double *mean, double *var)
-{
-    void (*moments)(void *, int, double *, double *) = OP(s, moments);
-    if (moments)
-        moments(self, k, mean, var);
-    else if (e)
-        mq_expansion_moments(e, mean, var);
-    return moments || e ? 0 : -1;
-}
-
-/* The same for the first and total Sobol indices (d each). */
-int mq_surrogate_exact_sobol(const mq_surrogate *s, void *self, int k, const mq_expansion *e,
-                             double *first, double *total)
-{
-    void (*sobol)(void *, int, double *, double *) = OP(s, sobol);
-    if (sobol)
-        sobol(self, k, first, total);
-    else if (e)
-        mq_expansion_sobol(e, &(mq_sobol_shares){ .first = first, .total = total });
-    return sobol || e ? 0 : -1;
-}
-
-void mq_fit_input_free(fit_input *in)
-{
-    free(in->xi);
-    free(in->y);
-}
-
-mq_errcode mq_fit_input_make(const mq_study *study, const unsigned char *keep, fit_input *in,
-                             mq_error *err)
-{
-    const mq_space *sp = mq_study_space(study);
-    int n = mq_study_samples(study), d = mq_study_dim(study), nout = mq_study_outputs(study);
-    int m = 0;
-    for (int i = 0; i < n; i++)
-        m += mq_study_state(study, i) == 1 && (!keep || keep[i]);
-    size_t rows = (size_t)(m > 0 ? m : 1);
-    memset(in, 0, sizeof *in);
-    in->xi = malloc(sizeof(double) * rows * (size_t)(d > 0 ? d : 1));
-    in->y = malloc(sizeof(double) * rows * (size_t)(nout > 0 ? nout : 1));
-    if (!in->xi || !in->y) {
-        mq_fit_input_free(in);
-        return mq_error_set(err, MQ_ERR_NOMEM, "out of memory for the fit of %d samples", m);
-    }
-    size_t r = 0;
-    for (int i = 0; i < n; i++) {
-        if (mq_study_state(study, i) != 1 || (keep && !keep[i]))
-            continue;
-        memcpy(in->xi + r * (size_t)d, mq_study_point(study, i), sizeof(double) * (size_t)d);
-        for (int o = 0; o < nout; o++)
-            in->y[(size_t)o * rows + r] = mq_study_value(study, i, o);
-        r++;
-    }
-    in->data = (mq_fit_data){ sizeof(mq_fit_data), mq_host_services(), sp, d, NULL, m, in->xi,
-                              keep ? NULL : mq_study_weights(study), nout, in->y,
-                              mq_study_series(study), mq_study_times(study), 1,
-                              mq_study_provenance(study)->made && !mq_study_weights(study) };
-    return MQ_OK;
-}
 
 mq_errcode mq_surrogate_plan(const mq_component *method, const mq_params *options,
                              const mq_space *space, int d, const mq_germ *germs,
@@ -189,324 +93,8 @@ static mq_surrogate *surrogate_new(const mq_component *method, const mq_params *
     return s;
 }
 
-/* Fit s's method to in, or with like >= 0 refit output `like` of s to in
- * the way s's fit made it (the method's refit op, when it has one); the
- * fitted instance, or NULL with err. Every fit goes through here (the
- * first, the refits of r:refit, of the cross-validation and of the
- * bootstrap), with the BLAS on one thread. */
-void *mq_surrogate_fit_with(const mq_surrogate *s, int like, fit_input *in, mq_fit_report *report,
-                            mq_error *err)
-{
-    mq_germ *germs = mq_space_germs(mq_study_space(s->study), 1);
-    if (!germs) {
-        mq_error_set(err, MQ_ERR_NOMEM, "out of memory");
-        return NULL;
-    }
-    in->data.germs = germs;
-    char msg[MQ_ERRMSG_SIZE] = "";
-    if ((s->ops->flags & MQ_SURROGATE_THREADS) && !mq_parallel_inside()) {
-        long cores = sysconf(_SC_NPROCESSORS_ONLN); /* threads of its own, one per core */
-        in->data.threads = cores > 1 ? (int)cores : 1;
-    }
-    mq_blas_serial_begin(); /* every fit's policy: see mq_blas_threads */
-    void *(*refit)(void *, int, const mq_fit_data *, mq_fit_report *, char *, size_t) =
-        like >= 0 ? OP(s, refit) : NULL;
-    void *self = refit ? refit(s->self, like, &in->data, report, msg, sizeof msg)
-                       : s->ops->fit(s->method, mq_params_values(s->options), &in->data,
-                                     report, msg, sizeof msg);
-    mq_blas_serial_end();
-    msg[sizeof msg - 1] = '\0'; /* a message left unterminated */
-    report->warning[sizeof report->warning - 1] = '\0'; /* and a warning, */
-    mq_text_clean(report->warning); /* shown and saved as text */
-    if (!self)
-        mq_error_set(err, MQ_ERR_INVALID, "%s: %s", s->method->name,
-                     msg[0] ? msg : "refused the samples");
-    else if (!(isnan(report->condition) || report->condition >= 1)) {
-        mq_error_set(err, MQ_ERR_MODEL, "%s: gave the condition number %g; expected one >= 1 "
-                     "(or nan: none)", s->method->name, report->condition);
-        void (*destroy)(void *) = OP(s, destroy);
-        if (destroy)
-            destroy(self);
-        self = NULL;
-    }
-    free(germs);
-    return self;
-}
-
-/* The name of output o of study, with its time for a series. */
-static void output_name(const mq_study *study, int o, char *buf, size_t len)
-{
-    int T = mq_study_times(study), S = mq_study_series(study);
-    if (o < S * T) {
-        char at[32];
-        mq_study_format_time(study, mq_study_time(study, o % T), at, sizeof at);
-        snprintf(buf, len, "%s at t = %s", mq_study_series_name(study, o / T), at);
-    } else
-        snprintf(buf, len, "%s", mq_study_scalar_name(study, o - S * T));
-}
-
-/* The kinds of departure the fit check tells apart, each with what it
- * means and what to do. */
-enum { VARIANCE_ABOVE, VARIANCE_BELOW, MEAN_AWAY, DEPARTURE_KINDS };
-static const struct {
-    const char *moment, *how, *why;
-} KINDS[DEPARTURE_KINDS] = {
-    { "variance", "exceeds", "it comes from where no sample is, terms of high degree swinging "
-      "in the tails; lower the degree or add samples" },
-    { "variance", "falls short of", "the fit misses part of the response; raise the degree or "
-      "add samples" },
-    { "mean", "departs from", "the fit misses part of the response; raise the degree or add "
-      "samples" },
-};
-
-/* The kind of departure of d, the first of the variance's and the mean's
- * beyond MOMENT_SE standard errors (its z and ratio into *z, *ratio), or
- * -1 for none. */
-static int departure_kind(const departure *d, double *z, double *ratio)
-{
-    if (d->var_z > MOMENT_SE) {
-        *z = d->var_z;
-        *ratio = d->var_ratio;
-        return d->var_ratio > 1 ? VARIANCE_ABOVE : VARIANCE_BELOW;
-    }
-    *z = d->mean_z;
-    *ratio = d->mean_ratio;
-    return d->mean_z > MOMENT_SE ? MEAN_AWAY : -1;
-}
-
-/* Measure into s->departures how the moments of each output's surrogate
- * (by the method's own moments) depart from those of its samples in;
- * nothing when the method gives no moments, the samples are too few, or
- * are no draws of the inputs' law (chosen points, a quadrature's): their
- * moments then estimate nothing. */
-static void measure_departures(mq_surrogate *s, const fit_input *in)
-{
-    int n = in->data.n;
-    double mean, var;
-    if (mq_surrogate_exact_moments(s, s->self, 0, kept_expansion(s, 0), &mean, &var) != 0 ||
-        n < 10 || in->data.w || !in->data.drawn)
-        return;
-    for (int o = 0; o < s->nout; o++) {
-        mq_sample_stats st;
-        mq_sample_stats_compute(in->y + (size_t)o * (size_t)n, n, &st);
-        mq_surrogate_exact_moments(s, s->self, o, kept_expansion(s, o), &mean, &var);
-        if (mq_values_agree(n, in->y + (size_t)o * (size_t)n))
-            continue; /* a constant up to rounding: nothing to check */
-        departure *d = &s->departures[o];
-        if (st.se_var > 0) {
-            d->var_z = fabs(var - st.var) / st.se_var;
-            d->var_ratio = var / st.var;
-        }
-        if (st.se_mean > 0) {
-            d->mean_z = fabs(mean - st.mean) / st.se_mean;
-            d->mean_ratio = st.mean != 0 ? mean / st.mean : NAN;
-        }
-    }
-}
-
-/* Warn in s's report, unless the method did, when the mean or the
- * variance of an output's surrogate departs from its samples' by more
- * than MOMENT_SE standard errors of theirs: one clause per kind, with how
- * many outputs and the one that departs most. A variance above comes from
- * where no sample is (terms of high degree in normal germs swinging in
- * the tails), which an error measured at the samples cannot see; a
- * variance below or a mean away, from a fit that misses part of the
- * response. A method's own warning covers every output. */
-static void check_moments_fit(mq_surrogate *s, const fit_input *in)
-{
-    if (s->report.warning[0]) {
-        s->method_warned = 1;
-        return;
-    }
-    measure_departures(s, in);
-    char *w = s->report.warning;
-    size_t len = sizeof s->report.warning;
-    for (int kind = 0; kind < DEPARTURE_KINDS; kind++) {
-        int count = 0, worst = 0;
-        double worst_z = 0, worst_ratio = 0, z, ratio;
-        for (int o = 0; o < s->nout; o++) {
-            if (departure_kind(&s->departures[o], &z, &ratio) != kind)
-                continue;
-            if (count++ == 0 || z > worst_z) {
-                worst = o;
-                worst_z = z;
-                worst_ratio = ratio;
-            }
-        }
-        if (count == 0)
-            continue;
-        char name[96];
-        output_name(s->study, worst, name, sizeof name);
-        size_t at = strlen(w);
-        snprintf(w + at, len - at, "%sthe %s of %d of %d outputs %s their samples' by more "
-                 "than %g standard errors (most: %s, %.3g times): %s", at ? "; " : "",
-                 KINDS[kind].moment, count, s->nout, KINDS[kind].how, MOMENT_SE, name,
-                 worst_ratio, KINDS[kind].why);
-    }
-}
-
-/* The departures of loaded s measured anew from its study's samples (none
- * when it keeps moments only); a saved warning with no output departing
- * was the method's own. */
-static void remeasure_departures(mq_surrogate *s)
-{
-    fit_input in;
-    mq_error ignored;
-    if (mq_study_keeps_samples(s->study) &&
-        mq_fit_input_make(s->study, NULL, &in, &ignored) == MQ_OK) {
-        if (!(s->ops->flags & MQ_SURROGATE_QUADRATURE))
-            in.data.w = NULL; /* as the fit took them */
-        measure_departures(s, &in);
-        mq_fit_input_free(&in);
-    }
-    double z, ratio;
-    int departs = 0;
-    for (int o = 0; o < s->nout && !departs; o++)
-        departs = departure_kind(&s->departures[o], &z, &ratio) >= 0;
-    s->method_warned = s->report.warning[0] && !departs;
-}
-
-int mq_surrogate_output_warning(const mq_surrogate *s, int o, char *buf, size_t len)
-{
-    double z, ratio;
-    int kind = o >= 0 && o < s->nout ? departure_kind(&s->departures[o], &z, &ratio) : -1;
-    if (kind < 0 && !s->method_warned)
-        return 0;
-    char name[96];
-    output_name(s->study, o, name, sizeof name);
-    if (kind < 0)
-        snprintf(buf, len, "the fit of %s: %s", name, s->report.warning);
-    else
-        snprintf(buf, len, "the %s of %s %s its samples' by more than %g standard errors (%.3g "
-                 "times): %s", KINDS[kind].moment, name, KINDS[kind].how, MOMENT_SE, ratio,
-                 KINDS[kind].why);
-    return 1;
-}
-
-/* MQ_ERR_MODEL with err: s's method gave `gave` for output o where
- * `expected` was expected. */
-mq_errcode mq_surrogate_refuse(const mq_surrogate *s, int o, const char *gave, const char *expected,
-                               mq_error *err)
-{
-    char name[96];
-    output_name(s->study, o, name, sizeof name);
-    if (mq_parallel_interrupted()) /* the method's loops stopped: not its answer */
-        return mq_error_set(err, MQ_ERR_MODEL, "%s: interrupted while computing output %s",
-                            s->method->name, name);
-    return mq_error_set(err, MQ_ERR_MODEL, "%s: gave %s for output %s; expected %s",
-                        s->method->name, gave, name, expected);
-}
-
-/* MQ_OK when the values out (n x nk, column-major) of outputs k0 .. k0 +
- * nk - 1 at the n points xi are finite; else an error naming the first
- * that is not, with its point (its first germs). */
-mq_errcode mq_surrogate_check_values(const mq_surrogate *s, int n, const double *xi, int k0, int nk,
-                                     const double *out, mq_error *err)
-{
-    size_t all = (size_t)n * (size_t)nk, j = 0;
-    while (j < all && isfinite(out[j]))
-        j++;
-    if (j == all)
-        return MQ_OK;
-    int i = (int)(j % (size_t)n), shown = s->d < 4 ? s->d : 4;
-    char gave[192], v[32];
-    mq_format_number(out[j], v, sizeof v);
-    int at = snprintf(gave, sizeof gave, "the value %s at germ point %d of %d, xi = (", v, i + 1,
-                      n);
-    for (int m = 0; m < shown; m++) {
-        mq_format_number(xi[(size_t)i * (size_t)s->d + (size_t)m], v, sizeof v);
-        at += snprintf(gave + at, sizeof gave - (size_t)at, "%s%s", m ? ", " : "", v);
-    }
-    snprintf(gave + at, sizeof gave - (size_t)at, "%s)", shown < s->d ? ", ..." : "");
-    return mq_surrogate_refuse(s, k0 + (int)(j / (size_t)n), gave, "a finite number", err);
-}
-
-/* MQ_OK when mean and var, the moments of output k, are finite and var
- * at least 0 within rounding (clipped to 0); else an error. */
-mq_errcode mq_surrogate_check_moments(const mq_surrogate *s, int k, double *mean, double *var,
-                                      mq_error *err)
-{
-    if (isfinite(*mean) && isfinite(*var) && *var >= -ROUNDING * (1 + *mean * *mean)) {
-        *var = fmax(*var, 0);
-        return MQ_OK;
-    }
-    char gave[96], m[32], v[32];
-    mq_format_number(*mean, m, sizeof m);
-    mq_format_number(*var, v, sizeof v);
-    snprintf(gave, sizeof gave, "the mean %s and variance %s", m, v);
-    return mq_surrogate_refuse(s, k, gave, "a finite mean and a variance of at least 0", err);
-}
-
-/* MQ_OK when first and total (d each), the Sobol indices of output k, lie
- * in [0, 1] and first[i] <= total[i], within rounding (clipped into
- * place); else an error naming the first index that does not. */
-mq_errcode mq_surrogate_check_indices(const mq_surrogate *s, int k, double *first, double *total,
-                                      mq_error *err)
-{
-    for (int i = 0; i < s->d; i++) {
-        int inside = first[i] >= -ROUNDING && first[i] <= 1 + ROUNDING &&
-                     total[i] >= -ROUNDING && total[i] <= 1 + ROUNDING;
-        if (inside && first[i] <= total[i] + ROUNDING) {
-            total[i] = fmin(fmax(total[i], 0), 1);
-            first[i] = fmin(fmax(first[i], 0), total[i]);
-            continue;
-        }
-        char gave[160], f[32], t[32];
-        mq_format_number(first[i], f, sizeof f);
-        mq_format_number(total[i], t, sizeof t);
-        snprintf(gave, sizeof gave, "the Sobol indices first %s and total %s of input %s", f, t,
-                 mq_space_name(mq_study_space(s->study), i));
-        return mq_surrogate_refuse(s, k, gave, inside ? "a first-order index at most the total"
-                                         : "indices in [0, 1]", err);
-    }
-    return MQ_OK;
-}
-
-/* MQ_OK when output k's expansion, P terms of degrees deg and
- * coefficients c as the method gave them, is one the host can read: at
- * most MAX_TERMS terms and MAX_DEGREES degrees, arrays given for its
- * terms, degrees 0 to MAX_DEGREE, finite coefficients whose squares sum
- * to a finite number. */
-mq_errcode mq_surrogate_check_expansion(const mq_surrogate *s, int k, int P, const int *deg,
-                                        const double *c, mq_error *err)
-{
-    char gave[128], expected[96];
-    if (P < 0 || P > MAX_TERMS || (double)P * s->d > MAX_DEGREES) {
-        snprintf(gave, sizeof gave, "an expansion of %d terms in %d germs", P, s->d);
-        snprintf(expected, sizeof expected, "at most %d terms and %.3g degrees", MAX_TERMS,
-                 MAX_DEGREES);
-        return mq_surrogate_refuse(s, k, gave,
-                                   P < 0 ? "a count of terms, or -1 for none" : expected, err);
-    }
-    if (P > 0 && (!deg || !c)) {
-        snprintf(gave, sizeof gave, "an expansion of %d terms without its %s", P,
-                 !deg ? "degrees" : "coefficients");
-        return mq_surrogate_refuse(s, k, gave, "both arrays", err);
-    }
-    double squares = 0; /* the expansion's variance and its shares are sums of them */
-    for (int j = 0; j < P; j++) {
-        for (int i = 0; i < s->d; i++) {
-            int a = deg[(size_t)j * (size_t)s->d + (size_t)i];
-            if (a >= 0 && a <= MAX_DEGREE)
-                continue;
-            snprintf(gave, sizeof gave, "degree %d of germ %d in term %d", a, i + 1, j + 1);
-            snprintf(expected, sizeof expected, "degrees 0 to %d", MAX_DEGREE);
-            return mq_surrogate_refuse(s, k, gave, expected, err);
-        }
-        squares += c[j] * c[j];
-        if (!isfinite(squares)) {
-            char v[32];
-            mq_format_number(c[j], v, sizeof v);
-            snprintf(gave, sizeof gave, "the coefficient %s of term %d", v, j + 1);
-            return mq_surrogate_refuse(s, k, gave, "finite coefficients whose squares sum to a "
-                                       "finite number", err);
-        }
-    }
-    return MQ_OK;
-}
-
 /* Check and keep every output's expansion, when the method gives them:
- * each (checked as above) or none, for every output alike. */
+ * each (by mq_surrogate_check_expansion) or none, for every output alike. */
 static mq_errcode keep_expansions(mq_surrogate *s, mq_error *err)
 {
     int (*expansion)(void *, int, const int **, const double **) = OP(s, expansion);
@@ -548,7 +136,7 @@ static mq_errcode keep_validations(mq_surrogate *s, mq_error *err)
     for (int o = 0; o < s->nout; o++) {
         double v = validation(s->self, o);
         s->validation[o] = v > 0 ? v : isnan(v) ? v : 0;
-        if (isnan(v) || (isfinite(v) && v >= -ROUNDING))
+        if (isnan(v) || (isfinite(v) && v >= -MQ_SURROGATE_ROUNDING))
             continue;
         char gave[64], text[32];
         mq_format_number(v, text, sizeof text);
@@ -627,7 +215,7 @@ mq_surrogate *mq_surrogate_fit(const mq_component *method, const mq_params *opti
             s->self = mq_surrogate_fit_with(s, -1, &in, &s->report, err);
             fitted = s->self && check_answers(s, err) == MQ_OK;
             if (fitted)
-                check_moments_fit(s, &in);
+                mq_surrogate_check_moments_fit(s, &in);
             mq_fit_input_free(&in);
         }
     }
@@ -700,7 +288,7 @@ mq_errcode mq_surrogate_eval_variance(const mq_surrogate *s, int n, const double
     size_t all = (size_t)n * (size_t)nk;
     for (size_t j = 0; rc == MQ_OK && j < all; j++) {
         double scale = 1 + out[j] * out[j];
-        if (isfinite(var[j]) && var[j] >= -ROUNDING * scale) {
+        if (isfinite(var[j]) && var[j] >= -MQ_SURROGATE_ROUNDING * scale) {
             var[j] = fmax(var[j], 0);
             continue;
         }
@@ -742,7 +330,8 @@ mq_errcode mq_surrogate_moments(mq_surrogate *s, int k, double *mean, double *va
                                 mq_error *err)
 {
     *mean = *var = NAN; /* refused unless the method writes them */
-    if (mq_surrogate_exact_moments(s, s->self, k, kept_expansion(s, k), mean, var) == 0)
+    const mq_expansion *e = mq_surrogate_kept_expansion(s, k);
+    if (mq_surrogate_exact_moments(s, s->self, k, e, mean, var) == 0)
         return mq_surrogate_check_moments(s, k, mean, var, err);
     const double *xi = draws(s);
     double *y = xi ? malloc(sizeof(double) * MQ_SURROGATE_DRAWS) : NULL;
@@ -812,7 +401,8 @@ mq_errcode mq_surrogate_sobol(mq_surrogate *s, int k, double *first, double *tot
 {
     for (int i = 0; i < s->d; i++)
         first[i] = total[i] = NAN; /* refused unless the method writes them */
-    if (mq_surrogate_exact_sobol(s, s->self, k, kept_expansion(s, k), first, total) == 0)
+    const mq_expansion *e = mq_surrogate_kept_expansion(s, k);
+    if (mq_surrogate_exact_sobol(s, s->self, k, e, first, total) == 0)
         return mq_surrogate_check_indices(s, k, first, total, err);
     return sobol_by_draws(s, k, first, total, err);
 }
@@ -982,6 +572,6 @@ mq_surrogate *mq_surrogate_load(const mq_component *method, const mq_params *opt
         mq_surrogate_free(s);
         return NULL;
     }
-    remeasure_departures(s);
+    mq_surrogate_remeasure_departures(s);
     return s;
 }
