@@ -65,27 +65,66 @@ typedef struct {
     lua_State *from;
     lbind_root *roots;
     int nroots;
-    lbind_workers workers;
+    lbind_workers workers; /* a state per thread */
+    int batch;             /* the slots of a thread (model_batch) */
 } workers_model;
 
+static int model_batch(void *self);
+
+/* The engine works on `workers` slots, `batch` in a row on each thread:
+ * the Lua layer's plans leave mq_plan.batch at 0, so the engine takes the
+ * model's batch. A state per thread, as none runs two samples at once;
+ * one thread runs on the original state. */
 static mq_errcode model_open(void *self, int workers, const double *xi0, const double *x0,
                              mq_study_shape *shape, mq_error *err)
 {
     workers_model *m = self;
-    mq_errcode rc = lbind_workers_open(&m->workers, m->from, m->roots, m->nroots, workers, err);
+    m->batch = model_batch(m);
+    int threads = (workers + m->batch - 1) / m->batch;
+    mq_errcode rc = lbind_workers_open(&m->workers, m->from, m->roots, m->nroots, threads, err);
     if (rc == MQ_OK)
         rc = m->inner->ops->open(m->inner->self, workers, xi0, x0, shape, err);
     return rc;
 }
 
+/* The state of the thread that runs slot `worker`, NULL for the original. */
+static lua_State *thread_state(const workers_model *m, int worker)
+{
+    return m->workers.n ? m->workers.states[worker / m->batch] : NULL;
+}
+
 static mq_sample_status model_run(void *self, const mq_sample *s)
 {
     workers_model *m = self;
-    lbind_worker_state = m->workers.n ? m->workers.states[s->worker] : NULL;
+    lbind_worker_state = thread_state(m, s->worker);
     mq_sample_status st = m->inner->ops->run(m->inner->self, s);
     lbind_worker_state = NULL;
     /* a run that failed under Ctrl-C was stopped (in its Lua code, say) */
     return st == MQ_SAMPLE_FAILED && lbind_interrupt ? MQ_SAMPLE_INTERRUPTED : st;
+}
+
+/* The samples of a batch run on one thread, step by step in turn: their
+ * instances are made on its state, each with its own data, as its samples
+ * one after the other are. */
+static void model_run_batch(void *self, const mq_sample *s, int n, mq_sample_status *st)
+{
+    workers_model *m = self;
+    lbind_worker_state = thread_state(m, s[0].worker);
+    m->inner->ops->run_batch(m->inner->self, s, n, st);
+    lbind_worker_state = NULL;
+    for (int l = 0; l < n; l++)
+        if (st[l] == MQ_SAMPLE_FAILED && lbind_interrupt)
+            st[l] = MQ_SAMPLE_INTERRUPTED;
+}
+
+/* The inner model's batch, when it runs batches. */
+static int model_batch(void *self)
+{
+    workers_model *m = self;
+    return MQ_OPTIONAL(mq_model_ops, m->inner->ops, run_batch) &&
+                   MQ_OPTIONAL(mq_model_ops, m->inner->ops, batch)
+               ? m->inner->ops->batch(m->inner->self)
+               : 1;
 }
 
 static void model_close(void *self)
@@ -121,7 +160,7 @@ static void model_destroy(void *self)
 static const mq_model_ops workers_ops = {
     .size = sizeof(mq_model_ops), .open = model_open, .run = model_run, .close = model_close,
     .fingerprint = model_fingerprint, .concurrency = model_concurrency,
-    .destroy = model_destroy,
+    .destroy = model_destroy, .run_batch = model_run_batch, .batch = model_batch,
 };
 
 mq_model *lbind_workers_model_new(mq_model *inner, lua_State *from, const lbind_root *roots,
@@ -136,6 +175,6 @@ mq_model *lbind_workers_model_new(mq_model *inner, lua_State *from, const lbind_
         return NULL;
     }
     memcpy(copy, roots, sizeof *copy * (size_t)nroots);
-    *m = (workers_model){ { &workers_ops, m }, inner, from, copy, nroots, { 0, NULL } };
+    *m = (workers_model){ { &workers_ops, m }, inner, from, copy, nroots, { 0, NULL }, 1 };
     return &m->model;
 }

@@ -3,7 +3,8 @@
 -- equals the one-thread run sample for sample, bit for bit (a disturbance
 -- whose force reads nested tables, a cycle, a shared upvalue, a global and
 -- the math library; controllers of the thrust vector and of the rotors;
--- Lua functions of two inputs and of a series). What cannot be copied is refused by
+-- Lua functions of two inputs and of a series), and its samples in batches
+-- equal to their runs alone. What cannot be copied is refused by
 -- name: an upvalue keeps the ensemble on one thread with a note on stderr
 -- (the answer the same), a global that cannot be copied fails the samples
 -- that read it, naming it.
@@ -50,6 +51,28 @@ local one = s:montecarlo { samples = 24, outputs = { "rx", "rz", "vx" }, threads
 local two = s:montecarlo { samples = 24, outputs = { "rx", "rz", "vx" }, threads = 2, seed = 5 }
 same_samples(one, two, "Lua disturbance")
 assert(one:std("rx", 2) > 0, "the random input moves the vehicle")
+
+-- in batches: the plant of a scenario with a Lua disturbance steps four
+-- samples at a time on a thread, their disturbances one by one on one Lua
+-- state; each sample equals its run alone (the input a standard normal,
+-- so that the sample's value is its germ point), bit for bit
+local function gust_scenario(amp)
+  return uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
+    disturbance = gust { amp = amp }, waypoints = { { 0, 0, 0 }, { 1, 0, 1 } }, speed = 1 }
+end
+local batched = gust_scenario(uq.normal(0, 1, "amp")):montecarlo { samples = 6, threads = 1,
+  outputs = { "rx", "rz", "vx" }, seed = 5 }
+for i, point in ipairs(batched:points()) do
+  local alone = gust_scenario(point[1]):run()
+  for _, name in ipairs { "rx", "rz", "vx" } do
+    local series = alone:series(name)
+    for k, t in ipairs(batched:times()) do
+      local x = batched:sample(name, t)[i]
+      assert(x == series[k], string.format("sample %d in a batch, %s at t = %g: %.17g, alone "
+                                           .. "%.17g", i, name, t, x, series[k]))
+    end
+  end
+end
 
 -- controllers: a PD of the thrust vector counting its updates in the
 -- run's data, and one of the rotor speeds holding the height
