@@ -16,7 +16,7 @@
 #include "mavuq/engine.h"
 #include "mavuq/uq.h"
 
-enum { RUNS = 1000, REPEATS = 3, SINGLE_RUNS = 15 };
+enum { RUNS = 1000, REPEATS = 5, SINGLE_RUNS = 15 };
 
 /* Wall and CPU time of mq_sim_run of the loop; exits when it fails. */
 static double single_run(const mq_ensemble_spec *spec, double *cpu, double *checksum)

@@ -57,12 +57,10 @@ static void lane_values(const double *v, int n, int l, double *out)
 static int lanes_finite(const mq_wrench_batch *w)
 {
     const lanes_v *v = (const lanes_v *)&w->force[0][0];
-    lanes_v all = v[0] + v[1] + v[2] + v[3] + v[4] + v[5] + v[6] + v[7] + v[8];
+    lanes_v all = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7])) + v[8];
     lanes_v zero = all - all; /* 0 where finite, NaN elsewhere */
-    int finite = 1;
-    for (int l = 0; l < MQ_BATCH; l++)
-        finite &= zero[l] == 0;
-    return finite;
+    _Static_assert(MQ_BATCH == 4, "the lanes' zeros are summed four at a time");
+    return (zero[0] + zero[1]) + (zero[2] + zero[3]) == 0;
 }
 
 /* Lane l of the batched wrench w. */
@@ -102,7 +100,7 @@ static void zero_wrench(mq_wrench_batch *w)
 __attribute__((target_clones("avx2", "default")))
 static void batch_disturbances(batch *b, double t, const double *X, mq_wrench_batch *sum)
 {
-    zero_wrench(sum);
+    int fresh = 1; /* sum not yet written: each member 0 */
     for (int j = 0; j < b->ndist; j++) {
         mq_wrench_batch out WRENCH_ALIGNED;
         int whole = b->dist_batch[j] != NULL; /* every lane that counts finite: added at once */
@@ -113,13 +111,21 @@ static void batch_disturbances(batch *b, double t, const double *X, mq_wrench_ba
         for (int l = 0; l < b->n && whole; l++)
             whole = b->active[l] && !b->lane[l]->s.dist_failed;
         whole = whole && lanes_finite(&out);
-        if (whole) {
-            lanes_v *to = (lanes_v *)&sum->force[0][0];
+        if (whole) { /* each lane's 0 + d, then its sum + d */
+            lanes_v *to = (lanes_v *)&sum->force[0][0], zero = { 0 };
             const lanes_v *from = (const lanes_v *)&out.force[0][0];
-            for (int i = 0; i < 9; i++)
-                to[i] += from[i];
+            if (fresh)
+                for (int i = 0; i < 9; i++)
+                    to[i] = zero + from[i];
+            else
+                for (int i = 0; i < 9; i++)
+                    to[i] += from[i];
+            fresh = 0;
             continue;
         }
+        if (fresh)
+            zero_wrench(sum);
+        fresh = 0;
         for (int l = 0; l < b->n; l++) {
             sim_instances *s = &b->lane[l]->s;
             if (!b->active[l] || s->dist_failed)
@@ -135,6 +141,8 @@ static void batch_disturbances(batch *b, double t, const double *X, mq_wrench_ba
             lane_into(sum, l, &acc);
         }
     }
+    if (fresh)
+        zero_wrench(sum);
 }
 
 /* RK4's right-hand side on the structure of arrays X. */

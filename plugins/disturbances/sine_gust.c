@@ -129,6 +129,8 @@ static int eval(void *self, double t, const double *x, mq_wrench *out, char *err
  * element. */
 typedef double lanes_v __attribute__((vector_size(MQ_BATCH * sizeof(double)), aligned(8),
                                       may_alias));
+typedef long long lanes_mask __attribute__((vector_size(MQ_BATCH * sizeof(long long)),
+                                            aligned(8), may_alias));
 
 /* A batch: the lanes' gusts side by side, a vector of lanes per axis, on
  * one grid point m, so that eval_batch turns them all at once. */
@@ -136,7 +138,7 @@ typedef struct {
     int on_torque;
     double half, inv_half;
     long long m;
-    double fmax[MQ_BATCH];
+    lanes_v fmax;
     lanes_v amp[3], freq[3], a[3], b[3], s[3], c[3];
 } sine_gust_batch;
 
@@ -200,9 +202,10 @@ static void eval_batch(void *batch, double t, const double *x, mq_wrench_batch *
     double q = t * g->inv_half;
     long long m = q >= 0 && q < 0x1p52 ? (long long)(q + 0.5) : -1;
     double d = t - (double)m * g->half;
-    int grid[MQ_BATCH], all = 1;
+    int on = g->half != 0 && m >= 0, grid[MQ_BATCH], all = on;
+    lanes_mask far = fabs(d) * g->fmax >= 1e-8;
     for (int l = 0; l < MQ_BATCH; l++) {
-        grid[l] = g->half != 0 && m >= 0 && !(fabs(d) * g->fmax[l] >= 1e-8);
+        grid[l] = on && !far[l];
         all &= grid[l];
     }
     if (all) { /* the common case: every lane on the grid */
