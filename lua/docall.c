@@ -22,6 +22,7 @@
 
 const char *progname = PROGNAME;          /* error prefix; NULL in the REPL */
 static lua_State *running_L = NULL;       /* the state the SIGINT hook targets */
+static volatile sig_atomic_t signalled;   /* a chunk was ever stopped by a signal */
 
 void print_message(const char *name, const char *msg)
 {
@@ -57,7 +58,13 @@ static void on_chunk_sigint(int sig)
 {
     (void)sig;
     set_sigint(SIG_DFL);
+    signalled = 1;
     lmavuq_interrupt(running_L);
+}
+
+int stopped_by_signal(void)
+{
+    return signalled;
 }
 
 /* Message handler: turn the error object into a string with a traceback. */

@@ -27,6 +27,8 @@ void set_sigint(void (*handler)(int));
  * simulations at their next step (lmavuq_interrupt), a second kills the
  * program; SIGINT is back to its default afterwards. Returns status. */
 int interruptible_pcall(lua_State *L, int narg, int nres, int msgh);
+/* Whether a SIGINT or SIGTERM ever stopped a chunk of this process. */
+int stopped_by_signal(void);
 /* Call the function below narg arguments, interruptibly and with the
  * traceback handler; leaves nres results or the message. Returns status. */
 int docall(lua_State *L, int narg, int nres);

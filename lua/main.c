@@ -311,8 +311,13 @@ int main(int argc, char **argv)
     ok = lua_toboolean(L, -1);
     report(L, status);
     lua_close(L);
-    if (!(status == LUA_OK && ok) && mq_cluster_size() > 1)
+    if (!(status == LUA_OK && ok) && mq_cluster_size() > 1) {
+        /* a signal stops a job's every rank: rank 0, which prints for the
+         * job, gets the time to say so before this rank's abort ends it */
+        if (mq_cluster_rank() > 0 && stopped_by_signal())
+            sleep(2);
         mq_cluster_abort(EXIT_FAILURE); /* the other ranks may wait for this one */
+    }
     mq_cluster_stop();
     return (status == LUA_OK && ok) ? EXIT_SUCCESS : EXIT_FAILURE;
 }
