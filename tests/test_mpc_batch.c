@@ -11,7 +11,8 @@
  * which rotates its factors), with lanes left out of some updates. Each
  * due lane's thrust vector and active count from update_batch must equal
  * those of update on its twin, bit for bit, and a lane's failure its
- * twin's. Instances whose QPs differ (another horizon) are refused a batch.
+ * twin's. Instances whose QPs differ (another horizon, other weights) are
+ * refused a batch.
  */
 #include <dlfcn.h>
 #include <math.h>
@@ -125,16 +126,22 @@ int main(void)
            bound);
     if (batch)
         ops->batch_free(batch);
-    /* a lane of another horizon: its QP is another problem */
-    mq_params *other = params_with_horizon(mpc, 12);
-    void *odd = ops->create(mpc, mq_params_values(other), &tenv, msg, sizeof msg);
-    void *mixed[2] = { lane[0], odd };
-    void *refused = ops->batch_new(mixed, 2);
-    CHECK(refused == NULL, "lanes of horizons 10 and 12 in one batch");
-    if (refused)
-        ops->batch_free(refused);
-    ops->destroy(odd);
-    mq_params_free(other);
+    /* a lane of another horizon, and one of other weights (the same
+     * horizon, another H): their QPs are other problems */
+    for (int k = 0; k < 2; k++) {
+        mq_params *other = params_with_horizon(mpc, k == 0 ? 12 : 10);
+        if (k == 1)
+            set_param(other, "q_position", 3, (const double[]){ 10, 10, 11 });
+        void *odd = ops->create(mpc, mq_params_values(other), &tenv, msg, sizeof msg);
+        void *mixed[2] = { lane[0], odd };
+        void *refused = ops->batch_new(mixed, 2);
+        CHECK(refused == NULL, "lanes of %s in one batch",
+              k == 0 ? "horizons 10 and 12" : "different weights");
+        if (refused)
+            ops->batch_free(refused);
+        ops->destroy(odd);
+        mq_params_free(other);
+    }
     for (int l = 0; l < MQ_BATCH; l++) {
         ops->destroy(lane[l]);
         ops->destroy(twin[l]);
