@@ -118,7 +118,11 @@ set(MAVUQ_BUILTIN_PLUGINS
 # several built-in plugins share.
 set(MAVUQ_PLUGIN_EXTRA_dryden plugins/disturbances/dryden_kl.c
     plugins/disturbances/dryden_sines.c plugins/disturbances/dryden_noise.c)
-set(MAVUQ_PLUGIN_EXTRA_kriging plugins/surrogates/kriging_gp.c)
+set(MAVUQ_PLUGIN_EXTRA_kriging plugins/surrogates/kriging_surrogate.c
+    plugins/surrogates/kriging_trend.c plugins/surrogates/kriging_modes.c
+    plugins/surrogates/kriging_fit.c plugins/surrogates/kriging_predict.c
+    plugins/surrogates/kriging_moments.c plugins/surrogates/kriging_save.c
+    plugins/surrogates/kriging_gp.c)
 set(MAVUQ_BUILTIN_SHARED plugins/surrogates/pce.c plugins/surrogates/sparse_pce.c
     plugins/sensors/measurement.c plugins/plants/rotorcraft.c plugins/plants/rotorcraft_batch.c)
 

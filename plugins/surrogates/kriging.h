@@ -1,7 +1,8 @@
 /*
  * kriging.h - one Gaussian process of the Kriging surrogate (private to
- * kriging.c and kriging_gp.c; both build on <mavuq/plugin.h> alone, so a
- * copy builds out of tree as any plugin does).
+ * the plugin's files, plugins/surrogates/kriging*.c; kriging_gp.c holds
+ * it; all build on <mavuq/plugin.h> alone, so a copy builds out of tree
+ * as any plugin does).
  *
  * The model of one target y (n samples at germ points x): y = F beta + Z,
  * Z a centred Gaussian process of variance sigma2 and correlation

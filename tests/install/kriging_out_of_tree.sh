@@ -3,8 +3,8 @@
 #
 # A third party adds a surrogate method: install mavuq from BUILD_DIR into
 # a fresh temporary prefix, build the kriging plugin's sources
-# (plugins/surrogates/kriging.c, kriging_gp.c, kriging.h) there as one
-# shared object through `pkg-config mavuq-plugin` alone, under the name
+# (plugins/surrogates/kriging.c and its other kriging_*.c and kriging*.h
+# files) there as one shared object through `pkg-config mavuq-plugin` alone, under the name
 # kriging_copy (the built-in one is kriging), check that it links nothing
 # of libmavuq, then load it with uq.load_plugin into the installed mavuq
 # and fit it: its values and validation errors equal the built-in
@@ -26,14 +26,14 @@ install_mavuq "$build" "$cmake" bin/mavuq "$libdir/pkgconfig/mavuq-plugin.pc" \
 
 echo "== build kriging_copy.so through pkg-config"
 mkdir "$tmp/kriging"
-cp "$src/plugins/surrogates/kriging.c" "$src/plugins/surrogates/kriging_gp.c" \
-   "$src/plugins/surrogates/kriging.h" "$tmp/kriging/"
+cp "$src"/plugins/surrogates/kriging.c "$src"/plugins/surrogates/kriging_*.c \
+   "$src"/plugins/surrogates/kriging*.h "$tmp/kriging/"
 PKG_CONFIG_PATH=$prefix/$libdir/pkgconfig
 export PKG_CONFIG_PATH
 so=$tmp/kriging/kriging_copy.so
 # shellcheck disable=SC2046
 ${CC:-cc} -O2 -Wall -Wextra -Werror -shared -fPIC $(${PKG_CONFIG:-pkg-config} --cflags mavuq-plugin) \
-    -DKRIGING_NAME='"kriging_copy"' "$tmp/kriging/kriging.c" "$tmp/kriging/kriging_gp.c" \
+    -DKRIGING_NAME='"kriging_copy"' "$tmp"/kriging/kriging*.c \
     -o "$so" -Wl,-z,defs $(${PKG_CONFIG:-pkg-config} --libs mavuq-plugin) -lm
 standalone_plugin "$so"
 
