@@ -7,9 +7,10 @@
  * part) copied once. The standard libraries' tables and C functions (and
  * the table of globals) become the new state's own. Anything else - a
  * userdata (a file handle), another C function (the mavuq module's among
- * them), a coroutine, a table with a metatable - is refused, naming its
- * path: "upvalue 'log' of force of disturbance 'gust': a file handle
- * cannot be copied to another thread".
+ * them, and the module itself), a coroutine, a table with a metatable - is
+ * refused, naming its path: "upvalue 'log' of force of disturbance 'gust':
+ * a file handle cannot be copied to another thread"; a refused value
+ * leaves no trace of its attempt in the copy.
  *
  * The globals the copied code may read (each global whose name appears in
  * the bytecode of a copied function) are copied too; one that cannot be
@@ -178,6 +179,14 @@ static int copy_function(copier *c, int idx, const char *path, int depth)
 static int copy_table(copier *c, int idx, const char *path, int depth)
 {
     lua_State *from = c->from, *to = c->to;
+    luaL_getsubtable(from, LUA_REGISTRYINDEX, LUA_LOADED_TABLE);
+    lua_getfield(from, -1, "mavuq");
+    int is_module = lua_rawequal(from, -1, idx);
+    lua_pop(from, 2);
+    if (is_module) { /* named as a whole, not by whichever C function comes first */
+        refuse(c, path, "the mavuq module");
+        return -1;
+    }
     if (lua_getmetatable(from, idx)) {
         lua_pop(from, 1);
         refuse(c, path, "a table with a metatable");
@@ -207,9 +216,47 @@ static int copy_table(copier *c, int idx, const char *path, int depth)
     return 0;
 }
 
+/* Clear the entries of the table at t of L whose integer value v has v /
+ * per above `above` (Lua lets a traversal clear the fields it visits). */
+static void forget_above(lua_State *L, int t, lua_Integer per, lua_Integer above)
+{
+    lua_pushnil(L);
+    while (lua_next(L, t)) {
+        if (lua_tointeger(L, -1) / per > above) {
+            lua_pushvalue(L, -2);
+            lua_pushnil(L);
+            lua_rawset(L, t);
+        }
+        lua_pop(L, 1);
+    }
+}
+
+static int copy_any(copier *c, int idx, const char *path, int depth);
+
 /* Push onto the new state the copy of the value at idx of the source;
- * -1 (c->failed set) when it cannot be copied. */
+ * -1 (c->failed set) when it cannot be copied, both stacks then as they
+ * were and what the attempt copied forgotten, so that a value met again
+ * (through another global, say) is refused again, not taken half made. */
 static int copy_value(copier *c, int idx, const char *path, int depth)
+{
+    int from_top = lua_gettop(c->from), to_top = lua_gettop(c->to), ids = c->ids;
+    if (copy_any(c, idx, path, depth) == 0)
+        return 0;
+    lua_settop(c->from, from_top);
+    lua_settop(c->to, to_top);
+    forget_above(c->from, c->seen, 1, ids);
+    forget_above(c->from, c->upvalues, 256, ids);
+    for (lua_Integer id = ids + 1; id <= c->ids; id++) {
+        lua_pushnil(c->to);
+        lua_rawseti(c->to, c->made, id);
+    }
+    c->ids = ids;
+    return -1;
+}
+
+/* copy_value's work, which may leave either stack as it stood when it
+ * failed. */
+static int copy_any(copier *c, int idx, const char *path, int depth)
 {
     lua_State *from = c->from, *to = c->to;
     idx = lua_absindex(from, idx);

@@ -14,11 +14,9 @@ local w = math.sqrt(q.mass * q.g / (4 * q.k_f))
 q.rotor_speeds = { w, w, w, w }
 local hold = uq.controller.openloop { speed = { w, w, w, w } }
 
-local during -- the BLAS's threads while the ensemble runs
 local flaky = uq.disturbance.define {
   name = "flaky", params = { { name = "x", default = 0 } },
   force = function(t, state, p)
-    during = uq.blas_threads()
     if p.x > 0 and t > 0.2 then error("the model gave up at x = " .. p.x) end
     if p.x < -1 then -- the next filling of the state table raises
       state.t = nil
@@ -37,7 +35,14 @@ local s = uq.scenario { plant = q, controller = hold, duration = 0.5,
                         disturbance = flaky { x = uq.normal(0, 1, "x") } }
 local mc = s:montecarlo { samples = 40, seed = 2, threads = 2, outputs = { "rz" } }
 assert(uq.blas_threads() == blas, "BLAS threads " .. uq.blas_threads() .. ", before " .. blas)
+-- the BLAS's threads while an ensemble runs, seen by a model on the
+-- calling thread's state (a copy on another thread has no uq)
+local during
+local probe = uq.disturbance.define { name = "blas_probe",
+  force = function() during = uq.blas_threads() return 0, 0, 0 end }
+uq.scenario { plant = q, controller = hold, duration = 0.01, disturbance = probe {} }:montecarlo { samples = 2, threads = 1, outputs = { "rz" } }
 assert(blas == 0 or during == 1, "the BLAS ran on " .. tostring(during) .. " threads in the ensemble")
+assert(uq.blas_threads() == blas, "BLAS threads " .. uq.blas_threads() .. " after, before " .. blas)
 local fails = mc:failures()
 assert(#fails > 5 and mc.done + #fails == 40, #fails .. " failures, " .. mc.done .. " done")
 local raised, metatable = 0, 0

@@ -134,6 +134,32 @@ end
 assert(#g:montecarlo({ samples = 4, outputs = { "rz" }, threads = 1 }):failures() == 0,
        "one thread reads the global")
 
+-- a table that cannot be copied, named by two globals (the model reads
+-- only the second): refused by the name read, whichever the copy meets
+-- first (a first refusal leaves nothing half made for the second to
+-- take); and the mavuq module named as a whole, not by whichever of its
+-- functions comes first
+SETTINGS = { gain = 0, out = io.stdout }
+ALIAS = SETTINGS
+local function fails_reading(name, force, want)
+  local d = uq.disturbance.define { name = name, force = force }
+  local r = uq.scenario { plant = uq.plant.quadrotor {}, controller = uq.controller.pid {},
+    disturbance = d {}, waypoints = { { 0, 0, 0 }, { 0, 0, 1 } }, speed = 1 }
+    :montecarlo { samples = 4, outputs = { "rz" }, threads = 2 }
+  assert(#r:failures() == 4, name .. ": every sample fails, " .. #r:failures() .. " did")
+  for _, f in ipairs(r:failures()) do
+    local found = false
+    for _, text in ipairs(want) do found = found or f.reason:find(text, 1, true) ~= nil end
+    assert(found, string.format("%s: %q names none of the refusals", name, f.reason))
+  end
+end
+fails_reading("reads_alias", function(t)
+                if t < 0 then return SETTINGS.gain, 0, 0 end
+                return ALIAS.gain, 0, 0
+              end, { "field 'out' of global 'ALIAS': a file handle cannot be copied" })
+fails_reading("reads_module", function() return uq.clock() * 0, 0, 0 end,
+              { "global 'uq': the mavuq module cannot be copied to another thread" })
+
 -- an upvalue that cannot be copied (a file handle, a coroutine, a table
 -- with a metatable, a C function of the mavuq module): the ensemble runs on
 -- one thread, a note on stderr naming it, and gives the one-thread answer
