@@ -116,10 +116,14 @@ set(MAVUQ_BUILTIN_PLUGINS
 
 # A plugin's other source files, beside plugins/<name>.c, and those that
 # several built-in plugins share.
+set(MAVUQ_PLUGIN_EXTRA_auto plugins/surrogates/auto_surrogate.c plugins/surrogates/auto_sets.c
+    plugins/surrogates/auto_cv.c plugins/surrogates/auto_group.c plugins/surrogates/auto_save.c)
 set(MAVUQ_PLUGIN_EXTRA_dryden plugins/disturbances/dryden_kl.c
     plugins/disturbances/dryden_sines.c plugins/disturbances/dryden_noise.c)
 set(MAVUQ_PLUGIN_EXTRA_kriging plugins/surrogates/kriging_gp.c)
 set(MAVUQ_BUILTIN_SHARED plugins/surrogates/pce.c plugins/surrogates/sparse_pce.c
+    plugins/surrogates/sparse_surrogate.c plugins/surrogates/sparse_target.c
+    plugins/surrogates/sparse_groups.c plugins/surrogates/sparse_save.c
     plugins/sensors/measurement.c plugins/plants/rotorcraft.c plugins/plants/rotorcraft_batch.c)
 
 set(MQ_BUILTIN_DECLS "")

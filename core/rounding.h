@@ -6,7 +6,7 @@
  * give or take 1e-14) is that constant: its fit is the constant and its
  * error, relative to a variance of rounding noise, is 0, not the
  * meaningless ratio of noise to noise. The sparse surrogates
- * (plugins/surrogates/sparse_pce.c) apply the same rule.
+ * (plugins/surrogates/sparse_target.c) apply the same rule.
  */
 #ifndef MAVUQ_ROUNDING_H
 #define MAVUQ_ROUNDING_H

@@ -5,7 +5,7 @@
  * with every active term; each step refitted by least squares (hybrid LARS,
  * Blatman and Sudret 2011). The step of the smallest corrected leave-one-out
  * error is kept; the rest (candidates, degree adaptivity, compressed
- * trajectories) is sparse_pce.c's.
+ * trajectories) is in sparse_pce.c and the files it names.
  */
 #include "sparse_pce.h"
 

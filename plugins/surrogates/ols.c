@@ -3,7 +3,8 @@
  * ordinary least squares on every candidate term: no choice of terms, the
  * degree alone chosen by the corrected leave-one-out error. The step of the
  * smallest corrected leave-one-out error is kept; the rest (candidates,
- * degree adaptivity, compressed trajectories) is sparse_pce.c's.
+ * degree adaptivity, compressed trajectories) is in sparse_pce.c and the
+ * files it names.
  */
 #include "sparse_pce.h"
 

@@ -3,8 +3,8 @@
  * orthogonal matching pursuit: the candidate most correlated with the
  * least-squares residual joins, and the terms chosen so far are fitted
  * again. The step of the smallest corrected leave-one-out error is kept;
- * the rest (candidates, degree adaptivity, compressed trajectories) is
- * sparse_pce.c's.
+ * the rest (candidates, degree adaptivity, compressed trajectories) is in
+ * sparse_pce.c and the files it names.
  */
 #include "sparse_pce.h"
 

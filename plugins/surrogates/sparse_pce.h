@@ -3,7 +3,12 @@
  * (private to plugins/surrogates/): their options and their ops. lars,
  * omp and ols differ only in how terms are chosen from the candidate basis
  * (mq_selector), which each method's descriptor carries as its data. The
- * auto method (auto.c) builds its surrogates of the same pieces.
+ * auto method (auto*.c) builds its surrogates of the same pieces.
+ *
+ * The pieces' files: sparse_pce.c (options, plan, fit, the design
+ * matrix), sparse_surrogate.c (the fitted surrogate and its candidates),
+ * sparse_target.c (one target's fit), sparse_groups.c (a scalar by
+ * itself, a series by its modes), sparse_save.c (the saved bytes).
  */
 #ifndef SPARSE_PCE_H
 #define SPARSE_PCE_H
@@ -18,7 +23,7 @@ extern const mq_param sparse_options[SP_OPTIONS];
 /* Their ops. */
 extern const mq_surrogate_ops sparse_ops;
 
-/* ---- what the auto method shares with them (auto.c) -------------------- */
+/* ---- what the files share, and the auto method with them --------------- */
 
 /* Outputs first .. first + count - 1 on one set of terms. */
 typedef struct {
@@ -84,6 +89,20 @@ sparse *sparse_prepare(const mq_fit_data *data, const fitter *how, int transform
                        int interaction, int by_modes, fitter *f);
 void fitter_free(fitter *f);
 void sparse_destroy(void *self);
+/* Whether input k of s enters the basis mapped: a germ other than the
+ * uniform one whose basis germ is uniform. */
+int mapped(const sparse *s, int k);
+/* The germs of s (d set, transform read) for inputs of the given germs:
+ * theirs, then the basis's. 0, or -1 when out of memory. */
+int set_germs(sparse *s, const mq_germ *germs);
+/* Every candidate of s at germ point xi into psi (s->P values); u holds
+ * s->d values of room. */
+void candidates_at(const sparse *s, const double *xi, double *u, double *psi);
+/* The candidates of degree at most `order` (the option `field`), q-norm q
+ * and at most `interaction` inputs in a term, of the d germs; NULL with
+ * err, which names the option `field` rather than the engine's "order". */
+mq_basis *candidates(const mq_host *host, const mq_germ *germs, int d, int order,
+                     const char *field, double q, int interaction, char *err, size_t errlen);
 void sparse_eval(void *self, int n, const double *xi, int k0, int nk, double *out);
 double sparse_validation(void *self, int k);
 int sparse_modes(void *self, int k);
@@ -116,15 +135,26 @@ int count_groups(const mq_fit_data *data, int by_modes);
 /* A target with room for P terms and n residuals; 0, or -1. */
 int target_init(target *t, int n, int P);
 void target_free(target *t);
+/* Fit z (f->n values) with the degree adaptive into out (target_init'd,
+ * its terms then those of the basis); 0, or -1 with f->err. */
+int fit_target(const fitter *f, const double *z, target *out);
+/* Output k (column k of y) fitted by itself into group g of s; pos has
+ * room for s->P. 0, or -1 with f->err. */
+int fit_output(const fitter *f, sparse *s, const double *y, int k, int g, int *pos);
+/* Series block Y (n x T) of outputs first .. first + T - 1 fitted by its
+ * SVD modes, leaving at most eps of its variance out, into group g of s;
+ * pos has room for s->P. 0, or -1 with f->err. */
+int fit_modes(const fitter *f, sparse *s, const double *Y, int first, int T, double eps,
+              group *g, int *pos);
 /* True when the n values y do not vary: they agree to within ROUNDING of
- * the largest |y_i| (see sparse_pce.c). */
+ * the largest |y_i| (see sparse_target.c). */
 int is_constant(int n, const double *y);
 /* The population variance of the n values z; 0 when they do not vary. */
 double variance_of(int n, const double *z);
 /* The error reported for a selection whose corrected leave-one-out error
  * (of its terms, on the samples that chose them) is loo, when
  * cross-validation of the whole selection gave cv and its folds' own
- * corrected errors averaged fold_loo (see sparse_pce.c). */
+ * corrected errors averaged fold_loo (see sparse_target.c). */
 double corrected_error(double loo, double cv, double fold_loo);
 /* The n held-out residuals res of a cross-validated error cv scaled to
  * the error reported instead. */
