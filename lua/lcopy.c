@@ -47,7 +47,7 @@ typedef struct {
     int from_std, seen, upvalues, to_std, made, ids;
     char *code;
     size_t code_len, code_cap;
-    int failed; /* 1: refused (why), 2: out of memory */
+    int failed; /* 1: refused (why), 2: out of memory, 3: another error (why) */
     char *why;
     size_t len;
 } copier;
@@ -448,19 +448,29 @@ static int copy_roots(lua_State *to)
     return 0;
 }
 
+/* The failure of a protected call on L that ended with status, its
+ * message (on top of L, popped) into c->why unless memory ran out. */
+static void call_failed(copier *c, lua_State *L, int status)
+{
+    c->failed = status == LUA_ERRMEM ? 2 : 3;
+    if (c->failed == 3)
+        snprintf(c->why, c->len, "copying a model written in Lua to another thread: %s",
+                 lua_isstring(L, -1) ? lua_tostring(L, -1) : "an error without a message");
+    lua_pop(L, 1);
+}
+
 /* lua_CFunction (on the source): run copy_roots on the new state at 2
- * (its roots_call at 1), so that running out of memory on either side
- * fails the copy instead of unwinding the caller. */
+ * (its roots_call at 1), so that an error on either side (memory running
+ * out, say) fails the copy instead of unwinding the caller. */
 static int copy_protected(lua_State *from)
 {
     roots_call *rc = lua_touserdata(from, 1);
     lua_State *to = rc->c->to;
     lua_pushcfunction(to, copy_roots);
     lua_pushlightuserdata(to, rc);
-    if (lua_pcall(to, 1, 0, 0) != LUA_OK) {
-        rc->c->failed = 2;
-        lua_pop(to, 1);
-    }
+    int status = lua_pcall(to, 1, 0, 0);
+    if (status != LUA_OK)
+        call_failed(rc->c, to, status);
     return 0;
 }
 
@@ -473,10 +483,9 @@ lua_State *lbind_copy_state(lua_State *from, const lbind_root *roots, int n, cha
     if (to) {
         lua_pushcfunction(from, copy_protected);
         lua_pushlightuserdata(from, &rc);
-        if (lua_pcall(from, 1, 0, 0) != LUA_OK) {
-            c.failed = 2;
-            lua_pop(from, 1);
-        }
+        int status = lua_pcall(from, 1, 0, 0);
+        if (status != LUA_OK)
+            call_failed(&c, from, status);
     }
     free(c.code);
     if (!to || c.failed) {
