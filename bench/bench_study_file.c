@@ -11,6 +11,7 @@
  * at all. The targets: the default level's file saved in 2 s at most and
  * at most 25 % of the size of the file before compression.
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,6 +38,19 @@ static int same_values(const mq_study *a, const mq_study *b)
     return 1;
 }
 
+/* The largest |b - a| / |a| over the values of a (a not 0) and b. */
+static double worst_relative(const mq_study *a, const mq_study *b)
+{
+    double worst = 0;
+    for (int i = 0; i < mq_study_samples(a); i++)
+        for (int o = 0; o < mq_study_outputs(a); o++) {
+            double x = mq_study_value(a, i, o), y = mq_study_value(b, i, o);
+            if (x != 0)
+                worst = fmax(worst, fabs(y - x) / fabs(x));
+        }
+    return worst;
+}
+
 /* The bytes channel j of s (samples x times float64) deflates to at
  * level, shuffled into byte planes first. */
 static double channel_bytes(const mq_study *s, int j, int level)
@@ -57,6 +71,33 @@ static double channel_bytes(const mq_study *s, int j, int level)
     free(planes);
     free(out);
     return (double)len;
+}
+
+/* r saved at path with info and loaded back: the save's wall and CPU time,
+ * the load's and the file's size; exits when either fails. */
+static mq_result *timed_round_trip(const mq_result *r, const mq_registry *reg,
+                                   const char *path, const mq_study_info *info, double *save,
+                                   double *cpu, double *load, double *size)
+{
+    mq_error err;
+    struct stat sb = { 0 };
+    double t0 = bench_now(), c0 = bench_cpu_now();
+    if (mq_result_save(r, path, info, &err) != MQ_OK) {
+        fprintf(stderr, "bench: %s\n", err.msg);
+        exit(1);
+    }
+    *save = bench_now() - t0;
+    *cpu = bench_cpu_now() - c0;
+    stat(path, &sb);
+    *size = (double)sb.st_size;
+    t0 = bench_now();
+    mq_result *back = mq_result_load(path, reg, NULL, &err);
+    *load = bench_now() - t0;
+    if (!back) {
+        fprintf(stderr, "bench: %s\n", err.msg);
+        exit(1);
+    }
+    return back;
 }
 
 int main(int argc, char **argv)
@@ -82,37 +123,42 @@ int main(int argc, char **argv)
     printf("  level   size [MB]  of level 0   save [s] (CPU)    load [s]  bit for bit\n");
     double plain = 0;
     for (int level = 0; level <= 9; level++) {
-        double save[REPEATS], cpu[REPEATS], load[REPEATS];
+        double save[REPEATS], cpu[REPEATS], load[REPEATS], size = 0;
         int same = 1;
-        struct stat sb = { 0 };
         for (int k = 0; k < REPEATS; k++) {
-            mq_study_info info = { "bench", NULL, NULL, 0, 0, NULL, level };
-            double t0 = bench_now(), c0 = bench_cpu_now();
-            if (mq_result_save(r, path, &info, &err) != MQ_OK) {
-                fprintf(stderr, "bench: %s\n", err.msg);
-                return 1;
-            }
-            save[k] = bench_now() - t0;
-            cpu[k] = bench_cpu_now() - c0;
-            stat(path, &sb);
-            t0 = bench_now();
-            mq_result *back = mq_result_load(path, reg, NULL, &err);
-            load[k] = bench_now() - t0;
-            if (!back) {
-                fprintf(stderr, "bench: %s\n", err.msg);
-                return 1;
-            }
+            mq_study_info info = { "bench", NULL, NULL, 0, 0, NULL, level, 0 };
+            mq_result *back = timed_round_trip(r, reg, path, &info, &save[k], &cpu[k], &load[k],
+                                               &size);
             same &= same_values(s, mq_result_study(back));
             mq_result_free(back);
         }
         if (level == 0)
-            plain = (double)sb.st_size;
+            plain = size;
         printf("  %d%s  %10.1f  %9.1f %%  %9.3f (%.2f)  %9.3f  %s\n", level,
-               level == MQ_STUDY_COMPRESSION ? "*" : " ", 1e-6 * (double)sb.st_size,
-               100 * (double)sb.st_size / plain, bench_median(save, REPEATS),
+               level == MQ_STUDY_COMPRESSION ? "*" : " ", 1e-6 * size,
+               100 * size / plain, bench_median(save, REPEATS),
                bench_median(cpu, REPEATS), bench_median(load, REPEATS), same ? "yes" : "NO");
     }
     printf("  (* the default, MQ_STUDY_COMPRESSION)\n");
+    printf("Values kept to fewer bits of mantissa (r:save's precision), at level %d:\n"
+           "  bits   size [MB]  of level 0   save [s]  load [s]  worst relative change "
+           "(bound)\n", MQ_STUDY_COMPRESSION);
+    static const int kept[] = { 40, 32, 24, 20, 16 };
+    for (int k = 0; k < 5; k++) {
+        double save[REPEATS], cpu, load[REPEATS], size = 0, worst = 0;
+        for (int rep = 0; rep < REPEATS; rep++) {
+            mq_study_info info = { "bench", NULL, NULL, 0, 0, NULL, MQ_STUDY_COMPRESSION,
+                                   kept[k] };
+            mq_result *back = timed_round_trip(r, reg, path, &info, &save[rep], &cpu,
+                                               &load[rep], &size);
+            worst = worst_relative(s, mq_result_study(back));
+            mq_result_free(back);
+        }
+        printf("  %2d   %10.1f  %9.1f %%  %9.3f  %8.3f  %.3g (%.3g)\n", kept[k],
+               1e-6 * size, 100 * size / plain,
+               bench_median(save, REPEATS), bench_median(load, REPEATS), worst,
+               ldexp(1, -(kept[k] + 1)));
+    }
     printf("What each channel compresses to at level %d (its %d x %d values shuffled and "
            "deflated):\n", MQ_STUDY_COMPRESSION, RUNS, mq_study_times(s));
     double raw = 8.0 * RUNS * mq_study_times(s);

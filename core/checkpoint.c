@@ -76,7 +76,7 @@ mq_errcode checkpoint_save(const char *path, mq_study *study, const char *finger
                            mq_error *err)
 {
     mq_study_info info = { "a checkpoint of an ensemble", NULL, NULL, 0, 0, fingerprint,
-                           MQ_STUDY_COMPRESSION };
+                           MQ_STUDY_COMPRESSION, 0 };
     mq_error inner;
     mq_result *r = mq_result_new(study, NULL, &inner);
     mq_errcode rc = r ? mq_result_save(r, path, &info, &inner) : inner.code;

@@ -310,6 +310,8 @@ static void read_info(h5c *f, contents *c)
     mq_study_info *info = &c->info;
     info->description = h5c_attr_text(f, f->file, "/", "description", 1);
     info->fingerprint = h5c_attr_text(f, f->file, "/", "fingerprint", 1);
+    if (h5c_attr_int(f, f->file, "/", "precision", 1, 1, 51, &info->precision) <= 0)
+        info->precision = 0; /* every bit */
     if (h5c_attr_int(f, f->file, "/", "shards", 1, 1, 1e6, &info->shards) > 0)
         h5c_attr_int(f, f->file, "/", "shard", 0, 1, info->shards, &info->shard);
     else if (!f->failed && H5Aexists(f->file, "shard") > 0)

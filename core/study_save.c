@@ -9,6 +9,7 @@
  * could not close.
  */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -143,23 +144,45 @@ static void write_inputs(h5c *f, const mq_space *sp)
     free(params);
 }
 
+/* v to the nearest number of `bits` bits of mantissa (1 to 51), ties away
+ * from zero, by adding half the last kept bit's weight and clearing the
+ * bits below it (a carry moves into the exponent); an infinity or NaN as
+ * it is, and a value that would round to infinity cut instead. */
+static double keep_bits(double v, int bits)
+{
+    const uint64_t exponent = UINT64_C(0x7ff0000000000000);
+    uint64_t u, drop = (uint64_t)(52 - bits), low = (UINT64_C(1) << drop) - 1;
+    memcpy(&u, &v, sizeof u);
+    if ((u & exponent) == exponent)
+        return v;
+    uint64_t r = (u + (UINT64_C(1) << (drop - 1))) & ~low;
+    if ((r & exponent) == exponent)
+        r = u & ~low;
+    memcpy(&v, &r, sizeof v);
+    return v;
+}
+
 /* The values or moments of s (rows of them, nout each) as /outputs keeps
- * them: the study's own rows when every sample is done, else a copy in
- * *copy (NaN where a sample is not done); NULL when out of memory. */
-static const double *output_rows(const mq_study *s, int rows, double **copy)
+ * them: the study's own rows when every sample is done and they are kept
+ * whole, else a copy in *copy (NaN where a sample is not done, each value
+ * kept to `precision` bits when that is 1 to 51); NULL when out of
+ * memory. */
+static const double *output_rows(const mq_study *s, int rows, int precision, double **copy)
 {
     int n = mq_study_samples(s), nout = mq_study_outputs(s);
+    int whole = precision == 0 || precision == 52 || rows != n;
     *copy = NULL;
-    if (rows == n && mq_study_done(s) == n && n > 0 && nout > 0)
+    if (rows == n && mq_study_done(s) == n && n > 0 && nout > 0 && whole)
         return mq_study_rows(s);
     double *Y = malloc(sizeof(double) * (size_t)(rows > 0 ? rows : 1) *
                        (size_t)(nout > 0 ? nout : 1));
     if (!Y)
         return NULL;
     for (int i = 0; rows == n && i < n; i++)
-        for (int o = 0; o < nout; o++)
-            Y[(size_t)i * (size_t)nout + (size_t)o] = mq_study_state(s, i) == 1
-                                                          ? mq_study_value(s, i, o) : NAN;
+        for (int o = 0; o < nout; o++) {
+            double y = mq_study_state(s, i) == 1 ? mq_study_value(s, i, o) : NAN;
+            Y[(size_t)i * (size_t)nout + (size_t)o] = whole ? y : keep_bits(y, precision);
+        }
     for (int o = 0; rows != n && o < nout; o++) {
         mq_moments m;
         mq_study_moments(s, o, &m);
@@ -170,12 +193,12 @@ static const double *output_rows(const mq_study *s, int rows, double **copy)
     return Y;
 }
 
-static void write_outputs(h5c *f, const mq_study *s)
+static void write_outputs(h5c *f, const mq_study *s, int precision)
 {
     int n = mq_study_samples(s), nout = mq_study_outputs(s), nt = mq_study_times(s);
     int rows = mq_study_keeps_samples(s) ? n : MOMENT_COLUMNS; /* of Y: values, or moments */
     double *copy;
-    const double *Y = output_rows(s, rows, &copy);
+    const double *Y = output_rows(s, rows, precision, &copy);
     double *times = malloc(sizeof(double) * (size_t)(nt > 0 ? nt : 1));
     if (!Y || !times) {
         h5c_fail(f, "/outputs", "out of memory");
@@ -340,9 +363,15 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
 {
     const char *description = info && info->description ? info->description : "";
     int compression = info ? info->compression : MQ_STUDY_COMPRESSION;
+    int precision = info ? info->precision : 0;
     if (compression < 0 || compression > 9)
         return mq_error_set(err, MQ_ERR_INVALID, "%s: compression: expected a deflate level "
                             "from 0 (none) to 9, got %d", path, compression);
+    if (precision < 0 || precision > 52)
+        return mq_error_set(err, MQ_ERR_INVALID, "%s: precision: expected the mantissa bits "
+                            "each sample's value keeps, 1 to 52 (0 or 52: every one), got %d",
+                            path, precision);
+    int rounded = precision > 0 && precision < 52 && mq_study_keeps_samples(mq_result_study(r));
     if (mq_cluster_rank() > 0) /* rank 0 of an MPI job writes the job's files */
         return MQ_OK;
     mq_atomic_file out;
@@ -394,9 +423,11 @@ mq_errcode mq_result_save(const mq_result *r, const char *path, const mq_study_i
         h5c_write_attr(&f, root, "shard", H5T_NATIVE_INT, &info->shard);
         h5c_write_attr(&f, root, "shards", H5T_NATIVE_INT, &info->shards);
     }
+    if (rounded) /* written only when it says something: the bits the values keep */
+        h5c_write_attr(&f, root, "precision", H5T_NATIVE_INT, &precision);
     write_design(&f, s);
     write_inputs(&f, mq_study_space(s));
-    write_outputs(&f, s);
+    write_outputs(&f, s, rounded ? precision : 0);
     if (sur)
         write_surrogate(&f, sur, s);
     if (info && info->fit)

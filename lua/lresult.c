@@ -368,11 +368,12 @@ static int result_index(lua_State *L)
     else if (strcmp(key, "warning") == 0 && !sur && own_pending(box) > 0)
         lua_pushfstring(L, "interrupted: %d of %d samples done; the statistics are theirs",
                         mq_study_done(s), mq_study_samples(s));
-    else if (strcmp(key, "description") == 0 && lbind_push_origin(L, 1) == LUA_TTABLE)
-        lua_getfield(L, -1, "description"); /* a loaded result's, nil for the others */
+    else if ((strcmp(key, "description") == 0 || strcmp(key, "precision") == 0) &&
+             lbind_push_origin(L, 1) == LUA_TTABLE)
+        lua_getfield(L, -1, key); /* a loaded result's, nil for the others */
     else if (strcmp(key, "method") == 0 || strcmp(key, "nterms") == 0 ||
              strcmp(key, "cond") == 0 || strcmp(key, "warning") == 0 ||
-             strcmp(key, "description") == 0)
+             strcmp(key, "description") == 0 || strcmp(key, "precision") == 0)
         lua_pushnil(L); /* Monte Carlo, or a surrogate without an expansion or a regression */
     else if (lua_getfield(L, lua_upvalueindex(1), key) == LUA_TNIL)
         return luaL_error(L, "result: no field or method '%s'", key);
@@ -384,7 +385,7 @@ static int result_complete(lua_State *L)
 {
     static const char *const fields[] = { "kind",  "method",  "status",  "samples",
                                           "store", "done",    "nterms",  "cond",
-                                          "warning", "description", NULL };
+                                          "warning", "description", "precision", NULL };
     lbind_push_completion(L, RESULT_T, fields, NULL, 0);
     return 1;
 }

@@ -105,7 +105,7 @@ void lbind_shard_save(lua_State *L, int result, const model *fit, const char *fn
     result_box *b = lua_touserdata(L, result);
     lbind_push_description(L, result);
     mq_study_info info = { lua_tostring(L, -1), fit ? fit->c : NULL, fit ? fit->p : NULL,
-                           shard, shards, NULL, MQ_STUDY_COMPRESSION };
+                           shard, shards, NULL, MQ_STUDY_COMPRESSION, 0 };
     mq_error err;
     if (mq_result_save(b->r, path, &info, &err) != MQ_OK)
         luaL_error(L, "%s: shard %d/%d: %s", fn, shard, shards, err.msg);
@@ -242,7 +242,7 @@ int lbind_merge_command(lua_State *L, const char *out, char **files, int n)
         return luaL_error(L, "%s: expected the shards' study files after %s, got none", fn, out);
     merge_files(L, lua_gettop(L), n, fn);
     lua_getfield(L, -1, "description");
-    mq_study_info info = { lua_tostring(L, -1), NULL, NULL, 0, 0, NULL, MQ_STUDY_COMPRESSION };
+    mq_study_info info = { lua_tostring(L, -1), NULL, NULL, 0, 0, NULL, MQ_STUDY_COMPRESSION, 0 };
     mq_error err;
     if (mq_result_save(lbind_check_result(L, -2), out, &info, &err) != MQ_OK)
         return luaL_error(L, "%s: %s", fn, err.msg);

@@ -57,6 +57,10 @@ static const lbind_option save_option[] = {
     { .name = "compression", .kind = OPT_INTEGER, .def = DEFAULT_LEVEL(MQ_STUDY_COMPRESSION),
       .min = 0, .max = 9,
       .doc = "the deflate level of the datasets: 0 (none) to 9 (smallest, slowest)" },
+    { .name = "precision", .kind = OPT_INTEGER, .def = "52", .min = 1, .max = 52,
+      .doc = "the mantissa bits each sample's value keeps: 52 (every one, the values as they "
+             "are) down to 1, each rounded to the nearest, within 2^-(precision+1) of itself, "
+             "for a smaller file" },
 };
 const lbind_options lbind_save_options = {
     "save", "r:save(path [, {...}])",
@@ -64,19 +68,19 @@ const lbind_options lbind_save_options = {
     LBIND_COUNT(save_option)
 };
 
-/* r:save(path [, { description =, compression = }]) -> path */
+/* r:save(path [, { description =, compression =, precision = }]) -> path */
 static int result_save(lua_State *L)
 {
     lbind_check_args(L, 1, 2, "save", "(path [, options])");
     mq_result *r = lbind_check_result(L, 1);
     const char *path = lbind_path(L, 2, "save", "path");
     int o = lbind_options_read(L, 3, &lbind_save_options);
-    int compression = (int)lua_tointeger(L, o + 1);
+    int compression = (int)lua_tointeger(L, o + 1), precision = (int)lua_tointeger(L, o + 2);
     if (lua_isnil(L, o))
         lbind_push_description(L, 1);
     else
         lua_pushvalue(L, o);
-    mq_study_info info = { lua_tostring(L, -1), NULL, NULL, 0, 0, NULL, compression };
+    mq_study_info info = { lua_tostring(L, -1), NULL, NULL, 0, 0, NULL, compression, precision };
     mq_error err;
     if (mq_result_save(r, path, &info, &err) != MQ_OK)
         return luaL_error(L, "save: %s", err.msg);
@@ -96,10 +100,12 @@ static int study_load(lua_State *L)
         return luaL_error(L, "uq.load: %s", err.msg);
     b->shard = info.shard;
     b->shards = info.shards;
-    lua_createtable(L, 0, 1);
+    lua_createtable(L, 0, 2);
     lua_pushstring(L, info.description ? info.description : "");
-    mq_study_info_free(&info);
     lua_setfield(L, -2, "description");
+    lua_pushinteger(L, info.precision > 0 ? info.precision : 52);
+    lua_setfield(L, -2, "precision");
+    mq_study_info_free(&info);
     lbind_set_origin(L, -2);
     return 1;
 }

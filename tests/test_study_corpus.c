@@ -2511,7 +2511,7 @@ int main(void)
     CHECK(mkdtemp(dir) != NULL, "a temporary directory");
     reg = mq_registry_new(NULL);
     for (int b = 0; b < NBASES; b++) {
-        mq_study_info info = { "a corpus base", NULL, NULL, 0, 0, NULL, MQ_STUDY_COMPRESSION };
+        mq_study_info info = { "a corpus base", NULL, NULL, 0, 0, NULL, MQ_STUDY_COMPRESSION, 0 };
         mq_result *r = make_base(b, &info);
         mq_error err;
         snprintf(base_path[b], sizeof base_path[b], "%s/base_%s.h5", dir, base_name[b]);

@@ -6,11 +6,14 @@
  * matrix in chunks of at most 1 MiB cut across both of its dimensions;
  * every compression level from 0 to 9 loads back bit for bit (a study
  * whose outputs are noise, zeros, held values and smooth ones), and a
- * file saved while an interrupt is raised is whole; and what
+ * file saved while an interrupt is raised is whole; values kept to fewer
+ * bits of mantissa each within half their last kept bit of the value
+ * saved, the bits let go zero, the file smaller as they go and the
+ * precision said by the file, and every bit kept at 0 and 52; and what
  * the loader refuses: a file written by a newer format version (the
  * attribute rewritten here through HDF5) and an HDF5 file that is no
  * study; and a save into a missing directory or over a directory, or at
- * a compression level that is none.
+ * a compression level that is none, or a precision that is none.
  */
 #include <hdf5.h>
 #include <signal.h>
@@ -119,7 +122,7 @@ static void round_trip(mq_result *r, const char *path, int level)
     const mq_study *s = mq_result_study(r);
     int n = mq_study_samples(s), nout = mq_study_outputs(s);
     mq_error err;
-    mq_study_info info = { "levels", NULL, NULL, 0, 0, NULL, level };
+    mq_study_info info = { "levels", NULL, NULL, 0, 0, NULL, level, 0 };
     CHECK(mq_result_save(r, path, &info, &err) == MQ_OK, "level %d: %s", level, err.msg);
     mq_result *back = mq_result_load(path, NULL, NULL, &err);
     CHECK(back != NULL, "level %d: %s", level, back ? "" : err.msg);
@@ -162,6 +165,59 @@ static void every_level(mq_result *r, const char *path)
     }
 }
 
+/* Save r keeping `bits` bits of each value's mantissa and load it back:
+ * each value within 2^-(bits+1) of its magnitude of the one saved (a zero
+ * stays one), the bits below the kept ones zero, the file's precision
+ * `bits` (0 in the info: every bit, for 52). Returns the file's size. */
+static long kept_bits(mq_result *r, const char *path, int bits)
+{
+    const mq_study *s = mq_result_study(r);
+    int n = mq_study_samples(s), nout = mq_study_outputs(s);
+    mq_error err;
+    mq_study_info info = { "bits", NULL, NULL, 0, 0, NULL, MQ_STUDY_COMPRESSION, bits }, got;
+    CHECK(mq_result_save(r, path, &info, &err) == MQ_OK, "%d bits: %s", bits, err.msg);
+    mq_result *back = mq_result_load(path, NULL, &got, &err);
+    CHECK(back != NULL, "%d bits: %s", bits, back ? "" : err.msg);
+    if (!back)
+        return 0;
+    CHECK(got.precision == (bits == 52 ? 0 : bits), "%d bits: the file says %d", bits,
+          got.precision);
+    mq_study_info_free(&got);
+    const mq_study *t = mq_result_study(back);
+    uint64_t low = bits >= 52 ? 0 : (UINT64_C(1) << (52 - bits)) - 1;
+    int far = 0, dirty = 0;
+    for (int i = 0; i < n; i++)
+        for (int o = 0; o < nout; o++) {
+            double a = mq_study_value(s, i, o), b = mq_study_value(t, i, o);
+            uint64_t u;
+            memcpy(&u, &b, sizeof u);
+            far += !(fabs(b - a) <= ldexp(fabs(a), -(bits + 1)));
+            dirty += (u & low) != 0;
+        }
+    CHECK(far == 0 && dirty == 0, "%d bits: %d values beyond half the last kept bit, %d with "
+          "bits below it", bits, far, dirty);
+    mq_result_free(back);
+    FILE *fp = fopen(path, "rb");
+    long size = fp && fseek(fp, 0, SEEK_END) == 0 ? ftell(fp) : 0;
+    if (fp)
+        fclose(fp);
+    return size;
+}
+
+/* Fewer bits kept, smaller files; 52 the values as they are. */
+static void every_precision(mq_result *r, const char *path)
+{
+    static const int bits[] = { 52, 40, 24, 12, 1 };
+    long last = 0;
+    for (int k = 0; k < 5; k++) {
+        long size = kept_bits(r, path, bits[k]);
+        CHECK(k == 0 || size < last, "%d bits: %ld bytes, %d bits %ld", bits[k], size,
+              bits[k - (k > 0)], last);
+        last = size;
+    }
+    round_trip(r, path, MQ_STUDY_COMPRESSION); /* precision 0: every bit */
+}
+
 int main(void)
 {
     char dir[] = "/tmp/mavuq_study_XXXXXX";
@@ -172,7 +228,7 @@ int main(void)
     mq_study *s;
     mq_result *r = fixture_montecarlo(&s);
     mq_error err;
-    mq_study_info info = { "a test", NULL, NULL, 0, 0, NULL, MQ_STUDY_COMPRESSION };
+    mq_study_info info = { "a test", NULL, NULL, 0, 0, NULL, MQ_STUDY_COMPRESSION, 0 };
     CHECK(mq_result_save(r, path, &info, &err) == MQ_OK, "%s", err.msg);
 
     /* another program's view: sample 2 failed, 4 pending (fixture_montecarlo) */
@@ -231,17 +287,27 @@ int main(void)
     CHECK(mq_result_save(r, missing, NULL, &err) != MQ_OK, "saved into a missing directory");
     CHECK(mq_result_save(r, dir, NULL, &err) != MQ_OK, "saved over a directory");
     for (int level = -1; level <= 10; level += 11) {
-        mq_study_info bad = { "a test", NULL, NULL, 0, 0, NULL, level };
+        mq_study_info bad = { "a test", NULL, NULL, 0, 0, NULL, level, 0 };
         char given[32];
         snprintf(given, sizeof given, "got %d", level);
         CHECK(mq_result_save(r, path, &bad, &err) != MQ_OK, "saved at level %d", level);
         CHECK_CONTAINS(err.msg, "compression: expected a deflate level from 0 (none) to 9");
         CHECK_CONTAINS(err.msg, given);
     }
+    for (int bits = -1; bits <= 53; bits += 54) {
+        mq_study_info bad = { "a test", NULL, NULL, 0, 0, NULL, MQ_STUDY_COMPRESSION, bits };
+        char given[32];
+        snprintf(given, sizeof given, "got %d", bits);
+        CHECK(mq_result_save(r, path, &bad, &err) != MQ_OK, "saved at precision %d", bits);
+        CHECK_CONTAINS(err.msg, "precision: expected the mantissa bits each sample's value "
+                       "keeps, 1 to 52");
+        CHECK_CONTAINS(err.msg, given);
+    }
 
     /* every level, bit for bit */
     mq_result *wide = wide_result();
     every_level(wide, path);
+    every_precision(wide, path);
     /* saved whole while an interrupt is raised (an ensemble's checkpoint on
      * Ctrl-C): the parallel loops it stops are finished on one thread */
     static volatile sig_atomic_t raised = 1;

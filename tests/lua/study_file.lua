@@ -5,7 +5,8 @@
 -- evaluations, coefficients, the CSV exports byte for byte), for Monte
 -- Carlo with failed samples and one without random inputs, a PCE by
 -- regression and by projection, a sparse PCE, a PCE of correlated,
--- empirical and tabulated inputs, and a fit to data. h5dump (from the set-up's hdf5-tools) lists the datasets
+-- empirical and tabulated inputs, and a fit to data; values kept to 16 bits
+-- are within half their last bit, the file smaller. h5dump (from the set-up's hdf5-tools) lists the datasets
 -- mavuq(7) documents. A truncated file, a flipped byte in the outputs, a
 -- file that is not HDF5, a missing one, a directory and a FIFO (at once) are
 -- refused with a message.
@@ -128,7 +129,7 @@ refused({ "uq.load", "damaged" }, uq.load, write(dir .. "/flipped.h5", flipped))
 refused({ "uq.load", "expected a study file (HDF5)" }, uq.load, write(dir .. "/text.h5", "sample,x\n"))
 refused({ "uq.load", "cannot be read" }, uq.load, dir .. "/none.h5")
 refused({ "save", "expected a regular file" }, mc.save, mc, "/dev/null")
-refused({ "save: no option 'bogus' (options: description, compression)" }, mc.save, mc,
+refused({ "save: no option 'bogus' (options: description, compression, precision)" }, mc.save, mc,
         dir .. "/x.h5", { bogus = 1 })
 refused({ "save: option 'compression': expected an integer in [0, 9], got 10" }, mc.save, mc,
         dir .. "/x.h5", { compression = 10 })
@@ -136,6 +137,22 @@ refused({ "save: option 'compression'", "got 1.5" }, mc.save, mc, dir .. "/x.h5"
         { compression = 1.5 })
 refused({ "save: option 'compression'", "got string" }, mc.save, mc, dir .. "/x.h5",
         { compression = "high" })
+refused({ "save: option 'precision': expected an integer in [1, 52], got 0" }, mc.save, mc,
+        dir .. "/x.h5", { precision = 0 })
+
+-- ---- values kept to fewer bits: within half the last kept bit, said by the file ------
+local whole, rounded = uq.load(mc:save(dir .. "/whole.h5")),
+                       uq.load(mc:save(dir .. "/rounded.h5", { precision = 16 }))
+assert(mc.precision == nil and whole.precision == 52 and rounded.precision == 16,
+       "precision: " .. tostring(whole.precision) .. ", " .. tostring(rounded.precision))
+assert(#check.read(dir .. "/rounded.h5") < #check.read(dir .. "/whole.h5"), "a smaller file")
+for _, t in ipairs(mc:times()) do
+  local a, b = mc:sample("rz", t), rounded:sample("rz", t)
+  for i = 1, #a do
+    assert(math.abs(b[i] - a[i]) <= 2^-17 * math.abs(a[i]),
+           string.format("rz at %g, sample %d: %.17g kept as %.17g", t, i, a[i], b[i]))
+  end
+end
 
 -- ---- what is not a regular file is refused before it is opened ------------------
 -- A FIFO without a writer would block an open for reading: each refusal

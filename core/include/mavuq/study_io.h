@@ -30,7 +30,13 @@ extern "C" {
  * (fingerprint, NULL: none), which a resumed ensemble must match. On
  * saving, compression is the deflate level of the datasets: 0 (none: the
  * values stored as they are) to 9 (the smallest files),
- * MQ_STUDY_COMPRESSION the default; loading sets it to 0. */
+ * MQ_STUDY_COMPRESSION the default; loading sets it to 0. precision is
+ * how many bits of its mantissa each sample's value keeps: 0 or 52, every
+ * one (the values as they are, the default); 1 to 51 rounds each to the
+ * nearest number of that many bits (ties away from zero), within 2^-(p+1)
+ * of itself, so that deflate shrinks the bits let go: a smaller file whose
+ * samples are no longer the study's own. The design, the inputs, the
+ * moments and a surrogate are kept whole. Loading sets it to the file's. */
 typedef struct {
     const char *description;
     const mq_component *fit;
@@ -38,6 +44,7 @@ typedef struct {
     int shard, shards;
     const char *fingerprint;
     int compression;
+    int precision;
 } mq_study_info;
 
 /* Save r in the HDF5 file at path, whole or not at all (written beside it,
