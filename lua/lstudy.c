@@ -76,6 +76,11 @@ static int result_save(lua_State *L)
     const char *path = lbind_path(L, 2, "save", "path");
     int o = lbind_options_read(L, 3, &lbind_save_options);
     int compression = (int)lua_tointeger(L, o + 1), precision = (int)lua_tointeger(L, o + 2);
+    /* a loaded result's values keep no more bits than its file said */
+    if (lbind_push_origin(L, 1) == LUA_TTABLE &&
+        lua_getfield(L, -1, "precision") == LUA_TNUMBER && lua_tointeger(L, -1) < precision)
+        precision = (int)lua_tointeger(L, -1);
+    lua_settop(L, o + LBIND_COUNT(save_option) - 1);
     if (lua_isnil(L, o))
         lbind_push_description(L, 1);
     else

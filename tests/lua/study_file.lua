@@ -146,6 +146,9 @@ local whole, rounded = uq.load(mc:save(dir .. "/whole.h5")),
 assert(mc.precision == nil and whole.precision == 52 and rounded.precision == 16,
        "precision: " .. tostring(whole.precision) .. ", " .. tostring(rounded.precision))
 assert(#check.read(dir .. "/rounded.h5") < #check.read(dir .. "/whole.h5"), "a smaller file")
+-- saved again, it says the bits its values kept, whatever is asked above them
+assert(uq.load(rounded:save(dir .. "/again.h5")).precision == 16, "saved again: 16 bits")
+assert(uq.load(rounded:save(dir .. "/again.h5", { precision = 8 })).precision == 8, "8 bits")
 for _, t in ipairs(mc:times()) do
   local a, b = mc:sample("rz", t), rounded:sample("rz", t)
   for i = 1, #a do
