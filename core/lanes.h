@@ -19,4 +19,27 @@ typedef long long lanes_mask __attribute__((vector_size(MQ_BATCH * sizeof(long l
  * vector crosses a call). */
 #define LANES_PICK(m, a, b) ((lanes_v)(((lanes_mask)(a) & (m)) | ((lanes_mask)(b) & ~(m))))
 
+/* Per lane, whether its n values of the structure of arrays v are finite. */
+__attribute__((always_inline))
+static inline void lanes_all_finite(const double *v, int n, int *finite)
+{
+    const lanes_v *w = (const lanes_v *)v;
+    lanes_mask all = ~(lanes_mask){ 0 };
+    for (int i = 0; i < n; i++)
+        all &= w[i] - w[i] == 0; /* NaN where not finite */
+    for (int l = 0; l < MQ_BATCH; l++)
+        finite[l] = all[l] != 0;
+}
+
+/* Whether every lane's n values of the structure of arrays v are finite. */
+__attribute__((always_inline))
+static inline int lanes_every_finite(const double *v, int n)
+{
+    int finite[MQ_BATCH], every = 1;
+    lanes_all_finite(v, n, finite);
+    for (int l = 0; l < MQ_BATCH; l++)
+        every &= finite[l];
+    return every;
+}
+
 #endif

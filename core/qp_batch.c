@@ -75,18 +75,6 @@ void mq_qp_batch_free(mq_qp_batch *b)
     free(b);
 }
 
-/* Whether every value of the lane vectors v[0 .. n - 1] is finite. */
-static int all_finite(const lanes_v *v, int n)
-{
-    lanes_v zero = { 0 };
-    for (int i = 0; i < n; i++)
-        zero += v[i] - v[i]; /* 0 where finite, NaN elsewhere */
-    int finite = 1;
-    for (int l = 0; l < MQ_BATCH; l++)
-        finite &= zero[l] == 0;
-    return finite;
-}
-
 /* x = -J0 J0'g of every lane, equality_solution of qp.c with no active
  * constraint: each J0'g by dot's four partial sums. J0 = L^-T is upper
  * triangular, and below the diagonal a term is 0 g_i or 0 w: with g and w
@@ -95,7 +83,7 @@ static int all_finite(const lanes_v *v, int n)
 __attribute__((target_clones("avx2", "default")))
 static void unconstrained(const mq_qp *qp, const double *g, double *x)
 {
-    int n = qp->n, finite_g = all_finite((const lanes_v *)g, n);
+    int n = qp->n, finite_g = lanes_every_finite(g, n);
     lanes_v *X = (lanes_v *)x;
     const lanes_v *G = (const lanes_v *)g;
     for (int i = 0; i < n; i++)
@@ -114,7 +102,7 @@ static void unconstrained(const mq_qp *qp, const double *g, double *x)
         for (; i < end; i++)
             s0 += col[i] * G[i];
         lanes_v w = (s0 + s1) + (s2 + s3);
-        end = finite_g && all_finite(&w, 1) ? j + 1 : n;
+        end = finite_g && lanes_every_finite((const double *)&w, 1) ? j + 1 : n;
         for (i = 0; i < end; i++)
             X[i] -= w * col[i];
     }

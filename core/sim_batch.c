@@ -51,18 +51,6 @@ static void lane_values(const double *v, int n, int l, double *out)
         out[i] = v[i * MQ_BATCH + l];
 }
 
-/* Whether every lane of the batched wrench w is finite: the sum of a
- * lane's values is, when they are (when it is not, sim_disturbance_add
- * looks at them one by one). */
-static int lanes_finite(const mq_wrench_batch *w)
-{
-    const lanes_v *v = (const lanes_v *)&w->force[0][0];
-    lanes_v all = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7])) + v[8];
-    lanes_v zero = all - all; /* 0 where finite, NaN elsewhere */
-    _Static_assert(MQ_BATCH == 4, "the lanes' zeros are summed four at a time");
-    return (zero[0] + zero[1]) + (zero[2] + zero[3]) == 0;
-}
-
 /* Lane l of the batched wrench w. */
 static mq_wrench lane_wrench(const mq_wrench_batch *w, int l)
 {
@@ -110,7 +98,7 @@ static void batch_disturbances(batch *b, double t, const double *X, mq_wrench_ba
         }
         for (int l = 0; l < b->n && whole; l++)
             whole = b->active[l] && !b->lane[l]->s.dist_failed;
-        whole = whole && lanes_finite(&out);
+        whole = whole && lanes_every_finite(&out.force[0][0], 9);
         if (whole) { /* each lane's 0 + d, then its sum + d */
             lanes_v *to = (lanes_v *)&sum->force[0][0], zero = { 0 };
             const lanes_v *from = (const lanes_v *)&out.force[0][0];
@@ -221,18 +209,6 @@ static inline void lanes_on(const batch *b, const int *on, lanes_mask *m)
     *m = (lanes_mask){ 0 };
     for (int l = 0; l < b->n; l++)
         (*m)[l] = on[l] ? -1 : 0;
-}
-
-/* Per lane, whether its n values of the structure of arrays v are finite. */
-__attribute__((always_inline))
-static inline void lanes_all_finite(const double *v, int n, int *finite)
-{
-    const lanes_v *w = (const lanes_v *)v;
-    lanes_mask all = ~(lanes_mask){ 0 };
-    for (int i = 0; i < n; i++)
-        all &= w[i] - w[i] == 0; /* NaN where not finite */
-    for (int l = 0; l < MQ_BATCH; l++)
-        finite[l] = all[l] != 0;
 }
 
 /* signal_metrics of sim.c for the lanes `on`, in lane vectors. */
