@@ -135,8 +135,14 @@ static void read_checkpoint(lua_State *L, int idx, mq_plan *plan, const char *fn
                        lua_tostring(L, -1));
     }
     lua_pop(L, 1);
-    if (lua_getfield(L, idx, "checkpoint") != LUA_TNIL)
-        plan->checkpoint = lbind_path(L, -1, fn, "checkpoint"); /* the options table keeps it */
+    if (lua_getfield(L, idx, "checkpoint") != LUA_TNIL) {
+        /* the options table keeps a string; a number's text would live on
+         * this stack slot alone, collected once it is popped */
+        if (lua_type(L, -1) != LUA_TSTRING)
+            luaL_error(L, "%s: checkpoint: expected a file's path (a string), got %s", fn,
+                       luaL_typename(L, -1));
+        plan->checkpoint = lbind_path(L, -1, fn, "checkpoint");
+    }
     lua_pop(L, 1);
 }
 

@@ -72,6 +72,9 @@ refused({ "uq.pce: checkpoint", "holds 20 samples of 1 inputs, this ensemble 30 
         uq.pce, g, { x }, { order = 2, samples = 30, checkpoint = path })
 refused({ "uq.pce: checkpoint_every: expected seconds in [0, 1e6], got -1" }, uq.pce, g, { x },
         { order = 2, samples = 20, checkpoint = path, checkpoint_every = -1 })
+-- a number's text would outlive nothing that keeps it during the ensemble
+refused({ "uq.pce: checkpoint: expected a file's path (a string), got number" }, uq.pce, g,
+        { x }, { order = 2, samples = 20, checkpoint = 5 })
 assert(not os.execute(string.format("cd %s && %q --shard 1/2 -e \"CHECKPOINT = 'x.h5'\" run.lua "
                                     .. "2>err", dir, mavuq)), "a checkpoint in a shard")
 assert(check.read(dir .. "/err"):find("checkpoint: expected a whole ensemble in one process", 1,
